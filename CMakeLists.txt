@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(wetgran VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# -O3 without -ffast-math: the engine must stay bit-reproducible and NaN-aware.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(WETGRAN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(WETGRAN_WERROR "Treat warnings as errors on our code" ON)
+
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SQLite3 REQUIRED)
+find_package(Boost 1.81 REQUIRED CONFIG)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark QUIET)
+
+# Warnings for our own targets only (third-party headers are included as SYSTEM by their targets).
+add_library(wetgran_warnings INTERFACE)
+target_compile_options(wetgran_warnings INTERFACE -Wall -Wextra $<$<BOOL:${WETGRAN_WERROR}>:-Werror>)
+if(WETGRAN_SANITIZE)
+  target_compile_options(wetgran_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(wetgran_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+enable_testing()
+
+add_subdirectory(common)
+foreach(dir server client)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+add_subdirectory(tests)
+if(benchmark_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

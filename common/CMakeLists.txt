@@ -1,0 +1,16 @@
+# The engine and the shared types: a library with no I/O.
+file(GLOB WETGRAN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cpp)
+add_library(wetgran_engine STATIC src/run_spec.cpp src/run_result.cpp ${WETGRAN_ENGINE_SOURCES})
+target_include_directories(wetgran_engine PUBLIC include PRIVATE src)
+target_link_libraries(wetgran_engine PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE wetgran_warnings)
+
+# The analysis layer (fits, filter, theory), on result JSON.
+file(GLOB WETGRAN_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cpp)
+add_library(wetgran_analysis STATIC ${WETGRAN_ANALYSIS_SOURCES})
+target_include_directories(wetgran_analysis PUBLIC include PRIVATE src)
+target_link_libraries(wetgran_analysis PUBLIC wetgran_engine nlohmann_json::nlohmann_json Eigen3::Eigen
+                      PRIVATE wetgran_warnings)
+
+file(GLOB WGSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wgsim/*.cpp)
+add_executable(wgsim ${WGSIM_SOURCES})
+target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis CLI11::CLI11 wetgran_warnings)

@@ -1,0 +1,85 @@
+#include "wetgran/run_result.h"
+
+#include <nlohmann/json.hpp>
+
+namespace wetgran {
+namespace {
+
+nlohmann::json stress_json(const Stress& s) { return {{"xx", s.xx}, {"xy", s.xy}, {"yx", s.yx}, {"yy", s.yy}}; }
+
+nlohmann::json snapshot_json(const Snapshot& s) {
+  nlohmann::json j;
+  j["strain"] = s.strain;
+  j["time"] = s.time;
+  j["stress"] = stress_json(s.stress);
+  j["stress"]["kinetic"] = stress_json(s.kinetic);
+  j["stress"]["contact"] = stress_json(s.contact);
+  if (s.has_profiles) {
+    j["stripes"] = {{"v_y", s.v_y},
+                    {"density", s.density},
+                    {"density_small", s.density_small},
+                    {"density_large", s.density_large},
+                    {"temperature", s.temperature}};
+  }
+  j["bridges"] = s.bridges;
+  j["ruptures"] = s.ruptures;
+  j["energy"] = {{"kinetic", s.energy.kinetic},       {"elastic", s.energy.elastic},
+                 {"capillary", s.energy.capillary},   {"total", s.energy.total},
+                 {"work_shear", s.energy.work_shear}, {"dissipated", s.energy.dissipated},
+                 {"residual", s.energy.residual}};
+  if (s.has_window) {
+    j["window"] = {{"stress", stress_json(s.window_stress)}, {"v_y", s.window_v_y}, {"steps", s.window_steps}};
+  }
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const Frame& f) {
+  nlohmann::json j;
+  j["L"] = f.L;
+  j["offset"] = f.offset;
+  j["x"] = f.x;
+  j["y"] = f.y;
+  j["r"] = f.r;
+  j["bridges"] = f.bridges;
+  auto forces = nlohmann::json::array();
+  for (const auto& c : f.forces) forces.push_back({c.i, c.j, c.f});
+  j["forces"] = std::move(forces);
+  return j;
+}
+
+nlohmann::json to_json(const RunResult& r) {
+  nlohmann::json j;
+  j["schema_version"] = 1;
+  j["engine_version"] = kEngineVersion;
+  j["status"] = r.status;
+  if (!r.error.empty()) j["error"] = r.error;
+  j["params"] = to_json(r.params);
+  j["N"] = r.N;
+  j["N_small"] = r.N_small;
+  j["N_large"] = r.N_large;
+  j["phi_actual"] = r.phi_actual;
+  j["n_a"] = r.n_a;
+  j["dt"] = r.dt;
+  j["steps"] = r.steps;
+  j["neighbor_rebuilds"] = r.neighbor_rebuilds;
+  j["cpu_seconds"] = r.cpu_seconds;
+  j["wall_seconds"] = r.wall_seconds;
+  auto snaps = nlohmann::json::array();
+  for (const auto& s : r.snapshots) snaps.push_back(snapshot_json(s));
+  j["snapshots"] = std::move(snaps);
+  const auto& m = r.summary;
+  j["summary"] = {{"stress_mean", stress_json(m.stress_mean)},
+                  {"window_stress_mean", stress_json(m.window_stress_mean)},
+                  {"nu_measured", m.nu_measured},
+                  {"ruptures", m.ruptures},
+                  {"bridges_mean", m.bridges_mean},
+                  {"energy_error_max", m.energy_error_max}};
+  j["summary"]["energy_balance_residual"] =
+      m.energy_balance_residual ? nlohmann::json(*m.energy_balance_residual) : nlohmann::json(nullptr);
+  if (r.frame) j["frame"] = to_json(*r.frame);
+  return j;
+}
+
+}  // namespace wetgran
