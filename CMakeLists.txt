@@ -13,6 +13,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(WETGRAN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(WETGRAN_WERROR "Treat warnings as errors on our code" ON)
+option(WETGRAN_SERVER "Build the daemon and the client" ON)
 
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -35,7 +36,7 @@ enable_testing()
 
 add_subdirectory(common)
 foreach(dir server client)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+  if(WETGRAN_SERVER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()

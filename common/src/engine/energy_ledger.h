@@ -1,0 +1,34 @@
+// EnergyLedger: E = peculiar kinetic (relative to the ideal profile) + elastic + capillary, the work
+// done by the shear W = integral of sigma_xy shear_rate L^2 dt (trapezoidal in time), and the energy
+// removed by ruptures (eps each). For lab-frame Lees-Edwards dynamics d(E)/dt = sigma_xy^ideal
+// shear_rate L^2 exactly, where sigma^ideal takes the kinetic part relative to the ideal profile; so
+//   residual = E(t) - E(0) + eps ruptures - W(t)
+// is zero up to integrator error. Its size relative to scale() is the run's energy error.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+namespace wetgran::engine {
+
+class EnergyLedger {
+ public:
+  void start(double energy, double power) {
+    e0_ = energy;
+    power_prev_ = power;
+  }
+  void add_power(double power, double dt) {
+    work_ += 0.5 * dt * (power_prev_ + power);
+    power_prev_ = power;
+  }
+  double work() const { return work_; }
+  double residual(double energy, double dissipated) const { return energy - e0_ + dissipated - work_; }
+  // Normalisation of the residual: the energy that flowed through the system plus a floor of
+  // 0.01 F_c D per disk, so that a quiet, unsheared box is measured on a sensible scale.
+  double scale(double dissipated, int n) const { return std::abs(work_) + dissipated + 0.01 * n; }
+
+ private:
+  double e0_ = 0, work_ = 0, power_prev_ = 0;
+};
+
+}  // namespace wetgran::engine

@@ -1,0 +1,62 @@
+// LeesEdwardsBox: square box [0,L)^2, periodic in y, Lees-Edwards (sliding) images in x.
+// Conventions (also in wetgran/units.h): the image at x + L is displaced by +offset in y and moves
+// with +shear_rate*L in y. Velocities are lab-frame; the ideal profile is v_y = shear_rate (x - L/2).
+#pragma once
+
+#include <cmath>
+
+namespace wetgran::engine {
+
+class LeesEdwardsBox {
+ public:
+  LeesEdwardsBox(double L, double shear_rate) : L_(L), inv_L_(1.0 / L), half_L_(0.5 * L), shear_rate_(shear_rate) {}
+
+  double L() const { return L_; }
+  double shear_rate() const { return shear_rate_; }
+  double offset() const { return offset_; }
+  // Offset Delta(t) = shear_rate L t mod L, kept in [0, L).
+  void set_time(double t) {
+    offset_ = std::fmod(shear_rate_ * L_ * t, L_);
+    if (offset_ < 0) offset_ += L_;
+  }
+  double ideal_vy(double x) const { return shear_rate_ * (x - half_L_); }
+
+  // Minimum-image separation r_j - r_i, given the raw difference of primary-box coordinates.
+  void min_image(double& dx, double& dy) const {
+    if (dx > half_L_) {
+      dx -= L_;
+      dy -= offset_;
+    } else if (dx < -half_L_) {
+      dx += L_;
+      dy += offset_;
+    }
+    dy -= L_ * std::nearbyint(dy * inv_L_);
+  }
+
+  // Bring a disk back into the primary box. Crossing x = L re-enters at x - L with y -= offset and
+  // v_y -= shear_rate L (the reverse at x = 0). Returns -1, 0, +1: the image shift applied in x (in L).
+  int wrap(double& x, double& y, double& vy) const {
+    int shift = 0;
+    if (x >= L_) {
+      x -= L_;
+      y -= offset_;
+      vy -= shear_rate_ * L_;
+      shift = 1;
+    } else if (x < 0.0) {
+      x += L_;
+      y += offset_;
+      vy += shear_rate_ * L_;
+      shift = -1;
+    }
+    y -= L_ * std::floor(y * inv_L_);
+    if (x >= L_) x = std::nextafter(L_, 0.0);  // guard against round-off landing exactly on L
+    if (y >= L_) y = 0.0;
+    return shift;
+  }
+
+ private:
+  double L_, inv_L_, half_L_, shear_rate_;
+  double offset_ = 0.0;
+};
+
+}  // namespace wetgran::engine

@@ -1,0 +1,171 @@
+#include "engine/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <utility>
+
+namespace wetgran::engine {
+
+NeighborList::NeighborList(double extra_range, double skin, double max_radius)
+    : extra_range_(extra_range), skin_(skin), r_list_max_(2.0 * max_radius + extra_range + skin) {}
+
+std::int64_t NeighborList::bridge_count() const {
+  return std::accumulate(bridged.begin(), bridged.end(), std::int64_t{0});
+}
+
+void NeighborList::collect_bridges(const std::vector<int>* new_index_of_old) {
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  const int n = static_cast<int>(start.size()) - 1;
+  for (int i = 0; i < n; ++i) {
+    for (int k = start[i]; k < start[i + 1]; ++k) {
+      if (!bridged[k]) continue;
+      int a = i, b = partner[k];
+      if (new_index_of_old) {
+        a = (*new_index_of_old)[a];
+        b = (*new_index_of_old)[b];
+      }
+      pairs.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  const int m = std::max(n, 0);
+  carry_start_.assign(m + 1, 0);
+  carry_partner_.resize(pairs.size());
+  for (const auto& pr : pairs) ++carry_start_[pr.first + 1];
+  for (int i = 0; i < m; ++i) carry_start_[i + 1] += carry_start_[i];
+  for (std::size_t k = 0; k < pairs.size(); ++k) carry_partner_[k] = pairs[k].second;
+}
+
+void NeighborList::build_cells(const Particles& p, const LeesEdwardsBox& box) {
+  const int n = p.size();
+  nc_ = static_cast<int>(std::floor(box.L() / r_list_max_));
+  if (nc_ < 3) {
+    nc_ = 0;
+    return;
+  }
+  cell_scale_ = nc_ / box.L();
+  const int ncell = nc_ * nc_;
+  cell_of_.resize(n);
+  cell_start_.assign(ncell + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    const int cx = std::min(static_cast<int>(p.x[i] * cell_scale_), nc_ - 1);
+    const int cy = std::min(static_cast<int>(p.y[i] * cell_scale_), nc_ - 1);
+    cell_of_[i] = cx * nc_ + cy;
+    ++cell_start_[cell_of_[i] + 1];
+  }
+  for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (int i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = i;
+}
+
+void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool resort) {
+  const int n = p.size();
+  if (static_cast<int>(start.size()) != n + 1) {  // first build: no bridges yet
+    start.assign(n + 1, 0);
+    partner.clear();
+    bridged.clear();
+  }
+  build_cells(p, box);
+  if (resort && nc_ > 0) {
+    // cell_items_ lists particles cell by cell: that order is the new order.
+    std::vector<int> new_index_of_old(n);
+    for (int k = 0; k < n; ++k) new_index_of_old[cell_items_[k]] = k;
+    collect_bridges(&new_index_of_old);
+    const std::vector<int> order = cell_items_;
+    p.permute(order);
+    build_cells(p, box);
+  } else {
+    collect_bridges(nullptr);
+  }
+
+  const double L = box.L();
+  start.assign(n + 1, 0);
+  partner.clear();
+  bridged.clear();
+  std::int64_t carried_found = 0;
+  auto consider = [&](int i, int j) {
+    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    box.min_image(dx, dy);
+    const double rl = p.radius[i] + p.radius[j] + extra_range_ + skin_;
+    if (dx * dx + dy * dy >= rl * rl) return;
+    std::uint8_t b = 0;
+    for (int k = carry_start_[i]; k < carry_start_[i + 1]; ++k) {
+      if (carry_partner_[k] == j) {
+        b = 1;
+        ++carried_found;
+        break;
+      }
+    }
+    partner.push_back(j);
+    bridged.push_back(b);
+  };
+
+  for (int i = 0; i < n; ++i) {
+    start[i] = static_cast<std::int32_t>(partner.size());
+    if (nc_ == 0) {
+      for (int j = i + 1; j < n; ++j) consider(i, j);
+      continue;
+    }
+    const int cx = cell_of_[i] / nc_;
+    for (int dcx = -1; dcx <= 1; ++dcx) {
+      int ncx = cx + dcx;
+      double yshift = 0.0;  // where, in the neighbour column's own coordinates, disk i's row sits
+      if (ncx < 0) {
+        ncx += nc_;
+        yshift = box.offset();
+      } else if (ncx >= nc_) {
+        ncx -= nc_;
+        yshift = -box.offset();
+      }
+      double ys = p.y[i] + yshift;
+      ys -= L * std::floor(ys / L);
+      const int cy = std::min(static_cast<int>(ys * cell_scale_), nc_ - 1);
+      for (int dcy = -1; dcy <= 1; ++dcy) {
+        const int ncy = (cy + dcy + nc_) % nc_;
+        const int c = ncx * nc_ + ncy;
+        for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+          const int j = cell_items_[k];
+          if (j > i) consider(i, j);
+        }
+      }
+    }
+  }
+  start[n] = static_cast<std::int32_t>(partner.size());
+  // Every carried bridge must have been found; a miss means a disk moved farther than the skin allows.
+  lost_bridges_ = static_cast<std::int64_t>(carry_partner_.size()) - carried_found;
+
+  x0_ = p.x;
+  y0_ = p.y;
+  t0_ = t;
+  offset0_ = box.offset();
+  ++builds_;
+}
+
+bool NeighborList::needs_rebuild(const Particles& p, const LeesEdwardsBox& box, double t) const {
+  const int n = p.size();
+  const double L = box.L(), half_L = 0.5 * L;
+  const double shear_dt = box.shear_rate() * (t - t0_);
+  const double inv_L = 1.0 / L;
+  double max_u2 = 0.0, probe = 0.0;  // std::max drops NaN; the sum `probe` keeps a non-finite position visible
+  for (int i = 0; i < n; ++i) {
+    const double ux = p.x[i] - x0_[i];
+    double uy = p.y[i] - y0_[i] - shear_dt * (x0_[i] - half_L);
+    uy -= L * std::nearbyint(uy * inv_L);
+    const double u2 = ux * ux + uy * uy;
+    probe += u2;
+    max_u2 = std::max(max_u2, u2);
+  }
+  last_max_u2_ = std::isfinite(probe) ? max_u2 : probe;
+  const double margin = skin_ - std::abs(shear_dt) * r_list_max_;
+  return margin <= 0.0 || 4.0 * max_u2 >= margin * margin;
+}
+
+void NeighborList::on_crossing(int i, int shift, const LeesEdwardsBox& box) {
+  // Shift the reference by the same image as the disk so that u stays continuous (see header).
+  x0_[i] -= shift * box.L();
+  y0_[i] -= shift * offset0_;
+}
+
+}  // namespace wetgran::engine

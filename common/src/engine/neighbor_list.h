@@ -1,0 +1,61 @@
+// NeighborList: a half Verlet list (each pair once, owner = lower index) in CSR form, built from a
+// cell list that is correct under the moving Lees-Edwards offset, with the per-pair bridge flag.
+//
+// Rebuild criterion in the sheared frame: with u_i the displacement since the last build relative to
+// the affine flow (u_y excludes shear_rate (t - t0)(x_i0 - L/2)), no pair can come from beyond the list
+// radius r_l into the interaction radius r_l - skin as long as
+//     2 max|u| + shear_rate (t - t0) r_l < skin,
+// since the affine part changes a separation by at most shear_rate (t - t0) |dx| <= shear_rate (t - t0) r_l.
+// A lab-frame criterion would rebuild every few steps at large L because of the flow itself.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/lees_edwards_box.h"
+#include "engine/particles.h"
+
+namespace wetgran::engine {
+
+class NeighborList {
+ public:
+  // extra_range: added to R_i + R_j for the interaction radius (s_c for wet runs); skin: list margin.
+  NeighborList(double extra_range, double skin, double max_radius);
+
+  // Builds the list at time t. Bridges present before are carried over (none are lost: a bridged pair is
+  // always within range). If `resort`, particles are first re-ordered along the cells, which keeps
+  // neighbours close in memory; the permutation is applied to all particle arrays.
+  void build(Particles& p, const LeesEdwardsBox& box, double t, bool resort);
+  bool needs_rebuild(const Particles& p, const LeesEdwardsBox& box, double t) const;
+  // Keeps the reference positions consistent when a disk crosses the x boundary (shift from box.wrap).
+  void on_crossing(int i, int shift, const LeesEdwardsBox& box);
+  // Maximum of |u|^2 from the last needs_rebuild check (non-finite if a position is).
+  double last_max_displacement2() const { return last_max_u2_; }
+
+  // CSR: pairs of owner i are k in [start[i], start[i+1]), partner j = partner[k], bridged[k] in {0,1}.
+  std::vector<std::int32_t> start, partner;
+  std::vector<std::uint8_t> bridged;
+
+  std::int64_t builds() const { return builds_; }
+  std::int64_t bridge_count() const;
+  double list_radius_max() const { return r_list_max_; }
+  // Bridges that the last build could not find again (must be 0; else the skin was exceeded).
+  std::int64_t lost_bridges() const { return lost_bridges_; }
+
+ private:
+  void collect_bridges(const std::vector<int>* new_index_of_old);
+  void build_cells(const Particles& p, const LeesEdwardsBox& box);
+
+  double extra_range_, skin_, r_list_max_;
+  int nc_ = 0;          // cells per side (0: too few for cells, all pairs are scanned)
+  double cell_scale_ = 0;  // nc / L
+  std::vector<int> cell_start_, cell_items_, cell_of_;
+  std::vector<double> x0_, y0_;
+  double t0_ = 0, offset0_ = 0;
+  std::int64_t builds_ = 0, lost_bridges_ = 0;
+  mutable double last_max_u2_ = 0;
+  // Bridged pairs carried over a rebuild, CSR by owner.
+  std::vector<std::int32_t> carry_start_, carry_partner_;
+};
+
+}  // namespace wetgran::engine

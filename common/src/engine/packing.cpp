@@ -1,0 +1,98 @@
+#include "engine/packing.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/lees_edwards_box.h"
+#include "engine/neighbor_list.h"
+#include "engine/pair_forces.h"
+#include "wetgran/units.h"
+
+namespace wetgran::engine {
+
+int disk_count(double phi, double L) {
+  return 2 * static_cast<int>(std::lround(phi * L * L / (2.0 * units::kMeanDiskArea)));
+}
+
+PackingReport pack_disks(Particles& p, double L, double phi, Random& rng) {
+  PackingReport rep;
+  const int n = disk_count(phi, L);
+  p.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const bool large = i >= n / 2;
+    p.species[i] = large ? kLarge : kSmall;
+    p.radius[i] = large ? units::kRadiusLarge : units::kRadiusSmall;
+    p.mass[i] = units::kPi * units::kDensity * p.radius[i] * p.radius[i];
+    p.inv_mass[i] = 1.0 / p.mass[i];
+    p.x[i] = rng.uniform() * L;
+    p.y[i] = rng.uniform() * L;
+  }
+  rep.N = n;
+  double area = 0;
+  for (int i = 0; i < n; ++i) area += units::kPi * p.radius[i] * p.radius[i];
+  rep.phi_actual = area / (L * L);
+
+  // FIRE on U = sum k delta^2 / 2 with unit masses; k = 1 sets the relaxation units.
+  const LeesEdwardsBox box(L, 0.0);
+  NeighborList nl(0.0, 0.3, units::kRadiusLarge);
+  const PairForces harmonic(HertzRepulsion(1.0, 1.0, 1.0, 1.0), CapillaryBridge{}, false);
+  constexpr double kForceTol = 1e-7, kDt0 = 0.05, kDtMax = 0.5, kFinc = 1.1, kFdec = 0.5, kAlpha0 = 0.1,
+                   kFalpha = 0.99;
+  constexpr int kNmin = 5, kMaxIter = 200000;
+  double dt = kDt0, a = kAlpha0;
+  int since_negative = 0;
+  p.vx.assign(n, 0.0);
+  p.vy.assign(n, 0.0);
+  nl.build(p, box, 0.0, true);
+  PairSums sums = harmonic.compute(p, box, nl, false);
+  int it = 0;
+  for (; it < kMaxIter; ++it) {
+    double fmax2 = 0, power = 0, v2 = 0, f2 = 0;
+    for (int i = 0; i < n; ++i) {
+      const double ff = p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i];
+      fmax2 = std::max(fmax2, ff);
+      f2 += ff;
+      v2 += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+      power += p.fx[i] * p.vx[i] + p.fy[i] * p.vy[i];
+    }
+    if (fmax2 < kForceTol * kForceTol) {
+      rep.converged = true;
+      break;
+    }
+    if (power > 0) {
+      const double scale = f2 > 0 ? a * std::sqrt(v2 / f2) : 0.0;
+      for (int i = 0; i < n; ++i) {
+        p.vx[i] = (1 - a) * p.vx[i] + scale * p.fx[i];
+        p.vy[i] = (1 - a) * p.vy[i] + scale * p.fy[i];
+      }
+      if (++since_negative > kNmin) {
+        dt = std::min(dt * kFinc, kDtMax);
+        a *= kFalpha;
+      }
+    } else {
+      since_negative = 0;
+      dt *= kFdec;
+      a = kAlpha0;
+      std::fill(p.vx.begin(), p.vx.end(), 0.0);
+      std::fill(p.vy.begin(), p.vy.end(), 0.0);
+    }
+    // Semi-implicit Euler, the usual FIRE MD step.
+    for (int i = 0; i < n; ++i) {
+      p.vx[i] += dt * p.fx[i];
+      p.vy[i] += dt * p.fy[i];
+      double vy = p.vy[i];
+      p.x[i] += dt * p.vx[i];
+      p.y[i] += dt * vy;
+      box.wrap(p.x[i], p.y[i], vy);
+    }
+    if (nl.needs_rebuild(p, box, 0.0)) nl.build(p, box, 0.0, false);
+    sums = harmonic.compute(p, box, nl, false);
+  }
+  rep.iterations = it;
+  rep.max_overlap = sums.max_overlap;
+  p.vx.assign(n, 0.0);
+  p.vy.assign(n, 0.0);
+  return rep;
+}
+
+}  // namespace wetgran::engine

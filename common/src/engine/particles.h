@@ -1,0 +1,26 @@
+// Particle state in structure-of-arrays form (cache-friendly force and integrator loops).
+// Positions in the primary box [0,L)^2, lab-frame velocities, forces; units in wetgran/units.h.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace wetgran::engine {
+
+enum Species : std::uint8_t { kSmall = 0, kLarge = 1 };
+
+struct Particles {
+  std::vector<double> x, y, vx, vy, fx, fy;
+  std::vector<double> radius, mass, inv_mass;
+  std::vector<std::uint8_t> species;
+  // Integrator-owned per-particle arrays (e.g. Gear's higher derivatives). They are permuted with the
+  // rest when disks are re-sorted spatially, and are untouched by Lees-Edwards crossings.
+  std::vector<std::vector<double>> extra;
+
+  int size() const { return static_cast<int>(x.size()); }
+  void resize(int n);
+  // Reorder every per-particle array: new index k holds old particle order[k].
+  void permute(const std::vector<int>& order);
+};
+
+}  // namespace wetgran::engine

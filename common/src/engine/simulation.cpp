@@ -1,0 +1,361 @@
+// The protocol (paper §III.B): pack, shear to the total strain, take snapshots over
+// [strain_skip, strain], window-average between snapshots, keep the energy ledger, guard stability.
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "engine/capillary_bridge.h"
+#include "engine/energy_ledger.h"
+#include "engine/hertz_repulsion.h"
+#include "engine/integrator.h"
+#include "engine/lees_edwards_box.h"
+#include "engine/neighbor_list.h"
+#include "engine/packing.h"
+#include "engine/pair_forces.h"
+#include "engine/random.h"
+#include "engine/stripe_profile.h"
+#include "engine/time_step.h"
+#include "wetgran/engine.h"
+
+namespace wetgran {
+namespace {
+
+using namespace engine;
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Re-sort disks along the cell list every this many neighbour-list builds (memory locality).
+constexpr int kResortEvery = 10;
+// Energy-ledger check between snapshots, in steps.
+constexpr std::int64_t kEnergyCheckEvery = 2000;
+
+struct Failure {
+  std::string reason;
+};
+
+class Simulation {
+ public:
+  Simulation(const RunSpec& spec, const RunControl& control)
+      : spec_(spec),
+        control_(control),
+        box_(spec.L, spec.shear_rate),
+        nl_(spec.eps, spec.skin, units::kRadiusLarge),
+        forces_(HertzRepulsion(spec.C, spec.alpha, units::kRadiusSmall, units::kRadiusLarge),
+                CapillaryBridge{units::kCapillaryForce, spec.eps}, spec.eps > 0.0),
+        integrator_(make_integrator(spec.integrator_name())) {}
+
+  RunResult run();
+
+ private:
+  void setup(RunResult& res);
+  void step(std::int64_t n);
+  void take_snapshot(RunResult& res, std::int64_t n);
+  double energy_now(const StripeProfile& prof, PairSums* out = nullptr) const;
+  void check_energy(std::int64_t n, double energy);
+  [[noreturn]] void fail(std::int64_t n, const std::string& what) const;
+  Frame make_frame() const;
+  Stress stress_of(double kxx, double kxy, double kyy, const PairSums& c, Stress* kin, Stress* con) const;
+
+  RunSpec spec_;
+  RunControl control_;
+  Particles p_;
+  LeesEdwardsBox box_;
+  NeighborList nl_;
+  PairForces forces_;
+  std::unique_ptr<engine::Integrator> integrator_;
+  EnergyLedger ledger_;
+  StripeProfile prof_;
+  PairSums sums_;
+  double dt_ = 0, time_scale_ = 1;  // time_scale_: time per unit strain (1/shear_rate, or 1 unsheared)
+  std::int64_t steps_total_ = 0, ruptures_ = 0, builds_ = 0;
+  std::vector<std::int64_t> snapshot_steps_;
+  std::int64_t skip_step_ = 0;
+  // Window accumulators since the previous snapshot.
+  Stress win_stress_;
+  StripeArray win_vy_{};
+  std::int64_t win_steps_ = 0;
+  // Ledger at the start of the measured interval.
+  double skip_work_ = 0, skip_energy_ = 0;
+  std::int64_t skip_ruptures_ = 0;
+  double energy_error_max_ = 0;
+};
+
+[[noreturn]] void Simulation::fail(std::int64_t n, const std::string& what) const {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "step %lld (t = %.6g, strain %.6g): ", static_cast<long long>(n), n * dt_,
+                n * dt_ / time_scale_);
+  throw Failure{buf + what};
+}
+
+Stress Simulation::stress_of(double kxx, double kxy, double kyy, const PairSums& c, Stress* kin,
+                             Stress* con) const {
+  const double a = 1.0 / (spec_.L * spec_.L);
+  // Pi is pressure-like; sigma_xy = -Pi_xy (units.h).
+  const Stress k{kxx * a, -kxy * a, -kxy * a, kyy * a};
+  const Stress w{c.wxx * a, -c.wxy * a, -c.wxy * a, c.wyy * a};
+  if (kin) *kin = k;
+  if (con) *con = w;
+  return {k.xx + w.xx, k.xy + w.xy, k.yx + w.yx, k.yy + w.yy};
+}
+
+double Simulation::energy_now(const StripeProfile& prof, PairSums* out) const {
+  const PairSums e = forces_.energy_only(p_, box_, nl_);
+  if (out) *out = e;
+  return prof.peculiar_kinetic_energy() + e.elastic + e.capillary;
+}
+
+void Simulation::check_energy(std::int64_t n, double energy) {
+  const double dissipated = spec_.eps * ruptures_;
+  const double res = ledger_.residual(energy, dissipated);
+  const double rel = std::abs(res) / ledger_.scale(dissipated, p_.size());
+  if (!std::isfinite(rel)) fail(n, "non-finite energy in the ledger");
+  energy_error_max_ = std::max(energy_error_max_, rel);
+  if (rel > spec_.energy_tol) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "energy-ledger error %.3g exceeds energy_tol %.3g (residual %.4g F_c D); dt %.4g is likely too large",
+                  rel, spec_.energy_tol, res, dt_);
+    fail(n, buf);
+  }
+}
+
+void Simulation::setup(RunResult& res) {
+  Random rng(spec_.seed);
+  const PackingReport pack = pack_disks(p_, spec_.L, spec_.phi, rng);
+  const int n = p_.size();
+  res.N = n;
+  res.N_small = n / 2;
+  res.N_large = n - n / 2;
+  res.phi_actual = pack.phi_actual;
+  res.n_a = n / (spec_.L * spec_.L);
+  if (!pack.converged && pack.max_overlap > 0.05 * units::kRadiusSmall) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "initial packing at phi %.4g did not relax: max overlap %.3g D after %d FIRE steps",
+                  spec_.phi, pack.max_overlap, pack.iterations);
+    throw Failure{buf};
+  }
+  // Ideal profile plus small noise of zero mean (no net momentum from the noise).
+  double mx = 0, my = 0, mt = 0;
+  for (int i = 0; i < n; ++i) {
+    p_.vx[i] = spec_.velocity_noise * rng.normal();
+    p_.vy[i] = spec_.velocity_noise * rng.normal();
+    mx += p_.mass[i] * p_.vx[i];
+    my += p_.mass[i] * p_.vy[i];
+    mt += p_.mass[i];
+  }
+  for (int i = 0; i < n; ++i) {
+    p_.vx[i] -= mx / mt;
+    p_.vy[i] += box_.ideal_vy(p_.x[i]) - my / mt;
+  }
+
+  dt_ = spec_.dt > 0 ? spec_.dt : auto_time_step(spec_.C, spec_.alpha, spec_.shear_rate, spec_.L) * spec_.dt_factor;
+  time_scale_ = spec_.shear_rate > 0 ? 1.0 / spec_.shear_rate : 1.0;
+  const double t_total = spec_.strain * time_scale_;
+  steps_total_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(t_total / dt_ - 1e-9)));
+  skip_step_ = std::clamp<std::int64_t>(std::llround(spec_.strain_skip * time_scale_ / dt_), 0, steps_total_);
+  for (int k = 0; k < spec_.snapshots; ++k) {
+    const double s = spec_.snapshots == 1
+                         ? spec_.strain
+                         : spec_.strain_skip + k * (spec_.strain - spec_.strain_skip) / (spec_.snapshots - 1);
+    snapshot_steps_.push_back(std::clamp<std::int64_t>(std::llround(s * time_scale_ / dt_), 1, steps_total_));
+  }
+  res.dt = dt_;
+
+  box_.set_time(0.0);
+  nl_.build(p_, box_, 0.0, true);
+  sums_ = forces_.compute(p_, box_, nl_, false);
+  integrator_->init(p_, dt_);
+  prof_.accumulate(p_, box_);
+  const double e0 = energy_now(prof_);
+  const double power = -spec_.shear_rate * (prof_.ideal_xy() + sums_.wxy);
+  ledger_.start(e0, power);
+  if (skip_step_ == 0) skip_energy_ = e0;
+}
+
+void Simulation::step(std::int64_t n) {
+  const double t = n * dt_;
+  integrator_->predict(p_, dt_);
+  box_.set_time(t);
+  const int np = p_.size();
+  for (int i = 0; i < np; ++i) {
+    const int shift = box_.wrap(p_.x[i], p_.y[i], p_.vy[i]);
+    if (shift) nl_.on_crossing(i, shift, box_);
+  }
+  if (nl_.needs_rebuild(p_, box_, t)) {
+    if (!std::isfinite(nl_.last_max_displacement2())) fail(n, "non-finite disk position");
+    nl_.build(p_, box_, t, (++builds_ % kResortEvery) == 0);
+    if (nl_.lost_bridges() != 0) fail(n, "a bridged pair left the neighbour list (a disk moved farther than the skin)");
+  } else if (!std::isfinite(nl_.last_max_displacement2())) {
+    fail(n, "non-finite disk position");
+  }
+  sums_ = forces_.compute(p_, box_, nl_, false);
+  ruptures_ += sums_.ruptures;
+  integrator_->correct(p_, dt_);
+
+  if (sums_.max_overlap > spec_.max_overlap * units::kRadiusSmall) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "overlap %.4g D exceeds max_overlap %.3g R_s = %.4g D; dt %.4g or C %.3g too small",
+                  sums_.max_overlap, spec_.max_overlap, spec_.max_overlap * units::kRadiusSmall, dt_, spec_.C);
+    fail(n, buf);
+  }
+  double kin_ideal_xy;
+  if (spec_.window) {
+    prof_.accumulate(p_, box_);
+    kin_ideal_xy = prof_.ideal_xy();
+    const Stress s = stress_of(prof_.kin_xx(), prof_.kin_xy(), prof_.kin_yy(), sums_, nullptr, nullptr);
+    win_stress_.xx += s.xx;
+    win_stress_.xy += s.xy;
+    win_stress_.yx += s.yx;
+    win_stress_.yy += s.yy;
+    for (int k = 0; k < units::kStripes; ++k) win_vy_[k] += prof_.stripe_vy(box_, k);
+    ++win_steps_;
+  } else {
+    kin_ideal_xy = ideal_kinetic_xy(p_, box_);
+  }
+  const double power = -spec_.shear_rate * (kin_ideal_xy + sums_.wxy);
+  if (!std::isfinite(power + sums_.wxx + sums_.wyy)) fail(n, "non-finite force or velocity");
+  ledger_.add_power(power, dt_);
+}
+
+void Simulation::take_snapshot(RunResult& res, std::int64_t n) {
+  Snapshot snap;
+  snap.time = n * dt_;
+  snap.strain = snap.time / time_scale_;
+  if (!spec_.window) prof_.accumulate(p_, box_);
+  snap.stress = stress_of(prof_.kin_xx(), prof_.kin_xy(), prof_.kin_yy(), sums_, &snap.kinetic, &snap.contact);
+  if (spec_.profiles) prof_.fill(box_, snap);
+  snap.bridges = forces_.wet() ? nl_.bridge_count() : 0;
+  snap.ruptures = ruptures_;
+  PairSums e;
+  const double energy = energy_now(prof_, &e);
+  snap.energy.kinetic = prof_.peculiar_kinetic_energy();
+  snap.energy.elastic = e.elastic;
+  snap.energy.capillary = e.capillary;
+  snap.energy.total = energy;
+  snap.energy.work_shear = ledger_.work();
+  snap.energy.dissipated = spec_.eps * ruptures_;
+  snap.energy.residual = ledger_.residual(energy, snap.energy.dissipated);
+  if (spec_.window && win_steps_ > 0) {
+    snap.has_window = true;
+    const double inv = 1.0 / win_steps_;
+    snap.window_stress = {win_stress_.xx * inv, win_stress_.xy * inv, win_stress_.yx * inv, win_stress_.yy * inv};
+    for (int k = 0; k < units::kStripes; ++k) snap.window_v_y[k] = win_vy_[k] * inv;
+    snap.window_steps = win_steps_;
+  }
+  check_energy(n, energy);
+  res.snapshots.push_back(std::move(snap));
+}
+
+Frame Simulation::make_frame() const {
+  Frame f;
+  f.L = spec_.L;
+  f.offset = box_.offset();
+  f.x = p_.x;
+  f.y = p_.y;
+  f.r = p_.radius;
+  for (int i = 0; i < p_.size(); ++i)
+    for (int k = nl_.start[i]; k < nl_.start[i + 1]; ++k)
+      if (nl_.bridged[k]) f.bridges.push_back({i, nl_.partner[k]});
+  for (const auto& c : forces_.contacts(p_, box_, nl_)) f.forces.push_back({c.i, c.j, c.f});
+  return f;
+}
+
+RunResult Simulation::run() {
+  RunResult res;
+  res.params = spec_;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
+  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
+  std::int64_t n = 0;
+  try {
+    setup(res);
+    const std::int64_t progress_every = std::max<std::int64_t>(1, steps_total_ / 200);
+    std::size_t next_snap = 0;
+    for (n = 1; n <= steps_total_; ++n) {
+      step(n);
+      if (n == skip_step_) {
+        skip_work_ = ledger_.work();
+        skip_ruptures_ = ruptures_;
+        if (!spec_.window) prof_.accumulate(p_, box_);
+        skip_energy_ = energy_now(prof_);
+      }
+      bool snapped = false;
+      while (next_snap < snapshot_steps_.size() && snapshot_steps_[next_snap] == n) {
+        take_snapshot(res, n);
+        ++next_snap;
+        snapped = true;
+      }
+      if (snapped) {
+        win_stress_ = {};
+        win_vy_ = {};
+        win_steps_ = 0;
+      } else if (n % kEnergyCheckEvery == 0) {
+        if (!spec_.window) prof_.accumulate(p_, box_);
+        check_energy(n, energy_now(prof_));
+      }
+      if ((n & 63) == 0 && control_.stop && control_.stop->load(std::memory_order_relaxed)) {
+        res.status = "cancelled";
+        res.error = "cancelled at step " + std::to_string(n);
+        break;
+      }
+      if (control_.on_progress && (n % progress_every == 0 || n == steps_total_)) {
+        control_.on_progress(Progress{static_cast<double>(n) / steps_total_, n, steps_total_, wall()});
+      }
+    }
+    res.steps = std::min(n, steps_total_);
+  } catch (const Failure& f) {
+    res.status = "failed";
+    res.error = f.reason;
+    res.steps = n;
+  }
+  res.neighbor_rebuilds = nl_.builds();
+
+  if (res.status == "ok") {
+    auto& m = res.summary;
+    const double ns = static_cast<double>(res.snapshots.size());
+    double bridges = 0;
+    for (const auto& s : res.snapshots) {
+      m.stress_mean.xx += s.stress.xx / ns;
+      m.stress_mean.xy += s.stress.xy / ns;
+      m.stress_mean.yx += s.stress.yx / ns;
+      m.stress_mean.yy += s.stress.yy / ns;
+      m.window_stress_mean.xx += s.window_stress.xx / ns;
+      m.window_stress_mean.xy += s.window_stress.xy / ns;
+      m.window_stress_mean.yx += s.window_stress.yx / ns;
+      m.window_stress_mean.yy += s.window_stress.yy / ns;
+      bridges += s.bridges / ns;
+    }
+    m.bridges_mean = res.N > 0 ? bridges / res.N : 0;
+    m.ruptures = ruptures_ - skip_ruptures_;
+    const double measured_strain = spec_.strain - spec_.strain_skip;
+    m.nu_measured = res.N > 0 && measured_strain > 0 ? m.ruptures / (res.N * measured_strain) : 0;
+    const double work = ledger_.work() - skip_work_;
+    if (!res.snapshots.empty() && std::abs(work) > 0) {
+      const double de = res.snapshots.back().energy.total - skip_energy_;
+      m.energy_balance_residual = (work - spec_.eps * m.ruptures - de) / work;
+    }
+    if (spec_.frame) res.frame = make_frame();
+  }
+  res.summary.energy_error_max = energy_error_max_;
+  res.cpu_seconds = thread_cpu_seconds() - cpu0;
+  res.wall_seconds = wall();
+  return res;
+}
+
+}  // namespace
+
+RunResult run_simulation(const RunSpec& spec, const RunControl& control) {
+  spec.validate();
+  Simulation sim(spec, control);
+  return sim.run();
+}
+
+}  // namespace wetgran

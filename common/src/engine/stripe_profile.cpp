@@ -1,0 +1,80 @@
+#include "engine/stripe_profile.h"
+
+#include <algorithm>
+
+namespace wetgran::engine {
+
+void StripeProfile::accumulate(const Particles& p, const LeesEdwardsBox& box) {
+  s = {};
+  const int n = p.size();
+  const double scale = units::kStripes / box.L();
+  for (int i = 0; i < n; ++i) {
+    const int k = std::clamp(static_cast<int>(p.x[i] * scale), 0, units::kStripes - 1);
+    const double m = p.mass[i];
+    const double cx = p.vx[i], cy = p.vy[i] - box.ideal_vy(p.x[i]);
+    Sums& t = s[k];
+    t.count += 1;
+    t.count_small += p.species[i] == kSmall ? 1 : 0;
+    t.m += m;
+    t.mcx += m * cx;
+    t.mcy += m * cy;
+    t.mcxcx += m * cx * cx;
+    t.mcxcy += m * cx * cy;
+    t.mcycy += m * cy * cy;
+  }
+}
+
+double StripeProfile::kin_xx() const {
+  double v = 0;
+  for (const auto& t : s) v += t.m > 0 ? t.mcxcx - t.mcx * t.mcx / t.m : 0;
+  return v;
+}
+double StripeProfile::kin_xy() const {
+  double v = 0;
+  for (const auto& t : s) v += t.m > 0 ? t.mcxcy - t.mcx * t.mcy / t.m : 0;
+  return v;
+}
+double StripeProfile::kin_yy() const {
+  double v = 0;
+  for (const auto& t : s) v += t.m > 0 ? t.mcycy - t.mcy * t.mcy / t.m : 0;
+  return v;
+}
+double StripeProfile::ideal_xy() const {
+  double v = 0;
+  for (const auto& t : s) v += t.mcxcy;
+  return v;
+}
+double StripeProfile::peculiar_kinetic_energy() const {
+  double v = 0;
+  for (const auto& t : s) v += 0.5 * (t.mcxcx + t.mcycy);
+  return v;
+}
+
+double StripeProfile::stripe_vy(const LeesEdwardsBox& box, int k) const {
+  const double xk = (k + 0.5) * box.L() / units::kStripes;
+  const auto& t = s[k];
+  return box.ideal_vy(xk) + (t.m > 0 ? t.mcy / t.m : 0.0);
+}
+
+void StripeProfile::fill(const LeesEdwardsBox& box, Snapshot& snap) const {
+  const double area = box.L() * box.L() / units::kStripes;
+  for (int k = 0; k < units::kStripes; ++k) {
+    const auto& t = s[k];
+    snap.v_y[k] = stripe_vy(box, k);
+    snap.density[k] = t.count / area;
+    snap.density_small[k] = t.count_small / area;
+    snap.density_large[k] = (t.count - t.count_small) / area;
+    const double thermal = t.m > 0 ? (t.mcxcx + t.mcycy) - (t.mcx * t.mcx + t.mcy * t.mcy) / t.m : 0.0;
+    snap.temperature[k] = t.count > 0 ? thermal / (2.0 * t.count) : 0.0;
+  }
+  snap.has_profiles = true;
+}
+
+double ideal_kinetic_xy(const Particles& p, const LeesEdwardsBox& box) {
+  double v = 0;
+  const int n = p.size();
+  for (int i = 0; i < n; ++i) v += p.mass[i] * p.vx[i] * (p.vy[i] - box.ideal_vy(p.x[i]));
+  return v;
+}
+
+}  // namespace wetgran::engine

@@ -1,0 +1,41 @@
+// StripeProfile: one pass over the disks accumulating, per stripe of width L/10 along x, the sums that
+// give the stripe's centre-of-mass velocity, densities, granular temperature and the kinetic stress
+// relative to the stripe's mean velocity U (paper Eq. 5). Velocities are taken relative to the ideal
+// profile first (c = v - shear_rate (x - L/2) e_y), which keeps the sums well conditioned; the kinetic
+// stress relative to U then follows per stripe as sum m c c - M Cbar Cbar.
+//
+// Granular temperature of a stripe: T = sum m |c - Cbar|^2 / (2 N_k) (energy per degree of freedom).
+#pragma once
+
+#include <array>
+
+#include "engine/lees_edwards_box.h"
+#include "engine/particles.h"
+#include "wetgran/run_result.h"
+#include "wetgran/units.h"
+
+namespace wetgran::engine {
+
+struct StripeProfile {
+  struct Sums {
+    double count = 0, count_small = 0, m = 0, mcx = 0, mcy = 0, mcxcx = 0, mcxcy = 0, mcycy = 0;
+  };
+  std::array<Sums, units::kStripes> s{};
+
+  void accumulate(const Particles& p, const LeesEdwardsBox& box);
+
+  // Kinetic part of Pi (pressure-like) relative to the stripe means, times L^2.
+  double kin_xx() const, kin_xy() const, kin_yy() const;
+  // sum m c_x c_y relative to the ideal profile (the shear power's kinetic part), and the peculiar
+  // kinetic energy relative to the ideal profile.
+  double ideal_xy() const;
+  double peculiar_kinetic_energy() const;
+  // Profiles in lab frame.
+  void fill(const LeesEdwardsBox& box, Snapshot& snap) const;
+  double stripe_vy(const LeesEdwardsBox& box, int k) const;
+};
+
+// Only sum m c_x c_y relative to the ideal profile, for steps that need nothing else.
+double ideal_kinetic_xy(const Particles& p, const LeesEdwardsBox& box);
+
+}  // namespace wetgran::engine

@@ -1,0 +1,17 @@
+// VelocityVerlet: the symplectic second-order reference integrator (work-precision comparison).
+// predict = half kick + drift, correct = half kick with the new forces.
+#pragma once
+
+#include "engine/integrator.h"
+
+namespace wetgran::engine {
+
+class VelocityVerlet final : public Integrator {
+ public:
+  void init(Particles&, double) override {}
+  void predict(Particles& p, double dt) override;
+  void correct(Particles& p, double dt) override;
+  int order() const override { return 2; }
+};
+
+}  // namespace wetgran::engine
