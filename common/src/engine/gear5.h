@@ -14,9 +14,9 @@ class Gear5 final : public Integrator {
   void init(Particles& p, double dt) override;
   void predict(Particles& p, double dt) override;
   void correct(Particles& p, double dt) override;
-  // One corrector iteration of the 6-value Gear method: local error O(dt^6) on smooth problems but
-  // a global position error of O(dt^4) (measured by tests/engine/test_integrators.cpp).
-  int order() const override { return 4; }
+  // Global position error O(dt^5) on smooth problems (tests/engine/test_integrators.cpp measures it);
+  // at a force discontinuity (bridge formation, rupture) any integrator drops to O(dt).
+  int order() const override { return 5; }
 };
 
 }  // namespace wetgran::engine

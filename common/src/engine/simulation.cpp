@@ -9,6 +9,7 @@
 #include <string>
 
 #include "engine/capillary_bridge.h"
+#include "engine/dynamics.h"
 #include "engine/energy_ledger.h"
 #include "engine/hertz_repulsion.h"
 #include "engine/integrator.h"
@@ -32,8 +33,6 @@ double thread_cpu_seconds() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-// Re-sort disks along the cell list every this many neighbour-list builds (memory locality).
-constexpr int kResortEvery = 10;
 // Energy-ledger check between snapshots, in steps.
 constexpr std::int64_t kEnergyCheckEvery = 2000;
 
@@ -50,7 +49,9 @@ class Simulation {
         nl_(spec.eps, spec.skin, units::kRadiusLarge),
         forces_(HertzRepulsion(spec.C, spec.alpha, units::kRadiusSmall, units::kRadiusLarge),
                 CapillaryBridge{units::kCapillaryForce, spec.eps}, spec.eps > 0.0),
-        integrator_(make_integrator(spec.integrator_name())) {}
+        dt_(spec.dt > 0 ? spec.dt
+                        : auto_time_step(spec.C, spec.alpha, spec.shear_rate, spec.L) * spec.dt_factor),
+        dynamics_(box_, nl_, forces_, make_integrator(spec.integrator_name()), dt_) {}
 
   RunResult run();
 
@@ -70,12 +71,13 @@ class Simulation {
   LeesEdwardsBox box_;
   NeighborList nl_;
   PairForces forces_;
-  std::unique_ptr<engine::Integrator> integrator_;
+  double dt_;
+  Dynamics dynamics_;
   EnergyLedger ledger_;
   StripeProfile prof_;
   PairSums sums_;
-  double dt_ = 0, time_scale_ = 1;  // time_scale_: time per unit strain (1/shear_rate, or 1 unsheared)
-  std::int64_t steps_total_ = 0, ruptures_ = 0, builds_ = 0;
+  double time_scale_ = 1;  // time per unit strain (1/shear_rate, or 1 when unsheared)
+  std::int64_t steps_total_ = 0, ruptures_ = 0;
   std::vector<std::int64_t> snapshot_steps_;
   std::int64_t skip_step_ = 0;
   // Window accumulators since the previous snapshot.
@@ -156,7 +158,6 @@ void Simulation::setup(RunResult& res) {
     p_.vy[i] += box_.ideal_vy(p_.x[i]) - my / mt;
   }
 
-  dt_ = spec_.dt > 0 ? spec_.dt : auto_time_step(spec_.C, spec_.alpha, spec_.shear_rate, spec_.L) * spec_.dt_factor;
   time_scale_ = spec_.shear_rate > 0 ? 1.0 / spec_.shear_rate : 1.0;
   const double t_total = spec_.strain * time_scale_;
   steps_total_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(t_total / dt_ - 1e-9)));
@@ -169,10 +170,7 @@ void Simulation::setup(RunResult& res) {
   }
   res.dt = dt_;
 
-  box_.set_time(0.0);
-  nl_.build(p_, box_, 0.0, true);
-  sums_ = forces_.compute(p_, box_, nl_, false);
-  integrator_->init(p_, dt_);
+  sums_ = dynamics_.start(p_);
   prof_.accumulate(p_, box_);
   const double e0 = energy_now(prof_);
   const double power = -spec_.shear_rate * (prof_.ideal_xy() + sums_.wxy);
@@ -181,24 +179,10 @@ void Simulation::setup(RunResult& res) {
 }
 
 void Simulation::step(std::int64_t n) {
-  const double t = n * dt_;
-  integrator_->predict(p_, dt_);
-  box_.set_time(t);
-  const int np = p_.size();
-  for (int i = 0; i < np; ++i) {
-    const int shift = box_.wrap(p_.x[i], p_.y[i], p_.vy[i]);
-    if (shift) nl_.on_crossing(i, shift, box_);
-  }
-  if (nl_.needs_rebuild(p_, box_, t)) {
-    if (!std::isfinite(nl_.last_max_displacement2())) fail(n, "non-finite disk position");
-    nl_.build(p_, box_, t, (++builds_ % kResortEvery) == 0);
-    if (nl_.lost_bridges() != 0) fail(n, "a bridged pair left the neighbour list (a disk moved farther than the skin)");
-  } else if (!std::isfinite(nl_.last_max_displacement2())) {
-    fail(n, "non-finite disk position");
-  }
-  sums_ = forces_.compute(p_, box_, nl_, false);
+  const StepReport rep = dynamics_.step(p_, n);
+  if (!rep.failure.empty()) fail(n, rep.failure);
+  sums_ = rep.sums;
   ruptures_ += sums_.ruptures;
-  integrator_->correct(p_, dt_);
 
   if (sums_.max_overlap > spec_.max_overlap * units::kRadiusSmall) {
     char buf[160];

@@ -1,0 +1,49 @@
+// Dynamics: one time step of the equations of motion m r'' = sum_j f_ij, shared by the protocol
+// (simulation.cpp) and by the tests' hand-made configurations:
+//   predict -> Lees-Edwards offset and wrap -> neighbour-list check/rebuild -> forces -> correct.
+// It owns no particles and does no measuring; what it learns on the way comes back in StepReport.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "engine/integrator.h"
+#include "engine/lees_edwards_box.h"
+#include "engine/neighbor_list.h"
+#include "engine/pair_forces.h"
+#include "engine/particles.h"
+
+namespace wetgran::engine {
+
+struct StepReport {
+  PairSums sums;       // of the force evaluation of this step
+  bool rebuilt = false;
+  std::string failure;  // non-empty: what went wrong (non-finite position, lost bridge)
+};
+
+class Dynamics {
+ public:
+  Dynamics(LeesEdwardsBox& box, NeighborList& nl, const PairForces& forces, std::unique_ptr<Integrator> integrator,
+           double dt)
+      : box_(box), nl_(nl), forces_(forces), integrator_(std::move(integrator)), dt_(dt) {}
+
+  // Builds the list at t = 0, computes the initial forces, initialises the integrator.
+  PairSums start(Particles& p);
+  // Advances from (n-1) dt to n dt.
+  StepReport step(Particles& p, std::int64_t n);
+  double dt() const { return dt_; }
+  // Spatial re-sorting permutes disk indices; hand-made test systems that track disks by index turn it off.
+  void set_resort(bool on) { resort_ = on; }
+
+ private:
+  LeesEdwardsBox& box_;
+  NeighborList& nl_;
+  const PairForces& forces_;
+  std::unique_ptr<Integrator> integrator_;
+  double dt_;
+  std::int64_t builds_ = 0;
+  bool resort_ = true;
+};
+
+}  // namespace wetgran::engine

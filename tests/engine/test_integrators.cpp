@@ -1,0 +1,53 @@
+// Order of convergence on a smooth problem: two disks held together by their bridge (eps large, so it
+// never ruptures) oscillate about the overlap where Hertz repulsion balances F_c. The overlap stays
+// positive, so the force is smooth and the methods show their design order.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hand_made.h"
+
+using wetgran::testing::make_disks;
+using wetgran::testing::World;
+
+namespace {
+
+constexpr double kRs = wetgran::units::kRadiusSmall;
+
+// Separation of the two disks at time T, integrated with step dt.
+double separation_at(double T, double dt, const std::string& integrator) {
+  // Equilibrium overlap delta_s = (F_c / C_ij)^(2/3); start at 1.6 delta_s, at rest.
+  const double cij = 1e4 * std::sqrt(kRs * kRs / (2 * kRs));
+  const double delta_s = std::pow(1.0 / cij, 2.0 / 3.0);
+  const double x0 = 5.0, gap = -1.6 * delta_s;
+  World w(make_disks({{x0, 5.0, 0, 0, false}, {x0 + 2 * kRs + gap, 5.0, 0, 0, false}}), 10.0, 0.0, 0.5, dt,
+          integrator);
+  const auto steps = static_cast<std::int64_t>(std::llround(T / dt));
+  w.run(steps);
+  EXPECT_EQ(w.ruptures, 0);
+  EXPECT_GT(2 * kRs - (w.p.x[1] - w.p.x[0]), 0.0) << "stayed in contact";
+  return w.p.x[1] - w.p.x[0];
+}
+
+double measured_order(const std::string& integrator, double dt0) {
+  const double T = 0.3;  // about two oscillation periods
+  const double ref = separation_at(T, dt0 / 64, integrator);
+  const double e1 = std::abs(separation_at(T, dt0, integrator) - ref);
+  const double e2 = std::abs(separation_at(T, dt0 / 2, integrator) - ref);
+  const double e4 = std::abs(separation_at(T, dt0 / 4, integrator) - ref);
+  const double p1 = std::log2(e1 / e2), p2 = std::log2(e2 / e4);
+  std::printf("%s: errors %.3e %.3e %.3e, orders %.2f %.2f\n", integrator.c_str(), e1, e2, e4, p1, p2);
+  return 0.5 * (p1 + p2);
+}
+
+}  // namespace
+
+TEST(Integrators, VerletIsSecondOrder) {
+  const double p = measured_order("verlet", 0.15 / 40);
+  EXPECT_NEAR(p, wetgran::engine::make_integrator("verlet")->order(), 0.25);
+}
+
+TEST(Integrators, Gear5MatchesItsDesignOrder) {
+  const double p = measured_order("gear5", 0.15 / 25);
+  EXPECT_NEAR(p, wetgran::engine::make_integrator("gear5")->order(), 0.4);
+}

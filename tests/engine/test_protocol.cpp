@@ -1,0 +1,150 @@
+// Whole runs through the public entry point: energy balance, conservation, packing limits, stability
+// guards, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/packing.h"
+#include "wetgran/engine.h"
+
+using namespace wetgran;
+
+namespace {
+
+RunSpec small_run(double phi, double eps, double shear_rate, double L, double strain) {
+  RunSpec s;
+  s.phi = phi;
+  s.eps = eps;
+  s.shear_rate = shear_rate;
+  s.L = L;
+  s.strain = strain;
+  s.strain_skip = strain / 3;
+  s.snapshots = 30;
+  s.frame = false;
+  return s;
+}
+
+nlohmann::json without_timings(const RunResult& r) {
+  nlohmann::json j = to_json(r);
+  j.erase("cpu_seconds");
+  j.erase("wall_seconds");
+  return j;
+}
+
+}  // namespace
+
+TEST(Protocol, SteadyShearInjectedPowerBalancesRuptureDissipation) {
+  // sigma_xy shear_rate L^2, averaged over the measured window, equals eps x rupture rate.
+  RunSpec s = small_run(0.78, 0.05, 0.05, 14.0, 4.0);
+  const RunResult r = run_simulation(s);
+  ASSERT_EQ(r.status, "ok") << r.error;
+  double mean_xy = 0;
+  for (const auto& snap : r.snapshots) mean_xy += snap.window_stress.xy / r.snapshots.size();
+  // Windows cover (strain_skip - spacing, strain]; the measured interval is (strain_skip, strain].
+  const double t_measured = (s.strain - s.strain_skip) / s.shear_rate;
+  const double spacing = (s.strain - s.strain_skip) / (s.snapshots - 1);
+  const double t_windows = (s.strain - s.strain_skip + spacing) / s.shear_rate;
+  const double injected = mean_xy * s.shear_rate * s.L * s.L * t_windows;
+  const double dissipated = s.eps * r.summary.ruptures * t_windows / t_measured;
+  EXPECT_GT(mean_xy, 0.0) << "sigma_xy > 0 in steady shear";
+  EXPECT_NEAR(injected / dissipated, 1.0, 0.05);
+  ASSERT_TRUE(r.summary.energy_balance_residual.has_value());
+  EXPECT_LT(std::abs(*r.summary.energy_balance_residual), 0.02);
+  EXPECT_GT(r.summary.nu_measured, 0.5);
+}
+
+TEST(Protocol, UnshearedBoxConservesEnergyPlusRuptureLosses) {
+  RunSpec s = small_run(0.7, 0.05, 0.0, 12.0, 30.0);  // unsheared: strain is time
+  s.velocity_noise = 0.4;                              // enough kinetic energy to break bridges
+  const RunResult r = run_simulation(s);
+  ASSERT_EQ(r.status, "ok") << r.error;
+  EXPECT_GT(r.snapshots.back().ruptures, 20) << "bridges ruptured";
+  EXPECT_LT(r.summary.energy_error_max, 2e-3);
+  for (const auto& snap : r.snapshots) {
+    EXPECT_EQ(snap.energy.work_shear, 0.0);
+    EXPECT_NEAR(snap.energy.total + snap.energy.dissipated, r.snapshots.front().energy.total +
+                                                                r.snapshots.front().energy.dissipated,
+                2e-3 * r.N * 0.01 + 1e-3 * std::abs(snap.energy.dissipated));
+  }
+}
+
+TEST(Protocol, PackingAtPhi086Succeeds) {
+  engine::Particles p;
+  engine::Random rng(11);
+  const auto rep = engine::pack_disks(p, 16.0, 0.86, rng);
+  EXPECT_NEAR(rep.phi_actual, 0.86, 0.01);
+  EXPECT_LT(rep.max_overlap, 0.05 * units::kRadiusSmall);
+  RunSpec s = small_run(0.86, 0.05, 0.05, 10.0, 0.5);
+  const RunResult r = run_simulation(s);
+  EXPECT_EQ(r.status, "ok") << r.error;
+}
+
+TEST(Protocol, TooLargeTimeStepFailsWithReasonNotNaN) {
+  RunSpec s = small_run(0.8, 0.05, 0.05, 10.0, 1.0);
+  s.dt = 0.08;
+  const RunResult r = run_simulation(s);
+  EXPECT_EQ(r.status, "failed");
+  EXPECT_NE(r.error.find("step "), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("t = "), std::string::npos) << r.error;
+  const bool names_quantity = r.error.find("overlap") != std::string::npos ||
+                              r.error.find("energy") != std::string::npos ||
+                              r.error.find("non-finite") != std::string::npos ||
+                              r.error.find("displacement") != std::string::npos;
+  EXPECT_TRUE(names_quantity) << r.error;
+  const std::string text = to_json(r).dump();
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  for (const auto& snap : r.snapshots) EXPECT_TRUE(std::isfinite(snap.stress.xy));
+}
+
+TEST(Protocol, SameSeedIsBitIdenticalOtherSeedDiffers) {
+  RunSpec s = small_run(0.78, 0.05, 0.1, 10.0, 1.0);
+  const auto a = without_timings(run_simulation(s));
+  const auto b = without_timings(run_simulation(s));
+  EXPECT_EQ(a.dump(), b.dump());
+  s.seed = 2;
+  const auto c = without_timings(run_simulation(s));
+  EXPECT_NE(a["snapshots"].dump(), c["snapshots"].dump());
+}
+
+TEST(Protocol, DryRunHasNoBridgesAndVerletRuns) {
+  RunSpec s = small_run(0.8, 0.0, 0.1, 10.0, 1.0);
+  s.integrator = Integrator::Verlet;
+  const RunResult r = run_simulation(s);
+  ASSERT_EQ(r.status, "ok") << r.error;
+  for (const auto& snap : r.snapshots) EXPECT_EQ(snap.bridges, 0);
+  EXPECT_EQ(r.summary.ruptures, 0);
+}
+
+TEST(Protocol, StopFlagCancels) {
+  RunSpec s = small_run(0.78, 0.05, 0.05, 10.0, 10.0);
+  std::atomic<bool> stop{false};
+  double last = 0;
+  RunControl c;
+  c.stop = &stop;
+  c.on_progress = [&](const Progress& p) {
+    last = p.fraction;
+    if (p.fraction > 0.1) stop = true;
+  };
+  const RunResult r = run_simulation(s, c);
+  EXPECT_EQ(r.status, "cancelled");
+  EXPECT_GT(last, 0.1);
+  EXPECT_LT(last, 0.2);
+}
+
+TEST(Protocol, ProfilesAndWindowCanBeSwitchedOff) {
+  RunSpec s = small_run(0.78, 0.05, 0.1, 10.0, 1.0);
+  s.profiles = false;
+  s.window = false;
+  const auto j = to_json(run_simulation(s));
+  ASSERT_EQ(j["status"], "ok");
+  EXPECT_FALSE(j["snapshots"][0].contains("stripes"));
+  EXPECT_FALSE(j["snapshots"][0].contains("window"));
+  s.profiles = s.window = true;
+  const auto k = to_json(run_simulation(s));
+  EXPECT_EQ(k["snapshots"][0]["stripes"]["v_y"].size(), 10u);
+  EXPECT_EQ(k["snapshots"][0]["window"]["v_y"].size(), 10u);
+  // The instantaneous observables do not depend on whether the window ones are computed.
+  EXPECT_EQ(j["snapshots"][5]["stress"].dump(), k["snapshots"][5]["stress"].dump());
+}
