@@ -1,0 +1,34 @@
+# wgserverd: the daemon (HTTP API, persistent queue in SQLite, executors on the engine).
+find_package(ZLIB REQUIRED)
+include(GNUInstallDirs)
+
+# The OpenAPI document is a plain JSON file (server/openapi/openapi.json), embedded into the binary.
+set(WG_OPENAPI_JSON ${CMAKE_CURRENT_SOURCE_DIR}/openapi/openapi.json)
+set(WG_OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp)
+add_custom_command(
+  OUTPUT ${WG_OPENAPI_CPP}
+  COMMAND ${CMAKE_COMMAND} -DIN=${WG_OPENAPI_JSON} -DOUT=${WG_OPENAPI_CPP} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  DEPENDS ${WG_OPENAPI_JSON} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  COMMENT "Embedding openapi.json")
+
+file(GLOB WG_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM WG_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+add_library(wetgran_server STATIC ${WG_SERVER_SOURCES} ${WG_OPENAPI_CPP})
+target_include_directories(wetgran_server PUBLIC src)
+target_link_libraries(wetgran_server
+  PUBLIC wetgran_engine wetgran_analysis nlohmann_json::nlohmann_json SQLite::SQLite3 Boost::headers Threads::Threads
+  PRIVATE ZLIB::ZLIB wetgran_warnings)
+target_compile_definitions(wetgran_server PUBLIC BOOST_ASIO_NO_DEPRECATED BOOST_BEAST_USE_STD_STRING_VIEW
+  PRIVATE WETGRAN_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web"
+          WETGRAN_INSTALL_WEB_DIR="${CMAKE_INSTALL_FULL_DATADIR}/wetgran/web"
+          WETGRAN_VERSION="${PROJECT_VERSION}")
+
+add_executable(wgserverd src/main.cpp)
+target_link_libraries(wgserverd PRIVATE wetgran_server CLI11::CLI11 wetgran_warnings)
+
+add_executable(wgbench_api bench/bench_api.cpp)
+target_link_libraries(wgbench_api PRIVATE wetgran_server CLI11::CLI11 wetgran_warnings)
+target_compile_definitions(wgbench_api PRIVATE WGSERVERD_PATH="$<TARGET_FILE:wgserverd>")
+add_dependencies(wgbench_api wgserverd)
+
+install(TARGETS wgserverd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,126 @@
+#include "api.h"
+
+#include <nlohmann/json.hpp>
+
+#include "api_support.h"
+#include "log.h"
+#include "openapi.h"
+#include "problem.h"
+#include "run_queue.h"
+#include "store.h"
+#include "wetgran/run_spec.h"
+
+#ifndef WETGRAN_VERSION
+#define WETGRAN_VERSION "0.0.0"
+#endif
+
+namespace wetgran::server {
+
+Api::Api(Store& store, RunQueue& queue, ApiOptions options)
+    : store_(store),
+      queue_(queue),
+      options_(std::move(options)),
+      static_(options_.web_root),
+      started_(std::chrono::steady_clock::now()) {
+  auto& r = router_;
+  r.add("POST", "/v1/runs", [this](const HttpRequest& q, const Target&, const PathParams&) { return submit_run(q); });
+  r.add("GET", "/v1/runs", [this](const HttpRequest&, const Target& t, const PathParams&) { return list_runs(t); });
+  r.add("GET", "/v1/runs/{id}",
+        [this](const HttpRequest&, const Target&, const PathParams& p) { return get_run(p[0]); });
+  r.add("DELETE", "/v1/runs/{id}",
+        [this](const HttpRequest&, const Target&, const PathParams& p) { return cancel_run(p[0]); });
+  r.add("GET", "/v1/runs/{id}/result",
+        [this](const HttpRequest& q, const Target&, const PathParams& p) { return get_result(q, p[0], false); });
+  r.add("GET", "/v1/runs/{id}/frame",
+        [this](const HttpRequest& q, const Target&, const PathParams& p) { return get_result(q, p[0], true); });
+  r.add("POST", "/v1/runs/{id}/retry",
+        [this](const HttpRequest&, const Target&, const PathParams& p) { return retry_run(p[0]); });
+  r.add("POST", "/v1/sweeps", [this](const HttpRequest& q, const Target&, const PathParams&) { return submit_sweep(q); });
+  r.add("GET", "/v1/sweeps", [this](const HttpRequest&, const Target& t, const PathParams&) { return list_sweeps(t); });
+  r.add("GET", "/v1/sweeps/{id}",
+        [this](const HttpRequest&, const Target& t, const PathParams& p) { return get_sweep(t, p[0]); });
+  r.add("GET", "/v1/fits", [this](const HttpRequest&, const Target& t, const PathParams&) { return fits(t); });
+  r.add("GET", "/v1/shear-bands",
+        [this](const HttpRequest&, const Target& t, const PathParams&) { return shear_bands(t); });
+  r.add("GET", "/v1/health", [this](const HttpRequest&, const Target&, const PathParams&) { return health(); });
+  r.add("GET", "/v1/openapi.json", [this](const HttpRequest&, const Target&, const PathParams&) { return openapi(); });
+}
+
+void Api::check_token(const HttpRequest& req) const {
+  if (!options_.token) return;
+  const auto auth = req.header("authorization");
+  const std::string expected = "Bearer " + *options_.token;
+  bool ok = auth && auth->size() == expected.size();
+  if (ok) {
+    unsigned diff = 0;  // constant time in the token length
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      diff |= static_cast<unsigned>(static_cast<unsigned char>((*auth)[i]) ^ static_cast<unsigned char>(expected[i]));
+    ok = diff == 0;
+  }
+  if (!ok)
+    throw ApiError(401, "unauthorized",
+                   auth ? "the bearer token is not valid" : "this request changes the store and needs a bearer token",
+                   "Authorization", "Bearer <token from --token-file>");
+}
+
+HttpResponse Api::handle(const HttpRequest& req) const {
+  std::string instance = req.target.substr(0, req.target.find('?'));
+  try {
+    const Target t = parse_target(req.target);
+    instance = t.path;
+    const bool api = !t.segments.empty() && t.segments[0] == "v1";
+    if (!api) {
+      if (req.method != "GET" && req.method != "HEAD")
+        throw ApiError(405, "method-not-allowed", "method " + req.method + " is not allowed on the web page",
+                       "method", "GET, HEAD");
+      return static_.serve(t.segments);
+    }
+    const auto m = router_.match(req.method, t.segments);
+    if (!m.path_known) throw not_found("no API endpoint " + t.path, "path", "see /v1/openapi.json");
+    if (!m.handler) {
+      ApiError e(405, "method-not-allowed", "method " + req.method + " is not allowed on " + t.path, "method",
+                 m.allowed);
+      auto resp = problem_response(405, problem_json(e, instance));
+      resp.set("Allow", m.allowed);
+      return resp;
+    }
+    if (req.method != "GET" && req.method != "HEAD") check_token(req);
+    return (*m.handler)(req, t, m.params);
+  } catch (const ApiError& e) {
+    auto resp = problem_response(e.status(), problem_json(e, instance));
+    if (e.status() == 401) resp.set("WWW-Authenticate", "Bearer realm=\"wetgran\"");
+    return resp;
+  } catch (const ValidationError& e) {
+    const bool body = e.field() == "(body)";
+    ApiError a(body ? 400 : 422, body ? "malformed-request" : "out-of-range", e.what(), e.field(), e.allowed());
+    return problem_response(a.status(), problem_json(a, instance));
+  } catch (const std::exception& e) {
+    Log::error("internal error on " + req.method + " " + req.target + ": " + e.what());
+    ApiError a(500, "internal-error", std::string("internal error: ") + e.what());
+    return problem_response(500, problem_json(a, instance));
+  }
+}
+
+HttpResponse Api::health() const {
+  nlohmann::json j;
+  j["status"] = "ok";
+  j["version"] = WETGRAN_VERSION;
+  j["engine_version"] = kEngineVersion;
+  j["schema_version"] = Store::kSchemaVersion;
+  j["executor"] = queue_.executor_name();
+  j["workers"] = queue_.slots();
+  j["running"] = queue_.running();
+  j["runs"] = store_.state_counts();
+  j["uptime_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  j["auth"] = options_.token ? "bearer" : "none";
+  return json_response(200, j);
+}
+
+HttpResponse Api::openapi() const {
+  HttpResponse r;
+  r.content_type = "application/json";
+  r.body = std::string(openapi_text());
+  return r;
+}
+
+}  // namespace wetgran::server

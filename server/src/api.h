@@ -1,0 +1,64 @@
+// The HTTP API of wgserverd (SPEC §4, docs/api.md, server/openapi/openapi.json): a function from
+// request to response, with no sockets. Domain errors become RFC 9457 problem+json here, at the edge.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include "http_message.h"
+#include "router.h"
+#include "static_files.h"
+
+namespace wetgran::server {
+
+class Store;
+class RunQueue;
+
+struct ApiOptions {
+  std::optional<std::string> token;  // bearer token required on mutating requests, if set
+  std::filesystem::path web_root;    // static files; empty: none
+  std::size_t max_body_bytes = 1 << 20;
+  int max_sweep_runs = 50000;
+  std::string db_path;
+};
+
+class Api {
+ public:
+  Api(Store& store, RunQueue& queue, ApiOptions options);
+
+  // Never throws: every failure is a response.
+  HttpResponse handle(const HttpRequest& request) const;
+
+  const Router& router() const { return router_; }
+  const ApiOptions& options() const { return options_; }
+
+ private:
+  // runs (api_runs.cpp)
+  HttpResponse submit_run(const HttpRequest& req) const;
+  HttpResponse list_runs(const Target& t) const;
+  HttpResponse get_run(const std::string& id) const;
+  HttpResponse get_result(const HttpRequest& req, const std::string& id, bool frame) const;
+  HttpResponse cancel_run(const std::string& id) const;
+  HttpResponse retry_run(const std::string& id) const;
+  // sweeps (api_sweeps.cpp)
+  HttpResponse submit_sweep(const HttpRequest& req) const;
+  HttpResponse list_sweeps(const Target& t) const;
+  HttpResponse get_sweep(const Target& t, const std::string& id) const;
+  // analysis (api_analysis.cpp)
+  HttpResponse fits(const Target& t) const;
+  HttpResponse shear_bands(const Target& t) const;
+  // service (api.cpp)
+  HttpResponse health() const;
+  HttpResponse openapi() const;
+  void check_token(const HttpRequest& req) const;
+
+  Store& store_;
+  RunQueue& queue_;
+  ApiOptions options_;
+  StaticFiles static_;
+  Router router_;
+  std::chrono::steady_clock::time_point started_;
+};
+
+}  // namespace wetgran::server

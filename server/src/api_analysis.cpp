@@ -1,0 +1,177 @@
+// Handlers of /v1/fits and /v1/shear-bands: the analysis layer on the digests stored at ingest, with
+// the query options of `wgsim fit` (filter, threshold, window). Digests for the default threshold are
+// read from the store; another threshold recomputes them from the stored results (slower).
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "api.h"
+#include "api_support.h"
+#include "ingest.h"
+#include "log.h"
+#include "problem.h"
+#include "query.h"
+#include "run_queue.h"
+#include "store.h"
+#include "wetgran/analysis.h"
+
+namespace wetgran::server {
+namespace {
+
+struct Slice {
+  double eps = 0, L = 0;
+  std::optional<double> phi;
+  analysis::FilterOptions filter;
+};
+
+Slice parse_slice(const Query& q, bool with_phi) {
+  Slice s;
+  s.eps = q.required_number("eps", 0, 1, "[0, 1]");
+  s.L = q.required_number("L", 5, 2000, "[5, 2000]");
+  if (with_phi) s.phi = q.number("phi", 0.05, 0.9, "[0.05, 0.9]");
+  if (auto f = q.choice("filter", {"local", "amplitude"})) s.filter.mode = analysis::filter_mode_from_string(*f);
+  s.filter.threshold = q.number("threshold", 1e-9, 1e3, "(0, 1000]").value_or(kStoredDigestThreshold);
+  s.filter.use_window = q.boolean("window").value_or(false);
+  return s;
+}
+
+nlohmann::json filter_json(const analysis::FilterOptions& f) {
+  return {{"mode", analysis::to_string(f.mode)}, {"threshold", f.threshold}, {"window", f.use_window}};
+}
+
+// Digests of the done runs of the slice, grouped by phi.
+std::map<double, std::vector<analysis::RunDigest>> load_digests(Store& store, const Slice& s) {
+  std::map<double, std::vector<analysis::RunDigest>> out;
+  if (s.filter.threshold == kStoredDigestThreshold) {
+    const int variant = digest_variant(s.filter.mode == analysis::FilterMode::Amplitude, s.filter.use_window);
+    for (const auto& row : store.digests(variant, s.eps, s.L, s.phi))
+      out[row.phi].push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
+    return out;
+  }
+  for (const auto& [id, phi] : store.done_runs(s.eps, s.L, s.phi)) {
+    auto blob = store.result(id);
+    if (!blob) continue;
+    try {
+      out[phi].push_back(analysis::digest_run(nlohmann::json::parse(blob_text(*blob)), s.filter, id));
+    } catch (const std::exception& e) {
+      Log::debug("run " + id + ": no digest: " + e.what());
+    }
+  }
+  return out;
+}
+
+// {queued, running, total, per_shear_rate: [{shear_rate, queued, running}]} per phi.
+std::map<double, nlohmann::json> missing_by_phi(Store& store, const Slice& s) {
+  std::map<double, nlohmann::json> out;
+  for (const auto& p : store.pending(s.eps, s.L, s.phi)) {
+    auto& m = out[p.phi];
+    if (m.is_null()) m = {{"queued", 0}, {"running", 0}, {"total", 0}, {"per_shear_rate", nlohmann::json::array()}};
+    m["queued"] = m["queued"].get<int>() + p.queued;
+    m["running"] = m["running"].get<int>() + p.running;
+    m["total"] = m["total"].get<int>() + p.queued + p.running;
+    m["per_shear_rate"].push_back({{"shear_rate", p.shear_rate}, {"queued", p.queued}, {"running", p.running}});
+  }
+  return out;
+}
+
+nlohmann::json no_missing() {
+  return {{"queued", 0}, {"running", 0}, {"total", 0}, {"per_shear_rate", nlohmann::json::array()}};
+}
+
+nlohmann::json fit_one(double phi, const Slice& s, const std::vector<analysis::RunDigest>& runs,
+                       const nlohmann::json& missing) {
+  nlohmann::json j;
+  analysis::FitOptions opt;
+  opt.filter = s.filter;
+  if (!runs.empty()) {
+    try {
+      j = analysis::fit_point(runs, opt);
+      if (!j.is_object()) j = {{"fit", j}};
+    } catch (const std::exception& e) {
+      j = nlohmann::json::object();
+      j["error"] = e.what();
+      j["sigma_a"] = nullptr;
+      j["sigma_a_err"] = nullptr;
+      j["components"] = nullptr;
+    }
+  } else {
+    j["error"] = "no done runs yet";
+    j["sigma_a"] = nullptr;
+    j["sigma_a_err"] = nullptr;
+    j["components"] = nullptr;
+  }
+  j["phi"] = phi;
+  j["eps"] = s.eps;
+  j["L"] = s.L;
+  j["filter"] = filter_json(s.filter);
+  j["runs_done"] = runs.size();
+  j["missing"] = missing;
+  j["complete"] = missing["total"].get<int>() == 0;
+  return j;
+}
+
+}  // namespace
+
+HttpResponse Api::fits(const Target& t) const {
+  const Query q(t.query, {"phi", "eps", "L", "filter", "threshold", "window"});
+  const Slice s = parse_slice(q, true);
+  auto digests = load_digests(store_, s);
+  auto missing = missing_by_phi(store_, s);
+  if (s.phi) {
+    const auto& runs = digests[*s.phi];
+    if (runs.empty() && !missing.count(*s.phi))
+      throw not_found("no runs at phi=" + q.text("phi").value() + ", eps=" + q.text("eps").value() +
+                          ", L=" + q.text("L").value(),
+                      "phi", "a point with submitted runs (see GET /v1/runs?eps=&L=)");
+    return json_response(200, fit_one(*s.phi, s, runs, missing.count(*s.phi) ? missing[*s.phi] : no_missing()));
+  }
+  std::map<double, bool> phis;
+  for (const auto& [phi, _] : digests) phis[phi] = true;
+  for (const auto& [phi, _] : missing) phis[phi] = true;
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& [phi, _] : phis)
+    list.push_back(fit_one(phi, s, digests[phi], missing.count(phi) ? missing[phi] : no_missing()));
+  nlohmann::json j;
+  j["eps"] = s.eps;
+  j["L"] = s.L;
+  j["filter"] = filter_json(s.filter);
+  j["fits"] = std::move(list);
+  return json_response(200, j);
+}
+
+HttpResponse Api::shear_bands(const Target& t) const {
+  const Query q(t.query, {"eps", "L", "phi", "filter", "threshold", "window"});
+  const Slice s = parse_slice(q, true);
+  auto digests = load_digests(store_, s);
+  auto missing = missing_by_phi(store_, s);
+  std::vector<analysis::RunDigest> all;
+  for (auto& [phi, runs] : digests) all.insert(all.end(), runs.begin(), runs.end());
+  nlohmann::json j;
+  if (!all.empty()) {
+    try {
+      j = analysis::shear_bands(all, s.filter);
+      if (!j.is_object()) j = {{"points", j}};
+    } catch (const std::exception& e) {
+      j = {{"error", e.what()}};
+    }
+  } else {
+    j = {{"points", nlohmann::json::array()}};
+  }
+  j["eps"] = s.eps;
+  j["L"] = s.L;
+  j["filter"] = filter_json(s.filter);
+  j["runs_done"] = all.size();
+  nlohmann::json miss = nlohmann::json::array();
+  int total_missing = 0;
+  for (auto& [phi, m] : missing) {
+    total_missing += m["total"].get<int>();
+    nlohmann::json e = m;
+    e["phi"] = phi;
+    miss.push_back(std::move(e));
+  }
+  j["missing"] = std::move(miss);
+  j["complete"] = total_missing == 0;
+  return json_response(200, j);
+}
+
+}  // namespace wetgran::server

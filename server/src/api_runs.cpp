@@ -1,0 +1,127 @@
+// Handlers of /v1/runs: submit, list, get, result, frame, cancel, retry.
+#include <nlohmann/json.hpp>
+
+#include "api.h"
+#include "api_support.h"
+#include "ingest.h"
+#include "log.h"
+#include "problem.h"
+#include "query.h"
+#include "run_queue.h"
+#include "store.h"
+#include "wetgran/run_spec.h"
+
+namespace wetgran::server {
+int take_priority(nlohmann::json& body) {
+  auto it = body.find("priority");
+  if (it == body.end()) return 0;
+  const std::string allowed = "integer [" + std::to_string(kPriorityMin) + ", " + std::to_string(kPriorityMax) + "]";
+  if (!it->is_number_integer()) throw unprocessable("priority must be an integer", "priority", allowed);
+  const bool too_big = it->is_number_unsigned() && it->get<unsigned long long>() > static_cast<unsigned>(kPriorityMax);
+  const long long p = too_big ? kPriorityMax + 1LL : it->get<long long>();
+  if (p < kPriorityMin || p > kPriorityMax)
+    throw unprocessable("priority " + it->dump() + " is out of range", "priority", allowed);
+  body.erase(it);
+  return static_cast<int>(p);
+}
+
+HttpResponse Api::submit_run(const HttpRequest& req) const {
+  nlohmann::json body = parse_json_object(req);
+  const int priority = take_priority(body);
+  const RunSpec spec = run_spec_from_json(body);
+  const SubmitOutcome out = store_.submit(spec, priority);
+  nlohmann::json j = run_record_json(out.run, queue_.live(out.run.id));
+  j["deduplicated"] = out.kind != SubmitKind::Created;
+  if (out.kind == SubmitKind::Requeued) j["requeued"] = true;
+  if (out.kind == SubmitKind::Created) Log::info("run " + out.run.id + " submitted -> queued");
+  if (out.kind == SubmitKind::Requeued) Log::info("run " + out.run.id + " cancelled -> queued (resubmitted)");
+  if (out.kind != SubmitKind::Existing) queue_.notify();
+  auto resp = json_response(out.kind == SubmitKind::Existing ? 200 : 202, j);
+  resp.set("Location", "/v1/runs/" + out.run.id);
+  return resp;
+}
+
+HttpResponse Api::list_runs(const Target& t) const {
+  const Query q(t.query, {"state", "phi", "eps", "L", "shear_rate", "sweep", "limit", "cursor"});
+  RunFilter f;
+  if (auto s = q.text("state")) {
+    f.state = run_state_from_string(*s);
+    if (!f.state) throw unprocessable("unknown state '" + *s + "'", "state", kRunStatesAllowed);
+  }
+  f.phi = q.number("phi", 0, 1, "[0.05, 0.9]");
+  f.eps = q.number("eps", 0, 1, "[0, 1]");
+  f.L = q.number("L", 0, 1e6, "[5, 2000]");
+  f.shear_rate = q.number("shear_rate", 0, 1e6, "[0, 10]");
+  f.sweep = q.text("sweep");
+  const int limit = static_cast<int>(q.integer("limit", 1, 1000, "integer [1, 1000]").value_or(100));
+  const auto after = parse_cursor(q.text("cursor"));
+  auto rows = store_.list_runs(f, after, limit + 1);
+  const bool more = static_cast<int>(rows.size()) > limit;
+  if (more) rows.resize(static_cast<std::size_t>(limit));
+  nlohmann::json runs = nlohmann::json::array();
+  for (const auto& r : rows) runs.push_back(run_record_json(r, queue_.live(r.id)));
+  nlohmann::json j;
+  j["runs"] = std::move(runs);
+  j["next_cursor"] = more ? nlohmann::json(std::to_string(rows.back().seq)) : nlohmann::json(nullptr);
+  return json_response(200, j);
+}
+
+HttpResponse Api::get_run(const std::string& id) const {
+  check_run_id(id);
+  auto row = store_.get_run(id);
+  if (!row) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
+  return json_response(200, run_record_json(*row, queue_.live(id)));
+}
+
+HttpResponse Api::get_result(const HttpRequest& req, const std::string& id, bool frame) const {
+  check_run_id(id);
+  auto blob = frame ? store_.frame(id) : store_.result(id);
+  if (!blob) {
+    auto row = store_.get_run(id);
+    if (!row) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
+    if (row->state == RunState::Done)
+      throw not_found("run " + id + " kept no frame (it ran with frame=false)", "frame", "runs with frame=true");
+    throw conflict("run " + id + " is " + std::string(to_string(row->state)) + "; it has no " +
+                       (frame ? "frame" : "result") + " yet",
+                   "state", "done");
+  }
+  HttpResponse r;
+  r.content_type = "application/json";
+  const auto accept = req.header("accept-encoding");
+  if (blob->encoding == "gzip" && accept && accept->find("gzip") != std::string_view::npos) {
+    r.body = std::move(blob->data);
+    r.set("Content-Encoding", "gzip");
+  } else {
+    r.body = blob_text(*blob);
+  }
+  r.set("Vary", "Accept-Encoding");
+  return r;
+}
+
+HttpResponse Api::cancel_run(const std::string& id) const {
+  check_run_id(id);
+  auto out = store_.cancel(id);
+  if (out.status == Transition::NotFound) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
+  if (out.status == Transition::WrongState)
+    throw conflict("run " + id + " is " + std::string(to_string(*out.previous)) + " and cannot be cancelled", "state",
+                   "queued, running");
+  if (out.previous == RunState::Running) queue_.stop_run(id);
+  Log::info("run " + id + " " + std::string(to_string(*out.previous)) + " -> cancelled");
+  return json_response(200, run_record_json(*out.run, std::nullopt));
+}
+
+HttpResponse Api::retry_run(const std::string& id) const {
+  check_run_id(id);
+  auto out = store_.retry(id);
+  if (out.status == Transition::NotFound) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
+  if (out.status == Transition::WrongState)
+    throw conflict("run " + id + " is " + std::string(to_string(*out.previous)) + "; only failed or cancelled runs can be retried",
+                   "state", "failed, cancelled");
+  Log::info("run " + id + " " + std::string(to_string(*out.previous)) + " -> queued (retry)");
+  queue_.notify();
+  auto resp = json_response(202, run_record_json(*out.run, std::nullopt));
+  resp.set("Location", "/v1/runs/" + id);
+  return resp;
+}
+
+}  // namespace wetgran::server

@@ -1,0 +1,148 @@
+#include "daemon.h"
+
+#include <csignal>
+#include <fstream>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include "api.h"
+#include "http_listener.h"
+#include "local_executor.h"
+#include "run_queue.h"
+#include "store.h"
+
+namespace wetgran::server {
+
+namespace net = boost::asio;
+
+namespace {
+
+bool write_port_file(const std::filesystem::path& path, unsigned short port) {
+  const auto tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) return false;
+    out << port << "\n";
+    if (!out) return false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  return !ec;
+}
+
+// Polls until every session closed (or the grace period ended), then stops the io_context.
+void drain(net::io_context& ioc, std::shared_ptr<net::steady_timer> timer, SessionRegistry& registry,
+           std::chrono::steady_clock::time_point deadline) {
+  timer->expires_after(std::chrono::milliseconds(50));
+  timer->async_wait([&ioc, timer, &registry, deadline](const boost::system::error_code&) {
+    if (registry.size() == 0 || std::chrono::steady_clock::now() >= deadline) {
+      if (registry.size() != 0) Log::warn("shutdown: closing " + std::to_string(registry.size()) + " connections");
+      ioc.stop();
+      return;
+    }
+    drain(ioc, timer, registry, deadline);
+  });
+}
+
+}  // namespace
+
+int run_daemon(const DaemonConfig& config) {
+  Log::set_level(config.log_level);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  if (config.executor != "local") {
+    Log::error("executor '" + config.executor + "' is not available in this build (allowed: local)");
+    return kExitUsage;
+  }
+  net::ip::tcp::endpoint endpoint;
+  try {
+    endpoint = parse_listen_address(config.listen);
+  } catch (const std::exception& e) {
+    Log::error(e.what());
+    return kExitUsage;
+  }
+
+  std::unique_ptr<Store> store;
+  try {
+    StoreOptions so;
+    so.max_attempts = config.max_attempts;
+    so.readers = static_cast<int>(std::max(2u, config.http_threads));
+    store = std::make_unique<Store>(config.db, so);
+  } catch (const StoreError& e) {
+    Log::error(e.what());
+    return kExitStore;
+  } catch (const std::exception& e) {
+    Log::error(std::string("cannot open store ") + config.db + ": " + e.what());
+    return kExitStore;
+  }
+  Log::info("store " + config.db + " (schema version " + std::to_string(store->schema_version()) + ")");
+  const auto [requeued, failed] = store->recover_interrupted();
+  if (requeued > 0) Log::info("recovered " + std::to_string(requeued) + " interrupted runs: running -> queued");
+  if (failed > 0) Log::warn(std::to_string(failed) + " runs interrupted too often: running -> failed");
+
+  RunQueue queue(*store);
+  LocalExecutor executor(config.workers, queue);
+  queue.attach(executor);
+
+  ApiOptions ao;
+  ao.token = config.token;
+  ao.web_root = config.web_root;
+  ao.max_body_bytes = config.max_body_bytes;
+  ao.db_path = config.db;
+  Api api(*store, queue, ao);
+  if (api.options().web_root.empty() || !std::filesystem::is_directory(api.options().web_root))
+    Log::warn("no web page: web root '" + config.web_root.string() + "' is not a directory");
+  else
+    Log::info("web page from " + config.web_root.string());
+
+  HttpOptions ho;
+  ho.timeout = config.timeout;
+  ho.max_body_bytes = config.max_body_bytes;
+
+  const unsigned threads = std::max(1u, config.http_threads);
+  net::io_context ioc(static_cast<int>(threads));
+  SessionRegistry registry;
+  auto listener = std::make_shared<HttpListener>(ioc, api, ho, registry);
+  if (auto ec = listener->listen(endpoint)) {
+    Log::error("cannot listen on " + config.listen + ": " + ec.message());
+    queue.shutdown();
+    return kExitListen;
+  }
+  const std::string where = endpoint.address().to_string() + ":" + std::to_string(listener->port());
+  if (config.port_file && !write_port_file(*config.port_file, listener->port())) {
+    Log::error("cannot write port file " + config.port_file->string());
+    queue.shutdown();
+    return kExitError;
+  }
+
+  queue.start();
+  listener->run();
+  Log::info("wgserverd listening on http://" + where + " (" + std::to_string(config.workers) + " " +
+            queue.executor_name() + " workers" + (config.token ? ", bearer token required for changes" : "") + ")");
+
+  net::signal_set signals(ioc, SIGINT, SIGTERM);
+  auto timer = std::make_shared<net::steady_timer>(ioc);
+  signals.async_wait([&](const boost::system::error_code& ec, int sig) {
+    if (ec) return;
+    Log::info(std::string("received ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + ": shutting down");
+    listener->stop();
+    registry.stop_all();
+    drain(ioc, timer, registry, std::chrono::steady_clock::now() + config.shutdown_grace);
+  });
+
+  std::vector<std::thread> pool;
+  for (unsigned i = 1; i < threads; ++i) pool.emplace_back([&ioc] { ioc.run(); });
+  ioc.run();
+  for (auto& t : pool) t.join();
+
+  Log::info("HTTP stopped; stopping " + std::to_string(queue.running()) + " running runs (they stay queued)");
+  queue.shutdown();
+  Log::info("shutdown complete");
+  return kExitOk;
+}
+
+}  // namespace wetgran::server

@@ -1,0 +1,37 @@
+// The composition root of wgserverd: store + run queue + executor + API + HTTP listener, signal
+// handling and graceful shutdown. Exit codes: 0 clean shutdown, 1 unexpected error, 2 bad usage,
+// 3 store cannot be used (cannot open, not SQLite, not a wetgran store, newer schema, in use),
+// 4 cannot listen.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "log.h"
+
+namespace wetgran::server {
+
+inline constexpr int kExitOk = 0, kExitError = 1, kExitUsage = 2, kExitStore = 3, kExitListen = 4;
+
+struct DaemonConfig {
+  std::string db = "wetgran.db";
+  std::string listen = "127.0.0.1:8080";
+  unsigned workers = 1;
+  std::string executor = "local";
+  std::optional<std::string> token;  // contents of --token-file
+  std::filesystem::path web_root;
+  LogLevel log_level = LogLevel::Info;
+  std::size_t max_body_bytes = 1 << 20;
+  std::chrono::milliseconds timeout{30000};
+  unsigned http_threads = 2;
+  std::optional<std::filesystem::path> port_file;  // written with the bound port once listening
+  int max_attempts = 5;
+  std::chrono::milliseconds shutdown_grace{10000};
+};
+
+// Runs until SIGTERM/SIGINT; returns the exit code.
+int run_daemon(const DaemonConfig& config);
+
+}  // namespace wetgran::server

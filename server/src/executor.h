@@ -1,0 +1,53 @@
+// Executor: where runs are computed. The scheduler hands it jobs (never more than slots() at once) and
+// hears back through an ExecutorSink. The local executor is a pool of worker threads calling the engine
+// in-process; a Slurm executor (`--executor slurm`, issue 8) will run `wgsim --job job.json --out
+// result.json` per run and report the same way. Executors know nothing about the store or HTTP.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "wetgran/engine.h"
+#include "wetgran/run_spec.h"
+
+namespace wetgran::server {
+
+struct ExecutorJob {
+  std::string run_id;
+  RunSpec spec;
+  std::shared_ptr<std::atomic<bool>> stop;  // set by the scheduler to cancel; the executor honours it
+};
+
+struct ExecutorOutcome {
+  // true: `result` is the engine's result JSON (status "ok", "failed" or "cancelled").
+  // false: the job could not produce a result (exception, worker crash); `error` says why.
+  bool has_result = false;
+  nlohmann::json result;
+  std::string error;
+  double cpu_seconds = 0, wall_seconds = 0;  // as measured by the executor
+};
+
+class ExecutorSink {
+ public:
+  virtual ~ExecutorSink() = default;
+  // Both may be called from executor threads; on_finished exactly once per accepted job.
+  virtual void on_progress(const std::string& run_id, const Progress& progress) = 0;
+  virtual void on_finished(const std::string& run_id, ExecutorOutcome outcome) = 0;
+};
+
+class Executor {
+ public:
+  virtual ~Executor() = default;
+  virtual std::string name() const = 0;
+  virtual std::size_t slots() const = 0;  // jobs it can run at once
+  // Takes the job if a slot is free (never blocks); false when full or shut down.
+  virtual bool submit(ExecutorJob job) = 0;
+  // Stops accepting jobs and waits until every accepted job has reported on_finished.
+  virtual void shutdown() = 0;
+};
+
+}  // namespace wetgran::server

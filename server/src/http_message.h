@@ -1,0 +1,40 @@
+// Socket-free HTTP messages: what the router sees and returns. The session converts between these and
+// Boost.Beast's messages, so handlers are plain functions from request to response (unit-testable).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace wetgran::server {
+
+struct HttpRequest {
+  std::string method;  // "GET", "POST", ...
+  std::string target;  // origin-form: "/v1/runs?state=done"
+  std::vector<std::pair<std::string, std::string>> headers;  // names in lower case
+  std::string body;
+  std::string remote;  // peer address, for logs
+
+  std::optional<std::string_view> header(std::string_view lower_name) const {
+    for (const auto& [k, v] : headers)
+      if (k == lower_name) return std::string_view(v);
+    return std::nullopt;
+  }
+};
+
+struct HttpResponse {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::vector<std::pair<std::string, std::string>> headers;  // extra headers: Location, Allow, ...
+  std::string body;
+  bool close = false;  // close the connection after this response
+
+  HttpResponse& set(std::string name, std::string value) {
+    headers.emplace_back(std::move(name), std::move(value));
+    return *this;
+  }
+};
+
+}  // namespace wetgran::server

@@ -1,0 +1,226 @@
+#include "http_session.h"
+
+#include <cctype>
+#include <cstdio>
+#include <optional>
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+
+#include "api.h"
+#include "log.h"
+#include "problem.h"
+
+namespace wetgran::server {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(tcp::socket&& socket, const Api& api, const HttpOptions& options, SessionRegistry& registry)
+      : stream_(std::move(socket)), api_(api), options_(options), registry_(registry) {
+    beast::error_code ec;
+    auto ep = stream_.socket().remote_endpoint(ec);
+    remote_ = ec ? "?" : ep.address().to_string() + ":" + std::to_string(ep.port());
+  }
+  ~HttpSession() { registry_.remove(this); }
+
+  void run() {
+    net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->do_read(); });
+  }
+
+  void stop() {
+    net::post(stream_.get_executor(), [self = shared_from_this()] {
+      self->stopping_ = true;
+      if (!self->busy_) {
+        beast::error_code ec;
+        self->stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
+        self->stream_.close();
+      }
+    });
+  }
+
+ private:
+  void do_read() {
+    if (stopping_) return do_close();
+    parser_.emplace();
+    parser_->body_limit(options_.max_body_bytes);
+    parser_->header_limit(static_cast<std::uint32_t>(options_.max_header_bytes));
+    stream_.expires_after(options_.timeout);
+    http::async_read_header(stream_, buffer_, *parser_,
+                            [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_header(ec); });
+  }
+
+  void on_header(beast::error_code ec) {
+    if (ec) return on_read_error(ec);
+    busy_ = true;
+    started_ = std::chrono::steady_clock::now();
+    const auto& req = parser_->get();
+    if (auto len = parser_->content_length(); len && *len > options_.max_body_bytes)
+      return send_error(413, "body", "request body of " + std::to_string(*len) + " bytes is too large",
+                        "at most " + std::to_string(options_.max_body_bytes) + " bytes");
+    if (beast::iequals(req[http::field::expect], "100-continue")) {
+      continue_.emplace(http::status::continue_, req.version());
+      http::async_write(stream_, *continue_, [self = shared_from_this()](beast::error_code ec2, std::size_t) {
+        if (ec2) return self->do_close();
+        self->read_body();
+      });
+      return;
+    }
+    read_body();
+  }
+
+  void read_body() {
+    stream_.expires_after(options_.timeout);
+    http::async_read(stream_, buffer_, *parser_,
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+  }
+
+  void on_read_error(beast::error_code ec) {
+    if (ec == http::error::end_of_stream || ec == net::error::operation_aborted || ec == net::error::eof ||
+        ec == net::error::connection_reset || ec == beast::error::timeout || stopping_)
+      return do_close();
+    if (!busy_) started_ = std::chrono::steady_clock::now();
+    busy_ = true;
+    if (ec == http::error::body_limit)
+      return send_error(413, "body", "request body is too large",
+                        "at most " + std::to_string(options_.max_body_bytes) + " bytes");
+    if (ec == http::error::header_limit)
+      return send_error(431, "headers", "request headers are too large",
+                        "at most " + std::to_string(options_.max_header_bytes) + " bytes");
+    return send_error(400, "(request)", "malformed HTTP request: " + ec.message(), "HTTP/1.1 (RFC 9112)");
+  }
+
+  void on_read(beast::error_code ec) {
+    if (ec) return on_read_error(ec);
+    auto& req = parser_->get();
+    HttpRequest r;
+    r.method = std::string(req.method_string());
+    r.target = std::string(req.target());
+    for (const auto& f : req) {
+      std::string name(f.name_string());
+      for (auto& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      r.headers.emplace_back(std::move(name), std::string(f.value()));
+    }
+    r.body = std::move(req.body());
+    r.remote = remote_;
+    const bool keep_alive = req.keep_alive();
+    const unsigned version = req.version();
+    HttpResponse resp = api_.handle(r);
+    send(std::move(resp), r.method, r.target, version, keep_alive);
+  }
+
+  void send_error(int status, const std::string& field, const std::string& detail, const std::string& allowed) {
+    ApiError e(status, status == 413 ? "too-large" : "malformed-request", detail, field, allowed);
+    HttpResponse resp;
+    resp.status = status;
+    resp.content_type = kProblemContentType;
+    resp.body = problem_json(e, "").dump();
+    resp.close = true;
+    std::string method = "?", target = "?";
+    unsigned version = 11;
+    if (parser_ && parser_->is_header_done()) {
+      method = std::string(parser_->get().method_string());
+      target = std::string(parser_->get().target());
+      version = parser_->get().version();
+    }
+    send(std::move(resp), method, target, version, false);
+  }
+
+  void send(HttpResponse resp, const std::string& method, const std::string& target, unsigned version,
+            bool keep_alive) {
+    res_.emplace();
+    auto& res = *res_;
+    res.version(version);
+    res.result(static_cast<http::status>(resp.status));
+    res.set(http::field::server, "wgserverd");
+    res.set(http::field::content_type, resp.content_type);
+    for (auto& [k, v] : resp.headers) res.set(k, v);
+    const bool close = resp.close || !keep_alive || stopping_;
+    res.keep_alive(!close);
+    const std::size_t size = resp.body.size();
+    if (method == "HEAD") {
+      res.content_length(size);
+    } else {
+      res.body() = std::move(resp.body);
+      res.prepare_payload();
+    }
+    log_line_ = method + " " + target + " " + std::to_string(resp.status) + " " + std::to_string(size) + "B";
+    stream_.expires_after(options_.timeout);
+    http::async_write(stream_, res, [self = shared_from_this(), close](beast::error_code ec, std::size_t) {
+      self->on_write(ec, close);
+    });
+  }
+
+  void on_write(beast::error_code ec, bool close) {
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started_).count();
+    if (Log::enabled(LogLevel::Info)) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, " %.2fms", ms);
+      Log::info(remote_ + " " + log_line_ + buf + (ec ? " (write failed: " + ec.message() + ")" : std::string()));
+    }
+    busy_ = false;
+    res_.reset();
+    if (ec || close) return do_close();
+    do_read();
+  }
+
+  void do_close() {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+    stream_.close();
+  }
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  const Api& api_;
+  const HttpOptions& options_;
+  SessionRegistry& registry_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  std::optional<http::response<http::string_body>> res_;
+  std::optional<http::response<http::empty_body>> continue_;
+  std::string remote_, log_line_;
+  std::chrono::steady_clock::time_point started_;
+  bool busy_ = false;
+  bool stopping_ = false;
+
+  friend class SessionRegistry;
+};
+
+void SessionRegistry::add(const std::shared_ptr<HttpSession>& s) {
+  std::lock_guard<std::mutex> g(mu_);
+  sessions_[s.get()] = s;
+}
+
+void SessionRegistry::remove(const HttpSession* s) {
+  std::lock_guard<std::mutex> g(mu_);
+  sessions_.erase(s);
+}
+
+void SessionRegistry::stop_all() {
+  std::vector<std::shared_ptr<HttpSession>> live;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    for (auto& [p, w] : sessions_)
+      if (auto s = w.lock()) live.push_back(std::move(s));
+  }
+  for (auto& s : live) s->stop();
+}
+
+std::size_t SessionRegistry::size() const {
+  std::lock_guard<std::mutex> g(mu_);
+  return sessions_.size();
+}
+
+void start_session(tcp::socket socket, const Api& api, const HttpOptions& options, SessionRegistry& registry) {
+  auto s = std::make_shared<HttpSession>(std::move(socket), api, options, registry);
+  registry.add(s);
+  s->run();
+}
+
+}  // namespace wetgran::server

@@ -1,0 +1,43 @@
+// RFC 9457 problem details. Domain code throws ApiError (or wetgran::ValidationError); the router turns
+// them into an application/problem+json response at the edge: type, title, status, detail, instance,
+// plus "field" (the request field at fault, or null) and "allowed" (its allowed values or range, or null).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace wetgran::server {
+
+class ApiError : public std::runtime_error {
+ public:
+  // slug names the problem type: "urn:wetgran:problem:<slug>".
+  ApiError(int status, std::string slug, std::string detail, std::string field = {}, std::string allowed = {});
+
+  int status() const { return status_; }
+  const std::string& slug() const { return slug_; }
+  const std::string& detail() const { return detail_; }
+  const std::string& field() const { return field_; }
+  const std::string& allowed() const { return allowed_; }
+
+ private:
+  int status_;
+  std::string slug_, detail_, field_, allowed_;
+};
+
+// Convenience constructors for the statuses the API uses.
+ApiError bad_request(std::string detail, std::string field = {}, std::string allowed = {});        // 400
+ApiError unprocessable(std::string detail, std::string field = {}, std::string allowed = {});      // 422
+ApiError not_found(std::string detail, std::string field = {}, std::string allowed = {});          // 404
+ApiError conflict(std::string detail, std::string field = {}, std::string allowed = {});           // 409
+
+// The standard reason phrase of an HTTP status ("Not Found").
+const char* status_title(int status);
+
+// {type, title, status, detail, instance, field, allowed}
+nlohmann::json problem_json(const ApiError& e, const std::string& instance);
+
+inline constexpr const char* kProblemContentType = "application/problem+json";
+
+}  // namespace wetgran::server

@@ -1,0 +1,32 @@
+// Typed, validated access to query parameters. Unknown or repeated parameters are rejected (400) so
+// that typos never silently change a result; out-of-range values get 422 naming the allowed range.
+#pragma once
+
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace wetgran::server {
+
+class Query {
+ public:
+  // Throws ApiError(400) for a parameter not in `known`, or given twice.
+  Query(const std::vector<std::pair<std::string, std::string>>& params, std::initializer_list<const char*> known);
+
+  std::optional<std::string> text(const char* name) const;
+  // A finite number in [lo, hi]; `allowed` describes the range for the problem document.
+  std::optional<double> number(const char* name, double lo, double hi, const char* allowed) const;
+  std::optional<long long> integer(const char* name, long long lo, long long hi, const char* allowed) const;
+  std::optional<bool> boolean(const char* name) const;  // true/false/1/0
+  // A value from a fixed set.
+  std::optional<std::string> choice(const char* name, std::initializer_list<const char*> allowed) const;
+  double required_number(const char* name, double lo, double hi, const char* allowed) const;
+
+ private:
+  const std::string* find(const char* name) const;
+  std::vector<std::pair<std::string, std::string>> params_;
+};
+
+}  // namespace wetgran::server

@@ -1,0 +1,44 @@
+// Router: (method, path pattern) -> handler. Patterns are segment lists with "{name}" placeholders,
+// e.g. "/v1/runs/{id}/result". A known path with an unknown method yields the allowed methods (405).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "http_message.h"
+#include "url.h"
+
+namespace wetgran::server {
+
+using PathParams = std::vector<std::string>;  // placeholder values, in pattern order
+using Handler = std::function<HttpResponse(const HttpRequest&, const Target&, const PathParams&)>;
+
+class Router {
+ public:
+  void add(std::string method, std::string_view pattern, Handler handler);
+
+  struct Match {
+    const Handler* handler = nullptr;  // null: no route for this method
+    PathParams params;
+    bool path_known = false;           // some route has this path
+    std::string allowed;               // "GET, HEAD, DELETE" when path_known
+  };
+  // HEAD matches GET routes.
+  Match match(const std::string& method, const std::vector<std::string>& segments) const;
+
+  // (method, pattern) of every route, for the OpenAPI consistency test.
+  std::vector<std::pair<std::string, std::string>> routes() const;
+
+ private:
+  struct Route {
+    std::string method, pattern;
+    std::vector<std::string> segments;
+    Handler handler;
+  };
+  std::vector<Route> routes_;
+};
+
+}  // namespace wetgran::server

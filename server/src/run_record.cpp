@@ -1,0 +1,55 @@
+#include "run_record.h"
+
+#include "clock.h"
+
+namespace wetgran::server {
+
+std::string_view to_string(RunState s) {
+  switch (s) {
+    case RunState::Queued: return "queued";
+    case RunState::Running: return "running";
+    case RunState::Done: return "done";
+    case RunState::Failed: return "failed";
+    case RunState::Cancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+std::optional<RunState> run_state_from_string(std::string_view s) {
+  if (s == "queued") return RunState::Queued;
+  if (s == "running") return RunState::Running;
+  if (s == "done") return RunState::Done;
+  if (s == "failed") return RunState::Failed;
+  if (s == "cancelled") return RunState::Cancelled;
+  return std::nullopt;
+}
+
+nlohmann::json run_record_json(const RunRow& r, const std::optional<LiveStatus>& live) {
+  nlohmann::json j;
+  j["id"] = r.id;
+  j["state"] = to_string(r.state);
+  double progress = 0;
+  nlohmann::json eta = nullptr;
+  if (r.state == RunState::Done) {
+    progress = 1;
+    eta = 0.0;
+  } else if (r.state == RunState::Running && live) {
+    progress = live->progress;
+    if (live->eta_seconds) eta = *live->eta_seconds;
+  }
+  j["progress"] = progress;
+  j["eta_seconds"] = eta;
+  j["params"] = r.params;
+  j["priority"] = r.priority;
+  j["created_at"] = iso8601(r.created_at);
+  j["started_at"] = iso8601_or_null(r.started_at);
+  j["finished_at"] = iso8601_or_null(r.finished_at);
+  j["cpu_seconds"] = r.cpu_seconds ? nlohmann::json(*r.cpu_seconds) : nlohmann::json(nullptr);
+  j["wall_seconds"] = r.wall_seconds ? nlohmann::json(*r.wall_seconds) : nlohmann::json(nullptr);
+  j["error"] = r.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error);
+  j["attempts"] = r.attempts;
+  j["sweeps"] = r.sweeps;
+  return j;
+}
+
+}  // namespace wetgran::server

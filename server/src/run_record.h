@@ -1,0 +1,45 @@
+// A run record: the job around one RunSpec (state, priority, timings, error), as stored and as served
+// by GET /v1/runs/{id}. The identity of a run is its spec hash; priority is not part of it.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace wetgran::server {
+
+enum class RunState { Queued, Running, Done, Failed, Cancelled };
+
+std::string_view to_string(RunState s);
+std::optional<RunState> run_state_from_string(std::string_view s);
+inline constexpr const char* kRunStatesAllowed = "queued, running, done, failed, cancelled";
+
+inline constexpr int kPriorityMin = -1000, kPriorityMax = 1000;
+
+struct RunRow {
+  std::int64_t seq = 0;  // insertion order (keyset pagination)
+  std::string id;        // spec_hash of the canonical parameters
+  RunState state = RunState::Queued;
+  int priority = 0;
+  nlohmann::json params;  // to_json(RunSpec): every field, defaults filled in
+  double created_at = 0;
+  std::optional<double> started_at, finished_at, cpu_seconds, wall_seconds;
+  std::string error;
+  int attempts = 0;  // how many times the run was started
+  std::vector<std::string> sweeps;
+};
+
+// What only the scheduler knows about a running run.
+struct LiveStatus {
+  double progress = 0;                 // strain fraction 0..1
+  std::optional<double> eta_seconds;   // remaining wall time, from the progress rate so far
+};
+
+// The record served by the API. `live` is the scheduler's view when the run is running.
+nlohmann::json run_record_json(const RunRow& r, const std::optional<LiveStatus>& live);
+
+}  // namespace wetgran::server

@@ -1,0 +1,651 @@
+#include "store.h"
+
+#include <fcntl.h>
+#include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <sstream>
+
+#include "clock.h"
+#include "sqlite.h"
+
+namespace wetgran::server {
+
+int digest_variant(bool amplitude, bool window) { return (amplitude ? 2 : 0) + (window ? 1 : 0); }
+
+struct Store::Reader {
+  std::mutex mu;
+  std::unique_ptr<sql::Database> db;
+};
+
+namespace {
+
+constexpr const char* kRunColumns =
+    "SELECT r.seq, r.id, r.state, r.priority, r.params, r.created_at, r.started_at, r.finished_at, "
+    "r.cpu_seconds, r.wall_seconds, r.error, r.attempts, "
+    "(SELECT group_concat(s.id, ',') FROM sweep_runs sr JOIN sweeps s ON s.seq = sr.sweep_seq "
+    "WHERE sr.run_seq = r.seq) FROM runs r ";
+
+RunRow read_run(const sql::Statement& st) {
+  RunRow r;
+  r.seq = st.get_int(0);
+  r.id = st.get_text(1);
+  r.state = run_state_from_string(st.get_text(2)).value_or(RunState::Failed);
+  r.priority = static_cast<int>(st.get_int(3));
+  r.params = nlohmann::json::parse(st.get_text(4));
+  r.created_at = st.get_double(5);
+  r.started_at = st.get_opt_double(6);
+  r.finished_at = st.get_opt_double(7);
+  r.cpu_seconds = st.get_opt_double(8);
+  r.wall_seconds = st.get_opt_double(9);
+  r.error = st.get_text(10);
+  r.attempts = static_cast<int>(st.get_int(11));
+  if (!st.is_null(12)) {
+    std::stringstream ss(st.get_text(12));
+    for (std::string s; std::getline(ss, s, ',');) r.sweeps.push_back(s);
+  }
+  return r;
+}
+
+// Schema version 1. Each later version appends one migration step to kMigrations.
+constexpr const char* kSchemaV1 = R"sql(
+CREATE TABLE meta (
+  key   TEXT PRIMARY KEY,
+  value TEXT NOT NULL
+) STRICT;
+CREATE TABLE runs (
+  seq          INTEGER PRIMARY KEY,
+  id           TEXT NOT NULL UNIQUE,
+  state        TEXT NOT NULL CHECK (state IN ('queued','running','done','failed','cancelled')),
+  priority     INTEGER NOT NULL DEFAULT 0,
+  queue_order  INTEGER NOT NULL,
+  phi          REAL NOT NULL,
+  eps          REAL NOT NULL,
+  shear_rate   REAL NOT NULL,
+  L            REAL NOT NULL,
+  seed         INTEGER NOT NULL,
+  params       TEXT NOT NULL,
+  created_at   REAL NOT NULL,
+  started_at   REAL,
+  finished_at  REAL,
+  cpu_seconds  REAL,
+  wall_seconds REAL,
+  error        TEXT,
+  attempts     INTEGER NOT NULL DEFAULT 0
+) STRICT;
+CREATE INDEX runs_state_seq ON runs (state, seq);
+CREATE INDEX runs_point ON runs (eps, L, phi, shear_rate, state);
+CREATE INDEX runs_queue ON runs (priority DESC, queue_order) WHERE state = 'queued';
+CREATE TABLE results (
+  run_seq        INTEGER PRIMARY KEY REFERENCES runs (seq) ON DELETE CASCADE,
+  encoding       TEXT NOT NULL,
+  body           BLOB NOT NULL,
+  frame_encoding TEXT,
+  frame          BLOB
+) STRICT;
+CREATE TABLE digests (
+  variant    INTEGER NOT NULL,
+  eps        REAL NOT NULL,
+  L          REAL NOT NULL,
+  phi        REAL NOT NULL,
+  shear_rate REAL NOT NULL,
+  run_seq    INTEGER NOT NULL REFERENCES runs (seq) ON DELETE CASCADE,
+  body       TEXT NOT NULL,
+  PRIMARY KEY (variant, eps, L, phi, shear_rate, run_seq)
+) STRICT, WITHOUT ROWID;
+CREATE INDEX digests_run ON digests (run_seq);
+CREATE TABLE sweeps (
+  seq             INTEGER PRIMARY KEY,
+  id              TEXT NOT NULL UNIQUE,
+  request         TEXT NOT NULL,
+  created_at      REAL NOT NULL,
+  idempotency_key TEXT UNIQUE,
+  request_hash    TEXT NOT NULL
+) STRICT;
+CREATE TABLE sweep_runs (
+  sweep_seq INTEGER NOT NULL REFERENCES sweeps (seq) ON DELETE CASCADE,
+  run_seq   INTEGER NOT NULL REFERENCES runs (seq) ON DELETE CASCADE,
+  position  INTEGER NOT NULL,
+  PRIMARY KEY (sweep_seq, run_seq)
+) STRICT, WITHOUT ROWID;
+CREATE INDEX sweep_runs_run ON sweep_runs (run_seq);
+)sql";
+
+// kMigrations[v] migrates a store at schema version v to v + 1 (v = 0: an empty file).
+const std::vector<const char*> kMigrations = {kSchemaV1};
+
+std::string state_str(RunState s) { return std::string(to_string(s)); }
+
+}  // namespace
+
+template <class F>
+auto Store::with_reader(F&& f) {
+  static std::atomic<unsigned> next{0};
+  for (auto& r : readers_) {
+    if (r->mu.try_lock()) {
+      std::lock_guard<std::mutex> g(r->mu, std::adopt_lock);
+      return f(*r->db);
+    }
+  }
+  auto& r = *readers_[next++ % readers_.size()];
+  std::lock_guard<std::mutex> g(r.mu);
+  return f(*r.db);
+}
+
+Store::Store(const std::string& path, StoreOptions options) : path_(path), options_(options) {
+  int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX;
+  if (options_.create) flags |= SQLITE_OPEN_CREATE;
+  try {
+    writer_ = std::make_unique<sql::Database>(path, flags);
+  } catch (const sql::Error& e) {
+    throw StoreError(StoreError::Kind::CannotOpen, std::string("cannot open store: ") + e.what());
+  }
+  lock_file();
+  open_schema();
+  for (int i = 0; i < std::max(1, options_.readers); ++i) {
+    auto r = std::make_unique<Reader>();
+    r->db = std::make_unique<sql::Database>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
+    r->db->exec("PRAGMA foreign_keys = ON");
+    readers_.push_back(std::move(r));
+  }
+}
+
+Store::~Store() {
+  readers_.clear();
+  if (writer_) {
+    try {
+      writer_->exec("PRAGMA optimize");
+    } catch (...) {
+    }
+  }
+  writer_.reset();
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // after SQLite closed its descriptors (POSIX lock semantics)
+}
+
+void Store::lock_file() {
+  lock_fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (lock_fd_ < 0)
+    throw StoreError(StoreError::Kind::CannotOpen, "cannot open store " + path_ + ": " + std::strerror(errno));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    throw StoreError(StoreError::Kind::Locked,
+                     "store " + path_ + " is in use by another wgserverd (" + std::strerror(err) + ")");
+  }
+}
+
+void Store::open_schema() {
+  auto& db = *writer_;
+  std::int64_t app_id = 0, version = 0, tables = 0;
+  try {
+    {
+      auto st = db.prepare("PRAGMA application_id");
+      if (st->step()) app_id = st->get_int(0);
+    }
+    {
+      auto st = db.prepare("PRAGMA user_version");
+      if (st->step()) version = st->get_int(0);
+    }
+    {
+      auto st = db.prepare("SELECT count(*) FROM sqlite_schema");
+      if (st->step()) tables = st->get_int(0);
+    }
+  } catch (const sql::Error& e) {
+    if (e.code() == SQLITE_NOTADB)
+      throw StoreError(StoreError::Kind::NotADatabase, "store " + path_ + " is not an SQLite database: " + e.what());
+    throw StoreError(StoreError::Kind::CannotOpen, "cannot read store " + path_ + ": " + e.what());
+  }
+  if (app_id != kApplicationId) {
+    if (app_id != 0 || tables != 0)
+      throw StoreError(StoreError::Kind::NotOurs,
+                       "store " + path_ + " is an SQLite database but not a wetgran store (application_id " +
+                           std::to_string(app_id) + ", " + std::to_string(tables) + " schema objects)");
+    version = 0;
+  }
+  if (version > kSchemaVersion)
+    throw StoreError(StoreError::Kind::TooNew, "store " + path_ + " has schema version " + std::to_string(version) +
+                                                   ", newer than this wgserverd (" + std::to_string(kSchemaVersion) +
+                                                   "): upgrade wgserverd");
+  try {
+    db.exec("PRAGMA journal_mode = WAL");
+    db.exec("PRAGMA synchronous = NORMAL");
+    db.exec("PRAGMA foreign_keys = ON");
+    if (version < kSchemaVersion) migrate(static_cast<int>(version));
+    db.exec("PRAGMA quick_check");
+    auto st = db.prepare("SELECT COALESCE(MAX(queue_order), 0) + 1 FROM runs");
+    if (st->step()) next_queue_order_ = st->get_int(0);
+  } catch (const sql::Error& e) {
+    throw StoreError(StoreError::Kind::Corrupt, "cannot prepare store " + path_ + ": " + e.what());
+  }
+}
+
+void Store::migrate(int from) {
+  auto& db = *writer_;
+  for (int v = from; v < kSchemaVersion; ++v) {
+    sql::Transaction tx(db);
+    db.exec(kMigrations.at(static_cast<std::size_t>(v)));
+    const std::string pragmas = "PRAGMA application_id = " + std::to_string(kApplicationId) +
+                                "; PRAGMA user_version = " + std::to_string(v + 1);
+    db.exec(pragmas.c_str());  // integers formatted by us: PRAGMA takes no bound parameters
+    auto st = db.prepare("INSERT OR REPLACE INTO meta (key, value) VALUES ('schema_version', ?), ('engine_version', ?)");
+    st->bind(1, std::to_string(v + 1)).bind(2, kEngineVersion).run();
+    tx.commit();
+  }
+}
+
+int Store::schema_version() const {
+  auto st = writer_->prepare("PRAGMA user_version");
+  return st->step() ? static_cast<int>(st->get_int(0)) : 0;
+}
+
+std::optional<RunRow> Store::get_run_on(sql::Database& db, const std::string& id) {
+  auto st = db.prepare(std::string(kRunColumns) + "WHERE r.id = ?");
+  st->bind(1, id);
+  if (!st->step()) return std::nullopt;
+  return read_run(*st);
+}
+
+std::optional<RunRow> Store::get_run(const std::string& id) {
+  return with_reader([&](sql::Database& db) { return get_run_on(db, id); });
+}
+
+SubmitOutcome Store::submit_locked(const RunSpec& spec, int priority, double now) {
+  auto& db = *writer_;
+  const std::string id = spec_hash(spec);
+  if (auto existing = get_run_on(db, id)) {
+    if (existing->state != RunState::Cancelled) return {*existing, SubmitKind::Existing};
+    auto st = db.prepare(
+        "UPDATE runs SET state = 'queued', priority = ?, queue_order = ?, started_at = NULL, finished_at = NULL, "
+        "cpu_seconds = NULL, wall_seconds = NULL, error = NULL WHERE id = ?");
+    st->bind(1, priority).bind(2, next_queue_order_++).bind(3, id).run();
+    return {*get_run_on(db, id), SubmitKind::Requeued};
+  }
+  auto st = db.prepare(
+      "INSERT INTO runs (id, state, priority, queue_order, phi, eps, shear_rate, L, seed, params, created_at) "
+      "VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  st->bind(1, id)
+      .bind(2, priority)
+      .bind(3, next_queue_order_++)
+      .bind(4, spec.phi)
+      .bind(5, spec.eps)
+      .bind(6, spec.shear_rate)
+      .bind(7, spec.L)
+      .bind(8, static_cast<std::int64_t>(spec.seed))
+      .bind(9, to_json(spec).dump())
+      .bind(10, now)
+      .run();
+  return {*get_run_on(db, id), SubmitKind::Created};
+}
+
+SubmitOutcome Store::submit(const RunSpec& spec, int priority) {
+  std::lock_guard<std::mutex> g(write_mu_);
+  sql::Transaction tx(*writer_);
+  auto out = submit_locked(spec, priority, now_seconds());
+  tx.commit();
+  return out;
+}
+
+bool Store::import_done(const RunSpec& spec, int priority, const Completion& c, double created_at) {
+  std::lock_guard<std::mutex> g(write_mu_);
+  auto& db = *writer_;
+  sql::Transaction tx(db);
+  auto out = submit_locked(spec, priority, created_at);
+  if (out.kind != SubmitKind::Created) return false;
+  {
+    auto st = db.prepare("UPDATE runs SET state = 'running', started_at = ?, attempts = 1 WHERE seq = ?");
+    st->bind(1, created_at).bind(2, out.run.seq).run();
+  }
+  if (!complete_locked(out.run.id, c)) return false;
+  tx.commit();
+  return true;
+}
+
+std::optional<SweepRow> Store::get_sweep_on(sql::Database& db, const std::string& where_id, std::int64_t where_seq) {
+  auto st = db.prepare(
+      "SELECT seq, id, request, created_at, idempotency_key FROM sweeps WHERE id = ? OR seq = ?");
+  st->bind(1, where_id).bind(2, where_seq);
+  if (!st->step()) return std::nullopt;
+  SweepRow s;
+  s.seq = st->get_int(0);
+  s.id = st->get_text(1);
+  s.request = nlohmann::json::parse(st->get_text(2));
+  s.created_at = st->get_double(3);
+  if (!st->is_null(4)) s.idempotency_key = st->get_text(4);
+  auto c = db.prepare(
+      "SELECT r.state, count(*) FROM sweep_runs sr JOIN runs r ON r.seq = sr.run_seq WHERE sr.sweep_seq = ? "
+      "GROUP BY r.state");
+  c->bind(1, s.seq);
+  for (const char* name : {"queued", "running", "done", "failed", "cancelled"}) s.counts[name] = 0;
+  while (c->step()) {
+    const int n = static_cast<int>(c->get_int(1));
+    s.counts[c->get_text(0)] = n;
+    s.total += n;
+  }
+  return s;
+}
+
+std::optional<SweepRow> Store::get_sweep(const std::string& id) {
+  return with_reader([&](sql::Database& db) { return get_sweep_on(db, id, -1); });
+}
+
+std::vector<SweepRow> Store::list_sweeps(std::int64_t after_seq, int limit) {
+  return with_reader([&](sql::Database& db) {
+    std::vector<std::int64_t> seqs;
+    {
+      auto st = db.prepare("SELECT seq FROM sweeps WHERE seq > ? ORDER BY seq LIMIT ?");
+      st->bind(1, after_seq).bind(2, limit);
+      while (st->step()) seqs.push_back(st->get_int(0));
+    }
+    std::vector<SweepRow> out;
+    for (auto seq : seqs)
+      if (auto s = get_sweep_on(db, std::string(), seq)) out.push_back(std::move(*s));
+    return out;
+  });
+}
+
+SweepOutcome Store::create_sweep(const SweepRequest& req) {
+  std::lock_guard<std::mutex> g(write_mu_);
+  auto& db = *writer_;
+  sql::Transaction tx(db);
+  SweepOutcome out;
+  if (req.idempotency_key) {
+    auto st = db.prepare("SELECT seq, request_hash FROM sweeps WHERE idempotency_key = ?");
+    st->bind(1, *req.idempotency_key);
+    if (st->step()) {
+      const auto seq = st->get_int(0);
+      const bool same = st->get_text(1) == req.request_hash;
+      out.status = same ? SweepStatus::Replayed : SweepStatus::KeyReused;
+      out.sweep = *get_sweep_on(db, std::string(), seq);
+      if (same) {
+        auto rs = db.prepare(std::string(kRunColumns) +
+                             "JOIN sweep_runs x ON x.run_seq = r.seq WHERE x.sweep_seq = ? ORDER BY x.position");
+        rs->bind(1, seq);
+        while (rs->step()) out.runs.push_back({read_run(*rs), SubmitKind::Existing});
+      }
+      return out;
+    }
+  }
+  const double now = now_seconds();
+  std::int64_t sweep_seq = 0;
+  {
+    auto st = db.prepare(
+        "INSERT INTO sweeps (id, request, created_at, idempotency_key, request_hash) "
+        "VALUES ('s' || (SELECT COALESCE(MAX(seq), 0) + 1 FROM sweeps), ?, ?, ?, ?) RETURNING seq");
+    st->bind(1, req.request.dump()).bind(2, now).bind(3, req.idempotency_key).bind(4, req.request_hash);
+    st->step();
+    sweep_seq = st->get_int(0);
+  }
+  int position = 0;
+  for (const auto& spec : req.specs) {
+    auto r = submit_locked(spec, req.priority, now);
+    auto st = db.prepare("INSERT OR IGNORE INTO sweep_runs (sweep_seq, run_seq, position) VALUES (?, ?, ?)");
+    st->bind(1, sweep_seq).bind(2, r.run.seq).bind(3, position++).run();
+    out.runs.push_back(std::move(r));
+  }
+  tx.commit();
+  out.sweep = *get_sweep_on(db, std::string(), sweep_seq);
+  for (auto& r : out.runs) r.run.sweeps.push_back(out.sweep.id);
+  return out;
+}
+
+std::vector<RunRow> Store::list_runs(const RunFilter& f, std::int64_t after_seq, int limit) {
+  // The WHERE clause is chosen from fixed fragments; every value is a bound parameter.
+  std::string sqltext = kRunColumns;
+  if (f.sweep) sqltext += "JOIN sweep_runs x ON x.run_seq = r.seq JOIN sweeps s2 ON s2.seq = x.sweep_seq ";
+  sqltext += "WHERE r.seq > ?1";
+  if (f.state) sqltext += " AND r.state = ?2";
+  if (f.phi) sqltext += " AND r.phi = ?3";
+  if (f.eps) sqltext += " AND r.eps = ?4";
+  if (f.L) sqltext += " AND r.L = ?5";
+  if (f.shear_rate) sqltext += " AND r.shear_rate = ?6";
+  if (f.sweep) sqltext += " AND s2.id = ?7";
+  sqltext += " ORDER BY r.seq LIMIT ?8";
+  return with_reader([&](sql::Database& db) {
+    auto st = db.prepare(sqltext);
+    st->bind(1, after_seq);
+    if (f.state) st->bind(2, state_str(*f.state));
+    if (f.phi) st->bind(3, *f.phi);
+    if (f.eps) st->bind(4, *f.eps);
+    if (f.L) st->bind(5, *f.L);
+    if (f.shear_rate) st->bind(6, *f.shear_rate);
+    if (f.sweep) st->bind(7, *f.sweep);
+    st->bind(8, limit);
+    std::vector<RunRow> out;
+    while (st->step()) out.push_back(read_run(*st));
+    return out;
+  });
+}
+
+namespace {
+std::optional<Blob> read_blob(sql::Database& db, const std::string& id, bool frame) {
+  auto st = db.prepare(frame ? "SELECT x.frame_encoding, x.frame FROM results x JOIN runs r ON r.seq = x.run_seq "
+                               "WHERE r.id = ? AND r.state = 'done'"
+                             : "SELECT x.encoding, x.body FROM results x JOIN runs r ON r.seq = x.run_seq "
+                               "WHERE r.id = ? AND r.state = 'done'");
+  st->bind(1, id);
+  if (!st->step() || st->is_null(1)) return std::nullopt;
+  Blob b;
+  b.encoding = st->get_text(0);
+  auto bytes = st->get_blob(1);
+  b.data.assign(bytes.begin(), bytes.end());
+  return b;
+}
+}  // namespace
+
+std::optional<Blob> Store::result(const std::string& id) {
+  return with_reader([&](sql::Database& db) { return read_blob(db, id, false); });
+}
+std::optional<Blob> Store::frame(const std::string& id) {
+  return with_reader([&](sql::Database& db) { return read_blob(db, id, true); });
+}
+
+std::map<std::string, int> Store::state_counts() {
+  return with_reader([&](sql::Database& db) {
+    std::map<std::string, int> out;
+    for (const char* name : {"queued", "running", "done", "failed", "cancelled"}) out[name] = 0;
+    auto st = db.prepare("SELECT state, count(*) FROM runs GROUP BY state");
+    while (st->step()) out[st->get_text(0)] = static_cast<int>(st->get_int(1));
+    return out;
+  });
+}
+
+std::vector<DigestRow> Store::digests(int variant, double eps, double L, std::optional<double> phi) {
+  return with_reader([&](sql::Database& db) {
+    auto st = db.prepare(phi ? "SELECT phi, body FROM digests WHERE variant = ? AND eps = ? AND L = ? AND phi = ? "
+                               "ORDER BY phi, shear_rate, run_seq"
+                             : "SELECT phi, body FROM digests WHERE variant = ? AND eps = ? AND L = ? "
+                               "ORDER BY phi, shear_rate, run_seq");
+    st->bind(1, variant).bind(2, eps).bind(3, L);
+    if (phi) st->bind(4, *phi);
+    std::vector<DigestRow> out;
+    while (st->step()) out.push_back({st->get_double(0), st->get_text(1)});
+    return out;
+  });
+}
+
+std::vector<std::pair<std::string, double>> Store::done_runs(double eps, double L, std::optional<double> phi) {
+  return with_reader([&](sql::Database& db) {
+    auto st = db.prepare(phi ? "SELECT id, phi FROM runs WHERE eps = ? AND L = ? AND phi = ? AND state = 'done' "
+                               "ORDER BY phi, shear_rate, seq"
+                             : "SELECT id, phi FROM runs WHERE eps = ? AND L = ? AND state = 'done' "
+                               "ORDER BY phi, shear_rate, seq");
+    st->bind(1, eps).bind(2, L);
+    if (phi) st->bind(3, *phi);
+    std::vector<std::pair<std::string, double>> out;
+    while (st->step()) out.emplace_back(st->get_text(0), st->get_double(1));
+    return out;
+  });
+}
+
+std::vector<PendingCount> Store::pending(double eps, double L, std::optional<double> phi) {
+  return with_reader([&](sql::Database& db) {
+    auto st = db.prepare(
+        phi ? "SELECT phi, shear_rate, sum(state = 'queued'), sum(state = 'running') FROM runs "
+              "WHERE eps = ? AND L = ? AND phi = ? AND state IN ('queued', 'running') GROUP BY phi, shear_rate "
+              "ORDER BY phi, shear_rate"
+            : "SELECT phi, shear_rate, sum(state = 'queued'), sum(state = 'running') FROM runs "
+              "WHERE eps = ? AND L = ? AND state IN ('queued', 'running') GROUP BY phi, shear_rate "
+              "ORDER BY phi, shear_rate");
+    st->bind(1, eps).bind(2, L);
+    if (phi) st->bind(3, *phi);
+    std::vector<PendingCount> out;
+    while (st->step())
+      out.push_back({st->get_double(0), st->get_double(1), static_cast<int>(st->get_int(2)),
+                     static_cast<int>(st->get_int(3))});
+    return out;
+  });
+}
+
+std::optional<RunRow> Store::claim_next() {
+  std::lock_guard<std::mutex> g(write_mu_);
+  auto& db = *writer_;
+  sql::Transaction tx(db);
+  std::string id;
+  {
+    auto st = db.prepare(
+        "UPDATE runs SET state = 'running', started_at = ?, attempts = attempts + 1, finished_at = NULL "
+        "WHERE seq = (SELECT seq FROM runs WHERE state = 'queued' ORDER BY priority DESC, queue_order LIMIT 1) "
+        "RETURNING id");
+    st->bind(1, now_seconds());
+    if (!st->step()) return std::nullopt;
+    id = st->get_text(0);
+    st->run();
+  }
+  auto row = get_run_on(db, id);
+  tx.commit();
+  return row;
+}
+
+bool Store::complete(const std::string& id, const Completion& c) {
+  std::lock_guard<std::mutex> g(write_mu_);
+  sql::Transaction tx(*writer_);
+  if (!complete_locked(id, c)) return false;
+  tx.commit();
+  return true;
+}
+
+bool Store::complete_locked(const std::string& id, const Completion& c) {
+  auto& db = *writer_;
+  std::int64_t seq = 0;
+  double phi = 0, eps = 0, L = 0, shear_rate = 0;
+  {
+    auto st = db.prepare(
+        "UPDATE runs SET state = 'done', finished_at = ?, cpu_seconds = ?, wall_seconds = ?, error = NULL "
+        "WHERE id = ? AND state = 'running' RETURNING seq, phi, eps, L, shear_rate");
+    st->bind(1, now_seconds()).bind(2, c.cpu_seconds).bind(3, c.wall_seconds).bind(4, id);
+    if (!st->step()) return false;
+    seq = st->get_int(0);
+    phi = st->get_double(1);
+    eps = st->get_double(2);
+    L = st->get_double(3);
+    shear_rate = st->get_double(4);
+    st->run();
+  }
+  {
+    auto st = db.prepare(
+        "INSERT OR REPLACE INTO results (run_seq, encoding, body, frame_encoding, frame) VALUES (?, ?, ?, ?, ?)");
+    st->bind(1, seq).bind(2, c.result.encoding).bind_blob(3, c.result.data.data(), c.result.data.size());
+    if (c.frame) {
+      st->bind(4, c.frame->encoding).bind_blob(5, c.frame->data.data(), c.frame->data.size());
+    } else {
+      st->bind_null(4).bind_null(5);
+    }
+    st->run();
+  }
+  for (int v = 0; v < kDigestVariants; ++v) {
+    if (!c.digests[static_cast<std::size_t>(v)]) continue;
+    auto st = db.prepare(
+        "INSERT OR REPLACE INTO digests (variant, eps, L, phi, shear_rate, run_seq, body) VALUES (?, ?, ?, ?, ?, ?, ?)");
+    st->bind(1, v).bind(2, eps).bind(3, L).bind(4, phi).bind(5, shear_rate).bind(6, seq).bind(
+        7, *c.digests[static_cast<std::size_t>(v)]);
+    st->run();
+  }
+  return true;
+}
+
+bool Store::fail(const std::string& id, const std::string& error, double cpu_seconds, double wall_seconds) {
+  std::lock_guard<std::mutex> g(write_mu_);
+  auto st = writer_->prepare(
+      "UPDATE runs SET state = 'failed', error = ?, finished_at = ?, cpu_seconds = ?, wall_seconds = ? "
+      "WHERE id = ? AND state = 'running'");
+  st->bind(1, error).bind(2, now_seconds()).bind(3, cpu_seconds).bind(4, wall_seconds).bind(5, id).run();
+  return writer_->changes() > 0;
+}
+
+bool Store::requeue(const std::string& id) {
+  std::lock_guard<std::mutex> g(write_mu_);
+  auto st = writer_->prepare("UPDATE runs SET state = 'queued', started_at = NULL WHERE id = ? AND state = 'running'");
+  st->bind(1, id).run();
+  return writer_->changes() > 0;
+}
+
+TransitionOutcome Store::cancel(const std::string& id) {
+  std::lock_guard<std::mutex> g(write_mu_);
+  auto& db = *writer_;
+  sql::Transaction tx(db);
+  TransitionOutcome out;
+  auto row = get_run_on(db, id);
+  if (!row) return out;
+  out.previous = row->state;
+  if (row->state != RunState::Queued && row->state != RunState::Running) {
+    out.status = Transition::WrongState;
+    out.run = row;
+    return out;
+  }
+  auto st = db.prepare("UPDATE runs SET state = 'cancelled', finished_at = ? WHERE seq = ?");
+  st->bind(1, now_seconds()).bind(2, row->seq).run();
+  out.run = get_run_on(db, id);
+  out.status = Transition::Ok;
+  tx.commit();
+  return out;
+}
+
+TransitionOutcome Store::retry(const std::string& id) {
+  std::lock_guard<std::mutex> g(write_mu_);
+  auto& db = *writer_;
+  sql::Transaction tx(db);
+  TransitionOutcome out;
+  auto row = get_run_on(db, id);
+  if (!row) return out;
+  out.previous = row->state;
+  if (row->state != RunState::Failed && row->state != RunState::Cancelled) {
+    out.status = Transition::WrongState;
+    out.run = row;
+    return out;
+  }
+  auto st = db.prepare(
+      "UPDATE runs SET state = 'queued', queue_order = ?, started_at = NULL, finished_at = NULL, cpu_seconds = NULL, "
+      "wall_seconds = NULL, error = NULL, attempts = 0 WHERE seq = ?");
+  st->bind(1, next_queue_order_++).bind(2, row->seq).run();
+  out.run = get_run_on(db, id);
+  out.status = Transition::Ok;
+  tx.commit();
+  return out;
+}
+
+std::pair<int, int> Store::recover_interrupted() {
+  std::lock_guard<std::mutex> g(write_mu_);
+  auto& db = *writer_;
+  sql::Transaction tx(db);
+  int failed = 0, requeued = 0;
+  {
+    auto st = db.prepare(
+        "UPDATE runs SET state = 'failed', finished_at = ?, error = 'interrupted ' || attempts || "
+        "' times (the daemon stopped while it ran); retry with POST /v1/runs/{id}/retry' "
+        "WHERE state = 'running' AND attempts >= ?");
+    st->bind(1, now_seconds()).bind(2, options_.max_attempts).run();
+    failed = db.changes();
+  }
+  {
+    auto st = db.prepare("UPDATE runs SET state = 'queued', started_at = NULL WHERE state = 'running'");
+    st->run();
+    requeued = db.changes();
+  }
+  tx.commit();
+  return {requeued, failed};
+}
+
+}  // namespace wetgran::server

@@ -1,0 +1,193 @@
+// The persistent store: one SQLite file in WAL mode holding runs (the queue), their results, frames,
+// analysis digests, sweeps and idempotency keys. Prepared statements only; a schema version with
+// migrations; every state change is one transaction, and a result is written in the same transaction
+// as the run's change to "done". Thread-safe: one writer connection and a small pool of readers.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "run_record.h"
+#include "wetgran/run_spec.h"
+
+namespace wetgran::server {
+
+namespace sql {
+class Database;
+}
+
+// The store cannot be used: the message says why and what to do.
+class StoreError : public std::runtime_error {
+ public:
+  enum class Kind { CannotOpen, NotADatabase, NotOurs, TooNew, Locked, Corrupt };
+  StoreError(Kind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
+  Kind kind() const { return kind_; }
+
+ private:
+  Kind kind_;
+};
+
+// Digest variants stored per done run: filter mode x instantaneous/window at the default threshold.
+inline constexpr int kDigestVariants = 4;
+inline constexpr double kStoredDigestThreshold = 0.3;
+int digest_variant(bool amplitude, bool window);  // 0..3
+
+// A stored, possibly compressed document.
+struct Blob {
+  std::string encoding;  // "gzip" or "identity"
+  std::string data;
+};
+
+// Everything written when a run becomes done.
+struct Completion {
+  Blob result;                 // result JSON without its frame
+  std::optional<Blob> frame;   // the frame JSON, if the run kept one
+  double cpu_seconds = 0, wall_seconds = 0;
+  std::array<std::optional<std::string>, kDigestVariants> digests;  // digest JSON per variant
+};
+
+enum class SubmitKind { Created, Existing, Requeued };
+struct SubmitOutcome {
+  RunRow run;
+  SubmitKind kind = SubmitKind::Created;
+};
+
+enum class Transition { Ok, NotFound, WrongState };
+struct TransitionOutcome {
+  Transition status = Transition::NotFound;
+  std::optional<RunState> previous;  // state before the transition (when found)
+  std::optional<RunRow> run;         // after the transition (when found)
+};
+
+struct RunFilter {
+  std::optional<RunState> state;
+  std::optional<double> phi, eps, L, shear_rate;
+  std::optional<std::string> sweep;  // sweep id
+};
+
+struct SweepRow {
+  std::int64_t seq = 0;
+  std::string id;
+  nlohmann::json request;
+  double created_at = 0;
+  std::optional<std::string> idempotency_key;
+  std::map<std::string, int> counts;  // per state
+  int total = 0;
+};
+
+struct SweepRequest {
+  nlohmann::json request;                      // as posted (for the record)
+  std::vector<RunSpec> specs;                  // the expanded grid
+  int priority = 0;
+  std::optional<std::string> idempotency_key;  // Idempotency-Key header
+  std::string request_hash;                    // of the canonical request body, to detect key reuse
+};
+
+enum class SweepStatus { Created, Replayed, KeyReused };
+struct SweepOutcome {
+  SweepStatus status = SweepStatus::Created;
+  SweepRow sweep;
+  std::vector<SubmitOutcome> runs;  // in grid order (Created) / empty for KeyReused
+};
+
+// Queued and running counts for one (phi, shear_rate) of an (eps, L) slice.
+struct PendingCount {
+  double phi = 0, shear_rate = 0;
+  int queued = 0, running = 0;
+};
+
+struct DigestRow {
+  double phi = 0;
+  std::string json;
+};
+
+struct StoreOptions {
+  bool create = true;  // create the file if it does not exist
+  int readers = 4;     // reader connections
+  int max_attempts = 5;  // a run interrupted this many times (daemon crashes) is failed at startup
+};
+
+class Store {
+ public:
+  static constexpr int kSchemaVersion = 1;
+  static constexpr std::int32_t kApplicationId = 0x57475244;  // "WGRD"
+
+  // Opens or creates the store; takes an exclusive lock on it. Throws StoreError.
+  explicit Store(const std::string& path, StoreOptions options = {});
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  const std::string& path() const { return path_; }
+  int schema_version() const;
+
+  // --- submission ---
+  // New spec: a queued run. Existing: returned as is, except a cancelled one, which is queued again.
+  SubmitOutcome submit(const RunSpec& spec, int priority);
+  // A sweep and its runs in one transaction; with an idempotency key seen before, the earlier sweep.
+  SweepOutcome create_sweep(const SweepRequest& request);
+  // Inserts a run directly as done with its completion (imports, benchmarks). Existing ids are skipped.
+  bool import_done(const RunSpec& spec, int priority, const Completion& completion, double created_at);
+
+  // --- queries ---
+  std::optional<RunRow> get_run(const std::string& id);
+  // Runs with seq > after_seq matching the filter, in seq order, at most limit.
+  std::vector<RunRow> list_runs(const RunFilter& filter, std::int64_t after_seq, int limit);
+  std::optional<SweepRow> get_sweep(const std::string& id);
+  std::vector<SweepRow> list_sweeps(std::int64_t after_seq, int limit);
+  std::optional<Blob> result(const std::string& id);
+  std::optional<Blob> frame(const std::string& id);
+  std::map<std::string, int> state_counts();
+  // Stored digests of done runs for (eps, L[, phi]) in one variant, ordered by phi.
+  std::vector<DigestRow> digests(int variant, double eps, double L, std::optional<double> phi);
+  // ids and phi of done runs for (eps, L[, phi]) (to recompute digests for other filter options).
+  std::vector<std::pair<std::string, double>> done_runs(double eps, double L, std::optional<double> phi);
+  std::vector<PendingCount> pending(double eps, double L, std::optional<double> phi);
+
+  // --- state changes (each one transaction) ---
+  // The next queued run (highest priority, FIFO within a priority) becomes running.
+  std::optional<RunRow> claim_next();
+  // running -> done with its result, frame and digests. False if the run is no longer running.
+  bool complete(const std::string& id, const Completion& completion);
+  // running -> failed with its reason.
+  bool fail(const std::string& id, const std::string& error, double cpu_seconds, double wall_seconds);
+  // running -> queued (a run interrupted by a shutdown), keeping its place in the queue.
+  bool requeue(const std::string& id);
+  // queued|running -> cancelled.
+  TransitionOutcome cancel(const std::string& id);
+  // failed|cancelled -> queued.
+  TransitionOutcome retry(const std::string& id);
+  // At startup: every running run is queued again (or failed after max_attempts). Returns {requeued, failed}.
+  std::pair<int, int> recover_interrupted();
+
+ private:
+  struct Reader;
+  template <class F>
+  auto with_reader(F&& f);
+  void lock_file();
+  void open_schema();
+  void migrate(int from);
+  std::optional<RunRow> get_run_on(sql::Database& db, const std::string& id);
+  std::optional<SweepRow> get_sweep_on(sql::Database& db, const std::string& where_id, std::int64_t where_seq);
+  SubmitOutcome submit_locked(const RunSpec& spec, int priority, double now);
+  bool complete_locked(const std::string& id, const Completion& completion);
+
+  std::string path_;
+  StoreOptions options_;
+  int lock_fd_ = -1;
+  std::mutex write_mu_;
+  std::unique_ptr<sql::Database> writer_;
+  std::vector<std::unique_ptr<Reader>> readers_;
+  std::int64_t next_queue_order_ = 1;  // guarded by write_mu_
+};
+
+}  // namespace wetgran::server
