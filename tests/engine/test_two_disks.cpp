@@ -22,7 +22,7 @@ World head_on(double gap, double v, double eps, double dt, const std::string& in
                0.0, eps, dt, integrator);
 }
 
-double auto_dt() { return wetgran::engine::auto_time_step(1e4, 1.5, 0.0, kL); }
+double auto_dt() { return wetgran::engine::auto_time_step(1e4, 1.5, 0.0); }
 
 }  // namespace
 

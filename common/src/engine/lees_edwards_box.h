@@ -30,7 +30,19 @@ class LeesEdwardsBox {
       dx += L_;
       dy += offset_;
     }
-    dy -= L_ * std::nearbyint(dy * inv_L_);
+    dy = wrap_periodic(dy);
+  }
+
+  // Nearest periodic copy of a y separation, |d| < 2.5 L on entry (branches: no libm call in the pair loop).
+  double wrap_periodic(double d) const {
+    if (d > half_L_) {
+      d -= L_;
+      if (d > half_L_) d -= L_;
+    } else if (d < -half_L_) {
+      d += L_;
+      if (d < -half_L_) d += L_;
+    }
+    return d;
   }
 
   // Bring a disk back into the primary box. Crossing x = L re-enters at x - L with y -= offset and
@@ -48,7 +60,7 @@ class LeesEdwardsBox {
       vy += shear_rate_ * L_;
       shift = -1;
     }
-    y -= L_ * std::floor(y * inv_L_);
+    if (y >= L_ || y < 0.0) y -= L_ * std::floor(y * inv_L_);
     if (x >= L_) x = std::nextafter(L_, 0.0);  // guard against round-off landing exactly on L
     if (y >= L_) y = 0.0;
     return shift;

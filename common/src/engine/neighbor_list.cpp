@@ -147,12 +147,11 @@ bool NeighborList::needs_rebuild(const Particles& p, const LeesEdwardsBox& box, 
   const int n = p.size();
   const double L = box.L(), half_L = 0.5 * L;
   const double shear_dt = box.shear_rate() * (t - t0_);
-  const double inv_L = 1.0 / L;
   double max_u2 = 0.0, probe = 0.0;  // std::max drops NaN; the sum `probe` keeps a non-finite position visible
   for (int i = 0; i < n; ++i) {
     const double ux = p.x[i] - x0_[i];
     double uy = p.y[i] - y0_[i] - shear_dt * (x0_[i] - half_L);
-    uy -= L * std::nearbyint(uy * inv_L);
+    uy = box.wrap_periodic(uy);
     const double u2 = ux * ux + uy * uy;
     probe += u2;
     max_u2 = std::max(max_u2, u2);

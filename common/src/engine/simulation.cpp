@@ -1,5 +1,3 @@
-// The protocol (paper §III.B): pack, shear to the total strain, take snapshots over
-// [strain_skip, strain], window-average between snapshots, keep the energy ledger, guard stability.
 #include <time.h>
 
 #include <algorithm>
@@ -8,24 +6,12 @@
 #include <cstdio>
 #include <string>
 
-#include "engine/capillary_bridge.h"
-#include "engine/dynamics.h"
-#include "engine/energy_ledger.h"
-#include "engine/hertz_repulsion.h"
-#include "engine/integrator.h"
-#include "engine/lees_edwards_box.h"
-#include "engine/neighbor_list.h"
 #include "engine/packing.h"
-#include "engine/pair_forces.h"
 #include "engine/random.h"
-#include "engine/stripe_profile.h"
-#include "engine/time_step.h"
-#include "wetgran/engine.h"
+#include "engine/simulation.h"
 
-namespace wetgran {
+namespace wetgran::engine {
 namespace {
-
-using namespace engine;
 
 double thread_cpu_seconds() {
   timespec ts{};
@@ -33,62 +19,7 @@ double thread_cpu_seconds() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-// Energy-ledger check between snapshots, in steps.
-constexpr std::int64_t kEnergyCheckEvery = 2000;
-
-struct Failure {
-  std::string reason;
-};
-
-class Simulation {
- public:
-  Simulation(const RunSpec& spec, const RunControl& control)
-      : spec_(spec),
-        control_(control),
-        box_(spec.L, spec.shear_rate),
-        nl_(spec.eps, spec.skin, units::kRadiusLarge),
-        forces_(HertzRepulsion(spec.C, spec.alpha, units::kRadiusSmall, units::kRadiusLarge),
-                CapillaryBridge{units::kCapillaryForce, spec.eps}, spec.eps > 0.0),
-        dt_(spec.dt > 0 ? spec.dt
-                        : auto_time_step(spec.C, spec.alpha, spec.shear_rate, spec.L) * spec.dt_factor),
-        dynamics_(box_, nl_, forces_, make_integrator(spec.integrator_name()), dt_) {}
-
-  RunResult run();
-
- private:
-  void setup(RunResult& res);
-  void step(std::int64_t n);
-  void take_snapshot(RunResult& res, std::int64_t n);
-  double energy_now(const StripeProfile& prof, PairSums* out = nullptr) const;
-  void check_energy(std::int64_t n, double energy);
-  [[noreturn]] void fail(std::int64_t n, const std::string& what) const;
-  Frame make_frame() const;
-  Stress stress_of(double kxx, double kxy, double kyy, const PairSums& c, Stress* kin, Stress* con) const;
-
-  RunSpec spec_;
-  RunControl control_;
-  Particles p_;
-  LeesEdwardsBox box_;
-  NeighborList nl_;
-  PairForces forces_;
-  double dt_;
-  Dynamics dynamics_;
-  EnergyLedger ledger_;
-  StripeProfile prof_;
-  PairSums sums_;
-  double time_scale_ = 1;  // time per unit strain (1/shear_rate, or 1 when unsheared)
-  std::int64_t steps_total_ = 0, ruptures_ = 0;
-  std::vector<std::int64_t> snapshot_steps_;
-  std::int64_t skip_step_ = 0;
-  // Window accumulators since the previous snapshot.
-  Stress win_stress_;
-  StripeArray win_vy_{};
-  std::int64_t win_steps_ = 0;
-  // Ledger at the start of the measured interval.
-  double skip_work_ = 0, skip_energy_ = 0;
-  std::int64_t skip_ruptures_ = 0;
-  double energy_error_max_ = 0;
-};
+}  // namespace
 
 [[noreturn]] void Simulation::fail(std::int64_t n, const std::string& what) const {
   char buf[96];
@@ -334,11 +265,13 @@ RunResult Simulation::run() {
   return res;
 }
 
-}  // namespace
+}  // namespace wetgran::engine
+
+namespace wetgran {
 
 RunResult run_simulation(const RunSpec& spec, const RunControl& control) {
   spec.validate();
-  Simulation sim(spec, control);
+  engine::Simulation sim(spec, control);
   return sim.run();
 }
 

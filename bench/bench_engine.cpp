@@ -1,0 +1,55 @@
+// Engine speed: ns per particle-step of the real protocol step (forces, bridges, Gear5, Lees-Edwards,
+// neighbour list, window averages and ledger) at phi = 0.8, eps = 0.05, shear rate 0.02, one thread,
+// at L = 20 (N = 396) and L = 200 (N = 39,600). Run: build/bench/bench_engine
+// (add --benchmark_repetitions=5 for medians; --benchmark_filter=L:20 for one size).
+#include <benchmark/benchmark.h>
+#include <time.h>
+
+#include "engine/simulation.h"
+
+namespace {
+
+double thread_cpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+void BM_ProtocolStep(benchmark::State& state) {
+  wetgran::RunSpec spec;
+  spec.phi = 0.8;
+  spec.eps = 0.05;
+  spec.shear_rate = 0.02;
+  spec.L = static_cast<double>(state.range(0));
+  spec.integrator = state.range(1) ? wetgran::Integrator::Verlet : wetgran::Integrator::Gear5;
+  spec.strain = 1000;  // never reached: the benchmark only steps
+  spec.strain_skip = 999;
+  spec.snapshots = 1;
+  wetgran::engine::Simulation sim(spec, {});
+  wetgran::RunResult res;
+  sim.setup(res);
+  const int n = sim.particle_count();
+  // Warm up into sheared flow with bridges formed (a fixed number of particle-steps).
+  const std::int64_t warm = std::max<std::int64_t>(2000, 8'000'000 / n);
+  std::int64_t step = 0;
+  for (; step < warm; ++step) sim.step(step + 1);
+  const std::int64_t chunk = std::max<std::int64_t>(10, 400'000 / n);
+  double cpu = 0;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    const double c0 = thread_cpu();
+    for (std::int64_t k = 0; k < chunk; ++k) sim.step(++step + 1);
+    cpu += thread_cpu() - c0;
+    steps += chunk;
+  }
+  state.counters["N"] = n;
+  state.counters["dt"] = res.dt;
+  state.counters["ns_per_particle_step"] = 1e9 * cpu / (static_cast<double>(steps) * n);
+}
+
+}  // namespace
+
+BENCHMARK(BM_ProtocolStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})->Args({20, 1})->Args({200, 1})
+    ->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+BENCHMARK_MAIN();

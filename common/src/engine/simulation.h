@@ -1,0 +1,88 @@
+// Simulation: the protocol of one run (paper §III.B): pack, shear to the total strain, snapshots over
+// [strain_skip, strain], window averages between snapshots, the energy ledger, stability guards.
+// Internal to the engine; the public entry point is run_simulation (wetgran/engine.h). The benchmark
+// drives setup() and step() directly to time the real per-step work.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/capillary_bridge.h"
+#include "engine/dynamics.h"
+#include "engine/energy_ledger.h"
+#include "engine/hertz_repulsion.h"
+#include "engine/integrator.h"
+#include "engine/lees_edwards_box.h"
+#include "engine/neighbor_list.h"
+#include "engine/pair_forces.h"
+#include "engine/particles.h"
+#include "engine/stripe_profile.h"
+#include "engine/time_step.h"
+#include "wetgran/engine.h"
+
+namespace wetgran::engine {
+
+// A numerical failure: the reason names the step, the time and the quantity.
+struct Failure {
+  std::string reason;
+};
+
+// Energy-ledger check between snapshots, in steps.
+inline constexpr std::int64_t kEnergyCheckEvery = 2000;
+
+class Simulation {
+ public:
+  Simulation(const RunSpec& spec, const RunControl& control)
+      : spec_(spec),
+        control_(control),
+        box_(spec.L, spec.shear_rate),
+        nl_(spec.eps, spec.skin, units::kRadiusLarge),
+        forces_(HertzRepulsion(spec.C, spec.alpha, units::kRadiusSmall, units::kRadiusLarge),
+                CapillaryBridge{units::kCapillaryForce, spec.eps}, spec.eps > 0.0),
+        dt_(spec.dt > 0 ? spec.dt
+                        : auto_time_step(spec.C, spec.alpha, spec.shear_rate) * spec.dt_factor),
+        dynamics_(box_, nl_, forces_, make_integrator(spec.integrator_name()), dt_) {}
+
+  RunResult run();
+  // Packs, sets velocities, dt and the snapshot schedule; throws Failure.
+  void setup(RunResult& res);
+  // Advances from step n-1 to n with every per-step observable; throws Failure.
+  void step(std::int64_t n);
+  int particle_count() const { return p_.size(); }
+
+ private:
+  void take_snapshot(RunResult& res, std::int64_t n);
+  double energy_now(const StripeProfile& prof, PairSums* out = nullptr) const;
+  void check_energy(std::int64_t n, double energy);
+  [[noreturn]] void fail(std::int64_t n, const std::string& what) const;
+  Frame make_frame() const;
+  Stress stress_of(double kxx, double kxy, double kyy, const PairSums& c, Stress* kin, Stress* con) const;
+
+  RunSpec spec_;
+  RunControl control_;
+  Particles p_;
+  LeesEdwardsBox box_;
+  NeighborList nl_;
+  PairForces forces_;
+  double dt_;
+  Dynamics dynamics_;
+  EnergyLedger ledger_;
+  StripeProfile prof_;
+  PairSums sums_;
+  double time_scale_ = 1;  // time per unit strain (1/shear_rate, or 1 when unsheared)
+  std::int64_t steps_total_ = 0, ruptures_ = 0;
+  std::vector<std::int64_t> snapshot_steps_;
+  std::int64_t skip_step_ = 0;
+  // Window accumulators since the previous snapshot.
+  Stress win_stress_;
+  StripeArray win_vy_{};
+  std::int64_t win_steps_ = 0;
+  // Ledger at the start of the measured interval.
+  double skip_work_ = 0, skip_energy_ = 0;
+  std::int64_t skip_ruptures_ = 0;
+  double energy_error_max_ = 0;
+};
+
+}  // namespace wetgran::engine
