@@ -10,6 +10,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   chromium                                  # headless browser test of the results page
   slurmctld slurmd slurm-client munge       # single-node Slurm for the Slurm executor tests
+  python3 python3-matplotlib                # figures of the validation studies
 )
 missing=()
 for p in "${PKGS[@]}"; do
