@@ -1,0 +1,68 @@
+// Aggregation (SPEC §3): runs are the independent samples. Per run the digest already holds the mean of
+// its accepted snapshots; per point (phi, eps, L, shear_rate) we take the mean over runs and the standard
+// error across runs. Snapshots inside a run are correlated (a shear band persists), so they never count
+// as independent samples.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wetgran/analysis/digest.h"
+
+namespace wetgran::analysis {
+
+// A mean with its standard error. err is NaN when n < 2 (no spread can be estimated).
+struct Estimate {
+  double value = std::numeric_limits<double>::quiet_NaN();
+  double err = std::numeric_limits<double>::quiet_NaN();
+  int n = 0;
+  bool has_err() const { return n >= 2; }
+};
+
+// Sample mean and standard error of the mean, sd / sqrt(n) with the (n - 1) sample variance.
+Estimate mean_with_stderr(std::span<const double> samples);
+
+// Two parameters are the same point when they agree to 1e-9 relative (they are echoes of the same input).
+bool same_value(double a, double b);
+
+// The identity of a flow curve: one (phi, eps, L) over shear rates.
+struct PointKey {
+  double phi = 0, eps = 0, L = 0;
+  bool matches(const RunDigest& d) const;
+};
+
+// The digests of one (phi, eps, L), in input order.
+struct PointGroup {
+  PointKey key;
+  std::vector<RunDigest> runs;
+};
+// Groups by (phi, eps, L), sorted by L, eps, phi.
+std::vector<PointGroup> group_by_point(const std::vector<RunDigest>& runs);
+
+// One shear rate of one (phi, eps, L).
+struct RatePoint {
+  double shear_rate = 0;                // 1/tau
+  std::vector<const RunDigest*> ok;     // status "ok", sorted by seed then id (points into the input)
+  std::vector<const RunDigest*> used;   // the subset of `ok` with at least one accepted snapshot
+  int failed = 0;                       // runs whose status is not "ok" (counted, never used)
+  long accepted = 0, rejected = 0;      // snapshots over the ok runs
+  std::array<Estimate, 4> stress;       // per Component, over `used` (F_c/D)
+  Estimate band_probability;            // rejected fraction: mean over `ok` runs of each run's fraction
+  Estimate nu_measured;                 // over `ok` runs
+
+  int runs_without_accepted() const { return static_cast<int>(ok.size() - used.size()); }
+  const Estimate& stress_of(Component c) const { return stress[static_cast<int>(c)]; }
+};
+
+// Aggregates runs of one (phi, eps, L) per shear rate, sorted by shear rate. The RatePoints point into
+// `runs`, which must outlive them.
+std::vector<RatePoint> aggregate_by_shear_rate(std::span<const RunDigest> runs);
+
+// Rejected fraction over all ok runs at positive shear rates (an unsheared box has no band to form):
+// the mean of each run's fraction, with the standard error across runs.
+Estimate band_probability(std::span<const RatePoint> rates);
+
+}  // namespace wetgran::analysis

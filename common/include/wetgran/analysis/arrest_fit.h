@@ -1,0 +1,47 @@
+// The arrest-stress fit of one (phi, eps, L): the "Fit" document of SPEC §5 (wgsim fit, GET /v1/fits).
+// Works from digests only, so a query over a few hundred runs takes well under a millisecond of fitting.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "wetgran/analysis/digest.h"
+#include "wetgran/analysis/filter.h"
+#include "wetgran/analysis/theory.h"
+
+namespace wetgran::analysis {
+
+inline constexpr int kFitSchemaVersion = 1;
+inline constexpr int kMinShearRates = 3;    // a + b gd^2 with a chi2 needs 3 points
+inline constexpr int kMinRunsPerRate = 2;   // a standard error across runs needs 2 runs
+
+struct FitOptions {
+  FilterOptions filter;            // must equal the digests' filter (digests cannot be re-filtered)
+  int bootstrap_replicas = 200;    // 0 disables the bootstrap
+  std::uint64_t bootstrap_seed = 1;
+  TheoryParams theory;
+  // The shear-rate window of the fit (1/tau, inclusive); rates outside are listed but not fitted.
+  double shear_rate_min = 0;
+  double shear_rate_max = std::numeric_limits<double>::infinity();
+  // false (default): a rate in the window with fewer than kMinRunsPerRate runs with accepted snapshots
+  // is an error. true: such a rate is left out of the fit, with a warning.
+  bool skip_sparse_rates = false;
+};
+
+// Too few runs or shear rates to fit (the message names what is missing); the daemon maps it to 422.
+class InsufficientDataError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// Arrest-stress fit of one (phi, eps, L) over shear rates: the "Fit" document of SPEC §5, described
+// field by field in docs/analysis.md. Throws InsufficientDataError (a std::invalid_argument) when there
+// are too few points, and std::invalid_argument when the digests span several (phi, eps, L) or were made
+// with another filter than opt.filter.
+nlohmann::json fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt);
+
+}  // namespace wetgran::analysis

@@ -1,0 +1,49 @@
+// RunDigest: one run reduced for the analysis under one FilterOptions — a few numbers instead of the
+// full result JSON, so the daemon digests once at ingest and fits from digests at query time.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "wetgran/analysis/filter.h"
+
+namespace wetgran::analysis {
+
+// The four reported stress components (units.h: sigma_xy = -Pi_xy > 0 in steady shear).
+enum class Component { xx, xy, yx, yy };
+inline constexpr Component kComponents[] = {Component::xx, Component::xy, Component::yx, Component::yy};
+const char* to_string(Component c);
+
+struct RunDigest {
+  std::string id;  // run id (daemon) or file name (wgsim fit)
+  std::string status = "ok";  // the result's status; only "ok" digests enter fits
+  std::string error;          // the result's reason, when not ok
+  double phi = 0, eps = 0, L = 0, shear_rate = 0;  // params echo (target phi, F_c D, D, 1/tau)
+  std::uint64_t seed = 0;
+  int N = 0;
+  double n_a = 0, phi_actual = 0, cpu_seconds = 0;  // n_a in 1/D^2; cpu_seconds of the whole run (s)
+  int accepted = 0, rejected = 0;                      // snapshots
+  double mean_xx = 0, mean_xy = 0, mean_yx = 0, mean_yy = 0;  // over accepted snapshots (valid if accepted > 0), F_c/D
+  double nu_measured = 0;  // summary.nu_measured: ruptures per disk per unit strain over the measured window
+  FilterOptions filter;    // the options this digest was made with; fits check they match
+
+  bool ok() const { return status == "ok"; }
+  int snapshots() const { return accepted + rejected; }
+  double rejected_fraction() const;  // rejected / snapshots (0 when there are none)
+  double stress_mean(Component c) const;
+};
+
+// Reads a wgsim result (common/src/run_result.cpp). A result whose status is not "ok" gives a digest
+// with that status and no snapshot statistics. Snapshots whose window holds no step (window.steps = 0)
+// are skipped in window mode (neither accepted nor rejected). Throws wetgran::ValidationError naming
+// the JSON path of a missing or malformed field (e.g. "snapshots[3].stripes.v_y"), or when the profiles
+// the filter needs were not recorded.
+RunDigest digest_run(const nlohmann::json& result, const FilterOptions& opt, std::string id);
+
+nlohmann::json to_json(const RunDigest& d);
+// Inverse of to_json(RunDigest); throws wetgran::ValidationError on a malformed digest.
+RunDigest digest_from_json(const nlohmann::json& j);
+
+}  // namespace wetgran::analysis

@@ -1,0 +1,22 @@
+// Shear-band probability (SPEC §3, paper Fig. 5b): the fraction of snapshots the uniform-shear filter
+// rejects, per (phi, eps, L) and per shear rate. Its uncertainty is the standard error across runs of
+// each run's rejected fraction — a shear band persists once formed, so a run's snapshots are one sample.
+#pragma once
+
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "wetgran/analysis/digest.h"
+#include "wetgran/analysis/filter.h"
+
+namespace wetgran::analysis {
+
+inline constexpr int kShearBandsSchemaVersion = 1;
+
+// Shear-band probability per (phi, eps, L) and per shear rate, for any mix of points (GET /v1/shear-bands
+// passes all phi at one eps and L). Throws std::invalid_argument when a digest was made with another
+// filter than opt.
+nlohmann::json shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt);
+
+}  // namespace wetgran::analysis

@@ -1,0 +1,101 @@
+#include "wetgran/analysis/aggregate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+namespace wetgran::analysis {
+
+Estimate mean_with_stderr(std::span<const double> samples) {
+  Estimate e;
+  e.n = static_cast<int>(samples.size());
+  if (e.n == 0) return e;
+  double sum = 0;
+  for (double x : samples) sum += x;
+  e.value = sum / e.n;
+  if (e.n < 2) return e;
+  double ss = 0;  // two-pass: the samples are O(100) values, accuracy beats a streaming formula here
+  for (double x : samples) ss += (x - e.value) * (x - e.value);
+  e.err = std::sqrt(ss / (e.n - 1) / e.n);
+  return e;
+}
+
+bool same_value(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); }
+
+bool PointKey::matches(const RunDigest& d) const { return same_value(phi, d.phi) && same_value(eps, d.eps) && same_value(L, d.L); }
+
+std::vector<PointGroup> group_by_point(const std::vector<RunDigest>& runs) {
+  std::vector<PointGroup> groups;
+  for (const auto& d : runs) {
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const PointGroup& g) { return g.key.matches(d); });
+    if (it == groups.end()) {
+      groups.push_back({PointKey{d.phi, d.eps, d.L}, {}});
+      it = std::prev(groups.end());
+    }
+    it->runs.push_back(d);
+  }
+  std::sort(groups.begin(), groups.end(), [](const PointGroup& a, const PointGroup& b) {
+    return std::tie(a.key.L, a.key.eps, a.key.phi) < std::tie(b.key.L, b.key.eps, b.key.phi);
+  });
+  return groups;
+}
+
+namespace {
+
+// Fills the estimates of a rate point from its ok and used runs.
+void estimate(RatePoint& p) {
+  std::vector<double> x;
+  x.reserve(p.ok.size());
+  for (Component c : kComponents) {
+    x.clear();
+    for (const RunDigest* d : p.used) x.push_back(d->stress_mean(c));
+    p.stress[static_cast<int>(c)] = mean_with_stderr(x);
+  }
+  x.clear();
+  for (const RunDigest* d : p.ok) x.push_back(d->rejected_fraction());
+  p.band_probability = mean_with_stderr(x);
+  x.clear();
+  for (const RunDigest* d : p.ok) x.push_back(d->nu_measured);
+  p.nu_measured = mean_with_stderr(x);
+}
+
+}  // namespace
+
+std::vector<RatePoint> aggregate_by_shear_rate(std::span<const RunDigest> runs) {
+  std::vector<const RunDigest*> sorted;
+  sorted.reserve(runs.size());
+  for (const auto& d : runs) sorted.push_back(&d);
+  // Seed order inside a rate is what "the first k seeds" of the error-against-CPU study means.
+  std::stable_sort(sorted.begin(), sorted.end(), [](const RunDigest* a, const RunDigest* b) {
+    return std::tie(a->shear_rate, a->seed, a->id) < std::tie(b->shear_rate, b->seed, b->id);
+  });
+
+  std::vector<RatePoint> points;
+  for (const RunDigest* d : sorted) {
+    if (points.empty() || !same_value(points.back().shear_rate, d->shear_rate)) {
+      points.emplace_back();
+      points.back().shear_rate = d->shear_rate;
+    }
+    RatePoint& p = points.back();
+    if (!d->ok()) {
+      ++p.failed;
+      continue;
+    }
+    p.ok.push_back(d);
+    p.accepted += d->accepted;
+    p.rejected += d->rejected;
+    if (d->accepted > 0) p.used.push_back(d);
+  }
+  for (auto& p : points) estimate(p);
+  return points;
+}
+
+Estimate band_probability(std::span<const RatePoint> rates) {
+  std::vector<double> fractions;
+  for (const auto& p : rates)
+    if (p.shear_rate > 0)
+      for (const RunDigest* d : p.ok) fractions.push_back(d->rejected_fraction());
+  return mean_with_stderr(fractions);
+}
+
+}  // namespace wetgran::analysis

@@ -1,0 +1,191 @@
+#include "wetgran/analysis/digest.h"
+
+#include <array>
+#include <cstddef>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/json_read.h"
+#include "wetgran/units.h"
+
+namespace wetgran::analysis {
+
+namespace jr = json_read;
+using nlohmann::json;
+
+namespace {
+
+inline constexpr int kDigestVersion = 1;
+
+std::string index_path(const std::string& array, std::size_t i) { return array + "[" + std::to_string(i) + "]"; }
+
+std::array<double, units::kStripes> read_profile(const json& parent, const std::string& path) {
+  const auto& v = jr::array(parent, "v_y", path);
+  const std::string where = jr::join(path, "v_y");
+  if (v.size() != static_cast<std::size_t>(units::kStripes))
+    throw ValidationError(where, "must have " + std::to_string(units::kStripes) + " stripes, got " + std::to_string(v.size()), "");
+  std::array<double, units::kStripes> out{};
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    if (!v[k].is_number()) throw ValidationError(index_path(where, k), "must be a number, got " + std::string(v[k].type_name()), "");
+    out[k] = v[k].get<double>();
+  }
+  return out;
+}
+
+// The profile and the stress one snapshot contributes under the options; null profile = skip it.
+struct SnapshotView {
+  const json* stress = nullptr;
+  std::string stress_path;
+  std::array<double, units::kStripes> v_y{};
+  bool skip = false;
+};
+
+SnapshotView view_snapshot(const json& s, const std::string& path, const FilterOptions& opt) {
+  SnapshotView view;
+  if (opt.use_window) {
+    if (!s.is_object() || !s.contains("window"))
+      throw ValidationError(jr::join(path, "window"), "is missing: window-averaged filtering needs a run with window averages on", "");
+    const auto& w = jr::object(s, "window", path);
+    const std::string wpath = jr::join(path, "window");
+    // The first window can be empty (no step since the previous snapshot): nothing to filter or average.
+    if (w.contains("steps") && jr::integer<std::int64_t>(w, "steps", wpath) == 0) {
+      view.skip = true;
+      return view;
+    }
+    view.stress = &jr::object(w, "stress", wpath);
+    view.stress_path = jr::join(wpath, "stress");
+    view.v_y = read_profile(w, wpath);
+  } else {
+    if (!s.is_object() || !s.contains("stripes"))
+      throw ValidationError(jr::join(path, "stripes"),
+                            "is missing: the uniform-shear filter needs stripe profiles (run with profiles on)", "");
+    view.stress = &jr::object(s, "stress", path);
+    view.stress_path = jr::join(path, "stress");
+    view.v_y = read_profile(jr::object(s, "stripes", path), jr::join(path, "stripes"));
+  }
+  return view;
+}
+
+// The named mean field of a component; const or not with the digest.
+template <class Digest>
+auto& mean_of(Digest& d, Component c) {
+  switch (c) {
+    case Component::xx: return d.mean_xx;
+    case Component::xy: return d.mean_xy;
+    case Component::yx: return d.mean_yx;
+    case Component::yy: return d.mean_yy;
+  }
+  return d.mean_xy;  // unreachable
+}
+
+}  // namespace
+
+const char* to_string(Component c) {
+  switch (c) {
+    case Component::xx: return "xx";
+    case Component::xy: return "xy";
+    case Component::yx: return "yx";
+    case Component::yy: return "yy";
+  }
+  return "?";
+}
+
+double RunDigest::rejected_fraction() const {
+  return snapshots() > 0 ? static_cast<double>(rejected) / snapshots() : 0.0;
+}
+
+double RunDigest::stress_mean(Component c) const { return mean_of(*this, c); }
+
+RunDigest digest_run(const json& result, const FilterOptions& opt, std::string id) {
+  validate(opt);
+  RunDigest d;
+  d.id = std::move(id);
+  d.filter = opt;
+  d.status = jr::string(result, "status", "");
+  if (result.contains("error") && result["error"].is_string()) d.error = result["error"].get<std::string>();
+
+  const auto& params = jr::object(result, "params", "");
+  d.phi = jr::number(params, "phi", "params");
+  d.eps = jr::number(params, "eps", "params");
+  d.shear_rate = jr::number(params, "shear_rate", "params");
+  d.L = jr::number(params, "L", "params");
+  if (!jr::member(params, "seed", "params").is_number_unsigned())
+    throw ValidationError("params.seed", "must be a non-negative integer", "");
+  d.seed = params["seed"].get<std::uint64_t>();
+  if (result.contains("cpu_seconds") && result["cpu_seconds"].is_number()) d.cpu_seconds = result["cpu_seconds"].get<double>();
+  if (!d.ok()) return d;  // counted as failed by the fits; its snapshots (if any) are not trusted
+
+  d.N = jr::integer<int>(result, "N", "");
+  d.n_a = jr::number(result, "n_a", "");
+  d.phi_actual = jr::number(result, "phi_actual", "");
+  d.cpu_seconds = jr::number(result, "cpu_seconds", "");
+  d.nu_measured = jr::number(jr::object(result, "summary", ""), "nu_measured", "summary");
+
+  const auto& snapshots = jr::array(result, "snapshots", "");
+  std::array<double, 4> sum{};
+  for (std::size_t i = 0; i < snapshots.size(); ++i) {
+    const std::string path = index_path("snapshots", i);
+    const SnapshotView view = view_snapshot(snapshots[i], path, opt);
+    if (view.skip) continue;
+    if (profile_deviation(view.v_y, d.shear_rate, d.L, opt.mode) > opt.threshold) {
+      ++d.rejected;
+      continue;
+    }
+    ++d.accepted;
+    for (Component c : kComponents) sum[static_cast<int>(c)] += jr::number(*view.stress, to_string(c), view.stress_path);
+  }
+  if (d.accepted > 0)
+    for (Component c : kComponents) mean_of(d, c) = sum[static_cast<int>(c)] / d.accepted;
+  return d;
+}
+
+json to_json(const RunDigest& d) {
+  json j;
+  j["digest_version"] = kDigestVersion;
+  j["id"] = d.id;
+  j["status"] = d.status;
+  if (!d.error.empty()) j["error"] = d.error;
+  j["phi"] = d.phi;
+  j["eps"] = d.eps;
+  j["L"] = d.L;
+  j["shear_rate"] = d.shear_rate;
+  j["seed"] = d.seed;
+  j["N"] = d.N;
+  j["n_a"] = d.n_a;
+  j["phi_actual"] = d.phi_actual;
+  j["cpu_seconds"] = d.cpu_seconds;
+  j["accepted"] = d.accepted;
+  j["rejected"] = d.rejected;
+  json mean = json::object();
+  for (Component c : kComponents) mean[to_string(c)] = d.accepted > 0 ? json(d.stress_mean(c)) : json(nullptr);
+  j["mean"] = std::move(mean);
+  j["nu_measured"] = d.nu_measured;
+  j["filter"] = to_json(d.filter);
+  return j;
+}
+
+RunDigest digest_from_json(const json& j) {
+  RunDigest d;
+  d.id = jr::string(j, "id", "");
+  d.status = jr::string(j, "status", "");
+  if (j.contains("error")) d.error = jr::string(j, "error", "");
+  d.phi = jr::number(j, "phi", "");
+  d.eps = jr::number(j, "eps", "");
+  d.L = jr::number(j, "L", "");
+  d.shear_rate = jr::number(j, "shear_rate", "");
+  d.seed = jr::integer<std::uint64_t>(j, "seed", "");
+  d.N = jr::integer<int>(j, "N", "");
+  d.n_a = jr::number(j, "n_a", "");
+  d.phi_actual = jr::number(j, "phi_actual", "");
+  d.cpu_seconds = jr::number(j, "cpu_seconds", "");
+  d.accepted = jr::integer<int>(j, "accepted", "");
+  d.rejected = jr::integer<int>(j, "rejected", "");
+  const auto& mean = jr::object(j, "mean", "");
+  if (d.accepted > 0)
+    for (Component c : kComponents) mean_of(d, c) = jr::number(mean, to_string(c), "mean");
+  d.nu_measured = jr::number(j, "nu_measured", "");
+  d.filter = filter_options_from_json(jr::object(j, "filter", ""));
+  return d;
+}
+
+}  // namespace wetgran::analysis

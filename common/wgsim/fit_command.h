@@ -1,0 +1,8 @@
+// `wgsim fit FILE... [--filter local|amplitude] [--threshold 0.3] [--window] [--table] [--bootstrap N]
+// [--skip-sparse]`: the arrest-stress fit of wgsim result files, offline (docs/analysis.md).
+// argv[0] is "fit". Prints one Fit document on stdout (a JSON array when the files hold several
+// (phi, eps, L) points) and, with --table, a short human summary on stderr, so stdout stays JSON.
+// Exit codes: 0 ok, 1 a file could not be read or a point could not be fitted, 2 bad usage.
+#pragma once
+
+int wgsim_fit_main(int argc, char** argv);

@@ -1,0 +1,97 @@
+// Error against CPU time: the subsets, the 1/sqrt(t) law and the projected cost of 5 % and 1 %.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "wetgran/analysis/error_vs_cpu.h"
+
+namespace wa = wetgran::analysis;
+
+namespace {
+
+const std::vector<double> kRates = {0.02, 0.05, 0.1, 0.2};
+
+// 40 seeds per rate, 30 s each, Gaussian run noise around 0.09 + 6 gd^2.
+std::vector<std::vector<wa::CostedRun>> costed(int seeds, double noise, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, noise);
+  std::vector<std::vector<wa::CostedRun>> runs;
+  for (double gd : kRates) {
+    auto& r = runs.emplace_back();
+    for (int i = 0; i < seeds; ++i) r.push_back({true, 0.09 + 6 * gd * gd + g(rng), 30.0});
+  }
+  return runs;
+}
+
+}  // namespace
+
+TEST(ErrorVsCpu, ProjectionFormula) {
+  // err = c / sqrt(t): c = 1, target 5 % of 0.1 = 0.005 -> t = (1 / 0.005)^2.
+  EXPECT_NEAR(*wa::cpu_seconds_for_relative_error(1.0, 0.1, 0.05), 40000.0, 1e-6);
+  EXPECT_NEAR(*wa::cpu_seconds_for_relative_error(1.0, 0.1, 0.01), 1e6, 1e-3);
+  EXPECT_FALSE(wa::cpu_seconds_for_relative_error(1.0, -0.1, 0.05).has_value());
+  EXPECT_FALSE(wa::cpu_seconds_for_relative_error(0.0, 0.1, 0.05).has_value());
+}
+
+// With equal noise sigma at 4 rates and k runs each, the true error of the intercept is
+// sqrt(sigma^2/k * Sxx / (4 Sxx - Sx^2)) with x = gd^2, and the CPU time is 4 k 30 s: c is known exactly.
+TEST(ErrorVsCpu, LawRecoversTheTrueCostOfPrecision) {
+  const double sigma = 0.003;
+  double Sx = 0, Sxx = 0;
+  for (double gd : kRates) Sx += gd * gd, Sxx += gd * gd * gd * gd;
+  const double c_true = sigma * std::sqrt(Sxx / (4 * Sxx - Sx * Sx)) * std::sqrt(4 * 30.0);
+
+  const auto e = wa::error_vs_cpu(kRates, costed(40, sigma, 1), 0.09);
+  ASSERT_EQ(e.points.size(), 39u);  // k = 2 .. 40
+  EXPECT_EQ(e.points.front().runs_per_rate, 2);
+  EXPECT_EQ(e.points.back().runs, 160);
+  EXPECT_DOUBLE_EQ(e.points.back().cpu_seconds, 160 * 30.0);
+  EXPECT_DOUBLE_EQ(e.cpu_seconds_spent, 160 * 30.0);
+  EXPECT_GT(e.points.back().effective_dof, e.points.front().effective_dof);
+  ASSERT_TRUE(e.coefficient.has_value());
+  EXPECT_NEAR(*e.coefficient / c_true, 1.0, 0.25);  // one data set: log(c / c_true) scatters by ~0.08
+  ASSERT_TRUE(e.cpu_seconds_to_5pct && e.cpu_seconds_to_1pct);
+  EXPECT_NEAR(*e.cpu_seconds_to_1pct / *e.cpu_seconds_to_5pct, 25.0, 1e-9);  // five times smaller error
+  EXPECT_NEAR(*e.cpu_seconds_to_5pct, std::pow(*e.coefficient / (0.05 * 0.09), 2), 1e-6);
+}
+
+// The errors of small subsets are biased low; the law corrects for it, so that c neither follows the
+// optimistic 2-run errors nor depends much on how many seeds there are.
+TEST(ErrorVsCpu, SmallSubsetsDoNotPullTheLawDown) {
+  const double sigma = 0.003;
+  double Sx = 0, Sxx = 0;
+  for (double gd : kRates) Sx += gd * gd, Sxx += gd * gd * gd * gd;
+  const double c_true = sigma * std::sqrt(Sxx / (4 * Sxx - Sx * Sx)) * std::sqrt(4 * 30.0);
+  double log_ratio = 0;
+  const int sets = 200;
+  for (int s = 0; s < sets; ++s) log_ratio += std::log(*wa::error_vs_cpu(kRates, costed(20, sigma, 100 + s), 0.09).coefficient / c_true) / sets;
+  // 200 sets of 20 seeds: sd of the mean 0.008. The remaining -5 % is the optimism of fits with estimated
+  // weights (documented). For comparison (measured on 1000 sets): the 2-run subsets alone give a mean
+  // log ratio of -0.98, a plain unweighted, uncorrected mean over all subsets -0.16.
+  EXPECT_NEAR(log_ratio, -0.05, 0.04);
+}
+
+TEST(ErrorVsCpu, RunsWithoutValueCostTimeButAddNoSample) {
+  auto runs = costed(4, 0.003, 2);
+  runs[0].insert(runs[0].begin() + 1, {false, 0.0, 100.0});  // a banded run among the first seeds
+  const auto e = wa::error_vs_cpu(kRates, runs, 0.09);
+  // k = 2 at the first rate holds one value: not fittable. k = 3 holds two.
+  ASSERT_FALSE(e.points.empty());
+  EXPECT_EQ(e.points.front().runs_per_rate, 3);
+  EXPECT_DOUBLE_EQ(e.points.front().cpu_seconds, 3 * 4 * 30.0 - 30.0 + 100.0);
+}
+
+TEST(ErrorVsCpu, NoProjectionForANonPositiveArrestStress) {
+  const auto e = wa::error_vs_cpu(kRates, costed(5, 0.003, 3), -0.01);
+  EXPECT_FALSE(e.cpu_seconds_to_5pct.has_value());
+  EXPECT_FALSE(e.note.empty());
+  const auto free = wa::error_vs_cpu(kRates, [] {
+    auto r = costed(5, 0.003, 3);
+    for (auto& rate : r)
+      for (auto& run : rate) run.cpu_seconds = 0;
+    return r;
+  }(), 0.09);
+  EXPECT_FALSE(free.coefficient.has_value());
+  EXPECT_NE(free.note.find("CPU"), std::string::npos);
+}

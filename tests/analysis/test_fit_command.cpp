@@ -1,0 +1,133 @@
+// `wgsim fit` as a user runs it: files in, one JSON document out, exit codes 0 / 1 / 2.
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "fit_command.h"
+#include "synthetic.h"
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+class FitCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("wetgran-fit-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                        "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Three seeds at each rate of one (phi, eps, L), four snapshots each, on the paper's sigma_xy curve.
+  std::vector<std::string> write_point(double phi, const std::vector<double>& rates) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(phi * 1000));
+    std::normal_distribution<double> g(0.0, 0.003);
+    const synth::FlowLaw law;
+    std::vector<std::string> files;
+    for (double gd : rates)
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        synth::RunParams p;
+        p.phi = phi;
+        p.shear_rate = gd;
+        p.seed = seed;
+        std::vector<json> snaps;
+        for (int k = 0; k < 4; ++k) {
+          synth::Sigma s = law.at(gd);
+          s.xx += g(rng), s.xy += g(rng), s.yx += g(rng), s.yy += g(rng);
+          const auto v = synth::ideal_profile(gd, p.L);
+          snaps.push_back(synth::snapshot(4 + k, v, s, true, v, s));
+        }
+        const std::string path = (dir_ / ("phi" + std::to_string(phi) + "-gd" + std::to_string(gd) + "-s" +
+                                          std::to_string(seed) + ".json")).string();
+        std::ofstream(path) << synth::result(p, snaps).dump();
+        files.push_back(path);
+      }
+    return files;
+  }
+
+  struct Outcome {
+    int rc;
+    std::string out, err;
+  };
+  Outcome run(std::vector<std::string> args) {
+    args.insert(args.begin(), "fit");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    ::testing::internal::CaptureStdout();
+    ::testing::internal::CaptureStderr();
+    const int rc = wgsim_fit_main(static_cast<int>(argv.size()), argv.data());
+    Outcome o{rc, ::testing::internal::GetCapturedStdout(), ::testing::internal::GetCapturedStderr()};
+    return o;
+  }
+
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(FitCommand, FitsOnePointToOneDocument) {
+  auto args = write_point(0.78, {0.02, 0.05, 0.1});
+  args.push_back("--table");
+  const auto o = run(args);
+  ASSERT_EQ(o.rc, 0) << o.err;
+  const json doc = json::parse(o.out);
+  ASSERT_TRUE(doc.is_object());
+  EXPECT_EQ(doc["phi"], 0.78);
+  EXPECT_EQ(doc["runs"]["used"], 9);
+  EXPECT_GT(doc["sigma_a"].get<double>(), 0);
+  EXPECT_NE(o.err.find("sigma_a ="), std::string::npos) << o.err;  // the table goes to stderr
+}
+
+TEST_F(FitCommand, SeveralPointsGiveAnArrayAndOptionsReachTheFit) {
+  auto args = write_point(0.78, {0.02, 0.05, 0.1});
+  const auto more = write_point(0.7, {0.02, 0.05, 0.1});
+  args.insert(args.end(), more.begin(), more.end());
+  for (const char* a : {"--filter", "amplitude", "--threshold", "0.25", "--window", "--bootstrap", "0"}) args.push_back(a);
+  const auto o = run(args);
+  ASSERT_EQ(o.rc, 0) << o.err;
+  const json docs = json::parse(o.out);
+  ASSERT_TRUE(docs.is_array());
+  ASSERT_EQ(docs.size(), 2u);
+  EXPECT_EQ(docs[0]["phi"], 0.7);
+  EXPECT_EQ(docs[0]["filter"]["mode"], "amplitude");
+  EXPECT_EQ(docs[0]["filter"]["threshold"], 0.25);
+  EXPECT_EQ(docs[0]["filter"]["profiles"], "window");
+  EXPECT_TRUE(docs[0]["sigma_a_bootstrap"].is_null());
+}
+
+TEST_F(FitCommand, TooFewRatesExitsOneWithTheReason) {
+  const auto o = run(write_point(0.78, {0.02, 0.05}));
+  EXPECT_EQ(o.rc, 1);
+  EXPECT_NE(o.err.find("too few shear rates"), std::string::npos) << o.err;
+  EXPECT_TRUE(json::parse(o.out).contains("error"));
+}
+
+TEST_F(FitCommand, UnreadableFileExitsOne) {
+  const std::string bad = (dir_ / "bad.json").string();
+  std::ofstream(bad) << "{not json";
+  const auto o = run({bad});
+  EXPECT_EQ(o.rc, 1);
+  EXPECT_NE(o.err.find("bad.json: not JSON"), std::string::npos) << o.err;
+}
+
+TEST_F(FitCommand, BadUsageIsOneLineAndExitTwo) {
+  const auto files = write_point(0.78, {0.02});
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {},
+           {files[0], "--filter", "median"},
+           {files[0], "--threshold", "-1"},
+           {files[0], "--bootstrap", "many"},
+           {(dir_ / "missing.json").string()},
+           {files[0], "--frobnicate"}}) {
+    const auto o = run(args);
+    EXPECT_EQ(o.rc, 2) << (args.empty() ? "(no args)" : args.back());
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+    EXPECT_TRUE(o.out.empty());
+  }
+}
