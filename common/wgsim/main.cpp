@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
 
   CLI::App app{"wgsim: one wet-granular shear run (wetgran engine " + std::string(wetgran::kEngineVersion) + ")"};
   app.footer("Subcommand: wgsim fit RESULT.json... fits the arrest stress (wgsim fit --help).");
+  // A repeated option overrides the earlier one, as in most command lines (scripts append to a base).
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   // Options mirror RunSpec's JSON fields (with - for _); they are collected into JSON and validated
   // by the same code as the daemon's requests, so errors read the same everywhere.
   nlohmann::json spec = nlohmann::json::object();

@@ -10,7 +10,8 @@ JOBS=${JOBS:-$(nproc)}
 : "${OUT:?set OUT to the result directory}"
 mkdir -p "$OUT"
 export WGSIM OUT
-grep -v '^\s*\(#\|$\)' | xargs -P "$JOBS" -L 1 bash -c '
+# (trailing blanks are stripped: xargs -L would join such a line with the next one)
+grep -v '^\s*\(#\|$\)' | sed 's/[[:space:]]*$//' | xargs -P "$JOBS" -L 1 bash -c '
   name=$0
   [ -s "$OUT/$name.json" ] && exit 0
   "$WGSIM" "$@" -q --no-frame --out "$OUT/$name.json" || echo "run $name: exit $? (see $OUT/$name.json)" >&2
