@@ -22,6 +22,8 @@ struct Slice {
   double eps = 0, L = 0;
   std::optional<double> phi;
   analysis::FilterOptions filter;
+  int bootstrap = 200;
+  bool skip_sparse = false;
 };
 
 Slice parse_slice(const Query& q, bool with_phi) {
@@ -83,6 +85,8 @@ nlohmann::json fit_one(double phi, const Slice& s, const std::vector<analysis::R
   nlohmann::json j;
   analysis::FitOptions opt;
   opt.filter = s.filter;
+  opt.bootstrap_replicas = s.bootstrap;
+  opt.skip_sparse_rates = s.skip_sparse;
   if (!runs.empty()) {
     try {
       j = analysis::fit_point(runs, opt);
@@ -113,8 +117,10 @@ nlohmann::json fit_one(double phi, const Slice& s, const std::vector<analysis::R
 }  // namespace
 
 HttpResponse Api::fits(const Target& t) const {
-  const Query q(t.query, {"phi", "eps", "L", "filter", "threshold", "window"});
-  const Slice s = parse_slice(q, true);
+  const Query q(t.query, {"phi", "eps", "L", "filter", "threshold", "window", "bootstrap", "skip_sparse"});
+  Slice s = parse_slice(q, true);
+  s.bootstrap = static_cast<int>(q.integer("bootstrap", 0, 10000, "integer [0, 10000]").value_or(200));
+  s.skip_sparse = q.boolean("skip_sparse").value_or(false);
   auto digests = load_digests(store_, s);
   auto missing = missing_by_phi(store_, s);
   if (s.phi) {

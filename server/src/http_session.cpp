@@ -170,10 +170,24 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     do_read();
   }
 
+  // Lingering close: stop sending, then read and discard what the peer still sends (an oversized body
+  // after a 413) until it closes, so that our last response is not lost to a TCP reset.
   void do_close() {
     beast::error_code ec;
     stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
-    stream_.close();
+    if (ec || stopping_) return stream_.close();
+    drain_.resize(64 * 1024);
+    drained_ = 0;
+    stream_.expires_after(std::chrono::seconds(2));
+    do_drain();
+  }
+
+  void do_drain() {
+    stream_.async_read_some(net::buffer(drain_), [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+      self->drained_ += n;
+      if (ec || self->drained_ > 8 * self->options_.max_body_bytes) return self->stream_.close();
+      self->do_drain();
+    });
   }
 
   beast::tcp_stream stream_;
@@ -185,6 +199,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::optional<http::response<http::string_body>> res_;
   std::optional<http::response<http::empty_body>> continue_;
   std::string remote_, log_line_;
+  std::vector<char> drain_;
+  std::size_t drained_ = 0;
   std::chrono::steady_clock::time_point started_;
   bool busy_ = false;
   bool stopping_ = false;

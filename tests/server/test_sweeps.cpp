@@ -1,0 +1,112 @@
+// Sweeps through a real daemon: a small grid to completion, its fit and shear-band document, reuse of
+// existing runs, and Idempotency-Key replays.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "test_support.h"
+
+using namespace wgtest;
+using namespace std::chrono_literals;
+
+namespace {
+
+nlohmann::json small_sweep() {
+  return {{"phi", {0.8}},     {"eps", {0.05}},        {"shear_rate", {0.05, 0.1, 0.2}}, {"L", 10},
+          {"seeds", 2},       {"strain", 3},          {"strain_skip", 1},              {"snapshots", 10}};
+}
+
+}  // namespace
+
+TEST(Sweeps, SmallSweepToCompletionAndItsFit) {
+  TempDir dir;
+  Daemon d(dir);
+  d.start();
+  auto c = d.client();
+  auto r = c.post_json("/v1/sweeps", small_sweep());
+  ASSERT_EQ(r.status, 202) << r.body;
+  auto sweep = r.json();
+  const std::string sid = sweep["id"];
+  EXPECT_EQ(r.header("location"), "/v1/sweeps/" + sid);
+  ASSERT_EQ(sweep["runs"].size(), 6u);
+  EXPECT_EQ(sweep["created_runs"], 6);
+  std::set<std::pair<double, int>> grid;
+  for (const auto& run : sweep["runs"]) {
+    grid.insert({run["params"]["shear_rate"].get<double>(), run["params"]["seed"].get<int>()});
+    EXPECT_EQ(run["params"]["L"], 10.0);
+    EXPECT_EQ(run["sweeps"], nlohmann::json::array({sid}));
+  }
+  EXPECT_EQ(grid.size(), 6u);  // 3 shear rates x seeds 1..2
+
+  // While runs are pending, the fit says how many are missing.
+  auto early = c.get("/v1/fits?phi=0.8&eps=0.05&L=10");
+  ASSERT_EQ(early.status, 200) << early.body;
+  EXPECT_TRUE(early.json().contains("missing"));
+
+  ASSERT_TRUE(wait_for([&] { return c.get("/v1/sweeps/" + sid).json()["finished"] == true; }, 90s));
+  auto s = c.get("/v1/sweeps/" + sid).json();
+  EXPECT_EQ(s["total"], 6);
+  EXPECT_EQ(s["counts"]["done"].get<int>() + s["counts"]["failed"].get<int>(), 6);
+  EXPECT_GT(s["counts"]["done"].get<int>(), 0);
+  EXPECT_DOUBLE_EQ(s["progress"].get<double>(), 1.0);
+
+  for (const std::string q : {"", "&filter=amplitude&window=true", "&filter=local&window=false&threshold=0.5"}) {
+    auto f = c.get("/v1/fits?phi=0.8&eps=0.05&L=10" + q);
+    ASSERT_EQ(f.status, 200) << q << " " << f.body;
+    auto fit = f.json();
+    EXPECT_TRUE(fit.contains("sigma_a")) << q;  // the fit may fail on noise: then sigma_a is null with an error
+    EXPECT_TRUE(fit.contains("components")) << q;
+    EXPECT_EQ(fit["missing"]["total"], 0);
+    EXPECT_EQ(fit["complete"], true);
+    EXPECT_EQ(fit["runs_done"], s["counts"]["done"]);
+  }
+  // Every phi at (eps, L): the list for the collapse plot.
+  auto all = c.get("/v1/fits?eps=0.05&L=10").json();
+  ASSERT_EQ(all["fits"].size(), 1u);
+  EXPECT_EQ(all["fits"][0]["phi"], 0.8);
+
+  auto bands = c.get("/v1/shear-bands?eps=0.05&L=10");
+  ASSERT_EQ(bands.status, 200) << bands.body;
+  EXPECT_TRUE(bands.json().contains("points"));
+  EXPECT_EQ(bands.json()["complete"], true);
+
+  // A second, overlapping sweep reuses the six runs and adds three.
+  auto more = small_sweep();
+  more["seeds"] = {1, 2, 3};
+  auto r2 = c.post_json("/v1/sweeps", more);
+  ASSERT_EQ(r2.status, 202);
+  EXPECT_EQ(r2.json()["created_runs"], 3);
+  EXPECT_EQ(r2.json()["deduplicated_runs"], 6);
+  EXPECT_EQ(c.get("/v1/runs?limit=1000").json()["runs"].size(), 9u);
+  auto list = c.get("/v1/sweeps").json();
+  EXPECT_EQ(list["sweeps"].size(), 2u);
+  EXPECT_EQ(c.get("/v1/runs?sweep=" + r2.json()["id"].get<std::string>()).json()["runs"].size(), 9u);
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+TEST(Sweeps, IdempotencyKeyMakesRetriesSafe) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "0"});
+  d.start();
+  auto c = d.client();
+  auto body = small_sweep();
+  auto a = c.post_json("/v1/sweeps", body, {{"Idempotency-Key", "key-1"}});
+  ASSERT_EQ(a.status, 202);
+  auto b = c.post_json("/v1/sweeps", body, {{"Idempotency-Key", "key-1"}});
+  ASSERT_EQ(b.status, 202);
+  EXPECT_EQ(b.header("idempotent-replayed"), "true");
+  EXPECT_EQ(b.json()["id"], a.json()["id"]);
+  EXPECT_EQ(b.json()["runs"].size(), 6u);
+  EXPECT_EQ(c.get("/v1/sweeps").json()["sweeps"].size(), 1u);
+  // The same key with another body is refused.
+  body["seeds"] = 3;
+  auto e = c.post_json("/v1/sweeps", body, {{"Idempotency-Key", "key-1"}});
+  EXPECT_EQ(e.status, 422);
+  EXPECT_EQ(e.json()["field"], "Idempotency-Key");
+  // Without a key, a second identical sweep is a new sweep over the same runs.
+  auto f = c.post_json("/v1/sweeps", small_sweep());
+  EXPECT_EQ(f.status, 202);
+  EXPECT_NE(f.json()["id"], a.json()["id"]);
+  EXPECT_EQ(f.json()["deduplicated_runs"], 6);
+  EXPECT_EQ(c.get("/v1/runs").json()["runs"].size(), 6u);
+}
