@@ -1,0 +1,295 @@
+// The results page in a real headless browser (Debian's chromium via playwright-core) against a real
+// wgserverd holding tiny finished runs. Every view must render with data (plot elements present,
+// values from the API shown), cancel/retry must work with the token, screenshots go to SCREENSHOT_DIR.
+// Run by run-tests.sh (CTest: web.page).
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdir, mkdtemp, rm } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { chromium } from 'playwright-core';
+import { WEB_ROOT, startDaemon } from './daemon.mjs';
+
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+const SHOTS = process.env.SCREENSHOT_DIR || join(process.cwd(), 'screenshots');
+const ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+  '--disable-sync', '--no-first-run', '--disable-quic'];
+const TOKEN = 'web-test-token-4711';
+// Tiny runs (L = 8, strain 1) reject almost every snapshot with the paper's local filter, so the views
+// that need a fit use the amplitude filter on window-averaged profiles.
+const FILTER = 'filter=amplitude&window=1';
+const API_FILTER = 'filter=amplitude&window=true';
+const TINY = { L: 8, strain: 1, strain_skip: 0.5, snapshots: 5 };
+
+// The page's own formatting, so that expected texts are spelled as the page spells them.
+const { fmtPM, fmtDuration } = await import(pathToFileURL(join(WEB_ROOT, 'js/format.js')).href);
+
+let d;            // the daemon with data
+let context, page, profileDir;
+const pageErrors = [];
+let sweepId;
+
+async function shot(name) {
+  await page.screenshot({ path: join(SHOTS, `${name}.png`), fullPage: true });
+}
+
+async function open(hash, selector) {
+  await page.goto(`${d.base}/${hash}`);
+  await page.waitForSelector(selector, { timeout: 15000 });
+  await page.waitForFunction(() => document.getElementById('view').dataset.ready === '1');
+}
+
+const text = (sel) => page.locator(sel).first().innerText();
+
+before(async () => {
+  await mkdir(SHOTS, { recursive: true });
+  d = await startDaemon({ workers: 2, token: TOKEN });
+  const sweep = await d.api('POST', '/v1/sweeps', { phi: [0.7, 0.78], eps: [0.05, 0.1], shear_rate: [0.05, 0.1, 0.2], seeds: [1, 2], ...TINY });
+  sweepId = sweep.id;
+  await d.waitFor(async () => (await d.api('GET', `/v1/sweeps/${sweepId}?runs=false`)).finished, 'the sweep to finish');
+  profileDir = await mkdtemp(join(tmpdir(), 'wetgran-chromium-'));
+  context = await chromium.launchPersistentContext(profileDir, {
+    executablePath: CHROMIUM, args: ARGS, headless: true, viewport: { width: 1400, height: 1000 },
+  });
+  page = context.pages()[0] || (await context.newPage());
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+  page.on('console', (m) => { if (m.type() === 'error' && !/status of 4\d\d/.test(m.text())) pageErrors.push(`console: ${m.text()}`); });
+});
+
+after(async () => {
+  if (context) await context.close();
+  if (profileDir) await rm(profileDir, { recursive: true, force: true });
+  if (d) await d.stop();
+});
+
+test('queue view: sweep and runs with state, progress and CPU time', async () => {
+  await open('#/queue', '#runs-table tbody tr');
+  assert.equal(await page.locator('#runs-table tbody tr').count(), 24);
+  assert.equal(await text('[data-count=done]'), '24');
+  assert.equal(await page.locator(`#sweeps-table tr[data-sweep="${sweepId}"]`).count(), 1);
+  assert.match(await text(`#sweeps-table tr[data-sweep="${sweepId}"]`), /100 %/);
+  const runs = (await d.api('GET', '/v1/runs?limit=1')).runs;
+  const row = page.locator(`#runs-table tr[data-run="${runs[0].id}"]`);
+  assert.match(await row.innerText(), /done/);
+  assert.ok((await row.innerText()).includes(fmtDuration(runs[0].cpu_seconds)), 'CPU time of the run shown');
+  await shot('queue');
+});
+
+test('flow curves: both plots, the fit table with the API values, deep link', async () => {
+  const fit = await d.api('GET', `/v1/fits?phi=0.7&eps=0.05&L=8&${API_FILTER}`);
+  assert.ok(fit.components, 'the daemon fits the tiny runs with the amplitude filter');
+  await open(`#/flow?phi=0.7&eps=0.05&L=8&${FILTER}`, '#fit-table');
+  assert.equal(await page.locator('#plot-lin .uplot').count(), 1);
+  assert.equal(await page.locator('#plot-log .uplot').count(), 1);
+  assert.equal(await page.locator('#plot-lin .uplot').getAttribute('data-points'), '9');  // 3 components x 3 rates
+  const xy = await text('#fit-table tr[data-component=xy]');
+  assert.ok(xy.includes(fmtPM(fit.components.xy.a, fit.components.xy.a_err)), `a_xy in ${xy}`);
+  assert.ok(xy.includes(fmtPM(fit.components.xy.b, fit.components.xy.b_err)), `b_xy in ${xy}`);
+  assert.ok((await text('#sigma-a')).includes(fmtPM(fit.sigma_a, fit.sigma_a_err)));
+  assert.ok((await text('#ratio-na')).includes(fmtPM(fit.theory.ratio_na, fit.theory.ratio_na_err)));
+  const legend = await text('#plot-lin .u-legend');
+  for (const s of ['σ_xx', 'σ_yy', 'σ_xy', 'fit']) assert.ok(legend.includes(s), `legend has ${s}`);
+  assert.equal(await page.locator('#plot-lin .uplot').getAttribute('data-xlabel'), 'shear rate γ̇ (1/τ)');
+  assert.equal(await page.locator('#plot-lin .uplot').getAttribute('data-ylabel'), 'stress σ (F_c/D)');
+  // the selectors follow the deep link, and choosing another phi changes the URL
+  assert.equal(await page.locator('#sel-phi').inputValue(), '0.7');
+  await shot('flow');
+  await page.selectOption('#sel-phi', '0.78');
+  await page.waitForFunction(() => location.hash.includes('phi=0.78'));
+  await page.waitForSelector('#fit-table');
+  assert.match(await text('#view h2'), /φ = 0\.78/);
+});
+
+test('flow curves: API errors are shown, not swallowed', async () => {
+  await open('#/flow?phi=0.7&eps=0.05&L=8', '#fit-error');
+  assert.match(await text('#fit-error'), /too few runs/);
+  await open('#/flow?phi=0.5&eps=0.05&L=8', '#view .error');
+  assert.match(await text('#view .error'), /404/);
+  await shot('flow-error');
+});
+
+test('collapse: one series per eps, the line at 1, the paper-axis toggle', async () => {
+  const fits = await d.api('GET', `/v1/fits?eps=0.05&L=8&${API_FILTER}`);
+  await open(`#/collapse?L=8&${FILTER}`, '#plot-collapse .uplot');
+  assert.equal(await page.locator('#plot-collapse .uplot').getAttribute('data-points'), '4');  // 2 phi x 2 eps
+  const legend = await text('#plot-collapse .u-legend');
+  assert.ok(legend.includes('ε = 0.05') && legend.includes('ε = 0.1'), legend);
+  const t = fits.fits.find((f) => f.phi === 0.7).theory;
+  const row = await text('#collapse-table tr[data-phi="0.7"][data-eps="0.05"]');
+  assert.ok(row.includes(fmtPM(t.ratio_na, t.ratio_na_err)), row);
+  assert.ok(row.includes(fmtPM(t.ratio_phi, t.ratio_phi_err)), row);
+  await shot('collapse');
+  await page.check('input[name=axis][value=phi]');
+  await page.waitForFunction(() => location.hash.includes('axis=phi'));
+  await page.waitForFunction(() => document.querySelector('#plot-collapse .u-title')?.textContent.includes('φ ν ε'));
+  await shot('collapse-paper-axis');
+});
+
+// Independent re-implementation of the amplitude filter (SPEC §3) for the cross-check.
+function acceptedCount(result) {
+  const { shear_rate: gd, L } = result.params;
+  let n = 0;
+  for (const s of result.snapshots) {
+    const ok = s.window.v_y.every((u, k) => Math.abs(u - gd * ((k + 0.5) * L / 10 - L / 2)) <= 0.3 * Math.abs(gd) * L / 2);
+    if (ok) n++;
+  }
+  return n;
+}
+
+test('shear bands: probability per eps, the profile of one run with accepted/rejected snapshots', async () => {
+  const bands = await d.api('GET', `/v1/shear-bands?eps=0.05&L=8&${API_FILTER}`);
+  const runs = (await d.api('GET', '/v1/runs?phi=0.7&eps=0.05&L=8&shear_rate=0.05&state=done')).runs;
+  assert.equal(runs.length, 2);
+  const results = await Promise.all(runs.map((r) => d.api('GET', `/v1/runs/${r.id}/result`)));
+  // the page's rule agrees with the daemon's counts at this shear rate
+  const apiRate = bands.points.find((p) => p.phi === 0.7).by_shear_rate.find((r) => r.shear_rate === 0.05);
+  assert.equal(results.reduce((n, r) => n + acceptedCount(r), 0), apiRate.accepted);
+
+  await open(`#/bands?phi=0.7&eps=0.05&L=8&run=${runs[0].id}&${FILTER}`, '#run-verdict');
+  assert.equal(await page.locator('#plot-bands .uplot').count(), 1);
+  for (const id of ['#plot-profile', '#plot-rel', '#plot-worst']) assert.equal(await page.locator(`${id} .uplot`).count(), 1, id);
+  const verdict = await text('#run-verdict');
+  assert.ok(verdict.includes(`${acceptedCount(results[0])} of 5 snapshots accepted`), verdict);
+  assert.ok((await text('#bands-table')).includes('0.05'));
+  const before = await text('#snap-label');
+  await page.click('#snap-next');
+  await page.waitForFunction((b) => document.getElementById('snap-label').textContent !== b, before);
+  assert.match(await page.evaluate(() => location.hash), /snap=\d/);
+  assert.match(await text('#plot-profile'), /±30 %/);
+  await shot('bands');
+});
+
+test('error against run time: points, projection and the times to 5 % and 1 %', async () => {
+  const fit = await d.api('GET', `/v1/fits?phi=0.78&eps=0.05&L=8&${API_FILTER}`);
+  const e = fit.error_vs_cpu;
+  await open(`#/cost?phi=0.78&eps=0.05&L=8&${FILTER}`, '#plot-cost .uplot');
+  assert.ok((await text('#t5')).includes(fmtDuration(e.cpu_seconds_to_5pct)));
+  assert.ok((await text('#t1')).includes(fmtDuration(e.cpu_seconds_to_1pct)));
+  assert.ok((await text('#cpu-spent')).includes(fmtDuration(e.cpu_seconds_spent)));
+  assert.ok(Number(await page.locator('#plot-cost .uplot').getAttribute('data-points')) >= 1);
+  assert.match(await text('#plot-cost .u-legend'), /c\/√t projection/);
+  await shot('cost');
+});
+
+test('snapshot: the final frame drawn to scale with bridges and the force network', async () => {
+  const run = (await d.api('GET', '/v1/runs?phi=0.78&eps=0.05&L=8&shear_rate=0.2&state=done&limit=1')).runs[0];
+  const frame = await d.api('GET', `/v1/runs/${run.id}/frame`);
+  await open(`#/snapshot?phi=0.78&eps=0.05&L=8&run=${run.id}`, '#snapshot-canvas[data-disks]');
+  const c = page.locator('#snapshot-canvas');
+  assert.equal(await c.getAttribute('data-disks'), String(frame.x.length));
+  assert.equal(await c.getAttribute('data-forces'), String(frame.forces.length));
+  assert.equal(await c.getAttribute('data-bridges'), String(frame.bridges.length));
+  assert.match(await text('#frame-info'), new RegExp(`${frame.x.length}: `));
+  // pixels: mostly drawn on, with both attractive (blue) and repulsive (red/orange) force colours
+  const px = await page.evaluate(() => {
+    const cv = document.getElementById('snapshot-canvas');
+    const data = cv.getContext('2d').getImageData(0, 0, cv.width, cv.height).data;
+    let white = 0, blue = 0, red = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const [r, g, b] = [data[i], data[i + 1], data[i + 2]];
+      if (r > 250 && g > 250 && b > 250) white++;
+      if (b > 140 && r < 90 && g < 120) blue++;
+      if (r > 140 && b < 90 && g < 200) red++;
+    }
+    return { white, blue, red, total: data.length / 4 };
+  });
+  assert.ok(px.white < 0.7 * px.total, `canvas drawn on (${JSON.stringify(px)})`);
+  const fs = frame.forces.map((f) => f[2]);
+  if (fs.some((f) => f < 0)) assert.ok(px.blue > 50, `attractive forces drawn (${JSON.stringify(px)})`);
+  if (fs.some((f) => f > 0)) assert.ok(px.red > 50, `repulsive forces drawn (${JSON.stringify(px)})`);
+  await shot('snapshot');
+  await page.uncheck('#opt-forces');
+  await page.waitForFunction(() => document.getElementById('snapshot-canvas').dataset.forces === '0');
+  await shot('snapshot-no-forces');
+});
+
+test('queue: live progress, cancel needs the token, cancel and retry work', async () => {
+  // three long runs on two workers: two run, one waits
+  const long = [];
+  for (const seed of [101, 102, 103])
+    long.push(await d.api('POST', '/v1/runs', { phi: 0.7, eps: 0.05, shear_rate: 0.1, seed, L: 12, strain: 3000, strain_skip: 1, snapshots: 5 }));
+  await d.waitFor(async () => {
+    const s = await d.api('GET', '/v1/health');
+    return s.runs.running === 2 && s.runs.queued === 1;
+  }, 'two running and one queued run');
+  const queued = (await d.api('GET', '/v1/runs?state=queued')).runs[0];
+  await page.evaluate(() => localStorage.removeItem('wetgran.token'));
+  await open('#/queue', '#running-table tbody tr');
+  assert.equal(await page.locator('#running-table tbody tr').count(), 2);
+  // progress advances while the page refreshes by itself
+  await page.waitForFunction(() => [...document.querySelectorAll('#running-table tbody tr')].some((tr) => tr.dataset.state === 'running' && !/(^|\s)0 %/.test(tr.innerText) && tr.cells[8].innerText.trim() !== '—'), null, { timeout: 20000 });
+  await shot('queue-live');
+
+  // without the token the daemon refuses, and the page says so
+  const qrow = () => page.locator(`#runs-table tr[data-run="${queued.id}"]`);
+  await qrow().locator('button[data-action=cancel]').click();
+  await page.waitForSelector('#errors .error');
+  assert.match(await text('#errors .error'), /401/);
+  assert.equal((await d.api('GET', `/v1/runs/${queued.id}`)).state, 'queued');
+  await page.locator('#errors .error .close').click();
+
+  // with the token it is cancelled
+  await page.fill('#token', TOKEN);
+  await page.click('#token-save');
+  assert.equal(await page.evaluate(() => localStorage.getItem('wetgran.token')), TOKEN);
+  await qrow().locator('button[data-action=cancel]').click();
+  await page.waitForFunction((id) => document.querySelector(`#runs-table tr[data-run="${id}"]`)?.dataset.state === 'cancelled', queued.id);
+  assert.equal((await d.api('GET', `/v1/runs/${queued.id}`)).state, 'cancelled');
+  assert.match(await text('#queue-message'), /cancelled/);
+
+  // retry puts it back in the queue; cancel it again
+  await qrow().locator('button[data-action=retry]').click();
+  await page.waitForFunction((id) => document.querySelector(`#runs-table tr[data-run="${id}"]`)?.dataset.state === 'queued', queued.id);
+  await qrow().locator('button[data-action=cancel]').click();
+  await page.waitForFunction((id) => document.querySelector(`#runs-table tr[data-run="${id}"]`)?.dataset.state === 'cancelled', queued.id);
+
+  // cancel the running ones from the "running now" table
+  for (let i = 0; i < 2; i++) {
+    const b = page.locator('#running-table button[data-action=cancel]').first();
+    const id = await b.getAttribute('data-id');
+    await b.click();
+    await page.waitForFunction((rid) => !document.querySelector(`#running-table tr[data-run="${rid}"]`), id);
+    assert.equal((await d.api('GET', `/v1/runs/${id}`)).state, 'cancelled');
+  }
+  for (const r of long) assert.equal((await d.api('GET', `/v1/runs/${r.id}`)).state, 'cancelled');
+  await shot('queue-cancelled');
+});
+
+test('empty store shows how to submit; 1,000 runs load fast and paginate', async () => {
+  const e = await startDaemon({ workers: 0, name: 'empty daemon' });
+  try {
+    await page.goto(`${e.base}/`);
+    await page.waitForSelector('#empty-store');
+    const help = await text('#empty-store');
+    assert.match(help, /wgclient sweep/);
+    assert.match(help, /curl -sS -X POST .*\/v1\/sweeps/);
+    await page.screenshot({ path: join(SHOTS, 'empty.png'), fullPage: true });
+
+    // 1,000 queued runs (no workers): the queue view shows the first page quickly
+    const grid = { phi: [0.6, 0.62, 0.64, 0.66, 0.68, 0.7, 0.72, 0.74, 0.76, 0.78], eps: 0.05, shear_rate: [0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.09, 0.1], L: 20, seeds: 10 };
+    const sw = await e.api('POST', '/v1/sweeps', grid);
+    assert.equal(sw.total, 1000);
+    await page.goto('about:blank');
+    const t0 = Date.now();
+    await page.goto(`${e.base}/#/queue`);
+    await page.waitForSelector('#runs-table tbody tr');
+    const wall = Date.now() - t0;
+    await page.waitForFunction(() => document.getElementById('view').dataset.ready === '1');
+    // from the navigation start to the first complete render of the view, as the page measures it
+    const ms = Number(await page.locator('#view').getAttribute('data-ready-at'));
+    assert.equal(await page.locator('#runs-table tbody tr').count(), 100);
+    console.log(`queue view with 1,000 runs: rendered ${ms} ms after navigation start (${wall} ms wall clock in the test)`);
+    assert.ok(ms < 1000, `queue view with 1,000 runs rendered after ${ms} ms`);
+    await page.click('#runs-next');
+    await page.waitForFunction(() => location.hash.includes('cursor='));
+    await page.waitForFunction(() => document.querySelectorAll('#runs-table tbody tr').length === 100);
+    await page.screenshot({ path: join(SHOTS, 'queue-1000.png') });
+  } finally {
+    await e.stop();
+  }
+});
+
+test('no uncaught errors in the page', () => {
+  assert.deepEqual(pageErrors, []);
+});

@@ -1,0 +1,270 @@
+// The results page: hash router (deep links hold the view and the point), the point selector, the
+// token, health polling and live refresh. Views live in js/views/*.js.
+import { get, getToken, setToken } from './api.js';
+import { Catalog } from './catalog.js';
+import { errorBox, emptyStoreHtml, debounce } from './common.js';
+import { esc, fmt } from './format.js';
+import queue from './views/queue.js';
+import flow from './views/flow.js';
+import collapse from './views/collapse.js';
+import bands from './views/bands.js';
+import cost from './views/cost.js';
+import snapshot from './views/snapshot.js';
+
+const VIEWS = { queue, flow, collapse, bands, cost, snapshot };
+const NUMERIC = new Set(['phi', 'eps', 'L', 'snap']);
+const $ = (id) => document.getElementById(id);
+
+const app = {
+  state: { view: 'queue' },
+  catalog: new Catalog(),
+  health: null,
+  healthError: null,
+  rendering: false,
+  pendingRender: false,
+  lastTotals: '',
+};
+window.wetgran = app;  // for the tests and the curious
+
+// --- URL state: #/view?phi=..&eps=..&L=..&run=..&filter=..&window=1 ---
+function parseHash() {
+  const h = location.hash.replace(/^#\/?/, '');
+  const [path, query] = h.split('?');
+  const state = { view: VIEWS[path] ? path : 'queue' };
+  for (const [k, v] of new URLSearchParams(query || '')) {
+    if (NUMERIC.has(k)) { const n = Number(v); if (Number.isFinite(n)) state[k] = n; }
+    else state[k] = v;
+  }
+  return state;
+}
+function hashOf(state) {
+  const q = new URLSearchParams();
+  for (const [k, v] of Object.entries(state)) if (k !== 'view' && v !== undefined && v !== null && v !== '') q.set(k, String(v));
+  const s = q.toString();
+  return `#/${state.view}${s ? `?${s}` : ''}`;
+}
+// Go to a new state (a history entry, re-render).
+function navigate(patch) {
+  const next = { ...app.state, ...patch };
+  for (const k of Object.keys(next)) if (next[k] === undefined || next[k] === null || next[k] === '') delete next[k];
+  const h = hashOf(next);
+  if (h === location.hash) render();
+  else location.hash = h;
+}
+// Record a state change in the URL without re-rendering (a slider, a checkbox inside a view).
+function setQuiet(patch) {
+  Object.assign(app.state, patch);
+  for (const k of Object.keys(app.state)) if (app.state[k] === undefined || app.state[k] === null || app.state[k] === '') delete app.state[k];
+  history.replaceState(null, '', hashOf(app.state));
+}
+
+// --- global errors (actions): shown until dismissed ---
+export function reportError(e, what) {
+  const box = document.createElement('div');
+  box.innerHTML = errorBox(e, what);
+  const el = box.firstElementChild;
+  const close = document.createElement('button');
+  close.className = 'close';
+  close.textContent = '×';
+  close.title = 'dismiss';
+  close.onclick = () => el.remove();
+  el.appendChild(close);
+  $('errors').appendChild(el);
+  console.warn(what || 'error', e.message || e);
+}
+
+// --- selector ---
+function fillSelect(sel, values, current, label = (v) => String(v)) {
+  const vals = [...values];
+  if (current !== undefined && !vals.includes(current)) vals.push(current);
+  vals.sort((a, b) => a - b);
+  sel.innerHTML = vals.map((v) => `<option value="${v}"${v === current ? ' selected' : ''}>${esc(label(v))}</option>`).join('');
+  sel.disabled = vals.length === 0;
+}
+
+// Fill in a missing L/eps/phi from the catalog (most done runs), keeping what the URL gives.
+function completePoint(needs) {
+  const s = app.state, c = app.catalog;
+  if (!c.loaded) return false;
+  const patch = {};
+  if (needs.includes('L') && s.L === undefined) {
+    const b = c.best();
+    if (b) patch.L = b.L;
+  }
+  const L = patch.L ?? s.L;
+  if (needs.includes('eps') && s.eps === undefined && L !== undefined) {
+    const b = c.best((p) => p.L === L);
+    if (b) patch.eps = b.eps;
+  }
+  const eps = patch.eps ?? s.eps;
+  if (needs.includes('phi') && s.phi === undefined && L !== undefined && eps !== undefined) {
+    const b = c.best((p) => p.L === L && p.eps === eps);
+    if (b) patch.phi = b.phi;
+  }
+  if (Object.keys(patch).length) { setQuiet(patch); return true; }
+  return false;
+}
+
+function renderSelector(view) {
+  const sel = $('selector');
+  const needs = view.selector || [];
+  sel.classList.toggle('hidden', needs.length === 0);
+  const s = app.state, c = app.catalog;
+  for (const k of ['L', 'eps', 'phi']) $(`sel-${k}`).parentElement.style.display = needs.includes(k) ? '' : 'none';
+  for (const k of ['filter', 'window']) $(`sel-${k}`).closest('label').style.display = needs.includes(k) ? '' : 'none';
+  fillSelect($('sel-L'), c.Ls(), s.L);
+  fillSelect($('sel-eps'), s.L !== undefined ? c.epsFor(s.L) : [], s.eps);
+  fillSelect($('sel-phi'), s.L !== undefined && s.eps !== undefined ? c.phisFor(s.eps, s.L) : [], s.phi);
+  $('sel-filter').value = s.filter === 'amplitude' ? 'amplitude' : 'local';
+  $('sel-window').checked = s.window === '1' || s.window === 'true';
+  let note = '';
+  if (c.error) note = `run list: ${c.error.message}`;
+  else if (!c.loaded) note = 'loading the run list…';
+  else {
+    const p = s.phi !== undefined ? c.get(s.phi, s.eps, s.L) : null;
+    if (p && needs.includes('phi')) note = `${p.total} runs here: ${p.done} done` + (p.queued + p.running ? `, ${p.running} running, ${p.queued} queued` : '') + (p.failed ? `, ${p.failed} failed` : '') + `; ${p.rates.size} shear rates`;
+    if (c.truncated) note += ' (run list truncated: the selectors show the first 20 000 runs)';
+  }
+  $('selector-note').textContent = note;
+}
+
+function wireSelector() {
+  const num = (el) => (el.value === '' ? undefined : Number(el.value));
+  $('sel-L').onchange = (e) => {
+    const L = num(e.target);
+    const eps = app.catalog.epsFor(L).includes(app.state.eps) ? app.state.eps : undefined;
+    const phi = eps !== undefined && app.catalog.phisFor(eps, L).includes(app.state.phi) ? app.state.phi : undefined;
+    navigate({ L, eps, phi, run: undefined, snap: undefined });
+  };
+  $('sel-eps').onchange = (e) => {
+    const eps = num(e.target);
+    const phi = app.catalog.phisFor(eps, app.state.L).includes(app.state.phi) ? app.state.phi : undefined;
+    navigate({ eps, phi, run: undefined, snap: undefined });
+  };
+  $('sel-phi').onchange = (e) => navigate({ phi: num(e.target), run: undefined, snap: undefined });
+  $('sel-filter').onchange = (e) => navigate({ filter: e.target.value === 'local' ? undefined : e.target.value });
+  $('sel-window').onchange = (e) => navigate({ window: e.target.checked ? '1' : undefined });
+}
+
+// --- token ---
+function wireToken() {
+  const input = $('token'), stateEl = $('token-state');
+  const show = () => { stateEl.textContent = getToken() ? 'stored' : ''; };
+  input.value = getToken();
+  show();
+  $('token-save').onclick = () => { setToken(input.value.trim()); show(); };
+  $('token-form').onsubmit = (e) => { e.preventDefault(); setToken(input.value.trim()); show(); };
+  $('token-clear').onclick = () => { input.value = ''; setToken(''); show(); };
+}
+
+// --- health ---
+const totalRuns = (h) => Object.values((h && h.runs) || {}).reduce((a, b) => a + b, 0);
+const activeRuns = (h) => ((h && h.runs && (h.runs.queued || 0) + (h.runs.running || 0)) || 0);
+
+async function pollHealth() {
+  try {
+    app.health = await get('health');
+    app.healthError = null;
+    const h = app.health;
+    const r = h.runs || {};
+    $('health').innerHTML = `wgserverd ${esc(h.version)} (engine ${esc(h.engine_version)}) · ${esc(h.executor)} executor, ${h.workers} workers` +
+      ` · runs: ${r.running || 0} running, ${r.queued || 0} queued, ${r.done || 0} done, ${r.failed || 0} failed, ${r.cancelled || 0} cancelled` +
+      ` · auth: ${esc(h.auth)} · up ${fmt(h.uptime_seconds / 3600, 3)} h`;
+  } catch (e) {
+    app.health = null;
+    if (!app.healthError) reportError(e, 'daemon health');
+    app.healthError = e;
+    $('health').textContent = `daemon unreachable: ${e.message}`;
+  }
+}
+
+// --- render ---
+function ctxFor(view) {
+  return {
+    state: app.state,
+    catalog: app.catalog,
+    health: app.health,
+    empty: app.health ? totalRuns(app.health) === 0 : false,
+    active: activeRuns(app.health) > 0,
+    navigate,
+    setQuiet,
+    reportError,
+    width: Math.max(360, $('view').clientWidth - 8),
+    rerender: () => render(),
+    view,
+  };
+}
+
+async function render(isRefresh = false) {
+  if (app.rendering) { if (!isRefresh) app.pendingRender = true; return; }
+  app.rendering = true;
+  try {
+    if (!isRefresh) app.state = parseHash();
+    const view = VIEWS[app.state.view];
+    document.querySelectorAll('#tabs a').forEach((a) => a.classList.toggle('active', a.dataset.view === app.state.view));
+    document.title = `wetgran — ${view.title}`;
+    completePoint(view.selector || []);
+    renderSelector(view);
+    const el = $('view');
+    const ctx = ctxFor(view);
+    if (!isRefresh) { el.dataset.view = app.state.view; el.dataset.ready = '0'; }
+    if (ctx.empty && view.id !== 'queue') {
+      el.innerHTML = emptyStoreHtml();
+    } else {
+      const y = window.scrollY;
+      try {
+        await view.render(el, ctx, isRefresh);
+      } catch (e) {
+        el.innerHTML = errorBox(e, `${view.title}`);
+        console.error(e);
+      }
+      if (isRefresh) window.scrollTo(0, y);
+    }
+    el.dataset.ready = '1';
+    el.dataset.readyAt = String(Math.round(performance.now()));
+    el.dataset.rendered = String((Number(el.dataset.rendered) || 0) + 1);
+  } finally {
+    app.rendering = false;
+    if (app.pendingRender) { app.pendingRender = false; setTimeout(() => render(), 0); }
+  }
+}
+
+// --- live refresh: health every 2 s while runs are active (10 s otherwise); views that show live
+// data re-render; the run list behind the selectors is reloaded when the store's counts change.
+async function tick() {
+  await pollHealth();
+  const h = app.health;
+  const totals = h ? JSON.stringify(h.runs) : '';
+  if (totals !== app.lastTotals) {
+    app.lastTotals = totals;
+    app.catalog.load().then(() => { if (!app.rendering) renderSelector(VIEWS[app.state.view]); }).catch(() => {});
+  }
+  const view = VIEWS[app.state.view];
+  const ctx = ctxFor(view);
+  if (!app.rendering && view.live && view.live(ctx)) await render(true);
+  setTimeout(tick, activeRuns(h) > 0 ? 2000 : 10000);
+}
+
+async function start() {
+  wireToken();
+  wireSelector();
+  window.addEventListener('hashchange', () => render());
+  window.addEventListener('resize', debounce(() => render(true), 250));
+  await pollHealth();
+  app.lastTotals = app.health ? JSON.stringify(app.health.runs) : '';
+  render();
+  try {
+    await app.catalog.load();
+    // A view that waited for a default point renders again now that the catalog knows the points.
+    const view = VIEWS[app.state.view];
+    const needs = view.selector || [];
+    if (completePoint(needs) || (view.needsCatalog && view.needsCatalog(app.state))) render();
+    else renderSelector(view);
+  } catch (e) {
+    reportError(e, 'run list');
+    renderSelector(VIEWS[app.state.view]);
+  }
+  setTimeout(tick, activeRuns(app.health) > 0 ? 2000 : 10000);
+}
+
+start();

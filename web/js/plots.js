@@ -1,0 +1,325 @@
+// A thin layer over uPlot for scientific plots: scatter series with error bars and marker shapes,
+// fit lines, log axes, bands, reference lines, axis labels with units. Series may have different x
+// values; they are aligned onto the union of x values (nulls elsewhere, lines span the gaps).
+import uPlot from '../vendor/uPlot-1.6.32.esm.js';
+import { fmt, isNum } from './format.js';
+
+export { uPlot };
+
+export const COMPONENT_COLORS = { xx: '#d62728', yy: '#2ca02c', xy: '#1f77b4', yx: '#9467bd' };
+export const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf', '#bcbd22', '#7f7f7f'];
+export const MARKERS = ['circle', 'square', 'triangle', 'diamond', 'plus', 'cross', 'star'];
+
+const FONT = '12px system-ui, "DejaVu Sans", sans-serif';
+const LABEL_FONT = '13px system-ui, "DejaVu Sans", sans-serif';
+
+// Align series onto the union of their x values.
+function align(series) {
+  const xs = [...new Set(series.flatMap((s) => s.x.filter(isNum)))].sort((a, b) => a - b);
+  const at = new Map(xs.map((x, i) => [x, i]));
+  const data = [xs];
+  const errs = [null];
+  for (const s of series) {
+    const y = new Array(xs.length).fill(null);
+    const e = s.err ? new Array(xs.length).fill(null) : null;
+    s.x.forEach((x, i) => {
+      if (!at.has(x)) return;
+      const v = s.y[i];
+      y[at.get(x)] = isNum(v) ? v : null;
+      if (e) e[at.get(x)] = isNum(s.err[i]) ? s.err[i] : null;
+    });
+    data.push(y);
+    errs.push(e);
+  }
+  return { data, errs };
+}
+
+// [min, max] of an axis from the values (and error bars), padded; positive only on log axes.
+function autoRange(values, log, opt = {}) {
+  let lo = Infinity, hi = -Infinity;
+  for (const v of values) {
+    if (!isNum(v) || (log && v <= 0)) continue;
+    if (v < lo) lo = v;
+    if (v > hi) hi = v;
+  }
+  if (opt.zero && !log) { lo = Math.min(lo, 0); hi = Math.max(hi, 0); }
+  if (!Number.isFinite(lo)) return log ? [0.1, 10] : [0, 1];
+  if (log) {
+    if (lo === hi) { lo /= 2; hi *= 2; }
+    const f = (hi / lo) ** 0.06;
+    return [lo / f, hi * f];
+  }
+  if (lo === hi) { const d = Math.abs(lo) * 0.1 || 1; lo -= d; hi += d; }
+  const pad = (hi - lo) * 0.06;
+  return [opt.zero && lo === 0 ? 0 : lo - pad, hi + pad];
+}
+
+function drawMarker(ctx, shape, x, y, r, color, filled) {
+  ctx.beginPath();
+  switch (shape) {
+    case 'square': ctx.rect(x - r * 0.85, y - r * 0.85, 1.7 * r, 1.7 * r); break;
+    case 'triangle': ctx.moveTo(x, y - r * 1.1); ctx.lineTo(x + r, y + r * 0.8); ctx.lineTo(x - r, y + r * 0.8); ctx.closePath(); break;
+    case 'diamond': ctx.moveTo(x, y - r * 1.2); ctx.lineTo(x + r, y); ctx.lineTo(x, y + r * 1.2); ctx.lineTo(x - r, y); ctx.closePath(); break;
+    case 'plus': ctx.moveTo(x - r * 1.2, y); ctx.lineTo(x + r * 1.2, y); ctx.moveTo(x, y - r * 1.2); ctx.lineTo(x, y + r * 1.2); break;
+    case 'cross': ctx.moveTo(x - r, y - r); ctx.lineTo(x + r, y + r); ctx.moveTo(x - r, y + r); ctx.lineTo(x + r, y - r); break;
+    case 'star':
+      for (let k = 0; k < 3; k++) {
+        const a = (k * Math.PI) / 3;
+        ctx.moveTo(x - r * 1.2 * Math.cos(a), y - r * 1.2 * Math.sin(a));
+        ctx.lineTo(x + r * 1.2 * Math.cos(a), y + r * 1.2 * Math.sin(a));
+      }
+      break;
+    default: ctx.arc(x, y, r, 0, 2 * Math.PI);
+  }
+  const open = shape === 'plus' || shape === 'cross' || shape === 'star';
+  if (!open && filled) { ctx.fillStyle = color; ctx.fill(); }
+  else if (!open) { ctx.fillStyle = '#fff'; ctx.fill(); }
+  ctx.strokeStyle = color;
+  ctx.stroke();
+}
+
+function clip(u, ctx) {
+  ctx.beginPath();
+  ctx.rect(u.bbox.left, u.bbox.top, u.bbox.width, u.bbox.height);
+  ctx.clip();
+}
+
+// Reference lines and marker series drawn on the canvas.
+function overlayHook(spec, model) {
+  return (u) => {
+    const ctx = u.ctx;
+    const pr = uPlot.pxRatio;
+    ctx.save();
+    clip(u, ctx);
+    const top = u.bbox.top, bottom = u.bbox.top + u.bbox.height, left = u.bbox.left, right = u.bbox.left + u.bbox.width;
+    // horizontal and vertical reference lines
+    for (const h of spec.hlines || []) {
+      const y = u.valToPos(h.y, 'y', true);
+      if (!Number.isFinite(y)) continue;
+      ctx.strokeStyle = h.color || '#333';
+      ctx.lineWidth = (h.width || 1) * pr;
+      ctx.setLineDash((h.dash || []).map((d) => d * pr));
+      ctx.beginPath(); ctx.moveTo(left, y); ctx.lineTo(right, y); ctx.stroke();
+      if (h.label) {
+        ctx.setLineDash([]);
+        ctx.fillStyle = h.color || '#333';
+        ctx.font = `${11 * pr}px system-ui, sans-serif`;
+        ctx.textAlign = h.align === 'left' ? 'left' : 'right';
+        ctx.fillText(h.label, h.align === 'left' ? left + 4 * pr : right - 4 * pr, y - 4 * pr);
+      }
+    }
+    for (const v of spec.vlines || []) {
+      const x = u.valToPos(v.x, 'x', true);
+      if (!Number.isFinite(x)) continue;
+      ctx.strokeStyle = v.color || '#333';
+      ctx.lineWidth = (v.width || 1) * pr;
+      ctx.setLineDash((v.dash || []).map((d) => d * pr));
+      ctx.beginPath(); ctx.moveTo(x, top); ctx.lineTo(x, bottom); ctx.stroke();
+      if (v.label) {
+        ctx.setLineDash([]);
+        ctx.fillStyle = v.color || '#333';
+        ctx.font = `${11 * pr}px system-ui, sans-serif`;
+        ctx.textAlign = 'left';
+        ctx.save();
+        ctx.translate(x + 3 * pr, top + 6 * pr);
+        ctx.rotate(Math.PI / 2);
+        ctx.fillText(v.label, 0, 0);
+        ctx.restore();
+      }
+    }
+    ctx.setLineDash([]);
+    // error bars and markers of point series
+    const xs = u.data[0];
+    spec.series.forEach((s, k) => {
+      const si = k + 1;
+      if (s.kind !== 'points' || !u.series[si].show) return;
+      const ys = u.data[si];
+      const es = model.errs[si];
+      const color = s.color || '#000';
+      const r = (s.size || 4) * pr;
+      ctx.lineWidth = (s.lineWidth || 1.3) * pr;
+      ctx.strokeStyle = color;
+      for (let i = 0; i < xs.length; i++) {
+        const v = ys[i];
+        if (v === null) continue;
+        const px = u.valToPos(xs[i], 'x', true);
+        const py = u.valToPos(v, 'y', true);
+        if (!Number.isFinite(px) || !Number.isFinite(py)) continue;
+        const e = es ? es[i] : null;
+        if (isNum(e) && e > 0) {
+          const lo = v - e, hi = v + e;
+          let pyLo = spec.y.log && lo <= 0 ? bottom + 2 : u.valToPos(lo, 'y', true);
+          let pyHi = u.valToPos(hi, 'y', true);
+          if (!Number.isFinite(pyLo)) pyLo = bottom + 2;
+          const cap = 3.5 * pr;
+          ctx.beginPath();
+          ctx.moveTo(px, pyLo); ctx.lineTo(px, pyHi);
+          ctx.moveTo(px - cap, pyHi); ctx.lineTo(px + cap, pyHi);
+          if (pyLo <= bottom) { ctx.moveTo(px - cap, pyLo); ctx.lineTo(px + cap, pyLo); }
+          ctx.stroke();
+        }
+        const xe = s.xerr ? s.xerr[i] : null;
+        if (isNum(xe) && xe > 0) {
+          ctx.beginPath();
+          ctx.moveTo(u.valToPos(xs[i] - xe, 'x', true), py); ctx.lineTo(u.valToPos(xs[i] + xe, 'x', true), py);
+          ctx.stroke();
+        }
+        const hl = s.highlight && s.highlight(i, xs[i]);
+        drawMarker(ctx, s.marker || 'circle', px, py, hl ? r * 1.6 : r, color, s.filled !== false);
+      }
+    });
+    ctx.restore();
+    if (spec.overlay) { ctx.save(); spec.overlay(u, ctx); ctx.restore(); }
+  };
+}
+
+// y-axis width that fits the tick labels.
+function axisSize(self, values, axisIdx, cycleNum) {
+  const axis = self.axes[axisIdx];
+  if (cycleNum > 1) return axis._size;
+  let size = axis.ticks.size + axis.gap;
+  const longest = (values || []).reduce((acc, v) => (String(v).length > acc.length ? String(v) : acc), '');
+  if (longest) {
+    self.ctx.font = axis.font[0];
+    size += self.ctx.measureText(longest).width / uPlot.pxRatio;
+  }
+  return Math.ceil(size) + 4;
+}
+
+function tickFormatter(log) {
+  return (u, splits, axisIdx) => {
+    let keep = null;
+    if (log) {
+      // decades only, unless the axis spans less than ~1.5 decades: then 1, 2, 5 × 10ⁿ too
+      const sc = u.scales[axisIdx === 0 ? 'x' : 'y'];
+      const span = Math.log10(sc.max / sc.min);
+      keep = span < 1.5 ? [1, 2, 5] : [1];
+    }
+    return splits.map((v) => {
+      if (v === null || v === undefined) return '';
+      if (!log) return fmt(v, 6);
+      const e = Math.floor(Math.log10(Math.abs(v)) + 1e-9);
+      const m = Math.round(v / 10 ** e);
+      if (Math.abs(v / 10 ** e - m) > 1e-6 || !keep.includes(m)) return '';
+      return e >= -3 && e <= 4 ? String(Number(v.toPrecision(1))) : `${m === 1 ? '' : m}e${e}`;
+    });
+  };
+}
+
+/**
+ * Make a plot in `el` (replacing its content). spec:
+ *  { title, width, height, x: {label, log, range, zero}, y: {label, log, range, zero},
+ *    series: [{label, kind: 'points'|'line', x, y, err, xerr, color, marker, filled, size, dash, width, legend: false}],
+ *    bands: [[upperSeriesIdx, lowerSeriesIdx, fill]] (0-based over spec.series),
+ *    hlines: [{y, color, dash, label}], vlines: [{x, color, dash, label}], underlay(u, ctx), overlay(u, ctx),
+ *    caption, onClick(idx) }
+ * Returns the uPlot instance.
+ */
+export function makePlot(el, spec) {
+  const model = align(spec.series);
+  const width = spec.width || Math.max(320, Math.min(900, (el.clientWidth || 600) - 4));
+  const height = spec.height || Math.round(Math.min(420, width * 0.62));
+  const xVals = [...model.data[0]];
+  for (const s of spec.series) if (s.xerr) s.x.forEach((x, i) => isNum(s.xerr[i]) && xVals.push(x - s.xerr[i], x + s.xerr[i]));
+  for (const v of spec.vlines || []) if (v.inRange !== false) xVals.push(v.x);
+  const yVals = [];
+  spec.series.forEach((s, k) => {
+    if (s.inRange === false) return;
+    const ys = model.data[k + 1], es = model.errs[k + 1];
+    ys.forEach((v, i) => {
+      if (v === null) return;
+      yVals.push(v);
+      if (es && isNum(es[i])) { yVals.push(v + es[i]); if (!spec.y.log || v - es[i] > 0) yVals.push(v - es[i]); }
+    });
+  });
+  for (const h of spec.hlines || []) if (h.inRange !== false) yVals.push(h.y);
+  const xr = spec.x.range || autoRange(xVals, spec.x.log, spec.x);
+  const yr = spec.y.range || autoRange(yVals, spec.y.log, spec.y);
+
+  const dataX0 = model.data[0].length ? model.data[0][0] : null;
+  const dataX1 = model.data[0].length ? model.data[0][model.data[0].length - 1] : null;
+  const series = [{ label: spec.x.short || spec.x.label }];
+  spec.series.forEach((s, k) => {
+    const si = k + 1;
+    const errs = model.errs[si];
+    const base = {
+      label: s.label,
+      stroke: s.color || '#000',
+      value: (u, v, sIdx, idx) => {
+        if (v === null || v === undefined) return '—';
+        const e = errs && idx !== null && idx !== undefined ? errs[idx] : null;
+        return isNum(e) ? `${fmt(v, 4)} ± ${fmt(e, 2)}` : fmt(v, 4);
+      },
+    };
+    if (s.kind === 'points') {
+      series.push({ ...base, width: 0, paths: () => null, points: { show: false } });
+    } else {
+      series.push({
+        ...base, width: s.width || 1.6, dash: s.dash, spanGaps: true, points: { show: false },
+        fill: s.fill,
+      });
+    }
+  });
+  const bands = (spec.bands || []).map(([a, b, fill]) => ({ series: [a + 1, b + 1], fill }));
+
+  const opts = {
+    title: spec.title,
+    width,
+    height,
+    pxAlign: 0,
+    cursor: { drag: { x: true, y: true, uni: 20 }, points: { show: false }, focus: { prox: 24 } },
+    focus: { alpha: 0.35 },
+    scales: {
+      // The x range function is also called with the zoomed extent; the data extent means "reset".
+      x: { time: false, distr: spec.x.log ? 3 : 1, log: 10,
+        range: (u, min, max) => (min === null || max === null || (min <= dataX0 && max >= dataX1) ? xr : [min, max]) },
+      y: { distr: spec.y.log ? 3 : 1, log: 10, range: () => yr },
+    },
+    axes: [
+      { label: spec.x.label, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
+        ticks: { stroke: '#999' }, values: tickFormatter(spec.x.log), labelSize: 22 },
+      { label: spec.y.label, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
+        ticks: { stroke: '#999' }, values: tickFormatter(spec.y.log), size: axisSize, labelSize: 22 },
+    ],
+    series,
+    bands,
+    legend: { show: spec.legend !== false, live: true },
+    hooks: {
+      drawAxes: spec.underlay ? [(u) => { const c = u.ctx; c.save(); clip(u, c); spec.underlay(u, c); c.restore(); }] : [],
+      draw: [overlayHook(spec, model)],
+      ready: [(u) => {
+        // series with legend: false keep out of the legend (e.g. band edges)
+        const rows = u.root.querySelectorAll('.u-legend .u-series');
+        spec.series.forEach((s, k) => { if (s.legend === false && rows[k + 1]) rows[k + 1].style.display = 'none'; });
+        if (spec.onClick) {
+          u.over.addEventListener('click', () => { if (u.cursor.idx !== null && u.cursor.idx !== undefined) spec.onClick(u.cursor.idx, u); });
+          u.over.style.cursor = 'pointer';
+        }
+      }],
+    },
+  };
+  el.innerHTML = '';
+  el.classList.add('plot');
+  const u = new uPlot(opts, model.data, el);
+  u.root.dataset.series = String(spec.series.length);
+  u.root.dataset.xlabel = spec.x.label || '';
+  u.root.dataset.ylabel = spec.y.label || '';
+  u.root.dataset.points = String(spec.series.filter((s) => s.kind === 'points').reduce((n, s) => n + s.y.filter(isNum).length, 0));
+  if (spec.caption) {
+    const c = document.createElement('div');
+    c.className = 'caption';
+    c.innerHTML = spec.caption;
+    el.appendChild(c);
+  }
+  return u;
+}
+
+// n values evenly spaced (or log-spaced) over [a, b].
+export function grid(a, b, n, log = false) {
+  const out = [];
+  for (let i = 0; i < n; i++) {
+    const t = i / (n - 1);
+    out.push(log ? a * (b / a) ** t : a + (b - a) * t);
+  }
+  return out;
+}

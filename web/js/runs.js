@@ -1,0 +1,34 @@
+// Runs of one point and the immutable documents of done runs (result, frame), cached in memory.
+import { get } from './api.js';
+import { esc } from './format.js';
+
+const cache = new Map();
+const MAX_CACHED = 12;
+
+// GET once; a done run's result and frame never change.
+export function cachedGet(path) {
+  if (cache.has(path)) {
+    const v = cache.get(path);
+    cache.delete(path);
+    cache.set(path, v);  // most recently used last
+    return v;
+  }
+  const p = get(path).catch((e) => { cache.delete(path); throw e; });
+  cache.set(path, p);
+  while (cache.size > MAX_CACHED) cache.delete(cache.keys().next().value);
+  return p;
+}
+
+// Done runs at (phi, eps, L), ordered by shear rate then seed.
+export async function doneRunsAt(s) {
+  const page = await get('runs', { phi: s.phi, eps: s.eps, L: s.L, state: 'done', limit: 1000 });
+  const runs = page.runs || [];
+  runs.sort((a, b) => a.params.shear_rate - b.params.shear_rate || a.params.seed - b.params.seed);
+  return { runs, more: !!page.next_cursor };
+}
+
+export function runPicker(runs, current, id = 'run-pick') {
+  const opts = runs.map((r) => `<option value="${esc(r.id)}"${r.id === current ? ' selected' : ''}>γ̇ = ${esc(r.params.shear_rate)}, seed ${esc(r.params.seed)} — ${esc(r.id)}</option>`);
+  if (current && !runs.some((r) => r.id === current)) opts.unshift(`<option value="${esc(current)}" selected>${esc(current)}</option>`);
+  return `<label>run <select id="${id}">${opts.join('')}</select></label>`;
+}

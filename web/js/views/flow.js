@@ -1,0 +1,153 @@
+// Flow curves of one (phi, eps, L): σ_xx, σ_yy, σ_xy against γ̇ with error bars and the fitted
+// a + b γ̇² curves; the same as σ − a on log-log axes (paper Fig. 3); the fit table beside.
+// GET /v1/fits?phi=&eps=&L=&filter=&window=
+import { get } from '../api.js';
+import { errorBox, pointLabel } from '../common.js';
+import { esc, fmt, fmtPM, fmtPct, isNum } from '../format.js';
+import { COMPONENT_COLORS, grid, makePlot } from '../plots.js';
+
+const SHOWN = ['xx', 'yy', 'xy'];
+const MARK = { xx: 'plus', yy: 'cross', xy: 'star', yx: 'circle' };
+const NAME = { xx: 'σ_xx', yy: 'σ_yy', xy: 'σ_xy', yx: 'σ_yx' };
+
+export function fitParams(s) {
+  return { phi: s.phi, eps: s.eps, L: s.L, filter: s.filter === 'amplitude' ? 'amplitude' : undefined, window: s.window ? 'true' : undefined };
+}
+
+export function missingNote(fit) {
+  const m = fit && fit.missing;
+  if (!m || !m.total) return '';
+  return `<div class="notice" id="missing-note">${m.running} running and ${m.queued} queued runs at this point are not in the fit yet; the page refreshes as they finish.</div>`;
+}
+
+function fitTable(fit) {
+  const c = fit.components || {};
+  let rows = '';
+  for (const k of ['xx', 'yy', 'xy', 'yx']) {
+    const f = c[k];
+    if (!f) continue;
+    const hb = f.herschel_bulkley || {};
+    const hbText = isNum(hb.n) ? `${fmtPM(hb.n, hb.n_err)}${hb.flagged ? ' <span title="n < 1 or negative offset (paper §III.C)">⚠</span>' : ''}` : '—';
+    rows += `<tr data-component="${k}"><td><b style="color:${COMPONENT_COLORS[k]}">${NAME[k]}</b></td><td class="num">${fmtPM(f.a, f.a_err)}</td>
+      <td class="num">${fmtPM(f.b, f.b_err)}</td><td class="num">${fmt(f.chi2_dof, 3)}</td><td class="num">${hbText}</td></tr>`;
+  }
+  return `<table class="compact" id="fit-table"><thead><tr><th></th><th class="num">a (F<sub>c</sub>/D)</th><th class="num">b (F<sub>c</sub>τ²/D)</th>
+    <th class="num">χ²/dof</th><th class="num" title="Herschel–Bulkley exponent of a + K γ̇ⁿ">HB n</th></tr></thead><tbody>${rows}</tbody></table>`;
+}
+
+function summary(fit) {
+  const t = fit.theory || {};
+  const bs = fit.sigma_a_bootstrap;
+  const kv = (k, v, id) => `<div class="k">${k}</div><div${id ? ` id="${id}"` : ''}>${v}</div>`;
+  let html = '<div class="kv">';
+  html += kv('σ<sub>a</sub> = a<sub>xy</sub>', `<b>${fmtPM(fit.sigma_a, fit.sigma_a_err)}</b> F<sub>c</sub>/D`, 'sigma-a');
+  if (bs && bs.ci68) html += kv('bootstrap (68 %)', `[${fmt(bs.ci68[0])}, ${fmt(bs.ci68[1])}] (${bs.replicas} replicas)`);
+  if (t.defined) {
+    html += kv('ν theory', `${fmt(t.nu, 4)} <span class="muted">(B = ${t.B} ± ${t.B_err}, φ<sub>rcp</sub> = ${t.phi_rcp})</span>`);
+    html += kv('n<sub>a</sub> ν ε', `${fmt(t.sigma_a_pred, 4)} F<sub>c</sub>/D`);
+    html += kv('σ<sub>a</sub>/(n<sub>a</sub> ν ε)', `<b>${fmtPM(t.ratio_na, t.ratio_na_err)}</b> <span class="muted">(± ${fmt(t.ratio_na_err_sys, 2)} sys.)</span>`, 'ratio-na');
+    html += kv('σ<sub>a</sub>/(φ ν ε)', `${fmtPM(t.ratio_phi, t.ratio_phi_err)}`);
+  } else if (t.reason) {
+    html += kv('theory', `<span class="muted">${esc(t.reason)}</span>`);
+  }
+  html += kv('ν measured', `${fmtPM(t.nu_measured, t.nu_measured_err)} <span class="muted">ruptures per disk per unit strain</span>`);
+  html += kv('n<sub>a</sub>, φ realised', `${fmt(fit.n_a, 4)} /D², ${fmt(fit.phi_actual, 4)}`);
+  html += kv('shear-band probability', fmtPct(fit.shear_band_probability, fit.shear_band_probability_err));
+  if (fit.runs) html += kv('runs', `${fit.runs.used} used of ${fit.runs.total} (${fit.runs.failed} failed, ${fit.runs.without_accepted} without accepted snapshots)`);
+  if (fit.snapshots) html += kv('snapshots', `${fit.snapshots.accepted} accepted, ${fit.snapshots.rejected} rejected`);
+  const f = fit.filter || {};
+  html += kv('filter', `${esc(f.mode)}, threshold ${esc(f.threshold)}, ${f.window ? 'window-averaged' : 'instantaneous'} profiles`);
+  html += '</div>';
+  return html;
+}
+
+function rateTable(fit) {
+  const rates = fit.shear_rates || [];
+  if (!rates.length) return '';
+  let rows = '';
+  for (const r of rates) {
+    rows += `<tr${r.fitted ? '' : ' class="muted"'}><td class="num">${r.shear_rate}</td><td class="num">${r.runs_with_accepted}/${r.runs_ok}</td>
+      <td class="num">${r.accepted}/${r.rejected}</td><td class="num">${fmtPct(r.shear_band_probability, r.shear_band_probability_err)}</td>
+      <td class="num">${fmtPM(r.nu_measured, r.nu_measured_err)}</td><td>${r.fitted ? 'yes' : esc(r.excluded_because || 'no')}</td></tr>`;
+  }
+  return `<h3>Shear rates</h3><table class="compact" id="rates-table"><thead><tr><th class="num">γ̇ (1/τ)</th><th class="num" title="runs with accepted snapshots / runs">runs</th>
+    <th class="num">acc./rej.</th><th class="num">bands</th><th class="num">ν meas.</th><th>fitted</th></tr></thead><tbody>${rows}</tbody></table>`;
+}
+
+export default {
+  id: 'flow',
+  title: 'Flow curves',
+  selector: ['L', 'eps', 'phi', 'filter', 'window'],
+  live: (ctx) => ctx.active,
+
+  async render(el, ctx) {
+    const s = ctx.state;
+    if (s.phi === undefined || s.eps === undefined || s.L === undefined) {
+      el.innerHTML = ctx.catalog.loaded ? '<p class="muted">Choose a point (φ, ε, L) above.</p>' : '<p class="muted">Loading the run list…</p>';
+      return;
+    }
+    let fit;
+    try {
+      fit = await get('fits', fitParams(s));
+    } catch (e) {
+      el.innerHTML = `<h2>Flow curves at ${pointLabel(s)}</h2>${errorBox(e, 'fit')}`;
+      return;
+    }
+    const head = `<h2>Flow curves at ${pointLabel(s)}</h2>${missingNote(fit)}`;
+    if (fit.error || !fit.components) {
+      el.innerHTML = `${head}<div class="error" id="fit-error"><span><b>No fit yet:</b> ${esc(fit.error || 'no components')}</span></div>
+        <p class="muted">${fit.runs_done ?? 0} done runs at this point. A fit needs at least 3 shear rates with 2 or more runs with accepted snapshots each.
+        Try the amplitude filter or window-averaged profiles above, or submit more seeds.</p>`;
+      return;
+    }
+    const width = ctx.width;
+    const plotW = width > 1100 ? Math.floor((width - 470) / 1) : width - 10;
+    el.innerHTML = `${head}<div class="grid2"><div><div id="plot-lin"></div><div id="plot-log"></div></div>
+      <div class="panel" id="fit-panel"><h3 style="margin-top:0">Fit σ<sub>αβ</sub> = a<sub>αβ</sub> + b<sub>αβ</sub> γ̇²</h3>${fitTable(fit)}
+      ${summary(fit)}${(fit.warnings || []).length ? `<h3>Warnings</h3><ul class="warnings">${fit.warnings.map((w) => `<li>${esc(w)}</li>`).join('')}</ul>` : ''}
+      ${rateTable(fit)}</div></div>`;
+
+    const comps = fit.components;
+    const allRates = SHOWN.flatMap((k) => (comps[k] ? comps[k].points.map((p) => p.shear_rate) : []));
+    const gmax = Math.max(...allRates) * 1.08;
+    const gmin = Math.min(...allRates);
+    const xs = grid(0, gmax, 80);
+    const series = [];
+    for (const k of SHOWN) {
+      const c = comps[k];
+      if (!c) continue;
+      series.push({ label: NAME[k], kind: 'points', color: COMPONENT_COLORS[k], marker: MARK[k], size: 4.5,
+        x: c.points.map((p) => p.shear_rate), y: c.points.map((p) => p.mean), err: c.points.map((p) => p.stderr) });
+      series.push({ label: `${NAME[k]} fit: ${fmt(c.a, 3)} + ${fmt(c.b, 3)} γ̇²`, kind: 'line', color: COMPONENT_COLORS[k],
+        x: xs, y: xs.map((g) => c.a + c.b * g * g) });
+    }
+    makePlot(el.querySelector('#plot-lin'), {
+      title: 'Stress against shear rate', width: plotW, height: Math.round(Math.min(380, plotW * 0.55)),
+      x: { label: 'shear rate γ̇ (1/τ)', short: 'γ̇', range: [0, gmax] },
+      y: { label: 'stress σ (F_c/D)', zero: true },
+      series,
+      caption: 'Means over runs of the accepted-snapshot averages; error bars: standard error across runs. Lines: weighted least-squares fits a + b γ̇².',
+    });
+
+    // log-log: σ − a against γ̇, with the fitted b γ̇²
+    const lx = grid(gmin / 1.5, gmax * 1.3, 40, true);
+    const logSeries = [];
+    let dropped = 0;
+    for (const k of SHOWN) {
+      const c = comps[k];
+      if (!c) continue;
+      const y = c.points.map((p) => p.mean - c.a);
+      dropped += y.filter((v) => !(v > 0)).length;
+      logSeries.push({ label: `${NAME[k]} − a_${k}`, kind: 'points', color: COMPONENT_COLORS[k], marker: MARK[k], size: 4.5,
+        x: c.points.map((p) => p.shear_rate), y: y.map((v) => (v > 0 ? v : null)), err: c.points.map((p) => p.stderr) });
+      if (c.b > 0) logSeries.push({ label: `b_${k} γ̇²`, kind: 'line', color: COMPONENT_COLORS[k], x: lx, y: lx.map((g) => c.b * g * g), inRange: false });
+    }
+    makePlot(el.querySelector('#plot-log'), {
+      title: 'σ − a on log-log axes (paper Fig. 3)', width: plotW, height: Math.round(Math.min(380, plotW * 0.55)),
+      x: { label: 'shear rate γ̇ (1/τ)', short: 'γ̇', log: true, range: [lx[0], lx[lx.length - 1]] },
+      y: { label: 'σ − a (F_c/D)', log: true },
+      series: logSeries,
+      caption: `Slope 2 lines: the fitted b γ̇². Error bars: standard error of the mean (the error of a is not included).${dropped ? ` ${dropped} points with σ − a ≤ 0 cannot be shown on log axes.` : ''}`,
+    });
+  },
+};

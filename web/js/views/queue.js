@@ -1,0 +1,187 @@
+// Queue: sweeps and runs with state, progress, ETA and CPU time; cancel and retry.
+// GET /v1/health (counts), GET /v1/sweeps, GET /v1/sweeps/{id}?runs=false, GET /v1/runs?state=&sweep=&limit=&cursor=,
+// DELETE /v1/runs/{id}, POST /v1/runs/{id}/retry.
+import { api, get } from '../api.js';
+import { errorBox, emptyStoreHtml } from '../common.js';
+import { esc, fmt, fmtDate, fmtDuration, isNum } from '../format.js';
+
+const PAGE = 100;
+const STATES = ['queued', 'running', 'done', 'failed', 'cancelled'];
+const cursorStack = [];  // previous cursors of the run table (for "previous page")
+let lastMessage = null;
+let busy = false;
+
+function bar(fractions, wide) {
+  let left = 0, html = '';
+  for (const [cls, f] of fractions) {
+    if (!(f > 0)) continue;
+    html += `<span class="${cls}" style="left:${(100 * left).toFixed(2)}%;width:${(100 * Math.min(f, 1 - left)).toFixed(2)}%"></span>`;
+    left += f;
+  }
+  return `<span class="bar${wide ? ' wide' : ''}">${html}</span>`;
+}
+
+const pct = (p) => `${(100 * p).toFixed(p < 0.1 && p > 0 ? 1 : 0)} %`;
+
+function runProgress(r) {
+  const p = isNum(r.progress) ? r.progress : 0;
+  const cls = r.state === 'done' ? 'done' : r.state === 'failed' ? 'failed' : r.state === 'cancelled' ? 'cancelled' : 'running';
+  return `${bar([[cls, r.state === 'done' ? 1 : p]])} <span class="num" style="display:inline-block;width:3.5em">${pct(r.state === 'done' ? 1 : p)}</span>`;
+}
+
+const list = (v) => (Array.isArray(v) ? (v.length > 6 ? `${v.slice(0, 3).join(', ')}, … (${v.length})` : v.join(', ')) : v ?? '—');
+
+function sweepSummary(req) {
+  if (!req) return '';
+  const seeds = Array.isArray(req.seeds) ? `${req.seeds.length} seeds` : `${req.seeds ?? 1} seeds`;
+  return `φ {${esc(list(req.phi))}} × ε {${esc(list(req.eps))}} × γ̇ {${esc(list(req.shear_rate))}} × L {${esc(list(req.L ?? 20))}} × ${esc(seeds)}`;
+}
+
+function pointLinks(p, r) {
+  const base = `phi=${p.phi}&eps=${p.eps}&L=${p.L}`;
+  let html = `<a href="#/flow?${base}" title="flow curve of this point">flow</a>`;
+  if (r && r.state === 'done') {
+    html += ` · <a href="#/bands?${base}&run=${r.id}" title="velocity profiles of this run">profile</a>`;
+    html += ` · <a href="#/snapshot?${base}&run=${r.id}" title="final configuration of this run">snapshot</a>`;
+  }
+  return html;
+}
+
+function actions(r) {
+  let html = '';
+  if (r.state === 'queued' || r.state === 'running')
+    html += `<button class="danger" data-action="cancel" data-id="${esc(r.id)}" title="DELETE /v1/runs/${esc(r.id)}">cancel</button>`;
+  if (r.state === 'failed' || r.state === 'cancelled')
+    html += `<button data-action="retry" data-id="${esc(r.id)}" title="POST /v1/runs/${esc(r.id)}/retry">retry</button>`;
+  return html;
+}
+
+function runRow(r) {
+  const p = r.params || {};
+  const err = r.error ? `<div class="err-text">${esc(r.error)}</div>` : '';
+  return `<tr data-run="${esc(r.id)}" data-state="${esc(r.state)}">
+    <td class="mono" title="${esc(r.id)}">${esc(r.id)}</td>
+    <td class="num">${esc(p.phi)}</td><td class="num">${esc(p.eps)}</td><td class="num">${esc(p.shear_rate)}</td>
+    <td class="num">${esc(p.L)}</td><td class="num">${esc(p.seed)}</td>
+    <td><span class="state ${esc(r.state)}">${esc(r.state)}</span>${err}</td>
+    <td>${runProgress(r)}</td>
+    <td class="num">${r.state === 'running' ? fmtDuration(r.eta_seconds) : r.state === 'queued' ? '<span class="muted">queued</span>' : '—'}</td>
+    <td class="num">${fmtDuration(r.cpu_seconds)}</td>
+    <td class="num">${fmtDate(r.finished_at || r.started_at || r.created_at)}</td>
+    <td>${pointLinks(p, r)}</td>
+    <td>${actions(r)}</td>
+  </tr>`;
+}
+
+const RUN_HEAD = `<tr><th>run</th><th class="num">φ</th><th class="num">ε</th><th class="num">γ̇ (1/τ)</th><th class="num">L (D)</th>
+  <th class="num">seed</th><th>state</th><th>progress</th><th class="num">ETA</th><th class="num">CPU</th><th class="num">time</th><th>views</th><th></th></tr>`;
+
+export default {
+  id: 'queue',
+  title: 'Queue',
+  selector: [],
+  live: (ctx) => ctx.active,
+
+  async render(el, ctx) {
+    const s = ctx.state;
+    const runState = STATES.includes(s.state) ? s.state : undefined;
+    const [sweeps, running, runs] = await Promise.allSettled([
+      get('sweeps', { limit: 50, cursor: s.scursor }),
+      get('runs', { state: 'running', limit: 50 }),
+      get('runs', { state: runState, sweep: s.sweep, limit: PAGE, cursor: s.cursor }),
+    ]);
+    // Progress of the unfinished sweeps shown (one small request each).
+    const details = new Map();
+    if (sweeps.status === 'fulfilled') {
+      const open = (sweeps.value.sweeps || []).filter((w) => !w.finished).slice(0, 20);
+      const res = await Promise.allSettled(open.map((w) => get(`sweeps/${w.id}`, { runs: 'false' })));
+      res.forEach((r, i) => { if (r.status === 'fulfilled') details.set(open[i].id, r.value); });
+    }
+
+    const h = ctx.health;
+    const counts = (h && h.runs) || {};
+    let html = '';
+    if (ctx.empty) html += emptyStoreHtml();
+    if (lastMessage) html += `<div class="info" id="queue-message">${esc(lastMessage)}</div>`;
+    html += `<div class="counts" id="queue-counts">${STATES.map((k) =>
+      `<span class="c"><span class="state ${k}">${k}</span> <b class="num" data-count="${k}">${counts[k] || 0}</b></span>`).join('')}
+      ${h ? `<span class="muted">${esc(h.executor)} executor, ${h.workers} workers${ctx.active ? ' · refreshing every 2 s' : ''}</span>` : ''}</div>`;
+
+    // Running now
+    html += '<h2>Running now</h2>';
+    if (running.status === 'rejected') html += errorBox(running.reason, 'running runs');
+    else if (!running.value.runs.length) html += '<p class="muted">Nothing is running.</p>';
+    else html += `<table class="compact" id="running-table"><thead>${RUN_HEAD}</thead><tbody>${running.value.runs.map(runRow).join('')}</tbody></table>`;
+
+    // Sweeps
+    html += '<h2>Sweeps</h2>';
+    if (sweeps.status === 'rejected') html += errorBox(sweeps.reason, 'sweeps');
+    else if (!sweeps.value.sweeps.length) html += '<p class="muted">No sweeps. Single runs appear in the run table below.</p>';
+    else {
+      html += `<table class="compact" id="sweeps-table"><thead><tr><th>sweep</th><th>created</th><th>grid</th><th class="num">runs</th>
+        <th>progress</th><th>states</th><th></th></tr></thead><tbody>`;
+      for (const w of sweeps.value.sweeps) {
+        const c = w.counts || {};
+        const t = w.total || 1;
+        const d = details.get(w.id);
+        const prog = d && isNum(d.progress) ? d.progress : ((c.done || 0) + (c.failed || 0) + (c.cancelled || 0)) / t;
+        const states = STATES.filter((k) => c[k]).map((k) => `${c[k]} ${k}`).join(', ');
+        const req = w.request || {};
+        const first = { phi: Array.isArray(req.phi) ? req.phi[0] : req.phi, eps: Array.isArray(req.eps) ? req.eps[0] : req.eps, L: Array.isArray(req.L) ? req.L[0] : req.L ?? 20 };
+        html += `<tr data-sweep="${esc(w.id)}"><td class="mono">${esc(w.id)}</td><td class="num">${fmtDate(w.created_at)}</td>
+          <td>${sweepSummary(req)}</td><td class="num">${w.total}</td>
+          <td>${bar([['done', (c.done || 0) / t], ['failed', (c.failed || 0) / t], ['cancelled', (c.cancelled || 0) / t], ['running', Math.max(0, prog * t - (c.done || 0) - (c.failed || 0) - (c.cancelled || 0)) / t]], true)}
+            <span class="num">${pct(prog)}</span></td>
+          <td>${esc(states)}</td>
+          <td><a href="#/queue?sweep=${esc(w.id)}">runs</a> · <a href="#/collapse?L=${esc(first.L)}">collapse</a> · <a href="#/flow?phi=${esc(first.phi)}&eps=${esc(first.eps)}&L=${esc(first.L)}">flow</a></td></tr>`;
+      }
+      html += '</tbody></table>';
+      if (sweeps.value.next_cursor) html += `<p><a href="#/queue?scursor=${esc(sweeps.value.next_cursor)}">more sweeps →</a></p>`;
+      else if (s.scursor) html += '<p><a href="#/queue">← first sweeps</a></p>';
+    }
+
+    // Runs
+    html += `<h2>Runs</h2><div class="controls">
+      <label>state <select id="run-state"><option value="">all</option>${STATES.map((k) => `<option${k === runState ? ' selected' : ''}>${k}</option>`).join('')}</select></label>
+      ${s.sweep ? `<span>sweep <code>${esc(s.sweep)}</code> <a href="#/queue${runState ? `?state=${runState}` : ''}">show all</a></span>` : ''}
+      <span class="muted">${PAGE} per page, oldest first</span>
+      <button id="runs-prev" ${s.cursor ? '' : 'disabled'}>← previous</button>
+      <button id="runs-next" ${runs.status === 'fulfilled' && runs.value.next_cursor ? '' : 'disabled'}>next →</button></div>`;
+    if (runs.status === 'rejected') html += errorBox(runs.reason, 'runs');
+    else if (!runs.value.runs.length) html += '<p class="muted">No runs match.</p>';
+    else html += `<table class="compact" id="runs-table"><thead>${RUN_HEAD}</thead><tbody>${runs.value.runs.map(runRow).join('')}</tbody></table>`;
+
+    el.innerHTML = html;
+
+    const stateSel = el.querySelector('#run-state');
+    stateSel.onchange = () => { cursorStack.length = 0; ctx.navigate({ state: stateSel.value || undefined, cursor: undefined }); };
+    el.querySelector('#runs-next').onclick = () => {
+      cursorStack.push(s.cursor || '');
+      ctx.navigate({ cursor: runs.value.next_cursor });
+    };
+    el.querySelector('#runs-prev').onclick = () => ctx.navigate({ cursor: cursorStack.pop() || undefined });
+    el.onclick = async (e) => {
+      const b = e.target.closest('button[data-action]');
+      if (!b || busy) return;
+      const id = b.dataset.id;
+      busy = true;
+      b.disabled = true;
+      try {
+        if (b.dataset.action === 'cancel') {
+          const r = await api('DELETE', `runs/${id}`);
+          lastMessage = `run ${id} is now ${r.state}`;
+        } else if (b.dataset.action === 'retry') {
+          const r = await api('POST', `runs/${id}/retry`);
+          lastMessage = `run ${id} is ${r.state} again`;
+        }
+      } catch (err) {
+        lastMessage = null;
+        ctx.reportError(err, `${b.dataset.action} run ${id}`);
+      } finally {
+        busy = false;
+      }
+      ctx.rerender();
+    };
+    if (lastMessage) setTimeout(() => { lastMessage = null; }, 8000);
+  },
+};
