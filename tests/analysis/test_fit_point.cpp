@@ -174,8 +174,23 @@ TEST(FitPoint, TheoryNextToTheMeasuredNu) {
   EXPECT_NEAR(t["sigma_a_pred"].get<double>(), n_a * t["nu"].get<double>() * 0.05, 1e-12);
   EXPECT_NEAR(t["ratio_na"].get<double>(), doc["sigma_a"].get<double>() / t["sigma_a_pred"].get<double>(), 1e-12);
   EXPECT_NEAR(t["ratio_phi_err"].get<double>(), doc["sigma_a_err"].get<double>() / (0.78 * t["nu"].get<double>() * 0.05), 1e-12);
-  // nu measured: the mean over the ok runs at the fitted rates (16 with values 1.81..1.84, one 1.9).
-  EXPECT_NEAR(t["nu_measured"].get<double>(), (4 * (1.81 + 1.82 + 1.83 + 1.84) + 1.9) / 17, 1e-12);
+  EXPECT_TRUE(t["nu_measured"].is_number());
+}
+
+// nu measured grows with the shear rate like sigma_xy; the theory's nu is the gd -> 0 limit, so the
+// document extrapolates it the same way as sigma_a instead of averaging over rates.
+TEST(FitPoint, MeasuredNuIsExtrapolatedToZeroShearRate) {
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> g(0.0, 0.02);
+  auto runs = synth::noisy_digests({}, kRates, 6, 0.002, rng);
+  for (auto& d : runs) d.nu_measured = 1.95 + 200 * d.shear_rate * d.shear_rate + g(rng);
+  const json t = wa::fit_point(runs, {})["theory"];
+  const double nu = t["nu_measured"], err = t["nu_measured_err"];
+  EXPECT_GT(err, 0);
+  EXPECT_LT(std::abs(nu - 1.95), 3 * err);
+  double plain = 0;
+  for (const auto& d : runs) plain += d.nu_measured / runs.size();
+  EXPECT_GT(plain - nu, 10 * err);  // the average over rates would be far off
 }
 
 TEST(FitPoint, TheoryOutsideItsDomainIsSaidNotNaN) {

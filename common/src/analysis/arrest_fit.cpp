@@ -226,17 +226,41 @@ json error_vs_cpu_json(const std::vector<const RatePoint*>& rates, double sigma_
   return out;
 }
 
+// nu measured in the shear-rate -> 0 limit, the one the theory speaks of: the same a + b gd^2
+// extrapolation as sigma_a, on the per-rate means of summary.nu_measured (ruptures grow with the rate as
+// sigma_xy does, since sigma_xy = n_a nu eps in steady state). null with the reason when it cannot be fitted.
+json nu_measured_json(const std::vector<const RatePoint*>& rates) {
+  FlowCurve curve;
+  for (const RatePoint* p : rates) {
+    curve.shear_rate.push_back(p->shear_rate);
+    curve.value.push_back(p->nu_measured.value);
+    curve.err.push_back(p->nu_measured.has_err() ? p->nu_measured.err : 0.0);
+  }
+  json out = {{"nu_measured_method",
+               "intercept of a + b*shear_rate^2 fitted to the per-rate means of summary.nu_measured over ok runs"}};
+  try {
+    const LinearFit fit = fit_quadratic(curve);
+    out["nu_measured"] = num(fit.a);
+    out["nu_measured_err"] = num(fit.a_err());
+    out["nu_measured_chi2_dof"] = num(fit.chi2_dof());
+  } catch (const std::invalid_argument& e) {
+    out["nu_measured"] = nullptr;
+    out["nu_measured_err"] = nullptr;
+    out["nu_measured_note"] = e.what();
+  }
+  return out;
+}
+
 json theory_json(double sigma_a, double sigma_a_err, const PointKey& key, double n_a, double phi_actual,
-                 const Estimate& nu_measured, const TheoryParams& params) {
+                 const std::vector<const RatePoint*>& rates, const TheoryParams& params) {
   const TheoryComparison t = compare_with_theory(sigma_a, sigma_a_err, key.phi, key.eps, n_a, params);
   json out = {{"formula", "nu = -B sqrt(phi/(phi_rcp - phi)) ln(4 eps/3); sigma_a_pred = n_a nu eps"},
               {"B", params.B},
               {"B_err", params.B_err},
               {"phi_rcp", params.phi_rcp},
               {"phi", key.phi},
-              {"defined", t.defined},
-              {"nu_measured", num(nu_measured.value)},
-              {"nu_measured_err", json_out::err(nu_measured)}};
+              {"defined", t.defined}};
+  out.update(nu_measured_json(rates));
   if (!t.defined) {
     out["reason"] = t.reason;
     for (const char* k : {"nu", "sigma_a_pred", "ratio_na", "ratio_na_err", "ratio_phi", "ratio_phi_err"}) out[k] = nullptr;
@@ -309,7 +333,7 @@ json fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   // Counts, and the realised density of the runs that entered the fit.
   int ok = 0, failed = 0, used = 0, without = 0;
   long accepted = 0, rejected = 0;
-  std::vector<double> n_a, phi_actual, nu_measured;
+  std::vector<double> n_a, phi_actual;
   json run_ids = json::array();
   for (const auto& p : rates) {
     ok += static_cast<int>(p.ok.size());
@@ -323,7 +347,6 @@ json fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
     for (const RunDigest* d : p->ok) {
       n_a.push_back(d->n_a);
       phi_actual.push_back(d->phi_actual);
-      nu_measured.push_back(d->nu_measured);
     }
     for (const RunDigest* d : p->used) run_ids.push_back(d->id);
   }
@@ -356,7 +379,7 @@ json fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   doc["sigma_a_err"] = num(sigma_a_err);
   doc["sigma_a_bootstrap"] = bootstrap_json(fitted, opt);
 
-  doc["theory"] = theory_json(sigma_a, sigma_a_err, key, n_a_mean, phi_actual_mean, mean_with_stderr(nu_measured), opt.theory);
+  doc["theory"] = theory_json(sigma_a, sigma_a_err, key, n_a_mean, phi_actual_mean, fitted, opt.theory);
   const Estimate bands = band_probability(rates);
   doc["shear_band_probability"] = num(bands.value);
   doc["shear_band_probability_err"] = json_out::err(bands);
