@@ -70,9 +70,13 @@ HttpResponse Api::handle(const HttpRequest& req) const {
     instance = t.path;
     const bool api = !t.segments.empty() && t.segments[0] == "v1";
     if (!api) {
-      if (req.method != "GET" && req.method != "HEAD")
-        throw ApiError(405, "method-not-allowed", "method " + req.method + " is not allowed on the web page",
-                       "method", "GET, HEAD");
+      if (req.method != "GET" && req.method != "HEAD") {
+        ApiError e(405, "method-not-allowed", "method " + req.method + " is not allowed on the web page", "method",
+                   "GET, HEAD");
+        auto resp = problem_response(405, problem_json(e, instance));
+        resp.set("Allow", "GET, HEAD");
+        return resp;
+      }
       return static_.serve(t.segments);
     }
     const auto m = router_.match(req.method, t.segments);

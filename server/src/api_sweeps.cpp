@@ -187,7 +187,8 @@ HttpResponse Api::get_sweep(const Target& t, const std::string& id) const {
   f.sweep = s->id;
   for (const auto& r : store_.list_runs(f, 0, 1 << 30)) {
     auto rj = run_record_json(r, queue_.live(r.id));
-    progress_sum += rj["progress"].get<double>();
+    // finished runs (done, failed, cancelled) count fully, running ones by their progress
+    progress_sum += (r.state == RunState::Queued || r.state == RunState::Running) ? rj["progress"].get<double>() : 1.0;
     if (with_runs) runs.push_back(std::move(rj));
   }
   j["progress"] = s->total > 0 ? progress_sum / s->total : 1.0;

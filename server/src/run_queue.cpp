@@ -48,6 +48,11 @@ void RunQueue::dispatch_loop() {
 bool RunQueue::dispatch_one() {
   auto row = store_.claim_next();
   if (!row) return false;
+  if (live_.count(row->id)) {
+    // Cancelled and queued again while its previous computation is still stopping: wait for that one.
+    store_.requeue(row->id);
+    return false;
+  }
   RunSpec spec;
   try {
     spec = run_spec_from_json(row->params);
@@ -86,7 +91,7 @@ std::optional<LiveStatus> RunQueue::live(const std::string& run_id) const {
   LiveStatus s;
   s.progress = std::clamp(it->second.progress, 0.0, 1.0);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.started).count();
-  if (s.progress > 0.005) s.eta_seconds = elapsed * (1.0 - s.progress) / s.progress;
+  if (s.progress > 0) s.eta_seconds = elapsed * (1.0 - s.progress) / s.progress;
   return s;
 }
 

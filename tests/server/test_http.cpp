@@ -20,7 +20,7 @@ TEST(Http, StaticFilesFromWebRootWithoutTraversal) {
   std::filesystem::create_directories(dir.path() / "web" / "js");
   std::ofstream(dir.path() / "web" / "index.html") << "<!doctype html><title>wetgran</title>";
   std::ofstream(dir.path() / "web" / "js" / "app.js") << "console.log(1);";
-  std::ofstream(dir.path() / "secret.txt") << "secret";
+  std::ofstream(dir.path() / "secret.txt") << "TOP-SECRET-CONTENT";
   std::filesystem::create_symlink(dir.path() / "secret.txt", dir.path() / "web" / "link.txt");
   Daemon d(dir, {"--workers", "0", "--web-root", (dir.path() / "web").string()});
   d.start();
@@ -36,7 +36,7 @@ TEST(Http, StaticFilesFromWebRootWithoutTraversal) {
                                 "/js/%2e%2e/%2e%2e/secret.txt", "/nothere.html", "/js/..\\..\\secret.txt"}) {
     auto r = c.get(bad);
     EXPECT_EQ(r.status, 404) << bad;
-    EXPECT_EQ(r.body.find("secret"), std::string::npos) << bad;
+    EXPECT_EQ(r.body.find("TOP-SECRET"), std::string::npos) << bad;
   }
   auto head = c.request("HEAD", "/js/app.js");
   EXPECT_EQ(head.status, 200);
