@@ -1,11 +1,14 @@
 #include "engine/dynamics.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wetgran::engine {
 namespace {
 // Re-sort disks along the cell list every this many neighbour-list builds (memory locality).
 constexpr int kResortEvery = 10;
+// Disks per block of the fused predict/wrap/check and correct/measure passes (fits L1 comfortably).
+constexpr int kBlock = 256;
 }  // namespace
 
 PairSums Dynamics::start(Particles& p) {
@@ -16,22 +19,27 @@ PairSums Dynamics::start(Particles& p) {
   return s;
 }
 
-StepReport Dynamics::step(Particles& p, std::int64_t n) {
+StepReport Dynamics::step(Particles& p, std::int64_t n, const BlockHook& after_correct) {
   StepReport rep;
   const double t = n * dt_;
-  integrator_->predict(p, dt_);
-  box_.set_time(t);
   const int np = p.size();
-  for (int i = 0; i < np; ++i) {
-    const int shift = box_.wrap(p.x[i], p.y[i], p.vy[i]);
-    if (shift) nl_.on_crossing(i, shift, box_);
+  box_.set_time(t);
+  double max_u2 = 0.0;
+  for (int b = 0; b < np; b += kBlock) {
+    const int e = std::min(np, b + kBlock);
+    integrator_->predict(p, dt_, b, e);
+    for (int i = b; i < e; ++i) {
+      const int shift = box_.wrap(p.x[i], p.y[i], p.vy[i]);
+      if (shift) nl_.on_crossing(i, shift, box_);
+    }
+    const double u2 = nl_.max_displacement2(p, box_, t, b, e);
+    max_u2 = std::isfinite(u2) ? std::max(max_u2, u2) : u2;
   }
-  const bool rebuild = nl_.needs_rebuild(p, box_, t);
-  if (!std::isfinite(nl_.last_max_displacement2())) {
+  if (!std::isfinite(max_u2)) {
     rep.failure = "non-finite disk position";
     return rep;
   }
-  if (rebuild) {
+  if (nl_.rebuild_due(max_u2, box_, t)) {
     nl_.build(p, box_, t, resort_ && (++builds_ % kResortEvery) == 0);
     rep.rebuilt = true;
     if (nl_.lost_bridges() != 0) {
@@ -40,7 +48,11 @@ StepReport Dynamics::step(Particles& p, std::int64_t n) {
     }
   }
   rep.sums = forces_.compute(p, box_, nl_, false);
-  integrator_->correct(p, dt_);
+  for (int b = 0; b < np; b += kBlock) {
+    const int e = std::min(np, b + kBlock);
+    integrator_->correct(p, dt_, b, e);
+    if (after_correct) after_correct(p, b, e);
+  }
   return rep;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -30,8 +31,10 @@ class Dynamics {
 
   // Builds the list at t = 0, computes the initial forces, initialises the integrator.
   PairSums start(Particles& p);
+  // Called for each block of disks right after its correction (e.g. stripe sums while in cache).
+  using BlockHook = std::function<void(const Particles&, int begin, int end)>;
   // Advances from (n-1) dt to n dt.
-  StepReport step(Particles& p, std::int64_t n);
+  StepReport step(Particles& p, std::int64_t n, const BlockHook& after_correct = {});
   double dt() const { return dt_; }
   // Spatial re-sorting permutes disk indices; hand-made test systems that track disks by index turn it off.
   void set_resort(bool on) { resort_ = on; }

@@ -44,22 +44,20 @@ void Gear5::init(Particles& p, double dt) {
   }
 }
 
-void Gear5::predict(Particles& p, double dt) {
+void Gear5::predict(Particles& p, double dt, int begin, int end) {
   Axis ax = axis_x(p), ay = axis_y(p);
   const double inv_dt = 1.0 / dt;
-  const int n = p.size();
-  for (int i = 0; i < n; ++i) {
+  for (int i = begin; i < end; ++i) {
     predict_one(ax, i, dt, inv_dt);
     predict_one(ay, i, dt, inv_dt);
   }
 }
 
-void Gear5::correct(Particles& p, double dt) {
+void Gear5::correct(Particles& p, double dt, int begin, int end) {
   Axis ax = axis_x(p), ay = axis_y(p);
   const double h = 0.5 * dt * dt, c1_dt = kC1 / dt;
   const double* im = p.inv_mass.data();
-  const int n = p.size();
-  for (int i = 0; i < n; ++i) {
+  for (int i = begin; i < end; ++i) {
     correct_one(ax, i, h * im[i], c1_dt);
     correct_one(ay, i, h * im[i], c1_dt);
   }

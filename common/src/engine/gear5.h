@@ -12,8 +12,10 @@ namespace wetgran::engine {
 class Gear5 final : public Integrator {
  public:
   void init(Particles& p, double dt) override;
-  void predict(Particles& p, double dt) override;
-  void correct(Particles& p, double dt) override;
+  void predict(Particles& p, double dt, int begin, int end) override;
+  void correct(Particles& p, double dt, int begin, int end) override;
+  using Integrator::correct;
+  using Integrator::predict;
   // Global position error O(dt^5) on smooth problems (tests/engine/test_integrators.cpp measures it);
   // at a force discontinuity (bridge formation, rupture) any integrator drops to O(dt).
   int order() const override { return 5; }

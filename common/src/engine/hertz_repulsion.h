@@ -27,6 +27,9 @@ struct HertzRepulsion {
 struct PowHertz {
   static double force(double cij, double delta, double) { return cij * delta * std::sqrt(delta); }
 };
+struct PowLinear {  // alpha = 1: the harmonic repulsion of the FIRE packing
+  static double force(double cij, double delta, double) { return cij * delta; }
+};
 struct PowGeneral {
   static double force(double cij, double delta, double alpha) { return cij * std::pow(delta, alpha); }
 };

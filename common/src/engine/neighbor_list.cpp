@@ -143,22 +143,28 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
   ++builds_;
 }
 
-bool NeighborList::needs_rebuild(const Particles& p, const LeesEdwardsBox& box, double t) const {
-  const int n = p.size();
-  const double L = box.L(), half_L = 0.5 * L;
+double NeighborList::max_displacement2(const Particles& p, const LeesEdwardsBox& box, double t, int begin,
+                                       int end) const {
+  const double half_L = 0.5 * box.L();
   const double shear_dt = box.shear_rate() * (t - t0_);
   double max_u2 = 0.0, probe = 0.0;  // std::max drops NaN; the sum `probe` keeps a non-finite position visible
-  for (int i = 0; i < n; ++i) {
+  for (int i = begin; i < end; ++i) {
     const double ux = p.x[i] - x0_[i];
-    double uy = p.y[i] - y0_[i] - shear_dt * (x0_[i] - half_L);
-    uy = box.wrap_periodic(uy);
+    const double uy = box.wrap_periodic(p.y[i] - y0_[i] - shear_dt * (x0_[i] - half_L));
     const double u2 = ux * ux + uy * uy;
     probe += u2;
     max_u2 = std::max(max_u2, u2);
   }
-  last_max_u2_ = std::isfinite(probe) ? max_u2 : probe;
-  const double margin = skin_ - std::abs(shear_dt) * r_list_max_;
+  return std::isfinite(probe) ? max_u2 : probe;
+}
+
+bool NeighborList::rebuild_due(double max_u2, const LeesEdwardsBox& box, double t) const {
+  const double margin = skin_ - std::abs(box.shear_rate() * (t - t0_)) * r_list_max_;
   return margin <= 0.0 || 4.0 * max_u2 >= margin * margin;
+}
+
+bool NeighborList::needs_rebuild(const Particles& p, const LeesEdwardsBox& box, double t) const {
+  return rebuild_due(max_displacement2(p, box, t, 0, p.size()), box, t);
 }
 
 void NeighborList::on_crossing(int i, int shift, const LeesEdwardsBox& box) {

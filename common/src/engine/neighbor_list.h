@@ -27,10 +27,12 @@ class NeighborList {
   // neighbours close in memory; the permutation is applied to all particle arrays.
   void build(Particles& p, const LeesEdwardsBox& box, double t, bool resort);
   bool needs_rebuild(const Particles& p, const LeesEdwardsBox& box, double t) const;
+  // The two halves of needs_rebuild, for blocked use: the largest |u|^2 of disks [begin, end) (NaN if
+  // a position is not finite), and the decision from the largest over all disks.
+  double max_displacement2(const Particles& p, const LeesEdwardsBox& box, double t, int begin, int end) const;
+  bool rebuild_due(double max_u2, const LeesEdwardsBox& box, double t) const;
   // Keeps the reference positions consistent when a disk crosses the x boundary (shift from box.wrap).
   void on_crossing(int i, int shift, const LeesEdwardsBox& box);
-  // Maximum of |u|^2 from the last needs_rebuild check (non-finite if a position is).
-  double last_max_displacement2() const { return last_max_u2_; }
 
   // CSR: pairs of owner i are k in [start[i], start[i+1]), partner j = partner[k], bridged[k] in {0,1}.
   std::vector<std::int32_t> start, partner;
@@ -53,7 +55,6 @@ class NeighborList {
   std::vector<double> x0_, y0_;
   double t0_ = 0, offset0_ = 0;
   std::int64_t builds_ = 0, lost_bridges_ = 0;
-  mutable double last_max_u2_ = 0;
   // Bridged pairs carried over a rebuild, CSR by owner.
   std::vector<std::int32_t> carry_start_, carry_partner_;
 };

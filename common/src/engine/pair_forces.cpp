@@ -98,6 +98,10 @@ PairSums PairForces::dispatch(const Particles& p, const LeesEdwardsBox& box, con
     return wet_ ? loop<PowHertz, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out)
                 : loop<PowHertz, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out);
   }
+  if (linear_) {
+    return wet_ ? loop<PowLinear, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out)
+                : loop<PowLinear, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out);
+  }
   return wet_ ? loop<PowGeneral, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out)
               : loop<PowGeneral, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out);
 }

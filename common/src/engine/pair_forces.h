@@ -30,7 +30,7 @@ struct ContactRecord {
 class PairForces {
  public:
   PairForces(HertzRepulsion repulsion, CapillaryBridge bridge, bool wet)
-      : rep_(repulsion), bridge_(bridge), wet_(wet), hertz_(repulsion.alpha == 1.5) {}
+      : rep_(repulsion), bridge_(bridge), wet_(wet), hertz_(repulsion.alpha == 1.5), linear_(repulsion.alpha == 1.0) {}
 
   // Forces into p.fx, p.fy (overwritten), bridge state updated. Energies if with_energy.
   PairSums compute(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, bool with_energy) const;
@@ -53,7 +53,7 @@ class PairForces {
 
   HertzRepulsion rep_;
   CapillaryBridge bridge_;
-  bool wet_, hertz_;
+  bool wet_, hertz_, linear_;
 };
 
 }  // namespace wetgran::engine

@@ -110,7 +110,8 @@ void Simulation::setup(RunResult& res) {
 }
 
 void Simulation::step(std::int64_t n) {
-  const StepReport rep = dynamics_.step(p_, n);
+  if (spec_.window) prof_.reset();
+  const StepReport rep = spec_.window ? dynamics_.step(p_, n, stripe_hook_) : dynamics_.step(p_, n);
   if (!rep.failure.empty()) fail(n, rep.failure);
   sums_ = rep.sums;
   ruptures_ += sums_.ruptures;
@@ -122,8 +123,7 @@ void Simulation::step(std::int64_t n) {
     fail(n, buf);
   }
   double kin_ideal_xy;
-  if (spec_.window) {
-    prof_.accumulate(p_, box_);
+  if (spec_.window) {  // prof_ was filled block by block during the correction
     kin_ideal_xy = prof_.ideal_xy();
     const Stress s = stress_of(prof_.kin_xx(), prof_.kin_xy(), prof_.kin_yy(), sums_, nullptr, nullptr);
     win_stress_.xx += s.xx;

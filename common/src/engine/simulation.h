@@ -51,6 +51,7 @@ class Simulation {
   // Advances from step n-1 to n with every per-step observable; throws Failure.
   void step(std::int64_t n);
   int particle_count() const { return p_.size(); }
+  std::int64_t neighbor_builds() const { return nl_.builds(); }
 
  private:
   void take_snapshot(RunResult& res, std::int64_t n);
@@ -68,6 +69,7 @@ class Simulation {
   PairForces forces_;
   double dt_;
   Dynamics dynamics_;
+  Dynamics::BlockHook stripe_hook_ = [this](const Particles& p, int b, int e) { prof_.add(p, box_, b, e); };
   EnergyLedger ledger_;
   StripeProfile prof_;
   PairSums sums_;

@@ -4,11 +4,9 @@
 
 namespace wetgran::engine {
 
-void StripeProfile::accumulate(const Particles& p, const LeesEdwardsBox& box) {
-  s = {};
-  const int n = p.size();
+void StripeProfile::add(const Particles& p, const LeesEdwardsBox& box, int begin, int end) {
   const double scale = units::kStripes / box.L();
-  for (int i = 0; i < n; ++i) {
+  for (int i = begin; i < end; ++i) {
     const int k = std::clamp(static_cast<int>(p.x[i] * scale), 0, units::kStripes - 1);
     const double m = p.mass[i];
     const double cx = p.vx[i], cy = p.vy[i] - box.ideal_vy(p.x[i]);

@@ -22,7 +22,12 @@ struct StripeProfile {
   };
   std::array<Sums, units::kStripes> s{};
 
-  void accumulate(const Particles& p, const LeesEdwardsBox& box);
+  void accumulate(const Particles& p, const LeesEdwardsBox& box) {
+    reset();
+    add(p, box, 0, p.size());
+  }
+  void reset() { s = {}; }
+  void add(const Particles& p, const LeesEdwardsBox& box, int begin, int end);
 
   // Kinetic part of Pi (pressure-like) relative to the stripe means, times L^2.
   double kin_xx() const, kin_xy() const, kin_yy() const;

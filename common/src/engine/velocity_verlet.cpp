@@ -2,10 +2,9 @@
 
 namespace wetgran::engine {
 
-void VelocityVerlet::predict(Particles& p, double dt) {
-  const int n = p.size();
+void VelocityVerlet::predict(Particles& p, double dt, int begin, int end) {
   const double h = 0.5 * dt;
-  for (int i = 0; i < n; ++i) {
+  for (int i = begin; i < end; ++i) {
     p.vx[i] += h * p.fx[i] * p.inv_mass[i];
     p.vy[i] += h * p.fy[i] * p.inv_mass[i];
     p.x[i] += dt * p.vx[i];
@@ -13,10 +12,9 @@ void VelocityVerlet::predict(Particles& p, double dt) {
   }
 }
 
-void VelocityVerlet::correct(Particles& p, double dt) {
-  const int n = p.size();
+void VelocityVerlet::correct(Particles& p, double dt, int begin, int end) {
   const double h = 0.5 * dt;
-  for (int i = 0; i < n; ++i) {
+  for (int i = begin; i < end; ++i) {
     p.vx[i] += h * p.fx[i] * p.inv_mass[i];
     p.vy[i] += h * p.fy[i] * p.inv_mass[i];
   }

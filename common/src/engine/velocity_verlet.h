@@ -9,8 +9,10 @@ namespace wetgran::engine {
 class VelocityVerlet final : public Integrator {
  public:
   void init(Particles&, double) override {}
-  void predict(Particles& p, double dt) override;
-  void correct(Particles& p, double dt) override;
+  void predict(Particles& p, double dt, int begin, int end) override;
+  void correct(Particles& p, double dt, int begin, int end) override;
+  using Integrator::correct;
+  using Integrator::predict;
   int order() const override { return 2; }
 };
 
