@@ -30,7 +30,8 @@ export function emptyStoreHtml() {
   live as the runs finish.</p>
   <h3>With the command-line client</h3>
   <pre>export WETGRAN_SERVER=${origin}
-wgclient sweep --phi 0.70,0.78 --eps 0.05 --shear-rate 0.005,0.01,0.02,0.04 --L 20 --seeds 20</pre>
+export WETGRAN_TOKEN=…   # only if the daemon runs with --token-file
+wgclient sweep --phi 0.70,0.78 --eps 0.05 --shear-rate 0.005,0.01,0.02,0.04 --L 20 --seeds 20 --wait</pre>
   <h3>With curl</h3>
   <pre>curl -sS -X POST ${origin}/v1/sweeps \\
   -H 'Content-Type: application/json' \\
@@ -40,6 +41,26 @@ wgclient sweep --phi 0.70,0.78 --eps 0.05 --shear-rate 0.005,0.01,0.02,0.04 --L 
   A quick test run (about a second):
   <code>curl -sS -X POST ${origin}/v1/runs -H 'Content-Type: application/json' -d '{"phi":0.7,"eps":0.05,"shear_rate":0.1,"L":8,"seed":1,"strain":1,"strain_skip":0.5,"snapshots":5}'</code></p>
 </div>`;
+}
+
+// Query options of /v1/fits and /v1/shear-bands from the page state (SPEC §3 filter options).
+export function analysisParams(s, { fit = true } = {}) {
+  const p = {
+    filter: s.filter === 'amplitude' ? 'amplitude' : undefined,
+    window: s.window ? 'true' : undefined,
+    threshold: s.threshold !== undefined && s.threshold !== 0.3 ? s.threshold : undefined,
+  };
+  if (fit && s.skip === '1') p.skip_sparse = 'true';
+  return p;
+}
+export const thresholdOf = (s) => (s.threshold > 0 ? s.threshold : 0.3);
+
+// Whether runs are queued or running where a view looks (any of the given keys may be left out), so
+// that a view refreshes only while its data can change. Unknown (run list not loaded): yes.
+export function pendingAt(catalog, { phi, eps, L } = {}) {
+  if (!catalog.loaded) return true;
+  return catalog.list().some((p) => (phi === undefined || p.phi === phi) && (eps === undefined || p.eps === eps) &&
+    (L === undefined || p.L === L) && (p.queued || 0) + (p.running || 0) > 0);
 }
 
 // A point label "φ = 0.78, ε = 0.05, L = 20".

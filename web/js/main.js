@@ -12,7 +12,7 @@ import cost from './views/cost.js';
 import snapshot from './views/snapshot.js';
 
 const VIEWS = { queue, flow, collapse, bands, cost, snapshot };
-const NUMERIC = new Set(['phi', 'eps', 'L', 'snap']);
+const NUMERIC = new Set(['phi', 'eps', 'L', 'snap', 'threshold']);
 const $ = (id) => document.getElementById(id);
 
 const app = {
@@ -111,12 +111,14 @@ function renderSelector(view) {
   sel.classList.toggle('hidden', needs.length === 0);
   const s = app.state, c = app.catalog;
   for (const k of ['L', 'eps', 'phi']) $(`sel-${k}`).parentElement.style.display = needs.includes(k) ? '' : 'none';
-  for (const k of ['filter', 'window']) $(`sel-${k}`).closest('label').style.display = needs.includes(k) ? '' : 'none';
+  for (const k of ['filter', 'window', 'threshold', 'skip']) $(`sel-${k}`).closest('label').style.display = needs.includes(k) ? '' : 'none';
   fillSelect($('sel-L'), c.Ls(), s.L);
   fillSelect($('sel-eps'), s.L !== undefined ? c.epsFor(s.L) : [], s.eps);
   fillSelect($('sel-phi'), s.L !== undefined && s.eps !== undefined ? c.phisFor(s.eps, s.L) : [], s.phi);
   $('sel-filter').value = s.filter === 'amplitude' ? 'amplitude' : 'local';
   $('sel-window').checked = s.window === '1' || s.window === 'true';
+  $('sel-skip').checked = s.skip === '1';
+  $('sel-threshold').value = String(s.threshold ?? 0.3);
   let note = '';
   if (c.error) note = `run list: ${c.error.message}`;
   else if (!c.loaded) note = 'loading the run list…';
@@ -144,6 +146,11 @@ function wireSelector() {
   $('sel-phi').onchange = (e) => navigate({ phi: num(e.target), run: undefined, snap: undefined });
   $('sel-filter').onchange = (e) => navigate({ filter: e.target.value === 'local' ? undefined : e.target.value });
   $('sel-window').onchange = (e) => navigate({ window: e.target.checked ? '1' : undefined });
+  $('sel-skip').onchange = (e) => navigate({ skip: e.target.checked ? '1' : undefined });
+  $('sel-threshold').onchange = (e) => {
+    const t = Number(e.target.value);
+    navigate({ threshold: Number.isFinite(t) && t > 0 && t !== 0.3 ? t : undefined });
+  };
 }
 
 // --- token ---
@@ -184,6 +191,8 @@ function ctxFor(view) {
     state: app.state,
     catalog: app.catalog,
     health: app.health,
+    healthPromise: app.healthPromise,
+    getHealth: () => app.health,
     empty: app.health ? totalRuns(app.health) === 0 : false,
     active: activeRuns(app.health) > 0,
     navigate,
@@ -206,6 +215,8 @@ async function render(isRefresh = false) {
     completePoint(view.selector || []);
     renderSelector(view);
     const el = $('view');
+    // the queue view waits for the health answer itself, in parallel with its own requests
+    if (!app.health && app.healthPromise && view.id !== 'queue') await app.healthPromise;
     const ctx = ctxFor(view);
     if (!isRefresh) { el.dataset.view = app.state.view; el.dataset.ready = '0'; }
     if (ctx.empty && view.id !== 'queue') {
@@ -235,13 +246,15 @@ async function tick() {
   await pollHealth();
   const h = app.health;
   const totals = h ? JSON.stringify(h.runs) : '';
-  if (totals !== app.lastTotals) {
+  const changed = totals !== app.lastTotals;
+  if (changed) {
     app.lastTotals = totals;
     app.catalog.load().then(() => { if (!app.rendering) renderSelector(VIEWS[app.state.view]); }).catch(() => {});
   }
   const view = VIEWS[app.state.view];
   const ctx = ctxFor(view);
-  if (!app.rendering && view.live && view.live(ctx)) await render(true);
+  // refresh while the view's data can change, and once when the store changed (e.g. the last run ended)
+  if (!app.rendering && ((view.live && view.live(ctx)) || (changed && view.refreshOnChange !== false))) await render(true);
   setTimeout(tick, activeRuns(h) > 0 ? 2000 : 10000);
 }
 
@@ -250,9 +263,11 @@ async function start() {
   wireSelector();
   window.addEventListener('hashchange', () => render());
   window.addEventListener('resize', debounce(() => render(true), 250));
-  await pollHealth();
-  app.lastTotals = app.health ? JSON.stringify(app.health.runs) : '';
-  render();
+  // The first view renders while the health answer is on its way; the run list behind the
+  // selectors loads after it, so that it never competes with the first view's requests.
+  app.healthPromise = pollHealth().then(() => { app.lastTotals = app.health ? JSON.stringify(app.health.runs) : ''; });
+  await render();
+  await app.healthPromise;
   try {
     await app.catalog.load();
     // A view that waited for a default point renders again now that the catalog knows the points.

@@ -3,14 +3,14 @@
 // and rejected snapshots marked (paper Fig. 2).
 // GET /v1/shear-bands?eps=&L=&filter=&window= per ε; GET /v1/runs?phi=&eps=&L=&state=done; GET /v1/runs/{id}/result.
 import { get } from '../api.js';
-import { errorBox, pointLabel } from '../common.js';
+import { analysisParams, errorBox, pendingAt, pointLabel, thresholdOf } from '../common.js';
 import { esc, fmt, fmtPct, isNum } from '../format.js';
 import { STRIPES, ideal, profileDeviation, stripeCentre } from '../physics.js';
 import { MARKERS, PALETTE, makePlot } from '../plots.js';
 import { cachedGet, doneRunsAt, runPicker } from '../runs.js';
 
 const ACC = '#2b8a3e', REJ = '#c92a2a';
-const THRESHOLD = 0.3;  // the stored digests' threshold (SPEC §3)
+let THRESHOLD = 0.3;  // the filter threshold (SPEC §3), from the page state
 
 function probabilityPlot(el, ctx, data) {
   const series = [];
@@ -133,17 +133,18 @@ function profilePlots(root, ctx, result, an, sel, mode, useWindow, onSelect) {
 export default {
   id: 'bands',
   title: 'Shear bands',
-  selector: ['L', 'eps', 'phi', 'filter', 'window'],
-  live: (ctx) => ctx.active,
+  selector: ['L', 'eps', 'phi', 'filter', 'threshold', 'window'],
+  live: (ctx) => ctx.active && pendingAt(ctx.catalog, { L: ctx.state.L }),
   needsCatalog: (s) => s.L !== undefined,
 
   async render(el, ctx, isRefresh) {
     const s = ctx.state;
     if (s.L === undefined) { el.innerHTML = '<p class="muted">Loading the run list…</p>'; return; }
     const mode = s.filter === 'amplitude' ? 'amplitude' : 'local';
+    THRESHOLD = thresholdOf(s);
     const useWindow = !!s.window;
     const epsList = ctx.catalog.loaded ? ctx.catalog.epsFor(s.L) : s.eps !== undefined ? [s.eps] : [];
-    const params = (eps) => ({ eps, L: s.L, filter: mode === 'amplitude' ? mode : undefined, window: useWindow ? 'true' : undefined });
+    const params = (eps) => ({ eps, L: s.L, ...analysisParams(s, { fit: false }) });
     const [bandRes, runsRes] = await Promise.all([
       Promise.allSettled(epsList.map((eps) => get('shear-bands', params(eps)))),
       s.phi !== undefined && s.eps !== undefined ? doneRunsAt(s).then((v) => ({ ok: true, v }), (e) => ({ ok: false, e })) : Promise.resolve(null),

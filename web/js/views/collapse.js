@@ -2,13 +2,13 @@
 // for the paper's axis σ_a/(φ ν ε). Below: σ_a itself with the prediction n_a ν ε.
 // GET /v1/fits?eps=&L=&filter=&window= (no phi: every phi of the slice), once per ε at the chosen L.
 import { get } from '../api.js';
-import { errorBox } from '../common.js';
+import { analysisParams, errorBox, pendingAt } from '../common.js';
 import { esc, fmt, fmtPM, isNum } from '../format.js';
 import { MARKERS, PALETTE, makePlot } from '../plots.js';
 
 export async function slices(ctx, epsList) {
   const s = ctx.state;
-  const params = (eps) => ({ eps, L: s.L, filter: s.filter === 'amplitude' ? 'amplitude' : undefined, window: s.window ? 'true' : undefined });
+  const params = (eps) => ({ eps, L: s.L, ...analysisParams(s) });
   const res = await Promise.allSettled(epsList.map((eps) => get('fits', params(eps))));
   return res.map((r, i) => ({ eps: epsList[i], ok: r.status === 'fulfilled', value: r.value, error: r.reason }));
 }
@@ -16,8 +16,8 @@ export async function slices(ctx, epsList) {
 export default {
   id: 'collapse',
   title: 'Collapse',
-  selector: ['L', 'filter', 'window'],
-  live: (ctx) => ctx.active,
+  selector: ['L', 'filter', 'threshold', 'window', 'skip'],
+  live: (ctx) => ctx.active && pendingAt(ctx.catalog, { L: ctx.state.L }),
   needsCatalog: (s) => s.L !== undefined,
 
   async render(el, ctx) {

@@ -2,7 +2,7 @@
 // of seeds), the 1/√t projection and the CPU time to 5 % and 1 %; a table of every φ of the slice.
 // GET /v1/fits?phi=&eps=&L= and GET /v1/fits?eps=&L= (all φ).
 import { get } from '../api.js';
-import { errorBox, pointLabel } from '../common.js';
+import { errorBox, pendingAt, pointLabel } from '../common.js';
 import { esc, fmt, fmtDuration, fmtPM, isNum } from '../format.js';
 import { grid, makePlot } from '../plots.js';
 import { fitParams, missingNote } from './flow.js';
@@ -10,8 +10,8 @@ import { fitParams, missingNote } from './flow.js';
 export default {
   id: 'cost',
   title: 'Error against run time',
-  selector: ['L', 'eps', 'phi', 'filter', 'window'],
-  live: (ctx) => ctx.active,
+  selector: ['L', 'eps', 'phi', 'filter', 'threshold', 'window', 'skip'],
+  live: (ctx) => ctx.active && pendingAt(ctx.catalog, ctx.state),
 
   async render(el, ctx) {
     const s = ctx.state;

@@ -2,7 +2,7 @@
 // a + b γ̇² curves; the same as σ − a on log-log axes (paper Fig. 3); the fit table beside.
 // GET /v1/fits?phi=&eps=&L=&filter=&window=
 import { get } from '../api.js';
-import { errorBox, pointLabel } from '../common.js';
+import { analysisParams, errorBox, pendingAt, pointLabel } from '../common.js';
 import { esc, fmt, fmtPM, fmtPct, isNum } from '../format.js';
 import { COMPONENT_COLORS, grid, makePlot } from '../plots.js';
 
@@ -11,7 +11,7 @@ const MARK = { xx: 'plus', yy: 'cross', xy: 'star', yx: 'circle' };
 const NAME = { xx: 'σ_xx', yy: 'σ_yy', xy: 'σ_xy', yx: 'σ_yx' };
 
 export function fitParams(s) {
-  return { phi: s.phi, eps: s.eps, L: s.L, filter: s.filter === 'amplitude' ? 'amplitude' : undefined, window: s.window ? 'true' : undefined };
+  return { phi: s.phi, eps: s.eps, L: s.L, ...analysisParams(s) };
 }
 
 export function missingNote(fit) {
@@ -77,8 +77,8 @@ function rateTable(fit) {
 export default {
   id: 'flow',
   title: 'Flow curves',
-  selector: ['L', 'eps', 'phi', 'filter', 'window'],
-  live: (ctx) => ctx.active,
+  selector: ['L', 'eps', 'phi', 'filter', 'threshold', 'window', 'skip'],
+  live: (ctx) => ctx.active && pendingAt(ctx.catalog, ctx.state),
 
   async render(el, ctx) {
     const s = ctx.state;

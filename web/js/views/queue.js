@@ -3,7 +3,7 @@
 // DELETE /v1/runs/{id}, POST /v1/runs/{id}/retry.
 import { api, get } from '../api.js';
 import { errorBox, emptyStoreHtml } from '../common.js';
-import { esc, fmt, fmtDate, fmtDuration, isNum } from '../format.js';
+import { esc, fmtDate, fmtDuration, isNum } from '../format.js';
 
 const PAGE = 100;
 const STATES = ['queued', 'running', 'done', 'failed', 'cancelled'];
@@ -22,6 +22,25 @@ function bar(fractions, wide) {
 }
 
 const pct = (p) => `${(100 * p).toFixed(p < 0.1 && p > 0 ? 1 : 0)} %`;
+
+// Stacked state bar of a sweep; `prog` is the mean progress of its runs (running ones in blue).
+function sweepBar(c, t, prog) {
+  const ended = (c.done || 0) + (c.failed || 0) + (c.cancelled || 0);
+  return `${bar([['done', (c.done || 0) / t], ['failed', (c.failed || 0) / t], ['cancelled', (c.cancelled || 0) / t],
+    ['running', Math.max(0, prog * t - ended) / t]], true)} <span class="num">${pct(prog)}</span>`;
+}
+
+// The mean progress of unfinished sweeps (GET /v1/sweeps/{id}?runs=false), filled in after the first paint.
+async function fillSweepProgress(el, sweeps) {
+  const open = sweeps.filter((w) => !w.finished).slice(0, 20);
+  const res = await Promise.allSettled(open.map((w) => get(`sweeps/${w.id}`, { runs: 'false' })));
+  res.forEach((r, i) => {
+    const cell = el.querySelector(`#sweeps-table tr[data-sweep="${CSS.escape(open[i].id)}"] .sweep-progress`);
+    if (!cell) return;
+    if (r.status === 'fulfilled' && isNum(r.value.progress)) cell.innerHTML = sweepBar(r.value.counts || {}, r.value.total || 1, r.value.progress);
+    else if (r.status === 'rejected') cell.insertAdjacentHTML('beforeend', ` <span class="err-text">${esc(r.reason.message)}</span>`);
+  });
+}
 
 function runProgress(r) {
   const p = isNum(r.progress) ? r.progress : 0;
@@ -56,6 +75,16 @@ function actions(r) {
   return html;
 }
 
+// CPU seconds are known when a run ends; while it runs, the wall time since it started.
+function cpuCell(r) {
+  if (isNum(r.cpu_seconds)) return fmtDuration(r.cpu_seconds);
+  if (r.state === 'running' && r.started_at) {
+    const s = (Date.now() - new Date(r.started_at).getTime()) / 1000;
+    if (s >= 0) return `<span class="muted" title="wall time since the run started (CPU seconds are reported when it ends)">${fmtDuration(s)} wall</span>`;
+  }
+  return '—';
+}
+
 function runRow(r) {
   const p = r.params || {};
   const err = r.error ? `<div class="err-text">${esc(r.error)}</div>` : '';
@@ -66,7 +95,7 @@ function runRow(r) {
     <td><span class="state ${esc(r.state)}">${esc(r.state)}</span>${err}</td>
     <td>${runProgress(r)}</td>
     <td class="num">${r.state === 'running' ? fmtDuration(r.eta_seconds) : r.state === 'queued' ? '<span class="muted">queued</span>' : '—'}</td>
-    <td class="num">${fmtDuration(r.cpu_seconds)}</td>
+    <td class="num">${cpuCell(r)}</td>
     <td class="num">${fmtDate(r.finished_at || r.started_at || r.created_at)}</td>
     <td>${pointLinks(p, r)}</td>
     <td>${actions(r)}</td>
@@ -89,23 +118,18 @@ export default {
       get('sweeps', { limit: 50, cursor: s.scursor }),
       get('runs', { state: 'running', limit: 50 }),
       get('runs', { state: runState, sweep: s.sweep, limit: PAGE, cursor: s.cursor }),
+      ctx.healthPromise,
     ]);
-    // Progress of the unfinished sweeps shown (one small request each).
-    const details = new Map();
-    if (sweeps.status === 'fulfilled') {
-      const open = (sweeps.value.sweeps || []).filter((w) => !w.finished).slice(0, 20);
-      const res = await Promise.allSettled(open.map((w) => get(`sweeps/${w.id}`, { runs: 'false' })));
-      res.forEach((r, i) => { if (r.status === 'fulfilled') details.set(open[i].id, r.value); });
-    }
-
-    const h = ctx.health;
+    const h = ctx.getHealth();
     const counts = (h && h.runs) || {};
+    const empty = h && Object.values(counts).reduce((a, b) => a + b, 0) === 0;
+    const active = (counts.queued || 0) + (counts.running || 0) > 0;
     let html = '';
-    if (ctx.empty) html += emptyStoreHtml();
+    if (empty) html += emptyStoreHtml();
     if (lastMessage) html += `<div class="info" id="queue-message">${esc(lastMessage)}</div>`;
     html += `<div class="counts" id="queue-counts">${STATES.map((k) =>
       `<span class="c"><span class="state ${k}">${k}</span> <b class="num" data-count="${k}">${counts[k] || 0}</b></span>`).join('')}
-      ${h ? `<span class="muted">${esc(h.executor)} executor, ${h.workers} workers${ctx.active ? ' · refreshing every 2 s' : ''}</span>` : ''}</div>`;
+      ${h ? `<span class="muted">${esc(h.executor)} executor, ${h.workers} workers${active ? ' · refreshing every 2 s' : ''}</span>` : ''}</div>`;
 
     // Running now
     html += '<h2>Running now</h2>';
@@ -123,15 +147,13 @@ export default {
       for (const w of sweeps.value.sweeps) {
         const c = w.counts || {};
         const t = w.total || 1;
-        const d = details.get(w.id);
-        const prog = d && isNum(d.progress) ? d.progress : ((c.done || 0) + (c.failed || 0) + (c.cancelled || 0)) / t;
+        const prog = ((c.done || 0) + (c.failed || 0) + (c.cancelled || 0)) / t;
         const states = STATES.filter((k) => c[k]).map((k) => `${c[k]} ${k}`).join(', ');
         const req = w.request || {};
         const first = { phi: Array.isArray(req.phi) ? req.phi[0] : req.phi, eps: Array.isArray(req.eps) ? req.eps[0] : req.eps, L: Array.isArray(req.L) ? req.L[0] : req.L ?? 20 };
         html += `<tr data-sweep="${esc(w.id)}"><td class="mono">${esc(w.id)}</td><td class="num">${fmtDate(w.created_at)}</td>
           <td>${sweepSummary(req)}</td><td class="num">${w.total}</td>
-          <td>${bar([['done', (c.done || 0) / t], ['failed', (c.failed || 0) / t], ['cancelled', (c.cancelled || 0) / t], ['running', Math.max(0, prog * t - (c.done || 0) - (c.failed || 0) - (c.cancelled || 0)) / t]], true)}
-            <span class="num">${pct(prog)}</span></td>
+          <td class="sweep-progress">${sweepBar(c, t, prog)}</td>
           <td>${esc(states)}</td>
           <td><a href="#/queue?sweep=${esc(w.id)}">runs</a> · <a href="#/collapse?L=${esc(first.L)}">collapse</a> · <a href="#/flow?phi=${esc(first.phi)}&eps=${esc(first.eps)}&L=${esc(first.L)}">flow</a></td></tr>`;
       }
@@ -152,6 +174,7 @@ export default {
     else html += `<table class="compact" id="runs-table"><thead>${RUN_HEAD}</thead><tbody>${runs.value.runs.map(runRow).join('')}</tbody></table>`;
 
     el.innerHTML = html;
+    if (sweeps.status === 'fulfilled') fillSweepProgress(el, sweeps.value.sweeps || []);  // errors go into the cells
 
     const stateSel = el.querySelector('#run-state');
     stateSel.onchange = () => { cursorStack.length = 0; ctx.navigate({ state: stateSel.value || undefined, cursor: undefined }); };

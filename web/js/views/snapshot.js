@@ -167,6 +167,7 @@ export default {
   title: 'Snapshot',
   selector: ['L', 'eps', 'phi'],
   live: () => false,
+  refreshOnChange: false,
 
   async render(el, ctx) {
     const s = ctx.state;
