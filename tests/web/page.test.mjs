@@ -28,6 +28,7 @@ const { fmtPM, fmtDuration } = await import(pathToFileURL(join(WEB_ROOT, 'js/for
 let d;            // the daemon with data
 let context, page, profileDir;
 const pageErrors = [];
+const external = [];  // requests that leave the loopback daemons (the page must work offline)
 let sweepId;
 
 async function shot(name) {
@@ -54,6 +55,7 @@ before(async () => {
   });
   page = context.pages()[0] || (await context.newPage());
   page.on('pageerror', (e) => pageErrors.push(e.message));
+  context.on('request', (r) => { if (!/^(http:\/\/127\.0\.0\.1:\d+\/|about:|data:)/.test(r.url())) external.push(r.url()); });
   page.on('console', (m) => { if (m.type() === 'error' && !/status of 4\d\d/.test(m.text())) pageErrors.push(`console: ${m.text()}`); });
 });
 
@@ -306,6 +308,7 @@ test('empty store shows how to submit; 1,000 runs load fast and paginate', async
   }
 });
 
-test('no uncaught errors in the page', () => {
+test('no uncaught errors in the page, no request leaves the daemon', () => {
   assert.deepEqual(pageErrors, []);
+  assert.deepEqual(external, []);
 });

@@ -3,7 +3,7 @@
 import { get, getToken, setToken } from './api.js';
 import { Catalog } from './catalog.js';
 import { errorBox, emptyStoreHtml, debounce } from './common.js';
-import { esc, fmt } from './format.js';
+import { esc, fmtDuration } from './format.js';
 import queue from './views/queue.js';
 import flow from './views/flow.js';
 import collapse from './views/collapse.js';
@@ -176,7 +176,8 @@ async function pollHealth() {
     const r = h.runs || {};
     $('health').innerHTML = `wgserverd ${esc(h.version)} (engine ${esc(h.engine_version)}) · ${esc(h.executor)} executor, ${h.workers} workers` +
       ` · runs: ${r.running || 0} running, ${r.queued || 0} queued, ${r.done || 0} done, ${r.failed || 0} failed, ${r.cancelled || 0} cancelled` +
-      ` · auth: ${esc(h.auth)} · up ${fmt(h.uptime_seconds / 3600, 3)} h`;
+      ` · auth: ${esc(h.auth)} · up ${fmtDuration(h.uptime_seconds)}` +
+      (h.workers === 0 ? ' · <b>no workers: runs stay queued</b>' : '');
   } catch (e) {
     app.health = null;
     if (!app.healthError) reportError(e, 'daemon health');
