@@ -186,6 +186,9 @@ function axisSize(self, values, axisIdx, cycleNum) {
   return Math.ceil(size) + 4;
 }
 
+// Every split goes to tickFormatter, which decides the labels (uPlot's own log filter drops 2 and 5 × 10ⁿ).
+const keepSplits = (u, splits) => splits;
+
 function tickFormatter(log) {
   return (u, splits, axisIdx) => {
     let keep = null;
@@ -277,9 +280,9 @@ export function makePlot(el, spec) {
     },
     axes: [
       { label: spec.x.label, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
-        ticks: { stroke: '#999' }, values: tickFormatter(spec.x.log), labelSize: 22 },
+        ticks: { stroke: '#999' }, values: tickFormatter(spec.x.log), labelSize: 22, filter: keepSplits },
       { label: spec.y.label, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
-        ticks: { stroke: '#999' }, values: tickFormatter(spec.y.log), size: axisSize, labelSize: 22 },
+        ticks: { stroke: '#999' }, values: tickFormatter(spec.y.log), size: axisSize, labelSize: 22, filter: keepSplits },
     ],
     series,
     bands,
