@@ -1,0 +1,17 @@
+// Shear-band probabilities (GET /v1/shear-bands): the fraction of snapshots the uniform-shear filter
+// rejects, per phi and per shear rate, with its uncertainty.
+#pragma once
+
+#include <ostream>
+
+#include <nlohmann/json.hpp>
+
+namespace wgclient {
+
+// One line per phi (all shear rates), then one per (phi, shear rate).
+void print_bands_table(std::ostream& out, const nlohmann::json& bands);
+// phi,eps,L,shear_rate,probability,probability_err,runs,accepted,rejected; shear_rate is empty on
+// the per-phi rows (all rates pooled as in the table).
+void write_bands_csv(std::ostream& out, const nlohmann::json& bands);
+
+}  // namespace wgclient

@@ -1,0 +1,58 @@
+// wgclient cancel ID...: cancels queued or running runs (DELETE /v1/runs/{id}); a sweep id cancels
+// the sweep's runs that are still queued or running.
+#include <memory>
+
+#include "commands.h"
+#include "error_report.h"
+#include "exit_codes.h"
+
+namespace wgclient {
+namespace {
+
+struct CancelOptions {
+  std::vector<std::string> ids;
+};
+
+int run_cancel(Context& ctx, const CancelOptions& o) {
+  int rc = kExitOk;
+  nlohmann::json docs = nlohmann::json::array();
+  for (const auto& id : o.ids) {
+    try {
+      if (is_run_id(id)) {
+        const auto r = ctx.api.del("/v1/runs/" + id);
+        docs.push_back(r);
+        if (!ctx.options.json) ctx.out << id << " " << r.value("state", std::string("cancelled")) << "\n";
+        continue;
+      }
+      const auto sweep = ctx.api.get("/v1/sweeps/" + percent_encode(id));
+      int cancelled = 0;
+      for (const auto& r : sweep.value("runs", nlohmann::json::array())) {
+        const std::string state = r.value("state", std::string());
+        if (state != "queued" && state != "running") continue;
+        try {
+          docs.push_back(ctx.api.del("/v1/runs/" + r.value("id", std::string())));
+          ++cancelled;
+        } catch (const ServerError& e) {
+          if (e.status() != 409) throw;  // 409: it finished meanwhile
+        }
+      }
+      if (!ctx.options.json) ctx.out << id << " " << cancelled << " runs cancelled\n";
+    } catch (const ServerError& e) {
+      print_server_error(ctx.err, e);
+      rc = kExitServerError;
+    }
+  }
+  if (ctx.options.json) ctx.print_json(docs);
+  return rc;
+}
+
+}  // namespace
+
+Command add_cancel(CLI::App& app) {
+  auto o = std::make_shared<CancelOptions>();
+  CLI::App* cmd = app.add_subcommand("cancel", "Cancel queued or running runs (a sweep id: all its unfinished runs)");
+  cmd->add_option("ids", o->ids, "run or sweep ids")->required();
+  return {cmd, [o](Context& ctx) { return run_cancel(ctx, *o); }};
+}
+
+}  // namespace wgclient

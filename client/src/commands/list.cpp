@@ -1,0 +1,75 @@
+// wgclient list [--state S] [--limit N] [filters]: runs in submission order (GET /v1/runs, following
+// the cursor); --sweeps lists sweeps instead.
+#include <memory>
+
+#include "commands.h"
+#include "exit_codes.h"
+#include "run_status.h"
+#include "status_view.h"
+
+namespace wgclient {
+namespace {
+
+struct ListOptions {
+  std::optional<std::string> state, sweep;
+  std::optional<double> phi, eps, L, shear_rate;
+  int limit = 100;
+  bool sweeps = false;
+};
+
+// Follows next_cursor until `limit` items or the end.
+nlohmann::json collect(const Context& ctx, const std::string& path, const char* key, Query base, int limit) {
+  nlohmann::json all = nlohmann::json::array();
+  std::optional<std::string> cursor;
+  while (static_cast<int>(all.size()) < limit) {
+    Query q = base;
+    q.add("limit", std::to_string(std::min(1000, limit - static_cast<int>(all.size())))).add_if("cursor", cursor);
+    const auto page = ctx.api.get(path, q);
+    for (const auto& item : page.value(key, nlohmann::json::array())) all.push_back(item);
+    if (!page.contains("next_cursor") || !page["next_cursor"].is_string()) break;
+    cursor = page["next_cursor"].get<std::string>();
+  }
+  return all;
+}
+
+int run_list(Context& ctx, const ListOptions& o) {
+  nlohmann::json items;
+  std::vector<Status> rows;
+  if (o.sweeps) {
+    items = collect(ctx, "/v1/sweeps", "sweeps", Query(), o.limit);
+    for (const auto& s : items) rows.push_back(status_of_sweep(s, now_unix()));
+  } else {
+    Query q;
+    q.add_if("state", o.state).add_if("phi", o.phi).add_if("eps", o.eps).add_if("L", o.L);
+    q.add_if("shear_rate", o.shear_rate).add_if("sweep", o.sweep);
+    items = collect(ctx, "/v1/runs", "runs", q, o.limit);
+    for (const auto& r : items) rows.push_back(status_of_run(r));
+  }
+  if (ctx.options.json) {
+    ctx.print_json(items);
+  } else if (rows.empty()) {
+    ctx.info(o.sweeps ? "no sweeps" : "no runs match");
+  } else {
+    ctx.out << (o.sweeps ? sweep_table(rows, false) : run_table(rows, false)).str();
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_list(CLI::App& app) {
+  auto o = std::make_shared<ListOptions>();
+  CLI::App* cmd = app.add_subcommand("list", "List runs (or sweeps) in submission order");
+  cmd->add_option("--state", o->state, "only runs in this state")
+      ->check(CLI::IsMember({"queued", "running", "done", "failed", "cancelled"}));
+  cmd->add_option("--phi", o->phi, "only runs at this phi");
+  cmd->add_option("--eps", o->eps, "only runs at this eps");
+  cmd->add_option("--L", o->L, "only runs at this L");
+  cmd->add_option("--shear-rate", o->shear_rate, "only runs at this shear rate");
+  cmd->add_option("--sweep", o->sweep, "only runs of this sweep");
+  cmd->add_option("--limit", o->limit, "at most this many")->check(CLI::Range(1, 1000000))->capture_default_str();
+  cmd->add_flag("--sweeps", o->sweeps, "list sweeps instead of runs");
+  return {cmd, [o](Context& ctx) { return run_list(ctx, *o); }};
+}
+
+}  // namespace wgclient

@@ -1,0 +1,54 @@
+#include "error_report.h"
+
+#include "server_url.h"
+
+namespace wgclient {
+namespace {
+
+std::string text(const nlohmann::json& p, const char* key) {
+  auto it = p.find(key);
+  return it != p.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
+}  // namespace
+
+std::string start_command(const std::string& url) {
+  std::string listen = "127.0.0.1:8080";
+  try {
+    const ServerUrl u = parse_server_url(url);
+    listen = u.authority();
+    if (u.port == "80") listen += ":80";
+  } catch (const std::exception&) {
+  }
+  return "wgserverd --db wetgran.db --listen " + listen;
+}
+
+void print_server_error(std::ostream& err, const ServerError& e) {
+  const auto& p = e.problem();
+  std::string title = text(p, "title");
+  err << "wgclient: the server answered " << e.status() << (title.empty() ? "" : " " + title);
+  const std::string detail = text(p, "detail");
+  err << (detail.empty() ? "" : ": " + detail) << "\n";
+  if (const auto f = text(p, "field"); !f.empty()) err << "  field:   " << f << "\n";
+  if (const auto a = text(p, "allowed"); !a.empty()) err << "  allowed: " << a << "\n";
+  if (e.status() == 401) err << "  (give the daemon's token with --token or WETGRAN_TOKEN)\n";
+}
+
+void print_unreachable(std::ostream& err, const UnreachableError& e) {
+  err << "wgclient: cannot reach the wetgran daemon at " << e.url() << " (" << e.reason() << ").\n"
+      << "The daemon may not be running. Start it with\n"
+      << "  " << start_command(e.url()) << " &\n"
+      << "or point wgclient at a running one with --server URL (or WETGRAN_SERVER).\n";
+}
+
+nlohmann::json server_error_json(const ServerError& e) {
+  nlohmann::json j = e.problem();
+  j["status"] = e.status();
+  return {{"error", "server"}, {"problem", j}};
+}
+
+nlohmann::json unreachable_json(const UnreachableError& e) {
+  return {{"error", "unreachable"}, {"url", e.url()}, {"detail", e.reason()}, {"start", start_command(e.url())}};
+}
+
+}  // namespace wgclient

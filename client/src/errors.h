@@ -1,0 +1,46 @@
+// The three ways a command fails, each with its exit code (exit_codes.h). Thrown by the pieces,
+// turned into a message and an exit code once, in main (error_report.h).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace wgclient {
+
+// Bad command line or input file: exit 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The server answered with a 4xx/5xx: exit 1. `problem` is its RFC 9457 document (or a stand-in built
+// from a body that was not JSON).
+class ServerError : public std::runtime_error {
+ public:
+  ServerError(int status, nlohmann::json problem)
+      : std::runtime_error(problem.value("detail", std::string("HTTP ") + std::to_string(status))),
+        status_(status),
+        problem_(std::move(problem)) {}
+  int status() const { return status_; }
+  const nlohmann::json& problem() const { return problem_; }
+
+ private:
+  int status_;
+  nlohmann::json problem_;
+};
+
+// No HTTP answer at all (connection refused, name not resolved, timeout, connection dropped): exit 3.
+class UnreachableError : public std::runtime_error {
+ public:
+  UnreachableError(std::string url, std::string reason)
+      : std::runtime_error("cannot reach " + url + ": " + reason), url_(std::move(url)), reason_(std::move(reason)) {}
+  const std::string& url() const { return url_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string url_, reason_;
+};
+
+}  // namespace wgclient

@@ -1,0 +1,24 @@
+// The paper's reference numbers (SPEC §3; Rahbari, Brinkmann, Vollmer, PRE 91, 062201, Fig. 3) for
+// the one point it quotes fits at: phi = 0.78, eps = 0.05, L = 20.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace wgclient {
+
+struct PaperFit {
+  double a, b;  // sigma = a + b gd^2, F_c/D
+};
+
+struct PaperReference {
+  PaperFit xx, yy, xy;
+  double nu_theory;     // ~1.95
+  double sigma_a_pred;  // n_a nu eps ~ 0.094
+};
+
+// The reference at (phi, eps, L), if the paper quotes one there.
+std::optional<PaperReference> paper_reference(double phi, double eps, double L);
+std::optional<PaperFit> paper_component(const PaperReference& r, const std::string& component);
+
+}  // namespace wgclient

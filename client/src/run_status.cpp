@@ -1,0 +1,90 @@
+#include "run_status.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+
+#include "format.h"
+
+namespace wgclient {
+
+std::optional<double> parse_iso8601(const std::string& text) {
+  std::tm tm{};
+  int ms = 0;
+  int n = std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d.%3dZ", &tm.tm_year, &tm.tm_mon, &tm.tm_mday,
+                      &tm.tm_hour, &tm.tm_min, &tm.tm_sec, &ms);
+  if (n < 6) return std::nullopt;
+  tm.tm_year -= 1900;
+  tm.tm_mon -= 1;
+  const std::time_t t = timegm(&tm);
+  if (t == static_cast<std::time_t>(-1)) return std::nullopt;
+  return static_cast<double>(t) + (n == 7 ? ms / 1000.0 : 0.0);
+}
+
+double now_unix() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+Status status_of_run(const nlohmann::json& r) {
+  Status s;
+  s.id = r.value("id", std::string());
+  s.state = r.value("state", std::string("unknown"));
+  s.progress = number_at(r, "progress").value_or(0);
+  s.eta = number_at(r, "eta_seconds");
+  s.cpu = number_at(r, "cpu_seconds");
+  s.finished = s.state == "done" || s.state == "failed" || s.state == "cancelled";
+  s.done = s.state == "done";
+  s.failed = s.state == "failed";
+  s.cancelled = s.state == "cancelled";
+  s.queued = s.state == "queued";
+  s.running = s.state == "running";
+  if (r.contains("error") && r["error"].is_string()) s.error = r["error"].get<std::string>();
+  s.params = r.value("params", nlohmann::json::object());
+  s.record = r;
+  if (s.finished) s.eta.reset();
+  return s;
+}
+
+Status status_of_sweep(const nlohmann::json& j, double now) {
+  Status s;
+  s.sweep = true;
+  s.id = j.value("id", std::string());
+  const auto counts = j.value("counts", nlohmann::json::object());
+  auto count = [&](const char* k) { return counts.contains(k) && counts[k].is_number() ? counts[k].get<int>() : 0; };
+  s.done = count("done");
+  s.failed = count("failed");
+  s.cancelled = count("cancelled");
+  s.queued = count("queued");
+  s.running = count("running");
+  s.total = j.value("total", s.done + s.failed + s.cancelled + s.queued + s.running);
+  s.finished = s.queued + s.running == 0;
+  s.progress = number_at(j, "progress").value_or(s.total > 0 ? static_cast<double>(s.done) / s.total : 1.0);
+  s.params = j.value("request", nlohmann::json::object());
+  s.record = j;
+  if (s.finished) s.state = s.failed > 0 ? "failed" : (s.cancelled > 0 ? "cancelled" : "done");
+  else s.state = s.running > 0 ? "running" : "queued";
+
+  double cpu = 0, eta_running = 0;
+  bool any_cpu = false;
+  for (const auto& r : j.value("runs", nlohmann::json::array())) {
+    if (auto c = number_at(r, "cpu_seconds")) cpu += *c, any_cpu = true;
+    if (r.value("state", "") == "running") eta_running = std::max(eta_running, number_at(r, "eta_seconds").value_or(0));
+  }
+  if (any_cpu) s.cpu = cpu;
+  if (!s.finished) {
+    if (s.queued == 0 && eta_running > 0) {
+      s.eta = eta_running;  // only running runs left: the slowest one decides
+    } else if (auto created = parse_iso8601(j.value("created_at", std::string())); created && s.progress > 0.01) {
+      s.eta = std::max(0.0, (now - *created) * (1 - s.progress) / s.progress);  // extrapolated from the sweep's age
+    }
+  }
+  return s;
+}
+
+Status fetch_status(const Api& api, const std::string& id) {
+  if (is_run_id(id)) return status_of_run(api.get("/v1/runs/" + id));
+  return status_of_sweep(api.get("/v1/sweeps/" + percent_encode(id)), now_unix());
+}
+
+}  // namespace wgclient
