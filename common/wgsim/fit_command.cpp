@@ -1,14 +1,13 @@
 #include "fit_command.h"
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "wetgran/analysis.h"
 #include "wetgran/run_spec.h"
@@ -52,12 +51,13 @@ std::string number(const json& v, const char* format = "%.4g") {
 
 // The short human summary of one Fit document.
 void print_table(std::ostream& out, const json& doc) {
-  out << "phi = " << doc["phi"] << ", eps = " << doc["eps"] << ", L = " << doc["L"] << "  (filter " << doc["filter"]["mode"].get<std::string>()
-      << " " << doc["filter"]["threshold"] << ", " << doc["filter"]["profiles"].get<std::string>() << " profiles; "
-      << doc["runs"]["used"] << " runs used, " << doc["runs"]["without_accepted"] << " without accepted snapshots, "
-      << doc["runs"]["failed"] << " failed)\n";
+  out << "phi = " << doc["phi"] << ", eps = " << doc["eps"] << ", L = " << doc["L"] << "  (filter "
+      << doc["filter"]["mode"].get<std::string>() << " " << doc["filter"]["threshold"] << ", "
+      << doc["filter"]["profiles"].get<std::string>() << " profiles; " << doc["runs"]["used"] << " runs used, "
+      << doc["runs"]["without_accepted"] << " without accepted snapshots, " << doc["runs"]["failed"] << " failed)\n";
   char line[160];
-  std::snprintf(line, sizeof line, "  %-4s %10s %10s %10s %10s %9s   %s\n", "", "a", "a_err", "b", "b_err", "chi2/dof", "HB n (flags)");
+  std::snprintf(line, sizeof line, "  %-4s %10s %10s %10s %10s %9s   %s\n", "", "a", "a_err", "b", "b_err", "chi2/dof",
+                "HB n (flags)");
   out << line;
   for (const char* c : {"xx", "xy", "yx", "yy"}) {
     const json& f = doc["components"][c];
@@ -75,16 +75,16 @@ void print_table(std::ostream& out, const json& doc) {
   out << "\n";
   const json& t = doc["theory"];
   if (t["defined"].get<bool>())
-    out << "  theory: nu = " << number(t["nu"]) << " (measured " << number(t["nu_measured"]) << "), n_a nu eps = "
-        << number(t["sigma_a_pred"]) << ", sigma_a/(n_a nu eps) = " << number(t["ratio_na"]) << " +- "
-        << number(t["ratio_na_err"]) << " (stat) +- " << number(t["ratio_na_err_sys"]) << " (B)\n";
+    out << "  theory: nu = " << number(t["nu"]) << " (measured " << number(t["nu_measured"])
+        << "), n_a nu eps = " << number(t["sigma_a_pred"]) << ", sigma_a/(n_a nu eps) = " << number(t["ratio_na"])
+        << " +- " << number(t["ratio_na_err"]) << " (stat) +- " << number(t["ratio_na_err_sys"]) << " (B)\n";
   else
     out << "  theory: " << t["reason"].get<std::string>() << "\n";
   const json& e = doc["error_vs_cpu"];
   out << "  shear-band probability " << number(doc["shear_band_probability"]) << " +- "
       << number(doc["shear_band_probability_err"]) << "; CPU spent " << number(e["cpu_seconds_spent"])
-      << " s, projected for 5 % " << number(e["cpu_seconds_to_5pct"]) << " s, for 1 % " << number(e["cpu_seconds_to_1pct"])
-      << " s\n";
+      << " s, projected for 5 % " << number(e["cpu_seconds_to_5pct"]) << " s, for 1 % "
+      << number(e["cpu_seconds_to_1pct"]) << " s\n";
   for (const auto& w : doc["warnings"]) out << "  warning: " << w.get<std::string>() << "\n";
 }
 
@@ -94,14 +94,17 @@ int wgsim_fit_main(int argc, char** argv) {
   FitArgs args;
   CLI::App app{"wgsim fit: arrest-stress fit of wgsim result files (docs/analysis.md)", "wgsim fit"};
   app.add_option("files", args.files, "result JSON files written by wgsim")->required()->check(CLI::ExistingFile);
-  app.add_option("--filter", args.filter, "uniform-shear filter: local (|u-w| > t|w| rejects) or amplitude (> t gd L/2)")
+  app.add_option("--filter", args.filter,
+                 "uniform-shear filter: local (|u-w| > t|w| rejects) or amplitude (> t gd L/2)")
       ->check(CLI::IsMember({"local", "amplitude"}));
-  app.add_option("--threshold", args.threshold, "allowed relative deviation t (default 0.3)")->check(CLI::PositiveNumber);
+  app.add_option("--threshold", args.threshold, "allowed relative deviation t (default 0.3)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--window", args.window, "filter and average the window-averaged profiles and stresses");
   app.add_flag("--table", args.table, "also print a short human table (on stderr)");
   app.add_option("--bootstrap", args.bootstrap, "bootstrap replicas over runs (0: off; default 200)")
       ->check(CLI::NonNegativeNumber);
-  app.add_flag("--skip-sparse", args.skip_sparse, "leave out shear rates with fewer than 2 usable runs instead of failing");
+  app.add_flag("--skip-sparse", args.skip_sparse,
+               "leave out shear rates with fewer than 2 usable runs instead of failing");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -132,8 +135,8 @@ int wgsim_fit_main(int argc, char** argv) {
       docs.push_back(wa::fit_point(group.runs, opt));
     } catch (const std::invalid_argument& e) {
       // The other points still get their fit; this one says why it has none.
-      std::cerr << "wgsim fit: phi = " << group.key.phi << ", eps = " << group.key.eps << ", L = " << group.key.L << ": "
-                << e.what() << "\n";
+      std::cerr << "wgsim fit: phi = " << group.key.phi << ", eps = " << group.key.eps << ", L = " << group.key.L
+                << ": " << e.what() << "\n";
       docs.push_back({{"schema_version", wa::kFitSchemaVersion},
                       {"kind", "arrest_stress_fit"},
                       {"phi", group.key.phi},
@@ -147,7 +150,8 @@ int wgsim_fit_main(int argc, char** argv) {
   if (args.table)
     for (const auto& d : docs) {
       if (d.contains("error"))
-        std::cerr << "phi = " << d["phi"] << ", eps = " << d["eps"] << ", L = " << d["L"] << ": " << d["error"].get<std::string>() << "\n";
+        std::cerr << "phi = " << d["phi"] << ", eps = " << d["eps"] << ", L = " << d["L"] << ": "
+                  << d["error"].get<std::string>() << "\n";
       else
         print_table(std::cerr, d);
     }

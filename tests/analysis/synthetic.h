@@ -3,12 +3,12 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "wetgran/analysis.h"
 
@@ -45,11 +45,14 @@ inline nlohmann::json snapshot(double strain, const Profile& v_y, const Sigma& s
   j["stress"] = stress_json(s);
   j["stress"]["kinetic"] = stress_json({});
   j["stress"]["contact"] = stress_json(s);
-  j["stripes"] = {{"v_y", v_y}, {"density", Profile{}}, {"density_small", Profile{}}, {"density_large", Profile{}},
+  j["stripes"] = {{"v_y", v_y},
+                  {"density", Profile{}},
+                  {"density_small", Profile{}},
+                  {"density_large", Profile{}},
                   {"temperature", Profile{}}};
   j["bridges"] = 100;
   j["ruptures"] = 10;
-  j["energy"] = {{"kinetic", 0.0}, {"elastic", 0.0}, {"capillary", 0.0}, {"total", 0.0},
+  j["energy"] = {{"kinetic", 0.0},    {"elastic", 0.0},    {"capillary", 0.0}, {"total", 0.0},
                  {"work_shear", 0.0}, {"dissipated", 0.0}, {"residual", 0.0}};
   if (with_window) j["window"] = {{"stress", stress_json(window_s)}, {"v_y", window_v_y}, {"steps", window_steps}};
   return j;
@@ -69,8 +72,8 @@ inline nlohmann::json result(const RunParams& p, const std::vector<nlohmann::jso
   j["engine_version"] = "test";
   j["status"] = p.status;
   if (p.status != "ok") j["error"] = "step 12 (t = 0.1): overlap beyond 0.25 R_s";
-  j["params"] = {{"phi", p.phi}, {"eps", p.eps}, {"shear_rate", p.shear_rate}, {"L", p.L}, {"seed", p.seed},
-                 {"strain", 10.0}, {"strain_skip", 4.0}, {"snapshots", snapshots.size()}};
+  j["params"] = {{"phi", p.phi},   {"eps", p.eps},   {"shear_rate", p.shear_rate}, {"L", p.L},
+                 {"seed", p.seed}, {"strain", 10.0}, {"strain_skip", 4.0},         {"snapshots", snapshots.size()}};
   j["N"] = p.N;
   j["N_small"] = p.N / 2;
   j["N_large"] = p.N / 2;
@@ -81,9 +84,26 @@ inline nlohmann::json result(const RunParams& p, const std::vector<nlohmann::jso
   j["cpu_seconds"] = p.cpu_seconds;
   j["wall_seconds"] = p.cpu_seconds;
   j["snapshots"] = snapshots;
-  j["summary"] = {{"stress_mean", stress_json({})}, {"nu_measured", p.nu_measured}, {"ruptures", 100},
+  j["summary"] = {{"stress_mean", stress_json({})},
+                  {"nu_measured", p.nu_measured},
+                  {"ruptures", 100},
                   {"energy_balance_residual", 0.01}};
   return j;
+}
+
+// Sample mean and standard error of the mean, written out here so the tests do not check the code
+// against itself.
+inline double mean(const std::vector<double>& x) {
+  double s = 0;
+  for (double v : x) s += v;
+  return s / static_cast<double>(x.size());
+}
+
+inline double stderr_of(const std::vector<double>& x) {
+  const double m = mean(x), n = static_cast<double>(x.size());
+  double ss = 0;
+  for (double v : x) ss += (v - m) * (v - m);
+  return std::sqrt(ss / (n - 1) / n);
 }
 
 // A digest as digest_run would give it, for the statistical tests that need thousands of runs.

@@ -1,10 +1,11 @@
 // Bootstrap over runs: agrees with the analytic error for Gaussian runs, is reproducible, and reacts
 // to an outlier run that the analytic error only sees through the standard error.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
 
-#include <gtest/gtest.h>
-
+#include "synthetic.h"
 #include "wetgran/analysis/bootstrap.h"
 #include "wetgran/analysis/flow_curve_fit.h"
 
@@ -27,13 +28,9 @@ std::vector<std::vector<double>> gaussian_runs(int n, double noise, std::mt19937
 wa::LinearFit analytic(const std::vector<std::vector<double>>& samples) {
   wa::FlowCurve c;
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    double m = 0, ss = 0;
-    const double n = samples[i].size();
-    for (double x : samples[i]) m += x / n;
-    for (double x : samples[i]) ss += (x - m) * (x - m);
     c.shear_rate.push_back(kRates[i]);
-    c.value.push_back(m);
-    c.err.push_back(std::sqrt(ss / (n - 1) / n));
+    c.value.push_back(synth::mean(samples[i]));
+    c.err.push_back(synth::stderr_of(samples[i]));
   }
   return wa::fit_quadratic(c);
 }

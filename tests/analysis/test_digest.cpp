@@ -89,7 +89,8 @@ TEST(Digest, RunWithoutAcceptedSnapshotIsStillADigest) {
   synth::RunParams p;
   p.shear_rate = kGd;
   const auto band = synth::banded_profile(kGd, kL);
-  const auto d = wa::digest_run(synth::result(p, {synth::snapshot(4, band, {}), synth::snapshot(5, band, {})}), {}, "b");
+  const auto d =
+      wa::digest_run(synth::result(p, {synth::snapshot(4, band, {}), synth::snapshot(5, band, {})}), {}, "b");
   EXPECT_EQ(d.accepted, 0);
   EXPECT_EQ(d.rejected, 2);
   EXPECT_DOUBLE_EQ(d.rejected_fraction(), 1.0);

@@ -6,11 +6,11 @@
 // "local" test (|u_k - w_k| <= 0.3 |w_k| with |w_4| = gd L/20) rejects nearly every snapshot of such
 // runs (measured: 0-1 of 20 per run), so the default filter leaves nothing to fit. docs/analysis.md
 // has the numbers at L = 20 too.
-#include <future>
-#include <vector>
-
 #include <gtest/gtest.h>
+
+#include <future>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "wetgran/analysis.h"
 #include "wetgran/engine.h"
@@ -37,7 +37,8 @@ TEST(EndToEnd, ShortEngineRunsFitToAPositiveArrestStress) {
   // Two at a time: the runs are independent and the engine is single-threaded.
   std::vector<nlohmann::json> results(specs.size());
   for (std::size_t i = 0; i < specs.size(); i += 2) {
-    auto second = std::async(std::launch::async, [&, i] { return wetgran::to_json(wetgran::run_simulation(specs[i + 1])); });
+    auto second =
+        std::async(std::launch::async, [&, i] { return wetgran::to_json(wetgran::run_simulation(specs[i + 1])); });
     results[i] = wetgran::to_json(wetgran::run_simulation(specs[i]));
     results[i + 1] = second.get();
   }
@@ -58,9 +59,9 @@ TEST(EndToEnd, ShortEngineRunsFitToAPositiveArrestStress) {
     EXPECT_TRUE(doc["theory"]["defined"].get<bool>());
     EXPECT_GT(doc["theory"]["nu_measured"].get<double>(), 0);
     EXPECT_GT(doc["error_vs_cpu"]["cpu_seconds_spent"].get<double>(), 0);
-    std::cout << "[ e2e " << wa::profile_source(filter) << " ] sigma_a = " << doc["sigma_a"] << " +- " << doc["sigma_a_err"]
-              << ", ratio_na = " << doc["theory"]["ratio_na"] << ", nu measured " << doc["theory"]["nu_measured"]
-              << " vs " << doc["theory"]["nu"] << ", band p = " << doc["shear_band_probability"] << ", snapshots "
-              << doc["snapshots"] << "\n";
+    std::cout << "[ e2e " << wa::profile_source(filter) << " ] sigma_a = " << doc["sigma_a"] << " +- "
+              << doc["sigma_a_err"] << ", ratio_na = " << doc["theory"]["ratio_na"] << ", nu measured "
+              << doc["theory"]["nu_measured"] << " vs " << doc["theory"]["nu"]
+              << ", band p = " << doc["shear_band_probability"] << ", snapshots " << doc["snapshots"] << "\n";
   }
 }

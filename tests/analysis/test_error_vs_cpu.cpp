@@ -1,8 +1,8 @@
 // Error against CPU time: the subsets, the 1/sqrt(t) law and the projected cost of 5 % and 1 %.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "wetgran/analysis/error_vs_cpu.h"
 
@@ -24,6 +24,14 @@ std::vector<std::vector<wa::CostedRun>> costed(int seeds, double noise, std::uin
   return runs;
 }
 
+// With equal noise sigma at the 4 rates and k runs each, the true error of the intercept is
+// sqrt(sigma^2/k * Sxx / (4 Sxx - Sx^2)) with x = gd^2, and the CPU time is 4 k 30 s: c is known exactly.
+double true_coefficient(double sigma) {
+  double Sx = 0, Sxx = 0;
+  for (double gd : kRates) Sx += gd * gd, Sxx += gd * gd * gd * gd;
+  return sigma * std::sqrt(Sxx / (4 * Sxx - Sx * Sx)) * std::sqrt(4 * 30.0);
+}
+
 }  // namespace
 
 TEST(ErrorVsCpu, ProjectionFormula) {
@@ -34,13 +42,8 @@ TEST(ErrorVsCpu, ProjectionFormula) {
   EXPECT_FALSE(wa::cpu_seconds_for_relative_error(0.0, 0.1, 0.05).has_value());
 }
 
-// With equal noise sigma at 4 rates and k runs each, the true error of the intercept is
-// sqrt(sigma^2/k * Sxx / (4 Sxx - Sx^2)) with x = gd^2, and the CPU time is 4 k 30 s: c is known exactly.
 TEST(ErrorVsCpu, LawRecoversTheTrueCostOfPrecision) {
-  const double sigma = 0.003;
-  double Sx = 0, Sxx = 0;
-  for (double gd : kRates) Sx += gd * gd, Sxx += gd * gd * gd * gd;
-  const double c_true = sigma * std::sqrt(Sxx / (4 * Sxx - Sx * Sx)) * std::sqrt(4 * 30.0);
+  const double sigma = 0.003, c_true = true_coefficient(sigma);
 
   const auto e = wa::error_vs_cpu(kRates, costed(40, sigma, 1), 0.09);
   ASSERT_EQ(e.points.size(), 39u);  // k = 2 .. 40
@@ -59,13 +62,11 @@ TEST(ErrorVsCpu, LawRecoversTheTrueCostOfPrecision) {
 // The errors of small subsets are biased low; the law corrects for it, so that c neither follows the
 // optimistic 2-run errors nor depends much on how many seeds there are.
 TEST(ErrorVsCpu, SmallSubsetsDoNotPullTheLawDown) {
-  const double sigma = 0.003;
-  double Sx = 0, Sxx = 0;
-  for (double gd : kRates) Sx += gd * gd, Sxx += gd * gd * gd * gd;
-  const double c_true = sigma * std::sqrt(Sxx / (4 * Sxx - Sx * Sx)) * std::sqrt(4 * 30.0);
+  const double sigma = 0.003, c_true = true_coefficient(sigma);
   double log_ratio = 0;
   const int sets = 200;
-  for (int s = 0; s < sets; ++s) log_ratio += std::log(*wa::error_vs_cpu(kRates, costed(20, sigma, 100 + s), 0.09).coefficient / c_true) / sets;
+  for (int s = 0; s < sets; ++s)
+    log_ratio += std::log(*wa::error_vs_cpu(kRates, costed(20, sigma, 100 + s), 0.09).coefficient / c_true) / sets;
   // 200 sets of 20 seeds: sd of the mean 0.008. The remaining -5 % is the optimism of fits with estimated
   // weights (documented). For comparison (measured on 1000 sets): the 2-run subsets alone give a mean
   // log ratio of -0.98, a plain unweighted, uncorrected mean over all subsets -0.16.
@@ -86,12 +87,15 @@ TEST(ErrorVsCpu, NoProjectionForANonPositiveArrestStress) {
   const auto e = wa::error_vs_cpu(kRates, costed(5, 0.003, 3), -0.01);
   EXPECT_FALSE(e.cpu_seconds_to_5pct.has_value());
   EXPECT_FALSE(e.note.empty());
-  const auto free = wa::error_vs_cpu(kRates, [] {
-    auto r = costed(5, 0.003, 3);
-    for (auto& rate : r)
-      for (auto& run : rate) run.cpu_seconds = 0;
-    return r;
-  }(), 0.09);
+  const auto free = wa::error_vs_cpu(
+      kRates,
+      [] {
+        auto r = costed(5, 0.003, 3);
+        for (auto& rate : r)
+          for (auto& run : rate) run.cpu_seconds = 0;
+        return r;
+      }(),
+      0.09);
   EXPECT_FALSE(free.coefficient.has_value());
   EXPECT_NE(free.note.find("CPU"), std::string::npos);
 }

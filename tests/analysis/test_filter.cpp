@@ -1,9 +1,9 @@
 // Uniform-shear filter on hand-made profiles, inside and outside +-30 %, in both modes.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "synthetic.h"
 #include "wetgran/analysis/filter.h"

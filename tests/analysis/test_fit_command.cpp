@@ -1,11 +1,11 @@
 // `wgsim fit` as a user runs it: files in, one JSON document out, exit codes 0 / 1 / 2.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "fit_command.h"
 #include "synthetic.h"
@@ -18,8 +18,9 @@ namespace {
 class FitCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("wetgran-fit-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                        "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("wetgran-fit-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -43,8 +44,9 @@ class FitCommand : public ::testing::Test {
           const auto v = synth::ideal_profile(gd, p.L);
           snaps.push_back(synth::snapshot(4 + k, v, s, true, v, s));
         }
-        const std::string path = (dir_ / ("phi" + std::to_string(phi) + "-gd" + std::to_string(gd) + "-s" +
-                                          std::to_string(seed) + ".json")).string();
+        const std::string path =
+            (dir_ / ("phi" + std::to_string(phi) + "-gd" + std::to_string(gd) + "-s" + std::to_string(seed) + ".json"))
+                .string();
         std::ofstream(path) << synth::result(p, snaps).dump();
         files.push_back(path);
       }
@@ -88,7 +90,8 @@ TEST_F(FitCommand, SeveralPointsGiveAnArrayAndOptionsReachTheFit) {
   auto args = write_point(0.78, {0.02, 0.05, 0.1});
   const auto more = write_point(0.7, {0.02, 0.05, 0.1});
   args.insert(args.end(), more.begin(), more.end());
-  for (const char* a : {"--filter", "amplitude", "--threshold", "0.25", "--window", "--bootstrap", "0"}) args.push_back(a);
+  for (const char* a : {"--filter", "amplitude", "--threshold", "0.25", "--window", "--bootstrap", "0"})
+    args.push_back(a);
   const auto o = run(args);
   ASSERT_EQ(o.rc, 0) << o.err;
   const json docs = json::parse(o.out);
@@ -118,13 +121,12 @@ TEST_F(FitCommand, UnreadableFileExitsOne) {
 
 TEST_F(FitCommand, BadUsageIsOneLineAndExitTwo) {
   const auto files = write_point(0.78, {0.02});
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {},
-           {files[0], "--filter", "median"},
-           {files[0], "--threshold", "-1"},
-           {files[0], "--bootstrap", "many"},
-           {(dir_ / "missing.json").string()},
-           {files[0], "--frobnicate"}}) {
+  for (const auto& args : std::vector<std::vector<std::string>>{{},
+                                                                {files[0], "--filter", "median"},
+                                                                {files[0], "--threshold", "-1"},
+                                                                {files[0], "--bootstrap", "many"},
+                                                                {(dir_ / "missing.json").string()},
+                                                                {files[0], "--frobnicate"}}) {
     const auto o = run(args);
     EXPECT_EQ(o.rc, 2) << (args.empty() ? "(no args)" : args.back());
     EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;

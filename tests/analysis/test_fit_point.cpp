@@ -1,11 +1,11 @@
 // fit_point end to end on synthetic results: the SPEC §5 fields, the counts, the errors for too little
 // data, the theory outside its domain, the coverage of sigma_a's error bar, and the speed the daemon needs.
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "synthetic.h"
 #include "wetgran/analysis.h"
@@ -57,7 +57,8 @@ std::vector<wa::RunDigest> synthetic_point(Truth& truth, double phi = 0.78) {
       truth.accepted[gd] += acc;
       truth.rejected[gd] += 8 - acc;
       truth.rejected_fractions.push_back((8.0 - acc) / 8);
-      out.push_back(wa::digest_run(synth::result(p, snaps), {}, "gd" + std::to_string(gd) + "-s" + std::to_string(seed)));
+      out.push_back(
+          wa::digest_run(synth::result(p, snaps), {}, "gd" + std::to_string(gd) + "-s" + std::to_string(seed)));
     }
   }
   synth::RunParams banded;
@@ -73,19 +74,6 @@ std::vector<wa::RunDigest> synthetic_point(Truth& truth, double phi = 0.78) {
   failed.status = "failed";
   out.push_back(wa::digest_run(synth::result(failed, {}), {}, "failed"));
   return out;
-}
-
-double mean(const std::vector<double>& x) {
-  double s = 0;
-  for (double v : x) s += v;
-  return s / x.size();
-}
-
-double stderr_of(const std::vector<double>& x) {
-  const double m = mean(x);
-  double ss = 0;
-  for (double v : x) ss += (v - m) * (v - m);
-  return std::sqrt(ss / (x.size() - 1) / x.size());
 }
 
 }  // namespace
@@ -127,8 +115,8 @@ TEST(FitPoint, PointsAreMeansOverRunsWithCountsOfEverySnapshot) {
     const double gd = p["shear_rate"];
     const auto& runs = truth.run_means_xy.at(gd);
     EXPECT_EQ(p["runs"], runs.size()) << gd;
-    EXPECT_NEAR(p["mean"].get<double>(), mean(runs), 1e-12) << gd;
-    EXPECT_NEAR(p["stderr"].get<double>(), stderr_of(runs), 1e-12) << gd;
+    EXPECT_NEAR(p["mean"].get<double>(), synth::mean(runs), 1e-12) << gd;
+    EXPECT_NEAR(p["stderr"].get<double>(), synth::stderr_of(runs), 1e-12) << gd;
     EXPECT_EQ(p["accepted"], truth.accepted.at(gd)) << gd;
     EXPECT_EQ(p["rejected"], truth.rejected.at(gd)) << gd;
     EXPECT_EQ(p["runs_without_accepted"], gd == 0.05 ? 1 : 0) << gd;
@@ -138,8 +126,8 @@ TEST(FitPoint, PointsAreMeansOverRunsWithCountsOfEverySnapshot) {
   EXPECT_EQ(doc["runs"]["without_accepted"], 1);
   EXPECT_EQ(doc["runs"]["used"], 16);
   EXPECT_EQ(doc["run_ids"].size(), 16u);
-  EXPECT_NEAR(doc["shear_band_probability"].get<double>(), mean(truth.rejected_fractions), 1e-12);
-  EXPECT_NEAR(doc["shear_band_probability_err"].get<double>(), stderr_of(truth.rejected_fractions), 1e-12);
+  EXPECT_NEAR(doc["shear_band_probability"].get<double>(), synth::mean(truth.rejected_fractions), 1e-12);
+  EXPECT_NEAR(doc["shear_band_probability_err"].get<double>(), synth::stderr_of(truth.rejected_fractions), 1e-12);
   EXPECT_FALSE(doc["warnings"].empty());
 }
 
@@ -150,8 +138,10 @@ TEST(FitPoint, SigmaAIsTheXyOffsetAndRecoversTheTruth) {
   EXPECT_EQ(doc["sigma_a_err"], doc["components"]["xy"]["a_err"]);
   const double a = doc["sigma_a"], err = doc["sigma_a_err"];
   EXPECT_LT(std::abs(a - 0.09), 3 * err);
-  EXPECT_LT(std::abs(doc["components"]["xx"]["a"].get<double>() - 0.095), 3 * doc["components"]["xx"]["a_err"].get<double>());
-  EXPECT_LT(std::abs(doc["components"]["yy"]["b"].get<double>() - 27), 3 * doc["components"]["yy"]["b_err"].get<double>());
+  EXPECT_LT(std::abs(doc["components"]["xx"]["a"].get<double>() - 0.095),
+            3 * doc["components"]["xx"]["a_err"].get<double>());
+  EXPECT_LT(std::abs(doc["components"]["yy"]["b"].get<double>() - 27),
+            3 * doc["components"]["yy"]["b_err"].get<double>());
   const json& boot = doc["sigma_a_bootstrap"];
   EXPECT_EQ(boot["replicas"], 200);
   EXPECT_LT(boot["ci68"][0].get<double>(), a);
@@ -173,7 +163,8 @@ TEST(FitPoint, TheoryNextToTheMeasuredNu) {
   const double n_a = 194.0 / 400;
   EXPECT_NEAR(t["sigma_a_pred"].get<double>(), n_a * t["nu"].get<double>() * 0.05, 1e-12);
   EXPECT_NEAR(t["ratio_na"].get<double>(), doc["sigma_a"].get<double>() / t["sigma_a_pred"].get<double>(), 1e-12);
-  EXPECT_NEAR(t["ratio_phi_err"].get<double>(), doc["sigma_a_err"].get<double>() / (0.78 * t["nu"].get<double>() * 0.05), 1e-12);
+  EXPECT_NEAR(t["ratio_phi_err"].get<double>(),
+              doc["sigma_a_err"].get<double>() / (0.78 * t["nu"].get<double>() * 0.05), 1e-12);
   EXPECT_TRUE(t["nu_measured"].is_number());
 }
 

@@ -1,8 +1,8 @@
 // Weighted a + b gd^2 and Herschel-Bulkley fits on synthetic flow curves with known parameters and noise.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "wetgran/analysis/flow_curve_fit.h"
 

@@ -1,7 +1,7 @@
 // Shear-band probability per (phi, eps, L) and per shear rate, with its uncertainty across runs.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "synthetic.h"
 #include "wetgran/analysis.h"
@@ -23,8 +23,9 @@ wa::RunDigest run(double phi, double gd, std::uint64_t seed, int accepted, int r
 
 TEST(ShearBands, ProbabilityIsTheMeanRejectedFractionAcrossRuns) {
   // phi = 0.52: fractions 0.5, 1.0 at 0.02 and 0.75, 0.75 at 0.05; phi = 0.83: 0 and 0.25 at 0.02.
-  const std::vector<wa::RunDigest> runs = {run(0.52, 0.02, 1, 5, 5), run(0.52, 0.02, 2, 0, 10), run(0.52, 0.05, 1, 1, 3),
-                                           run(0.52, 0.05, 2, 1, 3), run(0.83, 0.02, 1, 8, 0),  run(0.83, 0.02, 2, 6, 2)};
+  const std::vector<wa::RunDigest> runs = {run(0.52, 0.02, 1, 5, 5), run(0.52, 0.02, 2, 0, 10),
+                                           run(0.52, 0.05, 1, 1, 3), run(0.52, 0.05, 2, 1, 3),
+                                           run(0.83, 0.02, 1, 8, 0), run(0.83, 0.02, 2, 6, 2)};
   const json doc = wa::shear_bands(runs, {});
   EXPECT_EQ(doc["schema_version"], 1);
   ASSERT_EQ(doc["points"].size(), 2u);
@@ -71,7 +72,8 @@ TEST(ShearBands, CountsWhatTheFilterRejects) {
   p.shear_rate = 0.02;
   std::vector<json> snaps;
   for (int k = 0; k < 10; ++k)
-    snaps.push_back(synth::snapshot(4 + k, k < 3 ? synth::banded_profile(0.02, 20) : synth::ideal_profile(0.02, 20), {}));
+    snaps.push_back(
+        synth::snapshot(4 + k, k < 3 ? synth::banded_profile(0.02, 20) : synth::ideal_profile(0.02, 20), {}));
   const auto d = wa::digest_run(synth::result(p, snaps), {}, "r");
   const json doc = wa::shear_bands({d}, {});
   EXPECT_NEAR(doc["points"][0]["probability"].get<double>(), 0.3, 1e-12);

@@ -1,7 +1,7 @@
 // The arrest-stress prediction: nu(phi, eps), its domain, and the ratios with their uncertainties.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "wetgran/analysis/theory.h"
 

@@ -22,7 +22,9 @@ Estimate mean_with_stderr(std::span<const double> samples) {
 
 bool same_value(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); }
 
-bool PointKey::matches(const RunDigest& d) const { return same_value(phi, d.phi) && same_value(eps, d.eps) && same_value(L, d.L); }
+bool PointKey::matches(const RunDigest& d) const {
+  return same_value(phi, d.phi) && same_value(eps, d.eps) && same_value(L, d.L);
+}
 
 std::vector<PointGroup> group_by_point(const std::vector<RunDigest>& runs) {
   std::vector<PointGroup> groups;

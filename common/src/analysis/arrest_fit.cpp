@@ -1,13 +1,12 @@
 #include "wetgran/analysis/arrest_fit.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 
-#include <nlohmann/json.hpp>
-
 #include "analysis/json_out.h"
+#include "analysis/text.h"
 #include "wetgran/analysis/aggregate.h"
 #include "wetgran/analysis/bootstrap.h"
 #include "wetgran/analysis/error_vs_cpu.h"
@@ -15,20 +14,18 @@
 
 namespace wetgran::analysis {
 
-using nlohmann::json;
 using json_out::num;
+using nlohmann::json;
 
 namespace {
 
 constexpr double kChi2DofWarning = 3.0;  // beyond this the a + b gd^2 model misses the points
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+using text::number;
 
-std::string describe(const PointKey& k) { return "phi = " + fmt(k.phi) + ", eps = " + fmt(k.eps) + ", L = " + fmt(k.L); }
+std::string describe(const PointKey& k) {
+  return "phi = " + number(k.phi) + ", eps = " + number(k.eps) + ", L = " + number(k.L);
+}
 
 std::string describe_counts(const RatePoint& p) {
   return std::to_string(p.used.size()) + " with accepted snapshots, " + std::to_string(p.runs_without_accepted()) +
@@ -39,57 +36,67 @@ void check_inputs(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   validate(opt.filter);
   if (runs.empty()) throw InsufficientDataError("no runs to fit");
   const PointKey key{runs.front().phi, runs.front().eps, runs.front().L};
-  for (const auto& d : runs) {
+  for (const auto& d : runs)
     if (!key.matches(d))
       throw std::invalid_argument("fit_point: the runs span several points (" + describe(key) + " and " +
                                   describe(PointKey{d.phi, d.eps, d.L}) + "); fit each (phi, eps, L) on its own");
-    if (!(d.filter == opt.filter))
-      throw std::invalid_argument("fit_point: run " + d.id + " was digested with filter " + to_json(d.filter).dump() +
-                                  " but the fit asks for " + to_json(opt.filter).dump() + "; digest it again");
-  }
+  require_filter(runs, opt.filter, "fit_point");
 }
 
-// Why a shear rate stays out of the fit; empty when it is fitted.
-std::optional<std::string> exclusion(const RatePoint& p, const FitOptions& opt) {
-  if (!(p.shear_rate > 0)) return "unsheared runs are not part of a flow curve";
-  if (p.shear_rate < opt.shear_rate_min || p.shear_rate > opt.shear_rate_max) return "outside the shear-rate window";
+// Why a shear rate stays out of the fit. `sparse`: it is in the window but has too few runs, which is an
+// error unless FitOptions::skip_sparse_rates.
+struct Exclusion {
+  std::string reason;
+  bool sparse = false;
+};
+
+std::optional<Exclusion> exclusion(const RatePoint& p, const FitOptions& opt) {
+  if (!(p.shear_rate > 0)) return Exclusion{"unsheared runs are not part of a flow curve"};
+  if (p.shear_rate < opt.shear_rate_min || p.shear_rate > opt.shear_rate_max)
+    return Exclusion{"outside the shear-rate window"};
   if (p.used.size() < static_cast<std::size_t>(kMinRunsPerRate))
-    return "fewer than " + std::to_string(kMinRunsPerRate) + " runs with accepted snapshots (" + describe_counts(p) + ")";
+    return Exclusion{
+        "fewer than " + std::to_string(kMinRunsPerRate) + " runs with accepted snapshots (" + describe_counts(p) + ")",
+        true};
   return std::nullopt;
 }
 
-// The rates that enter the fit. Throws InsufficientDataError with the count at every rate when the fit
-// cannot be made.
+// The rates that enter the fit, and the exclusion of each rate (parallel to `rates`). Throws
+// InsufficientDataError with the count at every rate when the fit cannot be made.
 std::vector<const RatePoint*> select_rates(const std::vector<RatePoint>& rates, const FitOptions& opt,
+                                           std::vector<std::optional<Exclusion>>& excluded,
                                            std::vector<std::string>& warnings) {
   std::vector<const RatePoint*> fitted;
   std::string sparse;
   for (const auto& p : rates) {
-    const auto why = exclusion(p, opt);
+    excluded.push_back(exclusion(p, opt));
+    const auto& why = excluded.back();
     if (!why) {
       fitted.push_back(&p);
       continue;
     }
-    const std::string line = "shear rate " + fmt(p.shear_rate) + ": " + *why;
-    const bool is_sparse = p.shear_rate > 0 && p.shear_rate >= opt.shear_rate_min && p.shear_rate <= opt.shear_rate_max;
-    if (is_sparse && !opt.skip_sparse_rates) sparse += (sparse.empty() ? "" : "; ") + line;
-    else warnings.push_back(line + " (left out of the fit)");
+    const std::string line = "shear rate " + number(p.shear_rate) + ": " + why->reason;
+    if (why->sparse && !opt.skip_sparse_rates)
+      sparse += (sparse.empty() ? "" : "; ") + line;
+    else
+      warnings.push_back(line + " (left out of the fit)");
   }
   if (!sparse.empty())
     throw InsufficientDataError("too few runs: " + sparse + " (a standard error across runs needs " +
                                 std::to_string(kMinRunsPerRate) + "; or leave such rates out with skip_sparse_rates)");
   if (fitted.size() < static_cast<std::size_t>(kMinShearRates)) {
     std::string have;
-    for (const RatePoint* p : fitted) have += (have.empty() ? "" : ", ") + fmt(p->shear_rate);
+    for (const RatePoint* p : fitted) have += (have.empty() ? "" : ", ") + number(p->shear_rate);
     throw InsufficientDataError("too few shear rates: the fit needs at least " + std::to_string(kMinShearRates) +
-                                " with " + std::to_string(kMinRunsPerRate) + "+ runs with accepted snapshots each, got " +
-                                std::to_string(fitted.size()) + (have.empty() ? "" : " (" + have + ")"));
+                                " with " + std::to_string(kMinRunsPerRate) +
+                                "+ runs with accepted snapshots each, got " + std::to_string(fitted.size()) +
+                                (have.empty() ? "" : " (" + have + ")"));
   }
   for (const RatePoint* p : fitted)
     for (Component c : kComponents)
       if (!(p->stress_of(c).err > 0))
-        throw InsufficientDataError("shear rate " + fmt(p->shear_rate) + ": the runs have identical sigma_" + to_string(c) +
-                                    " means, so there is no spread to weight the fit by");
+        throw InsufficientDataError("shear rate " + number(p->shear_rate) + ": the runs have identical sigma_" +
+                                    to_string(c) + " means, so there is no spread to weight the fit by");
   return fitted;
 }
 
@@ -155,13 +162,14 @@ json component_json(const std::vector<const RatePoint*>& rates, const FlowCurve&
           {"herschel_bulkley", herschel_bulkley_json(curve)}};
 }
 
-json shear_rates_json(const std::vector<RatePoint>& rates, const FitOptions& opt) {
+json shear_rates_json(const std::vector<RatePoint>& rates, const std::vector<std::optional<Exclusion>>& excluded) {
   json out = json::array();
-  for (const auto& p : rates) {
+  for (std::size_t i = 0; i < rates.size(); ++i) {
+    const RatePoint& p = rates[i];
     json ids = json::array();
     for (const RunDigest* d : p.used) ids.push_back(d->id);
     json r = {{"shear_rate", p.shear_rate},
-              {"fitted", !exclusion(p, opt)},
+              {"fitted", !excluded[i]},
               {"runs_ok", p.ok.size()},
               {"runs_with_accepted", p.used.size()},
               {"runs_without_accepted", p.runs_without_accepted()},
@@ -173,7 +181,7 @@ json shear_rates_json(const std::vector<RatePoint>& rates, const FitOptions& opt
               {"nu_measured", num(p.nu_measured.value)},
               {"nu_measured_err", json_out::err(p.nu_measured)},
               {"run_ids", std::move(ids)}};
-    if (auto why = exclusion(p, opt)) r["excluded_because"] = *why;
+    if (excluded[i]) r["excluded_because"] = excluded[i]->reason;
     out.push_back(std::move(r));
   }
   return out;
@@ -216,7 +224,9 @@ json error_vs_cpu_json(const std::vector<const RatePoint*>& rates, double sigma_
                       {"cpu_seconds", num(p.cpu_seconds)},
                       {"sigma_a", num(p.sigma_a)},
                       {"sigma_a_err", num(p.sigma_a_err)}});
-  json out = {{"method", "fits on the first k seeds at every shear rate, k = 2, 3, ...; law sigma_a_err = c / sqrt(cpu_seconds), fitted to log sigma_a_err corrected for its small-sample bias, weighted by effective_dof"},
+  json out = {{"method",
+               "fits on the first k seeds at every shear rate, k = 2, 3, ...; law sigma_a_err = c / sqrt(cpu_seconds), "
+               "fitted to log sigma_a_err corrected for its small-sample bias, weighted by effective_dof"},
               {"points", std::move(points)},
               {"cpu_seconds_spent", num(e.cpu_seconds_spent)},
               {"coefficient", num(e.coefficient)},
@@ -263,13 +273,15 @@ json theory_json(double sigma_a, double sigma_a_err, const PointKey& key, double
   out.update(nu_measured_json(rates));
   if (!t.defined) {
     out["reason"] = t.reason;
-    for (const char* k : {"nu", "sigma_a_pred", "ratio_na", "ratio_na_err", "ratio_phi", "ratio_phi_err"}) out[k] = nullptr;
+    for (const char* k : {"nu", "sigma_a_pred", "ratio_na", "ratio_na_err", "ratio_phi", "ratio_phi_err"})
+      out[k] = nullptr;
     return out;
   }
   out["nu"] = num(t.nu);
   out["nu_err_sys"] = num(t.nu_err_sys);
   // The realised packing differs from the target by the rounding of N; nu is steep near phi_rcp.
-  out["nu_at_phi_actual"] = theory_domain_error(phi_actual, key.eps, params) ? json(nullptr) : num(nu_theory(phi_actual, key.eps, params));
+  out["nu_at_phi_actual"] =
+      theory_domain_error(phi_actual, key.eps, params) ? json(nullptr) : num(nu_theory(phi_actual, key.eps, params));
   out["sigma_a_pred"] = num(t.sigma_a_pred);
   out["sigma_a_pred_err_sys"] = num(t.sigma_a_pred_err_sys);
   out["ratio_na"] = num(t.ratio_na);
@@ -293,7 +305,7 @@ void warn_duplicates(const std::vector<RatePoint>& rates, std::vector<std::strin
     for (const RunDigest* d : p.ok) ++count[d->seed];
     for (const auto& [seed, n] : count)
       if (n > 1)
-        warnings.push_back("shear rate " + fmt(p.shear_rate) + ": seed " + std::to_string(seed) + " occurs in " +
+        warnings.push_back("shear rate " + number(p.shear_rate) + ": seed " + std::to_string(seed) + " occurs in " +
                            std::to_string(n) + " runs; each counts as an independent sample");
   }
 }
@@ -319,7 +331,8 @@ json fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   const PointKey key{runs.front().phi, runs.front().eps, runs.front().L};
   const std::vector<RatePoint> rates = aggregate_by_shear_rate(runs);
   std::vector<std::string> warnings;
-  const std::vector<const RatePoint*> fitted = select_rates(rates, opt, warnings);
+  std::vector<std::optional<Exclusion>> excluded;
+  const std::vector<const RatePoint*> fitted = select_rates(rates, opt, excluded, warnings);
 
   json doc;
   doc["schema_version"] = kFitSchemaVersion;
@@ -358,7 +371,7 @@ json fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   doc["snapshots"] = {{"accepted", accepted}, {"rejected", rejected}};
   doc["shear_rate_window"] = {{"min", fitted.front()->shear_rate}, {"max", fitted.back()->shear_rate}};
   doc["run_ids"] = std::move(run_ids);
-  doc["shear_rates"] = shear_rates_json(rates, opt);
+  doc["shear_rates"] = shear_rates_json(rates, excluded);
 
   json components = json::object();
   LinearFit xy;
@@ -370,10 +383,12 @@ json fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   }
   const double sigma_a = xy.a, sigma_a_err = xy.a_err();
   if (xy.chi2_dof() > kChi2DofWarning)
-    warnings.push_back("sigma_xy: chi2/dof = " + fmt(xy.chi2_dof()) +
-                       ": a + b*shear_rate^2 misses the points beyond their errors, which sigma_a_err does not include");
+    warnings.push_back(
+        "sigma_xy: chi2/dof = " + number(xy.chi2_dof()) +
+        ": a + b*shear_rate^2 misses the points beyond their errors, which sigma_a_err does not include");
   if (components["xy"]["herschel_bulkley"].value("flagged", false))
-    warnings.push_back("sigma_xy: the Herschel-Bulkley fit has n < 1 or a negative offset (the failure of paper §III.C)");
+    warnings.push_back(
+        "sigma_xy: the Herschel-Bulkley fit has n < 1 or a negative offset (the failure of paper §III.C)");
   doc["components"] = std::move(components);
   doc["sigma_a"] = num(sigma_a);
   doc["sigma_a_err"] = num(sigma_a_err);

@@ -22,8 +22,9 @@ double quantile(const std::vector<double>& sorted, double q) {
 
 }  // namespace
 
-BootstrapInterval bootstrap_offset(const std::vector<double>& shear_rate, const std::vector<std::vector<double>>& samples,
-                                   int replicas, std::uint64_t seed, double exponent) {
+BootstrapInterval bootstrap_offset(const std::vector<double>& shear_rate,
+                                   const std::vector<std::vector<double>>& samples, int replicas, std::uint64_t seed,
+                                   double exponent) {
   if (replicas < 1) throw std::invalid_argument("bootstrap: needs at least one replica");
   if (samples.size() != shear_rate.size()) throw std::invalid_argument("bootstrap: one sample list per shear rate");
   std::vector<double> full_err(samples.size());

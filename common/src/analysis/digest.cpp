@@ -2,8 +2,8 @@
 
 #include <array>
 #include <cstddef>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "analysis/json_read.h"
 #include "wetgran/units.h"
@@ -23,10 +23,12 @@ std::array<double, units::kStripes> read_profile(const json& parent, const std::
   const auto& v = jr::array(parent, "v_y", path);
   const std::string where = jr::join(path, "v_y");
   if (v.size() != static_cast<std::size_t>(units::kStripes))
-    throw ValidationError(where, "must have " + std::to_string(units::kStripes) + " stripes, got " + std::to_string(v.size()), "");
+    throw ValidationError(
+        where, "must have " + std::to_string(units::kStripes) + " stripes, got " + std::to_string(v.size()), "");
   std::array<double, units::kStripes> out{};
   for (std::size_t k = 0; k < out.size(); ++k) {
-    if (!v[k].is_number()) throw ValidationError(index_path(where, k), "must be a number, got " + std::string(v[k].type_name()), "");
+    if (!v[k].is_number())
+      throw ValidationError(index_path(where, k), "must be a number, got " + std::string(v[k].type_name()), "");
     out[k] = v[k].get<double>();
   }
   return out;
@@ -44,7 +46,8 @@ SnapshotView view_snapshot(const json& s, const std::string& path, const FilterO
   SnapshotView view;
   if (opt.use_window) {
     if (!s.is_object() || !s.contains("window"))
-      throw ValidationError(jr::join(path, "window"), "is missing: window-averaged filtering needs a run with window averages on", "");
+      throw ValidationError(jr::join(path, "window"),
+                            "is missing: window-averaged filtering needs a run with window averages on", "");
     const auto& w = jr::object(s, "window", path);
     const std::string wpath = jr::join(path, "window");
     // The first window can be empty (no step since the previous snapshot): nothing to filter or average.
@@ -70,10 +73,14 @@ SnapshotView view_snapshot(const json& s, const std::string& path, const FilterO
 template <class Digest>
 auto& mean_of(Digest& d, Component c) {
   switch (c) {
-    case Component::xx: return d.mean_xx;
-    case Component::xy: return d.mean_xy;
-    case Component::yx: return d.mean_yx;
-    case Component::yy: return d.mean_yy;
+    case Component::xx:
+      return d.mean_xx;
+    case Component::xy:
+      return d.mean_xy;
+    case Component::yx:
+      return d.mean_yx;
+    case Component::yy:
+      return d.mean_yy;
   }
   return d.mean_xy;  // unreachable
 }
@@ -82,10 +89,14 @@ auto& mean_of(Digest& d, Component c) {
 
 const char* to_string(Component c) {
   switch (c) {
-    case Component::xx: return "xx";
-    case Component::xy: return "xy";
-    case Component::yx: return "yx";
-    case Component::yy: return "yy";
+    case Component::xx:
+      return "xx";
+    case Component::xy:
+      return "xy";
+    case Component::yx:
+      return "yx";
+    case Component::yy:
+      return "yy";
   }
   return "?";
 }
@@ -112,7 +123,8 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
   if (!jr::member(params, "seed", "params").is_number_unsigned())
     throw ValidationError("params.seed", "must be a non-negative integer", "");
   d.seed = params["seed"].get<std::uint64_t>();
-  if (result.contains("cpu_seconds") && result["cpu_seconds"].is_number()) d.cpu_seconds = result["cpu_seconds"].get<double>();
+  if (result.contains("cpu_seconds") && result["cpu_seconds"].is_number())
+    d.cpu_seconds = result["cpu_seconds"].get<double>();
   if (!d.ok()) return d;  // counted as failed by the fits; its snapshots (if any) are not trusted
 
   d.N = jr::integer<int>(result, "N", "");
@@ -132,11 +144,20 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
       continue;
     }
     ++d.accepted;
-    for (Component c : kComponents) sum[static_cast<int>(c)] += jr::number(*view.stress, to_string(c), view.stress_path);
+    for (Component c : kComponents)
+      sum[static_cast<int>(c)] += jr::number(*view.stress, to_string(c), view.stress_path);
   }
   if (d.accepted > 0)
     for (Component c : kComponents) mean_of(d, c) = sum[static_cast<int>(c)] / d.accepted;
   return d;
+}
+
+void require_filter(const std::vector<RunDigest>& runs, const FilterOptions& opt, const char* caller) {
+  for (const auto& d : runs)
+    if (!(d.filter == opt))
+      throw std::invalid_argument(std::string(caller) + ": run " + d.id + " was digested with filter " +
+                                  to_json(d.filter).dump() + " but " + to_json(opt).dump() +
+                                  " is asked for; digest it again");
 }
 
 json to_json(const RunDigest& d) {

@@ -87,7 +87,8 @@ ErrorVsCpu error_vs_cpu(const std::vector<double>& shear_rate, const std::vector
   double sum = 0, sum_w = 0;
   for (const auto& p : out.points) {
     if (p.cpu_seconds > 0 && p.sigma_a_err > 0 && p.effective_dof > 0) {
-      sum += p.effective_dof * (std::log(p.sigma_a_err) - log_stderr_bias(p.effective_dof) + 0.5 * std::log(p.cpu_seconds));
+      sum += p.effective_dof *
+             (std::log(p.sigma_a_err) - log_stderr_bias(p.effective_dof) + 0.5 * std::log(p.cpu_seconds));
       sum_w += p.effective_dof;
     }
   }

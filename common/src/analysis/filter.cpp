@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "wetgran/run_spec.h"
 #include "wetgran/units.h"
@@ -44,9 +43,12 @@ FilterOptions filter_options_from_json(const nlohmann::json& j) {
   }
   if (j.contains("profiles")) {
     const auto& p = j["profiles"];
-    if (p == "window") opt.use_window = true;
-    else if (p == "instantaneous") opt.use_window = false;
-    else throw ValidationError("filter.profiles", "unknown profile source " + p.dump(), "\"instantaneous\", \"window\"");
+    if (p == "window")
+      opt.use_window = true;
+    else if (p == "instantaneous")
+      opt.use_window = false;
+    else
+      throw ValidationError("filter.profiles", "unknown profile source " + p.dump(), "\"instantaneous\", \"window\"");
   }
   validate(opt);
   return opt;

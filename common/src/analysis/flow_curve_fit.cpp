@@ -1,11 +1,12 @@
 #include "wetgran/analysis/flow_curve_fit.h"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 #include <unsupported/Eigen/LevenbergMarquardt>
+
+#include "analysis/text.h"
 
 namespace wetgran::analysis {
 
@@ -25,7 +26,7 @@ void check_curve(const FlowCurve& c, std::size_t min_points, const char* what) {
     if (!std::isfinite(c.shear_rate[i]) || !std::isfinite(c.value[i]))
       throw std::invalid_argument(std::string(what) + ": point " + std::to_string(i) + " is not finite");
     if (!(c.err[i] > 0) || !std::isfinite(c.err[i]))
-      throw std::invalid_argument(std::string(what) + ": point at shear rate " + std::to_string(c.shear_rate[i]) +
+      throw std::invalid_argument(std::string(what) + ": point at shear rate " + text::number(c.shear_rate[i]) +
                                   " has no positive standard error to weight it by");
   }
 }
@@ -50,7 +51,8 @@ LinearFit fit_offset_power(const FlowCurve& curve, double exponent) {
     yw(i) = s * curve.value[k];
   }
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Xw);
-  if (qr.rank() < 2) throw std::invalid_argument("weighted least squares: the shear rates do not determine a and b (all equal?)");
+  if (qr.rank() < 2)
+    throw std::invalid_argument("weighted least squares: the shear rates do not determine a and b (all equal?)");
   const Eigen::Vector2d beta = qr.solve(yw);
   const Eigen::Matrix2d cov = (Xw.transpose() * Xw).inverse();
 
@@ -97,18 +99,30 @@ struct HerschelBulkleyResiduals : Eigen::DenseFunctor<double> {
 const char* status_name(Eigen::LevenbergMarquardtSpace::Status s) {
   using namespace Eigen::LevenbergMarquardtSpace;
   switch (s) {
-    case NotStarted: return "not started";
-    case Running: return "running";
-    case ImproperInputParameters: return "improper input parameters";
-    case RelativeReductionTooSmall: return "relative reduction of chi2 below tolerance";
-    case RelativeErrorTooSmall: return "relative change of the parameters below tolerance";
-    case RelativeErrorAndReductionTooSmall: return "relative changes of chi2 and parameters below tolerance";
-    case CosinusTooSmall: return "residuals orthogonal to the Jacobian";
-    case TooManyFunctionEvaluation: return "too many function evaluations";
-    case FtolTooSmall: return "chi2 at machine precision";
-    case XtolTooSmall: return "parameters at machine precision";
-    case GtolTooSmall: return "gradient at machine precision";
-    case UserAsked: return "stopped by the residual function";
+    case NotStarted:
+      return "not started";
+    case Running:
+      return "running";
+    case ImproperInputParameters:
+      return "improper input parameters";
+    case RelativeReductionTooSmall:
+      return "relative reduction of chi2 below tolerance";
+    case RelativeErrorTooSmall:
+      return "relative change of the parameters below tolerance";
+    case RelativeErrorAndReductionTooSmall:
+      return "relative changes of chi2 and parameters below tolerance";
+    case CosinusTooSmall:
+      return "residuals orthogonal to the Jacobian";
+    case TooManyFunctionEvaluation:
+      return "too many function evaluations";
+    case FtolTooSmall:
+      return "chi2 at machine precision";
+    case XtolTooSmall:
+      return "parameters at machine precision";
+    case GtolTooSmall:
+      return "gradient at machine precision";
+    case UserAsked:
+      return "stopped by the residual function";
   }
   return "unknown";
 }
@@ -170,8 +184,8 @@ HerschelBulkleyFit fit_herschel_bulkley(const FlowCurve& curve) {
   for (double n0 : {0.25, 0.5, 1.0, 2.0, 3.0}) {
     HerschelBulkleyFit fit = minimise_from(curve, n0);
     // A converged fit beats any unconverged one; among equals the lower chi2 wins.
-    const bool better = !have || (fit.converged && !best.converged) ||
-                        (fit.converged == best.converged && fit.chi2 < best.chi2);
+    const bool better =
+        !have || (fit.converged && !best.converged) || (fit.converged == best.converged && fit.chi2 < best.chi2);
     if (better) best = std::move(fit);
     have = true;
   }

@@ -2,9 +2,8 @@
 #pragma once
 
 #include <cmath>
-#include <optional>
-
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "wetgran/analysis/aggregate.h"
 

@@ -2,9 +2,8 @@
 // malformed file says "snapshots[3].stress.xy: missing" rather than a bare nlohmann type_error.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "wetgran/run_spec.h"
 
@@ -24,7 +23,8 @@ inline const nlohmann::json& member(const nlohmann::json& parent, const std::str
 
 inline const nlohmann::json& object(const nlohmann::json& parent, const std::string& key, const std::string& path) {
   const auto& v = member(parent, key, path);
-  if (!v.is_object()) throw ValidationError(join(path, key), "must be an object, got " + std::string(v.type_name()), "");
+  if (!v.is_object())
+    throw ValidationError(join(path, key), "must be an object, got " + std::string(v.type_name()), "");
   return v;
 }
 
@@ -49,7 +49,8 @@ inline std::string string(const nlohmann::json& parent, const std::string& key, 
 template <class Int>
 Int integer(const nlohmann::json& parent, const std::string& key, const std::string& path) {
   const auto& v = member(parent, key, path);
-  if (!v.is_number_integer()) throw ValidationError(join(path, key), "must be an integer, got " + std::string(v.type_name()), "");
+  if (!v.is_number_integer())
+    throw ValidationError(join(path, key), "must be an integer, got " + std::string(v.type_name()), "");
   return v.get<Int>();
 }
 

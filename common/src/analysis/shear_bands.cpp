@@ -1,7 +1,5 @@
 #include "wetgran/analysis/shear_bands.h"
 
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
 
 #include "analysis/json_out.h"
@@ -9,15 +7,12 @@
 
 namespace wetgran::analysis {
 
-using nlohmann::json;
 using json_out::num;
+using nlohmann::json;
 
 json shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt) {
   validate(opt);
-  for (const auto& d : runs)
-    if (!(d.filter == opt))
-      throw std::invalid_argument("shear_bands: run " + d.id + " was digested with filter " + to_json(d.filter).dump() +
-                                  " but the query asks for " + to_json(opt).dump() + "; digest it again");
+  require_filter(runs, opt, "shear_bands");
 
   json points = json::array();
   for (const PointGroup& g : group_by_point(runs)) {
@@ -42,23 +37,25 @@ json shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt) {
                          {"rejected", p.rejected}});
     }
     const long snapshots = accepted + rejected;
-    points.push_back({{"phi", g.key.phi},
-                      {"eps", g.key.eps},
-                      {"L", g.key.L},
-                      {"probability", num(overall.value)},
-                      {"probability_err", json_out::err(overall)},
-                      {"pooled_fraction", snapshots > 0 ? num(static_cast<double>(rejected) / snapshots) : json(nullptr)},
-                      {"runs", ok},
-                      {"runs_failed", failed},
-                      {"accepted", accepted},
-                      {"rejected", rejected},
-                      {"by_shear_rate", std::move(by_rate)}});
+    points.push_back(
+        {{"phi", g.key.phi},
+         {"eps", g.key.eps},
+         {"L", g.key.L},
+         {"probability", num(overall.value)},
+         {"probability_err", json_out::err(overall)},
+         {"pooled_fraction", snapshots > 0 ? num(static_cast<double>(rejected) / snapshots) : json(nullptr)},
+         {"runs", ok},
+         {"runs_failed", failed},
+         {"accepted", accepted},
+         {"rejected", rejected},
+         {"by_shear_rate", std::move(by_rate)}});
   }
-  return {{"schema_version", kShearBandsSchemaVersion},
-          {"kind", "shear_band_probability"},
-          {"filter", to_json(opt)},
-          {"method", "rejected fraction of snapshots: mean over runs of each run's fraction, standard error across runs"},
-          {"points", std::move(points)}};
+  return {
+      {"schema_version", kShearBandsSchemaVersion},
+      {"kind", "shear_band_probability"},
+      {"filter", to_json(opt)},
+      {"method", "rejected fraction of snapshots: mean over runs of each run's fraction, standard error across runs"},
+      {"points", std::move(points)}};
 }
 
 }  // namespace wetgran::analysis

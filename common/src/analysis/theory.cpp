@@ -1,26 +1,22 @@
 #include "wetgran/analysis/theory.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "analysis/text.h"
 
 namespace wetgran::analysis {
 
 namespace {
 constexpr double kEpsMax = 0.75;  // ln(4 eps / 3) < 0 only below eps = 3/4: above, nu would be negative
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using text::number;
 }  // namespace
 
 std::optional<std::string> theory_domain_error(double phi, double eps, const TheoryParams& p) {
   if (!std::isfinite(phi) || !(phi > 0) || !(phi < p.phi_rcp))
-    return "nu(phi, eps) is defined only for 0 < phi < phi_rcp = " + fmt(p.phi_rcp) + ", got phi = " + fmt(phi);
+    return "nu(phi, eps) is defined only for 0 < phi < phi_rcp = " + number(p.phi_rcp) + ", got phi = " + number(phi);
   if (!std::isfinite(eps) || !(eps > 0) || !(eps < kEpsMax))
-    return "nu(phi, eps) is defined only for 0 < eps < 3/4, got eps = " + fmt(eps);
+    return "nu(phi, eps) is defined only for 0 < eps < 3/4, got eps = " + number(eps);
   return std::nullopt;
 }
 

@@ -44,14 +44,14 @@ std::vector<PointGroup> group_by_point(const std::vector<RunDigest>& runs);
 
 // One shear rate of one (phi, eps, L).
 struct RatePoint {
-  double shear_rate = 0;                // 1/tau
-  std::vector<const RunDigest*> ok;     // status "ok", sorted by seed then id (points into the input)
-  std::vector<const RunDigest*> used;   // the subset of `ok` with at least one accepted snapshot
-  int failed = 0;                       // runs whose status is not "ok" (counted, never used)
-  long accepted = 0, rejected = 0;      // snapshots over the ok runs
-  std::array<Estimate, 4> stress;       // per Component, over `used` (F_c/D)
-  Estimate band_probability;            // rejected fraction: mean over `ok` runs of each run's fraction
-  Estimate nu_measured;                 // over `ok` runs
+  double shear_rate = 0;               // 1/tau
+  std::vector<const RunDigest*> ok;    // status "ok", sorted by seed then id (points into the input)
+  std::vector<const RunDigest*> used;  // the subset of `ok` with at least one accepted snapshot
+  int failed = 0;                      // runs whose status is not "ok" (counted, never used)
+  long accepted = 0, rejected = 0;     // snapshots over the ok runs
+  std::array<Estimate, 4> stress;      // per Component, over `used` (F_c/D)
+  Estimate band_probability;           // rejected fraction: mean over `ok` runs of each run's fraction
+  Estimate nu_measured;                // over `ok` runs
 
   int runs_without_accepted() const { return static_cast<int>(ok.size() - used.size()); }
   const Estimate& stress_of(Component c) const { return stress[static_cast<int>(c)]; }

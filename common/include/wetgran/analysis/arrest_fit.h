@@ -4,10 +4,9 @@
 
 #include <cstdint>
 #include <limits>
+#include <nlohmann/json_fwd.hpp>
 #include <stdexcept>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "wetgran/analysis/digest.h"
 #include "wetgran/analysis/filter.h"
@@ -16,12 +15,12 @@
 namespace wetgran::analysis {
 
 inline constexpr int kFitSchemaVersion = 1;
-inline constexpr int kMinShearRates = 3;    // a + b gd^2 with a chi2 needs 3 points
-inline constexpr int kMinRunsPerRate = 2;   // a standard error across runs needs 2 runs
+inline constexpr int kMinShearRates = 3;   // a + b gd^2 with a chi2 needs 3 points
+inline constexpr int kMinRunsPerRate = 2;  // a standard error across runs needs 2 runs
 
 struct FitOptions {
-  FilterOptions filter;            // must equal the digests' filter (digests cannot be re-filtered)
-  int bootstrap_replicas = 200;    // 0 disables the bootstrap
+  FilterOptions filter;          // must equal the digests' filter (digests cannot be re-filtered)
+  int bootstrap_replicas = 200;  // 0 disables the bootstrap
   std::uint64_t bootstrap_seed = 1;
   TheoryParams theory;
   // The shear-rate window of the fit (1/tau, inclusive); rates outside are listed but not fitted.

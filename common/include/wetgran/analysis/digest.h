@@ -3,9 +3,9 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
-
 #include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
 
 #include "wetgran/analysis/filter.h"
 
@@ -17,14 +17,14 @@ inline constexpr Component kComponents[] = {Component::xx, Component::xy, Compon
 const char* to_string(Component c);
 
 struct RunDigest {
-  std::string id;  // run id (daemon) or file name (wgsim fit)
-  std::string status = "ok";  // the result's status; only "ok" digests enter fits
-  std::string error;          // the result's reason, when not ok
+  std::string id;                                  // run id (daemon) or file name (wgsim fit)
+  std::string status = "ok";                       // the result's status; only "ok" digests enter fits
+  std::string error;                               // the result's reason, when not ok
   double phi = 0, eps = 0, L = 0, shear_rate = 0;  // params echo (target phi, F_c D, D, 1/tau)
   std::uint64_t seed = 0;
   int N = 0;
-  double n_a = 0, phi_actual = 0, cpu_seconds = 0;  // n_a in 1/D^2; cpu_seconds of the whole run (s)
-  int accepted = 0, rejected = 0;                      // snapshots
+  double n_a = 0, phi_actual = 0, cpu_seconds = 0;            // n_a in 1/D^2; cpu_seconds of the whole run (s)
+  int accepted = 0, rejected = 0;                             // snapshots
   double mean_xx = 0, mean_xy = 0, mean_yx = 0, mean_yy = 0;  // over accepted snapshots (valid if accepted > 0), F_c/D
   double nu_measured = 0;  // summary.nu_measured: ruptures per disk per unit strain over the measured window
   FilterOptions filter;    // the options this digest was made with; fits check they match
@@ -41,6 +41,10 @@ struct RunDigest {
 // the JSON path of a missing or malformed field (e.g. "snapshots[3].stripes.v_y"), or when the profiles
 // the filter needs were not recorded.
 RunDigest digest_run(const nlohmann::json& result, const FilterOptions& opt, std::string id);
+
+// Digests cannot be re-filtered: throws std::invalid_argument naming the first digest made with other
+// options than `opt` (`caller` starts the message).
+void require_filter(const std::vector<RunDigest>& runs, const FilterOptions& opt, const char* caller);
 
 nlohmann::json to_json(const RunDigest& d);
 // Inverse of to_json(RunDigest); throws wetgran::ValidationError on a malformed digest.

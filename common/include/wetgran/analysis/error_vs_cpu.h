@@ -24,10 +24,10 @@ struct CostedRun {
 };
 
 struct ErrorVsCpuPoint {
-  int runs_per_rate = 0;   // k
-  int runs = 0;            // runs in the subset (all rates)
-  double effective_dof = 0;  // Welch-Satterthwaite degrees of freedom of sigma_a_err
-  double cpu_seconds = 0;  // their total CPU time (s)
+  int runs_per_rate = 0;                // k
+  int runs = 0;                         // runs in the subset (all rates)
+  double effective_dof = 0;             // Welch-Satterthwaite degrees of freedom of sigma_a_err
+  double cpu_seconds = 0;               // their total CPU time (s)
   double sigma_a = 0, sigma_a_err = 0;  // F_c/D
 };
 
@@ -37,7 +37,7 @@ struct ErrorVsCpu {
   std::optional<double> coefficient;          // c in err = c / sqrt(t), F_c/D s^(1/2)
   std::optional<double> cpu_seconds_to_5pct;  // total CPU time for sigma_a_err = 0.05 |sigma_a| (s)
   std::optional<double> cpu_seconds_to_1pct;
-  std::string note;                           // why a number is missing, when one is
+  std::string note;  // why a number is missing, when one is
 };
 
 // runs[i]: the runs at shear_rate[i] in seed order. sigma_a: the full fit's offset (relative targets

@@ -9,11 +9,10 @@
 // A snapshot is accepted when max_k deviation_k <= threshold (default 0.3, i.e. +-30 %).
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 namespace wetgran::analysis {
 

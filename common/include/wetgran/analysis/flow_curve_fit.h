@@ -20,16 +20,16 @@ struct FlowCurve {
 };
 
 struct LinearFit {
-  double exponent = 2;                 // p in a + b shear_rate^p
-  double a = 0, b = 0;                 // a in F_c/D, b in F_c/D tau^p
+  double exponent = 2;  // p in a + b shear_rate^p
+  double a = 0, b = 0;  // a in F_c/D, b in F_c/D tau^p
   double var_a = 0, var_b = 0, cov_ab = 0;
   double chi2 = 0;
-  int dof = 0;                         // points - 2
-  std::vector<double> residuals;       // value - model, per point (F_c/D)
+  int dof = 0;                    // points - 2
+  std::vector<double> residuals;  // value - model, per point (F_c/D)
 
   double a_err() const;
   double b_err() const;
-  double chi2_dof() const;             // NaN when dof = 0
+  double chi2_dof() const;  // NaN when dof = 0
 };
 
 // Throws std::invalid_argument for fewer than 2 points, a non-positive or non-finite err, mismatched sizes
@@ -38,19 +38,19 @@ LinearFit fit_offset_power(const FlowCurve& curve, double exponent);
 inline LinearFit fit_quadratic(const FlowCurve& curve) { return fit_offset_power(curve, 2.0); }
 
 struct HerschelBulkleyFit {
-  double a = 0, K = 0, n = 0;          // a (the offset sigma_a) in F_c/D, K in F_c/D tau^n, n dimensionless
+  double a = 0, K = 0, n = 0;  // a (the offset sigma_a) in F_c/D, K in F_c/D tau^n, n dimensionless
   // Parameter covariance (order a, K, n) from the weighted Jacobian at the minimum; NaN when singular.
   std::array<std::array<double, 3>, 3> cov{};
   double chi2 = 0;
-  int dof = 0;                         // points - 3
+  int dof = 0;  // points - 3
   bool converged = false;
-  std::string status;                  // Levenberg-Marquardt's stopping reason
+  std::string status;  // Levenberg-Marquardt's stopping reason
   std::vector<double> residuals;
 
   double a_err() const;
   double K_err() const;
   double n_err() const;
-  double chi2_dof() const;             // NaN when dof = 0
+  double chi2_dof() const;  // NaN when dof = 0
   // The failure the paper describes: a very small exponent and a steep fall at the origin, which drags
   // the offset below zero. Flagged, never silently "fixed".
   bool n_below_1() const { return n < 1; }

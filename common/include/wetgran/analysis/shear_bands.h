@@ -3,9 +3,8 @@
 // each run's rejected fraction — a shear band persists once formed, so a run's snapshots are one sample.
 #pragma once
 
-#include <vector>
-
 #include <nlohmann/json_fwd.hpp>
+#include <vector>
 
 #include "wetgran/analysis/digest.h"
 #include "wetgran/analysis/filter.h"

@@ -27,10 +27,10 @@ double nu_theory(double phi, double eps, const TheoryParams& p = {});
 //   *_err_total both in quadrature.
 struct TheoryComparison {
   bool defined = false;
-  std::string reason;           // when not defined
+  std::string reason;  // when not defined
   double nu = 0, nu_err_sys = 0;
   double sigma_a_pred = 0, sigma_a_pred_err_sys = 0;
-  double ratio_na = 0, ratio_na_err = 0, ratio_na_err_sys = 0, ratio_na_err_total = 0;     // sigma_a / (n_a nu eps)
+  double ratio_na = 0, ratio_na_err = 0, ratio_na_err_sys = 0, ratio_na_err_total = 0;      // sigma_a / (n_a nu eps)
   double ratio_phi = 0, ratio_phi_err = 0, ratio_phi_err_sys = 0, ratio_phi_err_total = 0;  // sigma_a / (phi nu eps)
 };
 
