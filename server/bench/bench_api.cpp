@@ -158,7 +158,7 @@ Stats time_requests(int n, F&& f) {
 
 int main(int argc, char** argv) {
   CLI::App app{"wgbench_api: benchmark of the wgserverd API on a store with many done runs"};
-  int runs = 10000, submits = 2000, queries = 300, threads = 4, snapshots = 150;
+  int runs = 10000, submits = 2000, queries = 300, threads = 4, snapshots = 40;
   std::string dir = "", server = WGSERVERD_PATH;
   app.add_option("--runs", runs, "synthetic done runs in the store")->capture_default_str();
   app.add_option("--submits", submits, "runs submitted over HTTP")->capture_default_str();
@@ -264,35 +264,55 @@ int main(int argc, char** argv) {
     });
     std::printf("GET /v1/runs/{id}:           median %.3f ms, p99 %.3f ms, max %.3f ms\n", get_run.median_ms,
                 get_run.p99_ms, get_run.max_ms);
+    // Fits: first every point once (cold: digests loaded from SQLite, fit computed), then repeated
+    // queries (warm: served from the per-slice cache, valid until a run of the slice becomes done).
+    std::vector<std::string> points;
+    for (double L : Ls)
+      for (double eps : epss)
+        for (double phi : phis)
+          points.push_back("/v1/fits?phi=" + nlohmann::json(phi).dump() + "&eps=" + nlohmann::json(eps).dump() +
+                           "&L=" + nlohmann::json(L).dump());
     std::size_t fit_runs = 0;
-    auto fit = time_requests(queries, [&](int i) {
-      const std::string q = "/v1/fits?phi=" + nlohmann::json(phis[i % phis.size()]).dump() +
-                            "&eps=" + nlohmann::json(epss[i % epss.size()]).dump() + "&L=" +
-                            nlohmann::json(Ls[i % Ls.size()]).dump();
-      if (c.request(http::verb::get, q) != 200) throw std::runtime_error("fit: " + c.body());
+    auto fit_cold = time_requests(static_cast<int>(points.size()), [&](int i) {
+      if (c.request(http::verb::get, points[static_cast<std::size_t>(i)]) != 200)
+        throw std::runtime_error("fit: " + c.body());
       fit_runs = nlohmann::json::parse(c.body())["runs_done"].get<std::size_t>();
     });
-    std::printf("GET /v1/fits?phi&eps&L:      median %.3f ms, p99 %.3f ms, max %.3f ms (%zu runs per point)\n",
-                fit.median_ms, fit.p99_ms, fit.max_ms, fit_runs);
-    auto fit_all = time_requests(std::max(10, queries / 10), [&](int i) {
-      const std::string q = "/v1/fits?eps=" + nlohmann::json(epss[i % epss.size()]).dump() + "&L=" +
-                            nlohmann::json(Ls[i % Ls.size()]).dump() + "&filter=amplitude&window=true";
+    std::printf("GET /v1/fits?phi&eps&L cold:  median %.3f ms, p99 %.3f ms, max %.3f ms (%zu points, %zu runs each)\n",
+                fit_cold.median_ms, fit_cold.p99_ms, fit_cold.max_ms, points.size(), fit_runs);
+    auto fit = time_requests(queries, [&](int) {
+      if (c.request(http::verb::get, points[rng() % points.size()]) != 200) throw std::runtime_error("fit: " + c.body());
+    });
+    std::printf("GET /v1/fits?phi&eps&L warm:  median %.3f ms, p99 %.3f ms, max %.3f ms\n", fit.median_ms, fit.p99_ms,
+                fit.max_ms);
+    std::vector<std::string> slices;
+    for (double L : Ls)
+      for (double eps : epss)
+        slices.push_back("eps=" + nlohmann::json(eps).dump() + "&L=" + nlohmann::json(L).dump());
+    auto fit_all = time_requests(static_cast<int>(slices.size()), [&](int i) {
+      const std::string q = "/v1/fits?" + slices[static_cast<std::size_t>(i)] + "&filter=amplitude&window=true";
       if (c.request(http::verb::get, q) != 200) throw std::runtime_error("fits: " + c.body());
     });
-    std::printf("GET /v1/fits?eps&L (all phi): median %.3f ms, p99 %.3f ms, max %.3f ms\n", fit_all.median_ms,
-                fit_all.p99_ms, fit_all.max_ms);
-    auto bands = time_requests(queries, [&](int i) {
-      const std::string q = "/v1/shear-bands?eps=" + nlohmann::json(epss[i % epss.size()]).dump() + "&L=" +
-                            nlohmann::json(Ls[i % Ls.size()]).dump();
-      if (c.request(http::verb::get, q) != 200) throw std::runtime_error("bands: " + c.body());
+    std::printf("GET /v1/fits?eps&L (10 phi) cold: median %.3f ms, max %.3f ms (%zu slices)\n", fit_all.median_ms,
+                fit_all.max_ms, slices.size());
+    auto bands_cold = time_requests(static_cast<int>(slices.size()), [&](int i) {
+      if (c.request(http::verb::get, "/v1/shear-bands?" + slices[static_cast<std::size_t>(i)]) != 200)
+        throw std::runtime_error("bands: " + c.body());
     });
-    std::printf("GET /v1/shear-bands?eps&L:   median %.3f ms, p99 %.3f ms, max %.3f ms\n", bands.median_ms,
+    std::printf("GET /v1/shear-bands?eps&L cold: median %.3f ms, max %.3f ms (%d runs per slice)\n",
+                bands_cold.median_ms, bands_cold.max_ms, static_cast<int>(ids.size() / slices.size()));
+    auto bands = time_requests(queries, [&](int) {
+      if (c.request(http::verb::get, "/v1/shear-bands?" + slices[rng() % slices.size()]) != 200)
+        throw std::runtime_error("bands: " + c.body());
+    });
+    std::printf("GET /v1/shear-bands?eps&L warm: median %.3f ms, p99 %.3f ms, max %.3f ms\n", bands.median_ms,
                 bands.p99_ms, bands.max_ms);
     auto list = time_requests(queries, [&](int) {
       if (c.request(http::verb::get, "/v1/runs?state=done&limit=100") != 200) throw std::runtime_error("list");
     });
     std::printf("GET /v1/runs?state=done&limit=100: median %.3f ms, p99 %.3f ms\n", list.median_ms, list.p99_ms);
-    std::printf("targets: fit p99 < 50 ms: %s; >= 1000 submits/s: %s\n", fit.p99_ms < 50 ? "met" : "MISSED",
+    std::printf("targets: fit p99 < 50 ms: %s (cold p99 %.1f ms, warm p99 %.1f ms); >= 1000 submits/s: %s\n",
+                std::max(fit.p99_ms, fit_cold.p99_ms) < 50 ? "met" : "MISSED", fit_cold.p99_ms, fit.p99_ms,
                 accepted / submit_s >= 1000 ? "met" : "MISSED");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "benchmark failed: %s\n", e.what());

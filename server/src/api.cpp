@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis_caches.h"
 #include "api_support.h"
 #include "log.h"
 #include "openapi.h"
@@ -21,7 +22,8 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options)
       queue_(queue),
       options_(std::move(options)),
       static_(options_.web_root),
-      started_(std::chrono::steady_clock::now()) {
+      started_(std::chrono::steady_clock::now()),
+      caches_(std::make_unique<AnalysisCaches>()) {
   auto& r = router_;
   r.add("POST", "/v1/runs", [this](const HttpRequest& q, const Target&, const PathParams&) { return submit_run(q); });
   r.add("GET", "/v1/runs", [this](const HttpRequest&, const Target& t, const PathParams&) { return list_runs(t); });
@@ -45,6 +47,8 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options)
   r.add("GET", "/v1/health", [this](const HttpRequest&, const Target&, const PathParams&) { return health(); });
   r.add("GET", "/v1/openapi.json", [this](const HttpRequest&, const Target&, const PathParams&) { return openapi(); });
 }
+
+Api::~Api() = default;
 
 void Api::check_token(const HttpRequest& req) const {
   if (!options_.token) return;

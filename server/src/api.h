@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -14,6 +15,7 @@ namespace wetgran::server {
 
 class Store;
 class RunQueue;
+struct AnalysisCaches;
 
 struct ApiOptions {
   std::optional<std::string> token;  // bearer token required on mutating requests, if set
@@ -26,6 +28,7 @@ struct ApiOptions {
 class Api {
  public:
   Api(Store& store, RunQueue& queue, ApiOptions options);
+  ~Api();
 
   // Never throws: every failure is a response.
   HttpResponse handle(const HttpRequest& request) const;
@@ -59,6 +62,7 @@ class Api {
   StaticFiles static_;
   Router router_;
   std::chrono::steady_clock::time_point started_;
+  std::unique_ptr<AnalysisCaches> caches_;
 };
 
 }  // namespace wetgran::server

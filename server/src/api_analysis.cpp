@@ -1,11 +1,13 @@
 // Handlers of /v1/fits and /v1/shear-bands: the analysis layer on the digests stored at ingest, with
 // the query options of `wgsim fit` (filter, threshold, window). Digests for the default threshold are
 // read from the store; another threshold recomputes them from the stored results (slower).
+#include <cstdio>
 #include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "api.h"
+#include "analysis_caches.h"
 #include "api_support.h"
 #include "ingest.h"
 #include "log.h"
@@ -41,9 +43,18 @@ nlohmann::json filter_json(const analysis::FilterOptions& f) {
   return {{"mode", analysis::to_string(f.mode)}, {"threshold", f.threshold}, {"window", f.use_window}};
 }
 
-// Digests of the done runs of the slice, grouped by phi.
-std::map<double, std::vector<analysis::RunDigest>> load_digests(Store& store, const Slice& s) {
-  std::map<double, std::vector<analysis::RunDigest>> out;
+// Cache key of the digests of a slice: filter, eps, L and the phi asked for (or all).
+std::string slice_key(const Slice& s) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s|%d|%.17g|%.17g|%.17g|%.17g", analysis::to_string(s.filter.mode).c_str(),
+                s.filter.use_window ? 1 : 0, s.filter.threshold, s.eps, s.L, s.phi.value_or(-1.0));
+  return buf;
+}
+
+// Digests of the done runs of the (filter, eps, L[, phi]) slice, grouped by phi. Stored digests serve the
+// default threshold; another threshold recomputes them from the stored results (slower).
+DigestsByPhi load_digests(Store& store, const Slice& s) {
+  DigestsByPhi out;
   if (s.filter.threshold == kStoredDigestThreshold) {
     const int variant = digest_variant(s.filter.mode == analysis::FilterMode::Amplitude, s.filter.use_window);
     for (const auto& row : store.digests(variant, s.eps, s.L, s.phi))
@@ -80,8 +91,8 @@ nlohmann::json no_missing() {
   return {{"queued", 0}, {"running", 0}, {"total", 0}, {"per_shear_rate", nlohmann::json::array()}};
 }
 
-nlohmann::json fit_one(double phi, const Slice& s, const std::vector<analysis::RunDigest>& runs,
-                       const nlohmann::json& missing) {
+// The fit of one phi from its digests (without the live "missing" part, so it can be cached).
+nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analysis::RunDigest>& runs) {
   nlohmann::json j;
   analysis::FitOptions opt;
   opt.filter = s.filter;
@@ -109,34 +120,54 @@ nlohmann::json fit_one(double phi, const Slice& s, const std::vector<analysis::R
   j["L"] = s.L;
   j["filter"] = filter_json(s.filter);
   j["runs_done"] = runs.size();
+  return j;
+}
+
+void add_missing(nlohmann::json& j, const nlohmann::json& missing) {
   j["missing"] = missing;
   j["complete"] = missing["total"].get<int>() == 0;
-  return j;
+}
+
+const std::vector<analysis::RunDigest>& runs_at(const DigestsByPhi& d, double phi) {
+  static const std::vector<analysis::RunDigest> none;
+  auto it = d.find(phi);
+  return it == d.end() ? none : it->second;
 }
 
 }  // namespace
 
+// Digests and documents are cached per slice until a run of the slice becomes done; the missing
+// counts are read fresh on every request.
 HttpResponse Api::fits(const Target& t) const {
   const Query q(t.query, {"phi", "eps", "L", "filter", "threshold", "window", "bootstrap", "skip_sparse"});
   Slice s = parse_slice(q, true);
   s.bootstrap = static_cast<int>(q.integer("bootstrap", 0, 10000, "integer [0, 10000]").value_or(200));
   s.skip_sparse = q.boolean("skip_sparse").value_or(false);
-  auto digests = load_digests(store_, s);
+  const auto generation = store_.slice_generation(s.eps, s.L);  // read before the data it validates
+  const std::string key = slice_key(s);
+  auto digests = caches_->digests.get(key, generation, [&] { return load_digests(store_, s); });
   auto missing = missing_by_phi(store_, s);
+  auto fit_of = [&](double phi) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "|fit|%.17g|%d|%d", phi, s.bootstrap, s.skip_sparse ? 1 : 0);
+    auto doc = caches_->documents.get(key + buf, generation,
+                                      [&] { return fit_document(phi, s, runs_at(*digests, phi)); });
+    nlohmann::json j = *doc;
+    add_missing(j, missing.count(phi) ? missing[phi] : no_missing());
+    return j;
+  };
   if (s.phi) {
-    const auto& runs = digests[*s.phi];
-    if (runs.empty() && !missing.count(*s.phi))
+    if (runs_at(*digests, *s.phi).empty() && !missing.count(*s.phi))
       throw not_found("no runs at phi=" + q.text("phi").value() + ", eps=" + q.text("eps").value() +
                           ", L=" + q.text("L").value(),
                       "phi", "a point with submitted runs (see GET /v1/runs?eps=&L=)");
-    return json_response(200, fit_one(*s.phi, s, runs, missing.count(*s.phi) ? missing[*s.phi] : no_missing()));
+    return json_response(200, fit_of(*s.phi));
   }
   std::map<double, bool> phis;
-  for (const auto& [phi, _] : digests) phis[phi] = true;
+  for (const auto& [phi, _] : *digests) phis[phi] = true;
   for (const auto& [phi, _] : missing) phis[phi] = true;
   nlohmann::json list = nlohmann::json::array();
-  for (const auto& [phi, _] : phis)
-    list.push_back(fit_one(phi, s, digests[phi], missing.count(phi) ? missing[phi] : no_missing()));
+  for (const auto& [phi, _] : phis) list.push_back(fit_of(phi));
   nlohmann::json j;
   j["eps"] = s.eps;
   j["L"] = s.L;
@@ -148,25 +179,34 @@ HttpResponse Api::fits(const Target& t) const {
 HttpResponse Api::shear_bands(const Target& t) const {
   const Query q(t.query, {"eps", "L", "phi", "filter", "threshold", "window"});
   const Slice s = parse_slice(q, true);
-  auto digests = load_digests(store_, s);
+  const auto generation = store_.slice_generation(s.eps, s.L);
+  const std::string key = slice_key(s);
+  auto digests = caches_->digests.get(key, generation, [&] { return load_digests(store_, s); });
   auto missing = missing_by_phi(store_, s);
-  std::vector<analysis::RunDigest> all;
-  for (auto& [phi, runs] : digests) all.insert(all.end(), runs.begin(), runs.end());
-  nlohmann::json j;
-  if (!all.empty()) {
-    try {
-      j = analysis::shear_bands(all, s.filter);
-      if (!j.is_object()) j = {{"points", j}};
-    } catch (const std::exception& e) {
-      j = {{"error", e.what()}};
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "|bands|%.17g", s.phi.value_or(-1.0));
+  auto doc = caches_->documents.get(key + buf, generation, [&] {
+    std::vector<analysis::RunDigest> all;
+    for (const auto& [phi, runs] : *digests)
+      if (!s.phi || phi == *s.phi) all.insert(all.end(), runs.begin(), runs.end());
+    nlohmann::json j;
+    if (!all.empty()) {
+      try {
+        j = analysis::shear_bands(all, s.filter);
+        if (!j.is_object()) j = {{"points", j}};
+      } catch (const std::exception& e) {
+        j = {{"error", e.what()}};
+      }
+    } else {
+      j = {{"points", nlohmann::json::array()}};
     }
-  } else {
-    j = {{"points", nlohmann::json::array()}};
-  }
+    j["runs_done"] = all.size();
+    return j;
+  });
+  nlohmann::json j = *doc;
   j["eps"] = s.eps;
   j["L"] = s.L;
   j["filter"] = filter_json(s.filter);
-  j["runs_done"] = all.size();
   nlohmann::json miss = nlohmann::json::array();
   int total_missing = 0;
   for (auto& [phi, m] : missing) {

@@ -298,8 +298,10 @@ bool Store::import_done(const RunSpec& spec, int priority, const Completion& c, 
     auto st = db.prepare("UPDATE runs SET state = 'running', started_at = ?, attempts = 1 WHERE seq = ?");
     st->bind(1, created_at).bind(2, out.run.seq).run();
   }
-  if (!complete_locked(out.run.id, c)) return false;
+  auto slice = complete_locked(out.run.id, c);
+  if (!slice) return false;
   tx.commit();
+  bump_slice(*slice);
   return true;
 }
 
@@ -522,12 +524,25 @@ std::optional<RunRow> Store::claim_next() {
 bool Store::complete(const std::string& id, const Completion& c) {
   std::lock_guard<std::mutex> g(write_mu_);
   sql::Transaction tx(*writer_);
-  if (!complete_locked(id, c)) return false;
+  auto slice = complete_locked(id, c);
+  if (!slice) return false;
   tx.commit();
+  bump_slice(*slice);
   return true;
 }
 
-bool Store::complete_locked(const std::string& id, const Completion& c) {
+void Store::bump_slice(const std::pair<double, double>& slice) {
+  std::lock_guard<std::mutex> g(generation_mu_);
+  slice_generation_[slice] = ++generation_counter_;
+}
+
+std::uint64_t Store::slice_generation(double eps, double L) const {
+  std::lock_guard<std::mutex> g(generation_mu_);
+  auto it = slice_generation_.find({eps, L});
+  return it == slice_generation_.end() ? 0 : it->second;
+}
+
+std::optional<std::pair<double, double>> Store::complete_locked(const std::string& id, const Completion& c) {
   auto& db = *writer_;
   std::int64_t seq = 0;
   double phi = 0, eps = 0, L = 0, shear_rate = 0;
@@ -536,7 +551,7 @@ bool Store::complete_locked(const std::string& id, const Completion& c) {
         "UPDATE runs SET state = 'done', finished_at = ?, cpu_seconds = ?, wall_seconds = ?, error = NULL "
         "WHERE id = ? AND state = 'running' RETURNING seq, phi, eps, L, shear_rate");
     st->bind(1, now_seconds()).bind(2, c.cpu_seconds).bind(3, c.wall_seconds).bind(4, id);
-    if (!st->step()) return false;
+    if (!st->step()) return std::nullopt;
     seq = st->get_int(0);
     phi = st->get_double(1);
     eps = st->get_double(2);
@@ -563,7 +578,7 @@ bool Store::complete_locked(const std::string& id, const Completion& c) {
         7, *c.digests[static_cast<std::size_t>(v)]);
     st->run();
   }
-  return true;
+  return std::make_pair(eps, L);
 }
 
 bool Store::fail(const std::string& id, const std::string& error, double cpu_seconds, double wall_seconds) {

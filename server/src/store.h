@@ -152,6 +152,9 @@ class Store {
   // ids and phi of done runs for (eps, L[, phi]) (to recompute digests for other filter options).
   std::vector<std::pair<std::string, double>> done_runs(double eps, double L, std::optional<double> phi);
   std::vector<PendingCount> pending(double eps, double L, std::optional<double> phi);
+  // Changes (after the commit) whenever a run of the (eps, L) slice becomes done: caches of digests
+  // and fits over that slice are valid while it stays the same.
+  std::uint64_t slice_generation(double eps, double L) const;
 
   // --- state changes (each one transaction) ---
   // The next queued run (highest priority, FIFO within a priority) becomes running.
@@ -179,7 +182,9 @@ class Store {
   std::optional<RunRow> get_run_on(sql::Database& db, const std::string& id);
   std::optional<SweepRow> get_sweep_on(sql::Database& db, const std::string& where_id, std::int64_t where_seq);
   SubmitOutcome submit_locked(const RunSpec& spec, int priority, double now);
-  bool complete_locked(const std::string& id, const Completion& completion);
+  // Returns the (eps, L) of the run, or nullopt if it was not running.
+  std::optional<std::pair<double, double>> complete_locked(const std::string& id, const Completion& completion);
+  void bump_slice(const std::pair<double, double>& slice);
 
   std::string path_;
   StoreOptions options_;
@@ -188,6 +193,9 @@ class Store {
   std::unique_ptr<sql::Database> writer_;
   std::vector<std::unique_ptr<Reader>> readers_;
   std::int64_t next_queue_order_ = 1;  // guarded by write_mu_
+  mutable std::mutex generation_mu_;
+  std::map<std::pair<double, double>, std::uint64_t> slice_generation_;
+  std::uint64_t generation_counter_ = 0;
 };
 
 }  // namespace wetgran::server
