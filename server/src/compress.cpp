@@ -1,10 +1,15 @@
 #include "compress.h"
 
-#include <zlib.h>
-
 #include <stdexcept>
 
+#ifdef WETGRAN_HAVE_ZLIB
+#include <zlib.h>
+#endif
+
 namespace wetgran::server {
+
+#ifdef WETGRAN_HAVE_ZLIB
+bool gzip_available() { return true; }
 
 std::string gzip_compress(std::string_view data, int level) {
   z_stream zs{};
@@ -49,5 +54,12 @@ std::string gzip_decompress(std::string_view data) {
   inflateEnd(&zs);
   return out;
 }
+#else
+bool gzip_available() { return false; }
+std::string gzip_compress(std::string_view, int) { throw std::runtime_error("built without zlib"); }
+std::string gzip_decompress(std::string_view) {
+  throw std::runtime_error("this store holds gzip-compressed results, but wgserverd was built without zlib");
+}
+#endif
 
 }  // namespace wetgran::server

@@ -7,6 +7,8 @@
 
 namespace wetgran::server {
 
+// False when built without zlib: then results are stored uncompressed ("identity").
+bool gzip_available();
 std::string gzip_compress(std::string_view data, int level = 6);
 // Throws std::runtime_error on corrupt input.
 std::string gzip_decompress(std::string_view data);

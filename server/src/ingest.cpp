@@ -25,11 +25,14 @@ Completion make_completion(nlohmann::json result, const std::string& run_id, dou
       Log::debug("run " + run_id + ": no digest for variant " + std::to_string(v) + ": " + e.what());
     }
   }
+  auto encode = [](const nlohmann::json& j) {
+    return gzip_available() ? Blob{"gzip", gzip_compress(j.dump())} : Blob{"identity", j.dump()};
+  };
   if (auto it = result.find("frame"); it != result.end()) {
-    c.frame = Blob{"gzip", gzip_compress(it->dump())};
+    c.frame = encode(*it);
     result.erase(it);
   }
-  c.result = Blob{"gzip", gzip_compress(result.dump())};
+  c.result = encode(result);
   return c;
 }
 

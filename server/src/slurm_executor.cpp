@@ -1,0 +1,669 @@
+#include "slurm_executor.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "log.h"
+#include "subprocess.h"
+
+namespace wetgran::server {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------------
+// pure helpers
+namespace slurm {
+
+double estimated_seconds(const RunSpec& s) {
+  constexpr double kSecondsPerParticleStep = 40e-9;
+  constexpr double kMeanDiskArea = 0.807;
+  const double n = std::max(2.0, s.phi * s.L * s.L / kMeanDiskArea);
+  double dt = s.dt;
+  if (!(dt > 0)) dt = 1.3e-3 * std::pow(std::max(s.C, 1.0) / 1e4, -0.4) * (s.dt_factor > 0 ? s.dt_factor : 1.0);
+  const double span = s.shear_rate > 0 ? s.strain / s.shear_rate : s.strain;  // time in tau
+  const double steps = span / dt;
+  const double packing = 5.0 + 1e-3 * n;  // FIRE minimisation and start-up
+  return kSecondsPerParticleStep * n * steps + packing;
+}
+
+long time_limit_minutes(double expected_seconds, double margin) {
+  const double seconds = std::max(1.0, margin) * std::max(0.0, expected_seconds) + 120.0;
+  return std::max(1L, static_cast<long>(std::ceil(seconds / 60.0)));
+}
+
+Phase phase_of(const std::string& st) {
+  // squeue/scontrol may append a '+' or a reason ("CANCELLED by 0"): compare the first word.
+  std::string s = st.substr(0, st.find_first_of(" +"));
+  if (s == "PENDING" || s == "CONFIGURING" || s == "REQUEUED" || s == "REQUEUE_HOLD" || s == "REQUEUE_FED" ||
+      s == "RESV_DEL_HOLD" || s == "SUSPENDED" || s == "STOPPED")
+    return Phase::Pending;
+  if (s == "RUNNING" || s == "COMPLETING" || s == "SIGNALING" || s == "STAGE_OUT" || s == "RESIZING")
+    return Phase::Running;
+  if (s == "COMPLETED") return Phase::Completed;
+  if (s == "CANCELLED") return Phase::Cancelled;
+  if (s == "FAILED" || s == "TIMEOUT" || s == "NODE_FAIL" || s == "OUT_OF_MEMORY" || s == "PREEMPTED" ||
+      s == "BOOT_FAIL" || s == "DEADLINE" || s == "REVOKED" || s == "SPECIAL_EXIT")
+    return Phase::Failed;
+  return Phase::Unknown;
+}
+
+bool is_final(Phase p) { return p == Phase::Completed || p == Phase::Failed || p == Phase::Cancelled; }
+
+namespace {
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    if (!line.empty()) out.push_back(line);
+  }
+  return out;
+}
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+}  // namespace
+
+std::vector<JobInfo> parse_squeue(const std::string& text) {
+  std::vector<JobInfo> out;
+  for (const auto& line : lines_of(text)) {
+    auto f = split(line, '|');
+    if (f.size() < 2) continue;
+    out.push_back({f[0], f[1], f.size() > 2 ? f[2] : "", ""});
+  }
+  return out;
+}
+
+std::vector<JobInfo> parse_scontrol(const std::string& text) {
+  std::vector<JobInfo> out;
+  for (const auto& line : lines_of(text)) {
+    std::map<std::string, std::string> kv;
+    std::istringstream in(line);
+    std::string word;
+    while (in >> word) {
+      auto eq = word.find('=');
+      if (eq != std::string::npos) kv[word.substr(0, eq)] = word.substr(eq + 1);
+    }
+    if (!kv.count("JobId") || !kv.count("JobState")) continue;
+    JobInfo j;
+    j.id = kv["JobId"];
+    if (kv.count("ArrayJobId") && kv.count("ArrayTaskId") && kv["ArrayTaskId"].find_first_of("[-,%") == std::string::npos)
+      j.id = kv["ArrayJobId"] + "_" + kv["ArrayTaskId"];
+    j.state = kv["JobState"];
+    j.reason = kv.count("Reason") ? kv["Reason"] : "";
+    j.exit_code = kv.count("ExitCode") ? kv["ExitCode"] : "";
+    out.push_back(j);
+  }
+  return out;
+}
+
+std::vector<JobInfo> parse_sacct(const std::string& text) {
+  std::vector<JobInfo> out;
+  for (const auto& line : lines_of(text)) {
+    if (line.rfind("sacct:", 0) == 0) continue;  // "sacct: error: Unknown type ..." (jobcomp/filetxt)
+    auto f = split(line, '|');
+    if (f.size() < 2 || f[0].empty()) continue;
+    out.push_back({f[0], f[1], "", f.size() > 2 ? f[2] : ""});
+  }
+  return out;
+}
+
+std::string failure_reason(const JobInfo& info, const std::string& log_tail) {
+  std::string s = info.state.substr(0, info.state.find_first_of(" +"));
+  std::string what;
+  if (s == "TIMEOUT")
+    what = "Slurm job " + info.id + " reached its time limit (TIMEOUT)";
+  else if (s == "NODE_FAIL")
+    what = "Slurm job " + info.id + " failed: its node failed (NODE_FAIL)";
+  else if (s == "OUT_OF_MEMORY")
+    what = "Slurm job " + info.id + " ran out of memory (OUT_OF_MEMORY)";
+  else if (s == "PREEMPTED")
+    what = "Slurm job " + info.id + " was preempted (PREEMPTED)";
+  else if (s == "CANCELLED")
+    what = "Slurm job " + info.id + " was cancelled outside wetgran (CANCELLED)";
+  else if (s.empty())
+    what = "Slurm job " + info.id + " ended without a result";
+  else
+    what = "Slurm job " + info.id + " ended in state " + s;
+  if (!info.exit_code.empty() && info.exit_code != "0:0") what += ", exit code " + info.exit_code;
+  if (!info.reason.empty() && info.reason != "None") what += ", reason " + info.reason;
+  if (!log_tail.empty()) what += "; worker: " + log_tail;
+  return what;
+}
+
+}  // namespace slurm
+
+// ---------------------------------------------------------------------------------------------------
+namespace {
+
+void write_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+std::optional<std::string> read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::optional<nlohmann::json> read_json(const fs::path& path) {
+  auto text = read_file(path);
+  if (!text) return std::nullopt;
+  try {
+    return nlohmann::json::parse(*text);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// The last non-empty line of the worker's log (its error message), at most 300 characters.
+std::string log_tail(const fs::path& path) {
+  auto text = read_file(path);
+  if (!text) return {};
+  std::string s = *text;
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  if (auto nl = s.rfind('\n'); nl != std::string::npos) s = s.substr(nl + 1);
+  // progress bars use '\r'
+  if (auto cr = s.rfind('\r'); cr != std::string::npos) s = s.substr(cr + 1);
+  if (s.size() > 300) s = s.substr(s.size() - 300);
+  return s;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+bool valid_run_id(const std::string& id) {
+  return !id.empty() && id.size() <= 64 &&
+         std::all_of(id.begin(), id.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; });
+}
+
+}  // namespace
+
+SlurmExecutor::SlurmExecutor(SlurmOptions options, ExecutorSink& sink) : options_(std::move(options)), sink_(sink) {
+  options_.spool = fs::absolute(options_.spool);
+  fs::create_directories(options_.spool / "runs");
+  fs::create_directories(options_.spool / "batches");
+  if (options_.max_jobs == 0) options_.max_jobs = 1;
+  cleanup_orphans();
+  last_cleanup_ = std::chrono::steady_clock::now();
+  thread_ = std::thread([this] { loop(); });
+}
+
+SlurmExecutor::~SlurmExecutor() { shutdown(); }
+
+std::optional<std::string> SlurmExecutor::check_reachable(const SlurmOptions& o) {
+  auto r = run_command({o.squeue, "-h", "-o", "%i"}, std::chrono::seconds(30));
+  if (!r.ok()) return "squeue does not answer (" + r.summary() + "); is SLURM_CONF set and slurmctld up?";
+  return std::nullopt;
+}
+
+fs::path SlurmExecutor::run_dir(const std::string& run_id) const { return options_.spool / "runs" / run_id; }
+
+bool SlurmExecutor::submit(ExecutorJob job) {
+  if (!valid_run_id(job.run_id)) return false;
+  std::unique_lock<std::mutex> lk(mu_);
+  if (stopping_ || tracked_.size() >= options_.max_jobs || tracked_.count(job.run_id)) return false;
+  Tracked t;
+  t.dir = run_dir(job.run_id);
+  t.since = std::chrono::steady_clock::now();
+  const std::string id = job.run_id;
+  t.job = std::move(job);
+  if (auto rec = read_json(t.dir / "slurm.json"); rec && rec->contains("job")) {
+    // Submitted by an earlier daemon: re-attach instead of submitting again.
+    t.slurm_id = rec->value("job", std::string());
+    t.array_id = rec->value("array", std::string());
+    t.batch = rec->value("batch", std::string());
+    t.attached = true;
+    tracked_.emplace(id, std::move(t));
+    lk.unlock();
+    Log::info("run " + id + ": re-attached to Slurm job " + tracked_.at(id).slurm_id);
+    cv_.notify_all();
+    return true;
+  }
+  if (fs::exists(t.dir / "result.json")) {
+    t.attached = true;  // finished, its record lost: ingest the result at the next poll
+    t.slurm_id = "?";
+    tracked_.emplace(id, std::move(t));
+    return true;
+  }
+  tracked_.emplace(id, std::move(t));
+  if (unsubmitted_.empty()) first_unsubmitted_ = std::chrono::steady_clock::now();
+  unsubmitted_.push_back(id);
+  lk.unlock();
+  cv_.notify_all();
+  return true;
+}
+
+void SlurmExecutor::loop() {
+  auto last_poll = std::chrono::steady_clock::now() - options_.poll_interval;
+  std::unique_lock<std::mutex> lk(mu_);
+  while (!stopping_) {
+    const auto now = std::chrono::steady_clock::now();
+    auto next = last_poll + options_.poll_interval;
+    if (!unsubmitted_.empty()) next = std::min(next, first_unsubmitted_ + options_.batch_window);
+    cv_.wait_until(lk, next, [&] { return stopping_; });
+    if (stopping_) break;
+    const auto t = std::chrono::steady_clock::now();
+    if (!unsubmitted_.empty() &&
+        (t >= first_unsubmitted_ + options_.batch_window || unsubmitted_.size() >= options_.max_array)) {
+      std::vector<std::string> ids;
+      const std::size_t n = std::min(unsubmitted_.size(), options_.max_array);
+      ids.assign(unsubmitted_.begin(), unsubmitted_.begin() + static_cast<long>(n));
+      unsubmitted_.erase(unsubmitted_.begin(), unsubmitted_.begin() + static_cast<long>(n));
+      first_unsubmitted_ = t;
+      lk.unlock();
+      try {
+        flush_batch(std::move(ids));
+      } catch (const std::exception& e) {
+        Log::error(std::string("slurm: submitting a batch failed: ") + e.what());
+      }
+      lk.lock();
+      continue;
+    }
+    if (t >= last_poll + options_.poll_interval) {
+      last_poll = t;
+      lk.unlock();
+      try {
+        handle_cancels();
+        poll_once();
+        if (t - last_cleanup_ > std::chrono::seconds(30)) {
+          cleanup_orphans();
+          last_cleanup_ = t;
+        }
+      } catch (const std::exception& e) {
+        Log::error(std::string("slurm: poll failed: ") + e.what());
+      }
+      lk.lock();
+    }
+    (void)now;
+  }
+}
+
+void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
+  static std::atomic<unsigned> counter{0};
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                      std::chrono::system_clock::now().time_since_epoch()).count();
+  const std::string batch = "b" + std::to_string(ms) + "-" + std::to_string(::getpid()) + "-" + std::to_string(++counter);
+  const fs::path bdir = options_.spool / "batches" / batch;
+  fs::create_directories(bdir);
+
+  // Drop runs cancelled meanwhile; write job.json of the others.
+  std::vector<std::string> keep;
+  double expected = 0;
+  std::string list;
+  for (const auto& id : ids) {
+    RunSpec spec;
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      auto it = tracked_.find(id);
+      if (it == tracked_.end()) continue;
+      spec = it->second.job.spec;
+    }
+    const fs::path dir = run_dir(id);
+    fs::create_directories(dir);
+    for (const char* f : {"result.json", "progress.json", "worker.log"}) fs::remove(dir / f);
+    write_atomically(dir / "job.json", to_json(spec).dump());
+    expected = std::max(expected, slurm::estimated_seconds(spec));
+    keep.push_back(id);
+    list += id + "\n";
+  }
+  if (keep.empty()) {
+    fs::remove_all(bdir);
+    return;
+  }
+  write_atomically(bdir / "runs.list", list);
+  const std::string runs_dir = (options_.spool / "runs").string();
+  std::string script =
+      "#!/bin/bash\n"
+      "# wetgran worker: one task of a job array runs one wgsim.\n"
+      "run=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " + shell_quote((bdir / "runs.list").string()) + ")\n"
+      "cd " + shell_quote(runs_dir) + "/\"$run\" || exit 97\n"
+      "echo \"${SLURM_JOB_ID}\" > slurm_raw_id\n"
+      "exec " + shell_quote(options_.wgsim.string()) +
+      " --job job.json --out result.json --progress-file progress.json --quiet 2> worker.log\n";
+  write_atomically(bdir / "task.sh", script);
+  fs::permissions(bdir / "task.sh", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                        fs::perms::others_read | fs::perms::others_exec);
+
+  const long minutes = options_.time_limit_minutes
+                           ? std::max(1L, static_cast<long>(std::ceil(*options_.time_limit_minutes)))
+                           : slurm::time_limit_minutes(expected, options_.time_margin);
+  std::vector<std::string> argv = {options_.sbatch,
+                                   "--parsable",
+                                   "--array=0-" + std::to_string(keep.size() - 1),
+                                   "--job-name=" + options_.job_name,
+                                   "--output=" + (bdir / "slurm-%a.out").string(),
+                                   "--time=" + std::to_string(minutes),
+                                   "--cpus-per-task=" + std::to_string(options_.cpus_per_task),
+                                   "--chdir=" + bdir.string()};
+  if (!options_.partition.empty()) argv.push_back("--partition=" + options_.partition);
+  argv.insert(argv.end(), options_.sbatch_args.begin(), options_.sbatch_args.end());
+  argv.push_back((bdir / "task.sh").string());
+
+  CommandResult r;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    r = run_command(argv, std::chrono::seconds(60));
+    if (r.ok()) break;
+    std::this_thread::sleep_for(std::chrono::seconds(1 + attempt));
+  }
+  std::string array_id = r.out.substr(0, r.out.find_first_of(";\n "));
+  if (!r.ok() || array_id.empty() || !std::all_of(array_id.begin(), array_id.end(), ::isdigit)) {
+    const std::string why = "sbatch failed (" + r.summary() + ")";
+    Log::error("slurm: " + why + " for " + std::to_string(keep.size()) + " runs");
+    for (const auto& id : keep) {
+      ExecutorOutcome o;
+      o.error = why;
+      finish(id, std::move(o));
+    }
+    fs::remove_all(bdir);
+    return;
+  }
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    const std::string sid = array_id + "_" + std::to_string(i);
+    const nlohmann::json rec{{"job", sid}, {"array", array_id}, {"task", i}, {"batch", batch}};
+    try {
+      write_atomically(run_dir(keep[i]) / "slurm.json", rec.dump());
+    } catch (const std::exception& e) {
+      Log::error(std::string("slurm: cannot record job id: ") + e.what());
+    }
+    std::lock_guard<std::mutex> g(mu_);
+    if (auto it = tracked_.find(keep[i]); it != tracked_.end()) {
+      it->second.slurm_id = sid;
+      it->second.array_id = array_id;
+      it->second.batch = batch;
+      it->second.since = std::chrono::steady_clock::now();
+    }
+  }
+  Log::info("slurm: submitted array job " + array_id + " with " + std::to_string(keep.size()) +
+            " tasks (time limit " + std::to_string(minutes) + " min)");
+}
+
+void SlurmExecutor::handle_cancels() {
+  std::vector<std::pair<std::string, std::string>> todo;  // run id, slurm id (empty: not submitted)
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    for (auto& [id, t] : tracked_)
+      if (t.job.stop && t.job.stop->load() && !t.cancel_sent) todo.emplace_back(id, t.slurm_id);
+  }
+  for (const auto& [id, sid] : todo) {
+    // A stop flag set by a daemon shutdown must not cancel the Slurm job: only a cancelled run does.
+    if (options_.still_wanted && options_.still_wanted(id)) continue;
+    bool unsubmitted = false;
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      auto it = tracked_.find(id);
+      if (it == tracked_.end()) continue;
+      it->second.cancel_sent = true;
+      auto u = std::find(unsubmitted_.begin(), unsubmitted_.end(), id);
+      if (u != unsubmitted_.end()) {
+        unsubmitted_.erase(u);
+        unsubmitted = true;
+      }
+    }
+    if (unsubmitted || sid.empty() || sid == "?") {
+      ExecutorOutcome o;
+      o.has_result = true;
+      o.result = {{"status", "cancelled"}};
+      finish(id, std::move(o));
+      continue;
+    }
+    auto r = run_command({options_.scancel, sid}, std::chrono::seconds(30));
+    Log::info("run " + id + ": scancel " + sid + (r.ok() ? "" : " (" + r.summary() + ")"));
+  }
+}
+
+void SlurmExecutor::poll_once() {
+  struct Snap {
+    std::string run_id, slurm_id, array_id;
+    fs::path dir;
+    bool cancel_sent;
+  };
+  std::vector<Snap> snaps;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    for (const auto& [id, t] : tracked_)
+      if (!t.slurm_id.empty()) snaps.push_back({id, t.slurm_id, t.array_id, t.dir, t.cancel_sent});
+  }
+  if (snaps.empty()) return;
+
+  auto q = run_command({options_.squeue, "-h", "-r", "-n", options_.job_name, "-o", "%i|%T|%r"}, std::chrono::seconds(60));
+  if (!q.ok()) {
+    Log::warn("slurm: squeue failed (" + q.summary() + "); will retry");
+    return;
+  }
+  std::map<std::string, slurm::JobInfo> live;
+  for (auto& j : slurm::parse_squeue(q.out)) live[j.id] = j;
+
+  std::map<std::string, slurm::JobInfo> final_info;
+  std::set<std::string> arrays_to_ask;
+  for (const auto& s : snaps) {
+    auto it = live.find(s.slurm_id);
+    if (it != live.end() && !slurm::is_final(slurm::phase_of(it->second.state))) continue;
+    if (it != live.end()) {
+      final_info[s.slurm_id] = it->second;
+    } else if (!s.array_id.empty()) {
+      arrays_to_ask.insert(s.array_id);
+    }
+  }
+  for (const auto& a : arrays_to_ask) {
+    auto r = run_command({options_.scontrol, "-o", "show", "job", a}, std::chrono::seconds(60));
+    if (r.ok())
+      for (auto& j : slurm::parse_scontrol(r.out)) final_info.emplace(j.id, j);
+  }
+
+  for (const auto& s : snaps) {
+    auto lit = live.find(s.slurm_id);
+    if (lit != live.end() && !slurm::is_final(slurm::phase_of(lit->second.state))) {
+      // pending or running: report progress
+      if (slurm::phase_of(lit->second.state) == slurm::Phase::Running) {
+        if (auto p = read_json(s.dir / "progress.json")) {
+          Progress pr;
+          pr.fraction = p->value("progress", 0.0);
+          pr.step = p->value("step", std::int64_t{0});
+          pr.steps_total = p->value("steps", std::int64_t{0});
+          pr.wall_seconds = p->value("wall_seconds", 0.0);
+          sink_.on_progress(s.run_id, pr);
+        }
+      }
+      std::lock_guard<std::mutex> g(mu_);
+      if (auto it = tracked_.find(s.run_id); it != tracked_.end()) it->second.missing_polls = 0;
+      continue;
+    }
+    std::optional<slurm::JobInfo> info;
+    if (auto it = final_info.find(s.slurm_id); it != final_info.end()) info = it->second;
+    if (info && !slurm::is_final(slurm::phase_of(info->state))) continue;  // e.g. still COMPLETING
+    if (!info) {
+      // Gone from squeue and scontrol (MinJobAge passed): the job-completion record, if any.
+      if (auto raw = read_file(s.dir / "slurm_raw_id")) {
+        std::string rid = raw->substr(0, raw->find_first_of("\n "));
+        auto r = run_command({options_.sacct, "-c", "-n", "-P", "-j", rid, "-o", "JobID,State,ExitCode"},
+                             std::chrono::seconds(60));
+        for (auto& j : slurm::parse_sacct(r.out))
+          if (j.id == rid) {
+            j.id = s.slurm_id;
+            info = j;
+          }
+      }
+    }
+    if (!info) {
+      int missing = 0;
+      {
+        std::lock_guard<std::mutex> g(mu_);
+        if (auto it = tracked_.find(s.run_id); it != tracked_.end()) missing = ++it->second.missing_polls;
+      }
+      // No state anywhere: decide by the files after a few polls (a job may show up late).
+      if (missing < 3 && s.slurm_id != "?") continue;
+    }
+    Tracked copy;
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      auto it = tracked_.find(s.run_id);
+      if (it == tracked_.end()) continue;
+      copy.dir = it->second.dir;
+      copy.slurm_id = it->second.slurm_id;
+      copy.cancel_sent = it->second.cancel_sent;
+      copy.since = it->second.since;
+    }
+    finish(s.run_id, outcome_from_files(copy, info ? &*info : nullptr));
+  }
+}
+
+ExecutorOutcome SlurmExecutor::outcome_from_files(const Tracked& t, const slurm::JobInfo* info) {
+  ExecutorOutcome o;
+  o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t.since).count();
+  const auto phase = info ? slurm::phase_of(info->state) : slurm::Phase::Unknown;
+  auto result = read_json(t.dir / "result.json");
+  if (result) {
+    o.wall_seconds = result->value("wall_seconds", o.wall_seconds);
+    o.cpu_seconds = result->value("cpu_seconds", 0.0);
+  }
+  if (t.cancel_sent) {
+    o.has_result = true;
+    o.result = {{"status", "cancelled"}};
+    return o;
+  }
+  const std::string status = result ? result->value("status", std::string()) : std::string();
+  // A result the worker finished (ok, or failed with the engine's reason) is authoritative, unless
+  // Slurm stopped the worker (TIMEOUT, ...): then the worker wrote "cancelled" and Slurm has the reason.
+  if (result && (status == "ok" || status == "failed") &&
+      (phase == slurm::Phase::Completed || phase == slurm::Phase::Failed || phase == slurm::Phase::Unknown)) {
+    o.has_result = true;
+    o.result = std::move(*result);
+    return o;
+  }
+  slurm::JobInfo fallback{t.slurm_id, "", "", ""};
+  o.error = slurm::failure_reason(info ? *info : fallback, log_tail(t.dir / "worker.log"));
+  return o;
+}
+
+void SlurmExecutor::finish(const std::string& run_id, ExecutorOutcome outcome) {
+  fs::path dir;
+  std::string batch;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    auto it = tracked_.find(run_id);
+    if (it == tracked_.end()) return;
+    dir = it->second.dir;
+    batch = it->second.batch;
+  }
+  sink_.on_finished(run_id, std::move(outcome));  // ingested (one store transaction) before the files go
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  bool batch_done = !batch.empty();
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    tracked_.erase(run_id);
+    if (batch_done)
+      for (const auto& [id, t] : tracked_)
+        if (t.batch == batch) batch_done = false;
+  }
+  if (batch_done) fs::remove_all(options_.spool / "batches" / batch, ec);
+}
+
+void SlurmExecutor::cleanup_orphans() {
+  std::error_code ec;
+  std::set<std::string> present;
+  for (const auto& e : fs::directory_iterator(options_.spool / "runs", ec)) {
+    const std::string id = e.path().filename().string();
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      if (tracked_.count(id)) {
+        present.insert(id);
+        continue;
+      }
+    }
+    if (!options_.still_wanted || options_.still_wanted(id)) {
+      present.insert(id);  // to be re-attached when the run is claimed
+      continue;
+    }
+    if (auto rec = read_json(e.path() / "slurm.json"); rec && rec->contains("job")) {
+      const std::string sid = rec->value("job", std::string());
+      auto q = run_command({options_.squeue, "-h", "-j", sid, "-o", "%T"}, std::chrono::seconds(30));
+      if (q.ok() && !q.out.empty()) {
+        run_command({options_.scancel, sid}, std::chrono::seconds(30));
+        Log::info("run " + id + " is no longer wanted: scancel " + sid);
+      }
+    }
+    fs::remove_all(e.path(), ec);
+  }
+  for (const auto& e : fs::directory_iterator(options_.spool / "batches", ec)) {
+    auto list = read_file(e.path() / "runs.list");
+    bool used = false;
+    if (list) {
+      std::istringstream in(*list);
+      std::string id;
+      while (std::getline(in, id))
+        if (present.count(id)) used = true;
+    }
+    // A batch being written has no runs.list yet: leave young ones alone.
+    const auto age = fs::file_time_type::clock::now() - fs::last_write_time(e.path(), ec);
+    if (!used && (list || age > std::chrono::minutes(10))) fs::remove_all(e.path(), ec);
+  }
+}
+
+void SlurmExecutor::shutdown() {
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    if (stopping_ && !thread_.joinable() && tracked_.empty()) return;
+    stopping_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  std::map<std::string, Tracked> left;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    left.swap(tracked_);
+    unsubmitted_.clear();
+  }
+  for (auto& [id, t] : left) {
+    ExecutorOutcome o;
+    if (t.cancel_sent) {
+      o.has_result = true;
+      o.result = {{"status", "cancelled"}};
+    } else if (t.slurm_id.empty()) {
+      o.error = "daemon shut down before the run was submitted to Slurm";
+    } else {
+      o.error = "daemon shut down; Slurm job " + t.slurm_id + " keeps running and is re-attached at the next start";
+    }
+    sink_.on_finished(id, std::move(o));
+  }
+  if (!left.empty()) Log::info("slurm: " + std::to_string(left.size()) + " runs left to Slurm for the next daemon");
+}
+
+}  // namespace wetgran::server

@@ -1,0 +1,139 @@
+// SlurmExecutor: runs each run as a task of a Slurm job array, `wgsim --job job.json --out result.json
+// --progress-file progress.json` in a spool directory shared between the daemon and the compute nodes.
+// Same Executor interface as the local pool: the RunQueue claims runs, the executor submits them
+// (batched into one `sbatch --array` per burst of claims), polls squeue / scontrol / sacct -c, reports
+// progress from the progress file and the outcome from the result file, then removes the spool files.
+//
+// Spool layout (--spool DIR):
+//   DIR/runs/<run id>/job.json       the run's parameters (written by the daemon)
+//   DIR/runs/<run id>/slurm.json     {"job": "<array id>_<task>", "array": ..., "task": ..., "batch": ...}
+//   DIR/runs/<run id>/progress.json  written by wgsim while it runs
+//   DIR/runs/<run id>/result.json    written by wgsim (atomically) when it ends
+//   DIR/runs/<run id>/worker.log     wgsim's stderr
+//   DIR/batches/<batch>/{runs.list,task.sh,slurm-<task>.out}   one job array
+// Restart safety: slurm.json is the stored job id. After a daemon restart the run is claimed again and
+// submit() finds slurm.json: it re-attaches to the job (or ingests the result that arrived meanwhile)
+// instead of submitting a second job. Spool directories of runs the store no longer wants (cancelled
+// while the daemon was down, already done) are cleaned up and their jobs cancelled.
+// Daemon shutdown does not cancel Slurm jobs: they keep running and are re-attached at the next start.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "executor.h"
+
+namespace wetgran::server {
+
+struct SlurmOptions {
+  std::filesystem::path spool = "wetgran-spool";  // shared with the compute nodes (same path there)
+  std::filesystem::path wgsim = "wgsim";          // the worker program as seen from the compute nodes
+  std::size_t max_jobs = 200;                     // runs handed to Slurm at once (the executor's slots)
+  std::string partition;                          // empty: the cluster's default
+  int cpus_per_task = 1;
+  std::optional<double> time_limit_minutes;       // fixed limit; default: estimated per array
+  double time_margin = 3.0;                       // estimated limit = margin x expected cost + 2 min
+  std::string job_name = "wetgran";
+  std::vector<std::string> sbatch_args;           // extra sbatch options, passed as given
+  std::chrono::milliseconds poll_interval{1000};
+  std::chrono::milliseconds batch_window{250};    // claims arriving within this window share an array
+  std::size_t max_array = 1000;                   // tasks per array (MaxArraySize on most clusters)
+  // Commands (tests may point them at wrappers).
+  std::string sbatch = "sbatch", squeue = "squeue", scontrol = "scontrol", scancel = "scancel", sacct = "sacct";
+  // Does the store still want this run computed (queued or running)? Used before scancel (a stop flag
+  // set by a shutdown must not cancel the Slurm job) and to clean up orphaned spool directories.
+  std::function<bool(const std::string& run_id)> still_wanted;
+};
+
+// --- pure helpers (unit-tested) ---
+namespace slurm {
+
+// Expected wall seconds of a run on one core: ~40 ns per particle-step, N = phi L^2 / 0.807,
+// steps = strain / (shear_rate dt), dt = 1.3e-3 (C/1e4)^-0.4 x dt_factor unless given, plus packing.
+double estimated_seconds(const RunSpec& spec);
+// The --time value in whole minutes for runs of this cost.
+long time_limit_minutes(double expected_seconds, double margin);
+
+// Slurm job states, and what they mean for a run.
+enum class Phase { Pending, Running, Completed, Failed, Cancelled, Unknown };
+Phase phase_of(const std::string& slurm_state);  // "PENDING", "RUNNING", "COMPLETED", "TIMEOUT", ...
+bool is_final(Phase p);
+
+struct JobInfo {
+  std::string id;      // "<array id>_<task>" (or a plain id)
+  std::string state;   // Slurm's word (COMPLETED, FAILED, TIMEOUT, NODE_FAIL, CANCELLED, ...)
+  std::string reason;  // Slurm's Reason (None, NonZeroExitCode, Resources, ...)
+  std::string exit_code;  // "2:0"
+};
+// `squeue -h -r -o '%i|%T|%r'` lines.
+std::vector<JobInfo> parse_squeue(const std::string& text);
+// `scontrol -o show job ID` lines (one job per line, Key=Value words).
+std::vector<JobInfo> parse_scontrol(const std::string& text);
+// `sacct -c -n -P -o JobID,State,ExitCode` lines.
+std::vector<JobInfo> parse_sacct(const std::string& text);
+
+// The reason a run failed, from the Slurm state and what the worker left behind.
+std::string failure_reason(const JobInfo& info, const std::string& worker_log_tail);
+
+}  // namespace slurm
+
+class SlurmExecutor final : public Executor {
+ public:
+  SlurmExecutor(SlurmOptions options, ExecutorSink& sink);
+  ~SlurmExecutor() override;
+
+  std::string name() const override { return "slurm"; }
+  std::size_t slots() const override { return options_.max_jobs; }
+  bool submit(ExecutorJob job) override;
+  // Stops polling; every tracked run is reported as interrupted (the RunQueue queues it again) while
+  // its Slurm job keeps running, to be re-attached by the next daemon.
+  void shutdown() override;
+
+  // Checks Slurm is reachable (squeue answers); the message says what is wrong.
+  static std::optional<std::string> check_reachable(const SlurmOptions& options);
+
+ private:
+  struct Tracked {
+    ExecutorJob job;
+    std::filesystem::path dir;
+    std::string slurm_id;  // "<array>_<task>"; empty while not yet submitted
+    std::string array_id;
+    std::string batch;
+    bool cancel_sent = false;
+    bool attached = false;  // re-attached after a restart
+    double progress = -1;
+    std::chrono::steady_clock::time_point since;  // submitted (or attached)
+    int missing_polls = 0;  // not in squeue and no final state known yet
+  };
+
+  void loop();
+  void flush_batch(std::vector<std::string> ids);
+  void poll_once();
+  void handle_cancels();
+  void cleanup_orphans();
+  void finish(const std::string& run_id, ExecutorOutcome outcome);
+  ExecutorOutcome outcome_from_files(const Tracked& t, const slurm::JobInfo* info);
+  std::filesystem::path run_dir(const std::string& run_id) const;
+
+  SlurmOptions options_;
+  ExecutorSink& sink_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::map<std::string, Tracked> tracked_;  // by run id
+  std::vector<std::string> unsubmitted_;    // run ids waiting for the next array
+  std::chrono::steady_clock::time_point first_unsubmitted_;
+  bool stopping_ = false;
+  std::thread thread_;
+  std::chrono::steady_clock::time_point last_cleanup_{};
+};
+
+}  // namespace wetgran::server
