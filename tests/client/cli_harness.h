@@ -1,0 +1,64 @@
+// Test harness: a temp directory, a wgserverd child process on a free loopback port, and wgclient
+// run as a child process with captured stdout, stderr and exit code.
+#pragma once
+
+#include <sys/types.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace wgtest {
+
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+class Daemon {
+ public:
+  // Starts wgserverd (--workers 2 unless extra_args set them) and waits until it listens.
+  explicit Daemon(const TempDir& dir, std::vector<std::string> extra_args = {});
+  ~Daemon();  // SIGTERM, then SIGKILL after 10 s
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+  std::string url() const { return "http://127.0.0.1:" + std::to_string(port_); }
+  std::string log() const;
+
+ private:
+  pid_t pid_ = -1;
+  unsigned short port_ = 0;
+  std::string log_;
+};
+
+struct CliResult {
+  int code = -1;
+  std::string out, err;
+  nlohmann::json json() const;  // stdout parsed (throws when it is not JSON)
+  std::string all() const { return "exit " + std::to_string(code) + "\n--- stdout\n" + out + "--- stderr\n" + err; }
+};
+
+// Runs wgclient with `args`; the environment is the test's without WETGRAN_SERVER/WETGRAN_TOKEN, plus `env`.
+CliResult run_cli(const std::vector<std::string>& args, const std::map<std::string, std::string>& env = {},
+                  int timeout_seconds = 60);
+
+// A loopback port on which nothing listens (bound, then closed).
+unsigned short closed_port();
+
+// The tiny run of the issue (well under a second): phi 0.7, eps 0.05, L 8, strain 1, 5 snapshots.
+std::vector<std::string> tiny_run_args(double shear_rate = 0.1, int seed = 1);
+
+// Minimal RFC 4180 reader for checking wgclient's CSV (quoted fields, doubled quotes, CRLF or LF).
+std::vector<std::vector<std::string>> parse_csv(const std::string& text);
+
+}  // namespace wgtest

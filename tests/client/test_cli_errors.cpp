@@ -1,0 +1,77 @@
+// Exit codes 2 (usage) and 3 (unreachable) and their messages; exit 1 with the server's problem detail.
+#include <gtest/gtest.h>
+
+#include "cli_harness.h"
+
+using wgtest::run_cli;
+
+namespace {
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+}  // namespace
+
+TEST(CliUsage, HelpAndVersionExitZero) {
+  auto r = run_cli({"--help"});
+  EXPECT_EQ(r.code, 0) << r.all();
+  for (const char* c : {"submit", "sweep", "status", "fetch", "fit", "bands", "cancel", "list", "retry"})
+    EXPECT_TRUE(has(r.out, c)) << c;
+  r = run_cli({"sweep", "--help"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(has(r.out, "--strain-skip"));
+  EXPECT_EQ(run_cli({"--version"}).code, 0);
+}
+
+TEST(CliUsage, BadCommandLinesExitTwo) {
+  const std::vector<std::vector<std::string>> bad = {
+      {},                                                       // no command
+      {"frobnicate"},                                           // unknown command
+      {"submit", "--eps", "0.05", "--shear-rate", "0.1"},       // --phi missing
+      {"submit", "--phi", "x", "--eps", "0.05", "--shear-rate", "0.1"},
+      {"submit", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1", "--integrator", "euler"},
+      {"sweep", "--phi", "0.8:0.6:0.1", "--eps", "0.05", "--shear-rate", "0.1"},
+      {"sweep", "--phi", "0.7", "--eps", "0.05"},               // no shear rate
+      {"sweep", "--file", "/nonexistent/sweep.json"},
+      {"fetch"},
+      {"fetch", "0123456789abcdef", "--format", "xml"},
+      {"fit", "--phi", "0.78"},                                 // --eps, --L missing
+      {"list", "--state", "sleeping"},
+      {"status", "--bogus"},
+      {"--server", "https://127.0.0.1:8080", "list"},
+      {"--server", "http://127.0.0.1:notaport", "list"},
+  };
+  for (const auto& args : bad) {
+    const auto r = run_cli(args);
+    std::string line;
+    for (const auto& a : args) line += a + " ";
+    EXPECT_EQ(r.code, 2) << line << "\n" << r.all();
+    EXPECT_FALSE(r.err.empty()) << line;
+  }
+}
+
+TEST(CliUnreachable, ExitThreeNamingTheUrlAndHowToStartTheDaemon) {
+  const std::string url = "http://127.0.0.1:" + std::to_string(wgtest::closed_port());
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--server", url, "list"}, {"--server", url, "status"}, {"--server", url, "health"},
+        {"--server", url, "submit", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1"}}) {
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.code, 3) << r.all();
+    EXPECT_TRUE(has(r.err, url)) << r.err;
+    EXPECT_TRUE(has(r.err, "may not be running")) << r.err;
+    EXPECT_TRUE(has(r.err, "wgserverd --db")) << r.err;
+  }
+}
+
+TEST(CliUnreachable, EnvironmentSetsTheServerAndJsonReportsTheFailure) {
+  const std::string url = "http://127.0.0.1:" + std::to_string(wgtest::closed_port());
+  const auto r = run_cli({"list", "--json"}, {{"WETGRAN_SERVER", url}});
+  EXPECT_EQ(r.code, 3) << r.all();
+  const auto j = r.json();
+  EXPECT_EQ(j["error"], "unreachable");
+  EXPECT_EQ(j["url"], url);
+}
+
+TEST(CliUnreachable, DefaultServerIsLocalhost8080) {
+  const auto r = run_cli({"fetch", "--help"});
+  EXPECT_EQ(r.code, 0);
+  const auto h = run_cli({"--help"});
+  EXPECT_TRUE(has(h.out, "http://127.0.0.1:8080")) << h.out;
+}

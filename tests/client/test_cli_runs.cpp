@@ -1,0 +1,238 @@
+// submit, status, list, fetch, cancel, retry against a real daemon; both output formats; exit 1 on a
+// 422 with the problem detail.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "cli_harness.h"
+
+using wgtest::run_cli;
+
+namespace {
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+class CliRuns : public ::testing::Test {
+ protected:
+  wgtest::TempDir dir;
+  std::unique_ptr<wgtest::Daemon> daemon;
+  void SetUp() override { daemon = std::make_unique<wgtest::Daemon>(dir); }
+  wgtest::CliResult cli(const std::vector<std::string>& args) { return run_cli(cat({"--server", daemon->url()}, args)); }
+  // Submits the tiny run, waits for it, returns its id.
+  std::string done_run(double rate = 0.1, int seed = 1) {
+    const auto r = cli(cat({"submit", "--wait"}, wgtest::tiny_run_args(rate, seed)));
+    EXPECT_EQ(r.code, 0) << r.all();
+    return trim(r.out);
+  }
+};
+
+}  // namespace
+
+TEST_F(CliRuns, SubmitPrintsTheIdAndJsonGivesTheRecord) {
+  auto r = cli(cat({"submit"}, wgtest::tiny_run_args()));
+  ASSERT_EQ(r.code, 0) << r.all();
+  const std::string id = trim(r.out);
+  EXPECT_EQ(id.size(), 16u) << r.out;
+  r = cli(cat({"--json", "submit"}, wgtest::tiny_run_args()));  // identical: deduplicated
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto j = r.json();
+  EXPECT_EQ(j["id"], id);
+  EXPECT_EQ(j["deduplicated"], true);
+  EXPECT_EQ(j["params"]["L"], 8.0);
+  EXPECT_EQ(j["params"]["snapshots"], 5);
+}
+
+TEST_F(CliRuns, SubmitWaitRunsToCompletion) {
+  const auto r = cli(cat({"submit", "--wait"}, wgtest::tiny_run_args()));
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_EQ(trim(r.out).size(), 16u) << "no progress bar when stdout is not a terminal: " << r.out;
+  EXPECT_TRUE(has(r.err, ": done")) << r.err;
+  const auto s = cli({"--json", "status", trim(r.out)});
+  ASSERT_EQ(s.code, 0) << s.all();
+  EXPECT_EQ(s.json()[0]["state"], "done");
+  EXPECT_EQ(s.json()[0]["progress"], 1.0);
+}
+
+TEST_F(CliRuns, SubmitWaitJsonPrintsTheFinalRecord) {
+  const auto r = cli(cat({"submit", "--wait", "--json", "--dt", "auto", "--integrator", "verlet"}, wgtest::tiny_run_args()));
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto j = r.json();
+  EXPECT_EQ(j["state"], "done");
+  EXPECT_EQ(j["params"]["integrator"], "verlet");
+  EXPECT_TRUE(j["cpu_seconds"].is_number());
+}
+
+TEST_F(CliRuns, ServerRejectionExitsOneWithTheProblemDetail) {
+  auto r = cli({"submit", "--phi", "2", "--eps", "0.05", "--shear-rate", "0.1"});
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "422")) << r.err;
+  EXPECT_TRUE(has(r.err, "Unprocessable")) << r.err;
+  EXPECT_TRUE(has(r.err, "field:   phi")) << r.err;
+  EXPECT_TRUE(has(r.err, "allowed: [0.05, 0.9]")) << r.err;
+  r = cli({"--json", "submit", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1", "--param", "bogus=1"});
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_EQ(r.json()["problem"]["status"], 422);
+  EXPECT_EQ(r.json()["problem"]["field"], "bogus");
+}
+
+TEST_F(CliRuns, UnknownIdsExitOne) {
+  auto r = cli({"status", "0123456789abcdef"});
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "404")) << r.err;
+  EXPECT_EQ(cli({"status", "s999"}).code, 1);
+  EXPECT_EQ(cli({"fetch", "0123456789abcdef"}).code, 1);
+  EXPECT_EQ(cli({"cancel", "0123456789abcdef"}).code, 1);
+  EXPECT_EQ(cli({"retry", "0123456789abcdef"}).code, 1);
+}
+
+TEST_F(CliRuns, StatusTableAndJson) {
+  const std::string id = done_run();
+  auto r = cli({"status", id});
+  ASSERT_EQ(r.code, 0) << r.all();
+  for (const char* col : {"ID", "STATE", "PROGRESS", "ETA", "CPU"}) EXPECT_TRUE(has(r.out, col)) << r.out;
+  EXPECT_TRUE(has(r.out, id));
+  EXPECT_TRUE(has(r.out, "done"));
+  EXPECT_TRUE(has(r.out, "100%"));
+  r = cli({"status"});  // nothing active
+  EXPECT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.out, "nothing queued or running")) << r.out;
+  r = cli({"status", "--json"});
+  EXPECT_EQ(r.json(), nlohmann::json::array());
+}
+
+TEST_F(CliRuns, StatusWatchWaitsUntilDone) {
+  const auto s = cli(cat({"submit"}, wgtest::tiny_run_args(0.1, 7)));
+  ASSERT_EQ(s.code, 0) << s.all();
+  const auto r = cli({"status", trim(s.out), "--watch", "--interval", "0.1"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.out, "done")) << r.out;
+  EXPECT_FALSE(has(r.out, "\x1b[")) << "no terminal: no redrawing";
+}
+
+TEST_F(CliRuns, ListFiltersAndLimits) {
+  done_run(0.1, 1);
+  done_run(0.2, 2);
+  auto r = cli({"--json", "list"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_EQ(r.json().size(), 2u);
+  r = cli({"--json", "list", "--shear-rate", "0.2"});
+  ASSERT_EQ(r.json().size(), 1u);
+  EXPECT_EQ(r.json()[0]["params"]["seed"], 2);
+  r = cli({"--json", "list", "--limit", "1"});
+  EXPECT_EQ(r.json().size(), 1u);
+  r = cli({"--json", "list", "--state", "queued"});
+  EXPECT_EQ(r.json().size(), 0u);
+  r = cli({"list", "--state", "done"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;  // header + 2 runs
+}
+
+TEST_F(CliRuns, FetchJsonAndCsvReadBack) {
+  const std::string id = done_run();
+  auto r = cli({"fetch", id});
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto result = r.json();
+  EXPECT_EQ(result["status"], "ok");
+  ASSERT_EQ(result["snapshots"].size(), 5u);
+
+  r = cli({"fetch", id, "--format", "csv"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto rows = wgtest::parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 6u);  // header + 5 snapshots
+  const auto& h = rows[0];
+  for (const char* c : {"strain", "stress_xy", "stress_xx", "stress_yy", "bridges", "ruptures", "energy_total", "v_y_0", "v_y_9"})
+    EXPECT_NE(std::find(h.begin(), h.end(), c), h.end()) << c;
+  const auto col = [&](const char* c) { return std::find(h.begin(), h.end(), c) - h.begin(); };
+  for (std::size_t i = 0; i < 5; ++i) {
+    ASSERT_EQ(rows[i + 1].size(), h.size());
+    EXPECT_EQ(std::stod(rows[i + 1][col("strain")]), result["snapshots"][i]["strain"].get<double>());
+    EXPECT_EQ(std::stod(rows[i + 1][col("stress_xy")]), result["snapshots"][i]["stress"]["xy"].get<double>());
+    EXPECT_EQ(std::stod(rows[i + 1][col("v_y_3")]), result["snapshots"][i]["stripes"]["v_y"][3].get<double>());
+  }
+}
+
+TEST_F(CliRuns, FetchToFileAndPythonCsvReadsIt) {
+  const std::string id = done_run();
+  const std::string file = dir.file("run.csv");
+  const auto r = cli({"fetch", id, "--format", "csv", "-o", file});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_TRUE(has(r.err, "5 snapshots")) << r.err;
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(wgtest::parse_csv(ss.str()).size(), 6u);
+  // An independent reader, when one is installed.
+  if (std::system("python3 -c 'import csv' >/dev/null 2>&1") != 0) GTEST_SKIP() << "no python3 for the csv-module check";
+  const std::string cmd = "python3 -c \"import csv,sys; rows=list(csv.reader(open(sys.argv[1]))); "
+                          "assert len(rows)==6 and len({len(r) for r in rows})==1; "
+                          "float(rows[1][rows[0].index('stress_xy')])\" " + file;
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+}
+
+TEST_F(CliRuns, FetchOfAnUnfinishedRunIsAConflict) {
+  wgtest::TempDir d2;
+  wgtest::Daemon idle(d2, {"--workers", "0"});  // queues, computes nothing
+  const auto s = run_cli(cat({"--server", idle.url(), "submit"}, wgtest::tiny_run_args()));
+  ASSERT_EQ(s.code, 0) << s.all();
+  const auto r = run_cli({"--server", idle.url(), "fetch", trim(s.out)});
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "409")) << r.err;
+}
+
+TEST_F(CliRuns, CancelAndRetry) {
+  wgtest::TempDir d2;
+  wgtest::Daemon idle(d2, {"--workers", "0"});
+  const auto srv = std::vector<std::string>{"--server", idle.url()};
+  const auto s = run_cli(cat(cat(srv, {"submit"}), wgtest::tiny_run_args()));
+  ASSERT_EQ(s.code, 0) << s.all();
+  const std::string id = trim(s.out);
+  auto r = run_cli(cat(srv, {"cancel", id}));
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.out, "cancelled")) << r.out;
+  r = run_cli(cat(srv, {"cancel", id}));  // already cancelled: 409
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "409"));
+  r = run_cli(cat(srv, {"--json", "retry", id}));
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_EQ(r.json()["state"], "queued");
+  r = run_cli(cat(srv, {"--json", "status", id}));
+  EXPECT_EQ(r.json()[0]["state"], "queued");
+}
+
+TEST_F(CliRuns, WaitEndsWithExitOneWhenTheRunIsCancelled) {
+  wgtest::TempDir d2;
+  wgtest::Daemon idle(d2, {"--workers", "0"});  // the run stays queued until the cancel
+  const auto srv = std::vector<std::string>{"--server", idle.url()};
+  const auto s = run_cli(cat(cat(srv, {"submit"}), wgtest::tiny_run_args()));
+  ASSERT_EQ(s.code, 0) << s.all();
+  const std::string id = trim(s.out);
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    run_cli(cat(srv, {"cancel", id}));
+  });
+  const auto r = run_cli(cat(srv, {"status", id, "--watch", "--interval", "0.1"}), {}, 30);
+  canceller.join();
+  EXPECT_EQ(r.code, 0) << r.all();  // status --watch reports, it does not judge
+  EXPECT_TRUE(has(r.out, "cancelled")) << r.out;
+  std::thread canceller2([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    run_cli(cat(srv, {"cancel", id}));
+  });
+  const auto w = run_cli(cat(srv, {"retry", id, "--wait"}), {}, 30);  // requeued, then cancelled meanwhile
+  canceller2.join();
+  EXPECT_EQ(w.code, 1) << w.all();
+  EXPECT_TRUE(has(w.err, "cancelled")) << w.err;
+}

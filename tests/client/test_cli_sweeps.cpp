@@ -1,0 +1,175 @@
+// sweep (options, ranges, --file, --wait, deduplication), status of a sweep, fit and bands in their
+// three formats, against a real daemon.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "cli_harness.h"
+
+using wgtest::run_cli;
+
+namespace {
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+// 3 shear rates x 2 seeds of the tiny run: enough for a fit (with a lax filter: runs this short are
+// all "shear-banded" under the default threshold).
+const std::vector<std::string> kGrid = {"--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1:0.3:0.1", "--L", "8",
+                                        "--seeds", "2", "--strain", "1", "--strain-skip", "0.5", "--snapshots", "5"};
+const std::vector<std::string> kPoint = {"--phi", "0.7", "--eps", "0.05", "--L", "8"};
+
+class CliSweeps : public ::testing::Test {
+ protected:
+  wgtest::TempDir dir;
+  std::unique_ptr<wgtest::Daemon> daemon;
+  void SetUp() override { daemon = std::make_unique<wgtest::Daemon>(dir); }
+  wgtest::CliResult cli(const std::vector<std::string>& args) { return run_cli(cat({"--server", daemon->url()}, args)); }
+  void run_grid() {
+    const auto r = cli(cat({"sweep", "--wait"}, kGrid));
+    ASSERT_EQ(r.code, 0) << r.all();
+  }
+};
+
+}  // namespace
+
+TEST_F(CliSweeps, SweepWithRangesWaitsAndDeduplicates) {
+  auto r = cli(cat({"sweep", "--wait"}, kGrid));
+  ASSERT_EQ(r.code, 0) << r.all();
+  const std::string id = trim(r.out);
+  EXPECT_EQ(id, "s1");
+  EXPECT_TRUE(has(r.err, "6 runs (6 new, 0 already stored)")) << r.err;
+  EXPECT_TRUE(has(r.err, "shear_rate=0.1,0.2,0.3")) << r.err;
+  EXPECT_TRUE(has(r.err, "6 of 6 runs done")) << r.err;
+  r = cli(cat({"--json", "sweep"}, kGrid));  // the same grid again: every run is reused
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto j = r.json();
+  EXPECT_EQ(j["created_runs"], 0);
+  EXPECT_EQ(j["deduplicated_runs"], 6);
+  EXPECT_EQ(j["finished"], true);
+  // The range arrived as exact decimals.
+  EXPECT_EQ(j["request"]["shear_rate"], nlohmann::json({0.1, 0.2, 0.3}));
+}
+
+TEST_F(CliSweeps, SweepFromAFileWithOptionsOverridingIt) {
+  const std::string file = dir.file("sweep.json");
+  std::ofstream(file) << R"({"phi": [0.7], "eps": 0.05, "shear_rate": [0.1, 0.2], "L": 8, "seeds": [3, 4],
+                           "strain": 1, "strain_skip": 0.5, "snapshots": 5})";
+  const auto r = cli({"--json", "sweep", "--file", file, "--seeds", "7:8", "--wait"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto j = r.json();  // the final sweep document
+  EXPECT_EQ(j["total"], 4);
+  EXPECT_EQ(j["finished"], true);
+  for (const auto& run : j["runs"]) {
+    EXPECT_GE(run["params"]["seed"], 7);
+    EXPECT_LE(run["params"]["seed"], 8);
+  }
+  std::ofstream(dir.file("bad.json")) << "[1, 2]";
+  EXPECT_EQ(cli({"sweep", "--file", dir.file("bad.json")}).code, 2);
+}
+
+TEST_F(CliSweeps, SweepRejectedByTheServerExitsOne) {
+  const auto r = cli({"sweep", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1", "--seeds", "1", "--L", "8",
+                      "--snapshots", "-3"});
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "field:   snapshots")) << r.err;
+}
+
+TEST_F(CliSweeps, StatusOfASweepAndListOfSweeps) {
+  run_grid();
+  auto r = cli({"status", "s1"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  for (const char* part : {"SWEEP", "s1", "done", "100%", "RUNS"}) EXPECT_TRUE(has(r.out, part)) << r.out;
+  r = cli({"--json", "status", "s1"});
+  EXPECT_EQ(r.json()[0]["counts"]["done"], 6);
+  r = cli({"list", "--sweeps"});
+  EXPECT_TRUE(has(r.out, "s1")) << r.out;
+  r = cli({"--json", "list", "--sweep", "s1"});
+  EXPECT_EQ(r.json().size(), 6u);
+}
+
+TEST_F(CliSweeps, CancelASweep) {
+  wgtest::TempDir d2;
+  wgtest::Daemon idle(d2, {"--workers", "0"});
+  const auto srv = std::vector<std::string>{"--server", idle.url()};
+  ASSERT_EQ(run_cli(cat(cat(srv, {"sweep"}), kGrid)).code, 0);
+  const auto r = run_cli(cat(srv, {"cancel", "s1"}));
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.out, "6 runs cancelled")) << r.out;
+  const auto s = run_cli(cat(srv, {"--json", "status", "s1"}));
+  EXPECT_EQ(s.json()[0]["counts"]["cancelled"], 6);
+}
+
+TEST_F(CliSweeps, FitTable) {
+  run_grid();
+  const auto r = cli(cat({"fit", "--threshold", "100"}, kPoint));
+  ASSERT_EQ(r.code, 0) << r.all();
+  for (const char* part : {"sigma_a = a_xy =", "±", "sigma_xy", "sigma_xx", "sigma_yy", "CHI2/DOF", "nu theory",
+                           "n_a nu eps", "sigma_a / (n_a nu eps)", "sigma_a / (phi nu eps)", "shear-band probability",
+                           "Error against CPU time", "to 5%"})
+    EXPECT_TRUE(has(r.out, part)) << part << "\n" << r.out;
+}
+
+TEST_F(CliSweeps, FitJsonAndCsv) {
+  run_grid();
+  auto r = cli(cat({"--json", "fit", "--threshold", "100"}, kPoint));
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto j = r.json();
+  ASSERT_TRUE(j["sigma_a"].is_number()) << j.dump();
+  EXPECT_TRUE(j["sigma_a_err"].is_number());
+  EXPECT_TRUE(j["theory"]["ratio_na"].is_number());
+  EXPECT_TRUE(j["error_vs_cpu"]["points"].is_array());
+  r = cli(cat({"fit", "--threshold", "100", "--format", "csv"}, kPoint));
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto rows = wgtest::parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 1u + 4 * 3);  // header + 4 components x 3 shear rates
+  EXPECT_EQ(rows[0][0], "phi");
+  EXPECT_EQ(rows[0][3], "component");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), rows[0].size());
+    if (rows[i][3] == "xy") {
+      EXPECT_EQ(std::stod(rows[i][15]), j["sigma_a"].get<double>());
+    }
+  }
+}
+
+TEST_F(CliSweeps, FitThatCannotBeMadeExitsOneAndSaysWhy) {
+  run_grid();
+  auto r = cli(cat({"fit"}, kPoint));  // default filter: every snapshot of these short runs is rejected
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.out, "no fit")) << r.out;
+  r = cli({"fit", "--phi", "0.5", "--eps", "0.05", "--L", "8"});  // nothing submitted there: 404
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "404")) << r.err;
+  r = cli({"fit", "--eps", "0.05", "--L", "8", "--threshold", "100"});  // every phi: a summary line each
+  EXPECT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.out, "PHI")) << r.out;
+}
+
+TEST_F(CliSweeps, BandsInThreeFormats) {
+  run_grid();
+  auto r = cli({"bands", "--eps", "0.05", "--L", "8"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.out, "PROBABILITY")) << r.out;
+  EXPECT_TRUE(has(r.out, "0.7")) << r.out;
+  r = cli({"--json", "bands", "--eps", "0.05", "--L", "8"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto j = r.json();
+  ASSERT_EQ(j["points"].size(), 1u);
+  EXPECT_EQ(j["points"][0]["probability"], 1.0);
+  r = cli({"bands", "--eps", "0.05", "--L", "8", "--format", "csv"});
+  const auto rows = wgtest::parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 1u + 1 + 3);  // header, the phi, its 3 shear rates
+  EXPECT_EQ(rows[0][4], "probability");
+  EXPECT_EQ(std::stod(rows[1][4]), 1.0);
+  EXPECT_EQ(cli({"--json", "bands", "--eps", "0.05", "--L", "8", "--format", "csv"}).code, 2);
+}
