@@ -116,19 +116,20 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   }
 
   void send_error(int status, const std::string& field, const std::string& detail, const std::string& allowed) {
+    std::string method = "?", target = "?";
+    unsigned version = 11;
+    if (parser_) {  // what was parsed before the error (all of the header for a body-limit error)
+      const auto& req = parser_->get();
+      if (!req.method_string().empty()) method = std::string(req.method_string());
+      if (!req.target().empty()) target = std::string(req.target());
+      if (req.version() == 10) version = 10;
+    }
     ApiError e(status, status == 413 ? "too-large" : "malformed-request", detail, field, allowed);
     HttpResponse resp;
     resp.status = status;
     resp.content_type = kProblemContentType;
-    resp.body = problem_json(e, "").dump();
+    resp.body = problem_json(e, target == "?" ? "" : target.substr(0, target.find('?'))).dump();
     resp.close = true;
-    std::string method = "?", target = "?";
-    unsigned version = 11;
-    if (parser_ && parser_->is_header_done()) {
-      method = std::string(parser_->get().method_string());
-      target = std::string(parser_->get().target());
-      version = parser_->get().version();
-    }
     send(std::move(resp), method, target, version, false);
   }
 
