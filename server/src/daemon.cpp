@@ -11,7 +11,7 @@
 
 #include "api.h"
 #include "http_listener.h"
-#include "local_executor.h"
+#include "executor_factory.h"
 #include "run_queue.h"
 #include "store.h"
 
@@ -54,10 +54,6 @@ int run_daemon(const DaemonConfig& config) {
   Log::set_level(config.log_level);
   std::signal(SIGPIPE, SIG_IGN);
 
-  if (config.executor != "local") {
-    Log::error("executor '" + config.executor + "' is not available in this build (allowed: local)");
-    return kExitUsage;
-  }
   net::ip::tcp::endpoint endpoint;
   try {
     endpoint = parse_listen_address(config.listen);
@@ -85,8 +81,14 @@ int run_daemon(const DaemonConfig& config) {
   if (failed > 0) Log::warn(std::to_string(failed) + " runs interrupted too often: running -> failed");
 
   RunQueue queue(*store);
-  LocalExecutor executor(config.workers, queue);
-  queue.attach(executor);
+  std::unique_ptr<Executor> executor;
+  try {
+    executor = make_executor(ExecutorConfig{config.executor, config.workers}, queue);
+  } catch (const std::exception& e) {
+    Log::error(e.what());
+    return kExitUsage;
+  }
+  queue.attach(*executor);
 
   ApiOptions ao;
   ao.token = config.token;

@@ -1,23 +1,21 @@
-// The executor named by --executor: "local" (worker threads) or "slurm" (sbatch job arrays).
+// Chooses the executor named by --executor. "local" is the in-process thread pool; "slurm" (issue 8)
+// is to be added here, next to it, implementing the same Executor interface.
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "executor.h"
-#include "slurm_executor.h"
-
-namespace CLI {
-class App;
-}
 
 namespace wetgran::server {
 
-class Store;
+struct ExecutorConfig {
+  std::string name = "local";
+  unsigned workers = 1;  // jobs at once
+};
 
-// Throws std::runtime_error (message for the log) when the executor cannot be used (unknown name,
-// Slurm not reachable, spool not writable).
-std::unique_ptr<Executor> make_executor(const std::string& name, unsigned workers, const SlurmOptions& slurm,
-                                        Store& store, ExecutorSink& sink);
+// Throws std::invalid_argument naming the allowed executors.
+std::unique_ptr<Executor> make_executor(const ExecutorConfig& config, ExecutorSink& sink);
 
 }  // namespace wetgran::server

@@ -128,7 +128,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     HttpResponse resp;
     resp.status = status;
     resp.content_type = kProblemContentType;
-    resp.body = problem_json(e, target == "?" ? "" : target.substr(0, target.find('?'))).dump();
+    resp.body = problem_json(e, target == "?" ? "" : target.substr(0, target.find('?')))
+                    .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // the target may not be UTF-8
     resp.close = true;
     send(std::move(resp), method, target, version, false);
   }

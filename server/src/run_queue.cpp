@@ -10,7 +10,15 @@ namespace wetgran::server {
 
 RunQueue::RunQueue(Store& store) : store_(store) {}
 
-RunQueue::~RunQueue() { shutdown(); }
+RunQueue::~RunQueue() {
+  // The executor may already be gone (it is owned elsewhere): only stop our own thread here.
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    stopping_ = true;
+  }
+  cv_.notify_all();
+  if (dispatcher_.joinable()) dispatcher_.join();
+}
 
 void RunQueue::start() {
   if (!executor_ || executor_->slots() == 0) {
@@ -160,15 +168,12 @@ void RunQueue::on_finished(const std::string& run_id, ExecutorOutcome outcome) {
 void RunQueue::shutdown() {
   {
     std::lock_guard<std::mutex> g(mu_);
-    if (stopping_ && !dispatcher_.joinable()) {
-      // already shut down (or never started); still make sure the executor is stopped
-    }
     stopping_ = true;
     for (auto& [id, entry] : live_) entry.stop->store(true);
   }
   cv_.notify_all();
   if (dispatcher_.joinable()) dispatcher_.join();
-  if (executor_) executor_->shutdown();
+  if (executor_) executor_->shutdown();  // waits for every job to report (interrupted ones are requeued)
 }
 
 }  // namespace wetgran::server

@@ -36,7 +36,8 @@ class RunQueue final : public ExecutorSink {
   std::size_t running() const;
   std::string executor_name() const { return executor_ ? executor_->name() : "none"; }
   std::size_t slots() const { return executor_ ? executor_->slots() : 0; }
-  // Stops dispatching, stops running computations and waits for them; they are queued again.
+  // Stops dispatching, stops running computations and waits for them; they are queued again. Must be
+  // called while the executor is alive; the destructor only stops the dispatcher.
   void shutdown();
 
   void on_progress(const std::string& run_id, const Progress& progress) override;

@@ -79,6 +79,8 @@ TEST(BadRequests, EachAnsweredWithProblemJsonAndStoreUnchanged) {
       {"body too large", "POST", "/v1/runs", kJson, std::string(1100000, ' '), 413, "body"},
       {"unknown run", "GET", unknown, {}, "", 404, "id"},
       {"malformed run id", "GET", "/v1/runs/not-an-id", {}, "", 404, "id"},
+      {"run id not UTF-8", "GET", "/v1/runs/%FF%FE", {}, "", 404, "id"},
+      {"unknown key not UTF-8", "POST", "/v1/runs", kJson, "{\"\xff\": 1}", 400, "(body)"},
       {"cancel unknown run", "DELETE", unknown, {}, "", 404, "id"},
       {"retry unknown run", "POST", unknown + "/retry", {}, "", 404, "id"},
       {"result of unknown run", "GET", unknown + "/result", {}, "", 404, "id"},
@@ -133,6 +135,8 @@ TEST(BadRequests, EachAnsweredWithProblemJsonAndStoreUnchanged) {
   // Not even parseable as HTTP: 400 and the connection is closed.
   const std::string raw = c.raw("GARBAGE / NONSENSE\r\n\r\n");
   EXPECT_NE(raw.find(" 400 "), std::string::npos) << raw;
+  const std::string raw2 = c.raw("GET /v1/\xff\xfe HTTP/1.1\r\nHost: x\r\n\r\n");
+  EXPECT_NE(raw2.find("HTTP/1.1 4"), std::string::npos) << raw2;
   EXPECT_EQ(c.get("/v1/health").status, 200);
   EXPECT_EQ(snapshot(c), before);
   EXPECT_TRUE(d.alive());
