@@ -83,7 +83,12 @@ int run_daemon(const DaemonConfig& config) {
   RunQueue queue(*store);
   std::unique_ptr<Executor> executor;
   try {
-    executor = make_executor(ExecutorConfig{config.executor, config.workers}, queue);
+    ExecutorConfig ec{config.executor, config.workers, config.slurm, {}};
+    ec.still_wanted = [st = store.get()](const std::string& id) {
+      auto run = st->get_run(id);
+      return run && (run->state == RunState::Queued || run->state == RunState::Running);
+    };
+    executor = make_executor(ec, queue);
   } catch (const std::exception& e) {
     Log::error(e.what());
     return kExitUsage;

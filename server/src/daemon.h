@@ -10,6 +10,7 @@
 #include <string>
 
 #include "log.h"
+#include "slurm_executor.h"
 
 namespace wetgran::server {
 
@@ -19,7 +20,8 @@ struct DaemonConfig {
   std::string db = "wetgran.db";
   std::string listen = "127.0.0.1:8080";
   unsigned workers = 1;
-  std::string executor = "local";
+  std::string executor = "local";  // or "slurm"
+  SlurmOptions slurm;               // with executor "slurm" (docs/slurm.md)
   std::optional<std::string> token;  // contents of --token-file
   std::filesystem::path web_root;
   LogLevel log_level = LogLevel::Info;

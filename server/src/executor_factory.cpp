@@ -1,12 +1,22 @@
 #include "executor_factory.h"
 
 #include "local_executor.h"
+#include "log.h"
 
 namespace wetgran::server {
 
 std::unique_ptr<Executor> make_executor(const ExecutorConfig& config, ExecutorSink& sink) {
   if (config.name == "local") return std::make_unique<LocalExecutor>(config.workers, sink);
-  throw std::invalid_argument("executor '" + config.name + "' is not available in this build (allowed: local)");
+  if (config.name != "slurm")
+    throw std::invalid_argument("executor '" + config.name + "' is not available (allowed: local, slurm)");
+  SlurmOptions o = config.slurm;
+  if (config.still_wanted) o.still_wanted = config.still_wanted;
+  if (auto why = SlurmExecutor::check_reachable(o)) throw std::runtime_error("slurm: " + *why);
+  auto ex = std::make_unique<SlurmExecutor>(o, sink);
+  Log::info("slurm executor: spool " + std::filesystem::absolute(o.spool).string() + ", worker " + o.wgsim.string() +
+            ", at most " + std::to_string(ex->slots()) + " runs in Slurm" +
+            (o.partition.empty() ? "" : ", partition " + o.partition));
+  return ex;
 }
 
 }  // namespace wetgran::server

@@ -1,21 +1,28 @@
-// Chooses the executor named by --executor. "local" is the in-process thread pool; "slurm" (issue 8)
-// is to be added here, next to it, implementing the same Executor interface.
+// Chooses the executor named by --executor: "local" is the in-process thread pool, "slurm" submits
+// runs as Slurm job arrays (slurm_executor.h). Both implement the same Executor interface.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "executor.h"
+#include "slurm_executor.h"
 
 namespace wetgran::server {
 
 struct ExecutorConfig {
   std::string name = "local";
-  unsigned workers = 1;  // jobs at once
+  unsigned workers = 1;  // jobs at once (local)
+  SlurmOptions slurm;    // with name "slurm"
+  // Is the run still queued or running in the store? (Slurm: scancel only for cancelled runs, cleanup
+  // of orphaned spool directories.) Overrides slurm.still_wanted when set.
+  std::function<bool(const std::string& run_id)> still_wanted;
 };
 
-// Throws std::invalid_argument naming the allowed executors.
+// Throws std::invalid_argument naming the allowed executors, std::runtime_error when Slurm is not
+// reachable.
 std::unique_ptr<Executor> make_executor(const ExecutorConfig& config, ExecutorSink& sink);
 
 }  // namespace wetgran::server

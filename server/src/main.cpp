@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "daemon.h"
+#include "slurm_cli.h"
 #include "static_files.h"
 
 int main(int argc, char** argv) {
@@ -40,6 +41,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-attempts", cfg.max_attempts, "a run interrupted this many times by daemon crashes is failed")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  {
+    std::error_code ec;
+    add_slurm_options(app, cfg.slurm, std::filesystem::read_symlink("/proc/self/exe", ec));
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,231 @@
+// One body of daemon integration tests run against both executors (STYLE.md 4): the local worker pool
+// and Slurm (a real single-node cluster on loopback, scripts/slurm-up.sh). A sweep completes, a cancel
+// reaches the executor, a failing run becomes a failed run with its reason, and a daemon killed
+// mid-sweep loses nothing when restarted. Slurm-only checks: spool files are removed after ingest, the
+// cancel reaches Slurm (scancel), a broken worker's exit is the reason, nothing is submitted twice.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <set>
+
+#include "subprocess.h"
+#include "test_support.h"
+
+using namespace wgtest;
+using namespace std::chrono_literals;
+using wetgran::server::run_command;
+
+namespace {
+
+class SlurmCluster : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    const char* d = std::getenv("SLURM_CI_DIR");
+    const std::string dir = d ? d : "/tmp/slurm-ci";
+    const std::string cmd = std::string(WG_SLURM_FIXTURE) + " up > " + dir + "-fixture.log 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << "slurm-fixture.sh up failed, see " << dir << "-fixture.log";
+    ::setenv("SLURM_CONF", (dir + "/etc/slurm.conf").c_str(), 1);  // what env.sh exports
+  }
+};
+const auto* const kCluster = ::testing::AddGlobalTestEnvironment(new SlurmCluster);
+
+std::string job_name(const TempDir& dir) { return "wgt-" + dir.path().filename().string(); }
+
+// Tasks submitted to Slurm according to the daemon's log lines "submitted array job J with N tasks".
+int submitted_tasks(const std::string& log) {
+  static const std::regex re("submitted array job [0-9]+ with ([0-9]+) tasks");
+  int n = 0;
+  for (std::sregex_iterator it(log.begin(), log.end(), re), end; it != end; ++it) n += std::stoi((*it)[1]);
+  return n;
+}
+
+std::size_t files_under(const std::filesystem::path& p) {
+  std::size_t n = 0;
+  std::error_code ec;
+  for (auto it = std::filesystem::recursive_directory_iterator(p, ec); it != std::filesystem::recursive_directory_iterator();
+       ++it)
+    if (it->is_regular_file()) ++n;
+  return n;
+}
+
+class Executors : public ::testing::TestWithParam<std::string> {
+ protected:
+  bool slurm() const { return GetParam() == "slurm"; }
+  std::vector<std::string> args(const TempDir& dir, const std::string& wgsim = WGSIM_PATH) const {
+    if (!slurm()) return {"--workers", "2"};
+    return {"--executor",  "slurm",          "--spool",          dir.file("spool"), "--wgsim", wgsim,
+            "--slurm-poll", "0.3",           "--slurm-job-name", job_name(dir)};
+  }
+  // Slurm jobs of this test still known to squeue.
+  static std::string squeue(const TempDir& dir) {
+    return run_command({"squeue", "-h", "-r", "-n", job_name(dir), "-o", "%i %T"}).out;
+  }
+};
+
+nlohmann::json sweep_body(int seeds, double strain) {
+  return {{"phi", {0.7}},   {"eps", {0.05}},   {"shear_rate", {0.1}}, {"L", 8},
+          {"seeds", seeds}, {"strain", strain}, {"strain_skip", strain / 2}, {"snapshots", 5}};
+}
+
+std::vector<std::string> run_ids(const nlohmann::json& sweep) {
+  std::vector<std::string> ids;
+  for (const auto& r : sweep["runs"]) ids.push_back(r["id"]);
+  return ids;
+}
+
+}  // namespace
+
+TEST_P(Executors, SweepCompletesAndResultsAreServed) {
+  TempDir dir;
+  Daemon d(dir, args(dir));
+  d.start();
+  auto c = d.client();
+  auto r = c.post_json("/v1/sweeps", sweep_body(4, 2));
+  ASSERT_EQ(r.status, 202) << r.body;
+  for (const auto& id : run_ids(r.json())) {
+    auto rec = wait_state(c, id, {"done", "failed", "cancelled"}, 90s);
+    ASSERT_EQ(rec["state"], "done") << rec.dump() << "\n" << d.log();
+    EXPECT_EQ(rec["progress"], 1.0);
+    EXPECT_GT(rec["cpu_seconds"].get<double>(), 0.0);
+    auto res = c.get("/v1/runs/" + id + "/result");
+    ASSERT_EQ(res.status, 200);
+    EXPECT_EQ(res.json()["status"], "ok");
+    EXPECT_EQ(res.json()["snapshots"].size(), 5u);
+  }
+  if (slurm()) {
+    EXPECT_EQ(submitted_tasks(d.log()), 4) << d.log();
+    EXPECT_TRUE(wait_for([&] { return files_under(dir.file("spool")) == 0; }, 5s)) << "spool not cleaned up";
+    EXPECT_EQ(squeue(dir), "");
+  }
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+TEST_P(Executors, CancelStopsARunningRun) {
+  TempDir dir;
+  Daemon d(dir, args(dir));
+  d.start();
+  auto c = d.client();
+  const std::string id = c.post_json("/v1/runs", tiny_run(11, 3000)).json()["id"];
+  // running, and really computing (progress reported)
+  ASSERT_TRUE(wait_for([&] { return c.get("/v1/runs/" + id).json()["progress"].get<double>() > 0; }, 60s))
+      << c.get("/v1/runs/" + id).body << "\n" << d.log();
+  auto del = c.del("/v1/runs/" + id);
+  ASSERT_EQ(del.status, 200) << del.body;
+  EXPECT_EQ(wait_state(c, id, {"cancelled"})["state"], "cancelled");
+  if (slurm()) {
+    std::smatch m;
+    EXPECT_TRUE(wait_for([&] { return squeue(dir).empty(); }, 20s)) << squeue(dir);
+    const std::string log2 = d.log();
+    ASSERT_TRUE(std::regex_search(log2, m, std::regex("scancel ([0-9]+_[0-9]+)"))) << log2;
+    auto sc = run_command({"scontrol", "-o", "show", "job", m[1].str()});
+    EXPECT_NE(sc.out.find("JobState=CANCELLED"), std::string::npos) << sc.out << sc.err;
+    EXPECT_TRUE(wait_for([&] { return files_under(dir.file("spool") + "/runs") == 0; }, 5s));
+  }
+  // The daemon is idle again: a new run completes.
+  const std::string id2 = c.post_json("/v1/runs", tiny_run(12)).json()["id"];
+  EXPECT_EQ(wait_state(c, id2, {"done", "failed"}, 60s)["state"], "done");
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+TEST_P(Executors, FailingRunBecomesFailedWithTheEngineReason) {
+  TempDir dir;
+  Daemon d(dir, args(dir));
+  d.start();
+  auto c = d.client();
+  auto spec = tiny_run(3);
+  spec["dt"] = 0.5;  // far too large: the engine's stability guard stops the run
+  const std::string id = c.post_json("/v1/runs", spec).json()["id"];
+  auto rec = wait_state(c, id, {"done", "failed"}, 60s);
+  ASSERT_EQ(rec["state"], "failed") << rec.dump();
+  const std::string error = rec["error"];
+  EXPECT_NE(error.find("step"), std::string::npos) << error;  // names the step, as the engine does
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+TEST_P(Executors, DaemonKilledMidSweepLosesNothing) {
+  TempDir dir;
+  std::vector<std::string> ids;
+  std::string log1;
+  {
+    Daemon d(dir, args(dir));
+    d.start();
+    auto c = d.client();
+    auto r = c.post_json("/v1/sweeps", sweep_body(6, 150));
+    ASSERT_EQ(r.status, 202) << r.body;
+    ids = run_ids(r.json());
+    // kill -9 once the first run is done and others are still pending or running
+    ASSERT_TRUE(wait_for([&] { return c.get("/v1/runs?state=done").json()["runs"].size() >= 1; }, 90s)) << d.log();
+    EXPECT_LT(c.get("/v1/runs?state=done").json()["runs"].size(), 6u) << "runs too short to interrupt";
+    d.kill9();
+    log1 = d.log();
+  }
+  Daemon d2(dir, args(dir));
+  d2.start();
+  auto c = d2.client();
+  for (const auto& id : ids) {
+    auto rec = wait_state(c, id, {"done", "failed", "cancelled"}, 120s);
+    ASSERT_EQ(rec["state"], "done") << rec.dump() << "\n" << d2.log();
+    EXPECT_EQ(c.get("/v1/runs/" + id + "/result").status, 200);
+  }
+  if (slurm()) {
+    // every run submitted exactly once over both daemons: re-attached, not resubmitted
+    EXPECT_EQ(submitted_tasks(log1) + submitted_tasks(d2.log()), 6) << log1 << "\n---\n" << d2.log();
+    EXPECT_TRUE(wait_for([&] { return files_under(dir.file("spool")) == 0; }, 5s));
+  }
+  EXPECT_EQ(d2.terminate(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Both, Executors, ::testing::Values("local", "slurm"),
+                         [](const auto& info) { return info.param; });
+
+// --- Slurm only ---
+
+TEST(SlurmExecutor, BrokenWorkerBecomesAFailedRunWithSlurmsReason) {
+  TempDir dir;
+  const std::string worker = dir.file("broken-wgsim");
+  {
+    std::ofstream out(worker);
+    out << "#!/bin/sh\necho 'wgsim: worker exploded: libfoo.so not found' >&2\nexit 1\n";
+  }
+  std::filesystem::permissions(worker, std::filesystem::perms::owner_all);
+  Daemon d(dir, {"--executor", "slurm", "--spool", dir.file("spool"), "--wgsim", worker, "--slurm-poll", "0.3",
+                 "--slurm-job-name", job_name(dir)});
+  d.start();
+  auto c = d.client();
+  const std::string id = c.post_json("/v1/runs", tiny_run(5)).json()["id"];
+  auto rec = wait_state(c, id, {"done", "failed"}, 60s);
+  ASSERT_EQ(rec["state"], "failed") << rec.dump();
+  const std::string error = rec["error"];
+  EXPECT_NE(error.find("FAILED"), std::string::npos) << error;
+  EXPECT_NE(error.find("exit code 1:0"), std::string::npos) << error;
+  EXPECT_NE(error.find("worker exploded"), std::string::npos) << error;
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+TEST(SlurmExecutor, SigtermLeavesJobsToSlurmAndTheNextDaemonIngestsThem) {
+  TempDir dir;
+  std::vector<std::string> a = {"--executor", "slurm", "--spool", dir.file("spool"), "--wgsim", WGSIM_PATH,
+                                "--slurm-poll", "0.3", "--slurm-job-name", job_name(dir)};
+  std::string id;
+  std::string log1;
+  {
+    Daemon d(dir, a);
+    d.start();
+    auto c = d.client();
+    id = c.post_json("/v1/runs", tiny_run(21, 300)).json()["id"];
+    ASSERT_TRUE(wait_for([&] { return c.get("/v1/runs/" + id).json()["progress"].get<double>() > 0; }, 60s));
+    EXPECT_EQ(d.terminate(), 0);
+    log1 = d.log();
+  }
+  // The job keeps running in Slurm while no daemon watches it.
+  EXPECT_NE(run_command({"squeue", "-h", "-n", job_name(dir)}).out, "") << log1;
+  Daemon d2(dir, a);
+  d2.start();
+  auto c = d2.client();
+  EXPECT_EQ(wait_state(c, id, {"done", "failed"}, 90s)["state"], "done") << d2.log();
+  EXPECT_EQ(submitted_tasks(log1) + submitted_tasks(d2.log()), 1);
+  EXPECT_NE(d2.log().find("re-attached"), std::string::npos);
+  EXPECT_EQ(d2.terminate(), 0);
+}

@@ -1,0 +1,110 @@
+// The Slurm executor's pure helpers: cost model and time limit, parsing of squeue / scontrol / sacct -c
+// output as Slurm 22.05 prints it, Slurm state -> run phase, failure reasons.
+#include <gtest/gtest.h>
+
+#include "slurm_executor.h"
+#include "subprocess.h"
+
+using namespace wetgran;
+using namespace wetgran::server;
+
+TEST(SlurmCost, DefaultRunMatchesTheCostModel) {
+  RunSpec s;  // phi 0.78, L 20, strain 10, shear rate 0.02, C 1e4
+  const double n = 0.78 * 400 / 0.807;
+  const double steps = 10 / (0.02 * 1.3e-3);
+  EXPECT_NEAR(slurm::estimated_seconds(s), 40e-9 * n * steps + 5 + 1e-3 * n, 1e-6);
+}
+
+TEST(SlurmCost, HarderDisksNeedSmallerStepsAndMoreTime) {
+  RunSpec soft, hard;
+  hard.C = 1e5;
+  EXPECT_NEAR(slurm::estimated_seconds(hard) - 5 - 1e-3 * hard.phi * 400 / 0.807,
+              (slurm::estimated_seconds(soft) - 5 - 1e-3 * soft.phi * 400 / 0.807) * std::pow(10.0, 0.4), 1e-6);
+}
+
+TEST(SlurmCost, ExplicitDtIsUsed) {
+  RunSpec s;
+  s.dt = 2.6e-3;
+  RunSpec a;
+  EXPECT_LT(slurm::estimated_seconds(s), slurm::estimated_seconds(a));
+}
+
+TEST(SlurmTimeLimit, MarginPlusTwoMinutesRoundedUp) {
+  EXPECT_EQ(slurm::time_limit_minutes(0, 3), 2);
+  EXPECT_EQ(slurm::time_limit_minutes(60, 3), 5);    // 180 + 120 s
+  EXPECT_EQ(slurm::time_limit_minutes(61, 3), 6);    // 303 s -> 6 min
+  EXPECT_EQ(slurm::time_limit_minutes(3600, 1.5), 92);
+}
+
+TEST(SlurmStates, PhasesOfSlurmWords) {
+  using P = slurm::Phase;
+  EXPECT_EQ(slurm::phase_of("PENDING"), P::Pending);
+  EXPECT_EQ(slurm::phase_of("RUNNING"), P::Running);
+  EXPECT_EQ(slurm::phase_of("COMPLETING"), P::Running);
+  EXPECT_EQ(slurm::phase_of("COMPLETED"), P::Completed);
+  EXPECT_EQ(slurm::phase_of("CANCELLED+"), P::Cancelled);
+  EXPECT_EQ(slurm::phase_of("CANCELLED by 0"), P::Cancelled);
+  for (const char* s : {"FAILED", "TIMEOUT", "NODE_FAIL", "OUT_OF_MEMORY", "PREEMPTED", "BOOT_FAIL", "DEADLINE"})
+    EXPECT_EQ(slurm::phase_of(s), P::Failed) << s;
+  EXPECT_EQ(slurm::phase_of("WEIRD"), P::Unknown);
+  EXPECT_FALSE(slurm::is_final(P::Running));
+  EXPECT_TRUE(slurm::is_final(P::Cancelled));
+}
+
+TEST(SlurmParse, SqueueOneLinePerArrayTask) {
+  auto v = slurm::parse_squeue("1_2|PENDING|Resources\n1_0|RUNNING|None\n\n");
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].id, "1_2");
+  EXPECT_EQ(v[0].state, "PENDING");
+  EXPECT_EQ(v[0].reason, "Resources");
+  EXPECT_EQ(v[1].id, "1_0");
+}
+
+TEST(SlurmParse, ScontrolArrayTasksAreNamedByArrayAndTask) {
+  const std::string text =
+      "JobId=2 ArrayJobId=1 ArrayTaskId=0 JobName=wetgran JobState=COMPLETED Reason=None ExitCode=0:0 RunTime=00:00:02\n"
+      "JobId=1 ArrayJobId=1 ArrayTaskId=2 JobName=wetgran JobState=FAILED Reason=NonZeroExitCode ExitCode=2:0\n"
+      "JobId=7 JobName=x JobState=TIMEOUT Reason=TimeLimit ExitCode=0:15\n";
+  auto v = slurm::parse_scontrol(text);
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[0].id, "1_0");
+  EXPECT_EQ(v[0].state, "COMPLETED");
+  EXPECT_EQ(v[1].id, "1_2");
+  EXPECT_EQ(v[1].exit_code, "2:0");
+  EXPECT_EQ(v[1].reason, "NonZeroExitCode");
+  EXPECT_EQ(v[2].id, "7");
+}
+
+TEST(SlurmParse, SacctFromTheJobCompletionFileSkipsItsErrors) {
+  auto v = slurm::parse_sacct("sacct: error: Unknown type ArrayJobId: 1\n1|FAILED|2:0\n");
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].id, "1");
+  EXPECT_EQ(v[0].state, "FAILED");
+  EXPECT_EQ(v[0].exit_code, "2:0");
+}
+
+TEST(SlurmReasons, NameTheStateExitCodeAndWorkerMessage) {
+  auto r = slurm::failure_reason({"5_1", "TIMEOUT", "TimeLimit", "0:15"}, "");
+  EXPECT_NE(r.find("time limit"), std::string::npos) << r;
+  EXPECT_NE(r.find("5_1"), std::string::npos) << r;
+  r = slurm::failure_reason({"5_2", "FAILED", "NonZeroExitCode", "2:0"}, "wgsim: phi: must be in (0, 0.9]");
+  EXPECT_NE(r.find("exit code 2:0"), std::string::npos) << r;
+  EXPECT_NE(r.find("wgsim: phi"), std::string::npos) << r;
+  r = slurm::failure_reason({"5_3", "NODE_FAIL", "None", "0:0"}, "");
+  EXPECT_NE(r.find("node failed"), std::string::npos) << r;
+}
+
+TEST(Subprocess, CapturesOutputAndExitCode) {
+  auto r = run_command({"sh", "-c", "echo out; echo err >&2; exit 3"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.out, "out\n");
+  EXPECT_EQ(r.err, "err\n");
+  EXPECT_EQ(r.summary(), "exit 3: err");
+}
+
+TEST(Subprocess, MissingProgramAndTimeout) {
+  EXPECT_EQ(run_command({"/nonexistent/program"}).exit_code, 127);
+  auto r = run_command({"sleep", "5"}, std::chrono::milliseconds(200));
+  EXPECT_TRUE(r.timed_out);
+  EXPECT_FALSE(r.ok());
+}
