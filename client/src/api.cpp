@@ -1,5 +1,6 @@
 #include "api.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 
@@ -56,6 +57,20 @@ bool is_run_id(const std::string& id) {
 
 nlohmann::json Api::get(const std::string& path, const Query& q) const {
   return call("GET", path + q.to_string(), std::nullopt);
+}
+
+nlohmann::json Api::get_pages(const std::string& path, const char* key, const Query& base, int limit) const {
+  nlohmann::json all = nlohmann::json::array();
+  std::optional<std::string> cursor;
+  while (static_cast<int>(all.size()) < limit) {
+    Query q = base;
+    q.add("limit", std::to_string(std::min(1000, limit - static_cast<int>(all.size())))).add_if("cursor", cursor);
+    const auto page = get(path, q);
+    for (const auto& item : page.value(key, nlohmann::json::array())) all.push_back(item);
+    if (!page.contains("next_cursor") || !page["next_cursor"].is_string()) break;
+    cursor = page["next_cursor"].get<std::string>();
+  }
+  return all;
 }
 
 nlohmann::json Api::post(const std::string& path, const nlohmann::json& body) const {

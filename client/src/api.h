@@ -40,6 +40,9 @@ class Api {
   nlohmann::json post_empty(const std::string& path) const;
   nlohmann::json del(const std::string& path) const;
 
+  // GET a paged list (`key` holds the items, `next_cursor` the next page) until `limit` items or the end.
+  nlohmann::json get_pages(const std::string& path, const char* key, const Query& q, int limit) const;
+
   const ServerUrl& url() const { return http_.url(); }
 
  private:

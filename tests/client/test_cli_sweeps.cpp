@@ -144,7 +144,7 @@ TEST_F(CliSweeps, FitJsonAndCsv) {
 
 TEST_F(CliSweeps, FitThatCannotBeMadeExitsOneAndSaysWhy) {
   run_grid();
-  auto r = cli(cat({"fit"}, kPoint));  // default filter: every snapshot of these short runs is rejected
+  auto r = cli(cat({"fit", "--filter", "local"}, kPoint));  // every snapshot of these short runs is rejected
   EXPECT_EQ(r.code, 1) << r.all();
   EXPECT_TRUE(has(r.out, "no fit")) << r.out;
   r = cli({"fit", "--phi", "0.5", "--eps", "0.05", "--L", "8"});  // nothing submitted there: 404
@@ -157,16 +157,16 @@ TEST_F(CliSweeps, FitThatCannotBeMadeExitsOneAndSaysWhy) {
 
 TEST_F(CliSweeps, BandsInThreeFormats) {
   run_grid();
-  auto r = cli({"bands", "--eps", "0.05", "--L", "8"});
+  auto r = cli({"bands", "--eps", "0.05", "--L", "8", "--filter", "local"});
   ASSERT_EQ(r.code, 0) << r.all();
   EXPECT_TRUE(has(r.out, "PROBABILITY")) << r.out;
   EXPECT_TRUE(has(r.out, "0.7")) << r.out;
-  r = cli({"--json", "bands", "--eps", "0.05", "--L", "8"});
+  r = cli({"--json", "bands", "--eps", "0.05", "--L", "8", "--filter", "local"});
   ASSERT_EQ(r.code, 0) << r.all();
   const auto j = r.json();
   ASSERT_EQ(j["points"].size(), 1u);
   EXPECT_EQ(j["points"][0]["probability"], 1.0);
-  r = cli({"bands", "--eps", "0.05", "--L", "8", "--format", "csv"});
+  r = cli({"bands", "--eps", "0.05", "--L", "8", "--filter", "local", "--format", "csv"});
   const auto rows = wgtest::parse_csv(r.out);
   ASSERT_EQ(rows.size(), 1u + 1 + 3);  // header, the phi, its 3 shear rates
   EXPECT_EQ(rows[0][4], "probability");

@@ -9,7 +9,7 @@ void add_analysis_options(CLI::App& cmd, AnalysisOptions& o, bool phi_required) 
   if (phi_required) phi->required();
   cmd.add_option("--eps", o.eps, "capillary energy")->required();
   cmd.add_option("--L", o.L, "box side")->required();
-  cmd.add_option("--filter", o.filter, "uniform-shear filter: local (default, the paper's) or amplitude")
+  cmd.add_option("--filter", o.filter, "uniform-shear filter: local (the paper's literal reading) or amplitude; default: the daemon's")
       ->check(CLI::IsMember({"local", "amplitude"}));
   cmd.add_flag("--window", o.window, "filter and average the window-averaged stress and v_y");
   cmd.add_option("--threshold", o.threshold, "filter threshold (default 0.3; others are recomputed, slower)");

@@ -17,32 +17,17 @@ struct ListOptions {
   bool sweeps = false;
 };
 
-// Follows next_cursor until `limit` items or the end.
-nlohmann::json collect(const Context& ctx, const std::string& path, const char* key, Query base, int limit) {
-  nlohmann::json all = nlohmann::json::array();
-  std::optional<std::string> cursor;
-  while (static_cast<int>(all.size()) < limit) {
-    Query q = base;
-    q.add("limit", std::to_string(std::min(1000, limit - static_cast<int>(all.size())))).add_if("cursor", cursor);
-    const auto page = ctx.api.get(path, q);
-    for (const auto& item : page.value(key, nlohmann::json::array())) all.push_back(item);
-    if (!page.contains("next_cursor") || !page["next_cursor"].is_string()) break;
-    cursor = page["next_cursor"].get<std::string>();
-  }
-  return all;
-}
-
 int run_list(Context& ctx, const ListOptions& o) {
   nlohmann::json items;
   std::vector<Status> rows;
   if (o.sweeps) {
-    items = collect(ctx, "/v1/sweeps", "sweeps", Query(), o.limit);
+    items = ctx.api.get_pages("/v1/sweeps", "sweeps", Query(), o.limit);
     for (const auto& s : items) rows.push_back(status_of_sweep(s, now_unix()));
   } else {
     Query q;
     q.add_if("state", o.state).add_if("phi", o.phi).add_if("eps", o.eps).add_if("L", o.L);
     q.add_if("shear_rate", o.shear_rate).add_if("sweep", o.sweep);
-    items = collect(ctx, "/v1/runs", "runs", q, o.limit);
+    items = ctx.api.get_pages("/v1/runs", "runs", q, o.limit);
     for (const auto& r : items) rows.push_back(status_of_run(r));
   }
   if (ctx.options.json) {

@@ -1,5 +1,6 @@
 // wgclient status [ID...] [--watch]: a table of runs and sweeps (state, progress, ETA, CPU time).
 // Without ids: what is queued or running now, and the sweeps not finished.
+#include <algorithm>
 #include <memory>
 
 #include "commands.h"
@@ -17,16 +18,23 @@ struct StatusOptions {
   double interval = 1.0;
 };
 
-// Ids of runs queued or running, and of sweeps not finished.
+constexpr int kMaxListed = 100000;
+
+// Running runs, sweeps not finished, and queued runs that are in none of those sweeps (a sweep's
+// queued runs are summed up in its row).
 std::vector<std::string> active_ids(const Context& ctx) {
-  std::vector<std::string> ids;
-  for (const char* state : {"running", "queued"}) {
-    const auto page = ctx.api.get("/v1/runs", Query().add("state", state).add("limit", "1000"));
-    for (const auto& r : page.value("runs", nlohmann::json::array())) ids.push_back(r.value("id", ""));
+  std::vector<std::string> ids, sweeps;
+  for (const auto& r : ctx.api.get_pages("/v1/runs", "runs", Query().add("state", "running"), kMaxListed))
+    ids.push_back(r.value("id", ""));
+  for (const auto& s : ctx.api.get_pages("/v1/sweeps", "sweeps", Query(), kMaxListed))
+    if (!s.value("finished", true)) sweeps.push_back(s.value("id", ""));
+  for (const auto& r : ctx.api.get_pages("/v1/runs", "runs", Query().add("state", "queued"), kMaxListed)) {
+    bool in_listed_sweep = false;
+    for (const auto& s : r.value("sweeps", nlohmann::json::array()))
+      in_listed_sweep = in_listed_sweep || std::find(sweeps.begin(), sweeps.end(), s.get<std::string>()) != sweeps.end();
+    if (!in_listed_sweep) ids.push_back(r.value("id", ""));
   }
-  const auto sweeps = ctx.api.get("/v1/sweeps", Query().add("limit", "1000"));
-  for (const auto& s : sweeps.value("sweeps", nlohmann::json::array()))
-    if (!s.value("finished", true)) ids.push_back(s.value("id", ""));
+  ids.insert(ids.end(), sweeps.begin(), sweeps.end());
   return ids;
 }
 
