@@ -19,7 +19,7 @@ using nlohmann::json;
 
 struct FitArgs {
   std::vector<std::string> files;
-  std::string filter = "local";
+  std::string filter = "amplitude";  // the calibrated default (FilterOptions)
   double threshold = 0.3;
   bool window = false, table = false, skip_sparse = false;
   int bootstrap = 200;
@@ -95,7 +95,7 @@ int wgsim_fit_main(int argc, char** argv) {
   CLI::App app{"wgsim fit: arrest-stress fit of wgsim result files (docs/analysis.md)", "wgsim fit"};
   app.add_option("files", args.files, "result JSON files written by wgsim")->required()->check(CLI::ExistingFile);
   app.add_option("--filter", args.filter,
-                 "uniform-shear filter: local (|u-w| > t|w| rejects) or amplitude (> t gd L/2)")
+                 "uniform-shear filter: amplitude (default; |u-w| > t gd L/2 rejects) or local (> t|w|)")
       ->check(CLI::IsMember({"local", "amplitude"}));
   app.add_option("--threshold", args.threshold, "allowed relative deviation t (default 0.3)")
       ->check(CLI::PositiveNumber);

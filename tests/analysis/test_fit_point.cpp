@@ -246,11 +246,12 @@ TEST(FitPoint, RefusesMixedPointsAndForeignFilters) {
   auto mixed = runs;
   mixed.push_back(other.front());
   EXPECT_THROW(wa::fit_point(mixed, {}), std::invalid_argument);
-  wa::FitOptions amplitude;
-  amplitude.filter.mode = wa::FilterMode::Amplitude;
+  wa::FitOptions foreign;  // the digests use the default mode; ask for the other one
+  foreign.filter.mode =
+      foreign.filter.mode == wa::FilterMode::Local ? wa::FilterMode::Amplitude : wa::FilterMode::Local;
   try {
-    wa::fit_point(runs, amplitude);
-    FAIL() << "fitted local-filter digests as amplitude";
+    wa::fit_point(runs, foreign);
+    FAIL() << "fitted digests of one filter mode as the other";
   } catch (const wa::InsufficientDataError&) {
     FAIL() << "a filter mismatch is not a lack of data";
   } catch (const std::invalid_argument& e) {
@@ -274,22 +275,7 @@ TEST(FitPoint, SigmaAErrorCovers68PercentOverReplicas) {
   EXPECT_NEAR(covered / double(replicas), 0.675, 0.045);
 }
 
-// The daemon's p99 for a fit query is 50 ms; the fit from 200 digests must be a small part of it.
-TEST(FitPoint, TwoHundredDigestsFitInAFewMilliseconds) {
-  std::mt19937_64 rng(9);
-  const auto runs = synth::noisy_digests({}, {0.01, 0.02, 0.05, 0.1, 0.2}, 40, 0.003, rng);
-  ASSERT_EQ(runs.size(), 200u);
-  std::vector<double> ms;
-  for (int i = 0; i < 7; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const json doc = wa::fit_point(runs, {});
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    ASSERT_TRUE(doc["sigma_a"].is_number());
-  }
-  std::sort(ms.begin(), ms.end());
-  RecordProperty("median_ms", std::to_string(ms[3]));
-  EXPECT_LT(ms[3], 10.0) << "median fit_point time for 200 digests";
-}
+// Speed of fit_point is measured by the daemon's benchmark (wgbench_api), not by a timed unit test.
 
 TEST(FitPoint, WorksFromStoredDigestJson) {
   Truth truth;

@@ -16,7 +16,7 @@ const SHOTS = process.env.SCREENSHOT_DIR || join(process.cwd(), 'screenshots');
 const ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
   '--disable-sync', '--no-first-run', '--disable-quic'];
 const TOKEN = 'web-test-token-4711';
-// Tiny runs (L = 8, strain 1) reject almost every snapshot with the paper's local filter, so the views
+// Tiny runs (L = 8, strain 1) reject almost every snapshot with the paper's local filter; the views
 // that need a fit use the amplitude filter on window-averaged profiles.
 const FILTER = 'filter=amplitude&window=1';
 const API_FILTER = 'filter=amplitude&window=true';
@@ -104,7 +104,7 @@ test('flow curves: both plots, the fit table with the API values, deep link', as
 });
 
 test('flow curves: API errors are shown, not swallowed', async () => {
-  await open('#/flow?phi=0.7&eps=0.05&L=8', '#fit-error');
+  await open('#/flow?phi=0.7&eps=0.05&L=8&filter=local', '#fit-error');  // the literal reading: nothing to fit
   assert.match(await text('#fit-error'), /too few runs/);
   await open('#/flow?phi=0.5&eps=0.05&L=8', '#view .error');
   assert.match(await text('#view .error'), /404/);

@@ -115,7 +115,7 @@ function renderSelector(view) {
   fillSelect($('sel-L'), c.Ls(), s.L);
   fillSelect($('sel-eps'), s.L !== undefined ? c.epsFor(s.L) : [], s.eps);
   fillSelect($('sel-phi'), s.L !== undefined && s.eps !== undefined ? c.phisFor(s.eps, s.L) : [], s.phi);
-  $('sel-filter').value = s.filter === 'amplitude' ? 'amplitude' : 'local';
+  $('sel-filter').value = s.filter === 'local' ? 'local' : 'amplitude';  // amplitude: the calibrated default
   $('sel-window').checked = s.window === '1' || s.window === 'true';
   $('sel-skip').checked = s.skip === '1';
   $('sel-threshold').value = String(s.threshold ?? 0.3);
@@ -144,7 +144,7 @@ function wireSelector() {
     navigate({ eps, phi, run: undefined, snap: undefined });
   };
   $('sel-phi').onchange = (e) => navigate({ phi: num(e.target), run: undefined, snap: undefined });
-  $('sel-filter').onchange = (e) => navigate({ filter: e.target.value === 'local' ? undefined : e.target.value });
+  $('sel-filter').onchange = (e) => navigate({ filter: e.target.value === 'amplitude' ? undefined : e.target.value });
   $('sel-window').onchange = (e) => navigate({ window: e.target.checked ? '1' : undefined });
   $('sel-skip').onchange = (e) => navigate({ skip: e.target.checked ? '1' : undefined });
   $('sel-threshold').onchange = (e) => {
