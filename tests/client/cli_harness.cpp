@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <pty.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -87,13 +88,14 @@ Daemon::Daemon(const TempDir& dir, std::vector<std::string> extra_args) {
   throw std::runtime_error("wgserverd did not start; log:\n" + log());
 }
 
-Daemon::~Daemon() {
+void Daemon::stop() {
   if (pid_ <= 0) return;
   ::kill(pid_, SIGTERM);
   if (wait_exit(pid_, std::chrono::seconds(10)) < 0) {
     ::kill(pid_, SIGKILL);
     wait_exit(pid_, std::chrono::seconds(10));
   }
+  pid_ = -1;
 }
 
 std::string Daemon::log() const {
@@ -106,7 +108,7 @@ std::string Daemon::log() const {
 nlohmann::json CliResult::json() const { return nlohmann::json::parse(out); }
 
 CliResult run_cli(const std::vector<std::string>& args, const std::map<std::string, std::string>& env,
-                  int timeout_seconds) {
+                  int timeout_seconds, bool stdout_terminal) {
   std::vector<std::string> argv = {WGCLIENT_PATH};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<std::string> envv;
@@ -120,7 +122,13 @@ CliResult run_cli(const std::vector<std::string>& args, const std::map<std::stri
   auto cenv = cstrings(envv);
 
   int out_pipe[2], err_pipe[2];
-  if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
+  if (stdout_terminal) {
+    // A pseudo-terminal: the child writes to the slave side, the test reads the master side.
+    if (::openpty(&out_pipe[0], &out_pipe[1], nullptr, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
+  } else if (::pipe(out_pipe) != 0) {
+    throw std::runtime_error("pipe failed");
+  }
+  if (::pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {

@@ -29,7 +29,8 @@ class Daemon {
  public:
   // Starts wgserverd (--workers 2 unless extra_args set them) and waits until it listens.
   explicit Daemon(const TempDir& dir, std::vector<std::string> extra_args = {});
-  ~Daemon();  // SIGTERM, then SIGKILL after 10 s
+  ~Daemon() { stop(); }
+  void stop();  // SIGTERM, then SIGKILL after 10 s
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
   std::string url() const { return "http://127.0.0.1:" + std::to_string(port_); }
@@ -49,8 +50,9 @@ struct CliResult {
 };
 
 // Runs wgclient with `args`; the environment is the test's without WETGRAN_SERVER/WETGRAN_TOKEN, plus `env`.
+// stdout_terminal: stdout is a pseudo-terminal (as in an interactive shell) instead of a pipe.
 CliResult run_cli(const std::vector<std::string>& args, const std::map<std::string, std::string>& env = {},
-                  int timeout_seconds = 60);
+                  int timeout_seconds = 60, bool stdout_terminal = false);
 
 // A loopback port on which nothing listens (bound, then closed).
 unsigned short closed_port();

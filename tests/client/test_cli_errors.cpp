@@ -1,6 +1,8 @@
 // Exit codes 2 (usage) and 3 (unreachable) and their messages; exit 1 with the server's problem detail.
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "cli_harness.h"
 
 using wgtest::run_cli;
@@ -74,4 +76,23 @@ TEST(CliUnreachable, DefaultServerIsLocalhost8080) {
   EXPECT_EQ(r.code, 0);
   const auto h = run_cli({"--help"});
   EXPECT_TRUE(has(h.out, "http://127.0.0.1:8080")) << h.out;
+}
+
+TEST(CliUnreachable, DaemonGoneWhileWatchingExitsThree) {
+  wgtest::TempDir dir;
+  wgtest::Daemon idle(dir, {"--workers", "0"});  // the run stays queued
+  std::vector<std::string> submit = {"--server", idle.url(), "submit"};
+  const auto tiny = wgtest::tiny_run_args();
+  submit.insert(submit.end(), tiny.begin(), tiny.end());
+  auto s = run_cli(submit);
+  ASSERT_EQ(s.code, 0) << s.all();
+  while (!s.out.empty() && s.out.back() == '\n') s.out.pop_back();
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    idle.stop();
+  });
+  const auto r = run_cli({"--server", idle.url(), "status", s.out, "--watch", "--interval", "0.1"}, {}, 30);
+  stopper.join();
+  EXPECT_EQ(r.code, 3) << r.all();
+  EXPECT_TRUE(has(r.err, idle.url())) << r.err;
 }

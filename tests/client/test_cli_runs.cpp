@@ -236,3 +236,18 @@ TEST_F(CliRuns, WaitEndsWithExitOneWhenTheRunIsCancelled) {
   EXPECT_EQ(w.code, 1) << w.all();
   EXPECT_TRUE(has(w.err, "cancelled")) << w.err;
 }
+
+TEST_F(CliRuns, ProgressBarOnlyWhenStdoutIsATerminal) {
+  const auto args = cat({"--server", daemon->url(), "submit", "--wait"}, wgtest::tiny_run_args(0.1, 11));
+  const auto tty = run_cli(args, {}, 60, true);
+  ASSERT_EQ(tty.code, 0) << tty.all();
+  EXPECT_TRUE(has(tty.out, "[")) << tty.out;     // the bar
+  EXPECT_TRUE(has(tty.out, "\x1b[")) << tty.out;  // redrawn in place
+  EXPECT_TRUE(has(tty.out, "%")) << tty.out;
+  const auto quiet = run_cli(cat({"--quiet"}, args), {}, 60, true);
+  ASSERT_EQ(quiet.code, 0) << quiet.all();
+  EXPECT_FALSE(has(quiet.out, "\x1b[")) << "--quiet draws no bar";
+  EXPECT_TRUE(quiet.err.empty()) << quiet.err;
+  const auto pipe = run_cli(args);
+  EXPECT_FALSE(has(pipe.out, "\x1b[")) << pipe.out;
+}
