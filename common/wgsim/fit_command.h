@@ -1,4 +1,4 @@
-// `wgsim fit FILE... [--filter local|amplitude] [--threshold 0.3] [--window] [--table] [--bootstrap N]
+// `wgsim fit FILE... [--filter amplitude|local] [--threshold 0.3] [--window] [--table] [--bootstrap N]
 // [--skip-sparse]`: the arrest-stress fit of wgsim result files, offline (docs/analysis.md).
 // argv[0] is "fit". Prints one Fit document on stdout (a JSON array when the files hold several
 // (phi, eps, L) points) and, with --table, a short human summary on stderr, so stdout stays JSON.

@@ -2,10 +2,10 @@
 // and fitted. Small and short (L = 10, strain 2: about a second in all); the physics check is only the
 // sign of the arrest stress, which such runs already show.
 //
-// The filter is "amplitude" here. In a box of L = 10 the central stripes hold ~10 disks, and the literal
-// "local" test (|u_k - w_k| <= 0.3 |w_k| with |w_4| = gd L/20) rejects nearly every snapshot of such
-// runs (measured: 0-1 of 20 per run), so the default filter leaves nothing to fit. docs/analysis.md
-// has the numbers at L = 20 too.
+// The filter is "amplitude" (the default, given explicitly here). In a box of L = 10 the central stripes
+// hold ~10 disks, and the literal "local" test (|u_k - w_k| <= 0.3 |w_k| with |w_4| = gd L/20) rejects
+// nearly every snapshot of such runs (measured: 0-1 of 20 per run), so it would leave nothing to fit.
+// docs/analysis.md has the numbers at L = 20 too.
 #include <gtest/gtest.h>
 
 #include <future>

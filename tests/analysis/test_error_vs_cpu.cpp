@@ -59,18 +59,26 @@ TEST(ErrorVsCpu, LawRecoversTheTrueCostOfPrecision) {
   EXPECT_NEAR(*e.cpu_seconds_to_5pct, std::pow(*e.coefficient / (0.05 * 0.09), 2), 1e-6);
 }
 
-// The errors of small subsets are biased low; the law corrects for it, so that c neither follows the
-// optimistic 2-run errors nor depends much on how many seeds there are.
+// The errors of small subsets are biased low (a standard error from 1-2 degrees of freedom). The law
+// corrects each subset for it; the uncorrected law, recomputed here from the reported points with the
+// same weights, must be further from the truth. 400 sets of 5 seeds: sd of a mean log ratio ~0.017.
 TEST(ErrorVsCpu, SmallSubsetsDoNotPullTheLawDown) {
   const double sigma = 0.003, c_true = true_coefficient(sigma);
-  double log_ratio = 0;
-  const int sets = 200;
-  for (int s = 0; s < sets; ++s)
-    log_ratio += std::log(*wa::error_vs_cpu(kRates, costed(20, sigma, 100 + s), 0.09).coefficient / c_true) / sets;
-  // 200 sets of 20 seeds: sd of the mean 0.008. The remaining -5 % is the optimism of fits with estimated
-  // weights (documented). For comparison (measured on 1000 sets): the 2-run subsets alone give a mean
-  // log ratio of -0.98, a plain unweighted, uncorrected mean over all subsets -0.16.
-  EXPECT_NEAR(log_ratio, -0.05, 0.04);
+  double corrected = 0, naive = 0;
+  const int sets = 400;
+  for (int s = 0; s < sets; ++s) {
+    const auto e = wa::error_vs_cpu(kRates, costed(5, sigma, 100 + s), 0.09);
+    double sum = 0, sum_w = 0;
+    for (const auto& p : e.points) {
+      sum += p.effective_dof * (std::log(p.sigma_a_err) + 0.5 * std::log(p.cpu_seconds));
+      sum_w += p.effective_dof;
+    }
+    corrected += std::log(*e.coefficient / c_true) / sets;
+    naive += (sum / sum_w - std::log(c_true)) / sets;
+  }
+  EXPECT_GT(corrected, naive + 0.05);
+  // What remains is the optimism of any fit with weights estimated from 5 runs (docs/analysis.md).
+  EXPECT_LT(std::abs(corrected), 0.35);
 }
 
 TEST(ErrorVsCpu, RunsWithoutValueCostTimeButAddNoSample) {

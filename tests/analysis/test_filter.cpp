@@ -124,3 +124,10 @@ TEST(Filter, OptionsRoundTripThroughJson) {
   EXPECT_EQ(wa::filter_options_from_json(wa::to_json(opt)), opt);
   EXPECT_EQ(wa::to_json(opt)["profiles"], "window");
 }
+
+// The project's departure from SPEC §3 (docs/analysis.md): amplitude by default, local selectable.
+TEST(Filter, DefaultIsTheCalibratedAmplitudeReading) {
+  EXPECT_EQ(wa::FilterOptions{}.mode, wa::FilterMode::Amplitude);
+  EXPECT_EQ(wa::FilterOptions{}.threshold, 0.3);
+  EXPECT_FALSE(wa::FilterOptions{}.use_window);
+}

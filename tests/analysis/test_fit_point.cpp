@@ -2,7 +2,6 @@
 // data, the theory outside its domain, the coverage of sigma_a's error bar, and the speed the daemon needs.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <random>

@@ -44,7 +44,7 @@ TEST(ShearBands, ProbabilityIsTheMeanRejectedFractionAcrossRuns) {
   ASSERT_EQ(low["by_shear_rate"].size(), 2u);
   EXPECT_NEAR(low["by_shear_rate"][0]["probability"].get<double>(), 0.75, 1e-12);
   EXPECT_NEAR(low["by_shear_rate"][0]["probability_err"].get<double>(), 0.25, 1e-12);  // sd 0.354 / sqrt 2
-  EXPECT_NEAR(low["by_shear_rate"][1]["probability"].get<double>(), 0.75, 1e-12);  // runs of 4 snapshots
+  EXPECT_NEAR(low["by_shear_rate"][1]["probability"].get<double>(), 0.75, 1e-12);      // runs of 4 snapshots
   EXPECT_NEAR(low["by_shear_rate"][1]["probability_err"].get<double>(), 0.0, 1e-12);
   EXPECT_EQ(low["by_shear_rate"][0]["runs_without_accepted"], 1);
   EXPECT_NEAR(doc["points"][1]["probability"].get<double>(), 0.125, 1e-12);
