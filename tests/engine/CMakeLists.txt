@@ -14,3 +14,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_wgsim_cli.cpp)
   add_dependencies(test_wgsim_cli wgsim)
   gtest_discover_tests(test_wgsim_cli TEST_PREFIX "wgsim." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+
+# The validation studies in their smoke form (docs/validation.md): the same scripts, tiny grids.
+foreach(study flow-curves collapse work-precision extremes hardness)
+  add_test(NAME studies.smoke.${study}
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/study-${study}.sh --smoke)
+  set_tests_properties(studies.smoke.${study} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "WGSIM=$<TARGET_FILE:wgsim>;OUT=${CMAKE_BINARY_DIR}/studies-smoke/${study};JOBS=1")
+endforeach()
