@@ -7,7 +7,7 @@ add_library(wgclient_core STATIC ${WGCLIENT_SOURCES})
 target_include_directories(wgclient_core PUBLIC src)
 target_link_libraries(wgclient_core PUBLIC nlohmann_json::nlohmann_json CLI11::CLI11 Boost::headers Threads::Threads
                       PRIVATE wetgran_warnings)
-target_compile_definitions(wgclient_core PUBLIC BOOST_ASIO_NO_DEPRECATED
+target_compile_definitions(wgclient_core PUBLIC BOOST_ASIO_NO_DEPRECATED BOOST_BEAST_USE_STD_STRING_VIEW
                            PRIVATE WETGRAN_VERSION="${PROJECT_VERSION}")
 
 add_executable(wgclient src/main.cpp)
