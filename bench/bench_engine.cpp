@@ -36,14 +36,16 @@ void BM_ProtocolStep(benchmark::State& state) {
   const std::int64_t chunk = std::max<std::int64_t>(10, 400'000 / n);
   double cpu = 0;
   std::int64_t steps = 0;
+  const std::int64_t builds0 = sim.neighbor_builds();
   for (auto _ : state) {
     const double c0 = thread_cpu();
-    for (std::int64_t k = 0; k < chunk; ++k) sim.step(++step + 1);
+    for (std::int64_t k = 0; k < chunk; ++k) sim.step(++step);
     cpu += thread_cpu() - c0;
     steps += chunk;
   }
   state.counters["N"] = n;
   state.counters["dt"] = res.dt;
+  state.counters["steps_per_rebuild"] = static_cast<double>(steps) / std::max<std::int64_t>(1, sim.neighbor_builds() - builds0);
   state.counters["ns_per_particle_step"] = 1e9 * cpu / (static_cast<double>(steps) * n);
 }
 

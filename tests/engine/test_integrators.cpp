@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "engine/packing.h"
+#include "engine/random.h"
 #include "hand_made.h"
 
 using wetgran::testing::make_disks;
@@ -50,4 +52,37 @@ TEST(Integrators, VerletIsSecondOrder) {
 TEST(Integrators, Gear5MatchesItsDesignOrder) {
   const double p = measured_order("gear5", 0.15 / 25);
   EXPECT_NEAR(p, wetgran::engine::make_integrator("gear5")->order(), 0.4);
+}
+
+// Predicting the next step in the correction pass (Dynamics::step's predict_next) only reorders work
+// per disk: a sheared, wet, re-sorting system stepped that way must stay bit-identical to plain steps,
+// through boundary crossings, list rebuilds and ruptures, for both integrators.
+TEST(Integrators, FusedPredictionIsBitIdentical) {
+  for (const std::string integrator : {"gear5", "verlet"}) {
+    const double L = 12.0, shear_rate = 0.2;
+    wetgran::engine::Particles p0;
+    wetgran::engine::Random rng(11);
+    wetgran::engine::pack_disks(p0, L, 0.78, rng);
+    for (int i = 0; i < p0.size(); ++i) {
+      p0.vx[i] = 0.05 * rng.normal();
+      p0.vy[i] = shear_rate * (p0.x[i] - L / 2);
+    }
+    World plain(p0, L, shear_rate, 0.05, 1e-3, integrator), fused(p0, L, shear_rate, 0.05, 1e-3, integrator);
+    plain.dyn.set_resort(true);
+    fused.dyn.set_resort(true);
+    std::int64_t rebuilds = 0, ruptures = 0;
+    for (std::int64_t n = 1; n <= 6000; ++n) {
+      const auto a = plain.dyn.step(plain.p, n);
+      const auto b = fused.dyn.step(fused.p, n, {}, n % 500 != 0 && n != 6000);  // plain steps now and then
+      ASSERT_EQ(a.sums.wxy, b.sums.wxy) << integrator << " step " << n;
+      ASSERT_EQ(a.rebuilt, b.rebuilt) << integrator << " step " << n;
+      rebuilds += a.rebuilt;
+      ruptures += a.sums.ruptures;
+    }
+    EXPECT_GT(rebuilds, 3) << integrator;
+    EXPECT_GT(ruptures, 0) << integrator;
+    EXPECT_EQ(plain.p.x, fused.p.x) << integrator;
+    EXPECT_EQ(plain.p.y, fused.p.y) << integrator;
+    EXPECT_EQ(plain.p.vy, fused.p.vy) << integrator;
+  }
 }

@@ -19,21 +19,35 @@ PairSums Dynamics::start(Particles& p) {
   return s;
 }
 
-StepReport Dynamics::step(Particles& p, std::int64_t n, const BlockHook& after_correct) {
+double Dynamics::predict_block(Particles& p, double t, int begin, int end) {
+  integrator_->predict(p, dt_, begin, end);
+  for (int i = begin; i < end; ++i) {
+    const int shift = box_.wrap(p.x[i], p.y[i], p.vy[i]);
+    if (shift) nl_.on_crossing(i, shift, box_);
+  }
+  return nl_.max_displacement2(p, box_, t, begin, end);
+}
+
+namespace {
+// Largest |u|^2 so far, keeping a non-finite value once seen.
+double max_or_nonfinite(double so_far, double u2) { return std::isfinite(u2) ? std::max(so_far, u2) : u2; }
+}  // namespace
+
+StepReport Dynamics::step(Particles& p, std::int64_t n, const BlockHook& after_correct, bool predict_next) {
   StepReport rep;
   const double t = n * dt_;
   const int np = p.size();
-  box_.set_time(t);
   double max_u2 = 0.0;
-  for (int b = 0; b < np; b += kBlock) {
-    const int e = std::min(np, b + kBlock);
-    integrator_->predict(p, dt_, b, e);
-    for (int i = b; i < e; ++i) {
-      const int shift = box_.wrap(p.x[i], p.y[i], p.vy[i]);
-      if (shift) nl_.on_crossing(i, shift, box_);
+  if (predicted_) {
+    predicted_ = false;
+    if (n != predicted_step_) {  // the prediction was made for another step
+      rep.failure = "step " + std::to_string(n) + " follows a prediction for step " + std::to_string(predicted_step_);
+      return rep;
     }
-    const double u2 = nl_.max_displacement2(p, box_, t, b, e);
-    max_u2 = std::isfinite(u2) ? std::max(max_u2, u2) : u2;
+    max_u2 = predicted_u2_;
+  } else {
+    box_.set_time(t);
+    for (int b = 0; b < np; b += kBlock) max_u2 = max_or_nonfinite(max_u2, predict_block(p, t, b, std::min(np, b + kBlock)));
   }
   if (!std::isfinite(max_u2)) {
     rep.failure = "non-finite disk position";
@@ -48,10 +62,19 @@ StepReport Dynamics::step(Particles& p, std::int64_t n, const BlockHook& after_c
     }
   }
   rep.sums = forces_.compute(p, box_, nl_, false);
+  const double t_next = (n + 1) * dt_;
+  if (predict_next) box_.set_time(t_next);  // the correction and the hook do not use the offset
+  double next_u2 = 0.0;
   for (int b = 0; b < np; b += kBlock) {
     const int e = std::min(np, b + kBlock);
     integrator_->correct(p, dt_, b, e);
     if (after_correct) after_correct(p, b, e);
+    if (predict_next) next_u2 = max_or_nonfinite(next_u2, predict_block(p, t_next, b, e));
+  }
+  if (predict_next) {
+    predicted_ = true;
+    predicted_step_ = n + 1;
+    predicted_u2_ = next_u2;
   }
   return rep;
 }

@@ -33,8 +33,11 @@ class Dynamics {
   PairSums start(Particles& p);
   // Called for each block of disks right after its correction (e.g. stripe sums while in cache).
   using BlockHook = std::function<void(const Particles&, int begin, int end)>;
-  // Advances from (n-1) dt to n dt.
-  StepReport step(Particles& p, std::int64_t n, const BlockHook& after_correct = {});
+  // Advances from (n-1) dt to n dt. With predict_next, each block is also predicted to (n+1) dt right
+  // after its correction and hook, while its data are in cache (one pass over the integrator state per
+  // step instead of two); the particles then hold predicted, not corrected, positions until the next
+  // step, so callers that read the state after this step must pass false. The result is bit-identical.
+  StepReport step(Particles& p, std::int64_t n, const BlockHook& after_correct = {}, bool predict_next = false);
   double dt() const { return dt_; }
   // Spatial re-sorting permutes disk indices; hand-made test systems that track disks by index turn it off.
   void set_resort(bool on) { resort_ = on; }
@@ -45,8 +48,14 @@ class Dynamics {
   const PairForces& forces_;
   std::unique_ptr<Integrator> integrator_;
   double dt_;
+  // Predict, wrap into the box at time t (box offset already set) and the largest |u|^2, for [begin, end).
+  double predict_block(Particles& p, double t, int begin, int end);
+
   std::int64_t builds_ = 0;
   bool resort_ = true;
+  bool predicted_ = false;  // the particles already hold this step's prediction (predict_next)
+  std::int64_t predicted_step_ = 0;
+  double predicted_u2_ = 0;
 };
 
 }  // namespace wetgran::engine

@@ -109,9 +109,16 @@ void Simulation::setup(RunResult& res) {
   if (skip_step_ == 0) skip_energy_ = e0;
 }
 
+bool Simulation::state_read_after(std::int64_t n) const {
+  return n >= steps_total_ || n == skip_step_ || n % kEnergyCheckEvery == 0 ||
+         std::binary_search(snapshot_steps_.begin(), snapshot_steps_.end(), n);
+}
+
 void Simulation::step(std::int64_t n) {
   if (spec_.window) prof_.reset();
-  const StepReport rep = spec_.window ? dynamics_.step(p_, n, stripe_hook_) : dynamics_.step(p_, n);
+  // After most steps nothing reads the particles before the next step: predict it in the same pass.
+  const bool fuse = !state_read_after(n);
+  const StepReport rep = spec_.window ? dynamics_.step(p_, n, stripe_hook_, fuse) : dynamics_.step(p_, n, {}, fuse);
   if (!rep.failure.empty()) fail(n, rep.failure);
   sums_ = rep.sums;
   ruptures_ += sums_.ruptures;

@@ -54,6 +54,8 @@ class Simulation {
   std::int64_t neighbor_builds() const { return nl_.builds(); }
 
  private:
+  // Whether run() reads the corrected particle state after step n (snapshot, ledger check, skip, end).
+  bool state_read_after(std::int64_t n) const;
   void take_snapshot(RunResult& res, std::int64_t n);
   double energy_now(const StripeProfile& prof, PairSums* out = nullptr) const;
   void check_energy(std::int64_t n, double energy);
