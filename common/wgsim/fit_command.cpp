@@ -21,7 +21,7 @@ struct FitArgs {
   std::vector<std::string> files;
   std::string filter = "amplitude";  // the calibrated default (FilterOptions)
   double threshold = 0.3;
-  bool window = false, table = false, skip_sparse = false;
+  bool window = false, table = false, skip_sparse = false, bands = false;
   int bootstrap = 200;
 };
 
@@ -103,6 +103,8 @@ int wgsim_fit_main(int argc, char** argv) {
   app.add_flag("--table", args.table, "also print a short human table (on stderr)");
   app.add_option("--bootstrap", args.bootstrap, "bootstrap replicas over runs (0: off; default 200)")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--bands", args.bands,
+               "print only the shear-band probability (rejected fraction) per point and shear rate, no fit");
   app.add_flag("--skip-sparse", args.skip_sparse,
                "leave out shear rates with fewer than 2 usable runs instead of failing");
   try {
@@ -126,6 +128,11 @@ int wgsim_fit_main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "wgsim fit: " << e.what() << "\n";
     return 1;
+  }
+
+  if (args.bands) {  // the same document as GET /v1/shear-bands
+    std::cout << wa::shear_bands(digests, opt.filter).dump(2) << "\n";
+    return 0;
   }
 
   int rc = 0;

@@ -5,6 +5,7 @@ import glob
 import json
 import os
 import re
+import subprocess
 import sys
 
 
@@ -35,18 +36,16 @@ def load_fits(out):
 
 
 def band_fractions(out):
-    """Rejected fraction per (phi, eps) from the raw results, both filters, instantaneous profiles."""
-    sys.path.insert(0, os.path.dirname(__file__))
-    from rejection import rejected_fraction  # noqa: E402
+    """Rejected fraction per (phi, eps) for both filters, instantaneous profiles, from the service's own
+    filter (`wgsim fit --bands`, the document GET /v1/shear-bands serves)."""
+    wgsim = os.environ.get("WGSIM", os.path.join(os.path.dirname(__file__), "../../build/common/wgsim"))
+    files = sorted(glob.glob(os.path.join(out, "co_*.json")))
     res = {}
-    for path in glob.glob(os.path.join(out, "co_*.json")):
-        r = json.load(open(path))
-        if r.get("status") != "ok":
-            continue
-        key = (r["params"]["phi"], r["params"]["eps"])
-        for mode in ("local", "amplitude"):
-            acc = res.setdefault(key + (mode,), [])
-            acc.append(rejected_fraction(r, mode))
+    for mode in ("local", "amplitude"):
+        doc = json.loads(subprocess.run([wgsim, "fit", "--bands", "--filter", mode] + files, check=True,
+                                        capture_output=True, text=True).stdout)
+        for p in doc["points"]:
+            res[(p["phi"], p["eps"], mode)] = (p["probability"], p["runs"])
     return res
 
 
@@ -76,9 +75,8 @@ def main():
     bands = band_fractions(out)
     bl = ["| eps | phi | rejected (local) | rejected (amplitude) | runs |", "| --- | --- | --- | --- | --- |"]
     for (phi, eps, mode) in sorted(k for k in bands if k[2] == "local"):
-        loc, amp = bands[(phi, eps, "local")], bands[(phi, eps, "amplitude")]
-        mean = lambda a: sum(a) / len(a)  # noqa: E731
-        bl.append(f"| {eps} | {phi} | {mean(loc):.1%} | {mean(amp):.1%} | {len(loc)} |")
+        (loc, runs), (amp, _) = bands[(phi, eps, "local")], bands[(phi, eps, "amplitude")]
+        bl.append(f"| {eps} | {phi} | {loc:.1%} | {amp:.1%} | {runs} |")
     open(os.path.join(doc, "rejection-table.md"), "w").write("\n".join(bl) + "\n")
     print("\n".join(lines))
     print("\n".join(bl))

@@ -26,7 +26,8 @@ class FitCommand : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   // Three seeds at each rate of one (phi, eps, L), four snapshots each, on the paper's sigma_xy curve.
-  std::vector<std::string> write_point(double phi, const std::vector<double>& rates) {
+  // banded_gd: at that rate, seed 1's profiles are flat (v_y = 0 in every stripe: a shear band).
+  std::vector<std::string> write_point(double phi, const std::vector<double>& rates, double banded_gd = -1) {
     std::mt19937_64 rng(static_cast<std::uint64_t>(phi * 1000));
     std::normal_distribution<double> g(0.0, 0.003);
     const synth::FlowLaw law;
@@ -41,7 +42,8 @@ class FitCommand : public ::testing::Test {
         for (int k = 0; k < 4; ++k) {
           synth::Sigma s = law.at(gd);
           s.xx += g(rng), s.xy += g(rng), s.yx += g(rng), s.yy += g(rng);
-          const auto v = synth::ideal_profile(gd, p.L);
+          auto v = synth::ideal_profile(gd, p.L);
+          if (gd == banded_gd && seed == 1) v.fill(0.0);
           snaps.push_back(synth::snapshot(4 + k, v, s, true, v, s));
         }
         const std::string path =
@@ -132,4 +134,23 @@ TEST_F(FitCommand, BadUsageIsOneLineAndExitTwo) {
     EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
     EXPECT_TRUE(o.out.empty());
   }
+}
+
+TEST_F(FitCommand, BandsGivesTheRejectedFractionPerRateWithoutAFit) {
+  // Two rates only: too few for a fit, enough for shear-band probabilities.
+  auto args = write_point(0.78, {0.02, 0.05}, 0.02);
+  args.push_back("--bands");
+  const auto o = run(args);
+  ASSERT_EQ(o.rc, 0) << o.err;
+  const json doc = json::parse(o.out);
+  EXPECT_EQ(doc["kind"], "shear_band_probability");
+  EXPECT_EQ(doc["filter"]["mode"], "amplitude");
+  ASSERT_EQ(doc["points"].size(), 1u);
+  const json& rates = doc["points"][0]["by_shear_rate"];
+  ASSERT_EQ(rates.size(), 2u);
+  EXPECT_EQ(rates[0]["shear_rate"], 0.02);
+  EXPECT_EQ(rates[0]["rejected"], 4);  // the banded run's four snapshots
+  EXPECT_NEAR(rates[0]["probability"].get<double>(), 1.0 / 3.0, 1e-12);
+  EXPECT_EQ(rates[1]["rejected"], 0);
+  EXPECT_EQ(doc["points"][0]["rejected"], 4);
 }
