@@ -25,7 +25,7 @@ if(ZLIB_FOUND)
 else()
   message(STATUS "wgserverd: zlib not found, results are stored uncompressed")
 endif()
-target_compile_definitions(wetgran_server PUBLIC BOOST_ASIO_NO_DEPRECATED BOOST_BEAST_USE_STD_STRING_VIEW
+target_compile_definitions(wetgran_server PUBLIC BOOST_ASIO_NO_DEPRECATED
   PRIVATE WETGRAN_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web"
           WETGRAN_INSTALL_WEB_DIR="${CMAKE_INSTALL_FULL_DATADIR}/wetgran/web"
           WETGRAN_VERSION="${PROJECT_VERSION}")

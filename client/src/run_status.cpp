@@ -39,6 +39,11 @@ Status status_of_run(const nlohmann::json& r) {
   s.cancelled = s.state == "cancelled";
   s.queued = s.state == "queued";
   s.running = s.state == "running";
+  // Handed to Slurm but waiting in its queue: say so rather than "running" at 0 %.
+  if (s.running && r.value("executor_state", "") == "pending") {
+    const std::string reason = r.value("executor_reason", "");
+    s.state = "pending" + (reason.empty() ? std::string() : " (" + reason + ")");
+  }
   if (r.contains("error") && r["error"].is_string()) s.error = r["error"].get<std::string>();
   s.params = r.value("params", nlohmann::json::object());
   s.record = r;

@@ -137,6 +137,7 @@ int run_daemon(const DaemonConfig& config) {
     if (ec) return;
     Log::info(std::string("received ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + ": shutting down");
     listener->stop();
+    queue.begin_shutdown();  // no new runs start; running ones stop and are queued again
     registry.stop_all();
     drain(ioc, timer, registry, std::chrono::steady_clock::now() + config.shutdown_grace);
   });

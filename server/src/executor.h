@@ -37,6 +37,9 @@ class ExecutorSink {
   // Both may be called from executor threads; on_finished exactly once per accepted job.
   virtual void on_progress(const std::string& run_id, const Progress& progress) = 0;
   virtual void on_finished(const std::string& run_id, ExecutorOutcome outcome) = 0;
+  // The executor holds the job but it has not started (a batch system's queue: Slurm PENDING, with its
+  // reason), or, with waiting = false, it has started. Executors that start at once never call it.
+  virtual void on_waiting(const std::string& run_id, bool waiting, const std::string& reason) = 0;
 };
 
 class Executor {

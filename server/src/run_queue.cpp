@@ -100,6 +100,8 @@ std::optional<LiveStatus> RunQueue::live(const std::string& run_id) const {
   s.progress = std::clamp(it->second.progress, 0.0, 1.0);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.started).count();
   if (s.progress > 0) s.eta_seconds = elapsed * (1.0 - s.progress) / s.progress;
+  s.waiting = it->second.waiting;
+  s.waiting_reason = it->second.waiting_reason;
   return s;
 }
 
@@ -112,6 +114,15 @@ void RunQueue::on_progress(const std::string& run_id, const Progress& progress) 
   std::lock_guard<std::mutex> g(mu_);
   if (auto it = live_.find(run_id); it != live_.end() && std::isfinite(progress.fraction))
     it->second.progress = progress.fraction;
+}
+
+void RunQueue::on_waiting(const std::string& run_id, bool waiting, const std::string& reason) {
+  std::lock_guard<std::mutex> g(mu_);
+  auto it = live_.find(run_id);
+  if (it == live_.end()) return;
+  if (it->second.waiting && !waiting) it->second.started = std::chrono::steady_clock::now();  // ETA from the start
+  it->second.waiting = waiting;
+  it->second.waiting_reason = waiting ? reason : std::string();
 }
 
 void RunQueue::on_finished(const std::string& run_id, ExecutorOutcome outcome) {
@@ -161,6 +172,15 @@ void RunQueue::on_finished(const std::string& run_id, ExecutorOutcome outcome) {
     std::lock_guard<std::mutex> g(mu_);
     live_.erase(run_id);
     wake_ = true;
+  }
+  cv_.notify_all();
+}
+
+void RunQueue::begin_shutdown() {
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    stopping_ = true;
+    for (auto& [id, entry] : live_) entry.stop->store(true);
   }
   cv_.notify_all();
 }

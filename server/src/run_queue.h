@@ -36,12 +36,15 @@ class RunQueue final : public ExecutorSink {
   std::size_t running() const;
   std::string executor_name() const { return executor_ ? executor_->name() : "none"; }
   std::size_t slots() const { return executor_ ? executor_->slots() : 0; }
+  // Stops dispatching new runs and asks the running ones to stop (they will be queued again); returns at once.
+  void begin_shutdown();
   // Stops dispatching, stops running computations and waits for them; they are queued again. Must be
   // called while the executor is alive; the destructor only stops the dispatcher.
   void shutdown();
 
   void on_progress(const std::string& run_id, const Progress& progress) override;
   void on_finished(const std::string& run_id, ExecutorOutcome outcome) override;
+  void on_waiting(const std::string& run_id, bool waiting, const std::string& reason) override;
 
  private:
   struct Live {
@@ -49,6 +52,8 @@ class RunQueue final : public ExecutorSink {
     std::chrono::steady_clock::time_point started;
     double progress = 0;
     bool cancelled_by_user = false;
+    bool waiting = false;  // in the executor's own queue (Slurm PENDING), not yet computing
+    std::string waiting_reason;
   };
   void dispatch_loop();
   bool dispatch_one();

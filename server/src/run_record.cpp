@@ -39,6 +39,10 @@ nlohmann::json run_record_json(const RunRow& r, const std::optional<LiveStatus>&
   }
   j["progress"] = progress;
   j["eta_seconds"] = eta;
+  if (r.state == RunState::Running && live) {
+    j["executor_state"] = live->waiting ? "pending" : "running";
+    if (live->waiting && !live->waiting_reason.empty()) j["executor_reason"] = live->waiting_reason;
+  }
   j["params"] = r.params;
   j["priority"] = r.priority;
   j["created_at"] = iso8601(r.created_at);

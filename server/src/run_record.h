@@ -37,6 +37,10 @@ struct RunRow {
 struct LiveStatus {
   double progress = 0;                 // strain fraction 0..1
   std::optional<double> eta_seconds;   // remaining wall time, from the progress rate so far
+  // Handed to an executor that has not started it yet (Slurm PENDING): the stored state is running (the
+  // daemon no longer holds it), the record says executor_state "pending" with the executor's reason.
+  bool waiting = false;
+  std::string waiting_reason;
 };
 
 // The record served by the API. `live` is the scheduler's view when the run is running.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -250,9 +251,10 @@ bool SlurmExecutor::submit(ExecutorJob job) {
     t.array_id = rec->value("array", std::string());
     t.batch = rec->value("batch", std::string());
     t.attached = true;
+    const std::string sid = t.slurm_id;
     tracked_.emplace(id, std::move(t));
     lk.unlock();
-    Log::info("run " + id + ": re-attached to Slurm job " + tracked_.at(id).slurm_id);
+    Log::info("run " + id + ": re-attached to Slurm job " + sid);
     cv_.notify_all();
     return true;
   }
@@ -490,8 +492,11 @@ void SlurmExecutor::poll_once() {
   for (const auto& s : snaps) {
     auto lit = live.find(s.slurm_id);
     if (lit != live.end() && !slurm::is_final(slurm::phase_of(lit->second.state))) {
-      // pending or running: report progress
-      if (slurm::phase_of(lit->second.state) == slurm::Phase::Running) {
+      // pending or running: report which, and the progress
+      const bool pending = slurm::phase_of(lit->second.state) == slurm::Phase::Pending;
+      const std::string& why = lit->second.reason;  // "None" until the scheduler has looked at the job
+      sink_.on_waiting(s.run_id, pending, pending && why != "None" ? why : std::string());
+      if (!pending) {
         if (auto p = read_json(s.dir / "progress.json")) {
           Progress pr;
           pr.fraction = p->value("progress", 0.0);

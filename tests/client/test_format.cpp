@@ -5,6 +5,7 @@
 
 #include "format.h"
 #include "progress_bar.h"
+#include "run_status.h"
 #include "table.h"
 
 using namespace wgclient;
@@ -80,4 +81,17 @@ TEST(Table, CountsUtf8AsOneColumn) {
 TEST(Table, RejectsTooManyCells) {
   Table t({{"A"}});
   EXPECT_THROW(t.add_row({"1", "2"}), std::invalid_argument);
+}
+
+TEST(RunStatus, SlurmPendingIsShownAsPendingWithItsReason) {
+  const auto rec = [](const char* executor_state) {
+    nlohmann::json r = {{"id", "r1"}, {"state", "running"}, {"progress", 0.0}, {"params", nlohmann::json::object()}};
+    if (executor_state) r["executor_state"] = executor_state;
+    r["executor_reason"] = "BeginTime";
+    return r;
+  };
+  EXPECT_EQ(status_of_run(rec("pending")).state, "pending (BeginTime)");
+  EXPECT_TRUE(status_of_run(rec("pending")).running);  // still counted with the runs handed over
+  EXPECT_EQ(status_of_run(rec("running")).state, "running");
+  EXPECT_EQ(status_of_run(rec(nullptr)).state, "running");  // the local executor sends none
 }

@@ -229,3 +229,28 @@ TEST(SlurmExecutor, SigtermLeavesJobsToSlurmAndTheNextDaemonIngestsThem) {
   EXPECT_NE(d2.log().find("re-attached"), std::string::npos);
   EXPECT_EQ(d2.terminate(), 0);
 }
+
+TEST(SlurmExecutor, PendingJobIsReportedAsPendingAndCanBeCancelled) {
+  TempDir dir;
+  // --begin holds the job in Slurm's queue (PENDING, reason BeginTime) for an hour.
+  Daemon d(dir, {"--executor", "slurm", "--spool", dir.file("spool"), "--wgsim", WGSIM_PATH, "--slurm-poll", "0.3",
+                 "--slurm-job-name", job_name(dir), "--sbatch-arg=--begin=now+3600"});
+  d.start();
+  auto c = d.client();
+  const std::string id = c.post_json("/v1/runs", tiny_run(31)).json()["id"];
+  nlohmann::json rec;
+  ASSERT_TRUE(wait_for([&] {
+    rec = c.get("/v1/runs/" + id).json();
+    // Slurm's reason is "None" (not shown) until its scheduler has looked at the job
+    return rec.value("executor_state", "") == "pending" && rec.contains("executor_reason");
+  }, 30s)) << rec.dump() << "\n" << d.log();
+  EXPECT_EQ(rec["state"], "running");  // handed to Slurm: the daemon's queue no longer holds it
+  EXPECT_EQ(rec["progress"], 0.0);
+  EXPECT_TRUE(rec["eta_seconds"].is_null());
+  EXPECT_EQ(rec.value("executor_reason", ""), "BeginTime") << rec.dump();
+  EXPECT_NE(run_command({"squeue", "-h", "-r", "-n", job_name(dir), "-o", "%i %T"}).out.find("PENDING"), std::string::npos) << run_command({"squeue", "-h", "-r", "-n", job_name(dir), "-o", "%i %T"}).out;
+  ASSERT_EQ(c.del("/v1/runs/" + id).status, 200);
+  EXPECT_EQ(wait_state(c, id, {"cancelled"})["state"], "cancelled");
+  EXPECT_TRUE(wait_for([&] { return run_command({"squeue", "-h", "-r", "-n", job_name(dir), "-o", "%i %T"}).out.empty(); }, 20s)) << run_command({"squeue", "-h", "-r", "-n", job_name(dir), "-o", "%i %T"}).out;
+  EXPECT_EQ(d.terminate(), 0);
+}

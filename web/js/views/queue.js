@@ -88,11 +88,14 @@ function cpuCell(r) {
 function runRow(r) {
   const p = r.params || {};
   const err = r.error ? `<div class="err-text">${esc(r.error)}</div>` : '';
+  // Handed to Slurm but still in its queue (executor_state "pending", with Slurm's reason).
+  const waiting = r.state === 'running' && r.executor_state === 'pending'
+    ? ` <span class="muted" title="waiting in the Slurm queue">pending${r.executor_reason ? ` (${esc(r.executor_reason)})` : ''}</span>` : '';
   return `<tr data-run="${esc(r.id)}" data-state="${esc(r.state)}">
     <td class="mono" title="${esc(r.id)}">${esc(r.id)}</td>
     <td class="num">${esc(p.phi)}</td><td class="num">${esc(p.eps)}</td><td class="num">${esc(p.shear_rate)}</td>
     <td class="num">${esc(p.L)}</td><td class="num">${esc(p.seed)}</td>
-    <td><span class="state ${esc(r.state)}">${esc(r.state)}</span>${err}</td>
+    <td><span class="state ${esc(r.state)}">${esc(r.state)}</span>${waiting}${err}</td>
     <td>${runProgress(r)}</td>
     <td class="num">${r.state === 'running' ? fmtDuration(r.eta_seconds) : r.state === 'queued' ? '<span class="muted">queued</span>' : '—'}</td>
     <td class="num">${cpuCell(r)}</td>
