@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Study 5 (docs/validation.md §3): sigma_a at phi = 0.78, eps = 0.05, L = 20 against the hardness C
 # (1e3, 1e4, 1e5): is the default C = 1e4 within the error bar of the harder C = 1e5? Shear rates
-# {0.01, 0.02, 0.04, 0.07}, 4 seeds, the paper's protocol. About 25 CPU-minutes.
+# {0.01, 0.02, 0.04, 0.07}, 4 seeds, the paper's protocol. About 6 CPU-minutes.
 #   scripts/study-hardness.sh [--smoke]
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)

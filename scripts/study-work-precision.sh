@@ -2,7 +2,7 @@
 # Study 3 (docs/validation.md §2): integrator accuracy against cost. gear5 and verlet at auto dt x
 # {0.25, 0.5, 1, 2, 4}, phi = 0.78, eps = 0.05, shear rate 0.05, L = 20, strain 3 (measuring from 1),
 # seeds 1-3: energy-ledger error per unit strain, sigma_xy against the smallest-dt gear5 runs, CPU
-# seconds per unit strain. About 15 CPU-minutes.   scripts/study-work-precision.sh [--smoke]
+# seconds per unit strain. About 35 CPU-seconds.   scripts/study-work-precision.sh [--smoke]
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 SMOKE=0; [ "${1:-}" = "--smoke" ] && SMOKE=1

@@ -46,6 +46,9 @@ stamp "building $IMAGE"
 podman build --pull=never --network=host --format docker --build-arg JOBS="${JOBS:-2}" \
   -f "$here/docker/Dockerfile" --ignorefile "$here/docker/Dockerfile.dockerignore" -t "$IMAGE" "$here" > "$W/build.log" 2>&1 \
   || { tail -40 "$W/build.log" >&2; echo "test-container: build failed, see $W/build.log" >&2; exit 1; }
+# podman has been seen to exit 0 from an interrupted build without tagging anything: check the image.
+podman image exists "$IMAGE" \
+  || { tail -40 "$W/build.log" >&2; echo "test-container: podman build left no image $IMAGE, see $W/build.log" >&2; exit 1; }
 stamp "built; image size $(podman image inspect "$IMAGE" --format '{{.Size}}' | awk '{printf "%.0f MB", $1/1e6}')"
 
 cleanup() {
