@@ -54,6 +54,51 @@ TEST(Integrators, Gear5MatchesItsDesignOrder) {
   EXPECT_NEAR(p, wetgran::engine::make_integrator("gear5")->order(), 0.4);
 }
 
+namespace {
+// The textbook step, pass by pass over all disks: predict, wrap, list check, all forces, correct.
+void reference_step(World& w, wetgran::engine::Integrator& integ, double dt, std::int64_t n) {
+  const int np = w.p.size();
+  w.box.set_time(n * dt);
+  integ.predict(w.p, dt, 0, np);
+  for (int i = 0; i < np; ++i)
+    if (const int shift = w.box.wrap(w.p.x[i], w.p.y[i], w.p.vy[i])) w.nl.on_crossing(i, shift, w.box);
+  if (w.nl.needs_rebuild(w.p, w.box, n * dt)) w.nl.build(w.p, w.box, n * dt, false);
+  w.forces.compute(w.p, w.box, w.nl, false);
+  integ.correct(w.p, dt, 0, np);
+}
+}  // namespace
+
+// Dynamics::step sweeps in blocks (forces of a block's pairs, then its correction) and, with
+// predict_next, predicts the next step in the same pass. That only reorders work per disk: a sheared,
+// wet system must stay bit-identical to the textbook pass-by-pass step, through boundary crossings,
+// list rebuilds and ruptures, for both integrators.
+TEST(Integrators, BlockedSweepIsBitIdenticalToPassByPass) {
+  for (const std::string integrator : {"gear5", "verlet"}) {
+    const double L = 24.0, shear_rate = 0.2, dt = 1e-3;  // N ~ 450: two blocks of 256
+    wetgran::engine::Particles p0;
+    wetgran::engine::Random rng(7);
+    wetgran::engine::pack_disks(p0, L, 0.78, rng);
+    for (int i = 0; i < p0.size(); ++i) {
+      p0.vx[i] = 0.05 * rng.normal();
+      p0.vy[i] = shear_rate * (p0.x[i] - L / 2);
+    }
+    World ref(p0, L, shear_rate, 0.05, dt, integrator), swept(p0, L, shear_rate, 0.05, dt, integrator);
+    ASSERT_GT(ref.p.size(), 256) << "needs more than one block";
+    auto integ = wetgran::engine::make_integrator(integrator);
+    integ->init(ref.p, dt);  // as Dynamics::start did for `swept` (same forces: same start)
+    std::int64_t ruptures = 0;
+    for (std::int64_t n = 1; n <= 3000; ++n) {
+      reference_step(ref, *integ, dt, n);
+      ruptures += swept.dyn.step(swept.p, n, {}, n % 700 != 0 && n != 3000).sums.ruptures;
+    }
+    EXPECT_GT(ruptures, 0) << integrator;
+    EXPECT_GT(swept.nl.builds(), 3) << integrator;
+    EXPECT_EQ(ref.p.x, swept.p.x) << integrator;
+    EXPECT_EQ(ref.p.vy, swept.p.vy) << integrator;
+    EXPECT_EQ(ref.p.fx, swept.p.fx) << integrator;
+  }
+}
+
 // Predicting the next step in the correction pass (Dynamics::step's predict_next) only reorders work
 // per disk: a sheared, wet, re-sorting system stepped that way must stay bit-identical to plain steps,
 // through boundary crossings, list rebuilds and ruptures, for both integrators.

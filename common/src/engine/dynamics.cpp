@@ -19,13 +19,16 @@ PairSums Dynamics::start(Particles& p) {
   return s;
 }
 
-double Dynamics::predict_block(Particles& p, double t, int begin, int end) {
+double Dynamics::predict_block(Particles& p, const LeesEdwardsBox& box, double t, int begin, int end) {
   integrator_->predict(p, dt_, begin, end);
   for (int i = begin; i < end; ++i) {
-    const int shift = box_.wrap(p.x[i], p.y[i], p.vy[i]);
-    if (shift) nl_.on_crossing(i, shift, box_);
+    const int shift = box.wrap(p.x[i], p.y[i], p.vy[i]);
+    if (shift) nl_.on_crossing(i, shift, box);
   }
-  return nl_.max_displacement2(p, box_, t, begin, end);
+  // The predictor was the last to read this step's forces: clear them for the next force sweep.
+  std::fill(p.fx.begin() + begin, p.fx.begin() + end, 0.0);
+  std::fill(p.fy.begin() + begin, p.fy.begin() + end, 0.0);
+  return nl_.max_displacement2(p, box, t, begin, end);
 }
 
 namespace {
@@ -47,7 +50,8 @@ StepReport Dynamics::step(Particles& p, std::int64_t n, const BlockHook& after_c
     max_u2 = predicted_u2_;
   } else {
     box_.set_time(t);
-    for (int b = 0; b < np; b += kBlock) max_u2 = max_or_nonfinite(max_u2, predict_block(p, t, b, std::min(np, b + kBlock)));
+    for (int b = 0; b < np; b += kBlock)
+      max_u2 = max_or_nonfinite(max_u2, predict_block(p, box_, t, b, std::min(np, b + kBlock)));
   }
   if (!std::isfinite(max_u2)) {
     rep.failure = "non-finite disk position";
@@ -61,17 +65,23 @@ StepReport Dynamics::step(Particles& p, std::int64_t n, const BlockHook& after_c
       return rep;
     }
   }
-  rep.sums = forces_.compute(p, box_, nl_, false);
+  // One sweep in blocks: the pairs owned by a block (half list, owner < partner), after which every
+  // force on the block's disks is complete (pairs with lower owners came earlier), so the block is
+  // corrected, measured and -- with predict_next -- predicted while in cache. Later blocks read only
+  // disks of higher index, which are still at this step's prediction.
   const double t_next = (n + 1) * dt_;
-  if (predict_next) box_.set_time(t_next);  // the correction and the hook do not use the offset
+  LeesEdwardsBox next_box = box_;
+  next_box.set_time(t_next);
   double next_u2 = 0.0;
   for (int b = 0; b < np; b += kBlock) {
     const int e = std::min(np, b + kBlock);
+    forces_.add_forces(p, box_, nl_, b, e, rep.sums);
     integrator_->correct(p, dt_, b, e);
     if (after_correct) after_correct(p, b, e);
-    if (predict_next) next_u2 = max_or_nonfinite(next_u2, predict_block(p, t_next, b, e));
+    if (predict_next) next_u2 = max_or_nonfinite(next_u2, predict_block(p, next_box, t_next, b, e));
   }
   if (predict_next) {
+    box_.set_time(t_next);
     predicted_ = true;
     predicted_step_ = n + 1;
     predicted_u2_ = next_u2;

@@ -48,8 +48,8 @@ class Dynamics {
   const PairForces& forces_;
   std::unique_ptr<Integrator> integrator_;
   double dt_;
-  // Predict, wrap into the box at time t (box offset already set) and the largest |u|^2, for [begin, end).
-  double predict_block(Particles& p, double t, int begin, int end);
+  // Predict, wrap into `box` (its offset at time t), clear the forces, and the largest |u|^2, for [begin, end).
+  double predict_block(Particles& p, const LeesEdwardsBox& box, double t, int begin, int end);
 
   std::int64_t builds_ = 0;
   bool resort_ = true;

@@ -6,10 +6,8 @@
 namespace wetgran::engine {
 
 template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
-PairSums PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
-                          double* fy, std::uint8_t* bridged, std::vector<ContactRecord>* out) const {
-  PairSums s;
-  const int n = p.size();
+void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
+                      std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const {
   const double* x = p.x.data();
   const double* y = p.y.data();
   const double* rad = p.radius.data();
@@ -18,10 +16,11 @@ PairSums PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const N
   const std::int32_t* partner = nl.partner.data();
   const std::uint8_t* bflag = nl.bridged.data();
   const double sc = bridge_.rupture_gap, fc = bridge_.force, alpha = rep_.alpha;
-  double wxx = 0, wxy = 0, wyy = 0, max_ov = 0, elastic = 0, capillary = 0;
-  std::int64_t formations = 0, ruptures = 0;
+  // Continue the caller's running sums, so that a sweep in blocks adds in the same order as one loop.
+  double wxx = s.wxx, wxy = s.wxy, wyy = s.wyy, max_ov = s.max_overlap, elastic = s.elastic, capillary = s.capillary;
+  std::int64_t formations = s.formations, ruptures = s.ruptures;
 
-  for (int i = 0; i < n; ++i) {
+  for (int i = begin; i < end; ++i) {
     const double xi = x[i], yi = y[i], ri = rad[i];
     const int si = sp[i];
     double fxi = 0, fyi = 0;
@@ -88,22 +87,30 @@ PairSums PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const N
   s.capillary = capillary;
   s.formations = formations;
   s.ruptures = ruptures;
-  return s;
 }
 
 template <bool kEnergy, bool kForces, bool kCollect>
 PairSums PairForces::dispatch(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
                               double* fy, std::uint8_t* bridged, std::vector<ContactRecord>* out) const {
+  PairSums s;
+  dispatch_range<kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, 0, p.size(), s);
+  return s;
+}
+
+template <bool kEnergy, bool kForces, bool kCollect>
+void PairForces::dispatch_range(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
+                                double* fy, std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end,
+                                PairSums& s) const {
   if (hertz_) {
-    return wet_ ? loop<PowHertz, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out)
-                : loop<PowHertz, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out);
+    return wet_ ? loop<PowHertz, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s)
+                : loop<PowHertz, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s);
   }
   if (linear_) {
-    return wet_ ? loop<PowLinear, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out)
-                : loop<PowLinear, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out);
+    return wet_ ? loop<PowLinear, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s)
+                : loop<PowLinear, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s);
   }
-  return wet_ ? loop<PowGeneral, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out)
-              : loop<PowGeneral, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out);
+  return wet_ ? loop<PowGeneral, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s)
+              : loop<PowGeneral, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s);
 }
 
 PairSums PairForces::compute(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, bool with_energy) const {
@@ -111,6 +118,11 @@ PairSums PairForces::compute(Particles& p, const LeesEdwardsBox& box, NeighborLi
   std::fill(p.fy.begin(), p.fy.end(), 0.0);
   if (with_energy) return dispatch<true, true, false>(p, box, nl, p.fx.data(), p.fy.data(), nl.bridged.data(), nullptr);
   return dispatch<false, true, false>(p, box, nl, p.fx.data(), p.fy.data(), nl.bridged.data(), nullptr);
+}
+
+void PairForces::add_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
+                            PairSums& acc) const {
+  dispatch_range<false, true, false>(p, box, nl, p.fx.data(), p.fy.data(), nl.bridged.data(), nullptr, begin, end, acc);
 }
 
 PairSums PairForces::energy_only(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl) const {

@@ -34,6 +34,10 @@ class PairForces {
 
   // Forces into p.fx, p.fy (overwritten), bridge state updated. Energies if with_energy.
   PairSums compute(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, bool with_energy) const;
+  // Adds the forces of the pairs owned by disks [begin, end) (half list: owner < partner) to p.fx, p.fy
+  // without clearing them, updates their bridges and continues the sums in acc. A sweep over blocks in
+  // order gives exactly compute()'s numbers; after the block, the forces on disks < end are complete.
+  void add_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end, PairSums& acc) const;
   // Energies and virial only, no state change, no forces (for the ledger at corrected positions).
   PairSums energy_only(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl) const;
   // Every interacting pair with its force, for drawing.
@@ -45,8 +49,11 @@ class PairForces {
 
  private:
   template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
-  PairSums loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
-                std::uint8_t* bridged, std::vector<ContactRecord>* out) const;
+  void loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
+            std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;
+  template <bool kEnergy, bool kForces, bool kCollect>
+  void dispatch_range(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
+                      std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;
   template <bool kEnergy, bool kForces, bool kCollect>
   PairSums dispatch(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
                     std::uint8_t* bridged, std::vector<ContactRecord>* out) const;
