@@ -1,6 +1,7 @@
 // Dynamics: one time step of the equations of motion m r'' = sum_j f_ij, shared by the protocol
 // (simulation.cpp) and by the tests' hand-made configurations:
-//   predict -> Lees-Edwards offset and wrap -> neighbour-list check/rebuild -> forces -> correct.
+//   predict -> Lees-Edwards offset and wrap -> neighbour-list check/rebuild -> forces -> correct,
+// with forces and correction (and optionally the next prediction) in one sweep over blocks of disks.
 // It owns no particles and does no measuring; what it learns on the way comes back in StepReport.
 #pragma once
 
