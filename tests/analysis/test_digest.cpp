@@ -145,6 +145,9 @@ TEST(Digest, RoundTripsThroughJson) {
   EXPECT_EQ(back.accepted, d.accepted);
   EXPECT_EQ(back.rejected, d.rejected);
   EXPECT_EQ(back.filter, d.filter);
+  EXPECT_EQ(back.protocol, d.protocol);
+  EXPECT_EQ(json::parse(d.protocol), json({{"strain", 10.0}, {"strain_skip", 4.0}, {"snapshots", 6}}))
+      << d.protocol;  // the point, the seed and what is only recorded are not protocol
   for (wa::Component c : wa::kComponents) EXPECT_DOUBLE_EQ(back.stress_mean(c), d.stress_mean(c));
   EXPECT_DOUBLE_EQ(back.phi, d.phi);
   EXPECT_DOUBLE_EQ(back.n_a, d.n_a);

@@ -154,3 +154,23 @@ TEST_F(FitCommand, BandsGivesTheRejectedFractionPerRateWithoutAFit) {
   EXPECT_EQ(rates[1]["rejected"], 0);
   EXPECT_EQ(doc["points"][0]["rejected"], 4);
 }
+
+TEST_F(FitCommand, RunsWithDifferentEngineOptionsAtOnePointAreFlagged) {
+  const auto files = write_point(0.78, {0.02, 0.05, 0.1});
+  auto warnings_of = [&](const std::vector<std::string>& f) {
+    const auto o = run(f);
+    EXPECT_EQ(o.rc, 0) << o.err;
+    return json::parse(o.out)["warnings"].dump();
+  };
+  EXPECT_EQ(warnings_of(files).find("engine options"), std::string::npos);
+  // Make the seed-3 runs harder disks: now the point mixes two protocols.
+  for (const auto& f : files) {
+    if (f.find("-s3.json") == std::string::npos) continue;
+    json r = json::parse(std::ifstream(f));
+    r["params"]["C"] = 1e5;
+    std::ofstream(f) << r.dump();
+  }
+  const std::string w = warnings_of(files);
+  EXPECT_NE(w.find("differ in their engine options (C: 100000.0"), std::string::npos) << w;
+  EXPECT_NE(w.find("pooled"), std::string::npos) << w;
+}

@@ -4,6 +4,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 
 #include "analysis/json_out.h"
 #include "analysis/text.h"
@@ -310,6 +311,31 @@ void warn_duplicates(const std::vector<RatePoint>& rates, std::vector<std::strin
   }
 }
 
+// Runs of one point made with different engine options (C, strain, integrator, ...) measure different
+// things; pooling them is almost always a mistake, so say which options differ.
+void warn_mixed_protocols(const std::vector<RunDigest>& runs, std::vector<std::string>& warnings) {
+  std::map<std::string, std::set<std::string>> values;  // option -> the values seen
+  std::set<std::string> protocols;
+  for (const auto& d : runs)
+    if (d.ok() && !d.protocol.empty()) protocols.insert(d.protocol);
+  if (protocols.size() < 2) return;
+  std::vector<json> parsed;
+  for (const auto& p : protocols) parsed.push_back(json::parse(p));
+  for (const auto& p : parsed)
+    for (const auto& [k, v] : p.items()) values[k].insert(v.dump());
+  std::string differ;
+  for (const auto& [k, vs] : values) {
+    std::size_t seen = 0;
+    for (const auto& p : parsed) seen += p.contains(k);
+    if (vs.size() < 2 && seen == protocols.size()) continue;
+    std::string list;
+    for (const auto& v : vs) list += (list.empty() ? "" : ", ") + v;
+    differ += (differ.empty() ? "" : "; ") + k + ": " + list;
+  }
+  warnings.push_back("the runs differ in their engine options (" + differ +
+                     "): they are pooled into one fit; fit each set of options on its own");
+}
+
 json units_json() {
   return {{"stress", "F_c/D"},
           {"shear_rate", "1/tau"},
@@ -333,6 +359,7 @@ json fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   std::vector<std::string> warnings;
   std::vector<std::optional<Exclusion>> excluded;
   const std::vector<const RatePoint*> fitted = select_rates(rates, opt, excluded, warnings);
+  warn_mixed_protocols(runs, warnings);
 
   json doc;
   doc["schema_version"] = kFitSchemaVersion;

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 
 #include "analysis/json_read.h"
@@ -123,6 +124,16 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
   if (!jr::member(params, "seed", "params").is_number_unsigned())
     throw ValidationError("params.seed", "must be a non-negative integer", "");
   d.seed = params["seed"].get<std::uint64_t>();
+  {
+    // What is not protocol: the point and seed (kept above), guards, and what is recorded.
+    static const std::set<std::string> kNotProtocol = {"phi",         "eps",   "L",      "shear_rate", "seed",
+                                                       "energy_tol",  "skin",  "frame",  "profiles",   "window",
+                                                       "max_overlap"};
+    json proto = json::object();
+    for (const auto& [k, v] : params.items())
+      if (!kNotProtocol.count(k)) proto[k] = v;
+    d.protocol = proto.dump();  // keys sorted: canonical
+  }
   if (result.contains("cpu_seconds") && result["cpu_seconds"].is_number())
     d.cpu_seconds = result["cpu_seconds"].get<double>();
   if (!d.ok()) return d;  // counted as failed by the fits; its snapshots (if any) are not trusted
@@ -182,6 +193,7 @@ json to_json(const RunDigest& d) {
   j["mean"] = std::move(mean);
   j["nu_measured"] = d.nu_measured;
   j["filter"] = to_json(d.filter);
+  if (!d.protocol.empty()) j["protocol"] = json::parse(d.protocol);
   return j;
 }
 
@@ -206,6 +218,7 @@ RunDigest digest_from_json(const json& j) {
     for (Component c : kComponents) mean_of(d, c) = jr::number(mean, to_string(c), "mean");
   d.nu_measured = jr::number(j, "nu_measured", "");
   d.filter = filter_options_from_json(jr::object(j, "filter", ""));
+  if (j.contains("protocol")) d.protocol = jr::object(j, "protocol", "").dump();
   return d;
 }
 

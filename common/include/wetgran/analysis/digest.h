@@ -27,6 +27,10 @@ struct RunDigest {
   int accepted = 0, rejected = 0;                             // snapshots
   double mean_xx = 0, mean_xy = 0, mean_yx = 0, mean_yy = 0;  // over accepted snapshots (valid if accepted > 0), F_c/D
   double nu_measured = 0;  // summary.nu_measured: ruptures per disk per unit strain over the measured window
+  // The engine options besides phi, eps, L, shear rate and seed that change the physics (strain,
+  // strain_skip, snapshots, C, alpha, integrator, dt, dt_factor, velocity_noise), as canonical JSON;
+  // empty when unknown (digests stored before it existed). Fits warn when a point mixes protocols.
+  std::string protocol;
   FilterOptions filter;    // the options this digest was made with; fits check they match
 
   bool ok() const { return status == "ok"; }
