@@ -60,6 +60,17 @@ unsigned short closed_port();
 // The tiny run of the issue (well under a second): phi 0.7, eps 0.05, L 8, strain 1, 5 snapshots.
 std::vector<std::string> tiny_run_args(double shear_rate = 0.1, int seed = 1);
 
+// Small text and argument helpers of the CLI tests.
+inline bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+inline std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+inline std::string trim(std::string s) {  // trailing newlines and blanks
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
 // Minimal RFC 4180 reader for checking wgclient's CSV (quoted fields, doubled quotes, CRLF or LF).
 std::vector<std::vector<std::string>> parse_csv(const std::string& text);
 

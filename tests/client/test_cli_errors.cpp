@@ -5,11 +5,8 @@
 
 #include "cli_harness.h"
 
+using wgtest::has;
 using wgtest::run_cli;
-
-namespace {
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-}  // namespace
 
 TEST(CliUsage, HelpAndVersionExitZero) {
   auto r = run_cli({"--help"});

@@ -8,21 +8,12 @@
 
 #include "cli_harness.h"
 
+using wgtest::cat;
+using wgtest::has;
 using wgtest::run_cli;
+using wgtest::trim;
 
 namespace {
-
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
-std::string trim(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
-  return s;
-}
 
 class CliRuns : public ::testing::Test {
  protected:
