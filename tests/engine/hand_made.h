@@ -6,8 +6,10 @@
 #include <string>
 
 #include "engine/dynamics.h"
+#include "engine/packing.h"
 #include "engine/pair_forces.h"
 #include "engine/particles.h"
+#include "engine/random.h"
 #include "wetgran/units.h"
 
 namespace wetgran::testing {
@@ -30,6 +32,19 @@ inline engine::Particles make_disks(const std::vector<Disk>& disks) {
     p.radius[i] = d.large ? units::kRadiusLarge : units::kRadiusSmall;
     p.mass[i] = units::kPi * p.radius[i] * p.radius[i];
     p.inv_mass[i] = 1.0 / p.mass[i];
+  }
+  return p;
+}
+
+// A random packing at phi in an L x L box from `seed`, moving with the ideal shear profile plus a little
+// thermal noise in x (0.05), as a sheared system starts.
+inline engine::Particles sheared_packing(double L, double phi, double shear_rate, std::uint64_t seed) {
+  engine::Particles p;
+  engine::Random rng(seed);
+  engine::pack_disks(p, L, phi, rng);
+  for (int i = 0; i < p.size(); ++i) {
+    p.vx[i] = 0.05 * rng.normal();
+    p.vy[i] = shear_rate * (p.x[i] - L / 2);
   }
   return p;
 }

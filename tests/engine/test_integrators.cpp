@@ -5,8 +5,6 @@
 
 #include <cmath>
 
-#include "engine/packing.h"
-#include "engine/random.h"
 #include "hand_made.h"
 
 using wetgran::testing::make_disks;
@@ -75,13 +73,7 @@ void reference_step(World& w, wetgran::engine::Integrator& integ, double dt, std
 TEST(Integrators, BlockedSweepIsBitIdenticalToPassByPass) {
   for (const std::string integrator : {"gear5", "verlet"}) {
     const double L = 24.0, shear_rate = 0.2, dt = 1e-3;  // N ~ 450: two blocks of 256
-    wetgran::engine::Particles p0;
-    wetgran::engine::Random rng(7);
-    wetgran::engine::pack_disks(p0, L, 0.78, rng);
-    for (int i = 0; i < p0.size(); ++i) {
-      p0.vx[i] = 0.05 * rng.normal();
-      p0.vy[i] = shear_rate * (p0.x[i] - L / 2);
-    }
+    const auto p0 = wetgran::testing::sheared_packing(L, 0.78, shear_rate, 7);
     World ref(p0, L, shear_rate, 0.05, dt, integrator), swept(p0, L, shear_rate, 0.05, dt, integrator);
     ASSERT_GT(ref.p.size(), 256) << "needs more than one block";
     auto integ = wetgran::engine::make_integrator(integrator);
@@ -105,13 +97,7 @@ TEST(Integrators, BlockedSweepIsBitIdenticalToPassByPass) {
 TEST(Integrators, FusedPredictionIsBitIdentical) {
   for (const std::string integrator : {"gear5", "verlet"}) {
     const double L = 12.0, shear_rate = 0.2;
-    wetgran::engine::Particles p0;
-    wetgran::engine::Random rng(11);
-    wetgran::engine::pack_disks(p0, L, 0.78, rng);
-    for (int i = 0; i < p0.size(); ++i) {
-      p0.vx[i] = 0.05 * rng.normal();
-      p0.vy[i] = shear_rate * (p0.x[i] - L / 2);
-    }
+    const auto p0 = wetgran::testing::sheared_packing(L, 0.78, shear_rate, 11);
     World plain(p0, L, shear_rate, 0.05, 1e-3, integrator), fused(p0, L, shear_rate, 0.05, 1e-3, integrator);
     plain.dyn.set_resort(true);
     fused.dyn.set_resort(true);

@@ -99,14 +99,7 @@ TEST(LeesEdwards, CrossingShiftsYAndVelocity) {
 
 TEST(LeesEdwards, MomentumAlongGradientIsConservedUnderShear) {
   const double L = 12.0, shear_rate = 0.2;
-  engine::Particles p;
-  engine::Random rng(3);
-  engine::pack_disks(p, L, 0.75, rng);
-  for (int i = 0; i < p.size(); ++i) {
-    p.vx[i] = 0.05 * rng.normal();
-    p.vy[i] = shear_rate * (p.x[i] - L / 2);
-  }
-  World w(std::move(p), L, shear_rate, 0.05, 1e-3);
+  World w(wetgran::testing::sheared_packing(L, 0.75, shear_rate, 3), L, shear_rate, 0.05, 1e-3);
   auto px = [&] {
     double s = 0;
     for (int i = 0; i < w.p.size(); ++i) s += w.p.mass[i] * w.p.vx[i];
