@@ -70,8 +70,8 @@ StepReport Dynamics::step(Particles& p, std::int64_t n, const BlockHook& after_c
   // corrected, measured and -- with predict_next -- predicted while in cache. Later blocks read only
   // disks of higher index, which are still at this step's prediction.
   const double t_next = (n + 1) * dt_;
-  LeesEdwardsBox next_box = box_;
-  next_box.set_time(t_next);
+  LeesEdwardsBox next_box = box_;  // the offset the next prediction wraps with
+  if (predict_next) next_box.set_time(t_next);
   double next_u2 = 0.0;
   for (int b = 0; b < np; b += kBlock) {
     const int e = std::min(np, b + kBlock);
@@ -81,7 +81,7 @@ StepReport Dynamics::step(Particles& p, std::int64_t n, const BlockHook& after_c
     if (predict_next) next_u2 = max_or_nonfinite(next_u2, predict_block(p, next_box, t_next, b, e));
   }
   if (predict_next) {
-    box_.set_time(t_next);
+    box_ = next_box;
     predicted_ = true;
     predicted_step_ = n + 1;
     predicted_u2_ = next_u2;
