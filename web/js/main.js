@@ -118,7 +118,8 @@ function renderSelector(view) {
   $('sel-filter').value = s.filter === 'local' ? 'local' : 'amplitude';  // amplitude: the calibrated default
   $('sel-window').checked = s.window === '1' || s.window === 'true';
   $('sel-skip').checked = s.skip === '1';
-  $('sel-threshold').value = String(s.threshold ?? 0.3);
+  // A live refresh re-renders the selector; it must not wipe a threshold the user is typing.
+  if (document.activeElement !== $('sel-threshold')) $('sel-threshold').value = String(s.threshold ?? 0.3);
   let note = '';
   if (c.error) note = `run list: ${c.error.message}`;
   else if (!c.loaded) note = 'loading the run list…';
