@@ -117,3 +117,51 @@ TEST(Integrators, FusedPredictionIsBitIdentical) {
     EXPECT_EQ(plain.p.vy, fused.p.vy) << integrator;
   }
 }
+
+// Two steps per sweep (Dynamics::step_two, large systems only) follow the same trajectory as single
+// steps: same bridges, ruptures and rebuilds, positions equal up to the last bits that the different
+// order of the force sums on the cut's disks leaves. A missing or doubled cut force, too short a lag
+// or a stale list moves disks by far more than the tolerance within a few steps.
+TEST(Integrators, TwoStepSweepFollowsSingleSteps) {
+  for (const std::string integrator : {"gear5", "verlet"}) {
+    const double L = 70.0, shear_rate = 0.2;  // N ~ 4,900: large enough for step_two
+    const auto p0 = wetgran::testing::sheared_packing(L, 0.8, shear_rate, 5);
+    World one(p0, L, shear_rate, 0.05, 1e-3, integrator), two(p0, L, shear_rate, 0.05, 1e-3, integrator);
+    one.dyn.set_resort(true);
+    two.dyn.set_resort(true);
+    std::int64_t paired = 0, single = 0, rebuilds = 0, ruptures = 0, formations = 0;
+    const auto n_hook = [](const wetgran::engine::Particles&, int, int) {};
+    const auto read_after = [](std::int64_t n) { return n % 700 <= 10; };  // as at snapshots: no prediction
+    // Round-off differences grow tenfold per ~500 steps here (the dynamics is chaotic): 3e-11 at the end.
+    for (std::int64_t n = 1; n <= 1500;) {
+      wetgran::engine::StepReport rep[2];
+      int done = 1;
+      if (read_after(n))
+        rep[0] = two.dyn.step(two.p, n);
+      else
+        done = two.dyn.step_two(two.p, n, rep, n_hook, n_hook, !read_after(n + 1));
+      ASSERT_TRUE(rep[0].failure.empty() && rep[1].failure.empty()) << rep[0].failure << rep[1].failure;
+      (done == 2 ? paired : single) += 1;
+      for (int k = 0; k < done; ++k, ++n) {
+        const auto a = one.dyn.step(one.p, n, {}, !read_after(n));
+        ASSERT_EQ(a.rebuilt, rep[k].rebuilt) << integrator << " step " << n;
+        ASSERT_EQ(a.sums.ruptures, rep[k].sums.ruptures) << integrator << " step " << n;
+        ASSERT_EQ(a.sums.formations, rep[k].sums.formations) << integrator << " step " << n;
+        ASSERT_NEAR(a.sums.wxy, rep[k].sums.wxy, 1e-9 * std::abs(a.sums.wxy)) << integrator << " step " << n;
+        rebuilds += a.rebuilt;
+        ruptures += a.sums.ruptures;
+        formations += a.sums.formations;
+      }
+      double dmax = 0;
+      for (int i = 0; i < one.p.size(); ++i)
+        dmax = std::max({dmax, std::abs(one.p.x[i] - two.p.x[i]), std::abs(one.p.vy[i] - two.p.vy[i])});
+      ASSERT_LT(dmax, 1e-9) << integrator << " step " << n;
+    }
+    EXPECT_GT(paired, 10 * single) << integrator << ": two steps per sweep should be the rule";
+    EXPECT_GT(single, 0) << integrator << ": near a rebuild, and before a read state, one step at a time";
+    EXPECT_GT(rebuilds, 2) << integrator;
+    EXPECT_GT(ruptures, 0) << integrator;
+    EXPECT_GT(formations, 0) << integrator;
+    EXPECT_EQ(one.nl.bridged, two.nl.bridged) << integrator;
+  }
+}

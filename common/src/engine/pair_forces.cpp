@@ -5,6 +5,74 @@
 
 namespace wetgran::engine {
 
+// The running sums of a sweep, kept in locals (registers) while the loop runs.
+struct PairForces::Acc {
+  double wxx, wxy, wyy, max_ov, elastic, capillary;
+  std::int64_t formations, ruptures;
+  explicit Acc(const PairSums& s)
+      : wxx(s.wxx), wxy(s.wxy), wyy(s.wyy), max_ov(s.max_overlap), elastic(s.elastic), capillary(s.capillary),
+        formations(s.formations), ruptures(s.ruptures) {}
+  void store(PairSums& s) const {
+    s.wxx = wxx;
+    s.wxy = wxy;
+    s.wyy = wyy;
+    s.max_overlap = max_ov;
+    s.elastic = elastic;
+    s.capillary = capillary;
+    s.formations = formations;
+    s.ruptures = ruptures;
+  }
+};
+
+// One listed pair: separation (dx, dy) = r_j - r_i (minimum image), contact distance R_i + R_j, the
+// owner's stiffness row and the partner's species (read only on overlap), the bridge flag (updated
+// through bridged_k when kForces). Returns false when the pair does not interact;
+// else f (force of i on j along e_ij) and (ex, ey), the force on j. Also counts and sums into a.
+template <class Pow, bool kWet, bool kEnergy, bool kForces>
+inline bool PairForces::interact(double dx, double dy, double contact, const double* ci, const std::uint8_t* sj,
+                                 const std::uint8_t* bflag_k, std::uint8_t* bridged_k, Acc& a, double& f, double& ex,
+                                 double& ey) const {
+  const double r2 = dx * dx + dy * dy;
+  bool b = kWet && *bflag_k;
+  const double reach = b ? contact + bridge_.rupture_gap : contact;
+  if (r2 > reach * reach) {
+    if (b) {  // gap beyond s_c: the bridge ruptures and takes eps with it
+      if constexpr (kForces) *bridged_k = 0;
+      ++a.ruptures;
+    }
+    return false;
+  }
+  const double r = std::sqrt(r2);
+  const double delta = contact - r;
+  f = 0.0;
+  if (delta > 0.0) {
+    const double cij = ci[*sj];
+    f = Pow::force(cij, delta, rep_.alpha);
+    a.max_ov = std::max(a.max_ov, delta);
+    if constexpr (kEnergy) a.elastic += rep_.energy(cij, delta);
+  }
+  if constexpr (kWet) {
+    if constexpr (kForces) {
+      if (!b && delta >= 0.0) {  // touching (r <= R_i + R_j): a bridge forms
+        b = true;
+        *bridged_k = 1;
+        ++a.formations;
+      }
+    }
+    if (b) {
+      f -= bridge_.force;
+      if constexpr (kEnergy) a.capillary += bridge_.energy(-delta);
+    }
+  }
+  const double f_over_r = f / r;
+  ex = f_over_r * dx;
+  ey = f_over_r * dy;
+  a.wxx += ex * dx;
+  a.wxy += ex * dy;
+  a.wyy += ey * dy;
+  return true;
+}
+
 template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
 void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
                       std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const {
@@ -15,57 +83,20 @@ void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const Neigh
   const std::int32_t* start = nl.start.data();
   const std::int32_t* partner = nl.partner.data();
   const std::uint8_t* bflag = nl.bridged.data();
-  const double sc = bridge_.rupture_gap, fc = bridge_.force, alpha = rep_.alpha;
   // Continue the caller's running sums, so that a sweep in blocks adds in the same order as one loop.
-  double wxx = s.wxx, wxy = s.wxy, wyy = s.wyy, max_ov = s.max_overlap, elastic = s.elastic, capillary = s.capillary;
-  std::int64_t formations = s.formations, ruptures = s.ruptures;
-
+  Acc a(s);
   for (int i = begin; i < end; ++i) {
     const double xi = x[i], yi = y[i], ri = rad[i];
-    const int si = sp[i];
+    const double* ci = rep_.c[sp[i]];
     double fxi = 0, fyi = 0;
     for (int k = start[i]; k < start[i + 1]; ++k) {
       const int j = partner[k];
       double dx = x[j] - xi, dy = y[j] - yi;
       box.min_image(dx, dy);
-      const double r2 = dx * dx + dy * dy;
-      const double contact = ri + rad[j];
-      bool b = kWet && bflag[k];
-      const double reach = b ? contact + sc : contact;
-      if (r2 > reach * reach) {
-        if (b) {  // gap beyond s_c: the bridge ruptures and takes eps with it
-          if constexpr (kForces) bridged[k] = 0;
-          ++ruptures;
-        }
+      double f, ex, ey;
+      if (!interact<Pow, kWet, kEnergy, kForces>(dx, dy, ri + rad[j], ci, sp + j, bflag + k,
+                                                  kForces ? bridged + k : nullptr, a, f, ex, ey))
         continue;
-      }
-      const double r = std::sqrt(r2);
-      const double delta = contact - r;
-      double f = 0.0;
-      if (delta > 0.0) {
-        const double cij = rep_.c[si][sp[j]];
-        f = Pow::force(cij, delta, alpha);
-        max_ov = std::max(max_ov, delta);
-        if constexpr (kEnergy) elastic += rep_.energy(cij, delta);
-      }
-      if constexpr (kWet) {
-        if constexpr (kForces) {
-          if (!b && delta >= 0.0) {  // touching (r <= R_i + R_j): a bridge forms
-            b = true;
-            bridged[k] = 1;
-            ++formations;
-          }
-        }
-        if (b) {
-          f -= fc;
-          if constexpr (kEnergy) capillary += bridge_.energy(-delta);
-        }
-      }
-      const double f_over_r = f / r;
-      const double ex = f_over_r * dx, ey = f_over_r * dy;  // force on j
-      wxx += ex * dx;
-      wxy += ex * dy;
-      wyy += ey * dy;
       if constexpr (kForces) {
         fxi -= ex;
         fyi -= ey;
@@ -79,14 +110,37 @@ void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const Neigh
       fy[i] += fyi;
     }
   }
-  s.wxx = wxx;
-  s.wxy = wxy;
-  s.wyy = wyy;
-  s.max_overlap = max_ov;
-  s.elastic = elastic;
-  s.capillary = capillary;
-  s.formations = formations;
-  s.ruptures = ruptures;
+  a.store(s);
+}
+
+template <class Pow, bool kWet>
+void PairForces::listed(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, const ListedPair* pairs, int count,
+                        double* owner_fx, double* owner_fy, PairSums& s) const {
+  const double* x = p.x.data();
+  const double* y = p.y.data();
+  const double* rad = p.radius.data();
+  const std::uint8_t* sp = p.species.data();
+  double* fx = p.fx.data();
+  double* fy = p.fy.data();
+  Acc a(s);
+  for (int m = 0; m < count; ++m) {
+    const int i = pairs[m].owner, k = pairs[m].k, j = nl.partner[k];
+    double dx = x[j] - x[i], dy = y[j] - y[i];
+    box.min_image(dx, dy);
+    double f, ex = 0.0, ey = 0.0;
+    interact<Pow, kWet, false, true>(dx, dy, rad[i] + rad[j], rep_.c[sp[i]], sp + j, &nl.bridged[k], &nl.bridged[k], a,
+                                     f, ex, ey);
+    fx[j] += ex;
+    fy[j] += ey;
+    if (owner_fx) {
+      owner_fx[m] = -ex;
+      owner_fy[m] = -ey;
+    } else {
+      fx[i] -= ex;
+      fy[i] -= ey;
+    }
+  }
+  a.store(s);
 }
 
 template <bool kEnergy, bool kForces, bool kCollect>
@@ -123,6 +177,20 @@ PairSums PairForces::compute(Particles& p, const LeesEdwardsBox& box, NeighborLi
 void PairForces::add_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
                             PairSums& acc) const {
   dispatch_range<false, true, false>(p, box, nl, p.fx.data(), p.fy.data(), nl.bridged.data(), nullptr, begin, end, acc);
+}
+
+void PairForces::add_listed(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, const ListedPair* pairs,
+                            int count, double* owner_fx, double* owner_fy, PairSums& acc) const {
+  if (hertz_) {
+    return wet_ ? listed<PowHertz, true>(p, box, nl, pairs, count, owner_fx, owner_fy, acc)
+                : listed<PowHertz, false>(p, box, nl, pairs, count, owner_fx, owner_fy, acc);
+  }
+  if (linear_) {
+    return wet_ ? listed<PowLinear, true>(p, box, nl, pairs, count, owner_fx, owner_fy, acc)
+                : listed<PowLinear, false>(p, box, nl, pairs, count, owner_fx, owner_fy, acc);
+  }
+  return wet_ ? listed<PowGeneral, true>(p, box, nl, pairs, count, owner_fx, owner_fy, acc)
+              : listed<PowGeneral, false>(p, box, nl, pairs, count, owner_fx, owner_fy, acc);
 }
 
 PairSums PairForces::energy_only(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl) const {

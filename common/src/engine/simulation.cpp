@@ -115,10 +115,29 @@ bool Simulation::state_read_after(std::int64_t n) const {
 }
 
 void Simulation::step(std::int64_t n) {
-  if (spec_.window) prof_.reset();
+  prof_.reset();
   // After most steps nothing reads the particles before the next step: predict it in the same pass.
-  const bool fuse = !state_read_after(n);
-  const StepReport rep = spec_.window ? dynamics_.step(p_, n, stripe_hook_, fuse) : dynamics_.step(p_, n, {}, fuse);
+  absorb(n, dynamics_.step(p_, n, stripe_hook_, !state_read_after(n)), prof_);
+}
+
+int Simulation::advance(std::int64_t n) {
+  if (n + 1 > steps_total_ || state_read_after(n)) {
+    step(n);
+    return 1;
+  }
+  prof_.reset();
+  prof_next_.reset();
+  StepReport rep[2];
+  const int done = dynamics_.step_two(p_, n, rep, stripe_hook_, stripe_hook_next_, !state_read_after(n + 1));
+  absorb(n, rep[0], prof_);
+  if (done == 2) {
+    absorb(n + 1, rep[1], prof_next_);
+    std::swap(prof_, prof_next_);  // prof_ holds the last step's sums, as after step()
+  }
+  return done;
+}
+
+void Simulation::absorb(std::int64_t n, const StepReport& rep, const StripeProfile& prof) {
   if (!rep.failure.empty()) fail(n, rep.failure);
   sums_ = rep.sums;
   ruptures_ += sums_.ruptures;
@@ -129,20 +148,16 @@ void Simulation::step(std::int64_t n) {
                   sums_.max_overlap, spec_.max_overlap, spec_.max_overlap * units::kRadiusSmall, dt_, spec_.C);
     fail(n, buf);
   }
-  double kin_ideal_xy;
-  if (spec_.window) {  // prof_ was filled block by block during the correction
-    kin_ideal_xy = prof_.ideal_xy();
-    const Stress s = stress_of(prof_.kin_xx(), prof_.kin_xy(), prof_.kin_yy(), sums_, nullptr, nullptr);
+  if (spec_.window) {
+    const Stress s = stress_of(prof.kin_xx(), prof.kin_xy(), prof.kin_yy(), sums_, nullptr, nullptr);
     win_stress_.xx += s.xx;
     win_stress_.xy += s.xy;
     win_stress_.yx += s.yx;
     win_stress_.yy += s.yy;
-    for (int k = 0; k < units::kStripes; ++k) win_vy_[k] += prof_.stripe_vy(box_, k);
+    for (int k = 0; k < units::kStripes; ++k) win_vy_[k] += prof.stripe_vy(box_, k);
     ++win_steps_;
-  } else {
-    kin_ideal_xy = ideal_kinetic_xy(p_, box_);
   }
-  const double power = -spec_.shear_rate * (kin_ideal_xy + sums_.wxy);
+  const double power = -spec_.shear_rate * (prof.ideal_xy() + sums_.wxy);
   if (!std::isfinite(power + sums_.wxx + sums_.wyy)) fail(n, "non-finite force or velocity");
   ledger_.add_power(power, dt_);
 }
@@ -151,7 +166,6 @@ void Simulation::take_snapshot(RunResult& res, std::int64_t n) {
   Snapshot snap;
   snap.time = n * dt_;
   snap.strain = snap.time / time_scale_;
-  if (!spec_.window) prof_.accumulate(p_, box_);
   snap.stress = stress_of(prof_.kin_xx(), prof_.kin_xy(), prof_.kin_yy(), sums_, &snap.kinetic, &snap.contact);
   if (spec_.profiles) prof_.fill(box_, snap);
   snap.bridges = forces_.wet() ? nl_.bridge_count() : 0;
@@ -201,12 +215,13 @@ RunResult Simulation::run() {
     setup(res);
     const std::int64_t progress_every = std::max<std::int64_t>(1, steps_total_ / 200);
     std::size_t next_snap = 0;
+    int pending = 0;  // steps already taken by the last advance() and not yet looked at
     for (n = 1; n <= steps_total_; ++n) {
-      step(n);
+      if (pending == 0) pending = advance(n);
+      --pending;
       if (n == skip_step_) {
         skip_work_ = ledger_.work();
         skip_ruptures_ = ruptures_;
-        if (!spec_.window) prof_.accumulate(p_, box_);
         skip_energy_ = energy_now(prof_);
       }
       bool snapped = false;
@@ -220,7 +235,6 @@ RunResult Simulation::run() {
         win_vy_ = {};
         win_steps_ = 0;
       } else if (n % kEnergyCheckEvery == 0) {
-        if (!spec_.window) prof_.accumulate(p_, box_);
         check_energy(n, energy_now(prof_));
       }
       if ((n & 63) == 0 && control_.stop && control_.stop->load(std::memory_order_relaxed)) {

@@ -6,20 +6,41 @@ namespace wetgran::engine {
 
 void StripeProfile::add(const Particles& p, const LeesEdwardsBox& box, int begin, int end) {
   const double scale = units::kStripes / box.L();
+  // Disks are sorted along x (cell columns), so runs of them share a stripe: sum a run in registers
+  // and add it to the stripe once, instead of a load-add-store chain through memory per disk.
+  Sums run;
+  int k_run = -1;
+  auto flush = [&] {
+    if (k_run < 0) return;
+    Sums& t = s[k_run];
+    t.count += run.count;
+    t.count_small += run.count_small;
+    t.m += run.m;
+    t.mcx += run.mcx;
+    t.mcy += run.mcy;
+    t.mcxcx += run.mcxcx;
+    t.mcxcy += run.mcxcy;
+    t.mcycy += run.mcycy;
+    run = {};
+  };
   for (int i = begin; i < end; ++i) {
     const int k = std::clamp(static_cast<int>(p.x[i] * scale), 0, units::kStripes - 1);
+    if (k != k_run) {
+      flush();
+      k_run = k;
+    }
     const double m = p.mass[i];
     const double cx = p.vx[i], cy = p.vy[i] - box.ideal_vy(p.x[i]);
-    Sums& t = s[k];
-    t.count += 1;
-    t.count_small += p.species[i] == kSmall ? 1 : 0;
-    t.m += m;
-    t.mcx += m * cx;
-    t.mcy += m * cy;
-    t.mcxcx += m * cx * cx;
-    t.mcxcy += m * cx * cy;
-    t.mcycy += m * cy * cy;
+    run.count += 1;
+    run.count_small += p.species[i] == kSmall ? 1 : 0;
+    run.m += m;
+    run.mcx += m * cx;
+    run.mcy += m * cy;
+    run.mcxcx += m * cx * cx;
+    run.mcxcy += m * cx * cy;
+    run.mcycy += m * cy * cy;
   }
+  flush();
 }
 
 double StripeProfile::kin_xx() const {
@@ -66,13 +87,6 @@ void StripeProfile::fill(const LeesEdwardsBox& box, Snapshot& snap) const {
     snap.temperature[k] = t.count > 0 ? thermal / (2.0 * t.count) : 0.0;
   }
   snap.has_profiles = true;
-}
-
-double ideal_kinetic_xy(const Particles& p, const LeesEdwardsBox& box) {
-  double v = 0;
-  const int n = p.size();
-  for (int i = 0; i < n; ++i) v += p.mass[i] * p.vx[i] * (p.vy[i] - box.ideal_vy(p.x[i]));
-  return v;
 }
 
 }  // namespace wetgran::engine

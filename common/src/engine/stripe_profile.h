@@ -40,7 +40,4 @@ struct StripeProfile {
   double stripe_vy(const LeesEdwardsBox& box, int k) const;
 };
 
-// Only sum m c_x c_y relative to the ideal profile, for steps that need nothing else.
-double ideal_kinetic_xy(const Particles& p, const LeesEdwardsBox& box);
-
 }  // namespace wetgran::engine
