@@ -55,6 +55,24 @@ TEST(Protocol, SteadyShearInjectedPowerBalancesRuptureDissipation) {
   EXPECT_GT(r.summary.nu_measured, 0.5);
 }
 
+TEST(Protocol, LargeBoxTakesTwoStepsPerSweepAndCountsEveryStep) {
+  // At L = 70 (N ~ 4,900) most steps go two per sweep (Dynamics::step_two): each must still enter the
+  // ledger and the window averages, and the run must stay reproducible.
+  RunSpec s = small_run(0.8, 0.05, 0.1, 70.0, 0.3);
+  s.snapshots = 4;
+  const RunResult r = run_simulation(s);
+  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.snapshots.size(), 4u);
+  for (std::size_t k = 1; k < r.snapshots.size(); ++k) {
+    const auto steps = std::llround((r.snapshots[k].time - r.snapshots[k - 1].time) / r.dt);
+    EXPECT_EQ(r.snapshots[k].window_steps, steps) << "snapshot " << k;
+  }
+  ASSERT_TRUE(r.summary.energy_balance_residual.has_value());
+  EXPECT_LT(std::abs(*r.summary.energy_balance_residual), 1e-3);
+  EXPECT_GT(r.summary.ruptures, 0);
+  EXPECT_EQ(without_timings(r).dump(), without_timings(run_simulation(s)).dump());
+}
+
 TEST(Protocol, UnshearedBoxConservesEnergyPlusRuptureLosses) {
   RunSpec s = small_run(0.7, 0.05, 0.0, 12.0, 30.0);  // unsheared: strain is time
   s.velocity_noise = 0.4;                              // enough kinetic energy to break bridges
