@@ -33,12 +33,13 @@ void Dynamics::Motion::add(const Motion& m) {
 
 Dynamics::Motion Dynamics::predict_block(Particles& p, const LeesEdwardsBox& box, double t, int begin, int end) {
   integrator_->predict(p, dt_, begin, end);
-  const bool with_speed = lag_ >= 0;  // only step_two reads the speed
-  double c2 = 0.0;
   for (int i = begin; i < end; ++i) {
     const int shift = box.wrap(p.x[i], p.y[i], p.vy[i]);
     if (shift) nl_.on_crossing(i, shift, box);
-    if (with_speed) {
+  }
+  double c2 = 0.0;
+  if (lag_ >= 0) {  // only step_two reads the speed
+    for (int i = begin; i < end; ++i) {
       const double cy = p.vy[i] - box.ideal_vy(p.x[i]);
       c2 = std::max(c2, p.vx[i] * p.vx[i] + cy * cy);
     }
@@ -46,7 +47,7 @@ Dynamics::Motion Dynamics::predict_block(Particles& p, const LeesEdwardsBox& box
   // The predictor was the last to read this step's forces: clear them for the next force sweep.
   std::fill(p.fx.begin() + begin, p.fx.begin() + end, 0.0);
   std::fill(p.fy.begin() + begin, p.fy.begin() + end, 0.0);
-  return {nl_.max_displacement2(p, box, t, begin, end), c2, with_speed};
+  return {nl_.max_displacement2(p, box, t, begin, end), c2, lag_ >= 0};
 }
 
 bool Dynamics::prepare(Particles& p, std::int64_t n, StepReport& rep, Motion& motion) {

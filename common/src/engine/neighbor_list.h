@@ -53,7 +53,7 @@ class NeighborList {
   int nc_ = 0;          // cells per side (0: too few for cells, all pairs are scanned)
   double cell_scale_ = 0;  // nc / L
   std::vector<int> cell_start_, cell_items_, cell_of_;
-  DiskArray<double> x0_, y0_;
+  std::vector<double> x0_, y0_;
   double t0_ = 0, offset0_ = 0;
   std::int64_t builds_ = 0, lost_bridges_ = 0;
   // Bridged pairs carried over a rebuild, CSR by owner.

@@ -1,7 +1,5 @@
 #include "engine/particles.h"
 
-#include <algorithm>
-
 namespace wetgran::engine {
 
 void Particles::resize(int n) {
@@ -10,13 +8,11 @@ void Particles::resize(int n) {
 }
 
 namespace {
-// Copies back instead of swapping buffers, so each array keeps its own buffer and offset
-// (staggered_allocator.h).
 template <class T>
-void apply_order(DiskArray<T>& v, const std::vector<int>& order, std::vector<T>& scratch) {
+void apply_order(std::vector<T>& v, const std::vector<int>& order, std::vector<T>& scratch) {
   scratch.resize(v.size());
   for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
-  std::copy(scratch.begin(), scratch.end(), v.begin());
+  v.swap(scratch);
 }
 }  // namespace
 

@@ -5,19 +5,17 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/staggered_allocator.h"
-
 namespace wetgran::engine {
 
 enum Species : std::uint8_t { kSmall = 0, kLarge = 1 };
 
 struct Particles {
-  DiskArray<double> x, y, vx, vy, fx, fy;
-  DiskArray<double> radius, mass, inv_mass;
-  DiskArray<std::uint8_t> species;
+  std::vector<double> x, y, vx, vy, fx, fy;
+  std::vector<double> radius, mass, inv_mass;
+  std::vector<std::uint8_t> species;
   // Integrator-owned per-particle arrays (e.g. Gear's higher derivatives). They are permuted with the
   // rest when disks are re-sorted spatially, and are untouched by Lees-Edwards crossings.
-  std::vector<DiskArray<double>> extra;
+  std::vector<std::vector<double>> extra;
 
   int size() const { return static_cast<int>(x.size()); }
   void resize(int n);

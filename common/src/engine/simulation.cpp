@@ -194,9 +194,9 @@ Frame Simulation::make_frame() const {
   Frame f;
   f.L = spec_.L;
   f.offset = box_.offset();
-  f.x.assign(p_.x.begin(), p_.x.end());
-  f.y.assign(p_.y.begin(), p_.y.end());
-  f.r.assign(p_.radius.begin(), p_.radius.end());
+  f.x = p_.x;
+  f.y = p_.y;
+  f.r = p_.radius;
   for (int i = 0; i < p_.size(); ++i)
     for (int k = nl_.start[i]; k < nl_.start[i + 1]; ++k)
       if (nl_.bridged[k]) f.bridges.push_back({i, nl_.partner[k]});
