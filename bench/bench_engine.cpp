@@ -1,9 +1,12 @@
 // Engine speed: ns per particle-step of the real protocol step (forces, bridges, Gear5, Lees-Edwards,
 // neighbour list, window averages and ledger) at phi = 0.8, eps = 0.05, shear rate 0.02, one thread,
 // at L = 20 (N = 396) and L = 200 (N = 39,600). Run: build/bench/bench_engine
-// (add --benchmark_repetitions=5 for medians; --benchmark_filter=L:20 for one size).
+// (add --benchmark_repetitions=9 for median and minimum; --benchmark_filter=L:20 for one size).
 #include <benchmark/benchmark.h>
 #include <time.h>
+
+#include <algorithm>
+#include <vector>
 
 #include "engine/simulation.h"
 
@@ -54,6 +57,9 @@ void BM_ProtocolStep(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_ProtocolStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})->Args({20, 1})->Args({200, 1})
-    ->Unit(benchmark::kMillisecond)->MinTime(2.0);
+    ->Unit(benchmark::kMillisecond)->MinTime(2.0)
+    // On a shared VM single runs spread by a third: with --benchmark_repetitions, the minimum (the
+    // least disturbed run) is reported beside mean and median.
+    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
 
 BENCHMARK_MAIN();
