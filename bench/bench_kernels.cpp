@@ -1,0 +1,76 @@
+// The step's kernels one by one, per disk, against system size: the pair loop (PairForces::add_forces
+// over all disks, or over 3,000 disks in the middle, which then stay in cache), the Gear5 corrector and
+// predictor. phi = 0.8, eps = 0.05, a fresh packing (no shear history). It shows where the cost per
+// particle-step grows with N (docs/engine.md, Speed). Run: build/bench/bench_kernels --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include "engine/integrator.h"
+#include "engine/neighbor_list.h"
+#include "engine/packing.h"
+#include "engine/pair_forces.h"
+#include "engine/random.h"
+#include "wetgran/units.h"
+
+namespace {
+
+using namespace wetgran;
+using namespace wetgran::engine;
+
+struct System {
+  Particles p;
+  LeesEdwardsBox box;
+  NeighborList nl{0.05, 0.3, units::kRadiusLarge};
+  PairForces forces{HertzRepulsion(1e4, 1.5, units::kRadiusSmall, units::kRadiusLarge), CapillaryBridge{1.0, 0.05},
+                    true};
+  std::unique_ptr<Integrator> gear = make_integrator("gear5");
+  explicit System(double L) : box(L, 0.02) {
+    Random rng(7);
+    pack_disks(p, L, 0.8, rng);
+    nl.build(p, box, 0.0, true);
+    forces.compute(p, box, nl, false);
+    gear->init(p, 1e-3);
+  }
+};
+
+// Argument 0: L; argument 1 for the pair loop: 1 = all disks, 0 = 3,000 disks in the middle.
+void BM_PairLoop(benchmark::State& state) {
+  System s(static_cast<double>(state.range(0)));
+  const int n = s.p.size(), m = state.range(1) ? n : std::min(n, 3000), b = (n - m) / 2;
+  for (auto _ : state) {
+    PairSums sums;
+    s.forces.add_forces(s.p, s.box, s.nl, b, b + m, sums);
+    benchmark::DoNotOptimize(sums);
+  }
+  state.counters["N"] = n;
+  state.counters["pairs_per_disk"] = static_cast<double>(s.nl.partner.size()) / n;
+  state.counters["ns_per_disk"] = benchmark::Counter(static_cast<double>(m) * state.iterations() * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_Gear5(benchmark::State& state) {
+  System s(static_cast<double>(state.range(0)));
+  const int n = s.p.size();
+  for (auto _ : state) {
+    s.gear->correct(s.p, 1e-9);  // dt tiny: the numbers stay put, the work is the same
+    s.gear->predict(s.p, 1e-9);
+  }
+  state.counters["N"] = n;
+  state.counters["ns_per_disk"] = benchmark::Counter(static_cast<double>(n) * state.iterations() * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// Single runs on a shared VM spread widely: with --benchmark_repetitions the minimum is reported too.
+double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+BENCHMARK(BM_PairLoop)
+    ->ArgNames({"L", "all"})
+    ->ArgsProduct({{20, 60, 120, 200}, {0, 1}})
+    ->ComputeStatistics("min", minimum);
+BENCHMARK(BM_Gear5)->ArgNames({"L"})->Arg(20)->Arg(60)->Arg(120)->Arg(200)->ComputeStatistics("min", minimum);
+
+}  // namespace
+
+BENCHMARK_MAIN();
