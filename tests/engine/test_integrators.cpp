@@ -129,6 +129,7 @@ TEST(Integrators, TwoStepSweepFollowsSingleSteps) {
     World one(p0, L, shear_rate, 0.05, 1e-3, integrator), two(p0, L, shear_rate, 0.05, 1e-3, integrator);
     one.dyn.set_resort(true);
     two.dyn.set_resort(true);
+    two.dyn.set_two_steps(true);
     std::int64_t paired = 0, single = 0, rebuilds = 0, ruptures = 0, formations = 0;
     const auto n_hook = [](const wetgran::engine::Particles&, int, int) {};
     const auto read_after = [](std::int64_t n) { return n % 700 <= 10; };  // as at snapshots: no prediction

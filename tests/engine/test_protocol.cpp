@@ -55,9 +55,10 @@ TEST(Protocol, SteadyShearInjectedPowerBalancesRuptureDissipation) {
   EXPECT_GT(r.summary.nu_measured, 0.5);
 }
 
-TEST(Protocol, LargeBoxTakesTwoStepsPerSweepAndCountsEveryStep) {
-  // At L = 70 (N ~ 4,900) most steps go two per sweep (Dynamics::step_two): each must still enter the
-  // ledger and the window averages, and the run must stay reproducible.
+TEST(Protocol, LargeBoxCountsEveryStepAndIsReproducible) {
+  // At L = 70 (N ~ 4,900) the run goes through Simulation::advance and Dynamics::step_two (which takes
+  // one step per sweep while two-step sweeps are off in runs): each step must enter the ledger and the
+  // window averages, and the run must stay reproducible.
   RunSpec s = small_run(0.8, 0.05, 0.1, 70.0, 0.3);
   s.snapshots = 4;
   const RunResult r = run_simulation(s);

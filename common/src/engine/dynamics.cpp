@@ -118,7 +118,7 @@ void Dynamics::plan_two_steps(const Particles& p) {
   planned_build_ = nl_.builds();
   const int np = p.size(), nb = (np + kBlock - 1) / kBlock;
   lag_ = -1;
-  if (np < kTwoStepMinDisks) return;
+  if (!two_steps_ || np < kTwoStepMinDisks) return;
   // reach[b]: how many blocks past its own the farthest partner of block b's disks lies.
   std::vector<int> reach(nb, 0);
   for (int i = 0; i < np; ++i)

@@ -61,6 +61,10 @@ class Dynamics {
   double dt() const { return dt_; }
   // Spatial re-sorting permutes disk indices; hand-made test systems that track disks by index turn it off.
   void set_resort(bool on) { resort_ = on; }
+  // Allows step_two to take two steps per sweep (else it always takes one). Off in runs for now: at
+  // L = 70 (64 seeds, docs/engine.md) nu came out 0.3 % lower with it, at 1.8 standard errors; until
+  // that is settled, only the tests use it.
+  void set_two_steps(bool on) { two_steps_ = on; }
 
  private:
   LeesEdwardsBox& box_;
@@ -88,6 +92,7 @@ class Dynamics {
 
   std::int64_t builds_ = 0;
   bool resort_ = true;
+  bool two_steps_ = false;
   bool predicted_ = false;  // the particles already hold this step's prediction (predict_next)
   std::int64_t predicted_step_ = 0;
   Motion predicted_motion_;
