@@ -213,7 +213,7 @@ test('snapshot: the final frame drawn to scale with bridges and the force networ
   if (fs.some((f) => f > 0)) assert.ok(px.red > 50, `repulsive forces drawn (${JSON.stringify(px)})`);
   await shot('snapshot');
   await page.uncheck('#opt-forces');
-  await page.waitForFunction(() => document.getElementById('snapshot-canvas').dataset.forces === '0');
+  await page.waitForFunction(() => document.getElementById('snapshot-canvas')?.dataset.forces === '0');
   await shot('snapshot-no-forces');
 });
 
