@@ -2,8 +2,8 @@
 // (simulation.cpp) and by the tests' hand-made configurations:
 //   predict -> Lees-Edwards offset and wrap -> neighbour-list check/rebuild -> forces -> correct,
 // with forces and correction (and optionally the next prediction) in one sweep over blocks of disks,
-// and for large systems two steps per sweep (step_two). It owns no particles and does no measuring;
-// what it learns on the way comes back in StepReport.
+// and, when enabled (set_two_steps; off in runs), two steps per sweep for large systems (step_two).
+// It owns no particles and does no measuring; what it learns on the way comes back in StepReport.
 //
 // Two steps per sweep (temporal blocking): beyond a few thousand disks the state no longer fits in
 // L2 and each step streams it from L3 (~290 B per disk). Disks are sorted along the cell list, so the
@@ -11,9 +11,10 @@
 // blocks (the head: the first cell column), which reach across the periodic boundary to the last
 // blocks. The sweep therefore runs step n+1 `lag` blocks behind step n over the blocks after the head
 // and does the head's step n+1 last; the head's pairs with a partner beyond it (the "cut") are
-// evaluated when their partner block is reached, their force on the head kept until then. The neighbour list must hold over both steps: the second
-// is only taken when the list provably (with a factor 2 on the fastest disk's speed) stays valid,
-// and that is checked exactly once the first step is done.
+// evaluated when their partner block is reached, their force on the head kept until then. The
+// neighbour list must hold over both steps: the second is only taken when the list provably (with a
+// factor 2 on the fastest disk's speed) stays valid, and that is checked exactly once the first step
+// is done.
 #pragma once
 
 #include <cstdint>
@@ -51,7 +52,8 @@ class Dynamics {
   // step instead of two); the particles then hold predicted, not corrected, positions until the next
   // step, so callers that read the state after this step must pass false. The result is bit-identical.
   StepReport step(Particles& p, std::int64_t n, const BlockHook& after_correct = {}, bool predict_next = false);
-  // Steps n and, if the system is large enough and the list stays valid, n + 1 in one sweep; returns the
+  // Steps n and, if two steps are enabled, the system is large enough and the list stays valid, n + 1
+  // in one sweep; returns the
   // number of steps done (1 or 2) with their reports in rep[0], rep[1], the hooks called for each step's
   // blocks. The state after step n is never available (as with step's predict_next); predict_next says
   // whether the last step done also predicts the next. Same trajectory as single steps, up to the order

@@ -50,8 +50,9 @@ class Simulation {
   void setup(RunResult& res);
   // Advances from step n-1 to n with every per-step observable; throws Failure.
   void step(std::int64_t n);
-  // Advances from step n-1 by one or two steps (two when nothing reads the state after step n and the
-  // system is large: Dynamics::step_two), every per-step observable included; returns the steps done.
+  // Advances from step n-1 by one or two steps through Dynamics::step_two (two only if nothing reads the
+  // state after step n and two-step sweeps are enabled, which they are not in runs for now), every
+  // per-step observable included; returns the steps done.
   int advance(std::int64_t n);
   int particle_count() const { return p_.size(); }
   std::int64_t neighbor_builds() const { return nl_.builds(); }
