@@ -1,5 +1,5 @@
 // The step's kernels one by one, per disk, against system size: the pair loop (PairForces::add_forces
-// over all disks, or over 3,000 disks in the middle, which then stay in cache), the Gear5 corrector and
+// over all disks, or over 3,072 disks in the middle, which then stay in cache), the Gear5 corrector and
 // predictor. phi = 0.8, eps = 0.05, a fresh packing (no shear history). It shows where the cost per
 // particle-step grows with N (docs/engine.md, Speed). Run: build/bench/bench_kernels --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -36,10 +36,13 @@ struct System {
   }
 };
 
-// Argument 0: L; argument 1 for the pair loop: 1 = all disks, 0 = 3,000 disks in the middle.
+// Argument 0: L; argument 1 for the pair loop: 1 = all disks, 0 = 3,072 disks in the middle.
 void BM_PairLoop(benchmark::State& state) {
   System s(static_cast<double>(state.range(0)));
-  const int n = s.p.size(), m = state.range(1) ? n : std::min(n, 3000), b = (n - m) / 2;
+  // The pair loop runs over whole list blocks: 12 blocks (3,072 disks) in the middle, or all.
+  const int n = s.p.size(), blocks = 3072 / NeighborList::kBlock;
+  const int b = state.range(1) ? 0 : std::max(0, (n / NeighborList::kBlock - blocks) / 2) * NeighborList::kBlock;
+  const int m = state.range(1) ? n : std::min(n - b, blocks * NeighborList::kBlock);
   for (auto _ : state) {
     PairSums sums;
     s.forces.add_forces(s.p, s.box, s.nl, b, b + m, sums);

@@ -10,8 +10,9 @@ namespace {
 // only a build can give it partners at the other end of the order; re-sorting at each build keeps
 // every pair's partner within a few blocks of its owner, which the two-step sweep needs.
 constexpr int kResortEvery = 1;
-// Disks per block of the fused predict/wrap/check and correct/measure passes (fits L1 comfortably).
-constexpr int kBlock = 256;
+// Disks per block of the fused predict/wrap/check and correct/measure passes (fits L1 comfortably); the
+// neighbour list orders its pairs by the same blocks.
+constexpr int kBlock = NeighborList::kBlock;
 // Below this many disks (~0.6 MB of state) a step runs from L2 and two steps per sweep do not pay.
 constexpr int kTwoStepMinDisks = 4096;
 }  // namespace
@@ -121,9 +122,10 @@ void Dynamics::plan_two_steps(const Particles& p) {
   if (!two_steps_ || np < kTwoStepMinDisks) return;
   // reach[b]: how many blocks past its own the farthest partner of block b's disks lies.
   std::vector<int> reach(nb, 0);
-  for (int i = 0; i < np; ++i)
-    for (int k = nl_.start[i]; k < nl_.start[i + 1]; ++k)
-      reach[i / kBlock] = std::max(reach[i / kBlock], nl_.partner[k] / kBlock - i / kBlock);
+  for (std::size_t k = 0; k < nl_.partner.size(); ++k) {
+    const int b = nl_.owner[k] / kBlock;
+    reach[b] = std::max(reach[b], nl_.partner[k] / kBlock - b);
+  }
   // The head [0, head) holds the blocks whose pairs reach across the periodic boundary (the first
   // cell column, longer than a block); the lag is the farthest reach of the rest. Choose the split that
   // keeps both small: the head is done last, out of cache, and the lag is the in-cache window.
@@ -141,14 +143,13 @@ void Dynamics::plan_two_steps(const Particles& p) {
   inner_.clear();
   std::vector<ListedPair> cut;
   cut_start_.assign(nb + 1, 0);
-  for (int i = 0; i < head_end; ++i) {
-    for (int k = nl_.start[i]; k < nl_.start[i + 1]; ++k) {
-      if (nl_.partner[k] < head_end) {
-        inner_.push_back({i, k});
-      } else {
-        cut.push_back({i, k});
-        ++cut_start_[nl_.partner[k] / kBlock + 1];
-      }
+  for (int k = 0, k_end = nl_.pairs_end(head_end); k < k_end; ++k) {
+    const ListedPair pr{nl_.owner[k], k};
+    if (nl_.partner[k] < head_end) {
+      inner_.push_back(pr);
+    } else {
+      cut.push_back(pr);
+      ++cut_start_[nl_.partner[k] / kBlock + 1];
     }
   }
   for (int c = 0; c < nb; ++c) cut_start_[c + 1] += cut_start_[c];

@@ -14,26 +14,22 @@ std::int64_t NeighborList::bridge_count() const {
   return std::accumulate(bridged.begin(), bridged.end(), std::int64_t{0});
 }
 
-void NeighborList::collect_bridges(const std::vector<int>* new_index_of_old) {
+void NeighborList::collect_bridges(int n, const std::vector<int>* new_index_of_old) {
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
-  const int n = static_cast<int>(start.size()) - 1;
-  for (int i = 0; i < n; ++i) {
-    for (int k = start[i]; k < start[i + 1]; ++k) {
-      if (!bridged[k]) continue;
-      int a = i, b = partner[k];
-      if (new_index_of_old) {
-        a = (*new_index_of_old)[a];
-        b = (*new_index_of_old)[b];
-      }
-      pairs.emplace_back(std::min(a, b), std::max(a, b));
+  for (std::size_t k = 0; k < partner.size(); ++k) {
+    if (!bridged[k]) continue;
+    int a = owner[k], b = partner[k];
+    if (new_index_of_old) {
+      a = (*new_index_of_old)[a];
+      b = (*new_index_of_old)[b];
     }
+    pairs.emplace_back(std::min(a, b), std::max(a, b));
   }
   std::sort(pairs.begin(), pairs.end());
-  const int m = std::max(n, 0);
-  carry_start_.assign(m + 1, 0);
+  carry_start_.assign(n + 1, 0);
   carry_partner_.resize(pairs.size());
   for (const auto& pr : pairs) ++carry_start_[pr.first + 1];
-  for (int i = 0; i < m; ++i) carry_start_[i + 1] += carry_start_[i];
+  for (int i = 0; i < n; ++i) carry_start_[i + 1] += carry_start_[i];
   for (std::size_t k = 0; k < pairs.size(); ++k) carry_partner_[k] = pairs[k].second;
 }
 
@@ -62,8 +58,9 @@ void NeighborList::build_cells(const Particles& p, const LeesEdwardsBox& box) {
 
 void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool resort) {
   const int n = p.size();
-  if (static_cast<int>(start.size()) != n + 1) {  // first build: no bridges yet
-    start.assign(n + 1, 0);
+  if (n != disks_) {  // first build (of this system): no bridges yet
+    disks_ = n;
+    owner.clear();
     partner.clear();
     bridged.clear();
   }
@@ -72,18 +69,22 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
     // cell_items_ lists particles cell by cell: that order is the new order.
     std::vector<int> new_index_of_old(n);
     for (int k = 0; k < n; ++k) new_index_of_old[cell_items_[k]] = k;
-    collect_bridges(&new_index_of_old);
+    collect_bridges(n, &new_index_of_old);
     const std::vector<int> order = cell_items_;
     p.permute(order);
     build_cells(p, box);
   } else {
-    collect_bridges(nullptr);
+    collect_bridges(n, nullptr);
   }
 
   const double L = box.L();
-  start.assign(n + 1, 0);
+  const int nblocks = (n + kBlock - 1) / kBlock;
+  block_start.assign(nblocks + 1, 0);
+  owner.clear();
   partner.clear();
   bridged.clear();
+  open_owner_.clear();
+  open_partner_.clear();
   std::int64_t carried_found = 0;
   auto consider = [&](int i, int j) {
     double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
@@ -98,12 +99,27 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
         break;
       }
     }
-    partner.push_back(j);
-    bridged.push_back(b);
+    if (b) {
+      owner.push_back(i);
+      partner.push_back(j);
+      bridged.push_back(1);
+    } else {
+      open_owner_.push_back(i);
+      open_partner_.push_back(j);
+    }
+  };
+  // The block's open pairs go after its bridged ones (see header).
+  auto close_block = [&](int c) {
+    owner.insert(owner.end(), open_owner_.begin(), open_owner_.end());
+    partner.insert(partner.end(), open_partner_.begin(), open_partner_.end());
+    bridged.insert(bridged.end(), open_partner_.size(), 0);
+    open_owner_.clear();
+    open_partner_.clear();
+    block_start[c + 1] = static_cast<std::int32_t>(partner.size());
   };
 
   for (int i = 0; i < n; ++i) {
-    start[i] = static_cast<std::int32_t>(partner.size());
+    if (i > 0 && i % kBlock == 0) close_block(i / kBlock - 1);
     if (nc_ == 0) {
       for (int j = i + 1; j < n; ++j) consider(i, j);
       continue;
@@ -132,7 +148,7 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
       }
     }
   }
-  start[n] = static_cast<std::int32_t>(partner.size());
+  if (n > 0) close_block(nblocks - 1);
   // Every carried bridge must have been found; a miss means a disk moved farther than the skin allows.
   lost_bridges_ = static_cast<std::int64_t>(carry_partner_.size()) - carried_found;
 

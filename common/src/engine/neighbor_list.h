@@ -7,6 +7,12 @@
 //     2 max|u| + shear_rate (t - t0) r_l < skin,
 // since the affine part changes a separation by at most shear_rate (t - t0) |dx| <= shear_rate (t - t0) r_l.
 // A lab-frame criterion would rebuild every few steps at large L because of the flow itself.
+//
+// Pair order (the pair loop's speed depends on it): pairs are grouped by blocks of kBlock owners, the
+// unit of the blocked sweep (dynamics.h), and within a block the pairs bridged at the build come first.
+// Beyond a few thousand disks the branch predictor can no longer learn, step after step, which pair
+// interacts and how many partners each owner has; in this order both are long runs (a bridge outlives
+// many list builds), so the loop is one flat, predictable pass (docs/engine.md, Speed).
 #pragma once
 
 #include <cstdint>
@@ -19,6 +25,9 @@ namespace wetgran::engine {
 
 class NeighborList {
  public:
+  // Disks per block: the pairs of owners [c kBlock, (c + 1) kBlock) are [block_start[c], block_start[c+1]).
+  static constexpr int kBlock = 256;
+
   // extra_range: added to R_i + R_j for the interaction radius (s_c for wet runs); skin: list margin.
   NeighborList(double extra_range, double skin, double max_radius);
 
@@ -34,9 +43,12 @@ class NeighborList {
   // Keeps the reference positions consistent when a disk crosses the x boundary (shift from box.wrap).
   void on_crossing(int i, int shift, const LeesEdwardsBox& box);
 
-  // CSR: pairs of owner i are k in [start[i], start[i+1]), partner j = partner[k], bridged[k] in {0,1}.
-  std::vector<std::int32_t> start, partner;
+  // Pair k: owner[k] < partner[k], bridged[k] in {0,1}; ordered by block as above.
+  std::vector<std::int32_t> owner, partner, block_start;
   std::vector<std::uint8_t> bridged;
+  // The pairs of the owners [begin, end): begin a multiple of kBlock, end one too or the disk count.
+  int pairs_begin(int begin) const { return block_start[begin / kBlock]; }
+  int pairs_end(int end) const { return block_start[(end + kBlock - 1) / kBlock]; }
 
   std::int64_t builds() const { return builds_; }
   std::int64_t bridge_count() const;
@@ -46,7 +58,7 @@ class NeighborList {
   std::int64_t lost_bridges() const { return lost_bridges_; }
 
  private:
-  void collect_bridges(const std::vector<int>* new_index_of_old);
+  void collect_bridges(int n, const std::vector<int>* new_index_of_old);
   void build_cells(const Particles& p, const LeesEdwardsBox& box);
 
   double extra_range_, skin_, r_list_max_;
@@ -55,9 +67,12 @@ class NeighborList {
   std::vector<int> cell_start_, cell_items_, cell_of_;
   std::vector<double> x0_, y0_;
   double t0_ = 0, offset0_ = 0;
+  int disks_ = -1;  // disk count of the last build
   std::int64_t builds_ = 0, lost_bridges_ = 0;
   // Bridged pairs carried over a rebuild, CSR by owner.
   std::vector<std::int32_t> carry_start_, carry_partner_;
+  // Build scratch: the current block's pairs not bridged (appended after the bridged ones).
+  std::vector<std::int32_t> open_owner_, open_partner_;
 };
 
 }  // namespace wetgran::engine

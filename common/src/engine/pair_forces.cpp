@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace wetgran::engine {
 
@@ -76,39 +78,34 @@ inline bool PairForces::interact(double dx, double dy, double contact, const dou
 template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
 void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
                       std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const {
+  if (begin % NeighborList::kBlock != 0 || (end % NeighborList::kBlock != 0 && end != p.size()))
+    throw std::logic_error("PairForces: disk range [" + std::to_string(begin) + ", " + std::to_string(end) +
+                           ") does not start and end on list blocks");
   const double* x = p.x.data();
   const double* y = p.y.data();
   const double* rad = p.radius.data();
   const std::uint8_t* sp = p.species.data();
-  const std::int32_t* start = nl.start.data();
+  const std::int32_t* owner = nl.owner.data();
   const std::int32_t* partner = nl.partner.data();
   const std::uint8_t* bflag = nl.bridged.data();
   // Continue the caller's running sums, so that a sweep in blocks adds in the same order as one loop.
   Acc a(s);
-  for (int i = begin; i < end; ++i) {
-    const double xi = x[i], yi = y[i], ri = rad[i];
-    const double* ci = rep_.c[sp[i]];
-    double fxi = 0, fyi = 0;
-    for (int k = start[i]; k < start[i + 1]; ++k) {
-      const int j = partner[k];
-      double dx = x[j] - xi, dy = y[j] - yi;
-      box.min_image(dx, dy);
-      double f, ex, ey;
-      if (!interact<Pow, kWet, kEnergy, kForces>(dx, dy, ri + rad[j], ci, sp + j, bflag + k,
-                                                  kForces ? bridged + k : nullptr, a, f, ex, ey))
-        continue;
-      if constexpr (kForces) {
-        fxi -= ex;
-        fyi -= ey;
-        fx[j] += ex;
-        fy[j] += ey;
-      }
-      if constexpr (kCollect) out->push_back({i, j, f});
-    }
+  // One flat pass over the pairs in list order (neighbor_list.h: why this order, and no loop per owner).
+  for (int k = nl.pairs_begin(begin), k_end = nl.pairs_end(end); k < k_end; ++k) {
+    const int i = owner[k], j = partner[k];
+    double dx = x[j] - x[i], dy = y[j] - y[i];
+    box.min_image(dx, dy);
+    double f, ex, ey;
+    if (!interact<Pow, kWet, kEnergy, kForces>(dx, dy, rad[i] + rad[j], rep_.c[sp[i]], sp + j, bflag + k,
+                                                kForces ? bridged + k : nullptr, a, f, ex, ey))
+      continue;
     if constexpr (kForces) {
-      fx[i] += fxi;
-      fy[i] += fyi;
+      fx[i] -= ex;
+      fy[i] -= ey;
+      fx[j] += ex;
+      fy[j] += ey;
     }
+    if constexpr (kCollect) out->push_back({i, j, f});
   }
   a.store(s);
 }

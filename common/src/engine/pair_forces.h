@@ -40,8 +40,9 @@ class PairForces {
   // Forces into p.fx, p.fy (overwritten), bridge state updated. Energies if with_energy.
   PairSums compute(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, bool with_energy) const;
   // Adds the forces of the pairs owned by disks [begin, end) (half list: owner < partner) to p.fx, p.fy
-  // without clearing them, updates their bridges and continues the sums in acc. A sweep over blocks in
-  // order gives exactly compute()'s numbers; after the block, the forces on disks < end are complete.
+  // without clearing them, updates their bridges and continues the sums in acc. begin and end lie on
+  // list blocks (NeighborList::kBlock; end may be the disk count). A sweep over blocks in order gives
+  // exactly compute()'s numbers; after the block, the forces on disks < end are complete.
   void add_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end, PairSums& acc) const;
   // Adds the forces of the listed pairs to their partners and updates their bridges; the owners' share
   // goes to owner_fx/fy[m] for pair m when given (the owner is completed later), else to p.fx, p.fy.

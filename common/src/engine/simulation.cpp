@@ -197,9 +197,8 @@ Frame Simulation::make_frame() const {
   f.x = p_.x;
   f.y = p_.y;
   f.r = p_.radius;
-  for (int i = 0; i < p_.size(); ++i)
-    for (int k = nl_.start[i]; k < nl_.start[i + 1]; ++k)
-      if (nl_.bridged[k]) f.bridges.push_back({i, nl_.partner[k]});
+  for (std::size_t k = 0; k < nl_.partner.size(); ++k)
+    if (nl_.bridged[k]) f.bridges.push_back({nl_.owner[k], nl_.partner[k]});
   for (const auto& c : forces_.contacts(p_, box_, nl_)) f.forces.push_back({c.i, c.j, c.f});
   return f;
 }
