@@ -1,18 +1,21 @@
 // The step's kernels one by one, per disk, against system size: the pair loop (PairForces::add_forces
 // over all disks, or over 3,072 disks in the middle, which then stay in cache), the Gear5 corrector and
-// predictor. phi = 0.8, eps = 0.05, a fresh packing (no shear history). It shows where the cost per
-// particle-step grows with N (docs/engine.md, Speed). Run: build/bench/bench_kernels --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
+// predictor. phi = 0.8, eps = 0.05, a fresh packing or one sheared for 2,000 steps (gamma-dot 0.02). It
+// shows where the cost per particle-step grows with N (docs/engine.md, Speed). Run: build/bench/bench_kernels --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <map>
 #include <memory>
 #include <vector>
 
+#include "engine/dynamics.h"
 #include "engine/integrator.h"
 #include "engine/neighbor_list.h"
 #include "engine/packing.h"
 #include "engine/pair_forces.h"
 #include "engine/random.h"
+#include "engine/time_step.h"
 #include "wetgran/units.h"
 
 namespace {
@@ -27,18 +30,36 @@ struct System {
   PairForces forces{HertzRepulsion(1e4, 1.5, units::kRadiusSmall, units::kRadiusLarge), CapillaryBridge{1.0, 0.05},
                     true};
   std::unique_ptr<Integrator> gear = make_integrator("gear5");
-  explicit System(double L) : box(L, 0.02) {
+  // sheared: 2,000 steps of shear from the ideal profile first, so that bridges have formed and broken
+  // and the list order has aged as in a run (the pair loop's speed depends on the state: docs/engine.md).
+  System(double L, bool sheared) : box(L, 0.02) {
     Random rng(7);
     pack_disks(p, L, 0.8, rng);
-    nl.build(p, box, 0.0, true);
-    forces.compute(p, box, nl, false);
+    if (!sheared) {
+      nl.build(p, box, 0.0, true);
+      forces.compute(p, box, nl, false);
+      gear->init(p, 1e-3);
+      return;
+    }
+    for (int i = 0; i < p.size(); ++i) p.vy[i] = box.ideal_vy(p.x[i]);
+    Dynamics dyn(box, nl, forces, make_integrator("gear5"), auto_time_step(1e4, 1.5, 0.02));
+    dyn.start(p);
+    for (int n = 1; n <= 2000; ++n) dyn.step(p, n);
     gear->init(p, 1e-3);
   }
 };
 
-// Argument 0: L; argument 1 for the pair loop: 1 = all disks, 0 = 3,072 disks in the middle.
+// Built once per (L, sheared) and kept: setting up L = 200 takes ~20 s, and repetitions re-enter.
+System& system(int L, bool sheared) {
+  static std::map<std::pair<int, bool>, std::unique_ptr<System>> made;
+  auto& s = made[{L, sheared}];
+  if (!s) s = std::make_unique<System>(L, sheared);
+  return *s;
+}
+
+// Argument 0: L; argument 1: 1 = all disks, 0 = 3,072 disks in the middle; argument 2: 1 = sheared state.
 void BM_PairLoop(benchmark::State& state) {
-  System s(static_cast<double>(state.range(0)));
+  System& s = system(static_cast<int>(state.range(0)), state.range(2) != 0);
   // The pair loop runs over whole list blocks: 12 blocks (3,072 disks) in the middle, or all.
   const int n = s.p.size(), blocks = 3072 / NeighborList::kBlock;
   const int b = state.range(1) ? 0 : std::max(0, (n / NeighborList::kBlock - blocks) / 2) * NeighborList::kBlock;
@@ -55,7 +76,7 @@ void BM_PairLoop(benchmark::State& state) {
 }
 
 void BM_Gear5(benchmark::State& state) {
-  System s(static_cast<double>(state.range(0)));
+  System& s = system(static_cast<int>(state.range(0)), false);
   const int n = s.p.size();
   for (auto _ : state) {
     s.gear->correct(s.p, 1e-9);  // dt tiny: the numbers stay put, the work is the same
@@ -69,8 +90,8 @@ void BM_Gear5(benchmark::State& state) {
 // Single runs on a shared VM spread widely: with --benchmark_repetitions the minimum is reported too.
 double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 BENCHMARK(BM_PairLoop)
-    ->ArgNames({"L", "all"})
-    ->ArgsProduct({{20, 60, 120, 200}, {0, 1}})
+    ->ArgNames({"L", "all", "sheared"})
+    ->ArgsProduct({{20, 60, 120, 200}, {0, 1}, {0, 1}})
     ->ComputeStatistics("min", minimum);
 BENCHMARK(BM_Gear5)->ArgNames({"L"})->Arg(20)->Arg(60)->Arg(120)->Arg(200)->ComputeStatistics("min", minimum);
 
