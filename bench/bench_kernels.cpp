@@ -45,7 +45,6 @@ struct System {
     Dynamics dyn(box, nl, forces, make_integrator("gear5"), auto_time_step(1e4, 1.5, 0.02));
     dyn.start(p);
     for (int n = 1; n <= 2000; ++n) dyn.step(p, n);
-    gear->init(p, 1e-3);
   }
 };
 
