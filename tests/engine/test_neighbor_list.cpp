@@ -1,0 +1,66 @@
+// The neighbour list's contents and order after a build in a sheared, bridged state: every pair within
+// the list radius exactly once (half list, minimum image under the Lees-Edwards offset), the bridges
+// carried over, and the order the pair loop relies on (neighbor_list.h): pairs grouped by blocks of
+// owners, bridged pairs first within a block, owners ascending within each group.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <utility>
+
+#include "hand_made.h"
+
+using namespace wetgran;
+using wetgran::testing::World;
+
+TEST(NeighborList, BuildHoldsEveryPairInRangeOnceByBlockBridgedFirst) {
+  const double L = 45.0, shear_rate = 0.2, eps = 0.05, skin = 0.3, dt = 1e-3;  // N ~ 1,600: 7 blocks
+  World w(wetgran::testing::sheared_packing(L, 0.8, shear_rate, 3), L, shear_rate, eps, dt);
+  w.run(1500);  // bridges form and break; the box offset has moved
+  ASSERT_GT(w.nl.bridge_count(), w.p.size() / 2) << "a wet sheared state";
+  const int n = w.p.size();
+  ASSERT_GT(n, 4 * engine::NeighborList::kBlock);
+
+  std::set<std::pair<int, int>> bridges_before;
+  for (std::size_t k = 0; k < w.nl.partner.size(); ++k)
+    if (w.nl.bridged[k]) bridges_before.insert({w.nl.owner[k], w.nl.partner[k]});
+  w.nl.build(w.p, w.box, w.n * dt, false);
+  ASSERT_EQ(w.nl.lost_bridges(), 0);
+
+  // Contents against all pairs by brute force, with the same separation and radius as the build.
+  std::set<std::pair<int, int>> expected, listed, bridges_after;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      double dx = w.p.x[j] - w.p.x[i], dy = w.p.y[j] - w.p.y[i];
+      w.box.min_image(dx, dy);
+      const double rl = w.p.radius[i] + w.p.radius[j] + eps + skin;
+      if (dx * dx + dy * dy < rl * rl) expected.insert({i, j});
+    }
+  }
+  for (std::size_t k = 0; k < w.nl.partner.size(); ++k) {
+    ASSERT_LT(w.nl.owner[k], w.nl.partner[k]) << "pair " << k;
+    ASSERT_TRUE(listed.insert({w.nl.owner[k], w.nl.partner[k]}).second) << "pair " << k << " listed twice";
+    if (w.nl.bridged[k]) bridges_after.insert({w.nl.owner[k], w.nl.partner[k]});
+  }
+  EXPECT_EQ(listed, expected);
+  EXPECT_EQ(bridges_after, bridges_before) << "bridges are carried over a build";
+
+  // Order: block c holds exactly the pairs of owners [c kBlock, (c+1) kBlock), bridged ones first.
+  const int kb = engine::NeighborList::kBlock, blocks = (n + kb - 1) / kb;
+  ASSERT_EQ(static_cast<int>(w.nl.block_start.size()), blocks + 1);
+  EXPECT_EQ(w.nl.block_start[0], 0);
+  EXPECT_EQ(w.nl.block_start[blocks], static_cast<int>(w.nl.partner.size()));
+  for (int c = 0; c < blocks; ++c) {
+    int bridged_in_block = 0;
+    for (int k = w.nl.block_start[c]; k < w.nl.block_start[c + 1]; ++k) {
+      ASSERT_EQ(w.nl.owner[k] / kb, c) << "pair " << k;
+      bridged_in_block += w.nl.bridged[k];
+      if (k > w.nl.block_start[c]) {
+        ASSERT_LE(w.nl.bridged[k], w.nl.bridged[k - 1]) << "block " << c << ": an open pair before a bridged one";
+        if (w.nl.bridged[k] == w.nl.bridged[k - 1]) {
+          ASSERT_LE(w.nl.owner[k - 1], w.nl.owner[k]) << "pair " << k;
+        }
+      }
+    }
+    EXPECT_GT(bridged_in_block, 0) << "block " << c;
+  }
+}
