@@ -35,18 +35,17 @@ void BM_ProtocolStep(benchmark::State& state) {
   // Warm up into sheared flow with bridges formed (a fixed number of particle-steps).
   const std::int64_t warm = std::max<std::int64_t>(2000, 8'000'000 / n);
   std::int64_t step = 0;
-  while (step < warm) step += sim.advance(step + 1);
+  while (step < warm) sim.step(++step);
   const std::int64_t chunk = std::max<std::int64_t>(10, 400'000 / n);
   double cpu = 0;
   std::int64_t steps = 0;
   const std::int64_t builds0 = sim.neighbor_builds();
   for (auto _ : state) {
     const double c0 = thread_cpu();
-    std::int64_t k = 0;
-    while (k < chunk) k += sim.advance(step + k + 1);
+    for (std::int64_t k = 1; k <= chunk; ++k) sim.step(step + k);
     cpu += thread_cpu() - c0;
-    step += k;
-    steps += k;
+    step += chunk;
+    steps += chunk;
   }
   state.counters["N"] = n;
   state.counters["dt"] = res.dt;

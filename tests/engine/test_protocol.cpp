@@ -56,9 +56,8 @@ TEST(Protocol, SteadyShearInjectedPowerBalancesRuptureDissipation) {
 }
 
 TEST(Protocol, LargeBoxCountsEveryStepAndIsReproducible) {
-  // At L = 70 (N ~ 4,900) the run goes through Simulation::advance and Dynamics::step_two (which takes
-  // one step per sweep while two-step sweeps are off in runs): each step must enter the ledger and the
-  // window averages, and the run must stay reproducible.
+  // At L = 70 (N ~ 4,900: 19 list blocks, pairs across blocks and across the Lees-Edwards boundary)
+  // each step must enter the ledger and the window averages, and the run must stay reproducible.
   RunSpec s = small_run(0.8, 0.05, 0.1, 70.0, 0.3);
   s.snapshots = 4;
   const RunResult r = run_simulation(s);

@@ -110,36 +110,6 @@ void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const Neigh
   a.store(s);
 }
 
-template <class Pow, bool kWet>
-void PairForces::listed(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, const ListedPair* pairs, int count,
-                        double* owner_fx, double* owner_fy, PairSums& s) const {
-  const double* x = p.x.data();
-  const double* y = p.y.data();
-  const double* rad = p.radius.data();
-  const std::uint8_t* sp = p.species.data();
-  double* fx = p.fx.data();
-  double* fy = p.fy.data();
-  Acc a(s);
-  for (int m = 0; m < count; ++m) {
-    const int i = pairs[m].owner, k = pairs[m].k, j = nl.partner[k];
-    double dx = x[j] - x[i], dy = y[j] - y[i];
-    box.min_image(dx, dy);
-    double f, ex = 0.0, ey = 0.0;
-    interact<Pow, kWet, false, true>(dx, dy, rad[i] + rad[j], rep_.c[sp[i]], sp + j, &nl.bridged[k], &nl.bridged[k], a,
-                                     f, ex, ey);
-    fx[j] += ex;
-    fy[j] += ey;
-    if (owner_fx) {
-      owner_fx[m] = -ex;
-      owner_fy[m] = -ey;
-    } else {
-      fx[i] -= ex;
-      fy[i] -= ey;
-    }
-  }
-  a.store(s);
-}
-
 template <bool kEnergy, bool kForces, bool kCollect>
 PairSums PairForces::dispatch(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
                               double* fy, std::uint8_t* bridged, std::vector<ContactRecord>* out) const {
@@ -174,20 +144,6 @@ PairSums PairForces::compute(Particles& p, const LeesEdwardsBox& box, NeighborLi
 void PairForces::add_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
                             PairSums& acc) const {
   dispatch_range<false, true, false>(p, box, nl, p.fx.data(), p.fy.data(), nl.bridged.data(), nullptr, begin, end, acc);
-}
-
-void PairForces::add_listed(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, const ListedPair* pairs,
-                            int count, double* owner_fx, double* owner_fy, PairSums& acc) const {
-  if (hertz_) {
-    return wet_ ? listed<PowHertz, true>(p, box, nl, pairs, count, owner_fx, owner_fy, acc)
-                : listed<PowHertz, false>(p, box, nl, pairs, count, owner_fx, owner_fy, acc);
-  }
-  if (linear_) {
-    return wet_ ? listed<PowLinear, true>(p, box, nl, pairs, count, owner_fx, owner_fy, acc)
-                : listed<PowLinear, false>(p, box, nl, pairs, count, owner_fx, owner_fy, acc);
-  }
-  return wet_ ? listed<PowGeneral, true>(p, box, nl, pairs, count, owner_fx, owner_fy, acc)
-              : listed<PowGeneral, false>(p, box, nl, pairs, count, owner_fx, owner_fy, acc);
 }
 
 PairSums PairForces::energy_only(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl) const {

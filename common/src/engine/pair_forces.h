@@ -22,11 +22,6 @@ struct PairSums {
   std::int64_t formations = 0, ruptures = 0;
 };
 
-// A pair picked out of the list: its owner i and its index k (partner j = nl.partner[k]).
-struct ListedPair {
-  std::int32_t owner, k;
-};
-
 struct ContactRecord {
   int i, j;
   double f;  // force of i on j along e_ij: + repulsive, - attractive
@@ -44,11 +39,6 @@ class PairForces {
   // list blocks (NeighborList::kBlock; end may be the disk count). A sweep over blocks in order gives
   // exactly compute()'s numbers; after the block, the forces on disks < end are complete.
   void add_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end, PairSums& acc) const;
-  // Adds the forces of the listed pairs to their partners and updates their bridges; the owners' share
-  // goes to owner_fx/fy[m] for pair m when given (the owner is completed later), else to p.fx, p.fy.
-  // Used by the two-step sweep (dynamics.h) for the pairs that cross its cut.
-  void add_listed(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, const ListedPair* pairs, int count,
-                  double* owner_fx, double* owner_fy, PairSums& acc) const;
   // Energies and virial only, no state change, no forces (for the ledger at corrected positions).
   PairSums energy_only(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl) const;
   // Every interacting pair with its force, for drawing.
@@ -63,9 +53,6 @@ class PairForces {
   template <class Pow, bool kWet, bool kEnergy, bool kForces>
   bool interact(double dx, double dy, double contact, const double* ci, const std::uint8_t* sj,
                 const std::uint8_t* bflag_k, std::uint8_t* bridged_k, Acc& a, double& f, double& ex, double& ey) const;
-  template <class Pow, bool kWet>
-  void listed(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, const ListedPair* pairs, int count,
-              double* owner_fx, double* owner_fy, PairSums& s) const;
   template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
   void loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
             std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;

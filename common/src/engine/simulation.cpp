@@ -117,27 +117,10 @@ bool Simulation::state_read_after(std::int64_t n) const {
 void Simulation::step(std::int64_t n) {
   prof_.reset();
   // After most steps nothing reads the particles before the next step: predict it in the same pass.
-  absorb(n, dynamics_.step(p_, n, stripe_hook_, !state_read_after(n)), prof_);
+  absorb(n, dynamics_.step(p_, n, stripe_hook_, !state_read_after(n)));
 }
 
-int Simulation::advance(std::int64_t n) {
-  if (n + 1 > steps_total_ || state_read_after(n)) {
-    step(n);
-    return 1;
-  }
-  prof_.reset();
-  prof_next_.reset();
-  StepReport rep[2];
-  const int done = dynamics_.step_two(p_, n, rep, stripe_hook_, stripe_hook_next_, !state_read_after(n + 1));
-  absorb(n, rep[0], prof_);
-  if (done == 2) {
-    absorb(n + 1, rep[1], prof_next_);
-    std::swap(prof_, prof_next_);  // prof_ holds the last step's sums, as after step()
-  }
-  return done;
-}
-
-void Simulation::absorb(std::int64_t n, const StepReport& rep, const StripeProfile& prof) {
+void Simulation::absorb(std::int64_t n, const StepReport& rep) {
   if (!rep.failure.empty()) fail(n, rep.failure);
   sums_ = rep.sums;
   ruptures_ += sums_.ruptures;
@@ -149,15 +132,15 @@ void Simulation::absorb(std::int64_t n, const StepReport& rep, const StripeProfi
     fail(n, buf);
   }
   if (spec_.window) {
-    const Stress s = stress_of(prof.kin_xx(), prof.kin_xy(), prof.kin_yy(), sums_, nullptr, nullptr);
+    const Stress s = stress_of(prof_.kin_xx(), prof_.kin_xy(), prof_.kin_yy(), sums_, nullptr, nullptr);
     win_stress_.xx += s.xx;
     win_stress_.xy += s.xy;
     win_stress_.yx += s.yx;
     win_stress_.yy += s.yy;
-    for (int k = 0; k < units::kStripes; ++k) win_vy_[k] += prof.stripe_vy(box_, k);
+    for (int k = 0; k < units::kStripes; ++k) win_vy_[k] += prof_.stripe_vy(box_, k);
     ++win_steps_;
   }
-  const double power = -spec_.shear_rate * (prof.ideal_xy() + sums_.wxy);
+  const double power = -spec_.shear_rate * (prof_.ideal_xy() + sums_.wxy);
   if (!std::isfinite(power + sums_.wxx + sums_.wyy)) fail(n, "non-finite force or velocity");
   ledger_.add_power(power, dt_);
 }
@@ -214,10 +197,8 @@ RunResult Simulation::run() {
     setup(res);
     const std::int64_t progress_every = std::max<std::int64_t>(1, steps_total_ / 200);
     std::size_t next_snap = 0;
-    int pending = 0;  // steps already taken by the last advance() and not yet looked at
     for (n = 1; n <= steps_total_; ++n) {
-      if (pending == 0) pending = advance(n);
-      --pending;
+      step(n);
       if (n == skip_step_) {
         skip_work_ = ledger_.work();
         skip_ruptures_ = ruptures_;

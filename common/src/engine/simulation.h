@@ -1,7 +1,7 @@
 // Simulation: the protocol of one run (paper §III.B): pack, shear to the total strain, snapshots over
 // [strain_skip, strain], window averages between snapshots, the energy ledger, stability guards.
 // Internal to the engine; the public entry point is run_simulation (wetgran/engine.h). The benchmark
-// drives setup() and advance() directly to time the real per-step work.
+// drives setup() and step() directly to time the real per-step work.
 #pragma once
 
 #include <cstdint>
@@ -50,10 +50,6 @@ class Simulation {
   void setup(RunResult& res);
   // Advances from step n-1 to n with every per-step observable; throws Failure.
   void step(std::int64_t n);
-  // Advances from step n-1 by one or two steps through Dynamics::step_two (two only if nothing reads the
-  // state after step n and two-step sweeps are enabled, which they are not in runs for now), every
-  // per-step observable included; returns the steps done.
-  int advance(std::int64_t n);
   int particle_count() const { return p_.size(); }
   std::int64_t neighbor_builds() const { return nl_.builds(); }
 
@@ -61,7 +57,7 @@ class Simulation {
   // Whether run() reads the corrected particle state after step n (snapshot, ledger check, skip, end).
   bool state_read_after(std::int64_t n) const;
   // The per-step bookkeeping of step n from its report and stripe sums (ledger, window, guards).
-  void absorb(std::int64_t n, const StepReport& rep, const StripeProfile& prof);
+  void absorb(std::int64_t n, const StepReport& rep);
   void take_snapshot(RunResult& res, std::int64_t n);
   double energy_now(const StripeProfile& prof, PairSums* out = nullptr) const;
   void check_energy(std::int64_t n, double energy);
@@ -77,12 +73,10 @@ class Simulation {
   PairForces forces_;
   double dt_;
   Dynamics dynamics_;
-  // Per-step stripe sums, filled block by block while each block is in cache: prof_ for the step
-  // taken last, prof_next_ for the second step of a two-step sweep.
+  // The last step's stripe sums, filled block by block while each block is in cache.
   Dynamics::BlockHook stripe_hook_ = [this](const Particles& p, int b, int e) { prof_.add(p, box_, b, e); };
-  Dynamics::BlockHook stripe_hook_next_ = [this](const Particles& p, int b, int e) { prof_next_.add(p, box_, b, e); };
   EnergyLedger ledger_;
-  StripeProfile prof_, prof_next_;
+  StripeProfile prof_;
   PairSums sums_;
   double time_scale_ = 1;  // time per unit strain (1/shear_rate, or 1 when unsheared)
   std::int64_t steps_total_ = 0, ruptures_ = 0;
