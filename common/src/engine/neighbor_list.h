@@ -10,9 +10,9 @@
 //
 // Pair order (the pair loop's speed depends on it): pairs are grouped by blocks of kBlock owners, the
 // unit of the blocked sweep (dynamics.h), and within a block the pairs bridged at the build come first.
-// Beyond a few thousand disks the branch predictor can no longer learn, step after step, which pair
-// interacts and how many partners each owner has; in this order both are long runs (a bridge outlives
-// many list builds), so the loop is one flat, predictable pass (docs/engine.md, Speed).
+// Beyond ~20,000 disks the branch predictor can no longer learn, step after step, which pair interacts
+// and how many partners each owner has; in this order both come in long runs (a bridge outlives many
+// list builds), so the loop is one flat, predictable pass (docs/engine.md, Speed).
 #pragma once
 
 #include <cstdint>
