@@ -5,12 +5,11 @@
 
 namespace wetgran::engine {
 namespace {
-// Re-sort disks along the cell list at every neighbour-list build (memory locality; it costs about one
-// step's worth of copying per build, every few hundred steps).
-constexpr int kResortEvery = 1;
 // Disks per block of the fused predict/wrap/check and correct/measure passes (fits L1 comfortably); the
 // neighbour list orders its pairs by the same blocks.
 constexpr int kBlock = NeighborList::kBlock;
+// Combines the largest |u|^2 of blocks, keeping a non-finite value once seen (std::max would drop a NaN).
+double max_u2(double a, double b) { return std::isfinite(b) ? std::max(a, b) : b; }
 }  // namespace
 
 PairSums Dynamics::start(Particles& p) {
@@ -53,7 +52,9 @@ bool Dynamics::prepare(Particles& p, std::int64_t n, StepReport& rep) {
     return false;
   }
   if (nl_.rebuild_due(u2, box_, t)) {
-    nl_.build(p, box_, t, resort_ && (++builds_ % kResortEvery) == 0);
+    // Re-sorting at every build keeps partners close in memory; it costs about one step's worth of
+    // copying per build, every few hundred steps.
+    nl_.build(p, box_, t, resort_);
     rep.rebuilt = true;
     if (nl_.lost_bridges() != 0) {
       rep.failure = "disk displacement beyond the neighbour-list skin: a bridged pair left the list (dt too large?)";

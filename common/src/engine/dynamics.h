@@ -5,8 +5,6 @@
 // It owns no particles and does no measuring; what it learns on the way comes back in StepReport.
 #pragma once
 
-#include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -51,16 +49,13 @@ class Dynamics {
   const PairForces& forces_;
   std::unique_ptr<Integrator> integrator_;
   double dt_;
-  // The largest |u|^2 since the list build over the disks predicted so far (NaN once a position is not
-  // finite: std::max would drop it).
-  static double max_u2(double a, double b) { return std::isfinite(b) ? std::max(a, b) : b; }
-  // Predict, wrap into `box` (its offset at time t), clear the forces, for [begin, end); returns max |u|^2.
+  // Predict, wrap into `box` (its offset at time t), clear the forces, for [begin, end); returns the
+  // largest |u|^2 since the list build there (NaN if a position is not finite).
   double predict_block(Particles& p, const LeesEdwardsBox& box, double t, int begin, int end);
   // Steps up to the force sweep: the prediction (unless the last sweep made it) and a list rebuild if due.
   bool prepare(Particles& p, std::int64_t n, StepReport& rep);
   void sweep(Particles& p, std::int64_t n, StepReport& rep, const BlockHook& after_correct, bool predict_next);
 
-  std::int64_t builds_ = 0;
   bool resort_ = true;
   bool predicted_ = false;  // the particles already hold this step's prediction (predict_next)
   std::int64_t predicted_step_ = 0;
