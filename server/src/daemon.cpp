@@ -83,7 +83,9 @@ int run_daemon(const DaemonConfig& config) {
   RunQueue queue(*store);
   std::unique_ptr<Executor> executor;
   try {
-    ExecutorConfig ec{config.executor, config.workers, config.slurm, {}};
+    LocalOptions local = config.local;
+    if (local.work_dir.empty()) local.work_dir = config.db + ".work";
+    ExecutorConfig ec{config.executor, config.workers, local, config.slurm, {}};
     ec.still_wanted = [st = store.get()](const std::string& id) {
       auto run = st->get_run(id);
       return run && (run->state == RunState::Queued || run->state == RunState::Running);

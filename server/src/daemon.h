@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "admission.h"
+#include "local_executor.h"
 #include "log.h"
 #include "slurm_executor.h"
 
@@ -21,6 +23,8 @@ struct DaemonConfig {
   std::string listen = "127.0.0.1:8080";
   unsigned workers = 1;
   std::string executor = "local";  // or "slurm"
+  LocalOptions local;               // local worker processes (work_dir empty: the store path + ".work")
+  AdmissionLimits admission;
   SlurmOptions slurm;               // with executor "slurm" (docs/slurm.md)
   std::optional<std::string> token;  // contents of --token-file
   std::filesystem::path web_root;

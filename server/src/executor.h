@@ -1,7 +1,7 @@
 // Executor: where runs are computed. The scheduler hands it jobs (never more than slots() at once) and
-// hears back through an ExecutorSink. The local executor is a pool of worker threads calling the engine
-// in-process; a Slurm executor (`--executor slurm`, issue 8) will run `wgsim --job job.json --out
-// result.json` per run and report the same way. Executors know nothing about the store or HTTP.
+// hears back through an ExecutorSink. Both executors run `wgsim --job job.json --out result.json` per run:
+// the local one as child processes of the daemon (local_executor.h), the Slurm one as tasks of job arrays
+// (slurm_executor.h). Executors know nothing about the store or HTTP.
 #pragma once
 
 #include <atomic>

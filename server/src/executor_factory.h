@@ -1,4 +1,4 @@
-// Chooses the executor named by --executor: "local" is the in-process thread pool, "slurm" submits
+// Chooses the executor named by --executor: "local" runs worker processes on this machine, "slurm" submits
 // runs as Slurm job arrays (slurm_executor.h). Both implement the same Executor interface.
 #pragma once
 
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "executor.h"
+#include "local_executor.h"
 #include "slurm_executor.h"
 
 namespace wetgran::server {
@@ -15,6 +16,7 @@ namespace wetgran::server {
 struct ExecutorConfig {
   std::string name = "local";
   unsigned workers = 1;  // jobs at once (local)
+  LocalOptions local;    // with name "local"
   SlurmOptions slurm;    // with name "slurm"
   // Is the run still queued or running in the store? (Slurm: scancel only for cancelled runs, cleanup
   // of orphaned spool directories.) Overrides slurm.still_wanted when set.

@@ -1,30 +1,40 @@
 #include "local_executor.h"
 
-#include <time.h>
-
+#include <algorithm>
 #include <chrono>
 #include <exception>
 
 #include "log.h"
-#include "wetgran/run_result.h"
+#include "slurm_executor.h"
+#include "worker_process.h"
 
 namespace wetgran::server {
-namespace {
 
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+namespace fs = std::filesystem;
 
-}  // namespace
-
-LocalExecutor::LocalExecutor(std::size_t workers, ExecutorSink& sink) : workers_(workers), sink_(sink) {
+LocalExecutor::LocalExecutor(std::size_t workers, LocalOptions options, ExecutorSink& sink)
+    : workers_(workers), options_(std::move(options)), sink_(sink) {
+  if (workers_ > 0 && options_.work_dir.empty()) throw std::invalid_argument("local executor: no work directory");
+  if (workers_ > 0) {
+    // Run directories left by a daemon that was killed belong to runs the store has queued again. Only
+    // names that are run ids are removed: the directory may be one the user chose.
+    fs::create_directories(options_.work_dir);
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(options_.work_dir, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.size() == 16 && name.find_first_not_of("0123456789abcdef") == std::string::npos)
+        fs::remove_all(e.path(), ec);
+    }
+  }
   threads_.reserve(workers_);
   for (std::size_t i = 0; i < workers_; ++i) threads_.emplace_back([this] { worker_loop(); });
 }
 
 LocalExecutor::~LocalExecutor() { shutdown(); }
+
+double LocalExecutor::cpu_limit_seconds(const RunSpec& spec) const {
+  return std::max(options_.cpu_min_seconds, options_.cpu_factor * slurm::estimated_seconds(spec));
+}
 
 bool LocalExecutor::submit(ExecutorJob job) {
   {
@@ -70,25 +80,37 @@ void LocalExecutor::worker_loop() {
 }
 
 ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
+  using clock = std::chrono::steady_clock;
+  const auto wall0 = clock::now();
+  const WorkerLimits limits{options_.memory_bytes, cpu_limit_seconds(job.spec)};
+  // A child that neither ends nor uses CPU (blocked) is stopped at twice its CPU-time limit plus a minute.
+  const auto wall_limit = std::chrono::duration<double>(2 * limits.cpu_seconds + 60);
   ExecutorOutcome out;
-  const double cpu0 = thread_cpu_seconds();
-  const auto wall0 = std::chrono::steady_clock::now();
   try {
-    RunControl control;
-    control.stop = job.stop.get();
-    control.on_progress = [&](const Progress& p) { sink_.on_progress(job.run_id, p); };
-    RunResult result = run_simulation(job.spec, control);
-    out.result = to_json(result);
-    out.has_result = true;
-  } catch (const ValidationError& e) {
-    out.error = std::string("invalid parameters: ") + e.what();
+    WorkerProcess worker(options_.wgsim, options_.work_dir / job.run_id, to_json(job.spec), limits);
+    bool over_wall = false;
+    for (int tick = 0; !worker.wait(std::chrono::milliseconds(50)); ++tick) {
+      if (job.stop && job.stop->load()) {
+        worker.kill();
+      } else if (clock::now() - wall0 > wall_limit) {
+        over_wall = true;
+        worker.kill();
+      } else if (tick % 5 == 4) {
+        if (auto p = worker.progress()) sink_.on_progress(job.run_id, *p);
+      }
+    }
+    out = outcome_of(worker.exit(), limits);
+    if (over_wall) {
+      out.has_result = false;
+      out.error = "exceeded the wall-clock limit of " + std::to_string(static_cast<long>(wall_limit.count())) +
+                  " s (the worker neither finished nor used its CPU time)";
+    }
+    Log::debug("run " + job.run_id + ": worker used " + std::to_string(worker.exit().cpu_seconds) + " s CPU");
   } catch (const std::exception& e) {
-    out.error = std::string("engine error: ") + e.what();
-  } catch (...) {
-    out.error = "engine error: unknown exception";
+    out.has_result = false;
+    out.error = std::string("cannot run the worker: ") + e.what();
   }
-  out.cpu_seconds = thread_cpu_seconds() - cpu0;
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  out.wall_seconds = std::chrono::duration<double>(clock::now() - wall0).count();
   return out;
 }
 

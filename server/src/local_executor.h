@@ -1,8 +1,13 @@
-// LocalExecutor: N worker threads running the engine in-process (wetgran::run_simulation).
+// LocalExecutor: N worker threads on this machine, each computing one run at a time in a child process
+// (WorkerProcess: `wgsim --job`, the Slurm executor's entry point). A run that crashes, hangs or exceeds
+// its memory or CPU-time limit fails alone, with the reason; the daemon carries on. Cancelling a run or
+// stopping the daemon kills its child at once, at any stage of the run.
 #pragma once
 
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -11,9 +16,17 @@
 
 namespace wetgran::server {
 
+struct LocalOptions {
+  std::filesystem::path wgsim = "wgsim";         // the worker program
+  std::filesystem::path work_dir;                // one sub-directory per running run, removed after it
+  std::uint64_t memory_bytes = 8ull << 30;       // address-space limit per worker (0: none)
+  double cpu_factor = 10;                        // CPU-time limit = max(cpu_min_seconds, cpu_factor x estimate)
+  double cpu_min_seconds = 600;
+};
+
 class LocalExecutor final : public Executor {
  public:
-  LocalExecutor(std::size_t workers, ExecutorSink& sink);
+  LocalExecutor(std::size_t workers, LocalOptions options, ExecutorSink& sink);
   ~LocalExecutor() override;
 
   std::string name() const override { return "local"; }
@@ -21,11 +34,15 @@ class LocalExecutor final : public Executor {
   bool submit(ExecutorJob job) override;
   void shutdown() override;
 
+  // The CPU-time limit of a run: max(cpu_min_seconds, cpu_factor x the cost model's estimate).
+  double cpu_limit_seconds(const RunSpec& spec) const;
+
  private:
   void worker_loop();
   ExecutorOutcome execute(const ExecutorJob& job);
 
   std::size_t workers_;
+  LocalOptions options_;
   ExecutorSink& sink_;
   std::mutex mu_;
   std::condition_variable cv_;

@@ -8,6 +8,7 @@
 
 #include "daemon.h"
 #include "slurm_cli.h"
+#include "worker_cli.h"
 #include "static_files.h"
 
 int main(int argc, char** argv) {
@@ -43,14 +44,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   {
     std::error_code ec;
-    add_slurm_options(app, cfg.slurm, std::filesystem::read_symlink("/proc/self/exe", ec));
+    add_worker_options(app, cfg.local, cfg.admission, std::filesystem::read_symlink("/proc/self/exe", ec));
   }
+  add_slurm_options(app, cfg.slurm);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : kExitUsage;
   }
+  cfg.slurm.wgsim = cfg.local.wgsim;
   cfg.log_level = log_level_from_string(log_level);
   cfg.timeout = std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000));
   if (!port_file.empty()) cfg.port_file = port_file;

@@ -2,7 +2,6 @@
 // SlurmOptions so that main.cpp only adds them.
 #pragma once
 
-#include <filesystem>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -11,19 +10,11 @@
 
 namespace wetgran::server {
 
-// `exe` is wgserverd's own path: the default worker is the wgsim installed or built next to it.
-inline void add_slurm_options(CLI::App& app, SlurmOptions& o, const std::filesystem::path& exe) {
-  for (const auto& cand : {exe.parent_path() / "wgsim", exe.parent_path() / ".." / "common" / "wgsim"}) {
-    std::error_code ec;
-    if (!exe.empty() && std::filesystem::is_regular_file(cand, ec)) {
-      o.wgsim = std::filesystem::weakly_canonical(cand, ec);
-      break;
-    }
-  }
+// The worker program (--wgsim) is a general option of wgserverd (worker_cli.h), shared with local workers.
+inline void add_slurm_options(CLI::App& app, SlurmOptions& o) {
   auto* g = app.add_option_group("Slurm executor", "with --executor slurm");
   g->add_option("--spool", o.spool, "spool directory shared with the compute nodes (same path there)")
       ->capture_default_str();
-  g->add_option("--wgsim", o.wgsim, "worker program as seen from the compute nodes")->capture_default_str();
   g->add_option("--slurm-max-jobs", o.max_jobs, "runs handed to Slurm at once")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}))
       ->capture_default_str();

@@ -12,6 +12,7 @@
 
 #include "log.h"
 #include "subprocess.h"
+#include "worker_files.h"
 
 namespace wetgran::server {
 
@@ -154,49 +155,6 @@ std::string failure_reason(const JobInfo& info, const std::string& log_tail) {
 
 // ---------------------------------------------------------------------------------------------------
 namespace {
-
-void write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
-}
-
-std::optional<std::string> read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::optional<nlohmann::json> read_json(const fs::path& path) {
-  auto text = read_file(path);
-  if (!text) return std::nullopt;
-  try {
-    return nlohmann::json::parse(*text);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
-// The last non-empty line of the worker's log (its error message), at most 300 characters.
-std::string log_tail(const fs::path& path) {
-  auto text = read_file(path);
-  if (!text) return {};
-  std::string s = *text;
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
-  if (auto nl = s.rfind('\n'); nl != std::string::npos) s = s.substr(nl + 1);
-  // progress bars use '\r'
-  if (auto cr = s.rfind('\r'); cr != std::string::npos) s = s.substr(cr + 1);
-  if (s.size() > 300) s = s.substr(s.size() - 300);
-  return s;
-}
 
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
@@ -497,14 +455,7 @@ void SlurmExecutor::poll_once() {
       const std::string& why = lit->second.reason;  // "None" until the scheduler has looked at the job
       sink_.on_waiting(s.run_id, pending, pending && why != "None" ? why : std::string());
       if (!pending) {
-        if (auto p = read_json(s.dir / "progress.json")) {
-          Progress pr;
-          pr.fraction = p->value("progress", 0.0);
-          pr.step = p->value("step", std::int64_t{0});
-          pr.steps_total = p->value("steps", std::int64_t{0});
-          pr.wall_seconds = p->value("wall_seconds", 0.0);
-          sink_.on_progress(s.run_id, pr);
-        }
+        if (auto pr = read_progress(s.dir / "progress.json")) sink_.on_progress(s.run_id, *pr);
       }
       std::lock_guard<std::mutex> g(mu_);
       if (auto it = tracked_.find(s.run_id); it != tracked_.end()) it->second.missing_polls = 0;

@@ -24,7 +24,7 @@ struct Fixture {
   TempDir dir;
   Store store{dir.file("h.db")};
   RunQueue queue{store};
-  LocalExecutor executor{0, queue};
+  LocalExecutor executor{0, LocalOptions{}, queue};
   Api api{store, queue, ApiOptions{}};
   Fixture() { queue.attach(executor); }
   HttpResponse call(std::string method, std::string target, std::string body = {}) {

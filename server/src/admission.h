@@ -1,0 +1,26 @@
+// Admission control: what this daemon agrees to compute, judged from the cost model (wetgran/run_cost.h)
+// before anything is stored. A refused run or sweep is a 422 problem+json that names the field to change
+// and gives the estimate next to the limit and the option that sets it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "wetgran/run_spec.h"
+
+namespace wetgran::server {
+
+// Defaults a 2-core machine can serve (docs/server.md, "Admission control").
+struct AdmissionLimits {
+  double max_run_cpu_seconds = 86400;             // --max-run-cpu: one CPU-day per run
+  std::uint64_t max_run_memory_bytes = 4ull << 30;  // --max-run-memory (estimated; workers' address space: --worker-memory)
+  std::size_t max_sweep_runs = 5000;              // --max-sweep-runs
+  double max_sweep_cpu_seconds = 14 * 86400.0;    // --max-sweep-cpu: a week of both cores
+};
+
+// Throws ApiError 422 when the run's estimated CPU time or memory exceeds the limits.
+void admit_run(const RunSpec& spec, const AdmissionLimits& limits);
+// Each run as admit_run, then the grid size and the estimated CPU time of the whole sweep.
+void admit_sweep(const std::vector<RunSpec>& specs, const AdmissionLimits& limits);
+
+}  // namespace wetgran::server

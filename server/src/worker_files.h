@@ -1,0 +1,28 @@
+// The files of one wgsim worker, in the run's own directory (local worker processes and Slurm tasks):
+//   job.json       the run's parameters (RunSpec JSON), written by the daemon
+//   progress.json  {"progress", "step", "steps", "wall_seconds"}, rewritten atomically by wgsim as it runs
+//   result.json    the run result, written atomically by wgsim when the run ends (ok, failed or cancelled)
+//   worker.log     wgsim's stderr (its error message, if any, is the last line)
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "wetgran/engine.h"
+
+namespace wetgran::server {
+
+// Writes next to the target and renames, so a reader never sees a half-written file. Throws on failure.
+void write_atomically(const std::filesystem::path& path, const std::string& text);
+std::optional<std::string> read_file(const std::filesystem::path& path);
+// nullopt when missing or not valid JSON.
+std::optional<nlohmann::json> read_json(const std::filesystem::path& path);
+// The last non-empty line of a log (its error message), at most 300 characters.
+std::string log_tail(const std::filesystem::path& path);
+// A worker's progress file, nullopt when missing or unreadable.
+std::optional<Progress> read_progress(const std::filesystem::path& path);
+
+}  // namespace wetgran::server

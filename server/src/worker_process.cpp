@@ -1,0 +1,170 @@
+#include "worker_process.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include "worker_files.h"
+
+extern char** environ;
+
+namespace wetgran::server {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string signal_text(int sig) {
+  const char* abbrev = ::sigabbrev_np(sig);
+  return "signal " + std::to_string(sig) + (abbrev ? " (SIG" + std::string(abbrev) + ")" : std::string());
+}
+
+std::string mib(std::uint64_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f s", std::ceil(s));
+  return buf;
+}
+
+bool mentions_allocation_failure(const std::string& text) {
+  return text.find("bad_alloc") != std::string::npos || text.find("Cannot allocate memory") != std::string::npos ||
+         text.find("cannot allocate") != std::string::npos;
+}
+
+}  // namespace
+
+ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
+  ExecutorOutcome o;
+  o.cpu_seconds = e.cpu_seconds;
+  const int st = e.wait_status;
+  if (WIFEXITED(st) && e.result && e.result->is_object() && e.result->contains("status")) {
+    o.has_result = true;  // the worker ended by itself and said how (also when a kill came too late)
+    o.result = *e.result;
+    return o;
+  }
+  if (e.killed_by_us) {
+    // Stopped on purpose (cancel, shutdown): the run queue decides what that means for the run.
+    o.has_result = true;
+    o.result = {{"status", "cancelled"}};
+    return o;
+  }
+  const std::string worker = e.log_tail.empty() ? std::string() : "; worker: " + e.log_tail;
+  if (WIFSIGNALED(st)) {
+    const int sig = WTERMSIG(st);
+    if (sig == SIGXCPU || (sig == SIGKILL && limits.cpu_seconds > 0 && e.cpu_seconds >= std::ceil(limits.cpu_seconds)))
+      o.error = "exceeded the CPU-time limit of " + seconds_text(limits.cpu_seconds) + " (worker killed by " +
+                signal_text(sig) + ")";
+    else
+      o.error = "worker killed by " + signal_text(sig) + worker;
+    return o;
+  }
+  const int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  if (limits.memory_bytes > 0 && mentions_allocation_failure(e.log_tail))
+    o.error = "exceeded the memory limit of " + mib(limits.memory_bytes) + worker;
+  else if (code == 2)
+    o.error = "invalid parameters" + (e.log_tail.empty() ? std::string() : ": " + e.log_tail);
+  else if (code == 127)
+    o.error = "cannot start the worker program" + worker;
+  else
+    o.error = "worker exited with code " + std::to_string(code) + " without a result" + worker;
+  return o;
+}
+
+WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const nlohmann::json& job,
+                             const WorkerLimits& limits)
+    : dir_(dir) {
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+  fs::create_directories(dir_);
+  write_atomically(dir_ / "job.json", job.dump());
+
+  // Everything the child needs is prepared here: between fork and exec only async-signal-safe calls.
+  const std::string program = wgsim.string(), dir_text = dir_.string(), log = (dir_ / "worker.log").string();
+  std::vector<std::string> args = {program, "--job", "job.json", "--out", "result.json",
+                                   "--progress-file", "progress.json", "--quiet"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  rlimit as{RLIM_INFINITY, RLIM_INFINITY}, cpu{RLIM_INFINITY, RLIM_INFINITY};
+  if (limits.memory_bytes > 0) as.rlim_cur = as.rlim_max = limits.memory_bytes;
+  if (limits.cpu_seconds > 0) {
+    cpu.rlim_cur = static_cast<rlim_t>(std::ceil(limits.cpu_seconds));
+    cpu.rlim_max = cpu.rlim_cur + 2;  // SIGXCPU at the soft limit, SIGKILL two seconds later
+  }
+  const pid_t parent = ::getpid();
+
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("cannot start a worker process: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    const int in = ::open("/dev/null", O_RDONLY);
+    const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || out < 0 || ::dup2(in, STDIN_FILENO) < 0 || ::dup2(out, STDOUT_FILENO) < 0 ||
+        ::dup2(out, STDERR_FILENO) < 0)
+      ::_exit(127);
+    ::syscall(SYS_close_range, 3U, ~0U, 0U);  // the daemon's sockets and store stay with the daemon
+    if (::chdir(dir_text.c_str()) != 0) ::_exit(127);
+    ::setrlimit(RLIMIT_AS, &as);
+    ::setrlimit(RLIMIT_CPU, &cpu);
+    ::execve(program.c_str(), argv.data(), environ);
+    ::_exit(127);
+  }
+  pid_ = pid;
+  ::setpgid(pid_, pid_);  // also from the parent, so kill() reaches the group even before the child ran
+}
+
+WorkerProcess::~WorkerProcess() {
+  if (!reaped_) {
+    kill();
+    while (!wait(std::chrono::milliseconds(1000))) {
+    }
+  }
+  std::error_code ec;
+  fs::remove_all(dir_, ec);
+}
+
+bool WorkerProcess::wait(std::chrono::milliseconds timeout) {
+  if (reaped_) return true;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    int status = 0;
+    rusage ru{};
+    const pid_t r = ::wait4(pid_, &status, WNOHANG, &ru);
+    if (r == pid_ || (r < 0 && errno == ECHILD)) {
+      reaped_ = true;
+      exit_.wait_status = status;
+      exit_.cpu_seconds = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                          1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+      exit_.result = read_json(dir_ / "result.json");
+      exit_.log_tail = log_tail(dir_ / "worker.log");
+      return true;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return false;
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(deadline - now,
+                                                                               std::chrono::milliseconds(20)));
+  }
+}
+
+void WorkerProcess::kill() {
+  if (reaped_) return;
+  exit_.killed_by_us = true;
+  ::kill(-pid_, SIGKILL);
+  ::kill(pid_, SIGKILL);
+}
+
+std::optional<Progress> WorkerProcess::progress() const { return read_progress(dir_ / "progress.json"); }
+
+}  // namespace wetgran::server

@@ -1,0 +1,67 @@
+// WorkerProcess: one run computed in a child process, `wgsim --job job.json --out result.json
+// --progress-file progress.json --quiet` in the run's own directory (worker_files.h) — the entry point the
+// Slurm executor also uses. A crash, a hang or a memory blow-up of the engine ends that child alone; the
+// daemon reads what it left behind and records why it ended.
+//
+// The child runs in its own process group with an address-space and a CPU-time limit (setrlimit), its
+// descriptors other than stdin/stdout/stderr closed, and is killed when the thread that started it dies
+// (PR_SET_PDEATHSIG), so a daemon killed with kill -9 leaves no orphaned runs behind.
+#pragma once
+
+#include <sys/resource.h>
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "executor.h"
+
+namespace wetgran::server {
+
+struct WorkerLimits {
+  std::uint64_t memory_bytes = 0;  // address space of the child (RLIMIT_AS); 0 = unlimited
+  double cpu_seconds = 0;          // CPU time of the child (RLIMIT_CPU, rounded up to whole seconds); 0 = unlimited
+};
+
+// How a child ended, as waitpid/wait4 reported it, plus what it left in its directory.
+struct WorkerExit {
+  int wait_status = 0;            // as from waitpid
+  double cpu_seconds = 0;         // user + system time of the child (rusage)
+  std::optional<nlohmann::json> result;  // result.json, if written and valid
+  std::string log_tail;           // last line of worker.log
+  bool killed_by_us = false;      // kill() was called (cancel, shutdown, wall-clock limit)
+};
+
+// Turns a child's end into the executor's outcome: the result when the worker wrote one (ok, failed with the
+// engine's reason, cancelled), otherwise a failure naming the cause: "worker killed by signal 11 (SIGSEGV)",
+// "exceeded the CPU-time limit of 600 s", "exceeded the memory limit of 4096 MiB", "invalid parameters: ...".
+ExecutorOutcome outcome_of(const WorkerExit& exit, const WorkerLimits& limits);
+
+class WorkerProcess {
+ public:
+  // Creates `dir`, writes job.json and starts the child. Throws std::runtime_error when it cannot.
+  WorkerProcess(const std::filesystem::path& wgsim, const std::filesystem::path& dir, const nlohmann::json& job,
+                const WorkerLimits& limits);
+  ~WorkerProcess();  // kills and reaps the child if it is still running, removes the directory
+  WorkerProcess(const WorkerProcess&) = delete;
+  WorkerProcess& operator=(const WorkerProcess&) = delete;
+
+  // Waits up to `timeout` for the child to end; true once it has (then exit() is valid).
+  bool wait(std::chrono::milliseconds timeout);
+  // SIGKILL to the child's process group, at once, at any stage of the run.
+  void kill();
+  std::optional<Progress> progress() const;
+  const WorkerExit& exit() const { return exit_; }
+  pid_t pid() const { return pid_; }
+
+ private:
+  std::filesystem::path dir_;
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  WorkerExit exit_;
+};
+
+}  // namespace wetgran::server

@@ -1,0 +1,152 @@
+// Local worker processes: every run is computed by a child `wgsim --job`, so a run that crashes, runs out
+// of its memory or CPU-time limit, or is cancelled ends alone while the daemon carries on. The children are
+// found through /proc by their working directory, <db>.work/<run id>.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "test_support.h"
+
+using namespace wgtest;
+using namespace std::chrono_literals;
+
+namespace {
+
+// The pid of the worker computing run `id` under the store `db`, or -1.
+pid_t worker_pid(const std::string& db, const std::string& id) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path want = fs::weakly_canonical(fs::path(db + ".work") / id, ec);
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::error_code ec2;
+    const fs::path cwd = fs::read_symlink(e.path() / "cwd", ec2);
+    if (ec2 || cwd != want) continue;
+    std::ifstream cmd(e.path() / "cmdline");
+    std::string argv0;
+    std::getline(cmd, argv0, '\0');
+    if (argv0.find("wgsim") != std::string::npos) return static_cast<pid_t>(std::stol(name));
+  }
+  return -1;
+}
+
+bool process_gone(pid_t pid) {
+  if (::kill(pid, 0) != 0) return true;
+  std::ifstream st("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(st, line);
+  const auto close = line.rfind(')');
+  return close != std::string::npos && line.size() > close + 2 && line[close + 2] == 'Z';  // a zombie is gone
+}
+
+// A run whose set-up (packing ~100,000 disks) alone takes seconds.
+nlohmann::json slow_setup_run() {
+  return {{"phi", 0.8}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 350}, {"strain", 1}, {"strain_skip", 0.5},
+          {"snapshots", 2}};
+}
+
+}  // namespace
+
+TEST(WorkerProcesses, ACrashingRunFailsAloneWithTheSignalAndTheDaemonCarriesOn) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "2"});
+  d.start();
+  auto c = d.client();
+  const std::string victim = c.post_json("/v1/runs", tiny_run(1, 200)).json()["id"];
+  const std::string other = c.post_json("/v1/runs", tiny_run(2, 20)).json()["id"];
+  pid_t pid = -1;
+  ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(d.db(), victim)) > 0; }, 30s)) << d.log();
+  ASSERT_EQ(::kill(pid, SIGSEGV), 0);
+  auto rec = wait_state(c, victim, {"done", "failed", "queued"}, 30s);
+  ASSERT_EQ(rec["state"], "failed") << rec.dump();
+  EXPECT_NE(rec["error"].get<std::string>().find("signal 11 (SIGSEGV)"), std::string::npos) << rec.dump();
+  EXPECT_TRUE(d.alive());
+  EXPECT_EQ(wait_state(c, other, {"done", "failed"}, 60s)["state"], "done");
+  const std::string after = c.post_json("/v1/runs", tiny_run(3)).json()["id"];
+  EXPECT_EQ(wait_state(c, after, {"done", "failed"}, 60s)["state"], "done");
+  EXPECT_EQ(c.get("/v1/health").status, 200);
+  // Failed, not retried: it stays failed after a restart.
+  EXPECT_EQ(d.terminate(), 0);
+  Daemon again(dir, {"--workers", "0"});
+  again.start();
+  EXPECT_EQ(again.client().get("/v1/runs/" + victim).json()["state"], "failed");
+}
+
+TEST(WorkerProcesses, CancelKillsTheWorkerAtOnceEvenDuringSetUp) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "1"});
+  d.start();
+  auto c = d.client();
+  const std::string id = c.post_json("/v1/runs", slow_setup_run()).json()["id"];
+  pid_t pid = -1;
+  ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(d.db(), id)) > 0; }, 30s)) << d.log();
+  EXPECT_DOUBLE_EQ(c.get("/v1/runs/" + id).json()["progress"].get<double>(), 0.0);  // still setting up
+  ASSERT_EQ(c.del("/v1/runs/" + id).status, 200);
+  EXPECT_TRUE(wait_for([&] { return process_gone(pid); }, 2s)) << "worker " << pid << " still alive";
+  EXPECT_EQ(wait_state(c, id, {"cancelled"}, 5s)["state"], "cancelled");
+  // The slot is free again.
+  const std::string next = c.post_json("/v1/runs", tiny_run(4)).json()["id"];
+  EXPECT_EQ(wait_state(c, next, {"done", "failed"}, 60s)["state"], "done");
+}
+
+TEST(WorkerProcesses, SigtermStopsTheDaemonWithinSecondsAndRequeuesWhatRan) {
+  TempDir dir;
+  std::string id;
+  pid_t pid = -1;
+  {
+    Daemon d(dir, {"--workers", "1"});
+    d.start();
+    auto c = d.client();
+    id = c.post_json("/v1/runs", slow_setup_run()).json()["id"];
+    ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(d.db(), id)) > 0; }, 30s)) << d.log();
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(d.terminate(std::chrono::seconds(5)), 0) << d.log();
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+    EXPECT_TRUE(process_gone(pid));
+  }
+  Daemon d(dir, {"--workers", "0"});
+  d.start();
+  EXPECT_EQ(d.client().get("/v1/runs/" + id).json()["state"], "queued");
+}
+
+TEST(WorkerProcesses, KillNineOfTheDaemonLeavesNoWorkerBehind) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "1"});
+  d.start();
+  auto c = d.client();
+  const std::string id = c.post_json("/v1/runs", slow_setup_run()).json()["id"];
+  pid_t pid = -1;
+  ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(d.db(), id)) > 0; }, 30s)) << d.log();
+  d.kill9();
+  EXPECT_TRUE(wait_for([&] { return process_gone(pid); }, 2s)) << "orphaned worker " << pid;
+}
+
+TEST(WorkerProcesses, AMemoryBlowUpFailsTheRunWithTheLimit) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "1", "--worker-memory", "96"});
+  d.start();
+  auto c = d.client();
+  nlohmann::json big = slow_setup_run();
+  big["L"] = 1000;  // about a million disks: far more than 96 MiB
+  const std::string id = c.post_json("/v1/runs", big).json()["id"];
+  auto rec = wait_state(c, id, {"done", "failed"}, 60s);
+  ASSERT_EQ(rec["state"], "failed") << rec.dump();
+  EXPECT_NE(rec["error"].get<std::string>().find("memory limit of 96 MiB"), std::string::npos) << rec.dump();
+  EXPECT_TRUE(d.alive());
+}
+
+TEST(WorkerProcesses, ARunBeyondItsCpuTimeLimitFailsWithTheLimit) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "1", "--worker-cpu-min", "1", "--worker-cpu-factor", "0.001"});
+  d.start();
+  auto c = d.client();
+  const std::string id = c.post_json("/v1/runs", tiny_run(5, 2000)).json()["id"];
+  auto rec = wait_state(c, id, {"done", "failed"}, 60s);
+  ASSERT_EQ(rec["state"], "failed") << rec.dump();
+  EXPECT_NE(rec["error"].get<std::string>().find("CPU-time limit of 1 s"), std::string::npos) << rec.dump();
+}
