@@ -4,10 +4,9 @@
 // Run by run-tests.sh (CTest: web.page).
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdir, mkdtemp, rm } from 'node:fs/promises';
+import { mkdir, mkdtemp, readFile, rm } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
 import { WEB_ROOT, startDaemon } from './daemon.mjs';
 
@@ -22,8 +21,11 @@ const FILTER = 'filter=amplitude&window=1';
 const API_FILTER = 'filter=amplitude&window=true';
 const TINY = { L: 8, strain: 1, strain_skip: 0.5, snapshots: 5 };
 
-// The page's own formatting, so that expected texts are spelled as the page spells them.
-const { fmtPM, fmtDuration } = await import(pathToFileURL(join(WEB_ROOT, 'js/format.js')).href);
+// The page's own formatting, so that expected texts are spelled as the page spells them. Imported as a
+// data: URL, which Node always reads as an ES module (a .js file outside a "type": "module" package is read
+// as CommonJS by Node 18, Debian 12's Node).
+const formatSource = await readFile(join(WEB_ROOT, 'js/format.js'), 'utf8');
+const { fmtPM, fmtDuration } = await import(`data:text/javascript,${encodeURIComponent(formatSource)}`);
 
 let d;            // the daemon with data
 let context, page, profileDir;
