@@ -1,6 +1,7 @@
 # The engine and the shared types: a library with no I/O.
 file(GLOB WETGRAN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cpp)
-add_library(wetgran_engine STATIC src/run_spec.cpp src/run_result.cpp ${WETGRAN_ENGINE_SOURCES})
+add_library(wetgran_engine STATIC src/run_spec.cpp src/run_limits.cpp src/run_cost.cpp src/run_result.cpp
+            ${WETGRAN_ENGINE_SOURCES})
 target_include_directories(wetgran_engine PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_engine PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE wetgran_warnings)
 

@@ -1,10 +1,13 @@
 #include "wetgran/run_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
 
 #include <nlohmann/json.hpp>
+
+#include "wetgran/run_limits.h"
 
 namespace wetgran {
 
@@ -14,18 +17,39 @@ ValidationError::ValidationError(std::string field, std::string message, std::st
       allowed_(std::move(allowed)),
       detail_(message) {}
 
+std::string format_number(double v, int digits) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  std::string t = buf;  // "1e+06" -> "1e6", "1e-05" -> "1e-5"
+  const auto e = t.find('e');
+  if (e == std::string::npos) return t;
+  std::string exp = t.substr(e + 1);
+  const bool neg = exp[0] == '-';
+  if (exp[0] == '+' || exp[0] == '-') exp.erase(0, 1);
+  exp.erase(0, std::min(exp.find_first_not_of('0'), exp.size() - 1));
+  return t.substr(0, e + 1) + (neg ? "-" : "") + exp;
+}
+
+bool FieldRange::contains(double v) const {
+  return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+}
+
+std::string FieldRange::text() const {
+  return std::string(lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + (hi_open ? ")" : "]");
+}
+
 namespace {
 
-void check_range(const char* field, double v, double lo, double hi, bool lo_open, bool hi_open) {
-  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  if (!ok) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "%s%g, %g%s", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+void check_range(const char* field, double v, const FieldRange& r) {
+  if (!r.contains(v)) {
     char got[64];
     std::snprintf(got, sizeof got, "%.17g", v);
-    throw ValidationError(field, std::string("value ") + got + " is out of range", buf);
+    throw ValidationError(field, std::string("value ") + got + " is out of range", r.text());
   }
 }
+
+// -0 and 0 are the same physics: keep one of them, so that the canonical text (and the run id) is one.
+double canonical_zero(double v) { return v == 0.0 ? 0.0 : v; }
 
 // Every accepted key, with a description of its allowed values for type errors.
 const std::set<std::string>& known_keys() {
@@ -36,11 +60,11 @@ const std::set<std::string>& known_keys() {
   return keys;
 }
 
-double get_number(const nlohmann::json& j, const char* key, double def, const char* allowed) {
+double get_number(const nlohmann::json& j, const char* key, double def, const std::string& allowed) {
   if (!j.contains(key)) return def;
   const auto& v = j.at(key);
   if (!v.is_number()) throw ValidationError(key, "must be a number, got " + std::string(v.type_name()), allowed);
-  return v.get<double>();
+  return canonical_zero(v.get<double>());
 }
 
 bool get_bool(const nlohmann::json& j, const char* key, bool def) {
@@ -50,25 +74,30 @@ bool get_bool(const nlohmann::json& j, const char* key, bool def) {
   return v.get<bool>();
 }
 
+std::string dt_allowed() { return "\"auto\" or " + field_range::dt.text(); }
+std::string seed_allowed() { return "integer [0, 2^53]"; }
+
 }  // namespace
 
 void RunSpec::validate() const {
-  check_range("phi", phi, 0.05, 0.90, false, false);
-  check_range("eps", eps, 0.0, 1.0, false, false);
-  check_range("shear_rate", shear_rate, 0.0, 10.0, false, false);
-  check_range("L", L, 5.0, 2000.0, false, false);
-  check_range("strain", strain, 0.0, 1e6, true, false);
-  check_range("strain_skip", strain_skip, 0.0, strain, false, true);
-  check_range("snapshots", snapshots, 1, 100000, false, false);
-  check_range("C", C, 0.0, 1e12, true, false);
-  check_range("alpha", alpha, 0.25, 4.0, false, false);
-  if (dt != 0.0) check_range("dt", dt, 0.0, 1.0, true, false);
-  check_range("dt_factor", dt_factor, 0.0, 100.0, true, false);
-  check_range("skin", skin, 0.01, 2.0, false, false);
-  check_range("velocity_noise", velocity_noise, 0.0, 10.0, false, false);
-  check_range("max_overlap", max_overlap, 0.0, 1.0, true, false);
-  check_range("energy_tol", energy_tol, 0.0, 1e6, true, false);
-  if (seed > (std::uint64_t{1} << 53)) throw ValidationError("seed", "is too large", "integer [0, 2^53]");
+  namespace r = field_range;
+  check_range("phi", phi, r::phi);
+  check_range("eps", eps, r::eps);
+  check_range("shear_rate", shear_rate, r::shear_rate);
+  check_range("L", L, r::L);
+  check_range("strain", strain, r::strain);
+  check_range("strain_skip", strain_skip, FieldRange{0.0, strain, false, true});
+  check_range("snapshots", snapshots, r::snapshots);
+  check_range("C", C, r::C);
+  check_range("alpha", alpha, r::alpha);
+  if (dt != 0.0) check_range("dt", dt, r::dt);
+  check_range("dt_factor", dt_factor, r::dt_factor);
+  check_range("skin", skin, r::skin);
+  check_range("velocity_noise", velocity_noise, r::velocity_noise);
+  check_range("max_overlap", max_overlap, r::max_overlap);
+  check_range("energy_tol", energy_tol, r::energy_tol);
+  if (seed > (std::uint64_t{1} << 53)) throw ValidationError("seed", "is too large", seed_allowed());
+  validate_derived(*this);
 }
 
 RunSpec run_spec_from_json(const nlohmann::json& j) {
@@ -77,39 +106,41 @@ RunSpec run_spec_from_json(const nlohmann::json& j) {
     if (!known_keys().contains(key)) throw ValidationError(key, "is not a known run parameter", "see docs/result-format.md");
   }
   RunSpec s;
-  s.phi = get_number(j, "phi", s.phi, "[0.05, 0.9]");
-  s.eps = get_number(j, "eps", s.eps, "[0, 1]");
-  s.shear_rate = get_number(j, "shear_rate", s.shear_rate, "[0, 10]");
-  s.L = get_number(j, "L", s.L, "[5, 2000]");
+  s.phi = get_number(j, "phi", s.phi, field_range::phi.text());
+  s.eps = get_number(j, "eps", s.eps, field_range::eps.text());
+  s.shear_rate = get_number(j, "shear_rate", s.shear_rate, field_range::shear_rate.text());
+  s.L = get_number(j, "L", s.L, field_range::L.text());
   if (j.contains("seed")) {
     const auto& v = j.at("seed");
     if (!v.is_number_integer() || (v.is_number_integer() && !v.is_number_unsigned() && v.get<std::int64_t>() < 0))
-      throw ValidationError("seed", "must be a non-negative integer", "integer [0, 2^53]");
+      throw ValidationError("seed", "must be a non-negative integer", seed_allowed());
     s.seed = v.get<std::uint64_t>();
   }
-  s.strain = get_number(j, "strain", s.strain, "(0, 1e6]");
+  s.strain = get_number(j, "strain", s.strain, field_range::strain.text());
   s.strain_skip = get_number(j, "strain_skip", s.strain_skip, "[0, strain)");
   if (j.contains("snapshots")) {
     const auto& v = j.at("snapshots");
-    if (!v.is_number_integer()) throw ValidationError("snapshots", "must be an integer", "[1, 100000]");
+    const std::string allowed = field_range::snapshots.text();
+    if (!v.is_number_integer()) throw ValidationError("snapshots", "must be an integer", allowed);
     const auto n = v.get<std::int64_t>();
-    if (n < 1 || n > 100000) throw ValidationError("snapshots", "value " + std::to_string(n) + " is out of range", "[1, 100000]");
+    if (!field_range::snapshots.contains(static_cast<double>(n)))
+      throw ValidationError("snapshots", "value " + std::to_string(n) + " is out of range", allowed);
     s.snapshots = static_cast<int>(n);
   }
-  s.C = get_number(j, "C", s.C, "(0, 1e12]");
-  s.alpha = get_number(j, "alpha", s.alpha, "[0.25, 4]");
+  s.C = get_number(j, "C", s.C, field_range::C.text());
+  s.alpha = get_number(j, "alpha", s.alpha, field_range::alpha.text());
   if (j.contains("dt")) {
     const auto& v = j.at("dt");
     if (v.is_string() && v.get<std::string>() == "auto") {
       s.dt = 0.0;
     } else if (v.is_number()) {
-      s.dt = v.get<double>();
-      if (!(s.dt > 0.0)) throw ValidationError("dt", "must be positive or \"auto\"", "\"auto\" or (0, 1]");
+      s.dt = canonical_zero(v.get<double>());
+      if (!(s.dt > 0.0)) throw ValidationError("dt", "must be positive or \"auto\"", dt_allowed());
     } else {
-      throw ValidationError("dt", "must be a number or \"auto\"", "\"auto\" or (0, 1]");
+      throw ValidationError("dt", "must be a number or \"auto\"", dt_allowed());
     }
   }
-  s.dt_factor = get_number(j, "dt_factor", s.dt_factor, "(0, 100]");
+  s.dt_factor = get_number(j, "dt_factor", s.dt_factor, field_range::dt_factor.text());
   if (j.contains("integrator")) {
     const auto& v = j.at("integrator");
     const std::string name = v.is_string() ? v.get<std::string>() : "";
@@ -117,10 +148,10 @@ RunSpec run_spec_from_json(const nlohmann::json& j) {
     else if (name == "verlet") s.integrator = Integrator::Verlet;
     else throw ValidationError("integrator", "unknown integrator " + v.dump(), "\"gear5\", \"verlet\"");
   }
-  s.skin = get_number(j, "skin", s.skin, "[0.01, 2]");
-  s.velocity_noise = get_number(j, "velocity_noise", s.velocity_noise, "[0, 10]");
-  s.max_overlap = get_number(j, "max_overlap", s.max_overlap, "(0, 1]");
-  s.energy_tol = get_number(j, "energy_tol", s.energy_tol, "(0, 1e6]");
+  s.skin = get_number(j, "skin", s.skin, field_range::skin.text());
+  s.velocity_noise = get_number(j, "velocity_noise", s.velocity_noise, field_range::velocity_noise.text());
+  s.max_overlap = get_number(j, "max_overlap", s.max_overlap, field_range::max_overlap.text());
+  s.energy_tol = get_number(j, "energy_tol", s.energy_tol, field_range::energy_tol.text());
   s.profiles = get_bool(j, "profiles", s.profiles);
   s.window = get_bool(j, "window", s.window);
   s.frame = get_bool(j, "frame", s.frame);
@@ -130,23 +161,23 @@ RunSpec run_spec_from_json(const nlohmann::json& j) {
 
 nlohmann::json to_json(const RunSpec& s) {
   nlohmann::json j;
-  j["phi"] = s.phi;
-  j["eps"] = s.eps;
-  j["shear_rate"] = s.shear_rate;
-  j["L"] = s.L;
+  j["phi"] = canonical_zero(s.phi);
+  j["eps"] = canonical_zero(s.eps);
+  j["shear_rate"] = canonical_zero(s.shear_rate);
+  j["L"] = canonical_zero(s.L);
   j["seed"] = s.seed;
-  j["strain"] = s.strain;
-  j["strain_skip"] = s.strain_skip;
+  j["strain"] = canonical_zero(s.strain);
+  j["strain_skip"] = canonical_zero(s.strain_skip);
   j["snapshots"] = s.snapshots;
-  j["C"] = s.C;
-  j["alpha"] = s.alpha;
-  j["dt"] = s.dt == 0.0 ? nlohmann::json("auto") : nlohmann::json(s.dt);
-  j["dt_factor"] = s.dt_factor;
+  j["C"] = canonical_zero(s.C);
+  j["alpha"] = canonical_zero(s.alpha);
+  j["dt"] = s.dt == 0.0 ? nlohmann::json("auto") : nlohmann::json(canonical_zero(s.dt));
+  j["dt_factor"] = canonical_zero(s.dt_factor);
   j["integrator"] = s.integrator_name();
-  j["skin"] = s.skin;
-  j["velocity_noise"] = s.velocity_noise;
-  j["max_overlap"] = s.max_overlap;
-  j["energy_tol"] = s.energy_tol;
+  j["skin"] = canonical_zero(s.skin);
+  j["velocity_noise"] = canonical_zero(s.velocity_noise);
+  j["max_overlap"] = canonical_zero(s.max_overlap);
+  j["energy_tol"] = canonical_zero(s.energy_tol);
   j["profiles"] = s.profiles;
   j["window"] = s.window;
   j["frame"] = s.frame;

@@ -28,6 +28,36 @@ class ValidationError : public std::runtime_error {
 
 enum class Integrator { Gear5, Verlet };
 
+// The allowed range of a numeric field, either end open or closed. text() is how errors print it.
+struct FieldRange {
+  double lo, hi;
+  bool lo_open = false, hi_open = false;
+  bool contains(double v) const;  // false for NaN and infinities
+  std::string text() const;       // e.g. "[0.05, 0.9]", "(0, 1e6]"
+};
+
+// How ranges and limits print numbers: %.<digits>g without the exponent's plus sign and leading zeros,
+// as the docs write them ("1e6", "2.5e-3").
+std::string format_number(double v, int digits = 6);
+
+// The per-field ranges (the ones that depend on another field, strain_skip < strain, are in validate()).
+namespace field_range {
+inline constexpr FieldRange phi{0.05, 0.90};
+inline constexpr FieldRange eps{0.0, 1.0};
+inline constexpr FieldRange shear_rate{0.0, 10.0};
+inline constexpr FieldRange L{5.0, 2000.0};
+inline constexpr FieldRange strain{0.0, 1e6, true};
+inline constexpr FieldRange snapshots{1, 100000};
+inline constexpr FieldRange C{0.0, 1e12, true};
+inline constexpr FieldRange alpha{0.25, 4.0};
+inline constexpr FieldRange dt{0.0, 1.0, true};  // when explicit; its top is kMaxTimeStep (run_limits.h)
+inline constexpr FieldRange dt_factor{0.0, 100.0, true};
+inline constexpr FieldRange skin{0.01, 2.0};
+inline constexpr FieldRange velocity_noise{0.0, 10.0};
+inline constexpr FieldRange max_overlap{0.0, 1.0, true};
+inline constexpr FieldRange energy_tol{0.0, 1e6, true};
+}  // namespace field_range
+
 struct RunSpec {
   // --- identity of the physical point ---
   double phi = 0.78;         // target packing fraction (0.05 .. 0.90)
@@ -56,14 +86,17 @@ struct RunSpec {
   bool window = true;         // window averages of stress and v_y between snapshots
   bool frame = true;          // keep the final configuration (positions, bridges, forces)
 
-  // Throws ValidationError naming the first bad field.
+  // Throws ValidationError naming the first bad field: the per-field ranges, then what the engine can
+  // compute from the fields together (run_limits.h).
   void validate() const;
   std::string integrator_name() const { return integrator == Integrator::Gear5 ? "gear5" : "verlet"; }
 };
 
-// Parse from JSON (unknown keys rejected; missing keys take defaults); validates. Throws ValidationError.
+// Parse from JSON (unknown keys rejected; missing keys take defaults; -0 read as 0); validates. Throws
+// ValidationError.
 RunSpec run_spec_from_json(const nlohmann::json& j);
-// Every field, defaults filled in (the `params` echo). dt is "auto" or a number.
+// Every field, defaults filled in (the `params` echo). dt is "auto" or a number; a zero prints as 0, never -0,
+// so that the same physics has one canonical text and hash.
 nlohmann::json to_json(const RunSpec& s);
 // Canonical text: sorted keys, fixed number formatting, plus the engine version.
 std::string canonical_string(const RunSpec& s);

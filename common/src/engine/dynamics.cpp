@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace wetgran::engine {
 namespace {
@@ -10,14 +11,32 @@ namespace {
 constexpr int kBlock = NeighborList::kBlock;
 // Combines the largest |u|^2 of blocks, keeping a non-finite value once seen (std::max would drop a NaN).
 double max_u2(double a, double b) { return std::isfinite(b) ? std::max(a, b) : b; }
+// Why the list could not be built: the disk outside the box. box.wrap brings a disk back from at most one
+// box length away, so a finite disk still outside moved more than L in one step.
+std::string outside_box(const Particles& p, int i, double L) {
+  char buf[200];
+  if (std::isfinite(p.x[i]) && std::isfinite(p.y[i])) {
+    std::snprintf(buf, sizeof buf,
+                  "disk %d at (x %.6g, y %.6g) is outside the box [0, %g)^2 after wrapping: it moved more than the "
+                  "box size in one step",
+                  i, p.x[i], p.y[i], L);
+  } else {
+    std::snprintf(buf, sizeof buf, "non-finite position of disk %d (x %g, y %g)", i, p.x[i], p.y[i]);
+  }
+  return buf;
+}
 }  // namespace
 
-PairSums Dynamics::start(Particles& p) {
+StepReport Dynamics::start(Particles& p) {
+  StepReport rep;
   box_.set_time(0.0);
-  nl_.build(p, box_, 0.0, resort_);
-  const PairSums s = forces_.compute(p, box_, nl_, false);
+  if (!nl_.build(p, box_, 0.0, resort_)) {
+    rep.failure = outside_box(p, nl_.bad_disk(), box_.L());
+    return rep;
+  }
+  rep.sums = forces_.compute(p, box_, nl_, false);
   integrator_->init(p, dt_);
-  return s;
+  return rep;
 }
 
 double Dynamics::predict_block(Particles& p, const LeesEdwardsBox& box, double t, int begin, int end) {
@@ -54,7 +73,10 @@ bool Dynamics::prepare(Particles& p, std::int64_t n, StepReport& rep) {
   if (nl_.rebuild_due(u2, box_, t)) {
     // Re-sorting at every build keeps partners close in memory; it costs about one step's worth of
     // copying per build, every few hundred steps.
-    nl_.build(p, box_, t, resort_);
+    if (!nl_.build(p, box_, t, resort_)) {
+      rep.failure = outside_box(p, nl_.bad_disk(), box_.L());
+      return false;
+    }
     rep.rebuilt = true;
     if (nl_.lost_bridges() != 0) {
       rep.failure = "disk displacement beyond the neighbour-list skin: a bridged pair left the list (dt too large?)";

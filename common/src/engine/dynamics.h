@@ -21,7 +21,7 @@ namespace wetgran::engine {
 struct StepReport {
   PairSums sums;       // of the force evaluation of this step
   bool rebuilt = false;
-  std::string failure;  // non-empty: what went wrong (non-finite position, lost bridge)
+  std::string failure;  // non-empty: what went wrong (position non-finite or outside the box, lost bridge)
 };
 
 class Dynamics {
@@ -30,8 +30,9 @@ class Dynamics {
            double dt)
       : box_(box), nl_(nl), forces_(forces), integrator_(std::move(integrator)), dt_(dt) {}
 
-  // Builds the list at t = 0, computes the initial forces, initialises the integrator.
-  PairSums start(Particles& p);
+  // Builds the list at t = 0, computes the initial forces, initialises the integrator. Fails (report's
+  // failure set, nothing computed) when a disk is not inside the box.
+  StepReport start(Particles& p);
   // Called for each block of disks right after its correction (e.g. stripe sums while in cache).
   using BlockHook = std::function<void(const Particles&, int begin, int end)>;
   // Advances from (n-1) dt to n dt. With predict_next, each block is also predicted to (n+1) dt right

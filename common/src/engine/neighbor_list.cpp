@@ -56,8 +56,17 @@ void NeighborList::build_cells(const Particles& p, const LeesEdwardsBox& box) {
   for (int i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = i;
 }
 
-void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool resort) {
+bool NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool resort) {
   const int n = p.size();
+  // The cell indices below come from the positions: check them before anything is changed.
+  const double L = box.L();
+  bad_disk_ = -1;
+  for (int i = 0; i < n; ++i) {
+    if (!(p.x[i] >= 0.0 && p.x[i] < L && p.y[i] >= 0.0 && p.y[i] < L)) {  // false for NaN too
+      bad_disk_ = i;
+      return false;
+    }
+  }
   if (n != disks_) {  // first build (of this system): no bridges yet
     disks_ = n;
     owner.clear();
@@ -77,7 +86,6 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
     collect_bridges(n, nullptr);
   }
 
-  const double L = box.L();
   const int nblocks = (n + kBlock - 1) / kBlock;
   block_start.assign(nblocks + 1, 0);
   owner.clear();
@@ -157,6 +165,7 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
   t0_ = t;
   offset0_ = box.offset();
   ++builds_;
+  return true;
 }
 
 double NeighborList::max_displacement2(const Particles& p, const LeesEdwardsBox& box, double t, int begin,

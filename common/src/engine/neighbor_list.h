@@ -34,7 +34,11 @@ class NeighborList {
   // Builds the list at time t. Bridges present before are carried over (none are lost: a bridged pair is
   // always within range). If `resort`, particles are first re-ordered along the cells, which keeps
   // neighbours close in memory; the permutation is applied to all particle arrays.
-  void build(Particles& p, const LeesEdwardsBox& box, double t, bool resort);
+  // Every position must be finite and inside the box, [0, L)^2 (as box.wrap leaves it): otherwise nothing
+  // changes, bad_disk() names the first disk outside, and build returns false.
+  bool build(Particles& p, const LeesEdwardsBox& box, double t, bool resort);
+  // The disk the last failed build found outside the box (-1 after a good build).
+  int bad_disk() const { return bad_disk_; }
   bool needs_rebuild(const Particles& p, const LeesEdwardsBox& box, double t) const;
   // The two halves of needs_rebuild, for blocked use: the largest |u|^2 of disks [begin, end) (NaN if
   // a position is not finite), and the decision from the largest over all disks.
@@ -68,6 +72,7 @@ class NeighborList {
   std::vector<double> x0_, y0_;
   double t0_ = 0, offset0_ = 0;
   int disks_ = -1;  // disk count of the last build
+  int bad_disk_ = -1;
   std::int64_t builds_ = 0, lost_bridges_ = 0;
   // Bridged pairs carried over a rebuild, CSR by owner.
   std::vector<std::int32_t> carry_start_, carry_partner_;

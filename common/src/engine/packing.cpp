@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "engine/lees_edwards_box.h"
 #include "engine/neighbor_list.h"
@@ -14,7 +15,7 @@ int disk_count(double phi, double L) {
   return 2 * static_cast<int>(std::lround(phi * L * L / (2.0 * units::kMeanDiskArea)));
 }
 
-PackingReport pack_disks(Particles& p, double L, double phi, Random& rng) {
+PackingReport pack_disks(Particles& p, double L, double phi, Random& rng, const std::atomic<bool>* stop) {
   PackingReport rep;
   const int n = disk_count(phi, L);
   p.resize(n);
@@ -43,10 +44,20 @@ PackingReport pack_disks(Particles& p, double L, double phi, Random& rng) {
   int since_negative = 0;
   p.vx.assign(n, 0.0);
   p.vy.assign(n, 0.0);
-  nl.build(p, box, 0.0, true);
+  // FIRE's steps are bounded (kDtMax, forces of order 1), so a disk that leaves the box means a bug, not a
+  // parameter: it is reported, never indexed.
+  auto left_box = [&] {
+    rep.failure = "initial packing: disk " + std::to_string(nl.bad_disk()) + " left the box during the relaxation";
+    return rep;
+  };
+  if (!nl.build(p, box, 0.0, true)) return left_box();
   PairSums sums = harmonic.compute(p, box, nl, false);
   int it = 0;
   for (; it < kMaxIter; ++it) {
+    if (stop && stop->load(std::memory_order_relaxed)) {
+      rep.cancelled = true;
+      break;
+    }
     double fmax2 = 0, power = 0, v2 = 0, f2 = 0;
     for (int i = 0; i < n; ++i) {
       const double ff = p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i];
@@ -85,7 +96,7 @@ PackingReport pack_disks(Particles& p, double L, double phi, Random& rng) {
       p.y[i] += dt * vy;
       box.wrap(p.x[i], p.y[i], vy);
     }
-    if (nl.needs_rebuild(p, box, 0.0)) nl.build(p, box, 0.0, false);
+    if (nl.needs_rebuild(p, box, 0.0) && !nl.build(p, box, 0.0, false)) return left_box();
     sums = harmonic.compute(p, box, nl, false);
   }
   rep.iterations = it;

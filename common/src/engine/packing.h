@@ -5,6 +5,7 @@
 // (phi - phi_J) D, and the run starts from that force-balanced state.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -19,10 +20,14 @@ struct PackingReport {
   int iterations = 0;
   double max_overlap = 0;  // in D, after relaxation
   bool converged = false;
+  bool cancelled = false;  // the stop flag was set: p is not a packing
+  std::string failure;     // non-empty: the relaxation broke down (a disk left the box); p is not a packing
 };
 
+// N = 2 round(phi L^2 / (2 a)), a the mean disk area (units::kMeanDiskArea).
 int disk_count(double phi, double L);
-// Fills radius, mass, species, x, y; velocities zero. Deterministic in rng.
-PackingReport pack_disks(Particles& p, double L, double phi, Random& rng);
+// Fills radius, mass, species, x, y; velocities zero. Deterministic in rng. Checks `stop` (may be null)
+// at every relaxation step and returns early, with cancelled set, when it is true.
+PackingReport pack_disks(Particles& p, double L, double phi, Random& rng, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace wetgran::engine

@@ -62,7 +62,9 @@ void Simulation::check_energy(std::int64_t n, double energy) {
 
 void Simulation::setup(RunResult& res) {
   Random rng(spec_.seed);
-  const PackingReport pack = pack_disks(p_, spec_.L, spec_.phi, rng);
+  const PackingReport pack = pack_disks(p_, spec_.L, spec_.phi, rng, control_.stop);
+  if (pack.cancelled) throw Cancelled{"cancelled during the initial packing"};
+  if (!pack.failure.empty()) throw Failure{pack.failure};
   const int n = p_.size();
   res.N = n;
   res.N_small = n / 2;
@@ -89,9 +91,9 @@ void Simulation::setup(RunResult& res) {
     p_.vy[i] += box_.ideal_vy(p_.x[i]) - my / mt;
   }
 
-  time_scale_ = spec_.shear_rate > 0 ? 1.0 / spec_.shear_rate : 1.0;
-  const double t_total = spec_.strain * time_scale_;
-  steps_total_ = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(t_total / dt_ - 1e-9)));
+  time_scale_ = time_per_strain(spec_.shear_rate);
+  // The spec's validation keeps this within kMaxSteps (wetgran/run_limits.h), far inside int64.
+  steps_total_ = static_cast<std::int64_t>(step_count(spec_.strain, spec_.shear_rate, dt_));
   skip_step_ = std::clamp<std::int64_t>(std::llround(spec_.strain_skip * time_scale_ / dt_), 0, steps_total_);
   for (int k = 0; k < spec_.snapshots; ++k) {
     const double s = spec_.snapshots == 1
@@ -101,7 +103,10 @@ void Simulation::setup(RunResult& res) {
   }
   res.dt = dt_;
 
-  sums_ = dynamics_.start(p_);
+  if (stop_requested()) throw Cancelled{"cancelled after the initial packing"};
+  const StepReport start = dynamics_.start(p_);
+  if (!start.failure.empty()) fail(0, start.failure);
+  sums_ = start.sums;
   prof_.accumulate(p_, box_);
   const double e0 = energy_now(prof_);
   const double power = -spec_.shear_rate * (prof_.ideal_xy() + sums_.wxy);
@@ -217,7 +222,7 @@ RunResult Simulation::run() {
       } else if (n % kEnergyCheckEvery == 0) {
         check_energy(n, energy_now(prof_));
       }
-      if ((n & 63) == 0 && control_.stop && control_.stop->load(std::memory_order_relaxed)) {
+      if (stop_requested()) {  // every step: at large N one step alone takes a good fraction of a second
         res.status = "cancelled";
         res.error = "cancelled at step " + std::to_string(n);
         break;
@@ -231,6 +236,10 @@ RunResult Simulation::run() {
     res.status = "failed";
     res.error = f.reason;
     res.steps = n;
+  } catch (const Cancelled& c) {
+    res.status = "cancelled";
+    res.error = c.reason;
+    res.steps = 0;
   }
   res.neighbor_rebuilds = nl_.builds();
 

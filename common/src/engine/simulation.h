@@ -18,6 +18,7 @@
 #include "engine/neighbor_list.h"
 #include "engine/pair_forces.h"
 #include "engine/particles.h"
+#include "engine/run_length.h"
 #include "engine/stripe_profile.h"
 #include "engine/time_step.h"
 #include "wetgran/engine.h"
@@ -26,6 +27,10 @@ namespace wetgran::engine {
 
 // A numerical failure: the reason names the step, the time and the quantity.
 struct Failure {
+  std::string reason;
+};
+// The stop flag was seen: where.
+struct Cancelled {
   std::string reason;
 };
 
@@ -41,12 +46,12 @@ class Simulation {
         nl_(spec.eps, spec.skin, units::kRadiusLarge),
         forces_(HertzRepulsion(spec.C, spec.alpha, units::kRadiusSmall, units::kRadiusLarge),
                 CapillaryBridge{units::kCapillaryForce, spec.eps}, spec.eps > 0.0),
-        dt_(spec.dt > 0 ? spec.dt
-                        : auto_time_step(spec.C, spec.alpha, spec.shear_rate) * spec.dt_factor),
+        dt_(time_step_used(spec.dt, spec.dt_factor, spec.C, spec.alpha, spec.shear_rate)),
         dynamics_(box_, nl_, forces_, make_integrator(spec.integrator_name()), dt_) {}
 
   RunResult run();
-  // Packs, sets velocities, dt and the snapshot schedule; throws Failure.
+  // Packs, sets velocities, dt and the snapshot schedule; throws Failure, or Cancelled when the stop flag
+  // is set (checked during the packing and between the stages).
   void setup(RunResult& res);
   // Advances from step n-1 to n with every per-step observable; throws Failure.
   void step(std::int64_t n);
@@ -62,6 +67,7 @@ class Simulation {
   double energy_now(const StripeProfile& prof, PairSums* out = nullptr) const;
   void check_energy(std::int64_t n, double energy);
   [[noreturn]] void fail(std::int64_t n, const std::string& what) const;
+  bool stop_requested() const { return control_.stop && control_.stop->load(std::memory_order_relaxed); }
   Frame make_frame() const;
   Stress stress_of(double kxx, double kxy, double kyy, const PairSums& c, Stress* kin, Stress* con) const;
 

@@ -24,7 +24,9 @@ void StripeProfile::add(const Particles& p, const LeesEdwardsBox& box, int begin
     run = {};
   };
   for (int i = begin; i < end; ++i) {
-    const int k = std::clamp(static_cast<int>(p.x[i] * scale), 0, units::kStripes - 1);
+    // The stripe of x, clamped in floating point first: converting a NaN or huge double to int is undefined.
+    const double u = p.x[i] * scale;
+    const int k = u > 0 ? (u < units::kStripes ? static_cast<int>(u) : units::kStripes - 1) : 0;
     if (k != k_run) {
       flush();
       k_run = k;
