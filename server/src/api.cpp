@@ -1,5 +1,6 @@
 #include "api.h"
 
+#include <boost/beast/core/string.hpp>
 #include <nlohmann/json.hpp>
 
 #include "analysis_caches.h"
@@ -24,42 +25,52 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options)
       static_(options_.web_root),
       started_(std::chrono::steady_clock::now()),
       caches_(std::make_unique<AnalysisCaches>()) {
+  // Each route with the query parameters it takes (the OpenAPI document lists the same).
+  using Q = const Query&;
+  using P = const PathParams&;
+  using R = const HttpRequest&;
   auto& r = router_;
-  r.add("POST", "/v1/runs", [this](const HttpRequest& q, const Target&, const PathParams&) { return submit_run(q); });
-  r.add("GET", "/v1/runs", [this](const HttpRequest&, const Target& t, const PathParams&) { return list_runs(t); });
-  r.add("GET", "/v1/runs/{id}",
-        [this](const HttpRequest&, const Target&, const PathParams& p) { return get_run(p[0]); });
-  r.add("DELETE", "/v1/runs/{id}",
-        [this](const HttpRequest&, const Target&, const PathParams& p) { return cancel_run(p[0]); });
-  r.add("GET", "/v1/runs/{id}/result",
-        [this](const HttpRequest& q, const Target&, const PathParams& p) { return get_result(q, p[0], false); });
-  r.add("GET", "/v1/runs/{id}/frame",
-        [this](const HttpRequest& q, const Target&, const PathParams& p) { return get_result(q, p[0], true); });
-  r.add("POST", "/v1/runs/{id}/retry",
-        [this](const HttpRequest&, const Target&, const PathParams& p) { return retry_run(p[0]); });
-  r.add("POST", "/v1/sweeps", [this](const HttpRequest& q, const Target&, const PathParams&) { return submit_sweep(q); });
-  r.add("GET", "/v1/sweeps", [this](const HttpRequest&, const Target& t, const PathParams&) { return list_sweeps(t); });
-  r.add("GET", "/v1/sweeps/{id}",
-        [this](const HttpRequest&, const Target& t, const PathParams& p) { return get_sweep(t, p[0]); });
-  r.add("GET", "/v1/fits", [this](const HttpRequest&, const Target& t, const PathParams&) { return fits(t); });
-  r.add("GET", "/v1/shear-bands",
-        [this](const HttpRequest&, const Target& t, const PathParams&) { return shear_bands(t); });
-  r.add("GET", "/v1/health", [this](const HttpRequest&, const Target&, const PathParams&) { return health(); });
-  r.add("GET", "/v1/openapi.json", [this](const HttpRequest&, const Target&, const PathParams&) { return openapi(); });
+  r.add("POST", "/v1/runs", {}, [this](R q, Q, P) { return submit_run(q); });
+  r.add("GET", "/v1/runs", {"state", "phi", "eps", "L", "shear_rate", "sweep", "limit", "cursor"},
+        [this](R, Q q, P) { return list_runs(q); });
+  r.add("GET", "/v1/runs/{id}", {}, [this](R, Q, P p) { return get_run(p[0]); });
+  r.add("DELETE", "/v1/runs/{id}", {}, [this](R, Q, P p) { return cancel_run(p[0]); });
+  r.add("GET", "/v1/runs/{id}/result", {}, [this](R q, Q, P p) { return get_result(q, p[0], false); });
+  r.add("GET", "/v1/runs/{id}/frame", {}, [this](R q, Q, P p) { return get_result(q, p[0], true); });
+  r.add("POST", "/v1/runs/{id}/retry", {}, [this](R, Q, P p) { return retry_run(p[0]); });
+  r.add("POST", "/v1/sweeps", {}, [this](R q, Q, P) { return submit_sweep(q); });
+  r.add("GET", "/v1/sweeps", {"limit", "cursor"}, [this](R, Q q, P) { return list_sweeps(q); });
+  r.add("GET", "/v1/sweeps/{id}", {"runs"}, [this](R, Q q, P p) { return get_sweep(q, p[0]); });
+  r.add("GET", "/v1/fits", {"phi", "eps", "L", "filter", "threshold", "window", "bootstrap", "skip_sparse"},
+        [this](R, Q q, P) { return fits(q); });
+  r.add("GET", "/v1/shear-bands", {"eps", "L", "phi", "filter", "threshold", "window"},
+        [this](R, Q q, P) { return shear_bands(q); });
+  r.add("GET", "/v1/health", {}, [this](R, Q, P) { return health(); });
+  r.add("GET", "/v1/openapi.json", {}, [this](R, Q, P) { return openapi(); });
 }
 
 Api::~Api() = default;
 
+// "Authorization: <scheme> <token>": the scheme "Bearer" in any case (RFC 9110 §11.1), then one or more
+// spaces and the token, compared in time independent of where it differs.
 void Api::check_token(const HttpRequest& req) const {
   if (!options_.token) return;
   const auto auth = req.header("authorization");
-  const std::string expected = "Bearer " + *options_.token;
-  bool ok = auth && auth->size() == expected.size();
-  if (ok) {
-    unsigned diff = 0;  // constant time in the token length
-    for (std::size_t i = 0; i < expected.size(); ++i)
-      diff |= static_cast<unsigned>(static_cast<unsigned char>((*auth)[i]) ^ static_cast<unsigned char>(expected[i]));
-    ok = diff == 0;
+  const std::string& expected = *options_.token;
+  bool ok = false;
+  if (auth) {
+    const auto space = auth->find(' ');
+    const std::string_view scheme = auth->substr(0, space);
+    std::string_view credentials = space == std::string_view::npos ? std::string_view() : auth->substr(space);
+    while (!credentials.empty() && credentials.front() == ' ') credentials.remove_prefix(1);
+    ok = boost::beast::iequals(scheme, "bearer") && credentials.size() == expected.size();
+    if (ok) {
+      unsigned diff = 0;  // constant time in the token length
+      for (std::size_t i = 0; i < expected.size(); ++i)
+        diff |= static_cast<unsigned>(static_cast<unsigned char>(credentials[i]) ^
+                                      static_cast<unsigned char>(expected[i]));
+      ok = diff == 0;
+    }
   }
   if (!ok)
     throw ApiError(401, "unauthorized",
@@ -81,6 +92,7 @@ HttpResponse Api::handle(const HttpRequest& req) const {
         resp.set("Allow", "GET, HEAD");
         return resp;
       }
+      const Query none(t.query, {});  // the web page's files take no query parameters
       return static_.serve(t.segments);
     }
     const auto m = router_.match(req.method, t.segments);
@@ -93,7 +105,8 @@ HttpResponse Api::handle(const HttpRequest& req) const {
       return resp;
     }
     if (req.method != "GET" && req.method != "HEAD") check_token(req);
-    return (*m.handler)(req, t, m.params);
+    const Query query(t.query, *m.query);
+    return (*m.handler)(req, query, m.params);
   } catch (const ApiError& e) {
     auto resp = problem_response(e.status(), problem_json(e, instance));
     if (e.status() == 401) resp.set("WWW-Authenticate", "Bearer realm=\"wetgran\"");

@@ -39,18 +39,18 @@ class Api {
  private:
   // runs (api_runs.cpp)
   HttpResponse submit_run(const HttpRequest& req) const;
-  HttpResponse list_runs(const Target& t) const;
+  HttpResponse list_runs(const Query& q) const;
   HttpResponse get_run(const std::string& id) const;
   HttpResponse get_result(const HttpRequest& req, const std::string& id, bool frame) const;
   HttpResponse cancel_run(const std::string& id) const;
   HttpResponse retry_run(const std::string& id) const;
   // sweeps (api_sweeps.cpp)
   HttpResponse submit_sweep(const HttpRequest& req) const;
-  HttpResponse list_sweeps(const Target& t) const;
-  HttpResponse get_sweep(const Target& t, const std::string& id) const;
+  HttpResponse list_sweeps(const Query& q) const;
+  HttpResponse get_sweep(const Query& q, const std::string& id) const;
   // analysis (api_analysis.cpp)
-  HttpResponse fits(const Target& t) const;
-  HttpResponse shear_bands(const Target& t) const;
+  HttpResponse fits(const Query& q) const;
+  HttpResponse shear_bands(const Query& q) const;
   // service (api.cpp)
   HttpResponse health() const;
   HttpResponse openapi() const;

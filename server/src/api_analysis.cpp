@@ -138,8 +138,7 @@ const std::vector<analysis::RunDigest>& runs_at(const DigestsByPhi& d, double ph
 
 // Digests and documents are cached per slice until a run of the slice becomes done; the missing
 // counts are read fresh on every request.
-HttpResponse Api::fits(const Target& t) const {
-  const Query q(t.query, {"phi", "eps", "L", "filter", "threshold", "window", "bootstrap", "skip_sparse"});
+HttpResponse Api::fits(const Query& q) const {
   Slice s = parse_slice(q, true);
   s.bootstrap = static_cast<int>(q.integer("bootstrap", 0, 10000, "integer [0, 10000]").value_or(200));
   s.skip_sparse = q.boolean("skip_sparse").value_or(false);
@@ -176,8 +175,7 @@ HttpResponse Api::fits(const Target& t) const {
   return json_response(200, j);
 }
 
-HttpResponse Api::shear_bands(const Target& t) const {
-  const Query q(t.query, {"eps", "L", "phi", "filter", "threshold", "window"});
+HttpResponse Api::shear_bands(const Query& q) const {
   const Slice s = parse_slice(q, true);
   const auto generation = store_.slice_generation(s.eps, s.L);
   const std::string key = slice_key(s);

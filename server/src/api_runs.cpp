@@ -41,8 +41,7 @@ HttpResponse Api::submit_run(const HttpRequest& req) const {
   return resp;
 }
 
-HttpResponse Api::list_runs(const Target& t) const {
-  const Query q(t.query, {"state", "phi", "eps", "L", "shear_rate", "sweep", "limit", "cursor"});
+HttpResponse Api::list_runs(const Query& q) const {
   RunFilter f;
   if (auto s = q.text("state")) {
     f.state = run_state_from_string(*s);

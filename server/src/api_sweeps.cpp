@@ -161,8 +161,7 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
   return resp;
 }
 
-HttpResponse Api::list_sweeps(const Target& t) const {
-  const Query q(t.query, {"limit", "cursor"});
+HttpResponse Api::list_sweeps(const Query& q) const {
   const int limit = static_cast<int>(q.integer("limit", 1, 1000, "integer [1, 1000]").value_or(100));
   auto rows = store_.list_sweeps(parse_cursor(q.text("cursor")), limit + 1);
   const bool more = static_cast<int>(rows.size()) > limit;
@@ -175,8 +174,7 @@ HttpResponse Api::list_sweeps(const Target& t) const {
   return json_response(200, j);
 }
 
-HttpResponse Api::get_sweep(const Target& t, const std::string& id) const {
-  const Query q(t.query, {"runs"});
+HttpResponse Api::get_sweep(const Query& q, const std::string& id) const {
   const bool with_runs = q.boolean("runs").value_or(true);
   auto s = store_.get_sweep(id);
   if (!s) throw not_found("no sweep with id '" + id + "'", "id", "the id of an existing sweep");

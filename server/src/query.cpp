@@ -9,14 +9,14 @@
 
 namespace wetgran::server {
 
-Query::Query(const std::vector<std::pair<std::string, std::string>>& params, std::initializer_list<const char*> known)
+Query::Query(const std::vector<std::pair<std::string, std::string>>& params, const std::vector<std::string>& known)
     : params_(params) {
   std::set<std::string> seen;
   std::string names;
-  for (const char* k : known) names += (names.empty() ? "" : ", ") + std::string(k);
+  for (const auto& k : known) names += (names.empty() ? "" : ", ") + k;
   for (const auto& [k, v] : params_) {
     bool ok = false;
-    for (const char* n : known) ok = ok || k == n;
+    for (const auto& n : known) ok = ok || k == n;
     if (!ok) throw bad_request("unknown query parameter '" + k + "'", k, names.empty() ? "no parameters" : names);
     if (!seen.insert(k).second) throw bad_request("query parameter '" + k + "' given more than once", k, "once");
   }
@@ -41,9 +41,10 @@ std::optional<double> Query::number(const char* name, double lo, double hi, cons
   const char* e = b + v->size();
   if (b != e && *b == '+') ++b;
   auto [p, ec] = std::from_chars(b, e, x);
-  if (v->empty() || ec != std::errc() || p != e || !std::isfinite(x))
+  const bool overflow = ec == std::errc::result_out_of_range && p == e;
+  if (!overflow && (v->empty() || ec != std::errc() || p != e || !std::isfinite(x)))
     throw bad_request("query parameter '" + std::string(name) + "' must be a number, got '" + *v + "'", name, allowed);
-  if (x < lo || x > hi)
+  if (overflow || x < lo || x > hi)
     throw unprocessable("query parameter '" + std::string(name) + "' = " + *v + " is out of range", name, allowed);
   return x;
 }
@@ -52,10 +53,12 @@ std::optional<long long> Query::integer(const char* name, long long lo, long lon
   const auto* v = find(name);
   if (!v) return std::nullopt;
   long long x = 0;
-  auto [p, ec] = std::from_chars(v->data(), v->data() + v->size(), x);
-  if (v->empty() || ec != std::errc() || p != v->data() + v->size())
+  const char* e = v->data() + v->size();
+  auto [p, ec] = std::from_chars(v->data(), e, x);
+  const bool overflow = ec == std::errc::result_out_of_range && p == e;
+  if (!overflow && (v->empty() || ec != std::errc() || p != e))
     throw bad_request("query parameter '" + std::string(name) + "' must be an integer, got '" + *v + "'", name, allowed);
-  if (x < lo || x > hi)
+  if (overflow || x < lo || x > hi)
     throw unprocessable("query parameter '" + std::string(name) + "' = " + *v + " is out of range", name, allowed);
   return x;
 }

@@ -1,5 +1,7 @@
 // Typed, validated access to query parameters. Unknown or repeated parameters are rejected (400) so
-// that typos never silently change a result; out-of-range values get 422 naming the allowed range.
+// that typos never silently change a result; out-of-range values get 422 naming the allowed range. The
+// router builds one Query per request from the parameters its route declares (router.h), so no endpoint
+// can forget the check.
 #pragma once
 
 #include <initializer_list>
@@ -13,10 +15,11 @@ namespace wetgran::server {
 class Query {
  public:
   // Throws ApiError(400) for a parameter not in `known`, or given twice.
-  Query(const std::vector<std::pair<std::string, std::string>>& params, std::initializer_list<const char*> known);
+  Query(const std::vector<std::pair<std::string, std::string>>& params, const std::vector<std::string>& known);
 
   std::optional<std::string> text(const char* name) const;
-  // A finite number in [lo, hi]; `allowed` describes the range for the problem document.
+  // A finite number in [lo, hi]; `allowed` describes the range for the problem document. Malformed: 400;
+  // well-formed but outside [lo, hi] or beyond the range of its type (1e999, 99999999999999999999): 422.
   std::optional<double> number(const char* name, double lo, double hi, const char* allowed) const;
   std::optional<long long> integer(const char* name, long long lo, long long hi, const char* allowed) const;
   std::optional<bool> boolean(const char* name) const;  // true/false/1/0

@@ -2,10 +2,11 @@
 
 namespace wetgran::server {
 
-void Router::add(std::string method, std::string_view pattern, Handler handler) {
+void Router::add(std::string method, std::string_view pattern, std::vector<std::string> query, Handler handler) {
   Route r;
   r.method = std::move(method);
   r.pattern = std::string(pattern);
+  r.query = std::move(query);
   std::size_t start = 1;
   while (start <= pattern.size()) {
     auto end = pattern.find('/', start);
@@ -40,6 +41,7 @@ Router::Match Router::match(const std::string& method, const std::vector<std::st
     }
     if (!m.handler && (r.method == method || (method == "HEAD" && r.method == "GET"))) {
       m.handler = &r.handler;
+      m.query = &r.query;
       m.params = std::move(params);
     }
   }
@@ -50,6 +52,12 @@ std::vector<std::pair<std::string, std::string>> Router::routes() const {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& r : routes_) out.emplace_back(r.method, r.pattern);
   return out;
+}
+
+std::vector<std::string> Router::query_parameters(std::string_view method, std::string_view pattern) const {
+  for (const auto& r : routes_)
+    if (r.method == method && r.pattern == pattern) return r.query;
+  return {};
 }
 
 }  // namespace wetgran::server

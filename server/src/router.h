@@ -1,5 +1,7 @@
 // Router: (method, path pattern) -> handler. Patterns are segment lists with "{name}" placeholders,
 // e.g. "/v1/runs/{id}/result". A known path with an unknown method yields the allowed methods (405).
+// Every route declares the query parameters it takes; the handler gets them as a Query, which refuses
+// any other parameter (400), so an endpoint cannot accept unknown parameters by forgetting to check.
 #pragma once
 
 #include <functional>
@@ -9,33 +11,39 @@
 #include <vector>
 
 #include "http_message.h"
+#include "query.h"
 #include "url.h"
 
 namespace wetgran::server {
 
 using PathParams = std::vector<std::string>;  // placeholder values, in pattern order
-using Handler = std::function<HttpResponse(const HttpRequest&, const Target&, const PathParams&)>;
+using Handler = std::function<HttpResponse(const HttpRequest&, const Query&, const PathParams&)>;
 
 class Router {
  public:
-  void add(std::string method, std::string_view pattern, Handler handler);
+  // `query` lists every query parameter the endpoint takes (empty: none).
+  void add(std::string method, std::string_view pattern, std::vector<std::string> query, Handler handler);
 
   struct Match {
-    const Handler* handler = nullptr;  // null: no route for this method
+    const Handler* handler = nullptr;                 // null: no route for this method
+    const std::vector<std::string>* query = nullptr;  // the route's query parameters, with handler
     PathParams params;
-    bool path_known = false;           // some route has this path
-    std::string allowed;               // "GET, HEAD, DELETE" when path_known
+    bool path_known = false;                          // some route has this path
+    std::string allowed;                              // "GET, HEAD, DELETE" when path_known
   };
   // HEAD matches GET routes.
   Match match(const std::string& method, const std::vector<std::string>& segments) const;
 
   // (method, pattern) of every route, for the OpenAPI consistency test.
   std::vector<std::pair<std::string, std::string>> routes() const;
+  // The query parameters of the route (method, pattern); empty for an unknown route.
+  std::vector<std::string> query_parameters(std::string_view method, std::string_view pattern) const;
 
  private:
   struct Route {
     std::string method, pattern;
     std::vector<std::string> segments;
+    std::vector<std::string> query;
     Handler handler;
   };
   std::vector<Route> routes_;
