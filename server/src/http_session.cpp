@@ -1,6 +1,5 @@
 #include "http_session.h"
 
-#include <cctype>
 #include <cstdio>
 #include <optional>
 
@@ -10,6 +9,7 @@
 #include <boost/beast/http.hpp>
 
 #include "api.h"
+#include "beast_request.h"
 #include "log.h"
 #include "problem.h"
 
@@ -62,8 +62,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     started_ = std::chrono::steady_clock::now();
     const auto& req = parser_->get();
     if (auto len = parser_->content_length(); len && *len > options_.max_body_bytes)
-      return send_error(413, "body", "request body of " + std::to_string(*len) + " bytes is too large",
-                        "at most " + std::to_string(options_.max_body_bytes) + " bytes");
+      return send_problem(ApiError(413, "too-large", "request body of " + std::to_string(*len) + " bytes is too large",
+                                   "body", "at most " + std::to_string(options_.max_body_bytes) + " bytes"));
     if (beast::iequals(req[http::field::expect], "100-continue")) {
       continue_.emplace(http::status::continue_, req.version());
       http::async_write(stream_, *continue_, [self = shared_from_this()](beast::error_code ec2, std::size_t) {
@@ -88,34 +88,31 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (!busy_) started_ = std::chrono::steady_clock::now();
     busy_ = true;
     if (ec == http::error::body_limit)
-      return send_error(413, "body", "request body is too large",
-                        "at most " + std::to_string(options_.max_body_bytes) + " bytes");
+      return send_problem(ApiError(413, "too-large", "request body is too large", "body",
+                                   "at most " + std::to_string(options_.max_body_bytes) + " bytes"));
     if (ec == http::error::header_limit)
-      return send_error(431, "headers", "request headers are too large",
-                        "at most " + std::to_string(options_.max_header_bytes) + " bytes");
-    return send_error(400, "(request)", "malformed HTTP request: " + ec.message(), "HTTP/1.1 (RFC 9112)");
+      return send_problem(ApiError(431, "malformed-request", "request headers are too large", "headers",
+                                   "at most " + std::to_string(options_.max_header_bytes) + " bytes"));
+    return send_problem(parse_failure(ec));
   }
 
   void on_read(beast::error_code ec) {
     if (ec) return on_read_error(ec);
     auto& req = parser_->get();
-    HttpRequest r;
-    r.method = std::string(req.method_string());
-    r.target = std::string(req.target());
-    for (const auto& f : req) {
-      std::string name(f.name_string());
-      for (auto& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      r.headers.emplace_back(std::move(name), std::string(f.value()));
-    }
-    r.body = std::move(req.body());
-    r.remote = remote_;
     const bool keep_alive = req.keep_alive();
     const unsigned version = req.version();
+    HttpRequest r;
+    try {
+      r = to_http_request(std::move(req), remote_);
+    } catch (const ApiError& e) {
+      return send_problem(e);
+    }
     HttpResponse resp = api_.handle(r);
     send(std::move(resp), r.method, r.target, version, keep_alive);
   }
 
-  void send_error(int status, const std::string& field, const std::string& detail, const std::string& allowed) {
+  // Answers a request refused before it reached the Api, and closes the connection.
+  void send_problem(const ApiError& e) {
     std::string method = "?", target = "?";
     unsigned version = 11;
     if (parser_) {  // what was parsed before the error (all of the header for a body-limit error)
@@ -124,9 +121,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       if (!req.target().empty()) target = std::string(req.target());
       if (req.version() == 10) version = 10;
     }
-    ApiError e(status, status == 413 ? "too-large" : "malformed-request", detail, field, allowed);
     HttpResponse resp;
-    resp.status = status;
+    resp.status = e.status();
     resp.content_type = kProblemContentType;
     resp.body = problem_json(e, target == "?" ? "" : target.substr(0, target.find('?')))
                     .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);  // the target may not be UTF-8
