@@ -61,6 +61,17 @@ int run_daemon(const DaemonConfig& config) {
     Log::error(e.what());
     return kExitUsage;
   }
+  if (!config.token) {
+    if (!endpoint.address().is_loopback() && !config.allow_open_writes) {
+      Log::error("refusing to listen on " + config.listen +
+                 " without --token-file: anyone who can reach it could submit and cancel runs. Give --token-file "
+                 "FILE (then POST and DELETE need the bearer token), listen on a loopback address such as "
+                 "127.0.0.1, or pass --allow-open-writes to serve open writes anyway");
+      return kExitUsage;
+    }
+    Log::warn("writes are open: no --token-file, so anyone who can connect to " + config.listen +
+              " may submit and cancel runs");
+  }
 
   std::unique_ptr<Store> store;
   try {

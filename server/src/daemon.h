@@ -23,6 +23,7 @@ struct DaemonConfig {
   std::string executor = "local";  // or "slurm"
   SlurmOptions slurm;               // with executor "slurm" (docs/slurm.md)
   std::optional<std::string> token;  // contents of --token-file
+  bool allow_open_writes = false;     // without a token, listen on a non-loopback address anyway
   std::filesystem::path web_root;
   LogLevel log_level = LogLevel::Info;
   std::size_t max_body_bytes = 1 << 20;
@@ -33,6 +34,8 @@ struct DaemonConfig {
   std::chrono::milliseconds shutdown_grace{10000};
 };
 
+// Without a token anyone who can connect may submit and cancel runs ("open writes"): the daemon warns,
+// and refuses (kExitUsage) a non-loopback listen address unless allow_open_writes is set.
 // Runs until SIGTERM/SIGINT; returns the exit code.
 int run_daemon(const DaemonConfig& config);
 

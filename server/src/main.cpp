@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--token-file", token_file, "file holding the bearer token required on POST/DELETE requests")
       ->check(CLI::ExistingFile);
+  app.add_flag("--allow-open-writes", cfg.allow_open_writes,
+               "without --token-file, listen on a non-loopback address anyway (anyone reaching it may write)");
   app.add_option("--web-root", web_root, "directory of the web page (default: installed share dir or source web/)");
   app.add_option("--log-level", log_level, "debug, info, warn, error, off")
       ->check(CLI::IsMember({"debug", "info", "warn", "error", "off"}))
