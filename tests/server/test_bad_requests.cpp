@@ -24,6 +24,13 @@ std::string run_with(const std::string& key, const nlohmann::json& value) {
   return j.dump();
 }
 
+// A tiny run with `member` (raw JSON text, e.g. "\"phi\": 1e999") in place of its key `key`.
+std::string run_text_with(const std::string& key, const std::string& member) {
+  auto j = tiny_run();
+  j.erase(key);
+  return "{" + member + "," + j.dump().substr(1);
+}
+
 std::string sweep_with(const std::string& key, const nlohmann::json& value) {
   nlohmann::json j = {{"phi", {0.7}}, {"eps", {0.05}}, {"shear_rate", {0.1}}, {"L", 8}, {"seeds", 2}};
   if (value.is_null())
@@ -112,6 +119,31 @@ TEST(BadRequests, EachAnsweredWithProblemJsonAndStoreUnchanged) {
       {"sweep grid too large", "POST", "/v1/sweeps", kJson, big_grid(), 422, "seeds"},
       {"malformed idempotency key", "POST", "/v1/sweeps", {{"Content-Type", "application/json"}, {"Idempotency-Key", "a b"}}, sweep_with("seeds", 2), 400, "Idempotency-Key"},
       {"path traversal", "GET", "/%2e%2e/%2e%2e/etc/passwd", {}, "", 404, "path"},
+      {"phi beyond a double", "POST", "/v1/runs", kJson, run_text_with("phi", "\"phi\": 1e999"), 422, "phi"},
+      {"negative phi beyond a double", "POST", "/v1/runs", kJson, run_text_with("phi", "\"phi\": -1e999"), 422, "phi"},
+      {"seed of 400 digits", "POST", "/v1/runs", kJson, run_text_with("seed", "\"seed\": 1" + std::string(400, '0')),
+       422, "seed"},
+      {"sweep list element beyond a double", "POST", "/v1/sweeps", kJson,
+       R"({"phi": [0.7, 1e999], "eps": [0.05], "shear_rate": [0.1], "L": 8})", 422, "phi[1]"},
+      {"duplicate key", "POST", "/v1/runs", kJson, run_text_with("phi", "\"phi\": 0.7, \"phi\": 0.8"), 400, "phi"},
+      {"duplicate key spelt with an escape", "POST", "/v1/runs", kJson,
+       run_text_with("phi", "\"phi\": 0.7, \"ph\\u0069\": 0.8"), 400, "phi"},
+      {"duplicate key in a sweep", "POST", "/v1/sweeps", kJson,
+       R"({"phi": [0.7], "eps": [0.05], "shear_rate": [0.1], "seeds": 2, "seeds": 3})", 400, "seeds"},
+      {"unknown parameter on health", "GET", "/v1/health?verbose=1", {}, "", 400, "verbose"},
+      {"unknown parameter on openapi", "GET", "/v1/openapi.json?v=3", {}, "", 400, "v"},
+      {"unknown parameter on a run", "GET", "/v1/runs/" + queued_id + "?fields=id", {}, "", 400, "fields"},
+      {"unknown parameter on a result", "GET", "/v1/runs/" + queued_id + "/result?x=1", {}, "", 400, "x"},
+      {"unknown parameter on a frame", "GET", "/v1/runs/" + queued_id + "/frame?x=1", {}, "", 400, "x"},
+      {"unknown parameter on a submit", "POST", "/v1/runs?dry_run=1", kJson, tiny_run(43).dump(), 400, "dry_run"},
+      {"unknown parameter on a cancel", "DELETE", "/v1/runs/" + queued_id + "?force=1", {}, "", 400, "force"},
+      {"unknown parameter on the page", "GET", "/index.html?v=2", {}, "", 400, "v"},
+      {"query phi beyond a double", "GET", "/v1/runs?phi=1e999", {}, "", 422, "phi"},
+      {"query limit beyond 64 bits", "GET", "/v1/runs?limit=99999999999999999999", {}, "", 422, "limit"},
+      {"query cursor beyond 64 bits", "GET", "/v1/sweeps?cursor=99999999999999999999", {}, "", 400, "cursor"},
+      {"fit threshold beyond a double", "GET", "/v1/fits?eps=0.05&L=8&threshold=1e999", {}, "", 422, "threshold"},
+      {"fit bootstrap below 64 bits", "GET", "/v1/fits?eps=0.05&L=8&bootstrap=-99999999999999999999", {}, "", 422,
+       "bootstrap"},
   };
   ASSERT_GE(cases.size(), 20u);
   for (const auto& tc : cases) {
@@ -127,6 +159,8 @@ TEST(BadRequests, EachAnsweredWithProblemJsonAndStoreUnchanged) {
       EXPECT_EQ(p["field"], tc.field) << r.body;
     }
     EXPECT_TRUE(p["allowed"].is_string()) << r.body;
+    for (const char* library_text : {"json.exception", "[json.", "nlohmann", "bad method", "bad target"})
+      EXPECT_EQ(r.body.find(library_text), std::string::npos) << r.body;
     if (tc.status == 405) {
       EXPECT_FALSE(r.header("allow").empty());
     }
@@ -135,7 +169,7 @@ TEST(BadRequests, EachAnsweredWithProblemJsonAndStoreUnchanged) {
   // Not even parseable as HTTP: 400 and the connection is closed.
   const std::string raw = c.raw("GARBAGE / NONSENSE\r\n\r\n");
   EXPECT_NE(raw.find(" 400 "), std::string::npos) << raw;
-  const std::string raw2 = c.raw("GET /v1/\xff\xfe HTTP/1.1\r\nHost: x\r\n\r\n");
+  const std::string raw2 = c.raw("GET /v1/\xff\xfe HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
   EXPECT_NE(raw2.find("HTTP/1.1 4"), std::string::npos) << raw2;
   EXPECT_EQ(c.get("/v1/health").status, 200);
   EXPECT_EQ(snapshot(c), before);
