@@ -14,6 +14,22 @@ namespace {
 
 }  // namespace
 
+StoreError::Kind Error::kind_of(int code) {
+  switch (code & 0xff) {
+    case SQLITE_FULL: return StoreError::Kind::Full;
+    case SQLITE_IOERR:
+    case SQLITE_CANTOPEN:
+    case SQLITE_PROTOCOL: return StoreError::Kind::IoError;
+    case SQLITE_READONLY:
+    case SQLITE_PERM: return StoreError::Kind::ReadOnly;
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED: return StoreError::Kind::Busy;
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB: return StoreError::Kind::Corrupt;
+    default: return StoreError::Kind::Internal;
+  }
+}
+
 Database::Database(const std::string& path, int flags) {
   const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) {
@@ -55,6 +71,7 @@ Stmt::~Stmt() {
 
 std::int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
 int Database::changes() const { return sqlite3_changes(db_); }
+std::int64_t Database::total_changes() const { return sqlite3_total_changes64(db_); }
 
 Statement::Statement(Database& db, std::string_view sql) : db_(db.handle()) {
   const int rc = sqlite3_prepare_v3(db_, sql.data(), static_cast<int>(sql.size()), SQLITE_PREPARE_PERSISTENT, &stmt_,

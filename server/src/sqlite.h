@@ -11,15 +11,21 @@
 #include <unordered_map>
 #include <vector>
 
+#include "store_error.h"
+
 struct sqlite3;
 struct sqlite3_stmt;
 
 namespace wetgran::server::sql {
 
-class Error : public std::runtime_error {
+// An SQLite call failed. Its StoreError kind follows from the result code (kind_of below).
+class Error : public StoreError {
  public:
-  Error(int code, const std::string& what) : std::runtime_error(what), code_(code) {}
+  Error(int code, const std::string& what) : StoreError(kind_of(code), what), code_(code) {}
   int code() const { return code_; }  // SQLite primary result code (SQLITE_BUSY, SQLITE_NOTADB, ...)
+  // SQLITE_FULL -> Full, SQLITE_IOERR/CANTOPEN/PROTOCOL -> IoError, SQLITE_READONLY/PERM -> ReadOnly,
+  // SQLITE_BUSY/LOCKED -> Busy, SQLITE_CORRUPT/NOTADB -> Corrupt, anything else -> Internal.
+  static StoreError::Kind kind_of(int code);
 
  private:
   int code_;
@@ -56,6 +62,7 @@ class Database {
   Stmt prepare(std::string_view sql);
   std::int64_t last_insert_rowid() const;
   int changes() const;
+  std::int64_t total_changes() const;  // rows changed by this connection since it was opened
   sqlite3* handle() { return db_; }
 
  private:

@@ -136,6 +136,20 @@ auto Store::with_reader(F&& f) {
   return f(*r.db);
 }
 
+template <class F>
+auto Store::with_writer(F&& f) {
+  std::lock_guard<std::mutex> g(write_mu_);
+  const std::int64_t before = writer_->total_changes();
+  try {
+    auto out = f(*writer_);
+    if (writer_->total_changes() != before) health_.succeeded();
+    return out;
+  } catch (const StoreError& e) {
+    if (e.storage_fault()) health_.failed(e);
+    throw;
+  }
+}
+
 Store::Store(const std::string& path, StoreOptions options) : path_(path), options_(options) {
   int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX;
   if (options_.create) flags |= SQLITE_OPEN_CREATE;
@@ -146,6 +160,10 @@ Store::Store(const std::string& path, StoreOptions options) : path_(path), optio
   }
   lock_file();
   open_schema();
+  if (options_.max_pages > 0) {
+    const std::string pragma = "PRAGMA max_page_count = " + std::to_string(options_.max_pages);
+    writer_->exec(pragma.c_str());  // an integer formatted by us: PRAGMA takes no bound parameters
+  }
   for (int i = 0; i < std::max(1, options_.readers); ++i) {
     auto r = std::make_unique<Reader>();
     r->db = std::make_unique<sql::Database>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
@@ -218,7 +236,8 @@ void Store::open_schema() {
     auto st = db.prepare("SELECT COALESCE(MAX(queue_order), 0) + 1 FROM runs");
     if (st->step()) next_queue_order_ = st->get_int(0);
   } catch (const sql::Error& e) {
-    throw StoreError(StoreError::Kind::Corrupt, "cannot prepare store " + path_ + ": " + e.what());
+    throw StoreError(e.storage_fault() ? e.kind() : StoreError::Kind::Corrupt,
+                     "cannot prepare store " + path_ + ": " + e.what());
   }
 }
 
@@ -259,7 +278,7 @@ SubmitOutcome Store::submit_locked(const RunSpec& spec, int priority, double now
     if (existing->state != RunState::Cancelled) return {*existing, SubmitKind::Existing};
     auto st = db.prepare(
         "UPDATE runs SET state = 'queued', priority = ?, queue_order = ?, started_at = NULL, finished_at = NULL, "
-        "cpu_seconds = NULL, wall_seconds = NULL, error = NULL WHERE id = ?");
+        "cpu_seconds = NULL, wall_seconds = NULL, error = NULL, attempts = 0 WHERE id = ?");
     st->bind(1, priority).bind(2, next_queue_order_++).bind(3, id).run();
     return {*get_run_on(db, id), SubmitKind::Requeued};
   }
@@ -281,28 +300,29 @@ SubmitOutcome Store::submit_locked(const RunSpec& spec, int priority, double now
 }
 
 SubmitOutcome Store::submit(const RunSpec& spec, int priority) {
-  std::lock_guard<std::mutex> g(write_mu_);
-  sql::Transaction tx(*writer_);
-  auto out = submit_locked(spec, priority, now_seconds());
-  tx.commit();
-  return out;
+  return with_writer([&](sql::Database& db) {
+    sql::Transaction tx(db);
+    auto out = submit_locked(spec, priority, now_seconds());
+    tx.commit();
+    return out;
+  });
 }
 
 bool Store::import_done(const RunSpec& spec, int priority, const Completion& c, double created_at) {
-  std::lock_guard<std::mutex> g(write_mu_);
-  auto& db = *writer_;
-  sql::Transaction tx(db);
-  auto out = submit_locked(spec, priority, created_at);
-  if (out.kind != SubmitKind::Created) return false;
-  {
-    auto st = db.prepare("UPDATE runs SET state = 'running', started_at = ?, attempts = 1 WHERE seq = ?");
-    st->bind(1, created_at).bind(2, out.run.seq).run();
-  }
-  auto slice = complete_locked(out.run.id, c);
-  if (!slice) return false;
-  tx.commit();
-  bump_slice(*slice);
-  return true;
+  return with_writer([&](sql::Database& db) {
+    sql::Transaction tx(db);
+    auto out = submit_locked(spec, priority, created_at);
+    if (out.kind != SubmitKind::Created) return false;
+    {
+      auto st = db.prepare("UPDATE runs SET state = 'running', started_at = ?, attempts = 1 WHERE seq = ?");
+      st->bind(1, created_at).bind(2, out.run.seq).run();
+    }
+    auto slice = complete_locked(out.run.id, c);
+    if (!slice) return false;
+    tx.commit();
+    bump_slice(*slice);
+    return true;
+  });
 }
 
 std::optional<SweepRow> Store::get_sweep_on(sql::Database& db, const std::string& where_id, std::int64_t where_seq) {
@@ -349,8 +369,10 @@ std::vector<SweepRow> Store::list_sweeps(std::int64_t after_seq, int limit) {
 }
 
 SweepOutcome Store::create_sweep(const SweepRequest& req) {
-  std::lock_guard<std::mutex> g(write_mu_);
-  auto& db = *writer_;
+  return with_writer([&](sql::Database& db) { return create_sweep_locked(db, req); });
+}
+
+SweepOutcome Store::create_sweep_locked(sql::Database& db, const SweepRequest& req) {
   sql::Transaction tx(db);
   SweepOutcome out;
   if (req.idempotency_key) {
@@ -502,33 +524,34 @@ std::vector<PendingCount> Store::pending(double eps, double L, std::optional<dou
 }
 
 std::optional<RunRow> Store::claim_next() {
-  std::lock_guard<std::mutex> g(write_mu_);
-  auto& db = *writer_;
-  sql::Transaction tx(db);
-  std::string id;
-  {
-    auto st = db.prepare(
-        "UPDATE runs SET state = 'running', started_at = ?, attempts = attempts + 1, finished_at = NULL "
-        "WHERE seq = (SELECT seq FROM runs WHERE state = 'queued' ORDER BY priority DESC, queue_order LIMIT 1) "
-        "RETURNING id");
-    st->bind(1, now_seconds());
-    if (!st->step()) return std::nullopt;
-    id = st->get_text(0);
-    st->run();
-  }
-  auto row = get_run_on(db, id);
-  tx.commit();
-  return row;
+  return with_writer([&](sql::Database& db) -> std::optional<RunRow> {
+    sql::Transaction tx(db);
+    std::string id;
+    {
+      auto st = db.prepare(
+          "UPDATE runs SET state = 'running', started_at = ?, attempts = attempts + 1, finished_at = NULL "
+          "WHERE seq = (SELECT seq FROM runs WHERE state = 'queued' ORDER BY priority DESC, queue_order LIMIT 1) "
+          "RETURNING id");
+      st->bind(1, now_seconds());
+      if (!st->step()) return std::nullopt;
+      id = st->get_text(0);
+      st->run();
+    }
+    auto row = get_run_on(db, id);
+    tx.commit();
+    return row;
+  });
 }
 
 bool Store::complete(const std::string& id, const Completion& c) {
-  std::lock_guard<std::mutex> g(write_mu_);
-  sql::Transaction tx(*writer_);
-  auto slice = complete_locked(id, c);
-  if (!slice) return false;
-  tx.commit();
-  bump_slice(*slice);
-  return true;
+  return with_writer([&](sql::Database& db) {
+    sql::Transaction tx(db);
+    auto slice = complete_locked(id, c);
+    if (!slice) return false;
+    tx.commit();
+    bump_slice(*slice);
+    return true;
+  });
 }
 
 void Store::bump_slice(const std::pair<double, double>& slice) {
@@ -582,85 +605,105 @@ std::optional<std::pair<double, double>> Store::complete_locked(const std::strin
 }
 
 bool Store::fail(const std::string& id, const std::string& error, double cpu_seconds, double wall_seconds) {
-  std::lock_guard<std::mutex> g(write_mu_);
-  auto st = writer_->prepare(
-      "UPDATE runs SET state = 'failed', error = ?, finished_at = ?, cpu_seconds = ?, wall_seconds = ? "
-      "WHERE id = ? AND state = 'running'");
-  st->bind(1, error).bind(2, now_seconds()).bind(3, cpu_seconds).bind(4, wall_seconds).bind(5, id).run();
-  return writer_->changes() > 0;
+  return with_writer([&](sql::Database& db) {
+    auto st = db.prepare(
+        "UPDATE runs SET state = 'failed', error = ?, finished_at = ?, cpu_seconds = ?, wall_seconds = ? "
+        "WHERE id = ? AND state = 'running'");
+    st->bind(1, error).bind(2, now_seconds()).bind(3, cpu_seconds).bind(4, wall_seconds).bind(5, id).run();
+    return db.changes() > 0;
+  });
 }
 
 bool Store::requeue(const std::string& id) {
-  std::lock_guard<std::mutex> g(write_mu_);
-  auto st = writer_->prepare("UPDATE runs SET state = 'queued', started_at = NULL WHERE id = ? AND state = 'running'");
-  st->bind(1, id).run();
-  return writer_->changes() > 0;
+  return with_writer([&](sql::Database& db) {
+    auto st = db.prepare("UPDATE runs SET state = 'queued', started_at = NULL WHERE id = ? AND state = 'running'");
+    st->bind(1, id).run();
+    return db.changes() > 0;
+  });
+}
+
+bool Store::unclaim(const std::string& id) {
+  return with_writer([&](sql::Database& db) {
+    auto st = db.prepare(
+        "UPDATE runs SET state = 'queued', started_at = NULL, attempts = max(attempts - 1, 0) "
+        "WHERE id = ? AND state = 'running'");
+    st->bind(1, id).run();
+    return db.changes() > 0;
+  });
+}
+
+void Store::check_writable() {
+  with_writer([&](sql::Database& db) {
+    auto st = db.prepare("INSERT OR REPLACE INTO meta (key, value) VALUES ('write_checked_at', ?)");
+    st->bind(1, iso8601(now_seconds())).run();
+    return true;
+  });
 }
 
 TransitionOutcome Store::cancel(const std::string& id) {
-  std::lock_guard<std::mutex> g(write_mu_);
-  auto& db = *writer_;
-  sql::Transaction tx(db);
-  TransitionOutcome out;
-  auto row = get_run_on(db, id);
-  if (!row) return out;
-  out.previous = row->state;
-  if (row->state != RunState::Queued && row->state != RunState::Running) {
-    out.status = Transition::WrongState;
-    out.run = row;
+  return with_writer([&](sql::Database& db) {
+    sql::Transaction tx(db);
+    TransitionOutcome out;
+    auto row = get_run_on(db, id);
+    if (!row) return out;
+    out.previous = row->state;
+    if (row->state != RunState::Queued && row->state != RunState::Running) {
+      out.status = Transition::WrongState;
+      out.run = row;
+      return out;
+    }
+    auto st = db.prepare("UPDATE runs SET state = 'cancelled', finished_at = ? WHERE seq = ?");
+    st->bind(1, now_seconds()).bind(2, row->seq).run();
+    out.run = get_run_on(db, id);
+    out.status = Transition::Ok;
+    tx.commit();
     return out;
-  }
-  auto st = db.prepare("UPDATE runs SET state = 'cancelled', finished_at = ? WHERE seq = ?");
-  st->bind(1, now_seconds()).bind(2, row->seq).run();
-  out.run = get_run_on(db, id);
-  out.status = Transition::Ok;
-  tx.commit();
-  return out;
+  });
 }
 
 TransitionOutcome Store::retry(const std::string& id) {
-  std::lock_guard<std::mutex> g(write_mu_);
-  auto& db = *writer_;
-  sql::Transaction tx(db);
-  TransitionOutcome out;
-  auto row = get_run_on(db, id);
-  if (!row) return out;
-  out.previous = row->state;
-  if (row->state != RunState::Failed && row->state != RunState::Cancelled) {
-    out.status = Transition::WrongState;
-    out.run = row;
+  return with_writer([&](sql::Database& db) {
+    sql::Transaction tx(db);
+    TransitionOutcome out;
+    auto row = get_run_on(db, id);
+    if (!row) return out;
+    out.previous = row->state;
+    if (row->state != RunState::Failed && row->state != RunState::Cancelled) {
+      out.status = Transition::WrongState;
+      out.run = row;
+      return out;
+    }
+    auto st = db.prepare(
+        "UPDATE runs SET state = 'queued', queue_order = ?, started_at = NULL, finished_at = NULL, cpu_seconds = NULL, "
+        "wall_seconds = NULL, error = NULL, attempts = 0 WHERE seq = ?");
+    st->bind(1, next_queue_order_++).bind(2, row->seq).run();
+    out.run = get_run_on(db, id);
+    out.status = Transition::Ok;
+    tx.commit();
     return out;
-  }
-  auto st = db.prepare(
-      "UPDATE runs SET state = 'queued', queue_order = ?, started_at = NULL, finished_at = NULL, cpu_seconds = NULL, "
-      "wall_seconds = NULL, error = NULL, attempts = 0 WHERE seq = ?");
-  st->bind(1, next_queue_order_++).bind(2, row->seq).run();
-  out.run = get_run_on(db, id);
-  out.status = Transition::Ok;
-  tx.commit();
-  return out;
+  });
 }
 
 std::pair<int, int> Store::recover_interrupted() {
-  std::lock_guard<std::mutex> g(write_mu_);
-  auto& db = *writer_;
-  sql::Transaction tx(db);
-  int failed = 0, requeued = 0;
-  {
-    auto st = db.prepare(
-        "UPDATE runs SET state = 'failed', finished_at = ?, error = 'interrupted ' || attempts || "
-        "' times (the daemon stopped while it ran); retry with POST /v1/runs/{id}/retry' "
-        "WHERE state = 'running' AND attempts >= ?");
-    st->bind(1, now_seconds()).bind(2, options_.max_attempts).run();
-    failed = db.changes();
-  }
-  {
-    auto st = db.prepare("UPDATE runs SET state = 'queued', started_at = NULL WHERE state = 'running'");
-    st->run();
-    requeued = db.changes();
-  }
-  tx.commit();
-  return {requeued, failed};
+  return with_writer([&](sql::Database& db) {
+    sql::Transaction tx(db);
+    int failed = 0, requeued = 0;
+    {
+      auto st = db.prepare(
+          "UPDATE runs SET state = 'failed', finished_at = ?, error = 'interrupted ' || attempts || "
+          "' times (the daemon stopped while it ran); retry with POST /v1/runs/{id}/retry' "
+          "WHERE state = 'running' AND attempts >= ?");
+      st->bind(1, now_seconds()).bind(2, options_.max_attempts).run();
+      failed = db.changes();
+    }
+    {
+      auto st = db.prepare("UPDATE runs SET state = 'queued', started_at = NULL WHERE state = 'running'");
+      st->run();
+      requeued = db.changes();
+    }
+    tx.commit();
+    return std::make_pair(requeued, failed);
+  });
 }
 
 }  // namespace wetgran::server

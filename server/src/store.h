@@ -2,6 +2,8 @@
 // analysis digests, sweeps and idempotency keys. Prepared statements only; a schema version with
 // migrations; every state change is one transaction, and a result is written in the same transaction
 // as the run's change to "done". Thread-safe: one writer connection and a small pool of readers.
+// Every operation throws StoreError when SQLite fails; a write that fails has changed nothing (its
+// transaction is rolled back), and write_state() says whether writes are failing now (disk full, ...).
 #pragma once
 
 #include <array>
@@ -17,6 +19,8 @@
 #include <nlohmann/json.hpp>
 
 #include "run_record.h"
+#include "store_error.h"
+#include "write_health.h"
 #include "wetgran/run_spec.h"
 
 namespace wetgran::server {
@@ -24,17 +28,6 @@ namespace wetgran::server {
 namespace sql {
 class Database;
 }
-
-// The store cannot be used: the message says why and what to do.
-class StoreError : public std::runtime_error {
- public:
-  enum class Kind { CannotOpen, NotADatabase, NotOurs, TooNew, Locked, Corrupt };
-  StoreError(Kind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
-  Kind kind() const { return kind_; }
-
- private:
-  Kind kind_;
-};
 
 // Digest variants stored per done run: filter mode x instantaneous/window at the default threshold.
 inline constexpr int kDigestVariants = 4;
@@ -114,6 +107,9 @@ struct StoreOptions {
   bool create = true;  // create the file if it does not exist
   int readers = 4;     // reader connections
   int max_attempts = 5;  // a run interrupted this many times (daemon crashes) is failed at startup
+  // A cap on the file's size in database pages (PRAGMA max_page_count; 0: none). A write that needs more
+  // fails as if the disk were full (StoreError::Kind::Full).
+  std::int64_t max_pages = 0;
 };
 
 class Store {
@@ -131,7 +127,8 @@ class Store {
   int schema_version() const;
 
   // --- submission ---
-  // New spec: a queued run. Existing: returned as is, except a cancelled one, which is queued again.
+  // New spec: a queued run. Existing: returned as is, except a cancelled one, which is queued again
+  // (attempts back to 0).
   SubmitOutcome submit(const RunSpec& spec, int priority);
   // A sweep and its runs in one transaction; with an idempotency key seen before, the earlier sweep.
   SweepOutcome create_sweep(const SweepRequest& request);
@@ -165,23 +162,36 @@ class Store {
   bool fail(const std::string& id, const std::string& error, double cpu_seconds, double wall_seconds);
   // running -> queued (a run interrupted by a shutdown), keeping its place in the queue.
   bool requeue(const std::string& id);
+  // running -> queued for a claim whose computation never started (attempts - 1), keeping its place.
+  bool unclaim(const std::string& id);
   // queued|running -> cancelled.
   TransitionOutcome cancel(const std::string& id);
-  // failed|cancelled -> queued.
+  // failed|cancelled -> queued (attempts back to 0).
   TransitionOutcome retry(const std::string& id);
   // At startup: every running run is queued again (or failed after max_attempts). Returns {requeued, failed}.
   std::pair<int, int> recover_interrupted();
+
+  // --- write health ---
+  // Whether the last write that changed the store, or failed, failed with a storage fault.
+  WriteState write_state() const { return health_.state(); }
+  // Records the time of this check in the meta table: a write that changes nothing else, to see whether
+  // the store can be written again. Throws StoreError if not.
+  void check_writable();
 
  private:
   struct Reader;
   template <class F>
   auto with_reader(F&& f);
+  // Runs f with the writer connection locked and keeps health_ up to date.
+  template <class F>
+  auto with_writer(F&& f);
   void lock_file();
   void open_schema();
   void migrate(int from);
   std::optional<RunRow> get_run_on(sql::Database& db, const std::string& id);
   std::optional<SweepRow> get_sweep_on(sql::Database& db, const std::string& where_id, std::int64_t where_seq);
   SubmitOutcome submit_locked(const RunSpec& spec, int priority, double now);
+  SweepOutcome create_sweep_locked(sql::Database& db, const SweepRequest& request);
   // Returns the (eps, L) of the run, or nullopt if it was not running.
   std::optional<std::pair<double, double>> complete_locked(const std::string& id, const Completion& completion);
   void bump_slice(const std::pair<double, double>& slice);
@@ -193,6 +203,7 @@ class Store {
   std::unique_ptr<sql::Database> writer_;
   std::vector<std::unique_ptr<Reader>> readers_;
   std::int64_t next_queue_order_ = 1;  // guarded by write_mu_
+  WriteHealth health_;
   mutable std::mutex generation_mu_;
   std::map<std::pair<double, double>, std::uint64_t> slice_generation_;
   std::uint64_t generation_counter_ = 0;

@@ -4,11 +4,14 @@
 #include <sqlite3.h>
 
 #include <fstream>
+#include <iostream>
+#include <optional>
 
 #include "daemon.h"
 #include "ingest.h"
 #include "store.h"
 #include "test_support.h"
+#include "tiny_disk.h"
 
 using namespace wgtest;
 using namespace wetgran::server;
@@ -24,6 +27,42 @@ void exec_sql(const std::string& db, const char* sql) {
   EXPECT_EQ(sqlite3_exec(h, sql, nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
   sqlite3_free(err);
   sqlite3_close(h);
+}
+
+long long scalar(const std::string& db, const char* sql) {
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(h, sql, -1, &st, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
+  long long v = -1;
+  if (sqlite3_step(st) == SQLITE_ROW) v = sqlite3_column_int64(st, 0);
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+  return v;
+}
+
+// A completion whose result does not fit in a page or two (random bytes do not compress).
+Completion big_completion(int seed) {
+  Completion c;
+  std::string body(64 * 1024, '\0');
+  std::uint64_t x = 0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(seed + 1);
+  for (auto& ch : body) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    ch = static_cast<char>(x);
+  }
+  c.result = Blob{"identity", body};
+  return c;
+}
+
+template <class F>
+StoreError::Kind thrown_kind(F&& f) {
+  try {
+    f();
+  } catch (const StoreError& e) {
+    return e.kind();
+  }
+  ADD_FAILURE() << "no StoreError";
+  return StoreError::Kind::Internal;
 }
 
 }  // namespace
@@ -129,4 +168,101 @@ TEST(StoreRefusal, DaemonExitsWithClearMessageOnForeignStores) {
     EXPECT_EQ(b.run_to_exit(), kExitStore);
     EXPECT_NE(b.log().find("in use"), std::string::npos) << b.log();
   }
+}
+
+TEST(Store, AttemptsStartAgainWhenACancelledRunIsResubmittedOrAFailedOneRetried) {
+  TempDir dir;
+  Store s(dir.file("s.db"));
+  const std::string id = s.submit(spec(1), 0).run.id;
+  for (int cycle = 0; cycle < 6; ++cycle) {
+    auto claimed = s.claim_next();
+    ASSERT_TRUE(claimed);
+    EXPECT_EQ(claimed->attempts, 1) << "cycle " << cycle;
+    ASSERT_EQ(s.cancel(id).status, Transition::Ok);
+    auto again = s.submit(spec(1), 0);
+    EXPECT_EQ(again.kind, SubmitKind::Requeued);
+    EXPECT_EQ(again.run.attempts, 0) << "cycle " << cycle;
+  }
+  ASSERT_TRUE(s.claim_next());
+  ASSERT_TRUE(s.fail(id, "engine failed", 1, 1));
+  EXPECT_EQ(s.retry(id).run->attempts, 0);
+  ASSERT_TRUE(s.claim_next());
+  EXPECT_TRUE(s.unclaim(id));  // a claim that never started does not count
+  EXPECT_EQ(s.get_run(id)->state, RunState::Queued);
+  EXPECT_EQ(s.get_run(id)->attempts, 0);
+  EXPECT_EQ(s.claim_next()->attempts, 1);
+  EXPECT_TRUE(s.requeue(id));  // interrupted by a shutdown: it ran, the attempt counts
+  EXPECT_EQ(s.get_run(id)->attempts, 1);
+}
+
+// The disk under the store fills up: on a tmpfs filled to the last byte, or (without permission to mount)
+// with the store capped by PRAGMA max_page_count. Writes throw StoreError::Kind::Full and change nothing,
+// reads work, and once there is space again the same writes succeed.
+TEST(StoreFaults, FullDiskFailsWritesWithATypedErrorAndChangesNothing) {
+  TempDir dir;
+  TinyDisk disk(dir.path() / "disk", 4u << 20);
+  const bool tmpfs = disk.mounted();
+  RecordProperty("disk", tmpfs ? "tmpfs" : "max_page_count");
+  std::cout << "[ disk     ] " << (tmpfs ? "a full tmpfs" : "PRAGMA max_page_count (" + disk.why_not() + ")") << "\n";
+  const std::string path = tmpfs ? disk.file("s.db") : dir.file("s.db");
+  std::optional<Store> s(std::in_place, path);
+  const std::string done_id = s->submit(spec(1), 0).run.id;
+  ASSERT_TRUE(s->claim_next());
+  ASSERT_TRUE(s->complete(done_id, big_completion(1)));
+  const std::string running_id = s->submit(spec(2), 0).run.id;
+  const std::string queued_id = s->submit(spec(3), 0).run.id;
+  ASSERT_EQ(s->claim_next()->id, running_id);
+  const std::string result_before = s->result(done_id)->data;
+  const auto runs_before = s->list_runs({}, 0, 100);
+  if (tmpfs) {
+    ASSERT_GT(disk.fill(), 0u);
+  } else {
+    s.reset();  // checkpointed on close: the file holds every page
+    StoreOptions o;
+    o.max_pages = scalar(path, "PRAGMA page_count");
+    s.emplace(path, o);
+  }
+
+  EXPECT_EQ(thrown_kind([&] { s->complete(running_id, big_completion(2)); }), StoreError::Kind::Full);
+  SweepRequest sweep;
+  for (int seed = 10; seed < 400; ++seed) sweep.specs.push_back(spec(seed));
+  sweep.request = {{"seeds", 390}};
+  sweep.request_hash = "h";
+  EXPECT_EQ(thrown_kind([&] { s->create_sweep(sweep); }), StoreError::Kind::Full);
+  if (tmpfs) {  // on a full disk even the smallest write fails (a capped file still has room in its pages)
+    EXPECT_EQ(thrown_kind([&] { s->submit(spec(4), 0); }), StoreError::Kind::Full);
+    EXPECT_EQ(thrown_kind([&] { s->cancel(queued_id); }), StoreError::Kind::Full);
+    EXPECT_EQ(thrown_kind([&] { s->check_writable(); }), StoreError::Kind::Full);
+  }
+  const WriteState w = s->write_state();
+  EXPECT_TRUE(w.failing);
+  EXPECT_EQ(w.kind, StoreError::Kind::Full);
+  EXPECT_EQ(w.reason, "disk full");
+  EXPECT_GE(w.failures, 2u);
+
+  // Reads work; nothing changed.
+  EXPECT_EQ(s->get_run(running_id)->state, RunState::Running);
+  EXPECT_FALSE(s->result(running_id));
+  EXPECT_EQ(s->result(done_id)->data, result_before);
+  const auto runs_after = s->list_runs({}, 0, 100);
+  ASSERT_EQ(runs_after.size(), runs_before.size());
+  for (std::size_t i = 0; i < runs_before.size(); ++i) {
+    EXPECT_EQ(runs_after[i].id, runs_before[i].id);
+    EXPECT_EQ(runs_after[i].state, runs_before[i].state) << runs_before[i].id;
+    EXPECT_EQ(runs_after[i].attempts, runs_before[i].attempts) << runs_before[i].id;
+    EXPECT_EQ(runs_after[i].finished_at, runs_before[i].finished_at) << runs_before[i].id;
+  }
+  EXPECT_EQ(s->list_sweeps(0, 10).size(), 0u);
+
+  if (tmpfs) {
+    disk.free_space();
+  } else {
+    s.reset();
+    s.emplace(path);
+  }
+  EXPECT_TRUE(s->complete(running_id, big_completion(2)));
+  EXPECT_FALSE(s->write_state().failing);
+  EXPECT_EQ(s->get_run(running_id)->state, RunState::Done);
+  EXPECT_EQ(s->create_sweep(sweep).status, SweepStatus::Created);
+  EXPECT_EQ(s->result(done_id)->data, result_before);
 }
