@@ -76,7 +76,15 @@ int run_daemon(const DaemonConfig& config) {
     return kExitStore;
   }
   Log::info("store " + config.db + " (schema version " + std::to_string(store->schema_version()) + ")");
-  const auto [requeued, failed] = store->recover_interrupted();
+  std::pair<int, int> recovered;
+  try {
+    recovered = store->recover_interrupted();
+  } catch (const StoreError& e) {
+    Log::error(std::string("cannot recover interrupted runs: the store cannot be written (") +
+               store_fault_reason(e.kind()) + "): " + e.what());
+    return kExitStore;
+  }
+  const auto [requeued, failed] = recovered;
   if (requeued > 0) Log::info("recovered " + std::to_string(requeued) + " interrupted runs: running -> queued");
   if (failed > 0) Log::warn(std::to_string(failed) + " runs interrupted too often: running -> failed");
 

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
-#include "ingest.h"
 #include "log.h"
 
 namespace wetgran::server {
@@ -39,34 +39,60 @@ void RunQueue::notify() {
 void RunQueue::dispatch_loop() {
   std::unique_lock<std::mutex> lk(mu_);
   while (!stopping_) {
-    cv_.wait_for(lk, std::chrono::seconds(1), [&] { return wake_ || stopping_; });
+    const auto until = backoff_.active() ? backoff_.next_at() : Backoff::Clock::now() + kDispatchPoll;
+    cv_.wait_until(lk, until, [&] { return wake_ || stopping_; });
+    if (stopping_) break;
     wake_ = false;
-    while (!stopping_ && live_.size() < executor_->slots()) {
-      bool claimed = false;
-      try {
-        claimed = dispatch_one();  // with mu_ held: a cancel cannot slip between claim and stop flag
-      } catch (const std::exception& e) {
-        Log::error(std::string("dispatch failed: ") + e.what());
-      }
-      if (!claimed) break;
+    // Woken early while writes still fail: wait out the back-off. A write that succeeded meanwhile
+    // (an API request) has ended the failing episode, and the attempt is made at once.
+    if (backoff_.active() && Backoff::Clock::now() < backoff_.next_at() && store_.write_state().failing) continue;
+    bool ok = retry_waiting(lk);
+    if (ok) ok = claim_runs();
+    if (ok && store_.write_state().failing) ok = check_store(lk);  // nothing else wrote: does the store take writes?
+    if (ok) {
+      backoff_.reset();
+    } else {
+      backoff_.failed();
+      Log::debug("store writes failing: next attempt in " +
+                 std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(backoff_.delay()).count()) +
+                 " ms");
     }
   }
+}
+
+bool RunQueue::claim_runs() {
+  while (!stopping_ && waiting_.empty() && live_.size() < executor_->slots()) {
+    try {
+      if (!dispatch_one()) break;  // with mu_ held: a cancel cannot slip between claim and stop flag
+    } catch (const StoreError& e) {
+      if (!e.storage_fault()) Log::error(std::string("dispatch failed: ") + e.what());
+      return false;  // a storage fault is logged once per episode by the store
+    } catch (const std::exception& e) {
+      Log::error(std::string("dispatch failed: ") + e.what());
+      return false;
+    }
+  }
+  return waiting_.empty();
 }
 
 bool RunQueue::dispatch_one() {
   auto row = store_.claim_next();
   if (!row) return false;
-  if (live_.count(row->id)) {
+  RunOutcome not_started;
+  not_started.kind = RunOutcome::Kind::Unclaimed;
+  if (live_.count(row->id) || waiting_.count(row->id)) {
     // Cancelled and queued again while its previous computation is still stopping: wait for that one.
-    store_.requeue(row->id);
+    settle_claim(row->id, std::move(not_started));
     return false;
   }
   RunSpec spec;
   try {
     spec = run_spec_from_json(row->params);
   } catch (const std::exception& e) {
-    store_.fail(row->id, std::string("stored parameters are invalid: ") + e.what(), 0, 0);
-    Log::warn("run " + row->id + " running -> failed (invalid stored parameters)");
+    RunOutcome invalid;
+    invalid.kind = RunOutcome::Kind::Failed;
+    invalid.error = std::string("stored parameters are invalid: ") + e.what();
+    settle_claim(row->id, std::move(invalid));
     return true;
   }
   Live entry;
@@ -76,12 +102,79 @@ bool RunQueue::dispatch_one() {
   live_.emplace(row->id, entry);
   if (!executor_->submit(std::move(job))) {
     live_.erase(row->id);
-    store_.requeue(row->id);
+    settle_claim(row->id, std::move(not_started));
     return false;
   }
   Log::info("run " + row->id + " queued -> running (attempt " + std::to_string(row->attempts) + ", priority " +
             std::to_string(row->priority) + ")");
   return true;
+}
+
+void RunQueue::settle_claim(const std::string& run_id, RunOutcome outcome) {
+  auto w = std::make_shared<Waiting>();
+  w->outcome = std::move(outcome);
+  if (!try_record(run_id, *w)) waiting_[run_id] = std::move(w);
+}
+
+bool RunQueue::try_record(const std::string& run_id, Waiting& w) {
+  std::string error;
+  try {
+    record_outcome(store_, run_id, w.outcome);
+    if (w.tries > 0)
+      Log::info("run " + run_id + ": its outcome (" + to_string(w.outcome.kind) + ") was stored after " +
+                std::to_string(w.tries) + " failed attempts");
+    return true;
+  } catch (const StoreError& e) {
+    if (e.storage_fault()) {
+      if (w.tries++ == 0)
+        Log::warn("run " + run_id + ": its outcome (" + to_string(w.outcome.kind) + ") cannot be stored (" +
+                  store_fault_reason(e.kind()) + "); kept in memory until the store can be written");
+      return false;
+    }
+    error = e.what();
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  ++w.tries;
+  Log::error("run " + run_id + ": cannot store its outcome (" + to_string(w.outcome.kind) + "): " + error);
+  if (++w.internal_fails < kOutcomeInternalTries) return false;
+  if (w.outcome.kind == RunOutcome::Kind::Done) {
+    w.outcome.kind = RunOutcome::Kind::Failed;
+    w.outcome.completion.reset();
+    w.outcome.error = "the result could not be stored (internal error; see the daemon's log)";
+    w.internal_fails = 0;
+    return false;
+  }
+  Log::error("run " + run_id + ": outcome given up; the store says running until the next start queues it again");
+  return true;
+}
+
+bool RunQueue::retry_waiting(std::unique_lock<std::mutex>& lk) {
+  if (waiting_.empty()) return true;
+  const std::vector<std::pair<std::string, std::shared_ptr<Waiting>>> due(waiting_.begin(), waiting_.end());
+  lk.unlock();  // the Waiting entries are touched by this thread only
+  std::vector<std::pair<std::string, std::shared_ptr<Waiting>>> recorded;
+  for (const auto& [id, w] : due)
+    if (try_record(id, *w)) recorded.emplace_back(id, w);
+  lk.lock();
+  for (const auto& [id, w] : recorded)
+    if (auto it = waiting_.find(id); it != waiting_.end() && it->second == w) waiting_.erase(it);
+  return waiting_.empty();
+}
+
+bool RunQueue::check_store(std::unique_lock<std::mutex>& lk) {
+  lk.unlock();
+  bool ok = false;
+  try {
+    store_.check_writable();
+    ok = true;
+  } catch (const StoreError& e) {
+    if (!e.storage_fault()) Log::error(std::string("store check failed: ") + e.what());
+  } catch (const std::exception& e) {
+    Log::error(std::string("store check failed: ") + e.what());
+  }
+  lk.lock();
+  return ok;
 }
 
 void RunQueue::stop_run(const std::string& run_id) {
@@ -95,7 +188,13 @@ void RunQueue::stop_run(const std::string& run_id) {
 std::optional<LiveStatus> RunQueue::live(const std::string& run_id) const {
   std::lock_guard<std::mutex> g(mu_);
   auto it = live_.find(run_id);
-  if (it == live_.end()) return std::nullopt;
+  if (it == live_.end()) {
+    if (!waiting_.count(run_id)) return std::nullopt;
+    LiveStatus s;
+    s.progress = 1;
+    s.storing = true;
+    return s;
+  }
   LiveStatus s;
   s.progress = std::clamp(it->second.progress, 0.0, 1.0);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.started).count();
@@ -108,6 +207,11 @@ std::optional<LiveStatus> RunQueue::live(const std::string& run_id) const {
 std::size_t RunQueue::running() const {
   std::lock_guard<std::mutex> g(mu_);
   return live_.size();
+}
+
+std::size_t RunQueue::outcomes_waiting() const {
+  std::lock_guard<std::mutex> g(mu_);
+  return waiting_.size();
 }
 
 void RunQueue::on_progress(const std::string& run_id, const Progress& progress) {
@@ -132,45 +236,13 @@ void RunQueue::on_finished(const std::string& run_id, ExecutorOutcome outcome) {
     if (auto it = live_.find(run_id); it != live_.end()) by_user = it->second.cancelled_by_user;
     shutting_down = stopping_;
   }
-  try {
-    if (!outcome.has_result) {
-      if (shutting_down && !by_user) {
-        store_.requeue(run_id);
-        Log::info("run " + run_id + " running -> queued (interrupted by shutdown)");
-      } else if (store_.fail(run_id, outcome.error, outcome.cpu_seconds, outcome.wall_seconds)) {
-        Log::warn("run " + run_id + " running -> failed: " + outcome.error);
-      }
-    } else {
-      const std::string status = outcome.result.value("status", std::string("failed"));
-      double cpu = outcome.cpu_seconds;
-      if (auto it = outcome.result.find("cpu_seconds"); it != outcome.result.end() && it->is_number() &&
-                                                         it->get<double>() > 0)
-        cpu = it->get<double>();
-      if (status == "ok") {
-        Completion c = make_completion(std::move(outcome.result), run_id, cpu, outcome.wall_seconds);
-        if (store_.complete(run_id, c))
-          Log::info("run " + run_id + " running -> done (" + std::to_string(outcome.wall_seconds) + " s wall)");
-        else
-          Log::info("run " + run_id + " finished after it was cancelled; result discarded");
-      } else if (status == "cancelled") {
-        if (by_user) {
-          Log::info("run " + run_id + " computation stopped (cancelled)");
-        } else if (store_.requeue(run_id)) {
-          Log::info("run " + run_id + " running -> queued (interrupted by shutdown)");
-        }
-      } else {
-        std::string reason = outcome.result.value("error", std::string());
-        if (reason.empty()) reason = "engine reported status '" + status + "'";
-        if (store_.fail(run_id, reason, cpu, outcome.wall_seconds))
-          Log::warn("run " + run_id + " running -> failed: " + reason);
-      }
-    }
-  } catch (const std::exception& e) {
-    Log::error("run " + run_id + ": cannot store outcome: " + e.what());
-  }
+  auto w = std::make_shared<Waiting>();
+  w->outcome = make_run_outcome(run_id, std::move(outcome), by_user, shutting_down);
+  const bool recorded = try_record(run_id, *w);
   {
     std::lock_guard<std::mutex> g(mu_);
     live_.erase(run_id);
+    if (!recorded) waiting_[run_id] = std::move(w);
     wake_ = true;
   }
   cv_.notify_all();
@@ -194,6 +266,10 @@ void RunQueue::shutdown() {
   cv_.notify_all();
   if (dispatcher_.joinable()) dispatcher_.join();
   if (executor_) executor_->shutdown();  // waits for every job to report (interrupted ones are requeued)
+  std::unique_lock<std::mutex> lk(mu_);
+  if (!retry_waiting(lk))
+    Log::warn(std::to_string(waiting_.size()) + " runs' outcomes could not be stored: the store says running, "
+              "and the next start queues them again");
 }
 
 }  // namespace wetgran::server

@@ -3,6 +3,11 @@
 // next run whenever the executor has a free slot, keeps what only it knows about running runs
 // (progress, ETA, the stop flag) and ingests the outcome: done (result in the same transaction),
 // failed (with its reason), cancelled (by a user) or interrupted (by a shutdown: queued again).
+//
+// Storage faults (disk full, I/O error, read-only, locked; see StoreError): an outcome the store cannot
+// record is kept in memory ("waiting") and recorded once the store can be written; meanwhile no new run
+// is claimed. While store writes fail, the dispatcher retries with exponential back-off (kStoreRetryFirst,
+// doubling, at most kStoreRetryCap); a write that succeeds elsewhere (an API request) ends the back-off.
 #pragma once
 
 #include <atomic>
@@ -15,11 +20,22 @@
 #include <string>
 #include <thread>
 
+#include "backoff.h"
 #include "executor.h"
+#include "run_outcome.h"
 #include "run_record.h"
 #include "store.h"
 
 namespace wetgran::server {
+
+// Waits of the dispatcher: its poll for queued runs, and the back-off while store writes fail.
+inline constexpr std::chrono::seconds kDispatchPoll{1};
+inline constexpr std::chrono::seconds kStoreRetryFirst{1};
+inline constexpr std::chrono::seconds kStoreRetryCap{30};
+// An outcome the store refuses for another reason than a storage fault (a bug) is retried this many
+// times; a result is then recorded as the run's failure instead, anything else given up (the run stays
+// running in the store until the next start queues it again).
+inline constexpr int kOutcomeInternalTries = 3;
 
 class RunQueue final : public ExecutorSink {
  public:
@@ -32,14 +48,19 @@ class RunQueue final : public ExecutorSink {
   void notify();  // something may have been queued
   // A running run was cancelled in the store: stop its computation.
   void stop_run(const std::string& run_id);
+  // Running (computing) or waiting for its outcome to be stored; nullopt otherwise.
   std::optional<LiveStatus> live(const std::string& run_id) const;
   std::size_t running() const;
+  // Outcomes kept in memory because the store could not record them yet.
+  std::size_t outcomes_waiting() const;
   std::string executor_name() const { return executor_ ? executor_->name() : "none"; }
   std::size_t slots() const { return executor_ ? executor_->slots() : 0; }
   // Stops dispatching new runs and asks the running ones to stop (they will be queued again); returns at once.
   void begin_shutdown();
-  // Stops dispatching, stops running computations and waits for them; they are queued again. Must be
-  // called while the executor is alive; the destructor only stops the dispatcher.
+  // Stops dispatching, stops running computations and waits for them; they are queued again. Outcomes
+  // still waiting get one last attempt; those the store still refuses stay running in the store, and
+  // the next start queues them again. Must be called while the executor is alive; the destructor only
+  // stops the dispatcher.
   void shutdown();
 
   void on_progress(const std::string& run_id, const Progress& progress) override;
@@ -55,14 +76,29 @@ class RunQueue final : public ExecutorSink {
     bool waiting = false;  // in the executor's own queue (Slurm PENDING), not yet computing
     std::string waiting_reason;
   };
+  struct Waiting {
+    RunOutcome outcome;
+    int tries = 0;           // failed attempts to record it
+    int internal_fails = 0;  // of those, not storage faults
+  };
   void dispatch_loop();
-  bool dispatch_one();
+  // Each returns false when a store write failed (the dispatcher then backs off).
+  bool claim_runs();         // with mu_ held
+  bool dispatch_one();       // with mu_ held; false also when nothing was claimed
+  bool retry_waiting(std::unique_lock<std::mutex>& lk);  // unlocks while writing
+  bool check_store(std::unique_lock<std::mutex>& lk);    // unlocks while writing
+  // Records the outcome; false if it must wait (logged once per run). True also when it is given up.
+  bool try_record(const std::string& run_id, Waiting& w);
+  // With mu_ held: records the outcome of a claim that did not start, or keeps it waiting.
+  void settle_claim(const std::string& run_id, RunOutcome outcome);
 
   Store& store_;
   Executor* executor_ = nullptr;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::map<std::string, Live> live_;
+  std::map<std::string, std::shared_ptr<Waiting>> waiting_;
+  Backoff backoff_{kStoreRetryFirst, kStoreRetryCap};  // dispatcher thread only
   bool wake_ = true;
   bool stopping_ = false;
   std::thread dispatcher_;

@@ -40,8 +40,9 @@ nlohmann::json run_record_json(const RunRow& r, const std::optional<LiveStatus>&
   j["progress"] = progress;
   j["eta_seconds"] = eta;
   if (r.state == RunState::Running && live) {
-    j["executor_state"] = live->waiting ? "pending" : "running";
+    j["executor_state"] = live->storing ? "storing" : live->waiting ? "pending" : "running";
     if (live->waiting && !live->waiting_reason.empty()) j["executor_reason"] = live->waiting_reason;
+    if (live->storing) j["executor_reason"] = "computed; the store cannot be written now, the outcome is stored once it can";
   }
   j["params"] = r.params;
   j["priority"] = r.priority;

@@ -41,6 +41,10 @@ struct LiveStatus {
   // daemon no longer holds it), the record says executor_state "pending" with the executor's reason.
   bool waiting = false;
   std::string waiting_reason;
+  // The computation has ended but the store could not record its outcome yet (disk full, ...): the
+  // outcome is kept in memory and recorded once the store can be written; the record says
+  // executor_state "storing".
+  bool storing = false;
 };
 
 // The record served by the API. `live` is the scheduler's view when the run is running.

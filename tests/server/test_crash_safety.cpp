@@ -105,3 +105,37 @@ TEST(CrashSafety, SigtermStopsGracefullyAndRunsStayQueued) {
   auto r = d.client().get("/v1/runs/" + id).json();
   EXPECT_EQ(r["state"], "queued");
 }
+
+TEST(CrashSafety, CancelAndResubmitCyclesAreNotCountedAsInterruptions) {
+  TempDir dir;
+  std::string id;
+  {
+    Daemon d(dir, {"--workers", "1"});
+    d.start();
+    auto c = d.client();
+    const auto long_run = tiny_run(7, 5000);
+    id = c.post_json("/v1/runs", long_run).json()["id"];
+    for (int cycle = 0; cycle < 5; ++cycle) {
+      ASSERT_EQ(wait_state(c, id, {"running"})["state"], "running") << "cycle " << cycle;
+      ASSERT_EQ(c.del("/v1/runs/" + id).status, 200);
+      auto again = c.post_json("/v1/runs", long_run);
+      ASSERT_EQ(again.status, 202) << again.body;
+      EXPECT_EQ(again.json()["attempts"], 0);
+    }
+    nlohmann::json r;
+    ASSERT_TRUE(wait_for(
+        [&] {
+          r = c.get("/v1/runs/" + id).json();
+          return r["state"] == "running" && r.value("executor_state", "") == "running";
+        },
+        60s));
+    EXPECT_EQ(r["attempts"], 1) << r.dump();
+    d.kill9();
+  }
+  Daemon d(dir, {"--workers", "0"});  // --max-attempts 5: five cycles and one crash must not fail it
+  d.start();
+  EXPECT_NE(d.log().find("recovered 1 interrupted runs"), std::string::npos) << d.log();
+  auto r = d.client().get("/v1/runs/" + id).json();
+  EXPECT_EQ(r["state"], "queued") << r.dump();
+  EXPECT_EQ(r["attempts"], 1);
+}

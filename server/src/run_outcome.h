@@ -1,0 +1,41 @@
+// RunOutcome: what the store records for a run whose computation has ended (or never started), made
+// once from the executor's report, and the one store transaction that records it. Made separately from
+// recording so that an outcome the store cannot take now (disk full) can be kept and recorded later.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "executor.h"
+#include "store.h"
+
+namespace wetgran::server {
+
+struct RunOutcome {
+  enum class Kind {
+    Done,       // running -> done with `completion`
+    Failed,     // running -> failed with `error`
+    Requeued,   // running -> queued: interrupted (by a shutdown); the attempt counts
+    Unclaimed,  // running -> queued: the computation never started; the attempt does not count
+    Stopped,    // nothing to record: a user cancelled the run and the store already says so
+  };
+  Kind kind = Kind::Failed;
+  std::optional<Completion> completion;  // Done
+  std::string error;                     // Failed
+  double cpu_seconds = 0, wall_seconds = 0;
+};
+
+// The outcome of an executor's report. `cancelled_by_user`: the run was cancelled through the API;
+// `shutting_down`: the daemon is stopping. A result that cannot be ingested makes the run fail.
+RunOutcome make_run_outcome(const std::string& run_id, ExecutorOutcome outcome, bool cancelled_by_user,
+                            bool shutting_down);
+
+// Records it in one store transaction (refused without effect if the run is no longer running, e.g. it
+// was cancelled meanwhile) and logs the transition. Throws StoreError if the store cannot be written;
+// then nothing was recorded.
+void record_outcome(Store& store, const std::string& run_id, const RunOutcome& outcome);
+
+// "done", "failed", "queued", "unclaimed", "stopped": the outcome in log lines.
+const char* to_string(RunOutcome::Kind kind);
+
+}  // namespace wetgran::server
