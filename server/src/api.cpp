@@ -4,6 +4,7 @@
 
 #include "analysis_caches.h"
 #include "api_support.h"
+#include "clock.h"
 #include "log.h"
 #include "openapi.h"
 #include "problem.h"
@@ -102,6 +103,16 @@ HttpResponse Api::handle(const HttpRequest& req) const {
     const bool body = e.field() == "(body)";
     ApiError a(body ? 400 : 422, body ? "malformed-request" : "out-of-range", e.what(), e.field(), e.allowed());
     return problem_response(a.status(), problem_json(a, instance));
+  } catch (const StoreError& e) {
+    // Nothing was stored. A storage fault starts an episode the store logs once; the rest is a bug or damage.
+    if (e.storage_fault())
+      Log::debug("store fault on " + req.method + " " + req.target + ": " + e.what());
+    else
+      Log::error("store error on " + req.method + " " + req.target + ": " + e.what());
+    const ApiError a = store_problem(e);
+    auto resp = problem_response(a.status(), problem_json(a, instance));
+    if (a.status() == 503) resp.set("Retry-After", std::to_string(kStoreRetryAfterSeconds));
+    return resp;
   } catch (const std::exception& e) {
     Log::error("internal error on " + req.method + " " + req.target + ": " + e.what());
     ApiError a(500, "internal-error", std::string("internal error: ") + e.what());
@@ -119,6 +130,14 @@ HttpResponse Api::health() const {
   j["workers"] = queue_.slots();
   j["running"] = queue_.running();
   j["runs"] = store_.state_counts();
+  j["outcomes_waiting"] = queue_.outcomes_waiting();
+  const WriteState w = store_.write_state();
+  j["store"] = w.failing ? "write-failing" : "ok";
+  if (w.failing) {
+    j["store_reason"] = w.reason;
+    j["store_failing_since"] = iso8601(w.since);
+    j["store_failed_writes"] = w.failures;
+  }
   j["uptime_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   j["auth"] = options_.token ? "bearer" : "none";
   return json_response(200, j);

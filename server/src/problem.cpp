@@ -23,6 +23,27 @@ ApiError conflict(std::string detail, std::string field, std::string allowed) {
   return ApiError(409, "conflicting-state", std::move(detail), std::move(field), std::move(allowed));
 }
 
+ApiError store_problem(const StoreError& e) {
+  const std::string reason = store_fault_reason(e.kind());
+  switch (e.kind()) {
+    case StoreError::Kind::Full:
+      return ApiError(507, "insufficient-storage",
+                      "the store's disk is full: the request was not carried out and nothing stored has changed; "
+                      "try again once space has been freed");
+    case StoreError::Kind::IoError:
+    case StoreError::Kind::ReadOnly:
+    case StoreError::Kind::Busy:
+      return ApiError(503, "store-unavailable",
+                      "the store cannot be written now (" + reason +
+                          "): the request was not carried out and nothing stored has changed; try again in " +
+                          std::to_string(kStoreRetryAfterSeconds) + " s");
+    case StoreError::Kind::Corrupt:
+      return ApiError(500, "store-damaged", "the store file is damaged; the daemon's log says more");
+    default:
+      return ApiError(500, "internal-error", "internal error in the store; the daemon's log says more");
+  }
+}
+
 const char* status_title(int status) {
   switch (status) {
     case 200: return "OK";
@@ -46,6 +67,7 @@ const char* status_title(int status) {
     case 500: return "Internal Server Error";
     case 501: return "Not Implemented";
     case 503: return "Service Unavailable";
+    case 507: return "Insufficient Storage";
     default: return "Error";
   }
 }

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "store_error.h"
+
 namespace wetgran::server {
 
 class ApiError : public std::runtime_error {
@@ -31,6 +33,13 @@ ApiError bad_request(std::string detail, std::string field = {}, std::string all
 ApiError unprocessable(std::string detail, std::string field = {}, std::string allowed = {});      // 422
 ApiError not_found(std::string detail, std::string field = {}, std::string allowed = {});          // 404
 ApiError conflict(std::string detail, std::string field = {}, std::string allowed = {});           // 409
+
+// A request the store could not carry out (nothing was stored): 507 "insufficient-storage" when its disk
+// is full; 503 "store-unavailable" for an I/O error, a read-only store or a lock held by another process
+// (answered with Retry-After: kStoreRetryAfterSeconds); 500 "store-damaged" for a damaged file and 500
+// "internal-error" otherwise. The detail gives a short reason, never SQLite's text (that goes to the log).
+ApiError store_problem(const StoreError& e);
+inline constexpr int kStoreRetryAfterSeconds = 5;
 
 // The standard reason phrase of an HTTP status ("Not Found").
 const char* status_title(int status);
