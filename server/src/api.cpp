@@ -128,7 +128,8 @@ HttpResponse Api::handle(const HttpRequest& req) const {
     return resp;
   } catch (const std::exception& e) {
     Log::error("internal error on " + req.method + " " + req.target + ": " + e.what());
-    ApiError a(500, "internal-error", std::string("internal error: ") + e.what());
+    // A bug: the details go to the log, not to the client (they may be a library's text).
+    ApiError a(500, "internal-error", "internal error (logged by the daemon)");
     return problem_response(500, problem_json(a, instance));
   }
 }

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "admission.h"
 #include "http_message.h"
 #include "router.h"
 #include "static_files.h"
@@ -21,7 +22,7 @@ struct ApiOptions {
   std::optional<std::string> token;  // bearer token required on mutating requests, if set
   std::filesystem::path web_root;    // static files; empty: none
   std::size_t max_body_bytes = 1 << 20;
-  int max_sweep_runs = 50000;
+  AdmissionLimits admission;
   std::string db_path;
 };
 

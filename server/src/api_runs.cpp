@@ -29,6 +29,7 @@ HttpResponse Api::submit_run(const HttpRequest& req) const {
   nlohmann::json body = parse_json_object(req);
   const int priority = take_priority(body);
   const RunSpec spec = run_spec_from_json(body);
+  admit_run(spec, options_.admission);
   const SubmitOutcome out = store_.submit(spec, priority);
   nlohmann::json j = run_record_json(out.run, queue_.live(out.run.id));
   j["deduplicated"] = out.kind != SubmitKind::Created;

@@ -104,9 +104,12 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
   const double grid = static_cast<double>(phis.size()) * static_cast<double>(epss.size()) *
                       static_cast<double>(rates.size()) * static_cast<double>(Ls.size()) *
                       static_cast<double>(seeds.size());
-  if (grid > options_.max_sweep_runs)
-    throw unprocessable("the grid has " + std::to_string(static_cast<long long>(grid)) + " runs", "seeds",
-                        "at most " + std::to_string(options_.max_sweep_runs) + " runs per sweep");
+  const auto max_runs = static_cast<double>(options_.admission.max_sweep_runs);
+  if (grid > max_runs)  // before the grid is expanded
+    throw unprocessable("the grid has " + std::to_string(static_cast<long long>(grid)) +
+                            " runs, more than this daemon's limit of " + std::to_string(options_.admission.max_sweep_runs) +
+                            " (--max-sweep-runs)",
+                        "seeds", "at most " + std::to_string(options_.admission.max_sweep_runs) + " runs per sweep");
 
   SweepRequest sreq;
   sreq.request = request;
@@ -127,6 +130,7 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
             j["seed"] = seed;
             sreq.specs.push_back(run_spec_from_json(j));
           }
+  admit_sweep(sreq.specs, options_.admission);
   const SweepOutcome out = store_.create_sweep(sreq);
   if (out.status == SweepStatus::KeyReused)
     throw unprocessable("Idempotency-Key '" + *key + "' was used for a different request (sweep " + out.sweep.id + ")",

@@ -117,6 +117,7 @@ int run_daemon(const DaemonConfig& config) {
   queue.attach(*executor);
 
   ApiOptions ao;
+  ao.admission = config.admission;
   ao.token = config.token;
   ao.web_root = config.web_root;
   ao.max_body_bytes = config.max_body_bytes;

@@ -5,7 +5,7 @@
 #include <exception>
 
 #include "log.h"
-#include "slurm_executor.h"
+#include "wetgran/run_cost.h"
 #include "worker_process.h"
 
 namespace wetgran::server {
@@ -33,7 +33,7 @@ LocalExecutor::LocalExecutor(std::size_t workers, LocalOptions options, Executor
 LocalExecutor::~LocalExecutor() { shutdown(); }
 
 double LocalExecutor::cpu_limit_seconds(const RunSpec& spec) const {
-  return std::max(options_.cpu_min_seconds, options_.cpu_factor * slurm::estimated_seconds(spec));
+  return std::max(options_.cpu_min_seconds, options_.cpu_factor * estimate_cost(spec).cpu_seconds);
 }
 
 bool LocalExecutor::submit(ExecutorJob job) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "log.h"
+#include "wetgran/run_cost.h"
 
 namespace wetgran::server {
 
@@ -98,6 +99,7 @@ bool RunQueue::dispatch_one() {
   Live entry;
   entry.stop = std::make_shared<std::atomic<bool>>(false);
   entry.started = std::chrono::steady_clock::now();
+  entry.estimated_seconds = estimate_cost(spec).cpu_seconds;
   ExecutorJob job{row->id, spec, entry.stop};
   live_.emplace(row->id, entry);
   if (!executor_->submit(std::move(job))) {
@@ -198,7 +200,12 @@ std::optional<LiveStatus> RunQueue::live(const std::string& run_id) const {
   LiveStatus s;
   s.progress = std::clamp(it->second.progress, 0.0, 1.0);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.started).count();
-  if (s.progress > 0) s.eta_seconds = elapsed * (1.0 - s.progress) / s.progress;
+  // The first 2 % (and the set-up before it, which progress does not count) say little about the rest.
+  constexpr double kProgressTrusted = 0.02;
+  if (s.progress >= kProgressTrusted)
+    s.eta_seconds = elapsed * (1.0 - s.progress) / s.progress;
+  else if (!it->second.waiting)
+    s.eta_seconds = std::max(0.0, it->second.estimated_seconds - elapsed);
   s.waiting = it->second.waiting;
   s.waiting_reason = it->second.waiting_reason;
   return s;

@@ -72,6 +72,7 @@ class RunQueue final : public ExecutorSink {
     std::shared_ptr<std::atomic<bool>> stop;
     std::chrono::steady_clock::time_point started;
     double progress = 0;
+    double estimated_seconds = 0;  // the cost model's CPU time (wetgran/run_cost.h): the ETA until progress says more
     bool cancelled_by_user = false;
     bool waiting = false;  // in the executor's own queue (Slurm PENDING), not yet computing
     std::string waiting_reason;

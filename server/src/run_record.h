@@ -36,7 +36,7 @@ struct RunRow {
 // What only the scheduler knows about a running run.
 struct LiveStatus {
   double progress = 0;                 // strain fraction 0..1
-  std::optional<double> eta_seconds;   // remaining wall time, from the progress rate so far
+  std::optional<double> eta_seconds;   // remaining wall time: the cost model until 2 % progress, then the progress rate
   // Handed to an executor that has not started it yet (Slurm PENDING): the stored state is running (the
   // daemon no longer holds it), the record says executor_state "pending" with the executor's reason.
   bool waiting = false;

@@ -90,7 +90,7 @@ struct InProcess {
   TempDir dir;
   wetgran::server::Store store{dir.file("h.db")};
   wetgran::server::RunQueue queue{store};
-  wetgran::server::LocalExecutor executor{0, queue};
+  wetgran::server::LocalExecutor executor{0, wetgran::server::LocalOptions{}, queue};
   wetgran::server::Api api{store, queue, wetgran::server::ApiOptions{}};
   InProcess() { queue.attach(executor); }
   wetgran::server::HttpResponse post(const std::string& target, const std::string& body) {

@@ -1,0 +1,55 @@
+#include "admission.h"
+
+#include <cstdio>
+#include <string>
+
+#include "problem.h"
+#include "wetgran/run_cost.h"
+
+namespace wetgran::server {
+namespace {
+
+std::string g3(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+std::string mib(double bytes) { return g3(bytes / (1 << 20)) + " MiB"; }
+
+}  // namespace
+
+void admit_run(const RunSpec& spec, const AdmissionLimits& limits) {
+  const RunCost c = estimate_cost(spec);
+  const std::string what = " (" + g3(c.disks) + " disks x " + g3(c.steps) + " steps)";
+  if (c.cpu_seconds > limits.max_run_cpu_seconds)
+    throw unprocessable("the run is estimated to need " + g3(c.cpu_seconds) + " CPU-seconds" + what +
+                            ", more than this daemon's limit of " + g3(limits.max_run_cpu_seconds) +
+                            " s (--max-run-cpu); shorten the strain, raise the shear rate or use a smaller box",
+                        "strain", "runs estimated at most " + g3(limits.max_run_cpu_seconds) + " CPU-seconds");
+  if (c.memory_bytes > static_cast<double>(limits.max_run_memory_bytes))
+    throw unprocessable("the run is estimated to need " + mib(c.memory_bytes) + " of memory" + what +
+                            ", more than this daemon's limit of " +
+                            mib(static_cast<double>(limits.max_run_memory_bytes)) +
+                            " (--max-run-memory); use a smaller box or fewer snapshots",
+                        spec.snapshots > 1000 ? "snapshots" : "L",
+                        "runs estimated at most " + mib(static_cast<double>(limits.max_run_memory_bytes)));
+}
+
+void admit_sweep(const std::vector<RunSpec>& specs, const AdmissionLimits& limits) {
+  if (specs.size() > limits.max_sweep_runs)
+    throw unprocessable("the grid has " + std::to_string(specs.size()) + " runs, more than this daemon's limit of " +
+                            std::to_string(limits.max_sweep_runs) + " (--max-sweep-runs)",
+                        "seeds", "at most " + std::to_string(limits.max_sweep_runs) + " runs per sweep");
+  double total = 0;
+  for (const auto& s : specs) {
+    admit_run(s, limits);
+    total += estimate_cost(s).cpu_seconds;
+  }
+  if (total > limits.max_sweep_cpu_seconds)
+    throw unprocessable("the sweep is estimated to need " + g3(total) + " CPU-seconds in all, more than this daemon's " +
+                            "limit of " + g3(limits.max_sweep_cpu_seconds) + " s (--max-sweep-cpu); split it",
+                        "seeds", "sweeps estimated at most " + g3(limits.max_sweep_cpu_seconds) + " CPU-seconds");
+}
+
+}  // namespace wetgran::server
