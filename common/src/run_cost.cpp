@@ -1,10 +1,45 @@
 #include "wetgran/run_cost.h"
 
+#include <algorithm>
+#include <array>
+#include <utility>
+
 #include "engine/packing.h"
 #include "engine/run_length.h"
 #include "engine/time_step.h"
 
 namespace wetgran {
+namespace {
+
+// Fits to wgsim on the reference machine (2 shared cores), docs/engine.md (Cost model) has the data.
+// Peak resident memory: the process and libraries, the engine's per-disk state (particles, Gear5's four
+// extra derivatives per axis, the neighbour list with its pairs, reference positions and cells), the
+// final frame in the result and its JSON, and each snapshot in the result and its JSON.
+constexpr double kBaseBytes = 5.5e6;
+constexpr double kBytesPerDiskVerlet = 140, kBytesPerDiskGear5 = 210;
+constexpr double kFrameBytesPerDisk = 160;
+constexpr double kSnapshotBytes = 4.7e3, kProfileBytes = 3.7e3;  // per snapshot; profiles add the stripes
+
+// CPU: the step at the upper end of the bench figures (30-45 ns per particle-step, bench/bench_engine.cpp),
+// and the FIRE packing per disk, which depends steeply on phi near jamming (phi_J ~ 0.84).
+constexpr double kSecondsPerParticleStep = 45e-9;
+constexpr std::array<std::pair<double, double>, 13> kPackingSecondsPerDisk = {{
+    {0.05, 3e-6}, {0.30, 8e-6}, {0.60, 17e-6}, {0.78, 50e-6}, {0.80, 60e-6}, {0.82, 70e-6}, {0.83, 100e-6},
+    {0.84, 1.7e-3}, {0.85, 550e-6}, {0.86, 600e-6}, {0.88, 420e-6}, {0.90, 280e-6}, {1.00, 280e-6}}};
+
+double packing_seconds_per_disk(double phi) {
+  const auto& t = kPackingSecondsPerDisk;
+  if (phi <= t.front().first) return t.front().second;
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    if (phi <= t[k].first) {
+      const double w = (phi - t[k - 1].first) / (t[k].first - t[k - 1].first);
+      return t[k - 1].second + w * (t[k].second - t[k - 1].second);
+    }
+  }
+  return t.back().second;
+}
+
+}  // namespace
 
 double resolved_time_step(const RunSpec& s) {
   return engine::time_step_used(s.dt, s.dt_factor, s.C, s.alpha, s.shear_rate);
@@ -14,8 +49,10 @@ RunCost estimate_cost(const RunSpec& s) {
   RunCost c;
   c.disks = engine::disk_count(s.phi, s.L);
   c.steps = engine::step_count(s.strain, s.shear_rate, resolved_time_step(s));
-  c.memory_bytes = 0;
-  c.cpu_seconds = 40e-9 * c.disks * c.steps;
+  const double per_disk = s.integrator == Integrator::Gear5 ? kBytesPerDiskGear5 : kBytesPerDiskVerlet;
+  c.memory_bytes = kBaseBytes + c.disks * (per_disk + (s.frame ? kFrameBytesPerDisk : 0.0)) +
+                   s.snapshots * (kSnapshotBytes + (s.profiles ? kProfileBytes : 0.0));
+  c.cpu_seconds = kSecondsPerParticleStep * c.disks * c.steps + packing_seconds_per_disk(s.phi) * c.disks;
   return c;
 }
 

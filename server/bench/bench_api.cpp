@@ -26,6 +26,7 @@
 #include "compress.h"
 #include "ingest.h"
 #include "store.h"
+#include "wetgran/run_cost.h"
 #include "wetgran/run_spec.h"
 
 namespace beast = boost::beast;
@@ -47,7 +48,7 @@ nlohmann::json synthetic_result(const wetgran::RunSpec& spec, std::mt19937_64& r
   r["engine_version"] = wetgran::kEngineVersion;
   r["status"] = "ok";
   r["params"] = wetgran::to_json(spec);
-  const int N = static_cast<int>(2 * std::round(spec.phi * L * L / (2 * 0.807)));
+  const int N = static_cast<int>(wetgran::estimate_cost(spec).disks);
   r["N"] = N;
   r["N_small"] = N / 2;
   r["N_large"] = N / 2;

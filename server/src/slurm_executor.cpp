@@ -12,6 +12,7 @@
 
 #include "log.h"
 #include "subprocess.h"
+#include "wetgran/run_cost.h"
 
 namespace wetgran::server {
 
@@ -21,17 +22,7 @@ namespace fs = std::filesystem;
 // pure helpers
 namespace slurm {
 
-double estimated_seconds(const RunSpec& s) {
-  constexpr double kSecondsPerParticleStep = 40e-9;
-  constexpr double kMeanDiskArea = 0.807;
-  const double n = std::max(2.0, s.phi * s.L * s.L / kMeanDiskArea);
-  double dt = s.dt;
-  if (!(dt > 0)) dt = 1.3e-3 * std::pow(std::max(s.C, 1.0) / 1e4, -0.4) * (s.dt_factor > 0 ? s.dt_factor : 1.0);
-  const double span = s.shear_rate > 0 ? s.strain / s.shear_rate : s.strain;  // time in tau
-  const double steps = span / dt;
-  const double packing = 5.0 + 1e-3 * n;  // FIRE minimisation and start-up
-  return kSecondsPerParticleStep * n * steps + packing;
-}
+double estimated_seconds(const RunSpec& s) { return estimate_cost(s).cpu_seconds; }
 
 long time_limit_minutes(double expected_seconds, double margin) {
   const double seconds = std::max(1.0, margin) * std::max(0.0, expected_seconds) + 120.0;

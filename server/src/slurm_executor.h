@@ -57,8 +57,7 @@ struct SlurmOptions {
 // --- pure helpers (unit-tested) ---
 namespace slurm {
 
-// Expected wall seconds of a run on one core: ~40 ns per particle-step, N = phi L^2 / 0.807,
-// steps = strain / (shear_rate dt), dt = 1.3e-3 (C/1e4)^-0.4 x dt_factor unless given, plus packing.
+// Expected wall seconds of a run on one core: the cost model's CPU seconds (wetgran/run_cost.h).
 double estimated_seconds(const RunSpec& spec);
 // The --time value in whole minutes for runs of this cost.
 long time_limit_minutes(double expected_seconds, double margin);

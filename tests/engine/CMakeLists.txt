@@ -6,10 +6,10 @@ target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/common/src 
 target_link_libraries(test_engine PRIVATE wetgran_engine GTest::gtest_main wetgran_warnings)
 gtest_discover_tests(test_engine TEST_PREFIX "engine." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-# wgsim as a user runs it: exit codes, messages, files.
+# wgsim as a user runs it: exit codes, messages, files; the cost model against its real memory use.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_wgsim_cli.cpp)
   add_executable(test_wgsim_cli test_wgsim_cli.cpp)
-  target_link_libraries(test_wgsim_cli PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main wetgran_warnings)
+  target_link_libraries(test_wgsim_cli PRIVATE wetgran_engine nlohmann_json::nlohmann_json GTest::gtest_main wetgran_warnings)
   target_compile_definitions(test_wgsim_cli PRIVATE WGSIM_PATH="$<TARGET_FILE:wgsim>")
   add_dependencies(test_wgsim_cli wgsim)
   gtest_discover_tests(test_wgsim_cli TEST_PREFIX "wgsim." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -4,6 +4,8 @@
 // owners, bridged pairs first within a block, owners ascending within each group.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <set>
 #include <utility>
 
@@ -63,4 +65,36 @@ TEST(NeighborList, BuildHoldsEveryPairInRangeOnceByBlockBridgedFirst) {
     }
     EXPECT_GT(bridged_in_block, 0) << "block " << c;
   }
+}
+
+TEST(NeighborList, BuildRefusesPositionsOutsideTheBoxAndKeepsTheList) {
+  // A position the wrap could not bring back (a disk that moved more than L in one step, or NaN) must be
+  // reported, never turned into a cell index; the last good list stays as it was.
+  const double L = 20.0;
+  World w(wetgran::testing::make_disks({{5.0, 5.0, 0, 0, false}, {5.9, 5.0, 0, 0, true}, {12.0, 12.0, 0, 0, false}}),
+          L, 0.1, 0.05, 1e-3);
+  const auto pairs = w.nl.partner.size();
+  ASSERT_EQ(pairs, 1u);
+  const std::int64_t builds = w.nl.builds();
+  for (double bad : {-30.0, L, 1e300, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    engine::Particles p = w.p;
+    p.x[2] = bad;
+    EXPECT_FALSE(w.nl.build(p, w.box, 0.0, true)) << bad;
+    EXPECT_EQ(w.nl.bad_disk(), 2) << bad;
+    EXPECT_EQ(w.nl.partner.size(), pairs);
+    p = w.p;
+    p.y[0] = bad;
+    EXPECT_FALSE(w.nl.build(p, w.box, 0.0, false)) << bad;
+    EXPECT_EQ(w.nl.bad_disk(), 0) << bad;
+  }
+  EXPECT_EQ(w.nl.builds(), builds);
+  EXPECT_TRUE(w.nl.build(w.p, w.box, 0.0, false));
+  EXPECT_EQ(w.nl.bad_disk(), -1);
+}
+
+TEST(NeighborList, DynamicsReportsADiskThatLeftTheBox) {
+  World w(wetgran::testing::make_disks({{5.0, 5.0, 0, 0, false}, {12.0, 12.0, 0, 0, false}}), 20.0, 0.1, 0.05, 1e-3);
+  w.p.vx[1] = 1e9;  // 1e6 D in one step: far beyond one box length
+  const auto rep = w.dyn.step(w.p, 1);
+  EXPECT_NE(rep.failure.find("outside the box"), std::string::npos) << rep.failure;
 }

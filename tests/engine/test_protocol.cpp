@@ -166,3 +166,16 @@ TEST(Protocol, ProfilesAndWindowCanBeSwitchedOff) {
   // The instantaneous observables do not depend on whether the window ones are computed.
   EXPECT_EQ(j["snapshots"][5]["stress"].dump(), k["snapshots"][5]["stress"].dump());
 }
+
+TEST(Protocol, StopFlagIsHonouredDuringThePacking) {
+  // Set before the run: it must end in the packing, before any step (not at the first check of the loop).
+  RunSpec s = small_run(0.84, 0.05, 0.05, 60.0, 10.0);  // near jamming: a long FIRE relaxation
+  std::atomic<bool> stop{true};
+  RunControl c;
+  c.stop = &stop;
+  const RunResult r = run_simulation(s, c);
+  EXPECT_EQ(r.status, "cancelled");
+  EXPECT_EQ(r.steps, 0);
+  EXPECT_NE(r.error.find("packing"), std::string::npos) << r.error;
+  EXPECT_TRUE(r.snapshots.empty());
+}

@@ -1,6 +1,9 @@
 // RunSpec: defaults, validation naming the field and range, canonical JSON and identity hash.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "wetgran/run_spec.h"
@@ -68,4 +71,78 @@ TEST(RunSpec, JsonRoundTripAndHashIdentity) {
   // Key order and spelling of defaults do not matter.
   const RunSpec d = run_spec_from_json({{"dt", 0.001}, {"seed", 5}, {"eps", 0.02}, {"phi", 0.7}, {"C", 1e4}});
   EXPECT_EQ(spec_hash(a), spec_hash(d));
+}
+
+TEST(RunSpec, NegativeZeroIsZero) {
+  // -0 and 0 are the same physics: the same canonical text, run id and echo.
+  const nlohmann::json zeros = {{"eps", 0.0}, {"shear_rate", 0.0}, {"strain_skip", 0.0}, {"velocity_noise", 0.0}};
+  const nlohmann::json negative = {{"eps", -0.0}, {"shear_rate", -0.0}, {"strain_skip", -0.0}, {"velocity_noise", -0.0}};
+  const RunSpec a = run_spec_from_json(zeros), b = run_spec_from_json(negative);
+  EXPECT_EQ(canonical_string(a), canonical_string(b));
+  EXPECT_EQ(spec_hash(a), spec_hash(b));
+  EXPECT_FALSE(std::signbit(b.eps));
+  EXPECT_EQ(to_json(b).dump().find("-0"), std::string::npos) << to_json(b).dump();
+  // Also for a spec built in code.
+  RunSpec c = a;
+  c.eps = -0.0;
+  c.strain_skip = -0.0;
+  EXPECT_EQ(spec_hash(a), spec_hash(c));
+}
+
+namespace {
+// The field a spec is refused for (empty when accepted).
+std::string refused_field(const nlohmann::json& j) {
+  try {
+    run_spec_from_json(j);
+  } catch (const ValidationError& e) {
+    return e.field();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(RunSpec, WhatTheEngineCannotComputeIsRefusedNamingTheField) {
+  const nlohmann::json tiny = {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 8}, {"strain", 1},
+                               {"strain_skip", 0.5}, {"snapshots", 3}};
+  auto with = [&](const nlohmann::json& extra) {
+    nlohmann::json j = tiny;
+    j.update(extra);
+    return j;
+  };
+  // A time step beyond two collision times, with either integrator, wet or dry.
+  EXPECT_EQ(refused_field(with({{"dt", 0.9}})), "dt");
+  EXPECT_EQ(refused_field(with({{"dt", 1}})), "dt");
+  EXPECT_EQ(refused_field(with({{"dt", 0.9}, {"integrator", "verlet"}})), "dt");
+  EXPECT_EQ(refused_field(with({{"dt", 0.9}, {"eps", 0}})), "dt");
+  // Disks so soft that the bridge alone overloads them; dry, that the automatic dt exceeds 1 tau.
+  EXPECT_EQ(refused_field(with({{"C", 1e-223}})), "C");
+  EXPECT_EQ(refused_field(with({{"C", 1e-223}, {"eps", 0}})), "C");
+  EXPECT_EQ(refused_field(with({{"alpha", 4}})), "C");
+  // More steps than the engine's limit: the field furthest from typical.
+  EXPECT_EQ(refused_field(with({{"shear_rate", 1e-300}})), "shear_rate");
+  EXPECT_EQ(refused_field(with({{"dt", 1e-300}})), "dt");
+  EXPECT_EQ(refused_field(with({{"dt_factor", 1e-300}})), "dt_factor");
+  EXPECT_EQ(refused_field(with({{"strain", 1e6}, {"shear_rate", 0}, {"C", 1e12}})), "strain");
+  EXPECT_EQ(refused_field(with({{"alpha", 0.25}, {"C", 1e12}})), "C");
+  // The bound in the message is itself accepted.
+  const ValidationError e = error_of(with({{"dt", 0.9}}));
+  const std::string allowed = e.allowed();
+  const double top = std::stod(allowed.substr(allowed.find(',') + 1));
+  EXPECT_GT(top, 0.01) << allowed;
+  EXPECT_EQ(refused_field(with({{"dt", top}})), "") << allowed;
+  EXPECT_EQ(refused_field(with({{"dt", top * 1.02}})), "dt") << allowed;
+  const ValidationError g = error_of(with({{"shear_rate", 1e-300}}));
+  const double lowest = std::stod(g.allowed().substr(1));
+  EXPECT_EQ(refused_field(with({{"shear_rate", lowest}})), "") << g.allowed();
+}
+
+TEST(RunSpec, TypicalAndStudySpecsStayAccepted) {
+  EXPECT_EQ(refused_field(nlohmann::json::object()), "");
+  for (const char* integrator : {"gear5", "verlet"})
+    for (double f : {0.25, 0.5, 1.0, 2.0, 4.0, 100.0})  // the work-precision study's factors, and the top
+      EXPECT_EQ(refused_field({{"integrator", integrator}, {"dt_factor", f}, {"shear_rate", 0.05}}), "") << f;
+  EXPECT_EQ(refused_field({{"dt", 0.08}, {"shear_rate", 0.1}}), "");  // fails at run time, as before
+  EXPECT_EQ(refused_field({{"shear_rate", 0}, {"strain", 100}, {"strain_skip", 10}}), "");
+  EXPECT_EQ(refused_field({{"C", 1e6}, {"alpha", 2.5}}), "");
+  EXPECT_EQ(refused_field({{"phi", 0.86}, {"eps", 0.2}, {"shear_rate", 1}}), "");
 }

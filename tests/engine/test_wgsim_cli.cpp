@@ -1,12 +1,19 @@
 // wgsim as a user runs it: parameters, exit codes, messages and files.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "wetgran/run_cost.h"
 
 namespace fs = std::filesystem;
 
@@ -97,4 +104,82 @@ TEST(WgsimCli, UnstableRunExitsOneWithReason) {
   const auto j = nlohmann::json::parse(std::ifstream(out));
   EXPECT_EQ(j["status"], "failed");
   EXPECT_NE(j["error"].get<std::string>().find("step"), std::string::npos);
+}
+
+TEST(WgsimCli, SpecsThatUsedToCrashAreRefusedNamingTheField) {
+  // Each of these crashed the engine (a cell index from a runaway position) or ran one meaningless step.
+  const fs::path out = temp_dir() / "refused.json";
+  const std::string base =
+      "--phi 0.7 --eps 0.05 --shear-rate 0.1 --L 8 --strain 1 --strain-skip 0.5 --snapshots 3 -q --out " + out.string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--dt 0.9", "dt"},
+      {"--dt 1", "dt"},
+      {"--C 1e-223", "C"},
+      {"--dt 0.9 --integrator verlet", "dt"},
+      {"--dt 0.9 --eps 0", "dt"},
+      {"--shear-rate 1e-300", "shear_rate"},
+      {"--dt 1e-300", "dt"},
+      {"--dt-factor 1e-300", "dt_factor"},
+  };
+  for (const auto& [extra, field] : cases) {
+    fs::remove(out);
+    const auto o = run(base + " " + extra);
+    EXPECT_EQ(o.code, 2) << extra << ": " << o.output;
+    EXPECT_NE(o.output.find("wgsim: " + field + ": "), std::string::npos) << extra << ": " << o.output;
+    EXPECT_NE(o.output.find("(allowed: "), std::string::npos) << extra << ": " << o.output;
+    EXPECT_FALSE(fs::exists(out)) << extra;
+  }
+}
+
+TEST(WgsimCli, RunawayDiskEndsFailedNotInACrash) {
+  // Accepted (about one step per collision) but unstable with the guards relaxed: a disk jumps by more
+  // than the box in one step. The run must end "failed" naming it, never index a cell with it.
+  const fs::path out = temp_dir() / "runaway.json";
+  const auto o = run("--phi 0.9 --eps 0 --shear-rate 0.1 --L 8 --strain 1 --strain-skip 0.5 --snapshots 3 --dt 0.12 "
+                     "--velocity-noise 0 --max-overlap 1 --energy-tol 1e6 --seed 1 -q --out " + out.string());
+  EXPECT_EQ(o.code, 1) << o.output;
+  const auto j = nlohmann::json::parse(std::ifstream(out));
+  EXPECT_EQ(j["status"], "failed");
+  const std::string error = j["error"];
+  EXPECT_NE(error.find("step "), std::string::npos) << error;
+  EXPECT_NE(error.find("outside the box"), std::string::npos) << error;
+}
+
+TEST(WgsimCli, NegativeZeroIsEchoedAsZero) {
+  const fs::path out = temp_dir() / "zero.json";
+  const auto o = run(std::string(kTiny) + " --velocity-noise -0.0 -q --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const auto j = nlohmann::json::parse(std::ifstream(out));
+  EXPECT_EQ(j["params"]["velocity_noise"].dump(), "0.0");
+}
+
+namespace {
+// Peak resident bytes of one wgsim run, from the kernel's accounting of the child.
+double max_rss_bytes(const std::string& args) {
+  const std::string cmd = "exec " + std::string(WGSIM_PATH) + " " + args + " >/dev/null 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  rusage ru{};
+  wait4(pid, &status, 0, &ru);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
+  return 1024.0 * static_cast<double>(ru.ru_maxrss);  // Linux: kilobytes
+}
+}  // namespace
+
+TEST(WgsimCli, CostModelMemoryMatchesTheMeasuredPeak) {
+  // A mid-size run: ~9,700 disks, 200 snapshots with profiles, the frame kept.
+  const std::string params = "--L 100 --strain 0.002 --strain-skip 0 --snapshots 200";
+  wetgran::RunSpec s;
+  s.L = 100;
+  s.strain = 0.002;
+  s.strain_skip = 0;
+  s.snapshots = 200;
+  const double estimate = wetgran::estimate_cost(s).memory_bytes;
+  const double measured = max_rss_bytes(params + " -q --out " + (temp_dir() / "mem.json").string());
+  EXPECT_LT(estimate, 1.5 * measured) << "estimate " << estimate << " measured " << measured;
+  EXPECT_GT(estimate, measured / 1.5) << "estimate " << estimate << " measured " << measured;
 }

@@ -4,22 +4,21 @@
 
 #include "slurm_executor.h"
 #include "subprocess.h"
+#include "wetgran/run_cost.h"
 
 using namespace wetgran;
 using namespace wetgran::server;
 
-TEST(SlurmCost, DefaultRunMatchesTheCostModel) {
+TEST(SlurmCost, IsTheCostModelsCpuSeconds) {
   RunSpec s;  // phi 0.78, L 20, strain 10, shear rate 0.02, C 1e4
-  const double n = 0.78 * 400 / 0.807;
-  const double steps = 10 / (0.02 * 1.3e-3);
-  EXPECT_NEAR(slurm::estimated_seconds(s), 40e-9 * n * steps + 5 + 1e-3 * n, 1e-6);
+  EXPECT_EQ(slurm::estimated_seconds(s), estimate_cost(s).cpu_seconds);
+  EXPECT_GT(slurm::estimated_seconds(s), 1.0);
 }
 
 TEST(SlurmCost, HarderDisksNeedSmallerStepsAndMoreTime) {
   RunSpec soft, hard;
   hard.C = 1e5;
-  EXPECT_NEAR(slurm::estimated_seconds(hard) - 5 - 1e-3 * hard.phi * 400 / 0.807,
-              (slurm::estimated_seconds(soft) - 5 - 1e-3 * soft.phi * 400 / 0.807) * std::pow(10.0, 0.4), 1e-6);
+  EXPECT_GT(slurm::estimated_seconds(hard), 2 * slurm::estimated_seconds(soft));
 }
 
 TEST(SlurmCost, ExplicitDtIsUsed) {

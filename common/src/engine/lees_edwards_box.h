@@ -47,6 +47,8 @@ class LeesEdwardsBox {
 
   // Bring a disk back into the primary box. Crossing x = L re-enters at x - L with y -= offset and
   // v_y -= shear_rate L (the reverse at x = 0). Returns -1, 0, +1: the image shift applied in x (in L).
+  // One image shift only: a disk that moved more than L in x in one step stays outside [0, L), and the
+  // neighbour-list build reports it (a clamp here would hide the jump).
   int wrap(double& x, double& y, double& vy) const {
     int shift = 0;
     if (x >= L_) {
@@ -59,10 +61,10 @@ class LeesEdwardsBox {
       y += offset_;
       vy += shear_rate_ * L_;
       shift = -1;
+      if (x >= L_) x = std::nextafter(L_, 0.0);  // a tiny negative x + L rounded up to L
     }
     if (y >= L_ || y < 0.0) y -= L_ * std::floor(y * inv_L_);
-    if (x >= L_) x = std::nextafter(L_, 0.0);  // guard against round-off landing exactly on L
-    if (y >= L_) y = 0.0;
+    if (y >= L_) y = 0.0;  // round-off of a tiny negative y
     return shift;
   }
 
