@@ -168,8 +168,8 @@ void check_step_count(const RunSpec& s) {
                                                : "strain / dt (unsheared: strain is a time) = " + num(s.strain) +
                                                      " / " + num(dt);
   throw ValidationError(pick->field,
-                        "the run would take " + num(steps) + " steps (" + formula + "), more than the engine's limit of " +
-                            num(kMaxSteps),
+                        "the run would take " + num(steps) + " steps (" + formula +
+                            "), more than the engine's limit of " + num(kMaxSteps),
                         pick->allowed + " at the other fields' values");
 }
 

@@ -176,6 +176,6 @@ TEST(Protocol, StopFlagIsHonouredDuringThePacking) {
   const RunResult r = run_simulation(s, c);
   EXPECT_EQ(r.status, "cancelled");
   EXPECT_EQ(r.steps, 0);
-  EXPECT_NE(r.error.find("packing"), std::string::npos) << r.error;
+  EXPECT_EQ(r.error, "cancelled during the initial packing");
   EXPECT_TRUE(r.snapshots.empty());
 }

@@ -76,7 +76,8 @@ TEST(RunSpec, JsonRoundTripAndHashIdentity) {
 TEST(RunSpec, NegativeZeroIsZero) {
   // -0 and 0 are the same physics: the same canonical text, run id and echo.
   const nlohmann::json zeros = {{"eps", 0.0}, {"shear_rate", 0.0}, {"strain_skip", 0.0}, {"velocity_noise", 0.0}};
-  const nlohmann::json negative = {{"eps", -0.0}, {"shear_rate", -0.0}, {"strain_skip", -0.0}, {"velocity_noise", -0.0}};
+  const nlohmann::json negative = {
+      {"eps", -0.0}, {"shear_rate", -0.0}, {"strain_skip", -0.0}, {"velocity_noise", -0.0}};
   const RunSpec a = run_spec_from_json(zeros), b = run_spec_from_json(negative);
   EXPECT_EQ(canonical_string(a), canonical_string(b));
   EXPECT_EQ(spec_hash(a), spec_hash(b));
