@@ -10,12 +10,27 @@
 #include <boost/asio/steady_timer.hpp>
 
 #include "api.h"
+#include "api_support.h"
 #include "http_listener.h"
 #include "executor_factory.h"
 #include "run_queue.h"
 #include "store.h"
 
 namespace wetgran::server {
+
+namespace {
+
+// Local workers write their files in the temporary directory, not next to the store: a store whose disk is
+// full keeps finished results in memory until it can take them (docs/server.md, Storage faults), which
+// only works if the workers could still write them. One directory per store, so that a restart finds
+// (and removes) what a killed daemon left.
+std::filesystem::path default_work_dir(const std::string& db) {
+  std::error_code ec;
+  const auto abs = std::filesystem::weakly_canonical(db, ec);
+  return std::filesystem::temp_directory_path() / ("wetgran-work-" + fnv1a_hex(ec ? db : abs.string()));
+}
+
+}  // namespace
 
 namespace net = boost::asio;
 
@@ -103,7 +118,7 @@ int run_daemon(const DaemonConfig& config) {
   std::unique_ptr<Executor> executor;
   try {
     LocalOptions local = config.local;
-    if (local.work_dir.empty()) local.work_dir = config.db + ".work";
+    if (local.work_dir.empty()) local.work_dir = default_work_dir(config.db);
     ExecutorConfig ec{config.executor, config.workers, local, config.slurm, {}};
     ec.still_wanted = [st = store.get()](const std::string& id) {
       auto run = st->get_run(id);

@@ -23,7 +23,7 @@ struct DaemonConfig {
   std::string listen = "127.0.0.1:8080";
   unsigned workers = 1;
   std::string executor = "local";  // or "slurm"
-  LocalOptions local;               // local worker processes (work_dir empty: the store path + ".work")
+  LocalOptions local;               // local worker processes (work_dir empty: default_work_dir in daemon.cpp)
   AdmissionLimits admission;
   SlurmOptions slurm;               // with executor "slurm" (docs/slurm.md)
   std::optional<std::string> token;  // contents of --token-file

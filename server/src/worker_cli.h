@@ -26,7 +26,8 @@ inline void add_worker_options(CLI::App& app, LocalOptions& o, AdmissionLimits& 
   auto* w = app.add_option_group("Workers", "each run is computed by a child process, wgsim --job");
   w->add_option("--wgsim", o.wgsim, "worker program (with --executor slurm: as seen from the compute nodes)")
       ->capture_default_str();
-  w->add_option("--work-dir", o.work_dir, "local workers' directory (default: the store's path + .work)");
+  w->add_option("--work-dir", o.work_dir,
+                "local workers' directory (default: wetgran-work-<hash of the store path> in the temporary directory)");
   w->add_option("--worker-cpu-factor", o.cpu_factor,
                 "a local worker is stopped after max(--worker-cpu-min, this x the run's estimated CPU time)")
       ->check(CLI::Range(1e-6, 1e6))

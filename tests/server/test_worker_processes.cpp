@@ -1,6 +1,6 @@
 // Local worker processes: every run is computed by a child `wgsim --job`, so a run that crashes, runs out
 // of its memory or CPU-time limit, or is cancelled ends alone while the daemon carries on. The children are
-// found through /proc by their working directory, <db>.work/<run id>.
+// found through /proc by their working directory, <--work-dir>/<run id>.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -16,11 +16,14 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// The pid of the worker computing run `id` under the store `db`, or -1.
-pid_t worker_pid(const std::string& db, const std::string& id) {
+// The workers' directory of a test's daemon.
+std::string work_dir(const TempDir& dir) { return dir.file("work"); }
+
+// The pid of the worker computing run `id` in `work`, or -1.
+pid_t worker_pid(const std::string& work, const std::string& id) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  const fs::path want = fs::weakly_canonical(fs::path(db + ".work") / id, ec);
+  const fs::path want = fs::weakly_canonical(fs::path(work) / id, ec);
   for (const auto& e : fs::directory_iterator("/proc", ec)) {
     const std::string name = e.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
@@ -54,13 +57,13 @@ nlohmann::json slow_setup_run() {
 
 TEST(WorkerProcesses, ACrashingRunFailsAloneWithTheSignalAndTheDaemonCarriesOn) {
   TempDir dir;
-  Daemon d(dir, {"--workers", "2"});
+  Daemon d(dir, {"--workers", "2", "--work-dir", work_dir(dir)});
   d.start();
   auto c = d.client();
   const std::string victim = c.post_json("/v1/runs", tiny_run(1, 200)).json()["id"];
   const std::string other = c.post_json("/v1/runs", tiny_run(2, 20)).json()["id"];
   pid_t pid = -1;
-  ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(d.db(), victim)) > 0; }, 30s)) << d.log();
+  ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(work_dir(dir), victim)) > 0; }, 30s)) << d.log();
   ASSERT_EQ(::kill(pid, SIGSEGV), 0);
   auto rec = wait_state(c, victim, {"done", "failed", "queued"}, 30s);
   ASSERT_EQ(rec["state"], "failed") << rec.dump();
@@ -79,12 +82,12 @@ TEST(WorkerProcesses, ACrashingRunFailsAloneWithTheSignalAndTheDaemonCarriesOn) 
 
 TEST(WorkerProcesses, CancelKillsTheWorkerAtOnceEvenDuringSetUp) {
   TempDir dir;
-  Daemon d(dir, {"--workers", "1"});
+  Daemon d(dir, {"--workers", "1", "--work-dir", work_dir(dir)});
   d.start();
   auto c = d.client();
   const std::string id = c.post_json("/v1/runs", slow_setup_run()).json()["id"];
   pid_t pid = -1;
-  ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(d.db(), id)) > 0; }, 30s)) << d.log();
+  ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(work_dir(dir), id)) > 0; }, 30s)) << d.log();
   EXPECT_DOUBLE_EQ(c.get("/v1/runs/" + id).json()["progress"].get<double>(), 0.0);  // still setting up
   ASSERT_EQ(c.del("/v1/runs/" + id).status, 200);
   EXPECT_TRUE(wait_for([&] { return process_gone(pid); }, 2s)) << "worker " << pid << " still alive";
@@ -99,36 +102,36 @@ TEST(WorkerProcesses, SigtermStopsTheDaemonWithinSecondsAndRequeuesWhatRan) {
   std::string id;
   pid_t pid = -1;
   {
-    Daemon d(dir, {"--workers", "1"});
+    Daemon d(dir, {"--workers", "1", "--work-dir", work_dir(dir)});
     d.start();
     auto c = d.client();
     id = c.post_json("/v1/runs", slow_setup_run()).json()["id"];
-    ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(d.db(), id)) > 0; }, 30s)) << d.log();
+    ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(work_dir(dir), id)) > 0; }, 30s)) << d.log();
     const auto t0 = std::chrono::steady_clock::now();
     EXPECT_EQ(d.terminate(std::chrono::seconds(5)), 0) << d.log();
     EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
     EXPECT_TRUE(process_gone(pid));
   }
-  Daemon d(dir, {"--workers", "0"});
+  Daemon d(dir, {"--workers", "0", "--work-dir", work_dir(dir)});
   d.start();
   EXPECT_EQ(d.client().get("/v1/runs/" + id).json()["state"], "queued");
 }
 
 TEST(WorkerProcesses, KillNineOfTheDaemonLeavesNoWorkerBehind) {
   TempDir dir;
-  Daemon d(dir, {"--workers", "1"});
+  Daemon d(dir, {"--workers", "1", "--work-dir", work_dir(dir)});
   d.start();
   auto c = d.client();
   const std::string id = c.post_json("/v1/runs", slow_setup_run()).json()["id"];
   pid_t pid = -1;
-  ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(d.db(), id)) > 0; }, 30s)) << d.log();
+  ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(work_dir(dir), id)) > 0; }, 30s)) << d.log();
   d.kill9();
   EXPECT_TRUE(wait_for([&] { return process_gone(pid); }, 2s)) << "orphaned worker " << pid;
 }
 
 TEST(WorkerProcesses, AMemoryBlowUpFailsTheRunWithTheLimit) {
   TempDir dir;
-  Daemon d(dir, {"--workers", "1", "--worker-memory", "96"});
+  Daemon d(dir, {"--workers", "1", "--work-dir", work_dir(dir), "--worker-memory", "96"});
   d.start();
   auto c = d.client();
   nlohmann::json big = slow_setup_run();
@@ -142,7 +145,7 @@ TEST(WorkerProcesses, AMemoryBlowUpFailsTheRunWithTheLimit) {
 
 TEST(WorkerProcesses, ARunBeyondItsCpuTimeLimitFailsWithTheLimit) {
   TempDir dir;
-  Daemon d(dir, {"--workers", "1", "--worker-cpu-min", "1", "--worker-cpu-factor", "0.001"});
+  Daemon d(dir, {"--workers", "1", "--work-dir", work_dir(dir), "--worker-cpu-min", "1", "--worker-cpu-factor", "0.001"});
   d.start();
   auto c = d.client();
   const std::string id = c.post_json("/v1/runs", tiny_run(5, 2000)).json()["id"];

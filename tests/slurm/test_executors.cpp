@@ -135,7 +135,7 @@ TEST_P(Executors, FailingRunBecomesFailedWithTheEngineReason) {
   d.start();
   auto c = d.client();
   auto spec = tiny_run(3);
-  spec["dt"] = 0.5;  // far too large: the engine's stability guard stops the run
+  spec["dt"] = 0.05;  // accepted (above 0.5 steps per collision), but unstable: the overlap guard stops the run
   const std::string id = c.post_json("/v1/runs", spec).json()["id"];
   auto rec = wait_state(c, id, {"done", "failed"}, 60s);
   ASSERT_EQ(rec["state"], "failed") << rec.dump();

@@ -132,7 +132,7 @@ void Simulation::absorb(std::int64_t n, const StepReport& rep) {
 
   if (sums_.max_overlap > spec_.max_overlap * units::kRadiusSmall) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "overlap %.4g D exceeds max_overlap %.3g R_s = %.4g D; dt %.4g or C %.3g too small",
+    std::snprintf(buf, sizeof buf, "overlap %.4g D exceeds max_overlap %.3g R_s = %.4g D; dt %.4g too large or C %.3g too small",
                   sums_.max_overlap, spec_.max_overlap, spec_.max_overlap * units::kRadiusSmall, dt_, spec_.C);
     fail(n, buf);
   }
