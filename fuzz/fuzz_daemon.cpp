@@ -74,7 +74,7 @@ std::vector<std::string> make_template(const std::string& path) {
 }  // namespace
 
 struct FuzzDaemon::Working {
-  explicit Working(const std::string& path) : store(path, store_options()), queue(store), executor(0, queue) {
+  explicit Working(const std::string& path) : store(path, store_options()), queue(store), executor(0, LocalOptions{}, queue) {
     queue.attach(executor);
     ApiOptions ao;
     ao.token = kToken;
