@@ -11,6 +11,18 @@ target_include_directories(wetgran_analysis PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_analysis PUBLIC wetgran_engine nlohmann_json::nlohmann_json Eigen3::Eigen
                       PRIVATE wetgran_warnings)
 
+# Human-readable output shared by wgsim and wgclient: number formats, plain-text tables, the fit report.
+file(GLOB WETGRAN_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cpp)
+add_library(wetgran_report STATIC ${WETGRAN_REPORT_SOURCES})
+target_include_directories(wetgran_report PUBLIC include)
+target_link_libraries(wetgran_report PUBLIC nlohmann_json::nlohmann_json PRIVATE wetgran_warnings)
+
+# Command-line pieces shared by wgsim and wgclient: unknown options and commands with the nearest name.
+file(GLOB WETGRAN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+add_library(wetgran_cli STATIC ${WETGRAN_CLI_SOURCES})
+target_include_directories(wetgran_cli PUBLIC include)
+target_link_libraries(wetgran_cli PUBLIC CLI11::CLI11 PRIVATE wetgran_warnings)
+
 file(GLOB WGSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wgsim/*.cpp)
 add_executable(wgsim ${WGSIM_SOURCES})
-target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis CLI11::CLI11 wetgran_warnings)
+target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis wetgran_report wetgran_cli CLI11::CLI11 wetgran_warnings)

@@ -1,4 +1,4 @@
-// The daemon's REST API (SPEC §4) as the client sees it: JSON in, JSON out. A 4xx/5xx answer becomes a
+// The daemon's REST API (docs/api.md) as the client sees it: JSON in, JSON out. A 4xx/5xx answer becomes a
 // ServerError carrying the problem document; a network failure an UnreachableError (errors.h).
 #pragma once
 

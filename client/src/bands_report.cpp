@@ -2,7 +2,7 @@
 
 #include "csv.h"
 #include "format.h"
-#include "table.h"
+#include "wetgran/units.h"
 
 namespace wgclient {
 namespace {
@@ -12,25 +12,25 @@ using Align = Table::Align;
 
 json field(const json& j, const char* key) { return j.is_object() && j.contains(key) ? j[key] : json(); }
 
-json points_of(const json& bands) {
+}  // namespace
+
+json bands_points(const json& bands) {
   const json p = field(bands, "points");
   return p.is_array() ? p : json::array();
 }
 
-}  // namespace
-
 void print_bands_table(std::ostream& out, const json& bands) {
   const json filter = field(bands, "filter");
-  out << "Shear-band probability at eps = " << sig(field(bands, "eps"), 6) << ", L = " << sig(field(bands, "L"), 6)
+  namespace units = wetgran::units;
+  out << "Shear-band probability at eps = " << sig(field(bands, "eps"), 6) << " " << units::kEnergyUnit
+      << ", L = " << sig(field(bands, "L"), 6) << " " << units::kLengthUnit
       << "  (fraction of snapshots rejected by the " << cell(field(filter, "mode")) << " filter, threshold "
       << sig(field(filter, "threshold"), 3) << ")\n";
   if (field(bands, "error").is_string()) out << "error: " << cell(field(bands, "error")) << "\n";
-  const json points = points_of(bands);
-  if (points.empty()) {
-    out << "no done runs at this eps and L yet\n";
-  } else {
+  const json points = bands_points(bands);
+  if (!points.empty()) {
     Table t({{"PHI", Align::Right},
-             {"SHEAR_RATE", Align::Right},
+             {with_unit("SHEAR_RATE", units::kShearRateUnit), Align::Right},
              {"PROBABILITY", Align::Right},
              {"RUNS", Align::Right},
              {"ACCEPTED", Align::Right},
@@ -54,8 +54,9 @@ void print_bands_table(std::ostream& out, const json& bands) {
 }
 
 void write_bands_csv(std::ostream& out, const json& bands) {
-  write_csv_row(out, {"phi", "eps", "L", "shear_rate", "probability", "probability_err", "runs", "accepted", "rejected"});
-  for (const auto& p : points_of(bands)) {
+  write_csv_row(out,
+                {"phi", "eps", "L", "shear_rate", "probability", "probability_err", "runs", "accepted", "rejected"});
+  for (const auto& p : bands_points(bands)) {
     const auto row = [&](const json& r, const std::string& rate) {
       write_csv_row(out, {cell(field(p, "phi")), cell(field(p, "eps")), cell(field(p, "L")), rate,
                           cell(field(r, "probability")), cell(field(r, "probability_err")), cell(field(r, "runs")),

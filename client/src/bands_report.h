@@ -8,7 +8,10 @@
 
 namespace wgclient {
 
-// One line per phi (all shear rates), then one per (phi, shear rate).
+// The document's points, [] when it has none.
+nlohmann::json bands_points(const nlohmann::json& bands);
+// One line per phi (all shear rates), then one per (phi, shear rate); the runs still to come. Without
+// points only the title (and the daemon's error) is printed: the command says why it is empty.
 void print_bands_table(std::ostream& out, const nlohmann::json& bands);
 // phi,eps,L,shear_rate,probability,probability_err,runs,accepted,rejected; shear_rate is empty on
 // the per-phi rows (all rates pooled as in the table).

@@ -5,8 +5,8 @@
 namespace wgclient {
 
 void add_engine_options(CLI::App& cmd, EngineOptions& o) {
-  const std::string g = "Engine options (default: the daemon's, SPEC §2)";
-  cmd.add_option("--strain", o.strain, "total strain shear_rate*t (default 10)")->group(g);
+  const std::string g = "Engine options (default: the daemon's; docs/result-format.md lists defaults and ranges)";
+  cmd.add_option("--strain", o.strain, "total strain gammadot t (default 10)")->group(g);
   cmd.add_option("--strain-skip", o.strain_skip, "measurement starts at this strain (default 4)")->group(g);
   cmd.add_option("--snapshots", o.snapshots, "snapshots over [strain-skip, strain] (default 150)")->group(g);
   cmd.add_option("--C", o.C, "repulsion hardness C (default 1e4)")->group(g);

@@ -1,4 +1,5 @@
-// Numbers, uncertainties and durations as a physicist reads them in a terminal.
+// wgclient's number formats: the project's (wetgran/report/format.h, table.h: value ± error, durations,
+// cells, tables) and the two only the client's live views use.
 #pragma once
 
 #include <optional>
@@ -6,29 +7,22 @@
 
 #include <nlohmann/json.hpp>
 
+#include "wetgran/report/format.h"
+#include "wetgran/report/table.h"
+
 namespace wgclient {
 
-// %.{digits}g, "-" for a non-number (null, missing, NaN).
-std::string sig(double v, int digits = 4);
-std::string sig(const nlohmann::json& v, int digits = 4);
-
-// "0.0912 ± 0.0031": the error to 2 significant digits, the value to the same decimal place.
-// A missing error prints the value alone; a missing value prints "-".
-std::string value_err(const nlohmann::json& value, const nlohmann::json& err);
-std::string value_err(double value, double err);
-
-// "16ms", "0.4s", "12s", "3m05s", "2h04m", "3d02h"; "-" for a missing value.
-std::string duration(double seconds);
-std::string duration(const nlohmann::json& seconds);
+using wetgran::report::append_item;
+using wetgran::report::cell;
+using wetgran::report::display_width;
+using wetgran::report::duration;
+using wetgran::report::sig;
+using wetgran::report::Table;
+using wetgran::report::value_err;
+using wetgran::report::with_unit;
 
 // "42%", from a fraction in [0, 1].
 std::string percent(double fraction);
-
-// The shortest text that reads back as the same double (CSV cells); "" for null; strings as they are.
-std::string cell(const nlohmann::json& v);
-
-// Appends `item` to `out`, with `sep` in between when `out` is not empty.
-void append_item(std::string& out, const std::string& sep, const std::string& item);
 
 // j[key] as a double, if it is a number.
 std::optional<double> number_at(const nlohmann::json& j, const char* key);

@@ -8,6 +8,7 @@
 #include "errors.h"
 #include "exit_codes.h"
 #include "terminal.h"
+#include "wetgran/cli/unknown_arguments.h"
 
 #ifndef WETGRAN_VERSION
 #define WETGRAN_VERSION "0.0.0"
@@ -17,7 +18,7 @@ int main(int argc, char** argv) {
   using namespace wgclient;
   CLI::App app{"wgclient: drive the wetgran daemon (wgserverd) from a terminal or a script.\n"
                "Exit codes: 0 ok, 1 the server answered with an error (or a waited-for run failed), 2 usage error,\n"
-               "3 server unreachable."};
+               "3 server unreachable, 4 no runs match (fit, bands, list)."};
   app.set_version_flag("--version", "wgclient " WETGRAN_VERSION);
   GlobalOptions g;
   g.server = kDefaultServer;
@@ -31,14 +32,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.require_subcommand(1);
   app.fallthrough();  // global options are accepted after the command too
+  app.allow_extras();  // unknown arguments are kept (and inherited by the commands) to be reported first
   const std::vector<Command> commands = add_all_commands(app);
 
+  // An unknown option or command is reported before what CLI11 would say ("--shear-rate is required"
+  // when --shear-rat was typed), with the nearest valid name.
+  const auto unknown = [&]() -> bool {
+    const auto message = wetgran::cli::unknown_argument(app, "wgclient");
+    if (message) std::cerr << "wgclient: " << *message << "\n";
+    return message.has_value();
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() != 0 && unknown()) return kExitUsage;
     const int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitUsage;
   }
+  if (unknown()) return kExitUsage;
 
   const Command* chosen = nullptr;
   for (const auto& c : commands)

@@ -1,4 +1,4 @@
-// A run's result (GET /v1/runs/{id}/result, SPEC §5) as CSV: one row per snapshot with strain, time,
+// A run's result (GET /v1/runs/{id}/result, docs/result-format.md) as CSV: one row per snapshot with strain, time,
 // the stress components (total, kinetic, contact), bridges, ruptures, the energy ledger, the stripe
 // v_y profile, and the window averages (stress, v_y) when the run kept them. Columns:
 //   strain,time[,accepted],stress_xx,stress_xy,stress_yx,stress_yy,kinetic_xx..yy,contact_xx..yy,

@@ -5,11 +5,13 @@
 
 #include "format.h"
 #include "progress_bar.h"
+#include "wetgran/units.h"
 
 namespace wgclient {
 namespace {
 
 using Align = Table::Align;
+namespace units = wetgran::units;
 
 std::string progress_cell(const Status& s, bool bars) {
   return bars ? progress_bar(s.progress, 20) + " " + percent(s.progress) : percent(s.progress);
@@ -38,9 +40,9 @@ Table run_table(const std::vector<Status>& runs, bool bars) {
            {"ETA", Align::Right},
            {"CPU", Align::Right},
            {"PHI", Align::Right},
-           {"EPS", Align::Right},
-           {"RATE", Align::Right},
-           {"L", Align::Right},
+           {with_unit("EPS", units::kEnergyUnit), Align::Right},
+           {with_unit("RATE", units::kShearRateUnit), Align::Right},
+           {with_unit("L", units::kLengthUnit), Align::Right},
            {"SEED", Align::Right},
            {"ERROR"}});
   for (const auto& s : runs)
@@ -61,11 +63,12 @@ Table sweep_table(const std::vector<Status>& sweeps, bool bars) {
            {"RUNNING", Align::Right},
            {"QUEUED", Align::Right},
            {"FAILED", Align::Right},
+           {"CANCELLED", Align::Right},
            {"GRID"}});
   for (const auto& s : sweeps)
     t.add_row({s.id, s.state, progress_cell(s, bars), eta_cell(s), cpu_cell(s), std::to_string(s.total),
-               std::to_string(s.done), std::to_string(s.running), std::to_string(s.queued),
-               std::to_string(s.failed + s.cancelled), grid_summary(s.params)});
+               std::to_string(s.done), std::to_string(s.running), std::to_string(s.queued), std::to_string(s.failed),
+               std::to_string(s.cancelled), grid_summary(s.params)});
   return t;
 }
 
@@ -88,6 +91,7 @@ std::string progress_line(const Status& s, int width) {
     if (s.running) o << ", " << s.running << " running";
     if (s.queued) o << ", " << s.queued << " queued";
     if (s.failed) o << ", " << s.failed << " failed";
+    if (s.cancelled) o << ", " << s.cancelled << " cancelled";
   } else {
     o << s.state;
   }

@@ -4,14 +4,14 @@
 #include <string>
 #include <vector>
 
+#include "format.h"
 #include "run_status.h"
-#include "table.h"
 
 namespace wgclient {
 
 // ID STATE PROGRESS ETA CPU PHI EPS RATE L SEED; bars: draw a progress bar in PROGRESS.
 Table run_table(const std::vector<Status>& runs, bool bars);
-// ID STATE PROGRESS ETA CPU RUNS DONE RUNNING QUEUED FAILED GRID.
+// ID STATE PROGRESS ETA CPU RUNS DONE RUNNING QUEUED FAILED CANCELLED GRID: each state in its own column.
 Table sweep_table(const std::vector<Status>& sweeps, bool bars);
 // Runs first, then sweeps, each table only if it has rows.
 std::string status_tables(const std::vector<Status>& all, bool bars);

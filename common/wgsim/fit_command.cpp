@@ -1,7 +1,6 @@
 #include "fit_command.h"
 
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -10,6 +9,8 @@
 #include <vector>
 
 #include "wetgran/analysis.h"
+#include "wetgran/cli/unknown_arguments.h"
+#include "wetgran/report/fit_report.h"
 #include "wetgran/run_spec.h"
 
 namespace {
@@ -17,12 +18,15 @@ namespace {
 namespace wa = wetgran::analysis;
 using nlohmann::json;
 
+// The hint when a shear rate has too few runs for its standard error.
+constexpr char kSparseRatesHint[] = "(--skip-sparse leaves such shear rates out of the fit)";
+
 struct FitArgs {
   std::vector<std::string> files;
-  std::string filter = "amplitude";  // the calibrated default (FilterOptions)
-  double threshold = 0.3;
+  std::string filter = wa::to_string(wa::FilterOptions{}.mode);
+  double threshold = wa::FilterOptions{}.threshold;
   bool window = false, table = false, skip_sparse = false, bands = false;
-  int bootstrap = 200;
+  int bootstrap = wa::FitOptions{}.bootstrap_replicas;
 };
 
 // Reads and digests one result file; throws std::runtime_error naming the file.
@@ -42,52 +46,6 @@ wa::RunDigest digest_file(const std::string& path, const wa::FilterOptions& filt
   }
 }
 
-std::string number(const json& v, const char* format = "%.4g") {
-  if (!v.is_number()) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, v.get<double>());
-  return buf;
-}
-
-// The short human summary of one Fit document.
-void print_table(std::ostream& out, const json& doc) {
-  out << "phi = " << doc["phi"] << ", eps = " << doc["eps"] << ", L = " << doc["L"] << "  (filter "
-      << doc["filter"]["mode"].get<std::string>() << " " << doc["filter"]["threshold"] << ", "
-      << doc["filter"]["profiles"].get<std::string>() << " profiles; " << doc["runs"]["used"] << " runs used, "
-      << doc["runs"]["without_accepted"] << " without accepted snapshots, " << doc["runs"]["failed"] << " failed)\n";
-  char line[160];
-  std::snprintf(line, sizeof line, "  %-4s %10s %10s %10s %10s %9s   %s\n", "", "a", "a_err", "b", "b_err", "chi2/dof",
-                "HB n (flags)");
-  out << line;
-  for (const char* c : {"xx", "xy", "yx", "yy"}) {
-    const json& f = doc["components"][c];
-    const json& hb = f["herschel_bulkley"];
-    std::string flags = hb.contains("flags") && !hb["flags"].empty() ? " " + hb["flags"].dump() : "";
-    std::snprintf(line, sizeof line, "  %-4s %10s %10s %10s %10s %9s   %s%s\n", c, number(f["a"]).c_str(),
-                  number(f["a_err"]).c_str(), number(f["b"]).c_str(), number(f["b_err"]).c_str(),
-                  number(f["chi2_dof"], "%.3g").c_str(), number(hb.value("n", json())).c_str(), flags.c_str());
-    out << line;
-  }
-  out << "  sigma_a = " << number(doc["sigma_a"]) << " +- " << number(doc["sigma_a_err"]) << " F_c/D";
-  if (doc["sigma_a_bootstrap"].is_object())
-    out << "  (bootstrap 68 %: " << number(doc["sigma_a_bootstrap"]["ci68"][0]) << " .. "
-        << number(doc["sigma_a_bootstrap"]["ci68"][1]) << ")";
-  out << "\n";
-  const json& t = doc["theory"];
-  if (t["defined"].get<bool>())
-    out << "  theory: nu = " << number(t["nu"]) << " (measured " << number(t["nu_measured"])
-        << "), n_a nu eps = " << number(t["sigma_a_pred"]) << ", sigma_a/(n_a nu eps) = " << number(t["ratio_na"])
-        << " +- " << number(t["ratio_na_err"]) << " (stat) +- " << number(t["ratio_na_err_sys"]) << " (B)\n";
-  else
-    out << "  theory: " << t["reason"].get<std::string>() << "\n";
-  const json& e = doc["error_vs_cpu"];
-  out << "  shear-band probability " << number(doc["shear_band_probability"]) << " +- "
-      << number(doc["shear_band_probability_err"]) << "; CPU spent " << number(e["cpu_seconds_spent"])
-      << " s, projected for 5 % " << number(e["cpu_seconds_to_5pct"]) << " s, for 1 % "
-      << number(e["cpu_seconds_to_1pct"]) << " s\n";
-  for (const auto& w : doc["warnings"]) out << "  warning: " << w.get<std::string>() << "\n";
-}
-
 }  // namespace
 
 int wgsim_fit_main(int argc, char** argv) {
@@ -95,25 +53,35 @@ int wgsim_fit_main(int argc, char** argv) {
   CLI::App app{"wgsim fit: arrest-stress fit of wgsim result files (docs/analysis.md)", "wgsim fit"};
   app.add_option("files", args.files, "result JSON files written by wgsim")->required()->check(CLI::ExistingFile);
   app.add_option("--filter", args.filter,
-                 "uniform-shear filter: amplitude (default; |u-w| > t gd L/2 rejects) or local (> t|w|)")
-      ->check(CLI::IsMember({"local", "amplitude"}));
-  app.add_option("--threshold", args.threshold, "allowed relative deviation t (default 0.3)")
-      ->check(CLI::PositiveNumber);
+                 "uniform-shear filter: amplitude (|u-w| > t gd L/2 rejects) or local (> t|w|)")
+      ->check(CLI::IsMember({"local", "amplitude"}))
+      ->capture_default_str();
+  app.add_option("--threshold", args.threshold, "allowed relative deviation t")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--window", args.window, "filter and average the window-averaged profiles and stresses");
-  app.add_flag("--table", args.table, "also print a short human table (on stderr)");
-  app.add_option("--bootstrap", args.bootstrap, "bootstrap replicas over runs (0: off; default 200)")
-      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--table", args.table, "also print the fit report (wgclient fit's table) on stderr");
+  app.add_option("--bootstrap", args.bootstrap, "bootstrap replicas over runs (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_flag("--bands", args.bands,
                "print only the shear-band probability (rejected fraction) per point and shear rate, no fit");
   app.add_flag("--skip-sparse", args.skip_sparse,
-               "leave out shear rates with fewer than 2 usable runs instead of failing");
+               "leave out shear rates with fewer than " + std::to_string(wa::kMinRunsPerRate) +
+                   " usable runs instead of failing");
+  app.allow_extras();  // unknown arguments are kept, to be reported before what CLI11 would say
+  const auto usage_error = [](const std::string& message) {
+    std::cerr << "wgsim fit: " << message << "\n";
+    return 2;
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::cerr << "wgsim fit: " << e.what() << " (see wgsim fit --help)\n";
-    return 2;
+    if (auto unknown = wetgran::cli::unknown_argument(app, "wgsim fit")) return usage_error(*unknown);
+    return usage_error(std::string(e.what()) + " (see wgsim fit --help)");
   }
+  if (auto unknown = wetgran::cli::unknown_argument(app, "wgsim fit")) return usage_error(*unknown);
 
   wa::FitOptions opt;
   opt.filter.mode = wa::filter_mode_from_string(args.filter);
@@ -137,30 +105,35 @@ int wgsim_fit_main(int argc, char** argv) {
 
   int rc = 0;
   json docs = json::array();
+  std::vector<std::string> hints;  // per document: how to get a fit where there is none
   for (const auto& group : wa::group_by_point(digests)) {
     try {
       docs.push_back(wa::fit_point(group.runs, opt));
+      hints.emplace_back();
     } catch (const std::invalid_argument& e) {
       // The other points still get their fit; this one says why it has none.
-      std::cerr << "wgsim fit: phi = " << group.key.phi << ", eps = " << group.key.eps << ", L = " << group.key.L
-                << ": " << e.what() << "\n";
+      const auto* insufficient = dynamic_cast<const wa::InsufficientDataError*>(&e);
+      hints.push_back(insufficient && insufficient->sparse_rates() ? kSparseRatesHint : "");
       docs.push_back({{"schema_version", wa::kFitSchemaVersion},
                       {"kind", "arrest_stress_fit"},
                       {"phi", group.key.phi},
                       {"eps", group.key.eps},
                       {"L", group.key.L},
                       {"error", e.what()}});
+      // Without --table this line is the report of the failure; with it, the table says it.
+      if (!args.table)
+        std::cerr << "wgsim fit: phi = " << group.key.phi << ", eps = " << group.key.eps << ", L = " << group.key.L
+                  << ": " << e.what() << (hints.back().empty() ? "" : " " + hints.back()) << "\n";
       rc = 1;
     }
   }
   std::cout << (docs.size() == 1 ? docs[0] : docs).dump(2) << "\n";
   if (args.table)
-    for (const auto& d : docs) {
-      if (d.contains("error"))
-        std::cerr << "phi = " << d["phi"] << ", eps = " << d["eps"] << ", L = " << d["L"] << ": "
-                  << d["error"].get<std::string>() << "\n";
-      else
-        print_table(std::cerr, d);
+    for (std::size_t i = 0; i < docs.size(); ++i) {
+      wetgran::report::FitReportExtras extras;
+      extras.no_fit_hint = hints[i];
+      if (i > 0) std::cerr << "\n";
+      wetgran::report::print_fit_table(std::cerr, docs[i], extras);
     }
   return rc;
 }

@@ -14,7 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "fit_command.h"
+#include "wetgran/cli/unknown_arguments.h"
 #include "wetgran/engine.h"
+#include "wetgran/units.h"
 
 namespace {
 
@@ -80,7 +82,7 @@ int main(int argc, char** argv) {
   for (auto& o : nums) app.add_option(o.flag, o.value, o.help);
   std::int64_t seed = 0, snapshots = 0;
   app.add_option("--seed", seed, "random seed (default 1)");
-  app.add_option("--snapshots", snapshots, "snapshots over [strain_skip, strain] (default 150)");
+  app.add_option("--snapshots", snapshots, "snapshots from --strain-skip to --strain (default 150)");
   app.add_option("--dt", dt_text, "time step: auto or a number (tau)");
   std::string integrator;
   app.add_option("--integrator", integrator, "gear5 (default) or verlet");
@@ -91,11 +93,19 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_file, "write the result JSON here (atomically); default: stdout");
   app.add_option("--progress-file", progress_file, "keep a small JSON progress file updated (for Slurm)");
   app.add_flag("-q,--quiet", quiet, "no progress bar and no summary");
+  app.allow_extras();  // unknown arguments are kept, to be reported before what CLI11 would say
+  const auto unknown = [&]() -> bool {
+    const auto message = wetgran::cli::unknown_argument(app, "wgsim", {"fit"});
+    if (message) std::fprintf(stderr, "wgsim: %s\n", message->c_str());
+    return message.has_value();
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() != 0 && unknown()) return 2;
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (unknown()) return 2;
 
   try {
     if (!job_file.empty()) {
@@ -164,13 +174,14 @@ int main(int argc, char** argv) {
       return res.status == "cancelled" ? 3 : 1;
     }
     if (!quiet && !out_file.empty()) {
+      namespace u = wetgran::units;
       const auto& m = res.summary.stress_mean;
-      std::printf("N = %d  phi = %.4f  dt = %.4g  steps = %lld  cpu = %.2f s\n", res.N, res.phi_actual, res.dt,
-                  static_cast<long long>(res.steps), res.cpu_seconds);
-      std::printf("stress (mean of %zu snapshots): sigma_xx = %.4f  sigma_yy = %.4f  sigma_xy = %.4f\n",
-                  res.snapshots.size(), m.xx, m.yy, m.xy);
-      std::printf("nu measured = %.3f ruptures per disk per unit strain; energy balance residual = %s\n",
-                  res.summary.nu_measured,
+      std::printf("N = %d  phi = %.4f  dt = %.4g %s  steps = %lld  cpu = %.2f %s\n", res.N, res.phi_actual, res.dt,
+                  u::kTimeUnit, static_cast<long long>(res.steps), res.cpu_seconds, u::kCpuTimeUnit);
+      std::printf("stress (mean of %zu snapshots, %s): sigma_xx = %.4f  sigma_yy = %.4f  sigma_xy = %.4f\n",
+                  res.snapshots.size(), u::kStressUnit, m.xx, m.yy, m.xy);
+      std::printf("nu measured = %.3f %s; energy balance residual = %s (fraction of the shear work)\n",
+                  res.summary.nu_measured, u::kRuptureRateUnit,
                   res.summary.energy_balance_residual ? std::to_string(*res.summary.energy_balance_residual).c_str()
                                                       : "n/a");
     }

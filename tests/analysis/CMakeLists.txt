@@ -3,5 +3,5 @@
 file(GLOB ANALYSIS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_analysis ${ANALYSIS_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/common/wgsim/fit_command.cpp)
 target_include_directories(test_analysis PRIVATE ${PROJECT_SOURCE_DIR}/common/wgsim ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_analysis PRIVATE wetgran_analysis CLI11::CLI11 GTest::gtest_main wetgran_warnings)
+target_link_libraries(test_analysis PRIVATE wetgran_analysis wetgran_report wetgran_cli CLI11::CLI11 GTest::gtest_main wetgran_warnings)
 gtest_discover_tests(test_analysis TEST_PREFIX "analysis." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -9,6 +9,7 @@
 
 #include "fit_command.h"
 #include "synthetic.h"
+#include "wetgran/report/format.h"
 
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -86,6 +87,38 @@ TEST_F(FitCommand, FitsOnePointToOneDocument) {
   EXPECT_EQ(doc["runs"]["used"], 9);
   EXPECT_GT(doc["sigma_a"].get<double>(), 0);
   EXPECT_NE(o.err.find("sigma_a ="), std::string::npos) << o.err;  // the table goes to stderr
+  // The fit report of wgclient: value ± error rounded to the error's two digits, with units.
+  EXPECT_EQ(o.err.find("+-"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("sigma_a = a_xy = " +
+                       wetgran::report::value_err(doc["sigma_a"].get<double>(), doc["sigma_a_err"].get<double>()) +
+                       " F_c/D"),
+            std::string::npos)
+      << o.err;
+  EXPECT_NE(o.err.find("SHEAR_RATE [1/tau]"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("runs: 9 used of 9"), std::string::npos) << o.err;
+}
+
+TEST_F(FitCommand, AFailureIsReportedOnceAlsoWithTheTable) {
+  auto args = write_point(0.78, {0.02, 0.05});
+  args.push_back("--table");
+  const auto o = run(args);
+  EXPECT_EQ(o.rc, 1);
+  std::size_t n = 0;
+  for (auto at = o.err.find("too few shear rates"); at != std::string::npos; at = o.err.find("too few shear rates", at + 1))
+    ++n;
+  EXPECT_EQ(n, 1u) << o.err;
+}
+
+TEST_F(FitCommand, SparseRatesHintNamesTheFlag) {
+  auto args = write_point(0.78, {0.02, 0.05, 0.1});
+  const auto sparse = write_point(0.78, {0.2});
+  args.push_back(sparse[0]);  // one run at 0.2: too few for its standard error
+  const auto o = run(args);
+  EXPECT_EQ(o.rc, 1);
+  EXPECT_NE(o.err.find("--skip-sparse"), std::string::npos) << o.err;
+  EXPECT_EQ((o.out + o.err).find("skip_sparse_rates"), std::string::npos) << o.out << o.err;
+  args.push_back("--skip-sparse");
+  EXPECT_EQ(run(args).rc, 0);
 }
 
 TEST_F(FitCommand, SeveralPointsGiveAnArrayAndOptionsReachTheFit) {
@@ -128,12 +161,15 @@ TEST_F(FitCommand, BadUsageIsOneLineAndExitTwo) {
                                                                 {files[0], "--threshold", "-1"},
                                                                 {files[0], "--bootstrap", "many"},
                                                                 {(dir_ / "missing.json").string()},
-                                                                {files[0], "--frobnicate"}}) {
+                                                                {files[0], "--frobnicate"},
+                                                                {files[0], "--tabel"}}) {
     const auto o = run(args);
     EXPECT_EQ(o.rc, 2) << (args.empty() ? "(no args)" : args.back());
     EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
     EXPECT_TRUE(o.out.empty());
   }
+  const auto o = run({files[0], "--tabel"});
+  EXPECT_NE(o.err.find("wgsim fit: unknown option --tabel; did you mean --table?"), std::string::npos) << o.err;
 }
 
 TEST_F(FitCommand, BandsGivesTheRejectedFractionPerRateWithoutAFit) {

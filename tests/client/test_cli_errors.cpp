@@ -46,6 +46,42 @@ TEST(CliUsage, BadCommandLinesExitTwo) {
   }
 }
 
+TEST(CliUsage, UnknownNamesAreReportedFirstWithTheNearestName) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"submit", "--phi", "0.7", "--eps", "0.05", "--shear-rat", "0.05"},
+       "unknown option --shear-rat; did you mean --shear-rate?"},
+      {{"submt"}, "unknown command submt; did you mean submit?"},
+      {{"submit", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1", "--strian", "3"},
+       "unknown option --strian; did you mean --strain?"},
+      {{"sweep", "--phi", "0.7", "--seed", "3"}, "did you mean --seeds?"},
+      {{"status", "--watc"}, "did you mean --watch?"},
+      {{"fetch", "0123456789abcdef", "--formt", "csv"}, "did you mean --format?"},
+      {{"fit", "--phi", "0.7", "--esp", "0.05", "--L", "8"}, "unknown option --esp; did you mean --eps?"},
+      {{"bands", "--eps", "0.05", "--L", "8", "--treshold", "0.2"}, "did you mean --threshold?"},
+      {{"cancel", "s1", "--jsn"}, "did you mean --json?"},  // a global option after the command
+      {{"list", "--stat", "done"}, "did you mean --state?"},
+      {{"retry", "0123456789abcdef", "--wiat"}, "did you mean --wait?"},
+      {{"health", "--quite"}, "did you mean --quiet?"},
+      {{"health", "extra"}, "unexpected argument extra (see wgclient health --help)"},
+      {{"frobnicate"}, "unknown command frobnicate (commands: submit, sweep,"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << args[0] << "\n" << r.all();
+    EXPECT_TRUE(has(r.err, expected)) << expected << "\n" << r.err;
+    EXPECT_FALSE(has(r.err, "required")) << r.err;
+  }
+}
+
+TEST(CliUsage, HelpTextsCiteTheRepositorysDocs) {
+  for (const char* c : {"submit", "sweep", "status", "fetch", "fit", "bands", "cancel", "list", "retry", "health"}) {
+    const auto r = run_cli({c, "--help"});
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_FALSE(has(r.out, "SPEC")) << c << "\n" << r.out;
+  }
+  EXPECT_TRUE(has(run_cli({"submit", "--help"}).out, "docs/result-format.md"));
+}
+
 TEST(CliUnreachable, ExitThreeNamingTheUrlAndHowToStartTheDaemon) {
   const std::string url = "http://127.0.0.1:" + std::to_string(wgtest::closed_port());
   for (const std::vector<std::string>& args :

@@ -2,7 +2,10 @@
 // three formats, against a real daemon.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 #include "cli_harness.h"
 
@@ -98,6 +101,88 @@ TEST_F(CliSweeps, CancelASweep) {
   EXPECT_TRUE(has(r.out, "6 runs cancelled")) << r.out;
   const auto s = run_cli(cat(srv, {"--json", "status", "s1"}));
   EXPECT_EQ(s.json()[0]["counts"]["cancelled"], 6);
+  // The table counts each state in its own column: 6 cancelled, none failed.
+  const auto t = run_cli(cat(srv, {"status", "s1"}));
+  ASSERT_EQ(t.code, 0) << t.all();
+  std::istringstream lines(t.out);
+  std::string header, row;
+  std::getline(lines, header);
+  std::getline(lines, row);
+  std::istringstream h(header), v(row);
+  std::map<std::string, std::string> cells;
+  for (std::string name, value; h >> name && v >> value;) cells[name] = value;
+  EXPECT_EQ(cells["FAILED"], "0") << t.out;
+  EXPECT_EQ(cells["CANCELLED"], "6") << t.out;
+}
+
+// A failed and a cancelled run at the fitted point: the daemon keeps no result of either, so the Fit
+// document does not count them; the report does, from the daemon's run list.
+TEST_F(CliSweeps, FitReportsCountFailedAndCancelledRuns) {
+  wgtest::TempDir d2;
+  auto d = std::make_unique<wgtest::Daemon>(d2, std::vector<std::string>{"--workers", "0"});
+  auto srv = std::vector<std::string>{"--server", d->url()};
+  ASSERT_EQ(run_cli(cat(cat(srv, {"sweep"}), kGrid)).code, 0);
+  const auto extra = run_cli(cat(cat(srv, {"submit"}), wgtest::tiny_run_args(0.1, 9)));
+  ASSERT_EQ(extra.code, 0) << extra.all();
+  ASSERT_EQ(run_cli(cat(srv, {"cancel", trim(extra.out)})).code, 0);
+  d.reset();  // the same store again, now with workers
+  std::filesystem::remove(d2.file("port"));
+  d = std::make_unique<wgtest::Daemon>(d2);
+  srv = {"--server", d->url()};
+  const auto failing = run_cli(cat(cat(cat(srv, {"submit"}), wgtest::tiny_run_args(0.1, 10)), {"--dt", "0.08", "--wait"}));
+  ASSERT_EQ(failing.code, 1) << failing.all();
+  ASSERT_EQ(run_cli(cat(srv, {"status", "s1", "--watch", "--interval", "0.1"})).code, 0);
+
+  auto r = run_cli(cat(cat(srv, {"fit", "--threshold", "100"}), kPoint));
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.out, "runs: 6 used of 8 (1 failed, 1 cancelled, 0 without accepted snapshots)")) << r.out;
+  r = run_cli(cat(srv, {"fit", "--threshold", "100", "--eps", "0.05", "--L", "8"}));
+  ASSERT_EQ(r.code, 0) << r.all();
+  std::istringstream lines(r.out);
+  std::string title, header, row;
+  std::getline(lines, title), std::getline(lines, header), std::getline(lines, row);
+  EXPECT_TRUE(has(header, "DONE  FAILED  CANCELLED")) << r.out;
+  EXPECT_TRUE(has(row, "  6       1          1")) << r.out;
+}
+
+TEST_F(CliSweeps, EmptyAnswersExitFourAndSayWhatIsThere) {
+  run_grid();
+  // No runs at this L at all.
+  auto r = cli({"fit", "--eps", "0.05", "--L", "20"});
+  EXPECT_EQ(r.code, 4) << r.all();
+  EXPECT_TRUE(has(r.err, "no runs at eps = 0.05, L = 20")) << r.err;
+  // No runs at this phi: the message names the phi that has them, not "no done runs at this eps and L".
+  for (const char* command : {"fit", "bands"}) {
+    r = cli({command, "--phi", "0.6", "--eps", "0.05", "--L", "8"});
+    EXPECT_EQ(r.code, 4) << command << "\n" << r.all();
+    EXPECT_TRUE(has(r.err, "no runs at phi = 0.6, eps = 0.05, L = 8; the runs at this eps and L are at phi = 0.7 "
+                           "(6 done)"))
+        << r.err;
+  }
+  // Done runs the filter cannot judge (no stripe profiles): counted, and said why.
+  auto grid = kGrid;
+  grid[1] = "0.65";
+  ASSERT_EQ(cli(cat(cat({"sweep", "--wait"}, grid), {"--param", "profiles=false"})).code, 0);
+  r = cli({"bands", "--phi", "0.65", "--eps", "0.05", "--L", "8"});
+  EXPECT_EQ(r.code, 4) << r.all();
+  EXPECT_TRUE(has(r.err, "runs at phi = 0.65, eps = 0.05, L = 8: 6 done; no done run has the stripe profiles")) << r.err;
+  r = cli({"list", "--state", "failed"});
+  EXPECT_EQ(r.code, 4) << r.all();
+  EXPECT_TRUE(has(r.err, "no runs match")) << r.err;
+}
+
+TEST_F(CliSweeps, SparseRatesHintNamesTheClientsFlag) {
+  const auto r1 = cli(cat({"sweep", "--wait"}, {"--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1:0.3:0.1", "--L",
+                                                "8", "--seeds", "1", "--strain", "1", "--strain-skip", "0.5",
+                                                "--snapshots", "5"}));
+  ASSERT_EQ(r1.code, 0) << r1.all();
+  for (const char* format : {"table", "json"}) {
+    const auto r = cli(cat({"fit", "--threshold", "100", "--format", format}, kPoint));
+    EXPECT_EQ(r.code, 1) << r.all();
+    const std::string shown = std::string(format) == "table" ? r.out : r.err;
+    EXPECT_TRUE(has(shown, "--skip-sparse")) << shown;
+    EXPECT_FALSE(has(r.out + r.err, "skip_sparse_rates")) << r.all();
+  }
 }
 
 TEST_F(CliSweeps, FitTable) {
@@ -138,9 +223,6 @@ TEST_F(CliSweeps, FitThatCannotBeMadeExitsOneAndSaysWhy) {
   auto r = cli(cat({"fit", "--filter", "local"}, kPoint));  // every snapshot of these short runs is rejected
   EXPECT_EQ(r.code, 1) << r.all();
   EXPECT_TRUE(has(r.out, "no fit")) << r.out;
-  r = cli({"fit", "--phi", "0.5", "--eps", "0.05", "--L", "8"});  // nothing submitted there: 404
-  EXPECT_EQ(r.code, 1) << r.all();
-  EXPECT_TRUE(has(r.err, "404")) << r.err;
   r = cli({"fit", "--eps", "0.05", "--L", "8", "--threshold", "100"});  // every phi: a summary line each
   EXPECT_EQ(r.code, 0) << r.all();
   EXPECT_TRUE(has(r.out, "PHI")) << r.out;

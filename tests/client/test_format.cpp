@@ -1,12 +1,15 @@
-// Numbers, uncertainties, durations, tables and progress bars (format.h, table.h, progress_bar.h).
+// Numbers, uncertainties, durations, tables and progress bars (format.h: the project's report formats,
+// progress_bar.h), the fit report both programs print, and the nearest-name search of the command lines.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "format.h"
 #include "progress_bar.h"
 #include "run_status.h"
-#include "table.h"
+#include "wetgran/cli/edit_distance.h"
+#include "wetgran/report/fit_report.h"
 
 using namespace wgclient;
 
@@ -16,10 +19,28 @@ TEST(Format, ValueWithErrorRoundsTheErrorToTwoDigits) {
   EXPECT_EQ(value_err(27.3, 2.5), "27.3 ± 2.5");
 }
 
+TEST(Format, ValueWithErrorRoundsWhereTheErrorCarriesOrIsLarge) {
+  EXPECT_EQ(value_err(0.0799, 0.05535), "0.080 ± 0.055");
+  EXPECT_EQ(value_err(0.5, 0.0996), "0.50 ± 0.10");       // 0.0996 rounds to 0.10: two digits, not 0.100
+  EXPECT_EQ(value_err(12345.0, 567.0), "12350 ± 570");    // the error's second digit is the tens
+  EXPECT_EQ(value_err(1234.4, 56.0), "1234 ± 56");
+  EXPECT_EQ(value_err(-0.0001, 0.05), "0.000 ± 0.050");   // rounds to zero: no sign
+  EXPECT_EQ(value_err(0.09123, -0.00314), "0.0912 ± 0.0031");
+}
+
+TEST(Format, ValueWithErrorUsesOneExponentForTinyAndHugeNumbers) {
+  EXPECT_EQ(value_err(1.23e-5, 4e-7), "(1.230 ± 0.040)e-05");
+  EXPECT_EQ(value_err(2.5e7, 3e5), "(2.500 ± 0.030)e+07");
+}
+
 TEST(Format, ValueWithMissingPieces) {
   EXPECT_EQ(value_err(nlohmann::json(), nlohmann::json(0.1)), "-");
   EXPECT_EQ(value_err(nlohmann::json(0.5), nlohmann::json()), "0.5");
   EXPECT_EQ(value_err(1.0, 0.0), "1 ± 0");
+  EXPECT_EQ(value_err(0.5, NAN), "0.5");
+  EXPECT_EQ(value_err(0.5, INFINITY), "0.5 ± inf");
+  EXPECT_EQ(value_err(NAN, 0.1), "-");
+  EXPECT_EQ(value_err(INFINITY, 0.1), "inf");
 }
 
 TEST(Format, Durations) {
@@ -94,4 +115,57 @@ TEST(RunStatus, SlurmPendingIsShownAsPendingWithItsReason) {
   EXPECT_TRUE(status_of_run(rec("pending")).running);  // still counted with the runs handed over
   EXPECT_EQ(status_of_run(rec("running")).state, "running");
   EXPECT_EQ(status_of_run(rec(nullptr)).state, "running");  // the local executor sends none
+}
+
+TEST(NearestName, EditDistanceCountsSwapsOfNeighboursAsOne) {
+  using wetgran::cli::edit_distance;
+  EXPECT_EQ(edit_distance("strian", "strain"), 1u);
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(edit_distance("abc", "abc"), 0u);
+  EXPECT_EQ(edit_distance("--shear-rat", "--shear-rate"), 1u);
+}
+
+TEST(NearestName, NearCaseOrUniquePrefixElseNothing) {
+  using wetgran::cli::nearest_name;
+  const std::vector<std::string> opts = {"--phi", "--eps", "--L", "--shear-rate", "--strain", "--strain-skip", "-q"};
+  EXPECT_EQ(nearest_name("--strian", opts), "--strain");
+  EXPECT_EQ(nearest_name("--l", opts), "--L");
+  EXPECT_EQ(nearest_name("--shear", opts), "--shear-rate");  // the only one it begins
+  EXPECT_EQ(nearest_name("--str", opts), std::nullopt);      // begins two
+  EXPECT_EQ(nearest_name("-x", opts), std::nullopt);         // one edit, but nothing in common
+  EXPECT_EQ(nearest_name("--frobnicate", opts), std::nullopt);
+}
+
+TEST(FitReport, CountsRunsOutsideTheDocumentAndGivesUnits) {
+  const nlohmann::json fit = {
+      {"phi", 0.7}, {"eps", 0.05}, {"L", 8.0},
+      {"filter", {{"mode", "amplitude"}, {"threshold", 0.3}, {"window", false}}},
+      {"runs", {{"total", 9}, {"ok", 9}, {"failed", 0}, {"used", 9}, {"without_accepted", 0}}},
+      {"snapshots", {{"accepted", 45}, {"rejected", 0}}},
+      {"components", {{"xy", {{"a", 0.1432}, {"a_err", 0.06417}, {"b", 3.1}, {"b_err", 0.4}, {"chi2_dof", 1.2}}}}},
+      {"sigma_a", 0.1432}, {"sigma_a_err", 0.06417}};
+  wetgran::report::FitReportExtras extras;
+  extras.failed = 1;
+  extras.cancelled = 2;
+  std::ostringstream out;
+  wetgran::report::print_fit_table(out, fit, extras);
+  const std::string text = out.str();
+  EXPECT_NE(text.find("runs: 9 used of 12 (1 failed, 2 cancelled, 0 without accepted snapshots)"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("sigma_a = a_xy = 0.143 ± 0.064 F_c/D"), std::string::npos) << text;
+  EXPECT_NE(text.find("a = sigma(0) [F_c/D]"), std::string::npos) << text;
+  EXPECT_NE(text.find("eps = 0.05 F_c D, L = 8 D"), std::string::npos) << text;
+}
+
+TEST(FitReport, NoFitPrintsTheReasonOnceWithTheHint) {
+  const nlohmann::json fit = {{"phi", 0.7}, {"eps", 0.05}, {"L", 8.0}, {"error", "too few runs: shear rate 0.1"}};
+  wetgran::report::FitReportExtras extras;
+  extras.no_fit_hint = "(--skip-sparse leaves such shear rates out of the fit)";
+  std::ostringstream out;
+  wetgran::report::print_fit_table(out, fit, extras);
+  EXPECT_EQ(out.str(),
+            "Arrest-stress fit at phi = 0.7, eps = 0.05 F_c D, L = 8 D\n"
+            "no fit: too few runs: shear rate 0.1\n"
+            "  (--skip-sparse leaves such shear rates out of the fit)\n");
 }

@@ -42,6 +42,8 @@ TEST(WgsimCli, RunWritesResultWithSpecFields) {
   const auto o = run(std::string(kTiny) + " --out " + out.string());
   ASSERT_EQ(o.code, 0) << o.output;
   EXPECT_NE(o.output.find("sigma_xy"), std::string::npos) << "prints the stress";
+  for (const char* unit : {" tau ", " s\n", "F_c/D", "ruptures per disk per unit strain"})
+    EXPECT_NE(o.output.find(unit), std::string::npos) << "the summary gives units: " << unit << "\n" << o.output;
   std::ifstream in(out);
   const auto j = nlohmann::json::parse(in);
   for (const char* k : {"status", "params", "N", "phi_actual", "n_a", "dt", "steps", "cpu_seconds", "wall_seconds",
@@ -97,4 +99,17 @@ TEST(WgsimCli, UnstableRunExitsOneWithReason) {
   const auto j = nlohmann::json::parse(std::ifstream(out));
   EXPECT_EQ(j["status"], "failed");
   EXPECT_NE(j["error"].get<std::string>().find("step"), std::string::npos);
+}
+
+TEST(WgsimCli, UnknownNamesAreReportedWithTheNearestOne) {
+  auto o = run(std::string(kTiny) + " --shear-rat 0.1");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.output.find("wgsim: unknown option --shear-rat; did you mean --shear-rate?"), std::string::npos)
+      << o.output;
+  o = run("fti r.json");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.output.find("unknown command fti; did you mean fit?"), std::string::npos) << o.output;
+  o = run("--help");
+  EXPECT_EQ(o.code, 0);
+  EXPECT_EQ(o.output.find("strain_skip"), std::string::npos) << "help names wgsim's flags: " << o.output;
 }

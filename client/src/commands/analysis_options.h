@@ -1,4 +1,4 @@
-// Options shared by `fit` and `bands`: the uniform-shear filter (SPEC §3) and the output format.
+// Options shared by `fit` and `bands`: the uniform-shear filter (docs/analysis.md) and the output format.
 #pragma once
 
 #include <optional>

@@ -5,6 +5,7 @@
 #include "bands_report.h"
 #include "commands.h"
 #include "exit_codes.h"
+#include "run_counts.h"
 
 namespace wgclient {
 namespace {
@@ -12,10 +13,22 @@ namespace {
 int run_bands(Context& ctx, const AnalysisOptions& o) {
   const std::string format = output_format(ctx, o);
   const nlohmann::json doc = ctx.api.get("/v1/shear-bands", analysis_query(o));
-  if (format == "json") ctx.print_json(doc);
-  else if (format == "csv") write_bands_csv(ctx.out, doc);
-  else print_bands_table(ctx.out, doc);
-  return kExitOk;
+  if (format == "json")
+    ctx.print_json(doc);
+  else if (format == "csv")
+    write_bands_csv(ctx.out, doc);
+  else
+    print_bands_table(ctx.out, doc);
+  if (doc.contains("error") && doc["error"].is_string()) {
+    ctx.err << "wgclient: the daemon could not compute the shear-band probability: " << doc["error"].get<std::string>()
+            << "\n";
+    return kExitServerError;
+  }
+  if (!bands_points(doc).empty()) return kExitOk;
+  // Nothing to show: say why, from what the daemon holds at this eps and L (every phi).
+  const auto counts = count_runs(ctx.api, o.eps, o.L, std::nullopt);
+  ctx.err << "wgclient: no shear-band probability: " << explain_empty(counts, o.eps, o.L, o.phi, o.window) << "\n";
+  return kExitEmpty;
 }
 
 }  // namespace

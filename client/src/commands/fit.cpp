@@ -4,34 +4,82 @@
 
 #include "analysis_options.h"
 #include "commands.h"
+#include "errors.h"
 #include "exit_codes.h"
-#include "fit_report.h"
+#include "fit_csv.h"
+#include "run_counts.h"
+#include "wetgran/report/fit_report.h"
 
 namespace wgclient {
 namespace {
+
+namespace report = wetgran::report;
 
 struct FitExtras {
   std::optional<int> bootstrap;
   bool skip_sparse = false;
 };
 
+// The analysis layer's message when a shear rate in the window has too few runs: --skip-sparse helps.
+constexpr char kSparseRatesError[] = "too few runs:";
+
+// Runs that ended failed or cancelled have no result, so the Fit document does not count them.
+report::FitReportExtras extras_of(const StateCounts& c) {
+  report::FitReportExtras e;
+  e.failed = c.failed;
+  e.cancelled = c.cancelled;
+  return e;
+}
+
+int empty_answer(Context& ctx, const AnalysisOptions& o) {
+  const auto counts = count_runs(ctx.api, o.eps, o.L, std::nullopt);
+  ctx.err << "wgclient: no fit: " << explain_empty(counts, o.eps, o.L, o.phi, o.window) << "\n";
+  return kExitEmpty;
+}
+
 int run_fit(Context& ctx, const AnalysisOptions& o, const FitExtras& extras) {
   const std::string format = output_format(ctx, o);
   Query q = analysis_query(o);
   if (extras.bootstrap) q.add("bootstrap", std::to_string(*extras.bootstrap));
   if (extras.skip_sparse) q.add("skip_sparse", "true");
-  const nlohmann::json doc = ctx.api.get("/v1/fits", q);
-  if (format == "json") ctx.print_json(doc);
-  else if (format == "csv") write_fit_csv(ctx.out, doc);
-  else if (o.phi) print_fit_table(ctx.out, doc);
-  else print_fit_summary(ctx.out, doc);
-  // One point that could not be fitted (too few runs or rates): the daemon says why, with status 200.
-  if (o.phi && doc.contains("error") && doc["error"].is_string()) {
-    ctx.err << "wgclient: no fit at phi = " << *o.phi
-            << (format == "table" ? std::string(" (see above)") : ": " + doc["error"].get<std::string>()) << "\n";
-    return kExitServerError;
+  nlohmann::json doc;
+  try {
+    doc = ctx.api.get("/v1/fits", q);
+  } catch (const ServerError& e) {
+    if (e.status() == 404 && o.phi) return empty_answer(ctx, o);  // the point has no runs at all
+    throw;
   }
-  return kExitOk;
+  const std::string error = doc.contains("error") && doc["error"].is_string() ? doc["error"].get<std::string>() : "";
+  const bool sparse = !extras.skip_sparse && error.rfind(kSparseRatesError, 0) == 0;
+  const std::string hint = sparse ? "(--skip-sparse leaves such shear rates out of the fit)" : "";
+
+  if (format == "json") {
+    ctx.print_json(doc);
+  } else if (format == "csv") {
+    write_fit_csv(ctx.out, doc);
+  } else if (o.phi) {
+    const auto ended = count_runs(ctx.api, o.eps, o.L, o.phi, {"failed", "cancelled"});
+    report::FitReportExtras e = ended.count(*o.phi) ? extras_of(ended.at(*o.phi)) : report::FitReportExtras{};
+    e.no_fit_hint = hint;
+    report::print_fit_table(ctx.out, doc, e);
+  } else {
+    std::map<double, report::FitReportExtras> by_phi;
+    for (const auto& [phi, c] : count_runs(ctx.api, o.eps, o.L, std::nullopt, {"failed", "cancelled"}))
+      by_phi[phi] = extras_of(c);
+    report::print_fit_summary(ctx.out, doc, by_phi);
+  }
+
+  if (!o.phi) {
+    const auto fits = doc.value("fits", nlohmann::json::array());
+    return fits.empty() ? empty_answer(ctx, o) : kExitOk;
+  }
+  if (error.empty()) return kExitOk;
+  if (doc.value("runs_done", 0) == 0) return empty_answer(ctx, o);  // runs there, none done
+  // Runs there, but too few (or too few rates) to fit: the daemon says why, with status 200.
+  ctx.err << "wgclient: no fit at phi = " << *o.phi
+          << (format == "table" ? std::string(" (see above)") : ": " + error + (hint.empty() ? "" : " " + hint))
+          << "\n";
+  return kExitServerError;
 }
 
 }  // namespace

@@ -30,14 +30,11 @@ int run_list(Context& ctx, const ListOptions& o) {
     items = ctx.api.get_pages("/v1/runs", "runs", q, o.limit);
     for (const auto& r : items) rows.push_back(status_of_run(r));
   }
-  if (ctx.options.json) {
-    ctx.print_json(items);
-  } else if (rows.empty()) {
-    ctx.info(o.sweeps ? "no sweeps" : "no runs match");
-  } else {
-    ctx.out << (o.sweeps ? sweep_table(rows, false) : run_table(rows, false)).str();
-  }
-  return kExitOk;
+  if (ctx.options.json) ctx.print_json(items);
+  else if (!rows.empty()) ctx.out << (o.sweeps ? sweep_table(rows, false) : run_table(rows, false)).str();
+  if (!rows.empty()) return kExitOk;
+  ctx.err << "wgclient: " << (o.sweeps ? "no sweeps" : "no runs match") << "\n";
+  return kExitEmpty;
 }
 
 }  // namespace

@@ -32,4 +32,16 @@ inline constexpr double kDensity = 1.0;             // rho (areal)
 inline constexpr double kMeanDiskArea = kPi * (kRadiusSmall * kRadiusSmall + kRadiusLarge * kRadiusLarge) / 2.0;
 inline constexpr int kStripes = 10;  // profile stripes of width L/10 along x, from x = 0 to x = L
 
+// The units above as human-readable output (tables, summaries) names them.
+inline constexpr char kLengthUnit[] = "D";
+inline constexpr char kTimeUnit[] = "tau";
+inline constexpr char kStressUnit[] = "F_c/D";
+inline constexpr char kShearRateUnit[] = "1/tau";
+inline constexpr char kEnergyUnit[] = "F_c D";
+inline constexpr char kQuadraticCoefficientUnit[] = "F_c tau^2/D";  // b of sigma = a + b shear_rate^2
+inline constexpr char kHerschelBulkleyKUnit[] = "F_c tau^n/D";    // K of sigma = a + K shear_rate^n
+inline constexpr char kNumberDensityUnit[] = "1/D^2";               // n_a, disks per area
+inline constexpr char kRuptureRateUnit[] = "ruptures per disk per unit strain";  // nu
+inline constexpr char kCpuTimeUnit[] = "s";  // CPU and wall-clock time of the machine, not tau
+
 }  // namespace wetgran::units

@@ -83,8 +83,9 @@ std::vector<const RatePoint*> select_rates(const std::vector<RatePoint>& rates, 
       warnings.push_back(line + " (left out of the fit)");
   }
   if (!sparse.empty())
-    throw InsufficientDataError("too few runs: " + sparse + " (a standard error across runs needs " +
-                                std::to_string(kMinRunsPerRate) + "; or leave such rates out with skip_sparse_rates)");
+    throw InsufficientDataError(
+        "too few runs: " + sparse + " (a standard error across runs needs " + std::to_string(kMinRunsPerRate) + ")",
+        true);
   if (fitted.size() < static_cast<std::size_t>(kMinShearRates)) {
     std::string have;
     for (const RatePoint* p : fitted) have += (have.empty() ? "" : ", ") + number(p->shear_rate);

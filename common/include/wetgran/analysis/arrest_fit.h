@@ -6,6 +6,7 @@
 #include <limits>
 #include <nlohmann/json_fwd.hpp>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "wetgran/analysis/digest.h"
@@ -32,9 +33,16 @@ struct FitOptions {
 };
 
 // Too few runs or shear rates to fit (the message names what is missing); the daemon maps it to 422.
+// sparse_rates(): a shear rate in the window has fewer than kMinRunsPerRate usable runs, so the fit can
+// be made with FitOptions::skip_sparse_rates; each front end names its own switch for that.
 class InsufficientDataError : public std::invalid_argument {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit InsufficientDataError(const std::string& what, bool sparse_rates = false)
+      : std::invalid_argument(what), sparse_rates_(sparse_rates) {}
+  bool sparse_rates() const { return sparse_rates_; }
+
+ private:
+  bool sparse_rates_;
 };
 
 // Arrest-stress fit of one (phi, eps, L) over shear rates: the "Fit" document of SPEC §5, described

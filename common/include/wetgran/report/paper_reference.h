@@ -1,14 +1,14 @@
-// The paper's reference numbers (SPEC §3; Rahbari, Brinkmann, Vollmer, PRE 91, 062201, Fig. 3) for
-// the one point it quotes fits at: phi = 0.78, eps = 0.05, L = 20.
+// The paper's reference numbers (Rahbari, Brinkmann, Vollmer, PRE 91, 062201, Fig. 3; docs/validation.md)
+// for the one point it quotes fits at: phi = 0.78, eps = 0.05, L = 20.
 #pragma once
 
 #include <optional>
 #include <string>
 
-namespace wgclient {
+namespace wetgran::report {
 
 struct PaperFit {
-  double a, b;  // sigma = a + b gd^2, F_c/D
+  double a, b;  // sigma = a + b gd^2 (units.h: a in kStressUnit, b in kQuadraticCoefficientUnit)
 };
 
 struct PaperReference {
@@ -21,4 +21,4 @@ struct PaperReference {
 std::optional<PaperReference> paper_reference(double phi, double eps, double L);
 std::optional<PaperFit> paper_component(const PaperReference& r, const std::string& component);
 
-}  // namespace wgclient
+}  // namespace wetgran::report

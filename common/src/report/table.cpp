@@ -1,9 +1,9 @@
-#include "table.h"
+#include "wetgran/report/table.h"
 
 #include <sstream>
 #include <stdexcept>
 
-namespace wgclient {
+namespace wetgran::report {
 
 std::size_t display_width(const std::string& s) {
   std::size_t n = 0;
@@ -47,4 +47,4 @@ std::string Table::str() const {
   return s.str();
 }
 
-}  // namespace wgclient
+}  // namespace wetgran::report

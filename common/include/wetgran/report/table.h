@@ -1,11 +1,12 @@
-// A plain-text table: a header row, columns padded to their widest cell, numbers right-aligned.
+// A plain-text table (wgsim and wgclient): a header row, columns padded to their widest cell, numbers
+// right-aligned.
 #pragma once
 
 #include <ostream>
 #include <string>
 #include <vector>
 
-namespace wgclient {
+namespace wetgran::report {
 
 class Table {
  public:
@@ -31,4 +32,4 @@ class Table {
 // Display width of UTF-8 text (code points; no wide characters are used here).
 std::size_t display_width(const std::string& s);
 
-}  // namespace wgclient
+}  // namespace wetgran::report
