@@ -36,19 +36,25 @@ void admit_run(const RunSpec& spec, const AdmissionLimits& limits) {
                         "runs estimated at most " + mib(static_cast<double>(limits.max_run_memory_bytes)));
 }
 
-void admit_sweep(const std::vector<RunSpec>& specs, const AdmissionLimits& limits) {
-  if (specs.size() > limits.max_sweep_runs)
-    throw unprocessable("the grid has " + std::to_string(specs.size()) + " runs, more than this daemon's limit of " +
-                            std::to_string(limits.max_sweep_runs) + " (--max-sweep-runs)",
+void admit_sweep_size(double runs, const AdmissionLimits& limits) {
+  if (runs > static_cast<double>(limits.max_sweep_runs))
+    throw unprocessable("the grid has " + std::to_string(static_cast<long long>(runs)) +
+                            " runs, more than this daemon's limit of " + std::to_string(limits.max_sweep_runs) +
+                            " (--max-sweep-runs)",
                         "seeds", "at most " + std::to_string(limits.max_sweep_runs) + " runs per sweep");
+}
+
+void admit_sweep(const std::vector<RunSpec>& specs, const AdmissionLimits& limits) {
+  admit_sweep_size(static_cast<double>(specs.size()), limits);
   double total = 0;
   for (const auto& s : specs) {
     admit_run(s, limits);
     total += estimate_cost(s).cpu_seconds;
   }
   if (total > limits.max_sweep_cpu_seconds)
-    throw unprocessable("the sweep is estimated to need " + g3(total) + " CPU-seconds in all, more than this daemon's " +
-                            "limit of " + g3(limits.max_sweep_cpu_seconds) + " s (--max-sweep-cpu); split it",
+    throw unprocessable("the sweep is estimated to need " + g3(total) +
+                            " CPU-seconds in all, more than this daemon's limit of " +
+                            g3(limits.max_sweep_cpu_seconds) + " s (--max-sweep-cpu); split it",
                         "seeds", "sweeps estimated at most " + g3(limits.max_sweep_cpu_seconds) + " CPU-seconds");
 }
 

@@ -20,7 +20,9 @@ struct AdmissionLimits {
 
 // Throws ApiError 422 when the run's estimated CPU time or memory exceeds the limits.
 void admit_run(const RunSpec& spec, const AdmissionLimits& limits);
-// Each run as admit_run, then the grid size and the estimated CPU time of the whole sweep.
+// Throws ApiError 422 when a sweep of this many runs exceeds the limit (checked before a grid is expanded).
+void admit_sweep_size(double runs, const AdmissionLimits& limits);
+// The grid size, each run as admit_run, then the estimated CPU time of the whole sweep.
 void admit_sweep(const std::vector<RunSpec>& specs, const AdmissionLimits& limits);
 
 }  // namespace wetgran::server

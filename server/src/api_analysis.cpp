@@ -105,6 +105,9 @@ nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analys
     } catch (const std::exception& e) {
       j = nlohmann::json::object();
       j["error"] = e.what();
+      const auto* insufficient = dynamic_cast<const analysis::InsufficientDataError*>(&e);
+      if (insufficient && insufficient->sparse_rates())
+        j["error"] = j["error"].get<std::string>() + " (skip_sparse=true leaves such shear rates out of the fit)";
       j["sigma_a"] = nullptr;
       j["sigma_a_err"] = nullptr;
       j["components"] = nullptr;

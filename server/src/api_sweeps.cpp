@@ -104,12 +104,7 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
   const double grid = static_cast<double>(phis.size()) * static_cast<double>(epss.size()) *
                       static_cast<double>(rates.size()) * static_cast<double>(Ls.size()) *
                       static_cast<double>(seeds.size());
-  const auto max_runs = static_cast<double>(options_.admission.max_sweep_runs);
-  if (grid > max_runs)  // before the grid is expanded
-    throw unprocessable("the grid has " + std::to_string(static_cast<long long>(grid)) +
-                            " runs, more than this daemon's limit of " + std::to_string(options_.admission.max_sweep_runs) +
-                            " (--max-sweep-runs)",
-                        "seeds", "at most " + std::to_string(options_.admission.max_sweep_runs) + " runs per sweep");
+  admit_sweep_size(grid, options_.admission);  // before the grid is expanded
 
   SweepRequest sreq;
   sreq.request = request;

@@ -55,7 +55,8 @@ TEST(Admission, SweepsBeyondTheRunCountOrCpuLimitAreRefused) {
   d.start();
   auto c = d.client();
   // 50,000 runs at L 2000: refused by the count before the grid is expanded.
-  nlohmann::json big = {{"phi", {0.6, 0.65, 0.7, 0.75, 0.8}}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 2000}, {"seeds", 10000}};
+  nlohmann::json big = {
+      {"phi", {0.6, 0.65, 0.7, 0.75, 0.8}}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 2000}, {"seeds", 10000}};
   auto r = c.post_json("/v1/sweeps", big);
   ASSERT_EQ(r.status, 422) << r.body;
   EXPECT_NE(r.json()["detail"].get<std::string>().find("--max-sweep-runs"), std::string::npos) << r.body;

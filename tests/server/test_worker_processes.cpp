@@ -145,7 +145,8 @@ TEST(WorkerProcesses, AMemoryBlowUpFailsTheRunWithTheLimit) {
 
 TEST(WorkerProcesses, ARunBeyondItsCpuTimeLimitFailsWithTheLimit) {
   TempDir dir;
-  Daemon d(dir, {"--workers", "1", "--work-dir", work_dir(dir), "--worker-cpu-min", "1", "--worker-cpu-factor", "0.001"});
+  Daemon d(dir,
+           {"--workers", "1", "--work-dir", work_dir(dir), "--worker-cpu-min", "1", "--worker-cpu-factor", "0.001"});
   d.start();
   auto c = d.client();
   const std::string id = c.post_json("/v1/runs", tiny_run(5, 2000)).json()["id"];
