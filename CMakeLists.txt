@@ -38,8 +38,10 @@ if(WETGRAN_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set(WETGRAN_FUZZ OFF)
 endif()
 if(WETGRAN_FUZZ)
-  # Coverage feedback for libFuzzer in all our code; only the fuzz targets link the libFuzzer runtime.
-  target_compile_options(wetgran_warnings INTERFACE -fsanitize=fuzzer-no-link)
+  # Coverage feedback for libFuzzer in our code but the engine's numerics (fuzz/coverage-ignorelist.txt);
+  # only the fuzz targets link the libFuzzer runtime.
+  target_compile_options(wetgran_warnings INTERFACE -fsanitize=fuzzer-no-link
+                         -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/coverage-ignorelist.txt)
 endif()
 
 enable_testing()

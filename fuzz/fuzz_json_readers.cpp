@@ -1,6 +1,6 @@
 // fuzz_json_readers: bytes -> JSON -> every reader of user JSON, each on the same document:
-//   * wetgran::run_spec_from_json (POST /v1/runs, wgsim --job): an accepted spec must re-serialise with
-//     to_json and read back to the same spec_hash;
+//   * wetgran::run_spec_from_json (POST /v1/runs, wgsim --job): the to_json of an accepted spec must keep
+//     every value given, and read back to the same spec_hash;
 //   * analysis::filter_options_from_json, analysis::digest_from_json (digests as stored), and
 //     analysis::digest_run on the document as a result (wgsim fit) under the four stored filter variants;
 //     accepted filters and digests must round-trip through to_json;
@@ -46,6 +46,9 @@ void run_spec_reader(const json& j, const std::string& input) {
     unexpected("run_spec_from_json", e, input);
   }
   const json echo = to_json(spec);
+  for (const auto& [key, value] : j.items())  // every given value is kept as given (2 == 2.0 in nlohmann)
+    if (!echo.contains(key) || echo[key] != value)
+      fuzz::fail("to_json of an accepted spec changes '" + key + "'", input + "\n--- to_json:\n" + echo.dump());
   RunSpec again;
   try {
     again = run_spec_from_json(echo);

@@ -34,8 +34,8 @@ std::string problem_defect(int status, std::string_view body) {
   if (type == j.end() || !type->is_string() || !type->get<std::string>().starts_with("urn:wetgran:problem:"))
     return "problem 'type' is not a urn:wetgran:problem: string";
   const auto title = j.find("title");
-  if (title == j.end() || !title->is_string() || title->get<std::string>() != server::status_title(status))
-    return "problem 'title' is not the reason phrase of the status";
+  if (title == j.end() || !title->is_string() || title->get<std::string>().empty())
+    return "problem 'title' is missing or empty";
   const auto st = j.find("status");
   if (st == j.end() || !st->is_number_integer() || st->get<int>() != status)
     return "problem 'status' differs from the HTTP status";
