@@ -91,7 +91,8 @@ void digest_reader(const json& j, const std::string& input) {
   try {
     const std::string second = analysis::to_json(analysis::digest_from_json(json::parse(first))).dump();
     if (second != first)
-      fuzz::fail("an accepted digest reads back different from its to_json", input + "\n--- " + first + "\n--- " + second);
+      fuzz::fail("an accepted digest reads back different from its to_json",
+                 input + "\n--- " + first + "\n--- " + second);
   } catch (const std::exception& e) {
     fuzz::fail(std::string("an accepted digest does not read back from its to_json: ") + e.what(), input);
   }

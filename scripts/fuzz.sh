@@ -21,8 +21,8 @@ TARGETS=("$@")
 declare -A MAX_LEN=([fuzz_http_api]=8192 [fuzz_json_readers]=16384)
 
 SANITIZE_BUILD_DIR="$BUILD_DIR" "$ROOT/scripts/test-sanitize.sh" --build "${TARGETS[@]}" >/dev/null
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# Sanitizer options: as given (scripts/test-sanitize.sh sets its own); UBSan halts in any case
+# (-fno-sanitize-recover), and LeakSanitizer is on by default.
 
 failed=()
 for t in "${TARGETS[@]}"; do

@@ -20,7 +20,8 @@ TESTS='^(engine|wgsim|analysis|server|fuzz)\.'
 
 # Sanitizer reports are failures: UBSan halts (-fno-sanitize-recover), ASan and LeakSanitizer exit
 # non-zero; child processes (wgserverd, wgsim) inherit these.
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1}
+ASAN_DEFAULTS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1
+export ASAN_OPTIONS=${ASAN_OPTIONS:-$ASAN_DEFAULTS}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 configure() {
