@@ -2,31 +2,12 @@
 // and completes; nothing done is lost or duplicated. SIGTERM stops gracefully and keeps runs queued.
 #include <gtest/gtest.h>
 
-#include <sqlite3.h>
-
 #include <set>
 
 #include "test_support.h"
 
 using namespace wgtest;
 using namespace std::chrono_literals;
-
-namespace {
-
-// Reads one integer from the store file directly (the daemon must not be running).
-long long scalar(const std::string& db, const char* sql) {
-  sqlite3* h = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(h, sql, -1, &st, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
-  long long v = -1;
-  if (sqlite3_step(st) == SQLITE_ROW) v = sqlite3_column_int64(st, 0);
-  sqlite3_finalize(st);
-  sqlite3_close(h);
-  return v;
-}
-
-}  // namespace
 
 TEST(CrashSafety, KillNineDuringRunsThenRestartCompletesEverythingOnce) {
   TempDir dir;
@@ -54,7 +35,7 @@ TEST(CrashSafety, KillNineDuringRunsThenRestartCompletesEverythingOnce) {
         30s));
     d.kill9();
   }
-  EXPECT_EQ(scalar(dir.file("wetgran.db"), "SELECT count(*) FROM runs WHERE state = 'running'"), 2);
+  EXPECT_EQ(sql_scalar(dir.file("wetgran.db"), "SELECT count(*) FROM runs WHERE state = 'running'"), 2);
   {
     Daemon d(dir, {"--workers", "2"});
     d.start();
@@ -77,10 +58,10 @@ TEST(CrashSafety, KillNineDuringRunsThenRestartCompletesEverythingOnce) {
     EXPECT_EQ(d.terminate(), 0);
   }
   const std::string db = dir.file("wetgran.db");
-  EXPECT_EQ(scalar(db, "SELECT count(*) FROM runs"), 5);
-  EXPECT_EQ(scalar(db, "SELECT count(*) FROM results"), 5);
-  EXPECT_EQ(scalar(db, "SELECT count(DISTINCT run_seq) FROM digests"), 5);
-  EXPECT_EQ(scalar(db, "SELECT count(*) FROM runs r LEFT JOIN results x ON x.run_seq = r.seq "
+  EXPECT_EQ(sql_scalar(db, "SELECT count(*) FROM runs"), 5);
+  EXPECT_EQ(sql_scalar(db, "SELECT count(*) FROM results"), 5);
+  EXPECT_EQ(sql_scalar(db, "SELECT count(DISTINCT run_seq) FROM digests"), 5);
+  EXPECT_EQ(sql_scalar(db, "SELECT count(*) FROM runs r LEFT JOIN results x ON x.run_seq = r.seq "
                        "WHERE (r.state = 'done') != (x.run_seq IS NOT NULL)"),
             0);  // done <=> has its result
 }
@@ -99,7 +80,7 @@ TEST(CrashSafety, SigtermStopsGracefullyAndRunsStayQueued) {
     EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
     EXPECT_NE(d.log().find("shutdown complete"), std::string::npos) << d.log();
   }
-  EXPECT_EQ(scalar(dir.file("wetgran.db"), "SELECT count(*) FROM runs WHERE state = 'queued'"), 1);
+  EXPECT_EQ(sql_scalar(dir.file("wetgran.db"), "SELECT count(*) FROM runs WHERE state = 'queued'"), 1);
   Daemon d(dir, {"--workers", "0"});
   d.start();
   auto r = d.client().get("/v1/runs/" + id).json();

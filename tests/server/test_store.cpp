@@ -29,18 +29,6 @@ void exec_sql(const std::string& db, const char* sql) {
   sqlite3_close(h);
 }
 
-long long scalar(const std::string& db, const char* sql) {
-  sqlite3* h = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(h, sql, -1, &st, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
-  long long v = -1;
-  if (sqlite3_step(st) == SQLITE_ROW) v = sqlite3_column_int64(st, 0);
-  sqlite3_finalize(st);
-  sqlite3_close(h);
-  return v;
-}
-
 // A completion whose result does not fit in a page or two (random bytes do not compress).
 Completion big_completion(int seed) {
   Completion c;
@@ -219,7 +207,7 @@ TEST(StoreFaults, FullDiskFailsWritesWithATypedErrorAndChangesNothing) {
   } else {
     s.reset();  // checkpointed on close: the file holds every page
     StoreOptions o;
-    o.max_pages = scalar(path, "PRAGMA page_count");
+    o.max_pages = sql_scalar(path, "PRAGMA page_count");
     s.emplace(path, o);
   }
 

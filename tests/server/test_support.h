@@ -83,6 +83,9 @@ class Daemon {
   unsigned short port_ = 0;
 };
 
+// Reads one integer from a store file directly, read-only (-1 when the query gives no row).
+long long sql_scalar(const std::string& db, const char* sql);
+
 // Polls f every 20 ms until it returns true or the timeout passes.
 bool wait_for(const std::function<bool()>& f, std::chrono::milliseconds timeout);
 
