@@ -109,7 +109,7 @@ TEST(WgsimCli, UnstableRunExitsOneWithReason) {
 }
 
 TEST(WgsimCli, SpecsThatUsedToCrashAreRefusedNamingTheField) {
-  // Each of these crashed the engine (a cell index from a runaway position) or ran one meaningless step.
+  // Each of these is beyond what the engine can compute: a runaway time step, or a step count beyond the limit.
   const fs::path out = temp_dir() / "refused.json";
   const std::string base =
       "--phi 0.7 --eps 0.05 --shear-rate 0.1 --L 8 --strain 1 --strain-skip 0.5 --snapshots 3 -q --out " + out.string();
