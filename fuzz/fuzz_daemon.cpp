@@ -79,7 +79,7 @@ struct FuzzDaemon::Working {
     ApiOptions ao;
     ao.token = kToken;
     ao.web_root = WETGRAN_FUZZ_WEB_ROOT;
-    ao.max_sweep_runs = kMaxSweepRuns;
+    ao.admission.max_sweep_runs = kMaxSweepRuns;
     ao.db_path = path;
     api = std::make_unique<Api>(store, queue, ao);
   }
