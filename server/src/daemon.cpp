@@ -149,6 +149,8 @@ int run_daemon(const DaemonConfig& config) {
 
   const unsigned threads = std::max(1u, config.http_threads);
   net::io_context ioc(static_cast<int>(threads));
+  // Installed before the port file announces the daemon, so that a SIGTERM right after it is a shutdown.
+  net::signal_set signals(ioc, SIGINT, SIGTERM);
   SessionRegistry registry;
   auto listener = std::make_shared<HttpListener>(ioc, api, ho, registry);
   if (auto ec = listener->listen(endpoint)) {
@@ -168,7 +170,6 @@ int run_daemon(const DaemonConfig& config) {
   Log::info("wgserverd listening on http://" + where + " (" + std::to_string(config.workers) + " " +
             queue.executor_name() + " workers" + (config.token ? ", bearer token required for changes" : "") + ")");
 
-  net::signal_set signals(ioc, SIGINT, SIGTERM);
   auto timer = std::make_shared<net::steady_timer>(ioc);
   signals.async_wait([&](const boost::system::error_code& ec, int sig) {
     if (ec) return;

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "wetgran/sanitizers.h"
 #include "worker_files.h"
 
 extern char** environ;
@@ -96,7 +97,9 @@ WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const n
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   rlimit as{RLIM_INFINITY, RLIM_INFINITY}, cpu{RLIM_INFINITY, RLIM_INFINITY};
-  if (limits.memory_bytes > 0) as.rlim_cur = as.rlim_max = limits.memory_bytes;
+  // AddressSanitizer reserves terabytes of shadow address space at start: a sanitized worker cannot run
+  // under an address-space limit, so sanitizer builds leave it out (the CPU-time limit stays).
+  if (limits.memory_bytes > 0 && !wetgran::kAddressSanitizer) as.rlim_cur = as.rlim_max = limits.memory_bytes;
   if (limits.cpu_seconds > 0) {
     cpu.rlim_cur = static_cast<rlim_t>(std::ceil(limits.cpu_seconds));
     cpu.rlim_max = cpu.rlim_cur + 2;  // SIGXCPU at the soft limit, SIGKILL two seconds later

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/run_cost.h"
+#include "wetgran/sanitizers.h"
 
 namespace fs = std::filesystem;
 
@@ -173,6 +174,7 @@ double max_rss_bytes(const std::string& args) {
 }  // namespace
 
 TEST(WgsimCli, CostModelMemoryMatchesTheMeasuredPeak) {
+  if (wetgran::kAddressSanitizer) GTEST_SKIP() << "sanitizer build: ASan inflates resident memory";
   // A mid-size run: ~9,700 disks, 200 snapshots with profiles, the frame kept.
   const std::string params = "--L 100 --strain 0.002 --strain-skip 0 --snapshots 200";
   wetgran::RunSpec s;

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "test_support.h"
+#include "wetgran/sanitizers.h"
 
 using namespace wgtest;
 using namespace std::chrono_literals;
@@ -130,6 +131,7 @@ TEST(WorkerProcesses, KillNineOfTheDaemonLeavesNoWorkerBehind) {
 }
 
 TEST(WorkerProcesses, AMemoryBlowUpFailsTheRunWithTheLimit) {
+  if (wetgran::kAddressSanitizer) GTEST_SKIP() << "sanitizer build: workers run without an address-space limit";
   TempDir dir;
   Daemon d(dir, {"--workers", "1", "--work-dir", work_dir(dir), "--worker-memory", "96"});
   d.start();
