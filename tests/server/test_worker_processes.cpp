@@ -65,10 +65,13 @@ TEST(WorkerProcesses, ACrashingRunFailsAloneWithTheSignalAndTheDaemonCarriesOn) 
   const std::string other = c.post_json("/v1/runs", tiny_run(2, 20)).json()["id"];
   pid_t pid = -1;
   ASSERT_TRUE(wait_for([&] { return (pid = worker_pid(work_dir(dir), victim)) > 0; }, 30s)) << d.log();
-  ASSERT_EQ(::kill(pid, SIGSEGV), 0);
+  // Under ASan the worker's own SEGV handler takes the signal and reports first: kill it outright there.
+  const int sig = wetgran::kAddressSanitizer ? SIGKILL : SIGSEGV;
+  ASSERT_EQ(::kill(pid, sig), 0);
   auto rec = wait_state(c, victim, {"done", "failed", "queued"}, 30s);
   ASSERT_EQ(rec["state"], "failed") << rec.dump();
-  EXPECT_NE(rec["error"].get<std::string>().find("signal 11 (SIGSEGV)"), std::string::npos) << rec.dump();
+  const std::string expected = sig == SIGSEGV ? "signal 11 (SIGSEGV)" : "signal 9 (SIGKILL)";
+  EXPECT_NE(rec["error"].get<std::string>().find(expected), std::string::npos) << rec.dump();
   EXPECT_TRUE(d.alive());
   EXPECT_EQ(wait_state(c, other, {"done", "failed"}, 60s)["state"], "done");
   const std::string after = c.post_json("/v1/runs", tiny_run(3)).json()["id"];
