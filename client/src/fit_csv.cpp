@@ -2,18 +2,14 @@
 
 #include "csv.h"
 #include "format.h"
+#include "wetgran/report/fit_report.h"
 
 namespace wgclient {
 namespace {
 
 using json = nlohmann::json;
 
-const json& get(const json& j, const char* key) {
-  static const json null;
-  if (!j.is_object()) return null;
-  auto it = j.find(key);
-  return it == j.end() ? null : *it;
-}
+const json& get(const json& j, const char* key) { return wetgran::report::member(j, key); }
 
 void fit_csv_rows(std::ostream& out, const json& fit) {
   for (const char* c : {"xx", "xy", "yx", "yy"}) {

@@ -6,18 +6,21 @@
 #include "wetgran/units.h"
 
 namespace wetgran::report {
+
+const nlohmann::json& member(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json null;
+  if (!j.is_object()) return null;
+  auto it = j.find(key);
+  return it == j.end() ? null : *it;
+}
+
 namespace {
 
 using json = nlohmann::json;
 using Align = Table::Align;
 namespace u = wetgran::units;
 
-const json& get(const json& j, const char* key) {
-  static const json null;
-  if (!j.is_object()) return null;
-  auto it = j.find(key);
-  return it == j.end() ? null : *it;
-}
+const json& get(const json& j, const char* key) { return member(j, key); }
 
 bool flag(const json& j, const char* key) {
   const json& v = get(j, key);

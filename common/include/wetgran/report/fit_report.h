@@ -28,4 +28,7 @@ void print_fit_table(std::ostream& out, const nlohmann::json& fit, const FitRepo
 void print_fit_summary(std::ostream& out, const nlohmann::json& fits,
                        const std::map<double, FitReportExtras>& extras = {});
 
+// The member `key` of a fit document's object, or null when `j` is not an object or has no such member.
+const nlohmann::json& member(const nlohmann::json& j, const char* key);
+
 }  // namespace wetgran::report
