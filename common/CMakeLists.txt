@@ -1,7 +1,8 @@
-# The engine and the shared types: a library with no I/O.
+# The engine and the shared types (run spec, parameter tables, results): a library with no I/O.
 file(GLOB WETGRAN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cpp)
+file(GLOB WETGRAN_PARAMETER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/parameters/*.cpp)
 add_library(wetgran_engine STATIC src/run_spec.cpp src/run_limits.cpp src/run_cost.cpp src/run_result.cpp
-            ${WETGRAN_ENGINE_SOURCES})
+            ${WETGRAN_PARAMETER_SOURCES} ${WETGRAN_ENGINE_SOURCES})
 target_include_directories(wetgran_engine PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_engine PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE wetgran_warnings)
 
@@ -22,7 +23,7 @@ target_link_libraries(wetgran_report PUBLIC nlohmann_json::nlohmann_json PRIVATE
 file(GLOB WETGRAN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_library(wetgran_cli STATIC ${WETGRAN_CLI_SOURCES})
 target_include_directories(wetgran_cli PUBLIC include)
-target_link_libraries(wetgran_cli PUBLIC CLI11::CLI11 PRIVATE wetgran_warnings)
+target_link_libraries(wetgran_cli PUBLIC CLI11::CLI11 wetgran_engine PRIVATE wetgran_warnings)
 
 file(GLOB WGSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wgsim/*.cpp)
 add_executable(wgsim ${WGSIM_SOURCES})

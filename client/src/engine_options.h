@@ -1,8 +1,10 @@
-// The run parameters shared by `submit` and `sweep` beyond the grid: protocol, force law, numerics,
-// priority, and --param KEY=VALUE for any other field of the run spec (docs/engine.md). Only options
-// given are sent: the daemon fills in its defaults and is the one that validates ranges.
+// The run parameters of `submit` and `sweep`: one option per parameter of the run-parameter table
+// (parameters/run_parameters.h; `sweep` takes its grid fields as lists itself), the queue priority, and
+// --param KEY=VALUE for a field by its JSON name. Only options given are sent; the daemon fills in the
+// defaults and checks the ranges (the same table, so the help shows its defaults and ranges).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,17 +12,20 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "wetgran/cli/parameter_options.h"
+
 namespace wgclient {
 
 struct EngineOptions {
-  std::optional<double> strain, strain_skip, C, alpha, dt_factor;
-  std::optional<int> snapshots, priority;
-  std::optional<std::string> dt, integrator;
+  std::unique_ptr<wetgran::cli::ParameterOptions> run;
+  std::optional<int> priority;
   std::vector<std::string> params;  // KEY=VALUE
 };
 
-void add_engine_options(CLI::App& cmd, EngineOptions& o);
-// Writes the given options into a POST body. Throws UsageError on a malformed --dt or --param.
+// `skip`: run parameters the command takes in its own form (sweep's lists). With `required_options`, the
+// state point's options are required.
+void add_engine_options(CLI::App& cmd, EngineOptions& o, const std::vector<std::string>& skip, bool required_options);
+// Writes the given options into a POST body. Throws UsageError on a malformed value or --param.
 void apply_engine_options(const EngineOptions& o, nlohmann::json& body);
 
 }  // namespace wgclient

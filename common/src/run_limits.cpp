@@ -7,6 +7,7 @@
 
 #include "engine/run_length.h"
 #include "engine/time_step.h"
+#include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_cost.h"
 #include "wetgran/units.h"
 
@@ -37,7 +38,7 @@ double round_up(double v) {
 // largest (returns 0 when there is none).
 template <class Ok>
 double c_boundary(Ok ok, bool ok_above) {
-  const double top = field_range::C.hi, bottom = 5e-324;
+  const double top = run_parameter("C").range.hi, bottom = 5e-324;
   if (ok_above && !ok(top)) return 2 * top;
   if (!ok_above && !ok(bottom)) return 0;
   double lo = std::log(bottom), hi = std::log(top);
@@ -59,12 +60,12 @@ void check_capillary_overlap(const RunSpec& s) {
   const std::string what = "the capillary force alone presses two small disks to an overlap of " + num(delta_s) +
                            " D ((F_c / (C sqrt(R_s/2)))^(1/alpha) with alpha " + num(s.alpha) +
                            "), beyond max_overlap x R_s = " + num(limit) + " D, so every bridged contact fails";
-  if (c_min <= field_range::C.hi) {
+  if (c_min <= run_parameter("C").range.hi) {
     throw ValidationError("C", "value " + num(s.C) + " is too soft: " + what,
-                          FieldRange{round_up(c_min), field_range::C.hi}.text() + " at this alpha and max_overlap");
+                          FieldRange{round_up(c_min), run_parameter("C").range.hi}.text() + " at this alpha and max_overlap");
   }
   throw ValidationError("max_overlap", "value " + num(s.max_overlap) + " is too small for C " + num(s.C) + ": " + what,
-                        FieldRange{round_up(delta_s / units::kRadiusSmall), field_range::max_overlap.hi}.text() +
+                        FieldRange{round_up(delta_s / units::kRadiusSmall), run_parameter("max_overlap").range.hi}.text() +
                             " at this C and alpha");
 }
 
@@ -84,7 +85,7 @@ void check_time_step(const RunSpec& s) {
                                      " is too soft: the automatic time step (collision time / " +
                                      num(engine::kStepsPerCollision) + ") is " + num(auto_dt) + " tau, not in " +
                                      FieldRange{0, kMaxTimeStep, true}.text() + " tau",
-                            FieldRange{round_up(c_min), field_range::C.hi}.text() + " at this alpha");
+                            FieldRange{round_up(c_min), run_parameter("C").range.hi}.text() + " at this alpha");
     }
     if (auto_dt * s.dt_factor > kMaxTimeStep * (1 + kSlack)) {
       throw ValidationError("dt_factor", "value " + num(s.dt_factor) + " gives dt = " + num(auto_dt * s.dt_factor) +
@@ -134,11 +135,11 @@ void check_step_count(const RunSpec& s) {
     double g = s.strain / (kMaxSteps * dt);
     for (int k = 0; k < 4 && std::isfinite(g); ++k) {
       RunSpec t = s;
-      t.shear_rate = std::min(g, field_range::shear_rate.hi);
+      t.shear_rate = std::min(g, run_parameter("shear_rate").range.hi);
       g = s.strain / (kMaxSteps * resolved_time_step(t));
     }
-    cands.push_back({"shear_rate", d.shear_rate / s.shear_rate, g <= field_range::shear_rate.hi,
-                     FieldRange{round_up(g), field_range::shear_rate.hi}.text()});
+    cands.push_back({"shear_rate", d.shear_rate / s.shear_rate, g <= run_parameter("shear_rate").range.hi,
+                     FieldRange{round_up(g), run_parameter("shear_rate").range.hi}.text()});
   }
   if (s.dt > 0) {
     const double lo = t_total / kMaxSteps;
@@ -146,7 +147,7 @@ void check_step_count(const RunSpec& s) {
   } else {
     const double auto_dt = engine::auto_time_step(s.C, s.alpha, s.shear_rate);
     const double lo = t_total / (kMaxSteps * auto_dt);
-    const double hi = std::min(field_range::dt_factor.hi, dt_max / auto_dt);
+    const double hi = std::min(run_parameter("dt_factor").range.hi, dt_max / auto_dt);
     cands.push_back({"dt_factor", 1.0 / s.dt_factor, lo <= hi, FieldRange{round_up(lo), round_down(hi)}.text()});
     // Hard disks (or a small alpha) make the automatic dt small.
     auto few_enough = [&](double c) {

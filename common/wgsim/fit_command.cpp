@@ -9,7 +9,10 @@
 #include <vector>
 
 #include "wetgran/analysis.h"
+#include "wetgran/analysis/analysis_request.h"
+#include "wetgran/cli/parameter_options.h"
 #include "wetgran/cli/unknown_arguments.h"
+#include "wetgran/parameters/analysis_options.h"
 #include "wetgran/report/fit_report.h"
 #include "wetgran/run_spec.h"
 
@@ -23,10 +26,7 @@ constexpr char kSparseRatesHint[] = "(--skip-sparse leaves such shear rates out 
 
 struct FitArgs {
   std::vector<std::string> files;
-  std::string filter = wa::to_string(wa::FilterOptions{}.mode);
-  double threshold = wa::FilterOptions{}.threshold;
-  bool window = false, table = false, skip_sparse = false, bands = false;
-  int bootstrap = wa::FitOptions{}.bootstrap_replicas;
+  bool table = false, bands = false;
 };
 
 // Reads and digests one result file; throws std::runtime_error naming the file.
@@ -52,23 +52,10 @@ int wgsim_fit_main(int argc, char** argv) {
   FitArgs args;
   CLI::App app{"wgsim fit: arrest-stress fit of wgsim result files (docs/analysis.md)", "wgsim fit"};
   app.add_option("files", args.files, "result JSON files written by wgsim")->required()->check(CLI::ExistingFile);
-  app.add_option("--filter", args.filter,
-                 "uniform-shear filter: amplitude (|u-w| > t gd L/2 rejects) or local (> t|w|)")
-      ->check(CLI::IsMember({"local", "amplitude"}))
-      ->capture_default_str();
-  app.add_option("--threshold", args.threshold, "allowed relative deviation t")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_flag("--window", args.window, "filter and average the window-averaged profiles and stresses");
+  const wetgran::cli::ParameterOptions analysis(app, wetgran::analysis_options(), "Analysis options");
   app.add_flag("--table", args.table, "also print the fit report (wgclient fit's table) on stderr");
-  app.add_option("--bootstrap", args.bootstrap, "bootstrap replicas over runs (0: off)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
   app.add_flag("--bands", args.bands,
                "print only the shear-band probability (rejected fraction) per point and shear rate, no fit");
-  app.add_flag("--skip-sparse", args.skip_sparse,
-               "leave out shear rates with fewer than " + std::to_string(wa::kMinRunsPerRate) +
-                   " usable runs instead of failing");
   app.allow_extras();  // unknown arguments are kept, to be reported before what CLI11 would say
   const auto usage_error = [](const std::string& message) {
     std::cerr << "wgsim fit: " << message << "\n";
@@ -84,11 +71,12 @@ int wgsim_fit_main(int argc, char** argv) {
   if (auto unknown = wetgran::cli::unknown_argument(app, "wgsim fit")) return usage_error(*unknown);
 
   wa::FitOptions opt;
-  opt.filter.mode = wa::filter_mode_from_string(args.filter);
-  opt.filter.threshold = args.threshold;
-  opt.filter.use_window = args.window;
-  opt.bootstrap_replicas = args.bootstrap;
-  opt.skip_sparse_rates = args.skip_sparse;
+  try {
+    opt = wa::fit_options_from(analysis.given());
+  } catch (const wetgran::ValidationError& e) {
+    return usage_error(std::string(e.what()) + "; option " +
+                       wetgran::cli::option_for_field(wetgran::analysis_options(), e.field()));
+  }
 
   std::vector<wa::RunDigest> digests;
   try {

@@ -14,7 +14,11 @@
 #include <nlohmann/json.hpp>
 
 #include "fit_command.h"
+#include "wetgran/cli/parameter_options.h"
 #include "wetgran/cli/unknown_arguments.h"
+#include "wetgran/parameters/defaults_document.h"
+#include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/run_parameters.h"
 #include "wetgran/engine.h"
 #include "wetgran/units.h"
 
@@ -44,58 +48,53 @@ void draw_bar(double fraction, double wall) {
   std::fflush(stderr);
 }
 
+// wgsim parameters [--json]: the parameter tables, as Markdown tables (docs/result-format.md and
+// docs/analysis.md hold this output) or as the GET /v1/defaults document.
+int wgsim_parameters_main(int argc, char** argv) {
+  CLI::App app{"wgsim parameters: every run parameter and analysis option", "wgsim parameters"};
+  bool json = false;
+  std::string which = "all";
+  app.add_flag("--json", json, "the GET /v1/defaults document instead of Markdown tables");
+  app.add_option("--table", which, "run, analysis or all")->check(CLI::IsMember({"run", "analysis", "all"}));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (json) {
+    std::cout << wetgran::defaults_document().dump(2) << '\n';
+    return 0;
+  }
+  if (which != "analysis") std::cout << wetgran::markdown_table(wetgran::run_parameters());
+  if (which == "all") std::cout << '\n';
+  if (which != "run") std::cout << wetgran::markdown_table(wetgran::analysis_options());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "fit") return wgsim_fit_main(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "parameters") return wgsim_parameters_main(argc - 1, argv + 1);
 
   CLI::App app{"wgsim: one wet-granular shear run (wetgran engine " + std::string(wetgran::kEngineVersion) + ")"};
-  app.footer("Subcommand: wgsim fit RESULT.json... fits the arrest stress (wgsim fit --help).");
+  app.footer("Subcommands: wgsim fit RESULT.json... fits the arrest stress (wgsim fit --help); wgsim parameters\n"
+             "prints every run parameter and analysis option with its default, range and unit.");
   // A repeated option overrides the earlier one, as in most command lines (scripts append to a base).
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  // Options mirror RunSpec's JSON fields (with - for _); they are collected into JSON and validated
-  // by the same code as the daemon's requests, so errors read the same everywhere.
+  // One option per run parameter (the table in parameters/run_parameters.cpp); the values are collected into
+  // JSON and read by the same code as the daemon's requests, so errors read the same everywhere.
   nlohmann::json spec = nlohmann::json::object();
-  std::string job_file, out_file, progress_file, dt_text;
-  bool no_profiles = false, no_window = false, no_frame = false, quiet = false;
-  struct NumOpt {
-    const char* flag;
-    const char* field;
-    double value;
-    const char* help;
-  };
-  std::vector<NumOpt> nums = {
-      {"--phi", "phi", 0, "packing fraction"},
-      {"--eps", "eps", 0, "capillary energy eps = F_c s_c (0: dry)"},
-      {"--shear-rate", "shear_rate", 0, "shear rate (1/tau)"},
-      {"--L", "L", 0, "box side (D)"},
-      {"--strain", "strain", 0, "total strain (default 10)"},
-      {"--strain-skip", "strain_skip", 0, "strain where measurement starts (default 4)"},
-      {"--C", "C", 0, "hardness C (default 1e4)"},
-      {"--alpha", "alpha", 0, "repulsion exponent (default 1.5)"},
-      {"--dt-factor", "dt_factor", 0, "multiplier of the automatic dt"},
-      {"--skin", "skin", 0, "neighbour-list skin (D)"},
-      {"--velocity-noise", "velocity_noise", 0, "initial velocity noise (D/tau)"},
-      {"--max-overlap", "max_overlap", 0, "stability guard: max overlap / R_s"},
-      {"--energy-tol", "energy_tol", 0, "stability guard: max relative energy-ledger error"},
-  };
-  for (auto& o : nums) app.add_option(o.flag, o.value, o.help);
-  std::int64_t seed = 0, snapshots = 0;
-  app.add_option("--seed", seed, "random seed (default 1)");
-  app.add_option("--snapshots", snapshots, "snapshots from --strain-skip to --strain (default 150)");
-  app.add_option("--dt", dt_text, "time step: auto or a number (tau)");
-  std::string integrator;
-  app.add_option("--integrator", integrator, "gear5 (default) or verlet");
-  app.add_flag("--no-profiles", no_profiles, "do not compute the 10-stripe profiles");
-  app.add_flag("--no-window", no_window, "do not compute window averages");
-  app.add_flag("--no-frame", no_frame, "do not keep the final configuration");
+  std::string job_file, out_file, progress_file;
+  bool quiet = false;
+  const wetgran::cli::ParameterOptions run_options(app, wetgran::run_parameters(), "Run parameters");
   app.add_option("--job", job_file, "run parameters as JSON (the worker entry point); options override it");
   app.add_option("--out", out_file, "write the result JSON here (atomically); default: stdout");
   app.add_option("--progress-file", progress_file, "keep a small JSON progress file updated (for Slurm)");
   app.add_flag("-q,--quiet", quiet, "no progress bar and no summary");
   app.allow_extras();  // unknown arguments are kept, to be reported before what CLI11 would say
   const auto unknown = [&]() -> bool {
-    const auto message = wetgran::cli::unknown_argument(app, "wgsim", {"fit"});
+    const auto message = wetgran::cli::unknown_argument(app, "wgsim", {"fit", "parameters"});
     if (message) std::fprintf(stderr, "wgsim: %s\n", message->c_str());
     return message.has_value();
   };
@@ -118,30 +117,7 @@ int main(int argc, char** argv) {
       }
       if (spec.is_object() && spec.contains("params") && spec["params"].is_object()) spec = spec["params"];
     }
-    for (const auto& o : nums)
-      if (app.count(o.flag)) spec[o.field] = o.value;
-    if (app.count("--seed")) {
-      if (seed < 0) throw wetgran::ValidationError("seed", "must be a non-negative integer", "integer [0, 2^53]");
-      spec["seed"] = seed;
-    }
-    if (app.count("--snapshots")) spec["snapshots"] = snapshots;
-    if (app.count("--dt")) {
-      if (dt_text == "auto") {
-        spec["dt"] = "auto";
-      } else {
-        try {
-          std::size_t used = 0;
-          spec["dt"] = std::stod(dt_text, &used);
-          if (used != dt_text.size()) throw std::invalid_argument("trailing");
-        } catch (const std::exception&) {
-          throw wetgran::ValidationError("dt", "'" + dt_text + "' is not a number", "\"auto\" or (0, 1]");
-        }
-      }
-    }
-    if (app.count("--integrator")) spec["integrator"] = integrator;
-    if (no_profiles) spec["profiles"] = false;
-    if (no_window) spec["window"] = false;
-    if (no_frame) spec["frame"] = false;
+    spec.update(run_options.given());  // options override the job file
     const wetgran::RunSpec rs = wetgran::run_spec_from_json(spec);
 
     std::signal(SIGINT, on_signal);
@@ -187,7 +163,8 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const wetgran::ValidationError& e) {
-    std::fprintf(stderr, "wgsim: %s\n", e.what());
+    const std::string option = wetgran::cli::option_for_field(wetgran::run_parameters(), e.field());
+    std::fprintf(stderr, "wgsim: %s%s\n", e.what(), option.empty() ? "" : ("; option " + option).c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wgsim: %s\n", e.what());

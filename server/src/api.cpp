@@ -11,6 +11,8 @@
 #include "problem.h"
 #include "run_queue.h"
 #include "store.h"
+#include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/defaults_document.h"
 #include "wetgran/run_spec.h"
 
 #ifndef WETGRAN_VERSION
@@ -42,10 +44,13 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options)
   r.add("POST", "/v1/sweeps", {}, [this](R q, Q, P) { return submit_sweep(q); });
   r.add("GET", "/v1/sweeps", {"limit", "cursor"}, [this](R, Q q, P) { return list_sweeps(q); });
   r.add("GET", "/v1/sweeps/{id}", {"runs"}, [this](R, Q q, P p) { return get_sweep(q, p[0]); });
-  r.add("GET", "/v1/fits", {"phi", "eps", "L", "filter", "threshold", "window", "bootstrap", "skip_sparse"},
-        [this](R, Q q, P) { return fits(q); });
-  r.add("GET", "/v1/shear-bands", {"eps", "L", "phi", "filter", "threshold", "window"},
-        [this](R, Q q, P) { return shear_bands(q); });
+  const auto point_and = [](std::vector<std::string> options) {
+    options.insert(options.begin(), {"phi", "eps", "L"});
+    return options;
+  };
+  r.add("GET", "/v1/fits", point_and(analysis_option_names()), [this](R, Q q, P) { return fits(q); });
+  r.add("GET", "/v1/shear-bands", point_and(filter_option_names()), [this](R, Q q, P) { return shear_bands(q); });
+  r.add("GET", "/v1/defaults", {}, [](R, Q, P) { return json_response(200, defaults_document()); });
   r.add("GET", "/v1/health", {}, [this](R, Q, P) { return health(); });
   r.add("GET", "/v1/openapi.json", {}, [this](R, Q, P) { return openapi(); });
 }
@@ -160,7 +165,7 @@ HttpResponse Api::health() const {
 HttpResponse Api::openapi() const {
   HttpResponse r;
   r.content_type = "application/json";
-  r.body = std::string(openapi_text());
+  r.body = openapi_document();
   return r;
 }
 

@@ -1,5 +1,5 @@
 // Handlers of /v1/fits and /v1/shear-bands: the analysis layer on the digests stored at ingest, with
-// the query options of `wgsim fit` (filter, threshold, window). Digests for the default threshold are
+// the analysis options of `wgsim fit` (the analysis-option table). Digests for the default threshold are
 // read from the store; another threshold recomputes them from the stored results (slower).
 #include <cstdio>
 #include <map>
@@ -16,6 +16,9 @@
 #include "run_queue.h"
 #include "store.h"
 #include "wetgran/analysis.h"
+#include "wetgran/analysis/analysis_request.h"
+#include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/run_parameters.h"
 
 namespace wetgran::server {
 namespace {
@@ -24,18 +27,25 @@ struct Slice {
   double eps = 0, L = 0;
   std::optional<double> phi;
   analysis::FilterOptions filter;
-  int bootstrap = 200;
+  int bootstrap = 0;
   bool skip_sparse = false;
 };
 
-Slice parse_slice(const Query& q, bool with_phi) {
+// The point (eps, L[, phi]: the run-parameter table's ranges) and the analysis options the route declares
+// (the analysis-option table; absent ones take its defaults).
+Slice parse_slice(const Query& q, bool with_phi, const std::vector<std::string>& options) {
   Slice s;
-  s.eps = q.required_number("eps", 0, 1, "[0, 1]");
-  s.L = q.required_number("L", 5, 2000, "[5, 2000]");
-  if (with_phi) s.phi = q.number("phi", 0.05, 0.9, "[0.05, 0.9]");
-  if (auto f = q.choice("filter", {"local", "amplitude"})) s.filter.mode = analysis::filter_mode_from_string(*f);
-  s.filter.threshold = q.number("threshold", 1e-9, 1e3, "(0, 1000]").value_or(kStoredDigestThreshold);
-  s.filter.use_window = q.boolean("window").value_or(false);
+  s.eps = q.required_parameter(run_parameter("eps")).get<double>();
+  s.L = q.required_parameter(run_parameter("L")).get<double>();
+  if (with_phi)
+    if (auto phi = q.parameter(run_parameter("phi"))) s.phi = phi->get<double>();
+  nlohmann::json values = nlohmann::json::object();
+  for (const auto& name : options)
+    if (auto v = q.parameter(analysis_option(name))) values[name] = *v;
+  const analysis::FitOptions opt = analysis::fit_options_from(values);
+  s.filter = opt.filter;
+  s.bootstrap = opt.bootstrap_replicas;
+  s.skip_sparse = opt.skip_sparse_rates;
   return s;
 }
 
@@ -55,7 +65,7 @@ std::string slice_key(const Slice& s) {
 // default threshold; another threshold recomputes them from the stored results (slower).
 DigestsByPhi load_digests(Store& store, const Slice& s) {
   DigestsByPhi out;
-  if (s.filter.threshold == kStoredDigestThreshold) {
+  if (s.filter.threshold == analysis::FilterOptions{}.threshold) {
     const int variant = digest_variant(s.filter.mode == analysis::FilterMode::Amplitude, s.filter.use_window);
     for (const auto& row : store.digests(variant, s.eps, s.L, s.phi))
       out[row.phi].push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
@@ -142,9 +152,7 @@ const std::vector<analysis::RunDigest>& runs_at(const DigestsByPhi& d, double ph
 // Digests and documents are cached per slice until a run of the slice becomes done; the missing
 // counts are read fresh on every request.
 HttpResponse Api::fits(const Query& q) const {
-  Slice s = parse_slice(q, true);
-  s.bootstrap = static_cast<int>(q.integer("bootstrap", 0, 10000, "integer [0, 10000]").value_or(200));
-  s.skip_sparse = q.boolean("skip_sparse").value_or(false);
+  const Slice s = parse_slice(q, true, analysis_option_names());
   const auto generation = store_.slice_generation(s.eps, s.L);  // read before the data it validates
   const std::string key = slice_key(s);
   auto digests = caches_->digests.get(key, generation, [&] { return load_digests(store_, s); });
@@ -179,7 +187,7 @@ HttpResponse Api::fits(const Query& q) const {
 }
 
 HttpResponse Api::shear_bands(const Query& q) const {
-  const Slice s = parse_slice(q, true);
+  const Slice s = parse_slice(q, true, filter_option_names());
   const auto generation = store_.slice_generation(s.eps, s.L);
   const std::string key = slice_key(s);
   auto digests = caches_->digests.get(key, generation, [&] { return load_digests(store_, s); });

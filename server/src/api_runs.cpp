@@ -9,6 +9,7 @@
 #include "query.h"
 #include "run_queue.h"
 #include "store.h"
+#include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_spec.h"
 
 namespace wetgran::server {
@@ -48,10 +49,14 @@ HttpResponse Api::list_runs(const Query& q) const {
     f.state = run_state_from_string(*s);
     if (!f.state) throw unprocessable("unknown state '" + *s + "'", "state", kRunStatesAllowed);
   }
-  f.phi = q.number("phi", 0, 1, "[0.05, 0.9]");
-  f.eps = q.number("eps", 0, 1, "[0, 1]");
-  f.L = q.number("L", 0, 1e6, "[5, 2000]");
-  f.shear_rate = q.number("shear_rate", 0, 1e6, "[0, 10]");
+  const auto number = [&](const char* name) -> std::optional<double> {
+    if (auto v = q.parameter(run_parameter(name))) return v->get<double>();
+    return std::nullopt;
+  };
+  f.phi = number("phi");
+  f.eps = number("eps");
+  f.L = number("L");
+  f.shear_rate = number("shear_rate");
   f.sweep = q.text("sweep");
   const int limit = static_cast<int>(q.integer("limit", 1, 1000, "integer [1, 1000]").value_or(100));
   const auto after = parse_cursor(q.text("cursor"));

@@ -11,6 +11,7 @@
 #include "query.h"
 #include "run_queue.h"
 #include "store.h"
+#include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_spec.h"
 
 namespace wetgran::server {
@@ -18,14 +19,16 @@ namespace {
 
 constexpr std::size_t kMaxListLength = 1000;
 
-// A number or a non-empty list of numbers.
-std::vector<double> number_list(const nlohmann::json& body, const char* key, const char* allowed, bool required,
-                                double fallback) {
+// A number or a non-empty list of numbers of the run parameter `key`; absent: its default, or 422 when it
+// is required. The values' ranges are checked when each run's spec is read.
+std::vector<double> number_list(const nlohmann::json& body, const char* key) {
+  const Parameter& p = run_parameter(key);
+  const std::string allowed = p.allowed();
   auto it = body.find(key);
   if (it == body.end()) {
-    if (required)
+    if (p.required())
       throw unprocessable(std::string("sweep needs '") + key + "' (a number or a list of numbers)", key, allowed);
-    return {fallback};
+    return {p.default_value.get<double>()};
   }
   if (it->is_number()) return {it->get<double>()};
   if (!it->is_array() || it->empty())
@@ -94,11 +97,10 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
   const int priority = take_priority(body);
   if (body.contains("seed"))
     throw unprocessable("a sweep takes 'seeds' (a count or a list), not 'seed'", "seed", "seeds: N or [s1, s2, ...]");
-  const RunSpec defaults;
-  const auto phis = number_list(body, "phi", "[0.05, 0.9]", true, 0);
-  const auto epss = number_list(body, "eps", "[0, 1]", true, 0);
-  const auto rates = number_list(body, "shear_rate", "[0, 10]", true, 0);
-  const auto Ls = number_list(body, "L", "[5, 2000]", false, defaults.L);
+  const auto phis = number_list(body, "phi");
+  const auto epss = number_list(body, "eps");
+  const auto rates = number_list(body, "shear_rate");
+  const auto Ls = number_list(body, "L");
   const auto seeds = seed_list(body);
   for (const char* k : {"phi", "eps", "shear_rate", "L", "seeds"}) body.erase(k);
   const double grid = static_cast<double>(phis.size()) * static_cast<double>(epss.size()) *

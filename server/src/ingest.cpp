@@ -9,7 +9,6 @@ analysis::FilterOptions variant_filter(int variant) {
   analysis::FilterOptions f;
   f.mode = (variant & 2) ? analysis::FilterMode::Amplitude : analysis::FilterMode::Local;
   f.use_window = (variant & 1) != 0;
-  f.threshold = kStoredDigestThreshold;
   return f;
 }
 

@@ -1,11 +1,15 @@
 // The OpenAPI 3.1 description of the API, served at /v1/openapi.json. Source: server/openapi/openapi.json,
-// embedded at build time (server/embed_text.cmake).
+// embedded at build time (server/embed_text.cmake); the parameter sections (the RunParams and
+// RunSubmission properties, the sweep grid fields, the query parameters of /v1/runs, /v1/fits and
+// /v1/shear-bands that are run parameters or analysis options) are generated from the parameter tables.
 #pragma once
 
+#include <string>
 #include <string_view>
 
 namespace wetgran::server {
 
-std::string_view openapi_text();
+std::string_view openapi_text();  // the file as embedded
+const std::string& openapi_document();  // the file with the generated parameter sections, as served
 
 }  // namespace wetgran::server

@@ -83,6 +83,28 @@ std::optional<std::string> Query::choice(const char* name, std::initializer_list
   throw unprocessable("query parameter '" + std::string(name) + "' = '" + *v + "' is not one of " + names, name, names);
 }
 
+std::optional<nlohmann::json> Query::parameter(const Parameter& p) const {
+  const auto* v = find(p.name.c_str());
+  if (!v) return std::nullopt;
+  nlohmann::json value;
+  try {
+    value = p.lex(*v);
+  } catch (const ValidationError& e) {
+    throw bad_request("query parameter '" + p.name + "': " + e.detail(), p.name, p.allowed());
+  }
+  try {
+    return p.read(value);
+  } catch (const ValidationError& e) {
+    throw unprocessable("query parameter '" + p.name + "' = " + *v + " is out of range", p.name, p.allowed());
+  }
+}
+
+nlohmann::json Query::required_parameter(const Parameter& p) const {
+  auto v = parameter(p);
+  if (!v) throw bad_request("query parameter '" + p.name + "' is required", p.name, p.allowed());
+  return *v;
+}
+
 double Query::required_number(const char* name, double lo, double hi, const char* allowed) const {
   auto v = number(name, lo, hi, allowed);
   if (!v) throw bad_request("query parameter '" + std::string(name) + "' is required", name, allowed);

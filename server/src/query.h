@@ -10,6 +10,10 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "wetgran/parameters/parameter.h"
+
 namespace wetgran::server {
 
 class Query {
@@ -26,6 +30,10 @@ class Query {
   // A value from a fixed set.
   std::optional<std::string> choice(const char* name, std::initializer_list<const char*> allowed) const;
   double required_number(const char* name, double lo, double hi, const char* allowed) const;
+  // A parameter of a table (parameters/parameter.h), read as its type and range say: not of the type, 400;
+  // outside the range, 422; absent and required (with `required`), 400.
+  std::optional<nlohmann::json> parameter(const Parameter& p) const;
+  nlohmann::json required_parameter(const Parameter& p) const;
 
  private:
   const std::string* find(const char* name) const;

@@ -29,9 +29,9 @@ namespace sql {
 class Database;
 }
 
-// Digest variants stored per done run: filter mode x instantaneous/window at the default threshold.
+// Digest variants stored per done run: filter mode x instantaneous/window at the default threshold of the
+// analysis-option table.
 inline constexpr int kDigestVariants = 4;
-inline constexpr double kStoredDigestThreshold = 0.3;
 int digest_variant(bool amplitude, bool window);  // 0..3
 
 // A stored, possibly compressed document.

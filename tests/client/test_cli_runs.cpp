@@ -66,12 +66,17 @@ TEST_F(CliRuns, SubmitWaitJsonPrintsTheFinalRecord) {
 }
 
 TEST_F(CliRuns, ServerRejectionExitsOneWithTheProblemDetail) {
-  auto r = cli({"submit", "--phi", "2", "--eps", "0.05", "--shear-rate", "0.1"});
+  // Each value in its own range, the pair not: the daemon refuses it.
+  auto r = cli({"submit", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1", "--strain", "1", "--strain-skip", "2"});
   EXPECT_EQ(r.code, 1) << r.all();
   EXPECT_TRUE(has(r.err, "422")) << r.err;
   EXPECT_TRUE(has(r.err, "Unprocessable")) << r.err;
-  EXPECT_TRUE(has(r.err, "field:   phi")) << r.err;
-  EXPECT_TRUE(has(r.err, "allowed: [0.05, 0.9]")) << r.err;
+  EXPECT_TRUE(has(r.err, "field:   strain_skip")) << r.err;
+  EXPECT_TRUE(has(r.err, "allowed: [0, strain)")) << r.err;
+  // A value outside its own range is refused before anything is sent, with the table's range.
+  r = cli({"submit", "--phi", "2", "--eps", "0.05", "--shear-rate", "0.1"});
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_TRUE(has(r.err, "--phi: value 2 is out of range (allowed: [0.05, 0.9])")) << r.err;
   r = cli({"--json", "submit", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1", "--param", "bogus=1"});
   EXPECT_EQ(r.code, 1) << r.all();
   EXPECT_EQ(r.json()["problem"]["status"], 422);

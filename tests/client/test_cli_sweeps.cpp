@@ -72,10 +72,9 @@ TEST_F(CliSweeps, SweepFromAFileWithOptionsOverridingIt) {
 }
 
 TEST_F(CliSweeps, SweepRejectedByTheServerExitsOne) {
-  const auto r = cli({"sweep", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1", "--seeds", "1", "--L", "8",
-                      "--snapshots", "-3"});
+  const auto r = cli({"sweep", "--phi", "0.7,0.95", "--eps", "0.05", "--shear-rate", "0.1", "--seeds", "1", "--L", "8"});
   EXPECT_EQ(r.code, 1) << r.all();
-  EXPECT_TRUE(has(r.err, "field:   snapshots")) << r.err;
+  EXPECT_TRUE(has(r.err, "field:   phi")) << r.err;
 }
 
 TEST_F(CliSweeps, StatusOfASweepAndListOfSweeps) {

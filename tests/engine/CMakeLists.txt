@@ -10,7 +10,8 @@ gtest_discover_tests(test_engine TEST_PREFIX "engine." DISCOVERY_TIMEOUT 60 PROP
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_wgsim_cli.cpp)
   add_executable(test_wgsim_cli test_wgsim_cli.cpp)
   target_link_libraries(test_wgsim_cli PRIVATE wetgran_engine nlohmann_json::nlohmann_json GTest::gtest_main wetgran_warnings)
-  target_compile_definitions(test_wgsim_cli PRIVATE WGSIM_PATH="$<TARGET_FILE:wgsim>")
+  target_compile_definitions(test_wgsim_cli PRIVATE WGSIM_PATH="$<TARGET_FILE:wgsim>"
+                             WETGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_wgsim_cli wgsim)
   gtest_discover_tests(test_wgsim_cli TEST_PREFIX "wgsim." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()

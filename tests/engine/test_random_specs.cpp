@@ -15,6 +15,7 @@
 
 #include "wetgran/engine.h"
 #include "wetgran/run_cost.h"
+#include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_spec.h"
 
 using namespace wetgran;
@@ -52,30 +53,30 @@ class Draw {
 };
 
 nlohmann::json draw_spec(Draw& d) {
-  namespace r = field_range;
+  const auto R = [](const char* name) { return run_parameter(name).range; };
   nlohmann::json j;
-  j["phi"] = d.in(r::phi);
-  j["eps"] = d.in(r::eps, 1e-3, 1);
-  j["shear_rate"] = d.in(r::shear_rate, 1e-3, 10);
-  j["L"] = d.in(r::L, 5, 2000);
+  j["phi"] = d.in(R("phi"));
+  j["eps"] = d.in(R("eps"), 1e-3, 1);
+  j["shear_rate"] = d.in(R("shear_rate"), 1e-3, 10);
+  j["L"] = d.in(R("L"), 5, 2000);
   j["seed"] = d.chance(0.1) ? (std::uint64_t{1} << 53) : static_cast<std::uint64_t>(d.u() * 1e15);
-  j["strain"] = d.in(r::strain, 1e-3, 1e6);
+  j["strain"] = d.in(R("strain"), 1e-3, 1e6);
   const double strain = j["strain"].get<double>();
   j["strain_skip"] = d.chance(0.1) ? 0.0 : d.u() * (strain > 0 ? strain : 1.0);
-  j["snapshots"] = static_cast<std::int64_t>(std::llround(d.log_uniform(1, r::snapshots.hi)));
-  j["C"] = d.in(r::C, 10, 1e8);
-  j["alpha"] = d.chance(0.2) ? 1.5 : d.chance(0.1) ? 1.0 : d.in(r::alpha);
+  j["snapshots"] = static_cast<std::int64_t>(std::llround(d.log_uniform(1, R("snapshots").hi)));
+  j["C"] = d.in(R("C"), 10, 1e8);
+  j["alpha"] = d.chance(0.2) ? 1.5 : d.chance(0.1) ? 1.0 : d.in(R("alpha"));
   if (d.chance(0.5)) {
     j["dt"] = "auto";
   } else {
-    j["dt"] = d.in(r::dt, 1e-5, 0.1);
+    j["dt"] = d.in(R("dt"), 1e-5, 0.1);
   }
-  j["dt_factor"] = d.in(r::dt_factor, 0.1, 100);
+  j["dt_factor"] = d.in(R("dt_factor"), 0.1, 100);
   j["integrator"] = d.chance(0.5) ? "gear5" : "verlet";
-  j["skin"] = d.in(r::skin, 0.01, 2);
-  j["velocity_noise"] = d.in(r::velocity_noise, 1e-4, 10);
-  j["max_overlap"] = d.in(r::max_overlap, 0.01, 1);
-  j["energy_tol"] = d.in(r::energy_tol, 1e-4, 1e6);
+  j["skin"] = d.in(R("skin"), 0.01, 2);
+  j["velocity_noise"] = d.in(R("velocity_noise"), 1e-4, 10);
+  j["max_overlap"] = d.in(R("max_overlap"), 0.01, 1);
+  j["energy_tol"] = d.in(R("energy_tol"), 1e-4, 1e6);
   j["profiles"] = d.chance(0.5);
   j["window"] = d.chance(0.5);
   j["frame"] = d.chance(0.5);

@@ -11,9 +11,19 @@
 using namespace wetgran;
 
 namespace {
+// j with the required state point filled in where it does not give it.
+nlohmann::json at_point(nlohmann::json j) {
+  if (j.is_null()) j = nlohmann::json::object();
+  if (!j.is_object()) return j;
+  const nlohmann::json point = {{"phi", 0.78}, {"eps", 0.05}, {"shear_rate", 0.02}};
+  for (const auto& [k, v] : point.items())
+    if (!j.contains(k)) j[k] = v;
+  return j;
+}
+
 ValidationError error_of(const nlohmann::json& j) {
   try {
-    run_spec_from_json(j);
+    run_spec_from_json(at_point(j));
   } catch (const ValidationError& e) {
     return e;
   }
@@ -23,7 +33,7 @@ ValidationError error_of(const nlohmann::json& j) {
 }  // namespace
 
 TEST(RunSpec, DefaultsAreThePapersProtocol) {
-  const RunSpec s = run_spec_from_json(nlohmann::json::object());
+  const RunSpec s = run_spec_from_json(at_point({}));
   EXPECT_EQ(s.strain, 10.0);
   EXPECT_EQ(s.strain_skip, 4.0);
   EXPECT_EQ(s.snapshots, 150);
@@ -31,6 +41,23 @@ TEST(RunSpec, DefaultsAreThePapersProtocol) {
   EXPECT_EQ(s.alpha, 1.5);
   EXPECT_EQ(s.integrator, Integrator::Gear5);
   EXPECT_EQ(to_json(s)["dt"], "auto");
+}
+
+TEST(RunSpec, TheStatePointIsRequired) {
+  for (const char* field : {"phi", "eps", "shear_rate"}) {
+    nlohmann::json j = at_point({});
+    j.erase(field);
+    try {
+      run_spec_from_json(j);
+      ADD_FAILURE() << "accepted without " << field;
+    } catch (const ValidationError& e) {
+      EXPECT_EQ(e.field(), field);
+      EXPECT_NE(e.detail().find("required"), std::string::npos) << e.what();
+    }
+  }
+  // A spec built in code holds the headline point, so that C++ callers and the docs' examples agree.
+  EXPECT_EQ(RunSpec{}.phi, 0.78);
+  EXPECT_EQ(RunSpec{}.shear_rate, 0.02);
 }
 
 TEST(RunSpec, OutOfRangeNamesFieldAndRange) {
@@ -60,7 +87,7 @@ TEST(RunSpec, OutOfRangeNamesFieldAndRange) {
 }
 
 TEST(RunSpec, JsonRoundTripAndHashIdentity) {
-  const RunSpec a = run_spec_from_json({{"phi", 0.7}, {"eps", 0.02}, {"seed", 5}, {"dt", 0.001}});
+  const RunSpec a = run_spec_from_json(at_point({{"phi", 0.7}, {"eps", 0.02}, {"seed", 5}, {"dt", 0.001}}));
   const RunSpec b = run_spec_from_json(to_json(a));
   EXPECT_EQ(canonical_string(a), canonical_string(b));
   EXPECT_EQ(spec_hash(a), spec_hash(b));
@@ -69,15 +96,16 @@ TEST(RunSpec, JsonRoundTripAndHashIdentity) {
   c.seed = 6;
   EXPECT_NE(spec_hash(a), spec_hash(c));
   // Key order and spelling of defaults do not matter.
-  const RunSpec d = run_spec_from_json({{"dt", 0.001}, {"seed", 5}, {"eps", 0.02}, {"phi", 0.7}, {"C", 1e4}});
+  const RunSpec d =
+      run_spec_from_json({{"dt", 0.001}, {"shear_rate", 0.02}, {"seed", 5}, {"eps", 0.02}, {"phi", 0.7}, {"C", 1e4}});
   EXPECT_EQ(spec_hash(a), spec_hash(d));
 }
 
 TEST(RunSpec, NegativeZeroIsZero) {
   // -0 and 0 are the same physics: the same canonical text, run id and echo.
-  const nlohmann::json zeros = {{"eps", 0.0}, {"shear_rate", 0.0}, {"strain_skip", 0.0}, {"velocity_noise", 0.0}};
-  const nlohmann::json negative = {
-      {"eps", -0.0}, {"shear_rate", -0.0}, {"strain_skip", -0.0}, {"velocity_noise", -0.0}};
+  const nlohmann::json zeros = at_point({{"eps", 0.0}, {"shear_rate", 0.0}, {"strain_skip", 0.0}, {"velocity_noise", 0.0}});
+  const nlohmann::json negative =
+      at_point({{"eps", -0.0}, {"shear_rate", -0.0}, {"strain_skip", -0.0}, {"velocity_noise", -0.0}});
   const RunSpec a = run_spec_from_json(zeros), b = run_spec_from_json(negative);
   EXPECT_EQ(canonical_string(a), canonical_string(b));
   EXPECT_EQ(spec_hash(a), spec_hash(b));
@@ -94,7 +122,7 @@ namespace {
 // The field a spec is refused for (empty when accepted).
 std::string refused_field(const nlohmann::json& j) {
   try {
-    run_spec_from_json(j);
+    run_spec_from_json(at_point(j));
   } catch (const ValidationError& e) {
     return e.field();
   }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -73,12 +74,18 @@ TEST(WgsimCli, BadParameterExitsTwoNamesFieldAndWritesNothing) {
   EXPECT_NE(o.output.find("phi"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("[0.05, 0.9]"), std::string::npos) << o.output;
   EXPECT_FALSE(fs::exists(out));
-  o = run("--integrator rk4 --out " + out.string());
+  const std::string point = "--phi 0.78 --eps 0.05 --shear-rate 0.02 ";
+  o = run(point + "--integrator rk4 --out " + out.string());
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.output.find("integrator"), std::string::npos) << o.output;
-  o = run("--dt fast --out " + out.string());
+  o = run(point + "--dt fast --out " + out.string());
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.output.find("dt"), std::string::npos) << o.output;
+  // The state point has no default: a missing one names its option.
+  o = run("--phi 0.78 --eps 0.05 --out " + out.string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.output.find("shear_rate: is required"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("option --shear-rate"), std::string::npos) << o.output;
   o = run("--phi abc");
   EXPECT_EQ(o.code, 2);
   EXPECT_FALSE(fs::exists(out));
@@ -176,7 +183,7 @@ double max_rss_bytes(const std::string& args) {
 TEST(WgsimCli, CostModelMemoryMatchesTheMeasuredPeak) {
   if (wetgran::kAddressSanitizer) GTEST_SKIP() << "sanitizer build: ASan inflates resident memory";
   // A mid-size run: ~9,700 disks, 200 snapshots with profiles, the frame kept.
-  const std::string params = "--L 100 --strain 0.002 --strain-skip 0 --snapshots 200";
+  const std::string params = "--phi 0.78 --eps 0.05 --shear-rate 0.02 --L 100 --strain 0.002 --strain-skip 0 --snapshots 200";
   wetgran::RunSpec s;
   s.L = 100;
   s.strain = 0.002;
@@ -199,4 +206,26 @@ TEST(WgsimCli, UnknownNamesAreReportedWithTheNearestOne) {
   o = run("--help");
   EXPECT_EQ(o.code, 0);
   EXPECT_EQ(o.output.find("strain_skip"), std::string::npos) << "help names wgsim's flags: " << o.output;
+}
+
+namespace {
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+// The docs' parameter tables are `wgsim parameters` output: a default, range or unit changed in the table
+// and not in the docs fails here (regenerate the section with the command).
+TEST(WgsimCli, DocsParameterTablesAreTheTables) {
+  const fs::path docs = fs::path(WETGRAN_SOURCE_DIR) / "docs";
+  for (const auto& [table, doc] : {std::pair{"run", "result-format.md"}, {"analysis", "analysis.md"}}) {
+    const auto o = run(std::string("parameters --table ") + table);
+    ASSERT_EQ(o.code, 0) << o.output;
+    ASSERT_GT(o.output.size(), 200u) << o.output;
+    EXPECT_NE(read_text(docs / doc).find(o.output), std::string::npos)
+        << "docs/" << doc << " does not hold `wgsim parameters --table " << table << "`:\n" << o.output;
+  }
 }

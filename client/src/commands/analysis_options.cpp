@@ -1,26 +1,42 @@
 #include "analysis_options.h"
 
+#include <algorithm>
+
 #include "errors.h"
+#include "wetgran/parameters/analysis_options.h"
 
 namespace wgclient {
 
-void add_analysis_options(CLI::App& cmd, AnalysisOptions& o, bool phi_required) {
+void add_analysis_options(CLI::App& cmd, AnalysisOptions& o, bool phi_required, std::vector<std::string> skip) {
   auto* phi = cmd.add_option("--phi", o.phi, phi_required ? "packing fraction" : "packing fraction (default: every phi)");
   if (phi_required) phi->required();
   cmd.add_option("--eps", o.eps, "capillary energy")->required();
   cmd.add_option("--L", o.L, "box side")->required();
-  cmd.add_option("--filter", o.filter, "uniform-shear filter: local (the paper's literal reading) or amplitude; default: the daemon's")
-      ->check(CLI::IsMember({"local", "amplitude"}));
-  cmd.add_flag("--window", o.window, "filter and average the window-averaged stress and v_y");
-  cmd.add_option("--threshold", o.threshold, "filter threshold (default 0.3; others are recomputed, slower)");
+  o.analysis = std::make_unique<wetgran::cli::ParameterOptions>(cmd, wetgran::analysis_options(), "Analysis options", skip);
+  o.skipped = std::move(skip);
   cmd.add_option("--format", o.format, "table (default), json or csv")->check(CLI::IsMember({"table", "json", "csv"}));
+}
+
+nlohmann::json analysis_values(const AnalysisOptions& o) {
+  nlohmann::json given;
+  try {
+    given = o.analysis->given();
+  } catch (const wetgran::ValidationError& e) {
+    throw UsageError(wetgran::cli::option_for_field(wetgran::analysis_options(), e.field()) + ": " + e.detail() +
+                     " (allowed: " + e.allowed() + ")");
+  }
+  nlohmann::json values = nlohmann::json::object();
+  for (const auto& p : wetgran::analysis_options())
+    if (std::find(o.skipped.begin(), o.skipped.end(), p.name) == o.skipped.end())
+      values[p.name] = given.contains(p.name) ? given[p.name] : p.default_value;
+  return values;
 }
 
 Query analysis_query(const AnalysisOptions& o) {
   Query q;
-  q.add_if("phi", o.phi).add("eps", o.eps).add("L", o.L).add_if("filter", o.filter);
-  if (o.window) q.add("window", "true");
-  q.add_if("threshold", o.threshold);
+  q.add_if("phi", o.phi).add("eps", o.eps).add("L", o.L);
+  const nlohmann::json values = analysis_values(o);
+  for (const auto& [name, v] : values.items()) q.add(name, v.is_string() ? v.get<std::string>() : v.dump());
   return q;
 }
 

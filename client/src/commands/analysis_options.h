@@ -1,10 +1,15 @@
-// Options shared by `fit` and `bands`: the uniform-shear filter (docs/analysis.md) and the output format.
+// Options shared by `fit` and `bands`: the point, the analysis options (the table in
+// parameters/analysis_options.h; docs/analysis.md) and the output format.
 #pragma once
 
 #include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <memory>
+#include <vector>
+
+#include "wetgran/cli/parameter_options.h"
 
 #include "api.h"
 #include "context.h"
@@ -14,13 +19,18 @@ namespace wgclient {
 struct AnalysisOptions {
   std::optional<double> phi;
   double eps = 0, L = 0;
-  std::optional<std::string> filter;  // local | amplitude
-  bool window = false;
-  std::optional<double> threshold;
-  std::optional<std::string> format;  // table | json | csv
+  std::unique_ptr<wetgran::cli::ParameterOptions> analysis;  // the analysis-option table's options
+  std::vector<std::string> skipped;                          // table options this command does not take
+  std::optional<std::string> format;                         // table | json | csv
 };
 
-void add_analysis_options(CLI::App& cmd, AnalysisOptions& o, bool phi_required);
+// `skip`: analysis options the command does not take (bands: bootstrap, skip_sparse).
+void add_analysis_options(CLI::App& cmd, AnalysisOptions& o, bool phi_required, std::vector<std::string> skip = {});
+// Every analysis option the command takes: given, or the table's default. Throws UsageError on a
+// malformed value.
+nlohmann::json analysis_values(const AnalysisOptions& o);
+// The query of the point, with every analysis option the command takes, given or the table's default: the
+// daemon is told exactly what the user sees. Throws UsageError.
 Query analysis_query(const AnalysisOptions& o);
 // --format, or json under --json, else table. Throws UsageError when --json and --format disagree.
 std::string output_format(const Context& ctx, const AnalysisOptions& o);

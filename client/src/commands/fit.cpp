@@ -15,11 +15,6 @@ namespace {
 
 namespace report = wetgran::report;
 
-struct FitExtras {
-  std::optional<int> bootstrap;
-  bool skip_sparse = false;
-};
-
 // The analysis layer's message when a shear rate in the window has too few runs: --skip-sparse helps.
 constexpr char kSparseRatesError[] = "too few runs:";
 
@@ -33,15 +28,14 @@ report::FitReportExtras extras_of(const StateCounts& c) {
 
 int empty_answer(Context& ctx, const AnalysisOptions& o) {
   const auto counts = count_runs(ctx.api, o.eps, o.L, std::nullopt);
-  ctx.err << "wgclient: no fit: " << explain_empty(counts, o.eps, o.L, o.phi, o.window) << "\n";
+  ctx.err << "wgclient: no fit: " << explain_empty(counts, o.eps, o.L, o.phi, analysis_values(o)["window"].get<bool>())
+          << "\n";
   return kExitEmpty;
 }
 
-int run_fit(Context& ctx, const AnalysisOptions& o, const FitExtras& extras) {
+int run_fit(Context& ctx, const AnalysisOptions& o) {
   const std::string format = output_format(ctx, o);
-  Query q = analysis_query(o);
-  if (extras.bootstrap) q.add("bootstrap", std::to_string(*extras.bootstrap));
-  if (extras.skip_sparse) q.add("skip_sparse", "true");
+  const Query q = analysis_query(o);
   nlohmann::json doc;
   try {
     doc = ctx.api.get("/v1/fits", q);
@@ -50,7 +44,7 @@ int run_fit(Context& ctx, const AnalysisOptions& o, const FitExtras& extras) {
     throw;
   }
   const std::string error = doc.contains("error") && doc["error"].is_string() ? doc["error"].get<std::string>() : "";
-  const bool sparse = !extras.skip_sparse && error.rfind(kSparseRatesError, 0) == 0;
+  const bool sparse = !analysis_values(o)["skip_sparse"].get<bool>() && error.rfind(kSparseRatesError, 0) == 0;
   const std::string hint = sparse ? "(--skip-sparse leaves such shear rates out of the fit)" : "";
 
   if (format == "json") {
@@ -88,10 +82,7 @@ Command add_fit(CLI::App& app) {
   auto o = std::make_shared<AnalysisOptions>();
   CLI::App* cmd = app.add_subcommand("fit", "Arrest-stress fit sigma = a + b gd^2 with theory, ratios and cost");
   add_analysis_options(*cmd, *o, false);
-  auto fit = std::make_shared<FitExtras>();
-  cmd->add_option("--bootstrap", fit->bootstrap, "bootstrap replicas over runs (default: the daemon's, 200)");
-  cmd->add_flag("--skip-sparse", fit->skip_sparse, "leave out shear rates with fewer than 2 usable runs");
-  return {cmd, [o, fit](Context& ctx) { return run_fit(ctx, *o, *fit); }};
+  return {cmd, [o](Context& ctx) { return run_fit(ctx, *o); }};
 }
 
 }  // namespace wgclient

@@ -10,17 +10,12 @@ namespace wgclient {
 namespace {
 
 struct SubmitOptions {
-  double phi = 0, eps = 0, shear_rate = 0;
-  std::optional<double> L;
-  std::optional<std::uint64_t> seed;
   EngineOptions engine;
   bool wait = false;
 };
 
 int run_submit(Context& ctx, const SubmitOptions& o) {
-  nlohmann::json body = {{"phi", o.phi}, {"eps", o.eps}, {"shear_rate", o.shear_rate}};
-  if (o.L) body["L"] = *o.L;
-  if (o.seed) body["seed"] = *o.seed;
+  nlohmann::json body = nlohmann::json::object();
   apply_engine_options(o.engine, body);
   const nlohmann::json run = ctx.api.post("/v1/runs", body);
   const std::string id = run.value("id", std::string());
@@ -41,12 +36,7 @@ int run_submit(Context& ctx, const SubmitOptions& o) {
 Command add_submit(CLI::App& app) {
   auto o = std::make_shared<SubmitOptions>();
   CLI::App* cmd = app.add_subcommand("submit", "Submit one run; prints its id");
-  cmd->add_option("--phi", o->phi, "packing fraction")->required();
-  cmd->add_option("--eps", o->eps, "capillary energy eps = F_c s_c (0: dry)")->required();
-  cmd->add_option("--shear-rate", o->shear_rate, "shear rate gammadot (1/tau)")->required();
-  cmd->add_option("--L", o->L, "box side in D (default 20)");
-  cmd->add_option("--seed", o->seed, "random seed (default 1)");
-  add_engine_options(*cmd, o->engine);
+  add_engine_options(*cmd, o->engine, {}, true);
   cmd->add_flag("--wait", o->wait, "show a progress bar until the run ends; exit 1 unless it ends done");
   return {cmd, [o](Context& ctx) { return run_submit(ctx, *o); }};
 }

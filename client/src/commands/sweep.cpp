@@ -74,7 +74,7 @@ Command add_sweep(CLI::App& app) {
   cmd->add_option("--L", o->L, "box sides (list or range; default 20)");
   cmd->add_option("--seeds", o->seeds, "N (seeds 1..N, default 1) or a list/range of seeds: 1,2,5 or 1:8");
   cmd->add_option("--file", o->file, "JSON request {phi, eps, shear_rate, L, seeds, ...options} (options override it)");
-  add_engine_options(*cmd, o->engine);
+  add_engine_options(*cmd, o->engine, {"phi", "eps", "shear_rate", "L", "seed"}, false);
   cmd->add_flag("--wait", o->wait, "show a progress bar until every run ends; exit 1 if any did not end done");
   return {cmd, [o](Context& ctx) { return run_sweep(ctx, *o); }};
 }

@@ -14,7 +14,7 @@ namespace wetgran {
 inline constexpr double kMaxSteps = 1e12;
 // Largest time step in tau: the top of the explicit dt's range, also the bound on the automatic dt x
 // dt_factor. At the impact speed of the automatic dt (~1 D/tau) a disk then moves at most ~1 D per step.
-inline constexpr double kMaxTimeStep = field_range::dt.hi;
+inline constexpr double kMaxTimeStep = 1.0;
 // Fewest steps per collision time (min(t_c, T_s), engine/time_step.h) a run may use, either integrator:
 // dt <= 2 collision times. Measured (docs/engine.md, Limits): runs start failing below ~6 steps per
 // collision with gear5 and ~2.5 with verlet, and none survived below 1 (dilute dry boxes, where fast

@@ -12,16 +12,14 @@
 namespace wetgran::analysis {
 
 FilterMode filter_mode_from_string(const std::string& s) {
-  if (s == "local") return FilterMode::Local;
-  if (s == "amplitude") return FilterMode::Amplitude;
-  throw ValidationError("filter", "unknown filter mode \"" + s + "\"", "\"local\", \"amplitude\"");
+  analysis_option("filter").read(s);  // throws for another name
+  return s == "local" ? FilterMode::Local : FilterMode::Amplitude;
 }
 
 std::string to_string(FilterMode m) { return m == FilterMode::Local ? "local" : "amplitude"; }
 
 void validate(const FilterOptions& opt) {
-  if (!(opt.threshold > 0) || !std::isfinite(opt.threshold))
-    throw ValidationError("threshold", "must be a positive finite number", "(0, inf)");
+  analysis_option("threshold").read(opt.threshold);
 }
 
 std::string profile_source(const FilterOptions& opt) { return opt.use_window ? "window" : "instantaneous"; }
@@ -38,7 +36,8 @@ FilterOptions filter_options_from_json(const nlohmann::json& j) {
     opt.mode = filter_mode_from_string(j["mode"].get<std::string>());
   }
   if (j.contains("threshold")) {
-    if (!j["threshold"].is_number()) throw ValidationError("filter.threshold", "must be a number", "(0, inf)");
+    if (!j["threshold"].is_number())
+      throw ValidationError("filter.threshold", "must be a number", analysis_option("threshold").allowed());
     opt.threshold = j["threshold"].get<double>();
   }
   if (j.contains("profiles")) {

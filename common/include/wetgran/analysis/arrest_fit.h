@@ -21,15 +21,15 @@ inline constexpr int kMinRunsPerRate = 2;  // a standard error across runs needs
 
 struct FitOptions {
   FilterOptions filter;          // must equal the digests' filter (digests cannot be re-filtered)
-  int bootstrap_replicas = 200;  // 0 disables the bootstrap
+  int bootstrap_replicas = analysis_default<int>("bootstrap");  // 0 disables the bootstrap
   std::uint64_t bootstrap_seed = 1;
   TheoryParams theory;
   // The shear-rate window of the fit (1/tau, inclusive); rates outside are listed but not fitted.
   double shear_rate_min = 0;
   double shear_rate_max = std::numeric_limits<double>::infinity();
-  // false (default): a rate in the window with fewer than kMinRunsPerRate runs with accepted snapshots
+  // false: a rate in the window with fewer than kMinRunsPerRate runs with accepted snapshots
   // is an error. true: such a rate is left out of the fit, with a warning.
-  bool skip_sparse_rates = false;
+  bool skip_sparse_rates = analysis_default<bool>("skip_sparse");
 };
 
 // Too few runs or shear rates to fit (the message names what is missing); the daemon maps it to 422.

@@ -14,22 +14,26 @@
 #include <string>
 #include <vector>
 
+#include "wetgran/parameters/analysis_options.h"
+
 namespace wetgran::analysis {
 
-enum class FilterMode { Local, Amplitude };  // SPEC §3: "local" or "amplitude" (default here, see docs/analysis.md)
+enum class FilterMode { Local, Amplitude };
+
+// Parse "local"/"amplitude"; throws wetgran::ValidationError naming the field "filter".
+FilterMode filter_mode_from_string(const std::string& s);
 
 struct FilterOptions {
   // Amplitude, not the SPEC's "local": calibrated against the paper's rejection rates (docs/analysis.md,
   // docs/validation.md §1.3), the literal local reading rejects ~99 % of snapshots at every phi.
-  FilterMode mode = FilterMode::Amplitude;
-  double threshold = 0.3;   // relative deviation allowed (dimensionless)
-  bool use_window = false;  // filter and average window-averaged snapshots instead of instantaneous ones
+  // Defaults: the analysis-option table (parameters/analysis_options.h).
+  FilterMode mode = filter_mode_from_string(analysis_default<std::string>("filter"));
+  double threshold = analysis_default<double>("threshold");  // relative deviation allowed (dimensionless)
+  bool use_window = analysis_default<bool>("window");  // filter and average window-averaged snapshots
 
   bool operator==(const FilterOptions&) const = default;
 };
 
-// Parse "local"/"amplitude"; throws wetgran::ValidationError naming the field "filter".
-FilterMode filter_mode_from_string(const std::string& s);
 std::string to_string(FilterMode m);
 
 // Throws wetgran::ValidationError("threshold") unless 0 < threshold < infinity.

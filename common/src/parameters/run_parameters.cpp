@@ -1,0 +1,109 @@
+#include "wetgran/parameters/run_parameters.h"
+
+#include <stdexcept>
+
+#include "wetgran/run_limits.h"
+#include "wetgran/run_spec.h"
+#include "wetgran/units.h"
+
+// The tables name only the fields a row sets (designated initializers); the others keep their defaults.
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+
+namespace wetgran {
+namespace {
+
+using nlohmann::json;
+
+template <class T>
+RunParameter field(T RunSpec::*member, Parameter info) {
+  return {std::move(info), [member](const RunSpec& s) { return json(s.*member == T{} ? T{} : s.*member); },
+          [member](RunSpec& s, const json& v) { s.*member = v.get<T>(); }};
+}
+
+std::vector<RunParameter> make_table() {
+  using T = ParameterType;
+  std::vector<RunParameter> t;
+  // --- the state point ---
+  t.push_back(field(&RunSpec::phi, {.name = "phi", .example = 0.78, .range = {0.05, 0.90},
+                                    .meaning = "target packing fraction; N = 2 round(phi L^2 / 2a), a the mean disk area (units.h)"}));
+  t.push_back(field(&RunSpec::eps, {.name = "eps", .example = 0.05, .range = {0.0, 1.0}, .unit = units::kEnergyUnit,
+                                    .meaning = "capillary energy eps = F_c s_c (so the rupture gap s_c = eps); 0: dry, no bridges"}));
+  t.push_back(field(&RunSpec::shear_rate,
+                    {.name = "shear_rate", .example = 0.02, .range = {0.0, 10.0}, .unit = units::kShearRateUnit,
+                     .meaning = "Lees-Edwards shear rate; 0: an unsheared box (the strains are then times in tau)"}));
+  t.push_back(field(&RunSpec::L, {.name = "L", .default_value = 20.0, .range = {5.0, 2000.0},
+                                  .unit = units::kLengthUnit, .meaning = "side of the square periodic box"}));
+  t.push_back(field(&RunSpec::seed, {.name = "seed", .type = T::Integer, .default_value = 1,
+                                     .range = {0.0, 9007199254740992.0}, .allowed_note = "integer [0, 2^53]",
+                                     .meaning = "random seed: everything random (placement, velocities) derives from it"}));
+  // --- protocol ---
+  t.push_back(field(&RunSpec::strain, {.name = "strain", .default_value = 10.0, .range = {0.0, 1e6, true},
+                                       .meaning = "total strain shear_rate t at the end of the run"}));
+  t.push_back(field(&RunSpec::strain_skip,
+                    {.name = "strain_skip", .default_value = 4.0, .range = {0.0, 1e6, false, true},
+                     .allowed_note = "[0, strain)", .meaning = "strain at which measuring (the first snapshot) starts"}));
+  t.push_back(field(&RunSpec::snapshots,
+                    {.name = "snapshots", .type = T::Integer, .default_value = 150, .range = {1, 100000},
+                     .meaning = "snapshots evenly spaced in strain from where measuring starts to the end, both included"}));
+  // --- force laws ---
+  t.push_back(field(&RunSpec::C, {.name = "C", .default_value = 1e4, .range = {0.0, 1e12, true},
+                                  .unit = "F_c D^-(alpha+1/2)",
+                                  .meaning = "repulsion hardness: F_r = C sqrt(R_i R_j/(R_i+R_j)) delta^alpha"}));
+  t.push_back(field(&RunSpec::alpha, {.name = "alpha", .default_value = 1.5, .range = {0.25, 4.0},
+                                      .meaning = "repulsion exponent (Hertz: 3/2)"}));
+  // --- numerics ---
+  t.push_back({{.name = "dt", .default_value = "auto", .range = {0.0, kMaxTimeStep, true}, .words = {"auto"},
+                .unit = units::kTimeUnit, .meaning = "time step; auto: from the collision time (docs/engine.md)"},
+               [](const RunSpec& s) { return s.dt == 0.0 ? json("auto") : json(s.dt); },
+               [](RunSpec& s, const json& v) { s.dt = v.is_string() ? 0.0 : v.get<double>(); }});
+  t.push_back(field(&RunSpec::dt_factor, {.name = "dt_factor", .default_value = 1.0, .range = {0.0, 100.0, true},
+                                          .meaning = "multiplies the automatic dt (work-precision studies); ignored with an explicit dt"}));
+  t.push_back({{.name = "integrator", .type = T::Choice, .default_value = "gear5", .words = {"gear5", "verlet"},
+                .meaning = "6-value Gear predictor-corrector (5th order) or velocity Verlet"},
+               [](const RunSpec& s) { return json(s.integrator_name()); },
+               [](RunSpec& s, const json& v) {
+                 s.integrator = v.get<std::string>() == "verlet" ? Integrator::Verlet : Integrator::Gear5;
+               }});
+  t.push_back(field(&RunSpec::skin, {.name = "skin", .default_value = 0.3, .range = {0.01, 2.0},
+                                     .unit = units::kLengthUnit, .meaning = "neighbour-list skin (affects speed only)"}));
+  t.push_back(field(&RunSpec::velocity_noise,
+                    {.name = "velocity_noise", .default_value = 0.01, .range = {0.0, 10.0}, .unit = "D/tau",
+                     .meaning = "standard deviation of the initial random velocities about the ideal profile"}));
+  // --- stability guards ---
+  t.push_back(field(&RunSpec::max_overlap, {.name = "max_overlap", .default_value = 0.25, .range = {0.0, 1.0, true},
+                                            .unit = "R_s", .meaning = "stability guard: the run fails when an overlap exceeds this"}));
+  t.push_back(field(&RunSpec::energy_tol,
+                    {.name = "energy_tol", .default_value = 0.05, .range = {0.0, 1e6, true},
+                     .meaning = "stability guard: the run fails when the relative energy-ledger error exceeds this (docs/engine.md)"}));
+  // --- what to compute and keep ---
+  t.push_back(field(&RunSpec::profiles, {.name = "profiles", .type = T::Boolean, .default_value = true,
+                                         .meaning = "10-stripe profiles in every snapshot"}));
+  t.push_back(field(&RunSpec::window, {.name = "window", .type = T::Boolean, .default_value = true,
+                                       .meaning = "window averages of stress and v_y between snapshots"}));
+  t.push_back(field(&RunSpec::frame, {.name = "frame", .type = T::Boolean, .default_value = true,
+                                      .meaning = "keep the final configuration (positions, bridges, forces; GET /v1/runs/{id}/frame)"}));
+  return t;
+}
+
+}  // namespace
+
+const std::vector<RunParameter>& run_parameter_table() {
+  static const std::vector<RunParameter> table = make_table();
+  return table;
+}
+
+const std::vector<Parameter>& run_parameters() {
+  static const std::vector<Parameter> infos = [] {
+    std::vector<Parameter> v;
+    for (const auto& r : run_parameter_table()) v.push_back(r.info);
+    return v;
+  }();
+  return infos;
+}
+
+const Parameter& run_parameter(const std::string& name) {
+  if (const Parameter* p = find_parameter(run_parameters(), name)) return *p;
+  throw std::logic_error("no run parameter '" + name + "'");
+}
+
+}  // namespace wetgran

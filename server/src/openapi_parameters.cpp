@@ -1,0 +1,83 @@
+// The OpenAPI document's parameter sections, generated from the parameter tables, so that the schema
+// cannot disagree with what the daemon accepts.
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+#include "openapi.h"
+#include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/run_parameters.h"
+
+namespace wetgran::server {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::size_t kMaxGridValues = 1000;  // the sweep's list bound (api_sweeps.cpp)
+
+json required_names() {
+  json names = json::array();
+  for (const auto& p : run_parameters())
+    if (p.required()) names.push_back(p.name);
+  return names;
+}
+
+// A grid field of a sweep: one value or a list of them.
+json grid_schema(const Parameter& p) {
+  json one = p.json_schema();
+  json item = one;
+  item.erase("description");
+  item.erase("default");
+  json list = {{"type", "array"}, {"minItems", 1}, {"maxItems", kMaxGridValues}, {"items", item}};
+  json s = {{"oneOf", json::array({item, list})}, {"description", one["description"]}};
+  if (one.contains("default")) s["default"] = one["default"];
+  return s;
+}
+
+// The query parameters of `op` named in `names`, from `table`.
+void fill_query_parameters(json& op, const std::vector<Parameter>& table, const std::vector<std::string>& names) {
+  if (!op.contains("parameters")) return;
+  for (auto& q : op["parameters"]) {
+    const std::string name = q.value("name", "");
+    if (q.value("in", "") != "query" || std::find(names.begin(), names.end(), name) == names.end()) continue;
+    const Parameter* p = find_parameter(table, name);
+    if (!p) continue;
+    json s = p->json_schema();
+    const std::string meaning = s["description"].get<std::string>();
+    s.erase("description");
+    q["schema"] = s;
+    const std::string route_note = q.value("description", "");
+    q["description"] = route_note.empty() ? meaning : meaning + "; " + route_note;
+  }
+}
+
+json generate() {
+  json d = json::parse(openapi_text());
+  auto& schemas = d["components"]["schemas"];
+  for (const auto& p : run_parameters()) {
+    schemas["RunParams"]["properties"][p.name] = p.json_schema();
+    schemas["RunSubmission"]["properties"][p.name] = p.json_schema();
+  }
+  json all = json::array();
+  for (const auto& p : run_parameters()) all.push_back(p.name);
+  schemas["RunParams"]["required"] = all;
+  schemas["RunSubmission"]["required"] = required_names();
+  for (const char* grid : {"phi", "eps", "shear_rate", "L"})
+    schemas["SweepRequest"]["properties"][grid] = grid_schema(run_parameter(grid));
+  schemas["SweepRequest"]["required"] = required_names();
+  fill_query_parameters(d["paths"]["/v1/runs"]["get"], run_parameters(), {"phi", "eps", "L", "shear_rate"});
+  for (const char* path : {"/v1/fits", "/v1/shear-bands"}) {
+    fill_query_parameters(d["paths"][path]["get"], run_parameters(), {"phi", "eps", "L"});
+    fill_query_parameters(d["paths"][path]["get"], analysis_options(), analysis_option_names());
+  }
+  return d;
+}
+
+}  // namespace
+
+const std::string& openapi_document() {
+  static const std::string text = generate().dump(1);
+  return text;
+}
+
+}  // namespace wetgran::server

@@ -1,0 +1,149 @@
+// The parameter tables against every consumer the daemon has: what POST /v1/runs refuses and the range
+// its error names, the query ranges of /v1/runs, /v1/fits and /v1/shear-bands, GET /v1/defaults and the
+// served OpenAPI schema. A range written anywhere else than the table would differ from it here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "openapi.h"
+#include "test_support.h"
+#include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/defaults_document.h"
+#include "wetgran/parameters/run_parameters.h"
+
+using namespace wgtest;
+using wetgran::FieldRange;
+using wetgran::Parameter;
+using wetgran::ParameterType;
+
+namespace {
+
+// Values just outside each end of a range (an open end: the end itself).
+std::vector<double> outside(const FieldRange& r) {
+  const double step = std::max(1e-6, 1e-6 * (r.hi - r.lo));
+  return {r.lo_open ? r.lo : r.lo - step, r.hi_open ? r.hi : r.hi + step};
+}
+
+std::vector<double> inside(const FieldRange& r) {
+  return {r.lo_open ? std::nextafter(r.lo, r.hi) : r.lo, r.hi_open ? std::nextafter(r.hi, r.lo) : r.hi};
+}
+
+std::string text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+const nlohmann::json kPoint = {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 8},
+                               {"strain", 1}, {"strain_skip", 0.5}, {"snapshots", 3}};
+
+}  // namespace
+
+TEST(ParameterTable, SubmissionRefusesOutsideEveryRangeNamingTheTablesRange) {
+  TempDir dir;
+  Daemon d(dir);
+  d.start();
+  auto c = d.client();
+  int checked = 0;
+  for (const Parameter& p : wetgran::run_parameters()) {
+    if (p.type != ParameterType::Number && p.type != ParameterType::Integer) continue;
+    for (double v : outside(p.range)) {
+      if (p.name == "strain_skip" && v > 1) continue;  // its top is strain's (checked below)
+      nlohmann::json body = kPoint;
+      body[p.name] = p.type == ParameterType::Integer ? nlohmann::json(static_cast<long long>(std::floor(v)))
+                                                     : nlohmann::json(v);
+      if (p.type == ParameterType::Integer && p.range.contains(std::floor(v))) continue;
+      auto r = c.post_json("/v1/runs", body);
+      ASSERT_EQ(r.status, 422) << p.name << " = " << text(v) << ": " << r.body;
+      EXPECT_EQ(r.json()["field"], p.name) << r.body;
+      EXPECT_EQ(r.json()["allowed"], p.allowed()) << r.body;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 25);
+  // The required state point, one at a time.
+  for (const Parameter& p : wetgran::run_parameters()) {
+    if (!p.required()) continue;
+    nlohmann::json body = kPoint;
+    body.erase(p.name);
+    auto r = c.post_json("/v1/runs", body);
+    ASSERT_EQ(r.status, 422) << p.name << ": " << r.body;
+    EXPECT_EQ(r.json()["field"], p.name) << r.body;
+  }
+  auto r = c.post_json("/v1/runs", nlohmann::json::object());
+  EXPECT_EQ(r.status, 422) << "an empty submission no longer runs a silent default point: " << r.body;
+  r = c.post_json("/v1/runs", {{"phi", 0.7}, {"eps", 0.05}});
+  EXPECT_EQ(r.status, 422);
+  EXPECT_EQ(r.json()["field"], "shear_rate") << r.body;
+}
+
+TEST(ParameterTable, QueryRangesAreTheTables) {
+  TempDir dir;
+  Daemon d(dir);
+  d.start();
+  auto c = d.client();
+  for (const char* name : {"phi", "eps", "L", "shear_rate"}) {
+    const Parameter& p = wetgran::run_parameter(name);
+    for (double v : outside(p.range)) {
+      auto r = c.get(std::string("/v1/runs?") + name + "=" + text(v));
+      EXPECT_EQ(r.status, 422) << name << " = " << text(v) << ": " << r.body;
+      EXPECT_EQ(r.json()["allowed"], p.allowed()) << r.body;
+    }
+    for (double v : inside(p.range)) {
+      auto r = c.get(std::string("/v1/runs?") + name + "=" + text(v));
+      EXPECT_EQ(r.status, 200) << name << " = " << text(v) << ": " << r.body;
+    }
+  }
+  const Parameter& threshold = wetgran::analysis_option("threshold");
+  for (const char* route : {"/v1/fits", "/v1/shear-bands"}) {
+    for (double v : outside(wetgran::run_parameter("L").range)) {
+      auto r = c.get(std::string(route) + "?eps=0.05&L=" + text(v));
+      EXPECT_EQ(r.status, 422) << route << " L = " << text(v) << ": " << r.body;
+    }
+    for (double v : outside(threshold.range)) {
+      auto r = c.get(std::string(route) + "?eps=0.05&L=20&threshold=" + text(v));
+      EXPECT_EQ(r.status, 422) << route << " threshold = " << text(v) << ": " << r.body;
+      EXPECT_EQ(r.json()["allowed"], threshold.allowed()) << r.body;
+    }
+    auto r = c.get(std::string(route) + "?eps=0.05&L=20&filter=median");
+    EXPECT_EQ(r.status, 422) << r.body;
+    EXPECT_EQ(r.json()["allowed"], wetgran::analysis_option("filter").allowed()) << r.body;
+  }
+}
+
+TEST(ParameterTable, DefaultsDocumentAndOpenApiSchemaAreTheTables) {
+  TempDir dir;
+  Daemon d(dir);
+  d.start();
+  auto c = d.client();
+  auto r = c.get("/v1/defaults");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const nlohmann::json defaults = r.json();
+  EXPECT_EQ(defaults, wetgran::defaults_document());
+  const auto& analysis = defaults["analysis_options"];
+  ASSERT_FALSE(analysis.empty());
+  EXPECT_EQ(analysis[0]["name"], "filter");
+  EXPECT_EQ(analysis[0]["default"], "amplitude");
+
+  r = c.get("/v1/openapi.json");
+  ASSERT_EQ(r.status, 200);
+  const auto doc = r.json();
+  EXPECT_EQ(doc.dump(), nlohmann::json::parse(wetgran::server::openapi_document()).dump());
+  const auto& schemas = doc["components"]["schemas"];
+  nlohmann::json required = nlohmann::json::array();
+  for (const Parameter& p : wetgran::run_parameters()) {
+    EXPECT_EQ(schemas["RunSubmission"]["properties"][p.name], p.json_schema()) << p.name;
+    EXPECT_EQ(schemas["RunParams"]["properties"][p.name], p.json_schema()) << p.name;
+    if (p.required()) required.push_back(p.name);
+  }
+  EXPECT_EQ(schemas["RunSubmission"]["required"], required);
+  EXPECT_EQ(schemas["SweepRequest"]["required"], required);
+  for (const char* path : {"/v1/fits", "/v1/shear-bands"})
+    for (const auto& q : doc["paths"][path]["get"]["parameters"]) {
+      const Parameter* p = wetgran::find_parameter(wetgran::analysis_options(), q["name"]);
+      if (!p) continue;
+      nlohmann::json s = p->json_schema();
+      s.erase("description");
+      EXPECT_EQ(q["schema"], s) << path << " " << p->name;
+    }
+}
