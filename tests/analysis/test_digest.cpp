@@ -75,6 +75,34 @@ TEST(Digest, WindowModeUsesWindowProfilesAndStresses) {
   EXPECT_TRUE(w.filter.use_window);
 }
 
+TEST(Digest, WindowModeSkipsTheFirstSnapshotWithoutAWindow) {
+  // As the engine writes it: the first of several snapshots (at strain_skip) has no window.
+  synth::RunParams p;
+  p.shear_rate = kGd;
+  const auto ideal = synth::ideal_profile(kGd, kL), band = synth::banded_profile(kGd, kL);
+  std::vector<json> snaps = {
+      synth::snapshot(4, ideal, {1, 1, 1, 1}),
+      synth::snapshot(5, ideal, {2, 2, 2, 2}, true, ideal, {5, 0.5, 0.5, 5}),
+      synth::snapshot(6, ideal, {3, 3, 3, 3}, true, band, {6, 0.6, 0.6, 6}),
+  };
+  wa::FilterOptions win;
+  win.use_window = true;
+  const auto w = wa::digest_run(synth::result(p, snaps), win, "x");
+  EXPECT_EQ(w.accepted, 1);
+  EXPECT_EQ(w.rejected, 1);
+  EXPECT_DOUBLE_EQ(w.mean_xy, 0.5);
+  EXPECT_DOUBLE_EQ(w.rejected_fraction(), 0.5);  // the skipped snapshot is neither accepted nor rejected
+  // A run with no window at all (window averages off) stays an error, naming the last snapshot's window.
+  for (auto& s : snaps) s.erase("window");
+  try {
+    wa::digest_run(synth::result(p, snaps), win, "x");
+    FAIL() << "digested a run without windows in window mode";
+  } catch (const wetgran::ValidationError& e) {
+    EXPECT_EQ(e.field(), "snapshots[2].window");
+    EXPECT_NE(std::string(e.what()).find("window averages on"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Digest, FailedRunKeepsItsStatusAndNoStatistics) {
   synth::RunParams p;
   p.status = "failed";

@@ -40,14 +40,11 @@ TEST(Protocol, SteadyShearInjectedPowerBalancesRuptureDissipation) {
   RunSpec s = small_run(0.78, 0.05, 0.05, 14.0, 4.0);
   const RunResult r = run_simulation(s);
   ASSERT_EQ(r.status, "ok") << r.error;
-  double mean_xy = 0;
-  for (const auto& snap : r.snapshots) mean_xy += snap.window_stress.xy / r.snapshots.size();
-  // Windows cover (strain_skip - spacing, strain]; the measured interval is (strain_skip, strain].
+  // The windows tile the measured interval (strain_skip, strain], as the ruptures counted in the summary.
+  const double mean_xy = r.summary.window_stress_mean.xy;
   const double t_measured = (s.strain - s.strain_skip) / s.shear_rate;
-  const double spacing = (s.strain - s.strain_skip) / (s.snapshots - 1);
-  const double t_windows = (s.strain - s.strain_skip + spacing) / s.shear_rate;
-  const double injected = mean_xy * s.shear_rate * s.L * s.L * t_windows;
-  const double dissipated = s.eps * r.summary.ruptures * t_windows / t_measured;
+  const double injected = mean_xy * s.shear_rate * s.L * s.L * t_measured;
+  const double dissipated = s.eps * r.summary.ruptures;
   EXPECT_GT(mean_xy, 0.0) << "sigma_xy > 0 in steady shear";
   EXPECT_NEAR(injected / dissipated, 1.0, 0.05);
   ASSERT_TRUE(r.summary.energy_balance_residual.has_value());
@@ -162,7 +159,7 @@ TEST(Protocol, ProfilesAndWindowCanBeSwitchedOff) {
   s.profiles = s.window = true;
   const auto k = to_json(run_simulation(s));
   EXPECT_EQ(k["snapshots"][0]["stripes"]["v_y"].size(), 10u);
-  EXPECT_EQ(k["snapshots"][0]["window"]["v_y"].size(), 10u);
+  EXPECT_EQ(k["snapshots"][1]["window"]["v_y"].size(), 10u);  // the first snapshot has no window
   // The instantaneous observables do not depend on whether the window ones are computed.
   EXPECT_EQ(j["snapshots"][5]["stress"].dump(), k["snapshots"][5]["stress"].dump());
 }

@@ -135,6 +135,7 @@ function acceptedCount(result, t = 0.3) {
   const { shear_rate: gd, L } = result.params;
   let n = 0;
   for (const s of result.snapshots) {
+    if (!s.window) continue;  // the first snapshot has no window
     const ok = s.window.v_y.every((u, k) => Math.abs(u - gd * ((k + 0.5) * L / 10 - L / 2)) <= t * Math.abs(gd) * L / 2);
     if (ok) n++;
   }
@@ -154,7 +155,9 @@ test('shear bands: probability per eps, the profile of one run with accepted/rej
   assert.equal(await page.locator('#plot-bands .uplot').count(), 1);
   for (const id of ['#plot-profile', '#plot-rel', '#plot-worst']) assert.equal(await page.locator(`${id} .uplot`).count(), 1, id);
   const verdict = await text('#run-verdict');
-  assert.ok(verdict.includes(`${acceptedCount(results[0])} of 5 snapshots accepted`), verdict);
+  const windowed = results[0].snapshots.filter((s) => s.window).length;  // 4 of the 5: the first has none
+  assert.equal(windowed, 4);
+  assert.ok(verdict.includes(`${acceptedCount(results[0])} of ${windowed} snapshots accepted`), verdict);
   assert.ok((await text('#bands-table')).includes('0.05'));
   const before = await text('#snap-label');
   await page.click('#snap-next');
@@ -171,7 +174,7 @@ test('shear bands: probability per eps, the profile of one run with accepted/rej
   await page.press('#sel-threshold', 'Enter');
   await page.waitForFunction(() => location.hash.includes('threshold=0.5'));
   await page.waitForFunction(() => /threshold 0\.5/.test(document.getElementById('run-verdict')?.textContent || ''));
-  assert.ok((await text('#run-verdict')).includes(`${acceptedCount(results[0], 0.5)} of 5 snapshots accepted`));
+  assert.ok((await text('#run-verdict')).includes(`${acceptedCount(results[0], 0.5)} of ${windowed} snapshots accepted`));
   assert.ok((await text('#bands-table')).includes(`${rate5.accepted}/${rate5.rejected}`));
 });
 

@@ -12,7 +12,7 @@
 namespace wetgran {
 
 // Engine version: part of a run's identity. Bump when results change for the same inputs.
-inline constexpr const char* kEngineVersion = "0.1.0";
+inline constexpr const char* kEngineVersion = "0.2.0";
 
 // A field that is missing, malformed or out of range. `field` is the JSON name; `allowed` names the range.
 class ValidationError : public std::runtime_error {

@@ -41,17 +41,23 @@ struct SnapshotView {
   std::string stress_path;
   std::array<double, units::kStripes> v_y{};
   bool skip = false;
+  bool has_window = false;  // window mode: the snapshot has a window member
 };
 
 SnapshotView view_snapshot(const json& s, const std::string& path, const FilterOptions& opt) {
   SnapshotView view;
   if (opt.use_window) {
-    if (!s.is_object() || !s.contains("window"))
-      throw ValidationError(jr::join(path, "window"),
-                            "is missing: window-averaged filtering needs a run with window averages on", "");
+    if (!s.is_object()) throw ValidationError(path, "must be an object, got " + std::string(s.type_name()), "");
+    // The first of several snapshots has no window (docs/result-format.md), and a window can be empty (no
+    // step since the previous snapshot): nothing to filter or average. A run with no window at all is an
+    // error in digest_run.
+    if (!s.contains("window")) {
+      view.skip = true;
+      return view;
+    }
     const auto& w = jr::object(s, "window", path);
     const std::string wpath = jr::join(path, "window");
-    // The first window can be empty (no step since the previous snapshot): nothing to filter or average.
+    view.has_window = true;
     if (w.contains("steps") && jr::integer<std::int64_t>(w, "steps", wpath) == 0) {
       view.skip = true;
       return view;
@@ -146,9 +152,11 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
 
   const auto& snapshots = jr::array(result, "snapshots", "");
   std::array<double, 4> sum{};
+  std::size_t windows = 0;
   for (std::size_t i = 0; i < snapshots.size(); ++i) {
     const std::string path = index_path("snapshots", i);
     const SnapshotView view = view_snapshot(snapshots[i], path, opt);
+    windows += view.has_window;
     if (view.skip) continue;
     if (profile_deviation(view.v_y, d.shear_rate, d.L, opt.mode) > opt.threshold) {
       ++d.rejected;
@@ -158,6 +166,9 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
     for (Component c : kComponents)
       sum[static_cast<int>(c)] += jr::number(*view.stress, to_string(c), view.stress_path);
   }
+  if (opt.use_window && windows == 0 && !snapshots.empty())
+    throw ValidationError(jr::join(index_path("snapshots", snapshots.size() - 1), "window"),
+                          "is missing: window-averaged filtering needs a run with window averages on", "");
   if (d.accepted > 0)
     for (Component c : kComponents) mean_of(d, c) = sum[static_cast<int>(c)] / d.accepted;
   return d;

@@ -101,6 +101,7 @@ void Simulation::setup(RunResult& res) {
                          : spec_.strain_skip + k * (spec_.strain - spec_.strain_skip) / (spec_.snapshots - 1);
     snapshot_steps_.push_back(std::clamp<std::int64_t>(std::llround(s * time_scale_ / dt_), 1, steps_total_));
   }
+  window_from_ = spec_.snapshots == 1 ? skip_step_ : snapshot_steps_.front();
   res.dt = dt_;
 
   if (stop_requested()) throw Cancelled{"cancelled after the initial packing"};
@@ -136,7 +137,7 @@ void Simulation::absorb(std::int64_t n, const StepReport& rep) {
                   sums_.max_overlap, spec_.max_overlap, spec_.max_overlap * units::kRadiusSmall, dt_, spec_.C);
     fail(n, buf);
   }
-  if (spec_.window) {
+  if (spec_.window && n > window_from_) {
     const Stress s = stress_of(prof_.kin_xx(), prof_.kin_xy(), prof_.kin_yy(), sums_, nullptr, nullptr);
     win_stress_.xx += s.xx;
     win_stress_.xy += s.xy;
@@ -246,16 +247,20 @@ RunResult Simulation::run() {
   if (res.status == "ok") {
     auto& m = res.summary;
     const double ns = static_cast<double>(res.snapshots.size());
+    const double nw = static_cast<double>(
+        std::count_if(res.snapshots.begin(), res.snapshots.end(), [](const Snapshot& s) { return s.has_window; }));
     double bridges = 0;
     for (const auto& s : res.snapshots) {
       m.stress_mean.xx += s.stress.xx / ns;
       m.stress_mean.xy += s.stress.xy / ns;
       m.stress_mean.yx += s.stress.yx / ns;
       m.stress_mean.yy += s.stress.yy / ns;
-      m.window_stress_mean.xx += s.window_stress.xx / ns;
-      m.window_stress_mean.xy += s.window_stress.xy / ns;
-      m.window_stress_mean.yx += s.window_stress.yx / ns;
-      m.window_stress_mean.yy += s.window_stress.yy / ns;
+      if (s.has_window) {
+        m.window_stress_mean.xx += s.window_stress.xx / nw;
+        m.window_stress_mean.xy += s.window_stress.xy / nw;
+        m.window_stress_mean.yx += s.window_stress.yx / nw;
+        m.window_stress_mean.yy += s.window_stress.yy / nw;
+      }
       bridges += s.bridges / ns;
     }
     m.bridges_mean = res.N > 0 ? bridges / res.N : 0;

@@ -88,7 +88,9 @@ class Simulation {
   std::int64_t steps_total_ = 0, ruptures_ = 0;
   std::vector<std::int64_t> snapshot_steps_;
   std::int64_t skip_step_ = 0;
-  // Window accumulators since the previous snapshot.
+  // Window accumulators since the previous snapshot. Steps up to window_from_ (the first of several snapshots,
+  // or strain_skip when there is one snapshot) enter no window, so the windows tile the measured interval.
+  std::int64_t window_from_ = 0;
   Stress win_stress_;
   StripeArray win_vy_{};
   std::int64_t win_steps_ = 0;
