@@ -1,6 +1,6 @@
 # One folder per component; each owns its CMakeLists.txt and registers its tests with CTest.
 include(GoogleTest)
-foreach(dir engine analysis server client web slurm)
+foreach(dir engine analysis regression server client web slurm)
   if(dir MATCHES "^(server|client|web|slurm)$" AND NOT WETGRAN_SERVER)
     continue()
   endif()

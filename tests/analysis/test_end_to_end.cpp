@@ -49,7 +49,7 @@ TEST(EndToEnd, ShortEngineRunsFitToAPositiveArrestStress) {
     for (std::size_t i = 0; i < results.size(); ++i) {
       ASSERT_EQ(results[i]["status"], "ok") << results[i].value("error", "");
       digests.push_back(wa::digest_run(results[i], filter, "run" + std::to_string(i)));
-      EXPECT_EQ(digests.back().snapshots(), 20) << i;
+      EXPECT_EQ(digests.back().snapshots(), filter.use_window ? 19 : 20) << i;  // the first has no window
     }
     wa::FitOptions opt;
     opt.filter = filter;
