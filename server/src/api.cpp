@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis_caches.h"
+#include "analysis_pool.h"
 #include "api_support.h"
 #include "clock.h"
 #include "log.h"
@@ -19,13 +20,14 @@
 
 namespace wetgran::server {
 
-Api::Api(Store& store, RunQueue& queue, ApiOptions options)
+Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analysis_pool)
     : store_(store),
       queue_(queue),
       options_(std::move(options)),
       static_(options_.web_root),
       started_(std::chrono::steady_clock::now()),
-      caches_(std::make_unique<AnalysisCaches>()) {
+      caches_(std::make_unique<AnalysisCaches>()),
+      analysis_pool_(analysis_pool) {
   // Each route with the query parameters it takes (the OpenAPI document lists the same).
   using Q = const Query&;
   using P = const PathParams&;
@@ -43,9 +45,9 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options)
   r.add("GET", "/v1/sweeps", {"limit", "cursor"}, [this](R, Q q, P) { return list_sweeps(q); });
   r.add("GET", "/v1/sweeps/{id}", {"runs"}, [this](R, Q q, P p) { return get_sweep(q, p[0]); });
   r.add("GET", "/v1/fits", {"phi", "eps", "L", "filter", "threshold", "window", "bootstrap", "skip_sparse"},
-        [this](R, Q q, P) { return fits(q); });
+        [this](R, Q q, P) { return fits(q); }, RouteThread::AnalysisPool);
   r.add("GET", "/v1/shear-bands", {"eps", "L", "phi", "filter", "threshold", "window"},
-        [this](R, Q q, P) { return shear_bands(q); });
+        [this](R, Q q, P) { return shear_bands(q); }, RouteThread::AnalysisPool);
   r.add("GET", "/v1/health", {}, [this](R, Q, P) { return health(); });
   r.add("GET", "/v1/openapi.json", {}, [this](R, Q, P) { return openapi(); });
 }
@@ -132,6 +134,43 @@ HttpResponse Api::handle(const HttpRequest& req) const {
     ApiError a(500, "internal-error", "internal error (logged by the daemon)");
     return problem_response(500, problem_json(a, instance));
   }
+}
+
+// Whether the request goes to a route that runs on the pool. A target that does not parse is answered
+// (with its error) on the calling thread.
+bool Api::runs_on_pool(const HttpRequest& req) const {
+  if (!analysis_pool_) return false;
+  try {
+    const Target t = parse_target(req.target);
+    if (t.segments.empty() || t.segments[0] != "v1") return false;
+    const auto m = router_.match(req.method, t.segments);
+    return m.handler && m.thread == RouteThread::AnalysisPool;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+HttpResponse Api::analysis_busy(const HttpRequest& req) const {
+  const ApiError e(503, "analysis-busy",
+                   "the analysis pool is full (" + std::to_string(analysis_pool_->admitted()) +
+                       " fit and shear-band requests computing or waiting); retry after Retry-After seconds");
+  std::string instance = req.target.substr(0, req.target.find('?'));
+  try {
+    instance = parse_target(req.target).path;
+  } catch (const std::exception&) {
+  }
+  auto resp = problem_response(503, problem_json(e, instance));
+  resp.set("Retry-After", std::to_string(kAnalysisRetryAfterSeconds));
+  return resp;
+}
+
+// The request and reply move into the job; the job answers through Api::handle, so a request computed on
+// the pool gets exactly the response it would get on the calling thread.
+void Api::handle_async(HttpRequest request, Reply reply) const {
+  if (!runs_on_pool(request)) return reply(handle(request));
+  auto shared = std::make_shared<std::pair<HttpRequest, Reply>>(std::move(request), std::move(reply));
+  if (!analysis_pool_->try_submit([this, shared] { shared->second(handle(shared->first)); }))
+    shared->second(analysis_busy(shared->first));
 }
 
 HttpResponse Api::health() const {

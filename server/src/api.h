@@ -1,8 +1,11 @@
 // The HTTP API of wgserverd (SPEC §4, docs/api.md, server/openapi/openapi.json): a function from
 // request to response, with no sockets. Domain errors become RFC 9457 problem+json here, at the edge.
+// The analysis routes (/v1/fits, /v1/shear-bands) are computed on an AnalysisPool when the Api has one,
+// so that a slow fit does not hold the thread that reads requests.
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,6 +20,10 @@ namespace wetgran::server {
 class Store;
 class RunQueue;
 struct AnalysisCaches;
+class AnalysisPool;
+
+// Retry-After of the 503 "analysis-busy" answer when the AnalysisPool is full.
+inline constexpr int kAnalysisRetryAfterSeconds = 1;
 
 struct ApiOptions {
   std::optional<std::string> token;  // bearer token required on mutating requests, if set
@@ -28,11 +35,18 @@ struct ApiOptions {
 
 class Api {
  public:
-  Api(Store& store, RunQueue& queue, ApiOptions options);
+  // analysis_pool: where the analysis routes run (it must outlive the Api); null: on the calling thread.
+  Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analysis_pool = nullptr);
   ~Api();
 
-  // Never throws: every failure is a response.
+  // Never throws: every failure is a response. Computes every route on the calling thread.
   HttpResponse handle(const HttpRequest& request) const;
+
+  // The same response, given to `reply` exactly once: on the calling thread, or for an analysis route
+  // (when the Api has a pool) on a pool thread; a full pool is answered at once with 503 "analysis-busy".
+  // `reply` must not throw.
+  using Reply = std::function<void(HttpResponse)>;
+  void handle_async(HttpRequest request, Reply reply) const;
 
   const Router& router() const { return router_; }
   const ApiOptions& options() const { return options_; }
@@ -56,6 +70,8 @@ class Api {
   HttpResponse health() const;
   HttpResponse openapi() const;
   void check_token(const HttpRequest& req) const;
+  bool runs_on_pool(const HttpRequest& req) const;
+  HttpResponse analysis_busy(const HttpRequest& req) const;
 
   Store& store_;
   RunQueue& queue_;
@@ -64,6 +80,7 @@ class Api {
   Router router_;
   std::chrono::steady_clock::time_point started_;
   std::unique_ptr<AnalysisCaches> caches_;
+  AnalysisPool* analysis_pool_;
 };
 
 }  // namespace wetgran::server

@@ -9,6 +9,7 @@
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "analysis_pool.h"
 #include "api.h"
 #include "api_support.h"
 #include "http_listener.h"
@@ -92,7 +93,7 @@ int run_daemon(const DaemonConfig& config) {
   try {
     StoreOptions so;
     so.max_attempts = config.max_attempts;
-    so.readers = static_cast<int>(std::max(2u, config.http_threads));
+    so.readers = static_cast<int>(std::max(2u, config.http_threads + config.analysis_threads));
     store = std::make_unique<Store>(config.db, so);
   } catch (const StoreError& e) {
     Log::error(e.what());
@@ -137,7 +138,8 @@ int run_daemon(const DaemonConfig& config) {
   ao.web_root = config.web_root;
   ao.max_body_bytes = config.max_body_bytes;
   ao.db_path = config.db;
-  Api api(*store, queue, ao);
+  AnalysisPool analysis(config.analysis_threads, config.analysis_queue);
+  Api api(*store, queue, ao, &analysis);
   if (api.options().web_root.empty() || !std::filesystem::is_directory(api.options().web_root))
     Log::warn("no web page: web root '" + config.web_root.string() + "' is not a directory");
   else
@@ -168,7 +170,8 @@ int run_daemon(const DaemonConfig& config) {
   queue.start();
   listener->run();
   Log::info("wgserverd listening on http://" + where + " (" + std::to_string(config.workers) + " " +
-            queue.executor_name() + " workers" + (config.token ? ", bearer token required for changes" : "") + ")");
+            queue.executor_name() + " workers, " + std::to_string(analysis.threads()) + " analysis threads" +
+            (config.token ? ", bearer token required for changes" : "") + ")");
 
   auto timer = std::make_shared<net::steady_timer>(ioc);
   signals.async_wait([&](const boost::system::error_code& ec, int sig) {
@@ -184,6 +187,8 @@ int run_daemon(const DaemonConfig& config) {
   for (unsigned i = 1; i < threads; ++i) pool.emplace_back([&ioc] { ioc.run(); });
   ioc.run();
   for (auto& t : pool) t.join();
+  // The fits still computing finish (their connections are closed); the waiting ones are dropped.
+  analysis.shutdown();
 
   Log::info("HTTP stopped; stopping " + std::to_string(queue.running()) + " running runs (they stay queued)");
   queue.shutdown();

@@ -1,4 +1,4 @@
-// The composition root of wgserverd: store + run queue + executor + API + HTTP listener, signal
+// The composition root of wgserverd: store + run queue + executor + API + analysis pool + HTTP listener, signal
 // handling and graceful shutdown. Exit codes: 0 clean shutdown, 1 unexpected error, 2 bad usage,
 // 3 store cannot be used (cannot open, not SQLite, not a wetgran store, newer schema, in use),
 // 4 cannot listen.
@@ -33,6 +33,8 @@ struct DaemonConfig {
   std::size_t max_body_bytes = 1 << 20;
   std::chrono::milliseconds timeout{30000};
   unsigned http_threads = 2;
+  unsigned analysis_threads = 2;     // threads computing /v1/fits and /v1/shear-bands (analysis_pool.h)
+  std::size_t analysis_queue = 16;   // analysis requests waiting for such a thread; more are refused (503)
   std::optional<std::filesystem::path> port_file;  // written with the bound port once listening
   int max_attempts = 5;
   std::chrono::milliseconds shutdown_grace{10000};

@@ -107,8 +107,16 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     } catch (const ApiError& e) {
       return send_problem(e);
     }
-    HttpResponse resp = api_.handle(r);
-    send(std::move(resp), r.method, r.target, version, keep_alive);
+    // The Api answers on this strand, or from an analysis pool thread: either way the response is sent
+    // from this session's strand, and no thread waits for it meanwhile (busy_ stays set until it is sent).
+    std::string method = r.method, target = r.target;
+    api_.handle_async(std::move(r), [self = shared_from_this(), method = std::move(method),
+                                     target = std::move(target), version, keep_alive](HttpResponse resp) {
+      net::dispatch(self->stream_.get_executor(),
+                    [self, resp = std::move(resp), method, target, version, keep_alive]() mutable {
+                      self->send(std::move(resp), method, target, version, keep_alive);
+                    });
+    });
   }
 
   // Answers a request refused before it reached the Api, and closes the connection.

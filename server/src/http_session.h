@@ -1,7 +1,9 @@
 // HttpSession: one connection (Boost.Beast): read header -> (100-continue) -> read body -> handle ->
 // write -> read again while keep-alive. A timeout on every read and write, a body limit on every
 // parser, one request at a time (pipelined requests wait in the read buffer). The handler is the
-// socket-free Api. SessionRegistry lets the daemon close idle connections on shutdown.
+// socket-free Api (Api::handle_async): an analysis request is computed on the Api's pool while the
+// session holds no thread, and its response is written from the session's strand. SessionRegistry lets
+// the daemon close idle connections on shutdown.
 #pragma once
 
 #include <chrono>

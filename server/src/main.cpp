@@ -40,6 +40,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 3600.0))
       ->capture_default_str();
   app.add_option("--http-threads", cfg.http_threads, "threads serving HTTP")->check(CLI::Range(1u, 64u))->capture_default_str();
+  app.add_option("--analysis-threads", cfg.analysis_threads, "threads computing fits and shear bands")
+      ->check(CLI::Range(1u, 64u))
+      ->capture_default_str();
+  app.add_option("--analysis-queue", cfg.analysis_queue,
+                 "fit and shear-band requests waiting for an analysis thread; more are answered 503")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{100000}))
+      ->capture_default_str();
   app.add_option("--port-file", port_file, "write the bound port to this file once listening");
   app.add_option("--max-attempts", cfg.max_attempts, "a run interrupted this many times by daemon crashes is failed")
       ->check(CLI::Range(1, 1000))

@@ -2,7 +2,8 @@
 
 namespace wetgran::server {
 
-void Router::add(std::string method, std::string_view pattern, std::vector<std::string> query, Handler handler) {
+void Router::add(std::string method, std::string_view pattern, std::vector<std::string> query, Handler handler,
+                 RouteThread thread) {
   Route r;
   r.method = std::move(method);
   r.pattern = std::string(pattern);
@@ -15,6 +16,7 @@ void Router::add(std::string method, std::string_view pattern, std::vector<std::
     start = end + 1;
   }
   r.handler = std::move(handler);
+  r.thread = thread;
   routes_.push_back(std::move(r));
 }
 
@@ -42,6 +44,7 @@ Router::Match Router::match(const std::string& method, const std::vector<std::st
     if (!m.handler && (r.method == method || (method == "HEAD" && r.method == "GET"))) {
       m.handler = &r.handler;
       m.query = &r.query;
+      m.thread = r.thread;
       m.params = std::move(params);
     }
   }

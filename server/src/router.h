@@ -2,6 +2,7 @@
 // e.g. "/v1/runs/{id}/result". A known path with an unknown method yields the allowed methods (405).
 // Every route declares the query parameters it takes; the handler gets them as a Query, which refuses
 // any other parameter (400), so an endpoint cannot accept unknown parameters by forgetting to check.
+// Every route also says where its handler runs: on the HTTP thread, or (slow analysis) on a pool thread.
 #pragma once
 
 #include <functional>
@@ -19,14 +20,20 @@ namespace wetgran::server {
 using PathParams = std::vector<std::string>;  // placeholder values, in pattern order
 using Handler = std::function<HttpResponse(const HttpRequest&, const Query&, const PathParams&)>;
 
+// Where a route's handler runs: on the HTTP thread that read the request, or on the Api's AnalysisPool
+// (analysis_pool.h) for handlers that can take seconds.
+enum class RouteThread { Http, AnalysisPool };
+
 class Router {
  public:
   // `query` lists every query parameter the endpoint takes (empty: none).
-  void add(std::string method, std::string_view pattern, std::vector<std::string> query, Handler handler);
+  void add(std::string method, std::string_view pattern, std::vector<std::string> query, Handler handler,
+           RouteThread thread = RouteThread::Http);
 
   struct Match {
     const Handler* handler = nullptr;                 // null: no route for this method
     const std::vector<std::string>* query = nullptr;  // the route's query parameters, with handler
+    RouteThread thread = RouteThread::Http;           // where the handler runs, with handler
     PathParams params;
     bool path_known = false;                          // some route has this path
     std::string allowed;                              // "GET, HEAD, DELETE" when path_known
@@ -45,6 +52,7 @@ class Router {
     std::vector<std::string> segments;
     std::vector<std::string> query;
     Handler handler;
+    RouteThread thread;
   };
   std::vector<Route> routes_;
 };
