@@ -35,7 +35,8 @@ struct ApiOptions {
 
 class Api {
  public:
-  // analysis_pool: where the analysis routes run (it must outlive the Api); null: on the calling thread.
+  // analysis_pool: where the analysis routes run; its jobs use the Api, so it is shut down before the Api
+  // goes. Null: they run on the calling thread.
   Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analysis_pool = nullptr);
   ~Api();
 
