@@ -46,6 +46,8 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options)
         [this](R, Q q, P) { return fits(q); });
   r.add("GET", "/v1/shear-bands", {"eps", "L", "phi", "filter", "threshold", "window"},
         [this](R, Q q, P) { return shear_bands(q); });
+  r.add("GET", "/v1/runs/{id}/acceptance", {"filter", "threshold", "window"},
+        [this](R, Q q, P p) { return acceptance(q, p[0]); });
   r.add("GET", "/v1/health", {}, [this](R, Q, P) { return health(); });
   r.add("GET", "/v1/openapi.json", {}, [this](R, Q, P) { return openapi(); });
 }

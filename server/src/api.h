@@ -52,6 +52,7 @@ class Api {
   // analysis (api_analysis.cpp)
   HttpResponse fits(const Query& q) const;
   HttpResponse shear_bands(const Query& q) const;
+  HttpResponse acceptance(const Query& q, const std::string& id) const;  // api_acceptance.cpp
   // service (api.cpp)
   HttpResponse health() const;
   HttpResponse openapi() const;

@@ -9,6 +9,7 @@
 #include "api.h"
 #include "analysis_caches.h"
 #include "api_support.h"
+#include "filter_query.h"
 #include "ingest.h"
 #include "log.h"
 #include "problem.h"
@@ -33,14 +34,8 @@ Slice parse_slice(const Query& q, bool with_phi) {
   s.eps = q.required_number("eps", 0, 1, "[0, 1]");
   s.L = q.required_number("L", 5, 2000, "[5, 2000]");
   if (with_phi) s.phi = q.number("phi", 0.05, 0.9, "[0.05, 0.9]");
-  if (auto f = q.choice("filter", {"local", "amplitude"})) s.filter.mode = analysis::filter_mode_from_string(*f);
-  s.filter.threshold = q.number("threshold", 1e-9, 1e3, "(0, 1000]").value_or(kStoredDigestThreshold);
-  s.filter.use_window = q.boolean("window").value_or(false);
+  s.filter = filter_from_query(q);
   return s;
-}
-
-nlohmann::json filter_json(const analysis::FilterOptions& f) {
-  return {{"mode", analysis::to_string(f.mode)}, {"threshold", f.threshold}, {"window", f.use_window}};
 }
 
 // Cache key of the digests of a slice: filter, eps, L and the phi asked for (or all).
@@ -121,7 +116,7 @@ nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analys
   j["phi"] = phi;
   j["eps"] = s.eps;
   j["L"] = s.L;
-  j["filter"] = filter_json(s.filter);
+  j["filter"] = filter_echo(s.filter);
   j["runs_done"] = runs.size();
   return j;
 }
@@ -173,7 +168,7 @@ HttpResponse Api::fits(const Query& q) const {
   nlohmann::json j;
   j["eps"] = s.eps;
   j["L"] = s.L;
-  j["filter"] = filter_json(s.filter);
+  j["filter"] = filter_echo(s.filter);
   j["fits"] = std::move(list);
   return json_response(200, j);
 }
@@ -207,7 +202,7 @@ HttpResponse Api::shear_bands(const Query& q) const {
   nlohmann::json j = *doc;
   j["eps"] = s.eps;
   j["L"] = s.L;
-  j["filter"] = filter_json(s.filter);
+  j["filter"] = filter_echo(s.filter);
   nlohmann::json miss = nlohmann::json::array();
   int total_missing = 0;
   for (auto& [phi, m] : missing) {

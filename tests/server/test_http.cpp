@@ -110,6 +110,7 @@ TEST(Http, OpenApiDocumentDescribesEveryEndpoint) {
   const std::vector<std::pair<std::string, std::string>> endpoints = {
       {"post", "/v1/runs"},          {"get", "/v1/runs"},          {"get", "/v1/runs/{id}"},
       {"delete", "/v1/runs/{id}"},   {"get", "/v1/runs/{id}/result"}, {"get", "/v1/runs/{id}/frame"},
+      {"get", "/v1/runs/{id}/acceptance"},
       {"post", "/v1/runs/{id}/retry"}, {"post", "/v1/sweeps"},       {"get", "/v1/sweeps"},
       {"get", "/v1/sweeps/{id}"},    {"get", "/v1/fits"},          {"get", "/v1/shear-bands"},
       {"get", "/v1/health"},         {"get", "/v1/openapi.json"}};

@@ -70,6 +70,20 @@ SnapshotView view_snapshot(const json& s, const std::string& path, const FilterO
   return view;
 }
 
+// The verdict on one snapshot; `view` receives the profile and stress it was judged by.
+SnapshotVerdict judge_snapshot(const json& s, const std::string& path, double shear_rate, double L,
+                               const FilterOptions& opt, SnapshotView& view) {
+  view = view_snapshot(s, path, opt);
+  SnapshotVerdict v;
+  if (view.skip) return v;
+  v.judged = true;
+  v.v_y = view.v_y;
+  v.deviation = stripe_deviations(view.v_y, shear_rate, L, opt.mode);
+  v.max_deviation = profile_deviation(view.v_y, shear_rate, L, opt.mode);
+  v.accepted = v.max_deviation <= opt.threshold;
+  return v;
+}
+
 // The named mean field of a component; const or not with the digest.
 template <class Digest>
 auto& mean_of(Digest& d, Component c) {
@@ -148,9 +162,10 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
   std::array<double, 4> sum{};
   for (std::size_t i = 0; i < snapshots.size(); ++i) {
     const std::string path = index_path("snapshots", i);
-    const SnapshotView view = view_snapshot(snapshots[i], path, opt);
-    if (view.skip) continue;
-    if (profile_deviation(view.v_y, d.shear_rate, d.L, opt.mode) > opt.threshold) {
+    SnapshotView view;
+    const SnapshotVerdict verdict = judge_snapshot(snapshots[i], path, d.shear_rate, d.L, opt, view);
+    if (!verdict.judged) continue;
+    if (!verdict.accepted) {
       ++d.rejected;
       continue;
     }
@@ -161,6 +176,24 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
   if (d.accepted > 0)
     for (Component c : kComponents) mean_of(d, c) = sum[static_cast<int>(c)] / d.accepted;
   return d;
+}
+
+std::vector<SnapshotVerdict> snapshot_verdicts(const json& result, const FilterOptions& opt) {
+  validate(opt);
+  const auto& params = jr::object(result, "params", "");
+  const double shear_rate = jr::number(params, "shear_rate", "params");
+  const double L = jr::number(params, "L", "params");
+  const auto& snapshots = jr::array(result, "snapshots", "");
+  std::vector<SnapshotVerdict> out;
+  out.reserve(snapshots.size());
+  for (std::size_t i = 0; i < snapshots.size(); ++i) {
+    const std::string path = index_path("snapshots", i);
+    SnapshotView view;
+    SnapshotVerdict v = judge_snapshot(snapshots[i], path, shear_rate, L, opt, view);
+    v.strain = jr::number(snapshots[i], "strain", path);
+    out.push_back(v);
+  }
+  return out;
 }
 
 void require_filter(const std::vector<RunDigest>& runs, const FilterOptions& opt, const char* caller) {

@@ -54,29 +54,43 @@ FilterOptions filter_options_from_json(const nlohmann::json& j) {
   return opt;
 }
 
-double ideal_stripe_velocity(int k, double shear_rate, double L) {
-  const double x_k = (k + 0.5) * L / units::kStripes;
-  return shear_rate * (x_k - L / 2);
+double stripe_centre(int k, double L) { return (k + 0.5) * L / units::kStripes; }
+
+double ideal_stripe_velocity(int k, double shear_rate, double L) { return shear_rate * (stripe_centre(k, L) - L / 2); }
+
+double stripe_scale(int k, double shear_rate, double L, FilterMode mode) {
+  return mode == FilterMode::Local ? std::abs(ideal_stripe_velocity(k, shear_rate, L)) : std::abs(shear_rate) * L / 2;
 }
 
-double profile_deviation(std::span<const double> v_y, double shear_rate, double L, FilterMode mode) {
+std::array<double, units::kStripes> stripe_deviations(std::span<const double> v_y, double shear_rate, double L,
+                                                      FilterMode mode) {
   if (v_y.size() != static_cast<std::size_t>(units::kStripes))
     throw std::invalid_argument("a v_y profile must have " + std::to_string(units::kStripes) + " stripes, got " +
                                 std::to_string(v_y.size()));
   constexpr double inf = std::numeric_limits<double>::infinity();
-  const double amplitude = std::abs(shear_rate) * L / 2;
-  double worst = 0;
+  std::array<double, units::kStripes> out{};
   for (int k = 0; k < units::kStripes; ++k) {
     const double u = v_y[static_cast<std::size_t>(k)];
-    if (!std::isfinite(u)) return inf;  // a broken profile is never "uniform shear"
-    const double w = ideal_stripe_velocity(k, shear_rate, L);
-    const double scale = mode == FilterMode::Local ? std::abs(w) : amplitude;
-    const double dev = std::abs(u - w);
-    if (scale == 0) {
-      if (dev > 0) return inf;  // no shear: any motion of a stripe is a deviation without scale
+    double& d = out[static_cast<std::size_t>(k)];
+    if (!std::isfinite(u)) {
+      d = std::numeric_limits<double>::quiet_NaN();  // a broken profile is never "uniform shear"
       continue;
     }
-    worst = std::max(worst, dev / scale);
+    const double diff = u - ideal_stripe_velocity(k, shear_rate, L);
+    const double scale = stripe_scale(k, shear_rate, L, mode);
+    if (scale == 0)
+      d = diff == 0 ? 0.0 : std::copysign(inf, diff);  // no shear: any motion is a deviation without scale
+    else
+      d = diff / scale;
+  }
+  return out;
+}
+
+double profile_deviation(std::span<const double> v_y, double shear_rate, double L, FilterMode mode) {
+  double worst = 0;
+  for (const double d : stripe_deviations(v_y, shear_rate, L, mode)) {
+    if (std::isnan(d)) return std::numeric_limits<double>::infinity();
+    worst = std::max(worst, std::abs(d));
   }
   return worst;
 }

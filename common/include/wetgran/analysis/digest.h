@@ -2,12 +2,14 @@
 // full result JSON, so the daemon digests once at ingest and fits from digests at query time.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
 #include "wetgran/analysis/filter.h"
+#include "wetgran/units.h"
 
 namespace wetgran::analysis {
 
@@ -45,6 +47,21 @@ struct RunDigest {
 // the JSON path of a missing or malformed field (e.g. "snapshots[3].stripes.v_y"), or when the profiles
 // the filter needs were not recorded.
 RunDigest digest_run(const nlohmann::json& result, const FilterOptions& opt, std::string id);
+
+// The filter's verdict on one snapshot of a result, as digest_run counts it.
+struct SnapshotVerdict {
+  double strain = 0;     // the snapshot's strain
+  bool judged = false;   // false: window mode and the window holds no step (neither accepted nor rejected)
+  std::array<double, units::kStripes> v_y{};         // the profile judged (D/tau); valid if judged
+  std::array<double, units::kStripes> deviation{};   // stripe_deviations of v_y; valid if judged
+  double max_deviation = 0;                          // profile_deviation of v_y; valid if judged
+  bool accepted = false;                             // max_deviation <= threshold
+};
+
+// The verdicts on every snapshot of a result, in order, under the options; digest_run's accepted and
+// rejected counts are the judged verdicts' counts. Reads params.shear_rate, params.L and the snapshots
+// whatever the result's status. Throws wetgran::ValidationError as digest_run does.
+std::vector<SnapshotVerdict> snapshot_verdicts(const nlohmann::json& result, const FilterOptions& opt);
 
 // Digests cannot be re-filtered: throws std::invalid_argument naming the first digest made with other
 // options than `opt` (`caller` starts the message).

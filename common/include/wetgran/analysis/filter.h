@@ -9,10 +9,13 @@
 // A snapshot is accepted when max_k deviation_k <= threshold (default 0.3, i.e. +-30 %).
 #pragma once
 
+#include <array>
 #include <nlohmann/json_fwd.hpp>
 #include <span>
 #include <string>
 #include <vector>
+
+#include "wetgran/units.h"
 
 namespace wetgran::analysis {
 
@@ -42,12 +45,22 @@ std::string profile_source(const FilterOptions& opt);
 nlohmann::json to_json(const FilterOptions& opt);
 FilterOptions filter_options_from_json(const nlohmann::json& j);
 
+// Centre x_k of stripe k (D).
+double stripe_centre(int k, double L);
 // Ideal v_y at the centre of stripe k (D/tau).
 double ideal_stripe_velocity(int k, double shear_rate, double L);
+// The scale a deviation of stripe k is measured in for the mode (D/tau, >= 0).
+double stripe_scale(int k, double shear_rate, double L, FilterMode mode);
 
-// max_k |u_k - w_k| / scale_k for the mode (dimensionless). +infinity when a value is not finite, or when a
-// stripe deviates at all while its scale is zero (shear_rate = 0). Throws std::invalid_argument unless
-// v_y has units::kStripes entries.
+// Signed relative deviation (u_k - w_k) / scale_k of every stripe (dimensionless): NaN where u_k is not
+// finite, 0 where the scale is zero and the stripe does not deviate, +-infinity where it does. Throws
+// std::invalid_argument unless v_y has units::kStripes entries.
+std::array<double, units::kStripes> stripe_deviations(std::span<const double> v_y, double shear_rate, double L,
+                                                      FilterMode mode);
+
+// max_k |stripe_deviations_k| (dimensionless): +infinity when a value is not finite, or when a stripe
+// deviates at all while its scale is zero (shear_rate = 0). Throws std::invalid_argument unless v_y has
+// units::kStripes entries.
 double profile_deviation(std::span<const double> v_y, double shear_rate, double L, FilterMode mode);
 
 // Per-snapshot filter decision on one 10-stripe v_y profile. True = accepted (uniform shear).
