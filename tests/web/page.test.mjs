@@ -31,6 +31,8 @@ let d;            // the daemon with data
 let context, page, profileDir;
 const pageErrors = [];
 const external = [];  // requests that leave the loopback daemons (the page must work offline)
+const analysisRequests = [];  // URLs of the page's requests to the analysis endpoints
+const ANALYSIS_PATH = /\/v1\/(fits|shear-bands|runs\/[0-9a-f]{16}\/acceptance)\?/;
 let sweepId;
 
 async function shot(name) {
@@ -57,7 +59,10 @@ before(async () => {
   });
   page = context.pages()[0] || (await context.newPage());
   page.on('pageerror', (e) => pageErrors.push(e.message));
-  context.on('request', (r) => { if (!/^(http:\/\/127\.0\.0\.1:\d+\/|about:|data:)/.test(r.url())) external.push(r.url()); });
+  context.on('request', (r) => {
+    if (!/^(http:\/\/127\.0\.0\.1:\d+\/|about:|data:)/.test(r.url())) external.push(r.url());
+    if (ANALYSIS_PATH.test(r.url())) analysisRequests.push(r.url());
+  });
   page.on('console', (m) => { if (m.type() === 'error' && !/status of 4\d\d/.test(m.text())) pageErrors.push(`console: ${m.text()}`); });
 });
 
@@ -174,6 +179,76 @@ test('shear bands: probability per eps, the profile of one run with accepted/rej
   assert.ok((await text('#run-verdict')).includes(`${acceptedCount(results[0], 0.5)} of 5 snapshots accepted`));
   assert.ok((await text('#bands-table')).includes(`${rate5.accepted}/${rate5.rejected}`));
 });
+
+// The analysis requests the page made since `from` (an index into `analysisRequests`).
+function requestsSince(from) {
+  return analysisRequests.slice(from).map((u) => ({ path: new URL(u).pathname, q: new URL(u).searchParams }));
+}
+// Every analysis request carries every analysis option the page shows, with the values in force.
+function assertSentEverything(reqs, { filter, threshold, window }) {
+  assert.ok(reqs.length > 0, 'the view asked the daemon');
+  for (const { path, q } of reqs) {
+    assert.equal(q.get('filter'), filter, `filter sent to ${path}?${q}`);
+    assert.equal(Number(q.get('threshold')), threshold, `threshold sent to ${path}?${q}`);
+    assert.equal(q.get('window'), String(window), `window sent to ${path}?${q}`);
+    if (path === '/v1/fits') assert.ok(q.has('skip_sparse'), `skip_sparse sent to ${path}?${q}`);
+  }
+}
+const rowOf = (bands, phi, rate) => bands.points.find((p) => p.phi === phi).by_shear_rate.find((r) => r.shear_rate === rate);
+
+// The filter the user chose, or none (the daemon's default): the page shows what the daemon computed
+// under exactly that filter -- the run's verdicts, the shear-band counts, the fit.
+for (const choice of [{ name: 'the default (no filter chosen)', hash: '', api: '' }, { name: 'filter=local', hash: '&filter=local', api: 'filter=local' }]) {
+  test(`analysis options, ${choice.name}: verdicts, shear bands and fit are the daemon's under that filter`, async () => {
+    const runs = (await d.api('GET', '/v1/runs?phi=0.7&eps=0.05&L=8&state=done')).runs;
+    const verdicts = async (id, q) => d.api('GET', `/v1/runs/${id}/acceptance?${q}`);
+    // a run on which the two filters disagree, so that showing the other filter's verdicts cannot pass
+    let run = null;
+    for (const r of runs) {
+      const [dflt, local] = await Promise.all([verdicts(r.id, ''), verdicts(r.id, 'filter=local')]);
+      if (dflt.accepted !== local.accepted) { run = r; break; }
+    }
+    assert.ok(run, 'a run whose verdicts differ between the default and the local filter');
+    const acc = await verdicts(run.id, choice.api);
+    const bands = await d.api('GET', `/v1/shear-bands?eps=0.05&L=8&${choice.api}`);
+    const other = await d.api('GET', `/v1/shear-bands?eps=0.05&L=8&${choice.api ? '' : 'filter=local'}`);
+    const rate = rowOf(bands, 0.7, run.params.shear_rate);
+    assert.notEqual(rate.accepted, rowOf(other, 0.7, run.params.shear_rate).accepted, 'the filters disagree on the shear-band counts');
+    const inForce = { filter: acc.filter.mode, threshold: acc.filter.threshold, window: acc.filter.window };
+
+    let from = analysisRequests.length;
+    await open(`#/bands?phi=0.7&eps=0.05&L=8&run=${run.id}${choice.hash}`, '#run-verdict');
+    const verdict = await text('#run-verdict');
+    assert.ok(verdict.includes(`${acc.accepted} of ${acc.total} snapshots accepted`), `${verdict} (daemon: ${acc.accepted} of ${acc.total})`);
+    assert.ok(verdict.includes(`${acc.filter.mode} filter`), verdict);
+    const cell = (n, v) => ({ has: page.locator(`td:nth-child(${n})`, { hasText: new RegExp(`^${String(v).replace('.', '\\.')}$`) }) });
+    const rateRow = await page.locator('#bands-table tbody tr').filter(cell(1, 0.7)).filter(cell(2, run.params.shear_rate)).first().innerText();
+    assert.ok(rateRow.includes(`${rate.accepted}/${rate.rejected}`), `${rateRow} (daemon: ${rate.accepted}/${rate.rejected})`);
+    for (const sn of acc.snapshots) {
+      const want = !sn.judged ? 'skipped' : sn.accepted ? 'accepted' : 'rejected';
+      assert.equal(await page.locator(`#snap-table tr[data-index="${sn.index}"]`).getAttribute('data-verdict'), want, `snapshot ${sn.index}`);
+    }
+    assert.equal(await page.locator('#sel-filter').inputValue(), acc.filter.mode);
+    assert.equal(Number(await page.locator('#sel-threshold').inputValue()), acc.filter.threshold);
+    assert.equal(await page.locator('#sel-window').isChecked(), acc.filter.window);
+    assertSentEverything(requestsSince(from), inForce);
+    await shot(`bands-${choice.api ? 'local' : 'default'}`);
+
+    // the flow view of the point: the daemon's fit under that filter, or its reason for having none
+    const fit = await d.api('GET', `/v1/fits?phi=0.7&eps=0.05&L=8&window=true&${choice.api}`);
+    assert.equal(fit.filter.mode, acc.filter.mode);
+    from = analysisRequests.length;
+    await open(`#/flow?phi=0.7&eps=0.05&L=8&window=1${choice.hash}`, '#fit-filter');
+    assert.ok((await text('#fit-filter')).includes(`${fit.filter.mode} filter`));
+    if (fit.components) {
+      assert.equal(await page.locator('#fit-error').count(), 0, 'the daemon fits, the page shows the fit');
+      assert.ok((await text('#sigma-a')).includes(fmtPM(fit.sigma_a, fit.sigma_a_err)));
+    } else {
+      assert.ok((await text('#fit-error')).includes(fit.error), `${await text('#fit-error')} (daemon: ${fit.error})`);
+    }
+    assertSentEverything(requestsSince(from), { ...inForce, window: true });
+  });
+}
 
 test('error against run time: points, projection and the times to 5 % and 1 %', async () => {
   const fit = await d.api('GET', `/v1/fits?phi=0.78&eps=0.05&L=8&${API_FILTER}`);

@@ -43,17 +43,49 @@ wgclient sweep --phi 0.70,0.78 --eps 0.05 --shear-rate 0.005,0.01,0.02,0.04 --L 
 </div>`;
 }
 
-// Query options of /v1/fits and /v1/shear-bands from the page state (SPEC §3 filter options).
-export function analysisParams(s, { fit = true } = {}) {
-  const p = {
-    filter: s.filter === 'amplitude' ? 'amplitude' : undefined,
-    window: s.window ? 'true' : undefined,
-    threshold: s.threshold !== undefined && s.threshold !== 0.3 ? s.threshold : undefined,
+// The analysis options the page shows (filter, threshold, window-averaged profiles, skip sparse shear
+// rates) and their defaults, which are the daemon's: the analysis layer's FilterOptions
+// (common/include/wetgran/analysis/filter.h), echoed as `filter` in every fit, shear-band and acceptance
+// document. They are held here, in this one place, until the daemon serves them itself (GET /v1/defaults).
+export const ANALYSIS_DEFAULTS = Object.freeze({ filter: 'amplitude', threshold: 0.3, window: false, skip_sparse: false });
+
+// URL flags: '1'/'true' on, '0'/'false' off, absent: the default.
+const flag = (v, dflt) => (v === undefined ? dflt : v === '1' || v === 'true');
+
+// The analysis options in force for a page state: what the URL holds, else the default. Values the
+// daemon would refuse are kept, so that its error names them.
+export function analysisOptions(s) {
+  const d = ANALYSIS_DEFAULTS;
+  return {
+    filter: s.filter ?? d.filter,
+    threshold: s.threshold ?? d.threshold,
+    window: flag(s.window, d.window),
+    skip_sparse: flag(s.skip, d.skip_sparse),
   };
-  if (fit && s.skip === '1') p.skip_sparse = 'true';
+}
+
+// Query options of /v1/fits, /v1/shear-bands and /v1/runs/{id}/acceptance: every analysis option the page
+// shows, always (skip_sparse only to /v1/fits).
+export function analysisParams(s, { fit = true } = {}) {
+  const o = analysisOptions(s);
+  const p = { filter: o.filter, threshold: o.threshold, window: String(o.window) };
+  if (fit) p.skip_sparse = String(o.skip_sparse);
   return p;
 }
-export const thresholdOf = (s) => (s.threshold > 0 ? s.threshold : 0.3);
+
+// The analysis options the URL holds, as a tail for links to another view ("&filter=local&window=1"),
+// so that following a link keeps the options chosen.
+export function analysisHash(s) {
+  const q = new URLSearchParams();
+  for (const k of ['filter', 'threshold', 'window', 'skip']) if (s[k] !== undefined) q.set(k, String(s[k]));
+  const t = q.toString();
+  return t ? `&${t}` : '';
+}
+
+// The filter a document was computed with, as the daemon echoes it ({mode, threshold, window}).
+export function filterText(f = {}) {
+  return `${esc(f.mode)} filter, threshold ${esc(f.threshold)}, ${f.window ? 'window-averaged' : 'instantaneous'} profiles`;
+}
 
 // Whether runs are queued or running where a view looks (any of the given keys may be left out), so
 // that a view refreshes only while its data can change. Unknown (run list not loaded): yes.

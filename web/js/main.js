@@ -2,7 +2,7 @@
 // token, health polling and live refresh. Views live in js/views/*.js.
 import { get, getToken, setToken } from './api.js';
 import { Catalog } from './catalog.js';
-import { errorBox, emptyStoreHtml, debounce } from './common.js';
+import { analysisOptions, errorBox, emptyStoreHtml, debounce } from './common.js';
 import { esc, fmtDuration } from './format.js';
 import queue from './views/queue.js';
 import flow from './views/flow.js';
@@ -26,7 +26,7 @@ const app = {
 };
 window.wetgran = app;  // for the tests and the curious
 
-// --- URL state: #/view?phi=..&eps=..&L=..&run=..&filter=..&window=1 ---
+// --- URL state: #/view?phi=..&eps=..&L=..&run=..&filter=..&threshold=..&window=1 ---
 function parseHash() {
   const h = location.hash.replace(/^#\/?/, '');
   const [path, query] = h.split('?');
@@ -105,7 +105,8 @@ function completePoint(needs) {
   return false;
 }
 
-function renderSelector(view) {
+// `navigated`: the state comes from a new URL, so every field shows it, even the one being typed in.
+function renderSelector(view, { navigated = false } = {}) {
   const sel = $('selector');
   const needs = view.selector || [];
   sel.classList.toggle('hidden', needs.length === 0);
@@ -115,11 +116,12 @@ function renderSelector(view) {
   fillSelect($('sel-L'), c.Ls(), s.L);
   fillSelect($('sel-eps'), s.L !== undefined ? c.epsFor(s.L) : [], s.eps);
   fillSelect($('sel-phi'), s.L !== undefined && s.eps !== undefined ? c.phisFor(s.eps, s.L) : [], s.phi);
-  $('sel-filter').value = s.filter === 'local' ? 'local' : 'amplitude';  // amplitude: the calibrated default
-  $('sel-window').checked = s.window === '1' || s.window === 'true';
-  $('sel-skip').checked = s.skip === '1';
+  const o = analysisOptions(s);  // what the views send, defaults included
+  $('sel-filter').value = o.filter;
+  $('sel-window').checked = o.window;
+  $('sel-skip').checked = o.skip_sparse;
   // A live refresh re-renders the selector; it must not wipe a threshold the user is typing.
-  if (document.activeElement !== $('sel-threshold')) $('sel-threshold').value = String(s.threshold ?? 0.3);
+  if (navigated || document.activeElement !== $('sel-threshold')) $('sel-threshold').value = String(o.threshold);
   let note = '';
   if (c.error) note = `run list: ${c.error.message}`;
   else if (!c.loaded) note = 'loading the run list…';
@@ -145,12 +147,13 @@ function wireSelector() {
     navigate({ eps, phi, run: undefined, snap: undefined });
   };
   $('sel-phi').onchange = (e) => navigate({ phi: num(e.target), run: undefined, snap: undefined });
-  $('sel-filter').onchange = (e) => navigate({ filter: e.target.value === 'amplitude' ? undefined : e.target.value });
-  $('sel-window').onchange = (e) => navigate({ window: e.target.checked ? '1' : undefined });
-  $('sel-skip').onchange = (e) => navigate({ skip: e.target.checked ? '1' : undefined });
+  // A choice is kept in the URL as made, the default included; the daemon judges its range.
+  $('sel-filter').onchange = (e) => navigate({ filter: e.target.value });
+  $('sel-window').onchange = (e) => navigate({ window: e.target.checked ? '1' : '0' });
+  $('sel-skip').onchange = (e) => navigate({ skip: e.target.checked ? '1' : '0' });
   $('sel-threshold').onchange = (e) => {
-    const t = Number(e.target.value);
-    navigate({ threshold: Number.isFinite(t) && t > 0 && t !== 0.3 ? t : undefined });
+    const t = e.target.value === '' ? NaN : Number(e.target.value);
+    navigate({ threshold: Number.isFinite(t) ? t : undefined });
   };
 }
 
@@ -215,7 +218,7 @@ async function render(isRefresh = false) {
     document.querySelectorAll('#tabs a').forEach((a) => a.classList.toggle('active', a.dataset.view === app.state.view));
     document.title = `wetgran — ${view.title}`;
     completePoint(view.selector || []);
-    renderSelector(view);
+    renderSelector(view, { navigated: !isRefresh });
     const el = $('view');
     // the queue view waits for the health answer itself, in parallel with its own requests
     if (!app.health && app.healthPromise && view.id !== 'queue') await app.healthPromise;

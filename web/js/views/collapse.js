@@ -1,8 +1,8 @@
-// Collapse: σ_a/(n_a ν ε) against φ, one series per ε, with the line at 1 (paper Fig. 4a); a toggle
+// Collapse: σ_a/(n_a ν ε) against φ, one series per ε, with the line at 1 (paper Fig. 5a); a toggle
 // for the paper's axis σ_a/(φ ν ε). Below: σ_a itself with the prediction n_a ν ε.
 // GET /v1/fits?eps=&L=&filter=&window= (no phi: every phi of the slice), once per ε at the chosen L.
 import { get } from '../api.js';
-import { analysisParams, errorBox, pendingAt } from '../common.js';
+import { analysisHash, analysisParams, errorBox, pendingAt } from '../common.js';
 import { esc, fmt, fmtPM, isNum } from '../format.js';
 import { MARKERS, PALETTE, makePlot } from '../plots.js';
 
@@ -31,7 +31,7 @@ export default {
     const key = usePhi ? 'ratio_phi' : 'ratio_na';
     const errKey = sys ? `${key}_err_total` : `${key}_err`;
 
-    let html = `<h2>Collapse of the arrest stress at L = ${esc(s.L)} (paper Fig. 4a)</h2>
+    let html = `<h2>Collapse of the arrest stress at L = ${esc(s.L)} (paper Fig. 5a)</h2>
       <div class="controls"><label><input type="radio" name="axis" value="na" ${usePhi ? '' : 'checked'}> σ<sub>a</sub>/(n<sub>a</sub> ν ε) (SPEC's prediction)</label>
       <label><input type="radio" name="axis" value="phi" ${usePhi ? 'checked' : ''}> σ<sub>a</sub>/(φ ν ε) (the paper's axis)</label>
       <label title="add the systematic error of B = 0.20 ± 0.02 in quadrature"><input type="checkbox" id="sys" ${sys ? 'checked' : ''}> include the error of B</label></div>`;
@@ -62,7 +62,7 @@ export default {
         x: good.map((f) => f.phi), y: good.map((f) => f.theory.sigma_a_pred) });
       for (const f of fits) {
         const t = f.theory || {};
-        const link = `#/flow?phi=${f.phi}&eps=${d.eps}&L=${s.L}`;
+        const link = `#/flow?phi=${f.phi}&eps=${d.eps}&L=${s.L}${esc(analysisHash(s))}`;
         rows += `<tr data-phi="${f.phi}" data-eps="${d.eps}"><td class="num"><a href="${link}">${f.phi}</a></td><td class="num">${d.eps}</td>
           <td class="num">${f.error ? `<span class="err-text">${esc(f.error)}</span>` : fmtPM(f.sigma_a, f.sigma_a_err)}</td>
           <td class="num">${fmt(t.sigma_a_pred, 4)}</td><td class="num">${fmtPM(t.ratio_na, t.ratio_na_err)}</td>

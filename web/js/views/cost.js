@@ -2,7 +2,7 @@
 // of seeds), the 1/√t projection and the CPU time to 5 % and 1 %; a table of every φ of the slice.
 // GET /v1/fits?phi=&eps=&L= and GET /v1/fits?eps=&L= (all φ).
 import { get } from '../api.js';
-import { errorBox, pendingAt, pointLabel } from '../common.js';
+import { analysisHash, errorBox, pendingAt, pointLabel } from '../common.js';
 import { esc, fmt, fmtDuration, fmtPM, isNum } from '../format.js';
 import { grid, makePlot } from '../plots.js';
 import { fitParams, missingNote } from './flow.js';
@@ -78,7 +78,7 @@ export default {
     for (const f of all.value.fits || []) {
       const c = f.error_vs_cpu || {};
       const rel = isNum(f.sigma_a_err) && isNum(f.sigma_a) && f.sigma_a !== 0 ? `${fmt((100 * f.sigma_a_err) / Math.abs(f.sigma_a), 3)} %` : '—';
-      rows += `<tr${f.phi === s.phi ? ' class="sel"' : ''}><td class="num"><a href="#/cost?phi=${f.phi}&eps=${s.eps}&L=${s.L}">${f.phi}</a></td>
+      rows += `<tr${f.phi === s.phi ? ' class="sel"' : ''}><td class="num"><a href="#/cost?phi=${f.phi}&eps=${s.eps}&L=${s.L}${esc(analysisHash(s))}">${f.phi}</a></td>
         <td class="num">${f.error ? `<span class="err-text">${esc(f.error)}</span>` : fmtPM(f.sigma_a, f.sigma_a_err)}</td><td class="num">${rel}</td>
         <td class="num">${fmtDuration(c.cpu_seconds_spent)}</td><td class="num">${fmtDuration(c.cpu_seconds_to_5pct)}</td><td class="num">${fmtDuration(c.cpu_seconds_to_1pct)}</td></tr>`;
     }

@@ -1,8 +1,8 @@
 // Flow curves of one (phi, eps, L): σ_xx, σ_yy, σ_xy against γ̇ with error bars and the fitted
-// a + b γ̇² curves; the same as σ − a on log-log axes (paper Fig. 3); the fit table beside.
+// a + b γ̇² curves; the same as σ − a on log-log axes (paper Fig. 4); the fit table beside.
 // GET /v1/fits?phi=&eps=&L=&filter=&window=
 import { get } from '../api.js';
-import { analysisParams, errorBox, pendingAt, pointLabel } from '../common.js';
+import { analysisParams, errorBox, filterText, pendingAt, pointLabel } from '../common.js';
 import { esc, fmt, fmtPM, fmtPct, isNum } from '../format.js';
 import { COMPONENT_COLORS, grid, makePlot } from '../plots.js';
 
@@ -55,8 +55,7 @@ function summary(fit) {
   html += kv('shear-band probability', fmtPct(fit.shear_band_probability, fit.shear_band_probability_err));
   if (fit.runs) html += kv('runs', `${fit.runs.used} used of ${fit.runs.total} (${fit.runs.failed} failed, ${fit.runs.without_accepted} without accepted snapshots)`);
   if (fit.snapshots) html += kv('snapshots', `${fit.snapshots.accepted} accepted, ${fit.snapshots.rejected} rejected`);
-  const f = fit.filter || {};
-  html += kv('filter', `${esc(f.mode)}, threshold ${esc(f.threshold)}, ${f.window ? 'window-averaged' : 'instantaneous'} profiles`);
+  html += kv('filter', filterText(fit.filter), 'fit-filter');
   html += '</div>';
   return html;
 }
@@ -96,7 +95,7 @@ export default {
     const head = `<h2>Flow curves at ${pointLabel(s)}</h2>${missingNote(fit)}`;
     if (fit.error || !fit.components) {
       el.innerHTML = `${head}<div class="error" id="fit-error"><span><b>No fit yet:</b> ${esc(fit.error || 'no components')}</span></div>
-        <p class="muted">${fit.runs_done ?? 0} done runs at this point. A fit needs at least 3 shear rates with 2 or more runs with accepted snapshots each.
+        <p class="muted">${fit.runs_done ?? 0} done runs at this point (<span id="fit-filter">${filterText(fit.filter)}</span>). A fit needs at least 3 shear rates with 2 or more runs with accepted snapshots each.
         Try the amplitude filter or window-averaged profiles above, or submit more seeds.</p>`;
       return;
     }
@@ -143,7 +142,7 @@ export default {
       if (c.b > 0) logSeries.push({ label: `b_${k} γ̇²`, kind: 'line', color: COMPONENT_COLORS[k], x: lx, y: lx.map((g) => c.b * g * g), inRange: false });
     }
     makePlot(el.querySelector('#plot-log'), {
-      title: 'σ − a on log-log axes (paper Fig. 3)', width: plotW, height: Math.round(Math.min(380, plotW * 0.55)),
+      title: 'σ − a on log-log axes (paper Fig. 4)', width: plotW, height: Math.round(Math.min(380, plotW * 0.55)),
       x: { label: 'shear rate γ̇ (1/τ)', short: 'γ̇', log: true, range: [lx[0], lx[lx.length - 1]] },
       y: { label: 'σ − a (F_c/D)', log: true },
       series: logSeries,
