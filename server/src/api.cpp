@@ -54,6 +54,8 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
         RouteThread::AnalysisPool);
   r.add("GET", "/v1/shear-bands", point_and(filter_option_names()), [this](R, Q q, P) { return shear_bands(q); },
         RouteThread::AnalysisPool);
+  r.add("GET", "/v1/runs/{id}/acceptance", filter_option_names(), [this](R, Q q, P p) { return acceptance(q, p[0]); },
+        RouteThread::AnalysisPool);
   r.add("GET", "/v1/defaults", {}, [](R, Q, P) { return json_response(200, defaults_document()); });
   r.add("GET", "/v1/health", {}, [this](R, Q, P) { return health(); });
   r.add("GET", "/v1/openapi.json", {}, [this](R, Q, P) { return openapi(); });

@@ -9,6 +9,7 @@
 #include "api.h"
 #include "analysis_caches.h"
 #include "api_support.h"
+#include "filter_query.h"
 #include "ingest.h"
 #include "log.h"
 #include "problem.h"
@@ -39,18 +40,11 @@ Slice parse_slice(const Query& q, bool with_phi, const std::vector<std::string>&
   s.L = q.required_parameter(run_parameter("L")).get<double>();
   if (with_phi)
     if (auto phi = q.parameter(run_parameter("phi"))) s.phi = phi->get<double>();
-  nlohmann::json values = nlohmann::json::object();
-  for (const auto& name : options)
-    if (auto v = q.parameter(analysis_option(name))) values[name] = *v;
-  const analysis::FitOptions opt = analysis::fit_options_from(values);
+  const analysis::FitOptions opt = analysis_options_from_query(q, options);
   s.filter = opt.filter;
   s.bootstrap = opt.bootstrap_replicas;
   s.skip_sparse = opt.skip_sparse_rates;
   return s;
-}
-
-nlohmann::json filter_json(const analysis::FilterOptions& f) {
-  return {{"mode", analysis::to_string(f.mode)}, {"threshold", f.threshold}, {"window", f.use_window}};
 }
 
 // Cache key of the digests of a slice: filter, eps, L and the phi asked for (or all).
@@ -131,7 +125,7 @@ nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analys
   j["phi"] = phi;
   j["eps"] = s.eps;
   j["L"] = s.L;
-  j["filter"] = filter_json(s.filter);
+  j["filter"] = filter_echo(s.filter);
   j["runs_done"] = runs.size();
   return j;
 }
@@ -181,7 +175,7 @@ HttpResponse Api::fits(const Query& q) const {
   nlohmann::json j;
   j["eps"] = s.eps;
   j["L"] = s.L;
-  j["filter"] = filter_json(s.filter);
+  j["filter"] = filter_echo(s.filter);
   j["fits"] = std::move(list);
   return json_response(200, j);
 }
@@ -215,7 +209,7 @@ HttpResponse Api::shear_bands(const Query& q) const {
   nlohmann::json j = *doc;
   j["eps"] = s.eps;
   j["L"] = s.L;
-  j["filter"] = filter_json(s.filter);
+  j["filter"] = filter_echo(s.filter);
   nlohmann::json miss = nlohmann::json::array();
   int total_missing = 0;
   for (auto& [phi, m] : missing) {
