@@ -1,9 +1,20 @@
+# Small helpers shared by the engine, wgsim and the daemon, with no I/O: the identity hash, the CPU clock.
+add_library(wetgran_support STATIC src/support/fnv1a.cpp src/support/cpu_clock.cpp)
+target_include_directories(wetgran_support PUBLIC include)
+target_link_libraries(wetgran_support PRIVATE wetgran_warnings)
+
+# Writing files atomically (wgsim's results and progress, the daemon's job and port files).
+add_library(wetgran_files STATIC src/support/atomic_file.cpp)
+target_include_directories(wetgran_files PUBLIC include)
+target_link_libraries(wetgran_files PRIVATE wetgran_warnings)
+
 # The engine and the shared types: a library with no I/O.
 file(GLOB WETGRAN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cpp)
 add_library(wetgran_engine STATIC src/run_spec.cpp src/run_limits.cpp src/run_cost.cpp src/run_result.cpp
             ${WETGRAN_ENGINE_SOURCES})
 target_include_directories(wetgran_engine PUBLIC include PRIVATE src)
-target_link_libraries(wetgran_engine PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE wetgran_warnings)
+target_link_libraries(wetgran_engine PUBLIC wetgran_support nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE wetgran_warnings)
 
 # The analysis layer (fits, filter, theory), on result JSON.
 file(GLOB WETGRAN_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cpp)
@@ -26,4 +37,5 @@ target_link_libraries(wetgran_cli PUBLIC CLI11::CLI11 PRIVATE wetgran_warnings)
 
 file(GLOB WGSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wgsim/*.cpp)
 add_executable(wgsim ${WGSIM_SOURCES})
-target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis wetgran_report wetgran_cli CLI11::CLI11 wetgran_warnings)
+target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis wetgran_report wetgran_cli wetgran_files CLI11::CLI11
+                      wetgran_warnings)

@@ -1,12 +1,15 @@
-// wgclient's exit codes: what a script can rely on (docs/client.md lists them with what is printed).
+// wgclient's exit codes: the shared table (wetgran/exit_codes.h; docs/exit-codes.md, and docs/client.md
+// with what is printed for each), the codes wgclient uses brought into its namespace.
 #pragma once
+
+#include "wetgran/exit_codes.h"
 
 namespace wgclient {
 
-inline constexpr int kExitOk = 0;           // success
-inline constexpr int kExitServerError = 1;  // the server answered with an error, or a waited-for run did not finish ok
-inline constexpr int kExitUsage = 2;        // bad command line (unknown option, malformed range, unreadable file)
-inline constexpr int kExitUnreachable = 3;  // no answer from the server URL (daemon not running, wrong URL)
-inline constexpr int kExitEmpty = 4;        // the answer is empty: no runs match (fit, bands, list)
+using wetgran::kExitEmpty;        // the answer is empty: no runs match (fit, bands, list)
+using wetgran::kExitFailed;       // the server answered with an error, or a waited-for run did not finish ok
+using wetgran::kExitOk;
+using wetgran::kExitUnreachable;  // no answer from the server URL
+using wetgran::kExitUsage;        // bad command line (unknown option, malformed range, unreadable file)
 
 }  // namespace wgclient

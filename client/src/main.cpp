@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   using namespace wgclient;
   CLI::App app{"wgclient: drive the wetgran daemon (wgserverd) from a terminal or a script.\n"
                "Exit codes: 0 ok, 1 the server answered with an error (or a waited-for run failed), 2 usage error,\n"
-               "3 server unreachable, 4 no runs match (fit, bands, list)."};
+               "4 no runs match (fit, bands, list), 5 server unreachable (docs/exit-codes.md)."};
   app.set_version_flag("--version", "wgclient " WETGRAN_VERSION);
   GlobalOptions g;
   g.server = kDefaultServer;
@@ -66,13 +66,13 @@ int main(int argc, char** argv) {
   } catch (const ServerError& e) {
     print_server_error(std::cerr, e);
     if (g.json) std::cout << server_error_json(e).dump(2) << "\n";
-    return kExitServerError;
+    return kExitFailed;
   } catch (const UnreachableError& e) {
     print_unreachable(std::cerr, e);
     if (g.json) std::cout << unreachable_json(e).dump(2) << "\n";
     return kExitUnreachable;
   } catch (const std::exception& e) {
     std::cerr << "wgclient: unexpected error: " << e.what() << "\n";
-    return kExitServerError;
+    return kExitFailed;
   }
 }

@@ -10,6 +10,7 @@
 
 #include "wetgran/analysis.h"
 #include "wetgran/cli/unknown_arguments.h"
+#include "wetgran/exit_codes.h"
 #include "wetgran/report/fit_report.h"
 #include "wetgran/run_spec.h"
 
@@ -72,7 +73,7 @@ int wgsim_fit_main(int argc, char** argv) {
   app.allow_extras();  // unknown arguments are kept, to be reported before what CLI11 would say
   const auto usage_error = [](const std::string& message) {
     std::cerr << "wgsim fit: " << message << "\n";
-    return 2;
+    return wetgran::kExitUsage;
   };
   try {
     app.parse(argc, argv);
@@ -95,15 +96,15 @@ int wgsim_fit_main(int argc, char** argv) {
     for (const auto& f : args.files) digests.push_back(digest_file(f, opt.filter));
   } catch (const std::exception& e) {
     std::cerr << "wgsim fit: " << e.what() << "\n";
-    return 1;
+    return wetgran::kExitFailed;
   }
 
   if (args.bands) {  // the same document as GET /v1/shear-bands
     std::cout << wa::shear_bands(digests, opt.filter).dump(2) << "\n";
-    return 0;
+    return wetgran::kExitOk;
   }
 
-  int rc = 0;
+  int rc = wetgran::kExitOk;
   json docs = json::array();
   std::vector<std::string> hints;  // per document: how to get a fit where there is none
   for (const auto& group : wa::group_by_point(digests)) {
@@ -124,7 +125,7 @@ int wgsim_fit_main(int argc, char** argv) {
       if (!args.table)
         std::cerr << "wgsim fit: phi = " << group.key.phi << ", eps = " << group.key.eps << ", L = " << group.key.L
                   << ": " << e.what() << (hints.back().empty() ? "" : " " + hints.back()) << "\n";
-      rc = 1;
+      rc = wetgran::kExitFailed;
     }
   }
   std::cout << (docs.size() == 1 ? docs[0] : docs).dump(2) << "\n";

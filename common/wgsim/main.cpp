@@ -1,6 +1,7 @@
 // wgsim: one run without a server. `wgsim [options] --out result.json`, `wgsim --job job.json --out
 // result.json` (the worker entry point, also under Slurm), `wgsim fit FILE...` (analysis, fit_command.cpp).
-// Exit codes: 0 ok, 1 the run failed (the result file says why), 2 bad usage or parameter, 3 cancelled.
+// Exit codes (wetgran/exit_codes.h, docs/exit-codes.md): 0 ok, 1 the run failed (the result file says why),
+// 2 bad usage or parameter, 3 cancelled.
 #include <unistd.h>
 
 #include <csignal>
@@ -16,25 +17,14 @@
 #include "fit_command.h"
 #include "wetgran/cli/unknown_arguments.h"
 #include "wetgran/engine.h"
+#include "wetgran/exit_codes.h"
+#include "wetgran/support/atomic_file.h"
 #include "wetgran/units.h"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
-
-// Writes next to the target and renames, so a reader never sees a half-written file.
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
 
 void draw_bar(double fraction, double wall) {
   const int width = 40, filled = static_cast<int>(fraction * width);
@@ -102,10 +92,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() != 0 && unknown()) return 2;
-    return app.exit(e) == 0 ? 0 : 2;
+    if (e.get_exit_code() != 0 && unknown()) return wetgran::kExitUsage;
+    return app.exit(e) == 0 ? wetgran::kExitOk : wetgran::kExitUsage;
   }
-  if (unknown()) return 2;
+  if (unknown()) return wetgran::kExitUsage;
 
   try {
     if (!job_file.empty()) {
@@ -155,7 +145,7 @@ int main(int argc, char** argv) {
         nlohmann::json j{{"progress", p.fraction}, {"step", p.step}, {"steps", p.steps_total},
                          {"wall_seconds", p.wall_seconds}};
         try {
-          write_atomically(progress_file, j.dump());
+          wetgran::support::write_atomically(progress_file, j.dump());
         } catch (const std::exception&) {
           // Progress is advisory; the run goes on.
         }
@@ -167,11 +157,11 @@ int main(int argc, char** argv) {
     if (out_file.empty()) {
       std::cout << text << '\n';
     } else {
-      write_atomically(out_file, text);
+      wetgran::support::write_atomically(out_file, text);
     }
     if (res.status != "ok") {
       std::fprintf(stderr, "wgsim: run %s: %s\n", res.status.c_str(), res.error.c_str());
-      return res.status == "cancelled" ? 3 : 1;
+      return res.status == "cancelled" ? wetgran::kExitCancelled : wetgran::kExitFailed;
     }
     if (!quiet && !out_file.empty()) {
       namespace u = wetgran::units;
@@ -185,12 +175,12 @@ int main(int argc, char** argv) {
                   res.summary.energy_balance_residual ? std::to_string(*res.summary.energy_balance_residual).c_str()
                                                       : "n/a");
     }
-    return 0;
+    return wetgran::kExitOk;
   } catch (const wetgran::ValidationError& e) {
     std::fprintf(stderr, "wgsim: %s\n", e.what());
-    return 2;
+    return wetgran::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wgsim: %s\n", e.what());
-    return 1;
+    return wetgran::kExitFailed;
   }
 }

@@ -29,7 +29,5 @@ std::int64_t parse_cursor(const std::optional<std::string>& cursor);
 // Removes and returns the optional "priority" of a submission (422 unless an integer in range).
 int take_priority(nlohmann::json& body);
 
-// 64-bit FNV-1a as 16 hex digits.
-std::string fnv1a_hex(const std::string& text);
 
 }  // namespace wetgran::server

@@ -12,6 +12,7 @@
 #include "run_queue.h"
 #include "store.h"
 #include "wetgran/run_spec.h"
+#include "wetgran/support/fnv1a.h"
 
 namespace wetgran::server {
 namespace {
@@ -110,7 +111,7 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
   sreq.request = request;
   sreq.priority = priority;
   sreq.idempotency_key = key;
-  sreq.request_hash = fnv1a_hex(request.dump());
+  sreq.request_hash = support::fnv1a_hex(request.dump());
   sreq.specs.reserve(static_cast<std::size_t>(grid));
   for (double phi : phis)
     for (double eps : epss)

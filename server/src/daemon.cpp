@@ -1,7 +1,6 @@
 #include "daemon.h"
 
 #include <csignal>
-#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -15,6 +14,8 @@
 #include "executor_factory.h"
 #include "run_queue.h"
 #include "store.h"
+#include "wetgran/support/atomic_file.h"
+#include "wetgran/support/fnv1a.h"
 
 namespace wetgran::server {
 
@@ -27,7 +28,7 @@ namespace {
 std::filesystem::path default_work_dir(const std::string& db) {
   std::error_code ec;
   const auto abs = std::filesystem::weakly_canonical(db, ec);
-  return std::filesystem::temp_directory_path() / ("wetgran-work-" + fnv1a_hex(ec ? db : abs.string()));
+  return std::filesystem::temp_directory_path() / ("wetgran-work-" + support::fnv1a_hex(ec ? db : abs.string()));
 }
 
 }  // namespace
@@ -37,16 +38,12 @@ namespace net = boost::asio;
 namespace {
 
 bool write_port_file(const std::filesystem::path& path, unsigned short port) {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) return false;
-    out << port << "\n";
-    if (!out) return false;
+  try {
+    support::write_atomically(path, std::to_string(port) + "\n");
+    return true;
+  } catch (const std::exception&) {
+    return false;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  return !ec;
 }
 
 // Polls until every session closed (or the grace period ended), then stops the io_context.
@@ -136,7 +133,6 @@ int run_daemon(const DaemonConfig& config) {
   ao.token = config.token;
   ao.web_root = config.web_root;
   ao.max_body_bytes = config.max_body_bytes;
-  ao.db_path = config.db;
   Api api(*store, queue, ao);
   if (api.options().web_root.empty() || !std::filesystem::is_directory(api.options().web_root))
     Log::warn("no web page: web root '" + config.web_root.string() + "' is not a directory");
@@ -162,7 +158,7 @@ int run_daemon(const DaemonConfig& config) {
   if (config.port_file && !write_port_file(*config.port_file, listener->port())) {
     Log::error("cannot write port file " + config.port_file->string());
     queue.shutdown();
-    return kExitError;
+    return kExitFailed;
   }
 
   queue.start();

@@ -1,7 +1,7 @@
 // The composition root of wgserverd: store + run queue + executor + API + HTTP listener, signal
-// handling and graceful shutdown. Exit codes: 0 clean shutdown, 1 unexpected error, 2 bad usage,
-// 3 store cannot be used (cannot open, not SQLite, not a wetgran store, newer schema, in use),
-// 4 cannot listen.
+// handling and graceful shutdown. Exit codes (wetgran/exit_codes.h): 0 clean shutdown, 1 unexpected error,
+// 2 bad usage, 6 store cannot be used (cannot open, not SQLite, not a wetgran store, newer schema, in use),
+// 7 cannot listen.
 #pragma once
 
 #include <chrono>
@@ -13,10 +13,9 @@
 #include "local_executor.h"
 #include "log.h"
 #include "slurm_executor.h"
+#include "wetgran/exit_codes.h"
 
 namespace wetgran::server {
-
-inline constexpr int kExitOk = 0, kExitError = 1, kExitUsage = 2, kExitStore = 3, kExitListen = 4;
 
 struct DaemonConfig {
   std::string db = "wetgran.db";

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : kExitUsage;
+    return rc == 0 ? wetgran::kExitOk : wetgran::kExitUsage;
   }
   cfg.slurm.wgsim = cfg.local.wgsim;
   cfg.log_level = log_level_from_string(log_level);
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     while (!token.empty() && std::isspace(static_cast<unsigned char>(token.front()))) token.erase(0, 1);
     if (!in || token.empty() || token.find_first_of(" \t\r\n") != std::string::npos) {
       std::cerr << "wgserverd: --token-file " << token_file << " must hold one non-empty token\n";
-      return kExitUsage;
+      return wetgran::kExitUsage;
     }
     cfg.token = token;
   }
@@ -82,6 +82,6 @@ int main(int argc, char** argv) {
     return run_daemon(cfg);
   } catch (const std::exception& e) {
     std::cerr << "wgserverd: fatal: " << e.what() << "\n";
-    return kExitError;
+    return wetgran::kExitFailed;
   }
 }

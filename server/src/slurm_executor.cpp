@@ -13,6 +13,7 @@
 #include "log.h"
 #include "subprocess.h"
 #include "wetgran/run_cost.h"
+#include "wetgran/support/atomic_file.h"
 #include "worker_files.h"
 
 namespace wetgran::server {
@@ -289,7 +290,7 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
     const fs::path dir = run_dir(id);
     fs::create_directories(dir);
     for (const char* f : {"result.json", "progress.json", "worker.log"}) fs::remove(dir / f);
-    write_atomically(dir / "job.json", to_json(spec).dump());
+    support::write_atomically(dir / "job.json", to_json(spec).dump());
     expected = std::max(expected, slurm::estimated_seconds(spec));
     keep.push_back(id);
     list += id + "\n";
@@ -298,7 +299,7 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
     fs::remove_all(bdir);
     return;
   }
-  write_atomically(bdir / "runs.list", list);
+  support::write_atomically(bdir / "runs.list", list);
   const std::string runs_dir = (options_.spool / "runs").string();
   std::string script =
       "#!/bin/bash\n"
@@ -308,7 +309,7 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
       "echo \"${SLURM_JOB_ID}\" > slurm_raw_id\n"
       "exec " + shell_quote(options_.wgsim.string()) +
       " --job job.json --out result.json --progress-file progress.json --quiet 2> worker.log\n";
-  write_atomically(bdir / "task.sh", script);
+  support::write_atomically(bdir / "task.sh", script);
   fs::permissions(bdir / "task.sh", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                                         fs::perms::others_read | fs::perms::others_exec);
 
@@ -349,7 +350,7 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
     const std::string sid = array_id + "_" + std::to_string(i);
     const nlohmann::json rec{{"job", sid}, {"array", array_id}, {"task", i}, {"batch", batch}};
     try {
-      write_atomically(run_dir(keep[i]) / "slurm.json", rec.dump());
+      support::write_atomically(run_dir(keep[i]) / "slurm.json", rec.dump());
     } catch (const std::exception& e) {
       Log::error(std::string("slurm: cannot record job id: ") + e.what());
     }

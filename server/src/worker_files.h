@@ -15,8 +15,6 @@
 
 namespace wetgran::server {
 
-// Writes next to the target and renames, so a reader never sees a half-written file. Throws on failure.
-void write_atomically(const std::filesystem::path& path, const std::string& text);
 std::optional<std::string> read_file(const std::filesystem::path& path);
 // nullopt when missing or not valid JSON.
 std::optional<nlohmann::json> read_json(const std::filesystem::path& path);

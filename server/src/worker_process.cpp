@@ -13,7 +13,10 @@
 #include <thread>
 #include <vector>
 
+#include "wetgran/exit_codes.h"
 #include "wetgran/sanitizers.h"
+#include "wetgran/support/atomic_file.h"
+#include "wetgran/support/cpu_clock.h"
 #include "worker_files.h"
 
 extern char** environ;
@@ -72,7 +75,7 @@ ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
   const int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   if (limits.memory_bytes > 0 && mentions_allocation_failure(e.log_tail))
     o.error = "exceeded the memory limit of " + mib(limits.memory_bytes) + worker;
-  else if (code == 2)
+  else if (code == kExitUsage)
     o.error = "invalid parameters" + (e.log_tail.empty() ? std::string() : ": " + e.log_tail);
   else if (code == 127)
     o.error = "cannot start the worker program" + worker;
@@ -87,7 +90,7 @@ WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const n
   std::error_code ec;
   fs::remove_all(dir_, ec);
   fs::create_directories(dir_);
-  write_atomically(dir_ / "job.json", job.dump());
+  support::write_atomically(dir_ / "job.json", job.dump());
 
   // Everything the child needs is prepared here: between fork and exec only async-signal-safe calls.
   const std::string program = wgsim.string(), dir_text = dir_.string(), log = (dir_ / "worker.log").string();
@@ -148,8 +151,7 @@ bool WorkerProcess::wait(std::chrono::milliseconds timeout) {
     if (r == pid_ || (r < 0 && errno == ECHILD)) {
       reaped_ = true;
       exit_.wait_status = status;
-      exit_.cpu_seconds = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-                          1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+      exit_.cpu_seconds = support::cpu_seconds(ru);
       exit_.result = read_json(dir_ / "result.json");
       exit_.log_tail = log_tail(dir_ / "worker.log");
       return true;

@@ -1,4 +1,4 @@
-// Exit codes 2 (usage) and 3 (unreachable) and their messages; exit 1 with the server's problem detail.
+// Exit codes 2 (usage) and 5 (unreachable) and their messages; exit 1 with the server's problem detail.
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -82,13 +82,13 @@ TEST(CliUsage, HelpTextsCiteTheRepositorysDocs) {
   EXPECT_TRUE(has(run_cli({"submit", "--help"}).out, "docs/result-format.md"));
 }
 
-TEST(CliUnreachable, ExitThreeNamingTheUrlAndHowToStartTheDaemon) {
+TEST(CliUnreachable, ExitFiveNamingTheUrlAndHowToStartTheDaemon) {
   const std::string url = "http://127.0.0.1:" + std::to_string(wgtest::closed_port());
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"--server", url, "list"}, {"--server", url, "status"}, {"--server", url, "health"},
         {"--server", url, "submit", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1"}}) {
     const auto r = run_cli(args);
-    EXPECT_EQ(r.code, 3) << r.all();
+    EXPECT_EQ(r.code, 5) << r.all();
     EXPECT_TRUE(has(r.err, url)) << r.err;
     EXPECT_TRUE(has(r.err, "may not be running")) << r.err;
     EXPECT_TRUE(has(r.err, "wgserverd --db")) << r.err;
@@ -98,7 +98,7 @@ TEST(CliUnreachable, ExitThreeNamingTheUrlAndHowToStartTheDaemon) {
 TEST(CliUnreachable, EnvironmentSetsTheServerAndJsonReportsTheFailure) {
   const std::string url = "http://127.0.0.1:" + std::to_string(wgtest::closed_port());
   const auto r = run_cli({"list", "--json"}, {{"WETGRAN_SERVER", url}});
-  EXPECT_EQ(r.code, 3) << r.all();
+  EXPECT_EQ(r.code, 5) << r.all();
   const auto j = r.json();
   EXPECT_EQ(j["error"], "unreachable");
   EXPECT_EQ(j["url"], url);
@@ -111,7 +111,7 @@ TEST(CliUnreachable, DefaultServerIsLocalhost8080) {
   EXPECT_TRUE(has(h.out, "http://127.0.0.1:8080")) << h.out;
 }
 
-TEST(CliUnreachable, DaemonGoneWhileWatchingExitsThree) {
+TEST(CliUnreachable, DaemonGoneWhileWatchingExitsFive) {
   wgtest::TempDir dir;
   wgtest::Daemon idle(dir, {"--workers", "0"});  // the run stays queued
   std::vector<std::string> submit = {"--server", idle.url(), "submit"};
@@ -126,6 +126,6 @@ TEST(CliUnreachable, DaemonGoneWhileWatchingExitsThree) {
   });
   const auto r = run_cli({"--server", idle.url(), "status", s.out, "--watch", "--interval", "0.1"}, {}, 30);
   stopper.join();
-  EXPECT_EQ(r.code, 3) << r.all();
+  EXPECT_EQ(r.code, 5) << r.all();
   EXPECT_TRUE(has(r.err, idle.url())) << r.err;
 }

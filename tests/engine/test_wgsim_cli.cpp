@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -109,7 +110,7 @@ TEST(WgsimCli, UnstableRunExitsOneWithReason) {
   EXPECT_NE(j["error"].get<std::string>().find("step"), std::string::npos);
 }
 
-TEST(WgsimCli, SpecsThatUsedToCrashAreRefusedNamingTheField) {
+TEST(WgsimCli, SpecsBeyondTheEngineAreRefusedNamingTheField) {
   // Each of these is beyond what the engine can compute: a runaway time step, or a step count beyond the limit.
   const fs::path out = temp_dir() / "refused.json";
   const std::string base =
@@ -146,6 +147,33 @@ TEST(WgsimCli, RunawayDiskEndsFailedNotInACrash) {
   const std::string error = j["error"];
   EXPECT_NE(error.find("step "), std::string::npos) << error;
   EXPECT_NE(error.find("outside the box"), std::string::npos) << error;
+}
+
+TEST(WgsimCli, SigtermEndsTheRunCancelledWithExitThree) {
+  // A run far too long to end by itself; it is stopped once its progress file says it is under way.
+  const fs::path dir = temp_dir();
+  const fs::path out = dir / "cancelled.json", progress = dir / "cancelled-progress.json";
+  fs::remove(out);
+  fs::remove(progress);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl(WGSIM_PATH, WGSIM_PATH, "--phi", "0.75", "--eps", "0.05", "--shear-rate", "0.1", "--L", "8", "--strain",
+            "1000", "--no-frame", "-q", "--out", out.c_str(), "--progress-file", progress.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Not a timing assertion: the wait only bounds a broken wgsim (one poll every 10 ms, 2 minutes at most).
+  for (int i = 0; i < 12000 && !fs::exists(progress); ++i) ::usleep(10000);
+  const bool started = fs::exists(progress);
+  ::kill(pid, started ? SIGTERM : SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(started) << "no progress file from wgsim";
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal";
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  const auto j = nlohmann::json::parse(std::ifstream(out));
+  EXPECT_EQ(j["status"], "cancelled");
 }
 
 TEST(WgsimCli, NegativeZeroIsEchoedAsZero) {

@@ -1,7 +1,7 @@
 // Hostile input at the HTTP and JSON edges: raw HTTP the client library would never send (no Host,
 // two Hosts, broken framing), query parameters on every endpoint of the OpenAPI document, messages in
-// our own words (byte offsets, no library text), the bearer scheme in any case, and the daemon's refusal
-// to serve open writes beyond loopback.
+// our own words (byte offsets, no library text), the bearer scheme in any case, the daemon's refusal
+// to serve open writes beyond loopback, and its exit code on an address in use.
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -344,4 +344,14 @@ TEST(HostileInput, OpenWritesAreWarnedAboutAndRefusedBeyondLoopback) {
     EXPECT_EQ(d.wait(), 0) << d.log();
     EXPECT_NE(d.log().find("writes are open"), std::string::npos) << d.log();
   }
+}
+
+TEST(HostileInput, AnAddressInUseExitsSevenSayingSo) {
+  TempDir dir;
+  Daemon holder(dir, {"--workers", "0"}, "holder.db");
+  holder.start();
+  const std::string address = "127.0.0.1:" + std::to_string(holder.port());
+  Wgserverd d({"--db", dir.file("second.db"), "--workers", "0", "--listen", address}, dir.file("in-use.log"));
+  EXPECT_EQ(d.wait(), 7) << d.log();
+  EXPECT_NE(d.log().find("cannot listen on " + address), std::string::npos) << d.log();
 }

@@ -128,32 +128,32 @@ TEST(StoreRefusal, DaemonExitsWithClearMessageOnForeignStores) {
   {  // not SQLite at all
     std::ofstream(dir.file("text.db")) << "this is not a database, just some text that is long enough to be a header\n";
     Daemon d(dir, {}, "text.db");
-    EXPECT_EQ(d.run_to_exit(), kExitStore);
+    EXPECT_EQ(d.run_to_exit(), wetgran::kExitStore);
     EXPECT_NE(d.log().find("not an SQLite database"), std::string::npos) << d.log();
   }
   {  // SQLite, but someone else's
     exec_sql(dir.file("other.db"), "CREATE TABLE customers (id INTEGER PRIMARY KEY, name TEXT)");
     Daemon d(dir, {}, "other.db");
-    EXPECT_EQ(d.run_to_exit(), kExitStore);
+    EXPECT_EQ(d.run_to_exit(), wetgran::kExitStore);
     EXPECT_NE(d.log().find("not a wetgran store"), std::string::npos) << d.log();
   }
   {  // ours, from a newer wgserverd
     { Store s(dir.file("new.db")); }
     exec_sql(dir.file("new.db"), "PRAGMA user_version = 99");
     Daemon d(dir, {}, "new.db");
-    EXPECT_EQ(d.run_to_exit(), kExitStore);
+    EXPECT_EQ(d.run_to_exit(), wetgran::kExitStore);
     EXPECT_NE(d.log().find("newer"), std::string::npos) << d.log();
   }
   {  // a directory where the file should be
     std::filesystem::create_directory(dir.file("dir.db"));
     Daemon d(dir, {}, "dir.db");
-    EXPECT_EQ(d.run_to_exit(), kExitStore);
+    EXPECT_EQ(d.run_to_exit(), wetgran::kExitStore);
   }
   {  // in use by another daemon
     Daemon a(dir, {"--workers", "0"}, "busy.db");
     a.start();
     Daemon b(dir, {"--workers", "0"}, "busy.db");
-    EXPECT_EQ(b.run_to_exit(), kExitStore);
+    EXPECT_EQ(b.run_to_exit(), wetgran::kExitStore);
     EXPECT_NE(b.log().find("in use"), std::string::npos) << b.log();
   }
 }

@@ -22,7 +22,7 @@ int run_bands(Context& ctx, const AnalysisOptions& o) {
   if (doc.contains("error") && doc["error"].is_string()) {
     ctx.err << "wgclient: the daemon could not compute the shear-band probability: " << doc["error"].get<std::string>()
             << "\n";
-    return kExitServerError;
+    return kExitFailed;
   }
   if (!bands_points(doc).empty()) return kExitOk;
   // Nothing to show: say why, from what the daemon holds at this eps and L (every phi).

@@ -39,7 +39,7 @@ int run_cancel(Context& ctx, const CancelOptions& o) {
       if (!ctx.options.json) ctx.out << id << " " << cancelled << " runs cancelled\n";
     } catch (const ServerError& e) {
       print_server_error(ctx.err, e);
-      rc = kExitServerError;
+      rc = kExitFailed;
     }
   }
   if (ctx.options.json) ctx.print_json(docs);

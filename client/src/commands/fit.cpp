@@ -79,7 +79,7 @@ int run_fit(Context& ctx, const AnalysisOptions& o, const FitExtras& extras) {
   ctx.err << "wgclient: no fit at phi = " << *o.phi
           << (format == "table" ? std::string(" (see above)") : ": " + error + (hint.empty() ? "" : " " + hint))
           << "\n";
-  return kExitServerError;
+  return kExitFailed;
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ int wait_and_report(const Context& ctx, const std::vector<std::string>& ids) {
     else ctx.err << "wgclient: " << final_line(s) << "\n";
   }
   if (ctx.options.json) ctx.print_json(docs.size() == 1 ? docs[0] : docs);
-  return ok ? kExitOk : kExitServerError;
+  return ok ? kExitOk : kExitFailed;
 }
 
 }  // namespace wgclient

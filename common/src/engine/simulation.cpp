@@ -1,5 +1,3 @@
-#include <time.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,17 +7,9 @@
 #include "engine/packing.h"
 #include "engine/random.h"
 #include "engine/simulation.h"
+#include "wetgran/support/cpu_clock.h"
 
 namespace wetgran::engine {
-namespace {
-
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-}  // namespace
 
 [[noreturn]] void Simulation::fail(std::int64_t n, const std::string& what) const {
   char buf[96];
@@ -195,7 +185,7 @@ RunResult Simulation::run() {
   RunResult res;
   res.params = spec_;
   const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = thread_cpu_seconds();
+  const double cpu0 = support::thread_cpu_seconds();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
   std::int64_t n = 0;
   try {
@@ -270,7 +260,7 @@ RunResult Simulation::run() {
     if (spec_.frame) res.frame = make_frame();
   }
   res.summary.energy_error_max = energy_error_max_;
-  res.cpu_seconds = thread_cpu_seconds() - cpu0;
+  res.cpu_seconds = support::thread_cpu_seconds() - cpu0;
   res.wall_seconds = wall();
   return res;
 }
