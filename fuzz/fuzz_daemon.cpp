@@ -80,7 +80,6 @@ struct FuzzDaemon::Working {
     ao.token = kToken;
     ao.web_root = WETGRAN_FUZZ_WEB_ROOT;
     ao.admission.max_sweep_runs = kMaxSweepRuns;
-    ao.db_path = path;
     api = std::make_unique<Api>(store, queue, ao);
   }
   static StoreOptions store_options() {

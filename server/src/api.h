@@ -1,4 +1,4 @@
-// The HTTP API of wgserverd (SPEC §4, docs/api.md, server/openapi/openapi.json): a function from
+// The HTTP API of wgserverd (docs/api.md, server/openapi/openapi.json): a function from
 // request to response, with no sockets. Domain errors become RFC 9457 problem+json here, at the edge.
 #pragma once
 
@@ -23,7 +23,6 @@ struct ApiOptions {
   std::filesystem::path web_root;    // static files; empty: none
   std::size_t max_body_bytes = 1 << 20;
   AdmissionLimits admission;
-  std::string db_path;
 };
 
 class Api {

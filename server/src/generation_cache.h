@@ -26,10 +26,8 @@ class GenerationCache {
       auto it = map_.find(key);
       if (it != map_.end() && it->second.generation == generation) {
         lru_.splice(lru_.begin(), lru_, it->second.pos);
-        ++hits_;
         return it->second.value;
       }
-      ++misses_;
     }
     auto value = std::make_shared<const V>(compute());
     std::lock_guard<std::mutex> g(mu_);
@@ -51,9 +49,6 @@ class GenerationCache {
     return value;
   }
 
-  std::uint64_t hits() const { std::lock_guard<std::mutex> g(mu_); return hits_; }
-  std::uint64_t misses() const { std::lock_guard<std::mutex> g(mu_); return misses_; }
-
  private:
   struct Entry {
     std::shared_ptr<const V> value;
@@ -64,7 +59,6 @@ class GenerationCache {
   mutable std::mutex mu_;
   std::list<std::string> lru_;
   std::unordered_map<std::string, Entry> map_;
-  std::uint64_t hits_ = 0, misses_ = 0;
 };
 
 }  // namespace wetgran::server

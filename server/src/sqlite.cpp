@@ -69,7 +69,6 @@ Stmt::~Stmt() {
   if (s_) s_->rewind();
 }
 
-std::int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
 int Database::changes() const { return sqlite3_changes(db_); }
 std::int64_t Database::total_changes() const { return sqlite3_total_changes64(db_); }
 

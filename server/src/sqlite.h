@@ -60,7 +60,6 @@ class Database {
   void exec(const char* sql);  // for schema and pragmas only (no values)
   // A cached prepared statement for this SQL text, reset and with bindings cleared.
   Stmt prepare(std::string_view sql);
-  std::int64_t last_insert_rowid() const;
   int changes() const;
   std::int64_t total_changes() const;  // rows changed by this connection since it was opened
   sqlite3* handle() { return db_; }

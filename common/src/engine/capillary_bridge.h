@@ -10,7 +10,6 @@ namespace wetgran::engine {
 struct CapillaryBridge {
   double force = 1.0;   // F_c
   double rupture_gap = 0;  // s_c
-  double energy_per_rupture() const { return force * rupture_gap; }
   double energy(double gap) const { return force * gap; }
 };
 

@@ -1,5 +1,6 @@
 // HertzRepulsion: F_r = C_ij delta^alpha for overlap delta = R_i + R_j - r_ij > 0, with
-// C_ij = C sqrt(R_i R_j / (R_i + R_j)) (paper Eq. 3; alpha = 3/2 is Hertz, the SPEC's default).
+// C_ij = C sqrt(R_i R_j / (R_i + R_j)) (paper Eq. 3; alpha = 3/2 is Hertz, the default:
+// docs/engine.md, The model).
 // Elastic energy C_ij delta^(alpha+1) / (alpha+1). Two species -> a 2x2 table of C_ij.
 #pragma once
 
@@ -18,7 +19,6 @@ struct HertzRepulsion {
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b) c[a][b] = C * std::sqrt(r[a] * r[b] / (r[a] + r[b]));
   }
-  double stiffness(int si, int sj) const { return c[si][sj]; }
   double energy(double cij, double delta) const { return cij * std::pow(delta, alpha + 1.0) / (alpha + 1.0); }
 };
 

@@ -56,7 +56,6 @@ class NeighborList {
 
   std::int64_t builds() const { return builds_; }
   std::int64_t bridge_count() const;
-  double list_radius_max() const { return r_list_max_; }
   double skin() const { return skin_; }
   // Bridges that the last build could not find again (must be 0; else the skin was exceeded).
   std::int64_t lost_bridges() const { return lost_bridges_; }
