@@ -78,7 +78,7 @@ fit_rc=0
 FIT=$(client fit --phi "$PHI" --eps "$EPS" --L "$L") || fit_rc=$?
 printf '%s\n' "$FIT"
 
-say "sigma_a under the two readings of the uniform-shear filter (SPEC §3), instantaneous and window-averaged"
+say "sigma_a under the two readings of the uniform-shear filter (docs/analysis.md), instantaneous and window-averaged"
 for reading in "--filter local" "--filter amplitude" "--filter local --window" "--filter amplitude --window"; do
   # shellcheck disable=SC2086
   line=$(client fit --phi "$PHI" --eps "$EPS" --L "$L" $reading 2>/dev/null | grep -m1 '^sigma_a = ' | cut -d'(' -f1) || true

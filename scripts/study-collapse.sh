@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Study 2 (docs/validation.md §1): the collapse sigma_a / (n_a nu eps) against phi (paper Fig. 4a) and the
-# shear-band rejection (Fig. 4b, §III.C), at eps = 0.05 and 0.02, L = 20, with both filter readings.
+# Study 2 (docs/validation.md §1): the collapse sigma_a / (n_a nu eps) against phi (paper Fig. 5a) and the
+# shear-band rejection (Fig. 5b, §III.C), at eps = 0.05 and 0.02, L = 20, with both filter readings.
 # phi in {0.52, 0.60, 0.65, 0.70, 0.75, 0.80, 0.82, 0.83}, shear rates {0.01, 0.02, 0.04, 0.07}, 4 seeds,
 # the paper's protocol. About 25 CPU-minutes (15 minutes on 2 cores).
 #   scripts/study-collapse.sh [--smoke]      (--smoke: 2 phi, L = 10, short strain: ~20 s)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Flow curves (paper Fig. 3): sigma_xx, sigma_yy, sigma_xy against shear rate with error bars and the
+"""Flow curves (paper Fig. 4): sigma_xx, sigma_yy, sigma_xy against shear rate with error bars and the
 fitted a + b gd^2, and sigma - a on log-log axes. Usage: plot_flow_curves.py FIT.json OUT.png [TITLE]"""
 import json
 import sys
@@ -35,7 +35,7 @@ def main():
         ok = d > 0
         ax2.errorbar(g[ok], d[ok], e[ok], fmt="o", color=COLORS[c], ms=4, capsize=2, label=f"$\\sigma_{{{c}}} - a_{{{c}}}$")
         ax2.plot(gg[1:], comp["b"] * gg[1:] ** 2, color=COLORS[c], lw=1)
-    ax1.plot([], [], "k:", lw=1, label="paper (Fig. 3 fits)")
+    ax1.plot([], [], "k:", lw=1, label="paper (Fig. 4 fits)")
     ax1.set_xlabel(r"shear rate $\dot\gamma$ [$1/\tau$]")
     ax1.set_ylabel(r"stress $\sigma$ [$F_c/D$]")
     ax1.set_xlim(0, None)

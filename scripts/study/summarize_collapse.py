@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Collapse (Fig. 4a) and shear-band (Fig. 4b) tables and figures from study-collapse.sh's fits.
+"""Collapse (Fig. 5a) and shear-band (Fig. 5b) tables and figures from study-collapse.sh's fits.
 Usage: summarize_collapse.py OUT_DIR DOC_DIR [--no-plot]"""
 import glob
 import json
@@ -99,11 +99,11 @@ def main():
         axes[0].axhline(1.0, color="k", lw=0.8)
         axes[0].set_xlabel(r"packing fraction $\phi$")
         axes[0].set_ylabel(r"$\sigma_a / (n_a \nu \varepsilon)$")
-        axes[0].set_title("collapse (paper Fig. 4a)", fontsize=10)
+        axes[0].set_title("collapse (paper Fig. 5a)", fontsize=10)
         axes[0].legend(fontsize=7)
         axes[1].set_xlabel(r"packing fraction $\phi$")
         axes[1].set_ylabel("shear-band probability (rejected fraction)")
-        axes[1].set_title("shear bands (paper Fig. 4b)", fontsize=10)
+        axes[1].set_title("shear bands (paper Fig. 5b)", fontsize=10)
         axes[1].legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(os.path.join(doc, "collapse.png"), dpi=110)

@@ -38,7 +38,7 @@ using namespace wetgran::server;
 
 namespace {
 
-// A synthetic result with the fields the analysis layer reads (SPEC §5), noisy but uniform shear.
+// A synthetic result with the fields the analysis layer reads (docs/result-format.md), noisy but uniform shear.
 nlohmann::json synthetic_result(const wetgran::RunSpec& spec, std::mt19937_64& rng, int snapshots) {
   std::normal_distribution<double> noise(0.0, 1.0);
   const double gd = spec.shear_rate, L = spec.L;

@@ -27,7 +27,7 @@ inline Profile ideal_profile(double shear_rate, double L) {
   return p;
 }
 
-// A shear band as in the paper's Fig. 4: two plugs of almost constant velocity, the shear in between.
+// A shear band as in the paper's Fig. 3: two plugs of almost constant velocity, the shear in between.
 inline Profile banded_profile(double shear_rate, double L) {
   Profile p{};
   for (int k = 0; k < 10; ++k) p[static_cast<std::size_t>(k)] = (k < 5 ? -1 : 1) * shear_rate * L / 2 * 0.8;

@@ -13,7 +13,7 @@ namespace wa = wetgran::analysis;
 
 namespace {
 
-constexpr double kGd = 0.02, kL = 20;  // the paper's Fig. 4 case
+constexpr double kGd = 0.02, kL = 20;  // the paper's Fig. 3 case
 const wa::FilterOptions kLocal{wa::FilterMode::Local, 0.3, false};
 const wa::FilterOptions kAmplitude{wa::FilterMode::Amplitude, 0.3, false};
 
@@ -26,7 +26,7 @@ std::vector<double> shifted(int k, double delta) {
   return vec(p);
 }
 
-double w(int k) { return kGd * ((k + 0.5) * kL / 10 - kL / 2); }  // ideal stripe velocity, from the SPEC
+double w(int k) { return kGd * ((k + 0.5) * kL / 10 - kL / 2); }  // ideal stripe velocity (docs/analysis.md)
 constexpr double kAmp = kGd * kL / 2;
 
 }  // namespace
@@ -125,7 +125,7 @@ TEST(Filter, OptionsRoundTripThroughJson) {
   EXPECT_EQ(wa::to_json(opt)["profiles"], "window");
 }
 
-// The project's departure from SPEC §3 (docs/analysis.md): amplitude by default, local selectable.
+// amplitude by default (the calibration of docs/analysis.md), local selectable.
 TEST(Filter, DefaultIsTheCalibratedAmplitudeReading) {
   EXPECT_EQ(wa::FilterOptions{}.mode, wa::FilterMode::Amplitude);
   EXPECT_EQ(wa::FilterOptions{}.threshold, 0.3);

@@ -1,4 +1,4 @@
-// fit_point end to end on synthetic results: the SPEC §5 fields, the counts, the errors for too little
+// fit_point end to end on synthetic results: the Fit document's fields, the counts, the errors for too little
 // data, the theory outside its domain, the coverage of sigma_a's error bar, and the speed the daemon needs.
 #include <gtest/gtest.h>
 

@@ -8,7 +8,7 @@
 namespace wa = wetgran::analysis;
 
 TEST(Theory, NuAtThePapersPoint) {
-  EXPECT_NEAR(wa::nu_theory(0.78, 0.05), 1.953, 5e-4);  // SPEC §3: nu ~ 1.95 at phi = 0.78, eps = 0.05
+  EXPECT_NEAR(wa::nu_theory(0.78, 0.05), 1.953, 5e-4);  // the reference nu ~ 1.95 at phi = 0.78, eps = 0.05
   // By hand: sqrt(0.78/0.06) = sqrt(13), ln(4*0.05/3) = ln(1/15).
   EXPECT_NEAR(wa::nu_theory(0.78, 0.05), 0.2 * std::sqrt(13.0) * std::log(15.0), 1e-12);
 }

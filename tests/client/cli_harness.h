@@ -57,7 +57,7 @@ CliResult run_cli(const std::vector<std::string>& args, const std::map<std::stri
 // A loopback port on which nothing listens (bound, then closed).
 unsigned short closed_port();
 
-// The tiny run of the issue (well under a second): phi 0.7, eps 0.05, L 8, strain 1, 5 snapshots.
+// A tiny run (well under a second): phi 0.7, eps 0.05, L 8, strain 1, 5 snapshots.
 std::vector<std::string> tiny_run_args(double shear_rate = 0.1, int seed = 1);
 
 // Small text and argument helpers of the CLI tests.

@@ -130,7 +130,7 @@ test('collapse: one series per eps, the line at 1, the paper-axis toggle', async
   await shot('collapse-paper-axis');
 });
 
-// Independent re-implementation of the amplitude filter (SPEC §3) for the cross-check.
+// Independent re-implementation of the amplitude filter (docs/analysis.md) for the cross-check.
 function acceptedCount(result, t = 0.3) {
   const { shear_rate: gd, L } = result.params;
   let n = 0;

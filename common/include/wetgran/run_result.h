@@ -44,7 +44,7 @@ struct Snapshot {
   std::int64_t window_steps = 0;
 };
 
-// The final configuration, for drawing (issue 6).
+// The final configuration, for drawing (the web page's snapshot view).
 struct Frame {
   double L = 0, offset = 0;               // box side, Lees-Edwards offset Delta at the end
   std::vector<double> x, y, r;            // positions and radii

@@ -1,4 +1,4 @@
-// The arrest-stress fit of one (phi, eps, L): the "Fit" document of SPEC §5 (wgsim fit, GET /v1/fits).
+// The arrest-stress fit of one (phi, eps, L): the Fit document (docs/analysis.md; wgsim fit, GET /v1/fits).
 // Works from digests only, so a query over a few hundred runs takes well under a millisecond of fitting.
 #pragma once
 
@@ -32,7 +32,8 @@ struct FitOptions {
   bool skip_sparse_rates = false;
 };
 
-// Too few runs or shear rates to fit (the message names what is missing); the daemon maps it to 422.
+// Too few runs or shear rates to fit (the message names what is missing). GET /v1/fits answers 200 with
+// the message in the document's `error` field (sigma_a null); wgsim fit prints it and exits 1.
 // sparse_rates(): a shear rate in the window has fewer than kMinRunsPerRate usable runs, so the fit can
 // be made with FitOptions::skip_sparse_rates; each front end names its own switch for that.
 class InsufficientDataError : public std::invalid_argument {
@@ -45,7 +46,7 @@ class InsufficientDataError : public std::invalid_argument {
   bool sparse_rates_;
 };
 
-// Arrest-stress fit of one (phi, eps, L) over shear rates: the "Fit" document of SPEC §5, described
+// Arrest-stress fit of one (phi, eps, L) over shear rates: the Fit document, described
 // field by field in docs/analysis.md. Throws InsufficientDataError (a std::invalid_argument) when there
 // are too few points, and std::invalid_argument when the digests span several (phi, eps, L) or were made
 // with another filter than opt.filter.

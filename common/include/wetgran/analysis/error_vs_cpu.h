@@ -1,4 +1,4 @@
-// Error against run time (SPEC §3): what the next digit of sigma_a costs.
+// Error against run time (docs/analysis.md, Error against CPU time): what the next digit of sigma_a costs.
 //
 // The fit is repeated on growing subsets of runs — the first k seeds at every shear rate, k = 2, 3, ... —
 // and the standard error of sigma_a is recorded against the CPU seconds those runs took (including runs

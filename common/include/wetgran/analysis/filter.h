@@ -1,8 +1,8 @@
-// Uniform-shear filter (SPEC §3, paper §III.C): one decision per snapshot from its 10-stripe v_y profile.
+// Uniform-shear filter (docs/analysis.md, paper §III.C): one decision per snapshot from its 10-stripe v_y profile.
 //
 // Stripe k = 0..9 has centre x_k = (k + 1/2) L/10 and ideal velocity w_k = shear_rate (x_k - L/2)
 // (units.h). The deviation of stripe k is |u_k - w_k| in units of a mode-dependent scale:
-//   local     (the paper's literal reading, SPEC §3's default): scale_k = |w_k|. The central stripes
+//   local     (the paper's literal reading): scale_k = |w_k|. The central stripes
 //             k = 4, 5 have |w_k| = shear_rate L/20, a ninth of the outermost one, so the test is strictest
 //             there; it is kept literally.
 //   amplitude (the default here): scale_k = |shear_rate| L/2, the same for every stripe.
@@ -16,10 +16,10 @@
 
 namespace wetgran::analysis {
 
-enum class FilterMode { Local, Amplitude };  // SPEC §3: "local" or "amplitude" (default here, see docs/analysis.md)
+enum class FilterMode { Local, Amplitude };  // "local" or "amplitude" (the default, see docs/analysis.md)
 
 struct FilterOptions {
-  // Amplitude, not the SPEC's "local": calibrated against the paper's rejection rates (docs/analysis.md,
+  // Amplitude, not the paper's literal "local": calibrated against the paper's rejection rates (docs/analysis.md,
   // docs/validation.md §1.3), the literal local reading rejects ~99 % of snapshots at every phi.
   FilterMode mode = FilterMode::Amplitude;
   double threshold = 0.3;   // relative deviation allowed (dimensionless)

@@ -1,4 +1,4 @@
-// Fits of a flow curve sigma(shear_rate) (SPEC §3, paper §III.C and §IV.A):
+// Fits of a flow curve sigma(shear_rate) (docs/analysis.md, Fits; paper §III.C and §IV.A):
 //   * weighted linear least squares  sigma = a + b shear_rate^p  (p = 2: the paper's a + b gd^2, Bagnold);
 //   * Herschel-Bulkley               sigma = a + K shear_rate^n  with n free, by Levenberg-Marquardt
 //     (Eigen's unsupported LevenbergMarquardt module).

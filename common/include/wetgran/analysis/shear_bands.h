@@ -1,4 +1,4 @@
-// Shear-band probability (SPEC §3, paper Fig. 5b): the fraction of snapshots the uniform-shear filter
+// Shear-band probability (docs/analysis.md; paper Fig. 5b): the fraction of snapshots the uniform-shear filter
 // rejects, per (phi, eps, L) and per shear rate. Its uncertainty is the standard error across runs of
 // each run's rejected fraction — a shear band persists once formed, so a run's snapshots are one sample.
 #pragma once

@@ -1,4 +1,4 @@
-// The arrest-stress prediction (paper §II, Eqs. 3-4; SPEC §3):
+// The arrest-stress prediction (paper §II, Eqs. 3-4; docs/analysis.md, Theory):
 //   nu(phi, eps)  = -B sqrt(phi / (phi_rcp - phi)) ln(4 eps / 3)   ruptures per disk per unit strain
 //   sigma_a_pred  = n_a nu eps                                      F_c/D
 // defined only for 0 < phi < phi_rcp and 0 < eps < 3/4 (where nu > 0). Outside, the functions say so

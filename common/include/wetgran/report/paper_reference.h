@@ -1,4 +1,4 @@
-// The paper's reference numbers (Rahbari, Brinkmann, Vollmer, PRE 91, 062201, Fig. 3; docs/validation.md)
+// The paper's reference numbers (Rahbari, Brinkmann, Vollmer, PRE 91, 062201, Fig. 4; docs/validation.md)
 // for the one point it quotes fits at: phi = 0.78, eps = 0.05, L = 20.
 #pragma once
 
