@@ -37,5 +37,5 @@ target_link_libraries(wetgran_cli PUBLIC CLI11::CLI11 PRIVATE wetgran_warnings)
 
 file(GLOB WGSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wgsim/*.cpp)
 add_executable(wgsim ${WGSIM_SOURCES})
-target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis wetgran_report wetgran_cli wetgran_files CLI11::CLI11
-                      wetgran_warnings)
+target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis wetgran_report wetgran_cli wetgran_files
+                      CLI11::CLI11 wetgran_warnings)

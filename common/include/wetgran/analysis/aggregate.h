@@ -1,7 +1,7 @@
 // Aggregation (docs/analysis.md, Aggregation): runs are the independent samples. Per run the digest
 // already holds the mean of its accepted snapshots; per point (phi, eps, L, shear_rate) we take the mean
-// over runs and the standard error across runs. Snapshots inside a run are correlated (a shear band persists), so they never count
-// as independent samples.
+// over runs and the standard error across runs. Snapshots inside a run are correlated (a shear band
+// persists), so they never count as independent samples.
 #pragma once
 
 #include <array>
