@@ -6,6 +6,7 @@
 
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_limits.h"
+#include "wetgran/support/fnv1a.h"
 
 namespace wetgran {
 
@@ -47,15 +48,6 @@ std::string canonical_string(const RunSpec& s) {
   return j.dump();
 }
 
-std::string spec_hash(const RunSpec& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : canonical_string(s)) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
+std::string spec_hash(const RunSpec& s) { return support::fnv1a_hex(canonical_string(s)); }
 
 }  // namespace wetgran
