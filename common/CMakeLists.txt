@@ -12,11 +12,12 @@ target_include_directories(wetgran_analysis PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_analysis PUBLIC wetgran_engine nlohmann_json::nlohmann_json Eigen3::Eigen
                       PRIVATE wetgran_warnings)
 
-# Human-readable output shared by wgsim and wgclient: number formats, plain-text tables, the fit report.
+# Human-readable output shared by wgsim and wgclient: number formats, plain-text tables, the fit report
+# (printed from the analysis layer's types).
 file(GLOB WETGRAN_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cpp)
 add_library(wetgran_report STATIC ${WETGRAN_REPORT_SOURCES})
 target_include_directories(wetgran_report PUBLIC include)
-target_link_libraries(wetgran_report PUBLIC nlohmann_json::nlohmann_json PRIVATE wetgran_warnings)
+target_link_libraries(wetgran_report PUBLIC wetgran_analysis nlohmann_json::nlohmann_json PRIVATE wetgran_warnings)
 
 # Command-line pieces shared by wgsim and wgclient: unknown options and commands with the nearest name.
 file(GLOB WETGRAN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)

@@ -5,67 +5,47 @@
 #include "wetgran/units.h"
 
 namespace wgclient {
-namespace {
 
-using json = nlohmann::json;
+namespace wa = wetgran::analysis;
 using Align = Table::Align;
 
-json field(const json& j, const char* key) { return j.is_object() && j.contains(key) ? j[key] : json(); }
-
-}  // namespace
-
-json bands_points(const json& bands) {
-  const json p = field(bands, "points");
-  return p.is_array() ? p : json::array();
-}
-
-void print_bands_table(std::ostream& out, const json& bands) {
-  const json filter = field(bands, "filter");
+void print_bands_table(std::ostream& out, const wa::ShearBandsAnswer& bands) {
   namespace units = wetgran::units;
-  out << "Shear-band probability at eps = " << sig(field(bands, "eps"), 6) << " " << units::kEnergyUnit
-      << ", L = " << sig(field(bands, "L"), 6) << " " << units::kLengthUnit
-      << "  (fraction of snapshots rejected by the " << cell(field(filter, "mode")) << " filter, threshold "
-      << sig(field(filter, "threshold"), 3) << ")\n";
-  if (field(bands, "error").is_string()) out << "error: " << cell(field(bands, "error")) << "\n";
-  const json points = bands_points(bands);
-  if (!points.empty()) {
+  out << "Shear-band probability at eps = " << sig(bands.eps, 6) << " " << units::kEnergyUnit
+      << ", L = " << sig(bands.L, 6) << " " << units::kLengthUnit << "  (fraction of snapshots rejected by the "
+      << wa::to_string(bands.filter.mode) << " filter, threshold " << sig(bands.filter.threshold, 3) << ")\n";
+  if (bands.error) out << "error: " << *bands.error << "\n";
+  if (!bands.points().empty()) {
     Table t({{"PHI", Align::Right},
              {with_unit("SHEAR_RATE", units::kShearRateUnit), Align::Right},
              {"PROBABILITY", Align::Right},
              {"RUNS", Align::Right},
              {"ACCEPTED", Align::Right},
              {"REJECTED", Align::Right}});
-    for (const auto& p : points) {
-      t.add_row({sig(field(p, "phi"), 6), "all", value_err(field(p, "probability"), field(p, "probability_err")),
-                 cell(field(p, "runs")), cell(field(p, "accepted")), cell(field(p, "rejected"))});
-      const json by_rate = field(p, "by_shear_rate");
-      if (!by_rate.is_array() || by_rate.size() < 2) continue;
-      for (const auto& r : by_rate)
-        t.add_row({"", sig(field(r, "shear_rate"), 6), value_err(field(r, "probability"), field(r, "probability_err")),
-                   cell(field(r, "runs")), cell(field(r, "accepted")), cell(field(r, "rejected"))});
+    for (const auto& p : bands.points()) {
+      t.add_row({sig(p.phi, 6), "all", value_err(p.probability, p.probability_err), cell(p.runs), cell(p.accepted),
+                 cell(p.rejected)});
+      if (p.by_shear_rate.size() < 2) continue;
+      for (const auto& r : p.by_shear_rate)
+        t.add_row({"", sig(r.shear_rate, 6), value_err(r.probability, r.probability_err), cell(r.runs),
+                   cell(r.accepted), cell(r.rejected)});
     }
     t.print(out);
   }
-  const json missing = field(bands, "missing");
-  if (missing.is_array())
-    for (const auto& m : missing)
-      out << "phi " << sig(field(m, "phi"), 6) << ": " << cell(field(m, "running")) << " runs running, "
-          << cell(field(m, "queued")) << " queued (not counted yet)\n";
+  if (bands.missing)
+    for (const auto& [phi, m] : *bands.missing)
+      out << "phi " << sig(phi, 6) << ": " << m.running << " runs running, " << m.queued << " queued (not counted yet)\n";
 }
 
-void write_bands_csv(std::ostream& out, const json& bands) {
+void write_bands_csv(std::ostream& out, const wa::ShearBandsAnswer& bands) {
   write_csv_row(out,
                 {"phi", "eps", "L", "shear_rate", "probability", "probability_err", "runs", "accepted", "rejected"});
-  for (const auto& p : bands_points(bands)) {
-    const auto row = [&](const json& r, const std::string& rate) {
-      write_csv_row(out, {cell(field(p, "phi")), cell(field(p, "eps")), cell(field(p, "L")), rate,
-                          cell(field(r, "probability")), cell(field(r, "probability_err")), cell(field(r, "runs")),
-                          cell(field(r, "accepted")), cell(field(r, "rejected"))});
-    };
-    row(p, "");
-    const json by_rate = field(p, "by_shear_rate");
-    if (by_rate.is_array())
-      for (const auto& r : by_rate) row(r, cell(field(r, "shear_rate")));
+  for (const auto& p : bands.points()) {
+    write_csv_row(out, {cell(p.phi), cell(p.eps), cell(p.L), "", cell(p.probability), cell(p.probability_err),
+                        cell(p.runs), cell(p.accepted), cell(p.rejected)});
+    for (const auto& r : p.by_shear_rate)
+      write_csv_row(out, {cell(p.phi), cell(p.eps), cell(p.L), cell(r.shear_rate), cell(r.probability),
+                          cell(r.probability_err), cell(r.runs), cell(r.accepted), cell(r.rejected)});
   }
 }
 

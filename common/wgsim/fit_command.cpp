@@ -99,27 +99,35 @@ int wgsim_fit_main(int argc, char** argv) {
   }
 
   if (args.bands) {  // the same document as GET /v1/shear-bands
-    std::cout << wa::shear_bands(digests, opt.filter).dump(2) << "\n";
+    std::cout << to_json(wa::shear_bands(digests, opt.filter)).dump(2) << "\n";
     return 0;
   }
 
   int rc = 0;
   json docs = json::array();
-  std::vector<std::string> hints;  // per document: how to get a fit where there is none
+  std::vector<wa::FitAnswer> answers;  // for the report
+  std::vector<std::string> hints;      // per point: how to get a fit where there is none
   for (const auto& group : wa::group_by_point(digests)) {
+    wa::FitAnswer& a = answers.emplace_back();
+    a.phi = group.key.phi;
+    a.eps = group.key.eps;
+    a.L = group.key.L;
+    a.filter = opt.filter;
     try {
-      docs.push_back(wa::fit_point(group.runs, opt));
+      a.fit = wa::fit_point(group.runs, opt);
+      docs.push_back(to_json(*a.fit));
       hints.emplace_back();
     } catch (const std::invalid_argument& e) {
       // The other points still get their fit; this one says why it has none.
+      a.error = e.what();
       const auto* insufficient = dynamic_cast<const wa::InsufficientDataError*>(&e);
       hints.push_back(insufficient && insufficient->sparse_rates() ? kSparseRatesHint : "");
       docs.push_back({{"schema_version", wa::kFitSchemaVersion},
-                      {"kind", "arrest_stress_fit"},
+                      {"kind", wa::kFitKind},
                       {"phi", group.key.phi},
                       {"eps", group.key.eps},
                       {"L", group.key.L},
-                      {"error", e.what()}});
+                      {"error", a.error}});
       // Without --table this line is the report of the failure; with it, the table says it.
       if (!args.table)
         std::cerr << "wgsim fit: phi = " << group.key.phi << ", eps = " << group.key.eps << ", L = " << group.key.L
@@ -129,11 +137,11 @@ int wgsim_fit_main(int argc, char** argv) {
   }
   std::cout << (docs.size() == 1 ? docs[0] : docs).dump(2) << "\n";
   if (args.table)
-    for (std::size_t i = 0; i < docs.size(); ++i) {
+    for (std::size_t i = 0; i < answers.size(); ++i) {
       wetgran::report::FitReportExtras extras;
       extras.no_fit_hint = hints[i];
       if (i > 0) std::cerr << "\n";
-      wetgran::report::print_fit_table(std::cerr, docs[i], extras);
+      wetgran::report::print_fit_table(std::cerr, answers[i], extras);
     }
   return rc;
 }

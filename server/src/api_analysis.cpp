@@ -39,9 +39,7 @@ Slice parse_slice(const Query& q, bool with_phi) {
   return s;
 }
 
-nlohmann::json filter_json(const analysis::FilterOptions& f) {
-  return {{"mode", analysis::to_string(f.mode)}, {"threshold", f.threshold}, {"window", f.use_window}};
-}
+nlohmann::json filter_json(const analysis::FilterOptions& f) { return analysis::filter_echo_json(f); }
 
 // Cache key of the digests of a slice: filter, eps, L and the phi asked for (or all).
 std::string slice_key(const Slice& s) {
@@ -93,37 +91,29 @@ nlohmann::json no_missing() {
 
 // The fit of one phi from its digests (without the live "missing" part, so it can be cached).
 nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analysis::RunDigest>& runs) {
-  nlohmann::json j;
+  analysis::FitAnswer a;
+  a.phi = phi;
+  a.eps = s.eps;
+  a.L = s.L;
+  a.filter = s.filter;
+  a.runs_done = static_cast<int>(runs.size());
   analysis::FitOptions opt;
   opt.filter = s.filter;
   opt.bootstrap_replicas = s.bootstrap;
   opt.skip_sparse_rates = s.skip_sparse;
-  if (!runs.empty()) {
-    try {
-      j = analysis::fit_point(runs, opt);
-      if (!j.is_object()) j = {{"fit", j}};
-    } catch (const std::exception& e) {
-      j = nlohmann::json::object();
-      j["error"] = e.what();
-      const auto* insufficient = dynamic_cast<const analysis::InsufficientDataError*>(&e);
-      if (insufficient && insufficient->sparse_rates())
-        j["error"] = j["error"].get<std::string>() + " (skip_sparse=true leaves such shear rates out of the fit)";
-      j["sigma_a"] = nullptr;
-      j["sigma_a_err"] = nullptr;
-      j["components"] = nullptr;
-    }
-  } else {
-    j["error"] = "no done runs yet";
-    j["sigma_a"] = nullptr;
-    j["sigma_a_err"] = nullptr;
-    j["components"] = nullptr;
+  if (runs.empty()) {
+    a.error = "no done runs yet";
+    return to_json(a);
   }
-  j["phi"] = phi;
-  j["eps"] = s.eps;
-  j["L"] = s.L;
-  j["filter"] = filter_json(s.filter);
-  j["runs_done"] = runs.size();
-  return j;
+  try {
+    a.fit = analysis::fit_point(runs, opt);
+  } catch (const std::exception& e) {
+    a.error = e.what();
+    const auto* insufficient = dynamic_cast<const analysis::InsufficientDataError*>(&e);
+    if (insufficient && insufficient->sparse_rates())
+      a.error += " (skip_sparse=true leaves such shear rates out of the fit)";
+  }
+  return to_json(a);
 }
 
 void add_missing(nlohmann::json& j, const nlohmann::json& missing) {
@@ -190,24 +180,21 @@ HttpResponse Api::shear_bands(const Query& q) const {
     std::vector<analysis::RunDigest> all;
     for (const auto& [phi, runs] : *digests)
       if (!s.phi || phi == *s.phi) all.insert(all.end(), runs.begin(), runs.end());
-    nlohmann::json j;
+    analysis::ShearBandsAnswer a;
+    a.eps = s.eps;
+    a.L = s.L;
+    a.filter = s.filter;
+    a.runs_done = static_cast<int>(all.size());
     if (!all.empty()) {
       try {
-        j = analysis::shear_bands(all, s.filter);
-        if (!j.is_object()) j = {{"points", j}};
+        a.bands = analysis::shear_bands(all, s.filter);
       } catch (const std::exception& e) {
-        j = {{"error", e.what()}};
+        a.error = e.what();
       }
-    } else {
-      j = {{"points", nlohmann::json::array()}};
     }
-    j["runs_done"] = all.size();
-    return j;
+    return to_json(a);
   });
   nlohmann::json j = *doc;
-  j["eps"] = s.eps;
-  j["L"] = s.L;
-  j["filter"] = filter_json(s.filter);
   nlohmann::json miss = nlohmann::json::array();
   int total_missing = 0;
   for (auto& [phi, m] : missing) {

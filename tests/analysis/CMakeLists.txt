@@ -5,3 +5,5 @@ add_executable(test_analysis ${ANALYSIS_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/comm
 target_include_directories(test_analysis PRIVATE ${PROJECT_SOURCE_DIR}/common/wgsim ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_analysis PRIVATE wetgran_analysis wetgran_report wetgran_cli CLI11::CLI11 GTest::gtest_main wetgran_warnings)
 gtest_discover_tests(test_analysis TEST_PREFIX "analysis." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# The fixed documents and reports of test_documents.cpp.
+target_compile_definitions(test_analysis PRIVATE WETGRAN_ANALYSIS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

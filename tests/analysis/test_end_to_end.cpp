@@ -54,7 +54,7 @@ TEST(EndToEnd, ShortEngineRunsFitToAPositiveArrestStress) {
     wa::FitOptions opt;
     opt.filter = filter;
     nlohmann::json doc;
-    ASSERT_NO_THROW(doc = wa::fit_point(digests, opt)) << wa::to_json(digests[0]).dump();
+    ASSERT_NO_THROW(doc = wa::to_json(wa::fit_point(digests, opt))) << wa::to_json(digests[0]).dump();
     EXPECT_GT(doc["sigma_a"].get<double>(), 0) << doc["components"]["xy"].dump();
     EXPECT_TRUE(doc["theory"]["defined"].get<bool>());
     EXPECT_GT(doc["theory"]["nu_measured"].get<double>(), 0);

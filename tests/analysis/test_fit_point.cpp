@@ -79,7 +79,7 @@ std::vector<wa::RunDigest> synthetic_point(Truth& truth, double phi = 0.78) {
 
 TEST(FitPoint, DocumentHasTheSpecFields) {
   Truth truth;
-  const json doc = wa::fit_point(synthetic_point(truth), {});
+  const json doc = wa::to_json(wa::fit_point(synthetic_point(truth), {}));
   EXPECT_EQ(doc["schema_version"], 1);
   EXPECT_TRUE(doc["units"].is_object());
   for (const char* c : {"xx", "yy", "xy", "yx"}) {
@@ -109,7 +109,7 @@ TEST(FitPoint, DocumentHasTheSpecFields) {
 
 TEST(FitPoint, PointsAreMeansOverRunsWithCountsOfEverySnapshot) {
   Truth truth;
-  const json doc = wa::fit_point(synthetic_point(truth), {});
+  const json doc = wa::to_json(wa::fit_point(synthetic_point(truth), {}));
   for (const json& p : doc["components"]["xy"]["points"]) {
     const double gd = p["shear_rate"];
     const auto& runs = truth.run_means_xy.at(gd);
@@ -132,7 +132,7 @@ TEST(FitPoint, PointsAreMeansOverRunsWithCountsOfEverySnapshot) {
 
 TEST(FitPoint, SigmaAIsTheXyOffsetAndRecoversTheTruth) {
   Truth truth;
-  const json doc = wa::fit_point(synthetic_point(truth), {});
+  const json doc = wa::to_json(wa::fit_point(synthetic_point(truth), {}));
   EXPECT_EQ(doc["sigma_a"], doc["components"]["xy"]["a"]);
   EXPECT_EQ(doc["sigma_a_err"], doc["components"]["xy"]["a_err"]);
   const double a = doc["sigma_a"], err = doc["sigma_a_err"];
@@ -155,7 +155,7 @@ TEST(FitPoint, SigmaAIsTheXyOffsetAndRecoversTheTruth) {
 
 TEST(FitPoint, TheoryNextToTheMeasuredNu) {
   Truth truth;
-  const json doc = wa::fit_point(synthetic_point(truth), {});
+  const json doc = wa::to_json(wa::fit_point(synthetic_point(truth), {}));
   const json& t = doc["theory"];
   EXPECT_TRUE(t["defined"].get<bool>());
   EXPECT_NEAR(t["nu"].get<double>(), 1.953, 5e-4);
@@ -174,7 +174,7 @@ TEST(FitPoint, MeasuredNuIsExtrapolatedToZeroShearRate) {
   std::normal_distribution<double> g(0.0, 0.02);
   auto runs = synth::noisy_digests({}, kRates, 6, 0.002, rng);
   for (auto& d : runs) d.nu_measured = 1.95 + 200 * d.shear_rate * d.shear_rate + g(rng);
-  const json t = wa::fit_point(runs, {})["theory"];
+  const json t = wa::to_json(wa::fit_point(runs, {}))["theory"];
   const double nu = t["nu_measured"], err = t["nu_measured_err"];
   EXPECT_GT(err, 0);
   EXPECT_LT(std::abs(nu - 1.95), 3 * err);
@@ -185,7 +185,7 @@ TEST(FitPoint, MeasuredNuIsExtrapolatedToZeroShearRate) {
 
 TEST(FitPoint, TheoryOutsideItsDomainIsSaidNotNaN) {
   Truth truth;
-  const json doc = wa::fit_point(synthetic_point(truth, 0.86), {});
+  const json doc = wa::to_json(wa::fit_point(synthetic_point(truth, 0.86), {}));
   EXPECT_FALSE(doc["theory"]["defined"].get<bool>());
   EXPECT_NE(doc["theory"]["reason"].get<std::string>().find("phi_rcp"), std::string::npos);
   EXPECT_TRUE(doc["theory"]["nu"].is_null());
@@ -220,7 +220,7 @@ TEST(FitPoint, TooFewRunsAtARateIsAClearErrorUnlessSkipped) {
   }
   wa::FitOptions skip;
   skip.skip_sparse_rates = true;
-  const json doc = wa::fit_point(runs, skip);
+  const json doc = wa::to_json(wa::fit_point(runs, skip));
   EXPECT_EQ(doc["components"]["xy"]["points"].size(), 3u);
   EXPECT_EQ(doc["shear_rate_window"]["max"], 0.1);
   EXPECT_FALSE(doc["shear_rates"].back()["fitted"].get<bool>());
@@ -232,7 +232,7 @@ TEST(FitPoint, ShearRateWindowRestrictsTheFit) {
   const auto runs = synth::noisy_digests({}, {0.01, 0.02, 0.05, 0.1, 0.2}, 4, 0.002, rng);
   wa::FitOptions opt;
   opt.shear_rate_max = 0.1;
-  const json doc = wa::fit_point(runs, opt);
+  const json doc = wa::to_json(wa::fit_point(runs, opt));
   EXPECT_EQ(doc["components"]["xy"]["points"].size(), 4u);
   EXPECT_EQ(doc["shear_rate_window"]["min"], 0.01);
   EXPECT_EQ(doc["shear_rate_window"]["max"], 0.1);
@@ -268,7 +268,8 @@ TEST(FitPoint, SigmaAErrorCovers68PercentOverReplicas) {
   const int replicas = 1000;
   int covered = 0;
   for (int r = 0; r < replicas; ++r) {
-    const json doc = wa::fit_point(synth::noisy_digests({}, {0.02, 0.05, 0.1, 0.2}, 20, 0.003, rng), opt);
+    const json doc =
+        wa::to_json(wa::fit_point(synth::noisy_digests({}, {0.02, 0.05, 0.1, 0.2}, 20, 0.003, rng), opt));
     covered += std::abs(doc["sigma_a"].get<double>() - 0.09) <= doc["sigma_a_err"].get<double>();
   }
   EXPECT_NEAR(covered / double(replicas), 0.675, 0.045);
@@ -281,5 +282,5 @@ TEST(FitPoint, WorksFromStoredDigestJson) {
   const auto runs = synthetic_point(truth);
   std::vector<wa::RunDigest> reread;
   for (const auto& d : runs) reread.push_back(wa::digest_from_json(json::parse(wa::to_json(d).dump())));
-  EXPECT_EQ(wa::fit_point(runs, {}).dump(), wa::fit_point(reread, {}).dump());
+  EXPECT_EQ(wa::to_json(wa::fit_point(runs, {})).dump(), wa::to_json(wa::fit_point(reread, {})).dump());
 }

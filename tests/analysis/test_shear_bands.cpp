@@ -26,7 +26,7 @@ TEST(ShearBands, ProbabilityIsTheMeanRejectedFractionAcrossRuns) {
   const std::vector<wa::RunDigest> runs = {run(0.52, 0.02, 1, 5, 5), run(0.52, 0.02, 2, 0, 10),
                                            run(0.52, 0.05, 1, 1, 3), run(0.52, 0.05, 2, 1, 3),
                                            run(0.83, 0.02, 1, 8, 0), run(0.83, 0.02, 2, 6, 2)};
-  const json doc = wa::shear_bands(runs, {});
+  const json doc = wa::to_json(wa::shear_bands(runs, {}));
   EXPECT_EQ(doc["schema_version"], 1);
   ASSERT_EQ(doc["points"].size(), 2u);
   const json& low = doc["points"][0];
@@ -53,7 +53,7 @@ TEST(ShearBands, ProbabilityIsTheMeanRejectedFractionAcrossRuns) {
 TEST(ShearBands, SingleRunHasNoErrorAndFailedRunsAreCounted) {
   auto failed = run(0.7, 0.1, 2, 0, 0);
   failed.status = "failed";
-  const json doc = wa::shear_bands({run(0.7, 0.1, 1, 3, 1), failed}, {});
+  const json doc = wa::to_json(wa::shear_bands({run(0.7, 0.1, 1, 3, 1), failed}, {}));
   const json& p = doc["points"][0];
   EXPECT_NEAR(p["probability"].get<double>(), 0.25, 1e-12);
   EXPECT_TRUE(p["probability_err"].is_null());
@@ -76,6 +76,6 @@ TEST(ShearBands, CountsWhatTheFilterRejects) {
     snaps.push_back(
         synth::snapshot(4 + k, k < 3 ? synth::banded_profile(0.02, 20) : synth::ideal_profile(0.02, 20), {}));
   const auto d = wa::digest_run(synth::result(p, snaps), {}, "r");
-  const json doc = wa::shear_bands({d}, {});
+  const json doc = wa::to_json(wa::shear_bands({d}, {}));
   EXPECT_NEAR(doc["points"][0]["probability"].get<double>(), 0.3, 1e-12);
 }

@@ -1,11 +1,14 @@
 // wgclient bands --eps --L: shear-band probabilities per phi and shear rate (GET /v1/shear-bands).
 #include <memory>
+#include <stdexcept>
 
 #include "analysis_options.h"
 #include "bands_report.h"
 #include "commands.h"
 #include "exit_codes.h"
 #include "run_counts.h"
+#include "wetgran/analysis/answers.h"
+#include "wetgran/run_spec.h"
 
 namespace wgclient {
 namespace {
@@ -13,18 +16,24 @@ namespace {
 int run_bands(Context& ctx, const AnalysisOptions& o) {
   const std::string format = output_format(ctx, o);
   const nlohmann::json doc = ctx.api.get("/v1/shear-bands", analysis_query(o));
+  wetgran::analysis::ShearBandsAnswer bands;
+  try {
+    bands = wetgran::analysis::shear_bands_answer_from_json(doc);
+  } catch (const wetgran::ValidationError& e) {
+    throw std::runtime_error(std::string("the daemon's answer to GET /v1/shear-bands is not a shear-band document: ") +
+                             e.what());
+  }
   if (format == "json")
     ctx.print_json(doc);
   else if (format == "csv")
-    write_bands_csv(ctx.out, doc);
+    write_bands_csv(ctx.out, bands);
   else
-    print_bands_table(ctx.out, doc);
-  if (doc.contains("error") && doc["error"].is_string()) {
-    ctx.err << "wgclient: the daemon could not compute the shear-band probability: " << doc["error"].get<std::string>()
-            << "\n";
+    print_bands_table(ctx.out, bands);
+  if (bands.error) {
+    ctx.err << "wgclient: the daemon could not compute the shear-band probability: " << *bands.error << "\n";
     return kExitServerError;
   }
-  if (!bands_points(doc).empty()) return kExitOk;
+  if (!bands.points().empty()) return kExitOk;
   // Nothing to show: say why, from what the daemon holds at this eps and L (every phi).
   const auto counts = count_runs(ctx.api, o.eps, o.L, std::nullopt);
   ctx.err << "wgclient: no shear-band probability: " << explain_empty(counts, o.eps, o.L, o.phi, o.window) << "\n";

@@ -5,7 +5,7 @@
 //
 // Two stages, so the daemon never re-parses full results on a query:
 //   1. digest_run(result JSON, options) -> RunDigest: a few numbers per run (accepted-snapshot means, counts).
-//   2. fit_point / shear_bands on many digests -> JSON documents.
+//   2. fit_point / shear_bands on many digests -> Fit / ShearBands, written once by to_json.
 //
 // One concept per header:
 //   analysis/filter.h           uniform-shear filter (FilterMode, FilterOptions, accept_profile)
@@ -15,18 +15,24 @@
 //   analysis/bootstrap.h        bootstrap over runs for sigma_a
 //   analysis/theory.h           nu(phi, eps), predicted sigma_a, ratios
 //   analysis/error_vs_cpu.h     sigma_a's error against CPU seconds, projected cost
-//   analysis/arrest_fit.h       FitOptions, fit_point: the Fit document
-//   analysis/shear_bands.h      shear_bands: the shear-band document
+//   analysis/fit.h              Fit: the Fit document as a value, to_json, fit_from_json
+//   analysis/arrest_fit.h       FitOptions, fit_point: computes a Fit
+//   analysis/shear_band_result.h ShearBands: the shear-band document as a value, to_json, from_json
+//   analysis/shear_bands.h      shear_bands: computes ShearBands
+//   analysis/answers.h          the daemon's answers around them (GET /v1/fits, /v1/shear-bands)
 #pragma once
 
 #include <nlohmann/json.hpp>  // callers get the full json type with the documents they receive
 
 #include "wetgran/analysis/aggregate.h"
+#include "wetgran/analysis/answers.h"
 #include "wetgran/analysis/arrest_fit.h"
 #include "wetgran/analysis/bootstrap.h"
 #include "wetgran/analysis/digest.h"
 #include "wetgran/analysis/error_vs_cpu.h"
+#include "wetgran/analysis/fit.h"
 #include "wetgran/analysis/filter.h"
 #include "wetgran/analysis/flow_curve_fit.h"
+#include "wetgran/analysis/shear_band_result.h"
 #include "wetgran/analysis/shear_bands.h"
 #include "wetgran/analysis/theory.h"

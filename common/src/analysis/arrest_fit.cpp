@@ -6,7 +6,6 @@
 #include <optional>
 #include <set>
 
-#include "analysis/json_out.h"
 #include "analysis/text.h"
 #include "wetgran/analysis/aggregate.h"
 #include "wetgran/analysis/bootstrap.h"
@@ -15,11 +14,11 @@
 
 namespace wetgran::analysis {
 
-using json_out::num;
 using nlohmann::json;
 
 namespace {
 
+constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 constexpr double kChi2DofWarning = 3.0;  // beyond this the a + b gd^2 model misses the points
 
 using text::number;
@@ -112,85 +111,87 @@ FlowCurve curve_of(const std::vector<const RatePoint*>& rates, Component c) {
   return curve;
 }
 
-json herschel_bulkley_json(const FlowCurve& curve) {
+HerschelBulkleyDoc herschel_bulkley_of(const FlowCurve& curve) {
+  HerschelBulkleyDoc doc;
   try {
     const HerschelBulkleyFit hb = fit_herschel_bulkley(curve);
-    json flags = json::array();
-    if (hb.n_below_1()) flags.push_back("n_below_1");
-    if (hb.negative_offset()) flags.push_back("negative_offset");
-    return {{"model", "a + K*shear_rate^n"},
-            {"a", num(hb.a)},
-            {"a_err", num(hb.a_err())},
-            {"K", num(hb.K)},
-            {"K_err", num(hb.K_err())},
-            {"n", num(hb.n)},
-            {"n_err", num(hb.n_err())},
-            {"chi2", num(hb.chi2)},
-            {"dof", hb.dof},
-            {"chi2_dof", num(hb.chi2_dof())},
-            {"converged", hb.converged},
-            {"status", hb.status},
-            {"flagged", hb.flagged()},
-            {"flags", std::move(flags)}};
+    if (hb.n_below_1()) doc.flags.push_back("n_below_1");
+    if (hb.negative_offset()) doc.flags.push_back("negative_offset");
+    doc.a = hb.a;
+    doc.a_err = hb.a_err();
+    doc.K = hb.K;
+    doc.K_err = hb.K_err();
+    doc.n = hb.n;
+    doc.n_err = hb.n_err();
+    doc.chi2 = hb.chi2;
+    doc.dof = hb.dof;
+    doc.chi2_dof = hb.chi2_dof();
+    doc.converged = hb.converged;
+    doc.status = hb.status;
+    doc.flagged = hb.flagged();
   } catch (const std::invalid_argument& e) {
-    return {{"model", "a + K*shear_rate^n"}, {"error", e.what()}};
+    doc.error = e.what();
   }
+  return doc;
 }
 
-json component_json(const std::vector<const RatePoint*>& rates, const FlowCurve& curve, const LinearFit& fit) {
-  json points = json::array();
+ComponentFit component_of(const std::vector<const RatePoint*>& rates, const FlowCurve& curve, const LinearFit& fit) {
+  ComponentFit out;
   for (std::size_t i = 0; i < rates.size(); ++i) {
     const RatePoint& p = *rates[i];
-    points.push_back({{"shear_rate", p.shear_rate},
-                      {"mean", num(curve.value[i])},
-                      {"stderr", num(curve.err[i])},
-                      {"runs", p.used.size()},
-                      {"accepted", p.accepted},
-                      {"rejected", p.rejected},
-                      {"runs_without_accepted", p.runs_without_accepted()},
-                      {"residual", num(fit.residuals[i])},
-                      {"pull", num(fit.residuals[i] / curve.err[i])}});
+    FitPoint q;
+    q.shear_rate = p.shear_rate;
+    q.mean = curve.value[i];
+    q.err = curve.err[i];
+    q.runs = static_cast<int>(p.used.size());
+    q.accepted = p.accepted;
+    q.rejected = p.rejected;
+    q.runs_without_accepted = p.runs_without_accepted();
+    q.residual = fit.residuals[i];
+    q.pull = fit.residuals[i] / curve.err[i];
+    out.points.push_back(q);
   }
-  return {{"model", "a + b*shear_rate^2"},
-          {"a", num(fit.a)},
-          {"a_err", num(fit.a_err())},
-          {"b", num(fit.b)},
-          {"b_err", num(fit.b_err())},
-          {"cov_ab", num(fit.cov_ab)},
-          {"chi2", num(fit.chi2)},
-          {"dof", fit.dof},
-          {"chi2_dof", num(fit.chi2_dof())},
-          {"points", std::move(points)},
-          {"herschel_bulkley", herschel_bulkley_json(curve)}};
+  out.a = fit.a;
+  out.a_err = fit.a_err();
+  out.b = fit.b;
+  out.b_err = fit.b_err();
+  out.cov_ab = fit.cov_ab;
+  out.chi2 = fit.chi2;
+  out.dof = fit.dof;
+  out.chi2_dof = fit.chi2_dof();
+  out.herschel_bulkley = herschel_bulkley_of(curve);
+  return out;
 }
 
-json shear_rates_json(const std::vector<RatePoint>& rates, const std::vector<std::optional<Exclusion>>& excluded) {
-  json out = json::array();
+// The error of an estimate from fewer than 2 runs is not defined (NaN, written as null).
+double err_of(const Estimate& e) { return e.has_err() ? e.err : kUndefined; }
+
+std::vector<ShearRateEntry> shear_rates_of(const std::vector<RatePoint>& rates,
+                                           const std::vector<std::optional<Exclusion>>& excluded) {
+  std::vector<ShearRateEntry> out;
   for (std::size_t i = 0; i < rates.size(); ++i) {
     const RatePoint& p = rates[i];
-    json ids = json::array();
-    for (const RunDigest* d : p.used) ids.push_back(d->id);
-    json r = {{"shear_rate", p.shear_rate},
-              {"fitted", !excluded[i]},
-              {"runs_ok", p.ok.size()},
-              {"runs_with_accepted", p.used.size()},
-              {"runs_without_accepted", p.runs_without_accepted()},
-              {"runs_failed", p.failed},
-              {"accepted", p.accepted},
-              {"rejected", p.rejected},
-              {"shear_band_probability", num(p.band_probability.value)},
-              {"shear_band_probability_err", json_out::err(p.band_probability)},
-              {"nu_measured", num(p.nu_measured.value)},
-              {"nu_measured_err", json_out::err(p.nu_measured)},
-              {"run_ids", std::move(ids)}};
-    if (excluded[i]) r["excluded_because"] = excluded[i]->reason;
+    ShearRateEntry r;
+    r.shear_rate = p.shear_rate;
+    r.runs_ok = static_cast<int>(p.ok.size());
+    r.runs_with_accepted = static_cast<int>(p.used.size());
+    r.runs_without_accepted = p.runs_without_accepted();
+    r.runs_failed = p.failed;
+    r.accepted = p.accepted;
+    r.rejected = p.rejected;
+    r.shear_band_probability = p.band_probability.value;
+    r.shear_band_probability_err = err_of(p.band_probability);
+    r.nu_measured = p.nu_measured.value;
+    r.nu_measured_err = err_of(p.nu_measured);
+    for (const RunDigest* d : p.used) r.run_ids.push_back(d->id);
+    if (excluded[i]) r.excluded_because = excluded[i]->reason;
     out.push_back(std::move(r));
   }
   return out;
 }
 
-json bootstrap_json(const std::vector<const RatePoint*>& rates, const FitOptions& opt) {
-  if (opt.bootstrap_replicas <= 0) return nullptr;
+std::optional<BootstrapDoc> bootstrap_of(const std::vector<const RatePoint*>& rates, const FitOptions& opt) {
+  if (opt.bootstrap_replicas <= 0) return std::nullopt;
   std::vector<double> shear_rate;
   std::vector<std::vector<double>> samples;
   for (const RatePoint* p : rates) {
@@ -199,17 +200,18 @@ json bootstrap_json(const std::vector<const RatePoint*>& rates, const FitOptions
     for (const RunDigest* d : p->used) s.push_back(d->mean_xy);
   }
   const BootstrapInterval b = bootstrap_offset(shear_rate, samples, opt.bootstrap_replicas, opt.bootstrap_seed);
-  return {{"method", "resampling runs with replacement at every shear rate, refitting a + b*shear_rate^2"},
-          {"replicas", b.replicas},
-          {"seed", b.seed},
-          {"mean", num(b.mean)},
-          {"sd", num(b.sd)},
-          {"ci68", {num(b.lo68), num(b.hi68)}},
-          {"ci95", {num(b.lo95), num(b.hi95)}},
-          {"degenerate_resamples", b.degenerate}};
+  BootstrapDoc doc;
+  doc.replicas = b.replicas;
+  doc.seed = b.seed;
+  doc.mean = b.mean;
+  doc.sd = b.sd;
+  doc.ci68 = {b.lo68, b.hi68};
+  doc.ci95 = {b.lo95, b.hi95};
+  doc.degenerate_resamples = b.degenerate;
+  return doc;
 }
 
-json error_vs_cpu_json(const std::vector<const RatePoint*>& rates, double sigma_a) {
+ErrorVsCpuDoc error_vs_cpu_of(const std::vector<const RatePoint*>& rates, double sigma_a) {
   std::vector<double> shear_rate;
   std::vector<std::vector<CostedRun>> runs;
   for (const RatePoint* p : rates) {
@@ -218,85 +220,70 @@ json error_vs_cpu_json(const std::vector<const RatePoint*>& rates, double sigma_
     for (const RunDigest* d : p->ok) r.push_back({d->accepted > 0, d->mean_xy, d->cpu_seconds});
   }
   const ErrorVsCpu e = error_vs_cpu(shear_rate, runs, sigma_a);
-  json points = json::array();
+  ErrorVsCpuDoc doc;
   for (const auto& p : e.points)
-    points.push_back({{"runs_per_rate", p.runs_per_rate},
-                      {"runs", p.runs},
-                      {"effective_dof", num(p.effective_dof)},
-                      {"cpu_seconds", num(p.cpu_seconds)},
-                      {"sigma_a", num(p.sigma_a)},
-                      {"sigma_a_err", num(p.sigma_a_err)}});
-  json out = {{"method",
-               "fits on the first k seeds at every shear rate, k = 2, 3, ...; law sigma_a_err = c / sqrt(cpu_seconds), "
-               "fitted to log sigma_a_err corrected for its small-sample bias, weighted by effective_dof"},
-              {"points", std::move(points)},
-              {"cpu_seconds_spent", num(e.cpu_seconds_spent)},
-              {"coefficient", num(e.coefficient)},
-              {"cpu_seconds_to_5pct", num(e.cpu_seconds_to_5pct)},
-              {"cpu_seconds_to_1pct", num(e.cpu_seconds_to_1pct)}};
-  if (!e.note.empty()) out["note"] = e.note;
-  return out;
+    doc.points.push_back({p.runs_per_rate, p.runs, p.effective_dof, p.cpu_seconds, p.sigma_a, p.sigma_a_err});
+  doc.cpu_seconds_spent = e.cpu_seconds_spent;
+  doc.coefficient = e.coefficient.value_or(kUndefined);
+  doc.cpu_seconds_to_5pct = e.cpu_seconds_to_5pct.value_or(kUndefined);
+  doc.cpu_seconds_to_1pct = e.cpu_seconds_to_1pct.value_or(kUndefined);
+  if (!e.note.empty()) doc.note = e.note;
+  return doc;
 }
 
 // nu measured in the shear-rate -> 0 limit, the one the theory speaks of: the same a + b gd^2
 // extrapolation as sigma_a, on the per-rate means of summary.nu_measured (ruptures grow with the rate as
-// sigma_xy does, since sigma_xy = n_a nu eps in steady state). null with the reason when it cannot be fitted.
-json nu_measured_json(const std::vector<const RatePoint*>& rates) {
+// sigma_xy does, since sigma_xy = n_a nu eps in steady state). Undefined with the reason when it cannot
+// be fitted.
+void measure_nu(const std::vector<const RatePoint*>& rates, TheoryDoc& out) {
   FlowCurve curve;
   for (const RatePoint* p : rates) {
     curve.shear_rate.push_back(p->shear_rate);
     curve.value.push_back(p->nu_measured.value);
     curve.err.push_back(p->nu_measured.has_err() ? p->nu_measured.err : 0.0);
   }
-  json out = {{"nu_measured_method",
-               "intercept of a + b*shear_rate^2 fitted to the per-rate means of summary.nu_measured over ok runs"}};
   try {
     const LinearFit fit = fit_quadratic(curve);
-    out["nu_measured"] = num(fit.a);
-    out["nu_measured_err"] = num(fit.a_err());
-    out["nu_measured_chi2_dof"] = num(fit.chi2_dof());
+    out.nu_measured = fit.a;
+    out.nu_measured_err = fit.a_err();
+    out.nu_measured_chi2_dof = fit.chi2_dof();
   } catch (const std::invalid_argument& e) {
-    out["nu_measured"] = nullptr;
-    out["nu_measured_err"] = nullptr;
-    out["nu_measured_note"] = e.what();
+    out.nu_measured = kUndefined;
+    out.nu_measured_err = kUndefined;
+    out.nu_measured_note = e.what();
   }
-  return out;
 }
 
-json theory_json(double sigma_a, double sigma_a_err, const PointKey& key, double n_a, double phi_actual,
-                 const std::vector<const RatePoint*>& rates, const TheoryParams& params) {
+TheoryDoc theory_of(double sigma_a, double sigma_a_err, const PointKey& key, double n_a, double phi_actual,
+                    const std::vector<const RatePoint*>& rates, const TheoryParams& params) {
   const TheoryComparison t = compare_with_theory(sigma_a, sigma_a_err, key.phi, key.eps, n_a, params);
-  json out = {{"formula", "nu = -B sqrt(phi/(phi_rcp - phi)) ln(4 eps/3); sigma_a_pred = n_a nu eps"},
-              {"B", params.B},
-              {"B_err", params.B_err},
-              {"phi_rcp", params.phi_rcp},
-              {"phi", key.phi},
-              {"defined", t.defined}};
-  out.update(nu_measured_json(rates));
+  TheoryDoc out;
+  out.B = params.B;
+  out.B_err = params.B_err;
+  out.phi_rcp = params.phi_rcp;
+  out.phi = key.phi;
+  out.defined = t.defined;
+  measure_nu(rates, out);
   if (!t.defined) {
-    out["reason"] = t.reason;
-    for (const char* k : {"nu", "sigma_a_pred", "ratio_na", "ratio_na_err", "ratio_phi", "ratio_phi_err"})
-      out[k] = nullptr;
+    out.reason = t.reason;
+    out.nu = out.sigma_a_pred = out.ratio_na = out.ratio_na_err = out.ratio_phi = out.ratio_phi_err = kUndefined;
     return out;
   }
-  out["nu"] = num(t.nu);
-  out["nu_err_sys"] = num(t.nu_err_sys);
+  out.nu = t.nu;
+  out.nu_err_sys = t.nu_err_sys;
   // The realised packing differs from the target by the rounding of N; nu is steep near phi_rcp.
-  out["nu_at_phi_actual"] =
-      theory_domain_error(phi_actual, key.eps, params) ? json(nullptr) : num(nu_theory(phi_actual, key.eps, params));
-  out["sigma_a_pred"] = num(t.sigma_a_pred);
-  out["sigma_a_pred_err_sys"] = num(t.sigma_a_pred_err_sys);
-  out["ratio_na"] = num(t.ratio_na);
-  out["ratio_na_err"] = num(t.ratio_na_err);
-  out["ratio_na_err_sys"] = num(t.ratio_na_err_sys);
-  out["ratio_na_err_total"] = num(t.ratio_na_err_total);
-  out["ratio_phi"] = num(t.ratio_phi);
-  out["ratio_phi_err"] = num(t.ratio_phi_err);
-  out["ratio_phi_err_sys"] = num(t.ratio_phi_err_sys);
-  out["ratio_phi_err_total"] = num(t.ratio_phi_err_total);
-  out["propagated"] =
-      "*_err: sigma_a_err only (statistical); *_err_sys: B_err only (systematic, nu is proportional to B); "
-      "*_err_total: both in quadrature; phi, eps and n_a are exact";
+  out.nu_at_phi_actual =
+      theory_domain_error(phi_actual, key.eps, params) ? kUndefined : nu_theory(phi_actual, key.eps, params);
+  out.sigma_a_pred = t.sigma_a_pred;
+  out.sigma_a_pred_err_sys = t.sigma_a_pred_err_sys;
+  out.ratio_na = t.ratio_na;
+  out.ratio_na_err = t.ratio_na_err;
+  out.ratio_na_err_sys = t.ratio_na_err_sys;
+  out.ratio_na_err_total = t.ratio_na_err_total;
+  out.ratio_phi = t.ratio_phi;
+  out.ratio_phi_err = t.ratio_phi_err;
+  out.ratio_phi_err_sys = t.ratio_phi_err_sys;
+  out.ratio_phi_err_total = t.ratio_phi_err_total;
   return out;
 }
 
@@ -337,104 +324,79 @@ void warn_mixed_protocols(const std::vector<RunDigest>& runs, std::vector<std::s
                      "): they are pooled into one fit; fit each set of options on its own");
 }
 
-json units_json() {
-  return {{"stress", "F_c/D"},
-          {"shear_rate", "1/tau"},
-          {"b", "F_c tau^2/D"},
-          {"K", "F_c tau^n/D"},
-          {"eps", "F_c D"},
-          {"L", "D"},
-          {"n_a", "1/D^2"},
-          {"nu", "ruptures per disk per unit strain"},
-          {"cpu_seconds", "s"},
-          {"error_vs_cpu.coefficient", "F_c/D s^(1/2)"},
-          {"probability", "fraction of snapshots"}};
-}
-
 }  // namespace
 
-json fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
+Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   check_inputs(runs, opt);
   const PointKey key{runs.front().phi, runs.front().eps, runs.front().L};
   const std::vector<RatePoint> rates = aggregate_by_shear_rate(runs);
-  std::vector<std::string> warnings;
+  Fit fit;
   std::vector<std::optional<Exclusion>> excluded;
-  const std::vector<const RatePoint*> fitted = select_rates(rates, opt, excluded, warnings);
-  warn_mixed_protocols(runs, warnings);
+  const std::vector<const RatePoint*> fitted = select_rates(rates, opt, excluded, fit.warnings);
+  warn_mixed_protocols(runs, fit.warnings);
 
-  json doc;
-  doc["schema_version"] = kFitSchemaVersion;
-  doc["kind"] = "arrest_stress_fit";
-  doc["units"] = units_json();
-  doc["phi"] = key.phi;
-  doc["eps"] = key.eps;
-  doc["L"] = key.L;
-  doc["filter"] = to_json(opt.filter);
+  fit.units = fit_units();
+  fit.phi = key.phi;
+  fit.eps = key.eps;
+  fit.L = key.L;
+  fit.filter = opt.filter;
 
   // Counts, and the realised density of the runs that entered the fit.
-  int ok = 0, failed = 0, used = 0, without = 0;
-  long accepted = 0, rejected = 0;
+  FitRunCounts& counts = fit.runs;
+  counts.total = static_cast<int>(runs.size());
   std::vector<double> n_a, phi_actual;
-  json run_ids = json::array();
   for (const auto& p : rates) {
-    ok += static_cast<int>(p.ok.size());
-    failed += p.failed;
-    without += p.runs_without_accepted();
-    accepted += p.accepted;
-    rejected += p.rejected;
+    counts.ok += static_cast<int>(p.ok.size());
+    counts.failed += p.failed;
+    counts.without_accepted += p.runs_without_accepted();
+    fit.snapshots_accepted += p.accepted;
+    fit.snapshots_rejected += p.rejected;
   }
   for (const RatePoint* p : fitted) {
-    used += static_cast<int>(p->used.size());
+    counts.used += static_cast<int>(p->used.size());
     for (const RunDigest* d : p->ok) {
       n_a.push_back(d->n_a);
       phi_actual.push_back(d->phi_actual);
     }
-    for (const RunDigest* d : p->used) run_ids.push_back(d->id);
+    for (const RunDigest* d : p->used) fit.run_ids.push_back(d->id);
   }
-  const double n_a_mean = mean_with_stderr(n_a).value;
-  const double phi_actual_mean = mean_with_stderr(phi_actual).value;
-  doc["n_a"] = num(n_a_mean);
-  doc["phi_actual"] = num(phi_actual_mean);
-  doc["runs"] = {{"total", runs.size()}, {"ok", ok}, {"failed", failed}, {"used", used}, {"without_accepted", without}};
-  doc["snapshots"] = {{"accepted", accepted}, {"rejected", rejected}};
-  doc["shear_rate_window"] = {{"min", fitted.front()->shear_rate}, {"max", fitted.back()->shear_rate}};
-  doc["run_ids"] = std::move(run_ids);
-  doc["shear_rates"] = shear_rates_json(rates, excluded);
+  fit.n_a = mean_with_stderr(n_a).value;
+  fit.phi_actual = mean_with_stderr(phi_actual).value;
+  fit.shear_rate_min = fitted.front()->shear_rate;
+  fit.shear_rate_max = fitted.back()->shear_rate;
+  fit.shear_rates = shear_rates_of(rates, excluded);
 
-  json components = json::object();
   LinearFit xy;
   for (Component c : kComponents) {
     const FlowCurve curve = curve_of(fitted, c);
-    const LinearFit fit = fit_quadratic(curve);
-    if (c == Component::xy) xy = fit;
-    components[to_string(c)] = component_json(fitted, curve, fit);
+    const LinearFit f = fit_quadratic(curve);
+    if (c == Component::xy) xy = f;
+    fit.component(c) = component_of(fitted, curve, f);
   }
-  const double sigma_a = xy.a, sigma_a_err = xy.a_err();
+  fit.sigma_a = xy.a;
+  fit.sigma_a_err = xy.a_err();
   if (xy.chi2_dof() > kChi2DofWarning)
-    warnings.push_back(
+    fit.warnings.push_back(
         "sigma_xy: chi2/dof = " + number(xy.chi2_dof()) +
         ": a + b*shear_rate^2 misses the points beyond their errors, which sigma_a_err does not include");
-  if (components["xy"]["herschel_bulkley"].value("flagged", false))
-    warnings.push_back(
+  if (fit.component(Component::xy).herschel_bulkley.flagged)
+    fit.warnings.push_back(
         "sigma_xy: the Herschel-Bulkley fit has n < 1 or a negative offset (the failure of paper §III.C)");
-  doc["components"] = std::move(components);
-  doc["sigma_a"] = num(sigma_a);
-  doc["sigma_a_err"] = num(sigma_a_err);
-  doc["sigma_a_bootstrap"] = bootstrap_json(fitted, opt);
+  fit.sigma_a_bootstrap = bootstrap_of(fitted, opt);
 
-  doc["theory"] = theory_json(sigma_a, sigma_a_err, key, n_a_mean, phi_actual_mean, fitted, opt.theory);
+  fit.theory = theory_of(fit.sigma_a, fit.sigma_a_err, key, fit.n_a, fit.phi_actual, fitted, opt.theory);
   const Estimate bands = band_probability(rates);
-  doc["shear_band_probability"] = num(bands.value);
-  doc["shear_band_probability_err"] = json_out::err(bands);
-  doc["error_vs_cpu"] = error_vs_cpu_json(fitted, sigma_a);
+  fit.shear_band_probability = bands.value;
+  fit.shear_band_probability_err = err_of(bands);
+  fit.error_vs_cpu = error_vs_cpu_of(fitted, fit.sigma_a);
 
-  if (without > 0)
-    warnings.push_back(std::to_string(without) +
-                       " runs had no accepted snapshot: counted in the shear-band probability, not in the means");
-  if (failed > 0) warnings.push_back(std::to_string(failed) + " runs did not finish with status ok and were not used");
-  warn_duplicates(rates, warnings);
-  doc["warnings"] = warnings;
-  return doc;
+  if (counts.without_accepted > 0)
+    fit.warnings.push_back(std::to_string(counts.without_accepted) +
+                           " runs had no accepted snapshot: counted in the shear-band probability, not in the means");
+  if (counts.failed > 0)
+    fit.warnings.push_back(std::to_string(counts.failed) + " runs did not finish with status ok and were not used");
+  warn_duplicates(rates, fit.warnings);
+  return fit;
 }
 
 }  // namespace wetgran::analysis

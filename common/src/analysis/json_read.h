@@ -2,8 +2,11 @@
 // malformed file says "snapshots[3].stress.xy: missing" rather than a bare nlohmann type_error.
 #pragma once
 
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "wetgran/run_spec.h"
 
@@ -52,6 +55,60 @@ Int integer(const nlohmann::json& parent, const std::string& key, const std::str
   if (!v.is_number_integer())
     throw ValidationError(join(path, key), "must be an integer, got " + std::string(v.type_name()), "");
   return v.get<Int>();
+}
+
+// A number written through json_out::num: null reads as NaN.
+inline double number_or_null(const nlohmann::json& parent, const std::string& key, const std::string& path) {
+  const auto& v = member(parent, key, path);
+  if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (!v.is_number())
+    throw ValidationError(join(path, key), "must be a number or null, got " + std::string(v.type_name()), "");
+  return v.get<double>();
+}
+
+inline bool boolean(const nlohmann::json& parent, const std::string& key, const std::string& path) {
+  const auto& v = member(parent, key, path);
+  if (!v.is_boolean()) throw ValidationError(join(path, key), "must be true or false, got " + std::string(v.type_name()), "");
+  return v.get<bool>();
+}
+
+// A string member that may be absent.
+inline std::optional<std::string> optional_string(const nlohmann::json& parent, const std::string& key,
+                                                  const std::string& path) {
+  if (!parent.is_object() || !parent.contains(key)) return std::nullopt;
+  return string(parent, key, path);
+}
+
+inline std::vector<std::string> strings(const nlohmann::json& parent, const std::string& key, const std::string& path) {
+  const auto& a = array(parent, key, path);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].is_string())
+      throw ValidationError(join(path, key) + "[" + std::to_string(i) + "]",
+                            "must be a string, got " + std::string(a[i].type_name()), "");
+    out.push_back(a[i].get<std::string>());
+  }
+  return out;
+}
+
+// "points[3]": the path of an array element.
+inline std::string at(const std::string& path, const std::string& key, std::size_t i) {
+  return join(path, key) + "[" + std::to_string(i) + "]";
+}
+
+// Throws unless parent[key] is the integer `expected` (a schema version).
+inline void expect_integer(const nlohmann::json& parent, const std::string& key, const std::string& path, int expected) {
+  const auto& v = member(parent, key, path);
+  if (!v.is_number_integer() || v.get<long long>() != expected)
+    throw ValidationError(join(path, key), "must be " + std::to_string(expected) + ", got " + v.dump(),
+                          std::to_string(expected));
+}
+
+inline void expect_string(const nlohmann::json& parent, const std::string& key, const std::string& path,
+                          const std::string& expected) {
+  if (string(parent, key, path) != expected)
+    throw ValidationError(join(path, key), "must be \"" + expected + "\", got " + member(parent, key, path).dump(),
+                          "\"" + expected + "\"");
 }
 
 }  // namespace wetgran::analysis::json_read

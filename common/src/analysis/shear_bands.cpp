@@ -1,61 +1,50 @@
 #include "wetgran/analysis/shear_bands.h"
 
-#include <nlohmann/json.hpp>
+#include <limits>
 
-#include "analysis/json_out.h"
 #include "wetgran/analysis/aggregate.h"
 
 namespace wetgran::analysis {
 
-using json_out::num;
-using nlohmann::json;
+namespace {
 
-json shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt) {
+constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
+
+// The error of an estimate from fewer than 2 runs is not defined.
+double err_of(const Estimate& e) { return e.has_err() ? e.err : kUndefined; }
+
+}  // namespace
+
+ShearBands shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt) {
   validate(opt);
   require_filter(runs, opt, "shear_bands");
 
-  json points = json::array();
+  ShearBands out;
+  out.filter = opt;
   for (const PointGroup& g : group_by_point(runs)) {
     const std::vector<RatePoint> rates = aggregate_by_shear_rate(g.runs);
     const Estimate overall = band_probability(rates);
-    int ok = 0, failed = 0;
-    long accepted = 0, rejected = 0;
-    json by_rate = json::array();
+    ShearBandPoint point;
     for (const auto& p : rates) {
-      failed += p.failed;
+      point.runs_failed += p.failed;
       if (!(p.shear_rate > 0)) continue;  // no flow, no band
-      ok += static_cast<int>(p.ok.size());
-      accepted += p.accepted;
-      rejected += p.rejected;
-      by_rate.push_back({{"shear_rate", p.shear_rate},
-                         {"probability", num(p.band_probability.value)},
-                         {"probability_err", json_out::err(p.band_probability)},
-                         {"runs", p.ok.size()},
-                         {"runs_failed", p.failed},
-                         {"runs_without_accepted", p.runs_without_accepted()},
-                         {"accepted", p.accepted},
-                         {"rejected", p.rejected}});
+      point.runs += static_cast<int>(p.ok.size());
+      point.accepted += p.accepted;
+      point.rejected += p.rejected;
+      point.by_shear_rate.push_back({p.shear_rate, p.band_probability.value, err_of(p.band_probability),
+                                     static_cast<int>(p.ok.size()), p.failed, p.runs_without_accepted(), p.accepted,
+                                     p.rejected});
     }
-    const long snapshots = accepted + rejected;
-    points.push_back(
-        {{"phi", g.key.phi},
-         {"eps", g.key.eps},
-         {"L", g.key.L},
-         {"probability", num(overall.value)},
-         {"probability_err", json_out::err(overall)},
-         {"pooled_fraction", snapshots > 0 ? num(static_cast<double>(rejected) / snapshots) : json(nullptr)},
-         {"runs", ok},
-         {"runs_failed", failed},
-         {"accepted", accepted},
-         {"rejected", rejected},
-         {"by_shear_rate", std::move(by_rate)}});
+    const long snapshots = point.accepted + point.rejected;
+    point.phi = g.key.phi;
+    point.eps = g.key.eps;
+    point.L = g.key.L;
+    point.probability = overall.value;
+    point.probability_err = err_of(overall);
+    point.pooled_fraction = snapshots > 0 ? static_cast<double>(point.rejected) / snapshots : kUndefined;
+    out.points.push_back(std::move(point));
   }
-  return {
-      {"schema_version", kShearBandsSchemaVersion},
-      {"kind", "shear_band_probability"},
-      {"filter", to_json(opt)},
-      {"method", "rejected fraction of snapshots: mean over runs of each run's fraction, standard error across runs"},
-      {"points", std::move(points)}};
+  return out;
 }
 
 }  // namespace wetgran::analysis

@@ -89,6 +89,10 @@ std::string cell(const nlohmann::json& v) {
   return v.dump();
 }
 
+std::string cell(double v) { return std::isnan(v) ? "" : nlohmann::json(v).dump(); }
+
+std::string cell(long v) { return std::to_string(v); }
+
 std::string with_unit(const std::string& header, const std::string& unit) { return header + " [" + unit + "]"; }
 
 void append_item(std::string& out, const std::string& sep, const std::string& item) {

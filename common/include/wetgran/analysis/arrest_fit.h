@@ -1,21 +1,20 @@
-// The arrest-stress fit of one (phi, eps, L): the "Fit" document of SPEC §5 (wgsim fit, GET /v1/fits).
+// The arrest-stress fit of one (phi, eps, L) (wgsim fit, GET /v1/fits): fit_point computes a Fit (fit.h).
 // Works from digests only, so a query over a few hundred runs takes well under a millisecond of fitting.
 #pragma once
 
 #include <cstdint>
 #include <limits>
-#include <nlohmann/json_fwd.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "wetgran/analysis/digest.h"
 #include "wetgran/analysis/filter.h"
+#include "wetgran/analysis/fit.h"
 #include "wetgran/analysis/theory.h"
 
 namespace wetgran::analysis {
 
-inline constexpr int kFitSchemaVersion = 1;
 inline constexpr int kMinShearRates = 3;   // a + b gd^2 with a chi2 needs 3 points
 inline constexpr int kMinRunsPerRate = 2;  // a standard error across runs needs 2 runs
 
@@ -45,10 +44,10 @@ class InsufficientDataError : public std::invalid_argument {
   bool sparse_rates_;
 };
 
-// Arrest-stress fit of one (phi, eps, L) over shear rates: the "Fit" document of SPEC §5, described
-// field by field in docs/analysis.md. Throws InsufficientDataError (a std::invalid_argument) when there
+// Arrest-stress fit of one (phi, eps, L) over shear rates (to_json(Fit) is the "Fit" document of SPEC §5,
+// described field by field in docs/analysis.md). Throws InsufficientDataError (a std::invalid_argument) when there
 // are too few points, and std::invalid_argument when the digests span several (phi, eps, L) or were made
 // with another filter than opt.filter.
-nlohmann::json fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt);
+Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt);
 
 }  // namespace wetgran::analysis

@@ -3,19 +3,17 @@
 // each run's rejected fraction — a shear band persists once formed, so a run's snapshots are one sample.
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
 #include <vector>
 
 #include "wetgran/analysis/digest.h"
 #include "wetgran/analysis/filter.h"
+#include "wetgran/analysis/shear_band_result.h"
 
 namespace wetgran::analysis {
 
-inline constexpr int kShearBandsSchemaVersion = 1;
-
 // Shear-band probability per (phi, eps, L) and per shear rate, for any mix of points (GET /v1/shear-bands
-// passes all phi at one eps and L). Throws std::invalid_argument when a digest was made with another
-// filter than opt.
-nlohmann::json shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt);
+// passes all phi at one eps and L); to_json(ShearBands) is the document. Throws std::invalid_argument
+// when a digest was made with another filter than opt.
+ShearBands shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt);
 
 }  // namespace wetgran::analysis

@@ -1,12 +1,13 @@
-// The arrest-stress fit (the Fit document, docs/analysis.md) as a human-readable report: the one printer
-// of `wgsim fit --table` and `wgclient fit`. It reads the document's keys and prints what is there, with
-// the units of units.h; the keys only the daemon adds (`missing`, `runs_done`) are shown when present.
+// The arrest-stress fit (analysis::Fit, docs/analysis.md) as a human-readable report: the one printer
+// of `wgsim fit --table` and `wgclient fit`, with the units of units.h. It prints a FitAnswer (the fit
+// or the reason there is none); what only the daemon knows (`missing`, `runs_done`) is shown when set.
 #pragma once
 
 #include <map>
-#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+
+#include "wetgran/analysis/answers.h"
 
 namespace wetgran::report {
 
@@ -21,14 +22,11 @@ struct FitReportExtras {
 // One point's fit: the counts of runs and snapshots, the components a + b gd^2 with uncertainties (next
 // to the paper's where it has them), sigma_a, bootstrap, Herschel-Bulkley, theory and ratios, the
 // points, the shear-band probability, the error-vs-CPU-time projection, warnings. A document with
-// "error" prints the reason (and the hint) instead.
-void print_fit_table(std::ostream& out, const nlohmann::json& fit, const FitReportExtras& extras = {});
+// An answer without a fit prints the reason (and the hint) instead.
+void print_fit_table(std::ostream& out, const analysis::FitAnswer& answer, const FitReportExtras& extras = {});
 
-// Several points ({"eps", "L", "fits": [...]}): one line per phi; `extras` by phi.
-void print_fit_summary(std::ostream& out, const nlohmann::json& fits,
+// Several points (GET /v1/fits without phi): one line per phi; `extras` by phi.
+void print_fit_summary(std::ostream& out, const analysis::FitAnswers& fits,
                        const std::map<double, FitReportExtras>& extras = {});
-
-// The member `key` of a fit document's object, or null when `j` is not an object or has no such member.
-const nlohmann::json& member(const nlohmann::json& j, const char* key);
 
 }  // namespace wetgran::report

@@ -25,6 +25,10 @@ std::string duration(const nlohmann::json& seconds);
 
 // The shortest text that reads back as the same double (CSV cells); "" for null; strings as they are.
 std::string cell(const nlohmann::json& v);
+// The same for a number: "" for NaN (a null in the documents), integers without a decimal point.
+std::string cell(double v);
+std::string cell(long v);
+inline std::string cell(int v) { return cell(static_cast<long>(v)); }
 
 // "SHEAR_RATE [1/tau]": a table header with its unit (units.h).
 std::string with_unit(const std::string& header, const std::string& unit);
