@@ -51,7 +51,7 @@ std::vector<std::string> make_template(const std::string& path) {
     for (std::uint64_t seed : {1, 2}) {
       const RunSpec spec = tiny_spec(rate, seed);
       const RunResult result = run_simulation(spec);
-      if (result.status != "ok") throw std::runtime_error("template run failed: " + result.error);
+      if (result.status != wetgran::RunStatus::Ok) throw std::runtime_error("template run failed: " + result.error);
       const std::string id = spec_hash(spec);
       store.import_done(spec, 0, make_completion(to_json(result), id, 0.1, 0.1), kCreatedAt);
       done.push_back(id);

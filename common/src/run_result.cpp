@@ -49,11 +49,26 @@ nlohmann::json to_json(const Frame& f) {
   return j;
 }
 
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::Ok: return "ok";
+    case RunStatus::Failed: return "failed";
+    case RunStatus::Cancelled: return "cancelled";
+  }
+  return "failed";
+}
+
+std::optional<RunStatus> run_status_from_string(std::string_view s) {
+  for (RunStatus v : {RunStatus::Ok, RunStatus::Failed, RunStatus::Cancelled})
+    if (s == to_string(v)) return v;
+  return std::nullopt;
+}
+
 nlohmann::json to_json(const RunResult& r) {
   nlohmann::json j;
   j["schema_version"] = 1;
   j["engine_version"] = kEngineVersion;
-  j["status"] = r.status;
+  j["status"] = to_string(r.status);
   if (!r.error.empty()) j["error"] = r.error;
   j["params"] = to_json(r.params);
   j["N"] = r.N;

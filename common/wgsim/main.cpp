@@ -169,9 +169,9 @@ int main(int argc, char** argv) {
     } else {
       write_atomically(out_file, text);
     }
-    if (res.status != "ok") {
-      std::fprintf(stderr, "wgsim: run %s: %s\n", res.status.c_str(), res.error.c_str());
-      return res.status == "cancelled" ? 3 : 1;
+    if (res.status != wetgran::RunStatus::Ok) {
+      std::fprintf(stderr, "wgsim: run %s: %s\n", wetgran::to_string(res.status), res.error.c_str());
+      return res.status == wetgran::RunStatus::Cancelled ? 3 : 1;
     }
     if (!quiet && !out_file.empty()) {
       namespace u = wetgran::units;

@@ -2,6 +2,7 @@
 
 #include "ingest.h"
 #include "log.h"
+#include "wetgran/run_result.h"
 
 namespace wetgran::server {
 
@@ -26,11 +27,12 @@ RunOutcome make_run_outcome(const std::string& run_id, ExecutorOutcome outcome, 
     o.error = outcome.error;
     return o;
   }
-  const std::string status = outcome.result.value("status", std::string("failed"));
+  const std::string status_text = outcome.result.value("status", std::string(to_string(RunStatus::Failed)));
+  const std::optional<RunStatus> status = run_status_from_string(status_text);
   if (auto it = outcome.result.find("cpu_seconds");
       it != outcome.result.end() && it->is_number() && it->get<double>() > 0)
     o.cpu_seconds = it->get<double>();
-  if (status == "ok") {
+  if (status == RunStatus::Ok) {
     try {
       o.completion = make_completion(std::move(outcome.result), run_id, o.cpu_seconds, o.wall_seconds);
       o.kind = RunOutcome::Kind::Done;
@@ -38,12 +40,12 @@ RunOutcome make_run_outcome(const std::string& run_id, ExecutorOutcome outcome, 
       o.kind = RunOutcome::Kind::Failed;
       o.error = std::string("the result could not be prepared for the store: ") + e.what();
     }
-  } else if (status == "cancelled") {
+  } else if (status == RunStatus::Cancelled) {
     o.kind = cancelled_by_user ? RunOutcome::Kind::Stopped : RunOutcome::Kind::Requeued;
   } else {
     o.kind = RunOutcome::Kind::Failed;
     o.error = outcome.result.value("error", std::string());
-    if (o.error.empty()) o.error = "engine reported status '" + status + "'";
+    if (o.error.empty()) o.error = "engine reported status '" + status_text + "'";
   }
   return o;
 }

@@ -16,11 +16,8 @@ std::string_view to_string(RunState s) {
 }
 
 std::optional<RunState> run_state_from_string(std::string_view s) {
-  if (s == "queued") return RunState::Queued;
-  if (s == "running") return RunState::Running;
-  if (s == "done") return RunState::Done;
-  if (s == "failed") return RunState::Failed;
-  if (s == "cancelled") return RunState::Cancelled;
+  for (RunState state : kRunStates)
+    if (s == to_string(state)) return state;
   return std::nullopt;
 }
 

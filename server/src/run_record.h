@@ -13,6 +13,8 @@
 namespace wetgran::server {
 
 enum class RunState { Queued, Running, Done, Failed, Cancelled };
+inline constexpr RunState kRunStates[] = {RunState::Queued, RunState::Running, RunState::Done, RunState::Failed,
+                                          RunState::Cancelled};
 
 std::string_view to_string(RunState s);
 std::optional<RunState> run_state_from_string(std::string_view s);

@@ -13,6 +13,7 @@
 #include "log.h"
 #include "subprocess.h"
 #include "wetgran/run_cost.h"
+#include "wetgran/run_result.h"
 #include "worker_files.h"
 
 namespace wetgran::server {
@@ -390,7 +391,7 @@ void SlurmExecutor::handle_cancels() {
     if (unsubmitted || sid.empty() || sid == "?") {
       ExecutorOutcome o;
       o.has_result = true;
-      o.result = {{"status", "cancelled"}};
+      o.result = {{"status", to_string(RunStatus::Cancelled)}};
       finish(id, std::move(o));
       continue;
     }
@@ -502,13 +503,14 @@ ExecutorOutcome SlurmExecutor::outcome_from_files(const Tracked& t, const slurm:
   }
   if (t.cancel_sent) {
     o.has_result = true;
-    o.result = {{"status", "cancelled"}};
+    o.result = {{"status", to_string(RunStatus::Cancelled)}};
     return o;
   }
-  const std::string status = result ? result->value("status", std::string()) : std::string();
+  const std::optional<RunStatus> status =
+      result ? run_status_from_string(result->value("status", std::string())) : std::nullopt;
   // A result the worker finished (ok, or failed with the engine's reason) is authoritative, unless
   // Slurm stopped the worker (TIMEOUT, ...): then the worker wrote "cancelled" and Slurm has the reason.
-  if (result && (status == "ok" || status == "failed") &&
+  if (result && (status == RunStatus::Ok || status == RunStatus::Failed) &&
       (phase == slurm::Phase::Completed || phase == slurm::Phase::Failed || phase == slurm::Phase::Unknown)) {
     o.has_result = true;
     o.result = std::move(*result);
@@ -602,7 +604,7 @@ void SlurmExecutor::shutdown() {
     ExecutorOutcome o;
     if (t.cancel_sent) {
       o.has_result = true;
-      o.result = {{"status", "cancelled"}};
+      o.result = {{"status", to_string(RunStatus::Cancelled)}};
     } else if (t.slurm_id.empty()) {
       o.error = "daemon shut down before the run was submitted to Slurm";
     } else {

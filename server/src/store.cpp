@@ -340,7 +340,7 @@ std::optional<SweepRow> Store::get_sweep_on(sql::Database& db, const std::string
       "SELECT r.state, count(*) FROM sweep_runs sr JOIN runs r ON r.seq = sr.run_seq WHERE sr.sweep_seq = ? "
       "GROUP BY r.state");
   c->bind(1, s.seq);
-  for (const char* name : {"queued", "running", "done", "failed", "cancelled"}) s.counts[name] = 0;
+  for (RunState state : kRunStates) s.counts[std::string(to_string(state))] = 0;
   while (c->step()) {
     const int n = static_cast<int>(c->get_int(1));
     s.counts[c->get_text(0)] = n;
@@ -469,7 +469,7 @@ std::optional<Blob> Store::frame(const std::string& id) {
 std::map<std::string, int> Store::state_counts() {
   return with_reader([&](sql::Database& db) {
     std::map<std::string, int> out;
-    for (const char* name : {"queued", "running", "done", "failed", "cancelled"}) out[name] = 0;
+    for (RunState state : kRunStates) out[std::string(to_string(state))] = 0;
     auto st = db.prepare("SELECT state, count(*) FROM runs GROUP BY state");
     while (st->step()) out[st->get_text(0)] = static_cast<int>(st->get_int(1));
     return out;

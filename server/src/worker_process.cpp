@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "wetgran/run_result.h"
 #include "wetgran/sanitizers.h"
 #include "worker_files.h"
 
@@ -56,7 +57,7 @@ ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
   if (e.killed_by_us) {
     // Stopped on purpose (cancel, shutdown): the run queue decides what that means for the run.
     o.has_result = true;
-    o.result = {{"status", "cancelled"}};
+    o.result = {{"status", to_string(RunStatus::Cancelled)}};
     return o;
   }
   const std::string worker = e.log_tail.empty() ? std::string() : "; worker: " + e.log_tail;

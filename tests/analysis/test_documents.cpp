@@ -53,7 +53,9 @@ std::string field_refused(const json& doc, const std::function<wa::Fit(const jso
 }  // namespace
 
 TEST(Documents, FitPointWritesTheFixedDocuments) {
-  for (const auto& c : fixture("fit_documents.json")["cases"]) {
+  const json fits = fixture("fit_documents.json");
+  ASSERT_EQ(fits["cases"].size(), 4u);
+  for (const auto& c : fits["cases"]) {
     const json doc = wa::to_json(wa::fit_point(digests_of(c["digests"]), options_of(c["options"])));
     EXPECT_EQ(doc, c["fit"]) << c["name"];
     EXPECT_EQ(doc.dump(), c["fit"].dump()) << c["name"];
@@ -61,14 +63,18 @@ TEST(Documents, FitPointWritesTheFixedDocuments) {
 }
 
 TEST(Documents, ShearBandsWritesTheFixedDocuments) {
-  for (const auto& c : fixture("shear_band_documents.json")["cases"]) {
+  const json bands = fixture("shear_band_documents.json");
+  ASSERT_EQ(bands["cases"].size(), 2u);
+  for (const auto& c : bands["cases"]) {
     const json doc = wa::to_json(wa::shear_bands(digests_of(c["digests"]), wa::filter_options_from_json(c["filter"])));
     EXPECT_EQ(doc.dump(), c["shear_bands"].dump()) << c["name"];
   }
 }
 
 TEST(Documents, FitRoundTripsThroughTheType) {
-  for (const auto& c : fixture("fit_documents.json")["cases"]) {
+  const json fits = fixture("fit_documents.json");
+  ASSERT_FALSE(fits["cases"].empty());
+  for (const auto& c : fits["cases"]) {
     const json& doc = c["fit"];
     EXPECT_EQ(wa::to_json(wa::fit_from_json(doc)).dump(), doc.dump()) << c["name"];
   }
@@ -81,7 +87,9 @@ TEST(Documents, FitRoundTripsThroughTheType) {
 }
 
 TEST(Documents, ShearBandsRoundTripThroughTheType) {
-  for (const auto& c : fixture("shear_band_documents.json")["cases"]) {
+  const json bands = fixture("shear_band_documents.json");
+  ASSERT_FALSE(bands["cases"].empty());
+  for (const auto& c : bands["cases"]) {
     const json& doc = c["shear_bands"];
     EXPECT_EQ(wa::to_json(wa::shear_bands_from_json(doc)).dump(), doc.dump()) << c["name"];
   }
@@ -89,6 +97,7 @@ TEST(Documents, ShearBandsRoundTripThroughTheType) {
 
 TEST(Documents, DaemonAnswersRoundTripThroughTheTypes) {
   const json reports = fixture("reports.json");
+  ASSERT_FALSE(reports["fit_tables"].empty());
   for (const auto& t : reports["fit_tables"])
     EXPECT_EQ(wa::to_json(wa::fit_answer_from_json(t["answer"])).dump(), t["answer"].dump()) << t["name"];
   for (const auto& b : reports["bands"])
@@ -120,6 +129,7 @@ TEST(Documents, FromJsonNamesTheFieldItRefuses) {
 
 TEST(Documents, ReportsPrintFromTheTypes) {
   const json reports = fixture("reports.json");
+  ASSERT_FALSE(reports["fit_tables"].empty());
   for (const auto& t : reports["fit_tables"]) {
     wetgran::report::FitReportExtras extras;
     extras.failed = t["failed"];

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
+#include "bands_report.h"
 #include "format.h"
 #include "progress_bar.h"
 #include "run_status.h"
@@ -138,18 +140,18 @@ TEST(NearestName, NearCaseOrUniquePrefixElseNothing) {
 }
 
 TEST(FitReport, CountsRunsOutsideTheDocumentAndGivesUnits) {
-  const nlohmann::json fit = {
-      {"phi", 0.7}, {"eps", 0.05}, {"L", 8.0},
-      {"filter", {{"mode", "amplitude"}, {"threshold", 0.3}, {"window", false}}},
-      {"runs", {{"total", 9}, {"ok", 9}, {"failed", 0}, {"used", 9}, {"without_accepted", 0}}},
-      {"snapshots", {{"accepted", 45}, {"rejected", 0}}},
-      {"components", {{"xy", {{"a", 0.1432}, {"a_err", 0.06417}, {"b", 3.1}, {"b_err", 0.4}, {"chi2_dof", 1.2}}}}},
-      {"sigma_a", 0.1432}, {"sigma_a_err", 0.06417}};
+  wetgran::analysis::FitAnswer a;
+  a.phi = 0.7, a.eps = 0.05, a.L = 8.0;
+  auto& fit = a.fit.emplace();
+  fit.phi = 0.7, fit.eps = 0.05, fit.L = 8.0;
+  fit.runs = {9, 9, 0, 9, 0};
+  fit.snapshots_accepted = 45;
+  fit.sigma_a = 0.1432, fit.sigma_a_err = 0.06417;
   wetgran::report::FitReportExtras extras;
   extras.failed = 1;
   extras.cancelled = 2;
   std::ostringstream out;
-  wetgran::report::print_fit_table(out, fit, extras);
+  wetgran::report::print_fit_table(out, a, extras);
   const std::string text = out.str();
   EXPECT_NE(text.find("runs: 9 used of 12 (1 failed, 2 cancelled, 0 without accepted snapshots)"), std::string::npos)
       << text;
@@ -159,13 +161,32 @@ TEST(FitReport, CountsRunsOutsideTheDocumentAndGivesUnits) {
 }
 
 TEST(FitReport, NoFitPrintsTheReasonOnceWithTheHint) {
-  const nlohmann::json fit = {{"phi", 0.7}, {"eps", 0.05}, {"L", 8.0}, {"error", "too few runs: shear rate 0.1"}};
+  wetgran::analysis::FitAnswer a;
+  a.phi = 0.7, a.eps = 0.05, a.L = 8.0;
+  a.error = "too few runs: shear rate 0.1";
   wetgran::report::FitReportExtras extras;
   extras.no_fit_hint = "(--skip-sparse leaves such shear rates out of the fit)";
   std::ostringstream out;
-  wetgran::report::print_fit_table(out, fit, extras);
+  wetgran::report::print_fit_table(out, a, extras);
   EXPECT_EQ(out.str(),
-            "Arrest-stress fit at phi = 0.7, eps = 0.05 F_c D, L = 8 D\n"
+            "Arrest-stress fit at phi = 0.7, eps = 0.05 F_c D, L = 8 D  (filter amplitude, threshold 0.3)\n"
             "no fit: too few runs: shear rate 0.1\n"
             "  (--skip-sparse leaves such shear rates out of the fit)\n");
+}
+
+// The shear-band table and CSV print from the typed answer what the key-walking printer printed for the
+// same daemon answers (tests/analysis/data/reports.json).
+TEST(BandsReport, PrintsTheFixedAnswersFromTheType) {
+  std::ifstream in(std::string(WETGRAN_ANALYSIS_DATA) + "/reports.json");
+  ASSERT_TRUE(in);
+  const nlohmann::json reports = nlohmann::json::parse(in);
+  ASSERT_FALSE(reports["bands"].empty());
+  for (const auto& b : reports["bands"]) {
+    const auto answer = wetgran::analysis::shear_bands_answer_from_json(b["answer"]);
+    std::ostringstream table, csv;
+    wgclient::print_bands_table(table, answer);
+    wgclient::write_bands_csv(csv, answer);
+    EXPECT_EQ(table.str(), b["table"].get<std::string>()) << b["name"];
+    EXPECT_EQ(csv.str(), b["csv"].get<std::string>()) << b["name"];
+  }
 }

@@ -39,7 +39,7 @@ TEST(Protocol, SteadyShearInjectedPowerBalancesRuptureDissipation) {
   // sigma_xy shear_rate L^2, averaged over the measured window, equals eps x rupture rate.
   RunSpec s = small_run(0.78, 0.05, 0.05, 14.0, 4.0);
   const RunResult r = run_simulation(s);
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, wetgran::RunStatus::Ok) << r.error;
   double mean_xy = 0;
   for (const auto& snap : r.snapshots) mean_xy += snap.window_stress.xy / r.snapshots.size();
   // Windows cover (strain_skip - spacing, strain]; the measured interval is (strain_skip, strain].
@@ -61,7 +61,7 @@ TEST(Protocol, LargeBoxCountsEveryStepAndIsReproducible) {
   RunSpec s = small_run(0.8, 0.05, 0.1, 70.0, 0.3);
   s.snapshots = 4;
   const RunResult r = run_simulation(s);
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, wetgran::RunStatus::Ok) << r.error;
   ASSERT_EQ(r.snapshots.size(), 4u);
   for (std::size_t k = 1; k < r.snapshots.size(); ++k) {
     const auto steps = std::llround((r.snapshots[k].time - r.snapshots[k - 1].time) / r.dt);
@@ -77,7 +77,7 @@ TEST(Protocol, UnshearedBoxConservesEnergyPlusRuptureLosses) {
   RunSpec s = small_run(0.7, 0.05, 0.0, 12.0, 30.0);  // unsheared: strain is time
   s.velocity_noise = 0.4;                              // enough kinetic energy to break bridges
   const RunResult r = run_simulation(s);
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, wetgran::RunStatus::Ok) << r.error;
   EXPECT_GT(r.snapshots.back().ruptures, 20) << "bridges ruptured";
   EXPECT_LT(r.summary.energy_error_max, 2e-3);
   for (const auto& snap : r.snapshots) {
@@ -96,14 +96,14 @@ TEST(Protocol, PackingAtPhi086Succeeds) {
   EXPECT_LT(rep.max_overlap, 0.05 * units::kRadiusSmall);
   RunSpec s = small_run(0.86, 0.05, 0.05, 10.0, 0.5);
   const RunResult r = run_simulation(s);
-  EXPECT_EQ(r.status, "ok") << r.error;
+  EXPECT_EQ(r.status, wetgran::RunStatus::Ok) << r.error;
 }
 
 TEST(Protocol, TooLargeTimeStepFailsWithReasonNotNaN) {
   RunSpec s = small_run(0.8, 0.05, 0.05, 10.0, 1.0);
   s.dt = 0.08;
   const RunResult r = run_simulation(s);
-  EXPECT_EQ(r.status, "failed");
+  EXPECT_EQ(r.status, wetgran::RunStatus::Failed);
   EXPECT_NE(r.error.find("step "), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("t = "), std::string::npos) << r.error;
   const bool names_quantity = r.error.find("overlap") != std::string::npos ||
@@ -130,7 +130,7 @@ TEST(Protocol, DryRunHasNoBridgesAndVerletRuns) {
   RunSpec s = small_run(0.8, 0.0, 0.1, 10.0, 1.0);
   s.integrator = Integrator::Verlet;
   const RunResult r = run_simulation(s);
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, wetgran::RunStatus::Ok) << r.error;
   for (const auto& snap : r.snapshots) EXPECT_EQ(snap.bridges, 0);
   EXPECT_EQ(r.summary.ruptures, 0);
 }
@@ -146,7 +146,7 @@ TEST(Protocol, StopFlagCancels) {
     if (p.fraction > 0.1) stop = true;
   };
   const RunResult r = run_simulation(s, c);
-  EXPECT_EQ(r.status, "cancelled");
+  EXPECT_EQ(r.status, wetgran::RunStatus::Cancelled);
   EXPECT_GT(last, 0.1);
   EXPECT_LT(last, 0.2);
 }
@@ -174,7 +174,7 @@ TEST(Protocol, StopFlagIsHonouredDuringThePacking) {
   RunControl c;
   c.stop = &stop;
   const RunResult r = run_simulation(s, c);
-  EXPECT_EQ(r.status, "cancelled");
+  EXPECT_EQ(r.status, wetgran::RunStatus::Cancelled);
   EXPECT_EQ(r.steps, 0);
   EXPECT_EQ(r.error, "cancelled during the initial packing");
   EXPECT_TRUE(r.snapshots.empty());

@@ -134,13 +134,13 @@ TEST(RandomSpecs, RefusedOrOkWithFiniteNumbersOrFailedWithReason) {
     ASSERT_NO_THROW(res = run_simulation(run)) << text;
     EXPECT_LE(res.steps, static_cast<std::int64_t>(kMaxSteps)) << text;
     const nlohmann::json out = to_json(res);
-    if (res.status == "ok") {
+    if (res.status == wetgran::RunStatus::Ok) {
       ++ok;
       expect_finite(out, "", to_json(run).dump());
       EXPECT_EQ(res.steps, static_cast<std::int64_t>(estimate_cost(run).steps)) << text;
     } else {
       ++failed;
-      EXPECT_EQ(res.status, "failed") << text;
+      EXPECT_EQ(res.status, wetgran::RunStatus::Failed) << text;
       EXPECT_FALSE(res.error.empty()) << text;
     }
   }

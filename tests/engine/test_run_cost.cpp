@@ -29,7 +29,7 @@ TEST(RunCost, StepsAndDtAreWhatTheEngineUses) {
   e.strain = 0.2;
   for (const RunSpec& s : {a, b, c, e}) {
     const RunResult r = run_simulation(s);
-    ASSERT_EQ(r.status, "ok") << r.error;
+    ASSERT_EQ(r.status, wetgran::RunStatus::Ok) << r.error;
     const RunCost cost = estimate_cost(s);
     EXPECT_EQ(cost.steps, static_cast<double>(r.steps));
     EXPECT_EQ(resolved_time_step(s), r.dt);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -53,8 +54,14 @@ struct Frame {
   std::vector<Contact> forces;
 };
 
+// How a run ended; written "ok", "failed", "cancelled" in the result JSON.
+enum class RunStatus { Ok, Failed, Cancelled };
+const char* to_string(RunStatus s);
+// The status a result JSON names, or none for another text.
+std::optional<RunStatus> run_status_from_string(std::string_view s);
+
 struct RunResult {
-  std::string status = "ok";  // "ok", "failed" or "cancelled"
+  RunStatus status = RunStatus::Ok;
   std::string error;          // reason, when not ok
   RunSpec params;
   int N = 0, N_small = 0, N_large = 0;

@@ -223,7 +223,7 @@ RunResult Simulation::run() {
         check_energy(n, energy_now(prof_));
       }
       if (stop_requested()) {  // every step: at large N one step alone takes a good fraction of a second
-        res.status = "cancelled";
+        res.status = RunStatus::Cancelled;
         res.error = "cancelled at step " + std::to_string(n);
         break;
       }
@@ -233,17 +233,17 @@ RunResult Simulation::run() {
     }
     res.steps = std::min(n, steps_total_);
   } catch (const Failure& f) {
-    res.status = "failed";
+    res.status = RunStatus::Failed;
     res.error = f.reason;
     res.steps = n;
   } catch (const Cancelled& c) {
-    res.status = "cancelled";
+    res.status = RunStatus::Cancelled;
     res.error = c.reason;
     res.steps = 0;
   }
   res.neighbor_rebuilds = nl_.builds();
 
-  if (res.status == "ok") {
+  if (res.status == RunStatus::Ok) {
     auto& m = res.summary;
     const double ns = static_cast<double>(res.snapshots.size());
     double bridges = 0;
