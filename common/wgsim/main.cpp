@@ -135,9 +135,9 @@ int main(int argc, char** argv) {
     } else {
       wetgran::support::write_atomically(out_file, text);
     }
-    if (res.status != "ok") {
-      std::fprintf(stderr, "wgsim: run %s: %s\n", res.status.c_str(), res.error.c_str());
-      return res.status == "cancelled" ? wetgran::kExitCancelled : wetgran::kExitFailed;
+    if (res.status != wetgran::RunStatus::Ok) {
+      std::fprintf(stderr, "wgsim: run %s: %s\n", wetgran::to_string(res.status), res.error.c_str());
+      return res.status == wetgran::RunStatus::Cancelled ? wetgran::kExitCancelled : wetgran::kExitFailed;
     }
     if (!quiet && !out_file.empty()) {
       namespace u = wetgran::units;

@@ -8,6 +8,7 @@
 #include "api.h"
 #include "api_support.h"
 #include "filter_query.h"
+#include "wetgran/analysis/answers.h"
 #include "ingest.h"
 #include "problem.h"
 #include "query.h"
@@ -89,7 +90,7 @@ HttpResponse Api::acceptance(const Query& q, const std::string& id) const {
   j["id"] = id;
   j["params"] = params;
   j["N"] = result.value("N", 0);
-  j["filter"] = filter_echo(filter);
+  j["filter"] = analysis::filter_echo_json(filter);
   j["stripes"] = stripes_json(params.at("shear_rate").get<double>(), params.at("L").get<double>(), filter.mode);
   j["snapshots"] = std::move(snaps);
   j["accepted"] = accepted;

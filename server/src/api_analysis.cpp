@@ -97,37 +97,29 @@ nlohmann::json no_missing() {
 
 // The fit of one phi from its digests (without the live "missing" part, so it can be cached).
 nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analysis::RunDigest>& runs) {
-  nlohmann::json j;
+  analysis::FitAnswer a;
+  a.phi = phi;
+  a.eps = s.eps;
+  a.L = s.L;
+  a.filter = s.filter;
+  a.runs_done = static_cast<int>(runs.size());
   analysis::FitOptions opt;
   opt.filter = s.filter;
   opt.bootstrap_replicas = s.bootstrap;
   opt.skip_sparse_rates = s.skip_sparse;
-  if (!runs.empty()) {
-    try {
-      j = analysis::fit_point(runs, opt);
-      if (!j.is_object()) j = {{"fit", j}};
-    } catch (const std::exception& e) {
-      j = nlohmann::json::object();
-      j["error"] = e.what();
-      const auto* insufficient = dynamic_cast<const analysis::InsufficientDataError*>(&e);
-      if (insufficient && insufficient->sparse_rates())
-        j["error"] = j["error"].get<std::string>() + " (skip_sparse=true leaves such shear rates out of the fit)";
-      j["sigma_a"] = nullptr;
-      j["sigma_a_err"] = nullptr;
-      j["components"] = nullptr;
-    }
-  } else {
-    j["error"] = "no done runs yet";
-    j["sigma_a"] = nullptr;
-    j["sigma_a_err"] = nullptr;
-    j["components"] = nullptr;
+  if (runs.empty()) {
+    a.error = "no done runs yet";
+    return to_json(a);
   }
-  j["phi"] = phi;
-  j["eps"] = s.eps;
-  j["L"] = s.L;
-  j["filter"] = filter_echo(s.filter);
-  j["runs_done"] = runs.size();
-  return j;
+  try {
+    a.fit = analysis::fit_point(runs, opt);
+  } catch (const std::exception& e) {
+    a.error = e.what();
+    const auto* insufficient = dynamic_cast<const analysis::InsufficientDataError*>(&e);
+    if (insufficient && insufficient->sparse_rates())
+      a.error += " (skip_sparse=true leaves such shear rates out of the fit)";
+  }
+  return to_json(a);
 }
 
 void add_missing(nlohmann::json& j, const nlohmann::json& missing) {
@@ -175,7 +167,7 @@ HttpResponse Api::fits(const Query& q) const {
   nlohmann::json j;
   j["eps"] = s.eps;
   j["L"] = s.L;
-  j["filter"] = filter_echo(s.filter);
+  j["filter"] = analysis::filter_echo_json(s.filter);
   j["fits"] = std::move(list);
   return json_response(200, j);
 }
@@ -192,24 +184,21 @@ HttpResponse Api::shear_bands(const Query& q) const {
     std::vector<analysis::RunDigest> all;
     for (const auto& [phi, runs] : *digests)
       if (!s.phi || phi == *s.phi) all.insert(all.end(), runs.begin(), runs.end());
-    nlohmann::json j;
+    analysis::ShearBandsAnswer a;
+    a.eps = s.eps;
+    a.L = s.L;
+    a.filter = s.filter;
+    a.runs_done = static_cast<int>(all.size());
     if (!all.empty()) {
       try {
-        j = analysis::shear_bands(all, s.filter);
-        if (!j.is_object()) j = {{"points", j}};
+        a.bands = analysis::shear_bands(all, s.filter);
       } catch (const std::exception& e) {
-        j = {{"error", e.what()}};
+        a.error = e.what();
       }
-    } else {
-      j = {{"points", nlohmann::json::array()}};
     }
-    j["runs_done"] = all.size();
-    return j;
+    return to_json(a);
   });
   nlohmann::json j = *doc;
-  j["eps"] = s.eps;
-  j["L"] = s.L;
-  j["filter"] = filter_echo(s.filter);
   nlohmann::json miss = nlohmann::json::array();
   int total_missing = 0;
   for (auto& [phi, m] : missing) {

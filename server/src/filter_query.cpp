@@ -16,8 +16,4 @@ analysis::FilterOptions filter_from_query(const Query& q) {
   return analysis_options_from_query(q, filter_option_names()).filter;
 }
 
-nlohmann::json filter_echo(const analysis::FilterOptions& f) {
-  return {{"mode", analysis::to_string(f.mode)}, {"threshold", f.threshold}, {"window", f.use_window}};
-}
-
 }  // namespace wetgran::server

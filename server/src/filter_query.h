@@ -1,5 +1,6 @@
 // The analysis options of the analysis endpoints (/v1/fits, /v1/shear-bands, /v1/runs/{id}/acceptance) from
-// the query, by the analysis-option table (parameters/analysis_options.h); and the filter's echo in responses.
+// the query, by the analysis-option table (parameters/analysis_options.h). The echo in responses is
+// analysis::filter_echo_json.
 #pragma once
 
 #include <string>
@@ -18,8 +19,5 @@ namespace wetgran::server {
 analysis::FitOptions analysis_options_from_query(const Query& q, const std::vector<std::string>& names);
 // The filter's three: filter, threshold, window.
 analysis::FilterOptions filter_from_query(const Query& q);
-
-// {mode, threshold, window}
-nlohmann::json filter_echo(const analysis::FilterOptions& f);
 
 }  // namespace wetgran::server

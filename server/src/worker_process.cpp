@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "wetgran/exit_codes.h"
+#include "wetgran/run_result.h"
 #include "wetgran/sanitizers.h"
 #include "wetgran/support/atomic_file.h"
 #include "wetgran/support/cpu_clock.h"
@@ -59,7 +60,7 @@ ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
   if (e.killed_by_us) {
     // Stopped on purpose (cancel, shutdown): the run queue decides what that means for the run.
     o.has_result = true;
-    o.result = {{"status", "cancelled"}};
+    o.result = {{"status", to_string(RunStatus::Cancelled)}};
     return o;
   }
   const std::string worker = e.log_tail.empty() ? std::string() : "; worker: " + e.log_tail;
