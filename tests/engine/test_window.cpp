@@ -34,7 +34,7 @@ std::int64_t step_of(const Snapshot& s, double dt) { return std::llround(s.time 
 TEST(Window, FirstSnapshotHasNoWindowAndEveryOtherSpansOneSpacing) {
   const RunSpec s = short_run(6, 0.5);
   const RunResult r = run_simulation(s);
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, wetgran::RunStatus::Ok) << r.error;
   ASSERT_EQ(r.snapshots.size(), 6u);
   // The first snapshot is at strain_skip: a window before it would reach back into the start-up transient.
   EXPECT_NEAR(r.snapshots[0].strain, s.strain_skip, 0.5 * r.dt * s.shear_rate);  // to the nearest step
@@ -56,7 +56,7 @@ TEST(Window, FirstSnapshotHasNoWindowAndEveryOtherSpansOneSpacing) {
 
 TEST(Window, WindowStressMeanIsTheMeanOverTheWindows) {
   const RunResult r = run_simulation(short_run(6, 0.5));
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, wetgran::RunStatus::Ok) << r.error;
   // The windows one spacing long: those of every snapshot after the first.
   Stress mean;
   int n = 0;
@@ -79,7 +79,7 @@ TEST(Window, OneSnapshotAveragesOverTheWholeMeasuredInterval) {
   // The only snapshot is at strain; its window is [strain_skip, strain], not the run from t = 0.
   const RunSpec s = short_run(1, 0.5);
   const RunResult r = run_simulation(s);
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, wetgran::RunStatus::Ok) << r.error;
   ASSERT_EQ(r.snapshots.size(), 1u);
   const auto& snap = r.snapshots[0];
   ASSERT_TRUE(snap.has_window);
@@ -91,7 +91,7 @@ TEST(Window, OneSnapshotAveragesOverTheWholeMeasuredInterval) {
 TEST(Window, NoSkipStillLeavesTheFirstSnapshotWithoutAWindow) {
   // strain_skip = 0: the first snapshot is at the first step; the windows start there.
   const RunResult r = run_simulation(short_run(4, 0.0));
-  ASSERT_EQ(r.status, "ok") << r.error;
+  ASSERT_EQ(r.status, wetgran::RunStatus::Ok) << r.error;
   ASSERT_EQ(r.snapshots.size(), 4u);
   EXPECT_FALSE(r.snapshots[0].has_window);
   for (std::size_t k = 1; k < r.snapshots.size(); ++k)

@@ -63,7 +63,8 @@ void expect_library_verdicts(const nlohmann::json& a, const nlohmann::json& resu
     const auto& v = a["snapshots"][i];
     EXPECT_EQ(v["index"], i);
     EXPECT_EQ(v["strain"], snaps[i]["strain"]);
-    if (f.use_window && snaps[i]["window"]["steps"] == 0) {  // an empty window is not judged
+    // The first snapshot has no window and an empty window is not judged (docs/result-format.md).
+    if (f.use_window && (!snaps[i].contains("window") || snaps[i]["window"]["steps"] == 0)) {
       EXPECT_EQ(v["judged"], false);
       EXPECT_TRUE(v["accepted"].is_null());
       ++skipped;

@@ -19,7 +19,7 @@ const TOKEN = 'web-test-token-4711';
 // that need a fit use the amplitude filter on window-averaged profiles.
 const FILTER = 'filter=amplitude&window=1';
 const API_FILTER = 'filter=amplitude&window=true';
-const TINY = { L: 8, strain: 1, strain_skip: 0.5, snapshots: 5 };
+const TINY = { L: 8, strain: 1, strain_skip: 0.25, snapshots: 5 };
 
 // The page's own formatting, so that expected texts are spelled as the page spells them. Imported as a
 // data: URL, which Node always reads as an ES module (a .js file outside a "type": "module" package is read
@@ -249,7 +249,8 @@ for (const choice of [{ name: 'the default (no filter chosen)', hash: '', api: '
     } else {
       assert.ok((await text('#fit-error')).includes(fit.error), `${await text('#fit-error')} (daemon: ${fit.error})`);
     }
-    assertSentEverything(requestsSince(from), { ...inForce, window: true });
+    // the flow view's own requests (a live refresh of the previous view may still be finishing)
+    assertSentEverything(requestsSince(from).filter((r) => r.path === '/v1/fits'), { ...inForce, window: true });
   });
 }
 

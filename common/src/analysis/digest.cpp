@@ -90,6 +90,12 @@ SnapshotVerdict judge_snapshot(const json& s, const std::string& path, double sh
   return v;
 }
 
+// A run without any window average cannot be judged on window-averaged profiles.
+[[noreturn]] void throw_no_windows(std::size_t snapshots) {
+  throw ValidationError(jr::join(index_path("snapshots", snapshots - 1), "window"),
+                        "is missing: window-averaged filtering needs a run with window averages on", "");
+}
+
 // The named mean field of a component; const or not with the digest.
 template <class Digest>
 auto& mean_of(Digest& d, Component c) {
@@ -181,9 +187,7 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
     for (Component c : kComponents)
       sum[static_cast<int>(c)] += jr::number(*view.stress, to_string(c), view.stress_path);
   }
-  if (opt.use_window && windows == 0 && !snapshots.empty())
-    throw ValidationError(jr::join(index_path("snapshots", snapshots.size() - 1), "window"),
-                          "is missing: window-averaged filtering needs a run with window averages on", "");
+  if (opt.use_window && windows == 0 && !snapshots.empty()) throw_no_windows(snapshots.size());
   if (d.accepted > 0)
     for (Component c : kComponents) mean_of(d, c) = sum[static_cast<int>(c)] / d.accepted;
   return d;
@@ -197,13 +201,16 @@ std::vector<SnapshotVerdict> snapshot_verdicts(const json& result, const FilterO
   const auto& snapshots = jr::array(result, "snapshots", "");
   std::vector<SnapshotVerdict> out;
   out.reserve(snapshots.size());
+  std::size_t windows = 0;
   for (std::size_t i = 0; i < snapshots.size(); ++i) {
     const std::string path = index_path("snapshots", i);
     SnapshotView view;
     SnapshotVerdict v = judge_snapshot(snapshots[i], path, shear_rate, L, opt, view);
+    windows += view.has_window;
     v.strain = jr::number(snapshots[i], "strain", path);
     out.push_back(v);
   }
+  if (opt.use_window && windows == 0 && !snapshots.empty()) throw_no_windows(snapshots.size());
   return out;
 }
 

@@ -46,8 +46,10 @@ export default {
     if (!fit.error && e) {
       const pts = (e.points || []).filter((p) => isNum(p.cpu_seconds) && isNum(p.sigma_a_err) && p.cpu_seconds > 0 && p.sigma_a_err > 0);
       const sa = Math.abs(fit.sigma_a);
-      const tMax = Math.max(...[...pts.map((p) => p.cpu_seconds), e.cpu_seconds_to_1pct, e.cpu_seconds_spent].filter((v) => isNum(v) && v > 0)) * 2;
       const tMin = Math.min(...pts.map((p) => p.cpu_seconds), e.cpu_seconds_spent || Infinity) / 2;
+      // Up to the time to 1 %, but at most twelve decades of CPU time: a σ_a near zero puts that time
+      // astronomically far, and the log axis needs a finite number of decades.
+      const tMax = Math.min(tMin * 1e12, Math.max(...[...pts.map((p) => p.cpu_seconds), e.cpu_seconds_to_1pct, e.cpu_seconds_spent].filter((v) => isNum(v) && v > 0)) * 2);
       const series = [{ label: 'σ_a error (subsets of seeds)', kind: 'points', color: '#1f77b4', marker: 'circle', size: 4.5,
         x: pts.map((p) => p.cpu_seconds), y: pts.map((p) => p.sigma_a_err) }];
       if (isNum(e.coefficient) && e.coefficient > 0 && isFinite(tMax) && isFinite(tMin)) {
