@@ -44,10 +44,14 @@ wgclient sweep --phi 0.70,0.78 --eps 0.05 --shear-rate 0.005,0.01,0.02,0.04 --L 
 }
 
 // The analysis options the page shows (filter, threshold, window-averaged profiles, skip sparse shear
-// rates) and their defaults, which are the daemon's: the analysis layer's FilterOptions
-// (common/include/wetgran/analysis/filter.h), echoed as `filter` in every fit, shear-band and acceptance
-// document. They are held here, in this one place, until the daemon serves them itself (GET /v1/defaults).
-export const ANALYSIS_DEFAULTS = Object.freeze({ filter: 'amplitude', threshold: 0.3, window: false, skip_sparse: false });
+// rates) and their defaults: the daemon's analysis-option table, read once from GET /v1/defaults before the
+// first view renders (loadAnalysisDefaults).
+export const ANALYSIS_DEFAULTS = {};
+
+export async function loadAnalysisDefaults(get) {
+  const doc = await get('defaults');
+  for (const o of doc.analysis_options) ANALYSIS_DEFAULTS[o.name] = o.default;
+}
 
 // URL flags: '1'/'true' on, '0'/'false' off, absent: the default.
 const flag = (v, dflt) => (v === undefined ? dflt : v === '1' || v === 'true');

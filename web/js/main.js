@@ -2,7 +2,7 @@
 // token, health polling and live refresh. Views live in js/views/*.js.
 import { get, getToken, setToken } from './api.js';
 import { Catalog } from './catalog.js';
-import { analysisOptions, errorBox, emptyStoreHtml, debounce } from './common.js';
+import { analysisOptions, errorBox, emptyStoreHtml, debounce, loadAnalysisDefaults } from './common.js';
 import { esc, fmtDuration } from './format.js';
 import queue from './views/queue.js';
 import flow from './views/flow.js';
@@ -271,6 +271,11 @@ async function start() {
   // The first view renders while the health answer is on its way; the run list behind the
   // selectors loads after it, so that it never competes with the first view's requests.
   app.healthPromise = pollHealth().then(() => { app.lastTotals = app.health ? JSON.stringify(app.health.runs) : ''; });
+  try {
+    await loadAnalysisDefaults(get);
+  } catch (e) {
+    reportError(e, 'analysis defaults (GET /v1/defaults)');
+  }
   await render();
   await app.healthPromise;
   try {
