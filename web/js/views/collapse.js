@@ -32,7 +32,7 @@ export default {
     const errKey = sys ? `${key}_err_total` : `${key}_err`;
 
     let html = `<h2>Collapse of the arrest stress at L = ${esc(s.L)} (paper Fig. 5a)</h2>
-      <div class="controls"><label><input type="radio" name="axis" value="na" ${usePhi ? '' : 'checked'}> σ<sub>a</sub>/(n<sub>a</sub> ν ε) (SPEC's prediction)</label>
+      <div class="controls"><label><input type="radio" name="axis" value="na" ${usePhi ? '' : 'checked'}> σ<sub>a</sub>/(n<sub>a</sub> ν ε) (the theory's prediction)</label>
       <label><input type="radio" name="axis" value="phi" ${usePhi ? 'checked' : ''}> σ<sub>a</sub>/(φ ν ε) (the paper's axis)</label>
       <label title="add the systematic error of B = 0.20 ± 0.02 in quadrature"><input type="checkbox" id="sys" ${sys ? 'checked' : ''}> include the error of B</label></div>`;
     for (const d of data) if (!d.ok) html += errorBox(d.error, `fits at ε = ${d.eps}`);

@@ -1,5 +1,5 @@
-// Fit: the arrest-stress fit of one (phi, eps, L) as a value, the "Fit" document of SPEC §5 (wgsim fit,
-// GET /v1/fits), described field by field in docs/analysis.md. fit_point (arrest_fit.h) computes into it;
+// Fit: the arrest-stress fit of one (phi, eps, L) as a value: the Fit document (wgsim fit, GET /v1/fits),
+// described field by field in docs/analysis.md. fit_point (arrest_fit.h) computes into it;
 // to_json writes the document and fit_from_json reads it back, so every layer works with these fields
 // and the JSON is written and read in one place each. Units: wetgran/units.h (stress F_c/D, shear rate
 // 1/tau, CPU time s). A number that is not finite (or not defined) is NaN here and null in the JSON.
