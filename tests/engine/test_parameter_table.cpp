@@ -50,6 +50,8 @@ TEST(ParameterTable, ReaderRefusesWhatTheTypeForbids) {
   EXPECT_EQ(window.parse_text("1"), true);
   EXPECT_THROW(window.parse_text("yes"), ValidationError);
   EXPECT_THROW(analysis_option("filter").read("median"), ValidationError);
+  // Bytes that are not UTF-8 (a hostile query) are a refused value, not an error of the message itself.
+  EXPECT_THROW(analysis_option("filter").parse_text("\x8c" "ocal"), ValidationError);
   const Parameter& seed = run_parameter("seed");
   EXPECT_THROW(seed.parse_text("-1"), ValidationError);
   EXPECT_THROW(seed.parse_text("18446744073709551616"), ValidationError);

@@ -19,6 +19,10 @@ std::string exact(double v) {
   return buf;
 }
 
+// A value as JSON text for a message; bytes that are not UTF-8 (a hostile query) print as U+FFFD instead
+// of making the message itself fail.
+std::string shown(const nlohmann::json& v) { return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
 bool is_word(const std::vector<std::string>& words, const nlohmann::json& v) {
   return v.is_string() && std::find(words.begin(), words.end(), v.get<std::string>()) != words.end();
 }
@@ -79,14 +83,14 @@ nlohmann::json Parameter::read(const nlohmann::json& v) const {
       if (!v.is_number_integer()) throw ValidationError(name, "must be an integer" + got, allowed());
       const double d = v.is_number_unsigned() ? static_cast<double>(v.get<std::uint64_t>())
                                               : static_cast<double>(v.get<std::int64_t>());
-      if (!range.contains(d)) throw ValidationError(name, "value " + v.dump() + " is out of range", allowed());
+      if (!range.contains(d)) throw ValidationError(name, "value " + shown(v) + " is out of range", allowed());
       return v;
     }
     case ParameterType::Boolean:
       if (!v.is_boolean()) throw ValidationError(name, "must be a boolean" + got, allowed());
       return v;
     case ParameterType::Choice:
-      if (!is_word(words, v)) throw ValidationError(name, "unknown value " + v.dump(), allowed());
+      if (!is_word(words, v)) throw ValidationError(name, "unknown value " + shown(v), allowed());
       return v;
   }
   return v;
