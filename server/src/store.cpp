@@ -5,6 +5,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -640,20 +641,20 @@ void Store::check_writable() {
   });
 }
 
-TransitionOutcome Store::cancel(const std::string& id) {
+TransitionOutcome Store::transition(const std::string& id, std::initializer_list<RunState> from,
+                                     const std::function<void(sql::Database&, const RunRow&)>& update) {
   return with_writer([&](sql::Database& db) {
     sql::Transaction tx(db);
     TransitionOutcome out;
     auto row = get_run_on(db, id);
     if (!row) return out;
     out.previous = row->state;
-    if (row->state != RunState::Queued && row->state != RunState::Running) {
+    if (std::find(from.begin(), from.end(), row->state) == from.end()) {
       out.status = Transition::WrongState;
       out.run = row;
       return out;
     }
-    auto st = db.prepare("UPDATE runs SET state = 'cancelled', finished_at = ? WHERE seq = ?");
-    st->bind(1, now_seconds()).bind(2, row->seq).run();
+    update(db, *row);
     out.run = get_run_on(db, id);
     out.status = Transition::Ok;
     tx.commit();
@@ -661,26 +662,19 @@ TransitionOutcome Store::cancel(const std::string& id) {
   });
 }
 
+TransitionOutcome Store::cancel(const std::string& id) {
+  return transition(id, {RunState::Queued, RunState::Running}, [&](sql::Database& db, const RunRow& row) {
+    auto st = db.prepare("UPDATE runs SET state = 'cancelled', finished_at = ? WHERE seq = ?");
+    st->bind(1, now_seconds()).bind(2, row.seq).run();
+  });
+}
+
 TransitionOutcome Store::retry(const std::string& id) {
-  return with_writer([&](sql::Database& db) {
-    sql::Transaction tx(db);
-    TransitionOutcome out;
-    auto row = get_run_on(db, id);
-    if (!row) return out;
-    out.previous = row->state;
-    if (row->state != RunState::Failed && row->state != RunState::Cancelled) {
-      out.status = Transition::WrongState;
-      out.run = row;
-      return out;
-    }
+  return transition(id, {RunState::Failed, RunState::Cancelled}, [&](sql::Database& db, const RunRow& row) {
     auto st = db.prepare(
         "UPDATE runs SET state = 'queued', queue_order = ?, started_at = NULL, finished_at = NULL, cpu_seconds = NULL, "
         "wall_seconds = NULL, error = NULL, attempts = 0 WHERE seq = ?");
-    st->bind(1, next_queue_order_++).bind(2, row->seq).run();
-    out.run = get_run_on(db, id);
-    out.status = Transition::Ok;
-    tx.commit();
-    return out;
+    st->bind(1, next_queue_order_++).bind(2, row.seq).run();
   });
 }
 

@@ -8,6 +8,8 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -189,6 +191,10 @@ class Store {
   void open_schema();
   void migrate(int from);
   std::optional<RunRow> get_run_on(sql::Database& db, const std::string& id);
+  // One run's state change, in one transaction: NotFound, WrongState (with the row) unless its state is one of
+  // `from`, else `update` (the UPDATE statement of the change) and Ok with the row as it is afterwards.
+  TransitionOutcome transition(const std::string& id, std::initializer_list<RunState> from,
+                               const std::function<void(sql::Database&, const RunRow&)>& update);
   std::optional<SweepRow> get_sweep_on(sql::Database& db, const std::string& where_id, std::int64_t where_seq);
   SubmitOutcome submit_locked(const RunSpec& spec, int priority, double now);
   SweepOutcome create_sweep_locked(sql::Database& db, const SweepRequest& request);
