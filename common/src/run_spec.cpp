@@ -9,36 +9,92 @@
 #include "wetgran/support/fnv1a.h"
 
 namespace wetgran {
+namespace {
+
+std::string exact(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// "time, time_skip, force_amplitude, …": the parameters only protocol p has, for error texts.
+std::string own_parameters(Protocol p) {
+  std::string out;
+  for (const auto& q : run_parameters())
+    if (!q.protocol.empty() && belongs_to(q, p)) out += (out.empty() ? "" : ", ") + q.name;
+  return out;
+}
+
+// The checks that tie parameters of one protocol together.
+void validate_protocol(const RunSpec& s) {
+  const bool cosine = s.protocol == Protocol::Cosine;
+  const char* length = cosine ? "time_skip" : "strain_skip";
+  if (!(s.strain_skip < s.strain))
+    throw ValidationError(length, "value " + exact(s.strain_skip) + " is out of range", run_parameter(length).allowed());
+  if (!cosine) return;
+  if (s.shear_rate != 0)
+    throw ValidationError("shear_rate", "must be 0 or absent for protocol cosine (the box is not sheared)", "0");
+  if (!(s.eps > 0))
+    throw ValidationError("eps", "must be > 0 for protocol cosine: without bridges nothing dissipates the field's work",
+                          FieldRange{0, run_parameter("eps").range.hi, true}.text());
+  if (s.ramp_time > 0 && s.force_start < 0)
+    throw ValidationError("force_start", "is required when ramp_time > 0 (the force the ramp starts from)",
+                          run_parameter("force_start").range.text());
+  if (!(s.ramp_time > 0) && s.force_start >= 0)
+    throw ValidationError("force_start", "is used only with a ramp: give ramp_time > 0 too, or leave force_start out",
+                          "\"none\" when ramp_time is 0");
+}
+
+}  // namespace
+
+const char* to_string(Protocol p) { return p == Protocol::Cosine ? "cosine" : "shear"; }
+Protocol protocol_from_string(const std::string& name) { return name == "cosine" ? Protocol::Cosine : Protocol::Shear; }
 
 RunSpec::RunSpec() {
-  for (const auto& p : run_parameter_table()) p.set(*this, p.info.required() ? p.info.example : p.info.default_value);
+  // The cosine rows first: time and time_skip share their fields with strain and strain_skip, whose
+  // defaults (the default protocol's) are set last.
+  const auto set_default = [this](const RunParameter& p) {
+    p.set(*this, p.info.required() ? p.info.example : p.info.default_value);
+  };
+  for (const auto& p : run_parameter_table())
+    if (!belongs_to(p.info, Protocol::Shear)) set_default(p);
+  for (const auto& p : run_parameter_table())
+    if (belongs_to(p.info, Protocol::Shear)) set_default(p);
 }
 
 void RunSpec::validate() const {
-  for (const auto& p : run_parameter_table()) p.info.read(p.get(*this));
-  if (!(strain_skip < strain)) {
-    char got[64];
-    std::snprintf(got, sizeof got, "%.17g", strain_skip);
-    throw ValidationError("strain_skip", std::string("value ") + got + " is out of range", run_parameter("strain_skip").allowed());
-  }
+  for (const auto& p : run_parameter_table())
+    if (belongs_to(p.info, protocol)) p.info.read(p.get(*this));
+  validate_protocol(*this);
   validate_derived(*this);
 }
 
 RunSpec run_spec_from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw ValidationError("(body)", "must be a JSON object", "an object of run parameters (GET /v1/defaults)");
-  for (const auto& [key, _] : j.items()) {
-    if (!find_parameter(run_parameters(), key))
-      throw ValidationError(key, "is not a known run parameter", "the names in GET /v1/defaults or docs/result-format.md");
-  }
   RunSpec s;
-  for (const auto& p : run_parameter_table()) p.set(s, p.info.take(j));
+  s.protocol = protocol_from_string(run_parameter("protocol").take(j).get<std::string>());
+  for (const auto& [key, value] : j.items()) {
+    const Parameter* p = find_parameter(run_parameters(), key);
+    if (!p) throw ValidationError(key, "is not a known run parameter", "the names in GET /v1/defaults or docs/result-format.md");
+    if (belongs_to(*p, s.protocol)) continue;
+    if (key == "shear_rate" && s.protocol == Protocol::Cosine) {
+      if (value.is_number() && value.get<double>() == 0) continue;
+      throw ValidationError("shear_rate", "must be 0 or absent for protocol cosine (the box is not sheared)", "0");
+    }
+    throw ValidationError(key, std::string("is not a parameter of protocol ") + to_string(s.protocol),
+                          std::string("the parameters of every protocol and ") + own_parameters(s.protocol));
+  }
+  for (const auto& p : run_parameter_table())
+    if (belongs_to(p.info, s.protocol)) p.set(s, p.info.take(j));
+  if (s.protocol == Protocol::Cosine) s.shear_rate = 0;
   s.validate();
   return s;
 }
 
 nlohmann::json to_json(const RunSpec& s) {
   nlohmann::json j = nlohmann::json::object();
-  for (const auto& p : run_parameter_table()) j[p.info.name] = p.get(s);
+  for (const auto& p : run_parameter_table())
+    if (belongs_to(p.info, s.protocol)) j[p.info.name] = p.get(s);
   return j;
 }
 

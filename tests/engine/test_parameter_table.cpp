@@ -28,9 +28,68 @@ TEST(ParameterTable, DefaultsAndExamplesAreAllowedAndNamesUnique) {
 
 TEST(ParameterTable, DefaultRunSpecHoldsTheTablesValues) {
   const nlohmann::json echo = to_json(RunSpec{});
-  ASSERT_EQ(echo.size(), run_parameters().size());
-  for (const Parameter& p : run_parameters())
+  std::size_t shear_rows = 0;
+  for (const Parameter& p : run_parameters()) {
+    if (!belongs_to(p, Protocol::Shear)) {
+      EXPECT_FALSE(echo.contains(p.name)) << p.name << " is not a parameter of a shear run";
+      continue;
+    }
+    ++shear_rows;
     EXPECT_EQ(echo.at(p.name), p.required() ? p.example : p.default_value) << p.name;
+  }
+  EXPECT_EQ(echo.size(), shear_rows);
+  EXPECT_EQ(echo.at("protocol"), "shear");
+}
+
+TEST(ParameterTable, CosineRunSpecHoldsItsProtocolsDefaults) {
+  const RunSpec s = run_spec_from_json({{"protocol", "cosine"}, {"phi", 0.7}, {"eps", 0.01}, {"force_amplitude", 0.02}});
+  EXPECT_EQ(s.shear_rate, 0.0);
+  const nlohmann::json echo = to_json(s);
+  for (const Parameter& p : run_parameters()) {
+    EXPECT_EQ(echo.contains(p.name), belongs_to(p, Protocol::Cosine)) << p.name;
+    if (belongs_to(p, Protocol::Cosine) && !p.required() && p.name != "protocol") {
+      EXPECT_EQ(echo.at(p.name), p.default_value) << p.name;
+    }
+  }
+  // time and time_skip are the run length of a cosine run, not strain's defaults.
+  EXPECT_EQ(s.strain, run_parameter("time").default_value.get<double>());
+  EXPECT_EQ(s.strain_skip, run_parameter("time_skip").default_value.get<double>());
+  EXPECT_EQ(run_spec_from_json(echo).protocol, Protocol::Cosine);
+  EXPECT_EQ(canonical_string(run_spec_from_json(echo)), canonical_string(s));
+}
+
+TEST(ParameterTable, CosineRulesNameTheField) {
+  const nlohmann::json base = {{"protocol", "cosine"}, {"phi", 0.7}, {"eps", 0.01}, {"force_amplitude", 0.02}};
+  const auto field_of = [](nlohmann::json j) -> std::string {
+    try {
+      run_spec_from_json(j);
+    } catch (const ValidationError& e) {
+      return e.field();
+    }
+    return "(accepted)";
+  };
+  auto with = [&](const char* k, nlohmann::json v) {
+    nlohmann::json j = base;
+    j[k] = v;
+    return j;
+  };
+  EXPECT_EQ(field_of(base), "(accepted)");
+  EXPECT_EQ(field_of(with("shear_rate", 0)), "(accepted)");
+  EXPECT_EQ(field_of(with("shear_rate", 0.01)), "shear_rate");
+  EXPECT_EQ(field_of(with("strain", 10)), "strain");
+  EXPECT_EQ(field_of(with("eps", 0)), "eps");
+  EXPECT_EQ(field_of(with("ramp_time", 100)), "force_start");  // a ramp needs its start
+  EXPECT_EQ(field_of(with("force_start", 0.05)), "force_start");  // a start needs a ramp
+  nlohmann::json ramp = with("ramp_time", 100);
+  ramp["force_start"] = 0.05;
+  EXPECT_EQ(field_of(ramp), "(accepted)");
+  nlohmann::json skip = with("time", 10);
+  skip["time_skip"] = 10;
+  EXPECT_EQ(field_of(skip), "time_skip");
+  nlohmann::json no_force = base;
+  no_force.erase("force_amplitude");
+  EXPECT_EQ(field_of(no_force), "force_amplitude");
+  EXPECT_EQ(field_of({{"phi", 0.7}, {"eps", 0.01}, {"shear_rate", 0.01}, {"time", 10}}), "time");
 }
 
 TEST(ParameterTable, ReaderRefusesWhatTheTypeForbids) {

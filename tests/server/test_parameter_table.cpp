@@ -36,6 +36,11 @@ std::string text(double v) {
 
 const nlohmann::json kPoint = {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 8},
                                {"strain", 1}, {"strain_skip", 0.5}, {"snapshots", 3}};
+const nlohmann::json kCosinePoint = {{"protocol", "cosine"}, {"phi", 0.7}, {"eps", 0.05}, {"force_amplitude", 0.01},
+                                     {"L", 8}, {"time", 1}, {"time_skip", 0.5}, {"snapshots", 3}};
+
+// A valid submission of the protocol the parameter belongs to.
+const nlohmann::json& point_for(const Parameter& p) { return p.protocol == "cosine" ? kCosinePoint : kPoint; }
 
 }  // namespace
 
@@ -48,8 +53,8 @@ TEST(ParameterTable, SubmissionRefusesOutsideEveryRangeNamingTheTablesRange) {
   for (const Parameter& p : wetgran::run_parameters()) {
     if (p.type != ParameterType::Number && p.type != ParameterType::Integer) continue;
     for (double v : outside(p.range)) {
-      if (p.name == "strain_skip" && v > 1) continue;  // its top is strain's (checked below)
-      nlohmann::json body = kPoint;
+      if ((p.name == "strain_skip" || p.name == "time_skip") && v > 1) continue;  // its top is strain's / time's
+      nlohmann::json body = point_for(p);
       body[p.name] = p.type == ParameterType::Integer ? nlohmann::json(static_cast<long long>(std::floor(v)))
                                                      : nlohmann::json(v);
       if (p.type == ParameterType::Integer && p.range.contains(std::floor(v))) continue;
@@ -60,11 +65,11 @@ TEST(ParameterTable, SubmissionRefusesOutsideEveryRangeNamingTheTablesRange) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, 25);
-  // The required state point, one at a time.
+  EXPECT_GE(checked, 33);
+  // The required parameters of each protocol, one at a time.
   for (const Parameter& p : wetgran::run_parameters()) {
     if (!p.required()) continue;
-    nlohmann::json body = kPoint;
+    nlohmann::json body = point_for(p);
     body.erase(p.name);
     auto r = c.post_json("/v1/runs", body);
     ASSERT_EQ(r.status, 422) << p.name << ": " << r.body;
@@ -74,6 +79,17 @@ TEST(ParameterTable, SubmissionRefusesOutsideEveryRangeNamingTheTablesRange) {
   EXPECT_EQ(r.status, 422) << "an empty submission no longer runs a silent default point: " << r.body;
   r = c.post_json("/v1/runs", {{"phi", 0.7}, {"eps", 0.05}});
   EXPECT_EQ(r.status, 422);
+  EXPECT_EQ(r.json()["field"], "shear_rate") << r.body;
+  // A parameter of the other protocol is refused by name, and a cosine run is not sheared.
+  nlohmann::json body = kPoint;
+  body["time"] = 5;
+  r = c.post_json("/v1/runs", body);
+  EXPECT_EQ(r.status, 422) << r.body;
+  EXPECT_EQ(r.json()["field"], "time") << r.body;
+  body = kCosinePoint;
+  body["shear_rate"] = 0.1;
+  r = c.post_json("/v1/runs", body);
+  EXPECT_EQ(r.status, 422) << r.body;
   EXPECT_EQ(r.json()["field"], "shear_rate") << r.body;
 }
 

@@ -14,9 +14,18 @@
 namespace wetgran {
 
 // Engine version: part of a run's identity. Bump when results change for the same inputs.
-inline constexpr const char* kEngineVersion = "0.2.0";
+inline constexpr const char* kEngineVersion = "0.3.0";
 
 enum class Integrator { Gear5, Verlet };
+
+// How the flow is driven (docs/engine.md, Protocols): "shear", Lees-Edwards boundaries at a shear rate;
+// "cosine", a fully periodic box in which every disk feels the force F(t) cos(2 pi x / L) along y
+// (cosine_force.h).
+enum class Protocol { Shear, Cosine };
+const char* to_string(Protocol p);
+// The protocol a name (as to_string writes it) stands for; Shear for any other text (the table's reader has
+// checked the name before).
+Protocol protocol_from_string(const std::string& name);
 
 struct RunSpec {
   // Every field's default, range, unit and meaning is in the run-parameter table
@@ -24,9 +33,12 @@ struct RunSpec {
   // point phi, eps, shear_rate: the table's example values).
   RunSpec();
 
-  double phi{}, eps{}, shear_rate{}, L{};
+  Protocol protocol = Protocol::Shear;
+  double phi{}, eps{}, shear_rate{}, L{};  // shear_rate is 0 in a cosine run
   std::uint64_t seed{};
-  double strain{}, strain_skip{};  // strain = shear_rate t; times in tau when shear_rate = 0
+  // The run length and where measuring starts: strains shear_rate t of a shear run (parameters strain,
+  // strain_skip), times in tau when shear_rate = 0, which a cosine run's parameters time, time_skip set.
+  double strain{}, strain_skip{};
   int snapshots{};
   double C{}, alpha{};
   double dt{};  // 0 means "auto" (JSON: "auto")
@@ -35,6 +47,10 @@ struct RunSpec {
   double skin{}, velocity_noise{};
   double max_overlap{}, energy_tol{};  // stability guards
   bool profiles{}, window{}, frame{};
+  // Cosine protocol (cosine_force.h): the force amplitude F at t >= ramp_time (F_c per disk), the ramp's
+  // start F(0) (negative: no ramp), the ramp's length in tau (0: a fixed force), and the rupture-free time
+  // that marks the arrest of the flow (tau).
+  double force_amplitude{}, force_start{}, ramp_time{}, arrest_window{};
 
   // Throws ValidationError naming the first bad field: the per-field ranges, then what the engine can
   // compute from the fields together (run_limits.h).
@@ -42,10 +58,11 @@ struct RunSpec {
   std::string integrator_name() const { return integrator == Integrator::Gear5 ? "gear5" : "verlet"; }
 };
 
-// Parse from JSON (unknown keys rejected; the required state point phi, eps, shear_rate must be given; other
-// missing keys take the defaults; -0 read as 0); validates. Throws ValidationError.
+// Parse from JSON (unknown keys rejected, and keys of the other protocol; the required parameters of the
+// protocol must be given: phi, eps and shear_rate or force_amplitude; other missing keys take the defaults; -0
+// read as 0); validates. Throws ValidationError.
 RunSpec run_spec_from_json(const nlohmann::json& j);
-// Every field, defaults filled in (the `params` echo). dt is "auto" or a number; a zero prints as 0, never -0,
+// Every parameter of the run's protocol, defaults filled in (the `params` echo). dt is "auto" or a number; a zero prints as 0, never -0,
 // so that the same physics has one canonical text and hash.
 nlohmann::json to_json(const RunSpec& s);
 // Canonical text: sorted keys, fixed number formatting, plus the engine version.

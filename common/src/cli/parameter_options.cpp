@@ -31,7 +31,8 @@ ParameterOptions::ParameterOptions(CLI::App& app, const std::vector<Parameter>& 
     } else {
       e.option = app.add_option(p.cli_flag(), e.text, help_of(p));
       e.option->type_name(p.type == ParameterType::Number ? "NUMBER" : p.type == ParameterType::Integer ? "INT" : "NAME");
-      if (required_options && p.required()) e.option->required();
+      // A parameter of one protocol is required only by that protocol: the reader checks it.
+      if (required_options && p.required() && p.protocol.empty()) e.option->required();
     }
     e.option->group(group);
   }

@@ -155,6 +155,7 @@ nlohmann::json Parameter::describe() const {
   if (!words.empty()) j[type == ParameterType::Choice ? "choices" : "words"] = words;
   j["unit"] = unit;
   j["meaning"] = meaning;
+  if (!protocol.empty()) j["protocol"] = protocol;
   return j;
 }
 
@@ -178,7 +179,8 @@ nlohmann::json Parameter::json_schema() const {
     case ParameterType::Choice: s = {{"type", "string"}, {"enum", words}}; break;
   }
   s["description"] = meaning + (unit.empty() ? "" : " (" + unit + ")") +
-                     (allowed_note.empty() ? "" : "; allowed: " + allowed_note);
+                     (allowed_note.empty() ? "" : "; allowed: " + allowed_note) +
+                     (protocol.empty() ? "" : "; protocol " + protocol + " only");
   if (!required()) s["default"] = default_value;
   return s;
 }
@@ -206,7 +208,8 @@ std::string markdown_table(const std::vector<Parameter>& table) {
   std::string out = "| name | type | default | allowed | unit | meaning |\n| --- | --- | --- | --- | --- | --- |\n";
   for (const auto& p : table) {
     out += "| `" + p.name + "` | " + to_string(p.type) + " | " + (p.required() ? "required" : value_text(p.default_value)) +
-           " | " + p.allowed() + " | " + (p.unit.empty() ? "–" : p.unit) + " | " + p.meaning + " |\n";
+           " | " + p.allowed() + " | " + (p.unit.empty() ? "–" : p.unit) + " | " +
+           (p.protocol.empty() ? "" : "(" + p.protocol + " only) ") + p.meaning + " |\n";
   }
   return out;
 }

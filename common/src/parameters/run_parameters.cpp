@@ -23,6 +23,14 @@ RunParameter field(T RunSpec::*member, Parameter info) {
 std::vector<RunParameter> make_table() {
   using T = ParameterType;
   std::vector<RunParameter> t;
+  // --- how the flow is driven ---
+  t.push_back({{.name = "protocol", .type = T::Choice, .default_value = "shear", .words = {"shear", "cosine"},
+                .meaning = "shear: Lees-Edwards boundaries at shear_rate; cosine: a periodic box driven by the force "
+                           "F cos(2 pi x/L) along y on every disk (docs/engine.md, Protocols)"},
+               [](const RunSpec& s) { return json(to_string(s.protocol)); },
+               [](RunSpec& s, const json& v) {
+                 s.protocol = protocol_from_string(v.get<std::string>());
+               }});
   // --- the state point ---
   t.push_back(field(&RunSpec::phi, {.name = "phi", .example = 0.78, .range = {0.05, 0.90},
                                     .meaning = "target packing fraction; N = 2 round(phi L^2 / 2a), a the mean disk area (units.h)"}));
@@ -30,21 +38,51 @@ std::vector<RunParameter> make_table() {
                                     .meaning = "capillary energy eps = F_c s_c (so the rupture gap s_c = eps); 0: dry, no bridges"}));
   t.push_back(field(&RunSpec::shear_rate,
                     {.name = "shear_rate", .example = 0.02, .range = {0.0, 10.0}, .unit = units::kShearRateUnit,
-                     .meaning = "Lees-Edwards shear rate; 0: an unsheared box (the strains are then times in tau)"}));
+                     .meaning = "Lees-Edwards shear rate; 0: an unsheared box (the strains are then times in tau)",
+                     .protocol = "shear"}));
   t.push_back(field(&RunSpec::L, {.name = "L", .default_value = 20.0, .range = {5.0, 2000.0},
                                   .unit = units::kLengthUnit, .meaning = "side of the square periodic box"}));
   t.push_back(field(&RunSpec::seed, {.name = "seed", .type = T::Integer, .default_value = 1,
                                      .range = {0.0, 9007199254740992.0}, .allowed_note = "integer [0, 2^53]",
                                      .meaning = "random seed: everything random (placement, velocities) derives from it"}));
-  // --- protocol ---
+  // --- the cosine drive (cosine_force.h) ---
+  t.push_back(field(&RunSpec::force_amplitude,
+                    {.name = "force_amplitude", .example = 0.01, .range = {0.0, 100.0}, .unit = "F_c",
+                     .meaning = "force amplitude F per disk (F(t) after the ramp, or throughout without one)",
+                     .protocol = "cosine"}));
+  t.push_back({{.name = "force_start", .default_value = "none", .range = {0.0, 100.0}, .words = {"none"},
+                .unit = "F_c", .meaning = "F at t = 0 of a linear ramp to force_amplitude over ramp_time; none: no ramp",
+                .protocol = "cosine"},
+               [](const RunSpec& s) { return s.force_start < 0 ? json("none") : json(s.force_start); },
+               [](RunSpec& s, const json& v) { s.force_start = v.is_string() ? -1.0 : v.get<double>(); }});
+  t.push_back(field(&RunSpec::ramp_time,
+                    {.name = "ramp_time", .default_value = 0.0, .range = {0.0, 1e7}, .unit = units::kTimeUnit,
+                     .meaning = "length of the ramp from force_start; 0: the force is force_amplitude throughout",
+                     .protocol = "cosine"}));
+  t.push_back(field(&RunSpec::arrest_window,
+                    {.name = "arrest_window", .default_value = 20.0, .range = {0.0, 1e6, true},
+                     .unit = units::kTimeUnit,
+                     .meaning = "the flow has arrested when no bridge ruptures for this long (docs/engine.md)",
+                     .protocol = "cosine"}));
+  // --- run length ---
   t.push_back(field(&RunSpec::strain, {.name = "strain", .default_value = 10.0, .range = {0.0, 1e6, true},
-                                       .meaning = "total strain shear_rate t at the end of the run"}));
+                                       .meaning = "total strain shear_rate t at the end of the run",
+                                       .protocol = "shear"}));
   t.push_back(field(&RunSpec::strain_skip,
                     {.name = "strain_skip", .default_value = 4.0, .range = {0.0, 1e6, false, true},
-                     .allowed_note = "[0, strain)", .meaning = "strain at which measuring (the first snapshot) starts"}));
+                     .allowed_note = "[0, strain)", .meaning = "strain at which measuring (the first snapshot) starts",
+                     .protocol = "shear"}));
+  // The cosine run's length binds to the same RunSpec fields: with shear_rate 0 they are times (run_spec.h).
+  t.push_back(field(&RunSpec::strain, {.name = "time", .default_value = 1000.0, .range = {0.0, 1e6, true},
+                                       .unit = units::kTimeUnit, .meaning = "length of the run",
+                                       .protocol = "cosine"}));
+  t.push_back(field(&RunSpec::strain_skip,
+                    {.name = "time_skip", .default_value = 200.0, .range = {0.0, 1e6, false, true},
+                     .allowed_note = "[0, time)", .unit = units::kTimeUnit,
+                     .meaning = "time at which measuring (the first snapshot) starts", .protocol = "cosine"}));
   t.push_back(field(&RunSpec::snapshots,
                     {.name = "snapshots", .type = T::Integer, .default_value = 150, .range = {1, 100000},
-                     .meaning = "snapshots evenly spaced in strain from where measuring starts to the end, both included"}));
+                     .meaning = "snapshots evenly spaced in strain (cosine: in time) from where measuring starts to the end, both included"}));
   // --- force laws ---
   t.push_back(field(&RunSpec::C, {.name = "C", .default_value = 1e4, .range = {0.0, 1e12, true},
                                   .unit = "F_c D^-(alpha+1/2)",
@@ -99,6 +137,10 @@ const std::vector<Parameter>& run_parameters() {
     return v;
   }();
   return infos;
+}
+
+bool belongs_to(const Parameter& parameter, Protocol p) {
+  return parameter.protocol.empty() || parameter.protocol == to_string(p);
 }
 
 const Parameter& run_parameter(const std::string& name) {

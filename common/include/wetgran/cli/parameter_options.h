@@ -18,7 +18,8 @@ namespace wetgran::cli {
 class ParameterOptions {
  public:
   // Adds the options of `table` except those named in `skip` to `app`, in `group` of the help. With
-  // `required_options`, a required parameter's option is required by the command line too.
+  // `required_options`, a required parameter's option is required by the command line too (one of every
+  // protocol; a protocol's own required parameters are left to the reader).
   ParameterOptions(CLI::App& app, const std::vector<Parameter>& table, const std::string& group,
                    const std::vector<std::string>& skip = {}, bool required_options = false);
   ParameterOptions(const ParameterOptions&) = delete;

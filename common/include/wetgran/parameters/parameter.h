@@ -30,6 +30,9 @@ struct Parameter {
   std::string allowed_note;          // replaces allowed() when the range depends on another parameter
   std::string unit;                  // units.h names; empty for a dimensionless number or a name
   std::string meaning;               // one line
+  // The protocol the parameter belongs to ("shear", "cosine"); empty: every protocol. A request of one
+  // protocol that names a parameter of another is refused (run_spec_from_json).
+  std::string protocol;
 
   bool required() const { return default_value.is_null(); }
   // How errors print the allowed values: "[0.05, 0.9]", "integer [1, 100000]", "\"gear5\", \"verlet\"",

@@ -13,6 +13,7 @@
 namespace wetgran {
 
 struct RunSpec;
+enum class Protocol;
 
 struct RunParameter {
   Parameter info;
@@ -25,5 +26,7 @@ const std::vector<RunParameter>& run_parameter_table();
 const std::vector<Parameter>& run_parameters();
 // The run parameter `name`; throws std::logic_error when there is none (a programming error).
 const Parameter& run_parameter(const std::string& name);
+// Whether the parameter belongs to runs of protocol `p` (Parameter::protocol empty or p's name).
+bool belongs_to(const Parameter& parameter, Protocol p);
 
 }  // namespace wetgran
