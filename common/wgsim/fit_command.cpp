@@ -1,12 +1,14 @@
 #include "fit_command.h"
 
 #include <CLI/CLI.hpp>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "critical_command.h"
+#include "result_file.h"
 
 #include "wetgran/analysis.h"
 #include "wetgran/analysis/analysis_request.h"
@@ -27,19 +29,23 @@ constexpr char kSparseRatesHint[] = "(--skip-sparse leaves such shear rates out 
 
 struct FitArgs {
   std::vector<std::string> files;
-  bool table = false, bands = false;
+  bool table = false, bands = false, critical = false, universality = false;
 };
 
-// Reads and digests one result file; throws std::runtime_error naming the file.
+// A cosine result given to the shear fit: the files are fine, the command is not.
+class CosineResultGiven : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads and digests one shear result file; throws std::runtime_error naming the file (CosineResultGiven
+// for a cosine run).
 wa::RunDigest digest_file(const std::string& path, const wa::FilterOptions& filter) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  json result;
-  try {
-    result = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error(path + ": not JSON: " + e.what());
-  }
+  const json result = read_result_file(path);
+  if (wa::is_cosine_result(result))
+    throw CosineResultGiven(path +
+                            ": a cosine run (params.protocol \"cosine\"): cosine runs are analysed by the "
+                            "critical-force analysis (use wgsim fit --critical or --universality)");
   try {
     return wa::digest_run(result, filter, path);
   } catch (const wetgran::ValidationError& e) {
@@ -57,6 +63,13 @@ int wgsim_fit_main(int argc, char** argv) {
   app.add_flag("--table", args.table, "also print the fit report (wgclient fit's table) on stderr");
   app.add_flag("--bands", args.bands,
                "print only the shear-band probability (rejected fraction) per point and shear rate, no fit");
+  auto* critical = app.add_flag(
+      "--critical", args.critical,
+      "print the critical forces of the cosine runs per (phi, eps, L) ({points: [...]}); the shear runs among the "
+      "files give nu_shear");
+  app.add_flag("--universality", args.universality,
+               "print the fit of B in nu_cosine = B g(phi, eps) over the critical forces of the cosine runs")
+      ->excludes(critical);
   app.allow_extras();  // unknown arguments are kept, to be reported before what CLI11 would say
   const auto usage_error = [](const std::string& message) {
     std::cerr << "wgsim fit: " << message << "\n";
@@ -79,9 +92,17 @@ int wgsim_fit_main(int argc, char** argv) {
                        wetgran::cli::option_for_field(wetgran::analysis_options(), e.field()));
   }
 
+  if (args.critical || args.universality) {
+    if (args.table || args.bands) return usage_error("--table and --bands are for shear fits, not with --critical or "
+                                                     "--universality");
+    return wgsim_fit_cosine(args.files, opt, args.critical ? CosineOutput::CriticalForces : CosineOutput::Universality);
+  }
+
   std::vector<wa::RunDigest> digests;
   try {
     for (const auto& f : args.files) digests.push_back(digest_file(f, opt.filter));
+  } catch (const CosineResultGiven& e) {
+    return usage_error(e.what());
   } catch (const std::exception& e) {
     std::cerr << "wgsim fit: " << e.what() << "\n";
     return wetgran::kExitFailed;

@@ -20,6 +20,9 @@
 //   analysis/shear_band_result.h ShearBands: the shear-band document as a value, to_json, from_json
 //   analysis/shear_bands.h      shear_bands: computes ShearBands
 //   analysis/answers.h          the daemon's answers around them (GET /v1/fits, /v1/shear-bands)
+//   analysis/cosine_digest.h    CosineDigest: one cosine run reduced, to_json, cosine_digest_from_json
+//   analysis/critical_force.h   CriticalForce: F_c, nu_cosine, nu_shear of one point; critical_force
+//   analysis/universality.h     Universality: B fitted over the critical forces; universality
 #pragma once
 
 #include <nlohmann/json.hpp>  // callers get the full json type with the documents they receive
@@ -28,6 +31,8 @@
 #include "wetgran/analysis/answers.h"
 #include "wetgran/analysis/arrest_fit.h"
 #include "wetgran/analysis/bootstrap.h"
+#include "wetgran/analysis/cosine_digest.h"
+#include "wetgran/analysis/critical_force.h"
 #include "wetgran/analysis/digest.h"
 #include "wetgran/analysis/error_vs_cpu.h"
 #include "wetgran/analysis/fit.h"
@@ -36,3 +41,4 @@
 #include "wetgran/analysis/shear_band_result.h"
 #include "wetgran/analysis/shear_bands.h"
 #include "wetgran/analysis/theory.h"
+#include "wetgran/analysis/universality.h"

@@ -22,24 +22,8 @@ Estimate mean_with_stderr(std::span<const double> samples) {
 
 bool same_value(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); }
 
-bool PointKey::matches(const RunDigest& d) const {
-  return same_value(phi, d.phi) && same_value(eps, d.eps) && same_value(L, d.L);
-}
-
-std::vector<PointGroup> group_by_point(const std::vector<RunDigest>& runs) {
-  std::vector<PointGroup> groups;
-  for (const auto& d : runs) {
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const PointGroup& g) { return g.key.matches(d); });
-    if (it == groups.end()) {
-      groups.push_back({PointKey{d.phi, d.eps, d.L}, {}});
-      it = std::prev(groups.end());
-    }
-    it->runs.push_back(d);
-  }
-  std::sort(groups.begin(), groups.end(), [](const PointGroup& a, const PointGroup& b) {
-    return std::tie(a.key.L, a.key.eps, a.key.phi) < std::tie(b.key.L, b.key.eps, b.key.phi);
-  });
-  return groups;
+bool PointKey::matches(double phi_, double eps_, double L_) const {
+  return same_value(phi, phi_) && same_value(eps, eps_) && same_value(L, L_);
 }
 
 namespace {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "analysis/json_read.h"
+#include "wetgran/analysis/cosine_digest.h"
 #include "wetgran/units.h"
 
 namespace wetgran::analysis {
@@ -17,6 +18,7 @@ using nlohmann::json;
 namespace {
 
 inline constexpr int kDigestVersion = 1;
+inline constexpr char kShearProtocol[] = "shear";
 
 std::string index_path(const std::string& array, std::size_t i) { return array + "[" + std::to_string(i) + "]"; }
 
@@ -90,6 +92,18 @@ SnapshotVerdict judge_snapshot(const json& s, const std::string& path, double sh
   return v;
 }
 
+// Shear fits never take cosine runs (critical_force.h analyses them). A result without params.protocol is a
+// shear result (written before the protocol existed).
+void require_shear_protocol(const json& params) {
+  if (!params.contains("protocol")) return;
+  const std::string protocol = jr::string(params, "protocol", "params");
+  if (protocol == kCosineProtocol)
+    throw ValidationError("params.protocol", "cosine runs are analysed by the critical-force analysis", "");
+  if (protocol != kShearProtocol)
+    throw ValidationError("params.protocol", "must be \"shear\" or \"cosine\", got \"" + protocol + "\"",
+                          "\"shear\", \"cosine\"");
+}
+
 // A run without any window average cannot be judged on window-averaged profiles.
 [[noreturn]] void throw_no_windows(std::size_t snapshots) {
   throw ValidationError(jr::join(index_path("snapshots", snapshots - 1), "window"),
@@ -143,6 +157,7 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
   if (result.contains("error") && result["error"].is_string()) d.error = result["error"].get<std::string>();
 
   const auto& params = jr::object(result, "params", "");
+  require_shear_protocol(params);
   d.phi = jr::number(params, "phi", "params");
   d.eps = jr::number(params, "eps", "params");
   d.shear_rate = jr::number(params, "shear_rate", "params");
@@ -151,10 +166,11 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
     throw ValidationError("params.seed", "must be a non-negative integer", "");
   d.seed = params["seed"].get<std::uint64_t>();
   {
-    // What is not protocol: the point and seed (kept above), guards, and what is recorded.
-    static const std::set<std::string> kNotProtocol = {"phi",         "eps",   "L",      "shear_rate", "seed",
-                                                       "energy_tol",  "skin",  "frame",  "profiles",   "window",
-                                                       "max_overlap"};
+    // What is not protocol: the point and seed (kept above), guards, what is recorded, and params.protocol
+    // itself (always "shear" here, absent from older results of the same physics).
+    static const std::set<std::string> kNotProtocol = {"phi",        "eps",  "L",     "shear_rate", "seed",
+                                                       "energy_tol", "skin", "frame", "profiles",   "window",
+                                                       "max_overlap", "protocol"};
     json proto = json::object();
     for (const auto& [k, v] : params.items())
       if (!kNotProtocol.count(k)) proto[k] = v;
@@ -196,6 +212,7 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
 std::vector<SnapshotVerdict> snapshot_verdicts(const json& result, const FilterOptions& opt) {
   validate(opt);
   const auto& params = jr::object(result, "params", "");
+  require_shear_protocol(params);
   const double shear_rate = jr::number(params, "shear_rate", "params");
   const double L = jr::number(params, "L", "params");
   const auto& snapshots = jr::array(result, "snapshots", "");

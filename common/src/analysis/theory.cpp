@@ -10,6 +10,13 @@ namespace wetgran::analysis {
 namespace {
 constexpr double kEpsMax = 0.75;  // ln(4 eps / 3) < 0 only below eps = 3/4: above, nu would be negative
 using text::number;
+
+// The formula, written once: nu with the prefactor B (B = 1 gives the shape g exactly, since -1 * x is exact).
+double nu_with_prefactor(double B, double phi, double eps, const TheoryParams& p) {
+  if (auto why = theory_domain_error(phi, eps, p)) throw std::domain_error(*why);
+  return -B * std::sqrt(phi / (p.phi_rcp - phi)) * std::log(4 * eps / 3);
+}
+
 }  // namespace
 
 std::optional<std::string> theory_domain_error(double phi, double eps, const TheoryParams& p) {
@@ -20,10 +27,9 @@ std::optional<std::string> theory_domain_error(double phi, double eps, const The
   return std::nullopt;
 }
 
-double nu_theory(double phi, double eps, const TheoryParams& p) {
-  if (auto why = theory_domain_error(phi, eps, p)) throw std::domain_error(*why);
-  return -p.B * std::sqrt(phi / (p.phi_rcp - phi)) * std::log(4 * eps / 3);
-}
+double nu_theory(double phi, double eps, const TheoryParams& p) { return nu_with_prefactor(p.B, phi, eps, p); }
+
+double nu_theory_shape(double phi, double eps, const TheoryParams& p) { return nu_with_prefactor(1.0, phi, eps, p); }
 
 TheoryComparison compare_with_theory(double sigma_a, double sigma_a_err, double phi, double eps, double n_a,
                                      const TheoryParams& p) {

@@ -4,10 +4,13 @@
 // persists), so they never count as independent samples.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <iterator>
 #include <limits>
 #include <span>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "wetgran/analysis/digest.h"
@@ -28,19 +31,43 @@ Estimate mean_with_stderr(std::span<const double> samples);
 // Two parameters are the same point when they agree to 1e-9 relative (they are echoes of the same input).
 bool same_value(double a, double b);
 
-// The identity of a flow curve: one (phi, eps, L) over shear rates.
+// The identity of a point: one (phi, eps, L) (a flow curve over shear rates, or the cosine runs of
+// one critical force).
 struct PointKey {
   double phi = 0, eps = 0, L = 0;
-  bool matches(const RunDigest& d) const;
+  bool matches(double phi, double eps, double L) const;
+  // Any digest with phi, eps and L members (RunDigest, CosineDigest).
+  template <class Digest>
+  bool matches(const Digest& d) const {
+    return matches(d.phi, d.eps, d.L);
+  }
 };
 
 // The digests of one (phi, eps, L), in input order.
-struct PointGroup {
+template <class Digest>
+struct PointGroupOf {
   PointKey key;
-  std::vector<RunDigest> runs;
+  std::vector<Digest> runs;
 };
+using PointGroup = PointGroupOf<RunDigest>;
+
 // Groups by (phi, eps, L), sorted by L, eps, phi.
-std::vector<PointGroup> group_by_point(const std::vector<RunDigest>& runs);
+template <class Digest>
+std::vector<PointGroupOf<Digest>> group_by_point(const std::vector<Digest>& runs) {
+  std::vector<PointGroupOf<Digest>> groups;
+  for (const auto& d : runs) {
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.key.matches(d); });
+    if (it == groups.end()) {
+      groups.push_back({PointKey{d.phi, d.eps, d.L}, {}});
+      it = std::prev(groups.end());
+    }
+    it->runs.push_back(d);
+  }
+  std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.key.L, a.key.eps, a.key.phi) < std::tie(b.key.L, b.key.eps, b.key.phi);
+  });
+  return groups;
+}
 
 // One shear rate of one (phi, eps, L).
 struct RatePoint {

@@ -21,6 +21,10 @@ std::optional<std::string> theory_domain_error(double phi, double eps, const The
 // nu(phi, eps); throws std::domain_error with the reason outside the domain.
 double nu_theory(double phi, double eps, const TheoryParams& p = {});
 
+// The shape g(phi, eps) = -sqrt(phi / (phi_rcp - phi)) ln(4 eps / 3) of nu = B g, without the prefactor
+// (the regressor of the fit of B, universality.h); p.B is not used. Throws std::domain_error as nu_theory.
+double nu_theory_shape(double phi, double eps, const TheoryParams& p = {});
+
 // sigma_a against the theory. Uncertainties are kept apart:
 //   *_err     statistical: sigma_a_err propagated (n_a, phi and eps are exact inputs);
 //   *_err_sys systematic:  B_err propagated (nu is proportional to B, so the relative term is B_err/B);

@@ -1,0 +1,95 @@
+// CriticalForce: the critical force of the cosine protocol at one (phi, eps, L) as a value (wgsim fit
+// --critical, GET /v1/critical-forces), described field by field in docs/analysis.md; critical_force
+// computes it from the CosineDigests of the point, to_json writes the document and critical_force_from_json
+// reads it back. The rules (which runs measure F_c, the slowest ramp, the warnings) are in
+// critical_force.cpp and docs/analysis.md. Units: forces per disk in F_c, ramp rates in F_c/tau, velocities
+// in D/tau, nu in ruptures per disk per unit strain. A number that is not defined is NaN here, null in JSON.
+#pragma once
+
+#include <limits>
+#include <map>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wetgran/analysis/aggregate.h"
+#include "wetgran/analysis/cosine_digest.h"
+#include "wetgran/analysis/fit.h"
+#include "wetgran/analysis/theory.h"
+
+namespace wetgran::analysis {
+
+inline constexpr int kCriticalForceSchemaVersion = 1;
+inline constexpr char kCriticalForceKind[] = "critical_force";
+
+// The decreasing-ramp runs of one ramp rate (ramps[]).
+struct RampEntry {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double rate = 0;                    // (force_start - force_amplitude) / ramp_time, F_c per tau
+  double F_c = kNaN, F_c_err = kNaN;  // mean of arrest_force over the `arrested` runs, standard error across them
+  int runs = 0;                       // ok runs at this rate
+  int arrested = 0;                   // runs that arrested after flowing (t_a > 0): the ones averaged
+  int never_flowed = 0;               // arrested at t_a = 0
+  int not_arrested = 0;               // still flowing at the end of the run
+};
+
+// The fixed-force runs (ramp_time = 0) of one force (fixed_force[]).
+struct FixedForceEntry {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double force = 0;                         // force_amplitude, F_c
+  int runs = 0;                             // ok runs at this force
+  int arrested = 0;                         // of them, arrested (at any t_a)
+  double V_mean = kNaN, V_mean_err = kNaN;  // mean over the runs of summary.V_mean, standard error (D/tau)
+};
+
+struct CriticalForceRunCounts {
+  int total = 0, ok = 0, failed = 0, ramp = 0, fixed_force = 0, unused = 0;  // unused: increasing ramps
+};
+
+struct CriticalForce {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::map<std::string, std::string> units;  // kind of number -> its unit
+  double phi = 0, eps = 0, L = 0;
+  double F_c = kNaN, F_c_err = kNaN;              // the slowest ramp rate with an arrested run (F_c)
+  double nu_cosine = kNaN, nu_cosine_err = kNaN;  // F_c L / (8 eps)
+  double nu_theory = kNaN, nu_theory_err = kNaN;  // theory.h at the target phi; err: B_err propagated
+  double nu_shear = kNaN, nu_shear_err = kNaN;    // the shear fit's theory.nu_measured, when given
+  double ratio = kNaN, ratio_err = kNaN;          // nu_cosine / nu_shear
+  int runs_used = 0;                              // runs averaged into F_c
+  CriticalForceRunCounts runs;
+  std::vector<std::string> run_ids;          // ids of the runs averaged into F_c
+  std::vector<RampEntry> ramps;              // by rate, slowest first
+  std::vector<FixedForceEntry> fixed_force;  // by force
+  std::vector<std::string> warnings;
+
+  bool has_F_c() const;
+};
+
+// The shear measurement of nu at the same point: the gamma-dot -> 0 extrapolation of the shear fit.
+struct ShearNu {
+  double value = CriticalForce::kNaN, err = CriticalForce::kNaN;
+};
+// fit.theory.nu_measured +- nu_measured_err; empty when the fit has no finite nu_measured.
+std::optional<ShearNu> shear_nu(const Fit& fit);
+
+// Why the document has no F_c ("no ramp run arrested after flowing"), or empty when it has one.
+std::optional<std::string> missing_F_c_reason(const CriticalForce& c);
+
+// The units map every critical-force document carries.
+std::map<std::string, std::string> critical_force_units();
+
+// The critical force of one (phi, eps, L) from its cosine runs; nu_shear and ratio when `shear` is given.
+// Throws std::invalid_argument when `runs` is empty or spans several points.
+CriticalForce critical_force(std::span<const CosineDigest> runs, const std::optional<ShearNu>& shear = std::nullopt,
+                             const TheoryParams& theory = {});
+
+using CosinePointGroup = PointGroupOf<CosineDigest>;
+
+nlohmann::json to_json(const CriticalForce& c);
+// Reads a critical-force document; throws wetgran::ValidationError naming the JSON path of a missing or
+// malformed field ("ramps[1].F_c_err: must be a number or null").
+CriticalForce critical_force_from_json(const nlohmann::json& j);
+
+}  // namespace wetgran::analysis
