@@ -139,6 +139,10 @@ TEST(CosineDigest, ErrorsNameTheJsonPath) {
   EXPECT_EQ(field_without("", "N"), "N");
 
   json j = good;
+  j["summary"]["arrest"]["force"] = nullptr;
+  EXPECT_EQ(field_of_error([&] { wa::cosine_digest_from_result(j, "x"); }), "summary.arrest.force")
+      << "an arrested run has an arrest force";
+  j = good;
   j["summary"]["arrest"]["time"] = "soon";
   EXPECT_EQ(field_of_error([&] { wa::cosine_digest_from_result(j, "x"); }), "summary.arrest.time");
   j = good;
