@@ -57,7 +57,9 @@ wa::RunDigest digest_file(const std::string& path, const wa::FilterOptions& filt
 
 int wgsim_fit_main(int argc, char** argv) {
   FitArgs args;
-  CLI::App app{"wgsim fit: arrest-stress fit of wgsim result files (docs/analysis.md)", "wgsim fit"};
+  CLI::App app{"wgsim fit: arrest-stress fit of wgsim result files, or with --critical / --universality the "
+               "critical-force analysis of cosine runs (docs/analysis.md)",
+               "wgsim fit"};
   app.add_option("files", args.files, "result JSON files written by wgsim")->required()->check(CLI::ExistingFile);
   const wetgran::cli::ParameterOptions analysis(app, wetgran::analysis_options(), "Analysis options");
   app.add_flag("--table", args.table, "also print the fit report (wgclient fit's table) on stderr");
