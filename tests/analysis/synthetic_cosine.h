@@ -42,7 +42,7 @@ inline CosineRun ramp_run(std::uint64_t seed, double start, double end, double r
   r.force_start = start;
   r.force_amplitude = end;
   r.ramp_time = ramp_time;
-  r.time = ramp_time + 200;
+  r.time = ramp_time;  // the ramp spans the run
   r.arrested = true;
   r.arrest_time = (start - arrest_force) / (start - end) * ramp_time;
   r.arrest_force = arrest_force;

@@ -74,7 +74,7 @@ TEST(CosineDigest, ReadsParametersFlowAndArrest) {
   EXPECT_DOUBLE_EQ(d.force_amplitude, 0.1);
   EXPECT_DOUBLE_EQ(d.force_start, 0.4);
   EXPECT_DOUBLE_EQ(d.ramp_time, 600);
-  EXPECT_DOUBLE_EQ(d.time, 800);
+  EXPECT_DOUBLE_EQ(d.time, 600);
   EXPECT_DOUBLE_EQ(d.V_mean, 0.003);
   EXPECT_DOUBLE_EQ(d.nu_flow, 1.25);
   EXPECT_DOUBLE_EQ(d.rupture_rate, 2.5);
@@ -348,11 +348,24 @@ TEST(CriticalForce, NoArrestedRampMeansNoFc) {
   EXPECT_TRUE(has_warning(c, "no decreasing-ramp runs")) << all_warnings(c);
 }
 
-TEST(CriticalForce, ARunArrestedAfterItsRampEndedIsFlagged) {
-  synth::CosineRun late = synth::ramp_run(2, 0.4, 0.1, 3000, 0.1);
-  late.arrest_time = 3050;  // at the final force, after the ramp
-  const auto c = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), late}));
-  EXPECT_TRUE(has_warning(c, "arrested after its ramp ended")) << all_warnings(c);
+TEST(CriticalForce, AForceHeldAfterARampIsAFixedForceRunFromAFlowingStart) {
+  synth::CosineRun held = synth::ramp_run(2, 0.4, 0.25, 100, 0.25);
+  held.time = 1000;  // ramped down to 0.25 within 100 tau, then held
+  held.arrest_time = 600;
+  synth::CosineRun rest;  // the same force from rest
+  rest.force_amplitude = 0.25;
+  rest.arrested = true;
+  rest.arrest_time = 10;
+  rest.arrest_force = 0.25;
+  const auto c = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), held, rest}));
+  EXPECT_EQ(c.runs.ramp, 1);
+  EXPECT_EQ(c.runs.fixed_force, 2);
+  EXPECT_NEAR(c.F_c, 0.2, 1e-15);  // the held run is no ramp measurement
+  ASSERT_EQ(c.fixed_force.size(), 2u);
+  EXPECT_EQ(c.fixed_force[0].start, "rest");
+  EXPECT_EQ(c.fixed_force[1].start, "ramp");
+  EXPECT_DOUBLE_EQ(c.fixed_force[1].force, 0.25);
+  EXPECT_EQ(wa::critical_force_from_json(wa::to_json(c)).fixed_force[1].start, "ramp");
 }
 
 TEST(CriticalForce, RefusesRunsOfSeveralPointsAndGroupsByPoint) {

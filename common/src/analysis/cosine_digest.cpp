@@ -49,7 +49,9 @@ bool is_cosine_result(const json& result) {
          params["protocol"].get<std::string>() == kCosineProtocol;
 }
 
-bool CosineDigest::decreasing_ramp() const { return ramp_time > 0 && force_start > force_amplitude; }
+bool CosineDigest::decreasing_ramp() const {
+  return ramp_time > 0 && force_start > force_amplitude && time <= ramp_time;
+}
 
 double CosineDigest::ramp_rate() const { return (force_start - force_amplitude) / ramp_time; }
 

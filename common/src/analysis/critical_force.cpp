@@ -69,10 +69,6 @@ RampEntry ramp_entry(const Bucket& b, std::vector<std::string>& used_ids, std::v
     } else {
       forces.push_back(d->arrest_force);
       used_ids.push_back(d->id);
-      if (d->arrest_time >= d->ramp_time)
-        warnings.push_back(where + "run " + d->id + " arrested after its ramp ended (t_a = " + number(d->arrest_time) +
-                           " tau, ramp_time = " + number(d->ramp_time) +
-                           " tau): its arrest force is the final force, not a force crossed on the ramp");
     }
   }
   e.arrested = static_cast<int>(forces.size());
@@ -89,8 +85,9 @@ RampEntry ramp_entry(const Bucket& b, std::vector<std::string>& used_ids, std::v
   return e;
 }
 
-FixedForceEntry fixed_force_entry(const Bucket& b) {
+FixedForceEntry fixed_force_entry(const Bucket& b, const char* start) {
   FixedForceEntry e;
+  e.start = start;
   e.force = b.key;
   e.runs = static_cast<int>(b.runs.size());
   std::vector<double> v;
@@ -165,7 +162,7 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
   c.L = key.L;
   c.runs.total = static_cast<int>(runs.size());
 
-  std::vector<Bucket> ramp_buckets, fixed_buckets;
+  std::vector<Bucket> ramp_buckets, rest_buckets, held_buckets;
   for (const auto& d : runs) {
     if (!d.ok()) {
       ++c.runs.failed;
@@ -175,15 +172,19 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
     if (d.decreasing_ramp()) {
       ++c.runs.ramp;
       add_to(ramp_buckets, d.ramp_rate(), &d);
+    } else if (d.held_after_ramp()) {
+      ++c.runs.fixed_force;
+      add_to(held_buckets, d.force_amplitude, &d);
     } else if (d.ramp_time > 0) {
       ++c.runs.unused;
     } else {
       ++c.runs.fixed_force;
-      add_to(fixed_buckets, d.force_amplitude, &d);
+      add_to(rest_buckets, d.force_amplitude, &d);
     }
   }
   sort_buckets(ramp_buckets);
-  sort_buckets(fixed_buckets);
+  sort_buckets(rest_buckets);
+  sort_buckets(held_buckets);
 
   if (c.runs.failed > 0)
     c.warnings.push_back(runs_word(c.runs.failed) + " did not finish with status ok and were not used");
@@ -195,7 +196,8 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
   std::vector<std::vector<std::string>> ids(ramp_buckets.size());
   for (std::size_t i = 0; i < ramp_buckets.size(); ++i)
     c.ramps.push_back(ramp_entry(ramp_buckets[i], ids[i], c.warnings));
-  for (const auto& b : fixed_buckets) c.fixed_force.push_back(fixed_force_entry(b));
+  for (const auto& b : rest_buckets) c.fixed_force.push_back(fixed_force_entry(b, "rest"));
+  for (const auto& b : held_buckets) c.fixed_force.push_back(fixed_force_entry(b, "ramp"));
 
   // F_c is that of the slowest ramp rate with an arrested run: the closest to a quasi-static decrease.
   const auto slowest = std::find_if(c.ramps.begin(), c.ramps.end(), [](const RampEntry& e) { return e.arrested > 0; });
@@ -247,7 +249,8 @@ json to_json(const CriticalForce& c) {
                      {"not_arrested", r.not_arrested}});
   json fixed = json::array();
   for (const auto& f : c.fixed_force)
-    fixed.push_back({{"force", num(f.force)},
+    fixed.push_back({{"start", f.start},
+                     {"force", num(f.force)},
                      {"runs", f.runs},
                      {"arrested", f.arrested},
                      {"V_mean", num(f.V_mean)},
@@ -329,6 +332,7 @@ CriticalForce critical_force_from_json(const json& j) {
   for (std::size_t i = 0; i < fixed.size(); ++i) {
     const std::string at = jr::at(top, "fixed_force", i);
     FixedForceEntry f;
+    f.start = jr::string(fixed[i], "start", at);
     f.force = jr::number(fixed[i], "force", at);
     f.runs = jr::integer<int>(fixed[i], "runs", at);
     f.arrested = jr::integer<int>(fixed[i], "arrested", at);

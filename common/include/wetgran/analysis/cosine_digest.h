@@ -38,8 +38,12 @@ struct CosineDigest {
   double arrest_time = kNaN, arrest_force = kNaN;
 
   bool ok() const { return status == "ok"; }
-  // A decreasing ramp (ramp_time > 0 and force_start > force_amplitude): the runs that measure F_c.
+  // A decreasing ramp over the whole run (ramp_time > 0, force_start > force_amplitude, time <= ramp_time):
+  // the runs that measure F_c.
   bool decreasing_ramp() const;
+  // A fixed force after a ramp (0 < ramp_time < time): force_amplitude held from ramp_time on, reached from
+  // force_start (from a flowing state when force_start is above F_c).
+  bool held_after_ramp() const { return ramp_time > 0 && time > ramp_time; }
   // The ramp's rate of decrease (force_start - force_amplitude) / ramp_time in F_c per tau.
   double ramp_rate() const;
   // Arrested at t_a = 0: no bridge ruptured before the first rupture-free window, so the run never flowed.

@@ -38,6 +38,9 @@ struct RampEntry {
 // The fixed-force runs (ramp_time = 0) of one force (fixed_force[]).
 struct FixedForceEntry {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  // "rest": ramp_time 0, the force from t = 0 on a packing at rest; "ramp": held after a ramp from
+  // force_start (a flowing start when force_start > F_c). Kept apart: they differ where the flow is hysteretic.
+  std::string start = "rest";
   double force = 0;                         // force_amplitude, F_c
   int runs = 0;                             // ok runs at this force
   int arrested = 0;                         // of them, arrested (at any t_a)
