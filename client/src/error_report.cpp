@@ -1,6 +1,9 @@
 #include "error_report.h"
 
 #include "server_url.h"
+#include "wetgran/cli/parameter_options.h"
+#include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/run_parameters.h"
 
 namespace wgclient {
 namespace {
@@ -29,7 +32,13 @@ void print_server_error(std::ostream& err, const ServerError& e) {
   err << "wgclient: the server answered " << e.status() << (title.empty() ? "" : " " + title);
   const std::string detail = text(p, "detail");
   err << (detail.empty() ? "" : ": " + detail) << "\n";
-  if (const auto f = text(p, "field"); !f.empty()) err << "  field:   " << f << "\n";
+  if (const auto f = text(p, "field"); !f.empty()) {
+    // A run parameter or analysis option (phi, or phi[1] of a sweep's list): the option that sets it.
+    const std::string name = f.substr(0, f.find('['));
+    std::string option = wetgran::cli::option_for_field(wetgran::run_parameters(), name);
+    if (option.empty()) option = wetgran::cli::option_for_field(wetgran::analysis_options(), name);
+    err << "  field:   " << f << (option.empty() ? "" : " (option " + option + ")") << "\n";
+  }
   if (const auto a = text(p, "allowed"); !a.empty()) err << "  allowed: " << a << "\n";
   if (e.status() == 401) err << "  (give the daemon's token with --token or WETGRAN_TOKEN)\n";
 }

@@ -1,5 +1,6 @@
 #include "range_list.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -81,6 +82,20 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
     const auto parts = split(item, ':');
     if (parts.size() == 1) out.push_back(parse_number(item, option, text));
     else expand_range(parts, option, text, false, out);
+    if (out.size() > kMaxListValues)
+      throw UsageError(option + " '" + text + "': more than " + std::to_string(kMaxListValues) + " values");
+  }
+  return out;
+}
+
+nlohmann::json parse_value_list(const std::string& text, const std::string& option,
+                                const std::vector<std::string>& words) {
+  nlohmann::json out = nlohmann::json::array();
+  if (trim(text).empty()) throw UsageError(option + ": empty list");
+  for (const auto& item : split(text, ',')) {
+    if (item.empty()) throw UsageError(option + " '" + text + "': empty item in the list");
+    if (std::find(words.begin(), words.end(), item) != words.end()) out.push_back(item);
+    else for (double v : parse_number_list(item, option)) out.push_back(v);
     if (out.size() > kMaxListValues)
       throw UsageError(option + " '" + text + "': more than " + std::to_string(kMaxListValues) + " values");
   }

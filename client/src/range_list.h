@@ -18,6 +18,11 @@ inline constexpr std::size_t kMaxListValues = 10000;
 // than kMaxListValues values.
 std::vector<double> parse_number_list(const std::string& text, const std::string& option);
 
+// A list of the values of a parameter that also takes words (force_start's "none"): each item of the
+// comma-separated list is one of `words` (kept as that string) or a number or range as above.
+nlohmann::json parse_value_list(const std::string& text, const std::string& option,
+                                const std::vector<std::string>& words);
+
 // --seeds: a single integer N means "seeds 1..N" (sent as the count N); a list or range of integers
 // ("1,2,5", "1:8:1", "3:6") means exactly those seeds. A range of integers may omit the step (1).
 nlohmann::json parse_seeds(const std::string& text);

@@ -1,6 +1,7 @@
 #include "run_counts.h"
 
 #include "format.h"
+#include "wetgran/run_spec.h"
 
 namespace wgclient {
 namespace {
@@ -23,7 +24,8 @@ CountsByPhi count_runs(const Api& api, double eps, double L, std::optional<doubl
   CountsByPhi out;
   const auto tally = [&](const std::optional<std::string>& state) {
     Query q;
-    q.add("eps", eps).add("L", L).add_if("phi", phi).add_if("state", state);
+    q.add("protocol", wetgran::to_string(wetgran::Protocol::Shear)).add("eps", eps).add("L", L);
+    q.add_if("phi", phi).add_if("state", state);
     for (const auto& r : api.get_pages("/v1/runs", "runs", q, kMaxCounted)) {
       const auto params = r.value("params", nlohmann::json::object());
       StateCounts& c = out[params.value("phi", 0.0)];

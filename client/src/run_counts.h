@@ -1,6 +1,6 @@
-// How many runs the daemon holds at a slice (eps, L[, phi]) in each state, by phi (GET /v1/runs). The
-// analysis documents count only what they could analyse; these counts say what else is there: runs that
-// ended failed or cancelled, runs still to come, and why an answer is empty.
+// How many shear runs the daemon holds at a slice (eps, L[, phi]) in each state, by phi (GET /v1/runs). The
+// analysis documents (fits, shear bands: of shear runs) count only what they could analyse; these counts say
+// what else is there: runs that ended failed or cancelled, runs still to come, and why an answer is empty.
 #pragma once
 
 #include <map>
@@ -19,7 +19,7 @@ struct StateCounts {
 
 using CountsByPhi = std::map<double, StateCounts>;
 
-// The runs at (eps, L), and at phi when given, in the given states (all states when empty).
+// The shear runs at (eps, L), and at phi when given, in the given states (all states when empty).
 CountsByPhi count_runs(const Api& api, double eps, double L, std::optional<double> phi,
                        const std::vector<std::string>& states = {});
 

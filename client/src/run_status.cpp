@@ -6,6 +6,7 @@
 #include <ctime>
 
 #include "format.h"
+#include "wetgran/parameters/run_parameters.h"
 
 namespace wgclient {
 
@@ -46,6 +47,8 @@ Status status_of_run(const nlohmann::json& r) {
   }
   if (r.contains("error") && r["error"].is_string()) s.error = r["error"].get<std::string>();
   s.params = r.value("params", nlohmann::json::object());
+  const auto default_protocol = wetgran::run_parameter("protocol").default_value.get<std::string>();
+  s.protocol = r.value("protocol", s.params.value("protocol", default_protocol));
   s.record = r;
   if (s.finished) s.eta.reset();
   return s;

@@ -21,6 +21,7 @@ struct Status {
   std::optional<double> cpu;       // seconds (a sweep: summed over its finished runs)
   bool finished = false;           // nothing left to wait for
   int total = 1, done = 0, failed = 0, cancelled = 0, queued = 0, running = 0;
+  std::string protocol;            // a run's protocol (the default from daemons that name none); sweeps: empty
   std::string error;               // a run's reason, when failed
   nlohmann::json params;           // a run's params; a sweep's request
   nlohmann::json record;           // the document as the server sent it

@@ -5,6 +5,8 @@
 
 #include "format.h"
 #include "progress_bar.h"
+#include "wetgran/parameters/run_parameters.h"
+#include "wetgran/sweep_grid.h"
 #include "wetgran/units.h"
 
 namespace wgclient {
@@ -39,16 +41,18 @@ Table run_table(const std::vector<Status>& runs, bool bars) {
            {"PROGRESS", Align::Right},
            {"ETA", Align::Right},
            {"CPU", Align::Right},
+           {"PROTOCOL"},
            {"PHI", Align::Right},
            {with_unit("EPS", units::kEnergyUnit), Align::Right},
            {with_unit("RATE", units::kShearRateUnit), Align::Right},
+           {with_unit("FORCE", wetgran::run_parameter("force_amplitude").unit), Align::Right},
            {with_unit("L", units::kLengthUnit), Align::Right},
            {"SEED", Align::Right},
            {"ERROR"}});
   for (const auto& s : runs)
-    t.add_row({s.id, s.state, progress_cell(s, bars), eta_cell(s), cpu_cell(s), param(s.params, "phi"),
-               param(s.params, "eps"), param(s.params, "shear_rate"), param(s.params, "L"), param(s.params, "seed"),
-               s.error});
+    t.add_row({s.id, s.state, progress_cell(s, bars), eta_cell(s), cpu_cell(s), s.protocol, param(s.params, "phi"),
+               param(s.params, "eps"), param(s.params, "shear_rate"), param(s.params, "force_amplitude"),
+               param(s.params, "L"), param(s.params, "seed"), s.error});
   return t;
 }
 
@@ -115,8 +119,11 @@ std::string final_line(const Status& s) {
 
 std::string grid_summary(const nlohmann::json& r) {
   std::string out;
-  for (const char* k : {"phi", "eps", "shear_rate", "L", "seeds"})
-    if (r.contains(k)) append_item(out, " ", std::string(k) + "=" + list_text(r[k]));
+  std::vector<std::string> keys = {"protocol"};
+  for (const auto& g : wetgran::sweep_grid_parameters_all()) keys.push_back(g);
+  keys.push_back("seeds");
+  for (const auto& k : keys)
+    if (r.contains(k)) append_item(out, " ", k + "=" + list_text(r[k]));
   return out;
 }
 

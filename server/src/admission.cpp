@@ -22,11 +22,16 @@ std::string mib(double bytes) { return g3(bytes / (1 << 20)) + " MiB"; }
 void admit_run(const RunSpec& spec, const AdmissionLimits& limits) {
   const RunCost c = estimate_cost(spec);
   const std::string what = " (" + g3(c.disks) + " disks x " + g3(c.steps) + " steps)";
+  // The run length: the strain of a shear run, the time of a cosine run (the same RunSpec field).
+  const bool cosine = spec.protocol == Protocol::Cosine;
   if (c.cpu_seconds > limits.max_run_cpu_seconds)
     throw unprocessable("the run is estimated to need " + g3(c.cpu_seconds) + " CPU-seconds" + what +
                             ", more than this daemon's limit of " + g3(limits.max_run_cpu_seconds) +
-                            " s (--max-run-cpu); shorten the strain, raise the shear rate or use a smaller box",
-                        "strain", "runs estimated at most " + g3(limits.max_run_cpu_seconds) + " CPU-seconds");
+                            " s (--max-run-cpu); " +
+                            (cosine ? "shorten the time or use a smaller box"
+                                    : "shorten the strain, raise the shear rate or use a smaller box"),
+                        cosine ? "time" : "strain",
+                        "runs estimated at most " + g3(limits.max_run_cpu_seconds) + " CPU-seconds");
   if (c.memory_bytes > static_cast<double>(limits.max_run_memory_bytes))
     throw unprocessable("the run is estimated to need " + mib(c.memory_bytes) + " of memory" + what +
                             ", more than this daemon's limit of " +

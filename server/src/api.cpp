@@ -36,7 +36,7 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
   using R = const HttpRequest&;
   auto& r = router_;
   r.add("POST", "/v1/runs", {}, [this](R q, Q, P) { return submit_run(q); });
-  r.add("GET", "/v1/runs", {"state", "phi", "eps", "L", "shear_rate", "sweep", "limit", "cursor"},
+  r.add("GET", "/v1/runs", {"state", "protocol", "phi", "eps", "L", "shear_rate", "sweep", "limit", "cursor"},
         [this](R, Q q, P) { return list_runs(q); });
   r.add("GET", "/v1/runs/{id}", {}, [this](R, Q, P p) { return get_run(p[0]); });
   r.add("DELETE", "/v1/runs/{id}", {}, [this](R, Q, P p) { return cancel_run(p[0]); });

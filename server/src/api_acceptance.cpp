@@ -1,5 +1,5 @@
 // Handler of /v1/runs/{id}/acceptance: the uniform-shear filter's verdict on every snapshot of one done
-// run under the filter options of the query (filter, threshold, window), computed from the stored result
+// shear run under the filter options of the query (filter, threshold, window), computed from the stored result
 // by the analysis library (analysis::snapshot_verdicts, the rule digest_run counts with).
 #include <cmath>
 
@@ -56,13 +56,17 @@ nlohmann::json verdict_json(std::size_t index, const analysis::SnapshotVerdict& 
 HttpResponse Api::acceptance(const Query& q, const std::string& id) const {
   check_run_id(id);
   const analysis::FilterOptions filter = filter_from_query(q);
+  const auto row = store_.get_run(id);
+  if (!row) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
+  if (row->protocol != Protocol::Shear)
+    throw unprocessable("run " + id + " is a " + to_string(row->protocol) +
+                            " run: the uniform-shear filter judges the snapshots of shear runs only (cosine runs "
+                            "are analysed by the critical-force analysis)",
+                        "id", "the id of a shear run");
   auto blob = store_.result(id);
-  if (!blob) {
-    auto row = store_.get_run(id);
-    if (!row) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
+  if (!blob)
     throw conflict("run " + id + " is " + std::string(to_string(row->state)) + "; it has no result to judge yet",
                    "state", "done");
-  }
   const nlohmann::json result = nlohmann::json::parse(blob_text(*blob));
   std::vector<analysis::SnapshotVerdict> verdicts;
   try {

@@ -1,5 +1,6 @@
-// Handlers of /v1/fits and /v1/shear-bands: the analysis layer on the digests stored at ingest, with
-// the analysis options of `wgsim fit` (the analysis-option table). Digests for the default threshold are
+// Handlers of /v1/fits and /v1/shear-bands: the analysis layer on the digests of shear runs stored at ingest
+// (cosine runs have none and are not counted as missing), with the analysis options of `wgsim fit` (the
+// analysis-option table). Digests for the default threshold are
 // read from the store; another threshold recomputes them from the stored results (slower).
 #include <cstdio>
 #include <map>
@@ -154,9 +155,9 @@ HttpResponse Api::fits(const Query& q) const {
   };
   if (s.phi) {
     if (runs_at(*digests, *s.phi).empty() && !missing.count(*s.phi))
-      throw not_found("no runs at phi=" + q.text("phi").value() + ", eps=" + q.text("eps").value() +
+      throw not_found("no shear runs at phi=" + q.text("phi").value() + ", eps=" + q.text("eps").value() +
                           ", L=" + q.text("L").value(),
-                      "phi", "a point with submitted runs (see GET /v1/runs?eps=&L=)");
+                      "phi", "a point with submitted shear runs (see GET /v1/runs?protocol=shear&eps=&L=)");
     return json_response(200, fit_of(*s.phi));
   }
   std::map<double, bool> phis;

@@ -57,6 +57,7 @@ HttpResponse Api::list_runs(const Query& q) const {
   f.eps = number("eps");
   f.L = number("L");
   f.shear_rate = number("shear_rate");
+  if (auto p = q.parameter(run_parameter("protocol"))) f.protocol = protocol_from_string(p->get<std::string>());
   f.sweep = q.text("sweep");
   const int limit = static_cast<int>(q.integer("limit", 1, 1000, "integer [1, 1000]").value_or(100));
   const auto after = parse_cursor(q.text("cursor"));

@@ -1,4 +1,6 @@
-// Handlers of /v1/sweeps: a grid of runs (phi x eps x shear_rate x L x seeds), reusing existing runs.
+// Handlers of /v1/sweeps: a grid of runs (the protocol's grid parameters, sweep_grid.h, x seeds), reusing
+// existing runs.
+#include <algorithm>
 #include <cmath>
 
 #include <nlohmann/json.hpp>
@@ -14,36 +16,71 @@
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_spec.h"
 #include "wetgran/support/fnv1a.h"
+#include "wetgran/sweep_grid.h"
 
 namespace wetgran::server {
 namespace {
 
 constexpr std::size_t kMaxListLength = 1000;
 
-// A number or a non-empty list of numbers of the run parameter `key`; absent: its default, or 422 when it
-// is required. The values' ranges are checked when each run's spec is read.
-std::vector<double> number_list(const nlohmann::json& body, const char* key) {
+// One grid parameter of a sweep and its values; no values: absent and not required, the runs take its default.
+struct GridAxis {
+  std::string name;
+  std::vector<nlohmann::json> values;
+};
+
+// A value or a non-empty list of values of the run parameter `key` (numbers, or the words the parameter
+// accepts: "none" of force_start); absent: no values, or 422 when it is required. The values' ranges are
+// checked when each run's spec is read.
+GridAxis grid_axis(const nlohmann::json& body, const std::string& key) {
   const Parameter& p = run_parameter(key);
   const std::string allowed = p.allowed();
+  const std::string kind = p.words.empty() ? "a number" : "a number or \"" + p.words.front() + "\"";
+  const auto element = [&](const nlohmann::json& v, const std::string& field) {
+    const bool word = v.is_string() && std::find(p.words.begin(), p.words.end(), v.get<std::string>()) != p.words.end();
+    if (!v.is_number() && !word) throw unprocessable(field + " must be " + kind + ", got " + v.dump(), field, allowed);
+    return v;
+  };
+  GridAxis axis{key, {}};
   auto it = body.find(key);
   if (it == body.end()) {
-    if (p.required())
-      throw unprocessable(std::string("sweep needs '") + key + "' (a number or a list of numbers)", key, allowed);
-    return {p.default_value.get<double>()};
+    if (p.required()) throw unprocessable("sweep needs '" + key + "' (" + kind + " or a list of them)", key, allowed);
+    return axis;
   }
-  if (it->is_number()) return {it->get<double>()};
-  if (!it->is_array() || it->empty())
-    throw unprocessable(std::string("'") + key + "' must be a number or a non-empty list of numbers", key, allowed);
+  if (!it->is_array()) {
+    axis.values.push_back(element(*it, key));
+    return axis;
+  }
+  if (it->empty()) throw unprocessable("'" + key + "' must be " + kind + " or a non-empty list of them", key, allowed);
   if (it->size() > kMaxListLength)
-    throw unprocessable(std::string("'") + key + "' lists more than 1000 values", key, "at most 1000 values");
-  std::vector<double> out;
-  for (std::size_t i = 0; i < it->size(); ++i) {
-    const auto& v = (*it)[i];
-    const std::string field = std::string(key) + "[" + std::to_string(i) + "]";
-    if (!v.is_number()) throw unprocessable(field + " must be a number, got " + v.type_name(), field, allowed);
-    out.push_back(v.get<double>());
+    throw unprocessable("'" + key + "' lists more than 1000 values", key, "at most 1000 values");
+  for (std::size_t i = 0; i < it->size(); ++i)
+    axis.values.push_back(element((*it)[i], key + "[" + std::to_string(i) + "]"));
+  return axis;
+}
+
+// The grid parameters of other protocols are refused as lists by name; as single values they are left to
+// the run's reader, which refuses them (or, for shear_rate 0 in a cosine run, drops them).
+void refuse_other_grids(const nlohmann::json& body, Protocol protocol) {
+  const auto& own = sweep_grid_parameters(protocol);
+  std::string names;
+  for (const auto& n : own) names += (names.empty() ? "" : ", ") + n;
+  for (const auto& name : sweep_grid_parameters_all()) {
+    if (std::find(own.begin(), own.end(), name) != own.end()) continue;
+    auto it = body.find(name);
+    if (it != body.end() && it->is_array())
+      throw unprocessable("'" + name + "' is not a grid parameter of a " + to_string(protocol) + " sweep (not a "
+                              "parameter of protocol " + to_string(protocol) + ")",
+                          name, std::string("the grid parameters ") + names);
   }
-  return out;
+}
+
+// "phi=0.7, eps=0.05, shear_rate=0.1, L=8, seed=1": one run of the grid, for error texts.
+std::string grid_point_text(const nlohmann::json& run, const std::vector<GridAxis>& axes) {
+  std::string out;
+  for (const auto& a : axes)
+    if (run.contains(a.name)) out += (out.empty() ? "" : ", ") + a.name + "=" + run[a.name].dump();
+  return out + (out.empty() ? "" : ", ") + "seed=" + run["seed"].dump();
 }
 
 std::vector<std::uint64_t> seed_list(const nlohmann::json& body) {
@@ -98,15 +135,17 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
   const int priority = take_priority(body);
   if (body.contains("seed"))
     throw unprocessable("a sweep takes 'seeds' (a count or a list), not 'seed'", "seed", "seeds: N or [s1, s2, ...]");
-  const auto phis = number_list(body, "phi");
-  const auto epss = number_list(body, "eps");
-  const auto rates = number_list(body, "shear_rate");
-  const auto Ls = number_list(body, "L");
+  const Protocol protocol = protocol_from_string(run_parameter("protocol").take(body).get<std::string>());
+  refuse_other_grids(body, protocol);
+  std::vector<GridAxis> axes;
+  for (const auto& name : sweep_grid_parameters(protocol)) axes.push_back(grid_axis(body, name));
   const auto seeds = seed_list(body);
-  for (const char* k : {"phi", "eps", "shear_rate", "L", "seeds"}) body.erase(k);
-  const double grid = static_cast<double>(phis.size()) * static_cast<double>(epss.size()) *
-                      static_cast<double>(rates.size()) * static_cast<double>(Ls.size()) *
-                      static_cast<double>(seeds.size());
+  double grid = static_cast<double>(seeds.size());
+  for (const auto& a : axes) {
+    grid *= static_cast<double>(std::max<std::size_t>(1, a.values.size()));
+    body.erase(a.name);
+  }
+  body.erase("seeds");
   admit_sweep_size(grid, options_.admission);  // before the grid is expanded
 
   SweepRequest sreq;
@@ -115,19 +154,30 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
   sreq.idempotency_key = key;
   sreq.request_hash = support::fnv1a_hex(request.dump());
   sreq.specs.reserve(static_cast<std::size_t>(grid));
-  for (double phi : phis)
-    for (double eps : epss)
-      for (double rate : rates)
-        for (double L : Ls)
-          for (auto seed : seeds) {
-            nlohmann::json j = body;
-            j["phi"] = phi;
-            j["eps"] = eps;
-            j["shear_rate"] = rate;
-            j["L"] = L;
-            j["seed"] = seed;
-            sreq.specs.push_back(run_spec_from_json(j));
-          }
+  // The product of the axes (the first varies slowest), then the seeds.
+  std::vector<std::size_t> at(axes.size(), 0);
+  for (bool more = true; more;) {
+    nlohmann::json point = body;
+    for (std::size_t k = 0; k < axes.size(); ++k)
+      if (!axes[k].values.empty()) point[axes[k].name] = axes[k].values[at[k]];
+    for (auto seed : seeds) {
+      nlohmann::json j = point;
+      j["seed"] = seed;
+      try {
+        sreq.specs.push_back(run_spec_from_json(j));
+      } catch (const ValidationError& e) {
+        throw ValidationError(e.field(),
+                              e.detail() + "; grid run " + std::to_string(sreq.specs.size()) + " (" +
+                                  grid_point_text(j, axes) + ")",
+                              e.allowed());
+      }
+    }
+    more = false;
+    for (std::size_t k = axes.size(); k-- > 0 && !more;) {
+      if (++at[k] < std::max<std::size_t>(1, axes[k].values.size())) more = true;
+      else at[k] = 0;
+    }
+  }
   admit_sweep(sreq.specs, options_.admission);
   const SweepOutcome out = store_.create_sweep(sreq);
   if (out.status == SweepStatus::KeyReused)

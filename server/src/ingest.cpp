@@ -2,8 +2,21 @@
 
 #include "compress.h"
 #include "log.h"
+#include "wetgran/parameters/run_parameters.h"
+#include "wetgran/run_spec.h"
 
 namespace wetgran::server {
+namespace {
+
+// The protocol a result was run with: its params' protocol, the table's default (shear) in results of
+// engines before protocols existed.
+Protocol result_protocol(const nlohmann::json& result) {
+  const auto params = result.find("params");
+  if (params == result.end() || !params->is_object()) return Protocol::Shear;
+  return protocol_from_string(run_parameter("protocol").take(*params).get<std::string>());
+}
+
+}  // namespace
 
 analysis::FilterOptions variant_filter(int variant) {
   analysis::FilterOptions f;
@@ -16,7 +29,9 @@ Completion make_completion(nlohmann::json result, const std::string& run_id, dou
   Completion c;
   c.cpu_seconds = cpu_seconds;
   c.wall_seconds = wall_seconds;
-  for (int v = 0; v < kDigestVariants; ++v) {
+  // The shear digests feed the flow-curve fits and shear bands, which are of shear runs only.
+  const bool shear = result_protocol(result) == Protocol::Shear;
+  for (int v = 0; shear && v < kDigestVariants; ++v) {
     try {
       const auto digest = analysis::digest_run(result, variant_filter(v), run_id);
       c.digests[static_cast<std::size_t>(v)] = analysis::to_json(digest).dump();

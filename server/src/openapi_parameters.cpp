@@ -7,6 +7,7 @@
 #include "openapi.h"
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/parameters/run_parameters.h"
+#include "wetgran/sweep_grid.h"
 
 namespace wetgran::server {
 namespace {
@@ -15,12 +16,34 @@ using nlohmann::json;
 
 constexpr std::size_t kMaxGridValues = 1000;  // the sweep's list bound (api_sweeps.cpp)
 
-json required_names() {
+// The names of the parameters of every protocol that `keep` selects.
+template <class Keep>
+json common_names(Keep keep) {
   json names = json::array();
   for (const auto& p : run_parameters())
-    if (p.required()) names.push_back(p.name);
+    if (p.protocol.empty() && keep(p)) names.push_back(p.name);
   return names;
 }
+
+// For each protocol: if the object is of that protocol (its "protocol" value; absent, the default), the
+// names of that protocol's own parameters that `keep` selects are required.
+template <class Keep>
+json per_protocol_required(Keep keep) {
+  const Parameter& protocol = run_parameter("protocol");
+  json all = json::array();
+  for (const auto& word : protocol.words) {
+    json names = json::array();
+    for (const auto& p : run_parameters())
+      if (!p.protocol.empty() && p.protocol == word && keep(p)) names.push_back(p.name);
+    json is = {{"properties", {{"protocol", {{"const", word}}}}}};
+    if (protocol.default_value != word) is["required"] = {"protocol"};
+    all.push_back({{"if", is}, {"then", {{"required", names}}}});
+  }
+  return all;
+}
+
+const auto kRequired = [](const Parameter& p) { return p.required(); };
+const auto kEvery = [](const Parameter&) { return true; };
 
 // A grid field of a sweep: one value or a list of them.
 json grid_schema(const Parameter& p) {
@@ -58,14 +81,16 @@ json generate() {
     schemas["RunParams"]["properties"][p.name] = p.json_schema();
     schemas["RunSubmission"]["properties"][p.name] = p.json_schema();
   }
-  json all = json::array();
-  for (const auto& p : run_parameters()) all.push_back(p.name);
-  schemas["RunParams"]["required"] = all;
-  schemas["RunSubmission"]["required"] = required_names();
-  for (const char* grid : {"phi", "eps", "shear_rate", "L"})
+  schemas["RunParams"]["required"] = common_names(kEvery);
+  schemas["RunParams"]["allOf"] = per_protocol_required(kEvery);
+  schemas["RunSubmission"]["required"] = common_names(kRequired);
+  schemas["RunSubmission"]["allOf"] = per_protocol_required(kRequired);
+  for (const auto& grid : sweep_grid_parameters_all())
     schemas["SweepRequest"]["properties"][grid] = grid_schema(run_parameter(grid));
-  schemas["SweepRequest"]["required"] = required_names();
-  fill_query_parameters(d["paths"]["/v1/runs"]["get"], run_parameters(), {"phi", "eps", "L", "shear_rate"});
+  schemas["SweepRequest"]["properties"]["protocol"] = run_parameter("protocol").json_schema();
+  schemas["SweepRequest"]["required"] = common_names(kRequired);
+  schemas["SweepRequest"]["allOf"] = per_protocol_required(kRequired);
+  fill_query_parameters(d["paths"]["/v1/runs"]["get"], run_parameters(), {"protocol", "phi", "eps", "L", "shear_rate"});
   for (const char* path : {"/v1/fits", "/v1/shear-bands"}) {
     fill_query_parameters(d["paths"][path]["get"], run_parameters(), {"phi", "eps", "L"});
     fill_query_parameters(d["paths"][path]["get"], analysis_options(), analysis_option_names());

@@ -25,6 +25,7 @@ nlohmann::json run_record_json(const RunRow& r, const std::optional<LiveStatus>&
   nlohmann::json j;
   j["id"] = r.id;
   j["state"] = to_string(r.state);
+  j["protocol"] = to_string(r.protocol);
   double progress = 0;
   nlohmann::json eta = nullptr;
   if (r.state == RunState::Done) {

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "wetgran/run_spec.h"
+
 namespace wetgran::server {
 
 enum class RunState { Queued, Running, Done, Failed, Cancelled };
@@ -26,6 +28,7 @@ struct RunRow {
   std::int64_t seq = 0;  // insertion order (keyset pagination)
   std::string id;        // spec_hash of the canonical parameters
   RunState state = RunState::Queued;
+  Protocol protocol = Protocol::Shear;
   int priority = 0;
   nlohmann::json params;  // to_json(RunSpec): every field, defaults filled in
   double created_at = 0;

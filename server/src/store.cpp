@@ -29,7 +29,7 @@ constexpr const char* kRunColumns =
     "SELECT r.seq, r.id, r.state, r.priority, r.params, r.created_at, r.started_at, r.finished_at, "
     "r.cpu_seconds, r.wall_seconds, r.error, r.attempts, "
     "(SELECT group_concat(s.id, ',') FROM sweep_runs sr JOIN sweeps s ON s.seq = sr.sweep_seq "
-    "WHERE sr.run_seq = r.seq) FROM runs r ";
+    "WHERE sr.run_seq = r.seq), r.protocol FROM runs r ";
 
 RunRow read_run(const sql::Statement& st) {
   RunRow r;
@@ -49,6 +49,7 @@ RunRow read_run(const sql::Statement& st) {
     std::stringstream ss(st.get_text(12));
     for (std::string s; std::getline(ss, s, ',');) r.sweeps.push_back(s);
   }
+  r.protocol = protocol_from_string(st.get_text(13));
   return r;
 }
 
@@ -116,8 +117,16 @@ CREATE TABLE sweep_runs (
 CREATE INDEX sweep_runs_run ON sweep_runs (run_seq);
 )sql";
 
+// Schema version 2: the protocol of every run (the runs of a version 1 store are all shear runs), and the
+// column of a cosine run's digest (the critical-force analysis reads it; shear runs keep theirs in digests).
+constexpr const char* kSchemaV2 = R"sql(
+ALTER TABLE runs ADD COLUMN protocol TEXT NOT NULL DEFAULT 'shear';
+ALTER TABLE results ADD COLUMN cosine_digest TEXT;
+CREATE INDEX runs_protocol_point ON runs (protocol, eps, L, phi, state);
+)sql";
+
 // kMigrations[v] migrates a store at schema version v to v + 1 (v = 0: an empty file).
-const std::vector<const char*> kMigrations = {kSchemaV1};
+const std::vector<const char*> kMigrations = {kSchemaV1, kSchemaV2};
 
 std::string state_str(RunState s) { return std::string(to_string(s)); }
 
@@ -284,8 +293,8 @@ SubmitOutcome Store::submit_locked(const RunSpec& spec, int priority, double now
     return {*get_run_on(db, id), SubmitKind::Requeued};
   }
   auto st = db.prepare(
-      "INSERT INTO runs (id, state, priority, queue_order, phi, eps, shear_rate, L, seed, params, created_at) "
-      "VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "INSERT INTO runs (id, state, priority, queue_order, phi, eps, shear_rate, L, seed, params, created_at, "
+      "protocol) VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   st->bind(1, id)
       .bind(2, priority)
       .bind(3, next_queue_order_++)
@@ -296,6 +305,7 @@ SubmitOutcome Store::submit_locked(const RunSpec& spec, int priority, double now
       .bind(8, static_cast<std::int64_t>(spec.seed))
       .bind(9, to_json(spec).dump())
       .bind(10, now)
+      .bind(11, std::string(to_string(spec.protocol)))
       .run();
   return {*get_run_on(db, id), SubmitKind::Created};
 }
@@ -425,8 +435,10 @@ std::vector<RunRow> Store::list_runs(const RunFilter& f, std::int64_t after_seq,
   if (f.phi) sqltext += " AND r.phi = ?3";
   if (f.eps) sqltext += " AND r.eps = ?4";
   if (f.L) sqltext += " AND r.L = ?5";
-  if (f.shear_rate) sqltext += " AND r.shear_rate = ?6";
+  // shear_rate is a parameter of shear runs only (a cosine run stores 0 in its column).
+  if (f.shear_rate) sqltext += " AND r.shear_rate = ?6 AND r.protocol = 'shear'";
   if (f.sweep) sqltext += " AND s2.id = ?7";
+  if (f.protocol) sqltext += " AND r.protocol = ?9";
   sqltext += " ORDER BY r.seq LIMIT ?8";
   return with_reader([&](sql::Database& db) {
     auto st = db.prepare(sqltext);
@@ -438,6 +450,7 @@ std::vector<RunRow> Store::list_runs(const RunFilter& f, std::int64_t after_seq,
     if (f.shear_rate) st->bind(6, *f.shear_rate);
     if (f.sweep) st->bind(7, *f.sweep);
     st->bind(8, limit);
+    if (f.protocol) st->bind(9, std::string(to_string(*f.protocol)));
     std::vector<RunRow> out;
     while (st->step()) out.push_back(read_run(*st));
     return out;
@@ -494,9 +507,9 @@ std::vector<DigestRow> Store::digests(int variant, double eps, double L, std::op
 std::vector<std::pair<std::string, double>> Store::done_runs(double eps, double L, std::optional<double> phi) {
   return with_reader([&](sql::Database& db) {
     auto st = db.prepare(phi ? "SELECT id, phi FROM runs WHERE eps = ? AND L = ? AND phi = ? AND state = 'done' "
-                               "ORDER BY phi, shear_rate, seq"
+                               "AND protocol = 'shear' ORDER BY phi, shear_rate, seq"
                              : "SELECT id, phi FROM runs WHERE eps = ? AND L = ? AND state = 'done' "
-                               "ORDER BY phi, shear_rate, seq");
+                               "AND protocol = 'shear' ORDER BY phi, shear_rate, seq");
     st->bind(1, eps).bind(2, L);
     if (phi) st->bind(3, *phi);
     std::vector<std::pair<std::string, double>> out;
@@ -505,15 +518,47 @@ std::vector<std::pair<std::string, double>> Store::done_runs(double eps, double 
   });
 }
 
+std::vector<CosineDigestRow> Store::cosine_digests(std::optional<double> phi, std::optional<double> eps,
+                                                   std::optional<double> L) {
+  // The WHERE clause is chosen from fixed fragments; every value is a bound parameter.
+  std::string sqltext =
+      "SELECT r.id, r.phi, r.eps, r.L, x.cosine_digest FROM runs r JOIN results x ON x.run_seq = r.seq "
+      "WHERE r.protocol = 'cosine' AND r.state = 'done' AND x.cosine_digest IS NOT NULL";
+  if (phi) sqltext += " AND r.phi = ?1";
+  if (eps) sqltext += " AND r.eps = ?2";
+  if (L) sqltext += " AND r.L = ?3";
+  sqltext += " ORDER BY r.eps, r.L, r.phi, r.seq";
+  return with_reader([&](sql::Database& db) {
+    auto st = db.prepare(sqltext);
+    if (phi) st->bind(1, *phi);
+    if (eps) st->bind(2, *eps);
+    if (L) st->bind(3, *L);
+    std::vector<CosineDigestRow> out;
+    while (st->step())
+      out.push_back({st->get_text(0), st->get_double(1), st->get_double(2), st->get_double(3), st->get_text(4)});
+    return out;
+  });
+}
+
+bool Store::set_cosine_digest(const std::string& id, const std::string& json) {
+  return with_writer([&](sql::Database& db) {
+    auto st = db.prepare(
+        "UPDATE results SET cosine_digest = ? WHERE run_seq = "
+        "(SELECT seq FROM runs WHERE id = ? AND protocol = 'cosine' AND state = 'done')");
+    st->bind(1, json).bind(2, id).run();
+    return db.changes() > 0;
+  });
+}
+
 std::vector<PendingCount> Store::pending(double eps, double L, std::optional<double> phi) {
   return with_reader([&](sql::Database& db) {
     auto st = db.prepare(
         phi ? "SELECT phi, shear_rate, sum(state = 'queued'), sum(state = 'running') FROM runs "
-              "WHERE eps = ? AND L = ? AND phi = ? AND state IN ('queued', 'running') GROUP BY phi, shear_rate "
-              "ORDER BY phi, shear_rate"
+              "WHERE eps = ? AND L = ? AND phi = ? AND state IN ('queued', 'running') AND protocol = 'shear' "
+              "GROUP BY phi, shear_rate ORDER BY phi, shear_rate"
             : "SELECT phi, shear_rate, sum(state = 'queued'), sum(state = 'running') FROM runs "
-              "WHERE eps = ? AND L = ? AND state IN ('queued', 'running') GROUP BY phi, shear_rate "
-              "ORDER BY phi, shear_rate");
+              "WHERE eps = ? AND L = ? AND state IN ('queued', 'running') AND protocol = 'shear' "
+              "GROUP BY phi, shear_rate ORDER BY phi, shear_rate");
     st->bind(1, eps).bind(2, L);
     if (phi) st->bind(3, *phi);
     std::vector<PendingCount> out;
@@ -585,13 +630,15 @@ std::optional<std::pair<double, double>> Store::complete_locked(const std::strin
   }
   {
     auto st = db.prepare(
-        "INSERT OR REPLACE INTO results (run_seq, encoding, body, frame_encoding, frame) VALUES (?, ?, ?, ?, ?)");
+        "INSERT OR REPLACE INTO results (run_seq, encoding, body, frame_encoding, frame, cosine_digest) "
+        "VALUES (?, ?, ?, ?, ?, ?)");
     st->bind(1, seq).bind(2, c.result.encoding).bind_blob(3, c.result.data.data(), c.result.data.size());
     if (c.frame) {
       st->bind(4, c.frame->encoding).bind_blob(5, c.frame->data.data(), c.frame->data.size());
     } else {
       st->bind_null(4).bind_null(5);
     }
+    st->bind(6, c.cosine_digest);
     st->run();
   }
   for (int v = 0; v < kDigestVariants; ++v) {

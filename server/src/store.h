@@ -47,7 +47,8 @@ struct Completion {
   Blob result;                 // result JSON without its frame
   std::optional<Blob> frame;   // the frame JSON, if the run kept one
   double cpu_seconds = 0, wall_seconds = 0;
-  std::array<std::optional<std::string>, kDigestVariants> digests;  // digest JSON per variant
+  std::array<std::optional<std::string>, kDigestVariants> digests;  // digest JSON per variant (shear runs)
+  std::optional<std::string> cosine_digest;                          // the digest JSON of a cosine run
 };
 
 enum class SubmitKind { Created, Existing, Requeued };
@@ -65,7 +66,9 @@ struct TransitionOutcome {
 
 struct RunFilter {
   std::optional<RunState> state;
-  std::optional<double> phi, eps, L, shear_rate;
+  std::optional<Protocol> protocol;
+  std::optional<double> phi, eps, L;
+  std::optional<double> shear_rate;  // selects shear runs only: a parameter of that protocol
   std::optional<std::string> sweep;  // sweep id
 };
 
@@ -105,6 +108,13 @@ struct DigestRow {
   std::string json;
 };
 
+// The stored digest of one done cosine run.
+struct CosineDigestRow {
+  std::string id;
+  double phi = 0, eps = 0, L = 0;
+  std::string json;
+};
+
 struct StoreOptions {
   bool create = true;  // create the file if it does not exist
   int readers = 4;     // reader connections
@@ -116,7 +126,7 @@ struct StoreOptions {
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
   static constexpr std::int32_t kApplicationId = 0x57475244;  // "WGRD"
 
   // Opens or creates the store; takes an exclusive lock on it. Throws StoreError.
@@ -146,11 +156,19 @@ class Store {
   std::optional<Blob> result(const std::string& id);
   std::optional<Blob> frame(const std::string& id);
   std::map<std::string, int> state_counts();
-  // Stored digests of done runs for (eps, L[, phi]) in one variant, ordered by phi.
+  // Stored digests of done shear runs for (eps, L[, phi]) in one variant, ordered by phi.
   std::vector<DigestRow> digests(int variant, double eps, double L, std::optional<double> phi);
-  // ids and phi of done runs for (eps, L[, phi]) (to recompute digests for other filter options).
+  // ids and phi of done shear runs for (eps, L[, phi]) (to recompute digests for other filter options).
   std::vector<std::pair<std::string, double>> done_runs(double eps, double L, std::optional<double> phi);
+  // Queued and running shear runs of (eps, L[, phi]) per (phi, shear_rate): what the fits still wait for.
   std::vector<PendingCount> pending(double eps, double L, std::optional<double> phi);
+  // The digests of done cosine runs that have one, at the given phi, eps, L (each optional: all), ordered by
+  // eps, L, phi, then submission.
+  std::vector<CosineDigestRow> cosine_digests(std::optional<double> phi, std::optional<double> eps,
+                                              std::optional<double> L);
+  // Stores (or replaces) the digest of a done cosine run, for runs that became done without one. False
+  // when `id` is not a done cosine run.
+  bool set_cosine_digest(const std::string& id, const std::string& json);
   // Changes (after the commit) whenever a run of the (eps, L) slice becomes done: caches of digests
   // and fits over that slice are valid while it stays the same.
   std::uint64_t slice_generation(double eps, double L) const;

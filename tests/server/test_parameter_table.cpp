@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "openapi.h"
 #include "test_support.h"
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/parameters/defaults_document.h"
 #include "wetgran/parameters/run_parameters.h"
+#include "wetgran/run_spec.h"
+#include "wetgran/sweep_grid.h"
 
 using namespace wgtest;
 using wetgran::FieldRange;
@@ -146,14 +149,38 @@ TEST(ParameterTable, DefaultsDocumentAndOpenApiSchemaAreTheTables) {
   const auto doc = r.json();
   EXPECT_EQ(doc.dump(), nlohmann::json::parse(wetgran::server::openapi_document()).dump());
   const auto& schemas = doc["components"]["schemas"];
-  nlohmann::json required = nlohmann::json::array();
   for (const Parameter& p : wetgran::run_parameters()) {
     EXPECT_EQ(schemas["RunSubmission"]["properties"][p.name], p.json_schema()) << p.name;
     EXPECT_EQ(schemas["RunParams"]["properties"][p.name], p.json_schema()) << p.name;
-    if (p.required()) required.push_back(p.name);
   }
-  EXPECT_EQ(schemas["RunSubmission"]["required"], required);
-  EXPECT_EQ(schemas["SweepRequest"]["required"], required);
+  for (const auto& grid : wetgran::sweep_grid_parameters_all())
+    EXPECT_TRUE(schemas["SweepRequest"]["properties"].contains(grid)) << grid;
+  // What a schema requires of an object of protocol `word`: its `required` and that of the allOf branch
+  // whose condition names the word (the default protocol's branch also holds when protocol is absent).
+  const auto required_of = [](const nlohmann::json& schema, const std::string& word) {
+    std::set<std::string> out;
+    for (const auto& n : schema["required"]) out.insert(n);
+    for (const auto& branch : schema["allOf"])
+      if (branch["if"]["properties"]["protocol"]["const"] == word)
+        for (const auto& n : branch["then"]["required"]) out.insert(n);
+    return out;
+  };
+  const Parameter& protocol = wetgran::run_parameter("protocol");
+  for (const auto& word : protocol.words) {
+    std::set<std::string> required, every;
+    for (const Parameter& p : wetgran::run_parameters()) {
+      if (!wetgran::belongs_to(p, wetgran::protocol_from_string(word))) continue;
+      every.insert(p.name);
+      if (p.required()) required.insert(p.name);
+    }
+    EXPECT_EQ(required_of(schemas["RunSubmission"], word), required) << word;
+    EXPECT_EQ(required_of(schemas["SweepRequest"], word), required) << word;
+    EXPECT_EQ(required_of(schemas["RunParams"], word), every) << word;
+  }
+  for (const auto& branch : schemas["RunSubmission"]["allOf"]) {
+    const bool is_default = branch["if"]["properties"]["protocol"]["const"] == protocol.default_value;
+    EXPECT_EQ(branch["if"].contains("required"), !is_default) << branch;  // absent protocol: the default's branch
+  }
   for (const char* path : {"/v1/fits", "/v1/shear-bands"})
     for (const auto& q : doc["paths"][path]["get"]["parameters"]) {
       const Parameter* p = wetgran::find_parameter(wetgran::analysis_options(), q["name"]);

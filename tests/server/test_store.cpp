@@ -5,6 +5,8 @@
 
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <map>
 #include <optional>
 
 #include "daemon.h"
@@ -253,4 +255,68 @@ TEST(StoreFaults, FullDiskFailsWritesWithATypedErrorAndChangesNothing) {
   EXPECT_EQ(s->get_run(running_id)->state, RunState::Done);
   EXPECT_EQ(s->create_sweep(sweep).status, SweepStatus::Created);
   EXPECT_EQ(s->result(done_id)->data, result_before);
+}
+
+// A store written by the wgserverd of schema version 1 (tests/server/data/store-schema-v1.sql) opened by this
+// one: migrated to the current schema in place, every run, result, digest and sweep kept, its runs shear
+// runs; the daemon then computes its queued run and serves the old runs like new ones.
+TEST(StoreMigration, SchemaVersionOneStoreKeepsItsRunsAsShearRuns) {
+  TempDir dir;
+  const std::string path = dir.file("old.db");
+  {
+    std::ifstream in(std::string(WG_SERVER_TEST_DATA) + "/store-schema-v1.sql");
+    ASSERT_TRUE(in);
+    const std::string sql((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    exec_sql(path, sql.c_str());
+  }
+  ASSERT_EQ(sql_scalar(path, "PRAGMA user_version"), 1);
+  const std::map<std::string, RunState> runs_before = {{"f8bcc0d9ac58b427", RunState::Done},
+                                                       {"d2b7d864245394f0", RunState::Done},
+                                                       {"4b1e62c9479d98dd", RunState::Done},
+                                                       {"d80bdfcb672345d5", RunState::Queued},
+                                                       {"58a61a3ebabeeff8", RunState::Cancelled}};
+  {
+    Store s(path);
+    EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
+    const auto rows = s.list_runs({}, 0, 100);
+    ASSERT_EQ(rows.size(), runs_before.size());
+    for (const auto& r : rows) {
+      ASSERT_TRUE(runs_before.count(r.id)) << r.id;
+      EXPECT_EQ(r.state, runs_before.at(r.id)) << r.id;
+      EXPECT_EQ(r.protocol, wetgran::Protocol::Shear) << r.id;
+      EXPECT_EQ(r.params["protocol"], "shear") << r.id;
+    }
+    RunFilter shear, cosine;
+    shear.protocol = wetgran::Protocol::Shear;
+    cosine.protocol = wetgran::Protocol::Cosine;
+    EXPECT_EQ(s.list_runs(shear, 0, 100).size(), runs_before.size());
+    EXPECT_TRUE(s.list_runs(cosine, 0, 100).empty());
+    ASSERT_TRUE(s.result("f8bcc0d9ac58b427"));
+    EXPECT_EQ(nlohmann::json::parse(blob_text(*s.result("f8bcc0d9ac58b427")))["status"], "ok");
+    EXPECT_EQ(s.digests(digest_variant(true, false), 0.05, 6.0, std::nullopt).size(), 3u);
+    const auto sweep = s.get_sweep("s1");
+    ASSERT_TRUE(sweep);
+    EXPECT_EQ(sweep->total, 2);
+    EXPECT_EQ(sweep->counts.at("done"), 2);
+    EXPECT_EQ(s.get_run("d2b7d864245394f0")->sweeps, std::vector<std::string>{"s1"});
+    EXPECT_TRUE(s.cosine_digests({}, {}, {}).empty());
+    // New runs of either protocol join the old ones.
+    EXPECT_EQ(s.submit(wetgran::run_spec_from_json(tiny_cosine_run()), 0).run.protocol, wetgran::Protocol::Cosine);
+    EXPECT_EQ(s.list_runs(cosine, 0, 100).size(), 1u);
+  }
+  EXPECT_EQ(sql_scalar(path, "SELECT value FROM meta WHERE key = 'schema_version'"), Store::kSchemaVersion);
+
+  Daemon d(dir, {}, "old.db");
+  d.start();
+  auto c = d.client();
+  const auto queued = wait_state(c, "d80bdfcb672345d5", {"done", "failed"});
+  ASSERT_EQ(queued["state"], "done") << queued.dump() << "\n" << d.log();
+  const auto listed = c.get("/v1/runs?protocol=shear").json()["runs"];
+  EXPECT_EQ(listed.size(), runs_before.size());
+  for (const auto& r : listed) EXPECT_EQ(r["protocol"], "shear") << r.dump();
+  auto fit = c.get("/v1/fits?phi=0.7&eps=0.05&L=6");
+  ASSERT_EQ(fit.status, 200) << fit.body;
+  EXPECT_EQ(fit.json()["runs_done"], 4);  // three old runs and the one just computed; the cosine run is not one
+  EXPECT_EQ(c.get("/v1/runs/f8bcc0d9ac58b427/result").json()["status"], "ok");
+  EXPECT_EQ(d.terminate(), 0);
 }

@@ -240,6 +240,11 @@ nlohmann::json tiny_run(int seed, double strain, double shear_rate) {
           {"seed", seed},  {"strain", strain},     {"strain_skip", 0.5},       {"snapshots", 5}};
 }
 
+nlohmann::json tiny_cosine_run(int seed, double force_amplitude) {
+  return {{"protocol", "cosine"}, {"phi", 0.7},  {"eps", 0.05},     {"L", 6},        {"seed", seed},
+          {"force_amplitude", force_amplitude}, {"time", 2}, {"time_skip", 1}, {"snapshots", 2}};
+}
+
 nlohmann::json wait_state(const Client& c, const std::string& id, const std::vector<std::string>& states,
                           std::chrono::milliseconds timeout) {
   nlohmann::json last;

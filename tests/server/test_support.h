@@ -92,6 +92,9 @@ bool wait_for(const std::function<bool()>& f, std::chrono::milliseconds timeout)
 // A tiny run (well under a second); `strain` lengthens it for running states.
 nlohmann::json tiny_run(int seed = 1, double strain = 1.0, double shear_rate = 0.1);
 
+// A tiny cosine run at the point of tiny_run (L 6, time 2, measuring from time 1, 2 snapshots).
+nlohmann::json tiny_cosine_run(int seed = 1, double force_amplitude = 0.01);
+
 // Polls GET /v1/runs/{id} until the state is one of `states`; returns the record.
 nlohmann::json wait_state(const Client& c, const std::string& id, const std::vector<std::string>& states,
                           std::chrono::milliseconds timeout = std::chrono::seconds(60));
