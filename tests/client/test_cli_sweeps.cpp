@@ -245,3 +245,89 @@ TEST_F(CliSweeps, BandsInThreeFormats) {
   EXPECT_EQ(std::stod(rows[1][4]), 1.0);
   EXPECT_EQ(cli({"--json", "bands", "--eps", "0.05", "--L", "8", "--format", "csv"}).code, 2);
 }
+
+// A cosine sweep end to end: the grid options of the cosine protocol as lists, the runs listed and shown
+// with their protocol, kept apart from the shear runs by list --protocol.
+TEST_F(CliSweeps, CosineSweepWithListsRunsAndIsListedByProtocol) {
+  const std::vector<std::string> cosine = {"--protocol", "cosine", "--phi", "0.7", "--eps", "0.05", "--L", "6",
+                                           "--force-amplitude", "0.01,0.02", "--time", "2", "--time-skip", "1",
+                                           "--snapshots", "2"};
+  auto r = cli(cat({"sweep", "--wait"}, cosine));
+  ASSERT_EQ(r.code, 0) << r.all();
+  const std::string id = trim(r.out);
+  EXPECT_TRUE(has(r.err, "2 runs (2 new, 0 already stored)")) << r.err;
+  EXPECT_TRUE(has(r.err, "protocol=cosine")) << r.err;
+  EXPECT_TRUE(has(r.err, "force_amplitude=0.01,0.02")) << r.err;
+  EXPECT_TRUE(has(r.err, "2 of 2 runs done")) << r.err;
+  const auto s = cli({"--json", "status", id});
+  ASSERT_EQ(s.code, 0) << s.all();
+  EXPECT_EQ(s.json()[0]["request"]["force_amplitude"], nlohmann::json({0.01, 0.02}));
+  for (const auto& run : s.json()[0]["runs"]) {
+    EXPECT_EQ(run["protocol"], "cosine");
+    EXPECT_EQ(run["params"]["time"], 2.0);
+  }
+  run_grid();  // shear runs next to them
+
+  // list --protocol: the table shows the protocol and the cosine runs' force; the shear runs' rate.
+  auto l = cli({"list", "--protocol", "cosine"});
+  ASSERT_EQ(l.code, 0) << l.all();
+  EXPECT_TRUE(has(l.out, "PROTOCOL")) << l.out;
+  EXPECT_TRUE(has(l.out, "FORCE")) << l.out;
+  std::istringstream lines(l.out);
+  std::string line;
+  std::getline(lines, line);  // the header
+  int rows = 0;
+  for (; std::getline(lines, line); ++rows) EXPECT_TRUE(has(line, " cosine ")) << line;
+  EXPECT_EQ(rows, 2) << l.out;
+  EXPECT_TRUE(has(l.out, "0.02")) << l.out;
+  auto shear = cli({"--json", "list", "--protocol", "shear"});
+  ASSERT_EQ(shear.code, 0) << shear.all();
+  EXPECT_EQ(shear.json().size(), 6u);
+  for (const auto& run : shear.json()) EXPECT_EQ(run["protocol"], "shear");
+  EXPECT_EQ(cli({"--json", "list"}).json().size(), 8u);
+  EXPECT_EQ(cli({"list", "--protocol", "couette"}).code, 2);
+
+  // The same sweep again reuses both runs; a fit at the cosine point has no shear runs to fit.
+  r = cli(cat({"--json", "sweep"}, cosine));
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_EQ(r.json()["deduplicated_runs"], 2);
+  const auto fit = cli({"fit", "--phi", "0.7", "--eps", "0.05", "--L", "6"});
+  EXPECT_EQ(fit.code, 4) << fit.all();
+  EXPECT_TRUE(has(fit.err, "no runs at phi = 0.7, eps = 0.05, L = 6")) << fit.err;  // counted: shear runs
+}
+
+TEST_F(CliSweeps, CosineSweepAndSubmitErrorsNameTheOptions) {
+  const std::vector<std::string> point = {"--phi", "0.7", "--eps", "0.05", "--L", "6", "--time", "2",
+                                          "--time-skip", "1", "--snapshots", "2"};
+  auto r = cli(cat({"sweep", "--protocol", "cosine", "--shear-rate", "0.1,0.2"}, point));
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_TRUE(has(r.err, "--shear-rate: not a parameter of protocol cosine")) << r.err;
+  EXPECT_TRUE(has(r.err, "--force-amplitude")) << r.err;
+  r = cli(cat({"sweep", "--protocol", "cosine"}, point));
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_TRUE(has(r.err, "sweep --protocol cosine needs --force-amplitude")) << r.err;
+  r = cli({"sweep", "--phi", "0.7", "--eps", "0.05", "--force-amplitude", "0.01"});
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_TRUE(has(r.err, "--force-amplitude: not a parameter of protocol shear")) << r.err;
+  // What the daemon refuses names the option to change.
+  r = cli(cat({"sweep", "--protocol", "cosine", "--force-amplitude", "0.01,200"}, point));
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "field:   force_amplitude (option --force-amplitude)")) << r.err;
+  EXPECT_TRUE(has(r.err, "grid run 1")) << r.err;
+  r = cli(cat({"submit", "--protocol", "cosine"}, point));
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "field:   force_amplitude (option --force-amplitude)")) << r.err;
+  r = cli(cat({"submit", "--protocol", "cosine", "--force-amplitude", "0.01", "--strain", "3"}, point));
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "field:   strain (option --strain)")) << r.err;
+  // A cosine run submitted alone, with a ramp from force_start.
+  r = cli(cat({"--json", "submit", "--protocol", "cosine", "--force-amplitude", "0.01", "--force-start", "0.05",
+               "--ramp-time", "1"},
+              point));
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_EQ(r.json()["protocol"], "cosine");
+  EXPECT_EQ(r.json()["params"]["force_start"], 0.05);
+  const auto help = cli({"sweep", "--help"});
+  for (const char* option : {"--force-amplitude", "--force-start", "--ramp-time", "--shear-rate", "--protocol"})
+    EXPECT_TRUE(has(help.out, option)) << option << "\n" << help.out;
+}

@@ -57,3 +57,13 @@ TEST(Seeds, CountListAndRange) {
 TEST(Seeds, Errors) {
   for (const char* bad : {"0", "-1", "1.5", "1,x", "", "2,-3"}) EXPECT_THROW(parse_seeds(bad), UsageError) << bad;
 }
+
+TEST(RangeList, ValueListKeepsTheParametersWordsAndExpandsTheRest) {
+  using wgclient::parse_value_list;
+  EXPECT_EQ(parse_value_list("none,0.1,0.2:0.4:0.1", "--force-start", {"none"}),
+            nlohmann::json({"none", 0.1, 0.2, 0.3, 0.4}));
+  EXPECT_EQ(parse_value_list("0.01", "--force-amplitude", {}), nlohmann::json({0.01}));
+  for (const char* bad : {"", "none,", "nothing", "0.1,auto"})
+    EXPECT_THROW(parse_value_list(bad, "--force-start", {"none"}), UsageError) << bad;
+  EXPECT_THROW(parse_value_list("none", "--force-amplitude", {}), UsageError);  // not a word of this parameter
+}
