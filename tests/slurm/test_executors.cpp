@@ -102,6 +102,34 @@ TEST_P(Executors, SweepCompletesAndResultsAreServed) {
   EXPECT_EQ(d.terminate(), 0);
 }
 
+// A cosine sweep: its runs reach the worker with their protocol (wgsim --job reads the params) and come
+// back as cosine results.
+TEST_P(Executors, CosineSweepCompletesWithCosineResults) {
+  TempDir dir;
+  Daemon d(dir, args(dir));
+  d.start();
+  auto c = d.client();
+  auto body = tiny_cosine_run();
+  body.erase("seed");
+  body["force_amplitude"] = {0.01, 0.02};
+  auto r = c.post_json("/v1/sweeps", body);
+  ASSERT_EQ(r.status, 202) << r.body;
+  for (const auto& id : run_ids(r.json())) {
+    auto rec = wait_state(c, id, {"done", "failed", "cancelled"}, 90s);
+    ASSERT_EQ(rec["state"], "done") << rec.dump() << "\n" << d.log();
+    auto res = c.get("/v1/runs/" + id + "/result");
+    ASSERT_EQ(res.status, 200);
+    EXPECT_EQ(res.json()["status"], "ok");
+    EXPECT_EQ(res.json()["params"]["protocol"], "cosine");
+    EXPECT_EQ(res.json()["params"], rec["params"]);
+    EXPECT_EQ(res.json()["snapshots"].size(), 2u);
+  }
+  if (slurm()) {
+    EXPECT_EQ(submitted_tasks(d.log()), 2) << d.log();
+  }
+  EXPECT_EQ(d.terminate(), 0);
+}
+
 TEST_P(Executors, CancelStopsARunningRun) {
   TempDir dir;
   Daemon d(dir, args(dir));

@@ -2,6 +2,10 @@
 // output as Slurm 22.05 prints it, Slurm state -> run phase, failure reasons.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
 #include "slurm_executor.h"
 #include "subprocess.h"
 #include "wetgran/run_cost.h"
@@ -26,6 +30,24 @@ TEST(SlurmCost, ExplicitDtIsUsed) {
   s.dt = 2.6e-3;
   RunSpec a;
   EXPECT_LT(slurm::estimated_seconds(s), slurm::estimated_seconds(a));
+}
+
+// A cosine run's length is its time in tau (RunSpec::strain holds it): its steps are time / dt, as those of an
+// unsheared run of that many strain units, and twice the time is twice the steps.
+TEST(SlurmCost, ACosineRunCostsItsTime) {
+  const auto cosine = [](double time) {
+    return run_spec_from_json({{"protocol", "cosine"}, {"phi", 0.7}, {"eps", 0.05}, {"L", 20},
+                               {"force_amplitude", 0.01}, {"time", time}, {"time_skip", 0}});
+  };
+  const RunSpec c = cosine(500);
+  RunSpec unsheared = run_spec_from_json({{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0}, {"L", 20}, {"strain", 500},
+                                          {"strain_skip", 0}});
+  EXPECT_EQ(estimate_cost(c).steps, std::ceil(500 / resolved_time_step(c) - 1e-9));
+  EXPECT_EQ(estimate_cost(c).steps, estimate_cost(unsheared).steps);
+  EXPECT_NEAR(estimate_cost(cosine(1000)).steps, 2 * estimate_cost(c).steps, 1);  // each rounded up to whole steps
+  EXPECT_EQ(slurm::estimated_seconds(c), estimate_cost(c).cpu_seconds);
+  EXPECT_GT(slurm::time_limit_minutes(slurm::estimated_seconds(cosine(1e5)), 3),
+            slurm::time_limit_minutes(slurm::estimated_seconds(c), 3));
 }
 
 TEST(SlurmTimeLimit, MarginPlusTwoMinutesRoundedUp) {
