@@ -57,8 +57,10 @@ json grid_schema(const Parameter& p) {
   return s;
 }
 
-// The query parameters of `op` named in `names`, from `table`.
-void fill_query_parameters(json& op, const std::vector<Parameter>& table, const std::vector<std::string>& names) {
+// The query parameters of `op` named in `names`, from `table`. `filters`: parameters that select (absent:
+// every value), so their schemas have no default.
+void fill_query_parameters(json& op, const std::vector<Parameter>& table, const std::vector<std::string>& names,
+                           bool filters = false) {
   if (!op.contains("parameters")) return;
   for (auto& q : op["parameters"]) {
     const std::string name = q.value("name", "");
@@ -68,6 +70,7 @@ void fill_query_parameters(json& op, const std::vector<Parameter>& table, const 
     json s = p->json_schema();
     const std::string meaning = s["description"].get<std::string>();
     s.erase("description");
+    if (filters) s.erase("default");
     q["schema"] = s;
     const std::string route_note = q.value("description", "");
     q["description"] = route_note.empty() ? meaning : meaning + "; " + route_note;
@@ -90,7 +93,8 @@ json generate() {
   schemas["SweepRequest"]["properties"]["protocol"] = run_parameter("protocol").json_schema();
   schemas["SweepRequest"]["required"] = common_names(kRequired);
   schemas["SweepRequest"]["allOf"] = per_protocol_required(kRequired);
-  fill_query_parameters(d["paths"]["/v1/runs"]["get"], run_parameters(), {"protocol", "phi", "eps", "L", "shear_rate"});
+  fill_query_parameters(d["paths"]["/v1/runs"]["get"], run_parameters(), {"protocol", "phi", "eps", "L", "shear_rate"},
+                        true);
   for (const char* path : {"/v1/fits", "/v1/shear-bands"}) {
     fill_query_parameters(d["paths"][path]["get"], run_parameters(), {"phi", "eps", "L"});
     fill_query_parameters(d["paths"][path]["get"], analysis_options(), analysis_option_names());
