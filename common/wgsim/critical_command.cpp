@@ -47,18 +47,8 @@ std::string describe(const wa::PointKey& k) {
 // The shear fit's nu_measured at the point, or a warning saying why there is none.
 std::optional<wa::ShearNu> shear_nu_at(const wa::PointKey& key, const std::vector<wa::PointGroup>& shear,
                                        const wa::FitOptions& opt, std::vector<std::string>& warnings) {
-  for (const auto& g : shear) {
-    if (!key.matches(g.key.phi, g.key.eps, g.key.L)) continue;
-    try {
-      const wa::Fit fit = wa::fit_point(g.runs, opt);
-      if (auto nu = wa::shear_nu(fit)) return nu;
-      warnings.push_back("nu_shear: the shear fit has no nu_measured (" +
-                         fit.theory.nu_measured_note.value_or("not finite") + ")");
-    } catch (const std::invalid_argument& e) {
-      warnings.push_back(std::string("nu_shear: the shear runs of this point could not be fitted: ") + e.what());
-    }
-    return std::nullopt;
-  }
+  for (const auto& g : shear)
+    if (key.matches(g.key.phi, g.key.eps, g.key.L)) return wa::shear_nu_of_runs(g.runs, opt, warnings);
   return std::nullopt;
 }
 

@@ -56,6 +56,9 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
         RouteThread::AnalysisPool);
   r.add("GET", "/v1/runs/{id}/acceptance", filter_option_names(), [this](R, Q q, P p) { return acceptance(q, p[0]); },
         RouteThread::AnalysisPool);
+  r.add("GET", "/v1/critical-forces", {"phi", "eps", "L"}, [this](R, Q q, P) { return critical_forces(q); },
+        RouteThread::AnalysisPool);
+  r.add("GET", "/v1/universality", {"L"}, [this](R, Q q, P) { return universality(q); }, RouteThread::AnalysisPool);
   r.add("GET", "/v1/defaults", {}, [](R, Q, P) { return json_response(200, defaults_document()); });
   r.add("GET", "/v1/health", {}, [this](R, Q, P) { return health(); });
   r.add("GET", "/v1/openapi.json", {}, [this](R, Q, P) { return openapi(); });

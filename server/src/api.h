@@ -67,6 +67,9 @@ class Api {
   HttpResponse fits(const Query& q) const;
   HttpResponse shear_bands(const Query& q) const;
   HttpResponse acceptance(const Query& q, const std::string& id) const;  // api_acceptance.cpp
+  // the cosine protocol's analysis (api_critical.cpp)
+  HttpResponse critical_forces(const Query& q) const;
+  HttpResponse universality(const Query& q) const;
   // service (api.cpp)
   HttpResponse health() const;
   HttpResponse openapi() const;

@@ -39,6 +39,15 @@ Completion make_completion(nlohmann::json result, const std::string& run_id, dou
       Log::debug("run " + run_id + ": no digest for variant " + std::to_string(v) + ": " + e.what());
     }
   }
+  // The cosine digest feeds the critical-force analysis (GET /v1/critical-forces, /v1/universality). A
+  // result it cannot read (e.g. one that failed) is stored without one and left out of that analysis.
+  if (!shear) {
+    try {
+      c.cosine_digest = analysis::to_json(analysis::cosine_digest_from_result(result, run_id)).dump();
+    } catch (const std::exception& e) {
+      Log::warn("run " + run_id + ": no cosine digest: " + e.what());
+    }
+  }
   auto encode = [](const nlohmann::json& j) {
     return gzip_available() ? Blob{"gzip", gzip_compress(j.dump())} : Blob{"identity", j.dump()};
   };

@@ -1,8 +1,8 @@
 // Ingest: turns an engine result into what the store keeps for a done run: the result without its
 // frame, the frame on its own, both gzip-compressed, and for a shear run the analysis digests for every
 // served filter variant (local/amplitude x instantaneous/window at the default threshold), computed once
-// here. A cosine run gets no shear digests; its digest of the critical-force analysis has a column of its
-// own (Completion::cosine_digest, Store::set_cosine_digest), which make_completion leaves empty.
+// here. A cosine run gets no shear digests but its digest of the critical-force analysis
+// (Completion::cosine_digest).
 #pragma once
 
 #include <string>

@@ -137,6 +137,20 @@ std::optional<ShearNu> shear_nu(const Fit& fit) {
   return ShearNu{fit.theory.nu_measured, fit.theory.nu_measured_err};
 }
 
+std::optional<ShearNu> shear_nu_of_runs(const std::vector<RunDigest>& runs, const FitOptions& opt,
+                                        std::vector<std::string>& warnings) {
+  if (runs.empty()) return std::nullopt;
+  try {
+    const Fit fit = fit_point(runs, opt);
+    if (auto nu = shear_nu(fit)) return nu;
+    warnings.push_back("nu_shear: the shear fit has no nu_measured (" +
+                       fit.theory.nu_measured_note.value_or("not finite") + ")");
+  } catch (const std::invalid_argument& e) {
+    warnings.push_back(std::string("nu_shear: the shear runs of this point could not be fitted: ") + e.what());
+  }
+  return std::nullopt;
+}
+
 std::map<std::string, std::string> critical_force_units() {
   return {{"force", "F_c (per disk)"},
           {"rate", "F_c/tau"},

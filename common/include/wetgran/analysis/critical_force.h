@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "wetgran/analysis/aggregate.h"
+#include "wetgran/analysis/arrest_fit.h"
 #include "wetgran/analysis/cosine_digest.h"
 #include "wetgran/analysis/fit.h"
 #include "wetgran/analysis/theory.h"
@@ -76,6 +77,10 @@ struct ShearNu {
 };
 // fit.theory.nu_measured +- nu_measured_err; empty when the fit has no finite nu_measured.
 std::optional<ShearNu> shear_nu(const Fit& fit);
+// nu_shear of a point from its shear digests: fit_point under `opt`, then shear_nu. Empty without runs, or
+// with a line in `warnings` saying why there is none (the runs could not be fitted, no finite nu_measured).
+std::optional<ShearNu> shear_nu_of_runs(const std::vector<RunDigest>& runs, const FitOptions& opt,
+                                        std::vector<std::string>& warnings);
 
 // Why the document has no F_c ("no ramp run arrested after flowing"), or empty when it has one.
 std::optional<std::string> missing_F_c_reason(const CriticalForce& c);

@@ -1,0 +1,83 @@
+// Handlers of /v1/critical-forces and /v1/universality: the critical-force analysis of the cosine runs
+// (docs/analysis.md, Critical force and universality) on the cosine digests stored at ingest, with nu_shear
+// from the shear runs of the same (phi, eps, L) when the store has them. Computed on every request: a point's
+// cosine digests are a few numbers per run and its shear fit needs no bootstrap, so this takes milliseconds.
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "api.h"
+#include "api_support.h"
+#include "query.h"
+#include "store.h"
+#include "wetgran/analysis.h"
+#include "wetgran/parameters/run_parameters.h"
+
+namespace wetgran::server {
+namespace {
+
+struct PointFilter {
+  std::optional<double> phi, eps, L;
+};
+
+PointFilter parse_point_filter(const Query& q, bool with_phi_eps) {
+  PointFilter f;
+  const auto number = [&](const char* name) -> std::optional<double> {
+    if (auto v = q.parameter(run_parameter(name))) return v->get<double>();
+    return std::nullopt;
+  };
+  if (with_phi_eps) {
+    f.phi = number("phi");
+    f.eps = number("eps");
+  }
+  f.L = number("L");
+  return f;
+}
+
+// nu_shear of a point: the shear fit's gamma-dot -> 0 nu under the default analysis options (the stored
+// digests; no bootstrap, which nu does not use).
+std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::PointKey& key,
+                                             std::vector<std::string>& warnings) {
+  analysis::FitOptions opt;
+  opt.bootstrap_replicas = 0;
+  const int variant = digest_variant(opt.filter.mode == analysis::FilterMode::Amplitude, opt.filter.use_window);
+  std::vector<analysis::RunDigest> runs;
+  for (const auto& row : store.digests(variant, key.eps, key.L, key.phi))
+    runs.push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
+  return analysis::shear_nu_of_runs(runs, opt, warnings);
+}
+
+analysis::CriticalForce point(Store& store, const analysis::CosinePointGroup& g) {
+  std::vector<std::string> shear_warnings;
+  const auto nu = shear_nu_at(store, g.key, shear_warnings);
+  analysis::CriticalForce c = analysis::critical_force(g.runs, nu);
+  c.warnings.insert(c.warnings.end(), shear_warnings.begin(), shear_warnings.end());
+  return c;
+}
+
+// The critical-force documents of every point with done cosine runs among phi, eps, L (each optional).
+std::vector<analysis::CriticalForce> critical_points(Store& store, const PointFilter& f) {
+  std::vector<analysis::CosineDigest> digests;
+  for (const auto& row : store.cosine_digests(f.phi, f.eps, f.L))
+    digests.push_back(analysis::cosine_digest_from_json(nlohmann::json::parse(row.json)));
+  std::vector<analysis::CriticalForce> out;
+  for (const auto& g : analysis::group_by_point(digests)) out.push_back(point(store, g));
+  return out;
+}
+
+}  // namespace
+
+HttpResponse Api::critical_forces(const Query& q) const {
+  const PointFilter f = parse_point_filter(q, true);
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto& c : critical_points(store_, f)) points.push_back(to_json(c));
+  return json_response(200, {{"points", std::move(points)}});
+}
+
+HttpResponse Api::universality(const Query& q) const {
+  const PointFilter f = parse_point_filter(q, false);
+  const auto points = critical_points(store_, f);
+  return json_response(200, to_json(analysis::universality(points, f.L)));
+}
+
+}  // namespace wetgran::server
