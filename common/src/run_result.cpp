@@ -7,9 +7,18 @@ namespace {
 
 nlohmann::json stress_json(const Stress& s) { return {{"xx", s.xx}, {"xy", s.xy}, {"yx", s.yx}, {"yy", s.yy}}; }
 
-nlohmann::json snapshot_json(const Snapshot& s) {
+nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+// A snapshot of a shear run, or of a cosine run (force and V, the field's work, no strain).
+nlohmann::json snapshot_json(const Snapshot& s, Protocol protocol) {
+  const bool cosine = protocol == Protocol::Cosine;
   nlohmann::json j;
-  j["strain"] = s.strain;
+  if (cosine) {
+    j["force"] = s.force;
+    j["V"] = s.V;
+  } else {
+    j["strain"] = s.strain;
+  }
   j["time"] = s.time;
   j["stress"] = stress_json(s.stress);
   j["stress"]["kinetic"] = stress_json(s.kinetic);
@@ -23,12 +32,13 @@ nlohmann::json snapshot_json(const Snapshot& s) {
   }
   j["bridges"] = s.bridges;
   j["ruptures"] = s.ruptures;
-  j["energy"] = {{"kinetic", s.energy.kinetic},       {"elastic", s.energy.elastic},
-                 {"capillary", s.energy.capillary},   {"total", s.energy.total},
-                 {"work_shear", s.energy.work_shear}, {"dissipated", s.energy.dissipated},
-                 {"residual", s.energy.residual}};
+  j["energy"] = {{"kinetic", s.energy.kinetic},         {"elastic", s.energy.elastic},
+                 {"capillary", s.energy.capillary},     {"total", s.energy.total},
+                 {cosine ? "work_field" : "work_shear", s.energy.work},
+                 {"dissipated", s.energy.dissipated},   {"residual", s.energy.residual}};
   if (s.has_window) {
     j["window"] = {{"stress", stress_json(s.window_stress)}, {"v_y", s.window_v_y}, {"steps", s.window_steps}};
+    if (cosine) j["window"]["V"] = s.window_V;
   }
   return j;
 }
@@ -82,17 +92,25 @@ nlohmann::json to_json(const RunResult& r) {
   j["cpu_seconds"] = r.cpu_seconds;
   j["wall_seconds"] = r.wall_seconds;
   auto snaps = nlohmann::json::array();
-  for (const auto& s : r.snapshots) snaps.push_back(snapshot_json(s));
+  for (const auto& s : r.snapshots) snaps.push_back(snapshot_json(s, r.params.protocol));
   j["snapshots"] = std::move(snaps);
   const auto& m = r.summary;
   j["summary"] = {{"stress_mean", stress_json(m.stress_mean)},
                   {"window_stress_mean", stress_json(m.window_stress_mean)},
-                  {"nu_measured", m.nu_measured},
                   {"ruptures", m.ruptures},
                   {"bridges_mean", m.bridges_mean},
-                  {"energy_error_max", m.energy_error_max}};
-  j["summary"]["energy_balance_residual"] =
-      m.energy_balance_residual ? nlohmann::json(*m.energy_balance_residual) : nlohmann::json(nullptr);
+                  {"energy_error_max", m.energy_error_max},
+                  {"energy_balance_residual", optional_json(m.energy_balance_residual)}};
+  if (r.params.protocol == Protocol::Cosine) {
+    j["summary"]["rupture_rate"] = m.rupture_rate;
+    j["summary"]["V_mean"] = m.V_mean;
+    j["summary"]["nu_flow"] = optional_json(m.nu_flow);
+    j["summary"]["arrest"] = {{"arrested", m.arrest.arrested},
+                              {"time", optional_json(m.arrest.time)},
+                              {"force", optional_json(m.arrest.force)}};
+  } else {
+    j["summary"]["nu_measured"] = m.nu_measured;
+  }
   if (r.frame) j["frame"] = to_json(*r.frame);
   return j;
 }

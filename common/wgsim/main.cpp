@@ -146,10 +146,22 @@ int main(int argc, char** argv) {
                   u::kTimeUnit, static_cast<long long>(res.steps), res.cpu_seconds, u::kCpuTimeUnit);
       std::printf("stress (mean of %zu snapshots, %s): sigma_xx = %.4f  sigma_yy = %.4f  sigma_xy = %.4f\n",
                   res.snapshots.size(), u::kStressUnit, m.xx, m.yy, m.xy);
-      std::printf("nu measured = %.3f %s; energy balance residual = %s (fraction of the shear work)\n",
-                  res.summary.nu_measured, u::kRuptureRateUnit,
-                  res.summary.energy_balance_residual ? std::to_string(*res.summary.energy_balance_residual).c_str()
-                                                      : "n/a");
+      const auto& sm = res.summary;
+      const std::string residual = sm.energy_balance_residual ? std::to_string(*sm.energy_balance_residual) : "n/a";
+      if (rs.protocol == wetgran::Protocol::Cosine) {
+        std::printf("V mean = %.4g D/%s; nu flow = %s %s; rupture rate = %.4g per %s\n", sm.V_mean, u::kTimeUnit,
+                    sm.nu_flow ? std::to_string(*sm.nu_flow).c_str() : "n/a", u::kRuptureRateUnit, sm.rupture_rate,
+                    u::kTimeUnit);
+        if (sm.arrest.arrested) {
+          std::printf("arrested at t = %.6g %s, F = %.6g F_c", *sm.arrest.time, u::kTimeUnit, *sm.arrest.force);
+        } else {
+          std::printf("not arrested");
+        }
+        std::printf("; energy balance residual = %s (fraction of the field's work)\n", residual.c_str());
+      } else {
+        std::printf("nu measured = %.3f %s; energy balance residual = %s (fraction of the shear work)\n",
+                    sm.nu_measured, u::kRuptureRateUnit, residual.c_str());
+      }
     }
     return wetgran::kExitOk;
   } catch (const wetgran::ValidationError& e) {

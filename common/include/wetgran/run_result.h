@@ -25,23 +25,26 @@ using StripeArray = std::array<double, units::kStripes>;
 struct Snapshot {
   double strain = 0;  // shear_rate * t (time in tau when shear_rate = 0)
   double time = 0;
+  double force = 0;   // cosine protocol: F(t), F_c per disk (cosine_force.h)
+  double V = 0;       // cosine protocol: flow amplitude (2/N) sum_i v_y,i cos(2 pi x_i / L), D/tau
   Stress stress, kinetic, contact;  // total = kinetic + contact
   bool has_profiles = false;
   StripeArray v_y{}, density{}, density_small{}, density_large{}, temperature{};
   std::int64_t bridges = 0;   // bridges present
   std::int64_t ruptures = 0;  // cumulative since t = 0
   struct Energy {             // F_c D
-    double kinetic = 0;       // peculiar, relative to the ideal profile
+    double kinetic = 0;       // peculiar, relative to the ideal profile (cosine: the full lab-frame one)
     double elastic = 0;       // sum C_ij delta^(alpha+1)/(alpha+1)
     double capillary = 0;     // sum over bridges F_c (r_ij - R_i - R_j)
     double total = 0;
-    double work_shear = 0;    // cumulative work done by the shear since t = 0
+    double work = 0;          // cumulative work of the drive since t = 0: the shear's, or the cosine field's
     double dissipated = 0;    // eps * ruptures
-    double residual = 0;      // total - total(0) + dissipated - work_shear
+    double residual = 0;      // total - total(0) + dissipated - work
   } energy;
   bool has_window = false;
   Stress window_stress;
   StripeArray window_v_y{};
+  double window_V = 0;  // cosine protocol: V averaged over the window's steps
   std::int64_t window_steps = 0;
 };
 
@@ -74,11 +77,21 @@ struct RunResult {
   struct Summary {
     Stress stress_mean;           // mean over all snapshots (unfiltered)
     Stress window_stress_mean;    // mean of window stresses over the measured interval
-    double nu_measured = 0;       // ruptures per disk per unit strain in [strain_skip, strain]
-    std::int64_t ruptures = 0;    // ruptures in [strain_skip, strain]
+    double nu_measured = 0;       // shear: ruptures per disk per unit strain in [strain_skip, strain]
+    std::int64_t ruptures = 0;    // ruptures in [strain_skip, strain] (cosine: [time_skip, time])
     double bridges_mean = 0;      // mean bridges per disk over snapshots
     std::optional<double> energy_balance_residual;  // (W - eps R - dE)/W over the measured window; none if W=0
     double energy_error_max = 0;  // max |ledger residual| / energy scale seen (see engine.h)
+    // Cosine protocol (docs/engine.md, Protocols): ruptures per tau in [time_skip, time]; the time mean of V
+    // over every step of [time_skip, time] (D/tau); nu_flow = rupture_rate / (N 4 |V_mean| / L), none when
+    // V_mean = 0; the arrest of the flow.
+    double rupture_rate = 0;
+    double V_mean = 0;
+    std::optional<double> nu_flow;
+    struct Arrest {
+      bool arrested = false;
+      std::optional<double> time, force;  // t_a (tau) and F(t_a) (F_c) when arrested
+    } arrest;
   } summary;
   std::optional<Frame> frame;
 };

@@ -35,6 +35,10 @@ StepReport Dynamics::start(Particles& p) {
     return rep;
   }
   rep.sums = forces_.compute(p, box_, nl_, false);
+  if (field_) {
+    field_->evaluate(p, 0.0);
+    field_->add_to(p, 0, p.size());
+  }
   integrator_->init(p, dt_);
   return rep;
 }
@@ -103,9 +107,12 @@ void Dynamics::sweep(Particles& p, std::int64_t n, StepReport& rep, const BlockH
   LeesEdwardsBox next_box = box_;  // the offset the next prediction wraps with
   if (predict_next) next_box.set_time(t_next);
   double next_u2 = 0.0;
+  // Every disk holds this step's prediction (after any re-sort): the field's mean is known before the sweep.
+  if (field_) field_->evaluate(p, n * dt_);
   for (int b = 0; b < np; b += kBlock) {
     const int e = std::min(np, b + kBlock);
     forces_.add_forces(p, box_, nl_, b, e, rep.sums);
+    if (field_) field_->add_to(p, b, e);
     integrator_->correct(p, dt_, b, e);
     if (after_correct) after_correct(p, b, e);
     if (predict_next) next_u2 = max_u2(next_u2, predict_block(p, next_box, t_next, b, e));

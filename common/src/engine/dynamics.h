@@ -2,6 +2,9 @@
 // (simulation.cpp) and by the tests' hand-made configurations:
 //   predict -> Lees-Edwards offset and wrap -> neighbour-list check/rebuild -> forces -> correct,
 // with forces and correction (and optionally the next prediction) in one sweep over blocks of disks.
+// With a body field (the cosine protocol, cosine_field.h) the field is evaluated once per step at the
+// predicted positions and added to each block's pair forces before its correction; without one the
+// step does nothing else.
 // It owns no particles and does no measuring; what it learns on the way comes back in StepReport.
 #pragma once
 
@@ -10,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/cosine_field.h"
 #include "engine/integrator.h"
 #include "engine/lees_edwards_box.h"
 #include "engine/neighbor_list.h"
@@ -43,6 +47,9 @@ class Dynamics {
   double dt() const { return dt_; }
   // Spatial re-sorting permutes disk indices; hand-made test systems that track disks by index turn it off.
   void set_resort(bool on) { resort_ = on; }
+  // The body field of the cosine protocol (may be null: none), set before start(). After start() and
+  // after each step it holds that force evaluation's forces; it is not owned.
+  void set_field(CosineField* field) { field_ = field; }
 
  private:
   LeesEdwardsBox& box_;
@@ -58,6 +65,7 @@ class Dynamics {
   void sweep(Particles& p, std::int64_t n, StepReport& rep, const BlockHook& after_correct, bool predict_next);
 
   bool resort_ = true;
+  CosineField* field_ = nullptr;
   bool predicted_ = false;  // the particles already hold this step's prediction (predict_next)
   std::int64_t predicted_step_ = 0;
   double predicted_u2_ = 0;

@@ -10,11 +10,13 @@ namespace wetgran::engine {
 // tau per unit strain: 1/shear_rate, or 1 when unsheared.
 inline double time_per_strain(double shear_rate) { return shear_rate > 0 ? 1.0 / shear_rate : 1.0; }
 
-// Steps to reach `strain` at time step dt: ceil(t / dt), less 1e-9 so that a t that is a whole number of
-// steps up to round-off is not rounded up by one, and at least 1. A double: the caller checks its range.
+// Steps that cover the time t at time step dt: ceil(t / dt), less 1e-9 so that a t that is a whole number
+// of steps up to round-off is not rounded up by one, and at least 1. A double: the caller checks its range.
+inline double steps_for_time(double t, double dt) { return std::max(1.0, std::ceil(t / dt - 1e-9)); }
+
+// Steps to reach `strain` at time step dt.
 inline double step_count(double strain, double shear_rate, double dt) {
-  const double t_total = strain * time_per_strain(shear_rate);
-  return std::max(1.0, std::ceil(t_total / dt - 1e-9));
+  return steps_for_time(strain * time_per_strain(shear_rate), dt);
 }
 
 }  // namespace wetgran::engine

@@ -7,14 +7,19 @@
 #include "engine/packing.h"
 #include "engine/random.h"
 #include "engine/simulation.h"
+#include "wetgran/cosine_force.h"
 #include "wetgran/support/cpu_clock.h"
 
 namespace wetgran::engine {
 
 [[noreturn]] void Simulation::fail(std::int64_t n, const std::string& what) const {
   char buf[96];
-  std::snprintf(buf, sizeof buf, "step %lld (t = %.6g, strain %.6g): ", static_cast<long long>(n), n * dt_,
-                n * dt_ / time_scale_);
+  if (cosine_) {
+    std::snprintf(buf, sizeof buf, "step %lld (t = %.6g): ", static_cast<long long>(n), n * dt_);
+  } else {
+    std::snprintf(buf, sizeof buf, "step %lld (t = %.6g, strain %.6g): ", static_cast<long long>(n), n * dt_,
+                  n * dt_ / time_scale_);
+  }
   throw Failure{buf + what};
 }
 
@@ -67,7 +72,9 @@ void Simulation::setup(RunResult& res) {
                   spec_.phi, pack.max_overlap, pack.iterations);
     throw Failure{buf};
   }
-  // Ideal profile plus small noise of zero mean (no net momentum from the noise).
+  // Ideal profile plus small noise of zero mean (no net momentum from the noise). The ideal profile is zero
+  // when shear_rate = 0: a cosine run starts from the noise alone, and its force (force_start of a ramp)
+  // sets it flowing.
   double mx = 0, my = 0, mt = 0;
   for (int i = 0; i < n; ++i) {
     p_.vx[i] = spec_.velocity_noise * rng.normal();
@@ -92,6 +99,7 @@ void Simulation::setup(RunResult& res) {
     snapshot_steps_.push_back(std::clamp<std::int64_t>(std::llround(s * time_scale_ / dt_), 1, steps_total_));
   }
   window_from_ = spec_.snapshots == 1 ? skip_step_ : snapshot_steps_.front();
+  arrest_ = ArrestWatch(static_cast<std::int64_t>(steps_for_time(spec_.arrest_window, dt_)));
   res.dt = dt_;
 
   if (stop_requested()) throw Cancelled{"cancelled after the initial packing"};
@@ -99,10 +107,14 @@ void Simulation::setup(RunResult& res) {
   if (!start.failure.empty()) fail(0, start.failure);
   sums_ = start.sums;
   prof_.accumulate(p_, box_);
+  if (cosine_) field_.measure(p_, 0, n);
   const double e0 = energy_now(prof_);
-  const double power = -spec_.shear_rate * (prof_.ideal_xy() + sums_.wxy);
-  ledger_.start(e0, power);
+  ledger_.start(e0, drive_power());
   if (skip_step_ == 0) skip_energy_ = e0;
+  if (cosine_ && skip_step_ == 0) {
+    V_sum_ += field_.flow_amplitude();
+    ++V_steps_;
+  }
 }
 
 bool Simulation::state_read_after(std::int64_t n) const {
@@ -113,7 +125,7 @@ bool Simulation::state_read_after(std::int64_t n) const {
 void Simulation::step(std::int64_t n) {
   prof_.reset();
   // After most steps nothing reads the particles before the next step: predict it in the same pass.
-  absorb(n, dynamics_.step(p_, n, stripe_hook_, !state_read_after(n)));
+  absorb(n, dynamics_.step(p_, n, block_hook_, !state_read_after(n)));
 }
 
 void Simulation::absorb(std::int64_t n, const StepReport& rep) {
@@ -134,9 +146,17 @@ void Simulation::absorb(std::int64_t n, const StepReport& rep) {
     win_stress_.yx += s.yx;
     win_stress_.yy += s.yy;
     for (int k = 0; k < units::kStripes; ++k) win_vy_[k] += prof_.stripe_vy(box_, k);
+    if (cosine_) win_V_ += field_.flow_amplitude();
     ++win_steps_;
   }
-  const double power = -spec_.shear_rate * (prof_.ideal_xy() + sums_.wxy);
+  if (cosine_) {
+    if (n >= skip_step_) {
+      V_sum_ += field_.flow_amplitude();
+      ++V_steps_;
+    }
+    arrest_.add(n, sums_.ruptures);
+  }
+  const double power = drive_power();
   if (!std::isfinite(power + sums_.wxx + sums_.wyy)) fail(n, "non-finite force or velocity");
   ledger_.add_power(power, dt_);
 }
@@ -145,6 +165,10 @@ void Simulation::take_snapshot(RunResult& res, std::int64_t n) {
   Snapshot snap;
   snap.time = n * dt_;
   snap.strain = snap.time / time_scale_;
+  if (cosine_) {
+    snap.force = field_force_at(spec_, snap.time);
+    snap.V = field_.flow_amplitude();
+  }
   snap.stress = stress_of(prof_.kin_xx(), prof_.kin_xy(), prof_.kin_yy(), sums_, &snap.kinetic, &snap.contact);
   if (spec_.profiles) prof_.fill(box_, snap);
   snap.bridges = forces_.wet() ? nl_.bridge_count() : 0;
@@ -155,7 +179,7 @@ void Simulation::take_snapshot(RunResult& res, std::int64_t n) {
   snap.energy.elastic = e.elastic;
   snap.energy.capillary = e.capillary;
   snap.energy.total = energy;
-  snap.energy.work_shear = ledger_.work();
+  snap.energy.work = ledger_.work();
   snap.energy.dissipated = spec_.eps * ruptures_;
   snap.energy.residual = ledger_.residual(energy, snap.energy.dissipated);
   if (spec_.window && win_steps_ > 0) {
@@ -163,6 +187,7 @@ void Simulation::take_snapshot(RunResult& res, std::int64_t n) {
     const double inv = 1.0 / win_steps_;
     snap.window_stress = {win_stress_.xx * inv, win_stress_.xy * inv, win_stress_.yx * inv, win_stress_.yy * inv};
     for (int k = 0; k < units::kStripes; ++k) snap.window_v_y[k] = win_vy_[k] * inv;
+    snap.window_V = win_V_ * inv;
     snap.window_steps = win_steps_;
   }
   check_energy(n, energy);
@@ -209,6 +234,7 @@ RunResult Simulation::run() {
       if (snapped) {
         win_stress_ = {};
         win_vy_ = {};
+        win_V_ = 0;
         win_steps_ = 0;
       } else if (n % kEnergyCheckEvery == 0) {
         check_energy(n, energy_now(prof_));
@@ -255,8 +281,19 @@ RunResult Simulation::run() {
     }
     m.bridges_mean = res.N > 0 ? bridges / res.N : 0;
     m.ruptures = ruptures_ - skip_ruptures_;
-    const double measured_strain = spec_.strain - spec_.strain_skip;
-    m.nu_measured = res.N > 0 && measured_strain > 0 ? m.ruptures / (res.N * measured_strain) : 0;
+    // strain and strain_skip of a cosine run are its time and time_skip (run_spec.h).
+    const double measured = spec_.strain - spec_.strain_skip;
+    if (cosine_) {
+      m.rupture_rate = measured > 0 ? m.ruptures / measured : 0;
+      m.V_mean = V_steps_ > 0 ? V_sum_ / V_steps_ : 0;
+      if (m.V_mean != 0 && res.N > 0) m.nu_flow = m.rupture_rate / (res.N * 4.0 * std::abs(m.V_mean) / spec_.L);
+      if (arrest_.arrested()) {
+        const double t_a = arrest_.arrest_step() * dt_;
+        m.arrest = {true, t_a, field_force_at(spec_, t_a)};
+      }
+    } else {
+      m.nu_measured = res.N > 0 && measured > 0 ? m.ruptures / (res.N * measured) : 0;
+    }
     const double work = ledger_.work() - skip_work_;
     if (!res.snapshots.empty() && std::abs(work) > 0) {
       const double de = res.snapshots.back().energy.total - skip_energy_;

@@ -1,5 +1,7 @@
-// Simulation: the protocol of one run (paper §III.B): pack, shear to the total strain, snapshots over
-// [strain_skip, strain], window averages between snapshots, the energy ledger, stability guards.
+// Simulation: the protocol of one run (paper §III.B): pack, drive to the end of the run -- shear to the
+// total strain, or the cosine field for the total time (docs/engine.md, Protocols) --, snapshots over
+// [strain_skip, strain], window averages between snapshots, the energy ledger, stability guards, and for
+// the cosine protocol the flow amplitude V and the arrest of the flow.
 // Internal to the engine; the public entry point is run_simulation (wetgran/engine.h). The benchmark
 // drives setup() and step() directly to time the real per-step work.
 #pragma once
@@ -9,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/arrest_watch.h"
 #include "engine/capillary_bridge.h"
+#include "engine/cosine_field.h"
 #include "engine/dynamics.h"
 #include "engine/energy_ledger.h"
 #include "engine/hertz_repulsion.h"
@@ -47,7 +51,17 @@ class Simulation {
         forces_(HertzRepulsion(spec.C, spec.alpha, units::kRadiusSmall, units::kRadiusLarge),
                 CapillaryBridge{units::kCapillaryForce, spec.eps}, spec.eps > 0.0),
         dt_(time_step_used(spec.dt, spec.dt_factor, spec.C, spec.alpha, spec.shear_rate)),
-        dynamics_(box_, nl_, forces_, make_integrator(spec.integrator_name()), dt_) {}
+        dynamics_(box_, nl_, forces_, make_integrator(spec.integrator_name()), dt_),
+        cosine_(spec.protocol == Protocol::Cosine),
+        field_(spec) {
+    if (cosine_) {
+      dynamics_.set_field(&field_);
+      block_hook_ = [this](const Particles& p, int b, int e) {
+        prof_.add(p, box_, b, e);
+        field_.measure(p, b, e);
+      };
+    }
+  }
 
   RunResult run();
   // Packs, sets velocities, dt and the snapshot schedule; throws Failure, or Cancelled when the stop flag
@@ -63,6 +77,11 @@ class Simulation {
   bool state_read_after(std::int64_t n) const;
   // The per-step bookkeeping of step n from its report and stripe sums (ledger, window, guards).
   void absorb(std::int64_t n, const StepReport& rep);
+  // The power of the drive at the last force evaluation and corrected velocities: the shear's
+  // -shear_rate L^2 Pi_xy^ideal, or the cosine field's sum_i F_i' v_y,i (F_c D / tau).
+  double drive_power() const {
+    return cosine_ ? field_.power() : -spec_.shear_rate * (prof_.ideal_xy() + sums_.wxy);
+  }
   void take_snapshot(RunResult& res, std::int64_t n);
   double energy_now(const StripeProfile& prof, PairSums* out = nullptr) const;
   void check_energy(std::int64_t n, double energy);
@@ -79,8 +98,11 @@ class Simulation {
   PairForces forces_;
   double dt_;
   Dynamics dynamics_;
-  // The last step's stripe sums, filled block by block while each block is in cache.
-  Dynamics::BlockHook stripe_hook_ = [this](const Particles& p, int b, int e) { prof_.add(p, box_, b, e); };
+  bool cosine_;
+  CosineField field_;  // in the dynamics of a cosine run only
+  // The last step's stripe sums (and a cosine run's field power and V), filled block by block while each
+  // block is in cache.
+  Dynamics::BlockHook block_hook_ = [this](const Particles& p, int b, int e) { prof_.add(p, box_, b, e); };
   EnergyLedger ledger_;
   StripeProfile prof_;
   PairSums sums_;
@@ -93,7 +115,12 @@ class Simulation {
   std::int64_t window_from_ = 0;
   Stress win_stress_;
   StripeArray win_vy_{};
+  double win_V_ = 0;
   std::int64_t win_steps_ = 0;
+  // Cosine protocol: the sum of V over the steps of [time_skip, time] and their count, the arrest.
+  double V_sum_ = 0;
+  std::int64_t V_steps_ = 0;
+  ArrestWatch arrest_;
   // Ledger at the start of the measured interval.
   double skip_work_ = 0, skip_energy_ = 0;
   std::int64_t skip_ruptures_ = 0;
