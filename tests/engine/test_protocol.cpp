@@ -78,7 +78,7 @@ TEST(Protocol, UnshearedBoxConservesEnergyPlusRuptureLosses) {
   EXPECT_GT(r.snapshots.back().ruptures, 20) << "bridges ruptured";
   EXPECT_LT(r.summary.energy_error_max, 2e-3);
   for (const auto& snap : r.snapshots) {
-    EXPECT_EQ(snap.energy.work_shear, 0.0);
+    EXPECT_EQ(snap.energy.work, 0.0);
     EXPECT_NEAR(snap.energy.total + snap.energy.dissipated, r.snapshots.front().energy.total +
                                                                 r.snapshots.front().energy.dissipated,
                 2e-3 * r.N * 0.01 + 1e-3 * std::abs(snap.energy.dissipated));

@@ -3,7 +3,7 @@
 // [strain_skip, strain], window averages between snapshots, the energy ledger, stability guards, and for
 // the cosine protocol the flow amplitude V and the arrest of the flow.
 // Internal to the engine; the public entry point is run_simulation (wetgran/engine.h). The benchmark
-// drives setup() and step() directly to time the real per-step work.
+// drives setup() and step() directly to time the real per-step work, the tests to read the particles.
 #pragma once
 
 #include <cstdint>
@@ -70,6 +70,8 @@ class Simulation {
   // Advances from step n-1 to n with every per-step observable; throws Failure.
   void step(std::int64_t n);
   int particle_count() const { return p_.size(); }
+  // The particles after the last step (after most steps already predicted to the next one, see step()).
+  const Particles& particles() const { return p_; }
   std::int64_t neighbor_builds() const { return nl_.builds(); }
 
  private:
