@@ -149,8 +149,9 @@ TEST(CosineField, FieldWorkOnFreeDisksEqualsTheKineticEnergyGained) {
   for (const std::string integ : {"gear5", "verlet"}) {
     const double dt = engine::auto_time_step(1e4, 1.5, 0.0);
     FieldWorld w(make_disks({{3.0, 5.0, 0, 0, false}, {12.0, 15.0, 0, 0, true}}), s, dt, integ);
-    w.run(static_cast<std::int64_t>(3.0 / dt));
-    EXPECT_DOUBLE_EQ(w.field.force(), field_force_at(s, w.n * dt)) << integ << ": F at the step's time";
+    w.run(static_cast<std::int64_t>(1.0 / dt));
+    EXPECT_DOUBLE_EQ(w.field.force(), field_force_at(s, w.n * dt)) << integ << ": F at the step's time, on the ramp";
+    w.run(static_cast<std::int64_t>(2.0 / dt));
     const double gained = w.kinetic();
     ASSERT_GT(gained, 1e-2) << integ << ": the field moved the disks";
     EXPECT_NEAR(w.work, gained, 1e-6 * gained) << integ;
@@ -216,6 +217,16 @@ TEST(CosineRun, FlowFollowsTheForceWithTheCosineProfile) {
     EXPECT_LT(snap.window_v_y[4], 0.0) << "snapshot " << k;
     EXPECT_LT(snap.window_v_y[5], 0.0) << "snapshot " << k;
   }
+  // The windows tile [time_skip, time], the steps V_mean averages over (but the one at time_skip).
+  double window_mean = 0;
+  int windows = 0;
+  for (const auto& snap : r.snapshots) {
+    if (!snap.has_window) continue;
+    window_mean += snap.window_V;
+    ++windows;
+  }
+  ASSERT_EQ(windows, s.snapshots - 1);
+  EXPECT_NEAR(window_mean / windows, r.summary.V_mean, 1e-3 * r.summary.V_mean);
   // The measured rates as the contract defines them.
   EXPECT_DOUBLE_EQ(r.summary.rupture_rate, r.summary.ruptures / (s.strain - s.strain_skip));
   ASSERT_TRUE(r.summary.nu_flow.has_value());
