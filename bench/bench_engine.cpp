@@ -1,7 +1,11 @@
-// Engine speed: ns per particle-step of the real protocol step (forces, bridges, Gear5, Lees-Edwards,
-// neighbour list, window averages and ledger) at phi = 0.8, eps = 0.05, shear rate 0.02, one thread,
-// at L = 20 (N = 396) and L = 200 (N = 39,600). Run: build/bench/bench_engine
-// (add --benchmark_repetitions=9 for median and minimum; --benchmark_filter=L:20 for one size).
+// Engine speed: ns per particle-step of the real protocol step (forces, bridges, Gear5 or Verlet,
+// neighbour list, window averages and ledger), one thread, at L = 20 (N = 396) and L = 200 (N = 39,600),
+// phi = 0.8, eps = 0.05:
+// - ProtocolStep: shear at rate 0.02 (Lees-Edwards boundaries);
+// - CosineStep: the cosine protocol at force amplitude 2/L (about twice the arrest force 8 eps nu / L
+//   predicted there), the same disks: what the field costs against the boundaries.
+// Run: build/bench/bench_engine (add --benchmark_repetitions=9 for median and minimum;
+// --benchmark_filter=L:20 for one size).
 #include <benchmark/benchmark.h>
 #include <time.h>
 
@@ -18,21 +22,24 @@ double thread_cpu() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-void BM_ProtocolStep(benchmark::State& state) {
+wetgran::RunSpec bench_spec(const benchmark::State& state) {
   wetgran::RunSpec spec;
   spec.phi = 0.8;
   spec.eps = 0.05;
-  spec.shear_rate = 0.02;
   spec.L = static_cast<double>(state.range(0));
   spec.integrator = state.range(1) ? wetgran::Integrator::Verlet : wetgran::Integrator::Gear5;
   spec.strain = 1000;  // never reached: the benchmark only steps
   spec.strain_skip = 999;
   spec.snapshots = 1;
+  return spec;
+}
+
+// Warms the run up (a fixed number of particle-steps), then times chunks of steps.
+void time_steps(benchmark::State& state, const wetgran::RunSpec& spec) {
   wetgran::engine::Simulation sim(spec, {});
   wetgran::RunResult res;
   sim.setup(res);
   const int n = sim.particle_count();
-  // Warm up into sheared flow with bridges formed (a fixed number of particle-steps).
   const std::int64_t warm = std::max<std::int64_t>(2000, 8'000'000 / n);
   std::int64_t step = 0;
   while (step < warm) sim.step(++step);
@@ -53,12 +60,31 @@ void BM_ProtocolStep(benchmark::State& state) {
   state.counters["ns_per_particle_step"] = 1e9 * cpu / (static_cast<double>(steps) * n);
 }
 
+void BM_ProtocolStep(benchmark::State& state) {
+  wetgran::RunSpec spec = bench_spec(state);
+  spec.shear_rate = 0.02;  // warmed up into sheared flow with bridges formed
+  time_steps(state, spec);
+}
+
+void BM_CosineStep(benchmark::State& state) {
+  wetgran::RunSpec spec = bench_spec(state);
+  spec.protocol = wetgran::Protocol::Cosine;
+  spec.shear_rate = 0;
+  spec.force_amplitude = 2.0 / spec.L;
+  spec.force_start = -1;
+  spec.ramp_time = 0;
+  time_steps(state, spec);
+}
+
+// On a shared VM single runs spread by a third: with --benchmark_repetitions, the minimum (the least
+// disturbed run) is reported beside mean and median.
+double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
 }  // namespace
 
 BENCHMARK(BM_ProtocolStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})->Args({20, 1})->Args({200, 1})
-    ->Unit(benchmark::kMillisecond)->MinTime(2.0)
-    // On a shared VM single runs spread by a third: with --benchmark_repetitions, the minimum (the
-    // least disturbed run) is reported beside mean and median.
-    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
+    ->Unit(benchmark::kMillisecond)->MinTime(2.0)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_CosineStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})->Args({20, 1})->Args({200, 1})
+    ->Unit(benchmark::kMillisecond)->MinTime(2.0)->ComputeStatistics("min", minimum);
 
 BENCHMARK_MAIN();

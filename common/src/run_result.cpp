@@ -7,7 +7,9 @@ namespace {
 
 nlohmann::json stress_json(const Stress& s) { return {{"xx", s.xx}, {"xy", s.xy}, {"yx", s.yx}, {"yy", s.yy}}; }
 
-nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 
 // A snapshot of a shear run, or of a cosine run (force and V, the field's work, no strain).
 nlohmann::json snapshot_json(const Snapshot& s, Protocol protocol) {

@@ -112,7 +112,8 @@ TEST(CosineField, EachFreeDiskFeelsTheCosineLessTheMean) {
     ASSERT_GT(std::abs(mean), 0.05) << "a mean large enough to see";
     double total = 0;
     for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(w.p.fy[i], s.force_amplitude * std::cos(kTwoPi * xs[i] / s.L) - mean, 1e-15) << integ << " disk " << i;
+      const double expected = s.force_amplitude * std::cos(kTwoPi * xs[i] / s.L) - mean;
+      EXPECT_NEAR(w.p.fy[i], expected, 1e-15) << integ << " disk " << i;
       EXPECT_EQ(w.p.fx[i], 0.0) << integ;
       total += w.p.fy[i];
     }

@@ -1,7 +1,10 @@
 // EnergyLedger: E = peculiar kinetic (relative to the ideal profile) + elastic + capillary, the work
-// done by the shear W = integral of sigma_xy shear_rate L^2 dt (trapezoidal in time), and the energy
-// removed by ruptures (eps each). For lab-frame Lees-Edwards dynamics d(E)/dt = sigma_xy^ideal
-// shear_rate L^2 exactly, where sigma^ideal takes the kinetic part relative to the ideal profile; so
+// done by the drive W = integral of its power dt (trapezoidal in time), and the energy removed by
+// ruptures (eps each). The power is the shear's sigma_xy^ideal shear_rate L^2, or in the cosine protocol
+// the field's sum_i F_i' v_y,i (cosine_field.h; the ideal profile is then zero and E's kinetic part the
+// full one). For lab-frame Lees-Edwards dynamics d(E)/dt = sigma_xy^ideal shear_rate L^2 exactly, where
+// sigma^ideal takes the kinetic part relative to the ideal profile, and in the periodic box of the
+// cosine protocol d(E)/dt = sum_i F_i' v_y,i; so
 //   residual = E(t) - E(0) + eps ruptures - W(t)
 // is zero up to integrator error. Its size relative to scale() is the run's energy error.
 #pragma once
@@ -24,7 +27,7 @@ class EnergyLedger {
   double work() const { return work_; }
   double residual(double energy, double dissipated) const { return energy - e0_ + dissipated - work_; }
   // Normalisation of the residual: the energy that flowed through the system plus a floor of
-  // 0.01 F_c D per disk, so that a quiet, unsheared box is measured on a sensible scale.
+  // 0.01 F_c D per disk, so that a quiet, undriven box is measured on a sensible scale.
   double scale(double dissipated, int n) const { return std::abs(work_) + dissipated + 0.01 * n; }
 
  private:
