@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/cosine_field.h"
+
 namespace wetgran::engine {
 namespace {
 // Disks per block of the fused predict/wrap/check and correct/measure passes (fits L1 comfortably); the

@@ -13,7 +13,6 @@
 #include <memory>
 #include <string>
 
-#include "engine/cosine_field.h"
 #include "engine/integrator.h"
 #include "engine/lees_edwards_box.h"
 #include "engine/neighbor_list.h"
@@ -21,6 +20,8 @@
 #include "engine/particles.h"
 
 namespace wetgran::engine {
+
+class CosineField;  // cosine_field.h
 
 struct StepReport {
   PairSums sums;       // of the force evaluation of this step
