@@ -6,14 +6,14 @@
 #   (c) L = 18, phi = 0.70, eps in {1e-4, 1e-3, 1e-2, 0.05, 0.1}
 # Per point, in two stages (neither uses the formula being tested):
 #   1. a coarse ramp (1 seed) from F = 8 eps nu_max / L, nu_max = 12 (above every nu of the grid), to 0 over
-#      COARSE tau: its arrest force F1 sets the range of
+#      COARSE tau, then 50 tau at F = 0: its arrest force F1 sets the range of
 #   2. the measuring ramps (SEEDS seeds) from 2 F1 down to F1 / 2 over RAMP tau (runs that do not arrest
 #      before the end are reported, not used).
 # Checks: a second ramp rate (2 x RAMP) at two points; fixed-force runs at phi 0.70, eps 0.01, L 18, from a
 # flowing start (a short ramp from 2 F1 down to the force, then held) and from rest (hysteresis); shear runs
 # at four (phi, eps) points of L = 18 for nu_shear (the gamma-dot -> 0 value of the shear runs' nu).
 # Resumable (each run is a file; an existing result is kept). About 45 CPU-minutes (25 minutes on 2 cores).
-#   scripts/study-universality.sh [--smoke]     (--smoke: 2 points at L = 8, short ramps: ~30 s)
+#   scripts/study-universality.sh [--smoke]     (--smoke: 2 points at L = 10, short ramps: ~30 s)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 SMOKE=0; [ "${1:-}" = "--smoke" ] && SMOKE=1
@@ -21,10 +21,10 @@ WGSIM=${WGSIM:-$ROOT/build/common/wgsim}
 PY=${PYTHON:-/usr/bin/python3}
 if [ $SMOKE = 1 ]; then
   OUT=${OUT:-$ROOT/out/smoke/universality}; DOC=$OUT
-  POINTS="0.70:0.05:8 0.80:0.05:8"          # phi:eps:L
-  CHECK_RATE="0.70:0.05:8"; FIXED="0.70:0.05:8"; SHEAR_POINTS="0.70:0.05:8"
-  COARSE=100; RAMP=150; SEEDS="1 2"; SNAP=20; FIXED_TIME=150
-  SHEAR_RATES="0.1 0.2"; SHEAR_PROTO="--L 8 --strain 2 --strain-skip 0.5 --snapshots 10"
+  POINTS="0.75:0.05:10 0.80:0.05:10"        # phi:eps:L
+  CHECK_RATE="0.80:0.05:10"; FIXED="0.80:0.05:10"; SHEAR_POINTS="0.80:0.05:10"
+  COARSE=300; RAMP=400; SEEDS="1 2"; SNAP=20; FIXED_TIME=300; WINDOW=10  # a tiny box stays noisy longer
+  SHEAR_RATES="0.05 0.1 0.2"; SHEAR_PROTO="--L 10 --strain 2 --strain-skip 0.5 --snapshots 10"
 else
   OUT=${OUT:-$ROOT/out/studies/universality}; DOC=$ROOT/docs/validation
   POINTS=""
@@ -34,7 +34,7 @@ else
   POINTS=$(echo $POINTS | tr ' ' '\n' | awk '!seen[$0]++' | tr '\n' ' ')
   CHECK_RATE="0.70:0.01:18 0.82:0.01:18"; FIXED="0.70:0.01:18"
   SHEAR_POINTS="0.70:0.01:18 0.70:0.05:18 0.82:0.01:18 0.60:0.05:18"
-  COARSE=500; RAMP=2000; SEEDS="1 2 3"; SNAP=100; FIXED_TIME=1500
+  COARSE=500; RAMP=2000; SEEDS="1 2 3"; SNAP=100; FIXED_TIME=1500; WINDOW=20
   SHEAR_RATES="0.01 0.02 0.04"; SHEAR_PROTO="--L 18 --strain 10 --strain-skip 4 --snapshots 150"
 fi
 mkdir -p "$OUT" "$DOC"
@@ -45,12 +45,12 @@ arrest_force() { "$PY" -c 'import json,sys
 a=json.load(open(sys.argv[1])).get("summary",{}).get("arrest") or {}
 print(a["force"] if a.get("arrested") and a.get("force") else "")' "$1"; }
 mul() { "$PY" -c "import sys; print(repr(float(sys.argv[1]) * float(sys.argv[2])))" "$1" "$2"; }
-base() { echo "--protocol cosine --phi $1 --eps $2 --L $3 --snapshots $SNAP"; }
+base() { echo "--protocol cosine --phi $1 --eps $2 --L $3 --snapshots $SNAP --arrest-window $WINDOW"; }
 
 # Stage 1: coarse ramps.
 for pt in $POINTS; do IFS=: read -r p e L <<<"$pt"
   f0=$("$PY" -c "import sys; print(repr(8 * float(sys.argv[1]) * 12 / float(sys.argv[2])))" "$e" "$L")
-  echo "coarse_$(tag $p $e $L) $(base $p $e $L) --seed 101 --force-start $f0 --force-amplitude 0 --ramp-time $COARSE --time $COARSE --time-skip 0"
+  echo "coarse_$(tag $p $e $L) $(base $p $e $L) --seed 101 --force-start $f0 --force-amplitude 0 --ramp-time $COARSE --time $((COARSE + 50)) --time-skip 0"
 done | OUT=$OUT WGSIM=$WGSIM "$GRID"
 
 # Stage 2: measuring ramps, the second ramp rate, fixed forces.

@@ -12,7 +12,7 @@ JOBS=${JOBS:-$(nproc)}
 mkdir -p "$OUT"
 export WGSIM OUT
 # (trailing blanks are stripped: xargs -L would join such a line with the next one)
-grep -v '^\s*\(#\|$\)' | sed 's/[[:space:]]*$//' | xargs -P "$JOBS" -L 1 bash -c '
+grep -v '^\s*\(#\|$\)' | sed 's/[[:space:]]*$//' | xargs -r -P "$JOBS" -L 1 bash -c '
   name=$0
   [ -s "$OUT/$name.json" ] && ! grep -q "\"status\": *\"cancelled\"" "$OUT/$name.json" && exit 0
   "$WGSIM" "$@" -q --no-frame --out "$OUT/$name.json" || echo "run $name: exit $? (see $OUT/$name.json)" >&2

@@ -242,7 +242,7 @@ TEST(CosineRun, FlowFollowsTheForceWithTheCosineProfile) {
 TEST(CosineRun, RampToZeroArrestsAndALargeFixedForceDoesNot) {
   // eps 0.1: at eps 0.05 a box this small keeps rupturing now and then until F has reached 0.
   const RunSpec ramp = cosine_spec({{"eps", 0.1}, {"force_start", 0.2}, {"force_amplitude", 0.0}, {"ramp_time", 100.0},
-                                    {"time", 120.0}, {"time_skip", 0.0}, {"arrest_window", 5.0}, {"snapshots", 25}});
+                                    {"time", 200.0}, {"time_skip", 0.0}, {"arrest_window", 5.0}, {"snapshots", 25}});
   const RunResult r = run_simulation(ramp);
   ASSERT_EQ(r.status, RunStatus::Ok) << r.error;
   const auto& a = r.summary.arrest;
@@ -274,27 +274,29 @@ TEST(CosineRun, RampToZeroArrestsAndALargeFixedForceDoesNot) {
   EXPECT_TRUE(j["summary"]["arrest"]["force"].is_null());
 }
 
-TEST(ArrestWatch, FirstRuptureFreeWindowMarksTheLastRupture) {
-  engine::ArrestWatch w(4);
-  const std::int64_t ruptures[] = {0, 0, 1, 0, 2, 0, 0, 0, 0, 1, 0};  // steps 1..11
-  for (std::int64_t n = 1; n <= 8; ++n) {
-    w.add(n, ruptures[n - 1]);
-    EXPECT_FALSE(w.arrested()) << "step " << n;
-  }
-  w.add(9, ruptures[8]);  // 9 - 5 = 4 rupture-free steps
+TEST(ArrestWatch, TheFlowsDisplacementStaysPutForTheLastWindow) {
+  // dt 0.1, window 10 steps (1 tau), sampled every step (window / 64 < 1).
+  engine::ArrestWatch w(10, 1000, 0.1);
+  w.start(1.0);
+  std::int64_t n = 0;
+  for (; n < 20; ++n) w.add(n + 1, 1.0);  // flowing: X = 2 D
+  EXPECT_FALSE(w.arrested());
+  EXPECT_NEAR(w.displacement(), 2.0, 1e-12);
+  for (; n < 25; ++n) w.add(n + 1, 0.0);  // X stops at 2.05 (the trapezoid of the last step)...
+  EXPECT_FALSE(w.arrested()) << "stopped for less than the window";
+  for (; n < 40; ++n) w.add(n + 1, n % 2 ? 0.2 : -0.2);  // ...and rattles within 0.02 D of it
   EXPECT_TRUE(w.arrested());
-  EXPECT_EQ(w.arrest_step(), 5);
-  w.add(10, ruptures[9]);
-  w.add(11, ruptures[10]);
-  EXPECT_EQ(w.arrest_step(), 5) << "the first arrest stays";
+  EXPECT_EQ(w.arrest_step(), 19) << "the last sample at least kArrestDistance from the final X (1.9 vs ~2.05)";
+  for (; n < 45; ++n) w.add(n + 1, 1.0);  // flowing again: no arrest at the end
+  EXPECT_FALSE(w.arrested());
 
-  engine::ArrestWatch none(3);  // never a rupture: arrested at t = 0 once the window has passed
-  none.add(1, 0);
-  none.add(2, 0);
-  EXPECT_FALSE(none.arrested());
-  none.add(3, 0);
-  EXPECT_TRUE(none.arrested());
-  EXPECT_EQ(none.arrest_step(), 0);
+  engine::ArrestWatch rest(10, 1000, 0.1);  // never moved: arrested at t = 0 once the window has passed
+  rest.start(0.0);
+  for (std::int64_t k = 1; k <= 9; ++k) rest.add(k, 0.01);
+  EXPECT_FALSE(rest.arrested());
+  rest.add(10, 0.01);
+  EXPECT_TRUE(rest.arrested());
+  EXPECT_EQ(rest.arrest_step(), 0);
 }
 
 TEST(CosineRun, SameSeedIsBitIdentical) {

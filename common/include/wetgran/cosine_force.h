@@ -3,16 +3,13 @@
 // linear ramp from force_start at t = 0 to force_amplitude at t = ramp_time, held after it.
 #pragma once
 
-#include <algorithm>
-
 #include "wetgran/run_spec.h"
 
 namespace wetgran {
 
 inline double field_force_at(const RunSpec& s, double t) {
-  if (!(s.ramp_time > 0)) return s.force_amplitude;
-  const double f = std::min(t / s.ramp_time, 1.0);
-  return s.force_start + (s.force_amplitude - s.force_start) * f;
+  if (!(s.ramp_time > 0) || t >= s.ramp_time) return s.force_amplitude;  // exactly, after the ramp
+  return s.force_start + (s.force_amplitude - s.force_start) * (t / s.ramp_time);
 }
 
 }  // namespace wetgran

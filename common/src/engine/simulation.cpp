@@ -99,7 +99,7 @@ void Simulation::setup(RunResult& res) {
     snapshot_steps_.push_back(std::clamp<std::int64_t>(std::llround(s * time_scale_ / dt_), 1, steps_total_));
   }
   window_from_ = spec_.snapshots == 1 ? skip_step_ : snapshot_steps_.front();
-  arrest_ = ArrestWatch(static_cast<std::int64_t>(steps_for_time(spec_.arrest_window, dt_)));
+  arrest_ = ArrestWatch(static_cast<std::int64_t>(steps_for_time(spec_.arrest_window, dt_)), steps_total_, dt_);
   res.dt = dt_;
 
   if (stop_requested()) throw Cancelled{"cancelled after the initial packing"};
@@ -107,7 +107,10 @@ void Simulation::setup(RunResult& res) {
   if (!start.failure.empty()) fail(0, start.failure);
   sums_ = start.sums;
   prof_.accumulate(p_, box_);
-  if (cosine_) field_.measure(p_, 0, n);
+  if (cosine_) {
+    field_.measure(p_, 0, n);
+    arrest_.start(field_.flow_amplitude());
+  }
   const double e0 = energy_now(prof_);
   ledger_.start(e0, drive_power());
   if (skip_step_ == 0) skip_energy_ = e0;
@@ -154,7 +157,7 @@ void Simulation::absorb(std::int64_t n, const StepReport& rep) {
       V_sum_ += field_.flow_amplitude();
       ++V_steps_;
     }
-    arrest_.add(n, sums_.ruptures);
+    arrest_.add(n, field_.flow_amplitude());
   }
   const double power = drive_power();
   if (!std::isfinite(power + sums_.wxx + sums_.wyy)) fail(n, "non-finite force or velocity");

@@ -62,7 +62,8 @@ std::vector<RunParameter> make_table() {
   t.push_back(field(&RunSpec::arrest_window,
                     {.name = "arrest_window", .default_value = 20.0, .range = {0.0, 1e6, true},
                      .unit = units::kTimeUnit,
-                     .meaning = "the flow has arrested when no bridge ruptures for this long (docs/engine.md)",
+                     .meaning = "the flow has arrested when its cosine mode moved less than 0.1 D during the last "
+                                "arrest_window of the run (docs/engine.md)",
                      .protocol = "cosine"}));
   // --- run length ---
   t.push_back(field(&RunSpec::strain, {.name = "strain", .default_value = 10.0, .range = {0.0, 1e6, true},
