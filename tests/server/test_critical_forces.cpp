@@ -1,0 +1,123 @@
+// GET /v1/critical-forces and /v1/universality through a real daemon: small ramp runs of the cosine
+// protocol and shear runs of the same point are simulated by the daemon's workers; the documents served
+// must be the analysis library's own documents of the stored results (the same numbers as
+// `wgsim fit --critical`), with nu_shear from the shear runs, and the query parameters checked.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_support.h"
+#include "wetgran/analysis.h"
+
+using namespace wgtest;
+using namespace std::chrono_literals;
+namespace wa = wetgran::analysis;
+
+namespace {
+
+// Two seeds of a decreasing ramp that arrests well before the end (L = 10, a few hundred tau: ~0.5 s each).
+const nlohmann::json kRampSweep = {{"protocol", "cosine"}, {"phi", 0.8},        {"eps", 0.05},
+                                   {"L", 10},              {"force_start", 0.2}, {"force_amplitude", 0},
+                                   {"ramp_time", 300},     {"time", 300},        {"time_skip", 0},
+                                   {"snapshots", 5},       {"arrest_window", 10}, {"seeds", {1, 2}}};
+// Shear runs of the same point at three rates: the fit's nu_measured is nu_shear.
+const nlohmann::json kShearSweep = {{"phi", 0.8},      {"eps", 0.05},      {"L", 10},
+                                    {"shear_rate", {0.05, 0.1, 0.2}}, {"strain", 2}, {"strain_skip", 0.5},
+                                    {"snapshots", 10}, {"seeds", {1, 2, 3}}};
+
+void wait_sweep(const Client& c, const std::string& id) {
+  ASSERT_TRUE(wait_for([&] { return c.get("/v1/sweeps/" + id + "?runs=false").json().value("finished", false); }, 120s))
+      << "sweep " << id << " did not finish";
+}
+
+}  // namespace
+
+TEST(CriticalForces, ServeTheAnalysisOfTheStoredCosineRunsWithNuShear) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "2"});
+  d.start();
+  auto c = d.client();
+  // Before any cosine run: an empty list, and a universality document without B.
+  auto empty = c.get("/v1/critical-forces");
+  ASSERT_EQ(empty.status, 200) << empty.body;
+  EXPECT_TRUE(empty.json()["points"].empty());
+  auto none = c.get("/v1/universality");
+  ASSERT_EQ(none.status, 200) << none.body;
+  EXPECT_TRUE(none.json()["B"].is_null()) << none.body;
+
+  auto ramps = c.post_json("/v1/sweeps", kRampSweep);
+  ASSERT_EQ(ramps.status, 202) << ramps.body;
+  auto shear = c.post_json("/v1/sweeps", kShearSweep);
+  ASSERT_EQ(shear.status, 202) << shear.body;
+  const nlohmann::json ramp_sweep = ramps.json(), shear_sweep = shear.json();
+  wait_sweep(c, ramp_sweep["id"]);
+  wait_sweep(c, shear_sweep["id"]);
+
+  // The analysis library's documents of the stored results.
+  std::vector<wa::CosineDigest> cosine;
+  for (const auto& run : ramp_sweep["runs"]) {
+    auto res = c.get("/v1/runs/" + run["id"].get<std::string>() + "/result");
+    ASSERT_EQ(res.status, 200) << res.body;
+    ASSERT_EQ(res.json()["status"], "ok") << res.body;
+    cosine.push_back(wa::cosine_digest_from_result(res.json(), run["id"]));
+  }
+  std::vector<wa::RunDigest> shear_runs;
+  wa::FitOptions opt;
+  opt.bootstrap_replicas = 0;
+  for (const auto& run : shear_sweep["runs"]) {
+    auto res = c.get("/v1/runs/" + run["id"].get<std::string>() + "/result");
+    ASSERT_EQ(res.status, 200) << res.body;
+    shear_runs.push_back(wa::digest_run(res.json(), opt.filter, run["id"]));
+  }
+  std::vector<std::string> warnings;
+  const auto nu = wa::shear_nu_of_runs(shear_runs, opt, warnings);
+  ASSERT_TRUE(nu.has_value()) << (warnings.empty() ? "" : warnings.front());
+  const wa::CriticalForce expected = wa::critical_force(cosine, nu);
+  ASSERT_TRUE(expected.has_F_c()) << "the ramps must arrest: " << wa::to_json(expected).dump();
+
+  auto r = c.get("/v1/critical-forces?phi=0.8&eps=0.05&L=10");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const auto points = r.json()["points"];
+  ASSERT_EQ(points.size(), 1u) << r.body;
+  const auto got = wa::critical_force_from_json(points[0]);
+  EXPECT_EQ(got.runs_used, 2);
+  EXPECT_DOUBLE_EQ(got.F_c, expected.F_c);
+  EXPECT_DOUBLE_EQ(got.F_c_err, expected.F_c_err);
+  EXPECT_DOUBLE_EQ(got.nu_cosine, expected.F_c * 10 / (8 * 0.05));
+  EXPECT_DOUBLE_EQ(got.nu_shear, nu->value);
+  EXPECT_DOUBLE_EQ(got.ratio, expected.ratio);
+  EXPECT_TRUE(std::isfinite(got.ratio_err));
+  // Other filters: the point is at L = 10 only.
+  EXPECT_EQ(c.get("/v1/critical-forces?L=10").json()["points"].size(), 1u);
+  EXPECT_TRUE(c.get("/v1/critical-forces?L=12").json()["points"].empty());
+  EXPECT_TRUE(c.get("/v1/critical-forces?eps=0.1").json()["points"].empty());
+
+  auto u = c.get("/v1/universality?L=10");
+  ASSERT_EQ(u.status, 200) << u.body;
+  const auto uj = u.json();
+  const wa::Universality want = wa::universality(std::vector<wa::CriticalForce>{got}, 10.0);
+  EXPECT_EQ(uj["L"], 10.0);
+  ASSERT_EQ(uj["points"].size(), 1u);
+  EXPECT_DOUBLE_EQ(uj["B"].get<double>(), want.B);
+  EXPECT_DOUBLE_EQ(uj["B_err"].get<double>(), want.B_err);
+  EXPECT_EQ(uj["B_paper"], 0.2);
+  EXPECT_TRUE(c.get("/v1/universality?L=12").json()["points"].empty());
+}
+
+TEST(CriticalForces, QueryParametersAreTheTablesAndNothingElse) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "0"});
+  d.start();
+  auto c = d.client();
+  for (const char* bad : {"/v1/critical-forces?L=1", "/v1/critical-forces?phi=0.99", "/v1/universality?L=1e9"}) {
+    auto r = c.get(bad);
+    EXPECT_EQ(r.status, 422) << bad << ": " << r.body;
+  }
+  auto r = c.get("/v1/critical-forces?phi=abc");
+  EXPECT_EQ(r.status, 400) << r.body;
+  EXPECT_EQ(r.json()["field"], "phi") << r.body;
+  r = c.get("/v1/universality?phi=0.7");
+  EXPECT_EQ(r.status, 400) << "universality takes L only: " << r.body;
+  r = c.get("/v1/critical-forces?filter=local");
+  EXPECT_EQ(r.status, 400) << r.body;
+}
