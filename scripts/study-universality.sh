@@ -4,15 +4,14 @@
 #   (a) eps = 0.01, phi in {0.70, 0.82}, L in {12, 18, 24, 36}
 #   (b) L = 18, eps in {0.01, 0.05}, phi in {0.60, 0.65, 0.70, 0.75, 0.82}
 #   (c) L = 18, phi = 0.70, eps in {1e-4, 1e-3, 1e-2, 0.05, 0.1}
-# Per point, in two stages (neither uses the formula being tested):
-#   1. a coarse ramp (1 seed) from F = 8 eps nu_max / L, nu_max = 12 (above every nu of the grid), to 0 over
-#      COARSE tau, then 50 tau at F = 0: its arrest force F1 sets the range of
-#   2. the measuring ramps (SEEDS seeds) from 2 F1 down to F1 / 2 over RAMP tau (runs that do not arrest
-#      before the end are reported, not used).
-# Checks: a second ramp rate (2 x RAMP) at two points; fixed-force runs at phi 0.70, eps 0.01, L 18, from a
-# flowing start (a short ramp from 2 F1 down to the force, then held) and from rest (hysteresis); shear runs
-# at four (phi, eps) points of L = 18 for nu_shear (the gamma-dot -> 0 value of the shear runs' nu).
-# Resumable (each run is a file; an existing result is kept). About 45 CPU-minutes (25 minutes on 2 cores).
+# Per point, SEEDS decreasing ramps from F0 = 3 F_pred to 0 over RAMP x L/18 tau (the flow's inertia grows
+# with L), F_pred = 8 eps nu_theory / L with nu_theory of Eq. 2 (B = 0.20): the formula only sets the scan
+# range; a ramp that never flows, or does not arrest by its end, is reported and not used.
+# Checks: a second ramp rate (2 x RAMP) at two points; fixed-force runs at one point, from a flowing start
+# (a ramp from F0 down to k F_c within RAMP/10, then held) and from rest (hysteresis), k around the
+# measured F_c; shear runs at four (phi, eps) points of L = 18 for nu_shear (the gamma-dot -> 0 value of
+# the shear runs' nu).
+# Resumable (each run is a file; an existing result is kept). About 40 CPU-minutes (25 minutes on 2 cores).
 #   scripts/study-universality.sh [--smoke]     (--smoke: 2 points at L = 10, short ramps: ~30 s)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -23,7 +22,7 @@ if [ $SMOKE = 1 ]; then
   OUT=${OUT:-$ROOT/out/smoke/universality}; DOC=$OUT
   POINTS="0.75:0.05:10 0.80:0.05:10"        # phi:eps:L
   CHECK_RATE="0.80:0.05:10"; FIXED="0.80:0.05:10"; SHEAR_POINTS="0.80:0.05:10"
-  COARSE=300; RAMP=400; SEEDS="1 2"; SNAP=20; FIXED_TIME=300; WINDOW=10  # a tiny box stays noisy longer
+  RAMP=400; SEEDS="1 2"; SNAP=20; FIXED_TIME=300; WINDOW=10
   SHEAR_RATES="0.05 0.1 0.2"; SHEAR_PROTO="--L 10 --strain 2 --strain-skip 0.5 --snapshots 10"
 else
   OUT=${OUT:-$ROOT/out/studies/universality}; DOC=$ROOT/docs/validation
@@ -34,51 +33,56 @@ else
   POINTS=$(echo $POINTS | tr ' ' '\n' | awk '!seen[$0]++' | tr '\n' ' ')
   CHECK_RATE="0.70:0.01:18 0.82:0.01:18"; FIXED="0.70:0.01:18"
   SHEAR_POINTS="0.70:0.01:18 0.70:0.05:18 0.82:0.01:18 0.60:0.05:18"
-  COARSE=500; RAMP=2000; SEEDS="1 2 3"; SNAP=100; FIXED_TIME=1500; WINDOW=20
+  RAMP=2000; SEEDS="1 2 3"; SNAP=100; FIXED_TIME=1500; WINDOW=20
   SHEAR_RATES="0.01 0.02 0.04"; SHEAR_PROTO="--L 18 --strain 10 --strain-skip 4 --snapshots 150"
 fi
 mkdir -p "$OUT" "$DOC"
 GRID="$ROOT/scripts/study/run-grid.sh"
 tag() { echo "phi$1_eps$2_L$3"; }
-# The arrest force of a result (empty when it did not arrest).
-arrest_force() { "$PY" -c 'import json,sys
-a=json.load(open(sys.argv[1])).get("summary",{}).get("arrest") or {}
-print(a["force"] if a.get("arrested") and a.get("force") else "")' "$1"; }
+# F_pred of a point (scan range only; the formula is analysis/theory.h's: nu = -B sqrt(phi/(0.84-phi)) ln(4 eps/3)).
+f_pred() { "$PY" -c 'import math,sys
+phi,eps,L=map(float,sys.argv[1:4])
+print(repr(8*eps*0.2*math.sqrt(phi/(0.84-phi))*-math.log(4*eps/3)/L))' "$1" "$2" "$3"; }
+# The mean arrest force of the ramp results given (empty when none arrested after flowing).
+mean_arrest() { "$PY" -c 'import json,sys
+f=[]
+for p in sys.argv[1:]:
+    try: a=json.load(open(p)).get("summary",{}).get("arrest") or {}
+    except (OSError,ValueError): continue
+    if a.get("arrested") and a.get("time"): f.append(a["force"])
+print(repr(sum(f)/len(f)) if f else "")' "$@"; }
 mul() { "$PY" -c "import sys; print(repr(float(sys.argv[1]) * float(sys.argv[2])))" "$1" "$2"; }
+ramp_len() { echo $(( $1 * $2 / 18 )); }  # RAMP x L / 18 (integer tau)
 base() { echo "--protocol cosine --phi $1 --eps $2 --L $3 --snapshots $SNAP --arrest-window $WINDOW"; }
 
-# Stage 1: coarse ramps.
+# Stage 1: the measuring ramps, and the second ramp rate.
 for pt in $POINTS; do IFS=: read -r p e L <<<"$pt"
-  f0=$("$PY" -c "import sys; print(repr(8 * float(sys.argv[1]) * 12 / float(sys.argv[2])))" "$e" "$L")
-  echo "coarse_$(tag $p $e $L) $(base $p $e $L) --seed 101 --force-start $f0 --force-amplitude 0 --ramp-time $COARSE --time $((COARSE + 50)) --time-skip 0"
-done | OUT=$OUT WGSIM=$WGSIM "$GRID"
-
-# Stage 2: measuring ramps, the second ramp rate, fixed forces.
-for pt in $POINTS; do IFS=: read -r p e L <<<"$pt"
-  t=$(tag $p $e $L); f1=$(arrest_force "$OUT/coarse_$t.json")
-  if [ -z "$f1" ]; then echo "study-universality: the coarse ramp at $t did not arrest; point skipped" >&2; continue; fi
-  hi=$(mul "$f1" 2); lo=$(mul "$f1" 0.5)
+  t=$(tag $p $e $L); f0=$(mul "$(f_pred $p $e $L)" 3); T=$(ramp_len $RAMP ${L%.*})
   for s in $SEEDS; do
-    echo "ramp_${t}_T${RAMP}_s$s $(base $p $e $L) --seed $s --force-start $hi --force-amplitude $lo --ramp-time $RAMP --time $RAMP --time-skip 0"
+    echo "ramp_${t}_T${T}_s$s $(base $p $e $L) --seed $s --force-start $f0 --force-amplitude 0 --ramp-time $T --time $T --time-skip 0"
   done
   if [[ " $CHECK_RATE " == *" $pt "* ]]; then
-    slow=$((2 * RAMP))
     for s in $SEEDS; do
-      echo "ramp_${t}_T${slow}_s$s $(base $p $e $L) --seed $s --force-start $hi --force-amplitude $lo --ramp-time $slow --time $slow --time-skip 0"
+      echo "ramp_${t}_T$((2 * T))_s$s $(base $p $e $L) --seed $s --force-start $f0 --force-amplitude 0 --ramp-time $((2 * T)) --time $((2 * T)) --time-skip 0"
     done
   fi
-  if [[ " $FIXED " == *" $pt "* ]]; then
-    for k in 0.8 1.2; do  # from a flowing start: 2 F1 down to k F1 within the first tenth, then held
-      f=$(mul "$f1" $k)
-      for s in 1 2; do
-        echo "flowing_${t}_k${k}_s$s $(base $p $e $L) --seed $s --force-start $hi --force-amplitude $f --ramp-time $((FIXED_TIME / 10)) --time $FIXED_TIME --time-skip $((FIXED_TIME / 2))"
-      done
+done | OUT=$OUT WGSIM=$WGSIM "$GRID"
+
+# Stage 2: fixed forces around the measured F_c.
+for pt in $FIXED; do IFS=: read -r p e L <<<"$pt"
+  t=$(tag $p $e $L); f0=$(mul "$(f_pred $p $e $L)" 3); T=$(ramp_len $RAMP ${L%.*})
+  fc=$(mean_arrest "$OUT"/ramp_${t}_T${T}_s*.json)
+  if [ -z "$fc" ]; then echo "study-universality: no ramp at $t arrested; no fixed-force runs" >&2; continue; fi
+  for k in 0.8 1.2; do  # from a flowing start: F0 down to k F_c within RAMP/10, then held
+    f=$(mul "$fc" $k)
+    for s in 1 2; do
+      echo "flowing_${t}_k${k}_s$s $(base $p $e $L) --seed $s --force-start $f0 --force-amplitude $f --ramp-time $((FIXED_TIME / 10)) --time $FIXED_TIME --time-skip $((FIXED_TIME / 2))"
     done
-    for k in 1.2 1.5 2 3; do  # from rest: does the packing start to flow at k F1?
-      f=$(mul "$f1" $k)
-      echo "rest_${t}_k${k}_s1 $(base $p $e $L) --seed 1 --force-amplitude $f --time $FIXED_TIME --time-skip $((FIXED_TIME / 2))"
-    done
-  fi
+  done
+  for k in 1.2 1.5 2 3; do  # from rest: does the packing start to flow at k F_c?
+    f=$(mul "$fc" $k)
+    echo "rest_${t}_k${k}_s1 $(base $p $e $L) --seed 1 --force-amplitude $f --time $FIXED_TIME --time-skip $((FIXED_TIME / 2))"
+  done
 done | OUT=$OUT WGSIM=$WGSIM "$GRID"
 
 # Shear runs for nu_shear.

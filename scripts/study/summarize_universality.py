@@ -36,7 +36,7 @@ def cosine_runs(out):
     runs = []
     for path in sorted(glob.glob(os.path.join(out, "*.json"))):
         name = os.path.basename(path)[:-5]
-        if not name.startswith(("ramp_", "flowing_", "rest_", "coarse_")):
+        if not name.startswith(("ramp_", "flowing_", "rest_")):
             continue
         r = load(path)
         if not r or r.get("status") != "ok":
