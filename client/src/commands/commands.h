@@ -24,6 +24,8 @@ Command add_status(CLI::App& app);
 Command add_fetch(CLI::App& app);
 Command add_fit(CLI::App& app);
 Command add_bands(CLI::App& app);
+Command add_critical(CLI::App& app);      // critical.cpp
+Command add_universality(CLI::App& app);  // critical.cpp
 Command add_cancel(CLI::App& app);
 Command add_list(CLI::App& app);
 Command add_retry(CLI::App& app);

@@ -1,0 +1,59 @@
+// wgclient critical and universality against a real daemon holding small cosine ramp runs: the table and
+// the JSON are the daemon's documents, an empty store exits 4 with a hint, and bad options exit 2.
+#include <gtest/gtest.h>
+
+#include "cli_harness.h"
+
+using wgtest::cat;
+using wgtest::has;
+using wgtest::run_cli;
+
+namespace {
+
+// Two seeds of a decreasing ramp that arrests well before its end (L = 10, 300 tau: ~0.5 s each).
+const std::vector<std::string> kRamps = {"--protocol", "cosine", "--phi", "0.8", "--eps", "0.05", "--L", "10",
+                                         "--force-start", "0.2", "--force-amplitude", "0", "--ramp-time", "300",
+                                         "--time", "300", "--time-skip", "0", "--snapshots", "5",
+                                         "--arrest-window", "10", "--seeds", "2"};
+
+}  // namespace
+
+TEST(CliCritical, CriticalAndUniversalityShowTheDaemonsDocuments) {
+  wgtest::TempDir dir;
+  wgtest::Daemon daemon(dir);
+  auto cli = [&](const std::vector<std::string>& args) { return run_cli(cat({"--server", daemon.url()}, args), {}, 120); };
+
+  auto r = cli({"critical"});
+  EXPECT_EQ(r.code, 4) << r.all();
+  EXPECT_TRUE(has(r.err, "sweep --protocol cosine")) << r.all();
+  r = cli({"universality"});
+  EXPECT_EQ(r.code, 4) << r.all();
+
+  r = cli(cat({"sweep", "--wait"}, kRamps));
+  ASSERT_EQ(r.code, 0) << r.all();
+
+  r = cli({"--json", "critical", "--phi", "0.8", "--eps", "0.05", "--L", "10"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto doc = r.json();
+  ASSERT_EQ(doc["points"].size(), 1u) << r.out;
+  const auto& point = doc["points"][0];
+  EXPECT_EQ(point["runs_used"], 2);
+  ASSERT_TRUE(point["F_c"].is_number()) << r.out;
+
+  r = cli({"critical", "--L", "10"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  for (const char* column : {"F_c", "nu_cosine", "nu_theory", "nu_shear"}) EXPECT_TRUE(has(r.out, column)) << r.out;
+  EXPECT_TRUE(has(r.out, "0.8")) << r.out;
+
+  r = cli({"universality", "--L", "10"});
+  EXPECT_TRUE(has(r.out, "B = ")) << r.all();
+  EXPECT_TRUE(has(r.out, "the paper: 0.2")) << r.all();
+  // One point has no spread between points: B is fitted from the point's error alone.
+  EXPECT_EQ(r.code, 0) << r.all();
+
+  r = cli({"--json", "universality", "--L", "12"});
+  EXPECT_EQ(r.code, 4) << r.all();
+  r = cli({"critical", "--phi", "2"});
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_TRUE(has(r.err, "--phi")) << r.all();
+}
