@@ -91,11 +91,11 @@ export function filterText(f = {}) {
   return `${esc(f.mode)} filter, threshold ${esc(f.threshold)}, ${f.window ? 'window-averaged' : 'instantaneous'} profiles`;
 }
 
-// Whether runs are queued or running where a view looks (any of the given keys may be left out), so
-// that a view refreshes only while its data can change. Unknown (run list not loaded): yes.
-export function pendingAt(catalog, { phi, eps, L } = {}) {
+// Whether runs of the protocol are queued or running where a view looks (any of phi, eps, L may be left
+// out), so that a view refreshes only while its data can change. Unknown (run list not loaded): yes.
+export function pendingAt(catalog, { phi, eps, L, protocol = 'shear' } = {}) {
   if (!catalog.loaded) return true;
-  return catalog.list().some((p) => (phi === undefined || p.phi === phi) && (eps === undefined || p.eps === eps) &&
+  return catalog.list(protocol).some((p) => (phi === undefined || p.phi === phi) && (eps === undefined || p.eps === eps) &&
     (L === undefined || p.L === L) && (p.queued || 0) + (p.running || 0) > 0);
 }
 

@@ -10,9 +10,10 @@ import collapse from './views/collapse.js';
 import bands from './views/bands.js';
 import cost from './views/cost.js';
 import snapshot from './views/snapshot.js';
+import universality from './views/universality.js';
 
-const VIEWS = { queue, flow, collapse, bands, cost, snapshot };
-const NUMERIC = new Set(['phi', 'eps', 'L', 'snap', 'threshold']);
+const VIEWS = { queue, flow, collapse, bands, cost, snapshot, universality };
+const NUMERIC = new Set(['phi', 'eps', 'L', 'pL', 'snap', 'threshold']);
 const $ = (id) => document.getElementById(id);
 
 const app = {

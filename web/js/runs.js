@@ -1,6 +1,6 @@
 // Runs of one point and the immutable documents of done runs (result, frame), cached in memory.
 import { get } from './api.js';
-import { esc } from './format.js';
+import { esc, isNum } from './format.js';
 
 const cache = new Map();
 const MAX_CACHED = 12;
@@ -31,4 +31,10 @@ export function runPicker(runs, current, id = 'run-pick') {
   const opts = runs.map((r) => `<option value="${esc(r.id)}"${r.id === current ? ' selected' : ''}>γ̇ = ${esc(r.params.shear_rate)}, seed ${esc(r.params.seed)} — ${esc(r.id)}</option>`);
   if (current && !runs.some((r) => r.id === current)) opts.unshift(`<option value="${esc(current)}" selected>${esc(current)}</option>`);
   return `<label>run <select id="${id}">${opts.join('')}</select></label>`;
+}
+
+// How a cosine run drives its flow: "F 0.1 → 0 over 60 τ" (a ramp) or "F = 0.02 fixed" (F in F_c).
+export function cosineDrive(p) {
+  return isNum(p.ramp_time) && p.ramp_time > 0 && isNum(p.force_start)
+    ? `F ${p.force_start} → ${p.force_amplitude} over ${p.ramp_time} τ` : `F = ${p.force_amplitude} fixed`;
 }

@@ -2,8 +2,10 @@
 // GET /v1/health (counts), GET /v1/sweeps, GET /v1/sweeps/{id}?runs=false, GET /v1/runs?state=&sweep=&limit=&cursor=,
 // DELETE /v1/runs/{id}, POST /v1/runs/{id}/retry.
 import { api, get } from '../api.js';
+import { protocolOf } from '../catalog.js';
 import { errorBox, emptyStoreHtml } from '../common.js';
 import { esc, fmtDate, fmtDuration, isNum } from '../format.js';
+import { cosineDrive } from '../runs.js';
 
 const PAGE = 100;
 const STATES = ['queued', 'running', 'done', 'failed', 'cancelled'];
@@ -53,10 +55,18 @@ const list = (v) => (Array.isArray(v) ? (v.length > 6 ? `${v.slice(0, 3).join(',
 function sweepSummary(req) {
   if (!req) return '';
   const seeds = Array.isArray(req.seeds) ? `${req.seeds.length} seeds` : `${req.seeds ?? 1} seeds`;
+  if (req.protocol === 'cosine') {
+    const ramp = req.force_start !== undefined ? ` from F {${esc(list(req.force_start))}} over {${esc(list(req.ramp_time))}} τ` : '';
+    return `cosine: φ {${esc(list(req.phi))}} × ε {${esc(list(req.eps))}} × F {${esc(list(req.force_amplitude))}}${ramp} × L {${esc(list(req.L ?? 20))}} × ${esc(seeds)}`;
+  }
   return `φ {${esc(list(req.phi))}} × ε {${esc(list(req.eps))}} × γ̇ {${esc(list(req.shear_rate))}} × L {${esc(list(req.L ?? 20))}} × ${esc(seeds)}`;
 }
 
 function pointLinks(p, r) {
+  if (protocolOf(p) === 'cosine') {
+    const run = r && r.state === 'done' ? `&run=${r.id}` : '';
+    return `<a href="#/universality?phi=${p.phi}&eps=${p.eps}&pL=${p.L}${run}" title="critical force of this point and this run's profile">universality</a>`;
+  }
   const base = `phi=${p.phi}&eps=${p.eps}&L=${p.L}`;
   let html = `<a href="#/flow?${base}" title="flow curve of this point">flow</a>`;
   if (r && r.state === 'done') {
@@ -93,7 +103,7 @@ function runRow(r) {
     ? ` <span class="muted" title="waiting in the Slurm queue">pending${r.executor_reason ? ` (${esc(r.executor_reason)})` : ''}</span>` : '';
   return `<tr data-run="${esc(r.id)}" data-state="${esc(r.state)}">
     <td class="mono" title="${esc(r.id)}">${esc(r.id)}</td>
-    <td class="num">${esc(p.phi)}</td><td class="num">${esc(p.eps)}</td><td class="num">${esc(p.shear_rate)}</td>
+    <td class="num">${esc(p.phi)}</td><td class="num">${esc(p.eps)}</td><td class="num">${protocolOf(p) === 'cosine' ? `<span class="muted" title="cosine protocol: ${esc(cosineDrive(p))}">cosine</span>` : esc(p.shear_rate)}</td>
     <td class="num">${esc(p.L)}</td><td class="num">${esc(p.seed)}</td>
     <td><span class="state ${esc(r.state)}">${esc(r.state)}</span>${waiting}${err}</td>
     <td>${runProgress(r)}</td>
