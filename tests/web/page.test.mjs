@@ -20,12 +20,17 @@ const TOKEN = 'web-test-token-4711';
 const FILTER = 'filter=amplitude&window=1';
 const API_FILTER = 'filter=amplitude&window=true';
 const TINY = { L: 8, strain: 1, strain_skip: 0.25, snapshots: 5 };
+// Tiny cosine runs (docs/engine.md, Protocols): the force ramps down from a flowing 0.1 to 0 over the
+// whole run, so the flow arrests on the way and each point gets a critical force.
+const COSINE = { protocol: 'cosine', phi: [0.7, 0.8], eps: [0.05], L: 8, force_start: 0.1, force_amplitude: 0, ramp_time: 60,
+  time: 60, time_skip: 0, snapshots: 10, seeds: [1, 2] };
+const SHEAR_RUNS = 24, COSINE_RUNS = 4;
 
 // The page's own formatting, so that expected texts are spelled as the page spells them. Imported as a
 // data: URL, which Node always reads as an ES module (a .js file outside a "type": "module" package is read
 // as CommonJS by Node 18, Debian 12's Node).
 const formatSource = await readFile(join(WEB_ROOT, 'js/format.js'), 'utf8');
-const { fmtPM, fmtDuration } = await import(`data:text/javascript,${encodeURIComponent(formatSource)}`);
+const { fmt, fmtPM, fmtDuration } = await import(`data:text/javascript,${encodeURIComponent(formatSource)}`);
 
 let d;            // the daemon with data
 let context, page, profileDir;
@@ -33,7 +38,7 @@ const pageErrors = [];
 const external = [];  // requests that leave the loopback daemons (the page must work offline)
 const analysisRequests = [];  // URLs of the page's requests to the analysis endpoints
 const ANALYSIS_PATH = /\/v1\/(fits|shear-bands|runs\/[0-9a-f]{16}\/acceptance)\?/;
-let sweepId;
+let sweepId, cosineSweepId;
 
 async function shot(name) {
   await page.screenshot({ path: join(SHOTS, `${name}.png`), fullPage: true });
@@ -52,7 +57,9 @@ before(async () => {
   d = await startDaemon({ workers: 2, token: TOKEN });
   const sweep = await d.api('POST', '/v1/sweeps', { phi: [0.7, 0.78], eps: [0.05, 0.1], shear_rate: [0.05, 0.1, 0.2], seeds: [1, 2], ...TINY });
   sweepId = sweep.id;
-  await d.waitFor(async () => (await d.api('GET', `/v1/sweeps/${sweepId}?runs=false`)).finished, 'the sweep to finish');
+  cosineSweepId = (await d.api('POST', '/v1/sweeps', COSINE)).id;
+  for (const id of [sweepId, cosineSweepId])
+    await d.waitFor(async () => (await d.api('GET', `/v1/sweeps/${id}?runs=false`)).finished, `sweep ${id} to finish`);
   profileDir = await mkdtemp(join(tmpdir(), 'wetgran-chromium-'));
   context = await chromium.launchPersistentContext(profileDir, {
     executablePath: CHROMIUM, args: ARGS, headless: true, viewport: { width: 1400, height: 1000 },
@@ -74,8 +81,8 @@ after(async () => {
 
 test('queue view: sweep and runs with state, progress and CPU time', async () => {
   await open('#/queue', '#runs-table tbody tr');
-  assert.equal(await page.locator('#runs-table tbody tr').count(), 24);
-  assert.equal(await text('[data-count=done]'), '24');
+  assert.equal(await page.locator('#runs-table tbody tr').count(), SHEAR_RUNS + COSINE_RUNS);
+  assert.equal(await text('[data-count=done]'), String(SHEAR_RUNS + COSINE_RUNS));
   assert.equal(await page.locator(`#sweeps-table tr[data-sweep="${sweepId}"]`).count(), 1);
   assert.match(await text(`#sweeps-table tr[data-sweep="${sweepId}"]`), /100 %/);
   const runs = (await d.api('GET', '/v1/runs?limit=1')).runs;
@@ -298,6 +305,92 @@ test('snapshot: the final frame drawn to scale with bridges and the force networ
   await shot('snapshot-no-forces');
 });
 
+// Independent re-implementation of the profile fit: least-squares A of A cos(2πx/L) through the 10 stripe
+// velocities at the stripe centres x_k = (k + ½) L/10 (docs/result-format.md).
+function cosineAmplitude(vy) {
+  let num = 0, den = 0;
+  vy.forEach((v, k) => {
+    const c = Math.cos((2 * Math.PI * (k + 0.5)) / 10);
+    num += v * c;
+    den += c * c;
+  });
+  return num / den;
+}
+const finite = (v) => typeof v === 'number' && Number.isFinite(v);
+const rowSel = (p) => `#uni-table tr[data-phi="${p.phi}"][data-eps="${p.eps}"][data-l="${p.L}"]`;
+
+test('universality: the Fig. 2 families and the B fit from the API, one cosine run with its profile and V/F plot', async () => {
+  const uni = await d.api('GET', '/v1/universality');
+  assert.ok(uni.points.length >= 1, `the tiny cosine runs give a critical force: ${JSON.stringify(uni)}`);
+  await open('#/universality', '#uni-table');
+  for (const id of ['#plot-nu-phi', '#plot-nu-eps', '#plot-nu-L']) assert.equal(await page.locator(`${id} .uplot`).count(), 1, id);
+  // every nu_cosine and nu_shear of the document is a marker on each family plot
+  const markers = uni.points.filter((p) => finite(p.nu_cosine)).length + uni.points.filter((p) => finite(p.nu_shear)).length;
+  for (const id of ['#plot-nu-phi', '#plot-nu-eps', '#plot-nu-L'])
+    assert.equal(await page.locator(`${id} .uplot`).getAttribute('data-points'), String(markers), id);
+  assert.ok((await text('#plot-nu-phi .u-legend')).includes('ε = 0.05'));
+  assert.equal(await page.locator('#plot-nu-eps .uplot').getAttribute('data-xlabel'), 'capillary energy ε (F_c D)');
+  // the fit beside the paper's, and every point's numbers as the API gives them
+  assert.ok((await text('#uni-B-paper')).includes(fmtPM(uni.B_paper, uni.B_paper_err)));
+  if (finite(uni.B)) assert.ok((await text('#uni-B')).includes(fmtPM(uni.B, uni.B_err)), await text('#uni-B'));
+  assert.ok((await text('#uni-used')).startsWith(`${uni.points_used} of ${uni.points.length}`));
+  assert.equal(await page.locator('#uni-table tbody tr').count(), uni.points.length);
+  for (const p of uni.points) {
+    const row = await text(rowSel(p));
+    for (const want of [fmtPM(p.F_c, p.F_c_err), fmtPM(p.nu_cosine, p.nu_cosine_err), fmt(p.nu_theory, 4)])
+      assert.ok(row.includes(want), `${want} in ${row}`);
+  }
+  await shot('universality');
+
+  // L chosen: the page shows the document of that L
+  const uni8 = await d.api('GET', '/v1/universality?L=8');
+  await page.selectOption('#uni-L', '8');
+  await page.waitForFunction(() => /[?&]L=8(&|$)/.test(location.hash) && document.getElementById('view').dataset.ready === '1' &&
+    /L = 8/.test(document.getElementById('uni-fit')?.textContent || ''));
+  assert.match(await text('#uni-fit'), /B fitted \(L = 8\)/);
+  if (finite(uni8.B)) assert.ok((await text('#uni-B')).includes(fmtPM(uni8.B, uni8.B_err)));
+
+  // one run of the last point: chosen from the table, its profile and its V and F against time
+  const point = uni8.points[uni8.points.length - 1];
+  await page.click(rowSel(point));
+  await page.waitForFunction((p) => document.getElementById('view').dataset.ready === '1' && !!document.getElementById('run-info') &&
+    (document.getElementById('uni-run-title')?.textContent || '').includes(`φ = ${p.phi}, ε = ${p.eps}, L = ${p.L}`), point);
+  assert.match(await text('#uni-run-title'), new RegExp(`φ = ${point.phi}, ε = ${point.eps}, L = ${point.L}`));
+  const runs = (await d.api('GET', `/v1/runs?protocol=cosine&phi=${point.phi}&eps=${point.eps}&L=${point.L}&state=done`)).runs;
+  assert.equal(runs.length, 2, 'two seeds');
+  assert.equal(await page.locator('#uni-run-pick option').count(), runs.length);
+  const runId = await page.locator('#uni-run-pick').inputValue();
+  assert.ok(runs.some((r) => r.id === runId), runId);
+  const result = await d.api('GET', `/v1/runs/${runId}/result`);
+  assert.equal(await page.locator('#plot-profile .uplot').getAttribute('data-points'), '10');
+  for (const id of ['#plot-V', '#plot-F']) assert.equal(await page.locator(`#plot-vf ${id} .uplot`).count(), 1, id);
+  // the profile shown is the first snapshot's window mean (the first snapshot with a window), its fit A
+  const k = result.snapshots.findIndex((sn) => sn.window);
+  assert.ok(k >= 0, 'a snapshot with a window');
+  assert.equal(await text('#uni-snap-label'), `snapshot ${k + 1}/${result.snapshots.length}, t = ${fmt(result.snapshots[k].time, 4)} τ`);
+  const A = cosineAmplitude(result.snapshots[k].window.v_y);
+  assert.ok((await text('#profile-A')).includes(`A = ${fmt(A, 4)} D/τ`), `${await text('#profile-A')} (A = ${A})`);
+  const arrest = result.summary.arrest;
+  assert.equal(await page.locator('#run-info').getAttribute('data-arrested'), String(arrest.arrested));
+  const vf = page.locator('#plot-vf');
+  if (arrest.arrested) {
+    const shown = await text('#run-arrest');
+    assert.ok(shown.includes(`${fmt(arrest.time, 4)} τ`) && shown.includes(`${fmt(arrest.force, 4)} F`), `${shown} (${JSON.stringify(arrest)})`);
+    assert.equal(Number(await vf.getAttribute('data-arrest-time')), arrest.time, 'the arrest marked on the V and F plots');
+    assert.equal(Number(await vf.getAttribute('data-arrest-force')), arrest.force);
+  } else {
+    assert.match(await text('#run-arrest'), /did not arrest/);
+    assert.equal(await vf.getAttribute('data-arrest-time'), '');
+  }
+  assert.ok((await text('#run-V-mean')).includes(fmt(result.summary.V_mean, 4)));
+  // the stepper moves through the snapshots and keeps the choice in the URL
+  await page.click('#uni-snap-next');
+  await page.waitForFunction((j) => location.hash.includes(`snap=${j}`), k + 1);
+  const A2 = cosineAmplitude(result.snapshots[k + 1].window.v_y);
+  assert.ok((await text('#profile-A')).includes(`A = ${fmt(A2, 4)} D/τ`), `${await text('#profile-A')} (A = ${A2})`);
+  await shot('universality-run');
+});
+
 test('queue: live progress, cancel needs the token, cancel and retry work', async () => {
   // three long runs on two workers: two run, one waits
   const long = [];
@@ -384,6 +477,11 @@ test('empty store shows how to submit; 1,000 runs load fast and paginate', async
     await page.waitForFunction(() => location.hash.includes('cursor='));
     await page.waitForFunction(() => document.querySelectorAll('#runs-table tbody tr').length === 100);
     await page.screenshot({ path: join(SHOTS, 'queue-1000.png') });
+
+    // a store without cosine runs: the universality view says how to make a critical force
+    await page.goto(`${e.base}/#/universality`);
+    await page.waitForSelector('#uni-empty');
+    assert.match(await text('#uni-empty'), /wgclient sweep --protocol cosine/);
   } finally {
     await e.stop();
   }

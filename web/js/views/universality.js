@@ -201,6 +201,8 @@ function timePlots(el, r, k, w, onSelect) {
   const win = snaps.filter((s) => s.window && isNum(s.window.V));
   const h = Math.round(Math.min(260, w * 0.45));
   el.innerHTML = '<div id="plot-V"></div><div id="plot-F"></div>';
+  el.dataset.arrestTime = arrestLine.length ? String(a.time) : '';  // the arrest marked, for the tests
+  el.dataset.arrestForce = arrestLine.length && isNum(a.force) ? String(a.force) : '';
   const select = (idx, u) => {
     const x = u.data[0][idx];
     const j = t.findIndex((v) => v === x);
