@@ -361,6 +361,8 @@ test('universality: the Fig. 2 families and the B fit from the API, one cosine r
   assert.equal(await page.locator('#uni-run-pick option').count(), runs.length);
   const runId = await page.locator('#uni-run-pick').inputValue();
   assert.ok(runs.some((r) => r.id === runId), runId);
+  if ((point.run_ids || []).length) assert.ok(point.run_ids.includes(runId), 'the run shown first is one averaged into F_c');
+  for (const r of point.ramps || []) if (finite(r.F_c)) assert.ok((await text('#point-ramps')).includes(fmtPM(r.F_c, r.F_c_err)), `ramp ${r.rate}`);
   const result = await d.api('GET', `/v1/runs/${runId}/result`);
   assert.equal(await page.locator('#plot-profile .uplot').getAttribute('data-points'), '10');
   for (const id of ['#plot-V', '#plot-F']) assert.equal(await page.locator(`#plot-vf ${id} .uplot`).count(), 1, id);

@@ -78,7 +78,7 @@ function fitSummary(doc, all) {
   html += kv('points used', `${esc(doc.points_used ?? 0)} of ${(doc.points || []).length}`, 'uni-used');
   if (all !== doc && isNum(all.B)) html += kv('B fitted (every L)', fmtPM(all.B, all.B_err));
   html += '</div>';
-  html += '<p class="muted">B by weighted least squares of ν_cosine = B g(φ, ε), g = −√(φ/(φ_rcp − φ)) ln(4ε/3), weights 1/σ²(ν_cosine) (docs/analysis.md).</p>';
+  html += `<p class="muted">B by weighted least squares of ν_cosine = B g(φ, ε), g = −√(φ/(φ_rcp − φ)) ln(4ε/3)${isNum(doc.phi_rcp) ? ` with φ_rcp = ${doc.phi_rcp}` : ''}, weights 1/σ²(ν_cosine) (docs/analysis.md).</p>`;
   const warnings = doc.warnings || [];
   if (warnings.length) html += `<ul class="warnings" id="uni-warnings">${warnings.map((w) => `<li>${esc(w)}</li>`).join('')}</ul>`;
   return html;
@@ -94,13 +94,13 @@ function pointTable(doc, chosen) {
       <td class="num">${p.phi}</td><td class="num">${p.eps}</td><td class="num">${p.L}</td>
       <td class="num">${fmtPM(p.F_c, p.F_c_err)}</td><td class="num">${fmtPM(p.nu_cosine, p.nu_cosine_err)}</td>
       <td class="num">${fmt(p.nu_theory, 4)}</td><td class="num">${fmtPM(p.nu_shear, p.nu_shear_err)}</td>
-      <td class="num">${fmtPM(p.ratio, p.ratio_err)}</td><td class="num">${esc(p.runs_used ?? '—')}</td>
+      <td class="num">${fmtPM(p.ratio, p.ratio_err)}</td><td class="num">${esc(p.runs_used ?? '—')}${p.runs && isNum(p.runs.total) ? ` of ${p.runs.total}` : ''}</td>
       <td>${warnings ? `<ul class="warnings">${warnings}</ul>` : ''}</td></tr>`;
   }).join('');
   return rows
     ? `<table class="compact" id="uni-table"><thead><tr><th class="num">φ</th><th class="num">ε</th><th class="num">L (D)</th>
       <th class="num">F<sub>c</sub> (F<sub>c</sub> units)</th><th class="num">ν<sub>cosine</sub></th><th class="num">ν theory</th>
-      <th class="num">ν<sub>shear</sub></th><th class="num">ν<sub>cosine</sub>/ν<sub>shear</sub></th><th class="num">runs</th><th>warnings</th></tr></thead>
+      <th class="num">ν<sub>shear</sub></th><th class="num">ν<sub>cosine</sub>/ν<sub>shear</sub></th><th class="num" title="runs averaged into F_c, of the point's runs">runs</th><th>warnings</th></tr></thead>
       <tbody>${rows}</tbody></table>`
     : '';
 }
@@ -147,8 +147,8 @@ function profileOf(sn) {
   return null;
 }
 
-function runPicker(runs, current) {
-  const opts = runs.map((r) => `<option value="${esc(r.id)}"${r.id === current ? ' selected' : ''}>${esc(cosineDrive(r.params))}, seed ${esc(r.params.seed)} — ${esc(r.id)}</option>`);
+function runPicker(runs, current, used) {
+  const opts = runs.map((r) => `<option value="${esc(r.id)}"${r.id === current ? ' selected' : ''}>${esc(cosineDrive(r.params))}, seed ${esc(r.params.seed)}${used.has(r.id) ? ' (in F_c)' : ''} — ${esc(r.id)}</option>`);
   if (current && !runs.some((r) => r.id === current)) opts.unshift(`<option value="${esc(current)}" selected>${esc(current)}</option>`);
   return `<label>run <select id="uni-run-pick">${opts.join('')}</select></label>`;
 }
@@ -233,6 +233,15 @@ function timePlots(el, r, k, w, onSelect) {
   });
 }
 
+// The point's F_c per ramp rate and its fixed-force runs, as the critical-force document lists them.
+function rampsHtml(p) {
+  const items = (p.ramps || []).map((r) => `<li>ramp at ${fmt(r.rate, 3)} F<sub>c</sub>/τ: F<sub>c</sub> = ${fmtPM(r.F_c, r.F_c_err)}
+    (${esc(r.arrested)} of ${esc(r.runs)} runs arrested)</li>`);
+  for (const f of p.fixed_force || [])
+    items.push(`<li>fixed F = ${fmt(f.force, 4)}: V<sub>mean</sub> = ${fmtPM(f.V_mean, f.V_mean_err)} D/τ (${esc(f.arrested)} of ${esc(f.runs)} runs arrested)</li>`);
+  return items.length ? `<ul id="point-ramps">${items.join('')}</ul>` : '';
+}
+
 // Done cosine runs of a point, ordered by ramp, force and seed.
 async function cosineRunsAt(p) {
   const page = await get('runs', { protocol: 'cosine', phi: p.phi, eps: p.eps, L: p.L, state: 'done', limit: 1000 });
@@ -252,9 +261,11 @@ async function runPanel(area, ctx, point, isRefresh) {
     area.innerHTML = errorBox(e, `cosine runs at φ = ${point.phi}, ε = ${point.eps}, L = ${point.L}`);
     return;
   }
+  const used = new Set(point.run_ids || []);  // the runs averaged into F_c
   let runId = s.run;
-  if (!runId && runs.length) runId = runs[0].id;
-  if (!runId) { area.innerHTML = '<p class="muted">No done cosine run at this point.</p>'; return; }
+  if (!runId && runs.length) runId = (runs.find((r) => used.has(r.id)) || runs[0]).id;
+  const head = rampsHtml(point);
+  if (!runId) { area.innerHTML = `${head}<p class="muted">No done cosine run at this point.</p>`; return; }
   const wire = () => {
     const pick = area.querySelector('#uni-run-pick');
     if (pick) pick.onchange = () => ctx.navigate({ run: pick.value, snap: undefined });
@@ -263,19 +274,19 @@ async function runPanel(area, ctx, point, isRefresh) {
   try {
     r = await cachedGet(`runs/${runId}/result`);  // a done run's result never changes
   } catch (e) {
-    area.innerHTML = `<div class="controls">${runPicker(runs, runId)}</div>${errorBox(e, `result of run ${runId}`)}`;
+    area.innerHTML = `${head}<div class="controls">${runPicker(runs, runId, used)}</div>${errorBox(e, `result of run ${runId}`)}`;
     wire();
     return;
   }
   const snaps = r.snapshots || [];
   if (r.status !== 'ok' || !snaps.length || !r.params) {
-    area.innerHTML = `<div class="controls">${runPicker(runs, runId)}</div><div class="notice">Run ${esc(runId)} has ${r.status !== 'ok' ? `status ${esc(r.status)}: ${esc(r.error || '')}` : 'no snapshots'}.</div>`;
+    area.innerHTML = `${head}<div class="controls">${runPicker(runs, runId, used)}</div><div class="notice">Run ${esc(runId)} has ${r.status !== 'ok' ? `status ${esc(r.status)}: ${esc(r.error || '')}` : 'no snapshots'}.</div>`;
     wire();
     return;
   }
   const first = snaps.findIndex((sn) => sn.window);
   let sel = isNum(s.snap) ? Math.max(0, Math.min(snaps.length - 1, s.snap)) : Math.max(0, first);
-  area.innerHTML = `<div class="controls">${runPicker(runs, runId)}
+  area.innerHTML = `${head}<div class="controls">${runPicker(runs, runId, used)}
     <button id="uni-snap-prev">◀</button><input id="uni-snap-slider" type="range" min="0" max="${snaps.length - 1}" value="${sel}" style="width:260px">
     <button id="uni-snap-next">▶</button><span id="uni-snap-label"></span></div>
     ${runInfo(runId, r)}
