@@ -238,7 +238,7 @@ function rampsHtml(p) {
   const items = (p.ramps || []).map((r) => `<li>ramp at ${fmt(r.rate, 3)} F<sub>c</sub>/τ: F<sub>c</sub> = ${fmtPM(r.F_c, r.F_c_err)}
     (${esc(r.arrested)} of ${esc(r.runs)} runs arrested)</li>`);
   for (const f of p.fixed_force || [])
-    items.push(`<li>fixed F = ${fmt(f.force, 4)}: V<sub>mean</sub> = ${fmtPM(f.V_mean, f.V_mean_err)} D/τ (${esc(f.arrested)} of ${esc(f.runs)} runs arrested)</li>`);
+    items.push(`<li>fixed F = ${fmt(f.force, 4)}${f.start ? ` from ${f.start === 'ramp' ? 'a ramp' : esc(f.start)}` : ''}: V<sub>mean</sub> = ${fmtPM(f.V_mean, f.V_mean_err)} D/τ (${esc(f.arrested)} of ${esc(f.runs)} runs arrested)</li>`);
   return items.length ? `<ul id="point-ramps">${items.join('')}</ul>` : '';
 }
 
