@@ -22,9 +22,9 @@ const API_FILTER = 'filter=amplitude&window=true';
 const TINY = { L: 8, strain: 1, strain_skip: 0.25, snapshots: 5 };
 // Tiny cosine runs (docs/engine.md, Protocols): the force ramps down from a flowing 0.1 to 0 over the
 // whole run, so the flow arrests on the way and each point gets a critical force.
-const COSINE = { protocol: 'cosine', phi: [0.7, 0.8], eps: [0.05], L: 8, force_start: 0.1, force_amplitude: 0, ramp_time: 60,
+const COSINE = { protocol: 'cosine', phi: [0.7, 0.8], eps: [0.05], L: [6, 8], force_start: 0.1, force_amplitude: 0, ramp_time: 60,
   time: 60, time_skip: 0, snapshots: 10, seeds: [1, 2] };
-const SHEAR_RUNS = 24, COSINE_RUNS = 4;
+const SHEAR_RUNS = 24, COSINE_RUNS = 8;
 
 // The page's own formatting, so that expected texts are spelled as the page spells them. Imported as a
 // data: URL, which Node always reads as an ES module (a .js file outside a "type": "module" package is read
@@ -110,6 +110,8 @@ test('flow curves: both plots, the fit table with the API values, deep link', as
   assert.equal(await page.locator('#plot-lin .uplot').getAttribute('data-ylabel'), 'stress σ (F_c/D)');
   // the selectors follow the deep link, and choosing another phi changes the URL
   assert.equal(await page.locator('#sel-phi').inputValue(), '0.7');
+  // the shear points only: the cosine runs at φ = 0.8 have no flow curve
+  assert.deepEqual(await page.locator('#sel-phi option').allTextContents(), ['0.7', '0.78']);
   await shot('flow');
   await page.selectOption('#sel-phi', '0.78');
   await page.waitForFunction(() => location.hash.includes('phi=0.78'));

@@ -201,8 +201,9 @@ function timePlots(el, r, k, w, onSelect) {
   const win = snaps.filter((s) => s.window && isNum(s.window.V));
   const h = Math.round(Math.min(260, w * 0.45));
   el.innerHTML = '<div id="plot-V"></div><div id="plot-F"></div>';
-  el.dataset.arrestTime = arrestLine.length ? String(a.time) : '';  // the arrest marked, for the tests
-  el.dataset.arrestForce = arrestLine.length && isNum(a.force) ? String(a.force) : '';
+  const forceLine = a.arrested && isNum(a.force) ? [{ y: a.force, color: ARREST, dash: [4, 3], label: `F(t_a) = ${fmt(a.force, 4)}` }] : [];
+  el.dataset.arrestTime = arrestLine.length ? String(arrestLine[0].x) : '';  // the arrest as marked, for the tests
+  el.dataset.arrestForce = forceLine.length ? String(forceLine[0].y) : '';
   const select = (idx, u) => {
     const x = u.data[0][idx];
     const j = t.findIndex((v) => v === x);
@@ -226,7 +227,7 @@ function timePlots(el, r, k, w, onSelect) {
     x: { label: 'time t (τ)', short: 't' },
     y: { label: 'F (F_c)', zero: true },
     series: [{ label: 'F(t)', kind: 'line', color: '#2ca02c', width: 1.5, x: t, y: snaps.map((s) => s.force) }],
-    hlines: a.arrested && isNum(a.force) ? [{ y: a.force, color: ARREST, dash: [4, 3], label: `F(t_a) = ${fmt(a.force, 4)}` }] : [],
+    hlines: forceLine,
     vlines: [...arrestLine, ...cur],
     caption: a.arrested ? 'Red: the arrest, the last rupture before the first rupture-free arrest window, and the force then.' : 'The run did not arrest (docs/engine.md, the arrest criterion).',
     onClick: select,
