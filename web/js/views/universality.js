@@ -229,7 +229,7 @@ function timePlots(el, r, k, w, onSelect) {
     series: [{ label: 'F(t)', kind: 'line', color: '#2ca02c', width: 1.5, x: t, y: snaps.map((s) => s.force) }],
     hlines: forceLine,
     vlines: [...arrestLine, ...cur],
-    caption: a.arrested ? 'Red: the arrest, the last rupture before the first rupture-free arrest window, and the force then.' : 'The run did not arrest (docs/engine.md, the arrest criterion).',
+    caption: `${a.arrested ? 'Red: the arrest time t_a and the force F(t_a) then' : 'The run did not arrest'} (summary.arrest; the criterion is in docs/engine.md, Protocols).`,
     onClick: select,
   });
 }
