@@ -339,7 +339,8 @@ test('universality: the Fig. 2 families and the B fit from the API, one cosine r
   assert.equal(await page.locator('#uni-table tbody tr').count(), uni.points.length);
   for (const p of uni.points) {
     const row = await text(rowSel(p));
-    for (const want of [fmtPM(p.F_c, p.F_c_err), fmtPM(p.nu_cosine, p.nu_cosine_err), fmt(p.nu_theory, 4)])
+    for (const want of [fmtPM(p.F_c, p.F_c_err), fmtPM(p.nu_cosine, p.nu_cosine_err), fmt(p.nu_theory, 4), fmtPM(p.nu_shear, p.nu_shear_err),
+      fmtPM(p.ratio, p.ratio_err)])
       assert.ok(row.includes(want), `${want} in ${row}`);
   }
   await shot('universality');
