@@ -11,7 +11,7 @@
 # (a ramp from F0 down to k F_c within RAMP/10, then held) and from rest (hysteresis), k around the
 # measured F_c; shear runs at four (phi, eps) points of L = 18 for nu_shear (the gamma-dot -> 0 value of
 # the shear runs' nu).
-# Resumable (each run is a file; an existing result is kept). About 40 CPU-minutes (25 minutes on 2 cores).
+# Resumable (each run is a file; an existing result is kept). About 46 CPU-minutes (25 minutes on 2 cores).
 #   scripts/study-universality.sh [--smoke]     (--smoke: 2 points at L = 10, short ramps: ~30 s)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
