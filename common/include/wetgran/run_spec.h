@@ -48,7 +48,7 @@ struct RunSpec {
   double max_overlap{}, energy_tol{};  // stability guards
   bool profiles{}, window{}, frame{};
   // Cosine protocol (cosine_force.h): the force amplitude F at t >= ramp_time (F_c per disk), the ramp's
-  // start F(0) (negative: no ramp), the ramp's length in tau (0: a fixed force), and the rupture-free time
+  // start F(0) (negative: no ramp), the ramp's length in tau (0: a fixed force), and the time without flow
   // that marks the arrest of the flow (tau).
   double force_amplitude{}, force_start{}, ramp_time{}, arrest_window{};
 

@@ -46,7 +46,7 @@ struct CosineDigest {
   bool held_after_ramp() const { return ramp_time > 0 && time > ramp_time; }
   // The ramp's rate of decrease (force_start - force_amplitude) / ramp_time in F_c per tau.
   double ramp_rate() const;
-  // Arrested at t_a = 0: no bridge ruptured before the first rupture-free window, so the run never flowed.
+  // Arrested at t_a = 0: the flow never moved the cosine mode by the arrest distance, so the run never flowed.
   bool never_flowed() const { return arrested && !(arrest_time > 0); }
   // Arrested after flowing (t_a > 0): its arrest_force is a measurement of F_c.
   bool arrested_after_flow() const { return arrested && arrest_time > 0; }
