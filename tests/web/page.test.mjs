@@ -65,7 +65,7 @@ before(async () => {
     executablePath: CHROMIUM, args: ARGS, headless: true, viewport: { width: 1400, height: 1000 },
   });
   page = context.pages()[0] || (await context.newPage());
-  page.on('pageerror', (e) => pageErrors.push(e.message));
+  page.on('pageerror', (e) => pageErrors.push(e.stack || e.message));
   context.on('request', (r) => {
     if (!/^(http:\/\/127\.0\.0\.1:\d+\/|about:|data:)/.test(r.url())) external.push(r.url());
     if (ANALYSIS_PATH.test(r.url())) analysisRequests.push(r.url());
@@ -489,6 +489,34 @@ test('empty store shows how to submit; 1,000 runs load fast and paginate', async
     assert.match(await text('#uni-empty'), /wgclient sweep --protocol cosine/);
   } finally {
     await e.stop();
+  }
+});
+
+test('log axes draw from any range, not only from a power of ten', async () => {
+  await page.goto(`${d.base}/#/queue`);
+  const errorsBefore = pageErrors.length;
+  // ranges that start just below a power of ten: uPlot's own log splits never end on them
+  const ranges = [[0.0972768763619608, 2069522583.29], [0.0009801306578276967, 0.0456905], [0.0993134719, 48.836], [3.7, 3.9]];
+  const made = await page.evaluate(async (ranges) => {
+    const { makePlot, logSplits } = await import('/js/plots.js');
+    const out = [];
+    for (const [lo, hi] of ranges) {
+      const el = document.createElement('div');
+      document.body.appendChild(el);
+      makePlot(el, { title: 't', width: 400, height: 300, x: { label: 'x', log: true, range: [lo, hi] }, y: { label: 'y', log: true, range: [lo, hi] },
+        series: [{ label: 's', kind: 'points', x: [lo, hi], y: [lo, hi] }] });
+      const s = logSplits(lo, hi);
+      out.push({ plot: !!el.querySelector('.uplot'), n: s.length, inside: s.every((v) => v >= lo && v <= hi), sorted: s.every((v, i) => i === 0 || v > s[i - 1]) });
+      el.remove();
+    }
+    return out;
+  }, ranges);
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
+  assert.deepEqual(pageErrors.slice(errorsBefore), [], 'drawing the plots threw');
+  for (const [i, m] of made.entries()) {
+    assert.ok(m.plot && m.inside && m.sorted, `range ${ranges[i]}: ${JSON.stringify(m)}`);
+    const decades = Math.log10(ranges[i][1] / ranges[i][0]);
+    assert.ok(m.n >= Math.floor(decades) * 9 - 9 && m.n <= Math.ceil(decades + 1) * 9, `range ${ranges[i]}: ${m.n} splits`);
   }
 });
 

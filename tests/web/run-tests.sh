@@ -23,9 +23,4 @@ if ! cmp -s "$HERE/package-lock.json" "$NODE_DIR/node_modules/.wetgran-lock" 2>/
   cp "$HERE/package-lock.json" "$NODE_DIR/node_modules/.wetgran-lock"
 fi
 cd "$NODE_DIR"
-# One retry: the cost view's plot intermittently throws "Invalid array length" (seen in one clean-clone CI
-# run of four; cause not yet found, docs/testing.md, Known problems). A second failure fails the test.
-if ! node --test --test-concurrency=1 --test-reporter=spec page.test.mjs; then
-  echo "web.page: FIRST ATTEMPT FAILED; retrying once (known intermittent failure, docs/testing.md)" >&2
-  exec node --test --test-concurrency=1 --test-reporter=spec page.test.mjs
-fi
+exec node --test --test-concurrency=1 --test-reporter=spec page.test.mjs

@@ -189,6 +189,22 @@ function axisSize(self, values, axisIdx, cycleNum) {
 // Every split goes to tickFormatter, which decides the labels (uPlot's own log filter drops 2 and 5 × 10ⁿ).
 const keepSplits = (u, splits) => splits;
 
+// The splits of a log axis: m × 10ⁿ (m = 1…9) inside [min, max]. uPlot's own log splits assume a range
+// that starts on a power of ten; from other starts (0.0973, say) its loop never ends and throws
+// "Invalid array length". Our ranges are padded data extents, so the splits are computed here.
+export function logSplits(min, max) {
+  if (!(min > 0) || !(max >= min) || !Number.isFinite(max)) return [];
+  const out = [];
+  for (let e = Math.floor(Math.log10(min)); e <= Math.ceil(Math.log10(max)); e++) {
+    for (let m = 1; m <= 9; m++) {
+      const v = Number(`${m}e${e}`);
+      if (v >= min && v <= max) out.push(v);
+    }
+  }
+  return out;
+}
+const logAxisSplits = (u, axisIdx, min, max) => logSplits(min, max);
+
 function tickFormatter(log) {
   return (u, splits, axisIdx) => {
     let keep = null;
@@ -280,9 +296,11 @@ export function makePlot(el, spec) {
     },
     axes: [
       { label: spec.x.label, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
-        ticks: { stroke: '#999' }, values: tickFormatter(spec.x.log), labelSize: 22, filter: keepSplits },
+        ticks: { stroke: '#999' }, values: tickFormatter(spec.x.log), labelSize: 22, filter: keepSplits,
+        ...(spec.x.log ? { splits: logAxisSplits } : {}) },
       { label: spec.y.label, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
-        ticks: { stroke: '#999' }, values: tickFormatter(spec.y.log), size: axisSize, labelSize: 22, filter: keepSplits },
+        ticks: { stroke: '#999' }, values: tickFormatter(spec.y.log), size: axisSize, labelSize: 22, filter: keepSplits,
+        ...(spec.y.log ? { splits: logAxisSplits } : {}) },
     ],
     series,
     bands,
