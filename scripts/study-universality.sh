@@ -24,6 +24,7 @@ if [ $SMOKE = 1 ]; then
   CHECK_RATE="0.80:0.05:10"; FIXED="0.80:0.05:10"; SHEAR_POINTS="0.80:0.05:10"
   RAMP=400; SEEDS="1 2"; SNAP=20; FIXED_TIME=300; WINDOW=10
   SHEAR_RATES="0.05 0.1 0.2"; SHEAR_PROTO="--L 10 --strain 2 --strain-skip 0.5 --snapshots 10"
+  QS_POINTS="0.80:0.05:10"; QS_K="1.3 2"; QS_SEEDS="1"; QS_TIME=400
 else
   OUT=${OUT:-$ROOT/out/studies/universality}; DOC=$ROOT/docs/validation
   POINTS=""
@@ -32,9 +33,10 @@ else
   for e in 0.0001 0.001 0.01 0.05 0.1; do POINTS="$POINTS 0.70:$e:18"; done
   POINTS=$(echo $POINTS | tr ' ' '\n' | awk '!seen[$0]++' | tr '\n' ' ')
   CHECK_RATE="0.70:0.01:18 0.82:0.01:18"; FIXED="0.70:0.01:18"
-  SHEAR_POINTS="0.70:0.01:18 0.70:0.05:18 0.82:0.01:18 0.60:0.05:18"
+  SHEAR_POINTS="0.70:0.01:18 0.70:0.05:18 0.82:0.01:18 0.60:0.05:18 0.75:0.05:18 0.65:0.05:18"
   RAMP=2000; SEEDS="1 2 3"; SNAP=100; FIXED_TIME=1500; WINDOW=20
   SHEAR_RATES="0.01 0.02 0.04"; SHEAR_PROTO="--L 18 --strain 10 --strain-skip 4 --snapshots 150"
+  QS_POINTS="0.70:0.01:18 0.82:0.01:18 0.70:0.01:36"; QS_K="1.3 1.6 2 2.5"; QS_SEEDS="1 2"; QS_TIME=6000
 fi
 mkdir -p "$OUT" "$DOC"
 GRID="$ROOT/scripts/study/run-grid.sh"
@@ -85,6 +87,23 @@ for pt in $FIXED; do IFS=: read -r p e L <<<"$pt"
   done
 done | OUT=$OUT WGSIM=$WGSIM "$GRID"
 
+# Stage 3: the quasi-static critical force. A ramp's arrest force depends on its rate (a slower ramp
+# arrests at a larger force), so fixed forces k x F_c(ramp) are held, after a fast ramp down from F0, for
+# QS_TIME: the largest force at which a held run arrests and the smallest at which none does bracket the
+# force that sustains flow indefinitely (as far as QS_TIME tells).
+for pt in $QS_POINTS; do IFS=: read -r p e L <<<"$pt"
+  t=$(tag $p $e $L); f0=$(mul "$(f_pred $p $e $L)" 3); T=$(ramp_len $RAMP ${L%.*})
+  fc=$(mean_arrest "$OUT"/ramp_${t}_T${T}_s*.json)
+  if [ -z "$fc" ]; then echo "study-universality: no ramp at $t arrested; no held runs" >&2; continue; fi
+  for k in $QS_K; do
+    f=$(mul "$fc" $k)
+    for s in $QS_SEEDS; do
+      [ "${L%.*}" -gt 18 ] && [ "$s" != "${QS_SEEDS%% *}" ] && continue  # one seed at the large L
+      echo "held_${t}_k${k}_s$s $(base $p $e $L) --seed $s --force-start $f0 --force-amplitude $f --ramp-time $((QS_TIME / 20)) --time $QS_TIME --time-skip $((QS_TIME / 2))"
+    done
+  done
+done | OUT=$OUT WGSIM=$WGSIM "$GRID"
+
 # Shear runs for nu_shear.
 for pt in $SHEAR_POINTS; do IFS=: read -r p e L <<<"$pt"
   for r in $SHEAR_RATES; do for s in $SEEDS; do
@@ -93,6 +112,7 @@ for pt in $SHEAR_POINTS; do IFS=: read -r p e L <<<"$pt"
 done | OUT=$OUT WGSIM=$WGSIM "$GRID"
 
 # The service's own analysis: critical forces and the universality document with B fitted.
-"$WGSIM" fit --universality "$OUT"/ramp_*.json "$OUT"/shear_*.json > "$OUT/universality.json"
+# (the fixed-force runs enter each point's fixed_force[] and sustained bracket, not F_c or B)
+"$WGSIM" fit --universality "$OUT"/ramp_*.json "$OUT"/shear_*.json $(ls "$OUT"/flowing_*.json "$OUT"/rest_*.json "$OUT"/held_*.json 2>/dev/null) > "$OUT/universality.json"
 WGSIM=$WGSIM "$PY" "$ROOT/scripts/study/summarize_universality.py" "$OUT" "$DOC" $([ $SMOKE = 1 ] && echo --no-plot)
 echo "study-universality: tables in $DOC" >&2

@@ -36,7 +36,7 @@ def cosine_runs(out):
     runs = []
     for path in sorted(glob.glob(os.path.join(out, "*.json"))):
         name = os.path.basename(path)[:-5]
-        if not name.startswith(("ramp_", "flowing_", "rest_")):
+        if not name.startswith(("ramp_", "flowing_", "rest_", "held_")):
             continue
         r = load(path)
         if not r or r.get("status") != "ok":
@@ -50,6 +50,45 @@ def cosine_runs(out):
                      "balance": s.get("energy_balance_residual"), "energy_error_max": s.get("energy_error_max"),
                      "result": r})
     return runs
+
+
+def quasi_static(points, runs):
+    """The held runs (stage 3) per point and force, and the service's bracket of the sustaining force
+    (the critical-force document's `sustained`) against F_c of the slowest ramp."""
+    held = {}
+    for r in runs:
+        if r["status"] == "ok" and r["name"].startswith("held_"):
+            held.setdefault((r["phi"], r["eps"], r["L"]), []).append(r)
+    if not held:
+        return []
+    lines = ["", "### Quasi-static critical force (held forces after a fast ramp down)", "",
+             "| phi | eps | L | F held | F / F_c(ramp) | runs | arrested | arrest times (tau) | held for (tau) | V_mean (D/tau) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for key in sorted(held):
+        pt = next((p for p in points if (p["phi"], p["eps"], p["L"]) == key), {})
+        fc = pt.get("F_c")
+        by_force = {}
+        for r in held[key]:
+            by_force.setdefault(r["force_amplitude"], []).append(r)
+        for f in sorted(by_force):
+            rs = by_force[f]
+            arr = [r for r in rs if r["arrest"].get("arrested")]
+            lines.append(f"| {key[0]} | {key[1]} | {key[2]:g} | {fmt(f)} | {fmt(f / fc if fc else None)} | {len(rs)} | "
+                         f"{len(arr)} | {', '.join(fmt(r['arrest'].get('time')) for r in arr) or '–'} | "
+                         f"{fmt(rs[0]['time'] - rs[0]['ramp_time'])} | {', '.join(fmt(r['V_mean']) for r in rs)} |")
+    lines += ["", "The service's bracket (`sustained` of each critical-force document, from every run held after a ramp):", "",
+              "| phi | eps | L | F_c (slowest ramp) | sustained F_low – F_high | / F_c | nu_cosine (ramp) | nu sustained | nu_shear |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for p in points:
+        s = p.get("sustained") or {}
+        if s.get("F_low") is None and s.get("F_high") is None:
+            continue
+        fc = p.get("F_c")
+        rel = f"{fmt(s['F_low'] / fc if s.get('F_low') and fc else None)} – {fmt(s['F_high'] / fc if s.get('F_high') and fc else None)}"
+        lines.append(f"| {p['phi']} | {p['eps']} | {p['L']:g} | {fmt(fc, p.get('F_c_err'))} | {fmt(s.get('F_low'))} – "
+                     f"{fmt(s.get('F_high'))} | {rel} | {fmt(p.get('nu_cosine'), p.get('nu_cosine_err'))} | "
+                     f"{fmt(s.get('nu_low'))} – {fmt(s.get('nu_high'))} | {fmt(p.get('nu_shear'), p.get('nu_shear_err'))} |")
+    return lines
 
 
 def main():
@@ -89,6 +128,7 @@ def main():
             a = r["arrest"]
             lines.append(f"| {r['name']} | {fmt(r['force_amplitude'])} | {a.get('arrested')} | {fmt(a.get('time'))} | "
                          f"{fmt(r['V_mean'])} | {fmt(r['nu_flow'])} |")
+    lines += quasi_static(points, runs)
     ok = [r for r in runs if r["status"] == "ok"]
     bal = [abs(r["balance"]) for r in ok if r.get("balance") is not None]
     err = [r["energy_error_max"] for r in ok if r.get("energy_error_max") is not None]

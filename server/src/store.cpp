@@ -540,16 +540,6 @@ std::vector<CosineDigestRow> Store::cosine_digests(std::optional<double> phi, st
   });
 }
 
-bool Store::set_cosine_digest(const std::string& id, const std::string& json) {
-  return with_writer([&](sql::Database& db) {
-    auto st = db.prepare(
-        "UPDATE results SET cosine_digest = ? WHERE run_seq = "
-        "(SELECT seq FROM runs WHERE id = ? AND protocol = 'cosine' AND state = 'done')");
-    st->bind(1, json).bind(2, id).run();
-    return db.changes() > 0;
-  });
-}
-
 std::vector<PendingCount> Store::pending(double eps, double L, std::optional<double> phi) {
   return with_reader([&](sql::Database& db) {
     auto st = db.prepare(

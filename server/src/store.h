@@ -166,9 +166,6 @@ class Store {
   // eps, L, phi, then submission.
   std::vector<CosineDigestRow> cosine_digests(std::optional<double> phi, std::optional<double> eps,
                                               std::optional<double> L);
-  // Stores (or replaces) the digest of a done cosine run, for runs that became done without one. False
-  // when `id` is not a done cosine run.
-  bool set_cosine_digest(const std::string& id, const std::string& json);
   // Changes (after the commit) whenever a run of the (eps, L) slice becomes done: caches of digests
   // and fits over that slice are valid while it stays the same.
   std::uint64_t slice_generation(double eps, double L) const;

@@ -368,6 +368,47 @@ TEST(CriticalForce, AForceHeldAfterARampIsAFixedForceRunFromAFlowingStart) {
   EXPECT_EQ(wa::critical_force_from_json(wa::to_json(c)).fixed_force[1].start, "ramp");
 }
 
+namespace {
+// A run ramped from 0.4 to `force` within 100 tau, then held to t = 2000; arrested at t = 900 when `arrests`.
+synth::CosineRun held_at(double force, std::uint64_t seed, bool arrests) {
+  synth::CosineRun r = synth::ramp_run(seed, 0.4, force, 100, force);
+  r.time = 2000;
+  r.arrested = arrests;
+  r.arrest_time = arrests ? 900 : 0;
+  r.arrest_force = arrests ? force : 0;
+  return r;
+}
+}  // namespace
+
+TEST(CriticalForce, HeldRunsBracketTheSustainingForce) {
+  synth::CosineRun rest;  // from rest, flows: not a held run, no part of the bracket
+  rest.force_amplitude = 0.27;
+  const auto c = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), held_at(0.22, 1, true),
+                                                held_at(0.25, 1, true), held_at(0.25, 2, false), held_at(0.30, 1, false),
+                                                held_at(0.35, 1, false), rest}));
+  EXPECT_NEAR(c.F_c, 0.2, 1e-15);  // F_c stays the ramps' value
+  EXPECT_DOUBLE_EQ(c.sustained.F_low, 0.25);   // the largest held force with an arrest
+  EXPECT_DOUBLE_EQ(c.sustained.F_high, 0.30);  // the smallest above it with none
+  EXPECT_DOUBLE_EQ(c.sustained.nu_low, 0.25 * 18 / (8 * 0.05));
+  EXPECT_DOUBLE_EQ(c.sustained.nu_high, 0.30 * 18 / (8 * 0.05));
+  EXPECT_TRUE(has_warning(c, "lies below sustained.F_low = 0.25")) << all_warnings(c);
+  const auto back = wa::critical_force_from_json(wa::to_json(c));
+  EXPECT_DOUBLE_EQ(back.sustained.F_low, 0.25);
+  EXPECT_DOUBLE_EQ(back.sustained.F_high, 0.30);
+  EXPECT_DOUBLE_EQ(back.sustained.nu_high, c.sustained.nu_high);
+
+  // A flow that survives a smaller force than one that arrested: only forces above the arrest count.
+  const auto d = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.26), held_at(0.22, 1, false),
+                                                held_at(0.25, 1, true)}));
+  EXPECT_DOUBLE_EQ(d.sustained.F_low, 0.25);
+  EXPECT_TRUE(std::isnan(d.sustained.F_high));
+  EXPECT_FALSE(has_warning(d, "sustained.F_low")) << all_warnings(d);  // F_c = 0.26 is above it
+  EXPECT_TRUE(wa::to_json(d)["sustained"]["F_high"].is_null());
+  // No held runs: no bracket.
+  const auto e = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), rest}));
+  EXPECT_TRUE(std::isnan(e.sustained.F_low) && std::isnan(e.sustained.F_high));
+}
+
 TEST(CriticalForce, RefusesRunsOfSeveralPointsAndGroupsByPoint) {
   synth::CosineRun a = synth::ramp_run(1, 0.4, 0.1, 3000, 0.3), b = a;
   b.phi = 0.8;

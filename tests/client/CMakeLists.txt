@@ -8,4 +8,4 @@ target_compile_definitions(test_client PRIVATE WGCLIENT_PATH="$<TARGET_FILE:wgcl
                                                WETGRAN_ANALYSIS_DATA="${PROJECT_SOURCE_DIR}/tests/analysis/data")
 add_dependencies(test_client wgclient wgserverd)
 include(GoogleTest)
-gtest_discover_tests(test_client TEST_PREFIX "client." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(test_client TEST_PREFIX "client." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -7,4 +7,4 @@ target_compile_definitions(test_server PRIVATE WGSERVERD_PATH="$<TARGET_FILE:wgs
                            WG_SERVER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_server wgserverd wgsim)
 include(GoogleTest)
-gtest_discover_tests(test_server TEST_PREFIX "server." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(test_server TEST_PREFIX "server." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -252,31 +252,30 @@ TEST(CosineStore, CosineDigestColumnRoundTrip) {
   const std::string sh = s.submit(shear, 0).run.id;
   EXPECT_EQ(s.get_run(a)->protocol, wetgran::Protocol::Cosine);
   EXPECT_EQ(s.get_run(sh)->protocol, wetgran::Protocol::Shear);
-  EXPECT_FALSE(s.set_cosine_digest(a, "{}"));  // not done yet
-  EXPECT_TRUE(s.cosine_digests({}, {}, {}).empty());
+  EXPECT_TRUE(s.cosine_digests({}, {}, {}).empty());  // none done yet
 
   const nlohmann::json digest = {{"id", a}, {"arrested", true}, {"arrest_force", 0.0125}, {"force_start", nullptr},
                                  {"nested", {{"list", {1, 2.5, "x"}}}}};
   Completion with;
   with.result = Blob{"identity", "{\"status\":\"ok\"}"};
   with.cosine_digest = digest.dump();
+  Completion other = with;
+  other.cosine_digest = R"({"id":"b"})";
   Completion without;
   without.result = with.result;
   while (auto claimed = s.claim_next()) {
-    const bool first = claimed->id == a;
-    ASSERT_TRUE(s.complete(claimed->id, first ? with : without));
+    if (claimed->id == b) continue;  // b stays running for now
+    ASSERT_TRUE(s.complete(claimed->id, claimed->id == a ? with : without));
   }
   auto rows = s.cosine_digests({}, {}, {});
-  ASSERT_EQ(rows.size(), 1u);  // b has none yet; shear runs never have one
+  ASSERT_EQ(rows.size(), 1u);  // b is not done; shear runs never have one
   EXPECT_EQ(rows[0].id, a);
   EXPECT_EQ(rows[0].phi, 0.7);
   EXPECT_EQ(rows[0].eps, 0.05);
   EXPECT_EQ(rows[0].L, 6.0);
   EXPECT_EQ(nlohmann::json::parse(rows[0].json), digest);
 
-  EXPECT_FALSE(s.set_cosine_digest(sh, "{}"));  // a shear run has no cosine digest
-  EXPECT_FALSE(s.set_cosine_digest("0123456789abcdef", "{}"));
-  EXPECT_TRUE(s.set_cosine_digest(b, R"({"id":"b"})"));
+  ASSERT_TRUE(s.complete(b, other));
   rows = s.cosine_digests({}, {}, {});
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1].id, b);  // ordered by eps
@@ -284,8 +283,6 @@ TEST(CosineStore, CosineDigestColumnRoundTrip) {
   EXPECT_EQ(s.cosine_digests(0.7, 0.05, 6.0).at(0).id, a);
   EXPECT_TRUE(s.cosine_digests({}, {}, 8.0).empty());
   EXPECT_TRUE(s.cosine_digests(0.6, {}, {}).empty());
-  EXPECT_TRUE(s.set_cosine_digest(a, R"({"replaced":true})"));
-  EXPECT_EQ(nlohmann::json::parse(s.cosine_digests({}, 0.05, {}).at(0).json), nlohmann::json({{"replaced", true}}));
   // The runs of each protocol by the list filter.
   RunFilter f;
   f.protocol = wetgran::Protocol::Cosine;

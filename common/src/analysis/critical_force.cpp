@@ -116,6 +116,21 @@ void warn_rate_dependence(const std::vector<RampEntry>& ramps, std::vector<std::
     }
 }
 
+// The bracket of SustainedForce from the entries held after a ramp (sorted by force).
+SustainedForce sustained_force(const std::vector<FixedForceEntry>& fixed, double L, double eps) {
+  SustainedForce s;
+  for (const auto& f : fixed)
+    if (f.start == "ramp" && f.runs > 0 && f.arrested > 0) s.F_low = f.force;
+  for (const auto& f : fixed)
+    if (f.start == "ramp" && f.runs > 0 && f.arrested == 0 && !(f.force <= s.F_low)) {
+      s.F_high = f.force;
+      break;
+    }
+  s.nu_low = nu_of_force(s.F_low, L, eps);
+  s.nu_high = nu_of_force(s.F_high, L, eps);
+  return s;
+}
+
 json strings_json(const std::vector<std::string>& v) {
   json out = json::array();
   for (const auto& s : v) out.push_back(s);
@@ -227,6 +242,12 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
                            " F_c/tau): no standard error across seeds; F_c_err, nu_cosine_err and ratio_err are null");
   }
   warn_rate_dependence(c.ramps, c.warnings);
+  c.sustained = sustained_force(c.fixed_force, c.L, c.eps);
+  if (c.F_c < c.sustained.F_low)
+    c.warnings.push_back("F_c = " + number(c.F_c) + " of the slowest ramp lies below sustained.F_low = " +
+                         number(c.sustained.F_low) +
+                         ", a force at which a run held after a ramp arrested: the ramps read the arrest while the "
+                         "flow still decays (ramp slower); sustained is the quasi-static reading");
 
   c.nu_cosine = nu_of_force(c.F_c, c.L, c.eps);
   c.nu_cosine_err = nu_of_force(c.F_c_err, c.L, c.eps);
@@ -296,6 +317,10 @@ json to_json(const CriticalForce& c) {
   doc["run_ids"] = strings_json(c.run_ids);
   doc["ramps"] = std::move(ramps);
   doc["fixed_force"] = std::move(fixed);
+  doc["sustained"] = {{"F_low", num(c.sustained.F_low)},
+                      {"F_high", num(c.sustained.F_high)},
+                      {"nu_low", num(c.sustained.nu_low)},
+                      {"nu_high", num(c.sustained.nu_high)}};
   doc["warnings"] = strings_json(c.warnings);
   return doc;
 }
@@ -354,6 +379,11 @@ CriticalForce critical_force_from_json(const json& j) {
     f.V_mean_err = jr::number_or_null(fixed[i], "V_mean_err", at);
     c.fixed_force.push_back(f);
   }
+  const json& sustained = jr::object(j, "sustained", top);
+  c.sustained.F_low = jr::number_or_null(sustained, "F_low", "sustained");
+  c.sustained.F_high = jr::number_or_null(sustained, "F_high", "sustained");
+  c.sustained.nu_low = jr::number_or_null(sustained, "nu_low", "sustained");
+  c.sustained.nu_high = jr::number_or_null(sustained, "nu_high", "sustained");
   c.warnings = jr::strings(j, "warnings", top);
   return c;
 }

@@ -99,7 +99,11 @@ void Simulation::setup(RunResult& res) {
     snapshot_steps_.push_back(std::clamp<std::int64_t>(std::llround(s * time_scale_ / dt_), 1, steps_total_));
   }
   window_from_ = spec_.snapshots == 1 ? skip_step_ : snapshot_steps_.front();
-  arrest_ = ArrestWatch(static_cast<std::int64_t>(steps_for_time(spec_.arrest_window, dt_)), steps_total_, dt_);
+  // A window longer than the run cannot be met: it is clamped to one step more than the run (no arrest),
+  // which also keeps the cast in range for any dt the validation accepts.
+  const double arrest_window_steps =
+      std::min(steps_for_time(spec_.arrest_window, dt_), static_cast<double>(steps_total_) + 1);
+  arrest_ = ArrestWatch(static_cast<std::int64_t>(arrest_window_steps), steps_total_, dt_);
   res.dt = dt_;
 
   if (stop_requested()) throw Cancelled{"cancelled after the initial packing"};

@@ -22,7 +22,7 @@
 
 namespace wetgran::analysis {
 
-inline constexpr int kCriticalForceSchemaVersion = 1;
+inline constexpr int kCriticalForceSchemaVersion = 2;
 inline constexpr char kCriticalForceKind[] = "critical_force";
 
 // The decreasing-ramp runs of one ramp rate (ramps[]).
@@ -48,6 +48,17 @@ struct FixedForceEntry {
   double V_mean = kNaN, V_mean_err = kNaN;  // mean over the runs of summary.V_mean, standard error (D/tau)
 };
 
+// The force that sustains a flowing state, bracketed by the runs held at a fixed force after a ramp from a
+// flowing start (fixed_force[] with start "ramp"): F_low is the largest such force at which a run arrested,
+// F_high the smallest force above F_low at which none did. A ramp reads its arrest force while the flow is
+// still decaying, so it can lie below F_low; the bracket is the quasi-static reading, as far as the held
+// runs' length tells. NaN where no held run gives that side.
+struct SustainedForce {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double F_low = kNaN, F_high = kNaN;    // F_c
+  double nu_low = kNaN, nu_high = kNaN;  // F L / (8 eps), as nu_cosine
+};
+
 struct CriticalForceRunCounts {
   int total = 0, ok = 0, failed = 0, ramp = 0, fixed_force = 0, unused = 0;  // unused: increasing ramps
 };
@@ -66,6 +77,7 @@ struct CriticalForce {
   std::vector<std::string> run_ids;          // ids of the runs averaged into F_c
   std::vector<RampEntry> ramps;              // by rate, slowest first
   std::vector<FixedForceEntry> fixed_force;  // by force
+  SustainedForce sustained;                  // from the fixed_force entries held after a ramp
   std::vector<std::string> warnings;
 
   bool has_F_c() const;
