@@ -10,6 +10,7 @@
 #include "log.h"
 #include "openapi.h"
 #include "problem.h"
+#include "run_filter_query.h"
 #include "run_queue.h"
 #include "store.h"
 #include "wetgran/parameters/analysis_options.h"
@@ -36,8 +37,12 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
   using R = const HttpRequest&;
   auto& r = router_;
   r.add("POST", "/v1/runs", {}, [this](R q, Q, P) { return submit_run(q); });
-  r.add("GET", "/v1/runs", {"state", "protocol", "phi", "eps", "L", "shear_rate", "sweep", "limit", "cursor"},
-        [this](R, Q q, P) { return list_runs(q); });
+  const auto filters_and = [](std::vector<std::string> more) {
+    std::vector<std::string> names = run_filter_names();
+    names.insert(names.end(), more.begin(), more.end());
+    return names;
+  };
+  r.add("GET", "/v1/runs", filters_and({"limit", "cursor"}), [this](R, Q q, P) { return list_runs(q); });
   r.add("GET", "/v1/runs/{id}", {}, [this](R, Q, P p) { return get_run(p[0]); });
   r.add("DELETE", "/v1/runs/{id}", {}, [this](R, Q, P p) { return cancel_run(p[0]); });
   r.add("GET", "/v1/runs/{id}/result", {}, [this](R q, Q, P p) { return get_result(q, p[0], false); });
@@ -56,6 +61,9 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
         RouteThread::AnalysisPool);
   r.add("GET", "/v1/runs/{id}/acceptance", filter_option_names(), [this](R, Q q, P p) { return acceptance(q, p[0]); },
         RouteThread::AnalysisPool);
+  std::vector<std::string> export_query = filters_and({"per", "format"});
+  for (const auto& name : analysis_option_names()) export_query.push_back(name);
+  r.add("GET", "/v1/export", export_query, [this](R, Q q, P) { return export_rows(q); });
   r.add("GET", "/v1/critical-forces", {"phi", "eps", "L"}, [this](R, Q q, P) { return critical_forces(q); },
         RouteThread::AnalysisPool);
   r.add("GET", "/v1/universality", {"L"}, [this](R, Q q, P) { return universality(q); }, RouteThread::AnalysisPool);

@@ -70,6 +70,8 @@ class Api {
   // the cosine protocol's analysis (api_critical.cpp)
   HttpResponse critical_forces(const Query& q) const;
   HttpResponse universality(const Query& q) const;
+  // the tidy table of done runs (api_export.cpp)
+  HttpResponse export_rows(const Query& q) const;
   // service (api.cpp)
   HttpResponse health() const;
   HttpResponse openapi() const;

@@ -7,6 +7,7 @@
 #include "log.h"
 #include "problem.h"
 #include "query.h"
+#include "run_filter_query.h"
 #include "run_queue.h"
 #include "store.h"
 #include "wetgran/parameters/run_parameters.h"
@@ -44,21 +45,7 @@ HttpResponse Api::submit_run(const HttpRequest& req) const {
 }
 
 HttpResponse Api::list_runs(const Query& q) const {
-  RunFilter f;
-  if (auto s = q.text("state")) {
-    f.state = run_state_from_string(*s);
-    if (!f.state) throw unprocessable("unknown state '" + *s + "'", "state", kRunStatesAllowed);
-  }
-  const auto number = [&](const char* name) -> std::optional<double> {
-    if (auto v = q.parameter(run_parameter(name))) return v->get<double>();
-    return std::nullopt;
-  };
-  f.phi = number("phi");
-  f.eps = number("eps");
-  f.L = number("L");
-  f.shear_rate = number("shear_rate");
-  if (auto p = q.parameter(run_parameter("protocol"))) f.protocol = protocol_from_string(p->get<std::string>());
-  f.sweep = q.text("sweep");
+  const RunFilter f = run_filter_from_query(q);
   const int limit = static_cast<int>(q.integer("limit", 1, 1000, "integer [1, 1000]").value_or(100));
   const auto after = parse_cursor(q.text("cursor"));
   auto rows = store_.list_runs(f, after, limit + 1);

@@ -2,6 +2,7 @@
 // Boost.Beast's messages, so handlers are plain functions from request to response (unit-testable).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -30,6 +31,11 @@ struct HttpResponse {
   std::vector<std::pair<std::string, std::string>> headers;  // extra headers: Location, Allow, ...
   std::string body;
   bool close = false;  // close the connection after this response
+  // A body too large to build in memory (GET /v1/export): when set, `body` is unused and the session sends
+  // the pieces this returns as they come (chunked transfer coding; HTTP/1.0: until the connection closes).
+  // Each call sets `piece` to the next piece and returns true, or returns false at the end. A throw after
+  // the first piece ends the connection without the last chunk, so the client sees an incomplete body.
+  std::function<bool(std::string& piece)> stream;
 
   HttpResponse& set(std::string name, std::string value) {
     headers.emplace_back(std::move(name), std::move(value));

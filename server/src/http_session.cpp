@@ -140,6 +140,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
   void send(HttpResponse resp, const std::string& method, const std::string& target, unsigned version,
             bool keep_alive) {
+    if (resp.stream) return send_stream(std::move(resp), method, target, version, keep_alive);
     res_.emplace();
     auto& res = *res_;
     res.version(version);
@@ -161,6 +162,71 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     http::async_write(stream_, res, [self = shared_from_this(), close](beast::error_code ec, std::size_t) {
       self->on_write(ec, close);
     });
+  }
+
+  // A streamed body (HttpResponse::stream): the header, then each piece as it is produced, one write at a time
+  // (so at most one piece is in memory), as chunks on HTTP/1.1, or as raw bytes ended by closing the
+  // connection on HTTP/1.0. HEAD gets the header alone. A failing producer or a shutdown ends the connection
+  // without the last chunk.
+  void send_stream(HttpResponse resp, const std::string& method, const std::string& target, unsigned version,
+                   bool keep_alive) {
+    stream_res_.emplace();
+    auto& res = *stream_res_;
+    res.version(version);
+    res.result(static_cast<http::status>(resp.status));
+    res.set(http::field::server, "wgserverd");
+    res.set(http::field::content_type, resp.content_type);
+    for (auto& [k, v] : resp.headers) res.set(k, v);
+    chunked_ = version >= 11;
+    const bool close = resp.close || !keep_alive || stopping_ || !chunked_;
+    res.keep_alive(!close);
+    if (chunked_) res.chunked(true);
+    producer_ = method == "HEAD" ? nullptr : std::move(resp.stream);
+    streamed_ = 0;
+    log_line_ = method + " " + target + " " + std::to_string(resp.status);
+    stream_sr_.emplace(res);
+    stream_.expires_after(options_.timeout);
+    http::async_write_header(stream_, *stream_sr_, [self = shared_from_this(), close](beast::error_code ec, std::size_t) {
+      if (ec) return self->end_stream(ec, close, "");
+      self->write_piece(close);
+    });
+  }
+
+  void write_piece(bool close) {
+    if (!producer_) return end_stream({}, close, "");  // HEAD
+    if (stopping_) return end_stream({}, true, "shutting down");
+    bool more = false;
+    piece_.clear();
+    try {
+      more = producer_(piece_);
+    } catch (const std::exception& e) {
+      Log::error("streamed body of " + log_line_ + " failed after " + std::to_string(streamed_) + "B: " + e.what());
+      return end_stream({}, true, "body failed");
+    }
+    stream_.expires_after(options_.timeout);
+    auto next = [self = shared_from_this(), close, more](beast::error_code ec, std::size_t) {
+      if (ec || !more) return self->end_stream(ec, close, "");
+      self->write_piece(close);
+    };
+    if (!more) {
+      if (chunked_) return net::async_write(stream_, http::make_chunk_last(), std::move(next));
+      return end_stream({}, close, "");
+    }
+    streamed_ += piece_.size();
+    if (piece_.empty()) return net::post(stream_.get_executor(), [next]() mutable { next({}, 0); });
+    if (chunked_) return net::async_write(stream_, http::make_chunk(net::buffer(piece_)), std::move(next));
+    net::async_write(stream_, net::buffer(piece_), std::move(next));
+  }
+
+  // `aborted`: why the body was cut short (the connection is closed then), or empty.
+  void end_stream(beast::error_code ec, bool close, const std::string& aborted) {
+    log_line_ += " " + std::to_string(streamed_) + "B" + (aborted.empty() ? "" : " (" + aborted + ")");
+    producer_ = nullptr;
+    stream_sr_.reset();
+    stream_res_.reset();
+    piece_.clear();
+    piece_.shrink_to_fit();
+    on_write(ec, close || !aborted.empty());
   }
 
   void on_write(beast::error_code ec, bool close) {
@@ -204,6 +270,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::optional<http::request_parser<http::string_body>> parser_;
   std::optional<http::response<http::string_body>> res_;
   std::optional<http::response<http::empty_body>> continue_;
+  // a streamed response (send_stream)
+  std::optional<http::response<http::empty_body>> stream_res_;
+  std::optional<http::response_serializer<http::empty_body>> stream_sr_;
+  std::function<bool(std::string&)> producer_;
+  std::string piece_;
+  std::size_t streamed_ = 0;
+  bool chunked_ = false;
   std::string remote_, log_line_;
   std::vector<char> drain_;
   std::size_t drained_ = 0;

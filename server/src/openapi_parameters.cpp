@@ -99,6 +99,9 @@ json generate() {
     fill_query_parameters(d["paths"][path]["get"], run_parameters(), {"phi", "eps", "L"});
     fill_query_parameters(d["paths"][path]["get"], analysis_options(), analysis_option_names());
   }
+  auto& export_rows = d["paths"]["/v1/export"]["get"];
+  fill_query_parameters(export_rows, run_parameters(), {"protocol", "phi", "eps", "L", "shear_rate"}, true);
+  fill_query_parameters(export_rows, analysis_options(), analysis_option_names());
   fill_query_parameters(d["paths"]["/v1/critical-forces"]["get"], run_parameters(), {"phi", "eps", "L"}, true);
   fill_query_parameters(d["paths"]["/v1/universality"]["get"], run_parameters(), {"L"}, true);
   return d;
