@@ -81,19 +81,28 @@ nlohmann::json Api::post_empty(const std::string& path) const { return call("POS
 
 nlohmann::json Api::del(const std::string& path) const { return call("DELETE", path, std::nullopt); }
 
+void Api::throw_problem(const HttpResponse& r) {
+  nlohmann::json j = nlohmann::json::parse(r.body, nullptr, false);
+  if (!j.is_object()) {
+    // Not a problem document (a proxy's page, say): keep the status and the start of the body.
+    std::string text = r.body.substr(0, 300);
+    j = {{"status", r.status}, {"title", "HTTP " + std::to_string(r.status)}, {"detail", text}};
+  }
+  if (!j.contains("status")) j["status"] = r.status;
+  throw ServerError(r.status, std::move(j));
+}
+
+void Api::get_streamed(const std::string& path, const Query& q,
+                       const std::function<void(std::string_view)>& sink) const {
+  const HttpResponse r = http_.get_streamed(path + q.to_string(), sink);
+  if (r.status >= 300) throw_problem(r);
+}
+
 nlohmann::json Api::call(std::string_view method, const std::string& target,
                          const std::optional<std::string>& body) const {
   const HttpResponse r = http_.request(method, target, body);
+  if (r.status >= 400) throw_problem(r);
   nlohmann::json j = nlohmann::json::parse(r.body, nullptr, false);
-  if (r.status >= 400) {
-    if (!j.is_object()) {
-      // Not a problem document (a proxy's page, say): keep the status and the start of the body.
-      std::string text = r.body.substr(0, 300);
-      j = {{"status", r.status}, {"title", "HTTP " + std::to_string(r.status)}, {"detail", text}};
-    }
-    if (!j.contains("status")) j["status"] = r.status;
-    throw ServerError(r.status, std::move(j));
-  }
   if (j.is_discarded())
     throw ServerError(r.status, {{"status", r.status},
                                  {"title", "malformed answer"},

@@ -40,6 +40,10 @@ class Api {
   nlohmann::json post_empty(const std::string& path) const;
   nlohmann::json del(const std::string& path) const;
 
+  // GET a streamed answer (GET /v1/export), its body given to `sink` as it arrives. A 4xx/5xx answer throws
+  // ServerError as get() does, before anything reaches the sink.
+  void get_streamed(const std::string& path, const Query& q, const std::function<void(std::string_view)>& sink) const;
+
   // GET a paged list (`key` holds the items, `next_cursor` the next page) until `limit` items or the end.
   nlohmann::json get_pages(const std::string& path, const char* key, const Query& q, int limit) const;
 
@@ -47,6 +51,7 @@ class Api {
 
  private:
   nlohmann::json call(std::string_view method, const std::string& target, const std::optional<std::string>& body) const;
+  [[noreturn]] static void throw_problem(const HttpResponse& r);
   HttpClient http_;
 };
 

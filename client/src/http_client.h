@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -27,6 +28,11 @@ class HttpClient {
   // target: the path and query after the URL's prefix ("/v1/runs?state=done"). A body is sent as JSON.
   HttpResponse request(std::string_view method, const std::string& target,
                        const std::optional<std::string>& json_body = std::nullopt) const;
+
+  // GET whose 2xx body goes to `sink` piece by piece as it arrives (a streamed export), never held whole; the
+  // returned body is empty then. Any other status's body (a problem document) is returned whole instead. The
+  // deadline applies to every read, not to the whole transfer.
+  HttpResponse get_streamed(const std::string& target, const std::function<void(std::string_view)>& sink) const;
 
   const ServerUrl& url() const { return url_; }
 

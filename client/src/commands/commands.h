@@ -22,6 +22,7 @@ Command add_submit(CLI::App& app);
 Command add_sweep(CLI::App& app);
 Command add_status(CLI::App& app);
 Command add_fetch(CLI::App& app);
+Command add_export(CLI::App& app);
 Command add_fit(CLI::App& app);
 Command add_bands(CLI::App& app);
 Command add_critical(CLI::App& app);      // critical.cpp

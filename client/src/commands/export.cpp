@@ -1,0 +1,97 @@
+// wgclient export [--sweep ID] [run filters] [--per snapshot|run] [--format csv|jsonl] [analysis options] [-o FILE]:
+// the tidy table of GET /v1/export (docs/api.md, Export), written as it arrives, byte for byte as the daemon
+// sends it, to stdout or the file.
+#include <fstream>
+#include <memory>
+
+#include "commands.h"
+#include "errors.h"
+#include "exit_codes.h"
+#include "wetgran/cli/parameter_options.h"
+#include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/run_parameters.h"
+
+namespace wgclient {
+namespace {
+
+struct ExportOptions {
+  std::optional<std::string> sweep, state, protocol;
+  std::optional<double> phi, eps, L, shear_rate;
+  std::optional<std::string> per, format, output;
+  std::unique_ptr<wetgran::cli::ParameterOptions> analysis;  // the analysis-option table's options
+};
+
+// The query: the selector and layout as given, and every analysis option, given or the table's default, so
+// that the daemon is told exactly what the user sees (as `wgclient fit` does).
+Query export_query(const ExportOptions& o, const std::optional<std::string>& format) {
+  nlohmann::json given;
+  try {
+    given = o.analysis->given();
+  } catch (const wetgran::ValidationError& e) {
+    throw UsageError(wetgran::cli::option_for_field(wetgran::analysis_options(), e.field()) + ": " + e.detail() +
+                     " (allowed: " + e.allowed() + ")");
+  }
+  Query q;
+  q.add_if("sweep", o.sweep).add_if("state", o.state).add_if("protocol", o.protocol);
+  q.add_if("phi", o.phi).add_if("eps", o.eps).add_if("L", o.L).add_if("shear_rate", o.shear_rate);
+  q.add_if("per", o.per).add_if("format", format);
+  for (const auto& p : wetgran::analysis_options()) {
+    const nlohmann::json v = given.contains(p.name) ? given[p.name] : p.default_value;
+    q.add(p.name, v.is_string() ? v.get<std::string>() : v.dump());
+  }
+  return q;
+}
+
+int run_export(Context& ctx, const ExportOptions& o) {
+  // --json asks for JSON lines, the export's JSON form.
+  std::optional<std::string> format = o.format;
+  if (ctx.options.json) {
+    if (format && *format != "jsonl") throw UsageError("--json and --format " + *format + " contradict each other");
+    format = "jsonl";
+  }
+  const Query q = export_query(o, format);
+  std::ofstream file;
+  if (o.output) {
+    file.open(*o.output, std::ios::binary | std::ios::trunc);
+    if (!file) throw UsageError("-o " + *o.output + ": cannot write it");
+  }
+  std::ostream& out = o.output ? file : ctx.out;
+  std::size_t bytes = 0;
+  ctx.api.get_streamed("/v1/export", q, [&](std::string_view piece) {
+    out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+    bytes += piece.size();
+  });
+  out.flush();
+  if (o.output) {
+    if (!file) throw UsageError("-o " + *o.output + ": write failed");
+    ctx.info("wrote the export (" + std::to_string(bytes) + " bytes, " + format.value_or("csv") + ") to " +
+             *o.output);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_export(CLI::App& app) {
+  auto o = std::make_shared<ExportOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "export", "One table of the done runs of a sweep or a filter: a row per snapshot or per run, CSV or JSON lines");
+  cmd->add_option("--sweep", o->sweep, "only runs of this sweep");
+  cmd->add_option("--state", o->state, "only done runs have rows (done, or leave it out)")
+      ->check(CLI::IsMember({"queued", "running", "done", "failed", "cancelled"}));
+  const wetgran::Parameter& protocol = wetgran::run_parameter("protocol");
+  cmd->add_option(protocol.cli_flag(), o->protocol, "only runs of this protocol")->check(CLI::IsMember(protocol.words));
+  cmd->add_option("--phi", o->phi, "only runs at this phi");
+  cmd->add_option("--eps", o->eps, "only runs at this eps");
+  cmd->add_option("--L", o->L, "only runs at this L");
+  cmd->add_option("--shear-rate", o->shear_rate, "only shear runs at this shear rate");
+  cmd->add_option("--per", o->per, "snapshot (one row per snapshot, default) or run (one row per run)")
+      ->check(CLI::IsMember({"snapshot", "run"}));
+  cmd->add_option("--format", o->format, "csv (default) or jsonl (one JSON object per line)")
+      ->check(CLI::IsMember({"csv", "jsonl"}));
+  cmd->add_option("-o,--output", o->output, "write to this file instead of stdout");
+  o->analysis = std::make_unique<wetgran::cli::ParameterOptions>(*cmd, wetgran::analysis_options(), "Analysis options");
+  return {cmd, [o](Context& ctx) { return run_export(ctx, *o); }};
+}
+
+}  // namespace wgclient
