@@ -1,0 +1,191 @@
+"""wetgran.Client: the daemon's HTTP API (docs/api.md) from Python, standard library only."""
+
+import io
+import json
+import re
+import sys
+import time
+import urllib.error
+import urllib.parse
+import urllib.request
+
+from .errors import ApiError
+
+_RUN_ID = re.compile(r"^[0-9a-f]{16}$")
+_FINAL_STATES = ("done", "failed", "cancelled")
+
+
+def _query_value(value):
+    """A query-string value as the API reads it: booleans as true/false, numbers in Python's shortest
+    round-trip form (the API's filters match exactly)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+def _query(params):
+    """The query string of the parameters that are not None ('' when none)."""
+    items = [(k, _query_value(v)) for k, v in params.items() if v is not None]
+    return "?" + urllib.parse.urlencode(items) if items else ""
+
+
+class Client:
+    """A client of one wgserverd.
+
+    Args:
+        url: the daemon's base URL, e.g. "http://127.0.0.1:8080" (a path prefix is kept).
+        token: the bearer token (the daemon's --token-file), sent on every request when given; the daemon needs
+            it for submissions when it was started with one.
+        timeout: seconds to wait for each answer.
+
+    Every method raises wetgran.ApiError for a 4xx/5xx answer (with .status and .problem, the API's error
+    document) and urllib.error.URLError when the daemon cannot be reached.
+    """
+
+    def __init__(self, url, token=None, timeout=60.0):
+        self.url = url.rstrip("/")
+        self.token = token
+        self.timeout = timeout
+
+    # --- HTTP ---
+
+    def _open(self, method, path, params=None, body=None, headers=None):
+        """The open response of a request (a file-like object); raises ApiError on 4xx/5xx."""
+        h = {"Accept": "application/json, application/problem+json", "User-Agent": "wetgran-python"}
+        if self.token:
+            h["Authorization"] = "Bearer " + self.token
+        data = None
+        if body is not None:
+            data = json.dumps(body).encode("utf-8")
+            h["Content-Type"] = "application/json"
+        h.update(headers or {})
+        req = urllib.request.Request(self.url + path + _query(params or {}), data=data, headers=h, method=method)
+        try:
+            return urllib.request.urlopen(req, timeout=self.timeout)
+        except urllib.error.HTTPError as e:
+            text = e.read().decode("utf-8", "replace")
+            try:
+                problem = json.loads(text)
+            except ValueError:
+                problem = None
+            if not isinstance(problem, dict):
+                problem = {"status": e.code, "title": "HTTP %d" % e.code, "detail": text[:300]}
+            raise ApiError(e.code, problem) from None
+
+    def _json(self, method, path, params=None, body=None, headers=None):
+        with self._open(method, path, params, body, headers) as r:
+            return json.loads(r.read().decode("utf-8"))
+
+    # --- the service ---
+
+    def health(self):
+        """GET /v1/health: status, versions, executor, run counts per state."""
+        return self._json("GET", "/v1/health")
+
+    # --- runs and sweeps ---
+
+    def submit(self, **params):
+        """POST /v1/runs: one run of the given run parameters (docs/result-format.md; `priority` too).
+        Returns the run record; an identical earlier run is returned as it is ("deduplicated": true)."""
+        return self._json("POST", "/v1/runs", body=params)
+
+    def sweep(self, idempotency_key=None, **grid):
+        """POST /v1/sweeps: every combination of the grid (each run parameter a value or a list; `seeds` a
+        count or a list). Returns the sweep document with its run records. With idempotency_key, posting the
+        same sweep again returns the first one."""
+        headers = {"Idempotency-Key": idempotency_key} if idempotency_key else None
+        return self._json("POST", "/v1/sweeps", body=grid, headers=headers)
+
+    def run(self, id):
+        """GET /v1/runs/{id}: the run record (state, progress, params, timings)."""
+        return self._json("GET", "/v1/runs/" + urllib.parse.quote(id, safe=""))
+
+    def result(self, id):
+        """GET /v1/runs/{id}/result: the whole result document of a done run."""
+        return self._json("GET", "/v1/runs/" + urllib.parse.quote(id, safe="") + "/result")
+
+    def sweep_status(self, id, runs=True):
+        """GET /v1/sweeps/{id}: counts per state, total, finished, progress and (with runs) the run records."""
+        return self._json("GET", "/v1/sweeps/" + urllib.parse.quote(id, safe=""), {"runs": runs})
+
+    def wait(self, ids_or_sweep, progress=True, timeout=None, poll=1.0):
+        """Waits until a sweep, or every run of a list, has finished (done, failed or cancelled).
+
+        Args:
+            ids_or_sweep: a sweep id ("s3"), a run id, or a list of run ids.
+            progress: keep a one-line progress report on stderr.
+            timeout: seconds to wait at most (None: no limit); raises TimeoutError when they pass.
+            poll: seconds between polls.
+
+        Returns the sweep document (a sweep) or the list of run records (runs), as they are at the end.
+        """
+        sweep = isinstance(ids_or_sweep, str) and not _RUN_ID.match(ids_or_sweep)
+        ids = [ids_or_sweep] if isinstance(ids_or_sweep, str) else list(ids_or_sweep)
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while True:
+            if sweep:
+                doc = self.sweep_status(ids[0], runs=False)
+                counts, total, finished = doc["counts"], doc["total"], doc["finished"]
+            else:
+                doc = [self.run(i) for i in ids]
+                counts = {}
+                for r in doc:
+                    counts[r["state"]] = counts.get(r["state"], 0) + 1
+                total = len(doc)
+                finished = all(r["state"] in _FINAL_STATES for r in doc)
+            if progress:
+                line = "%d/%d done, %d failed, %d cancelled, %d running, %d queued" % (
+                    counts.get("done", 0), total, counts.get("failed", 0), counts.get("cancelled", 0),
+                    counts.get("running", 0), counts.get("queued", 0))
+                sys.stderr.write("\r" + line + ("\n" if finished else ""))
+                sys.stderr.flush()
+            if finished:
+                return self.sweep_status(ids[0]) if sweep else doc
+            if deadline is not None and time.monotonic() >= deadline:
+                if progress:
+                    sys.stderr.write("\n")
+                raise TimeoutError("%s not finished after %g s" % (ids_or_sweep, timeout))
+            time.sleep(poll)
+
+    # --- analysis ---
+
+    def fit(self, phi, eps, L, **analysis):
+        """GET /v1/fits at one point: sigma_a with its errors, the flow-curve fits, the theory. Analysis
+        options (docs/analysis.md): filter, threshold, window, bootstrap, skip_sparse."""
+        return self._json("GET", "/v1/fits", dict(phi=phi, eps=eps, L=L, **analysis))
+
+    def bands(self, eps, L, phi=None, **analysis):
+        """GET /v1/shear-bands at (eps, L[, phi]); analysis options filter, threshold, window."""
+        return self._json("GET", "/v1/shear-bands", dict(eps=eps, L=L, phi=phi, **analysis))
+
+    def export(self, sweep=None, per="snapshot", as_frame=False, **filters):
+        """GET /v1/export: the tidy table of the done runs of a sweep or of the run filters (docs/api.md, Export).
+
+        Args:
+            sweep: a sweep id; None: the runs the filters select (all done runs without filters).
+            per: "snapshot" (a row per snapshot, with `accepted` and `max_deviation` for shear runs) or "run".
+            as_frame: a pandas DataFrame instead of a list of dicts (needs pandas).
+            **filters: run filters (protocol, phi, eps, L, shear_rate, state) and analysis options (filter,
+                threshold, window, ...) as GET /v1/export takes them.
+
+        Returns a list of dicts in the API's column order (None where a value is absent), or a DataFrame.
+        """
+        params = dict(sweep=sweep, per=per, **filters)
+        if as_frame:
+            try:
+                import pandas
+            except ImportError:
+                raise ImportError("wetgran.Client.export(as_frame=True) needs pandas (Debian: apt-get install "
+                                  "python3-pandas; or pip install pandas); without it, export() returns a list "
+                                  "of dicts") from None
+            params["format"] = "csv"
+            with self._open("GET", "/v1/export", params) as r:
+                text = io.TextIOWrapper(r, encoding="utf-8", newline="")
+                return pandas.read_csv(text, dtype={"run_id": str, "sweep_id": str}, float_precision="round_trip")
+        params["format"] = "jsonl"
+        rows = []
+        with self._open("GET", "/v1/export", params) as r:
+            for line in r:
+                if line.strip():
+                    rows.append(json.loads(line))
+        return rows

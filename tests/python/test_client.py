@@ -1,0 +1,140 @@
+"""wetgran.Client against a real wgserverd: a tiny sweep submitted, waited for and exported, and sigma_a refitted
+in Python from the export and compared with GET /v1/fits."""
+
+import io
+import math
+import unittest
+import urllib.parse
+
+import wetgran
+from daemon import Daemon
+
+try:
+    import pandas
+except ImportError:
+    pandas = None
+
+# A tiny sweep: 3 shear rates x 3 seeds of a 56-disk box, well under a second per run.
+GRID = dict(phi=0.7, eps=0.05, L=8, shear_rate=[0.05, 0.1, 0.2], seeds=3, strain=1.5, strain_skip=0.5, snapshots=6)
+# The tiny box is far from uniform shear at the default threshold 0.3 (no snapshot passes); at 0.6 some
+# snapshots pass and some do not, and every shear rate keeps runs with accepted snapshots to be fitted.
+ANALYSIS = dict(threshold=0.6, bootstrap=0)
+
+
+def refit_sigma_a(rows, stress="stress_xy"):
+    """sigma_a as the service computes it (common/src/analysis: aggregate.cpp, arrest_fit.cpp,
+    flow_curve_fit.cpp): the mean of `stress` over the accepted snapshots of each run; per shear rate the
+    mean over the runs with an accepted snapshot and its standard error sqrt(sum (x - mean)^2 / (n - 1) / n);
+    weighted least squares sigma = a + b gamma_dot^2 with weights 1 / stderr^2. Returns (a, a_err, runs used)."""
+    runs = {}
+    for r in rows:
+        if r["accepted"]:
+            runs.setdefault(r["run_id"], (r["shear_rate"], []))[1].append(r[stress])
+    by_rate = {}
+    for rate, values in runs.values():
+        by_rate.setdefault(rate, []).append(sum(values) / len(values))
+    S = Sx = Sxx = Sy = Sxy = 0.0
+    for rate, means in by_rate.items():
+        n = len(means)
+        mean = sum(means) / n
+        err = math.sqrt(sum((x - mean) ** 2 for x in means) / (n - 1) / n)
+        w, x = 1.0 / err ** 2, rate ** 2
+        S, Sx, Sxx, Sy, Sxy = S + w, Sx + w * x, Sxx + w * x * x, Sy + w * mean, Sxy + w * x * mean
+    det = S * Sxx - Sx * Sx
+    return (Sxx * Sy - Sx * Sxy) / det, math.sqrt(Sxx / det), len(runs)
+
+
+class ClientTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.daemon = Daemon(workers=2)
+        cls.client = wetgran.Client(cls.daemon.url)
+        cls.sweep = cls.client.sweep(**GRID)
+        cls.done = cls.client.wait(cls.sweep["id"], progress=False, timeout=120, poll=0.2)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.daemon.stop()
+
+    def test_health_and_wait(self):
+        self.assertEqual(self.client.health()["status"], "ok")
+        self.assertTrue(self.done["finished"])
+        self.assertEqual(self.done["counts"]["done"], 9)
+        ids = [r["id"] for r in self.done["runs"]]
+        records = self.client.wait(ids, progress=False, timeout=10)
+        self.assertEqual(sorted(r["state"] for r in records), ["done"] * 9)
+        self.assertEqual(self.client.run(ids[0])["id"], ids[0])
+
+    def test_export_rows(self):
+        rows = self.client.export(sweep=self.sweep["id"], **ANALYSIS)
+        self.assertEqual(len(rows), 9 * GRID["snapshots"])
+        self.assertEqual({r["run_id"] for r in rows}, {r["id"] for r in self.done["runs"]})
+        self.assertEqual({r["sweep_id"] for r in rows}, {self.sweep["id"]})
+        self.assertEqual(sorted({r["shear_rate"] for r in rows}), GRID["shear_rate"])
+        self.assertEqual(sorted({r["seed"] for r in rows}), [1, 2, 3])
+        flags = [r["accepted"] for r in rows]
+        self.assertIn(True, flags)
+        self.assertIn(False, flags)
+        per_run = self.client.export(sweep=self.sweep["id"], per="run", **ANALYSIS)
+        self.assertEqual(len(per_run), 9)
+        self.assertEqual(sum(r["accepted"] for r in per_run), flags.count(True))
+
+    def test_refit_sigma_a_matches_the_service(self):
+        # The same numbers (the export's are the stored doubles, written in round-trip form) through the same
+        # formulas; only the order of the floating-point operations differs (the service solves the weighted
+        # least squares by Eigen's QR, this by the 2x2 normal equations), so they agree to rounding: a relative
+        # 1e-9 allows for that and for the small condition number of the 3-point design, while a snapshot
+        # flipped from accepted to rejected or one stress column read wrong moves sigma_a by far more.
+        rows = self.client.export(sweep=self.sweep["id"], **ANALYSIS)
+        a, a_err, used = refit_sigma_a(rows)
+        fit = self.client.fit(0.7, 0.05, 8, **ANALYSIS)
+        self.assertNotIn("error", fit, fit.get("error"))
+        self.assertEqual(used, fit["runs"]["used"])
+        self.assertAlmostEqual(a, fit["sigma_a"], delta=1e-9 * max(1.0, abs(a)))
+        self.assertAlmostEqual(a_err, fit["sigma_a_err"], delta=1e-9 * max(1.0, abs(a_err)))
+
+    def test_refit_with_window_averages(self):
+        # window=true: the filter and the means read the window averages (the export's window_stress_xy).
+        options = dict(ANALYSIS, window=True)
+        rows = self.client.export(sweep=self.sweep["id"], **options)
+        a, _, used = refit_sigma_a(rows, "window_stress_xy")
+        fit = self.client.fit(0.7, 0.05, 8, **options)
+        if "error" in fit and fit["sigma_a"] is None:
+            self.skipTest("the tiny sweep cannot be fitted on window averages: " + fit["error"])
+        self.assertEqual(used, fit["runs"]["used"])
+        self.assertAlmostEqual(a, fit["sigma_a"], delta=1e-9 * max(1.0, abs(a)))
+
+    @unittest.skipIf(pandas is None, "pandas is not installed (Debian: python3-pandas)")
+    def test_export_as_frame(self):
+        rows = self.client.export(sweep=self.sweep["id"], **ANALYSIS)
+        frame = self.client.export(sweep=self.sweep["id"], as_frame=True, **ANALYSIS)
+        self.assertEqual(list(frame.columns), list(rows[0].keys()))
+        self.assertEqual(len(frame), len(rows))
+        self.assertEqual(list(frame["accepted"]), [r["accepted"] for r in rows])
+        self.assertEqual(list(frame["stress_xy"]), [r["stress_xy"] for r in rows])  # bit-equal: round-trip text
+        means = frame[frame["accepted"]].groupby("run_id")["stress_xy"].mean()
+        self.assertEqual(len(means), refit_sigma_a(rows)[2])
+
+    def test_api_errors(self):
+        with self.assertRaises(wetgran.ApiError) as e:
+            self.client.export(sweep=self.sweep["id"], per="bogus")
+        self.assertEqual(e.exception.status, 422)
+        self.assertEqual(e.exception.field, "per")
+        self.assertIn("snapshot", e.exception.allowed)
+        with self.assertRaises(wetgran.ApiError) as e:
+            self.client.export(sweep="s999")
+        self.assertEqual(e.exception.status, 404)
+        self.assertEqual(e.exception.problem["field"], "sweep")
+        with self.assertRaises(wetgran.ApiError) as e:
+            self.client.submit(phi=2, eps=0.05, shear_rate=0.1)
+        self.assertEqual((e.exception.status, e.exception.field), (422, "phi"))
+
+    def test_wait_times_out(self):
+        run = self.client.submit(phi=0.7, eps=0.05, shear_rate=0.1, L=8, strain=200, seed=99)
+        with self.assertRaises(TimeoutError):
+            self.client.wait(run["id"], progress=False, timeout=0.3, poll=0.1)
+        self.client._json("DELETE", "/v1/runs/" + urllib.parse.quote(run["id"]))
+
+
+if __name__ == "__main__":
+    unittest.main()
