@@ -15,7 +15,7 @@ add_library(wetgran_engine STATIC src/run_spec.cpp src/run_limits.cpp src/run_co
             ${WETGRAN_PARAMETER_SOURCES} ${WETGRAN_ENGINE_SOURCES})
 target_include_directories(wetgran_engine PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_engine PUBLIC wetgran_support nlohmann_json::nlohmann_json Threads::Threads
-                      PRIVATE wetgran_warnings)
+                      PRIVATE ZLIB::ZLIB wetgran_warnings)
 
 # The analysis layer (fits, filter, theory), on result JSON.
 file(GLOB WETGRAN_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cpp)

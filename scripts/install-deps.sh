@@ -7,6 +7,7 @@ SUDO=""
 PKGS=(
   build-essential cmake pkg-config git ca-certificates curl
   libboost1.81-dev nlohmann-json3-dev libeigen3-dev libsqlite3-dev sqlite3
+  zlib1g-dev                                # CRC-32 of the engine's checkpoints
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   chromium                                  # headless browser test of the results page
   slurmctld slurmd slurm-client munge       # single-node Slurm for the Slurm executor tests

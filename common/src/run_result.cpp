@@ -93,6 +93,7 @@ nlohmann::json to_json(const RunResult& r) {
   j["neighbor_rebuilds"] = r.neighbor_rebuilds;
   j["cpu_seconds"] = r.cpu_seconds;
   j["wall_seconds"] = r.wall_seconds;
+  if (!r.resumed_at_steps.empty()) j["resumed_at_steps"] = r.resumed_at_steps;
   auto snaps = nlohmann::json::array();
   for (const auto& s : r.snapshots) snaps.push_back(snapshot_json(s, r.params.protocol));
   j["snapshots"] = std::move(snaps);

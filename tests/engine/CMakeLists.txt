@@ -3,7 +3,7 @@ list(FILTER ENGINE_TEST_SOURCES EXCLUDE REGEX "test_wgsim_cli\\.cpp$")
 add_executable(test_engine ${ENGINE_TEST_SOURCES})
 # Tests reach the engine's internals (force laws, box, integrators) to build hand-made configurations.
 target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/common/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_engine PRIVATE wetgran_engine wetgran_files GTest::gtest_main wetgran_warnings)
+target_link_libraries(test_engine PRIVATE wetgran_engine wetgran_files ZLIB::ZLIB GTest::gtest_main wetgran_warnings)
 gtest_discover_tests(test_engine TEST_PREFIX "engine." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # wgsim as a user runs it: exit codes, messages, files; the cost model against its real memory use.

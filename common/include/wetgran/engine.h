@@ -3,7 +3,11 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
 
 #include "wetgran/run_result.h"
 #include "wetgran/run_spec.h"
@@ -16,13 +20,33 @@ struct Progress {
   double wall_seconds = 0;  // since the start of the run (including the initial packing)
 };
 
+// A checkpoint that cannot continue this run: corrupt, truncated, of another format or engine version, or of
+// another run's parameters (docs/engine.md, Checkpoints). Nothing of it has been used; run from zero instead.
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct RunControl {
   std::function<void(const Progress&)> on_progress;  // called about every 0.5 % of the run; may be empty
   const std::atomic<bool>* stop = nullptr;           // set to true to cancel: result.status = "cancelled"
+
+  // Checkpoints (docs/engine.md, Checkpoints): the run's full state as bytes, handed to on_checkpoint at the
+  // end of step `step` -- every checkpoint_every_cpu_seconds of the run's thread CPU time, at every step that
+  // is a multiple of checkpoint_every_steps (deterministic), and at the step where the stop flag is seen.
+  // 0 turns a trigger off; without on_checkpoint there are none. The bytes are valid during the call only.
+  std::function<void(std::int64_t step, std::string_view bytes)> on_checkpoint;
+  double checkpoint_every_cpu_seconds = 0;
+  std::int64_t checkpoint_every_steps = 0;
+  // Continue from these checkpoint bytes instead of starting at step 0; the result is bit-identical to the
+  // uninterrupted run's except for the timings and resumed_at_steps. run_simulation throws CheckpointError
+  // before running when they do not belong to this run and engine build.
+  const std::string* resume_from = nullptr;
 };
 
-// Runs one simulation. Validates the spec first (throws ValidationError). Numerical failures do not
-// throw: they come back as status "failed" with a reason naming the step, the time and the quantity.
+// Runs one simulation. Validates the spec first (throws ValidationError), then any checkpoint to resume from
+// (throws CheckpointError). Numerical failures do not throw: they come back as status "failed" with a reason
+// naming the step, the time and the quantity.
 // Deterministic: the same spec gives a bit-identical result on the same build.
 RunResult run_simulation(const RunSpec& spec, const RunControl& control = {});
 

@@ -72,7 +72,10 @@ struct RunResult {
   double dt = 0;
   std::int64_t steps = 0;
   std::int64_t neighbor_rebuilds = 0;
-  double cpu_seconds = 0, wall_seconds = 0;
+  double cpu_seconds = 0, wall_seconds = 0;  // summed over the parts of a resumed run
+  // The steps after which the run was continued from a checkpoint (RunControl::resume_from), in order;
+  // empty for a run that went through in one piece. Written to JSON only when not empty.
+  std::vector<std::int64_t> resumed_at_steps;
   std::vector<Snapshot> snapshots;
   struct Summary {
     Stress stress_mean;           // mean over all snapshots (unfiltered)

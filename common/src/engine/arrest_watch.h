@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/state_stream.h"
+
 namespace wetgran::engine {
 
 // How far the cosine mode may move in the final arrest_window of an arrested run, in D.
@@ -54,6 +56,23 @@ class ArrestWatch {
   }
   bool arrested() const { return last_step_ - arrest_step() >= window_steps_; }
   double displacement() const { return X_; }  // X at the last step added (D)
+
+  // Checkpoints: what add() changes (the constructor's arguments come from the run's parameters).
+  void save(StateWriter& w) const {
+    w.put(X_);
+    w.put(V_prev_);
+    w.put(last_step_);
+    w.put(steps_);
+    w.put(x_);
+  }
+  void restore(StateReader& r) {
+    r.get(X_);
+    r.get(V_prev_);
+    r.get(last_step_);
+    r.get(steps_);
+    r.get(x_);
+    if (steps_.size() != x_.size()) StateReader::fail("arrest watch samples");
+  }
 
  private:
   std::int64_t window_steps_ = 1, every_ = 1;

@@ -38,4 +38,20 @@ void CosineField::measure(const Particles& p, int begin, int end) {
   vcos_ += vcos;
 }
 
+void CosineField::save(StateWriter& w) const {
+  w.put(force_);
+  w.put(mean_);
+  w.put(power_);
+  w.put(vcos_);
+  w.put(n_);
+}
+
+void CosineField::restore(StateReader& r) {
+  r.get(force_);
+  r.get(mean_);
+  r.get(power_);
+  r.get(vcos_);
+  r.get(n_);
+}
+
 }  // namespace wetgran::engine

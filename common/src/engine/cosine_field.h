@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/particles.h"
+#include "engine/state_stream.h"
 #include "wetgran/run_spec.h"
 
 namespace wetgran::engine {
@@ -36,6 +37,11 @@ class CosineField {
   double disk_force(int i) const { return f_[i]; }   // F_i'
   double power() const { return power_; }            // sum_i F_i' v_y,i over the measured disks
   double flow_amplitude() const { return n_ > 0 ? 2.0 * vcos_ / n_ : 0.0; }  // V
+
+  // Checkpoints: what the last evaluation and measurement report. The per-disk cosines and forces are not
+  // saved: every step evaluates them again before reading them.
+  void save(StateWriter& w) const;
+  void restore(StateReader& r);
 
  private:
   RunSpec spec_;

@@ -18,6 +18,7 @@
 #include "engine/neighbor_list.h"
 #include "engine/pair_forces.h"
 #include "engine/particles.h"
+#include "engine/state_stream.h"
 
 namespace wetgran::engine {
 
@@ -51,6 +52,18 @@ class Dynamics {
   // The body field of the cosine protocol (may be null: none), set before start(). After start() and
   // after each step it holds that force evaluation's forces; it is not owned.
   void set_field(CosineField* field) { field_ = field; }
+  // Checkpoints: whether the particles hold the next step's prediction already (and its displacement).
+  // The box, list, forces, integrator and field are saved by their owner.
+  void save(StateWriter& w) const {
+    w.put<std::uint8_t>(predicted_);
+    w.put(predicted_step_);
+    w.put(predicted_u2_);
+  }
+  void restore(StateReader& r) {
+    predicted_ = r.get<std::uint8_t>() != 0;
+    r.get(predicted_step_);
+    r.get(predicted_u2_);
+  }
 
  private:
   LeesEdwardsBox& box_;

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "engine/state_stream.h"
+
 namespace wetgran::engine {
 
 class EnergyLedger {
@@ -29,6 +31,17 @@ class EnergyLedger {
   // Normalisation of the residual: the energy that flowed through the system plus a floor of
   // 0.01 F_c D per disk, so that a quiet, undriven box is measured on a sensible scale.
   double scale(double dissipated, int n) const { return std::abs(work_) + dissipated + 0.01 * n; }
+
+  void save(StateWriter& w) const {
+    w.put(e0_);
+    w.put(work_);
+    w.put(power_prev_);
+  }
+  void restore(StateReader& r) {
+    r.get(e0_);
+    r.get(work_);
+    r.get(power_prev_);
+  }
 
  private:
   double e0_ = 0, work_ = 0, power_prev_ = 0;

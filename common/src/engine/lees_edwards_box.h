@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "engine/state_stream.h"
+
 namespace wetgran::engine {
 
 class LeesEdwardsBox {
@@ -19,6 +21,9 @@ class LeesEdwardsBox {
     offset_ = std::fmod(shear_rate_ * L_ * t, L_);
     if (offset_ < 0) offset_ += L_;
   }
+  // Checkpoints: the offset (L and the shear rate come from the run's parameters).
+  void save(StateWriter& w) const { w.put(offset_); }
+  void restore(StateReader& r) { r.get(offset_); }
   double ideal_vy(double x) const { return shear_rate_ * (x - half_L_); }
 
   // Minimum-image separation r_j - r_i, given the raw difference of primary-box coordinates.

@@ -198,4 +198,45 @@ void NeighborList::on_crossing(int i, int shift, const LeesEdwardsBox& box) {
   y0_[i] -= shift * offset0_;
 }
 
+void NeighborList::save(StateWriter& w) const {
+  w.put(owner);
+  w.put(partner);
+  w.put(block_start);
+  w.put(bridged);
+  w.put(x0_);
+  w.put(y0_);
+  w.put(t0_);
+  w.put(offset0_);
+  w.put(disks_);
+  w.put(builds_);
+}
+
+void NeighborList::restore(StateReader& r, int disks) {
+  r.get(owner);
+  r.get(partner);
+  r.get(block_start);
+  r.get(bridged);
+  r.get(x0_);
+  r.get(y0_);
+  r.get(t0_);
+  r.get(offset0_);
+  r.get(disks_);
+  r.get(builds_);
+  bad_disk_ = -1;
+  lost_bridges_ = 0;
+  const std::size_t pairs = partner.size();
+  if (disks_ != disks || x0_.size() != static_cast<std::size_t>(disks) || y0_.size() != x0_.size())
+    StateReader::fail("a neighbour list of another disk count");
+  if (owner.size() != pairs || bridged.size() != pairs ||
+      block_start.size() != static_cast<std::size_t>((disks + kBlock - 1) / kBlock + 1))
+    StateReader::fail("neighbour-list arrays of different lengths");
+  for (std::size_t c = 0; c + 1 < block_start.size(); ++c)
+    if (block_start[c] > block_start[c + 1]) StateReader::fail("neighbour-list blocks out of order");
+  if (block_start.front() != 0 || static_cast<std::size_t>(block_start.back()) != pairs)
+    StateReader::fail("neighbour-list blocks that do not cover the pairs");
+  for (std::size_t k = 0; k < pairs; ++k)
+    if (owner[k] < 0 || owner[k] >= partner[k] || partner[k] >= disks || bridged[k] > 1)
+      StateReader::fail("a neighbour pair outside the disks");
+}
+
 }  // namespace wetgran::engine

@@ -20,6 +20,7 @@
 
 #include "engine/lees_edwards_box.h"
 #include "engine/particles.h"
+#include "engine/state_stream.h"
 
 namespace wetgran::engine {
 
@@ -59,6 +60,13 @@ class NeighborList {
   double skin() const { return skin_; }
   // Bridges that the last build could not find again (must be 0; else the skin was exceeded).
   std::int64_t lost_bridges() const { return lost_bridges_; }
+
+  // Checkpoints: the pairs in their order with their bridge flags, the reference positions and time of the
+  // last build, and the build count, so that a continuation rebuilds at the same steps into the same list.
+  // The cells and the carried bridges are scratch of build(), filled anew by each build. restore throws
+  // CheckpointError when the list does not fit the `disks` disks.
+  void save(StateWriter& w) const;
+  void restore(StateReader& r, int disks);
 
  private:
   void collect_bridges(int n, const std::vector<int>* new_index_of_old);

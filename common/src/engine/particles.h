@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/state_stream.h"
+
 namespace wetgran::engine {
 
 enum Species : std::uint8_t { kSmall = 0, kLarge = 1 };
@@ -21,6 +23,10 @@ struct Particles {
   void resize(int n);
   // Reorder every per-particle array: new index k holds old particle order[k].
   void permute(const std::vector<int>& order);
+  // Checkpoints: every array, in the current order. restore throws CheckpointError when the arrays
+  // disagree in length.
+  void save(StateWriter& w) const;
+  void restore(StateReader& r);
 };
 
 }  // namespace wetgran::engine

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
+#include "engine/checkpoint_schedule.h"
 #include "engine/packing.h"
 #include "engine/random.h"
 #include "engine/simulation.h"
@@ -88,18 +90,7 @@ void Simulation::setup(RunResult& res) {
     p_.vy[i] += box_.ideal_vy(p_.x[i]) - my / mt;
   }
 
-  time_scale_ = time_per_strain(spec_.shear_rate);
-  // The spec's validation keeps this within kMaxSteps (wetgran/run_limits.h), far inside int64.
-  steps_total_ = static_cast<std::int64_t>(step_count(spec_.strain, spec_.shear_rate, dt_));
-  skip_step_ = std::clamp<std::int64_t>(std::llround(spec_.strain_skip * time_scale_ / dt_), 0, steps_total_);
-  for (int k = 0; k < spec_.snapshots; ++k) {
-    const double s = spec_.snapshots == 1
-                         ? spec_.strain
-                         : spec_.strain_skip + k * (spec_.strain - spec_.strain_skip) / (spec_.snapshots - 1);
-    snapshot_steps_.push_back(std::clamp<std::int64_t>(std::llround(s * time_scale_ / dt_), 1, steps_total_));
-  }
-  window_from_ = spec_.snapshots == 1 ? skip_step_ : snapshot_steps_.front();
-  arrest_ = ArrestWatch(static_cast<std::int64_t>(steps_for_time(spec_.arrest_window, dt_)), steps_total_, dt_);
+  schedule();
   res.dt = dt_;
 
   if (stop_requested()) throw Cancelled{"cancelled after the initial packing"};
@@ -118,6 +109,21 @@ void Simulation::setup(RunResult& res) {
     V_sum_ += field_.flow_amplitude();
     ++V_steps_;
   }
+}
+
+void Simulation::schedule() {
+  time_scale_ = time_per_strain(spec_.shear_rate);
+  // The spec's validation keeps this within kMaxSteps (wetgran/run_limits.h), far inside int64.
+  steps_total_ = static_cast<std::int64_t>(step_count(spec_.strain, spec_.shear_rate, dt_));
+  skip_step_ = std::clamp<std::int64_t>(std::llround(spec_.strain_skip * time_scale_ / dt_), 0, steps_total_);
+  for (int k = 0; k < spec_.snapshots; ++k) {
+    const double s = spec_.snapshots == 1
+                         ? spec_.strain
+                         : spec_.strain_skip + k * (spec_.strain - spec_.strain_skip) / (spec_.snapshots - 1);
+    snapshot_steps_.push_back(std::clamp<std::int64_t>(std::llround(s * time_scale_ / dt_), 1, steps_total_));
+  }
+  window_from_ = spec_.snapshots == 1 ? skip_step_ : snapshot_steps_.front();
+  arrest_ = ArrestWatch(static_cast<std::int64_t>(steps_for_time(spec_.arrest_window, dt_)), steps_total_, dt_);
 }
 
 bool Simulation::state_read_after(std::int64_t n) const {
@@ -211,17 +217,30 @@ Frame Simulation::make_frame() const {
 }
 
 RunResult Simulation::run() {
-  RunResult res;
+  RunResult& res = res_;
   res.params = spec_;
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = support::thread_cpu_seconds();
-  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
-  std::int64_t n = 0;
+  if (control_.resume_from) resume(*control_.resume_from);
+  // Timings add up over the parts of a resumed run.
+  auto wall = [&] {
+    return history_.wall_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  };
+  auto cpu = [&] { return history_.cpu_seconds + (support::thread_cpu_seconds() - cpu0); };
+  CheckpointSchedule checkpoints(control_.checkpoint_every_cpu_seconds, control_.checkpoint_every_steps);
+  auto hand_out_checkpoint = [&](std::int64_t n) {
+    CheckpointHistory h = history_;
+    h.cpu_seconds = cpu();
+    h.wall_seconds = wall();
+    const std::string bytes = checkpoint(h);
+    control_.on_checkpoint(n, bytes);
+    checkpoints.restart();
+  };
+  std::int64_t n = step_;
   try {
-    setup(res);
+    if (!resumed_) setup(res);
     const std::int64_t progress_every = std::max<std::int64_t>(1, steps_total_ / 200);
-    std::size_t next_snap = 0;
-    for (n = 1; n <= steps_total_; ++n) {
+    for (n = step_ + 1; n <= steps_total_; ++n) {
       step(n);
       if (n == skip_step_) {
         skip_work_ = ledger_.work();
@@ -229,9 +248,9 @@ RunResult Simulation::run() {
         skip_energy_ = energy_now(prof_);
       }
       bool snapped = false;
-      while (next_snap < snapshot_steps_.size() && snapshot_steps_[next_snap] == n) {
+      while (next_snap_ < snapshot_steps_.size() && snapshot_steps_[next_snap_] == n) {
         take_snapshot(res, n);
-        ++next_snap;
+        ++next_snap_;
         snapped = true;
       }
       if (snapped) {
@@ -242,11 +261,15 @@ RunResult Simulation::run() {
       } else if (n % kEnergyCheckEvery == 0) {
         check_energy(n, energy_now(prof_));
       }
+      step_ = n;  // a step boundary: what a checkpoint saves is complete
+      const bool checkpointing = control_.on_checkpoint && n < steps_total_;
       if (stop_requested()) {  // every step: at large N one step alone takes a good fraction of a second
+        if (checkpointing) hand_out_checkpoint(n);
         res.status = RunStatus::Cancelled;
         res.error = "cancelled at step " + std::to_string(n);
         break;
       }
+      if (checkpointing && checkpoints.due(n)) hand_out_checkpoint(n);
       if (control_.on_progress && (n % progress_every == 0 || n == steps_total_)) {
         control_.on_progress(Progress{static_cast<double>(n) / steps_total_, n, steps_total_, wall()});
       }
@@ -305,9 +328,9 @@ RunResult Simulation::run() {
     if (spec_.frame) res.frame = make_frame();
   }
   res.summary.energy_error_max = energy_error_max_;
-  res.cpu_seconds = support::thread_cpu_seconds() - cpu0;
+  res.cpu_seconds = cpu();
   res.wall_seconds = wall();
-  return res;
+  return std::move(res);
 }
 
 }  // namespace wetgran::engine

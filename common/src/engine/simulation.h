@@ -1,7 +1,8 @@
 // Simulation: the protocol of one run (paper §III.B): pack, drive to the end of the run -- shear to the
 // total strain, or the cosine field for the total time (docs/engine.md, Protocols) --, snapshots over
 // [strain_skip, strain], window averages between snapshots, the energy ledger, stability guards, and for
-// the cosine protocol the flow amplitude V and the arrest of the flow.
+// the cosine protocol the flow amplitude V and the arrest of the flow; checkpoints of all that at step
+// boundaries, and the continuation from one (simulation_checkpoint.cpp).
 // Internal to the engine; the public entry point is run_simulation (wetgran/engine.h). The benchmark
 // drives setup() and step() directly to time the real per-step work, the tests to read the particles.
 #pragma once
@@ -9,10 +10,12 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/arrest_watch.h"
 #include "engine/capillary_bridge.h"
+#include "engine/checkpoint.h"
 #include "engine/cosine_field.h"
 #include "engine/dynamics.h"
 #include "engine/energy_ledger.h"
@@ -23,6 +26,7 @@
 #include "engine/pair_forces.h"
 #include "engine/particles.h"
 #include "engine/run_length.h"
+#include "engine/state_stream.h"
 #include "engine/stripe_profile.h"
 #include "engine/time_step.h"
 #include "wetgran/engine.h"
@@ -63,6 +67,8 @@ class Simulation {
     }
   }
 
+  // The whole run, from step 0 or, with control.resume_from, from that checkpoint (throws CheckpointError
+  // before any step when it is refused).
   RunResult run();
   // Packs, sets velocities, dt and the snapshot schedule; throws Failure, or Cancelled when the stop flag
   // is set (checked during the packing and between the stages).
@@ -73,6 +79,9 @@ class Simulation {
   // The particles after the last step (after most steps already predicted to the next one, see step()).
   const Particles& particles() const { return p_; }
   std::int64_t neighbor_builds() const { return nl_.builds(); }
+  // The checkpoint bytes of the state after the last completed step of run() (or after setup() and
+  // step() calls, as the benchmark makes them), with this history.
+  std::string checkpoint(const CheckpointHistory& history) const;
 
  private:
   // Whether run() reads the corrected particle state after step n (snapshot, ledger check, skip, end).
@@ -84,6 +93,14 @@ class Simulation {
   double drive_power() const {
     return cosine_ ? field_.power() : -spec_.shear_rate * (prof_.ideal_xy() + sums_.wxy);
   }
+  // The step schedule of the spec: steps, skip step, snapshot steps, the arrest watch's sampling.
+  void schedule();
+  // The state after step_ as bytes, and back (checkpoint state; simulation_checkpoint.cpp). restore_state
+  // throws CheckpointError when the bytes do not fit this run.
+  void save_state(StateWriter& w) const;
+  void restore_state(StateReader& r);
+  // Opens and restores a checkpoint into this freshly constructed simulation; throws CheckpointError.
+  void resume(std::string_view bytes);
   void take_snapshot(RunResult& res, std::int64_t n);
   double energy_now(const StripeProfile& prof, PairSums* out = nullptr) const;
   void check_energy(std::int64_t n, double energy);
@@ -94,6 +111,13 @@ class Simulation {
 
   RunSpec spec_;
   RunControl control_;
+  // The result built so far, the last completed step, the snapshots taken so far, and what came before a
+  // resume (timings, resume steps).
+  RunResult res_;
+  std::int64_t step_ = 0;
+  std::size_t next_snap_ = 0;
+  bool resumed_ = false;
+  CheckpointHistory history_;
   Particles p_;
   LeesEdwardsBox box_;
   NeighborList nl_;

@@ -11,6 +11,7 @@
 
 #include "engine/lees_edwards_box.h"
 #include "engine/particles.h"
+#include "engine/state_stream.h"
 #include "wetgran/run_result.h"
 #include "wetgran/units.h"
 
@@ -38,6 +39,15 @@ struct StripeProfile {
   // Profiles in lab frame.
   void fill(const LeesEdwardsBox& box, Snapshot& snap) const;
   double stripe_vy(const LeesEdwardsBox& box, int k) const;
+  // Checkpoints: the sums of the last step.
+  void save(StateWriter& w) const {
+    for (const auto& t : s)
+      for (double v : {t.count, t.count_small, t.m, t.mcx, t.mcy, t.mcxcx, t.mcxcy, t.mcycy}) w.put(v);
+  }
+  void restore(StateReader& r) {
+    for (auto& t : s)
+      for (double* v : {&t.count, &t.count_small, &t.m, &t.mcx, &t.mcy, &t.mcxcx, &t.mcxcy, &t.mcycy}) r.get(*v);
+  }
 };
 
 }  // namespace wetgran::engine

@@ -1,0 +1,47 @@
+// The checkpoint format (docs/engine.md, Checkpoints): the envelope around the engine state that makes
+// a checkpoint refuse to continue anything but the run it was taken from. Little-endian, in this order:
+//   magic        8 bytes, kCheckpointMagic
+//   format       u32, kCheckpointFormat
+//   engine       u64 length + bytes: kEngineVersion of the writer
+//   run          u64 length + bytes: canonical_string of the run's parameters (run_spec.h)
+//   history      u64 count + i64 each: the steps the run was resumed at so far; f64 CPU and f64 wall seconds
+//                spent so far (the timings the result adds up; not part of the state)
+//   state        u64 length + bytes: the Simulation's state (simulation_checkpoint.cpp)
+//   crc32        u32: zlib's CRC-32 of every byte before it
+// The magic, the format field and the trailing CRC-32 keep their places in every format version, so a
+// reader can tell a corrupt file from a file of another format.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wetgran/engine.h"
+#include "wetgran/run_spec.h"
+
+namespace wetgran::engine {
+
+inline constexpr std::string_view kCheckpointMagic{"WGCKPT\r\n", 8};
+// Bump when the layout above or the state's encoding changes: checkpoints of another format are refused.
+inline constexpr std::uint32_t kCheckpointFormat = 1;
+
+// What a run did before this checkpoint beyond its state: resumes and time spent.
+struct CheckpointHistory {
+  std::vector<std::int64_t> resumed_at_steps;
+  double cpu_seconds = 0, wall_seconds = 0;
+};
+
+// The checkpoint bytes of run `spec` with this state.
+std::string seal_checkpoint(const RunSpec& spec, const CheckpointHistory& history, std::string_view state);
+
+struct OpenedCheckpoint {
+  CheckpointHistory history;
+  std::string_view state;  // into the bytes given to open_checkpoint
+};
+// Checks a checkpoint and returns its history and state; throws CheckpointError (the message says which
+// check failed) when it is empty, truncated, corrupt, of another format or engine version, or of a run with
+// other parameters than `spec`.
+OpenedCheckpoint open_checkpoint(const RunSpec& spec, std::string_view bytes);
+
+}  // namespace wetgran::engine

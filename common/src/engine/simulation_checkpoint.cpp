@@ -1,0 +1,162 @@
+// The Simulation's checkpoint state (docs/engine.md, Checkpoints): everything a continuation reads, in one
+// fixed order. What the run's parameters determine (dt, the step schedule, the force laws) is computed anew
+// by the resumed run and not saved; nothing draws random numbers after the initial packing, so there is no
+// generator state either.
+#include <utility>
+
+#include "engine/simulation.h"
+
+namespace wetgran::engine {
+namespace {
+
+void put(StateWriter& w, const Stress& s) {
+  for (double v : {s.xx, s.xy, s.yx, s.yy}) w.put(v);
+}
+void get(StateReader& r, Stress& s) {
+  for (double* v : {&s.xx, &s.xy, &s.yx, &s.yy}) r.get(*v);
+}
+
+void put(StateWriter& w, const PairSums& s) {
+  for (double v : {s.wxx, s.wxy, s.wyy, s.max_overlap, s.elastic, s.capillary}) w.put(v);
+  w.put(s.formations);
+  w.put(s.ruptures);
+}
+void get(StateReader& r, PairSums& s) {
+  for (double* v : {&s.wxx, &s.wxy, &s.wyy, &s.max_overlap, &s.elastic, &s.capillary}) r.get(*v);
+  r.get(s.formations);
+  r.get(s.ruptures);
+}
+
+void put(StateWriter& w, const Snapshot& s) {
+  for (double v : {s.strain, s.time, s.force, s.V}) w.put(v);
+  for (const Stress* t : {&s.stress, &s.kinetic, &s.contact}) put(w, *t);
+  w.put<std::uint8_t>(s.has_profiles);
+  for (const StripeArray* a : {&s.v_y, &s.density, &s.density_small, &s.density_large, &s.temperature}) w.put(*a);
+  w.put(s.bridges);
+  w.put(s.ruptures);
+  const auto& e = s.energy;
+  for (double v : {e.kinetic, e.elastic, e.capillary, e.total, e.work, e.dissipated, e.residual}) w.put(v);
+  w.put<std::uint8_t>(s.has_window);
+  put(w, s.window_stress);
+  w.put(s.window_v_y);
+  w.put(s.window_V);
+  w.put(s.window_steps);
+}
+void get(StateReader& r, Snapshot& s) {
+  for (double* v : {&s.strain, &s.time, &s.force, &s.V}) r.get(*v);
+  for (Stress* t : {&s.stress, &s.kinetic, &s.contact}) get(r, *t);
+  s.has_profiles = r.get<std::uint8_t>() != 0;
+  for (StripeArray* a : {&s.v_y, &s.density, &s.density_small, &s.density_large, &s.temperature}) r.get(*a);
+  r.get(s.bridges);
+  r.get(s.ruptures);
+  auto& e = s.energy;
+  for (double* v : {&e.kinetic, &e.elastic, &e.capillary, &e.total, &e.work, &e.dissipated, &e.residual}) r.get(*v);
+  s.has_window = r.get<std::uint8_t>() != 0;
+  get(r, s.window_stress);
+  r.get(s.window_v_y);
+  r.get(s.window_V);
+  r.get(s.window_steps);
+}
+
+}  // namespace
+
+void Simulation::save_state(StateWriter& w) const {
+  w.put(step_);
+  w.put<std::uint64_t>(next_snap_);
+  // The result so far: what setup() filled in, and the snapshots taken.
+  w.put(res_.N);
+  w.put(res_.N_small);
+  w.put(res_.N_large);
+  w.put(res_.phi_actual);
+  w.put(res_.n_a);
+  w.put(res_.dt);
+  w.put<std::uint64_t>(res_.snapshots.size());
+  for (const auto& s : res_.snapshots) put(w, s);
+  // The system: disks, box, list with its bridges, the integrator's pending prediction, the field.
+  p_.save(w);
+  box_.save(w);
+  nl_.save(w);
+  dynamics_.save(w);
+  field_.save(w);
+  // The measurements under way.
+  ledger_.save(w);
+  prof_.save(w);
+  put(w, sums_);
+  w.put(ruptures_);
+  put(w, win_stress_);
+  w.put(win_vy_);
+  w.put(win_V_);
+  w.put(win_steps_);
+  w.put(V_sum_);
+  w.put(V_steps_);
+  arrest_.save(w);
+  w.put(skip_work_);
+  w.put(skip_energy_);
+  w.put(skip_ruptures_);
+  w.put(energy_error_max_);
+}
+
+void Simulation::restore_state(StateReader& r) {
+  r.get(step_);
+  next_snap_ = r.get<std::uint64_t>();
+  r.get(res_.N);
+  r.get(res_.N_small);
+  r.get(res_.N_large);
+  r.get(res_.phi_actual);
+  r.get(res_.n_a);
+  r.get(res_.dt);
+  const auto snapshots = r.get<std::uint64_t>();
+  if (snapshots != next_snap_ || snapshots > snapshot_steps_.size()) StateReader::fail("the snapshot count");
+  res_.snapshots.resize(snapshots);
+  for (auto& s : res_.snapshots) get(r, s);
+  p_.restore(r);
+  box_.restore(r);
+  nl_.restore(r, p_.size());
+  dynamics_.restore(r);
+  field_.restore(r);
+  ledger_.restore(r);
+  prof_.restore(r);
+  get(r, sums_);
+  r.get(ruptures_);
+  get(r, win_stress_);
+  r.get(win_vy_);
+  r.get(win_V_);
+  r.get(win_steps_);
+  r.get(V_sum_);
+  r.get(V_steps_);
+  arrest_.restore(r);
+  r.get(skip_work_);
+  r.get(skip_energy_);
+  r.get(skip_ruptures_);
+  r.get(energy_error_max_);
+  if (r.left() != 0) StateReader::fail(std::to_string(r.left()) + " bytes after the state");
+
+  // What must agree with the run's parameters and with itself.
+  if (step_ < 1 || step_ >= steps_total_) StateReader::fail("step " + std::to_string(step_) + " outside the run");
+  if (res_.dt != dt_) StateReader::fail("another time step");
+  if (p_.size() != res_.N || res_.N_small + res_.N_large != res_.N) StateReader::fail("the disk count");
+  const std::size_t integrator_arrays = spec_.integrator == wetgran::Integrator::Gear5 ? 8 : 0;
+  if (p_.extra.size() != integrator_arrays) StateReader::fail("another integrator's arrays");
+  if (next_snap_ > 0 && snapshot_steps_[next_snap_ - 1] > step_) StateReader::fail("a snapshot after its step");
+  if (next_snap_ < snapshot_steps_.size() && snapshot_steps_[next_snap_] <= step_)
+    StateReader::fail("a snapshot missing before its step");
+}
+
+std::string Simulation::checkpoint(const CheckpointHistory& history) const {
+  StateWriter w;
+  save_state(w);
+  return seal_checkpoint(spec_, history, w.bytes());
+}
+
+void Simulation::resume(std::string_view bytes) {
+  const OpenedCheckpoint c = open_checkpoint(spec_, bytes);
+  schedule();
+  StateReader r(c.state);
+  restore_state(r);
+  history_ = c.history;
+  history_.resumed_at_steps.push_back(step_);
+  res_.resumed_at_steps = history_.resumed_at_steps;
+  resumed_ = true;
+}
+
+}  // namespace wetgran::engine
