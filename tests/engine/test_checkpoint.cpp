@@ -25,7 +25,7 @@ using namespace wetgran;
 namespace {
 
 // Tiny runs of each protocol and integrator. The shear runs at L = 20 have two list blocks and cross the
-// Lees-Edwards boundary; the cosine runs ramp the force down so that the arrest watch has work to do.
+// Lees-Edwards boundary; the cosine runs ramp the force down to zero, and the flow arrests at t ~ 10.
 struct Case {
   std::string name;
   RunSpec spec;
@@ -40,7 +40,7 @@ RunSpec shear_spec(const char* integrator) {
 RunSpec cosine_spec(const char* integrator) {
   return run_spec_from_json({{"protocol", "cosine"}, {"phi", 0.7},          {"eps", 0.1},      {"L", 10.0},
                              {"seed", 2},            {"force_start", 0.2},  {"force_amplitude", 0.0},
-                             {"ramp_time", 10.0},    {"time", 14.0},        {"time_skip", 4.0}, {"arrest_window", 2.0},
+                             {"ramp_time", 5.0},     {"time", 20.0},        {"time_skip", 4.0}, {"arrest_window", 2.0},
                              {"snapshots", 5},       {"integrator", integrator}, {"frame", true}});
 }
 
@@ -135,6 +135,9 @@ TEST(Checkpoint, ResumedRunsEqualTheUninterruptedOne) {
     const RunResult plain = run_simulation(spec);
     ASSERT_EQ(plain.status, RunStatus::Ok) << plain.error;
     ASSERT_GT(plain.neighbor_rebuilds, 3) << "the list is rebuilt during the run";
+    if (spec.protocol == Protocol::Cosine) {
+      ASSERT_TRUE(plain.summary.arrest.arrested) << "the arrest is resumed too";
+    }
     const std::set<std::int64_t> points = interruption_points(spec, plain);
     ASSERT_GE(points.size(), 10u);
     // Later steps at which a resumed run's checkpoint is compared with the uninterrupted run's.
