@@ -1,7 +1,8 @@
 // wgsim: one run without a server. `wgsim [options] --out result.json`, `wgsim --job job.json --out
 // result.json` (the worker entry point, also under Slurm), `wgsim fit FILE...` (analysis, fit_command.cpp).
 // Exit codes (wetgran/exit_codes.h, docs/exit-codes.md): 0 ok, 1 the run failed (the result file says why),
-// 2 bad usage or parameter, 3 cancelled.
+// 2 bad usage or parameter, 3 cancelled. With --checkpoint the run's state is kept in a file that --resume
+// continues from (checkpoint_file.h; docs/engine.md, Checkpoints).
 #include <unistd.h>
 
 #include <csignal>
@@ -9,11 +10,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "checkpoint_file.h"
 #include "fit_command.h"
 #include "wetgran/cli/parameter_options.h"
 #include "wetgran/cli/unknown_arguments.h"
@@ -75,13 +78,26 @@ int main(int argc, char** argv) {
   // One option per run parameter (the table in parameters/run_parameters.cpp); the values are collected into
   // JSON and read by the same code as the daemon's requests, so errors read the same everywhere.
   nlohmann::json spec = nlohmann::json::object();
-  std::string job_file, out_file, progress_file;
+  std::string job_file, out_file, progress_file, checkpoint_file, resume_file;
+  double checkpoint_every = 60;
   bool quiet = false;
   const wetgran::cli::ParameterOptions run_options(app, wetgran::run_parameters(), "Run parameters");
   app.add_option("--job", job_file, "run parameters as JSON (the worker entry point); options override it");
   app.add_option("--out", out_file, "write the result JSON here (atomically); default: stdout");
   app.add_option("--progress-file", progress_file, "keep a small JSON progress file updated (for Slurm)");
   app.add_flag("-q,--quiet", quiet, "no progress bar and no summary");
+  auto* checkpoint_opt = app.add_option(
+      "--checkpoint", checkpoint_file,
+      "keep the run's state in this file (replaced atomically at each checkpoint; also written when the run is "
+      "stopped by SIGINT or SIGTERM; removed once the result is written)");
+  app.add_option("--checkpoint-every", checkpoint_every, "CPU seconds of the run between checkpoints")
+      ->default_val(checkpoint_every)
+      ->check(CLI::PositiveNumber)
+      ->needs(checkpoint_opt);
+  app.add_option("--resume", resume_file,
+                 "continue the run from this checkpoint file (as --checkpoint writes it); a missing file, or a "
+                 "checkpoint that is refused (damaged, of another run or another engine version), is reported on "
+                 "stderr and the run starts from step 0");
   app.allow_extras();  // unknown arguments are kept, to be reported before what CLI11 would say
   const auto unknown = [&]() -> bool {
     const auto message = wetgran::cli::unknown_argument(app, "wgsim", {"fit", "parameters"});
@@ -127,14 +143,39 @@ int main(int argc, char** argv) {
         }
       }
     };
-    const wetgran::RunResult res = wetgran::run_simulation(rs, control);
+    std::optional<CheckpointFile> checkpoints;
+    if (!checkpoint_file.empty()) {
+      checkpoints.emplace(checkpoint_file);
+      control.checkpoint_every_cpu_seconds = checkpoint_every;
+      control.on_checkpoint = [&](std::int64_t step, std::string_view bytes) { checkpoints->write(step, bytes); };
+    }
+    std::optional<std::string> resume_bytes;
+    if (!resume_file.empty()) {
+      std::string why;
+      resume_bytes = read_checkpoint_file(resume_file, why);
+      if (!resume_bytes) std::fprintf(stderr, "wgsim: %s; the run starts from step 0\n", why.c_str());
+    }
+    wetgran::RunResult res;
+    try {
+      control.resume_from = resume_bytes ? &*resume_bytes : nullptr;
+      res = wetgran::run_simulation(rs, control);
+    } catch (const wetgran::CheckpointError& e) {
+      std::fprintf(stderr, "wgsim: %s: %s; the run starts from step 0\n", resume_file.c_str(), e.what());
+      control.resume_from = nullptr;
+      res = wetgran::run_simulation(rs, control);
+    }
     if (bar) std::fputc('\n', stderr);
+    if (!res.resumed_at_steps.empty() && !quiet)
+      std::fprintf(stderr, "wgsim: continued from the checkpoint at step %lld\n",
+                   static_cast<long long>(res.resumed_at_steps.back()));
     const std::string text = wetgran::to_json(res).dump();
     if (out_file.empty()) {
       std::cout << text << '\n';
     } else {
       wetgran::support::write_atomically(out_file, text);
     }
+    // A cancelled run keeps its checkpoint to be resumed; a finished one's result says everything.
+    if (checkpoints && res.status != wetgran::RunStatus::Cancelled) checkpoints->remove();
     if (res.status != wetgran::RunStatus::Ok) {
       std::fprintf(stderr, "wgsim: run %s: %s\n", wetgran::to_string(res.status), res.error.c_str());
       return res.status == wetgran::RunStatus::Cancelled ? wetgran::kExitCancelled : wetgran::kExitFailed;

@@ -51,6 +51,8 @@ std::vector<Case> cases() {
           {"cosine verlet", cosine_spec("verlet")}};
 }
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 // The result as JSON without what may differ between an interrupted and an uninterrupted run: the timings
 // (CPU and wall time are measured, not computed) and the record of the resumes.
 std::string physics(const RunResult& r) {
@@ -129,42 +131,48 @@ void expect_refused(const RunSpec& spec, const std::string& bytes, const std::st
 
 }  // namespace
 
-TEST(Checkpoint, ResumedRunsEqualTheUninterruptedOne) {
-  for (const auto& [name, spec] : cases()) {
-    SCOPED_TRACE(name);
-    const RunResult plain = run_simulation(spec);
-    ASSERT_EQ(plain.status, RunStatus::Ok) << plain.error;
-    ASSERT_GT(plain.neighbor_rebuilds, 3) << "the list is rebuilt during the run";
-    if (spec.protocol == Protocol::Cosine) {
-      ASSERT_TRUE(plain.summary.arrest.arrested) << "the arrest is resumed too";
-    }
-    const std::set<std::int64_t> points = interruption_points(spec, plain);
-    ASSERT_GE(points.size(), 10u);
-    // Later steps at which a resumed run's checkpoint is compared with the uninterrupted run's.
-    std::set<std::int64_t> keep = points;
-    for (std::int64_t p : points) keep.insert((p + plain.steps) / 2);
-    const Recorded full = record(spec, keep);
-    EXPECT_EQ(physics(full.result), physics(plain)) << "checkpointing after every step changes nothing";
-    EXPECT_TRUE(full.result.resumed_at_steps.empty());
-    ASSERT_EQ(full.checkpoints.size(), keep.size());
+class CheckpointResume : public ::testing::TestWithParam<Case> {};
 
-    for (std::int64_t p : points) {
-      SCOPED_TRACE("resumed after step " + std::to_string(p));
-      const std::int64_t later = (p + plain.steps) / 2;
-      // later >= steps / 2: its multiples come after the end, it is the one checkpoint of this run.
-      const Recorded resumed = record(spec, {later}, &full.checkpoints.at(p), later);
-      ASSERT_EQ(resumed.result.status, RunStatus::Ok) << resumed.result.error;
-      EXPECT_EQ(physics(resumed.result), physics(plain));
-      EXPECT_EQ(resumed.result.resumed_at_steps, std::vector<std::int64_t>{p});
-      EXPECT_EQ(to_json(resumed.result)["resumed_at_steps"], nlohmann::json::array({p}));
-      if (later > p) {
-        ASSERT_EQ(resumed.checkpoints.count(later), 1u);
-        EXPECT_TRUE(state_of(spec, resumed.checkpoints.at(later)) == state_of(spec, full.checkpoints.at(later)))
-            << "the state at step " << later << " after the resume";
-      }
+TEST_P(CheckpointResume, ResumedRunsEqualTheUninterruptedOne) {
+  const RunSpec& spec = GetParam().spec;
+  const RunResult plain = run_simulation(spec);
+  ASSERT_EQ(plain.status, RunStatus::Ok) << plain.error;
+  ASSERT_GT(plain.neighbor_rebuilds, 3) << "the list is rebuilt during the run";
+  if (spec.protocol == Protocol::Cosine) {
+    ASSERT_TRUE(plain.summary.arrest.arrested) << "the arrest is resumed too";
+  }
+  const std::set<std::int64_t> points = interruption_points(spec, plain);
+  ASSERT_GE(points.size(), 10u);
+  // Later steps at which a resumed run's checkpoint is compared with the uninterrupted run's.
+  std::set<std::int64_t> keep = points;
+  for (std::int64_t p : points) keep.insert((p + plain.steps) / 2);
+  const Recorded full = record(spec, keep);
+  EXPECT_EQ(physics(full.result), physics(plain)) << "checkpointing after every step changes nothing";
+  EXPECT_TRUE(full.result.resumed_at_steps.empty());
+  ASSERT_EQ(full.checkpoints.size(), keep.size());
+
+  for (std::int64_t p : points) {
+    SCOPED_TRACE("resumed after step " + std::to_string(p));
+    const std::int64_t later = (p + plain.steps) / 2;
+    // later >= steps / 2: its multiples come after the end, it is the one checkpoint of this run.
+    const Recorded resumed = record(spec, {later}, &full.checkpoints.at(p), later);
+    ASSERT_EQ(resumed.result.status, RunStatus::Ok) << resumed.result.error;
+    EXPECT_EQ(physics(resumed.result), physics(plain));
+    EXPECT_EQ(resumed.result.resumed_at_steps, std::vector<std::int64_t>{p});
+    EXPECT_EQ(to_json(resumed.result)["resumed_at_steps"], nlohmann::json::array({p}));
+    if (later > p) {
+      ASSERT_EQ(resumed.checkpoints.count(later), 1u);
+      EXPECT_TRUE(state_of(spec, resumed.checkpoints.at(later)) == state_of(spec, full.checkpoints.at(later)))
+          << "the state at step " << later << " after the resume";
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Cases, CheckpointResume, ::testing::ValuesIn(cases()), [](const auto& info) {
+  std::string name = info.param.name;
+  std::replace(name.begin(), name.end(), ' ', '_');
+  return name;
+});
 
 TEST(Checkpoint, RunResumedTwiceRecordsBothResumesAndTheirTimings) {
   const RunSpec spec = shear_spec("gear5");

@@ -257,3 +257,143 @@ TEST(WgsimCli, DocsParameterTablesAreTheTables) {
         << "docs/" << doc << " does not hold `wgsim parameters --table " << table << "`:\n" << o.output;
   }
 }
+
+// Checkpoints (docs/engine.md, Checkpoints): a real wgsim process killed with SIGKILL or stopped with SIGTERM,
+// then resumed from its checkpoint file, writes the result of the uninterrupted run.
+namespace {
+// About a second of CPU time: long enough to be killed after its first checkpoint (0.05 s CPU) and before its
+// end.
+const char* kLong = "--phi 0.78 --eps 0.05 --shear-rate 0.1 --L 30 --seed 4 --strain 3 --strain-skip 1.5 --snapshots 5";
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+pid_t spawn_wgsim(const std::string& args) {
+  const std::vector<std::string> words = split(args);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(WGSIM_PATH)};
+    for (const auto& w : words) argv.push_back(const_cast<char*>(w.c_str()));
+    argv.push_back(nullptr);
+    ::freopen("/dev/null", "w", stderr);
+    ::execv(WGSIM_PATH, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Not a timing assertion: the wait only bounds a broken wgsim (one poll every 10 ms, 2 minutes at most).
+bool wait_for_file(const fs::path& p) {
+  for (int i = 0; i < 12000 && !fs::exists(p); ++i) ::usleep(10000);
+  return fs::exists(p);
+}
+
+// A result file without the timings and the resume record: what must equal the uninterrupted run's.
+nlohmann::json physics_of(const fs::path& p) {
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(p));
+  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps"}) j.erase(k);
+  return j;
+}
+
+const nlohmann::json& uninterrupted_long_run() {
+  static const nlohmann::json j = [] {
+    const fs::path out = temp_dir() / "long-uninterrupted.json";
+    const auto o = run(std::string(kLong) + " -q --out " + out.string());
+    EXPECT_EQ(o.code, 0) << o.output;
+    return physics_of(out);
+  }();
+  return j;
+}
+}  // namespace
+
+TEST(WgsimCli, KilledRunResumesFromItsCheckpointToTheSameResult) {
+  const nlohmann::json& expected = uninterrupted_long_run();
+  const fs::path dir = temp_dir();
+  const fs::path ckpt = dir / "killed.ckpt", out = dir / "killed.json";
+  fs::remove(ckpt);
+  fs::remove(out);
+  const std::string checkpointing = " --checkpoint " + ckpt.string() + " --checkpoint-every 0.05";
+  const pid_t pid = spawn_wgsim(std::string(kLong) + checkpointing + " -q --out " + out.string());
+  ASSERT_GT(pid, 0);
+  const bool written = wait_for_file(ckpt);
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(written) << "no checkpoint from wgsim";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "wgsim ended before it was killed";
+  ASSERT_FALSE(fs::exists(out));
+
+  // A damaged copy is refused, and that run starts from step 0 and gets there too.
+  const fs::path damaged = dir / "damaged.ckpt", from_zero = dir / "from-zero.json";
+  const std::string bytes = read_text(ckpt);
+  std::ofstream(damaged, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  auto o = run(std::string(kLong) + " -q --resume " + damaged.string() + " --out " + from_zero.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("checkpoint refused: checksum mismatch"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("the run starts from step 0"), std::string::npos) << o.output;
+  EXPECT_EQ(physics_of(from_zero), expected);
+  EXPECT_FALSE(nlohmann::json::parse(std::ifstream(from_zero)).contains("resumed_at_steps"));
+
+  // As a requeued worker runs it: the same command, resuming from the file it checkpoints to.
+  o = run(std::string(kLong) + checkpointing + " --resume " + ckpt.string() + " --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("continued from the checkpoint at step"), std::string::npos) << o.output;
+  const auto result = nlohmann::json::parse(std::ifstream(out));
+  ASSERT_TRUE(result.contains("resumed_at_steps")) << "the result says it was resumed";
+  ASSERT_EQ(result["resumed_at_steps"].size(), 1u);
+  EXPECT_GT(result["resumed_at_steps"][0].get<std::int64_t>(), 0);
+  EXPECT_LT(result["resumed_at_steps"][0].get<std::int64_t>(), result["steps"].get<std::int64_t>());
+  EXPECT_EQ(physics_of(out), expected);
+  EXPECT_FALSE(fs::exists(ckpt)) << "the checkpoint of a finished run is removed";
+}
+
+TEST(WgsimCli, SigtermWritesACheckpointThatResumes) {
+  const nlohmann::json& expected = uninterrupted_long_run();
+  const fs::path dir = temp_dir();
+  const fs::path ckpt = dir / "stopped.ckpt", out = dir / "stopped.json", progress = dir / "stopped-progress.json";
+  for (const auto& p : {ckpt, out, progress}) fs::remove(p);
+  // No checkpoint by CPU time in this run: the one there is comes from the stop.
+  const std::string checkpointing = " --checkpoint " + ckpt.string() + " --checkpoint-every 1e6";
+  const pid_t pid =
+      spawn_wgsim(std::string(kLong) + checkpointing + " -q --out " + out.string() + " --progress-file " + progress.string());
+  ASSERT_GT(pid, 0);
+  const bool started = wait_for_file(progress);
+  ::kill(pid, started ? SIGTERM : SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(started) << "no progress file from wgsim";
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal";
+  ASSERT_EQ(WEXITSTATUS(status), 3) << "cancelled";
+  ASSERT_TRUE(fs::exists(ckpt)) << "a stopped run keeps its checkpoint";
+  const auto o = run(std::string(kLong) + " -q --resume " + ckpt.string() + " --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(out))["resumed_at_steps"].size(), 1u) << "resumed, not rerun";
+  EXPECT_EQ(physics_of(out), expected);
+}
+
+TEST(WgsimCli, MissingCheckpointStartsFromZeroAndCheckpointFlagsAreChecked) {
+  const fs::path dir = temp_dir();
+  const fs::path out = dir / "missing.json", plain = dir / "missing-plain.json";
+  auto o = run(std::string(kTiny) + " -q --out " + plain.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  o = run(std::string(kTiny) + " -q --resume " + (dir / "nowhere.ckpt").string() + " --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("no checkpoint at"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("starts from step 0"), std::string::npos) << o.output;
+  EXPECT_EQ(physics_of(out), physics_of(plain));
+
+  o = run(std::string(kTiny) + " --checkpoint-every 10 --out " + out.string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("--checkpoint"), std::string::npos) << o.output;
+  o = run(std::string(kTiny) + " --checkpoint " + (dir / "c.ckpt").string() + " --checkpoint-every 0 --out " +
+          out.string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("--checkpoint-every"), std::string::npos) << o.output;
+  o = run("--help");
+  for (const char* flag : {"--checkpoint ", "--checkpoint-every", "--resume", "starts from step 0"})
+    EXPECT_NE(o.output.find(flag), std::string::npos) << flag << " in --help";
+}
