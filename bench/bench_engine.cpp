@@ -4,15 +4,20 @@
 // - ProtocolStep: shear at rate 0.02 (Lees-Edwards boundaries);
 // - CosineStep: the cosine protocol at force amplitude 2/L (about twice the arrest force 8 eps nu / L
 //   predicted there), the same disks: what the field costs against the boundaries.
+// - Checkpoint: one checkpoint of the same sheared run (Gear5) at L = 20 and L = 80 (N = 6,336): its bytes,
+//   and the CPU time of making it (the state, sealed with the CRC-32), alone (file:0) and written to a file
+//   atomically as wgsim --checkpoint does (file:1; the file goes to $TMPDIR, the page cache, no fsync).
 // Run: build/bench/bench_engine (add --benchmark_repetitions=9 for median and minimum;
 // --benchmark_filter=L:20 for one size).
 #include <benchmark/benchmark.h>
 #include <time.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <vector>
 
 #include "engine/simulation.h"
+#include "wetgran/support/atomic_file.h"
 
 namespace {
 
@@ -76,6 +81,38 @@ void BM_CosineStep(benchmark::State& state) {
   time_steps(state, spec);
 }
 
+void BM_Checkpoint(benchmark::State& state) {
+  wetgran::RunSpec spec = bench_spec(state);
+  spec.integrator = wetgran::Integrator::Gear5;
+  spec.shear_rate = 0.02;
+  wetgran::engine::Simulation sim(spec, {});
+  wetgran::RunResult res;
+  sim.setup(res);
+  const int n = sim.particle_count();
+  // Warmed up into sheared flow with bridges formed, as the step benchmark.
+  const std::int64_t warm = std::max<std::int64_t>(2000, 8'000'000 / n);
+  for (std::int64_t step = 1; step <= warm; ++step) sim.step(step);
+  const bool to_file = state.range(1) != 0;
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "bench_engine.ckpt";
+  double cpu = 0, bytes = 0;
+  std::int64_t count = 0;
+  for (auto _ : state) {
+    const double c0 = thread_cpu();
+    const std::string ckpt = sim.checkpoint({});
+    if (to_file) wetgran::support::write_atomically(file, ckpt);
+    cpu += thread_cpu() - c0;
+    bytes = static_cast<double>(ckpt.size());
+    ++count;
+  }
+  if (to_file) std::filesystem::remove(file);
+  const double seconds = cpu / static_cast<double>(count);
+  state.counters["N"] = n;
+  state.counters["bytes"] = bytes;
+  state.counters["bytes_per_disk"] = bytes / n;
+  state.counters["ms_per_checkpoint"] = 1e3 * seconds;
+  state.counters["overhead_at_60s"] = seconds / 60.0;  // fraction of the run's CPU time at a 60 s interval
+}
+
 // On a shared VM single runs spread by a third: with --benchmark_repetitions, the minimum (the least
 // disturbed run) is reported beside mean and median.
 double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
@@ -86,5 +123,8 @@ BENCHMARK(BM_ProtocolStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200,
     ->Unit(benchmark::kMillisecond)->MinTime(2.0)->ComputeStatistics("min", minimum);
 BENCHMARK(BM_CosineStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})->Args({20, 1})->Args({200, 1})
     ->Unit(benchmark::kMillisecond)->MinTime(2.0)->ComputeStatistics("min", minimum);
+
+BENCHMARK(BM_Checkpoint)->ArgNames({"L", "file"})->Args({20, 0})->Args({80, 0})->Args({20, 1})->Args({80, 1})
+    ->Unit(benchmark::kMillisecond)->MinTime(1.0)->ComputeStatistics("min", minimum);
 
 BENCHMARK_MAIN();

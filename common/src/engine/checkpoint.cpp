@@ -21,21 +21,28 @@ std::uint32_t crc_of(std::string_view bytes) {
 
 }  // namespace
 
+std::string seal_checkpoint(const RunSpec& spec, const CheckpointHistory& history,
+                            const std::function<void(StateWriter&)>& write_state, std::size_t state_size_hint) {
+  const std::string run = canonical_string(spec);
+  StateWriter w;
+  w.reserve(kMinBytes + 64 + run.size() + 8 * history.resumed_at_steps.size() + state_size_hint);
+  w.append(kCheckpointMagic);  // the magic has no length prefix
+  w.put(kCheckpointFormat);
+  w.put(std::string_view(kEngineVersion));
+  w.put(std::string_view(run));
+  w.put(history.resumed_at_steps);
+  w.put(history.cpu_seconds);
+  w.put(history.wall_seconds);
+  const std::size_t length_at = w.size();
+  w.put<std::uint64_t>(0);
+  write_state(w);
+  w.put_at<std::uint64_t>(length_at, w.size() - length_at - sizeof(std::uint64_t));
+  w.put(crc_of(w.bytes()));
+  return w.take();
+}
+
 std::string seal_checkpoint(const RunSpec& spec, const CheckpointHistory& history, std::string_view state) {
-  std::string out(kCheckpointMagic);  // the magic has no length prefix
-  StateWriter body;
-  body.put(kCheckpointFormat);
-  body.put(std::string_view(kEngineVersion));
-  body.put(std::string_view(canonical_string(spec)));
-  body.put(history.resumed_at_steps);
-  body.put(history.cpu_seconds);
-  body.put(history.wall_seconds);
-  body.put(state);
-  out += body.bytes();
-  StateWriter crc;
-  crc.put(crc_of(out));
-  out += crc.bytes();
-  return out;
+  return seal_checkpoint(spec, history, [&](StateWriter& w) { w.append(state); }, state.size());
 }
 
 OpenedCheckpoint open_checkpoint(const RunSpec& spec, std::string_view bytes) {

@@ -13,10 +13,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "engine/state_stream.h"
 #include "wetgran/engine.h"
 #include "wetgran/run_spec.h"
 
@@ -32,7 +34,11 @@ struct CheckpointHistory {
   double cpu_seconds = 0, wall_seconds = 0;
 };
 
-// The checkpoint bytes of run `spec` with this state.
+// The checkpoint bytes of run `spec` with the state that write_state writes (into the checkpoint's own
+// buffer, reserved for state_size_hint bytes: a large state is written once, not copied).
+std::string seal_checkpoint(const RunSpec& spec, const CheckpointHistory& history,
+                            const std::function<void(StateWriter&)>& write_state, std::size_t state_size_hint = 0);
+// The same with the state given as bytes.
 std::string seal_checkpoint(const RunSpec& spec, const CheckpointHistory& history, std::string_view state);
 
 struct OpenedCheckpoint {

@@ -143,9 +143,10 @@ void Simulation::restore_state(StateReader& r) {
 }
 
 std::string Simulation::checkpoint(const CheckpointHistory& history) const {
-  StateWriter w;
-  save_state(w);
-  return seal_checkpoint(spec_, history, w.bytes());
+  // About the state's size (the per-disk and per-pair arrays dominate), so that the buffer grows at most once.
+  const std::size_t hint = 4096 + p_.size() * (20 + p_.extra.size()) * sizeof(double) + nl_.partner.size() * 9 +
+                           res_.snapshots.size() * sizeof(Snapshot);
+  return seal_checkpoint(spec_, history, [this](StateWriter& w) { save_state(w); }, hint);
 }
 
 void Simulation::resume(std::string_view bytes) {

@@ -45,6 +45,15 @@ class StateWriter {
     put<std::uint64_t>(s.size());
     out_.append(s);
   }
+  // Bytes as they are, no length prefix.
+  void append(std::string_view raw) { out_.append(raw); }
+  // Overwrites the value at byte `at` (written before as the same type).
+  template <StateScalar T>
+  void put_at(std::size_t at, T v) {
+    std::memcpy(out_.data() + at, &v, sizeof(T));
+  }
+  void reserve(std::size_t n) { out_.reserve(n); }
+  std::size_t size() const { return out_.size(); }
   const std::string& bytes() const { return out_; }
   std::string take() { return std::move(out_); }
 
