@@ -7,6 +7,7 @@
 // - Checkpoint: one checkpoint of the same sheared run (Gear5) at L = 20 and L = 80 (N = 6,336): its bytes,
 //   and the CPU time of making it (the state, sealed with the CRC-32), alone (file:0) and written to a file
 //   atomically as wgsim --checkpoint does (file:1; the file goes to $TMPDIR, the page cache, no fsync).
+// - CheckpointDue: what asking "is a CPU-time checkpoint due?" costs each step (checkpoint_schedule.h).
 // Run: build/bench/bench_engine (add --benchmark_repetitions=9 for median and minimum;
 // --benchmark_filter=L:20 for one size).
 #include <benchmark/benchmark.h>
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "engine/checkpoint_schedule.h"
 #include "engine/simulation.h"
 #include "wetgran/support/atomic_file.h"
 
@@ -113,6 +115,12 @@ void BM_Checkpoint(benchmark::State& state) {
   state.counters["overhead_at_60s"] = seconds / 60.0;  // fraction of the run's CPU time at a 60 s interval
 }
 
+void BM_CheckpointDue(benchmark::State& state) {
+  wetgran::engine::CheckpointSchedule schedule(60.0, 0);
+  std::int64_t n = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(schedule.due(++n));
+}
+
 // On a shared VM single runs spread by a third: with --benchmark_repetitions, the minimum (the least
 // disturbed run) is reported beside mean and median.
 double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
@@ -126,5 +134,7 @@ BENCHMARK(BM_CosineStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0
 
 BENCHMARK(BM_Checkpoint)->ArgNames({"L", "file"})->Args({20, 0})->Args({80, 0})->Args({20, 1})->Args({80, 1})
     ->Unit(benchmark::kMillisecond)->MinTime(1.0)->ComputeStatistics("min", minimum);
+
+BENCHMARK(BM_CheckpointDue)->Unit(benchmark::kNanosecond);
 
 BENCHMARK_MAIN();

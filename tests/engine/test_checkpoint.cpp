@@ -198,7 +198,8 @@ TEST(Checkpoint, CheckpointBytesAreTheSameInEveryRun) {
   const Recorded a = record(spec, {100, 1000}, nullptr, 100);
   const Recorded b = record(spec, {100, 1000}, nullptr, 100);
   ASSERT_EQ(a.checkpoints.size(), 2u);
-  for (std::int64_t n : {100, 1000}) EXPECT_TRUE(state_of(spec, a.checkpoints.at(n)) == state_of(spec, b.checkpoints.at(n)));
+  for (std::int64_t n : {100, 1000})
+    EXPECT_TRUE(state_of(spec, a.checkpoints.at(n)) == state_of(spec, b.checkpoints.at(n))) << "step " << n;
   EXPECT_FALSE(state_of(spec, a.checkpoints.at(100)) == state_of(spec, a.checkpoints.at(1000)));
 }
 

@@ -358,8 +358,8 @@ TEST(WgsimCli, SigtermWritesACheckpointThatResumes) {
   for (const auto& p : {ckpt, out, progress}) fs::remove(p);
   // No checkpoint by CPU time in this run: the one there is comes from the stop.
   const std::string checkpointing = " --checkpoint " + ckpt.string() + " --checkpoint-every 1e6";
-  const pid_t pid =
-      spawn_wgsim(std::string(kLong) + checkpointing + " -q --out " + out.string() + " --progress-file " + progress.string());
+  const pid_t pid = spawn_wgsim(std::string(kLong) + checkpointing + " -q --out " + out.string() +
+                                " --progress-file " + progress.string());
   ASSERT_GT(pid, 0);
   const bool started = wait_for_file(progress);
   ::kill(pid, started ? SIGTERM : SIGKILL);

@@ -17,7 +17,8 @@ namespace wetgran {
 struct Progress {
   double fraction = 0;      // of total strain (or time when unsheared), 0..1
   std::int64_t step = 0, steps_total = 0;
-  double wall_seconds = 0;  // since the start of the run (including the initial packing)
+  // Since the start of the run, including the initial packing; summed over the parts of a resumed run.
+  double wall_seconds = 0;
 };
 
 // A checkpoint that cannot continue this run: corrupt, truncated, of another format or engine version, or of
