@@ -7,7 +7,8 @@ file(GLOB WGSIM_FIT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/common/wgsim
 list(FILTER WGSIM_FIT_SOURCES EXCLUDE REGEX "/main\\.cpp$")
 add_executable(test_analysis ${ANALYSIS_TEST_SOURCES} ${WGSIM_FIT_SOURCES})
 target_include_directories(test_analysis PRIVATE ${PROJECT_SOURCE_DIR}/common/wgsim ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_analysis PRIVATE wetgran_analysis wetgran_report wetgran_cli CLI11::CLI11 GTest::gtest_main wetgran_warnings)
+target_link_libraries(test_analysis PRIVATE wetgran_analysis wetgran_report wetgran_cli wetgran_files CLI11::CLI11 GTest::gtest_main
+                      wetgran_warnings)
 gtest_discover_tests(test_analysis TEST_PREFIX "analysis." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # The fixed documents and reports of test_documents.cpp.
 target_compile_definitions(test_analysis PRIVATE WETGRAN_ANALYSIS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -5,10 +5,10 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "wetgran/checkpoint_error.h"
 #include "wetgran/run_result.h"
 #include "wetgran/run_spec.h"
 
@@ -19,13 +19,6 @@ struct Progress {
   std::int64_t step = 0, steps_total = 0;
   // Since the start of the run, including the initial packing; summed over the parts of a resumed run.
   double wall_seconds = 0;
-};
-
-// A checkpoint that cannot continue this run: corrupt, truncated, of another format or engine version, or of
-// another run's parameters (docs/engine.md, Checkpoints). Nothing of it has been used; run from zero instead.
-class CheckpointError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 struct RunControl {

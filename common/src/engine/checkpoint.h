@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "engine/state_stream.h"
-#include "wetgran/engine.h"
+#include "wetgran/checkpoint_error.h"
 #include "wetgran/run_spec.h"
 
 namespace wetgran::engine {

@@ -15,7 +15,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "wetgran/engine.h"
+#include "wetgran/checkpoint_error.h"
 
 namespace wetgran::engine {
 
@@ -35,7 +35,7 @@ class StateWriter {
   template <StateScalar T>
   void put(const std::vector<T>& v) {
     put<std::uint64_t>(v.size());
-    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   template <StateScalar T, std::size_t N>
   void put(const std::array<T, N>& v) {
@@ -81,7 +81,7 @@ class StateReader {
     const std::uint64_t n = get<std::uint64_t>();
     if (n > left() / sizeof(T)) fail("a vector longer than the bytes left");
     v.resize(n);
-    std::memcpy(v.data(), take(n * sizeof(T)), n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), take(n * sizeof(T)), n * sizeof(T));  // no null pointer into memcpy
   }
   template <StateScalar T, std::size_t N>
   void get(std::array<T, N>& v) {
