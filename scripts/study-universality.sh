@@ -9,9 +9,10 @@
 # range; a ramp that never flows, or does not arrest by its end, is reported and not used.
 # Checks: a second ramp rate (2 x RAMP) at two points; fixed-force runs at one point, from a flowing start
 # (a ramp from F0 down to k F_c within RAMP/10, then held) and from rest (hysteresis), k around the
-# measured F_c; shear runs at four (phi, eps) points of L = 18 for nu_shear (the gamma-dot -> 0 value of
+# measured F_c; held forces k x F_c(ramp) for QS_TIME at three points (stage 3, the sustained bracket); shear runs at six (phi, eps) points of L = 18 for nu_shear (the gamma-dot -> 0 value of
 # the shear runs' nu).
-# Resumable (each run is a file; an existing result is kept). About 46 CPU-minutes (25 minutes on 2 cores).
+# Resumable (each run is a file; an existing result is kept). About 81 CPU-minutes (45 minutes on 2 cores;
+# the held runs of stage 3 are 33 of them).
 #   scripts/study-universality.sh [--smoke]     (--smoke: 2 points at L = 10, short ramps: ~30 s)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
