@@ -17,26 +17,31 @@ void add_analysis_options(CLI::App& cmd, AnalysisOptions& o, bool phi_required, 
   cmd.add_option("--format", o.format, "table (default), json or csv")->check(CLI::IsMember({"table", "json", "csv"}));
 }
 
-nlohmann::json analysis_values(const AnalysisOptions& o) {
+nlohmann::json analysis_values(const wetgran::cli::ParameterOptions& options, const std::vector<std::string>& skipped) {
   nlohmann::json given;
   try {
-    given = o.analysis->given();
+    given = options.given();
   } catch (const wetgran::ValidationError& e) {
     throw UsageError(wetgran::cli::option_for_field(wetgran::analysis_options(), e.field()) + ": " + e.detail() +
                      " (allowed: " + e.allowed() + ")");
   }
   nlohmann::json values = nlohmann::json::object();
   for (const auto& p : wetgran::analysis_options())
-    if (std::find(o.skipped.begin(), o.skipped.end(), p.name) == o.skipped.end())
+    if (std::find(skipped.begin(), skipped.end(), p.name) == skipped.end())
       values[p.name] = given.contains(p.name) ? given[p.name] : p.default_value;
   return values;
 }
 
+void add_analysis_query(Query& q, const nlohmann::json& values) {
+  for (const auto& [name, v] : values.items()) q.add(name, v.is_string() ? v.get<std::string>() : v.dump());
+}
+
+nlohmann::json analysis_values(const AnalysisOptions& o) { return analysis_values(*o.analysis, o.skipped); }
+
 Query analysis_query(const AnalysisOptions& o) {
   Query q;
   q.add_if("phi", o.phi).add("eps", o.eps).add("L", o.L);
-  const nlohmann::json values = analysis_values(o);
-  for (const auto& [name, v] : values.items()) q.add(name, v.is_string() ? v.get<std::string>() : v.dump());
+  add_analysis_query(q, analysis_values(o));
   return q;
 }
 

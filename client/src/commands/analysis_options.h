@@ -26,9 +26,13 @@ struct AnalysisOptions {
 
 // `skip`: analysis options the command does not take (bands: bootstrap, skip_sparse).
 void add_analysis_options(CLI::App& cmd, AnalysisOptions& o, bool phi_required, std::vector<std::string> skip = {});
-// Every analysis option the command takes: given, or the table's default. Throws UsageError on a
-// malformed value.
+// Every analysis option of `options` but the `skipped` ones: given, or the table's default. Throws
+// UsageError on a malformed value, naming the option.
+nlohmann::json analysis_values(const wetgran::cli::ParameterOptions& options, const std::vector<std::string>& skipped);
+// The same for the options of a command made by add_analysis_options.
 nlohmann::json analysis_values(const AnalysisOptions& o);
+// Adds every value of analysis_values to `q` (strings as they are, numbers and booleans as JSON).
+void add_analysis_query(Query& q, const nlohmann::json& values);
 // The query of the point, with every analysis option the command takes, given or the table's default: the
 // daemon is told exactly what the user sees. Throws UsageError.
 Query analysis_query(const AnalysisOptions& o);

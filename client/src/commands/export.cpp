@@ -4,7 +4,9 @@
 #include <fstream>
 #include <memory>
 
+#include "analysis_options.h"
 #include "commands.h"
+#include "run_filter.h"
 #include "errors.h"
 #include "exit_codes.h"
 #include "wetgran/cli/parameter_options.h"
@@ -15,8 +17,7 @@ namespace wgclient {
 namespace {
 
 struct ExportOptions {
-  std::optional<std::string> sweep, state, protocol;
-  std::optional<double> phi, eps, L, shear_rate;
+  RunFilter filter;
   std::optional<std::string> per, format, output;
   std::unique_ptr<wetgran::cli::ParameterOptions> analysis;  // the analysis-option table's options
 };
@@ -24,21 +25,10 @@ struct ExportOptions {
 // The query: the selector and layout as given, and every analysis option, given or the table's default, so
 // that the daemon is told exactly what the user sees (as `wgclient fit` does).
 Query export_query(const ExportOptions& o, const std::optional<std::string>& format) {
-  nlohmann::json given;
-  try {
-    given = o.analysis->given();
-  } catch (const wetgran::ValidationError& e) {
-    throw UsageError(wetgran::cli::option_for_field(wetgran::analysis_options(), e.field()) + ": " + e.detail() +
-                     " (allowed: " + e.allowed() + ")");
-  }
   Query q;
-  q.add_if("sweep", o.sweep).add_if("state", o.state).add_if("protocol", o.protocol);
-  q.add_if("phi", o.phi).add_if("eps", o.eps).add_if("L", o.L).add_if("shear_rate", o.shear_rate);
+  add_run_filter_query(q, o.filter);
   q.add_if("per", o.per).add_if("format", format);
-  for (const auto& p : wetgran::analysis_options()) {
-    const nlohmann::json v = given.contains(p.name) ? given[p.name] : p.default_value;
-    q.add(p.name, v.is_string() ? v.get<std::string>() : v.dump());
-  }
+  add_analysis_query(q, analysis_values(*o.analysis, {}));
   return q;
 }
 
@@ -76,15 +66,7 @@ Command add_export(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* cmd = app.add_subcommand(
       "export", "One table of the done runs of a sweep or a filter: a row per snapshot or per run, CSV or JSON lines");
-  cmd->add_option("--sweep", o->sweep, "only runs of this sweep");
-  cmd->add_option("--state", o->state, "only done runs have rows (done, or leave it out)")
-      ->check(CLI::IsMember({"queued", "running", "done", "failed", "cancelled"}));
-  const wetgran::Parameter& protocol = wetgran::run_parameter("protocol");
-  cmd->add_option(protocol.cli_flag(), o->protocol, "only runs of this protocol")->check(CLI::IsMember(protocol.words));
-  cmd->add_option("--phi", o->phi, "only runs at this phi");
-  cmd->add_option("--eps", o->eps, "only runs at this eps");
-  cmd->add_option("--L", o->L, "only runs at this L");
-  cmd->add_option("--shear-rate", o->shear_rate, "only shear runs at this shear rate");
+  add_run_filter_options(*cmd, o->filter, "only done runs have rows (done, or leave it out)");
   cmd->add_option("--per", o->per, "snapshot (one row per snapshot, default) or run (one row per run)")
       ->check(CLI::IsMember({"snapshot", "run"}));
   cmd->add_option("--format", o->format, "csv (default) or jsonl (one JSON object per line)")
