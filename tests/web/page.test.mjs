@@ -24,13 +24,16 @@ const TINY = { L: 8, strain: 1, strain_skip: 0.25, snapshots: 5 };
 // whole run, so the flow arrests on the way and each point gets a critical force.
 const COSINE = { protocol: 'cosine', phi: [0.7, 0.8], eps: [0.05], L: [6, 8], force_start: 0.1, force_amplitude: 0, ramp_time: 60,
   time: 60, time_skip: 0, snapshots: 10, seeds: [1, 2] };
-const SHEAR_RUNS = 24, COSINE_RUNS = 8;
+// forces held after a fast ramp (the sustained bracket of the point phi 0.7, eps 0.05, L 6)
+const HELD = { protocol: 'cosine', phi: [0.7], eps: [0.05], L: [6], force_start: 0.1, force_amplitude: [0, 0.09], ramp_time: 10,
+  time: 60, time_skip: 0, snapshots: 10, seeds: [1] };
+const SHEAR_RUNS = 24, COSINE_RUNS = 8 + 2;
 
 // The page's own formatting, so that expected texts are spelled as the page spells them. Imported as a
 // data: URL, which Node always reads as an ES module (a .js file outside a "type": "module" package is read
 // as CommonJS by Node 18, Debian 12's Node).
 const formatSource = await readFile(join(WEB_ROOT, 'js/format.js'), 'utf8');
-const { fmt, fmtPM, fmtDuration } = await import(`data:text/javascript,${encodeURIComponent(formatSource)}`);
+const { fmt, fmtPM, fmtDuration, fmtBracket } = await import(`data:text/javascript,${encodeURIComponent(formatSource)}`);
 
 let d;            // the daemon with data
 let context, page, profileDir;
@@ -58,7 +61,8 @@ before(async () => {
   const sweep = await d.api('POST', '/v1/sweeps', { phi: [0.7, 0.78], eps: [0.05, 0.1], shear_rate: [0.05, 0.1, 0.2], seeds: [1, 2], ...TINY });
   sweepId = sweep.id;
   cosineSweepId = (await d.api('POST', '/v1/sweeps', COSINE)).id;
-  for (const id of [sweepId, cosineSweepId])
+  const heldSweepId = (await d.api('POST', '/v1/sweeps', HELD)).id;
+  for (const id of [sweepId, cosineSweepId, heldSweepId])
     await d.waitFor(async () => (await d.api('GET', `/v1/sweeps/${id}?runs=false`)).finished, `sweep ${id} to finish`);
   profileDir = await mkdtemp(join(tmpdir(), 'wetgran-chromium-'));
   context = await chromium.launchPersistentContext(profileDir, {
@@ -340,9 +344,11 @@ test('universality: the Fig. 2 families and the B fit from the API, one cosine r
   for (const p of uni.points) {
     const row = await text(rowSel(p));
     for (const want of [fmtPM(p.F_c, p.F_c_err), fmtPM(p.nu_cosine, p.nu_cosine_err), fmt(p.nu_theory, 4), fmtPM(p.nu_shear, p.nu_shear_err),
-      fmtPM(p.ratio, p.ratio_err)])
+      fmtPM(p.ratio, p.ratio_err), fmtBracket(p.sustained.F_low, p.sustained.F_high)])
       assert.ok(row.includes(want), `${want} in ${row}`);
   }
+  const held = uni.points.find((p) => p.phi === 0.7 && p.eps === 0.05 && p.L === 6);
+  assert.ok(held && finite(held.sustained.F_low), `the held runs give a bracket: ${JSON.stringify(held && held.sustained)}`);
   await shot('universality');
 
   // L chosen: the page shows the document of that L

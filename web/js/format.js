@@ -63,3 +63,9 @@ export function fmtDate(iso) {
 export function esc(s) {
   return String(s ?? '').replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' })[c]);
 }
+
+// A bracket "lo – hi" of two bounds, each "—" when not a number ("—" alone when neither is).
+export function fmtBracket(lo, hi, digits = 3) {
+  if (!isNum(lo) && !isNum(hi)) return '—';
+  return `${isNum(lo) ? fmt(lo, digits) : '—'} – ${isNum(hi) ? fmt(hi, digits) : '—'}`;
+}

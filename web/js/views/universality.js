@@ -8,7 +8,7 @@
 // URL keys: L (the L shown; absent: every L), phi, eps, pL (the point of the run panel), run, snap.
 import { get } from '../api.js';
 import { errorBox, pendingAt } from '../common.js';
-import { esc, fmt, fmtPM, isNum } from '../format.js';
+import { esc, fmt, fmtBracket, fmtPM, isNum } from '../format.js';
 import { PALETTE, grid, makePlot } from '../plots.js';
 import { cachedGet, cosineDrive } from '../runs.js';
 
@@ -92,14 +92,14 @@ function pointTable(doc, chosen) {
     const warnings = (p.warnings || []).map((w) => `<li>${esc(w)}</li>`).join('');
     return `<tr data-phi="${p.phi}" data-eps="${p.eps}" data-l="${p.L}"${sel ? ' class="sel"' : ''} style="cursor:pointer" title="show the runs of this point">
       <td class="num">${p.phi}</td><td class="num">${p.eps}</td><td class="num">${p.L}</td>
-      <td class="num">${fmtPM(p.F_c, p.F_c_err)}</td><td class="num">${fmtPM(p.nu_cosine, p.nu_cosine_err)}</td>
+      <td class="num">${fmtPM(p.F_c, p.F_c_err)}</td><td class="num">${fmtBracket(p.sustained?.F_low, p.sustained?.F_high)}</td><td class="num">${fmtPM(p.nu_cosine, p.nu_cosine_err)}</td>
       <td class="num">${fmt(p.nu_theory, 4)}</td><td class="num">${fmtPM(p.nu_shear, p.nu_shear_err)}</td>
       <td class="num">${fmtPM(p.ratio, p.ratio_err)}</td><td class="num">${esc(p.runs_used ?? '—')}${p.runs && isNum(p.runs.total) ? ` of ${p.runs.total}` : ''}</td>
       <td>${warnings ? `<ul class="warnings">${warnings}</ul>` : ''}</td></tr>`;
   }).join('');
   return rows
     ? `<table class="compact" id="uni-table"><thead><tr><th class="num">φ</th><th class="num">ε</th><th class="num">L (D)</th>
-      <th class="num">F<sub>c</sub> (F<sub>c</sub> units)</th><th class="num">ν<sub>cosine</sub></th><th class="num">ν theory</th>
+      <th class="num">F<sub>c</sub> (F<sub>c</sub> units)</th><th class="num" title="sustained: the largest force held after a ramp at which a run arrested – the smallest above it at which none did">F sustained</th><th class="num">ν<sub>cosine</sub></th><th class="num">ν theory</th>
       <th class="num">ν<sub>shear</sub></th><th class="num">ν<sub>cosine</sub>/ν<sub>shear</sub></th><th class="num" title="runs averaged into F_c, of the point's runs">runs</th><th>warnings</th></tr></thead>
       <tbody>${rows}</tbody></table>`
     : '';
