@@ -51,6 +51,8 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
   r.add("POST", "/v1/sweeps", {}, [this](R q, Q, P) { return submit_sweep(q); });
   r.add("GET", "/v1/sweeps", {"limit", "cursor"}, [this](R, Q q, P) { return list_sweeps(q); });
   r.add("GET", "/v1/sweeps/{id}", {"runs"}, [this](R, Q q, P p) { return get_sweep(q, p[0]); });
+  r.add("DELETE", "/v1/sweeps/{id}", {}, [this](R, Q, P p) { return cancel_sweep(p[0]); });
+  r.add("POST", "/v1/sweeps/{id}/retry", {}, [this](R, Q, P p) { return retry_sweep(p[0]); });
   const auto point_and = [](std::vector<std::string> options) {
     options.insert(options.begin(), {"phi", "eps", "L"});
     return options;

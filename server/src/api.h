@@ -63,6 +63,10 @@ class Api {
   HttpResponse submit_sweep(const HttpRequest& req) const;
   HttpResponse list_sweeps(const Query& q) const;
   HttpResponse get_sweep(const Query& q, const std::string& id) const;
+  // The sweep's queued and running runs cancelled (DELETE), or its failed and cancelled runs queued again
+  // (POST .../retry); the other runs are left as they are.
+  HttpResponse cancel_sweep(const std::string& id) const;
+  HttpResponse retry_sweep(const std::string& id) const;
   // analysis (api_analysis.cpp)
   HttpResponse fits(const Query& q) const;
   HttpResponse shear_bands(const Query& q) const;

@@ -1,5 +1,5 @@
 // Handlers of /v1/sweeps: a grid of runs (the protocol's grid parameters, sweep_grid.h, x seeds), reusing
-// existing runs.
+// existing runs; progress; cancel and retry of the whole sweep.
 #include <algorithm>
 #include <cmath>
 
@@ -244,6 +244,65 @@ HttpResponse Api::get_sweep(const Query& q, const std::string& id) const {
   j["progress"] = s->total > 0 ? progress_sum / s->total : 1.0;
   if (with_runs) j["runs"] = std::move(runs);
   return json_response(200, j);
+}
+
+namespace {
+
+// The ids of a sweep's runs in the given states, in submission order.
+std::vector<std::string> sweep_runs_in(Store& store, const std::string& sweep, std::initializer_list<RunState> states,
+                                       int& others) {
+  RunFilter f;
+  f.sweep = sweep;
+  std::vector<std::string> ids;
+  for (const auto& r : store.list_runs(f, 0, 1 << 30)) {
+    if (std::find(states.begin(), states.end(), r.state) != states.end()) ids.push_back(r.id);
+    else ++others;
+  }
+  return ids;
+}
+
+nlohmann::json sweep_action_json(const std::string& id, const char* action, const std::vector<std::string>& changed,
+                                 int unchanged) {
+  return {{"id", id}, {"action", action}, {"changed", changed.size()}, {"unchanged", unchanged}, {"runs", changed}};
+}
+
+}  // namespace
+
+HttpResponse Api::cancel_sweep(const std::string& id) const {
+  const auto s = store_.get_sweep(id);
+  if (!s) throw not_found("no sweep with id '" + id + "'", "id", "the id of an existing sweep");
+  int unchanged = 0;
+  std::vector<std::string> changed;
+  for (const auto& run : sweep_runs_in(store_, s->id, {RunState::Queued, RunState::Running}, unchanged)) {
+    const auto out = store_.cancel(run);
+    if (out.status != Transition::Ok) {  // it finished meanwhile
+      ++unchanged;
+      continue;
+    }
+    if (out.previous == RunState::Running) queue_.stop_run(run);
+    changed.push_back(run);
+  }
+  Log::info("sweep " + s->id + ": " + std::to_string(changed.size()) + " runs cancelled");
+  return json_response(200, sweep_action_json(s->id, "cancel", changed, unchanged));
+}
+
+HttpResponse Api::retry_sweep(const std::string& id) const {
+  const auto s = store_.get_sweep(id);
+  if (!s) throw not_found("no sweep with id '" + id + "'", "id", "the id of an existing sweep");
+  int unchanged = 0;
+  std::vector<std::string> changed;
+  for (const auto& run : sweep_runs_in(store_, s->id, {RunState::Failed, RunState::Cancelled}, unchanged)) {
+    if (store_.retry(run).status != Transition::Ok) {  // retried meanwhile
+      ++unchanged;
+      continue;
+    }
+    changed.push_back(run);
+  }
+  if (!changed.empty()) queue_.notify();
+  Log::info("sweep " + s->id + ": " + std::to_string(changed.size()) + " runs queued again (retry)");
+  auto resp = json_response(202, sweep_action_json(s->id, "retry", changed, unchanged));
+  resp.set("Location", "/v1/sweeps/" + s->id);
+  return resp;
 }
 
 }  // namespace wetgran::server

@@ -208,6 +208,29 @@ TEST_F(CliRuns, CancelAndRetry) {
   EXPECT_EQ(r.json()[0]["state"], "queued");
 }
 
+TEST_F(CliRuns, CancelAndRetryASweep) {
+  wgtest::TempDir d2;
+  wgtest::Daemon idle(d2, {"--workers", "0"});  // the sweep's runs stay queued
+  const auto srv = std::vector<std::string>{"--server", idle.url()};
+  const auto s = run_cli(cat(srv, {"sweep", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1,0.2", "--L", "8",
+                                   "--seeds", "2", "--strain", "1", "--strain-skip", "0.5", "--snapshots", "5"}));
+  ASSERT_EQ(s.code, 0) << s.all();
+  const std::string sweep = trim(s.out);
+  auto r = run_cli(cat(srv, {"cancel", sweep}));
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.out, sweep + " 4 runs cancelled")) << r.out;
+  r = run_cli(cat(srv, {"--json", "status", sweep}));
+  EXPECT_EQ(r.json()[0]["counts"]["cancelled"], 4) << r.out;
+  r = run_cli(cat(srv, {"retry", sweep}));
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.out, sweep + " 4 runs queued again")) << r.out;
+  r = run_cli(cat(srv, {"--json", "status", sweep}));
+  EXPECT_EQ(r.json()[0]["counts"]["queued"], 4) << r.out;
+  r = run_cli(cat(srv, {"retry", "s99"}));  // no such sweep
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "404")) << r.err;
+}
+
 TEST_F(CliRuns, WaitEndsWithExitOneWhenTheRunIsCancelled) {
   wgtest::TempDir d2;
   wgtest::Daemon idle(d2, {"--workers", "0"});  // the run stays queued until the cancel

@@ -110,3 +110,42 @@ TEST(Sweeps, IdempotencyKeyMakesRetriesSafe) {
   EXPECT_EQ(f.json()["deduplicated_runs"], 6);
   EXPECT_EQ(c.get("/v1/runs").json()["runs"].size(), 6u);
 }
+
+TEST(Sweeps, CancelAndRetryTheWholeSweep) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "0"});  // nothing runs: the runs stay queued until cancelled
+  d.start();
+  auto c = d.client();
+  auto r = c.post_json("/v1/sweeps", small_sweep());
+  ASSERT_EQ(r.status, 202) << r.body;
+  const std::string sid = r.json()["id"];
+  // One run of the sweep cancelled on its own first: the sweep's cancel leaves it as it is.
+  const std::string first = r.json()["runs"][0]["id"];
+  ASSERT_EQ(c.del("/v1/runs/" + first).status, 200);
+
+  auto cancel = c.del("/v1/sweeps/" + sid);
+  ASSERT_EQ(cancel.status, 200) << cancel.body;
+  EXPECT_EQ(cancel.json()["action"], "cancel");
+  EXPECT_EQ(cancel.json()["changed"], 5);
+  EXPECT_EQ(cancel.json()["unchanged"], 1);
+  EXPECT_EQ(cancel.json()["runs"].size(), 5u);
+  auto s = c.get("/v1/sweeps/" + sid + "?runs=false").json();
+  EXPECT_EQ(s["counts"]["cancelled"], 6);
+  EXPECT_EQ(s["counts"]["queued"], 0);
+  // Nothing left to cancel: 200 with no change.
+  EXPECT_EQ(c.del("/v1/sweeps/" + sid).json()["changed"], 0);
+
+  auto retry = c.post_json("/v1/sweeps/" + sid + "/retry", nlohmann::json::object());
+  ASSERT_EQ(retry.status, 202) << retry.body;
+  EXPECT_EQ(retry.header("location"), "/v1/sweeps/" + sid);
+  EXPECT_EQ(retry.json()["action"], "retry");
+  EXPECT_EQ(retry.json()["changed"], 6);
+  EXPECT_EQ(retry.json()["unchanged"], 0);
+  s = c.get("/v1/sweeps/" + sid + "?runs=false").json();
+  EXPECT_EQ(s["counts"]["queued"], 6);
+  EXPECT_EQ(s["counts"]["cancelled"], 0);
+  EXPECT_EQ(c.post_json("/v1/sweeps/" + sid + "/retry", nlohmann::json::object()).json()["changed"], 0);
+
+  EXPECT_EQ(c.del("/v1/sweeps/s999999").status, 404);
+  EXPECT_EQ(c.post_json("/v1/sweeps/s999999/retry", nlohmann::json::object()).status, 404);
+}

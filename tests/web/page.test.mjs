@@ -454,6 +454,25 @@ test('queue: live progress, cancel needs the token, cancel and retry work', asyn
   await shot('queue-cancelled');
 });
 
+test('queue: a whole sweep is cancelled and retried from its row', async () => {
+  // the token is saved by the previous test; long runs so that the sweep is still unfinished when cancelled
+  const sweep = await d.api('POST', '/v1/sweeps', { phi: [0.7], eps: [0.05], shear_rate: [0.1], seeds: [201, 202, 203], L: 12,
+    strain: 3000, strain_skip: 1, snapshots: 5 });
+  const row = () => page.locator(`#sweeps-table tr[data-sweep="${sweep.id}"]`);
+  await open('#/queue', `#sweeps-table tr[data-sweep="${sweep.id}"] button[data-action=cancel-sweep]`);
+  assert.equal(await row().locator('button[data-action=retry-sweep]').count(), 0, 'nothing to retry yet');
+  await row().locator('button[data-action=cancel-sweep]').click();
+  await page.waitForFunction((id) => /3 cancelled/.test(document.querySelector(`#sweeps-table tr[data-sweep="${id}"]`)?.innerText || ''), sweep.id);
+  assert.equal((await d.api('GET', `/v1/sweeps/${sweep.id}?runs=false`)).counts.cancelled, 3);
+  assert.match(await text('#queue-message'), new RegExp(`sweep ${sweep.id}: 3 runs cancelled`));
+  await row().locator('button[data-action=retry-sweep]').click();
+  await page.waitForFunction((id) => !/cancelled/.test(document.querySelector(`#sweeps-table tr[data-sweep="${id}"]`)?.innerText || 'cancelled'), sweep.id);
+  const again = (await d.api('GET', `/v1/sweeps/${sweep.id}?runs=false`)).counts;
+  assert.equal((again.queued || 0) + (again.running || 0), 3, JSON.stringify(again));
+  await row().locator('button[data-action=cancel-sweep]').click();  // leave the workers free for the next tests
+  await page.waitForFunction((id) => /3 cancelled/.test(document.querySelector(`#sweeps-table tr[data-sweep="${id}"]`)?.innerText || ''), sweep.id);
+});
+
 test('empty store shows how to submit; 1,000 runs load fast and paginate', async () => {
   const e = await startDaemon({ workers: 0, name: 'empty daemon' });
   try {

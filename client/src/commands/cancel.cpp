@@ -1,5 +1,5 @@
 // wgclient cancel ID...: cancels queued or running runs (DELETE /v1/runs/{id}); a sweep id cancels
-// the sweep's runs that are still queued or running.
+// the sweep's runs that are still queued or running (DELETE /v1/sweeps/{id}).
 #include <memory>
 
 #include "commands.h"
@@ -24,18 +24,9 @@ int run_cancel(Context& ctx, const CancelOptions& o) {
         if (!ctx.options.json) ctx.out << id << " " << r.value("state", std::string("cancelled")) << "\n";
         continue;
       }
-      const auto sweep = ctx.api.get("/v1/sweeps/" + percent_encode(id));
-      int cancelled = 0;
-      for (const auto& r : sweep.value("runs", nlohmann::json::array())) {
-        const std::string state = r.value("state", std::string());
-        if (state != "queued" && state != "running") continue;
-        try {
-          docs.push_back(ctx.api.del("/v1/runs/" + r.value("id", std::string())));
-          ++cancelled;
-        } catch (const ServerError& e) {
-          if (e.status() != 409) throw;  // 409: it finished meanwhile
-        }
-      }
+      const auto r = ctx.api.del("/v1/sweeps/" + percent_encode(id));
+      docs.push_back(r);
+      const int cancelled = r.value("changed", 0);
       if (!ctx.options.json) ctx.out << id << " " << cancelled << " runs cancelled\n";
     } catch (const ServerError& e) {
       print_server_error(ctx.err, e);

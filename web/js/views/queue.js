@@ -1,6 +1,6 @@
 // Queue: sweeps and runs with state, progress, ETA and CPU time; cancel and retry.
 // GET /v1/health (counts), GET /v1/sweeps, GET /v1/sweeps/{id}?runs=false, GET /v1/runs?state=&sweep=&limit=&cursor=,
-// DELETE /v1/runs/{id}, POST /v1/runs/{id}/retry.
+// DELETE /v1/runs/{id}, POST /v1/runs/{id}/retry, DELETE /v1/sweeps/{id}, POST /v1/sweeps/{id}/retry.
 import { api, get } from '../api.js';
 import { protocolOf } from '../catalog.js';
 import { errorBox, emptyStoreHtml } from '../common.js';
@@ -168,7 +168,9 @@ export default {
           <td>${sweepSummary(req)}</td><td class="num">${w.total}</td>
           <td class="sweep-progress">${sweepBar(c, t, prog)}</td>
           <td>${esc(states)}</td>
-          <td><a href="#/queue?sweep=${esc(w.id)}">runs</a> · <a href="#/collapse?L=${esc(first.L)}">collapse</a> · <a href="#/flow?phi=${esc(first.phi)}&eps=${esc(first.eps)}&L=${esc(first.L)}">flow</a></td></tr>`;
+          <td><a href="#/queue?sweep=${esc(w.id)}">runs</a> · <a href="#/collapse?L=${esc(first.L)}">collapse</a> · <a href="#/flow?phi=${esc(first.phi)}&eps=${esc(first.eps)}&L=${esc(first.L)}">flow</a>
+          ${(c.queued || 0) + (c.running || 0) ? `<button class="danger" data-action="cancel-sweep" data-id="${esc(w.id)}" title="DELETE /v1/sweeps/${esc(w.id)}">cancel</button>` : ''}
+          ${(c.failed || 0) + (c.cancelled || 0) ? `<button data-action="retry-sweep" data-id="${esc(w.id)}" title="POST /v1/sweeps/${esc(w.id)}/retry">retry</button>` : ''}</td></tr>`;
       }
       html += '</tbody></table>';
       if (sweeps.value.next_cursor) html += `<p><a href="#/queue?scursor=${esc(sweeps.value.next_cursor)}">more sweeps →</a></p>`;
@@ -209,10 +211,16 @@ export default {
         } else if (b.dataset.action === 'retry') {
           const r = await api('POST', `runs/${id}/retry`);
           lastMessage = `run ${id} is ${r.state} again`;
+        } else if (b.dataset.action === 'cancel-sweep') {
+          const r = await api('DELETE', `sweeps/${id}`);
+          lastMessage = `sweep ${id}: ${r.changed} runs cancelled`;
+        } else if (b.dataset.action === 'retry-sweep') {
+          const r = await api('POST', `sweeps/${id}/retry`);
+          lastMessage = `sweep ${id}: ${r.changed} runs queued again`;
         }
       } catch (err) {
         lastMessage = null;
-        ctx.reportError(err, `${b.dataset.action} run ${id}`);
+        ctx.reportError(err, `${b.dataset.action.replace('-sweep', '')} ${b.dataset.action.endsWith('-sweep') ? 'sweep' : 'run'} ${id}`);
       } finally {
         busy = false;
       }
