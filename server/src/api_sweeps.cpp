@@ -202,11 +202,13 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
     Log::info("sweep " + out.sweep.id + " replayed for Idempotency-Key " + *key);
   } else {
     j["idempotent_replay"] = false;
+    j["reused_sweep"] = out.status == SweepStatus::Reused;
     j["created_runs"] = created;
     j["deduplicated_runs"] = deduplicated;
     resp = json_response(202, j);
-    Log::info("sweep " + out.sweep.id + " created: " + std::to_string(out.runs.size()) + " runs (" +
-              std::to_string(created) + " new, " + std::to_string(deduplicated) + " existing)");
+    Log::info("sweep " + out.sweep.id + (out.status == SweepStatus::Reused ? " submitted again: " : " created: ") +
+              std::to_string(out.runs.size()) + " runs (" + std::to_string(created) + " new, " +
+              std::to_string(deduplicated) + " existing)");
     queue_.notify();
   }
   resp.set("Location", "/v1/sweeps/" + out.sweep.id);

@@ -404,12 +404,21 @@ SweepOutcome Store::create_sweep_locked(sql::Database& db, const SweepRequest& r
     }
   }
   const double now = now_seconds();
+  const std::string request_text = req.request.dump();
   std::int64_t sweep_seq = 0;
-  {
+  if (!req.idempotency_key) {
+    auto st = db.prepare("SELECT seq FROM sweeps WHERE request_hash = ? AND request = ? ORDER BY seq LIMIT 1");
+    st->bind(1, req.request_hash).bind(2, request_text);
+    if (st->step()) {
+      sweep_seq = st->get_int(0);
+      out.status = SweepStatus::Reused;
+    }
+  }
+  if (sweep_seq == 0) {
     auto st = db.prepare(
         "INSERT INTO sweeps (id, request, created_at, idempotency_key, request_hash) "
         "VALUES ('s' || (SELECT COALESCE(MAX(seq), 0) + 1 FROM sweeps), ?, ?, ?, ?) RETURNING seq");
-    st->bind(1, req.request.dump()).bind(2, now).bind(3, req.idempotency_key).bind(4, req.request_hash);
+    st->bind(1, request_text).bind(2, now).bind(3, req.idempotency_key).bind(4, req.request_hash);
     st->step();
     sweep_seq = st->get_int(0);
   }
@@ -422,7 +431,9 @@ SweepOutcome Store::create_sweep_locked(sql::Database& db, const SweepRequest& r
   }
   tx.commit();
   out.sweep = *get_sweep_on(db, std::string(), sweep_seq);
-  for (auto& r : out.runs) r.run.sweeps.push_back(out.sweep.id);
+  for (auto& r : out.runs)
+    if (std::find(r.run.sweeps.begin(), r.run.sweeps.end(), out.sweep.id) == r.run.sweeps.end())
+      r.run.sweeps.push_back(out.sweep.id);
   return out;
 }
 

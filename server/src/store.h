@@ -90,11 +90,14 @@ struct SweepRequest {
   std::string request_hash;                    // of the canonical request body, to detect key reuse
 };
 
-enum class SweepStatus { Created, Replayed, KeyReused };
+// Created: a new sweep; Reused: the same request (without an Idempotency-Key) as an earlier sweep, which
+// is returned with its runs submitted again (cancelled ones queued again, done ones kept); Replayed: the
+// same Idempotency-Key and request; KeyReused: the same key with another request (nothing changed).
+enum class SweepStatus { Created, Reused, Replayed, KeyReused };
 struct SweepOutcome {
   SweepStatus status = SweepStatus::Created;
   SweepRow sweep;
-  std::vector<SubmitOutcome> runs;  // in grid order (Created) / empty for KeyReused
+  std::vector<SubmitOutcome> runs;  // in grid order (Created, Reused, Replayed) / empty for KeyReused
 };
 
 // Queued and running counts for one (phi, shear_rate) of an (eps, L) slice.

@@ -1,5 +1,5 @@
 // Sweeps through a real daemon: a small grid to completion, its fit and shear-band document, reuse of
-// existing runs, and Idempotency-Key replays.
+// existing runs and of the sweep itself, Idempotency-Key replays, cancel and retry of the whole sweep.
 #include <gtest/gtest.h>
 
 #include <set>
@@ -103,11 +103,13 @@ TEST(Sweeps, IdempotencyKeyMakesRetriesSafe) {
   auto e = c.post_json("/v1/sweeps", body, {{"Idempotency-Key", "key-1"}});
   EXPECT_EQ(e.status, 422);
   EXPECT_EQ(e.json()["field"], "Idempotency-Key");
-  // Without a key, a second identical sweep is a new sweep over the same runs.
+  // Without a key, the same body again is the same sweep, its runs submitted again.
   auto f = c.post_json("/v1/sweeps", small_sweep());
   EXPECT_EQ(f.status, 202);
-  EXPECT_NE(f.json()["id"], a.json()["id"]);
+  EXPECT_EQ(f.json()["id"], a.json()["id"]);
+  EXPECT_EQ(f.json()["reused_sweep"], true);
   EXPECT_EQ(f.json()["deduplicated_runs"], 6);
+  EXPECT_EQ(c.get("/v1/sweeps").json()["sweeps"].size(), 1u);
   EXPECT_EQ(c.get("/v1/runs").json()["runs"].size(), 6u);
 }
 
@@ -148,4 +150,38 @@ TEST(Sweeps, CancelAndRetryTheWholeSweep) {
 
   EXPECT_EQ(c.del("/v1/sweeps/s999999").status, 404);
   EXPECT_EQ(c.post_json("/v1/sweeps/s999999/retry", nlohmann::json::object()).status, 404);
+}
+
+TEST(Sweeps, TheSameRequestAgainReusesTheSweepAndQueuesItsCancelledRuns) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "0"});
+  d.start();
+  auto c = d.client();
+  auto first = c.post_json("/v1/sweeps", small_sweep());
+  ASSERT_EQ(first.status, 202) << first.body;
+  const std::string sid = first.json()["id"];
+  EXPECT_EQ(first.json()["reused_sweep"], false);
+  ASSERT_EQ(c.del("/v1/sweeps/" + sid).json()["changed"], 6);
+
+  auto again = c.post_json("/v1/sweeps", small_sweep());
+  ASSERT_EQ(again.status, 202) << again.body;
+  EXPECT_EQ(again.json()["id"], sid);
+  EXPECT_EQ(again.json()["reused_sweep"], true);
+  EXPECT_EQ(again.json()["created_runs"], 0);
+  EXPECT_EQ(again.json()["deduplicated_runs"], 6);
+  for (const auto& r : again.json()["runs"]) {
+    EXPECT_EQ(r["state"], "queued");
+    EXPECT_EQ(r["sweeps"], nlohmann::json::array({sid}));  // listed once
+  }
+  EXPECT_EQ(c.get("/v1/sweeps?limit=10").json()["sweeps"].size(), 1u);
+  EXPECT_EQ(c.get("/v1/sweeps/" + sid + "?runs=false").json()["counts"]["queued"], 6);
+
+  // Another request (one more seed) is another sweep; its runs include the first sweep's.
+  auto other_body = small_sweep();
+  other_body["seeds"] = 3;
+  auto other = c.post_json("/v1/sweeps", other_body);
+  ASSERT_EQ(other.status, 202) << other.body;
+  EXPECT_NE(other.json()["id"], sid);
+  EXPECT_EQ(other.json()["reused_sweep"], false);
+  EXPECT_EQ(other.json()["created_runs"], 3);
 }
