@@ -16,14 +16,25 @@ LocalExecutor::LocalExecutor(std::size_t workers, LocalOptions options, Executor
     : workers_(workers), options_(std::move(options)), sink_(sink) {
   if (workers_ > 0 && options_.work_dir.empty()) throw std::invalid_argument("local executor: no work directory");
   if (workers_ > 0) {
-    // Run directories left by a daemon that was killed belong to runs the store has queued again. Only
-    // names that are run ids are removed: the directory may be one the user chose.
+    // Run directories left by a daemon that was killed belong to runs the store has queued again: their
+    // checkpoints stay, for those runs to continue from, and everything else goes. Only names that are run ids
+    // are touched: the directory may be one the user chose. The executor does not see the store, so the
+    // checkpoint of a run that is not computed again (failed for too many interruptions, cancelled or deleted
+    // before it restarted) stays until the work directory is removed: a few MB at most, and never used by
+    // another run (wgsim refuses a checkpoint of another run).
     fs::create_directories(options_.work_dir);
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(options_.work_dir, ec)) {
       const std::string name = e.path().filename().string();
-      if (name.size() == 16 && name.find_first_not_of("0123456789abcdef") == std::string::npos)
-        fs::remove_all(e.path(), ec);
+      if (name.size() != 16 || name.find_first_not_of("0123456789abcdef") != std::string::npos) continue;
+      bool has_checkpoint = false;
+      for (const auto& f : fs::directory_iterator(e.path(), ec)) {
+        if (f.path().filename() == kCheckpointFileName)
+          has_checkpoint = true;
+        else
+          fs::remove_all(f.path(), ec);
+      }
+      if (!has_checkpoint) fs::remove_all(e.path(), ec);
     }
   }
   threads_.reserve(workers_);
@@ -87,7 +98,8 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
   const auto wall_limit = std::chrono::duration<double>(2 * limits.cpu_seconds + 60);
   ExecutorOutcome out;
   try {
-    WorkerProcess worker(options_.wgsim, options_.work_dir / job.run_id, to_json(job.spec), limits);
+    WorkerProcess worker(options_.wgsim, options_.work_dir / job.run_id, to_json(job.spec), limits,
+                         options_.checkpoint_every_seconds);
     bool over_wall = false;
     for (int tick = 0; !worker.wait(std::chrono::milliseconds(50)); ++tick) {
       if (job.stop && job.stop->load()) {

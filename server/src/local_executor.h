@@ -1,7 +1,8 @@
 // LocalExecutor: N worker threads on this machine, each computing one run at a time in a child process
 // (WorkerProcess: `wgsim --job`, the Slurm executor's entry point). A run that crashes, hangs or exceeds
 // its memory or CPU-time limit fails alone, with the reason; the daemon carries on. Cancelling a run or
-// stopping the daemon kills its child at once, at any stage of the run.
+// stopping the daemon kills its child at once, at any stage of the run. A run interrupted by a daemon that
+// was killed continues from its last checkpoint when the restarted daemon computes it again.
 #pragma once
 
 #include <condition_variable>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "executor.h"
+#include "worker_process.h"
 
 namespace wetgran::server {
 
@@ -22,6 +24,7 @@ struct LocalOptions {
   std::uint64_t memory_bytes = 8ull << 30;       // address-space limit per worker (0: none)
   double cpu_factor = 10;                        // CPU-time limit = max(cpu_min_seconds, cpu_factor x estimate)
   double cpu_min_seconds = 600;
+  double checkpoint_every_seconds = kDefaultCheckpointEverySeconds;  // CPU seconds between checkpoints (0: none)
 };
 
 class LocalExecutor final : public Executor {

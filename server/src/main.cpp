@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? wetgran::kExitOk : wetgran::kExitUsage;
   }
   cfg.slurm.wgsim = cfg.local.wgsim;
+  cfg.slurm.checkpoint_every_seconds = cfg.local.checkpoint_every_seconds;
   cfg.log_level = log_level_from_string(log_level);
   cfg.timeout = std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000));
   if (!port_file.empty()) cfg.port_file = port_file;

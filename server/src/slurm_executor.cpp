@@ -302,6 +302,9 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
   }
   support::write_atomically(bdir / "runs.list", list);
   const std::string runs_dir = (options_.spool / "runs").string();
+  std::string checkpoint_args;
+  for (const auto& a : worker_checkpoint_args(options_.checkpoint_every_seconds))
+    checkpoint_args += " " + shell_quote(a);
   std::string script =
       "#!/bin/bash\n"
       "# wetgran worker: one task of a job array runs one wgsim.\n"
@@ -309,7 +312,7 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
       "cd " + shell_quote(runs_dir) + "/\"$run\" || exit 97\n"
       "echo \"${SLURM_JOB_ID}\" > slurm_raw_id\n"
       "exec " + shell_quote(options_.wgsim.string()) +
-      " --job job.json --out result.json --progress-file progress.json --quiet 2> worker.log\n";
+      " --job job.json --out result.json --progress-file progress.json --quiet" + checkpoint_args + " 2> worker.log\n";
   support::write_atomically(bdir / "task.sh", script);
   fs::permissions(bdir / "task.sh", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                                         fs::perms::others_read | fs::perms::others_exec);

@@ -1,5 +1,5 @@
 // SlurmExecutor: runs each run as a task of a Slurm job array, `wgsim --job job.json --out result.json
-// --progress-file progress.json` in a spool directory shared between the daemon and the compute nodes.
+// --progress-file progress.json` with the checkpoint options (worker_checkpoint_args) in a spool directory shared between the daemon and the compute nodes.
 // Same Executor interface as the local pool: the RunQueue claims runs, the executor submits them
 // (batched into one `sbatch --array` per burst of claims), polls squeue / scontrol / sacct -c, reports
 // progress from the progress file and the outcome from the result file, then removes the spool files.
@@ -10,6 +10,8 @@
 //   DIR/runs/<run id>/progress.json  written by wgsim while it runs
 //   DIR/runs/<run id>/result.json    written by wgsim (atomically) when it ends
 //   DIR/runs/<run id>/worker.log     wgsim's stderr
+//   DIR/runs/<run id>/checkpoint.bin the run's state, kept while it runs: a task started again (requeued,
+//                                    or resubmitted after its job was lost) continues from it
 //   DIR/batches/<batch>/{runs.list,task.sh,slurm-<task>.out}   one job array
 // Restart safety: slurm.json is the stored job id. After a daemon restart the run is claimed again and
 // submit() finds slurm.json: it re-attaches to the job (or ingests the result that arrived meanwhile)
@@ -31,12 +33,14 @@
 #include <vector>
 
 #include "executor.h"
+#include "worker_process.h"
 
 namespace wetgran::server {
 
 struct SlurmOptions {
   std::filesystem::path spool = "wetgran-spool";  // shared with the compute nodes (same path there)
   std::filesystem::path wgsim = "wgsim";          // the worker program as seen from the compute nodes
+  double checkpoint_every_seconds = kDefaultCheckpointEverySeconds;  // CPU seconds between checkpoints (0: none)
   std::size_t max_jobs = 200;                     // runs handed to Slurm at once (the executor's slots)
   std::string partition;                          // empty: the cluster's default
   int cpus_per_task = 1;

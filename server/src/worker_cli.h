@@ -36,6 +36,10 @@ inline void add_worker_options(CLI::App& app, LocalOptions& o, AdmissionLimits& 
        "--worker-memory", [&o](double mib) { o.memory_bytes = static_cast<std::uint64_t>(mib) << 20; },
        "MiB: address-space limit of each local worker (default 8192; 0: none)")
       ->check(CLI::Range(0.0, 1e7));
+  w->add_option("--checkpoint-every", o.checkpoint_every_seconds,
+                "CPU seconds of a run between its checkpoints, from which it continues after a crash (0: none)")
+      ->check(CLI::Range(0.0, 1e9))
+      ->capture_default_str();
   w->add_option("--worker-cpu-min", o.cpu_min_seconds, "seconds: the smallest CPU-time limit of a local worker")
       ->check(CLI::Range(1.0, 1e9))
       ->capture_default_str();

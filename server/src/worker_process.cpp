@@ -9,6 +9,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <thread>
 #include <vector>
@@ -48,6 +49,13 @@ bool mentions_allocation_failure(const std::string& text) {
 
 }  // namespace
 
+std::vector<std::string> worker_checkpoint_args(double every_seconds) {
+  if (every_seconds <= 0) return {};
+  char every[32];
+  std::snprintf(every, sizeof every, "%.17g", every_seconds);
+  return {"--checkpoint", kCheckpointFileName, "--resume", kCheckpointFileName, "--checkpoint-every", every};
+}
+
 ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
   ExecutorOutcome o;
   o.cpu_seconds = e.cpu_seconds;
@@ -86,10 +94,12 @@ ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
 }
 
 WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const nlohmann::json& job,
-                             const WorkerLimits& limits)
+                             const WorkerLimits& limits, double checkpoint_every_seconds)
     : dir_(dir) {
+  // What an earlier attempt left goes, except its checkpoint, which this attempt continues from.
   std::error_code ec;
-  fs::remove_all(dir_, ec);
+  for (const auto& e : fs::directory_iterator(dir_, ec))
+    if (e.path().filename() != kCheckpointFileName) fs::remove_all(e.path(), ec);
   fs::create_directories(dir_);
   support::write_atomically(dir_ / "job.json", job.dump());
 
@@ -97,6 +107,7 @@ WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const n
   const std::string program = wgsim.string(), dir_text = dir_.string(), log = (dir_ / "worker.log").string();
   std::vector<std::string> args = {program, "--job", "job.json", "--out", "result.json",
                                    "--progress-file", "progress.json", "--quiet"};
+  for (auto& a : worker_checkpoint_args(checkpoint_every_seconds)) args.push_back(std::move(a));
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

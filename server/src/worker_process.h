@@ -1,6 +1,6 @@
 // WorkerProcess: one run computed in a child process, `wgsim --job job.json --out result.json
-// --progress-file progress.json --quiet` in the run's own directory (worker_files.h) — the entry point the
-// Slurm executor also uses. A crash, a hang or a memory blow-up of the engine ends that child alone; the
+// --progress-file progress.json --quiet` plus the checkpoint options (worker_checkpoint_args) in the run's own
+// directory (worker_files.h) — the entry point the Slurm executor also uses. A crash, a hang or a memory blow-up of the engine ends that child alone; the
 // daemon reads what it left behind and records why it ended.
 //
 // The child runs in its own process group with an address-space and a CPU-time limit (setrlimit), its
@@ -16,10 +16,22 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "executor.h"
 
 namespace wetgran::server {
+
+// A worker keeps its run's state in this file of the run's directory and continues from it when the run is
+// started again (after the daemon, the node or the Slurm job was killed): wgsim --checkpoint/--resume
+// (docs/engine.md, Checkpoints). wgsim removes it once the result is written.
+inline constexpr const char* kCheckpointFileName = "checkpoint.bin";
+// CPU seconds of a run between its checkpoints, unless wgserverd --checkpoint-every says otherwise.
+inline constexpr double kDefaultCheckpointEverySeconds = 120;
+
+// wgsim's options for that: `--checkpoint checkpoint.bin --resume checkpoint.bin --checkpoint-every S`
+// (S in CPU seconds of the run); none when `every_seconds` is 0 (checkpoints off).
+std::vector<std::string> worker_checkpoint_args(double every_seconds);
 
 struct WorkerLimits {
   std::uint64_t memory_bytes = 0;  // address space of the child (RLIMIT_AS); 0 = unlimited
@@ -42,9 +54,11 @@ ExecutorOutcome outcome_of(const WorkerExit& exit, const WorkerLimits& limits);
 
 class WorkerProcess {
  public:
-  // Creates `dir`, writes job.json and starts the child. Throws std::runtime_error when it cannot.
+  // Creates `dir` (emptying it, except for a checkpoint an earlier attempt of the run left), writes job.json
+  // and starts the child, checkpointing every `checkpoint_every_seconds` CPU seconds (0: never). Throws
+  // std::runtime_error when it cannot.
   WorkerProcess(const std::filesystem::path& wgsim, const std::filesystem::path& dir, const nlohmann::json& job,
-                const WorkerLimits& limits);
+                const WorkerLimits& limits, double checkpoint_every_seconds);
   ~WorkerProcess();  // kills and reaps the child if it is still running, removes the directory
   WorkerProcess(const WorkerProcess&) = delete;
   WorkerProcess& operator=(const WorkerProcess&) = delete;
