@@ -1,5 +1,6 @@
 // SlurmExecutor: runs each run as a task of a Slurm job array, `wgsim --job job.json --out result.json
-// --progress-file progress.json` with the checkpoint options (worker_checkpoint_args) in a spool directory shared between the daemon and the compute nodes.
+// --progress-file progress.json` with the checkpoint options (worker_checkpoint_args) in a spool directory
+// shared between the daemon and the compute nodes.
 // Same Executor interface as the local pool: the RunQueue claims runs, the executor submits them
 // (batched into one `sbatch --array` per burst of claims), polls squeue / scontrol / sacct -c, reports
 // progress from the progress file and the outcome from the result file, then removes the spool files.

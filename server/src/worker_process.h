@@ -1,7 +1,7 @@
 // WorkerProcess: one run computed in a child process, `wgsim --job job.json --out result.json
 // --progress-file progress.json --quiet` plus the checkpoint options (worker_checkpoint_args) in the run's own
-// directory (worker_files.h) — the entry point the Slurm executor also uses. A crash, a hang or a memory blow-up of the engine ends that child alone; the
-// daemon reads what it left behind and records why it ended.
+// directory (worker_files.h) — the entry point the Slurm executor also uses. A crash, a hang or a memory
+// blow-up of the engine ends that child alone; the daemon reads what it left behind and records why it ended.
 //
 // The child runs in its own process group with an address-space and a CPU-time limit (setrlimit), its
 // descriptors other than stdin/stdout/stderr closed, and is killed when the thread that started it dies
