@@ -231,6 +231,19 @@ TEST_F(CliRuns, CancelAndRetryASweep) {
   EXPECT_TRUE(has(r.err, "404")) << r.err;
 }
 
+TEST_F(CliRuns, WaitSaysSoWhenTheDaemonHasNoWorkers) {
+  wgtest::TempDir d2;
+  wgtest::Daemon idle(d2, {"--workers", "0"});
+  const auto srv = std::vector<std::string>{"--server", idle.url()};
+  const auto r = run_cli(cat(cat(srv, {"submit", "--wait"}), wgtest::tiny_run_args()), {}, 3);  // killed after 3 s
+  EXPECT_TRUE(has(r.err, "warning: the daemon has no workers (started with --workers 0)")) << r.all();
+  EXPECT_TRUE(has(r.err, "test harness: wgclient killed")) << r.all();  // it waits on
+  // With workers, no warning.
+  const auto w = cli(cat({"submit", "--wait"}, wgtest::tiny_run_args(0.1, 7)));
+  EXPECT_EQ(w.code, 0) << w.all();
+  EXPECT_FALSE(has(w.err, "warning")) << w.all();
+}
+
 TEST_F(CliRuns, WaitEndsWithExitOneWhenTheRunIsCancelled) {
   wgtest::TempDir d2;
   wgtest::Daemon idle(d2, {"--workers", "0"});  // the run stays queued until the cancel
