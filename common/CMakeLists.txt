@@ -41,3 +41,16 @@ file(GLOB WGSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wgsim/*.cp
 add_executable(wgsim ${WGSIM_SOURCES})
 target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis wetgran_report wetgran_cli wetgran_files
                       CLI11::CLI11 wetgran_warnings)
+# The build facts of the results' provenance (wgsim/provenance.h): the commit at configure time.
+find_package(Git QUIET)
+set(WG_BUILD_COMMIT "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE WG_GIT_HEAD OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE WG_GIT_RC)
+  if(WG_GIT_RC EQUAL 0 AND WG_GIT_HEAD)
+    set(WG_BUILD_COMMIT ${WG_GIT_HEAD})
+  endif()
+endif()
+target_compile_definitions(wgsim PRIVATE WG_BUILD_COMMIT="${WG_BUILD_COMMIT}"
+                           WG_BUILD_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+                           WG_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "checkpoint_file.h"
+#include "provenance.h"
 #include "fit_command.h"
 #include "wetgran/cli/parameter_options.h"
 #include "wetgran/cli/unknown_arguments.h"
@@ -155,6 +156,7 @@ int main(int argc, char** argv) {
       resume_bytes = read_checkpoint_file(resume_file, why);
       if (!resume_bytes) std::fprintf(stderr, "wgsim: %s; the run starts from step 0\n", why.c_str());
     }
+    const auto started = std::chrono::system_clock::now();
     wetgran::RunResult res;
     try {
       control.resume_from = resume_bytes ? &*resume_bytes : nullptr;
@@ -168,7 +170,9 @@ int main(int argc, char** argv) {
     if (!res.resumed_at_steps.empty() && !quiet)
       std::fprintf(stderr, "wgsim: continued from the checkpoint at step %lld\n",
                    static_cast<long long>(res.resumed_at_steps.back()));
-    const std::string text = wetgran::to_json(res).dump();
+    nlohmann::json doc = wetgran::to_json(res);
+    doc["provenance"] = wgsim::provenance(started, std::chrono::system_clock::now());
+    const std::string text = doc.dump();
     if (out_file.empty()) {
       std::cout << text << '\n';
     } else {

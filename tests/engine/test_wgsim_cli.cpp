@@ -65,6 +65,15 @@ TEST(WgsimCli, RunWritesResultWithSpecFields) {
   EXPECT_EQ(j["snapshots"].size(), 5u);
   for (const char* k : {"stress_mean", "nu_measured", "ruptures", "energy_balance_residual"})
     EXPECT_TRUE(j["summary"].contains(k)) << k;
+  // The provenance: engine version, build, host, start and end.
+  const auto& p = j.at("provenance");
+  EXPECT_EQ(p["engine_version"], j["engine_version"]);
+  for (const char* k : {"commit", "compiler", "type"}) EXPECT_FALSE(p["build"][k].get<std::string>().empty()) << k;
+  EXPECT_FALSE(p["host"].get<std::string>().empty());
+  const std::string start = p["started_at"], end = p["finished_at"];
+  EXPECT_EQ(start.size(), 20u) << start;  // 2026-12-16T17:40:05Z
+  EXPECT_EQ(start.back(), 'Z');
+  EXPECT_LE(start, end);
 }
 
 TEST(WgsimCli, BadParameterExitsTwoNamesFieldAndWritesNothing) {
@@ -295,7 +304,7 @@ bool wait_for_file(const fs::path& p) {
 // A result file without the timings and the resume record: what must equal the uninterrupted run's.
 nlohmann::json physics_of(const fs::path& p) {
   nlohmann::json j = nlohmann::json::parse(std::ifstream(p));
-  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps"}) j.erase(k);
+  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance"}) j.erase(k);
   return j;
 }
 

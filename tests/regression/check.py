@@ -4,7 +4,8 @@
 
 Every number is compared with a relative tolerance of 1e-9 (and 1e-15 absolute, for values that are zero
 up to round-off); strings, booleans, nulls, key sets and array lengths must match exactly. Fields named
-after CPU or wall time (any key containing "cpu" or "wall") are not physics and are skipped.
+after CPU or wall time (any key containing "cpu" or "wall") and the provenance (build, host, times) are not
+physics and are skipped.
 """
 import argparse
 import json
@@ -30,7 +31,7 @@ includes the engine version, so a change without a bump would serve old results 
 
 def skipped(key):
     k = key.lower()
-    return "cpu" in k or "wall" in k
+    return "cpu" in k or "wall" in k or k == "provenance"
 
 
 def compare(ref, new, path, out):

@@ -19,7 +19,7 @@ namespace {
 nlohmann::json long_run() { return tiny_run(7, 200); }
 
 nlohmann::json without_timings(nlohmann::json result) {
-  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps"}) result.erase(k);
+  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance"}) result.erase(k);
   return result;
 }
 
