@@ -211,7 +211,10 @@ int main(int argc, char** argv) {
     return wetgran::kExitOk;
   } catch (const wetgran::ValidationError& e) {
     const std::string option = wetgran::cli::option_for_field(wetgran::run_parameters(), e.field());
-    std::fprintf(stderr, "wgsim: %s%s\n", e.what(), option.empty() ? "" : ("; option " + option).c_str());
+    // A value the user did not give is the parameter's default: say so, or the error reads as a mystery.
+    const bool defaulted = !option.empty() && !spec.contains(e.field());
+    std::fprintf(stderr, "wgsim: %s%s%s\n", e.what(), option.empty() ? "" : ("; option " + option).c_str(),
+                 defaulted ? " (not given: the value is its default; give it to change it)" : "");
     return wetgran::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wgsim: %s\n", e.what());

@@ -76,6 +76,18 @@ TEST(WgsimCli, RunWritesResultWithSpecFields) {
   EXPECT_LE(start, end);
 }
 
+TEST(WgsimCli, ARangeErrorOfADefaultSaysItIsTheDefault) {
+  // --strain 1 with the default strain_skip (4): the error names the option and says the 4 was not given.
+  auto o = run("--phi 0.7 --eps 0.05 --shear-rate 0.1 --L 8 --strain 1 --snapshots 3 -q --no-frame");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("strain_skip: value 4 is out of range"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("option --strain-skip (not given: the value is its default"), std::string::npos) << o.output;
+  // A value the user gave is not called a default.
+  o = run("--phi 0.7 --eps 0.05 --shear-rate 0.1 --L 8 --strain 1 --strain-skip 2 --snapshots 3 -q --no-frame");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_EQ(o.output.find("default"), std::string::npos) << o.output;
+}
+
 TEST(WgsimCli, BadParameterExitsTwoNamesFieldAndWritesNothing) {
   const fs::path out = temp_dir() / "bad.json";
   fs::remove(out);
