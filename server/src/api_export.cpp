@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -112,7 +113,7 @@ template <std::size_t N>
 std::vector<Field> fields_of(const FieldSpec (&specs)[N], Protocol protocol, const std::string& prefix) {
   std::vector<Field> out;
   for (const auto& s : specs) {
-    if (*s.protocol && to_string(protocol) != s.protocol) continue;
+    if (*s.protocol && std::string_view(to_string(protocol)) != s.protocol) continue;
     std::string pointer(1, '/');
     pointer += s.path;
     for (auto& c : pointer)

@@ -262,7 +262,8 @@ TEST_F(CliSweeps, CosineSweepWithListsRunsAndIsListedByProtocol) {
   const auto s = cli({"--json", "status", id});
   ASSERT_EQ(s.code, 0) << s.all();
   EXPECT_EQ(s.json()[0]["request"]["force_amplitude"], nlohmann::json({0.01, 0.02}));
-  for (const auto& run : s.json()[0]["runs"]) {
+  const auto status = s.json();
+  for (const auto& run : status[0]["runs"]) {
     EXPECT_EQ(run["protocol"], "cosine");
     EXPECT_EQ(run["params"]["time"], 2.0);
   }

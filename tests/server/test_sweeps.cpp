@@ -169,7 +169,8 @@ TEST(Sweeps, TheSameRequestAgainReusesTheSweepAndQueuesItsCancelledRuns) {
   EXPECT_EQ(again.json()["reused_sweep"], true);
   EXPECT_EQ(again.json()["created_runs"], 0);
   EXPECT_EQ(again.json()["deduplicated_runs"], 6);
-  for (const auto& r : again.json()["runs"]) {
+  const auto again_doc = again.json();
+  for (const auto& r : again_doc["runs"]) {
     EXPECT_EQ(r["state"], "queued");
     EXPECT_EQ(r["sweeps"], nlohmann::json::array({sid}));  // listed once
   }
