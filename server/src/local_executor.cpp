@@ -27,14 +27,7 @@ LocalExecutor::LocalExecutor(std::size_t workers, LocalOptions options, Executor
     for (const auto& e : fs::directory_iterator(options_.work_dir, ec)) {
       const std::string name = e.path().filename().string();
       if (name.size() != 16 || name.find_first_not_of("0123456789abcdef") != std::string::npos) continue;
-      bool has_checkpoint = false;
-      for (const auto& f : fs::directory_iterator(e.path(), ec)) {
-        if (f.path().filename() == kCheckpointFileName)
-          has_checkpoint = true;
-        else
-          fs::remove_all(f.path(), ec);
-      }
-      if (!has_checkpoint) fs::remove_all(e.path(), ec);
+      if (!clear_run_dir_but_checkpoint(e.path())) fs::remove_all(e.path(), ec);
     }
   }
   threads_.reserve(workers_);

@@ -56,6 +56,16 @@ std::vector<std::string> worker_checkpoint_args(double every_seconds) {
   return {"--checkpoint", kCheckpointFileName, "--resume", kCheckpointFileName, "--checkpoint-every", every};
 }
 
+bool clear_run_dir_but_checkpoint(const fs::path& dir) {
+  std::error_code ec;
+  bool has_checkpoint = false;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename() == kCheckpointFileName) has_checkpoint = true;
+    else fs::remove_all(e.path(), ec);
+  }
+  return has_checkpoint;
+}
+
 ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
   ExecutorOutcome o;
   o.cpu_seconds = e.cpu_seconds;
@@ -97,9 +107,7 @@ WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const n
                              const WorkerLimits& limits, double checkpoint_every_seconds)
     : dir_(dir) {
   // What an earlier attempt left goes, except its checkpoint, which this attempt continues from.
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir_, ec))
-    if (e.path().filename() != kCheckpointFileName) fs::remove_all(e.path(), ec);
+  clear_run_dir_but_checkpoint(dir_);
   fs::create_directories(dir_);
   support::write_atomically(dir_ / "job.json", job.dump());
 

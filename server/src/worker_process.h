@@ -33,6 +33,10 @@ inline constexpr double kDefaultCheckpointEverySeconds = 120;
 // (S in CPU seconds of the run); none when `every_seconds` is 0 (checkpoints off).
 std::vector<std::string> worker_checkpoint_args(double every_seconds);
 
+// Empties a run's directory except its checkpoint (a missing directory is left missing); whether a
+// checkpoint is there.
+bool clear_run_dir_but_checkpoint(const std::filesystem::path& dir);
+
 struct WorkerLimits {
   std::uint64_t memory_bytes = 0;  // address space of the child (RLIMIT_AS); 0 = unlimited
   double cpu_seconds = 0;          // CPU time of the child (RLIMIT_CPU, rounded up to whole seconds); 0 = unlimited
