@@ -2,6 +2,7 @@
 // existing runs; progress; cancel and retry of the whole sweep.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -250,60 +251,54 @@ HttpResponse Api::get_sweep(const Query& q, const std::string& id) const {
 
 namespace {
 
-// The ids of a sweep's runs in the given states, in submission order.
-std::vector<std::string> sweep_runs_in(Store& store, const std::string& sweep, std::initializer_list<RunState> states,
-                                       int& others) {
-  RunFilter f;
-  f.sweep = sweep;
-  std::vector<std::string> ids;
-  for (const auto& r : store.list_runs(f, 0, 1 << 30)) {
-    if (std::find(states.begin(), states.end(), r.state) != states.end()) ids.push_back(r.id);
-    else ++others;
-  }
-  return ids;
-}
+// What a sweep-wide action did: the runs it changed and how many of the sweep's runs it left as they were.
+struct SweepChange {
+  std::string sweep;
+  std::vector<std::string> changed;
+  int unchanged = 0;
 
-nlohmann::json sweep_action_json(const std::string& id, const char* action, const std::vector<std::string>& changed,
-                                 int unchanged) {
-  return {{"id", id}, {"action", action}, {"changed", changed.size()}, {"unchanged", unchanged}, {"runs", changed}};
+  nlohmann::json to_json(const char* action) const {
+    return {{"id", sweep}, {"action", action}, {"changed", changed.size()}, {"unchanged", unchanged}, {"runs", changed}};
+  }
+};
+
+// Applies `change` to each run of sweep `id` in one of `states`, in submission order; `change` is false when
+// the run had left that state meanwhile (then it counts as unchanged). 404 for an unknown sweep.
+SweepChange change_sweep_runs(Store& store, const std::string& id, std::initializer_list<RunState> states,
+                              const std::function<bool(const std::string&)>& change) {
+  const auto s = store.get_sweep(id);
+  if (!s) throw not_found("no sweep with id '" + id + "'", "id", "the id of an existing sweep");
+  SweepChange out;
+  out.sweep = s->id;
+  RunFilter f;
+  f.sweep = s->id;
+  for (const auto& r : store.list_runs(f, 0, 1 << 30)) {
+    if (std::find(states.begin(), states.end(), r.state) != states.end() && change(r.id)) out.changed.push_back(r.id);
+    else ++out.unchanged;
+  }
+  return out;
 }
 
 }  // namespace
 
 HttpResponse Api::cancel_sweep(const std::string& id) const {
-  const auto s = store_.get_sweep(id);
-  if (!s) throw not_found("no sweep with id '" + id + "'", "id", "the id of an existing sweep");
-  int unchanged = 0;
-  std::vector<std::string> changed;
-  for (const auto& run : sweep_runs_in(store_, s->id, {RunState::Queued, RunState::Running}, unchanged)) {
+  const SweepChange c = change_sweep_runs(store_, id, {RunState::Queued, RunState::Running}, [&](const std::string& run) {
     const auto out = store_.cancel(run);
-    if (out.status != Transition::Ok) {  // it finished meanwhile
-      ++unchanged;
-      continue;
-    }
+    if (out.status != Transition::Ok) return false;
     if (out.previous == RunState::Running) queue_.stop_run(run);
-    changed.push_back(run);
-  }
-  Log::info("sweep " + s->id + ": " + std::to_string(changed.size()) + " runs cancelled");
-  return json_response(200, sweep_action_json(s->id, "cancel", changed, unchanged));
+    return true;
+  });
+  Log::info("sweep " + c.sweep + ": " + std::to_string(c.changed.size()) + " runs cancelled");
+  return json_response(200, c.to_json("cancel"));
 }
 
 HttpResponse Api::retry_sweep(const std::string& id) const {
-  const auto s = store_.get_sweep(id);
-  if (!s) throw not_found("no sweep with id '" + id + "'", "id", "the id of an existing sweep");
-  int unchanged = 0;
-  std::vector<std::string> changed;
-  for (const auto& run : sweep_runs_in(store_, s->id, {RunState::Failed, RunState::Cancelled}, unchanged)) {
-    if (store_.retry(run).status != Transition::Ok) {  // retried meanwhile
-      ++unchanged;
-      continue;
-    }
-    changed.push_back(run);
-  }
-  if (!changed.empty()) queue_.notify();
-  Log::info("sweep " + s->id + ": " + std::to_string(changed.size()) + " runs queued again (retry)");
-  auto resp = json_response(202, sweep_action_json(s->id, "retry", changed, unchanged));
-  resp.set("Location", "/v1/sweeps/" + s->id);
+  const SweepChange c = change_sweep_runs(store_, id, {RunState::Failed, RunState::Cancelled},
+                                          [&](const std::string& run) { return store_.retry(run).status == Transition::Ok; });
+  if (!c.changed.empty()) queue_.notify();
+  Log::info("sweep " + c.sweep + ": " + std::to_string(c.changed.size()) + " runs queued again (retry)");
+  auto resp = json_response(202, c.to_json("retry"));
+  resp.set("Location", "/v1/sweeps/" + c.sweep);
   return resp;
 }
 
