@@ -138,16 +138,22 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     send(std::move(resp), method, target, version, false);
   }
 
+  // The status line and headers of `resp`, for a whole or a streamed body.
+  template <class Message>
+  static void set_header(Message& res, const HttpResponse& resp, unsigned version) {
+    res.version(version);
+    res.result(static_cast<http::status>(resp.status));
+    res.set(http::field::server, "wgserverd");
+    res.set(http::field::content_type, resp.content_type);
+    for (const auto& [k, v] : resp.headers) res.set(k, v);
+  }
+
   void send(HttpResponse resp, const std::string& method, const std::string& target, unsigned version,
             bool keep_alive) {
     if (resp.stream) return send_stream(std::move(resp), method, target, version, keep_alive);
     res_.emplace();
     auto& res = *res_;
-    res.version(version);
-    res.result(static_cast<http::status>(resp.status));
-    res.set(http::field::server, "wgserverd");
-    res.set(http::field::content_type, resp.content_type);
-    for (auto& [k, v] : resp.headers) res.set(k, v);
+    set_header(res, resp, version);
     const bool close = resp.close || !keep_alive || stopping_;
     res.keep_alive(!close);
     const std::size_t size = resp.body.size();
@@ -172,11 +178,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
                    bool keep_alive) {
     stream_res_.emplace();
     auto& res = *stream_res_;
-    res.version(version);
-    res.result(static_cast<http::status>(resp.status));
-    res.set(http::field::server, "wgserverd");
-    res.set(http::field::content_type, resp.content_type);
-    for (auto& [k, v] : resp.headers) res.set(k, v);
+    set_header(res, resp, version);
     chunked_ = version >= 11;
     const bool close = resp.close || !keep_alive || stopping_ || !chunked_;
     res.keep_alive(!close);
