@@ -57,10 +57,11 @@ print(repr(sum(f)/len(f)) if f else "")' "$@"; }
 mul() { "$PY" -c "import sys; print(repr(float(sys.argv[1]) * float(sys.argv[2])))" "$1" "$2"; }
 ramp_len() { echo $(( $1 * $2 / 18 )); }  # RAMP x L / 18 (integer tau)
 base() { echo "--protocol cosine --phi $1 --eps $2 --L $3 --snapshots $SNAP --arrest-window $WINDOW"; }
+# Sets, for the point phi:eps:L, t (its tag), f0 (the ramps' start force) and T (the measuring ramps' length).
+point() { IFS=: read -r p e L <<<"$1"; t=$(tag $p $e $L); f0=$(mul "$(f_pred $p $e $L)" 3); T=$(ramp_len $RAMP ${L%.*}); }
 
 # Stage 1: the measuring ramps, and the second ramp rate.
-for pt in $POINTS; do IFS=: read -r p e L <<<"$pt"
-  t=$(tag $p $e $L); f0=$(mul "$(f_pred $p $e $L)" 3); T=$(ramp_len $RAMP ${L%.*})
+for pt in $POINTS; do point "$pt"
   for s in $SEEDS; do
     echo "ramp_${t}_T${T}_s$s $(base $p $e $L) --seed $s --force-start $f0 --force-amplitude 0 --ramp-time $T --time $T --time-skip 0"
   done
@@ -72,8 +73,7 @@ for pt in $POINTS; do IFS=: read -r p e L <<<"$pt"
 done | OUT=$OUT WGSIM=$WGSIM "$GRID"
 
 # Stage 2: fixed forces around the measured F_c.
-for pt in $FIXED; do IFS=: read -r p e L <<<"$pt"
-  t=$(tag $p $e $L); f0=$(mul "$(f_pred $p $e $L)" 3); T=$(ramp_len $RAMP ${L%.*})
+for pt in $FIXED; do point "$pt"
   fc=$(mean_arrest "$OUT"/ramp_${t}_T${T}_s*.json)
   if [ -z "$fc" ]; then echo "study-universality: no ramp at $t arrested; no fixed-force runs" >&2; continue; fi
   for k in 0.8 1.2; do  # from a flowing start: F0 down to k F_c within RAMP/10, then held
@@ -92,8 +92,7 @@ done | OUT=$OUT WGSIM=$WGSIM "$GRID"
 # arrests at a larger force), so fixed forces k x F_c(ramp) are held, after a fast ramp down from F0, for
 # QS_TIME: the largest force at which a held run arrests and the smallest at which none does bracket the
 # force that sustains flow indefinitely (as far as QS_TIME tells).
-for pt in $QS_POINTS; do IFS=: read -r p e L <<<"$pt"
-  t=$(tag $p $e $L); f0=$(mul "$(f_pred $p $e $L)" 3); T=$(ramp_len $RAMP ${L%.*})
+for pt in $QS_POINTS; do point "$pt"
   fc=$(mean_arrest "$OUT"/ramp_${t}_T${T}_s*.json)
   if [ -z "$fc" ]; then echo "study-universality: no ramp at $t arrested; no held runs" >&2; continue; fi
   for k in $QS_K; do
