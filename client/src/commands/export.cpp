@@ -1,7 +1,6 @@
 // wgclient export [--sweep ID] [run filters] [--per snapshot|run] [--format csv|jsonl] [analysis options] [-o FILE]:
 // the tidy table of GET /v1/export (docs/api.md, Export), written as it arrives, byte for byte as the daemon
 // sends it, to stdout or the file.
-#include <fstream>
 #include <memory>
 
 #include "analysis_options.h"
@@ -9,6 +8,7 @@
 #include "run_filter.h"
 #include "errors.h"
 #include "exit_codes.h"
+#include "output_file.h"
 #include "wetgran/cli/parameter_options.h"
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/parameters/run_parameters.h"
@@ -40,20 +40,15 @@ int run_export(Context& ctx, const ExportOptions& o) {
     format = "jsonl";
   }
   const Query q = export_query(o, format);
-  std::ofstream file;
-  if (o.output) {
-    file.open(*o.output, std::ios::binary | std::ios::trunc);
-    if (!file) throw UsageError("-o " + *o.output + ": cannot write it");
-  }
-  std::ostream& out = o.output ? file : ctx.out;
+  OutputFile file(o.output, ctx.out);
+  std::ostream& out = file.stream();
   std::size_t bytes = 0;
   ctx.api.get_streamed("/v1/export", q, [&](std::string_view piece) {
     out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
     bytes += piece.size();
   });
-  out.flush();
+  file.finish();
   if (o.output) {
-    if (!file) throw UsageError("-o " + *o.output + ": write failed");
     ctx.info("wrote the export (" + std::to_string(bytes) + " bytes, " + format.value_or("csv") + ") to " +
              *o.output);
   }

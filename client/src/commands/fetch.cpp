@@ -1,10 +1,10 @@
 // wgclient fetch ID [--format json|csv] [-o FILE]: a run's result (snapshots, summary).
-#include <fstream>
 #include <memory>
 
 #include "commands.h"
 #include "errors.h"
 #include "exit_codes.h"
+#include "output_file.h"
 #include "result_csv.h"
 
 namespace wgclient {
@@ -21,12 +21,8 @@ int run_fetch(Context& ctx, const FetchOptions& o) {
   if (ctx.options.json && format != "json") throw UsageError("--json and --format " + format + " contradict each other");
   const nlohmann::json result = ctx.api.get("/v1/runs/" + percent_encode(o.id) + "/result");
 
-  std::ofstream file;
-  if (o.output) {
-    file.open(*o.output, std::ios::binary | std::ios::trunc);
-    if (!file) throw UsageError("-o " + *o.output + ": cannot write it");
-  }
-  std::ostream& out = o.output ? file : ctx.out;
+  OutputFile file(o.output, ctx.out);
+  std::ostream& out = file.stream();
   std::size_t rows = 0;
   if (format == "csv") {
     rows = write_result_csv(out, result);
@@ -34,9 +30,8 @@ int run_fetch(Context& ctx, const FetchOptions& o) {
     out << result.dump(2) << "\n";
     rows = result.value("snapshots", nlohmann::json::array()).size();
   }
-  out.flush();
+  file.finish();
   if (o.output) {
-    if (!file) throw UsageError("-o " + *o.output + ": write failed");
     ctx.info("wrote run " + o.id + " (" + std::to_string(rows) + " snapshots, " + format + ") to " + *o.output);
   }
   if (result.value("status", std::string("ok")) != "ok")
