@@ -29,7 +29,8 @@ target_link_libraries(wetgran_analysis PUBLIC wetgran_engine nlohmann_json::nloh
 file(GLOB WETGRAN_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cpp)
 add_library(wetgran_report STATIC ${WETGRAN_REPORT_SOURCES})
 target_include_directories(wetgran_report PUBLIC include)
-target_link_libraries(wetgran_report PUBLIC wetgran_analysis nlohmann_json::nlohmann_json PRIVATE wetgran_warnings)
+target_link_libraries(wetgran_report PUBLIC wetgran_analysis nlohmann_json::nlohmann_json PRIVATE wetgran_provenance
+                      wetgran_warnings)
 
 # Command-line pieces shared by wgsim and wgclient: unknown options and commands with the nearest name.
 file(GLOB WETGRAN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
@@ -37,11 +38,8 @@ add_library(wetgran_cli STATIC ${WETGRAN_CLI_SOURCES})
 target_include_directories(wetgran_cli PUBLIC include)
 target_link_libraries(wetgran_cli PUBLIC CLI11::CLI11 wetgran_engine PRIVATE wetgran_warnings)
 
-file(GLOB WGSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wgsim/*.cpp)
-add_executable(wgsim ${WGSIM_SOURCES})
-target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis wetgran_report wetgran_cli wetgran_files
-                      CLI11::CLI11 wetgran_warnings)
-# The build facts of the results' provenance (wgsim/provenance.h): the commit at configure time.
+# Provenance of results and fits (wetgran/support/provenance.h): the build facts, with the commit at
+# configure time.
 find_package(Git QUIET)
 set(WG_BUILD_COMMIT "unknown")
 if(GIT_FOUND)
@@ -51,6 +49,16 @@ if(GIT_FOUND)
     set(WG_BUILD_COMMIT ${WG_GIT_HEAD})
   endif()
 endif()
-target_compile_definitions(wgsim PRIVATE WG_BUILD_COMMIT="${WG_BUILD_COMMIT}"
+add_library(wetgran_provenance STATIC src/support/provenance.cpp)
+target_include_directories(wetgran_provenance PUBLIC include)
+target_link_libraries(wetgran_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE wetgran_engine wetgran_warnings)
+target_compile_definitions(wetgran_provenance PRIVATE WG_BUILD_COMMIT="${WG_BUILD_COMMIT}"
                            WG_BUILD_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
                            WG_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+
+file(GLOB WGSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wgsim/*.cpp)
+add_executable(wgsim ${WGSIM_SOURCES})
+target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis wetgran_report wetgran_cli wetgran_files
+                      wetgran_provenance
+                      CLI11::CLI11 wetgran_warnings)
+

@@ -17,7 +17,8 @@ list(REMOVE_ITEM WG_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
 add_library(wetgran_server STATIC ${WG_SERVER_SOURCES} ${WG_OPENAPI_CPP})
 target_include_directories(wetgran_server PUBLIC src)
 target_link_libraries(wetgran_server
-  PUBLIC wetgran_engine wetgran_analysis wetgran_files nlohmann_json::nlohmann_json SQLite::SQLite3 Boost::headers
+  PUBLIC wetgran_engine wetgran_analysis wetgran_files wetgran_provenance nlohmann_json::nlohmann_json SQLite::SQLite3
+         Boost::headers
          Threads::Threads
   PRIVATE wetgran_warnings)
 if(ZLIB_FOUND)

@@ -74,7 +74,12 @@ nlohmann::json Api::get_pages(const std::string& path, const char* key, const Qu
 }
 
 nlohmann::json Api::post(const std::string& path, const nlohmann::json& body) const {
-  return call("POST", path, body.dump());
+  try {
+    return call("POST", path, body.dump());
+  } catch (ServerError& e) {
+    e.set_request(body);
+    throw;
+  }
 }
 
 nlohmann::json Api::post_empty(const std::string& path) const { return call("POST", path, std::string("{}")); }

@@ -36,8 +36,12 @@ void print_server_error(std::ostream& err, const ServerError& e) {
     // A run parameter or analysis option (phi, or phi[1] of a sweep's list): the option that sets it.
     const std::string name = f.substr(0, f.find('['));
     std::string option = wetgran::cli::option_for_field(wetgran::run_parameters(), name);
+    const bool run_parameter = !option.empty();
     if (option.empty()) option = wetgran::cli::option_for_field(wetgran::analysis_options(), name);
-    err << "  field:   " << f << (option.empty() ? "" : " (option " + option + ")") << "\n";
+    // wgclient sends the run parameters the user gave; the daemon fills in the others' defaults.
+    const bool defaulted = run_parameter && e.request().is_object() && !e.request().contains(name);
+    err << "  field:   " << f << (option.empty() ? "" : " (option " + option + ")")
+        << (defaulted ? std::string(" (") + wetgran::cli::kDefaultedValueNote + ")" : "") << "\n";
   }
   if (const auto a = text(p, "allowed"); !a.empty()) err << "  allowed: " << a << "\n";
   if (e.status() == 401) err << "  (give the daemon's token with --token or WETGRAN_TOKEN)\n";

@@ -25,10 +25,14 @@ class ServerError : public std::runtime_error {
         problem_(std::move(problem)) {}
   int status() const { return status_; }
   const nlohmann::json& problem() const { return problem_; }
+  // The JSON body of the request that was refused (null for a GET): tells a value the user gave from a default.
+  const nlohmann::json& request() const { return request_; }
+  void set_request(nlohmann::json body) { request_ = std::move(body); }
 
  private:
   int status_;
   nlohmann::json problem_;
+  nlohmann::json request_;
 };
 
 // No HTTP answer at all (connection refused, name not resolved, timeout, connection dropped): exit 3.

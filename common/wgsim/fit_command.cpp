@@ -1,6 +1,7 @@
 #include "fit_command.h"
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -18,6 +19,7 @@
 #include "wetgran/exit_codes.h"
 #include "wetgran/report/fit_report.h"
 #include "wetgran/run_spec.h"
+#include "wetgran/support/provenance.h"
 
 namespace {
 
@@ -147,6 +149,8 @@ int wgsim_fit_main(int argc, char** argv) {
       rc = wetgran::kExitFailed;
     }
   }
+  const nlohmann::json provenance = wetgran::computed_provenance(std::chrono::system_clock::now());
+  for (auto& d : docs) d["provenance"] = provenance;
   std::cout << (docs.size() == 1 ? docs[0] : docs).dump(2) << "\n";
   if (args.table)
     for (std::size_t i = 0; i < answers.size(); ++i) {

@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
     // A value the user did not give is the parameter's default: say so, or the error reads as a mystery.
     const bool defaulted = !option.empty() && !spec.contains(e.field());
     std::fprintf(stderr, "wgsim: %s%s%s\n", e.what(), option.empty() ? "" : ("; option " + option).c_str(),
-                 defaulted ? " (not given: the value is its default; give it to change it)" : "");
+                 defaulted ? (std::string(" (") + wetgran::cli::kDefaultedValueNote + ")").c_str() : "");
     return wetgran::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wgsim: %s\n", e.what());

@@ -2,6 +2,7 @@
 // (cosine runs have none and are not counted as missing), with the analysis options of `wgsim fit` (the
 // analysis-option table). Digests for the default threshold are
 // read from the store; another threshold recomputes them from the stored results (slower).
+#include <chrono>
 #include <cstdio>
 #include <map>
 
@@ -21,6 +22,7 @@
 #include "wetgran/analysis/analysis_request.h"
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/parameters/run_parameters.h"
+#include "wetgran/support/provenance.h"
 
 namespace wetgran::server {
 namespace {
@@ -120,7 +122,9 @@ nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analys
     if (insufficient && insufficient->sparse_rates())
       a.error += " (skip_sparse=true leaves such shear rates out of the fit)";
   }
-  return to_json(a);
+  nlohmann::json doc = to_json(a);
+  doc["provenance"] = computed_provenance(std::chrono::system_clock::now());  // when this cached fit was made
+  return doc;
 }
 
 void add_missing(nlohmann::json& j, const nlohmann::json& missing) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "wetgran/run_spec.h"
 #include "fit_command.h"
 #include "synthetic.h"
 #include "wetgran/report/format.h"
@@ -96,6 +97,11 @@ TEST_F(FitCommand, FitsOnePointToOneDocument) {
       << o.err;
   EXPECT_NE(o.err.find("SHEAR_RATE [1/tau]"), std::string::npos) << o.err;
   EXPECT_NE(o.err.find("runs: 9 used of 9"), std::string::npos) << o.err;
+  // Provenance: the program that computed the fit, and the engine versions of the runs it used.
+  EXPECT_EQ(doc["provenance"]["engine_version"], wetgran::kEngineVersion);
+  EXPECT_TRUE(doc["provenance"]["build"].contains("commit"));
+  EXPECT_EQ(doc["provenance"]["computed_at"].get<std::string>().size(), 20u);  // 2026-12-16T17:40:05Z
+  EXPECT_EQ(doc["engine_versions"], json::array({"test"}));  // the synthetic results' engine_version
 }
 
 TEST_F(FitCommand, AFailureIsReportedOnceAlsoWithTheTable) {

@@ -142,6 +142,24 @@ TEST(HerschelBulkley, FlagsTheNegativeOffsetFailure) {
   EXPECT_GT(wa::fit_quadratic(c).a, 0);  // the paper's robust choice
 }
 
+// Three rates for three parameters: an exact interpolation whatever the data, flagged even when its
+// exponent and offset look plausible; a fourth rate lifts the flag.
+TEST(HerschelBulkley, FlagsAnInterpolationOfThreeRates) {
+  wa::FlowCurve c{{0.02, 0.05, 0.1}, {0.1, 0.115, 0.16}, {0.005, 0.005, 0.005}};
+  const auto three = wa::fit_herschel_bulkley(c);
+  EXPECT_EQ(three.dof, 0);
+  EXPECT_FALSE(three.negative_offset());
+  EXPECT_TRUE(three.no_degrees_of_freedom());
+  EXPECT_TRUE(three.flagged());
+  c.shear_rate.push_back(0.2);
+  c.value.push_back(0.34);
+  c.err.push_back(0.005);
+  const auto four = wa::fit_herschel_bulkley(c);
+  EXPECT_EQ(four.dof, 1);
+  EXPECT_FALSE(four.no_degrees_of_freedom());
+  EXPECT_EQ(four.flagged(), four.n_below_1() || four.negative_offset());
+}
+
 TEST(HerschelBulkley, NeedsThreePositiveShearRates) {
   EXPECT_THROW(wa::fit_herschel_bulkley({{0.1, 0.2}, {0.1, 0.2}, {0.01, 0.01}}), std::invalid_argument);
   EXPECT_THROW(wa::fit_herschel_bulkley({{0.0, 0.1, 0.2}, {0.1, 0.2, 0.3}, {0.01, 0.01, 0.01}}), std::invalid_argument);

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "cli_harness.h"
+#include "wetgran/run_spec.h"
 
 using wgtest::has;
 using wgtest::run_cli;
@@ -128,4 +129,46 @@ TEST(CliUnreachable, DaemonGoneWhileWatchingExitsFive) {
   stopper.join();
   EXPECT_EQ(r.code, 5) << r.all();
   EXPECT_TRUE(has(r.err, idle.url())) << r.err;
+}
+
+// wgclient cite needs no daemon: the paper's entry with its DOI and the software's with this build's engine
+// version, both BibTeX that a reference manager reads (balanced braces, one entry each).
+TEST(CliCite, PrintsBibtexForThePaperAndTheSoftware) {
+  const auto r = run_cli({"--server", "http://127.0.0.1:1", "cite"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.out, "@article{Rahbari2015ArrestStress,")) << r.out;
+  EXPECT_TRUE(has(r.out, "doi     = {10.1103/PhysRevE.91.062201}")) << r.out;
+  EXPECT_TRUE(has(r.out, "@software{wetgran,")) << r.out;
+  EXPECT_TRUE(has(r.out, std::string("version = {") + wetgran::kEngineVersion + "}")) << r.out;
+  int depth = 0, entries = 0;
+  for (char c : r.out) {
+    depth += (c == '{') - (c == '}');
+    EXPECT_GE(depth, 0);
+    entries += c == '@';
+  }
+  EXPECT_EQ(depth, 0);
+  EXPECT_EQ(entries, 2);
+}
+
+// A range error in a value the user did not give says it is the default (strain 1 leaves the default
+// strain_skip 4 out of range); the same error in a value given says nothing of a default.
+TEST(CliServerErrors, ARangeErrorSaysWhenTheValueIsADefault) {
+  wgtest::TempDir dir;
+  wgtest::Daemon idle(dir, {"--workers", "0"});
+  const std::vector<std::string> run = {"--server", idle.url(), "submit", "--phi", "0.7", "--eps", "0.05",
+                                        "--shear-rate", "0.1", "--L", "8", "--strain", "1"};
+  auto r = run_cli(run);
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "field:   strain_skip (option --strain-skip) (not given: the value is its default")) << r.err;
+  auto given = run;
+  given.insert(given.end(), {"--strain-skip", "4"});
+  r = run_cli(given);
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "field:   strain_skip (option --strain-skip)")) << r.err;
+  EXPECT_FALSE(has(r.err, "default")) << r.err;
+  // The same for a sweep's grid.
+  r = run_cli({"--server", idle.url(), "sweep", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1,0.2", "--L", "8",
+               "--strain", "1"});
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "(not given: the value is its default")) << r.err;
 }

@@ -4,6 +4,7 @@
 
 #include <set>
 
+#include "wetgran/run_spec.h"
 #include "test_support.h"
 
 using namespace wgtest;
@@ -59,6 +60,12 @@ TEST(Sweeps, SmallSweepToCompletionAndItsFit) {
     EXPECT_EQ(fit["missing"]["total"], 0);
     EXPECT_EQ(fit["complete"], true);
     EXPECT_EQ(fit["runs_done"], s["counts"]["done"]);
+    // Provenance of the fit: the daemon's build and when the (cached) fit was computed.
+    EXPECT_EQ(fit["provenance"]["engine_version"], wetgran::kEngineVersion) << q;
+    EXPECT_TRUE(fit["provenance"].contains("computed_at")) << q;
+    if (!fit["sigma_a"].is_null()) {
+      EXPECT_EQ(fit["engine_versions"], nlohmann::json::array({wetgran::kEngineVersion}));
+    }
   }
   // Every phi at (eps, L): the list for the collapse plot.
   auto all = c.get("/v1/fits?eps=0.05&L=10").json();

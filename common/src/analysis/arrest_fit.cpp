@@ -117,6 +117,7 @@ HerschelBulkleyDoc herschel_bulkley_of(const FlowCurve& curve) {
     const HerschelBulkleyFit hb = fit_herschel_bulkley(curve);
     if (hb.n_below_1()) doc.flags.push_back("n_below_1");
     if (hb.negative_offset()) doc.flags.push_back("negative_offset");
+    if (hb.no_degrees_of_freedom()) doc.flags.push_back("no_degrees_of_freedom");
     doc.a = hb.a;
     doc.a_err = hb.a_err();
     doc.K = hb.K;
@@ -324,6 +325,23 @@ void warn_mixed_protocols(const std::vector<RunDigest>& runs, std::vector<std::s
                      "): they are pooled into one fit; fit each set of options on its own");
 }
 
+// The engine versions of the runs used. Runs of two versions may differ in what was simulated or how it
+// was recorded (docs/engine.md, Engine version): say so.
+std::vector<std::string> engine_versions_of(const std::vector<const RatePoint*>& fitted,
+                                            std::vector<std::string>& warnings) {
+  std::set<std::string> versions;
+  for (const RatePoint* p : fitted)
+    for (const RunDigest* d : p->used) versions.insert(d->engine_version.empty() ? "unknown" : d->engine_version);
+  std::vector<std::string> out(versions.begin(), versions.end());
+  if (out.size() > 1) {
+    std::string list;
+    for (const auto& v : out) list += (list.empty() ? "" : ", ") + v;
+    warnings.push_back("the runs were made by different engine versions (" + list +
+                       "): they are pooled into one fit; refit with the runs of one version");
+  }
+  return out;
+}
+
 }  // namespace
 
 Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
@@ -360,6 +378,7 @@ Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
     }
     for (const RunDigest* d : p->used) fit.run_ids.push_back(d->id);
   }
+  fit.engine_versions = engine_versions_of(fitted, fit.warnings);
   fit.n_a = mean_with_stderr(n_a).value;
   fit.phi_actual = mean_with_stderr(phi_actual).value;
   fit.shear_rate_min = fitted.front()->shear_rate;
@@ -379,7 +398,9 @@ Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
     fit.warnings.push_back(
         "sigma_xy: chi2/dof = " + number(xy.chi2_dof()) +
         ": a + b*shear_rate^2 misses the points beyond their errors, which sigma_a_err does not include");
-  if (fit.component(Component::xy).herschel_bulkley.flagged)
+  // The interpolation of 3 rates is flagged in the document but is no failure of the data: no warning.
+  const auto& hb_flags = fit.component(Component::xy).herschel_bulkley.flags;
+  if (std::ranges::any_of(hb_flags, [](const std::string& f) { return f == "n_below_1" || f == "negative_offset"; }))
     fit.warnings.push_back(
         "sigma_xy: the Herschel-Bulkley fit has n < 1 or a negative offset (the failure of paper §III.C)");
   fit.sigma_a_bootstrap = bootstrap_of(fitted, opt);

@@ -176,6 +176,8 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
       if (!kNotProtocol.count(k)) proto[k] = v;
     d.protocol = proto.dump();  // keys sorted: canonical
   }
+  if (result.contains("engine_version") && result["engine_version"].is_string())
+    d.engine_version = result["engine_version"].get<std::string>();
   if (result.contains("cpu_seconds") && result["cpu_seconds"].is_number())
     d.cpu_seconds = result["cpu_seconds"].get<double>();
   if (!d.ok()) return d;  // counted as failed by the fits; its snapshots (if any) are not trusted
@@ -262,6 +264,7 @@ json to_json(const RunDigest& d) {
   j["nu_measured"] = d.nu_measured;
   j["filter"] = to_json(d.filter);
   if (!d.protocol.empty()) j["protocol"] = json::parse(d.protocol);
+  if (!d.engine_version.empty()) j["engine_version"] = d.engine_version;
   return j;
 }
 
@@ -287,6 +290,7 @@ RunDigest digest_from_json(const json& j) {
   d.nu_measured = jr::number(j, "nu_measured", "");
   d.filter = filter_options_from_json(jr::object(j, "filter", ""));
   if (j.contains("protocol")) d.protocol = jr::object(j, "protocol", "").dump();
+  if (j.contains("engine_version")) d.engine_version = jr::string(j, "engine_version", "");
   return d;
 }
 

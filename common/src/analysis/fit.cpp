@@ -324,6 +324,7 @@ json to_json(const Fit& f) {
   doc["snapshots"] = {{"accepted", f.snapshots_accepted}, {"rejected", f.snapshots_rejected}};
   doc["shear_rate_window"] = {{"min", num(f.shear_rate_min)}, {"max", num(f.shear_rate_max)}};
   doc["run_ids"] = strings_json(f.run_ids);
+  if (!f.engine_versions.empty()) doc["engine_versions"] = strings_json(f.engine_versions);  // none: an older document
   json rates = json::array();
   for (const auto& r : f.shear_rates) rates.push_back(to_json(r));
   doc["shear_rates"] = std::move(rates);
@@ -367,6 +368,7 @@ Fit fit_from_json(const json& j) {
   f.shear_rate_min = jr::number(window, "min", "shear_rate_window");
   f.shear_rate_max = jr::number(window, "max", "shear_rate_window");
   f.run_ids = jr::strings(j, "run_ids", top);
+  if (j.contains("engine_versions")) f.engine_versions = jr::strings(j, "engine_versions", top);
   const json& rates = jr::array(j, "shear_rates", top);
   for (std::size_t i = 0; i < rates.size(); ++i)
     f.shear_rates.push_back(shear_rate_from_json(rates[i], jr::at(top, "shear_rates", i)));

@@ -34,6 +34,8 @@ struct RunDigest {
   // empty when unknown (digests stored before it existed). Fits warn when a point mixes protocols.
   std::string protocol;
   FilterOptions filter;    // the options this digest was made with; fits check they match
+  // The result's engine_version; empty when unknown (digests stored before it was recorded).
+  std::string engine_version;
 
   bool ok() const { return status == "ok"; }
   int snapshots() const { return accepted + rejected; }

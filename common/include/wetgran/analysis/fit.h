@@ -42,7 +42,7 @@ struct HerschelBulkleyDoc {
   bool converged = false;
   std::string status;  // Levenberg-Marquardt's stopping reason
   bool flagged = false;
-  std::vector<std::string> flags;  // "n_below_1", "negative_offset"
+  std::vector<std::string> flags;  // "n_below_1", "negative_offset", "no_degrees_of_freedom"
 };
 
 // sigma = a + b gd^2 of one stress component (components.{xx,xy,yx,yy}).
@@ -127,6 +127,8 @@ struct Fit {
   long snapshots_accepted = 0, snapshots_rejected = 0;
   double shear_rate_min = 0, shear_rate_max = 0;  // of the fitted rates
   std::vector<std::string> run_ids;
+  // The distinct engine versions of the runs used, sorted; "unknown" for a run whose digest has none.
+  std::vector<std::string> engine_versions;
   std::vector<ShearRateEntry> shear_rates;
   std::array<ComponentFit, 4> components;  // by Component
   double sigma_a = 0, sigma_a_err = 0;

@@ -55,7 +55,10 @@ struct HerschelBulkleyFit {
   // the offset below zero. Flagged, never silently "fixed".
   bool n_below_1() const { return n < 1; }
   bool negative_offset() const { return a < 0; }
-  bool flagged() const { return n_below_1() || negative_offset(); }
+  // Three rates for three parameters: the curve passes through every point, so n and K are not measured
+  // (no errors, any exponent fits) however plausible they look.
+  bool no_degrees_of_freedom() const { return dof <= 0; }
+  bool flagged() const { return n_below_1() || negative_offset() || no_degrees_of_freedom(); }
 };
 
 // Herschel-Bulkley with free n. Starts Levenberg-Marquardt from several exponents (each with the exact

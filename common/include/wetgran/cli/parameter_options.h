@@ -44,4 +44,8 @@ class ParameterOptions {
 // command-line user must change.
 std::string option_for_field(const std::vector<Parameter>& table, const std::string& field);
 
+// Said after a range error in a value the user did not give (wgsim, wgclient): otherwise the error reads as a
+// mystery.
+inline constexpr const char* kDefaultedValueNote = "not given: the value is its default; give it to change it";
+
 }  // namespace wetgran::cli
