@@ -25,9 +25,11 @@ namespace {
 constexpr std::size_t kMaxListLength = 1000;
 
 // One grid parameter of a sweep and its values; no values: absent and not required, the runs take its default.
+// `listed`: the values were given as a list, so an error in one of them names the element ("phi[1]").
 struct GridAxis {
   std::string name;
   std::vector<nlohmann::json> values;
+  bool listed = false;
 };
 
 // A value or a non-empty list of values of the run parameter `key` (numbers, or the words the parameter
@@ -55,6 +57,7 @@ GridAxis grid_axis(const nlohmann::json& body, const std::string& key) {
   if (it->empty()) throw unprocessable("'" + key + "' must be " + kind + " or a non-empty list of them", key, allowed);
   if (it->size() > kMaxListLength)
     throw unprocessable("'" + key + "' lists more than 1000 values", key, "at most 1000 values");
+  axis.listed = true;
   for (std::size_t i = 0; i < it->size(); ++i)
     axis.values.push_back(element((*it)[i], key + "[" + std::to_string(i) + "]"));
   return axis;
@@ -74,6 +77,14 @@ void refuse_other_grids(const nlohmann::json& body, Protocol protocol) {
                               "parameter of protocol " + to_string(protocol) + ")",
                           name, std::string("the grid parameters ") + names);
   }
+}
+
+// The field an error of one grid run names: a listed grid parameter by its element ("phi[1]"), so the user
+// sees which value of the list is refused; any other field as the run's reader named it.
+std::string grid_field(const std::string& field, const std::vector<GridAxis>& axes, const std::vector<std::size_t>& at) {
+  for (std::size_t k = 0; k < axes.size(); ++k)
+    if (axes[k].listed && axes[k].name == field) return field + "[" + std::to_string(at[k]) + "]";
+  return field;
 }
 
 // "phi=0.7, eps=0.05, shear_rate=0.1, L=8, seed=1": one run of the grid, for error texts.
@@ -167,7 +178,7 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
       try {
         sreq.specs.push_back(run_spec_from_json(j));
       } catch (const ValidationError& e) {
-        throw ValidationError(e.field(),
+        throw ValidationError(grid_field(e.field(), axes, at),
                               e.detail() + "; grid run " + std::to_string(sreq.specs.size()) + " (" +
                                   grid_point_text(j, axes) + ")",
                               e.allowed());

@@ -313,7 +313,7 @@ TEST_F(CliSweeps, CosineSweepAndSubmitErrorsNameTheOptions) {
   // What the daemon refuses names the option to change.
   r = cli(cat({"sweep", "--protocol", "cosine", "--force-amplitude", "0.01,200"}, point));
   EXPECT_EQ(r.code, 1) << r.all();
-  EXPECT_TRUE(has(r.err, "field:   force_amplitude (option --force-amplitude)")) << r.err;
+  EXPECT_TRUE(has(r.err, "field:   force_amplitude[1] (option --force-amplitude)")) << r.err;
   EXPECT_TRUE(has(r.err, "grid run 1")) << r.err;
   r = cli(cat({"submit", "--protocol", "cosine"}, point));
   EXPECT_EQ(r.code, 1) << r.all();
