@@ -35,7 +35,8 @@ PointFilter parse_point_filter(const Query& q, bool with_phi_eps) {
 }
 
 // nu_shear of a point: the shear fit's gamma-dot -> 0 nu under the default analysis options (the stored
-// digests; no bootstrap, which nu does not use).
+// digests; no bootstrap, which nu does not use). Without it, a warning says why (also when the store has no
+// shear run at the point).
 std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::PointKey& key,
                                              std::vector<std::string>& warnings) {
   analysis::FitOptions opt;
@@ -44,6 +45,7 @@ std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::Point
   std::vector<analysis::RunDigest> runs;
   for (const auto& row : store.digests(variant, key.eps, key.L, key.phi))
     runs.push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
+  if (runs.empty()) warnings.push_back("nu_shear: no done shear run at this point");
   return analysis::shear_nu_of_runs(runs, opt, warnings);
 }
 

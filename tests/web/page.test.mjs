@@ -27,7 +27,10 @@ const COSINE = { protocol: 'cosine', phi: [0.7, 0.8], eps: [0.05], L: [6, 8], fo
 // forces held after a fast ramp (the sustained bracket of the point phi 0.7, eps 0.05, L 6)
 const HELD = { protocol: 'cosine', phi: [0.7], eps: [0.05], L: [6], force_start: 0.1, force_amplitude: [0, 0.09], ramp_time: 10,
   time: 60, time_skip: 0, snapshots: 10, seeds: [1] };
-const SHEAR_RUNS = 24, COSINE_RUNS = 8 + 2;
+// A point whose fits lack numbers, each with the daemon's reason: at φ = 0.4 no bridge ruptures in these
+// tiny runs (ν measured cannot be fitted: zero spread), and ε = 0.8 lies outside the theory's 0 < ε < 3/4.
+const REASONS = { phi: [0.4], eps: [0.05, 0.8], shear_rate: [0.05, 0.1, 0.2], seeds: [1, 2], ...TINY, L: 6 };
+const SHEAR_RUNS = 24, COSINE_RUNS = 8 + 2, REASON_RUNS = 12;
 
 // The page's own formatting, so that expected texts are spelled as the page spells them. Imported as a
 // data: URL, which Node always reads as an ES module (a .js file outside a "type": "module" package is read
@@ -62,7 +65,8 @@ before(async () => {
   sweepId = sweep.id;
   cosineSweepId = (await d.api('POST', '/v1/sweeps', COSINE)).id;
   const heldSweepId = (await d.api('POST', '/v1/sweeps', HELD)).id;
-  for (const id of [sweepId, cosineSweepId, heldSweepId])
+  const reasonSweepId = (await d.api('POST', '/v1/sweeps', REASONS)).id;
+  for (const id of [sweepId, cosineSweepId, heldSweepId, reasonSweepId])
     await d.waitFor(async () => (await d.api('GET', `/v1/sweeps/${id}?runs=false`)).finished, `sweep ${id} to finish`);
   profileDir = await mkdtemp(join(tmpdir(), 'wetgran-chromium-'));
   context = await chromium.launchPersistentContext(profileDir, {
@@ -85,14 +89,30 @@ after(async () => {
 
 test('queue view: sweep and runs with state, progress and CPU time', async () => {
   await open('#/queue', '#runs-table tbody tr');
-  assert.equal(await page.locator('#runs-table tbody tr').count(), SHEAR_RUNS + COSINE_RUNS);
-  assert.equal(await text('[data-count=done]'), String(SHEAR_RUNS + COSINE_RUNS));
+  assert.equal(await page.locator('#runs-table tbody tr').count(), SHEAR_RUNS + COSINE_RUNS + REASON_RUNS);
+  assert.equal(await text('[data-count=done]'), String(SHEAR_RUNS + COSINE_RUNS + REASON_RUNS));
   assert.equal(await page.locator(`#sweeps-table tr[data-sweep="${sweepId}"]`).count(), 1);
   assert.match(await text(`#sweeps-table tr[data-sweep="${sweepId}"]`), /100 %/);
   const runs = (await d.api('GET', '/v1/runs?limit=1')).runs;
   const row = page.locator(`#runs-table tr[data-run="${runs[0].id}"]`);
   assert.match(await row.innerText(), /done/);
   assert.ok((await row.innerText()).includes(fmtDuration(runs[0].cpu_seconds)), 'CPU time of the run shown');
+  // strain (shear) or time (cosine) and dt of every run, as its params give them
+  const all = (await d.api('GET', '/v1/runs?limit=100')).runs;
+  for (const r of all) {
+    const tr = page.locator(`#runs-table tr[data-run="${r.id}"]`);
+    const p = r.params;
+    assert.equal((await tr.locator('[data-col=length]').innerText()).trim(), p.protocol === 'cosine' ? `${p.time} τ` : String(p.strain), r.id);
+    assert.equal((await tr.locator('[data-col=dt]').innerText()).trim(), String(p.dt) + (p.dt_factor !== 1 ? ` × ${p.dt_factor}` : ''), r.id);
+  }
+  assert.ok(all.some((r) => r.params.protocol === 'cosine') && all.some((r) => r.params.protocol !== 'cosine'), 'both protocols in the table');
+  // the sweep's export link gives the CSV of its done runs, one row per snapshot
+  const href = await page.locator(`#sweeps-table tr[data-sweep="${sweepId}"] a.export-sweep`).getAttribute('href');
+  const csv = await page.evaluate(async (h) => { const r = await fetch(h); return { type: r.headers.get('content-type'), body: await r.text() }; }, href);
+  assert.match(csv.type, /^text\/csv/);
+  const lines = csv.body.trim().split('\r\n');
+  assert.match(lines[0], /^run_id,sweep_id,protocol,phi,eps,shear_rate,L,seed,strain,/);
+  assert.equal(lines.length, 1 + SHEAR_RUNS * TINY.snapshots, 'a row per snapshot of every run of the sweep');
   await shot('queue');
 });
 
@@ -116,6 +136,32 @@ test('flow curves: both plots, the fit table with the API values, deep link', as
   assert.equal(await page.locator('#sel-phi').inputValue(), '0.7');
   // the shear points only: the cosine runs at φ = 0.8 have no flow curve
   assert.deepEqual(await page.locator('#sel-phi option').allTextContents(), ['0.7', '0.78']);
+  // Herschel–Bulkley: a fit the daemon flags shows "flagged" and its reasons, not its degenerate n
+  let flagged = 0;
+  for (const [k, c] of Object.entries(fit.components)) {
+    const hb = c.herschel_bulkley;
+    const cell = page.locator(`#fit-table tr[data-component=${k}] [data-col=hb]`);
+    const shown = await cell.innerText();
+    if (hb.flagged) {
+      flagged++;
+      assert.match(shown, /flagged/, `σ_${k}`);
+      assert.ok(!shown.includes(fmtPM(hb.n, hb.n_err)) && !shown.includes(fmt(hb.n, 4)), `σ_${k}: no number for a flagged n (${shown})`);
+      if (hb.flags.includes('n_below_1')) assert.match(shown, /n < 1/, `σ_${k}`);
+      if (hb.flags.includes('negative_offset')) assert.match(shown, /a < 0/, `σ_${k}`);
+      assert.match(await cell.locator('.flagged').getAttribute('title'), new RegExp(`n = ${fmt(hb.n, 3).replace(/[.()×]/g, '\\$&')}`), `σ_${k} tooltip`);
+    } else {
+      assert.equal(shown.trim(), fmtPM(hb.n, hb.n_err), `σ_${k}`);
+    }
+  }
+  assert.ok(flagged > 0 && fit.components.xy.herschel_bulkley.flagged, 'the tiny runs give a flagged HB fit of σ_xy');
+  // the point's export link gives the CSV of its runs under the options in force
+  const href = await page.locator('#export-point').getAttribute('href');
+  assert.match(href, /^v1\/export\?/);
+  const q = new URL(href, d.base).searchParams;
+  assert.deepEqual([q.get('phi'), q.get('eps'), q.get('L'), q.get('filter'), q.get('window')], ['0.7', '0.05', '8', 'amplitude', 'true']);
+  const csv = await page.evaluate(async (h) => { const r = await fetch(h); return { type: r.headers.get('content-type'), body: await r.text() }; }, href);
+  assert.match(csv.type, /^text\/csv/);
+  assert.equal(csv.body.trim().split('\r\n').length, 1 + 6 * TINY.snapshots, 'a row per snapshot of the 6 runs of the point');
   await shot('flow');
   await page.selectOption('#sel-phi', '0.78');
   await page.waitForFunction(() => location.hash.includes('phi=0.78'));
@@ -146,6 +192,44 @@ test('collapse: one series per eps, the line at 1, the paper-axis toggle', async
   await page.waitForFunction(() => location.hash.includes('axis=phi'));
   await page.waitForFunction(() => document.querySelector('#plot-collapse .u-title')?.textContent.includes('φ ν ε'));
   await shot('collapse-paper-axis');
+});
+
+test('the reason for every "—": ν measured, ν theory and the ratios in the collapse table', async () => {
+  const [f05, f08] = await Promise.all([0.05, 0.8].map((eps) => d.api('GET', `/v1/fits?eps=${eps}&L=6&phi=0.4&${API_FILTER}`)));
+  assert.ok(f05.components && f05.theory.nu_measured === null && f05.theory.nu_measured_note, `ν measured not fitted: ${JSON.stringify(f05.theory)}`);
+  assert.ok(f08.components && f08.theory.defined === false && f08.theory.reason, `theory undefined: ${JSON.stringify(f08.theory)}`);
+  await open(`#/collapse?L=6&${FILTER}`, '#collapse-table table');
+  const noteOf = async (sel) => {
+    const cell = page.locator(sel);
+    assert.equal((await cell.locator('.na').innerText()).replace(/\d+$/, ''), '—', sel);
+    const title = await cell.locator('.na').getAttribute('title');
+    const n = await cell.locator('.na').getAttribute('data-note');
+    assert.equal(await cell.locator('sup').innerText(), n, `${sel}: the visible marker`);
+    assert.equal(await page.locator(`#collapse-notes li[data-note="${n}"]`).innerText(), title, `${sel}: the footnote says what the tooltip says`);
+    return title;
+  };
+  const row05 = '#collapse-table tr[data-phi="0.4"][data-eps="0.05"]', row08 = '#collapse-table tr[data-phi="0.4"][data-eps="0.8"]';
+  assert.equal(await noteOf(`${row05} [data-col=nu_measured]`), `ν measured: ${f05.theory.nu_measured_note}`);
+  for (const col of ['nu', 'sigma_a_pred', 'ratio_na', 'ratio_phi'])
+    assert.equal(await noteOf(`${row08} [data-col=${col}]`), `ν theory: ${f08.theory.reason}`, col);
+  assert.equal(await page.locator(`${row05} [data-col=nu] .na`).count(), 0, 'a value the daemon gives has no marker');
+  const distinct = new Set([f05, f08].filter((f) => f.theory.nu_measured_note).map((f) => `ν measured: ${f.theory.nu_measured_note}`));
+  distinct.add(`ν theory: ${f08.theory.reason}`);
+  const listed = await page.locator('#collapse-notes li').allInnerTexts();
+  assert.deepEqual(new Set(listed), distinct, 'the footnotes are the daemon\'s reasons');
+  assert.equal(listed.length, distinct.size, 'one footnote per distinct reason');
+  await shot('collapse-reasons');
+
+  // the universality table: ν_shear of a point without shear runs, in the daemon's words
+  const uni = await d.api('GET', '/v1/universality');
+  const bare = uni.points.find((p) => p.nu_shear === null);
+  assert.ok(bare, 'a cosine point without shear runs');
+  const why = bare.warnings.find((w) => w.startsWith('nu_shear'));
+  assert.ok(why, `the daemon says why ν_shear is null: ${JSON.stringify(bare.warnings)}`);
+  await open('#/universality', '#uni-table');
+  const cell = page.locator(`${rowSel(bare)} [data-col=nu_shear] .na`);
+  assert.equal(await cell.getAttribute('title'), why);
+  assert.ok((await text('#uni-notes')).includes(why));
 });
 
 // Independent re-implementation of the amplitude filter (docs/analysis.md) for the cross-check.
@@ -416,7 +500,7 @@ test('queue: live progress, cancel needs the token, cancel and retry work', asyn
   await open('#/queue', '#running-table tbody tr');
   assert.equal(await page.locator('#running-table tbody tr').count(), 2);
   // progress advances while the page refreshes by itself
-  await page.waitForFunction(() => [...document.querySelectorAll('#running-table tbody tr')].some((tr) => tr.dataset.state === 'running' && !/(^|\s)0 %/.test(tr.innerText) && tr.cells[8].innerText.trim() !== '—'), null, { timeout: 20000 });
+  await page.waitForFunction(() => [...document.querySelectorAll('#running-table tbody tr')].some((tr) => tr.dataset.state === 'running' && !/(^|\s)0 %/.test(tr.innerText) && tr.querySelector('[data-col=eta]').innerText.trim() !== '—'), null, { timeout: 20000 });
   await shot('queue-live');
 
   // without the token the daemon refuses, and the page says so
@@ -542,6 +626,112 @@ test('log axes draw from any range, not only from a power of ten', async () => {
     assert.ok(m.plot && m.inside && m.sorted, `range ${ranges[i]}: ${JSON.stringify(m)}`);
     const decades = Math.log10(ranges[i][1] / ranges[i][0]);
     assert.ok(m.n >= Math.floor(decades) * 9 - 9 && m.n <= Math.ceil(decades + 1) * 9, `range ${ranges[i]}: ${m.n} splits`);
+  }
+});
+
+// The labels uPlot drew on a plot's axis (its `values` output) with their extents in CSS pixels along the axis.
+async function drawnLabels(sel, axisIdx) {
+  return page.evaluate(({ sel, axisIdx }) => {
+    const u = document.querySelector(sel).uplot;
+    const axis = u.axes[axisIdx];
+    u.ctx.font = axis.font[0];
+    const pr = devicePixelRatio || 1;
+    return axis._splits.map((v, i) => ({ v, label: axis._values[i] })).filter((x) => x.label).map((x) => {
+      const pos = u.valToPos(x.v, axis.scale);
+      const half = axis.side % 2 === 0 ? u.ctx.measureText(x.label).width / pr / 2 : axis.font[1] / pr / 2;
+      return { ...x, lo: pos - half, hi: pos + half };
+    });
+  }, { sel, axisIdx });
+}
+const decadesIn = (lo, hi) => { const out = []; for (let e = Math.ceil(Math.log10(lo)); 10 ** e <= hi; e++) out.push(Number(`1e${e}`)); return out; };
+
+test('log axes label every decade (and 2, 5 × 10ⁿ over 1 to 2 decades), never overlapping', async () => {
+  await open('#/queue', '#runs-table');
+  // 1, 2 and 5 decades, on both axes of a 420 × 300 plot
+  const cases = [{ range: [0.0095, 0.105], decades: 1 }, { range: [0.0093, 1.07], decades: 2 }, { range: [0.95e-5, 1.06], decades: 5 }];
+  for (const { range, decades } of cases) {
+    await page.evaluate(() => document.getElementById('log-probe')?.remove());
+    const installed = await page.evaluate(async (range) => {
+      const { makePlot, logTickValues } = await import('/js/plots.js');
+      const el = document.createElement('div');
+      el.id = 'log-probe';
+      document.body.appendChild(el);
+      makePlot(el, { title: 't', width: 420, height: 300, x: { label: 'x', log: true, range }, y: { label: 'y', log: true, range },
+        series: [{ label: 's', kind: 'points', x: range, y: range }] });
+      return el.uplot.axes.map((a) => a.values === logTickValues);
+    }, range);
+    assert.deepEqual(installed, [true, true], 'the log axes use the exported logTickValues');
+    for (const axisIdx of [0, 1]) {
+      const labels = await drawnLabels('#log-probe', axisIdx);
+      const shown = labels.map((l) => l.v);
+      const what = `${decades} decades, axis ${axisIdx}: ${labels.map((l) => l.label).join(' ')}`;
+      for (const v of decadesIn(...range)) assert.ok(shown.includes(v), `${v} labelled (${what})`);
+      if (decades <= 2) {
+        for (const m of [2, 5]) {
+          const want = decadesIn(range[0] / 10, range[1]).map((v) => m * v).filter((v) => v >= range[0] && v <= range[1]);
+          for (const v of want) assert.ok(shown.some((x) => Math.abs(x / v - 1) < 1e-9), `${v} labelled (${what})`);
+        }
+      } else {
+        assert.ok(shown.every((v) => decadesIn(v, v).length === 1), `decades only (${what})`);
+      }
+      labels.sort((p, q) => p.lo - q.lo);
+      for (let i = 1; i < labels.length; i++) assert.ok(labels[i].lo >= labels[i - 1].hi, `no overlap: ${labels[i - 1].label} and ${labels[i].label} (${what})`);
+      assert.ok(labels.every((l) => /^(\d+(\.\d+)?|\d+e-?\d+)$/.test(l.label)), `readable labels (${what})`);
+    }
+  }
+  await page.evaluate(() => document.getElementById('log-probe').remove());
+  // a real plot of the page: the flow view's log-log plot uses the same function and labels its decades
+  await open(`#/flow?phi=0.7&eps=0.05&L=8&${FILTER}`, '#plot-log .uplot');
+  assert.deepEqual(await page.evaluate(async () => {
+    const { logTickValues } = await import('/js/plots.js');
+    return document.querySelector('#plot-log').uplot.axes.map((a) => a.values === logTickValues);
+  }), [true, true]);
+  for (const axisIdx of [0, 1]) {
+    const [lo, hi] = await page.evaluate((i) => { const u = document.querySelector('#plot-log').uplot; const sc = u.scales[u.axes[i].scale]; return [sc.min, sc.max]; }, axisIdx);
+    const shown = (await drawnLabels('#plot-log', axisIdx)).map((l) => l.v);
+    assert.ok(shown.length >= 2, `the flow log plot's axis ${axisIdx} has at least two labels: ${shown} in [${lo}, ${hi}]`);
+    for (const v of decadesIn(lo, hi)) assert.ok(shown.includes(v), `${v} labelled on the flow log plot's axis ${axisIdx}`);
+  }
+});
+
+// Every view at a 400 px wide viewport: the page does not scroll sideways (tables scroll in their own box),
+// plots fit their container, and the y axis is wide enough for its tick labels.
+test('a 400 px wide window: no view scrolls sideways, plots and their axis labels fit', async () => {
+  const uni = await d.api('GET', '/v1/universality');
+  const run = (await d.api('GET', '/v1/runs?phi=0.78&eps=0.05&L=8&shear_rate=0.2&state=done&limit=1')).runs[0];
+  const views = [['#/queue', '#runs-table'], [`#/flow?phi=0.7&eps=0.05&L=8&${FILTER}`, '#plot-log .uplot'],
+    [`#/collapse?L=8&${FILTER}`, '#plot-collapse .uplot'], [`#/bands?phi=0.7&eps=0.05&L=8&${FILTER}`, '#plot-worst .uplot'],
+    [`#/cost?phi=0.78&eps=0.05&L=8&${FILTER}`, '#plot-cost .uplot'], [`#/snapshot?phi=0.78&eps=0.05&L=8&run=${run.id}`, '#snapshot-canvas[data-disks]'],
+    ['#/universality', '#plot-V .uplot']];
+  assert.ok(uni.points.length, 'universality has points');
+  await page.setViewportSize({ width: 400, height: 900 });
+  try {
+    for (const [hash, ready] of views) {
+      await open(hash, ready);
+      const m = await page.evaluate(() => {
+        const root = document.documentElement;
+        const plots = [...document.querySelectorAll('#view .uplot')].map((el) => {
+          const u = el.parentElement.uplot;
+          const box = el.getBoundingClientRect(), parent = el.parentElement.getBoundingClientRect();
+          // the y axis: its size against the widest label it draws (plus the tick length)
+          const y = u.axes[1];
+          u.ctx.font = y.font[0];
+          const widest = Math.max(0, ...(y._values || []).map((l) => u.ctx.measureText(String(l)).width / (devicePixelRatio || 1)));
+          return { id: el.parentElement.id, width: box.width, room: parent.width, right: box.right, ySize: y._size, yNeeds: widest + y.ticks.size };
+        });
+        const tables = [...document.querySelectorAll('#view table:not(.u-legend)')].map((t) => ({ id: t.id, inScroll: !!t.closest('.table-scroll') }));
+        return { scrollWidth: root.scrollWidth, plots, tables };
+      });
+      await shot(`narrow-${hash.slice(2).split('?')[0]}`);
+      assert.ok(m.scrollWidth <= 400, `${hash}: the page is ${m.scrollWidth} px wide`);
+      for (const t of m.tables) assert.ok(t.inScroll, `${hash}: table ${t.id} scrolls in its own box`);
+      for (const p of m.plots) {
+        assert.ok(p.width <= p.room + 0.5 && p.right <= 400, `${hash}: plot ${p.id} ${p.width} px in ${p.room} px, right edge ${p.right}`);
+        assert.ok(p.ySize >= p.yNeeds, `${hash}: plot ${p.id}'s y axis ${p.ySize} px for labels needing ${p.yNeeds} px`);
+      }
+    }
+  } finally {
+    await page.setViewportSize({ width: 1400, height: 1000 });
   }
 });
 

@@ -19,6 +19,9 @@ export function h(tag, attrs = {}, html = '') {
   return el;
 }
 
+// A table that scrolls sideways inside its own box when it is wider than the window.
+export const scrollTable = (html) => (html ? `<div class="table-scroll">${html}</div>` : '');
+
 // How to submit a first sweep: the CLI and the raw API.
 export function emptyStoreHtml() {
   const origin = esc(location.origin);

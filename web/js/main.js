@@ -204,7 +204,7 @@ function ctxFor(view) {
     navigate,
     setQuiet,
     reportError,
-    width: Math.max(360, $('view').clientWidth - 8),
+    width: Math.max(200, $('view').clientWidth - 8),
     rerender: () => render(),
     view,
   };

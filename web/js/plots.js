@@ -12,6 +12,7 @@ export const MARKERS = ['circle', 'square', 'triangle', 'diamond', 'plus', 'cros
 
 const FONT = '12px system-ui, "DejaVu Sans", sans-serif';
 const LABEL_FONT = '13px system-ui, "DejaVu Sans", sans-serif';
+const MIN_WIDTH = 200;  // px: narrower containers scroll
 
 // Align series onto the union of their x values.
 function align(series) {
@@ -186,12 +187,13 @@ function axisSize(self, values, axisIdx, cycleNum) {
   return Math.ceil(size) + 4;
 }
 
-// Every split goes to tickFormatter, which decides the labels (uPlot's own log filter drops 2 and 5 × 10ⁿ).
+// Every split goes to the values function, which decides the labels (uPlot's own log filter drops 2 and 5 × 10ⁿ).
 const keepSplits = (u, splits) => splits;
 
 // The splits of a log axis: m × 10ⁿ (m = 1…9) inside [min, max]. uPlot's own log splits assume a range
 // that starts on a power of ten; from other starts (0.0973, say) its loop never ends and throws
-// "Invalid array length". Our ranges are padded data extents, so the splits are computed here.
+// "Invalid array length". Our ranges are padded data extents, so the splits are computed here. A range
+// narrower than two of these steps (3.7 to 3.9, say) gets evenly spaced splits instead, so that it has ticks.
 export function logSplits(min, max) {
   if (!(min > 0) || !(max >= min) || !Number.isFinite(max)) return [];
   const out = [];
@@ -201,29 +203,69 @@ export function logSplits(min, max) {
       if (v >= min && v <= max) out.push(v);
     }
   }
-  return out;
+  return out.length >= 2 || max === min ? out : linearSplits(min, max);
 }
 const logAxisSplits = (u, axisIdx, min, max) => logSplits(min, max);
 
-function tickFormatter(log) {
-  return (u, splits, axisIdx) => {
-    let keep = null;
-    if (log) {
-      // decades only, unless the axis spans less than ~1.5 decades: then 1, 2, 5 × 10ⁿ too
-      const sc = u.scales[axisIdx === 0 ? 'x' : 'y'];
-      const span = Math.log10(sc.max / sc.min);
-      keep = span < 1.5 ? [1, 2, 5] : [1];
-    }
-    return splits.map((v) => {
-      if (v === null || v === undefined) return '';
-      if (!log) return fmt(v, 6);
-      const e = Math.floor(Math.log10(Math.abs(v)) + 1e-9);
-      const m = Math.round(v / 10 ** e);
-      if (Math.abs(v / 10 ** e - m) > 1e-6 || !keep.includes(m)) return '';
-      return e >= -3 && e <= 4 ? String(Number(v.toPrecision(1))) : `${m === 1 ? '' : m}e${e}`;
-    });
-  };
+// 2 to 10 evenly spaced round values (steps of 1, 2 or 5 × 10ⁿ) inside [min, max].
+function linearSplits(min, max) {
+  let step = 10 ** Math.floor(Math.log10(max - min));
+  for (const f of [0.5, 0.4, 0.5]) if ((max - min) / step < 4) step *= f;  // 1 → 0.5 → 0.2 → 0.1
+  const out = [];
+  for (let k = Math.ceil(min / step); k * step <= max; k++) out.push(Number((k * step).toPrecision(12)));
+  return out;
 }
+
+// The label of a log-axis split: plain from 10⁻³ to 10⁴ (0.002, 50, 1000), else m e n (1e-5, 2e6).
+export function logLabel(v) {
+  const e = Math.floor(Math.log10(v) + 1e-9);
+  if (e >= -3 && e <= 4) return String(Number(v.toPrecision(6)));
+  return `${Number((v / 10 ** e).toPrecision(6))}e${e}`;
+}
+
+// Which splits of a log axis spanning `decades` get a label, by rank: the decades always (rank 0); over
+// 1 to 2 decades also 5 and 2 × 10ⁿ (ranks 1, 2); under a decade every split (rank 3). null: no label.
+function logRank(v, decades) {
+  const e = Math.floor(Math.log10(v) + 1e-9);
+  const m = v / 10 ** e;
+  const whole = Math.abs(m - Math.round(m)) < 1e-6;
+  if (whole && Math.round(m) === 1) return 0;
+  if (decades > 2.5) return null;
+  if (whole && Math.round(m) === 5) return 1;
+  if (whole && Math.round(m) === 2) return 2;
+  return decades < 1 ? 3 : null;
+}
+
+const LABEL_GAP = 6;  // px between neighbouring tick labels
+
+/**
+ * The labels of a log axis (uPlot axis `values`), one per split ('' for none): every decade, and 2 and 5 × 10ⁿ
+ * over 1 to 2 decades (every split under one decade). Labels that would overlap on the drawn axis are left
+ * out, lowest rank first (the decades last; among decades every other one), so none ever overlap.
+ */
+export function logTickValues(u, splits, axisIdx) {
+  const axis = u.axes[axisIdx];
+  const sc = u.scales[axis.scale];
+  const decades = Math.log10(sc.max / sc.min);
+  const labels = splits.map((v) => (v > 0 && logRank(v, decades) !== null ? logLabel(v) : ''));
+  const horizontal = axis.side % 2 === 0;
+  const pr = uPlot.pxRatio;
+  u.ctx.font = axis.font[0];
+  const extent = (i) => (horizontal ? u.ctx.measureText(labels[i]).width / pr : axis.font[1] / pr) / 2;  // half a label
+  const order = splits.map((v, i) => i).filter((i) => labels[i])
+    .sort((a, b) => logRank(splits[a], decades) - logRank(splits[b], decades) || a - b);
+  const kept = [];  // [lo, hi] in CSS pixels along the axis
+  for (const i of order) {
+    const pos = u.valToPos(splits[i], axis.scale);
+    const half = extent(i);
+    const lo = pos - half - LABEL_GAP / 2, hi = pos + half + LABEL_GAP / 2;
+    if (!Number.isFinite(pos) || kept.some(([a, b]) => lo < b && hi > a)) labels[i] = '';
+    else kept.push([lo, hi]);
+  }
+  return labels;
+}
+
+const linearTickValues = (u, splits) => splits.map((v) => (v === null || v === undefined ? '' : fmt(v, 6)));
 
 /**
  * Make a plot in `el` (replacing its content). spec:
@@ -236,8 +278,13 @@ function tickFormatter(log) {
  */
 export function makePlot(el, spec) {
   const model = align(spec.series);
-  const width = spec.width || Math.max(320, Math.min(900, (el.clientWidth || 600) - 4));
-  const height = spec.height || Math.round(Math.min(420, width * 0.62));
+  // Never wider than the container: in a narrow window the plot takes the container's width (and is
+  // made lower in proportion, down to 70 % of the asked height).
+  const room = el.clientWidth || 600;
+  const asked = spec.width || Math.min(900, room - 4);
+  const width = Math.max(MIN_WIDTH, Math.min(asked, room));
+  const height = spec.height ? Math.round(spec.height * Math.max(0.7, Math.min(1, width / asked)))
+    : Math.round(Math.min(420, width * 0.62));
   const xVals = [...model.data[0]];
   for (const s of spec.series) if (s.xerr) s.x.forEach((x, i) => isNum(s.xerr[i]) && xVals.push(x - s.xerr[i], x + s.xerr[i]));
   for (const v of spec.vlines || []) if (v.inRange !== false) xVals.push(v.x);
@@ -296,10 +343,10 @@ export function makePlot(el, spec) {
     },
     axes: [
       { label: spec.x.label, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
-        ticks: { stroke: '#999' }, values: tickFormatter(spec.x.log), labelSize: 22, filter: keepSplits,
+        ticks: { stroke: '#999' }, values: spec.x.log ? logTickValues : linearTickValues, labelSize: 22, filter: keepSplits,
         ...(spec.x.log ? { splits: logAxisSplits } : {}) },
       { label: spec.y.label, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
-        ticks: { stroke: '#999' }, values: tickFormatter(spec.y.log), size: axisSize, labelSize: 22, filter: keepSplits,
+        ticks: { stroke: '#999' }, values: spec.y.log ? logTickValues : linearTickValues, size: axisSize, labelSize: 22, filter: keepSplits,
         ...(spec.y.log ? { splits: logAxisSplits } : {}) },
     ],
     series,
@@ -322,6 +369,7 @@ export function makePlot(el, spec) {
   el.innerHTML = '';
   el.classList.add('plot');
   const u = new uPlot(opts, model.data, el);
+  el.uplot = u;  // the instance, for the page tests (axis options, drawn tick labels)
   u.root.dataset.series = String(spec.series.length);
   u.root.dataset.xlabel = spec.x.label || '';
   u.root.dataset.ylabel = spec.y.label || '';

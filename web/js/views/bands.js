@@ -5,7 +5,7 @@
 // GET /v1/shear-bands?eps=&L=&filter=&threshold=&window= per ε; GET /v1/runs?phi=&eps=&L=&state=done;
 // GET /v1/runs/{id}/acceptance?filter=&threshold=&window=.
 import { get, qs } from '../api.js';
-import { analysisParams, errorBox, filterText, pendingAt, pointLabel } from '../common.js';
+import { analysisParams, errorBox, filterText, pendingAt, pointLabel, scrollTable } from '../common.js';
 import { esc, fmt, fmtPct, isNum } from '../format.js';
 import { MARKERS, PALETTE, makePlot } from '../plots.js';
 import { cachedGet, doneRunsAt, runPicker } from '../runs.js';
@@ -26,7 +26,7 @@ function probabilityPlot(el, ctx, data) {
   makePlot(el, {
     title: 'Shear-band probability against packing fraction (paper Fig. 5b)', width: w, height: Math.round(Math.min(380, w * 0.66)),
     x: { label: 'packing fraction φ', short: 'φ' },
-    y: { label: 'probability of a shear band (fraction of snapshots)', range: [-0.03, 1.03] },
+    y: { label: 'shear-band probability', range: [-0.03, 1.03] },
     series,
     hlines: [{ y: 0, color: '#bbb' }, { y: 1, color: '#bbb' }],
     caption: 'Fraction of snapshots rejected by the uniform-shear filter: mean over runs of each run\'s fraction, error bars the standard error across runs; all shear rates pooled.',
@@ -40,8 +40,8 @@ function rateTable(d) {
     for (const r of p.by_shear_rate || [])
       rows += `<tr><td class="num">${p.phi}</td><td class="num">${r.shear_rate}</td><td class="num">${fmtPct(r.probability, r.probability_err)}</td>
         <td class="num">${r.runs}</td><td class="num">${r.accepted}/${r.rejected}</td></tr>`;
-  return rows ? `<table class="compact" id="bands-table"><thead><tr><th class="num">φ</th><th class="num">γ̇ (1/τ)</th><th class="num">probability</th>
-    <th class="num">runs</th><th class="num">acc./rej.</th></tr></thead><tbody>${rows}</tbody></table>` : '';
+  return rows ? scrollTable(`<table class="compact" id="bands-table"><thead><tr><th class="num">φ</th><th class="num">γ̇ (1/τ)</th><th class="num">probability</th>
+    <th class="num">runs</th><th class="num">acc./rej.</th></tr></thead><tbody>${rows}</tbody></table>`) : '';
 }
 
 // The judged snapshots of the daemon's acceptance document, with what the plots draw.
@@ -107,7 +107,7 @@ function profilePlots(root, ctx, acc, snaps, sel, onSelect) {
   makePlot(root.querySelector('#plot-worst'), {
     title: 'Largest relative deviation per snapshot (click to select)', width: w, height: Math.round(Math.min(300, w * 0.5)),
     x: { label: 'strain γ̇t', short: 'strain' },
-    y: { label: 'max. relative deviation', log: true },
+    y: { label: 'max. rel. deviation', log: true },
     series: [
       { label: `accepted (${accd.length})`, kind: 'points', color: ACC, marker: 'square', filled: false, size: 3.5, x: accd.map((s) => s.strain), y: accd.map(finiteWorst),
         highlight: (i, x) => x === cur.strain },
@@ -133,8 +133,8 @@ function verdictTable(acc) {
     return `<tr data-index="${sn.index}" data-verdict="${!sn.judged ? 'skipped' : sn.accepted ? 'accepted' : 'rejected'}"${sn.judged ? '' : ' class="muted"'}>
       <td class="num">${sn.index + 1}</td><td class="num">${fmt(sn.strain, 4)}</td><td class="num">${dev}</td><td>${verdict}</td></tr>`;
   }).join('');
-  return `<table class="compact" id="snap-table"><thead><tr><th class="num">snapshot</th><th class="num">strain</th>
-    <th class="num">max. deviation</th><th>verdict</th></tr></thead><tbody>${rows}</tbody></table>`;
+  return scrollTable(`<table class="compact" id="snap-table"><thead><tr><th class="num">snapshot</th><th class="num">strain</th>
+    <th class="num">max. deviation</th><th>verdict</th></tr></thead><tbody>${rows}</tbody></table>`);
 }
 
 export default {

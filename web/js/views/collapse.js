@@ -2,7 +2,8 @@
 // for the paper's axis σ_a/(φ ν ε). Below: σ_a itself with the prediction n_a ν ε.
 // GET /v1/fits?eps=&L=&filter=&window= (no phi: every phi of the slice), once per ε at the chosen L.
 import { get } from '../api.js';
-import { analysisHash, analysisParams, errorBox, pendingAt } from '../common.js';
+import { analysisHash, analysisParams, errorBox, pendingAt, scrollTable } from '../common.js';
+import { Footnotes } from '../footnotes.js';
 import { esc, fmt, fmtPM, isNum } from '../format.js';
 import { MARKERS, PALETTE, makePlot } from '../plots.js';
 
@@ -11,6 +12,17 @@ export async function slices(ctx, epsList) {
   const params = (eps) => ({ eps, L: s.L, ...analysisParams(s) });
   const res = await Promise.allSettled(epsList.map((eps) => get('fits', params(eps))));
   return res.map((r, i) => ({ eps: epsList[i], ok: r.status === 'fulfilled', value: r.value, error: r.reason }));
+}
+
+// Why the theory columns and ν measured of a fit have no value, in the daemon's words: no fit (its error),
+// ν undefined (theory.reason), ν measured not fitted (theory.nu_measured_note).
+function reasons(f) {
+  const t = f.theory || {};
+  const noFit = f.error ? `no fit: ${f.error}` : null;
+  return {
+    theory: noFit || (t.defined === false && t.reason ? `ν theory: ${t.reason}` : null),
+    nuMeasured: noFit || (t.nu_measured_note ? `ν measured: ${t.nu_measured_note}` : null),
+  };
 }
 
 export default {
@@ -46,6 +58,7 @@ export default {
     const ratioSeries = [], sigmaSeries = [];
     let rows = '';
     let shown = 0;
+    const notes = new Footnotes('collapse-notes');
     data.forEach((d, i) => {
       if (!d.ok) return;
       const color = PALETTE[i % PALETTE.length];
@@ -62,12 +75,16 @@ export default {
         x: good.map((f) => f.phi), y: good.map((f) => f.theory.sigma_a_pred) });
       for (const f of fits) {
         const t = f.theory || {};
+        const why = reasons(f);
         const link = `#/flow?phi=${f.phi}&eps=${d.eps}&L=${s.L}${esc(analysisHash(s))}`;
         rows += `<tr data-phi="${f.phi}" data-eps="${d.eps}"><td class="num"><a href="${link}">${f.phi}</a></td><td class="num">${d.eps}</td>
           <td class="num">${f.error ? `<span class="err-text">${esc(f.error)}</span>` : fmtPM(f.sigma_a, f.sigma_a_err)}</td>
-          <td class="num">${fmt(t.sigma_a_pred, 4)}</td><td class="num">${fmtPM(t.ratio_na, t.ratio_na_err)}</td>
-          <td class="num">${fmtPM(t.ratio_phi, t.ratio_phi_err)}</td><td class="num">${fmt(t.nu, 4)}</td>
-          <td class="num">${fmtPM(t.nu_measured, t.nu_measured_err)}</td><td class="num">${f.runs_done}${f.missing && f.missing.total ? ` (+${f.missing.total})` : ''}</td></tr>`;
+          <td class="num" data-col="sigma_a_pred">${notes.dash(fmt(t.sigma_a_pred, 4), why.theory)}</td>
+          <td class="num" data-col="ratio_na">${notes.dash(fmtPM(t.ratio_na, t.ratio_na_err), why.theory)}</td>
+          <td class="num" data-col="ratio_phi">${notes.dash(fmtPM(t.ratio_phi, t.ratio_phi_err), why.theory)}</td>
+          <td class="num" data-col="nu">${notes.dash(fmt(t.nu, 4), why.theory)}</td>
+          <td class="num" data-col="nu_measured">${notes.dash(fmtPM(t.nu_measured, t.nu_measured_err), why.nuMeasured)}</td>
+          <td class="num">${f.runs_done}${f.missing && f.missing.total ? ` (+${f.missing.total})` : ''}</td></tr>`;
       }
     });
     const w = ctx.width > 900 ? Math.floor(ctx.width / 2) - 12 : ctx.width - 10;
@@ -88,8 +105,8 @@ export default {
       caption: 'Points: σ_a ± its standard error. Dashed: the prediction n_a ν ε with the realised number density n_a.',
     });
     el.querySelector('#collapse-table').innerHTML = rows
-      ? `<table class="compact"><thead><tr><th class="num">φ</th><th class="num">ε</th><th class="num">σ<sub>a</sub> (F<sub>c</sub>/D)</th><th class="num">n<sub>a</sub> ν ε</th>
-        <th class="num">σ<sub>a</sub>/(n<sub>a</sub> ν ε)</th><th class="num">σ<sub>a</sub>/(φ ν ε)</th><th class="num">ν theory</th><th class="num">ν measured</th><th class="num">runs</th></tr></thead><tbody>${rows}</tbody></table>`
+      ? scrollTable(`<table class="compact"><thead><tr><th class="num">φ</th><th class="num">ε</th><th class="num">σ<sub>a</sub> (F<sub>c</sub>/D)</th><th class="num">n<sub>a</sub> ν ε</th>
+        <th class="num">σ<sub>a</sub>/(n<sub>a</sub> ν ε)</th><th class="num">σ<sub>a</sub>/(φ ν ε)</th><th class="num">ν theory</th><th class="num">ν measured</th><th class="num">runs</th></tr></thead><tbody>${rows}</tbody></table>`) + notes.html()
       : '<p class="muted">No points.</p>';
   },
 };

@@ -2,7 +2,8 @@
 // of seeds), the 1/√t projection and the CPU time to 5 % and 1 %; a table of every φ of the slice.
 // GET /v1/fits?phi=&eps=&L= and GET /v1/fits?eps=&L= (all φ).
 import { get } from '../api.js';
-import { analysisHash, errorBox, pendingAt, pointLabel } from '../common.js';
+import { analysisHash, errorBox, pendingAt, pointLabel, scrollTable } from '../common.js';
+import { Footnotes } from '../footnotes.js';
 import { esc, fmt, fmtDuration, fmtPM, isNum } from '../format.js';
 import { grid, makePlot } from '../plots.js';
 import { fitParams, missingNote } from './flow.js';
@@ -31,14 +32,15 @@ export default {
     } else {
       const spent = e.cpu_seconds_spent;
       const t5 = e.cpu_seconds_to_5pct, t1 = e.cpu_seconds_to_1pct;
+      const panelNotes = new Footnotes('cost-panel-notes');
       const more = (t) => (isNum(t) && isNum(spent) && spent > 0 ? (t > spent ? ` — ${fmt(t / spent, 3)}× what was spent` : ' — reached') : '');
       html += `<div class="grid2"><div id="plot-cost"></div><div class="panel" id="cost-panel"><div class="kv">
         <div class="k">σ<sub>a</sub></div><div><b>${fmtPM(fit.sigma_a, fit.sigma_a_err)}</b> F<sub>c</sub>/D (${isNum(fit.sigma_a_err) && fit.sigma_a ? fmt((100 * fit.sigma_a_err) / Math.abs(fit.sigma_a), 3) : '—'} %)</div>
         <div class="k">CPU time spent</div><div id="cpu-spent">${fmtDuration(spent)} <span class="muted">(${fmt(spent, 4)} s)</span></div>
-        <div class="k">to 5 %</div><div id="t5">${fmtDuration(t5)} <span class="muted">(${fmt(t5, 4)} s)${more(t5)}</span></div>
-        <div class="k">to 1 %</div><div id="t1">${fmtDuration(t1)} <span class="muted">(${fmt(t1, 4)} s)${more(t1)}</span></div>
+        <div class="k">to 5 %</div><div id="t5">${panelNotes.dash(fmtDuration(t5), e.note)} <span class="muted">(${fmt(t5, 4)} s)${more(t5)}</span></div>
+        <div class="k">to 1 %</div><div id="t1">${panelNotes.dash(fmtDuration(t1), e.note)} <span class="muted">(${fmt(t1, 4)} s)${more(t1)}</span></div>
         <div class="k">law</div><div>σ<sub>a</sub> error = c/√t, c = ${fmt(e.coefficient, 4)} F<sub>c</sub>/D·s<sup>½</sup>; free exponent ${fmt(e.exponent_free, 3)} (−½ expected)</div>
-        </div>${e.note ? `<p class="muted">${esc(e.note)}</p>` : ''}<p class="muted">${esc(e.method || '')}</p></div></div>`;
+        </div>${panelNotes.html() || (e.note ? `<p class="muted">${esc(e.note)}</p>` : '')}<p class="muted">${esc(e.method || '')}</p></div></div>`;
     }
     html += `<h3>Every φ at ε = ${esc(s.eps)}, L = ${esc(s.L)}</h3><div id="cost-table"></div>`;
     el.innerHTML = html;
@@ -77,14 +79,17 @@ export default {
     const tbl = el.querySelector('#cost-table');
     if (all.status === 'rejected') { tbl.innerHTML = errorBox(all.reason, 'fits of the slice'); return; }
     let rows = '';
+    const notes = new Footnotes('cost-notes');
     for (const f of all.value.fits || []) {
       const c = f.error_vs_cpu || {};
+      const why = f.error ? `no fit: ${f.error}` : c.note || null;  // the fit's error, or why a time cannot be projected
       const rel = isNum(f.sigma_a_err) && isNum(f.sigma_a) && f.sigma_a !== 0 ? `${fmt((100 * f.sigma_a_err) / Math.abs(f.sigma_a), 3)} %` : '—';
       rows += `<tr${f.phi === s.phi ? ' class="sel"' : ''}><td class="num"><a href="#/cost?phi=${f.phi}&eps=${s.eps}&L=${s.L}${esc(analysisHash(s))}">${f.phi}</a></td>
-        <td class="num">${f.error ? `<span class="err-text">${esc(f.error)}</span>` : fmtPM(f.sigma_a, f.sigma_a_err)}</td><td class="num">${rel}</td>
-        <td class="num">${fmtDuration(c.cpu_seconds_spent)}</td><td class="num">${fmtDuration(c.cpu_seconds_to_5pct)}</td><td class="num">${fmtDuration(c.cpu_seconds_to_1pct)}</td></tr>`;
+        <td class="num">${f.error ? `<span class="err-text">${esc(f.error)}</span>` : fmtPM(f.sigma_a, f.sigma_a_err)}</td><td class="num">${notes.dash(rel, f.error ? `no fit: ${f.error}` : null)}</td>
+        <td class="num">${notes.dash(fmtDuration(c.cpu_seconds_spent), why)}</td><td class="num">${notes.dash(fmtDuration(c.cpu_seconds_to_5pct), why)}</td>
+        <td class="num">${notes.dash(fmtDuration(c.cpu_seconds_to_1pct), why)}</td></tr>`;
     }
-    tbl.innerHTML = rows ? `<table class="compact"><thead><tr><th class="num">φ</th><th class="num">σ<sub>a</sub> (F<sub>c</sub>/D)</th><th class="num">rel. error</th>
-      <th class="num">CPU spent</th><th class="num">to 5 %</th><th class="num">to 1 %</th></tr></thead><tbody>${rows}</tbody></table>` : '<p class="muted">No points.</p>';
+    tbl.innerHTML = rows ? scrollTable(`<table class="compact"><thead><tr><th class="num">φ</th><th class="num">σ<sub>a</sub> (F<sub>c</sub>/D)</th><th class="num">rel. error</th>
+      <th class="num">CPU spent</th><th class="num">to 5 %</th><th class="num">to 1 %</th></tr></thead><tbody>${rows}</tbody></table>`) + notes.html() : '<p class="muted">No points.</p>';
   },
 };

@@ -1,8 +1,9 @@
 // Flow curves of one (phi, eps, L): σ_xx, σ_yy, σ_xy against γ̇ with error bars and the fitted
 // a + b γ̇² curves; the same as σ − a on log-log axes (paper Fig. 4); the fit table beside.
 // GET /v1/fits?phi=&eps=&L=&filter=&window=
-import { get } from '../api.js';
-import { analysisParams, errorBox, filterText, pendingAt, pointLabel } from '../common.js';
+import { get, qs } from '../api.js';
+import { analysisParams, errorBox, filterText, pendingAt, pointLabel, scrollTable } from '../common.js';
+import { Footnotes } from '../footnotes.js';
 import { esc, fmt, fmtPM, fmtPct, isNum } from '../format.js';
 import { COMPONENT_COLORS, grid, makePlot } from '../plots.js';
 
@@ -20,22 +21,38 @@ export function missingNote(fit) {
   return `<div class="notice" id="missing-note">${m.running} running and ${m.queued} queued runs at this point are not in the fit yet; the page refreshes as they finish.</div>`;
 }
 
-function fitTable(fit) {
+// The daemon's flags on a Herschel–Bulkley fit (docs/analysis.md: flagged, never "fixed", when n < 1 or a < 0,
+// the failure of paper §III.C), as short reasons.
+const HB_FLAGS = { n_below_1: 'n < 1', negative_offset: 'a < 0' };
+
+// The HB exponent of a component: n ± its error; "flagged" with the daemon's reasons instead of a number when
+// the fit is flagged or did not converge (a degenerate n such as 10⁻⁴ means nothing); "—" with the reason
+// when there is no HB fit.
+export function hbCell(hb, notes) {
+  if (!hb || hb.error || !isNum(hb.n)) return notes.dash('—', hb && hb.error ? `Herschel–Bulkley: ${hb.error}` : null);
+  const why = (hb.flags || []).map((f) => HB_FLAGS[f] || f);
+  if (hb.converged === false) why.push(`did not converge (${hb.status || 'no status'})`);
+  if (!hb.flagged && hb.converged !== false) return fmtPM(hb.n, hb.n_err);
+  const tip = `Herschel–Bulkley fit flagged by the daemon: ${why.join(', ')}; the fit gave n = ${fmt(hb.n, 3)}, ` +
+    `a = ${fmt(hb.a, 3)} F_c/D, K = ${fmt(hb.K, 3)} (the form a + K γ̇ⁿ does not describe these points)`;
+  return `<span class="flagged" data-flagged="${esc((hb.flags || []).join(' '))}" title="${esc(tip)}">flagged</span> <span class="muted">(${esc(why.join(', '))})</span>`;
+}
+
+function fitTable(fit, notes) {
   const c = fit.components || {};
   let rows = '';
   for (const k of ['xx', 'yy', 'xy', 'yx']) {
     const f = c[k];
     if (!f) continue;
-    const hb = f.herschel_bulkley || {};
-    const hbText = isNum(hb.n) ? `${fmtPM(hb.n, hb.n_err)}${hb.flagged ? ' <span title="n < 1 or negative offset (paper §III.C)">⚠</span>' : ''}` : '—';
     rows += `<tr data-component="${k}"><td><b style="color:${COMPONENT_COLORS[k]}">${NAME[k]}</b></td><td class="num">${fmtPM(f.a, f.a_err)}</td>
-      <td class="num">${fmtPM(f.b, f.b_err)}</td><td class="num">${fmt(f.chi2_dof, 3)}</td><td class="num">${hbText}</td></tr>`;
+      <td class="num">${fmtPM(f.b, f.b_err)}</td><td class="num">${notes.dash(fmt(f.chi2_dof, 3), f.dof === 0 ? 'χ²/dof: no degree of freedom (as many parameters as shear rates)' : null)}</td>
+      <td class="num" data-col="hb">${hbCell(f.herschel_bulkley, notes)}</td></tr>`;
   }
-  return `<table class="compact" id="fit-table"><thead><tr><th></th><th class="num">a (F<sub>c</sub>/D)</th><th class="num">b (F<sub>c</sub>τ²/D)</th>
-    <th class="num">χ²/dof</th><th class="num" title="Herschel–Bulkley exponent of a + K γ̇ⁿ">HB n</th></tr></thead><tbody>${rows}</tbody></table>`;
+  return scrollTable(`<table class="compact" id="fit-table"><thead><tr><th></th><th class="num">a (F<sub>c</sub>/D)</th><th class="num">b (F<sub>c</sub>τ²/D)</th>
+    <th class="num">χ²/dof</th><th class="num" title="Herschel–Bulkley exponent of a + K γ̇ⁿ">HB n</th></tr></thead><tbody>${rows}</tbody></table>`);
 }
 
-function summary(fit) {
+function summary(fit, notes) {
   const t = fit.theory || {};
   const bs = fit.sigma_a_bootstrap;
   const kv = (k, v, id) => `<div class="k">${k}</div><div${id ? ` id="${id}"` : ''}>${v}</div>`;
@@ -50,7 +67,7 @@ function summary(fit) {
   } else if (t.reason) {
     html += kv('theory', `<span class="muted">${esc(t.reason)}</span>`);
   }
-  html += kv('ν measured', `${fmtPM(t.nu_measured, t.nu_measured_err)} <span class="muted">ruptures per disk per unit strain</span>`);
+  html += kv('ν measured', `${notes.dash(fmtPM(t.nu_measured, t.nu_measured_err), t.nu_measured_note ? `ν measured: ${t.nu_measured_note}` : null)} <span class="muted">ruptures per disk per unit strain</span>`, 'nu-measured');
   html += kv('n<sub>a</sub>, φ realised', `${fmt(fit.n_a, 4)} /D², ${fmt(fit.phi_actual, 4)}`);
   html += kv('shear-band probability', fmtPct(fit.shear_band_probability, fit.shear_band_probability_err));
   if (fit.runs) html += kv('runs', `${fit.runs.used} used of ${fit.runs.total} (${fit.runs.failed} failed, ${fit.runs.without_accepted} without accepted snapshots)`);
@@ -60,17 +77,25 @@ function summary(fit) {
   return html;
 }
 
-function rateTable(fit) {
+function rateTable(fit, notes) {
   const rates = fit.shear_rates || [];
   if (!rates.length) return '';
   let rows = '';
   for (const r of rates) {
     rows += `<tr${r.fitted ? '' : ' class="muted"'}><td class="num">${r.shear_rate}</td><td class="num">${r.runs_with_accepted}/${r.runs_ok}</td>
       <td class="num">${r.accepted}/${r.rejected}</td><td class="num">${fmtPct(r.shear_band_probability, r.shear_band_probability_err)}</td>
-      <td class="num">${fmtPM(r.nu_measured, r.nu_measured_err)}</td><td>${r.fitted ? 'yes' : esc(r.excluded_because || 'no')}</td></tr>`;
+      <td class="num">${notes.dash(fmtPM(r.nu_measured, r.nu_measured_err), r.fitted ? null : r.excluded_because)}</td><td>${r.fitted ? 'yes' : esc(r.excluded_because || 'no')}</td></tr>`;
   }
-  return `<h3>Shear rates</h3><table class="compact" id="rates-table"><thead><tr><th class="num">γ̇ (1/τ)</th><th class="num" title="runs with accepted snapshots / runs">runs</th>
-    <th class="num">acc./rej.</th><th class="num">bands</th><th class="num">ν meas.</th><th>fitted</th></tr></thead><tbody>${rows}</tbody></table>`;
+  return `<h3>Shear rates</h3>${scrollTable(`<table class="compact" id="rates-table"><thead><tr><th class="num">γ̇ (1/τ)</th><th class="num" title="runs with accepted snapshots / runs">runs</th>
+    <th class="num">acc./rej.</th><th class="num">bands</th><th class="num">ν meas.</th><th>fitted</th></tr></thead><tbody>${rows}</tbody></table>`)}`;
+}
+
+// The point's done runs as one CSV table (GET /v1/export, docs/api.md), per snapshot and per run, with the
+// analysis options in force (the accepted/rejected columns follow them).
+export function exportLinks(s) {
+  const q = (per) => `v1/export${qs({ protocol: 'shear', phi: s.phi, eps: s.eps, L: s.L, per, ...analysisParams(s) })}`;
+  return `Export the runs of this point (CSV): <a id="export-point" href="${esc(q('snapshot'))}" download>per snapshot</a> ·
+    <a id="export-point-runs" href="${esc(q('run'))}" download>per run</a>`;
 }
 
 export default {
@@ -100,11 +125,12 @@ export default {
       return;
     }
     const width = ctx.width;
+    const notes = new Footnotes('flow-notes');
     const plotW = width > 1100 ? Math.floor((width - 470) / 1) : width - 10;
     el.innerHTML = `${head}<div class="grid2"><div><div id="plot-lin"></div><div id="plot-log"></div></div>
-      <div class="panel" id="fit-panel"><h3 style="margin-top:0">Fit σ<sub>αβ</sub> = a<sub>αβ</sub> + b<sub>αβ</sub> γ̇²</h3>${fitTable(fit)}
-      ${summary(fit)}${(fit.warnings || []).length ? `<h3>Warnings</h3><ul class="warnings">${fit.warnings.map((w) => `<li>${esc(w)}</li>`).join('')}</ul>` : ''}
-      ${rateTable(fit)}</div></div>`;
+      <div class="panel" id="fit-panel"><h3 style="margin-top:0">Fit σ<sub>αβ</sub> = a<sub>αβ</sub> + b<sub>αβ</sub> γ̇²</h3>${fitTable(fit, notes)}
+      ${summary(fit, notes)}${(fit.warnings || []).length ? `<h3>Warnings</h3><ul class="warnings">${fit.warnings.map((w) => `<li>${esc(w)}</li>`).join('')}</ul>` : ''}
+      ${rateTable(fit, notes)}${notes.html()}<p>${exportLinks(s)}</p></div></div>`;
 
     const comps = fit.components;
     const allRates = SHOWN.flatMap((k) => (comps[k] ? comps[k].points.map((p) => p.shear_rate) : []));

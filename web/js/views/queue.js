@@ -3,7 +3,7 @@
 // DELETE /v1/runs/{id}, POST /v1/runs/{id}/retry, DELETE /v1/sweeps/{id}, POST /v1/sweeps/{id}/retry.
 import { api, get } from '../api.js';
 import { protocolOf } from '../catalog.js';
-import { errorBox, emptyStoreHtml } from '../common.js';
+import { errorBox, emptyStoreHtml, scrollTable } from '../common.js';
 import { esc, fmtDate, fmtDuration, isNum } from '../format.js';
 import { cosineDrive } from '../runs.js';
 
@@ -95,6 +95,20 @@ function cpuCell(r) {
   return '—';
 }
 
+// How long a run runs: the strain of a shear run, the time of a cosine run (τ).
+function lengthCell(p) {
+  if (protocolOf(p) === 'cosine') return isNum(p.time) ? `<span title="cosine protocol: simulated time">${esc(p.time)} τ</span>` : '—';
+  return isNum(p.strain) ? esc(p.strain) : '—';
+}
+
+// The time step: a number (τ), or "auto" (chosen by the engine from C and the masses, docs/engine.md), and the
+// factor it is scaled by when that is not 1.
+function dtCell(p) {
+  const factor = isNum(p.dt_factor) && p.dt_factor !== 1 ? ` × ${esc(p.dt_factor)}` : '';
+  if (p.dt === 'auto') return `<span title="dt chosen by the engine from the contact stiffness and the masses (docs/engine.md)">auto</span>${factor}`;
+  return isNum(p.dt) ? `${esc(p.dt)}${factor}` : '—';
+}
+
 function runRow(r) {
   const p = r.params || {};
   const err = r.error ? `<div class="err-text">${esc(r.error)}</div>` : '';
@@ -105,9 +119,10 @@ function runRow(r) {
     <td class="mono" title="${esc(r.id)}">${esc(r.id)}</td>
     <td class="num">${esc(p.phi)}</td><td class="num">${esc(p.eps)}</td><td class="num">${protocolOf(p) === 'cosine' ? `<span class="muted" title="cosine protocol: ${esc(cosineDrive(p))}">cosine</span>` : esc(p.shear_rate)}</td>
     <td class="num">${esc(p.L)}</td><td class="num">${esc(p.seed)}</td>
+    <td class="num" data-col="length">${lengthCell(p)}</td><td class="num" data-col="dt">${dtCell(p)}</td>
     <td><span class="state ${esc(r.state)}">${esc(r.state)}</span>${waiting}${err}</td>
     <td>${runProgress(r)}</td>
-    <td class="num">${r.state === 'running' ? fmtDuration(r.eta_seconds) : r.state === 'queued' ? '<span class="muted">queued</span>' : '—'}</td>
+    <td class="num" data-col="eta">${r.state === 'running' ? fmtDuration(r.eta_seconds) : r.state === 'queued' ? '<span class="muted">queued</span>' : '—'}</td>
     <td class="num">${cpuCell(r)}</td>
     <td class="num">${fmtDate(r.finished_at || r.started_at || r.created_at)}</td>
     <td>${pointLinks(p, r)}</td>
@@ -116,7 +131,7 @@ function runRow(r) {
 }
 
 const RUN_HEAD = `<tr><th>run</th><th class="num">φ</th><th class="num">ε</th><th class="num">γ̇ (1/τ)</th><th class="num">L (D)</th>
-  <th class="num">seed</th><th>state</th><th>progress</th><th class="num">ETA</th><th class="num">CPU</th><th class="num">time</th><th>views</th><th></th></tr>`;
+  <th class="num">seed</th><th class="num" title="shear: total strain γ̇t; cosine: simulated time">strain / time</th><th class="num" title="time step (τ)">dt (τ)</th><th>state</th><th>progress</th><th class="num">ETA</th><th class="num">CPU</th><th class="num">time</th><th>views</th><th></th></tr>`;
 
 export default {
   id: 'queue',
@@ -148,14 +163,14 @@ export default {
     html += '<h2>Running now</h2>';
     if (running.status === 'rejected') html += errorBox(running.reason, 'running runs');
     else if (!running.value.runs.length) html += '<p class="muted">Nothing is running.</p>';
-    else html += `<table class="compact" id="running-table"><thead>${RUN_HEAD}</thead><tbody>${running.value.runs.map(runRow).join('')}</tbody></table>`;
+    else html += scrollTable(`<table class="compact" id="running-table"><thead>${RUN_HEAD}</thead><tbody>${running.value.runs.map(runRow).join('')}</tbody></table>`);
 
     // Sweeps
     html += '<h2>Sweeps</h2>';
     if (sweeps.status === 'rejected') html += errorBox(sweeps.reason, 'sweeps');
     else if (!sweeps.value.sweeps.length) html += '<p class="muted">No sweeps. Single runs appear in the run table below.</p>';
     else {
-      html += `<table class="compact" id="sweeps-table"><thead><tr><th>sweep</th><th>created</th><th>grid</th><th class="num">runs</th>
+      html += `<div class="table-scroll"><table class="compact" id="sweeps-table"><thead><tr><th>sweep</th><th>created</th><th>grid</th><th class="num">runs</th>
         <th>progress</th><th>states</th><th></th></tr></thead><tbody>`;
       for (const w of sweeps.value.sweeps) {
         const c = w.counts || {};
@@ -169,10 +184,11 @@ export default {
           <td class="sweep-progress">${sweepBar(c, t, prog)}</td>
           <td>${esc(states)}</td>
           <td><a href="#/queue?sweep=${esc(w.id)}">runs</a> · <a href="#/collapse?L=${esc(first.L)}">collapse</a> · <a href="#/flow?phi=${esc(first.phi)}&eps=${esc(first.eps)}&L=${esc(first.L)}">flow</a>
+          · <a class="export-sweep" href="v1/export?sweep=${encodeURIComponent(w.id)}" download title="GET /v1/export?sweep=${esc(w.id)}: the done runs of the sweep, one row per snapshot">CSV</a>
           ${(c.queued || 0) + (c.running || 0) ? `<button class="danger" data-action="cancel-sweep" data-id="${esc(w.id)}" title="DELETE /v1/sweeps/${esc(w.id)}">cancel</button>` : ''}
           ${(c.failed || 0) + (c.cancelled || 0) ? `<button data-action="retry-sweep" data-id="${esc(w.id)}" title="POST /v1/sweeps/${esc(w.id)}/retry">retry</button>` : ''}</td></tr>`;
       }
-      html += '</tbody></table>';
+      html += '</tbody></table></div>';
       if (sweeps.value.next_cursor) html += `<p><a href="#/queue?scursor=${esc(sweeps.value.next_cursor)}">more sweeps →</a></p>`;
       else if (s.scursor) html += '<p><a href="#/queue">← first sweeps</a></p>';
     }
@@ -186,7 +202,7 @@ export default {
       <button id="runs-next" ${runs.status === 'fulfilled' && runs.value.next_cursor ? '' : 'disabled'}>next →</button></div>`;
     if (runs.status === 'rejected') html += errorBox(runs.reason, 'runs');
     else if (!runs.value.runs.length) html += '<p class="muted">No runs match.</p>';
-    else html += `<table class="compact" id="runs-table"><thead>${RUN_HEAD}</thead><tbody>${runs.value.runs.map(runRow).join('')}</tbody></table>`;
+    else html += scrollTable(`<table class="compact" id="runs-table"><thead>${RUN_HEAD}</thead><tbody>${runs.value.runs.map(runRow).join('')}</tbody></table>`);
 
     el.innerHTML = html;
     if (sweeps.status === 'fulfilled') fillSweepProgress(el, sweeps.value.sweeps || []);  // errors go into the cells

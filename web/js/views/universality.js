@@ -7,7 +7,8 @@
 // GET /v1/runs/{id}/result.
 // URL keys: L (the L shown; absent: every L), phi, eps, pL (the point of the run panel), run, snap.
 import { get } from '../api.js';
-import { errorBox, pendingAt } from '../common.js';
+import { errorBox, pendingAt, scrollTable } from '../common.js';
+import { Footnotes } from '../footnotes.js';
 import { esc, fmt, fmtBracket, fmtPM, isNum } from '../format.js';
 import { PALETTE, grid, makePlot } from '../plots.js';
 import { cachedGet, cosineDrive } from '../runs.js';
@@ -86,22 +87,34 @@ function fitSummary(doc, all) {
 
 const pointId = (p) => `${p.phi}|${p.eps}|${p.L}`;
 
-function pointTable(doc, chosen) {
+// Why a number of a point is null, from the point's warnings (docs/analysis.md: "nu_shear: …", "nu_theory: …",
+// "… F_c is not determined", "… no ratio").
+function pointReasons(p) {
+  const w = p.warnings || [];
+  const find = (re) => w.find((x) => re.test(x)) || null;
+  const F_c = find(/F_c is not determined/);
+  const nuShear = find(/^nu_shear/);
+  return { F_c, nuTheory: find(/^nu_theory/), nuShear, ratio: F_c || find(/no ratio/) || nuShear };
+}
+
+function pointTable(doc, chosen, notes) {
   const rows = (doc.points || []).map((p) => {
+    const why = pointReasons(p);
     const sel = chosen && pointId(p) === pointId(chosen);
     const warnings = (p.warnings || []).map((w) => `<li>${esc(w)}</li>`).join('');
     return `<tr data-phi="${p.phi}" data-eps="${p.eps}" data-l="${p.L}"${sel ? ' class="sel"' : ''} style="cursor:pointer" title="show the runs of this point">
       <td class="num">${p.phi}</td><td class="num">${p.eps}</td><td class="num">${p.L}</td>
-      <td class="num">${fmtPM(p.F_c, p.F_c_err)}</td><td class="num">${fmtBracket(p.sustained?.F_low, p.sustained?.F_high)}</td><td class="num">${fmtPM(p.nu_cosine, p.nu_cosine_err)}</td>
-      <td class="num">${fmt(p.nu_theory, 4)}</td><td class="num">${fmtPM(p.nu_shear, p.nu_shear_err)}</td>
-      <td class="num">${fmtPM(p.ratio, p.ratio_err)}</td><td class="num">${esc(p.runs_used ?? '—')}${p.runs && isNum(p.runs.total) ? ` of ${p.runs.total}` : ''}</td>
+      <td class="num">${notes.dash(fmtPM(p.F_c, p.F_c_err), why.F_c)}</td><td class="num">${fmtBracket(p.sustained?.F_low, p.sustained?.F_high)}</td>
+      <td class="num">${notes.dash(fmtPM(p.nu_cosine, p.nu_cosine_err), why.F_c)}</td>
+      <td class="num" data-col="nu_theory">${notes.dash(fmt(p.nu_theory, 4), why.nuTheory)}</td><td class="num" data-col="nu_shear">${notes.dash(fmtPM(p.nu_shear, p.nu_shear_err), why.nuShear)}</td>
+      <td class="num" data-col="ratio">${notes.dash(fmtPM(p.ratio, p.ratio_err), why.ratio)}</td><td class="num">${esc(p.runs_used ?? '—')}${p.runs && isNum(p.runs.total) ? ` of ${p.runs.total}` : ''}</td>
       <td>${warnings ? `<ul class="warnings">${warnings}</ul>` : ''}</td></tr>`;
   }).join('');
   return rows
-    ? `<table class="compact" id="uni-table"><thead><tr><th class="num">φ</th><th class="num">ε</th><th class="num">L (D)</th>
+    ? scrollTable(`<table class="compact" id="uni-table"><thead><tr><th class="num">φ</th><th class="num">ε</th><th class="num">L (D)</th>
       <th class="num">F<sub>c</sub> (F<sub>c</sub> units)</th><th class="num" title="sustained: the largest force held after a ramp at which a run arrested – the smallest above it at which none did">F sustained</th><th class="num">ν<sub>cosine</sub></th><th class="num">ν theory</th>
       <th class="num">ν<sub>shear</sub></th><th class="num">ν<sub>cosine</sub>/ν<sub>shear</sub></th><th class="num" title="runs averaged into F_c, of the point's runs">runs</th><th>warnings</th></tr></thead>
-      <tbody>${rows}</tbody></table>`
+      <tbody>${rows}</tbody></table>`) + notes.html()
     : '';
 }
 
@@ -353,7 +366,7 @@ export default {
     const chosen = points.find((p) => sameNum(p.phi, s.phi) && sameNum(p.eps, s.eps) && sameNum(p.L, s.pL)) || points[0] || null;
     html += `<div class="grid2"><div><div class="plots2"><div id="plot-nu-phi"></div><div id="plot-nu-eps"></div></div><div id="plot-nu-L"></div></div>
       <div class="panel"><h3 style="margin-top:0">Fit of B</h3>${fitSummary(doc, all)}</div></div>
-      <h3>Points (click one for its runs)</h3>${pointTable(doc, chosen) || `<p class="muted">No point with a critical force at L = ${esc(s.L)}.</p>`}
+      <h3>Points (click one for its runs)</h3>${pointTable(doc, chosen, new Footnotes('uni-notes')) || `<p class="muted">No point with a critical force at L = ${esc(s.L)}.</p>`}
       <h2 id="uni-run-title">One cosine run${chosen ? ` at φ = ${chosen.phi}, ε = ${chosen.eps}, L = ${chosen.L}` : ''}</h2><div id="uni-run"></div>`;
     el.innerHTML = html;
     wireL(el, ctx);
