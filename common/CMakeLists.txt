@@ -22,7 +22,7 @@ file(GLOB WETGRAN_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(wetgran_analysis STATIC ${WETGRAN_ANALYSIS_SOURCES})
 target_include_directories(wetgran_analysis PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_analysis PUBLIC wetgran_engine nlohmann_json::nlohmann_json Eigen3::Eigen
-                      PRIVATE wetgran_warnings)
+                      PRIVATE Boost::headers wetgran_warnings)
 
 # Human-readable output shared by wgsim and wgclient: number formats, plain-text tables, the fit report
 # (printed from the analysis layer's types).

@@ -1,0 +1,372 @@
+#include "wetgran/analysis/study_planner.h"
+
+#include <algorithm>
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/students_t.hpp>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "analysis/text.h"
+#include "wetgran/analysis/flow_curve_fit.h"
+
+namespace wetgran::analysis {
+
+using text::number;
+
+double StudyTarget::absolute(double sigma_a) const {
+  return kind == StudyTargetKind::Relative ? value * std::abs(sigma_a) : value;
+}
+
+const char* to_string(StudyActionKind k) { return k == StudyActionKind::Seed ? "seed" : "new_rate"; }
+
+const char* to_string(StudyVerdict v) {
+  switch (v) {
+    case StudyVerdict::Running: return "running";
+    case StudyVerdict::Met: return "met";
+    case StudyVerdict::BudgetSpent: return "budget_spent";
+    case StudyVerdict::OutOfReach: return "out_of_reach";
+    case StudyVerdict::ModelRejected: return "model_rejected";
+  }
+  return "running";
+}
+
+namespace {
+
+double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }
+
+// One rate of a (possibly hypothetical) design: what the fit's design matrix needs.
+struct DesignRate {
+  double shear_rate = 0;
+  double mean = 0;  // the rate mean, or the model's value at a rate not measured yet (F_c/D)
+  int runs = 0;     // runs with values
+};
+
+// var(a) of the weighted fit a + b gd^2 over the design, with var(m_i) = s2 m_i^2 / n_i; NaN when the
+// design cannot be fitted (fewer than 2 rates).
+double var_a_of(const std::vector<DesignRate>& design, double s2) {
+  FlowCurve c;
+  for (const auto& r : design) {
+    if (r.runs < 1 || !(r.mean > 0)) continue;
+    c.shear_rate.push_back(r.shear_rate);
+    c.value.push_back(r.mean);
+    c.err.push_back(std::sqrt(s2) * r.mean / std::sqrt(double(r.runs)));
+  }
+  if (c.size() < 2) return std::nan("");
+  return fit_quadratic(c).var_a;
+}
+
+// Measured facts of one rate: its cost per run and the fraction of its runs that gave a value.
+struct RateCost {
+  double shear_rate = 0;
+  int finished = 0, with_value = 0;
+  double cpu_per_run = 0;  // s
+  double yield() const { return finished > 0 ? double(with_value) / finished : 0; }
+};
+
+std::vector<RateCost> costs_of(const std::vector<StudyRate>& rates) {
+  std::vector<RateCost> out;
+  for (const auto& r : rates) {
+    if (r.cpu_seconds.empty()) continue;
+    out.push_back({r.shear_rate, int(r.cpu_seconds.size()), int(r.values.size()), mean(r.cpu_seconds)});
+  }
+  return out;
+}
+
+const RateCost* cost_at(const std::vector<RateCost>& costs, double rate) {
+  for (const auto& c : costs)
+    if (c.shear_rate == rate) return &c;
+  return nullptr;
+}
+
+// The measured rate nearest to `rate` (in log shear rate) among those whose runs gave values.
+const RateCost* nearest_measured(const std::vector<RateCost>& costs, double rate) {
+  const RateCost* best = nullptr;
+  for (const auto& c : costs) {
+    if (c.with_value == 0) continue;
+    if (!best || std::abs(std::log(c.shear_rate / rate)) < std::abs(std::log(best->shear_rate / rate))) best = &c;
+  }
+  return best;
+}
+
+std::string err_text(double e) { return number(e); }
+
+}  // namespace
+
+StudyEstimate estimate_sigma_a(const std::vector<StudyRate>& input) {
+  StudyEstimate e;
+  std::vector<const StudyRate*> rates;
+  for (const auto& r : input)
+    if (!r.values.empty() && mean(r.values) > 0) rates.push_back(&r);
+  std::sort(rates.begin(), rates.end(), [](auto* x, auto* y) { return x->shear_rate < y->shear_rate; });
+  if (rates.size() < 2) {
+    e.note = "the fit needs 2 or more shear rates with values (runs with accepted snapshots and a positive mean)";
+    return e;
+  }
+  double ss = 0;
+  int dof = 0;
+  for (const StudyRate* r : rates) {
+    const double m = mean(r->values);
+    for (double x : r->values) ss += (x / m - 1) * (x / m - 1);
+    dof += int(r->values.size()) - 1;
+  }
+  if (dof < 1) {
+    e.note = "the pooled variance needs a shear rate with 2 or more runs";
+    return e;
+  }
+  if (!(ss > 0)) {
+    e.note = "the runs at every rate have identical values, so there is no spread to weight the fit by";
+    return e;
+  }
+  e.pooled_dof = dof;
+  e.relative_variance = ss / dof;
+  FlowCurve c;
+  for (const StudyRate* r : rates) {
+    const double m = mean(r->values);
+    c.shear_rate.push_back(r->shear_rate);
+    c.value.push_back(m);
+    c.err.push_back(std::sqrt(e.relative_variance) * m / std::sqrt(double(r->values.size())));
+    e.fitted_rates.push_back(r->shear_rate);
+  }
+  const LinearFit fit = fit_quadratic(c);
+  e.defined = true;
+  e.sigma_a = fit.a;
+  e.b = fit.b;
+  e.sigma_a_se = fit.a_err();
+  e.t_factor = boost::math::quantile(boost::math::students_t(dof), 0.5 + kStudyErrorCoverage / 2);
+  e.sigma_a_err = e.t_factor * e.sigma_a_se;
+  e.chi2 = fit.chi2;
+  e.fit_dof = fit.dof;
+  if (fit.dof > 0)
+    e.p_value = boost::math::cdf(boost::math::complement(boost::math::fisher_f(fit.dof, dof), fit.chi2 / fit.dof));
+  return e;
+}
+
+StudyPlan plan_study(const StudyPlanInput& in) {
+  if (!(in.target.value > 0) || !std::isfinite(in.target.value))
+    throw std::invalid_argument("plan_study: the target must be a positive number");
+  if (in.batch < 1) throw std::invalid_argument("plan_study: batch must be 1 or more");
+  for (std::size_t i = 0; i < in.rates.size(); ++i)
+    for (std::size_t j = i + 1; j < in.rates.size(); ++j)
+      if (in.rates[i].shear_rate == in.rates[j].shear_rate)
+        throw std::invalid_argument("plan_study: shear rate " + number(in.rates[i].shear_rate) + " is given twice");
+
+  StudyPlan plan;
+  plan.estimate = estimate_sigma_a(in.rates);
+  const StudyEstimate& est = plan.estimate;
+  const std::vector<RateCost> costs = costs_of(in.rates);
+  double spent = 0;
+  for (const auto& r : in.rates) spent += std::accumulate(r.cpu_seconds.begin(), r.cpu_seconds.end(), 0.0);
+
+  if (!(in.budget_left > 0)) {
+    plan.verdict = StudyVerdict::BudgetSpent;
+    plan.reason = "the CPU budget is spent (" + number(spent) + " CPU s in the study's runs)";
+    return plan;
+  }
+
+  // The current design: every rate with finished runs (rates whose runs gave no value have runs = 0).
+  std::vector<DesignRate> design;
+  for (const auto& r : in.rates)
+    if (!r.cpu_seconds.empty() || !r.values.empty())
+      design.push_back({r.shear_rate, r.values.empty() ? 0 : mean(r.values), int(r.values.size())});
+  std::sort(design.begin(), design.end(), [](auto& x, auto& y) { return x.shear_rate < y.shear_rate; });
+  const auto usable = [](const DesignRate& r) { return r.runs >= 1 && r.mean > 0; };
+  // A rate whose first kStudyMinRunsPerRate finished runs all lacked values: the filter rejects it.
+  const auto dead = [&](const DesignRate& r) {
+    const RateCost* c = cost_at(costs, r.shear_rate);
+    return r.runs == 0 && c && c->finished >= kStudyMinRunsPerRate;
+  };
+
+  if (!est.defined) {
+    int alive = 0;
+    std::string dead_rates;
+    for (const auto& r : design) {
+      if (dead(r)) dead_rates += (dead_rates.empty() ? "" : ", ") + number(r.shear_rate);
+      else ++alive;
+    }
+    if (alive < 2 && !dead_rates.empty()) {
+      plan.verdict = StudyVerdict::OutOfReach;
+      plan.reason = "the filter rejected every snapshot of the runs at shear rate " + dead_rates +
+                    ": fewer than 2 shear rates can give values";
+      return plan;
+    }
+    // Fill the rates that can still give values up to kStudyMinRunsPerRate runs, fewest first.
+    std::vector<DesignRate> fill;
+    for (const auto& r : design)
+      if (!dead(r)) fill.push_back(r);
+    double cost_sum = 0;
+    for (int k = 0; k < in.batch; ++k) {
+      auto it = std::min_element(fill.begin(), fill.end(), [](auto& x, auto& y) { return x.runs < y.runs; });
+      if (it == fill.end() || it->runs >= kStudyMinRunsPerRate + 1) break;
+      const RateCost* c = cost_at(costs, it->shear_rate);
+      const double cpu = c ? c->cpu_per_run : 0;
+      if (cost_sum + cpu > in.budget_left) break;
+      cost_sum += cpu;
+      StudyAction a;
+      a.shear_rate = it->shear_rate;
+      a.expected_cpu = cpu;
+      a.reason = "no estimate yet (" + est.note + "): one more seed at shear rate " + number(it->shear_rate);
+      plan.actions.push_back(a);
+      ++it->runs;
+    }
+    if (plan.actions.empty()) {
+      plan.verdict = StudyVerdict::BudgetSpent;
+      plan.reason = "no estimate yet and the budget left (" + number(in.budget_left) + " CPU s) pays no further run";
+    } else {
+      plan.reason = "no estimate yet: " + est.note;
+    }
+    return plan;
+  }
+
+  const double s2 = est.relative_variance;
+  const double t = est.t_factor;
+  const double target_err = in.target.absolute(est.sigma_a);
+  const int fitted = int(est.fitted_rates.size());
+  bool all_full = true;
+  for (const auto& r : design)
+    if (usable(r) && r.runs < kStudyMinRunsPerRate) all_full = false;
+  const bool model_testable = est.p_value.has_value();
+
+  if (all_full && model_testable && *est.p_value < kStudyModelPValue) {
+    plan.verdict = StudyVerdict::ModelRejected;
+    plan.reason = "sigma = a + b*shear_rate^2 does not describe the rates: chi2/dof = " +
+                  number(est.chi2 / est.fit_dof) + " (F test p = " + number(*est.p_value) + " < " +
+                  number(kStudyModelPValue) + ")";
+    return plan;
+  }
+  const double se_target = target_err / t;
+  if (est.sigma_a_se > 0 && se_target > 0)
+    plan.projected_cpu_to_target =
+        std::max(0.0, spent * (est.sigma_a_se / se_target) * (est.sigma_a_se / se_target) - spent);
+  if (est.sigma_a_err <= target_err && all_full && fitted >= 3 && model_testable) {
+    plan.verdict = StudyVerdict::Met;
+    plan.reason = "sigma_a_err " + err_text(est.sigma_a_err) + " <= target " + err_text(target_err) + " with " +
+                  std::to_string(fitted) + " shear rates of " + std::to_string(kStudyMinRunsPerRate) +
+                  "+ runs each, and the quadratic law holds (F test p = " + number(*est.p_value) + ")";
+    plan.projected_cpu_to_target = 0;
+    return plan;
+  }
+  if (all_full && fitted >= 3 && plan.projected_cpu_to_target && *plan.projected_cpu_to_target > in.budget_left) {
+    plan.verdict = StudyVerdict::OutOfReach;
+    plan.reason = "at this design the target needs about " + number(*plan.projected_cpu_to_target) +
+                  " more CPU s (sigma_a_err falls as 1/sqrt(CPU)), more than the " + number(in.budget_left) +
+                  " CPU s left";
+    return plan;
+  }
+
+  // Greedy batch: the best action on the design as it will be after the actions already picked.
+  std::vector<DesignRate> state;
+  for (const auto& r : design)
+    if (usable(r)) state.push_back(r);
+  const auto model = [&](double rate) { return est.sigma_a + est.b * rate * rate; };
+  double cost_sum = 0;
+  int runs_picked = 0;
+  while (runs_picked < in.batch) {
+    const double var_now = var_a_of(state, s2);
+    int full_rates = 0;
+    bool sparse = false;
+    for (const auto& r : state) {
+      if (r.runs >= kStudyMinRunsPerRate) ++full_rates;
+      else sparse = true;
+    }
+    if (!sparse && int(state.size()) >= 3 && t * std::sqrt(var_now) <= target_err) break;  // enough predicted
+
+    std::vector<StudyAction> candidates;
+    std::vector<std::vector<DesignRate>> after;
+    const auto consider = [&](StudyActionKind kind, double rate, double mean_value, int runs, double cpu_per_run,
+                              std::string why) {
+      std::vector<DesignRate> next = state;
+      auto it = std::find_if(next.begin(), next.end(), [&](auto& r) { return r.shear_rate == rate; });
+      if (it == next.end()) {
+        next.push_back({rate, mean_value, runs});
+        std::sort(next.begin(), next.end(), [](auto& x, auto& y) { return x.shear_rate < y.shear_rate; });
+      } else {
+        it->runs += runs;
+      }
+      const double var_next = var_a_of(next, s2);
+      if (!std::isfinite(var_next)) return;
+      StudyAction a;
+      a.kind = kind;
+      a.shear_rate = rate;
+      a.runs = runs;
+      a.expected_cpu = cpu_per_run * runs;
+      a.predicted_err = t * std::sqrt(var_next);
+      a.score = a.expected_cpu > 0 ? (var_now - var_next) / a.expected_cpu : 0;
+      a.reason = std::move(why) + ": sigma_a_err " + err_text(t * std::sqrt(var_now)) + " -> " +
+                 err_text(a.predicted_err) + " predicted for " + number(a.expected_cpu) + " CPU s";
+      candidates.push_back(std::move(a));
+      after.push_back(std::move(next));
+    };
+    // One more seed at a rate of the fit; a rate that still needs runs is filled first.
+    for (const auto& r : state) {
+      const RateCost* c = cost_at(costs, r.shear_rate);
+      const RateCost* ref = c && c->with_value > 0 ? c : nearest_measured(costs, r.shear_rate);
+      if (!ref) continue;
+      const double per_value = ref->cpu_per_run * (ref->shear_rate / r.shear_rate) / ref->yield();
+      if (sparse && r.runs >= kStudyMinRunsPerRate) continue;
+      consider(StudyActionKind::Seed, r.shear_rate, r.mean, 1, per_value,
+               sparse ? "one more seed at shear rate " + number(r.shear_rate) + " (every rate of the fit needs " +
+                            std::to_string(kStudyMinRunsPerRate) + " runs)"
+                      : "one more seed at shear rate " + number(r.shear_rate));
+    }
+    if (!sparse) {
+      // New rates: below the lowest (where the offset is pinned), and between neighbours (the curvature).
+      std::vector<std::pair<double, std::string>> new_rates;
+      const DesignRate& low = state.front();
+      const RateCost* low_cost = cost_at(costs, low.shear_rate);
+      const bool low_accepts = !low_cost || low_cost->yield() >= 0.5;
+      const double below = low.shear_rate / kStudyLowerRateFactor;
+      if (below > in.shear_rate_min && low_accepts)
+        new_rates.push_back({below, "a new shear rate " + number(below) + " below the lowest (" +
+                                        std::to_string(kStudyMinRunsPerRate) + " seeds)"});
+      for (std::size_t i = 0; i + 1 < state.size(); ++i) {
+        const double mid = std::sqrt(state[i].shear_rate * state[i + 1].shear_rate);
+        new_rates.push_back({mid, "a new shear rate " + number(mid) + " between " + number(state[i].shear_rate) +
+                                      " and " + number(state[i + 1].shear_rate) + " (" +
+                                      std::to_string(kStudyMinRunsPerRate) + " seeds)"});
+      }
+      for (const auto& [rate, why] : new_rates) {
+        if (rate > in.shear_rate_max || cost_at(costs, rate)) continue;  // measured rates are seeds, not new
+        if (std::any_of(state.begin(), state.end(), [&](auto& r) { return r.shear_rate == rate; })) continue;
+        const RateCost* ref = nearest_measured(costs, rate);
+        if (!ref || !(model(rate) > 0)) continue;
+        // A run's CPU time scales as strain / shear_rate.
+        const double per_value = ref->cpu_per_run * (ref->shear_rate / rate) / ref->yield();
+        consider(StudyActionKind::NewRate, rate, model(rate), kStudyMinRunsPerRate, per_value,
+                 int(state.size()) < 3 ? why + "; the quadratic law's test needs 3 rates" : why);
+      }
+    }
+    // The best drop of var(sigma_a) per CPU second that the budget still pays; with fewer than 3 rates, a
+    // new rate first.
+    int best = -1;
+    const bool need_rate = !sparse && int(state.size()) < 3;
+    for (int i = 0; i < int(candidates.size()); ++i) {
+      if (cost_sum + candidates[i].expected_cpu > in.budget_left) continue;
+      if (need_rate && candidates[i].kind != StudyActionKind::NewRate &&
+          std::any_of(candidates.begin(), candidates.end(), [](auto& c) { return c.kind == StudyActionKind::NewRate; }))
+        continue;
+      if (best < 0 || candidates[i].score > candidates[best].score) best = i;
+    }
+    if (best < 0) break;
+    cost_sum += candidates[best].expected_cpu;
+    runs_picked += candidates[best].runs;
+    state = after[best];
+    plan.actions.push_back(candidates[best]);
+  }
+  if (plan.actions.empty()) {
+    plan.verdict = StudyVerdict::BudgetSpent;
+    plan.reason = "the budget left (" + number(in.budget_left) + " CPU s) pays no further run";
+    return plan;
+  }
+  std::string missing;
+  if (est.sigma_a_err > target_err)
+    missing = "sigma_a_err " + err_text(est.sigma_a_err) + " > target " + err_text(target_err);
+  if (!all_full)
+    missing += (missing.empty() ? "" : "; ") + std::string("a rate of the fit has fewer than ") +
+               std::to_string(kStudyMinRunsPerRate) + " runs";
+  if (fitted < 3) missing += (missing.empty() ? "" : "; ") + std::string("the fit has fewer than 3 shear rates");
+  plan.reason = missing;
+  return plan;
+}
+
+}  // namespace wetgran::analysis
