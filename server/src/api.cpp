@@ -53,6 +53,10 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
   r.add("GET", "/v1/sweeps/{id}", {"runs"}, [this](R, Q q, P p) { return get_sweep(q, p[0]); });
   r.add("DELETE", "/v1/sweeps/{id}", {}, [this](R, Q, P p) { return cancel_sweep(p[0]); });
   r.add("POST", "/v1/sweeps/{id}/retry", {}, [this](R, Q, P p) { return retry_sweep(p[0]); });
+  r.add("POST", "/v1/studies", {}, [this](R q, Q, P) { return submit_study(q); });
+  r.add("GET", "/v1/studies", {"limit", "cursor"}, [this](R, Q q, P) { return list_studies(q); });
+  r.add("GET", "/v1/studies/{id}", {}, [this](R, Q, P p) { return get_study(p[0]); });
+  r.add("DELETE", "/v1/studies/{id}", {}, [this](R, Q, P p) { return cancel_study(p[0]); });
   const auto point_and = [](std::vector<std::string> options) {
     options.insert(options.begin(), {"phi", "eps", "L"});
     return options;

@@ -67,6 +67,12 @@ class Api {
   // (POST .../retry); the other runs are left as they are.
   HttpResponse cancel_sweep(const std::string& id) const;
   HttpResponse retry_sweep(const std::string& id) const;
+  // studies (api_studies.cpp): DELETE ends a running study and cancels its queued and running runs that no
+  // sweep or other study has
+  HttpResponse submit_study(const HttpRequest& req) const;
+  HttpResponse list_studies(const Query& q) const;
+  HttpResponse get_study(const std::string& id) const;
+  HttpResponse cancel_study(const std::string& id) const;
   // analysis (api_analysis.cpp)
   HttpResponse fits(const Query& q) const;
   HttpResponse shear_bands(const Query& q) const;

@@ -15,6 +15,7 @@
 #include "executor_factory.h"
 #include "run_queue.h"
 #include "store.h"
+#include "study_manager.h"
 #include "wetgran/support/atomic_file.h"
 #include "wetgran/support/fnv1a.h"
 
@@ -164,6 +165,8 @@ int run_daemon(const DaemonConfig& config) {
   }
 
   queue.start();
+  StudyManager studies(*store, queue, config.admission);
+  studies.start();
   listener->run();
   Log::info("wgserverd listening on http://" + where + " (" + std::to_string(config.workers) + " " +
             queue.executor_name() + " workers, " + std::to_string(analysis.threads()) + " analysis threads" +
@@ -185,6 +188,7 @@ int run_daemon(const DaemonConfig& config) {
   for (auto& t : pool) t.join();
   // The fits still computing finish (their connections are closed); the waiting ones are dropped.
   analysis.shutdown();
+  studies.stop();  // no new batches while the running runs stop
 
   Log::info("HTTP stopped; stopping " + std::to_string(queue.running()) + " running runs (they stay queued)");
   queue.shutdown();

@@ -125,8 +125,31 @@ ALTER TABLE results ADD COLUMN cosine_digest TEXT;
 CREATE INDEX runs_protocol_point ON runs (protocol, eps, L, phi, state);
 )sql";
 
+// Studies (docs/api.md, Studies): a study's request, its state and what its planner last wrote (estimate,
+// decisions, history), and the runs it submitted (shared with sweeps and other studies by run identity).
+constexpr const char* kSchemaStudies = R"sql(
+CREATE TABLE studies (
+  seq        INTEGER PRIMARY KEY,
+  id         TEXT NOT NULL UNIQUE,
+  request    TEXT NOT NULL,
+  state      TEXT NOT NULL CHECK (state IN ('running','met','budget_spent','out_of_reach','model_rejected','cancelled')),
+  reason     TEXT NOT NULL DEFAULT '',
+  created_at REAL NOT NULL,
+  updated_at REAL NOT NULL,
+  progress   TEXT NOT NULL DEFAULT '{}'
+) STRICT;
+CREATE INDEX studies_state ON studies (state);
+CREATE TABLE study_runs (
+  study_seq INTEGER NOT NULL REFERENCES studies (seq) ON DELETE CASCADE,
+  run_seq   INTEGER NOT NULL REFERENCES runs (seq) ON DELETE CASCADE,
+  position  INTEGER NOT NULL,
+  PRIMARY KEY (study_seq, run_seq)
+) STRICT, WITHOUT ROWID;
+CREATE INDEX study_runs_run ON study_runs (run_seq);
+)sql";
+
 // kMigrations[v] migrates a store at schema version v to v + 1 (v = 0: an empty file).
-const std::vector<const char*> kMigrations = {kSchemaV1, kSchemaV2};
+const std::vector<const char*> kMigrations = {kSchemaV1, kSchemaV2, kSchemaStudies};
 
 std::string state_str(RunState s) { return std::string(to_string(s)); }
 
@@ -745,6 +768,150 @@ std::pair<int, int> Store::recover_interrupted() {
     }
     tx.commit();
     return std::make_pair(requeued, failed);
+  });
+}
+
+// --- studies ---
+
+namespace {
+
+constexpr const char* kStudyColumns =
+    "SELECT seq, id, request, state, reason, created_at, updated_at, progress FROM studies ";
+
+StudyRow read_study(const sql::Statement& st) {
+  StudyRow s;
+  s.seq = st.get_int(0);
+  s.id = st.get_text(1);
+  s.request = nlohmann::json::parse(st.get_text(2));
+  s.state = st.get_text(3);
+  s.reason = st.get_text(4);
+  s.created_at = st.get_double(5);
+  s.updated_at = st.get_double(6);
+  s.progress = nlohmann::json::parse(st.get_text(7));
+  return s;
+}
+
+std::optional<StudyRow> study_on(sql::Database& db, const std::string& id) {
+  auto st = db.prepare(std::string(kStudyColumns) + "WHERE id = ?");
+  st->bind(1, id);
+  if (!st->step()) return std::nullopt;
+  return read_study(*st);
+}
+
+}  // namespace
+
+std::pair<StudyRow, std::vector<SubmitOutcome>> Store::create_study(const nlohmann::json& request,
+                                                                    const nlohmann::json& progress,
+                                                                    const std::vector<RunSpec>& specs, int priority) {
+  return with_writer([&](sql::Database& db) {
+    sql::Transaction tx(db);
+    const double now = now_seconds();
+    auto st = db.prepare(
+        "INSERT INTO studies (id, request, state, created_at, updated_at, progress) "
+        "VALUES ('st' || (SELECT COALESCE(MAX(seq), 0) + 1 FROM studies), ?, 'running', ?, ?, ?) RETURNING id");
+    st->bind(1, request.dump()).bind(2, now).bind(3, now).bind(4, progress.dump());
+    st->step();
+    const std::string id = st->get_text(0);
+    st->reset();
+    std::vector<SubmitOutcome> runs;
+    int position = 0;
+    for (const auto& spec : specs) {
+      auto r = submit_locked(spec, priority, now);
+      auto link = db.prepare(
+          "INSERT OR IGNORE INTO study_runs (study_seq, run_seq, position) "
+          "VALUES ((SELECT seq FROM studies WHERE id = ?), ?, ?)");
+      link->bind(1, id).bind(2, r.run.seq).bind(3, position++).run();
+      runs.push_back(std::move(r));
+    }
+    tx.commit();
+    return std::make_pair(*study_on(db, id), std::move(runs));
+  });
+}
+
+std::optional<std::vector<SubmitOutcome>> Store::add_study_runs(const std::string& id,
+                                                                const std::vector<RunSpec>& specs, int priority,
+                                                                const nlohmann::json& progress) {
+  return with_writer([&](sql::Database& db) -> std::optional<std::vector<SubmitOutcome>> {
+    sql::Transaction tx(db);
+    auto study = study_on(db, id);
+    if (!study || study->state != "running") return std::nullopt;
+    const double now = now_seconds();
+    std::int64_t position = 0;
+    {
+      auto st = db.prepare("SELECT COALESCE(MAX(position), -1) + 1 FROM study_runs WHERE study_seq = ?");
+      st->bind(1, study->seq);
+      if (st->step()) position = st->get_int(0);
+    }
+    std::vector<SubmitOutcome> runs;
+    for (const auto& spec : specs) {
+      auto r = submit_locked(spec, priority, now);
+      auto link = db.prepare("INSERT OR IGNORE INTO study_runs (study_seq, run_seq, position) VALUES (?, ?, ?)");
+      link->bind(1, study->seq).bind(2, r.run.seq).bind(3, position++).run();
+      runs.push_back(std::move(r));
+    }
+    auto up = db.prepare("UPDATE studies SET progress = ?, updated_at = ? WHERE seq = ?");
+    up->bind(1, progress.dump()).bind(2, now).bind(3, study->seq).run();
+    tx.commit();
+    return runs;
+  });
+}
+
+bool Store::update_study(const std::string& id, const std::string& state, const std::string& reason,
+                         const nlohmann::json& progress) {
+  return with_writer([&](sql::Database& db) {
+    sql::Transaction tx(db);
+    auto st = db.prepare(
+        "UPDATE studies SET state = ?, reason = ?, progress = ?, updated_at = ? WHERE id = ? AND state = 'running'");
+    st->bind(1, state).bind(2, reason).bind(3, progress.dump()).bind(4, now_seconds()).bind(5, id).run();
+    const bool changed = db.changes() > 0;
+    tx.commit();
+    return changed;
+  });
+}
+
+std::optional<StudyRow> Store::get_study(const std::string& id) {
+  return with_reader([&](sql::Database& db) { return study_on(db, id); });
+}
+
+std::vector<StudyRow> Store::list_studies(std::int64_t after_seq, int limit) {
+  return with_reader([&](sql::Database& db) {
+    auto st = db.prepare(std::string(kStudyColumns) + "WHERE seq > ? ORDER BY seq LIMIT ?");
+    st->bind(1, after_seq).bind(2, limit);
+    std::vector<StudyRow> out;
+    while (st->step()) out.push_back(read_study(*st));
+    return out;
+  });
+}
+
+std::vector<std::string> Store::running_studies() {
+  return with_reader([&](sql::Database& db) {
+    auto st = db.prepare("SELECT id FROM studies WHERE state = 'running' ORDER BY seq");
+    std::vector<std::string> out;
+    while (st->step()) out.push_back(st->get_text(0));
+    return out;
+  });
+}
+
+std::vector<RunRow> Store::study_runs(const std::string& id) {
+  return with_reader([&](sql::Database& db) {
+    auto st = db.prepare(std::string(kRunColumns) +
+                         "JOIN study_runs x ON x.run_seq = r.seq JOIN studies t ON t.seq = x.study_seq "
+                         "WHERE t.id = ? ORDER BY x.position");
+    st->bind(1, id);
+    std::vector<RunRow> out;
+    while (st->step()) out.push_back(read_run(*st));
+    return out;
+  });
+}
+
+bool Store::run_shared(const std::string& run_id, const std::string& study_id) {
+  return with_reader([&](sql::Database& db) {
+    auto st = db.prepare(
+        "SELECT EXISTS (SELECT 1 FROM sweep_runs x JOIN runs r ON r.seq = x.run_seq WHERE r.id = ?1) OR "
+        "EXISTS (SELECT 1 FROM study_runs x JOIN runs r ON r.seq = x.run_seq JOIN studies t ON t.seq = x.study_seq "
+        "WHERE r.id = ?1 AND t.id <> ?2)");
+    st->bind(1, run_id).bind(2, study_id);
+    return st->step() && st->get_int(0) != 0;
   });
 }
 

@@ -118,6 +118,18 @@ struct CosineDigestRow {
   std::string json;
 };
 
+// A study (docs/api.md, Studies): its request as posted, its state ("running" or how it ended) and the
+// planner's last document (progress: estimate, decisions, history).
+struct StudyRow {
+  std::int64_t seq = 0;
+  std::string id;
+  nlohmann::json request;
+  std::string state = "running";
+  std::string reason;
+  double created_at = 0, updated_at = 0;
+  nlohmann::json progress = nlohmann::json::object();
+};
+
 struct StoreOptions {
   bool create = true;  // create the file if it does not exist
   int readers = 4;     // reader connections
@@ -129,7 +141,7 @@ struct StoreOptions {
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
   static constexpr std::int32_t kApplicationId = 0x57475244;  // "WGRD"
 
   // Opens or creates the store; takes an exclusive lock on it. Throws StoreError.
@@ -190,6 +202,27 @@ class Store {
   TransitionOutcome retry(const std::string& id);
   // At startup: every running run is queued again (or failed after max_attempts). Returns {requeued, failed}.
   std::pair<int, int> recover_interrupted();
+
+  // --- studies ---
+  // A running study and its starting runs (submitted as POST /v1/runs does, sharing existing runs), in one
+  // transaction.
+  std::pair<StudyRow, std::vector<SubmitOutcome>> create_study(const nlohmann::json& request,
+                                                               const nlohmann::json& progress,
+                                                               const std::vector<RunSpec>& specs, int priority);
+  // More runs of a running study and its new progress, in one transaction; nullopt (nothing changed) when the
+  // study is no longer running.
+  std::optional<std::vector<SubmitOutcome>> add_study_runs(const std::string& id, const std::vector<RunSpec>& specs,
+                                                           int priority, const nlohmann::json& progress);
+  // A running study's progress and, unless state is "running", how it ended. False when it was not running.
+  bool update_study(const std::string& id, const std::string& state, const std::string& reason,
+                    const nlohmann::json& progress);
+  std::optional<StudyRow> get_study(const std::string& id);
+  std::vector<StudyRow> list_studies(std::int64_t after_seq, int limit);
+  std::vector<std::string> running_studies();
+  // The study's runs in submission order.
+  std::vector<RunRow> study_runs(const std::string& id);
+  // Whether a run belongs to a sweep or to a study other than `study_id`.
+  bool run_shared(const std::string& run_id, const std::string& study_id);
 
   // --- write health ---
   // Whether the last write that changed the store, or failed, failed with a storage fault.

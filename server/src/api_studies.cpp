@@ -1,0 +1,159 @@
+// Handlers of /v1/studies (docs/api.md, Studies): a study to a target precision of sigma_a within a CPU
+// budget. POST stores the study and submits its starting design; the StudyManager plans the rest.
+#include <nlohmann/json.hpp>
+
+#include "api.h"
+#include "api_support.h"
+#include "clock.h"
+#include "log.h"
+#include "problem.h"
+#include "query.h"
+#include "run_queue.h"
+#include "store.h"
+#include "study_request.h"
+
+namespace wetgran::server {
+namespace {
+
+nlohmann::json target_json(const StudyRequest& s) {
+  return {{"kind", s.target.kind == analysis::StudyTargetKind::Relative ? "sigma_a_rel_err" : "sigma_a_abs_err"},
+          {"value", s.target.value}};
+}
+
+nlohmann::json member_or_null(const nlohmann::json& j, const char* key) {
+  return j.contains(key) ? j[key] : nlohmann::json(nullptr);
+}
+
+// The study's document; with `runs`, its runs (records) and their counts per state.
+nlohmann::json study_json(const StudyRow& s, const std::vector<RunRow>* runs, const RunQueue& queue) {
+  const StudyRequest req = study_request_from_json(s.request);
+  const nlohmann::json& p = s.progress;
+  const nlohmann::json estimate = member_or_null(p, "estimate");
+  const bool defined = estimate.is_object() && estimate.value("defined", false);
+  nlohmann::json j;
+  j["id"] = s.id;
+  j["state"] = s.state;
+  j["reason"] = s.reason;
+  j["created_at"] = iso8601(s.created_at);
+  j["updated_at"] = iso8601(s.updated_at);
+  j["request"] = s.request;
+  j["point"] = req.point;
+  j["target"] = target_json(req);
+  j["budget_cpu_seconds"] = req.budget_cpu_seconds;
+  j["sigma_a"] = defined ? estimate["sigma_a"] : nlohmann::json(nullptr);
+  j["sigma_a_err"] = defined ? estimate["sigma_a_err"] : nlohmann::json(nullptr);
+  j["target_err"] = member_or_null(p, "target_err");
+  j["estimate"] = estimate;
+  j["projected_cpu_to_target"] = member_or_null(p, "projected_cpu_to_target");
+  j["decisions"] = p.contains("decisions") ? p["decisions"] : nlohmann::json::array();
+  j["history"] = p.contains("history") ? p["history"] : nlohmann::json::array();
+  j["cpu_spent"] = p.value("cpu_spent", 0.0);
+  if (runs) {
+    double spent = 0;
+    std::map<std::string, int> counts;
+    for (RunState st : kRunStates) counts[std::string(to_string(st))] = 0;
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& r : *runs) {
+      if (r.state != RunState::Cancelled) spent += r.cpu_seconds.value_or(0);
+      ++counts[std::string(to_string(r.state))];
+      list.push_back(run_record_json(r, queue.live(r.id)));
+    }
+    j["cpu_spent"] = spent;  // of the finished runs now, which the planner may not have seen yet
+    j["counts"] = counts;
+    j["runs"] = std::move(list);
+  }
+  return j;
+}
+
+}  // namespace
+
+HttpResponse Api::submit_study(const HttpRequest& req) const {
+  const nlohmann::json body = parse_json_object(req);
+  const StudyRequest study = study_request_from_json(body);
+  const std::vector<RunSpec> specs = study_starting_runs(study);
+  admit_sweep_size(static_cast<double>(specs.size()), options_.admission);
+  admit_sweep(specs, options_.admission);
+  nlohmann::json progress;
+  progress["decisions"] = nlohmann::json::array(
+      {{{"cpu_seconds", 0.0},
+        {"action", "start"},
+        {"shear_rates", study.shear_rates},
+        {"runs", specs.size()},
+        {"reason", "the starting design: " + std::to_string(study.shear_rates.size()) + " shear rates x " +
+                       std::to_string(study.seeds_per_rate) + " seeds"}}});
+  progress["history"] = nlohmann::json::array();
+  const auto [row, runs] = store_.create_study(body, progress, specs, study.priority);
+  int created = 0;
+  for (const auto& r : runs) created += r.kind != SubmitKind::Existing;
+  if (created > 0) queue_.notify();
+  Log::info("study " + row.id + " created: " + std::to_string(runs.size()) + " starting runs (" +
+            std::to_string(created) + " queued, " + std::to_string(runs.size() - created) + " existing)");
+  const std::vector<RunRow> rows = store_.study_runs(row.id);
+  auto resp = json_response(202, study_json(row, &rows, queue_));
+  resp.set("Location", "/v1/studies/" + row.id);
+  return resp;
+}
+
+HttpResponse Api::list_studies(const Query& q) const {
+  const int limit = static_cast<int>(q.integer("limit", 1, 1000, "integer [1, 1000]").value_or(100));
+  auto rows = store_.list_studies(parse_cursor(q.text("cursor")), limit + 1);
+  const bool more = static_cast<int>(rows.size()) > limit;
+  if (more) rows.resize(static_cast<std::size_t>(limit));
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& s : rows) list.push_back(study_json(s, nullptr, queue_));
+  nlohmann::json j;
+  j["studies"] = std::move(list);
+  j["next_cursor"] = more ? nlohmann::json(std::to_string(rows.back().seq)) : nlohmann::json(nullptr);
+  return json_response(200, j);
+}
+
+HttpResponse Api::get_study(const std::string& id) const {
+  auto s = store_.get_study(id);
+  if (!s) throw not_found("no study with id '" + id + "'", "id", "the id of an existing study");
+  const std::vector<RunRow> runs = store_.study_runs(id);
+  return json_response(200, study_json(*s, &runs, queue_));
+}
+
+HttpResponse Api::cancel_study(const std::string& id) const {
+  auto s = store_.get_study(id);
+  if (!s) throw not_found("no study with id '" + id + "'", "id", "the id of an existing study");
+  nlohmann::json progress = s->progress;
+  if (!progress.contains("decisions") || !progress["decisions"].is_array()) progress["decisions"] = nlohmann::json::array();
+  progress["decisions"].push_back({{"cpu_seconds", progress.value("cpu_spent", 0.0)},
+                                   {"action", "stop"},
+                                   {"state", "cancelled"},
+                                   {"reason", "cancelled by a user"}});
+  if (!store_.update_study(id, "cancelled", "cancelled by a user", progress))
+    throw conflict("study " + id + " is " + store_.get_study(id)->state + " and cannot be cancelled", "state",
+                   "running");
+  std::vector<std::string> changed;
+  int unchanged = 0, shared = 0;
+  for (const auto& r : store_.study_runs(id)) {
+    if (r.state != RunState::Queued && r.state != RunState::Running) {
+      ++unchanged;
+      continue;
+    }
+    if (store_.run_shared(r.id, id)) {  // another sweep or study still wants it
+      ++unchanged;
+      ++shared;
+      continue;
+    }
+    const auto out = store_.cancel(r.id);
+    if (out.status != Transition::Ok) {
+      ++unchanged;
+      continue;
+    }
+    if (out.previous == RunState::Running) queue_.stop_run(r.id);
+    changed.push_back(r.id);
+  }
+  Log::info("study " + id + " cancelled: " + std::to_string(changed.size()) + " runs cancelled, " +
+            std::to_string(shared) + " kept for other sweeps or studies");
+  return json_response(200, {{"id", id},
+                             {"action", "cancel"},
+                             {"changed", changed.size()},
+                             {"unchanged", unchanged},
+                             {"shared", shared},
+                             {"runs", changed}});
+}
+
+}  // namespace wetgran::server

@@ -1,0 +1,55 @@
+// StudyManager: the daemon's side of studies (docs/api.md, Studies). A thread looks at every running study
+// whenever it is notified and at least every kStudyPoll; a study whose runs are all finished (its last batch
+// is done) is refitted and planned (analysis/study_planner.h): it either ends (met, budget_spent,
+// out_of_reach, model_rejected) or gets its next batch of runs, submitted as POST /v1/runs submits them.
+// All of a study's state is in the store, so after a restart a running study is planned again from its runs.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "admission.h"
+#include "wetgran/analysis/digest.h"
+
+namespace wetgran::server {
+
+class Store;
+class RunQueue;
+
+inline constexpr std::chrono::milliseconds kStudyPoll{500};
+
+class StudyManager {
+ public:
+  StudyManager(Store& store, RunQueue& queue, AdmissionLimits admission);
+  ~StudyManager();
+  StudyManager(const StudyManager&) = delete;
+  StudyManager& operator=(const StudyManager&) = delete;
+
+  void start();
+  void stop();    // waits for a planning pass in progress
+  void notify();  // a study was created or a run finished
+  // One pass over the running studies (what the thread does); errors are logged, not thrown.
+  void step();
+
+ private:
+  void plan(const std::string& id);
+  // The digest of a done run under the study's filter (cached); nullopt when the result cannot be digested.
+  std::optional<analysis::RunDigest> digest_of(const std::string& run_id, const analysis::FilterOptions& filter);
+  void loop();
+
+  Store& store_;
+  RunQueue& queue_;
+  AdmissionLimits admission_;
+  std::map<std::string, std::optional<analysis::RunDigest>> digests_;  // by run id and filter
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool wake_ = true, stopping_ = false;
+  std::thread thread_;
+};
+
+}  // namespace wetgran::server

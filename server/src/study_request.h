@@ -1,0 +1,49 @@
+// A study's request (POST /v1/studies, docs/api.md, Studies): the point with the shear protocol's fixed run
+// options, the target precision of sigma_a, the CPU budget, the starting design and the analysis options.
+// The daemon reads the stored request with the same parser, so a study is planned from what was accepted.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wetgran/analysis/filter.h"
+#include "wetgran/analysis/study_planner.h"
+#include "wetgran/field_range.h"
+#include "wetgran/run_spec.h"
+
+namespace wetgran::server {
+
+// The ranges and defaults of a study's own fields (the run options are the run-parameter table's).
+inline constexpr FieldRange kStudyRelErrRange{0, 1, true, false};    // target.sigma_a_rel_err
+inline constexpr FieldRange kStudyAbsErrRange{0, 1e3, true, false};  // target.sigma_a_abs_err, F_c/D
+inline constexpr FieldRange kStudyBudgetRange{0, 1e8, true, false};  // budget.cpu_seconds, s
+inline constexpr int kStudySeedsMin = 2, kStudySeedsMax = 100;       // design.seeds_per_rate
+inline constexpr int kStudyDefaultSeeds = 3;
+inline constexpr std::size_t kStudyRatesMin = 2, kStudyRatesMax = 20;  // design.shear_rates
+// The starting design of docs/validation.md and scripts/main-job.sh.
+inline const std::vector<double> kStudyDefaultRates = {0.02, 0.05, 0.1};
+
+struct StudyRequest {
+  nlohmann::json point;  // the run parameters besides shear_rate and seed
+  analysis::StudyTarget target;
+  double budget_cpu_seconds = 0;
+  std::vector<double> shear_rates;  // the starting design, ascending
+  int seeds_per_rate = kStudyDefaultSeeds;
+  analysis::FilterOptions filter;   // the analysis options' uniform-shear filter
+  nlohmann::json analysis = nlohmann::json::object();  // the analysis options as posted
+  int priority = 0;
+};
+
+// Throws ApiError (400 for a protocol other than shear, 422 for a bad field) or ValidationError naming the
+// field ("point.phi", "target.sigma_a_rel_err", ...).
+StudyRequest study_request_from_json(const nlohmann::json& body);
+
+// The run of the study at a shear rate and seed: the point's parameters with those two, validated.
+RunSpec study_run_spec(const StudyRequest& study, double shear_rate, std::uint64_t seed);
+
+// Every run of the starting design (rates x seeds 1..seeds_per_rate).
+std::vector<RunSpec> study_starting_runs(const StudyRequest& study);
+
+}  // namespace wetgran::server
