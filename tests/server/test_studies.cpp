@@ -76,7 +76,7 @@ TEST(Studies, TinyBudgetEndsSpent) {
   ASSERT_EQ(r.status, 202) << r.body;
   const auto s = wait_finished(c, r.json()["id"]);
   EXPECT_EQ(s["state"], "budget_spent") << s.dump(1);
-  EXPECT_FALSE(s["reason"].get<std::string>().empty());
+  EXPECT_EQ(s["reason"].get<std::string>().rfind("the CPU budget is spent", 0), 0u) << s["reason"];
   EXPECT_EQ(s["runs"].size(), 9u);  // the starting design only
 }
 

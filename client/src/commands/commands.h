@@ -31,6 +31,7 @@ Command add_cancel(CLI::App& app);
 Command add_list(CLI::App& app);
 Command add_retry(CLI::App& app);
 Command add_health(CLI::App& app);
+Command add_study(CLI::App& app);  // study.cpp
 
 std::vector<Command> add_all_commands(CLI::App& app);
 
