@@ -22,8 +22,12 @@ export function missingNote(fit) {
 }
 
 // The daemon's flags on a Herschel–Bulkley fit (docs/analysis.md: flagged, never "fixed", when n < 1 or a < 0,
-// the failure of paper §III.C), as short reasons.
-const HB_FLAGS = { n_below_1: 'n < 1', negative_offset: 'a < 0' };
+// the failure of paper §III.C, or with no degree of freedom), as short reasons.
+const HB_FLAGS = {
+  n_below_1: 'n < 1',
+  negative_offset: 'a < 0',
+  no_degrees_of_freedom: 'no degree of freedom: 3 rates for 3 parameters',
+};
 
 // The HB exponent of a component: n ± its error; "flagged" with the daemon's reasons instead of a number when
 // the fit is flagged or did not converge (a degenerate n such as 10⁻⁴ means nothing); "—" with the reason
