@@ -25,19 +25,8 @@ for b in podman debootstrap git; do
 done
 
 # 1. Debian 12 minbase from the apt mirror (no container registry), cached in $W
-if ! podman image exists localhost/deb12-minbase:latest; then
-  if [ ! -s "$W/deb12-minbase.tar" ]; then
-    MIRROR=$(awk '/^URIs:/{print $2; exit}' /etc/apt/sources.list.d/debian.sources 2>/dev/null || true)
-    [ -n "$MIRROR" ] || MIRROR=$(awk '$1=="deb"{print $2; exit}' /etc/apt/sources.list)
-    stamp "debootstrap bookworm minbase from $MIRROR"
-    rm -rf "$W/rootfs"
-    debootstrap --variant=minbase bookworm "$W/rootfs" "$MIRROR" > "$W/debootstrap.log" 2>&1
-    rm -rf "$W/rootfs"/var/cache/apt/archives/*.deb "$W/rootfs"/var/lib/apt/lists/*
-    tar -C "$W/rootfs" --numeric-owner -cf "$W/deb12-minbase.tar" .
-    rm -rf "$W/rootfs"
-  fi
-  podman import "$W/deb12-minbase.tar" localhost/deb12-minbase:latest > /dev/null
-fi
+source "$here/scripts/deb12-minbase.sh"
+deb12_minbase "$W"
 stamp "base image localhost/deb12-minbase ready"
 
 # 2. the committed tree, as a fresh clone would have it

@@ -26,17 +26,8 @@ done
 
 # 1. base image from debootstrap (no registry)
 if ! podman image exists docker.io/library/debian:bookworm; then
-  if [ ! -s "$W/deb12-minbase.tar" ]; then
-    MIRROR=$(awk '/^URIs:/{print $2; exit}' /etc/apt/sources.list.d/debian.sources 2>/dev/null || true)
-    [ -n "$MIRROR" ] || MIRROR=$(awk '$1=="deb"{print $2; exit}' /etc/apt/sources.list)
-    stamp "debootstrap bookworm from $MIRROR"
-    rm -rf "$W/rootfs"
-    debootstrap --variant=minbase bookworm "$W/rootfs" "$MIRROR" > "$W/debootstrap.log" 2>&1
-    rm -rf "$W/rootfs"/var/cache/apt/archives/*.deb "$W/rootfs"/var/lib/apt/lists/*
-    tar -C "$W/rootfs" --numeric-owner -cf "$W/deb12-minbase.tar" .
-    rm -rf "$W/rootfs"
-  fi
-  podman import "$W/deb12-minbase.tar" localhost/deb12-minbase:latest > /dev/null
+  source "$here/scripts/deb12-minbase.sh"
+  deb12_minbase "$W"
   podman tag localhost/deb12-minbase:latest docker.io/library/debian:bookworm
   stamp "base image docker.io/library/debian:bookworm ready"
 fi
