@@ -21,6 +21,12 @@ struct Progress {
   double wall_seconds = 0;
 };
 
+// The run a longer run extends and the checkpoint of its final state (RunControl::continue_from).
+struct Continuation {
+  RunSpec parent;
+  std::string_view checkpoint;
+};
+
 struct RunControl {
   std::function<void(const Progress&)> on_progress;  // called about every 0.5 % of the run; may be empty
   const std::atomic<bool>* stop = nullptr;           // set to true to cancel: result.status = "cancelled"
@@ -36,6 +42,15 @@ struct RunControl {
   // uninterrupted run's except for the timings and resumed_at_steps. run_simulation throws CheckpointError
   // before running when they do not belong to this run and engine build.
   const std::string* resume_from = nullptr;
+
+  // Extending a run (docs/engine.md, Extending a run): the state after the last step of a run that reaches its
+  // end, handed to on_final_checkpoint once (the bytes are valid during the call); a longer run that extends
+  // this one (wetgran/run_extension.h) continues from it with continue_from. The result is bit-identical to
+  // the longer run's from step 0 except for the timings (they add the parent's), resumed_at_steps (it adds the
+  // parent's last step) and continued_from. run_simulation throws CheckpointError before running when this
+  // run does not extend the parent or the bytes are not the parent's final state. Not used with resume_from.
+  std::function<void(std::string_view bytes)> on_final_checkpoint;
+  const Continuation* continue_from = nullptr;
 };
 
 // Runs one simulation. Validates the spec first (throws ValidationError), then any checkpoint to resume from

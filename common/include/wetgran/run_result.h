@@ -76,6 +76,10 @@ struct RunResult {
   // The steps after which the run was continued from a checkpoint (RunControl::resume_from), in order;
   // empty for a run that went through in one piece. Written to JSON only when not empty.
   std::vector<std::int64_t> resumed_at_steps;
+  // The spec_hash (run id) of the run whose final state this run continued (RunControl::continue_from; also
+  // when it was resumed since), empty for a run computed from step 0. Not in to_json: wgsim writes it into
+  // the result's provenance.
+  std::string continued_from;
   std::vector<Snapshot> snapshots;
   struct Summary {
     Stress stress_mean;           // mean over all snapshots (unfiltered)

@@ -29,11 +29,14 @@ class ArrestWatch {
   ArrestWatch() = default;
   // window_steps >= 1: arrest_window in steps (run_length.h, steps_for_time); total_steps of the run.
   ArrestWatch(std::int64_t window_steps, std::int64_t total_steps, double dt)
-      : window_steps_(window_steps),
-        every_(std::max<std::int64_t>({1, window_steps / 64, total_steps / kMaxSamples + 1})),
-        dt_(dt) {
+      : window_steps_(window_steps), every_(sample_interval(window_steps, total_steps)), dt_(dt) {
     steps_.push_back(0);
     x_.push_back(0.0);
+  }
+
+  // Steps between the samples of X in a run of total_steps with that window.
+  static std::int64_t sample_interval(std::int64_t window_steps, std::int64_t total_steps) {
+    return std::max<std::int64_t>({1, window_steps / 64, total_steps / kMaxSamples + 1});
   }
 
   // The flow amplitude at t = 0.

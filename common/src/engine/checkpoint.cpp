@@ -25,7 +25,8 @@ std::string seal_checkpoint(const RunSpec& spec, const CheckpointHistory& histor
                             const std::function<void(StateWriter&)>& write_state, std::size_t state_size_hint) {
   const std::string run = canonical_string(spec);
   StateWriter w;
-  w.reserve(kMinBytes + 64 + run.size() + 8 * history.resumed_at_steps.size() + state_size_hint);
+  w.reserve(kMinBytes + 72 + run.size() + history.continued_from.size() + 8 * history.resumed_at_steps.size() +
+            state_size_hint);
   w.append(kCheckpointMagic);  // the magic has no length prefix
   w.put(kCheckpointFormat);
   w.put(std::string_view(kEngineVersion));
@@ -33,6 +34,7 @@ std::string seal_checkpoint(const RunSpec& spec, const CheckpointHistory& histor
   w.put(history.resumed_at_steps);
   w.put(history.cpu_seconds);
   w.put(history.wall_seconds);
+  w.put(std::string_view(history.continued_from));
   const std::size_t length_at = w.size();
   w.put<std::uint64_t>(0);
   write_state(w);
@@ -75,6 +77,7 @@ OpenedCheckpoint open_checkpoint(const RunSpec& spec, std::string_view bytes) {
   r.get(c.history.resumed_at_steps);
   r.get(c.history.cpu_seconds);
   r.get(c.history.wall_seconds);
+  r.get(c.history.continued_from);
   const auto state_size = r.get<std::uint64_t>();
   if (state_size != r.left()) refuse("its state length does not match its size");
   c.state = body.substr(body.size() - state_size);

@@ -5,7 +5,8 @@
 //   engine       u64 length + bytes: kEngineVersion of the writer
 //   run          u64 length + bytes: canonical_string of the run's parameters (run_spec.h)
 //   history      u64 count + i64 each: the steps the run was resumed at so far; f64 CPU and f64 wall seconds
-//                spent so far (the timings the result adds up; not part of the state)
+//                spent so far (the timings the result adds up; not part of the state); u64 length + bytes:
+//                the run id (spec_hash) of the run whose final state this run continued, empty when none
 //   state        u64 length + bytes: the Simulation's state (simulation_checkpoint.cpp)
 //   crc32        u32: zlib's CRC-32 of every byte before it
 // The magic, the format field and the trailing CRC-32 keep their places in every format version, so a
@@ -26,12 +27,13 @@ namespace wetgran::engine {
 
 inline constexpr std::string_view kCheckpointMagic{"WGCKPT\r\n", 8};
 // Bump when the layout above or the state's encoding changes: checkpoints of another format are refused.
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+inline constexpr std::uint32_t kCheckpointFormat = 2;
 
-// What a run did before this checkpoint beyond its state: resumes and time spent.
+// What a run did before this checkpoint beyond its state: resumes, time spent, the run it continued.
 struct CheckpointHistory {
   std::vector<std::int64_t> resumed_at_steps;
   double cpu_seconds = 0, wall_seconds = 0;
+  std::string continued_from;
 };
 
 // The checkpoint bytes of run `spec` with the state that write_state writes (into the checkpoint's own

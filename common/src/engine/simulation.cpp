@@ -112,22 +112,13 @@ void Simulation::setup(RunResult& res) {
 }
 
 void Simulation::schedule() {
-  time_scale_ = time_per_strain(spec_.shear_rate);
-  // The spec's validation keeps this within kMaxSteps (wetgran/run_limits.h), far inside int64.
-  steps_total_ = static_cast<std::int64_t>(step_count(spec_.strain, spec_.shear_rate, dt_));
-  skip_step_ = std::clamp<std::int64_t>(std::llround(spec_.strain_skip * time_scale_ / dt_), 0, steps_total_);
-  for (int k = 0; k < spec_.snapshots; ++k) {
-    const double s = spec_.snapshots == 1
-                         ? spec_.strain
-                         : spec_.strain_skip + k * (spec_.strain - spec_.strain_skip) / (spec_.snapshots - 1);
-    snapshot_steps_.push_back(std::clamp<std::int64_t>(std::llround(s * time_scale_ / dt_), 1, steps_total_));
-  }
-  window_from_ = spec_.snapshots == 1 ? skip_step_ : snapshot_steps_.front();
-  // A window longer than the run cannot be met: it is clamped to one step more than the run (no arrest),
-  // which also keeps the cast in range for any dt the validation accepts.
-  const double arrest_window_steps =
-      std::min(steps_for_time(spec_.arrest_window, dt_), static_cast<double>(steps_total_) + 1);
-  arrest_ = ArrestWatch(static_cast<std::int64_t>(arrest_window_steps), steps_total_, dt_);
+  const StepSchedule s = step_schedule(spec_, dt_);
+  time_scale_ = s.time_scale;
+  steps_total_ = s.steps_total;
+  skip_step_ = s.skip_step;
+  snapshot_steps_ = s.snapshot_steps;
+  window_from_ = s.window_from;
+  arrest_ = ArrestWatch(s.arrest_window_steps, steps_total_, dt_);
 }
 
 bool Simulation::state_read_after(std::int64_t n) const {
@@ -226,6 +217,8 @@ RunResult Simulation::run() {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = support::thread_cpu_seconds();
   if (control_.resume_from) resume(*control_.resume_from);
+  else if (control_.continue_from) continue_run(*control_.continue_from);
+  res.continued_from = history_.continued_from;
   // Timings add up over the parts of a resumed run.
   auto wall = [&] {
     return history_.wall_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -274,6 +267,12 @@ RunResult Simulation::run() {
         break;
       }
       if (checkpointing && checkpoints.due(n)) hand_out_checkpoint(n);
+      if (n == steps_total_ && control_.on_final_checkpoint) {
+        CheckpointHistory h = history_;
+        h.cpu_seconds = cpu();
+        h.wall_seconds = wall();
+        control_.on_final_checkpoint(checkpoint(h));
+      }
       if (control_.on_progress && (n % progress_every == 0 || n == steps_total_)) {
         control_.on_progress(Progress{static_cast<double>(n) / steps_total_, n, steps_total_, wall()});
       }

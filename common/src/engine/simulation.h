@@ -27,6 +27,7 @@
 #include "engine/particles.h"
 #include "engine/run_length.h"
 #include "engine/state_stream.h"
+#include "engine/step_schedule.h"
 #include "engine/stripe_profile.h"
 #include "engine/time_step.h"
 #include "wetgran/engine.h"
@@ -101,6 +102,9 @@ class Simulation {
   void restore_state(StateReader& r);
   // Opens and restores a checkpoint into this freshly constructed simulation; throws CheckpointError.
   void resume(std::string_view bytes);
+  // Restores the final checkpoint of the run this one extends (RunControl::continue_from); throws
+  // CheckpointError when this run does not extend it or the bytes are not its final state.
+  void continue_run(const Continuation& from);
   void take_snapshot(RunResult& res, std::int64_t n);
   double energy_now(const StripeProfile& prof, PairSums* out = nullptr) const;
   void check_energy(std::int64_t n, double energy);

@@ -2,9 +2,11 @@
 // fixed order. What the run's parameters determine (dt, the step schedule, the force laws) is computed anew
 // by the resumed run and not saved; nothing draws random numbers after the initial packing, so there is no
 // generator state either.
+#include <algorithm>
 #include <utility>
 
 #include "engine/simulation.h"
+#include "wetgran/run_extension.h"
 
 namespace wetgran::engine {
 namespace {
@@ -155,6 +157,36 @@ void Simulation::resume(std::string_view bytes) {
   StateReader r(c.state);
   restore_state(r);
   history_ = c.history;
+  history_.resumed_at_steps.push_back(step_);
+  res_.resumed_at_steps = history_.resumed_at_steps;
+  resumed_ = true;
+}
+
+void Simulation::continue_run(const Continuation& from) {
+  const auto refuse = [](const std::string& why) { throw CheckpointError("continuation refused: " + why); };
+  if (const std::string why = extension_mismatch(from.parent, spec_); !why.empty())
+    refuse("this run does not extend the parent: " + why);
+  const OpenedCheckpoint c = open_checkpoint(from.parent, from.checkpoint);
+  schedule();
+  // The parent's state holds what it did on its own schedule (same dt: nothing dt depends on differs): that
+  // must be the start of this run's, or continuing would not give this run's bits.
+  const StepSchedule parent = step_schedule(from.parent, dt_), own = step_schedule(spec_, dt_);
+  const std::size_t taken = parent.snapshot_steps.size();
+  if (parent.skip_step != own.skip_step || parent.window_from != own.window_from ||
+      taken >= own.snapshot_steps.size() ||
+      !std::equal(parent.snapshot_steps.begin(), parent.snapshot_steps.end(), own.snapshot_steps.begin()) ||
+      own.snapshot_steps[taken] <= parent.steps_total)
+    refuse("the parent's snapshot steps are not the first ones of this run");
+  if (cosine_ && ArrestWatch::sample_interval(parent.arrest_window_steps, parent.steps_total) !=
+                     ArrestWatch::sample_interval(own.arrest_window_steps, own.steps_total))
+    refuse("the parent sampled the flow for the arrest at another interval (its arrest_window or length differs)");
+  StateReader r(c.state);
+  restore_state(r);
+  if (step_ != parent.steps_total)
+    refuse("the checkpoint is of step " + std::to_string(step_) + ", not of the parent's last step " +
+           std::to_string(parent.steps_total));
+  history_ = c.history;
+  history_.continued_from = spec_hash(from.parent);
   history_.resumed_at_steps.push_back(step_);
   res_.resumed_at_steps = history_.resumed_at_steps;
   resumed_ = true;

@@ -1,0 +1,198 @@
+// Extending a run (docs/engine.md, Extending a run): a run continued from the final checkpoint of the run it
+// extends gives the result of the same run computed from step 0, bit for bit (timings, resumed_at_steps and
+// continued_from aside), for both integrators and both protocols, also extended twice; a continuation that
+// would not give those bits is refused with CheckpointError; extended_run keeps the snapshot spacing and names
+// the field and the allowed values when it cannot.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wetgran/engine.h"
+#include "wetgran/run_extension.h"
+
+using namespace wetgran;
+
+namespace {
+
+RunSpec shear_spec(const char* integrator) {
+  return run_spec_from_json({{"phi", 0.78},       {"eps", 0.05},     {"shear_rate", 0.1}, {"L", 20.0},
+                             {"seed", 5},         {"strain", 0.6},   {"strain_skip", 0.3}, {"snapshots", 4},
+                             {"integrator", integrator}, {"frame", true}});
+}
+
+// The force ramps down to zero and the flow arrests at t ~ 10, within the parent: the child's arrest time is
+// the parent's, found again from the samples the parent took.
+RunSpec cosine_spec() {
+  return run_spec_from_json({{"protocol", "cosine"}, {"phi", 0.7},          {"eps", 0.1},      {"L", 10.0},
+                             {"seed", 2},            {"force_start", 0.2},  {"force_amplitude", 0.0},
+                             {"ramp_time", 5.0},     {"time", 16.0},        {"time_skip", 4.0}, {"arrest_window", 2.0},
+                             {"snapshots", 4}});
+}
+
+std::string physics(const RunResult& r) {
+  nlohmann::json j = to_json(r);
+  j.erase("cpu_seconds");
+  j.erase("wall_seconds");
+  j.erase("resumed_at_steps");
+  return j.dump();
+}
+
+struct Finished {
+  RunResult result;
+  std::string final_checkpoint;
+};
+Finished run_keeping_final(const RunSpec& spec, const Continuation* from = nullptr) {
+  Finished f;
+  RunControl c;
+  c.continue_from = from;
+  c.on_final_checkpoint = [&](std::string_view bytes) { f.final_checkpoint = std::string(bytes); };
+  f.result = run_simulation(spec, c);
+  return f;
+}
+
+void expect_refused(const RunSpec& child, const Continuation& from, const std::string& what) {
+  RunControl c;
+  c.continue_from = &from;
+  try {
+    const RunResult r = run_simulation(child, c);
+    ADD_FAILURE() << "continued, status " << to_string(r.status);
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
+struct Case {
+  std::string name;
+  RunSpec parent;
+  double strain;
+};
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
+}  // namespace
+
+class Extension : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Extension, ContinuedChildEqualsTheChildFromStepZero) {
+  const RunSpec& parent = GetParam().parent;
+  const Finished p = run_keeping_final(parent);
+  ASSERT_EQ(p.result.status, RunStatus::Ok) << p.result.error;
+  ASSERT_FALSE(p.final_checkpoint.empty()) << "a run that reaches its end hands out its final state";
+  const RunSpec child = extended_run(parent, GetParam().strain);
+  EXPECT_EQ(child.snapshots, parent.snapshots + 3);
+  const RunResult fresh = run_simulation(child);
+  ASSERT_EQ(fresh.status, RunStatus::Ok) << fresh.error;
+  ASSERT_GT(fresh.steps, p.result.steps);
+
+  const Continuation from{parent, p.final_checkpoint};
+  const Finished c = run_keeping_final(child, &from);
+  ASSERT_EQ(c.result.status, RunStatus::Ok) << c.result.error;
+  EXPECT_EQ(physics(c.result), physics(fresh)) << "snapshots, summary, frame, ledger: every bit";
+  EXPECT_EQ(c.result.continued_from, spec_hash(parent));
+  EXPECT_EQ(c.result.resumed_at_steps, std::vector<std::int64_t>{p.result.steps});
+  EXPECT_GE(c.result.cpu_seconds, p.result.cpu_seconds) << "the timings add the parent's";
+  EXPECT_TRUE(fresh.continued_from.empty());
+  if (parent.protocol == Protocol::Cosine) {
+    EXPECT_TRUE(fresh.summary.arrest.arrested);
+  }
+
+  // And once more, from the child's own final state.
+  const RunSpec grandchild = extended_run(child, child.strain + 2 * (child.strain - child.strain_skip) / (child.snapshots - 1));
+  const Continuation from_child{child, c.final_checkpoint};
+  const Finished g = run_keeping_final(grandchild, &from_child);
+  ASSERT_EQ(g.result.status, RunStatus::Ok) << g.result.error;
+  EXPECT_EQ(physics(g.result), physics(run_simulation(grandchild)));
+  EXPECT_EQ(g.result.continued_from, spec_hash(child));
+  EXPECT_EQ(g.result.resumed_at_steps, (std::vector<std::int64_t>{p.result.steps, fresh.steps}));
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, Extension,
+                         ::testing::Values(Case{"shear_gear5", shear_spec("gear5"), 0.9},
+                                           Case{"shear_verlet", shear_spec("verlet"), 0.9},
+                                           Case{"cosine_gear5", cosine_spec(), 28.0}),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(Extension, ContinuationThatWouldNotGiveTheChildsBitsIsRefused) {
+  const RunSpec parent = shear_spec("gear5");
+  const Finished p = run_keeping_final(parent);
+  ASSERT_EQ(p.result.status, RunStatus::Ok) << p.result.error;
+  const Continuation from{parent, p.final_checkpoint};
+  RunSpec other = extended_run(parent, 0.9);
+  other.eps = 0.06;
+  expect_refused(other, from, "another parameter than its length and snapshot count");
+  RunSpec respaced = extended_run(parent, 0.9);
+  respaced.snapshots += 1;
+  expect_refused(respaced, from, "snapshot spacings");
+  expect_refused(parent, from, "not longer");
+
+  // A checkpoint of the parent before its end is not its final state.
+  std::string mid;
+  RunControl c;
+  c.checkpoint_every_steps = p.result.steps - 1;
+  c.on_checkpoint = [&](std::int64_t, std::string_view bytes) { mid = std::string(bytes); };
+  ASSERT_EQ(run_simulation(parent, c).status, RunStatus::Ok);
+  ASSERT_FALSE(mid.empty());
+  expect_refused(extended_run(parent, 0.9), Continuation{parent, mid}, "not of the parent's last step");
+  // The final checkpoint of another run is not the parent's.
+  RunSpec cousin = parent;
+  cousin.seed = 6;
+  expect_refused(extended_run(cousin, 0.9), Continuation{cousin, p.final_checkpoint}, "another run");
+}
+
+TEST(Extension, CosineParentThatSampledTheArrestDifferentlyIsRefused) {
+  // An arrest_window longer than the parent is clamped to the parent's length: the child samples the flow at
+  // another interval, so the parent's samples cannot be continued (the child runs from step 0 instead).
+  RunSpec parent = cosine_spec();
+  parent.arrest_window = 100;
+  const Finished p = run_keeping_final(parent);
+  ASSERT_EQ(p.result.status, RunStatus::Ok) << p.result.error;
+  expect_refused(extended_run(parent, 400.0), Continuation{parent, p.final_checkpoint}, "arrest");
+}
+
+TEST(Extension, ExtendedRunKeepsTheSpacingAndNamesTheAllowedValues) {
+  const RunSpec parent = shear_spec("gear5");  // spacing (0.6 - 0.3) / 3 = 0.1
+  const RunSpec child = extended_run(parent, 1.0);
+  EXPECT_EQ(child.strain, 1.0);
+  EXPECT_EQ(child.snapshots, 8);
+  EXPECT_EQ(extension_mismatch(parent, child), "");
+  try {
+    extended_run(parent, 0.85);
+    ADD_FAILURE() << "0.85 is not 0.6 + k 0.1";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "strain");
+    EXPECT_NE(std::string(e.what()).find("0.1"), std::string::npos) << e.what();
+    EXPECT_NE(e.allowed().find("0.8 or 0.9"), std::string::npos) << e.allowed();
+  }
+  for (double bad : {0.6, 0.5, 0.65}) {
+    try {
+      extended_run(parent, bad);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const ValidationError& e) {
+      EXPECT_EQ(e.field(), "strain");
+      EXPECT_NE(e.allowed().find("0.7 or 0.8"), std::string::npos) << bad << ": " << e.allowed();
+    }
+  }
+  try {
+    extended_run(cosine_spec(), 17.0);  // spacing 4
+    ADD_FAILURE() << "17 is not 16 + k 4";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "time");
+    EXPECT_NE(e.allowed().find("20 or 24"), std::string::npos) << e.allowed();
+  }
+  RunSpec single = parent;
+  single.snapshots = 1;
+  try {
+    extended_run(single, 1.0);
+    ADD_FAILURE() << "one snapshot: no spacing";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "snapshots");
+  }
+  try {
+    extended_run(parent, 0.6 + 200000 * 0.1);  // more snapshots than a run may take
+    ADD_FAILURE() << "too many snapshots";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "snapshots");
+  }
+}
