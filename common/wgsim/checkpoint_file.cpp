@@ -27,7 +27,10 @@ void CheckpointFile::write(std::int64_t step, std::string_view bytes) {
     wetgran::support::write_atomically(path_, std::string(bytes));
     failing_ = false;
   } catch (const std::exception& e) {
-    if (!failing_)
+    if (!failing_ && step < 0)
+      std::fprintf(stderr, "\nwgsim: final checkpoint %s not written (%s): the run cannot be extended from it\n",
+                   path_.c_str(), e.what());
+    else if (!failing_)
       std::fprintf(stderr, "\nwgsim: checkpoint at step %lld not written (%s); the run goes on\n",
                    static_cast<long long>(step), e.what());
     failing_ = true;

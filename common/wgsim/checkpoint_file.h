@@ -16,6 +16,7 @@ std::optional<std::string> read_checkpoint_file(const std::string& path, std::st
 class CheckpointFile {
  public:
   explicit CheckpointFile(std::string path) : path_(std::move(path)) {}
+  // `step` < 0: the run's final state (--final-checkpoint).
   void write(std::int64_t step, std::string_view bytes);
   // Removes the file (after the run's result was written: the checkpoint has nothing more to give).
   void remove() const;

@@ -2,7 +2,9 @@
 // result.json` (the worker entry point, also under Slurm), `wgsim fit FILE...` (analysis, fit_command.cpp).
 // Exit codes (wetgran/exit_codes.h, docs/exit-codes.md): 0 ok, 1 the run failed (the result file says why),
 // 2 bad usage or parameter, 3 cancelled. With --checkpoint the run's state is kept in a file that --resume
-// continues from (checkpoint_file.h; docs/engine.md, Checkpoints).
+// continues from (checkpoint_file.h; docs/engine.md, Checkpoints); with --final-checkpoint a run that reaches its
+// end keeps its final state, which a longer run that extends it continues from with --continue-from and
+// --parent-job (docs/engine.md, Extending a run).
 #include <unistd.h>
 
 #include <csignal>
@@ -12,6 +14,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -79,7 +82,8 @@ int main(int argc, char** argv) {
   // One option per run parameter (the table in parameters/run_parameters.cpp); the values are collected into
   // JSON and read by the same code as the daemon's requests, so errors read the same everywhere.
   nlohmann::json spec = nlohmann::json::object();
-  std::string job_file, out_file, progress_file, checkpoint_file, resume_file;
+  std::string job_file, out_file, progress_file, checkpoint_file, resume_file, final_checkpoint_file;
+  std::string continue_file, parent_job_file;
   double checkpoint_every = 60;
   bool quiet = false;
   const wetgran::cli::ParameterOptions run_options(app, wetgran::run_parameters(), "Run parameters");
@@ -99,6 +103,17 @@ int main(int argc, char** argv) {
                  "continue the run from this checkpoint file (as --checkpoint writes it); a missing file, or a "
                  "checkpoint that is refused (damaged, of another run or another engine version), is reported on "
                  "stderr and the run starts from step 0");
+  app.add_option("--final-checkpoint", final_checkpoint_file,
+                 "when the run reaches its end, keep its final state in this file (written atomically), for a "
+                 "longer run that extends it (--continue-from)");
+  auto* parent_opt = app.add_option("--parent-job", parent_job_file,
+                                    "the parameters (JSON, as --job) of the shorter run this run extends");
+  app.add_option("--continue-from", continue_file,
+                 "continue the trajectory of the --parent-job run from its final checkpoint (--final-checkpoint) "
+                 "when there is no checkpoint of this run to resume; a missing or refused one (not the parent's "
+                 "final state, or this run does not extend the parent) is reported on stderr and the run starts "
+                 "from step 0")
+      ->needs(parent_opt);
   app.allow_extras();  // unknown arguments are kept, to be reported before what CLI11 would say
   const auto unknown = [&]() -> bool {
     const auto message = wetgran::cli::unknown_argument(app, "wgsim", {"fit", "parameters"});
@@ -114,15 +129,28 @@ int main(int argc, char** argv) {
   if (unknown()) return wetgran::kExitUsage;
 
   try {
-    if (!job_file.empty()) {
-      std::ifstream in(job_file);
-      if (!in) throw wetgran::ValidationError("--job", "cannot read " + job_file, "a readable JSON file");
+    const auto read_job = [](const std::string& option, const std::string& file) {
+      std::ifstream in(file);
+      if (!in) throw wetgran::ValidationError(option, "cannot read " + file, "a readable JSON file");
+      nlohmann::json j;
       try {
-        spec = nlohmann::json::parse(in);
+        j = nlohmann::json::parse(in);
       } catch (const nlohmann::json::parse_error& e) {
-        throw wetgran::ValidationError("--job", std::string("malformed JSON: ") + e.what(), "a JSON object");
+        throw wetgran::ValidationError(option, std::string("malformed JSON: ") + e.what(), "a JSON object");
       }
-      if (spec.is_object() && spec.contains("params") && spec["params"].is_object()) spec = spec["params"];
+      if (j.is_object() && j.contains("params") && j["params"].is_object()) j = j["params"];
+      return j;
+    };
+    if (!job_file.empty()) spec = read_job("--job", job_file);
+    std::optional<wetgran::Continuation> continuation;
+    std::optional<std::string> continue_bytes;
+    if (!continue_file.empty()) {
+      continuation.emplace();
+      try {
+        continuation->parent = wetgran::run_spec_from_json(read_job("--parent-job", parent_job_file));
+      } catch (const wetgran::ValidationError& e) {
+        throw wetgran::ValidationError("--parent-job", e.what(), "the parameters of the run this run extends");
+      }
     }
     spec.update(run_options.given());  // options override the job file
     const wetgran::RunSpec rs = wetgran::run_spec_from_json(spec);
@@ -150,21 +178,46 @@ int main(int argc, char** argv) {
       control.checkpoint_every_cpu_seconds = checkpoint_every;
       control.on_checkpoint = [&](std::int64_t step, std::string_view bytes) { checkpoints->write(step, bytes); };
     }
+    if (!final_checkpoint_file.empty()) {
+      control.on_final_checkpoint = [&](std::string_view bytes) { CheckpointFile(final_checkpoint_file).write(-1, bytes); };
+    }
     std::optional<std::string> resume_bytes;
     if (!resume_file.empty()) {
       std::string why;
       resume_bytes = read_checkpoint_file(resume_file, why);
-      if (!resume_bytes) std::fprintf(stderr, "wgsim: %s; the run starts from step 0\n", why.c_str());
+      if (!resume_bytes && !continuation) std::fprintf(stderr, "wgsim: %s; the run starts from step 0\n", why.c_str());
+    }
+    // The run's own checkpoint goes further than its parent's final state: the parent's is read only without it.
+    if (continuation && !resume_bytes) {
+      std::string why;
+      continue_bytes = read_checkpoint_file(continue_file, why);
+      if (continue_bytes) continuation->checkpoint = *continue_bytes;
+      else std::fprintf(stderr, "wgsim: %s; the run starts from step 0\n", why.c_str());
     }
     const auto started = std::chrono::system_clock::now();
     wetgran::RunResult res;
-    try {
-      control.resume_from = resume_bytes ? &*resume_bytes : nullptr;
-      res = wetgran::run_simulation(rs, control);
-    } catch (const wetgran::CheckpointError& e) {
-      std::fprintf(stderr, "wgsim: %s: %s; the run starts from step 0\n", resume_file.c_str(), e.what());
-      control.resume_from = nullptr;
-      res = wetgran::run_simulation(rs, control);
+    // Each refused start falls back to the next: the run's own checkpoint, the parent's final state, step 0.
+    struct Start {
+      std::string file;
+      const std::string* resume;
+      const wetgran::Continuation* continuation;
+    };
+    std::vector<Start> starts;
+    if (resume_bytes) starts.push_back({resume_file, &*resume_bytes, nullptr});
+    if (continue_bytes) starts.push_back({continue_file, nullptr, &*continuation});
+    starts.push_back({"", nullptr, nullptr});
+    for (std::size_t k = 0;; ++k) {
+      control.resume_from = starts[k].resume;
+      control.continue_from = starts[k].continuation;
+      try {
+        res = wetgran::run_simulation(rs, control);
+        break;
+      } catch (const wetgran::CheckpointError& e) {
+        if (k + 1 == starts.size()) throw;
+        std::fprintf(stderr, "wgsim: %s: %s; %s\n", starts[k].file.c_str(), e.what(),
+                     starts[k + 1].continuation ? "continuing from the parent's final state instead"
+                                                : "the run starts from step 0");
+      }
     }
     if (bar) std::fputc('\n', stderr);
     if (!res.resumed_at_steps.empty() && !quiet)
@@ -172,6 +225,8 @@ int main(int argc, char** argv) {
                    static_cast<long long>(res.resumed_at_steps.back()));
     nlohmann::json doc = wetgran::to_json(res);
     doc["provenance"] = wgsim::provenance(started, std::chrono::system_clock::now());
+    doc["provenance"]["continued_from"] =
+        res.continued_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(res.continued_from);
     const std::string text = doc.dump();
     if (out_file.empty()) {
       std::cout << text << '\n';

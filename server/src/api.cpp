@@ -48,6 +48,7 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
   r.add("GET", "/v1/runs/{id}/result", {}, [this](R q, Q, P p) { return get_result(q, p[0], false); });
   r.add("GET", "/v1/runs/{id}/frame", {}, [this](R q, Q, P p) { return get_result(q, p[0], true); });
   r.add("POST", "/v1/runs/{id}/retry", {}, [this](R, Q, P p) { return retry_run(p[0]); });
+  r.add("POST", "/v1/runs/{id}/extend", {}, [this](R q, Q, P p) { return extend_run(q, p[0]); });
   r.add("POST", "/v1/sweeps", {}, [this](R q, Q, P) { return submit_sweep(q); });
   r.add("GET", "/v1/sweeps", {"limit", "cursor"}, [this](R, Q q, P) { return list_sweeps(q); });
   r.add("GET", "/v1/sweeps/{id}", {"runs"}, [this](R, Q q, P p) { return get_sweep(q, p[0]); });

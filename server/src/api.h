@@ -59,6 +59,7 @@ class Api {
   HttpResponse get_result(const HttpRequest& req, const std::string& id, bool frame) const;
   HttpResponse cancel_run(const std::string& id) const;
   HttpResponse retry_run(const std::string& id) const;
+  HttpResponse extend_run(const HttpRequest& req, const std::string& id) const;  // api_extend.cpp
   // sweeps (api_sweeps.cpp)
   HttpResponse submit_sweep(const HttpRequest& req) const;
   HttpResponse list_sweeps(const Query& q) const;

@@ -32,6 +32,10 @@ std::filesystem::path default_work_dir(const std::string& db) {
   return std::filesystem::temp_directory_path() / ("wetgran-work-" + support::fnv1a_hex(ec ? db : abs.string()));
 }
 
+// The final checkpoints of done runs, which the runs that extend them continue from, are kept beside the store
+// (docs/server.md, Extending runs): they belong to the store's runs as long as those are kept.
+std::filesystem::path final_checkpoint_dir(const std::string& db) { return db + ".checkpoints"; }
+
 }  // namespace
 
 namespace net = boost::asio;
@@ -117,6 +121,7 @@ int run_daemon(const DaemonConfig& config) {
   try {
     LocalOptions local = config.local;
     if (local.work_dir.empty()) local.work_dir = default_work_dir(config.db);
+    if (local.final_checkpoints.empty()) local.final_checkpoints = final_checkpoint_dir(config.db);
     ExecutorConfig ec{config.executor, config.workers, local, config.slurm, {}};
     ec.still_wanted = [st = store.get()](const std::string& id) {
       auto run = st->get_run(id);

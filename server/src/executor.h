@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -16,10 +17,19 @@
 
 namespace wetgran::server {
 
+// The run a run extends (POST /v1/runs/{id}/extend).
+struct ParentRun {
+  std::string id;
+  RunSpec spec;
+};
+
 struct ExecutorJob {
   std::string run_id;
   RunSpec spec;
   std::shared_ptr<std::atomic<bool>> stop;  // set by the scheduler to cancel; the executor honours it
+  // A run that extends a finished run: the local executor's worker continues from that run's final
+  // checkpoint when it has one (docs/server.md, Extending runs); otherwise the run starts from step 0.
+  std::optional<ParentRun> parent;
 };
 
 struct ExecutorOutcome {

@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "log.h"
+#include "wetgran/run_result.h"
 #include "wetgran/run_cost.h"
 #include "worker_process.h"
 
@@ -15,6 +16,8 @@ namespace fs = std::filesystem;
 LocalExecutor::LocalExecutor(std::size_t workers, LocalOptions options, ExecutorSink& sink)
     : workers_(workers), options_(std::move(options)), sink_(sink) {
   if (workers_ > 0 && options_.work_dir.empty()) throw std::invalid_argument("local executor: no work directory");
+  // The worker runs in its own directory: the folder of final checkpoints must not be relative to it.
+  if (!options_.final_checkpoints.empty()) options_.final_checkpoints = fs::absolute(options_.final_checkpoints);
   if (workers_ > 0) {
     // Run directories left by a daemon that was killed belong to runs the store has queued again: their
     // checkpoints stay, for those runs to continue from, and everything else goes. Only names that are run ids
@@ -23,6 +26,7 @@ LocalExecutor::LocalExecutor(std::size_t workers, LocalOptions options, Executor
     // before it restarted) stays until the work directory is removed: a few MB at most, and never used by
     // another run (wgsim refuses a checkpoint of another run).
     fs::create_directories(options_.work_dir);
+    if (!options_.final_checkpoints.empty()) fs::create_directories(options_.final_checkpoints);
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(options_.work_dir, ec)) {
       const std::string name = e.path().filename().string();
@@ -91,8 +95,16 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
   const auto wall_limit = std::chrono::duration<double>(2 * limits.cpu_seconds + 60);
   ExecutorOutcome out;
   try {
+    WorkerExtension extension;
+    if (!options_.final_checkpoints.empty()) {
+      extension.final_checkpoint = final_checkpoint_path(options_.final_checkpoints, job.run_id);
+      if (job.parent) {
+        extension.parent_checkpoint = final_checkpoint_path(options_.final_checkpoints, job.parent->id);
+        extension.parent_params = to_json(job.parent->spec);
+      }
+    }
     WorkerProcess worker(options_.wgsim, options_.work_dir / job.run_id, to_json(job.spec), limits,
-                         options_.checkpoint_every_seconds);
+                         options_.checkpoint_every_seconds, extension);
     bool over_wall = false;
     for (int tick = 0; !worker.wait(std::chrono::milliseconds(50)); ++tick) {
       if (job.stop && job.stop->load()) {
@@ -111,6 +123,12 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
                   " s (the worker neither finished nor used its CPU time)";
     }
     Log::debug("run " + job.run_id + ": worker used " + std::to_string(worker.exit().cpu_seconds) + " s CPU");
+    // Only a run that ended ok keeps its final state (a failed or cancelled one has none to give).
+    const bool ok = out.has_result && out.result.value("status", std::string()) == to_string(RunStatus::Ok);
+    if (!ok && !extension.final_checkpoint.empty()) {
+      std::error_code ec;
+      fs::remove(extension.final_checkpoint, ec);
+    }
   } catch (const std::exception& e) {
     out.has_result = false;
     out.error = std::string("cannot run the worker: ") + e.what();

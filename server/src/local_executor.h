@@ -25,7 +25,16 @@ struct LocalOptions {
   double cpu_factor = 10;                        // CPU-time limit = max(cpu_min_seconds, cpu_factor x estimate)
   double cpu_min_seconds = 600;
   double checkpoint_every_seconds = kDefaultCheckpointEverySeconds;  // CPU seconds between checkpoints (0: none)
+  // Where a run that ends ok keeps its final checkpoint, <run id>.ckpt, for the runs that extend it
+  // (final_checkpoint_path; empty: none kept, extending runs start from step 0).
+  std::filesystem::path final_checkpoints;
 };
+
+// The final checkpoint of run `run_id` in the folder `final_checkpoints`.
+inline std::filesystem::path final_checkpoint_path(const std::filesystem::path& final_checkpoints,
+                                                   const std::string& run_id) {
+  return final_checkpoints / (run_id + ".ckpt");
+}
 
 class LocalExecutor final : public Executor {
  public:

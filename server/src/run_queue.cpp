@@ -100,7 +100,17 @@ bool RunQueue::dispatch_one() {
   entry.stop = std::make_shared<std::atomic<bool>>(false);
   entry.started = std::chrono::steady_clock::now();
   entry.estimated_seconds = estimate_cost(spec).cpu_seconds;
-  ExecutorJob job{row->id, spec, entry.stop};
+  ExecutorJob job{row->id, spec, entry.stop, std::nullopt};
+  if (row->parent) {
+    // The parent's parameters are stored and valid (its run was extended from them); without them the run
+    // simply starts from step 0.
+    try {
+      if (auto parent = store_.get_run(*row->parent)) job.parent = ParentRun{parent->id, run_spec_from_json(parent->params)};
+    } catch (const std::exception& e) {
+      Log::warn("run " + row->id + ": its parent " + *row->parent + " cannot be read (" + e.what() +
+                "); it runs from step 0");
+    }
+  }
   live_.emplace(row->id, entry);
   if (!executor_->submit(std::move(job))) {
     live_.erase(row->id);

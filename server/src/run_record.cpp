@@ -52,6 +52,7 @@ nlohmann::json run_record_json(const RunRow& r, const std::optional<LiveStatus>&
   j["error"] = r.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error);
   j["attempts"] = r.attempts;
   j["sweeps"] = r.sweeps;
+  j["parent"] = r.parent ? nlohmann::json(*r.parent) : nlohmann::json(nullptr);
   return j;
 }
 

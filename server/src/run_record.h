@@ -36,6 +36,7 @@ struct RunRow {
   std::string error;
   int attempts = 0;  // how many times the run was started
   std::vector<std::string> sweeps;
+  std::optional<std::string> parent;  // the run this run extends (POST /v1/runs/{id}/extend)
 };
 
 // What only the scheduler knows about a running run.

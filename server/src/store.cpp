@@ -29,7 +29,7 @@ constexpr const char* kRunColumns =
     "SELECT r.seq, r.id, r.state, r.priority, r.params, r.created_at, r.started_at, r.finished_at, "
     "r.cpu_seconds, r.wall_seconds, r.error, r.attempts, "
     "(SELECT group_concat(s.id, ',') FROM sweep_runs sr JOIN sweeps s ON s.seq = sr.sweep_seq "
-    "WHERE sr.run_seq = r.seq), r.protocol FROM runs r ";
+    "WHERE sr.run_seq = r.seq), r.protocol, r.parent FROM runs r ";
 
 RunRow read_run(const sql::Statement& st) {
   RunRow r;
@@ -50,6 +50,7 @@ RunRow read_run(const sql::Statement& st) {
     for (std::string s; std::getline(ss, s, ',');) r.sweeps.push_back(s);
   }
   r.protocol = protocol_from_string(st.get_text(13));
+  if (!st.is_null(14)) r.parent = st.get_text(14);
   return r;
 }
 
@@ -125,8 +126,13 @@ ALTER TABLE results ADD COLUMN cosine_digest TEXT;
 CREATE INDEX runs_protocol_point ON runs (protocol, eps, L, phi, state);
 )sql";
 
+// Schema version 3: the run a run extends (POST /v1/runs/{id}/extend), NULL for every other run.
+constexpr const char* kSchemaV3 = R"sql(
+ALTER TABLE runs ADD COLUMN parent TEXT;
+)sql";
+
 // kMigrations[v] migrates a store at schema version v to v + 1 (v = 0: an empty file).
-const std::vector<const char*> kMigrations = {kSchemaV1, kSchemaV2};
+const std::vector<const char*> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3};
 
 std::string state_str(RunState s) { return std::string(to_string(s)); }
 
@@ -281,7 +287,7 @@ std::optional<RunRow> Store::get_run(const std::string& id) {
   return with_reader([&](sql::Database& db) { return get_run_on(db, id); });
 }
 
-SubmitOutcome Store::submit_locked(const RunSpec& spec, int priority, double now) {
+SubmitOutcome Store::submit_locked(const RunSpec& spec, int priority, double now, const std::string* parent) {
   auto& db = *writer_;
   const std::string id = spec_hash(spec);
   if (auto existing = get_run_on(db, id)) {
@@ -294,7 +300,7 @@ SubmitOutcome Store::submit_locked(const RunSpec& spec, int priority, double now
   }
   auto st = db.prepare(
       "INSERT INTO runs (id, state, priority, queue_order, phi, eps, shear_rate, L, seed, params, created_at, "
-      "protocol) VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "protocol, parent) VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   st->bind(1, id)
       .bind(2, priority)
       .bind(3, next_queue_order_++)
@@ -306,6 +312,7 @@ SubmitOutcome Store::submit_locked(const RunSpec& spec, int priority, double now
       .bind(9, to_json(spec).dump())
       .bind(10, now)
       .bind(11, std::string(to_string(spec.protocol)))
+      .bind(12, parent ? std::optional<std::string>(*parent) : std::nullopt)
       .run();
   return {*get_run_on(db, id), SubmitKind::Created};
 }
@@ -314,6 +321,15 @@ SubmitOutcome Store::submit(const RunSpec& spec, int priority) {
   return with_writer([&](sql::Database& db) {
     sql::Transaction tx(db);
     auto out = submit_locked(spec, priority, now_seconds());
+    tx.commit();
+    return out;
+  });
+}
+
+SubmitOutcome Store::extend(const std::string& parent, const RunSpec& spec, int priority) {
+  return with_writer([&](sql::Database& db) {
+    sql::Transaction tx(db);
+    auto out = submit_locked(spec, priority, now_seconds(), &parent);
     tx.commit();
     return out;
   });

@@ -129,7 +129,7 @@ struct StoreOptions {
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
   static constexpr std::int32_t kApplicationId = 0x57475244;  // "WGRD"
 
   // Opens or creates the store; takes an exclusive lock on it. Throws StoreError.
@@ -145,6 +145,9 @@ class Store {
   // New spec: a queued run. Existing: returned as is, except a cancelled one, which is queued again
   // (attempts back to 0).
   SubmitOutcome submit(const RunSpec& spec, int priority);
+  // The run with `spec`, extending the run `parent` (POST /v1/runs/{id}/extend): as submit, and a run it
+  // creates records its parent.
+  SubmitOutcome extend(const std::string& parent, const RunSpec& spec, int priority);
   // A sweep and its runs in one transaction; with an idempotency key seen before, the earlier sweep.
   SweepOutcome create_sweep(const SweepRequest& request);
   // Inserts a run directly as done with its completion (imports, benchmarks). Existing ids are skipped.
@@ -214,7 +217,7 @@ class Store {
   TransitionOutcome transition(const std::string& id, std::initializer_list<RunState> from,
                                const std::function<void(sql::Database&, const RunRow&)>& update);
   std::optional<SweepRow> get_sweep_on(sql::Database& db, const std::string& where_id, std::int64_t where_seq);
-  SubmitOutcome submit_locked(const RunSpec& spec, int priority, double now);
+  SubmitOutcome submit_locked(const RunSpec& spec, int priority, double now, const std::string* parent = nullptr);
   SweepOutcome create_sweep_locked(sql::Database& db, const SweepRequest& request);
   // Returns the (eps, L) of the run, or nullopt if it was not running.
   std::optional<std::pair<double, double>> complete_locked(const std::string& id, const Completion& completion);

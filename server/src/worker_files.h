@@ -1,5 +1,6 @@
 // The files of one wgsim worker, in the run's own directory (local worker processes and Slurm tasks):
 //   job.json       the run's parameters (RunSpec JSON), written by the daemon
+//   parent.json    the parameters of the run it extends, if it extends one (worker_process.h, WorkerExtension)
 //   progress.json  {"progress", "step", "steps", "wall_seconds"}, rewritten atomically by wgsim as it runs
 //   result.json    the run result, written atomically by wgsim when the run ends (ok, failed or cancelled)
 //   worker.log     wgsim's stderr (its error message, if any, is the last line)

@@ -104,7 +104,8 @@ ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
 }
 
 WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const nlohmann::json& job,
-                             const WorkerLimits& limits, double checkpoint_every_seconds)
+                             const WorkerLimits& limits, double checkpoint_every_seconds,
+                             const WorkerExtension& extension)
     : dir_(dir) {
   // What an earlier attempt left goes, except its checkpoint, which this attempt continues from.
   clear_run_dir_but_checkpoint(dir_);
@@ -116,6 +117,15 @@ WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const n
   std::vector<std::string> args = {program, "--job", "job.json", "--out", "result.json",
                                    "--progress-file", "progress.json", "--quiet"};
   for (auto& a : worker_checkpoint_args(checkpoint_every_seconds)) args.push_back(std::move(a));
+  if (!extension.final_checkpoint.empty()) {
+    args.push_back("--final-checkpoint");
+    args.push_back(extension.final_checkpoint.string());
+  }
+  if (!extension.parent_checkpoint.empty()) {
+    support::write_atomically(dir_ / "parent.json", extension.parent_params.dump());
+    for (std::string a : {"--parent-job", "parent.json", "--continue-from"}) args.push_back(a);
+    args.push_back(extension.parent_checkpoint.string());
+  }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

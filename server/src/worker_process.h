@@ -37,6 +37,15 @@ std::vector<std::string> worker_checkpoint_args(double every_seconds);
 // checkpoint is there.
 bool clear_run_dir_but_checkpoint(const std::filesystem::path& dir);
 
+// Extending runs (docs/server.md, Extending runs): where the worker keeps its run's final state, and the final
+// state of the run it extends, which it continues from (`wgsim --final-checkpoint FILE`, and `--parent-job
+// parent.json --continue-from FILE` with the parent's parameters in parent.json). Absolute paths.
+struct WorkerExtension {
+  std::filesystem::path final_checkpoint;   // empty: not kept
+  std::filesystem::path parent_checkpoint;  // empty: the run extends none
+  nlohmann::json parent_params;             // the parameters of that run
+};
+
 struct WorkerLimits {
   std::uint64_t memory_bytes = 0;  // address space of the child (RLIMIT_AS); 0 = unlimited
   double cpu_seconds = 0;          // CPU time of the child (RLIMIT_CPU, rounded up to whole seconds); 0 = unlimited
@@ -59,10 +68,10 @@ ExecutorOutcome outcome_of(const WorkerExit& exit, const WorkerLimits& limits);
 class WorkerProcess {
  public:
   // Creates `dir` (emptying it, except for a checkpoint an earlier attempt of the run left), writes job.json
-  // and starts the child, checkpointing every `checkpoint_every_seconds` CPU seconds (0: never). Throws
-  // std::runtime_error when it cannot.
+  // (and parent.json) and starts the child, checkpointing every `checkpoint_every_seconds` CPU seconds (0:
+  // never). Throws std::runtime_error when it cannot.
   WorkerProcess(const std::filesystem::path& wgsim, const std::filesystem::path& dir, const nlohmann::json& job,
-                const WorkerLimits& limits, double checkpoint_every_seconds);
+                const WorkerLimits& limits, double checkpoint_every_seconds, const WorkerExtension& extension = {});
   ~WorkerProcess();  // kills and reaps the child if it is still running, removes the directory
   WorkerProcess(const WorkerProcess&) = delete;
   WorkerProcess& operator=(const WorkerProcess&) = delete;
