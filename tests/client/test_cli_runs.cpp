@@ -283,3 +283,27 @@ TEST_F(CliRuns, ProgressBarOnlyWhenStdoutIsATerminal) {
   const auto pipe = run_cli(args);
   EXPECT_FALSE(has(pipe.out, "\x1b[")) << pipe.out;
 }
+
+TEST_F(CliRuns, ExtendPrintsTheChildAndWaits) {
+  const std::string parent = done_run(0.1, 21);  // strain 1 from 0.5, 5 snapshots: spacing 0.125
+  auto r = cli({"extend", parent, "--strain", "1.25", "--wait"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  const std::string child = trim(r.out);
+  ASSERT_EQ(child.size(), 16u) << r.out;
+  EXPECT_NE(child, parent);
+  EXPECT_TRUE(has(r.err, ": done")) << r.err;
+  r = cli({"--json", "status", child});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_EQ(r.json()[0]["parent"], parent);
+  EXPECT_EQ(r.json()[0]["params"]["strain"], 1.25);
+  EXPECT_EQ(r.json()[0]["params"]["snapshots"], 7);
+  r = cli({"--json", "extend", parent, "--strain", "1.25"});  // the same child
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_EQ(r.json()["id"], child);
+  EXPECT_EQ(r.json()["reused"], true);
+  r = cli({"extend", parent, "--strain", "1.3"});  // not a whole number of spacings: 400
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "400") && has(r.err, "strain") && has(r.err, "1.25 or 1.375")) << r.err;
+  r = cli({"extend", parent});  // no length
+  EXPECT_EQ(r.code, 2) << r.all();
+}

@@ -30,6 +30,7 @@ Command add_universality(CLI::App& app);  // critical.cpp
 Command add_cancel(CLI::App& app);
 Command add_list(CLI::App& app);
 Command add_retry(CLI::App& app);
+Command add_extend(CLI::App& app);
 Command add_health(CLI::App& app);
 
 std::vector<Command> add_all_commands(CLI::App& app);
