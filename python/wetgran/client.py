@@ -96,6 +96,13 @@ class Client:
         headers = {"Idempotency-Key": idempotency_key} if idempotency_key else None
         return self._json("POST", "/v1/sweeps", body=grid, headers=headers)
 
+    def extend(self, id, strain=None, time=None, priority=None):
+        """POST /v1/runs/{id}/extend: the run that continues done run `id` to `strain` (a cosine run: `time`)
+        with its snapshot spacing (docs/api.md, Extending a run). Returns the child's run record; an existing run
+        with the child's parameters is returned as it is ("reused": true)."""
+        body = {k: v for k, v in (("strain", strain), ("time", time), ("priority", priority)) if v is not None}
+        return self._json("POST", "/v1/runs/" + urllib.parse.quote(id, safe="") + "/extend", body=body)
+
     def run(self, id):
         """GET /v1/runs/{id}: the run record (state, progress, params, timings)."""
         return self._json("GET", "/v1/runs/" + urllib.parse.quote(id, safe=""))

@@ -129,6 +129,24 @@ class ClientTest(unittest.TestCase):
             self.client.submit(phi=2, eps=0.05, shear_rate=0.1)
         self.assertEqual((e.exception.status, e.exception.field), (422, "phi"))
 
+    def test_extend(self):
+        # At another eps than the grid: the fits of the grid's point see no extra runs.
+        params = dict(phi=0.7, eps=0.1, shear_rate=0.1, L=8, strain=1.5, strain_skip=0.5, snapshots=6)
+        parent = self.client.submit(**params)
+        self.client.wait([parent["id"]], progress=False, timeout=60, poll=0.2)
+        spacing = (params["strain"] - params["strain_skip"]) / (params["snapshots"] - 1)
+        child = self.client.extend(parent["id"], strain=params["strain"] + 2 * spacing)
+        self.assertEqual(child["parent"], parent["id"])
+        self.assertEqual(child["params"]["snapshots"], params["snapshots"] + 2)
+        (done,) = self.client.wait([child["id"]], progress=False, timeout=60, poll=0.2)
+        self.assertEqual(done["state"], "done")
+        self.assertEqual(self.client.result(child["id"])["provenance"]["continued_from"], parent["id"])
+        again = self.client.extend(parent["id"], strain=params["strain"] + 2 * spacing)
+        self.assertEqual((again["id"], again["reused"]), (child["id"], True))
+        with self.assertRaises(wetgran.ApiError) as e:
+            self.client.extend(parent["id"], strain=params["strain"] + 0.5 * spacing)
+        self.assertEqual((e.exception.status, e.exception.field), (400, "strain"))
+
     def test_wait_times_out(self):
         run = self.client.submit(phi=0.7, eps=0.05, shear_rate=0.1, L=8, strain=200, seed=99)
         with self.assertRaises(TimeoutError):
