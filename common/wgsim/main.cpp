@@ -179,7 +179,9 @@ int main(int argc, char** argv) {
       control.on_checkpoint = [&](std::int64_t step, std::string_view bytes) { checkpoints->write(step, bytes); };
     }
     if (!final_checkpoint_file.empty()) {
-      control.on_final_checkpoint = [&](std::string_view bytes) { CheckpointFile(final_checkpoint_file).write(-1, bytes); };
+      control.on_final_checkpoint = [&](std::string_view bytes) {
+        CheckpointFile(final_checkpoint_file).write(-1, bytes);
+      };
     }
     std::optional<std::string> resume_bytes;
     if (!resume_file.empty()) {

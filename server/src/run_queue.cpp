@@ -105,7 +105,8 @@ bool RunQueue::dispatch_one() {
     // The parent's parameters are stored and valid (its run was extended from them); without them the run
     // simply starts from step 0.
     try {
-      if (auto parent = store_.get_run(*row->parent)) job.parent = ParentRun{parent->id, run_spec_from_json(parent->params)};
+      if (auto parent = store_.get_run(*row->parent))
+        job.parent = ParentRun{parent->id, run_spec_from_json(parent->params)};
     } catch (const std::exception& e) {
       Log::warn("run " + row->id + ": its parent " + *row->parent + " cannot be read (" + e.what() +
                 "); it runs from step 0");

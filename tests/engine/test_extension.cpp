@@ -99,7 +99,8 @@ TEST_P(Extension, ContinuedChildEqualsTheChildFromStepZero) {
   }
 
   // And once more, from the child's own final state.
-  const RunSpec grandchild = extended_run(child, child.strain + 2 * (child.strain - child.strain_skip) / (child.snapshots - 1));
+  const double spacing = (child.strain - child.strain_skip) / (child.snapshots - 1);
+  const RunSpec grandchild = extended_run(child, child.strain + 2 * spacing);
   const Continuation from_child{child, c.final_checkpoint};
   const Finished g = run_keeping_final(grandchild, &from_child);
   ASSERT_EQ(g.result.status, RunStatus::Ok) << g.result.error;
