@@ -13,6 +13,8 @@ from .errors import ApiError
 
 _RUN_ID = re.compile(r"^[0-9a-f]{16}$")
 _FINAL_STATES = ("done", "failed", "cancelled")
+# The states a study ends in (docs/api.md, Studies); "running" is the only other one.
+STUDY_END_STATES = ("met", "budget_spent", "out_of_reach", "model_rejected", "cancelled")
 
 
 def _query_value(value):
@@ -21,6 +23,11 @@ def _query_value(value):
     if isinstance(value, bool):
         return "true" if value else "false"
     return str(value)
+
+
+def _num(v):
+    """A number for a progress line: 4 significant digits, "-" for none."""
+    return "-" if v is None else "%.4g" % v
 
 
 def _query(params):
@@ -145,6 +152,81 @@ class Client:
                 if progress:
                     sys.stderr.write("\n")
                 raise TimeoutError("%s not finished after %g s" % (ids_or_sweep, timeout))
+            time.sleep(poll)
+
+    # --- studies ---
+
+    def study(self, point, target, budget, design=None, analysis=None, priority=None):
+        """POST /v1/studies: sigma_a at one point to a target error within a CPU budget; the daemon chooses the
+        runs (docs/analysis.md, Studies). Returns the study document (state "running", the starting runs).
+
+        Args:
+            point: dict of phi, eps, L and the shear protocol's fixed run options (strain, strain_skip,
+                snapshots, ...); no shear_rate or seed.
+            target: either a number, the error relative to |sigma_a| ({"sigma_a_rel_err": target}), or a dict
+                with exactly one of sigma_a_rel_err (0, 1] and sigma_a_abs_err (0, 1000] (F_c/D).
+            budget: CPU seconds, (0, 1e8] (a number, or {"cpu_seconds": ...}).
+            design: optional {"shear_rates": [...], "seeds_per_rate": n}, the starting design.
+            analysis: optional analysis options (filter, threshold, window).
+            priority: optional run priority.
+
+        The daemon's checks name the field at fault (ApiError.field, e.g. "point.strain", "target").
+        """
+        body = {"point": point,
+                "target": target if isinstance(target, dict) else {"sigma_a_rel_err": target},
+                "budget": budget if isinstance(budget, dict) else {"cpu_seconds": budget}}
+        if design is not None:
+            body["design"] = design
+        if analysis is not None:
+            body["analysis"] = analysis
+        if priority is not None:
+            body["priority"] = priority
+        return self._json("POST", "/v1/studies", body=body)
+
+    def study_status(self, id):
+        """GET /v1/studies/{id}: state, reason, sigma_a, sigma_a_err, target_err, cpu_spent,
+        projected_cpu_to_target, decisions, history (the error-against-CPU curve), counts and runs."""
+        return self._json("GET", "/v1/studies/" + urllib.parse.quote(id, safe=""))
+
+    def studies(self, limit=None, cursor=None):
+        """GET /v1/studies: {"studies": [...], "next_cursor"} in creation order, without runs."""
+        return self._json("GET", "/v1/studies", {"limit": limit, "cursor": cursor})
+
+    def cancel_study(self, id):
+        """DELETE /v1/studies/{id}: the study becomes cancelled, and its queued and running runs that no sweep
+        and no other study has are cancelled. Returns {id, action, changed, unchanged, shared, runs}; an
+        ApiError with status 409 when the study has already ended, 404 for an unknown id."""
+        return self._json("DELETE", "/v1/studies/" + urllib.parse.quote(id, safe=""))
+
+    def wait_study(self, id, progress=True, timeout=None, poll=1.0):
+        """Waits until a study has ended (any of STUDY_END_STATES).
+
+        Args:
+            id: the study id.
+            progress: keep a one-line report on stderr (state, sigma_a +- err against the target, CPU spent).
+            timeout: seconds to wait at most (None: no limit); raises TimeoutError when they pass.
+            poll: seconds between polls.
+
+        Returns the study document at the end.
+        """
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while True:
+            doc = self.study_status(id)
+            ended = doc["state"] in STUDY_END_STATES
+            if progress:
+                err = doc.get("sigma_a_err")
+                line = "%s: sigma_a %s +- %s (target %s), CPU %.3g of %.3g s, %d runs done" % (
+                    doc["state"], _num(doc.get("sigma_a")), _num(err), _num(doc.get("target_err")),
+                    doc.get("cpu_spent") or 0.0, doc.get("budget_cpu_seconds") or 0.0,
+                    (doc.get("counts") or {}).get("done", 0))
+                sys.stderr.write("\r" + line + ("\n" if ended else ""))
+                sys.stderr.flush()
+            if ended:
+                return doc
+            if deadline is not None and time.monotonic() >= deadline:
+                if progress:
+                    sys.stderr.write("\n")
+                raise TimeoutError("study %s still running after %g s" % (id, timeout))
             time.sleep(poll)
 
     # --- analysis ---

@@ -694,6 +694,43 @@ test('log axes label every decade (and 2, 5 × 10ⁿ over 1 to 2 decades), never
   }
 });
 
+// A study (docs/api.md, Studies) with a loose target, as tests/server/test_studies.cpp makes one that is met:
+// tiny runs at three rates, every snapshot accepted. The page is opened while it runs and must follow it to its end.
+const STUDY = { point: { phi: 0.7, eps: 0.05, L: 8, strain: 1, strain_skip: 0.5, snapshots: 5 }, target: { sigma_a_abs_err: 10 },
+  budget: { cpu_seconds: 1000 }, design: { shear_rates: [0.05, 0.1, 0.2], seeds_per_rate: 3 }, analysis: { threshold: 1000 } };
+const END_STATES = ['met', 'budget_spent', 'out_of_reach', 'model_rejected', 'cancelled'];
+
+test('error against run time: a study is listed, followed live to its end, its curve and target line drawn', async () => {
+  const created = await d.api('POST', '/v1/studies', STUDY);
+  await open(`#/cost?phi=0.78&eps=0.05&L=8&${FILTER}&study=${created.id}`, `#studies-table tr[data-study="${created.id}"]`);
+  // the page refreshes while the study runs: its state text reaches an end state without a reload
+  await page.waitForFunction((ends) => ends.includes(document.getElementById('study-state')?.textContent), END_STATES, { timeout: 180000 });
+  const s = await d.api('GET', `/v1/studies/${created.id}`);
+  assert.ok(END_STATES.includes(s.state), s.state);
+  await page.waitForSelector('#plot-study .uplot');
+  await page.waitForFunction(() => document.getElementById('view').dataset.ready === '1');
+  assert.equal(await text('#study-state'), s.state);
+  assert.match(await text(`#studies-table tr[data-study="${created.id}"] [data-col=state]`), new RegExp(`^${s.state}$`));
+  assert.ok((await text('#study-sigma')).includes(fmtPM(s.sigma_a, s.sigma_a_err)));
+  assert.ok((await text('#study-cpu')).includes(fmtDuration(s.cpu_spent)));
+  assert.equal((await text('#study-decisions tbody tr [data-col=action]')).trim(), s.decisions[s.decisions.length - 1].action);
+  assert.ok(s.history.length > 0 && s.history.every((h) => h.cpu_seconds > 0 && h.err > 0), 'the tiny study has a curve');
+  const plot = await page.evaluate(() => {
+    const u = document.querySelector('#plot-study').uplot;
+    return { labels: u.series.map((x) => x.label), data: u.data, log: [u.scales.x.distr, u.scales.y.distr] };
+  });
+  assert.deepEqual(plot.log, [3, 3], 'log-log axes');
+  const values = (label) => plot.data[plot.labels.indexOf(label)].map((v, i) => [plot.data[0][i], v]).filter(([, v]) => v !== null);
+  const pts = values('σ_a error after each batch');
+  assert.equal(pts.length, s.history.length, 'a point per history entry');
+  assert.deepEqual(pts, s.history.map((h) => [h.cpu_seconds, h.err]).sort((a, b) => a[0] - b[0]));
+  const target = values('target error');
+  assert.equal(target.length, 2);
+  for (const [, v] of target) assert.equal(v, s.target_err, 'the target line lies at target_err');
+  assert.equal(await page.locator('#plot-study .uplot').getAttribute('data-points'), String(s.history.length));
+  await shot('cost-study');
+});
+
 // Every view at a 400 px wide viewport: the page does not scroll sideways (tables scroll in their own box),
 // plots fit their container, and the y axis is wide enough for its tick labels.
 test('a 400 px wide window: no view scrolls sideways, plots and their axis labels fit', async () => {
@@ -701,7 +738,7 @@ test('a 400 px wide window: no view scrolls sideways, plots and their axis label
   const run = (await d.api('GET', '/v1/runs?phi=0.78&eps=0.05&L=8&shear_rate=0.2&state=done&limit=1')).runs[0];
   const views = [['#/queue', '#runs-table'], [`#/flow?phi=0.7&eps=0.05&L=8&${FILTER}`, '#plot-log .uplot'],
     [`#/collapse?L=8&${FILTER}`, '#plot-collapse .uplot'], [`#/bands?phi=0.7&eps=0.05&L=8&${FILTER}`, '#plot-worst .uplot'],
-    [`#/cost?phi=0.78&eps=0.05&L=8&${FILTER}`, '#plot-cost .uplot'], [`#/snapshot?phi=0.78&eps=0.05&L=8&run=${run.id}`, '#snapshot-canvas[data-disks]'],
+    [`#/cost?phi=0.78&eps=0.05&L=8&${FILTER}`, '#plot-study .uplot'], [`#/snapshot?phi=0.78&eps=0.05&L=8&run=${run.id}`, '#snapshot-canvas[data-disks]'],
     ['#/universality', '#plot-V .uplot']];
   assert.ok(uni.points.length, 'universality has points');
   await page.setViewportSize({ width: 400, height: 900 });

@@ -1,20 +1,29 @@
 // Error against run time: σ_a's standard error against the CPU seconds spent (fits on growing subsets
 // of seeds), the 1/√t projection and the CPU time to 5 % and 1 %; a table of every φ of the slice.
-// GET /v1/fits?phi=&eps=&L= and GET /v1/fits?eps=&L= (all φ).
+// GET /v1/fits?phi=&eps=&L= and GET /v1/fits?eps=&L= (all φ). Below: the daemon's studies and the live
+// error curve of one (study.js).
 import { get } from '../api.js';
 import { analysisHash, errorBox, pendingAt, pointLabel, scrollTable } from '../common.js';
 import { Footnotes } from '../footnotes.js';
 import { esc, fmt, fmtDuration, fmtPM, isNum } from '../format.js';
 import { grid, makePlot } from '../plots.js';
 import { fitParams, missingNote } from './flow.js';
+import { renderStudies, studyLive } from './study.js';
 
-export default {
+const view = {
   id: 'cost',
   title: 'Error against run time',
   selector: ['L', 'eps', 'phi', 'filter', 'threshold', 'window', 'skip'],
-  live: (ctx) => ctx.active && pendingAt(ctx.catalog, ctx.state),
+  live: (ctx) => (ctx.active && pendingAt(ctx.catalog, ctx.state)) || studyLive(),
 
   async render(el, ctx) {
+    // Each part fills its own box when its answers are in (a refresh keeps the boxes, so nothing flickers).
+    if (!el.querySelector(':scope > #cost-point')) el.innerHTML = '<div id="cost-point"></div><section id="studies"></section>';
+    await Promise.all([view.renderPoint(el.querySelector('#cost-point'), ctx), renderStudies(el.querySelector('#studies'), ctx)]);
+  },
+
+  // The fit at the chosen point: its error against CPU time, and the table of every φ of the slice.
+  async renderPoint(el, ctx) {
     const s = ctx.state;
     if (s.phi === undefined || s.eps === undefined || s.L === undefined) {
       el.innerHTML = ctx.catalog.loaded ? '<p class="muted">Choose a point (φ, ε, L) above.</p>' : '<p class="muted">Loading the run list…</p>';
@@ -93,3 +102,5 @@ export default {
       <th class="num">CPU spent</th><th class="num">to 5 %</th><th class="num">to 1 %</th></tr></thead><tbody>${rows}</tbody></table>`) + notes.html() : '<p class="muted">No points.</p>';
   },
 };
+
+export default view;
