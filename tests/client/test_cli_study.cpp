@@ -14,10 +14,9 @@ namespace {
 
 // Tiny runs (L 8, strain 1) at three rates, every snapshot accepted (threshold 1000), as
 // tests/server/test_studies.cpp makes a study that is met.
-const std::vector<std::string> kStudy = {"--phi",          "0.7", "--eps",           "0.05", "--L",          "8",
-                                         "--strain",       "1",   "--strain-skip",   "0.5",  "--snapshots",  "5",
-                                         "--shear-rates",  "0.05,0.1,0.2",           "--seeds-per-rate",     "3",
-                                         "--threshold",    "1000", "--budget-cpu",   "1000"};
+const std::vector<std::string> kStudy = {"--phi", "0.7", "--eps", "0.05", "--L", "8", "--strain", "1", "--strain-skip", "0.5",
+                                         "--snapshots", "5", "--shear-rates", "0.05,0.1,0.2", "--seeds-per-rate", "3",
+                                         "--threshold", "1000", "--budget-cpu", "1000"};
 
 class CliStudy : public ::testing::Test {
  protected:
