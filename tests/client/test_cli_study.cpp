@@ -39,7 +39,7 @@ TEST_F(CliStudy, CreateWaitIsMetThenStatusAndCancel) {
   ASSERT_FALSE(id.empty()) << r.all();
   // the final line on stdout: "<id> met  sigma_a ..."
   EXPECT_TRUE(has(r.out, id + " met  sigma_a ")) << r.all();
-  EXPECT_TRUE(has(r.err, id + " running")) << "progress lines on stderr\n" << r.all();
+  EXPECT_TRUE(has(r.err, "study " + id + ": 9 starting runs")) << r.all();
 
   const auto st = cli({"study", "status", id});
   EXPECT_EQ(st.code, 0) << st.all();
