@@ -28,6 +28,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from daemon import Daemon  # noqa: E402
+
 DOC_URL = "http://127.0.0.1:8080"
 BLOCK_TIMEOUT = 120  # seconds per block: the examples are tiny runs; a hung wait fails here, not at CTest's limit
 
@@ -90,47 +93,9 @@ def curl_without_fail(text):
     return None
 
 
-class Daemon:
-    def __init__(self, binary, web_root, name):
-        self.dir = tempfile.mkdtemp(prefix="wetgran-docs-%s-" % name)
-        port_file = os.path.join(self.dir, "port")
-        args = [binary, "--db", os.path.join(self.dir, "wetgran.db"), "--listen", "127.0.0.1:0", "--port-file",
-                port_file, "--workers", "2", "--log-level", "warn", "--web-root", web_root,
-                "--work-dir", os.path.join(self.dir, "work")]
-        self.log = open(os.path.join(self.dir, "log"), "w+")
-        self.proc = subprocess.Popen(args, stdout=self.log, stderr=subprocess.STDOUT)
-        port = None
-        for _ in range(400):
-            if self.proc.poll() is not None:
-                raise RuntimeError("wgserverd exited before listening:\n" + self.read_log())
-            try:
-                with open(port_file) as f:
-                    port = int(f.read().strip() or 0) or None
-            except (OSError, ValueError):
-                port = None
-            if port:
-                break
-            time.sleep(0.05)
-        if not port:
-            self.stop()
-            raise RuntimeError("wgserverd wrote no port file:\n" + self.read_log())
-        self.url = "http://127.0.0.1:%d" % port
-
-    def read_log(self):
-        self.log.flush()
-        self.log.seek(0)
-        return self.log.read()
-
-    def stop(self):
-        if self.proc.poll() is None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-        self.log.close()
-        shutil.rmtree(self.dir, ignore_errors=True)
+def start_daemon(binary, web_root, name):
+    """The file's daemon (tests/python/daemon.py), serving the page from web_root."""
+    return Daemon(workers=2, binary=binary, prefix="wetgran-docs-%s-" % name, extra_args=["--web-root", web_root])
 
 
 # Runs one shell block: the variables and functions of the earlier blocks from STATE, the block with errexit,
@@ -197,7 +162,7 @@ def check_file(path, shown_path, args):
                                 % (b.where(), bad))
     if failures:
         return failures, 0, 0
-    daemon = Daemon(args.wgserverd, args.web_root, os.path.splitext(os.path.basename(path))[0])
+    daemon = start_daemon(args.wgserverd, args.web_root, os.path.splitext(os.path.basename(path))[0])
     work = tempfile.mkdtemp(prefix="wetgran-docs-work-")
     state = os.path.join(work, ".state.sh")
     open(state, "w").close()

@@ -1,5 +1,7 @@
-"""A real wgserverd for the Python client's tests: a temp store, a free loopback port (--listen 127.0.0.1:0
-with --port-file), tiny runs computed by its local workers. WGSERVERD names the binary."""
+"""A real wgserverd for the Python client's tests and the docs' examples (tests/docs): a temp store, a free
+loopback port (--listen 127.0.0.1:0 with --port-file), runs computed by its local workers in a work dir
+inside the temp dir (removed by stop()). The binary is
+`binary` or else WGSERVERD; `extra_args` go to the daemon's command line."""
 
 import os
 import shutil
@@ -9,14 +11,15 @@ import time
 
 
 class Daemon:
-    def __init__(self, workers=2, token=None):
-        binary = os.environ.get("WGSERVERD")
+    def __init__(self, workers=2, token=None, binary=None, extra_args=(), prefix="wetgran-python-"):
+        binary = binary or os.environ.get("WGSERVERD")
         if not binary:
             raise RuntimeError("set WGSERVERD to the wgserverd binary")
-        self.dir = tempfile.mkdtemp(prefix="wetgran-python-")
+        self.dir = tempfile.mkdtemp(prefix=prefix)
         port_file = os.path.join(self.dir, "port")
         args = [binary, "--db", os.path.join(self.dir, "wetgran.db"), "--listen", "127.0.0.1:0",
-                "--port-file", port_file, "--workers", str(workers), "--log-level", "warn"]
+                "--port-file", port_file, "--workers", str(workers), "--log-level", "warn",
+                "--work-dir", os.path.join(self.dir, "work"), *extra_args]
         if token:
             with open(os.path.join(self.dir, "token"), "w") as f:
                 f.write(token + "\n")
