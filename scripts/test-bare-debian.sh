@@ -56,6 +56,8 @@ run_in() {
 podman run -d --network=host --privileged --name "$NAME" "${mounts[@]}" \
   localhost/deb12-minbase:latest sleep infinity > /dev/null
 # The listen address keeps the main job's daemon off a port the host may use; the store stays ./wetgran.db.
+# From here on a failing step is reported and the next one still runs.
+set +e
 status=0
 stamp "bash scripts/main-job.sh (log: $W/main-job.log)"
 if run_in 'WETGRAN_LISTEN=127.0.0.1:18091 bash scripts/main-job.sh' > "$W/main-job.log" 2>&1; then
@@ -63,14 +65,19 @@ if run_in 'WETGRAN_LISTEN=127.0.0.1:18091 bash scripts/main-job.sh' > "$W/main-j
 else
   status=1; stamp "main job: FAILED"; tail -30 "$W/main-job.log"
 fi
-run_in 'kill "$(cat build/wgserverd.pid)" 2>/dev/null || true'
+run_in 'kill "$(cat build/wgserverd.pid)" 2>/dev/null; true'
 stamp "bash scripts/test.sh (log: $W/test.log)"
 if run_in 'bash scripts/test.sh' > "$W/test.log" 2>&1; then
   stamp "test command: passed"
 else
   status=1; stamp "test command: FAILED"; tail -40 "$W/test.log"
 fi
-grep -E "tests passed|tests failed" "$W/test.log" || true
-run_in 'cat /etc/debian_version; node --version; dpkg-query -W -f "\${Version}\n" chromium' | sed 's/^/test-bare-debian: container: /'
-[ "$status" = 0 ] && stamp "OK: both README commands pass on a bare Debian 12 (HEAD $commit)"
+grep -E "tests passed|tests failed|^fuzz" "$W/test.log"
+run_in 'echo "Debian $(cat /etc/debian_version), node $(node --version), chromium $(dpkg-query -W -f="\${Version}" chromium)"' \
+  | sed 's/^/test-bare-debian: container: /'
+if [ "$status" = 0 ]; then
+  stamp "OK: both README commands pass on a bare Debian 12 (HEAD $commit)"
+else
+  stamp "FAILED on a bare Debian 12 (HEAD $commit): see the logs above"
+fi
 exit "$status"

@@ -25,6 +25,7 @@ add_dependencies(test_slurm wgserverd wgsim)
 add_test(NAME slurm.cluster.up COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm-fixture.sh up)
 add_test(NAME slurm.cluster.down COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm-fixture.sh down)
 set_tests_properties(slurm.cluster.up PROPERTIES FIXTURES_SETUP slurm TIMEOUT 90)
-set_tests_properties(slurm.cluster.down PROPERTIES FIXTURES_CLEANUP slurm TIMEOUT 60)
+# Up to 20 s for the jobs and 20 s for the daemons to take SIGTERM (then SIGKILL); slower in a container.
+set_tests_properties(slurm.cluster.down PROPERTIES FIXTURES_CLEANUP slurm TIMEOUT 120)
 gtest_discover_tests(test_slurm TEST_PREFIX "slurm." DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 180 FIXTURES_REQUIRED slurm RESOURCE_LOCK slurm_cluster)
