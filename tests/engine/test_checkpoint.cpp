@@ -19,6 +19,7 @@
 #include "engine/checkpoint.h"
 #include "engine/run_length.h"
 #include "wetgran/engine.h"
+#include "result_physics.h"
 
 using namespace wetgran;
 
@@ -53,15 +54,7 @@ std::vector<Case> cases() {
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
-// The result as JSON without what may differ between an interrupted and an uninterrupted run: the timings
-// (CPU and wall time are measured, not computed) and the record of the resumes.
-std::string physics(const RunResult& r) {
-  nlohmann::json j = to_json(r);
-  j.erase("cpu_seconds");
-  j.erase("wall_seconds");
-  j.erase("resumed_at_steps");
-  return j.dump();
-}
+using wetgran::test::physics;
 
 // A run that hands out a checkpoint at every multiple of `every` steps (after every step by default) and
 // keeps those of `keep`.

@@ -12,6 +12,7 @@
 
 #include "wetgran/engine.h"
 #include "wetgran/run_extension.h"
+#include "result_physics.h"
 
 using namespace wetgran;
 
@@ -32,13 +33,7 @@ RunSpec cosine_spec() {
                              {"snapshots", 4}});
 }
 
-std::string physics(const RunResult& r) {
-  nlohmann::json j = to_json(r);
-  j.erase("cpu_seconds");
-  j.erase("wall_seconds");
-  j.erase("resumed_at_steps");
-  return j.dump();
-}
+using wetgran::test::physics;
 
 struct Finished {
   RunResult result;
