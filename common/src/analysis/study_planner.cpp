@@ -325,7 +325,9 @@ StudyPlan plan_study(const StudyPlanInput& in) {
                                       " and " + number(state[i + 1].shear_rate) + " (" +
                                       std::to_string(kStudyMinRunsPerRate) + " seeds)"});
       }
-      for (const auto& [rate, why] : new_rates) {
+      for (const auto& candidate : new_rates) {
+        const double rate = candidate.first;
+        const std::string& why = candidate.second;
         if (rate > in.shear_rate_max || cost_at(costs, rate)) continue;  // measured rates are seeds, not new
         if (std::any_of(state.begin(), state.end(), [&](auto& r) { return r.shear_rate == rate; })) continue;
         const RateCost* ref = nearest_measured(costs, rate);
