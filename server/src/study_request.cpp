@@ -22,13 +22,15 @@ const nlohmann::json& object_member(const nlohmann::json& body, const char* key,
 }
 
 void refuse_unknown(const nlohmann::json& object, const std::string& prefix, std::initializer_list<const char*> known) {
-  for (const auto& [key, _] : object.items())
+  for (const auto& item : object.items()) {
+    const std::string& key = item.key();
     if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; })) {
       std::string names;
       for (const char* k : known) names += (names.empty() ? "" : ", ") + std::string(k);
       throw unprocessable(prefix + key + " is not a field of " + (prefix.empty() ? "a study" : prefix.substr(0, prefix.size() - 1)),
                           prefix + key, names);
     }
+  }
 }
 
 double number_in(const nlohmann::json& v, const std::string& field, const FieldRange& range) {
