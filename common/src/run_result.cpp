@@ -25,6 +25,7 @@ nlohmann::json snapshot_json(const Snapshot& s, Protocol protocol) {
   j["stress"] = stress_json(s.stress);
   j["stress"]["kinetic"] = stress_json(s.kinetic);
   j["stress"]["contact"] = stress_json(s.contact);
+  j["stress"]["capillary"] = stress_json(s.capillary);
   if (s.has_profiles) {
     j["stripes"] = {{"v_y", s.v_y},
                     {"density", s.density},

@@ -51,6 +51,8 @@ constexpr FieldSpec kSnapshotFields[] = {
     {"stress.kinetic.yx", ""},    {"stress.kinetic.yy", ""},
     {"stress.contact.xx", ""},    {"stress.contact.xy", ""},
     {"stress.contact.yx", ""},    {"stress.contact.yy", ""},
+    {"stress.capillary.xx", ""},  {"stress.capillary.xy", ""},
+    {"stress.capillary.yx", ""},  {"stress.capillary.yy", ""},
     {"window.steps", ""},         {"window.stress.xx", ""},
     {"window.stress.xy", ""},     {"window.stress.yx", ""},
     {"window.stress.yy", ""},     {"window.V", "cosine"},

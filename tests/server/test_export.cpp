@@ -141,6 +141,7 @@ TEST_F(Export, SnapshotValuesAreTheStoredResultsNumbers) {
     const auto& s = result["snapshots"][row["snapshot"].get<std::size_t>()];
     EXPECT_EQ(row["stress_xy"], s["stress"]["xy"]);
     EXPECT_EQ(row["stress_contact_yy"], s["stress"]["contact"]["yy"]);
+    EXPECT_EQ(row["stress_capillary_xy"], s["stress"]["capillary"]["xy"]);
     EXPECT_EQ(row["energy_residual"], s["energy"]["residual"]);
     EXPECT_EQ(row["bridges"], s["bridges"]);
     EXPECT_EQ(row["window_stress_xy"], s.contains("window") ? s["window"]["stress"]["xy"] : nlohmann::json());

@@ -28,6 +28,7 @@ struct Snapshot {
   double force = 0;   // cosine protocol: F(t), F_c per disk (cosine_force.h)
   double V = 0;       // cosine protocol: flow amplitude (2/N) sum_i v_y,i cos(2 pi x_i / L), D/tau
   Stress stress, kinetic, contact;  // total = kinetic + contact
+  Stress capillary;  // the bridges' part of contact (zero in dry runs); contact - capillary is the repulsive part
   bool has_profiles = false;
   StripeArray v_y{}, density{}, density_small{}, density_large{}, temperature{};
   std::int64_t bridges = 0;   // bridges present

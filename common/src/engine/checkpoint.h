@@ -27,7 +27,7 @@ namespace wetgran::engine {
 
 inline constexpr std::string_view kCheckpointMagic{"WGCKPT\r\n", 8};
 // Bump when the layout above or the state's encoding changes: checkpoints of another format are refused.
-inline constexpr std::uint32_t kCheckpointFormat = 2;
+inline constexpr std::uint32_t kCheckpointFormat = 3;
 
 // What a run did before this checkpoint beyond its state: resumes, time spent, the run it continued.
 struct CheckpointHistory {

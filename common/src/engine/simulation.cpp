@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "engine/bridge_stress.h"
 #include "engine/checkpoint_schedule.h"
 #include "engine/packing.h"
 #include "engine/random.h"
@@ -25,12 +26,16 @@ namespace wetgran::engine {
   throw Failure{buf + what};
 }
 
-Stress Simulation::stress_of(double kxx, double kxy, double kyy, const PairSums& c, Stress* kin,
-                             Stress* con) const {
+Stress Simulation::sigma_of(double pxx, double pxy, double pyy) const {
   const double a = 1.0 / (spec_.L * spec_.L);
   // Pi is pressure-like; sigma_xy = -Pi_xy (units.h).
-  const Stress k{kxx * a, -kxy * a, -kxy * a, kyy * a};
-  const Stress w{c.wxx * a, -c.wxy * a, -c.wxy * a, c.wyy * a};
+  return {pxx * a, -pxy * a, -pxy * a, pyy * a};
+}
+
+Stress Simulation::stress_of(double kxx, double kxy, double kyy, const PairSums& c, Stress* kin,
+                             Stress* con) const {
+  const Stress k = sigma_of(kxx, kxy, kyy);
+  const Stress w = sigma_of(c.wxx, c.wxy, c.wyy);
   if (kin) *kin = k;
   if (con) *con = w;
   return {k.xx + w.xx, k.xy + w.xy, k.yx + w.yx, k.yy + w.yy};
@@ -174,6 +179,10 @@ void Simulation::take_snapshot(RunResult& res, std::int64_t n) {
     snap.V = field_.flow_amplitude();
   }
   snap.stress = stress_of(prof_.kin_xx(), prof_.kin_xy(), prof_.kin_yy(), sums_, &snap.kinetic, &snap.contact);
+  if (forces_.wet()) {
+    const Virial b = bridge_virial(p_, box_, nl_, forces_.bridge());
+    snap.capillary = sigma_of(b.xx, b.xy, b.yy);
+  }
   if (spec_.profiles) prof_.fill(box_, snap);
   snap.bridges = forces_.wet() ? nl_.bridge_count() : 0;
   snap.ruptures = ruptures_;

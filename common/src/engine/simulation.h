@@ -111,6 +111,8 @@ class Simulation {
   [[noreturn]] void fail(std::int64_t n, const std::string& what) const;
   bool stop_requested() const { return control_.stop && control_.stop->load(std::memory_order_relaxed); }
   Frame make_frame() const;
+  // sigma (units.h) of a pressure-like sum Pi L^2.
+  Stress sigma_of(double pxx, double pxy, double pyy) const;
   Stress stress_of(double kxx, double kxy, double kyy, const PairSums& c, Stress* kin, Stress* con) const;
 
   RunSpec spec_;

@@ -31,7 +31,7 @@ void get(StateReader& r, PairSums& s) {
 
 void put(StateWriter& w, const Snapshot& s) {
   for (double v : {s.strain, s.time, s.force, s.V}) w.put(v);
-  for (const Stress* t : {&s.stress, &s.kinetic, &s.contact}) put(w, *t);
+  for (const Stress* t : {&s.stress, &s.kinetic, &s.contact, &s.capillary}) put(w, *t);
   w.put<std::uint8_t>(s.has_profiles);
   for (const StripeArray* a : {&s.v_y, &s.density, &s.density_small, &s.density_large, &s.temperature}) w.put(*a);
   w.put(s.bridges);
@@ -46,7 +46,7 @@ void put(StateWriter& w, const Snapshot& s) {
 }
 void get(StateReader& r, Snapshot& s) {
   for (double* v : {&s.strain, &s.time, &s.force, &s.V}) r.get(*v);
-  for (Stress* t : {&s.stress, &s.kinetic, &s.contact}) get(r, *t);
+  for (Stress* t : {&s.stress, &s.kinetic, &s.contact, &s.capillary}) get(r, *t);
   s.has_profiles = r.get<std::uint8_t>() != 0;
   for (StripeArray* a : {&s.v_y, &s.density, &s.density_small, &s.density_large, &s.temperature}) r.get(*a);
   r.get(s.bridges);
