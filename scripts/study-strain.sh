@@ -1,40 +1,34 @@
 #!/usr/bin/env bash
-# Study 6 (docs/validation.md §1.5): the paper's "strain 10" read as 10 L (200 at L = 20, measuring from
-# 4 L = 80) instead of 10, at phi = 0.78, eps = 0.05, L = 20, shear rates {0.02, 0.04, 0.07, 0.1},
-# 3 seeds, 150 snapshots, next to strain-10 runs of the same rates and seeds. About 14 CPU-minutes.   scripts/study-strain.sh [--smoke]
+# Study (docs/validation.md §1.5): the paper's "strain 10" read as 10 (measuring from 4) or as 10 L (200 at
+# L = 20, measuring from 4 L = 80), at phi = 0.78, eps = 0.05, L = 20, shear rates {0.02, 0.04, 0.07, 0.1}.
+#   short: strain 10 from 4, 150 snapshots, SEEDS_SHORT seeds (default 20, the paper's statistics);
+#   long:  strain 200 with snapshots every 0.8 from strain 4 (246 snapshots), SEEDS_LONG seeds (default 8).
+#          The 10 L reading is the subset from strain 80 (151 snapshots, the paper's 150); the subsets from
+#          other starting strains give the offsets' convergence with the strain at which measuring starts.
+# About 35 CPU-minutes at the defaults (a long run costs 20 short ones). Resumable; raise SEEDS_LONG to add seeds.
+#   scripts/study-strain.sh [--smoke]      (--smoke: L 10, short strains: ~20 s)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 SMOKE=0; [ "${1:-}" = "--smoke" ] && SMOKE=1
 WGSIM=${WGSIM:-$ROOT/build/common/wgsim}
+PY=${PYTHON:-/usr/bin/python3}
 if [ $SMOKE = 1 ]; then
-  OUT=${OUT:-$ROOT/out/smoke/strain}; DOC=$OUT; RATES="0.05 0.1 0.2"; SEEDS="1 2"
-  SHORT="--L 10 --strain 1 --strain-skip 0.4 --snapshots 10"; LONG="--L 10 --strain 3 --strain-skip 1.2 --snapshots 10"
+  OUT=${OUT:-$ROOT/out/smoke/strain}; DOC=$OUT; RATES="0.05 0.1 0.2"; NS=2; NL=2
+  SHORT="--L 10 --strain 1 --strain-skip 0.4 --snapshots 10"; LONG="--L 10 --strain 3 --strain-skip 0.4 --snapshots 27"
+  STARTS="0.4 1 2"; LONG_SKIP=1.2
 else
-  OUT=${OUT:-$ROOT/out/studies/strain}; DOC=$ROOT/docs/validation; RATES="0.02 0.04 0.07 0.1"; SEEDS="1 2 3"
-  SHORT="--L 20 --strain 10 --strain-skip 4 --snapshots 150"; LONG="--L 20 --strain 200 --strain-skip 80 --snapshots 150"
+  OUT=${OUT:-$ROOT/out/studies/strain}; DOC=$ROOT/docs/validation; RATES="0.02 0.04 0.07 0.1"
+  NS=${SEEDS_SHORT:-20}; NL=${SEEDS_LONG:-8}
+  SHORT="--L 20 --strain 10 --strain-skip 4 --snapshots 150"; LONG="--L 20 --strain 200 --strain-skip 4 --snapshots 246"
+  STARTS="4 10 20 40 80 120 160"; LONG_SKIP=80
 fi
 mkdir -p "$OUT" "$DOC"
-for r in $RATES; do for s in $SEEDS; do
-  echo "st_short_gd${r}_s${s} --phi 0.78 --eps 0.05 --shear-rate $r --seed $s $SHORT"
-  echo "st_long_gd${r}_s${s} --phi 0.78 --eps 0.05 --shear-rate $r --seed $s $LONG"
-done; done | OUT=$OUT WGSIM=$WGSIM "$ROOT/scripts/study/run-grid.sh"
-table=$DOC/strain-table.md
-: > "$table"
-echo "| strain | filter | σ_a | a_xx | a_yy | b_xy | σ_a/(n_a ν ε) | CPU s |" >> "$table"
-echo "| --- | --- | --- | --- | --- | --- | --- | --- |" >> "$table"
-for kind in short long; do for f in amplitude local; do
-  if "$WGSIM" fit --skip-sparse --bootstrap 0 --filter $f "$OUT"/st_${kind}_*.json > "$OUT/fit-$kind-$f.json" 2> "$OUT/fit-$kind-$f.err"; then
-    ${PYTHON:-/usr/bin/python3} - "$OUT/fit-$kind-$f.json" "$kind" "$f" "$OUT" >> "$table" <<'PY'
-import glob, json, sys
-d = json.load(open(sys.argv[1])); c = d["components"]; t = d["theory"]
-cpu = sum(json.load(open(p))["cpu_seconds"] for p in glob.glob(f"{sys.argv[4]}/st_{sys.argv[2]}_*.json"))
-strain = "10" if sys.argv[2] == "short" else "10 L"
-print(f"| {strain} | {sys.argv[3]} | {d['sigma_a']:.4f} ± {d['sigma_a_err']:.4f} | {c['xx']['a']:.4f} ± {c['xx']['a_err']:.4f} | "
-      f"{c['yy']['a']:.4f} ± {c['yy']['a_err']:.4f} | {c['xy']['b']:.2f} ± {c['xy']['b_err']:.2f} | "
-      f"{t['ratio_na']:.2f} ± {t['ratio_na_err']:.2f} | {cpu:.0f} |")
-PY
-  else
-    echo "| $kind | $f | fit failed: $(tail -1 "$OUT/fit-$kind-$f.err" | cut -c1-100) | | | | | |" >> "$table"
-  fi
-done; done
-cat "$table"
+{
+  for r in $RATES; do for s in $(seq 1 "$NS"); do
+    echo "st_short_gd${r}_s${s} --phi 0.78 --eps 0.05 --shear-rate $r --seed $s $SHORT"; done; done
+  for s in $(seq 1 "$NL"); do for r in $RATES; do
+    echo "st_long_gd${r}_s${s} --phi 0.78 --eps 0.05 --shear-rate $r --seed $s $LONG"; done; done
+} | OUT=$OUT WGSIM=$WGSIM "$ROOT/scripts/study/run-grid.sh"
+WGSIM=$WGSIM "$PY" "$ROOT/scripts/study/summarize_strain.py" "$OUT" "$DOC" --starts $STARTS --long-skip $LONG_SKIP \
+  $([ $SMOKE = 1 ] && echo --no-plot)
+echo "study-strain: tables in $DOC" >&2

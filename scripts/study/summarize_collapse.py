@@ -80,26 +80,28 @@ def main():
     open(os.path.join(doc, "rejection-table.md"), "w").write("\n".join(bl) + "\n")
     print("\n".join(lines))
     print("\n".join(bl))
+    ranges = collapse_ranges(rows)
+    open(os.path.join(doc, "collapse-range.md"), "w").write("\n".join(ranges) + "\n")
+    print("\n".join(ranges))
     if plot:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-        for (filt, win), ls in ((("local", False), "o-"), (("amplitude", False), "s--"), (("amplitude", True), "^:")):
-            for eps in sorted({r["eps"] for r in rows}):
-                sel = [r for r in rows if r["filter"] == filt and r["window"] == win and r["eps"] == eps and "error" not in r]
-                sel.sort(key=lambda r: r["phi"])
-                if not sel:
-                    continue
-                lab = f"eps={eps}, {filt}{' (window)' if win else ''}"
-                axes[0].errorbar([r["phi"] for r in sel], [r["ratio_na"] for r in sel],
-                                 [r["ratio_na_err"] for r in sel], fmt=ls, ms=4, capsize=2, label=lab)
-                axes[1].errorbar([r["phi"] for r in sel], [r["band"] for r in sel], [r["band_err"] for r in sel],
-                                 fmt=ls, ms=4, capsize=2, label=lab)
+        # The service's default reading (amplitude filter, instantaneous snapshots), one series per eps.
+        for i, eps in enumerate(sorted({r["eps"] for r in rows})):
+            sel = sorted((r for r in rows if r["filter"] == "amplitude" and not r["window"] and r["eps"] == eps
+                          and "error" not in r), key=lambda r: r["phi"])
+            if not sel:
+                continue
+            style = dict(fmt="os^Dv"[i % 5] + "-", ms=4, capsize=2, color=f"C{i}", label=f"ε = {eps}")
+            axes[0].errorbar([r["phi"] for r in sel], [r["ratio_na"] for r in sel], [r["ratio_na_err"] for r in sel], **style)
+            axes[1].errorbar([r["phi"] for r in sel], [r["band"] for r in sel], [r["band_err"] for r in sel], **style)
         axes[0].axhline(1.0, color="k", lw=0.8)
+        axes[0].axhspan(0.9, 1.1, color="0.9", zorder=0)
         axes[0].set_xlabel(r"packing fraction $\phi$")
         axes[0].set_ylabel(r"$\sigma_a / (n_a \nu \varepsilon)$")
-        axes[0].set_title("collapse (paper Fig. 5a)", fontsize=10)
+        axes[0].set_title("collapse (paper Fig. 5a); grey: within 10 % of 1", fontsize=10)
         axes[0].legend(fontsize=7)
         axes[1].set_xlabel(r"packing fraction $\phi$")
         axes[1].set_ylabel("shear-band probability (rejected fraction)")
@@ -107,6 +109,21 @@ def main():
         axes[1].legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(os.path.join(doc, "collapse.png"), dpi=110)
+
+
+def collapse_ranges(rows):
+    """Per eps (amplitude filter, instantaneous snapshots): the ratio's range for 0.6 <= phi <= 0.8 and the
+    phi at which the ratio is within 10 % of 1 (within its statistical error)."""
+    out = ["| ε | ratio range, 0.6 ≤ φ ≤ 0.8 | φ within 10 % of 1 | φ = 0.52 | φ = 0.83 |", "| --- | --- | --- | --- | --- |"]
+    for eps in sorted({r["eps"] for r in rows}):
+        sel = sorted((r for r in rows if r["filter"] == "amplitude" and not r["window"] and r["eps"] == eps
+                      and "error" not in r and r["ratio_na"] is not None), key=lambda r: r["phi"])
+        mid = [r["ratio_na"] for r in sel if 0.6 - 1e-9 <= r["phi"] <= 0.8 + 1e-9]
+        within = [r["phi"] for r in sel if abs(r["ratio_na"] - 1) <= 0.1 + (r["ratio_na_err"] or 0)]
+        at = {r["phi"]: f"{r['ratio_na']:.2f} ± {r['ratio_na_err']:.2f}" for r in sel}
+        rng = f"{min(mid):.2f} … {max(mid):.2f}" if mid else "–"
+        out.append(f"| {eps} | {rng} | {', '.join(f'{p:g}' for p in within) or '–'} | {at.get(0.52, '–')} | {at.get(0.83, '–')} |")
+    return out
 
 
 if __name__ == "__main__":
