@@ -124,13 +124,14 @@ void StudyManager::plan(const std::string& id) {
   const StudyRequest req = study_request_from_json(row->request);
   const auto runs = store_.study_runs(id);
   std::map<double, analysis::StudyRate> by_rate;
-  std::map<double, std::uint64_t> last_seed;
+  std::map<double, std::uint64_t> next_seed;  // a rate's next seed: after its highest, from the first seed
   double spent = 0;
   int finished = 0;
   for (const auto& r : runs) {
     if (r.state == RunState::Queued || r.state == RunState::Running) return;  // the batch is not finished
     const double rate = r.params.at("shear_rate").get<double>();
-    last_seed[rate] = std::max(last_seed[rate], r.params.at("seed").get<std::uint64_t>());
+    auto& next = next_seed.try_emplace(rate, req.first_seed).first->second;
+    next = std::max(next, r.params.at("seed").get<std::uint64_t>() + 1);
     if (r.state == RunState::Cancelled) continue;
     auto& at = by_rate[rate];
     at.shear_rate = rate;
@@ -146,6 +147,7 @@ void StudyManager::plan(const std::string& id) {
   analysis::StudyPlanInput in;
   for (auto& [_, r] : by_rate) in.rates.push_back(r);
   in.target = req.target;
+  in.strategy = req.strategy;
   in.budget_left = req.budget_cpu_seconds - spent;
   in.batch = static_cast<int>(std::max<std::size_t>(1, queue_.slots()));
   const FieldRange& rates = run_parameter("shear_rate").range;
@@ -176,7 +178,8 @@ void StudyManager::plan(const std::string& id) {
 
   std::vector<RunSpec> specs;
   for (const auto& a : plan.actions) {
-    for (int k = 0; k < a.runs; ++k) specs.push_back(study_run_spec(req, a.shear_rate, ++last_seed[a.shear_rate]));
+    std::uint64_t& seed = next_seed.try_emplace(a.shear_rate, req.first_seed).first->second;
+    for (int k = 0; k < a.runs; ++k) specs.push_back(study_run_spec(req, a.shear_rate, seed++));
     decisions.push_back({{"cpu_seconds", spent},
                          {"action", analysis::to_string(a.kind)},
                          {"shear_rate", a.shear_rate},

@@ -72,7 +72,7 @@ StudyRequest study_request_from_json(const nlohmann::json& body) {
   s.budget_cpu_seconds = number_in(budget["cpu_seconds"], "budget.cpu_seconds", kStudyBudgetRange);
 
   const nlohmann::json& design = object_member(body, "design", false);
-  refuse_unknown(design, "design.", {"shear_rates", "seeds_per_rate"});
+  refuse_unknown(design, "design.", {"shear_rates", "seeds_per_rate", "first_seed", "strategy"});
   s.shear_rates = kStudyDefaultRates;
   if (auto it = design.find("shear_rates"); it != design.end()) {
     const std::string allowed = std::to_string(kStudyRatesMin) + " to " + std::to_string(kStudyRatesMax) +
@@ -100,6 +100,30 @@ StudyRequest study_request_from_json(const nlohmann::json& body) {
       throw unprocessable("design.seeds_per_rate = " + it->dump() + " is out of range", "design.seeds_per_rate", allowed);
     s.seeds_per_rate = it->get<int>();
   }
+  if (auto it = design.find("first_seed"); it != design.end()) {
+    const std::string allowed =
+        "integer [" + std::to_string(kStudyFirstSeedMin) + ", " + format_number(double(kStudyFirstSeedMax)) + "]";
+    // A JSON integer is unsigned when parsed from text and signed when built as an int; both are accepted.
+    const bool in_range = it->is_number_unsigned()
+                              ? it->get<std::uint64_t>() <= kStudyFirstSeedMax
+                              : it->is_number_integer() && it->get<long long>() >= 0 &&
+                                    std::uint64_t(it->get<long long>()) <= kStudyFirstSeedMax;
+    if (!in_range)
+      throw unprocessable("design.first_seed = " + it->dump() + " is out of range", "design.first_seed", allowed);
+    s.first_seed = it->is_number_unsigned() ? it->get<std::uint64_t>() : std::uint64_t(it->get<long long>());
+  }
+  if (auto it = design.find("strategy"); it != design.end()) {
+    const auto strategy = it->is_string() ? analysis::study_strategy_from_string(it->get<std::string>()) : std::nullopt;
+    if (!strategy)
+      throw unprocessable("design.strategy = " + it->dump() + " is not a strategy", "design.strategy",
+                          "\"planned\" or \"uniform\"");
+    s.strategy = *strategy;
+  }
+  if (s.strategy == analysis::StudyStrategy::Uniform && s.shear_rates.size() < kStudyUniformRatesMin)
+    throw unprocessable("design.strategy \"uniform\" adds seeds at the starting rates only and needs " +
+                            std::to_string(kStudyUniformRatesMin) + " or more of them",
+                        "design.shear_rates", std::to_string(kStudyUniformRatesMin) + " to " +
+                                                  std::to_string(kStudyRatesMax) + " distinct shear rates");
 
   s.analysis = object_member(body, "analysis", false);
   try {
@@ -111,7 +135,7 @@ StudyRequest study_request_from_json(const nlohmann::json& body) {
     nlohmann::json p = {{"priority", *it}};
     s.priority = take_priority(p);
   }
-  study_run_spec(s, s.shear_rates.front(), 1);  // the point's fields, checked once with a real rate and seed
+  study_run_spec(s, s.shear_rates.front(), s.first_seed);  // the point's fields, checked once with a real rate and seed
   return s;
 }
 
@@ -131,7 +155,7 @@ RunSpec study_run_spec(const StudyRequest& study, double shear_rate, std::uint64
 std::vector<RunSpec> study_starting_runs(const StudyRequest& study) {
   std::vector<RunSpec> out;
   for (double rate : study.shear_rates)
-    for (int seed = 1; seed <= study.seeds_per_rate; ++seed) out.push_back(study_run_spec(study, rate, seed));
+    for (int k = 0; k < study.seeds_per_rate; ++k) out.push_back(study_run_spec(study, rate, study.first_seed + k));
   return out;
 }
 

@@ -197,3 +197,101 @@ TEST(StudyPlanner, RefusesBadInput) {
   in.rates.push_back(in.rates[0]);
   EXPECT_THROW(wa::plan_study(in), std::invalid_argument);
 }
+
+TEST(StudyPlanner, StrategyNames) {
+  for (auto s : {wa::StudyStrategy::Planned, wa::StudyStrategy::Uniform})
+    EXPECT_EQ(wa::study_strategy_from_string(wa::to_string(s)), s);
+  EXPECT_EQ(wa::to_string(wa::StudyStrategy::Uniform), std::string("uniform"));
+  EXPECT_FALSE(wa::study_strategy_from_string("Uniform"));
+  EXPECT_FALSE(wa::study_strategy_from_string(""));
+}
+
+namespace {
+
+wa::StudyPlanInput uniform_input(std::vector<wa::StudyRate> rates, double rel_target, double budget, int batch) {
+  auto in = input_of(std::move(rates), rel_target, budget, batch);
+  in.strategy = wa::StudyStrategy::Uniform;
+  return in;
+}
+
+std::vector<double> rates_of_actions(const wa::StudyPlan& plan) {
+  std::vector<double> out;
+  for (const auto& a : plan.actions) {
+    EXPECT_EQ(a.kind, wa::StudyActionKind::Seed) << a.reason;
+    EXPECT_EQ(a.runs, 1);
+    out.push_back(a.shear_rate);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Where the planner puts every run at or near the lowest rate (equal costs, the offset is pinned there), the uniform
+// strategy adds one seed per rate in turn: the fewest finished runs first, the lowest rate among equals.
+TEST(StudyPlanner, UniformAddsSeedsRoundRobin) {
+  auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  for (auto& r : rates)
+    for (auto& c : r.cpu_seconds) c = 1;
+  const auto planned = wa::plan_study(input_of(rates, 0.001, 1e9, 4));
+  ASSERT_FALSE(planned.actions.empty());
+  for (const auto& a : planned.actions) EXPECT_LT(a.shear_rate, 0.05) << a.reason;
+
+  auto plan = wa::plan_study(uniform_input(rates, 0.001, 1e9, 4));
+  ASSERT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
+  EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.02, 0.05, 0.1, 0.02}));
+  for (const auto& a : plan.actions) {
+    EXPECT_EQ(a.expected_cpu, 1);
+    EXPECT_LT(a.predicted_err, plan.estimate.sigma_a_err);
+  }
+  // One more run at 0.02 and one that gave no value at 0.1 (both count as finished): 0.05 is next, then 0.02.
+  rates[0].values.push_back(rates[0].values[0]);
+  rates[0].cpu_seconds.push_back(1);
+  rates[2].cpu_seconds.push_back(1);
+  plan = wa::plan_study(uniform_input(rates, 0.001, 1e9, 2));
+  EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.05, 0.02}));
+}
+
+// The same stopping rules as the planner: met, out of reach, the budget; a run the budget does not pay is not
+// replaced by a cheaper one at another rate.
+TEST(StudyPlanner, UniformStopsLikeThePlanner) {
+  const auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.01);  // CPU per run: 5, 2, 1 s
+  EXPECT_EQ(wa::plan_study(uniform_input(rates, 0.2, 1000, 2)).verdict, wa::StudyVerdict::Met);
+  EXPECT_EQ(wa::plan_study(uniform_input(rates, 1e-6, 100, 2)).verdict, wa::StudyVerdict::OutOfReach);
+  // A target just below the error (projected within the budget): the next turn is 0.02 at 5 s, more than the
+  // 4.5 s left, while a seed at 0.1 (1 s) would fit.
+  const auto noisy = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  const auto est = wa::estimate_sigma_a(noisy);
+  ASSERT_TRUE(est.defined);
+  const double target = 0.95 * est.sigma_a_err / std::abs(est.sigma_a);
+  EXPECT_FALSE(wa::plan_study(input_of(noisy, target, 4.5, 2)).actions.empty());
+  const auto plan = wa::plan_study(uniform_input(noisy, target, 4.5, 2));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::BudgetSpent) << plan.reason;
+  EXPECT_TRUE(plan.actions.empty());
+}
+
+// The predicted error meets the target after the first seed: the batch stops there, as the planner's does.
+TEST(StudyPlanner, UniformStopsTheBatchWhenThePredictionMeetsTheTarget) {
+  const auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  const auto first = wa::plan_study(uniform_input(rates, 0.001, 1e9, 1));
+  ASSERT_EQ(first.actions.size(), 1u);
+  const double rel_after_one = first.actions[0].predicted_err / std::abs(first.estimate.sigma_a);
+  ASSERT_LT(rel_after_one, first.estimate.sigma_a_err / std::abs(first.estimate.sigma_a));
+  const auto plan = wa::plan_study(uniform_input(rates, rel_after_one * 1.0001, 1e9, 3));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
+  EXPECT_EQ(plan.actions.size(), 1u);
+}
+
+// A uniform design cannot add a third rate: with a rate the filter rejects, fewer than 3 remain.
+TEST(StudyPlanner, UniformNeedsThreeRatesWithValues) {
+  auto rates = rates_of({0.05, 0.1}, 3, 0.02);
+  auto plan = wa::plan_study(uniform_input(rates, 0.02, 1e6, 2));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::OutOfReach) << plan.reason;
+  rates.insert(rates.begin(), wa::StudyRate{0.02, {}, {5, 5, 5}});
+  plan = wa::plan_study(uniform_input(rates, 0.02, 1e6, 2));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::OutOfReach) << plan.reason;
+  // Not yet given up at 0.02 (2 runs without values): the round-robin goes there first.
+  rates[0].cpu_seconds.pop_back();
+  plan = wa::plan_study(uniform_input(rates, 0.02, 1e6, 1));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
+  EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.02}));
+}

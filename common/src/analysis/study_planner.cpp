@@ -20,6 +20,14 @@ double StudyTarget::absolute(double sigma_a) const {
 
 const char* to_string(StudyActionKind k) { return k == StudyActionKind::Seed ? "seed" : "new_rate"; }
 
+const char* to_string(StudyStrategy s) { return s == StudyStrategy::Uniform ? "uniform" : "planned"; }
+
+std::optional<StudyStrategy> study_strategy_from_string(std::string_view s) {
+  if (s == "planned") return StudyStrategy::Planned;
+  if (s == "uniform") return StudyStrategy::Uniform;
+  return std::nullopt;
+}
+
 const char* to_string(StudyVerdict v) {
   switch (v) {
     case StudyVerdict::Running: return "running";
@@ -91,173 +99,26 @@ const RateCost* nearest_measured(const std::vector<RateCost>& costs, double rate
 
 std::string err_text(double e) { return number(e); }
 
-}  // namespace
+// A rate that can enter the fit: runs with values and a positive mean.
+bool usable_rate(const DesignRate& r) { return r.runs >= 1 && r.mean > 0; }
 
-StudyEstimate estimate_sigma_a(const std::vector<StudyRate>& input) {
-  StudyEstimate e;
-  std::vector<const StudyRate*> rates;
-  for (const auto& r : input)
-    if (!r.values.empty() && mean(r.values) > 0) rates.push_back(&r);
-  std::sort(rates.begin(), rates.end(), [](auto* x, auto* y) { return x->shear_rate < y->shear_rate; });
-  if (rates.size() < 2) {
-    e.note = "the fit needs 2 or more shear rates with values (runs with accepted snapshots and a positive mean)";
-    return e;
-  }
-  double ss = 0;
-  int dof = 0;
-  for (const StudyRate* r : rates) {
-    const double m = mean(r->values);
-    for (double x : r->values) ss += (x / m - 1) * (x / m - 1);
-    dof += int(r->values.size()) - 1;
-  }
-  if (dof < 1) {
-    e.note = "the pooled variance needs a shear rate with 2 or more runs";
-    return e;
-  }
-  if (!(ss > 0)) {
-    e.note = "the runs at every rate have identical values, so there is no spread to weight the fit by";
-    return e;
-  }
-  e.pooled_dof = dof;
-  e.relative_variance = ss / dof;
-  FlowCurve c;
-  for (const StudyRate* r : rates) {
-    const double m = mean(r->values);
-    c.shear_rate.push_back(r->shear_rate);
-    c.value.push_back(m);
-    c.err.push_back(std::sqrt(e.relative_variance) * m / std::sqrt(double(r->values.size())));
-    e.fitted_rates.push_back(r->shear_rate);
-  }
-  const LinearFit fit = fit_quadratic(c);
-  e.defined = true;
-  e.sigma_a = fit.a;
-  e.b = fit.b;
-  e.sigma_a_se = fit.a_err();
-  e.t_factor = boost::math::quantile(boost::math::students_t(dof), 0.5 + kStudyErrorCoverage / 2);
-  e.sigma_a_err = e.t_factor * e.sigma_a_se;
-  e.chi2 = fit.chi2;
-  e.fit_dof = fit.dof;
-  if (fit.dof > 0)
-    e.p_value = boost::math::cdf(boost::math::complement(boost::math::fisher_f(fit.dof, dof), fit.chi2 / fit.dof));
-  return e;
+// A rate whose first kStudyMinRunsPerRate finished runs all lacked values: the filter rejects it.
+bool is_dead(const DesignRate& r, const std::vector<RateCost>& costs) {
+  const RateCost* c = cost_at(costs, r.shear_rate);
+  return r.runs == 0 && c && c->finished >= kStudyMinRunsPerRate;
 }
 
-StudyPlan plan_study(const StudyPlanInput& in) {
-  if (!(in.target.value > 0) || !std::isfinite(in.target.value))
-    throw std::invalid_argument("plan_study: the target must be a positive number");
-  if (in.batch < 1) throw std::invalid_argument("plan_study: batch must be 1 or more");
-  for (std::size_t i = 0; i < in.rates.size(); ++i)
-    for (std::size_t j = i + 1; j < in.rates.size(); ++j)
-      if (in.rates[i].shear_rate == in.rates[j].shear_rate)
-        throw std::invalid_argument("plan_study: shear rate " + number(in.rates[i].shear_rate) + " is given twice");
-
-  StudyPlan plan;
-  plan.estimate = estimate_sigma_a(in.rates);
-  const StudyEstimate& est = plan.estimate;
-  const std::vector<RateCost> costs = costs_of(in.rates);
-  double spent = 0;
-  for (const auto& r : in.rates) spent += std::accumulate(r.cpu_seconds.begin(), r.cpu_seconds.end(), 0.0);
-
-  if (!(in.budget_left > 0)) {
-    plan.verdict = StudyVerdict::BudgetSpent;
-    plan.reason = "the CPU budget is spent (" + number(spent) + " CPU s in the study's runs)";
-    return plan;
-  }
-
-  // The current design: every rate with finished runs (rates whose runs gave no value have runs = 0).
-  std::vector<DesignRate> design;
-  for (const auto& r : in.rates)
-    if (!r.cpu_seconds.empty() || !r.values.empty())
-      design.push_back({r.shear_rate, r.values.empty() ? 0 : mean(r.values), int(r.values.size())});
-  std::sort(design.begin(), design.end(), [](auto& x, auto& y) { return x.shear_rate < y.shear_rate; });
-  const auto usable = [](const DesignRate& r) { return r.runs >= 1 && r.mean > 0; };
-  // A rate whose first kStudyMinRunsPerRate finished runs all lacked values: the filter rejects it.
-  const auto dead = [&](const DesignRate& r) {
-    const RateCost* c = cost_at(costs, r.shear_rate);
-    return r.runs == 0 && c && c->finished >= kStudyMinRunsPerRate;
-  };
-
-  if (!est.defined) {
-    int alive = 0;
-    std::string dead_rates;
-    for (const auto& r : design) {
-      if (dead(r)) dead_rates += (dead_rates.empty() ? "" : ", ") + number(r.shear_rate);
-      else ++alive;
-    }
-    if (alive < 2 && !dead_rates.empty()) {
-      plan.verdict = StudyVerdict::OutOfReach;
-      plan.reason = "the filter rejected every snapshot of the runs at shear rate " + dead_rates +
-                    ": fewer than 2 shear rates can give values";
-      return plan;
-    }
-    // Fill the rates that can still give values up to kStudyMinRunsPerRate runs, fewest first.
-    std::vector<DesignRate> fill;
-    for (const auto& r : design)
-      if (!dead(r)) fill.push_back(r);
-    double cost_sum = 0;
-    for (int k = 0; k < in.batch; ++k) {
-      auto it = std::min_element(fill.begin(), fill.end(), [](auto& x, auto& y) { return x.runs < y.runs; });
-      if (it == fill.end() || it->runs >= kStudyMinRunsPerRate + 1) break;
-      const RateCost* c = cost_at(costs, it->shear_rate);
-      const double cpu = c ? c->cpu_per_run : 0;
-      if (cost_sum + cpu > in.budget_left) break;
-      cost_sum += cpu;
-      StudyAction a;
-      a.shear_rate = it->shear_rate;
-      a.expected_cpu = cpu;
-      a.reason = "no estimate yet (" + est.note + "): one more seed at shear rate " + number(it->shear_rate);
-      plan.actions.push_back(a);
-      ++it->runs;
-    }
-    if (plan.actions.empty()) {
-      plan.verdict = StudyVerdict::BudgetSpent;
-      plan.reason = "no estimate yet and the budget left (" + number(in.budget_left) + " CPU s) pays no further run";
-    } else {
-      plan.reason = "no estimate yet: " + est.note;
-    }
-    return plan;
-  }
-
-  const double s2 = est.relative_variance;
-  const double t = est.t_factor;
-  const double target_err = in.target.absolute(est.sigma_a);
-  const int fitted = int(est.fitted_rates.size());
-  bool all_full = true;
-  for (const auto& r : design)
-    if (usable(r) && r.runs < kStudyMinRunsPerRate) all_full = false;
-  const bool model_testable = est.p_value.has_value();
-
-  if (all_full && model_testable && *est.p_value < kStudyModelPValue) {
-    plan.verdict = StudyVerdict::ModelRejected;
-    plan.reason = "sigma = a + b*shear_rate^2 does not describe the rates: chi2/dof = " +
-                  number(est.chi2 / est.fit_dof) + " (F test p = " + number(*est.p_value) + " < " +
-                  number(kStudyModelPValue) + ")";
-    return plan;
-  }
-  const double se_target = target_err / t;
-  if (est.sigma_a_se > 0 && se_target > 0)
-    plan.projected_cpu_to_target =
-        std::max(0.0, spent * (est.sigma_a_se / se_target) * (est.sigma_a_se / se_target) - spent);
-  if (est.sigma_a_err <= target_err && all_full && fitted >= 3 && model_testable) {
-    plan.verdict = StudyVerdict::Met;
-    plan.reason = "sigma_a_err " + err_text(est.sigma_a_err) + " <= target " + err_text(target_err) + " with " +
-                  std::to_string(fitted) + " shear rates of " + std::to_string(kStudyMinRunsPerRate) +
-                  "+ runs each, and the quadratic law holds (F test p = " + number(*est.p_value) + ")";
-    plan.projected_cpu_to_target = 0;
-    return plan;
-  }
-  if (all_full && fitted >= 3 && plan.projected_cpu_to_target && *plan.projected_cpu_to_target > in.budget_left) {
-    plan.verdict = StudyVerdict::OutOfReach;
-    plan.reason = "at this design the target needs about " + number(*plan.projected_cpu_to_target) +
-                  " more CPU s (sigma_a_err falls as 1/sqrt(CPU)), more than the " + number(in.budget_left) +
-                  " CPU s left";
-    return plan;
-  }
-
-  // Greedy batch: the best action on the design as it will be after the actions already picked.
+// The planned strategy's batch: greedily, the best action on the design as it will be after the actions
+// already picked.
+std::vector<StudyAction> planned_batch(const StudyPlanInput& in, const StudyEstimate& est,
+                                       const std::vector<DesignRate>& design, const std::vector<RateCost>& costs,
+                                       double target_err) {
+  std::vector<StudyAction> actions;
   std::vector<DesignRate> state;
   for (const auto& r : design)
-    if (usable(r)) state.push_back(r);
+    if (usable_rate(r)) state.push_back(r);
+  const double s2 = est.relative_variance;
+  const double t = est.t_factor;
   const auto model = [&](double rate) { return est.sigma_a + est.b * rate * rate; };
   double cost_sum = 0;
   int runs_picked = 0;
@@ -353,8 +214,228 @@ StudyPlan plan_study(const StudyPlanInput& in) {
     cost_sum += candidates[best].expected_cpu;
     runs_picked += candidates[best].runs;
     state = after[best];
-    plan.actions.push_back(candidates[best]);
+    actions.push_back(candidates[best]);
   }
+  return actions;
+}
+
+// The uniform strategy's batch: one more seed at a time at the rate with the fewest finished runs (the lowest
+// rate among equals), over the rates that can still give values, until the batch is full, the budget left
+// pays no further run or the predicted error meets the target (as the planned batch stops).
+std::vector<StudyAction> uniform_batch(const StudyPlanInput& in, const StudyEstimate& est,
+                                       const std::vector<DesignRate>& design, const std::vector<RateCost>& costs,
+                                       double target_err) {
+  struct Turn {
+    DesignRate rate;
+    int finished = 0;
+    double cpu_per_run = 0;
+  };
+  std::vector<Turn> turns;
+  for (const auto& r : design) {
+    if (is_dead(r, costs)) continue;
+    const RateCost* c = cost_at(costs, r.shear_rate);
+    turns.push_back({r, c ? c->finished : 0, c ? c->cpu_per_run : 0});
+  }
+  const auto state_of = [&] {
+    std::vector<DesignRate> state;
+    for (const auto& u : turns)
+      if (usable_rate(u.rate)) state.push_back(u.rate);
+    return state;
+  };
+  const double s2 = est.relative_variance;
+  const double t = est.t_factor;
+  std::vector<StudyAction> actions;
+  double cost_sum = 0;
+  while (int(actions.size()) < in.batch && !turns.empty()) {
+    const std::vector<DesignRate> state = state_of();
+    const double var_now = var_a_of(state, s2);
+    const bool sparse = std::any_of(state.begin(), state.end(), [](auto& r) { return r.runs < kStudyMinRunsPerRate; });
+    if (!sparse && int(state.size()) >= 3 && t * std::sqrt(var_now) <= target_err) break;  // enough predicted
+    auto next = std::min_element(turns.begin(), turns.end(), [](auto& x, auto& y) { return x.finished < y.finished; });
+    if (cost_sum + next->cpu_per_run > in.budget_left) break;
+    cost_sum += next->cpu_per_run;
+    ++next->finished;
+    if (usable_rate(next->rate)) ++next->rate.runs;
+    const double var_next = var_a_of(state_of(), s2);
+    StudyAction a;
+    a.shear_rate = next->rate.shear_rate;
+    a.expected_cpu = next->cpu_per_run;
+    a.predicted_err = t * std::sqrt(var_next);
+    a.score = a.expected_cpu > 0 ? (var_now - var_next) / a.expected_cpu : 0;
+    a.reason = "uniform design: one more seed at shear rate " + number(a.shear_rate) + " (round-robin): sigma_a_err " +
+               err_text(t * std::sqrt(var_now)) + " -> " + err_text(a.predicted_err) + " predicted for " +
+               number(a.expected_cpu) + " CPU s";
+    actions.push_back(std::move(a));
+  }
+  return actions;
+}
+
+}  // namespace
+
+StudyEstimate estimate_sigma_a(const std::vector<StudyRate>& input) {
+  StudyEstimate e;
+  std::vector<const StudyRate*> rates;
+  for (const auto& r : input)
+    if (!r.values.empty() && mean(r.values) > 0) rates.push_back(&r);
+  std::sort(rates.begin(), rates.end(), [](auto* x, auto* y) { return x->shear_rate < y->shear_rate; });
+  if (rates.size() < 2) {
+    e.note = "the fit needs 2 or more shear rates with values (runs with accepted snapshots and a positive mean)";
+    return e;
+  }
+  double ss = 0;
+  int dof = 0;
+  for (const StudyRate* r : rates) {
+    const double m = mean(r->values);
+    for (double x : r->values) ss += (x / m - 1) * (x / m - 1);
+    dof += int(r->values.size()) - 1;
+  }
+  if (dof < 1) {
+    e.note = "the pooled variance needs a shear rate with 2 or more runs";
+    return e;
+  }
+  if (!(ss > 0)) {
+    e.note = "the runs at every rate have identical values, so there is no spread to weight the fit by";
+    return e;
+  }
+  e.pooled_dof = dof;
+  e.relative_variance = ss / dof;
+  FlowCurve c;
+  for (const StudyRate* r : rates) {
+    const double m = mean(r->values);
+    c.shear_rate.push_back(r->shear_rate);
+    c.value.push_back(m);
+    c.err.push_back(std::sqrt(e.relative_variance) * m / std::sqrt(double(r->values.size())));
+    e.fitted_rates.push_back(r->shear_rate);
+  }
+  const LinearFit fit = fit_quadratic(c);
+  e.defined = true;
+  e.sigma_a = fit.a;
+  e.b = fit.b;
+  e.sigma_a_se = fit.a_err();
+  e.t_factor = boost::math::quantile(boost::math::students_t(dof), 0.5 + kStudyErrorCoverage / 2);
+  e.sigma_a_err = e.t_factor * e.sigma_a_se;
+  e.chi2 = fit.chi2;
+  e.fit_dof = fit.dof;
+  if (fit.dof > 0)
+    e.p_value = boost::math::cdf(boost::math::complement(boost::math::fisher_f(fit.dof, dof), fit.chi2 / fit.dof));
+  return e;
+}
+
+StudyPlan plan_study(const StudyPlanInput& in) {
+  if (!(in.target.value > 0) || !std::isfinite(in.target.value))
+    throw std::invalid_argument("plan_study: the target must be a positive number");
+  if (in.batch < 1) throw std::invalid_argument("plan_study: batch must be 1 or more");
+  for (std::size_t i = 0; i < in.rates.size(); ++i)
+    for (std::size_t j = i + 1; j < in.rates.size(); ++j)
+      if (in.rates[i].shear_rate == in.rates[j].shear_rate)
+        throw std::invalid_argument("plan_study: shear rate " + number(in.rates[i].shear_rate) + " is given twice");
+
+  StudyPlan plan;
+  plan.estimate = estimate_sigma_a(in.rates);
+  const StudyEstimate& est = plan.estimate;
+  const std::vector<RateCost> costs = costs_of(in.rates);
+  double spent = 0;
+  for (const auto& r : in.rates) spent += std::accumulate(r.cpu_seconds.begin(), r.cpu_seconds.end(), 0.0);
+
+  if (!(in.budget_left > 0)) {
+    plan.verdict = StudyVerdict::BudgetSpent;
+    plan.reason = "the CPU budget is spent (" + number(spent) + " CPU s in the study's runs)";
+    return plan;
+  }
+
+  // The current design: every rate with finished runs (rates whose runs gave no value have runs = 0).
+  std::vector<DesignRate> design;
+  for (const auto& r : in.rates)
+    if (!r.cpu_seconds.empty() || !r.values.empty())
+      design.push_back({r.shear_rate, r.values.empty() ? 0 : mean(r.values), int(r.values.size())});
+  std::sort(design.begin(), design.end(), [](auto& x, auto& y) { return x.shear_rate < y.shear_rate; });
+  const auto dead = [&](const DesignRate& r) { return is_dead(r, costs); };
+
+  if (!est.defined) {
+    int alive = 0;
+    std::string dead_rates;
+    for (const auto& r : design) {
+      if (dead(r)) dead_rates += (dead_rates.empty() ? "" : ", ") + number(r.shear_rate);
+      else ++alive;
+    }
+    if (alive < 2 && !dead_rates.empty()) {
+      plan.verdict = StudyVerdict::OutOfReach;
+      plan.reason = "the filter rejected every snapshot of the runs at shear rate " + dead_rates +
+                    ": fewer than 2 shear rates can give values";
+      return plan;
+    }
+    // Fill the rates that can still give values up to kStudyMinRunsPerRate runs, fewest first.
+    std::vector<DesignRate> fill;
+    for (const auto& r : design)
+      if (!dead(r)) fill.push_back(r);
+    double cost_sum = 0;
+    for (int k = 0; k < in.batch; ++k) {
+      auto it = std::min_element(fill.begin(), fill.end(), [](auto& x, auto& y) { return x.runs < y.runs; });
+      if (it == fill.end() || it->runs >= kStudyMinRunsPerRate + 1) break;
+      const RateCost* c = cost_at(costs, it->shear_rate);
+      const double cpu = c ? c->cpu_per_run : 0;
+      if (cost_sum + cpu > in.budget_left) break;
+      cost_sum += cpu;
+      StudyAction a;
+      a.shear_rate = it->shear_rate;
+      a.expected_cpu = cpu;
+      a.reason = "no estimate yet (" + est.note + "): one more seed at shear rate " + number(it->shear_rate);
+      plan.actions.push_back(a);
+      ++it->runs;
+    }
+    if (plan.actions.empty()) {
+      plan.verdict = StudyVerdict::BudgetSpent;
+      plan.reason = "no estimate yet and the budget left (" + number(in.budget_left) + " CPU s) pays no further run";
+    } else {
+      plan.reason = "no estimate yet: " + est.note;
+    }
+    return plan;
+  }
+
+  const double t = est.t_factor;
+  const double target_err = in.target.absolute(est.sigma_a);
+  const int fitted = int(est.fitted_rates.size());
+  bool all_full = true;
+  for (const auto& r : design)
+    if (usable_rate(r) && r.runs < kStudyMinRunsPerRate) all_full = false;
+  const bool model_testable = est.p_value.has_value();
+
+  if (all_full && model_testable && *est.p_value < kStudyModelPValue) {
+    plan.verdict = StudyVerdict::ModelRejected;
+    plan.reason = "sigma = a + b*shear_rate^2 does not describe the rates: chi2/dof = " +
+                  number(est.chi2 / est.fit_dof) + " (F test p = " + number(*est.p_value) + " < " +
+                  number(kStudyModelPValue) + ")";
+    return plan;
+  }
+  const double se_target = target_err / t;
+  if (est.sigma_a_se > 0 && se_target > 0)
+    plan.projected_cpu_to_target =
+        std::max(0.0, spent * (est.sigma_a_se / se_target) * (est.sigma_a_se / se_target) - spent);
+  if (est.sigma_a_err <= target_err && all_full && fitted >= 3 && model_testable) {
+    plan.verdict = StudyVerdict::Met;
+    plan.reason = "sigma_a_err " + err_text(est.sigma_a_err) + " <= target " + err_text(target_err) + " with " +
+                  std::to_string(fitted) + " shear rates of " + std::to_string(kStudyMinRunsPerRate) +
+                  "+ runs each, and the quadratic law holds (F test p = " + number(*est.p_value) + ")";
+    plan.projected_cpu_to_target = 0;
+    return plan;
+  }
+  if (all_full && fitted >= 3 && plan.projected_cpu_to_target && *plan.projected_cpu_to_target > in.budget_left) {
+    plan.verdict = StudyVerdict::OutOfReach;
+    plan.reason = "at this design the target needs about " + number(*plan.projected_cpu_to_target) +
+                  " more CPU s (sigma_a_err falls as 1/sqrt(CPU)), more than the " + number(in.budget_left) +
+                  " CPU s left";
+    return plan;
+  }
+
+  if (in.strategy == StudyStrategy::Uniform &&
+      std::count_if(design.begin(), design.end(), [&](auto& r) { return !dead(r); }) < 3) {
+    plan.verdict = StudyVerdict::OutOfReach;
+    plan.reason = "a uniform design adds seeds at its own rates only, and fewer than 3 of them can give values "
+                  "(the quadratic law's test needs 3 shear rates)";
+    return plan;
+  }
+  plan.actions = in.strategy == StudyStrategy::Uniform ? uniform_batch(in, est, design, costs, target_err)
+                                                      : planned_batch(in, est, design, costs, target_err);
   if (plan.actions.empty()) {
     plan.verdict = StudyVerdict::BudgetSpent;
     plan.reason = "the budget left (" + number(in.budget_left) + " CPU s) pays no further run";

@@ -1,6 +1,7 @@
 // The planner of a study to a target precision (docs/analysis.md, Studies): from the runs a study has at
 // each shear rate, the estimate of sigma_a with its error bar, whether the study is finished (and why),
-// and otherwise the next runs, chosen by the drop of var(sigma_a) they are predicted to buy per CPU second.
+// and otherwise the next runs: chosen by the drop of var(sigma_a) they are predicted to buy per CPU second
+// (the planned strategy), or one more seed per rate in turn (the uniform strategy, the comparison).
 // Pure code: no store, no server. Units: wetgran/units.h (stress F_c/D, shear rate 1/tau, CPU time s).
 //
 // The estimate: sigma = a + b shear_rate^2 fitted (fit_quadratic) to the rate means m_i of n_i runs each,
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace wetgran::analysis {
@@ -42,9 +44,19 @@ struct StudyTarget {
   double absolute(double sigma_a) const;
 };
 
+// How a study adds runs once it has an estimate. Both share the estimate and the stopping rules.
+//   Planned: the best drop of var(sigma_a) per CPU second among one more seed at a rate of the fit and a
+//            new rate (below the lowest, or between two neighbours).
+//   Uniform: one more seed per rate, round-robin over the rates the study has (the rate with the fewest
+//            finished runs first, the lowest rate among equals); never a new rate.
+enum class StudyStrategy { Planned, Uniform };
+const char* to_string(StudyStrategy s);  // "planned", "uniform"
+std::optional<StudyStrategy> study_strategy_from_string(std::string_view s);
+
 struct StudyPlanInput {
   std::vector<StudyRate> rates;   // any order; rates without finished runs are ignored
   StudyTarget target;
+  StudyStrategy strategy = StudyStrategy::Planned;
   double budget_left = 0;         // CPU seconds the study may still spend
   int batch = 1;                  // runs to propose at most (the free workers)
   double shear_rate_min = 0;      // new rates stay above this (exclusive) and ...
