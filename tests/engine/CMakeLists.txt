@@ -23,3 +23,10 @@ foreach(study flow-curves collapse work-precision extremes hardness strain unive
   set_tests_properties(studies.smoke.${study} PROPERTIES TIMEOUT 600
     ENVIRONMENT "WGSIM=$<TARGET_FILE:wgsim>;OUT=${CMAKE_BINARY_DIR}/studies-smoke/${study};JOBS=1")
 endforeach()
+# The planner's benchmark runs studies on a daemon: its smoke form where the daemon is built.
+if(TARGET wgserverd)
+  add_test(NAME studies.smoke.planner COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/study-planner.sh --smoke)
+  set_tests_properties(studies.smoke.planner PROPERTIES TIMEOUT 600
+    ENVIRONMENT
+    "WGSIM=$<TARGET_FILE:wgsim>;WGSERVERD=$<TARGET_FILE:wgserverd>;OUT=${CMAKE_BINARY_DIR}/studies-smoke/planner")
+endif()

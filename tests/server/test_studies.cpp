@@ -1,6 +1,11 @@
 // Studies through a real daemon on tiny runs: a loose target that is met, a tiny budget that is spent, a
-// restart in the middle, cancel (keeping the runs a sweep shares), and the request's errors.
+// restart in the middle, the uniform strategy from a seed block, cancel (keeping the runs a sweep shares), and
+// the request's errors.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
 
 #include "test_support.h"
 
@@ -102,6 +107,55 @@ TEST(Studies, SurvivesARestart) {
   EXPECT_EQ(s["counts"]["done"], 9);
 }
 
+// A uniform study from seed 1000, stopped with its starting runs queued and finished by a second daemon: the
+// strategy and the seed block come back from the stored request. Every added run is the next seed at one of the
+// starting rates, one rate after the other.
+TEST(Studies, UniformStrategyAndSeedBlockSurviveARestart) {
+  TempDir dir;
+  auto body = tiny_study({{"sigma_a_rel_err", 0.2}}, 1000);
+  body["design"]["strategy"] = "uniform";
+  body["design"]["first_seed"] = 1000;
+  std::string id;
+  {
+    Daemon d(dir, {"--workers", "0"});
+    d.start();
+    auto r = d.client().post_json("/v1/studies", body);
+    ASSERT_EQ(r.status, 202) << r.body;
+    const nlohmann::json created = r.json();
+    id = created["id"];
+    std::map<double, std::set<std::uint64_t>> start;
+    for (const auto& run : created["runs"])
+      start[run["params"]["shear_rate"]].insert(run["params"]["seed"].get<std::uint64_t>());
+    EXPECT_EQ(start, (std::map<double, std::set<std::uint64_t>>{
+                         {0.05, {1000, 1001, 1002}}, {0.1, {1000, 1001, 1002}}, {0.2, {1000, 1001, 1002}}}));
+    EXPECT_EQ(d.terminate(), 0);
+  }
+  Daemon d(dir, {"--workers", "2"});
+  d.start();
+  auto c = d.client();
+  const auto s = wait_finished(c, id);
+  ASSERT_EQ(s["state"], "met") << s.dump(1);
+  EXPECT_EQ(s["request"]["design"]["strategy"], "uniform");
+  std::map<double, std::vector<std::uint64_t>> seeds;
+  for (const auto& run : s["runs"])
+    seeds[run["params"]["shear_rate"]].push_back(run["params"]["seed"].get<std::uint64_t>());
+  ASSERT_GT(s["runs"].size(), 9u) << "the target needs no added run, so the test shows nothing";
+  ASSERT_EQ(seeds.size(), 3u) << s.dump(1);  // no new rate
+  std::size_t fewest = s["runs"].size(), most = 0;
+  for (auto& [rate, list] : seeds) {
+    std::sort(list.begin(), list.end());
+    for (std::size_t k = 0; k < list.size(); ++k) EXPECT_EQ(list[k], 1000 + k) << "shear rate " << rate;
+    fewest = std::min(fewest, list.size());
+    most = std::max(most, list.size());
+  }
+  EXPECT_LE(most - fewest, 1u) << s.dump(1);
+  for (const auto& dcs : s["decisions"])
+    if (dcs["action"] != "start" && dcs["action"] != "stop") {
+      EXPECT_EQ(dcs["action"], "seed");
+      EXPECT_EQ(dcs["reason"].get<std::string>().rfind("uniform design", 0), 0u) << dcs["reason"];
+    }
+}
+
 TEST(Studies, CancelKeepsRunsOthersShare) {
   TempDir dir;
   Daemon d(dir, {"--workers", "0"});  // nothing runs: the runs stay queued
@@ -155,6 +209,18 @@ TEST(Studies, BadRequestsNameTheField) {
   b = tiny_study({{"sigma_a_rel_err", 0.02}}, 100);
   b["design"]["shear_rates"] = {0.05, 20};
   EXPECT_EQ(field_of(b, 422), "design.shear_rates[1]");
+  for (const nlohmann::json& bad :
+       {nlohmann::json(-1), nlohmann::json(1.5), nlohmann::json(2e15), nlohmann::json(2000000000000000), nlohmann::json("1")}) {
+    b = tiny_study({{"sigma_a_rel_err", 0.02}}, 100);
+    b["design"]["first_seed"] = bad;
+    EXPECT_EQ(field_of(b, 422), "design.first_seed") << bad;
+  }
+  b = tiny_study({{"sigma_a_rel_err", 0.02}}, 100);
+  b["design"]["strategy"] = "best";
+  EXPECT_EQ(field_of(b, 422), "design.strategy");
+  b["design"]["strategy"] = "uniform";
+  b["design"]["shear_rates"] = {0.05, 0.1};  // the uniform design cannot add the third rate the law's test needs
+  EXPECT_EQ(field_of(b, 422), "design.shear_rates");
   b = tiny_study({{"sigma_a_rel_err", 0.02}}, 100);
   b["analysis"]["threshold"] = -1;
   EXPECT_EQ(field_of(b, 422), "analysis.threshold");
