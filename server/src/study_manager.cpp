@@ -126,15 +126,20 @@ void StudyManager::plan(const std::string& id) {
   std::map<double, analysis::StudyRate> by_rate;
   std::map<double, std::uint64_t> next_seed;  // a rate's next seed: after its highest, from the first seed
   double spent = 0;
-  int finished = 0;
+  int finished = 0, running = 0;
   for (const auto& r : runs) {
-    if (r.state == RunState::Queued || r.state == RunState::Running) return;  // the batch is not finished
+    if (r.state == RunState::Queued) return;  // a run of the study waits for a worker: none is free for more
     const double rate = r.params.at("shear_rate").get<double>();
     auto& next = next_seed.try_emplace(rate, req.first_seed).first->second;
     next = std::max(next, r.params.at("seed").get<std::uint64_t>() + 1);
     if (r.state == RunState::Cancelled) continue;
     auto& at = by_rate[rate];
     at.shear_rate = rate;
+    if (r.state == RunState::Running) {
+      ++at.pending;
+      ++running;
+      continue;
+    }
     const double cpu = r.cpu_seconds.value_or(0);
     spent += cpu;
     ++finished;
@@ -149,11 +154,15 @@ void StudyManager::plan(const std::string& id) {
   in.target = req.target;
   in.strategy = req.strategy;
   in.budget_left = req.budget_cpu_seconds - spent;
-  in.batch = static_cast<int>(std::max<std::size_t>(1, queue_.slots()));
+  // The free workers: the daemon's slots less the study's runs in flight.
+  const int slots = static_cast<int>(queue_.slots());
+  if (running > 0 && slots - running < 1) return;
+  in.batch = std::max(1, slots - running);
   const FieldRange& rates = run_parameter("shear_rate").range;
   in.shear_rate_min = rates.lo;
   in.shear_rate_max = rates.hi;
   const analysis::StudyPlan plan = analysis::plan_study(in);
+  if (plan.verdict == analysis::StudyVerdict::Running && plan.actions.empty()) return;  // waits for its runs
 
   nlohmann::json progress = row->progress;
   progress["estimate"] = estimate_json(plan.estimate);

@@ -1,7 +1,9 @@
 // StudyManager: the daemon's side of studies (docs/api.md, Studies). A thread looks at every running study
-// whenever it is notified and at least every kStudyPoll; a study whose runs are all finished (its last batch
-// is done) is refitted and planned (analysis/study_planner.h): it either ends (met, budget_spent,
-// out_of_reach, model_rejected) or gets its next batch of runs, submitted as POST /v1/runs submits them.
+// whenever it is notified and at least every kStudyPoll; a study with no run queued is refitted from its
+// finished runs and planned (analysis/study_planner.h) with a batch of the workers its running runs leave
+// free: it either ends (met, budget_spent, out_of_reach, model_rejected: only once no run is in flight),
+// gets more runs, submitted as POST /v1/runs submits them, or waits for the runs in flight (the planner adds
+// runs alongside them only when every rate of the design has 3 finished runs).
 // All of a study's state is in the store, so after a restart a running study is planned again from its runs.
 #pragma once
 

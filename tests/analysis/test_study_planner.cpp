@@ -295,3 +295,68 @@ TEST(StudyPlanner, UniformNeedsThreeRatesWithValues) {
   EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
   EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.02}));
 }
+
+// Runs in flight: nothing is added until every rate has 3 finished runs (the estimate never rests on a rate's
+// first runs), and nothing ends while they run.
+TEST(StudyPlanner, InFlightRunsWaitForAFullDesign) {
+  auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  rates[0].values.pop_back();
+  rates[0].cpu_seconds.pop_back();
+  rates[0].pending = 1;
+  ASSERT_TRUE(wa::estimate_sigma_a(rates).defined);
+  auto plan = wa::plan_study(input_of(rates, 0.001, 1e9, 1));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running);
+  EXPECT_TRUE(plan.actions.empty()) << plan.actions[0].reason;
+  EXPECT_NE(plan.reason.find("in flight"), std::string::npos) << plan.reason;
+  // A new rate whose runs are all in flight: the same.
+  rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  rates.push_back({0.01, {}, {}, 3});
+  plan = wa::plan_study(input_of(rates, 0.001, 1e9, 1));
+  EXPECT_TRUE(plan.actions.empty());
+}
+
+TEST(StudyPlanner, InFlightRunsPostponeTheVerdict) {
+  auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.01);
+  ASSERT_EQ(wa::plan_study(input_of(rates, 0.2, 1000)).verdict, wa::StudyVerdict::Met);
+  ASSERT_EQ(wa::plan_study(input_of(rates, 0.001, 0)).verdict, wa::StudyVerdict::BudgetSpent);
+  rates[1].pending = 1;
+  for (double budget : {1000.0, 0.0}) {
+    const auto plan = wa::plan_study(input_of(rates, budget > 0 ? 0.2 : 0.001, budget));
+    EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
+    EXPECT_TRUE(plan.actions.empty());
+  }
+}
+
+// Runs in flight count as runs of the design and their expected CPU is taken from the budget.
+TEST(StudyPlanner, InFlightRunsCountInTheNextBatch) {
+  auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);  // CPU per run: 5, 2, 1 s
+  rates[0].pending = 1;
+  auto plan = wa::plan_study(uniform_input(rates, 0.001, 1e9, 2));
+  EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.05, 0.1}));
+  // A target just below the error and a run in flight at 0.1 (1 s): with 5.5 s left, 4.5 after it, the next
+  // turn (0.02, 5 s) is not paid; with 6.5 s it is, and 0.05 after it (2 s more) is not.
+  rates[0].pending = 0;
+  rates[2].pending = 1;
+  const auto est = wa::estimate_sigma_a(rates);
+  const double target = 0.95 * est.sigma_a_err / std::abs(est.sigma_a);
+  plan = wa::plan_study(uniform_input(rates, target, 5.5, 2));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
+  EXPECT_TRUE(plan.actions.empty());
+  plan = wa::plan_study(uniform_input(rates, target, 6.5, 2));
+  EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.02}));
+  rates[0].pending = 1;
+  rates[2].pending = 0;
+  // The planner's prediction includes them: with more runs in flight at a rate, a seed there buys less.
+  auto planned = wa::plan_study(input_of(rates, 0.001, 1e9, 1));
+  ASSERT_EQ(planned.actions.size(), 1u);
+  rates[0].pending = 0;
+  const auto without = wa::plan_study(input_of(rates, 0.001, 1e9, 1));
+  ASSERT_EQ(without.actions.size(), 1u);
+  EXPECT_LT(planned.actions[0].predicted_err, without.actions[0].predicted_err);
+}
+
+TEST(StudyPlanner, RefusesNegativePending) {
+  auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  rates[1].pending = -1;
+  EXPECT_THROW(wa::plan_study(input_of(rates, 0.02, 100)), std::invalid_argument);
+}

@@ -48,6 +48,7 @@ struct DesignRate {
   double shear_rate = 0;
   double mean = 0;  // the rate mean, or the model's value at a rate not measured yet (F_c/D)
   int runs = 0;     // runs with values
+  int pending = 0;  // runs in flight
 };
 
 // var(a) of the weighted fit a + b gd^2 over the design, with var(m_i) = s2 m_i^2 / n_i; NaN when the
@@ -116,7 +117,10 @@ std::vector<StudyAction> planned_batch(const StudyPlanInput& in, const StudyEsti
   std::vector<StudyAction> actions;
   std::vector<DesignRate> state;
   for (const auto& r : design)
-    if (usable_rate(r)) state.push_back(r);
+    if (usable_rate(r)) {
+      state.push_back(r);
+      state.back().runs += r.pending;  // counted as if they gave values at the rate mean
+    }
   const double s2 = est.relative_variance;
   const double t = est.t_factor;
   const auto model = [&](double rate) { return est.sigma_a + est.b * rate * rate; };
@@ -234,7 +238,9 @@ std::vector<StudyAction> uniform_batch(const StudyPlanInput& in, const StudyEsti
   for (const auto& r : design) {
     if (is_dead(r, costs)) continue;
     const RateCost* c = cost_at(costs, r.shear_rate);
-    turns.push_back({r, c ? c->finished : 0, c ? c->cpu_per_run : 0});
+    Turn turn{r, (c ? c->finished : 0) + r.pending, c ? c->cpu_per_run : 0};
+    if (usable_rate(turn.rate)) turn.rate.runs += r.pending;  // counted as if they gave values at the rate mean
+    turns.push_back(turn);
   }
   const auto state_of = [&] {
     std::vector<DesignRate> state;
@@ -321,15 +327,11 @@ StudyEstimate estimate_sigma_a(const std::vector<StudyRate>& input) {
   return e;
 }
 
-StudyPlan plan_study(const StudyPlanInput& in) {
-  if (!(in.target.value > 0) || !std::isfinite(in.target.value))
-    throw std::invalid_argument("plan_study: the target must be a positive number");
-  if (in.batch < 1) throw std::invalid_argument("plan_study: batch must be 1 or more");
-  for (std::size_t i = 0; i < in.rates.size(); ++i)
-    for (std::size_t j = i + 1; j < in.rates.size(); ++j)
-      if (in.rates[i].shear_rate == in.rates[j].shear_rate)
-        throw std::invalid_argument("plan_study: shear rate " + number(in.rates[i].shear_rate) + " is given twice");
+namespace {
 
+// The plan from the finished runs; runs in flight count in the design of the next batch and their expected
+// CPU is taken from the budget (plan_study says when that is done).
+StudyPlan plan_from(const StudyPlanInput& in) {
   StudyPlan plan;
   plan.estimate = estimate_sigma_a(in.rates);
   const StudyEstimate& est = plan.estimate;
@@ -347,7 +349,7 @@ StudyPlan plan_study(const StudyPlanInput& in) {
   std::vector<DesignRate> design;
   for (const auto& r : in.rates)
     if (!r.cpu_seconds.empty() || !r.values.empty())
-      design.push_back({r.shear_rate, r.values.empty() ? 0 : mean(r.values), int(r.values.size())});
+      design.push_back({r.shear_rate, r.values.empty() ? 0 : mean(r.values), int(r.values.size()), r.pending});
   std::sort(design.begin(), design.end(), [](auto& x, auto& y) { return x.shear_rate < y.shear_rate; });
   const auto dead = [&](const DesignRate& r) { return is_dead(r, costs); };
 
@@ -449,6 +451,49 @@ StudyPlan plan_study(const StudyPlanInput& in) {
                std::to_string(kStudyMinRunsPerRate) + " runs";
   if (fitted < 3) missing += (missing.empty() ? "" : "; ") + std::string("the fit has fewer than 3 shear rates");
   plan.reason = missing;
+  return plan;
+}
+
+}  // namespace
+
+StudyPlan plan_study(const StudyPlanInput& in) {
+  if (!(in.target.value > 0) || !std::isfinite(in.target.value))
+    throw std::invalid_argument("plan_study: the target must be a positive number");
+  if (in.batch < 1) throw std::invalid_argument("plan_study: batch must be 1 or more");
+  for (std::size_t i = 0; i < in.rates.size(); ++i)
+    for (std::size_t j = i + 1; j < in.rates.size(); ++j)
+      if (in.rates[i].shear_rate == in.rates[j].shear_rate)
+        throw std::invalid_argument("plan_study: shear rate " + number(in.rates[i].shear_rate) + " is given twice");
+
+  int in_flight = 0;
+  double in_flight_cpu = 0;
+  bool ready = true;  // every rate with runs, or with runs in flight, has kStudyMinRunsPerRate finished runs
+  for (const auto& r : in.rates) {
+    if (r.pending < 0) throw std::invalid_argument("plan_study: pending runs must be 0 or more");
+    in_flight += r.pending;
+    if ((r.pending > 0 || !r.cpu_seconds.empty()) && int(r.cpu_seconds.size()) < kStudyMinRunsPerRate) ready = false;
+    if (r.pending > 0 && !r.cpu_seconds.empty()) in_flight_cpu += r.pending * mean(r.cpu_seconds);
+  }
+  if (in_flight == 0) return plan_from(in);
+
+  // Runs in flight: more runs only alongside a full design (the estimate rests on 3+ runs at every rate), and
+  // no verdict until they are finished.
+  const auto wait = [&](StudyPlan plan, const std::string& why) {
+    plan.verdict = StudyVerdict::Running;
+    plan.actions.clear();
+    plan.reason = "waiting for the " + std::to_string(in_flight) + " runs in flight (" + why + ")";
+    return plan;
+  };
+  if (!ready) {
+    StudyPlan plan;
+    plan.estimate = estimate_sigma_a(in.rates);
+    return wait(plan, "a rate has fewer than " + std::to_string(kStudyMinRunsPerRate) + " finished runs");
+  }
+  StudyPlanInput now = in;
+  now.budget_left = in.budget_left - in_flight_cpu;
+  StudyPlan plan = plan_from(now);
+  // A verdict (which comes with no actions) or nothing to add: decided again once the runs in flight are done.
+  if (plan.actions.empty()) return wait(plan, "no run to add alongside them");
   return plan;
 }
 

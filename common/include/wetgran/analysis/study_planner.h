@@ -34,6 +34,7 @@ struct StudyRate {
   double shear_rate = 0;
   std::vector<double> values;       // each run's filtered sigma_xy mean, for runs with accepted snapshots (F_c/D)
   std::vector<double> cpu_seconds;  // every finished run at this rate, with or without a value (s)
+  int pending = 0;                  // runs submitted and not finished yet (in flight)
 };
 
 enum class StudyTargetKind { Relative, Absolute };
@@ -57,7 +58,7 @@ struct StudyPlanInput {
   std::vector<StudyRate> rates;   // any order; rates without finished runs are ignored
   StudyTarget target;
   StudyStrategy strategy = StudyStrategy::Planned;
-  double budget_left = 0;         // CPU seconds the study may still spend
+  double budget_left = 0;         // CPU seconds the study may still spend, runs in flight not deducted
   int batch = 1;                  // runs to propose at most (the free workers)
   double shear_rate_min = 0;      // new rates stay above this (exclusive) and ...
   double shear_rate_max = 10;     // ... at or below this (the run-parameter table's range)
@@ -108,7 +109,12 @@ struct StudyPlan {
 // The fit alone.
 StudyEstimate estimate_sigma_a(const std::vector<StudyRate>& rates);
 
-// Throws std::invalid_argument for a non-positive target, batch < 1 or a rate given twice.
+// With runs in flight (pending), the next runs are planned alongside them only when every rate with runs or
+// runs in flight has kStudyMinRunsPerRate finished ones (so the estimate never rests on a rate's first runs);
+// the runs in flight count in the design as runs at the rate mean and their expected CPU (the rate's mean)
+// is deducted from the budget left; and the verdict stays Running (with no actions when none are to be added)
+// until they are finished.
+// Throws std::invalid_argument for a non-positive target, batch < 1, a rate given twice or pending < 0.
 StudyPlan plan_study(const StudyPlanInput& input);
 
 }  // namespace wetgran::analysis
