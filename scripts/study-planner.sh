@@ -6,7 +6,7 @@
 # from first_seed = 1000 r (the same block for both strategies). Each study gets a fresh wgserverd (its own
 # store in $OUT/<strategy>-r<r>/, 2 workers); its document is saved as study.json there. Then
 # scripts/study/summarize_planner.py: the CPU at which the error first reached 2 % and 1 %, the ratio
-# planned/uniform, a table and a plot in docs/validation/. About 6 x 300 CPU seconds.
+# planned/uniform, a table and a plot in docs/validation/. About 700 CPU seconds (30 minutes on 2 busy cores).
 #   scripts/study-planner.sh [--smoke]
 # Resumable: a study whose study.json exists (and has ended) is not run again; a store with a running study
 # is resumed by its daemon. The full study runs copies of wgserverd and wgsim ($OUT/bin) so that a rebuild
@@ -68,7 +68,11 @@ run_study() {
   DAEMON_PID=$!
   for _ in $(seq 1 300); do
     [ -s "$dir/port" ] && break
-    kill -0 "$DAEMON_PID" 2>/dev/null || { echo "study-planner: wgserverd exited; $dir/daemon.log:" >&2; tail "$dir/daemon.log" >&2; exit 1; }
+    if ! kill -0 "$DAEMON_PID" 2>/dev/null; then
+      echo "study-planner: wgserverd exited; $dir/daemon.log:" >&2
+      tail "$dir/daemon.log" >&2
+      exit 1
+    fi
     sleep 0.1
   done
   local url="http://127.0.0.1:$(cat "$dir/port")" id
@@ -91,7 +95,8 @@ run_study() {
     state=$(jq -r .state <<<"$doc")
     local line
     line=$(jq -r '"\(.state): \(.counts.done) done, \(.counts.running) running, \(.cpu_spent|floor) CPU s, err " +
-                  (if .sigma_a_err then "\(.sigma_a_err / (if .sigma_a < 0 then -.sigma_a else .sigma_a end) * 1e4 | round / 100) %" else "-" end)' <<<"$doc")
+      (if .sigma_a_err then "\(.sigma_a_err / (.sigma_a | if . < 0 then -. else . end) * 1e4 | round / 100) %"
+       else "-" end)' <<<"$doc")
     [ "$line" != "$last" ] && say "$strategy r$rep: $line"
     last=$line
     [ "$state" != running ] && break

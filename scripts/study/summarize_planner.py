@@ -30,6 +30,30 @@ def rates_used(study):
     return counts
 
 
+def design_cost(study):
+    """var(sigma_a) x CPU of the study's final design at unit relative variance: the weighted fit a + b gd^2 with
+    var(m_i) = m_i^2 / n_i (m_i from the study's fit, n_i its done runs at rate i) times the CPU of those runs.
+    At equal relative variance, the CPU two designs need for the same error is in the ratio of this number, so
+    it compares designs without the scatter of the error estimate itself."""
+    est = study.get("estimate") or {}
+    if not est.get("defined"):
+        return None
+    n, cpu = {}, 0.0
+    for r in study.get("runs", []):
+        if r["state"] == "done":
+            n[r["params"]["shear_rate"]] = n.get(r["params"]["shear_rate"], 0) + 1
+        if r["state"] != "cancelled":
+            cpu += r.get("cpu_seconds") or 0
+    s0 = s1 = s2 = 0.0
+    for gd, k in n.items():
+        m = est["sigma_a"] + est["b"] * gd * gd
+        w = k / (m * m)
+        x = gd * gd
+        s0, s1, s2 = s0 + w, s1 + w * x, s2 + w * x * x
+    det = s0 * s2 - s1 * s1
+    return s2 / det * cpu if det > 0 else None
+
+
 def fmt(v, spec=".0f"):
     return "–" if v is None else format(v, spec)
 
@@ -42,6 +66,7 @@ def main():
     ap.add_argument("--no-plot", action="store_true")
     a = ap.parse_args()
     levels = [float(x) for x in a.levels.split(",")]
+    os.makedirs(a.doc, exist_ok=True)
 
     studies = {}
     for path in sorted(glob.glob(os.path.join(a.out, "*-r*", "study.json"))):
@@ -60,6 +85,7 @@ def main():
                      "sigma_a": s.get("sigma_a"), "sigma_a_err": s.get("sigma_a_err"),
                      "rates": {str(k): v for k, v in sorted(rates_used(s).items())},
                      "cpu_at": {str(l): first_cpu_at(hist, l) for l in levels},
+                     "design_cost": design_cost(s),
                      "history": [[h["cpu_seconds"], h["err"] / abs(h["sigma_a"]) if h.get("sigma_a") else None]
                                  for h in hist]})
     ratios = {}
@@ -73,6 +99,15 @@ def main():
         vals = list(per_rep.values())
         ratios[str(l)] = {"per_repetition": per_rep, "min": min(vals) if vals else None,
                           "median": statistics.median(vals) if vals else None}
+    per_rep = {}
+    for rep in reps:
+        p = next((r for r in rows if r["strategy"] == "planned" and r["repetition"] == rep), None)
+        u = next((r for r in rows if r["strategy"] == "uniform" and r["repetition"] == rep), None)
+        if p and u and p["design_cost"] and u["design_cost"]:
+            per_rep[rep] = p["design_cost"] / u["design_cost"]
+    vals = list(per_rep.values())
+    ratios["design"] = {"per_repetition": per_rep, "min": min(vals) if vals else None,
+                        "median": statistics.median(vals) if vals else None}
     json.dump({"levels": levels, "studies": rows, "ratios": ratios}, open(os.path.join(a.doc, "planner.json"), "w"),
               indent=1)
 
@@ -86,13 +121,15 @@ def main():
         lines.append(f"| {r['repetition']} | {r['first_seed']} | {r['strategy']} | {r['state']} | {r['runs']} | "
                      f"{fmt(r['cpu_spent'])} | {sig} | {per_rate} | "
                      + " | ".join(fmt(r["cpu_at"][str(l)]) for l in levels) + " |")
-    lines += ["", "| ratio planned / uniform | " + " | ".join(f"CPU s to {p}" for p in pct) + " |",
-              "| --- | " + " | ".join("---" for _ in levels) + " |"]
+    keys = [str(l) for l in levels] + ["design"]
+    lines += ["", "| ratio planned / uniform | " + " | ".join(f"CPU s to {p}" for p in pct) +
+              " | var(σ_a) × CPU of the final design |",
+              "| --- | " + " | ".join("---" for _ in keys) + " |"]
     for rep in reps:
-        lines.append(f"| repetition {rep} | " + " | ".join(fmt(ratios[str(l)]["per_repetition"].get(rep), ".2f")
-                                                          for l in levels) + " |")
+        lines.append(f"| repetition {rep} | " + " | ".join(fmt(ratios[k]["per_repetition"].get(rep), ".2f")
+                                                          for k in keys) + " |")
     for what in ("min", "median"):
-        lines.append(f"| {what} | " + " | ".join(fmt(ratios[str(l)][what], ".2f") for l in levels) + " |")
+        lines.append(f"| {what} | " + " | ".join(fmt(ratios[k][what], ".2f") for k in keys) + " |")
     open(os.path.join(a.doc, "planner-table.md"), "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -209,8 +209,8 @@ TEST(Studies, BadRequestsNameTheField) {
   b = tiny_study({{"sigma_a_rel_err", 0.02}}, 100);
   b["design"]["shear_rates"] = {0.05, 20};
   EXPECT_EQ(field_of(b, 422), "design.shear_rates[1]");
-  for (const nlohmann::json& bad :
-       {nlohmann::json(-1), nlohmann::json(1.5), nlohmann::json(2e15), nlohmann::json(2000000000000000), nlohmann::json("1")}) {
+  for (const nlohmann::json& bad : {nlohmann::json(-1), nlohmann::json(1.5), nlohmann::json(2e15),
+                                    nlohmann::json(2000000000000000), nlohmann::json("1")}) {
     b = tiny_study({{"sigma_a_rel_err", 0.02}}, 100);
     b["design"]["first_seed"] = bad;
     EXPECT_EQ(field_of(b, 422), "design.first_seed") << bad;
