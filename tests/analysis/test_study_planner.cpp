@@ -197,3 +197,166 @@ TEST(StudyPlanner, RefusesBadInput) {
   in.rates.push_back(in.rates[0]);
   EXPECT_THROW(wa::plan_study(in), std::invalid_argument);
 }
+
+TEST(StudyPlanner, StrategyNames) {
+  for (auto s : {wa::StudyStrategy::Planned, wa::StudyStrategy::Uniform})
+    EXPECT_EQ(wa::study_strategy_from_string(wa::to_string(s)), s);
+  EXPECT_EQ(wa::to_string(wa::StudyStrategy::Uniform), std::string("uniform"));
+  EXPECT_FALSE(wa::study_strategy_from_string("Uniform"));
+  EXPECT_FALSE(wa::study_strategy_from_string(""));
+}
+
+namespace {
+
+wa::StudyPlanInput uniform_input(std::vector<wa::StudyRate> rates, double rel_target, double budget, int batch) {
+  auto in = input_of(std::move(rates), rel_target, budget, batch);
+  in.strategy = wa::StudyStrategy::Uniform;
+  return in;
+}
+
+std::vector<double> rates_of_actions(const wa::StudyPlan& plan) {
+  std::vector<double> out;
+  for (const auto& a : plan.actions) {
+    EXPECT_EQ(a.kind, wa::StudyActionKind::Seed) << a.reason;
+    EXPECT_EQ(a.runs, 1);
+    out.push_back(a.shear_rate);
+  }
+  return out;
+}
+
+}  // namespace
+
+// Where the planner puts every run at or near the lowest rate (equal costs, the offset is pinned there), the uniform
+// strategy adds one seed per rate in turn: the fewest finished runs first, the lowest rate among equals.
+TEST(StudyPlanner, UniformAddsSeedsRoundRobin) {
+  auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  for (auto& r : rates)
+    for (auto& c : r.cpu_seconds) c = 1;
+  const auto planned = wa::plan_study(input_of(rates, 0.001, 1e9, 4));
+  ASSERT_FALSE(planned.actions.empty());
+  for (const auto& a : planned.actions) EXPECT_LT(a.shear_rate, 0.05) << a.reason;
+
+  auto plan = wa::plan_study(uniform_input(rates, 0.001, 1e9, 4));
+  ASSERT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
+  EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.02, 0.05, 0.1, 0.02}));
+  for (const auto& a : plan.actions) {
+    EXPECT_EQ(a.expected_cpu, 1);
+    EXPECT_LT(a.predicted_err, plan.estimate.sigma_a_err);
+  }
+  // One more run at 0.02 and one that gave no value at 0.1 (both count as finished): 0.05 is next, then 0.02.
+  rates[0].values.push_back(rates[0].values[0]);
+  rates[0].cpu_seconds.push_back(1);
+  rates[2].cpu_seconds.push_back(1);
+  plan = wa::plan_study(uniform_input(rates, 0.001, 1e9, 2));
+  EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.05, 0.02}));
+}
+
+// The same stopping rules as the planner: met, out of reach, the budget; a run the budget does not pay is not
+// replaced by a cheaper one at another rate.
+TEST(StudyPlanner, UniformStopsLikeThePlanner) {
+  const auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.01);  // CPU per run: 5, 2, 1 s
+  EXPECT_EQ(wa::plan_study(uniform_input(rates, 0.2, 1000, 2)).verdict, wa::StudyVerdict::Met);
+  EXPECT_EQ(wa::plan_study(uniform_input(rates, 1e-6, 100, 2)).verdict, wa::StudyVerdict::OutOfReach);
+  // A target just below the error (projected within the budget): the next turn is 0.02 at 5 s, more than the
+  // 4.5 s left, while a seed at 0.1 (1 s) would fit.
+  const auto noisy = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  const auto est = wa::estimate_sigma_a(noisy);
+  ASSERT_TRUE(est.defined);
+  const double target = 0.95 * est.sigma_a_err / std::abs(est.sigma_a);
+  EXPECT_FALSE(wa::plan_study(input_of(noisy, target, 4.5, 2)).actions.empty());
+  const auto plan = wa::plan_study(uniform_input(noisy, target, 4.5, 2));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::BudgetSpent) << plan.reason;
+  EXPECT_TRUE(plan.actions.empty());
+}
+
+// The predicted error meets the target after the first seed: the batch stops there, as the planner's does.
+TEST(StudyPlanner, UniformStopsTheBatchWhenThePredictionMeetsTheTarget) {
+  const auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  const auto first = wa::plan_study(uniform_input(rates, 0.001, 1e9, 1));
+  ASSERT_EQ(first.actions.size(), 1u);
+  const double rel_after_one = first.actions[0].predicted_err / std::abs(first.estimate.sigma_a);
+  ASSERT_LT(rel_after_one, first.estimate.sigma_a_err / std::abs(first.estimate.sigma_a));
+  const auto plan = wa::plan_study(uniform_input(rates, rel_after_one * 1.0001, 1e9, 3));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
+  EXPECT_EQ(plan.actions.size(), 1u);
+}
+
+// A uniform design cannot add a third rate: with a rate the filter rejects, fewer than 3 remain.
+TEST(StudyPlanner, UniformNeedsThreeRatesWithValues) {
+  auto rates = rates_of({0.05, 0.1}, 3, 0.02);
+  auto plan = wa::plan_study(uniform_input(rates, 0.02, 1e6, 2));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::OutOfReach) << plan.reason;
+  rates.insert(rates.begin(), wa::StudyRate{0.02, {}, {5, 5, 5}});
+  plan = wa::plan_study(uniform_input(rates, 0.02, 1e6, 2));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::OutOfReach) << plan.reason;
+  // Not yet given up at 0.02 (2 runs without values): the round-robin goes there first.
+  rates[0].cpu_seconds.pop_back();
+  plan = wa::plan_study(uniform_input(rates, 0.02, 1e6, 1));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
+  EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.02}));
+}
+
+// Runs in flight: nothing is added until every rate has 3 finished runs (the estimate never rests on a rate's
+// first runs), and nothing ends while they run.
+TEST(StudyPlanner, InFlightRunsWaitForAFullDesign) {
+  auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  rates[0].values.pop_back();
+  rates[0].cpu_seconds.pop_back();
+  rates[0].pending = 1;
+  ASSERT_TRUE(wa::estimate_sigma_a(rates).defined);
+  auto plan = wa::plan_study(input_of(rates, 0.001, 1e9, 1));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running);
+  EXPECT_TRUE(plan.actions.empty()) << plan.actions[0].reason;
+  EXPECT_NE(plan.reason.find("in flight"), std::string::npos) << plan.reason;
+  // A new rate whose runs are all in flight: the same.
+  rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  rates.push_back({0.01, {}, {}, 3});
+  plan = wa::plan_study(input_of(rates, 0.001, 1e9, 1));
+  EXPECT_TRUE(plan.actions.empty());
+}
+
+TEST(StudyPlanner, InFlightRunsPostponeTheVerdict) {
+  auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.01);
+  ASSERT_EQ(wa::plan_study(input_of(rates, 0.2, 1000)).verdict, wa::StudyVerdict::Met);
+  ASSERT_EQ(wa::plan_study(input_of(rates, 0.001, 0)).verdict, wa::StudyVerdict::BudgetSpent);
+  rates[1].pending = 1;
+  for (double budget : {1000.0, 0.0}) {
+    const auto plan = wa::plan_study(input_of(rates, budget > 0 ? 0.2 : 0.001, budget));
+    EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
+    EXPECT_TRUE(plan.actions.empty());
+  }
+}
+
+// Runs in flight count as runs of the design and their expected CPU is taken from the budget.
+TEST(StudyPlanner, InFlightRunsCountInTheNextBatch) {
+  auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);  // CPU per run: 5, 2, 1 s
+  rates[0].pending = 1;
+  auto plan = wa::plan_study(uniform_input(rates, 0.001, 1e9, 2));
+  EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.05, 0.1}));
+  // A target just below the error and a run in flight at 0.1 (1 s): with 5.5 s left, 4.5 after it, the next
+  // turn (0.02, 5 s) is not paid; with 6.5 s it is, and 0.05 after it (2 s more) is not.
+  rates[0].pending = 0;
+  rates[2].pending = 1;
+  const auto est = wa::estimate_sigma_a(rates);
+  const double target = 0.95 * est.sigma_a_err / std::abs(est.sigma_a);
+  plan = wa::plan_study(uniform_input(rates, target, 5.5, 2));
+  EXPECT_EQ(plan.verdict, wa::StudyVerdict::Running) << plan.reason;
+  EXPECT_TRUE(plan.actions.empty());
+  plan = wa::plan_study(uniform_input(rates, target, 6.5, 2));
+  EXPECT_EQ(rates_of_actions(plan), (std::vector<double>{0.02}));
+  rates[0].pending = 1;
+  rates[2].pending = 0;
+  // The planner's prediction includes them: with more runs in flight at a rate, a seed there buys less.
+  auto planned = wa::plan_study(input_of(rates, 0.001, 1e9, 1));
+  ASSERT_EQ(planned.actions.size(), 1u);
+  rates[0].pending = 0;
+  const auto without = wa::plan_study(input_of(rates, 0.001, 1e9, 1));
+  ASSERT_EQ(without.actions.size(), 1u);
+  EXPECT_LT(planned.actions[0].predicted_err, without.actions[0].predicted_err);
+}
+
+TEST(StudyPlanner, RefusesNegativePending) {
+  auto rates = rates_of({0.02, 0.05, 0.1}, 3, 0.05);
+  rates[1].pending = -1;
+  EXPECT_THROW(wa::plan_study(input_of(rates, 0.02, 100)), std::invalid_argument);
+}

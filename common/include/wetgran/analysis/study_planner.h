@@ -1,6 +1,7 @@
 // The planner of a study to a target precision (docs/analysis.md, Studies): from the runs a study has at
 // each shear rate, the estimate of sigma_a with its error bar, whether the study is finished (and why),
-// and otherwise the next runs, chosen by the drop of var(sigma_a) they are predicted to buy per CPU second.
+// and otherwise the next runs: chosen by the drop of var(sigma_a) they are predicted to buy per CPU second
+// (the planned strategy), or one more seed per rate in turn (the uniform strategy, the comparison).
 // Pure code: no store, no server. Units: wetgran/units.h (stress F_c/D, shear rate 1/tau, CPU time s).
 //
 // The estimate: sigma = a + b shear_rate^2 fitted (fit_quadratic) to the rate means m_i of n_i runs each,
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace wetgran::analysis {
@@ -32,6 +34,7 @@ struct StudyRate {
   double shear_rate = 0;
   std::vector<double> values;       // each run's filtered sigma_xy mean, for runs with accepted snapshots (F_c/D)
   std::vector<double> cpu_seconds;  // every finished run at this rate, with or without a value (s)
+  int pending = 0;                  // runs submitted and not finished yet (in flight)
 };
 
 enum class StudyTargetKind { Relative, Absolute };
@@ -42,10 +45,20 @@ struct StudyTarget {
   double absolute(double sigma_a) const;
 };
 
+// How a study adds runs once it has an estimate. Both share the estimate and the stopping rules.
+//   Planned: the best drop of var(sigma_a) per CPU second among one more seed at a rate of the fit and a
+//            new rate (below the lowest, or between two neighbours).
+//   Uniform: one more seed per rate, round-robin over the rates the study has (the rate with the fewest
+//            finished runs first, the lowest rate among equals); never a new rate.
+enum class StudyStrategy { Planned, Uniform };
+const char* to_string(StudyStrategy s);  // "planned", "uniform"
+std::optional<StudyStrategy> study_strategy_from_string(std::string_view s);
+
 struct StudyPlanInput {
   std::vector<StudyRate> rates;   // any order; rates without finished runs are ignored
   StudyTarget target;
-  double budget_left = 0;         // CPU seconds the study may still spend
+  StudyStrategy strategy = StudyStrategy::Planned;
+  double budget_left = 0;         // CPU seconds the study may still spend, runs in flight not deducted
   int batch = 1;                  // runs to propose at most (the free workers)
   double shear_rate_min = 0;      // new rates stay above this (exclusive) and ...
   double shear_rate_max = 10;     // ... at or below this (the run-parameter table's range)
@@ -96,7 +109,12 @@ struct StudyPlan {
 // The fit alone.
 StudyEstimate estimate_sigma_a(const std::vector<StudyRate>& rates);
 
-// Throws std::invalid_argument for a non-positive target, batch < 1 or a rate given twice.
+// With runs in flight (pending), the next runs are planned alongside them only when every rate with runs or
+// runs in flight has kStudyMinRunsPerRate finished ones (so the estimate never rests on a rate's first runs);
+// the runs in flight count in the design as runs at the rate mean and their expected CPU (the rate's mean)
+// is deducted from the budget left; and the verdict stays Running (with no actions when none are to be added)
+// until they are finished.
+// Throws std::invalid_argument for a non-positive target, batch < 1, a rate given twice or pending < 0.
 StudyPlan plan_study(const StudyPlanInput& input);
 
 }  // namespace wetgran::analysis
