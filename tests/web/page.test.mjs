@@ -731,6 +731,33 @@ test('error against run time: a study is listed, followed live to its end, its c
   await shot('cost-study');
 });
 
+// The collapse and shear-band views at the five capillary energies of docs/validation.md §1.2: one series per ε
+// in each, each in its own colour, and as many collapse points as the daemon has fits with a ratio.
+const FIVE_EPS = [0.01, 0.02, 0.05, 0.1, 0.2];
+test('collapse and shear bands at five capillary energies: a series and a colour per ε', async () => {
+  const sweep = await d.api('POST', '/v1/sweeps', { phi: [0.7], eps: FIVE_EPS, shear_rate: [0.05, 0.1, 0.2], seeds: [1, 2], ...TINY, L: 7 });
+  await d.waitFor(async () => (await d.api('GET', `/v1/sweeps/${sweep.id}?runs=false`)).finished, `sweep ${sweep.id} to finish`, 180000);
+  const fits = await Promise.all(FIVE_EPS.map((eps) => d.api('GET', `/v1/fits?eps=${eps}&L=7&${API_FILTER}`)));
+  const withRatio = fits.flatMap((f) => f.fits).filter((f) => typeof f.sigma_a === 'number' && f.theory && f.theory.defined && typeof f.theory.ratio_na === 'number');
+  const series = (sel) => page.evaluate((s) => {
+    const u = document.querySelector(s).uplot;
+    return u.series.slice(1).filter((x) => x.show !== false && x.label.startsWith('ε = '))
+      .map((x, i) => ({ label: x.label, stroke: typeof x.stroke === 'function' ? x.stroke(u, i + 1) : x.stroke }));
+  }, sel);
+  const distinct = (list) => new Set(list.map((x) => x.label)).size;
+  await open(`#/collapse?L=7&${FILTER}`, '#plot-collapse .uplot');
+  const collapse = (await series('#plot-collapse')).filter((x, i, a) => a.findIndex((y) => y.label === x.label) === i);
+  assert.deepEqual(collapse.map((x) => x.label), FIVE_EPS.map((e) => `ε = ${e}`));
+  assert.equal(new Set(collapse.map((x) => x.stroke)).size, 5, `five colours: ${JSON.stringify(collapse)}`);
+  assert.equal(await page.locator('#plot-collapse .uplot').getAttribute('data-points'), String(withRatio.length));
+  await shot('collapse-five-eps');
+  await open(`#/bands?L=7&eps=0.05&${FILTER}`, '#plot-bands .uplot');
+  const bands = await series('#plot-bands');
+  assert.equal(distinct(bands), 5, JSON.stringify(bands));
+  for (const e of FIVE_EPS) assert.ok(bands.some((x) => x.label === `ε = ${e}`), `bands series for ε = ${e}`);
+  await shot('bands-five-eps');
+});
+
 // Every view at a 400 px wide viewport: the page does not scroll sideways (tables scroll in their own box),
 // plots fit their container, and the y axis is wide enough for its tick labels.
 test('a 400 px wide window: no view scrolls sideways, plots and their axis labels fit', async () => {
