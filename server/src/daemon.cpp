@@ -123,7 +123,9 @@ int run_daemon(const DaemonConfig& config) {
     LocalOptions local = config.local;
     if (local.work_dir.empty()) local.work_dir = default_work_dir(config.db);
     if (local.final_checkpoints.empty()) local.final_checkpoints = final_checkpoint_dir(config.db);
-    ExecutorConfig ec{config.executor, config.workers, local, config.slurm, {}};
+    SlurmOptions slurm = config.slurm;
+    if (slurm.final_checkpoints.empty()) slurm.final_checkpoints = local.final_checkpoints;  // one folder for both
+    ExecutorConfig ec{config.executor, config.workers, local, slurm, {}};
     ec.still_wanted = [st = store.get()](const std::string& id) {
       auto run = st->get_run(id);
       return run && (run->state == RunState::Queued || run->state == RunState::Running);

@@ -95,14 +95,7 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
   const auto wall_limit = std::chrono::duration<double>(2 * limits.cpu_seconds + 60);
   ExecutorOutcome out;
   try {
-    WorkerExtension extension;
-    if (!options_.final_checkpoints.empty()) {
-      extension.final_checkpoint = final_checkpoint_path(options_.final_checkpoints, job.run_id);
-      if (job.parent) {
-        extension.parent_checkpoint = final_checkpoint_path(options_.final_checkpoints, job.parent->id);
-        extension.parent_params = to_json(job.parent->spec);
-      }
-    }
+    const WorkerExtension extension = worker_extension(options_.final_checkpoints, job);
     WorkerProcess worker(options_.wgsim, options_.work_dir / job.run_id, to_json(job.spec), limits,
                          options_.checkpoint_every_seconds, extension);
     bool over_wall = false;
@@ -123,12 +116,7 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
                   " s (the worker neither finished nor used its CPU time)";
     }
     Log::debug("run " + job.run_id + ": worker used " + std::to_string(worker.exit().cpu_seconds) + " s CPU");
-    // Only a run that ended ok keeps its final state (a failed or cancelled one has none to give).
-    const bool ok = out.has_result && out.result.value("status", std::string()) == to_string(RunStatus::Ok);
-    if (!ok && !extension.final_checkpoint.empty()) {
-      std::error_code ec;
-      fs::remove(extension.final_checkpoint, ec);
-    }
+    drop_final_checkpoint_unless_ok(out, extension);
   } catch (const std::exception& e) {
     out.has_result = false;
     out.error = std::string("cannot run the worker: ") + e.what();

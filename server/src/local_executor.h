@@ -30,12 +30,6 @@ struct LocalOptions {
   std::filesystem::path final_checkpoints;
 };
 
-// The final checkpoint of run `run_id` in the folder `final_checkpoints`.
-inline std::filesystem::path final_checkpoint_path(const std::filesystem::path& final_checkpoints,
-                                                   const std::string& run_id) {
-  return final_checkpoints / (run_id + ".ckpt");
-}
-
 class LocalExecutor final : public Executor {
  public:
   LocalExecutor(std::size_t workers, LocalOptions options, ExecutorSink& sink);

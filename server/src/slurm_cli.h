@@ -35,6 +35,11 @@ inline void add_slurm_options(CLI::App& app, SlurmOptions& o) {
        "--slurm-poll", [&o](double s) { o.poll_interval = std::chrono::milliseconds(static_cast<long>(s * 1000)); },
        "seconds between squeue polls (default 1)")
       ->check(CLI::Range(0.05, 600.0));
+  g->add_option("--slurm-max-resubmits", o.max_resubmits,
+                "submissions of a run again, from its checkpoint, after Slurm ended it at its time limit, "
+                "preempted it or lost its node")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   g->add_option("--slurm-array-max", o.max_array, "tasks per job array (the cluster's MaxArraySize - 1 at most)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}))
       ->capture_default_str();

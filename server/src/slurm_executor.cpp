@@ -121,6 +121,11 @@ std::vector<JobInfo> parse_sacct(const std::string& text) {
   return out;
 }
 
+bool resubmittable(const std::string& state, bool checkpoints) {
+  const std::string s = state.substr(0, state.find_first_of(" +"));
+  return (s == "TIMEOUT" && checkpoints) || s == "PREEMPTED" || s == "NODE_FAIL";
+}
+
 std::string failure_reason(const JobInfo& info, const std::string& log_tail) {
   std::string s = info.state.substr(0, info.state.find_first_of(" +"));
   std::string what;
@@ -171,6 +176,10 @@ SlurmExecutor::SlurmExecutor(SlurmOptions options, ExecutorSink& sink) : options
   options_.spool = fs::absolute(options_.spool);
   fs::create_directories(options_.spool / "runs");
   fs::create_directories(options_.spool / "batches");
+  if (!options_.final_checkpoints.empty()) {
+    options_.final_checkpoints = fs::absolute(options_.final_checkpoints);
+    fs::create_directories(options_.final_checkpoints);
+  }
   if (options_.max_jobs == 0) options_.max_jobs = 1;
   cleanup_orphans();
   last_cleanup_ = std::chrono::steady_clock::now();
@@ -196,7 +205,9 @@ bool SlurmExecutor::submit(ExecutorJob job) {
   t.since = std::chrono::steady_clock::now();
   const std::string id = job.run_id;
   t.job = std::move(job);
-  if (auto rec = read_json(t.dir / "slurm.json"); rec && rec->contains("job")) {
+  const auto rec = read_json(t.dir / "slurm.json");
+  if (rec && rec->is_object()) t.resubmits = rec->value("resubmits", 0);
+  if (rec && rec->is_object() && rec->contains("job")) {
     // Submitted by an earlier daemon: re-attach instead of submitting again.
     t.slurm_id = rec->value("job", std::string());
     t.array_id = rec->value("array", std::string());
@@ -281,18 +292,33 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
   double expected = 0;
   std::string list;
   for (const auto& id : ids) {
-    RunSpec spec;
+    ExecutorJob job;
     {
       std::lock_guard<std::mutex> g(mu_);
       auto it = tracked_.find(id);
       if (it == tracked_.end()) continue;
-      spec = it->second.job.spec;
+      job = it->second.job;
     }
-    const fs::path dir = run_dir(id);
-    fs::create_directories(dir);
-    for (const char* f : {"result.json", "progress.json", "worker.log"}) fs::remove(dir / f);
-    support::write_atomically(dir / "job.json", to_json(spec).dump());
-    expected = std::max(expected, slurm::estimated_seconds(spec));
+    try {
+      // The checkpoint a task of an earlier submission left stays: the new task continues from it.
+      const fs::path dir = run_dir(id);
+      fs::create_directories(dir);
+      for (const char* f : {"result.json", "progress.json", "worker.log", "parent.json"}) fs::remove(dir / f);
+      const WorkerExtension extension = worker_extension(options_.final_checkpoints, job);
+      write_worker_inputs(dir, to_json(job.spec), extension);
+      std::string args;
+      for (const auto& a : worker_args(options_.checkpoint_every_seconds, extension)) {
+        if (a.find('\n') != std::string::npos) throw std::runtime_error("a worker argument holds a line break: " + a);
+        args += a + "\n";
+      }
+      support::write_atomically(dir / "worker.args", args);
+    } catch (const std::exception& e) {
+      ExecutorOutcome o;
+      o.error = std::string("cannot prepare the run's spool directory: ") + e.what();
+      finish(id, std::move(o));
+      continue;
+    }
+    expected = std::max(expected, slurm::estimated_seconds(job.spec));
     keep.push_back(id);
     list += id + "\n";
   }
@@ -302,17 +328,14 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
   }
   support::write_atomically(bdir / "runs.list", list);
   const std::string runs_dir = (options_.spool / "runs").string();
-  std::string checkpoint_args;
-  for (const auto& a : worker_checkpoint_args(options_.checkpoint_every_seconds))
-    checkpoint_args += " " + shell_quote(a);
   std::string script =
       "#!/bin/bash\n"
-      "# wetgran worker: one task of a job array runs one wgsim.\n"
+      "# wetgran worker: one task of a job array runs one wgsim, with the arguments in its run's worker.args.\n"
       "run=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " + shell_quote((bdir / "runs.list").string()) + ")\n"
       "cd " + shell_quote(runs_dir) + "/\"$run\" || exit 97\n"
       "echo \"${SLURM_JOB_ID}\" > slurm_raw_id\n"
-      "exec " + shell_quote(options_.wgsim.string()) +
-      " --job job.json --out result.json --progress-file progress.json --quiet" + checkpoint_args + " 2> worker.log\n";
+      "mapfile -t args < worker.args || exit 97\n"
+      "exec " + shell_quote(options_.wgsim.string()) + " \"${args[@]}\" 2> worker.log\n";
   support::write_atomically(bdir / "task.sh", script);
   fs::permissions(bdir / "task.sh", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                                         fs::perms::others_read | fs::perms::others_exec);
@@ -352,7 +375,12 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
   }
   for (std::size_t i = 0; i < keep.size(); ++i) {
     const std::string sid = array_id + "_" + std::to_string(i);
-    const nlohmann::json rec{{"job", sid}, {"array", array_id}, {"task", i}, {"batch", batch}};
+    int resubmits = 0;
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      if (auto it = tracked_.find(keep[i]); it != tracked_.end()) resubmits = it->second.resubmits;
+    }
+    const nlohmann::json rec{{"job", sid}, {"array", array_id}, {"task", i}, {"batch", batch}, {"resubmits", resubmits}};
     try {
       support::write_atomically(run_dir(keep[i]) / "slurm.json", rec.dump());
     } catch (const std::exception& e) {
@@ -482,17 +510,24 @@ void SlurmExecutor::poll_once() {
       // No state anywhere: decide by the files after a few polls (a job may show up late).
       if (missing < 3 && s.slurm_id != "?") continue;
     }
+    if (info && resubmit(s.run_id, *info)) continue;
     Tracked copy;
     {
       std::lock_guard<std::mutex> g(mu_);
       auto it = tracked_.find(s.run_id);
       if (it == tracked_.end()) continue;
+      copy.job = it->second.job;
       copy.dir = it->second.dir;
       copy.slurm_id = it->second.slurm_id;
       copy.cancel_sent = it->second.cancel_sent;
       copy.since = it->second.since;
+      copy.resubmits = it->second.resubmits;
     }
-    finish(s.run_id, outcome_from_files(copy, info ? &*info : nullptr));
+    ExecutorOutcome outcome = outcome_from_files(copy, info ? &*info : nullptr);
+    if (!outcome.has_result && info && slurm::resubmittable(info->state, options_.checkpoint_every_seconds > 0))
+      outcome.error += "; submitted again " + std::to_string(copy.resubmits) + " times, the limit (--slurm-max-resubmits)";
+    drop_final_checkpoint_unless_ok(outcome, worker_extension(options_.final_checkpoints, copy.job));
+    finish(s.run_id, std::move(outcome));
   }
 }
 
@@ -525,6 +560,71 @@ ExecutorOutcome SlurmExecutor::outcome_from_files(const Tracked& t, const slurm:
   return o;
 }
 
+bool SlurmExecutor::resubmit(const std::string& run_id, const slurm::JobInfo& info) {
+  if (!slurm::resubmittable(info.state, options_.checkpoint_every_seconds > 0)) return false;
+  fs::path dir;
+  int resubmits = 0;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    auto it = tracked_.find(run_id);
+    if (it == tracked_.end() || it->second.cancel_sent || it->second.resubmits >= options_.max_resubmits) return false;
+    dir = it->second.dir;
+    resubmits = it->second.resubmits + 1;
+  }
+  // A result the worker finished (ok, or failed with the engine's reason) before Slurm stopped it stands.
+  if (auto result = read_json(dir / "result.json")) {
+    const auto status = run_status_from_string(result->value("status", std::string()));
+    if (status == RunStatus::Ok || status == RunStatus::Failed) return false;
+  }
+  // The stopped worker's result ("cancelled") goes before the record says "not submitted", so that a daemon
+  // restarting in between submits the run again instead of taking that result for the run's end.
+  std::error_code ec;
+  for (const char* f : {"result.json", "progress.json"}) fs::remove(dir / f, ec);
+  try {
+    support::write_atomically(dir / "slurm.json",
+                              nlohmann::json{{"resubmits", resubmits}, {"previous", info.id}}.dump());
+  } catch (const std::exception& e) {
+    Log::error("run " + run_id + ": cannot record its resubmission (" + e.what() + ")");
+    return false;
+  }
+  std::string old_batch;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    auto it = tracked_.find(run_id);
+    if (it == tracked_.end()) return true;
+    Tracked& t = it->second;
+    old_batch = t.batch;
+    t.resubmits = resubmits;
+    t.slurm_id.clear();
+    t.array_id.clear();
+    t.batch.clear();
+    t.attached = false;
+    t.progress = -1;
+    t.missing_polls = 0;
+    t.since = std::chrono::steady_clock::now();
+    if (unsubmitted_.empty()) first_unsubmitted_ = t.since;
+    unsubmitted_.push_back(run_id);
+  }
+  sink_.on_waiting(run_id, true, "");
+  if (!old_batch.empty()) release_batch(old_batch);
+  const std::string state = info.state.substr(0, info.state.find_first_of(" +"));
+  Log::info("run " + run_id + ": Slurm job " + info.id + " ended in state " + state + "; submitted again (" +
+            std::to_string(resubmits) + " of " + std::to_string(options_.max_resubmits) + ") to continue from " +
+            (fs::exists(dir / kCheckpointFileName, ec) ? "its checkpoint" : "step 0 (no checkpoint)"));
+  cv_.notify_all();
+  return true;
+}
+
+void SlurmExecutor::release_batch(const std::string& batch) {
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    for (const auto& [id, t] : tracked_)
+      if (t.batch == batch) return;
+  }
+  std::error_code ec;
+  fs::remove_all(options_.spool / "batches" / batch, ec);
+}
+
 void SlurmExecutor::finish(const std::string& run_id, ExecutorOutcome outcome) {
   fs::path dir;
   std::string batch;
@@ -538,15 +638,11 @@ void SlurmExecutor::finish(const std::string& run_id, ExecutorOutcome outcome) {
   sink_.on_finished(run_id, std::move(outcome));  // ingested (one store transaction) before the files go
   std::error_code ec;
   fs::remove_all(dir, ec);
-  bool batch_done = !batch.empty();
   {
     std::lock_guard<std::mutex> g(mu_);
     tracked_.erase(run_id);
-    if (batch_done)
-      for (const auto& [id, t] : tracked_)
-        if (t.batch == batch) batch_done = false;
   }
-  if (batch_done) fs::remove_all(options_.spool / "batches" / batch, ec);
+  if (!batch.empty()) release_batch(batch);
 }
 
 void SlurmExecutor::cleanup_orphans() {

@@ -1,24 +1,31 @@
 // SlurmExecutor: runs each run as a task of a Slurm job array, `wgsim --job job.json --out result.json
-// --progress-file progress.json` with the checkpoint options (worker_checkpoint_args) in a spool directory
-// shared between the daemon and the compute nodes.
+// --progress-file progress.json` with the checkpoint and extension options (worker_args, the local workers'
+// command line) in a spool directory shared between the daemon and the compute nodes.
 // Same Executor interface as the local pool: the RunQueue claims runs, the executor submits them
 // (batched into one `sbatch --array` per burst of claims), polls squeue / scontrol / sacct -c, reports
 // progress from the progress file and the outcome from the result file, then removes the spool files.
 //
 // Spool layout (--spool DIR):
 //   DIR/runs/<run id>/job.json       the run's parameters (written by the daemon)
-//   DIR/runs/<run id>/slurm.json     {"job": "<array id>_<task>", "array": ..., "task": ..., "batch": ...}
+//   DIR/runs/<run id>/parent.json    the parameters of the run it extends, if it extends one
+//   DIR/runs/<run id>/worker.args    wgsim's arguments, one a line (written by the daemon, read by task.sh)
+//   DIR/runs/<run id>/slurm.json     {"job": "<array id>_<task>", "array": ..., "task": ..., "batch": ...,
+//                                     "resubmits": n}; between a resubmission's decision and its sbatch only
+//                                    {"resubmits": n, "previous": "<array id>_<task>"}
 //   DIR/runs/<run id>/progress.json  written by wgsim while it runs
 //   DIR/runs/<run id>/result.json    written by wgsim (atomically) when it ends
 //   DIR/runs/<run id>/worker.log     wgsim's stderr
-//   DIR/runs/<run id>/checkpoint.bin the run's state, kept while it runs: a task started again (requeued,
-//                                    or resubmitted after its job was lost) continues from it
+//   DIR/runs/<run id>/checkpoint.bin the run's state, kept while it runs: a task started again (requeued by
+//                                    Slurm, or resubmitted after TIMEOUT, PREEMPTED or NODE_FAIL) continues from it
 //   DIR/batches/<batch>/{runs.list,task.sh,slurm-<task>.out}   one job array
 // Restart safety: slurm.json is the stored job id. After a daemon restart the run is claimed again and
 // submit() finds slurm.json: it re-attaches to the job (or ingests the result that arrived meanwhile)
 // instead of submitting a second job. Spool directories of runs the store no longer wants (cancelled
 // while the daemon was down, already done) are cleaned up and their jobs cancelled.
 // Daemon shutdown does not cancel Slurm jobs: they keep running and are re-attached at the next start.
+// A task that Slurm ended at its time limit (TIMEOUT), preempted or lost with its node is submitted again, at
+// most max_resubmits times, in the same run directory: wgsim got SIGTERM (or its node died) and continues from
+// its checkpoint. A run that ends ok keeps its final checkpoint in final_checkpoints for the runs that extend it.
 #pragma once
 
 #include <chrono>
@@ -52,6 +59,12 @@ struct SlurmOptions {
   std::chrono::milliseconds poll_interval{1000};
   std::chrono::milliseconds batch_window{250};    // claims arriving within this window share an array
   std::size_t max_array = 1000;                   // tasks per array (MaxArraySize on most clusters)
+  // Submissions of a run again after Slurm ended its task at the time limit, preempted it or lost its node
+  // (slurm::resubmittable); the run fails with Slurm's reason after that many.
+  int max_resubmits = 3;
+  // Where a run that ends ok keeps its final checkpoint, <run id>.ckpt, for the runs that extend it; the
+  // compute nodes write it, so it must be at the same path there (final_checkpoint_path; empty: none kept).
+  std::filesystem::path final_checkpoints;
   // Commands (tests may point them at wrappers).
   std::string sbatch = "sbatch", squeue = "squeue", scontrol = "scontrol", scancel = "scancel", sacct = "sacct";
   // Does the store still want this run computed (queued or running)? Used before scancel (a stop flag
@@ -85,6 +98,10 @@ std::vector<JobInfo> parse_scontrol(const std::string& text);
 // `sacct -c -n -P -o JobID,State,ExitCode` lines.
 std::vector<JobInfo> parse_sacct(const std::string& text);
 
+// Whether a task that ended in this Slurm state is submitted again to continue from its checkpoint: TIMEOUT
+// (only with checkpoints: without them the run would start over and meet the same limit), PREEMPTED, NODE_FAIL.
+bool resubmittable(const std::string& slurm_state, bool checkpoints);
+
 // The reason a run failed, from the Slurm state and what the worker left behind.
 std::string failure_reason(const JobInfo& info, const std::string& worker_log_tail);
 
@@ -117,6 +134,7 @@ class SlurmExecutor final : public Executor {
     double progress = -1;
     std::chrono::steady_clock::time_point since;  // submitted (or attached)
     int missing_polls = 0;  // not in squeue and no final state known yet
+    int resubmits = 0;      // submissions after a resubmittable end (kept in slurm.json across restarts)
   };
 
   void loop();
@@ -124,6 +142,11 @@ class SlurmExecutor final : public Executor {
   void poll_once();
   void handle_cancels();
   void cleanup_orphans();
+  // Submits the run again after its task ended so (slurm::resubmittable), unless it used up max_resubmits or
+  // left a result of its own; true when it did.
+  bool resubmit(const std::string& run_id, const slurm::JobInfo& info);
+  // Removes a batch's directory when no tracked run belongs to it any more.
+  void release_batch(const std::string& batch);
   void finish(const std::string& run_id, ExecutorOutcome outcome);
   ExecutorOutcome outcome_from_files(const Tracked& t, const slurm::JobInfo* info);
   std::filesystem::path run_dir(const std::string& run_id) const;

@@ -56,6 +56,45 @@ std::vector<std::string> worker_checkpoint_args(double every_seconds) {
   return {"--checkpoint", kCheckpointFileName, "--resume", kCheckpointFileName, "--checkpoint-every", every};
 }
 
+WorkerExtension worker_extension(const fs::path& final_checkpoints, const ExecutorJob& job) {
+  WorkerExtension extension;
+  if (final_checkpoints.empty()) return extension;
+  extension.final_checkpoint = final_checkpoint_path(final_checkpoints, job.run_id);
+  if (job.parent) {
+    extension.parent_checkpoint = final_checkpoint_path(final_checkpoints, job.parent->id);
+    extension.parent_params = to_json(job.parent->spec);
+  }
+  return extension;
+}
+
+std::vector<std::string> worker_args(double checkpoint_every_seconds, const WorkerExtension& extension) {
+  std::vector<std::string> args = {"--job", "job.json", "--out", "result.json", "--progress-file", "progress.json",
+                                   "--quiet"};
+  for (auto& a : worker_checkpoint_args(checkpoint_every_seconds)) args.push_back(std::move(a));
+  if (!extension.final_checkpoint.empty()) {
+    args.push_back("--final-checkpoint");
+    args.push_back(extension.final_checkpoint.string());
+  }
+  if (!extension.parent_checkpoint.empty()) {
+    for (std::string a : {"--parent-job", "parent.json", "--continue-from"}) args.push_back(a);
+    args.push_back(extension.parent_checkpoint.string());
+  }
+  return args;
+}
+
+void write_worker_inputs(const fs::path& dir, const nlohmann::json& job, const WorkerExtension& extension) {
+  support::write_atomically(dir / "job.json", job.dump());
+  if (!extension.parent_checkpoint.empty())
+    support::write_atomically(dir / "parent.json", extension.parent_params.dump());
+}
+
+void drop_final_checkpoint_unless_ok(const ExecutorOutcome& outcome, const WorkerExtension& extension) {
+  const bool ok = outcome.has_result && outcome.result.value("status", std::string()) == to_string(RunStatus::Ok);
+  if (ok || extension.final_checkpoint.empty()) return;
+  std::error_code ec;
+  fs::remove(extension.final_checkpoint, ec);
+}
+
 bool clear_run_dir_but_checkpoint(const fs::path& dir) {
   std::error_code ec;
   bool has_checkpoint = false;
@@ -110,22 +149,12 @@ WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const n
   // What an earlier attempt left goes, except its checkpoint, which this attempt continues from.
   clear_run_dir_but_checkpoint(dir_);
   fs::create_directories(dir_);
-  support::write_atomically(dir_ / "job.json", job.dump());
+  write_worker_inputs(dir_, job, extension);
 
   // Everything the child needs is prepared here: between fork and exec only async-signal-safe calls.
   const std::string program = wgsim.string(), dir_text = dir_.string(), log = (dir_ / "worker.log").string();
-  std::vector<std::string> args = {program, "--job", "job.json", "--out", "result.json",
-                                   "--progress-file", "progress.json", "--quiet"};
-  for (auto& a : worker_checkpoint_args(checkpoint_every_seconds)) args.push_back(std::move(a));
-  if (!extension.final_checkpoint.empty()) {
-    args.push_back("--final-checkpoint");
-    args.push_back(extension.final_checkpoint.string());
-  }
-  if (!extension.parent_checkpoint.empty()) {
-    support::write_atomically(dir_ / "parent.json", extension.parent_params.dump());
-    for (std::string a : {"--parent-job", "parent.json", "--continue-from"}) args.push_back(a);
-    args.push_back(extension.parent_checkpoint.string());
-  }
+  std::vector<std::string> args = {program};
+  for (auto& a : worker_args(checkpoint_every_seconds, extension)) args.push_back(std::move(a));
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

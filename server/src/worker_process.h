@@ -46,6 +46,28 @@ struct WorkerExtension {
   nlohmann::json parent_params;             // the parameters of that run
 };
 
+// The final checkpoint of run `run_id` in the folder `final_checkpoints`.
+inline std::filesystem::path final_checkpoint_path(const std::filesystem::path& final_checkpoints,
+                                                   const std::string& run_id) {
+  return final_checkpoints / (run_id + ".ckpt");
+}
+
+// The extension of a job whose final checkpoints are kept in the folder `final_checkpoints` (absolute; empty:
+// none kept, and an extending run starts from step 0).
+WorkerExtension worker_extension(const std::filesystem::path& final_checkpoints, const ExecutorJob& job);
+
+// wgsim's arguments (after the program) for a run in its own directory: `--job job.json --out result.json
+// --progress-file progress.json --quiet`, the checkpoint options and the extension's. Local workers and Slurm
+// tasks run exactly these.
+std::vector<std::string> worker_args(double checkpoint_every_seconds, const WorkerExtension& extension);
+
+// Writes the inputs those arguments name into the run's directory: job.json, and parent.json for an extension.
+void write_worker_inputs(const std::filesystem::path& dir, const nlohmann::json& job, const WorkerExtension& extension);
+
+// Only a run that ended ok keeps its final state (a failed or cancelled one has none to give): removes the final
+// checkpoint a worker left unless `outcome` is an ok result.
+void drop_final_checkpoint_unless_ok(const ExecutorOutcome& outcome, const WorkerExtension& extension);
+
 struct WorkerLimits {
   std::uint64_t memory_bytes = 0;  // address space of the child (RLIMIT_AS); 0 = unlimited
   double cpu_seconds = 0;          // CPU time of the child (RLIMIT_CPU, rounded up to whole seconds); 0 = unlimited

@@ -27,5 +27,6 @@ add_test(NAME slurm.cluster.down COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm-fixtu
 set_tests_properties(slurm.cluster.up PROPERTIES FIXTURES_SETUP slurm TIMEOUT 90)
 # Up to 20 s for the jobs and 20 s for the daemons to take SIGTERM (then SIGKILL); slower in a container.
 set_tests_properties(slurm.cluster.down PROPERTIES FIXTURES_CLEANUP slurm TIMEOUT 120)
+# 300 s: the time-limit test waits up to 30 s for Slurm's limit check and computes its run twice.
 gtest_discover_tests(test_slurm TEST_PREFIX "slurm." DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 180 FIXTURES_REQUIRED slurm RESOURCE_LOCK slurm_cluster)
+  PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED slurm RESOURCE_LOCK slurm_cluster)

@@ -1,17 +1,22 @@
 // One body of daemon integration tests run against both executors (STYLE.md 4): the local worker pool
 // and Slurm (a real single-node cluster on loopback, scripts/slurm-up.sh). A sweep completes, a cancel
-// reaches the executor, a failing run becomes a failed run with its reason, and a daemon killed
-// mid-sweep loses nothing when restarted. Slurm-only checks: spool files are removed after ingest, the
-// cancel reaches Slurm (scancel), a broken worker's exit is the reason, nothing is submitted twice.
+// reaches the executor, a failing run becomes a failed run with its reason, a daemon killed mid-sweep
+// loses nothing when restarted, and an extended run continues its parent's trajectory. Slurm-only checks:
+// spool files are removed after ingest, the cancel reaches Slurm (scancel), a broken worker's exit is the
+// reason, nothing is submitted twice, a task Slurm stops at its time limit is submitted again and a task
+// Slurm requeues runs again, both continuing from their checkpoints with the uninterrupted run's result.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <regex>
 #include <set>
 
 #include "subprocess.h"
 #include "test_support.h"
+#include "wetgran/engine.h"
+#include "wetgran/run_result.h"
 
 using namespace wgtest;
 using namespace std::chrono_literals;
@@ -73,6 +78,46 @@ std::vector<std::string> run_ids(const nlohmann::json& sweep) {
   std::vector<std::string> ids;
   for (const auto& r : sweep["runs"]) ids.push_back(r["id"]);
   return ids;
+}
+
+// A result without what differs between runs that simulated the same thing: timings, resumes, provenance.
+nlohmann::json without_timings(nlohmann::json result) {
+  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance", "frame"}) result.erase(k);
+  return result;
+}
+
+// The result and the frame of the run with these parameters computed in this process from step 0.
+std::pair<nlohmann::json, nlohmann::json> fresh(const nlohmann::json& params) {
+  const nlohmann::json j = wetgran::to_json(wetgran::run_simulation(wetgran::run_spec_from_json(params)));
+  return {without_timings(j), j.at("frame")};
+}
+
+// The Slurm job id ("<array>_<task>") the daemon recorded for a run in its spool, empty while none.
+std::string slurm_job_of(const TempDir& dir, const std::string& id) {
+  std::ifstream in(dir.file("spool") + "/runs/" + id + "/slurm.json");
+  if (!in) return {};
+  try {
+    return nlohmann::json::parse(in).value("job", std::string());
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+std::string slurm_state(const std::string& job) {
+  static const std::regex re("JobState=([A-Z_]+)");
+  const std::string out = run_command({"scontrol", "-o", "show", "job", job}).out;
+  std::smatch m;
+  return std::regex_search(out, m, re) ? m[1].str() : std::string();
+}
+
+// Waits until run `id` computes under Slurm and has written a checkpoint; returns its Slurm job id.
+std::string wait_for_checkpoint(const TempDir& dir, const Daemon& d, const std::string& id) {
+  const std::string checkpoint = dir.file("spool") + "/runs/" + id + "/checkpoint.bin";
+  std::string job;
+  EXPECT_TRUE(wait_for([&] { return std::filesystem::exists(checkpoint) && !(job = slurm_job_of(dir, id)).empty(); },
+                       120s))
+      << d.log();
+  return job;
 }
 
 }  // namespace
@@ -205,6 +250,30 @@ TEST_P(Executors, DaemonKilledMidSweepLosesNothing) {
   EXPECT_EQ(d2.terminate(), 0);
 }
 
+// An extended run continues its parent's trajectory from the parent's final checkpoint (kept beside the store;
+// under Slurm written there by the compute node) and equals the same run computed from step 0.
+TEST_P(Executors, ExtendedRunContinuesItsParentsTrajectory) {
+  TempDir dir;
+  Daemon d(dir, args(dir));
+  d.start();
+  auto c = d.client();
+  const std::string parent = c.post_json("/v1/runs", tiny_run(11, 1.0)).json()["id"];
+  ASSERT_EQ(wait_state(c, parent, {"done", "failed"}, 90s)["state"], "done") << d.log();
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "wetgran.db.checkpoints" / (parent + ".ckpt")))
+      << "a done run keeps its final checkpoint";
+  const Response r = c.post_json("/v1/runs/" + parent + "/extend", {{"strain", 1.5}});
+  ASSERT_EQ(r.status, 201) << r.body;
+  const std::string child = r.json()["id"];
+  const nlohmann::json rec = wait_state(c, child, {"done", "failed"}, 90s);
+  ASSERT_EQ(rec["state"], "done") << rec.dump() << "\n" << d.log();
+  const nlohmann::json result = c.get("/v1/runs/" + child + "/result").json();
+  EXPECT_EQ(result["provenance"]["continued_from"], parent) << d.log();
+  const auto [expected, frame] = fresh(rec["params"]);
+  EXPECT_EQ(without_timings(result), expected) << "the child equals the same run from step 0";
+  EXPECT_EQ(c.get("/v1/runs/" + child + "/frame").json(), frame) << "the same final frame";
+  EXPECT_EQ(d.terminate(), 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Both, Executors, ::testing::Values("local", "slurm"),
                          [](const auto& info) { return info.param; });
 
@@ -280,5 +349,72 @@ TEST(SlurmExecutor, PendingJobIsReportedAsPendingAndCanBeCancelled) {
   ASSERT_EQ(c.del("/v1/runs/" + id).status, 200);
   EXPECT_EQ(wait_state(c, id, {"cancelled"})["state"], "cancelled");
   EXPECT_TRUE(wait_for([&] { return run_command({"squeue", "-h", "-r", "-n", job_name(dir), "-o", "%i %T"}).out.empty(); }, 20s)) << run_command({"squeue", "-h", "-r", "-n", job_name(dir), "-o", "%i %T"}).out;
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+// Slurm stops a task at its time limit (TIMEOUT: SIGTERM, then SIGKILL after KillWait); the daemon submits the
+// run again in the same spool directory and the new task continues from the checkpoint wgsim wrote on SIGTERM.
+// The limit is reached by `scontrol update TimeLimit=0` once the run has a checkpoint: Slurm's smallest
+// --time is one minute, and it checks limits only every 30 s, so a run over a real one-minute limit would
+// need up to 90 s of CPU twice (the comparison). The end is Slurm's own: state TIMEOUT, reason TimeLimit.
+TEST(SlurmExecutor, TimedOutTaskIsSubmittedAgainAndContinuesFromItsCheckpoint) {
+  TempDir dir;
+  Daemon d(dir, {"--executor", "slurm", "--spool", dir.file("spool"), "--wgsim", WGSIM_PATH, "--slurm-poll", "0.3",
+                 "--slurm-job-name", job_name(dir), "--checkpoint-every", "0.5"});
+  d.start();
+  auto c = d.client();
+  // About 37 CPU-seconds: Slurm stops it within 30 s; the estimated limit (minutes) lets the second task finish.
+  const nlohmann::json params = tiny_run(41, 2000);
+  const std::string id = c.post_json("/v1/runs", params).json()["id"];
+  const std::string job = wait_for_checkpoint(dir, d, id);
+  ASSERT_FALSE(job.empty());
+  auto expected = std::async(std::launch::async, [&] { return fresh(c.get("/v1/runs/" + id).json()["params"]); });
+  const auto up = run_command({"scontrol", "update", "JobId=" + job, "TimeLimit=0"});
+  ASSERT_TRUE(up.ok()) << up.summary();
+  const nlohmann::json rec = wait_state(c, id, {"done", "failed"}, 180s);
+  ASSERT_EQ(rec["state"], "done") << rec.dump() << "\n" << d.log();
+  EXPECT_EQ(slurm_state(job), "TIMEOUT") << "the first task ended at its time limit";
+  EXPECT_NE(d.log().find("ended in state TIMEOUT; submitted again (1 of 3) to continue from its checkpoint"),
+            std::string::npos)
+      << d.log();
+  EXPECT_EQ(submitted_tasks(d.log()), 2) << d.log();
+  const nlohmann::json result = c.get("/v1/runs/" + id + "/result").json();
+  ASSERT_TRUE(result.contains("resumed_at_steps")) << "the second task started from step 0";
+  ASSERT_EQ(result["resumed_at_steps"].size(), 1u);
+  EXPECT_GT(result["resumed_at_steps"][0].get<long long>(), 0);
+  EXPECT_EQ(without_timings(result), expected.get().first) << "the uninterrupted run's result";
+  EXPECT_TRUE(wait_for([&] { return files_under(dir.file("spool")) == 0; }, 5s)) << "spool not cleaned up";
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+// `scontrol requeue` of a running task: Slurm stops it (SIGTERM) and runs it again under the same job id in the
+// same directory, where wgsim continues from its checkpoint. `StartTime=now`, once the stopped task has exited,
+// skips the two minutes Slurm holds a requeued job (BeginTime).
+TEST(SlurmExecutor, RequeuedTaskContinuesFromItsCheckpoint) {
+  TempDir dir;
+  Daemon d(dir, {"--executor", "slurm", "--spool", dir.file("spool"), "--wgsim", WGSIM_PATH, "--slurm-poll", "0.3",
+                 "--slurm-job-name", job_name(dir), "--checkpoint-every", "0.5"});
+  d.start();
+  auto c = d.client();
+  const std::string id = c.post_json("/v1/runs", tiny_run(42, 500)).json()["id"];
+  const std::string job = wait_for_checkpoint(dir, d, id);
+  ASSERT_FALSE(job.empty());
+  auto expected = std::async(std::launch::async, [&] { return fresh(c.get("/v1/runs/" + id).json()["params"]); });
+  const auto rq = run_command({"scontrol", "requeue", job});
+  ASSERT_TRUE(rq.ok()) << rq.summary();
+  // squeue says COMPLETING until the stopped task has exited (scontrol already says PENDING): only then may it
+  // start again, or two wgsim would share the directory.
+  const auto queued = [&] { return run_command({"squeue", "-h", "-r", "-j", job, "-o", "%T"}).out; };
+  ASSERT_TRUE(wait_for([&] { return queued() == "PENDING\n"; }, 30s)) << queued();
+  EXPECT_EQ(c.get("/v1/runs/" + id).json()["state"], "running");
+  const auto go = run_command({"scontrol", "update", "JobId=" + job, "StartTime=now"});
+  ASSERT_TRUE(go.ok()) << go.summary();
+  const nlohmann::json rec = wait_state(c, id, {"done", "failed"}, 120s);
+  ASSERT_EQ(rec["state"], "done") << rec.dump() << "\n" << d.log();
+  EXPECT_EQ(submitted_tasks(d.log()), 1) << "Slurm ran the same task again" << d.log();
+  const nlohmann::json result = c.get("/v1/runs/" + id + "/result").json();
+  ASSERT_TRUE(result.contains("resumed_at_steps")) << "the requeued task started from step 0";
+  EXPECT_GT(result["resumed_at_steps"][0].get<long long>(), 0);
+  EXPECT_EQ(without_timings(result), expected.get().first) << "the uninterrupted run's result";
   EXPECT_EQ(d.terminate(), 0);
 }

@@ -72,6 +72,17 @@ TEST(SlurmStates, PhasesOfSlurmWords) {
   EXPECT_TRUE(slurm::is_final(P::Cancelled));
 }
 
+TEST(SlurmStates, TimeLimitPreemptionAndNodeLossAreSubmittedAgain) {
+  for (const char* st : {"TIMEOUT", "PREEMPTED", "NODE_FAIL", "NODE_FAIL+"})
+    EXPECT_TRUE(slurm::resubmittable(st, true)) << st;
+  // Without checkpoints a run stopped at its time limit would start over and meet the same limit.
+  EXPECT_FALSE(slurm::resubmittable("TIMEOUT", false));
+  EXPECT_TRUE(slurm::resubmittable("PREEMPTED", false));
+  for (const char* st : {"COMPLETED", "FAILED", "CANCELLED", "CANCELLED by 0", "OUT_OF_MEMORY", "BOOT_FAIL",
+                         "DEADLINE", "RUNNING", "PENDING", ""})
+    EXPECT_FALSE(slurm::resubmittable(st, true)) << st;
+}
+
 TEST(SlurmParse, SqueueOneLinePerArrayTask) {
   auto v = slurm::parse_squeue("1_2|PENDING|Resources\n1_0|RUNNING|None\n\n");
   ASSERT_EQ(v.size(), 2u);
