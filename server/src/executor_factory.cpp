@@ -6,7 +6,11 @@
 namespace wetgran::server {
 
 std::unique_ptr<Executor> make_executor(const ExecutorConfig& config, ExecutorSink& sink) {
-  if (config.name == "local") return std::make_unique<LocalExecutor>(config.workers, config.local, sink);
+  if (config.name == "local") {
+    LocalOptions o = config.local;
+    if (config.still_wanted) o.still_wanted = config.still_wanted;
+    return std::make_unique<LocalExecutor>(config.workers, o, sink);
+  }
   if (config.name != "slurm")
     throw std::invalid_argument("executor '" + config.name + "' is not available (allowed: local, slurm)");
   SlurmOptions o = config.slurm;

@@ -18,8 +18,9 @@ struct ExecutorConfig {
   unsigned workers = 1;  // jobs at once (local)
   LocalOptions local;    // with name "local"
   SlurmOptions slurm;    // with name "slurm"
-  // Is the run still queued or running in the store? (Slurm: scancel only for cancelled runs, cleanup
-  // of orphaned spool directories.) Overrides slurm.still_wanted when set.
+  // Is the run still queued or running in the store? (A stopped run the store still wants is interrupted,
+  // not cancelled: local workers keep its checkpoint, Slurm jobs are not cancelled; Slurm also cleans up
+  // orphaned spool directories by it.) Overrides local.still_wanted and slurm.still_wanted when set.
   std::function<bool(const std::string& run_id)> still_wanted;
 };
 

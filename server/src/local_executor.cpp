@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <optional>
 
 #include "log.h"
 #include "wetgran/run_result.h"
@@ -39,6 +40,17 @@ LocalExecutor::LocalExecutor(std::size_t workers, LocalOptions options, Executor
 }
 
 LocalExecutor::~LocalExecutor() { shutdown(); }
+
+bool LocalExecutor::interruption(const std::string& run_id) const {
+  if (!options_.still_wanted) return false;
+  try {
+    return options_.still_wanted(run_id);
+  } catch (const std::exception& e) {
+    // The store cannot say: keep the checkpoint (at worst a file left in the work directory).
+    Log::warn("run " + run_id + ": cannot tell whether the run is still wanted (" + e.what() + ")");
+    return true;
+  }
+}
 
 double LocalExecutor::cpu_limit_seconds(const RunSpec& spec) const {
   return std::max(options_.cpu_min_seconds, options_.cpu_factor * estimate_cost(spec).cpu_seconds);
@@ -94,14 +106,29 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
   // A child that neither ends nor uses CPU (blocked) is stopped at twice its CPU-time limit plus a minute.
   const auto wall_limit = std::chrono::duration<double>(2 * limits.cpu_seconds + 60);
   ExecutorOutcome out;
+  if (job.stop && job.stop->load()) {
+    // Stopped before its worker started (cancelled, or the daemon is shutting down): nothing to stop or keep.
+    out.has_result = true;
+    out.result = {{"status", to_string(RunStatus::Cancelled)}};
+    return out;
+  }
   try {
     const WorkerExtension extension = worker_extension(options_.final_checkpoints, job);
     WorkerProcess worker(options_.wgsim, options_.work_dir / job.run_id, to_json(job.spec), limits,
                          options_.checkpoint_every_seconds, extension);
     bool over_wall = false;
+    std::optional<clock::time_point> interrupted;  // when the worker got SIGTERM
     for (int tick = 0; !worker.wait(std::chrono::milliseconds(50)); ++tick) {
-      if (job.stop && job.stop->load()) {
-        worker.kill();
+      if (interrupted) {
+        if (clock::now() - *interrupted > kWorkerStopGrace) worker.kill();
+      } else if (job.stop && job.stop->load()) {
+        if (interruption(job.run_id)) {
+          interrupted = clock::now();
+          worker.keep_checkpoint();
+          worker.terminate();
+        } else {
+          worker.kill();
+        }
       } else if (clock::now() - wall0 > wall_limit) {
         over_wall = true;
         worker.kill();
@@ -116,6 +143,10 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
                   " s (the worker neither finished nor used its CPU time)";
     }
     Log::debug("run " + job.run_id + ": worker used " + std::to_string(worker.exit().cpu_seconds) + " s CPU");
+    if (interrupted)
+      Log::info("run " + job.run_id + ": worker interrupted" +
+                (fs::exists(options_.work_dir / job.run_id / kCheckpointFileName) ? ", its checkpoint kept"
+                                                                                   : " before its first checkpoint"));
     drop_final_checkpoint_unless_ok(out, extension);
   } catch (const std::exception& e) {
     out.has_result = false;

@@ -1,15 +1,20 @@
 // LocalExecutor: N worker threads on this machine, each computing one run at a time in a child process
 // (WorkerProcess: `wgsim --job`, the Slurm executor's entry point). A run that crashes, hangs or exceeds
-// its memory or CPU-time limit fails alone, with the reason; the daemon carries on. Cancelling a run or
-// stopping the daemon kills its child at once, at any stage of the run. A run interrupted by a daemon that
-// was killed continues from its last checkpoint when the restarted daemon computes it again.
+// its memory or CPU-time limit fails alone, with the reason; the daemon carries on. Cancelling a run kills
+// its child at once, at any stage of the run. A run stopped while the store still wants it (the daemon
+// shuts down) is interrupted instead: its child gets SIGTERM, writes a checkpoint and exits (SIGKILL after
+// kWorkerStopGrace), and the checkpoint stays in the run's directory. A run interrupted so, or by a daemon
+// that was killed, continues from its last checkpoint when the next daemon computes it again.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -28,7 +33,16 @@ struct LocalOptions {
   // Where a run that ends ok keeps its final checkpoint, <run id>.ckpt, for the runs that extend it
   // (final_checkpoint_path; empty: none kept, extending runs start from step 0).
   std::filesystem::path final_checkpoints;
+  // Does the store still want this run computed (queued or running)? Asked once when a run's stop flag is set:
+  // yes means the run is interrupted (daemon shutdown) and keeps its checkpoint, no that it was cancelled.
+  // Unset: every stop is a cancel.
+  std::function<bool(const std::string& run_id)> still_wanted;
 };
+
+// How long an interrupted worker may take to write its checkpoint and exit after SIGTERM before it is killed
+// (its last periodic checkpoint then stays). A checkpoint of the largest admitted run (L = 2000, about 700 MB)
+// is written in a few seconds.
+inline constexpr std::chrono::seconds kWorkerStopGrace{10};
 
 class LocalExecutor final : public Executor {
  public:
@@ -46,6 +60,8 @@ class LocalExecutor final : public Executor {
  private:
   void worker_loop();
   ExecutorOutcome execute(const ExecutorJob& job);
+  // A stopped run is interrupted (kept for the next daemon), not cancelled: the store still wants it.
+  bool interruption(const std::string& run_id) const;
 
   std::size_t workers_;
   LocalOptions options_;

@@ -197,7 +197,7 @@ WorkerProcess::~WorkerProcess() {
     }
   }
   std::error_code ec;
-  fs::remove_all(dir_, ec);
+  if (!keep_checkpoint_ || !clear_run_dir_but_checkpoint(dir_)) fs::remove_all(dir_, ec);
 }
 
 bool WorkerProcess::wait(std::chrono::milliseconds timeout) {
@@ -227,6 +227,13 @@ void WorkerProcess::kill() {
   exit_.killed_by_us = true;
   ::kill(-pid_, SIGKILL);
   ::kill(pid_, SIGKILL);
+}
+
+void WorkerProcess::terminate() {
+  if (reaped_) return;
+  exit_.killed_by_us = true;
+  ::kill(-pid_, SIGTERM);
+  ::kill(pid_, SIGTERM);
 }
 
 std::optional<Progress> WorkerProcess::progress() const { return read_progress(dir_ / "progress.json"); }

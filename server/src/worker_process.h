@@ -79,7 +79,7 @@ struct WorkerExit {
   double cpu_seconds = 0;         // user + system time of the child (rusage)
   std::optional<nlohmann::json> result;  // result.json, if written and valid
   std::string log_tail;           // last line of worker.log
-  bool killed_by_us = false;      // kill() was called (cancel, shutdown, wall-clock limit)
+  bool killed_by_us = false;      // kill() or terminate() was called (cancel, shutdown, wall-clock limit)
 };
 
 // Turns a child's end into the executor's outcome: the result when the worker wrote one (ok, failed with the
@@ -94,7 +94,7 @@ class WorkerProcess {
   // never). Throws std::runtime_error when it cannot.
   WorkerProcess(const std::filesystem::path& wgsim, const std::filesystem::path& dir, const nlohmann::json& job,
                 const WorkerLimits& limits, double checkpoint_every_seconds, const WorkerExtension& extension = {});
-  ~WorkerProcess();  // kills and reaps the child if it is still running, removes the directory
+  ~WorkerProcess();  // kills and reaps the child if it is still running, removes the directory (see keep_checkpoint)
   WorkerProcess(const WorkerProcess&) = delete;
   WorkerProcess& operator=(const WorkerProcess&) = delete;
 
@@ -102,6 +102,11 @@ class WorkerProcess {
   bool wait(std::chrono::milliseconds timeout);
   // SIGKILL to the child's process group, at once, at any stage of the run.
   void kill();
+  // SIGTERM to the child's process group: wgsim writes a checkpoint and a result "cancelled", then exits.
+  void terminate();
+  // The destructor then keeps the run's checkpoint in its directory (the run is computed again later and
+  // continues from it) instead of removing the directory.
+  void keep_checkpoint() { keep_checkpoint_ = true; }
   std::optional<Progress> progress() const;
   const WorkerExit& exit() const { return exit_; }
   pid_t pid() const { return pid_; }
@@ -110,6 +115,7 @@ class WorkerProcess {
   std::filesystem::path dir_;
   pid_t pid_ = -1;
   bool reaped_ = false;
+  bool keep_checkpoint_ = false;
   WorkerExit exit_;
 };
 

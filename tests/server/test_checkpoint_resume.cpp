@@ -1,6 +1,8 @@
-// Checkpoints across crashes: a run whose daemon is killed with kill -9 continues, after the restart, from the
-// checkpoint its worker left in the run's directory, and its result equals the uninterrupted run's (timings
-// and resumed_at_steps aside). A worker killed by someone else fails its run, as any crashed worker does.
+// Checkpoints across crashes and shutdowns: a run whose daemon is killed with kill -9 continues, after the
+// restart, from the checkpoint its worker left in the run's directory; a run whose daemon stops with SIGTERM
+// continues from the checkpoint its worker wrote on SIGTERM. Either way its result equals the uninterrupted
+// run's (timings and resumed_at_steps aside). A worker killed by someone else fails its run, as any crashed
+// worker does.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -84,6 +86,54 @@ TEST(CheckpointResume, KillNineThenRestartContinuesFromTheCheckpointWithTheSameR
   auto fresh = c.get("/v1/runs/" + fresh_id + "/result").json();
   EXPECT_FALSE(fresh.contains("resumed_at_steps"));
   EXPECT_EQ(without_timings(resumed), without_timings(fresh));
+}
+
+// With checkpoints far apart (none written while the run computes), the only checkpoint is the one wgsim writes
+// on the SIGTERM the stopping daemon sends: the next daemon continues from it, at or after the last progress
+// the first daemon reported, so the restart loses no computed steps.
+TEST(CheckpointResume, SigtermKeepsTheCheckpointAndTheNextDaemonContinuesFromIt) {
+  TempDir dir;
+  const fs::path work = dir.path() / "work";
+  const std::vector<std::string> args = {"--workers", "1", "--checkpoint-every", "1000", "--work-dir", work.string()};
+  std::string id;
+  long long step_seen = 0;
+  {
+    Daemon d(dir, args);
+    d.start();
+    auto c = d.client();
+    id = c.post_json("/v1/runs", long_run()).json()["id"];
+    ASSERT_TRUE(wait_for([&] { return c.get("/v1/runs/" + id).json()["progress"].get<double>() > 0.2; }, 60s))
+        << d.log();
+    ASSERT_FALSE(fs::exists(work / id / "checkpoint.bin")) << "no periodic checkpoint yet";
+    const auto progress = nlohmann::json::parse(std::ifstream(work / id / "progress.json"));
+    step_seen = progress["step"].get<long long>();
+    EXPECT_EQ(d.terminate(), 0) << d.log();
+    EXPECT_NE(d.log().find("worker interrupted, its checkpoint kept"), std::string::npos) << d.log();
+  }
+  ASSERT_TRUE(fs::exists(work / id / "checkpoint.bin")) << "the SIGTERM checkpoint stays in the run's directory";
+  nlohmann::json resumed;
+  {
+    Daemon d(dir, args);
+    d.start();
+    auto c = d.client();
+    auto r = wait_state(c, id, {"done", "failed"}, 120s);
+    ASSERT_EQ(r["state"], "done") << r.dump();
+    resumed = c.get("/v1/runs/" + id + "/result").json();
+    EXPECT_EQ(d.terminate(), 0);
+  }
+  ASSERT_TRUE(resumed.contains("resumed_at_steps")) << "the run started again from step 0";
+  ASSERT_EQ(resumed["resumed_at_steps"].size(), 1u);
+  EXPECT_GE(resumed["resumed_at_steps"][0].get<long long>(), step_seen);
+  EXPECT_LT(resumed["resumed_at_steps"][0].get<long long>(), resumed["steps"].get<long long>());
+  EXPECT_FALSE(fs::exists(work / id)) << "a finished run's directory goes";
+
+  TempDir other;
+  Daemon d(other, {"--workers", "1", "--checkpoint-every", "0"});
+  d.start();
+  auto c = d.client();
+  const std::string fresh_id = c.post_json("/v1/runs", long_run()).json()["id"];
+  ASSERT_EQ(wait_state(c, fresh_id, {"done", "failed"}, 120s)["state"], "done");
+  EXPECT_EQ(without_timings(resumed), without_timings(c.get("/v1/runs/" + fresh_id + "/result").json()));
 }
 
 TEST(CheckpointResume, RestartKeepsOnlyCheckpointsInLeftoverRunDirectories) {
