@@ -525,7 +525,9 @@ void SlurmExecutor::poll_once() {
     }
     ExecutorOutcome outcome = outcome_from_files(copy, info ? &*info : nullptr);
     if (!outcome.has_result && info && slurm::resubmittable(info->state, options_.checkpoint_every_seconds > 0))
-      outcome.error += "; submitted again " + std::to_string(copy.resubmits) + " times, the limit (--slurm-max-resubmits)";
+      outcome.error += copy.resubmits == 0 ? std::string("; not submitted again (--slurm-max-resubmits 0)")
+                                           : "; submitted again " + std::to_string(copy.resubmits) +
+                                                 " times, the limit (--slurm-max-resubmits)";
     drop_final_checkpoint_unless_ok(outcome, worker_extension(options_.final_checkpoints, copy.job));
     finish(s.run_id, std::move(outcome));
   }

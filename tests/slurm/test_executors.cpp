@@ -387,6 +387,27 @@ TEST(SlurmExecutor, TimedOutTaskIsSubmittedAgainAndContinuesFromItsCheckpoint) {
   EXPECT_EQ(d.terminate(), 0);
 }
 
+// With --slurm-max-resubmits 0 a task stopped at its time limit fails its run with Slurm's reason and the limit.
+TEST(SlurmExecutor, TimedOutTaskBeyondTheResubmitLimitFailsItsRun) {
+  TempDir dir;
+  Daemon d(dir, {"--executor", "slurm", "--spool", dir.file("spool"), "--wgsim", WGSIM_PATH, "--slurm-poll", "0.3",
+                 "--slurm-job-name", job_name(dir), "--checkpoint-every", "0.5", "--slurm-max-resubmits", "0"});
+  d.start();
+  auto c = d.client();
+  const std::string id = c.post_json("/v1/runs", tiny_run(43, 2000)).json()["id"];
+  const std::string job = wait_for_checkpoint(dir, d, id);
+  ASSERT_FALSE(job.empty());
+  ASSERT_TRUE(run_command({"scontrol", "update", "JobId=" + job, "TimeLimit=0"}).ok());
+  const nlohmann::json rec = wait_state(c, id, {"done", "failed"}, 120s);
+  ASSERT_EQ(rec["state"], "failed") << rec.dump() << "\n" << d.log();
+  const std::string error = rec["error"];
+  EXPECT_NE(error.find("reached its time limit (TIMEOUT)"), std::string::npos) << error;
+  EXPECT_NE(error.find("not submitted again (--slurm-max-resubmits 0)"), std::string::npos) << error;
+  EXPECT_EQ(submitted_tasks(d.log()), 1) << d.log();
+  EXPECT_TRUE(wait_for([&] { return files_under(dir.file("spool")) == 0; }, 5s)) << "spool not cleaned up";
+  EXPECT_EQ(d.terminate(), 0);
+}
+
 // `scontrol requeue` of a running task: Slurm stops it (SIGTERM) and runs it again under the same job id in the
 // same directory, where wgsim continues from its checkpoint. `StartTime=now`, once the stopped task has exited,
 // skips the two minutes Slurm holds a requeued job (BeginTime).
