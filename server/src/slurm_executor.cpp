@@ -380,7 +380,8 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
       std::lock_guard<std::mutex> g(mu_);
       if (auto it = tracked_.find(keep[i]); it != tracked_.end()) resubmits = it->second.resubmits;
     }
-    const nlohmann::json rec{{"job", sid}, {"array", array_id}, {"task", i}, {"batch", batch}, {"resubmits", resubmits}};
+    const nlohmann::json rec{{"job", sid},     {"array", array_id},      {"task", i},
+                             {"batch", batch}, {"resubmits", resubmits}};
     try {
       support::write_atomically(run_dir(keep[i]) / "slurm.json", rec.dump());
     } catch (const std::exception& e) {
@@ -524,7 +525,8 @@ void SlurmExecutor::poll_once() {
       copy.resubmits = it->second.resubmits;
     }
     ExecutorOutcome outcome = outcome_from_files(copy, info ? &*info : nullptr);
-    if (!outcome.has_result && info && slurm::resubmittable(info->state, options_.checkpoint_every_seconds > 0))
+    if (!outcome.has_result && info && slurm::resubmittable(info->state, options_.checkpoint_every_seconds > 0) &&
+        copy.resubmits >= options_.max_resubmits)
       outcome.error += copy.resubmits == 0 ? std::string("; not submitted again (--slurm-max-resubmits 0)")
                                            : "; submitted again " + std::to_string(copy.resubmits) +
                                                  " times, the limit (--slurm-max-resubmits)";
