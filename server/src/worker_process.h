@@ -46,6 +46,28 @@ struct WorkerExtension {
   nlohmann::json parent_params;             // the parameters of that run
 };
 
+// The final checkpoint of run `run_id` in the folder `final_checkpoints`.
+inline std::filesystem::path final_checkpoint_path(const std::filesystem::path& final_checkpoints,
+                                                   const std::string& run_id) {
+  return final_checkpoints / (run_id + ".ckpt");
+}
+
+// The extension of a job whose final checkpoints are kept in the folder `final_checkpoints` (absolute; empty:
+// none kept, and an extending run starts from step 0).
+WorkerExtension worker_extension(const std::filesystem::path& final_checkpoints, const ExecutorJob& job);
+
+// wgsim's arguments (after the program) for a run in its own directory: `--job job.json --out result.json
+// --progress-file progress.json --quiet`, the checkpoint options and the extension's. Local workers and Slurm
+// tasks run exactly these.
+std::vector<std::string> worker_args(double checkpoint_every_seconds, const WorkerExtension& extension);
+
+// Writes the inputs those arguments name into the run's directory: job.json, and parent.json for an extension.
+void write_worker_inputs(const std::filesystem::path& dir, const nlohmann::json& job, const WorkerExtension& extension);
+
+// Only a run that ended ok keeps its final state (a failed or cancelled one has none to give): removes the final
+// checkpoint a worker left unless `outcome` is an ok result.
+void drop_final_checkpoint_unless_ok(const ExecutorOutcome& outcome, const WorkerExtension& extension);
+
 struct WorkerLimits {
   std::uint64_t memory_bytes = 0;  // address space of the child (RLIMIT_AS); 0 = unlimited
   double cpu_seconds = 0;          // CPU time of the child (RLIMIT_CPU, rounded up to whole seconds); 0 = unlimited
@@ -57,7 +79,7 @@ struct WorkerExit {
   double cpu_seconds = 0;         // user + system time of the child (rusage)
   std::optional<nlohmann::json> result;  // result.json, if written and valid
   std::string log_tail;           // last line of worker.log
-  bool killed_by_us = false;      // kill() was called (cancel, shutdown, wall-clock limit)
+  bool killed_by_us = false;      // kill() or terminate() was called (cancel, shutdown, wall-clock limit)
 };
 
 // Turns a child's end into the executor's outcome: the result when the worker wrote one (ok, failed with the
@@ -72,7 +94,7 @@ class WorkerProcess {
   // never). Throws std::runtime_error when it cannot.
   WorkerProcess(const std::filesystem::path& wgsim, const std::filesystem::path& dir, const nlohmann::json& job,
                 const WorkerLimits& limits, double checkpoint_every_seconds, const WorkerExtension& extension = {});
-  ~WorkerProcess();  // kills and reaps the child if it is still running, removes the directory
+  ~WorkerProcess();  // kills and reaps the child if it is still running, removes the directory (see keep_checkpoint)
   WorkerProcess(const WorkerProcess&) = delete;
   WorkerProcess& operator=(const WorkerProcess&) = delete;
 
@@ -80,6 +102,11 @@ class WorkerProcess {
   bool wait(std::chrono::milliseconds timeout);
   // SIGKILL to the child's process group, at once, at any stage of the run.
   void kill();
+  // SIGTERM to the child's process group: wgsim writes a checkpoint and a result "cancelled", then exits.
+  void terminate();
+  // The destructor then keeps the run's checkpoint in its directory (the run is computed again later and
+  // continues from it) instead of removing the directory.
+  void keep_checkpoint() { keep_checkpoint_ = true; }
   std::optional<Progress> progress() const;
   const WorkerExit& exit() const { return exit_; }
   pid_t pid() const { return pid_; }
@@ -88,6 +115,7 @@ class WorkerProcess {
   std::filesystem::path dir_;
   pid_t pid_ = -1;
   bool reaped_ = false;
+  bool keep_checkpoint_ = false;
   WorkerExit exit_;
 };
 
