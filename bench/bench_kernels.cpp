@@ -1,7 +1,9 @@
 // The step's kernels one by one, per disk, against system size: the pair loop (PairForces::add_forces
 // over all disks, or over 3,072 disks in the middle, which then stay in cache), the Gear5 corrector and
 // predictor. phi = 0.8, eps = 0.05, a fresh packing or one sheared for 2,000 steps (gamma-dot 0.02). It
-// shows where the cost per particle-step grows with N (docs/engine.md, Speed). Run: build/bench/bench_kernels --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
+// shows where the cost per particle-step grows with N (docs/engine.md, Speed). The pair loop runs on each
+// kernel of pair_kernel.h (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512; skipped where the CPU lacks it).
+// Run: build/bench/bench_kernels --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -56,9 +58,16 @@ System& system(int L, bool sheared) {
   return *s;
 }
 
-// Argument 0: L; argument 1: 1 = all disks, 0 = 3,072 disks in the middle; argument 2: 1 = sheared state.
+// Argument 0: L; argument 1: 1 = all disks, 0 = 3,072 disks in the middle; argument 2: 1 = sheared state;
+// argument 3: the kernel (an index into kPairKernels).
 void BM_PairLoop(benchmark::State& state) {
+  const PairKernel kernel = kPairKernels[state.range(3)];
+  if (!pair_kernel_supported(kernel)) {
+    state.SkipWithError("this CPU cannot run the kernel");
+    return;
+  }
   System& s = system(static_cast<int>(state.range(0)), state.range(2) != 0);
+  s.forces.set_kernel(kernel);
   // The pair loop runs over whole list blocks: 12 blocks (3,072 disks) in the middle, or all.
   const int n = s.p.size(), blocks = 3072 / NeighborList::kBlock;
   const int b = state.range(1) ? 0 : std::max(0, (n / NeighborList::kBlock - blocks) / 2) * NeighborList::kBlock;
@@ -89,8 +98,8 @@ void BM_Gear5(benchmark::State& state) {
 // Single runs on a shared VM spread widely: with --benchmark_repetitions the minimum is reported too.
 double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 BENCHMARK(BM_PairLoop)
-    ->ArgNames({"L", "all", "sheared"})
-    ->ArgsProduct({{20, 60, 120, 200}, {0, 1}, {0, 1}})
+    ->ArgNames({"L", "all", "sheared", "kernel"})
+    ->ArgsProduct({{20, 60, 120, 200}, {0, 1}, {0, 1}, {0, 1, 2}})
     ->ComputeStatistics("min", minimum);
 BENCHMARK(BM_Gear5)->ArgNames({"L"})->Arg(20)->Arg(60)->Arg(120)->Arg(200)->ComputeStatistics("min", minimum);
 

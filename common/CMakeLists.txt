@@ -16,6 +16,16 @@ add_library(wetgran_engine STATIC src/run_spec.cpp src/run_limits.cpp src/run_co
 target_include_directories(wetgran_engine PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_engine PUBLIC wetgran_support nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE ZLIB::ZLIB wetgran_warnings)
+# The pair loop's vector kernels (engine/pair_kernel.h) are compiled for their instruction sets and run only
+# where the CPU has them; the rest of the binary stays baseline x86-64. No fused multiply-add anywhere in the
+# pair loop, so that every kernel gives the scalar loop's bits.
+set_source_files_properties(src/engine/pair_forces.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(src/engine/pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS
+                              "-mavx2;-mpopcnt;-ffp-contract=off")
+  set_source_files_properties(src/engine/pair_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                              "-mavx512f;-mavx512dq;-mavx512bw;-mavx512vl;-mpopcnt;-ffp-contract=off")
+endif()
 
 # The analysis layer (fits, filter, theory), on result JSON.
 file(GLOB WETGRAN_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cpp)

@@ -7,6 +7,32 @@
 
 namespace wetgran::engine {
 
+namespace {
+
+void check_range(const Particles& p, int begin, int end) {
+  if (begin % NeighborList::kBlock != 0 || (end % NeighborList::kBlock != 0 && end != p.size()))
+    throw std::logic_error("PairForces: disk range [" + std::to_string(begin) + ", " + std::to_string(end) +
+                           ") does not start and end on list blocks");
+}
+
+}  // namespace
+
+PairForces::PairForces(HertzRepulsion repulsion, CapillaryBridge bridge, bool wet, PairKernel kernel)
+    : rep_(repulsion), bridge_(bridge), wet_(wet), hertz_(repulsion.alpha == 1.5), linear_(repulsion.alpha == 1.0) {
+  set_kernel(kernel);
+}
+
+void PairForces::set_kernel(PairKernel kernel) {
+  if (!pair_kernel_supported(kernel))
+    throw std::invalid_argument("pair kernel '" + std::string(pair_kernel_name(kernel)) +
+                                "': this CPU cannot run it");
+  kernel_ = kernel;
+  chunk_ = nullptr;
+  if (!hertz_ && !linear_) return;
+  if (kernel == PairKernel::Avx2) chunk_ = pair_chunk_avx2;
+  if (kernel == PairKernel::Avx512) chunk_ = pair_chunk_avx512;
+}
+
 // The running sums of a sweep, kept in locals (registers) while the loop runs.
 struct PairForces::Acc {
   double wxx, wxy, wyy, max_ov, elastic, capillary;
@@ -78,9 +104,7 @@ inline bool PairForces::interact(double dx, double dy, double contact, const dou
 template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
 void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
                       std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const {
-  if (begin % NeighborList::kBlock != 0 || (end % NeighborList::kBlock != 0 && end != p.size()))
-    throw std::logic_error("PairForces: disk range [" + std::to_string(begin) + ", " + std::to_string(end) +
-                           ") does not start and end on list blocks");
+  check_range(p, begin, end);
   const double* x = p.x.data();
   const double* y = p.y.data();
   const double* rad = p.radius.data();
@@ -110,6 +134,51 @@ void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const Neigh
   a.store(s);
 }
 
+void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
+                               double* fy, std::uint8_t* bridged, int begin, int end, PairSums& s) const {
+  check_range(p, begin, end);
+  const PairChunkInput in{p.x.data(),
+                          p.y.data(),
+                          p.radius.data(),
+                          p.species.data(),
+                          nl.owner.data(),
+                          nl.partner.data(),
+                          bridged,
+                          {{rep_.c[0][0], rep_.c[0][1]}, {rep_.c[1][0], rep_.c[1][1]}},
+                          box.L(),
+                          0.5 * box.L(),
+                          box.offset(),
+                          bridge_.rupture_gap,
+                          bridge_.force,
+                          wet_,
+                          hertz_};
+  PairChunk chunk;
+  Acc a(s);
+  // The kernel has done each pair's arithmetic; here, in list order as in loop(), the forces are added to
+  // both disks and the virial terms to the sums. The largest overlap and the counts do not depend on order.
+  for (int k = nl.pairs_begin(begin), k_end = nl.pairs_end(end); k < k_end; k += PairChunk::kPairs) {
+    chunk_(in, k, std::min(k + PairChunk::kPairs, k_end), chunk);
+    const std::int32_t* owner = in.owner + k;
+    const std::int32_t* partner = in.partner + k;
+    for (int n = 0; n < chunk.count; ++n) {
+      const int m = chunk.index[n];
+      const int i = owner[m], j = partner[m];
+      const double ex = chunk.ex[m], ey = chunk.ey[m];
+      fx[i] -= ex;
+      fy[i] -= ey;
+      fx[j] += ex;
+      fy[j] += ey;
+      a.wxx += chunk.wxx[m];
+      a.wxy += chunk.wxy[m];
+      a.wyy += chunk.wyy[m];
+    }
+    a.max_ov = std::max(a.max_ov, chunk.max_overlap);
+    a.formations += chunk.formations;
+    a.ruptures += chunk.ruptures;
+  }
+  a.store(s);
+}
+
 template <bool kEnergy, bool kForces, bool kCollect>
 PairSums PairForces::dispatch(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
                               double* fy, std::uint8_t* bridged, std::vector<ContactRecord>* out) const {
@@ -122,6 +191,9 @@ template <bool kEnergy, bool kForces, bool kCollect>
 void PairForces::dispatch_range(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
                                 double* fy, std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end,
                                 PairSums& s) const {
+  if constexpr (kForces && !kEnergy && !kCollect) {
+    if (chunk_) return chunked_sweep(p, box, nl, fx, fy, bridged, begin, end, s);
+  }
   if (hertz_) {
     return wet_ ? loop<PowHertz, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s)
                 : loop<PowHertz, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s);

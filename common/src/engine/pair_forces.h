@@ -1,7 +1,8 @@
 // The one pair loop: walks the neighbour list, applies HertzRepulsion and CapillaryBridge, updates the
 // bridge state (formation on contact, rupture beyond s_c), and accumulates the contact virial
 // sum_{i<j} r_ij,a F_ij,b (pressure-like, units.h), energies and counters. Force laws are small
-// policies; this loop is the only place that knows about the list layout.
+// policies; this loop is the only place that knows about the list layout. The force sweep runs on one of
+// the kernels of pair_kernel.h, all bit-identical; energies and contact lists always run the scalar loop.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,8 @@
 #include "engine/hertz_repulsion.h"
 #include "engine/lees_edwards_box.h"
 #include "engine/neighbor_list.h"
+#include "engine/pair_chunk.h"
+#include "engine/pair_kernel.h"
 #include "engine/particles.h"
 
 namespace wetgran::engine {
@@ -29,8 +32,7 @@ struct ContactRecord {
 
 class PairForces {
  public:
-  PairForces(HertzRepulsion repulsion, CapillaryBridge bridge, bool wet)
-      : rep_(repulsion), bridge_(bridge), wet_(wet), hertz_(repulsion.alpha == 1.5), linear_(repulsion.alpha == 1.0) {}
+  PairForces(HertzRepulsion repulsion, CapillaryBridge bridge, bool wet, PairKernel kernel = default_pair_kernel());
 
   // Forces into p.fx, p.fy (overwritten), bridge state updated. Energies if with_energy.
   PairSums compute(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, bool with_energy) const;
@@ -47,6 +49,11 @@ class PairForces {
   const HertzRepulsion& repulsion() const { return rep_; }
   const CapillaryBridge& bridge() const { return bridge_; }
   bool wet() const { return wet_; }
+  // Chooses the force sweep's kernel; throws std::invalid_argument when this CPU cannot run it.
+  void set_kernel(PairKernel kernel);
+  // The kernel the force sweep runs: the one chosen, or the scalar loop for a law other than Hertz and linear
+  // (alpha neither 3/2 nor 1), which only the scalar loop has.
+  PairKernel kernel() const { return chunk_ ? kernel_ : PairKernel::Scalar; }
 
  private:
   struct Acc;
@@ -56,6 +63,9 @@ class PairForces {
   template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
   void loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
             std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;
+  // The force sweep on a vector kernel (pair_chunk.h): chunks of pairs, then their sums in list order.
+  void chunked_sweep(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
+                     std::uint8_t* bridged, int begin, int end, PairSums& s) const;
   template <bool kEnergy, bool kForces, bool kCollect>
   void dispatch_range(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
                       std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;
@@ -66,6 +76,9 @@ class PairForces {
   HertzRepulsion rep_;
   CapillaryBridge bridge_;
   bool wet_, hertz_, linear_;
+  PairKernel kernel_ = PairKernel::Scalar;
+  // The vector kernel of kernel_ for this law, or null: the scalar loop.
+  void (*chunk_)(const PairChunkInput&, int, int, PairChunk&) = nullptr;
 };
 
 }  // namespace wetgran::engine
