@@ -1,7 +1,9 @@
 // Engine speed: ns per particle-step of the real protocol step (forces, bridges, Gear5 or Verlet,
 // neighbour list, window averages and ledger), one thread, at L = 20 (N = 396) and L = 200 (N = 39,600),
 // phi = 0.8, eps = 0.05:
-// - ProtocolStep: shear at rate 0.02 (Lees-Edwards boundaries);
+// - ProtocolStep: shear at rate 0.02 (Lees-Edwards boundaries), also at L = 400 (N = 158,400), on each pair
+//   kernel (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512, -1 the default, the best this CPU runs;
+//   engine/pair_kernel.h; a kernel the CPU lacks is skipped);
 // - CosineStep: the cosine protocol at force amplitude 2/L (about twice the arrest force 8 eps nu / L
 //   predicted there), the same disks: what the field costs against the boundaries.
 // - Checkpoint: one checkpoint of the same sheared run (Gear5) at L = 20 and L = 80 (N = 6,336): its bytes,
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "engine/checkpoint_schedule.h"
+#include "engine/pair_kernel.h"
 #include "engine/simulation.h"
 #include "wetgran/support/atomic_file.h"
 
@@ -68,6 +71,13 @@ void time_steps(benchmark::State& state, const wetgran::RunSpec& spec) {
 }
 
 void BM_ProtocolStep(benchmark::State& state) {
+  const auto k = state.range(2);
+  const auto kernel = k < 0 ? wetgran::engine::best_pair_kernel() : wetgran::engine::kPairKernels[k];
+  if (!wetgran::engine::pair_kernel_supported(kernel)) {
+    state.SkipWithError("this CPU cannot run the kernel");
+    return;
+  }
+  wetgran::engine::set_default_pair_kernel(kernel);  // the kernel of the simulation's PairForces
   wetgran::RunSpec spec = bench_spec(state);
   spec.shear_rate = 0.02;  // warmed up into sheared flow with bridges formed
   time_steps(state, spec);
@@ -127,7 +137,8 @@ double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(
 
 }  // namespace
 
-BENCHMARK(BM_ProtocolStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})->Args({20, 1})->Args({200, 1})
+BENCHMARK(BM_ProtocolStep)->ArgNames({"L", "verlet", "kernel"})
+    ->ArgsProduct({{20, 200, 400}, {0}, {0, 1, 2}})->Args({20, 1, -1})->Args({200, 1, -1})
     ->Unit(benchmark::kMillisecond)->MinTime(2.0)->ComputeStatistics("min", minimum);
 BENCHMARK(BM_CosineStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})->Args({20, 1})->Args({200, 1})
     ->Unit(benchmark::kMillisecond)->MinTime(2.0)->ComputeStatistics("min", minimum);

@@ -27,10 +27,10 @@ void PairForces::set_kernel(PairKernel kernel) {
     throw std::invalid_argument("pair kernel '" + std::string(pair_kernel_name(kernel)) +
                                 "': this CPU cannot run it");
   kernel_ = kernel;
-  chunk_ = nullptr;
+  sweep_ = nullptr;
   if (!hertz_ && !linear_) return;
-  if (kernel == PairKernel::Avx2) chunk_ = pair_chunk_avx2;
-  if (kernel == PairKernel::Avx512) chunk_ = pair_chunk_avx512;
+  if (kernel == PairKernel::Avx2) sweep_ = pair_sweep_avx2;
+  if (kernel == PairKernel::Avx512) sweep_ = pair_sweep_avx512;
 }
 
 // The running sums of a sweep, kept in locals (registers) while the loop runs.
@@ -137,13 +137,15 @@ void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const Neigh
 void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
                                double* fy, std::uint8_t* bridged, int begin, int end, PairSums& s) const {
   check_range(p, begin, end);
-  const PairChunkInput in{p.x.data(),
+  const PairSweepInput in{p.x.data(),
                           p.y.data(),
                           p.radius.data(),
                           p.species.data(),
                           nl.owner.data(),
                           nl.partner.data(),
                           bridged,
+                          fx,
+                          fy,
                           {{rep_.c[0][0], rep_.c[0][1]}, {rep_.c[1][0], rep_.c[1][1]}},
                           box.L(),
                           0.5 * box.L(),
@@ -152,31 +154,14 @@ void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, co
                           bridge_.force,
                           wet_,
                           hertz_};
-  PairChunk chunk;
-  Acc a(s);
-  // The kernel has done each pair's arithmetic; here, in list order as in loop(), the forces are added to
-  // both disks and the virial terms to the sums. The largest overlap and the counts do not depend on order.
-  for (int k = nl.pairs_begin(begin), k_end = nl.pairs_end(end); k < k_end; k += PairChunk::kPairs) {
-    chunk_(in, k, std::min(k + PairChunk::kPairs, k_end), chunk);
-    const std::int32_t* owner = in.owner + k;
-    const std::int32_t* partner = in.partner + k;
-    for (int n = 0; n < chunk.count; ++n) {
-      const int m = chunk.index[n];
-      const int i = owner[m], j = partner[m];
-      const double ex = chunk.ex[m], ey = chunk.ey[m];
-      fx[i] -= ex;
-      fy[i] -= ey;
-      fx[j] += ex;
-      fy[j] += ey;
-      a.wxx += chunk.wxx[m];
-      a.wxy += chunk.wxy[m];
-      a.wyy += chunk.wyy[m];
-    }
-    a.max_ov = std::max(a.max_ov, chunk.max_overlap);
-    a.formations += chunk.formations;
-    a.ruptures += chunk.ruptures;
-  }
-  a.store(s);
+  PairSweepSums sums{s.wxx, s.wxy, s.wyy, s.max_overlap, s.formations, s.ruptures};
+  sweep_(in, nl.pairs_begin(begin), nl.pairs_end(end), sums);
+  s.wxx = sums.wxx;
+  s.wxy = sums.wxy;
+  s.wyy = sums.wyy;
+  s.max_overlap = sums.max_overlap;
+  s.formations = sums.formations;
+  s.ruptures = sums.ruptures;
 }
 
 template <bool kEnergy, bool kForces, bool kCollect>
@@ -192,7 +177,7 @@ void PairForces::dispatch_range(const Particles& p, const LeesEdwardsBox& box, c
                                 double* fy, std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end,
                                 PairSums& s) const {
   if constexpr (kForces && !kEnergy && !kCollect) {
-    if (chunk_) return chunked_sweep(p, box, nl, fx, fy, bridged, begin, end, s);
+    if (sweep_) return chunked_sweep(p, box, nl, fx, fy, bridged, begin, end, s);
   }
   if (hertz_) {
     return wet_ ? loop<PowHertz, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s)

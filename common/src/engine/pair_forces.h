@@ -53,7 +53,7 @@ class PairForces {
   void set_kernel(PairKernel kernel);
   // The kernel the force sweep runs: the one chosen, or the scalar loop for a law other than Hertz and linear
   // (alpha neither 3/2 nor 1), which only the scalar loop has.
-  PairKernel kernel() const { return chunk_ ? kernel_ : PairKernel::Scalar; }
+  PairKernel kernel() const { return sweep_ ? kernel_ : PairKernel::Scalar; }
 
  private:
   struct Acc;
@@ -63,7 +63,7 @@ class PairForces {
   template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
   void loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
             std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;
-  // The force sweep on a vector kernel (pair_chunk.h): chunks of pairs, then their sums in list order.
+  // The force sweep on a vector kernel (pair_chunk.h).
   void chunked_sweep(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
                      std::uint8_t* bridged, int begin, int end, PairSums& s) const;
   template <bool kEnergy, bool kForces, bool kCollect>
@@ -78,7 +78,7 @@ class PairForces {
   bool wet_, hertz_, linear_;
   PairKernel kernel_ = PairKernel::Scalar;
   // The vector kernel of kernel_ for this law, or null: the scalar loop.
-  void (*chunk_)(const PairChunkInput&, int, int, PairChunk&) = nullptr;
+  void (*sweep_)(const PairSweepInput&, int, int, PairSweepSums&) = nullptr;
 };
 
 }  // namespace wetgran::engine

@@ -1,5 +1,7 @@
 // The AVX-512 pair kernel (pair_chunk.h): eight pairs at a time in 512-bit vectors, each lane doing exactly
-// the operations of PairForces::interact; the branches of the scalar loop become mask registers.
+// the operations of PairForces::interact; the branches of the scalar loop become mask registers. Two passes
+// over a chunk: the separations, for every listed pair, packing the interacting ones together; then the
+// forces (two square roots and a division, the costly part), for the interacting pairs only.
 #include "engine/pair_chunk.h"
 
 #if defined(__x86_64__)
@@ -19,6 +21,8 @@ namespace wetgran::engine {
 
 namespace {
 
+constexpr int kLanes = 8;
+
 // The lanes whose byte is not 0, from eight bytes (lane 0 lowest).
 inline __mmask8 byte_mask(std::uint64_t bytes) {
   const __m128i v = _mm_cvtsi64_si128(static_cast<long long>(bytes));
@@ -27,44 +31,45 @@ inline __mmask8 byte_mask(std::uint64_t bytes) {
 
 inline std::uint64_t species_bytes(const std::uint8_t* sp, const std::int32_t* idx) {
   std::uint64_t bytes = 0;
-  for (int l = 0; l < 8; ++l) bytes |= static_cast<std::uint64_t>(sp[idx[l]]) << (8 * l);
+  for (int l = 0; l < kLanes; ++l) bytes |= static_cast<std::uint64_t>(sp[idx[l]]) << (8 * l);
   return bytes;
 }
 
-// x[idx[0..7]] (with a defined pass-through vector: GCC 12 warns on the plain gather's undefined one).
-inline __m512d gather(const double* x, __m256i idx) {
-  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, idx, x, 8);
+// a[idx[0..7]]: eight scalar loads, which are faster than a gather instruction here.
+inline __m512d load8(const double* a, const std::int32_t* idx) {
+  return _mm512_set_pd(a[idx[7]], a[idx[6]], a[idx[5]], a[idx[4]], a[idx[3]], a[idx[2]], a[idx[1]], a[idx[0]]);
 }
 
+inline __mmask8 first_lanes(int n) { return static_cast<__mmask8>((1u << n) - 1); }
+
+// The interacting pairs of a chunk after the first pass, packed: separation, r^2, R_i + R_j, C_ij and
+// whether bridged before this evaluation (all ones or 0).
+struct Near {
+  double dx[PairResults::kPairs + kLanes], dy[PairResults::kPairs + kLanes], r2[PairResults::kPairs + kLanes];
+  double contact[PairResults::kPairs + kLanes], cij[PairResults::kPairs + kLanes], bridged[PairResults::kPairs + kLanes];
+};
+
 struct Constants {
-  __m512d L, half_L, neg_half_L, offset, gap, force, zero, c00, c01, c10, c11;
+  __m512d L, half_L, neg_half_L, offset, gap, force, zero, c00, c01, c10, c11, ones;
   __m256i lane;  // 0, 1, ..., 7
-  explicit Constants(const PairChunkInput& in)
+  explicit Constants(const PairSweepInput& in)
       : L(_mm512_set1_pd(in.L)), half_L(_mm512_set1_pd(in.half_L)), neg_half_L(_mm512_set1_pd(-in.half_L)),
         offset(_mm512_set1_pd(in.offset)), gap(_mm512_set1_pd(in.rupture_gap)),
         force(_mm512_set1_pd(in.bridge_force)), zero(_mm512_setzero_pd()), c00(_mm512_set1_pd(in.c[0][0])),
         c01(_mm512_set1_pd(in.c[0][1])), c10(_mm512_set1_pd(in.c[1][0])), c11(_mm512_set1_pd(in.c[1][1])),
-        lane(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)) {}
+        ones(_mm512_castsi512_pd(_mm512_set1_epi64(-1))), lane(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)) {}
 };
 
-// The running results of a chunk.
-struct Tally {
-  __m512d max_overlap;
-  int count = 0;
-  std::int64_t formations = 0, ruptures = 0;
-};
-
-// Eight pairs: owners own[0..7], partners par[0..7], bridge flags `flags` (wet), of which the lanes in
-// `valid` are real. Results at offsets m..m+7 of out; returns the new bridge flags.
-template <bool kWet, bool kHertz>
-inline __mmask8 eight_pairs(const PairChunkInput& in, const Constants& c, const std::int32_t* own,
-                            const std::int32_t* par, std::uint64_t flags, __mmask8 valid, int m, PairChunk& out,
-                            Tally& t) {
-  const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(own));
-  const __m256i vj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(par));
+// First pass, eight pairs from list offset m (owners own[0..7], partners par[0..7], of which the lanes in
+// `valid` are real): appends the interacting ones to `near` at out.count, counts the ruptures, returns
+// the pairs' bridge flags as this pass leaves them (bridged and interacting).
+template <bool kWet>
+inline __mmask8 separations(const PairSweepInput& in, const Constants& c, const std::int32_t* own,
+                            const std::int32_t* par, std::uint64_t flags, __mmask8 valid, int m, Near& near,
+                            PairResults& out, std::int64_t& ruptures) {
   // Separation r_j - r_i and its minimum image (LeesEdwardsBox::min_image, wrap_periodic).
-  __m512d dx = _mm512_sub_pd(gather(in.x, vj), gather(in.x, vi));
-  __m512d dy = _mm512_sub_pd(gather(in.y, vj), gather(in.y, vi));
+  __m512d dx = _mm512_sub_pd(load8(in.x, par), load8(in.x, own));
+  __m512d dy = _mm512_sub_pd(load8(in.y, par), load8(in.y, own));
   const __mmask8 right = _mm512_cmp_pd_mask(dx, c.half_L, _CMP_GT_OQ);
   const __mmask8 left = _mm512_cmp_pd_mask(dx, c.neg_half_L, _CMP_LT_OQ);
   dx = _mm512_mask_sub_pd(dx, right, dx, c.L);
@@ -80,84 +85,114 @@ inline __mmask8 eight_pairs(const PairChunkInput& in, const Constants& c, const 
   const __mmask8 down2 = _mm512_mask_cmp_pd_mask(down1, dy, c.neg_half_L, _CMP_LT_OQ);
   dy = _mm512_mask_add_pd(dy, down2, dy, c.L);
 
-  const __m512d contact =
-      _mm512_add_pd(gather(in.radius, vi), gather(in.radius, vj));
+  const __m512d contact = _mm512_add_pd(load8(in.radius, own), load8(in.radius, par));
   const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
   const __mmask8 bridged = kWet ? static_cast<__mmask8>(byte_mask(flags) & valid) : 0;
   const __m512d reach = kWet ? _mm512_mask_add_pd(contact, bridged, contact, c.gap) : contact;
   // Interacting unless r2 > reach^2 (a NaN interacts, as in the scalar loop).
-  const __mmask8 near = _mm512_mask_cmp_pd_mask(valid, r2, _mm512_mul_pd(reach, reach), _CMP_NGT_UQ);
-  const __m512d r = _mm512_sqrt_pd(r2);
-  const __m512d delta = _mm512_sub_pd(contact, r);
-  const __mmask8 overlap = _mm512_cmp_pd_mask(delta, c.zero, _CMP_GT_OQ);
+  const __mmask8 is_near = _mm512_mask_cmp_pd_mask(valid, r2, _mm512_mul_pd(reach, reach), _CMP_NGT_UQ);
   const __mmask8 si = byte_mask(species_bytes(in.species, own)), sj = byte_mask(species_bytes(in.species, par));
   const __m512d cij =
       _mm512_mask_blend_pd(si, _mm512_mask_blend_pd(sj, c.c00, c.c01), _mm512_mask_blend_pd(sj, c.c10, c.c11));
-  const __m512d cd = _mm512_mul_pd(cij, delta);
+  const int n = out.count;
+  _mm512_storeu_pd(near.dx + n, _mm512_maskz_compress_pd(is_near, dx));
+  _mm512_storeu_pd(near.dy + n, _mm512_maskz_compress_pd(is_near, dy));
+  _mm512_storeu_pd(near.r2 + n, _mm512_maskz_compress_pd(is_near, r2));
+  _mm512_storeu_pd(near.contact + n, _mm512_maskz_compress_pd(is_near, contact));
+  _mm512_storeu_pd(near.cij + n, _mm512_maskz_compress_pd(is_near, cij));
+  if constexpr (kWet) _mm512_storeu_pd(near.bridged + n, _mm512_maskz_compress_pd(is_near, _mm512_maskz_mov_pd(bridged, c.ones)));
+  const __m256i offsets = _mm256_add_epi32(_mm256_set1_epi32(m), c.lane);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out.index + n), _mm256_maskz_compress_epi32(is_near, offsets));
+  out.count = n + __builtin_popcount(is_near);
+  // Bridged and beyond reach: the bridge ruptures.
+  if constexpr (kWet) ruptures += __builtin_popcount(bridged & ~is_near & 0xff);
+  return static_cast<__mmask8>(bridged & is_near);
+}
+
+// Second pass, eight interacting pairs from packed position n (the lanes in `valid` are real).
+template <bool kWet, bool kHertz>
+inline void forces(const Constants& c, const Near& near, int n, __mmask8 valid, __m512d& max_overlap,
+                   PairResults& out, std::int64_t& formations) {
+  const __m512d dx = _mm512_loadu_pd(near.dx + n), dy = _mm512_loadu_pd(near.dy + n);
+  const __m512d r = _mm512_sqrt_pd(_mm512_loadu_pd(near.r2 + n));
+  const __m512d delta = _mm512_sub_pd(_mm512_loadu_pd(near.contact + n), r);
+  const __mmask8 overlap = _mm512_cmp_pd_mask(delta, c.zero, _CMP_GT_OQ);
+  const __m512d cd = _mm512_mul_pd(_mm512_loadu_pd(near.cij + n), delta);
   __m512d f = kHertz ? _mm512_maskz_mul_pd(overlap, cd, _mm512_sqrt_pd(delta)) : _mm512_maskz_mov_pd(overlap, cd);
-  t.max_overlap = _mm512_mask_max_pd(t.max_overlap, static_cast<__mmask8>(overlap & near), t.max_overlap, delta);
-  __mmask8 now = 0;
+  max_overlap = _mm512_mask_max_pd(max_overlap, static_cast<__mmask8>(overlap & valid), max_overlap, delta);
   if constexpr (kWet) {
-    // Touching and not bridged: a bridge forms; bridged and beyond reach: it ruptures.
-    const __mmask8 forms =
-        _mm512_mask_cmp_pd_mask(static_cast<__mmask8>(near & ~bridged), delta, c.zero, _CMP_GE_OQ);
+    // Touching and not bridged: a bridge forms.
+    const __mmask8 bridged = _mm512_test_epi64_mask(_mm512_castpd_si512(_mm512_loadu_pd(near.bridged + n)),
+                                                    _mm512_castpd_si512(c.ones));
+    const __mmask8 forms = _mm512_mask_cmp_pd_mask(static_cast<__mmask8>(~bridged), delta, c.zero, _CMP_GE_OQ);
     const __mmask8 held = static_cast<__mmask8>(bridged | forms);
     f = _mm512_mask_sub_pd(f, held, f, c.force);
-    t.formations += __builtin_popcount(forms);
-    t.ruptures += __builtin_popcount(bridged & ~near & 0xff);
-    now = static_cast<__mmask8>(held & near);
+    formations += __builtin_popcount(forms & valid);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out.held + n), _mm_maskz_mov_epi8(held, _mm_set1_epi8(1)));
   }
   const __m512d f_over_r = _mm512_div_pd(f, r);
   const __m512d ex = _mm512_mul_pd(f_over_r, dx), ey = _mm512_mul_pd(f_over_r, dy);
-  _mm512_storeu_pd(out.ex + m, ex);
-  _mm512_storeu_pd(out.ey + m, ey);
-  _mm512_storeu_pd(out.wxx + m, _mm512_mul_pd(ex, dx));
-  _mm512_storeu_pd(out.wxy + m, _mm512_mul_pd(ex, dy));
-  _mm512_storeu_pd(out.wyy + m, _mm512_mul_pd(ey, dy));
-  const __m256i offsets = _mm256_add_epi32(_mm256_set1_epi32(m), c.lane);
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out.index + t.count), _mm256_maskz_compress_epi32(near, offsets));
-  t.count += __builtin_popcount(near);
-  return now;
+  _mm512_storeu_pd(out.ex + n, ex);
+  _mm512_storeu_pd(out.ey + n, ey);
+  _mm512_storeu_pd(out.wxx + n, _mm512_mul_pd(ex, dx));
+  _mm512_storeu_pd(out.wxy + n, _mm512_mul_pd(ex, dy));
+  _mm512_storeu_pd(out.wyy + n, _mm512_mul_pd(ey, dy));
 }
 
 template <bool kWet, bool kHertz>
-void chunk(const PairChunkInput& in, int k_begin, int k_end, PairChunk& out) {
+void sweep(const PairSweepInput& in, int k_begin, int k_end, PairSweepSums& s) {
   const Constants c(in);
-  Tally t;
-  t.max_overlap = c.zero;
-  const __m128i one = _mm_set1_epi8(1);
-  int k = k_begin;
-  for (; k + 8 <= k_end; k += 8) {
-    std::uint64_t flags = 0;
-    if constexpr (kWet) __builtin_memcpy(&flags, in.bridged + k, 8);
-    const __mmask8 now = eight_pairs<kWet, kHertz>(in, c, in.owner + k, in.partner + k, flags, 0xff, k - k_begin, out, t);
-    if constexpr (kWet) _mm_storel_epi64(reinterpret_cast<__m128i*>(in.bridged + k), _mm_maskz_mov_epi8(now, one));
-  }
-  if (k < k_end) {  // the last 1-7 pairs, padded with copies of the last one
-    const int n = k_end - k;
-    const auto valid = static_cast<__mmask8>((1u << n) - 1);
-    std::int32_t own[8], par[8];
-    for (int l = 0; l < 8; ++l) {
-      own[l] = in.owner[k + (l < n ? l : n - 1)];
-      par[l] = in.partner[k + (l < n ? l : n - 1)];
+  Near near;
+  PairResults out;
+  __m512d max_overlap = c.zero;
+  std::uint8_t* const flags = in.bridged;
+  for (int k0 = k_begin; k0 < k_end; k0 += PairResults::kPairs) {
+    const int k1 = k0 + PairResults::kPairs < k_end ? k0 + PairResults::kPairs : k_end;
+    out.count = 0;
+    int k = k0;
+    for (; k + kLanes <= k1; k += kLanes) {
+      std::uint64_t bytes = 0;
+      if constexpr (kWet) __builtin_memcpy(&bytes, flags + k, kLanes);
+      const __mmask8 kept =
+          separations<kWet>(in, c, in.owner + k, in.partner + k, bytes, 0xff, k - k0, near, out, s.ruptures);
+      if constexpr (kWet)
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(flags + k), _mm_maskz_mov_epi8(kept, _mm_set1_epi8(1)));
     }
-    std::uint64_t flags = 0;
-    if constexpr (kWet) flags = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_maskz_loadu_epi8(valid, in.bridged + k)));
-    const __mmask8 now = eight_pairs<kWet, kHertz>(in, c, own, par, flags, valid, k - k_begin, out, t);
-    if constexpr (kWet) _mm_mask_storeu_epi8(in.bridged + k, valid, _mm_maskz_mov_epi8(now, one));
+    if (k < k1) {  // the last 1-7 pairs, padded with copies of the last one
+      const int n = k1 - k;
+      const __mmask8 valid = first_lanes(n);
+      std::int32_t own[kLanes], par[kLanes];
+      for (int l = 0; l < kLanes; ++l) {
+        own[l] = in.owner[k + (l < n ? l : n - 1)];
+        par[l] = in.partner[k + (l < n ? l : n - 1)];
+      }
+      std::uint64_t bytes = 0;
+      if constexpr (kWet)
+        bytes = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_maskz_loadu_epi8(valid, flags + k)));
+      const __mmask8 kept = separations<kWet>(in, c, own, par, bytes, valid, k - k0, near, out, s.ruptures);
+      if constexpr (kWet) _mm_mask_storeu_epi8(flags + k, valid, _mm_maskz_mov_epi8(kept, _mm_set1_epi8(1)));
+    }
+    // Zeros past the last packed pair, so that the second pass's last vector reads defined numbers.
+    double* const packed[] = {near.dx, near.dy, near.r2, near.contact, near.cij, near.bridged};
+    for (double* a : packed) _mm512_storeu_pd(a + out.count, c.zero);
+    // The forces of each group of eight, and the additions of the group before it: the scalar additions
+    // run while the square roots and the division are under way.
+    for (int n = 0; n < out.count; n += kLanes) {
+      const __mmask8 valid = out.count - n >= kLanes ? 0xff : first_lanes(out.count - n);
+      forces<kWet, kHertz>(c, near, n, valid, max_overlap, out, s.formations);
+      if (n > 0) add_pairs<kWet>(in, k0, out, n - kLanes, n, s);
+    }
+    if (out.count > 0) add_pairs<kWet>(in, k0, out, (out.count - 1) / kLanes * kLanes, out.count, s);
   }
-  out.max_overlap = _mm512_reduce_max_pd(t.max_overlap);
-  out.count = t.count;
-  out.formations = t.formations;
-  out.ruptures = t.ruptures;
+  const double m = _mm512_reduce_max_pd(max_overlap);
+  if (s.max_overlap < m) s.max_overlap = m;
 }
 
 }  // namespace
 
-void pair_chunk_avx512(const PairChunkInput& in, int k_begin, int k_end, PairChunk& out) {
-  if (in.wet)
-    return in.hertz ? chunk<true, true>(in, k_begin, k_end, out) : chunk<true, false>(in, k_begin, k_end, out);
-  return in.hertz ? chunk<false, true>(in, k_begin, k_end, out) : chunk<false, false>(in, k_begin, k_end, out);
+void pair_sweep_avx512(const PairSweepInput& in, int k_begin, int k_end, PairSweepSums& s) {
+  if (in.wet) return in.hertz ? sweep<true, true>(in, k_begin, k_end, s) : sweep<true, false>(in, k_begin, k_end, s);
+  return in.hertz ? sweep<false, true>(in, k_begin, k_end, s) : sweep<false, false>(in, k_begin, k_end, s);
 }
 
 }  // namespace wetgran::engine
@@ -165,7 +200,7 @@ void pair_chunk_avx512(const PairChunkInput& in, int k_begin, int k_end, PairChu
 #else  // not x86-64: never called (pair_kernel_supported is false)
 
 namespace wetgran::engine {
-void pair_chunk_avx512(const PairChunkInput&, int, int, PairChunk&) { __builtin_trap(); }
+void pair_sweep_avx512(const PairSweepInput&, int, int, PairSweepSums&) { __builtin_trap(); }
 }  // namespace wetgran::engine
 
 #endif
