@@ -721,7 +721,7 @@ test('error against run time: a study is listed, followed live to its end, its c
   });
   assert.deepEqual(plot.log, [3, 3], 'log-log axes');
   const values = (label) => plot.data[plot.labels.indexOf(label)].map((v, i) => [plot.data[0][i], v]).filter(([, v]) => v !== null);
-  const pts = values('σ_a error after each batch');
+  const pts = values('σ_a error at each decision');
   assert.equal(pts.length, s.history.length, 'a point per history entry');
   assert.deepEqual(pts, s.history.map((h) => [h.cpu_seconds, h.err]).sort((a, b) => a[0] - b[0]));
   const target = values('target error');

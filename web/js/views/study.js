@@ -85,7 +85,7 @@ function drawCurve(el, s, ctx) {
   if (isNum(s.projected_cpu_to_target) && s.projected_cpu_to_target > 0) ends.push(s.cpu_spent + s.projected_cpu_to_target);
   const tMin = Math.min(...ends) / 2, tMax = Math.max(...ends) * 2;
   const series = [
-    { label: 'σ_a error after each batch', kind: 'points', color: '#1f77b4', marker: 'circle', size: 4.5, x: xs, y: ys },
+    { label: 'σ_a error at each decision', kind: 'points', color: '#1f77b4', marker: 'circle', size: 4.5, x: xs, y: ys },
     { label: 'curve', kind: 'line', color: '#1f77b4', x: xs, y: ys, legend: false },
   ];
   if (isNum(s.target_err) && s.target_err > 0) {
