@@ -229,6 +229,7 @@ int main(int argc, char** argv) {
     doc["provenance"] = wgsim::provenance(started, std::chrono::system_clock::now());
     doc["provenance"]["continued_from"] =
         res.continued_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(res.continued_from);
+    doc["provenance"]["pair_kernel"] = res.pair_kernel;
     const std::string text = doc.dump();
     if (out_file.empty()) {
       std::cout << text << '\n';

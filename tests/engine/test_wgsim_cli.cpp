@@ -74,6 +74,16 @@ TEST(WgsimCli, RunWritesResultWithSpecFields) {
   EXPECT_EQ(start.size(), 20u) << start;  // 2026-12-16T17:40:05Z
   EXPECT_EQ(start.back(), 'Z');
   EXPECT_LE(start, end);
+  // The force sweep's kernel: a vector one where the CPU has one (Hertz law), scalar for other exponents.
+  const std::string kernel = p.at("pair_kernel");
+  EXPECT_TRUE(kernel == "scalar" || kernel == "avx2" || kernel == "avx512") << kernel;
+  if (__builtin_cpu_supports("avx2")) {
+    EXPECT_NE(kernel, "scalar");
+  }
+  const fs::path general = temp_dir() / "alpha2.json";
+  ASSERT_EQ(run(std::string(kTiny) + " --alpha 2 --out " + general.string()).code, 0);
+  std::ifstream in2(general);
+  EXPECT_EQ(nlohmann::json::parse(in2)["provenance"]["pair_kernel"], "scalar");
 }
 
 TEST(WgsimCli, ARangeErrorOfADefaultSaysItIsTheDefault) {

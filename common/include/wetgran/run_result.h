@@ -81,6 +81,9 @@ struct RunResult {
   // when it was resumed since), empty for a run computed from step 0. Not in to_json: wgsim writes it into
   // the result's provenance.
   std::string continued_from;
+  // The force sweep's kernel ("scalar", "avx2", "avx512"; docs/engine.md, Speed): bit-identical results
+  // whichever ran, so a fact of the machine, not of the run. Not in to_json: wgsim writes it into provenance.
+  std::string pair_kernel;
   std::vector<Snapshot> snapshots;
   struct Summary {
     Stress stress_mean;           // mean over all snapshots (unfiltered)

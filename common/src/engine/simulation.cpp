@@ -223,6 +223,7 @@ Frame Simulation::make_frame() const {
 RunResult Simulation::run() {
   RunResult& res = res_;
   res.params = spec_;
+  res.pair_kernel = std::string(pair_kernel_name(forces_.kernel()));
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = support::thread_cpu_seconds();
   if (control_.resume_from) resume(*control_.resume_from);
