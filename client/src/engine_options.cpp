@@ -1,6 +1,7 @@
 #include "engine_options.h"
 
 #include "errors.h"
+#include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
 
 namespace wgclient {
@@ -8,6 +9,7 @@ namespace wgclient {
 void add_engine_options(CLI::App& cmd, EngineOptions& o, const std::vector<std::string>& skip, bool required_options) {
   const std::string g = "Run parameters (docs/result-format.md; unset ones take the daemon's defaults)";
   o.run = std::make_unique<wetgran::cli::ParameterOptions>(cmd, wetgran::run_parameters(), g, skip, required_options);
+  o.preset_option = wetgran::cli::add_preset_option(cmd, o.preset, g);
   cmd.add_option("--priority", o.priority, "queue priority (higher runs first)");
   cmd.add_option("--param", o.params, "a run parameter by its JSON name, KEY=VALUE (VALUE as JSON: true, 0.3, \"x\")")
       ->group(g);
@@ -20,6 +22,7 @@ void apply_engine_options(const EngineOptions& o, nlohmann::json& body) {
     throw UsageError(wetgran::cli::option_for_field(wetgran::run_parameters(), e.field()) + ": " + e.detail() +
                      " (allowed: " + e.allowed() + ")");
   }
+  if (o.preset_option && o.preset_option->count() > 0) body[wetgran::kPresetParameter] = o.preset;
   if (o.priority) body["priority"] = *o.priority;
   for (const auto& kv : o.params) {
     const auto eq = kv.find('=');

@@ -1,7 +1,8 @@
 // The run parameters of `submit` and `sweep`: one option per parameter of the run-parameter table
-// (parameters/run_parameters.h; `sweep` takes its grid fields as lists itself), the queue priority, and
-// --param KEY=VALUE for a field by its JSON name. Only options given are sent; the daemon fills in the
-// defaults and checks the ranges (the same table, so the help shows its defaults and ranges).
+// (parameters/run_parameters.h; `sweep` takes its grid fields as lists itself), --preset (a protocol preset,
+// parameters/protocol_presets.h), the queue priority, and --param KEY=VALUE for a field by its JSON name.
+// Only options given are sent; the daemon fills in the defaults and checks the ranges (the same table, so
+// the help shows its defaults and ranges).
 #pragma once
 
 #include <memory>
@@ -19,6 +20,8 @@ namespace wgclient {
 struct EngineOptions {
   std::unique_ptr<wetgran::cli::ParameterOptions> run;
   std::optional<int> priority;
+  std::string preset;
+  CLI::Option* preset_option = nullptr;  // given: preset is the name
   std::vector<std::string> params;  // KEY=VALUE
 };
 

@@ -38,10 +38,11 @@ void print_server_error(std::ostream& err, const ServerError& e) {
     std::string option = wetgran::cli::option_for_field(wetgran::run_parameters(), name);
     const bool run_parameter = !option.empty();
     if (option.empty()) option = wetgran::cli::option_for_field(wetgran::analysis_options(), name);
-    // wgclient sends the run parameters the user gave; the daemon fills in the others' defaults.
-    const bool defaulted = run_parameter && e.request().is_object() && !e.request().contains(name);
+    // wgclient sends the run parameters the user gave; the daemon fills in the others from the preset or the
+    // defaults.
+    const std::string note = run_parameter ? wetgran::cli::untyped_value_note(e.request(), name) : "";
     err << "  field:   " << f << (option.empty() ? "" : " (option " + option + ")")
-        << (defaulted ? std::string(" (") + wetgran::cli::kDefaultedValueNote + ")" : "") << "\n";
+        << (note.empty() ? "" : " (" + note + ")") << "\n";
   }
   if (const auto a = text(p, "allowed"); !a.empty()) err << "  allowed: " << a << "\n";
   if (e.status() == 401) err << "  (give the daemon's token with --token or WETGRAN_TOKEN)\n";

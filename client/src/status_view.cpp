@@ -6,6 +6,7 @@
 #include "format.h"
 #include "progress_bar.h"
 #include "wetgran/parameters/run_parameters.h"
+#include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/sweep_grid.h"
 #include "wetgran/units.h"
 
@@ -122,6 +123,7 @@ std::string grid_summary(const nlohmann::json& r) {
   std::vector<std::string> keys = {"protocol"};
   for (const auto& g : wetgran::sweep_grid_parameters_all()) keys.push_back(g);
   keys.push_back("seeds");
+  keys.push_back(wetgran::kPresetParameter);
   for (const auto& k : keys)
     if (r.contains(k)) append_item(out, " ", k + "=" + list_text(r[k]));
   return out;

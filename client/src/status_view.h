@@ -22,8 +22,8 @@ std::string progress_line(const Status& s, int width);
 // After the wait: "run 0123…: done, 0.8s CPU" / "sweep s3: 18 runs done, 2 failed, 54s CPU".
 std::string final_line(const Status& s);
 
-// "phi=0.7 eps=0.05 shear_rate=0.01,0.02 L=20 seeds=4" (and protocol= when the request names it): a sweep's
-// request in brief.
+// "phi=0.7 eps=0.05 shear_rate=0.01,0.02 L=20 seeds=4" (and protocol= and preset= when the request names them):
+// a sweep's request in brief.
 std::string grid_summary(const nlohmann::json& request);
 
 }  // namespace wgclient

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_limits.h"
 #include "wetgran/support/fnv1a.h"
@@ -69,8 +70,10 @@ void RunSpec::validate() const {
   validate_derived(*this);
 }
 
-RunSpec run_spec_from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw ValidationError("(body)", "must be a JSON object", "an object of run parameters (GET /v1/defaults)");
+RunSpec run_spec_from_json(const nlohmann::json& request) {
+  if (!request.is_object())
+    throw ValidationError("(body)", "must be a JSON object", "an object of run parameters (GET /v1/defaults)");
+  const nlohmann::json j = expand_preset(request);
   RunSpec s;
   s.protocol = protocol_from_string(run_parameter("protocol").take(j).get<std::string>());
   for (const auto& [key, value] : j.items()) {

@@ -26,6 +26,7 @@
 #include "wetgran/cli/unknown_arguments.h"
 #include "wetgran/parameters/defaults_document.h"
 #include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/engine.h"
 #include "wetgran/exit_codes.h"
@@ -45,14 +46,15 @@ void draw_bar(double fraction, double wall) {
   std::fflush(stderr);
 }
 
-// wgsim parameters [--json]: the parameter tables, as Markdown tables (docs/result-format.md and
-// docs/analysis.md hold this output) or as the GET /v1/defaults document.
+// wgsim parameters [--json]: the parameter tables and the protocol presets, as Markdown tables
+// (docs/result-format.md and docs/analysis.md hold this output) or as the GET /v1/defaults document.
 int wgsim_parameters_main(int argc, char** argv) {
-  CLI::App app{"wgsim parameters: every run parameter and analysis option", "wgsim parameters"};
+  CLI::App app{"wgsim parameters: every run parameter, protocol preset and analysis option", "wgsim parameters"};
   bool json = false;
   std::string which = "all";
   app.add_flag("--json", json, "the GET /v1/defaults document instead of Markdown tables");
-  app.add_option("--table", which, "run, analysis or all")->check(CLI::IsMember({"run", "analysis", "all"}));
+  app.add_option("--table", which, "run, presets, analysis or all")
+      ->check(CLI::IsMember({"run", "presets", "analysis", "all"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -62,9 +64,12 @@ int wgsim_parameters_main(int argc, char** argv) {
     std::cout << wetgran::defaults_document().dump(2) << '\n';
     return wetgran::kExitOk;
   }
-  if (which != "analysis") std::cout << wetgran::markdown_table(wetgran::run_parameters());
-  if (which == "all") std::cout << '\n';
-  if (which != "run") std::cout << wetgran::markdown_table(wetgran::analysis_options());
+  const bool all = which == "all";
+  if (all || which == "run") std::cout << wetgran::markdown_table(wetgran::run_parameters());
+  if (all) std::cout << '\n';
+  if (all || which == "presets") std::cout << wetgran::presets_markdown_table();
+  if (all) std::cout << '\n';
+  if (all || which == "analysis") std::cout << wetgran::markdown_table(wetgran::analysis_options());
   return wetgran::kExitOk;
 }
 
@@ -76,7 +81,7 @@ int main(int argc, char** argv) {
 
   CLI::App app{"wgsim: one wet-granular shear run (wetgran engine " + std::string(wetgran::kEngineVersion) + ")"};
   app.footer("Subcommands: wgsim fit RESULT.json... fits the arrest stress (wgsim fit --help); wgsim parameters\n"
-             "prints every run parameter and analysis option with its default, range and unit.");
+             "prints every run parameter, protocol preset and analysis option with its default, range and unit.");
   // A repeated option overrides the earlier one, as in most command lines (scripts append to a base).
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   // One option per run parameter (the table in parameters/run_parameters.cpp); the values are collected into
@@ -87,6 +92,8 @@ int main(int argc, char** argv) {
   double checkpoint_every = 60;
   bool quiet = false;
   const wetgran::cli::ParameterOptions run_options(app, wetgran::run_parameters(), "Run parameters");
+  std::string preset;
+  auto* preset_opt = wetgran::cli::add_preset_option(app, preset, "Run parameters");
   app.add_option("--job", job_file, "run parameters as JSON (the worker entry point); options override it");
   app.add_option("--out", out_file, "write the result JSON here (atomically); default: stdout");
   app.add_option("--progress-file", progress_file, "keep a small JSON progress file updated (for Slurm)");
@@ -153,6 +160,7 @@ int main(int argc, char** argv) {
       }
     }
     spec.update(run_options.given());  // options override the job file
+    if (preset_opt->count() > 0) spec[wetgran::kPresetParameter] = preset;
     const wetgran::RunSpec rs = wetgran::run_spec_from_json(spec);
 
     std::signal(SIGINT, on_signal);
@@ -268,10 +276,11 @@ int main(int argc, char** argv) {
     return wetgran::kExitOk;
   } catch (const wetgran::ValidationError& e) {
     const std::string option = wetgran::cli::option_for_field(wetgran::run_parameters(), e.field());
-    // A value the user did not give is the parameter's default: say so, or the error reads as a mystery.
-    const bool defaulted = !option.empty() && !spec.contains(e.field());
+    // A value the user did not give is the parameter's default or its preset's: say so, or the error reads as
+    // a mystery.
+    const std::string note = option.empty() ? "" : wetgran::cli::untyped_value_note(spec, e.field());
     std::fprintf(stderr, "wgsim: %s%s%s\n", e.what(), option.empty() ? "" : ("; option " + option).c_str(),
-                 defaulted ? (std::string(" (") + wetgran::cli::kDefaultedValueNote + ")").c_str() : "");
+                 note.empty() ? "" : (" (" + note + ")").c_str());
     return wetgran::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wgsim: %s\n", e.what());

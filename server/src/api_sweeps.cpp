@@ -1,5 +1,6 @@
 // Handlers of /v1/sweeps: a grid of runs (the protocol's grid parameters, sweep_grid.h, x seeds), reusing
-// existing runs; progress; cancel and retry of the whole sweep.
+// existing runs; progress; cancel and retry of the whole sweep. A `preset` (protocol_presets.h) is expanded
+// per run, at the run's L; the sweep's request, as posted, keeps its name.
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -14,6 +15,7 @@
 #include "query.h"
 #include "run_queue.h"
 #include "store.h"
+#include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_spec.h"
 #include "wetgran/support/fnv1a.h"
@@ -149,6 +151,7 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
     throw unprocessable("a sweep takes 'seeds' (a count or a list), not 'seed'", "seed", "seeds: N or [s1, s2, ...]");
   const Protocol protocol = protocol_from_string(run_parameter("protocol").take(body).get<std::string>());
   refuse_other_grids(body, protocol);
+  requested_preset(body);  // refused once for the sweep, not per grid run; each run's reader expands it at its L
   std::vector<GridAxis> axes;
   for (const auto& name : sweep_grid_parameters(protocol)) axes.push_back(grid_axis(body, name));
   const auto seeds = seed_list(body);

@@ -6,6 +6,7 @@
 
 #include "openapi.h"
 #include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/sweep_grid.h"
 
@@ -91,8 +92,24 @@ json generate() {
   for (const auto& grid : sweep_grid_parameters_all())
     schemas["SweepRequest"]["properties"][grid] = grid_schema(run_parameter(grid));
   schemas["SweepRequest"]["properties"]["protocol"] = run_parameter("protocol").json_schema();
+  for (const char* request : {"RunSubmission", "SweepRequest"})
+    schemas[request]["properties"][kPresetParameter] = preset_json_schema();
   schemas["SweepRequest"]["required"] = common_names(kRequired);
   schemas["SweepRequest"]["allOf"] = per_protocol_required(kRequired);
+  auto& defaults = d["paths"]["/v1/defaults"]["get"]["responses"]["200"]["content"]["application/json"]["schema"];
+  defaults["required"].push_back("presets");
+  defaults["properties"]["presets"] = {
+      {"type", "array"},
+      {"description", "the protocol presets (docs/result-format.md, Presets); an alias with its target's values"},
+      {"items",
+       {{"type", "object"},
+        {"required", {"name", "meaning", "alias_of", "protocol", "sets"}},
+        {"properties",
+         {{"name", {{"type", "string"}}},
+          {"meaning", {{"type", "string"}}},
+          {"alias_of", {{"type", {"string", "null"}}}},
+          {"protocol", {{"type", "string"}}},
+          {"sets", {{"type", "object"}, {"description", "run parameter -> {formula, factor, times_L}"}}}}}}}};
   fill_query_parameters(d["paths"]["/v1/runs"]["get"], run_parameters(), {"protocol", "phi", "eps", "L", "shear_rate"},
                         true);
   for (const char* path : {"/v1/fits", "/v1/shear-bands"}) {

@@ -76,6 +76,31 @@ TEST(WgsimCli, RunWritesResultWithSpecFields) {
   EXPECT_LE(start, end);
 }
 
+// --preset (parameters/protocol_presets.h): the result's params hold the preset's values at the run's L; a value
+// the preset sets may not be given too; an unknown name is refused naming the option.
+TEST(WgsimCli, PresetWritesItsValuesAtTheRunsL) {
+  const fs::path out = temp_dir() / "preset.json";
+  fs::remove(out);
+  const std::string point = "--phi 0.7 --eps 0.05 --shear-rate 0.1 --L 8 --seed 3 -q --no-frame --no-profiles ";
+  auto o = run(point + "--preset strain-10L --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["params"]["strain"], 80.0);
+  EXPECT_EQ(j["params"]["strain_skip"], 32.0);
+  EXPECT_EQ(j["params"]["snapshots"], 150);
+  EXPECT_FALSE(j["params"].contains("preset"));
+  EXPECT_EQ(j["snapshots"].size(), 150u);
+  o = run(point + "--preset paper --strain-skip 1");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("strain_skip: preset 'paper' sets strain_skip"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("option --strain-skip"), std::string::npos) << o.output;
+  o = run(point + "--preset strain10");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("preset: unknown preset \"strain10\""), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("option --preset"), std::string::npos) << o.output;
+}
+
 TEST(WgsimCli, ARangeErrorOfADefaultSaysItIsTheDefault) {
   // --strain 1 with the default strain_skip (4): the error names the option and says the 4 was not given.
   auto o = run("--phi 0.7 --eps 0.05 --shear-rate 0.1 --L 8 --strain 1 --snapshots 3 -q --no-frame");
@@ -270,7 +295,8 @@ std::string read_text(const fs::path& p) {
 // and not in the docs fails here (regenerate the section with the command).
 TEST(WgsimCli, DocsParameterTablesAreTheTables) {
   const fs::path docs = fs::path(WETGRAN_SOURCE_DIR) / "docs";
-  for (const auto& [table, doc] : {std::pair{"run", "result-format.md"}, {"analysis", "analysis.md"}}) {
+  for (const auto& [table, doc] :
+       {std::pair{"run", "result-format.md"}, {"presets", "result-format.md"}, {"analysis", "analysis.md"}}) {
     const auto o = run(std::string("parameters --table ") + table);
     ASSERT_EQ(o.code, 0) << o.output;
     ASSERT_GT(o.output.size(), 200u) << o.output;

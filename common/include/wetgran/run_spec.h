@@ -60,8 +60,9 @@ struct RunSpec {
 
 // Parse from JSON (unknown keys rejected, and keys of the other protocol; the required parameters of the
 // protocol must be given: phi, eps and shear_rate or force_amplitude; other missing keys take the defaults; -0
-// read as 0); validates. Throws ValidationError.
-RunSpec run_spec_from_json(const nlohmann::json& j);
+// read as 0; a `preset` is first replaced by the values it sets, parameters/protocol_presets.h); validates.
+// Throws ValidationError.
+RunSpec run_spec_from_json(const nlohmann::json& request);
 // Every parameter of the run's protocol, defaults filled in (the `params` echo). dt is "auto" or a number; a zero prints as 0, never -0,
 // so that the same physics has one canonical text and hash.
 nlohmann::json to_json(const RunSpec& s);

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 
+#include "wetgran/parameters/protocol_presets.h"
+#include "wetgran/parameters/run_parameters.h"
+
 namespace wetgran::cli {
 namespace {
 
@@ -48,11 +51,35 @@ nlohmann::json ParameterOptions::given() const {
   return j;
 }
 
+CLI::Option* add_preset_option(CLI::App& app, std::string& name, const std::string& group) {
+  std::string names;
+  for (const auto& p : protocol_presets())
+    names += (names.empty() ? "" : ", ") + p.name + (p.alias_of.empty() ? "" : " (= " + p.alias_of + ")");
+  const ProtocolPreset& first = *find_preset(protocol_presets().front().name);
+  std::string sets;
+  for (const auto& v : first.values) sets += (sets.empty() ? "" : ", ") + run_parameter(v.first).cli_flag();
+  return app
+      .add_option(std::string("--") + kPresetParameter, name,
+                  "a named run length of protocol " + preset_protocol(first) + ": sets " + sets + " from " +
+                      run_parameter("L").cli_flag() +
+                      ", which must then be absent (docs/result-format.md, Presets; one of " + names + ")")
+      ->type_name("NAME")
+      ->group(group);
+}
+
 std::string option_for_field(const std::vector<Parameter>& table, const std::string& field) {
+  if (field == kPresetParameter) return std::string("--") + kPresetParameter;
   const Parameter* p = find_parameter(table, field);
   if (!p) return {};
   if (p->type == ParameterType::Boolean && switch_on(*p)) return "--no-" + p->cli_flag().substr(2);
   return p->cli_flag();
+}
+
+std::string untyped_value_note(const nlohmann::json& request, const std::string& field) {
+  if (!request.is_object() || request.contains(field)) return {};
+  const std::string preset = preset_setting(request, field);
+  if (!preset.empty()) return "not given: set by preset '" + preset + "'; drop the preset and give it to change it";
+  return kDefaultedValueNote;
 }
 
 }  // namespace wetgran::cli

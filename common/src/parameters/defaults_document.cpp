@@ -1,6 +1,7 @@
 #include "wetgran/parameters/defaults_document.h"
 
 #include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_spec.h"
 
@@ -13,6 +14,7 @@ nlohmann::json defaults_document() {
     j[key] = nlohmann::json::array();
     for (const auto& p : *table) j[key].push_back(p.describe());
   }
+  j["presets"] = describe_presets();
   return j;
 }
 

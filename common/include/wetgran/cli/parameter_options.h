@@ -40,12 +40,19 @@ class ParameterOptions {
   std::vector<Entry> entries_;  // reserved up front: CLI11 keeps pointers into it
 };
 
-// "--shear-rate" for a ValidationError's field when it is a parameter of `table`, else empty: the option a
-// command-line user must change.
+// --preset NAME: a protocol preset (parameters/protocol_presets.h), its help the presets' names and what they
+// set. `name` receives the text, which the reader of the request checks (as for a JSON request).
+CLI::Option* add_preset_option(CLI::App& app, std::string& name, const std::string& group);
+
+// "--shear-rate" for a ValidationError's field when it is a parameter of `table` (or the preset: "--preset"),
+// else empty: the option a command-line user must change.
 std::string option_for_field(const std::vector<Parameter>& table, const std::string& field);
 
 // Said after a range error in a value the user did not give (wgsim, wgclient): otherwise the error reads as a
 // mystery.
 inline constexpr const char* kDefaultedValueNote = "not given: the value is its default; give it to change it";
+// The note for an error in run parameter `field` of `request` (as sent, before its preset is expanded): empty
+// when the request gives the field; the preset that set it; else kDefaultedValueNote.
+std::string untyped_value_note(const nlohmann::json& request, const std::string& field);
 
 }  // namespace wetgran::cli
