@@ -77,7 +77,8 @@ TEST(WgsimCli, RunWritesResultWithSpecFields) {
 }
 
 // --preset (parameters/protocol_presets.h): the result's params hold the preset's values at the run's L; a value
-// the preset sets may not be given too; an unknown name is refused naming the option.
+// the preset sets may not be given too; an unknown name is refused naming the option; an error in a value the
+// preset set names the preset.
 TEST(WgsimCli, PresetWritesItsValuesAtTheRunsL) {
   const fs::path out = temp_dir() / "preset.json";
   fs::remove(out);
@@ -99,6 +100,10 @@ TEST(WgsimCli, PresetWritesItsValuesAtTheRunsL) {
   EXPECT_EQ(o.code, 2) << o.output;
   EXPECT_NE(o.output.find("preset: unknown preset \"strain10\""), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("option --preset"), std::string::npos) << o.output;
+  // A limit hit by a value the preset set says so, not that the value is the default.
+  o = run("--phi 0.7 --eps 0.05 --shear-rate 1e-5 --L 2000 --preset strain-10L -q");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("option --strain (not given: set by preset 'strain-10L'"), std::string::npos) << o.output;
 }
 
 TEST(WgsimCli, ARangeErrorOfADefaultSaysItIsTheDefault) {
