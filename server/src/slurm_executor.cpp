@@ -165,6 +165,16 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
+// How long a final state of a task whose worker was stopped by a signal must last before the run is
+// finished or submitted again: Slurm shows one for a moment while it requeues the task.
+constexpr std::chrono::seconds kInterruptedGrace{5};
+
+// Whether the run's worker wrote a "cancelled" result: it was stopped by a signal (and checkpointed).
+bool interrupted_worker(const std::filesystem::path& dir) {
+  const auto result = read_json(dir / "result.json");
+  return result && result->value("status", std::string()) == to_string(RunStatus::Cancelled);
+}
+
 bool valid_run_id(const std::string& id) {
   return !id.empty() && id.size() <= 64 &&
          std::all_of(id.begin(), id.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; });
@@ -483,7 +493,10 @@ void SlurmExecutor::poll_once() {
         if (auto pr = read_progress(s.dir / "progress.json")) sink_.on_progress(s.run_id, *pr);
       }
       std::lock_guard<std::mutex> g(mu_);
-      if (auto it = tracked_.find(s.run_id); it != tracked_.end()) it->second.missing_polls = 0;
+      if (auto it = tracked_.find(s.run_id); it != tracked_.end()) {
+        it->second.missing_polls = 0;
+        it->second.interrupted_since.reset();
+      }
       continue;
     }
     std::optional<slurm::JobInfo> info;
@@ -510,6 +523,16 @@ void SlurmExecutor::poll_once() {
       }
       // No state anywhere: decide by the files after a few polls (a job may show up late).
       if (missing < 3 && s.slurm_id != "?") continue;
+    }
+    if (info && !s.cancel_sent && interrupted_worker(s.dir)) {
+      // A requeued task passes through a final state (the stopped worker's exit) before Slurm lists it as
+      // pending again: act on such a state only once it has lasted kInterruptedGrace.
+      const auto now = std::chrono::steady_clock::now();
+      std::lock_guard<std::mutex> g(mu_);
+      auto it = tracked_.find(s.run_id);
+      if (it == tracked_.end()) continue;
+      if (!it->second.interrupted_since) it->second.interrupted_since = now;
+      if (now - *it->second.interrupted_since < kInterruptedGrace) continue;
     }
     if (info && resubmit(s.run_id, *info)) continue;
     Tracked copy;

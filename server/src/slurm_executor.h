@@ -134,6 +134,9 @@ class SlurmExecutor final : public Executor {
     double progress = -1;
     std::chrono::steady_clock::time_point since;  // submitted (or attached)
     int missing_polls = 0;  // not in squeue and no final state known yet
+    // When a final state was first seen for a task whose worker was stopped by a signal (result "cancelled"):
+    // Slurm shows such a state for a moment while it requeues the task (kInterruptedGrace).
+    std::optional<std::chrono::steady_clock::time_point> interrupted_since;
     int resubmits = 0;      // submissions after a resubmittable end (kept in slurm.json across restarts)
   };
 
