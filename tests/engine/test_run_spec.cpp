@@ -32,7 +32,9 @@ ValidationError error_of(const nlohmann::json& j) {
 }
 }  // namespace
 
-TEST(RunSpec, DefaultsAreThePapersProtocol) {
+// The default run length is the preset strain-10, the cheaper reading of the paper's protocol
+// (docs/result-format.md, Presets).
+TEST(RunSpec, DefaultsAreTheStrain10Reading) {
   const RunSpec s = run_spec_from_json(at_point({}));
   EXPECT_EQ(s.strain, 10.0);
   EXPECT_EQ(s.strain_skip, 4.0);
