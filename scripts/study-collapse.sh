@@ -3,7 +3,7 @@
 # shear-band rejection (Fig. 5b, §III.C), at five capillary energies eps in {0.01, 0.02, 0.05, 0.1, 0.2}, L = 20,
 # with both filter readings.
 # phi in {0.52, 0.60, 0.65, 0.70, 0.75, 0.80, 0.82, 0.83}, shear rates {0.01, 0.02, 0.04, 0.07}, 4 seeds,
-# the paper's protocol: 640 runs. About 60 CPU-minutes. Also the split of sigma_xy into its repulsive,
+# the paper's protocol: 640 runs. About 45 CPU-minutes. Also the split of sigma_xy into its repulsive,
 # capillary and kinetic parts (phi >= 0.7) and the shear-band rejection under several readings (lowest and
 # highest phi).
 #   scripts/study-collapse.sh [--smoke]      (--smoke: 2 phi, L = 10, short strain: ~20 s)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Study (docs/validation.md §1.6): is sigma_a intensive? phi = 0.78, eps = 0.05 at L in {10, 20, 40, 80},
 # shear rates {0.02, 0.04, 0.07, 0.1}, the paper's protocol (strain 10, measuring from 4, 150 snapshots),
-# seeds 8 / 4 / 3 / 2 (fewer at the large L: a run at L = 80 costs 16 runs at L = 20). About 15 CPU-minutes.
+# seeds 8 / 4 / 3 / 2 (fewer at the large L: a run at L = 80 costs 16 runs at L = 20). About 10 CPU-minutes.
 #   scripts/study-size.sh [--smoke]      (--smoke: L 6 and 10, short strain: ~15 s)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
