@@ -61,10 +61,16 @@ def main():
     shift("filter reading", "the literal local filter", short, cmd_strain, "--filter", "local")
     if long_trimmed:
         shift("strain reading", f"the 10 L reading (measuring from {long_skip:g})", long_trimmed, cmd_strain)
+    # System size: the shift of sigma_a from L = 20 to L within study-size.sh (same rates, its own seeds),
+    # applied to the reference.
+    base, _ = fit(sorted(glob.glob(os.path.join(size_out, "sz_L20_*.json"))))
     for L in (40, 80):
         files = sorted(glob.glob(os.path.join(size_out, f"sz_L{L}_*.json")))
-        if files:
-            shift("system size", f"L = {L} instead of 20 (study-size.sh, fewer seeds)", files, "scripts/study-size.sh")
+        d, why = fit(files) if files else (None, "no runs")
+        if base is not None and d is not None:
+            rows.append(("system size", f"L = {L} instead of 20 (shift within study-size.sh)",
+                         a0 + d["sigma_a"] - base["sigma_a"], (d["sigma_a_err"] ** 2 + base["sigma_a_err"] ** 2) ** 0.5,
+                         "scripts/study-size.sh", None))
     # Hardness: the C = 1e5 row of study-hardness.sh's table against its own C = 1e4 row (other seeds/rates),
     # applied as a shift.
     ht = os.path.join(doc, "hardness-table.md")
