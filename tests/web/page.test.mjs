@@ -745,6 +745,7 @@ test('collapse and shear bands at five capillary energies: a series and a colour
       .map((x, i) => ({ label: x.label, stroke: typeof x.stroke === 'function' ? x.stroke(u, i + 1) : x.stroke }));
   }, sel);
   const distinct = (list) => new Set(list.map((x) => x.label)).size;
+  await page.goto('about:blank');  // a fresh load: the page's run catalog (its L and ε lists) is read at start
   await open(`#/collapse?L=7&${FILTER}`, '#plot-collapse .uplot');
   const collapse = (await series('#plot-collapse')).filter((x, i, a) => a.findIndex((y) => y.label === x.label) === i);
   assert.deepEqual(collapse.map((x) => x.label), FIVE_EPS.map((e) => `ε = ${e}`));
