@@ -30,8 +30,9 @@ std::vector<ProtocolPreset> make_table() {
        .values = {{"strain", per_L(10)}, {"strain_skip", per_L(4)}, {"snapshots", fixed(150)}}},
       // Which reading the paper's protocol is (docs/validation.md §1.5) is decided here, in this line alone.
       {.name = "paper",
-       .meaning = "the paper's protocol (\"shear to strain 10, measuring from 4, 150 snapshots\") in the reading "
-                  "this build takes (docs/validation.md 1.5)",
+       .meaning = "the paper's protocol (\"gamma_t = 10 x L\", measuring from 4 x L, 150 snapshots) in the reading "
+                  "this build takes, 10 L with L in D (docs/validation.md 1.5: the text decides; the offsets agree "
+                  "in both readings)",
        .alias_of = "strain-10L"},
   };
 }
