@@ -25,6 +25,20 @@ nlohmann::json without_timings(nlohmann::json result) {
   return result;
 }
 
+// long_run() made uninterrupted and without checkpoints in a store of its own, without its timings: what a
+// resumed run's result must equal.
+nlohmann::json uninterrupted_result() {
+  TempDir other;
+  Daemon d(other, {"--workers", "1", "--checkpoint-every", "0"});
+  d.start();
+  auto c = d.client();
+  const std::string id = c.post_json("/v1/runs", long_run()).json()["id"];
+  EXPECT_EQ(wait_state(c, id, {"done", "failed"}, 120s)["state"], "done");
+  const auto result = c.get("/v1/runs/" + id + "/result").json();
+  EXPECT_FALSE(result.contains("resumed_at_steps"));
+  return without_timings(result);
+}
+
 // The pid of the process whose working directory is `dir` (the run's wgsim worker), or -1.
 pid_t process_in(const fs::path& dir) {
   std::error_code ec;
@@ -76,16 +90,7 @@ TEST(CheckpointResume, KillNineThenRestartContinuesFromTheCheckpointWithTheSameR
   EXPECT_LT(resumed["resumed_at_steps"][0].get<long long>(), resumed["steps"].get<long long>());
   EXPECT_FALSE(fs::exists(work / id)) << "a finished run's directory goes";
 
-  // The same run, uninterrupted and without checkpoints, in another store.
-  TempDir other;
-  Daemon d(other, {"--workers", "1", "--checkpoint-every", "0"});
-  d.start();
-  auto c = d.client();
-  const std::string fresh_id = c.post_json("/v1/runs", long_run()).json()["id"];
-  ASSERT_EQ(wait_state(c, fresh_id, {"done", "failed"}, 120s)["state"], "done");
-  auto fresh = c.get("/v1/runs/" + fresh_id + "/result").json();
-  EXPECT_FALSE(fresh.contains("resumed_at_steps"));
-  EXPECT_EQ(without_timings(resumed), without_timings(fresh));
+  EXPECT_EQ(without_timings(resumed), uninterrupted_result());
 }
 
 // With checkpoints far apart (none written while the run computes), the only checkpoint is the one wgsim writes
@@ -127,13 +132,7 @@ TEST(CheckpointResume, SigtermKeepsTheCheckpointAndTheNextDaemonContinuesFromIt)
   EXPECT_LT(resumed["resumed_at_steps"][0].get<long long>(), resumed["steps"].get<long long>());
   EXPECT_FALSE(fs::exists(work / id)) << "a finished run's directory goes";
 
-  TempDir other;
-  Daemon d(other, {"--workers", "1", "--checkpoint-every", "0"});
-  d.start();
-  auto c = d.client();
-  const std::string fresh_id = c.post_json("/v1/runs", long_run()).json()["id"];
-  ASSERT_EQ(wait_state(c, fresh_id, {"done", "failed"}, 120s)["state"], "done");
-  EXPECT_EQ(without_timings(resumed), without_timings(c.get("/v1/runs/" + fresh_id + "/result").json()));
+  EXPECT_EQ(without_timings(resumed), uninterrupted_result());
 }
 
 TEST(CheckpointResume, RestartKeepsOnlyCheckpointsInLeftoverRunDirectories) {
