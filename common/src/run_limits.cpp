@@ -1,10 +1,13 @@
 #include "wetgran/run_limits.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "engine/neighbor_list.h"
+#include "engine/packing.h"
 #include "engine/run_length.h"
 #include "engine/time_step.h"
 #include "wetgran/parameters/run_parameters.h"
@@ -178,9 +181,23 @@ void check_step_count(const RunSpec& s) {
                         pick->allowed + " at the other fields' values");
 }
 
+// A thread works on whole list blocks (NeighborList::kBlock disks), so a run has at most one per block.
+void check_threads(const RunSpec& s) {
+  const int disks = engine::disk_count(s.phi, s.L);
+  const int blocks = std::max(1, (disks + engine::NeighborList::kBlock - 1) / engine::NeighborList::kBlock);
+  if (s.threads <= blocks) return;
+  throw ValidationError("threads",
+                        "value " + std::to_string(s.threads) + " is more than one thread per block of " +
+                            std::to_string(engine::NeighborList::kBlock) + " disks: this box holds " +
+                            std::to_string(disks) + " disks (phi " + num(s.phi) + ", L " + num(s.L) + "), " +
+                            std::to_string(blocks) + (blocks == 1 ? " block" : " blocks"),
+                        "[1, " + std::to_string(blocks) + "] at this phi and L (or a larger L)");
+}
+
 }  // namespace
 
 void validate_derived(const RunSpec& s) {
+  check_threads(s);
   check_capillary_overlap(s);
   check_time_step(s);
   check_step_count(s);

@@ -103,6 +103,9 @@ nlohmann::json to_json(const RunSpec& s) {
 
 std::string canonical_string(const RunSpec& s) {
   nlohmann::json j = to_json(s);  // nlohmann::json objects keep keys sorted; doubles print round-trip exact
+  // The thread count changes a run's last bits, so it is part of the identity; a one-thread run's text has
+  // no threads key, which keeps the identities of the sequential runs in existing stores.
+  if (s.threads == 1) j.erase("threads");
   j["engine_version"] = kEngineVersion;
   return j.dump();
 }

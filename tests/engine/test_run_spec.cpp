@@ -103,6 +103,21 @@ TEST(RunSpec, JsonRoundTripAndHashIdentity) {
   EXPECT_EQ(spec_hash(a), spec_hash(d));
 }
 
+// The thread count is part of a run's identity (it changes the last bits), but a one-thread run's
+// canonical text has none: its id is the same with threads 1 given or not, and stays the sequential id.
+TEST(RunSpec, ThreadsEnterTheIdentityOnlyWhenNotOne) {
+  const RunSpec a = run_spec_from_json(at_point({{"L", 60}}));
+  const RunSpec one = run_spec_from_json(at_point({{"L", 60}, {"threads", 1}}));
+  const RunSpec two = run_spec_from_json(at_point({{"L", 60}, {"threads", 2}}));
+  EXPECT_EQ(a.threads, 1);
+  EXPECT_EQ(two.threads, 2);
+  EXPECT_EQ(spec_hash(a), spec_hash(one));
+  EXPECT_EQ(canonical_string(a).find("threads"), std::string::npos) << canonical_string(a);
+  EXPECT_NE(spec_hash(a), spec_hash(two));
+  EXPECT_EQ(to_json(a)["threads"], 1);  // the params echo always holds it
+  EXPECT_EQ(run_spec_from_json(to_json(two)).threads, 2);
+}
+
 TEST(RunSpec, NegativeZeroIsZero) {
   // -0 and 0 are the same physics: the same canonical text, run id and echo.
   const nlohmann::json zeros = at_point({{"eps", 0.0}, {"shear_rate", 0.0}, {"strain_skip", 0.0}, {"velocity_noise", 0.0}});
@@ -165,6 +180,24 @@ TEST(RunSpec, WhatTheEngineCannotComputeIsRefusedNamingTheField) {
   const ValidationError g = error_of(with({{"shear_rate", 1e-300}}));
   const double lowest = std::stod(g.allowed().substr(1));
   EXPECT_EQ(refused_field(with({{"shear_rate", lowest}})), "") << g.allowed();
+}
+
+// A thread works on whole blocks of 256 disks: a box with fewer blocks than threads is refused naming
+// threads and the count this box allows.
+TEST(RunSpec, MoreThreadsThanBlocksAreRefusedNamingTheirRange) {
+  EXPECT_EQ(refused_field({{"L", 10}, {"threads", 1}}), "");
+  const ValidationError e = error_of({{"L", 10}, {"threads", 2}});  // ~100 disks: one block
+  EXPECT_EQ(e.field(), "threads");
+  EXPECT_EQ(e.allowed(), "[1, 1] at this phi and L (or a larger L)") << e.what();
+  // L 60 at phi 0.78: about 3,500 disks, 14 blocks; the allowed range is exact.
+  const ValidationError f = error_of({{"L", 60}, {"threads", 64}});
+  EXPECT_EQ(f.field(), "threads");
+  const int blocks = std::stoi(f.allowed().substr(4));
+  EXPECT_GE(blocks, 2);
+  EXPECT_EQ(refused_field({{"L", 60}, {"threads", blocks}}), "");
+  EXPECT_EQ(refused_field({{"L", 60}, {"threads", blocks + 1}}), "threads");
+  EXPECT_EQ(error_of({{"threads", 0}}).field(), "threads");
+  EXPECT_EQ(error_of({{"threads", 65}}).field(), "threads");
 }
 
 TEST(RunSpec, TypicalAndStudySpecsStayAccepted) {

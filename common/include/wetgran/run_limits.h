@@ -1,5 +1,6 @@
 // What the engine can compute: limits on quantities derived from several RunSpec fields together (the
-// time step actually used, the number of steps, the overlap the capillary force alone causes). Each field
+// time step actually used, the number of steps, the overlap the capillary force alone causes, the threads a
+// box of that size has work for). Each field
 // can be in its own range and the combination still be beyond what the engine can integrate;
 // RunSpec::validate() checks these after the per-field ranges, so wgsim, the daemon and sweeps refuse the
 // same specs with the same errors. The measurements behind the numbers are in docs/engine.md (Limits).

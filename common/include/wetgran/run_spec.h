@@ -45,6 +45,7 @@ struct RunSpec {
   double dt_factor{};
   Integrator integrator = Integrator::Gear5;
   double skin{}, velocity_noise{};
+  int threads{};  // threads of the run; changes the last bits of results, not their statistics
   double max_overlap{}, energy_tol{};  // stability guards
   bool profiles{}, window{}, frame{};
   // Cosine protocol (cosine_force.h): the force amplitude F at t >= ramp_time (F_c per disk), the ramp's

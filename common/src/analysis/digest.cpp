@@ -166,11 +166,12 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
     throw ValidationError("params.seed", "must be a non-negative integer", "");
   d.seed = params["seed"].get<std::uint64_t>();
   {
-    // What is not protocol: the point and seed (kept above), guards, what is recorded, and params.protocol
-    // itself (always "shear" here, absent from older results of the same physics).
-    static const std::set<std::string> kNotProtocol = {"phi",        "eps",  "L",     "shear_rate", "seed",
-                                                       "energy_tol", "skin", "frame", "profiles",   "window",
-                                                       "max_overlap", "protocol"};
+    // What is not protocol: the point and seed (kept above), guards, what is recorded, the thread count (the
+    // same statistics on any count), and params.protocol itself (always "shear" here, absent from older results
+    // of the same physics).
+    static const std::set<std::string> kNotProtocol = {"phi",         "eps",      "L",      "shear_rate", "seed",
+                                                       "energy_tol",  "skin",     "frame",  "profiles",   "window",
+                                                       "max_overlap", "protocol", "threads"};
     json proto = json::object();
     for (const auto& [k, v] : params.items())
       if (!kNotProtocol.count(k)) proto[k] = v;

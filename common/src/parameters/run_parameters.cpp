@@ -105,6 +105,11 @@ std::vector<RunParameter> make_table() {
                }});
   t.push_back(field(&RunSpec::skin, {.name = "skin", .default_value = 0.3, .range = {0.01, 2.0},
                                      .unit = units::kLengthUnit, .meaning = "neighbour-list skin (affects speed only)"}));
+  t.push_back(field(&RunSpec::threads,
+                    {.name = "threads", .type = T::Integer, .default_value = 1, .range = {1, 64},
+                     .meaning = "threads of the run, over blocks of 256 disks (at most one per block); the same "
+                                "count gives the same bits, other counts the same statistics (docs/engine.md, "
+                                "Threads); a run takes that many worker slots"}));
   t.push_back(field(&RunSpec::velocity_noise,
                     {.name = "velocity_noise", .default_value = 0.01, .range = {0.0, 10.0}, .unit = "D/tau",
                      .meaning = "standard deviation of the initial random velocities about the ideal profile"}));
