@@ -610,20 +610,32 @@ std::vector<PendingCount> Store::pending(double eps, double L, std::optional<dou
 }
 
 std::optional<RunRow> Store::claim_next() {
+  return claim_next_if([](const RunRow&) { return ClaimDecision::Claim; });
+}
+
+std::optional<RunRow> Store::claim_next_if(const std::function<ClaimDecision(const RunRow&)>& decide) {
   return with_writer([&](sql::Database& db) -> std::optional<RunRow> {
     sql::Transaction tx(db);
-    std::string id;
+    std::optional<std::string> id;
+    {
+      auto st = db.prepare(std::string(kRunColumns) +
+                           "WHERE r.state = 'queued' ORDER BY r.priority DESC, r.queue_order");
+      while (st->step()) {
+        const RunRow row = read_run(*st);
+        const ClaimDecision d = decide(row);
+        if (d == ClaimDecision::Skip) continue;
+        if (d == ClaimDecision::Claim) id = row.id;
+        break;
+      }
+    }
+    if (!id) return std::nullopt;
     {
       auto st = db.prepare(
           "UPDATE runs SET state = 'running', started_at = ?, attempts = attempts + 1, finished_at = NULL "
-          "WHERE seq = (SELECT seq FROM runs WHERE state = 'queued' ORDER BY priority DESC, queue_order LIMIT 1) "
-          "RETURNING id");
-      st->bind(1, now_seconds());
-      if (!st->step()) return std::nullopt;
-      id = st->get_text(0);
-      st->run();
+          "WHERE id = ? AND state = 'queued'");
+      st->bind(1, now_seconds()).bind(2, *id).run();
     }
-    auto row = get_run_on(db, id);
+    auto row = get_run_on(db, *id);
     tx.commit();
     return row;
   });

@@ -100,6 +100,9 @@ struct SweepOutcome {
   std::vector<SubmitOutcome> runs;  // in grid order (Created, Reused, Replayed) / empty for KeyReused
 };
 
+// What Store::claim_next_if does with a queued run offered to it.
+enum class ClaimDecision { Claim, Wait, Skip };
+
 // Queued and running counts for one (phi, shear_rate) of an (eps, L) slice.
 struct PendingCount {
   double phi = 0, shear_rate = 0;
@@ -191,6 +194,9 @@ class Store {
   // --- state changes (each one transaction) ---
   // The next queued run (highest priority, FIFO within a priority) becomes running.
   std::optional<RunRow> claim_next();
+  // The queued runs in that order are offered to `decide` until it says Claim (that run becomes running and is
+  // returned) or Wait (nothing is claimed); Skip passes over a run, which stays queued in its place.
+  std::optional<RunRow> claim_next_if(const std::function<ClaimDecision(const RunRow&)>& decide);
   // running -> done with its result, frame and digests. False if the run is no longer running.
   bool complete(const std::string& id, const Completion& completion);
   // running -> failed with its reason.
