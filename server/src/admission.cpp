@@ -20,6 +20,13 @@ std::string mib(double bytes) { return g3(bytes / (1 << 20)) + " MiB"; }
 }  // namespace
 
 void admit_run(const RunSpec& spec, const AdmissionLimits& limits) {
+  if (limits.max_run_threads > 0 && spec.threads > limits.max_run_threads) {
+    const std::string allowed = "[1, " + std::to_string(limits.max_run_threads) + "]";
+    throw unprocessable("threads: value " + std::to_string(spec.threads) + " is out of range (allowed: " + allowed +
+                            "): this daemon has " + std::to_string(limits.max_run_threads) +
+                            " worker slots (--workers) and a run takes one per thread, so it could never start",
+                        "threads", allowed);
+  }
   const RunCost c = estimate_cost(spec);
   const std::string what = " (" + g3(c.disks) + " disks x " + g3(c.steps) + " steps)";
   // The run length: the strain of a shear run, the time of a cosine run (the same RunSpec field).

@@ -16,9 +16,12 @@ struct AdmissionLimits {
   std::uint64_t max_run_memory_bytes = 4ull << 30;  // --max-run-memory (estimated; workers' address space: --worker-memory)
   std::size_t max_sweep_runs = 5000;              // --max-sweep-runs
   double max_sweep_cpu_seconds = 14 * 86400.0;    // --max-sweep-cpu: a week of both cores
+  // The most threads a run may have: the executor's (Executor::max_threads; local: --workers, as a run takes
+  // one worker slot per thread); 0: no limit beyond the parameter's range.
+  int max_run_threads = 0;
 };
 
-// Throws ApiError 422 when the run's estimated CPU time or memory exceeds the limits.
+// Throws ApiError 422 when the run's threads, estimated CPU time or memory exceed the limits.
 void admit_run(const RunSpec& spec, const AdmissionLimits& limits);
 // Throws ApiError 422 when a sweep of this many runs exceeds the limit (checked before a grid is expanded).
 void admit_sweep_size(double runs, const AdmissionLimits& limits);

@@ -209,6 +209,7 @@ HttpResponse Api::health() const {
   j["executor"] = queue_.executor_name();
   j["workers"] = queue_.slots();
   j["running"] = queue_.running();
+  j["slots_in_use"] = queue_.slots_in_use();
   j["runs"] = store_.state_counts();
   j["outcomes_waiting"] = queue_.outcomes_waiting();
   const WriteState w = store_.write_state();

@@ -136,9 +136,11 @@ int run_daemon(const DaemonConfig& config) {
     return kExitUsage;
   }
   queue.attach(*executor);
+  AdmissionLimits admission = config.admission;
+  if (auto t = executor->max_threads()) admission.max_run_threads = *t;
 
   ApiOptions ao;
-  ao.admission = config.admission;
+  ao.admission = admission;
   ao.token = config.token;
   ao.web_root = config.web_root;
   ao.max_body_bytes = config.max_body_bytes;
@@ -172,11 +174,11 @@ int run_daemon(const DaemonConfig& config) {
   }
 
   queue.start();
-  StudyManager studies(*store, queue, config.admission);
+  StudyManager studies(*store, queue, admission);
   studies.start();
   listener->run();
   Log::info("wgserverd listening on http://" + where + " (" + std::to_string(config.workers) + " " +
-            queue.executor_name() + " workers, " + std::to_string(analysis.threads()) + " analysis threads" +
+            queue.executor_name() + " worker slots, " + std::to_string(analysis.threads()) + " analysis threads" +
             (config.token ? ", bearer token required for changes" : "") + ")");
 
   auto timer = std::make_shared<net::steady_timer>(ioc);

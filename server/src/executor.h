@@ -1,5 +1,6 @@
-// Executor: where runs are computed. The scheduler hands it jobs (never more than slots() at once) and
-// hears back through an ExecutorSink. Both executors run `wgsim --job job.json --out result.json` per run:
+// Executor: where runs are computed. The scheduler hands it jobs (never more than slots() slots' worth at
+// once: a job takes slots_of(its spec) slots until it has reported on_finished) and hears back through an
+// ExecutorSink. Both executors run `wgsim --job job.json --out result.json` per run:
 // the local one as child processes of the daemon (local_executor.h), the Slurm one as tasks of job arrays
 // (slurm_executor.h). Executors know nothing about the store or HTTP.
 #pragma once
@@ -56,8 +57,12 @@ class Executor {
  public:
   virtual ~Executor() = default;
   virtual std::string name() const = 0;
-  virtual std::size_t slots() const = 0;  // jobs it can run at once
-  // Takes the job if a slot is free (never blocks); false when full or shut down.
+  virtual std::size_t slots() const = 0;  // slots in all (local: cores; Slurm: jobs handed to Slurm at once)
+  // The slots a run takes while the executor holds it (local: its threads; Slurm: one).
+  virtual std::size_t slots_of(const RunSpec& spec) const = 0;
+  // The most threads a run may have to be computed here at all; nullopt: no limit beyond the parameter's range.
+  virtual std::optional<int> max_threads() const = 0;
+  // Takes the job if its slots are free (never blocks); false when full or shut down.
   virtual bool submit(ExecutorJob job) = 0;
   // Stops accepting jobs and waits until every accepted job has reported on_finished.
   virtual void shutdown() = 0;

@@ -35,6 +35,7 @@ LocalExecutor::LocalExecutor(std::size_t workers, LocalOptions options, Executor
       if (!clear_run_dir_but_checkpoint(e.path())) fs::remove_all(e.path(), ec);
     }
   }
+  // One watching thread per slot: enough for N runs of one thread each, the most that compute at once.
   threads_.reserve(workers_);
   for (std::size_t i = 0; i < workers_; ++i) threads_.emplace_back([this] { worker_loop(); });
 }
@@ -56,10 +57,22 @@ double LocalExecutor::cpu_limit_seconds(const RunSpec& spec) const {
   return std::max(options_.cpu_min_seconds, options_.cpu_factor * estimate_cost(spec).cpu_seconds);
 }
 
+std::size_t LocalExecutor::slots_of(const RunSpec& spec) const {
+  return static_cast<std::size_t>(std::max(1, spec.threads));
+}
+
+std::optional<int> LocalExecutor::max_threads() const {
+  // No workers (queue only): nothing is computed here, so nothing is refused for its threads either.
+  if (workers_ == 0) return std::nullopt;
+  return static_cast<int>(workers_);
+}
+
 bool LocalExecutor::submit(ExecutorJob job) {
   {
     std::lock_guard<std::mutex> g(mu_);
-    if (stopping_ || pending_.size() + busy_ >= workers_) return false;
+    const std::size_t need = slots_of(job.spec);
+    if (stopping_ || used_ + need > workers_) return false;
+    used_ += need;
     pending_.push_back(std::move(job));
   }
   cv_.notify_one();
@@ -87,13 +100,12 @@ void LocalExecutor::worker_loop() {
       if (pending_.empty()) return;  // stopping, nothing left
       job = std::move(pending_.front());
       pending_.pop_front();
-      ++busy_;
     }
     ExecutorOutcome outcome = execute(job);
     {
-      // The slot is free before the sink hears of it, so the scheduler can refill it at once.
+      // The slots are free before the sink hears of it, so the scheduler can refill them at once.
       std::lock_guard<std::mutex> g(mu_);
-      --busy_;
+      used_ -= slots_of(job.spec);
     }
     sink_.on_finished(job.run_id, std::move(outcome));
   }

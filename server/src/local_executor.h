@@ -1,5 +1,6 @@
-// LocalExecutor: N worker threads on this machine, each computing one run at a time in a child process
-// (WorkerProcess: `wgsim --job`, the Slurm executor's entry point). A run that crashes, hangs or exceeds
+// LocalExecutor: N worker slots (cores) on this machine. A run with `threads` T takes T slots while its child
+// process computes it (WorkerProcess: `wgsim --job`, the Slurm executor's entry point); a run with more
+// threads than N can never start here (max_threads). One thread of the daemon watches each child. A run that crashes, hangs or exceeds
 // its memory or CPU-time limit fails alone, with the reason; the daemon carries on. Cancelling a run kills
 // its child at once, at any stage of the run. A run stopped while the store still wants it (the daemon
 // shuts down) is interrupted instead: its child gets SIGTERM, writes a checkpoint and exits (SIGKILL after
@@ -51,6 +52,8 @@ class LocalExecutor final : public Executor {
 
   std::string name() const override { return "local"; }
   std::size_t slots() const override { return workers_; }
+  std::size_t slots_of(const RunSpec& spec) const override;
+  std::optional<int> max_threads() const override;
   bool submit(ExecutorJob job) override;
   void shutdown() override;
 
@@ -69,7 +72,7 @@ class LocalExecutor final : public Executor {
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<ExecutorJob> pending_;
-  std::size_t busy_ = 0;
+  std::size_t used_ = 0;  // slots of the pending and computing jobs
   bool stopping_ = false;
   std::vector<std::thread> threads_;
 };

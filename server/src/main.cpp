@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   double timeout_s = 30;
   app.add_option("--db", cfg.db, "SQLite store (created if missing)")->capture_default_str();
   app.add_option("--listen", cfg.listen, "address:port to listen on (port 0: any free port)")->capture_default_str();
-  app.add_option("--workers", cfg.workers, "runs computed at once (0: queue only, compute nothing)")
+  app.add_option("--workers", cfg.workers, "worker slots (cores): a run takes one per thread while it computes (0: queue only, compute nothing)")
       ->capture_default_str();
   app.add_option("--executor", cfg.executor, "where runs are computed")
       ->check(CLI::IsMember({"local", "slurm"}))

@@ -62,7 +62,7 @@ void RunQueue::dispatch_loop() {
 }
 
 bool RunQueue::claim_runs() {
-  while (!stopping_ && waiting_.empty() && live_.size() < executor_->slots()) {
+  while (!stopping_ && waiting_.empty() && used_slots_locked() < executor_->slots()) {
     try {
       if (!dispatch_one()) break;  // with mu_ held: a cancel cannot slip between claim and stop flag
     } catch (const StoreError& e) {
@@ -76,8 +76,31 @@ bool RunQueue::claim_runs() {
   return waiting_.empty();
 }
 
+std::size_t RunQueue::used_slots_locked() const {
+  std::size_t used = 0;
+  for (const auto& [id, entry] : live_) used += entry.slots;
+  return used;
+}
+
 bool RunQueue::dispatch_one() {
-  auto row = store_.claim_next();
+  const std::size_t total = executor_->slots();
+  const std::size_t free = total - std::min(total, used_slots_locked());
+  std::size_t need = 1;
+  auto row = store_.claim_next_if([&](const RunRow& r) {
+    try {
+      need = executor_->slots_of(run_spec_from_json(r.params));
+    } catch (const std::exception&) {
+      need = 1;
+      return ClaimDecision::Claim;  // fails below with the reason
+    }
+    if (need > total) {
+      if (too_wide_.insert(r.id).second)
+        Log::warn("run " + r.id + " needs " + std::to_string(need) + " worker slots (its threads), more than the " +
+                  std::to_string(total) + " of this daemon (--workers): it stays queued for a daemon with more");
+      return ClaimDecision::Skip;
+    }
+    return need <= free ? ClaimDecision::Claim : ClaimDecision::Wait;
+  });
   if (!row) return false;
   RunOutcome not_started;
   not_started.kind = RunOutcome::Kind::Unclaimed;
@@ -98,6 +121,7 @@ bool RunQueue::dispatch_one() {
   }
   Live entry;
   entry.stop = std::make_shared<std::atomic<bool>>(false);
+  entry.slots = need;
   entry.started = std::chrono::steady_clock::now();
   entry.estimated_seconds = estimate_cost(spec).cpu_seconds;
   ExecutorJob job{row->id, spec, entry.stop, std::nullopt};
@@ -225,6 +249,11 @@ std::optional<LiveStatus> RunQueue::live(const std::string& run_id) const {
 std::size_t RunQueue::running() const {
   std::lock_guard<std::mutex> g(mu_);
   return live_.size();
+}
+
+std::size_t RunQueue::slots_in_use() const {
+  std::lock_guard<std::mutex> g(mu_);
+  return used_slots_locked();
 }
 
 std::size_t RunQueue::outcomes_waiting() const {

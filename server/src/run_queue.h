@@ -1,8 +1,14 @@
 // RunQueue: moves runs from the store's persistent queue to an executor and their outcomes back.
 // The store holds the queue (state 'queued', ordered by priority, then FIFO); the RunQueue claims the
-// next run whenever the executor has a free slot, keeps what only it knows about running runs
+// next run whenever the executor has free slots for it (Executor::slots_of: a local run takes one slot per
+// thread), keeps what only it knows about running runs
 // (progress, ETA, the stop flag) and ingests the outcome: done (result in the same transaction),
 // failed (with its reason), cancelled (by a user) or interrupted (by a shutdown: queued again).
+//
+// Order: strict. The run at the head of the queue waits until enough slots are free for it, and nothing
+// behind it is claimed meanwhile, so a wide run is never overtaken (no starvation); the price is cores idle
+// until enough running runs have ended. A queued run that needs more slots than the executor has at all
+// (stored by a daemon with more --workers) is passed over and stays queued, logged once.
 //
 // Storage faults (disk full, I/O error, read-only, locked; see StoreError): an outcome the store cannot
 // record is kept in memory ("waiting") and recorded once the store can be written; meanwhile no new run
@@ -17,6 +23,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -51,6 +58,8 @@ class RunQueue final : public ExecutorSink {
   // Running (computing) or waiting for its outcome to be stored; nullopt otherwise.
   std::optional<LiveStatus> live(const std::string& run_id) const;
   std::size_t running() const;
+  // Slots the running runs take (at most slots()).
+  std::size_t slots_in_use() const;
   // Outcomes kept in memory because the store could not record them yet.
   std::size_t outcomes_waiting() const;
   std::string executor_name() const { return executor_ ? executor_->name() : "none"; }
@@ -70,6 +79,7 @@ class RunQueue final : public ExecutorSink {
  private:
   struct Live {
     std::shared_ptr<std::atomic<bool>> stop;
+    std::size_t slots = 1;  // Executor::slots_of its spec
     std::chrono::steady_clock::time_point started;
     double progress = 0;
     double estimated_seconds = 0;  // the cost model's CPU time (wetgran/run_cost.h): the ETA until progress says more
@@ -86,6 +96,7 @@ class RunQueue final : public ExecutorSink {
   // Each returns false when a store write failed (the dispatcher then backs off).
   bool claim_runs();         // with mu_ held
   bool dispatch_one();       // with mu_ held; false also when nothing was claimed
+  std::size_t used_slots_locked() const;
   bool retry_waiting(std::unique_lock<std::mutex>& lk);  // unlocks while writing
   bool check_store(std::unique_lock<std::mutex>& lk);    // unlocks while writing
   // Records the outcome; false if it must wait (logged once per run). True also when it is given up.
@@ -99,6 +110,7 @@ class RunQueue final : public ExecutorSink {
   std::condition_variable cv_;
   std::map<std::string, Live> live_;
   std::map<std::string, std::shared_ptr<Waiting>> waiting_;
+  std::set<std::string> too_wide_;  // queued runs passed over because they need more slots than there are (logged)
   Backoff backoff_{kStoreRetryFirst, kStoreRetryCap};  // dispatcher thread only
   bool wake_ = true;
   bool stopping_ = false;
