@@ -15,11 +15,11 @@ inline void add_slurm_options(CLI::App& app, SlurmOptions& o) {
   auto* g = app.add_option_group("Slurm executor", "with --executor slurm");
   g->add_option("--spool", o.spool, "spool directory shared with the compute nodes (same path there)")
       ->capture_default_str();
-  g->add_option("--slurm-max-jobs", o.max_jobs, "runs handed to Slurm at once")
+  g->add_option("--slurm-max-jobs", o.max_jobs, "runs handed to Slurm at once, whatever their threads")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}))
       ->capture_default_str();
   g->add_option("--slurm-partition", o.partition, "partition (default: the cluster's default)");
-  g->add_option("--slurm-cpus", o.cpus_per_task, "--cpus-per-task of each run")->check(CLI::Range(1, 1024))
+  g->add_option("--slurm-cpus", o.cpus_per_task, "--cpus-per-task of each run, at least (a run with more threads gets one CPU per thread)")->check(CLI::Range(1, 1024))
       ->capture_default_str();
   g->add_option_function<double>(
        "--slurm-time", [&o](double m) { o.time_limit_minutes = m; },

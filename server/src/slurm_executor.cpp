@@ -32,6 +32,8 @@ long time_limit_minutes(double expected_seconds, double margin) {
   return std::max(1L, static_cast<long>(std::ceil(seconds / 60.0)));
 }
 
+int cpus_per_task(const RunSpec& spec, int configured) { return std::max({1, configured, spec.threads}); }
+
 Phase phase_of(const std::string& st) {
   // squeue/scontrol may append a '+' or a reason ("CANCELLED by 0"): compare the first word.
   std::string s = st.substr(0, st.find_first_of(" +"));
@@ -262,11 +264,7 @@ void SlurmExecutor::loop() {
       unsubmitted_.erase(unsubmitted_.begin(), unsubmitted_.begin() + static_cast<long>(n));
       first_unsubmitted_ = t;
       lk.unlock();
-      try {
-        flush_batch(std::move(ids));
-      } catch (const std::exception& e) {
-        Log::error(std::string("slurm: submitting a batch failed: ") + e.what());
-      }
+      flush_batches(ids);
       lk.lock();
       continue;
     }
@@ -289,7 +287,24 @@ void SlurmExecutor::loop() {
   }
 }
 
-void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
+void SlurmExecutor::flush_batches(const std::vector<std::string>& ids) {
+  std::map<int, std::vector<std::string>> by_cpus;  // in submission order within each
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    for (const auto& id : ids)
+      if (auto it = tracked_.find(id); it != tracked_.end())
+        by_cpus[slurm::cpus_per_task(it->second.job.spec, options_.cpus_per_task)].push_back(id);
+  }
+  for (auto& [cpus, group] : by_cpus) {
+    try {
+      flush_batch(std::move(group), cpus);
+    } catch (const std::exception& e) {
+      Log::error(std::string("slurm: submitting a batch failed: ") + e.what());
+    }
+  }
+}
+
+void SlurmExecutor::flush_batch(std::vector<std::string> ids, int cpus) {
   static std::atomic<unsigned> counter{0};
   const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                       std::chrono::system_clock::now().time_since_epoch()).count();
@@ -359,7 +374,7 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
                                    "--job-name=" + options_.job_name,
                                    "--output=" + (bdir / "slurm-%a.out").string(),
                                    "--time=" + std::to_string(minutes),
-                                   "--cpus-per-task=" + std::to_string(options_.cpus_per_task),
+                                   "--cpus-per-task=" + std::to_string(cpus),
                                    "--chdir=" + bdir.string()};
   if (!options_.partition.empty()) argv.push_back("--partition=" + options_.partition);
   argv.insert(argv.end(), options_.sbatch_args.begin(), options_.sbatch_args.end());
@@ -406,7 +421,7 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids) {
     }
   }
   Log::info("slurm: submitted array job " + array_id + " with " + std::to_string(keep.size()) +
-            " tasks (time limit " + std::to_string(minutes) + " min)");
+            " tasks (time limit " + std::to_string(minutes) + " min, " + std::to_string(cpus) + " CPUs per task)");
 }
 
 void SlurmExecutor::handle_cancels() {

@@ -51,7 +51,7 @@ struct SlurmOptions {
   double checkpoint_every_seconds = kDefaultCheckpointEverySeconds;  // CPU seconds between checkpoints (0: none)
   std::size_t max_jobs = 200;                     // runs handed to Slurm at once (the executor's slots)
   std::string partition;                          // empty: the cluster's default
-  int cpus_per_task = 1;
+  int cpus_per_task = 1;                          // at least; a run with more threads gets one CPU per thread
   std::optional<double> time_limit_minutes;       // fixed limit; default: estimated per array
   double time_margin = 3.0;                       // estimated limit = margin x expected cost + 2 min
   std::string job_name = "wetgran";
@@ -79,6 +79,8 @@ namespace slurm {
 double estimated_seconds(const RunSpec& spec);
 // The --time value in whole minutes for runs of this cost.
 long time_limit_minutes(double expected_seconds, double margin);
+// The --cpus-per-task of a run: one CPU per thread, and at least `configured` (--slurm-cpus).
+int cpus_per_task(const RunSpec& spec, int configured);
 
 // Slurm job states, and what they mean for a run.
 enum class Phase { Pending, Running, Completed, Failed, Cancelled, Unknown };
@@ -114,6 +116,10 @@ class SlurmExecutor final : public Executor {
 
   std::string name() const override { return "slurm"; }
   std::size_t slots() const override { return options_.max_jobs; }
+  // A run is one Slurm job whatever its threads: Slurm allocates its CPUs (slurm::cpus_per_task), and
+  // --slurm-max-jobs bounds the jobs in Slurm's queue, not the cluster's cores.
+  std::size_t slots_of(const RunSpec&) const override { return 1; }
+  std::optional<int> max_threads() const override { return std::nullopt; }
   bool submit(ExecutorJob job) override;
   // Stops polling; every tracked run is reported as interrupted (the RunQueue queues it again) while
   // its Slurm job keeps running, to be re-attached by the next daemon.
@@ -141,7 +147,9 @@ class SlurmExecutor final : public Executor {
   };
 
   void loop();
-  void flush_batch(std::vector<std::string> ids);
+  // Submits the runs as job arrays, one per --cpus-per-task among them (a job array has one).
+  void flush_batches(const std::vector<std::string>& ids);
+  void flush_batch(std::vector<std::string> ids, int cpus);
   void poll_once();
   void handle_cancels();
   void cleanup_orphans();

@@ -412,6 +412,39 @@ TEST(SlurmExecutor, TimedOutTaskBeyondTheResubmitLimitFailsItsRun) {
 // `scontrol requeue` of a running task: Slurm stops it (SIGTERM) and runs it again under the same job id in the
 // same directory, where wgsim continues from its checkpoint. `StartTime=now`, once the stopped task has exited,
 // skips the two minutes Slurm holds a requeued job (BeginTime).
+// A run gets one CPU per thread (--cpus-per-task = max(--slurm-cpus, threads)), as Slurm reports it: runs of
+// different threads submitted together go into separate arrays, and a 2-CPU task runs on the 2-CPU node.
+TEST(SlurmExecutor, ARunsThreadsAreItsCpusPerTask) {
+  TempDir dir;
+  Daemon d(dir, {"--executor", "slurm", "--spool", dir.file("spool"), "--wgsim", WGSIM_PATH, "--slurm-poll", "0.3",
+                 "--slurm-job-name", job_name(dir)});
+  d.start();
+  auto c = d.client();
+  // L 30 holds 4 list blocks, room for 2 threads; strain 2 keeps each run in Slurm for seconds.
+  const auto run = [](int seed, int threads) {
+    nlohmann::json j = {{"phi", 0.78}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 30}, {"seed", seed},
+                        {"strain", 2},  {"strain_skip", 1}, {"snapshots", 2}};
+    if (threads != 1) j["threads"] = threads;
+    return j;
+  };
+  const std::string wide = c.post_json("/v1/runs", run(1, 2)).json()["id"];
+  const std::string narrow = c.post_json("/v1/runs", run(2, 1)).json()["id"];
+  static const std::regex cpus_re("CPUs/Task=([0-9]+)");
+  const auto cpus_per_task = [&](const std::string& id) {
+    std::string job;
+    EXPECT_TRUE(wait_for([&] { return !(job = slurm_job_of(dir, id)).empty(); }, 60s)) << d.log();
+    const std::string out = run_command({"scontrol", "-o", "show", "job", job}).out;
+    std::smatch m;
+    return std::regex_search(out, m, cpus_re) ? std::stoi(m[1].str()) : -1;
+  };
+  EXPECT_EQ(cpus_per_task(wide), 2) << d.log();
+  EXPECT_EQ(cpus_per_task(narrow), 1) << d.log();
+  for (const auto& id : {wide, narrow})
+    EXPECT_EQ(wait_state(c, id, {"done", "failed"}, 120s)["state"], "done") << d.log();
+  EXPECT_EQ(submitted_tasks(d.log()), 2);
+  EXPECT_EQ(d.terminate(), 0);
+}
+
 // Disabled: on the loopback cluster the daemon at times reads the requeued task's stopped instance as FAILED
 // (exit code 1, the worker's "cancelled") for longer than kInterruptedGrace and fails the run
 // (docs/slurm.md, Known limits). Run it by hand with --gtest_also_run_disabled_tests.

@@ -19,6 +19,16 @@ TEST(SlurmCost, IsTheCostModelsCpuSeconds) {
   EXPECT_GT(slurm::estimated_seconds(s), 1.0);
 }
 
+TEST(SlurmCpus, OnePerThreadAndAtLeastTheConfigured) {
+  RunSpec s;
+  EXPECT_EQ(slurm::cpus_per_task(s, 1), 1);
+  EXPECT_EQ(slurm::cpus_per_task(s, 4), 4);
+  s.threads = 3;
+  EXPECT_EQ(slurm::cpus_per_task(s, 1), 3);
+  EXPECT_EQ(slurm::cpus_per_task(s, 2), 3);
+  EXPECT_EQ(slurm::cpus_per_task(s, 8), 8);
+}
+
 TEST(SlurmCost, HarderDisksNeedSmallerStepsAndMoreTime) {
   RunSpec soft, hard;
   hard.C = 1e5;
