@@ -115,12 +115,15 @@ function runRow(r) {
   // Handed to Slurm but still in its queue (executor_state "pending", with Slurm's reason).
   const waiting = r.state === 'running' && r.executor_state === 'pending'
     ? ` <span class="muted" title="waiting in the Slurm queue">pending${r.executor_reason ? ` (${esc(r.executor_reason)})` : ''}</span>` : '';
+  // A run of several threads takes as many worker slots (docs/server.md, Worker slots).
+  const threads = isNum(p.threads) && p.threads > 1
+    ? ` <span class="muted" data-col="threads" title="computed on ${esc(p.threads)} threads: takes ${esc(p.threads)} worker slots">${esc(p.threads)} threads</span>` : '';
   return `<tr data-run="${esc(r.id)}" data-state="${esc(r.state)}">
     <td class="mono" title="${esc(r.id)}">${esc(r.id)}</td>
     <td class="num">${esc(p.phi)}</td><td class="num">${esc(p.eps)}</td><td class="num">${protocolOf(p) === 'cosine' ? `<span class="muted" title="cosine protocol: ${esc(cosineDrive(p))}">cosine</span>` : esc(p.shear_rate)}</td>
     <td class="num">${esc(p.L)}</td><td class="num">${esc(p.seed)}</td>
     <td class="num" data-col="length">${lengthCell(p)}</td><td class="num" data-col="dt">${dtCell(p)}</td>
-    <td><span class="state ${esc(r.state)}">${esc(r.state)}</span>${waiting}${err}</td>
+    <td><span class="state ${esc(r.state)}">${esc(r.state)}</span>${threads}${waiting}${err}</td>
     <td>${runProgress(r)}</td>
     <td class="num" data-col="eta">${r.state === 'running' ? fmtDuration(r.eta_seconds) : r.state === 'queued' ? '<span class="muted">queued</span>' : '—'}</td>
     <td class="num">${cpuCell(r)}</td>
