@@ -143,7 +143,7 @@ bool RunQueue::dispatch_one() {
     return false;
   }
   Log::info("run " + row->id + " queued -> running (attempt " + std::to_string(row->attempts) + ", priority " +
-            std::to_string(row->priority) + ")");
+            std::to_string(row->priority) + (need > 1 ? ", " + std::to_string(need) + " slots" : std::string()) + ")");
   return true;
 }
 
