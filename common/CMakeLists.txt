@@ -19,7 +19,8 @@ target_link_libraries(wetgran_engine PUBLIC wetgran_support nlohmann_json::nlohm
 # The pair loop's vector kernels (engine/pair_kernel.h) are compiled for their instruction sets and run only
 # where the CPU has them; the rest of the binary stays baseline x86-64. No fused multiply-add anywhere in the
 # pair loop, so that every kernel gives the scalar loop's bits.
-set_source_files_properties(src/engine/pair_forces.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(src/engine/pair_forces.cpp src/engine/gear5.cpp PROPERTIES COMPILE_OPTIONS
+                            "-ffp-contract=off")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(src/engine/pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS
                               "-mavx2;-mpopcnt;-ffp-contract=off")
