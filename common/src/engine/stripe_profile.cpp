@@ -4,17 +4,65 @@
 
 namespace wetgran::engine {
 
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define WETGRAN_STRIPE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define WETGRAN_STRIPE_CLONES
+#endif
+
+// Disks per pass of StripeProfile::add (its terms fit L1).
+constexpr int kChunk = 128;
+
+// Each disk's stripe and its terms of the sums: m, m c_x, m c_y, m c_x c_x, m c_x c_y, m c_y c_y.
+struct Terms {
+  int k[kChunk];
+  double m[kChunk], mcx[kChunk], mcy[kChunk], mcxcx[kChunk], mcxcy[kChunk], mcycy[kChunk];
+};
+
+// The terms of disks [begin, begin + n), n <= kChunk: one loop with no branch, which the compiler vectorises
+// (compiled for AVX-512, AVX2 and baseline x86-64, target_clones; every lane does the scalar expression's
+// operations in its order, no fused multiply-add: -ffp-contract=off, common/CMakeLists.txt).
+WETGRAN_STRIPE_CLONES void terms(const Particles& p, const LeesEdwardsBox& box_in, double scale, int begin, int n,
+                                 Terms& t) {
+  const LeesEdwardsBox box = box_in;  // a local copy: nothing written below can change it
+  const double* __restrict x = p.x.data() + begin;
+  const double* __restrict vx = p.vx.data() + begin;
+  const double* __restrict vy = p.vy.data() + begin;
+  const double* __restrict mass = p.mass.data() + begin;
+  for (int n_i = 0; n_i < n; ++n_i) {
+    // The stripe of x, clamped in floating point first (converting a NaN or huge double to int is undefined):
+    // 0 for u <= 0 or NaN, kStripes - 1 for u >= kStripes - 1, else u truncated.
+    const double u = x[n_i] * scale;
+    t.k[n_i] = static_cast<int>(std::min(u > 0 ? u : 0.0, static_cast<double>(units::kStripes - 1)));
+    const double m = mass[n_i];
+    const double cx = vx[n_i], cy = vy[n_i] - box.ideal_vy(x[n_i]);
+    const double mcx = m * cx, mcy = m * cy;
+    t.m[n_i] = m;
+    t.mcx[n_i] = mcx;
+    t.mcy[n_i] = mcy;
+    t.mcxcx[n_i] = mcx * cx;
+    t.mcxcy[n_i] = mcx * cy;
+    t.mcycy[n_i] = mcy * cy;
+  }
+}
+
+}  // namespace
+
 void StripeProfile::add(const Particles& p, const LeesEdwardsBox& box, int begin, int end) {
   const double scale = units::kStripes / box.L();
-  // Disks are sorted along x (cell columns), so runs of them share a stripe: sum a run in registers
-  // and add it to the stripe once, instead of a load-add-store chain through memory per disk.
+  // Disks are sorted along x (cell columns), so runs of them share a stripe: sum a run in registers and add it
+  // to the stripe once, instead of a load-add-store chain through memory per disk. The terms are computed
+  // first for a chunk of disks, vectorised; then the runs' sums add them disk by disk, in disk order. The
+  // counts are integers, exact in any order.
   Sums run;
-  int k_run = -1;
+  int k_run = -1, count = 0, count_small = 0;
   auto flush = [&] {
     if (k_run < 0) return;
     Sums& t = s[k_run];
-    t.count += run.count;
-    t.count_small += run.count_small;
+    t.count += count;
+    t.count_small += count_small;
     t.m += run.m;
     t.mcx += run.mcx;
     t.mcy += run.mcy;
@@ -22,25 +70,27 @@ void StripeProfile::add(const Particles& p, const LeesEdwardsBox& box, int begin
     t.mcxcy += run.mcxcy;
     t.mcycy += run.mcycy;
     run = {};
+    count = count_small = 0;
   };
-  for (int i = begin; i < end; ++i) {
-    // The stripe of x, clamped in floating point first: converting a NaN or huge double to int is undefined.
-    const double u = p.x[i] * scale;
-    const int k = u > 0 ? (u < units::kStripes ? static_cast<int>(u) : units::kStripes - 1) : 0;
-    if (k != k_run) {
-      flush();
-      k_run = k;
+  Terms t;
+  const std::uint8_t* species = p.species.data();
+  for (int c = begin; c < end; c += kChunk) {
+    const int n = std::min(kChunk, end - c);
+    terms(p, box, scale, c, n, t);
+    for (int n_i = 0; n_i < n; ++n_i) {
+      if (t.k[n_i] != k_run) {
+        flush();
+        k_run = t.k[n_i];
+      }
+      count += 1;
+      count_small += species[c + n_i] == kSmall ? 1 : 0;
+      run.m += t.m[n_i];
+      run.mcx += t.mcx[n_i];
+      run.mcy += t.mcy[n_i];
+      run.mcxcx += t.mcxcx[n_i];
+      run.mcxcy += t.mcxcy[n_i];
+      run.mcycy += t.mcycy[n_i];
     }
-    const double m = p.mass[i];
-    const double cx = p.vx[i], cy = p.vy[i] - box.ideal_vy(p.x[i]);
-    run.count += 1;
-    run.count_small += p.species[i] == kSmall ? 1 : 0;
-    run.m += m;
-    run.mcx += m * cx;
-    run.mcy += m * cy;
-    run.mcxcx += m * cx * cx;
-    run.mcxcy += m * cx * cy;
-    run.mcycy += m * cy * cy;
   }
   flush();
 }
