@@ -1,8 +1,9 @@
 // The step's kernels one by one, per disk, against system size: the pair loop (PairForces::add_forces
 // over all disks, or over 3,072 disks in the middle, which then stay in cache), the Gear5 corrector and
-// predictor. phi = 0.8, eps = 0.05, a fresh packing or one sheared for 2,000 steps (gamma-dot 0.02). It
-// shows where the cost per particle-step grows with N (docs/engine.md, Speed). The pair loop runs on each
-// kernel of pair_kernel.h (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512; skipped where the CPU lacks it).
+// predictor, the stripe sums (StripeProfile::accumulate). phi = 0.8, eps = 0.05, a fresh packing or one sheared
+// for 2,000 steps (gamma-dot 0.02). It shows where the cost per particle-step grows with N (docs/engine.md,
+// Speed). The pair loop runs on each kernel of pair_kernel.h (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512;
+// skipped where the CPU lacks it).
 // Run: build/bench/bench_kernels --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -17,6 +18,7 @@
 #include "engine/packing.h"
 #include "engine/pair_forces.h"
 #include "engine/random.h"
+#include "engine/stripe_profile.h"
 #include "engine/time_step.h"
 #include "wetgran/units.h"
 
@@ -31,7 +33,7 @@ struct System {
   NeighborList nl{0.05, 0.3, units::kRadiusLarge};
   PairForces forces{HertzRepulsion(1e4, 1.5, units::kRadiusSmall, units::kRadiusLarge), CapillaryBridge{1.0, 0.05},
                     true};
-  std::unique_ptr<Integrator> gear = make_integrator("gear5");
+  std::unique_ptr<engine::Integrator> gear = make_integrator("gear5");
   // sheared: 2,000 steps of shear from the ideal profile first, so that bridges have formed and broken
   // and the list order has aged as in a run (the pair loop's speed depends on the state: docs/engine.md).
   System(double L, bool sheared) : box(L, 0.02) {
@@ -95,6 +97,18 @@ void BM_Gear5(benchmark::State& state) {
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+void BM_Stripes(benchmark::State& state) {
+  System& s = system(static_cast<int>(state.range(0)), false);
+  StripeProfile profile;
+  for (auto _ : state) {
+    profile.accumulate(s.p, s.box);
+    benchmark::DoNotOptimize(profile);
+  }
+  state.counters["N"] = s.p.size();
+  state.counters["ns_per_disk"] = benchmark::Counter(static_cast<double>(s.p.size()) * state.iterations() * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 // Single runs on a shared VM spread widely: with --benchmark_repetitions the minimum is reported too.
 double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 BENCHMARK(BM_PairLoop)
@@ -102,6 +116,7 @@ BENCHMARK(BM_PairLoop)
     ->ArgsProduct({{20, 60, 120, 200}, {0, 1}, {0, 1}, {0, 1, 2}})
     ->ComputeStatistics("min", minimum);
 BENCHMARK(BM_Gear5)->ArgNames({"L"})->Arg(20)->Arg(60)->Arg(120)->Arg(200)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_Stripes)->ArgNames({"L"})->Arg(20)->Arg(200)->ComputeStatistics("min", minimum);
 
 }  // namespace
 
