@@ -32,7 +32,8 @@ WETGRAN_GEAR5_CLONES void predict_axis(const Axis a, int begin, int end, double 
     a.q4[i] = q4 + 5.0 * q5;
   }
 }
-WETGRAN_GEAR5_CLONES void correct_axis(const Axis a, const double* __restrict inv_mass, int begin, int end, double h, double c1_dt) {
+WETGRAN_GEAR5_CLONES void correct_axis(const Axis a, const double* __restrict inv_mass, int begin, int end, double h,
+                                       double c1_dt) {
   for (int i = begin; i < end; ++i) {
     const double d = h * inv_mass[i] * a.f[i] - a.q2[i];
     a.r[i] += kC0 * d;
