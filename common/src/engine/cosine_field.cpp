@@ -28,14 +28,21 @@ void CosineField::add_to(Particles& p, int begin, int end) const {
   for (int i = begin; i < end; ++i) p.fy[i] += f_[i];
 }
 
-void CosineField::measure(const Particles& p, int begin, int end) {
-  double power = 0, vcos = 0;
+CosineField::Sums CosineField::block_sums(const Particles& p, int begin, int end) const {
+  Sums s;
   for (int i = begin; i < end; ++i) {
-    power += f_[i] * p.vy[i];
-    vcos += cos_[i] * p.vy[i];
+    s.power += f_[i] * p.vy[i];
+    s.vcos += cos_[i] * p.vy[i];
   }
-  power_ += power;
-  vcos_ += vcos;
+  return s;
+}
+
+void CosineField::measure(const Particles& p, int begin, int end) { add(block_sums(p, begin, end)); }
+
+void CosineField::measure(const Particles& p, int begin, int end, Sums& into) const {
+  const Sums s = block_sums(p, begin, end);
+  into.power += s.power;
+  into.vcos += s.vcos;
 }
 
 void CosineField::save(StateWriter& w) const {

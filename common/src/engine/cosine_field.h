@@ -31,6 +31,16 @@ class CosineField {
   void add_to(Particles& p, int begin, int end) const;
   // Adds disks [begin, end) to the power and flow-amplitude sums of this evaluation.
   void measure(const Particles& p, int begin, int end);
+  // The same sums kept apart, for one thread of a run with threads (dynamics.h): measure(p, begin, end, into)
+  // adds disks [begin, end) to `into`, add() then adds the thread's sums to this evaluation's, in thread order.
+  struct Sums {
+    double power = 0, vcos = 0;
+  };
+  void measure(const Particles& p, int begin, int end, Sums& into) const;
+  void add(const Sums& s) {
+    power_ += s.power;
+    vcos_ += s.vcos;
+  }
 
   double force() const { return force_; }            // F(t) of the last evaluation
   double mean_force() const { return mean_; }        // the mean removed, (1/N) sum_j F cos(2 pi x_j / L)
@@ -44,6 +54,9 @@ class CosineField {
   void restore(StateReader& r);
 
  private:
+  // sum_i F_i' v_y,i and sum_i v_y,i cos(2 pi x_i / L) over disks [begin, end).
+  Sums block_sums(const Particles& p, int begin, int end) const;
+
   RunSpec spec_;
   std::vector<double> cos_, f_;
   double force_ = 0, mean_ = 0, power_ = 0, vcos_ = 0;

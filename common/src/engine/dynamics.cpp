@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <stdexcept>
 
 #include "engine/cosine_field.h"
 
@@ -28,6 +30,30 @@ std::string outside_box(const Particles& p, int i, double L) {
   return buf;
 }
 }  // namespace
+
+void Dynamics::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("Dynamics: threads " + std::to_string(threads) + " must be >= 1");
+  team_ = threads > 1 ? std::make_unique<BlockTeam>(threads) : nullptr;
+  parts_.assign(threads > 1 ? threads : 0, ThreadPart{});
+  partition_builds_ = -1;
+}
+
+void Dynamics::update_partition(const Particles& p) {
+  const int np = p.size();
+  if (partition_builds_ == nl_.builds() && partition_disks_ == np) return;
+  const std::vector<ThreadBlocks> part = partition_blocks(nl_, np, team_->size());
+  for (std::size_t t = 0; t < parts_.size(); ++t) {
+    ThreadPart& w = parts_[t];
+    w.blocks = part[t];
+    if (t > 0 && static_cast<int>(w.fx.size()) != np) {  // first use, or another system: all zero
+      w.fx.assign(np, 0.0);
+      w.fy.assign(np, 0.0);
+      w.dirty_end = 0;
+    }
+  }
+  partition_builds_ = nl_.builds();
+  partition_disks_ = np;
+}
 
 StepReport Dynamics::start(Particles& p) {
   StepReport rep;
@@ -68,6 +94,9 @@ bool Dynamics::prepare(Particles& p, std::int64_t n, StepReport& rep) {
       return false;
     }
     u2 = predicted_u2_;
+  } else if (team_) {
+    box_.set_time(t);
+    u2 = team_predict(p, t);
   } else {
     box_.set_time(t);
     for (int b = 0; b < np; b += kBlock) u2 = max_u2(u2, predict_block(p, box_, t, b, std::min(np, b + kBlock)));
@@ -92,13 +121,33 @@ bool Dynamics::prepare(Particles& p, std::int64_t n, StepReport& rep) {
   return true;
 }
 
-StepReport Dynamics::step(Particles& p, std::int64_t n, const BlockHook& after_correct, bool predict_next) {
+StepReport Dynamics::step_on_threads(Particles& p, std::int64_t n, const ThreadBlockHook& after_correct,
+                                     bool predict_next) {
   StepReport rep;
-  if (prepare(p, n, rep)) sweep(p, n, rep, after_correct, predict_next);
+  if (!team_) {
+    if (prepare(p, n, rep)) sweep(p, n, rep, after_correct, predict_next);
+    return rep;
+  }
+  // What a thread of the team throws ends the step as its failure (the team rethrows it here).
+  try {
+    if (prepare(p, n, rep)) team_sweep(p, n, rep, after_correct, predict_next);
+  } catch (const std::exception& e) {
+    rep.failure = std::string("a thread of the step failed: ") + e.what();
+  } catch (...) {
+    rep.failure = "a thread of the step failed (unknown exception)";
+  }
   return rep;
 }
 
-void Dynamics::sweep(Particles& p, std::int64_t n, StepReport& rep, const BlockHook& after_correct,
+StepReport Dynamics::step(Particles& p, std::int64_t n, const BlockHook& after_correct, bool predict_next) {
+  if (after_correct && team_)
+    throw std::logic_error("Dynamics::step: a BlockHook is for one thread; with threads, pass a ThreadBlockHook");
+  ThreadBlockHook hook;
+  if (after_correct) hook = [&after_correct](const Particles& q, int b, int e, int) { after_correct(q, b, e); };
+  return step_on_threads(p, n, hook, predict_next);
+}
+
+void Dynamics::sweep(Particles& p, std::int64_t n, StepReport& rep, const ThreadBlockHook& after_correct,
                      bool predict_next) {
   const int np = p.size();
   // One sweep in blocks: the pairs owned by a block (half list, owner < partner), after which every
@@ -116,10 +165,89 @@ void Dynamics::sweep(Particles& p, std::int64_t n, StepReport& rep, const BlockH
     forces_.add_forces(p, box_, nl_, b, e, rep.sums);
     if (field_) field_->add_to(p, b, e);
     integrator_->correct(p, dt_, b, e);
-    if (after_correct) after_correct(p, b, e);
+    if (after_correct) after_correct(p, b, e, 0);
     if (predict_next) next_u2 = max_u2(next_u2, predict_block(p, next_box, t_next, b, e));
   }
   if (predict_next) {
+    box_ = next_box;
+    predicted_ = true;
+    predicted_step_ = n + 1;
+    predicted_u2_ = next_u2;
+  }
+}
+
+double Dynamics::team_predict(Particles& p, double t) {
+  update_partition(p);  // of the build before this prediction: the blocks depend on the disk count only
+  team_->run(1, [&](int thread, int) {
+    ThreadPart& w = parts_[thread];
+    w.u2 = 0.0;
+    for (int b = w.blocks.begin; b < w.blocks.end; b += kBlock)
+      w.u2 = max_u2(w.u2, predict_block(p, box_, t, b, std::min(w.blocks.end, b + kBlock)));
+  });
+  double u2 = 0.0;
+  for (const ThreadPart& w : parts_) u2 = max_u2(u2, w.u2);
+  return u2;
+}
+
+void Dynamics::team_sweep(Particles& p, std::int64_t n, StepReport& rep, const ThreadBlockHook& after_correct,
+                          bool predict_next) {
+  update_partition(p);  // after a build: the partners of the new list
+  const double t_next = (n + 1) * dt_;
+  LeesEdwardsBox next_box = box_;
+  if (predict_next) next_box.set_time(t_next);
+  if (field_) field_->evaluate(p, n * dt_);
+  team_->run(2, [&](int thread, int phase) {
+    ThreadPart& w = parts_[thread];
+    const int begin = w.blocks.begin, end = w.blocks.end;
+    if (phase == 0) {  // A: the pairs of this thread's owners, into its own forces and sums
+      w.sums = PairSums{};
+      if (begin == end) return;
+      if (thread == 0) {  // p.fx, p.fy: cleared by the prediction
+        forces_.add_forces(p, box_, nl_, begin, end, p.fx.data(), p.fy.data(), w.sums);
+        return;
+      }
+      std::fill(w.fx.begin() + end, w.fx.begin() + std::max(end, w.dirty_end), 0.0);
+      std::fill(w.fy.begin() + end, w.fy.begin() + std::max(end, w.dirty_end), 0.0);
+      w.dirty_end = w.blocks.touched_end;
+      forces_.add_forces(p, box_, nl_, begin, end, w.fx.data(), w.fy.data(), w.sums);
+      return;
+    }
+    // B: block by block over this thread's disks, every force is complete once the lower threads' buffers
+    // are added; then as the one-thread sweep.
+    w.u2 = 0.0;
+    for (int b = begin; b < end; b += kBlock) {
+      const int e = std::min(end, b + kBlock);
+      for (int s = 1; s <= thread; ++s) {
+        ThreadPart& o = parts_[s];
+        const int from = std::max(b, o.blocks.begin), to = std::min(e, o.blocks.touched_end);
+        for (int i = from; i < to; ++i) {
+          p.fx[i] += o.fx[i];
+          p.fy[i] += o.fy[i];
+        }
+      }
+      if (thread > 0) {  // its own disks: read by this thread only, cleared for the next step
+        std::fill(w.fx.begin() + b, w.fx.begin() + e, 0.0);
+        std::fill(w.fy.begin() + b, w.fy.begin() + e, 0.0);
+      }
+      if (field_) field_->add_to(p, b, e);
+      integrator_->correct(p, dt_, b, e);
+      if (after_correct) after_correct(p, b, e, thread);
+      if (predict_next) w.u2 = max_u2(w.u2, predict_block(p, next_box, t_next, b, e));
+    }
+  });
+  // Merged in thread order: the same bits for a given thread count on every run.
+  PairSums& s = rep.sums;
+  for (const ThreadPart& w : parts_) {
+    s.wxx += w.sums.wxx;
+    s.wxy += w.sums.wxy;
+    s.wyy += w.sums.wyy;
+    s.max_overlap = std::max(s.max_overlap, w.sums.max_overlap);
+    s.formations += w.sums.formations;
+    s.ruptures += w.sums.ruptures;
+  }
+  if (predict_next) {
+    double next_u2 = 0.0;
+    for (const ThreadPart& w : parts_) next_u2 = max_u2(next_u2, w.u2);
     box_ = next_box;
     predicted_ = true;
     predicted_step_ = n + 1;

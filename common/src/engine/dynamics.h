@@ -6,13 +6,26 @@
 // predicted positions and added to each block's pair forces before its correction; without one the
 // step does nothing else.
 // It owns no particles and does no measuring; what it learns on the way comes back in StepReport.
+//
+// Threads (set_threads, docs/engine.md, Threads): with T > 1 the step runs on a BlockTeam of T threads, thread t
+// owning the list blocks of block_partition.h, in two phases with the team meeting in between:
+//   A: each thread adds the pairs of its owners into its own force arrays (thread 0: p.fx, p.fy; thread t > 0:
+//      a buffer of its own over the disks its pairs touch) and its own PairSums;
+//   B: each thread, block by block over its own disks, adds the buffers of threads 1 .. t (in that order) to
+//      p.fx, p.fy, then the field, the correction, the hook and the next prediction (its own largest |u|^2).
+// The sums of the threads are merged in thread order after the step, so a given T gives the same bits on
+// every run; T = 1 is the one-thread sweep. The prediction that the sweep did not make runs on the team as
+// well; list builds, the field's evaluation and everything outside the step are serial (the calling thread).
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "engine/block_partition.h"
+#include "engine/block_team.h"
 #include "engine/integrator.h"
 #include "engine/lees_edwards_box.h"
 #include "engine/neighbor_list.h"
@@ -27,7 +40,8 @@ class CosineField;  // cosine_field.h
 struct StepReport {
   PairSums sums;       // of the force evaluation of this step
   bool rebuilt = false;
-  std::string failure;  // non-empty: what went wrong (position non-finite or outside the box, lost bridge)
+  std::string failure;  // non-empty: what went wrong (position non-finite or outside the box, lost bridge, an
+                        // exception on a thread of the team)
 };
 
 class Dynamics {
@@ -41,12 +55,26 @@ class Dynamics {
   StepReport start(Particles& p);
   // Called for each block of disks right after its correction (e.g. stripe sums while in cache).
   using BlockHook = std::function<void(const Particles&, int begin, int end)>;
+  // The same with the thread that runs the block (0 .. threads - 1): with threads, blocks of different threads
+  // are measured at the same time, each thread's into sums of its own.
+  using ThreadBlockHook = std::function<void(const Particles&, int begin, int end, int thread)>;
   // Advances from (n-1) dt to n dt. With predict_next, each block is also predicted to (n+1) dt right
   // after its correction and hook, while its data are in cache (one pass over the integrator state per
   // step instead of two); the particles then hold predicted, not corrected, positions until the next
   // step, so callers that read the state after this step must pass false. The result is bit-identical.
+  // The hook gets the thread of each block (every thread count).
+  StepReport step_on_threads(Particles& p, std::int64_t n, const ThreadBlockHook& after_correct,
+                             bool predict_next = false);
+  // The same with a hook that does not need the thread: with threads, only an empty hook (else throws
+  // std::logic_error).
   StepReport step(Particles& p, std::int64_t n, const BlockHook& after_correct = {}, bool predict_next = false);
   double dt() const { return dt_; }
+  // Runs the step on `threads` threads (1 .. ; before start()). Throws std::invalid_argument below 1.
+  void set_threads(int threads);
+  int threads() const { return team_ ? team_->size() : 1; }
+  // CPU seconds of the team's other threads since they started (0 with one thread); the calling thread's
+  // own are its thread clock's.
+  double worker_cpu_seconds() const { return team_ ? team_->worker_cpu_seconds() : 0.0; }
   // Spatial re-sorting permutes disk indices; hand-made test systems that track disks by index turn it off.
   void set_resort(bool on) { resort_ = on; }
   // The body field of the cosine protocol (may be null: none), set before start(). After start() and
@@ -63,6 +91,7 @@ class Dynamics {
     predicted_ = r.get<std::uint8_t>() != 0;
     r.get(predicted_step_);
     r.get(predicted_u2_);
+    partition_builds_ = -1;  // the list was restored: its partners are those of another build
   }
 
  private:
@@ -76,13 +105,35 @@ class Dynamics {
   double predict_block(Particles& p, const LeesEdwardsBox& box, double t, int begin, int end);
   // Steps up to the force sweep: the prediction (unless the last sweep made it) and a list rebuild if due.
   bool prepare(Particles& p, std::int64_t n, StepReport& rep);
-  void sweep(Particles& p, std::int64_t n, StepReport& rep, const BlockHook& after_correct, bool predict_next);
+  void sweep(Particles& p, std::int64_t n, StepReport& rep, const ThreadBlockHook& after_correct, bool predict_next);
+  // The sweep and the prediction on the team (threads > 1).
+  void team_sweep(Particles& p, std::int64_t n, StepReport& rep, const ThreadBlockHook& after_correct,
+                  bool predict_next);
+  double team_predict(Particles& p, double t);
+  // The partition of the list's current build (recomputed after a build or a restore).
+  void update_partition(const Particles& p);
 
   bool resort_ = true;
   CosineField* field_ = nullptr;
   bool predicted_ = false;  // the particles already hold this step's prediction (predict_next)
   std::int64_t predicted_step_ = 0;
   double predicted_u2_ = 0;
+
+  // Threads: the team (null with one thread) and each thread's part.
+  struct ThreadPart {
+    ThreadBlocks blocks;
+    // Thread t > 0: its forces over disks [blocks.begin, touched_end) (full length, indexed by disk). They are
+    // zero from one step to the next on the thread's own disks (cleared after being added) and beyond them
+    // up to dirty_end, where the last phase A may have written, until the next phase A clears them.
+    std::vector<double> fx, fy;
+    int dirty_end = 0;
+    PairSums sums;
+    double u2 = 0;  // the largest |u|^2 of its next prediction
+  };
+  std::unique_ptr<BlockTeam> team_;
+  std::vector<ThreadPart> parts_;
+  std::int64_t partition_builds_ = -1;  // the list build the partition is of (-1: none)
+  int partition_disks_ = -1;
 };
 
 }  // namespace wetgran::engine

@@ -203,6 +203,11 @@ void PairForces::add_forces(Particles& p, const LeesEdwardsBox& box, NeighborLis
   dispatch_range<false, true, false>(p, box, nl, p.fx.data(), p.fy.data(), nl.bridged.data(), nullptr, begin, end, acc);
 }
 
+void PairForces::add_forces(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
+                            double* fx, double* fy, PairSums& acc) const {
+  dispatch_range<false, true, false>(p, box, nl, fx, fy, nl.bridged.data(), nullptr, begin, end, acc);
+}
+
 PairSums PairForces::energy_only(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl) const {
   return dispatch<true, false, false>(p, box, nl, nullptr, nullptr, nullptr, nullptr);
 }

@@ -41,6 +41,10 @@ class PairForces {
   // list blocks (NeighborList::kBlock; end may be the disk count). A sweep over blocks in order gives
   // exactly compute()'s numbers; after the block, the forces on disks < end are complete.
   void add_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end, PairSums& acc) const;
+  // The same into the caller's force arrays fx, fy (indexed by disk, as p.fx; a thread's own buffer,
+  // dynamics.h) instead of p.fx, p.fy.
+  void add_forces(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end, double* fx,
+                  double* fy, PairSums& acc) const;
   // Energies and virial only, no state change, no forces (for the ledger at corrected positions).
   PairSums energy_only(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl) const;
   // Every interacting pair with its force, for drawing.

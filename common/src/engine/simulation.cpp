@@ -133,9 +133,16 @@ bool Simulation::state_read_after(std::int64_t n) const {
 
 void Simulation::step(std::int64_t n) {
   prof_.reset();
+  for (auto& t : thread_prof_) t.reset();
+  for (auto& t : thread_field_) t = {};
   // After most steps nothing reads the particles before the next step: predict it in the same pass.
-  absorb(n, dynamics_.step(p_, n, block_hook_, !state_read_after(n)));
+  const StepReport rep = dynamics_.step_on_threads(p_, n, block_hook_, !state_read_after(n));
+  for (const auto& t : thread_prof_) prof_.merge(t);
+  for (const auto& t : thread_field_) field_.add(t);
+  absorb(n, rep);
 }
+
+double Simulation::cpu_seconds() const { return support::thread_cpu_seconds() + dynamics_.worker_cpu_seconds(); }
 
 void Simulation::absorb(std::int64_t n, const StepReport& rep) {
   if (!rep.failure.empty()) fail(n, rep.failure);
@@ -225,7 +232,7 @@ RunResult Simulation::run() {
   res.params = spec_;
   res.pair_kernel = std::string(pair_kernel_name(forces_.kernel()));
   const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = support::thread_cpu_seconds();
+  const double cpu0 = cpu_seconds();
   if (control_.resume_from) resume(*control_.resume_from);
   else if (control_.continue_from) continue_run(*control_.continue_from);
   res.continued_from = history_.continued_from;
@@ -233,8 +240,9 @@ RunResult Simulation::run() {
   auto wall = [&] {
     return history_.wall_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   };
-  auto cpu = [&] { return history_.cpu_seconds + (support::thread_cpu_seconds() - cpu0); };
-  CheckpointSchedule checkpoints(control_.checkpoint_every_cpu_seconds, control_.checkpoint_every_steps);
+  auto cpu = [&] { return history_.cpu_seconds + (cpu_seconds() - cpu0); };
+  CheckpointSchedule checkpoints(control_.checkpoint_every_cpu_seconds, control_.checkpoint_every_steps,
+                                 [this] { return cpu_seconds(); }, dynamics_.threads());
   auto hand_out_checkpoint = [&](std::int64_t n) {
     CheckpointHistory h = history_;
     h.cpu_seconds = cpu();

@@ -59,11 +59,19 @@ class Simulation {
         dynamics_(box_, nl_, forces_, make_integrator(spec.integrator_name()), dt_),
         cosine_(spec.protocol == Protocol::Cosine),
         field_(spec) {
+    dynamics_.set_threads(spec.threads);
+    thread_prof_.resize(spec.threads - 1);
     if (cosine_) {
       dynamics_.set_field(&field_);
-      block_hook_ = [this](const Particles& p, int b, int e) {
-        prof_.add(p, box_, b, e);
-        field_.measure(p, b, e);
+      thread_field_.resize(spec.threads - 1);
+      block_hook_ = [this](const Particles& p, int b, int e, int t) {
+        if (t == 0) {
+          prof_.add(p, box_, b, e);
+          field_.measure(p, b, e);
+        } else {
+          thread_prof_[t - 1].add(p, box_, b, e);
+          field_.measure(p, b, e, thread_field_[t - 1]);
+        }
       };
     }
   }
@@ -83,6 +91,8 @@ class Simulation {
   // The checkpoint bytes of the state after the last completed step of run() (or after setup() and
   // step() calls, as the benchmark makes them), with this history.
   std::string checkpoint(const CheckpointHistory& history) const;
+  // CPU seconds of all the run's threads: the calling thread's clock plus the team's other threads.
+  double cpu_seconds() const;
 
  private:
   // Whether run() reads the corrected particle state after step n (snapshot, ledger check, skip, end).
@@ -133,10 +143,15 @@ class Simulation {
   bool cosine_;
   CosineField field_;  // in the dynamics of a cosine run only
   // The last step's stripe sums (and a cosine run's field power and V), filled block by block while each
-  // block is in cache.
-  Dynamics::BlockHook block_hook_ = [this](const Particles& p, int b, int e) { prof_.add(p, box_, b, e); };
+  // block is in cache; with threads, thread t > 0 fills its own, merged into prof_ (field_) in thread order
+  // after the step.
+  Dynamics::ThreadBlockHook block_hook_ = [this](const Particles& p, int b, int e, int t) {
+    (t == 0 ? prof_ : thread_prof_[t - 1]).add(p, box_, b, e);
+  };
   EnergyLedger ledger_;
   StripeProfile prof_;
+  std::vector<StripeProfile> thread_prof_;      // threads 1 .. threads - 1
+  std::vector<CosineField::Sums> thread_field_;  // threads 1 .. threads - 1 of a cosine run
   PairSums sums_;
   double time_scale_ = 1;  // time per unit strain (1/shear_rate, or 1 when unsheared)
   std::int64_t steps_total_ = 0, ruptures_ = 0;

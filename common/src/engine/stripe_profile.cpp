@@ -45,6 +45,21 @@ void StripeProfile::add(const Particles& p, const LeesEdwardsBox& box, int begin
   flush();
 }
 
+void StripeProfile::merge(const StripeProfile& o) {
+  for (int k = 0; k < units::kStripes; ++k) {
+    Sums& t = s[k];
+    const Sums& u = o.s[k];
+    t.count += u.count;
+    t.count_small += u.count_small;
+    t.m += u.m;
+    t.mcx += u.mcx;
+    t.mcy += u.mcy;
+    t.mcxcx += u.mcxcx;
+    t.mcxcy += u.mcxcy;
+    t.mcycy += u.mcycy;
+  }
+}
+
 double StripeProfile::kin_xx() const {
   double v = 0;
   for (const auto& t : s) v += t.m > 0 ? t.mcxcx - t.mcx * t.mcx / t.m : 0;

@@ -29,6 +29,9 @@ struct StripeProfile {
   }
   void reset() { s = {}; }
   void add(const Particles& p, const LeesEdwardsBox& box, int begin, int end);
+  // Adds another profile's sums, stripe by stripe (the sums of one thread of a run with threads, merged in
+  // thread order).
+  void merge(const StripeProfile& o);
 
   // Kinetic part of Pi (pressure-like) relative to the stripe means, times L^2.
   double kin_xx() const, kin_xy() const, kin_yy() const;
