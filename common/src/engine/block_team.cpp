@@ -31,12 +31,15 @@ void BlockTeam::work(int thread) {
 }
 
 void BlockTeam::take_part(int thread) {
-  for (int phase = 0; phase < phases_; ++phase) {
+  // Read once, at the start: after the last meeting of this task the caller may already set the next one.
+  const Task& task = *task_;
+  const int phases = phases_;
+  for (int phase = 0; phase < phases; ++phase) {
     // After a failure on any thread the team only meets: the later phases would read what the failed one
     // did not finish.
     if (!failed_.load(std::memory_order_relaxed)) {
       try {
-        (*task_)(thread, phase);
+        task(thread, phase);
       } catch (...) {
         errors_[thread] = std::current_exception();
         failed_.store(true, std::memory_order_relaxed);

@@ -69,7 +69,7 @@ class Dynamics {
   // std::logic_error).
   StepReport step(Particles& p, std::int64_t n, const BlockHook& after_correct = {}, bool predict_next = false);
   double dt() const { return dt_; }
-  // Runs the step on `threads` threads (1 .. ; before start()). Throws std::invalid_argument below 1.
+  // Runs the steps from now on on `threads` threads (a new team; 1: none). Throws std::invalid_argument below 1.
   void set_threads(int threads);
   int threads() const { return team_ ? team_->size() : 1; }
   // CPU seconds of the team's other threads since they started (0 with one thread); the calling thread's
