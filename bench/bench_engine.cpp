@@ -1,9 +1,10 @@
 // Engine speed: ns per particle-step of the real protocol step (forces, bridges, Gear5 or Verlet,
-// neighbour list, window averages and ledger), one thread, at L = 20 (N = 396) and L = 200 (N = 39,600),
-// phi = 0.8, eps = 0.05:
+// neighbour list, window averages and ledger) at L = 20 (N = 396) and L = 200 (N = 39,600), phi = 0.8,
+// eps = 0.05; counters ns_per_particle_step (CPU of all the run's threads) and wall_ns_per_particle_step:
 // - ProtocolStep: shear at rate 0.02 (Lees-Edwards boundaries), also at L = 400 (N = 158,400), on each pair
 //   kernel (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512, -1 the default, the best this CPU runs;
-//   engine/pair_kernel.h; a kernel the CPU lacks is skipped);
+//   engine/pair_kernel.h; a kernel the CPU lacks is skipped), and on the run's threads (argument threads: 1,
+//   and 1 and 2 with the default kernel: the speed-up shows in the wall time);
 // - CosineStep: the cosine protocol at force amplitude 2/L (about twice the arrest force 8 eps nu / L
 //   predicted there), the same disks: what the field costs against the boundaries.
 // - Checkpoint: one checkpoint of the same sheared run (Gear5) at L = 20 and L = 80 (N = 6,336): its bytes,
@@ -11,11 +12,13 @@
 //   atomically as wgsim --checkpoint does (file:1; the file goes to $TMPDIR, the page cache, no fsync).
 // - CheckpointDue: what asking "is a CPU-time checkpoint due?" costs each step (checkpoint_schedule.h).
 // Run: build/bench/bench_engine (add --benchmark_repetitions=9 for median and minimum;
-// --benchmark_filter=L:20 for one size).
+// --benchmark_filter=L:20 for one size; --benchmark_filter='ProtocolStep/L:200/verlet:0/kernel:-1/threads:2'
+// for one thread case).
 #include <benchmark/benchmark.h>
 #include <time.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <vector>
 
@@ -54,20 +57,25 @@ void time_steps(benchmark::State& state, const wetgran::RunSpec& spec) {
   std::int64_t step = 0;
   while (step < warm) sim.step(++step);
   const std::int64_t chunk = std::max<std::int64_t>(10, 400'000 / n);
-  double cpu = 0;
+  double cpu = 0, wall = 0;
   std::int64_t steps = 0;
   const std::int64_t builds0 = sim.neighbor_builds();
   for (auto _ : state) {
-    const double c0 = thread_cpu();
+    const double c0 = sim.cpu_seconds();
+    const auto w0 = std::chrono::steady_clock::now();
     for (std::int64_t k = 1; k <= chunk; ++k) sim.step(step + k);
-    cpu += thread_cpu() - c0;
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    cpu += sim.cpu_seconds() - c0;
     step += chunk;
     steps += chunk;
   }
+  const double particle_steps = static_cast<double>(steps) * n;
   state.counters["N"] = n;
+  state.counters["threads"] = spec.threads;
   state.counters["dt"] = res.dt;
   state.counters["steps_per_rebuild"] = static_cast<double>(steps) / std::max<std::int64_t>(1, sim.neighbor_builds() - builds0);
-  state.counters["ns_per_particle_step"] = 1e9 * cpu / (static_cast<double>(steps) * n);
+  state.counters["ns_per_particle_step"] = 1e9 * cpu / particle_steps;
+  state.counters["wall_ns_per_particle_step"] = 1e9 * wall / particle_steps;
 }
 
 void BM_ProtocolStep(benchmark::State& state) {
@@ -80,6 +88,7 @@ void BM_ProtocolStep(benchmark::State& state) {
   wetgran::engine::set_default_pair_kernel(kernel);  // the kernel of the simulation's PairForces
   wetgran::RunSpec spec = bench_spec(state);
   spec.shear_rate = 0.02;  // warmed up into sheared flow with bridges formed
+  spec.threads = static_cast<int>(state.range(3));
   time_steps(state, spec);
 }
 
@@ -137,9 +146,10 @@ double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(
 
 }  // namespace
 
-BENCHMARK(BM_ProtocolStep)->ArgNames({"L", "verlet", "kernel"})
-    ->ArgsProduct({{20, 200, 400}, {0}, {0, 1, 2}})->Args({20, 1, -1})->Args({200, 1, -1})
-    ->Unit(benchmark::kMillisecond)->MinTime(2.0)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_ProtocolStep)->ArgNames({"L", "verlet", "kernel", "threads"})
+    ->ArgsProduct({{20, 200, 400}, {0}, {0, 1, 2}, {1}})->ArgsProduct({{20, 200, 400}, {0}, {-1}, {1, 2}})
+    ->Args({20, 1, -1, 1})->Args({200, 1, -1, 1})
+    ->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime()->ComputeStatistics("min", minimum);
 BENCHMARK(BM_CosineStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})->Args({20, 1})->Args({200, 1})
     ->Unit(benchmark::kMillisecond)->MinTime(2.0)->ComputeStatistics("min", minimum);
 
