@@ -5,12 +5,12 @@ add_executable(test_engine ${ENGINE_TEST_SOURCES})
 target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/common/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_engine PRIVATE wetgran_engine wetgran_files ZLIB::ZLIB GTest::gtest_main wetgran_warnings)
 gtest_discover_tests(test_engine TEST_PREFIX "engine." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
-# The force, ledger and determinism tests again on each pair kernel (engine/pair_kernel.h; the run above uses
-# the best kernel the CPU runs), chosen by WETGRAN_PAIR_KERNEL (test_pair_kernels.cpp); a kernel the CPU
-# lacks skips them.
+# The force, ledger and determinism tests and the step on threads again on each pair kernel (engine/pair_kernel.h;
+# the run above uses the best kernel the CPU runs), chosen by WETGRAN_PAIR_KERNEL (test_pair_kernels.cpp); a kernel
+# the CPU lacks skips them.
 foreach(kernel scalar avx2 avx512)
   add_test(NAME engine.on_kernel.${kernel} COMMAND test_engine
-           "--gtest_filter=TwoDisks.*:LeesEdwards.*:Integrators.*:Protocol.SteadyShear*:Protocol.Unsheared*:Protocol.SameSeed*:Protocol.DryRun*:CosineRun.Ledger*")
+           "--gtest_filter=TwoDisks.*:LeesEdwards.*:Integrators.*:Protocol.SteadyShear*:Protocol.Unsheared*:Protocol.SameSeed*:Protocol.DryRun*:CosineRun.Ledger*:Threads.Sweep*")
   set_tests_properties(engine.on_kernel.${kernel} PROPERTIES ENVIRONMENT WETGRAN_PAIR_KERNEL=${kernel} TIMEOUT 600)
 endforeach()
 

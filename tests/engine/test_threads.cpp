@@ -144,7 +144,8 @@ TEST(Threads, SweepForcesBridgesAndCountersEqualOneThread) {
       // The forces of this evaluation (not cleared without the prediction): per disk within 1e-12 of the
       // largest force (single forces are sums of terms of either sign).
       double fmax = 0;
-      for (int i = 0; i < w.one.p.size(); ++i) fmax = std::max({fmax, std::abs(w.one.p.fx[i]), std::abs(w.one.p.fy[i])});
+      for (int i = 0; i < w.one.p.size(); ++i)
+        fmax = std::max({fmax, std::abs(w.one.p.fx[i]), std::abs(w.one.p.fy[i])});
       for (int i = 0; i < w.one.p.size(); ++i) {
         ASSERT_LE(std::abs(w.one.p.fx[i] - w.many.p.fx[i]), 1e-12 * fmax) << "disk " << i << " step " << n;
         ASSERT_LE(std::abs(w.one.p.fy[i] - w.many.p.fy[i]), 1e-12 * fmax) << "disk " << i << " step " << n;

@@ -32,8 +32,8 @@ struct RunControl {
   const std::atomic<bool>* stop = nullptr;           // set to true to cancel: result.status = "cancelled"
 
   // Checkpoints (docs/engine.md, Checkpoints): the run's full state as bytes, handed to on_checkpoint at the
-  // end of step `step` -- every checkpoint_every_cpu_seconds of the run's thread CPU time, at every step that
-  // is a multiple of checkpoint_every_steps (deterministic), and at the step where the stop flag is seen.
+  // end of step `step` -- every checkpoint_every_cpu_seconds of the run's CPU time (all its threads), at every
+  // step that is a multiple of checkpoint_every_steps (deterministic), and at the step where the stop flag is seen.
   // 0 turns a trigger off; without on_checkpoint there are none. The bytes are valid during the call only.
   std::function<void(std::int64_t step, std::string_view bytes)> on_checkpoint;
   double checkpoint_every_cpu_seconds = 0;

@@ -122,9 +122,9 @@ class Dynamics {
   // Threads: the team (null with one thread) and each thread's part.
   struct ThreadPart {
     ThreadBlocks blocks;
-    // Thread t > 0: its forces over disks [blocks.begin, touched_end) (full length, indexed by disk). They are
-    // zero from one step to the next on the thread's own disks (cleared after being added) and beyond them
-    // up to dirty_end, where the last phase A may have written, until the next phase A clears them.
+    // Thread t > 0: its forces over disks [blocks.begin, touched_end) (full length, indexed by disk). Between
+    // steps they are zero on the thread's own disks (cleared after being added) and from dirty_end on; on
+    // [blocks.end, dirty_end) the last phase A wrote partners' forces, which the next phase A clears first.
     std::vector<double> fx, fy;
     int dirty_end = 0;
     PairSums sums;

@@ -1,6 +1,7 @@
 // CPU time in seconds (user + system): of the calling thread, and of a child process as wait4 reports it.
-// The engine times its runs with the thread clock (a run is one thread; other threads of the daemon or of
-// a test do not count); the daemon charges a worker process with its rusage.
+// The engine times its runs with the thread clock of the calling thread plus those of the run's own worker
+// threads (engine/block_team.h; other threads of the daemon or of a test do not count); the daemon charges a
+// worker process with its rusage.
 #pragma once
 
 #include <sys/resource.h>
