@@ -5,6 +5,8 @@
 //   kernel (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512, -1 the default, the best this CPU runs;
 //   engine/pair_kernel.h; a kernel the CPU lacks is skipped), and on the run's threads (argument threads: 1,
 //   and 1 and 2 with the default kernel: the speed-up shows in the wall time);
+// - DryStep: the same shear step dry (eps 0, repulsion only), best kernel, one thread: the LAMMPS
+//   baseline's workload (bench/vs_lammps.py);
 // - CosineStep: the cosine protocol at force amplitude 2/L (about twice the arrest force 8 eps nu / L
 //   predicted there), the same disks: what the field costs against the boundaries.
 // - Checkpoint: one checkpoint of the same sheared run (Gear5) at L = 20 and L = 80 (N = 6,336): its bytes,
@@ -55,7 +57,12 @@ void time_steps(benchmark::State& state, const wetgran::RunSpec& spec) {
   const int n = sim.particle_count();
   const std::int64_t warm = std::max<std::int64_t>(2000, 8'000'000 / n);
   std::int64_t step = 0;
-  while (step < warm) sim.step(++step);
+  try {
+    while (step < warm) sim.step(++step);
+  } catch (const wetgran::engine::Failure& f) {
+    state.SkipWithError(("warm-up failed: " + f.reason).c_str());
+    return;
+  }
   const std::int64_t chunk = std::max<std::int64_t>(10, 400'000 / n);
   double cpu = 0, wall = 0;
   std::int64_t steps = 0;
@@ -63,7 +70,12 @@ void time_steps(benchmark::State& state, const wetgran::RunSpec& spec) {
   for (auto _ : state) {
     const double c0 = sim.cpu_seconds();
     const auto w0 = std::chrono::steady_clock::now();
-    for (std::int64_t k = 1; k <= chunk; ++k) sim.step(step + k);
+    try {
+      for (std::int64_t k = 1; k <= chunk; ++k) sim.step(step + k);
+    } catch (const wetgran::engine::Failure& f) {
+      state.SkipWithError(("step failed: " + f.reason).c_str());
+      break;
+    }
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     cpu += sim.cpu_seconds() - c0;
     step += chunk;
@@ -89,6 +101,18 @@ void BM_ProtocolStep(benchmark::State& state) {
   wetgran::RunSpec spec = bench_spec(state);
   spec.shear_rate = 0.02;  // warmed up into sheared flow with bridges formed
   spec.threads = static_cast<int>(state.range(3));
+  time_steps(state, spec);
+}
+
+// The dry shear step (eps 0: repulsion only, no bridges), on the best kernel and one thread: the workload
+// of the LAMMPS baseline (bench/vs_lammps.py). Nothing dissipates in a dry box (the engine has no damping),
+// so the shear heats it until, near strain 4.6 at L = 20, an overlap exceeds the guard: the timing is
+// kept shorter than that.
+void BM_DryStep(benchmark::State& state) {
+  wetgran::engine::set_default_pair_kernel(wetgran::engine::best_pair_kernel());
+  wetgran::RunSpec spec = bench_spec(state);
+  spec.eps = 0;
+  spec.shear_rate = 0.02;
   time_steps(state, spec);
 }
 
@@ -150,6 +174,8 @@ BENCHMARK(BM_ProtocolStep)->ArgNames({"L", "verlet", "kernel", "threads"})
     ->ArgsProduct({{20, 200, 400}, {0}, {0, 1, 2}, {1}})->ArgsProduct({{20, 200, 400}, {0}, {-1}, {1, 2}})
     ->Args({20, 1, -1, 1})->Args({200, 1, -1, 1})
     ->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime()->ComputeStatistics("min", minimum);
+BENCHMARK(BM_DryStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})
+    ->Unit(benchmark::kMillisecond)->MinTime(0.5)->ComputeStatistics("min", minimum);
 BENCHMARK(BM_CosineStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})->Args({20, 1})->Args({200, 1})
     ->Unit(benchmark::kMillisecond)->MinTime(2.0)->ComputeStatistics("min", minimum);
 
