@@ -24,15 +24,7 @@ void reference(StripeProfile& r, const Particles& p, const LeesEdwardsBox& box, 
   int k_run = -1;
   auto flush = [&] {
     if (k_run < 0) return;
-    StripeProfile::Sums& t = r.s[k_run];
-    t.count += run.count;
-    t.count_small += run.count_small;
-    t.m += run.m;
-    t.mcx += run.mcx;
-    t.mcy += run.mcy;
-    t.mcxcx += run.mcxcx;
-    t.mcxcy += run.mcxcy;
-    t.mcycy += run.mcycy;
+    r.s[k_run] += run;
     run = {};
   };
   for (int i = begin; i < end; ++i) {

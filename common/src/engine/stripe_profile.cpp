@@ -60,15 +60,9 @@ void StripeProfile::add(const Particles& p, const LeesEdwardsBox& box, int begin
   int k_run = -1, count = 0, count_small = 0;
   auto flush = [&] {
     if (k_run < 0) return;
-    Sums& t = s[k_run];
-    t.count += count;
-    t.count_small += count_small;
-    t.m += run.m;
-    t.mcx += run.mcx;
-    t.mcy += run.mcy;
-    t.mcxcx += run.mcxcx;
-    t.mcxcy += run.mcxcy;
-    t.mcycy += run.mcycy;
+    run.count = count;
+    run.count_small = count_small;
+    s[k_run] += run;
     run = {};
     count = count_small = 0;
   };
@@ -96,18 +90,7 @@ void StripeProfile::add(const Particles& p, const LeesEdwardsBox& box, int begin
 }
 
 void StripeProfile::merge(const StripeProfile& o) {
-  for (int k = 0; k < units::kStripes; ++k) {
-    Sums& t = s[k];
-    const Sums& u = o.s[k];
-    t.count += u.count;
-    t.count_small += u.count_small;
-    t.m += u.m;
-    t.mcx += u.mcx;
-    t.mcy += u.mcy;
-    t.mcxcx += u.mcxcx;
-    t.mcxcy += u.mcxcy;
-    t.mcycy += u.mcycy;
-  }
+  for (int k = 0; k < units::kStripes; ++k) s[k] += o.s[k];
 }
 
 double StripeProfile::kin_xx() const {

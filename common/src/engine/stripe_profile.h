@@ -20,6 +20,17 @@ namespace wetgran::engine {
 struct StripeProfile {
   struct Sums {
     double count = 0, count_small = 0, m = 0, mcx = 0, mcy = 0, mcxcx = 0, mcxcy = 0, mcycy = 0;
+    Sums& operator+=(const Sums& u) {
+      count += u.count;
+      count_small += u.count_small;
+      m += u.m;
+      mcx += u.mcx;
+      mcy += u.mcy;
+      mcxcx += u.mcxcx;
+      mcxcy += u.mcxcy;
+      mcycy += u.mcycy;
+      return *this;
+    }
   };
   std::array<Sums, units::kStripes> s{};
 
