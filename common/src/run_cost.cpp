@@ -19,9 +19,13 @@ constexpr double kBaseBytes = 5.5e6;
 constexpr double kBytesPerDiskVerlet = 140, kBytesPerDiskGear5 = 210;
 constexpr double kFrameBytesPerDisk = 160;
 constexpr double kSnapshotBytes = 4.7e3, kProfileBytes = 3.7e3;  // per snapshot; profiles add the stripes
+// Each thread beyond the first: its two force buffers of N doubles (docs/engine.md, Threads), and its stack's
+// resident pages and per-thread sums.
+constexpr double kBytesPerDiskPerExtraThread = 16, kBytesPerExtraThread = 0.2e6;
 
-// CPU: the step at the upper end of the bench figures (30-45 ns per particle-step, bench/bench_engine.cpp),
-// and the FIRE packing per disk, which depends steeply on phi near jamming (phi_J ~ 0.84).
+// CPU: the step at the upper end of the bench figures (30-45 ns per particle-step, bench/bench_engine.cpp;
+// the same CPU in all on more threads, docs/engine.md, Threads), and the FIRE packing per disk, which
+// depends steeply on phi near jamming (phi_J ~ 0.84).
 constexpr double kSecondsPerParticleStep = 45e-9;
 constexpr std::array<std::pair<double, double>, 13> kPackingSecondsPerDisk = {{
     {0.05, 3e-6}, {0.30, 8e-6}, {0.60, 17e-6}, {0.78, 50e-6}, {0.80, 60e-6}, {0.82, 70e-6}, {0.83, 100e-6},
@@ -51,7 +55,8 @@ RunCost estimate_cost(const RunSpec& s) {
   c.steps = engine::step_count(s.strain, s.shear_rate, resolved_time_step(s));
   const double per_disk = s.integrator == Integrator::Gear5 ? kBytesPerDiskGear5 : kBytesPerDiskVerlet;
   c.memory_bytes = kBaseBytes + c.disks * (per_disk + (s.frame ? kFrameBytesPerDisk : 0.0)) +
-                   s.snapshots * (kSnapshotBytes + (s.profiles ? kProfileBytes : 0.0));
+                   s.snapshots * (kSnapshotBytes + (s.profiles ? kProfileBytes : 0.0)) +
+                   (s.threads - 1) * (kBytesPerExtraThread + c.disks * kBytesPerDiskPerExtraThread);
   c.cpu_seconds = kSecondsPerParticleStep * c.disks * c.steps + packing_seconds_per_disk(s.phi) * c.disks;
   return c;
 }
