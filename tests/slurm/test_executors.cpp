@@ -363,9 +363,9 @@ TEST(SlurmExecutor, TimedOutTaskIsSubmittedAgainAndContinuesFromItsCheckpoint) {
                  "--slurm-job-name", job_name(dir), "--checkpoint-every", "0.5"});
   d.start();
   auto c = d.client();
-  // 60-90 CPU-seconds on one core: Slurm checks limits every 30 s, so it stops
+  // About 70 CPU-seconds on one core (10 ms per unit of strain): Slurm checks limits every 30 s, so it stops
   // the run well before its end; the estimated limit (minutes) lets the second task finish.
-  const nlohmann::json params = tiny_run(41, 5000);
+  const nlohmann::json params = tiny_run(41, 6500);
   const std::string id = c.post_json("/v1/runs", params).json()["id"];
   const std::string job = wait_for_checkpoint(dir, d, id);
   ASSERT_FALSE(job.empty());
@@ -395,7 +395,8 @@ TEST(SlurmExecutor, TimedOutTaskBeyondTheResubmitLimitFailsItsRun) {
                  "--slurm-job-name", job_name(dir), "--checkpoint-every", "0.5", "--slurm-max-resubmits", "0"});
   d.start();
   auto c = d.client();
-  const std::string id = c.post_json("/v1/runs", tiny_run(43, 2000)).json()["id"];
+  // About 100 CPU-seconds if nothing stopped it: far beyond the 30 s in which Slurm enforces the new limit.
+  const std::string id = c.post_json("/v1/runs", tiny_run(43, 10000)).json()["id"];
   const std::string job = wait_for_checkpoint(dir, d, id);
   ASSERT_FALSE(job.empty());
   ASSERT_TRUE(run_command({"scontrol", "update", "JobId=" + job, "TimeLimit=0"}).ok());
