@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "log.h"
@@ -86,20 +87,28 @@ bool RunQueue::dispatch_one() {
   const std::size_t total = executor_->slots();
   const std::size_t free = total - std::min(total, used_slots_locked());
   std::size_t need = 1;
+  // The claimed run's parameters, read once by the decision (or why they cannot be read: the run fails below).
+  std::optional<RunSpec> spec;
+  std::string invalid;
   auto row = store_.claim_next_if([&](const RunRow& r) {
+    RunSpec s;
     try {
-      need = executor_->slots_of(run_spec_from_json(r.params));
-    } catch (const std::exception&) {
+      s = run_spec_from_json(r.params);
+    } catch (const std::exception& e) {
       need = 1;
-      return ClaimDecision::Claim;  // fails below with the reason
+      invalid = e.what();
+      return ClaimDecision::Claim;
     }
+    need = executor_->slots_of(s);
     if (need > total) {
       if (too_wide_.insert(r.id).second)
         Log::warn("run " + r.id + " needs " + std::to_string(need) + " worker slots (its threads), more than the " +
                   std::to_string(total) + " of this daemon (--workers): it stays queued for a daemon with more");
       return ClaimDecision::Skip;
     }
-    return need <= free ? ClaimDecision::Claim : ClaimDecision::Wait;
+    if (need > free) return ClaimDecision::Wait;
+    spec = std::move(s);
+    return ClaimDecision::Claim;
   });
   if (!row) return false;
   RunOutcome not_started;
@@ -109,22 +118,19 @@ bool RunQueue::dispatch_one() {
     settle_claim(row->id, std::move(not_started));
     return false;
   }
-  RunSpec spec;
-  try {
-    spec = run_spec_from_json(row->params);
-  } catch (const std::exception& e) {
-    RunOutcome invalid;
-    invalid.kind = RunOutcome::Kind::Failed;
-    invalid.error = std::string("stored parameters are invalid: ") + e.what();
-    settle_claim(row->id, std::move(invalid));
+  if (!spec) {
+    RunOutcome failed;
+    failed.kind = RunOutcome::Kind::Failed;
+    failed.error = "stored parameters are invalid: " + invalid;
+    settle_claim(row->id, std::move(failed));
     return true;
   }
   Live entry;
   entry.stop = std::make_shared<std::atomic<bool>>(false);
   entry.slots = need;
   entry.started = std::chrono::steady_clock::now();
-  entry.estimated_seconds = estimate_cost(spec).cpu_seconds;
-  ExecutorJob job{row->id, spec, entry.stop, std::nullopt};
+  entry.estimated_seconds = estimate_cost(*spec).cpu_seconds;
+  ExecutorJob job{row->id, *spec, entry.stop, std::nullopt};
   if (row->parent) {
     // The parent's parameters are stored and valid (its run was extended from them); without them the run
     // simply starts from step 0.

@@ -5,6 +5,7 @@
 // daemon has slots is refused at submission (runs, sweeps, studies), and a stored one is passed over. The
 // store's claim with a decision (Store::claim_next_if) is tested on a real SQLite file.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <chrono>
 #include <ctime>
@@ -174,6 +175,38 @@ TEST(ThreadSlots, AStoredRunWiderThanTheDaemonStaysQueuedAndHoldsNothingUp) {
   EXPECT_EQ(c.get("/v1/runs/" + wide).json()["state"], "queued");
   EXPECT_TRUE(wait_for([&] { return d.log().find("run " + wide + " needs 3 worker slots") != std::string::npos; }, 10s))
       << d.log();
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+// The claim reads a queued run's parameters once, for its slots and its job: a stored run whose parameters no
+// longer validate fails naming the field when it is claimed, and the run behind it computes.
+TEST(ThreadSlots, AStoredRunWithInvalidParametersFailsWhenClaimed) {
+  TempDir dir;
+  std::string bad, good;
+  {
+    Daemon d(dir, {"--workers", "0"});
+    d.start();
+    auto c = d.client();
+    bad = submit(c, box_run(1, 1, 0.2));
+    good = submit(c, box_run(2, 1, 0.2));
+    EXPECT_EQ(d.terminate(), 0);
+  }
+  {
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open(dir.file("wetgran.db").c_str(), &h), SQLITE_OK);
+    const std::string sql = "UPDATE runs SET params = json_set(params, '$.phi', 5) WHERE id = '" + bad + "'";
+    EXPECT_EQ(sqlite3_exec(h, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
+    sqlite3_close(h);
+  }
+  Daemon d(dir, {"--workers", "1"});
+  d.start();
+  auto c = d.client();
+  const auto rec = wait_state(c, bad, {"done", "failed"}, 60s);
+  ASSERT_EQ(rec["state"], "failed") << rec.dump();
+  const std::string error = rec["error"];
+  EXPECT_NE(error.find("stored parameters are invalid"), std::string::npos) << error;
+  EXPECT_NE(error.find("phi"), std::string::npos) << error;
+  EXPECT_EQ(wait_state(c, good, {"done", "failed"}, 60s)["state"], "done") << d.log();
   EXPECT_EQ(d.terminate(), 0);
 }
 
