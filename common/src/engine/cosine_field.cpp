@@ -40,9 +40,7 @@ CosineField::Sums CosineField::block_sums(const Particles& p, int begin, int end
 void CosineField::measure(const Particles& p, int begin, int end) { add(block_sums(p, begin, end)); }
 
 void CosineField::measure(const Particles& p, int begin, int end, Sums& into) const {
-  const Sums s = block_sums(p, begin, end);
-  into.power += s.power;
-  into.vcos += s.vcos;
+  into += block_sums(p, begin, end);
 }
 
 void CosineField::save(StateWriter& w) const {

@@ -35,6 +35,11 @@ class CosineField {
   // adds disks [begin, end) to `into`, add() then adds the thread's sums to this evaluation's, in thread order.
   struct Sums {
     double power = 0, vcos = 0;
+    Sums& operator+=(const Sums& o) {
+      power += o.power;
+      vcos += o.vcos;
+      return *this;
+    }
   };
   void measure(const Particles& p, int begin, int end, Sums& into) const;
   void add(const Sums& s) {

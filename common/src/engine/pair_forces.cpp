@@ -200,7 +200,7 @@ PairSums PairForces::compute(Particles& p, const LeesEdwardsBox& box, NeighborLi
 
 void PairForces::add_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
                             PairSums& acc) const {
-  dispatch_range<false, true, false>(p, box, nl, p.fx.data(), p.fy.data(), nl.bridged.data(), nullptr, begin, end, acc);
+  add_forces(p, box, nl, begin, end, p.fx.data(), p.fy.data(), acc);
 }
 
 void PairForces::add_forces(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
