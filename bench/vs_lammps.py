@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """The engine against the LAMMPS baseline, interleaved on one machine.
 
-Each round runs the LAMMPS baseline (bidisperse Hertz disks, repulsion only, sheared at 0.02, one core; its
-script prints ns per particle-step at L = 20 and 200) and then bench_engine's one-thread shear step at the
-same sizes, dry (DryStep: eps 0, repulsion only, as LAMMPS) and wet (ProtocolStep: eps 0.05, with bridges),
-on the best pair kernel this CPU runs. Alternating the programs round by round exposes both to the same
-load. Prints, per case, the minimum and median over the rounds of ns per particle-step, and the ratios
-LAMMPS / wetgran of the minima and of the medians.
+Each round runs the LAMMPS baseline (bench/lammps/baseline.sh: bidisperse Hertz disks, repulsion only,
+sheared at 0.02, one core; it prints ns per particle-step at L = 20 and 200) and then bench_engine's
+one-thread shear step at the same sizes, dry (DryStep: eps 0, repulsion only, as LAMMPS) and wet
+(ProtocolStep: eps 0.05, with bridges), on the best pair kernel this CPU runs. Alternating the programs
+round by round exposes both to the same load. Prints, per case, the minimum and median over the rounds of
+ns per particle-step, and the ratios LAMMPS / wetgran of the minima and of the medians.
 
-  python3 bench/vs_lammps.py [--rounds 7] [--baseline ../shared/bench/lammps/baseline.sh] [--bench build/bench/bench_engine]
+  python3 bench/vs_lammps.py [--rounds 7] [--baseline bench/lammps/baseline.sh] [--bench build/bench/bench_engine]
 
 Needs lmp (apt-get install -y lammps). The baseline caches its prepared states in /tmp/lammps-baseline.
 """
@@ -48,7 +48,7 @@ def wetgran_round(bench):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--rounds", type=int, default=7)
-    ap.add_argument("--baseline", default=str(ROOT.parent / "shared/bench/lammps/baseline.sh"))
+    ap.add_argument("--baseline", default=str(ROOT / "bench/lammps/baseline.sh"))
     ap.add_argument("--bench", default=str(ROOT / "build/bench/bench_engine"))
     a = ap.parse_args()
     series = {}
