@@ -15,6 +15,9 @@ option(WETGRAN_SANITIZE "Build with AddressSanitizer and UBSan (UBSan halts on t
 option(WETGRAN_FUZZ "Build the libFuzzer targets in fuzz/ and instrument our code for them (clang only)" OFF)
 option(WETGRAN_WERROR "Treat warnings as errors on our code" ON)
 option(WETGRAN_SERVER "Build the daemon and the client" ON)
+# CTest's own switch: OFF builds the programs alone and needs none of the test tooling (GoogleTest, Python,
+# node, Chromium, Slurm); the container image builds that way (docker/Dockerfile).
+option(BUILD_TESTING "Build and register the test suites (tests/)" ON)
 
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -23,7 +26,9 @@ find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Boost 1.81 REQUIRED CONFIG)
 find_package(CLI11 CONFIG REQUIRED)
-find_package(GTest REQUIRED)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+endif()
 find_package(benchmark QUIET)
 
 # Warnings for our own targets only (third-party headers are included as SYSTEM by their targets).
@@ -45,7 +50,9 @@ if(WETGRAN_FUZZ)
                          -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/coverage-ignorelist.txt)
 endif()
 
-enable_testing()
+if(BUILD_TESTING)
+  enable_testing()
+endif()
 
 add_subdirectory(common)
 foreach(dir server client)
@@ -53,7 +60,9 @@ foreach(dir server client)
     add_subdirectory(${dir})
   endif()
 endforeach()
-add_subdirectory(tests)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
 if(WETGRAN_FUZZ)
   add_subdirectory(fuzz)
 endif()

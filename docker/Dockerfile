@@ -9,17 +9,16 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       g++ make cmake pkg-config \
       libboost1.81-dev nlohmann-json3-dev libeigen3-dev libsqlite3-dev zlib1g-dev libcli11-dev \
-      libgtest-dev libgmock-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY CMakeLists.txt ./
 COPY common common
 COPY server server
 COPY client client
-COPY tests tests
 COPY web web
 ARG JOBS=2
-RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DWETGRAN_WERROR=OFF -DCMAKE_INSTALL_PREFIX=/usr/local \
+RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DWETGRAN_WERROR=OFF \
+      -DCMAKE_INSTALL_PREFIX=/usr/local \
  && cmake --build build -j"${JOBS}" --target wgserverd wgsim wgclient \
  && mkdir -p /out/bin /out/share/wetgran \
  && cp build/server/wgserverd build/common/wgsim build/client/wgclient /out/bin/ \

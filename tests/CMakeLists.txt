@@ -1,6 +1,6 @@
 # One folder per component; each owns its CMakeLists.txt and registers its tests with CTest.
 include(GoogleTest)
-foreach(dir engine analysis regression server client python web slurm docs)
+foreach(dir engine analysis regression server client python web slurm docs container)
   if(dir MATCHES "^(server|client|python|web|slurm|docs)$" AND NOT WETGRAN_SERVER)
     continue()
   endif()
