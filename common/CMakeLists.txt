@@ -61,6 +61,18 @@ if(GIT_FOUND)
     set(WG_BUILD_COMMIT ${WG_GIT_HEAD})
   endif()
 endif()
+# The software citation (wgclient cite): the programs' version and the year of the commit built (the
+# configure date's year outside a git checkout).
+string(TIMESTAMP WG_RELEASE_YEAR "%Y" UTC)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} log -1 --format=%cd --date=format:%Y WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE WG_GIT_YEAR OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE WG_GIT_RC)
+  if(WG_GIT_RC EQUAL 0 AND WG_GIT_YEAR MATCHES "^[0-9][0-9][0-9][0-9]$")
+    set(WG_RELEASE_YEAR ${WG_GIT_YEAR})
+  endif()
+endif()
+set_source_files_properties(src/report/citation.cpp PROPERTIES COMPILE_DEFINITIONS
+                            "WG_PROGRAM_VERSION=\"${PROJECT_VERSION}\";WG_RELEASE_YEAR=\"${WG_RELEASE_YEAR}\"")
 add_library(wetgran_provenance STATIC src/support/provenance.cpp)
 target_include_directories(wetgran_provenance PUBLIC include)
 target_link_libraries(wetgran_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE wetgran_engine wetgran_warnings)

@@ -118,6 +118,36 @@ class Client:
         """GET /v1/runs/{id}/result: the whole result document of a done run."""
         return self._json("GET", "/v1/runs/" + urllib.parse.quote(id, safe="") + "/result")
 
+    def runs(self, limit=None, cursor=None, **filters):
+        """GET /v1/runs: {"runs": [...], "next_cursor"} in submission order; run filters as keywords (state,
+        protocol, phi, eps, L, shear_rate, sweep, ... as GET /v1/runs takes them), limit 1..1000 (default 100).
+        Pass next_cursor back as cursor for the next page."""
+        return self._json("GET", "/v1/runs", dict(limit=limit, cursor=cursor, **filters))
+
+    def cancel(self, id):
+        """DELETE /v1/runs/{id}: a queued or running run becomes cancelled. Returns its run record; an ApiError
+        with status 409 when it has already ended, 404 for an unknown id."""
+        return self._json("DELETE", "/v1/runs/" + urllib.parse.quote(id, safe=""))
+
+    def retry(self, id):
+        """POST /v1/runs/{id}/retry: a failed or cancelled run is queued again (from its checkpoint, if any).
+        Returns its run record; an ApiError with status 409 for a run in another state."""
+        return self._json("POST", "/v1/runs/" + urllib.parse.quote(id, safe="") + "/retry")
+
+    def sweeps(self, limit=None, cursor=None):
+        """GET /v1/sweeps: {"sweeps": [...], "next_cursor"} in creation order, without their run records."""
+        return self._json("GET", "/v1/sweeps", {"limit": limit, "cursor": cursor})
+
+    def cancel_sweep(self, id):
+        """DELETE /v1/sweeps/{id}: the sweep's queued and running runs are cancelled, its other runs left as they
+        are. Returns {id, action: "cancel", changed, unchanged, runs: [ids changed]}."""
+        return self._json("DELETE", "/v1/sweeps/" + urllib.parse.quote(id, safe=""))
+
+    def retry_sweep(self, id):
+        """POST /v1/sweeps/{id}/retry: the sweep's failed and cancelled runs are queued again. Returns
+        {id, action: "retry", changed, unchanged, runs: [ids changed]}."""
+        return self._json("POST", "/v1/sweeps/" + urllib.parse.quote(id, safe="") + "/retry")
+
     def sweep_status(self, id, runs=True):
         """GET /v1/sweeps/{id}: counts per state, total, finished, progress and (with runs) the run records."""
         return self._json("GET", "/v1/sweeps/" + urllib.parse.quote(id, safe=""), {"runs": runs})
@@ -246,6 +276,17 @@ class Client:
     def bands(self, eps, L, phi=None, **analysis):
         """GET /v1/shear-bands at (eps, L[, phi]); analysis options filter, threshold, window."""
         return self._json("GET", "/v1/shear-bands", dict(eps=eps, L=L, phi=phi, **analysis))
+
+    def critical_forces(self, phi=None, eps=None, L=None):
+        """GET /v1/critical-forces: {"points": [...]}, the critical-force document of each (phi, eps, L) of the
+        done cosine runs (F_c, F_c_err, nu_cosine, nu_theory, nu_shear, ratio, ramps, fixed_force, warnings);
+        each given parameter selects, a parameter left out takes every value."""
+        return self._json("GET", "/v1/critical-forces", dict(phi=phi, eps=eps, L=L))
+
+    def universality(self, L=None):
+        """GET /v1/universality: every point with a critical force (of box size L, or every L) and the theory's
+        B fitted to them (B, B_err, chi2_dof, points_used, B_paper, warnings); B is None without points."""
+        return self._json("GET", "/v1/universality", dict(L=L))
 
     def export(self, sweep=None, per="snapshot", as_frame=False, **filters):
         """GET /v1/export: the tidy table of the done runs of a sweep or of the run filters (docs/api.md, Export).

@@ -1,6 +1,8 @@
 // Exit codes 2 (usage) and 5 (unreachable) and their messages; exit 1 with the server's problem detail.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <thread>
 
 #include "cli_harness.h"
@@ -14,6 +16,7 @@ TEST(CliUsage, HelpAndVersionExitZero) {
   EXPECT_EQ(r.code, 0) << r.all();
   for (const char* c : {"submit", "sweep", "status", "fetch", "fit", "bands", "cancel", "list", "retry"})
     EXPECT_TRUE(has(r.out, c)) << c;
+  EXPECT_TRUE(has(r.out, "4 no runs match (fit, bands, critical, universality, list)")) << r.out;  // docs/exit-codes.md
   r = run_cli({"sweep", "--help"});
   EXPECT_EQ(r.code, 0);
   EXPECT_TRUE(has(r.out, "--strain-skip"));
@@ -139,7 +142,17 @@ TEST(CliCite, PrintsBibtexForThePaperAndTheSoftware) {
   EXPECT_TRUE(has(r.out, "@article{Rahbari2015ArrestStress,")) << r.out;
   EXPECT_TRUE(has(r.out, "doi     = {10.1103/PhysRevE.91.062201}")) << r.out;
   EXPECT_TRUE(has(r.out, "@software{wetgran,")) << r.out;
-  EXPECT_TRUE(has(r.out, std::string("version = {") + wetgran::kEngineVersion + "}")) << r.out;
+  // One version in `version`: the programs' (wgclient --version); the engine's is named as such in the note.
+  const auto v = run_cli({"--version"});
+  ASSERT_EQ(v.out.rfind("wgclient ", 0), 0u) << v.out;
+  const std::string program_version = v.out.substr(9, v.out.find_first_of(" \n", 9) - 9);
+  EXPECT_TRUE(has(r.out, "version = {" + program_version + "}")) << r.out;
+  EXPECT_TRUE(has(r.out, std::string("engine version ") + wetgran::kEngineVersion + " ")) << r.out;
+  EXPECT_TRUE(has(r.out, "author  = {{The wetgran developers}}")) << r.out;
+  const auto year = r.out.find("year    = {");
+  ASSERT_NE(year, std::string::npos) << r.out;
+  const std::string y = r.out.substr(year + 11, 5);
+  EXPECT_TRUE(y.size() == 5 && y[4] == '}' && std::all_of(y.begin(), y.begin() + 4, ::isdigit)) << y;
   int depth = 0, entries = 0;
   for (char c : r.out) {
     depth += (c == '{') - (c == '}');

@@ -147,6 +147,65 @@ class ClientTest(unittest.TestCase):
             self.client.extend(parent["id"], strain=params["strain"] + 0.5 * spacing)
         self.assertEqual((e.exception.status, e.exception.field), (400, "strain"))
 
+    def test_list_calls(self):
+        # Pages of two of the sweep's done runs, followed by their cursors, give the sweep's runs once each.
+        seen, cursor = [], None
+        while True:
+            page = self.client.runs(sweep=self.sweep["id"], state="done", limit=2, cursor=cursor)
+            self.assertLessEqual(len(page["runs"]), 2)
+            seen += [r["id"] for r in page["runs"]]
+            cursor = page["next_cursor"]
+            if cursor is None:
+                break
+        self.assertEqual(sorted(seen), sorted(r["id"] for r in self.done["runs"]))
+        self.assertEqual(self.client.runs(sweep=self.sweep["id"], state="failed")["runs"], [])
+        self.assertIn(self.sweep["id"], [s["id"] for s in self.client.sweeps()["sweeps"]])
+
+    def test_cancel_and_retry_a_run(self):
+        run = self.client.submit(phi=0.7, eps=0.05, shear_rate=0.1, L=8, strain=400, seed=97)
+        self.assertEqual(self.client.cancel(run["id"])["state"], "cancelled")
+        self.assertEqual(self.client.run(run["id"])["state"], "cancelled")
+        with self.assertRaises(wetgran.ApiError) as e:
+            self.client.cancel(run["id"])
+        self.assertEqual((e.exception.status, e.exception.field), (409, "state"))
+        self.assertIn(self.client.retry(run["id"])["state"], ("queued", "running"))
+        with self.assertRaises(wetgran.ApiError) as e:
+            self.client.retry(run["id"])
+        self.assertEqual(e.exception.status, 409)
+        self.assertEqual(self.client.cancel(run["id"])["state"], "cancelled")
+
+    def test_cancel_and_retry_a_sweep(self):
+        sweep = self.client.sweep(phi=0.7, eps=0.05, L=8, shear_rate=0.1, seeds=[95, 96], strain=400)
+        cancelled = self.client.cancel_sweep(sweep["id"])
+        self.assertEqual((cancelled["action"], cancelled["changed"]), ("cancel", 2))
+        self.assertEqual(self.client.sweep_status(sweep["id"], runs=False)["counts"].get("cancelled"), 2)
+        retried = self.client.retry_sweep(sweep["id"])
+        self.assertEqual((retried["action"], retried["changed"]), ("retry", 2))
+        self.assertEqual(sorted(retried["runs"]), sorted(cancelled["runs"]))
+        self.assertEqual(self.client.cancel_sweep(sweep["id"])["changed"], 2)
+        with self.assertRaises(wetgran.ApiError) as e:
+            self.client.cancel_sweep("s999")
+        self.assertEqual(e.exception.status, 404)
+
+    def test_critical_forces_and_universality(self):
+        # Two decreasing ramps (2 seeds each) of the cosine protocol at one point (docs/api.md's example).
+        sweep = self.client.sweep(protocol="cosine", phi=0.7, eps=0.05, L=8, force_amplitude=0,
+                                  force_start=[0.05, 0.04], ramp_time=50, time=50, time_skip=0, seeds=2)
+        done = self.client.wait(sweep["id"], progress=False, timeout=120, poll=0.2)
+        self.assertEqual(done["counts"].get("done"), 4)
+        points = self.client.critical_forces(phi=0.7, eps=0.05, L=8)["points"]
+        self.assertEqual(len(points), 1)
+        point = points[0]
+        self.assertEqual((point["phi"], point["eps"], point["L"]), (0.7, 0.05, 8))
+        # F_c is read from the slowest ramp (force_start 0.04): its two seeds.
+        slowest = sorted(r["id"] for r in done["runs"] if r["params"]["force_start"] == 0.04)
+        self.assertEqual(sorted(point["run_ids"]), slowest)
+        self.assertEqual(len(point["ramps"]), 2)
+        self.assertEqual(self.client.critical_forces(phi=0.5)["points"], [])
+        universality = self.client.universality(L=8)
+        self.assertEqual([p["L"] for p in universality["points"]], [8])
+        self.assertIsNone(self.client.universality(L=99)["B"])
+
     def test_wait_times_out(self):
         run = self.client.submit(phi=0.7, eps=0.05, shear_rate=0.1, L=8, strain=200, seed=99)
         with self.assertRaises(TimeoutError):

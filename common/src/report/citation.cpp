@@ -18,15 +18,28 @@ std::string paper_bibtex() {
          "}\n";
 }
 
+// Set by common/CMakeLists.txt on this file.
+#ifndef WG_PROGRAM_VERSION
+#define WG_PROGRAM_VERSION "unknown"
+#endif
+#ifndef WG_RELEASE_YEAR
+#define WG_RELEASE_YEAR "unknown"
+#endif
+
+// The software's version is the programs' (wgsim, wgserverd, wgclient --version); the engine version, which
+// every result records and which changes whenever the same parameters would give other numbers, is named in
+// the note as the one to quote beside results.
 std::string software_bibtex() {
   const nlohmann::json p = build_provenance();
-  const std::string version = p["engine_version"].get<std::string>();
+  const std::string engine = p["engine_version"].get<std::string>();
   const std::string commit = p["build"]["commit"].get<std::string>();
   return "@software{wetgran,\n"
+         "  author  = {{The wetgran developers}},\n"
          "  title   = {wetgran: a simulation service for the rheology of wet granular matter},\n"
-         "  version = {" + version + "},\n"
-         "  note    = {engine version " + version + ", build " + commit +
-         "; model and analysis of Rahbari, Brinkmann and Vollmer, Phys. Rev. E 91, 062201 (2015)}\n"
+         "  year    = {" WG_RELEASE_YEAR "},\n"
+         "  version = {" WG_PROGRAM_VERSION "},\n"
+         "  note    = {programs version " WG_PROGRAM_VERSION ", engine version " + engine +
+         " (the results' engine_version), build " + commit + "; model and analysis of Rahbari, Brinkmann and Vollmer, Phys. Rev. E 91, 062201 (2015)}\n"
          "}\n";
 }
 
