@@ -49,8 +49,13 @@ void print_server_error(std::ostream& err, const ServerError& e) {
 }
 
 void print_unreachable(std::ostream& err, const UnreachableError& e) {
-  err << "wgclient: cannot reach the wetgran daemon at " << e.url() << " (" << e.reason() << ").\n"
-      << "The daemon may not be running. Start it with\n"
+  err << "wgclient: cannot reach the wetgran daemon at " << e.url() << " (" << e.reason() << ").\n";
+  if (e.unknown_host()) {
+    err << "That host name does not resolve: check --server (or WETGRAN_SERVER); the default is " << kDefaultServer
+        << ".\n";
+    return;
+  }
+  err << "The daemon may not be running. Start it with\n"
       << "  " << start_command(e.url()) << " &\n"
       << "or point wgclient at a running one with --server URL (or WETGRAN_SERVER).\n";
 }
@@ -62,7 +67,9 @@ nlohmann::json server_error_json(const ServerError& e) {
 }
 
 nlohmann::json unreachable_json(const UnreachableError& e) {
-  return {{"error", "unreachable"}, {"url", e.url()}, {"detail", e.reason()}, {"start", start_command(e.url())}};
+  nlohmann::json j = {{"error", "unreachable"}, {"url", e.url()}, {"detail", e.reason()}};
+  if (!e.unknown_host()) j["start"] = start_command(e.url());
+  return j;
 }
 
 }  // namespace wgclient

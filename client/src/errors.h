@@ -36,15 +36,21 @@ class ServerError : public std::runtime_error {
 };
 
 // No HTTP answer at all (connection refused, name not resolved, timeout, connection dropped): exit 3.
+// `unknown_host`: the URL's host name did not resolve, so no daemon can be started there as named.
 class UnreachableError : public std::runtime_error {
  public:
-  UnreachableError(std::string url, std::string reason)
-      : std::runtime_error("cannot reach " + url + ": " + reason), url_(std::move(url)), reason_(std::move(reason)) {}
+  UnreachableError(std::string url, std::string reason, bool unknown_host = false)
+      : std::runtime_error("cannot reach " + url + ": " + reason),
+        url_(std::move(url)),
+        reason_(std::move(reason)),
+        unknown_host_(unknown_host) {}
   const std::string& url() const { return url_; }
   const std::string& reason() const { return reason_; }
+  bool unknown_host() const { return unknown_host_; }
 
  private:
   std::string url_, reason_;
+  bool unknown_host_;
 };
 
 }  // namespace wgclient

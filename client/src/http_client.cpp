@@ -28,9 +28,11 @@ HttpClient::HttpClient(ServerUrl url, std::optional<std::string> token, std::chr
 
 namespace {
 
+constexpr char kCannotResolve[] = "cannot resolve host";
+
 UnreachableError unreachable(const ServerUrl& url, const char* what, const beast::error_code& ec) {
   std::string reason = ec == beast::error::timeout ? std::string("timed out") : ec.message();
-  return UnreachableError(url.text, std::string(what) + ": " + reason);
+  return UnreachableError(url.text, std::string(what) + ": " + reason, std::string_view(what) == kCannotResolve);
 }
 
 }  // namespace
@@ -42,7 +44,7 @@ HttpResponse HttpClient::get_streamed(const std::string& target,
   beast::error_code ec;
   tcp::resolver resolver(ioc);
   const auto endpoints = resolver.resolve(url_.host, url_.port, ec);
-  if (ec) throw unreachable(url_, "cannot resolve host", ec);
+  if (ec) throw unreachable(url_, kCannotResolve, ec);
   stream.expires_after(std::min<std::chrono::milliseconds>(timeout_, std::chrono::seconds(10)));
   stream.connect(endpoints, ec);
   if (ec) throw unreachable(url_, "cannot connect", ec);
@@ -91,7 +93,7 @@ HttpResponse HttpClient::request(std::string_view method, const std::string& tar
 
   tcp::resolver resolver(ioc);
   const auto endpoints = resolver.resolve(url_.host, url_.port, ec);
-  if (ec) throw fail("cannot resolve host");
+  if (ec) throw fail(kCannotResolve);
   stream.expires_after(std::min<std::chrono::milliseconds>(timeout_, std::chrono::seconds(10)));
   stream.connect(endpoints, ec);
   if (ec) throw fail("cannot connect");

@@ -217,6 +217,7 @@ TEST(FitPoint, TooFewRunsAtARateIsAClearErrorUnlessSkipped) {
     FAIL() << "fitted a rate with one run";
   } catch (const wa::InsufficientDataError& e) {
     EXPECT_NE(std::string(e.what()).find("shear rate 0.2: fewer than 2 runs"), std::string::npos) << e.what();
+    EXPECT_TRUE(e.sparse_rates());  // skipping the sparse rate leaves three: a fit
   }
   wa::FitOptions skip;
   skip.skip_sparse_rates = true;
@@ -225,6 +226,27 @@ TEST(FitPoint, TooFewRunsAtARateIsAClearErrorUnlessSkipped) {
   EXPECT_EQ(doc["shear_rate_window"]["max"], 0.1);
   EXPECT_FALSE(doc["shear_rates"].back()["fitted"].get<bool>());
   EXPECT_FALSE(doc["warnings"].empty());
+}
+
+// Skipping the sparse rates cannot help when fewer than three rates would remain: the error is then the
+// missing shear rates (not flagged as sparse, so no front end suggests skip_sparse), naming the sparse ones too.
+TEST(FitPoint, TooFewRunsWhereSkippingCannotHelpIsTooFewShearRates) {
+  std::mt19937_64 rng(1);
+  auto runs = synth::noisy_digests({}, {0.05, 0.1}, 5, 0.002, rng);
+  const auto lonely = synth::noisy_digests({}, {0.2}, 1, 0.002, rng);
+  runs.insert(runs.end(), lonely.begin(), lonely.end());
+  try {
+    wa::fit_point(runs, {});
+    FAIL() << "fitted two shear rates";
+  } catch (const wa::InsufficientDataError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("too few shear rates: ", 0), 0u) << what;
+    EXPECT_NE(what.find("shear rate 0.2: fewer than 2 runs"), std::string::npos) << what;
+    EXPECT_FALSE(e.sparse_rates()) << what;
+  }
+  wa::FitOptions skip;
+  skip.skip_sparse_rates = true;
+  EXPECT_THROW(wa::fit_point(runs, skip), wa::InsufficientDataError);
 }
 
 TEST(FitPoint, ShearRateWindowRestrictsTheFit) {

@@ -184,4 +184,22 @@ TEST(CliServerErrors, ARangeErrorSaysWhenTheValueIsADefault) {
                "--strain", "1"});
   EXPECT_EQ(r.code, 1) << r.all();
   EXPECT_TRUE(has(r.err, "(not given: the value is its default")) << r.err;
+  // A required parameter left out has no default to speak of (the cosine protocol's force_amplitude).
+  r = run_cli({"--server", idle.url(), "submit", "--protocol", "cosine", "--phi", "0.7", "--eps", "0.05"});
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_TRUE(has(r.err, "field:   force_amplitude (option --force-amplitude) (not given: it has no default; give it)"))
+      << r.err;
+  EXPECT_FALSE(has(r.err, "the value is its default")) << r.err;
+}
+
+// A host name that does not resolve is a typo to fix, not a daemon to start there.
+TEST(CliUnreachable, AnUnknownHostIsNotToldToStartADaemon) {
+  const auto r = run_cli({"--server", "http://no-such-host.invalid:8080", "list"});
+  EXPECT_EQ(r.code, 5) << r.all();
+  EXPECT_TRUE(has(r.err, "cannot resolve host")) << r.err;
+  EXPECT_TRUE(has(r.err, "does not resolve")) << r.err;
+  EXPECT_FALSE(has(r.err, "wgserverd")) << r.err;
+  const auto j = run_cli({"--server", "http://no-such-host.invalid:8080", "--json", "list"});
+  EXPECT_EQ(j.code, 5) << j.all();
+  EXPECT_FALSE(has(j.out, "\"start\"")) << j.out;
 }

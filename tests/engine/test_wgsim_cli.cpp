@@ -178,6 +178,20 @@ TEST(WgsimCli, UnstableRunExitsOneWithReason) {
   EXPECT_NE(j["error"].get<std::string>().find("step"), std::string::npos);
 }
 
+// A run stopped by the energy guard says that its tolerance was reached (with the error and dt), not a guess
+// at the cause: the tolerance may be what is too tight.
+TEST(WgsimCli, EnergyGuardNamesTheToleranceReached) {
+  const fs::path out = temp_dir() / "energy_tol.json";
+  const auto o = run(std::string(kTiny) + " --energy-tol 1e-12 --out " + out.string() + " -q");
+  EXPECT_EQ(o.code, 1) << o.output;
+  const auto j = nlohmann::json::parse(std::ifstream(out));
+  EXPECT_EQ(j["status"], "failed");
+  const std::string error = j["error"];
+  EXPECT_NE(error.find("energy_tol reached: the energy-ledger error "), std::string::npos) << error;
+  EXPECT_NE(error.find("exceeds energy_tol 1e-12"), std::string::npos) << error;
+  EXPECT_EQ(error.find("likely"), std::string::npos) << error;
+}
+
 TEST(WgsimCli, SpecsBeyondTheEngineAreRefusedNamingTheField) {
   // Each of these is beyond what the engine can compute: a runaway time step, or a step count beyond the limit.
   const fs::path out = temp_dir() / "refused.json";

@@ -81,18 +81,24 @@ std::vector<const RatePoint*> select_rates(const std::vector<RatePoint>& rates, 
     else
       warnings.push_back(line + " (left out of the fit)");
   }
-  if (!sparse.empty())
-    throw InsufficientDataError(
-        "too few runs: " + sparse + " (a standard error across runs needs " + std::to_string(kMinRunsPerRate) + ")",
-        true);
-  if (fitted.size() < static_cast<std::size_t>(kMinShearRates)) {
+  const bool enough_rates = fitted.size() >= static_cast<std::size_t>(kMinShearRates);
+  std::string too_few_rates;
+  if (!enough_rates) {
     std::string have;
     for (const RatePoint* p : fitted) have += (have.empty() ? "" : ", ") + number(p->shear_rate);
-    throw InsufficientDataError("too few shear rates: the fit needs at least " + std::to_string(kMinShearRates) +
-                                " with " + std::to_string(kMinRunsPerRate) +
-                                "+ runs with accepted snapshots each, got " + std::to_string(fitted.size()) +
-                                (have.empty() ? "" : " (" + have + ")"));
+    too_few_rates = "too few shear rates: the fit needs at least " + std::to_string(kMinShearRates) + " with " +
+                    std::to_string(kMinRunsPerRate) + "+ runs with accepted snapshots each, got " +
+                    std::to_string(fitted.size()) + (have.empty() ? "" : " (" + have + ")");
   }
+  if (!sparse.empty()) {
+    const std::string too_few_runs =
+        "too few runs: " + sparse + " (a standard error across runs needs " + std::to_string(kMinRunsPerRate) + ")";
+    // Leaving the sparse rates out (skip_sparse_rates) makes a fit only when enough other rates remain; else
+    // the error is the missing rates, so that no front end suggests a switch that cannot help.
+    if (enough_rates) throw InsufficientDataError(too_few_runs, true);
+    throw InsufficientDataError(too_few_rates + "; " + too_few_runs);
+  }
+  if (!enough_rates) throw InsufficientDataError(too_few_rates);
   for (const RatePoint* p : fitted)
     for (Component c : kComponents)
       if (!(p->stress_of(c).err > 0))

@@ -79,6 +79,9 @@ std::string untyped_value_note(const nlohmann::json& request, const std::string&
   if (!request.is_object() || request.contains(field)) return {};
   const std::string preset = preset_setting(request, field);
   if (!preset.empty()) return "not given: set by preset '" + preset + "'; drop the preset and give it to change it";
+  const auto& table = run_parameters();
+  const auto it = std::find_if(table.begin(), table.end(), [&](const Parameter& p) { return p.name == field; });
+  if (it != table.end() && it->required()) return kRequiredValueNote;
   return kDefaultedValueNote;
 }
 

@@ -56,7 +56,8 @@ void Simulation::check_energy(std::int64_t n, double energy) {
   if (rel > spec_.energy_tol) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
-                  "energy-ledger error %.3g exceeds energy_tol %.3g (residual %.4g F_c D); dt %.4g is likely too large",
+                  "energy_tol reached: the energy-ledger error %.3g exceeds energy_tol %.3g (residual %.4g F_c D, "
+                  "dt %.4g)",
                   rel, spec_.energy_tol, res, dt_);
     fail(n, buf);
   }

@@ -51,8 +51,11 @@ std::string option_for_field(const std::vector<Parameter>& table, const std::str
 // Said after a range error in a value the user did not give (wgsim, wgclient): otherwise the error reads as a
 // mystery.
 inline constexpr const char* kDefaultedValueNote = "not given: the value is its default; give it to change it";
+// Said after the error of a required parameter (no default) that the user did not give.
+inline constexpr const char* kRequiredValueNote = "not given: it has no default; give it";
 // The note for an error in run parameter `field` of `request` (as sent, before its preset is expanded): empty
-// when the request gives the field; the preset that set it; else kDefaultedValueNote.
+// when the request gives the field; the preset that set it; kRequiredValueNote when the parameter has no
+// default; else kDefaultedValueNote.
 std::string untyped_value_note(const nlohmann::json& request, const std::string& field);
 
 }  // namespace wetgran::cli
