@@ -31,6 +31,8 @@ void print_bands_table(std::ostream& out, const wa::ShearBandsAnswer& bands) {
                    cell(r.accepted), cell(r.rejected)});
     }
     t.print(out);
+    for (const auto& p : bands.points())
+      for (const auto& w : p.warnings) out << "warning (phi " << sig(p.phi, 6) << "): " << w << "\n";
   }
   if (bands.missing)
     for (const auto& [phi, m] : *bands.missing)

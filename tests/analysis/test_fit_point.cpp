@@ -20,7 +20,7 @@ const std::vector<double> kRates = {0.02, 0.05, 0.1, 0.2};
 struct Truth {
   std::map<double, std::vector<double>> run_means_xy;  // per rate, runs with accepted snapshots
   std::map<double, long> accepted, rejected;
-  std::vector<double> rejected_fractions;  // ok runs
+  std::map<double, std::vector<double>> rejected_fractions;  // per rate, ok runs
 };
 
 // 4 rates x 4 seeds of 8 snapshots from the paper's flow curve with noise; snapshot 3 of odd seeds is
@@ -55,7 +55,7 @@ std::vector<wa::RunDigest> synthetic_point(Truth& truth, double phi = 0.78) {
       truth.run_means_xy[gd].push_back(sum / acc);
       truth.accepted[gd] += acc;
       truth.rejected[gd] += 8 - acc;
-      truth.rejected_fractions.push_back((8.0 - acc) / 8);
+      truth.rejected_fractions[gd].push_back((8.0 - acc) / 8);
       out.push_back(
           wa::digest_run(synth::result(p, snaps), {}, "gd" + std::to_string(gd) + "-s" + std::to_string(seed)));
     }
@@ -67,7 +67,7 @@ std::vector<wa::RunDigest> synthetic_point(Truth& truth, double phi = 0.78) {
   std::vector<json> snaps(6, synth::snapshot(4, synth::banded_profile(0.05, 20), {0.1, 0.01, 0.01, 0.1}));
   out.push_back(wa::digest_run(synth::result(banded, snaps), {}, "banded"));
   truth.rejected[0.05] += 6;
-  truth.rejected_fractions.push_back(1.0);
+  truth.rejected_fractions[0.05].push_back(1.0);
   synth::RunParams failed = banded;
   failed.shear_rate = 0.1;
   failed.status = "failed";
@@ -125,8 +125,15 @@ TEST(FitPoint, PointsAreMeansOverRunsWithCountsOfEverySnapshot) {
   EXPECT_EQ(doc["runs"]["without_accepted"], 1);
   EXPECT_EQ(doc["runs"]["used"], 16);
   EXPECT_EQ(doc["run_ids"].size(), 16u);
-  EXPECT_NEAR(doc["shear_band_probability"].get<double>(), synth::mean(truth.rejected_fractions), 1e-12);
-  EXPECT_NEAR(doc["shear_band_probability_err"].get<double>(), synth::stderr_of(truth.rejected_fractions), 1e-12);
+  // The shear-band probability: the rates' mean fractions with equal weights (docs/analysis.md).
+  double sum = 0, var = 0;
+  for (const auto& [gd, fractions] : truth.rejected_fractions) {
+    sum += synth::mean(fractions);
+    var += std::pow(synth::stderr_of(fractions), 2);
+  }
+  const double rates = static_cast<double>(truth.rejected_fractions.size());
+  EXPECT_NEAR(doc["shear_band_probability"].get<double>(), sum / rates, 1e-12);
+  EXPECT_NEAR(doc["shear_band_probability_err"].get<double>(), std::sqrt(var) / rates, 1e-12);
   EXPECT_FALSE(doc["warnings"].empty());
 }
 

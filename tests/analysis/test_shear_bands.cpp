@@ -21,7 +21,7 @@ wa::RunDigest run(double phi, double gd, std::uint64_t seed, int accepted, int r
 
 }  // namespace
 
-TEST(ShearBands, ProbabilityIsTheMeanRejectedFractionAcrossRuns) {
+TEST(ShearBands, ProbabilityIsTheEqualWeightMeanOverRatesOfTheMeanAcrossRuns) {
   // phi = 0.52: fractions 0.5, 1.0 at 0.02 and 0.75, 0.75 at 0.05; phi = 0.83: 0 and 0.25 at 0.02.
   const std::vector<wa::RunDigest> runs = {run(0.52, 0.02, 1, 5, 5), run(0.52, 0.02, 2, 0, 10),
                                            run(0.52, 0.05, 1, 1, 3), run(0.52, 0.05, 2, 1, 3),
@@ -31,12 +31,10 @@ TEST(ShearBands, ProbabilityIsTheMeanRejectedFractionAcrossRuns) {
   ASSERT_EQ(doc["points"].size(), 2u);
   const json& low = doc["points"][0];
   EXPECT_EQ(low["phi"], 0.52);
-  const std::vector<double> f = {0.5, 1.0, 0.75, 0.75};
-  const double m = (0.5 + 1.0 + 0.75 + 0.75) / 4;
-  double ss = 0;
-  for (double x : f) ss += (x - m) * (x - m);
-  EXPECT_NEAR(low["probability"].get<double>(), m, 1e-12);
-  EXPECT_NEAR(low["probability_err"].get<double>(), std::sqrt(ss / 3 / 4), 1e-12);
+  // Rates 0.75 +- 0.25 and 0.75 +- 0: the mean of the two, error sqrt(0.25^2 + 0^2) / 2.
+  EXPECT_NEAR(low["probability"].get<double>(), 0.75, 1e-12);
+  EXPECT_NEAR(low["probability_err"].get<double>(), 0.125, 1e-12);
+  EXPECT_TRUE(low["warnings"].empty()) << low["warnings"];
   EXPECT_NEAR(low["pooled_fraction"].get<double>(), 21.0 / 28, 1e-12);
   EXPECT_EQ(low["runs"], 4);
   EXPECT_EQ(low["accepted"], 7);
@@ -48,6 +46,28 @@ TEST(ShearBands, ProbabilityIsTheMeanRejectedFractionAcrossRuns) {
   EXPECT_NEAR(low["by_shear_rate"][1]["probability_err"].get<double>(), 0.0, 1e-12);
   EXPECT_EQ(low["by_shear_rate"][0]["runs_without_accepted"], 1);
   EXPECT_NEAR(doc["points"][1]["probability"].get<double>(), 0.125, 1e-12);
+}
+
+// The point's probability must not depend on how many runs each rate got: 12 runs at 0.05 with fraction 0.75
+// and 3 runs at 0.2 with fraction 0 give 0.375 (a mean over runs would give 0.6), with a warning naming the
+// uneven design; the per-rate values stay as they are.
+TEST(ShearBands, UnevenlySampledRatesWeighEquallyWithAWarning) {
+  std::vector<wa::RunDigest> runs;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) runs.push_back(run(0.75, 0.05, seed, 1, 3));
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) runs.push_back(run(0.75, 0.2, seed, seed == 1 ? 3 : 4, seed == 1 ? 1 : 0));
+  const json doc = wa::to_json(wa::shear_bands(runs, {}));
+  const json& p = doc["points"][0];
+  const double rare = 0.25 / 3, rare_err = std::sqrt((2 * rare * rare + (0.25 - rare) * (0.25 - rare)) / 2 / 3);
+  EXPECT_NEAR(p["probability"].get<double>(), (0.75 + rare) / 2, 1e-12);
+  EXPECT_NEAR(p["probability_err"].get<double>(), rare_err / 2, 1e-12);  // the 0.05 runs all agree: error 0
+  EXPECT_NEAR(p["by_shear_rate"][0]["probability"].get<double>(), 0.75, 1e-12);
+  EXPECT_NEAR(p["by_shear_rate"][1]["probability"].get<double>(), rare, 1e-12);
+  ASSERT_EQ(p["warnings"].size(), 1u) << p;
+  const std::string w = p["warnings"][0];
+  EXPECT_NE(w.find("unevenly sampled (12 runs at shear rate 0.05, 3 runs at shear rate 0.2)"), std::string::npos) << w;
+  // The same design evenly sampled (3 runs each) gives no warning.
+  runs.erase(runs.begin() + 3, runs.begin() + 12);
+  EXPECT_TRUE(wa::to_json(wa::shear_bands(runs, {}))["points"][0]["warnings"].empty());
 }
 
 TEST(ShearBands, SingleRunHasNoErrorAndFailedRunsAreCounted) {

@@ -170,11 +170,24 @@ TEST_F(CliSweeps, EmptyAnswersExitFourAndSayWhatIsThere) {
   EXPECT_TRUE(has(r.err, "no runs match")) << r.err;
 }
 
-TEST_F(CliSweeps, SparseRatesHintNamesTheClientsFlag) {
-  const auto r1 = cli(cat({"sweep", "--wait"}, {"--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1:0.3:0.1", "--L",
-                                                "8", "--seeds", "1", "--strain", "1", "--strain-skip", "0.5",
-                                                "--snapshots", "5"}));
+// One run at each of three rates: skipping the sparse rates would leave none, so nothing suggests it. Then
+// two runs at each of those and one at a fourth: leaving the fourth out makes a fit, and the hint names
+// the client's own flag.
+TEST_F(CliSweeps, SparseRatesHintOnlyWhereSkippingHelpsAndNamesTheClientsFlag) {
+  const std::vector<std::string> one_seed = {"--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1:0.3:0.1", "--L", "8",
+                                             "--seeds", "1", "--strain", "1", "--strain-skip", "0.5", "--snapshots", "5"};
+  const auto r1 = cli(cat({"sweep", "--wait"}, one_seed));
   ASSERT_EQ(r1.code, 0) << r1.all();
+  for (const char* format : {"table", "json"}) {
+    const auto r = cli(cat({"fit", "--threshold", "100", "--format", format}, kPoint));
+    EXPECT_EQ(r.code, 1) << r.all();
+    EXPECT_TRUE(has(r.out + r.err, "too few shear rates")) << r.all();
+    EXPECT_FALSE(has(r.out + r.err, "skip-sparse")) << r.all();
+    EXPECT_FALSE(has(r.out + r.err, "skip_sparse")) << r.all();
+  }
+  run_grid();
+  const auto extra = cli(cat({"submit", "--wait"}, wgtest::tiny_run_args(0.4, 1)));
+  ASSERT_EQ(extra.code, 0) << extra.all();
   for (const char* format : {"table", "json"}) {
     const auto r = cli(cat({"fit", "--threshold", "100", "--format", format}, kPoint));
     EXPECT_EQ(r.code, 1) << r.all();
@@ -182,6 +195,7 @@ TEST_F(CliSweeps, SparseRatesHintNamesTheClientsFlag) {
     EXPECT_TRUE(has(shown, "--skip-sparse")) << shown;
     EXPECT_FALSE(has(r.out + r.err, "skip_sparse_rates")) << r.all();
   }
+  EXPECT_EQ(cli(cat({"fit", "--threshold", "100", "--skip-sparse"}, kPoint)).code, 0);
 }
 
 TEST_F(CliSweeps, FitTable) {
@@ -244,6 +258,18 @@ TEST_F(CliSweeps, BandsInThreeFormats) {
   EXPECT_EQ(rows[0][4], "probability");
   EXPECT_EQ(std::stod(rows[1][4]), 1.0);
   EXPECT_EQ(cli({"--json", "bands", "--eps", "0.05", "--L", "8", "--format", "csv"}).code, 2);
+}
+
+// Seven runs at one shear rate and two at the others: the table names the uneven design under the point.
+TEST_F(CliSweeps, BandsWarnOfUnevenlySampledShearRates) {
+  run_grid();
+  const auto r = cli({"sweep", "--wait", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1", "--L", "8", "--seeds",
+                      "7", "--strain", "1", "--strain-skip", "0.5", "--snapshots", "5"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  const auto b = cli({"bands", "--eps", "0.05", "--L", "8", "--filter", "local"});
+  ASSERT_EQ(b.code, 0) << b.all();
+  EXPECT_TRUE(has(b.out, "warning (phi 0.7): the shear rates are unevenly sampled (7 runs at shear rate 0.1, 2 runs at "
+                         "shear rate 0.2)")) << b.out;
 }
 
 // A cosine sweep end to end: the grid options of the cosine protocol as lists, the runs listed and shown

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <tuple>
 
 namespace wetgran::analysis {
@@ -77,11 +78,40 @@ std::vector<RatePoint> aggregate_by_shear_rate(std::span<const RunDigest> runs) 
 }
 
 Estimate band_probability(std::span<const RatePoint> rates) {
-  std::vector<double> fractions;
-  for (const auto& p : rates)
-    if (p.shear_rate > 0)
-      for (const RunDigest* d : p.ok) fractions.push_back(d->rejected_fraction());
-  return mean_with_stderr(fractions);
+  Estimate e;
+  double sum = 0, var = 0;
+  int k = 0;
+  bool every_rate_has_err = true;
+  for (const auto& p : rates) {
+    if (!(p.shear_rate > 0) || p.ok.empty()) continue;
+    ++k;
+    e.n += static_cast<int>(p.ok.size());
+    sum += p.band_probability.value;
+    every_rate_has_err = every_rate_has_err && p.band_probability.has_err();
+    if (p.band_probability.has_err()) var += p.band_probability.err * p.band_probability.err;
+  }
+  if (k == 0) return e;
+  e.value = sum / k;
+  if (every_rate_has_err) e.err = std::sqrt(var) / k;
+  return e;
+}
+
+std::optional<std::string> uneven_sampling_warning(std::span<const RatePoint> rates) {
+  const RatePoint *most = nullptr, *fewest = nullptr;
+  for (const auto& p : rates) {
+    if (!(p.shear_rate > 0) || p.ok.empty()) continue;
+    if (!most || p.ok.size() > most->ok.size()) most = &p;
+    if (!fewest || p.ok.size() < fewest->ok.size()) fewest = &p;
+  }
+  if (!most || most->ok.size() <= kUnevenSamplingRatio * fewest->ok.size()) return std::nullopt;
+  const auto rate = [](const RatePoint* p) {
+    std::ostringstream s;
+    s << p->ok.size() << " runs at shear rate " << p->shear_rate;
+    return s.str();
+  };
+  return "the shear rates are unevenly sampled (" + rate(most) + ", " + rate(fewest) +
+         "): the shear-band probability weights each rate equally, so its error is mostly that of the sparse "
+         "rates; compare the per-rate values";
 }
 
 }  // namespace wetgran::analysis

@@ -415,6 +415,7 @@ Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   const Estimate bands = band_probability(rates);
   fit.shear_band_probability = bands.value;
   fit.shear_band_probability_err = err_of(bands);
+  if (auto w = uneven_sampling_warning(rates)) fit.warnings.push_back(*w);
   fit.error_vs_cpu = error_vs_cpu_of(fitted, fit.sigma_a);
 
   if (counts.without_accepted > 0)

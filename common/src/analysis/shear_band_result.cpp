@@ -50,7 +50,8 @@ json to_json(const ShearBandPoint& p) {
           {"runs_failed", p.runs_failed},
           {"accepted", p.accepted},
           {"rejected", p.rejected},
-          {"by_shear_rate", std::move(by_rate)}};
+          {"by_shear_rate", std::move(by_rate)},
+          {"warnings", p.warnings}};
 }
 
 ShearBandPoint point_from_json(const json& j, const std::string& path) {
@@ -68,6 +69,7 @@ ShearBandPoint point_from_json(const json& j, const std::string& path) {
   const json& by_rate = jr::array(j, "by_shear_rate", path);
   for (std::size_t i = 0; i < by_rate.size(); ++i)
     p.by_shear_rate.push_back(rate_from_json(by_rate[i], jr::at(path, "by_shear_rate", i)));
+  p.warnings = jr::strings(j, "warnings", path);
   return p;
 }
 

@@ -42,6 +42,7 @@ ShearBands shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& 
     point.probability = overall.value;
     point.probability_err = err_of(overall);
     point.pooled_fraction = snapshots > 0 ? static_cast<double>(point.rejected) / snapshots : kUndefined;
+    if (auto w = uneven_sampling_warning(rates)) point.warnings.push_back(*w);
     out.points.push_back(std::move(point));
   }
   return out;

@@ -29,7 +29,7 @@ function probabilityPlot(el, ctx, data) {
     y: { label: 'shear-band probability', range: [-0.03, 1.03] },
     series,
     hlines: [{ y: 0, color: '#bbb' }, { y: 1, color: '#bbb' }],
-    caption: 'Fraction of snapshots rejected by the uniform-shear filter: mean over runs of each run\'s fraction, error bars the standard error across runs; all shear rates pooled.',
+    caption: 'Fraction of snapshots rejected by the uniform-shear filter: per shear rate the mean over runs of each run\'s fraction; per φ the shear rates weighted equally, error bars combining the rates\' standard errors across runs (the table gives each rate).',
   });
 }
 
@@ -40,8 +40,10 @@ function rateTable(d) {
     for (const r of p.by_shear_rate || [])
       rows += `<tr><td class="num">${p.phi}</td><td class="num">${r.shear_rate}</td><td class="num">${fmtPct(r.probability, r.probability_err)}</td>
         <td class="num">${r.runs}</td><td class="num">${r.accepted}/${r.rejected}</td></tr>`;
+  const warnings = (d.value.points || []).flatMap((p) => (p.warnings || []).map((w) => `<li>φ ${esc(p.phi)}: ${esc(w)}</li>`));
+  const list = warnings.length ? `<ul class="warnings" id="bands-warnings">${warnings.join('')}</ul>` : '';
   return rows ? scrollTable(`<table class="compact" id="bands-table"><thead><tr><th class="num">φ</th><th class="num">γ̇ (1/τ)</th><th class="num">probability</th>
-    <th class="num">runs</th><th class="num">acc./rej.</th></tr></thead><tbody>${rows}</tbody></table>`) : '';
+    <th class="num">runs</th><th class="num">acc./rej.</th></tr></thead><tbody>${rows}</tbody></table>`) + list : '';
 }
 
 // The judged snapshots of the daemon's acceptance document, with what the plots draw.

@@ -8,6 +8,7 @@
 #include <array>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <tuple>
@@ -88,8 +89,17 @@ struct RatePoint {
 // `runs`, which must outlive them.
 std::vector<RatePoint> aggregate_by_shear_rate(std::span<const RunDigest> runs);
 
-// Rejected fraction over all ok runs at positive shear rates (an unsheared box has no band to form):
-// the mean of each run's fraction, with the standard error across runs.
+// The shear-band probability of a point: the mean, with equal weights, of the per-rate probabilities
+// (RatePoint::band_probability) over the positive shear rates with ok runs (an unsheared box has no band to
+// form), so that the value does not depend on how many runs each rate got. Its error is
+// sqrt(sum_k err_k^2) / K over those K rates, NaN when a rate has fewer than 2 runs (no error of its own);
+// `n` counts the runs.
 Estimate band_probability(std::span<const RatePoint> rates);
+
+// A rate with more than this many times the ok runs of another makes the point "unevenly sampled".
+inline constexpr std::size_t kUnevenSamplingRatio = 3;
+// The warning for a point whose positive shear rates are unevenly sampled (naming the most and the least
+// sampled rate), or nothing.
+std::optional<std::string> uneven_sampling_warning(std::span<const RatePoint> rates);
 
 }  // namespace wetgran::analysis

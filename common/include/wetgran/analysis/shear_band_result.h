@@ -31,12 +31,15 @@ struct ShearBandPoint {
   int runs = 0, runs_failed = 0;
   long accepted = 0, rejected = 0;
   std::vector<ShearBandRate> by_shear_rate;
+  std::vector<std::string> warnings;  // e.g. unevenly sampled shear rates
 };
 
 struct ShearBands {
   FilterOptions filter;
   std::string method =
-      "rejected fraction of snapshots: mean over runs of each run's fraction, standard error across runs";
+      "rejected fraction of snapshots: per shear rate the mean over runs of each run's fraction with its "
+      "standard error across runs; per point the equal-weight mean over the shear rates, error "
+      "sqrt(sum of the rates' squared errors) / number of rates";
   std::vector<ShearBandPoint> points;  // sorted by L, eps, phi
 };
 

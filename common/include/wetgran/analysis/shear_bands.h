@@ -1,6 +1,7 @@
 // Shear-band probability (docs/analysis.md; paper Fig. 5b): the fraction of snapshots the uniform-shear filter
-// rejects, per (phi, eps, L) and per shear rate. Its uncertainty is the standard error across runs of
-// each run's rejected fraction — a shear band persists once formed, so a run's snapshots are one sample.
+// rejects, per shear rate and per (phi, eps, L). Per rate its uncertainty is the standard error across runs
+// of each run's rejected fraction — a shear band persists once formed, so a run's snapshots are one sample;
+// per point the rates weigh equally (band_probability, aggregate.h).
 #pragma once
 
 #include <vector>
