@@ -8,8 +8,23 @@
 #include <string>
 #include <string_view>
 
-// The checkpoint in `path`, or none when it cannot be read; `why` then says why.
-std::optional<std::string> read_checkpoint_file(const std::string& path, std::string& why);
+#include "wetgran/run_spec.h"
+
+// What is where a checkpoint should be: its bytes; nothing (no file there: the run simply starts from step 0);
+// or something that cannot be a checkpoint, which `problem` names without the path: a directory, a device, a
+// pipe or a socket, a file larger than `max_bytes`, a file that cannot be opened or read. Nothing larger than
+// `max_bytes` is read or allocated.
+struct CheckpointFileRead {
+  std::optional<std::string> bytes;
+  std::string problem;  // empty unless something unusable is there
+  bool absent() const { return !bytes && problem.empty(); }
+};
+CheckpointFileRead read_checkpoint_file(const std::string& path, std::uint64_t max_bytes);
+
+// The most bytes a checkpoint of run `spec` can have: four times the cost model's peak memory of the run plus
+// 64 MiB (a checkpoint is a copy of state the run holds in memory, so it is smaller than that memory; the
+// factor and the margin cover the model's error on small and large runs).
+std::uint64_t checkpoint_size_limit(const wetgran::RunSpec& spec);
 
 // Writes checkpoints to one file. A failed write is reported on stderr and the run goes on (the previous
 // checkpoint stays as it was).

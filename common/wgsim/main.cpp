@@ -191,18 +191,32 @@ int main(int argc, char** argv) {
         CheckpointFile(final_checkpoint_file).write(-1, bytes);
       };
     }
+    // What was where a checkpoint should be but could not be used: reported on stderr and, for the daemon to show
+    // in the run's record, in the result's checkpoint_note (docs/result-format.md). No file at all is no note
+    // for the run's own checkpoint (its first start), but is one for the final state of a run it extends.
+    std::vector<std::string> unused;
+    const auto not_used = [&](const std::string& file, const std::string& what, const std::string& why,
+                              bool parent_next) {
+      std::fprintf(stderr, "wgsim: %s not used: %s; %s\n", file.c_str(), why.c_str(),
+                   parent_next ? "continuing from the parent's final state instead" : "the run starts from step 0");
+      unused.push_back(what + why);
+    };
+    const std::uint64_t max_checkpoint_bytes = checkpoint_size_limit(rs);
     std::optional<std::string> resume_bytes;
     if (!resume_file.empty()) {
-      std::string why;
-      resume_bytes = read_checkpoint_file(resume_file, why);
-      if (!resume_bytes && !continuation) std::fprintf(stderr, "wgsim: %s; the run starts from step 0\n", why.c_str());
+      CheckpointFileRead read = read_checkpoint_file(resume_file, max_checkpoint_bytes);
+      if (read.absent() && !continuation)
+        std::fprintf(stderr, "wgsim: no checkpoint at %s; the run starts from step 0\n", resume_file.c_str());
+      if (!read.problem.empty()) not_used(resume_file, "", read.problem, continuation.has_value());
+      resume_bytes = std::move(read.bytes);
     }
+    constexpr const char* kParentState = "the final state of the run it extends: ";
     // The run's own checkpoint goes further than its parent's final state: the parent's is read only without it.
     if (continuation && !resume_bytes) {
-      std::string why;
-      continue_bytes = read_checkpoint_file(continue_file, why);
-      if (continue_bytes) continuation->checkpoint = *continue_bytes;
-      else std::fprintf(stderr, "wgsim: %s; the run starts from step 0\n", why.c_str());
+      CheckpointFileRead read = read_checkpoint_file(continue_file, max_checkpoint_bytes);
+      if (read.absent()) read.problem = "there is none";
+      if (read.bytes) continuation->checkpoint = *(continue_bytes = std::move(read.bytes));
+      else not_used(continue_file, kParentState, read.problem, false);
     }
     const auto started = std::chrono::system_clock::now();
     wetgran::RunResult res;
@@ -224,9 +238,8 @@ int main(int argc, char** argv) {
         break;
       } catch (const wetgran::CheckpointError& e) {
         if (k + 1 == starts.size()) throw;
-        std::fprintf(stderr, "wgsim: %s: %s; %s\n", starts[k].file.c_str(), e.what(),
-                     starts[k + 1].continuation ? "continuing from the parent's final state instead"
-                                                : "the run starts from step 0");
+        not_used(starts[k].file, starts[k].continuation ? kParentState : "", e.what(),
+                 starts[k + 1].continuation != nullptr);
       }
     }
     if (bar) std::fputc('\n', stderr);
@@ -238,6 +251,13 @@ int main(int argc, char** argv) {
     doc["provenance"]["continued_from"] =
         res.continued_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(res.continued_from);
     doc["provenance"]["pair_kernel"] = res.pair_kernel;
+    if (!unused.empty()) {
+      std::string note = "checkpoint not used: ";
+      for (std::size_t k = 0; k < unused.size(); ++k) note += (k ? "; " : "") + unused[k];
+      note += res.resumed_at_steps.empty() ? "; the run started from step 0"
+                                           : "; the run continued from the final state of the run it extends";
+      doc["checkpoint_note"] = note;
+    }
     const std::string text = doc.dump();
     if (out_file.empty()) {
       std::cout << text << '\n';

@@ -293,4 +293,14 @@ TEST(Checkpoint, CheckpointsOfAnotherFormatEngineOrRunAreRefused) {
                  "state cut short");
   expect_refused(spec, engine::seal_checkpoint(spec, {}, std::string(state) + "12345678"), "inconsistent",
                  "state too long");
+
+  // A state of another disk count than the run's box and packing fraction give is refused by that count, before
+  // any array is allocated for it. The state begins with the step (i64), the snapshots taken (u64) and N (i32).
+  std::string other_count(state);
+  std::int32_t disks = 0;
+  std::memcpy(&disks, other_count.data() + 16, sizeof disks);
+  ASSERT_EQ(disks, resume(spec, good).N);
+  disks += 1000000;
+  std::memcpy(other_count.data() + 16, &disks, sizeof disks);
+  expect_refused(spec, engine::seal_checkpoint(spec, {}, other_count), "disks, not the run's", "another disk count");
 }

@@ -357,7 +357,7 @@ bool wait_for_file(const fs::path& p) {
 // A result file without the timings and the resume record: what must equal the uninterrupted run's.
 nlohmann::json physics_of(const fs::path& p) {
   nlohmann::json j = nlohmann::json::parse(std::ifstream(p));
-  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance"}) j.erase(k);
+  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance", "checkpoint_note"}) j.erase(k);
   return j;
 }
 
@@ -458,4 +458,50 @@ TEST(WgsimCli, MissingCheckpointStartsFromZeroAndCheckpointFlagsAreChecked) {
   o = run("--help");
   for (const char* flag : {"--checkpoint ", "--checkpoint-every", "--resume", "starts from step 0"})
     EXPECT_NE(o.output.find(flag), std::string::npos) << flag << " in --help";
+}
+
+// Whatever is where the checkpoint should be but cannot be one starts the run from step 0, with the reason in the
+// result's checkpoint_note; nothing of it is read into memory. A run with no checkpoint at all has no note.
+TEST(WgsimCli, UnusableCheckpointStartsFromZeroWithANote) {
+  const fs::path dir = temp_dir() / "unusable";
+  fs::create_directories(dir);
+  const fs::path plain = dir / "plain.json", out = dir / "out.json";
+  auto o = run(std::string(kTiny) + " -q --out " + plain.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_FALSE(nlohmann::json::parse(std::ifstream(plain)).contains("checkpoint_note")) << "no note without one";
+  o = run(std::string(kTiny) + " -q --resume " + (dir / "nowhere.ckpt").string() + " --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_FALSE(nlohmann::json::parse(std::ifstream(out)).contains("checkpoint_note")) << "a first start: no note";
+
+  const fs::path a_directory = dir / "checkpoint.bin";
+  fs::create_directories(a_directory);
+  // Larger than any checkpoint of this run (a sparse file: it takes no space).
+  const fs::path huge = dir / "huge.ckpt";
+  std::ofstream(huge).close();
+  fs::resize_file(huge, 64ull << 30);
+  // The magic of a checkpoint and then bytes that are none.
+  const fs::path truncated = dir / "truncated.ckpt";
+  std::ofstream(truncated, std::ios::binary) << std::string("WGCKPT\r\n", 8) << std::string(100, 'x');
+  const std::vector<std::pair<fs::path, std::string>> cases = {
+      {a_directory, "it is a directory"},
+      {"/dev/zero", "not a regular file"},
+      {huge, "more than a checkpoint of this run can be"},
+      {truncated, "checkpoint refused"},
+  };
+  const nlohmann::json expected = physics_of(plain);
+  for (const auto& [path, reason] : cases) {
+    fs::remove(out);
+    o = run(std::string(kTiny) + " -q --resume " + path.string() + " --out " + out.string());
+    ASSERT_EQ(o.code, 0) << path << ": " << o.output;
+    EXPECT_EQ(o.output.find("bad_alloc"), std::string::npos) << o.output;
+    const auto result = nlohmann::json::parse(std::ifstream(out));
+    ASSERT_TRUE(result.contains("checkpoint_note")) << path;
+    const std::string note = result["checkpoint_note"];
+    EXPECT_EQ(note.rfind("checkpoint not used: ", 0), 0u) << note;
+    EXPECT_NE(note.find(reason), std::string::npos) << note;
+    EXPECT_NE(note.find("the run started from step 0"), std::string::npos) << note;
+    EXPECT_EQ(note.find(dir.string()), std::string::npos) << "the note names no path: " << note;
+    EXPECT_FALSE(result.contains("resumed_at_steps")) << path;
+    EXPECT_EQ(physics_of(out), expected) << path;
+  }
 }

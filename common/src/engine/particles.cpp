@@ -31,19 +31,14 @@ void Particles::save(StateWriter& w) const {
   for (const auto& v : extra) w.put(v);
 }
 
-void Particles::restore(StateReader& r) {
-  for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &radius, &mass, &inv_mass}) r.get(*v);
-  r.get(species);
+void Particles::restore(StateReader& r, std::size_t disks, std::size_t extra_arrays) {
+  for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &radius, &mass, &inv_mass}) r.get(*v, disks, "a particle array");
+  r.get(species, disks, "a particle array");
   const auto n_extra = r.get<std::uint64_t>();
-  if (n_extra > r.left()) StateReader::fail("integrator arrays");
+  if (n_extra != extra_arrays)
+    StateReader::fail(std::to_string(n_extra) + " integrator arrays, not " + std::to_string(extra_arrays));
   extra.resize(n_extra);
-  for (auto& v : extra) r.get(v);
-  const std::size_t n = x.size();
-  for (const auto* v : {&y, &vx, &vy, &fx, &fy, &radius, &mass, &inv_mass})
-    if (v->size() != n) StateReader::fail("particle arrays of different lengths");
-  if (species.size() != n) StateReader::fail("particle arrays of different lengths");
-  for (const auto& v : extra)
-    if (v.size() != n) StateReader::fail("integrator arrays of another length than the particles'");
+  for (auto& v : extra) r.get(v, disks, "an integrator array");
 }
 
 }  // namespace wetgran::engine

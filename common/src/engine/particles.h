@@ -23,10 +23,10 @@ struct Particles {
   void resize(int n);
   // Reorder every per-particle array: new index k holds old particle order[k].
   void permute(const std::vector<int>& order);
-  // Checkpoints: every array, in the current order. restore throws CheckpointError when the arrays
-  // disagree in length.
+  // Checkpoints: every array, in the current order. restore throws CheckpointError, before allocating
+  // anything for them, when the stored arrays are not `disks` long or not `extra_arrays` integrator arrays.
   void save(StateWriter& w) const;
-  void restore(StateReader& r);
+  void restore(StateReader& r, std::size_t disks, std::size_t extra_arrays);
 };
 
 }  // namespace wetgran::engine

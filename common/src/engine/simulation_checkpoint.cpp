@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "engine/packing.h"
 #include "engine/simulation.h"
 #include "wetgran/run_extension.h"
 
@@ -107,11 +108,16 @@ void Simulation::restore_state(StateReader& r) {
   r.get(res_.phi_actual);
   r.get(res_.n_a);
   r.get(res_.dt);
+  // The disk count follows from the box and the packing fraction: a state of another count is refused before
+  // its arrays are allocated.
+  const int disks = disk_count(spec_.phi, spec_.L);
+  if (res_.N != disks) StateReader::fail(std::to_string(res_.N) + " disks, not the run's " + std::to_string(disks));
+  const std::size_t integrator_arrays = spec_.integrator == wetgran::Integrator::Gear5 ? 8 : 0;
   const auto snapshots = r.get<std::uint64_t>();
   if (snapshots != next_snap_ || snapshots > snapshot_steps_.size()) StateReader::fail("the snapshot count");
   res_.snapshots.resize(snapshots);
   for (auto& s : res_.snapshots) get(r, s);
-  p_.restore(r);
+  p_.restore(r, static_cast<std::size_t>(disks), integrator_arrays);
   box_.restore(r);
   nl_.restore(r, p_.size());
   dynamics_.restore(r);
@@ -137,7 +143,6 @@ void Simulation::restore_state(StateReader& r) {
   if (step_ < 1 || step_ >= steps_total_) StateReader::fail("step " + std::to_string(step_) + " outside the run");
   if (res_.dt != dt_) StateReader::fail("another time step");
   if (p_.size() != res_.N || res_.N_small + res_.N_large != res_.N) StateReader::fail("the disk count");
-  const std::size_t integrator_arrays = spec_.integrator == wetgran::Integrator::Gear5 ? 8 : 0;
   if (p_.extra.size() != integrator_arrays) StateReader::fail("another integrator's arrays");
   if (next_snap_ > 0 && snapshot_steps_[next_snap_ - 1] > step_) StateReader::fail("a snapshot after its step");
   if (next_snap_ < snapshot_steps_.size() && snapshot_steps_[next_snap_] <= step_)

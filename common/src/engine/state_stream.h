@@ -83,6 +83,15 @@ class StateReader {
     v.resize(n);
     if (n > 0) std::memcpy(v.data(), take(n * sizeof(T)), n * sizeof(T));  // no null pointer into memcpy
   }
+  // A vector whose length the run's parameters fix (the disk count): a stored length that differs is refused
+  // before anything is allocated for it.
+  template <StateScalar T>
+  void get(std::vector<T>& v, std::uint64_t expected, const char* what) {
+    const std::uint64_t n = get<std::uint64_t>();
+    if (n != expected) fail(std::string(what) + " of " + std::to_string(n) + ", not " + std::to_string(expected));
+    pos_ -= sizeof(std::uint64_t);
+    get(v);
+  }
   template <StateScalar T, std::size_t N>
   void get(std::array<T, N>& v) {
     std::memcpy(v.data(), take(N * sizeof(T)), N * sizeof(T));
