@@ -219,6 +219,13 @@ HttpResponse Api::health() const {
     j["store_failing_since"] = iso8601(w.since);
     j["store_failed_writes"] = w.failures;
   }
+  const WorkerFaultState wf = queue_.worker_fault_state();
+  j["worker_start"] = wf.failing ? "failing" : "ok";
+  if (wf.failing) {
+    j["worker_reason"] = wf.reason;
+    j["worker_failing_since"] = iso8601(wf.since);
+    j["worker_failed_starts"] = wf.failures;
+  }
   j["uptime_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   j["auth"] = options_.token ? "bearer" : "none";
   return json_response(200, j);

@@ -39,6 +39,14 @@ struct ExecutorOutcome {
   bool has_result = false;
   nlohmann::json result;
   std::string error;
+  // Not empty: the job was not computed for a reason of this machine, not of the run -- the work directory cannot
+  // be written, the worker program is missing, a worker process cannot be started. The run goes back to the queue
+  // as it was, and the scheduler waits before it starts runs again (run_queue.h, Worker faults). This text says
+  // why without naming a path (the health report shows it); `error` has the details for the daemon's log.
+  std::string worker_fault;
+  // The worker ended "cancelled" by a SIGTERM or SIGINT the executor did not send (an administrator, a system
+  // tool): its checkpoint is kept, and the run is queued again to continue from it.
+  bool stopped_from_outside = false;
   double cpu_seconds = 0, wall_seconds = 0;  // as measured by the executor
 };
 

@@ -2,6 +2,7 @@
 
 #include "local_executor.h"
 #include "log.h"
+#include "worker_program.h"
 
 namespace wetgran::server {
 
@@ -9,6 +10,10 @@ std::unique_ptr<Executor> make_executor(const ExecutorConfig& config, ExecutorSi
   if (config.name == "local") {
     LocalOptions o = config.local;
     if (config.still_wanted) o.still_wanted = config.still_wanted;
+    // Checked once here, so that a daemon with a wrong --wgsim does not start at all (a worker program that goes
+    // away later is a worker fault: the runs wait for it).
+    if (config.workers > 0)
+      if (auto why = worker_program_problem(o.wgsim)) throw std::invalid_argument("--wgsim: " + *why);
     return std::make_unique<LocalExecutor>(config.workers, o, sink);
   }
   if (config.name != "slurm")

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <exception>
+#include <utility>
 #include <optional>
 
 #include "log.h"
@@ -51,6 +53,16 @@ bool LocalExecutor::interruption(const std::string& run_id) const {
     Log::warn("run " + run_id + ": cannot tell whether the run is still wanted (" + e.what() + ")");
     return true;
   }
+}
+
+std::string LocalExecutor::without_internal_paths(std::string text) const {
+  for (const auto& [dir, name] : {std::pair{options_.work_dir.string(), "<work-dir>"},
+                                  std::pair{options_.final_checkpoints.string(), "<final-checkpoints>"}}) {
+    if (dir.empty()) continue;
+    for (std::size_t at = text.find(dir); at != std::string::npos; at = text.find(dir, at + std::strlen(name)))
+      text.replace(at, dir.size(), name);
+  }
+  return text;
 }
 
 double LocalExecutor::cpu_limit_seconds(const RunSpec& spec) const {
@@ -124,10 +136,24 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
     out.result = {{"status", to_string(RunStatus::Cancelled)}};
     return out;
   }
+  const WorkerExtension extension = worker_extension(options_.final_checkpoints, job);
+  std::optional<WorkerProcess> started;
   try {
-    const WorkerExtension extension = worker_extension(options_.final_checkpoints, job);
-    WorkerProcess worker(options_.wgsim, options_.work_dir / job.run_id, to_json(job.spec), limits,
-                         options_.checkpoint_every_seconds, extension);
+    started.emplace(options_.wgsim, options_.work_dir / job.run_id, to_json(job.spec), limits,
+                    options_.checkpoint_every_seconds, extension);
+  } catch (const WorkerStartError& e) {
+    out.worker_fault = e.reason();
+    out.error = e.what();
+  } catch (const std::exception& e) {
+    out.worker_fault = "a worker cannot be started";
+    out.error = e.what();
+  }
+  if (!started) {
+    out.wall_seconds = std::chrono::duration<double>(clock::now() - wall0).count();
+    return out;
+  }
+  try {
+    WorkerProcess& worker = *started;
     bool over_wall = false;
     std::optional<clock::time_point> interrupted;  // when the worker got SIGTERM
     for (int tick = 0; !worker.wait(std::chrono::milliseconds(50)); ++tick) {
@@ -149,6 +175,14 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
       }
     }
     out = outcome_of(worker.exit(), limits);
+    const bool cancelled =
+        out.has_result && out.result.value("status", std::string()) == to_string(RunStatus::Cancelled);
+    if (cancelled && !interrupted && !worker.exit().killed_by_us) {
+      // A SIGTERM the daemon did not send (an administrator, a system tool): the worker wrote its checkpoint
+      // and a result "cancelled". The run is queued again and continues from that checkpoint.
+      worker.keep_checkpoint();
+      out.stopped_from_outside = true;
+    }
     if (over_wall) {
       out.has_result = false;
       out.error = "exceeded the wall-clock limit of " + std::to_string(static_cast<long>(wall_limit.count())) +
@@ -164,6 +198,8 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
     out.has_result = false;
     out.error = std::string("cannot run the worker: ") + e.what();
   }
+  started.reset();  // the directory goes (or only its checkpoint stays) before the outcome is reported
+  if (out.worker_fault.empty()) out.error = without_internal_paths(out.error);  // it may reach API clients
   out.wall_seconds = std::chrono::duration<double>(clock::now() - wall0).count();
   return out;
 }

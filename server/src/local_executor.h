@@ -5,7 +5,11 @@
 // its child at once, at any stage of the run. A run stopped while the store still wants it (the daemon
 // shuts down) is interrupted instead: its child gets SIGTERM, writes a checkpoint and exits (SIGKILL after
 // kWorkerStopGrace), and the checkpoint stays in the run's directory. A run interrupted so, or by a daemon
-// that was killed, continues from its last checkpoint when the next daemon computes it again.
+// that was killed, continues from its last checkpoint when the next daemon computes it again. A worker stopped
+// by a SIGTERM from someone else keeps its checkpoint too (ExecutorOutcome::stopped_from_outside). A worker that
+// cannot be started (work directory full or unwritable, --wgsim missing, no process) is reported as a worker
+// fault (ExecutorOutcome::worker_fault), not as the run's failure. No error text that reaches the store names
+// the work directory or the folder of final checkpoints.
 #pragma once
 
 #include <chrono>
@@ -65,6 +69,9 @@ class LocalExecutor final : public Executor {
   ExecutorOutcome execute(const ExecutorJob& job);
   // A stopped run is interrupted (kept for the next daemon), not cancelled: the store still wants it.
   bool interruption(const std::string& run_id) const;
+  // `text` with the work directory and the folder of final checkpoints named, not shown: a run's error
+  // reaches API clients.
+  std::string without_internal_paths(std::string text) const;
 
   std::size_t workers_;
   LocalOptions options_;

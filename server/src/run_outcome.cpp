@@ -22,9 +22,16 @@ RunOutcome make_run_outcome(const std::string& run_id, ExecutorOutcome outcome, 
   RunOutcome o;
   o.cpu_seconds = outcome.cpu_seconds;
   o.wall_seconds = outcome.wall_seconds;
+  if (!outcome.worker_fault.empty()) {
+    // Not the run's fault: it goes back to its place in the queue as if it had not been claimed.
+    o.kind = cancelled_by_user ? RunOutcome::Kind::Stopped : RunOutcome::Kind::Unclaimed;
+    o.requeued_because = outcome.worker_fault;
+    return o;
+  }
   if (!outcome.has_result) {
     o.kind = shutting_down && !cancelled_by_user ? RunOutcome::Kind::Requeued : RunOutcome::Kind::Failed;
     o.error = outcome.error;
+    o.requeued_because = "interrupted by shutdown";
     return o;
   }
   const std::string status_text = outcome.result.value("status", std::string(to_string(RunStatus::Failed)));
@@ -32,9 +39,12 @@ RunOutcome make_run_outcome(const std::string& run_id, ExecutorOutcome outcome, 
   if (auto it = outcome.result.find("cpu_seconds");
       it != outcome.result.end() && it->is_number() && it->get<double>() > 0)
     o.cpu_seconds = it->get<double>();
+  if (auto it = outcome.result.find("checkpoint_note"); it != outcome.result.end() && it->is_string())
+    o.note = it->get<std::string>();
   if (status == RunStatus::Ok) {
     try {
       o.completion = make_completion(std::move(outcome.result), run_id, o.cpu_seconds, o.wall_seconds);
+      o.completion->note = o.note;
       o.kind = RunOutcome::Kind::Done;
     } catch (const std::exception& e) {
       o.kind = RunOutcome::Kind::Failed;
@@ -42,6 +52,10 @@ RunOutcome make_run_outcome(const std::string& run_id, ExecutorOutcome outcome, 
     }
   } else if (status == RunStatus::Cancelled) {
     o.kind = cancelled_by_user ? RunOutcome::Kind::Stopped : RunOutcome::Kind::Requeued;
+    o.requeued_because = outcome.stopped_from_outside
+                             ? "its worker was stopped by a signal the daemon did not send; it continues from its "
+                               "checkpoint"
+                             : "interrupted by shutdown";
   } else {
     o.kind = RunOutcome::Kind::Failed;
     o.error = outcome.result.value("error", std::string());
@@ -59,14 +73,16 @@ void record_outcome(Store& store, const std::string& run_id, const RunOutcome& o
         Log::info("run " + run_id + " finished after it was cancelled; result discarded");
       return;
     case RunOutcome::Kind::Failed:
-      if (store.fail(run_id, o.error, o.cpu_seconds, o.wall_seconds))
+      if (store.fail(run_id, o.error, o.cpu_seconds, o.wall_seconds, o.note))
         Log::warn("run " + run_id + " running -> failed: " + o.error);
       return;
     case RunOutcome::Kind::Requeued:
-      if (store.requeue(run_id)) Log::info("run " + run_id + " running -> queued (interrupted by shutdown)");
+      if (store.requeue(run_id)) Log::info("run " + run_id + " running -> queued (" + o.requeued_because + ")");
       return;
     case RunOutcome::Kind::Unclaimed:
-      if (store.unclaim(run_id)) Log::debug("run " + run_id + " running -> queued (not started)");
+      if (store.unclaim(run_id))
+        Log::debug("run " + run_id + " running -> queued (not started" +
+                   (o.requeued_because.empty() ? "" : ": " + o.requeued_because) + ")");
       return;
     case RunOutcome::Kind::Stopped:
       Log::info("run " + run_id + " computation stopped (cancelled)");

@@ -15,13 +15,15 @@ struct RunOutcome {
   enum class Kind {
     Done,       // running -> done with `completion`
     Failed,     // running -> failed with `error`
-    Requeued,   // running -> queued: interrupted (by a shutdown); the attempt counts
-    Unclaimed,  // running -> queued: the computation never started; the attempt does not count
+    Requeued,   // running -> queued: interrupted (by a shutdown, or its worker by an outside signal); the attempt counts
+    Unclaimed,  // running -> queued: the computation never started (or a worker fault); the attempt does not count
     Stopped,    // nothing to record: a user cancelled the run and the store already says so
   };
   Kind kind = Kind::Failed;
   std::optional<Completion> completion;  // Done
   std::string error;                     // Failed
+  std::optional<std::string> note;       // Done, Failed: the result's checkpoint_note (RunRow::note)
+  std::string requeued_because;          // Requeued, Unclaimed: for the log line
   double cpu_seconds = 0, wall_seconds = 0;
 };
 

@@ -63,6 +63,8 @@ void RunQueue::dispatch_loop() {
 }
 
 bool RunQueue::claim_runs() {
+  // Workers cannot start: nothing is claimed until the back-off says (then one round of claims tries again).
+  if (worker_backoff_.active() && Backoff::Clock::now() < worker_backoff_.next_at()) return waiting_.empty();
   while (!stopping_ && waiting_.empty() && used_slots_locked() < executor_->slots()) {
     try {
       if (!dispatch_one()) break;  // with mu_ held: a cancel cannot slip between claim and stop flag
@@ -130,6 +132,7 @@ bool RunQueue::dispatch_one() {
   entry.slots = need;
   entry.started = std::chrono::steady_clock::now();
   entry.estimated_seconds = estimate_cost(*spec).cpu_seconds;
+  entry.probe = worker_backoff_.active();
   ExecutorJob job{row->id, *spec, entry.stop, std::nullopt};
   if (row->parent) {
     // The parent's parameters are stored and valid (its run was extended from them); without them the run
@@ -269,8 +272,24 @@ std::size_t RunQueue::outcomes_waiting() const {
 
 void RunQueue::on_progress(const std::string& run_id, const Progress& progress) {
   std::lock_guard<std::mutex> g(mu_);
-  if (auto it = live_.find(run_id); it != live_.end() && std::isfinite(progress.fraction))
-    it->second.progress = progress.fraction;
+  auto it = live_.find(run_id);
+  if (it == live_.end()) return;
+  worker_started_locked(it->second);
+  if (std::isfinite(progress.fraction)) it->second.progress = progress.fraction;
+}
+
+void RunQueue::worker_fault_locked(const ExecutorOutcome& outcome) {
+  worker_health_.failed(outcome.worker_fault, outcome.error);
+  // The runs claimed in one round fail together: they count as one failure of the back-off.
+  const auto now = Backoff::Clock::now();
+  if (!worker_backoff_.active() || now >= worker_backoff_.next_at()) worker_backoff_.failed(now);
+}
+
+void RunQueue::worker_started_locked(Live& entry) {
+  if (!entry.probe) return;
+  entry.probe = false;
+  worker_backoff_.reset();
+  worker_health_.succeeded();
 }
 
 void RunQueue::on_waiting(const std::string& run_id, bool waiting, const std::string& reason) {
@@ -286,8 +305,11 @@ void RunQueue::on_finished(const std::string& run_id, ExecutorOutcome outcome) {
   bool by_user = false, shutting_down = false;
   {
     std::lock_guard<std::mutex> g(mu_);
-    if (auto it = live_.find(run_id); it != live_.end()) by_user = it->second.cancelled_by_user;
+    auto it = live_.find(run_id);
+    if (it != live_.end()) by_user = it->second.cancelled_by_user;
     shutting_down = stopping_;
+    if (!outcome.worker_fault.empty()) worker_fault_locked(outcome);
+    else if (it != live_.end()) worker_started_locked(it->second);
   }
   auto w = std::make_shared<Waiting>();
   w->outcome = make_run_outcome(run_id, std::move(outcome), by_user, shutting_down);

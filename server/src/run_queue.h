@@ -14,6 +14,12 @@
 // record is kept in memory ("waiting") and recorded once the store can be written; meanwhile no new run
 // is claimed. While store writes fail, the dispatcher retries with exponential back-off (kStoreRetryFirst,
 // doubling, at most kStoreRetryCap); a write that succeeds elsewhere (an API request) ends the back-off.
+//
+// Worker faults (ExecutorOutcome::worker_fault: the work directory full or unwritable, the worker program
+// missing, no process): the run goes back to its place in the queue (its attempt does not count) and no run is
+// claimed until the back-off says (kWorkerRetryFirst, doubling, at most kWorkerRetryCap); the run claimed then
+// tries again. The episode, logged once and shown by GET /v1/health (worker_fault_state), ends when a run
+// claimed during it starts: it reports progress or ends without a worker fault.
 #pragma once
 
 #include <atomic>
@@ -32,6 +38,7 @@
 #include "run_outcome.h"
 #include "run_record.h"
 #include "store.h"
+#include "worker_health.h"
 
 namespace wetgran::server {
 
@@ -39,6 +46,8 @@ namespace wetgran::server {
 inline constexpr std::chrono::seconds kDispatchPoll{1};
 inline constexpr std::chrono::seconds kStoreRetryFirst{1};
 inline constexpr std::chrono::seconds kStoreRetryCap{30};
+inline constexpr std::chrono::seconds kWorkerRetryFirst{1};
+inline constexpr std::chrono::seconds kWorkerRetryCap{30};
 // An outcome the store refuses for another reason than a storage fault (a bug) is retried this many
 // times; a result is then recorded as the run's failure instead, anything else given up (the run stays
 // running in the store until the next start queues it again).
@@ -62,6 +71,8 @@ class RunQueue final : public ExecutorSink {
   std::size_t slots_in_use() const;
   // Outcomes kept in memory because the store could not record them yet.
   std::size_t outcomes_waiting() const;
+  // Whether workers can be started now (Worker faults above).
+  WorkerFaultState worker_fault_state() const { return worker_health_.state(); }
   std::string executor_name() const { return executor_ ? executor_->name() : "none"; }
   std::size_t slots() const { return executor_ ? executor_->slots() : 0; }
   // Stops dispatching new runs and asks the running ones to stop (they will be queued again); returns at once.
@@ -86,6 +97,7 @@ class RunQueue final : public ExecutorSink {
     bool cancelled_by_user = false;
     bool waiting = false;  // in the executor's own queue (Slurm PENDING), not yet computing
     std::string waiting_reason;
+    bool probe = false;  // claimed while workers could not start: its start ends that episode
   };
   struct Waiting {
     RunOutcome outcome;
@@ -112,6 +124,11 @@ class RunQueue final : public ExecutorSink {
   std::map<std::string, std::shared_ptr<Waiting>> waiting_;
   std::set<std::string> too_wide_;  // queued runs passed over because they need more slots than there are (logged)
   Backoff backoff_{kStoreRetryFirst, kStoreRetryCap};  // dispatcher thread only
+  Backoff worker_backoff_{kWorkerRetryFirst, kWorkerRetryCap};  // with mu_ held
+  WorkerHealth worker_health_;
+  // With mu_ held: a worker could not start (counted once per back-off step), or a probe started.
+  void worker_fault_locked(const ExecutorOutcome& outcome);
+  void worker_started_locked(Live& entry);
   bool wake_ = true;
   bool stopping_ = false;
   std::thread dispatcher_;

@@ -53,6 +53,7 @@ nlohmann::json run_record_json(const RunRow& r, const std::optional<LiveStatus>&
   j["attempts"] = r.attempts;
   j["sweeps"] = r.sweeps;
   j["parent"] = r.parent ? nlohmann::json(*r.parent) : nlohmann::json(nullptr);
+  j["note"] = r.note ? nlohmann::json(*r.note) : nlohmann::json(nullptr);
   return j;
 }
 

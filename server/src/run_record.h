@@ -37,6 +37,9 @@ struct RunRow {
   int attempts = 0;  // how many times the run was started
   std::vector<std::string> sweeps;
   std::optional<std::string> parent;  // the run this run extends (POST /v1/runs/{id}/extend)
+  // About the run's last computation, set when it ended done or failed: a checkpoint it could not use, so that
+  // it started from step 0 (the result's checkpoint_note). nullopt: nothing to say.
+  std::optional<std::string> note;
 };
 
 // What only the scheduler knows about a running run.

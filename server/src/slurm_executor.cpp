@@ -340,6 +340,7 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids, int cpus) {
     } catch (const std::exception& e) {
       ExecutorOutcome o;
       o.error = std::string("cannot prepare the run's spool directory: ") + e.what();
+      o.worker_fault = "the spool directory cannot be written";  // the run waits in the queue until it can
       finish(id, std::move(o));
       continue;
     }

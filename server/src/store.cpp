@@ -29,7 +29,7 @@ constexpr const char* kRunColumns =
     "SELECT r.seq, r.id, r.state, r.priority, r.params, r.created_at, r.started_at, r.finished_at, "
     "r.cpu_seconds, r.wall_seconds, r.error, r.attempts, "
     "(SELECT group_concat(s.id, ',') FROM sweep_runs sr JOIN sweeps s ON s.seq = sr.sweep_seq "
-    "WHERE sr.run_seq = r.seq), r.protocol, r.parent FROM runs r ";
+    "WHERE sr.run_seq = r.seq), r.protocol, r.parent, r.note FROM runs r ";
 
 RunRow read_run(const sql::Statement& st) {
   RunRow r;
@@ -51,6 +51,7 @@ RunRow read_run(const sql::Statement& st) {
   }
   r.protocol = protocol_from_string(st.get_text(13));
   if (!st.is_null(14)) r.parent = st.get_text(14);
+  if (!st.is_null(15)) r.note = st.get_text(15);
   return r;
 }
 
@@ -154,8 +155,13 @@ constexpr const char* kSchemaV4 = R"sql(
 ALTER TABLE runs ADD COLUMN parent TEXT;
 )sql";
 
+// Schema version 5: a note on the run's last computation (a checkpoint it could not use), NULL when none.
+constexpr const char* kSchemaV5 = R"sql(
+ALTER TABLE runs ADD COLUMN note TEXT;
+)sql";
+
 // kMigrations[v] migrates a store at schema version v to v + 1 (v = 0: an empty file).
-const std::vector<const char*> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3, kSchemaV4};
+const std::vector<const char*> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3, kSchemaV4, kSchemaV5};
 
 std::string state_str(RunState s) { return std::string(to_string(s)); }
 
@@ -669,9 +675,9 @@ std::optional<std::pair<double, double>> Store::complete_locked(const std::strin
   double phi = 0, eps = 0, L = 0, shear_rate = 0;
   {
     auto st = db.prepare(
-        "UPDATE runs SET state = 'done', finished_at = ?, cpu_seconds = ?, wall_seconds = ?, error = NULL "
+        "UPDATE runs SET state = 'done', finished_at = ?, cpu_seconds = ?, wall_seconds = ?, error = NULL, note = ? "
         "WHERE id = ? AND state = 'running' RETURNING seq, phi, eps, L, shear_rate");
-    st->bind(1, now_seconds()).bind(2, c.cpu_seconds).bind(3, c.wall_seconds).bind(4, id);
+    st->bind(1, now_seconds()).bind(2, c.cpu_seconds).bind(3, c.wall_seconds).bind(4, c.note).bind(5, id);
     if (!st->step()) return std::nullopt;
     seq = st->get_int(0);
     phi = st->get_double(1);
@@ -704,12 +710,13 @@ std::optional<std::pair<double, double>> Store::complete_locked(const std::strin
   return std::make_pair(eps, L);
 }
 
-bool Store::fail(const std::string& id, const std::string& error, double cpu_seconds, double wall_seconds) {
+bool Store::fail(const std::string& id, const std::string& error, double cpu_seconds, double wall_seconds,
+                 const std::optional<std::string>& note) {
   return with_writer([&](sql::Database& db) {
     auto st = db.prepare(
-        "UPDATE runs SET state = 'failed', error = ?, finished_at = ?, cpu_seconds = ?, wall_seconds = ? "
+        "UPDATE runs SET state = 'failed', error = ?, finished_at = ?, cpu_seconds = ?, wall_seconds = ?, note = ? "
         "WHERE id = ? AND state = 'running'");
-    st->bind(1, error).bind(2, now_seconds()).bind(3, cpu_seconds).bind(4, wall_seconds).bind(5, id).run();
+    st->bind(1, error).bind(2, now_seconds()).bind(3, cpu_seconds).bind(4, wall_seconds).bind(5, note).bind(6, id).run();
     return db.changes() > 0;
   });
 }

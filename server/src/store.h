@@ -49,6 +49,7 @@ struct Completion {
   double cpu_seconds = 0, wall_seconds = 0;
   std::array<std::optional<std::string>, kDigestVariants> digests;  // digest JSON per variant (shear runs)
   std::optional<std::string> cosine_digest;                          // the digest JSON of a cosine run
+  std::optional<std::string> note;  // the result's checkpoint_note: the run's record shows it (RunRow::note)
 };
 
 enum class SubmitKind { Created, Existing, Requeued };
@@ -144,7 +145,7 @@ struct StoreOptions {
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 4;
+  static constexpr int kSchemaVersion = 5;
   static constexpr std::int32_t kApplicationId = 0x57475244;  // "WGRD"
 
   // Opens or creates the store; takes an exclusive lock on it. Throws StoreError.
@@ -199,8 +200,9 @@ class Store {
   std::optional<RunRow> claim_next_if(const std::function<ClaimDecision(const RunRow&)>& decide);
   // running -> done with its result, frame and digests. False if the run is no longer running.
   bool complete(const std::string& id, const Completion& completion);
-  // running -> failed with its reason.
-  bool fail(const std::string& id, const std::string& error, double cpu_seconds, double wall_seconds);
+  // running -> failed with its reason (and the note on its computation, RunRow::note).
+  bool fail(const std::string& id, const std::string& error, double cpu_seconds, double wall_seconds,
+            const std::optional<std::string>& note = std::nullopt);
   // running -> queued (a run interrupted by a shutdown), keeping its place in the queue.
   bool requeue(const std::string& id);
   // running -> queued for a claim whose computation never started (attempts - 1), keeping its place.

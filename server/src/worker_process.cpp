@@ -20,6 +20,7 @@
 #include "wetgran/support/atomic_file.h"
 #include "wetgran/support/cpu_clock.h"
 #include "worker_files.h"
+#include "worker_program.h"
 
 extern char** environ;
 
@@ -41,6 +42,16 @@ std::string seconds_text(double s) {
   std::snprintf(buf, sizeof buf, "%.0f s", std::ceil(s));
   return buf;
 }
+
+// The error of a disk that takes no more writes (ENOSPC, EDQUOT, EROFS, EFBIG) that a worker's last message
+// names, as strerror words it; nullptr when it names none.
+const char* storage_fault_in(const std::string& text) {
+  for (int err : {ENOSPC, EDQUOT, EROFS, EFBIG})
+    if (text.find(std::strerror(err)) != std::string::npos) return std::strerror(err);
+  return nullptr;
+}
+
+std::string work_dir_fault(const std::string& why) { return "the work directory cannot be written (" + why + ")"; }
 
 bool mentions_allocation_failure(const std::string& text) {
   return text.find("bad_alloc") != std::string::npos || text.find("Cannot allocate memory") != std::string::npos ||
@@ -121,6 +132,19 @@ ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
     return o;
   }
   const std::string worker = e.log_tail.empty() ? std::string() : "; worker: " + e.log_tail;
+  const int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  // Faults of this machine, not of the run: the run is computed again once they are gone.
+  if (code == 127) {
+    o.worker_fault = "the worker program cannot be started";
+  } else if (WIFSIGNALED(st) && WTERMSIG(st) == SIGXFSZ) {
+    o.worker_fault = work_dir_fault("a file-size limit stops the worker's writes");
+  } else if (const char* disk = code > 0 && code != kExitUsage ? storage_fault_in(e.log_tail) : nullptr) {
+    o.worker_fault = work_dir_fault(disk);
+  }
+  if (!o.worker_fault.empty()) {
+    o.error = o.worker_fault + worker;
+    return o;
+  }
   if (WIFSIGNALED(st)) {
     const int sig = WTERMSIG(st);
     if (sig == SIGXCPU || (sig == SIGKILL && limits.cpu_seconds > 0 && e.cpu_seconds >= std::ceil(limits.cpu_seconds)))
@@ -130,13 +154,10 @@ ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
       o.error = "worker killed by " + signal_text(sig) + worker;
     return o;
   }
-  const int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   if (limits.memory_bytes > 0 && mentions_allocation_failure(e.log_tail))
     o.error = "exceeded the memory limit of " + mib(limits.memory_bytes) + worker;
   else if (code == kExitUsage)
     o.error = "invalid parameters" + (e.log_tail.empty() ? std::string() : ": " + e.log_tail);
-  else if (code == 127)
-    o.error = "cannot start the worker program" + worker;
   else
     o.error = "worker exited with code " + std::to_string(code) + " without a result" + worker;
   return o;
@@ -146,10 +167,24 @@ WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const n
                              const WorkerLimits& limits, double checkpoint_every_seconds,
                              const WorkerExtension& extension)
     : dir_(dir) {
+  if (auto why = worker_program_problem(wgsim)) throw WorkerStartError("the worker program cannot be executed", *why);
   // What an earlier attempt left goes, except its checkpoint, which this attempt continues from.
   clear_run_dir_but_checkpoint(dir_);
-  fs::create_directories(dir_);
-  write_worker_inputs(dir_, job, extension);
+  try {
+    fs::create_directories(dir_);
+    write_worker_inputs(dir_, job, extension);
+  } catch (const fs::filesystem_error& e) {
+    discard_inputs();
+    throw WorkerStartError(work_dir_fault(e.code().message()), e.what());
+  } catch (const std::exception& e) {
+    discard_inputs();
+    // write_atomically says "cannot write FILE (reason)": the reason is what the health report shows.
+    const std::string what = e.what();
+    const auto open = what.rfind(" ("), close = what.rfind(')');
+    const std::string why = open != std::string::npos && close == what.size() - 1 ? what.substr(open + 2, close - open - 2)
+                                                                                  : std::string("a write failed");
+    throw WorkerStartError(work_dir_fault(why), what);
+  }
 
   // Everything the child needs is prepared here: between fork and exec only async-signal-safe calls.
   const std::string program = wgsim.string(), dir_text = dir_.string(), log = (dir_ / "worker.log").string();
@@ -169,7 +204,11 @@ WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const n
   const pid_t parent = ::getpid();
 
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("cannot start a worker process: ") + std::strerror(errno));
+  if (pid < 0) {
+    const std::string why = std::strerror(errno);
+    discard_inputs();
+    throw WorkerStartError("a worker process cannot be started (" + why + ")", "fork: " + why);
+  }
   if (pid == 0) {
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
@@ -198,6 +237,12 @@ WorkerProcess::~WorkerProcess() {
   }
   std::error_code ec;
   if (!keep_checkpoint_ || !clear_run_dir_but_checkpoint(dir_)) fs::remove_all(dir_, ec);
+}
+
+void WorkerProcess::discard_inputs() const {
+  // A checkpoint of an earlier attempt stays for the next one; what this attempt wrote goes.
+  std::error_code ec;
+  if (!clear_run_dir_but_checkpoint(dir_)) fs::remove_all(dir_, ec);
 }
 
 bool WorkerProcess::wait(std::chrono::milliseconds timeout) {

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,18 @@ struct WorkerLimits {
   double cpu_seconds = 0;          // CPU time of the child (RLIMIT_CPU, rounded up to whole seconds); 0 = unlimited
 };
 
+// A worker that cannot be started for a reason of this machine, not of its run (ExecutorOutcome::worker_fault):
+// what() has the details (paths included), reason() says it without paths.
+class WorkerStartError : public std::runtime_error {
+ public:
+  WorkerStartError(std::string reason, const std::string& detail)
+      : std::runtime_error(detail), reason_(std::move(reason)) {}
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string reason_;
+};
+
 // How a child ended, as waitpid/wait4 reported it, plus what it left in its directory.
 struct WorkerExit {
   int wait_status = 0;            // as from waitpid
@@ -85,13 +98,16 @@ struct WorkerExit {
 // Turns a child's end into the executor's outcome: the result when the worker wrote one (ok, failed with the
 // engine's reason, cancelled), otherwise a failure naming the cause: "worker killed by signal 11 (SIGSEGV)",
 // "exceeded the CPU-time limit of 600 s", "exceeded the memory limit of 4096 MiB", "invalid parameters: ...".
+// A child that could not run its program (exit code 127), that could not write its files (its last message is
+// a full, read-only or over-quota disk's) or that a file-size limit stopped (SIGXFSZ) is a worker fault instead.
 ExecutorOutcome outcome_of(const WorkerExit& exit, const WorkerLimits& limits);
 
 class WorkerProcess {
  public:
   // Creates `dir` (emptying it, except for a checkpoint an earlier attempt of the run left), writes job.json
   // (and parent.json) and starts the child, checkpointing every `checkpoint_every_seconds` CPU seconds (0:
-  // never). Throws std::runtime_error when it cannot.
+  // never). Throws WorkerStartError when it cannot (the directory cannot be written, the program cannot be
+  // executed, no process can be started); what was written is removed then.
   WorkerProcess(const std::filesystem::path& wgsim, const std::filesystem::path& dir, const nlohmann::json& job,
                 const WorkerLimits& limits, double checkpoint_every_seconds, const WorkerExtension& extension = {});
   ~WorkerProcess();  // kills and reaps the child if it is still running, removes the directory (see keep_checkpoint)
@@ -112,6 +128,7 @@ class WorkerProcess {
   pid_t pid() const { return pid_; }
 
  private:
+  void discard_inputs() const;  // when the child cannot be started
   std::filesystem::path dir_;
   pid_t pid_ = -1;
   bool reaped_ = false;

@@ -2,24 +2,35 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
 namespace wetgran::support {
 
+namespace {
+// "cannot write FILE (the system's reason)", the reason being the error of the failed write.
+std::runtime_error write_error(const std::filesystem::path& file, int err) {
+  return std::runtime_error("cannot write " + file.string() + (err ? " (" + std::string(std::strerror(err)) + ")" : ""));
+}
+}  // namespace
+
 void write_atomically(const std::filesystem::path& path, const std::string& text) {
   // The process id keeps two writers of the same target (a daemon and its worker) off each other's file.
   const std::filesystem::path tmp = path.string() + ".tmp" + std::to_string(::getpid());
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    if (!out) throw write_error(tmp, errno);
     out << text;
     out.flush();
     if (!out) {
+      const int err = errno;
       out.close();
       std::error_code ec;
       std::filesystem::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + tmp.string());
+      throw write_error(tmp, err);
     }
   }
   try {
