@@ -15,7 +15,7 @@ struct RunOutcome {
   enum class Kind {
     Done,       // running -> done with `completion`
     Failed,     // running -> failed with `error`
-    Requeued,   // running -> queued: interrupted (by a shutdown, or its worker by an outside signal); the attempt counts
+    Requeued,   // running -> queued: interrupted (shutdown, or its worker by an outside signal); the attempt counts
     Unclaimed,  // running -> queued: the computation never started (or a worker fault); the attempt does not count
     Stopped,    // nothing to record: a user cancelled the run and the store already says so
   };

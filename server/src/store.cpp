@@ -716,7 +716,8 @@ bool Store::fail(const std::string& id, const std::string& error, double cpu_sec
     auto st = db.prepare(
         "UPDATE runs SET state = 'failed', error = ?, finished_at = ?, cpu_seconds = ?, wall_seconds = ?, note = ? "
         "WHERE id = ? AND state = 'running'");
-    st->bind(1, error).bind(2, now_seconds()).bind(3, cpu_seconds).bind(4, wall_seconds).bind(5, note).bind(6, id).run();
+    st->bind(1, error).bind(2, now_seconds()).bind(3, cpu_seconds).bind(4, wall_seconds).bind(5, note).bind(6, id);
+    st->run();
     return db.changes() > 0;
   });
 }

@@ -181,8 +181,8 @@ WorkerProcess::WorkerProcess(const fs::path& wgsim, const fs::path& dir, const n
     // write_atomically says "cannot write FILE (reason)": the reason is what the health report shows.
     const std::string what = e.what();
     const auto open = what.rfind(" ("), close = what.rfind(')');
-    const std::string why = open != std::string::npos && close == what.size() - 1 ? what.substr(open + 2, close - open - 2)
-                                                                                  : std::string("a write failed");
+    const bool has_reason = open != std::string::npos && close == what.size() - 1;
+    const std::string why = has_reason ? what.substr(open + 2, close - open - 2) : std::string("a write failed");
     throw WorkerStartError(work_dir_fault(why), what);
   }
 

@@ -12,7 +12,8 @@ namespace wetgran::support {
 namespace {
 // "cannot write FILE (the system's reason)", the reason being the error of the failed write.
 std::runtime_error write_error(const std::filesystem::path& file, int err) {
-  return std::runtime_error("cannot write " + file.string() + (err ? " (" + std::string(std::strerror(err)) + ")" : ""));
+  const std::string reason = err ? " (" + std::string(std::strerror(err)) + ")" : std::string();
+  return std::runtime_error("cannot write " + file.string() + reason);
 }
 }  // namespace
 
