@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 namespace {
 
 nlohmann::json without_timings(nlohmann::json result) {
-  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance", "frame"}) result.erase(k);
+  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance", "frame", "checkpoint_note"})
+    result.erase(k);
   return result;
 }
 

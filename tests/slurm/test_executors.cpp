@@ -82,7 +82,8 @@ std::vector<std::string> run_ids(const nlohmann::json& sweep) {
 
 // A result without what differs between runs that simulated the same thing: timings, resumes, provenance.
 nlohmann::json without_timings(nlohmann::json result) {
-  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance", "frame"}) result.erase(k);
+  for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance", "frame", "checkpoint_note"})
+    result.erase(k);
   return result;
 }
 
