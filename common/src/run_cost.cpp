@@ -31,6 +31,17 @@ constexpr std::array<std::pair<double, double>, 13> kPackingSecondsPerDisk = {{
     {0.05, 3e-6}, {0.30, 8e-6}, {0.60, 17e-6}, {0.78, 50e-6}, {0.80, 60e-6}, {0.82, 70e-6}, {0.83, 100e-6},
     {0.84, 1.7e-3}, {0.85, 550e-6}, {0.86, 600e-6}, {0.88, 420e-6}, {0.90, 280e-6}, {1.00, 280e-6}}};
 
+// The result's JSON text: a fixed part (params, summary), each snapshot (its stresses and energies; the 10
+// stripes' five profiles; the window averages), and the frame's per-disk arrays (x, y, r, bridges) and
+// contact forces. Fits to result.json of wgsim runs at L = 8 with 100 and 2,000 snapshots (the snapshot
+// parts add up to within 0.1 %; shear: 765 + 717 + 345 B, cosine: 753 + 692 + 364 B) and to frames at
+// L = 8 to 64 (97-100 B per disk at phi = 0.6-0.8, 149 at phi = 0.9: more contacts); the larger of the two
+// protocols' figures where they differ by little.
+constexpr double kResultBaseBytes = 1.2e3;
+constexpr double kSnapshotTextShear = 765, kSnapshotTextCosine = 755;
+constexpr double kProfileTextBytes = 720, kWindowTextBytes = 365;  // per snapshot
+constexpr double kFrameTextBytesPerDisk = 150;
+
 double packing_seconds_per_disk(double phi) {
   const auto& t = kPackingSecondsPerDisk;
   if (phi <= t.front().first) return t.front().second;
@@ -58,6 +69,10 @@ RunCost estimate_cost(const RunSpec& s) {
                    s.snapshots * (kSnapshotBytes + (s.profiles ? kProfileBytes : 0.0)) +
                    (s.threads - 1) * (kBytesPerExtraThread + c.disks * kBytesPerDiskPerExtraThread);
   c.cpu_seconds = kSecondsPerParticleStep * c.disks * c.steps + packing_seconds_per_disk(s.phi) * c.disks;
+  const double snapshot_text = (s.protocol == Protocol::Cosine ? kSnapshotTextCosine : kSnapshotTextShear) +
+                               (s.profiles ? kProfileTextBytes : 0.0) + (s.window ? kWindowTextBytes : 0.0);
+  c.frame_bytes = s.frame ? kFrameTextBytesPerDisk * c.disks : 0.0;
+  c.result_bytes = kResultBaseBytes + s.snapshots * snapshot_text + c.frame_bytes;
   return c;
 }
 

@@ -46,6 +46,23 @@ void admit_run(const RunSpec& spec, const AdmissionLimits& limits) {
                             " (--max-run-memory); use a smaller box or fewer snapshots",
                         spec.snapshots > 1000 ? "snapshots" : "L",
                         "runs estimated at most " + mib(static_cast<double>(limits.max_run_memory_bytes)));
+  admit_result_size(spec, limits);
+}
+
+void admit_result_size(const RunSpec& spec, const AdmissionLimits& limits) {
+  const RunCost c = estimate_cost(spec);
+  const double limit = static_cast<double>(limits.max_result_bytes);
+  if (c.result_bytes <= limit) return;
+  const std::string estimate = "the run's result is estimated at " + mib(c.result_bytes) + " (" +
+                               std::to_string(spec.snapshots) + " snapshots" +
+                               (spec.frame ? ", a frame of " + g3(c.disks) + " disks: " + mib(c.frame_bytes) : "") +
+                               "), more than this daemon's limit of " + mib(limit) + " (--max-result-size); ";
+  const std::string allowed = "runs whose result is estimated at most " + mib(limit);
+  if (c.frame_bytes > limit)  // fewer snapshots cannot help
+    throw unprocessable(estimate + "set frame=false or use a smaller box", "frame", allowed);
+  throw unprocessable(estimate + "take fewer snapshots" + (spec.profiles ? ", set profiles=false" : std::string()) +
+                          (spec.frame ? " or set frame=false" : std::string()),
+                      "snapshots", allowed);
 }
 
 void admit_sweep_size(double runs, const AdmissionLimits& limits) {

@@ -10,6 +10,7 @@
 #include "run_filter_query.h"
 #include "run_queue.h"
 #include "store.h"
+#include "stored_body.h"
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_spec.h"
 
@@ -68,8 +69,8 @@ HttpResponse Api::get_run(const std::string& id) const {
 
 HttpResponse Api::get_result(const HttpRequest& req, const std::string& id, bool frame) const {
   check_run_id(id);
-  auto blob = frame ? store_.frame(id) : store_.result(id);
-  if (!blob) {
+  auto ref = store_.blob_ref(id, frame);
+  if (!ref) {
     auto row = store_.get_run(id);
     if (!row) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
     if (row->state == RunState::Done)
@@ -78,17 +79,8 @@ HttpResponse Api::get_result(const HttpRequest& req, const std::string& id, bool
                        (frame ? "frame" : "result") + " yet",
                    "state", "done");
   }
-  HttpResponse r;
-  r.content_type = "application/json";
   const auto accept = req.header("accept-encoding");
-  if (blob->encoding == "gzip" && accept && accept->find("gzip") != std::string_view::npos) {
-    r.body = std::move(blob->data);
-    r.set("Content-Encoding", "gzip");
-  } else {
-    r.body = blob_text(*blob);
-  }
-  r.set("Vary", "Accept-Encoding");
-  return r;
+  return stored_body_response(store_, *ref, accept && accept->find("gzip") != std::string_view::npos);
 }
 
 HttpResponse Api::cancel_run(const std::string& id) const {

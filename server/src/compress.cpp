@@ -54,12 +54,100 @@ std::string gzip_decompress(std::string_view data) {
   inflateEnd(&zs);
   return out;
 }
+struct GzipInflater::State {
+  z_stream zs{};
+};
+
+GzipInflater::GzipInflater() : state_(std::make_unique<State>()) {
+  if (inflateInit2(&state_->zs, 15 + 16) != Z_OK) throw std::runtime_error("inflateInit2 failed");
+}
+GzipInflater::~GzipInflater() { inflateEnd(&state_->zs); }
+
+void GzipInflater::inflate(std::string_view& in, std::string& out, std::size_t max_out) {
+  auto& zs = state_->zs;
+  while (!finished_ && out.size() < max_out) {
+    const std::size_t at = out.size();
+    out.resize(max_out);
+    zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
+    zs.avail_in = static_cast<uInt>(in.size());
+    zs.next_out = reinterpret_cast<Bytef*>(out.data() + at);
+    zs.avail_out = static_cast<uInt>(max_out - at);
+    const int rc = ::inflate(&zs, Z_NO_FLUSH);
+    out.resize(max_out - zs.avail_out);
+    in.remove_prefix(in.size() - zs.avail_in);
+    if (rc == Z_STREAM_END) finished_ = true;
+    else if (rc == Z_BUF_ERROR) break;  // no progress possible: it needs more input
+    else if (rc != Z_OK) throw std::runtime_error("corrupt gzip data");
+  }
+  if (finished_ && !in.empty()) throw std::runtime_error("data after the end of the gzip document");
+}
+
+struct GzipWriter::State {
+  z_stream zs{};
+};
+
+GzipWriter::GzipWriter(std::string& out, int level) : state_(std::make_unique<State>()), out_(out) {
+  if (deflateInit2(&state_->zs, level, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw std::runtime_error("deflateInit2 failed");
+  setp(buf_, buf_ + sizeof buf_);
+}
+GzipWriter::~GzipWriter() { deflateEnd(&state_->zs); }
+
+void GzipWriter::deflate_buffer(bool finish) {
+  auto& zs = state_->zs;
+  zs.next_in = reinterpret_cast<Bytef*>(pbase());
+  zs.avail_in = static_cast<uInt>(pptr() - pbase());
+  char chunk[1 << 14];
+  int rc = Z_OK;
+  do {
+    zs.next_out = reinterpret_cast<Bytef*>(chunk);
+    zs.avail_out = sizeof chunk;
+    rc = deflate(&zs, finish ? Z_FINISH : Z_NO_FLUSH);
+    if (rc == Z_STREAM_ERROR) throw std::runtime_error("deflate failed");
+    out_.append(chunk, sizeof chunk - zs.avail_out);
+  } while (finish ? rc != Z_STREAM_END : zs.avail_out == 0);
+  setp(buf_, buf_ + sizeof buf_);
+}
+
+GzipWriter::int_type GzipWriter::overflow(int_type ch) {
+  if (finished_) return traits_type::eof();
+  deflate_buffer(false);
+  if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+    *pptr() = traits_type::to_char_type(ch);
+    pbump(1);
+  }
+  return traits_type::not_eof(ch);
+}
+
+void GzipWriter::finish() {
+  if (finished_) return;
+  deflate_buffer(true);
+  finished_ = true;
+}
 #else
+struct GzipInflater::State {};
+GzipInflater::GzipInflater() { throw std::runtime_error("built without zlib"); }
+GzipInflater::~GzipInflater() = default;
+void GzipInflater::inflate(std::string_view&, std::string&, std::size_t) {}
+struct GzipWriter::State {};
+GzipWriter::GzipWriter(std::string& out, int) : out_(out) { throw std::runtime_error("built without zlib"); }
+GzipWriter::~GzipWriter() = default;
+void GzipWriter::deflate_buffer(bool) {}
+GzipWriter::int_type GzipWriter::overflow(int_type) { return traits_type::eof(); }
+void GzipWriter::finish() {}
+
 bool gzip_available() { return false; }
 std::string gzip_compress(std::string_view, int) { throw std::runtime_error("built without zlib"); }
 std::string gzip_decompress(std::string_view) {
   throw std::runtime_error("this store holds gzip-compressed results, but wgserverd was built without zlib");
 }
 #endif
+
+std::optional<std::uint64_t> gzip_declared_size(std::string_view trailer) {
+  if (trailer.size() != 4) return std::nullopt;
+  std::uint64_t n = 0;
+  for (int i = 3; i >= 0; --i) n = (n << 8) | static_cast<unsigned char>(trailer[static_cast<std::size_t>(i)]);
+  return n;
+}
 
 }  // namespace wetgran::server

@@ -2,6 +2,7 @@
 // Boost.Beast's messages, so handlers are plain functions from request to response (unit-testable).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -36,6 +37,10 @@ struct HttpResponse {
   // Each call sets `piece` to the next piece and returns true, or returns false at the end. A throw after
   // the first piece ends the connection without the last chunk, so the client sees an incomplete body.
   std::function<bool(std::string& piece)> stream;
+  // The streamed body's size, when known before it is produced: then it is sent with this Content-Length and
+  // without chunking (any HTTP version, keep-alive allowed), and a producer that fails or yields another size
+  // ends the connection, so the client sees a body shorter than Content-Length.
+  std::optional<std::uint64_t> stream_length;
 
   HttpResponse& set(std::string name, std::string value) {
     headers.emplace_back(std::move(name), std::move(value));

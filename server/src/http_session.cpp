@@ -171,18 +171,20 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   }
 
   // A streamed body (HttpResponse::stream): the header, then each piece as it is produced, one write at a time
-  // (so at most one piece is in memory), as chunks on HTTP/1.1, or as raw bytes ended by closing the
-  // connection on HTTP/1.0. HEAD gets the header alone. A failing producer or a shutdown ends the connection
-  // without the last chunk.
+  // (so at most one piece is in memory): with its Content-Length when stream_length is set, else as chunks on
+  // HTTP/1.1 or as raw bytes ended by closing the connection on HTTP/1.0. HEAD gets the header alone. A
+  // failing producer or a shutdown ends the connection without the last chunk (or short of Content-Length).
   void send_stream(HttpResponse resp, const std::string& method, const std::string& target, unsigned version,
                    bool keep_alive) {
     stream_res_.emplace();
     auto& res = *stream_res_;
     set_header(res, resp, version);
-    chunked_ = version >= 11;
-    const bool close = resp.close || !keep_alive || stopping_ || !chunked_;
+    length_ = resp.stream_length;
+    chunked_ = version >= 11 && !length_;
+    const bool close = resp.close || !keep_alive || stopping_ || (!chunked_ && !length_);
     res.keep_alive(!close);
     if (chunked_) res.chunked(true);
+    if (length_) res.content_length(*length_);
     producer_ = method == "HEAD" ? nullptr : std::move(resp.stream);
     streamed_ = 0;
     log_line_ = method + " " + target + " " + std::to_string(resp.status);
@@ -211,10 +213,19 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       self->write_piece(close);
     };
     if (!more) {
+      if (length_ && streamed_ != *length_) {
+        Log::error("streamed body of " + log_line_ + " ended at " + std::to_string(streamed_) + "B of " +
+                   std::to_string(*length_) + "B");
+        return end_stream({}, true, "body short of its length");
+      }
       if (chunked_) return net::async_write(stream_, http::make_chunk_last(), std::move(next));
       return end_stream({}, close, "");
     }
     streamed_ += piece_.size();
+    if (length_ && streamed_ > *length_) {
+      Log::error("streamed body of " + log_line_ + " is longer than its length " + std::to_string(*length_) + "B");
+      return end_stream({}, true, "body over its length");
+    }
     if (piece_.empty()) return net::post(stream_.get_executor(), [next]() mutable { next({}, 0); });
     if (chunked_) return net::async_write(stream_, http::make_chunk(net::buffer(piece_)), std::move(next));
     net::async_write(stream_, net::buffer(piece_), std::move(next));
@@ -279,6 +290,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::string piece_;
   std::size_t streamed_ = 0;
   bool chunked_ = false;
+  std::optional<std::uint64_t> length_;  // the streamed body's Content-Length, if known
   std::string remote_, log_line_;
   std::vector<char> drain_;
   std::size_t drained_ = 0;

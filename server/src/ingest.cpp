@@ -1,5 +1,8 @@
 #include "ingest.h"
 
+#include <ostream>
+#include <stdexcept>
+
 #include "compress.h"
 #include "log.h"
 #include "wetgran/parameters/run_parameters.h"
@@ -48,8 +51,16 @@ Completion make_completion(nlohmann::json result, const std::string& run_id, dou
       Log::warn("run " + run_id + ": no cosine digest: " + e.what());
     }
   }
+  // Serialised straight into the compressor: the text (as dump() writes it) is never whole in memory.
   auto encode = [](const nlohmann::json& j) {
-    return gzip_available() ? Blob{"gzip", gzip_compress(j.dump())} : Blob{"identity", j.dump()};
+    if (!gzip_available()) return Blob{"identity", j.dump()};
+    Blob b{"gzip", {}};
+    GzipWriter gz(b.data);
+    std::ostream os(&gz);
+    os << j;
+    if (!os) throw std::runtime_error("the result could not be compressed");
+    gz.finish();
+    return b;
   };
   if (auto it = result.find("frame"); it != result.end()) {
     c.frame = encode(*it);

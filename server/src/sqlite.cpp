@@ -1,5 +1,7 @@
 #include "sqlite.h"
 
+#include <algorithm>
+
 #include <sqlite3.h>
 
 namespace wetgran::server::sql {
@@ -55,6 +57,28 @@ void Database::exec(const char* sql) {
     sqlite3_free(err);
     throw Error(rc & 0xff, msg);
   }
+}
+
+std::string Database::read_blob_range(const char* table, const char* column, std::int64_t rowid,
+                                      std::int64_t offset, std::size_t n, std::int64_t& size) {
+  sqlite3_blob* blob = nullptr;
+  int rc = sqlite3_blob_open(db_, "main", table, column, rowid, 0, &blob);
+  if (rc != SQLITE_OK) {
+    std::string msg = sqlite3_errmsg(db_);
+    sqlite3_blob_close(blob);
+    throw Error(rc & 0xff, std::string("cannot open ") + table + "." + column + " of row " + std::to_string(rowid) +
+                               ": " + msg);
+  }
+  size = sqlite3_blob_bytes(blob);
+  std::string out;
+  if (offset < size) {
+    out.resize(static_cast<std::size_t>(std::min<std::int64_t>(size - offset, static_cast<std::int64_t>(n))));
+    rc = sqlite3_blob_read(blob, out.data(), static_cast<int>(out.size()), static_cast<int>(offset));
+  }
+  const int close_rc = sqlite3_blob_close(blob);
+  if (rc == SQLITE_OK) rc = close_rc;
+  if (rc != SQLITE_OK) throw Error(rc & 0xff, std::string("cannot read ") + table + "." + column + ": " + sqlite3_errstr(rc));
+  return out;
 }
 
 Stmt Database::prepare(std::string_view sql) {

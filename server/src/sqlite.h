@@ -62,6 +62,11 @@ class Database {
   Stmt prepare(std::string_view sql);
   int changes() const;
   std::int64_t total_changes() const;  // rows changed by this connection since it was opened
+  // Bytes [offset, offset + n) of the BLOB in `column` of the row `rowid` of `table`, read with incremental
+  // blob I/O (only the pages holding that range are read, not the whole value), and the BLOB's whole size
+  // in `size`. Fewer than n bytes at its end. Throws Error (SQLITE_ERROR: no such row or a NULL value).
+  std::string read_blob_range(const char* table, const char* column, std::int64_t rowid, std::int64_t offset,
+                              std::size_t n, std::int64_t& size);
   sqlite3* handle() { return db_; }
 
  private:

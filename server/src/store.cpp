@@ -530,6 +530,37 @@ std::optional<Blob> Store::frame(const std::string& id) {
   return with_reader([&](sql::Database& db) { return read_blob(db, id, true); });
 }
 
+std::optional<BlobRef> Store::blob_ref(const std::string& id, bool frame) {
+  return with_reader([&](sql::Database& db) -> std::optional<BlobRef> {
+    auto st = db.prepare(frame ? "SELECT r.seq, x.frame_encoding, length(x.frame) FROM results x "
+                                 "JOIN runs r ON r.seq = x.run_seq WHERE r.id = ? AND r.state = 'done'"
+                               : "SELECT r.seq, x.encoding, length(x.body) FROM results x "
+                                 "JOIN runs r ON r.seq = x.run_seq WHERE r.id = ? AND r.state = 'done'");
+    st->bind(1, id);
+    if (!st->step() || st->is_null(2)) return std::nullopt;
+    return BlobRef{id, st->get_int(0), frame, st->get_text(1), st->get_int(2)};
+  });
+}
+
+std::string Store::read_piece(const BlobRef& ref, std::int64_t offset, std::size_t n) {
+  return with_reader([&](sql::Database& db) {
+    sql::Transaction tx(db, false);  // the state check and the read see one snapshot
+    {
+      auto st = db.prepare("SELECT state = 'done' FROM runs WHERE seq = ? AND id = ?");
+      st->bind(1, ref.run_seq).bind(2, ref.run_id);
+      if (!st->step() || st->get_int(0) == 0)
+        throw std::runtime_error("run " + ref.run_id + " is no longer done");
+    }
+    std::int64_t size = 0;
+    std::string piece = db.read_blob_range("results", ref.frame ? "frame" : "body", ref.run_seq, offset, n, size);
+    if (size != ref.size)
+      throw std::runtime_error("the stored " + std::string(ref.frame ? "frame" : "result") + " of run " +
+                               ref.run_id + " changed while it was read");
+    tx.commit();
+    return piece;
+  });
+}
+
 std::map<std::string, int> Store::state_counts() {
   return with_reader([&](sql::Database& db) {
     std::map<std::string, int> out;

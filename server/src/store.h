@@ -42,6 +42,16 @@ struct Blob {
   std::string data;
 };
 
+// Where a done run's stored result or frame is, to read it in pieces (Store::read_piece) rather than whole.
+// A done run's result and frame are written once, with the change to done, and never rewritten.
+struct BlobRef {
+  std::string run_id;
+  std::int64_t run_seq = 0;
+  bool frame = false;    // the frame column, else the result
+  std::string encoding;  // "gzip" or "identity"
+  std::int64_t size = 0;  // stored bytes
+};
+
 // Everything written when a run becomes done.
 struct Completion {
   Blob result;                 // result JSON without its frame
@@ -176,6 +186,13 @@ class Store {
   std::vector<SweepRow> list_sweeps(std::int64_t after_seq, int limit);
   std::optional<Blob> result(const std::string& id);
   std::optional<Blob> frame(const std::string& id);
+  // The stored result (frame = false) or frame of a done run, without reading it; nullopt when the run is not
+  // done or kept no frame.
+  std::optional<BlobRef> blob_ref(const std::string& id, bool frame);
+  // At most n stored bytes of the blob at offset (fewer at its end), in one short read transaction. Throws
+  // std::runtime_error when the run is no longer done or its blob is no longer the one `ref` describes (so a
+  // reader never gets bytes of two different blobs), StoreError when SQLite fails.
+  std::string read_piece(const BlobRef& ref, std::int64_t offset, std::size_t n);
   std::map<std::string, int> state_counts();
   // Stored digests of done shear runs for (eps, L[, phi]) in one variant, ordered by phi.
   std::vector<DigestRow> digests(int variant, double eps, double L, std::optional<double> phi);

@@ -52,6 +52,11 @@ inline void add_worker_options(CLI::App& app, LocalOptions& o, AdmissionLimits& 
        [&a](double mib) { a.max_run_memory_bytes = static_cast<std::uint64_t>(mib) << 20; },
        "MiB: refuse runs estimated to need more memory (default 4096)")
       ->check(CLI::Range(64.0, 1e7));
+  g->add_option_function<double>(
+       "--max-result-size",
+       [&a](double mib) { a.max_result_bytes = static_cast<std::uint64_t>(mib * (1 << 20)); },
+       "MiB: refuse runs whose result (JSON, frame included) is estimated to be larger (default 64)")
+      ->check(CLI::Range(0.01, 1e6));
   g->add_option("--max-sweep-runs", a.max_sweep_runs, "refuse sweeps with more runs")
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}))
       ->capture_default_str();

@@ -16,10 +16,11 @@ std::optional<std::string> read_file(const fs::path& path) {
 }
 
 std::optional<nlohmann::json> read_json(const fs::path& path) {
-  auto text = read_file(path);
-  if (!text) return std::nullopt;
+  // Parsed from the file as it is read: a result's text is never in memory next to its document.
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
   try {
-    return nlohmann::json::parse(*text);
+    return nlohmann::json::parse(in);
   } catch (const std::exception&) {
     return std::nullopt;
   }

@@ -284,6 +284,25 @@ TEST(WgsimCli, CostModelMemoryMatchesTheMeasuredPeak) {
   EXPECT_GT(estimate, measured / 1.5) << "estimate " << estimate << " measured " << measured;
 }
 
+TEST(WgsimCli, CostModelResultSizeMatchesTheResultFile) {
+  // 400 snapshots with profiles and windows at L = 8 and a frame at L = 40: both parts of the estimate.
+  const fs::path out = temp_dir() / "size.json";
+  auto o = run("--phi 0.8 --eps 0.05 --shear-rate 0.05 --L 40 --strain 0.02 --strain-skip 0 --snapshots 400 -q --out " +
+               out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  wetgran::RunSpec s;
+  s.phi = 0.8;
+  s.L = 40;
+  s.shear_rate = 0.05;
+  s.strain = 0.02;
+  s.strain_skip = 0;
+  s.snapshots = 400;
+  const double estimate = wetgran::estimate_cost(s).result_bytes;
+  const double measured = static_cast<double>(fs::file_size(out));
+  EXPECT_LT(estimate, 1.2 * measured) << "estimate " << estimate << " measured " << measured;
+  EXPECT_GT(estimate, measured / 1.2) << "estimate " << estimate << " measured " << measured;
+}
+
 TEST(WgsimCli, UnknownNamesAreReportedWithTheNearestOne) {
   auto o = run(std::string(kTiny) + " --shear-rat 0.1");
   EXPECT_EQ(o.code, 2);

@@ -38,6 +38,49 @@ TEST(Admission, RunsBeyondTheCpuOrMemoryLimitAreRefusedWithTheEstimateAndNothing
   EXPECT_EQ(c.post_json("/v1/runs", {{"phi", 0.78}, {"eps", 0.05}, {"shear_rate", 0.01}, {"L", 20}}).status, 202);
 }
 
+TEST(Admission, ARunWhoseResultWouldBeTooLargeIsRefusedNamingSnapshotsOrFrame) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "0"});
+  d.start();
+  auto c = d.client();
+  // 100,000 snapshots at L = 8: a second of CPU time, but a result of about 180 MB.
+  auto r = c.post_json("/v1/runs", {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 8}, {"strain", 10},
+                                    {"strain_skip", 0}, {"snapshots", 100000}});
+  ASSERT_EQ(r.status, 422) << r.body;
+  EXPECT_EQ(r.json()["field"], "snapshots") << r.body;
+  EXPECT_NE(r.json()["detail"].get<std::string>().find("--max-result-size"), std::string::npos) << r.body;
+  EXPECT_NE(r.json()["allowed"].get<std::string>().find("64 MiB"), std::string::npos) << r.body;
+  // The same run in a sweep is refused alike.
+  r = c.post_json("/v1/sweeps", {{"phi", {0.7}}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 8}, {"strain", 10},
+                                 {"strain_skip", 0}, {"snapshots", 100000}});
+  ASSERT_EQ(r.status, 422) << r.body;
+  EXPECT_EQ(r.json()["field"], "snapshots") << r.body;
+  EXPECT_EQ(stored_runs(c), 0);
+  // Without profiles and windows the snapshots are a third of the size: 30,000 fit.
+  EXPECT_EQ(c.post_json("/v1/runs", {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 8}, {"strain", 10},
+                                     {"strain_skip", 0}, {"snapshots", 30000}, {"profiles", false},
+                                     {"window", false}})
+                .status,
+            202);
+}
+
+TEST(Admission, AFrameLargerThanTheResultLimitIsRefusedNamingFrame) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "0", "--max-result-size", "1"});
+  d.start();
+  auto c = d.client();
+  // L = 200: about 35,000 disks, a frame of several MB.
+  auto r = c.post_json("/v1/runs", {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 200}, {"strain", 0.01},
+                                    {"strain_skip", 0}, {"snapshots", 2}});
+  ASSERT_EQ(r.status, 422) << r.body;
+  EXPECT_EQ(r.json()["field"], "frame") << r.body;
+  EXPECT_NE(r.json()["allowed"].get<std::string>().find("1 MiB"), std::string::npos) << r.body;
+  EXPECT_EQ(c.post_json("/v1/runs", {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 200}, {"strain", 0.01},
+                                     {"strain_skip", 0}, {"snapshots", 2}, {"frame", false}})
+                .status,
+            202);
+}
+
 TEST(Admission, ARunLimitOfOneSecondRefusesAPaperRun) {
   TempDir dir;
   Daemon d(dir, {"--workers", "0", "--max-run-cpu", "1"});

@@ -1,6 +1,6 @@
 // What a run costs, estimated before it runs: the one cost model (the daemon's admission control and ETAs,
 // the Slurm executor's time limits, the API benchmark's synthetic results). The step count and the time
-// step come from the engine itself; memory and CPU time are fits to measurements on the reference machine
+// step come from the engine itself; memory, CPU time and the result's size are fits to measurements on the reference machine
 // (docs/engine.md, Cost model).
 #pragma once
 
@@ -16,6 +16,8 @@ struct RunCost {
   double steps = 0;         // time steps the run takes when it ends "ok" (RunResult.steps)
   double memory_bytes = 0;  // peak resident memory of a process running it (wgsim), including the result
   double cpu_seconds = 0;   // on one core of the reference machine, packing included
+  // The result's JSON text as wgsim writes it (result.json), frame included, and the frame's part of it.
+  double result_bytes = 0, frame_bytes = 0;
 };
 
 // s must be valid (RunSpec::validate); then every member is finite.
