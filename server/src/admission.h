@@ -14,9 +14,9 @@ namespace wetgran::server {
 struct AdmissionLimits {
   double max_run_cpu_seconds = 86400;             // --max-run-cpu: one CPU-day per run
   std::uint64_t max_run_memory_bytes = 4ull << 30;  // --max-run-memory (estimated; workers' address space: --worker-memory)
-  // --max-result-size: the result's JSON text (snapshots and frame); what the daemon holds while it ingests
-  // one (docs/server.md, "Memory").
-  std::uint64_t max_result_bytes = 64ull << 20;
+  // --max-result-size: the result's JSON text (snapshots and frame); the daemon's memory while it ingests a
+  // result is a multiple of it (docs/server.md, "Memory").
+  std::uint64_t max_result_bytes = 32ull << 20;
   std::size_t max_sweep_runs = 5000;              // --max-sweep-runs
   double max_sweep_cpu_seconds = 14 * 86400.0;    // --max-sweep-cpu: a week of both cores
   // The most threads a run may have: the executor's (Executor::max_threads; local: --workers, as a run takes

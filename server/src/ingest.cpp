@@ -1,6 +1,9 @@
 #include "ingest.h"
 
 #include <ostream>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <stdexcept>
 
 #include "compress.h"
@@ -67,6 +70,12 @@ Completion make_completion(nlohmann::json result, const std::string& run_id, dou
     result.erase(it);
   }
   c.result = encode(result);
+  // The parsed document takes several times its text's size in small allocations; once it is freed, the
+  // allocator is asked to give those pages back, so the daemon's RSS falls back after each ingest.
+  result = nlohmann::json();
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
   return c;
 }
 

@@ -55,7 +55,7 @@ inline void add_worker_options(CLI::App& app, LocalOptions& o, AdmissionLimits& 
   g->add_option_function<double>(
        "--max-result-size",
        [&a](double mib) { a.max_result_bytes = static_cast<std::uint64_t>(mib * (1 << 20)); },
-       "MiB: refuse runs whose result (JSON, frame included) is estimated to be larger (default 64)")
+       "MiB: refuse runs whose result (JSON, frame included) is estimated to be larger (default 32)")
       ->check(CLI::Range(0.01, 1e6));
   g->add_option("--max-sweep-runs", a.max_sweep_runs, "refuse sweeps with more runs")
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}))

@@ -49,14 +49,14 @@ TEST(Admission, ARunWhoseResultWouldBeTooLargeIsRefusedNamingSnapshotsOrFrame) {
   ASSERT_EQ(r.status, 422) << r.body;
   EXPECT_EQ(r.json()["field"], "snapshots") << r.body;
   EXPECT_NE(r.json()["detail"].get<std::string>().find("--max-result-size"), std::string::npos) << r.body;
-  EXPECT_NE(r.json()["allowed"].get<std::string>().find("64 MiB"), std::string::npos) << r.body;
+  EXPECT_NE(r.json()["allowed"].get<std::string>().find("32 MiB"), std::string::npos) << r.body;
   // The same run in a sweep is refused alike.
   r = c.post_json("/v1/sweeps", {{"phi", {0.7}}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 8}, {"strain", 10},
                                  {"strain_skip", 0}, {"snapshots", 100000}});
   ASSERT_EQ(r.status, 422) << r.body;
   EXPECT_EQ(r.json()["field"], "snapshots") << r.body;
   EXPECT_EQ(stored_runs(c), 0);
-  // Without profiles and windows the snapshots are a third of the size: 30,000 fit.
+  // Without profiles and windows the snapshots are under half the size: 30,000 fit (23 MB).
   EXPECT_EQ(c.post_json("/v1/runs", {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1}, {"L", 8}, {"strain", 10},
                                      {"strain_skip", 0}, {"snapshots", 30000}, {"profiles", false},
                                      {"window", false}})

@@ -71,7 +71,9 @@ TEST(ResultStreaming, ALargeResultIsServedAsStoredWithAndWithoutGzip) {
   const auto stored = stored_blob(d.db(), id, false);
   const std::string text = text_of(stored);
   ASSERT_GT(text.size(), 4 * kStoredPieceBytes);
-  if (stored.first == "gzip") ASSERT_GT(stored.second.size(), 2 * kStoredPieceBytes / 4);
+  if (stored.first == "gzip") {
+    ASSERT_GT(stored.second.size(), 2 * kStoredPieceBytes / 4);
+  }
 
   const auto plain = c.get("/v1/runs/" + id + "/result");
   ASSERT_EQ(plain.status, 200);
@@ -84,7 +86,9 @@ TEST(ResultStreaming, ALargeResultIsServedAsStoredWithAndWithoutGzip) {
   ASSERT_EQ(gz.status, 200);
   EXPECT_EQ(gz.header("content-length"), std::to_string(stored.second.size()));
   EXPECT_TRUE(gz.body == stored.second) << "served " << gz.body.size() << " B, stored " << stored.second.size() << " B";
-  if (stored.first == "gzip") EXPECT_EQ(gz.header("content-encoding"), "gzip");
+  if (stored.first == "gzip") {
+    EXPECT_EQ(gz.header("content-encoding"), "gzip");
+  }
 
   const auto frame = stored_blob(d.db(), id, true);
   const auto fr = c.get("/v1/runs/" + id + "/frame");
