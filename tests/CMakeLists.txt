@@ -1,7 +1,7 @@
 # One folder per component; each owns its CMakeLists.txt and registers its tests with CTest.
 include(GoogleTest)
-foreach(dir engine analysis regression server client python web slurm docs)
-  if(dir MATCHES "^(server|client|python|web|slurm|docs)$" AND NOT WETGRAN_SERVER)
+foreach(dir engine analysis regression server client python web slurm docs reliability)
+  if(dir MATCHES "^(server|client|python|web|slurm|docs|reliability)$" AND NOT WETGRAN_SERVER)
     continue()
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
