@@ -1,5 +1,11 @@
 #include "ingest.h"
 
+#include <ostream>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+#include <stdexcept>
+
 #include "compress.h"
 #include "log.h"
 #include "wetgran/parameters/run_parameters.h"
@@ -48,14 +54,28 @@ Completion make_completion(nlohmann::json result, const std::string& run_id, dou
       Log::warn("run " + run_id + ": no cosine digest: " + e.what());
     }
   }
+  // Serialised straight into the compressor: the text (as dump() writes it) is never whole in memory.
   auto encode = [](const nlohmann::json& j) {
-    return gzip_available() ? Blob{"gzip", gzip_compress(j.dump())} : Blob{"identity", j.dump()};
+    if (!gzip_available()) return Blob{"identity", j.dump()};
+    Blob b{"gzip", {}};
+    GzipWriter gz(b.data);
+    std::ostream os(&gz);
+    os << j;
+    if (!os) throw std::runtime_error("the result could not be compressed");
+    gz.finish();
+    return b;
   };
   if (auto it = result.find("frame"); it != result.end()) {
     c.frame = encode(*it);
     result.erase(it);
   }
   c.result = encode(result);
+  // The parsed document takes several times its text's size in small allocations; once it is freed, the
+  // allocator is asked to give those pages back, so the daemon's RSS falls back after each ingest.
+  result = nlohmann::json();
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
   return c;
 }
 
