@@ -140,7 +140,8 @@ TEST(WorkerProcesses, AMemoryBlowUpFailsTheRunWithTheLimit) {
   d.start();
   auto c = d.client();
   nlohmann::json big = slow_setup_run();
-  big["L"] = 1000;  // about a million disks: far more than 96 MiB
+  big["L"] = 1000;     // about a million disks: far more than 96 MiB
+  big["frame"] = false;  // its frame alone would be over the result-size limit of admission
   const std::string id = c.post_json("/v1/runs", big).json()["id"];
   auto rec = wait_state(c, id, {"done", "failed"}, 60s);
   ASSERT_EQ(rec["state"], "failed") << rec.dump();
