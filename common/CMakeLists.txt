@@ -8,6 +8,11 @@ add_library(wetgran_files STATIC src/support/atomic_file.cpp)
 target_include_directories(wetgran_files PUBLIC include)
 target_link_libraries(wetgran_files PRIVATE wetgran_warnings)
 
+# gzip compression of stored results (wgsim's worker writes them, the daemon keeps and serves them).
+add_library(wetgran_gzip STATIC src/support/gzip.cpp)
+target_include_directories(wetgran_gzip PUBLIC include)
+target_link_libraries(wetgran_gzip PRIVATE ZLIB::ZLIB wetgran_warnings)
+
 # The engine and the shared types (run spec, parameter tables, results): a library with no I/O.
 file(GLOB WETGRAN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cpp)
 file(GLOB WETGRAN_PARAMETER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/parameters/*.cpp)
@@ -35,6 +40,12 @@ add_library(wetgran_analysis STATIC ${WETGRAN_ANALYSIS_SOURCES})
 target_include_directories(wetgran_analysis PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_analysis PUBLIC wetgran_engine nlohmann_json::nlohmann_json Eigen3::Eigen
                       PRIVATE Boost::headers wetgran_warnings)
+
+# The stored form of a result (wetgran/stored_result.h): made by wgsim's worker, read by the daemon.
+add_library(wetgran_stored_result STATIC src/stored_result.cpp)
+target_include_directories(wetgran_stored_result PUBLIC include)
+target_link_libraries(wetgran_stored_result PUBLIC wetgran_analysis wetgran_gzip wetgran_files
+                      PRIVATE wetgran_warnings)
 
 # Human-readable output shared by wgsim and wgclient: number formats, plain-text tables, the fit report
 # (printed from the analysis layer's types).
@@ -83,6 +94,6 @@ target_compile_definitions(wetgran_provenance PRIVATE WG_BUILD_COMMIT="${WG_BUIL
 file(GLOB WGSIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wgsim/*.cpp)
 add_executable(wgsim ${WGSIM_SOURCES})
 target_link_libraries(wgsim PRIVATE wetgran_engine wetgran_analysis wetgran_report wetgran_cli wetgran_files
-                      wetgran_provenance
+                      wetgran_provenance wetgran_stored_result
                       CLI11::CLI11 wetgran_warnings)
 

@@ -99,9 +99,9 @@ void digest_reader(const json& j, const std::string& input) {
 }
 
 void result_reader(const json& j, const std::string& input) {
-  for (int v = 0; v < server::kDigestVariants; ++v) {
+  for (int v = 0; v < kDigestVariants; ++v) {
     try {
-      (void)analysis::digest_run(j, server::variant_filter(v), "fuzz");
+      (void)analysis::digest_run(j, digest_variant_filter(v), "fuzz");
     } catch (const ValidationError&) {
     } catch (const std::exception& e) {
       unexpected("digest_run", e, input);

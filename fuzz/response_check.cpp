@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "compress.h"
+#include "wetgran/support/gzip.h"
 #include "problem.h"
 
 namespace wetgran::fuzz {
@@ -74,7 +74,7 @@ void check_response(const ResponseView& r, std::string_view request) {
   std::string decoded;
   if (r.content_encoding == "gzip") {
     try {
-      decoded = server::gzip_decompress(r.body);
+      decoded = gzip_decompress(r.body);
     } catch (const std::exception& e) {
       fail(std::string("Content-Encoding: gzip body does not decode: ") + e.what(), context);
     }

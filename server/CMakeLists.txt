@@ -1,6 +1,4 @@
 # wgserverd: the daemon (HTTP API, persistent queue in SQLite, executors on the engine).
-# zlib (Debian: zlib1g-dev) compresses stored results; without it they are stored uncompressed.
-find_package(ZLIB QUIET)
 include(GNUInstallDirs)
 
 # The OpenAPI document is a plain JSON file (server/openapi/openapi.json), embedded into the binary.
@@ -17,16 +15,10 @@ list(REMOVE_ITEM WG_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
 add_library(wetgran_server STATIC ${WG_SERVER_SOURCES} ${WG_OPENAPI_CPP})
 target_include_directories(wetgran_server PUBLIC src)
 target_link_libraries(wetgran_server
-  PUBLIC wetgran_engine wetgran_analysis wetgran_files wetgran_provenance nlohmann_json::nlohmann_json SQLite::SQLite3
+  PUBLIC wetgran_engine wetgran_analysis wetgran_stored_result wetgran_gzip wetgran_files wetgran_provenance nlohmann_json::nlohmann_json SQLite::SQLite3
          Boost::headers
          Threads::Threads
   PRIVATE wetgran_warnings)
-if(ZLIB_FOUND)
-  target_link_libraries(wetgran_server PRIVATE ZLIB::ZLIB)
-  target_compile_definitions(wetgran_server PRIVATE WETGRAN_HAVE_ZLIB=1)
-else()
-  message(STATUS "wgserverd: zlib not found, results are stored uncompressed")
-endif()
 target_compile_definitions(wetgran_server PUBLIC BOOST_ASIO_NO_DEPRECATED
   PRIVATE WETGRAN_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web"
           WETGRAN_INSTALL_WEB_DIR="${CMAKE_INSTALL_FULL_DATADIR}/wetgran/web"

@@ -30,6 +30,7 @@
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/engine.h"
 #include "wetgran/exit_codes.h"
+#include "wetgran/stored_result.h"
 #include "wetgran/support/atomic_file.h"
 #include "wetgran/units.h"
 
@@ -90,7 +91,7 @@ int main(int argc, char** argv) {
   std::string job_file, out_file, progress_file, checkpoint_file, resume_file, final_checkpoint_file;
   std::string continue_file, parent_job_file;
   double checkpoint_every = 60;
-  bool quiet = false;
+  bool quiet = false, ingest_files = false;
   const wetgran::cli::ParameterOptions run_options(app, wetgran::run_parameters(), "Run parameters");
   std::string preset;
   auto* preset_opt = wetgran::cli::add_preset_option(app, preset, "Run parameters");
@@ -98,6 +99,10 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_file, "write the result JSON here (atomically); default: stdout");
   app.add_option("--progress-file", progress_file, "keep a small JSON progress file updated (for Slurm)");
   app.add_flag("-q,--quiet", quiet, "no progress bar and no summary");
+  app.add_flag("--ingest-files", ingest_files,
+               "before --out, write the result's stored form next to it (the files the daemon ingests: "
+               "result.summary.json, result.stored.gz, frame.stored.gz; wetgran/stored_result.h)")
+      ->needs("--out");
   auto* checkpoint_opt = app.add_option(
       "--checkpoint", checkpoint_file,
       "keep the run's state in this file (replaced atomically at each checkpoint; also written when the run is "
@@ -258,7 +263,14 @@ int main(int argc, char** argv) {
                                            : "; the run continued from the final state of the run it extends";
       doc["checkpoint_note"] = note;
     }
-    const std::string text = doc.dump();
+    std::string text = doc.dump();
+    if (ingest_files) {
+      // Made from the result as its text reads (what a reader of result.json gets), and written before it, so
+      // that a result.json is never there without its stored form.
+      doc = nlohmann::json();
+      const auto stored = wetgran::make_stored_result(nlohmann::json::parse(text));
+      wetgran::write_stored_result(std::filesystem::absolute(out_file).parent_path(), stored, text.size());
+    }
     if (out_file.empty()) {
       std::cout << text << '\n';
     } else {

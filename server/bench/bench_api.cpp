@@ -23,7 +23,7 @@
 #include <boost/beast/http.hpp>
 #include <nlohmann/json.hpp>
 
-#include "compress.h"
+#include "wetgran/support/gzip.h"
 #include "ingest.h"
 #include "store.h"
 #include "wetgran/run_cost.h"

@@ -15,6 +15,7 @@
 
 #include "wetgran/engine.h"
 #include "wetgran/run_spec.h"
+#include "wetgran/stored_result.h"
 
 namespace wetgran::server {
 
@@ -34,10 +35,13 @@ struct ExecutorJob {
 };
 
 struct ExecutorOutcome {
-  // true: `result` is the engine's result JSON (status "ok", "failed" or "cancelled").
-  // false: the job could not produce a result (exception, worker crash); `error` says why.
+  // true: `result` has the fields of the engine's result that the daemon reads (StoredResult::fields: status
+  // "ok", "failed" or "cancelled", error, cpu_seconds, wall_seconds, checkpoint_note), and an ok result's stored
+  // form is in `bodies`. false: the job could not produce a result (exception, worker crash, result files that
+  // cannot be used); `error` says why.
   bool has_result = false;
   nlohmann::json result;
+  std::optional<StoredBodies> bodies;
   std::string error;
   // Not empty: the job was not computed for a reason of this machine, not of the run -- the work directory cannot
   // be written, the worker program is missing, a worker process cannot be started. The run goes back to the queue

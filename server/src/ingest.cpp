@@ -1,82 +1,33 @@
 #include "ingest.h"
 
-#include <ostream>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 #include <stdexcept>
 
-#include "compress.h"
 #include "log.h"
-#include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/support/gzip.h"
 
 namespace wetgran::server {
-namespace {
 
-// The protocol a result was run with: its params' protocol, the table's default (shear) in results of
-// engines before protocols existed.
-Protocol result_protocol(const nlohmann::json& result) {
-  const auto params = result.find("params");
-  if (params == result.end() || !params->is_object()) return Protocol::Shear;
-  return protocol_from_string(run_parameter("protocol").take(*params).get<std::string>());
-}
-
-}  // namespace
-
-analysis::FilterOptions variant_filter(int variant) {
-  analysis::FilterOptions f;
-  f.mode = (variant & 2) ? analysis::FilterMode::Amplitude : analysis::FilterMode::Local;
-  f.use_window = (variant & 1) != 0;
-  return f;
-}
-
-Completion make_completion(nlohmann::json result, const std::string& run_id, double cpu_seconds, double wall_seconds) {
+Completion make_completion(StoredBodies b, const std::string& run_id, double cpu_seconds, double wall_seconds) {
   Completion c;
   c.cpu_seconds = cpu_seconds;
   c.wall_seconds = wall_seconds;
-  // The shear digests feed the flow-curve fits and shear bands, which are of shear runs only.
-  const bool shear = result_protocol(result) == Protocol::Shear;
-  for (int v = 0; shear && v < kDigestVariants; ++v) {
-    try {
-      const auto digest = analysis::digest_run(result, variant_filter(v), run_id);
-      c.digests[static_cast<std::size_t>(v)] = analysis::to_json(digest).dump();
-    } catch (const std::exception& e) {
-      Log::debug("run " + run_id + ": no digest for variant " + std::to_string(v) + ": " + e.what());
-    }
+  for (std::size_t v = 0; v < c.digests.size(); ++v) {
+    if (b.digests[v]) c.digests[v] = with_run_id(*b.digests[v], run_id);
+    if (b.digest_errors[v])
+      Log::debug("run " + run_id + ": no digest for variant " + std::to_string(v) + ": " + *b.digest_errors[v]);
   }
-  // The cosine digest feeds the critical-force analysis (GET /v1/critical-forces, /v1/universality). A
-  // result it cannot read (e.g. one that failed) is stored without one and left out of that analysis.
-  if (!shear) {
-    try {
-      c.cosine_digest = analysis::to_json(analysis::cosine_digest_from_result(result, run_id)).dump();
-    } catch (const std::exception& e) {
-      Log::warn("run " + run_id + ": no cosine digest: " + e.what());
-    }
-  }
-  // Serialised straight into the compressor: the text (as dump() writes it) is never whole in memory.
-  auto encode = [](const nlohmann::json& j) {
-    if (!gzip_available()) return Blob{"identity", j.dump()};
-    Blob b{"gzip", {}};
-    GzipWriter gz(b.data);
-    std::ostream os(&gz);
-    os << j;
-    if (!os) throw std::runtime_error("the result could not be compressed");
-    gz.finish();
-    return b;
-  };
-  if (auto it = result.find("frame"); it != result.end()) {
-    c.frame = encode(*it);
-    result.erase(it);
-  }
-  c.result = encode(result);
-  // The parsed document takes several times its text's size in small allocations; once it is freed, the
-  // allocator is asked to give those pages back, so the daemon's RSS falls back after each ingest.
-  result = nlohmann::json();
-#ifdef __GLIBC__
-  malloc_trim(0);
-#endif
+  // A cosine result the digest cannot read is stored without one and left out of the critical-force analysis.
+  if (b.cosine_digest) c.cosine_digest = with_run_id(*b.cosine_digest, run_id);
+  if (b.cosine_digest_error) Log::warn("run " + run_id + ": no cosine digest: " + *b.cosine_digest_error);
+  c.result = Blob{"gzip", std::move(b.result_gzip)};
+  if (b.frame_gzip) c.frame = Blob{"gzip", std::move(*b.frame_gzip)};
   return c;
+}
+
+Completion make_completion(nlohmann::json result, const std::string& run_id, double cpu_seconds, double wall_seconds) {
+  StoredResult stored = make_stored_result(std::move(result));
+  if (!stored.bodies) throw std::invalid_argument("run " + run_id + ": only an ok result is stored as done");
+  return make_completion(std::move(*stored.bodies), run_id, cpu_seconds, wall_seconds);
 }
 
 std::string blob_text(const Blob& blob) {

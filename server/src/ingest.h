@@ -1,8 +1,6 @@
-// Ingest: turns an engine result into what the store keeps for a done run: the result without its
-// frame, the frame on its own, both gzip-compressed, and for a shear run the analysis digests for every
-// served filter variant (local/amplitude x instantaneous/window at the default threshold), computed once
-// here. A cosine run gets no shear digests but its digest of the critical-force analysis
-// (Completion::cosine_digest).
+// Ingest: turns a run's stored result (wetgran/stored_result.h: the pieces its worker wrote, the result
+// without its frame and the frame, both gzip-compressed, and the analysis digests) into what the store keeps
+// for a done run. The daemon takes those pieces as bytes: it never parses a whole result to store it.
 #pragma once
 
 #include <string>
@@ -10,15 +8,16 @@
 #include <nlohmann/json.hpp>
 
 #include "store.h"
-#include "wetgran/analysis.h"
+#include "wetgran/stored_result.h"
 
 namespace wetgran::server {
 
-// `result` is consumed (its frame is moved out).
-Completion make_completion(nlohmann::json result, const std::string& run_id, double cpu_seconds, double wall_seconds);
+// The completion of run `run_id` from its worker's stored bodies (consumed): the digests get the run's id.
+Completion make_completion(StoredBodies bodies, const std::string& run_id, double cpu_seconds, double wall_seconds);
 
-// The filter options of a stored digest variant.
-analysis::FilterOptions variant_filter(int variant);
+// The same from a result document (consumed), made into its stored form here: for results made in this
+// process (imports, benchmarks, tests), as the worker makes them.
+Completion make_completion(nlohmann::json result, const std::string& run_id, double cpu_seconds, double wall_seconds);
 
 // Decodes a stored blob to its JSON text.
 std::string blob_text(const Blob& blob);

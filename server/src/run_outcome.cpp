@@ -43,7 +43,8 @@ RunOutcome make_run_outcome(const std::string& run_id, ExecutorOutcome outcome, 
     o.note = it->get<std::string>();
   if (status == RunStatus::Ok) {
     try {
-      o.completion = make_completion(std::move(outcome.result), run_id, o.cpu_seconds, o.wall_seconds);
+      if (!outcome.bodies) throw std::runtime_error("the worker left no stored form of it");
+      o.completion = make_completion(std::move(*outcome.bodies), run_id, o.cpu_seconds, o.wall_seconds);
       o.completion->note = o.note;
       o.kind = RunOutcome::Kind::Done;
     } catch (const std::exception& e) {

@@ -167,14 +167,25 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
+// The status of the result the run's worker wrote; nullopt when there is none, or its stored form cannot be used.
+std::optional<RunStatus> finished_status(const std::filesystem::path& dir) {
+  try {
+    const auto result = read_stored_result(dir, false);
+    if (!result) return std::nullopt;
+    return run_status_from_string(result->fields.value("status", std::string()));
+  } catch (const StoredResultError&) {
+    return std::nullopt;
+  }
+}
+
 // How long a final state of a task whose worker was stopped by a signal must last before the run is
 // finished or submitted again: Slurm shows one for a moment while it requeues the task.
 constexpr std::chrono::seconds kInterruptedGrace{5};
 
 // Whether the run's worker wrote a "cancelled" result: it was stopped by a signal (and checkpointed).
 bool interrupted_worker(const std::filesystem::path& dir) {
-  const auto result = read_json(dir / "result.json");
-  return result && result->value("status", std::string()) == to_string(RunStatus::Cancelled);
+  const auto status = finished_status(dir);
+  return status && *status == RunStatus::Cancelled;
 }
 
 bool valid_run_id(const std::string& id) {
@@ -232,7 +243,7 @@ bool SlurmExecutor::submit(ExecutorJob job) {
     cv_.notify_all();
     return true;
   }
-  if (fs::exists(t.dir / "result.json")) {
+  if (fs::exists(t.dir / kResultFile)) {
     t.attached = true;  // finished, its record lost: ingest the result at the next poll
     t.slurm_id = "?";
     tracked_.emplace(id, std::move(t));
@@ -328,7 +339,8 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids, int cpus) {
       // The checkpoint a task of an earlier submission left stays: the new task continues from it.
       const fs::path dir = run_dir(id);
       fs::create_directories(dir);
-      for (const char* f : {"result.json", "progress.json", "worker.log", "parent.json"}) fs::remove(dir / f);
+      for (const char* f : kResultFiles) fs::remove(dir / f);
+      for (const char* f : {"progress.json", "worker.log", "parent.json"}) fs::remove(dir / f);
       const WorkerExtension extension = worker_extension(options_.final_checkpoints, job);
       write_worker_inputs(dir, to_json(job.spec), extension);
       std::string args;
@@ -578,10 +590,16 @@ ExecutorOutcome SlurmExecutor::outcome_from_files(const Tracked& t, const slurm:
   ExecutorOutcome o;
   o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t.since).count();
   const auto phase = info ? slurm::phase_of(info->state) : slurm::Phase::Unknown;
-  auto result = read_json(t.dir / "result.json");
+  std::optional<StoredResult> result;
+  std::string result_problem;
+  try {
+    result = read_stored_result(t.dir, true);
+  } catch (const StoredResultError& e) {
+    result_problem = e.what();
+  }
   if (result) {
-    o.wall_seconds = result->value("wall_seconds", o.wall_seconds);
-    o.cpu_seconds = result->value("cpu_seconds", 0.0);
+    o.wall_seconds = result->fields.value("wall_seconds", o.wall_seconds);
+    o.cpu_seconds = result->fields.value("cpu_seconds", 0.0);
   }
   if (t.cancel_sent) {
     o.has_result = true;
@@ -589,13 +607,18 @@ ExecutorOutcome SlurmExecutor::outcome_from_files(const Tracked& t, const slurm:
     return o;
   }
   const std::optional<RunStatus> status =
-      result ? run_status_from_string(result->value("status", std::string())) : std::nullopt;
+      result ? run_status_from_string(result->fields.value("status", std::string())) : std::nullopt;
   // A result the worker finished (ok, or failed with the engine's reason) is authoritative, unless
   // Slurm stopped the worker (TIMEOUT, ...): then the worker wrote "cancelled" and Slurm has the reason.
   if (result && (status == RunStatus::Ok || status == RunStatus::Failed) &&
       (phase == slurm::Phase::Completed || phase == slurm::Phase::Failed || phase == slurm::Phase::Unknown)) {
     o.has_result = true;
-    o.result = std::move(*result);
+    o.result = std::move(result->fields);
+    o.bodies = std::move(result->bodies);
+    return o;
+  }
+  if (!result_problem.empty()) {
+    o.error = "the worker's result cannot be used: " + result_problem;
     return o;
   }
   slurm::JobInfo fallback{t.slurm_id, "", "", ""};
@@ -615,14 +638,12 @@ bool SlurmExecutor::resubmit(const std::string& run_id, const slurm::JobInfo& in
     resubmits = it->second.resubmits + 1;
   }
   // A result the worker finished (ok, or failed with the engine's reason) before Slurm stopped it stands.
-  if (auto result = read_json(dir / "result.json")) {
-    const auto status = run_status_from_string(result->value("status", std::string()));
-    if (status == RunStatus::Ok || status == RunStatus::Failed) return false;
-  }
+  if (const auto status = finished_status(dir); status == RunStatus::Ok || status == RunStatus::Failed) return false;
   // The stopped worker's result ("cancelled") goes before the record says "not submitted", so that a daemon
   // restarting in between submits the run again instead of taking that result for the run's end.
   std::error_code ec;
-  for (const char* f : {"result.json", "progress.json"}) fs::remove(dir / f, ec);
+  for (const char* f : kResultFiles) fs::remove(dir / f, ec);
+  fs::remove(dir / "progress.json", ec);
   try {
     support::write_atomically(dir / "slurm.json",
                               nlohmann::json{{"resubmits", resubmits}, {"previous", info.id}}.dump());

@@ -22,6 +22,7 @@
 
 #include "run_record.h"
 #include "store_error.h"
+#include "wetgran/stored_result.h"
 #include "write_health.h"
 #include "wetgran/run_spec.h"
 
@@ -31,10 +32,9 @@ namespace sql {
 class Database;
 }
 
-// Digest variants stored per done run: filter mode x instantaneous/window at the default threshold of the
-// analysis-option table.
-inline constexpr int kDigestVariants = 4;
-int digest_variant(bool amplitude, bool window);  // 0..3
+// Digest variants stored per done run (wetgran/stored_result.h).
+using wetgran::kDigestVariants;
+int digest_variant(bool amplitude, bool window);  // 0..3, as digest_variant_filter reads them
 
 // A stored, possibly compressed document.
 struct Blob {

@@ -3,7 +3,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "compress.h"
+#include "wetgran/support/gzip.h"
 
 namespace wetgran::server {
 namespace {

@@ -79,8 +79,8 @@ WorkerExtension worker_extension(const fs::path& final_checkpoints, const Execut
 }
 
 std::vector<std::string> worker_args(double checkpoint_every_seconds, const WorkerExtension& extension) {
-  std::vector<std::string> args = {"--job", "job.json", "--out", "result.json", "--progress-file", "progress.json",
-                                   "--quiet"};
+  std::vector<std::string> args = {"--job", "job.json", "--out", kResultFile, "--ingest-files", "--progress-file",
+                                   "progress.json", "--quiet"};
   for (auto& a : worker_checkpoint_args(checkpoint_every_seconds)) args.push_back(std::move(a));
   if (!extension.final_checkpoint.empty()) {
     args.push_back("--final-checkpoint");
@@ -116,13 +116,18 @@ bool clear_run_dir_but_checkpoint(const fs::path& dir) {
   return has_checkpoint;
 }
 
-ExecutorOutcome outcome_of(const WorkerExit& e, const WorkerLimits& limits) {
+ExecutorOutcome outcome_of(WorkerExit& e, const WorkerLimits& limits) {
   ExecutorOutcome o;
   o.cpu_seconds = e.cpu_seconds;
   const int st = e.wait_status;
-  if (WIFEXITED(st) && e.result && e.result->is_object() && e.result->contains("status")) {
+  if (WIFEXITED(st) && e.result) {
     o.has_result = true;  // the worker ended by itself and said how (also when a kill came too late)
-    o.result = *e.result;
+    o.result = std::move(e.result->fields);
+    o.bodies = std::move(e.result->bodies);
+    return o;
+  }
+  if (WIFEXITED(st) && !e.result_problem.empty()) {
+    o.error = "the worker's result cannot be used: " + e.result_problem;
     return o;
   }
   if (e.killed_by_us) {
@@ -256,7 +261,11 @@ bool WorkerProcess::wait(std::chrono::milliseconds timeout) {
       reaped_ = true;
       exit_.wait_status = status;
       exit_.cpu_seconds = support::cpu_seconds(ru);
-      exit_.result = read_json(dir_ / "result.json");
+      try {
+        exit_.result = read_stored_result(dir_, true);
+      } catch (const StoredResultError& e) {
+        exit_.result_problem = e.what();
+      }
       exit_.log_tail = log_tail(dir_ / "worker.log");
       return true;
     }

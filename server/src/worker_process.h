@@ -1,4 +1,4 @@
-// WorkerProcess: one run computed in a child process, `wgsim --job job.json --out result.json
+// WorkerProcess: one run computed in a child process, `wgsim --job job.json --out result.json --ingest-files
 // --progress-file progress.json --quiet` plus the checkpoint options (worker_checkpoint_args) in the run's own
 // directory (worker_files.h) — the entry point the Slurm executor also uses. A crash, a hang or a memory
 // blow-up of the engine ends that child alone; the daemon reads what it left behind and records why it ended.
@@ -58,7 +58,8 @@ inline std::filesystem::path final_checkpoint_path(const std::filesystem::path& 
 WorkerExtension worker_extension(const std::filesystem::path& final_checkpoints, const ExecutorJob& job);
 
 // wgsim's arguments (after the program) for a run in its own directory: `--job job.json --out result.json
-// --progress-file progress.json --quiet`, the checkpoint options and the extension's. Local workers and Slurm
+// --ingest-files --progress-file progress.json --quiet` (the result's stored form, wetgran/stored_result.h, is
+// what the daemon reads of it), the checkpoint options and the extension's. Local workers and Slurm
 // tasks run exactly these.
 std::vector<std::string> worker_args(double checkpoint_every_seconds, const WorkerExtension& extension);
 
@@ -90,7 +91,8 @@ class WorkerStartError : public std::runtime_error {
 struct WorkerExit {
   int wait_status = 0;            // as from waitpid
   double cpu_seconds = 0;         // user + system time of the child (rusage)
-  std::optional<nlohmann::json> result;  // result.json, if written and valid
+  std::optional<StoredResult> result;  // the stored form of result.json, if written (read_stored_result)
+  std::string result_problem;          // result.json was written, but its stored form cannot be used: why
   std::string log_tail;           // last line of worker.log
   bool killed_by_us = false;      // kill() or terminate() was called (cancel, shutdown, wall-clock limit)
 };
@@ -100,7 +102,9 @@ struct WorkerExit {
 // "exceeded the CPU-time limit of 600 s", "exceeded the memory limit of 4096 MiB", "invalid parameters: ...".
 // A child that could not run its program (exit code 127), that could not write its files (its last message is
 // a full, read-only or over-quota disk's) or that a file-size limit stopped (SIGXFSZ) is a worker fault instead.
-ExecutorOutcome outcome_of(const WorkerExit& exit, const WorkerLimits& limits);
+// A result.json whose stored form cannot be used makes the run fail with that reason. The result's bodies are
+// moved out of `exit`.
+ExecutorOutcome outcome_of(WorkerExit& exit, const WorkerLimits& limits);
 
 class WorkerProcess {
  public:
@@ -125,6 +129,7 @@ class WorkerProcess {
   void keep_checkpoint() { keep_checkpoint_ = true; }
   std::optional<Progress> progress() const;
   const WorkerExit& exit() const { return exit_; }
+  WorkerExit& exit() { return exit_; }
   pid_t pid() const { return pid_; }
 
  private:

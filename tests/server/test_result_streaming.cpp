@@ -6,12 +6,13 @@
 
 #include <sqlite3.h>
 
-#include "compress.h"
+#include "wetgran/support/gzip.h"
 #include "store.h"
 #include "stored_body.h"
 #include "test_support.h"
 
 using namespace wgtest;
+using namespace wetgran;
 using namespace wetgran::server;
 
 namespace {
@@ -104,7 +105,6 @@ TEST(ResultStreaming, ALargeResultIsServedAsStoredWithAndWithoutGzip) {
 }
 
 TEST(ResultStreaming, PiecewiseInflationEqualsWholeDecompressionAndRefusesDamage) {
-  if (!gzip_available()) GTEST_SKIP() << "built without zlib";
   const std::string text = json_like(3 * 1000 * 1000 + 17);
   std::string gz;
   {

@@ -4,7 +4,7 @@
 
 #include <set>
 
-#include "compress.h"
+#include "wetgran/support/gzip.h"
 #include "test_support.h"
 
 using namespace wgtest;
@@ -47,10 +47,8 @@ TEST(Runs, SubmitPollFetchResultAndFrame) {
 
   auto gz = c.request("GET", "/v1/runs/" + id + "/result", {}, {{"Accept-Encoding", "gzip"}});
   ASSERT_EQ(gz.status, 200);
-  if (wetgran::server::gzip_available()) {  // stored gzip bodies are sent as they are
-    EXPECT_EQ(gz.header("content-encoding"), "gzip");
-    EXPECT_LT(gz.body.size(), res.body.size());
-  }
+  EXPECT_EQ(gz.header("content-encoding"), "gzip");  // stored gzip bodies are sent as they are
+  EXPECT_LT(gz.body.size(), res.body.size());
 
   auto fr = c.get("/v1/runs/" + id + "/frame");
   ASSERT_EQ(fr.status, 200);

@@ -1,15 +1,10 @@
-#include "compress.h"
+#include "wetgran/support/gzip.h"
 
 #include <stdexcept>
 
-#ifdef WETGRAN_HAVE_ZLIB
 #include <zlib.h>
-#endif
 
-namespace wetgran::server {
-
-#ifdef WETGRAN_HAVE_ZLIB
-bool gzip_available() { return true; }
+namespace wetgran {
 
 std::string gzip_compress(std::string_view data, int level) {
   z_stream zs{};
@@ -124,24 +119,6 @@ void GzipWriter::finish() {
   deflate_buffer(true);
   finished_ = true;
 }
-#else
-struct GzipInflater::State {};
-GzipInflater::GzipInflater() { throw std::runtime_error("built without zlib"); }
-GzipInflater::~GzipInflater() = default;
-void GzipInflater::inflate(std::string_view&, std::string&, std::size_t) {}
-struct GzipWriter::State {};
-GzipWriter::GzipWriter(std::string& out, int) : out_(out) { throw std::runtime_error("built without zlib"); }
-GzipWriter::~GzipWriter() = default;
-void GzipWriter::deflate_buffer(bool) {}
-GzipWriter::int_type GzipWriter::overflow(int_type) { return traits_type::eof(); }
-void GzipWriter::finish() {}
-
-bool gzip_available() { return false; }
-std::string gzip_compress(std::string_view, int) { throw std::runtime_error("built without zlib"); }
-std::string gzip_decompress(std::string_view) {
-  throw std::runtime_error("this store holds gzip-compressed results, but wgserverd was built without zlib");
-}
-#endif
 
 std::optional<std::uint64_t> gzip_declared_size(std::string_view trailer) {
   if (trailer.size() != 4) return std::nullopt;
@@ -150,4 +127,4 @@ std::optional<std::uint64_t> gzip_declared_size(std::string_view trailer) {
   return n;
 }
 
-}  // namespace wetgran::server
+}  // namespace wetgran

@@ -1,5 +1,6 @@
-// gzip (RFC 1952) compression of stored result documents. Stored gzip bodies can be sent as-is to
-// clients that accept Content-Encoding: gzip.
+// gzip (RFC 1952) compression of the result documents the daemon stores (made by wgsim's worker, which writes
+// them compressed, and read by the daemon). Stored gzip bodies can be sent as-is to clients that accept
+// Content-Encoding: gzip.
 #pragma once
 
 #include <cstdint>
@@ -9,10 +10,8 @@
 #include <string>
 #include <string_view>
 
-namespace wetgran::server {
+namespace wetgran {
 
-// False when built without zlib: then results are stored uncompressed ("identity").
-bool gzip_available();
 std::string gzip_compress(std::string_view data, int level = 6);
 // Throws std::runtime_error on corrupt input.
 std::string gzip_decompress(std::string_view data);
@@ -65,4 +64,4 @@ class GzipWriter : public std::streambuf {
   bool finished_ = false;
 };
 
-}  // namespace wetgran::server
+}  // namespace wetgran
