@@ -3,14 +3,17 @@
 
 1. ingest: the largest result this daemon admits (small box, as many snapshots as admission allows),
    computed by a real worker; the daemon's peak RSS (VmHWM) while it stores the result;
-2. stalled readers: `--readers` connections send GET /v1/runs/{id}/result (without Accept-Encoding, so the
-   daemon decompresses: the costlier case) and never read; the daemon's peak RSS while they hang.
+2. stalled readers: `--readers` connections send a request for that run and never read; the daemon's peak
+   RSS while they hang, for each of GET /v1/runs/{id}/result (without Accept-Encoding, so the daemon
+   decompresses: the costlier case), GET /v1/export?per=snapshot (the run's snapshot rows) and
+   GET /v1/runs/{id}/acceptance (the filter's verdicts, from the decoded result).
 
 Starts a real wgserverd on a temp store and a loopback port; stdlib only. Prints the figures and exits 1
-when a target is missed: ingest peak under --ingest-factor x the result's size, readers' peak under
+when a target is missed: ingest peak under --ingest-factor x the result's size, each readers' peak under
 --readers-limit-mb. --smoke: a small result and 10 readers (seconds), for CTest; a small result is dwarfed
-by the idle daemon, so it checks the growth over the idle daemon instead: under 2x the result with the
-readers (each reader holding a decompressed copy would be 10x), under --ingest-factor x while ingesting.
+by the idle daemon, so it checks the growth over the idle daemon instead: under --ingest-factor x while
+ingesting, and under 2x the result with the readers of /result (each holding a decompressed copy would be
+10x) and under --readers-factor x with those of /export and /acceptance (each holds its rows or verdicts).
 """
 import argparse
 import http.client
@@ -138,15 +141,17 @@ def main():
     ap.add_argument("--readers", type=int, help="stalled readers (default 30, smoke 10)")
     ap.add_argument("--hold", type=float, help="seconds the readers stall (default 10, smoke 2)")
     ap.add_argument("--readers-limit-mb", type=float, default=300)
-    ap.add_argument("--ingest-factor", type=float,
-                    help="the ingest peak's bound, times the result's JSON size (default 2; smoke 10: the parsed "
-                         "document the digests are computed from takes about 7.5x)")
+    ap.add_argument("--ingest-factor", type=float, default=2,
+                    help="the ingest peak's bound, times the result's JSON size (smoke: its growth's)")
+    ap.add_argument("--readers-factor", type=float, default=4,
+                    help="smoke: the bound of the growth with stalled /export and /acceptance readers, times the "
+                         "result's JSON size")
     ap.add_argument("--daemon-args", default="", help="more wgserverd arguments, space-separated")
     a = ap.parse_args()
     readers = a.readers or (10 if a.smoke else 30)
     hold = a.hold or (2.0 if a.smoke else 10.0)
     extra = a.daemon_args.split()
-    ingest_factor = a.ingest_factor or (10.0 if a.smoke else 2.0)
+    ingest_factor = a.ingest_factor
 
     with tempfile.TemporaryDirectory(prefix="wg-memory-") as tmp:
         snapshots = a.snapshots or (3000 if a.smoke else largest_admissible_snapshots(a.wgserverd, tmp))
@@ -182,15 +187,24 @@ def main():
             status, headers, _ = d.request("HEAD", f"/v1/runs/{run_id}/result", headers={"Accept-Encoding": "gzip"})
             stored_bytes = int(headers["Content-Length"])
 
-            reset_peak(pid)
-            before_readers_kb = status_kb(pid, "VmRSS")
-            sampler = Sampler(pid)
-            sampler.start()
-            socks = stalled_readers(d.port, f"/v1/runs/{run_id}/result", readers)
-            time.sleep(hold)
-            readers_peak_kb = max(status_kb(pid, "VmHWM"), sampler.stop())
-            for s in socks:
-                s.close()
+            attacks = []  # (name, RSS before, peak)
+            for name, target in (("GET /result", f"/v1/runs/{run_id}/result"),
+                                 ("GET /export", "/v1/export?protocol=shear&L=8&per=snapshot"),
+                                 ("GET /acceptance", f"/v1/runs/{run_id}/acceptance")):
+                status = d.request("HEAD" if "result" in target else "GET", target)[0]
+                if status != 200:
+                    print(f"{target}: HTTP {status}", file=sys.stderr)
+                    return 2
+                reset_peak(pid)
+                before_kb = status_kb(pid, "VmRSS")
+                sampler = Sampler(pid)
+                sampler.start()
+                socks = stalled_readers(d.port, target, readers)
+                time.sleep(hold)
+                attacks.append((name, before_kb, max(status_kb(pid, "VmHWM"), sampler.stop())))
+                for s in socks:
+                    s.close()
+                time.sleep(0.5)
             # The daemon still serves the whole result afterwards.
             status, headers, body = d.request("GET", f"/v1/runs/{run_id}/result")
             served_ok = status == 200 and len(body) == result_bytes and json.loads(body)["status"] == "ok"
@@ -202,20 +216,24 @@ def main():
           f"{stored_bytes / 2**20:.1f} MiB stored (gzip); run + ingest {ingest_s:.1f} s")
     print(f"daemon RSS idle {mb(idle_kb):.1f} MiB; peak while the run was computed and ingested "
           f"{mb(ingest_peak_kb):.1f} MiB ({mb(ingest_peak_kb) / result_mb:.2f}x the result); after {mb(after_kb):.1f} MiB")
-    print(f"{readers} stalled readers of GET /result for {hold:.0f} s: RSS before {mb(before_readers_kb):.1f} MiB, "
-          f"peak {mb(readers_peak_kb):.1f} MiB ({(mb(readers_peak_kb) - mb(before_readers_kb)) / readers:.2f} MiB per reader)")
+    for name, before_kb, peak_kb in attacks:
+        print(f"{readers} stalled readers of {name} for {hold:.0f} s: RSS before {mb(before_kb):.1f} MiB, "
+              f"peak {mb(peak_kb):.1f} MiB ({(mb(peak_kb) - mb(before_kb)) / readers:.2f} MiB per reader)")
     print(f"a reader afterwards got the whole result: {served_ok}")
     failures = []
     if a.smoke:  # a small result: the idle daemon's own memory would dominate, so the growth is checked
         if mb(ingest_peak_kb - idle_kb) > ingest_factor * result_mb:
             failures.append(f"ingest grew the daemon by more than {ingest_factor:g}x the result")
-        if mb(readers_peak_kb - before_readers_kb) > 2 * result_mb:
-            failures.append(f"{readers} stalled readers grew the daemon by more than 2x the result")
+        for name, before_kb, peak_kb in attacks:
+            factor = 2 if name == "GET /result" else a.readers_factor
+            if mb(peak_kb - before_kb) > factor * result_mb:
+                failures.append(f"{readers} stalled readers of {name} grew the daemon by more than {factor:g}x the result")
     else:
         if mb(ingest_peak_kb) > ingest_factor * result_mb:
             failures.append(f"ingest peak over {ingest_factor:g}x the result")
-        if mb(readers_peak_kb) > a.readers_limit_mb:
-            failures.append(f"readers' peak over {a.readers_limit_mb:.0f} MiB")
+        for name, _, peak_kb in attacks:
+            if mb(peak_kb) > a.readers_limit_mb:
+                failures.append(f"the peak with stalled readers of {name} over {a.readers_limit_mb:.0f} MiB")
     if not served_ok:
         failures.append("the result was not served whole after the readers")
     for f in failures:
