@@ -30,7 +30,8 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
       static_(options_.web_root),
       started_(std::chrono::steady_clock::now()),
       caches_(std::make_unique<AnalysisCaches>()),
-      analysis_pool_(analysis_pool) {
+      analysis_pool_(analysis_pool),
+      large_responses_(std::make_unique<LargeResponses>(options_.max_large_responses)) {
   // Each route with the query parameters it takes (the OpenAPI document lists the same).
   using Q = const Query&;
   using P = const PathParams&;
@@ -140,6 +141,7 @@ HttpResponse Api::handle(const HttpRequest& req) const {
   } catch (const ApiError& e) {
     auto resp = problem_response(e.status(), problem_json(e, instance));
     if (e.status() == 401) resp.set("WWW-Authenticate", "Bearer realm=\"wetgran\"");
+    if (e.retry_after() > 0) resp.set("Retry-After", std::to_string(e.retry_after()));
     return resp;
   } catch (const ValidationError& e) {
     const bool body = e.field() == "(body)";
@@ -189,6 +191,15 @@ HttpResponse Api::analysis_busy(const HttpRequest& req) const {
   auto resp = problem_response(503, problem_json(e, instance));
   resp.set("Retry-After", std::to_string(kAnalysisRetryAfterSeconds));
   return resp;
+}
+
+std::shared_ptr<void> Api::large_response_hold() const {
+  if (auto hold = large_responses_->try_acquire()) return hold;
+  throw ApiError(503, "responses-busy",
+                 "the daemon is already sending " + std::to_string(large_responses_->capacity()) +
+                     " exports or acceptance documents, each built from a whole result, to clients that have not "
+                     "read them yet; retry after Retry-After seconds")
+      .with_retry_after(kLargeResponsesRetryAfterSeconds);
 }
 
 // The request and reply move into the job; the job answers through Api::handle, so a request computed on

@@ -12,6 +12,7 @@
 
 #include "admission.h"
 #include "http_message.h"
+#include "large_responses.h"
 #include "router.h"
 #include "static_files.h"
 
@@ -30,6 +31,7 @@ struct ApiOptions {
   std::filesystem::path web_root;    // static files; empty: none
   std::size_t max_body_bytes = 1 << 20;
   AdmissionLimits admission;
+  std::size_t max_large_responses = kDefaultMaxLargeResponses;  // large_responses.h
 };
 
 class Api {
@@ -89,6 +91,8 @@ class Api {
   void check_token(const HttpRequest& req) const;
   bool runs_on_pool(const HttpRequest& req) const;
   HttpResponse analysis_busy(const HttpRequest& req) const;
+  // A hold on the pool of large responses (large_responses.h), or throws 503 "responses-busy".
+  std::shared_ptr<void> large_response_hold() const;
 
   Store& store_;
   RunQueue& queue_;
@@ -98,6 +102,7 @@ class Api {
   std::chrono::steady_clock::time_point started_;
   std::unique_ptr<AnalysisCaches> caches_;
   AnalysisPool* analysis_pool_;
+  std::unique_ptr<LargeResponses> large_responses_;
 };
 
 }  // namespace wetgran::server

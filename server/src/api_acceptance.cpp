@@ -1,6 +1,8 @@
 // Handler of /v1/runs/{id}/acceptance: the uniform-shear filter's verdict on every snapshot of one done
 // shear run under the filter options of the query (filter, threshold, window), computed from the stored result
-// by the analysis library (analysis::snapshot_verdicts, the rule digest_run counts with).
+// by the analysis library (analysis::snapshot_verdicts, the rule digest_run counts with). The result is decoded
+// a batch of snapshots at a time (snapshot_batches.h), and the response holds a place in the pool of large
+// responses (large_responses.h) from before the decode until it is sent.
 #include <cmath>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +14,7 @@
 #include "ingest.h"
 #include "problem.h"
 #include "query.h"
+#include "snapshot_batches.h"
 #include "store.h"
 #include "wetgran/analysis.h"
 #include "wetgran/units.h"
@@ -67,41 +70,61 @@ HttpResponse Api::acceptance(const Query& q, const std::string& id) const {
   if (!blob)
     throw conflict("run " + id + " is " + std::string(to_string(row->state)) + "; it has no result to judge yet",
                    "state", "done");
-  const nlohmann::json result = nlohmann::json::parse(blob_text(*blob));
+  const auto hold = large_response_hold();  // taken before the result is decoded, kept until the body is sent
   std::vector<analysis::SnapshotVerdict> verdicts;
-  try {
-    verdicts = analysis::snapshot_verdicts(result, filter);
-  } catch (const ValidationError& e) {
-    // The stored result lacks what the filter reads (profiles or window averages were off for this run).
-    throw unprocessable("run " + id + " cannot be judged with these options: " + e.what(),
-                        filter.use_window ? "window" : "id",
-                        filter.use_window ? "false (the run kept no window averages)" : "a run with profiles on");
-  }
+  const auto judge = [&](const nlohmann::json& params, nlohmann::json& snapshots) {
+    try {
+      const auto batch = analysis::snapshot_verdicts(verdict_input(params, snapshots), filter);
+      verdicts.insert(verdicts.end(), batch.begin(), batch.end());
+    } catch (const ValidationError& e) {
+      // The stored result lacks what the filter reads (profiles or window averages were off for this run).
+      throw unprocessable("run " + id + " cannot be judged with these options: " + e.what(),
+                          filter.use_window ? "window" : "id",
+                          filter.use_window ? "false (the run kept no window averages)" : "a run with profiles on");
+    }
+  };
+  const nlohmann::json result = decode_in_snapshot_batches(blob_text(*blob), kSnapshotBatch, judge);
   const auto& params = result.at("params");
-  nlohmann::json snaps = nlohmann::json::array();
   int accepted = 0, rejected = 0, skipped = 0;
-  for (std::size_t i = 0; i < verdicts.size(); ++i) {
-    const auto& v = verdicts[i];
+  for (const auto& v : verdicts) {
     if (!v.judged)
       ++skipped;
     else if (v.accepted)
       ++accepted;
     else
       ++rejected;
-    snaps.push_back(verdict_json(i, v));
   }
-  nlohmann::json j;
-  j["id"] = id;
-  j["params"] = params;
-  j["N"] = result.value("N", 0);
-  j["filter"] = analysis::filter_echo_json(filter);
-  j["stripes"] = stripes_json(params.at("shear_rate").get<double>(), params.at("L").get<double>(), filter.mode);
-  j["snapshots"] = std::move(snaps);
-  j["accepted"] = accepted;
-  j["rejected"] = rejected;
-  j["skipped"] = skipped;
-  j["total"] = accepted + rejected;
-  return json_response(200, j);
+  // The body is written as text, a snapshot's verdict at a time, with the keys in the order the JSON
+  // library writes an object's (sorted): a DOM of every verdict would be several times the text.
+  std::string body = "{";
+  const auto field = [&body](const char* name, const nlohmann::json& value) {
+    if (body.size() > 1) body += ',';
+    body += '"';
+    body += name;
+    body += "\":";
+    body += value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  };
+  field("N", result.value("N", 0));
+  field("accepted", accepted);
+  field("filter", analysis::filter_echo_json(filter));
+  field("id", id);
+  field("params", params);
+  field("rejected", rejected);
+  field("skipped", skipped);
+  body += ",\"snapshots\":[";
+  for (std::size_t i = 0; i < verdicts.size(); ++i) {
+    if (i) body += ',';
+    body += verdict_json(i, verdicts[i]).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+  body += ']';
+  field("stripes", stripes_json(params.at("shear_rate").get<double>(), params.at("L").get<double>(), filter.mode));
+  field("total", accepted + rejected);
+  body += '}';
+  HttpResponse r;
+  r.content_type = "application/json";
+  r.body = std::move(body);
+  r.hold = hold;
+  return r;
 }
 
 }  // namespace wetgran::server

@@ -1,7 +1,9 @@
 // Handler of GET /v1/export: one tidy table of the done runs a query selects (a sweep, or the run filters of
 // GET /v1/runs), one row per snapshot or per run, as CSV or JSON lines (docs/api.md, Export). The body is
 // streamed: the header, then the rows of one run at a time, read from the store a page of runs at a time,
-// so an export of thousands of runs is never held in memory. Acceptance is the uniform-shear filter's verdict
+// so an export of thousands of runs is never held in memory; each run's snapshots are decoded a batch at a
+// time (snapshot_batches.h), and the response holds a place in the pool of large responses
+// (large_responses.h) until it is sent. Acceptance is the uniform-shear filter's verdict
 // under the query's analysis options, by the rule GET /v1/runs/{id}/acceptance serves
 // (analysis::snapshot_verdicts).
 #include <cmath>
@@ -19,6 +21,7 @@
 #include "problem.h"
 #include "query.h"
 #include "run_filter_query.h"
+#include "snapshot_batches.h"
 #include "store.h"
 #include "wetgran/analysis.h"
 #include "wetgran/parameters/analysis_options.h"
@@ -242,47 +245,55 @@ class ExportWriter {
     out += '\n';
   }
 
+  // The run's rows: its snapshots decoded, judged and written a batch at a time (snapshot_batches.h), so
+  // that only the rows' text grows with the run.
   void append_run(std::string& out, const RunRow& row) const {
     auto blob = store_.result(row.id);
     if (!blob) return;  // not done any more (it cannot be: done is final); nothing to write
-    const json result = json::parse(blob_text(*blob));
     std::vector<json> lead = {row.id, sweep_of(row)};
     for (const auto* p : spec_.parameters) lead.push_back(row.params.contains(p->name) ? row.params[p->name] : json());
-    std::vector<analysis::SnapshotVerdict> verdicts;
-    bool judged = false;
-    if (spec_.protocol == Protocol::Shear) {
-      try {
-        verdicts = analysis::snapshot_verdicts(result, spec_.acceptance);
-        judged = true;
-      } catch (const ValidationError&) {
-        // The run kept no profiles (or no windows, with window=true): its snapshots are not judged.
-      }
-    }
-    if (spec_.per == Per::Run) {
-      std::vector<json> values = lead;
-      for (const auto& f : spec_.fields) values.push_back(value_at(result, f.pointer));
-      if (spec_.protocol == Protocol::Shear) {
-        int accepted = 0, rejected = 0;
+    const bool shear = spec_.protocol == Protocol::Shear;
+    bool judged = shear;
+    int accepted = 0, rejected = 0;
+    std::size_t index = 0;
+    const auto on_batch = [&](const json& params, json& snapshots) {
+      const json input = verdict_input(params, snapshots);
+      const json& batch = input.at("snapshots");
+      std::vector<analysis::SnapshotVerdict> verdicts;
+      bool batch_judged = false;
+      if (shear) {
+        try {
+          verdicts = analysis::snapshot_verdicts(input, spec_.acceptance);
+          batch_judged = true;
+        } catch (const ValidationError&) {
+          // The run kept no profiles (or no windows, with window=true): its snapshots are not judged.
+          judged = false;
+        }
         for (const auto& v : verdicts)
           if (v.judged) ++(v.accepted ? accepted : rejected);
-        values.push_back(judged ? json(accepted) : json());
-        values.push_back(judged ? json(rejected) : json());
       }
-      append_row(out, values);
-      return;
-    }
-    const auto& snapshots = result.contains("snapshots") ? result["snapshots"] : json::array();
-    for (std::size_t i = 0; i < snapshots.size(); ++i) {
-      std::vector<json> values = lead;
-      values.push_back(i);
-      for (const auto& f : spec_.fields) values.push_back(value_at(snapshots[i], f.pointer));
-      if (spec_.protocol == Protocol::Shear) {
-        const bool has = judged && i < verdicts.size() && verdicts[i].judged;
-        values.push_back(has ? json(verdicts[i].accepted) : json());
-        values.push_back(has ? json(verdicts[i].max_deviation) : json());
+      if (spec_.per == Per::Run) return;
+      for (std::size_t i = 0; i < batch.size(); ++i, ++index) {
+        std::vector<json> values = lead;
+        values.push_back(index);
+        for (const auto& f : spec_.fields) values.push_back(value_at(batch[i], f.pointer));
+        if (shear) {
+          const bool has = batch_judged && i < verdicts.size() && verdicts[i].judged;
+          values.push_back(has ? json(verdicts[i].accepted) : json());
+          values.push_back(has ? json(verdicts[i].max_deviation) : json());
+        }
+        append_row(out, values);
       }
-      append_row(out, values);
+    };
+    const json result = decode_in_snapshot_batches(blob_text(*blob), kSnapshotBatch, on_batch);
+    if (spec_.per == Per::Snapshot) return;
+    std::vector<json> values = lead;
+    for (const auto& f : spec_.fields) values.push_back(value_at(result, f.pointer));
+    if (shear) {
+      values.push_back(judged ? json(accepted) : json());
+      values.push_back(judged ? json(rejected) : json());
     }
+    append_row(out, values);
   }
 
   // The sweep asked for, else the run's sweeps separated by spaces (null when it belongs to none).
@@ -336,6 +347,7 @@ HttpResponse Api::export_rows(const Query& q) const {
   auto writer = std::make_shared<ExportWriter>(
       store_, make_spec(filter, per, format, acceptance, protocol_of(store_, filter)));
   HttpResponse r;
+  r.hold = large_response_hold();  // the rows of a whole run are in memory until the client has read them
   r.content_type = format == Format::Csv ? "text/csv; charset=utf-8; header=present" : "application/x-ndjson";
   r.stream = [writer](std::string& piece) { return writer->next(piece); };
   return r;

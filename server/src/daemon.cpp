@@ -144,6 +144,7 @@ int run_daemon(const DaemonConfig& config) {
   ao.token = config.token;
   ao.web_root = config.web_root;
   ao.max_body_bytes = config.max_body_bytes;
+  ao.max_large_responses = config.max_large_responses;
   AnalysisPool analysis(config.analysis_threads, config.analysis_queue);
   Api api(*store, queue, ao, &analysis);
   if (api.options().web_root.empty() || !std::filesystem::is_directory(api.options().web_root))

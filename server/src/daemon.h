@@ -10,6 +10,7 @@
 #include <string>
 
 #include "admission.h"
+#include "large_responses.h"
 #include "local_executor.h"
 #include "log.h"
 #include "slurm_executor.h"
@@ -34,6 +35,7 @@ struct DaemonConfig {
   unsigned http_threads = 2;
   unsigned analysis_threads = 2;     // threads computing /v1/fits and /v1/shear-bands (analysis_pool.h)
   std::size_t analysis_queue = 16;   // analysis requests waiting for such a thread; more are refused (503)
+  std::size_t max_large_responses = kDefaultMaxLargeResponses;  // exports and acceptance documents in flight
   std::optional<std::filesystem::path> port_file;  // written with the bound port once listening
   int max_attempts = 5;
   std::chrono::milliseconds shutdown_grace{10000};

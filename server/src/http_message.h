@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -41,6 +42,9 @@ struct HttpResponse {
   // without chunking (any HTTP version, keep-alive allowed), and a producer that fails or yields another size
   // ends the connection, so the client sees a body shorter than Content-Length.
   std::optional<std::uint64_t> stream_length;
+  // Kept by the session until it has sent the whole response (or the connection ended), then released: a
+  // place in a pool that bounds how many such responses are in memory at once (large_responses.h).
+  std::shared_ptr<void> hold;
 
   HttpResponse& set(std::string name, std::string value) {
     headers.emplace_back(std::move(name), std::move(value));

@@ -150,6 +150,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
   void send(HttpResponse resp, const std::string& method, const std::string& target, unsigned version,
             bool keep_alive) {
+    hold_ = std::move(resp.hold);
     if (resp.stream) return send_stream(std::move(resp), method, target, version, keep_alive);
     res_.emplace();
     auto& res = *res_;
@@ -251,6 +252,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     }
     busy_ = false;
     res_.reset();
+    hold_.reset();  // the response is sent (or its connection failed): another may take its place
     if (ec || close) return do_close();
     do_read();
   }
@@ -283,6 +285,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::optional<http::request_parser<http::string_body>> parser_;
   std::optional<http::response<http::string_body>> res_;
   std::optional<http::response<http::empty_body>> continue_;
+  std::shared_ptr<void> hold_;  // the response's HttpResponse::hold, until it is sent
   // a streamed response (send_stream)
   std::optional<http::response<http::empty_body>> stream_res_;
   std::optional<http::response_serializer<http::empty_body>> stream_sr_;

@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
                  "fit and shear-band requests waiting for an analysis thread; more are answered 503")
       ->check(CLI::Range(std::size_t{0}, std::size_t{100000}))
       ->capture_default_str();
+  app.add_option("--max-large-responses", cfg.max_large_responses,
+                 "exports and acceptance documents being sent at once (each may hold a whole run's rows or "
+                 "verdicts); more are answered 503")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000}))
+      ->capture_default_str();
   app.add_option("--port-file", port_file, "write the bound port to this file once listening");
   app.add_option("--max-attempts", cfg.max_attempts, "a run interrupted this many times by daemon crashes is failed")
       ->check(CLI::Range(1, 1000))

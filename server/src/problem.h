@@ -22,10 +22,17 @@ class ApiError : public std::runtime_error {
   const std::string& detail() const { return detail_; }
   const std::string& field() const { return field_; }
   const std::string& allowed() const { return allowed_; }
+  // Seconds a client should wait before it retries (a 503): answered as the Retry-After header; 0: none.
+  int retry_after() const { return retry_after_; }
+  ApiError& with_retry_after(int seconds) {
+    retry_after_ = seconds;
+    return *this;
+  }
 
  private:
   int status_;
   std::string slug_, detail_, field_, allowed_;
+  int retry_after_ = 0;
 };
 
 // Convenience constructors for the statuses the API uses.
