@@ -216,3 +216,40 @@ TEST(Acceptance, ARunWithoutResultIsAConflict) {
   EXPECT_EQ(r.json()["field"], "state");
   EXPECT_EQ(d.terminate(), 0);
 }
+
+// A run of more snapshots than the daemon decodes at a time (kSnapshotBatch): the verdicts across the
+// batches' seams are the library's on the whole result, the body is the JSON library's own text of it, and
+// the export's rows carry the same verdicts.
+TEST(Acceptance, ARunOfManyBatchesOfSnapshotsIsJudgedWhole) {
+  TempDir dir;
+  Daemon d(dir);
+  d.start();
+  auto c = d.client();
+  auto run = tiny_run(3, 1.0, 0.05);
+  run["snapshots"] = 600;
+  run["strain_skip"] = 0;
+  auto r = c.post_json("/v1/runs", run);
+  ASSERT_EQ(r.status, 202) << r.body;
+  const std::string id = r.json()["id"];
+  ASSERT_EQ(wait_state(c, id, {"done", "failed"})["state"], "done");
+  const auto result = c.get("/v1/runs/" + id + "/result").json();
+  ASSERT_EQ(result["snapshots"].size(), 600u);
+  for (const auto& o : all_options()) {
+    SCOPED_TRACE(o.query);
+    auto a = c.get("/v1/runs/" + id + "/acceptance?" + o.query);
+    ASSERT_EQ(a.status, 200) << a.body;
+    EXPECT_EQ(a.body, a.json().dump());
+    expect_library_verdicts(a.json(), result, o.filter);
+  }
+  auto rows = c.get("/v1/export?format=jsonl&per=snapshot");
+  ASSERT_EQ(rows.status, 200) << rows.body;
+  const auto verdicts = wa::snapshot_verdicts(result, wa::FilterOptions{});
+  std::size_t n = 0, at = 0;
+  for (std::size_t end; (end = rows.body.find('\n', at)) != std::string::npos; at = end + 1, ++n) {
+    const auto row = nlohmann::json::parse(rows.body.substr(at, end - at));
+    ASSERT_EQ(row["snapshot"], n);
+    EXPECT_EQ(row["accepted"], verdicts[n].judged ? nlohmann::json(verdicts[n].accepted) : nlohmann::json());
+  }
+  EXPECT_EQ(n, 600u);
+  EXPECT_EQ(d.terminate(), 0);
+}
