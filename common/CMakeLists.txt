@@ -1,5 +1,6 @@
-# Small helpers shared by the engine, wgsim and the daemon, with no I/O: the identity hash, the CPU clock.
-add_library(wetgran_support STATIC src/support/fnv1a.cpp src/support/cpu_clock.cpp)
+# Small helpers shared by the engine, wgsim and the daemon, with no I/O: the identity hash, the CPU clock, text
+# made printable for error messages.
+add_library(wetgran_support STATIC src/support/fnv1a.cpp src/support/cpu_clock.cpp src/support/printable_text.cpp)
 target_include_directories(wetgran_support PUBLIC include)
 target_link_libraries(wetgran_support PRIVATE wetgran_warnings)
 

@@ -10,6 +10,7 @@
 #include "query.h"
 #include "run_queue.h"
 #include "store.h"
+#include "study_admission.h"
 #include "study_request.h"
 
 namespace wetgran::server {
@@ -71,8 +72,7 @@ HttpResponse Api::submit_study(const HttpRequest& req) const {
   const nlohmann::json body = parse_json_object(req);
   const StudyRequest study = study_request_from_json(body);
   const std::vector<RunSpec> specs = study_starting_runs(study);
-  admit_sweep_size(static_cast<double>(specs.size()), options_.admission);
-  admit_sweep(specs, options_.admission);
+  admit_study(study, specs, options_.admission);
   nlohmann::json progress;
   progress["decisions"] = nlohmann::json::array(
       {{{"cpu_seconds", 0.0},

@@ -1,9 +1,11 @@
 #include "problem.h"
 
+#include "wetgran/support/printable_text.h"
+
 namespace wetgran::server {
 
 ApiError::ApiError(int status, std::string slug, std::string detail, std::string field, std::string allowed)
-    : std::runtime_error(detail),
+    : std::runtime_error(support::printable_text(detail)),
       status_(status),
       slug_(std::move(slug)),
       detail_(std::move(detail)),

@@ -14,7 +14,8 @@ namespace wetgran::server {
 
 class ApiError : public std::runtime_error {
  public:
-  // slug names the problem type: "urn:wetgran:problem:<slug>".
+  // slug names the problem type: "urn:wetgran:problem:<slug>". what() is the detail made printable
+  // (wetgran/support/printable_text.h), for logs; the problem document carries detail() as given.
   ApiError(int status, std::string slug, std::string detail, std::string field = {}, std::string allowed = {});
 
   int status() const { return status_; }

@@ -8,7 +8,9 @@
 #include "ingest.h"
 #include "log.h"
 #include "run_queue.h"
+#include "problem.h"
 #include "store.h"
+#include "study_admission.h"
 #include "study_request.h"
 #include "wetgran/analysis/study_planner.h"
 #include "wetgran/parameters/run_parameters.h"
@@ -185,23 +187,33 @@ void StudyManager::plan(const std::string& id) {
   };
   if (plan.verdict != analysis::StudyVerdict::Running) return finish(analysis::to_string(plan.verdict), plan.reason);
 
-  std::vector<RunSpec> specs;
-  for (const auto& a : plan.actions) {
-    std::uint64_t& seed = next_seed.try_emplace(a.shear_rate, req.first_seed).first->second;
-    for (int k = 0; k < a.runs; ++k) specs.push_back(study_run_spec(req, a.shear_rate, seed++));
-    decisions.push_back({{"cpu_seconds", spent},
+  // The batch, and the study's runs so far with it admitted as one sweep; a refusal ends the study (its runs
+  // in flight finish as ordinary runs).
+  std::vector<RunSpec> specs, so_far;
+  nlohmann::json planned = nlohmann::json::array();  // the batch's decisions, recorded once it is admitted
+  try {
+    for (const auto& a : plan.actions) {
+      std::uint64_t& seed = next_seed.try_emplace(a.shear_rate, req.first_seed).first->second;
+      for (int k = 0; k < a.runs; ++k) specs.push_back(study_run_spec(req, a.shear_rate, seed++));
+      planned.push_back({{"cpu_seconds", spent},
                          {"action", analysis::to_string(a.kind)},
                          {"shear_rate", a.shear_rate},
                          {"runs", a.runs},
                          {"expected_cpu", number_or_null(a.expected_cpu)},
                          {"predicted_err", number_or_null(a.predicted_err)},
                          {"reason", a.reason}});
+    }
+    for (const auto& r : runs)
+      if (r.state != RunState::Cancelled) so_far.push_back(run_spec_from_json(r.params));
+    admit_study_batch(so_far, specs, admission_);
+  } catch (const ApiError& e) {
+    return finish("out_of_reach", "the next " + std::to_string(specs.size()) +
+                                      " runs are refused by the daemon's admission limits for the study's " +
+                                      std::to_string(so_far.size() + specs.size()) + " runs in all: " + e.detail());
+  } catch (const ValidationError& e) {
+    return finish("out_of_reach", "a run of the study does not validate: " + std::string(e.what()));
   }
-  try {
-    admit_sweep(specs, admission_);
-  } catch (const std::exception& e) {
-    return finish("out_of_reach", std::string("the next runs are refused by the daemon's admission limits: ") + e.what());
-  }
+  for (auto& d : planned) decisions.push_back(std::move(d));
   if (store_.add_study_runs(id, specs, req.priority, progress)) {
     Log::info("study " + id + ": " + std::to_string(specs.size()) + " more runs (" + plan.reason + ")");
     queue_.notify();

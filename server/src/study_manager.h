@@ -3,7 +3,9 @@
 // finished runs and planned (analysis/study_planner.h) with a batch of the workers its running runs leave
 // free: it either ends (met, budget_spent, out_of_reach, model_rejected: only once no run is in flight),
 // gets more runs, submitted as POST /v1/runs submits them, or waits for the runs in flight (the planner adds
-// runs alongside them only when every rate of the design has 3 finished runs).
+// runs alongside them only when every rate of the design has 3 finished runs). A batch is admitted with the
+// study's runs so far as one sweep (study_admission.h); a refused batch is not added and ends the study
+// out_of_reach, with the admission's reason (its runs in flight finish as ordinary runs).
 // All of a study's state is in the store, so after a restart a running study is planned again from its runs.
 #pragma once
 

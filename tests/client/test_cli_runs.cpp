@@ -77,6 +77,10 @@ TEST_F(CliRuns, ServerRejectionExitsOneWithTheProblemDetail) {
   r = cli({"submit", "--phi", "2", "--eps", "0.05", "--shear-rate", "0.1"});
   EXPECT_EQ(r.code, 2) << r.all();
   EXPECT_TRUE(has(r.err, "--phi: value 2 is out of range (allowed: [0.05, 0.9])")) << r.err;
+  // The seed is compared as an integer: 2^53 + 1 is refused (as a double it would be 2^53, the largest seed).
+  r = cli({"submit", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1", "--seed", "9007199254740993"});
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_TRUE(has(r.err, "--seed: value 9007199254740993 is out of range (allowed: integer [0, 2^53])")) << r.err;
   r = cli({"--json", "submit", "--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1", "--param", "bogus=1"});
   EXPECT_EQ(r.code, 1) << r.all();
   EXPECT_EQ(r.json()["problem"]["status"], 422);

@@ -3,7 +3,11 @@
 // 409 (exit 1), and a mistyped option is a usage error (exit 2) naming the nearest option.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "cli_harness.h"
+#include "wetgran/run_cost.h"
+#include "wetgran/run_spec.h"
 
 using wgtest::cat;
 using wgtest::has;
@@ -56,10 +60,29 @@ TEST_F(CliStudy, CreateWaitIsMetThenStatusAndCancel) {
   EXPECT_EQ(cli({"--json", "study", "status", id}).json()["state"], "met");
 }
 
+namespace {
+
+// The starting design's estimated CPU time (the cost model, wetgran/run_cost.h): the smallest budget the daemon
+// admits the study of kStudy with.
+double design_cpu_seconds() {
+  double sum = 0;
+  for (double rate : {0.05, 0.1, 0.2})
+    for (int seed = 1; seed <= 3; ++seed)
+      sum += wetgran::estimate_cost(
+                 wetgran::run_spec_from_json({{"phi", 0.7}, {"eps", 0.05}, {"L", 8}, {"strain", 1}, {"strain_skip", 0.5},
+                                              {"snapshots", 5}, {"shear_rate", rate}, {"seed", seed}}))
+                 .cpu_seconds;
+  return sum;
+}
+
+}  // namespace
+
 TEST_F(CliStudy, StatusOfAnEndedUnmetStudyExitsOne) {
-  // a budget spent by the starting design: the study ends budget_spent, and status says so with exit 1
+  // the smallest budget and a tight target: the study ends budget_spent, and status says so with exit 1
   auto args = cat({"study", "create", "--target-rel-err", "0.0001", "--wait"}, kStudy);
-  args.back() = "0.001";  // --budget-cpu
+  char budget[32];
+  std::snprintf(budget, sizeof budget, "%.17g", design_cpu_seconds() * (1 + 1e-9));
+  args.back() = budget;  // --budget-cpu
   const auto r = cli(args, 240);
   EXPECT_EQ(r.code, 1) << r.all();
   const std::string id = first_line(r.out);

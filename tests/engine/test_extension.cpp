@@ -191,4 +191,22 @@ TEST(Extension, ExtendedRunKeepsTheSpacingAndNamesTheAllowedValues) {
   } catch (const ValidationError& e) {
     EXPECT_EQ(e.field(), "snapshots");
   }
+  // A length too large for the number of spacings to be finite, and one beyond the length's range (1e6) with the
+  // snapshot count left room: the allowed values run from one spacing more to the longest extension.
+  RunSpec sparse = parent;  // spacing 1e3
+  sparse.strain = 3000;
+  sparse.strain_skip = 0;
+  const std::pair<RunSpec, std::string> cases[] = {{parent, "snapshots"}, {sparse, "strain"}};
+  for (const auto& [from, field] : cases)
+    for (double huge : {1.7e308, 2e6}) {
+      try {
+        extended_run(from, huge);
+        ADD_FAILURE() << huge << " accepted";
+      } catch (const ValidationError& e) {
+        EXPECT_EQ(e.field(), field) << huge << ": " << e.what();
+        EXPECT_EQ(e.allowed().find("inf"), std::string::npos) << e.allowed();
+        EXPECT_EQ(e.allowed().rfind(from.strain == 3000 ? "4000 to 1000000 in steps of 1000" : "0.7 to ", 0), 0u)
+            << e.allowed();
+      }
+    }
 }

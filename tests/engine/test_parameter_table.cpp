@@ -115,6 +115,12 @@ TEST(ParameterTable, ReaderRefusesWhatTheTypeForbids) {
   EXPECT_THROW(seed.parse_text("-1"), ValidationError);
   EXPECT_THROW(seed.parse_text("18446744073709551616"), ValidationError);
   EXPECT_EQ(seed.parse_text("9007199254740992"), 9007199254740992ULL);
+  // Compared as integers, not as doubles (2^53 + 1 rounds to 2^53).
+  EXPECT_THROW(seed.parse_text("9007199254740993"), ValidationError);
+  EXPECT_THROW(seed.read(nlohmann::json(9007199254740993ULL)), ValidationError);
+  EXPECT_THROW(seed.read(nlohmann::json(std::int64_t{-1})), ValidationError);
+  EXPECT_EQ(seed.read(nlohmann::json(std::int64_t{9007199254740992})), 9007199254740992LL);
+  EXPECT_EQ(seed.read(nlohmann::json(0)), 0);
   try {
     run_parameter("phi").read(0.95);
     ADD_FAILURE();

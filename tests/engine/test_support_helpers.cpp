@@ -1,20 +1,25 @@
 // The helpers of common/include/wetgran/support: the identity hash (the same 16 hex digits as the run ids
-// already stored), atomic file writes (the target is whole or untouched), the CPU clocks.
+// already stored), atomic file writes (the target is whole or untouched), the CPU clocks, printable text for
+// error messages, and the exact integer ranges.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "wetgran/field_range.h"
 #include "wetgran/run_spec.h"
 #include "wetgran/support/atomic_file.h"
 #include "wetgran/support/cpu_clock.h"
 #include "wetgran/support/fnv1a.h"
+#include "wetgran/support/printable_text.h"
+#include "wetgran/validation_error.h"
 
 namespace fs = std::filesystem;
 using namespace wetgran;
@@ -88,4 +93,38 @@ TEST(CpuClock, ThreadClockCountsWorkAndRusageAddsUserAndSystem) {
   ru.ru_utime = {2, 500000};
   ru.ru_stime = {1, 250000};
   EXPECT_DOUBLE_EQ(support::cpu_seconds(ru), 3.75);
+}
+
+TEST(PrintableText, EscapesControlsAndBytesThatAreNotUtf8) {
+  using support::printable_text;
+  EXPECT_EQ(printable_text("phi"), "phi");
+  EXPECT_EQ(printable_text(std::string("a\0b", 3)), "a\\u0000b");
+  EXPECT_EQ(printable_text("\x01\t\n\x1f\x7f"), "\\u0001\t\n\\u001f\\u007f");
+  EXPECT_EQ(printable_text("\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80"), "\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80");
+  EXPECT_EQ(printable_text("\xff\xc3"), "\\xff\\xc3");                 // not UTF-8; a sequence cut short
+  EXPECT_EQ(printable_text("\xc0\xaf\xed\xa0\x80"), "\\xc0\\xaf\\xed\\xa0\\x80");  // overlong; a surrogate
+}
+
+TEST(PrintableText, AValidationErrorWithANulInItsFieldKeepsItsWholeMessage) {
+  const ValidationError e(std::string("\0x", 2), "is not a known run parameter", "the names");
+  EXPECT_EQ(std::string(e.what()), "\\u0000x: is not a known run parameter (allowed: the names)");
+  EXPECT_EQ(e.field(), std::string("\0x", 2));
+}
+
+TEST(FieldRange, IntegersAreComparedExactly) {
+  const FieldRange seeds{0, 9007199254740992.0};  // [0, 2^53]
+  EXPECT_TRUE(seeds.contains_integer(std::uint64_t{9007199254740992}));
+  EXPECT_FALSE(seeds.contains_integer(std::uint64_t{9007199254740993}));
+  EXPECT_FALSE(seeds.contains_integer(std::numeric_limits<std::uint64_t>::max()));
+  EXPECT_TRUE(seeds.contains_integer(std::int64_t{0}));
+  EXPECT_FALSE(seeds.contains_integer(std::int64_t{-1}));
+  EXPECT_FALSE(seeds.contains_integer(std::numeric_limits<std::int64_t>::min()));
+  const FieldRange open{-2.5, 3, true, true};  // (-2.5, 3)
+  EXPECT_TRUE(open.contains_integer(std::int64_t{-2}));
+  EXPECT_FALSE(open.contains_integer(std::int64_t{-3}));
+  EXPECT_FALSE(open.contains_integer(std::uint64_t{3}));
+  EXPECT_TRUE(open.contains_integer(std::uint64_t{2}));
+  const FieldRange half{0.5, 1e30};
+  EXPECT_FALSE(half.contains_integer(std::uint64_t{0}));
+  EXPECT_TRUE(half.contains_integer(std::numeric_limits<std::uint64_t>::max()));
 }

@@ -150,6 +150,13 @@ TEST(WgsimCli, BadParameterExitsTwoNamesFieldAndWritesNothing) {
   EXPECT_NE(o.output.find("option --shear-rate"), std::string::npos) << o.output;
   o = run("--phi abc");
   EXPECT_EQ(o.code, 2);
+  // The seed is compared as an integer: 2^53 + 1 is refused (as a double it would be 2^53, the largest seed).
+  o = run(point + "--seed 9007199254740993 --out " + out.string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.output.find("seed: value 9007199254740993 is out of range (allowed: integer [0, 2^53])"),
+            std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find("option --seed"), std::string::npos) << o.output;
   EXPECT_FALSE(fs::exists(out));
 }
 

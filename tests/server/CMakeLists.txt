@@ -4,7 +4,8 @@ file(GLOB WG_SERVER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 add_executable(test_server ${WG_SERVER_TEST_SOURCES})
 target_link_libraries(test_server PRIVATE wetgran_server GTest::gtest GTest::gtest_main wetgran_warnings)
 target_compile_definitions(test_server PRIVATE WGSERVERD_PATH="$<TARGET_FILE:wgserverd>"
-                           WG_SERVER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+                           WG_SERVER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                           WG_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/regressions")
 add_dependencies(test_server wgserverd wgsim)
 include(GoogleTest)
 gtest_discover_tests(test_server TEST_PREFIX "server." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -114,7 +114,16 @@ TEST(Extend, BadRequestsNameTheField) {
   EXPECT_NE(off["detail"].get<std::string>().find("0.125"), std::string::npos) << off.dump();
   EXPECT_NE(off["allowed"].get<std::string>().find("1.125 or 1.25"), std::string::npos) << off.dump();
   problem(parent, {{"strain", 0.5}}, 400, "strain");
-  problem(parent, nlohmann::json::object(), 400, "strain");
+  // A strain beyond the longest extension, also one too large for the number of spacings to be finite: the
+  // allowed values run from one spacing more to the longest the strain and snapshot ranges leave room for (here
+  // the snapshot count's binds: 5 + k <= 100000).
+  for (double huge : {2e6, 1.7e308}) {
+    const nlohmann::json far = problem(parent, {{"strain", huge}}, 400, "snapshots");
+    const std::string allowed = far["allowed"].get<std::string>();
+    EXPECT_EQ(allowed.find("inf"), std::string::npos) << far.dump();
+    EXPECT_EQ(allowed.rfind("1.125 to ", 0), 0u) << far.dump();
+    EXPECT_NE(far["detail"].get<std::string>().find("beyond the longest extension"), std::string::npos) << far.dump();
+  }
   problem(parent, {{"strain", "long"}}, 400, "strain");
   problem(parent, {{"time", 2}}, 400, "time");
   problem(parent, {{"strain", 1.5}, {"eps", 0.1}}, 400, "eps");

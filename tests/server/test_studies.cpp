@@ -8,6 +8,8 @@
 #include <set>
 
 #include "test_support.h"
+#include "wetgran/run_cost.h"
+#include "wetgran/run_spec.h"
 
 using namespace wgtest;
 using namespace std::chrono_literals;
@@ -72,17 +74,34 @@ TEST(Studies, LooseTargetIsMetAndSharesRuns) {
   EXPECT_EQ(list["studies"][0]["state"], "met");
 }
 
+// The smallest budget a study is admitted with is its starting design's estimated CPU time (the cost model,
+// wetgran/run_cost.h); the runs are charged what they measure, and a tight target spends it.
 TEST(Studies, TinyBudgetEndsSpent) {
   TempDir dir;
   Daemon d(dir, {"--workers", "2"});
   d.start();
   auto c = d.client();
-  auto r = c.post_json("/v1/studies", tiny_study({{"sigma_a_rel_err", 1e-4}}, 0.001));
+  auto body = tiny_study({{"sigma_a_rel_err", 1e-4}}, 0);
+  double design = 0;
+  for (double rate : {0.05, 0.1, 0.2})
+    for (int seed = 1; seed <= 3; ++seed) {
+      nlohmann::json run = body["point"];
+      run["shear_rate"] = rate;
+      run["seed"] = seed;
+      design += wetgran::estimate_cost(wetgran::run_spec_from_json(run)).cpu_seconds;
+    }
+  body["budget"]["cpu_seconds"] = design * (1 + 1e-9);
+  auto r = c.post_json("/v1/studies", body);
   ASSERT_EQ(r.status, 202) << r.body;
   const auto s = wait_finished(c, r.json()["id"]);
   EXPECT_EQ(s["state"], "budget_spent") << s.dump(1);
-  EXPECT_EQ(s["reason"].get<std::string>().rfind("the CPU budget is spent", 0), 0u) << s["reason"];
-  EXPECT_EQ(s["runs"].size(), 9u);  // the starting design only
+  EXPECT_NE(s["reason"].get<std::string>().find("budget"), std::string::npos) << s["reason"];
+  // A budget below the estimate is refused before anything is stored.
+  body["budget"]["cpu_seconds"] = design / 2;
+  const Response low = c.post_json("/v1/studies", body);
+  EXPECT_EQ(low.status, 422) << low.body;
+  EXPECT_EQ(low.json()["field"], "budget.cpu_seconds") << low.body;
+  EXPECT_EQ(c.get("/v1/studies").json()["studies"].size(), 1u);
 }
 
 // The daemon stops with the starting runs queued (no workers); started again with workers, it plans the study

@@ -14,8 +14,9 @@ namespace wetgran {
 
 // The child of `parent` that ends at `strain` (a cosine run's time). Throws ValidationError naming the field:
 // the run length ("strain" or "time") when strain is not parent.strain + k h for an integer k >= 1 within 1e-9
-// (the message gives h and the two nearest allowed values), "snapshots" when the parent has a single snapshot
-// (no spacing), or whatever the child's own validation refuses (its length or snapshot count too large).
+// (the message gives h and the two nearest allowed values); the run length or "snapshots", whichever range
+// binds, when it is beyond the longest extension those ranges allow (the message gives the allowed values from
+// strain + h up to that one); "snapshots" when the parent has a single snapshot (no spacing).
 RunSpec extended_run(const RunSpec& parent, double strain);
 
 // Why `child` is not an extension of `parent` (empty: it is): it differs in another parameter than the run

@@ -6,7 +6,9 @@
 
 namespace wetgran {
 
-// `field` is the JSON name; `allowed` names the range. what() reads "field: message (allowed: ...)".
+// `field` is the JSON name; `allowed` names the range. what() reads "field: message (allowed: ...)", made
+// printable (wetgran/support/printable_text.h): a field name with a NUL or bytes that are not UTF-8 still
+// gives the whole message. field(), detail() and allowed() are as given.
 class ValidationError : public std::runtime_error {
  public:
   ValidationError(std::string field, std::string message, std::string allowed);

@@ -34,10 +34,35 @@ RunSpec extended_run(const RunSpec& parent, double strain) {
   const double h = spacing(parent);
   const double k = (strain - parent.strain) / h;
   const double whole = std::round(k);
+  // The most spacings the child's own ranges leave room for: its length and its snapshot count.
+  const Parameter& length_parameter = run_parameter(length);
+  const double longest = length_parameter.range.hi;
+  const double k_max_length = std::floor((longest - parent.strain) / h * (1 + kSpacingTolerance));
+  const double k_max_snapshots = run_parameter("snapshots").range.hi - parent.snapshots;
+  const double k_max = std::min(k_max_length, k_max_snapshots);
+  if (k_max < 1)
+    throw ValidationError(length,
+                          "the run cannot be extended: one more snapshot spacing " + number(h) + " beyond its " +
+                              length + " " + number(parent.strain) + " exceeds the " + length + " range " +
+                              length_parameter.allowed() + " or the snapshot count's " +
+                              run_parameter("snapshots").allowed(),
+                          "no " + std::string(length) + " for this run");
+  if (k > k_max + 0.5) {  // also a length too large for k to be represented (inf)
+    const std::string allowed = number(parent.strain + h) + " to " + number(parent.strain + k_max * h) +
+                                " in steps of " + number(h) + " (the run's " + length + " + k x " + number(h) +
+                                ", k = 1 .. " + number(k_max) + ")";
+    // The field is the range that binds: the run length's or the snapshot count's.
+    throw ValidationError(k_max_snapshots < k_max_length ? "snapshots" : length,
+                          std::string(length) + " " + number(strain) + " is beyond the longest extension of this run, " +
+                              number(parent.strain + k_max * h) + " (" + length + " " + length_parameter.allowed() +
+                              ", snapshots " + run_parameter("snapshots").allowed() + ")",
+                          allowed);
+  }
   if (!std::isfinite(k) || whole < 1 || std::abs(k - whole) > kSpacingTolerance * whole) {
     const double below = std::max(1.0, std::floor(k)), above = below + 1;
-    const std::string allowed = number(parent.strain + below * h) + " or " + number(parent.strain + above * h) +
-                                " (the run's " + length + " + k x " + number(h) + ", k = 1, 2, ...)";
+    const std::string allowed = number(parent.strain + below * h) +
+                                (above <= k_max ? " or " + number(parent.strain + above * h) : std::string()) +
+                                " (the run's " + length + " + k x " + number(h) + ", k = 1 .. " + number(k_max) + ")";
     throw ValidationError(length,
                           "value " + number(strain) + " is not a whole number k >= 1 of snapshot spacings " +
                               number(h) + " beyond the run's " + length + " " + number(parent.strain),

@@ -81,9 +81,9 @@ nlohmann::json Parameter::read(const nlohmann::json& v) const {
     }
     case ParameterType::Integer: {
       if (!v.is_number_integer()) throw ValidationError(name, "must be an integer" + got, allowed());
-      const double d = v.is_number_unsigned() ? static_cast<double>(v.get<std::uint64_t>())
-                                              : static_cast<double>(v.get<std::int64_t>());
-      if (!range.contains(d)) throw ValidationError(name, "value " + shown(v) + " is out of range", allowed());
+      const bool in = v.is_number_unsigned() ? range.contains_integer(v.get<std::uint64_t>())
+                                             : range.contains_integer(v.get<std::int64_t>());
+      if (!in) throw ValidationError(name, "value " + shown(v) + " is out of range", allowed());
       return v;
     }
     case ParameterType::Boolean:

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The fixed fuzz step of the test command (scripts/test-sanitize.sh, docs/testing.md): every libFuzzer target
+# replays the committed corpus and regression inputs, then tries a fixed number of mutations from a fixed
+# seed, in one process. The same tree gives the same inputs, so the same verdict, on every machine (timing
+# plays no part: no -max_total_time, no -fork or -jobs). Open-ended fuzzing is scripts/fuzz.sh.
+#   scripts/fuzz-fixed.sh [TARGET...]
+# Environment: BUILD_DIR (the sanitizer tree, default build-sanitize; the targets are built there if needed),
+# FUZZ_RUNS (inputs per target, replayed ones included; default: each target's below), FUZZ_SEED (default 1),
+# FUZZ_WORK (scratch dir, default $BUILD_DIR/fuzz-fixed; emptied first).
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BUILD_DIR=${BUILD_DIR:-$ROOT/build-sanitize}
+WORK=${FUZZ_WORK:-$BUILD_DIR/fuzz-fixed}
+SEED=${FUZZ_SEED:-1}
+ALL=(fuzz_http_api fuzz_json_readers)
+TARGETS=("$@")
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=("${ALL[@]}")
+
+# Inputs per target: about 60 s each under ASan on one core of the reference machine (docs/testing.md).
+declare -A RUNS=([fuzz_http_api]=20000 [fuzz_json_readers]=8000)
+# Largest input per target, as scripts/fuzz.sh.
+declare -A MAX_LEN=([fuzz_http_api]=8192 [fuzz_json_readers]=16384)
+
+SANITIZE_BUILD_DIR="$BUILD_DIR" "$ROOT/scripts/test-sanitize.sh" --build "${TARGETS[@]}" >/dev/null
+
+failed=()
+for t in "${TARGETS[@]}"; do
+  [ -n "${MAX_LEN[$t]:-}" ] || { echo "fuzz-fixed: unknown target '$t' (known: ${ALL[*]})" >&2; exit 2; }
+  runs=${FUZZ_RUNS:-${RUNS[$t]}}
+  rm -rf "${WORK:?}/$t"
+  mkdir -p "$WORK/$t/corpus" "$WORK/$t/findings"
+  # The committed inputs in one fixed order (byte order of their paths): a directory's listing order depends
+  # on the file system, so they are given as a list (-seed_inputs), and the scratch corpus starts empty.
+  list="$WORK/$t/inputs.txt"
+  dirs=("$ROOT/fuzz/corpus/$t")
+  [ -d "$ROOT/fuzz/regressions/$t" ] && dirs+=("$ROOT/fuzz/regressions/$t")
+  find "${dirs[@]}" -type f | LC_ALL=C sort | paste -sd, - >"$list"
+  log="$WORK/$t/log"
+  echo "fuzz-fixed: $t, seed $SEED, $runs inputs (log $log)" >&2
+  # -timeout: one input taking 10 s is a finding (a hang); -rss_limit_mb: one input growing memory past 2 GiB.
+  if "$BUILD_DIR/fuzz/$t" -seed="$SEED" -runs="$runs" -max_len="${MAX_LEN[$t]}" -timeout=10 -rss_limit_mb=2048 \
+       -print_final_stats=1 -dict="$ROOT/fuzz/$t.dict" -artifact_prefix="$WORK/$t/findings/" \
+       -seed_inputs="@$list" "$WORK/$t/corpus" >"$log" 2>&1; then
+    grep -E '^(stat::number_of_executed_units|stat::new_units_added)' "$log" | sed "s/^/fuzz-fixed: $t /" >&2 || true
+  else
+    failed+=("$t")
+    tail -n 60 "$log" >&2
+    echo "fuzz-fixed: $t FOUND SOMETHING; the input is in $WORK/$t/findings/ (replay: $BUILD_DIR/fuzz/$t <file>)" >&2
+  fi
+done
+[ ${#failed[@]} -eq 0 ] || { echo "fuzz-fixed: findings in ${failed[*]}" >&2; exit 1; }
+echo "fuzz-fixed: no findings" >&2
