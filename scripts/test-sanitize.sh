@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # The sanitizer suites (docs/testing.md): a clang tree with AddressSanitizer + UBSan (UBSan halts on the
 # first error) and the libFuzzer targets; the engine, analysis and server test suites and the replay of
-# the fuzz corpora in it (CTest); then every fuzz target for FUZZ_SECONDS (default 60) on the committed
-# corpus (scripts/fuzz.sh). Exits non-zero on any failure or finding. Run by scripts/test.sh after the
-# normal suites; can be run alone (after scripts/install-deps.sh).
+# the fuzz corpora in it (CTest); then the fixed fuzz step (scripts/fuzz-fixed.sh: every target from the
+# committed corpus and regressions, a fixed seed and a fixed number of inputs, so that the same tree gets
+# the same verdict on every machine). Exits non-zero on any failure or finding. Run by scripts/test.sh
+# after the normal suites; can be run alone (after scripts/install-deps.sh).
 #   scripts/test-sanitize.sh                  build, test, fuzz
 #   scripts/test-sanitize.sh --build T...     only configure and build targets T in the sanitizer tree
-# Environment: SANITIZE_BUILD_DIR (default build-sanitize), FUZZ_SECONDS (default 60; 0 skips fuzzing).
+# Environment: SANITIZE_BUILD_DIR (default build-sanitize), FUZZ_RUNS (inputs per fuzz target, default
+# scripts/fuzz-fixed.sh's; 0 skips fuzzing), FUZZ_SEED (default 1).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD_DIR=${SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}
-FUZZ_SECONDS=${FUZZ_SECONDS:-60}
 
 # What the tests and the fuzz targets need, nothing else (the client, the page and Slurm are not here).
 TARGETS=(test_engine test_wgsim_cli wgsim test_analysis test_server wgserverd fuzz_http_api fuzz_json_readers)
@@ -48,7 +49,7 @@ echo "test-sanitize: sanitizer tree built in $((built - start)) s" >&2
 (cd "$BUILD_DIR" && ctest --output-on-failure -j"$(nproc)" --timeout 900 -R "$TESTS")
 tested=$(date +%s)
 echo "test-sanitize: sanitizer suites ran in $((tested - built)) s" >&2
-if [ "$FUZZ_SECONDS" -gt 0 ]; then
-  BUILD_DIR="$BUILD_DIR" "$ROOT/scripts/fuzz.sh" "$FUZZ_SECONDS"
+if [ "${FUZZ_RUNS:-}" != 0 ]; then
+  BUILD_DIR="$BUILD_DIR" "$ROOT/scripts/fuzz-fixed.sh"
   echo "test-sanitize: fuzzing took $(($(date +%s) - tested)) s" >&2
 fi
