@@ -69,8 +69,9 @@ double design_cpu_seconds() {
   for (double rate : {0.05, 0.1, 0.2})
     for (int seed = 1; seed <= 3; ++seed)
       sum += wetgran::estimate_cost(
-                 wetgran::run_spec_from_json({{"phi", 0.7}, {"eps", 0.05}, {"L", 8}, {"strain", 1}, {"strain_skip", 0.5},
-                                              {"snapshots", 5}, {"shear_rate", rate}, {"seed", seed}}))
+                 wetgran::run_spec_from_json({{"phi", 0.7}, {"eps", 0.05}, {"L", 8}, {"strain", 1},
+                                              {"strain_skip", 0.5}, {"snapshots", 5}, {"shear_rate", rate},
+                                              {"seed", seed}}))
                  .cpu_seconds;
   return sum;
 }

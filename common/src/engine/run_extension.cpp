@@ -53,9 +53,10 @@ RunSpec extended_run(const RunSpec& parent, double strain) {
                                 ", k = 1 .. " + number(k_max) + ")";
     // The field is the range that binds: the run length's or the snapshot count's.
     throw ValidationError(k_max_snapshots < k_max_length ? "snapshots" : length,
-                          std::string(length) + " " + number(strain) + " is beyond the longest extension of this run, " +
-                              number(parent.strain + k_max * h) + " (" + length + " " + length_parameter.allowed() +
-                              ", snapshots " + run_parameter("snapshots").allowed() + ")",
+                          std::string(length) + " " + number(strain) +
+                              " is beyond the longest extension of this run, " + number(parent.strain + k_max * h) +
+                              " (" + length + " " + length_parameter.allowed() + ", snapshots " +
+                              run_parameter("snapshots").allowed() + ")",
                           allowed);
   }
   if (!std::isfinite(k) || whole < 1 || std::abs(k - whole) > kSpacingTolerance * whole) {
