@@ -143,7 +143,7 @@ TEST(ThreadSlots, MoreThreadsThanSlotsAreRefusedAtSubmission) {
                                 {"design", {{"shear_rates", {0.05, 0.1, 0.2}}, {"seeds_per_rate", 2}}}};
   r = c.post_json("/v1/studies", study);
   ASSERT_EQ(r.status, 422) << r.body;
-  EXPECT_EQ(r.json()["field"], "threads") << r.body;
+  EXPECT_EQ(r.json()["field"], "point.threads") << r.body;  // a study names the fields of its point so
 
   // As many threads as slots is fine; nothing refused was stored.
   r = c.post_json("/v1/runs", box_run(1, 2, 0.2));
