@@ -66,12 +66,14 @@ std::vector<std::string> request_methods(const std::string& input) {
     p.body_limit(kHttpOptions.max_body_bytes);
     p.header_limit(static_cast<std::uint32_t>(kHttpOptions.max_header_bytes));
     p.eager(true);
+    // One put with everything left, as Beast's read loop does with the bytes it has: need_more means the input
+    // ends inside this request. (Putting the same bytes again, with nothing new, breaks the parser's contract;
+    // Boost 1.81's chunk parser asserts on it.) A put that stops after the header leaves the body to the next.
     beast::error_code ec;
     while (!p.is_done() && at < input.size()) {
       const std::size_t n = p.put(net::buffer(input.data() + at, input.size() - at), ec);
       at += n;
-      if (ec == http::error::need_more && n > 0) ec = {};
-      if (ec) break;
+      if (ec || n == 0) break;
     }
     if (!p.is_done()) {
       if (!p.get().method_string().empty()) out.emplace_back(p.get().method_string());

@@ -17,7 +17,7 @@ TARGETS=("$@")
 [ ${#TARGETS[@]} -gt 0 ] || TARGETS=("${ALL[@]}")
 
 # Inputs per target: about 60 s each under ASan on one core of the reference machine (docs/testing.md).
-declare -A RUNS=([fuzz_http_api]=20000 [fuzz_json_readers]=8000)
+declare -A RUNS=([fuzz_http_api]=100000 [fuzz_json_readers]=60000)
 # Largest input per target, as scripts/fuzz.sh.
 declare -A MAX_LEN=([fuzz_http_api]=8192 [fuzz_json_readers]=16384)
 
@@ -34,7 +34,8 @@ for t in "${TARGETS[@]}"; do
   list="$WORK/$t/inputs.txt"
   dirs=("$ROOT/fuzz/corpus/$t")
   [ -d "$ROOT/fuzz/regressions/$t" ] && dirs+=("$ROOT/fuzz/regressions/$t")
-  find "${dirs[@]}" -type f | LC_ALL=C sort | paste -sd, - >"$list"
+  # No newline at the end: libFuzzer would take it as part of the last file's name.
+  printf '%s' "$(find "${dirs[@]}" -type f | LC_ALL=C sort | paste -sd, -)" >"$list"
   log="$WORK/$t/log"
   echo "fuzz-fixed: $t, seed $SEED, $runs inputs (log $log)" >&2
   # -timeout: one input taking 10 s is a finding (a hang); -rss_limit_mb: one input growing memory past 2 GiB.
