@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The fixed fuzz step of the test command (scripts/test-sanitize.sh, docs/testing.md): every libFuzzer target
 # replays the committed corpus and regression inputs, then tries a fixed number of mutations from a fixed
-# seed, in one process. The same tree gives the same inputs, so the same verdict, on every machine (timing
-# plays no part: no -max_total_time, no -fork or -jobs). Open-ended fuzzing is scripts/fuzz.sh.
+# seed, in one process. The same tree gives the same inputs, so the same verdict, on every machine: nothing
+# depends on time (no -max_total_time, no -fork or -jobs, no corpus reload), and the feedback is made
+# reproducible (edges only, no hit counts and no comparison operands, which vary with timestamps; address
+# randomisation off, since addresses steer some paths). Open-ended fuzzing is scripts/fuzz.sh.
 #   scripts/fuzz-fixed.sh [TARGET...]
 # Environment: BUILD_DIR (the sanitizer tree, default build-sanitize; the targets are built there if needed),
 # FUZZ_RUNS (inputs per target, replayed ones included; default: each target's below), FUZZ_SEED (default 1),
@@ -23,6 +25,14 @@ declare -A MAX_LEN=([fuzz_http_api]=8192 [fuzz_json_readers]=16384)
 
 SANITIZE_BUILD_DIR="$BUILD_DIR" "$ROOT/scripts/test-sanitize.sh" --build "${TARGETS[@]}" >/dev/null
 
+# Address randomisation off for the targets (setarch -R); where that is not permitted the step still runs,
+# but its feedback, and so the inputs it tries, may differ from run to run.
+norandom=(setarch "$(uname -m)" -R)
+if ! "${norandom[@]}" true 2>/dev/null; then
+  echo "fuzz-fixed: cannot switch address randomisation off (setarch -R): the inputs tried may vary" >&2
+  norandom=()
+fi
+
 failed=()
 for t in "${TARGETS[@]}"; do
   [ -n "${MAX_LEN[$t]:-}" ] || { echo "fuzz-fixed: unknown target '$t' (known: ${ALL[*]})" >&2; exit 2; }
@@ -39,9 +49,9 @@ for t in "${TARGETS[@]}"; do
   log="$WORK/$t/log"
   echo "fuzz-fixed: $t, seed $SEED, $runs inputs (log $log)" >&2
   # -timeout: one input taking 10 s is a finding (a hang); -rss_limit_mb: one input growing memory past 2 GiB.
-  if "$BUILD_DIR/fuzz/$t" -seed="$SEED" -runs="$runs" -max_len="${MAX_LEN[$t]}" -timeout=10 -rss_limit_mb=2048 \
-       -print_final_stats=1 -dict="$ROOT/fuzz/$t.dict" -artifact_prefix="$WORK/$t/findings/" \
-       -seed_inputs="@$list" "$WORK/$t/corpus" >"$log" 2>&1; then
+  if "${norandom[@]}" "$BUILD_DIR/fuzz/$t" -seed="$SEED" -runs="$runs" -reload=0 -use_counters=0 -use_cmp=0 \
+       -max_len="${MAX_LEN[$t]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -dict="$ROOT/fuzz/$t.dict" \
+       -artifact_prefix="$WORK/$t/findings/" -seed_inputs="@$list" "$WORK/$t/corpus" >"$log" 2>&1; then
     grep -E '^(stat::number_of_executed_units|stat::new_units_added)' "$log" | sed "s/^/fuzz-fixed: $t /" >&2 || true
   else
     failed+=("$t")
