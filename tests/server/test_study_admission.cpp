@@ -58,6 +58,7 @@ TEST(StudyAdmission, TheStartingDesignIsPricedAgainstTheBudget) {
   big["L"] = 2000;
   big["strain"] = 10;
   big["strain_skip"] = 4;
+  big["frame"] = false;  // a frame of 3.5e6 disks alone would be over admission's result-size limit
   const Response r = c.post_json("/v1/studies", study(big, 5));
   ASSERT_EQ(r.status, 422) << r.body;
   const nlohmann::json p = r.json();
