@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "clock.h"
 #include "ingest.h"
 #include "local_executor.h"
 #include "log.h"
@@ -42,6 +43,29 @@ RunSpec tiny_spec(double shear_rate, std::uint64_t seed) {
                              {"frame", seed == 1}});
 }
 
+// The result with every figure that depends on the machine or the moment (CPU and wall times, the times
+// and host of its provenance) set to fixed values, so that the template, and the answers made from it, are
+// the same bytes on every machine: the fuzzers' coverage feedback, and so the inputs they try, must not
+// depend on them.
+nlohmann::json without_measured_times(nlohmann::json j) {
+  if (j.is_array()) {
+    for (auto& v : j) v = without_measured_times(std::move(v));
+  } else if (j.is_object()) {
+    for (auto& [key, v] : j.items()) {
+      if (key.find("cpu") != std::string::npos || key.find("wall") != std::string::npos) {
+        if (v.is_number()) v = 0.1;
+      } else if (key.ends_with("_at") && v.is_string()) {
+        v = "2023-11-14T22:13:20Z";
+      } else if (key == "host" && v.is_string()) {
+        v = "fuzz";
+      } else {
+        v = without_measured_times(std::move(v));
+      }
+    }
+  }
+  return j;
+}
+
 std::vector<std::string> make_template(const std::string& path) {
   StoreOptions so;
   so.readers = 1;
@@ -53,7 +77,7 @@ std::vector<std::string> make_template(const std::string& path) {
       const RunResult result = run_simulation(spec);
       if (result.status != wetgran::RunStatus::Ok) throw std::runtime_error("template run failed: " + result.error);
       const std::string id = spec_hash(spec);
-      store.import_done(spec, 0, make_completion(to_json(result), id, 0.1, 0.1), kCreatedAt);
+      store.import_done(spec, 0, make_completion(without_measured_times(to_json(result)), id, 0.1, 0.1), kCreatedAt);
       done.push_back(id);
     }
   // failed (claimed, then failed), cancelled and queued runs at the same point
@@ -100,6 +124,7 @@ FuzzDaemon& FuzzDaemon::instance() {
 
 FuzzDaemon::FuzzDaemon() {
   Log::set_level(LogLevel::Error);  // internal errors are still printed (and are findings)
+  freeze_clocks(kCreatedAt + 3600);  // every time the handler records or reports, the same on every run
   std::string tmpl = (fs::temp_directory_path() / "wetgran-fuzz-XXXXXX").string();
   if (!mkdtemp(tmpl.data())) throw std::system_error(errno, std::generic_category(), "mkdtemp");
   dir_ = tmpl;

@@ -55,11 +55,16 @@ std::string exchange(net::io_context& ioc, const server::Api& api, const std::st
   return reply;
 }
 
-// The methods of the requests in `input`, in order, as far as they parse, to know which replies answer
-// a HEAD and so carry no body. A request that fails to parse still has its method once its start line
-// was read (the session answers it with that method), else none.
-std::vector<std::string> request_methods(const std::string& input) {
-  std::vector<std::string> out;
+// A request of the input as far as it parses: its method (empty when its start line was not taken), and
+// whether it parsed whole.
+struct SentRequest {
+  std::string method;
+  bool whole = false;
+};
+
+// The requests in `input`, in order, to know which replies answer a HEAD and so carry no body.
+std::vector<SentRequest> sent_requests(const std::string& input) {
+  std::vector<SentRequest> out;
   std::size_t at = 0;
   while (at < input.size()) {
     http::request_parser<http::string_body> p;
@@ -75,42 +80,63 @@ std::vector<std::string> request_methods(const std::string& input) {
       at += n;
       if (ec || n == 0) break;
     }
-    if (!p.is_done()) {
-      if (!p.get().method_string().empty()) out.emplace_back(p.get().method_string());
-      return out;
-    }
-    out.emplace_back(p.get().method_string());
+    out.push_back({std::string(p.get().method_string()), p.is_done()});
+    if (!p.is_done()) return out;
   }
   return out;
 }
 
+// One response from reply[at...], read as the answer to a HEAD (no body) or not; `ec` is set on a framing
+// error, `end` is where the next response starts.
+struct ParsedResponse {
+  http::response<http::string_body> res;
+  std::size_t end = 0;
+  beast::error_code ec;
+};
+
+ParsedResponse parse_response(const std::string& reply, std::size_t at, bool head) {
+  http::response_parser<http::string_body> p;
+  p.body_limit(boost::none);
+  p.eager(true);
+  if (head) p.skip(true);
+  ParsedResponse out;
+  while (!p.is_done() && !out.ec) {
+    const std::size_t n = at < reply.size() ? p.put(net::buffer(reply.data() + at, reply.size() - at), out.ec) : 0;
+    at += n;
+    if (at >= reply.size() || (out.ec == http::error::need_more && n == 0)) {
+      out.ec = {};
+      if (!p.is_done()) p.put_eof(out.ec);
+      if (!p.is_done() && !out.ec) out.ec = http::error::partial_message;
+    }
+    if (out.ec == http::error::need_more) out.ec = {};
+  }
+  out.end = at;
+  out.res = p.release();
+  return out;
+}
+
 void check_replies(const std::string& input, const std::string& reply) {
-  const auto methods = request_methods(input);
+  const auto requests = sent_requests(input);
   std::size_t at = 0, answered = 0;
   while (at < reply.size()) {
-    const bool head = answered < methods.size() && methods[answered] == "HEAD";
-    http::response_parser<http::string_body> p;
-    p.body_limit(boost::none);
-    p.eager(true);
-    if (head) p.skip(true);
-    beast::error_code ec;
-    while (!p.is_done()) {
-      const std::size_t n = at < reply.size() ? p.put(net::buffer(reply.data() + at, reply.size() - at), ec) : 0;
-      at += n;
-      if (at >= reply.size() || (ec == http::error::need_more && n == 0)) {
-        ec = {};
-        if (!p.is_done()) p.put_eof(ec);
-        if (!p.is_done() && !ec) ec = http::error::partial_message;
-      }
-      if (ec == http::error::need_more) ec = {};
-      if (ec) fuzz::fail("malformed HTTP response: " + ec.message(), reply.substr(std::min(at, reply.size())));
+    const SentRequest* req = answered < requests.size() ? &requests[answered] : nullptr;
+    bool head = req && req->method == "HEAD";
+    ParsedResponse r = parse_response(reply, at, head);
+    // A request that did not parse whole is answered as the session's parser saw it, which need not be how the
+    // one put above saw it (the session parses the bytes as they arrive, and whether it has taken the start
+    // line of a broken header depends on that): for it either framing is a valid answer. Its answer is the
+    // last (the session closes after it), so the framing that reads the reply to its end is the one sent.
+    if (req && !req->whole && (r.ec || r.end != reply.size())) {
+      ParsedResponse other = parse_response(reply, at, !head);
+      if (!other.ec && (r.ec || other.end == reply.size())) r = std::move(other), head = !head;
     }
-    const auto& res = p.get();
-    const int status = static_cast<int>(res.result_int());
+    if (r.ec) fuzz::fail("malformed HTTP response: " + r.ec.message(), reply.substr(std::min(at, reply.size())));
+    at = r.end;
+    const int status = static_cast<int>(r.res.result_int());
     if (status == 100) continue;  // the interim answer to "Expect: 100-continue"
     ++answered;
     fuzz::check_response(
-        {status, res[http::field::content_type], res.body(), res[http::field::content_encoding], head}, input);
+        {status, r.res[http::field::content_type], r.res.body(), r.res[http::field::content_encoding], head}, input);
   }
 }
 

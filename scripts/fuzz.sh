@@ -31,12 +31,15 @@ for t in "${TARGETS[@]}"; do
   inputs=("$WORK/$t/corpus" "$ROOT/fuzz/corpus/$t")  # new entries go to the first directory
   [ -d "$ROOT/fuzz/regressions/$t" ] && inputs+=("$ROOT/fuzz/regressions/$t")
   log="$WORK/$t/last.log"
+  # With -fork=1 -ignore_crashes=1 the fuzzer exits 0 after findings: what it leaves in findings/ counts too.
+  found_before=$(find "$WORK/$t/findings" -type f | wc -l)
   echo "fuzz: $t for ${SECONDS_EACH} s (log $log)" >&2
   # -timeout: one input taking 10 s is a finding (a hang); -rss_limit_mb: one input growing memory past 2 GiB.
   # shellcheck disable=SC2086
   if "$BUILD_DIR/fuzz/$t" -max_total_time="$SECONDS_EACH" -max_len="${MAX_LEN[$t]}" -timeout=10 \
        -rss_limit_mb=2048 -print_final_stats=1 -dict="$ROOT/fuzz/$t.dict" \
-       -artifact_prefix="$WORK/$t/findings/" ${FUZZ_ARGS:-} "${inputs[@]}" >"$log" 2>&1; then
+       -artifact_prefix="$WORK/$t/findings/" ${FUZZ_ARGS:-} "${inputs[@]}" >"$log" 2>&1 &&
+     [ "$(find "$WORK/$t/findings" -type f | wc -l)" -eq "$found_before" ]; then
     grep -E '^(stat::number_of_executed_units|stat::new_units_added)' "$log" | sed "s/^/fuzz: $t /" >&2 || true
   else
     failed+=("$t")

@@ -28,7 +28,7 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
       queue_(queue),
       options_(std::move(options)),
       static_(options_.web_root),
-      started_(std::chrono::steady_clock::now()),
+      started_(steady_now()),
       caches_(std::make_unique<AnalysisCaches>()),
       analysis_pool_(analysis_pool),
       large_responses_(std::make_unique<LargeResponses>(options_.max_large_responses)) {
@@ -237,7 +237,7 @@ HttpResponse Api::health() const {
     j["worker_failing_since"] = iso8601(wf.since);
     j["worker_failed_starts"] = wf.failures;
   }
-  j["uptime_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  j["uptime_seconds"] = std::chrono::duration<double>(steady_now() - started_).count();
   j["auth"] = options_.token ? "bearer" : "none";
   return json_response(200, j);
 }

@@ -11,6 +11,7 @@
 #include "api.h"
 #include "analysis_caches.h"
 #include "api_support.h"
+#include "clock.h"
 #include "filter_query.h"
 #include "ingest.h"
 #include "log.h"
@@ -123,7 +124,7 @@ nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analys
       a.error += " (skip_sparse=true leaves such shear rates out of the fit)";
   }
   nlohmann::json doc = to_json(a);
-  doc["provenance"] = computed_provenance(std::chrono::system_clock::now());  // when this cached fit was made
+  doc["provenance"] = computed_provenance(system_now());  // when this cached fit was made
   return doc;
 }
 

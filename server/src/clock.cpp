@@ -1,5 +1,6 @@
 #include "clock.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,9 +10,34 @@
 
 namespace wetgran::server {
 
+namespace {
+
+// Set once by freeze_clocks, before the threads that read the clocks start.
+std::atomic<bool> frozen{false};
+double frozen_seconds = 0;
+const std::chrono::steady_clock::time_point frozen_steady{};
+
+}  // namespace
+
 double now_seconds() {
   using namespace std::chrono;
+  if (frozen.load(std::memory_order_acquire)) return frozen_seconds;
   return duration<double>(system_clock::now().time_since_epoch()).count();
+}
+
+std::chrono::system_clock::time_point system_now() {
+  using namespace std::chrono;
+  if (!frozen.load(std::memory_order_acquire)) return system_clock::now();
+  return system_clock::time_point(duration_cast<system_clock::duration>(duration<double>(frozen_seconds)));
+}
+
+std::chrono::steady_clock::time_point steady_now() {
+  return frozen.load(std::memory_order_acquire) ? frozen_steady : std::chrono::steady_clock::now();
+}
+
+void freeze_clocks(double unix_seconds) {
+  frozen_seconds = unix_seconds;
+  frozen.store(true, std::memory_order_release);
 }
 
 std::string iso8601(double unix_seconds) {

@@ -10,6 +10,7 @@
 
 #include "api.h"
 #include "beast_request.h"
+#include "clock.h"
 #include "log.h"
 #include "problem.h"
 
@@ -59,7 +60,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void on_header(beast::error_code ec) {
     if (ec) return on_read_error(ec);
     busy_ = true;
-    started_ = std::chrono::steady_clock::now();
+    started_ = steady_now();
     const auto& req = parser_->get();
     if (auto len = parser_->content_length(); len && *len > options_.max_body_bytes)
       return send_problem(ApiError(413, "too-large", "request body of " + std::to_string(*len) + " bytes is too large",
@@ -85,7 +86,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (ec == http::error::end_of_stream || ec == net::error::operation_aborted || ec == net::error::eof ||
         ec == net::error::connection_reset || ec == beast::error::timeout || stopping_)
       return do_close();
-    if (!busy_) started_ = std::chrono::steady_clock::now();
+    if (!busy_) started_ = steady_now();
     busy_ = true;
     if (ec == http::error::body_limit)
       return send_problem(ApiError(413, "too-large", "request body is too large", "body",
@@ -244,7 +245,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   }
 
   void on_write(beast::error_code ec, bool close) {
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started_).count();
+    const double ms = std::chrono::duration<double, std::milli>(steady_now() - started_).count();
     if (Log::enabled(LogLevel::Info)) {
       char buf[32];
       std::snprintf(buf, sizeof buf, " %.2fms", ms);

@@ -79,7 +79,8 @@ double design_cpu_seconds() {
 }  // namespace
 
 TEST_F(CliStudy, StatusOfAnEndedUnmetStudyExitsOne) {
-  // the smallest budget and a tight target: the study ends budget_spent, and status says so with exit 1
+  // the smallest budget and a tight target: the study ends unmet on its budget (budget_spent, or out_of_reach
+  // when the runs took less than their estimate), and status says so with exit 1
   auto args = cat({"study", "create", "--target-rel-err", "0.0001", "--wait"}, kStudy);
   char budget[32];
   std::snprintf(budget, sizeof budget, "%.17g", design_cpu_seconds() * (1 + 1e-9));
@@ -89,7 +90,8 @@ TEST_F(CliStudy, StatusOfAnEndedUnmetStudyExitsOne) {
   const std::string id = first_line(r.out);
   const auto st = cli({"study", "status", id});
   EXPECT_EQ(st.code, 1) << st.all();
-  EXPECT_EQ(first_line(st.out).rfind(id + " budget_spent", 0), 0u) << st.all();
+  const std::string line = first_line(st.out);
+  EXPECT_TRUE(line.rfind(id + " budget_spent", 0) == 0 || line.rfind(id + " out_of_reach", 0) == 0) << st.all();
 }
 
 TEST_F(CliStudy, CancelOfARunningStudyExitsZero) {

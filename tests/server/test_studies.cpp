@@ -76,7 +76,10 @@ TEST(Studies, LooseTargetIsMetAndSharesRuns) {
 
 // The smallest budget a study is admitted with is its starting design's estimated CPU time (the cost model,
 // wetgran/run_cost.h); the runs are charged what they measure, and a tight target spends it.
-TEST(Studies, TinyBudgetEndsSpent) {
+// A budget of the starting design's estimate: the study ends on its budget once the design is done, either
+// spent (the runs took at least the estimate) or out of reach (the target needs more than the CPU left),
+// whichever the runs' measured CPU time makes it.
+TEST(Studies, TinyBudgetEndsTheStudyOnItsBudget) {
   TempDir dir;
   Daemon d(dir, {"--workers", "2"});
   d.start();
@@ -94,8 +97,14 @@ TEST(Studies, TinyBudgetEndsSpent) {
   auto r = c.post_json("/v1/studies", body);
   ASSERT_EQ(r.status, 202) << r.body;
   const auto s = wait_finished(c, r.json()["id"]);
-  EXPECT_EQ(s["state"], "budget_spent") << s.dump(1);
-  EXPECT_NE(s["reason"].get<std::string>().find("budget"), std::string::npos) << s["reason"];
+  const std::string state = s["state"], reason = s["reason"];
+  if (state == "budget_spent") {
+    EXPECT_NE(reason.find("budget"), std::string::npos) << reason;
+  } else {
+    EXPECT_EQ(state, "out_of_reach") << s.dump(1);
+    EXPECT_NE(reason.find("CPU s left"), std::string::npos) << reason;
+  }
+  EXPECT_EQ(s["counts"]["done"], 9) << s.dump(1);  // the starting design, and no run beyond it
   // A budget below the estimate is refused before anything is stored.
   body["budget"]["cpu_seconds"] = design / 2;
   const Response low = c.post_json("/v1/studies", body);
