@@ -59,9 +59,12 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
   r.add("GET", "/v1/studies", {"limit", "cursor"}, [this](R, Q q, P) { return list_studies(q); });
   r.add("GET", "/v1/studies/{id}", {}, [this](R, Q, P p) { return get_study(p[0]); });
   r.add("DELETE", "/v1/studies/{id}", {}, [this](R, Q, P p) { return cancel_study(p[0]); });
+  // The analysis routes: the point, the run filters that choose among its runs, then the route's options.
   const auto point_and = [](std::vector<std::string> options) {
-    options.insert(options.begin(), {"phi", "eps", "L"});
-    return options;
+    std::vector<std::string> names = {"phi", "eps", "L"};
+    for (auto& name : run_selection_names()) names.push_back(std::move(name));
+    names.insert(names.end(), options.begin(), options.end());
+    return names;
   };
   r.add("GET", "/v1/fits", point_and(analysis_option_names()), [this](R, Q q, P) { return fits(q); },
         RouteThread::AnalysisPool);
@@ -72,9 +75,11 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
   std::vector<std::string> export_query = filters_and({"per", "format"});
   for (const auto& name : analysis_option_names()) export_query.push_back(name);
   r.add("GET", "/v1/export", export_query, [this](R, Q q, P) { return export_rows(q); });
-  r.add("GET", "/v1/critical-forces", {"phi", "eps", "L"}, [this](R, Q q, P) { return critical_forces(q); },
+  r.add("GET", "/v1/critical-forces", point_and({}), [this](R, Q q, P) { return critical_forces(q); },
         RouteThread::AnalysisPool);
-  r.add("GET", "/v1/universality", {"L"}, [this](R, Q q, P) { return universality(q); }, RouteThread::AnalysisPool);
+  std::vector<std::string> universality_query = {"L"};
+  for (auto& name : run_selection_names()) universality_query.push_back(std::move(name));
+  r.add("GET", "/v1/universality", universality_query, [this](R, Q q, P) { return universality(q); }, RouteThread::AnalysisPool);
   r.add("GET", "/v1/defaults", {}, [](R, Q, P) { return json_response(200, defaults_document()); });
   r.add("GET", "/v1/health", {}, [this](R, Q, P) { return health(); });
   r.add("GET", "/v1/openapi.json", {}, [this](R, Q, P) { return openapi(); });

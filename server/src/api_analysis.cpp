@@ -16,7 +16,9 @@
 #include "log.h"
 #include "problem.h"
 #include "query.h"
+#include "run_filter_query.h"
 #include "run_queue.h"
+#include "run_selection.h"
 #include "store.h"
 #include "wetgran/analysis.h"
 #include "wetgran/analysis/analysis_request.h"
@@ -33,6 +35,7 @@ struct Slice {
   analysis::FilterOptions filter;
   int bootstrap = 0;
   bool skip_sparse = false;
+  RunFilter runs;  // the run filters (run_filter_query.h): shear runs at (eps, L[, phi])
 };
 
 // The point (eps, L[, phi]: the run-parameter table's ranges) and the analysis options the route declares
@@ -47,34 +50,40 @@ Slice parse_slice(const Query& q, bool with_phi, const std::vector<std::string>&
   s.filter = opt.filter;
   s.bootstrap = opt.bootstrap_replicas;
   s.skip_sparse = opt.skip_sparse_rates;
+  s.runs = run_filter_from_query(q);
+  s.runs.protocol = Protocol::Shear;
   return s;
 }
 
-// Cache key of the digests of a slice: filter, eps, L and the phi asked for (or all).
+// Cache key of the digests of a slice: filter, eps, L, the phi asked for (or all) and the run filters.
 std::string slice_key(const Slice& s) {
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%s|%d|%.17g|%.17g|%.17g|%.17g", analysis::to_string(s.filter.mode).c_str(),
+  std::snprintf(buf, sizeof buf, "%s|%d|%.17g|%.17g|%.17g|%.17g|", analysis::to_string(s.filter.mode).c_str(),
                 s.filter.use_window ? 1 : 0, s.filter.threshold, s.eps, s.L, s.phi.value_or(-1.0));
-  return buf;
+  return buf + run_filter_key(s.runs);
 }
 
-// Digests of the done runs of the (filter, eps, L[, phi]) slice, grouped by phi. Stored digests serve the
-// default threshold; another threshold recomputes them from the stored results (slower).
-DigestsByPhi load_digests(Store& store, const Slice& s) {
-  DigestsByPhi out;
+// Digests of the done runs of the slice that the run selection takes (run_selection.h), grouped by phi.
+// Stored digests serve the default threshold; another threshold recomputes them from the stored results (slower).
+SliceDigests load_digests(Store& store, const Slice& s) {
+  const SelectedRuns selected = select_done_runs(store, s.runs);
+  SliceDigests out;
+  for (const auto& r : selected.superseded) ++out.superseded[r.params.at("phi").get<double>()];
   if (s.filter.threshold == analysis::FilterOptions{}.threshold) {
     const int variant = digest_variant(s.filter.mode == analysis::FilterMode::Amplitude, s.filter.use_window);
     for (const auto& row : store.digests(variant, s.eps, s.L, s.phi))
-      out[row.phi].push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
+      if (selected.ids.count(row.run_id))
+        out.by_phi[row.phi].push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
     return out;
   }
-  for (const auto& [id, phi] : store.done_runs(s.eps, s.L, s.phi)) {
-    auto blob = store.result(id);
+  for (const auto& r : selected.runs) {
+    auto blob = store.result(r.id);
     if (!blob) continue;
     try {
-      out[phi].push_back(analysis::digest_run(nlohmann::json::parse(blob_text(*blob)), s.filter, id));
+      out.by_phi[r.params.at("phi").get<double>()].push_back(
+          analysis::digest_run(nlohmann::json::parse(blob_text(*blob)), s.filter, r.id));
     } catch (const std::exception& e) {
-      Log::debug("run " + id + ": no digest: " + e.what());
+      Log::debug("run " + r.id + ": no digest: " + e.what());
     }
   }
   return out;
@@ -99,7 +108,8 @@ nlohmann::json no_missing() {
 }
 
 // The fit of one phi from its digests (without the live "missing" part, so it can be cached).
-nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analysis::RunDigest>& runs) {
+nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analysis::RunDigest>& runs,
+                            int superseded) {
   analysis::FitAnswer a;
   a.phi = phi;
   a.eps = s.eps;
@@ -116,6 +126,7 @@ nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analys
   }
   try {
     a.fit = analysis::fit_point(runs, opt);
+    a.fit->runs.superseded = superseded;
   } catch (const std::exception& e) {
     a.error = e.what();
     const auto* insufficient = dynamic_cast<const analysis::InsufficientDataError*>(&e);
@@ -132,10 +143,15 @@ void add_missing(nlohmann::json& j, const nlohmann::json& missing) {
   j["complete"] = missing["total"].get<int>() == 0;
 }
 
-const std::vector<analysis::RunDigest>& runs_at(const DigestsByPhi& d, double phi) {
+const std::vector<analysis::RunDigest>& runs_at(const SliceDigests& d, double phi) {
   static const std::vector<analysis::RunDigest> none;
-  auto it = d.find(phi);
-  return it == d.end() ? none : it->second;
+  auto it = d.by_phi.find(phi);
+  return it == d.by_phi.end() ? none : it->second;
+}
+
+int superseded_at(const SliceDigests& d, double phi) {
+  auto it = d.superseded.find(phi);
+  return it == d.superseded.end() ? 0 : it->second;
 }
 
 }  // namespace
@@ -152,7 +168,7 @@ HttpResponse Api::fits(const Query& q) const {
     char buf[96];
     std::snprintf(buf, sizeof buf, "|fit|%.17g|%d|%d", phi, s.bootstrap, s.skip_sparse ? 1 : 0);
     auto doc = caches_->documents.get(key + buf, generation,
-                                      [&] { return fit_document(phi, s, runs_at(*digests, phi)); });
+                                      [&] { return fit_document(phi, s, runs_at(*digests, phi), superseded_at(*digests, phi)); });
     nlohmann::json j = *doc;
     add_missing(j, missing.count(phi) ? missing[phi] : no_missing());
     return j;
@@ -165,7 +181,7 @@ HttpResponse Api::fits(const Query& q) const {
     return json_response(200, fit_of(*s.phi));
   }
   std::map<double, bool> phis;
-  for (const auto& [phi, _] : *digests) phis[phi] = true;
+  for (const auto& [phi, _] : digests->by_phi) phis[phi] = true;
   for (const auto& [phi, _] : missing) phis[phi] = true;
   nlohmann::json list = nlohmann::json::array();
   for (const auto& [phi, _] : phis) list.push_back(fit_of(phi));
@@ -187,7 +203,7 @@ HttpResponse Api::shear_bands(const Query& q) const {
   std::snprintf(buf, sizeof buf, "|bands|%.17g", s.phi.value_or(-1.0));
   auto doc = caches_->documents.get(key + buf, generation, [&] {
     std::vector<analysis::RunDigest> all;
-    for (const auto& [phi, runs] : *digests)
+    for (const auto& [phi, runs] : digests->by_phi)
       if (!s.phi || phi == *s.phi) all.insert(all.end(), runs.begin(), runs.end());
     analysis::ShearBandsAnswer a;
     a.eps = s.eps;

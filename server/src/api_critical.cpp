@@ -9,6 +9,8 @@
 #include "api.h"
 #include "api_support.h"
 #include "query.h"
+#include "run_filter_query.h"
+#include "run_selection.h"
 #include "store.h"
 #include "wetgran/analysis.h"
 #include "wetgran/parameters/run_parameters.h"
@@ -16,35 +18,30 @@
 namespace wetgran::server {
 namespace {
 
-struct PointFilter {
-  std::optional<double> phi, eps, L;
-};
-
-PointFilter parse_point_filter(const Query& q, bool with_phi_eps) {
-  PointFilter f;
-  const auto number = [&](const char* name) -> std::optional<double> {
-    if (auto v = q.parameter(run_parameter(name))) return v->get<double>();
-    return std::nullopt;
-  };
-  if (with_phi_eps) {
-    f.phi = number("phi");
-    f.eps = number("eps");
-  }
-  f.L = number("L");
+// The run filters of the query (run_filter_query.h), for the cosine runs; universality takes no phi or eps.
+RunFilter cosine_filter(const Query& q) {
+  RunFilter f = run_filter_from_query(q);
+  f.protocol = Protocol::Cosine;
   return f;
 }
 
 // nu_shear of a point: the shear fit's gamma-dot -> 0 nu under the default analysis options (the stored
-// digests; no bootstrap, which nu does not use). Without it, a warning says why (also when the store has no
-// shear run at the point).
+// digests of the shear runs the run selection takes at the point, without filters; no bootstrap, which nu does
+// not use). Without it, a warning says why (also when the store has no shear run at the point).
 std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::PointKey& key,
                                              std::vector<std::string>& warnings) {
   analysis::FitOptions opt;
   opt.bootstrap_replicas = 0;
   const int variant = digest_variant(opt.filter.mode == analysis::FilterMode::Amplitude, opt.filter.use_window);
+  RunFilter shear;
+  shear.protocol = Protocol::Shear;
+  shear.phi = key.phi;
+  shear.eps = key.eps;
+  shear.L = key.L;
+  const SelectedRuns selected = select_done_runs(store, shear);
   std::vector<analysis::RunDigest> runs;
   for (const auto& row : store.digests(variant, key.eps, key.L, key.phi))
-    runs.push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
+    if (selected.ids.count(row.run_id)) runs.push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
   if (runs.empty()) warnings.push_back("nu_shear: no done shear run at this point");
   return analysis::shear_nu_of_runs(runs, opt, warnings);
 }
@@ -57,11 +54,12 @@ analysis::CriticalForce point(Store& store, const analysis::CosinePointGroup& g)
   return c;
 }
 
-// The critical-force documents of every point with done cosine runs among phi, eps, L (each optional).
-std::vector<analysis::CriticalForce> critical_points(Store& store, const PointFilter& f) {
+// The critical-force documents of every point with done cosine runs that the run selection takes.
+std::vector<analysis::CriticalForce> critical_points(Store& store, const RunFilter& f) {
+  const SelectedRuns selected = select_done_runs(store, f);
   std::vector<analysis::CosineDigest> digests;
   for (const auto& row : store.cosine_digests(f.phi, f.eps, f.L))
-    digests.push_back(analysis::cosine_digest_from_json(nlohmann::json::parse(row.json)));
+    if (selected.ids.count(row.id)) digests.push_back(analysis::cosine_digest_from_json(nlohmann::json::parse(row.json)));
   std::vector<analysis::CriticalForce> out;
   for (const auto& g : analysis::group_by_point(digests)) out.push_back(point(store, g));
   return out;
@@ -70,14 +68,14 @@ std::vector<analysis::CriticalForce> critical_points(Store& store, const PointFi
 }  // namespace
 
 HttpResponse Api::critical_forces(const Query& q) const {
-  const PointFilter f = parse_point_filter(q, true);
+  const RunFilter f = cosine_filter(q);
   nlohmann::json points = nlohmann::json::array();
   for (const auto& c : critical_points(store_, f)) points.push_back(to_json(c));
   return json_response(200, {{"points", std::move(points)}});
 }
 
 HttpResponse Api::universality(const Query& q) const {
-  const PointFilter f = parse_point_filter(q, false);
+  const RunFilter f = cosine_filter(q);
   const auto points = critical_points(store_, f);
   return json_response(200, to_json(analysis::universality(points, f.L)));
 }

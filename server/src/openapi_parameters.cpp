@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "openapi.h"
+#include "run_filter_query.h"
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
@@ -78,6 +79,21 @@ void fill_query_parameters(json& op, const std::vector<Parameter>& table, const 
   }
 }
 
+// Appends to `op` the query parameters among `names` it does not list yet: the run filters the route's handler
+// reads (run_filter_query.h); schemas and meanings of run parameters come from fill_query_parameters.
+void add_filter_parameters(json& op, const std::vector<std::string>& names) {
+  std::vector<std::string> listed;
+  for (const auto& q : op["parameters"]) listed.push_back(q.value("name", ""));
+  for (const auto& name : names) {
+    if (std::find(listed.begin(), listed.end(), name) != listed.end()) continue;
+    json q = {{"name", name}, {"in", "query"}, {"required", false}};
+    if (name == "sweep") q["description"] = "only runs of this sweep";
+    if (name == "study") q["description"] = "only runs of this study";
+    if (name == "sweep" || name == "study") q["schema"] = {{"type", "string"}};
+    op["parameters"].push_back(std::move(q));
+  }
+}
+
 json generate() {
   json d = json::parse(openapi_text());
   auto& schemas = d["components"]["schemas"];
@@ -110,17 +126,23 @@ json generate() {
           {"alias_of", {{"type", {"string", "null"}}}},
           {"protocol", {{"type", "string"}}},
           {"sets", {{"type", "object"}, {"description", "run parameter -> {formula, factor, times_L}"}}}}}}}};
-  fill_query_parameters(d["paths"]["/v1/runs"]["get"], run_parameters(), {"protocol", "phi", "eps", "L", "shear_rate"},
-                        true);
+  const std::vector<std::string> filters = run_filter_names(), selection = run_selection_names();
+  const auto filled = [&](const char* path, const std::vector<std::string>& names) -> json& {
+    json& op = d["paths"][path]["get"];
+    add_filter_parameters(op, names);
+    fill_query_parameters(op, run_parameters(), names, true);
+    return op;
+  };
+  filled("/v1/runs", filters);
   for (const char* path : {"/v1/fits", "/v1/shear-bands"}) {
     fill_query_parameters(d["paths"][path]["get"], run_parameters(), {"phi", "eps", "L"});
-    fill_query_parameters(d["paths"][path]["get"], analysis_options(), analysis_option_names());
+    fill_query_parameters(filled(path, selection), analysis_options(), analysis_option_names());
   }
-  auto& export_rows = d["paths"]["/v1/export"]["get"];
-  fill_query_parameters(export_rows, run_parameters(), {"protocol", "phi", "eps", "L", "shear_rate"}, true);
-  fill_query_parameters(export_rows, analysis_options(), analysis_option_names());
+  fill_query_parameters(filled("/v1/export", filters), analysis_options(), analysis_option_names());
   fill_query_parameters(d["paths"]["/v1/critical-forces"]["get"], run_parameters(), {"phi", "eps", "L"}, true);
+  filled("/v1/critical-forces", selection);
   fill_query_parameters(d["paths"]["/v1/universality"]["get"], run_parameters(), {"L"}, true);
+  filled("/v1/universality", selection);
   return d;
 }
 

@@ -486,6 +486,7 @@ std::vector<RunRow> Store::list_runs(const RunFilter& f, std::int64_t after_seq,
   // The WHERE clause is chosen from fixed fragments; every value is a bound parameter.
   std::string sqltext = kRunColumns;
   if (f.sweep) sqltext += "JOIN sweep_runs x ON x.run_seq = r.seq JOIN sweeps s2 ON s2.seq = x.sweep_seq ";
+  if (f.study) sqltext += "JOIN study_runs y ON y.run_seq = r.seq JOIN studies t2 ON t2.seq = y.study_seq ";
   sqltext += "WHERE r.seq > ?1";
   if (f.state) sqltext += " AND r.state = ?2";
   if (f.phi) sqltext += " AND r.phi = ?3";
@@ -495,6 +496,10 @@ std::vector<RunRow> Store::list_runs(const RunFilter& f, std::int64_t after_seq,
   if (f.shear_rate) sqltext += " AND r.shear_rate = ?6 AND r.protocol = 'shear'";
   if (f.sweep) sqltext += " AND s2.id = ?7";
   if (f.protocol) sqltext += " AND r.protocol = ?9";
+  if (f.study) sqltext += " AND t2.id = ?10";
+  // A run parameter: the path and the value are bound (?11, ?12, ?13, ...); a number compares as a number.
+  for (std::size_t i = 0; i < f.params.size(); ++i)
+    sqltext += " AND json_extract(r.params, ?" + std::to_string(11 + 2 * i) + ") = ?" + std::to_string(12 + 2 * i);
   sqltext += " ORDER BY r.seq LIMIT ?8";
   return with_reader([&](sql::Database& db) {
     auto st = db.prepare(sqltext);
@@ -507,6 +512,18 @@ std::vector<RunRow> Store::list_runs(const RunFilter& f, std::int64_t after_seq,
     if (f.sweep) st->bind(7, *f.sweep);
     st->bind(8, limit);
     if (f.protocol) st->bind(9, std::string(to_string(*f.protocol)));
+    if (f.study) st->bind(10, *f.study);
+    for (std::size_t i = 0; i < f.params.size(); ++i) {
+      const auto& [name, value] = f.params[i];
+      const int at = static_cast<int>(11 + 2 * i);
+      st->bind(at, "$." + name);
+      if (value.is_string())
+        st->bind(at + 1, value.get<std::string>());
+      else if (value.is_boolean())
+        st->bind(at + 1, static_cast<std::int64_t>(value.get<bool>() ? 1 : 0));
+      else
+        st->bind(at + 1, value.get<double>());
+    }
     std::vector<RunRow> out;
     while (st->step()) out.push_back(read_run(*st));
     return out;
@@ -579,14 +596,16 @@ std::map<std::string, int> Store::state_counts() {
 
 std::vector<DigestRow> Store::digests(int variant, double eps, double L, std::optional<double> phi) {
   return with_reader([&](sql::Database& db) {
-    auto st = db.prepare(phi ? "SELECT phi, body FROM digests WHERE variant = ? AND eps = ? AND L = ? AND phi = ? "
-                               "ORDER BY phi, shear_rate, run_seq"
-                             : "SELECT phi, body FROM digests WHERE variant = ? AND eps = ? AND L = ? "
-                               "ORDER BY phi, shear_rate, run_seq");
+    auto st = db.prepare(phi ? "SELECT d.phi, d.body, r.id FROM digests d JOIN runs r ON r.seq = d.run_seq "
+                               "WHERE d.variant = ? AND d.eps = ? AND d.L = ? AND d.phi = ? "
+                               "ORDER BY d.phi, d.shear_rate, d.run_seq"
+                             : "SELECT d.phi, d.body, r.id FROM digests d JOIN runs r ON r.seq = d.run_seq "
+                               "WHERE d.variant = ? AND d.eps = ? AND d.L = ? "
+                               "ORDER BY d.phi, d.shear_rate, d.run_seq");
     st->bind(1, variant).bind(2, eps).bind(3, L);
     if (phi) st->bind(4, *phi);
     std::vector<DigestRow> out;
-    while (st->step()) out.push_back({st->get_double(0), st->get_text(1)});
+    while (st->step()) out.push_back({st->get_double(0), st->get_text(1), st->get_text(2)});
     return out;
   });
 }

@@ -81,6 +81,9 @@ struct RunFilter {
   std::optional<double> phi, eps, L;
   std::optional<double> shear_rate;  // selects shear runs only: a parameter of that protocol
   std::optional<std::string> sweep;  // sweep id
+  std::optional<std::string> study;  // study id
+  // Run parameters (names from the run-parameter table) and the canonical values a run's params must hold.
+  std::vector<std::pair<std::string, nlohmann::json>> params;
 };
 
 struct SweepRow {
@@ -123,6 +126,7 @@ struct PendingCount {
 struct DigestRow {
   double phi = 0;
   std::string json;
+  std::string run_id;
 };
 
 // The stored digest of one done cosine run.

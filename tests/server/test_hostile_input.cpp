@@ -107,7 +107,7 @@ struct InProcess {
 
 TEST(HostileInput, RoutesTakeExactlyTheQueryParametersOfTheOpenApiDocument) {
   InProcess f;
-  const auto doc = nlohmann::json::parse(wetgran::server::openapi_text());
+  const auto doc = nlohmann::json::parse(wetgran::server::openapi_document());
   auto resolve = [&](const nlohmann::json& p) {
     if (!p.contains("$ref")) return p;
     const std::string ref = p["$ref"];

@@ -320,7 +320,8 @@ json to_json(const Fit& f) {
                  {"ok", f.runs.ok},
                  {"failed", f.runs.failed},
                  {"used", f.runs.used},
-                 {"without_accepted", f.runs.without_accepted}};
+                 {"without_accepted", f.runs.without_accepted},
+                 {"superseded", f.runs.superseded}};
   doc["snapshots"] = {{"accepted", f.snapshots_accepted}, {"rejected", f.snapshots_rejected}};
   doc["shear_rate_window"] = {{"min", num(f.shear_rate_min)}, {"max", num(f.shear_rate_max)}};
   doc["run_ids"] = strings_json(f.run_ids);
@@ -361,6 +362,7 @@ Fit fit_from_json(const json& j) {
   f.runs.failed = jr::integer<int>(runs, "failed", "runs");
   f.runs.used = jr::integer<int>(runs, "used", "runs");
   f.runs.without_accepted = jr::integer<int>(runs, "without_accepted", "runs");
+  if (runs.contains("superseded")) f.runs.superseded = jr::integer<int>(runs, "superseded", "runs");
   const json& snapshots = jr::object(j, "snapshots", top);
   f.snapshots_accepted = jr::integer<long>(snapshots, "accepted", "snapshots");
   f.snapshots_rejected = jr::integer<long>(snapshots, "rejected", "snapshots");

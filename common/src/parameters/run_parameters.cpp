@@ -145,6 +145,12 @@ const std::vector<Parameter>& run_parameters() {
   return infos;
 }
 
+bool is_protocol_option(const Parameter& parameter) {
+  for (const char* name : {"protocol", "phi", "eps", "L", "shear_rate", "seed", "threads"})
+    if (parameter.name == name) return false;
+  return true;
+}
+
 bool belongs_to(const Parameter& parameter, Protocol p) {
   return parameter.protocol.empty() || parameter.protocol == to_string(p);
 }

@@ -116,6 +116,9 @@ struct TheoryDoc {
 
 struct FitRunCounts {
   int total = 0, ok = 0, failed = 0, used = 0, without_accepted = 0;
+  // Runs of the point left out because a longer continuation of their trajectory is counted instead (the
+  // service's run selection; 0 for a fit of the runs it was given).
+  int superseded = 0;
 };
 
 struct Fit {

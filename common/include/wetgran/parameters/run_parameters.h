@@ -28,5 +28,9 @@ const std::vector<Parameter>& run_parameters();
 const Parameter& run_parameter(const std::string& name);
 // Whether the parameter belongs to runs of protocol `p` (Parameter::protocol empty or p's name).
 bool belongs_to(const Parameter& parameter, Protocol p);
+// Whether the parameter is a protocol option: one of the settings that make the measurement what it is, so that
+// runs differing in one are not samples of the same thing. Every run parameter is, except the point (phi, eps,
+// L, shear_rate), the seed, the thread count (which does not change a result) and the protocol itself.
+bool is_protocol_option(const Parameter& parameter);
 
 }  // namespace wetgran
