@@ -73,3 +73,45 @@ TEST(RunSelection, AnExtendedRunIsCountedOnceInTheFit) {
   const double expected = sigma_a_of(c, without_parent);
   EXPECT_NEAR(fit["sigma_a"].get<double>(), expected, 1e-12 * std::abs(expected));
 }
+
+TEST(RunSelection, TheRunFiltersChooseAmongTheRunsOfAPointOnEveryAnalysisRoute) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "2"});
+  d.start();
+  auto c = d.client();
+  auto [sid, ids] = run_sweep(c, small_sweep());
+  nlohmann::json other = small_sweep();
+  other["shear_rate"] = 0.1;
+  other["phi"] = 0.8;
+  other["eps"] = 0.05;
+  other["seed"] = 7;
+  other.erase("seeds");
+  other["strain"] = 2;
+  other["snapshots"] = 5;
+  const auto posted = c.post_json("/v1/runs", other);
+  ASSERT_EQ(posted.status, 202) << posted.body;
+  ASSERT_EQ(wait_state(c, posted.json()["id"], {"done", "failed"})["state"], "done");
+
+  const auto sweep_only = c.get(kPoint + "&sweep=" + sid);
+  ASSERT_EQ(sweep_only.status, 200) << sweep_only.body;
+  EXPECT_EQ(sweep_only.json()["runs_done"], 9);
+  const auto strain2 = c.get(kPoint + "&strain=2");
+  ASSERT_EQ(strain2.status, 200) << strain2.body;
+  EXPECT_EQ(strain2.json()["runs_done"], 1);
+  const auto strain3 = c.get(kPoint + "&strain=3&snapshots=9&integrator=gear5");
+  ASSERT_EQ(strain3.status, 200) << strain3.body;
+  EXPECT_EQ(strain3.json()["runs_done"], 9);
+  EXPECT_EQ(c.get(kPoint + "&study=none").status, 404) << "no run of the point is in that study";
+  const auto bands = c.get("/v1/shear-bands?eps=0.05&L=10&strain=2");
+  ASSERT_EQ(bands.status, 200) << bands.body;
+  EXPECT_EQ(bands.json()["runs_done"], 1);
+  EXPECT_EQ(c.get("/v1/critical-forces?eps=0.05&L=10&sweep=" + sid).status, 200);
+  EXPECT_EQ(c.get("/v1/universality?strain=2").status, 200);
+  const auto rows = c.get("/v1/export?eps=0.05&L=10&strain=2&per=run&format=jsonl");
+  EXPECT_EQ(rows.status, 200) << rows.body;
+  EXPECT_EQ(std::count(rows.body.begin(), rows.body.end(), '\n'), 1) << rows.body;
+  // A value outside the table's range: 422 naming the field.
+  const auto bad = c.get(kPoint + "&strain=-1");
+  EXPECT_EQ(bad.status, 422) << bad.body;
+  EXPECT_EQ(bad.json()["field"], "strain");
+}
