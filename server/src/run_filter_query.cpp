@@ -4,21 +4,12 @@
 #include <cstdio>
 
 #include "problem.h"
-#include "wetgran/parameters/analysis_options.h"
+#include "wetgran/parameters/run_filters.h"
 #include "wetgran/parameters/run_parameters.h"
 
 namespace wetgran::server {
 
-// A protocol option named like an analysis option (window) is not a filter: the routes that analyse take
-// that name as the analysis option.
-std::vector<std::string> run_selection_names() {
-  const std::vector<std::string> analysis = analysis_option_names();
-  std::vector<std::string> names = {"sweep", "study"};
-  for (const auto& p : run_parameters())
-    if (is_protocol_option(p) && std::find(analysis.begin(), analysis.end(), p.name) == analysis.end())
-      names.push_back(p.name);
-  return names;
-}
+std::vector<std::string> run_selection_names() { return wetgran::run_selection_names(); }
 
 std::vector<std::string> run_filter_names() {
   std::vector<std::string> names = {"state", "protocol", "phi", "eps", "L", "shear_rate"};

@@ -12,8 +12,7 @@
 
 namespace wetgran::server {
 
-// The filters that choose among the runs of a point: sweep, study and the protocol options, in table order,
-// but for one named like an analysis option (window), which the analysis routes read as that option.
+// The filters that choose among the runs of a point (wetgran/parameters/run_filters.h).
 std::vector<std::string> run_selection_names();
 
 // Every filter: state, protocol, phi, eps, L, shear_rate, then run_selection_names().

@@ -14,6 +14,7 @@ void add_analysis_options(CLI::App& cmd, AnalysisOptions& o, bool phi_required, 
   cmd.add_option("--L", o.L, "box side")->required();
   o.analysis = std::make_unique<wetgran::cli::ParameterOptions>(cmd, wetgran::analysis_options(), "Analysis options", skip);
   o.skipped = std::move(skip);
+  add_run_selection_options(cmd, o.selection);
   cmd.add_option("--format", o.format, "table (default), json or csv")->check(CLI::IsMember({"table", "json", "csv"}));
 }
 
@@ -42,6 +43,7 @@ Query analysis_query(const AnalysisOptions& o) {
   Query q;
   q.add_if("phi", o.phi).add("eps", o.eps).add("L", o.L);
   add_analysis_query(q, analysis_values(o));
+  add_run_selection_query(q, o.selection);
   return q;
 }
 

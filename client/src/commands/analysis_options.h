@@ -13,6 +13,7 @@
 
 #include "api.h"
 #include "context.h"
+#include "run_filter.h"
 
 namespace wgclient {
 
@@ -22,6 +23,7 @@ struct AnalysisOptions {
   std::unique_ptr<wetgran::cli::ParameterOptions> analysis;  // the analysis-option table's options
   std::vector<std::string> skipped;                          // table options this command does not take
   std::optional<std::string> format;                         // table | json | csv
+  RunSelection selection;                                    // which runs of the point (run_filter.h)
 };
 
 // `skip`: analysis options the command does not take (bands: bootstrap, skip_sparse).

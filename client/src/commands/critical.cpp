@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands.h"
+#include "run_filter.h"
 #include "errors.h"
 #include "exit_codes.h"
 #include "format.h"
@@ -22,6 +23,7 @@ namespace wa = wetgran::analysis;
 
 struct CriticalOptions {
   std::optional<double> phi, eps, L;
+  RunSelection selection;
   bool json = false;
 };
 
@@ -36,6 +38,7 @@ Query point_query(const CriticalOptions& o) {
   q.add_if("phi", o.phi);
   q.add_if("eps", o.eps);
   q.add_if("L", o.L);
+  add_run_selection_query(q, o.selection);
   return q;
 }
 
@@ -85,6 +88,7 @@ int run_critical(Context& ctx, const CriticalOptions& o) {
 int run_universality(Context& ctx, const CriticalOptions& o) {
   Query q;
   q.add_if("L", o.L);
+  add_run_selection_query(q, o.selection);
   const nlohmann::json doc = ctx.api.get("/v1/universality", q);
   const wa::Universality u = read_document<wa::Universality>(
       doc, "/v1/universality", "a universality document", [](const nlohmann::json& j) { return wa::universality_from_json(j); });
@@ -111,6 +115,7 @@ Command add_critical(CLI::App& app) {
   add_point_option(*cmd, "phi", o->phi);
   add_point_option(*cmd, "eps", o->eps);
   add_point_option(*cmd, "L", o->L);
+  add_run_selection_options(*cmd, o->selection);
   cmd->add_flag("--json", o->json, "print the daemon's JSON document");
   return {cmd, [o](Context& ctx) { return run_critical(ctx, *o); }};
 }
@@ -119,6 +124,7 @@ Command add_universality(CLI::App& app) {
   auto o = std::make_shared<CriticalOptions>();
   CLI::App* cmd = app.add_subcommand("universality", "Every point with both protocols' nu, and B fitted");
   add_point_option(*cmd, "L", o->L);
+  add_run_selection_options(*cmd, o->selection);
   cmd->add_flag("--json", o->json, "print the daemon's JSON document");
   return {cmd, [o](Context& ctx) { return run_universality(ctx, *o); }};
 }
