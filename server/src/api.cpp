@@ -228,14 +228,14 @@ HttpResponse Api::health() const {
   j["slots_in_use"] = queue_.slots_in_use();
   j["runs"] = store_.state_counts();
   j["outcomes_waiting"] = queue_.outcomes_waiting();
-  const WriteState w = store_.write_state();
+  const FaultEpisode w = store_.write_state();
   j["store"] = w.failing ? "write-failing" : "ok";
   if (w.failing) {
     j["store_reason"] = w.reason;
     j["store_failing_since"] = iso8601(w.since);
     j["store_failed_writes"] = w.failures;
   }
-  const WorkerFaultState wf = queue_.worker_fault_state();
+  const FaultEpisode wf = queue_.worker_fault_state();
   j["worker_start"] = wf.failing ? "failing" : "ok";
   if (wf.failing) {
     j["worker_reason"] = wf.reason;

@@ -72,7 +72,7 @@ class RunQueue final : public ExecutorSink {
   // Outcomes kept in memory because the store could not record them yet.
   std::size_t outcomes_waiting() const;
   // Whether workers can be started now (Worker faults above).
-  WorkerFaultState worker_fault_state() const { return worker_health_.state(); }
+  FaultEpisode worker_fault_state() const { return worker_health_.state(); }
   std::string executor_name() const { return executor_ ? executor_->name() : "none"; }
   std::size_t slots() const { return executor_ ? executor_->slots() : 0; }
   // Stops dispatching new runs and asks the running ones to stop (they will be queued again); returns at once.

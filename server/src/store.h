@@ -258,7 +258,7 @@ class Store {
 
   // --- write health ---
   // Whether the last write that changed the store, or failed, failed with a storage fault.
-  WriteState write_state() const { return health_.state(); }
+  FaultEpisode write_state() const { return health_.state(); }
   // Records the time of this check in the meta table: a write that changes nothing else, to see whether
   // the store can be written again. Throws StoreError if not.
   void check_writable();

@@ -1,35 +1,22 @@
 // WriteHealth: whether writes to the store succeed now. The first write that fails with a storage fault
-// (disk full, I/O error, read-only, locked) starts an episode of failing writes; the next write that
-// changes the store ends it. Each start and end is logged once (the start with SQLite's message), so a
-// fault that lasts never floods the log. Thread-safe.
+// (disk full, I/O error, read-only, locked) starts an episode of failing writes (fault_episode.h); the next
+// write that changes the store ends it. The start (with SQLite's message) and the end are logged once each.
 #pragma once
 
-#include <cstdint>
-#include <mutex>
-#include <string>
-
+#include "fault_episode.h"
 #include "store_error.h"
 
 namespace wetgran::server {
-
-struct WriteState {
-  bool failing = false;
-  // Of the episode, when failing:
-  StoreError::Kind kind = StoreError::Kind::Internal;  // of the latest failure
-  std::string reason;                                   // store_fault_reason(kind)
-  double since = 0;                                     // Unix seconds of its first failure
-  std::uint64_t failures = 0;                           // failed writes so far
-};
 
 class WriteHealth {
  public:
   void failed(const StoreError& e);
   void succeeded();
-  WriteState state() const;
+  // The reason is store_fault_reason of the latest failure's kind.
+  FaultEpisode state() const { return episodes_.state(); }
 
  private:
-  mutable std::mutex mu_;
-  WriteState state_;
+  FaultEpisodes episodes_;
 };
 
 }  // namespace wetgran::server

@@ -217,16 +217,15 @@ TEST(StoreFaults, FullDiskFailsWritesWithATypedErrorAndChangesNothing) {
   SweepRequest sweep;
   for (int seed = 10; seed < 400; ++seed) sweep.specs.push_back(spec(seed));
   sweep.request = {{"seeds", 390}};
-  sweep.request_hash = "h";
+  sweep.request_hash = std::string(16, '0');
   EXPECT_EQ(thrown_kind([&] { s->create_sweep(sweep); }), StoreError::Kind::Full);
   if (tmpfs) {  // on a full disk even the smallest write fails (a capped file still has room in its pages)
     EXPECT_EQ(thrown_kind([&] { s->submit(spec(4), 0); }), StoreError::Kind::Full);
     EXPECT_EQ(thrown_kind([&] { s->cancel(queued_id); }), StoreError::Kind::Full);
     EXPECT_EQ(thrown_kind([&] { s->check_writable(); }), StoreError::Kind::Full);
   }
-  const WriteState w = s->write_state();
+  const FaultEpisode w = s->write_state();
   EXPECT_TRUE(w.failing);
-  EXPECT_EQ(w.kind, StoreError::Kind::Full);
   EXPECT_EQ(w.reason, "disk full");
   EXPECT_GE(w.failures, 2u);
 
