@@ -6,9 +6,11 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <string>
 
 #include "test_support.h"
@@ -33,6 +35,14 @@ class StalledReader {
     if (::send(fd_, req.data(), req.size(), 0) != static_cast<ssize_t>(req.size())) throw std::runtime_error("send");
   }
   ~StalledReader() { close(); }
+  // The first bytes of the answer (its status line), peeked without reading them; empty after `timeout`.
+  std::string peek_status(std::chrono::milliseconds timeout) const {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(timeout.count())) != 1) return {};
+    char buf[12];
+    const ssize_t n = ::recv(fd_, buf, sizeof buf, MSG_PEEK);
+    return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
+  }
   void close() {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
@@ -59,6 +69,8 @@ TEST(LargeResponses, AStalledReaderHoldsThePlaceAndTheNextIsAnswered503) {
   ASSERT_EQ(c.get("/v1/export?per=run").status, 200);  // read whole: the place is given back
 
   StalledReader stalled(d.port(), "/v1/export?per=snapshot");
+  // Its answer has begun (status line sent, the rows waiting for the reader): it holds the place now.
+  ASSERT_EQ(stalled.peek_status(std::chrono::seconds(60)), "HTTP/1.1 200");
   Response busy;
   ASSERT_TRUE(wait_for([&] { return (busy = c.get("/v1/runs/" + id + "/acceptance")).status == 503; },
                        std::chrono::seconds(20)))
