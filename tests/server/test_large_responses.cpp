@@ -11,7 +11,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "test_support.h"
 
@@ -68,9 +70,18 @@ TEST(LargeResponses, AStalledReaderHoldsThePlaceAndTheNextIsAnswered503) {
   ASSERT_EQ(wait_state(c, id, {"done", "failed"})["state"], "done");
   ASSERT_EQ(c.get("/v1/export?per=run").status, 200);  // read whole: the place is given back
 
-  StalledReader stalled(d.port(), "/v1/export?per=snapshot");
-  // Its answer has begun (status line sent, the rows waiting for the reader): it holds the place now.
-  ASSERT_EQ(stalled.peek_status(std::chrono::seconds(60)), "HTTP/1.1 200");
+  // The stalled reader's answer has begun (status line sent, the rows waiting for it): it holds the place
+  // then. The export just read gives its place back once its session has finished writing, which can come
+  // a moment after its client has read the last byte: a reader that came first was answered 503, and tries
+  // again.
+  std::optional<StalledReader> stalled;
+  std::string status;
+  for (int attempt = 0; attempt < 50 && status != "HTTP/1.1 200"; ++attempt) {
+    if (attempt > 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    stalled.emplace(d.port(), "/v1/export?per=snapshot");
+    status = stalled->peek_status(std::chrono::seconds(60));
+  }
+  ASSERT_EQ(status, "HTTP/1.1 200");
   Response busy;
   ASSERT_TRUE(wait_for([&] { return (busy = c.get("/v1/runs/" + id + "/acceptance")).status == 503; },
                        std::chrono::seconds(20)))
@@ -86,7 +97,7 @@ TEST(LargeResponses, AStalledReaderHoldsThePlaceAndTheNextIsAnswered503) {
   EXPECT_EQ(c.get("/v1/runs/" + id + "/result").status, 200);
   EXPECT_EQ(c.get("/v1/health").status, 200);
 
-  stalled.close();
+  stalled->close();
   Response again;
   EXPECT_TRUE(wait_for([&] { return (again = c.get("/v1/export?per=run")).status == 200; },
                        std::chrono::seconds(20)))
