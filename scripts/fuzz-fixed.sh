@@ -38,20 +38,31 @@ for t in "${TARGETS[@]}"; do
   [ -n "${MAX_LEN[$t]:-}" ] || { echo "fuzz-fixed: unknown target '$t' (known: ${ALL[*]})" >&2; exit 2; }
   runs=${FUZZ_RUNS:-${RUNS[$t]}}
   rm -rf "${WORK:?}/$t"
-  mkdir -p "$WORK/$t/corpus" "$WORK/$t/findings"
-  # The committed inputs in one fixed order (byte order of their paths): a directory's listing order depends
-  # on the file system, so they are given as a list (-seed_inputs), and the scratch corpus starts empty.
-  list="$WORK/$t/inputs.txt"
-  dirs=("$ROOT/fuzz/corpus/$t")
-  [ -d "$ROOT/fuzz/regressions/$t" ] && dirs+=("$ROOT/fuzz/regressions/$t")
+  mkdir -p "$WORK/$t/corpus" "$WORK/$t/findings" "$WORK/$t/seeds"
+  # The committed inputs in one fixed order (byte order of their paths in the repository: a directory's listing
+  # order depends on the file system), copied to numbered files and given as a list (-seed_inputs); the scratch
+  # corpus starts empty. The fuzzer then runs in the work directory with relative paths only, the program
+  # linked there, and a fixed environment: with address randomisation off, the sizes of its arguments and
+  # environment move the stack, and addresses steer some paths, so they must not depend on where the tree is.
+  n=0
+  names=()
+  while IFS= read -r f; do
+    n=$((n + 1))
+    printf -v name 'seeds/%05d' "$n"
+    cp "$f" "$WORK/$t/$name"
+    names+=("$name")
+  done < <(cd "$ROOT" && find "fuzz/corpus/$t" "fuzz/regressions/$t" -type f 2>/dev/null | LC_ALL=C sort)
   # No newline at the end: libFuzzer would take it as part of the last file's name.
-  printf '%s' "$(find "${dirs[@]}" -type f | LC_ALL=C sort | paste -sd, -)" >"$list"
+  (IFS=,; printf '%s' "${names[*]}") >"$WORK/$t/inputs.txt"
+  cp "$ROOT/fuzz/$t.dict" "$WORK/$t/dict"
+  ln -sf "$BUILD_DIR/fuzz/$t" "$WORK/$t/target"
   log="$WORK/$t/log"
   echo "fuzz-fixed: $t, seed $SEED, $runs inputs (log $log)" >&2
   # -timeout: one input taking 10 s is a finding (a hang); -rss_limit_mb: one input growing memory past 2 GiB.
-  if "${norandom[@]}" "$BUILD_DIR/fuzz/$t" -seed="$SEED" -runs="$runs" -reload=0 -use_counters=0 -use_cmp=0 \
-       -max_len="${MAX_LEN[$t]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -dict="$ROOT/fuzz/$t.dict" \
-       -artifact_prefix="$WORK/$t/findings/" -seed_inputs="@$list" "$WORK/$t/corpus" >"$log" 2>&1; then
+  if (cd "$WORK/$t" && env -i PATH=/usr/bin:/bin LC_ALL=C ASAN_OPTIONS="${ASAN_OPTIONS:-}" \
+        UBSAN_OPTIONS="${UBSAN_OPTIONS:-}" "${norandom[@]}" ./target -seed="$SEED" -runs="$runs" -reload=0 \
+        -use_counters=0 -use_cmp=0 -max_len="${MAX_LEN[$t]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+        -dict=dict -artifact_prefix=findings/ -seed_inputs=@inputs.txt corpus) >"$log" 2>&1; then
     grep -E '^(stat::number_of_executed_units|stat::new_units_added)' "$log" | sed "s/^/fuzz-fixed: $t /" >&2 || true
   else
     failed+=("$t")
