@@ -228,20 +228,19 @@ HttpResponse Api::health() const {
   j["slots_in_use"] = queue_.slots_in_use();
   j["runs"] = store_.state_counts();
   j["outcomes_waiting"] = queue_.outcomes_waiting();
+  // A running fault episode: PART_reason, PART_failing_since and its count of failures.
+  const auto add_episode = [&j](const FaultEpisode& e, const std::string& part, const char* failures_key) {
+    if (!e.failing) return;
+    j[part + "_reason"] = e.reason;
+    j[part + "_failing_since"] = iso8601(e.since);
+    j[failures_key] = e.failures;
+  };
   const FaultEpisode w = store_.write_state();
   j["store"] = w.failing ? "write-failing" : "ok";
-  if (w.failing) {
-    j["store_reason"] = w.reason;
-    j["store_failing_since"] = iso8601(w.since);
-    j["store_failed_writes"] = w.failures;
-  }
+  add_episode(w, "store", "store_failed_writes");
   const FaultEpisode wf = queue_.worker_fault_state();
   j["worker_start"] = wf.failing ? "failing" : "ok";
-  if (wf.failing) {
-    j["worker_reason"] = wf.reason;
-    j["worker_failing_since"] = iso8601(wf.since);
-    j["worker_failed_starts"] = wf.failures;
-  }
+  add_episode(wf, "worker", "worker_failed_starts");
   j["uptime_seconds"] = std::chrono::duration<double>(steady_now() - started_).count();
   j["auth"] = options_.token ? "bearer" : "none";
   return json_response(200, j);
