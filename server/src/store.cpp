@@ -16,8 +16,6 @@
 
 namespace wetgran::server {
 
-int digest_variant(bool amplitude, bool window) { return (amplitude ? 2 : 0) + (window ? 1 : 0); }
-
 struct Store::Reader {
   std::mutex mu;
   std::unique_ptr<sql::Database> db;

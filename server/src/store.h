@@ -34,7 +34,7 @@ class Database;
 
 // Digest variants stored per done run (wetgran/stored_result.h).
 using wetgran::kDigestVariants;
-int digest_variant(bool amplitude, bool window);  // 0..3, as digest_variant_filter reads them
+using wetgran::digest_variant;
 
 // A stored, possibly compressed document.
 struct Blob {

@@ -37,6 +37,8 @@ inline constexpr const char* kResultFiles[] = {kResultSummaryFile, kStoredResult
 // default threshold of the analysis-option table. Variant v: amplitude when bit 1 is set, window when bit 0 is.
 inline constexpr int kDigestVariants = 4;
 analysis::FilterOptions digest_variant_filter(int variant);
+// The variant of a filter mode and profile choice: the inverse of digest_variant_filter.
+inline constexpr int digest_variant(bool amplitude, bool window) { return (amplitude ? 2 : 0) + (window ? 1 : 0); }
 
 // What the store keeps of an ok result besides its fields.
 struct StoredBodies {
