@@ -1,4 +1,4 @@
-// The step's kernels one by one, per disk, against system size: the pair loop (PairForces::add_forces
+// The step's kernels one by one, per disk, against system size: the pair loop (PairForces::block_forces
 // over all disks, or over 3,072 disks in the middle, which then stay in cache), the Gear5 corrector and
 // predictor, the stripe sums (StripeProfile::accumulate). phi = 0.8, eps = 0.05, a fresh packing or one sheared
 // for 2,000 steps (gamma-dot 0.02). It shows where the cost per particle-step grows with N (docs/engine.md,
@@ -76,7 +76,7 @@ void BM_PairLoop(benchmark::State& state) {
   const int m = state.range(1) ? n : std::min(n - b, blocks * NeighborList::kBlock);
   for (auto _ : state) {
     PairSums sums;
-    s.forces.add_forces(s.p, s.box, s.nl, b, b + m, sums);
+    s.forces.block_forces(s.p, s.box, s.nl, b, b + m, sums);
     benchmark::DoNotOptimize(sums);
   }
   state.counters["N"] = n;

@@ -11,6 +11,7 @@
 
 #include "engine/arrest_watch.h"
 #include "engine/cosine_field.h"
+#include "engine/periodic_cosine.h"
 #include "engine/simulation.h"
 #include "engine/time_step.h"
 #include "hand_made.h"
@@ -98,6 +99,34 @@ RunSpec free_disk_spec(double force) {
 }
 
 }  // namespace
+
+TEST(PeriodicCosine, WithinItsStatedErrorOfTheExactCosineEverywhere) {
+  // The exact value from long double cosl of 2 pi u in long double (64-bit mantissa: its own error is far
+  // below the bound). Evenly spaced u, then every double within 64 ulps of the points where the range
+  // reduction switches or the cosine is 0 or +-1.
+  auto error = [](double u) {
+    const long double exact = std::cos(2.0L * 3.14159265358979323846264338327950288L * static_cast<long double>(u));
+    return static_cast<double>(std::fabs(static_cast<long double>(engine::periodic_cosine(u)) - exact));
+  };
+  double worst = 0, worst_u = 0;
+  auto note = [&](double u) {
+    const double e = error(u);
+    if (e > worst) worst = e, worst_u = u;
+  };
+  constexpr int kSteps = 1 << 22;
+  for (int k = 0; k <= kSteps; ++k) note(static_cast<double>(k) / kSteps);
+  for (double c : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    double up = c, down = c;
+    for (int k = 0; k < 64; ++k) {
+      if (up <= 1.0) note(up);
+      if (down >= 0.0) note(down);
+      up = std::nextafter(up, 2.0);
+      down = std::nextafter(down, -1.0);
+    }
+  }
+  EXPECT_LE(worst, engine::kPeriodicCosineMaxError) << "at u = " << worst_u;
+  EXPECT_GT(worst, 0.0) << "an exact polynomial would mean the test compares the function with itself";
+}
 
 TEST(CosineField, EachFreeDiskFeelsTheCosineLessTheMean) {
   // Three disks far apart (no pair forces) at x with different cosines; the force on each is

@@ -57,11 +57,11 @@ Sweep sweep(const engine::PairForces& laws, engine::PairKernel k, const engine::
             const engine::LeesEdwardsBox& box, const engine::NeighborList& nl, int blocks) {
   Sweep s{p, nl, {}};
   engine::PairForces forces(laws.repulsion(), laws.bridge(), laws.wet(), k);
-  std::fill(s.p.fx.begin(), s.p.fx.end(), 0.5);  // add_forces adds to what is there
+  std::fill(s.p.fx.begin(), s.p.fx.end(), 0.5);  // block_forces sets every force: nothing of this remains
   std::fill(s.p.fy.begin(), s.p.fy.end(), -0.25);
   const int step = blocks * engine::NeighborList::kBlock;
   for (int b = 0; b < p.size(); b += step)
-    forces.add_forces(s.p, box, s.nl, b, std::min(p.size(), b + step), s.sums);
+    forces.block_forces(s.p, box, s.nl, b, std::min(p.size(), b + step), s.sums);
   return s;
 }
 

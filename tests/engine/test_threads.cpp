@@ -1,13 +1,13 @@
 // Threads inside a run (docs/engine.md, Threads): the team itself (phases, failures, joining), the step on 2
-// and 3 threads against the one-thread step (forces, bridges, counters), whole runs: the same bits on every run
-// for a given thread count, close to one thread on a short run, the same statistics over seeds, checkpoints
-// resumed with the same thread count, the energy ledger, the cosine protocol, cancellation and the CPU time of
-// every thread.
+// and 3 threads against the one-thread step (forces, bridges, sums, bit for bit), whole shear and cosine runs
+// of every thread count against one thread, bit for bit, short and long, checkpoints resumed with the same
+// thread count, the energy ledger, cancellation and the CPU time of every thread.
 #include <gtest/gtest.h>
 #include <time.h>
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -47,7 +47,18 @@ RunSpec cosine_run(int threads) {
   return s;
 }
 
-bool close_rel(double a, double b, double rel) { return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b)); }
+// physics(r) without the parameter `threads`.
+std::string physics_of_any_threads(const RunResult& r) {
+  nlohmann::json j = nlohmann::json::parse(physics(r));
+  j["params"].erase("threads");
+  return j.dump();
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
 
 }  // namespace
 
@@ -116,7 +127,7 @@ struct Pair {
 
 }  // namespace
 
-TEST(Threads, SweepForcesBridgesAndCountersEqualOneThread) {
+TEST(Threads, SweepForcesBridgesAndSumsAreTheBitsOfOneThread) {
   for (int threads : {2, 3}) {
     Pair w(threads);
     const std::int64_t builds0 = w.one.nl.builds();
@@ -136,24 +147,15 @@ TEST(Threads, SweepForcesBridgesAndCountersEqualOneThread) {
       ASSERT_EQ(a.sums.formations, b.sums.formations) << "step " << n;
       ASSERT_EQ(a.sums.ruptures, b.sums.ruptures) << "step " << n;
       ASSERT_EQ(a.sums.max_overlap, b.sums.max_overlap) << "step " << n;
-      ASSERT_TRUE(close_rel(a.sums.wxx, b.sums.wxx, 1e-12)) << a.sums.wxx << " " << b.sums.wxx;
-      ASSERT_TRUE(close_rel(a.sums.wxy, b.sums.wxy, 1e-12)) << a.sums.wxy << " " << b.sums.wxy;
-      ASSERT_TRUE(close_rel(a.sums.wyy, b.sums.wyy, 1e-12)) << a.sums.wyy << " " << b.sums.wyy;
+      // The summation order does not depend on the threads (summation_order.h): every number is the same.
+      ASSERT_TRUE(same_bits(a.sums.wxx, b.sums.wxx)) << a.sums.wxx << " " << b.sums.wxx << " step " << n;
+      ASSERT_TRUE(same_bits(a.sums.wxy, b.sums.wxy)) << a.sums.wxy << " " << b.sums.wxy << " step " << n;
+      ASSERT_TRUE(same_bits(a.sums.wyy, b.sums.wyy)) << a.sums.wyy << " " << b.sums.wyy << " step " << n;
       ASSERT_EQ(w.one.nl.bridged, w.many.nl.bridged) << "step " << n;
-      if (predict) continue;  // the forces were cleared by the prediction; compare positions then
-      // The forces of this evaluation (not cleared without the prediction): per disk within 1e-12 of the
-      // largest force (single forces are sums of terms of either sign).
-      double fmax = 0;
-      for (int i = 0; i < w.one.p.size(); ++i)
-        fmax = std::max({fmax, std::abs(w.one.p.fx[i]), std::abs(w.one.p.fy[i])});
-      for (int i = 0; i < w.one.p.size(); ++i) {
-        ASSERT_LE(std::abs(w.one.p.fx[i] - w.many.p.fx[i]), 1e-12 * fmax) << "disk " << i << " step " << n;
-        ASSERT_LE(std::abs(w.one.p.fy[i] - w.many.p.fy[i]), 1e-12 * fmax) << "disk " << i << " step " << n;
-      }
-      for (int i = 0; i < w.one.p.size(); ++i) {
-        ASSERT_NEAR(w.one.p.x[i], w.many.p.x[i], 1e-12) << "disk " << i;
-        ASSERT_NEAR(w.one.p.vy[i], w.many.p.vy[i], 1e-12) << "disk " << i;
-      }
+      ASSERT_TRUE(same_bits(w.one.p.fx, w.many.p.fx)) << "step " << n;
+      ASSERT_TRUE(same_bits(w.one.p.fy, w.many.p.fy)) << "step " << n;
+      ASSERT_TRUE(same_bits(w.one.p.x, w.many.p.x)) << "step " << n;
+      ASSERT_TRUE(same_bits(w.one.p.vy, w.many.p.vy)) << "step " << n;
     }
     EXPECT_GT(w.one.nl.builds(), builds0) << "list builds within the compared steps";
     EXPECT_GT(formations, 0);
@@ -175,27 +177,18 @@ TEST(Threads, AnExceptionOnATeamThreadIsTheStepsFailure) {
 // ---------------------------------------------------------------------------------------------------------------
 // Whole runs
 
-TEST(Threads, RunsAreBitIdenticalPerThreadCountAndCloseToOneThread) {
-  // A short run (0.5 tau, ~390 steps) at L = 40: the trajectories of 1, 2 and 3 threads part only in the last
-  // bits, far below 1e-6.
-  const RunSpec s1 = shear_run(40, 0.05, 1);
-  const RunResult r1 = run_simulation(s1);
-  ASSERT_EQ(r1.status, RunStatus::Ok) << r1.error;
-  for (int threads : {2, 3}) {
-    const RunSpec s = shear_run(40, 0.05, threads);
-    const RunResult a = run_simulation(s), b = run_simulation(s);
-    ASSERT_EQ(a.status, RunStatus::Ok) << a.error;
-    EXPECT_EQ(physics(a), physics(b)) << threads << " threads";
-    EXPECT_EQ(a.N, r1.N);
-    EXPECT_EQ(a.summary.ruptures, r1.summary.ruptures);
-    EXPECT_TRUE(close_rel(a.summary.nu_measured, r1.summary.nu_measured, 1e-6))
-        << a.summary.nu_measured << " " << r1.summary.nu_measured;
-    EXPECT_TRUE(close_rel(a.summary.stress_mean.xy, r1.summary.stress_mean.xy, 1e-6))
-        << a.summary.stress_mean.xy << " " << r1.summary.stress_mean.xy;
-    EXPECT_TRUE(close_rel(a.summary.window_stress_mean.xy, r1.summary.window_stress_mean.xy, 1e-6));
-    for (std::size_t k = 0; k < a.snapshots.size(); ++k) {
-      EXPECT_TRUE(close_rel(a.snapshots[k].stress.xy, r1.snapshots[k].stress.xy, 1e-6)) << "snapshot " << k;
-      EXPECT_TRUE(close_rel(a.snapshots[k].energy.kinetic, r1.snapshots[k].energy.kinetic, 1e-6)) << "snapshot " << k;
+TEST(Threads, RunsOfEveryThreadCountAreTheOneThreadRun) {
+  // A short shear run (0.5 tau, ~390 steps) at L = 40 and a cosine run: 2 and 3 threads give one thread's
+  // result bit for bit (forces, stripe sums and field sums are summed in an order that does not depend on the
+  // threads), apart from the parameter `threads` itself.
+  for (bool cosine : {false, true}) {
+    const RunResult r1 = run_simulation(cosine ? cosine_run(1) : shear_run(40, 0.05, 1));
+    ASSERT_EQ(r1.status, RunStatus::Ok) << r1.error;
+    for (int threads : {2, 3}) {
+      const RunResult a = run_simulation(cosine ? cosine_run(threads) : shear_run(40, 0.05, threads));
+      ASSERT_EQ(a.status, RunStatus::Ok) << a.error;
+      EXPECT_EQ(physics_of_any_threads(a), physics_of_any_threads(r1))
+          << threads << " threads" << (cosine ? ", cosine" : ", shear");
     }
   }
 }
@@ -223,36 +216,15 @@ TEST(Threads, CheckpointResumedWithTheSameThreadsEqualsTheUninterruptedRun) {
   }
 }
 
-TEST(Threads, StatisticsOfOneAndTwoThreadsAgreeOverSeeds) {
-  // nu and sigma_xy at L = 40 over 4 seeds each; strain 1.5 (15 tau): the trajectories of 1 and 2 threads part
-  // after a few tau, so the two sets are samples of the same statistics, not copies.
-  std::map<int, std::vector<double>> nu, sxy;
-  for (int threads : {1, 2}) {
-    for (std::uint64_t seed = 11; seed <= 14; ++seed) {
-      const RunResult r = run_simulation(shear_run(40, 1.5, threads, seed));
-      ASSERT_EQ(r.status, RunStatus::Ok) << r.error;
-      nu[threads].push_back(r.summary.nu_measured);
-      sxy[threads].push_back(r.summary.window_stress_mean.xy);
-    }
-  }
-  auto mean = [](const std::vector<double>& v) {
-    double m = 0;
-    for (double x : v) m += x / v.size();
-    return m;
-  };
-  auto var_of_mean = [&](const std::vector<double>& v) {
-    const double m = mean(v);
-    double s = 0;
-    for (double x : v) s += (x - m) * (x - m);
-    return s / (v.size() - 1) / v.size();
-  };
-  for (const auto* q : {&nu, &sxy}) {
-    const auto& a = q->at(1);
-    const auto& b = q->at(2);
-    const double err = std::sqrt(var_of_mean(a) + var_of_mean(b));
-    EXPECT_LT(std::abs(mean(a) - mean(b)), 3 * err + 1e-3 * std::abs(mean(a)))
-        << (q == &nu ? "nu " : "sigma_xy ") << mean(a) << " vs " << mean(b) << " +- " << err;
-    EXPECT_NE(a, b) << "the seeds' values must differ between 1 and 2 threads (else the test compares copies)";
+TEST(Threads, LongRunsOfOneAndTwoThreadsAreTheSameRun) {
+  // Strain 1.5 (15 tau) at L = 40: long past the few tau after which trajectories that differ in the last bits
+  // part, so this fails if any sum of the step depended on the threads.
+  for (std::uint64_t seed : {11, 12}) {
+    const RunResult a = run_simulation(shear_run(40, 1.5, 1, seed));
+    const RunResult b = run_simulation(shear_run(40, 1.5, 2, seed));
+    ASSERT_EQ(a.status, RunStatus::Ok) << a.error;
+    ASSERT_EQ(b.status, RunStatus::Ok) << b.error;
+    EXPECT_EQ(physics_of_any_threads(a), physics_of_any_threads(b)) << "seed " << seed;
   }
 }
 
@@ -262,21 +234,6 @@ TEST(Threads, EnergyLedgerHoldsOnTwoThreads) {
   EXPECT_LT(r.summary.energy_error_max, 5e-3);
   ASSERT_TRUE(r.summary.energy_balance_residual.has_value());
   EXPECT_LT(std::abs(*r.summary.energy_balance_residual), 0.02);
-}
-
-TEST(Threads, CosineRunOnTwoThreads) {
-  const RunResult r1 = run_simulation(cosine_run(1));
-  const RunResult a = run_simulation(cosine_run(2)), b = run_simulation(cosine_run(2));
-  ASSERT_EQ(r1.status, RunStatus::Ok) << r1.error;
-  ASSERT_EQ(a.status, RunStatus::Ok) << a.error;
-  EXPECT_EQ(physics(a), physics(b));
-  EXPECT_LT(a.summary.energy_error_max, 5e-3);
-  ASSERT_EQ(a.snapshots.size(), r1.snapshots.size());
-  for (std::size_t k = 0; k < a.snapshots.size(); ++k) {
-    EXPECT_TRUE(close_rel(a.snapshots[k].V, r1.snapshots[k].V, 1e-6)) << a.snapshots[k].V << " " << r1.snapshots[k].V;
-    EXPECT_TRUE(close_rel(a.snapshots[k].energy.work, r1.snapshots[k].energy.work, 1e-6)) << "snapshot " << k;
-  }
-  EXPECT_TRUE(close_rel(a.summary.V_mean, r1.summary.V_mean, 1e-6));
 }
 
 TEST(Threads, StopFlagCancelsARunOnTwoThreads) {

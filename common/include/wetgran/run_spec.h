@@ -14,7 +14,7 @@
 namespace wetgran {
 
 // Engine version: part of a run's identity. Bump when results change for the same inputs.
-inline constexpr const char* kEngineVersion = "0.3.0";
+inline constexpr const char* kEngineVersion = "0.4.0";
 
 enum class Integrator { Gear5, Verlet };
 

@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <vector>
 
 namespace wetgran::engine {
 
-std::vector<ThreadBlocks> partition_blocks(const NeighborList& nl, int disks, int threads) {
+std::vector<ThreadBlocks> partition_blocks(int disks, int threads) {
   constexpr int kBlock = NeighborList::kBlock;
   const std::int64_t nb = (disks + kBlock - 1) / kBlock;
   std::vector<ThreadBlocks> part(threads);
@@ -13,10 +14,6 @@ std::vector<ThreadBlocks> partition_blocks(const NeighborList& nl, int disks, in
     ThreadBlocks& w = part[t];
     w.begin = static_cast<int>(std::min<std::int64_t>(disks, t * nb / threads * kBlock));
     w.end = static_cast<int>(std::min<std::int64_t>(disks, (t + 1) * nb / threads * kBlock));
-    w.touched_end = w.end;
-    if (w.begin == w.end) continue;
-    for (int k = nl.pairs_begin(w.begin), k_end = nl.pairs_end(w.end); k < k_end; ++k)
-      w.touched_end = std::max(w.touched_end, nl.partner[k] + 1);
   }
   return part;
 }

@@ -1,25 +1,54 @@
 #include "engine/cosine_field.h"
 
-#include <cmath>
-
+#include "engine/periodic_cosine.h"
+#include "engine/summation_order.h"
 #include "wetgran/cosine_force.h"
-#include "wetgran/units.h"
 
 namespace wetgran::engine {
+
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define WETGRAN_COSINE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define WETGRAN_COSINE_CLONES
+#endif
+
+// The loops below have no branch and are vectorised, compiled for AVX-512, AVX2 and baseline x86-64
+// (target_clones); every lane does the scalar expression's operations in its order, with no fused
+// multiply-add (-ffp-contract=off on this file, common/CMakeLists.txt), so all three give the same bits.
+
+// c[i] = cos(2 pi x[i] / L) for i in [0, n) (periodic_cosine.h).
+WETGRAN_COSINE_CLONES void cosines(const double* __restrict x, int n, double inv_L, double* __restrict c) {
+  for (int i = 0; i < n; ++i) c[i] = periodic_cosine(x[i] * inv_L);
+}
+
+// sum_i c[i] in the lanes of summation_order.h.
+WETGRAN_COSINE_CLONES double lane_sum(const double* __restrict c, int n) {
+  double lane[kSumLanes] = {};
+  int i = 0;
+  for (; i + kSumLanes <= n; i += kSumLanes)
+    for (int l = 0; l < kSumLanes; ++l) lane[l] += c[i + l];
+  for (int l = 0; i < n; ++i, ++l) lane[l] += c[i];
+  return reduce_lanes(lane);
+}
+
+// f[i] = F c[i] - mean.
+WETGRAN_COSINE_CLONES void field_forces(const double* __restrict c, int n, double F, double mean,
+                                        double* __restrict f) {
+  for (int i = 0; i < n; ++i) f[i] = F * c[i] - mean;
+}
+
+}  // namespace
 
 void CosineField::evaluate(const Particles& p, double t) {
   n_ = p.size();
   cos_.resize(n_);
   f_.resize(n_);
   force_ = field_force_at(spec_, t);
-  const double k = 2.0 * units::kPi / spec_.L;
-  double sum = 0;
-  for (int i = 0; i < n_; ++i) {
-    cos_[i] = std::cos(k * p.x[i]);
-    sum += cos_[i];
-  }
-  mean_ = n_ > 0 ? force_ * sum / n_ : 0.0;
-  for (int i = 0; i < n_; ++i) f_[i] = force_ * cos_[i] - mean_;
+  cosines(p.x.data(), n_, 1.0 / spec_.L, cos_.data());
+  mean_ = n_ > 0 ? force_ * lane_sum(cos_.data(), n_) / n_ : 0.0;
+  field_forces(cos_.data(), n_, force_, mean_, f_.data());
   power_ = 0;
   vcos_ = 0;
 }
@@ -40,7 +69,7 @@ CosineField::Sums CosineField::block_sums(const Particles& p, int begin, int end
 void CosineField::measure(const Particles& p, int begin, int end) { add(block_sums(p, begin, end)); }
 
 void CosineField::measure(const Particles& p, int begin, int end, Sums& into) const {
-  into += block_sums(p, begin, end);
+  into = block_sums(p, begin, end);
 }
 
 void CosineField::save(StateWriter& w) const {

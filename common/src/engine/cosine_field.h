@@ -1,7 +1,8 @@
 // CosineField: the body force of the cosine protocol (docs/engine.md, Protocols). At a force evaluation
 // at time t every disk i feels, along y,
 //   F_i' = F(t) cos(2 pi x_i / L) - (1/N) sum_j F(t) cos(2 pi x_j / L)
-// (F(t) from cosine_force.h, in F_c per disk): the mean over the disks is removed, so the total force
+// (F(t) from cosine_force.h, in F_c per disk; the cosine from periodic_cosine.h, the sum over j in the order
+// of summation_order.h): the mean over the disks is removed, so the total force
 // stays zero and the total momentum keeps its initial zero. The field never enters the pair loop: the
 // step evaluates it once over all disks at the step's predicted positions, then adds it block by block
 // to the finished pair forces before the correction (dynamics.cpp).
@@ -31,8 +32,9 @@ class CosineField {
   void add_to(Particles& p, int begin, int end) const;
   // Adds disks [begin, end) to the power and flow-amplitude sums of this evaluation.
   void measure(const Particles& p, int begin, int end);
-  // The same sums kept apart, for one thread of a run with threads (dynamics.h): measure(p, begin, end, into)
-  // adds disks [begin, end) to `into`, add() then adds the thread's sums to this evaluation's, in thread order.
+  // The same sums kept apart, for one block of a run with threads (dynamics.h): measure(p, begin, end, into)
+  // sets `into` to the sums of disks [begin, end); add() then adds a block's sums to this evaluation's, in
+  // block order, as measure(p, begin, end) does block after block.
   struct Sums {
     double power = 0, vcos = 0;
     Sums& operator+=(const Sums& o) {

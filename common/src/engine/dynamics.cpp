@@ -35,23 +35,15 @@ void Dynamics::set_threads(int threads) {
   if (threads < 1) throw std::invalid_argument("Dynamics: threads " + std::to_string(threads) + " must be >= 1");
   team_ = threads > 1 ? std::make_unique<BlockTeam>(threads) : nullptr;
   parts_.assign(threads > 1 ? threads : 0, ThreadPart{});
-  partition_builds_ = -1;
+  partition_disks_ = -1;
 }
 
 void Dynamics::update_partition(const Particles& p) {
   const int np = p.size();
-  if (partition_builds_ == nl_.builds() && partition_disks_ == np) return;
-  const std::vector<ThreadBlocks> part = partition_blocks(nl_, np, team_->size());
-  for (std::size_t t = 0; t < parts_.size(); ++t) {
-    ThreadPart& w = parts_[t];
-    w.blocks = part[t];
-    if (t > 0 && static_cast<int>(w.fx.size()) != np) {  // first use, or another system: all zero
-      w.fx.assign(np, 0.0);
-      w.fy.assign(np, 0.0);
-      w.dirty_end = 0;
-    }
-  }
-  partition_builds_ = nl_.builds();
+  if (partition_disks_ == np) return;
+  const std::vector<ThreadBlocks> part = partition_blocks(np, team_->size());
+  for (std::size_t t = 0; t < parts_.size(); ++t) parts_[t].blocks = part[t];
+  block_sums_.assign((np + kBlock - 1) / kBlock, PairSums{});
   partition_disks_ = np;
 }
 
@@ -77,9 +69,6 @@ double Dynamics::predict_block(Particles& p, const LeesEdwardsBox& box, double t
     const int shift = box.wrap(p.x[i], p.y[i], p.vy[i]);
     if (shift) nl_.on_crossing(i, shift, box);
   }
-  // The predictor was the last to read this step's forces: clear them for the next force sweep.
-  std::fill(p.fx.begin() + begin, p.fx.begin() + end, 0.0);
-  std::fill(p.fy.begin() + begin, p.fy.begin() + end, 0.0);
   return nl_.max_displacement2(p, box, t, begin, end);
 }
 
@@ -162,7 +151,7 @@ void Dynamics::sweep(Particles& p, std::int64_t n, StepReport& rep, const Thread
   if (field_) field_->evaluate(p, n * dt_);
   for (int b = 0; b < np; b += kBlock) {
     const int e = std::min(np, b + kBlock);
-    forces_.add_forces(p, box_, nl_, b, e, rep.sums);
+    forces_.block_forces(p, box_, nl_, b, e, rep.sums);
     if (field_) field_->add_to(p, b, e);
     integrator_->correct(p, dt_, b, e);
     if (after_correct) after_correct(p, b, e, 0);
@@ -177,7 +166,7 @@ void Dynamics::sweep(Particles& p, std::int64_t n, StepReport& rep, const Thread
 }
 
 double Dynamics::team_predict(Particles& p, double t) {
-  update_partition(p);  // of the build before this prediction: the blocks depend on the disk count only
+  update_partition(p);
   team_->run(1, [&](int thread, int) {
     ThreadPart& w = parts_[thread];
     w.u2 = 0.0;
@@ -191,7 +180,7 @@ double Dynamics::team_predict(Particles& p, double t) {
 
 void Dynamics::team_sweep(Particles& p, std::int64_t n, StepReport& rep, const ThreadBlockHook& after_correct,
                           bool predict_next) {
-  update_partition(p);  // after a build: the partners of the new list
+  update_partition(p);
   const double t_next = (n + 1) * dt_;
   LeesEdwardsBox next_box = box_;
   if (predict_next) next_box.set_time(t_next);
@@ -199,51 +188,34 @@ void Dynamics::team_sweep(Particles& p, std::int64_t n, StepReport& rep, const T
   team_->run(2, [&](int thread, int phase) {
     ThreadPart& w = parts_[thread];
     const int begin = w.blocks.begin, end = w.blocks.end;
-    if (phase == 0) {  // A: the pairs of this thread's owners, into its own forces and sums
-      w.sums = PairSums{};
-      if (begin == end) return;
-      if (thread == 0) {  // p.fx, p.fy: cleared by the prediction
-        forces_.add_forces(p, box_, nl_, begin, end, p.fx.data(), p.fy.data(), w.sums);
-        return;
+    if (phase == 0) {  // A: the pair pass over this thread's owners, each block's sums kept apart
+      for (int b = begin; b < end; b += kBlock) {
+        PairSums& s = block_sums_[b / kBlock];
+        s = PairSums{};
+        forces_.pair_pass(p, box_, nl_, b, std::min(end, b + kBlock), s);
       }
-      std::fill(w.fx.begin() + end, w.fx.begin() + std::max(end, w.dirty_end), 0.0);
-      std::fill(w.fy.begin() + end, w.fy.begin() + std::max(end, w.dirty_end), 0.0);
-      w.dirty_end = w.blocks.touched_end;
-      forces_.add_forces(p, box_, nl_, begin, end, w.fx.data(), w.fy.data(), w.sums);
       return;
     }
-    // B: block by block over this thread's disks, every force is complete once the lower threads' buffers
-    // are added; then as the one-thread sweep.
+    // B: block by block over this thread's disks, every pair's force is known: as the one-thread sweep.
     w.u2 = 0.0;
     for (int b = begin; b < end; b += kBlock) {
       const int e = std::min(end, b + kBlock);
-      for (int s = 1; s <= thread; ++s) {
-        ThreadPart& o = parts_[s];
-        const int from = std::max(b, o.blocks.begin), to = std::min(e, o.blocks.touched_end);
-        for (int i = from; i < to; ++i) {
-          p.fx[i] += o.fx[i];
-          p.fy[i] += o.fy[i];
-        }
-      }
-      if (thread > 0) {  // its own disks: read by this thread only, cleared for the next step
-        std::fill(w.fx.begin() + b, w.fx.begin() + e, 0.0);
-        std::fill(w.fy.begin() + b, w.fy.begin() + e, 0.0);
-      }
+      PairForces::sum_forces(nl_, b, e, p.fx.data(), p.fy.data());
       if (field_) field_->add_to(p, b, e);
       integrator_->correct(p, dt_, b, e);
       if (after_correct) after_correct(p, b, e, thread);
       if (predict_next) w.u2 = max_u2(w.u2, predict_block(p, next_box, t_next, b, e));
     }
   });
-  // Merged in thread order: the same bits for a given thread count on every run.
+  // Merged in block order, as the one-thread sweep adds them: the same bits for every thread count.
   PairSums& s = rep.sums;
-  for (const ThreadPart& w : parts_) {
-    s.wxx += w.sums.wxx;
-    s.wxy += w.sums.wxy;
-    s.wyy += w.sums.wyy;
-    s.max_overlap = std::max(s.max_overlap, w.sums.max_overlap);
-    s.formations += w.sums.formations;
-    s.ruptures += w.sums.ruptures;
+  for (const PairSums& b : block_sums_) {
+    s.wxx += b.wxx;
+    s.wxy += b.wxy;
+    s.wyy += b.wyy;
+    s.max_overlap = std::max(s.max_overlap, b.max_overlap);
+    s.formations += b.formations;
+    s.ruptures += b.ruptures;
   }
   if (predict_next) {
     double next_u2 = 0.0;

@@ -9,13 +9,14 @@
 //
 // Threads (set_threads, docs/engine.md, Threads): with T > 1 the step runs on a BlockTeam of T threads, thread t
 // owning the list blocks of block_partition.h, in two phases with the team meeting in between:
-//   A: each thread adds the pairs of its owners into its own force arrays (thread 0: p.fx, p.fy; thread t > 0:
-//      a buffer of its own over the disks its pairs touch) and its own PairSums;
-//   B: each thread, block by block over its own disks, adds the buffers of threads 1 .. t (in that order) to
-//      p.fx, p.fy, then the field, the correction, the hook and the next prediction (its own largest |u|^2).
-// The sums of the threads are merged in thread order after the step, so a given T gives the same bits on
-// every run; T = 1 is the one-thread sweep. The prediction that the sweep did not make runs on the team as
-// well; list builds, the field's evaluation and everything outside the step are serial (the calling thread).
+//   A: each thread runs the pair pass over its owners (the pairs' forces go into the list), each block's
+//      PairSums kept apart;
+//   B: each thread, block by block over its own disks, sums each disk's force from its pairs, then adds the
+//      field, and runs the correction, the hook and the next prediction (its own largest |u|^2).
+// The blocks' sums are merged in block order after the step. The summation order (summation_order.h) does
+// not depend on which thread ran a block, so every T gives the one-thread sweep's forces and pair sums, bit
+// for bit. The prediction that the sweep did not make runs on the team as well; list builds, the field's
+// evaluation and everything outside the step are serial (the calling thread).
 #pragma once
 
 #include <cstdint>
@@ -91,7 +92,6 @@ class Dynamics {
     predicted_ = r.get<std::uint8_t>() != 0;
     r.get(predicted_step_);
     r.get(predicted_u2_);
-    partition_builds_ = -1;  // the list was restored: its partners are those of another build
   }
 
  private:
@@ -100,7 +100,7 @@ class Dynamics {
   const PairForces& forces_;
   std::unique_ptr<Integrator> integrator_;
   double dt_;
-  // Predict, wrap into `box` (its offset at time t), clear the forces, for [begin, end); returns the
+  // Predict and wrap into `box` (its offset at time t) for [begin, end); returns the
   // largest |u|^2 since the list build there (NaN if a position is not finite).
   double predict_block(Particles& p, const LeesEdwardsBox& box, double t, int begin, int end);
   // Steps up to the force sweep: the prediction (unless the last sweep made it) and a list rebuild if due.
@@ -110,7 +110,7 @@ class Dynamics {
   void team_sweep(Particles& p, std::int64_t n, StepReport& rep, const ThreadBlockHook& after_correct,
                   bool predict_next);
   double team_predict(Particles& p, double t);
-  // The partition of the list's current build (recomputed after a build or a restore).
+  // The partition of p's disks among the threads (recomputed when the disk count changes).
   void update_partition(const Particles& p);
 
   bool resort_ = true;
@@ -122,18 +122,12 @@ class Dynamics {
   // Threads: the team (null with one thread) and each thread's part.
   struct ThreadPart {
     ThreadBlocks blocks;
-    // Thread t > 0: its forces over disks [blocks.begin, touched_end) (full length, indexed by disk). Between
-    // steps they are zero on the thread's own disks (cleared after being added) and from dirty_end on; on
-    // [blocks.end, dirty_end) the last phase A wrote partners' forces, which the next phase A clears first.
-    std::vector<double> fx, fy;
-    int dirty_end = 0;
-    PairSums sums;
     double u2 = 0;  // the largest |u|^2 of its next prediction
   };
   std::unique_ptr<BlockTeam> team_;
   std::vector<ThreadPart> parts_;
-  std::int64_t partition_builds_ = -1;  // the list build the partition is of (-1: none)
-  int partition_disks_ = -1;
+  std::vector<PairSums> block_sums_;  // phase A's sums, one per list block
+  int partition_disks_ = -1;          // the disk count the partition is of (-1: none)
 };
 
 }  // namespace wetgran::engine

@@ -5,6 +5,8 @@
 #include <numeric>
 #include <utility>
 
+#include "engine/summation_order.h"
+
 namespace wetgran::engine {
 
 NeighborList::NeighborList(double extra_range, double skin, double max_radius)
@@ -159,6 +161,7 @@ bool NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
   if (n > 0) close_block(nblocks - 1);
   // Every carried bridge must have been found; a miss means a disk moved farther than the skin allows.
   lost_bridges_ = static_cast<std::int64_t>(carry_partner_.size()) - carried_found;
+  index_terms(n);
 
   x0_ = p.x;
   y0_ = p.y;
@@ -166,6 +169,25 @@ bool NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
   offset0_ = box.offset();
   ++builds_;
   return true;
+}
+
+void NeighborList::index_terms(int n) {
+  const std::size_t pairs = partner.size();
+  incidence_start.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (std::size_t k = 0; k < pairs; ++k) {
+    ++incidence_start[owner[k] + 1];
+    ++incidence_start[partner[k] + 1];
+  }
+  for (int i = 0; i < n; ++i) incidence_start[i + 1] += incidence_start[i];
+  term_cursor_.assign(incidence_start.begin(), incidence_start.end() - 1);
+  incidence.resize(2 * pairs);
+  // In ascending k, so that each disk's terms are in list order.
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const auto term = static_cast<std::int32_t>(2 * k);
+    incidence[term_cursor_[owner[k]]++] = term + 1;
+    incidence[term_cursor_[partner[k]]++] = term;
+  }
+  pair_force.assign(static_cast<std::size_t>(kPairForceStride) * pairs, 0.0);
 }
 
 double NeighborList::max_displacement2(const Particles& p, const LeesEdwardsBox& box, double t, int begin,
@@ -237,6 +259,7 @@ void NeighborList::restore(StateReader& r, int disks) {
   for (std::size_t k = 0; k < pairs; ++k)
     if (owner[k] < 0 || owner[k] >= partner[k] || partner[k] >= disks || bridged[k] > 1)
       StateReader::fail("a neighbour pair outside the disks");
+  index_terms(disks);
 }
 
 }  // namespace wetgran::engine

@@ -51,6 +51,13 @@ class NeighborList {
   // Pair k: owner[k] < partner[k], bridged[k] in {0,1}; ordered by block as above.
   std::vector<std::int32_t> owner, partner, block_start;
   std::vector<std::uint8_t> bridged;
+  // The pairs' forces of the last evaluation, kPairForceStride doubles per pair (summation_order.h), written
+  // by the pair pass (PairForces).
+  std::vector<double> pair_force;
+  // Each disk's terms of its force sum, CSR by disk, in ascending list position: disk i's are
+  // incidence[incidence_start[i] .. incidence_start[i + 1]), the term 2k (partner of pair k) or 2k + 1
+  // (owner), which is pair_force[2 * term, 2 * term + 2).
+  std::vector<std::int32_t> incidence_start, incidence;
   // The pairs of the owners [begin, end): begin a multiple of kBlock, end one too or the disk count.
   int pairs_begin(int begin) const { return block_start[begin / kBlock]; }
   int pairs_end(int end) const { return block_start[(end + kBlock - 1) / kBlock]; }
@@ -70,6 +77,8 @@ class NeighborList {
 
  private:
   void collect_bridges(int n, const std::vector<int>* new_index_of_old);
+  // The incidence lists and the pair forces' room for the pairs as they are, over n disks.
+  void index_terms(int n);
   void build_cells(const Particles& p, const LeesEdwardsBox& box);
 
   double extra_range_, skin_, r_list_max_;
@@ -85,6 +94,7 @@ class NeighborList {
   std::vector<std::int32_t> carry_start_, carry_partner_;
   // Build scratch: the current block's pairs not bridged (appended after the bridged ones).
   std::vector<std::int32_t> open_owner_, open_partner_;
+  std::vector<std::int32_t> term_cursor_;  // index_terms scratch
 };
 
 }  // namespace wetgran::engine

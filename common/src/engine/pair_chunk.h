@@ -1,9 +1,8 @@
-// The vector kernels of the pair loop's force sweep (pair_kernel.h). A kernel walks the listed pairs in
-// chunks of kPairs: for each pair it computes exactly what PairForces::interact computes -- the same IEEE
-// operations in the same order, with no fused multiply-add, so every number is bit-identical -- then, in
-// list order as the scalar loop, adds the forces of the interacting pairs to both disks and their virial
-// terms to the sums (add_pairs below), and updates the bridge flags. The largest overlap and the counts do
-// not depend on order.
+// The vector kernels of the pair loop's force sweep (pair_kernel.h). A kernel walks the pairs of one list
+// block in chunks of kChunkPairs: for each pair it computes exactly what PairForces::interact computes --
+// the same IEEE operations in the same order, with no fused multiply-add, so every number is bit-identical
+// -- then stores the forces of the interacting pairs (store_pairs below, zeros for the others), updates the
+// bridge flags and adds the virial terms to the lanes of the summation order (summation_order.h).
 // The kernels are compiled for their instruction sets (per-file flags, common/CMakeLists.txt) and called
 // only where the CPU has them. Their files include nothing but this header and <immintrin.h>, and what this
 // header defines has internal linkage: an inline function of a shared header compiled there could be the
@@ -11,6 +10,9 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
+
+#include "engine/summation_order.h"
 
 namespace wetgran::engine {
 
@@ -21,56 +23,52 @@ struct PairSweepInput {
   const std::uint8_t* species;            // 0 or 1 (particles.h)
   const std::int32_t *owner, *partner;    // the half list (neighbor_list.h)
   std::uint8_t* bridged;                  // wet: the bridge flags, read and updated; dry: unused
-  double *fx, *fy;                        // the forces are added to these
+  double* pair_force;                     // the pairs' forces are stored here (summation_order.h)
   double c[2][2];                         // C_ij by species (hertz_repulsion.h)
   double L, half_L, offset;               // the Lees-Edwards box (lees_edwards_box.h)
   double rupture_gap, bridge_force;       // s_c and F_c (capillary_bridge.h)
   bool wet, hertz;                        // hertz: alpha = 3/2, else alpha = 1
 };
 
-// The running sums of a sweep (PairSums without the energies), continued by the kernel.
+// The sums of one block's sweep: the virial lanes (summation_order.h), the largest overlap, the counts.
 struct PairSweepSums {
-  double wxx, wxy, wyy, max_overlap;
+  VirialLanes virial;
+  double max_overlap;
   std::int64_t formations, ruptures;
 };
 
 // The interacting pairs of one chunk from list position k0, in list order: the n-th at list offset
-// index[n], with the force on the partner (ex, ey)[n], the virial terms ex dx, ex dy, ey dy, and (wet) its
-// bridge flag after this evaluation.
+// index[n], with the force on the partner (ex, ey)[n] and (wet) its bridge flag after this evaluation.
 struct PairResults {
-  static constexpr int kPairs = 256;
+  static constexpr int kPairs = kChunkPairs;
   static constexpr int kPad = 8;  // room for a whole vector past the last pair
   int count;
   std::int32_t index[kPairs + kPad];
-  double ex[kPairs + kPad], ey[kPairs + kPad], wxx[kPairs + kPad], wxy[kPairs + kPad], wyy[kPairs + kPad];
+  double ex[kPairs + kPad], ey[kPairs + kPad];
   std::uint8_t held[kPairs + kPad];
 };
 
-// The scalar loop's additions for results [n_begin, n_end) of a chunk: forces on owner and partner, virial
-// sums, bridge flags.
-template <bool kWet>
-static inline void add_pairs(const PairSweepInput& in, int k0, const PairResults& r, int n_begin, int n_end,
-                             PairSweepSums& s) {
-  double wxx = s.wxx, wxy = s.wxy, wyy = s.wyy;
-  for (int n = n_begin; n < n_end; ++n) {
-    const int k = k0 + r.index[n];
-    const int i = in.owner[k], j = in.partner[k];
-    const double ex = r.ex[n], ey = r.ey[n];
-    in.fx[i] -= ex;
-    in.fy[i] -= ey;
-    in.fx[j] += ex;
-    in.fy[j] += ey;
-    wxx += r.wxx[n];
-    wxy += r.wxy[n];
-    wyy += r.wyy[n];
-    if constexpr (kWet) in.bridged[k] = r.held[n];
-  }
-  s.wxx = wxx;
-  s.wxy = wxy;
-  s.wyy = wyy;
+// Zero forces for the chunk's pairs [k0, k1): the pairs that do not interact keep them.
+static inline void clear_pair_forces(const PairSweepInput& in, int k0, int k1) {
+  std::memset(in.pair_force + static_cast<std::size_t>(kPairForceStride) * k0, 0,
+              sizeof(double) * kPairForceStride * static_cast<std::size_t>(k1 - k0));
 }
 
-// The force sweep over pairs [k_begin, k_end), continuing s.
+// The forces and bridge flags of results [n_begin, n_end) of a chunk.
+template <bool kWet>
+static inline void store_pairs(const PairSweepInput& in, int k0, const PairResults& r, int n_begin, int n_end) {
+  for (int n = n_begin; n < n_end; ++n) {
+    const int k = k0 + r.index[n];
+    double* f = in.pair_force + static_cast<std::size_t>(kPairForceStride) * k;
+    f[0] = r.ex[n];
+    f[1] = r.ey[n];
+    f[2] = -r.ex[n];
+    f[3] = -r.ey[n];
+    if constexpr (kWet) in.bridged[k] = r.held[n];
+  }
+}
+
+// The force sweep over the pairs [k_begin, k_end) of one list block; sets s.
 void pair_sweep_avx2(const PairSweepInput& in, int k_begin, int k_end, PairSweepSums& s);
 void pair_sweep_avx512(const PairSweepInput& in, int k_begin, int k_end, PairSweepSums& s);
 

@@ -33,13 +33,19 @@ void PairForces::set_kernel(PairKernel kernel) {
   if (kernel == PairKernel::Avx512) sweep_ = pair_sweep_avx512;
 }
 
-// The running sums of a sweep, kept in locals (registers) while the loop runs.
+// The running sums of a sweep, kept in locals (registers) while the loop runs; the virial sums are added
+// block by block (summation_order.h).
 struct PairForces::Acc {
   double wxx, wxy, wyy, max_ov, elastic, capillary;
   std::int64_t formations, ruptures;
   explicit Acc(const PairSums& s)
       : wxx(s.wxx), wxy(s.wxy), wyy(s.wyy), max_ov(s.max_overlap), elastic(s.elastic), capillary(s.capillary),
         formations(s.formations), ruptures(s.ruptures) {}
+  void add_block(const VirialLanes& v) {
+    wxx += reduce_lanes(v.wxx);
+    wxy += reduce_lanes(v.wxy);
+    wyy += reduce_lanes(v.wyy);
+  }
   void store(PairSums& s) const {
     s.wxx = wxx;
     s.wxy = wxy;
@@ -55,7 +61,7 @@ struct PairForces::Acc {
 // One listed pair: separation (dx, dy) = r_j - r_i (minimum image), contact distance R_i + R_j, the
 // owner's stiffness row and the partner's species (read only on overlap), the bridge flag (updated
 // through bridged_k when kForces). Returns false when the pair does not interact;
-// else f (force of i on j along e_ij) and (ex, ey), the force on j. Also counts and sums into a.
+// else f (force of i on j along e_ij) and (ex, ey), the force on j. Also counts, and sums energies, into a.
 template <class Pow, bool kWet, bool kEnergy, bool kForces>
 inline bool PairForces::interact(double dx, double dy, double contact, const double* ci, const std::uint8_t* sj,
                                  const std::uint8_t* bflag_k, std::uint8_t* bridged_k, Acc& a, double& f, double& ex,
@@ -95,14 +101,11 @@ inline bool PairForces::interact(double dx, double dy, double contact, const dou
   const double f_over_r = f / r;
   ex = f_over_r * dx;
   ey = f_over_r * dy;
-  a.wxx += ex * dx;
-  a.wxy += ex * dy;
-  a.wyy += ey * dy;
   return true;
 }
 
 template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
-void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
+void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* pair_force,
                       std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const {
   check_range(p, begin, end);
   const double* x = p.x.data();
@@ -112,30 +115,47 @@ void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const Neigh
   const std::int32_t* owner = nl.owner.data();
   const std::int32_t* partner = nl.partner.data();
   const std::uint8_t* bflag = nl.bridged.data();
-  // Continue the caller's running sums, so that a sweep in blocks adds in the same order as one loop.
   Acc a(s);
-  // One flat pass over the pairs in list order (neighbor_list.h: why this order, and no loop per owner).
-  for (int k = nl.pairs_begin(begin), k_end = nl.pairs_end(end); k < k_end; ++k) {
-    const int i = owner[k], j = partner[k];
-    double dx = x[j] - x[i], dy = y[j] - y[i];
-    box.min_image(dx, dy);
-    double f, ex, ey;
-    if (!interact<Pow, kWet, kEnergy, kForces>(dx, dy, rad[i] + rad[j], rep_.c[sp[i]], sp + j, bflag + k,
-                                                kForces ? bridged + k : nullptr, a, f, ex, ey))
-      continue;
-    if constexpr (kForces) {
-      fx[i] -= ex;
-      fy[i] -= ey;
-      fx[j] += ex;
-      fy[j] += ey;
+  // One flat pass over each block's pairs in list order (neighbor_list.h: why this order, and no loop per
+  // owner), numbered for the virial lanes as summation_order.h defines.
+  for (int c = begin / NeighborList::kBlock, c_end = (end + NeighborList::kBlock - 1) / NeighborList::kBlock;
+       c < c_end; ++c) {
+    VirialLanes v;
+    clear_lanes(v);
+    const int kb = nl.block_start[c], ke = nl.block_start[c + 1];
+    for (int k0 = kb; k0 < ke; k0 += kChunkPairs) {
+      const int k1 = std::min(ke, k0 + kChunkPairs);
+      int n = 0;  // interacting pairs of this chunk so far
+      for (int k = k0; k < k1; ++k) {
+        const int i = owner[k], j = partner[k];
+        double dx = x[j] - x[i], dy = y[j] - y[i];
+        box.min_image(dx, dy);
+        double f, ex = 0.0, ey = 0.0;
+        const bool near = interact<Pow, kWet, kEnergy, kForces>(dx, dy, rad[i] + rad[j], rep_.c[sp[i]], sp + j,
+                                                                 bflag + k, kForces ? bridged + k : nullptr, a, f,
+                                                                 ex, ey);
+        if constexpr (kForces) {
+          double* t = pair_force + static_cast<std::size_t>(kPairForceStride) * k;
+          t[0] = near ? ex : 0.0;
+          t[1] = near ? ey : 0.0;
+          t[2] = near ? -ex : 0.0;
+          t[3] = near ? -ey : 0.0;
+        }
+        if (!near) continue;
+        const int l = n++ % kSumLanes;
+        v.wxx[l] += ex * dx;
+        v.wxy[l] += ex * dy;
+        v.wyy[l] += ey * dy;
+        if constexpr (kCollect) out->push_back({i, j, f});
+      }
     }
-    if constexpr (kCollect) out->push_back({i, j, f});
+    a.add_block(v);
   }
   a.store(s);
 }
 
-void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
-                               double* fy, std::uint8_t* bridged, int begin, int end, PairSums& s) const {
+void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
+                               PairSums& s) const {
   check_range(p, begin, end);
   const PairSweepInput in{p.x.data(),
                           p.y.data(),
@@ -143,9 +163,8 @@ void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, co
                           p.species.data(),
                           nl.owner.data(),
                           nl.partner.data(),
-                          bridged,
-                          fx,
-                          fy,
+                          nl.bridged.data(),
+                          nl.pair_force.data(),
                           {{rep_.c[0][0], rep_.c[0][1]}, {rep_.c[1][0], rep_.c[1][1]}},
                           box.L(),
                           0.5 * box.L(),
@@ -154,68 +173,90 @@ void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, co
                           bridge_.force,
                           wet_,
                           hertz_};
-  PairSweepSums sums{s.wxx, s.wxy, s.wyy, s.max_overlap, s.formations, s.ruptures};
-  sweep_(in, nl.pairs_begin(begin), nl.pairs_end(end), sums);
-  s.wxx = sums.wxx;
-  s.wxy = sums.wxy;
-  s.wyy = sums.wyy;
-  s.max_overlap = sums.max_overlap;
-  s.formations = sums.formations;
-  s.ruptures = sums.ruptures;
+  Acc a(s);
+  for (int c = begin / NeighborList::kBlock, c_end = (end + NeighborList::kBlock - 1) / NeighborList::kBlock;
+       c < c_end; ++c) {
+    PairSweepSums block;
+    sweep_(in, nl.block_start[c], nl.block_start[c + 1], block);
+    a.add_block(block.virial);
+    a.max_ov = std::max(a.max_ov, block.max_overlap);
+    a.formations += block.formations;
+    a.ruptures += block.ruptures;
+  }
+  a.store(s);
 }
 
 template <bool kEnergy, bool kForces, bool kCollect>
-PairSums PairForces::dispatch(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
-                              double* fy, std::uint8_t* bridged, std::vector<ContactRecord>* out) const {
+PairSums PairForces::dispatch(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* pair_force,
+                              std::uint8_t* bridged, std::vector<ContactRecord>* out) const {
   PairSums s;
-  dispatch_range<kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, 0, p.size(), s);
+  dispatch_range<kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, 0, p.size(), s);
   return s;
 }
 
 template <bool kEnergy, bool kForces, bool kCollect>
-void PairForces::dispatch_range(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx,
-                                double* fy, std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end,
-                                PairSums& s) const {
-  if constexpr (kForces && !kEnergy && !kCollect) {
-    if (sweep_) return chunked_sweep(p, box, nl, fx, fy, bridged, begin, end, s);
-  }
+void PairForces::dispatch_range(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl,
+                                double* pair_force, std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin,
+                                int end, PairSums& s) const {
   if (hertz_) {
-    return wet_ ? loop<PowHertz, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s)
-                : loop<PowHertz, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s);
+    return wet_ ? loop<PowHertz, true, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s)
+                : loop<PowHertz, false, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s);
   }
   if (linear_) {
-    return wet_ ? loop<PowLinear, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s)
-                : loop<PowLinear, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s);
+    return wet_ ? loop<PowLinear, true, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s)
+                : loop<PowLinear, false, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s);
   }
-  return wet_ ? loop<PowGeneral, true, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s)
-              : loop<PowGeneral, false, kEnergy, kForces, kCollect>(p, box, nl, fx, fy, bridged, out, begin, end, s);
+  return wet_ ? loop<PowGeneral, true, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s)
+              : loop<PowGeneral, false, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s);
 }
 
 PairSums PairForces::compute(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, bool with_energy) const {
-  std::fill(p.fx.begin(), p.fx.end(), 0.0);
-  std::fill(p.fy.begin(), p.fy.end(), 0.0);
-  if (with_energy) return dispatch<true, true, false>(p, box, nl, p.fx.data(), p.fy.data(), nl.bridged.data(), nullptr);
-  return dispatch<false, true, false>(p, box, nl, p.fx.data(), p.fy.data(), nl.bridged.data(), nullptr);
+  PairSums s;
+  if (with_energy) {
+    s = dispatch<true, true, false>(p, box, nl, nl.pair_force.data(), nl.bridged.data(), nullptr);
+  } else {
+    pair_pass(p, box, nl, 0, p.size(), s);
+  }
+  sum_forces(nl, 0, p.size(), p.fx.data(), p.fy.data());
+  return s;
 }
 
-void PairForces::add_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
-                            PairSums& acc) const {
-  add_forces(p, box, nl, begin, end, p.fx.data(), p.fy.data(), acc);
+void PairForces::pair_pass(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
+                           PairSums& acc) const {
+  if (sweep_) return chunked_sweep(p, box, nl, begin, end, acc);
+  dispatch_range<false, true, false>(p, box, nl, nl.pair_force.data(), nl.bridged.data(), nullptr, begin, end, acc);
 }
 
-void PairForces::add_forces(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
-                            double* fx, double* fy, PairSums& acc) const {
-  dispatch_range<false, true, false>(p, box, nl, fx, fy, nl.bridged.data(), nullptr, begin, end, acc);
+void PairForces::sum_forces(const NeighborList& nl, int begin, int end, double* fx, double* fy) {
+  const double* pf = nl.pair_force.data();
+  const std::int32_t* start = nl.incidence_start.data();
+  const std::int32_t* term = nl.incidence.data();
+  for (int i = begin; i < end; ++i) {
+    double sx = 0.0, sy = 0.0;
+    for (int m = start[i], m_end = start[i + 1]; m < m_end; ++m) {
+      const double* t = pf + 2 * static_cast<std::size_t>(term[m]);
+      sx += t[0];
+      sy += t[1];
+    }
+    fx[i] = sx;
+    fy[i] = sy;
+  }
+}
+
+void PairForces::block_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
+                              PairSums& acc) const {
+  pair_pass(p, box, nl, begin, end, acc);
+  sum_forces(nl, begin, end, p.fx.data(), p.fy.data());
 }
 
 PairSums PairForces::energy_only(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl) const {
-  return dispatch<true, false, false>(p, box, nl, nullptr, nullptr, nullptr, nullptr);
+  return dispatch<true, false, false>(p, box, nl, nullptr, nullptr, nullptr);
 }
 
 std::vector<ContactRecord> PairForces::contacts(const Particles& p, const LeesEdwardsBox& box,
                                                 const NeighborList& nl) const {
   std::vector<ContactRecord> out;
-  dispatch<false, false, true>(p, box, nl, nullptr, nullptr, nullptr, &out);
+  dispatch<false, false, true>(p, box, nl, nullptr, nullptr, &out);
   return out;
 }
 

@@ -1,8 +1,10 @@
 // The one pair loop: walks the neighbour list, applies HertzRepulsion and CapillaryBridge, updates the
 // bridge state (formation on contact, rupture beyond s_c), and accumulates the contact virial
 // sum_{i<j} r_ij,a F_ij,b (pressure-like, units.h), energies and counters. Force laws are small
-// policies; this loop is the only place that knows about the list layout. The force sweep runs on one of
-// the kernels of pair_kernel.h, all bit-identical; energies and contact lists always run the scalar loop.
+// policies; this loop is the only place that knows about the list layout. A force evaluation is two passes:
+// the pair pass stores each pair's force in the list (NeighborList::pair_force), then each disk's force is
+// the sum of its pairs' forces, in the order of summation_order.h. The pair pass runs on one of the kernels
+// of pair_kernel.h, all bit-identical; energies and contact lists always run the scalar loop.
 #pragma once
 
 #include <cstdint>
@@ -34,17 +36,22 @@ class PairForces {
  public:
   PairForces(HertzRepulsion repulsion, CapillaryBridge bridge, bool wet, PairKernel kernel = default_pair_kernel());
 
-  // Forces into p.fx, p.fy (overwritten), bridge state updated. Energies if with_energy.
+  // Forces into p.fx, p.fy (set), bridge state updated. Energies if with_energy.
   PairSums compute(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, bool with_energy) const;
-  // Adds the forces of the pairs owned by disks [begin, end) (half list: owner < partner) to p.fx, p.fy
-  // without clearing them, updates their bridges and continues the sums in acc. begin and end lie on
-  // list blocks (NeighborList::kBlock; end may be the disk count). A sweep over blocks in order gives
-  // exactly compute()'s numbers; after the block, the forces on disks < end are complete.
-  void add_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end, PairSums& acc) const;
-  // The same into the caller's force arrays fx, fy (indexed by disk, as p.fx; a thread's own buffer,
-  // dynamics.h) instead of p.fx, p.fy.
-  void add_forces(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end, double* fx,
-                  double* fy, PairSums& acc) const;
+  // The pair pass for the pairs owned by disks [begin, end) (half list: owner < partner): their forces into
+  // nl.pair_force, their bridges updated, their sums added to acc block after block (summation_order.h).
+  // begin and end lie on list blocks (NeighborList::kBlock; end may be the disk count). Passes over
+  // disjoint ranges may run at the same time on different threads.
+  void pair_pass(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
+                 PairSums& acc) const;
+  // Sets fx[i], fy[i] of disks [begin, end) to the sum of their pairs' forces (summation_order.h): the pair
+  // pass must have run, in this evaluation, over every pair of these disks.
+  static void sum_forces(const NeighborList& nl, int begin, int end, double* fx, double* fy);
+  // The pair pass over [begin, end), then sum_forces for the same disks into p.fx, p.fy: in a sweep over the
+  // blocks in order, the pairs of lower owners have been through the pass before, so the forces on the
+  // block's disks are complete, and the sweep gives exactly compute()'s numbers.
+  void block_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
+                    PairSums& acc) const;
   // Energies and virial only, no state change, no forces (for the ledger at corrected positions).
   PairSums energy_only(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl) const;
   // Every interacting pair with its force, for drawing.
@@ -65,16 +72,16 @@ class PairForces {
   bool interact(double dx, double dy, double contact, const double* ci, const std::uint8_t* sj,
                 const std::uint8_t* bflag_k, std::uint8_t* bridged_k, Acc& a, double& f, double& ex, double& ey) const;
   template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
-  void loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
+  void loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* pair_force,
             std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;
-  // The force sweep on a vector kernel (pair_chunk.h).
-  void chunked_sweep(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
-                     std::uint8_t* bridged, int begin, int end, PairSums& s) const;
+  // The pair pass on a vector kernel (pair_chunk.h), block by block.
+  void chunked_sweep(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
+                     PairSums& s) const;
   template <bool kEnergy, bool kForces, bool kCollect>
-  void dispatch_range(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
+  void dispatch_range(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* pair_force,
                       std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;
   template <bool kEnergy, bool kForces, bool kCollect>
-  PairSums dispatch(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* fx, double* fy,
+  PairSums dispatch(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* pair_force,
                     std::uint8_t* bridged, std::vector<ContactRecord>* out) const;
 
   HertzRepulsion rep_;

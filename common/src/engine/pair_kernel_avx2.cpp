@@ -129,7 +129,7 @@ inline int separations(const PairSweepInput& in, const Constants& c, const std::
 // real).
 template <bool kWet, bool kHertz>
 inline void forces(const Constants& c, const Near& near, int n, __m256d valid, __m256d& max_overlap,
-                   PairResults& out, std::int64_t& formations) {
+                   __m256d (&virial)[3], PairResults& out, std::int64_t& formations) {
   const __m256d dx = _mm256_loadu_pd(near.dx + n), dy = _mm256_loadu_pd(near.dy + n);
   const __m256d r = _mm256_sqrt_pd(_mm256_loadu_pd(near.r2 + n));
   const __m256d delta = _mm256_sub_pd(_mm256_loadu_pd(near.contact + n), r);
@@ -151,9 +151,10 @@ inline void forces(const Constants& c, const Near& near, int n, __m256d valid, _
   const __m256d ex = _mm256_mul_pd(f_over_r, dx), ey = _mm256_mul_pd(f_over_r, dy);
   _mm256_storeu_pd(out.ex + n, ex);
   _mm256_storeu_pd(out.ey + n, ey);
-  _mm256_storeu_pd(out.wxx + n, _mm256_mul_pd(ex, dx));
-  _mm256_storeu_pd(out.wxy + n, _mm256_mul_pd(ex, dy));
-  _mm256_storeu_pd(out.wyy + n, _mm256_mul_pd(ey, dy));
+  // Lanes not in `valid` add +0, which leaves a lane as it is (a lane is never -0: it starts at +0).
+  virial[0] = _mm256_add_pd(virial[0], _mm256_and_pd(valid, _mm256_mul_pd(ex, dx)));
+  virial[1] = _mm256_add_pd(virial[1], _mm256_and_pd(valid, _mm256_mul_pd(ex, dy)));
+  virial[2] = _mm256_add_pd(virial[2], _mm256_and_pd(valid, _mm256_mul_pd(ey, dy)));
 }
 
 template <bool kWet, bool kHertz>
@@ -162,9 +163,14 @@ void sweep(const PairSweepInput& in, int k_begin, int k_end, PairSweepSums& s) {
   Near near;
   PairResults out;
   __m256d max_overlap = c.zero;
+  // The virial lanes 0-3 and 4-7 of summation_order.h: packed group n / 4 of a chunk goes to half (n / 4) % 2.
+  __m256d low[3] = {c.zero, c.zero, c.zero}, high[3] = {c.zero, c.zero, c.zero};
+  s.formations = 0;
+  s.ruptures = 0;
   std::uint8_t* const flags = in.bridged;
   for (int k0 = k_begin; k0 < k_end; k0 += PairResults::kPairs) {
     const int k1 = k0 + PairResults::kPairs < k_end ? k0 + PairResults::kPairs : k_end;
+    clear_pair_forces(in, k0, k1);
     out.count = 0;
     int k = k0;
     for (; k + kLanes <= k1; k += kLanes) {
@@ -192,19 +198,23 @@ void sweep(const PairSweepInput& in, int k_begin, int k_end, PairSweepSums& s) {
     // Zeros past the last packed pair, so that the second pass's last vector reads defined numbers.
     double* const packed[] = {near.dx, near.dy, near.r2, near.contact, near.cij, near.bridged};
     for (double* a : packed) _mm256_storeu_pd(a + out.count, c.zero);
-    // The forces of each group of four, and the additions of the group before it: the scalar additions
-    // run while the square roots and the division are under way.
+    // The forces of each group of four, and the stores of the group before it, which run while the square
+    // roots and the division are under way.
     for (int n = 0; n < out.count; n += kLanes) {
       const int left = out.count - n;
       const __m256d valid = left >= kLanes ? byte_mask(0x01010101u) : byte_mask(flag_bytes((1 << left) - 1));
-      forces<kWet, kHertz>(c, near, n, valid, max_overlap, out, s.formations);
-      if (n > 0) add_pairs<kWet>(in, k0, out, n - kLanes, n, s);
+      forces<kWet, kHertz>(c, near, n, valid, max_overlap, (n / kLanes) % 2 ? high : low, out, s.formations);
+      if (n > 0) store_pairs<kWet>(in, k0, out, n - kLanes, n);
     }
-    if (out.count > 0) add_pairs<kWet>(in, k0, out, (out.count - 1) / kLanes * kLanes, out.count, s);
+    if (out.count > 0) store_pairs<kWet>(in, k0, out, (out.count - 1) / kLanes * kLanes, out.count);
+  }
+  double* const lanes[] = {s.virial.wxx, s.virial.wxy, s.virial.wyy};
+  for (int a = 0; a < 3; ++a) {
+    _mm256_storeu_pd(lanes[a], low[a]);
+    _mm256_storeu_pd(lanes[a] + kLanes, high[a]);
   }
   const __m128d half = _mm_max_pd(_mm256_castpd256_pd128(max_overlap), _mm256_extractf128_pd(max_overlap, 1));
-  const double m = _mm_cvtsd_f64(_mm_max_sd(half, _mm_unpackhi_pd(half, half)));
-  if (s.max_overlap < m) s.max_overlap = m;
+  s.max_overlap = _mm_cvtsd_f64(_mm_max_sd(half, _mm_unpackhi_pd(half, half)));
 }
 
 }  // namespace

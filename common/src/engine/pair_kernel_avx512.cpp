@@ -1,5 +1,6 @@
 // The AVX-512 pair kernel (pair_chunk.h): eight pairs at a time in 512-bit vectors, each lane doing exactly
-// the operations of PairForces::interact; the branches of the scalar loop become mask registers. Two passes
+// the operations of PairForces::interact; the branches of the scalar loop become mask registers; the virial
+// lanes of summation_order.h are the vectors' lanes. Two passes
 // over a chunk: the separations, for every listed pair, packing the interacting ones together; then the
 // forces (two square roots and a division, the costly part), for the interacting pairs only.
 #include "engine/pair_chunk.h"
@@ -112,7 +113,7 @@ inline __mmask8 separations(const PairSweepInput& in, const Constants& c, const 
 // Second pass, eight interacting pairs from packed position n (the lanes in `valid` are real).
 template <bool kWet, bool kHertz>
 inline void forces(const Constants& c, const Near& near, int n, __mmask8 valid, __m512d& max_overlap,
-                   PairResults& out, std::int64_t& formations) {
+                   __m512d (&virial)[3], PairResults& out, std::int64_t& formations) {
   const __m512d dx = _mm512_loadu_pd(near.dx + n), dy = _mm512_loadu_pd(near.dy + n);
   const __m512d r = _mm512_sqrt_pd(_mm512_loadu_pd(near.r2 + n));
   const __m512d delta = _mm512_sub_pd(_mm512_loadu_pd(near.contact + n), r);
@@ -134,9 +135,10 @@ inline void forces(const Constants& c, const Near& near, int n, __mmask8 valid, 
   const __m512d ex = _mm512_mul_pd(f_over_r, dx), ey = _mm512_mul_pd(f_over_r, dy);
   _mm512_storeu_pd(out.ex + n, ex);
   _mm512_storeu_pd(out.ey + n, ey);
-  _mm512_storeu_pd(out.wxx + n, _mm512_mul_pd(ex, dx));
-  _mm512_storeu_pd(out.wxy + n, _mm512_mul_pd(ex, dy));
-  _mm512_storeu_pd(out.wyy + n, _mm512_mul_pd(ey, dy));
+  // Packed pair n is lane n mod 8 of the virial sums (summation_order.h): the vector's own lane.
+  virial[0] = _mm512_mask_add_pd(virial[0], valid, virial[0], _mm512_mul_pd(ex, dx));
+  virial[1] = _mm512_mask_add_pd(virial[1], valid, virial[1], _mm512_mul_pd(ex, dy));
+  virial[2] = _mm512_mask_add_pd(virial[2], valid, virial[2], _mm512_mul_pd(ey, dy));
 }
 
 template <bool kWet, bool kHertz>
@@ -145,9 +147,13 @@ void sweep(const PairSweepInput& in, int k_begin, int k_end, PairSweepSums& s) {
   Near near;
   PairResults out;
   __m512d max_overlap = c.zero;
+  __m512d virial[3] = {c.zero, c.zero, c.zero};
+  s.formations = 0;
+  s.ruptures = 0;
   std::uint8_t* const flags = in.bridged;
   for (int k0 = k_begin; k0 < k_end; k0 += PairResults::kPairs) {
     const int k1 = k0 + PairResults::kPairs < k_end ? k0 + PairResults::kPairs : k_end;
+    clear_pair_forces(in, k0, k1);
     out.count = 0;
     int k = k0;
     for (; k + kLanes <= k1; k += kLanes) {
@@ -175,17 +181,19 @@ void sweep(const PairSweepInput& in, int k_begin, int k_end, PairSweepSums& s) {
     // Zeros past the last packed pair, so that the second pass's last vector reads defined numbers.
     double* const packed[] = {near.dx, near.dy, near.r2, near.contact, near.cij, near.bridged};
     for (double* a : packed) _mm512_storeu_pd(a + out.count, c.zero);
-    // The forces of each group of eight, and the additions of the group before it: the scalar additions
-    // run while the square roots and the division are under way.
+    // The forces of each group of eight, and the stores of the group before it, which run while the square
+    // roots and the division are under way.
     for (int n = 0; n < out.count; n += kLanes) {
       const __mmask8 valid = out.count - n >= kLanes ? 0xff : first_lanes(out.count - n);
-      forces<kWet, kHertz>(c, near, n, valid, max_overlap, out, s.formations);
-      if (n > 0) add_pairs<kWet>(in, k0, out, n - kLanes, n, s);
+      forces<kWet, kHertz>(c, near, n, valid, max_overlap, virial, out, s.formations);
+      if (n > 0) store_pairs<kWet>(in, k0, out, n - kLanes, n);
     }
-    if (out.count > 0) add_pairs<kWet>(in, k0, out, (out.count - 1) / kLanes * kLanes, out.count, s);
+    if (out.count > 0) store_pairs<kWet>(in, k0, out, (out.count - 1) / kLanes * kLanes, out.count);
   }
-  const double m = _mm512_reduce_max_pd(max_overlap);
-  if (s.max_overlap < m) s.max_overlap = m;
+  _mm512_storeu_pd(s.virial.wxx, virial[0]);
+  _mm512_storeu_pd(s.virial.wxy, virial[1]);
+  _mm512_storeu_pd(s.virial.wyy, virial[2]);
+  s.max_overlap = _mm512_reduce_max_pd(max_overlap);
 }
 
 }  // namespace

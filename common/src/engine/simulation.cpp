@@ -134,12 +134,17 @@ bool Simulation::state_read_after(std::int64_t n) const {
 
 void Simulation::step(std::int64_t n) {
   prof_.reset();
-  for (auto& t : thread_prof_) t.reset();
-  for (auto& t : thread_field_) t = {};
+  if (dynamics_.threads() > 1) {
+    const std::size_t blocks = (p_.size() + NeighborList::kBlock - 1) / NeighborList::kBlock;
+    block_prof_.resize(blocks);
+    if (cosine_) block_field_.resize(blocks);
+  }
   // After most steps nothing reads the particles before the next step: predict it in the same pass.
   const StepReport rep = dynamics_.step_on_threads(p_, n, block_hook_, !state_read_after(n));
-  for (const auto& t : thread_prof_) prof_.merge(t);
-  for (const auto& t : thread_field_) field_.add(t);
+  if (dynamics_.threads() > 1) {
+    for (const auto& b : block_prof_) prof_.merge(b);
+    for (const auto& b : block_field_) field_.add(b);
+  }
   absorb(n, rep);
 }
 

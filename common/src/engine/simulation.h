@@ -60,17 +60,17 @@ class Simulation {
         cosine_(spec.protocol == Protocol::Cosine),
         field_(spec) {
     dynamics_.set_threads(spec.threads);
-    thread_prof_.resize(spec.threads - 1);
     if (cosine_) {
       dynamics_.set_field(&field_);
-      thread_field_.resize(spec.threads - 1);
       block_hook_ = [this](const Particles& p, int b, int e, int t) {
-        if (t == 0) {
+        if (t == 0 && dynamics_.threads() == 1) {
           prof_.add(p, box_, b, e);
           field_.measure(p, b, e);
         } else {
-          thread_prof_[t - 1].add(p, box_, b, e);
-          field_.measure(p, b, e, thread_field_[t - 1]);
+          StripeProfile& q = block_prof_[b / NeighborList::kBlock];
+          q.reset();
+          q.add(p, box_, b, e);
+          field_.measure(p, b, e, block_field_[b / NeighborList::kBlock]);
         }
       };
     }
@@ -143,15 +143,18 @@ class Simulation {
   bool cosine_;
   CosineField field_;  // in the dynamics of a cosine run only
   // The last step's stripe sums (and a cosine run's field power and V), filled block by block while each
-  // block is in cache; with threads, thread t > 0 fills its own, merged into prof_ (field_) in thread order
-  // after the step.
-  Dynamics::ThreadBlockHook block_hook_ = [this](const Particles& p, int b, int e, int t) {
-    (t == 0 ? prof_ : thread_prof_[t - 1]).add(p, box_, b, e);
+  // block is in cache; with threads, each block's sums are kept apart and merged into prof_ (field_) in block
+  // order after the step, as one thread adds them: the same bits for every thread count.
+  Dynamics::ThreadBlockHook block_hook_ = [this](const Particles& p, int b, int e, int) {
+    if (dynamics_.threads() == 1) return prof_.add(p, box_, b, e);
+    StripeProfile& q = block_prof_[b / NeighborList::kBlock];
+    q.reset();
+    q.add(p, box_, b, e);
   };
   EnergyLedger ledger_;
   StripeProfile prof_;
-  std::vector<StripeProfile> thread_prof_;      // threads 1 .. threads - 1
-  std::vector<CosineField::Sums> thread_field_;  // threads 1 .. threads - 1 of a cosine run
+  std::vector<StripeProfile> block_prof_;       // with threads: one per list block
+  std::vector<CosineField::Sums> block_field_;  // with threads: one per list block of a cosine run
   PairSums sums_;
   double time_scale_ = 1;  // time per unit strain (1/shear_rate, or 1 when unsheared)
   std::int64_t steps_total_ = 0, ruptures_ = 0;

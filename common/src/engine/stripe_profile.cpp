@@ -55,14 +55,17 @@ void StripeProfile::add(const Particles& p, const LeesEdwardsBox& box, int begin
   // Disks are sorted along x (cell columns), so runs of them share a stripe: sum a run in registers and add it
   // to the stripe once, instead of a load-add-store chain through memory per disk. The terms are computed
   // first for a chunk of disks, vectorised; then the runs' sums add them disk by disk, in disk order. The
-  // counts are integers, exact in any order.
+  // counts are integers, exact in any order. The range's sums are kept apart and added to the profile at the
+  // end, stripe by stripe, so that adding blocks one by one gives the same bits as merging profiles of single
+  // blocks in block order (the threads of a run, simulation.h).
+  std::array<Sums, units::kStripes> part{};
   Sums run;
   int k_run = -1, count = 0, count_small = 0;
   auto flush = [&] {
     if (k_run < 0) return;
     run.count = count;
     run.count_small = count_small;
-    s[k_run] += run;
+    part[k_run] += run;
     run = {};
     count = count_small = 0;
   };
@@ -87,6 +90,7 @@ void StripeProfile::add(const Particles& p, const LeesEdwardsBox& box, int begin
     }
   }
   flush();
+  for (int k = 0; k < units::kStripes; ++k) s[k] += part[k];
 }
 
 void StripeProfile::merge(const StripeProfile& o) {

@@ -39,9 +39,10 @@ struct StripeProfile {
     add(p, box, 0, p.size());
   }
   void reset() { s = {}; }
+  // Adds the sums of disks [begin, end), summed on their own first.
   void add(const Particles& p, const LeesEdwardsBox& box, int begin, int end);
-  // Adds another profile's sums, stripe by stripe (the sums of one thread of a run with threads, merged in
-  // thread order).
+  // Adds another profile's sums, stripe by stripe (the sums of one block of a run with threads, merged in
+  // block order).
   void merge(const StripeProfile& o);
 
   // Kinetic part of Pi (pressure-like) relative to the stripe means, times L^2.
