@@ -1,5 +1,6 @@
 // StripeProfile::add against the plain per-disk loop it stands for: each disk's stripe and terms, runs of
-// disks in one stripe summed in disk order and added to their stripe once. The vectorised chunks must give
+// disks in one stripe summed in disk order and added to the range's own sums for that stripe once, which are
+// then added to the profile. The vectorised chunks must give
 // exactly these bits, for any range, any run pattern and positions at or beyond the box's edges.
 #include <gtest/gtest.h>
 
@@ -17,8 +18,9 @@ using namespace wetgran::engine;
 
 namespace {
 
-// Adds the sums of disks [begin, end) to r, one disk at a time.
-void reference(StripeProfile& r, const Particles& p, const LeesEdwardsBox& box, int begin, int end) {
+// Adds the sums of disks [begin, end), taken one disk at a time into a profile of their own, to r.
+void reference(StripeProfile& total, const Particles& p, const LeesEdwardsBox& box, int begin, int end) {
+  StripeProfile r;
   const double scale = units::kStripes / box.L();
   StripeProfile::Sums run;
   int k_run = -1;
@@ -45,6 +47,7 @@ void reference(StripeProfile& r, const Particles& p, const LeesEdwardsBox& box, 
     run.mcycy += m * cy * cy;
   }
   flush();
+  total.merge(r);
 }
 
 bool same_bits(const StripeProfile& a, const StripeProfile& b) {
