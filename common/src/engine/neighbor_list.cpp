@@ -173,19 +173,44 @@ bool NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
 
 void NeighborList::index_terms(int n) {
   const std::size_t pairs = partner.size();
-  incidence_start.assign(static_cast<std::size_t>(n) + 1, 0);
+  term_count_.assign(n, 0);
   for (std::size_t k = 0; k < pairs; ++k) {
-    ++incidence_start[owner[k] + 1];
-    ++incidence_start[partner[k] + 1];
+    ++term_count_[owner[k]];
+    ++term_count_[partner[k]];
   }
-  for (int i = 0; i < n; ++i) incidence_start[i + 1] += incidence_start[i];
-  term_cursor_.assign(incidence_start.begin(), incidence_start.end() - 1);
-  incidence.resize(2 * pairs);
+  // The disks of each block by term count (then by index): the groups, and where each disk's terms start.
+  const int nblocks = (n + kBlock - 1) / kBlock;
+  term_disk.resize(n);
+  term_first_.assign(n, 0);
+  term_group_width.clear();
+  term_group_disks.clear();
+  term_block_groups.assign(nblocks + 1, 0);
+  term_block_start.assign(nblocks + 1, 0);
+  std::int32_t next_term = 0;
+  for (int c = 0; c < nblocks; ++c) {
+    const int i0 = c * kBlock, i1 = std::min(n, i0 + kBlock);
+    std::iota(term_disk.begin() + i0, term_disk.begin() + i1, i0);
+    std::stable_sort(term_disk.begin() + i0, term_disk.begin() + i1,
+                     [&](std::int32_t a, std::int32_t b) { return term_count_[a] < term_count_[b]; });
+    for (int d = i0; d < i1; ++d) {
+      const std::int32_t i = term_disk[d], w = term_count_[i];
+      if (d == i0 || w != term_group_width.back()) {
+        term_group_width.push_back(w);
+        term_group_disks.push_back(0);
+      }
+      ++term_group_disks.back();
+      term_first_[i] = next_term;
+      next_term += w;
+    }
+    term_block_groups[c + 1] = static_cast<std::int32_t>(term_group_width.size());
+    term_block_start[c + 1] = next_term;
+  }
+  incidence.resize(next_term);
   // In ascending k, so that each disk's terms are in list order.
   for (std::size_t k = 0; k < pairs; ++k) {
     const auto term = static_cast<std::int32_t>(2 * k);
-    incidence[term_cursor_[owner[k]]++] = term + 1;
-    incidence[term_cursor_[partner[k]]++] = term;
+    incidence[term_first_[owner[k]]++] = term + 1;
+    incidence[term_first_[partner[k]]++] = term;
   }
   pair_force.assign(static_cast<std::size_t>(kPairForceStride) * pairs, 0.0);
 }

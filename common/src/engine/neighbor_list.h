@@ -54,13 +54,15 @@ class NeighborList {
   // The pairs' forces of the last evaluation, kPairForceStride doubles per pair (summation_order.h), written
   // by the pair pass (PairForces).
   std::vector<double> pair_force;
-  // Each disk's terms of its force sum, CSR by disk, in ascending list position: disk i's are
-  // incidence[incidence_start[i] .. incidence_start[i + 1]), the term 2k (partner of pair k) or 2k + 1
-  // (owner), which is pair_force[2 * term, 2 * term + 2).
-  std::vector<std::int32_t> incidence_start, incidence;
-  // The pairs of the owners [begin, end): begin a multiple of kBlock, end one too or the disk count.
-  int pairs_begin(int begin) const { return block_start[begin / kBlock]; }
-  int pairs_end(int end) const { return block_start[(end + kBlock - 1) / kBlock]; }
+  // Each disk's terms of its force sum in ascending list position: the term 2k (partner of pair k, +e) or
+  // 2k + 1 (owner, -e), e = pair_force[2k, 2k + 2). Block by block, the disks are taken in groups of equal
+  // term counts, so that the loop over a disk's terms has the same length for a whole group (a loop of
+  // varying length would be mispredicted at nearly every disk): group g of block c has
+  // term_group_disks[g] disks of term_group_width[g] terms each; groups are numbered across blocks,
+  // term_block_groups[c] .. term_block_groups[c + 1]; term_disk lists the disks group after group and
+  // incidence their terms, disk after disk, block c's from term_block_start[c].
+  std::vector<std::int32_t> incidence, term_disk, term_group_width, term_group_disks, term_block_groups,
+      term_block_start;
 
   std::int64_t builds() const { return builds_; }
   std::int64_t bridge_count() const;
@@ -94,7 +96,7 @@ class NeighborList {
   std::vector<std::int32_t> carry_start_, carry_partner_;
   // Build scratch: the current block's pairs not bridged (appended after the bridged ones).
   std::vector<std::int32_t> open_owner_, open_partner_;
-  std::vector<std::int32_t> term_cursor_;  // index_terms scratch
+  std::vector<std::int32_t> term_count_, term_first_;  // index_terms scratch
 };
 
 }  // namespace wetgran::engine

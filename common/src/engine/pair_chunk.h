@@ -62,8 +62,6 @@ static inline void store_pairs(const PairSweepInput& in, int k0, const PairResul
     double* f = in.pair_force + static_cast<std::size_t>(kPairForceStride) * k;
     f[0] = r.ex[n];
     f[1] = r.ey[n];
-    f[2] = -r.ex[n];
-    f[3] = -r.ey[n];
     if constexpr (kWet) in.bridged[k] = r.held[n];
   }
 }

@@ -138,8 +138,6 @@ void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const Neigh
           double* t = pair_force + static_cast<std::size_t>(kPairForceStride) * k;
           t[0] = near ? ex : 0.0;
           t[1] = near ? ey : 0.0;
-          t[2] = near ? -ex : 0.0;
-          t[3] = near ? -ey : 0.0;
         }
         if (!near) continue;
         const int l = n++ % kSumLanes;
@@ -229,17 +227,27 @@ void PairForces::pair_pass(const Particles& p, const LeesEdwardsBox& box, Neighb
 
 void PairForces::sum_forces(const NeighborList& nl, int begin, int end, double* fx, double* fy) {
   const double* pf = nl.pair_force.data();
-  const std::int32_t* start = nl.incidence_start.data();
-  const std::int32_t* term = nl.incidence.data();
-  for (int i = begin; i < end; ++i) {
-    double sx = 0.0, sy = 0.0;
-    for (int m = start[i], m_end = start[i + 1]; m < m_end; ++m) {
-      const double* t = pf + 2 * static_cast<std::size_t>(term[m]);
-      sx += t[0];
-      sy += t[1];
+  const int c0 = begin / NeighborList::kBlock, c1 = (end + NeighborList::kBlock - 1) / NeighborList::kBlock;
+  const std::int32_t* term = nl.incidence.data() + nl.term_block_start[c0];
+  const std::int32_t* disk = nl.term_disk.data() + begin;
+  for (int g = nl.term_block_groups[c0], g_end = nl.term_block_groups[c1]; g < g_end; ++g) {
+    const int width = nl.term_group_width[g];
+    for (int d = 0, d_end = nl.term_group_disks[g]; d < d_end; ++d, term += width) {
+      double sx = 0.0, sy = 0.0;
+      for (int m = 0; m < width; ++m) {
+        // The owner's term is -e, exactly (-1) e; the sign from a table, as a branch on it would be
+        // mispredicted half the time.
+        static constexpr double kSign[2] = {1.0, -1.0};
+        const std::int32_t t = term[m];
+        const double* e = pf + 2 * static_cast<std::size_t>(t >> 1);
+        const double sign = kSign[t & 1];
+        sx += sign * e[0];
+        sy += sign * e[1];
+      }
+      const int i = *disk++;
+      fx[i] = sx;
+      fy[i] = sy;
     }
-    fx[i] = sx;
-    fy[i] = sy;
   }
 }
 

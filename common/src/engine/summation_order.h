@@ -2,11 +2,12 @@
 // that each gives the same bits (docs/engine.md, Determinism). It is chosen so that wide vector code follows it at
 // full speed, and so that no sum depends on how the list blocks are shared among threads.
 //
-// - Pair forces. Each listed pair k stores its force of this evaluation in pair_force[4k, 4k + 4):
-//   (e_x, e_y, -e_x, -e_y), e the force on the partner (zero when the pair does not interact). The force
+// - Pair forces. Each listed pair k stores its force of this evaluation in pair_force[2k, 2k + 2):
+//   e = (e_x, e_y), the force on the partner (zero when the pair does not interact). The force
 //   on disk i is then the sum, in ascending list position, of its own terms: 0 + t_1 + t_2 + ..., with
-//   t = (e_x, e_y) where i is the partner and (-e_x, -e_y) where it is the owner
-//   (NeighborList::incidence). A disk's sum reads its pairs' terms only, whichever thread wrote them.
+//   t = e where i is the partner and -e where it is the owner (NeighborList::incidence). A disk's sum reads
+//   its pairs' terms only, whichever thread wrote them. For a disk this is the order in which adding each
+//   pair's force to both disks in list order adds them.
 // - Virial. Within a list block, the pairs are taken in chunks of kChunkPairs list positions from the
 //   block's first pair; the interacting pairs of a chunk, in list order, are numbered n = 0, 1, ... and
 //   pair n's terms (e_x dx, e_x dy, e_y dy) are added to lane n mod kSumLanes. The lanes start at zero at
@@ -26,8 +27,8 @@ namespace wetgran::engine {
 inline constexpr int kSumLanes = 8;
 // List positions per chunk of the virial numbering (and of the kernels' passes).
 inline constexpr int kChunkPairs = 256;
-// Doubles per pair in pair_force: (e_x, e_y, -e_x, -e_y).
-inline constexpr int kPairForceStride = 4;
+// Doubles per pair in pair_force: (e_x, e_y).
+inline constexpr int kPairForceStride = 2;
 
 // The virial sums of one block, lane by lane.
 struct VirialLanes {
