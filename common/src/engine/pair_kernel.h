@@ -1,4 +1,4 @@
-// The implementations of the pair loop's force sweep (PairForces::add_forces and compute without energies):
+// The implementations of the pair loop's pair pass (PairForces::pair_pass and compute without energies):
 // the scalar loop, the reference, and vector kernels for AVX2 and AVX-512 (pair_chunk.h), each for the
 // Hertz and the linear law. All give bit-identical forces, sums and bridge states, so which one ran is not
 // part of a run's identity; it is a fact of the machine, like the CPU. One binary for baseline x86-64
