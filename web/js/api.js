@@ -39,7 +39,7 @@ export function qs(params) {
   return s ? `?${s}` : '';
 }
 
-export async function api(method, path, { body, params, signal } = {}) {
+export async function api(method, path, { body, params, signal, lines = false } = {}) {
   const url = 'v1/' + path.replace(/^\/?(v1\/)?/, '') + qs(params);
   const headers = { Accept: 'application/json, application/problem+json' };
   if (method !== 'GET' && method !== 'HEAD') {
@@ -57,6 +57,13 @@ export async function api(method, path, { body, params, signal } = {}) {
   const text = await resp.text();
   let json = null;
   try { json = text ? JSON.parse(text) : null; } catch { /* not JSON */ }
+  if (resp.ok && lines) {
+    try {
+      return text.split('\n').filter((l) => l.trim()).map((l) => JSON.parse(l));
+    } catch (e) {
+      throw new ApiError(resp.status, { title: 'unexpected response', detail: `not JSON lines: ${e.message}` }, method, '/' + url);
+    }
+  }
   if (!resp.ok) {
     const problem = json && typeof json === 'object' ? json : { title: resp.statusText, detail: text.slice(0, 300) };
     throw new ApiError(resp.status, problem, method, '/' + url);
@@ -67,3 +74,5 @@ export async function api(method, path, { body, params, signal } = {}) {
 }
 
 export const get = (path, params, opts = {}) => api('GET', path, { ...opts, params });
+// A JSON-lines answer (GET /v1/export?format=jsonl) as an array of objects.
+export const getLines = (path, params) => api('GET', path, { params, lines: true });

@@ -23,3 +23,6 @@ export class Footnotes {
     return `<ol class="footnotes" id="${esc(this.id)}">${this.reasons.map((r, i) => `<li data-note="${i + 1}">${esc(r)}</li>`).join('')}</ol>`;
   }
 }
+
+// A "—" with its reason as tooltip only (for a reason that is plain from the row, such as "the run has ended").
+export const naDash = (reason) => `<span class="na" title="${esc(reason)}">—</span>`;

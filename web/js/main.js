@@ -4,6 +4,7 @@ import { get, getToken, setToken } from './api.js';
 import { Catalog } from './catalog.js';
 import { analysisOptions, errorBox, emptyStoreHtml, debounce, loadAnalysisDefaults } from './common.js';
 import { esc, fmtDuration } from './format.js';
+import { SELECTION_NAMES, loadSelectionNames, selectionOf, selectionPatch } from './selection.js';
 import queue from './views/queue.js';
 import flow from './views/flow.js';
 import collapse from './views/collapse.js';
@@ -110,8 +111,10 @@ function completePoint(needs) {
 function renderSelector(view, { navigated = false } = {}) {
   const sel = $('selector');
   const needs = view.selector || [];
-  sel.classList.toggle('hidden', needs.length === 0);
   const s = app.state, c = app.catalog;
+  const runNames = (view.selection && SELECTION_NAMES[view.selection]) || [];
+  sel.classList.toggle('hidden', needs.length === 0 && runNames.length === 0);
+  renderRunSelection(runNames, s);
   for (const k of ['L', 'eps', 'phi']) $(`sel-${k}`).parentElement.style.display = needs.includes(k) ? '' : 'none';
   for (const k of ['filter', 'window', 'threshold', 'skip']) $(`sel-${k}`).closest('label').style.display = needs.includes(k) ? '' : 'none';
   fillSelect($('sel-L'), c.Ls(), s.L);
@@ -134,7 +137,53 @@ function renderSelector(view, { navigated = false } = {}) {
   $('selector-note').textContent = note;
 }
 
+// The run selection of the view (js/selection.js): one chip per chosen filter, a select of the filters the
+// view's endpoint takes and a value field.
+function renderRunSelection(names, s) {
+  $('sel-runs').style.display = names.length ? '' : 'none';
+  if (!names.length) return;
+  const taken = new Set(names.map((n) => n.name));
+  const chosen = Object.entries(selectionOf(s));
+  $('sel-runs-chips').innerHTML = chosen.length ? chosen.map(([k, v]) => `<span class="chip" data-name="${esc(k)}"${taken.has(k) ? '' : ' title="this view\'s endpoint does not take this filter"'}>` +
+    `${esc(k)} = ${esc(v)}${taken.has(k) ? '' : ' (not used here)'} <button type="button" data-remove="${esc(k)}" title="drop this filter">×</button></span>`).join('')
+    : '<span class="muted" id="sel-runs-all">all</span>';
+  const pick = $('sel-run-name');
+  const current = pick.value;
+  pick.innerHTML = names.map((n) => `<option value="${esc(n.name)}" title="${esc(n.description)}">${esc(n.name)}</option>`).join('');
+  if (taken.has(current)) pick.value = current;
+  fillRunValues(names);
+}
+
+// Suggestions for the value field: the choices of an enumerated filter, the newest sweeps or studies.
+async function fillRunValues(names) {
+  const name = $('sel-run-name').value;
+  const n = names.find((x) => x.name === name);
+  let values = (n && n.schema && n.schema.enum) || [];
+  try {
+    if (name === 'sweep') values = ((await get('sweeps', { limit: 50 })).sweeps || []).map((w) => w.id);
+    if (name === 'study') values = ((await get('studies', { limit: 100 })).studies || []).map((w) => w.id);
+  } catch { /* suggestions only */ }
+  if ($('sel-run-name').value === name) $('sel-run-values').innerHTML = values.map((v) => `<option value="${esc(v)}">`).join('');
+}
+
+function wireRunSelection() {
+  const apply = (sel) => navigate({ ...selectionPatch(app.state, sel), run: undefined, snap: undefined });
+  $('sel-run-add').onclick = () => {
+    const name = $('sel-run-name').value, value = $('sel-run-value').value.trim();
+    if (!name || value === '') return;
+    $('sel-run-value').value = '';
+    apply({ ...selectionOf(app.state), [name]: value });
+  };
+  $('sel-run-value').onkeydown = (e) => { if (e.key === 'Enter') $('sel-run-add').click(); };
+  $('sel-run-name').onchange = () => fillRunValues(SELECTION_NAMES[VIEWS[app.state.view].selection] || []);
+  $('sel-runs-chips').onclick = (e) => {
+    const b = e.target.closest('button[data-remove]');
+    if (b) apply({ ...selectionOf(app.state), [b.dataset.remove]: undefined });
+  };
+}
+
 function wireSelector() {
+  wireRunSelection();
   const num = (el) => (el.value === '' ? undefined : Number(el.value));
   $('sel-L').onchange = (e) => {
     const L = num(e.target);
@@ -272,11 +321,9 @@ async function start() {
   // The first view renders while the health answer is on its way; the run list behind the
   // selectors loads after it, so that it never competes with the first view's requests.
   app.healthPromise = pollHealth().then(() => { app.lastTotals = app.health ? JSON.stringify(app.health.runs) : ''; });
-  try {
-    await loadAnalysisDefaults(get);
-  } catch (e) {
-    reportError(e, 'analysis defaults (GET /v1/defaults)');
-  }
+  const [defaults, names] = await Promise.allSettled([loadAnalysisDefaults(get), loadSelectionNames(get)]);
+  if (defaults.status === 'rejected') reportError(defaults.reason, 'analysis defaults (GET /v1/defaults)');
+  if (names.status === 'rejected') reportError(names.reason, 'run filters (GET /v1/openapi.json)');
   await render();
   await app.healthPromise;
   try {

@@ -36,7 +36,7 @@ function align(series) {
 }
 
 // [min, max] of an axis from the values (and error bars), padded; positive only on log axes.
-function autoRange(values, log, opt = {}) {
+export function paddedRange(values, log, opt = {}) {
   let lo = Infinity, hi = -Infinity;
   for (const v of values) {
     if (!isNum(v) || (log && v <= 0)) continue;
@@ -265,12 +265,42 @@ export function logTickValues(u, splits, axisIdx) {
   return labels;
 }
 
+// The y axis title is a DOM element, not uPlot's canvas text (which a title longer than the plot's height runs
+// past): rotated, centred on the plotting area, in the label font made smaller (down to Y_TITLE_MIN px) and
+// then wrapped onto two lines until it is no taller than that area. Y_TITLE_SIZE: the width kept for it (two
+// lines of the smallest font).
+const Y_TITLE_SIZE = 24, Y_TITLE_MAX = 13, Y_TITLE_MIN = 10;
+let measureCtx = null;
+function textWidth(text, px) {
+  measureCtx = measureCtx || document.createElement('canvas').getContext('2d');
+  measureCtx.font = LABEL_FONT.replace(/^\d+px/, `${px}px`);
+  return measureCtx.measureText(text).width;
+}
+
+function placeYTitle(u, text) {
+  const pr = uPlot.pxRatio;
+  const top = u.bbox.top / pr, height = u.bbox.height / pr;
+  const axis = u.axes[1];
+  const full = textWidth(text, Y_TITLE_MAX);
+  const px = full <= height ? Y_TITLE_MAX : Math.max(Y_TITLE_MIN, Math.floor((Y_TITLE_MAX * height) / full));
+  const box = document.createElement('div');
+  box.className = 'y-title';
+  box.style.cssText = `left:${Math.max(0, (axis._lpos ?? Y_TITLE_SIZE) - Y_TITLE_SIZE)}px;top:${top}px;height:${height}px;width:${Y_TITLE_SIZE}px`;
+  const span = document.createElement('span');
+  span.textContent = text;
+  span.style.fontSize = `${px}px`;
+  span.style.maxHeight = `${height}px`;
+  box.appendChild(span);
+  u.root.querySelector('.u-wrap').appendChild(box);
+}
+
 const linearTickValues = (u, splits) => splits.map((v) => (v === null || v === undefined ? '' : fmt(v, 6)));
 
 /**
  * Make a plot in `el` (replacing its content). spec:
- *  { title, width, height, x: {label, log, range, zero}, y: {label, log, range, zero},
- *    series: [{label, kind: 'points'|'line', x, y, err, xerr, color, marker, filled, size, dash, width, legend: false}],
+ *  { title, width, height, x: {label, log, range, zero}, y: {label, log, range, zero, include: [values the range holds]},
+ *    series: [{label, kind: 'points'|'line', x, y, err, xerr, color, marker, filled, size, dash, width, legend: false,
+ *              inRange: false (left out of the y range)}],
  *    bands: [[upperSeriesIdx, lowerSeriesIdx, fill]] (0-based over spec.series),
  *    hlines: [{y, color, dash, label}], vlines: [{x, color, dash, label}], underlay(u, ctx), overlay(u, ctx),
  *    caption, onClick(idx) }
@@ -299,12 +329,13 @@ export function makePlot(el, spec) {
     });
   });
   for (const h of spec.hlines || []) if (h.inRange !== false) yVals.push(h.y);
-  const xr = spec.x.range || autoRange(xVals, spec.x.log, spec.x);
-  const yr = spec.y.range || autoRange(yVals, spec.y.log, spec.y);
+  yVals.push(...(spec.y.include || []));  // values the y range must hold beyond the series'
+  const xr = spec.x.range || paddedRange(xVals, spec.x.log, spec.x);
+  const yr = spec.y.range || paddedRange(yVals, spec.y.log, spec.y);
 
   const dataX0 = model.data[0].length ? model.data[0][0] : null;
   const dataX1 = model.data[0].length ? model.data[0][model.data[0].length - 1] : null;
-  const series = [{ label: spec.x.short || spec.x.label }];
+  const series = [{ label: spec.x.short || spec.x.label, value: (u, v) => (v === null || v === undefined ? '' : fmt(v, 4)) }];
   spec.series.forEach((s, k) => {
     const si = k + 1;
     const errs = model.errs[si];
@@ -312,7 +343,8 @@ export function makePlot(el, spec) {
       label: s.label,
       stroke: s.color || '#000',
       value: (u, v, sIdx, idx) => {
-        if (v === null || v === undefined) return '—';
+        // no value under the cursor (or no cursor): an empty cell, not a placeholder
+        if (v === null || v === undefined) return '';
         const e = errs && idx !== null && idx !== undefined ? errs[idx] : null;
         return isNum(e) ? `${fmt(v, 4)} ± ${fmt(e, 2)}` : fmt(v, 4);
       },
@@ -345,8 +377,8 @@ export function makePlot(el, spec) {
       { label: spec.x.label, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
         ticks: { stroke: '#999' }, values: spec.x.log ? logTickValues : linearTickValues, labelSize: 22, filter: keepSplits,
         ...(spec.x.log ? { splits: logAxisSplits } : {}) },
-      { label: spec.y.label, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
-        ticks: { stroke: '#999' }, values: spec.y.log ? logTickValues : linearTickValues, size: axisSize, labelSize: 22, filter: keepSplits,
+      { label: spec.y.label ? '' : null, labelFont: LABEL_FONT, font: FONT, stroke: '#222', grid: { stroke: '#eceff2' },
+        ticks: { stroke: '#999' }, values: spec.y.log ? logTickValues : linearTickValues, size: axisSize, labelSize: Y_TITLE_SIZE, filter: keepSplits,
         ...(spec.y.log ? { splits: logAxisSplits } : {}) },
     ],
     series,
@@ -356,6 +388,7 @@ export function makePlot(el, spec) {
       drawAxes: spec.underlay ? [(u) => { const c = u.ctx; c.save(); clip(u, c); spec.underlay(u, c); c.restore(); }] : [],
       draw: [overlayHook(spec, model)],
       ready: [(u) => {
+        if (spec.y.label) placeYTitle(u, spec.y.label);
         // series with legend: false keep out of the legend (e.g. band edges)
         const rows = u.root.querySelectorAll('.u-legend .u-series');
         spec.series.forEach((s, k) => { if (s.legend === false && rows[k + 1]) rows[k + 1].style.display = 'none'; });

@@ -19,9 +19,10 @@ export function cachedGet(path) {
   return p;
 }
 
-// Done runs at (phi, eps, L), ordered by shear rate then seed.
-export async function doneRunsAt(s) {
-  const page = await get('runs', { phi: s.phi, eps: s.eps, L: s.L, state: 'done', limit: 1000 });
+// Done runs at (phi, eps, L) that the run selection `sel` ({name: value}, js/selection.js) selects, ordered by
+// shear rate then seed.
+export async function doneRunsAt(s, sel = {}) {
+  const page = await get('runs', { ...sel, phi: s.phi, eps: s.eps, L: s.L, state: 'done', limit: 1000 });
   const runs = page.runs || [];
   runs.sort((a, b) => a.params.shear_rate - b.params.shear_rate || a.params.seed - b.params.seed);
   return { runs, more: !!page.next_cursor };

@@ -2,13 +2,14 @@
 // and for one run the 10-stripe velocity profiles with the admissible band around the ideal line,
 // accepted and rejected snapshots marked (paper Fig. 3). Every verdict is the daemon's, under the
 // analysis options the page sends.
-// GET /v1/shear-bands?eps=&L=&filter=&threshold=&window= per ε; GET /v1/runs?phi=&eps=&L=&state=done;
+// GET /v1/shear-bands?eps=&L=&filter=&threshold=&window=&<run selection> per ε; GET /v1/runs?phi=&eps=&L=&state=done&<run selection>;
 // GET /v1/runs/{id}/acceptance?filter=&threshold=&window=.
 import { get, qs } from '../api.js';
 import { analysisParams, errorBox, filterText, pendingAt, pointLabel, scrollTable } from '../common.js';
 import { esc, fmt, fmtPct, isNum } from '../format.js';
 import { MARKERS, PALETTE, makePlot } from '../plots.js';
 import { cachedGet, doneRunsAt, runPicker } from '../runs.js';
+import { selectionNote, selectionParams } from '../selection.js';
 
 const ACC = '#2b8a3e', REJ = '#c92a2a';
 
@@ -131,18 +132,21 @@ function profilePlots(root, ctx, acc, snaps, sel, onSelect) {
 function verdictTable(acc) {
   const rows = (acc.snapshots || []).map((sn) => {
     const verdict = !sn.judged ? 'not judged (empty window)' : sn.accepted ? 'accepted' : 'rejected';
-    const dev = !sn.judged ? '—' : isNum(sn.max_deviation) ? fmt(sn.max_deviation, 3) : '∞';
+    const dev = !sn.judged ? '<span class="na" title="not judged: the snapshot has no (or an empty) window, so there is no deviation">—</span>'
+      : isNum(sn.max_deviation) ? fmt(sn.max_deviation, 3) : '∞';
     return `<tr data-index="${sn.index}" data-verdict="${!sn.judged ? 'skipped' : sn.accepted ? 'accepted' : 'rejected'}"${sn.judged ? '' : ' class="muted"'}>
       <td class="num">${sn.index + 1}</td><td class="num">${fmt(sn.strain, 4)}</td><td class="num">${dev}</td><td>${verdict}</td></tr>`;
   }).join('');
-  return scrollTable(`<table class="compact" id="snap-table"><thead><tr><th class="num">snapshot</th><th class="num">strain</th>
-    <th class="num">max. deviation</th><th>verdict</th></tr></thead><tbody>${rows}</tbody></table>`);
+  // collapsed: a run may have 150 snapshots
+  return `<details id="snap-details"><summary>Verdict on every snapshot (${(acc.snapshots || []).length} rows)</summary>${scrollTable(`<table class="compact" id="snap-table"><thead><tr><th class="num">snapshot</th><th class="num">strain</th>
+    <th class="num">max. deviation</th><th>verdict</th></tr></thead><tbody>${rows}</tbody></table>`)}</details>`;
 }
 
 export default {
   id: 'bands',
   title: 'Shear bands',
   selector: ['L', 'eps', 'phi', 'filter', 'threshold', 'window'],
+  selection: 'shear-bands',
   live: (ctx) => ctx.active && pendingAt(ctx.catalog, { L: ctx.state.L }),
   needsCatalog: (s) => s.L !== undefined,
 
@@ -150,14 +154,15 @@ export default {
     const s = ctx.state;
     if (s.L === undefined) { el.innerHTML = '<p class="muted">Loading the run list…</p>'; return; }
     const filterParams = analysisParams(s, { fit: false });
+    const runSel = selectionParams(s, 'shear-bands');
     const epsList = ctx.catalog.loaded ? ctx.catalog.epsFor(s.L) : s.eps !== undefined ? [s.eps] : [];
     const [bandRes, runsRes] = await Promise.all([
-      Promise.allSettled(epsList.map((eps) => get('shear-bands', { eps, L: s.L, ...filterParams }))),
-      s.phi !== undefined && s.eps !== undefined ? doneRunsAt(s).then((v) => ({ ok: true, v }), (e) => ({ ok: false, e })) : Promise.resolve(null),
+      Promise.allSettled(epsList.map((eps) => get('shear-bands', { eps, L: s.L, ...filterParams, ...runSel }))),
+      s.phi !== undefined && s.eps !== undefined ? doneRunsAt(s, runSel).then((v) => ({ ok: true, v }), (e) => ({ ok: false, e })) : Promise.resolve(null),
     ]);
     const data = bandRes.map((r, i) => ({ eps: epsList[i], ok: r.status === 'fulfilled', value: r.value, error: r.reason }));
 
-    let html = `<h2>Shear bands at L = ${esc(s.L)}</h2>`;
+    let html = `<h2>Shear bands at L = ${esc(s.L)}</h2>${selectionNote(s, 'shear-bands')}`;
     for (const d of data) if (!d.ok) html += errorBox(d.error, `shear bands at ε = ${d.eps}`);
     const shown = data.find((d) => d.ok);
     if (shown) html += `<p class="muted" id="bands-filter">${filterText(shown.value.filter)}</p>`;
@@ -199,7 +204,7 @@ export default {
       <b>${acc.accepted}</b> of ${acc.total} snapshots accepted, ${acc.rejected} rejected${acc.skipped ? `, ${acc.skipped} not judged` : ''}
       (${filterText(f)}; the daemon's verdicts).</p>
       <div class="plots2"><div id="plot-profile"></div><div><div id="plot-rel"></div><div id="plot-worst"></div></div></div>
-      <h3>Verdict on every snapshot</h3>${verdictTable(acc)}`;
+      ${verdictTable(acc)}`;
     wirePicker(area, ctx);
     const slider = area.querySelector('#snap-slider');
     const draw = (j) => {

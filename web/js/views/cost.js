@@ -94,7 +94,7 @@ const view = {
       const why = f.error ? `no fit: ${f.error}` : c.note || null;  // the fit's error, or why a time cannot be projected
       const rel = isNum(f.sigma_a_err) && isNum(f.sigma_a) && f.sigma_a !== 0 ? `${fmt((100 * f.sigma_a_err) / Math.abs(f.sigma_a), 3)} %` : '—';
       rows += `<tr${f.phi === s.phi ? ' class="sel"' : ''}><td class="num"><a href="#/cost?phi=${f.phi}&eps=${s.eps}&L=${s.L}${esc(analysisHash(s))}">${f.phi}</a></td>
-        <td class="num">${f.error ? `<span class="err-text">${esc(f.error)}</span>` : fmtPM(f.sigma_a, f.sigma_a_err)}</td><td class="num">${notes.dash(rel, f.error ? `no fit: ${f.error}` : null)}</td>
+        <td class="num">${f.error ? `<span class="err-text">${esc(f.error)}</span>` : fmtPM(f.sigma_a, f.sigma_a_err)}</td><td class="num">${notes.dash(rel, f.error ? `no fit: ${f.error}` : 'σ_a has no standard error')}</td>
         <td class="num">${notes.dash(fmtDuration(c.cpu_seconds_spent), why)}</td><td class="num">${notes.dash(fmtDuration(c.cpu_seconds_to_5pct), why)}</td>
         <td class="num">${notes.dash(fmtDuration(c.cpu_seconds_to_1pct), why)}</td></tr>`;
     }

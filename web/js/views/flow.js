@@ -1,11 +1,16 @@
 // Flow curves of one (phi, eps, L): σ_xx, σ_yy, σ_xy against γ̇ with error bars and the fitted
 // a + b γ̇² curves; the same as σ − a on log-log axes (paper Fig. 4); the fit table beside.
-// GET /v1/fits?phi=&eps=&L=&filter=&window=
-import { get, qs } from '../api.js';
+// A fit that cannot be made shows its reason and the runs' own mean stresses (GET /v1/export?per=run). At the
+// paper's point the paper's fits are drawn too (js/paper.js).
+// GET /v1/fits?phi=&eps=&L=&filter=&window=&<run selection>; GET /v1/runs (the option sets of the fit's runs).
+import { get, getLines, qs } from '../api.js';
 import { analysisParams, errorBox, filterText, pendingAt, pointLabel, scrollTable } from '../common.js';
 import { Footnotes } from '../footnotes.js';
 import { esc, fmt, fmtPM, fmtPct, isNum } from '../format.js';
+import { optionSetPicker, optionsOfButton, setsFromFit, setsFromRuns } from '../option_sets.js';
+import { paperFlowFit } from '../paper.js';
 import { COMPONENT_COLORS, grid, makePlot } from '../plots.js';
+import { SELECTION_NAMES, selectionNote, selectionOf, selectionParams, selectionPatch } from '../selection.js';
 
 const SHOWN = ['xx', 'yy', 'xy'];
 const MARK = { xx: 'plus', yy: 'cross', xy: 'star', yx: 'circle' };
@@ -50,9 +55,9 @@ function fitTable(fit, notes) {
     if (!f) continue;
     rows += `<tr data-component="${k}"><td><b style="color:${COMPONENT_COLORS[k]}">${NAME[k]}</b></td><td class="num">${fmtPM(f.a, f.a_err)}</td>
       <td class="num">${fmtPM(f.b, f.b_err)}</td><td class="num">${notes.dash(fmt(f.chi2_dof, 3), f.dof === 0 ? 'χ²/dof: no degree of freedom (as many parameters as shear rates)' : null)}</td>
-      <td class="num" data-col="hb">${hbCell(f.herschel_bulkley, notes)}</td></tr>`;
+      <td class="num wrap" data-col="hb">${hbCell(f.herschel_bulkley, notes)}</td></tr>`;
   }
-  return scrollTable(`<table class="compact" id="fit-table"><thead><tr><th></th><th class="num">a (F<sub>c</sub>/D)</th><th class="num">b (F<sub>c</sub>τ²/D)</th>
+  return scrollTable(`<table class="compact fit" id="fit-table"><thead><tr><th></th><th class="num">a (F<sub>c</sub>/D)</th><th class="num">b (F<sub>c</sub>τ²/D)</th>
     <th class="num">χ²/dof</th><th class="num" title="Herschel–Bulkley exponent of a + K γ̇ⁿ">HB n</th></tr></thead><tbody>${rows}</tbody></table>`);
 }
 
@@ -97,15 +102,78 @@ function rateTable(fit, notes) {
 // The point's done runs as one CSV table (GET /v1/export, docs/api.md), per snapshot and per run, with the
 // analysis options in force (the accepted/rejected columns follow them).
 export function exportLinks(s) {
-  const q = (per) => `v1/export${qs({ protocol: 'shear', phi: s.phi, eps: s.eps, L: s.L, per, ...analysisParams(s) })}`;
+  const q = (per) => `v1/export${qs({ protocol: 'shear', phi: s.phi, eps: s.eps, L: s.L, per, ...analysisParams(s), ...selectionParams(s, 'fits') })}`;
   return `Export the runs of this point (CSV): <a id="export-point" href="${esc(q('snapshot'))}" download>per snapshot</a> ·
     <a id="export-point-runs" href="${esc(q('run'))}" download>per run</a>`;
+}
+
+const PAPER_CAPTION = 'Dotted: the paper\'s fits at this point (φ = 0.78, ε = 0.05, L = 20; docs/validation.md).';
+
+// The paper's a + b γ̇² per shown component over `xs`, dotted (none away from the paper's point).
+function paperSeries(paper, xs) {
+  if (!paper) return [];
+  return SHOWN.filter((k) => paper[k]).map((k) => ({ label: `paper: ${NAME[k]} = ${paper[k].a} + ${paper[k].b} γ̇²`, kind: 'line',
+    color: COMPONENT_COLORS[k], width: 1.2, dash: [2, 3], paper: true, x: xs, y: xs.map((g) => paper[k].a + paper[k].b * g * g) }));
+}
+
+// The option sets of the point's done runs under the selection (js/option_sets.js), or null when the run
+// list cannot be read (the picker is then left out).
+async function runOptionSets(s, sel) {
+  const names = (SELECTION_NAMES.fits || []).map((n) => n.name).filter((n) => n !== 'sweep' && n !== 'study');
+  try {
+    const page = await get('runs', { protocol: 'shear', state: 'done', phi: s.phi, eps: s.eps, L: s.L, ...sel, limit: 1000 });
+    return setsFromRuns(page.runs || [], names);
+  } catch {
+    return null;
+  }
+}
+
+function wireOptionSets(el, ctx) {
+  el.querySelectorAll('#option-sets button[data-options]').forEach((b) => {
+    b.onclick = () => ctx.navigate({ ...selectionPatch(ctx.state, { ...selectionOf(ctx.state), ...optionsOfButton(b) }), run: undefined, snap: undefined });
+  });
+}
+
+// Without a fit, the data there is: each done run's mean stress against its shear rate (GET /v1/export?per=run,
+// summary.stress_mean_*: the mean over its snapshots after strain_skip, accepted or not).
+async function runMeansPlot(el, s, sel, width, paper) {
+  let rows;
+  try {
+    rows = await getLines('export', { protocol: 'shear', phi: s.phi, eps: s.eps, L: s.L, per: 'run', format: 'jsonl', ...analysisParams(s), ...sel });
+  } catch (e) {
+    el.innerHTML = errorBox(e, 'the runs of this point');
+    return;
+  }
+  if (!rows.length) { el.innerHTML = '<p class="muted" id="runs-none">No done run at this point to show.</p>'; return; }
+  const rates = rows.map((r) => r.shear_rate);
+  const gmax = Math.max(...rates) * 1.08;
+  const xs = grid(0, gmax, 80);
+  // the plot layer holds one value per x and series: the j-th run of each shear rate goes into series j
+  const nth = new Map(), layers = [];
+  for (const r of rows) {
+    const j = nth.get(r.shear_rate) || 0;
+    nth.set(r.shear_rate, j + 1);
+    (layers[j] = layers[j] || []).push(r);
+  }
+  const series = SHOWN.flatMap((k) => layers.map((layer, j) => ({ label: `${NAME[k]}, one point per run`, kind: 'points', color: COMPONENT_COLORS[k],
+    marker: MARK[k], size: 4, legend: j === 0, x: layer.map((r) => r.shear_rate), y: layer.map((r) => r[`stress_mean_${k}`]) })));
+  series.push(...paperSeries(paper, xs));
+  makePlot(el, {
+    title: `Mean stress of each of the ${rows.length} done runs (no fit)`, width, height: Math.round(Math.min(380, width * 0.55)),
+    x: { label: 'shear rate γ̇ (1/τ)', short: 'γ̇', range: [0, gmax] },
+    y: { label: 'stress σ (F_c/D)', zero: true },
+    series,
+    caption: 'Each run\'s mean stress over its snapshots after strain_skip (the run summary, every snapshot, accepted or not); ' +
+      `runs at one shear rate share an x value. ${rows.reduce((n, r) => n + (r.accepted || 0), 0)} of ${rows.reduce((n, r) => n + (r.accepted || 0) + (r.rejected || 0), 0)} judged snapshots accepted under this filter.` +
+      (paper ? ` ${PAPER_CAPTION}` : ''),
+  });
 }
 
 export default {
   id: 'flow',
   title: 'Flow curves',
   selector: ['L', 'eps', 'phi', 'filter', 'threshold', 'window', 'skip'],
+  selection: 'fits',
   live: (ctx) => ctx.active && pendingAt(ctx.catalog, ctx.state),
 
   async render(el, ctx) {
@@ -114,27 +182,34 @@ export default {
       el.innerHTML = ctx.catalog.loaded ? '<p class="muted">Choose a point (φ, ε, L) above.</p>' : '<p class="muted">Loading the run list…</p>';
       return;
     }
+    const sel = selectionParams(s, 'fits');
+    const title = `<h2>Flow curves at ${pointLabel(s)}</h2>${selectionNote(s, 'fits')}`;
     let fit;
     try {
-      fit = await get('fits', fitParams(s));
+      fit = await get('fits', { ...fitParams(s), ...sel });
     } catch (e) {
-      el.innerHTML = `<h2>Flow curves at ${pointLabel(s)}</h2>${errorBox(e, 'fit')}`;
+      el.innerHTML = `${title}${errorBox(e, 'fit')}`;
       return;
     }
-    const head = `<h2>Flow curves at ${pointLabel(s)}</h2>${missingNote(fit)}`;
+    const sets = setsFromFit(fit.runs) ?? await runOptionSets(s, sel);
+    const head = `${title}${optionSetPicker(sets)}${missingNote(fit)}`;
+    const width = ctx.width;
+    const paper = paperFlowFit(s);
     if (fit.error || !fit.components) {
       el.innerHTML = `${head}<div class="error" id="fit-error"><span><b>No fit yet:</b> ${esc(fit.error || 'no components')}</span></div>
         <p class="muted">${fit.runs_done ?? 0} done runs at this point (<span id="fit-filter">${filterText(fit.filter)}</span>). A fit needs at least 3 shear rates with 2 or more runs with accepted snapshots each.
-        Try the amplitude filter or window-averaged profiles above, or submit more seeds.</p>`;
+        Try the amplitude filter or window-averaged profiles above, or submit more seeds.</p><div id="plot-runs"></div><p>${exportLinks(s)}</p>`;
+      wireOptionSets(el, ctx);
+      await runMeansPlot(el.querySelector('#plot-runs'), s, sel, Math.min(width - 10, 900), paper);
       return;
     }
-    const width = ctx.width;
     const notes = new Footnotes('flow-notes');
     const plotW = width > 1100 ? Math.floor((width - 470) / 1) : width - 10;
     el.innerHTML = `${head}<div class="grid2"><div><div id="plot-lin"></div><div id="plot-log"></div></div>
       <div class="panel" id="fit-panel"><h3 style="margin-top:0">Fit σ<sub>αβ</sub> = a<sub>αβ</sub> + b<sub>αβ</sub> γ̇²</h3>${fitTable(fit, notes)}
       ${summary(fit, notes)}${(fit.warnings || []).length ? `<h3>Warnings</h3><ul class="warnings">${fit.warnings.map((w) => `<li>${esc(w)}</li>`).join('')}</ul>` : ''}
       ${rateTable(fit, notes)}${notes.html()}<p>${exportLinks(s)}</p></div></div>`;
+    wireOptionSets(el, ctx);
 
     const comps = fit.components;
     const allRates = SHOWN.flatMap((k) => (comps[k] ? comps[k].points.map((p) => p.shear_rate) : []));
@@ -150,12 +225,14 @@ export default {
       series.push({ label: `${NAME[k]} fit: ${fmt(c.a, 3)} + ${fmt(c.b, 3)} γ̇²`, kind: 'line', color: COMPONENT_COLORS[k],
         x: xs, y: xs.map((g) => c.a + c.b * g * g) });
     }
+    series.push(...paperSeries(paper, xs));
     makePlot(el.querySelector('#plot-lin'), {
       title: 'Stress against shear rate', width: plotW, height: Math.round(Math.min(380, plotW * 0.55)),
       x: { label: 'shear rate γ̇ (1/τ)', short: 'γ̇', range: [0, gmax] },
       y: { label: 'stress σ (F_c/D)', zero: true },
       series,
-      caption: 'Means over runs of the accepted-snapshot averages; error bars: standard error across runs. Lines: weighted least-squares fits a + b γ̇².',
+      caption: 'Means over runs of the accepted-snapshot averages; error bars: standard error across runs. Lines: weighted least-squares fits a + b γ̇².' +
+        (paper ? ` ${PAPER_CAPTION}` : ''),
     });
 
     // log-log: σ − a against γ̇, with the fitted b γ̇²

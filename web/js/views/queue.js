@@ -4,6 +4,7 @@
 import { api, get } from '../api.js';
 import { protocolOf } from '../catalog.js';
 import { errorBox, emptyStoreHtml, scrollTable } from '../common.js';
+import { naDash } from '../footnotes.js';
 import { esc, fmtDate, fmtDuration, isNum } from '../format.js';
 import { cosineDrive } from '../runs.js';
 
@@ -25,22 +26,31 @@ function bar(fractions, wide) {
 
 const pct = (p) => `${(100 * p).toFixed(p < 0.1 && p > 0 ? 1 : 0)} %`;
 
-// Stacked state bar of a sweep; `prog` is the mean progress of its runs (running ones in blue).
-function sweepBar(c, t, prog) {
-  const ended = (c.done || 0) + (c.failed || 0) + (c.cancelled || 0);
+// Stacked state bar of a sweep and its progress: the share of its planned runs that are done, the running ones
+// by their progress (`running`: the sum of their progress, in runs); failed and cancelled runs count nothing.
+// A sweep that ended with cancelled runs says so.
+function sweepBar(c, t, running = 0) {
+  const prog = ((c.done || 0) + running) / t;
+  const open = (c.queued || 0) + (c.running || 0);
+  const cancelled = !open && c.cancelled ? ' <span class="state cancelled" data-sweep-state="cancelled">cancelled</span>' : '';
   return `${bar([['done', (c.done || 0) / t], ['failed', (c.failed || 0) / t], ['cancelled', (c.cancelled || 0) / t],
-    ['running', Math.max(0, prog * t - ended) / t]], true)} <span class="num">${pct(prog)}</span>`;
+    ['running', running / t]], true)} <span class="num" data-progress="${prog}">${pct(prog)}</span>${cancelled}`;
 }
 
-// The mean progress of unfinished sweeps (GET /v1/sweeps/{id}?runs=false), filled in after the first paint.
+// The progress of unfinished sweeps (GET /v1/sweeps/{id}?runs=false), filled in after the first paint. The
+// daemon's `progress` counts every finished run (done, failed, cancelled) as 1 and running ones by their
+// progress; what the running runs add is that less the finished runs.
 async function fillSweepProgress(el, sweeps) {
   const open = sweeps.filter((w) => !w.finished).slice(0, 20);
   const res = await Promise.allSettled(open.map((w) => get(`sweeps/${w.id}`, { runs: 'false' })));
   res.forEach((r, i) => {
     const cell = el.querySelector(`#sweeps-table tr[data-sweep="${CSS.escape(open[i].id)}"] .sweep-progress`);
     if (!cell) return;
-    if (r.status === 'fulfilled' && isNum(r.value.progress)) cell.innerHTML = sweepBar(r.value.counts || {}, r.value.total || 1, r.value.progress);
-    else if (r.status === 'rejected') cell.insertAdjacentHTML('beforeend', ` <span class="err-text">${esc(r.reason.message)}</span>`);
+    if (r.status === 'fulfilled' && isNum(r.value.progress)) {
+      const c = r.value.counts || {}, t = r.value.total || 1;
+      const running = Math.max(0, r.value.progress * t - (c.done || 0) - (c.failed || 0) - (c.cancelled || 0));
+      cell.innerHTML = sweepBar(c, t, running);
+    } else if (r.status === 'rejected') cell.insertAdjacentHTML('beforeend', ` <span class="err-text">${esc(r.reason.message)}</span>`);
   });
 }
 
@@ -92,13 +102,13 @@ function cpuCell(r) {
     const s = (Date.now() - new Date(r.started_at).getTime()) / 1000;
     if (s >= 0) return `<span class="muted" title="wall time since the run started (CPU seconds are reported when it ends)">${fmtDuration(s)} wall</span>`;
   }
-  return '—';
+  return naDash(r.state === 'queued' ? 'not started yet' : 'no CPU time reported for this run');
 }
 
 // How long a run runs: the strain of a shear run, the time of a cosine run (τ).
 function lengthCell(p) {
-  if (protocolOf(p) === 'cosine') return isNum(p.time) ? `<span title="cosine protocol: simulated time">${esc(p.time)} τ</span>` : '—';
-  return isNum(p.strain) ? esc(p.strain) : '—';
+  if (protocolOf(p) === 'cosine') return isNum(p.time) ? `<span title="cosine protocol: simulated time">${esc(p.time)} τ</span>` : naDash('no time in the run\'s parameters');
+  return isNum(p.strain) ? esc(p.strain) : naDash('no strain in the run\'s parameters');
 }
 
 // The time step: a number (τ), or "auto" (chosen by the engine from C and the masses, docs/engine.md), and the
@@ -106,7 +116,7 @@ function lengthCell(p) {
 function dtCell(p) {
   const factor = isNum(p.dt_factor) && p.dt_factor !== 1 ? ` × ${esc(p.dt_factor)}` : '';
   if (p.dt === 'auto') return `<span title="dt chosen by the engine from the contact stiffness and the masses (docs/engine.md)">auto</span>${factor}`;
-  return isNum(p.dt) ? `${esc(p.dt)}${factor}` : '—';
+  return isNum(p.dt) ? `${esc(p.dt)}${factor}` : naDash('no dt in the run\'s parameters');
 }
 
 function runRow(r) {
@@ -125,7 +135,8 @@ function runRow(r) {
     <td class="num" data-col="length">${lengthCell(p)}</td><td class="num" data-col="dt">${dtCell(p)}</td>
     <td><span class="state ${esc(r.state)}">${esc(r.state)}</span>${threads}${waiting}${err}</td>
     <td>${runProgress(r)}</td>
-    <td class="num" data-col="eta">${r.state === 'running' ? fmtDuration(r.eta_seconds) : r.state === 'queued' ? '<span class="muted">queued</span>' : '—'}</td>
+    <td class="num" data-col="eta">${r.state === 'running' ? (isNum(r.eta_seconds) ? fmtDuration(r.eta_seconds) : naDash('no estimate yet: the run has not reported progress'))
+    : r.state === 'queued' ? '<span class="muted">queued</span>' : naDash(`the run has ended (${r.state})`)}</td>
     <td class="num">${cpuCell(r)}</td>
     <td class="num">${fmtDate(r.finished_at || r.started_at || r.created_at)}</td>
     <td>${pointLinks(p, r)}</td>
@@ -166,25 +177,24 @@ export default {
     html += '<h2>Running now</h2>';
     if (running.status === 'rejected') html += errorBox(running.reason, 'running runs');
     else if (!running.value.runs.length) html += '<p class="muted">Nothing is running.</p>';
-    else html += scrollTable(`<table class="compact" id="running-table"><thead>${RUN_HEAD}</thead><tbody>${running.value.runs.map(runRow).join('')}</tbody></table>`);
+    else html += scrollTable(`<table class="compact fit" id="running-table"><thead>${RUN_HEAD}</thead><tbody>${running.value.runs.map(runRow).join('')}</tbody></table>`);
 
     // Sweeps
     html += '<h2>Sweeps</h2>';
     if (sweeps.status === 'rejected') html += errorBox(sweeps.reason, 'sweeps');
     else if (!sweeps.value.sweeps.length) html += '<p class="muted">No sweeps. Single runs appear in the run table below.</p>';
     else {
-      html += `<div class="table-scroll"><table class="compact" id="sweeps-table"><thead><tr><th>sweep</th><th>created</th><th>grid</th><th class="num">runs</th>
+      html += `<div class="table-scroll"><table class="compact fit" id="sweeps-table"><thead><tr><th>sweep</th><th>created</th><th>grid</th><th class="num">runs</th>
         <th>progress</th><th>states</th><th></th></tr></thead><tbody>`;
       for (const w of sweeps.value.sweeps) {
         const c = w.counts || {};
         const t = w.total || 1;
-        const prog = ((c.done || 0) + (c.failed || 0) + (c.cancelled || 0)) / t;
         const states = STATES.filter((k) => c[k]).map((k) => `${c[k]} ${k}`).join(', ');
         const req = w.request || {};
         const first = { phi: Array.isArray(req.phi) ? req.phi[0] : req.phi, eps: Array.isArray(req.eps) ? req.eps[0] : req.eps, L: Array.isArray(req.L) ? req.L[0] : req.L ?? 20 };
         html += `<tr data-sweep="${esc(w.id)}"><td class="mono">${esc(w.id)}</td><td class="num">${fmtDate(w.created_at)}</td>
-          <td>${sweepSummary(req)}</td><td class="num">${w.total}</td>
-          <td class="sweep-progress">${sweepBar(c, t, prog)}</td>
+          <td class="wrap">${sweepSummary(req)}</td><td class="num">${w.total}</td>
+          <td class="sweep-progress">${sweepBar(c, t)}</td>
           <td>${esc(states)}</td>
           <td><a href="#/queue?sweep=${esc(w.id)}">runs</a> · <a href="#/collapse?L=${esc(first.L)}">collapse</a> · <a href="#/flow?phi=${esc(first.phi)}&eps=${esc(first.eps)}&L=${esc(first.L)}">flow</a>
           · <a class="export-sweep" href="v1/export?sweep=${encodeURIComponent(w.id)}" download title="GET /v1/export?sweep=${esc(w.id)}: the done runs of the sweep, one row per snapshot">CSV</a>
@@ -205,7 +215,7 @@ export default {
       <button id="runs-next" ${runs.status === 'fulfilled' && runs.value.next_cursor ? '' : 'disabled'}>next →</button></div>`;
     if (runs.status === 'rejected') html += errorBox(runs.reason, 'runs');
     else if (!runs.value.runs.length) html += '<p class="muted">No runs match.</p>';
-    else html += scrollTable(`<table class="compact" id="runs-table"><thead>${RUN_HEAD}</thead><tbody>${runs.value.runs.map(runRow).join('')}</tbody></table>`);
+    else html += scrollTable(`<table class="compact fit" id="runs-table"><thead>${RUN_HEAD}</thead><tbody>${runs.value.runs.map(runRow).join('')}</tbody></table>`);
 
     el.innerHTML = html;
     if (sweeps.status === 'fulfilled') fillSweepProgress(el, sweeps.value.sweeps || []);  // errors go into the cells

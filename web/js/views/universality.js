@@ -3,15 +3,17 @@
 // the critical force, ν_shear from the shear fits where the store has them and the formula Eq. 2 with
 // B = 0.20 and with the fitted B. Beside them the fit of B and a table of the points. For one cosine run of a
 // point: its stripe profile v_y with the fitted A cos(2πx/L), and V and F against time with the arrest marked.
-// GET /v1/universality (every L) and /v1/universality?L=; GET /v1/runs?protocol=cosine&phi=&eps=&L=&state=done;
+// GET /v1/universality (every L) and /v1/universality?L=, each with the run selection; GET /v1/runs?protocol=cosine&phi=&eps=&L=&state=done;
 // GET /v1/runs/{id}/result.
 // URL keys: L (the L shown; absent: every L), phi, eps, pL (the point of the run panel), run, snap.
 import { get } from '../api.js';
 import { errorBox, pendingAt, scrollTable } from '../common.js';
 import { Footnotes } from '../footnotes.js';
-import { esc, fmt, fmtBracket, fmtPM, isNum } from '../format.js';
-import { PALETTE, grid, makePlot } from '../plots.js';
+import { esc, fmt, fmtPM, isNum } from '../format.js';
+import { eq2 } from '../eq2.js';
+import { PALETTE, grid, makePlot, paddedRange } from '../plots.js';
 import { cachedGet, cosineDrive } from '../runs.js';
+import { selectionNote, selectionParams } from '../selection.js';
 
 const STRIPES = 10;  // stripes of width L/10 along x (docs/result-format.md)
 const MARK_COSINE = 'circle', MARK_SHEAR = 'diamond';
@@ -24,7 +26,7 @@ const uniq = (vs) => [...new Set(vs.filter(isNum))].sort((a, b) => a - b);
 
 // One family plot: x is `xKey` of the points, one group per distinct `groupKeys` tuple. Per group ν_cosine
 // (filled circles), ν_shear (open diamonds), Eq. 2 at B_paper (solid) and at the fitted B (dashed); Eq. 2 is
-// ν_theory of each point, which is linear in B, so the fitted-B line is ν_theory · B / B_paper.
+// drawn over the whole x axis (js/eq2.js) with B_paper and with the fitted B.
 function familyPlot(el, doc, { xKey, xLabel, xShort, log, groupKeys, groupLabel, title, width, caption }) {
   const groups = new Map();
   for (const p of doc.points || []) {
@@ -39,7 +41,9 @@ function familyPlot(el, doc, { xKey, xLabel, xShort, log, groupKeys, groupLabel,
   });
   const compact = keys.length > 1;  // several groups: the legend names the groups, the caption the styles
   const scale = isNum(doc.B) && isNum(doc.B_paper) && doc.B_paper !== 0 ? doc.B / doc.B_paper : null;
-  const series = [];
+  const series = [], include = [];
+  const range = paddedRange((doc.points || []).map((p) => p[xKey]), log);
+  const xs = grid(range[0], range[1], 121, log);
   keys.forEach((key, i) => {
     const pts = groups.get(key).filter((p) => isNum(p[xKey])).sort((a, b) => a[xKey] - b[xKey]);
     const color = PALETTE[i % PALETTE.length];
@@ -52,18 +56,21 @@ function familyPlot(el, doc, { xKey, xLabel, xShort, log, groupKeys, groupLabel,
       legend: !compact, x: shear.map((p) => p[xKey]), y: shear.map((p) => p.nu_shear), err: shear.map((p) => p.nu_shear_err) });
     const theory = pts.filter((p) => isNum(p.nu_theory));
     if (theory.length) {
-      series.push({ label: `Eq. 2 (B = ${fmt(doc.B_paper, 3)}), ${name}`, kind: 'line', color, width: 1.2, legend: !compact,
-        x: theory.map((p) => p[xKey]), y: theory.map((p) => p.nu_theory) });
+      // Eq. 2 between the points too: the group's fixed φ, ε with x varied over the whole axis
+      const curve = (B) => xs.map((v) => eq2(xKey === 'phi' ? v : pts[0].phi, xKey === 'eps' ? v : pts[0].eps, B, doc.phi_rcp));
+      include.push(...theory.map((p) => p.nu_theory), ...(scale !== null ? theory.map((p) => p.nu_theory * scale) : []));
+      series.push({ label: `Eq. 2 (B = ${fmt(doc.B_paper, 3)}), ${name}`, kind: 'line', color, width: 1.2, legend: !compact, inRange: false, eq2: true,
+        x: xs, y: curve(doc.B_paper) });
       if (scale !== null) series.push({ label: `Eq. 2 (B = ${fmt(doc.B, 3)}, fitted), ${name}`, kind: 'line', color, width: 1.2, dash: [5, 4],
-        legend: !compact, x: theory.map((p) => p[xKey]), y: theory.map((p) => p.nu_theory * scale) });
+        legend: !compact, inRange: false, x: xs, y: curve(doc.B) });
     }
   });
   const styles = 'Filled circles: ν_cosine = F_c L/(8ε) ± its error; open diamonds: ν_shear (the shear fit\'s γ̇ → 0 value) ± its error; ' +
     `solid lines: Eq. 2 with B = ${fmt(doc.B_paper, 3)}; dashed: Eq. 2 with the fitted B${scale === null ? ' (no fit)' : ` = ${fmt(doc.B, 3)}`}.`;
   makePlot(el, {
     title, width, height: Math.round(Math.min(380, width * 0.66)),
-    x: { label: xLabel, short: xShort, log },
-    y: { label: 'rupture rate ν (per disk per unit strain)', zero: true },
+    x: { label: xLabel, short: xShort, log, range },
+    y: { label: 'rupture rate ν (per disk per unit strain)', zero: true, include },
     series,
     caption: `${styles} ${caption || ''}${series.length ? '' : ' No point has a critical force.'}`,
   });
@@ -97,6 +104,14 @@ function pointReasons(p) {
   return { F_c, nuTheory: find(/^nu_theory/), nuShear, ratio: F_c || find(/no ratio/) || nuShear };
 }
 
+// The sustained bracket F_low – F_high, each bound "—" with why it is missing.
+function sustainedCell(b, notes) {
+  const lo = b?.F_low, hi = b?.F_high;
+  if (!isNum(lo) && !isNum(hi)) return notes.dash('—', 'F sustained: no run held at a fixed force after a ramp at this point');
+  const bound = (v, why) => (isNum(v) ? fmt(v, 3) : notes.dash('—', why));
+  return `${bound(lo, 'F_low: no held force at which a run arrested')} – ${bound(hi, 'F_high: no held force at which no run arrested')}`;
+}
+
 function pointTable(doc, chosen, notes) {
   const rows = (doc.points || []).map((p) => {
     const why = pointReasons(p);
@@ -104,14 +119,14 @@ function pointTable(doc, chosen, notes) {
     const warnings = (p.warnings || []).map((w) => `<li>${esc(w)}</li>`).join('');
     return `<tr data-phi="${p.phi}" data-eps="${p.eps}" data-l="${p.L}"${sel ? ' class="sel"' : ''} style="cursor:pointer" title="show the runs of this point">
       <td class="num">${p.phi}</td><td class="num">${p.eps}</td><td class="num">${p.L}</td>
-      <td class="num">${notes.dash(fmtPM(p.F_c, p.F_c_err), why.F_c)}</td><td class="num">${fmtBracket(p.sustained?.F_low, p.sustained?.F_high)}</td>
+      <td class="num">${notes.dash(fmtPM(p.F_c, p.F_c_err), why.F_c)}</td><td class="num">${sustainedCell(p.sustained, notes)}</td>
       <td class="num">${notes.dash(fmtPM(p.nu_cosine, p.nu_cosine_err), why.F_c)}</td>
       <td class="num" data-col="nu_theory">${notes.dash(fmt(p.nu_theory, 4), why.nuTheory)}</td><td class="num" data-col="nu_shear">${notes.dash(fmtPM(p.nu_shear, p.nu_shear_err), why.nuShear)}</td>
-      <td class="num" data-col="ratio">${notes.dash(fmtPM(p.ratio, p.ratio_err), why.ratio)}</td><td class="num">${esc(p.runs_used ?? '—')}${p.runs && isNum(p.runs.total) ? ` of ${p.runs.total}` : ''}</td>
-      <td>${warnings ? `<ul class="warnings">${warnings}</ul>` : ''}</td></tr>`;
+      <td class="num" data-col="ratio">${notes.dash(fmtPM(p.ratio, p.ratio_err), why.ratio)}</td><td class="num">${isNum(p.runs_used) ? esc(p.runs_used) : notes.dash('—', 'runs used: the document gives no count')}${p.runs && isNum(p.runs.total) ? ` of ${p.runs.total}` : ''}</td>
+      <td class="wrap" data-col="warnings">${warnings ? `<ul class="warnings">${warnings}</ul>` : ''}</td></tr>`;
   }).join('');
   return rows
-    ? scrollTable(`<table class="compact" id="uni-table"><thead><tr><th class="num">φ</th><th class="num">ε</th><th class="num">L (D)</th>
+    ? scrollTable(`<table class="compact fit" id="uni-table"><thead><tr><th class="num">φ</th><th class="num">ε</th><th class="num">L (D)</th>
       <th class="num">F<sub>c</sub> (F<sub>c</sub> units)</th><th class="num" title="sustained: the largest force held after a ramp at which a run arrested – the smallest above it at which none did">F sustained</th><th class="num">ν<sub>cosine</sub></th><th class="num">ν theory</th>
       <th class="num">ν<sub>shear</sub></th><th class="num">ν<sub>cosine</sub>/ν<sub>shear</sub></th><th class="num" title="runs averaged into F_c, of the point's runs">runs</th><th>warnings</th></tr></thead>
       <tbody>${rows}</tbody></table>`) + notes.html()
@@ -257,8 +272,8 @@ function rampsHtml(p) {
 }
 
 // Done cosine runs of a point, ordered by ramp, force and seed.
-async function cosineRunsAt(p) {
-  const page = await get('runs', { protocol: 'cosine', phi: p.phi, eps: p.eps, L: p.L, state: 'done', limit: 1000 });
+async function cosineRunsAt(p, sel) {
+  const page = await get('runs', { ...sel, protocol: 'cosine', phi: p.phi, eps: p.eps, L: p.L, state: 'done', limit: 1000 });
   const runs = page.runs || [];
   const n = (v) => (isNum(v) ? v : -1);
   runs.sort((a, b) => n(a.params.ramp_time) - n(b.params.ramp_time) || n(b.params.force_start) - n(a.params.force_start) ||
@@ -270,7 +285,7 @@ async function runPanel(area, ctx, point, isRefresh) {
   const s = ctx.state;
   let runs;
   try {
-    runs = await cosineRunsAt(point);
+    runs = await cosineRunsAt(point, selectionParams(s, 'universality'));
   } catch (e) {
     area.innerHTML = errorBox(e, `cosine runs at φ = ${point.phi}, ε = ${point.eps}, L = ${point.L}`);
     return;
@@ -330,15 +345,17 @@ export default {
   id: 'universality',
   title: 'Universality',
   selector: [],
+  selection: 'universality',
   live: (ctx) => ctx.active && pendingAt(ctx.catalog, { protocol: 'cosine' }),
 
   async render(el, ctx, isRefresh) {
     const s = ctx.state;
+    const sel = selectionParams(s, 'universality');
     const [allRes, selRes] = await Promise.allSettled([
-      get('universality'),
-      s.L !== undefined ? get('universality', { L: s.L }) : Promise.resolve(null),
+      get('universality', sel),
+      s.L !== undefined ? get('universality', { ...sel, L: s.L }) : Promise.resolve(null),
     ]);
-    let html = '<h2>Universality of the rupture rate: the cosine protocol (paper Fig. 2)</h2>';
+    let html = `<h2>Universality of the rupture rate: the cosine protocol (paper Fig. 2)</h2>${selectionNote(s, 'universality')}`;
     if (allRes.status === 'rejected') {
       const e = allRes.reason;
       el.innerHTML = html + errorBox(e, 'universality') + (e.status === 404
