@@ -172,6 +172,19 @@ test('flow curves: both plots, the fit table with the API values, deep link', as
 test('flow curves: API errors are shown, not swallowed', async () => {
   await open('#/flow?phi=0.7&eps=0.05&L=8&filter=local', '#fit-error');  // the literal reading: nothing to fit
   assert.match(await text('#fit-error'), /too few runs/);
+  // no fit, but the data: each done run's mean stresses (the export's per-run rows) are plotted
+  await page.waitForSelector('#plot-runs .uplot');
+  const rows = (await (await fetch(`${d.base}/v1/export?protocol=shear&phi=0.7&eps=0.05&L=8&per=run&format=jsonl&filter=local`)).text())
+    .trim().split('\n').map((l) => JSON.parse(l));
+  assert.equal(rows.length, 6);
+  assert.equal(await page.locator('#plot-runs .uplot').getAttribute('data-points'), String(3 * rows.length), 'σ_xx, σ_yy, σ_xy of every run');
+  const plotted = await page.evaluate(() => {
+    const u = document.querySelector('#plot-runs').uplot;
+    const out = [];
+    u.series.forEach((s, i) => { if (i && /^σ_xy, one point per run/.test(s.label)) u.data[i].forEach((y, j) => { if (y !== null) out.push([u.data[0][j], y]); }); });
+    return out.sort((a, b) => a[0] - b[0] || a[1] - b[1]);
+  });
+  assert.deepEqual(plotted, rows.map((r) => [r.shear_rate, r.stress_mean_xy]).sort((a, b) => a[0] - b[0] || a[1] - b[1]));
   await open('#/flow?phi=0.5&eps=0.05&L=8', '#view .error');
   assert.match(await text('#view .error'), /404/);
   await shot('flow-error');
@@ -328,6 +341,11 @@ for (const choice of [{ name: 'the default (no filter chosen)', hash: '', api: '
       const want = !sn.judged ? 'skipped' : sn.accepted ? 'accepted' : 'rejected';
       assert.equal(await page.locator(`#snap-table tr[data-index="${sn.index}"]`).getAttribute('data-verdict'), want, `snapshot ${sn.index}`);
     }
+    // the verdict table (a row per snapshot: 150 in the paper's runs) is collapsed until asked for
+    assert.equal(await page.locator('#snap-table').isVisible(), false, 'the verdict table is collapsed');
+    assert.match(await text('#snap-details summary'), new RegExp(`${acc.snapshots.length} rows`));
+    await page.click('#snap-details summary');
+    assert.equal(await page.locator('#snap-table').isVisible(), true, 'a click shows it');
     assert.equal(await page.locator('#sel-filter').inputValue(), acc.filter.mode);
     assert.equal(Number(await page.locator('#sel-threshold').inputValue()), acc.filter.threshold);
     assert.equal(await page.locator('#sel-window').isChecked(), acc.filter.window);
@@ -419,6 +437,28 @@ test('universality: the Fig. 2 families and the B fit from the API, one cosine r
   for (const id of ['#plot-nu-phi', '#plot-nu-eps', '#plot-nu-L'])
     assert.equal(await page.locator(`${id} .uplot`).getAttribute('data-points'), String(markers), id);
   assert.ok((await text('#plot-nu-phi .u-legend')).includes('ε = 0.05'));
+  // Eq. 2 (B of the paper) is a curve over the whole x axis, not a line through the points, and it is the
+  // daemon's nu_theory at every point
+  for (const id of ['#plot-nu-phi', '#plot-nu-eps']) {
+    const curves = await page.evaluate((sel) => {
+      const u = document.querySelector(sel).uplot;
+      return u.series.map((s, i) => ({ s, i })).filter(({ s, i }) => i && /^Eq\. 2 \(B = 0\.2\)/.test(s.label)).map(({ i }) => {
+        const xs = u.data[0].filter((x, j) => u.data[i][j] !== null);
+        return { n: xs.length, first: xs[0], last: xs[xs.length - 1], min: u.scales.x.min, max: u.scales.x.max };
+      });
+    }, id);
+    assert.ok(curves.length >= 1, `${id}: an Eq. 2 curve`);
+    for (const c of curves) {
+      assert.ok(c.n >= 100, `${id}: Eq. 2 drawn at ${c.n} points`);
+      assert.ok(Math.abs(c.first - c.min) <= 1e-9 * Math.abs(c.min) && Math.abs(c.last - c.max) <= 1e-9 * Math.abs(c.max), `${id}: from ${c.first} to ${c.last} on an axis ${c.min}..${c.max}`);
+    }
+  }
+  const atPoints = await page.evaluate(async (doc) => {
+    const { eq2: f } = await import('./js/eq2.js');
+    return doc.points.filter((p) => typeof p.nu_theory === 'number').map((p) => [f(p.phi, p.eps, doc.B_paper, doc.phi_rcp), p.nu_theory]);
+  }, uni);
+  assert.ok(atPoints.length > 0);
+  for (const [page_, daemon] of atPoints) assert.ok(Math.abs(page_ - daemon) <= 1e-9 * Math.abs(daemon), `Eq. 2: page ${page_}, daemon ${daemon}`);
   assert.equal(await page.locator('#plot-nu-eps .uplot').getAttribute('data-xlabel'), 'capillary energy ε (F_c D)');
   // the fit beside the paper's, and every point's numbers as the API gives them
   assert.ok((await text('#uni-B-paper')).includes(fmtPM(uni.B_paper, uni.B_paper_err)));
@@ -549,6 +589,12 @@ test('queue: a whole sweep is cancelled and retried from its row', async () => {
   await page.waitForFunction((id) => /3 cancelled/.test(document.querySelector(`#sweeps-table tr[data-sweep="${id}"]`)?.innerText || ''), sweep.id);
   assert.equal((await d.api('GET', `/v1/sweeps/${sweep.id}?runs=false`)).counts.cancelled, 3);
   assert.match(await text('#queue-message'), new RegExp(`sweep ${sweep.id}: 3 runs cancelled`));
+  // progress counts the done runs of the planned ones: a cancelled sweep is not at 100 %, and says it is cancelled
+  const after = await d.api('GET', `/v1/sweeps/${sweep.id}?runs=false`);
+  const progress = Number(await row().locator('.sweep-progress [data-progress]').getAttribute('data-progress'));
+  assert.equal(progress, (after.counts.done || 0) / after.total);
+  assert.doesNotMatch(await row().locator('.sweep-progress').innerText(), /100 %/);
+  assert.equal(await row().locator('[data-sweep-state=cancelled]').count(), 1, 'labelled cancelled');
   await row().locator('button[data-action=retry-sweep]').click();
   await page.waitForFunction((id) => !/cancelled/.test(document.querySelector(`#sweeps-table tr[data-sweep="${id}"]`)?.innerText || 'cancelled'), sweep.id);
   const again = (await d.api('GET', `/v1/sweeps/${sweep.id}?runs=false`)).counts;
@@ -759,6 +805,188 @@ test('collapse and shear bands at five capillary energies: a series and a colour
   await shot('bands-five-eps');
 });
 
+// Run selection: two option sets at one point (strain 1 and 1.5 at φ 0.7, ε 0.05, L 9) and six runs at the paper's
+// point (φ 0.78, ε 0.05, L 20).
+const SETS = [1, 1.5].map((strain) => ({ phi: [0.7], eps: [0.05], shear_rate: [0.05, 0.1, 0.2], seeds: [1, 2], ...TINY, L: 9, strain }));
+const PAPER_POINT = { phi: [0.78], eps: [0.05], shear_rate: [0.05, 0.1, 0.2], seeds: [1, 2], ...TINY, L: 20 };
+let setSweeps = [];
+
+// The run filters an analysis route takes, as the daemon's OpenAPI document lists them: the query parameters
+// that the route and GET /v1/runs both take, but for the point.
+async function runFilterNames(route) {
+  const doc = await d.api('GET', '/v1/openapi.json');
+  const names = (path) => doc.paths[path].get.parameters.filter((q) => q.in === 'query').map((q) => q.name);
+  const runs = new Set(names('/v1/runs'));
+  return names(`/v1/${route}`).filter((n) => runs.has(n) && !['phi', 'eps', 'L'].includes(n));
+}
+
+test('run selection: the filters are the daemon\'s, the chosen runs go into the query and are shown; a fit\'s option sets can be picked', async () => {
+  setSweeps = [];
+  for (const body of [...SETS, PAPER_POINT]) setSweeps.push((await d.api('POST', '/v1/sweeps', body)).id);
+  for (const id of setSweeps)
+    await d.waitFor(async () => (await d.api('GET', `/v1/sweeps/${id}?runs=false`)).finished, `sweep ${id} to finish`, 180000);
+  await page.goto('about:blank');  // a fresh load: the run catalog knows L = 9 and 20
+  const base = `#/flow?phi=0.7&eps=0.05&L=9&${FILTER}`;
+  let from = analysisRequests.length;
+  await open(base, '#fit-table');
+  assert.deepEqual(await page.locator('#sel-run-name option').evaluateAll((os) => os.map((o) => o.value)), await runFilterNames('fits'));
+  assert.match(await text('#selection-shown'), /every done run/);
+  // the runs came in two option sets: the page offers each, with its run count
+  const buttons = page.locator('#option-sets button[data-options]');
+  assert.equal(await buttons.count(), 2);
+  assert.deepEqual((await buttons.allInnerTexts()).map((t) => t.trim()).sort(), ['strain = 1 (6 runs)', 'strain = 1.5 (6 runs)']);
+  from = analysisRequests.length;
+  await page.locator('#option-sets button', { hasText: 'strain = 1.5' }).click();
+  await page.waitForFunction(() => location.hash.includes('r.strain=1.5') && document.getElementById('view').dataset.ready === '1' && !!document.getElementById('fit-table'));
+  const fits = requestsSince(from).filter((r) => r.path === '/v1/fits');
+  assert.ok(fits.length && fits.every((r) => r.q.get('strain') === '1.5'), fits.map((r) => `${r.path}?${r.q}`).join(' '));
+  const fit15 = await d.api('GET', `/v1/fits?phi=0.7&eps=0.05&L=9&${API_FILTER}&strain=1.5`);
+  assert.equal(fit15.runs.used, 6);
+  assert.ok((await text('#fit-table tr[data-component=xy]')).includes(fmtPM(fit15.components.xy.a, fit15.components.xy.a_err)));
+  assert.match(await text('#selection-shown'), /only those with strain = 1\.5/);
+  assert.equal(await page.locator('#option-sets').count(), 0, 'one option set left: nothing to pick');
+  await shot('flow-selection');
+
+  // the control: drop the filter, select a sweep instead
+  await page.click('#sel-runs-chips button[data-remove=strain]');
+  await page.waitForFunction(() => !location.hash.includes('r.strain') && document.getElementById('view').dataset.ready === '1');
+  await page.selectOption('#sel-run-name', 'sweep');
+  await page.fill('#sel-run-value', setSweeps[0]);
+  from = analysisRequests.length;
+  await page.click('#sel-run-add');
+  await page.waitForFunction((id) => location.hash.includes(`r.sweep=${id}`) && document.getElementById('view').dataset.ready === '1' && !!document.getElementById('fit-table'), setSweeps[0]);
+  const sweepFits = requestsSince(from).filter((r) => r.path === '/v1/fits');
+  assert.ok(sweepFits.length && sweepFits.every((r) => r.q.get('sweep') === setSweeps[0]), sweepFits.map((r) => `${r.path}?${r.q}`).join(' '));
+  const fitSweep = await d.api('GET', `/v1/fits?phi=0.7&eps=0.05&L=9&${API_FILTER}&sweep=${setSweeps[0]}`);
+  assert.ok((await text('#sigma-a')).includes(fmtPM(fitSweep.sigma_a, fitSweep.sigma_a_err)));
+  assert.match(await text('#selection-shown'), new RegExp(`sweep = ${setSweeps[0]}`));
+  assert.match(await text('#sel-runs-chips'), new RegExp(`sweep = ${setSweeps[0]}`));
+
+  // shear bands: the selection goes to /v1/shear-bands and to the run list of the point
+  from = analysisRequests.length;
+  await open(`#/bands?phi=0.7&eps=0.05&L=9&${FILTER}&r.strain=1.5`, '#run-verdict');
+  assert.deepEqual(await page.locator('#sel-run-name option').evaluateAll((os) => os.map((o) => o.value)), await runFilterNames('shear-bands'));
+  const bandReqs = requestsSince(from).filter((r) => r.path === '/v1/shear-bands');
+  assert.ok(bandReqs.length && bandReqs.every((r) => r.q.get('strain') === '1.5'), bandReqs.map((r) => `${r.path}?${r.q}`).join(' '));
+  const picked = (await d.api('GET', '/v1/runs?phi=0.7&eps=0.05&L=9&state=done&strain=1.5')).runs.map((r) => r.id).sort();
+  assert.deepEqual((await page.locator('#run-pick option').evaluateAll((os) => os.map((o) => o.value))).sort(), picked);
+  assert.match(await text('#selection-shown'), /strain = 1\.5/);
+
+  // universality: the cosine sweep only (the held runs of the other sweep are left out)
+  const uniAll = await d.api('GET', '/v1/universality');
+  const uniSel = await d.api('GET', `/v1/universality?sweep=${cosineSweepId}`);
+  const held = (doc) => doc.points.find((p) => p.phi === 0.7 && p.eps === 0.05 && p.L === 6);
+  assert.notDeepEqual(held(uniSel).sustained, held(uniAll).sustained, 'the selection changes the document');
+  await open(`#/universality?r.sweep=${cosineSweepId}`, '#uni-table');
+  assert.deepEqual(await page.locator('#sel-run-name option').evaluateAll((os) => os.map((o) => o.value)), await runFilterNames('universality'));
+  assert.ok((await text('#uni-used')).startsWith(`${uniSel.points_used} of ${uniSel.points.length}`));
+  // without the held runs the point has no sustained bracket, and the page says why
+  assert.equal(held(uniSel).sustained?.F_low ?? null, null);
+  assert.match(await page.locator('#uni-table tr[data-phi="0.7"][data-eps="0.05"][data-l="6"] td:nth-child(5) .na').getAttribute('title'), /no run held/);
+  assert.match(await text('#selection-shown'), new RegExp(`sweep = ${cosineSweepId}`));
+  await shot('universality-selection');
+});
+
+test('option sets: the page reads the fit\'s runs.option_sets when the daemon lists them, else groups the runs', async () => {
+  const out = await page.evaluate(async () => {
+    const m = await import('./js/option_sets.js');
+    const listed = m.setsFromFit({ used: 12, option_sets: [{ options: { strain: 1, C: 1e4 }, runs: 7 }, { options: { strain: 2, C: 1e4 }, runs: 5 }] });
+    const today = m.setsFromFit({ used: 12, total: 12 });
+    const grouped = m.setsFromRuns([{ params: { strain: 1, dt: 'auto' } }, { params: { strain: 2, dt: 'auto' } }, { params: { strain: 1, dt: 'auto' } }], ['strain', 'dt']);
+    return { listed, today, grouped, shown: m.distinguishing(listed) };
+  });
+  assert.deepEqual(out.listed, [{ options: { strain: 1, C: 1e4 }, runs: 7 }, { options: { strain: 2, C: 1e4 }, runs: 5 }]);
+  assert.equal(out.today, null, 'today\'s runs block lists no sets: the page groups the runs itself');
+  assert.deepEqual(out.grouped, [{ options: { strain: 1, dt: 'auto' }, runs: 2 }, { options: { strain: 2, dt: 'auto' }, runs: 1 }]);
+  assert.deepEqual(out.shown, [{ options: { strain: 1 }, runs: 7 }, { options: { strain: 2 }, runs: 5 }], 'only the options that differ name a set');
+});
+
+test('the paper\'s a + b γ̇² is drawn at the paper\'s point only, with the coefficients of docs/validation.md', async () => {
+  // the paper's column of docs/validation.md, 1.1: "| σ_xy | 0.09 + 6 γ̇² | …"
+  const md = await readFile(join(WEB_ROOT, '../docs/validation.md'), 'utf8');
+  const want = {};
+  for (const k of ['xx', 'yy', 'xy']) {
+    const m = md.match(new RegExp(`^\\| σ_${k} \\| ([0-9.]+) \\+ ([0-9.]+) γ̇² \\|`, 'm'));
+    assert.ok(m, `σ_${k} row in docs/validation.md`);
+    want[k] = { a: Number(m[1]), b: Number(m[2]) };
+  }
+  const paperCurves = () => page.evaluate(() => {
+    const el = document.querySelector('#plot-lin') || document.querySelector('#plot-runs');
+    const u = el.uplot;
+    return u.series.map((s, i) => ({ label: s.label, pts: u.data[0].map((x, j) => [x, u.data[i][j]]).filter(([, y]) => y !== null) }))
+      .filter((c) => /^paper: /.test(c.label));
+  });
+  await open(`#/flow?phi=0.78&eps=0.05&L=20&${FILTER}`, '#plot-lin .uplot, #plot-runs .uplot');
+  await page.waitForSelector('#plot-lin .uplot, #plot-runs .uplot');
+  const curves = await paperCurves();
+  assert.deepEqual(curves.map((c) => c.label), ['xx', 'yy', 'xy'].map((k) => `paper: σ_${k} = ${want[k].a} + ${want[k].b} γ̇²`));
+  for (const [i, k] of ['xx', 'yy', 'xy'].entries()) {
+    assert.ok(curves[i].pts.length >= 50, 'a curve, not a few points');
+    for (const [x, y] of curves[i].pts) assert.ok(Math.abs(y - (want[k].a + want[k].b * x * x)) < 1e-12, `σ_${k} at ${x}`);
+  }
+  await shot('flow-paper');
+  await open(`#/flow?phi=0.7&eps=0.05&L=8&${FILTER}`, '#plot-lin .uplot');
+  assert.deepEqual(await paperCurves(), [], 'no paper curve away from the paper\'s point');
+});
+
+// The "—" of every table in a view: each has its reason as a tooltip (an element with a title) or a footnote marker.
+const dashesWithoutReason = () => page.evaluate(() => {
+  const out = [];
+  for (const td of document.querySelectorAll('#view td')) {
+    const walker = document.createTreeWalker(td, NodeFilter.SHOW_TEXT);
+    for (let n = walker.nextNode(); n; n = walker.nextNode()) {
+      if (!n.textContent.includes('—')) continue;
+      let e = n.parentElement, ok = false;
+      for (; e && e !== td.parentElement; e = e.parentElement) if (e.title || e.dataset.note) { ok = true; break; }
+      if (!ok) out.push(`${td.closest('table')?.id}: ${td.textContent.trim().slice(0, 60)}`);
+    }
+  }
+  return out;
+});
+const legendPlaceholders = () => page.evaluate(() => [...document.querySelectorAll('#view .u-legend .u-value')]
+  .map((v) => v.textContent).filter((t) => /—|--/.test(t)));
+
+const EVERY_VIEW = () => {
+  const run = (q) => d.api('GET', `/v1/runs?${q}&state=done&limit=1`).then((p) => p.runs[0]);
+  return run('phi=0.78&eps=0.05&L=8&shear_rate=0.2').then((r) => [['#/queue', '#runs-table'],
+    [`#/flow?phi=0.7&eps=0.05&L=8&${FILTER}`, '#plot-log .uplot'], ['#/flow?phi=0.7&eps=0.05&L=8&filter=local', '#plot-runs .uplot'],
+    ['#/flow?phi=0.4&eps=0.8&L=6', '#view h2'], [`#/collapse?L=8&${FILTER}`, '#plot-collapse .uplot'], ['#/collapse?L=6', '#view h2'],
+    [`#/bands?phi=0.7&eps=0.05&L=8&${FILTER}`, '#plot-worst .uplot'], [`#/cost?phi=0.78&eps=0.05&L=8&${FILTER}`, '#plot-cost .uplot'],
+    [`#/snapshot?phi=0.78&eps=0.05&L=8&run=${r.id}`, '#snapshot-canvas[data-disks]'], ['#/universality', '#plot-V .uplot']]);
+};
+
+test('every "—" in a table has its reason, and no legend shows a placeholder', async () => {
+  for (const [hash, ready] of await EVERY_VIEW()) {
+    await open(hash, ready);
+    assert.deepEqual(await dashesWithoutReason(), [], `${hash}: every "—" has a reason`);
+    assert.deepEqual(await legendPlaceholders(), [], `${hash}: legend values`);
+  }
+});
+
+// At 1280 × 800 nothing of these is cut off: it lies inside its scrolling box (which does not scroll) and the window.
+test('a 1280 px window: the Herschel–Bulkley column, the universality warnings and the queue\'s links and actions are not cut off', async () => {
+  const cut = (sel) => page.evaluate((s) => [...document.querySelectorAll(s)].map((e) => {
+    const box = e.closest('.table-scroll, .panel') || document.documentElement;
+    const r = e.getBoundingClientRect(), b = box.getBoundingClientRect();
+    return { what: `${s}: ${e.textContent.trim().slice(0, 40)}`, right: r.right, boxRight: b.right, scroll: box.scrollWidth, client: box.clientWidth };
+  }).filter((m) => m.right > Math.min(m.boxRight, innerWidth) + 0.5 || m.scroll > m.client + 1), sel);
+  await page.setViewportSize({ width: 1280, height: 800 });
+  try {
+    await open('#/queue', '#runs-table');
+    const queue = await cut('#sweeps-table td a, #sweeps-table td button, #runs-table td a, #runs-table td button');
+    await open(`#/flow?phi=0.7&eps=0.05&L=8&${FILTER}`, '#fit-table');
+    assert.ok(await page.locator('#fit-table [data-col=hb] .flagged').count(), 'a flagged Herschel–Bulkley fit (the longest cell)');
+    const hb = await cut('#fit-table [data-col=hb], #fit-table [data-col=hb] *');
+    await shot('wide-flow');
+    await open('#/universality', '#uni-table');
+    const uni = await cut('#uni-warnings li, #uni-table [data-col=warnings] li');
+    await shot('wide-universality');
+    assert.deepEqual([...queue, ...hb, ...uni], []);
+  } finally {
+    await page.setViewportSize({ width: 1400, height: 1000 });
+  }
+});
+
 // Every view at a 400 px wide viewport: the page does not scroll sideways (tables scroll in their own box),
 // plots fit their container, and the y axis is wide enough for its tick labels.
 test('a 400 px wide window: no view scrolls sideways, plots and their axis labels fit', async () => {
@@ -782,7 +1010,13 @@ test('a 400 px wide window: no view scrolls sideways, plots and their axis label
           const y = u.axes[1];
           u.ctx.font = y.font[0];
           const widest = Math.max(0, ...(y._values || []).map((l) => u.ctx.measureText(String(l)).width / (devicePixelRatio || 1)));
-          return { id: el.parentElement.id, width: box.width, room: parent.width, right: box.right, ySize: y._size, yNeeds: widest + y.ticks.size };
+          // the y axis title: the whole label, inside the plot's box and no taller than its plotting area
+          const t = el.querySelector('.y-title span'), over = el.querySelector('.u-over').getBoundingClientRect();
+          const tb = t ? t.getBoundingClientRect() : null;
+          const title = tb && { text: t.textContent, want: el.dataset.ylabel, inside: tb.left >= box.left - 0.5 && tb.right <= box.right + 0.5 &&
+            tb.top >= over.top - 0.5 && tb.bottom <= over.bottom + 0.5, box: [tb.left, tb.top, tb.right, tb.bottom], plot: [box.left, over.top, box.right, over.bottom] };
+          return { id: el.parentElement.id, width: box.width, room: parent.width, right: box.right, ySize: y._size, yNeeds: widest + y.ticks.size,
+            ylabel: el.dataset.ylabel, title };
         });
         const tables = [...document.querySelectorAll('#view table:not(.u-legend)')].map((t) => ({ id: t.id, inScroll: !!t.closest('.table-scroll') }));
         return { scrollWidth: root.scrollWidth, plots, tables };
@@ -793,6 +1027,11 @@ test('a 400 px wide window: no view scrolls sideways, plots and their axis label
       for (const p of m.plots) {
         assert.ok(p.width <= p.room + 0.5 && p.right <= 400, `${hash}: plot ${p.id} ${p.width} px in ${p.room} px, right edge ${p.right}`);
         assert.ok(p.ySize >= p.yNeeds, `${hash}: plot ${p.id}'s y axis ${p.ySize} px for labels needing ${p.yNeeds} px`);
+        if (p.ylabel) {
+          assert.ok(p.title, `${hash}: plot ${p.id} has its y title`);
+          assert.equal(p.title.text, p.title.want, `${hash}: plot ${p.id}: the whole title`);
+          assert.ok(p.title.inside, `${hash}: plot ${p.id}'s y title ${JSON.stringify(p.title.box)} inside ${JSON.stringify(p.title.plot)}`);
+        }
       }
     }
   } finally {
