@@ -1013,8 +1013,13 @@ test('a 400 px wide window: no view scrolls sideways, plots and their axis label
           // the y axis title: the whole label, inside the plot's box and no taller than its plotting area
           const t = el.querySelector('.y-title span'), over = el.querySelector('.u-over').getBoundingClientRect();
           const tb = t ? t.getBoundingClientRect() : null;
-          const title = tb && { text: t.textContent, want: el.dataset.ylabel, inside: tb.left >= box.left - 0.5 && tb.right <= box.right + 0.5 &&
+          let title = tb && { text: t.textContent, want: el.dataset.ylabel, inside: tb.left >= box.left - 0.5 && tb.right <= box.right + 0.5 &&
             tb.top >= over.top - 0.5 && tb.bottom <= over.bottom + 0.5, box: [tb.left, tb.top, tb.right, tb.bottom], plot: [box.left, over.top, box.right, over.bottom] };
+          if (!t && y.label) {  // a title drawn on the canvas: its length along the axis against the plotting area's height
+            u.ctx.font = y.labelFont[0];
+            const length = u.ctx.measureText(String(y.label)).width / (devicePixelRatio || 1);
+            title = { text: String(y.label), want: el.dataset.ylabel, inside: length <= over.height + 0.5, box: [`canvas text ${length} px long`], plot: [`${over.height} px high`] };
+          }
           return { id: el.parentElement.id, width: box.width, room: parent.width, right: box.right, ySize: y._size, yNeeds: widest + y.ticks.size,
             ylabel: el.dataset.ylabel, title };
         });

@@ -151,7 +151,6 @@ function renderRunSelection(names, s) {
   const current = pick.value;
   pick.innerHTML = names.map((n) => `<option value="${esc(n.name)}" title="${esc(n.description)}">${esc(n.name)}</option>`).join('');
   if (taken.has(current)) pick.value = current;
-  fillRunValues(names);
 }
 
 // Suggestions for the value field: the choices of an enumerated filter, the newest sweeps or studies.
@@ -175,7 +174,10 @@ function wireRunSelection() {
     apply({ ...selectionOf(app.state), [name]: value });
   };
   $('sel-run-value').onkeydown = (e) => { if (e.key === 'Enter') $('sel-run-add').click(); };
-  $('sel-run-name').onchange = () => fillRunValues(SELECTION_NAMES[VIEWS[app.state.view].selection] || []);
+  // suggestions are read when the value field is about to be used, not on every render
+  const suggest = () => fillRunValues(SELECTION_NAMES[VIEWS[app.state.view].selection] || []);
+  $('sel-run-name').onchange = suggest;
+  $('sel-run-value').onfocus = suggest;
   $('sel-runs-chips').onclick = (e) => {
     const b = e.target.closest('button[data-remove]');
     if (b) apply({ ...selectionOf(app.state), [b.dataset.remove]: undefined });

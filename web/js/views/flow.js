@@ -107,17 +107,17 @@ export function exportLinks(s) {
     <a id="export-point-runs" href="${esc(q('run'))}" download>per run</a>`;
 }
 
-const PAPER_CAPTION = 'Dotted: the paper\'s fits at this point (φ = 0.78, ε = 0.05, L = 20; docs/validation.md).';
+const PAPER_CAPTION = 'Dotted: the paper\'s fits at this point (docs/validation.md, 1.1).';
 
 // The paper's a + b γ̇² per shown component over `xs`, dotted (none away from the paper's point).
 function paperSeries(paper, xs) {
   if (!paper) return [];
   return SHOWN.filter((k) => paper[k]).map((k) => ({ label: `paper: ${NAME[k]} = ${paper[k].a} + ${paper[k].b} γ̇²`, kind: 'line',
-    color: COMPONENT_COLORS[k], width: 1.2, dash: [2, 3], paper: true, x: xs, y: xs.map((g) => paper[k].a + paper[k].b * g * g) }));
+    color: COMPONENT_COLORS[k], width: 1.2, dash: [2, 3], x: xs, y: xs.map((g) => paper[k].a + paper[k].b * g * g) }));
 }
 
-// The option sets of the point's done runs under the selection (js/option_sets.js), or null when the run
-// list cannot be read (the picker is then left out).
+// The option sets of the point's done runs under the selection (js/option_sets.js; of its first 1000 runs), or
+// null when the run list cannot be read (the picker is then left out).
 async function runOptionSets(s, sel) {
   const names = (SELECTION_NAMES.fits || []).map((n) => n.name).filter((n) => n !== 'sweep' && n !== 'study');
   try {

@@ -59,7 +59,7 @@ function familyPlot(el, doc, { xKey, xLabel, xShort, log, groupKeys, groupLabel,
       // Eq. 2 between the points too: the group's fixed φ, ε with x varied over the whole axis
       const curve = (B) => xs.map((v) => eq2(xKey === 'phi' ? v : pts[0].phi, xKey === 'eps' ? v : pts[0].eps, B, doc.phi_rcp));
       include.push(...theory.map((p) => p.nu_theory), ...(scale !== null ? theory.map((p) => p.nu_theory * scale) : []));
-      series.push({ label: `Eq. 2 (B = ${fmt(doc.B_paper, 3)}), ${name}`, kind: 'line', color, width: 1.2, legend: !compact, inRange: false, eq2: true,
+      series.push({ label: `Eq. 2 (B = ${fmt(doc.B_paper, 3)}), ${name}`, kind: 'line', color, width: 1.2, legend: !compact, inRange: false,
         x: xs, y: curve(doc.B_paper) });
       if (scale !== null) series.push({ label: `Eq. 2 (B = ${fmt(doc.B, 3)}, fitted), ${name}`, kind: 'line', color, width: 1.2, dash: [5, 4],
         legend: !compact, inRange: false, x: xs, y: curve(doc.B) });
@@ -109,7 +109,7 @@ function sustainedCell(b, notes) {
   const lo = b?.F_low, hi = b?.F_high;
   if (!isNum(lo) && !isNum(hi)) return notes.dash('—', 'F sustained: no run held at a fixed force after a ramp at this point');
   const bound = (v, why) => (isNum(v) ? fmt(v, 3) : notes.dash('—', why));
-  return `${bound(lo, 'F_low: no held force at which a run arrested')} – ${bound(hi, 'F_high: no held force at which no run arrested')}`;
+  return `${bound(lo, 'F_low: no held force at which a run arrested')} – ${bound(hi, 'F_high: no held force above F_low at which no run arrested')}`;
 }
 
 function pointTable(doc, chosen, notes) {
