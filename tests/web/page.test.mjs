@@ -892,11 +892,13 @@ test('option sets: the page reads the fit\'s runs.option_sets when the daemon li
     const m = await import('./js/option_sets.js');
     const listed = m.setsFromFit({ used: 12, option_sets: [{ options: { strain: 1, C: 1e4 }, runs: 7 }, { options: { strain: 2, C: 1e4 }, runs: 5 }] });
     const today = m.setsFromFit({ used: 12, total: 12 });
+    const flat = m.setsFromFit({ option_sets: [{ strain: 1, count: 3 }, { strain: 2, count: 4 }] });
     const grouped = m.setsFromRuns([{ params: { strain: 1, dt: 'auto' } }, { params: { strain: 2, dt: 'auto' } }, { params: { strain: 1, dt: 'auto' } }], ['strain', 'dt']);
-    return { listed, today, grouped, shown: m.distinguishing(listed) };
+    return { listed, today, flat, grouped, shown: m.distinguishing(listed) };
   });
   assert.deepEqual(out.listed, [{ options: { strain: 1, C: 1e4 }, runs: 7 }, { options: { strain: 2, C: 1e4 }, runs: 5 }]);
   assert.equal(out.today, null, 'today\'s runs block lists no sets: the page groups the runs itself');
+  assert.deepEqual(out.flat, [{ options: { strain: 1 }, runs: 3 }, { options: { strain: 2 }, runs: 4 }], 'entries without an options object');
   assert.deepEqual(out.grouped, [{ options: { strain: 1, dt: 'auto' }, runs: 2 }, { options: { strain: 2, dt: 'auto' }, runs: 1 }]);
   assert.deepEqual(out.shown, [{ options: { strain: 1 }, runs: 7 }, { options: { strain: 2 }, runs: 5 }], 'only the options that differ name a set');
 });

@@ -6,13 +6,17 @@
 // takes as run filters.
 import { esc } from './format.js';
 
-const count = (e) => (typeof e.runs === 'number' ? e.runs : typeof e.count === 'number' ? e.count : null);
+const COUNT_KEYS = ['runs', 'count'];
+const count = (e) => COUNT_KEYS.map((k) => e[k]).find((v) => typeof v === 'number') ?? null;
 
-// The sets of the fit's runs block, or null when the block does not list them.
+// The sets of the fit's runs block, or null when the block does not list them. An entry without an `options`
+// object is read as its option values beside its count.
 export function setsFromFit(runsBlock) {
   const list = runsBlock && runsBlock.option_sets;
   if (!Array.isArray(list)) return null;
-  return list.map((e) => ({ options: { ...(e.options || {}) }, runs: count(e) }));
+  const optionsOf = (e) => (e.options && typeof e.options === 'object' ? { ...e.options }
+    : Object.fromEntries(Object.entries(e).filter(([k]) => !COUNT_KEYS.includes(k))));
+  return list.map((e) => ({ options: optionsOf(e), runs: count(e) }));
 }
 
 // The sets of a list of runs (GET /v1/runs records), by their values of `names`; most runs first.
