@@ -123,7 +123,7 @@ function pointTable(doc, chosen, notes) {
       <td class="num">${notes.dash(fmtPM(p.nu_cosine, p.nu_cosine_err), why.F_c)}</td>
       <td class="num" data-col="nu_theory">${notes.dash(fmt(p.nu_theory, 4), why.nuTheory)}</td><td class="num" data-col="nu_shear">${notes.dash(fmtPM(p.nu_shear, p.nu_shear_err), why.nuShear)}</td>
       <td class="num" data-col="ratio">${notes.dash(fmtPM(p.ratio, p.ratio_err), why.ratio)}</td><td class="num">${isNum(p.runs_used) ? esc(p.runs_used) : notes.dash('—', 'runs used: the document gives no count')}${p.runs && isNum(p.runs.total) ? ` of ${p.runs.total}` : ''}</td>
-      <td class="wrap" data-col="warnings">${warnings ? `<ul class="warnings">${warnings}</ul>` : ''}</td></tr>`;
+      <td class="wrap long" data-col="warnings">${warnings ? `<ul class="warnings">${warnings}</ul>` : ''}</td></tr>`;
   }).join('');
   return rows
     ? scrollTable(`<table class="compact fit" id="uni-table"><thead><tr><th class="num">φ</th><th class="num">ε</th><th class="num">L (D)</th>
