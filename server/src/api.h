@@ -73,6 +73,7 @@ class Api {
   // studies (api_studies.cpp): DELETE ends a running study and cancels its queued and running runs that no
   // sweep or other study has
   HttpResponse submit_study(const HttpRequest& req) const;
+  HttpResponse submit_critical_study(const nlohmann::json& body) const;
   HttpResponse list_studies(const Query& q) const;
   HttpResponse get_study(const std::string& id) const;
   HttpResponse cancel_study(const std::string& id) const;

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -914,7 +915,10 @@ std::pair<StudyRow, std::vector<SubmitOutcome>> Store::create_study(const nlohma
 
 std::optional<std::vector<SubmitOutcome>> Store::add_study_runs(const std::string& id,
                                                                 const std::vector<RunSpec>& specs, int priority,
-                                                                const nlohmann::json& progress) {
+                                                                const nlohmann::json& progress,
+                                                                const std::vector<std::optional<std::string>>& parents) {
+  if (!parents.empty() && parents.size() != specs.size())
+    throw std::invalid_argument("add_study_runs: one parent per spec, or none");
   return with_writer([&](sql::Database& db) -> std::optional<std::vector<SubmitOutcome>> {
     sql::Transaction tx(db);
     auto study = study_on(db, id);
@@ -927,8 +931,9 @@ std::optional<std::vector<SubmitOutcome>> Store::add_study_runs(const std::strin
       if (st->step()) position = st->get_int(0);
     }
     std::vector<SubmitOutcome> runs;
-    for (const auto& spec : specs) {
-      auto r = submit_locked(spec, priority, now);
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const std::string* parent = !parents.empty() && parents[i] ? &*parents[i] : nullptr;
+      auto r = submit_locked(specs[i], priority, now, parent);
       auto link = db.prepare("INSERT OR IGNORE INTO study_runs (study_seq, run_seq, position) VALUES (?, ?, ?)");
       link->bind(1, study->seq).bind(2, r.run.seq).bind(3, position++).run();
       runs.push_back(std::move(r));

@@ -242,9 +242,11 @@ class Store {
                                                                const nlohmann::json& progress,
                                                                const std::vector<RunSpec>& specs, int priority);
   // More runs of a running study and its new progress, in one transaction; nullopt (nothing changed) when the
-  // study is no longer running.
+  // study is no longer running. parents, when given, has one entry per spec: the run it extends (as extend),
+  // or nullopt for a run from step 0.
   std::optional<std::vector<SubmitOutcome>> add_study_runs(const std::string& id, const std::vector<RunSpec>& specs,
-                                                           int priority, const nlohmann::json& progress);
+                                                           int priority, const nlohmann::json& progress,
+                                                           const std::vector<std::optional<std::string>>& parents = {});
   // A running study's progress and, unless state is "running", how it ended. False when it was not running.
   bool update_study(const std::string& id, const std::string& state, const std::string& reason,
                     const nlohmann::json& progress);

@@ -26,10 +26,18 @@ double round_up3(double v) {
 }  // namespace
 
 void admit_study(const StudyRequest& study, const std::vector<RunSpec>& starting, const AdmissionLimits& limits) {
+  admit_study_start(study.budget_cpu_seconds, starting,
+                    std::to_string(study.shear_rates.size()) + " shear rates x " + std::to_string(study.seeds_per_rate) +
+                        " seeds",
+                    "fewer shear rates or seeds, a shorter point.strain, a smaller point.L", limits);
+}
+
+void admit_study_start(double budget_cpu_seconds, const std::vector<RunSpec>& starting, const std::string& design_text,
+                       const std::string& smaller, const AdmissionLimits& limits) {
   const double cap = std::min(kStudyBudgetRange.hi, limits.max_sweep_cpu_seconds);
   const std::string budget_allowed = "(0, " + format_number(cap) + "] CPU-seconds";
-  if (study.budget_cpu_seconds > limits.max_sweep_cpu_seconds)
-    throw unprocessable("budget.cpu_seconds = " + format_number(study.budget_cpu_seconds) +
+  if (budget_cpu_seconds > limits.max_sweep_cpu_seconds)
+    throw unprocessable("budget.cpu_seconds = " + format_number(budget_cpu_seconds) +
                             " is more than this daemon's limit of " + format_number(limits.max_sweep_cpu_seconds) +
                             " CPU-seconds for a sweep (--max-sweep-cpu), which also caps a study",
                         "budget.cpu_seconds", budget_allowed);
@@ -40,14 +48,11 @@ void admit_study(const StudyRequest& study, const std::vector<RunSpec>& starting
   }
   double design = 0;
   for (const auto& s : starting) design += estimate_cost(s).cpu_seconds;
-  if (design > study.budget_cpu_seconds) {
+  if (design > budget_cpu_seconds) {
     const double least = round_up3(design);
-    throw unprocessable("the starting design (" + std::to_string(study.shear_rates.size()) + " shear rates x " +
-                            std::to_string(study.seeds_per_rate) + " seeds) is estimated to need " +
-                            format_number(design, 3) + " CPU-seconds, more than the budget of " +
-                            format_number(study.budget_cpu_seconds) +
-                            "; raise budget.cpu_seconds or make the design smaller (fewer shear rates or seeds, "
-                            "a shorter point.strain, a smaller point.L)",
+    throw unprocessable("the starting design (" + design_text + ") is estimated to need " + format_number(design, 3) +
+                            " CPU-seconds, more than the budget of " + format_number(budget_cpu_seconds) +
+                            "; raise budget.cpu_seconds or make the design smaller (" + smaller + ")",
                         "budget.cpu_seconds",
                         least <= cap ? "[" + format_number(least) + ", " + format_number(cap) +
                                            "] CPU-seconds for this starting design"

@@ -120,9 +120,27 @@ std::optional<analysis::RunDigest> StudyManager::digest_of(const std::string& ru
   return d;
 }
 
+std::optional<std::string> StudyManager::batch_refusal(const std::vector<RunRow>& runs,
+                                                       const std::vector<RunSpec>& added) const {
+  std::vector<RunSpec> so_far;
+  try {
+    for (const auto& r : runs)
+      if (r.state != RunState::Cancelled) so_far.push_back(run_spec_from_json(r.params));
+    admit_study_batch(so_far, added, admission_);
+  } catch (const ApiError& e) {
+    return "the next " + std::to_string(added.size()) +
+           " runs are refused by the daemon's admission limits for the study's " +
+           std::to_string(so_far.size() + added.size()) + " runs in all: " + e.detail();
+  } catch (const ValidationError& e) {
+    return "a run of the study does not validate: " + std::string(e.what());
+  }
+  return std::nullopt;
+}
+
 void StudyManager::plan(const std::string& id) {
   const auto row = store_.get_study(id);
   if (!row || row->state != "running") return;
+  if (study_kind_of(row->request) == StudyKind::CriticalForce) return plan_critical(*row);
   const StudyRequest req = study_request_from_json(row->request);
   const auto runs = store_.study_runs(id);
   std::map<double, analysis::StudyRate> by_rate;
@@ -189,7 +207,7 @@ void StudyManager::plan(const std::string& id) {
 
   // The batch, and the study's runs so far with it admitted as one sweep; a refusal ends the study (its runs
   // in flight finish as ordinary runs).
-  std::vector<RunSpec> specs, so_far;
+  std::vector<RunSpec> specs;
   nlohmann::json planned = nlohmann::json::array();  // the batch's decisions, recorded once it is admitted
   try {
     for (const auto& a : plan.actions) {
@@ -203,16 +221,10 @@ void StudyManager::plan(const std::string& id) {
                          {"predicted_err", number_or_null(a.predicted_err)},
                          {"reason", a.reason}});
     }
-    for (const auto& r : runs)
-      if (r.state != RunState::Cancelled) so_far.push_back(run_spec_from_json(r.params));
-    admit_study_batch(so_far, specs, admission_);
-  } catch (const ApiError& e) {
-    return finish("out_of_reach", "the next " + std::to_string(specs.size()) +
-                                      " runs are refused by the daemon's admission limits for the study's " +
-                                      std::to_string(so_far.size() + specs.size()) + " runs in all: " + e.detail());
   } catch (const ValidationError& e) {
     return finish("out_of_reach", "a run of the study does not validate: " + std::string(e.what()));
   }
+  if (auto refused = batch_refusal(runs, specs)) return finish("out_of_reach", *refused);
   for (auto& d : planned) decisions.push_back(std::move(d));
   if (store_.add_study_runs(id, specs, req.priority, progress)) {
     Log::info("study " + id + ": " + std::to_string(specs.size()) + " more runs (" + plan.reason + ")");

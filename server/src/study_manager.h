@@ -6,6 +6,9 @@
 // runs alongside them only when every rate of the design has 3 finished runs). A batch is admitted with the
 // study's runs so far as one sweep (study_admission.h); a refused batch is not added and ends the study
 // out_of_reach, with the admission's reason (its runs in flight finish as ordinary runs).
+// A critical-force study (critical_study_request.h) is planned the same way by its own planner
+// (analysis/critical_study_planner.h), once none of its runs is in flight; its extensions are submitted as
+// POST /v1/runs/{id}/extend submits them.
 // All of a study's state is in the store, so after a restart a running study is planned again from its runs.
 #pragma once
 
@@ -17,12 +20,18 @@
 #include <string>
 #include <thread>
 
+#include <vector>
+
 #include "admission.h"
+#include "run_record.h"
+#include "wetgran/analysis/cosine_digest.h"
 #include "wetgran/analysis/digest.h"
+#include "wetgran/run_spec.h"
 
 namespace wetgran::server {
 
 class Store;
+struct StudyRow;
 class RunQueue;
 
 inline constexpr std::chrono::milliseconds kStudyPoll{500};
@@ -42,6 +51,10 @@ class StudyManager {
 
  private:
   void plan(const std::string& id);
+  void plan_critical(const StudyRow& row);
+  // Why the batch `added` cannot join the study's runs (admission, validation), for its out_of_reach reason;
+  // nullopt when it is admitted.
+  std::optional<std::string> batch_refusal(const std::vector<RunRow>& runs, const std::vector<RunSpec>& added) const;
   // The digest of a done run under the study's filter (cached); nullopt when the result cannot be digested.
   std::optional<analysis::RunDigest> digest_of(const std::string& run_id, const analysis::FilterOptions& filter);
   void loop();
@@ -50,6 +63,7 @@ class StudyManager {
   RunQueue& queue_;
   AdmissionLimits admission_;
   std::map<std::string, std::optional<analysis::RunDigest>> digests_;  // by run id and filter
+  std::map<std::string, std::optional<analysis::CosineDigest>> cosine_digests_;  // by run id
   std::mutex mu_;
   std::condition_variable cv_;
   bool wake_ = true, stopping_ = false;

@@ -4,47 +4,25 @@
 
 #include "api_support.h"
 #include "problem.h"
+#include "study_fields.h"
 #include "wetgran/analysis/analysis_request.h"
 #include "wetgran/parameters/run_parameters.h"
 
 namespace wetgran::server {
-namespace {
-
-const nlohmann::json& object_member(const nlohmann::json& body, const char* key, bool required) {
-  static const nlohmann::json kEmpty = nlohmann::json::object();
-  auto it = body.find(key);
-  if (it == body.end()) {
-    if (required) throw unprocessable(std::string("a study needs '") + key + "' (an object)", key, "an object");
-    return kEmpty;
-  }
-  if (!it->is_object()) throw unprocessable(std::string("'") + key + "' must be an object", key, "an object");
-  return *it;
+StudyKind study_kind_of(const nlohmann::json& body) {
+  const auto it = body.find("kind");
+  if (it == body.end() || *it == kStudyKindSigmaA) return StudyKind::SigmaA;
+  if (*it == kStudyKindCriticalForce) return StudyKind::CriticalForce;
+  throw unprocessable("kind = " + it->dump() + " is not a kind of study", "kind",
+                      "\"" + std::string(kStudyKindSigmaA) + "\" (the default) or \"" + kStudyKindCriticalForce + "\"");
 }
-
-void refuse_unknown(const nlohmann::json& object, const std::string& prefix, std::initializer_list<const char*> known) {
-  for (const auto& item : object.items()) {
-    const std::string& key = item.key();
-    if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; })) {
-      std::string names;
-      for (const char* k : known) names += (names.empty() ? "" : ", ") + std::string(k);
-      throw unprocessable(prefix + key + " is not a field of " + (prefix.empty() ? "a study" : prefix.substr(0, prefix.size() - 1)),
-                          prefix + key, names);
-    }
-  }
-}
-
-double number_in(const nlohmann::json& v, const std::string& field, const FieldRange& range) {
-  if (!v.is_number() || !range.contains(v.get<double>()))
-    throw unprocessable(field + " = " + v.dump() + " is out of range", field, range.text());
-  return v.get<double>();
-}
-
-}  // namespace
 
 StudyRequest study_request_from_json(const nlohmann::json& body) {
-  refuse_unknown(body, "", {"point", "target", "budget", "design", "analysis", "priority"});
+  refuse_unknown_members(body, "", {"kind", "point", "target", "budget", "design", "analysis", "priority"});
+  if (study_kind_of(body) != StudyKind::SigmaA)
+    throw unprocessable("not a sigma_a study", "kind", "\"" + std::string(kStudyKindSigmaA) + "\"");
   StudyRequest s;
-  s.point = object_member(body, "point", true);
+  s.point = study_object_member(body, "point", true);
   if (auto p = s.point.find("protocol"); p != s.point.end() && *p != "shear")
     throw bad_request("a study runs the shear protocol only, not " + p->dump(), "point.protocol", "\"shear\"");
   for (const char* own : {"shear_rate", "seed"})
@@ -53,26 +31,26 @@ StudyRequest study_request_from_json(const nlohmann::json& body) {
                           std::string("point.") + own, "absent; see design.shear_rates, design.seeds_per_rate");
   s.point.erase("protocol");
 
-  const nlohmann::json& target = object_member(body, "target", true);
-  refuse_unknown(target, "target.", {"sigma_a_rel_err", "sigma_a_abs_err"});
+  const nlohmann::json& target = study_object_member(body, "target", true);
+  refuse_unknown_members(target, "target.", {"sigma_a_rel_err", "sigma_a_abs_err"});
   if (target.size() != 1)
     throw unprocessable("target needs exactly one of sigma_a_rel_err, sigma_a_abs_err", "target",
                         "sigma_a_rel_err " + kStudyRelErrRange.text() + " or sigma_a_abs_err " + kStudyAbsErrRange.text());
   if (target.contains("sigma_a_rel_err"))
     s.target = {analysis::StudyTargetKind::Relative,
-                number_in(target["sigma_a_rel_err"], "target.sigma_a_rel_err", kStudyRelErrRange)};
+                study_number_in(target["sigma_a_rel_err"], "target.sigma_a_rel_err", kStudyRelErrRange)};
   else
     s.target = {analysis::StudyTargetKind::Absolute,
-                number_in(target["sigma_a_abs_err"], "target.sigma_a_abs_err", kStudyAbsErrRange)};
+                study_number_in(target["sigma_a_abs_err"], "target.sigma_a_abs_err", kStudyAbsErrRange)};
 
-  const nlohmann::json& budget = object_member(body, "budget", true);
-  refuse_unknown(budget, "budget.", {"cpu_seconds"});
+  const nlohmann::json& budget = study_object_member(body, "budget", true);
+  refuse_unknown_members(budget, "budget.", {"cpu_seconds"});
   if (!budget.contains("cpu_seconds"))
     throw unprocessable("budget needs cpu_seconds", "budget.cpu_seconds", kStudyBudgetRange.text());
-  s.budget_cpu_seconds = number_in(budget["cpu_seconds"], "budget.cpu_seconds", kStudyBudgetRange);
+  s.budget_cpu_seconds = study_number_in(budget["cpu_seconds"], "budget.cpu_seconds", kStudyBudgetRange);
 
-  const nlohmann::json& design = object_member(body, "design", false);
-  refuse_unknown(design, "design.", {"shear_rates", "seeds_per_rate", "first_seed", "strategy"});
+  const nlohmann::json& design = study_object_member(body, "design", false);
+  refuse_unknown_members(design, "design.", {"shear_rates", "seeds_per_rate", "first_seed", "strategy"});
   s.shear_rates = kStudyDefaultRates;
   if (auto it = design.find("shear_rates"); it != design.end()) {
     const std::string allowed = std::to_string(kStudyRatesMin) + " to " + std::to_string(kStudyRatesMax) +
@@ -94,24 +72,10 @@ StudyRequest study_request_from_json(const nlohmann::json& body) {
     if (std::adjacent_find(s.shear_rates.begin(), s.shear_rates.end()) != s.shear_rates.end())
       throw unprocessable("design.shear_rates lists a rate twice", "design.shear_rates", allowed);
   }
-  if (auto it = design.find("seeds_per_rate"); it != design.end()) {
-    const std::string allowed = "integer [" + std::to_string(kStudySeedsMin) + ", " + std::to_string(kStudySeedsMax) + "]";
-    if (!it->is_number_integer() || it->get<long long>() < kStudySeedsMin || it->get<long long>() > kStudySeedsMax)
-      throw unprocessable("design.seeds_per_rate = " + it->dump() + " is out of range", "design.seeds_per_rate", allowed);
-    s.seeds_per_rate = it->get<int>();
-  }
-  if (auto it = design.find("first_seed"); it != design.end()) {
-    const std::string allowed =
-        "integer [" + std::to_string(kStudyFirstSeedMin) + ", " + format_number(double(kStudyFirstSeedMax)) + "]";
-    // A JSON integer is unsigned when parsed from text and signed when built as an int; both are accepted.
-    const bool in_range = it->is_number_unsigned()
-                              ? it->get<std::uint64_t>() <= kStudyFirstSeedMax
-                              : it->is_number_integer() && it->get<long long>() >= 0 &&
-                                    std::uint64_t(it->get<long long>()) <= kStudyFirstSeedMax;
-    if (!in_range)
-      throw unprocessable("design.first_seed = " + it->dump() + " is out of range", "design.first_seed", allowed);
-    s.first_seed = it->is_number_unsigned() ? it->get<std::uint64_t>() : std::uint64_t(it->get<long long>());
-  }
+  if (auto it = design.find("seeds_per_rate"); it != design.end())
+    s.seeds_per_rate = study_int_in(*it, "design.seeds_per_rate", kStudySeedsMin, kStudySeedsMax);
+  if (auto it = design.find("first_seed"); it != design.end())
+    s.first_seed = study_unsigned_in(*it, "design.first_seed", kStudyFirstSeedMax);
   if (auto it = design.find("strategy"); it != design.end()) {
     const auto strategy = it->is_string() ? analysis::study_strategy_from_string(it->get<std::string>()) : std::nullopt;
     if (!strategy)
@@ -125,7 +89,7 @@ StudyRequest study_request_from_json(const nlohmann::json& body) {
                         "design.shear_rates", std::to_string(kStudyUniformRatesMin) + " to " +
                                                   std::to_string(kStudyRatesMax) + " distinct shear rates");
 
-  s.analysis = object_member(body, "analysis", false);
+  s.analysis = study_object_member(body, "analysis", false);
   try {
     s.filter = analysis::fit_options_from(s.analysis).filter;
   } catch (const ValidationError& e) {

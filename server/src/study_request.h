@@ -32,6 +32,14 @@ inline constexpr std::size_t kStudyRatesMin = 2, kStudyRatesMax = 20;  // design
 // The starting design of docs/validation.md and scripts/main-job.sh.
 inline const std::vector<double> kStudyDefaultRates = {0.02, 0.05, 0.1};
 
+// The kinds of study (the request's "kind"): sigma_a (the default) measures sigma_a to a target error;
+// critical_force brackets F_c (critical_study_request.h).
+enum class StudyKind { SigmaA, CriticalForce };
+inline constexpr char kStudyKindSigmaA[] = "sigma_a";
+inline constexpr char kStudyKindCriticalForce[] = "critical_force";
+// Throws ApiError 422 naming "kind" for another value.
+StudyKind study_kind_of(const nlohmann::json& body);
+
 struct StudyRequest {
   nlohmann::json point;  // the run parameters besides shear_rate and seed
   analysis::StudyTarget target;
