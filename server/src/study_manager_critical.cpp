@@ -76,7 +76,7 @@ void StudyManager::plan_critical(const StudyRow& row) {
 
   const auto finish = [&](const std::string& state, const std::string& reason) {
     decisions.push_back({{"cpu_seconds", spent}, {"action", "stop"}, {"state", state}, {"reason", reason}});
-    if (state == "converged") progress["converged_hold"] = plan.estimate.hold;
+    if (plan.verdict == analysis::CriticalVerdict::Met) progress["converged_hold"] = plan.estimate.hold;
     if (store_.update_study(id, state, reason, progress)) Log::info("study " + id + ": " + state + ": " + reason);
   };
   if (plan.verdict != analysis::CriticalVerdict::Running) return finish(analysis::to_string(plan.verdict), plan.reason);

@@ -174,7 +174,7 @@ TEST(CriticalStudyPlanner, RampsThatCannotSetABracketAreOutOfReach) {
 TEST(CriticalStudyPlanner, ConvergesOnTheModelsCriticalForce) {
   Model m;
   const Outcome o = run_study(m, base_input(), 1e6);
-  ASSERT_EQ(o.plan.verdict, wa::CriticalVerdict::Converged) << o.plan.reason;
+  ASSERT_EQ(o.plan.verdict, wa::CriticalVerdict::Met) << o.plan.reason;
   const auto& e = o.plan.estimate;
   ASSERT_TRUE(e.defined);
   // The model's verdicts at the converged hold: the lower end arrests within it, the upper end flows (the
@@ -206,7 +206,7 @@ TEST(CriticalStudyPlanner, SlowArrestsDoubleTheHoldUntilVerdictsSettle) {
   Model m;
   m.delay = [](double F, double fc) { return 20 * fc / (fc - F); };  // 60 tau at 0.75 F_c, 200 tau at 0.9 F_c
   const Outcome o = run_study(m, base_input(), 1e6);
-  ASSERT_EQ(o.plan.verdict, wa::CriticalVerdict::Converged) << o.plan.reason;
+  ASSERT_EQ(o.plan.verdict, wa::CriticalVerdict::Met) << o.plan.reason;
   const auto& e = o.plan.estimate;
   EXPECT_GE(e.hold, 160.0);
   EXPECT_LT(e.lo, 0.05);
@@ -224,7 +224,7 @@ TEST(CriticalStudyPlanner, SeedScatterWidensTheError) {
   Model m;
   m.fc = [](std::uint64_t s) { return 0.04 + 0.005 * double(s % 3); };
   const Outcome o = run_study(m, base_input(), 1e6);
-  ASSERT_EQ(o.plan.verdict, wa::CriticalVerdict::Converged) << o.plan.reason;
+  ASSERT_EQ(o.plan.verdict, wa::CriticalVerdict::Met) << o.plan.reason;
   const auto& e = o.plan.estimate;
   EXPECT_GE(e.seeds_used, 2);
   EXPECT_GT(e.F_c_err, e.half_width);

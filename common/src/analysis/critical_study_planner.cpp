@@ -27,7 +27,7 @@ const char* to_string(CriticalActionKind k) {
 const char* to_string(CriticalVerdict v) {
   switch (v) {
     case CriticalVerdict::Running: return "running";
-    case CriticalVerdict::Converged: return "converged";
+    case CriticalVerdict::Met: return "met";
     case CriticalVerdict::BudgetSpent: return "budget_spent";
     case CriticalVerdict::OutOfReach: return "out_of_reach";
   }
@@ -314,11 +314,18 @@ CriticalPlan plan_critical_study(const CriticalPlanInput& in) {
   }
 
   const auto [lo, hi] = Planner::bracket(forces);
-  // Trajectories whose verdict at H is not known yet, at forces inside the bracket (an open end counts as
-  // unbounded): extend them to H.
-  std::vector<CriticalAction> extend;
+  // Trajectories whose verdict at H is not known yet: extend them to H when they can change the bracket. Those
+  // at forces inside it; with an open end, those at the nearest such force beyond the closed one.
+  std::vector<double> unknown;
   for (const auto& [f, s] : forces) {
     if (s.known() || (lo && f <= *lo) || (hi && f >= *hi)) continue;
+    if (lo && !hi && !unknown.empty()) break;  // the lowest above lo
+    if (hi && !lo) unknown.clear();            // the highest below hi
+    unknown.push_back(f);
+  }
+  std::vector<CriticalAction> extend;
+  for (double f : unknown) {
+    const ForceState& s = forces.at(f);
     for (const auto& t : s.trajectories)
       if (hold_verdict(in.held, t.force, t.seed, H, in.arrest_window) == HoldVerdict::Unknown)
         extend.push_back(p.extension(t, H, force_text(f) + " seed " + std::to_string(t.seed) +
@@ -370,7 +377,7 @@ CriticalPlan plan_critical_study(const CriticalPlanInput& in) {
             hold_verdict(in.held, f, t.seed, H, in.arrest_window))
           changed += (changed.empty() ? "" : ", ") + force_text(f) + " seed " + std::to_string(t.seed);
     if (changed.empty())
-      return stop(CriticalVerdict::Converged,
+      return stop(CriticalVerdict::Met,
                   "relative width " + number(e.rel_width) + " <= target " + number(in.target_rel_width) +
                       ", and no verdict at the bracket's ends changed from hold " + number(H / 2) + " to " +
                       number(H) + " tau");

@@ -22,7 +22,9 @@ struct ForceSurvival {
   int trajectories = 0;
   double observed_to = 0;                          // the shortest observed hold (tau)
   std::vector<std::optional<double>> arrest_times;  // per trajectory, seed order; nullopt: flowing at its end
-  std::vector<SurvivalPoint> curve;                 // starts at (0, 1), a step at each arrest, ends at observed_to
+  // From time 0 (a trajectory that arrested in the ramp before the hold counts as arrested at 0), a step at
+  // each arrest, to observed_to.
+  std::vector<SurvivalPoint> curve;
 };
 
 // Per held force, ascending, from the finished runs that gave a result; a trajectory is read from its run of
