@@ -1,7 +1,8 @@
-// wgclient study create|status|wait|cancel: a study to a target precision of sigma_a within a CPU budget
-// (POST/GET/DELETE /v1/studies; docs/client.md, Studies). create takes the point and the run options as
-// `submit` does (without --shear-rate and --seed: the study chooses them), the target, the budget, an
-// optional starting design and the uniform-shear filter's options; it prints the study id.
+// wgclient study create|status|wait|list|cancel: a study to a target precision of sigma_a, or a bracket of
+// F_c (--kind critical-force), within a CPU budget (POST/GET/DELETE /v1/studies; docs/client.md, Studies).
+// create takes the point and the run options as `submit` does (without --shear-rate and --seed: the study
+// chooses them), the target, the budget, an optional starting design and, for sigma_a, the uniform-shear
+// filter's options; it prints the study id.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "errors.h"
 #include "exit_codes.h"
 #include "range_list.h"
+#include "study_view.h"
 #include "wetgran/cli/parameter_options.h"
 #include "wetgran/parameters/analysis_options.h"
 
@@ -27,44 +29,48 @@ struct StudyOptions {
   std::optional<double> rel_err, abs_err, budget;
   std::optional<std::string> shear_rates;
   std::optional<int> seeds_per_rate;
+  std::string kind = "sigma-a";
+  // critical-force: the target width, the seeds at the bracket's ends and the ramps and first hold.
+  std::optional<double> target_width, ramp_force_start, ramp_time, hold_time, hold_ramp_time;
+  std::optional<int> seeds;
   bool wait = false;
   std::string id;
 };
-
-std::string num(const nlohmann::json& v) {
-  if (!v.is_number()) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v.get<double>());
-  return buf;
-}
-
-// "st1 running  sigma_a 0.1023 +- 0.0031 (target 0.0020)  cpu 41.2 of 600 s  (to target ~310 s)  12 runs"
-std::string progress_line(const nlohmann::json& s) {
-  std::string line = s.value("id", std::string()) + " " + s.value("state", std::string()) + "  sigma_a " +
-                     num(s["sigma_a"]) + " +- " + num(s["sigma_a_err"]) + " (target " + num(s["target_err"]) +
-                     ")  cpu " + num(s["cpu_spent"]) + " of " + num(s["budget_cpu_seconds"]) + " s";
-  if (s.value("state", "") == "running" && s["projected_cpu_to_target"].is_number())
-    line += "  (to target ~" + num(s["projected_cpu_to_target"]) + " s)";
-  if (s.contains("runs")) line += "  " + std::to_string(s["runs"].size()) + " runs";
-  return line;
-}
 
 int report(Context& ctx, const nlohmann::json& s) {
   if (ctx.options.json) {
     ctx.print_json(s);
   } else {
-    ctx.out << progress_line(s) << "\n";
+    ctx.out << study_progress_line(s) << "\n" << survival_table(s);
     if (!s.value("reason", std::string()).empty()) ctx.out << "  " << s["reason"].get<std::string>() << "\n";
   }
   const std::string state = s.value("state", std::string());
   return state == "running" || state == "met" ? kExitOk : kExitFailed;
 }
 
+int submit_and_report(Context& ctx, const StudyOptions& o, const nlohmann::json& body);
+
+// Every study, page by page.
+int list_studies(Context& ctx) {
+  nlohmann::json all = nlohmann::json::array();
+  std::string cursor;
+  do {
+    const nlohmann::json page =
+        ctx.api.get("/v1/studies?limit=1000" + (cursor.empty() ? std::string() : "&cursor=" + percent_encode(cursor)));
+    for (const auto& s : page["studies"]) all.push_back(s);
+    cursor = page["next_cursor"].is_string() ? page["next_cursor"].get<std::string>() : std::string();
+  } while (!cursor.empty());
+  if (ctx.options.json) ctx.print_json(all);
+  else
+    for (const auto& s : all) ctx.out << study_progress_line(s) << "\n";
+  return kExitOk;
+}
+
 int wait_study(Context& ctx, const std::string& id) {
   std::string last;
   for (;;) {
     const nlohmann::json s = ctx.api.get("/v1/studies/" + percent_encode(id));
-    const std::string line = progress_line(s);
+    const std::string line = study_progress_line(s);
     if (line != last && !ctx.options.json) ctx.info(line);
     last = line;
     if (s.value("state", "running") != "running") return report(ctx, s);
@@ -72,10 +78,43 @@ int wait_study(Context& ctx, const std::string& id) {
   }
 }
 
+// The body of a critical-force study: the point, the target width and the design as given.
+nlohmann::json critical_body(StudyOptions& o, nlohmann::json point) {
+  if (o.rel_err || o.abs_err || o.shear_rates || o.seeds_per_rate)
+    throw UsageError("study create --kind critical-force takes --target-width, --seeds and the ramp and hold "
+                     "options, not the sigma_a study's --target-rel-err, --target-abs-err, --shear-rates, "
+                     "--seeds-per-rate");
+  nlohmann::json body = {{"kind", "critical_force"}, {"point", std::move(point)}, {"budget", {{"cpu_seconds", *o.budget}}}};
+  if (o.target_width) body["target"] = {{"bracket_rel_width", *o.target_width}};
+  nlohmann::json design = nlohmann::json::object();
+  if (o.seeds) design["seeds"] = *o.seeds;
+  if (o.ramp_force_start) design["ramp_force_start"] = *o.ramp_force_start;
+  if (o.ramp_time) design["ramp_time"] = *o.ramp_time;
+  if (o.hold_time) design["hold_time"] = *o.hold_time;
+  if (o.hold_ramp_time) design["hold_ramp_time"] = *o.hold_ramp_time;
+  if (!design.empty()) body["design"] = design;
+  return body;
+}
+
 int run_create(Context& ctx, StudyOptions& o) {
+  if (!o.budget) throw UsageError("study create needs --budget-cpu SECONDS");
+  if (o.kind == "critical-force") {
+    nlohmann::json point = nlohmann::json::object();
+    apply_engine_options(o.engine, point);
+    nlohmann::json priority;
+    if (auto p = point.find("priority"); p != point.end()) {
+      priority = *p;
+      point.erase(p);
+    }
+    nlohmann::json body = critical_body(o, std::move(point));
+    if (!priority.is_null()) body["priority"] = priority;
+    return submit_and_report(ctx, o, body);
+  }
+  if (o.target_width || o.seeds || o.ramp_force_start || o.ramp_time || o.hold_time || o.hold_ramp_time)
+    throw UsageError("--target-width, --seeds, --ramp-force-start, --ramp-time, --hold-time and --hold-ramp-time "
+                     "are options of --kind critical-force");
   if (o.rel_err.has_value() == o.abs_err.has_value())
     throw UsageError("study create needs one of --target-rel-err, --target-abs-err");
-  if (!o.budget) throw UsageError("study create needs --budget-cpu SECONDS");
   nlohmann::json point = nlohmann::json::object();
   apply_engine_options(o.engine, point);
   nlohmann::json body;
@@ -99,6 +138,10 @@ int run_create(Context& ctx, StudyOptions& o) {
   } catch (const wetgran::ValidationError& e) {
     throw UsageError(std::string("--") + e.field() + ": " + e.detail() + " (allowed: " + e.allowed() + ")");
   }
+  return submit_and_report(ctx, o, body);
+}
+
+int submit_and_report(Context& ctx, const StudyOptions& o, const nlohmann::json& body) {
   const nlohmann::json s = ctx.api.post("/v1/studies", body);
   const std::string id = s.value("id", std::string());
   if (!o.wait && ctx.options.json) {
@@ -114,10 +157,24 @@ int run_create(Context& ctx, StudyOptions& o) {
 
 Command add_study(CLI::App& app) {
   auto o = std::make_shared<StudyOptions>();
-  CLI::App* cmd = app.add_subcommand("study", "sigma_a at one point to a target precision within a CPU budget");
+  CLI::App* cmd = app.add_subcommand(
+      "study", "sigma_a at one point to a target precision, or the bracket of F_c, within a CPU budget");
   cmd->require_subcommand(1);
   auto* create = cmd->add_subcommand("create", "Start a study; prints its id");
-  add_engine_options(*create, o->engine, {"shear_rate", "seed", "protocol"}, false);
+  // The study chooses the shear rates and seeds, and a critical-force study the forces and times.
+  add_engine_options(*create, o->engine,
+                     {"shear_rate", "seed", "protocol", "force_amplitude", "force_start", "ramp_time", "time", "time_skip"},
+                     false);
+  create->add_option("--kind", o->kind, "sigma-a (default) or critical-force")
+      ->check(CLI::IsMember({"sigma-a", "critical-force"}));
+  create->add_option("--target-width", o->target_width,
+                     "critical-force: the bracket's relative width to reach (default 0.1)");
+  create->add_option("--seeds", o->seeds, "critical-force: seeds at each end of the final bracket (default 3)");
+  create->add_option("--ramp-force-start", o->ramp_force_start,
+                     "critical-force: the range ramp's start force, from which every held run ramps down (F_c)");
+  create->add_option("--ramp-time", o->ramp_time, "critical-force: the range ramp's length (tau)");
+  create->add_option("--hold-time", o->hold_time, "critical-force: the first hold (tau); later holds double it");
+  create->add_option("--hold-ramp-time", o->hold_ramp_time, "critical-force: each held run's ramp (tau)");
   create->add_option("--target-rel-err", o->rel_err, "target error of sigma_a relative to |sigma_a|, e.g. 0.02");
   create->add_option("--target-abs-err", o->abs_err, "target error of sigma_a (F_c/D)");
   create->add_option("--budget-cpu", o->budget, "CPU seconds the study may spend")->required();
@@ -131,10 +188,12 @@ Command add_study(CLI::App& app) {
   status->add_option("id", o->id, "study id")->required();
   auto* wait = cmd->add_subcommand("wait", "Print a progress line until the study ends; exit 1 unless it is met");
   wait->add_option("id", o->id, "study id")->required();
+  auto* list = cmd->add_subcommand("list", "One progress line per study, oldest first");
   auto* cancel = cmd->add_subcommand("cancel", "End the study and cancel its runs that nothing else shares");
   cancel->add_option("id", o->id, "study id")->required();
-  return {cmd, [o, create, status, wait, cancel](Context& ctx) {
+  return {cmd, [o, create, status, wait, list, cancel](Context& ctx) {
             if (create->parsed()) return run_create(ctx, *o);
+            if (list->parsed()) return list_studies(ctx);
             if (status->parsed()) return report(ctx, ctx.api.get("/v1/studies/" + percent_encode(o->id)));
             if (wait->parsed()) return wait_study(ctx, o->id);
             (void)cancel;
