@@ -220,9 +220,36 @@ class Client:
             body["priority"] = priority
         return self._json("POST", "/v1/studies", body=body)
 
+    def critical_force_study(self, point, budget, target_width=None, design=None, priority=None):
+        """POST /v1/studies with kind critical_force: the bracket of F_c at one point within a CPU budget; the
+        daemon plans a range ramp, held runs bisecting the force, seeds at the bracket's ends and longer holds
+        by extension (docs/analysis.md, Critical-force studies). Returns the study document.
+
+        Args:
+            point: dict of phi, eps, L and the cosine protocol's fixed run options (snapshots, arrest_window,
+                ...); no seed, force or time fields.
+            budget: CPU seconds, (0, 1e8] (a number, or {"cpu_seconds": ...}).
+            target_width: optional relative width of the bracket to reach, (0, 1] (default 0.1).
+            design: optional {"seeds", "first_seed", "ramp_force_start", "ramp_time", "hold_time",
+                "hold_ramp_time"}.
+            priority: optional run priority.
+
+        The daemon's checks name the field at fault (ApiError.field, e.g. "design.hold_time").
+        """
+        body = {"kind": "critical_force", "point": point,
+                "budget": budget if isinstance(budget, dict) else {"cpu_seconds": budget}}
+        if target_width is not None:
+            body["target"] = {"bracket_rel_width": target_width}
+        if design is not None:
+            body["design"] = design
+        if priority is not None:
+            body["priority"] = priority
+        return self._json("POST", "/v1/studies", body=body)
+
     def study_status(self, id):
-        """GET /v1/studies/{id}: state, reason, sigma_a, sigma_a_err, target_err, cpu_spent,
-        projected_cpu_to_target, decisions, history (the error-against-CPU curve), counts and runs."""
+        """GET /v1/studies/{id}: kind, state, reason, cpu_spent, decisions, history, counts and runs; a sigma_a
+        study's sigma_a, sigma_a_err, target_err, projected_cpu_to_target, a critical-force study's F_c,
+        F_c_err, bracket, hold, converged_hold and forces (the survival curves)."""
         return self._json("GET", "/v1/studies/" + urllib.parse.quote(id, safe=""))
 
     def studies(self, limit=None, cursor=None):
@@ -251,10 +278,16 @@ class Client:
             doc = self.study_status(id)
             ended = doc["state"] in STUDY_END_STATES
             if progress:
-                err = doc.get("sigma_a_err")
-                line = "%s: sigma_a %s +- %s (target %s), CPU %.3g of %.3g s, %d runs done" % (
-                    doc["state"], _num(doc.get("sigma_a")), _num(err), _num(doc.get("target_err")),
-                    doc.get("cpu_spent") or 0.0, doc.get("budget_cpu_seconds") or 0.0,
+                if doc.get("kind") == "critical_force":
+                    bracket = doc.get("bracket") or {}
+                    value = "F_c %s +- %s, bracket [%s, %s] at hold %s" % (
+                        _num(doc.get("F_c")), _num(doc.get("F_c_err")), _num(bracket.get("lo")),
+                        _num(bracket.get("hi")), _num(doc.get("hold")))
+                else:
+                    value = "sigma_a %s +- %s (target %s)" % (
+                        _num(doc.get("sigma_a")), _num(doc.get("sigma_a_err")), _num(doc.get("target_err")))
+                line = "%s: %s, CPU %.3g of %.3g s, %d runs done" % (
+                    doc["state"], value, doc.get("cpu_spent") or 0.0, doc.get("budget_cpu_seconds") or 0.0,
                     (doc.get("counts") or {}).get("done", 0))
                 sys.stderr.write("\r" + line + ("\n" if ended else ""))
                 sys.stderr.flush()
