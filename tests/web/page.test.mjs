@@ -800,6 +800,47 @@ test('a 400 px wide window: no view scrolls sideways, plots and their axis label
   }
 });
 
+// A critical-force study (docs/api.md, Studies) with a loose target, as tests/server/test_critical_studies.cpp
+// makes one that is met: tiny cosine runs. Chosen from the studies list, its own view shows F_c, the bracket,
+// the bracket's history and a survival curve per held force. (After the 400 px test, which shows the newest
+// study's σ_a curve.)
+const CRITICAL_STUDY = { kind: 'critical_force', point: { phi: 0.8, eps: 0.05, L: 8, snapshots: 5, arrest_window: 5 },
+  target: { bracket_rel_width: 1 }, budget: { cpu_seconds: 1000 },
+  design: { seeds: 2, ramp_force_start: 0.2, ramp_time: 100, hold_time: 40, hold_ramp_time: 20 } };
+
+test('a critical-force study: listed, its bracket history and survival curves drawn', async () => {
+  const created = await d.api('POST', '/v1/studies', CRITICAL_STUDY);
+  await d.waitFor(async () => (await d.api('GET', `/v1/studies/${created.id}`)).state !== 'running', `study ${created.id} to end`, 120000);
+  const s = await d.api('GET', `/v1/studies/${created.id}`);
+  assert.equal(s.state, 'met', s.reason);
+  await open(`#/cost?phi=0.78&eps=0.05&L=8&${FILTER}`, `#studies-table tr[data-study="${created.id}"]`);
+  // reachable from the list: a click on its id
+  await page.click(`#studies-table a[data-study="${created.id}"]`);
+  await page.waitForSelector('#plot-critical-survival .uplot');
+  await page.waitForFunction(() => document.getElementById('view').dataset.ready === '1');
+  assert.equal(await text('#study-state'), 'met');
+  assert.equal(await page.locator(`#studies-table tr[data-study="${created.id}"]`).getAttribute('data-kind'), 'critical_force');
+  assert.ok((await text(`#studies-table tr[data-study="${created.id}"] [data-col=value]`)).includes(fmtPM(s.F_c, s.F_c_err)));
+  assert.ok((await text('#critical-fc')).includes(fmtPM(s.F_c, s.F_c_err)));
+  assert.ok((await text('#critical-bracket')).includes(fmt(s.bracket.lo, 4)));
+  assert.ok((await text('#critical-bracket')).includes(fmt(s.bracket.hi, 4)));
+  assert.equal((await text('#study-decisions tbody tr [data-col=action]')).trim(), 'stop');
+  const plots = await page.evaluate(() => {
+    const read = (sel) => { const u = document.querySelector(sel).uplot; return { labels: u.series.map((x) => x.label), data: u.data }; };
+    return { bracket: read('#plot-critical-bracket'), survival: read('#plot-critical-survival') };
+  });
+  const values = (plot, label) => plot.data[plot.labels.indexOf(label)].map((v, i) => [plot.data[0][i], v]).filter(([, v]) => v !== null);
+  assert.deepEqual(values(plots.bracket, 'lower end (arrests)'), s.history.map((h) => [h.cpu_seconds, h.lo]).sort((a, b) => a[0] - b[0]));
+  assert.deepEqual(values(plots.bracket, 'upper end (flows)'), s.history.map((h) => [h.cpu_seconds, h.hi]).sort((a, b) => a[0] - b[0]));
+  assert.equal(plots.survival.labels.length - 1, s.forces.length, 'a survival curve per held force');
+  for (const f of s.forces) {
+    const label = `F = ${fmt(f.force, 4)} (${f.trajectories})`;
+    assert.ok(plots.survival.labels.includes(label), `${label} in ${plots.survival.labels}`);
+    assert.deepEqual(values(plots.survival, label), f.survival.map((p) => [p.time, p.flowing]));
+  }
+  await shot('cost-critical-study');
+});
+
 test('no uncaught errors in the page, no request leaves the daemon', () => {
   assert.deepEqual(pageErrors, []);
   assert.deepEqual(external, []);

@@ -270,7 +270,8 @@ const linearTickValues = (u, splits) => splits.map((v) => (v === null || v === u
 /**
  * Make a plot in `el` (replacing its content). spec:
  *  { title, width, height, x: {label, log, range, zero}, y: {label, log, range, zero},
- *    series: [{label, kind: 'points'|'line', x, y, err, xerr, color, marker, filled, size, dash, width, legend: false}],
+ *    series: [{label, kind: 'points'|'line', x, y, err, xerr, color, marker, filled, size, dash, width, legend: false,
+ *              step: true (a line: each value held until the next x)}],
  *    bands: [[upperSeriesIdx, lowerSeriesIdx, fill]] (0-based over spec.series),
  *    hlines: [{y, color, dash, label}], vlines: [{x, color, dash, label}], underlay(u, ctx), overlay(u, ctx),
  *    caption, onClick(idx) }
@@ -322,7 +323,7 @@ export function makePlot(el, spec) {
     } else {
       series.push({
         ...base, width: s.width || 1.6, dash: s.dash, spanGaps: true, points: { show: false },
-        fill: s.fill,
+        fill: s.fill, ...(s.step ? { paths: uPlot.paths.stepped({ align: 1 }) } : {}),
       });
     }
   });

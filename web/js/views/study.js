@@ -1,11 +1,13 @@
-// The daemon's target-precision studies (docs/api.md, Studies) inside the error-against-time view: the list
-// (GET /v1/studies) and, for the chosen one (URL: study=ID; else the newest), its error-against-CPU curve
-// history[] on log-log axes with the target error as a horizontal line, its state, σ_a ± err, the CPU spent
-// and the projected further CPU to the target, and its last decisions (GET /v1/studies/{id}).
+// The daemon's studies (docs/api.md, Studies) inside the error-against-time view: the list (GET /v1/studies)
+// and, for the chosen one (URL: study=ID; else the newest), its document (GET /v1/studies/{id}). A sigma_a
+// study: its error-against-CPU curve history[] on log-log axes with the target error as a horizontal line,
+// its state, σ_a ± err, the CPU spent and the projected further CPU to the target, and its last decisions; a
+// critical-force study: critical_study.js.
 import { get } from '../api.js';
 import { errorBox, scrollTable } from '../common.js';
 import { esc, fmt, fmtDuration, fmtPM, isNum } from '../format.js';
 import { makePlot } from '../plots.js';
+import { criticalStudyHtml, drawCriticalStudy } from './critical_study.js';
 
 const LIST_LIMIT = 100;      // studies listed (the first page of GET /v1/studies)
 const LAST_DECISIONS = 6;    // decisions shown, newest first
@@ -16,6 +18,10 @@ export const studyLive = () => shownRunning;
 
 const pointText = (p = {}) => `φ = ${esc(p.phi)}, ε = ${esc(p.eps)}, L = ${esc(p.L)}`;
 const targetText = (t = {}) => (t.kind === 'sigma_a_rel_err' ? `${fmt(100 * t.value, 3)} % of |σ_a|` : `${fmt(t.value, 4)} F_c/D`);
+const critical = (s) => s.kind === 'critical_force';
+// The list's value and target columns: σ_a ± err and its target, or F_c ± err and the bracket's width.
+const valueText = (s) => (critical(s) ? `F<sub>c</sub> ${fmtPM(s.F_c, s.F_c_err)}` : fmtPM(s.sigma_a, s.sigma_a_err));
+const listTargetText = (s) => (critical(s) ? `width ≤ ${fmt(s.target?.bracket_rel_width, 3)}` : targetText(s.target));
 
 export async function renderStudies(el, ctx) {
   let list;
@@ -35,12 +41,12 @@ export async function renderStudies(el, ctx) {
   const chosen = studies.find((s) => s.id === ctx.state.study) || studies[studies.length - 1];
   let rows = '';
   for (const s of studies) {
-    rows += `<tr data-study="${esc(s.id)}"${s.id === chosen.id ? ' class="sel"' : ''}><td><a href="#" data-study="${esc(s.id)}">${esc(s.id)}</a></td>
-      <td>${pointText(s.point)}</td><td data-col="state">${esc(s.state)}</td><td class="num">${fmtPM(s.sigma_a, s.sigma_a_err)}</td>
-      <td class="num">${targetText(s.target)}</td><td class="num">${fmtDuration(s.cpu_spent)} of ${fmtDuration(s.budget_cpu_seconds)}</td></tr>`;
+    rows += `<tr data-study="${esc(s.id)}" data-kind="${esc(s.kind)}"${s.id === chosen.id ? ' class="sel"' : ''}><td><a href="#" data-study="${esc(s.id)}">${esc(s.id)}</a></td>
+      <td>${pointText(s.point)}</td><td data-col="state">${esc(s.state)}</td><td class="num" data-col="value">${valueText(s)}</td>
+      <td class="num">${listTargetText(s)}</td><td class="num">${fmtDuration(s.cpu_spent)} of ${fmtDuration(s.budget_cpu_seconds)}</td></tr>`;
   }
   let html = `<h3>Studies</h3>${scrollTable(`<table class="compact" id="studies-table"><thead><tr><th>study</th><th>point</th><th>state</th>
-    <th class="num">σ<sub>a</sub> (F<sub>c</sub>/D)</th><th class="num">target</th><th class="num">CPU spent of budget</th></tr></thead><tbody>${rows}</tbody></table>`)}`;
+    <th class="num">σ<sub>a</sub> (F<sub>c</sub>/D) or F<sub>c</sub></th><th class="num">target</th><th class="num">CPU spent of budget</th></tr></thead><tbody>${rows}</tbody></table>`)}`;
   if (list.next_cursor) html += `<p class="muted">The first ${studies.length} studies.</p>`;
 
   let s;
@@ -52,6 +58,16 @@ export async function renderStudies(el, ctx) {
     return;
   }
   shownRunning = s.state === 'running';
+  const links = () => el.querySelectorAll('a[data-study]').forEach((a) => a.addEventListener('click', (ev) => {
+    ev.preventDefault();
+    ctx.navigate({ study: a.dataset.study });
+  }));
+  if (critical(s)) {
+    el.innerHTML = html + criticalStudyHtml(s, pointText);
+    links();
+    drawCriticalStudy(el, s, ctx);
+    return;
+  }
   const rel = isNum(s.sigma_a_err) && isNum(s.sigma_a) && s.sigma_a !== 0 ? ` (${fmt((100 * s.sigma_a_err) / Math.abs(s.sigma_a), 3)} %)` : '';
   html += `<h3>Study ${esc(s.id)} at ${pointText(s.point)}</h3><div class="grid2"><div id="plot-study"></div><div class="panel" id="study-panel"><div class="kv">
     <div class="k">state</div><div><b id="study-state">${esc(s.state)}</b>${s.reason ? ` <span class="muted" id="study-reason">— ${esc(s.reason)}</span>` : ''}</div>
@@ -69,10 +85,7 @@ export async function renderStudies(el, ctx) {
     <tbody>${drows}</tbody></table>`) : '<p class="muted">None yet.</p>'}`;
   el.innerHTML = html;
 
-  el.querySelectorAll('a[data-study]').forEach((a) => a.addEventListener('click', (ev) => {
-    ev.preventDefault();
-    ctx.navigate({ study: a.dataset.study });
-  }));
+  links();
   drawCurve(el.querySelector('#plot-study'), s, ctx);
 }
 
