@@ -1,7 +1,8 @@
 // One body of daemon integration tests run against both executors (STYLE.md 4): the local worker pool
 // and Slurm (a real single-node cluster on loopback, scripts/slurm-up.sh). A sweep completes, a cancel
 // reaches the executor, a failing run becomes a failed run with its reason, a daemon killed mid-sweep
-// loses nothing when restarted, and an extended run continues its parent's trajectory. Slurm-only checks:
+// loses nothing when restarted, an extended run continues its parent's trajectory, and a critical-force
+// study is met with its holds extended. Slurm-only checks:
 // spool files are removed after ingest, the cancel reaches Slurm (scancel), a broken worker's exit is the
 // reason, nothing is submitted twice, a task Slurm stops at its time limit is submitted again and a task
 // Slurm requeues runs again, both continuing from their checkpoints with the uninterrupted run's result.
@@ -272,6 +273,39 @@ TEST_P(Executors, ExtendedRunContinuesItsParentsTrajectory) {
   const auto [expected, frame] = fresh(rec["params"]);
   EXPECT_EQ(without_timings(result), expected) << "the child equals the same run from step 0";
   EXPECT_EQ(c.get("/v1/runs/" + child + "/frame").json(), frame) << "the same final frame";
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+// A critical-force study (docs/api.md, Studies) on tiny cosine runs with a loose target, as
+// tests/server/test_critical_studies.cpp makes one that is met: its range ramp, held runs and extensions go
+// through the executor, and each extension continues its parent's trajectory.
+TEST_P(Executors, CriticalForceStudyIsMetWithExtendedHolds) {
+  TempDir dir;
+  Daemon d(dir, args(dir));
+  d.start();
+  auto c = d.client();
+  const nlohmann::json body = {
+      {"kind", "critical_force"},
+      {"point", {{"phi", 0.8}, {"eps", 0.05}, {"L", 8}, {"snapshots", 5}, {"arrest_window", 5}}},
+      {"target", {{"bracket_rel_width", 1.0}}},
+      {"budget", {{"cpu_seconds", 1000}}},
+      {"design", {{"seeds", 2}, {"ramp_force_start", 0.2}, {"ramp_time", 100}, {"hold_time", 40}, {"hold_ramp_time", 20}}}};
+  const Response r = c.post_json("/v1/studies", body);
+  ASSERT_EQ(r.status, 202) << r.body;
+  const std::string id = r.json()["id"];
+  nlohmann::json s;
+  ASSERT_TRUE(wait_for([&] { return (s = c.get("/v1/studies/" + id).json())["state"] != "running"; }, 240s)) << d.log();
+  ASSERT_EQ(s["state"], "met") << s.dump(1) << d.log();
+  int extended = 0;
+  for (const auto& run : s["runs"]) {
+    EXPECT_EQ(run["state"], "done");
+    if (!run["parent"].is_string()) continue;
+    ++extended;
+    EXPECT_EQ(c.get("/v1/runs/" + run["id"].get<std::string>() + "/result").json()["provenance"]["continued_from"],
+              run["parent"])
+        << d.log();
+  }
+  EXPECT_GT(extended, 0) << s.dump(1);
   EXPECT_EQ(d.terminate(), 0);
 }
 
