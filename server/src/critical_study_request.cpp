@@ -57,11 +57,7 @@ CriticalStudyRequest critical_study_request_from_json(const nlohmann::json& body
   if (auto it = target.find("bracket_rel_width"); it != target.end())
     s.target_rel_width = study_number_in(*it, "target.bracket_rel_width", kCriticalWidthRange);
 
-  const nlohmann::json& budget = study_object_member(body, "budget", true);
-  refuse_unknown_members(budget, "budget.", {"cpu_seconds"});
-  if (!budget.contains("cpu_seconds"))
-    throw unprocessable("budget needs cpu_seconds", "budget.cpu_seconds", kStudyBudgetRange.text());
-  s.budget_cpu_seconds = study_number_in(budget["cpu_seconds"], "budget.cpu_seconds", kStudyBudgetRange);
+  s.budget_cpu_seconds = study_budget(body, kStudyBudgetRange);
 
   const nlohmann::json& design = study_object_member(body, "design", false);
   refuse_unknown_members(design, "design.",

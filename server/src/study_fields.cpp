@@ -45,6 +45,14 @@ std::uint64_t study_unsigned_in(const nlohmann::json& v, const std::string& fiel
   return v.is_number_unsigned() ? v.get<std::uint64_t>() : std::uint64_t(v.get<long long>());
 }
 
+double study_budget(const nlohmann::json& body, const FieldRange& range) {
+  const nlohmann::json& budget = study_object_member(body, "budget", true);
+  refuse_unknown_members(budget, "budget.", {"cpu_seconds"});
+  if (!budget.contains("cpu_seconds"))
+    throw unprocessable("budget needs cpu_seconds", "budget.cpu_seconds", range.text());
+  return study_number_in(budget["cpu_seconds"], "budget.cpu_seconds", range);
+}
+
 int study_int_in(const nlohmann::json& v, const std::string& field, int lo, int hi) {
   const std::string allowed = "integer [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)

@@ -21,6 +21,8 @@ void refuse_unknown_members(const nlohmann::json& object, const std::string& pre
 double study_number_in(const nlohmann::json& v, const std::string& field, const FieldRange& range);
 // A non-negative integer up to `max` (a JSON integer parsed from text is unsigned, one built as an int signed).
 std::uint64_t study_unsigned_in(const nlohmann::json& v, const std::string& field, std::uint64_t max);
+// budget.cpu_seconds (required, in `range`).
+double study_budget(const nlohmann::json& body, const FieldRange& range);
 // An integer in [lo, hi].
 int study_int_in(const nlohmann::json& v, const std::string& field, int lo, int hi);
 

@@ -43,11 +43,7 @@ StudyRequest study_request_from_json(const nlohmann::json& body) {
     s.target = {analysis::StudyTargetKind::Absolute,
                 study_number_in(target["sigma_a_abs_err"], "target.sigma_a_abs_err", kStudyAbsErrRange)};
 
-  const nlohmann::json& budget = study_object_member(body, "budget", true);
-  refuse_unknown_members(budget, "budget.", {"cpu_seconds"});
-  if (!budget.contains("cpu_seconds"))
-    throw unprocessable("budget needs cpu_seconds", "budget.cpu_seconds", kStudyBudgetRange.text());
-  s.budget_cpu_seconds = study_number_in(budget["cpu_seconds"], "budget.cpu_seconds", kStudyBudgetRange);
+  s.budget_cpu_seconds = study_budget(body, kStudyBudgetRange);
 
   const nlohmann::json& design = study_object_member(body, "design", false);
   refuse_unknown_members(design, "design.", {"shear_rates", "seeds_per_rate", "first_seed", "strategy"});

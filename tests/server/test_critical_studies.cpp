@@ -224,40 +224,31 @@ TEST(CriticalStudies, RequestErrorsNameTheField) {
     EXPECT_EQ(r.json().value("field", ""), field) << r.body;
     EXPECT_FALSE(r.json().value("allowed", "").empty()) << r.body;
   };
-  auto body = tiny_critical_study(1000);
-  auto bad = body;
-  bad["kind"] = "critical";
-  expect_error(bad, 422, "kind");
-  bad = body;
-  bad["point"]["time"] = 10;
-  expect_error(bad, 422, "point.time");
-  bad = body;
-  bad["point"]["protocol"] = "shear";
-  expect_error(bad, 400, "point.protocol");
-  bad = body;
-  bad["point"]["phi"] = 2;
-  expect_error(bad, 422, "point.phi");
-  bad = body;
-  bad["target"]["bracket_rel_width"] = 2;
-  expect_error(bad, 422, "target.bracket_rel_width");
-  bad = body;
-  bad["design"]["seeds"] = 0;
-  expect_error(bad, 422, "design.seeds");
-  bad = body;
-  bad["design"]["hold_time"] = 5;  // not above the arrest window
-  expect_error(bad, 422, "design.hold_time");
-  bad = body;
-  bad["design"]["ramp_time"] = -1;
-  expect_error(bad, 422, "design.ramp_time");
-  bad = body;
-  bad["design"]["shear_rates"] = {0.1, 0.2};
-  expect_error(bad, 422, "design.shear_rates");
-  bad = body;
-  bad["point"]["snapshots"] = 1;
-  expect_error(bad, 422, "point.snapshots");
-  bad = body;
-  bad["budget"]["cpu_seconds"] = 1e9;
-  expect_error(bad, 422, "budget.cpu_seconds");
+  const nlohmann::json body = tiny_critical_study(1000);
+  struct Bad {
+    const char* pointer;  // JSON pointer into the body
+    nlohmann::json value;
+    int status;
+    const char* field;
+  };
+  const std::vector<Bad> cases = {
+      {"/kind", "critical", 422, "kind"},
+      {"/point/time", 10, 422, "point.time"},
+      {"/point/protocol", "shear", 400, "point.protocol"},
+      {"/point/phi", 2, 422, "point.phi"},
+      {"/point/snapshots", 1, 422, "point.snapshots"},
+      {"/target/bracket_rel_width", 2, 422, "target.bracket_rel_width"},
+      {"/design/seeds", 0, 422, "design.seeds"},
+      {"/design/hold_time", 5, 422, "design.hold_time"},  // not above the arrest window
+      {"/design/ramp_time", -1, 422, "design.ramp_time"},
+      {"/design/shear_rates", {0.1, 0.2}, 422, "design.shear_rates"},
+      {"/budget/cpu_seconds", 1e9, 422, "budget.cpu_seconds"},
+  };
+  for (const auto& b : cases) {
+    nlohmann::json bad = body;
+    bad[nlohmann::json::json_pointer(b.pointer)] = b.value;
+    expect_error(bad, b.status, b.field);
+  }
   EXPECT_TRUE(c.get("/v1/studies").json()["studies"].empty());
   // A sigma_a study says its kind, and takes "kind": "sigma_a".
   nlohmann::json sigma = {{"kind", "sigma_a"},
