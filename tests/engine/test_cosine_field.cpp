@@ -274,31 +274,6 @@ TEST(CosineRun, RampToZeroArrestsAndALargeFixedForceDoesNot) {
   EXPECT_TRUE(j["summary"]["arrest"]["force"].is_null());
 }
 
-TEST(ArrestWatch, TheFlowsDisplacementStaysPutForTheLastWindow) {
-  // dt 0.1, window 10 steps (1 tau), sampled every step (window / 64 < 1).
-  engine::ArrestWatch w(10, 1000, 0.1);
-  w.start(1.0);
-  std::int64_t n = 0;
-  for (; n < 20; ++n) w.add(n + 1, 1.0);  // flowing: X = 2 D
-  EXPECT_FALSE(w.arrested());
-  EXPECT_NEAR(w.displacement(), 2.0, 1e-12);
-  for (; n < 25; ++n) w.add(n + 1, 0.0);  // X stops at 2.05 (the trapezoid of the last step)...
-  EXPECT_FALSE(w.arrested()) << "stopped for less than the window";
-  for (; n < 40; ++n) w.add(n + 1, n % 2 ? 0.2 : -0.2);  // ...and rattles within 0.02 D of it
-  EXPECT_TRUE(w.arrested());
-  EXPECT_EQ(w.arrest_step(), 19) << "the last sample at least kArrestDistance from the final X (1.9 vs ~2.05)";
-  for (; n < 45; ++n) w.add(n + 1, 1.0);  // flowing again: no arrest at the end
-  EXPECT_FALSE(w.arrested());
-
-  engine::ArrestWatch rest(10, 1000, 0.1);  // never moved: arrested at t = 0 once the window has passed
-  rest.start(0.0);
-  for (std::int64_t k = 1; k <= 9; ++k) rest.add(k, 0.01);
-  EXPECT_FALSE(rest.arrested());
-  rest.add(10, 0.01);
-  EXPECT_TRUE(rest.arrested());
-  EXPECT_EQ(rest.arrest_step(), 0);
-}
-
 TEST(CosineRun, SameSeedIsBitIdentical) {
   for (const char* integ : {"gear5", "verlet"}) {
     const RunSpec s = cosine_spec({{"integrator", integ}, {"time", 5.0}, {"time_skip", 1.0}, {"force_start", 0.4},

@@ -1,13 +1,21 @@
 // ArrestWatch: the arrest criterion of the cosine protocol (docs/engine.md, Protocols). The flow is read from
 // the displacement of its cosine mode, X(t) = integral of V dt (D; V the flow amplitude): a flowing state
-// moves X steadily, a jammed one only rattles about a fixed X. The run has arrested when X stayed within
-// kArrestDistance of its final value during at least the last arrest_window of the run; it arrested at t_a,
-// the last time X was that far from its final value (0 when it never was: the packing never flowed). Only the
-// end of the run counts: a packing that pauses while it starts to move, or that stops and is set flowing
-// again by a rising force, has not arrested then. Rupture counts are not used: in this model nothing but a
+// moves X steadily, a jammed one only rattles about a fixed X and slips now and then by a fraction of D.
+// The flow is *sustained* at time t when X moved by at least kFlowDistance during the arrest_window that
+// ends at t (from t = 0 for t shorter than a window): a rate of kFlowDistance / arrest_window. t_f is the
+// last time the flow was sustained; the run has arrested when t_f lies at least one arrest_window before
+// the end of the run, and it arrested at t_a, the first pause after the start of that last sustained window:
+// the first time from which X moves less than kArrestDistance during the next arrest_window *
+// kArrestDistance / kFlowDistance (a rate below the sustained one; 2 tau at the default window). A slip
+// that moves X by less than kFlowDistance within a window does not make the flow sustained, so it moves
+// neither t_f nor t_a; a flow that starts again does. A pause and more flow within the last sustained
+// window read as a stop at that pause. A run in
+// which the flow was never sustained arrested at t_a = 0 (it never flowed) once it lasted a window. Only
+// the end of the run decides: a packing that pauses and flows again, or that stops and is set flowing
+// again by a rising force, has not arrested. Rupture counts are not used: in this model nothing but a
 // rupture dissipates energy, so a jammed packing keeps rattling and breaks a bridge now and then.
 // X is sampled every few steps (at least 64 samples per arrest_window, at most kMaxSamples in a run);
-// t_a is the sample before X came within the distance, so it is resolved to one sample interval.
+// t_a and t_f are resolved to one sample interval.
 #pragma once
 
 #include <algorithm>
@@ -19,7 +27,11 @@
 
 namespace wetgran::engine {
 
-// How far the cosine mode may move in the final arrest_window of an arrested run, in D.
+// The displacement of the cosine mode within one arrest_window above which the flow is sustained (D): a
+// flowing state near F_c moves X by several D per window of the default 20 tau, a jammed packing's slips
+// by 0.1-0.3 D now and then.
+inline constexpr double kFlowDistance = 1.0;
+// What X may move during a pause (D): arrest_window * kArrestDistance / kFlowDistance of time.
 inline constexpr double kArrestDistance = 0.1;
 
 class ArrestWatch {
@@ -53,11 +65,20 @@ class ArrestWatch {
   }
   // The step of t_a as seen up to the last step added, and whether the run has arrested.
   std::int64_t arrest_step() const {
-    for (std::size_t k = x_.size(); k-- > 0;)
-      if (std::abs(X_ - x_[k]) >= kArrestDistance) return steps_[k];
-    return 0;
+    const std::size_t f = last_sustained();
+    if (f == kNone) return 0;
+    const std::int64_t pause = std::max<std::int64_t>(1, std::llround(window_steps_ * kArrestDistance / kFlowDistance));
+    for (std::size_t k = first_at(step_at(f) - window_steps_); k < f; ++k) {
+      const std::size_t m = first_at(step_at(k) + pause);
+      if (m >= samples()) break;
+      if (std::abs(x_at(m) - x_at(k)) < kArrestDistance) return step_at(k);
+    }
+    return step_at(f);
   }
-  bool arrested() const { return last_step_ - arrest_step() >= window_steps_; }
+  bool arrested() const {
+    const std::size_t f = last_sustained();
+    return last_step_ - (f == kNone ? 0 : step_at(f)) >= window_steps_;
+  }
   double displacement() const { return X_; }  // X at the last step added (D)
 
   // Checkpoints: what add() changes (the constructor's arguments come from the run's parameters).
@@ -78,6 +99,29 @@ class ArrestWatch {
   }
 
  private:
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+  // The samples and, after them, the last step added when it is not one (index samples()).
+  std::size_t samples() const { return steps_.size() + (!steps_.empty() && last_step_ > steps_.back() ? 1 : 0); }
+  std::int64_t step_at(std::size_t k) const { return k < steps_.size() ? steps_[k] : last_step_; }
+  double x_at(std::size_t k) const { return k < x_.size() ? x_[k] : X_; }
+  // Whether the flow was sustained at sample k: X moved kFlowDistance since the window's start.
+  // The first sample at or after `step` (samples() when there is none).
+  std::size_t first_at(std::int64_t step) const {
+    const auto j = static_cast<std::size_t>(std::lower_bound(steps_.begin(), steps_.end(), step) - steps_.begin());
+    if (j < steps_.size()) return j;
+    return step <= last_step_ ? steps_.size() : samples();  // the last step added, or none
+  }
+  bool sustained(std::size_t k) const {
+    return std::abs(x_at(k) - x_at(first_at(step_at(k) - window_steps_))) >= kFlowDistance;
+  }
+  // The last sample at which the flow was sustained, kNone when it never was.
+  std::size_t last_sustained() const {
+    for (std::size_t k = samples(); k-- > 0;)
+      if (sustained(k)) return k;
+    return kNone;
+  }
+
   std::int64_t window_steps_ = 1, every_ = 1;
   double dt_ = 0;
   double X_ = 0, V_prev_ = 0;
