@@ -203,7 +203,13 @@ TEST(CriticalForce, TwoSeedsGiveMeanAndStandardError) {
   EXPECT_EQ(c.ramps[0].runs, 2);
   EXPECT_EQ(c.ramps[0].arrested, 2);
   EXPECT_EQ(c.run_ids, (std::vector<std::string>{"r0", "r1"}));
-  EXPECT_TRUE(c.warnings.empty()) << all_warnings(c);
+  // Ramps only: the ramp reading, labelled and said to be a quick estimate.
+  EXPECT_EQ(c.reading, "ramp");
+  EXPECT_NEAR(c.F_c_ramp, 0.32, 1e-15);
+  EXPECT_NEAR(c.F_c_ramp_err, 0.02, 1e-15);
+  EXPECT_DOUBLE_EQ(c.F_c_ramp_rate, 0.3 / 3000);
+  ASSERT_EQ(c.warnings.size(), 1u) << all_warnings(c);
+  EXPECT_TRUE(has_warning(c, "F_c is the ramp reading")) << all_warnings(c);
 }
 
 TEST(CriticalForce, RunsThatNeverFlowedOrNeverArrestedAreCountedAndWarnedNotUsed) {
@@ -322,7 +328,7 @@ TEST(CriticalForce, FailedIncreasingAndFixedForceRunsAreKeptApart) {
   EXPECT_EQ(c.runs.unused, 1);
   EXPECT_EQ(c.runs.fixed_force, 3);
   EXPECT_TRUE(has_warning(c, "1 run did not finish")) << all_warnings(c);
-  EXPECT_TRUE(has_warning(c, "only decreasing ramps")) << all_warnings(c);
+  EXPECT_TRUE(has_warning(c, "have a ramp that does not decrease")) << all_warnings(c);
   ASSERT_EQ(c.fixed_force.size(), 2u);
   EXPECT_DOUBLE_EQ(c.fixed_force[0].force, 0.2);
   EXPECT_EQ(c.fixed_force[0].runs, 1);
@@ -343,7 +349,9 @@ TEST(CriticalForce, NoArrestedRampMeansNoFc) {
   EXPECT_FALSE(c.has_F_c());
   EXPECT_TRUE(std::isnan(c.nu_cosine));
   EXPECT_TRUE(has_warning(c, "no ramp run arrested after flowing")) << all_warnings(c);
-  EXPECT_EQ(*wa::missing_F_c_reason(c), "no ramp run arrested after flowing: F_c is not determined");
+  EXPECT_EQ(*wa::missing_F_c_reason(c),
+            "no run held after a flowing start and no ramp run arrested after flowing: F_c is not determined");
+  EXPECT_EQ(c.reading, "none");
   c = wa::critical_force(digests_of({fixed}));
   EXPECT_TRUE(has_warning(c, "no decreasing-ramp runs")) << all_warnings(c);
 }
@@ -360,7 +368,7 @@ TEST(CriticalForce, AForceHeldAfterARampIsAFixedForceRunFromAFlowingStart) {
   const auto c = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), held, rest}));
   EXPECT_EQ(c.runs.ramp, 1);
   EXPECT_EQ(c.runs.fixed_force, 2);
-  EXPECT_NEAR(c.F_c, 0.2, 1e-15);  // the held run is no ramp measurement
+  EXPECT_NEAR(c.F_c_ramp, 0.2, 1e-15);  // the held run is no ramp measurement
   ASSERT_EQ(c.fixed_force.size(), 2u);
   EXPECT_EQ(c.fixed_force[0].start, "rest");
   EXPECT_EQ(c.fixed_force[1].start, "ramp");
@@ -386,12 +394,14 @@ TEST(CriticalForce, HeldRunsBracketTheSustainingForce) {
   const auto c = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), held_at(0.22, 1, true),
                                                 held_at(0.25, 1, true), held_at(0.25, 2, false), held_at(0.30, 1, false),
                                                 held_at(0.35, 1, false), rest}));
-  EXPECT_NEAR(c.F_c, 0.2, 1e-15);  // F_c stays the ramps' value
+  EXPECT_EQ(c.reading, "sustained");
+  EXPECT_NEAR(c.F_c, 0.275, 1e-15);  // the bracket's midpoint, not the ramp's 0.2
+  EXPECT_NEAR(c.F_c_ramp, 0.2, 1e-15);
   EXPECT_DOUBLE_EQ(c.sustained.F_low, 0.25);   // the largest held force with an arrest
   EXPECT_DOUBLE_EQ(c.sustained.F_high, 0.30);  // the smallest above it with none
   EXPECT_DOUBLE_EQ(c.sustained.nu_low, 0.25 * 18 / (8 * 0.05));
   EXPECT_DOUBLE_EQ(c.sustained.nu_high, 0.30 * 18 / (8 * 0.05));
-  EXPECT_TRUE(has_warning(c, "lies below sustained.F_low = 0.25")) << all_warnings(c);
+  EXPECT_TRUE(has_warning(c, "F_c_ramp = 0.2 of the slowest ramp lies below sustained.F_low = 0.25")) << all_warnings(c);
   const auto back = wa::critical_force_from_json(wa::to_json(c));
   EXPECT_DOUBLE_EQ(back.sustained.F_low, 0.25);
   EXPECT_DOUBLE_EQ(back.sustained.F_high, 0.30);
@@ -407,6 +417,98 @@ TEST(CriticalForce, HeldRunsBracketTheSustainingForce) {
   // No held runs: no bracket.
   const auto e = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), rest}));
   EXPECT_TRUE(std::isnan(e.sustained.F_low) && std::isnan(e.sustained.F_high));
+}
+
+// The Student-t quantiles at 68.27 % coverage in closed form: dof 1 (Cauchy) tan(pi a / 2), dof 2
+// sqrt(2 a^2 / (1 - a^2)), a the coverage.
+constexpr double kCoverage = 0.682689492137;
+double t_dof1() { return std::tan(M_PI * kCoverage / 2); }
+double t_dof2() { return std::sqrt(2 * kCoverage * kCoverage / (1 - kCoverage * kCoverage)); }
+
+TEST(CriticalForce, StudentTFactorsOfFewSeeds) {
+  EXPECT_NEAR(wa::student_t_factor(2), t_dof1(), 1e-9);
+  EXPECT_NEAR(wa::student_t_factor(3), t_dof2(), 1e-9);
+  EXPECT_GT(wa::student_t_factor(30), 1.0);
+  EXPECT_LT(wa::student_t_factor(30), 1.02);
+  EXPECT_TRUE(std::isnan(wa::student_t_factor(1)));
+  const double x[] = {0.30, 0.34};
+  const auto e = wa::mean_with_t_stderr(x);
+  EXPECT_NEAR(e.err, 0.02 * t_dof1(), 1e-12);
+}
+
+TEST(CriticalForce, SustainedErrorCombinesTheSeedsScatterAndTheBracketWidth) {
+  // Seed 1 arrests at 0.20 and flows at 0.22 (midpoint 0.21, half-width 0.01); seed 2 arrests at 0.22 and
+  // flows at 0.24 (0.23, 0.01); seed 3 arrests at 0.22 and flows at 0.26 (0.24, 0.02). Together: the largest
+  // arrest 0.22, the smallest force above it with no arrest 0.24.
+  const auto c = wa::critical_force(digests_of({held_at(0.20, 1, true), held_at(0.22, 1, false), held_at(0.22, 2, true),
+                                                held_at(0.24, 2, false), held_at(0.22, 3, true), held_at(0.26, 3, false),
+                                                synth::ramp_run(1, 0.4, 0.0, 3000, 0.12)}));
+  EXPECT_EQ(c.reading, "sustained");
+  EXPECT_NEAR(c.F_c, 0.23, 1e-15);
+  EXPECT_NEAR(c.sustained.half_width, 0.01, 1e-15);
+  EXPECT_EQ(c.sustained.seeds, 3);
+  const double mean = (0.21 + 0.23 + 0.24) / 3;
+  const double sd = std::sqrt((std::pow(0.21 - mean, 2) + std::pow(0.23 - mean, 2) + std::pow(0.24 - mean, 2)) / 2);
+  const double seed_err = t_dof2() * sd / std::sqrt(3.0);
+  EXPECT_NEAR(c.sustained.seed_err, seed_err, 1e-12);
+  EXPECT_NEAR(c.sustained.half_width_mean, 0.04 / 3, 1e-15);
+  EXPECT_NEAR(c.F_c_err, std::hypot(seed_err, 0.04 / 3), 1e-12);
+  EXPECT_NEAR(c.nu_cosine, 0.23 * 18 / (8 * 0.05), 1e-12);
+  EXPECT_NEAR(c.nu_cosine_err, c.F_c_err * 18 / (8 * 0.05), 1e-12);
+  EXPECT_EQ(c.runs_used, 6);
+  EXPECT_EQ(c.run_ids.size(), 6u);
+  EXPECT_NEAR(c.F_c_ramp, 0.12, 1e-15);  // the ramp stays as the quick estimate
+  EXPECT_FALSE(has_warning(c, "F_c is the ramp reading")) << all_warnings(c);
+  // The same bracket from the function a study calls on its own runs.
+  const auto runs = digests_of({held_at(0.20, 1, true), held_at(0.22, 1, false), held_at(0.22, 2, true),
+                                held_at(0.24, 2, false), held_at(0.22, 3, true), held_at(0.26, 3, false)});
+  const wa::SustainedForce s = wa::sustained_force(runs);
+  EXPECT_NEAR(s.F_c, 0.23, 1e-15);
+  EXPECT_NEAR(s.F_c_err, c.F_c_err, 1e-15);
+  const auto back = wa::critical_force_from_json(wa::to_json(c));
+  EXPECT_EQ(back.reading, "sustained");
+  EXPECT_DOUBLE_EQ(back.sustained.seed_err, c.sustained.seed_err);
+  EXPECT_EQ(back.sustained.seeds, 3);
+}
+
+TEST(CriticalForce, AgreeingSeedsStillCarryTheBracketWidth) {
+  // Two seeds with the same bracket [0.22, 0.24]: no scatter, but the error is the half-width, never 0.
+  const auto two = wa::critical_force(digests_of({held_at(0.22, 1, true), held_at(0.24, 1, false),
+                                                  held_at(0.22, 2, true), held_at(0.24, 2, false)}));
+  EXPECT_NEAR(two.F_c, 0.23, 1e-15);
+  EXPECT_NEAR(two.sustained.seed_err, 0, 1e-15);
+  EXPECT_NEAR(two.F_c_err, 0.01, 1e-15);
+  // One seed: its half-width, with a warning that the scatter is not measured.
+  const auto one = wa::critical_force(digests_of({held_at(0.22, 1, true), held_at(0.26, 1, false)}));
+  EXPECT_NEAR(one.F_c, 0.24, 1e-15);
+  EXPECT_NEAR(one.F_c_err, 0.02, 1e-15);
+  EXPECT_TRUE(has_warning(one, "fewer than 2 seeds")) << all_warnings(one);
+  // Held runs that do not bracket (all flow): no sustained reading; the ramp reading, labelled, takes over.
+  const auto open = wa::critical_force(digests_of({held_at(0.22, 1, false), synth::ramp_run(1, 0.4, 0.0, 3000, 0.15)}));
+  EXPECT_EQ(open.reading, "ramp");
+  EXPECT_NEAR(open.F_c, 0.15, 1e-15);
+  EXPECT_TRUE(std::isnan(open.sustained.F_c));
+}
+
+TEST(CriticalForce, ARampFollowedByAHoldAtItsFinalForceIsStillARamp) {
+  // From 0.1 to 0 over 2000 tau, the run lasts 2100 tau: arrested at t = 1500 tau, F = 0.025.
+  synth::CosineRun r = synth::ramp_run(1, 0.1, 0.0, 2000, 0.025);
+  r.time = 2100;
+  ASSERT_NEAR(r.arrest_time, 1500, 1e-9);
+  synth::CosineRun in_hold = synth::ramp_run(2, 0.1, 0.0, 2000, 0.0);
+  in_hold.time = 2100;
+  in_hold.arrest_time = 2050;  // arrested in the hold, at F = 0: no reading of the ramp
+  const auto c = wa::critical_force(digests_of({r, in_hold}));
+  EXPECT_EQ(c.runs.ramp, 2);
+  EXPECT_EQ(c.runs.fixed_force, 0);
+  ASSERT_EQ(c.ramps.size(), 1u);
+  EXPECT_EQ(c.ramps[0].arrested, 1);
+  EXPECT_EQ(c.ramps[0].arrested_in_hold, 1);
+  EXPECT_EQ(c.reading, "ramp");
+  EXPECT_NEAR(c.F_c, 0.025, 1e-15);
+  EXPECT_NEAR(c.F_c_ramp_rate, 0.1 / 2000, 1e-18);
+  EXPECT_FALSE(has_warning(c, "no decreasing-ramp runs")) << all_warnings(c);
+  EXPECT_TRUE(has_warning(c, "1 run arrested after the ramp, in the hold")) << all_warnings(c);
 }
 
 TEST(CriticalForce, RefusesRunsOfSeveralPointsAndGroupsByPoint) {

@@ -31,6 +31,7 @@ wa::CriticalForce point(double phi, double eps, double L, double nu, double err)
   c.phi = phi;
   c.eps = eps;
   c.L = L;
+  c.reading = wa::kReadingSustained;
   c.F_c = nu * 8 * eps / L;
   c.F_c_err = err * 8 * eps / L;
   c.nu_cosine = nu;
@@ -163,8 +164,10 @@ TEST(Universality, WhichPointsAreListedAndFitted) {
 }
 
 TEST(Universality, FromCosineRunsThroughCriticalForces) {
-  // Ramp runs whose arrest forces are 8 eps B g / L with 3 % seed-to-seed noise: the chain digest ->
-  // critical_force -> universality gives B back.
+  // Per point and seed, runs held after a flowing start on a grid of forces 2 % of F apart; a seed's run
+  // arrests below its own sustaining force F (1 + 0.03 n), F = 8 eps B g / L. The chain digest ->
+  // critical_force (sustained reading) -> universality gives B back. Ramp runs that arrest at half of F
+  // are given too: their reading is kept as F_c_ramp and does not enter B.
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n01(0.0, 1.0);
   const double B_true = 0.25, L = 18;
@@ -172,18 +175,78 @@ TEST(Universality, FromCosineRunsThroughCriticalForces) {
   for (const auto& p : kGrid) {
     const double F = 8 * p.eps * B_true * g_of(p.phi, p.eps) / L;
     std::vector<wa::CosineDigest> runs;
-    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-      synth::CosineRun r = synth::ramp_run(seed, 3 * F, 0.1 * F, 5000, F * (1 + 0.03 * n01(rng)));
-      r.phi = p.phi;
-      r.eps = p.eps;
-      runs.push_back(wa::cosine_digest_from_result(synth::cosine_result(r), std::to_string(seed)));
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const double own = F * (1 + 0.03 * n01(rng));
+      for (int k = -6; k <= 6; ++k) {
+        synth::CosineRun r = synth::ramp_run(seed, 3 * F, F * (1 + 0.02 * k), 100, F * (1 + 0.02 * k));
+        r.time = 2000;
+        r.arrested = r.force_amplitude < own;
+        r.arrest_time = 900;
+        r.phi = p.phi;
+        r.eps = p.eps;
+        runs.push_back(wa::cosine_digest_from_result(synth::cosine_result(r), std::to_string(seed) + "h" + std::to_string(k)));
+      }
+      synth::CosineRun ramp = synth::ramp_run(seed, 3 * F, 0.1 * F, 5000, 0.5 * F * (1 + 0.03 * n01(rng)));
+      ramp.phi = p.phi;
+      ramp.eps = p.eps;
+      runs.push_back(wa::cosine_digest_from_result(synth::cosine_result(ramp), std::to_string(seed)));
     }
     pts.push_back(wa::critical_force(runs));
+    EXPECT_EQ(pts.back().reading, "sustained");
   }
   const auto u = wa::universality(pts);
   EXPECT_EQ(u.points_used, 6);
-  EXPECT_NEAR(u.B, B_true, 4 * u.B_err);
-  EXPECT_LT(u.B_err, 0.01 * B_true);
+  EXPECT_NEAR(u.B, B_true, 4 * u.B_err_scaled);
+  EXPECT_LT(u.B_err_scaled, 0.05 * B_true);
+}
+
+TEST(Universality, OnlySustainedPointsAreFitted) {
+  std::vector<wa::CriticalForce> pts;
+  for (const auto& p : kGrid) pts.push_back(point(p.phi, p.eps, 18, 0.23 * g_of(p.phi, p.eps), 0.05));
+  wa::CriticalForce ramp = point(0.72, 0.05, 18, 0.1 * g_of(0.72, 0.05), 0.001);  // low, tiny error
+  ramp.reading = wa::kReadingRamp;
+  pts.push_back(ramp);
+  const auto u = wa::universality(pts);
+  EXPECT_EQ(u.points.size(), 7u) << "listed";
+  EXPECT_EQ(u.points_used, 6) << "not fitted";
+  EXPECT_NEAR(u.B, 0.23, 1e-12);
+  ASSERT_EQ(u.warnings.size(), 1u);
+  EXPECT_NE(u.warnings[0].find("only the ramp reading"), std::string::npos) << u.warnings[0];
+  EXPECT_NE(u.warnings[0].find("phi = 0.72"), std::string::npos) << u.warnings[0];
+}
+
+TEST(Universality, TheErrorShownIsScaledByChi2DofAboveOne) {
+  // Exact points: chi2_dof = 0, the statistical error is shown.
+  std::vector<wa::CriticalForce> exact;
+  for (const auto& p : kGrid) exact.push_back(point(p.phi, p.eps, 18, 0.23 * g_of(p.phi, p.eps), 0.05));
+  const auto e = wa::universality(exact);
+  EXPECT_EQ(e.B_err_shown, "statistical");
+  EXPECT_DOUBLE_EQ(e.B_err_scaled, e.B_err);
+  // Points scattered by 20 % around B g with 5 % errors: chi2_dof > 1, B_err_scaled = B_err sqrt(chi2_dof).
+  std::vector<wa::CriticalForce> scattered;
+  const double off[] = {1.2, 0.8, 1.1, 0.9, 1.25, 0.85};
+  for (std::size_t i = 0; i < kGrid.size(); ++i) {
+    const double nu = 0.23 * g_of(kGrid[i].phi, kGrid[i].eps);
+    scattered.push_back(point(kGrid[i].phi, kGrid[i].eps, 18, nu * off[i], 0.05 * nu));
+  }
+  const auto s = wa::universality(scattered);
+  ASSERT_GT(s.chi2_dof, 1);
+  EXPECT_EQ(s.B_err_shown, "scaled by sqrt(chi2_dof)");
+  EXPECT_NEAR(s.B_err_scaled, s.B_err * std::sqrt(s.chi2_dof), 1e-15);
+  const json j = wa::to_json(s);
+  EXPECT_EQ(j["B_err_shown"], "scaled by sqrt(chi2_dof)");
+  EXPECT_DOUBLE_EQ(j["B_err_scaled"].get<double>(), s.B_err_scaled);
+  EXPECT_DOUBLE_EQ(j["B_err"].get<double>(), s.B_err);
+}
+
+TEST(Universality, FittedPointsOfSeveralBoxSizesWarn) {
+  std::vector<wa::CriticalForce> pts = {point(0.78, 0.05, 18, 0.2 * g_of(0.78, 0.05), 0.1),
+                                        point(0.74, 0.05, 18, 0.2 * g_of(0.74, 0.05), 0.1),
+                                        point(0.74, 0.05, 30, 0.2 * g_of(0.74, 0.05), 0.1)};
+  const auto all = wa::universality(pts);
+  ASSERT_EQ(all.warnings.size(), 1u);
+  EXPECT_NE(all.warnings[0].find("mix box sizes L = 18, 30"), std::string::npos) << all.warnings[0];
+  EXPECT_TRUE(wa::universality(pts, 18.0).warnings.empty());
 }
 
 TEST(Universality, JsonRoundTripIsExactAndErrorsNameThePath) {

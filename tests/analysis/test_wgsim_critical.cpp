@@ -63,7 +63,8 @@ class WgsimCritical : public ::testing::Test {
     return path;
   }
 
-  // Two decreasing-ramp runs at (phi, 0.05, 18) arresting at F - 0.01 and F + 0.01, and one fixed-force run.
+  // Two decreasing-ramp runs at (phi, 0.05, 18) arresting at F - 0.01 and F + 0.01; per seed two runs held
+  // after a flowing start, at F - 0.02 (arrests) and F + 0.02 (flows to the end); one fixed-force run.
   std::string cosine_point(double phi, double F) {
     std::string files;
     for (std::uint64_t seed = 1; seed <= 2; ++seed) {
@@ -71,6 +72,17 @@ class WgsimCritical : public ::testing::Test {
       r.phi = phi;
       files += cat({" ", write(cat({"cos-", std::to_string(phi), "-", std::to_string(seed), ".json"}),
                                synth::cosine_result(r))});
+      for (const bool arrests : {true, false}) {
+        const double force = F + (arrests ? -0.02 : 0.02);
+        synth::CosineRun h = synth::ramp_run(seed, 0.6, force, 100, force);
+        h.phi = phi;
+        h.time = 2000;
+        h.arrested = arrests;
+        h.arrest_time = 900;
+        files += cat({" ", write(cat({"held-", std::to_string(phi), "-", std::to_string(seed), arrests ? "a" : "f",
+                                      ".json"}),
+                                 synth::cosine_result(h))});
+      }
     }
     synth::CosineRun fixed;
     fixed.phi = phi;
@@ -127,10 +139,18 @@ TEST_F(WgsimCritical, CriticalPrintsOneDocumentPerPointWithTheShearNu) {
   const json& p78 = doc["points"][1];
   EXPECT_EQ(p74["kind"], "critical_force");
   EXPECT_DOUBLE_EQ(p74["phi"].get<double>(), 0.74);
+  // The sustained reading: the held runs bracket [0.18, 0.22] for both seeds, so the error is the
+  // half-width; the ramps' 0.2 +- 0.01 is the quick estimate beside it.
+  EXPECT_EQ(p74["reading"], "sustained");
   EXPECT_NEAR(p74["F_c"].get<double>(), 0.2, 1e-12);
-  EXPECT_NEAR(p74["F_c_err"].get<double>(), 0.01, 1e-12);
+  EXPECT_NEAR(p74["F_c_err"].get<double>(), 0.02, 1e-12);
+  EXPECT_NEAR(p74["sustained"]["F_low"].get<double>(), 0.18, 1e-12);
+  EXPECT_NEAR(p74["sustained"]["F_high"].get<double>(), 0.22, 1e-12);
+  EXPECT_NEAR(p74["F_c_ramp"].get<double>(), 0.2, 1e-12);
+  EXPECT_NEAR(p74["F_c_ramp_err"].get<double>(), 0.01, 1e-12);
+  EXPECT_NEAR(p74["F_c_ramp_rate"].get<double>(), 0.55 / 4000, 1e-15);
   EXPECT_TRUE(p74["nu_shear"].is_null()) << "no shear runs at phi = 0.74";
-  EXPECT_EQ(p74["fixed_force"].size(), 1u);
+  EXPECT_EQ(p74["fixed_force"].size(), 3u) << "one from rest, two held";
   EXPECT_NEAR(p78["F_c"].get<double>(), 0.3, 1e-12);
   EXPECT_NEAR(p78["nu_cosine"].get<double>(), 0.3 * 18 / 0.4, 1e-9);
   // nu_shear is the shear fit's gamma-dot -> 0 extrapolation of the same point.
@@ -173,12 +193,27 @@ TEST_F(WgsimCritical, NoCosineRunOrNoFcIsExitOne) {
   const std::string f = cat({" ", write("flowing.json", synth::cosine_result(flowing))});
   o = run("--critical" + f);
   EXPECT_EQ(o.code, 1);
-  EXPECT_NE(o.err.find("phi = 0.78, eps = 0.05, L = 18: no ramp run arrested after flowing"), std::string::npos)
+  EXPECT_NE(o.err.find("phi = 0.78, eps = 0.05, L = 18: no run held after a flowing start and no ramp run "
+                       "arrested after flowing"),
+            std::string::npos)
       << o.err;
   EXPECT_TRUE(json::parse(o.out)["points"][0]["F_c"].is_null()) << "the document is still printed";
   o = run("--universality" + f);
   EXPECT_EQ(o.code, 1);
   EXPECT_NE(o.err.find("B is not determined"), std::string::npos) << o.err;
+}
+
+TEST_F(WgsimCritical, ARampFollowedByAHoldIsStillARamp) {
+  // From 0.1 to 0 over 2000 tau in a run of 2100 tau, arrested at t = 1500 tau: F_c_ramp = F(t_a) = 0.025.
+  synth::CosineRun r = synth::ramp_run(1, 0.1, 0.0, 2000, 0.025);
+  r.time = 2100;
+  const Outcome o = run(cat({"--critical ", write("ramp-hold.json", synth::cosine_result(r))}));
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.err.find("no decreasing-ramp runs"), std::string::npos) << o.err;
+  const json p = json::parse(o.out)["points"][0];
+  EXPECT_EQ(p["reading"], "ramp");
+  EXPECT_NEAR(p["F_c"].get<double>(), 0.025, 1e-12);
+  EXPECT_EQ(p["runs"]["ramp"], 1);
 }
 
 TEST_F(WgsimCritical, BadCombinationsAndBadFilesAreReported) {

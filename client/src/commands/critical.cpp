@@ -15,6 +15,7 @@
 #include "wetgran/analysis/critical_force.h"
 #include "wetgran/analysis/universality.h"
 #include "wetgran/parameters/run_parameters.h"
+#include "wetgran/units.h"
 
 namespace wgclient {
 namespace {
@@ -51,13 +52,18 @@ T read_document(const nlohmann::json& doc, const char* route, const char* what, 
   }
 }
 
-// One row per point: phi, eps, L, F_c, nu_cosine, nu_theory, nu_shear, ratio, runs used.
+// One row per point: phi, eps, L, F_c and its reading, the ramp's quick estimate and rate, nu_cosine,
+// nu_theory, nu_shear, ratio, runs used; then every point's warnings.
 void print_points(std::ostream& out, const std::vector<wa::CriticalForce>& points) {
-  Table t({{"phi"}, {"eps"}, {"L"}, {"F_c (F_c)", Table::Align::Right}, {"nu_cosine", Table::Align::Right},
-           {"nu_theory", Table::Align::Right}, {"nu_shear", Table::Align::Right},
+  const std::string force = std::string(" (") + wetgran::units::kForceUnit + ")";
+  const std::string rate = std::string(" (") + wetgran::units::kForceUnit + "/tau)";
+  Table t({{"phi"}, {"eps"}, {"L"}, {"F_c" + force, Table::Align::Right}, {"reading"},
+           {"F_c_ramp" + force, Table::Align::Right}, {"ramp rate" + rate, Table::Align::Right},
+           {"nu_cosine", Table::Align::Right}, {"nu_theory", Table::Align::Right}, {"nu_shear", Table::Align::Right},
            {"nu_cosine/nu_shear", Table::Align::Right}, {"runs", Table::Align::Right}});
   for (const auto& c : points)
-    t.add_row({sig(c.phi), sig(c.eps), sig(c.L), value_err(c.F_c, c.F_c_err), value_err(c.nu_cosine, c.nu_cosine_err),
+    t.add_row({sig(c.phi), sig(c.eps), sig(c.L), value_err(c.F_c, c.F_c_err), c.reading,
+               value_err(c.F_c_ramp, c.F_c_ramp_err), sig(c.F_c_ramp_rate), value_err(c.nu_cosine, c.nu_cosine_err),
                value_err(c.nu_theory, c.nu_theory_err), value_err(c.nu_shear, c.nu_shear_err),
                value_err(c.ratio, c.ratio_err), std::to_string(c.runs_used)});
   t.print(out);
@@ -96,8 +102,9 @@ int run_universality(Context& ctx, const CriticalOptions& o) {
     ctx.print_json(doc);
   } else {
     print_points(ctx.out, u.points);
-    ctx.out << "B = " << value_err(u.B, u.B_err) << " (chi2/dof " << sig(u.chi2_dof) << ", " << u.points_used
-            << " points; the paper: " << sig(u.B_paper) << " ± " << sig(u.B_paper_err) << ")\n";
+    ctx.out << "B = " << value_err(u.B, u.B_err_scaled) << " (error " << u.B_err_shown << "; statistical "
+            << sig(u.B_err) << ", chi2/dof " << sig(u.chi2_dof) << ", " << u.points_used
+            << " sustained points; the paper: " << sig(u.B_paper) << " ± " << sig(u.B_paper_err) << ")\n";
     for (const auto& w : u.warnings) ctx.out << "warning: " << w << "\n";
   }
   if (u.points.empty()) {

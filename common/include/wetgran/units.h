@@ -32,7 +32,9 @@ inline constexpr double kDensity = 1.0;             // rho (areal)
 inline constexpr double kMeanDiskArea = kPi * (kRadiusSmall * kRadiusSmall + kRadiusLarge * kRadiusLarge) / 2.0;
 inline constexpr int kStripes = 10;  // profile stripes of width L/10 along x, from x = 0 to x = L
 
-// The units above as human-readable output (tables, summaries) names them.
+// The units above as human-readable output (tables, summaries) names them. The unit of force, the
+// capillary force, is written F_cap where the cosine protocol's critical force F_c is shown beside it.
+inline constexpr char kForceUnit[] = "F_cap";
 inline constexpr char kLengthUnit[] = "D";
 inline constexpr char kTimeUnit[] = "tau";
 inline constexpr char kStressUnit[] = "F_c/D";

@@ -1,5 +1,7 @@
 #include "wetgran/analysis/aggregate.h"
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -18,6 +20,17 @@ Estimate mean_with_stderr(std::span<const double> samples) {
   double ss = 0;  // two-pass: the samples are O(100) values, accuracy beats a streaming formula here
   for (double x : samples) ss += (x - e.value) * (x - e.value);
   e.err = std::sqrt(ss / (e.n - 1) / e.n);
+  return e;
+}
+
+double student_t_factor(int n) {
+  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+  return boost::math::quantile(boost::math::students_t(n - 1), 0.5 + kOneSigmaCoverage / 2);
+}
+
+Estimate mean_with_t_stderr(std::span<const double> samples) {
+  Estimate e = mean_with_stderr(samples);
+  if (e.has_err()) e.err *= student_t_factor(e.n);
   return e;
 }
 

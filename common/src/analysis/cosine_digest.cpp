@@ -50,7 +50,7 @@ bool is_cosine_result(const json& result) {
 }
 
 bool CosineDigest::decreasing_ramp() const {
-  return ramp_time > 0 && force_start > force_amplitude && time <= ramp_time;
+  return ramp_time > 0 && force_start > force_amplitude && time - ramp_time < ramp_time;
 }
 
 double CosineDigest::ramp_rate() const { return (force_start - force_amplitude) / ramp_time; }

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <cstdint>
 #include <tuple>
 
 #include "analysis/json_out.h"
 #include "analysis/json_read.h"
 #include "analysis/text.h"
+#include "wetgran/units.h"
 
 namespace wetgran::analysis {
 
@@ -66,6 +68,8 @@ RampEntry ramp_entry(const Bucket& b, std::vector<std::string>& used_ids, std::v
       ++e.never_flowed;
     } else if (!d->arrested) {
       ++e.not_arrested;
+    } else if (d->arrest_time > d->ramp_time) {
+      ++e.arrested_in_hold;
     } else {
       forces.push_back(d->arrest_force);
       used_ids.push_back(d->id);
@@ -82,6 +86,9 @@ RampEntry ramp_entry(const Bucket& b, std::vector<std::string>& used_ids, std::v
     warnings.push_back(where + runs_word(e.not_arrested) +
                        " did not arrest before the end of the run (force_amplitude above F_c, or arrest_window "
                        "longer than the gaps between ruptures); not used");
+  if (e.arrested_in_hold > 0)
+    warnings.push_back(where + runs_word(e.arrested_in_hold) +
+                       " arrested after the ramp, in the hold at force_amplitude (the ramp ended above F_c); not used");
   return e;
 }
 
@@ -116,19 +123,32 @@ void warn_rate_dependence(const std::vector<RampEntry>& ramps, std::vector<std::
     }
 }
 
-// The bracket of SustainedForce from the entries held after a ramp (sorted by force).
-SustainedForce sustained_force(const std::vector<FixedForceEntry>& fixed, double L, double eps) {
-  SustainedForce s;
-  for (const auto& f : fixed)
-    if (f.start == "ramp" && f.runs > 0 && f.arrested > 0) s.F_low = f.force;
-  for (const auto& f : fixed)
-    if (f.start == "ramp" && f.runs > 0 && f.arrested == 0 && !(f.force <= s.F_low)) {
-      s.F_high = f.force;
+// The bracket [F_low, F_high] of held runs (force, arrested) sorted by force: the largest force with an
+// arrest, the smallest above it at which none arrested (NaN for a side no run gives).
+struct Bracket {
+  double low = SustainedForce::kNaN, high = SustainedForce::kNaN;
+  bool closed() const { return std::isfinite(low) && std::isfinite(high); }
+};
+
+Bracket bracket(const std::vector<Bucket>& held) {
+  Bracket b;
+  for (const auto& f : held)
+    if (std::any_of(f.runs.begin(), f.runs.end(), [](const CosineDigest* d) { return d->arrested; })) b.low = f.key;
+  for (const auto& f : held)
+    if (!(f.key <= b.low) && std::none_of(f.runs.begin(), f.runs.end(), [](const CosineDigest* d) { return d->arrested; })) {
+      b.high = f.key;
       break;
     }
-  s.nu_low = nu_of_force(s.F_low, L, eps);
-  s.nu_high = nu_of_force(s.F_high, L, eps);
-  return s;
+  return b;
+}
+
+// The runs held after a flowing start, bucketed by force (sorted), optionally only those of one seed.
+std::vector<Bucket> held_buckets(std::span<const CosineDigest> runs, const std::uint64_t* seed = nullptr) {
+  std::vector<Bucket> held;
+  for (const auto& d : runs)
+    if (d.ok() && d.held_after_flowing_start() && (!seed || d.seed == *seed)) add_to(held, d.force_amplitude, &d);
+  sort_buckets(held);
+  return held;
 }
 
 json strings_json(const std::vector<std::string>& v) {
@@ -140,11 +160,57 @@ json strings_json(const std::vector<std::string>& v) {
 }  // namespace
 
 bool CriticalForce::has_F_c() const { return std::isfinite(F_c); }
+bool SustainedForce::has_F_c() const { return std::isfinite(F_c); }
+
+SustainedForce sustained_force(std::span<const CosineDigest> runs) {
+  SustainedForce s;
+  const std::vector<Bucket> held = held_buckets(runs);
+  if (held.empty()) return s;
+  const CosineDigest& any = *held.front().runs.front();
+  for (const auto& b : held)
+    for (const CosineDigest* d : b.runs) {
+      ++s.runs;
+      s.run_ids.push_back(d->id);
+    }
+  const Bracket all = bracket(held);
+  s.F_low = all.low;
+  s.F_high = all.high;
+  s.nu_low = nu_of_force(s.F_low, any.L, any.eps);
+  s.nu_high = nu_of_force(s.F_high, any.L, any.eps);
+  if (!all.closed()) return s;
+  s.F_c = (all.low + all.high) / 2;
+  s.half_width = (all.high - all.low) / 2;
+
+  std::vector<std::uint64_t> seeds;
+  for (const auto& b : held)
+    for (const CosineDigest* d : b.runs)
+      if (std::find(seeds.begin(), seeds.end(), d->seed) == seeds.end()) seeds.push_back(d->seed);
+  std::sort(seeds.begin(), seeds.end());
+  std::vector<double> mids, halves;
+  for (const std::uint64_t seed : seeds) {
+    const Bracket own = bracket(held_buckets(runs, &seed));
+    if (!own.closed()) continue;
+    mids.push_back((own.low + own.high) / 2);
+    halves.push_back((own.high - own.low) / 2);
+  }
+  s.seeds = static_cast<int>(mids.size());
+  if (s.seeds < 2) {
+    s.F_c_err = s.half_width;
+    return s;
+  }
+  s.seed_err = mean_with_t_stderr(mids).err;
+  s.half_width_mean = mean_with_stderr(halves).value;
+  s.F_c_err = std::hypot(s.seed_err, s.half_width_mean);
+  return s;
+}
 
 std::optional<std::string> missing_F_c_reason(const CriticalForce& c) {
   if (c.has_F_c()) return std::nullopt;
-  return c.ramps.empty() ? "no decreasing-ramp runs: F_c is not determined"
-                         : "no ramp run arrested after flowing: F_c is not determined";
+  const std::string held = c.sustained.runs == 0 ? "no run held after a flowing start"
+                                                 : "the held runs do not bracket F_c (an arrest below a force at "
+                                                   "which every run kept flowing)";
+  return held + (c.ramps.empty() ? " and no decreasing-ramp runs" : " and no ramp run arrested after flowing") +
+         ": F_c is not determined";
 }
 
 std::optional<ShearNu> shear_nu(const Fit& fit) {
@@ -167,8 +233,8 @@ std::optional<ShearNu> shear_nu_of_runs(const std::vector<RunDigest>& runs, cons
 }
 
 std::map<std::string, std::string> critical_force_units() {
-  return {{"force", "F_c (per disk)"},
-          {"rate", "F_c/tau"},
+  return {{"force", std::string(units::kForceUnit) + " (per disk)"},
+          {"rate", std::string(units::kForceUnit) + "/tau"},
           {"V", "D/tau"},
           {"eps", "F_c D"},
           {"L", "D"},
@@ -191,7 +257,7 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
   c.L = key.L;
   c.runs.total = static_cast<int>(runs.size());
 
-  std::vector<Bucket> ramp_buckets, rest_buckets, held_buckets;
+  std::vector<Bucket> ramp_buckets, rest_buckets, held;
   for (const auto& d : runs) {
     if (!d.ok()) {
       ++c.runs.failed;
@@ -203,7 +269,7 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
       add_to(ramp_buckets, d.ramp_rate(), &d);
     } else if (d.held_after_ramp()) {
       ++c.runs.fixed_force;
-      add_to(held_buckets, d.force_amplitude, &d);
+      add_to(held, d.force_amplitude, &d);
     } else if (d.ramp_time > 0) {
       ++c.runs.unused;
     } else {
@@ -213,41 +279,59 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
   }
   sort_buckets(ramp_buckets);
   sort_buckets(rest_buckets);
-  sort_buckets(held_buckets);
+  sort_buckets(held);
 
   if (c.runs.failed > 0)
     c.warnings.push_back(runs_word(c.runs.failed) + " did not finish with status ok and were not used");
   if (c.runs.unused > 0)
     c.warnings.push_back(runs_word(c.runs.unused) +
-                         " have a ramp that does not decrease (force_start <= force_amplitude): only decreasing "
-                         "ramps measure F_c; not used");
+                         " have a ramp that does not decrease (force_start <= force_amplitude) and a hold shorter "
+                         "than the ramp: neither a ramp reading nor a held force; not used");
 
   std::vector<std::vector<std::string>> ids(ramp_buckets.size());
   for (std::size_t i = 0; i < ramp_buckets.size(); ++i)
     c.ramps.push_back(ramp_entry(ramp_buckets[i], ids[i], c.warnings));
   for (const auto& b : rest_buckets) c.fixed_force.push_back(fixed_force_entry(b, "rest"));
-  for (const auto& b : held_buckets) c.fixed_force.push_back(fixed_force_entry(b, "ramp"));
+  for (const auto& b : held) c.fixed_force.push_back(fixed_force_entry(b, "ramp"));
 
-  // F_c is that of the slowest ramp rate with an arrested run: the closest to a quasi-static decrease.
+  // The ramp reading: the slowest ramp rate with an arrested run, the closest to a quasi-static decrease.
   const auto slowest = std::find_if(c.ramps.begin(), c.ramps.end(), [](const RampEntry& e) { return e.arrested > 0; });
-  if (slowest == c.ramps.end()) {
-    c.warnings.push_back(*missing_F_c_reason(c));
-  } else {
-    c.F_c = slowest->F_c;
-    c.F_c_err = slowest->F_c_err;
+  if (slowest != c.ramps.end()) {
+    c.F_c_ramp = slowest->F_c;
+    c.F_c_ramp_err = slowest->F_c_err;
+    c.F_c_ramp_rate = slowest->rate;
+  }
+  warn_rate_dependence(c.ramps, c.warnings);
+  c.sustained = sustained_force(runs);
+
+  if (c.sustained.has_F_c()) {
+    c.reading = kReadingSustained;
+    c.F_c = c.sustained.F_c;
+    c.F_c_err = c.sustained.F_c_err;
+    c.runs_used = c.sustained.runs;
+    c.run_ids = c.sustained.run_ids;
+    if (c.sustained.seeds < 2)
+      c.warnings.push_back("the held runs of fewer than 2 seeds bracket F_c on their own: the scatter between seeds "
+                           "is not measured, F_c_err is the bracket's half-width");
+  } else if (slowest != c.ramps.end()) {
+    c.reading = kReadingRamp;
+    c.F_c = c.F_c_ramp;
+    c.F_c_err = c.F_c_ramp_err;
     c.runs_used = slowest->arrested;
     c.run_ids = ids[static_cast<std::size_t>(slowest - c.ramps.begin())];
+    c.warnings.push_back("F_c is the ramp reading (no runs held after a flowing start bracket it): a quick "
+                         "estimate, lower than the sustained force where the flow is hysteretic; not fitted for B");
     if (slowest->arrested < 2)
       c.warnings.push_back("F_c rests on one run (ramp rate " + number(slowest->rate) +
                            " F_c/tau): no standard error across seeds; F_c_err, nu_cosine_err and ratio_err are null");
+  } else {
+    c.warnings.push_back(*missing_F_c_reason(c));
   }
-  warn_rate_dependence(c.ramps, c.warnings);
-  c.sustained = sustained_force(c.fixed_force, c.L, c.eps);
-  if (c.F_c < c.sustained.F_low)
-    c.warnings.push_back("F_c = " + number(c.F_c) + " of the slowest ramp lies below sustained.F_low = " +
+  if (c.F_c_ramp < c.sustained.F_low)
+    c.warnings.push_back("F_c_ramp = " + number(c.F_c_ramp) + " of the slowest ramp lies below sustained.F_low = " +
                          number(c.sustained.F_low) +
                          ", a force at which a run held after a ramp arrested: the ramps read the arrest while the "
-                         "flow still decays (ramp slower); sustained is the quasi-static reading");
+                         "flow still decays (ramp slower)");
 
   c.nu_cosine = nu_of_force(c.F_c, c.L, c.eps);
   c.nu_cosine_err = nu_of_force(c.F_c_err, c.L, c.eps);
@@ -272,6 +356,44 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
   return c;
 }
 
+namespace {
+
+// The numbers of the document's top level and of `sustained`, in the order they are written: the one list
+// to_json and critical_force_from_json share. `required`: a number, never null.
+struct NumberField {
+  const char* name;
+  double CriticalForce::*member;
+  bool required = false;
+};
+const NumberField kNumbers[] = {
+    {"phi", &CriticalForce::phi, true},   {"eps", &CriticalForce::eps, true},
+    {"L", &CriticalForce::L, true},       {"F_c", &CriticalForce::F_c},
+    {"F_c_err", &CriticalForce::F_c_err}, {"F_c_ramp", &CriticalForce::F_c_ramp},
+    {"F_c_ramp_err", &CriticalForce::F_c_ramp_err}, {"F_c_ramp_rate", &CriticalForce::F_c_ramp_rate},
+    {"nu_cosine", &CriticalForce::nu_cosine}, {"nu_cosine_err", &CriticalForce::nu_cosine_err},
+    {"nu_theory", &CriticalForce::nu_theory}, {"nu_theory_err", &CriticalForce::nu_theory_err},
+    {"nu_shear", &CriticalForce::nu_shear},   {"nu_shear_err", &CriticalForce::nu_shear_err},
+    {"ratio", &CriticalForce::ratio},         {"ratio_err", &CriticalForce::ratio_err},
+};
+struct SustainedField {
+  const char* name;
+  double SustainedForce::*member;
+};
+const SustainedField kSustainedNumbers[] = {
+    {"F_low", &SustainedForce::F_low},         {"F_high", &SustainedForce::F_high},
+    {"nu_low", &SustainedForce::nu_low},       {"nu_high", &SustainedForce::nu_high},
+    {"F_c", &SustainedForce::F_c},             {"F_c_err", &SustainedForce::F_c_err},
+    {"half_width", &SustainedForce::half_width}, {"seed_err", &SustainedForce::seed_err},
+    {"half_width_mean", &SustainedForce::half_width_mean},
+};
+const std::pair<const char*, int CriticalForceRunCounts::*> kRunCounts[] = {
+    {"total", &CriticalForceRunCounts::total}, {"ok", &CriticalForceRunCounts::ok},
+    {"failed", &CriticalForceRunCounts::failed}, {"ramp", &CriticalForceRunCounts::ramp},
+    {"fixed_force", &CriticalForceRunCounts::fixed_force}, {"unused", &CriticalForceRunCounts::unused},
+};
+
+}  // namespace
+
 json to_json(const CriticalForce& c) {
   json ramps = json::array();
   for (const auto& r : c.ramps)
@@ -281,7 +403,8 @@ json to_json(const CriticalForce& c) {
                      {"runs", r.runs},
                      {"arrested", r.arrested},
                      {"never_flowed", r.never_flowed},
-                     {"not_arrested", r.not_arrested}});
+                     {"not_arrested", r.not_arrested},
+                     {"arrested_in_hold", r.arrested_in_hold}});
   json fixed = json::array();
   for (const auto& f : c.fixed_force)
     fixed.push_back({{"start", f.start},
@@ -294,33 +417,21 @@ json to_json(const CriticalForce& c) {
   doc["schema_version"] = kCriticalForceSchemaVersion;
   doc["kind"] = kCriticalForceKind;
   doc["units"] = c.units;
-  doc["phi"] = num(c.phi);
-  doc["eps"] = num(c.eps);
-  doc["L"] = num(c.L);
-  doc["F_c"] = num(c.F_c);
-  doc["F_c_err"] = num(c.F_c_err);
-  doc["nu_cosine"] = num(c.nu_cosine);
-  doc["nu_cosine_err"] = num(c.nu_cosine_err);
-  doc["nu_theory"] = num(c.nu_theory);
-  doc["nu_theory_err"] = num(c.nu_theory_err);
-  doc["nu_shear"] = num(c.nu_shear);
-  doc["nu_shear_err"] = num(c.nu_shear_err);
-  doc["ratio"] = num(c.ratio);
-  doc["ratio_err"] = num(c.ratio_err);
+  doc["reading"] = c.reading;
+  for (const auto& f : kNumbers) doc[f.name] = num(c.*f.member);
   doc["runs_used"] = c.runs_used;
-  doc["runs"] = {{"total", c.runs.total},
-                 {"ok", c.runs.ok},
-                 {"failed", c.runs.failed},
-                 {"ramp", c.runs.ramp},
-                 {"fixed_force", c.runs.fixed_force},
-                 {"unused", c.runs.unused}};
+  json counts;
+  for (const auto& [name, member] : kRunCounts) counts[name] = c.runs.*member;
+  doc["runs"] = std::move(counts);
   doc["run_ids"] = strings_json(c.run_ids);
   doc["ramps"] = std::move(ramps);
   doc["fixed_force"] = std::move(fixed);
-  doc["sustained"] = {{"F_low", num(c.sustained.F_low)},
-                      {"F_high", num(c.sustained.F_high)},
-                      {"nu_low", num(c.sustained.nu_low)},
-                      {"nu_high", num(c.sustained.nu_high)}};
+  json sustained;
+  for (const auto& f : kSustainedNumbers) sustained[f.name] = num(c.sustained.*f.member);
+  sustained["seeds"] = c.sustained.seeds;
+  sustained["runs"] = c.sustained.runs;
+  sustained["run_ids"] = strings_json(c.sustained.run_ids);
+  doc["sustained"] = std::move(sustained);
   doc["warnings"] = strings_json(c.warnings);
   return doc;
 }
@@ -332,27 +443,15 @@ CriticalForce critical_force_from_json(const json& j) {
   CriticalForce c;
   const json& units = jr::object(j, "units", top);
   for (const auto& [k, v] : units.items()) c.units[k] = jr::string(units, k, "units");
-  c.phi = jr::number(j, "phi", top);
-  c.eps = jr::number(j, "eps", top);
-  c.L = jr::number(j, "L", top);
-  c.F_c = jr::number_or_null(j, "F_c", top);
-  c.F_c_err = jr::number_or_null(j, "F_c_err", top);
-  c.nu_cosine = jr::number_or_null(j, "nu_cosine", top);
-  c.nu_cosine_err = jr::number_or_null(j, "nu_cosine_err", top);
-  c.nu_theory = jr::number_or_null(j, "nu_theory", top);
-  c.nu_theory_err = jr::number_or_null(j, "nu_theory_err", top);
-  c.nu_shear = jr::number_or_null(j, "nu_shear", top);
-  c.nu_shear_err = jr::number_or_null(j, "nu_shear_err", top);
-  c.ratio = jr::number_or_null(j, "ratio", top);
-  c.ratio_err = jr::number_or_null(j, "ratio_err", top);
+  c.reading = jr::string(j, "reading", top);
+  if (c.reading != kReadingSustained && c.reading != kReadingRamp && c.reading != kReadingNone)
+    throw ValidationError("reading", "must be \"sustained\", \"ramp\" or \"none\", got \"" + c.reading + "\"",
+                          "\"sustained\", \"ramp\", \"none\"");
+  for (const auto& f : kNumbers)
+    c.*f.member = f.required ? jr::number(j, f.name, top) : jr::number_or_null(j, f.name, top);
   c.runs_used = jr::integer<int>(j, "runs_used", top);
   const json& runs = jr::object(j, "runs", top);
-  c.runs.total = jr::integer<int>(runs, "total", "runs");
-  c.runs.ok = jr::integer<int>(runs, "ok", "runs");
-  c.runs.failed = jr::integer<int>(runs, "failed", "runs");
-  c.runs.ramp = jr::integer<int>(runs, "ramp", "runs");
-  c.runs.fixed_force = jr::integer<int>(runs, "fixed_force", "runs");
-  c.runs.unused = jr::integer<int>(runs, "unused", "runs");
+  for (const auto& [name, member] : kRunCounts) c.runs.*member = jr::integer<int>(runs, name, "runs");
   c.run_ids = jr::strings(j, "run_ids", top);
   const json& ramps = jr::array(j, "ramps", top);
   for (std::size_t i = 0; i < ramps.size(); ++i) {
@@ -365,6 +464,7 @@ CriticalForce critical_force_from_json(const json& j) {
     r.arrested = jr::integer<int>(ramps[i], "arrested", at);
     r.never_flowed = jr::integer<int>(ramps[i], "never_flowed", at);
     r.not_arrested = jr::integer<int>(ramps[i], "not_arrested", at);
+    r.arrested_in_hold = jr::integer<int>(ramps[i], "arrested_in_hold", at);
     c.ramps.push_back(r);
   }
   const json& fixed = jr::array(j, "fixed_force", top);
@@ -380,10 +480,10 @@ CriticalForce critical_force_from_json(const json& j) {
     c.fixed_force.push_back(f);
   }
   const json& sustained = jr::object(j, "sustained", top);
-  c.sustained.F_low = jr::number_or_null(sustained, "F_low", "sustained");
-  c.sustained.F_high = jr::number_or_null(sustained, "F_high", "sustained");
-  c.sustained.nu_low = jr::number_or_null(sustained, "nu_low", "sustained");
-  c.sustained.nu_high = jr::number_or_null(sustained, "nu_high", "sustained");
+  for (const auto& f : kSustainedNumbers) c.sustained.*f.member = jr::number_or_null(sustained, f.name, "sustained");
+  c.sustained.seeds = jr::integer<int>(sustained, "seeds", "sustained");
+  c.sustained.runs = jr::integer<int>(sustained, "runs", "sustained");
+  c.sustained.run_ids = jr::strings(sustained, "run_ids", "sustained");
   c.warnings = jr::strings(j, "warnings", top);
   return c;
 }

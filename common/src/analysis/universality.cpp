@@ -56,10 +56,12 @@ Universality universality(std::span<const CriticalForce> points, std::optional<d
     return std::tie(a.L, a.eps, a.phi) < std::tie(b.L, b.eps, b.phi);
   });
 
-  std::vector<double> g, nu, err;
-  std::string no_error, no_theory;
+  std::vector<double> g, nu, err, Ls;
+  std::string no_error, no_theory, ramp_only;
   for (const auto& c : u.points) {
-    if (theory_domain_error(c.phi, c.eps, theory)) {
+    if (!c.sustained_reading()) {
+      ramp_only += (ramp_only.empty() ? "" : ", ") + describe(c);
+    } else if (theory_domain_error(c.phi, c.eps, theory)) {
       no_theory += (no_theory.empty() ? "" : ", ") + describe(c);
     } else if (!(c.nu_cosine_err > 0) || !std::isfinite(c.nu_cosine_err)) {
       no_error += (no_error.empty() ? "" : ", ") + describe(c);
@@ -67,10 +69,14 @@ Universality universality(std::span<const CriticalForce> points, std::optional<d
       g.push_back(nu_theory_shape(c.phi, c.eps, theory));
       nu.push_back(c.nu_cosine);
       err.push_back(c.nu_cosine_err);
+      if (std::none_of(Ls.begin(), Ls.end(), [&](double x) { return same_value(x, c.L); })) Ls.push_back(c.L);
     }
   }
+  if (!ramp_only.empty())
+    u.warnings.push_back("points with only the ramp reading of F_c (no held runs bracket it) are listed, not fitted: " +
+                         ramp_only);
   if (!no_error.empty())
-    u.warnings.push_back("points without a standard error of nu_cosine (F_c from fewer than 2 runs) are not fitted: " +
+    u.warnings.push_back("points without a positive error of nu_cosine are not fitted: " +
                          no_error);
   if (!no_theory.empty())
     u.warnings.push_back("points outside the domain of g (0 < phi < phi_rcp, 0 < eps < 3/4) are not fitted: " +
@@ -85,7 +91,19 @@ Universality universality(std::span<const CriticalForce> points, std::optional<d
   u.B_err = f.B_err;
   u.chi2 = f.chi2;
   u.chi2_dof = u.points_used > 1 ? f.chi2 / (u.points_used - 1) : Universality::kNaN;
+  u.B_err_scaled = u.B_err;
+  if (u.chi2_dof > 1) {
+    u.B_err_scaled = u.B_err * std::sqrt(u.chi2_dof);
+    u.B_err_shown = kBErrScaled;
+  }
   if (u.points_used < 2) u.warnings.push_back("B rests on one point: no chi2_dof");
+  if (Ls.size() > 1) {
+    std::sort(Ls.begin(), Ls.end());
+    std::string list;
+    for (double x : Ls) list += (list.empty() ? "" : ", ") + number(x);
+    u.warnings.push_back("the fitted points mix box sizes L = " + list +
+                         " D: B averages over sizes and their finite-size effects; fit one L to compare");
+  }
   return u;
 }
 
@@ -103,6 +121,8 @@ json to_json(const Universality& u) {
   doc["points"] = std::move(points);
   doc["B"] = num(u.B);
   doc["B_err"] = num(u.B_err);
+  doc["B_err_scaled"] = num(u.B_err_scaled);
+  doc["B_err_shown"] = u.B_err_shown;
   doc["chi2"] = num(u.chi2);
   doc["chi2_dof"] = num(u.chi2_dof);
   doc["points_used"] = u.points_used;
@@ -131,6 +151,8 @@ Universality universality_from_json(const json& j) {
   }
   u.B = jr::number_or_null(j, "B", top);
   u.B_err = jr::number_or_null(j, "B_err", top);
+  u.B_err_scaled = jr::number_or_null(j, "B_err_scaled", top);
+  u.B_err_shown = jr::string(j, "B_err_shown", top);
   u.chi2 = jr::number_or_null(j, "chi2", top);
   u.chi2_dof = jr::number_or_null(j, "chi2_dof", top);
   u.points_used = jr::integer<int>(j, "points_used", top);

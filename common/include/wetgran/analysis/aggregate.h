@@ -29,6 +29,13 @@ struct Estimate {
 // Sample mean and standard error of the mean, sd / sqrt(n) with the (n - 1) sample variance.
 Estimate mean_with_stderr(std::span<const double> samples);
 
+// The Student-t factor that widens a standard error from n samples to a 68.27 % (one standard deviation)
+// interval: the quantile t_{n-1}(0.8413); NaN for n < 2. 1.84 at n = 2, 1.32 at n = 3, 1.03 at n = 30.
+inline constexpr double kOneSigmaCoverage = 0.682689492137;
+double student_t_factor(int n);
+// mean_with_stderr with err multiplied by student_t_factor(n): a few seeds cannot claim a tiny error.
+Estimate mean_with_t_stderr(std::span<const double> samples);
+
 // Two parameters are the same point when they agree to 1e-9 relative (they are echoes of the same input).
 bool same_value(double a, double b);
 

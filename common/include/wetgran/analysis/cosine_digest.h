@@ -38,12 +38,17 @@ struct CosineDigest {
   double arrest_time = kNaN, arrest_force = kNaN;
 
   bool ok() const { return status == "ok"; }
-  // A decreasing ramp over the whole run (ramp_time > 0, force_start > force_amplitude, time <= ramp_time):
-  // the runs that measure F_c.
+  // A decreasing ramp (ramp_time > 0, force_start > force_amplitude) whose hold at force_amplitude after
+  // the ramp is shorter than the ramp (time - ramp_time < ramp_time, kept at the end of a ramp so the
+  // arrest can be seen): the runs that read F_c from a ramp.
   bool decreasing_ramp() const;
-  // A fixed force after a ramp (0 < ramp_time < time): force_amplitude held from ramp_time on, reached from
-  // force_start (from a flowing state when force_start is above F_c).
-  bool held_after_ramp() const { return ramp_time > 0 && time > ramp_time; }
+  // A fixed force after a ramp held at least as long as the ramp (time - ramp_time >= ramp_time > 0):
+  // force_amplitude held from ramp_time on, reached from force_start (from a flowing state when force_start
+  // is above F_c).
+  bool held_after_ramp() const { return ramp_time > 0 && time - ramp_time >= ramp_time; }
+  // Held after a decreasing ramp: a flowing start when force_start is above F_c; the runs of the sustained
+  // reading.
+  bool held_after_flowing_start() const { return held_after_ramp() && force_start > force_amplitude; }
   // The ramp's rate of decrease (force_start - force_amplitude) / ramp_time in F_c per tau.
   double ramp_rate() const;
   // Arrested at t_a = 0: the flow never moved the cosine mode by the arrest distance, so the run never flowed.

@@ -1,8 +1,9 @@
 // CriticalForce: the critical force of the cosine protocol at one (phi, eps, L) as a value (wgsim fit
 // --critical, GET /v1/critical-forces), described field by field in docs/analysis.md; critical_force
 // computes it from the CosineDigests of the point, to_json writes the document and critical_force_from_json
-// reads it back. The rules (which runs measure F_c, the slowest ramp, the warnings) are in
-// critical_force.cpp and docs/analysis.md. Units: forces per disk in F_c, ramp rates in F_c/tau, velocities
+// reads it back. F_c is the sustained reading (sustained_force: runs held at a fixed force after a flowing
+// start) where held runs bracket it, else the ramp reading (the slowest decreasing ramp) as a quick
+// estimate; `reading` says which. The rules are in critical_force.cpp and docs/analysis.md. Units: forces per disk in F_c, ramp rates in F_c/tau, velocities
 // in D/tau, nu in ruptures per disk per unit strain. A number that is not defined is NaN here, null in JSON.
 #pragma once
 
@@ -22,7 +23,12 @@
 
 namespace wetgran::analysis {
 
-inline constexpr int kCriticalForceSchemaVersion = 2;
+inline constexpr int kCriticalForceSchemaVersion = 3;
+
+// CriticalForce::reading: where F_c comes from. Only sustained points enter the fit of B.
+inline constexpr char kReadingSustained[] = "sustained";  // the bracket of the held runs
+inline constexpr char kReadingRamp[] = "ramp";            // the slowest decreasing ramp (no bracket)
+inline constexpr char kReadingNone[] = "none";            // neither: F_c is null
 inline constexpr char kCriticalForceKind[] = "critical_force";
 
 // The decreasing-ramp runs of one ramp rate (ramps[]).
@@ -34,6 +40,7 @@ struct RampEntry {
   int arrested = 0;                   // runs that arrested after flowing (t_a > 0): the ones averaged
   int never_flowed = 0;               // arrested at t_a = 0
   int not_arrested = 0;               // still flowing at the end of the run
+  int arrested_in_hold = 0;           // arrested after the ramp, in the hold at force_amplitude: not averaged
 };
 
 // The fixed-force runs (ramp_time = 0) of one force (fixed_force[]).
@@ -48,16 +55,32 @@ struct FixedForceEntry {
   double V_mean = kNaN, V_mean_err = kNaN;  // mean over the runs of summary.V_mean, standard error (D/tau)
 };
 
-// The force that sustains a flowing state, bracketed by the runs held at a fixed force after a ramp from a
-// flowing start (fixed_force[] with start "ramp"): F_low is the largest such force at which a run arrested,
-// F_high the smallest force above F_low at which none did. A ramp reads its arrest force while the flow is
-// still decaying, so it can lie below F_low; the bracket is the quasi-static reading, as far as the held
-// runs' length tells. NaN where no held run gives that side.
+// The sustained reading of F_c: the force that keeps a flowing state flowing, bracketed by the runs held at
+// a fixed force after a flowing start (CosineDigest::held_after_flowing_start). F_low is the largest such
+// force at which a run arrested, F_high the smallest force above F_low at which every run kept flowing to
+// the end of its hold; F_c is their midpoint. Its error combines the bracket's width and the scatter between
+// seeds: each seed whose own held runs bracket F_c gives a midpoint; with n >= 2 such seeds
+//   seed_err = t_{n-1} sd(midpoints) / sqrt(n)   (student_t_factor, aggregate.h),
+//   F_c_err  = sqrt(seed_err^2 + half_width_mean^2)  (half_width_mean: mean of the seeds' half-widths);
+// with fewer, F_c_err is the bracket's half_width. NaN where no held run gives a side.
 struct SustainedForce {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  double F_low = kNaN, F_high = kNaN;    // F_c
+  double F_low = kNaN, F_high = kNaN;    // F_c units (forces per disk)
   double nu_low = kNaN, nu_high = kNaN;  // F L / (8 eps), as nu_cosine
+  double F_c = kNaN, F_c_err = kNaN;     // (F_low + F_high) / 2 and its error (above)
+  double half_width = kNaN;              // (F_high - F_low) / 2
+  int seeds = 0;                         // seeds whose own held runs bracket F_c
+  double seed_err = kNaN;                // t-scaled standard error of their midpoints (seeds >= 2)
+  double half_width_mean = kNaN;         // mean half-width of their brackets
+  int runs = 0;                          // held runs from a flowing start (ok)
+  std::vector<std::string> run_ids;      // their ids
+
+  bool has_F_c() const;
 };
+
+// The sustained reading from the cosine runs of one point (those held after a flowing start are used, the
+// others ignored; failed runs too). A study calls it on its own runs.
+SustainedForce sustained_force(std::span<const CosineDigest> runs);
 
 struct CriticalForceRunCounts {
   int total = 0, ok = 0, failed = 0, ramp = 0, fixed_force = 0, unused = 0;  // unused: increasing ramps
@@ -67,20 +90,24 @@ struct CriticalForce {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::map<std::string, std::string> units;  // kind of number -> its unit
   double phi = 0, eps = 0, L = 0;
-  double F_c = kNaN, F_c_err = kNaN;              // the slowest ramp rate with an arrested run (F_c)
+  std::string reading = kReadingNone;             // kReadingSustained, kReadingRamp or kReadingNone
+  double F_c = kNaN, F_c_err = kNaN;              // sustained.F_c(_err), or F_c_ramp(_err) when reading "ramp"
+  double F_c_ramp = kNaN, F_c_ramp_err = kNaN;    // the slowest ramp rate with an arrested run: quick estimate
+  double F_c_ramp_rate = kNaN;                    // that rate (F_c units per tau)
   double nu_cosine = kNaN, nu_cosine_err = kNaN;  // F_c L / (8 eps)
   double nu_theory = kNaN, nu_theory_err = kNaN;  // theory.h at the target phi; err: B_err propagated
   double nu_shear = kNaN, nu_shear_err = kNaN;    // the shear fit's theory.nu_measured, when given
   double ratio = kNaN, ratio_err = kNaN;          // nu_cosine / nu_shear
-  int runs_used = 0;                              // runs averaged into F_c
+  int runs_used = 0;                              // runs of the reading (held runs, or the ramp's arrested runs)
   CriticalForceRunCounts runs;
-  std::vector<std::string> run_ids;          // ids of the runs averaged into F_c
+  std::vector<std::string> run_ids;          // ids of the runs of the reading
   std::vector<RampEntry> ramps;              // by rate, slowest first
   std::vector<FixedForceEntry> fixed_force;  // by force
-  SustainedForce sustained;                  // from the fixed_force entries held after a ramp
+  SustainedForce sustained;                  // from the runs held after a flowing start
   std::vector<std::string> warnings;
 
   bool has_F_c() const;
+  bool sustained_reading() const { return reading == kReadingSustained; }
 };
 
 // The shear measurement of nu at the same point: the gamma-dot -> 0 extrapolation of the shear fit.
@@ -94,7 +121,8 @@ std::optional<ShearNu> shear_nu(const Fit& fit);
 std::optional<ShearNu> shear_nu_of_runs(const std::vector<RunDigest>& runs, const FitOptions& opt,
                                         std::vector<std::string>& warnings);
 
-// Why the document has no F_c ("no ramp run arrested after flowing"), or empty when it has one.
+// Why the document has no F_c ("no held run brackets F_c and no ramp run arrested after flowing"), or empty
+// when it has one.
 std::optional<std::string> missing_F_c_reason(const CriticalForce& c);
 
 // The units map every critical-force document carries.
