@@ -20,6 +20,12 @@ const nlohmann::json kRampSweep = {{"protocol", "cosine"}, {"phi", 0.8},        
                                    {"L", 10},              {"force_start", 0.2}, {"force_amplitude", 0},
                                    {"ramp_time", 300},     {"time", 300},        {"time_skip", 0},
                                    {"snapshots", 5},       {"arrest_window", 10}, {"seeds", {1, 2}}};
+// Two seeds held at a fixed force after a flowing start (0.25 lowered within 20 tau): at 0.01 they arrest,
+// at 0.2 they flow to the end. The bracket [0.01, 0.2] is the sustained reading (~1 s each).
+const nlohmann::json kHeldSweep = {{"protocol", "cosine"}, {"phi", 0.8},         {"eps", 0.05},
+                                   {"L", 10},              {"force_start", 0.25}, {"force_amplitude", {0.01, 0.2}},
+                                   {"ramp_time", 20},      {"time", 300},        {"time_skip", 0},
+                                   {"snapshots", 5},       {"arrest_window", 10}, {"seeds", {1, 2}}};
 // Shear runs of the same point at three rates: the fit's nu_measured is nu_shear.
 const nlohmann::json kShearSweep = {{"phi", 0.8},      {"eps", 0.05},      {"L", 10},
                                     {"shear_rate", {0.05, 0.1, 0.2}}, {"strain", 2}, {"strain_skip", 0.5},
@@ -47,20 +53,24 @@ TEST(CriticalForces, ServeTheAnalysisOfTheStoredCosineRunsWithNuShear) {
 
   auto ramps = c.post_json("/v1/sweeps", kRampSweep);
   ASSERT_EQ(ramps.status, 202) << ramps.body;
+  auto held = c.post_json("/v1/sweeps", kHeldSweep);
+  ASSERT_EQ(held.status, 202) << held.body;
   auto shear = c.post_json("/v1/sweeps", kShearSweep);
   ASSERT_EQ(shear.status, 202) << shear.body;
-  const nlohmann::json ramp_sweep = ramps.json(), shear_sweep = shear.json();
+  const nlohmann::json ramp_sweep = ramps.json(), held_sweep = held.json(), shear_sweep = shear.json();
   wait_sweep(c, ramp_sweep["id"]);
+  wait_sweep(c, held_sweep["id"]);
   wait_sweep(c, shear_sweep["id"]);
 
   // The analysis library's documents of the stored results.
   std::vector<wa::CosineDigest> cosine;
-  for (const auto& run : ramp_sweep["runs"]) {
-    auto res = c.get("/v1/runs/" + run["id"].get<std::string>() + "/result");
-    ASSERT_EQ(res.status, 200) << res.body;
-    ASSERT_EQ(res.json()["status"], "ok") << res.body;
-    cosine.push_back(wa::cosine_digest_from_result(res.json(), run["id"]));
-  }
+  for (const auto* sweep : {&ramp_sweep, &held_sweep})
+    for (const auto& run : (*sweep)["runs"]) {
+      auto res = c.get("/v1/runs/" + run["id"].get<std::string>() + "/result");
+      ASSERT_EQ(res.status, 200) << res.body;
+      ASSERT_EQ(res.json()["status"], "ok") << res.body;
+      cosine.push_back(wa::cosine_digest_from_result(res.json(), run["id"]));
+    }
   std::vector<wa::RunDigest> shear_runs;
   wa::FitOptions opt;
   opt.bootstrap_replicas = 0;
@@ -80,8 +90,18 @@ TEST(CriticalForces, ServeTheAnalysisOfTheStoredCosineRunsWithNuShear) {
   const auto points = r.json()["points"];
   ASSERT_EQ(points.size(), 1u) << r.body;
   const auto got = wa::critical_force_from_json(points[0]);
-  EXPECT_EQ(got.runs_used, 2);
+  // The sustained reading is the served F_c: the held runs' bracket [0.01, 0.2], both seeds alike.
+  EXPECT_EQ(points[0]["reading"], "sustained") << r.body;
+  EXPECT_EQ(got.runs_used, 4);
+  EXPECT_DOUBLE_EQ(got.sustained.F_low, 0.01);
+  EXPECT_DOUBLE_EQ(got.sustained.F_high, 0.2);
+  EXPECT_DOUBLE_EQ(got.F_c, 0.105);
+  EXPECT_DOUBLE_EQ(got.F_c_err, 0.095);
   EXPECT_DOUBLE_EQ(got.F_c, expected.F_c);
+  // The ramps' reading beside it, labelled, with its rate.
+  EXPECT_DOUBLE_EQ(got.F_c_ramp, expected.F_c_ramp);
+  EXPECT_TRUE(std::isfinite(got.F_c_ramp)) << r.body;
+  EXPECT_DOUBLE_EQ(got.F_c_ramp_rate, 0.2 / 300);
   EXPECT_DOUBLE_EQ(got.F_c_err, expected.F_c_err);
   EXPECT_DOUBLE_EQ(got.nu_cosine, expected.F_c * 10 / (8 * 0.05));
   EXPECT_DOUBLE_EQ(got.nu_shear, nu->value);
@@ -100,6 +120,9 @@ TEST(CriticalForces, ServeTheAnalysisOfTheStoredCosineRunsWithNuShear) {
   ASSERT_EQ(uj["points"].size(), 1u);
   EXPECT_DOUBLE_EQ(uj["B"].get<double>(), want.B);
   EXPECT_DOUBLE_EQ(uj["B_err"].get<double>(), want.B_err);
+  EXPECT_EQ(uj["points_used"], 1) << "the sustained point is fitted";
+  EXPECT_EQ(uj["points"][0]["reading"], "sustained");
+  EXPECT_EQ(uj["B_err_shown"], "statistical") << "one point: no chi2_dof";
   EXPECT_EQ(uj["B_paper"], 0.2);
   EXPECT_TRUE(c.get("/v1/universality?L=12").json()["points"].empty());
 }
