@@ -422,17 +422,31 @@ test('universality: the Fig. 2 families and the B fit from the API, one cosine r
   assert.equal(await page.locator('#plot-nu-eps .uplot').getAttribute('data-xlabel'), 'capillary energy ε (F_c D)');
   // the fit beside the paper's, and every point's numbers as the API gives them
   assert.ok((await text('#uni-B-paper')).includes(fmtPM(uni.B_paper, uni.B_paper_err)));
-  if (finite(uni.B)) assert.ok((await text('#uni-B')).includes(fmtPM(uni.B, uni.B_err)), await text('#uni-B'));
+  if (finite(uni.B)) {
+    // B with the error the document says is shown (scaled by sqrt(chi2_dof) above 1), labelled
+    assert.ok((await text('#uni-B')).includes(fmtPM(uni.B, uni.B_err_scaled)), await text('#uni-B'));
+    assert.ok((await text('#uni-B-err-shown')).includes(`error ${uni.B_err_shown}`), await text('#uni-B-err-shown'));
+  }
   assert.ok((await text('#uni-used')).startsWith(`${uni.points_used} of ${uni.points.length}`));
+  // the critical force and the unit of force have different names on screen
+  const head = await text('#uni-table thead');
+  assert.ok(head.includes('Fc (Fcap)') && head.includes('Fc ramp (Fcap)'), head);
+  assert.ok(!/Fc \(Fc/.test(head), `no "F_c (F_c": ${head}`);
   assert.equal(await page.locator('#uni-table tbody tr').count(), uni.points.length);
   for (const p of uni.points) {
     const row = await text(rowSel(p));
     for (const want of [fmtPM(p.F_c, p.F_c_err), fmtPM(p.nu_cosine, p.nu_cosine_err), fmt(p.nu_theory, 4), fmtPM(p.nu_shear, p.nu_shear_err),
-      fmtPM(p.ratio, p.ratio_err), fmtBracket(p.sustained.F_low, p.sustained.F_high)])
+      fmtPM(p.ratio, p.ratio_err), fmtBracket(p.sustained.F_low, p.sustained.F_high), fmtPM(p.F_c_ramp, p.F_c_ramp_err)])
       assert.ok(row.includes(want), `${want} in ${row}`);
+    assert.equal((await text(`${rowSel(p)} [data-col=reading]`)).trim(), p.reading);
+    // every warning of the point (a ramp reading, disagreeing ramp rates, ...) is on the page, not only in JSON
+    for (const w of p.warnings) assert.ok(row.includes(w), `${w} in ${row}`);
   }
   const held = uni.points.find((p) => p.phi === 0.7 && p.eps === 0.05 && p.L === 6);
   assert.ok(held && finite(held.sustained.F_low), `the held runs give a bracket: ${JSON.stringify(held && held.sustained)}`);
+  assert.equal(held.reading, 'sustained', `the held bracket is the point's F_c: ${JSON.stringify(held)}`);
+  assert.equal(held.F_c, (held.sustained.F_low + held.sustained.F_high) / 2);
+  for (const p of uni.points.filter((q) => q !== held)) assert.equal(p.reading, 'ramp', 'ramps only: the ramp reading');
   await shot('universality');
 
   // L chosen: the page shows the document of that L
@@ -441,7 +455,7 @@ test('universality: the Fig. 2 families and the B fit from the API, one cosine r
   await page.waitForFunction(() => /[?&]L=8(&|$)/.test(location.hash) && document.getElementById('view').dataset.ready === '1' &&
     /L = 8/.test(document.getElementById('uni-fit')?.textContent || ''));
   assert.match(await text('#uni-fit'), /B fitted \(L = 8\)/);
-  if (finite(uni8.B)) assert.ok((await text('#uni-B')).includes(fmtPM(uni8.B, uni8.B_err)));
+  if (finite(uni8.B)) assert.ok((await text('#uni-B')).includes(fmtPM(uni8.B, uni8.B_err_scaled)));
 
   // one run of the last point: chosen from the table, its profile and its V and F against time
   const point = uni8.points[uni8.points.length - 1];

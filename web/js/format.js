@@ -3,6 +3,9 @@
 const SUP = { '-': '⁻', 0: '⁰', 1: '¹', 2: '²', 3: '³', 4: '⁴', 5: '⁵', 6: '⁶', 7: '⁷', 8: '⁸', 9: '⁹' };
 const sup = (n) => String(n).split('').map((c) => SUP[c] ?? c).join('');
 export const isNum = (v) => typeof v === 'number' && Number.isFinite(v);
+// The unit of force (the capillary force, common/include/wetgran/units.h kForceUnit) where the critical
+// force F_c of the cosine protocol is shown beside it; FORCE_UNIT_TEXT for plot labels (plain text).
+export const FORCE_UNIT = 'F<sub>cap</sub>', FORCE_UNIT_TEXT = 'F_cap';
 
 // A number to `sig` significant digits, switching to a×10ⁿ outside [1e-3, 1e5).
 export function fmt(v, sig = 4) {

@@ -9,7 +9,7 @@
 import { get } from '../api.js';
 import { errorBox, pendingAt, scrollTable } from '../common.js';
 import { Footnotes } from '../footnotes.js';
-import { esc, fmt, fmtBracket, fmtPM, isNum } from '../format.js';
+import { FORCE_UNIT, FORCE_UNIT_TEXT, esc, fmt, fmtBracket, fmtPM, isNum } from '../format.js';
 import { PALETTE, grid, makePlot } from '../plots.js';
 import { cachedGet, cosineDrive } from '../runs.js';
 
@@ -73,13 +73,15 @@ function fitSummary(doc, all) {
   const kv = (k, v, id) => `<div class="k">${k}</div><div${id ? ` id="${id}"` : ''}>${v}</div>`;
   const where = doc.L === null || doc.L === undefined ? 'every L' : `L = ${esc(doc.L)}`;
   let html = '<div class="kv" id="uni-fit">';
-  html += kv(`B fitted (${where})`, isNum(doc.B) ? `<b>${fmtPM(doc.B, doc.B_err)}</b>` : '<span class="muted">no fit (no point with an error on ν_cosine)</span>', 'uni-B');
+  html += kv(`B fitted (${where})`, isNum(doc.B)
+    ? `<b>${fmtPM(doc.B, doc.B_err_scaled)}</b> <span class="muted" id="uni-B-err-shown">(error ${esc(doc.B_err_shown)}; statistical ${fmt(doc.B_err, 2)})</span>`
+    : '<span class="muted">no fit (no sustained point with an error on ν_cosine)</span>', 'uni-B');
   html += kv('B of the paper', fmtPM(doc.B_paper, doc.B_paper_err), 'uni-B-paper');
   html += kv('χ²/dof', fmt(doc.chi2_dof, 3), 'uni-chi2');
   html += kv('points used', `${esc(doc.points_used ?? 0)} of ${(doc.points || []).length}`, 'uni-used');
-  if (all !== doc && isNum(all.B)) html += kv('B fitted (every L)', fmtPM(all.B, all.B_err));
+  if (all !== doc && isNum(all.B)) html += kv('B fitted (every L)', `${fmtPM(all.B, all.B_err_scaled)} (error ${esc(all.B_err_shown)})`);
   html += '</div>';
-  html += `<p class="muted">B by weighted least squares of ν_cosine = B g(φ, ε), g = −√(φ/(φ_rcp − φ)) ln(4ε/3)${isNum(doc.phi_rcp) ? ` with φ_rcp = ${doc.phi_rcp}` : ''}, weights 1/σ²(ν_cosine) (docs/analysis.md).</p>`;
+  html += `<p class="muted">B by weighted least squares of ν_cosine = B g(φ, ε), g = −√(φ/(φ_rcp − φ)) ln(4ε/3)${isNum(doc.phi_rcp) ? ` with φ_rcp = ${doc.phi_rcp}` : ''}, weights 1/σ²(ν_cosine), over the points of the sustained reading only (docs/analysis.md).</p>`;
   const warnings = doc.warnings || [];
   if (warnings.length) html += `<ul class="warnings" id="uni-warnings">${warnings.map((w) => `<li>${esc(w)}</li>`).join('')}</ul>`;
   return html;
@@ -104,7 +106,9 @@ function pointTable(doc, chosen, notes) {
     const warnings = (p.warnings || []).map((w) => `<li>${esc(w)}</li>`).join('');
     return `<tr data-phi="${p.phi}" data-eps="${p.eps}" data-l="${p.L}"${sel ? ' class="sel"' : ''} style="cursor:pointer" title="show the runs of this point">
       <td class="num">${p.phi}</td><td class="num">${p.eps}</td><td class="num">${p.L}</td>
-      <td class="num">${notes.dash(fmtPM(p.F_c, p.F_c_err), why.F_c)}</td><td class="num">${fmtBracket(p.sustained?.F_low, p.sustained?.F_high)}</td>
+      <td class="num">${notes.dash(fmtPM(p.F_c, p.F_c_err), why.F_c)}</td><td data-col="reading">${esc(p.reading)}</td>
+      <td class="num">${fmtBracket(p.sustained?.F_low, p.sustained?.F_high)}</td>
+      <td class="num" data-col="F_c_ramp">${fmtPM(p.F_c_ramp, p.F_c_ramp_err)}${isNum(p.F_c_ramp_rate) ? ` at ${fmt(p.F_c_ramp_rate, 3)} ${FORCE_UNIT}/τ` : ''}</td>
       <td class="num">${notes.dash(fmtPM(p.nu_cosine, p.nu_cosine_err), why.F_c)}</td>
       <td class="num" data-col="nu_theory">${notes.dash(fmt(p.nu_theory, 4), why.nuTheory)}</td><td class="num" data-col="nu_shear">${notes.dash(fmtPM(p.nu_shear, p.nu_shear_err), why.nuShear)}</td>
       <td class="num" data-col="ratio">${notes.dash(fmtPM(p.ratio, p.ratio_err), why.ratio)}</td><td class="num">${esc(p.runs_used ?? '—')}${p.runs && isNum(p.runs.total) ? ` of ${p.runs.total}` : ''}</td>
@@ -112,8 +116,10 @@ function pointTable(doc, chosen, notes) {
   }).join('');
   return rows
     ? scrollTable(`<table class="compact" id="uni-table"><thead><tr><th class="num">φ</th><th class="num">ε</th><th class="num">L (D)</th>
-      <th class="num">F<sub>c</sub> (F<sub>c</sub> units)</th><th class="num" title="sustained: the largest force held after a ramp at which a run arrested – the smallest above it at which none did">F sustained</th><th class="num">ν<sub>cosine</sub></th><th class="num">ν theory</th>
-      <th class="num">ν<sub>shear</sub></th><th class="num">ν<sub>cosine</sub>/ν<sub>shear</sub></th><th class="num" title="runs averaged into F_c, of the point's runs">runs</th><th>warnings</th></tr></thead>
+      <th class="num">F<sub>c</sub> (${FORCE_UNIT})</th><th title="sustained: from runs held after a flowing start; ramp: a quick estimate from the slowest ramp, not fitted for B">reading</th>
+      <th class="num" title="the largest force held after a flowing start at which a run arrested – the smallest above it at which every run kept flowing">held bracket</th>
+      <th class="num" title="the slowest decreasing ramp's arrest force: a quick estimate, and its ramp rate">F<sub>c</sub> ramp (${FORCE_UNIT})</th><th class="num">ν<sub>cosine</sub></th><th class="num">ν theory</th>
+      <th class="num">ν<sub>shear</sub></th><th class="num">ν<sub>cosine</sub>/ν<sub>shear</sub></th><th class="num" title="runs of the reading (held runs, or the ramp's arrested runs), of the point's runs">runs</th><th>warnings</th></tr></thead>
       <tbody>${rows}</tbody></table>`) + notes.html()
     : '';
 }
@@ -126,8 +132,10 @@ function noPointsHtml(ctx) {
   return `<div class="panel empty" id="uni-empty">
   <h3 style="margin-top:0">No cosine point has a critical force yet</h3>
   ${pending ? `<div class="notice">${pending} cosine runs are queued or running; the view refreshes as they finish.</div>` : ''}
-  <p>The critical force F<sub>c</sub> of a point (φ, ε, L) is the mean force at the arrest of its cosine runs that ramp the
-  force down from a flowing state. Submit such runs with</p>
+  <p>The critical force F<sub>c</sub> of a point (φ, ε, L) is bracketed by cosine runs held at a fixed force after a flowing
+  start (<code>--force-start</code> above F<sub>c</sub>, a short <code>--ramp-time</code>, a hold at least as long): the largest
+  force at which one arrested and the smallest above it at which all kept flowing. Decreasing ramps give a quick, lower
+  estimate. Ramp runs, for a first look:</p>
   <pre>wgclient sweep --protocol cosine --phi 0.70,0.78 --eps 0.05 --L 18 --force-start 0.1 --force-amplitude 0 --ramp-time 2000 --time 2000 --seeds 4</pre>
   <p>or</p>
   <pre>curl -sS -X POST ${origin}/v1/sweeps -H 'Content-Type: application/json' -d '${esc(body)}'</pre>
@@ -169,7 +177,7 @@ function runPicker(runs, current, used) {
 function arrestText(a) {
   if (!a) return '—';
   if (!a.arrested) return 'did not arrest';
-  return `arrested at t<sub>a</sub> = ${fmt(a.time, 4)} τ, F(t<sub>a</sub>) = ${fmt(a.force, 4)} F<sub>c</sub>`;
+  return `arrested at t<sub>a</sub> = ${fmt(a.time, 4)} τ, F(t<sub>a</sub>) = ${fmt(a.force, 4)} ${FORCE_UNIT}`;
 }
 
 function runInfo(id, r) {
@@ -238,7 +246,7 @@ function timePlots(el, r, k, w, onSelect) {
   makePlot(el.querySelector('#plot-F'), {
     title: 'Field force F against time', width: w, height: h,
     x: { label: 'time t (τ)', short: 't' },
-    y: { label: 'F (F_c)', zero: true },
+    y: { label: `F (${FORCE_UNIT_TEXT})`, zero: true },
     series: [{ label: 'F(t)', kind: 'line', color: '#2ca02c', width: 1.5, x: t, y: snaps.map((s) => s.force) }],
     hlines: forceLine,
     vlines: [...arrestLine, ...cur],
@@ -249,7 +257,7 @@ function timePlots(el, r, k, w, onSelect) {
 
 // The point's F_c per ramp rate and its fixed-force runs, as the critical-force document lists them.
 function rampsHtml(p) {
-  const items = (p.ramps || []).map((r) => `<li>ramp at ${fmt(r.rate, 3)} F<sub>c</sub>/τ: F<sub>c</sub> = ${fmtPM(r.F_c, r.F_c_err)}
+  const items = (p.ramps || []).map((r) => `<li>ramp at ${fmt(r.rate, 3)} ${FORCE_UNIT}/τ: F<sub>c</sub> ramp = ${fmtPM(r.F_c, r.F_c_err)}
     (${esc(r.arrested)} of ${esc(r.runs)} runs arrested)</li>`);
   for (const f of p.fixed_force || [])
     items.push(`<li>fixed F = ${fmt(f.force, 4)}${f.start ? ` from ${f.start === 'ramp' ? 'a ramp' : esc(f.start)}` : ''}: V<sub>mean</sub> = ${fmtPM(f.V_mean, f.V_mean_err)} D/τ (${esc(f.arrested)} of ${esc(f.runs)} runs arrested)</li>`);
