@@ -24,8 +24,9 @@ const TINY = { L: 8, strain: 1, strain_skip: 0.25, snapshots: 5 };
 // whole run, so the flow arrests on the way and each point gets a critical force.
 const COSINE = { protocol: 'cosine', phi: [0.7, 0.8], eps: [0.05], L: [6, 8], force_start: 0.1, force_amplitude: 0, ramp_time: 60,
   time: 60, time_skip: 0, snapshots: 10, seeds: [1, 2] };
-// forces held after a fast ramp (the sustained bracket of the point phi 0.7, eps 0.05, L 6)
-const HELD = { protocol: 'cosine', phi: [0.7], eps: [0.05], L: [6], force_start: 0.1, force_amplitude: [0, 0.09], ramp_time: 10,
+// forces held after a fast ramp from a flowing start (the sustained bracket of the point phi 0.7, eps 0.05,
+// L 6): at 0 the flow arrests, at 0.15 it flows to the end
+const HELD = { protocol: 'cosine', phi: [0.7], eps: [0.05], L: [6], force_start: 0.2, force_amplitude: [0, 0.15], ramp_time: 10,
   time: 60, time_skip: 0, snapshots: 10, seeds: [1] };
 // A point whose fits lack numbers, each with the daemon's reason: at φ = 0.4 no bridge ruptures in these
 // tiny runs (ν measured cannot be fitted: zero spread), and ε = 0.8 lies outside the theory's 0 < ε < 3/4.
@@ -431,7 +432,7 @@ test('universality: the Fig. 2 families and the B fit from the API, one cosine r
   // the critical force and the unit of force have different names on screen
   const head = await text('#uni-table thead');
   assert.ok(head.includes('Fc (Fcap)') && head.includes('Fc ramp (Fcap)'), head);
-  assert.ok(!/Fc \(Fc/.test(head), `no "F_c (F_c": ${head}`);
+  assert.ok(!/Fc \(Fc( units)?\)/.test(head), `no "F_c (F_c)": ${head}`);
   assert.equal(await page.locator('#uni-table tbody tr').count(), uni.points.length);
   for (const p of uni.points) {
     const row = await text(rowSel(p));

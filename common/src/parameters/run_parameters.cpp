@@ -1,10 +1,13 @@
 #include "wetgran/parameters/run_parameters.h"
 
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include "wetgran/run_limits.h"
 #include "wetgran/run_spec.h"
 #include "wetgran/units.h"
+#include "engine/arrest_watch.h"
 
 // The tables name only the fields a row sets (designated initializers); the others keep their defaults.
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
@@ -18,6 +21,13 @@ template <class T>
 RunParameter field(T RunSpec::*member, Parameter info) {
   return {std::move(info), [member](const RunSpec& s) { return json(s.*member == T{} ? T{} : s.*member); },
           [member](RunSpec& s, const json& v) { s.*member = v.get<T>(); }};
+}
+
+// A distance of the arrest rule as the meaning text writes it ("1", "0.5").
+std::string distance_text(double d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", d);
+  return buf;
 }
 
 std::vector<RunParameter> make_table() {
@@ -62,8 +72,10 @@ std::vector<RunParameter> make_table() {
   t.push_back(field(&RunSpec::arrest_window,
                     {.name = "arrest_window", .default_value = 20.0, .range = {0.0, 1e6, true},
                      .unit = units::kTimeUnit,
-                     .meaning = "the flow has arrested when its cosine mode moved less than 0.1 D during the last "
-                                "arrest_window of the run (docs/engine.md)",
+                     .meaning = "the flow is sustained while its cosine mode moves at least " +
+                                distance_text(engine::kFlowDistance) +
+                                " D per arrest_window, and has arrested when it was not for the last arrest_window "
+                                "of the run (docs/engine.md)",
                      .protocol = "cosine"}));
   // --- run length ---
   t.push_back(field(&RunSpec::strain, {.name = "strain", .default_value = 10.0, .range = {0.0, 1e6, true},
