@@ -184,7 +184,10 @@ TEST(Universality, FromCosineRunsThroughCriticalForces) {
         r.arrest_time = 900;
         r.phi = p.phi;
         r.eps = p.eps;
-        runs.push_back(wa::cosine_digest_from_result(synth::cosine_result(r), std::to_string(seed) + "h" + std::to_string(k)));
+        std::string id = std::to_string(seed);  // appended piece by piece: GCC 12 warns (-Wrestrict) on chains of +
+        id += "h";
+        id += std::to_string(k);
+        runs.push_back(wa::cosine_digest_from_result(synth::cosine_result(r), id));
       }
       synth::CosineRun ramp = synth::ramp_run(seed, 3 * F, 0.1 * F, 5000, 0.5 * F * (1 + 0.03 * n01(rng)));
       ramp.phi = p.phi;

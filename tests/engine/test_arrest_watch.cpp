@@ -71,7 +71,7 @@ TEST(ArrestWatch, SlipsAfterTheStopDoNotMoveTheArrest) {
   for (const auto& p : slip(0.2, 410)) early.push_back(p);
   const ArrestWatch e = watch(early);
   EXPECT_TRUE(e.arrested());
-  EXPECT_NEAR(t_a(e), 40.0, 0.5) << "the old reading, the last time X was 0.1 D from its final value, is the last slip (t = 58 tau)";
+  EXPECT_NEAR(t_a(e), 40.0, 0.5) << "the last time X was 0.1 D from its final value is the last slip (t = 58 tau)";
 }
 
 TEST(ArrestWatch, APauseThenARestartIsStillFlowing) {

@@ -197,8 +197,12 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(len(points), 1)
         point = points[0]
         self.assertEqual((point["phi"], point["eps"], point["L"]), (0.7, 0.05, 8))
-        # F_c is read from the slowest ramp (force_start 0.04): its two seeds.
-        slowest = sorted(r["id"] for r in done["runs"] if r["params"]["force_start"] == 0.04)
+        # Ramps only: F_c is the ramp reading, from the slowest ramp (force_start 0.04): its seeds that
+        # arrested after flowing (summary.arrest.time > 0).
+        self.assertEqual(point["reading"], "ramp")
+        slowest = sorted(r["id"] for r in done["runs"] if r["params"]["force_start"] == 0.04
+                         and (self.client.result(r["id"])["summary"]["arrest"]["time"] or 0) > 0)
+        self.assertTrue(slowest)
         self.assertEqual(sorted(point["run_ids"]), slowest)
         self.assertEqual(len(point["ramps"]), 2)
         self.assertEqual(self.client.critical_forces(phi=0.5)["points"], [])

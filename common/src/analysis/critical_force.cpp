@@ -31,6 +31,9 @@ std::string describe(const PointKey& k) {
   return "phi = " + number(k.phi) + ", eps = " + number(k.eps) + ", L = " + number(k.L);
 }
 
+// Ramp rates in messages: the force unit per tau (units.h).
+std::string rate_unit() { return std::string(units::kForceUnit) + "/tau"; }
+
 std::string runs_word(int n) { return std::to_string(n) + (n == 1 ? " run" : " runs"); }
 
 // The ok runs of one ramp rate, or of one fixed force, sorted by seed then id.
@@ -62,7 +65,7 @@ RampEntry ramp_entry(const Bucket& b, std::vector<std::string>& used_ids, std::v
   e.rate = b.key;
   e.runs = static_cast<int>(b.runs.size());
   std::vector<double> forces;
-  const std::string where = "ramp rate " + number(b.key) + " F_c/tau: ";
+  const std::string where = "ramp rate " + number(b.key) + " " + rate_unit() + ": ";
   for (const CosineDigest* d : b.runs) {
     if (d->never_flowed()) {
       ++e.never_flowed;
@@ -116,7 +119,8 @@ void warn_rate_dependence(const std::vector<RampEntry>& ramps, std::vector<std::
       const double combined = std::hypot(a.F_c_err, b.F_c_err);
       if (!std::isfinite(combined) || !std::isfinite(a.F_c) || !std::isfinite(b.F_c)) continue;
       if (std::abs(a.F_c - b.F_c) > kDisagreement * combined)
-        warnings.push_back("ramp rates " + number(a.rate) + " and " + number(b.rate) + " F_c/tau disagree: F_c = " +
+        warnings.push_back("ramp rates " + number(a.rate) + " and " + number(b.rate) + " " + rate_unit() +
+                           " disagree: F_c = " +
                            number(a.F_c) + " +- " + number(a.F_c_err) + " and " + number(b.F_c) + " +- " +
                            number(b.F_c_err) + " differ by more than " + number(kDisagreement) +
                            " combined standard errors (F_c depends on the ramp rate: ramp slower)");
@@ -131,11 +135,12 @@ struct Bracket {
 };
 
 Bracket bracket(const std::vector<Bucket>& held) {
+  const auto arrested = [](const CosineDigest* d) { return d->arrested; };
   Bracket b;
   for (const auto& f : held)
-    if (std::any_of(f.runs.begin(), f.runs.end(), [](const CosineDigest* d) { return d->arrested; })) b.low = f.key;
+    if (std::any_of(f.runs.begin(), f.runs.end(), arrested)) b.low = f.key;
   for (const auto& f : held)
-    if (!(f.key <= b.low) && std::none_of(f.runs.begin(), f.runs.end(), [](const CosineDigest* d) { return d->arrested; })) {
+    if (!(f.key <= b.low) && std::none_of(f.runs.begin(), f.runs.end(), arrested)) {
       b.high = f.key;
       break;
     }
@@ -234,7 +239,7 @@ std::optional<ShearNu> shear_nu_of_runs(const std::vector<RunDigest>& runs, cons
 
 std::map<std::string, std::string> critical_force_units() {
   return {{"force", std::string(units::kForceUnit) + " (per disk)"},
-          {"rate", std::string(units::kForceUnit) + "/tau"},
+          {"rate", rate_unit()},
           {"V", "D/tau"},
           {"eps", "F_c D"},
           {"L", "D"},
@@ -323,7 +328,8 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
                          "estimate, lower than the sustained force where the flow is hysteretic; not fitted for B");
     if (slowest->arrested < 2)
       c.warnings.push_back("F_c rests on one run (ramp rate " + number(slowest->rate) +
-                           " F_c/tau): no standard error across seeds; F_c_err, nu_cosine_err and ratio_err are null");
+                           " " + rate_unit() +
+                           "): no standard error across seeds; F_c_err, nu_cosine_err and ratio_err are null");
   } else {
     c.warnings.push_back(*missing_F_c_reason(c));
   }

@@ -3,8 +3,10 @@
 // computes it from the CosineDigests of the point, to_json writes the document and critical_force_from_json
 // reads it back. F_c is the sustained reading (sustained_force: runs held at a fixed force after a flowing
 // start) where held runs bracket it, else the ramp reading (the slowest decreasing ramp) as a quick
-// estimate; `reading` says which. The rules are in critical_force.cpp and docs/analysis.md. Units: forces per disk in F_c, ramp rates in F_c/tau, velocities
-// in D/tau, nu in ruptures per disk per unit strain. A number that is not defined is NaN here, null in JSON.
+// estimate; `reading` says which. The rules are in critical_force.cpp and docs/analysis.md. Units: forces
+// per disk in the force unit (the capillary force, units.h; written F_cap on screen), ramp rates in that
+// unit per tau, velocities in D/tau, nu in ruptures per disk per unit strain. A number that is not defined
+// is NaN here, null in JSON.
 #pragma once
 
 #include <limits>
@@ -34,10 +36,10 @@ inline constexpr char kCriticalForceKind[] = "critical_force";
 // The decreasing-ramp runs of one ramp rate (ramps[]).
 struct RampEntry {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  double rate = 0;                    // (force_start - force_amplitude) / ramp_time, F_c per tau
+  double rate = 0;                    // (force_start - force_amplitude) / ramp_time, per tau
   double F_c = kNaN, F_c_err = kNaN;  // mean of arrest_force over the `arrested` runs, standard error across them
   int runs = 0;                       // ok runs at this rate
-  int arrested = 0;                   // runs that arrested after flowing (t_a > 0): the ones averaged
+  int arrested = 0;                   // arrested after flowing, during the ramp (0 < t_a <= ramp_time): averaged
   int never_flowed = 0;               // arrested at t_a = 0
   int not_arrested = 0;               // still flowing at the end of the run
   int arrested_in_hold = 0;           // arrested after the ramp, in the hold at force_amplitude: not averaged
@@ -65,7 +67,7 @@ struct FixedForceEntry {
 // with fewer, F_c_err is the bracket's half_width. NaN where no held run gives a side.
 struct SustainedForce {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  double F_low = kNaN, F_high = kNaN;    // F_c units (forces per disk)
+  double F_low = kNaN, F_high = kNaN;    // forces per disk
   double nu_low = kNaN, nu_high = kNaN;  // F L / (8 eps), as nu_cosine
   double F_c = kNaN, F_c_err = kNaN;     // (F_low + F_high) / 2 and its error (above)
   double half_width = kNaN;              // (F_high - F_low) / 2
@@ -83,7 +85,7 @@ struct SustainedForce {
 SustainedForce sustained_force(std::span<const CosineDigest> runs);
 
 struct CriticalForceRunCounts {
-  int total = 0, ok = 0, failed = 0, ramp = 0, fixed_force = 0, unused = 0;  // unused: increasing ramps
+  int total = 0, ok = 0, failed = 0, ramp = 0, fixed_force = 0, unused = 0;  // unused: neither ramp nor held
 };
 
 struct CriticalForce {
@@ -93,7 +95,7 @@ struct CriticalForce {
   std::string reading = kReadingNone;             // kReadingSustained, kReadingRamp or kReadingNone
   double F_c = kNaN, F_c_err = kNaN;              // sustained.F_c(_err), or F_c_ramp(_err) when reading "ramp"
   double F_c_ramp = kNaN, F_c_ramp_err = kNaN;    // the slowest ramp rate with an arrested run: quick estimate
-  double F_c_ramp_rate = kNaN;                    // that rate (F_c units per tau)
+  double F_c_ramp_rate = kNaN;                    // that rate (per tau)
   double nu_cosine = kNaN, nu_cosine_err = kNaN;  // F_c L / (8 eps)
   double nu_theory = kNaN, nu_theory_err = kNaN;  // theory.h at the target phi; err: B_err propagated
   double nu_shear = kNaN, nu_shear_err = kNaN;    // the shear fit's theory.nu_measured, when given
