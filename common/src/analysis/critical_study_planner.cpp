@@ -1,5 +1,7 @@
 #include "wetgran/analysis/critical_study_planner.h"
 
+#include "wetgran/analysis/aggregate.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -169,16 +171,15 @@ class Planner {
       else if (s_lo || s_hi) mids.push_back(s_lo ? *s_lo : *s_hi);  // a one-sided seed counts at its bound
     }
     e.seeds_used = int(mids.size());
+    // The seeds' part: the Student-t standard error of their midpoints (aggregate.h), as the sustained
+    // reading of GET /v1/critical-forces takes it, so that two or three seeds cannot claim a tiny error.
+    double seed_err = 0.0;
     if (mids.size() >= 2) {
-      double m = 0;
-      for (double x : mids) m += x;
-      m /= double(mids.size());
-      double ss = 0;
-      for (double x : mids) ss += (x - m) * (x - m);
-      e.seed_scatter = std::sqrt(ss / double(mids.size() - 1));
+      const Estimate m = mean_with_t_stderr(mids);
+      seed_err = m.err;
+      e.seed_scatter = m.err * std::sqrt(double(mids.size())) / student_t_factor(int(mids.size()));
     }
-    e.F_c_err = std::sqrt(e.half_width * e.half_width +
-                          (e.seeds_used > 0 ? e.seed_scatter * e.seed_scatter / e.seeds_used : 0.0));
+    e.F_c_err = std::hypot(e.half_width, seed_err);
     return e;
   }
 
