@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 
+#include "wetgran/analysis/aggregate.h"
 #include "wetgran/analysis/critical_study_planner.h"
 #include "wetgran/analysis/critical_survival.h"
 
@@ -228,8 +229,11 @@ TEST(CriticalStudyPlanner, SeedScatterWidensTheError) {
   const auto& e = o.plan.estimate;
   EXPECT_GE(e.seeds_used, 2);
   EXPECT_GT(e.F_c_err, e.half_width);
+  // The seeds' part carries the Student-t factor of their count (aggregate.h).
+  const double t = wa::student_t_factor(e.seeds_used);
+  EXPECT_GT(t, 1.0);
   EXPECT_NEAR(e.F_c_err * e.F_c_err,
-              e.half_width * e.half_width + e.seed_scatter * e.seed_scatter / e.seeds_used, 1e-15);
+              e.half_width * e.half_width + t * t * e.seed_scatter * e.seed_scatter / e.seeds_used, 1e-15);
 }
 
 TEST(CriticalStudyPlanner, ASmallBudgetIsSpent) {

@@ -15,7 +15,7 @@ namespace {
 // tests/server/test_critical_studies.cpp makes a study that is met.
 const std::vector<std::string> kCriticalStudy = {
     "--kind", "critical-force", "--phi", "0.8", "--eps", "0.05", "--L", "8", "--snapshots", "5",
-    "--arrest-window", "5", "--target-width", "1", "--seeds", "2", "--ramp-force-start", "0.2",
+    "--arrest-window", "20", "--target-width", "1", "--seeds", "2", "--ramp-force-start", "0.2",
     "--ramp-time", "100", "--hold-time", "40", "--hold-ramp-time", "20", "--budget-cpu", "1000"};
 
 class CliCriticalStudy : public ::testing::Test {

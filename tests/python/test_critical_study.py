@@ -9,7 +9,7 @@ from daemon import Daemon
 
 # Tiny cosine runs (L 8, holds of 40 tau) and a target the starting bracket [F, 3F] meets, as
 # tests/server/test_critical_studies.cpp makes a study that is met.
-POINT = dict(phi=0.8, eps=0.05, L=8, snapshots=5, arrest_window=5)
+POINT = dict(phi=0.8, eps=0.05, L=8, snapshots=5, arrest_window=20)
 DESIGN = dict(seeds=2, ramp_force_start=0.2, ramp_time=100, hold_time=40, hold_ramp_time=20)
 
 

@@ -18,7 +18,7 @@ namespace {
 
 nlohmann::json tiny_critical_study(double budget) {
   return {{"kind", "critical_force"},
-          {"point", {{"phi", 0.8}, {"eps", 0.05}, {"L", 8}, {"snapshots", 5}, {"arrest_window", 5}}},
+          {"point", {{"phi", 0.8}, {"eps", 0.05}, {"L", 8}, {"snapshots", 5}, {"arrest_window", 20}}},
           {"target", {{"bracket_rel_width", 1.0}}},
           {"budget", {{"cpu_seconds", budget}}},
           {"design",

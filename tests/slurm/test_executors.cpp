@@ -286,7 +286,7 @@ TEST_P(Executors, CriticalForceStudyIsMetWithExtendedHolds) {
   auto c = d.client();
   const nlohmann::json body = {
       {"kind", "critical_force"},
-      {"point", {{"phi", 0.8}, {"eps", 0.05}, {"L", 8}, {"snapshots", 5}, {"arrest_window", 5}}},
+      {"point", {{"phi", 0.8}, {"eps", 0.05}, {"L", 8}, {"snapshots", 5}, {"arrest_window", 20}}},
       {"target", {{"bracket_rel_width", 1.0}}},
       {"budget", {{"cpu_seconds", 1000}}},
       {"design", {{"seeds", 2}, {"ramp_force_start", 0.2}, {"ramp_time", 100}, {"hold_time", 40}, {"hold_ramp_time", 20}}}};

@@ -1065,7 +1065,7 @@ test('a 400 px wide window: no view scrolls sideways, plots and their axis label
 // makes one that is met: tiny cosine runs. Chosen from the studies list, its own view shows F_c, the bracket,
 // the bracket's history and a survival curve per held force. (After the 400 px test, which shows the newest
 // study's σ_a curve.)
-const CRITICAL_STUDY = { kind: 'critical_force', point: { phi: 0.8, eps: 0.05, L: 8, snapshots: 5, arrest_window: 5 },
+const CRITICAL_STUDY = { kind: 'critical_force', point: { phi: 0.8, eps: 0.05, L: 8, snapshots: 5, arrest_window: 20 },
   target: { bracket_rel_width: 1 }, budget: { cpu_seconds: 1000 },
   design: { seeds: 2, ramp_force_start: 0.2, ramp_time: 100, hold_time: 40, hold_ramp_time: 20 } };
 
