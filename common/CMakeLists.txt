@@ -1,6 +1,7 @@
 # Small helpers shared by the engine, wgsim and the daemon, with no I/O: the identity hash, the CPU clock, text
-# made printable for error messages.
-add_library(wetgran_support STATIC src/support/fnv1a.cpp src/support/cpu_clock.cpp src/support/printable_text.cpp)
+# made printable for error messages, the "did you mean" of unknown names.
+add_library(wetgran_support STATIC src/support/fnv1a.cpp src/support/cpu_clock.cpp src/support/printable_text.cpp
+            src/support/edit_distance.cpp)
 target_include_directories(wetgran_support PUBLIC include)
 target_link_libraries(wetgran_support PRIVATE wetgran_warnings)
 

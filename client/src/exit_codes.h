@@ -6,7 +6,8 @@
 
 namespace wgclient {
 
-using wetgran::kExitEmpty;        // the answer is empty: no runs match (fit, bands, critical, universality, list)
+using wetgran::kExitEmpty;        // the answer is empty: no runs or rows match (fit, bands, critical, universality,
+                                  // list, export)
 using wetgran::kExitFailed;       // the server answered with an error, or a waited-for run did not finish ok
 using wetgran::kExitOk;
 using wetgran::kExitUnreachable;  // no answer from the server URL

@@ -7,6 +7,7 @@
 #include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_limits.h"
+#include "wetgran/support/edit_distance.h"
 #include "wetgran/support/fnv1a.h"
 
 namespace wetgran {
@@ -78,7 +79,12 @@ RunSpec run_spec_from_json(const nlohmann::json& request) {
   s.protocol = protocol_from_string(run_parameter("protocol").take(j).get<std::string>());
   for (const auto& [key, value] : j.items()) {
     const Parameter* p = find_parameter(run_parameters(), key);
-    if (!p) throw ValidationError(key, "is not a known run parameter", "the names in GET /v1/defaults or docs/result-format.md");
+    if (!p) {
+      std::vector<std::string> names;
+      for (const auto& known : run_parameters()) names.push_back(known.name);
+      throw ValidationError(key, unknown_name("field", key, names).value_or("is not a known run parameter"),
+                            "the names in GET /v1/defaults or docs/result-format.md");
+    }
     if (belongs_to(*p, s.protocol)) continue;
     if (key == "shear_rate" && s.protocol == Protocol::Cosine) {
       if (value.is_number() && value.get<double>() == 0) continue;

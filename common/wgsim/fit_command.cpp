@@ -113,7 +113,7 @@ int wgsim_fit_main(int argc, char** argv) {
   }
 
   if (args.bands) {  // the same document as GET /v1/shear-bands
-    std::cout << to_json(wa::shear_bands(digests, opt.filter)).dump(2) << "\n";
+    std::cout << to_json(wa::shear_bands(digests, opt.filter, opt.mix_options)).dump(2) << "\n";
     return wetgran::kExitOk;
   }
 

@@ -270,23 +270,27 @@ class Client:
 
     def fit(self, phi, eps, L, **analysis):
         """GET /v1/fits at one point: sigma_a with its errors, the flow-curve fits, the theory. Analysis
-        options (docs/analysis.md): filter, threshold, window, bootstrap, skip_sparse."""
+        options (docs/analysis.md): filter, threshold, window, bootstrap, skip_sparse, mix_options (pool every
+        set of protocol options, not only the most common); and the run filters (sweep, study, strain, ...)."""
         return self._json("GET", "/v1/fits", dict(phi=phi, eps=eps, L=L, **analysis))
 
     def bands(self, eps, L, phi=None, **analysis):
-        """GET /v1/shear-bands at (eps, L[, phi]); analysis options filter, threshold, window."""
+        """GET /v1/shear-bands at (eps, L[, phi]); analysis options filter, threshold, window, mix_options, and
+        the run filters."""
         return self._json("GET", "/v1/shear-bands", dict(eps=eps, L=L, phi=phi, **analysis))
 
-    def critical_forces(self, phi=None, eps=None, L=None):
+    def critical_forces(self, phi=None, eps=None, L=None, **filters):
         """GET /v1/critical-forces: {"points": [...]}, the critical-force document of each (phi, eps, L) of the
         done cosine runs (F_c, F_c_err, nu_cosine, nu_theory, nu_shear, ratio, ramps, fixed_force, warnings);
-        each given parameter selects, a parameter left out takes every value."""
-        return self._json("GET", "/v1/critical-forces", dict(phi=phi, eps=eps, L=L))
+        each given parameter selects, a parameter left out takes every value. **filters: the run filters
+        (sweep, study, the protocol options; docs/api.md, Run filters)."""
+        return self._json("GET", "/v1/critical-forces", dict(phi=phi, eps=eps, L=L, **filters))
 
-    def universality(self, L=None):
+    def universality(self, L=None, **filters):
         """GET /v1/universality: every point with a critical force (of box size L, or every L) and the theory's
-        B fitted to them (B, B_err, chi2_dof, points_used, B_paper, warnings); B is None without points."""
-        return self._json("GET", "/v1/universality", dict(L=L))
+        B fitted to them (B, B_err, chi2_dof, points_used, B_paper, warnings); B is None without points.
+        **filters: the run filters (sweep, study, the protocol options)."""
+        return self._json("GET", "/v1/universality", dict(L=L, **filters))
 
     def export(self, sweep=None, per="snapshot", as_frame=False, **filters):
         """GET /v1/export: the tidy table of the done runs of a sweep or of the run filters (docs/api.md, Export).
@@ -295,8 +299,9 @@ class Client:
             sweep: a sweep id; None: the runs the filters select (all done runs without filters).
             per: "snapshot" (a row per snapshot, with `accepted` and `max_deviation` for shear runs) or "run".
             as_frame: a pandas DataFrame instead of a list of dicts (needs pandas).
-            **filters: run filters (protocol, phi, eps, L, shear_rate, state) and analysis options (filter,
-                threshold, window, ...) as GET /v1/export takes them.
+            **filters: run filters (protocol, phi, eps, L, shear_rate, state, study, the protocol options),
+                run (one run's id), profiles (True: the stripe profiles per snapshot) and analysis options
+                (filter, threshold, window, ...) as GET /v1/export takes them.
 
         Returns a list of dicts in the API's column order (None where a value is absent), or a DataFrame.
         """
@@ -311,7 +316,8 @@ class Client:
             params["format"] = "csv"
             with self._open("GET", "/v1/export", params) as r:
                 text = io.TextIOWrapper(r, encoding="utf-8", newline="")
-                return pandas.read_csv(text, dtype={"run_id": str, "sweep_id": str}, float_precision="round_trip")
+                ids = {name: str for name in ("run_id", "sweep_id", "parent", "superseded_by")}
+                return pandas.read_csv(text, dtype=ids, float_precision="round_trip")
         params["format"] = "jsonl"
         rows = []
         with self._open("GET", "/v1/export", params) as r:
@@ -319,3 +325,13 @@ class Client:
                 if line.strip():
                     rows.append(json.loads(line))
         return rows
+
+    def export_metadata(self, sweep=None, per="snapshot", **filters):
+        """GET /v1/export?format=json-meta: what selected the rows of that export and decided `accepted`
+        (acceptance: mode, threshold, window) and its columns with units (docs/api.md, Export)."""
+        return self._json("GET", "/v1/export", dict(sweep=sweep, per=per, format="json-meta", **filters))
+
+    def export_columns(self, protocol="shear", per="snapshot", profiles=False):
+        """GET /v1/export/columns: [{name, unit, description}] of an export, in its column order."""
+        return self._json("GET", "/v1/export/columns", dict(protocol=protocol, per=per,
+                                                             profiles="true" if profiles else None))["columns"]

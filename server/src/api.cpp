@@ -68,13 +68,15 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
   };
   r.add("GET", "/v1/fits", point_and(analysis_option_names()), [this](R, Q q, P) { return fits(q); },
         RouteThread::AnalysisPool);
-  r.add("GET", "/v1/shear-bands", point_and(filter_option_names()), [this](R, Q q, P) { return shear_bands(q); },
+  r.add("GET", "/v1/shear-bands", point_and(band_option_names()), [this](R, Q q, P) { return shear_bands(q); },
         RouteThread::AnalysisPool);
   r.add("GET", "/v1/runs/{id}/acceptance", filter_option_names(), [this](R, Q q, P p) { return acceptance(q, p[0]); },
         RouteThread::AnalysisPool);
-  std::vector<std::string> export_query = filters_and({"per", "format"});
+  std::vector<std::string> export_query = filters_and({"run", "per", "format", "profiles"});
   for (const auto& name : analysis_option_names()) export_query.push_back(name);
   r.add("GET", "/v1/export", export_query, [this](R, Q q, P) { return export_rows(q); });
+  r.add("GET", "/v1/export/columns", {"protocol", "per", "profiles"},
+        [this](R, Q q, P) { return export_columns_document(q); });
   r.add("GET", "/v1/critical-forces", point_and({}), [this](R, Q q, P) { return critical_forces(q); },
         RouteThread::AnalysisPool);
   std::vector<std::string> universality_query = {"L"};

@@ -85,6 +85,7 @@ class Api {
   HttpResponse universality(const Query& q) const;
   // the tidy table of done runs (api_export.cpp)
   HttpResponse export_rows(const Query& q) const;
+  HttpResponse export_columns_document(const Query& q) const;
   // service (api.cpp)
   HttpResponse health() const;
   HttpResponse openapi() const;

@@ -36,6 +36,7 @@ struct Slice {
   analysis::FilterOptions filter;
   int bootstrap = 0;
   bool skip_sparse = false;
+  bool mix_options = false;
   RunFilter runs;  // the run filters (run_filter_query.h): shear runs at (eps, L[, phi])
 };
 
@@ -51,6 +52,7 @@ Slice parse_slice(const Query& q, bool with_phi, const std::vector<std::string>&
   s.filter = opt.filter;
   s.bootstrap = opt.bootstrap_replicas;
   s.skip_sparse = opt.skip_sparse_rates;
+  s.mix_options = opt.mix_options;
   s.runs = run_filter_from_query(q);
   s.runs.protocol = Protocol::Shear;
   return s;
@@ -90,10 +92,11 @@ SliceDigests load_digests(Store& store, const Slice& s) {
   return out;
 }
 
-// {queued, running, total, per_shear_rate: [{shear_rate, queued, running}]} per phi.
+// {queued, running, total, per_shear_rate: [{shear_rate, queued, running}]} per phi, of the runs the run
+// filters select.
 std::map<double, nlohmann::json> missing_by_phi(Store& store, const Slice& s) {
   std::map<double, nlohmann::json> out;
-  for (const auto& p : store.pending(s.eps, s.L, s.phi)) {
+  for (const auto& p : store.pending(s.runs)) {
     auto& m = out[p.phi];
     if (m.is_null()) m = {{"queued", 0}, {"running", 0}, {"total", 0}, {"per_shear_rate", nlohmann::json::array()}};
     m["queued"] = m["queued"].get<int>() + p.queued;
@@ -121,6 +124,7 @@ nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analys
   opt.filter = s.filter;
   opt.bootstrap_replicas = s.bootstrap;
   opt.skip_sparse_rates = s.skip_sparse;
+  opt.mix_options = s.mix_options;
   if (runs.empty()) {
     a.error = "no done runs yet";
     return to_json(a);
@@ -167,7 +171,8 @@ HttpResponse Api::fits(const Query& q) const {
   auto missing = missing_by_phi(store_, s);
   auto fit_of = [&](double phi) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "|fit|%.17g|%d|%d", phi, s.bootstrap, s.skip_sparse ? 1 : 0);
+    std::snprintf(buf, sizeof buf, "|fit|%.17g|%d|%d|%d", phi, s.bootstrap, s.skip_sparse ? 1 : 0,
+                  s.mix_options ? 1 : 0);
     auto doc = caches_->documents.get(key + buf, generation,
                                       [&] { return fit_document(phi, s, runs_at(*digests, phi), superseded_at(*digests, phi)); });
     nlohmann::json j = *doc;
@@ -195,13 +200,13 @@ HttpResponse Api::fits(const Query& q) const {
 }
 
 HttpResponse Api::shear_bands(const Query& q) const {
-  const Slice s = parse_slice(q, true, filter_option_names());
+  const Slice s = parse_slice(q, true, band_option_names());
   const auto generation = store_.slice_generation(s.eps, s.L);
   const std::string key = slice_key(s);
   auto digests = caches_->digests.get(key, generation, [&] { return load_digests(store_, s); });
   auto missing = missing_by_phi(store_, s);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "|bands|%.17g", s.phi.value_or(-1.0));
+  std::snprintf(buf, sizeof buf, "|bands|%.17g|%d", s.phi.value_or(-1.0), s.mix_options ? 1 : 0);
   auto doc = caches_->documents.get(key + buf, generation, [&] {
     std::vector<analysis::RunDigest> all;
     for (const auto& [phi, runs] : digests->by_phi)
@@ -213,7 +218,7 @@ HttpResponse Api::shear_bands(const Query& q) const {
     a.runs_done = static_cast<int>(all.size());
     if (!all.empty()) {
       try {
-        a.bands = analysis::shear_bands(all, s.filter);
+        a.bands = analysis::shear_bands(all, s.filter, s.mix_options);
       } catch (const std::exception& e) {
         a.error = e.what();
       }

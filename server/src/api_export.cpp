@@ -7,6 +7,7 @@
 // under the query's analysis options, by the rule GET /v1/runs/{id}/acceptance serves
 // (analysis::snapshot_verdicts).
 #include <cmath>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -16,16 +17,20 @@
 
 #include "api.h"
 #include "api_support.h"
+#include "clock.h"
+#include "export_columns.h"
 #include "filter_query.h"
 #include "ingest.h"
 #include "problem.h"
 #include "query.h"
 #include "run_filter_query.h"
+#include "run_selection.h"
 #include "snapshot_batches.h"
 #include "store.h"
 #include "wetgran/analysis.h"
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/parameters/run_parameters.h"
+#include "wetgran/support/provenance.h"
 
 namespace wetgran::server {
 namespace {
@@ -35,146 +40,24 @@ using nlohmann::json;
 // Runs read from the store per page.
 constexpr int kRunsPerPage = 50;
 
-enum class Per { Snapshot, Run };
 enum class Format { Csv, Jsonl };
-
-// A measured column: the field at `path` (dots between keys) of a snapshot or of the result, for runs of
-// `protocol` (empty: both). The fields and their units are those of docs/result-format.md.
-struct FieldSpec {
-  const char* path;
-  const char* protocol;
-};
-
-constexpr FieldSpec kSnapshotFields[] = {
-    {"strain", "shear"},          {"time", ""},
-    {"force", "cosine"},          {"V", "cosine"},
-    {"stress.xx", ""},            {"stress.xy", ""},
-    {"stress.yx", ""},            {"stress.yy", ""},
-    {"stress.kinetic.xx", ""},    {"stress.kinetic.xy", ""},
-    {"stress.kinetic.yx", ""},    {"stress.kinetic.yy", ""},
-    {"stress.contact.xx", ""},    {"stress.contact.xy", ""},
-    {"stress.contact.yx", ""},    {"stress.contact.yy", ""},
-    {"stress.capillary.xx", ""},  {"stress.capillary.xy", ""},
-    {"stress.capillary.yx", ""},  {"stress.capillary.yy", ""},
-    {"window.steps", ""},         {"window.stress.xx", ""},
-    {"window.stress.xy", ""},     {"window.stress.yx", ""},
-    {"window.stress.yy", ""},     {"window.V", "cosine"},
-    {"bridges", ""},              {"ruptures", ""},
-    {"energy.kinetic", ""},       {"energy.elastic", ""},
-    {"energy.capillary", ""},     {"energy.total", ""},
-    {"energy.work_shear", "shear"}, {"energy.work_field", "cosine"},
-    {"energy.dissipated", ""},    {"energy.residual", ""},
-};
-
-constexpr FieldSpec kRunFields[] = {
-    {"status", ""},
-    {"N", ""},
-    {"N_small", ""},
-    {"N_large", ""},
-    {"phi_actual", ""},
-    {"n_a", ""},
-    {"dt", ""},
-    {"steps", ""},
-    {"neighbor_rebuilds", ""},
-    {"summary.stress_mean.xx", ""},
-    {"summary.stress_mean.xy", ""},
-    {"summary.stress_mean.yx", ""},
-    {"summary.stress_mean.yy", ""},
-    {"summary.window_stress_mean.xx", ""},
-    {"summary.window_stress_mean.xy", ""},
-    {"summary.window_stress_mean.yx", ""},
-    {"summary.window_stress_mean.yy", ""},
-    {"summary.nu_measured", "shear"},
-    {"summary.ruptures", ""},
-    {"summary.bridges_mean", ""},
-    {"summary.energy_balance_residual", ""},
-    {"summary.energy_error_max", ""},
-    {"summary.rupture_rate", "cosine"},
-    {"summary.V_mean", "cosine"},
-    {"summary.nu_flow", "cosine"},
-    {"summary.arrest.arrested", "cosine"},
-    {"summary.arrest.time", "cosine"},
-    {"summary.arrest.force", "cosine"},
-    {"cpu_seconds", ""},
-    {"wall_seconds", ""},
-    {"engine_version", ""},
-};
-
-struct Field {
-  std::string column;
-  json::json_pointer pointer;
-};
-
-// The column of a field: its path less "summary.", dots as underscores; a name that is also a run parameter's
-// ("strain", "time", "dt") gets `prefix` so that every column name is unique.
-std::string column_name(std::string path, const std::string& prefix) {
-  if (path.starts_with("summary.")) path = path.substr(8);
-  for (auto& c : path)
-    if (c == '.') c = '_';
-  return find_parameter(run_parameters(), path) ? prefix + path : path;
-}
-
-template <std::size_t N>
-std::vector<Field> fields_of(const FieldSpec (&specs)[N], Protocol protocol, const std::string& prefix) {
-  std::vector<Field> out;
-  for (const auto& s : specs) {
-    if (*s.protocol && std::string_view(to_string(protocol)) != s.protocol) continue;
-    std::string pointer(1, '/');
-    pointer += s.path;
-    for (auto& c : pointer)
-      if (c == '.') c = '/';
-    out.push_back({column_name(s.path, prefix), json::json_pointer(pointer)});
-  }
-  return out;
-}
 
 // The value at `pointer`, null when absent (the first snapshot's window, a cosine run's strain).
 json value_at(const json& doc, const json::json_pointer& pointer) {
   return doc.contains(pointer) ? doc.at(pointer) : json(nullptr);
 }
 
-// What an export is: its rows, format and acceptance rule, and the columns that follow from the protocol.
+// What an export is: its rows, format and acceptance rule, and the columns that follow (export_columns.h).
 struct ExportSpec {
   RunFilter filter;
-  Per per = Per::Snapshot;
+  std::optional<std::string> run;  // one run's id (run=ID)
+  ExportPer per = ExportPer::Snapshot;
   Format format = Format::Csv;
   analysis::FilterOptions acceptance;
   Protocol protocol = Protocol::Shear;
-  std::vector<const Parameter*> parameters;  // of the protocol, in table order
-  std::vector<Field> fields;                 // of a snapshot (per=snapshot) or of the result (per=run)
+  bool profiles = false;
+  std::vector<ExportColumn> columns;
 };
-
-ExportSpec make_spec(RunFilter filter, Per per, Format format, const analysis::FilterOptions& acceptance,
-                     Protocol protocol) {
-  ExportSpec s;
-  s.filter = std::move(filter);
-  s.per = per;
-  s.format = format;
-  s.acceptance = acceptance;
-  s.protocol = protocol;
-  for (const auto& p : run_parameters())
-    if (belongs_to(p, protocol)) s.parameters.push_back(&p);
-  s.fields = per == Per::Snapshot ? fields_of(kSnapshotFields, protocol, "snapshot_")
-                                  : fields_of(kRunFields, protocol, "run_");
-  return s;
-}
-
-std::vector<std::string> columns_of(const ExportSpec& s) {
-  std::vector<std::string> c = {"run_id", "sweep_id"};
-  for (const auto* p : s.parameters) c.push_back(p->name);
-  if (s.per == Per::Snapshot) c.push_back("snapshot");
-  for (const auto& f : s.fields) c.push_back(f.column);
-  if (s.protocol == Protocol::Shear) {
-    if (s.per == Per::Snapshot) {
-      c.push_back("accepted");
-      c.push_back("max_deviation");
-    } else {
-      c.push_back("accepted");
-      c.push_back("rejected");
-    }
-  }
-  return c;
-}
 
 // A CSV cell (RFC 4180): text with a comma, quote or line break is quoted; numbers in the JSON library's
 // shortest form that reads back to the same double; a non-finite number (an infinite deviation) as inf/-inf/nan;
@@ -206,20 +89,22 @@ void append_csv_cell(std::string& out, const json& v) {
 // Streams the export: the header, then the rows of one run per call.
 class ExportWriter {
  public:
-  ExportWriter(Store& store, ExportSpec spec) : store_(store), spec_(std::move(spec)), columns_(columns_of(spec_)) {}
+  ExportWriter(Store& store, ExportSpec spec)
+      : store_(store), spec_(std::move(spec)), superseded_(superseded_runs(store_, spec_.filter)) {}
 
   bool next(std::string& out) {
     if (!header_written_) {
       header_written_ = true;
       if (spec_.format == Format::Csv) {
-        std::vector<json> names(columns_.begin(), columns_.end());
+        std::vector<json> names;
+        for (const auto& c : spec_.columns) names.push_back(c.name);
         append_row(out, names);
       }
       return true;
     }
     if (at_ == page_.size()) {
       if (done_) return false;
-      page_ = store_.list_runs(spec_.filter, after_seq_, kRunsPerPage);
+      page_ = spec_.run ? one_run() : store_.list_runs(spec_.filter, after_seq_, kRunsPerPage);
       at_ = 0;
       if (page_.size() < static_cast<std::size_t>(kRunsPerPage)) done_ = true;
       if (page_.empty()) return false;
@@ -240,9 +125,45 @@ class ExportWriter {
       return;
     }
     nlohmann::ordered_json line = nlohmann::ordered_json::object();
-    for (std::size_t i = 0; i < values.size(); ++i) line[columns_[i]] = values[i];
+    for (std::size_t i = 0; i < values.size(); ++i) line[spec_.columns[i].name] = values[i];
     out += line.dump(-1, ' ', false, json::error_handler_t::replace);
     out += '\n';
+  }
+
+  // The run asked for by id when it is done and the filters select it (as a page of at most one run).
+  std::vector<RunRow> one_run() const {
+    RunFilter f = spec_.filter;
+    f.state = RunState::Done;
+    auto row = store_.get_run(*spec_.run);
+    if (!row || row->state != RunState::Done) return {};
+    for (auto& r : store_.list_runs(f, row->seq - 1, 1))
+      if (r.id == row->id) return {std::move(r)};
+    return {};
+  }
+
+  // The value of column `c` of a row of `row`: `doc` is the snapshot (per snapshot) or the result (per run).
+  json cell(const ExportColumn& c, const RunRow& row, const json& doc, std::size_t index,
+            const analysis::SnapshotVerdict* verdict, int accepted, int rejected, bool judged) const {
+    switch (c.source) {
+      case ColumnSource::RunId: return row.id;
+      case ColumnSource::SweepId: return sweep_of(row);
+      case ColumnSource::Parent: return row.parent ? json(*row.parent) : json();
+      case ColumnSource::SupersededBy: {
+        const auto by = superseded_.find(row.id);
+        return by == superseded_.end() ? json() : json(by->second);
+      }
+      case ColumnSource::Parameter:
+        return row.params.contains(c.parameter->name) ? row.params[c.parameter->name] : json();
+      case ColumnSource::SnapshotIndex: return index;
+      case ColumnSource::Field: return value_at(doc, c.pointer);
+      case ColumnSource::Judged: return verdict != nullptr;
+      case ColumnSource::Accepted:
+        if (spec_.per == ExportPer::Snapshot) return verdict != nullptr && verdict->accepted;
+        return judged ? json(accepted) : json();
+      case ColumnSource::MaxDeviation: return verdict ? json(verdict->max_deviation) : json();
+      case ColumnSource::Rejected: return judged ? json(rejected) : json();
+    }
+    return json();
   }
 
   // The run's rows: its snapshots decoded, judged and written a batch at a time (snapshot_batches.h), so
@@ -250,8 +171,6 @@ class ExportWriter {
   void append_run(std::string& out, const RunRow& row) const {
     auto blob = store_.result(row.id);
     if (!blob) return;  // not done any more (it cannot be: done is final); nothing to write
-    std::vector<json> lead = {row.id, sweep_of(row)};
-    for (const auto* p : spec_.parameters) lead.push_back(row.params.contains(p->name) ? row.params[p->name] : json());
     const bool shear = spec_.protocol == Protocol::Shear;
     bool judged = shear;
     int accepted = 0, rejected = 0;
@@ -260,11 +179,9 @@ class ExportWriter {
       const json input = verdict_input(params, snapshots);
       const json& batch = input.at("snapshots");
       std::vector<analysis::SnapshotVerdict> verdicts;
-      bool batch_judged = false;
       if (shear) {
         try {
           verdicts = analysis::snapshot_verdicts(input, spec_.acceptance);
-          batch_judged = true;
         } catch (const ValidationError&) {
           // The run kept no profiles (or no windows, with window=true): its snapshots are not judged.
           judged = false;
@@ -272,27 +189,19 @@ class ExportWriter {
         for (const auto& v : verdicts)
           if (v.judged) ++(v.accepted ? accepted : rejected);
       }
-      if (spec_.per == Per::Run) return;
+      if (spec_.per == ExportPer::Run) return;
       for (std::size_t i = 0; i < batch.size(); ++i, ++index) {
-        std::vector<json> values = lead;
-        values.push_back(index);
-        for (const auto& f : spec_.fields) values.push_back(value_at(batch[i], f.pointer));
-        if (shear) {
-          const bool has = batch_judged && i < verdicts.size() && verdicts[i].judged;
-          values.push_back(has ? json(verdicts[i].accepted) : json());
-          values.push_back(has ? json(verdicts[i].max_deviation) : json());
-        }
+        const bool has = i < verdicts.size() && verdicts[i].judged;
+        std::vector<json> values;
+        for (const auto& c : spec_.columns)
+          values.push_back(cell(c, row, batch[i], index, has ? &verdicts[i] : nullptr, 0, 0, false));
         append_row(out, values);
       }
     };
     const json result = decode_in_snapshot_batches(blob_text(*blob), kSnapshotBatch, on_batch);
-    if (spec_.per == Per::Snapshot) return;
-    std::vector<json> values = lead;
-    for (const auto& f : spec_.fields) values.push_back(value_at(result, f.pointer));
-    if (shear) {
-      values.push_back(judged ? json(accepted) : json());
-      values.push_back(judged ? json(rejected) : json());
-    }
+    if (spec_.per == ExportPer::Snapshot) return;
+    std::vector<json> values;
+    for (const auto& c : spec_.columns) values.push_back(cell(c, row, result, 0, nullptr, accepted, rejected, judged));
     append_row(out, values);
   }
 
@@ -307,7 +216,7 @@ class ExportWriter {
 
   Store& store_;
   const ExportSpec spec_;
-  const std::vector<std::string> columns_;
+  const std::map<std::string, std::string> superseded_;  // run id -> the continuation an analysis counts instead
   std::vector<RunRow> page_;
   std::size_t at_ = 0;
   std::int64_t after_seq_ = 0;
@@ -330,27 +239,87 @@ Protocol protocol_of(Store& store, const RunFilter& filter) {
   return has_cosine ? Protocol::Cosine : Protocol::Shear;
 }
 
-}  // namespace
-
-HttpResponse Api::export_rows(const Query& q) const {
+// The export's spec from the query (docs/api.md, Export); `format` also reads json-meta.
+ExportSpec export_spec(Store& store, const Query& q, bool& meta) {
   RunFilter filter = run_filter_from_query(q);
   if (filter.state && *filter.state != RunState::Done)
     throw unprocessable("only done runs have rows in an export; state=" + std::string(to_string(*filter.state)) +
                             " selects none",
                         "state", "done (or leave it out)");
   filter.state = RunState::Done;
-  const Per per = q.choice("per", {"snapshot", "run"}).value_or("snapshot") == "run" ? Per::Run : Per::Snapshot;
-  const Format format = q.choice("format", {"csv", "jsonl"}).value_or("csv") == "jsonl" ? Format::Jsonl : Format::Csv;
-  const analysis::FilterOptions acceptance = analysis_options_from_query(q, analysis_option_names()).filter;
-  if (filter.sweep && !store_.get_sweep(*filter.sweep))
+  if (filter.sweep && !store.get_sweep(*filter.sweep))
     throw not_found("no sweep with id '" + *filter.sweep + "'", "sweep", "the id of an existing sweep");
-  auto writer = std::make_shared<ExportWriter>(
-      store_, make_spec(filter, per, format, acceptance, protocol_of(store_, filter)));
+  ExportSpec s;
+  s.run = q.text("run");
+  if (s.run) {
+    const auto row = store.get_run(*s.run);
+    if (!row) throw not_found("no run with id '" + *s.run + "'", "run", "the id of an existing run");
+    if (!filter.protocol) filter.protocol = row->protocol;
+  }
+  s.per = q.choice("per", {"snapshot", "run"}).value_or("snapshot") == "run" ? ExportPer::Run : ExportPer::Snapshot;
+  const std::string format = q.choice("format", {"csv", "jsonl", "json-meta"}).value_or("csv");
+  meta = format == "json-meta";
+  s.format = format == "jsonl" ? Format::Jsonl : Format::Csv;
+  s.profiles = q.boolean("profiles").value_or(false);
+  if (s.profiles && s.per == ExportPer::Run)
+    throw unprocessable("profiles are columns of snapshots; per=run has none", "profiles", "false with per=run");
+  s.acceptance = analysis_options_from_query(q, analysis_option_names()).filter;
+  s.protocol = protocol_of(store, filter);
+  s.filter = std::move(filter);
+  s.columns = export_columns(s.protocol, s.per, s.profiles);
+  return s;
+}
+
+// The metadata document of an export (format=json-meta): what selected the rows and decided `accepted`, and
+// the data dictionary of its columns.
+json export_metadata(const ExportSpec& s, const Query& q) {
+  json selection = json::object();
+  for (const auto& name : run_filter_names())
+    if (auto v = q.text(name.c_str())) selection[name] = *v;
+  if (s.run) selection["run"] = *s.run;
+  return {{"kind", "export_metadata"},
+          {"protocol", to_string(s.protocol)},
+          {"per", s.per == ExportPer::Run ? "run" : "snapshot"},
+          {"profiles", s.profiles},
+          {"selection", std::move(selection)},
+          {"acceptance", s.protocol == Protocol::Shear ? analysis::filter_echo_json(s.acceptance) : json()},
+          {"accepted_rule",
+           s.protocol == Protocol::Shear
+               ? "accepted: the uniform-shear filter's verdict on the snapshot under acceptance (the rule of "
+                 "GET /v1/runs/{id}/acceptance); a snapshot the filter cannot judge (no profiles kept, or with "
+                 "window=true no window with steps) has judged=false and accepted=false"
+               : "cosine runs are not judged"},
+          {"superseded_rule",
+           "superseded_by: the id of the longer continuation an analysis counts instead of this run; rows of "
+           "superseded runs are included, leave them out to count each trajectory once"},
+          {"columns", export_dictionary(s.columns)},
+          {"provenance", computed_provenance(system_now())}};
+}
+
+}  // namespace
+
+HttpResponse Api::export_rows(const Query& q) const {
+  bool meta = false;
+  ExportSpec spec = export_spec(store_, q, meta);
+  if (meta) return json_response(200, export_metadata(spec, q));
+  const Format format = spec.format;
+  auto writer = std::make_shared<ExportWriter>(store_, std::move(spec));
   HttpResponse r;
   r.hold = large_response_hold();  // the rows of a whole run are in memory until the client has read them
   r.content_type = format == Format::Csv ? "text/csv; charset=utf-8; header=present" : "application/x-ndjson";
   r.stream = [writer](std::string& piece) { return writer->next(piece); };
   return r;
+}
+
+HttpResponse Api::export_columns_document(const Query& q) const {
+  const Protocol protocol = protocol_from_string(q.choice("protocol", {"shear", "cosine"}).value_or("shear"));
+  const ExportPer per = q.choice("per", {"snapshot", "run"}).value_or("snapshot") == "run" ? ExportPer::Run
+                                                                                            : ExportPer::Snapshot;
+  const bool profiles = q.boolean("profiles").value_or(false) && per == ExportPer::Snapshot;
+  return json_response(200, {{"protocol", to_string(protocol)},
+                             {"per", per == ExportPer::Run ? "run" : "snapshot"},
+                             {"profiles", profiles},
+                             {"columns", export_dictionary(export_columns(protocol, per, profiles))}});
 }
 
 }  // namespace wetgran::server

@@ -12,6 +12,7 @@
 #include "store.h"
 #include "wetgran/run_extension.h"
 #include "wetgran/run_spec.h"
+#include "wetgran/support/edit_distance.h"
 
 namespace wetgran::server {
 
@@ -30,8 +31,9 @@ HttpResponse Api::extend_run(const HttpRequest& req, const std::string& id) cons
   const std::string allowed = "{\"" + length + "\": number} and optionally \"priority\"";
   for (const auto& [key, value] : body.items())
     if (key != length)
-      throw bad_request("'" + key + "' is not a field of an extension of a " + to_string(parent_spec.protocol) +
-                            " run (its length is '" + length + "')",
+      throw bad_request(unknown_name("field", key, {length, "priority"})
+                            .value_or("'" + key + "' is not a field of an extension of a " +
+                                      to_string(parent_spec.protocol) + " run (its length is '" + length + "')"),
                         key, allowed);
   const auto it = body.find(length);
   if (it == body.end() || !it->is_number())
@@ -50,6 +52,8 @@ HttpResponse Api::extend_run(const HttpRequest& req, const std::string& id) cons
   nlohmann::json j = run_record_json(out.run, queue_.live(out.run.id));
   const bool reused = out.kind == SubmitKind::Existing;
   j["reused"] = reused;
+  // Set when the length asked is off the parent's grid of snapshots (run_extension.h).
+  if (const std::string note = extension_note(parent_spec, child); !note.empty()) j["extension_note"] = note;
   if (out.kind == SubmitKind::Created) Log::info("run " + out.run.id + " extends " + id + " -> queued");
   if (out.kind == SubmitKind::Requeued) Log::info("run " + out.run.id + " cancelled -> queued (extending " + id + ")");
   if (!reused) queue_.notify();

@@ -17,8 +17,9 @@ double run_length(const RunRow& r) {
   return r.params.at(run_length_name(spec)).get<double>();
 }
 
-// The ids of the done runs of the point superseded by a longer done run of their chain.
-std::set<std::string> superseded_ids(Store& store, const RunFilter& f) {
+}  // namespace
+
+std::map<std::string, std::string> superseded_runs(Store& store, const RunFilter& f) {
   RunFilter point;
   point.state = RunState::Done;
   point.protocol = f.protocol;
@@ -39,7 +40,7 @@ std::set<std::string> superseded_ids(Store& store, const RunFilter& f) {
   };
   std::map<std::string, std::vector<const RunRow*>> chains;
   for (const auto& r : done) chains[root(r)].push_back(&r);
-  std::set<std::string> out;
+  std::map<std::string, std::string> out;
   for (const auto& [root_id, members] : chains) {
     if (members.size() < 2) continue;
     const RunRow* best = nullptr;
@@ -52,16 +53,14 @@ std::set<std::string> superseded_ids(Store& store, const RunFilter& f) {
       }
     }
     for (const RunRow* r : members)
-      if (r != best) out.insert(r->id);
+      if (r != best) out[r->id] = best->id;
   }
   return out;
 }
 
-}  // namespace
-
 SelectedRuns select_done_runs(Store& store, RunFilter filter) {
   filter.state = RunState::Done;
-  const std::set<std::string> superseded = superseded_ids(store, filter);
+  const std::map<std::string, std::string> superseded = superseded_runs(store, filter);
   SelectedRuns out;
   for (auto& r : store.list_runs(filter, 0, kAll)) {
     if (superseded.count(r.id)) {

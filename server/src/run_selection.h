@@ -5,6 +5,7 @@
 // filters, so that no trajectory is counted twice.
 #pragma once
 
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -18,6 +19,10 @@ struct SelectedRuns {
   std::set<std::string> ids;  // their ids
   std::vector<RunRow> superseded;  // done runs the filters select that a continuation supersedes
 };
+
+// The done runs of the protocol and point (phi, eps, L) of `f` (each absent: all) that a continuation
+// supersedes, each with the id of the run that counts instead: the longest done run of its chain.
+std::map<std::string, std::string> superseded_runs(Store& store, const RunFilter& f);
 
 // The done runs of `filter` (its state is ignored: done), lineage applied among the done runs of its
 // protocol and point (phi, eps, L).

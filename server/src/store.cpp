@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "clock.h"
@@ -480,9 +481,12 @@ SweepOutcome Store::create_sweep_locked(sql::Database& db, const SweepRequest& r
   return out;
 }
 
-std::vector<RunRow> Store::list_runs(const RunFilter& f, std::int64_t after_seq, int limit) {
-  // The WHERE clause is chosen from fixed fragments; every value is a bound parameter.
-  std::string sqltext = kRunColumns;
+namespace {
+
+// The joins and WHERE clause of the runs `f` selects after seq ?1, from fixed fragments; every value is a bound
+// parameter (bind_run_filter). ?8 is left to the caller (the LIMIT).
+std::string run_filter_sql(const RunFilter& f) {
+  std::string sqltext;
   if (f.sweep) sqltext += "JOIN sweep_runs x ON x.run_seq = r.seq JOIN sweeps s2 ON s2.seq = x.sweep_seq ";
   if (f.study) sqltext += "JOIN study_runs y ON y.run_seq = r.seq JOIN studies t2 ON t2.seq = y.study_seq ";
   sqltext += "WHERE r.seq > ?1";
@@ -498,30 +502,40 @@ std::vector<RunRow> Store::list_runs(const RunFilter& f, std::int64_t after_seq,
   // A run parameter: the path and the value are bound (?11, ?12, ?13, ...); a number compares as a number.
   for (std::size_t i = 0; i < f.params.size(); ++i)
     sqltext += " AND json_extract(r.params, ?" + std::to_string(11 + 2 * i) + ") = ?" + std::to_string(12 + 2 * i);
-  sqltext += " ORDER BY r.seq LIMIT ?8";
+  return sqltext;
+}
+
+void bind_run_filter(sql::Statement& st, const RunFilter& f, std::int64_t after_seq, int limit) {
+  st.bind(1, after_seq);
+  if (f.state) st.bind(2, state_str(*f.state));
+  if (f.phi) st.bind(3, *f.phi);
+  if (f.eps) st.bind(4, *f.eps);
+  if (f.L) st.bind(5, *f.L);
+  if (f.shear_rate) st.bind(6, *f.shear_rate);
+  if (f.sweep) st.bind(7, *f.sweep);
+  st.bind(8, limit);
+  if (f.protocol) st.bind(9, std::string(to_string(*f.protocol)));
+  if (f.study) st.bind(10, *f.study);
+  for (std::size_t i = 0; i < f.params.size(); ++i) {
+    const auto& [name, value] = f.params[i];
+    const int at = static_cast<int>(11 + 2 * i);
+    st.bind(at, "$." + name);
+    if (value.is_string())
+      st.bind(at + 1, value.get<std::string>());
+    else if (value.is_boolean())
+      st.bind(at + 1, static_cast<std::int64_t>(value.get<bool>() ? 1 : 0));
+    else
+      st.bind(at + 1, value.get<double>());
+  }
+}
+
+}  // namespace
+
+std::vector<RunRow> Store::list_runs(const RunFilter& f, std::int64_t after_seq, int limit) {
+  const std::string sqltext = kRunColumns + run_filter_sql(f) + " ORDER BY r.seq LIMIT ?8";
   return with_reader([&](sql::Database& db) {
     auto st = db.prepare(sqltext);
-    st->bind(1, after_seq);
-    if (f.state) st->bind(2, state_str(*f.state));
-    if (f.phi) st->bind(3, *f.phi);
-    if (f.eps) st->bind(4, *f.eps);
-    if (f.L) st->bind(5, *f.L);
-    if (f.shear_rate) st->bind(6, *f.shear_rate);
-    if (f.sweep) st->bind(7, *f.sweep);
-    st->bind(8, limit);
-    if (f.protocol) st->bind(9, std::string(to_string(*f.protocol)));
-    if (f.study) st->bind(10, *f.study);
-    for (std::size_t i = 0; i < f.params.size(); ++i) {
-      const auto& [name, value] = f.params[i];
-      const int at = static_cast<int>(11 + 2 * i);
-      st->bind(at, "$." + name);
-      if (value.is_string())
-        st->bind(at + 1, value.get<std::string>());
-      else if (value.is_boolean())
-        st->bind(at + 1, static_cast<std::int64_t>(value.get<bool>() ? 1 : 0));
-      else
-        st->bind(at + 1, value.get<double>());
-    }
+    bind_run_filter(*st, f, after_seq, limit);
     std::vector<RunRow> out;
     while (st->step()) out.push_back(read_run(*st));
     return out;
@@ -644,17 +658,16 @@ std::vector<CosineDigestRow> Store::cosine_digests(std::optional<double> phi, st
   });
 }
 
-std::vector<PendingCount> Store::pending(double eps, double L, std::optional<double> phi) {
+std::vector<PendingCount> Store::pending(RunFilter f) {
+  f.state.reset();
+  f.protocol = Protocol::Shear;
+  const std::string sqltext =
+      "SELECT r.phi, r.shear_rate, sum(r.state = 'queued'), sum(r.state = 'running') FROM runs r " +
+      run_filter_sql(f) + " AND r.state IN ('queued', 'running') GROUP BY r.phi, r.shear_rate " +
+      "ORDER BY r.phi, r.shear_rate LIMIT ?8";
   return with_reader([&](sql::Database& db) {
-    auto st = db.prepare(
-        phi ? "SELECT phi, shear_rate, sum(state = 'queued'), sum(state = 'running') FROM runs "
-              "WHERE eps = ? AND L = ? AND phi = ? AND state IN ('queued', 'running') AND protocol = 'shear' "
-              "GROUP BY phi, shear_rate ORDER BY phi, shear_rate"
-            : "SELECT phi, shear_rate, sum(state = 'queued'), sum(state = 'running') FROM runs "
-              "WHERE eps = ? AND L = ? AND state IN ('queued', 'running') AND protocol = 'shear' "
-              "GROUP BY phi, shear_rate ORDER BY phi, shear_rate");
-    st->bind(1, eps).bind(2, L);
-    if (phi) st->bind(3, *phi);
+    auto st = db.prepare(sqltext);
+    bind_run_filter(*st, f, 0, std::numeric_limits<int>::max());
     std::vector<PendingCount> out;
     while (st->step())
       out.push_back({st->get_double(0), st->get_double(1), static_cast<int>(st->get_int(2)),

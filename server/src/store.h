@@ -203,8 +203,9 @@ class Store {
   std::vector<DigestRow> digests(int variant, double eps, double L, std::optional<double> phi);
   // ids and phi of done shear runs for (eps, L[, phi]) (to recompute digests for other filter options).
   std::vector<std::pair<std::string, double>> done_runs(double eps, double L, std::optional<double> phi);
-  // Queued and running shear runs of (eps, L[, phi]) per (phi, shear_rate): what the fits still wait for.
-  std::vector<PendingCount> pending(double eps, double L, std::optional<double> phi);
+  // Queued and running shear runs that the filter selects (its state and protocol are ignored), per (phi,
+  // shear_rate): what the fits of that selection still wait for.
+  std::vector<PendingCount> pending(RunFilter f);
   // The digests of done cosine runs that have one, at the given phi, eps, L (each optional: all), ordered by
   // eps, L, phi, then submission.
   std::vector<CosineDigestRow> cosine_digests(std::optional<double> phi, std::optional<double> eps,

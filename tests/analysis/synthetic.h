@@ -64,6 +64,8 @@ struct RunParams {
   double cpu_seconds = 10, nu_measured = 1.9;
   int N = 194;
   std::string status = "ok";
+  // params.snapshots: the run's protocol option (its set of options, option_sets.h); -1: as many as given.
+  int snapshots_asked = -1;
 };
 
 inline nlohmann::json result(const RunParams& p, const std::vector<nlohmann::json>& snapshots) {
@@ -73,7 +75,7 @@ inline nlohmann::json result(const RunParams& p, const std::vector<nlohmann::jso
   j["status"] = p.status;
   if (p.status != "ok") j["error"] = "step 12 (t = 0.1): overlap beyond 0.25 R_s";
   j["params"] = {{"phi", p.phi},   {"eps", p.eps},   {"shear_rate", p.shear_rate}, {"L", p.L},
-                 {"seed", p.seed}, {"strain", 10.0}, {"strain_skip", 4.0},         {"snapshots", snapshots.size()}};
+                 {"seed", p.seed}, {"strain", 10.0}, {"strain_skip", 4.0},         {"snapshots", p.snapshots_asked < 0 ? static_cast<int>(snapshots.size()) : p.snapshots_asked}};
   j["N"] = p.N;
   j["N_small"] = p.N / 2;
   j["N_large"] = p.N / 2;

@@ -32,6 +32,7 @@ wa::FitOptions options_of(const json& o) {
   opt.shear_rate_min = o["shear_rate_min"];
   if (!o["shear_rate_max"].is_null()) opt.shear_rate_max = o["shear_rate_max"];
   opt.skip_sparse_rates = o["skip_sparse_rates"];
+  opt.mix_options = o.value("mix_options", false);
   return opt;
 }
 
@@ -66,7 +67,8 @@ TEST(Documents, ShearBandsWritesTheFixedDocuments) {
   const json bands = fixture("shear_band_documents.json");
   ASSERT_EQ(bands["cases"].size(), 2u);
   for (const auto& c : bands["cases"]) {
-    const json doc = wa::to_json(wa::shear_bands(digests_of(c["digests"]), wa::filter_options_from_json(c["filter"])));
+    const json doc = wa::to_json(wa::shear_bands(digests_of(c["digests"]), wa::filter_options_from_json(c["filter"]),
+                                                 c.value("mix_options", false)));
     EXPECT_EQ(doc.dump(), c["shear_bands"].dump()) << c["name"];
   }
 }

@@ -197,13 +197,14 @@ TEST_F(FitCommand, BandsGivesTheRejectedFractionPerRateWithoutAFit) {
   EXPECT_EQ(doc["points"][0]["rejected"], 4);
 }
 
-TEST_F(FitCommand, RunsWithDifferentEngineOptionsAtOnePointAreFlagged) {
+TEST_F(FitCommand, RunsWithDifferentEngineOptionsAtOnePointArePooledOnlyWithMixOptions) {
   const auto files = write_point(0.78, {0.02, 0.05, 0.1});
-  auto warnings_of = [&](const std::vector<std::string>& f) {
+  auto fit_of = [&](std::vector<std::string> f) {
     const auto o = run(f);
     EXPECT_EQ(o.rc, 0) << o.err;
-    return json::parse(o.out)["warnings"].dump();
+    return json::parse(o.out);
   };
+  auto warnings_of = [&](const std::vector<std::string>& f) { return fit_of(f)["warnings"].dump(); };
   EXPECT_EQ(warnings_of(files).find("engine options"), std::string::npos);
   // Make the seed-3 runs harder disks: now the point mixes two protocols.
   for (const auto& f : files) {
@@ -212,7 +213,19 @@ TEST_F(FitCommand, RunsWithDifferentEngineOptionsAtOnePointAreFlagged) {
     r["params"]["C"] = 1e5;
     std::ofstream(f) << r.dump();
   }
-  const std::string w = warnings_of(files);
+  // By default the set of the seed-1 and seed-2 runs (6 runs) is fitted and the seed-3 runs are left out.
+  const json one_set = fit_of(files);
+  EXPECT_EQ(one_set["runs"]["total"], 6) << one_set["runs"].dump();
+  EXPECT_EQ(one_set["runs"]["options"]["left_out"], 3);
+  EXPECT_EQ(one_set["runs"]["options"]["other_sets"][0]["options"]["C"], 1e5);
+  EXPECT_NE(one_set["warnings"].dump().find("3 runs of 1 other sets of protocol options left out"), std::string::npos)
+      << one_set["warnings"].dump();
+  std::vector<std::string> mixed_args = files;
+  mixed_args.push_back("--mix-options");
+  const json mixed = fit_of(mixed_args);
+  EXPECT_EQ(mixed["runs"]["total"], 9);
+  EXPECT_EQ(mixed["runs"]["options"]["mixed"], true);
+  const std::string w = mixed["warnings"].dump();
   EXPECT_NE(w.find("differ in their engine options (C: 100000.0"), std::string::npos) << w;
-  EXPECT_NE(w.find("pooled"), std::string::npos) << w;
+  EXPECT_NE(w.find("pooled into one fit, as mix_options asks"), std::string::npos) << w;
 }

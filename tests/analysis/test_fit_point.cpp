@@ -64,6 +64,7 @@ std::vector<wa::RunDigest> synthetic_point(Truth& truth, double phi = 0.78) {
   banded.phi = phi;
   banded.shear_rate = 0.05;
   banded.seed = 5;
+  banded.snapshots_asked = 8;  // the protocol of the other runs: its 6 snapshots are what it recorded
   std::vector<json> snaps(6, synth::snapshot(4, synth::banded_profile(0.05, 20), {0.1, 0.01, 0.01, 0.1}));
   out.push_back(wa::digest_run(synth::result(banded, snaps), {}, "banded"));
   truth.rejected[0.05] += 6;

@@ -3,6 +3,7 @@
 // other commands do.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -86,4 +87,47 @@ TEST_F(CliExport, ProblemsAndBadOptions) {
   EXPECT_EQ(r.code, 2) << r.all();
   r = cli({"--json", "export", "--format", "csv"});
   EXPECT_EQ(r.code, 2) << r.all();
+}
+
+TEST_F(CliExport, NoRowsExitsFourAndTheFileGetsItsMetadata) {
+  auto r = cli({"export", "--phi", "0.9"});
+  EXPECT_EQ(r.code, 4) << r.all();
+  EXPECT_TRUE(has(r.err, "no rows")) << r.all();
+  EXPECT_EQ(wgtest::parse_csv(r.out).size(), 1u) << "the header alone";
+
+  const std::string file = dir.file("sweep.csv");
+  r = cli({"export", "--sweep", "s1", "--threshold", "0.6", "--window", "-o", file});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.err, "16 rows")) << r.err;
+  std::ifstream in(file + ".meta.json");
+  ASSERT_TRUE(in) << "no sidecar";
+  const auto meta = nlohmann::json::parse(in);
+  EXPECT_EQ(meta["kind"], "export_metadata");
+  EXPECT_EQ(meta["selection"]["sweep"], "s1");
+  EXPECT_EQ(meta["acceptance"]["threshold"], 0.6);
+  EXPECT_EQ(meta["acceptance"]["window"], true);
+  std::ifstream csv(file);
+  std::stringstream text;
+  text << csv.rdbuf();
+  const auto header = wgtest::parse_csv(text.str()).at(0);
+  ASSERT_EQ(meta["columns"].size(), header.size());
+  for (std::size_t i = 0; i < header.size(); ++i) EXPECT_EQ(meta["columns"][i]["name"], header[i]);
+}
+
+TEST_F(CliExport, FetchCsvIsTheRunsRowsOfTheExportWithProfiles) {
+  auto r = cli({"--json", "export", "--sweep", "s1", "--per", "run"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  const std::string id = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')))["run_id"];
+  const auto fetched = cli({"fetch", id, "--format", "csv"});
+  ASSERT_EQ(fetched.code, 0) << fetched.all();
+  const auto exported = cli({"export", "--sweep", "s1", "--profiles"});
+  ASSERT_EQ(exported.code, 0) << exported.all();
+  const auto rows = wgtest::parse_csv(exported.out), mine = wgtest::parse_csv(fetched.out);
+  ASSERT_EQ(mine.size(), 1u + 4);
+  EXPECT_EQ(mine[0], rows[0]) << "one column layout";
+  EXPECT_NE(std::find(mine[0].begin(), mine[0].end(), "window_v_y_9"), mine[0].end());
+  std::size_t same = 0;
+  for (const auto& row : rows)
+    for (std::size_t i = 1; i < mine.size(); ++i) same += row == mine[i];
+  EXPECT_EQ(same, 4u) << "the run's rows of the export";
 }

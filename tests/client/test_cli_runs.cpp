@@ -2,6 +2,7 @@
 // 422 with the problem detail.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -152,12 +153,16 @@ TEST_F(CliRuns, FetchJsonAndCsvReadBack) {
   const auto rows = wgtest::parse_csv(r.out);
   ASSERT_EQ(rows.size(), 6u);  // header + 5 snapshots
   const auto& h = rows[0];
-  for (const char* c : {"strain", "stress_xy", "stress_xx", "stress_yy", "bridges", "ruptures", "energy_total", "v_y_0", "v_y_9"})
+  // The run's rows of the tidy export, with the profiles (docs/api.md, Export).
+  for (const char* c : {"run_id", "snapshot_strain", "stress_xy", "stress_xx", "stress_yy", "bridges", "ruptures",
+                        "energy_total", "v_y_0", "v_y_9", "window_v_y_0", "judged", "accepted"})
     EXPECT_NE(std::find(h.begin(), h.end(), c), h.end()) << c;
   const auto col = [&](const char* c) { return std::find(h.begin(), h.end(), c) - h.begin(); };
   for (std::size_t i = 0; i < 5; ++i) {
     ASSERT_EQ(rows[i + 1].size(), h.size());
-    EXPECT_EQ(std::stod(rows[i + 1][col("strain")]), result["snapshots"][i]["strain"].get<double>());
+    EXPECT_EQ(rows[i + 1][col("run_id")], id);
+    EXPECT_EQ(std::stod(rows[i + 1][col("snapshot_strain")]), result["snapshots"][i]["strain"].get<double>());
+    EXPECT_TRUE(rows[i + 1][col("accepted")] == "true" || rows[i + 1][col("accepted")] == "false");
     EXPECT_EQ(std::stod(rows[i + 1][col("stress_xy")]), result["snapshots"][i]["stress"]["xy"].get<double>());
     EXPECT_EQ(std::stod(rows[i + 1][col("v_y_3")]), result["snapshots"][i]["stripes"]["v_y"][3].get<double>());
   }
@@ -305,9 +310,29 @@ TEST_F(CliRuns, ExtendPrintsTheChildAndWaits) {
   ASSERT_EQ(r.code, 0) << r.all();
   EXPECT_EQ(r.json()["id"], child);
   EXPECT_EQ(r.json()["reused"], true);
-  r = cli({"extend", parent, "--strain", "1.3"});  // not a whole number of spacings: 400
+  r = cli({"extend", parent, "--strain", "1"});  // not longer: 400
   EXPECT_EQ(r.code, 1) << r.all();
-  EXPECT_TRUE(has(r.err, "400") && has(r.err, "strain") && has(r.err, "1.25 or 1.375")) << r.err;
+  EXPECT_TRUE(has(r.err, "400") && has(r.err, "strain") && has(r.err, "not longer")) << r.err;
   r = cli({"extend", parent});  // no length
   EXPECT_EQ(r.code, 2) << r.all();
+}
+
+TEST_F(CliRuns, ExtendMeetsTheStrainAPersonTypes) {
+  // 150 snapshots over strain 1.5 from 0 (spacing 1.5 / 149), extended to 2.5: met, with 249 snapshots.
+  auto args = wgtest::tiny_run_args(0.1, 23);
+  *(std::find(args.begin(), args.end(), "--strain") + 1) = "1.5";
+  *(std::find(args.begin(), args.end(), "--strain-skip") + 1) = "0";
+  *(std::find(args.begin(), args.end(), "--snapshots") + 1) = "150";
+  auto r = cli(cat({"submit", "--wait"}, args));
+  ASSERT_EQ(r.code, 0) << r.all();
+  const std::string parent = trim(r.out);
+  r = cli({"extend", parent, "--strain", "2.5", "--wait"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_TRUE(has(r.err, "249 snapshots")) << r.err;
+  const std::string child = trim(r.out);
+  r = cli({"--json", "status", child});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_EQ(r.json()[0]["params"]["strain"], 2.5);
+  EXPECT_EQ(r.json()[0]["params"]["snapshots"], 249);
+  EXPECT_EQ(r.json()[0]["state"], "done");
 }

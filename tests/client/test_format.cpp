@@ -10,7 +10,7 @@
 #include "format.h"
 #include "progress_bar.h"
 #include "run_status.h"
-#include "wetgran/cli/edit_distance.h"
+#include "wetgran/support/edit_distance.h"
 #include "wetgran/report/fit_report.h"
 
 using namespace wgclient;
@@ -120,7 +120,7 @@ TEST(RunStatus, SlurmPendingIsShownAsPendingWithItsReason) {
 }
 
 TEST(NearestName, EditDistanceCountsSwapsOfNeighboursAsOne) {
-  using wetgran::cli::edit_distance;
+  using wetgran::edit_distance;
   EXPECT_EQ(edit_distance("strian", "strain"), 1u);
   EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
   EXPECT_EQ(edit_distance("", "abc"), 3u);
@@ -129,7 +129,7 @@ TEST(NearestName, EditDistanceCountsSwapsOfNeighboursAsOne) {
 }
 
 TEST(NearestName, NearCaseOrUniquePrefixElseNothing) {
-  using wetgran::cli::nearest_name;
+  using wetgran::nearest_name;
   const std::vector<std::string> opts = {"--phi", "--eps", "--L", "--shear-rate", "--strain", "--strain-skip", "-q"};
   EXPECT_EQ(nearest_name("--strian", opts), "--strain");
   EXPECT_EQ(nearest_name("--l", opts), "--L");
@@ -137,6 +137,8 @@ TEST(NearestName, NearCaseOrUniquePrefixElseNothing) {
   EXPECT_EQ(nearest_name("--str", opts), std::nullopt);      // begins two
   EXPECT_EQ(nearest_name("-x", opts), std::nullopt);         // one edit, but nothing in common
   EXPECT_EQ(nearest_name("--frobnicate", opts), std::nullopt);
+  EXPECT_EQ(wetgran::unknown_name("option", "--strian", opts), "unknown option --strian; did you mean --strain?");
+  EXPECT_EQ(wetgran::unknown_name("field", "frobnicate", {"strain"}), std::nullopt);
 }
 
 TEST(FitReport, CountsRunsOutsideTheDocumentAndGivesUnits) {
@@ -144,7 +146,7 @@ TEST(FitReport, CountsRunsOutsideTheDocumentAndGivesUnits) {
   a.phi = 0.7, a.eps = 0.05, a.L = 8.0;
   auto& fit = a.fit.emplace();
   fit.phi = 0.7, fit.eps = 0.05, fit.L = 8.0;
-  fit.runs = {9, 9, 0, 9, 0};
+  fit.runs.total = fit.runs.ok = fit.runs.used = 9;
   fit.snapshots_accepted = 45;
   fit.sigma_a = 0.1432, fit.sigma_a_err = 0.06417;
   wetgran::report::FitReportExtras extras;

@@ -1,11 +1,13 @@
 // Extending a run (docs/engine.md, Extending a run): a run continued from the final checkpoint of the run it
 // extends gives the result of the same run computed from step 0, bit for bit (timings, resumed_at_steps and
 // continued_from aside), for both integrators and both protocols, also extended twice; a continuation that
-// would not give those bits is refused with CheckpointError; extended_run keeps the snapshot spacing and names
-// the field and the allowed values when it cannot.
+// would not give those bits is refused with CheckpointError; extended_run keeps the snapshot spacing when the
+// length asked is on the parent's grid, respaces the snapshots when it is not, and names the field when the
+// length is not longer or beyond the ranges.
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -147,36 +149,43 @@ TEST(Extension, CosineParentThatSampledTheArrestDifferentlyIsRefused) {
   expect_refused(extended_run(parent, 400.0), Continuation{parent, p.final_checkpoint}, "arrest");
 }
 
-TEST(Extension, ExtendedRunKeepsTheSpacingAndNamesTheAllowedValues) {
+TEST(Extension, ExtendedRunKeepsTheSpacingOrRespacesToTheLengthAsked) {
   const RunSpec parent = shear_spec("gear5");  // spacing (0.6 - 0.3) / 3 = 0.1
   const RunSpec child = extended_run(parent, 1.0);
   EXPECT_EQ(child.strain, 1.0);
   EXPECT_EQ(child.snapshots, 8);
   EXPECT_EQ(extension_mismatch(parent, child), "");
-  try {
-    extended_run(parent, 0.85);
-    ADD_FAILURE() << "0.85 is not 0.6 + k 0.1";
-  } catch (const ValidationError& e) {
-    EXPECT_EQ(e.field(), "strain");
-    EXPECT_NE(std::string(e.what()).find("0.1"), std::string::npos) << e.what();
-    EXPECT_NE(e.allowed().find("0.8 or 0.9"), std::string::npos) << e.allowed();
+  EXPECT_EQ(extension_note(parent, child), "");
+  // Off the grid: the length asked, the nearest whole number of spacings (at least one) more snapshots.
+  for (const auto& [strain, snapshots] : {std::pair{0.85, 7}, std::pair{0.65, 5}, std::pair{0.61, 5}}) {
+    const RunSpec respaced = extended_run(parent, strain);
+    EXPECT_EQ(respaced.strain, strain);
+    EXPECT_EQ(respaced.snapshots, snapshots) << strain;
+    EXPECT_NE(extension_mismatch(parent, respaced), "") << strain;
+    const std::string note = extension_note(parent, respaced);
+    EXPECT_NE(note.find("spacing 0.1:"), std::string::npos) << note;
+    EXPECT_NE(note.find(std::to_string(snapshots) + " snapshots"), std::string::npos) << note;
   }
-  for (double bad : {0.6, 0.5, 0.65}) {
+  // The case of docs/client.md: 150 snapshots over strain 1.5 from 0, extended to 2.5.
+  RunSpec typed = parent;
+  typed.strain = 1.5;
+  typed.strain_skip = 0;
+  typed.snapshots = 150;
+  const RunSpec to_25 = extended_run(typed, 2.5);
+  EXPECT_EQ(to_25.strain, 2.5);
+  EXPECT_EQ(to_25.snapshots, 249);  // 150 + round(1 / (1.5 / 149)) = 150 + 99
+  for (double bad : {0.6, 0.5, -1.0}) {
     try {
       extended_run(parent, bad);
       ADD_FAILURE() << bad << " accepted";
     } catch (const ValidationError& e) {
       EXPECT_EQ(e.field(), "strain");
-      EXPECT_NE(e.allowed().find("0.7 or 0.8"), std::string::npos) << bad << ": " << e.allowed();
+      EXPECT_NE(std::string(e.what()).find("not longer"), std::string::npos) << bad << ": " << e.what();
     }
   }
-  try {
-    extended_run(cosine_spec(), 17.0);  // spacing 4
-    ADD_FAILURE() << "17 is not 16 + k 4";
-  } catch (const ValidationError& e) {
-    EXPECT_EQ(e.field(), "time");
-    EXPECT_NE(e.allowed().find("20 or 24"), std::string::npos) << e.allowed();
-  }
+  const RunSpec cosine = extended_run(cosine_spec(), 17.0);  // spacing 4: respaced
+  EXPECT_EQ(cosine.strain, 17.0);
+  EXPECT_NE(extension_note(cosine_spec(), cosine).find("time 17"), std::string::npos);
   RunSpec single = parent;
   single.snapshots = 1;
   try {

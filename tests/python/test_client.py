@@ -1,6 +1,7 @@
 """wetgran.Client against a real wgserverd: a tiny sweep submitted, waited for and exported, and sigma_a refitted
 in Python from the export and compared with GET /v1/fits."""
 
+import csv
 import io
 import math
 import unittest
@@ -42,6 +43,24 @@ def refit_sigma_a(rows, stress="stress_xy"):
         S, Sx, Sxx, Sy, Sxy = S + w, Sx + w * x, Sxx + w * x * x, Sy + w * mean, Sxy + w * x * mean
     det = S * Sxx - Sx * Sx
     return (Sxx * Sy - Sx * Sxy) / det, math.sqrt(Sxx / det), len(runs)
+
+
+ID_COLUMNS = ("run_id", "sweep_id", "parent", "superseded_by")
+
+
+def typed(name, cell):
+    """A CSV cell of column `name` of the export as its JSON value: empty -> None, an id as text, true/false ->
+    bool, a number -> float."""
+    if cell == "":
+        return None
+    if name in ID_COLUMNS:
+        return cell
+    if cell in ("true", "false"):
+        return cell == "true"
+    try:
+        return float(cell)
+    except ValueError:
+        return cell
 
 
 class ClientTest(unittest.TestCase):
@@ -103,6 +122,32 @@ class ClientTest(unittest.TestCase):
             self.skipTest("the tiny sweep cannot be fitted on window averages: " + fit["error"])
         self.assertEqual(used, fit["runs"]["used"])
         self.assertAlmostEqual(a, fit["sigma_a"], delta=1e-9 * max(1.0, abs(a)))
+
+    def test_refit_from_the_csv_and_its_metadata(self):
+        # The CSV read with the csv module (pandas is optional), typed by the data dictionary's columns, refitted
+        # under the options the metadata document records: the service's fit of the same selection.
+        for options in (ANALYSIS, dict(ANALYSIS, window=True)):
+            query = dict(sweep=self.sweep["id"], format="csv", **options)
+            with self.client._open("GET", "/v1/export", query) as r:
+                text = io.TextIOWrapper(r, encoding="utf-8", newline="").read()
+            table = list(csv.reader(io.StringIO(text)))
+            names = [c["name"] for c in self.client.export_columns()]
+            self.assertEqual(table[0], names)
+            meta = self.client.export_metadata(sweep=self.sweep["id"], **options)
+            self.assertEqual(meta["columns"], self.client.export_columns())
+            acceptance = meta["acceptance"]
+            self.assertEqual(acceptance["threshold"], options["threshold"])
+            rows = [{name: typed(name, v) for name, v in zip(table[0], line)} for line in table[1:]]
+            self.assertTrue(all(isinstance(r["accepted"], bool) for r in rows))
+            self.assertFalse(any(r["accepted"] and not r["judged"] for r in rows))
+            stress = "window_stress_xy" if acceptance["window"] else "stress_xy"
+            a, _, used = refit_sigma_a([r for r in rows if r["superseded_by"] is None], stress)
+            fit = self.client.fit(0.7, 0.05, 8, sweep=self.sweep["id"], filter=acceptance["mode"],
+                                  threshold=acceptance["threshold"], window=acceptance["window"], bootstrap=0)
+            if fit["sigma_a"] is None:
+                self.skipTest("the tiny sweep cannot be fitted: " + fit["error"])
+            self.assertEqual(used, fit["runs"]["used"])
+            self.assertAlmostEqual(a, fit["sigma_a"], delta=1e-9 * max(1.0, abs(a)))
 
     @unittest.skipIf(pandas is None, "pandas is not installed (Debian: python3-pandas)")
     def test_export_as_frame(self):

@@ -236,6 +236,71 @@ TEST_F(Export, RunFiltersSelectAndProtocolsAreExportedOneAtATime) {
   EXPECT_EQ(csv_rows(r.body).size(), 1u);
 }
 
+TEST_F(Export, TheDataDictionaryIsTheExportsColumnsWithUnits) {
+  for (const std::string layout : {"per=snapshot", "per=run", "per=snapshot&profiles=true"}) {
+    const auto dict = c.get("/v1/export/columns?protocol=shear&" + layout);
+    ASSERT_EQ(dict.status, 200) << dict.body;
+    const auto r = c.get("/v1/export?sweep=s1&" + layout);
+    ASSERT_EQ(r.status, 200) << r.body;
+    const auto header = csv_rows(r.body).at(0);
+    const auto& columns = dict.json()["columns"];
+    ASSERT_EQ(columns.size(), header.size()) << layout;
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      EXPECT_EQ(columns[i]["name"], header[i]) << layout;
+      EXPECT_TRUE(columns[i]["unit"].is_string() && columns[i]["description"].is_string()) << columns[i].dump();
+    }
+    const auto meta = c.get("/v1/export?sweep=s1&format=json-meta&" + layout);
+    ASSERT_EQ(meta.status, 200) << meta.body;
+    EXPECT_EQ(meta.json()["columns"], columns) << layout;
+  }
+  const auto dict = c.get("/v1/export/columns").json()["columns"];
+  const auto unit_of = [&](const std::string& name) {
+    for (const auto& col : dict)
+      if (col["name"] == name) return col["unit"].get<std::string>();
+    ADD_FAILURE() << "no column " << name;
+    return std::string();
+  };
+  EXPECT_EQ(unit_of("stress_xy"), "F_c/D");
+  EXPECT_EQ(unit_of("shear_rate"), "1/tau");
+  EXPECT_EQ(unit_of("snapshot_time"), "tau");
+  EXPECT_EQ(c.get("/v1/export/columns?protocol=cosine&per=run").status, 200);
+  EXPECT_EQ(c.get("/v1/export/columns?per=rows").status, 422);
+}
+
+TEST_F(Export, ProfilesAreOptInAndAcceptedIsAlwaysABoolean) {
+  auto r = c.get("/v1/export?run=" + extra_run + "&profiles=true&window=true&" + kThreshold);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const auto rows = csv_rows(r.body);
+  ASSERT_EQ(rows.size(), 1u + kSnapshots);
+  const auto& h = rows[0];
+  const auto result = c.get("/v1/runs/" + extra_run + "/result").json();
+  const auto v3 = column(h, "v_y_3"), w3 = column(h, "window_v_y_3"), judged = column(h, "judged"),
+             acc = column(h, "accepted"), dev = column(h, "max_deviation");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto& snapshot = result["snapshots"][i - 1];
+    EXPECT_EQ(rows[i][column(h, "run_id")], extra_run);
+    EXPECT_EQ(std::stod(rows[i][v3]), snapshot["stripes"]["v_y"][3].get<double>());
+    EXPECT_TRUE(rows[i][acc] == "true" || rows[i][acc] == "false") << rows[i][acc];
+    if (!snapshot.contains("window")) {  // the first snapshot: nothing to judge with window=true
+      EXPECT_EQ(rows[i][w3], "");
+      EXPECT_EQ(rows[i][judged], "false");
+      EXPECT_EQ(rows[i][acc], "false");
+      EXPECT_EQ(rows[i][dev], "");
+    } else {
+      EXPECT_EQ(std::stod(rows[i][w3]), snapshot["window"]["v_y"][3].get<double>());
+      EXPECT_EQ(rows[i][judged], "true");
+    }
+  }
+  EXPECT_EQ(result["snapshots"][0].contains("window"), false) << "the first snapshot has no window";
+  EXPECT_EQ(c.get("/v1/export?sweep=s1").body.find("v_y_0"), std::string::npos) << "no profiles by default";
+  EXPECT_EQ(c.get("/v1/export?sweep=s1&per=run&profiles=true").status, 422);
+  EXPECT_EQ(c.get("/v1/export?run=0123456789abcdef").status, 404);
+  const auto meta = c.get("/v1/export?run=" + extra_run + "&window=true&format=json-meta&" + kThreshold).json();
+  EXPECT_EQ(meta["selection"]["run"], extra_run);
+  EXPECT_EQ(meta["acceptance"]["window"], true);
+  EXPECT_EQ(meta["acceptance"]["threshold"], 0.6);
+}
+
 TEST_F(Export, BadQueriesNameTheField) {
   struct Case {
     std::string query;

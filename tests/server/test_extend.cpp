@@ -111,10 +111,12 @@ TEST(Extend, BadRequestsNameTheField) {
     EXPECT_EQ(r.json()["field"], field) << r.body;
     return r.json();
   };
-  const nlohmann::json off = problem(parent, {{"strain", 1.2}}, 400, "strain");
-  EXPECT_NE(off["detail"].get<std::string>().find("0.125"), std::string::npos) << off.dump();
-  EXPECT_NE(off["allowed"].get<std::string>().find("1.125 or 1.25"), std::string::npos) << off.dump();
-  problem(parent, {{"strain", 0.5}}, 400, "strain");
+  const nlohmann::json shorter = problem(parent, {{"strain", 0.5}}, 400, "strain");
+  EXPECT_NE(shorter["detail"].get<std::string>().find("not longer"), std::string::npos) << shorter.dump();
+  problem(parent, {{"strain", 1.0}}, 400, "strain");
+  // A misspelt field: the suggestion of the command line's unknown options (wetgran/support/edit_distance.h).
+  const nlohmann::json typo = problem(parent, {{"strian", 1.5}}, 400, "strian");
+  EXPECT_EQ(typo["detail"], "unknown field strian; did you mean strain?") << typo.dump();
   // A strain beyond the longest extension, also one too large for the number of spacings to be finite: the
   // allowed values run from one spacing more to the longest the strain and snapshot ranges leave room for (here
   // the snapshot count's binds: 5 + k <= 100000).
@@ -131,4 +133,30 @@ TEST(Extend, BadRequestsNameTheField) {
   problem("0123456789abcdef", {{"strain", 1.5}}, 404, "id");
   problem(queued, {{"strain", 1.5}}, 409, "state");
   EXPECT_EQ(c.get("/v1/runs?limit=10").json()["runs"].size(), 2u) << "nothing was queued";
+}
+
+TEST(Extend, AStrainOffTheRunsGridIsMetWithRespacedSnapshots) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "1"});
+  d.start();
+  auto c = d.client();
+  const std::string parent = c.post_json("/v1/runs", tiny_run(14, 1.0)).json()["id"];  // spacing 0.125 from 0.5
+  ASSERT_EQ(wait_state(c, parent, {"done", "failed"})["state"], "done");
+  const Response r = c.post_json("/v1/runs/" + parent + "/extend", {{"strain", 1.2}});
+  ASSERT_EQ(r.status, 201) << r.body;
+  const nlohmann::json child = r.json();
+  EXPECT_EQ(child["parent"], parent);
+  EXPECT_EQ(child["params"]["strain"], 1.2);
+  EXPECT_EQ(child["params"]["snapshots"], 7);  // 5 + round(0.2 / 0.125)
+  const std::string note = child.value("extension_note", "");
+  EXPECT_NE(note.find("spacing 0.125:"), std::string::npos) << r.body;
+  EXPECT_NE(note.find("computed from the start"), std::string::npos) << r.body;
+  ASSERT_EQ(wait_state(c, child["id"], {"done", "failed"})["state"], "done");
+  const nlohmann::json result = c.get("/v1/runs/" + child["id"].get<std::string>() + "/result").json();
+  ASSERT_EQ(result["snapshots"].size(), 7u);
+  EXPECT_NEAR(result["snapshots"].back()["strain"].get<double>(), 1.2, 1e-9);
+  // On the grid the answer has no note.
+  const Response on_grid = c.post_json("/v1/runs/" + parent + "/extend", {{"strain", 1.25}});
+  ASSERT_EQ(on_grid.status, 201) << on_grid.body;
+  EXPECT_FALSE(on_grid.json().contains("extension_note")) << on_grid.body;
 }

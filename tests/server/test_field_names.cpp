@@ -82,3 +82,26 @@ TEST(FieldNames, TheSeedIsAnIntegerUpTo2To53Exactly) {
   ASSERT_EQ(ok.status, 202) << ok.body;
   EXPECT_EQ(ok.json()["params"]["seed"].get<std::uint64_t>(), 9007199254740992ull);
 }
+
+// The "did you mean" of wgclient's unknown options (wetgran/support/edit_distance.h), in the same words.
+TEST(FieldNames, AMisspeltFieldGetsTheSuggestionOfTheCommandLine) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "0"});
+  d.start();
+  auto c = d.client();
+  nlohmann::json run = tiny_run();
+  run["strian"] = 2;
+  const nlohmann::json p = problem(c, "/v1/runs", run.dump(), 422);
+  EXPECT_EQ(p["field"], "strian") << p.dump();
+  EXPECT_NE(p.value("detail", "").find("unknown field strian; did you mean strain?"), std::string::npos) << p.dump();
+  const nlohmann::json sweep = problem(
+      c, "/v1/sweeps", R"({"phi": 0.7, "eps": 0.05, "shear_rate": 0.1, "L": 8, "snapshot": 5})", 422);
+  EXPECT_NE(sweep.value("detail", "").find("unknown field snapshot; did you mean snapshots?"), std::string::npos)
+      << sweep.dump();
+  // Nothing near: the plain refusal.
+  run.erase("strian");
+  run["frobnicate"] = 1;
+  EXPECT_NE(problem(c, "/v1/runs", run.dump(), 422).value("detail", "").find("is not a known run parameter"),
+            std::string::npos);
+  EXPECT_EQ(c.get("/v1/runs").json()["runs"].size(), 0u) << "nothing was stored";
+}

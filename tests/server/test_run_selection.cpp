@@ -1,10 +1,12 @@
 // Which runs an analysis takes (docs/analysis.md, Which runs a fit takes), through a real daemon: a run that was
-// extended is superseded by its continuation (counted once, in runs.superseded), and the run filters choose
-// among the runs of a point on every analysis route.
+// extended is superseded by its continuation (counted once, in runs.superseded), the run filters choose
+// among the runs of a point on every analysis route, only the most common set of protocol options is pooled
+// unless mix_options, the missing counts are of the runs the filters select, and the export marks lineage.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "test_support.h"
 #include "wetgran/analysis.h"
@@ -31,13 +33,15 @@ std::pair<std::string, std::vector<std::string>> run_sweep(const Client& c, cons
   return {sid, ids};
 }
 
-// sigma_a of the fit of these runs computed in this process from their stored results (default options).
-double sigma_a_of(const Client& c, const std::vector<std::string>& ids) {
+// sigma_a of the fit of these runs computed in this process from their stored results (default options, but
+// mix_options as given).
+double sigma_a_of(const Client& c, const std::vector<std::string>& ids, bool mix_options) {
   std::vector<wetgran::analysis::RunDigest> digests;
   for (const auto& id : ids)
     digests.push_back(wetgran::analysis::digest_run(c.get("/v1/runs/" + id + "/result").json(), {}, id));
   wetgran::analysis::FitOptions opt;
   opt.bootstrap_replicas = 0;
+  opt.mix_options = mix_options;
   return wetgran::analysis::fit_point(digests, opt).sigma_a;
 }
 
@@ -60,17 +64,24 @@ TEST(RunSelection, AnExtendedRunIsCountedOnceInTheFit) {
   const std::string child = ext.json()["id"];
   ASSERT_EQ(wait_state(c, child, {"done", "failed"})["state"], "done");
 
-  const auto fit = c.get(kPoint).json();
+  // The child's strain and snapshot count are another set of protocol options: by default the fit takes the 8
+  // runs of the sweep's set and names the child's set as left out; mix_options pools them.
+  const auto by_default = c.get(kPoint).json();
+  EXPECT_EQ(by_default["runs"]["total"], 8) << by_default["runs"].dump();
+  EXPECT_EQ(by_default["runs"]["options"]["left_out"], 1);
+  EXPECT_EQ(by_default["runs"]["options"]["other_sets"][0]["options"]["strain"], 4);
+  const auto fit = c.get(kPoint + "&mix_options=true").json();
   ASSERT_FALSE(fit["sigma_a"].is_null()) << fit.dump();
   EXPECT_EQ(fit["runs"]["total"], 9) << "the child replaces its parent: " << fit["runs"].dump();
   EXPECT_EQ(fit["runs"]["superseded"], 1);
+  EXPECT_EQ(fit["runs"]["options"]["mixed"], true);
   EXPECT_EQ(fit["runs_done"], 9);
   const auto run_ids = fit["run_ids"].get<std::vector<std::string>>();
   EXPECT_EQ(std::count(run_ids.begin(), run_ids.end(), parent), 0);
   EXPECT_EQ(std::count(run_ids.begin(), run_ids.end(), child), 1);
   std::vector<std::string> without_parent(ids.begin() + 1, ids.end());
   without_parent.push_back(child);
-  const double expected = sigma_a_of(c, without_parent);
+  const double expected = sigma_a_of(c, without_parent, true);
   EXPECT_NEAR(fit["sigma_a"].get<double>(), expected, 1e-12 * std::abs(expected));
 }
 
@@ -114,4 +125,137 @@ TEST(RunSelection, TheRunFiltersChooseAmongTheRunsOfAPointOnEveryAnalysisRoute) 
   const auto bad = c.get(kPoint + "&strain=-1");
   EXPECT_EQ(bad.status, 422) << bad.body;
   EXPECT_EQ(bad.json()["field"], "strain");
+}
+
+namespace {
+
+// A second sweep at the point of small_sweep with other protocol options: strain 2, 5 snapshots, 2 seeds.
+nlohmann::json other_options_sweep() {
+  nlohmann::json other = small_sweep();
+  other["seeds"] = 2;
+  other["strain"] = 2;
+  other["snapshots"] = 5;
+  return other;
+}
+
+bool has_warning(const nlohmann::json& doc, const std::string& text) {
+  for (const auto& w : doc["warnings"])
+    if (w.get<std::string>().find(text) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(RunSelection, ByDefaultAFitPoolsOnlyTheMostCommonSetOfProtocolOptions) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "2"});
+  d.start();
+  auto c = d.client();
+  auto [sid, ids] = run_sweep(c, small_sweep());
+  auto [other_sid, other_ids] = run_sweep(c, other_options_sweep());
+  ASSERT_EQ(other_ids.size(), 6u);
+
+  const auto fit = c.get(kPoint).json();
+  ASSERT_FALSE(fit["sigma_a"].is_null()) << fit.dump();
+  const auto& options = fit["runs"]["options"];
+  EXPECT_EQ(fit["runs"]["total"], 9) << fit["runs"].dump();
+  EXPECT_EQ(options["mixed"], false);
+  EXPECT_EQ(options["taken"]["strain"], 3);
+  EXPECT_EQ(options["taken"]["snapshots"], 9);
+  EXPECT_EQ(options["left_out"], 6);
+  ASSERT_EQ(options["other_sets"].size(), 1u);
+  EXPECT_EQ(options["other_sets"][0]["options"]["strain"], 2);
+  EXPECT_EQ(options["other_sets"][0]["runs"], 6);
+  EXPECT_TRUE(has_warning(fit, "6 runs of 1 other sets of protocol options left out")) << fit["warnings"].dump();
+  EXPECT_NEAR(fit["sigma_a"].get<double>(), sigma_a_of(c, ids, false), 1e-12);
+
+  // The other set chosen with the run filters, then every set pooled.
+  const auto other = c.get(kPoint + "&strain=2").json();
+  EXPECT_EQ(other["runs"]["total"], 6);
+  EXPECT_EQ(other["runs"]["options"]["taken"]["strain"], 2);
+  EXPECT_EQ(other["runs"]["options"]["left_out"], 0);
+  const auto mixed = c.get(kPoint + "&mix_options=true").json();
+  EXPECT_EQ(mixed["runs"]["total"], 15);
+  EXPECT_EQ(mixed["runs"]["options"]["mixed"], true);
+  EXPECT_TRUE(mixed["runs"]["options"]["taken"].is_null());
+  EXPECT_TRUE(has_warning(mixed, "pooled into one fit, as mix_options asks")) << mixed["warnings"].dump();
+  std::vector<std::string> all = ids;
+  all.insert(all.end(), other_ids.begin(), other_ids.end());
+  EXPECT_NEAR(mixed["sigma_a"].get<double>(), sigma_a_of(c, all, true), 1e-12);
+
+  // The shear bands of the point: the same choice per point.
+  const auto bands = c.get("/v1/shear-bands?eps=0.05&L=10").json();
+  ASSERT_EQ(bands["points"].size(), 1u) << bands.dump();
+  EXPECT_EQ(bands["points"][0]["runs"], 9);
+  EXPECT_EQ(bands["points"][0]["options"]["left_out"], 6);
+  const auto bands_mixed = c.get("/v1/shear-bands?eps=0.05&L=10&mix_options=true").json();
+  EXPECT_EQ(bands_mixed["points"][0]["runs"], 15);
+  EXPECT_EQ(bands_mixed["points"][0]["options"]["mixed"], true);
+  const auto bad = c.get(kPoint + "&mix_options=maybe");
+  EXPECT_EQ(bad.status, 400) << bad.body;
+  EXPECT_EQ(bad.json()["field"], "mix_options");
+}
+
+TEST(RunSelection, MissingCountsOnlyTheRunsTheFiltersSelect) {
+  TempDir dir;
+  std::string sid;
+  {
+    Daemon d(dir, {"--workers", "2"});
+    d.start();
+    sid = run_sweep(d.client(), small_sweep()).first;
+    d.terminate();
+  }
+  Daemon d(dir, {"--workers", "0"});  // the second sweep stays queued
+  d.start();
+  auto c = d.client();
+  const auto queued = c.post_json("/v1/sweeps", other_options_sweep());
+  ASSERT_EQ(queued.status, 202) << queued.body;
+  const std::string queued_sid = queued.json()["id"];
+
+  const auto all = c.get(kPoint).json();
+  EXPECT_EQ(all["missing"]["queued"], 6) << all["missing"].dump();
+  EXPECT_EQ(all["complete"], false);
+  for (const std::string& filter : {"&sweep=" + sid, std::string("&strain=3")}) {
+    const auto selected = c.get(kPoint + filter).json();
+    EXPECT_EQ(selected["missing"]["total"], 0) << filter << ": " << selected["missing"].dump();
+    EXPECT_EQ(selected["complete"], true) << filter;
+  }
+  const auto waiting = c.get(kPoint + "&sweep=" + queued_sid).json();
+  EXPECT_EQ(waiting["missing"]["queued"], 6) << waiting.dump();
+  const auto bands = c.get("/v1/shear-bands?eps=0.05&L=10&strain=3").json();
+  EXPECT_EQ(bands["complete"], true) << bands["missing"].dump();
+  EXPECT_TRUE(bands["missing"].empty());
+  const auto bands_all = c.get("/v1/shear-bands?eps=0.05&L=10").json();
+  EXPECT_EQ(bands_all["complete"], false);
+}
+
+TEST(RunSelection, TheExportMarksTheRunsAContinuationSupersedes) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "2"});
+  d.start();
+  auto c = d.client();
+  auto [sid, ids] = run_sweep(c, small_sweep());
+  const auto ext = c.post_json("/v1/runs/" + ids[0] + "/extend", {{"strain", 4}});
+  ASSERT_EQ(ext.status, 201) << ext.body;
+  const std::string child = ext.json()["id"];
+  ASSERT_EQ(wait_state(c, child, {"done", "failed"})["state"], "done");
+  const auto rows = c.get("/v1/export?eps=0.05&L=10&per=run&format=jsonl");
+  ASSERT_EQ(rows.status, 200) << rows.body;
+  int lines = 0, superseded = 0;
+  std::istringstream in(rows.body);
+  for (std::string line; std::getline(in, line); ++lines) {
+    const auto row = nlohmann::json::parse(line);
+    if (row["run_id"] == ids[0]) {
+      EXPECT_EQ(row["superseded_by"], child);
+      EXPECT_TRUE(row["parent"].is_null());
+      ++superseded;
+    } else if (row["run_id"] == child) {
+      EXPECT_EQ(row["parent"], ids[0]);
+      EXPECT_TRUE(row["superseded_by"].is_null());
+    } else {
+      EXPECT_TRUE(row["superseded_by"].is_null()) << line;
+    }
+  }
+  EXPECT_EQ(lines, 10);
+  EXPECT_EQ(superseded, 1);
 }

@@ -50,8 +50,8 @@ Command add_bands(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("bands", "Shear-band probability per phi (and per shear rate)");
   std::vector<std::string> fit_only = wetgran::analysis_option_names();  // bootstrap, skip_sparse
   std::erase_if(fit_only, [](const std::string& n) {
-    const auto filter = wetgran::filter_option_names();
-    return std::find(filter.begin(), filter.end(), n) != filter.end();
+    const auto bands = wetgran::band_option_names();
+    return std::find(bands.begin(), bands.end(), n) != bands.end();
   });
   add_analysis_options(*cmd, *o, false, fit_only);
   return {cmd, [o](Context& ctx) { return run_bands(ctx, *o); }};

@@ -1,5 +1,6 @@
 // wgclient extend ID --strain S (a cosine run: --time T): the run that continues a done run's trajectory to a
-// longer strain with its snapshot spacing (POST /v1/runs/{id}/extend); prints the child's id.
+// longer strain (POST /v1/runs/{id}/extend); prints the child's id, and on stderr the daemon's note when the
+// strain is off the run's grid of snapshots (the snapshots respaced, computed from the start).
 #include <memory>
 #include <optional>
 
@@ -24,6 +25,7 @@ int run_extend(Context& ctx, const ExtendOptions& o) {
   if (o.priority) body["priority"] = *o.priority;
   const auto r = ctx.api.post("/v1/runs/" + percent_encode(o.id) + "/extend", body);
   const std::string child = r.value("id", std::string());
+  if (r.contains("extension_note")) ctx.info("wgclient: " + r["extension_note"].get<std::string>());
   if (!ctx.options.json)
     ctx.out << child << (r.value("reused", false) ? " (existing run, " + r.value("state", std::string()) + ")" : "")
             << std::endl;
@@ -37,7 +39,8 @@ int run_extend(Context& ctx, const ExtendOptions& o) {
 Command add_extend(CLI::App& app) {
   auto o = std::make_shared<ExtendOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "extend", "Continue a done run to a longer strain (cosine runs: time), keeping its snapshot spacing");
+      "extend", "Continue a done run to a longer strain (cosine runs: time), keeping its snapshot spacing when the "
+      "strain is a whole number of spacings longer");
   cmd->add_option("id", o->id, "the done run to extend")->required();
   auto* strain = cmd->add_option("--strain", o->strain, "the strain the extended shear run ends at");
   auto* time = cmd->add_option("--time", o->time, "the time (tau) the extended cosine run ends at");

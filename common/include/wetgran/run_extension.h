@@ -1,9 +1,10 @@
-// Extending a run (docs/engine.md, Extending a run): a longer run that continues the trajectory of a finished
-// one. Its snapshots keep the parent's spacing h = (strain - strain_skip) / (snapshots - 1) (the snapshots
-// include both ends), so it ends k >= 1 spacings later, at strain + k h, with snapshots + k snapshots; every
-// other parameter is the parent's. Those are exactly the parameters of a fresh run, and the engine continues
-// the parent's final state to the bit-identical result of that fresh run (RunControl::continue_from).
-// "strain" is a cosine run's time (run_spec.h).
+// Extending a run (docs/engine.md, Extending a run): a longer run of the same trajectory as a finished one.
+// When it ends k >= 1 whole snapshot spacings h = (strain - strain_skip) / (snapshots - 1) later (the snapshots
+// include both ends), at strain + k h with snapshots + k snapshots, it keeps the parent's snapshots, and the
+// engine continues the parent's final state to the bit-identical result of that fresh run
+// (RunControl::continue_from). Any other longer length is met too: k is rounded to the nearest whole number
+// (at least 1), the snapshots are respaced evenly up to the length asked, and the run is computed from the
+// start. Every other parameter is the parent's. "strain" is a cosine run's time (run_spec.h).
 #pragma once
 
 #include <string>
@@ -12,12 +13,18 @@
 
 namespace wetgran {
 
-// The child of `parent` that ends at `strain` (a cosine run's time). Throws ValidationError naming the field:
-// the run length ("strain" or "time") when strain is not parent.strain + k h for an integer k >= 1 within 1e-9
-// (the message gives h and the two nearest allowed values); the run length or "snapshots", whichever range
-// binds, when it is beyond the longest extension those ranges allow (the message gives the allowed values from
-// strain + h up to that one); "snapshots" when the parent has a single snapshot (no spacing).
+// The child of `parent` that ends at `strain` (a cosine run's time), with snapshots + k snapshots, k the
+// nearest whole number (>= 1) of spacings h between the two lengths. Throws ValidationError naming the field:
+// the run length ("strain" or "time") when strain is not longer than the parent's; the run length or
+// "snapshots", whichever range binds, when it is beyond the longest extension those ranges allow (the message
+// gives the allowed values from strain + h up to that one); "snapshots" when the parent has a single snapshot
+// (no spacing).
 RunSpec extended_run(const RunSpec& parent, double strain);
+
+// Empty when `child` keeps the parent's snapshot spacing (it continues the parent's final state); else one
+// sentence saying that its length is off the parent's grid, its snapshot count and spacing, and that it is
+// computed from the start.
+std::string extension_note(const RunSpec& parent, const RunSpec& child);
 
 // Why `child` is not an extension of `parent` (empty: it is): it differs in another parameter than the run
 // length and the snapshot count, is not longer, or does not keep the snapshot spacing.

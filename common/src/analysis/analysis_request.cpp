@@ -18,6 +18,7 @@ FitOptions fit_options_from(const nlohmann::json& values) {
   opt.filter.use_window = value("window").get<bool>();
   opt.bootstrap_replicas = value("bootstrap").get<int>();
   opt.skip_sparse_rates = value("skip_sparse").get<bool>();
+  opt.mix_options = value("mix_options").get<bool>();
   return opt;
 }
 

@@ -11,6 +11,7 @@
 #include "wetgran/analysis/bootstrap.h"
 #include "wetgran/analysis/error_vs_cpu.h"
 #include "wetgran/analysis/flow_curve_fit.h"
+#include "wetgran/analysis/option_sets.h"
 
 namespace wetgran::analysis {
 
@@ -307,7 +308,7 @@ void warn_duplicates(const std::vector<RatePoint>& rates, std::vector<std::strin
 }
 
 // Runs of one point made with different engine options (C, strain, integrator, ...) measure different
-// things; pooling them is almost always a mistake, so say which options differ.
+// things; when mix_options pools them anyway, say which options differ.
 void warn_mixed_protocols(const std::vector<RunDigest>& runs, std::vector<std::string>& warnings) {
   std::map<std::string, std::set<std::string>> values;  // option -> the values seen
   std::set<std::string> protocols;
@@ -328,7 +329,7 @@ void warn_mixed_protocols(const std::vector<RunDigest>& runs, std::vector<std::s
     differ += (differ.empty() ? "" : "; ") + k + ": " + list;
   }
   warnings.push_back("the runs differ in their engine options (" + differ +
-                     "): they are pooled into one fit; fit each set of options on its own");
+                     "): they are pooled into one fit, as mix_options asks");
 }
 
 // The engine versions of the runs used. Runs of two versions may differ in what was simulated or how it
@@ -348,10 +349,8 @@ std::vector<std::string> engine_versions_of(const std::vector<const RatePoint*>&
   return out;
 }
 
-}  // namespace
-
-Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
-  check_inputs(runs, opt);
+// The fit of runs of one option set (or of every set, when mixed).
+Fit fit_runs(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   const PointKey key{runs.front().phi, runs.front().eps, runs.front().L};
   const std::vector<RatePoint> rates = aggregate_by_shear_rate(runs);
   Fit fit;
@@ -424,6 +423,24 @@ Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   if (counts.failed > 0)
     fit.warnings.push_back(std::to_string(counts.failed) + " runs did not finish with status ok and were not used");
   warn_duplicates(rates, fit.warnings);
+  return fit;
+}
+
+}  // namespace
+
+Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
+  check_inputs(runs, opt);
+  OptionChoice choice;
+  const std::vector<RunDigest> taken = choose_option_set(runs, opt.mix_options, choice);
+  Fit fit;
+  try {
+    fit = fit_runs(taken, opt);
+  } catch (const InsufficientDataError& e) {
+    if (choice.others.empty()) throw;
+    throw InsufficientDataError(std::string(e.what()) + "; " + left_out_warning(choice, "runs.options.other_sets"), e.sparse_rates());
+  }
+  if (!choice.others.empty()) fit.warnings.push_back(left_out_warning(choice, "runs.options.other_sets"));
+  fit.runs.options = std::move(choice);
   return fit;
 }
 

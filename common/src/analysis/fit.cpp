@@ -321,7 +321,8 @@ json to_json(const Fit& f) {
                  {"failed", f.runs.failed},
                  {"used", f.runs.used},
                  {"without_accepted", f.runs.without_accepted},
-                 {"superseded", f.runs.superseded}};
+                 {"superseded", f.runs.superseded},
+                 {"options", to_json(f.runs.options)}};
   doc["snapshots"] = {{"accepted", f.snapshots_accepted}, {"rejected", f.snapshots_rejected}};
   doc["shear_rate_window"] = {{"min", num(f.shear_rate_min)}, {"max", num(f.shear_rate_max)}};
   doc["run_ids"] = strings_json(f.run_ids);
@@ -334,6 +335,7 @@ json to_json(const Fit& f) {
   doc["components"] = std::move(components);
   doc["sigma_a"] = num(f.sigma_a);
   doc["sigma_a_err"] = num(f.sigma_a_err);
+  doc["sigma_a_method"] = f.sigma_a_method;
   doc["sigma_a_bootstrap"] = f.sigma_a_bootstrap ? to_json(*f.sigma_a_bootstrap) : json(nullptr);
   doc["theory"] = to_json(f.theory);
   doc["shear_band_probability"] = num(f.shear_band_probability);
@@ -363,6 +365,7 @@ Fit fit_from_json(const json& j) {
   f.runs.used = jr::integer<int>(runs, "used", "runs");
   f.runs.without_accepted = jr::integer<int>(runs, "without_accepted", "runs");
   if (runs.contains("superseded")) f.runs.superseded = jr::integer<int>(runs, "superseded", "runs");
+  if (runs.contains("options")) f.runs.options = option_choice_from_json(jr::object(runs, "options", "runs"), "runs.options");
   const json& snapshots = jr::object(j, "snapshots", top);
   f.snapshots_accepted = jr::integer<long>(snapshots, "accepted", "snapshots");
   f.snapshots_rejected = jr::integer<long>(snapshots, "rejected", "snapshots");
@@ -380,6 +383,7 @@ Fit fit_from_json(const json& j) {
                                          std::string("components.") + to_string(c));
   f.sigma_a = jr::number_or_null(j, "sigma_a", top);
   f.sigma_a_err = jr::number_or_null(j, "sigma_a_err", top);
+  if (j.contains("sigma_a_method")) f.sigma_a_method = jr::string(j, "sigma_a_method", top);
   if (const json& b = jr::member(j, "sigma_a_bootstrap", top); !b.is_null())
     f.sigma_a_bootstrap = bootstrap_from_json(jr::object(j, "sigma_a_bootstrap", top), "sigma_a_bootstrap");
   f.theory = theory_from_json(jr::object(j, "theory", top), "theory");

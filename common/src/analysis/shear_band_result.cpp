@@ -51,7 +51,8 @@ json to_json(const ShearBandPoint& p) {
           {"accepted", p.accepted},
           {"rejected", p.rejected},
           {"by_shear_rate", std::move(by_rate)},
-          {"warnings", p.warnings}};
+          {"warnings", p.warnings},
+          {"options", to_json(p.options)}};
 }
 
 ShearBandPoint point_from_json(const json& j, const std::string& path) {
@@ -70,6 +71,7 @@ ShearBandPoint point_from_json(const json& j, const std::string& path) {
   for (std::size_t i = 0; i < by_rate.size(); ++i)
     p.by_shear_rate.push_back(rate_from_json(by_rate[i], jr::at(path, "by_shear_rate", i)));
   p.warnings = jr::strings(j, "warnings", path);
+  if (j.contains("options")) p.options = option_choice_from_json(jr::object(j, "options", path), jr::join(path, "options"));
   return p;
 }
 

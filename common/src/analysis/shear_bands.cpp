@@ -15,16 +15,17 @@ double err_of(const Estimate& e) { return e.has_err() ? e.err : kUndefined; }
 
 }  // namespace
 
-ShearBands shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt) {
+ShearBands shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt, bool mix_options) {
   validate(opt);
   require_filter(runs, opt, "shear_bands");
 
   ShearBands out;
   out.filter = opt;
   for (const PointGroup& g : group_by_point(runs)) {
-    const std::vector<RatePoint> rates = aggregate_by_shear_rate(g.runs);
-    const Estimate overall = band_probability(rates);
     ShearBandPoint point;
+    const std::vector<RunDigest> taken = choose_option_set(g.runs, mix_options, point.options);
+    const std::vector<RatePoint> rates = aggregate_by_shear_rate(taken);
+    const Estimate overall = band_probability(rates);
     for (const auto& p : rates) {
       point.runs_failed += p.failed;
       if (!(p.shear_rate > 0)) continue;  // no flow, no band
@@ -43,6 +44,8 @@ ShearBands shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& 
     point.probability_err = err_of(overall);
     point.pooled_fraction = snapshots > 0 ? static_cast<double>(point.rejected) / snapshots : kUndefined;
     if (auto w = uneven_sampling_warning(rates)) point.warnings.push_back(*w);
+    if (!point.options.others.empty())
+      point.warnings.push_back(left_out_warning(point.options, "options.other_sets"));
     out.points.push_back(std::move(point));
   }
   return out;

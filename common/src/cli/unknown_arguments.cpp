@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "wetgran/cli/edit_distance.h"
+#include "wetgran/support/edit_distance.h"
 
 namespace wetgran::cli {
 namespace {
@@ -67,7 +67,7 @@ std::optional<std::string> unknown_argument(const CLI::App& app, const std::stri
   if (chain.size() == 1 && !commands.empty()) {
     for (const auto& word : left) {
       if (is_option_like(word)) continue;
-      if (auto near = nearest_name(word, commands)) return "unknown command " + word + "; did you mean " + *near + "?";
+      if (auto unknown = unknown_name("command", word, commands)) return *unknown;
       if (!app.get_subcommands({}).empty()) {
         std::string list;
         for (const auto& c : commands) list += (list.empty() ? "" : ", ") + c;
@@ -80,8 +80,7 @@ std::optional<std::string> unknown_argument(const CLI::App& app, const std::stri
   for (const auto& word : left) {
     if (!is_option_like(word)) continue;
     const std::string name = word.substr(0, word.find('='));
-    if (auto near = nearest_name(name, option_names(chain)))
-      return "unknown option " + name + "; did you mean " + *near + "?";
+    if (auto unknown = unknown_name("option", name, option_names(chain))) return *unknown;
     return "unknown option " + name + " (" + hint + ")";
   }
   for (const auto& word : left)

@@ -33,7 +33,7 @@ RunSpec extended_run(const RunSpec& parent, double strain) {
                           "runs with snapshots >= 2 can be extended");
   const double h = spacing(parent);
   const double k = (strain - parent.strain) / h;
-  const double whole = std::round(k);
+  const double whole = std::round(k);  // spacings added
   // The most spacings the child's own ranges leave room for: its length and its snapshot count.
   const Parameter& length_parameter = run_parameter(length);
   const double longest = length_parameter.range.hi;
@@ -59,21 +59,27 @@ RunSpec extended_run(const RunSpec& parent, double strain) {
                               run_parameter("snapshots").allowed() + ")",
                           allowed);
   }
-  if (!std::isfinite(k) || whole < 1 || std::abs(k - whole) > kSpacingTolerance * whole) {
-    const double below = std::max(1.0, std::floor(k)), above = below + 1;
-    const std::string allowed = number(parent.strain + below * h) +
-                                (above <= k_max ? " or " + number(parent.strain + above * h) : std::string()) +
-                                " (the run's " + length + " + k x " + number(h) + ", k = 1 .. " + number(k_max) + ")";
+  if (!(strain > parent.strain))
     throw ValidationError(length,
-                          "value " + number(strain) + " is not a whole number k >= 1 of snapshot spacings " +
-                              number(h) + " beyond the run's " + length + " " + number(parent.strain),
-                          allowed);
-  }
+                          "value " + number(strain) + " is not longer than the run's " + length + " " +
+                              number(parent.strain),
+                          number(parent.strain + h) + " to " + number(parent.strain + k_max * h));
+  // Off the parent's grid: the nearest whole number of spacings (at least one) gives the snapshot count, and
+  // the snapshots are respaced evenly up to `strain` (extension_note).
   RunSpec child = parent;
   child.strain = strain;
-  child.snapshots = parent.snapshots + static_cast<int>(std::min(whole, 1e9));
+  child.snapshots = parent.snapshots + static_cast<int>(std::min(std::max(whole, 1.0), 1e9));
   child.validate();
   return child;
+}
+
+std::string extension_note(const RunSpec& parent, const RunSpec& child) {
+  if (extension_mismatch(parent, child).empty()) return {};
+  const std::string length = run_length_name(parent);
+  return length + " " + number(child.strain) + " is not the run's " + length + " " + number(parent.strain) +
+         " plus a whole number of its snapshot spacing " + number(spacing(parent)) + ": the longer run has " +
+         std::to_string(child.snapshots) + " snapshots at spacing " + number(spacing(child)) +
+         " and is computed from the start (the run's snapshots are not on its schedule)";
 }
 
 std::string extension_mismatch(const RunSpec& parent, const RunSpec& child) {

@@ -21,6 +21,9 @@ const std::vector<Parameter>& analysis_options() {
        .meaning = "bootstrap replicas over runs for the confidence interval of sigma_a (0: none)"},
       {.name = "skip_sparse", .type = T::Boolean, .default_value = false,
        .meaning = "leave out of the fit shear rates with too few usable runs for a standard error, instead of failing"},
+      {.name = "mix_options", .type = T::Boolean, .default_value = false,
+       .meaning = "pool the runs of every set of protocol options at a point (strain, C, integrator, ...) instead of "
+                  "only the set with the most runs; docs/analysis.md"},
   };
   return table;
 }
@@ -33,7 +36,14 @@ std::vector<std::string> analysis_option_names() {
 
 std::vector<std::string> filter_option_names() {
   auto names = analysis_option_names();
-  std::erase_if(names, [](const std::string& n) { return n == "bootstrap" || n == "skip_sparse"; });
+  std::erase_if(names,
+                [](const std::string& n) { return n == "bootstrap" || n == "skip_sparse" || n == "mix_options"; });
+  return names;
+}
+
+std::vector<std::string> band_option_names() {
+  auto names = filter_option_names();
+  names.push_back("mix_options");
   return names;
 }
 

@@ -29,6 +29,8 @@ struct FitOptions {
   // false: a rate in the window with fewer than kMinRunsPerRate runs with accepted snapshots
   // is an error. true: such a rate is left out of the fit, with a warning.
   bool skip_sparse_rates = analysis_default<bool>("skip_sparse");
+  // false: only the runs of the point's most common set of protocol options (option_sets.h). true: every set.
+  bool mix_options = analysis_default<bool>("mix_options");
 };
 
 // Too few runs or shear rates to fit (the message names what is missing). GET /v1/fits answers 200 with
@@ -46,7 +48,8 @@ class InsufficientDataError : public std::invalid_argument {
 };
 
 // Arrest-stress fit of one (phi, eps, L) over shear rates (to_json(Fit) is the Fit document, described
-// field by field in docs/analysis.md). Throws InsufficientDataError (a std::invalid_argument) when there
+// field by field in docs/analysis.md), over the runs of one set of protocol options unless opt.mix_options
+// (option_sets.h; runs.options says which). Throws InsufficientDataError (a std::invalid_argument) when there
 // are too few points, and std::invalid_argument when the digests span several (phi, eps, L) or were made
 // with another filter than opt.filter.
 Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt);

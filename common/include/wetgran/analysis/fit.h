@@ -15,6 +15,7 @@
 
 #include "wetgran/analysis/digest.h"
 #include "wetgran/analysis/filter.h"
+#include "wetgran/analysis/option_sets.h"
 
 namespace wetgran::analysis {
 
@@ -119,6 +120,9 @@ struct FitRunCounts {
   // Runs of the point left out because a longer continuation of their trajectory is counted instead (the
   // service's run selection; 0 for a fit of the runs it was given).
   int superseded = 0;
+  // Which set of protocol options the fit took and the sets it left out (option_sets.h); total, ok, failed,
+  // used and without_accepted count the runs taken.
+  OptionChoice options;
 };
 
 struct Fit {
@@ -135,6 +139,12 @@ struct Fit {
   std::vector<ShearRateEntry> shear_rates;
   std::array<ComponentFit, 4> components;  // by Component
   double sigma_a = 0, sigma_a_err = 0;
+  // How sigma_a_err is estimated, and why a study's error bar on the same runs differs (sigma_a_method).
+  std::string sigma_a_method =
+      "sigma_a is the intercept of a + b*shear_rate^2 fitted to the rate means weighted by each rate's own "
+      "standard error across runs, and sigma_a_err its standard error without a t factor; a study "
+      "(POST /v1/studies) weights the rates by the within-rate relative variance pooled over all rates and "
+      "multiplies by Student's t for 68.27 % coverage, so on the same runs its sigma_a and sigma_a_err differ";
   std::optional<BootstrapDoc> sigma_a_bootstrap;  // none when the bootstrap is off
   TheoryDoc theory;
   double shear_band_probability = 0, shear_band_probability_err = 0;

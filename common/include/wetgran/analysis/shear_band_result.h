@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "wetgran/analysis/filter.h"
+#include "wetgran/analysis/option_sets.h"
 
 namespace wetgran::analysis {
 
@@ -32,6 +33,7 @@ struct ShearBandPoint {
   long accepted = 0, rejected = 0;
   std::vector<ShearBandRate> by_shear_rate;
   std::vector<std::string> warnings;  // e.g. unevenly sampled shear rates
+  OptionChoice options;               // the set of protocol options taken (option_sets.h)
 };
 
 struct ShearBands {

@@ -13,8 +13,9 @@
 namespace wetgran::analysis {
 
 // Shear-band probability per (phi, eps, L) and per shear rate, for any mix of points (GET /v1/shear-bands
-// passes all phi at one eps and L); to_json(ShearBands) is the document. Throws std::invalid_argument
+// passes all phi at one eps and L); to_json(ShearBands) is the document. Per point only the runs of its most
+// common set of protocol options count, unless `mix_options` (option_sets.h). Throws std::invalid_argument
 // when a digest was made with another filter than opt.
-ShearBands shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt);
+ShearBands shear_bands(const std::vector<RunDigest>& runs, const FilterOptions& opt, bool mix_options = false);
 
 }  // namespace wetgran::analysis

@@ -1,9 +1,9 @@
-#include "wetgran/cli/edit_distance.h"
+#include "wetgran/support/edit_distance.h"
 
 #include <algorithm>
 #include <cctype>
 
-namespace wetgran::cli {
+namespace wetgran {
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   // d[i][j]: distance between the first i characters of a and the first j of b, three rows kept.
@@ -50,4 +50,10 @@ std::optional<std::string> nearest_name(const std::string& word, const std::vect
   return prefixed;
 }
 
-}  // namespace wetgran::cli
+std::optional<std::string> unknown_name(const std::string& kind, const std::string& word,
+                                        const std::vector<std::string>& candidates) {
+  if (auto near = nearest_name(word, candidates)) return "unknown " + kind + " " + word + "; did you mean " + *near + "?";
+  return std::nullopt;
+}
+
+}  // namespace wetgran
