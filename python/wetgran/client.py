@@ -300,7 +300,7 @@ class Client:
             per: "snapshot" (a row per snapshot, with `accepted` and `max_deviation` for shear runs) or "run".
             as_frame: a pandas DataFrame instead of a list of dicts (needs pandas).
             **filters: run filters (protocol, phi, eps, L, shear_rate, state, study, the protocol options),
-                run (one run's id), profiles (True: the stripe profiles per snapshot) and analysis options
+                run (one run's id), stripe_profiles (True: the stripe profiles per snapshot) and analysis options
                 (filter, threshold, window, ...) as GET /v1/export takes them.
 
         Returns a list of dicts in the API's column order (None where a value is absent), or a DataFrame.
@@ -331,7 +331,7 @@ class Client:
         (acceptance: mode, threshold, window) and its columns with units (docs/api.md, Export)."""
         return self._json("GET", "/v1/export", dict(sweep=sweep, per=per, format="json-meta", **filters))
 
-    def export_columns(self, protocol="shear", per="snapshot", profiles=False):
+    def export_columns(self, protocol="shear", per="snapshot", stripe_profiles=False):
         """GET /v1/export/columns: [{name, unit, description}] of an export, in its column order."""
         return self._json("GET", "/v1/export/columns", dict(protocol=protocol, per=per,
-                                                             profiles="true" if profiles else None))["columns"]
+                                                             stripe_profiles=stripe_profiles))["columns"]

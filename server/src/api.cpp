@@ -72,10 +72,10 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
         RouteThread::AnalysisPool);
   r.add("GET", "/v1/runs/{id}/acceptance", filter_option_names(), [this](R, Q q, P p) { return acceptance(q, p[0]); },
         RouteThread::AnalysisPool);
-  std::vector<std::string> export_query = filters_and({"run", "per", "format", "profiles"});
+  std::vector<std::string> export_query = filters_and({"run", "per", "format", "stripe_profiles"});
   for (const auto& name : analysis_option_names()) export_query.push_back(name);
   r.add("GET", "/v1/export", export_query, [this](R, Q q, P) { return export_rows(q); });
-  r.add("GET", "/v1/export/columns", {"protocol", "per", "profiles"},
+  r.add("GET", "/v1/export/columns", {"protocol", "per", "stripe_profiles"},
         [this](R, Q q, P) { return export_columns_document(q); });
   r.add("GET", "/v1/critical-forces", point_and({}), [this](R, Q q, P) { return critical_forces(q); },
         RouteThread::AnalysisPool);

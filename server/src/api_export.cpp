@@ -260,9 +260,10 @@ ExportSpec export_spec(Store& store, const Query& q, bool& meta) {
   const std::string format = q.choice("format", {"csv", "jsonl", "json-meta"}).value_or("csv");
   meta = format == "json-meta";
   s.format = format == "jsonl" ? Format::Jsonl : Format::Csv;
-  s.profiles = q.boolean("profiles").value_or(false);
+  s.profiles = q.boolean("stripe_profiles").value_or(false);
   if (s.profiles && s.per == ExportPer::Run)
-    throw unprocessable("profiles are columns of snapshots; per=run has none", "profiles", "false with per=run");
+    throw unprocessable("stripe profiles are columns of snapshots; per=run has none", "stripe_profiles",
+                        "false with per=run");
   s.acceptance = analysis_options_from_query(q, analysis_option_names()).filter;
   s.protocol = protocol_of(store, filter);
   s.filter = std::move(filter);
@@ -280,7 +281,7 @@ json export_metadata(const ExportSpec& s, const Query& q) {
   return {{"kind", "export_metadata"},
           {"protocol", to_string(s.protocol)},
           {"per", s.per == ExportPer::Run ? "run" : "snapshot"},
-          {"profiles", s.profiles},
+          {"stripe_profiles", s.profiles},
           {"selection", std::move(selection)},
           {"acceptance", s.protocol == Protocol::Shear ? analysis::filter_echo_json(s.acceptance) : json()},
           {"accepted_rule",
@@ -315,10 +316,10 @@ HttpResponse Api::export_columns_document(const Query& q) const {
   const Protocol protocol = protocol_from_string(q.choice("protocol", {"shear", "cosine"}).value_or("shear"));
   const ExportPer per = q.choice("per", {"snapshot", "run"}).value_or("snapshot") == "run" ? ExportPer::Run
                                                                                             : ExportPer::Snapshot;
-  const bool profiles = q.boolean("profiles").value_or(false) && per == ExportPer::Snapshot;
+  const bool profiles = q.boolean("stripe_profiles").value_or(false) && per == ExportPer::Snapshot;
   return json_response(200, {{"protocol", to_string(protocol)},
                              {"per", per == ExportPer::Run ? "run" : "snapshot"},
-                             {"profiles", profiles},
+                             {"stripe_profiles", profiles},
                              {"columns", export_dictionary(export_columns(protocol, per, profiles))}});
 }
 

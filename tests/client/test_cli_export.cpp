@@ -120,7 +120,7 @@ TEST_F(CliExport, FetchCsvIsTheRunsRowsOfTheExportWithProfiles) {
   const std::string id = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')))["run_id"];
   const auto fetched = cli({"fetch", id, "--format", "csv"});
   ASSERT_EQ(fetched.code, 0) << fetched.all();
-  const auto exported = cli({"export", "--sweep", "s1", "--profiles"});
+  const auto exported = cli({"export", "--sweep", "s1", "--stripe-profiles"});
   ASSERT_EQ(exported.code, 0) << exported.all();
   const auto rows = wgtest::parse_csv(exported.out), mine = wgtest::parse_csv(fetched.out);
   ASSERT_EQ(mine.size(), 1u + 4);

@@ -237,13 +237,14 @@ TEST_F(Export, RunFiltersSelectAndProtocolsAreExportedOneAtATime) {
 }
 
 TEST_F(Export, TheDataDictionaryIsTheExportsColumnsWithUnits) {
-  for (const std::string layout : {"per=snapshot", "per=run", "per=snapshot&profiles=true"}) {
+  for (const std::string layout : {"per=snapshot", "per=run", "per=snapshot&stripe_profiles=true"}) {
     const auto dict = c.get("/v1/export/columns?protocol=shear&" + layout);
     ASSERT_EQ(dict.status, 200) << dict.body;
     const auto r = c.get("/v1/export?sweep=s1&" + layout);
     ASSERT_EQ(r.status, 200) << r.body;
     const auto header = csv_rows(r.body).at(0);
-    const auto& columns = dict.json()["columns"];
+    const auto dictionary = dict.json();
+    const auto& columns = dictionary["columns"];
     ASSERT_EQ(columns.size(), header.size()) << layout;
     for (std::size_t i = 0; i < header.size(); ++i) {
       EXPECT_EQ(columns[i]["name"], header[i]) << layout;
@@ -253,7 +254,7 @@ TEST_F(Export, TheDataDictionaryIsTheExportsColumnsWithUnits) {
     ASSERT_EQ(meta.status, 200) << meta.body;
     EXPECT_EQ(meta.json()["columns"], columns) << layout;
   }
-  const auto dict = c.get("/v1/export/columns").json()["columns"];
+  const auto dict = c.get("/v1/export/columns").json().at("columns");
   const auto unit_of = [&](const std::string& name) {
     for (const auto& col : dict)
       if (col["name"] == name) return col["unit"].get<std::string>();
@@ -268,7 +269,7 @@ TEST_F(Export, TheDataDictionaryIsTheExportsColumnsWithUnits) {
 }
 
 TEST_F(Export, ProfilesAreOptInAndAcceptedIsAlwaysABoolean) {
-  auto r = c.get("/v1/export?run=" + extra_run + "&profiles=true&window=true&" + kThreshold);
+  auto r = c.get("/v1/export?run=" + extra_run + "&stripe_profiles=true&window=true&" + kThreshold);
   ASSERT_EQ(r.status, 200) << r.body;
   const auto rows = csv_rows(r.body);
   ASSERT_EQ(rows.size(), 1u + kSnapshots);
@@ -293,7 +294,7 @@ TEST_F(Export, ProfilesAreOptInAndAcceptedIsAlwaysABoolean) {
   }
   EXPECT_EQ(result["snapshots"][0].contains("window"), false) << "the first snapshot has no window";
   EXPECT_EQ(c.get("/v1/export?sweep=s1").body.find("v_y_0"), std::string::npos) << "no profiles by default";
-  EXPECT_EQ(c.get("/v1/export?sweep=s1&per=run&profiles=true").status, 422);
+  EXPECT_EQ(c.get("/v1/export?sweep=s1&per=run&stripe_profiles=true").status, 422);
   EXPECT_EQ(c.get("/v1/export?run=0123456789abcdef").status, 404);
   const auto meta = c.get("/v1/export?run=" + extra_run + "&window=true&format=json-meta&" + kThreshold).json();
   EXPECT_EQ(meta["selection"]["run"], extra_run);

@@ -1,4 +1,4 @@
-// wgclient export [--sweep ID] [run filters] [--per snapshot|run] [--format csv|jsonl] [--profiles]
+// wgclient export [--sweep ID] [run filters] [--per snapshot|run] [--format csv|jsonl] [--stripe-profiles]
 // [analysis options] [-o FILE]: the tidy table of GET /v1/export (docs/api.md, Export), written as it arrives,
 // byte for byte as the daemon sends it, to stdout or the file; with -o FILE also FILE.meta.json, the export's
 // metadata document (format=json-meta: the selection, the options that decided `accepted`, the columns with
@@ -32,7 +32,7 @@ Query export_query(const ExportOptions& o, const std::optional<std::string>& for
   Query q;
   add_run_filter_query(q, o.filter);
   q.add_if("per", o.per).add_if("format", format);
-  if (o.profiles) q.add("profiles", "true");
+  if (o.profiles) q.add("stripe_profiles", "true");
   add_analysis_query(q, analysis_values(*o.analysis, {}));
   return q;
 }
@@ -74,7 +74,7 @@ Command add_export(CLI::App& app) {
       ->check(CLI::IsMember({"snapshot", "run"}));
   cmd->add_option("--format", o->format, "csv (default) or jsonl (one JSON object per line)")
       ->check(CLI::IsMember({"csv", "jsonl"}));
-  cmd->add_flag("--profiles", o->profiles,
+  cmd->add_flag("--stripe-profiles", o->profiles,
                 "add the stripe profiles v_y_0..v_y_9 and window_v_y_0..window_v_y_9 (per snapshot)");
   cmd->add_option("-o,--output", o->output,
                   "write to this file instead of stdout, and the export's metadata to FILE.meta.json");

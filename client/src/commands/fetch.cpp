@@ -1,5 +1,5 @@
 // wgclient fetch ID [--format json|csv] [-o FILE]: a run's result (snapshots, summary); csv is the run's rows of
-// the tidy export (GET /v1/export?run=ID&profiles=true: the columns of docs/api.md, Export, one row per
+// the tidy export (GET /v1/export?run=ID&stripe_profiles=true: the columns of docs/api.md, Export, one row per
 // snapshot, with the stripe profiles), so that one column layout serves both commands.
 #include <memory>
 
@@ -20,7 +20,7 @@ struct FetchOptions {
 
 int fetch_csv(Context& ctx, const FetchOptions& o) {
   Query q;
-  q.add("run", o.id).add("profiles", "true");
+  q.add("run", o.id).add("stripe_profiles", "true");
   OutputFile file(o.output, ctx.out);
   const std::size_t rows = stream_export(ctx.api, q, true, file.stream());
   file.finish();
@@ -56,7 +56,7 @@ Command add_fetch(CLI::App& app) {
   auto o = std::make_shared<FetchOptions>();
   CLI::App* cmd = app.add_subcommand("fetch", "A run's result: snapshots and summary, as JSON or CSV");
   cmd->add_option("id", o->id, "run id")->required();
-  cmd->add_option("--format", o->format, "json (the result document, default) or csv (the run's rows of wgclient export, with profiles)")
+  cmd->add_option("--format", o->format, "json (the result document, default) or csv (the run's rows of wgclient export --stripe-profiles)")
       ->check(CLI::IsMember({"json", "csv"}));
   cmd->add_option("-o,--output", o->output, "write to this file instead of stdout");
   return {cmd, [o](Context& ctx) { return run_fetch(ctx, *o); }};
