@@ -188,8 +188,11 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(self.client.result(child["id"])["provenance"]["continued_from"], parent["id"])
         again = self.client.extend(parent["id"], strain=params["strain"] + 2 * spacing)
         self.assertEqual((again["id"], again["reused"]), (child["id"], True))
+        respaced = self.client.extend(parent["id"], strain=params["strain"] + 0.4 * spacing)  # off the grid
+        self.assertEqual(respaced["params"]["snapshots"], params["snapshots"] + 1)
+        self.assertIn("computed from the start", respaced["extension_note"])
         with self.assertRaises(wetgran.ApiError) as e:
-            self.client.extend(parent["id"], strain=params["strain"] + 0.5 * spacing)
+            self.client.extend(parent["id"], strain=params["strain"])  # not longer
         self.assertEqual((e.exception.status, e.exception.field), (400, "strain"))
 
     def test_list_calls(self):
