@@ -1,11 +1,11 @@
-// Handler of GET /v1/export: one tidy table of the done runs a query selects (a sweep, or the run filters of
-// GET /v1/runs), one row per snapshot or per run, as CSV or JSON lines (docs/api.md, Export). The body is
-// streamed: the header, then the rows of one run at a time, read from the store a page of runs at a time,
-// so an export of thousands of runs is never held in memory; each run's snapshots are decoded a batch at a
-// time (snapshot_batches.h), and the response holds a place in the pool of large responses
-// (large_responses.h) until it is sent. Acceptance is the uniform-shear filter's verdict
-// under the query's analysis options, by the rule GET /v1/runs/{id}/acceptance serves
-// (analysis::snapshot_verdicts).
+// Handlers of GET /v1/export and GET /v1/export/columns: one tidy table of the done runs a query selects (a
+// sweep, one run, or the run filters of GET /v1/runs), one row per snapshot or per run, as CSV or JSON lines, in
+// the columns of export_columns.h; its metadata document (format=json-meta) and its data dictionary (docs/api.md,
+// Export). The body is streamed: the header, then the rows of one run at a time, read from the store a page of
+// runs at a time, so an export of thousands of runs is never held in memory; each run's snapshots are decoded a
+// batch at a time (snapshot_batches.h), and the response holds a place in the pool of large responses
+// (large_responses.h) until it is sent. Acceptance is the uniform-shear filter's verdict under the query's
+// analysis options, by the rule GET /v1/runs/{id}/acceptance serves (analysis::snapshot_verdicts).
 #include <cmath>
 #include <map>
 #include <memory>

@@ -43,8 +43,8 @@ struct ExportColumn {
   const Parameter* parameter = nullptr;  // Parameter
 };
 
-// The columns of an export of runs of `protocol`, one row per snapshot or per run; `profiles` adds the stripe
-// profiles v_y_0..v_y_9 and window_v_y_0..window_v_y_9 to a per-snapshot export.
+// The columns of an export of runs of `protocol`, one row per snapshot or per run; `profiles` (the query's
+// stripe_profiles) adds the stripe profiles v_y_0..v_y_9 and window_v_y_0..window_v_y_9 to a per-snapshot export.
 std::vector<ExportColumn> export_columns(Protocol protocol, ExportPer per, bool profiles);
 
 // The data dictionary of those columns: [{name, unit, description}] in order.

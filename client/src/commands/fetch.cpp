@@ -56,7 +56,8 @@ Command add_fetch(CLI::App& app) {
   auto o = std::make_shared<FetchOptions>();
   CLI::App* cmd = app.add_subcommand("fetch", "A run's result: snapshots and summary, as JSON or CSV");
   cmd->add_option("id", o->id, "run id")->required();
-  cmd->add_option("--format", o->format, "json (the result document, default) or csv (the run's rows of wgclient export --stripe-profiles)")
+  cmd->add_option("--format", o->format,
+                  "json (the result document, default) or csv (the run's rows of wgclient export --stripe-profiles)")
       ->check(CLI::IsMember({"json", "csv"}));
   cmd->add_option("-o,--output", o->output, "write to this file instead of stdout");
   return {cmd, [o](Context& ctx) { return run_fetch(ctx, *o); }};

@@ -432,14 +432,16 @@ Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   check_inputs(runs, opt);
   OptionChoice choice;
   const std::vector<RunDigest> taken = choose_option_set(runs, opt.mix_options, choice);
+  const std::string left_out = choice.others.empty() ? "" : left_out_warning(choice, "runs.options.other_sets");
   Fit fit;
   try {
     fit = fit_runs(taken, opt);
   } catch (const InsufficientDataError& e) {
-    if (choice.others.empty()) throw;
-    throw InsufficientDataError(std::string(e.what()) + "; " + left_out_warning(choice, "runs.options.other_sets"), e.sparse_rates());
+    // Too few runs of the set taken: say that the others were left out, as they may be the runs expected.
+    if (left_out.empty()) throw;
+    throw InsufficientDataError(std::string(e.what()) + "; " + left_out, e.sparse_rates());
   }
-  if (!choice.others.empty()) fit.warnings.push_back(left_out_warning(choice, "runs.options.other_sets"));
+  if (!left_out.empty()) fit.warnings.push_back(left_out);
   fit.runs.options = std::move(choice);
   return fit;
 }

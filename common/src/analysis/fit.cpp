@@ -365,7 +365,8 @@ Fit fit_from_json(const json& j) {
   f.runs.used = jr::integer<int>(runs, "used", "runs");
   f.runs.without_accepted = jr::integer<int>(runs, "without_accepted", "runs");
   if (runs.contains("superseded")) f.runs.superseded = jr::integer<int>(runs, "superseded", "runs");
-  if (runs.contains("options")) f.runs.options = option_choice_from_json(jr::object(runs, "options", "runs"), "runs.options");
+  if (runs.contains("options"))
+    f.runs.options = option_choice_from_json(jr::object(runs, "options", "runs"), "runs.options");
   const json& snapshots = jr::object(j, "snapshots", top);
   f.snapshots_accepted = jr::integer<long>(snapshots, "accepted", "snapshots");
   f.snapshots_rejected = jr::integer<long>(snapshots, "rejected", "snapshots");

@@ -71,7 +71,8 @@ ShearBandPoint point_from_json(const json& j, const std::string& path) {
   for (std::size_t i = 0; i < by_rate.size(); ++i)
     p.by_shear_rate.push_back(rate_from_json(by_rate[i], jr::at(path, "by_shear_rate", i)));
   p.warnings = jr::strings(j, "warnings", path);
-  if (j.contains("options")) p.options = option_choice_from_json(jr::object(j, "options", path), jr::join(path, "options"));
+  if (j.contains("options"))
+    p.options = option_choice_from_json(jr::object(j, "options", path), jr::join(path, "options"));
   return p;
 }
 

@@ -52,7 +52,8 @@ std::optional<std::string> nearest_name(const std::string& word, const std::vect
 
 std::optional<std::string> unknown_name(const std::string& kind, const std::string& word,
                                         const std::vector<std::string>& candidates) {
-  if (auto near = nearest_name(word, candidates)) return "unknown " + kind + " " + word + "; did you mean " + *near + "?";
+  if (auto near = nearest_name(word, candidates))
+    return "unknown " + kind + " " + word + "; did you mean " + *near + "?";
   return std::nullopt;
 }
 

@@ -1,7 +1,8 @@
 // The analysis options: the one table of how results are analysed (the uniform-shear filter, the window
-// profiles, the bootstrap, sparse shear rates, pooling of protocol options), with default, range and meaning. `wgsim fit`, `wgclient
-// fit|bands`, the daemon's /v1/fits and /v1/shear-bands queries, GET /v1/defaults (which the results page
-// reads) and the analysis library's own defaults (analysis::FilterOptions, analysis::FitOptions) read it.
+// profiles, the bootstrap, sparse shear rates, pooling of protocol options), with default, range and meaning.
+// `wgsim fit`, `wgclient fit|bands`, the daemon's /v1/fits and /v1/shear-bands queries, GET /v1/defaults (which
+// the results page reads) and the analysis library's own defaults (analysis::FilterOptions,
+// analysis::FitOptions) read it.
 #pragma once
 
 #include <string>
