@@ -144,10 +144,6 @@ std::vector<ExportColumn> export_columns(Protocol protocol, ExportPer per, bool 
       {"run_id", kNone, "the run's id", ColumnSource::RunId},
       {"sweep_id", kNone, "the sweep asked for, else the run's sweeps separated by spaces (empty: none)",
        ColumnSource::SweepId},
-      {"parent", kNone, "the run this run extends (empty: none)", ColumnSource::Parent},
-      {"superseded_by", kNone,
-       "the longer continuation of this run's trajectory that analyses count instead (empty: this run counts)",
-       ColumnSource::SupersededBy},
   };
   for (const auto& p : run_parameters())
     if (belongs_to(p, protocol)) {
@@ -155,6 +151,10 @@ std::vector<ExportColumn> export_columns(Protocol protocol, ExportPer per, bool 
       col.parameter = &p;
       c.push_back(std::move(col));
     }
+  c.push_back({"parent", kNone, "the run this run extends (empty: none)", ColumnSource::Parent});
+  c.push_back({"superseded_by", kNone,
+               "the longer continuation of this run's trajectory that analyses count instead (empty: this run counts)",
+               ColumnSource::SupersededBy});
   const bool shear = protocol == Protocol::Shear;
   if (per == ExportPer::Snapshot) {
     c.push_back({"snapshot", kNone, "0-based index of the snapshot in the result", ColumnSource::SnapshotIndex});
