@@ -20,10 +20,12 @@ const TOKEN = 'web-test-token-4711';
 const FILTER = 'filter=amplitude&window=1';
 const API_FILTER = 'filter=amplitude&window=true';
 const TINY = { L: 8, strain: 1, strain_skip: 0.25, snapshots: 5 };
-// Tiny cosine runs (docs/engine.md, Protocols): the force ramps down from a flowing 0.1 to 0 over the
-// whole run, so the flow arrests on the way and each point gets a critical force.
-const COSINE = { protocol: 'cosine', phi: [0.7, 0.8], eps: [0.05], L: [6, 8], force_start: 0.1, force_amplitude: 0, ramp_time: 60,
-  time: 60, time_skip: 0, snapshots: 10, seeds: [1, 2] };
+// Tiny cosine runs (docs/engine.md, Protocols): the force ramps down from 0.2 to 0 over 60 τ and is held
+// at 0 for 20 τ (a hold shorter than the ramp: still a ramp run), so that a flow that arrests late in the ramp
+// lasts the arrest window beyond its arrest. The points φ 0.7, L 6 and φ 0.8, L 8 flow and arrest during the
+// ramp (a ramp reading); at the other two the flow is never sustained or does not arrest (no F_c).
+const COSINE = { protocol: 'cosine', phi: [0.7, 0.8], eps: [0.05], L: [6, 8], force_start: 0.2, force_amplitude: 0, ramp_time: 60,
+  time: 80, time_skip: 0, snapshots: 10, seeds: [1, 2] };
 // forces held after a fast ramp from a flowing start (the sustained bracket of the point phi 0.7, eps 0.05,
 // L 6): at 0 the flow arrests, at 0.15 it flows to the end
 const HELD = { protocol: 'cosine', phi: [0.7], eps: [0.05], L: [6], force_start: 0.2, force_amplitude: [0, 0.15], ramp_time: 10,
@@ -757,7 +759,9 @@ test('log axes label every decade (and 2, 5 × 10ⁿ over 1 to 2 decades), never
 
 // A study (docs/api.md, Studies) with a loose target, as tests/server/test_studies.cpp makes one that is met:
 // tiny runs at three rates, every snapshot accepted. The page is opened while it runs and must follow it to its end.
-const STUDY = { point: { phi: 0.7, eps: 0.05, L: 8, strain: 1, strain_skip: 0.5, snapshots: 5 }, target: { sigma_a_abs_err: 10 },
+// Its point (L 10) holds no other runs: its runs (strain_skip 0.5) would be the option set with the most runs at
+// φ 0.7, ε 0.05, L 8 and take the place of the sweep's runs in the fit that the later tests show there.
+const STUDY = { point: { phi: 0.7, eps: 0.05, L: 10, strain: 1, strain_skip: 0.5, snapshots: 5 }, target: { sigma_a_abs_err: 10 },
   budget: { cpu_seconds: 1000 }, design: { shear_rates: [0.05, 0.1, 0.2], seeds_per_rate: 3 }, analysis: { threshold: 1000 } };
 const END_STATES = ['met', 'budget_spent', 'out_of_reach', 'model_rejected', 'cancelled'];
 
