@@ -901,7 +901,7 @@ test('run selection: the filters are the daemon\'s, the chosen runs go into the 
   assert.ok((await text('#uni-used')).startsWith(`${uniSel.points_used} of ${uniSel.points.length}`));
   // without the held runs the point has no sustained bracket, and the page says why
   assert.equal(held(uniSel).sustained?.F_low ?? null, null);
-  assert.match(await page.locator('#uni-table tr[data-phi="0.7"][data-eps="0.05"][data-l="6"] td:nth-child(5) .na').getAttribute('title'), /no run held/);
+  assert.match(await page.locator('#uni-table tr[data-phi="0.7"][data-eps="0.05"][data-l="6"] [data-col=sustained] .na').getAttribute('title'), /no run held/);
   assert.match(await text('#selection-shown'), new RegExp(`sweep = ${cosineSweepId}`));
   await shot('universality-selection');
 });

@@ -122,8 +122,8 @@ function pointTable(doc, chosen, notes) {
     return `<tr data-phi="${p.phi}" data-eps="${p.eps}" data-l="${p.L}"${sel ? ' class="sel"' : ''} style="cursor:pointer" title="show the runs of this point">
       <td class="num">${p.phi}</td><td class="num">${p.eps}</td><td class="num">${p.L}</td>
       <td class="num">${notes.dash(fmtPM(p.F_c, p.F_c_err), why.F_c)}</td><td data-col="reading">${esc(p.reading)}</td>
-      <td class="num">${sustainedCell(p.sustained, notes)}</td>
-      <td class="num" data-col="F_c_ramp">${isNum(p.F_c_ramp) ? fmtPM(p.F_c_ramp, p.F_c_ramp_err) : notes.dash('—', 'F_c ramp: no decreasing ramp arrested at this point')}${isNum(p.F_c_ramp_rate) ? ` at ${fmt(p.F_c_ramp_rate, 3)} ${FORCE_UNIT}/τ` : ''}</td>
+      <td class="num" data-col="sustained">${sustainedCell(p.sustained, notes)}</td>
+      <td class="num" data-col="F_c_ramp">${isNum(p.F_c_ramp) ? fmtPM(p.F_c_ramp, p.F_c_ramp_err) : notes.dash('—', 'F_c ramp: no decreasing ramp arrested at this point')}${isNum(p.F_c_ramp_rate) ? ` <span class="sub-line muted">at ${fmt(p.F_c_ramp_rate, 3)} ${FORCE_UNIT}/τ</span>` : ''}</td>
       <td class="num">${notes.dash(fmtPM(p.nu_cosine, p.nu_cosine_err), why.F_c)}</td>
       <td class="num" data-col="nu_theory">${notes.dash(fmt(p.nu_theory, 4), why.nuTheory)}</td><td class="num" data-col="nu_shear">${notes.dash(fmtPM(p.nu_shear, p.nu_shear_err), why.nuShear)}</td>
       <td class="num" data-col="ratio">${notes.dash(fmtPM(p.ratio, p.ratio_err), why.ratio)}</td><td class="num">${isNum(p.runs_used) ? esc(p.runs_used) : notes.dash('—', 'runs used: the document gives no count')}${p.runs && isNum(p.runs.total) ? ` of ${p.runs.total}` : ''}</td>
