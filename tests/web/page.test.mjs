@@ -850,15 +850,32 @@ test('run selection: the filters are the daemon\'s, the chosen runs go into the 
   await open(base, '#fit-table');
   assert.deepEqual(await page.locator('#sel-run-name option').evaluateAll((os) => os.map((o) => o.value)), await runFilterNames('fits'));
   assert.match(await text('#selection-shown'), /every done run/);
-  // the runs came in two option sets: the page offers each, with its run count
+  // the runs came in two option sets: the page offers each, with its run count, and says which one the fit took
   const buttons = page.locator('#option-sets button[data-options]');
   assert.equal(await buttons.count(), 2);
   assert.deepEqual((await buttons.allInnerTexts()).map((t) => t.trim()).sort(), ['strain = 1 (6 runs)', 'strain = 1.5 (6 runs)']);
+  const fitOne = await d.api('GET', `/v1/fits?phi=0.7&eps=0.05&L=9&${API_FILTER}`);
+  assert.equal(fitOne.runs.options.mixed, false);
+  assert.equal(fitOne.runs.used, 6, 'the fit takes one set');
+  assert.equal(await text('#option-set-taken'), `strain = ${fitOne.runs.options.taken.strain}`);
+  assert.equal((await page.locator('#option-sets button[data-taken]').innerText()).trim(), `strain = ${fitOne.runs.options.taken.strain} (6 runs)`);
+  assert.ok((await text('#fit-table tr[data-component=xy]')).includes(fmtPM(fitOne.components.xy.a, fitOne.components.xy.a_err)));
+  // pooling every set: mix_options=true goes into the query and the fit of all twelve runs is shown
+  from = analysisRequests.length;
+  await page.click('#option-sets button[data-mix="1"]');
+  await page.waitForFunction(() => location.hash.includes('mix=1') && document.getElementById('view').dataset.ready === '1' && !!document.getElementById('fit-table'));
+  const mixFits = requestsSince(from).filter((r) => r.path === '/v1/fits');
+  assert.ok(mixFits.length && mixFits.every((r) => r.q.get('mix_options') === 'true'), mixFits.map((r) => `${r.path}?${r.q}`).join(' '));
+  const fitMixed = await d.api('GET', `/v1/fits?phi=0.7&eps=0.05&L=9&${API_FILTER}&mix_options=true`);
+  assert.equal(fitMixed.runs.used, 12);
+  assert.ok((await text('#fit-table tr[data-component=xy]')).includes(fmtPM(fitMixed.components.xy.a, fitMixed.components.xy.a_err)));
+  assert.equal(await page.locator('#option-sets').getAttribute('data-mixed'), '1');
+  assert.equal(await page.locator('#option-sets button[data-options]').count(), 2, 'each set can still be fitted alone');
   from = analysisRequests.length;
   await page.locator('#option-sets button', { hasText: 'strain = 1.5' }).click();
-  await page.waitForFunction(() => location.hash.includes('r.strain=1.5') && document.getElementById('view').dataset.ready === '1' && !!document.getElementById('fit-table'));
+  await page.waitForFunction(() => location.hash.includes('r.strain=1.5') && !location.hash.includes('mix=') && document.getElementById('view').dataset.ready === '1' && !!document.getElementById('fit-table'));
   const fits = requestsSince(from).filter((r) => r.path === '/v1/fits');
-  assert.ok(fits.length && fits.every((r) => r.q.get('strain') === '1.5'), fits.map((r) => `${r.path}?${r.q}`).join(' '));
+  assert.ok(fits.length && fits.every((r) => r.q.get('strain') === '1.5' && !r.q.has('mix_options')), fits.map((r) => `${r.path}?${r.q}`).join(' '));
   const fit15 = await d.api('GET', `/v1/fits?phi=0.7&eps=0.05&L=9&${API_FILTER}&strain=1.5`);
   assert.equal(fit15.runs.used, 6);
   assert.ok((await text('#fit-table tr[data-component=xy]')).includes(fmtPM(fit15.components.xy.a, fit15.components.xy.a_err)));
@@ -906,20 +923,33 @@ test('run selection: the filters are the daemon\'s, the chosen runs go into the 
   await shot('universality-selection');
 });
 
-test('option sets: the page reads the fit\'s runs.option_sets when the daemon lists them, else groups the runs', async () => {
+test('option sets: the page reads the fit\'s runs.options (the set taken and the other sets), else groups the runs', async () => {
   const out = await page.evaluate(async () => {
     const m = await import('./js/option_sets.js');
-    const listed = m.setsFromFit({ used: 12, option_sets: [{ options: { strain: 1, C: 1e4 }, runs: 7 }, { options: { strain: 2, C: 1e4 }, runs: 5 }] });
-    const today = m.setsFromFit({ used: 12, total: 12 });
-    const flat = m.setsFromFit({ option_sets: [{ strain: 1, count: 3 }, { strain: 2, count: 4 }] });
+    const listed = m.setsFromFit({ used: 7, total: 7, options: { mixed: false, left_out: 5, taken: { strain: 1, C: 1e4 },
+      other_sets: [{ options: { strain: 2, C: 1e4 }, runs: 5 }] } });
+    const alone = m.setsFromFit({ used: 7, total: 7, options: { mixed: false, left_out: 0, taken: { strain: 1, C: 1e4 }, other_sets: [] } });
+    const mixed = m.setsFromFit({ used: 12, total: 12, options: { mixed: true, left_out: 0, taken: null, other_sets: [] } });
+    const none = m.setsFromFit({ used: 12, total: 12 });
     const grouped = m.setsFromRuns([{ params: { strain: 1, dt: 'auto' } }, { params: { strain: 2, dt: 'auto' } }, { params: { strain: 1, dt: 'auto' } }], ['strain', 'dt']);
-    return { listed, today, flat, grouped, shown: m.distinguishing(listed) };
+    const picker = (sets, o) => { const div = document.createElement('div'); div.innerHTML = m.optionSetPicker(sets, o); return div; };
+    const p = picker(listed), pm = picker(grouped, { mixed: true });
+    return { listed, alone, mixed, none, grouped, shown: m.distinguishing(listed),
+      picker: { taken: p.querySelector('#option-set-taken')?.textContent, takenButton: p.querySelector('button[data-taken]')?.dataset.options,
+        mix: p.querySelector('button[data-mix]')?.dataset.mix, buttons: p.querySelectorAll('button[data-options]').length },
+      mixedPicker: { taken: !!pm.querySelector('#option-set-taken, button[data-taken]'), mix: pm.querySelector('button[data-mix]')?.dataset.mix,
+        buttons: pm.querySelectorAll('button[data-options]').length },
+      single: m.optionSetPicker(alone) };
   });
-  assert.deepEqual(out.listed, [{ options: { strain: 1, C: 1e4 }, runs: 7 }, { options: { strain: 2, C: 1e4 }, runs: 5 }]);
-  assert.equal(out.today, null, 'today\'s runs block lists no sets: the page groups the runs itself');
-  assert.deepEqual(out.flat, [{ options: { strain: 1 }, runs: 3 }, { options: { strain: 2 }, runs: 4 }], 'entries without an options object');
+  assert.deepEqual(out.listed, [{ options: { strain: 1, C: 1e4 }, runs: 7, taken: true }, { options: { strain: 2, C: 1e4 }, runs: 5, taken: false }]);
+  assert.equal(out.alone.length, 1, 'one set: the set taken');
+  assert.equal(out.single, '', 'one set: nothing to pick');
+  assert.equal(out.mixed, null, 'a fit that pools every set names none: the page groups the runs itself');
+  assert.equal(out.none, null, 'a runs block without options: the page groups the runs itself');
   assert.deepEqual(out.grouped, [{ options: { strain: 1, dt: 'auto' }, runs: 2 }, { options: { strain: 2, dt: 'auto' }, runs: 1 }]);
-  assert.deepEqual(out.shown, [{ options: { strain: 1 }, runs: 7 }, { options: { strain: 2 }, runs: 5 }], 'only the options that differ name a set');
+  assert.deepEqual(out.shown, [{ options: { strain: 1 }, runs: 7, taken: true }, { options: { strain: 2 }, runs: 5, taken: false }], 'only the options that differ name a set');
+  assert.deepEqual(out.picker, { taken: 'strain = 1', takenButton: '{"strain":1}', mix: '1', buttons: 2 }, 'the set taken is named, the others can be picked or pooled');
+  assert.deepEqual(out.mixedPicker, { taken: false, mix: '0', buttons: 2 }, 'pooled: no set taken, a way back to one set');
 });
 
 test('the paper\'s a + b γ̇² is drawn at the paper\'s point only, with the coefficients of docs/validation.md', async () => {

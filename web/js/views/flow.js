@@ -2,7 +2,8 @@
 // a + b γ̇² curves; the same as σ − a on log-log axes (paper Fig. 4); the fit table beside.
 // A fit that cannot be made shows its reason and the runs' own mean stresses (GET /v1/export?per=run). At the
 // paper's point the paper's fits are drawn too (js/paper.js).
-// GET /v1/fits?phi=&eps=&L=&filter=&window=&<run selection>; GET /v1/runs (the option sets of the fit's runs).
+// GET /v1/fits?phi=&eps=&L=&filter=&window=&[mix_options=true]&<run selection>; GET /v1/runs (the option sets of
+// the point's runs, when the fit does not name them).
 import { get, getLines, qs } from '../api.js';
 import { analysisParams, errorBox, filterText, pendingAt, pointLabel, scrollTable } from '../common.js';
 import { Footnotes } from '../footnotes.js';
@@ -16,8 +17,12 @@ const SHOWN = ['xx', 'yy', 'xy'];
 const MARK = { xx: 'plus', yy: 'cross', xy: 'star', yx: 'circle' };
 const NAME = { xx: 'σ_xx', yy: 'σ_yy', xy: 'σ_xy', yx: 'σ_yx' };
 
+// The fit's query: the point, the analysis options, and mix_options=true when the URL asks to pool every
+// set of protocol options (`mix=1`; else the daemon takes the set with the most runs).
+export const mixesOptions = (s) => s.mix === '1' || s.mix === 'true';
+
 export function fitParams(s) {
-  return { phi: s.phi, eps: s.eps, L: s.L, ...analysisParams(s) };
+  return { phi: s.phi, eps: s.eps, L: s.L, ...analysisParams(s), ...(mixesOptions(s) ? { mix_options: 'true' } : {}) };
 }
 
 export function missingNote(fit) {
@@ -128,9 +133,14 @@ async function runOptionSets(s, sel) {
   }
 }
 
+// A set's button fits that set alone (its values join the run selection, the fit takes one set again); the
+// mix button pools every set or goes back to the set with the most runs.
 function wireOptionSets(el, ctx) {
   el.querySelectorAll('#option-sets button[data-options]').forEach((b) => {
-    b.onclick = () => ctx.navigate({ ...selectionPatch(ctx.state, { ...selectionOf(ctx.state), ...optionsOfButton(b) }), run: undefined, snap: undefined });
+    b.onclick = () => ctx.navigate({ ...selectionPatch(ctx.state, { ...selectionOf(ctx.state), ...optionsOfButton(b) }), mix: undefined, run: undefined, snap: undefined });
+  });
+  el.querySelectorAll('#option-sets button[data-mix]').forEach((b) => {
+    b.onclick = () => ctx.navigate({ mix: b.dataset.mix === '1' ? '1' : undefined, run: undefined, snap: undefined });
   });
 }
 
@@ -191,8 +201,10 @@ export default {
       el.innerHTML = `${title}${errorBox(e, 'fit')}`;
       return;
     }
+    // the sets as the fit names them (the set taken first), else (a fit that pools every set) the runs' own
+    const mixed = !!(fit.runs && fit.runs.options && fit.runs.options.mixed) || mixesOptions(s);
     const sets = setsFromFit(fit.runs) ?? await runOptionSets(s, sel);
-    const head = `${title}${optionSetPicker(sets)}${missingNote(fit)}`;
+    const head = `${title}${optionSetPicker(sets, { mixed })}${missingNote(fit)}`;
     const width = ctx.width;
     const paper = paperFlowFit(s);
     if (fit.error || !fit.components) {
