@@ -16,6 +16,7 @@
 #include "study_admission.h"
 #include "study_request.h"
 #include "wetgran/analysis/critical_study_planner.h"
+#include "wetgran/analysis/study_planner.h"
 #include "wetgran/run_cost.h"
 
 namespace wetgran::server {
@@ -99,6 +100,7 @@ nlohmann::json study_json(const StudyRow& s, const std::vector<RunRow>* runs, co
   j["budget_cpu_seconds"] = req.budget_cpu_seconds;
   j["sigma_a"] = defined ? estimate["sigma_a"] : nlohmann::json(nullptr);
   j["sigma_a_err"] = defined ? estimate["sigma_a_err"] : nlohmann::json(nullptr);
+  j["sigma_a_method"] = analysis::kStudySigmaAMethod;
   j["target_err"] = member_or_null(p, "target_err");
   j["estimate"] = estimate;
   j["projected_cpu_to_target"] = member_or_null(p, "projected_cpu_to_target");

@@ -63,6 +63,10 @@ TEST(Studies, LooseTargetIsMetAndSharesRuns) {
   ASSERT_EQ(s["state"], "met") << s.dump(1);
   EXPECT_TRUE(s["sigma_a"].is_number());
   EXPECT_LE(s["sigma_a_err"].get<double>(), 10);
+  // The study and the fit of the same runs say how their error bars differ, each naming the other.
+  EXPECT_NE(s["sigma_a_method"].get<std::string>().find("GET /v1/fits"), std::string::npos) << s.dump(1);
+  const auto fit = c.get("/v1/fits?phi=0.7&eps=0.05&L=8&study=" + id).json();
+  EXPECT_NE(fit["sigma_a_method"].get<std::string>().find("study"), std::string::npos) << fit.dump(1);
   EXPECT_GT(s["cpu_spent"].get<double>(), 0);
   ASSERT_FALSE(s["history"].empty());
   EXPECT_EQ(s["history"].back()["runs"], 9);

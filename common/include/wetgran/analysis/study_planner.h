@@ -108,6 +108,12 @@ struct StudyPlan {
 
 // The fit alone.
 StudyEstimate estimate_sigma_a(const std::vector<StudyRate>& rates);
+// How estimate_sigma_a's error is made, and why GET /v1/fits on the same runs differs (a study's
+// sigma_a_method; the fit's own sentence is Fit::sigma_a_method).
+inline constexpr const char* kStudySigmaAMethod =
+    "sigma_a_err is Student's t (68.27 %, pooled degrees of freedom) times the standard error of the intercept "
+    "fitted with the within-rate relative variance pooled over all rates; GET /v1/fits weights each rate by its "
+    "own standard error without a t factor, so on the same runs the two differ";
 
 // With runs in flight (pending), the next runs are planned alongside them only when every rate with runs or
 // runs in flight has kStudyMinRunsPerRate finished ones (so the estimate never rests on a rate's first runs);
