@@ -9,7 +9,7 @@
 import { get } from '../api.js';
 import { errorBox, pendingAt, scrollTable } from '../common.js';
 import { Footnotes } from '../footnotes.js';
-import { FORCE_UNIT, FORCE_UNIT_TEXT, esc, fmt, fmtBracket, fmtPM, isNum } from '../format.js';
+import { FORCE_UNIT, FORCE_UNIT_TEXT, esc, fmt, fmtPM, isNum } from '../format.js';
 import { eq2 } from '../eq2.js';
 import { PALETTE, grid, makePlot, paddedRange } from '../plots.js';
 import { cachedGet, cosineDrive } from '../runs.js';
