@@ -37,4 +37,8 @@ if(TARGET wgserverd)
   set_tests_properties(studies.smoke.planner PROPERTIES TIMEOUT 600
     ENVIRONMENT
     "WGSIM=$<TARGET_FILE:wgsim>;WGSERVERD=$<TARGET_FILE:wgserverd>;OUT=${CMAKE_BINARY_DIR}/studies-smoke/planner")
+  # Fig. 2 through critical-force studies on a daemon (its binaries: the build's server/, client/, common/).
+  add_test(NAME studies.smoke.fig2 COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/study-fig2.sh --smoke)
+  set_tests_properties(studies.smoke.fig2 PROPERTIES TIMEOUT 600
+    ENVIRONMENT "BUILD=${CMAKE_BINARY_DIR};OUT=${CMAKE_BINARY_DIR}/studies-smoke/fig2")
 endif()
