@@ -194,10 +194,20 @@ void check_threads(const RunSpec& s) {
                         "[1, " + std::to_string(blocks) + "] at this phi and L (or a larger L)");
 }
 
+// Fine stripes are at least 1 D wide, so that each holds disks at any packing fraction the table allows.
+void check_fine_stripes(const RunSpec& s) {
+  if (s.fine_stripes <= s.L) return;
+  throw ValidationError("fine_stripes",
+                        "value " + std::to_string(s.fine_stripes) + " makes stripes narrower than 1 D in a box of L " +
+                            num(s.L),
+                        "integer [0, " + std::to_string(static_cast<int>(std::floor(s.L))) + "] at this L");
+}
+
 }  // namespace
 
 void validate_derived(const RunSpec& s) {
   check_threads(s);
+  check_fine_stripes(s);
   check_capillary_overlap(s);
   check_time_step(s);
   check_step_count(s);

@@ -33,6 +33,7 @@ nlohmann::json snapshot_json(const Snapshot& s, Protocol protocol) {
                     {"density_large", s.density_large},
                     {"temperature", s.temperature}};
   }
+  if (!s.fine_v_y.empty()) j["fine_stripes"] = {{"v_y", s.fine_v_y}};  // NaN is written as null
   j["bridges"] = s.bridges;
   j["ruptures"] = s.ruptures;
   j["energy"] = {{"kinetic", s.energy.kinetic},         {"elastic", s.energy.elastic},
@@ -112,6 +113,16 @@ nlohmann::json to_json(const RunResult& r) {
     j["summary"]["arrest"] = {{"arrested", m.arrest.arrested},
                               {"time", optional_json(m.arrest.time)},
                               {"force", optional_json(m.arrest.force)}};
+    if (m.flow_shape) {
+      const auto& f = *m.flow_shape;
+      j["summary"]["flow_shape"] = {{"stripes", f.stripes},
+                                    {"snapshots", f.snapshots},
+                                    {"profile", f.profile},
+                                    {"first_mode_fraction", optional_json(f.first_mode_fraction)},
+                                    {"mean_abs_gradient", optional_json(f.mean_abs_gradient)},
+                                    {"mean_abs_gradient_cosine", optional_json(f.mean_abs_gradient_cosine)},
+                                    {"nu_flow_gradient", optional_json(f.nu_flow_gradient)}};
+    }
   } else {
     j["summary"]["nu_measured"] = m.nu_measured;
   }

@@ -102,8 +102,12 @@ RunSpec run_spec_from_json(const nlohmann::json& request) {
 
 nlohmann::json to_json(const RunSpec& s) {
   nlohmann::json j = nlohmann::json::object();
-  for (const auto& p : run_parameter_table())
-    if (belongs_to(p.info, s.protocol)) j[p.info.name] = p.get(s);
+  for (const auto& p : run_parameter_table()) {
+    if (!belongs_to(p.info, s.protocol)) continue;
+    nlohmann::json v = p.get(s);
+    if (p.info.omit_at_default && v == p.info.default_value) continue;
+    j[p.info.name] = std::move(v);
+  }
   return j;
 }
 

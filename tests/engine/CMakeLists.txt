@@ -25,7 +25,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_wgsim_cli.cpp)
 endif()
 
 # The validation studies in their smoke form (docs/validation.md): the same scripts, tiny grids.
-foreach(study flow-curves collapse work-precision extremes hardness strain universality size)
+foreach(study flow-curves collapse work-precision extremes hardness strain universality size flow-shape)
   add_test(NAME studies.smoke.${study}
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/study-${study}.sh --smoke)
   set_tests_properties(studies.smoke.${study} PROPERTIES TIMEOUT 600

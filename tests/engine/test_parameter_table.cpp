@@ -34,6 +34,10 @@ TEST(ParameterTable, DefaultRunSpecHoldsTheTablesValues) {
       EXPECT_FALSE(echo.contains(p.name)) << p.name << " is not a parameter of a shear run";
       continue;
     }
+    if (p.omit_at_default) {  // echoed only when set to something else (FlowShape tests show that)
+      EXPECT_FALSE(echo.contains(p.name)) << p.name << " is at its default and is not echoed";
+      continue;
+    }
     ++shear_rows;
     EXPECT_EQ(echo.at(p.name), p.required() ? p.example : p.default_value) << p.name;
   }
@@ -46,8 +50,8 @@ TEST(ParameterTable, CosineRunSpecHoldsItsProtocolsDefaults) {
   EXPECT_EQ(s.shear_rate, 0.0);
   const nlohmann::json echo = to_json(s);
   for (const Parameter& p : run_parameters()) {
-    EXPECT_EQ(echo.contains(p.name), belongs_to(p, Protocol::Cosine)) << p.name;
-    if (belongs_to(p, Protocol::Cosine) && !p.required() && p.name != "protocol") {
+    EXPECT_EQ(echo.contains(p.name), belongs_to(p, Protocol::Cosine) && !p.omit_at_default) << p.name;
+    if (belongs_to(p, Protocol::Cosine) && !p.required() && !p.omit_at_default && p.name != "protocol") {
       EXPECT_EQ(echo.at(p.name), p.default_value) << p.name;
     }
   }

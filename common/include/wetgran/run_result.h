@@ -31,6 +31,9 @@ struct Snapshot {
   Stress capillary;  // the bridges' part of contact (zero in dry runs); contact - capillary is the repulsive part
   bool has_profiles = false;
   StripeArray v_y{}, density{}, density_small{}, density_large{}, temperature{};
+  // fine_stripes > 0: centre-of-mass v_y (lab frame, D/tau) in fine_stripes stripes of width L/fine_stripes
+  // along x at this instant; NaN (JSON null) for a stripe without a disk. Empty otherwise.
+  std::vector<double> fine_v_y;
   std::int64_t bridges = 0;   // bridges present
   std::int64_t ruptures = 0;  // cumulative since t = 0
   struct Energy {             // F_c D
@@ -103,6 +106,17 @@ struct RunResult {
       bool arrested = false;
       std::optional<double> time, force;  // t_a (tau) and F(t_a) (F_c) when arrested
     } arrest;
+    // Cosine protocol with fine_stripes > 0: the shape of the flow (engine/flow_shape.h).
+    struct FlowShape {
+      int stripes = 0;
+      int snapshots = 0;                 // snapshots averaged (those with a disk in every fine stripe)
+      std::vector<double> profile;       // their mean fine v_y profile (D/tau)
+      std::optional<double> first_mode_fraction;  // share of the profile's variance in the cos/sin(2 pi x/L) mode
+      std::optional<double> mean_abs_gradient;    // <|dv_y/dx|> of the mean profile (1/tau)
+      std::optional<double> mean_abs_gradient_cosine;  // 4 |V_mean| / L: the same for a cosine flow (1/tau)
+      std::optional<double> nu_flow_gradient;     // rupture_rate / (N mean_abs_gradient)
+    };
+    std::optional<FlowShape> flow_shape;
   } summary;
   std::optional<Frame> frame;
 };

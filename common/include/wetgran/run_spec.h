@@ -48,6 +48,7 @@ struct RunSpec {
   int threads{};  // threads of the run; changes the last bits of results, not their statistics
   double max_overlap{}, energy_tol{};  // stability guards
   bool profiles{}, window{}, frame{};
+  int fine_stripes{};  // stripes of the fine v_y profile in every snapshot (0: none); records only
   // Cosine protocol (cosine_force.h): the force amplitude F at t >= ramp_time (F_c per disk), the ramp's
   // start F(0) (negative: no ramp), the ramp's length in tau (0: a fixed force), and the time without flow
   // that marks the arrest of the flow (tau).

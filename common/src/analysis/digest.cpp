@@ -169,9 +169,10 @@ RunDigest digest_run(const json& result, const FilterOptions& opt, std::string i
     // What is not protocol: the point and seed (kept above), guards, what is recorded, the thread count (the
     // same statistics on any count), and params.protocol itself (always "shear" here, absent from older results
     // of the same physics).
-    static const std::set<std::string> kNotProtocol = {"phi",         "eps",      "L",      "shear_rate", "seed",
-                                                       "energy_tol",  "skin",     "frame",  "profiles",   "window",
-                                                       "max_overlap", "protocol", "threads"};
+    static const std::set<std::string> kNotProtocol = {"phi",          "eps",         "L",        "shear_rate",
+                                                       "seed",         "energy_tol",  "skin",     "frame",
+                                                       "profiles",     "fine_stripes", "window",  "max_overlap",
+                                                       "protocol",     "threads"};
     json proto = json::object();
     for (const auto& [k, v] : params.items())
       if (!kNotProtocol.count(k)) proto[k] = v;

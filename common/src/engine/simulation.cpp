@@ -7,6 +7,7 @@
 
 #include "engine/bridge_stress.h"
 #include "engine/checkpoint_schedule.h"
+#include "engine/flow_shape.h"
 #include "engine/packing.h"
 #include "engine/random.h"
 #include "engine/simulation.h"
@@ -197,6 +198,7 @@ void Simulation::take_snapshot(RunResult& res, std::int64_t n) {
     snap.capillary = sigma_of(b.xx, b.xy, b.yy);
   }
   if (spec_.profiles) prof_.fill(box_, snap);
+  if (spec_.fine_stripes > 0) snap.fine_v_y = fine_velocity_profile(p_, spec_.L, spec_.fine_stripes);
   snap.bridges = forces_.wet() ? nl_.bridge_count() : 0;
   snap.ruptures = ruptures_;
   PairSums e;
@@ -340,6 +342,7 @@ RunResult Simulation::run() {
       m.rupture_rate = measured > 0 ? m.ruptures / measured : 0;
       m.V_mean = V_steps_ > 0 ? V_sum_ / V_steps_ : 0;
       if (m.V_mean != 0 && res.N > 0) m.nu_flow = m.rupture_rate / (res.N * 4.0 * std::abs(m.V_mean) / spec_.L);
+      if (spec_.fine_stripes > 0) m.flow_shape = flow_shape(res.snapshots, spec_.L, m.V_mean, m.rupture_rate, res.N);
       if (arrest_.arrested()) {
         const double t_a = arrest_.arrest_step() * dt_;
         m.arrest = {true, t_a, field_force_at(spec_, t_a)};

@@ -138,6 +138,12 @@ std::vector<RunParameter> make_table() {
                                        .meaning = "window averages of stress and v_y between snapshots"}));
   t.push_back(field(&RunSpec::frame, {.name = "frame", .type = T::Boolean, .default_value = true,
                                       .meaning = "keep the final configuration (positions, bridges, forces; GET /v1/runs/{id}/frame)"}));
+  t.push_back(field(&RunSpec::fine_stripes,
+                    {.name = "fine_stripes", .type = T::Integer, .default_value = 0, .range = {0, 2000},
+                     .allowed_note = "integer [0, L] (stripes at least 1 D wide)",
+                     .meaning = "stripes of a fine v_y profile in every snapshot, and the flow's shape in a cosine "
+                                "run's summary (summary.flow_shape); 0: none",
+                     .omit_at_default = true}));
   return t;
 }
 

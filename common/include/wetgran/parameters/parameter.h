@@ -33,6 +33,10 @@ struct Parameter {
   // The protocol the parameter belongs to ("shear", "cosine"); empty: every protocol. A request of one
   // protocol that names a parameter of another is refused (run_spec_from_json).
   std::string protocol;
+  // A parameter that only adds to what is recorded, written into a run's parameters (its `params` echo and
+  // its identity, spec_hash) only when not at its default: runs that leave it alone keep the identities and
+  // results they had before it existed.
+  bool omit_at_default = false;
 
   bool required() const { return default_value.is_null(); }
   // How errors print the allowed values: "[0.05, 0.9]", "integer [1, 100000]", "\"gear5\", \"verlet\"",
