@@ -1,11 +1,12 @@
-// One body of daemon integration tests run against both executors (STYLE.md 4): the local worker pool
+// One body of daemon integration tests run against both executors: the local worker pool
 // and Slurm (a real single-node cluster on loopback, scripts/slurm-up.sh). A sweep completes, a cancel
 // reaches the executor, a failing run becomes a failed run with its reason, a daemon killed mid-sweep
 // loses nothing when restarted, an extended run continues its parent's trajectory, and a critical-force
 // study is met with its holds extended. Slurm-only checks:
 // spool files are removed after ingest, the cancel reaches Slurm (scancel), a broken worker's exit is the
-// reason, nothing is submitted twice, a task Slurm stops at its time limit is submitted again and a task
-// Slurm requeues runs again, both continuing from their checkpoints with the uninterrupted run's result.
+// reason, nothing is submitted twice, a task Slurm stops at its time limit is submitted again, continuing
+// from its checkpoint with the uninterrupted run's result. A task Slurm requeues has its test too, disabled
+// (why: above RequeuedTaskContinuesFromItsCheckpoint).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
