@@ -4,7 +4,10 @@
 #   (b) L = 18, eps in {0.01, 0.05}, phi in {0.60, 0.65, 0.70, 0.75, 0.82}
 #   (c) L = 18, phi = 0.70, eps in {1e-4, 1e-3, 1e-2, 0.05, 0.1}
 #   (a) eps = 0.01, phi in {0.70, 0.82}, L in {12, 18, 24, 36}
-# (in that order: the L = 18 points first, the large boxes last). Per point one critical-force study
+# (in that order: the L = 18 points first, the large boxes last), and with --hardness
+#   (d) L = 18, phi = 0.70, eps in {1e-4, 1e-3}, C in {1e3, 1e5, 1e6} beside the C = 1e4 of (c); eps = 1e-2 at
+#       C = 1e6 as a control; the seed's literal exponent alpha = 1/2 at C = 1e4, eps 1e-4 and 1e-3
+# (a point phi:eps:L[:C:alpha]; without C and alpha the defaults 1e4 and 3/2). Per point one critical-force study
 # (docs/analysis.md, Critical-force studies): range ramp from 4 F_pred to 0 over 2000 L/18 tau, held runs
 # after a 200 tau ramp down from there, first hold 1000 tau (doubled until no verdict at the bracket's ends
 # changes), 3 seeds at the ends, target width 0.1, arrest_window 50 tau (a flow below 0.02 D/tau is
@@ -16,23 +19,25 @@
 # does not change a study under way; the daemon runs at nice 19. Resumable: rerun the script and the daemon
 # restarts on its store, every study continues from its stored runs, nothing is submitted twice (a study
 # per point is created once, its id kept in $OUT/studies/; runs already stored are served, not rerun).
-#   scripts/study-fig2.sh [--smoke] [--submit-only] [--report-only]
+#   scripts/study-fig2.sh [--smoke] [--hardness] [--submit-only] [--report-only]
 #   --smoke: two points at L = 10 with short holds (~10 CPU-s, 40 s); fails unless every study ended with an F_c
 #   --submit-only: start the daemon and submit, do not wait   --report-only: only write the tables
-# CPU: a budget per point, 1500 CPU-s at L <= 18, 4000 at L = 24, 10000 at L = 36 (what each spent is in
-# the table); the shear runs about 600 CPU-s.
+# CPU: a budget per point, 1500 CPU-s at L <= 18, 4000 at L = 24, 10000 at L = 36, times (C/1e4)^0.4 (the
+# collision time, hence dt, goes as C^-0.4 for Hertz disks) (what each spent is in the table); the shear
+# runs about 600 CPU-s, more with --hardness.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-SMOKE=0; SUBMIT_ONLY=0; REPORT_ONLY=0
+SMOKE=0; SUBMIT_ONLY=0; REPORT_ONLY=0; HARDNESS=0
 for a in "$@"; do case $a in
-  --smoke) SMOKE=1 ;; --submit-only) SUBMIT_ONLY=1 ;; --report-only) REPORT_ONLY=1 ;;
-  *) echo "study-fig2: unknown option $a (allowed: --smoke, --submit-only, --report-only)" >&2; exit 2 ;;
+  --smoke) SMOKE=1 ;; --hardness) HARDNESS=1 ;; --submit-only) SUBMIT_ONLY=1 ;; --report-only) REPORT_ONLY=1 ;;
+  *) echo "study-fig2: unknown option $a (allowed: --smoke, --hardness, --submit-only, --report-only)" >&2; exit 2 ;;
 esac; done
 PY=${PYTHON:-/usr/bin/python3}
 BUILD=${BUILD:-$ROOT/build}
 if [ $SMOKE = 1 ]; then
   OUT=${OUT:-$ROOT/out/smoke/fig2}; DOC=$OUT
   POINTS="0.80:0.05:10 0.75:0.05:10"
+  [ $HARDNESS = 1 ] && POINTS="$POINTS 0.80:0.05:10:3e4:1.5"
   SHEAR_POINTS="0.80:0.05:10"; SHEAR_RATES="0.05,0.1,0.2"; SHEAR_OPTS="--strain 2 --strain-skip 0.5 --snapshots 10"
   REST_POINTS="0.80:0.05:10"; REST_K="1 2"
   RAMP=200; HOLD=60; HOLD_RAMP=20; WINDOW=10; SEEDS=2; WIDTH=0.5; SNAP=5; BUDGET_SCALE=0.02
@@ -42,7 +47,11 @@ else
   for e in 0.01 0.05; do for p in 0.60 0.65 0.70 0.75 0.82; do POINTS="$POINTS $p:$e:18"; done; done
   for e in 0.0001 0.001 0.1; do POINTS="$POINTS 0.70:$e:18"; done
   for L in 12 24 36; do for p in 0.70 0.82; do POINTS="$POINTS $p:0.01:$L"; done; done
-  SHEAR_POINTS=$(for pt in $POINTS; do if [ "${pt##*:}" = 18 ]; then echo "$pt"; fi; done | tr '\n' ' ')
+  if [ $HARDNESS = 1 ]; then
+    for e in 0.0001 0.001; do for c in 1e3 1e5 1e6; do POINTS="$POINTS 0.70:$e:18:$c:1.5"; done; done
+    POINTS="$POINTS 0.70:0.01:18:1e6:1.5 0.70:0.0001:18:1e4:0.5 0.70:0.001:18:1e4:0.5"
+  fi
+  SHEAR_POINTS=$(for pt in $POINTS; do IFS=: read -r _ _ L _ <<<"$pt"; if [ "$L" = 18 ]; then echo "$pt"; fi; done | tr '\n' ' ')
   SHEAR_RATES="0.01,0.02,0.04"; SHEAR_OPTS="--strain 10 --strain-skip 4 --snapshots 150"
   REST_POINTS="0.70:0.01:18 0.82:0.01:18 0.70:0.05:18"; REST_K="0.8 1 1.25 1.5 2"
   RAMP=2000; HOLD=1000; HOLD_RAMP=200; WINDOW=50; SEEDS=3; WIDTH=0.1; SNAP=20; BUDGET_SCALE=1
@@ -72,31 +81,31 @@ trap 'kill "$(cat "$PID_FILE")" 2>/dev/null || true' EXIT   # stopped at the end
 export WETGRAN_SERVER="http://127.0.0.1:$(cat "$PORT_FILE")"
 echo "study-fig2: daemon at $WETGRAN_SERVER (store $DB, log $LOG)" >&2
 
-tag() { echo "phi$1_eps$2_L$3"; }
+tag() { echo "phi$1_eps$2_L$3${4:+_C$4_alpha$5}"; }
 # The range of a point: 4 F_pred, F_pred = 8 eps nu_theory / L (theory.h's formula, B = 0.20).
 f_range() { "$PY" -c 'import math,sys
 phi,eps,L=map(float,sys.argv[1:4])
 print("%.6g" % (4*8*eps*0.2*math.sqrt(phi/(0.84-phi))*-math.log(4*eps/3)/L))' "$1" "$2" "$3"; }
-budget() { "$PY" -c 'import sys; L=float(sys.argv[1]); s=float(sys.argv[2])
-print("%.0f" % (s*(1500 if L <= 18 else 4000 if L <= 24 else 10000)))' "$1" "$BUDGET_SCALE"; }
-point_opts() { echo "--phi $1 --eps $2 --L $3 --snapshots $SNAP --arrest-window $WINDOW"; }
+budget() { "$PY" -c 'import sys; L=float(sys.argv[1]); s=float(sys.argv[2]); c=float(sys.argv[3] or 1e4)
+print("%.0f" % (s*(1500 if L <= 18 else 4000 if L <= 24 else 10000)*(c/1e4)**0.4))' "$1" "$BUDGET_SCALE" "${2:-}"; }
+point_opts() { echo "--phi $1 --eps $2 --L $3 --snapshots $SNAP --arrest-window $WINDOW${4:+ --C $4 --alpha $5}"; }
 
 submit_all() {
-  for pt in $POINTS; do IFS=: read -r p e L <<<"$pt"
-    local f="$OUT/studies/$(tag $p $e $L).id"
+  for pt in $POINTS; do IFS=: read -r p e L C A <<<"$pt"
+    local f="$OUT/studies/$(tag $p $e $L $C $A).id"
     [ -s "$f" ] && continue
     local T=$(( RAMP * ${L%.*} / 18 ))
-    "$WGC" -q study create --kind critical-force $(point_opts $p $e $L) --budget-cpu "$(budget $L)" \
+    "$WGC" -q study create --kind critical-force $(point_opts $p $e $L $C $A) --budget-cpu "$(budget $L $C)" \
       --target-width $WIDTH --seeds $SEEDS --ramp-force-start "$(f_range $p $e $L)" --ramp-time $T \
       --hold-time $HOLD --hold-ramp-time $HOLD_RAMP > "$f.tmp"
     mv "$f.tmp" "$f"
-    echo "study-fig2: $(tag $p $e $L): study $(cat "$f")" >&2
+    echo "study-fig2: $(tag $p $e $L $C $A): study $(cat "$f")" >&2
   done
   local sp=""; for pt in $SHEAR_POINTS; do sp="$sp $pt"; done
-  for pt in $sp; do IFS=: read -r p e L <<<"$pt"
-    local f="$OUT/studies/shear_$(tag $p $e $L).id"
+  for pt in $sp; do IFS=: read -r p e L C A <<<"$pt"
+    local f="$OUT/studies/shear_$(tag $p $e $L $C $A).id"
     [ -s "$f" ] && continue
-    "$WGC" -q sweep --phi $p --eps $e --L $L --shear-rate $SHEAR_RATES --seeds 3 $SHEAR_OPTS > "$f.tmp"
+    "$WGC" -q sweep --phi $p --eps $e --L $L ${C:+--C $C --alpha $A} --shear-rate $SHEAR_RATES --seeds 3 $SHEAR_OPTS > "$f.tmp"
     mv "$f.tmp" "$f"
   done
 }

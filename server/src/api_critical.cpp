@@ -26,9 +26,12 @@ RunFilter cosine_filter(const Query& q) {
 }
 
 // nu_shear of a point: the shear fit's gamma-dot -> 0 nu under the default analysis options (the stored
-// digests of the shear runs the run selection takes at the point, without filters; no bootstrap, which nu does
-// not use). Without it, a warning says why (also when the store has no shear run at the point).
-std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::PointKey& key,
+// digests of the shear runs the run selection takes at the point; no bootstrap, which nu does not use). Of the
+// query's run-parameter filters, those a shear run has too (C, alpha, integrator, ...) select the shear runs
+// as well, so that nu_shear is taken at the same model as the cosine runs; the others (force_amplitude, ...)
+// and the sweep and study filters do not. Without it, a warning says why (also when the store has no shear
+// run at the point).
+std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::PointKey& key, const RunFilter& cosine,
                                              std::vector<std::string>& warnings) {
   analysis::FitOptions opt;
   opt.bootstrap_replicas = 0;
@@ -38,6 +41,8 @@ std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::Point
   shear.phi = key.phi;
   shear.eps = key.eps;
   shear.L = key.L;
+  for (const auto& [name, value] : cosine.params)
+    if (belongs_to(run_parameter(name), Protocol::Shear)) shear.params.emplace_back(name, value);
   const SelectedRuns selected = select_done_runs(store, shear);
   std::vector<analysis::RunDigest> runs;
   for (const auto& row : store.digests(variant, key.eps, key.L, key.phi))
@@ -46,9 +51,9 @@ std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::Point
   return analysis::shear_nu_of_runs(runs, opt, warnings);
 }
 
-analysis::CriticalForce point(Store& store, const analysis::CosinePointGroup& g) {
+analysis::CriticalForce point(Store& store, const analysis::CosinePointGroup& g, const RunFilter& f) {
   std::vector<std::string> shear_warnings;
-  const auto nu = shear_nu_at(store, g.key, shear_warnings);
+  const auto nu = shear_nu_at(store, g.key, f, shear_warnings);
   analysis::CriticalForce c = analysis::critical_force(g.runs, nu);
   c.warnings.insert(c.warnings.end(), shear_warnings.begin(), shear_warnings.end());
   return c;
@@ -61,7 +66,7 @@ std::vector<analysis::CriticalForce> critical_points(Store& store, const RunFilt
   for (const auto& row : store.cosine_digests(f.phi, f.eps, f.L))
     if (selected.ids.count(row.id)) digests.push_back(analysis::cosine_digest_from_json(nlohmann::json::parse(row.json)));
   std::vector<analysis::CriticalForce> out;
-  for (const auto& g : analysis::group_by_point(digests)) out.push_back(point(store, g));
+  for (const auto& g : analysis::group_by_point(digests)) out.push_back(point(store, g, f));
   return out;
 }
 

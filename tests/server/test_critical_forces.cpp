@@ -125,6 +125,26 @@ TEST(CriticalForces, ServeTheAnalysisOfTheStoredCosineRunsWithNuShear) {
   EXPECT_EQ(uj["B_err_shown"], "statistical") << "one point: no chi2_dof";
   EXPECT_EQ(uj["B_paper"], 0.2);
   EXPECT_TRUE(c.get("/v1/universality?L=12").json()["points"].empty());
+
+  // nu_shear is taken at the model the filters select: a filter of a parameter both protocols have (C) selects
+  // the shear runs too; one of the cosine protocol only (force_amplitude) does not.
+  nlohmann::json harder = kHeldSweep;
+  harder["C"] = 20000;
+  harder["seeds"] = {1};
+  auto h = c.post_json("/v1/sweeps", harder);
+  ASSERT_EQ(h.status, 202) << h.body;
+  wait_sweep(c, h.json()["id"]);
+  auto at_c = c.get("/v1/critical-forces?phi=0.8&eps=0.05&L=10&C=20000").json();
+  ASSERT_EQ(at_c["points"].size(), 1u) << at_c.dump();
+  EXPECT_TRUE(at_c["points"][0]["nu_shear"].is_null()) << "no shear run at C = 20000: " << at_c.dump();
+  EXPECT_NE(at_c["points"][0]["warnings"].dump().find("nu_shear: no done shear run at this point"), std::string::npos)
+      << at_c.dump();
+  auto at_default = c.get("/v1/critical-forces?phi=0.8&eps=0.05&L=10&C=10000").json();
+  ASSERT_EQ(at_default["points"].size(), 1u) << at_default.dump();
+  EXPECT_DOUBLE_EQ(at_default["points"][0]["nu_shear"].get<double>(), nu->value);
+  auto at_force = c.get("/v1/critical-forces?phi=0.8&eps=0.05&L=10&force_amplitude=0.2").json();
+  ASSERT_EQ(at_force["points"].size(), 1u) << at_force.dump();
+  EXPECT_DOUBLE_EQ(at_force["points"][0]["nu_shear"].get<double>(), nu->value);
 }
 
 TEST(CriticalForces, QueryParametersAreTheTablesAndNothingElse) {
