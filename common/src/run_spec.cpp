@@ -49,8 +49,6 @@ void validate_protocol(const RunSpec& s) {
 
 }  // namespace
 
-const char* to_string(Protocol p) { return p == Protocol::Cosine ? "cosine" : "shear"; }
-Protocol protocol_from_string(const std::string& name) { return name == "cosine" ? Protocol::Cosine : Protocol::Shear; }
 
 RunSpec::RunSpec() {
   // The cosine rows first: time and time_skip share their fields with strain and strain_skip, whose

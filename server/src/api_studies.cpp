@@ -34,7 +34,7 @@ nlohmann::json member_or_null(const nlohmann::json& j, const char* key) {
 // The runs of a study document: their records, their counts per state.
 void add_runs(nlohmann::json& j, const std::vector<RunRow>& runs, const RunQueue& queue) {
   std::map<std::string, int> counts;
-  for (RunState st : kRunStates) counts[std::string(to_string(st))] = 0;
+  for (const auto& st : kRunStateNames.names()) counts[st] = 0;
   nlohmann::json list = nlohmann::json::array();
   for (const auto& r : runs) {
     ++counts[std::string(to_string(r.state))];
@@ -49,7 +49,7 @@ nlohmann::json study_head(const StudyRow& s, const char* kind) {
   nlohmann::json j;
   j["id"] = s.id;
   j["kind"] = kind;
-  j["state"] = s.state;
+  j["state"] = to_string(s.state);
   j["reason"] = s.reason;
   j["created_at"] = iso8601(s.created_at);
   j["updated_at"] = iso8601(s.updated_at);
@@ -190,11 +190,11 @@ HttpResponse Api::cancel_study(const std::string& id) const {
   if (!progress.contains("decisions") || !progress["decisions"].is_array()) progress["decisions"] = nlohmann::json::array();
   progress["decisions"].push_back({{"cpu_seconds", progress.value("cpu_spent", 0.0)},
                                    {"action", "stop"},
-                                   {"state", "cancelled"},
+                                   {"state", to_string(StudyState::Cancelled)},
                                    {"reason", "cancelled by a user"}});
-  if (!store_.update_study(id, "cancelled", "cancelled by a user", progress))
-    throw conflict("study " + id + " is " + store_.get_study(id)->state + " and cannot be cancelled", "state",
-                   "running");
+  if (!store_.update_study(id, StudyState::Cancelled, "cancelled by a user", progress))
+    throw conflict("study " + id + " is " + to_string(store_.get_study(id)->state) + " and cannot be cancelled", "state",
+                   to_string(StudyState::Running));
   std::vector<std::string> changed;
   int unchanged = 0, shared = 0;
   for (const auto& r : store_.study_runs(id)) {

@@ -20,8 +20,8 @@ std::vector<std::string> run_filter_names() {
 RunFilter run_filter_from_query(const Query& q) {
   RunFilter f;
   if (auto s = q.text("state")) {
-    f.state = run_state_from_string(*s);
-    if (!f.state) throw unprocessable("unknown state '" + *s + "'", "state", kRunStatesAllowed);
+    f.state = kRunStateNames.find(*s);
+    if (!f.state) throw unprocessable("unknown state '" + *s + "'", "state", kRunStateNames.allowed());
   }
   const auto number = [&](const char* name) -> std::optional<double> {
     if (auto v = q.parameter(run_parameter(name))) return v->get<double>();

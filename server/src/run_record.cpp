@@ -4,23 +4,6 @@
 
 namespace wetgran::server {
 
-std::string_view to_string(RunState s) {
-  switch (s) {
-    case RunState::Queued: return "queued";
-    case RunState::Running: return "running";
-    case RunState::Done: return "done";
-    case RunState::Failed: return "failed";
-    case RunState::Cancelled: return "cancelled";
-  }
-  return "unknown";
-}
-
-std::optional<RunState> run_state_from_string(std::string_view s) {
-  for (RunState state : kRunStates)
-    if (s == to_string(state)) return state;
-  return std::nullopt;
-}
-
 nlohmann::json run_record_json(const RunRow& r, const std::optional<LiveStatus>& live) {
   nlohmann::json j;
   j["id"] = r.id;

@@ -11,16 +11,12 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/run_spec.h"
+#include "wetgran/run_state.h"
 
 namespace wetgran::server {
 
-enum class RunState { Queued, Running, Done, Failed, Cancelled };
-inline constexpr RunState kRunStates[] = {RunState::Queued, RunState::Running, RunState::Done, RunState::Failed,
-                                          RunState::Cancelled};
-
-std::string_view to_string(RunState s);
-std::optional<RunState> run_state_from_string(std::string_view s);
-inline constexpr const char* kRunStatesAllowed = "queued, running, done, failed, cancelled";
+using wetgran::kRunStateNames;
+using wetgran::RunState;
 
 inline constexpr int kPriorityMin = -1000, kPriorityMax = 1000;
 

@@ -159,6 +159,13 @@ std::optional<double> Statement::get_opt_double(int col) const {
   return get_double(col);
 }
 
+int Statement::column(std::string_view name) const {
+  const int n = sqlite3_column_count(stmt_);
+  for (int i = 0; i < n; ++i)
+    if (const char* c = sqlite3_column_name(stmt_, i); c && name == c) return i;
+  throw Error(SQLITE_RANGE, "no result column '" + std::string(name) + "' in: " + sqlite3_sql(stmt_));
+}
+
 Transaction::Transaction(Database& db, bool immediate) : db_(db) {
   db_.exec(immediate ? "BEGIN IMMEDIATE" : "BEGIN");
 }

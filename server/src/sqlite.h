@@ -106,10 +106,33 @@ class Statement {
   std::string get_text(int col) const;
   std::vector<unsigned char> get_blob(int col) const;
   std::optional<double> get_opt_double(int col) const;
+  // The 0-based index of the result column called `name` (the name its SELECT gives it with AS); throws
+  // Error (SQLITE_RANGE) naming the column and the statement when there is none.
+  int column(std::string_view name) const;
 
  private:
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;
+};
+
+// The current row of a statement, its columns read by name: row.text("state"). A column's name is the one
+// its SELECT gives it: AS for an expression or a column of a join, else the column's own name.
+class Row {
+ public:
+  explicit Row(const Statement& st) : st_(st) {}
+  bool is_null(std::string_view name) const { return st_.is_null(st_.column(name)); }
+  std::int64_t integer(std::string_view name) const { return st_.get_int(st_.column(name)); }
+  double real(std::string_view name) const { return st_.get_double(st_.column(name)); }
+  std::string text(std::string_view name) const { return st_.get_text(st_.column(name)); }
+  std::vector<unsigned char> blob(std::string_view name) const { return st_.get_blob(st_.column(name)); }
+  std::optional<double> opt_real(std::string_view name) const { return st_.get_opt_double(st_.column(name)); }
+  std::optional<std::string> opt_text(std::string_view name) const {
+    const int i = st_.column(name);
+    return st_.is_null(i) ? std::nullopt : std::optional<std::string>(st_.get_text(i));
+  }
+
+ private:
+  const Statement& st_;
 };
 
 // BEGIN IMMEDIATE ... COMMIT; rolls back if not committed.

@@ -15,6 +15,7 @@
 
 #include "clock.h"
 #include "sqlite.h"
+#include "store_schema.h"
 
 namespace wetgran::server {
 
@@ -26,144 +27,59 @@ struct Store::Reader {
 namespace {
 
 constexpr const char* kRunColumns =
-    "SELECT r.seq, r.id, r.state, r.priority, r.params, r.created_at, r.started_at, r.finished_at, "
-    "r.cpu_seconds, r.wall_seconds, r.error, r.attempts, "
+    "SELECT r.seq AS seq, r.id AS id, r.state AS state, r.priority AS priority, r.params AS params, "
+    "r.created_at AS created_at, r.started_at AS started_at, r.finished_at AS finished_at, "
+    "r.cpu_seconds AS cpu_seconds, r.wall_seconds AS wall_seconds, r.error AS error, r.attempts AS attempts, "
     "(SELECT group_concat(s.id, ',') FROM sweep_runs sr JOIN sweeps s ON s.seq = sr.sweep_seq "
-    "WHERE sr.run_seq = r.seq), r.protocol, r.parent, r.note FROM runs r ";
+    "WHERE sr.run_seq = r.seq) AS sweeps, r.protocol AS protocol, r.parent AS parent, r.note AS note FROM runs r ";
 
-RunRow read_run(const sql::Statement& st) {
-  RunRow r;
-  r.seq = st.get_int(0);
-  r.id = st.get_text(1);
-  r.state = run_state_from_string(st.get_text(2)).value_or(RunState::Failed);
-  r.priority = static_cast<int>(st.get_int(3));
-  r.params = nlohmann::json::parse(st.get_text(4));
-  r.created_at = st.get_double(5);
-  r.started_at = st.get_opt_double(6);
-  r.finished_at = st.get_opt_double(7);
-  r.cpu_seconds = st.get_opt_double(8);
-  r.wall_seconds = st.get_opt_double(9);
-  r.error = st.get_text(10);
-  r.attempts = static_cast<int>(st.get_int(11));
-  if (!st.is_null(12)) {
-    std::stringstream ss(st.get_text(12));
-    for (std::string s; std::getline(ss, s, ',');) r.sweeps.push_back(s);
-  }
-  r.protocol = protocol_from_string(st.get_text(13));
-  if (!st.is_null(14)) r.parent = st.get_text(14);
-  if (!st.is_null(15)) r.note = st.get_text(15);
-  return r;
+// The enum value a stored name stands for; a name outside the enum's table is a damaged row, reported with
+// the table, the row's seq and the name (never read as some default).
+template <class Names>
+auto stored_enum(const Names& names, const sql::Row& row, const char* table, const char* column) {
+  const std::string name = row.text(column);
+  if (auto v = names.find(name)) return *v;
+  throw StoreError(StoreError::Kind::Corrupt, std::string("store row ") + table + " seq " +
+                                                  std::to_string(row.integer("seq")) + ": unknown " +
+                                                  std::string(names.kind()) + " '" + name + "' in column " + column +
+                                                  " (allowed: " + names.allowed() + ")");
 }
 
-// Schema version 1. Each later version appends one migration step to kMigrations.
-constexpr const char* kSchemaV1 = R"sql(
-CREATE TABLE meta (
-  key   TEXT PRIMARY KEY,
-  value TEXT NOT NULL
-) STRICT;
-CREATE TABLE runs (
-  seq          INTEGER PRIMARY KEY,
-  id           TEXT NOT NULL UNIQUE,
-  state        TEXT NOT NULL CHECK (state IN ('queued','running','done','failed','cancelled')),
-  priority     INTEGER NOT NULL DEFAULT 0,
-  queue_order  INTEGER NOT NULL,
-  phi          REAL NOT NULL,
-  eps          REAL NOT NULL,
-  shear_rate   REAL NOT NULL,
-  L            REAL NOT NULL,
-  seed         INTEGER NOT NULL,
-  params       TEXT NOT NULL,
-  created_at   REAL NOT NULL,
-  started_at   REAL,
-  finished_at  REAL,
-  cpu_seconds  REAL,
-  wall_seconds REAL,
-  error        TEXT,
-  attempts     INTEGER NOT NULL DEFAULT 0
-) STRICT;
-CREATE INDEX runs_state_seq ON runs (state, seq);
-CREATE INDEX runs_point ON runs (eps, L, phi, shear_rate, state);
-CREATE INDEX runs_queue ON runs (priority DESC, queue_order) WHERE state = 'queued';
-CREATE TABLE results (
-  run_seq        INTEGER PRIMARY KEY REFERENCES runs (seq) ON DELETE CASCADE,
-  encoding       TEXT NOT NULL,
-  body           BLOB NOT NULL,
-  frame_encoding TEXT,
-  frame          BLOB
-) STRICT;
-CREATE TABLE digests (
-  variant    INTEGER NOT NULL,
-  eps        REAL NOT NULL,
-  L          REAL NOT NULL,
-  phi        REAL NOT NULL,
-  shear_rate REAL NOT NULL,
-  run_seq    INTEGER NOT NULL REFERENCES runs (seq) ON DELETE CASCADE,
-  body       TEXT NOT NULL,
-  PRIMARY KEY (variant, eps, L, phi, shear_rate, run_seq)
-) STRICT, WITHOUT ROWID;
-CREATE INDEX digests_run ON digests (run_seq);
-CREATE TABLE sweeps (
-  seq             INTEGER PRIMARY KEY,
-  id              TEXT NOT NULL UNIQUE,
-  request         TEXT NOT NULL,
-  created_at      REAL NOT NULL,
-  idempotency_key TEXT UNIQUE,
-  request_hash    TEXT NOT NULL
-) STRICT;
-CREATE TABLE sweep_runs (
-  sweep_seq INTEGER NOT NULL REFERENCES sweeps (seq) ON DELETE CASCADE,
-  run_seq   INTEGER NOT NULL REFERENCES runs (seq) ON DELETE CASCADE,
-  position  INTEGER NOT NULL,
-  PRIMARY KEY (sweep_seq, run_seq)
-) STRICT, WITHOUT ROWID;
-CREATE INDEX sweep_runs_run ON sweep_runs (run_seq);
-)sql";
+// The run state a count of `what` is grouped by (column "state"); an unknown name is reported as stored_enum does,
+// with the rows' count instead of a seq.
+std::string counted_state(const sql::Row& row, const std::string& what) {
+  std::string name = row.text("state");
+  if (!kRunStateNames.find(name))
+    throw StoreError(StoreError::Kind::Corrupt, "store rows " + what + ": " + std::to_string(row.integer("n")) +
+                                                    " with unknown run state '" + name + "' (allowed: " +
+                                                    kRunStateNames.allowed() + ")");
+  return name;
+}
 
-// Schema version 2: the protocol of every run (the runs of a version 1 store are all shear runs), and the
-// column of a cosine run's digest (the critical-force analysis reads it; shear runs keep theirs in digests).
-constexpr const char* kSchemaV2 = R"sql(
-ALTER TABLE runs ADD COLUMN protocol TEXT NOT NULL DEFAULT 'shear';
-ALTER TABLE results ADD COLUMN cosine_digest TEXT;
-CREATE INDEX runs_protocol_point ON runs (protocol, eps, L, phi, state);
-)sql";
-
-// Schema version 3, studies (docs/api.md, Studies): a study's request, its state and what its planner last wrote (estimate,
-// decisions, history), and the runs it submitted (shared with sweeps and other studies by run identity).
-constexpr const char* kSchemaV3 = R"sql(
-CREATE TABLE studies (
-  seq        INTEGER PRIMARY KEY,
-  id         TEXT NOT NULL UNIQUE,
-  request    TEXT NOT NULL,
-  state      TEXT NOT NULL CHECK (state IN ('running','met','budget_spent','out_of_reach','model_rejected','cancelled')),
-  reason     TEXT NOT NULL DEFAULT '',
-  created_at REAL NOT NULL,
-  updated_at REAL NOT NULL,
-  progress   TEXT NOT NULL DEFAULT '{}'
-) STRICT;
-CREATE INDEX studies_state ON studies (state);
-CREATE TABLE study_runs (
-  study_seq INTEGER NOT NULL REFERENCES studies (seq) ON DELETE CASCADE,
-  run_seq   INTEGER NOT NULL REFERENCES runs (seq) ON DELETE CASCADE,
-  position  INTEGER NOT NULL,
-  PRIMARY KEY (study_seq, run_seq)
-) STRICT, WITHOUT ROWID;
-CREATE INDEX study_runs_run ON study_runs (run_seq);
-)sql";
-
-// Schema version 4: the run a run extends (POST /v1/runs/{id}/extend), NULL for every other run.
-constexpr const char* kSchemaV4 = R"sql(
-ALTER TABLE runs ADD COLUMN parent TEXT;
-)sql";
-
-// Schema version 5: a note on the run's last computation (a checkpoint it could not use), NULL when none.
-constexpr const char* kSchemaV5 = R"sql(
-ALTER TABLE runs ADD COLUMN note TEXT;
-)sql";
-
-// kMigrations[v] migrates a store at schema version v to v + 1 (v = 0: an empty file).
-const std::vector<const char*> kMigrations = {kSchemaV1, kSchemaV2, kSchemaV3, kSchemaV4, kSchemaV5};
-
-std::string state_str(RunState s) { return std::string(to_string(s)); }
+RunRow read_run(const sql::Statement& st) {
+  const sql::Row row(st);
+  RunRow r;
+  r.seq = row.integer("seq");
+  r.id = row.text("id");
+  r.state = stored_enum(kRunStateNames, row, "runs", "state");
+  r.priority = static_cast<int>(row.integer("priority"));
+  r.params = nlohmann::json::parse(row.text("params"));
+  r.created_at = row.real("created_at");
+  r.started_at = row.opt_real("started_at");
+  r.finished_at = row.opt_real("finished_at");
+  r.cpu_seconds = row.opt_real("cpu_seconds");
+  r.wall_seconds = row.opt_real("wall_seconds");
+  r.error = row.text("error");
+  r.attempts = static_cast<int>(row.integer("attempts"));
+  if (auto sweeps = row.opt_text("sweeps")) {
+    std::stringstream ss(*sweeps);
+    for (std::string s; std::getline(ss, s, ',');) r.sweeps.push_back(s);
+  }
+  r.protocol = stored_enum(kProtocolNames, row, "runs", "protocol");
+  r.parent = row.opt_text("parent");
+  r.note = row.opt_text("note");
+  return r;
+}
 
 }  // namespace
 
@@ -290,7 +206,7 @@ void Store::migrate(int from) {
   auto& db = *writer_;
   for (int v = from; v < kSchemaVersion; ++v) {
     sql::Transaction tx(db);
-    db.exec(kMigrations.at(static_cast<std::size_t>(v)));
+    db.exec(store_migrations().at(static_cast<std::size_t>(v)).c_str());
     const std::string pragmas = "PRAGMA application_id = " + std::to_string(kApplicationId) +
                                 "; PRAGMA user_version = " + std::to_string(v + 1);
     db.exec(pragmas.c_str());  // integers formatted by us: PRAGMA takes no bound parameters
@@ -322,26 +238,27 @@ SubmitOutcome Store::submit_locked(const RunSpec& spec, int priority, double now
   if (auto existing = get_run_on(db, id)) {
     if (existing->state != RunState::Cancelled) return {*existing, SubmitKind::Existing};
     auto st = db.prepare(
-        "UPDATE runs SET state = 'queued', priority = ?, queue_order = ?, started_at = NULL, finished_at = NULL, "
+        "UPDATE runs SET state = ?, priority = ?, queue_order = ?, started_at = NULL, finished_at = NULL, "
         "cpu_seconds = NULL, wall_seconds = NULL, error = NULL, attempts = 0 WHERE id = ?");
-    st->bind(1, priority).bind(2, next_queue_order_++).bind(3, id).run();
+    st->bind(1, to_string(RunState::Queued)).bind(2, priority).bind(3, next_queue_order_++).bind(4, id).run();
     return {*get_run_on(db, id), SubmitKind::Requeued};
   }
   auto st = db.prepare(
       "INSERT INTO runs (id, state, priority, queue_order, phi, eps, shear_rate, L, seed, params, created_at, "
-      "protocol, parent) VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "protocol, parent) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   st->bind(1, id)
-      .bind(2, priority)
-      .bind(3, next_queue_order_++)
-      .bind(4, spec.phi)
-      .bind(5, spec.eps)
-      .bind(6, spec.shear_rate)
-      .bind(7, spec.L)
-      .bind(8, static_cast<std::int64_t>(spec.seed))
-      .bind(9, to_json(spec).dump())
-      .bind(10, now)
-      .bind(11, std::string(to_string(spec.protocol)))
-      .bind(12, parent ? std::optional<std::string>(*parent) : std::nullopt)
+      .bind(2, to_string(RunState::Queued))
+      .bind(3, priority)
+      .bind(4, next_queue_order_++)
+      .bind(5, spec.phi)
+      .bind(6, spec.eps)
+      .bind(7, spec.shear_rate)
+      .bind(8, spec.L)
+      .bind(9, static_cast<std::int64_t>(spec.seed))
+      .bind(10, to_json(spec).dump())
+      .bind(11, now)
+      .bind(12, to_string(spec.protocol))
+      .bind(13, parent ? std::optional<std::string>(*parent) : std::nullopt)
       .run();
   return {*get_run_on(db, id), SubmitKind::Created};
 }
@@ -370,8 +287,8 @@ bool Store::import_done(const RunSpec& spec, int priority, const Completion& c, 
     auto out = submit_locked(spec, priority, created_at);
     if (out.kind != SubmitKind::Created) return false;
     {
-      auto st = db.prepare("UPDATE runs SET state = 'running', started_at = ?, attempts = 1 WHERE seq = ?");
-      st->bind(1, created_at).bind(2, out.run.seq).run();
+      auto st = db.prepare("UPDATE runs SET state = ?, started_at = ?, attempts = 1 WHERE seq = ?");
+      st->bind(1, to_string(RunState::Running)).bind(2, created_at).bind(3, out.run.seq).run();
     }
     auto slice = complete_locked(out.run.id, c);
     if (!slice) return false;
@@ -386,20 +303,22 @@ std::optional<SweepRow> Store::get_sweep_on(sql::Database& db, const std::string
       "SELECT seq, id, request, created_at, idempotency_key FROM sweeps WHERE id = ? OR seq = ?");
   st->bind(1, where_id).bind(2, where_seq);
   if (!st->step()) return std::nullopt;
+  const sql::Row row(*st);
   SweepRow s;
-  s.seq = st->get_int(0);
-  s.id = st->get_text(1);
-  s.request = nlohmann::json::parse(st->get_text(2));
-  s.created_at = st->get_double(3);
-  if (!st->is_null(4)) s.idempotency_key = st->get_text(4);
+  s.seq = row.integer("seq");
+  s.id = row.text("id");
+  s.request = nlohmann::json::parse(row.text("request"));
+  s.created_at = row.real("created_at");
+  s.idempotency_key = row.opt_text("idempotency_key");
   auto c = db.prepare(
-      "SELECT r.state, count(*) FROM sweep_runs sr JOIN runs r ON r.seq = sr.run_seq WHERE sr.sweep_seq = ? "
-      "GROUP BY r.state");
+      "SELECT r.state AS state, count(*) AS n FROM sweep_runs sr JOIN runs r ON r.seq = sr.run_seq "
+      "WHERE sr.sweep_seq = ? GROUP BY r.state");
   c->bind(1, s.seq);
-  for (RunState state : kRunStates) s.counts[std::string(to_string(state))] = 0;
+  for (const auto& name : kRunStateNames.names()) s.counts[name] = 0;
   while (c->step()) {
-    const int n = static_cast<int>(c->get_int(1));
-    s.counts[c->get_text(0)] = n;
+    const sql::Row count(*c);
+    const int n = static_cast<int>(count.integer("n"));
+    s.counts[counted_state(count, "of sweep " + s.id)] = n;
     s.total += n;
   }
   return s;
@@ -435,8 +354,9 @@ SweepOutcome Store::create_sweep_locked(sql::Database& db, const SweepRequest& r
     auto st = db.prepare("SELECT seq, request_hash FROM sweeps WHERE idempotency_key = ?");
     st->bind(1, *req.idempotency_key);
     if (st->step()) {
-      const auto seq = st->get_int(0);
-      const bool same = st->get_text(1) == req.request_hash;
+      const sql::Row row(*st);
+      const auto seq = row.integer("seq");
+      const bool same = row.text("request_hash") == req.request_hash;
       out.status = same ? SweepStatus::Replayed : SweepStatus::KeyReused;
       out.sweep = *get_sweep_on(db, std::string(), seq);
       if (same) {
@@ -485,7 +405,7 @@ SweepOutcome Store::create_sweep_locked(sql::Database& db, const SweepRequest& r
 namespace {
 
 // The joins and WHERE clause of the runs `f` selects after seq ?1, from fixed fragments; every value is a bound
-// parameter (bind_run_filter). ?8 is left to the caller (the LIMIT).
+// parameter (bind_run_filter). ?8 (the LIMIT), ?12 and ?13 are left to the caller.
 std::string run_filter_sql(const RunFilter& f) {
   std::string sqltext;
   if (f.sweep) sqltext += "JOIN sweep_runs x ON x.run_seq = r.seq JOIN sweeps s2 ON s2.seq = x.sweep_seq ";
@@ -496,30 +416,31 @@ std::string run_filter_sql(const RunFilter& f) {
   if (f.eps) sqltext += " AND r.eps = ?4";
   if (f.L) sqltext += " AND r.L = ?5";
   // shear_rate is a parameter of shear runs only (a cosine run stores 0 in its column).
-  if (f.shear_rate) sqltext += " AND r.shear_rate = ?6 AND r.protocol = 'shear'";
+  if (f.shear_rate) sqltext += " AND r.shear_rate = ?6 AND r.protocol = ?11";
   if (f.sweep) sqltext += " AND s2.id = ?7";
   if (f.protocol) sqltext += " AND r.protocol = ?9";
   if (f.study) sqltext += " AND t2.id = ?10";
-  // A run parameter: the path and the value are bound (?11, ?12, ?13, ...); a number compares as a number.
+  // A run parameter: the path and the value are bound (?14, ?15, ?16, ...); a number compares as a number.
   for (std::size_t i = 0; i < f.params.size(); ++i)
-    sqltext += " AND json_extract(r.params, ?" + std::to_string(11 + 2 * i) + ") = ?" + std::to_string(12 + 2 * i);
+    sqltext += " AND json_extract(r.params, ?" + std::to_string(14 + 2 * i) + ") = ?" + std::to_string(15 + 2 * i);
   return sqltext;
 }
 
 void bind_run_filter(sql::Statement& st, const RunFilter& f, std::int64_t after_seq, int limit) {
   st.bind(1, after_seq);
-  if (f.state) st.bind(2, state_str(*f.state));
+  if (f.state) st.bind(2, to_string(*f.state));
   if (f.phi) st.bind(3, *f.phi);
   if (f.eps) st.bind(4, *f.eps);
   if (f.L) st.bind(5, *f.L);
   if (f.shear_rate) st.bind(6, *f.shear_rate);
   if (f.sweep) st.bind(7, *f.sweep);
   st.bind(8, limit);
-  if (f.protocol) st.bind(9, std::string(to_string(*f.protocol)));
+  if (f.protocol) st.bind(9, to_string(*f.protocol));
   if (f.study) st.bind(10, *f.study);
+  if (f.shear_rate) st.bind(11, to_string(Protocol::Shear));
   for (std::size_t i = 0; i < f.params.size(); ++i) {
     const auto& [name, value] = f.params[i];
-    const int at = static_cast<int>(11 + 2 * i);
+    const int at = static_cast<int>(14 + 2 * i);
     st.bind(at, "$." + name);
     if (value.is_string())
       st.bind(at + 1, value.get<std::string>());
@@ -545,15 +466,17 @@ std::vector<RunRow> Store::list_runs(const RunFilter& f, std::int64_t after_seq,
 
 namespace {
 std::optional<Blob> read_blob(sql::Database& db, const std::string& id, bool frame) {
-  auto st = db.prepare(frame ? "SELECT x.frame_encoding, x.frame FROM results x JOIN runs r ON r.seq = x.run_seq "
-                               "WHERE r.id = ? AND r.state = 'done'"
-                             : "SELECT x.encoding, x.body FROM results x JOIN runs r ON r.seq = x.run_seq "
-                               "WHERE r.id = ? AND r.state = 'done'");
-  st->bind(1, id);
-  if (!st->step() || st->is_null(1)) return std::nullopt;
+  auto st = db.prepare(frame ? "SELECT x.frame_encoding AS encoding, x.frame AS body FROM results x "
+                               "JOIN runs r ON r.seq = x.run_seq WHERE r.id = ? AND r.state = ?"
+                             : "SELECT x.encoding AS encoding, x.body AS body FROM results x "
+                               "JOIN runs r ON r.seq = x.run_seq WHERE r.id = ? AND r.state = ?");
+  st->bind(1, id).bind(2, to_string(RunState::Done));
+  if (!st->step()) return std::nullopt;
+  const sql::Row row(*st);
+  if (row.is_null("body")) return std::nullopt;
   Blob b;
-  b.encoding = st->get_text(0);
-  auto bytes = st->get_blob(1);
+  b.encoding = row.text("encoding");
+  auto bytes = row.blob("body");
   b.data.assign(bytes.begin(), bytes.end());
   return b;
 }
@@ -568,13 +491,15 @@ std::optional<Blob> Store::frame(const std::string& id) {
 
 std::optional<BlobRef> Store::blob_ref(const std::string& id, bool frame) {
   return with_reader([&](sql::Database& db) -> std::optional<BlobRef> {
-    auto st = db.prepare(frame ? "SELECT r.seq, x.frame_encoding, length(x.frame) FROM results x "
-                                 "JOIN runs r ON r.seq = x.run_seq WHERE r.id = ? AND r.state = 'done'"
-                               : "SELECT r.seq, x.encoding, length(x.body) FROM results x "
-                                 "JOIN runs r ON r.seq = x.run_seq WHERE r.id = ? AND r.state = 'done'");
-    st->bind(1, id);
-    if (!st->step() || st->is_null(2)) return std::nullopt;
-    return BlobRef{id, st->get_int(0), frame, st->get_text(1), st->get_int(2)};
+    auto st = db.prepare(frame ? "SELECT r.seq AS seq, x.frame_encoding AS encoding, length(x.frame) AS size "
+                                 "FROM results x JOIN runs r ON r.seq = x.run_seq WHERE r.id = ? AND r.state = ?"
+                               : "SELECT r.seq AS seq, x.encoding AS encoding, length(x.body) AS size "
+                                 "FROM results x JOIN runs r ON r.seq = x.run_seq WHERE r.id = ? AND r.state = ?");
+    st->bind(1, id).bind(2, to_string(RunState::Done));
+    if (!st->step()) return std::nullopt;
+    const sql::Row row(*st);
+    if (row.is_null("size")) return std::nullopt;
+    return BlobRef{id, row.integer("seq"), frame, row.text("encoding"), row.integer("size")};
   });
 }
 
@@ -582,8 +507,8 @@ std::string Store::read_piece(const BlobRef& ref, std::int64_t offset, std::size
   return with_reader([&](sql::Database& db) {
     sql::Transaction tx(db, false);  // the state check and the read see one snapshot
     {
-      auto st = db.prepare("SELECT state = 'done' FROM runs WHERE seq = ? AND id = ?");
-      st->bind(1, ref.run_seq).bind(2, ref.run_id);
+      auto st = db.prepare("SELECT state = ? FROM runs WHERE seq = ? AND id = ?");
+      st->bind(1, to_string(RunState::Done)).bind(2, ref.run_seq).bind(3, ref.run_id);
       if (!st->step() || st->get_int(0) == 0)
         throw std::runtime_error("run " + ref.run_id + " is no longer done");
     }
@@ -600,39 +525,48 @@ std::string Store::read_piece(const BlobRef& ref, std::int64_t offset, std::size
 std::map<std::string, int> Store::state_counts() {
   return with_reader([&](sql::Database& db) {
     std::map<std::string, int> out;
-    for (RunState state : kRunStates) out[std::string(to_string(state))] = 0;
-    auto st = db.prepare("SELECT state, count(*) FROM runs GROUP BY state");
-    while (st->step()) out[st->get_text(0)] = static_cast<int>(st->get_int(1));
+    for (const auto& name : kRunStateNames.names()) out[name] = 0;
+    auto st = db.prepare("SELECT state, count(*) AS n FROM runs GROUP BY state");
+    while (st->step()) {
+      const sql::Row row(*st);
+      out[counted_state(row, "runs")] = static_cast<int>(row.integer("n"));
+    }
     return out;
   });
 }
 
 std::vector<DigestRow> Store::digests(int variant, double eps, double L, std::optional<double> phi) {
   return with_reader([&](sql::Database& db) {
-    auto st = db.prepare(phi ? "SELECT d.phi, d.body, r.id FROM digests d JOIN runs r ON r.seq = d.run_seq "
-                               "WHERE d.variant = ? AND d.eps = ? AND d.L = ? AND d.phi = ? "
-                               "ORDER BY d.phi, d.shear_rate, d.run_seq"
-                             : "SELECT d.phi, d.body, r.id FROM digests d JOIN runs r ON r.seq = d.run_seq "
-                               "WHERE d.variant = ? AND d.eps = ? AND d.L = ? "
+    auto st = db.prepare(phi ? "SELECT d.phi AS phi, d.body AS body, r.id AS id FROM digests d "
+                               "JOIN runs r ON r.seq = d.run_seq WHERE d.variant = ? AND d.eps = ? AND d.L = ? "
+                               "AND d.phi = ? ORDER BY d.phi, d.shear_rate, d.run_seq"
+                             : "SELECT d.phi AS phi, d.body AS body, r.id AS id FROM digests d "
+                               "JOIN runs r ON r.seq = d.run_seq WHERE d.variant = ? AND d.eps = ? AND d.L = ? "
                                "ORDER BY d.phi, d.shear_rate, d.run_seq");
     st->bind(1, variant).bind(2, eps).bind(3, L);
     if (phi) st->bind(4, *phi);
     std::vector<DigestRow> out;
-    while (st->step()) out.push_back({st->get_double(0), st->get_text(1), st->get_text(2)});
+    while (st->step()) {
+      const sql::Row row(*st);
+      out.push_back({row.real("phi"), row.text("body"), row.text("id")});
+    }
     return out;
   });
 }
 
 std::vector<std::pair<std::string, double>> Store::done_runs(double eps, double L, std::optional<double> phi) {
   return with_reader([&](sql::Database& db) {
-    auto st = db.prepare(phi ? "SELECT id, phi FROM runs WHERE eps = ? AND L = ? AND phi = ? AND state = 'done' "
-                               "AND protocol = 'shear' ORDER BY phi, shear_rate, seq"
-                             : "SELECT id, phi FROM runs WHERE eps = ? AND L = ? AND state = 'done' "
-                               "AND protocol = 'shear' ORDER BY phi, shear_rate, seq");
-    st->bind(1, eps).bind(2, L);
+    auto st = db.prepare(phi ? "SELECT id, phi FROM runs WHERE eps = ?1 AND L = ?2 AND phi = ?3 AND state = ?4 "
+                               "AND protocol = ?5 ORDER BY phi, shear_rate, seq"
+                             : "SELECT id, phi FROM runs WHERE eps = ?1 AND L = ?2 AND state = ?4 "
+                               "AND protocol = ?5 ORDER BY phi, shear_rate, seq");
+    st->bind(1, eps).bind(2, L).bind(4, to_string(RunState::Done)).bind(5, to_string(Protocol::Shear));
     if (phi) st->bind(3, *phi);
     std::vector<std::pair<std::string, double>> out;
-    while (st->step()) out.emplace_back(st->get_text(0), st->get_double(1));
+    while (st->step()) {
+      const sql::Row row(*st);
+      out.emplace_back(row.text("id"), row.real("phi"));
+    }
     return out;
   });
 }
@@ -641,8 +575,8 @@ std::vector<CosineDigestRow> Store::cosine_digests(std::optional<double> phi, st
                                                    std::optional<double> L) {
   // The WHERE clause is chosen from fixed fragments; every value is a bound parameter.
   std::string sqltext =
-      "SELECT r.id, r.phi, r.eps, r.L, x.cosine_digest FROM runs r JOIN results x ON x.run_seq = r.seq "
-      "WHERE r.protocol = 'cosine' AND r.state = 'done' AND x.cosine_digest IS NOT NULL";
+      "SELECT r.id AS id, r.phi AS phi, r.eps AS eps, r.L AS L, x.cosine_digest AS digest FROM runs r "
+      "JOIN results x ON x.run_seq = r.seq WHERE r.protocol = ?4 AND r.state = ?5 AND x.cosine_digest IS NOT NULL";
   if (phi) sqltext += " AND r.phi = ?1";
   if (eps) sqltext += " AND r.eps = ?2";
   if (L) sqltext += " AND r.L = ?3";
@@ -652,9 +586,12 @@ std::vector<CosineDigestRow> Store::cosine_digests(std::optional<double> phi, st
     if (phi) st->bind(1, *phi);
     if (eps) st->bind(2, *eps);
     if (L) st->bind(3, *L);
+    st->bind(4, to_string(Protocol::Cosine)).bind(5, to_string(RunState::Done));
     std::vector<CosineDigestRow> out;
-    while (st->step())
-      out.push_back({st->get_text(0), st->get_double(1), st->get_double(2), st->get_double(3), st->get_text(4)});
+    while (st->step()) {
+      const sql::Row row(*st);
+      out.push_back({row.text("id"), row.real("phi"), row.real("eps"), row.real("L"), row.text("digest")});
+    }
     return out;
   });
 }
@@ -663,16 +600,20 @@ std::vector<PendingCount> Store::pending(RunFilter f) {
   f.state.reset();
   f.protocol = Protocol::Shear;
   const std::string sqltext =
-      "SELECT r.phi, r.shear_rate, sum(r.state = 'queued'), sum(r.state = 'running') FROM runs r " +
-      run_filter_sql(f) + " AND r.state IN ('queued', 'running') GROUP BY r.phi, r.shear_rate " +
+      "SELECT r.phi AS phi, r.shear_rate AS shear_rate, sum(r.state = ?12) AS queued, sum(r.state = ?13) AS running "
+      "FROM runs r " +
+      run_filter_sql(f) + " AND r.state IN (?12, ?13) GROUP BY r.phi, r.shear_rate " +
       "ORDER BY r.phi, r.shear_rate LIMIT ?8";
   return with_reader([&](sql::Database& db) {
     auto st = db.prepare(sqltext);
     bind_run_filter(*st, f, 0, std::numeric_limits<int>::max());
+    st->bind(12, to_string(RunState::Queued)).bind(13, to_string(RunState::Running));
     std::vector<PendingCount> out;
-    while (st->step())
-      out.push_back({st->get_double(0), st->get_double(1), static_cast<int>(st->get_int(2)),
-                     static_cast<int>(st->get_int(3))});
+    while (st->step()) {
+      const sql::Row row(*st);
+      out.push_back({row.real("phi"), row.real("shear_rate"), static_cast<int>(row.integer("queued")),
+                     static_cast<int>(row.integer("running"))});
+    }
     return out;
   });
 }
@@ -686,8 +627,8 @@ std::optional<RunRow> Store::claim_next_if(const std::function<ClaimDecision(con
     sql::Transaction tx(db);
     std::optional<std::string> id;
     {
-      auto st = db.prepare(std::string(kRunColumns) +
-                           "WHERE r.state = 'queued' ORDER BY r.priority DESC, r.queue_order");
+      auto st = db.prepare(std::string(kRunColumns) + "WHERE r.state = ? ORDER BY r.priority DESC, r.queue_order");
+      st->bind(1, to_string(RunState::Queued));
       while (st->step()) {
         const RunRow row = read_run(*st);
         const ClaimDecision d = decide(row);
@@ -699,9 +640,10 @@ std::optional<RunRow> Store::claim_next_if(const std::function<ClaimDecision(con
     if (!id) return std::nullopt;
     {
       auto st = db.prepare(
-          "UPDATE runs SET state = 'running', started_at = ?, attempts = attempts + 1, finished_at = NULL "
-          "WHERE id = ? AND state = 'queued'");
-      st->bind(1, now_seconds()).bind(2, *id).run();
+          "UPDATE runs SET state = ?1, started_at = ?2, attempts = attempts + 1, finished_at = NULL "
+          "WHERE id = ?3 AND state = ?4");
+      st->bind(1, to_string(RunState::Running)).bind(2, now_seconds()).bind(3, *id).bind(4, to_string(RunState::Queued));
+      st->run();
     }
     auto row = get_run_on(db, *id);
     tx.commit();
@@ -737,15 +679,17 @@ std::optional<std::pair<double, double>> Store::complete_locked(const std::strin
   double phi = 0, eps = 0, L = 0, shear_rate = 0;
   {
     auto st = db.prepare(
-        "UPDATE runs SET state = 'done', finished_at = ?, cpu_seconds = ?, wall_seconds = ?, error = NULL, note = ? "
-        "WHERE id = ? AND state = 'running' RETURNING seq, phi, eps, L, shear_rate");
-    st->bind(1, now_seconds()).bind(2, c.cpu_seconds).bind(3, c.wall_seconds).bind(4, c.note).bind(5, id);
+        "UPDATE runs SET state = ?1, finished_at = ?2, cpu_seconds = ?3, wall_seconds = ?4, error = NULL, note = ?5 "
+        "WHERE id = ?6 AND state = ?7 RETURNING seq, phi, eps, L, shear_rate");
+    st->bind(1, to_string(RunState::Done)).bind(2, now_seconds()).bind(3, c.cpu_seconds).bind(4, c.wall_seconds);
+    st->bind(5, c.note).bind(6, id).bind(7, to_string(RunState::Running));
     if (!st->step()) return std::nullopt;
-    seq = st->get_int(0);
-    phi = st->get_double(1);
-    eps = st->get_double(2);
-    L = st->get_double(3);
-    shear_rate = st->get_double(4);
+    const sql::Row row(*st);
+    seq = row.integer("seq");
+    phi = row.real("phi");
+    eps = row.real("eps");
+    L = row.real("L");
+    shear_rate = row.real("shear_rate");
     st->run();
   }
   {
@@ -776,9 +720,10 @@ bool Store::fail(const std::string& id, const std::string& error, double cpu_sec
                  const std::optional<std::string>& note) {
   return with_writer([&](sql::Database& db) {
     auto st = db.prepare(
-        "UPDATE runs SET state = 'failed', error = ?, finished_at = ?, cpu_seconds = ?, wall_seconds = ?, note = ? "
-        "WHERE id = ? AND state = 'running'");
-    st->bind(1, error).bind(2, now_seconds()).bind(3, cpu_seconds).bind(4, wall_seconds).bind(5, note).bind(6, id);
+        "UPDATE runs SET state = ?1, error = ?2, finished_at = ?3, cpu_seconds = ?4, wall_seconds = ?5, note = ?6 "
+        "WHERE id = ?7 AND state = ?8");
+    st->bind(1, to_string(RunState::Failed)).bind(2, error).bind(3, now_seconds()).bind(4, cpu_seconds);
+    st->bind(5, wall_seconds).bind(6, note).bind(7, id).bind(8, to_string(RunState::Running));
     st->run();
     return db.changes() > 0;
   });
@@ -786,8 +731,8 @@ bool Store::fail(const std::string& id, const std::string& error, double cpu_sec
 
 bool Store::requeue(const std::string& id) {
   return with_writer([&](sql::Database& db) {
-    auto st = db.prepare("UPDATE runs SET state = 'queued', started_at = NULL WHERE id = ? AND state = 'running'");
-    st->bind(1, id).run();
+    auto st = db.prepare("UPDATE runs SET state = ?1, started_at = NULL WHERE id = ?2 AND state = ?3");
+    st->bind(1, to_string(RunState::Queued)).bind(2, id).bind(3, to_string(RunState::Running)).run();
     return db.changes() > 0;
   });
 }
@@ -795,9 +740,8 @@ bool Store::requeue(const std::string& id) {
 bool Store::unclaim(const std::string& id) {
   return with_writer([&](sql::Database& db) {
     auto st = db.prepare(
-        "UPDATE runs SET state = 'queued', started_at = NULL, attempts = max(attempts - 1, 0) "
-        "WHERE id = ? AND state = 'running'");
-    st->bind(1, id).run();
+        "UPDATE runs SET state = ?1, started_at = NULL, attempts = max(attempts - 1, 0) WHERE id = ?2 AND state = ?3");
+    st->bind(1, to_string(RunState::Queued)).bind(2, id).bind(3, to_string(RunState::Running)).run();
     return db.changes() > 0;
   });
 }
@@ -833,17 +777,17 @@ TransitionOutcome Store::transition(const std::string& id, std::initializer_list
 
 TransitionOutcome Store::cancel(const std::string& id) {
   return transition(id, {RunState::Queued, RunState::Running}, [&](sql::Database& db, const RunRow& row) {
-    auto st = db.prepare("UPDATE runs SET state = 'cancelled', finished_at = ? WHERE seq = ?");
-    st->bind(1, now_seconds()).bind(2, row.seq).run();
+    auto st = db.prepare("UPDATE runs SET state = ?, finished_at = ? WHERE seq = ?");
+    st->bind(1, to_string(RunState::Cancelled)).bind(2, now_seconds()).bind(3, row.seq).run();
   });
 }
 
 TransitionOutcome Store::retry(const std::string& id) {
   return transition(id, {RunState::Failed, RunState::Cancelled}, [&](sql::Database& db, const RunRow& row) {
     auto st = db.prepare(
-        "UPDATE runs SET state = 'queued', queue_order = ?, started_at = NULL, finished_at = NULL, cpu_seconds = NULL, "
+        "UPDATE runs SET state = ?, queue_order = ?, started_at = NULL, finished_at = NULL, cpu_seconds = NULL, "
         "wall_seconds = NULL, error = NULL, attempts = 0 WHERE seq = ?");
-    st->bind(1, next_queue_order_++).bind(2, row.seq).run();
+    st->bind(1, to_string(RunState::Queued)).bind(2, next_queue_order_++).bind(3, row.seq).run();
   });
 }
 
@@ -853,15 +797,16 @@ std::pair<int, int> Store::recover_interrupted() {
     int failed = 0, requeued = 0;
     {
       auto st = db.prepare(
-          "UPDATE runs SET state = 'failed', finished_at = ?, error = 'interrupted ' || attempts || "
+          "UPDATE runs SET state = ?1, finished_at = ?2, error = 'interrupted ' || attempts || "
           "' times (the daemon stopped while it ran); retry with POST /v1/runs/{id}/retry' "
-          "WHERE state = 'running' AND attempts >= ?");
-      st->bind(1, now_seconds()).bind(2, options_.max_attempts).run();
+          "WHERE state = ?3 AND attempts >= ?4");
+      st->bind(1, to_string(RunState::Failed)).bind(2, now_seconds()).bind(3, to_string(RunState::Running));
+      st->bind(4, options_.max_attempts).run();
       failed = db.changes();
     }
     {
-      auto st = db.prepare("UPDATE runs SET state = 'queued', started_at = NULL WHERE state = 'running'");
-      st->run();
+      auto st = db.prepare("UPDATE runs SET state = ?, started_at = NULL WHERE state = ?");
+      st->bind(1, to_string(RunState::Queued)).bind(2, to_string(RunState::Running)).run();
       requeued = db.changes();
     }
     tx.commit();
@@ -877,15 +822,16 @@ constexpr const char* kStudyColumns =
     "SELECT seq, id, request, state, reason, created_at, updated_at, progress FROM studies ";
 
 StudyRow read_study(const sql::Statement& st) {
+  const sql::Row row(st);
   StudyRow s;
-  s.seq = st.get_int(0);
-  s.id = st.get_text(1);
-  s.request = nlohmann::json::parse(st.get_text(2));
-  s.state = st.get_text(3);
-  s.reason = st.get_text(4);
-  s.created_at = st.get_double(5);
-  s.updated_at = st.get_double(6);
-  s.progress = nlohmann::json::parse(st.get_text(7));
+  s.seq = row.integer("seq");
+  s.id = row.text("id");
+  s.request = nlohmann::json::parse(row.text("request"));
+  s.state = stored_enum(kStudyStateNames, row, "studies", "state");
+  s.reason = row.text("reason");
+  s.created_at = row.real("created_at");
+  s.updated_at = row.real("updated_at");
+  s.progress = nlohmann::json::parse(row.text("progress"));
   return s;
 }
 
@@ -906,8 +852,9 @@ std::pair<StudyRow, std::vector<SubmitOutcome>> Store::create_study(const nlohma
     const double now = now_seconds();
     auto st = db.prepare(
         "INSERT INTO studies (id, request, state, created_at, updated_at, progress) "
-        "VALUES ('st' || (SELECT COALESCE(MAX(seq), 0) + 1 FROM studies), ?, 'running', ?, ?, ?) RETURNING id");
-    st->bind(1, request.dump()).bind(2, now).bind(3, now).bind(4, progress.dump());
+        "VALUES ('st' || (SELECT COALESCE(MAX(seq), 0) + 1 FROM studies), ?, ?, ?, ?, ?) RETURNING id");
+    st->bind(1, request.dump()).bind(2, to_string(StudyState::Running)).bind(3, now).bind(4, now);
+    st->bind(5, progress.dump());
     st->step();
     const std::string id = st->get_text(0);
     st->reset();
@@ -935,7 +882,7 @@ std::optional<std::vector<SubmitOutcome>> Store::add_study_runs(const std::strin
   return with_writer([&](sql::Database& db) -> std::optional<std::vector<SubmitOutcome>> {
     sql::Transaction tx(db);
     auto study = study_on(db, id);
-    if (!study || study->state != "running") return std::nullopt;
+    if (!study || study->state != StudyState::Running) return std::nullopt;
     const double now = now_seconds();
     std::int64_t position = 0;
     {
@@ -958,13 +905,14 @@ std::optional<std::vector<SubmitOutcome>> Store::add_study_runs(const std::strin
   });
 }
 
-bool Store::update_study(const std::string& id, const std::string& state, const std::string& reason,
+bool Store::update_study(const std::string& id, StudyState state, const std::string& reason,
                          const nlohmann::json& progress) {
   return with_writer([&](sql::Database& db) {
     sql::Transaction tx(db);
     auto st = db.prepare(
-        "UPDATE studies SET state = ?, reason = ?, progress = ?, updated_at = ? WHERE id = ? AND state = 'running'");
-    st->bind(1, state).bind(2, reason).bind(3, progress.dump()).bind(4, now_seconds()).bind(5, id).run();
+        "UPDATE studies SET state = ?, reason = ?, progress = ?, updated_at = ? WHERE id = ? AND state = ?");
+    st->bind(1, to_string(state)).bind(2, reason).bind(3, progress.dump()).bind(4, now_seconds()).bind(5, id);
+    st->bind(6, to_string(StudyState::Running)).run();
     const bool changed = db.changes() > 0;
     tx.commit();
     return changed;
@@ -987,7 +935,8 @@ std::vector<StudyRow> Store::list_studies(std::int64_t after_seq, int limit) {
 
 std::vector<std::string> Store::running_studies() {
   return with_reader([&](sql::Database& db) {
-    auto st = db.prepare("SELECT id FROM studies WHERE state = 'running' ORDER BY seq");
+    auto st = db.prepare("SELECT id FROM studies WHERE state = ? ORDER BY seq");
+    st->bind(1, to_string(StudyState::Running));
     std::vector<std::string> out;
     while (st->step()) out.push_back(st->get_text(0));
     return out;

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run_record.h"
+#include "study_state.h"
 #include "store_error.h"
 #include "wetgran/stored_result.h"
 #include "write_health.h"
@@ -136,13 +137,13 @@ struct CosineDigestRow {
   std::string json;
 };
 
-// A study (docs/api.md, Studies): its request as posted, its state ("running" or how it ended) and the
+// A study (docs/api.md, Studies): its request as posted, its state (running or how it ended) and the
 // planner's last document (progress: estimate, decisions, history).
 struct StudyRow {
   std::int64_t seq = 0;
   std::string id;
   nlohmann::json request;
-  std::string state = "running";
+  StudyState state = StudyState::Running;
   std::string reason;
   double created_at = 0, updated_at = 0;
   nlohmann::json progress = nlohmann::json::object();
@@ -248,8 +249,8 @@ class Store {
   std::optional<std::vector<SubmitOutcome>> add_study_runs(const std::string& id, const std::vector<RunSpec>& specs,
                                                            int priority, const nlohmann::json& progress,
                                                            const std::vector<std::optional<std::string>>& parents = {});
-  // A running study's progress and, unless state is "running", how it ended. False when it was not running.
-  bool update_study(const std::string& id, const std::string& state, const std::string& reason,
+  // A running study's progress and, unless state is Running, how it ended. False when it was not running.
+  bool update_study(const std::string& id, StudyState state, const std::string& reason,
                     const nlohmann::json& progress);
   std::optional<StudyRow> get_study(const std::string& id);
   std::vector<StudyRow> list_studies(std::int64_t after_seq, int limit);

@@ -139,7 +139,7 @@ std::optional<std::string> StudyManager::batch_refusal(const std::vector<RunRow>
 
 void StudyManager::plan(const std::string& id) {
   const auto row = store_.get_study(id);
-  if (!row || row->state != "running") return;
+  if (!row || row->state != StudyState::Running) return;
   if (study_kind_of(row->request) == StudyKind::CriticalForce) return plan_critical(*row);
   const StudyRequest req = study_request_from_json(row->request);
   const auto runs = store_.study_runs(id);
@@ -199,11 +199,11 @@ void StudyManager::plan(const std::string& id) {
                        {"err", number_or_null(plan.estimate.sigma_a_err)}});
   auto& decisions = array_member(progress, "decisions");
 
-  const auto finish = [&](const std::string& state, const std::string& reason) {
-    decisions.push_back({{"cpu_seconds", spent}, {"action", "stop"}, {"state", state}, {"reason", reason}});
-    if (store_.update_study(id, state, reason, progress)) Log::info("study " + id + ": " + state + ": " + reason);
+  const auto finish = [&](StudyState state, const std::string& reason) {
+    decisions.push_back({{"cpu_seconds", spent}, {"action", "stop"}, {"state", to_string(state)}, {"reason", reason}});
+    if (store_.update_study(id, state, reason, progress)) Log::info("study " + id + ": " + to_string(state) + ": " + reason);
   };
-  if (plan.verdict != analysis::StudyVerdict::Running) return finish(analysis::to_string(plan.verdict), plan.reason);
+  if (plan.verdict != analysis::StudyVerdict::Running) return finish(study_state(plan.verdict), plan.reason);
 
   // The batch, and the study's runs so far with it admitted as one sweep; a refusal ends the study (its runs
   // in flight finish as ordinary runs).
@@ -222,9 +222,9 @@ void StudyManager::plan(const std::string& id) {
                          {"reason", a.reason}});
     }
   } catch (const ValidationError& e) {
-    return finish("out_of_reach", "a run of the study does not validate: " + std::string(e.what()));
+    return finish(StudyState::OutOfReach, "a run of the study does not validate: " + std::string(e.what()));
   }
-  if (auto refused = batch_refusal(runs, specs)) return finish("out_of_reach", *refused);
+  if (auto refused = batch_refusal(runs, specs)) return finish(StudyState::OutOfReach, *refused);
   for (auto& d : planned) decisions.push_back(std::move(d));
   if (store_.add_study_runs(id, specs, req.priority, progress)) {
     Log::info("study " + id + ": " + std::to_string(specs.size()) + " more runs (" + plan.reason + ")");

@@ -74,12 +74,12 @@ void StudyManager::plan_critical(const StudyRow& row) {
                        {"rel_width", plan.estimate.rel_width},
                        {"hold", plan.estimate.hold}});
 
-  const auto finish = [&](const std::string& state, const std::string& reason) {
-    decisions.push_back({{"cpu_seconds", spent}, {"action", "stop"}, {"state", state}, {"reason", reason}});
+  const auto finish = [&](StudyState state, const std::string& reason) {
+    decisions.push_back({{"cpu_seconds", spent}, {"action", "stop"}, {"state", to_string(state)}, {"reason", reason}});
     if (plan.verdict == analysis::CriticalVerdict::Met) progress["converged_hold"] = plan.estimate.hold;
-    if (store_.update_study(id, state, reason, progress)) Log::info("study " + id + ": " + state + ": " + reason);
+    if (store_.update_study(id, state, reason, progress)) Log::info("study " + id + ": " + to_string(state) + ": " + reason);
   };
-  if (plan.verdict != analysis::CriticalVerdict::Running) return finish(analysis::to_string(plan.verdict), plan.reason);
+  if (plan.verdict != analysis::CriticalVerdict::Running) return finish(study_state(plan.verdict), plan.reason);
 
   std::vector<RunSpec> specs;
   std::vector<std::optional<std::string>> parents;
@@ -96,7 +96,7 @@ void StudyManager::plan_critical(const StudyRow& row) {
           break;
         case analysis::CriticalActionKind::Extend: {
           const auto parent = store_.get_run(a.parent);
-          if (!parent) return finish("out_of_reach", "run " + a.parent + " to extend is not in the store");
+          if (!parent) return finish(StudyState::OutOfReach, "run " + a.parent + " to extend is not in the store");
           specs.push_back(extended_run(run_spec_from_json(parent->params), req.hold_ramp_time + a.hold));
           parents.push_back(a.parent);
           break;
@@ -104,9 +104,9 @@ void StudyManager::plan_critical(const StudyRow& row) {
       }
     }
   } catch (const ValidationError& e) {
-    return finish("out_of_reach", "a run of the study does not validate: " + std::string(e.what()));
+    return finish(StudyState::OutOfReach, "a run of the study does not validate: " + std::string(e.what()));
   }
-  if (auto refused = batch_refusal(runs, specs)) return finish("out_of_reach", *refused);
+  if (auto refused = batch_refusal(runs, specs)) return finish(StudyState::OutOfReach, *refused);
   for (const auto& a : plan.actions) {
     nlohmann::json d = analysis::to_json(a);
     d["cpu_seconds"] = spent;

@@ -319,3 +319,124 @@ TEST(StoreMigration, SchemaVersionOneStoreKeepsItsRunsAsShearRuns) {
   EXPECT_EQ(c.get("/v1/runs/f8bcc0d9ac58b427/result").json()["status"], "ok");
   EXPECT_EQ(d.terminate(), 0);
 }
+
+namespace {
+
+// The store's schema objects, "type name: sql" in name order, but for SQLite's statistics (PRAGMA optimize).
+std::vector<std::string> schema_objects(const std::string& db) {
+  sqlite3* h = nullptr;
+  EXPECT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(h, "SELECT type, name, sql FROM sqlite_schema WHERE name NOT LIKE 'sqlite_stat%' ORDER BY name", -1, &st, nullptr),
+            SQLITE_OK);
+  std::vector<std::string> out;
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    const auto text = [&](int i) {
+      const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(st, i));
+      return std::string(p ? p : "");
+    };
+    out.push_back(text(0) + " " + text(1) + ": " + text(2));
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+  return out;
+}
+
+void load_dump(const std::string& db, const char* name) {
+  std::ifstream in(std::string(WG_SERVER_TEST_DATA) + "/" + name);
+  ASSERT_TRUE(in) << name;
+  const std::string sql((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  exec_sql(db, sql.c_str());
+}
+
+// The StoreError a call throws, or a failure naming the call when it throws none.
+template <class F>
+std::string store_error_text(F&& f) {
+  try {
+    f();
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreError::Kind::Corrupt) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "no StoreError";
+  return {};
+}
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(StoreMigration, StoreOfTheCurrentSchemaOpensUnchangedAndWorks) {
+  TempDir dir;
+  const std::string old_path = dir.file("v5.db"), fresh_path = dir.file("fresh.db");
+  load_dump(old_path, "store-schema-v5.sql");
+  ASSERT_EQ(sql_scalar(old_path, "PRAGMA user_version"), Store::kSchemaVersion);
+  { Store fresh(fresh_path); }
+  // The schema this wgserverd creates (its CHECK constraints built from the names tables) is the stored one,
+  // object by object.
+  const auto stored = schema_objects(old_path);
+  EXPECT_EQ(schema_objects(fresh_path), stored);
+
+  Store s(old_path);
+  EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
+  const auto counts = s.state_counts();
+  EXPECT_EQ(counts.at("done"), 3);
+  EXPECT_EQ(counts.at("queued"), 1);
+  EXPECT_EQ(counts.at("cancelled"), 1);
+  EXPECT_EQ(counts.at("running"), 0);
+  const auto study = s.get_study("st1");
+  ASSERT_TRUE(study);
+  EXPECT_EQ(study->state, StudyState::Met);
+  EXPECT_EQ(s.study_runs("st1").size(), 2u);
+  EXPECT_FALSE(s.update_study("st1", StudyState::Cancelled, "too late", {}));  // it has ended
+  EXPECT_TRUE(s.running_studies().empty());
+  // The queue works on the old rows: the queued run is claimed, completed; the cancelled one retried.
+  const auto claimed = s.claim_next();
+  ASSERT_TRUE(claimed);
+  EXPECT_EQ(claimed->id, "d80bdfcb672345d5");
+  Completion c;
+  c.result = Blob{"identity", "{\"status\":\"ok\"}"};
+  EXPECT_TRUE(s.complete(claimed->id, c));
+  EXPECT_EQ(s.get_run(claimed->id)->state, RunState::Done);
+  EXPECT_EQ(s.retry("58a61a3ebabeeff8").status, Transition::Ok);
+  EXPECT_EQ(s.get_run("58a61a3ebabeeff8")->state, RunState::Queued);
+  RunFilter done;
+  done.state = RunState::Done;
+  EXPECT_EQ(s.list_runs(done, 0, 100).size(), 4u);
+  const auto created = s.create_study(nlohmann::json::object(), nlohmann::json::object(), {spec(7)}, 0);
+  EXPECT_EQ(created.first.state, StudyState::Running);
+  EXPECT_EQ(s.running_studies(), std::vector<std::string>{created.first.id});
+  EXPECT_EQ(schema_objects(old_path), stored);  // opening and using it changed no schema object
+}
+
+TEST(Store, StoredRowWithAnUnknownNameIsAnErrorNamingTheRowAndTheName) {
+  TempDir dir;
+  const std::string path = dir.file("s.db");
+  std::string id;
+  {
+    Store s(path);
+    s.submit(spec(1), 0);
+    id = s.submit(spec(2), 0).run.id;
+    s.create_study(nlohmann::json::object(), nlohmann::json::object(), {}, 0);
+  }
+  // Written past the CHECK constraints, as a damaged or foreign writer could.
+  exec_sql(path,
+           "PRAGMA ignore_check_constraints = ON; UPDATE runs SET state = 'paused' WHERE seq = 2; "
+           "UPDATE studies SET state = 'sleeping'");
+  Store s(path);
+  const std::string run_error = store_error_text([&] { s.get_run(id); });
+  EXPECT_TRUE(has(run_error, "runs seq 2")) << run_error;
+  EXPECT_TRUE(has(run_error, "unknown run state 'paused'")) << run_error;
+  EXPECT_TRUE(has(run_error, "queued, running, done, failed, cancelled")) << run_error;
+  store_error_text([&] { s.list_runs({}, 0, 100); });  // not read as failed, nor skipped
+  const std::string count_error = store_error_text([&] { s.state_counts(); });
+  EXPECT_TRUE(has(count_error, "1 with unknown run state 'paused'")) << count_error;
+  const std::string study_error = store_error_text([&] { s.get_study("st1"); });
+  EXPECT_TRUE(has(study_error, "studies seq 1")) << study_error;
+  EXPECT_TRUE(has(study_error, "unknown study state 'sleeping'")) << study_error;
+  // The protocol column, which has no CHECK constraint, is read the same way.
+  exec_sql(path, "UPDATE runs SET state = 'queued', protocol = 'vortex' WHERE seq = 2");
+  const std::string protocol_error = store_error_text([&] { s.get_run(id); });
+  EXPECT_TRUE(has(protocol_error, "runs seq 2")) << protocol_error;
+  EXPECT_TRUE(has(protocol_error, "unknown protocol 'vortex'")) << protocol_error;
+}

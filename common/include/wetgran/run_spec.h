@@ -9,6 +9,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "wetgran/field_range.h"
+#include "wetgran/support/enum_names.h"
 #include "wetgran/validation_error.h"
 
 namespace wetgran {
@@ -22,10 +23,11 @@ enum class Integrator { Gear5, Verlet };
 // "cosine", a fully periodic box in which every disk feels the force F(t) cos(2 pi x / L) along y
 // (cosine_force.h).
 enum class Protocol { Shear, Cosine };
-const char* to_string(Protocol p);
-// The protocol a name (as to_string writes it) stands for; Shear for any other text (the table's reader has
-// checked the name before).
-Protocol protocol_from_string(const std::string& name);
+inline constexpr auto kProtocolNames =
+    enum_names<Protocol>("protocol", {{Protocol::Shear, "shear"}, {Protocol::Cosine, "cosine"}});
+inline const char* to_string(Protocol p) { return kProtocolNames.to_string(p); }
+// The protocol a name (as to_string writes it) stands for; throws UnknownName for any other text.
+inline Protocol protocol_from_string(std::string_view name) { return kProtocolNames.parse(name); }
 
 struct RunSpec {
   // Every field's default, range, unit and meaning is in the run-parameter table

@@ -26,16 +26,6 @@ const char* to_string(CriticalActionKind k) {
   return "hold";
 }
 
-const char* to_string(CriticalVerdict v) {
-  switch (v) {
-    case CriticalVerdict::Running: return "running";
-    case CriticalVerdict::Met: return "met";
-    case CriticalVerdict::BudgetSpent: return "budget_spent";
-    case CriticalVerdict::OutOfReach: return "out_of_reach";
-  }
-  return "running";
-}
-
 nlohmann::json to_json(const CriticalEstimate& e) {
   using json_out::num;
   if (!e.defined) return {{"defined", false}, {"note", e.note}, {"hold", num(e.hold)}};

@@ -28,17 +28,6 @@ std::optional<StudyStrategy> study_strategy_from_string(std::string_view s) {
   return std::nullopt;
 }
 
-const char* to_string(StudyVerdict v) {
-  switch (v) {
-    case StudyVerdict::Running: return "running";
-    case StudyVerdict::Met: return "met";
-    case StudyVerdict::BudgetSpent: return "budget_spent";
-    case StudyVerdict::OutOfReach: return "out_of_reach";
-    case StudyVerdict::ModelRejected: return "model_rejected";
-  }
-  return "running";
-}
-
 namespace {
 
 double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); }

@@ -34,7 +34,7 @@ std::vector<RunParameter> make_table() {
   using T = ParameterType;
   std::vector<RunParameter> t;
   // --- how the flow is driven ---
-  t.push_back({{.name = "protocol", .type = T::Choice, .default_value = "shear", .words = {"shear", "cosine"},
+  t.push_back({{.name = "protocol", .type = T::Choice, .default_value = "shear", .words = kProtocolNames.names(),
                 .meaning = "shear: Lees-Edwards boundaries at shear_rate; cosine: a periodic box driven by the force "
                            "F cos(2 pi x/L) along y on every disk (docs/engine.md, Protocols)"},
                [](const RunSpec& s) { return json(to_string(s.protocol)); },

@@ -108,10 +108,9 @@ struct CriticalEstimate {
   double hold = 0;           // the hold the bracket is read at (tau)
 };
 
+// How a critical-force study stands after a plan (Met: the bracket is as narrow as the target and its hold has
+// converged); the server's study state (server/src/study_state.h) names each.
 enum class CriticalVerdict { Running, Met, BudgetSpent, OutOfReach };
-// "running", "met" (the bracket is as narrow as the target and its hold has converged), "budget_spent",
-// "out_of_reach": the sigma_a study's names (the study states besides "cancelled")
-const char* to_string(CriticalVerdict v);
 
 struct CriticalPlan {
   CriticalEstimate estimate;

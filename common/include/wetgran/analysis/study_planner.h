@@ -94,9 +94,8 @@ struct StudyAction {
   std::string reason;
 };
 
+// How a study stands after a plan; the server's study state (server/src/study_state.h) names each.
 enum class StudyVerdict { Running, Met, BudgetSpent, OutOfReach, ModelRejected };
-// "running", "met", "budget_spent", "out_of_reach", "model_rejected" (the study states besides "cancelled").
-const char* to_string(StudyVerdict v);
 
 struct StudyPlan {
   StudyEstimate estimate;
