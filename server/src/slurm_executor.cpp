@@ -15,6 +15,7 @@
 #include "wetgran/run_cost.h"
 #include "wetgran/support/atomic_file.h"
 #include "wetgran/run_result.h"
+#include "slurm_task_script.h"
 #include "worker_files.h"
 
 namespace wetgran::server {
@@ -33,24 +34,6 @@ long time_limit_minutes(double expected_seconds, double margin) {
 }
 
 int cpus_per_task(const RunSpec& spec, int configured) { return std::max({1, configured, spec.threads}); }
-
-Phase phase_of(const std::string& st) {
-  // squeue/scontrol may append a '+' or a reason ("CANCELLED by 0"): compare the first word.
-  std::string s = st.substr(0, st.find_first_of(" +"));
-  if (s == "PENDING" || s == "CONFIGURING" || s == "REQUEUED" || s == "REQUEUE_HOLD" || s == "REQUEUE_FED" ||
-      s == "RESV_DEL_HOLD" || s == "SUSPENDED" || s == "STOPPED")
-    return Phase::Pending;
-  if (s == "RUNNING" || s == "COMPLETING" || s == "SIGNALING" || s == "STAGE_OUT" || s == "RESIZING")
-    return Phase::Running;
-  if (s == "COMPLETED") return Phase::Completed;
-  if (s == "CANCELLED") return Phase::Cancelled;
-  if (s == "FAILED" || s == "TIMEOUT" || s == "NODE_FAIL" || s == "OUT_OF_MEMORY" || s == "PREEMPTED" ||
-      s == "BOOT_FAIL" || s == "DEADLINE" || s == "REVOKED" || s == "SPECIAL_EXIT")
-    return Phase::Failed;
-  return Phase::Unknown;
-}
-
-bool is_final(Phase p) { return p == Phase::Completed || p == Phase::Failed || p == Phase::Cancelled; }
 
 namespace {
 std::vector<std::string> lines_of(const std::string& text) {
@@ -124,27 +107,24 @@ std::vector<JobInfo> parse_sacct(const std::string& text) {
 }
 
 bool resubmittable(const std::string& state, bool checkpoints) {
-  const std::string s = state.substr(0, state.find_first_of(" +"));
-  return (s == "TIMEOUT" && checkpoints) || s == "PREEMPTED" || s == "NODE_FAIL";
+  const auto s = job_state(state);
+  return s && ((*s == JobState::Timeout && checkpoints) || *s == JobState::Preempted || *s == JobState::NodeFail);
 }
 
 std::string failure_reason(const JobInfo& info, const std::string& log_tail) {
-  std::string s = info.state.substr(0, info.state.find_first_of(" +"));
-  std::string what;
-  if (s == "TIMEOUT")
-    what = "Slurm job " + info.id + " reached its time limit (TIMEOUT)";
-  else if (s == "NODE_FAIL")
-    what = "Slurm job " + info.id + " failed: its node failed (NODE_FAIL)";
-  else if (s == "OUT_OF_MEMORY")
-    what = "Slurm job " + info.id + " ran out of memory (OUT_OF_MEMORY)";
-  else if (s == "PREEMPTED")
-    what = "Slurm job " + info.id + " was preempted (PREEMPTED)";
-  else if (s == "CANCELLED")
-    what = "Slurm job " + info.id + " was cancelled outside wetgran (CANCELLED)";
-  else if (s.empty())
-    what = "Slurm job " + info.id + " ended without a result";
-  else
-    what = "Slurm job " + info.id + " ended in state " + s;
+  const std::string s(state_word(info.state));
+  const std::string job = "Slurm job " + info.id;
+  std::string what = s.empty() ? job + " ended without a result" : job + " ended in state " + s;
+  if (const auto state = job_state(s)) {
+    switch (*state) {
+      case JobState::Timeout: what = job + " reached its time limit (TIMEOUT)"; break;
+      case JobState::NodeFail: what = job + " failed: its node failed (NODE_FAIL)"; break;
+      case JobState::OutOfMemory: what = job + " ran out of memory (OUT_OF_MEMORY)"; break;
+      case JobState::Preempted: what = job + " was preempted (PREEMPTED)"; break;
+      case JobState::Cancelled: what = job + " was cancelled outside wetgran (CANCELLED)"; break;
+      default: break;
+    }
+  }
   if (!info.exit_code.empty() && info.exit_code != "0:0") what += ", exit code " + info.exit_code;
   if (!info.reason.empty() && info.reason != "None") what += ", reason " + info.reason;
   if (!log_tail.empty()) what += "; worker: " + log_tail;
@@ -156,15 +136,18 @@ std::string failure_reason(const JobInfo& info, const std::string& log_tail) {
 // ---------------------------------------------------------------------------------------------------
 namespace {
 
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'')
-      out += "'\\''";
-    else
-      out += c;
+// How messages name the Slurm job of a run whose job record was lost (Stage::ResultOnly).
+constexpr const char* kUnknownJob = "?";
+
+// sbatch of a job array: attempts tries, a pause of 1, 2, ... s between them; the last answer.
+CommandResult run_with_retries(const std::vector<std::string>& argv, int attempts) {
+  CommandResult r;
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    r = run_command(argv, std::chrono::seconds(60));
+    if (r.ok()) break;
+    std::this_thread::sleep_for(std::chrono::seconds(1 + attempt));
   }
-  return out + "'";
+  return r;
 }
 
 // The status of the result the run's worker wrote; nullopt when there is none, or its stored form cannot be used.
@@ -232,11 +215,10 @@ bool SlurmExecutor::submit(ExecutorJob job) {
   if (rec && rec->is_object()) t.resubmits = rec->value("resubmits", 0);
   if (rec && rec->is_object() && rec->contains("job")) {
     // Submitted by an earlier daemon: re-attach instead of submitting again.
-    t.slurm_id = rec->value("job", std::string());
-    t.array_id = rec->value("array", std::string());
+    t.task = Task{rec->value("job", std::string()), rec->value("array", std::string())};
     t.batch = rec->value("batch", std::string());
-    t.attached = true;
-    const std::string sid = t.slurm_id;
+    t.stage = slurm::Stage::Submitted;
+    const std::string sid = t.task->id;
     tracked_.emplace(id, std::move(t));
     lk.unlock();
     Log::info("run " + id + ": re-attached to Slurm job " + sid);
@@ -244,8 +226,7 @@ bool SlurmExecutor::submit(ExecutorJob job) {
     return true;
   }
   if (fs::exists(t.dir / kResultFile)) {
-    t.attached = true;  // finished, its record lost: ingest the result at the next poll
-    t.slurm_id = "?";
+    t.stage = slurm::Stage::ResultOnly;  // finished, its record lost: ingest the result at the next poll
     tracked_.emplace(id, std::move(t));
     return true;
   }
@@ -323,10 +304,35 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids, int cpus) {
   const fs::path bdir = options_.spool / "batches" / batch;
   fs::create_directories(bdir);
 
+  double expected = 0;
+  const std::vector<std::string> keep = prepare_runs(ids, expected);
+  if (keep.empty()) {
+    fs::remove_all(bdir);
+    return;
+  }
+  std::string list;
+  for (const auto& id : keep) list += id + "\n";
+  support::write_atomically(bdir / "runs.list", list);
+  support::write_atomically(bdir / "task.sh", slurm::task_script(bdir / "runs.list", options_.spool / "runs", options_.wgsim));
+  fs::permissions(bdir / "task.sh", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                        fs::perms::others_read | fs::perms::others_exec);
+
+  const long minutes = options_.time_limit_minutes
+                           ? std::max(1L, static_cast<long>(std::ceil(*options_.time_limit_minutes)))
+                           : slurm::time_limit_minutes(expected, options_.time_margin);
+  const auto array_id = submit_array(bdir, keep, minutes, cpus);
+  if (!array_id) {
+    fs::remove_all(bdir);
+    return;
+  }
+  record_tasks(keep, *array_id, batch);
+  Log::info("slurm: submitted array job " + *array_id + " with " + std::to_string(keep.size()) +
+            " tasks (time limit " + std::to_string(minutes) + " min, " + std::to_string(cpus) + " CPUs per task)");
+}
+
+std::vector<std::string> SlurmExecutor::prepare_runs(const std::vector<std::string>& ids, double& expected) {
   // Drop runs cancelled meanwhile; write job.json of the others.
   std::vector<std::string> keep;
-  double expected = 0;
-  std::string list;
   for (const auto& id : ids) {
     ExecutorJob job;
     {
@@ -358,32 +364,15 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids, int cpus) {
     }
     expected = std::max(expected, slurm::estimated_seconds(job.spec));
     keep.push_back(id);
-    list += id + "\n";
   }
-  if (keep.empty()) {
-    fs::remove_all(bdir);
-    return;
-  }
-  support::write_atomically(bdir / "runs.list", list);
-  const std::string runs_dir = (options_.spool / "runs").string();
-  std::string script =
-      "#!/bin/bash\n"
-      "# wetgran worker: one task of a job array runs one wgsim, with the arguments in its run's worker.args.\n"
-      "run=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " + shell_quote((bdir / "runs.list").string()) + ")\n"
-      "cd " + shell_quote(runs_dir) + "/\"$run\" || exit 97\n"
-      "echo \"${SLURM_JOB_ID}\" > slurm_raw_id\n"
-      "mapfile -t args < worker.args || exit 97\n"
-      "exec " + shell_quote(options_.wgsim.string()) + " \"${args[@]}\" 2> worker.log\n";
-  support::write_atomically(bdir / "task.sh", script);
-  fs::permissions(bdir / "task.sh", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
-                                        fs::perms::others_read | fs::perms::others_exec);
+  return keep;
+}
 
-  const long minutes = options_.time_limit_minutes
-                           ? std::max(1L, static_cast<long>(std::ceil(*options_.time_limit_minutes)))
-                           : slurm::time_limit_minutes(expected, options_.time_margin);
+std::optional<std::string> SlurmExecutor::submit_array(const fs::path& bdir, const std::vector<std::string>& runs,
+                                                       long minutes, int cpus) {
   std::vector<std::string> argv = {options_.sbatch,
                                    "--parsable",
-                                   "--array=0-" + std::to_string(keep.size() - 1),
+                                   "--array=0-" + std::to_string(runs.size() - 1),
                                    "--job-name=" + options_.job_name,
                                    "--output=" + (bdir / "slurm-%a.out").string(),
                                    "--time=" + std::to_string(minutes),
@@ -393,73 +382,68 @@ void SlurmExecutor::flush_batch(std::vector<std::string> ids, int cpus) {
   argv.insert(argv.end(), options_.sbatch_args.begin(), options_.sbatch_args.end());
   argv.push_back((bdir / "task.sh").string());
 
-  CommandResult r;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    r = run_command(argv, std::chrono::seconds(60));
-    if (r.ok()) break;
-    std::this_thread::sleep_for(std::chrono::seconds(1 + attempt));
-  }
+  const CommandResult r = run_with_retries(argv, 3);
   std::string array_id = r.out.substr(0, r.out.find_first_of(";\n "));
-  if (!r.ok() || array_id.empty() || !std::all_of(array_id.begin(), array_id.end(), ::isdigit)) {
-    const std::string why = "sbatch failed (" + r.summary() + ")";
-    Log::error("slurm: " + why + " for " + std::to_string(keep.size()) + " runs");
-    for (const auto& id : keep) {
-      ExecutorOutcome o;
-      o.error = why;
-      finish(id, std::move(o));
-    }
-    fs::remove_all(bdir);
-    return;
+  if (r.ok() && !array_id.empty() && std::all_of(array_id.begin(), array_id.end(), ::isdigit)) return array_id;
+  const std::string why = "sbatch failed (" + r.summary() + ")";
+  Log::error("slurm: " + why + " for " + std::to_string(runs.size()) + " runs");
+  for (const auto& id : runs) {
+    ExecutorOutcome o;
+    o.error = why;
+    finish(id, std::move(o));
   }
-  for (std::size_t i = 0; i < keep.size(); ++i) {
+  return std::nullopt;
+}
+
+void SlurmExecutor::record_tasks(const std::vector<std::string>& runs, const std::string& array_id,
+                                 const std::string& batch) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string sid = array_id + "_" + std::to_string(i);
     int resubmits = 0;
     {
       std::lock_guard<std::mutex> g(mu_);
-      if (auto it = tracked_.find(keep[i]); it != tracked_.end()) resubmits = it->second.resubmits;
+      if (auto it = tracked_.find(runs[i]); it != tracked_.end()) resubmits = it->second.resubmits;
     }
     const nlohmann::json rec{{"job", sid},     {"array", array_id},      {"task", i},
                              {"batch", batch}, {"resubmits", resubmits}};
     try {
-      support::write_atomically(run_dir(keep[i]) / "slurm.json", rec.dump());
+      support::write_atomically(run_dir(runs[i]) / "slurm.json", rec.dump());
     } catch (const std::exception& e) {
       Log::error(std::string("slurm: cannot record job id: ") + e.what());
     }
     std::lock_guard<std::mutex> g(mu_);
-    if (auto it = tracked_.find(keep[i]); it != tracked_.end()) {
-      it->second.slurm_id = sid;
-      it->second.array_id = array_id;
-      it->second.batch = batch;
-      it->second.since = std::chrono::steady_clock::now();
-    }
+    auto it = tracked_.find(runs[i]);
+    if (it == tracked_.end()) continue;
+    if (auto next = slurm::next_stage(it->second.stage, slurm::StageEvent::Accepted)) it->second.stage = *next;
+    it->second.task = Task{sid, array_id};
+    it->second.batch = batch;
+    it->second.since = std::chrono::steady_clock::now();
   }
-  Log::info("slurm: submitted array job " + array_id + " with " + std::to_string(keep.size()) +
-            " tasks (time limit " + std::to_string(minutes) + " min, " + std::to_string(cpus) + " CPUs per task)");
 }
 
 void SlurmExecutor::handle_cancels() {
-  std::vector<std::pair<std::string, std::string>> todo;  // run id, slurm id (empty: not submitted)
+  std::vector<std::string> todo;
   {
     std::lock_guard<std::mutex> g(mu_);
     for (auto& [id, t] : tracked_)
-      if (t.job.stop && t.job.stop->load() && !t.cancel_sent) todo.emplace_back(id, t.slurm_id);
+      if (t.job.stop && t.job.stop->load() && slurm::next_stage(t.stage, slurm::StageEvent::Cancel)) todo.push_back(id);
   }
-  for (const auto& [id, sid] : todo) {
+  for (const auto& id : todo) {
     // A stop flag set by a daemon shutdown must not cancel the Slurm job: only a cancelled run does.
     if (options_.still_wanted && options_.still_wanted(id)) continue;
-    bool unsubmitted = false;
+    std::optional<slurm::Stage> stage;
+    std::string sid;
     {
       std::lock_guard<std::mutex> g(mu_);
       auto it = tracked_.find(id);
       if (it == tracked_.end()) continue;
-      it->second.cancel_sent = true;
-      auto u = std::find(unsubmitted_.begin(), unsubmitted_.end(), id);
-      if (u != unsubmitted_.end()) {
-        unsubmitted_.erase(u);
-        unsubmitted = true;
-      }
+      stage = slurm::next_stage(it->second.stage, slurm::StageEvent::Cancel);
+      if (!stage) continue;
+      it->second.stage = *stage;
+      if (it->second.task) sid = it->second.task->id;
+      if (auto u = std::find(unsubmitted_.begin(), unsubmitted_.end(), id); u != unsubmitted_.end()) unsubmitted_.erase(u);
     }
-    if (unsubmitted || sid.empty() || sid == "?") {
+    if (*stage == slurm::Stage::Cancelled) {
       ExecutorOutcome o;
       o.has_result = true;
       o.result = {{"status", to_string(RunStatus::Cancelled)}};
@@ -472,36 +456,58 @@ void SlurmExecutor::handle_cancels() {
 }
 
 void SlurmExecutor::poll_once() {
-  struct Snap {
-    std::string run_id, slurm_id, array_id;
-    fs::path dir;
-    bool cancel_sent;
-  };
   std::vector<Snap> snaps;
   {
     std::lock_guard<std::mutex> g(mu_);
     for (const auto& [id, t] : tracked_)
-      if (!t.slurm_id.empty()) snaps.push_back({id, t.slurm_id, t.array_id, t.dir, t.cancel_sent});
+      if (t.stage != slurm::Stage::Waiting) snaps.push_back({id, t.dir, t.stage, t.task});
   }
   if (snaps.empty()) return;
+  const auto live = live_jobs();
+  if (!live) return;
+  const auto ended = ended_jobs(snaps, *live);
+  for (const auto& s : snaps) {
+    if (s.task) {
+      auto lit = live->find(s.task->id);
+      if (lit != live->end() && !slurm::is_final(slurm::phase_of(lit->second.state))) {
+        report_live(s, lit->second);
+        continue;
+      }
+    }
+    std::optional<slurm::JobInfo> info;
+    if (s.task)
+      if (auto it = ended.find(s.task->id); it != ended.end()) info = it->second;
+    if (info && !slurm::is_final(slurm::phase_of(info->state))) continue;  // e.g. still COMPLETING
+    if (!info) info = completion_record(s);
+    if (!settled(s, info)) continue;
+    if (info && resubmit(s.run_id, *info)) continue;
+    conclude(s, info);
+  }
+}
 
+std::optional<std::map<std::string, slurm::JobInfo>> SlurmExecutor::live_jobs() {
   auto q = run_command({options_.squeue, "-h", "-r", "-n", options_.job_name, "-o", "%i|%T|%r"}, std::chrono::seconds(60));
   if (!q.ok()) {
     Log::warn("slurm: squeue failed (" + q.summary() + "); will retry");
-    return;
+    return std::nullopt;
   }
   std::map<std::string, slurm::JobInfo> live;
   for (auto& j : slurm::parse_squeue(q.out)) live[j.id] = j;
+  return live;
+}
 
+std::map<std::string, slurm::JobInfo> SlurmExecutor::ended_jobs(const std::vector<Snap>& snaps,
+                                                                const std::map<std::string, slurm::JobInfo>& live) {
   std::map<std::string, slurm::JobInfo> final_info;
   std::set<std::string> arrays_to_ask;
   for (const auto& s : snaps) {
-    auto it = live.find(s.slurm_id);
+    if (!s.task) continue;
+    auto it = live.find(s.task->id);
     if (it != live.end() && !slurm::is_final(slurm::phase_of(it->second.state))) continue;
     if (it != live.end()) {
-      final_info[s.slurm_id] = it->second;
-    } else if (!s.array_id.empty()) {
-      arrays_to_ask.insert(s.array_id);
+      final_info[s.task->id] = it->second;
+    } else if (!s.task->array.empty()) {
+      arrays_to_ask.insert(s.task->array);
     }
   }
   for (const auto& a : arrays_to_ask) {
@@ -509,81 +515,81 @@ void SlurmExecutor::poll_once() {
     if (r.ok())
       for (auto& j : slurm::parse_scontrol(r.out)) final_info.emplace(j.id, j);
   }
+  return final_info;
+}
 
-  for (const auto& s : snaps) {
-    auto lit = live.find(s.slurm_id);
-    if (lit != live.end() && !slurm::is_final(slurm::phase_of(lit->second.state))) {
-      // pending or running: report which, and the progress
-      const bool pending = slurm::phase_of(lit->second.state) == slurm::Phase::Pending;
-      const std::string& why = lit->second.reason;  // "None" until the scheduler has looked at the job
-      sink_.on_waiting(s.run_id, pending, pending && why != "None" ? why : std::string());
-      if (!pending) {
-        if (auto pr = read_progress(s.dir / "progress.json")) sink_.on_progress(s.run_id, *pr);
-      }
-      std::lock_guard<std::mutex> g(mu_);
-      if (auto it = tracked_.find(s.run_id); it != tracked_.end()) {
-        it->second.missing_polls = 0;
-        it->second.interrupted_since.reset();
-      }
-      continue;
+void SlurmExecutor::report_live(const Snap& s, const slurm::JobInfo& info) {
+  const bool pending = slurm::phase_of(info.state) == slurm::Phase::Pending;
+  const std::string& why = info.reason;  // "None" until the scheduler has looked at the job
+  sink_.on_waiting(s.run_id, pending, pending && why != "None" ? why : std::string());
+  if (!pending) {
+    if (auto pr = read_progress(s.dir / "progress.json")) sink_.on_progress(s.run_id, *pr);
+  }
+  std::lock_guard<std::mutex> g(mu_);
+  if (auto it = tracked_.find(s.run_id); it != tracked_.end()) {
+    it->second.missing_polls = 0;
+    it->second.interrupted_since.reset();
+  }
+}
+
+std::optional<slurm::JobInfo> SlurmExecutor::completion_record(const Snap& s) {
+  // Gone from squeue and scontrol (MinJobAge passed): the job-completion record, if any.
+  auto raw = read_file(s.dir / "slurm_raw_id");
+  if (!raw) return std::nullopt;
+  std::string rid = raw->substr(0, raw->find_first_of("\n "));
+  auto r = run_command({options_.sacct, "-c", "-n", "-P", "-j", rid, "-o", "JobID,State,ExitCode"},
+                       std::chrono::seconds(60));
+  std::optional<slurm::JobInfo> info;
+  for (auto& j : slurm::parse_sacct(r.out))
+    if (j.id == rid) {
+      j.id = s.task ? s.task->id : kUnknownJob;
+      info = j;
     }
-    std::optional<slurm::JobInfo> info;
-    if (auto it = final_info.find(s.slurm_id); it != final_info.end()) info = it->second;
-    if (info && !slurm::is_final(slurm::phase_of(info->state))) continue;  // e.g. still COMPLETING
-    if (!info) {
-      // Gone from squeue and scontrol (MinJobAge passed): the job-completion record, if any.
-      if (auto raw = read_file(s.dir / "slurm_raw_id")) {
-        std::string rid = raw->substr(0, raw->find_first_of("\n "));
-        auto r = run_command({options_.sacct, "-c", "-n", "-P", "-j", rid, "-o", "JobID,State,ExitCode"},
-                             std::chrono::seconds(60));
-        for (auto& j : slurm::parse_sacct(r.out))
-          if (j.id == rid) {
-            j.id = s.slurm_id;
-            info = j;
-          }
-      }
-    }
-    if (!info) {
-      int missing = 0;
-      {
-        std::lock_guard<std::mutex> g(mu_);
-        if (auto it = tracked_.find(s.run_id); it != tracked_.end()) missing = ++it->second.missing_polls;
-      }
-      // No state anywhere: decide by the files after a few polls (a job may show up late).
-      if (missing < 3 && s.slurm_id != "?") continue;
-    }
-    if (info && !s.cancel_sent && interrupted_worker(s.dir)) {
-      // A requeued task passes through a final state (the stopped worker's exit) before Slurm lists it as
-      // pending again: act on such a state only once it has lasted kInterruptedGrace.
-      const auto now = std::chrono::steady_clock::now();
-      std::lock_guard<std::mutex> g(mu_);
-      auto it = tracked_.find(s.run_id);
-      if (it == tracked_.end()) continue;
-      if (!it->second.interrupted_since) it->second.interrupted_since = now;
-      if (now - *it->second.interrupted_since < kInterruptedGrace) continue;
-    }
-    if (info && resubmit(s.run_id, *info)) continue;
-    Tracked copy;
+  return info;
+}
+
+bool SlurmExecutor::settled(const Snap& s, const std::optional<slurm::JobInfo>& info) {
+  if (!info) {
+    int missing = 0;
     {
       std::lock_guard<std::mutex> g(mu_);
-      auto it = tracked_.find(s.run_id);
-      if (it == tracked_.end()) continue;
-      copy.job = it->second.job;
-      copy.dir = it->second.dir;
-      copy.slurm_id = it->second.slurm_id;
-      copy.cancel_sent = it->second.cancel_sent;
-      copy.since = it->second.since;
-      copy.resubmits = it->second.resubmits;
+      if (auto it = tracked_.find(s.run_id); it != tracked_.end()) missing = ++it->second.missing_polls;
     }
-    ExecutorOutcome outcome = outcome_from_files(copy, info ? &*info : nullptr);
-    if (!outcome.has_result && info && slurm::resubmittable(info->state, options_.checkpoint_every_seconds > 0) &&
-        copy.resubmits >= options_.max_resubmits)
-      outcome.error += copy.resubmits == 0 ? std::string("; not submitted again (--slurm-max-resubmits 0)")
-                                           : "; submitted again " + std::to_string(copy.resubmits) +
-                                                 " times, the limit (--slurm-max-resubmits)";
-    drop_final_checkpoint_unless_ok(outcome, worker_extension(options_.final_checkpoints, copy.job));
-    finish(s.run_id, std::move(outcome));
+    // No state anywhere: decide by the files after a few polls (a job may show up late).
+    return missing >= 3 || s.stage == slurm::Stage::ResultOnly;
   }
+  if (s.stage == slurm::Stage::Cancelling || !interrupted_worker(s.dir)) return true;
+  // A requeued task passes through a final state (the stopped worker's exit) before Slurm lists it as pending
+  // again: act on such a state only once it has lasted kInterruptedGrace.
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard<std::mutex> g(mu_);
+  auto it = tracked_.find(s.run_id);
+  if (it == tracked_.end()) return false;
+  if (!it->second.interrupted_since) it->second.interrupted_since = now;
+  return now - *it->second.interrupted_since >= kInterruptedGrace;
+}
+
+void SlurmExecutor::conclude(const Snap& s, const std::optional<slurm::JobInfo>& info) {
+  Tracked copy;
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    auto it = tracked_.find(s.run_id);
+    if (it == tracked_.end()) return;
+    copy.job = it->second.job;
+    copy.dir = it->second.dir;
+    copy.stage = it->second.stage;
+    copy.task = it->second.task;
+    copy.since = it->second.since;
+    copy.resubmits = it->second.resubmits;
+  }
+  ExecutorOutcome outcome = outcome_from_files(copy, info ? &*info : nullptr);
+  if (!outcome.has_result && info && slurm::resubmittable(info->state, options_.checkpoint_every_seconds > 0) &&
+      copy.resubmits >= options_.max_resubmits)
+    outcome.error += copy.resubmits == 0 ? std::string("; not submitted again (--slurm-max-resubmits 0)")
+                                         : "; submitted again " + std::to_string(copy.resubmits) +
+                                               " times, the limit (--slurm-max-resubmits)";
+  drop_final_checkpoint_unless_ok(outcome, worker_extension(options_.final_checkpoints, copy.job));
+  finish(s.run_id, std::move(outcome));
 }
 
 ExecutorOutcome SlurmExecutor::outcome_from_files(const Tracked& t, const slurm::JobInfo* info) {
@@ -601,7 +607,7 @@ ExecutorOutcome SlurmExecutor::outcome_from_files(const Tracked& t, const slurm:
     o.wall_seconds = result->fields.value("wall_seconds", o.wall_seconds);
     o.cpu_seconds = result->fields.value("cpu_seconds", 0.0);
   }
-  if (t.cancel_sent) {
+  if (t.stage == slurm::Stage::Cancelling) {
     o.has_result = true;
     o.result = {{"status", to_string(RunStatus::Cancelled)}};
     return o;
@@ -621,7 +627,7 @@ ExecutorOutcome SlurmExecutor::outcome_from_files(const Tracked& t, const slurm:
     o.error = "the worker's result cannot be used: " + result_problem;
     return o;
   }
-  slurm::JobInfo fallback{t.slurm_id, "", "", ""};
+  slurm::JobInfo fallback{t.task ? t.task->id : kUnknownJob, "", "", ""};
   o.error = slurm::failure_reason(info ? *info : fallback, log_tail(t.dir / "worker.log"));
   return o;
 }
@@ -633,7 +639,9 @@ bool SlurmExecutor::resubmit(const std::string& run_id, const slurm::JobInfo& in
   {
     std::lock_guard<std::mutex> g(mu_);
     auto it = tracked_.find(run_id);
-    if (it == tracked_.end() || it->second.cancel_sent || it->second.resubmits >= options_.max_resubmits) return false;
+    if (it == tracked_.end() || !slurm::next_stage(it->second.stage, slurm::StageEvent::Ended) ||
+        it->second.resubmits >= options_.max_resubmits)
+      return false;
     dir = it->second.dir;
     resubmits = it->second.resubmits + 1;
   }
@@ -658,12 +666,12 @@ bool SlurmExecutor::resubmit(const std::string& run_id, const slurm::JobInfo& in
     if (it == tracked_.end()) return true;
     Tracked& t = it->second;
     old_batch = t.batch;
+    const auto next = slurm::next_stage(t.stage, slurm::StageEvent::Ended);
+    if (!next) return false;  // cancelled meanwhile
+    t.stage = *next;
     t.resubmits = resubmits;
-    t.slurm_id.clear();
-    t.array_id.clear();
+    t.task.reset();
     t.batch.clear();
-    t.attached = false;
-    t.progress = -1;
     t.missing_polls = 0;
     t.since = std::chrono::steady_clock::now();
     if (unsubmitted_.empty()) first_unsubmitted_ = t.since;
@@ -766,13 +774,14 @@ void SlurmExecutor::shutdown() {
   }
   for (auto& [id, t] : left) {
     ExecutorOutcome o;
-    if (t.cancel_sent) {
+    if (t.stage == slurm::Stage::Cancelling) {
       o.has_result = true;
       o.result = {{"status", to_string(RunStatus::Cancelled)}};
-    } else if (t.slurm_id.empty()) {
+    } else if (t.stage == slurm::Stage::Waiting) {
       o.error = "daemon shut down before the run was submitted to Slurm";
     } else {
-      o.error = "daemon shut down; Slurm job " + t.slurm_id + " keeps running and is re-attached at the next start";
+      o.error = "daemon shut down; Slurm job " + (t.task ? t.task->id : std::string(kUnknownJob)) +
+                " keeps running and is re-attached at the next start";
     }
     sink_.on_finished(id, std::move(o));
   }

@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "executor.h"
+#include "slurm_job_state.h"
 #include "worker_process.h"
 
 namespace wetgran::server {
@@ -81,11 +82,6 @@ double estimated_seconds(const RunSpec& spec);
 long time_limit_minutes(double expected_seconds, double margin);
 // The --cpus-per-task of a run: one CPU per thread, and at least `configured` (--slurm-cpus).
 int cpus_per_task(const RunSpec& spec, int configured);
-
-// Slurm job states, and what they mean for a run.
-enum class Phase { Pending, Running, Completed, Failed, Cancelled, Unknown };
-Phase phase_of(const std::string& slurm_state);  // "PENDING", "RUNNING", "COMPLETED", "TIMEOUT", ...
-bool is_final(Phase p);
 
 struct JobInfo {
   std::string id;      // "<array id>_<task>" (or a plain id)
@@ -129,15 +125,17 @@ class SlurmExecutor final : public Executor {
   static std::optional<std::string> check_reachable(const SlurmOptions& options);
 
  private:
+  // The Slurm task of a submitted run.
+  struct Task {
+    std::string id;     // "<array>_<task>"
+    std::string array;  // "<array>"
+  };
   struct Tracked {
     ExecutorJob job;
     std::filesystem::path dir;
-    std::string slurm_id;  // "<array>_<task>"; empty while not yet submitted
-    std::string array_id;
-    std::string batch;
-    bool cancel_sent = false;
-    bool attached = false;  // re-attached after a restart
-    double progress = -1;
+    slurm::Stage stage = slurm::Stage::Waiting;
+    std::optional<Task> task;  // once submitted (Submitted, Cancelling), or re-attached after a restart
+    std::string batch;         // the batch directory of its array; empty while it has none
     std::chrono::steady_clock::time_point since;  // submitted (or attached)
     int missing_polls = 0;  // not in squeue and no final state known yet
     // When a final state was first seen for a task whose worker was stopped by a signal (result "cancelled"):
@@ -150,7 +148,37 @@ class SlurmExecutor final : public Executor {
   // Submits the runs as job arrays, one per --cpus-per-task among them (a job array has one).
   void flush_batches(const std::vector<std::string>& ids);
   void flush_batch(std::vector<std::string> ids, int cpus);
+  // The runs still tracked among `ids` with their spool directories written (a run whose directory cannot be
+  // written is finished with a worker fault), and the longest expected cost among them.
+  std::vector<std::string> prepare_runs(const std::vector<std::string>& ids, double& expected_seconds);
+  // sbatch of the array of `runs` in `bdir`; its array id, or nullopt when sbatch failed (the runs are then
+  // finished with its error).
+  std::optional<std::string> submit_array(const std::filesystem::path& bdir, const std::vector<std::string>& runs,
+                                          long minutes, int cpus);
+  // slurm.json of each run of the array, and its task in tracked_.
+  void record_tasks(const std::vector<std::string>& runs, const std::string& array_id, const std::string& batch);
+  // One run seen by a poll: its id, directory, stage and task.
+  struct Snap {
+    std::string run_id;
+    std::filesystem::path dir;
+    slurm::Stage stage;
+    std::optional<Task> task;
+  };
   void poll_once();
+  // The states squeue lists for this executor's jobs; nullopt when squeue failed.
+  std::optional<std::map<std::string, slurm::JobInfo>> live_jobs();
+  // The final states scontrol knows for the arrays of the tracked runs squeue no longer lists.
+  std::map<std::string, slurm::JobInfo> ended_jobs(const std::vector<Snap>& snaps,
+                                                    const std::map<std::string, slurm::JobInfo>& live);
+  // A pending or running task: the run's waiting state and progress.
+  void report_live(const Snap& s, const slurm::JobInfo& info);
+  // The final state of a task gone from squeue and scontrol: the job-completion record (sacct), if any.
+  std::optional<slurm::JobInfo> completion_record(const Snap& s);
+  // Whether a final state is to be acted on now: a missing state only after a few polls, the state of a stopped
+  // worker only once it has lasted kInterruptedGrace (Slurm may be requeueing the task).
+  bool settled(const Snap& s, const std::optional<slurm::JobInfo>& info);
+  // The run's outcome from its files and final state, reported (finish).
+  void conclude(const Snap& s, const std::optional<slurm::JobInfo>& info);
   void handle_cancels();
   void cleanup_orphans();
   // Submits the run again after its task ended so (slurm::resubmittable), unless it used up max_resubmits or

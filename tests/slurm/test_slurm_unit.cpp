@@ -1,5 +1,5 @@
 // The Slurm executor's pure helpers: cost model and time limit, parsing of squeue / scontrol / sacct -c
-// output as Slurm 22.05 prints it, Slurm state -> run phase, failure reasons.
+// output as Slurm 22.05 prints it, Slurm state -> run phase, the stages of a tracked run, the batch script, failure reasons.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "slurm_executor.h"
+#include "slurm_task_script.h"
 #include "subprocess.h"
 #include "wetgran/run_cost.h"
 
@@ -80,6 +81,45 @@ TEST(SlurmStates, PhasesOfSlurmWords) {
   EXPECT_EQ(slurm::phase_of("WEIRD"), P::Unknown);
   EXPECT_FALSE(slurm::is_final(P::Running));
   EXPECT_TRUE(slurm::is_final(P::Cancelled));
+}
+
+TEST(SlurmStates, EveryWordOfTheTableHasAPhaseAndOtherWordsNone) {
+  for (const auto& e : slurm::kJobStateNames.entries()) {
+    EXPECT_NE(slurm::phase_of(e.name), slurm::Phase::Unknown) << e.name;
+    EXPECT_EQ(slurm::job_state(std::string(e.name) + "+"), e.value) << e.name;
+  }
+  EXPECT_FALSE(slurm::job_state("WEIRD"));
+  EXPECT_FALSE(slurm::job_state(""));
+  EXPECT_EQ(slurm::job_state("CANCELLED by 0"), slurm::JobState::Cancelled);
+}
+
+TEST(SlurmStages, TransitionsOfATrackedRun) {
+  using S = slurm::Stage;
+  using E = slurm::StageEvent;
+  // Submitted once sbatch accepts it; submitted again (waiting) after a resubmittable end.
+  EXPECT_EQ(slurm::next_stage(S::Waiting, E::Accepted), S::Submitted);
+  EXPECT_EQ(slurm::next_stage(S::Submitted, E::Ended), S::Waiting);
+  EXPECT_EQ(slurm::next_stage(S::ResultOnly, E::Ended), S::Waiting);
+  // A cancel: scancel for a task Slurm has, at once for a run it has none of; once only.
+  EXPECT_EQ(slurm::next_stage(S::Submitted, E::Cancel), S::Cancelling);
+  EXPECT_EQ(slurm::next_stage(S::Waiting, E::Cancel), S::Cancelled);
+  EXPECT_EQ(slurm::next_stage(S::ResultOnly, E::Cancel), S::Cancelled);
+  EXPECT_FALSE(slurm::next_stage(S::Cancelling, E::Cancel));
+  EXPECT_FALSE(slurm::next_stage(S::Cancelled, E::Cancel));
+  // A run being cancelled is not submitted again, nor is a submitted one accepted twice.
+  EXPECT_FALSE(slurm::next_stage(S::Cancelling, E::Ended));
+  EXPECT_FALSE(slurm::next_stage(S::Waiting, E::Ended));
+  for (S s : {S::Submitted, S::ResultOnly, S::Cancelling, S::Cancelled}) EXPECT_FALSE(slurm::next_stage(s, E::Accepted));
+}
+
+TEST(SlurmScript, ATaskRunsTheWgsimOfItsLineWithQuotedPaths) {
+  const std::string script = slurm::task_script("/spool/batches/b1/runs.list", "/spool/it's/runs", "/opt/wg sim");
+  EXPECT_EQ(script.rfind("#!/bin/bash\n", 0), 0u) << script;
+  EXPECT_NE(script.find("sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" '/spool/batches/b1/runs.list'"), std::string::npos)
+      << script;
+  EXPECT_NE(script.find("cd '/spool/it'\\''s/runs'/\"$run\" || exit 97"), std::string::npos) << script;
+  EXPECT_NE(script.find("exec '/opt/wg sim' \"${args[@]}\" 2> worker.log\n"), std::string::npos) << script;
+  EXPECT_EQ(script.find('@'), script.find("@]"));  // no placeholder left
 }
 
 TEST(SlurmStates, TimeLimitPreemptionAndNodeLossAreSubmittedAgain) {
