@@ -8,19 +8,30 @@ namespace {
 
 constexpr int kMaxCounted = 1000000;
 
-std::string state_list(const StateCounts& c) {
+using wetgran::RunState;
+
+std::string state_list(StateCounts c) {
   std::string out;
-  const std::pair<const char*, int> items[] = {
-      {"done", c.done}, {"failed", c.failed}, {"cancelled", c.cancelled}, {"queued", c.queued}, {"running", c.running}};
-  for (const auto& [name, n] : items)
-    if (n > 0) append_item(out, ", ", std::to_string(n) + " " + name);
+  for (RunState s : {RunState::Done, RunState::Failed, RunState::Cancelled, RunState::Queued, RunState::Running})
+    if (c[s] > 0) append_item(out, ", ", std::to_string(c[s]) + " " + to_string(s));
   return out;
 }
 
 }  // namespace
 
+int& StateCounts::operator[](RunState s) {
+  switch (s) {
+    case RunState::Queued: return queued;
+    case RunState::Running: return running;
+    case RunState::Done: return done;
+    case RunState::Failed: return failed;
+    case RunState::Cancelled: return cancelled;
+  }
+  return failed;  // not reached: every state has its case
+}
+
 CountsByPhi count_runs(const Api& api, double eps, double L, std::optional<double> phi,
-                       const std::vector<std::string>& states) {
+                       const std::vector<RunState>& states) {
   CountsByPhi out;
   const auto tally = [&](const std::optional<std::string>& state) {
     Query q;
@@ -29,21 +40,11 @@ CountsByPhi count_runs(const Api& api, double eps, double L, std::optional<doubl
     for (const auto& r : api.get_pages("/v1/runs", "runs", q, kMaxCounted)) {
       const auto params = r.value("params", nlohmann::json::object());
       StateCounts& c = out[params.value("phi", 0.0)];
-      const std::string s = r.value("state", std::string());
-      if (s == "done")
-        ++c.done;
-      else if (s == "failed")
-        ++c.failed;
-      else if (s == "cancelled")
-        ++c.cancelled;
-      else if (s == "queued")
-        ++c.queued;
-      else if (s == "running")
-        ++c.running;
+      if (const auto s = wetgran::kRunStateNames.find(r.value("state", std::string()))) ++c[*s];
     }
   };
   if (states.empty()) tally(std::nullopt);
-  for (const auto& s : states) tally(s);
+  for (RunState s : states) tally(std::string(to_string(s)));
   return out;
 }
 

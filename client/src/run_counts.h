@@ -9,19 +9,21 @@
 #include <vector>
 
 #include "api.h"
+#include "wetgran/run_state.h"
 
 namespace wgclient {
 
 struct StateCounts {
   int done = 0, failed = 0, cancelled = 0, queued = 0, running = 0;
   int total() const { return done + failed + cancelled + queued + running; }
+  int& operator[](wetgran::RunState s);  // the count of that state
 };
 
 using CountsByPhi = std::map<double, StateCounts>;
 
 // The shear runs at (eps, L), and at phi when given, in the given states (all states when empty).
 CountsByPhi count_runs(const Api& api, double eps, double L, std::optional<double> phi,
-                       const std::vector<std::string>& states = {});
+                       const std::vector<wetgran::RunState>& states = {});
 
 // Why an analysis at (eps, L[, phi]) has nothing to show, from the counts of every state at (eps, L):
 // "no runs at phi = 0.6 (eps = 0.05, L = 8); the runs at this eps and L are at phi = 0.5 (15 done)", or

@@ -7,8 +7,11 @@
 
 #include "format.h"
 #include "wetgran/parameters/run_parameters.h"
+#include "wetgran/run_state.h"
 
 namespace wgclient {
+
+using wetgran::RunState;
 
 std::optional<double> parse_iso8601(const std::string& text) {
   std::tm tm{};
@@ -34,12 +37,14 @@ Status status_of_run(const nlohmann::json& r) {
   s.progress = number_at(r, "progress").value_or(0);
   s.eta = number_at(r, "eta_seconds");
   s.cpu = number_at(r, "cpu_seconds");
-  s.finished = s.state == "done" || s.state == "failed" || s.state == "cancelled";
-  s.done = s.state == "done";
-  s.failed = s.state == "failed";
-  s.cancelled = s.state == "cancelled";
-  s.queued = s.state == "queued";
-  s.running = s.state == "running";
+  if (const auto state = wetgran::kRunStateNames.find(s.state)) {
+    s.finished = wetgran::has_ended(*state);
+    s.done = *state == RunState::Done;
+    s.failed = *state == RunState::Failed;
+    s.cancelled = *state == RunState::Cancelled;
+    s.queued = *state == RunState::Queued;
+    s.running = *state == RunState::Running;
+  }
   // Handed to Slurm but waiting in its queue: say so rather than "running" at 0 %.
   if (s.running && r.value("executor_state", "") == "pending") {
     const std::string reason = r.value("executor_reason", "");
@@ -59,25 +64,29 @@ Status status_of_sweep(const nlohmann::json& j, double now) {
   s.sweep = true;
   s.id = j.value("id", std::string());
   const auto counts = j.value("counts", nlohmann::json::object());
-  auto count = [&](const char* k) { return counts.contains(k) && counts[k].is_number() ? counts[k].get<int>() : 0; };
-  s.done = count("done");
-  s.failed = count("failed");
-  s.cancelled = count("cancelled");
-  s.queued = count("queued");
-  s.running = count("running");
+  auto count = [&](RunState state) {
+    const char* k = to_string(state);
+    return counts.contains(k) && counts[k].is_number() ? counts[k].get<int>() : 0;
+  };
+  s.done = count(RunState::Done);
+  s.failed = count(RunState::Failed);
+  s.cancelled = count(RunState::Cancelled);
+  s.queued = count(RunState::Queued);
+  s.running = count(RunState::Running);
   s.total = j.value("total", s.done + s.failed + s.cancelled + s.queued + s.running);
   s.finished = s.queued + s.running == 0;
   s.progress = number_at(j, "progress").value_or(s.total > 0 ? static_cast<double>(s.done) / s.total : 1.0);
   s.params = j.value("request", nlohmann::json::object());
   s.record = j;
-  if (s.finished) s.state = s.failed > 0 ? "failed" : (s.cancelled > 0 ? "cancelled" : "done");
-  else s.state = s.running > 0 ? "running" : "queued";
+  const RunState summary = s.finished ? (s.failed > 0 ? RunState::Failed : s.cancelled > 0 ? RunState::Cancelled : RunState::Done)
+                                      : (s.running > 0 ? RunState::Running : RunState::Queued);
+  s.state = to_string(summary);
 
   double cpu = 0, eta_running = 0;
   bool any_cpu = false;
   for (const auto& r : j.value("runs", nlohmann::json::array())) {
     if (auto c = number_at(r, "cpu_seconds")) cpu += *c, any_cpu = true;
-    if (r.value("state", "") == "running") eta_running = std::max(eta_running, number_at(r, "eta_seconds").value_or(0));
+    if (r.value("state", "") == to_string(RunState::Running)) eta_running = std::max(eta_running, number_at(r, "eta_seconds").value_or(0));
   }
   if (any_cpu) s.cpu = cpu;
   if (!s.finished) {

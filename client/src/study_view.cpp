@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "wetgran/study_state.h"
+
 namespace wgclient {
 namespace {
 
@@ -32,7 +34,7 @@ std::string study_progress_line(const nlohmann::json& s) {
          << member(s, "target_err") << ")";
   }
   line << "  cpu " << member(s, "cpu_spent") << " of " << member(s, "budget_cpu_seconds") << " s";
-  if (s.value("state", "") == "running" && s.contains("projected_cpu_to_target") &&
+  if (s.value("state", "") == to_string(wetgran::StudyState::Running) && s.contains("projected_cpu_to_target") &&
       s["projected_cpu_to_target"].is_number())
     line << "  (to target ~" << num(s["projected_cpu_to_target"]) << " s)";
   if (s.contains("runs")) line << "  " << s["runs"].size() << " runs";

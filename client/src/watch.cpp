@@ -5,6 +5,7 @@
 
 #include "progress_bar.h"
 #include "terminal.h"
+#include "wetgran/run_state.h"
 
 namespace wgclient {
 namespace {
@@ -40,7 +41,7 @@ class StallWatch {
     int running = 0;
     for (const auto& s : all) {
       progress += s.progress;
-      running += s.sweep ? s.running : s.state == "running";
+      running += s.sweep ? s.running : s.state == to_string(wetgran::RunState::Running);
     }
     const auto now = std::chrono::steady_clock::now();
     if (!started_ || progress != progress_ || running > 0) {

@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "error_report.h"
 #include "exit_codes.h"
+#include "wetgran/run_state.h"
 
 namespace wgclient {
 namespace {
@@ -21,7 +22,7 @@ int run_cancel(Context& ctx, const CancelOptions& o) {
       if (is_run_id(id)) {
         const auto r = ctx.api.del("/v1/runs/" + id);
         docs.push_back(r);
-        if (!ctx.options.json) ctx.out << id << " " << r.value("state", std::string("cancelled")) << "\n";
+        if (!ctx.options.json) ctx.out << id << " " << r.value("state", std::string(to_string(wetgran::RunState::Cancelled))) << "\n";
         continue;
       }
       const auto r = ctx.api.del("/v1/sweeps/" + percent_encode(id));

@@ -68,13 +68,13 @@ int run_fit(Context& ctx, const AnalysisOptions& o) {
   } else if (format == "csv") {
     write_fit_csv(ctx.out, fits);
   } else if (o.phi) {
-    const auto ended = count_runs(ctx.api, o.eps, o.L, o.phi, {"failed", "cancelled"});
+    const auto ended = count_runs(ctx.api, o.eps, o.L, o.phi, {wetgran::RunState::Failed, wetgran::RunState::Cancelled});
     report::FitReportExtras e = ended.count(*o.phi) ? extras_of(ended.at(*o.phi)) : report::FitReportExtras{};
     e.no_fit_hint = hint;
     report::print_fit_table(ctx.out, fits.front(), e);
   } else {
     std::map<double, report::FitReportExtras> by_phi;
-    for (const auto& [phi, c] : count_runs(ctx.api, o.eps, o.L, std::nullopt, {"failed", "cancelled"}))
+    for (const auto& [phi, c] : count_runs(ctx.api, o.eps, o.L, std::nullopt, {wetgran::RunState::Failed, wetgran::RunState::Cancelled}))
       by_phi[phi] = extras_of(c);
     report::print_fit_summary(ctx.out, *list, by_phi);
   }

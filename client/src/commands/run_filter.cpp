@@ -2,12 +2,13 @@
 
 #include "wetgran/parameters/run_filters.h"
 #include "wetgran/parameters/run_parameters.h"
+#include "wetgran/run_state.h"
 
 namespace wgclient {
 
 void add_run_filter_options(CLI::App& cmd, RunFilter& f, const std::string& state_help) {
   cmd.add_option("--state", f.state, state_help)
-      ->check(CLI::IsMember({"queued", "running", "done", "failed", "cancelled"}));
+      ->check(CLI::IsMember(wetgran::kRunStateNames.names()));
   const wetgran::Parameter& protocol = wetgran::run_parameter("protocol");
   cmd.add_option(protocol.cli_flag(), f.protocol, "only runs of this protocol")->check(CLI::IsMember(protocol.words));
   cmd.add_option("--phi", f.phi, "only runs at this phi");

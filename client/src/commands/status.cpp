@@ -8,6 +8,7 @@
 #include "format.h"
 #include "status_view.h"
 #include "watch.h"
+#include "wetgran/run_state.h"
 
 namespace wgclient {
 namespace {
@@ -24,11 +25,11 @@ constexpr int kMaxListed = 100000;
 // queued runs are summed up in its row).
 std::vector<std::string> active_ids(const Context& ctx) {
   std::vector<std::string> ids, sweeps;
-  for (const auto& r : ctx.api.get_pages("/v1/runs", "runs", Query().add("state", "running"), kMaxListed))
+  for (const auto& r : ctx.api.get_pages("/v1/runs", "runs", Query().add("state", to_string(wetgran::RunState::Running)), kMaxListed))
     ids.push_back(r.value("id", ""));
   for (const auto& s : ctx.api.get_pages("/v1/sweeps", "sweeps", Query(), kMaxListed))
     if (!s.value("finished", true)) sweeps.push_back(s.value("id", ""));
-  for (const auto& r : ctx.api.get_pages("/v1/runs", "runs", Query().add("state", "queued"), kMaxListed)) {
+  for (const auto& r : ctx.api.get_pages("/v1/runs", "runs", Query().add("state", to_string(wetgran::RunState::Queued)), kMaxListed)) {
     bool in_listed_sweep = false;
     for (const auto& s : r.value("sweeps", nlohmann::json::array()))
       in_listed_sweep = in_listed_sweep || std::find(sweeps.begin(), sweeps.end(), s.get<std::string>()) != sweeps.end();

@@ -17,6 +17,7 @@
 #include "study_view.h"
 #include "wetgran/cli/parameter_options.h"
 #include "wetgran/parameters/analysis_options.h"
+#include "wetgran/study_state.h"
 
 namespace wgclient {
 namespace {
@@ -44,8 +45,8 @@ int report(Context& ctx, const nlohmann::json& s) {
     ctx.out << study_progress_line(s) << "\n" << survival_table(s);
     if (!s.value("reason", std::string()).empty()) ctx.out << "  " << s["reason"].get<std::string>() << "\n";
   }
-  const std::string state = s.value("state", std::string());
-  return state == "running" || state == "met" ? kExitOk : kExitFailed;
+  const auto state = wetgran::kStudyStateNames.find(s.value("state", std::string()));
+  return state == wetgran::StudyState::Running || state == wetgran::StudyState::Met ? kExitOk : kExitFailed;
 }
 
 int submit_and_report(Context& ctx, const StudyOptions& o, const nlohmann::json& body);
@@ -73,7 +74,8 @@ int wait_study(Context& ctx, const std::string& id) {
     const std::string line = study_progress_line(s);
     if (line != last && !ctx.options.json) ctx.info(line);
     last = line;
-    if (s.value("state", "running") != "running") return report(ctx, s);
+    const char* running = to_string(wetgran::StudyState::Running);
+    if (s.value("state", running) != running) return report(ctx, s);
     std::this_thread::sleep_for(kStudyWaitPoll);
   }
 }
