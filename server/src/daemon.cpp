@@ -66,31 +66,35 @@ void drain(net::io_context& ioc, std::shared_ptr<net::steady_timer> timer, Sessi
   });
 }
 
-}  // namespace
+// A reason the daemon cannot start: the exit code (docs/exit-codes.md) and the message logged.
+struct Refusal {
+  int exit_code;
+  std::string message;
+};
 
-int run_daemon(const DaemonConfig& config) {
-  Log::set_level(config.log_level);
-  std::signal(SIGPIPE, SIG_IGN);
-
+// The address to listen on, refused without a token unless it is a loopback one or open writes are allowed.
+net::ip::tcp::endpoint checked_endpoint(const DaemonConfig& config) {
   net::ip::tcp::endpoint endpoint;
   try {
     endpoint = parse_listen_address(config.listen);
   } catch (const std::exception& e) {
-    Log::error(e.what());
-    return kExitUsage;
+    throw Refusal{kExitUsage, e.what()};
   }
   if (!config.token) {
-    if (!endpoint.address().is_loopback() && !config.allow_open_writes) {
-      Log::error("refusing to listen on " + config.listen +
-                 " without --token-file: anyone who can reach it could submit and cancel runs. Give --token-file "
-                 "FILE (then POST and DELETE need the bearer token), listen on a loopback address such as "
-                 "127.0.0.1, or pass --allow-open-writes to serve open writes anyway");
-      return kExitUsage;
-    }
+    if (!endpoint.address().is_loopback() && !config.allow_open_writes)
+      throw Refusal{kExitUsage,
+                    "refusing to listen on " + config.listen +
+                        " without --token-file: anyone who can reach it could submit and cancel runs. Give --token-file "
+                        "FILE (then POST and DELETE need the bearer token), listen on a loopback address such as "
+                        "127.0.0.1, or pass --allow-open-writes to serve open writes anyway"};
     Log::warn("writes are open: no --token-file, so anyone who can connect to " + config.listen +
               " may submit and cancel runs");
   }
+  return endpoint;
+}
 
+// The store, opened, with the runs a stopped daemon left running queued again (or failed).
+std::unique_ptr<Store> open_store(const DaemonConfig& config) {
   std::unique_ptr<Store> store;
   try {
     StoreOptions so;
@@ -98,27 +102,26 @@ int run_daemon(const DaemonConfig& config) {
     so.readers = static_cast<int>(std::max(2u, config.http_threads + config.analysis_threads));
     store = std::make_unique<Store>(config.db, so);
   } catch (const StoreError& e) {
-    Log::error(e.what());
-    return kExitStore;
+    throw Refusal{kExitStore, e.what()};
   } catch (const std::exception& e) {
-    Log::error(std::string("cannot open store ") + config.db + ": " + e.what());
-    return kExitStore;
+    throw Refusal{kExitStore, std::string("cannot open store ") + config.db + ": " + e.what()};
   }
   Log::info("store " + config.db + " (schema version " + std::to_string(store->schema_version()) + ")");
   std::pair<int, int> recovered;
   try {
     recovered = store->recover_interrupted();
   } catch (const StoreError& e) {
-    Log::error(std::string("cannot recover interrupted runs: the store cannot be written (") +
-               store_fault_reason(e.kind()) + "): " + e.what());
-    return kExitStore;
+    throw Refusal{kExitStore, std::string("cannot recover interrupted runs: the store cannot be written (") +
+                                  store_fault_reason(e.kind()) + "): " + e.what()};
   }
   const auto [requeued, failed] = recovered;
   if (requeued > 0) Log::info("recovered " + std::to_string(requeued) + " interrupted runs: running -> queued");
   if (failed > 0) Log::warn(std::to_string(failed) + " runs interrupted too often: running -> failed");
+  return store;
+}
 
-  RunQueue queue(*store);
-  std::unique_ptr<Executor> executor;
+// The executor the configuration names, with its folders beside the store unless given.
+std::unique_ptr<Executor> daemon_executor(const DaemonConfig& config, Store& store, RunQueue& queue) {
   try {
     LocalOptions local = config.local;
     if (local.work_dir.empty()) local.work_dir = default_work_dir(config.db);
@@ -126,27 +129,32 @@ int run_daemon(const DaemonConfig& config) {
     SlurmOptions slurm = config.slurm;
     if (slurm.final_checkpoints.empty()) slurm.final_checkpoints = local.final_checkpoints;  // one folder for both
     ExecutorConfig ec{config.executor, config.workers, local, slurm, {}};
-    ec.still_wanted = [st = store.get()](const std::string& id) {
+    ec.still_wanted = [st = &store](const std::string& id) {
       auto run = st->get_run(id);
-      return run && (run->state == RunState::Queued || run->state == RunState::Running);
+      return run && !has_ended(run->state);
     };
-    executor = make_executor(ec, queue);
+    return make_executor(ec, queue);
   } catch (const std::exception& e) {
-    Log::error(e.what());
-    return kExitUsage;
+    throw Refusal{kExitUsage, e.what()};
   }
-  queue.attach(*executor);
-  AdmissionLimits admission = config.admission;
-  if (auto t = executor->max_threads()) admission.max_run_threads = *t;
+}
 
+ApiOptions api_options(const DaemonConfig& config, const AdmissionLimits& admission) {
   ApiOptions ao;
   ao.admission = admission;
   ao.token = config.token;
   ao.web_root = config.web_root;
   ao.max_body_bytes = config.max_body_bytes;
   ao.max_large_responses = config.max_large_responses;
+  return ao;
+}
+
+// Serves the API on `endpoint` until SIGINT or SIGTERM, then stops the listener, the sessions (within the
+// grace period), the analysis pool, the studies and the queue, in that order.
+int serve(const DaemonConfig& config, const net::ip::tcp::endpoint& endpoint, Store& store, RunQueue& queue,
+          const AdmissionLimits& admission) {
   AnalysisPool analysis(config.analysis_threads, config.analysis_queue);
-  Api api(*store, queue, ao, &analysis);
+  Api api(store, queue, api_options(config, admission), &analysis);
   if (api.options().web_root.empty() || !std::filesystem::is_directory(api.options().web_root))
     Log::warn("no web page: web root '" + config.web_root.string() + "' is not a directory");
   else
@@ -175,7 +183,7 @@ int run_daemon(const DaemonConfig& config) {
   }
 
   queue.start();
-  StudyManager studies(*store, queue, admission);
+  StudyManager studies(store, queue, admission);
   studies.start();
   listener->run();
   Log::info("wgserverd listening on http://" + where + " (" + std::to_string(config.workers) + " " +
@@ -204,6 +212,26 @@ int run_daemon(const DaemonConfig& config) {
   queue.shutdown();
   Log::info("shutdown complete");
   return kExitOk;
+}
+
+}  // namespace
+
+int run_daemon(const DaemonConfig& config) {
+  Log::set_level(config.log_level);
+  std::signal(SIGPIPE, SIG_IGN);
+  try {
+    const auto endpoint = checked_endpoint(config);
+    auto store = open_store(config);
+    RunQueue queue(*store);
+    auto executor = daemon_executor(config, *store, queue);
+    queue.attach(*executor);
+    AdmissionLimits admission = config.admission;
+    if (auto t = executor->max_threads()) admission.max_run_threads = *t;
+    return serve(config, endpoint, *store, queue, admission);
+  } catch (const Refusal& r) {
+    Log::error(r.message);
+    return r.exit_code;
+  }
 }
 
 }  // namespace wetgran::server
