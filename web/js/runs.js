@@ -1,6 +1,7 @@
 // Runs of one point and the immutable documents of done runs (result, frame), cached in memory.
 import { get } from './api.js';
 import { esc, isNum } from './format.js';
+import { RUN } from './states.js';
 
 const cache = new Map();
 const MAX_CACHED = 12;
@@ -22,7 +23,7 @@ export function cachedGet(path) {
 // Done runs at (phi, eps, L) that the run selection `sel` ({name: value}, js/selection.js) selects, ordered by
 // shear rate then seed.
 export async function doneRunsAt(s, sel = {}) {
-  const page = await get('runs', { ...sel, phi: s.phi, eps: s.eps, L: s.L, state: 'done', limit: 1000 });
+  const page = await get('runs', { ...sel, phi: s.phi, eps: s.eps, L: s.L, state: RUN.done, limit: 1000 });
   const runs = page.runs || [];
   runs.sort((a, b) => a.params.shear_rate - b.params.shear_rate || a.params.seed - b.params.seed);
   return { runs, more: !!page.next_cursor };

@@ -7,6 +7,7 @@ import { errorBox, emptyStoreHtml, scrollTable } from '../common.js';
 import { naDash } from '../footnotes.js';
 import { esc, fmtDate, fmtDuration, isNum } from '../format.js';
 import { cosineDrive } from '../runs.js';
+import { RUN, runIsOpen, runIsRetryable } from '../states.js';
 
 const PAGE = 100;
 const STATES = ['queued', 'running', 'done', 'failed', 'cancelled'];
@@ -56,8 +57,9 @@ async function fillSweepProgress(el, sweeps) {
 
 function runProgress(r) {
   const p = isNum(r.progress) ? r.progress : 0;
-  const cls = r.state === 'done' ? 'done' : r.state === 'failed' ? 'failed' : r.state === 'cancelled' ? 'cancelled' : 'running';
-  return `${bar([[cls, r.state === 'done' ? 1 : p]])} <span class="num" style="display:inline-block;width:3.5em">${pct(r.state === 'done' ? 1 : p)}</span>`;
+  const done = r.state === RUN.done;
+  const cls = r.state === RUN.done || runIsRetryable(r.state) ? r.state : RUN.running;
+  return `${bar([[cls, done ? 1 : p]])} <span class="num" style="display:inline-block;width:3.5em">${pct(done ? 1 : p)}</span>`;
 }
 
 const list = (v) => (Array.isArray(v) ? (v.length > 6 ? `${v.slice(0, 3).join(', ')}, … (${v.length})` : v.join(', ')) : v ?? '—');
@@ -74,12 +76,12 @@ function sweepSummary(req) {
 
 function pointLinks(p, r) {
   if (protocolOf(p) === 'cosine') {
-    const run = r && r.state === 'done' ? `&run=${r.id}` : '';
+    const run = r && r.state === RUN.done ? `&run=${r.id}` : '';
     return `<a href="#/universality?phi=${p.phi}&eps=${p.eps}&pL=${p.L}${run}" title="critical force of this point and this run's profile">universality</a>`;
   }
   const base = `phi=${p.phi}&eps=${p.eps}&L=${p.L}`;
   let html = `<a href="#/flow?${base}" title="flow curve of this point">flow</a>`;
-  if (r && r.state === 'done') {
+  if (r && r.state === RUN.done) {
     html += ` · <a href="#/bands?${base}&run=${r.id}" title="velocity profiles of this run">profile</a>`;
     html += ` · <a href="#/snapshot?${base}&run=${r.id}" title="final configuration of this run">snapshot</a>`;
   }
@@ -88,9 +90,9 @@ function pointLinks(p, r) {
 
 function actions(r) {
   let html = '';
-  if (r.state === 'queued' || r.state === 'running')
+  if (runIsOpen(r.state))
     html += `<button class="danger" data-action="cancel" data-id="${esc(r.id)}" title="DELETE /v1/runs/${esc(r.id)}">cancel</button>`;
-  if (r.state === 'failed' || r.state === 'cancelled')
+  if (runIsRetryable(r.state))
     html += `<button data-action="retry" data-id="${esc(r.id)}" title="POST /v1/runs/${esc(r.id)}/retry">retry</button>`;
   return html;
 }
@@ -98,11 +100,11 @@ function actions(r) {
 // CPU seconds are known when a run ends; while it runs, the wall time since it started.
 function cpuCell(r) {
   if (isNum(r.cpu_seconds)) return fmtDuration(r.cpu_seconds);
-  if (r.state === 'running' && r.started_at) {
+  if (r.state === RUN.running && r.started_at) {
     const s = (Date.now() - new Date(r.started_at).getTime()) / 1000;
     if (s >= 0) return `<span class="muted" title="wall time since the run started (CPU seconds are reported when it ends)">${fmtDuration(s)} wall</span>`;
   }
-  return naDash(r.state === 'queued' ? 'not started yet' : 'no CPU time reported for this run');
+  return naDash(r.state === RUN.queued ? 'not started yet' : 'no CPU time reported for this run');
 }
 
 // How long a run runs: the strain of a shear run, the time of a cosine run (τ).
@@ -123,7 +125,7 @@ function runRow(r) {
   const p = r.params || {};
   const err = r.error ? `<div class="err-text">${esc(r.error)}</div>` : '';
   // Handed to Slurm but still in its queue (executor_state "pending", with Slurm's reason).
-  const waiting = r.state === 'running' && r.executor_state === 'pending'
+  const waiting = r.state === RUN.running && r.executor_state === 'pending'
     ? ` <span class="muted" title="waiting in the Slurm queue">pending${r.executor_reason ? ` (${esc(r.executor_reason)})` : ''}</span>` : '';
   // A run of several threads takes as many worker slots (docs/server.md, Worker slots).
   const threads = isNum(p.threads) && p.threads > 1
@@ -135,8 +137,8 @@ function runRow(r) {
     <td class="num" data-col="length">${lengthCell(p)}</td><td class="num" data-col="dt">${dtCell(p)}</td>
     <td><span class="state ${esc(r.state)}">${esc(r.state)}</span>${threads}${waiting}${err}</td>
     <td>${runProgress(r)}</td>
-    <td class="num" data-col="eta">${r.state === 'running' ? (isNum(r.eta_seconds) ? fmtDuration(r.eta_seconds) : naDash('no estimate yet: the run has not reported progress'))
-    : r.state === 'queued' ? '<span class="muted">queued</span>' : naDash(`the run has ended (${r.state})`)}</td>
+    <td class="num" data-col="eta">${r.state === RUN.running ? (isNum(r.eta_seconds) ? fmtDuration(r.eta_seconds) : naDash('no estimate yet: the run has not reported progress'))
+    : r.state === RUN.queued ? '<span class="muted">queued</span>' : naDash(`the run has ended (${r.state})`)}</td>
     <td class="num">${cpuCell(r)}</td>
     <td class="num">${fmtDate(r.finished_at || r.started_at || r.created_at)}</td>
     <td>${pointLinks(p, r)}</td>

@@ -8,6 +8,7 @@ import { errorBox, scrollTable } from '../common.js';
 import { esc, fmt, fmtDuration, fmtPM, isNum } from '../format.js';
 import { makePlot } from '../plots.js';
 import { criticalStudyHtml, drawCriticalStudy } from './critical_study.js';
+import { STUDY } from '../states.js';
 
 const LIST_LIMIT = 100;      // studies listed (the first page of GET /v1/studies)
 const LAST_DECISIONS = 6;    // decisions shown, newest first
@@ -57,7 +58,7 @@ export async function renderStudies(el, ctx) {
     el.innerHTML = html + errorBox(e, `study ${chosen.id}`);
     return;
   }
-  shownRunning = s.state === 'running';
+  shownRunning = s.state === STUDY.running;
   const links = () => el.querySelectorAll('a[data-study]').forEach((a) => a.addEventListener('click', (ev) => {
     ev.preventDefault();
     ctx.navigate({ study: a.dataset.study });
