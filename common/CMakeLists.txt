@@ -38,7 +38,7 @@ endif()
 
 # The analysis layer (fits, filter, theory), on result JSON.
 file(GLOB WETGRAN_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cpp)
-add_library(wetgran_analysis STATIC ${WETGRAN_ANALYSIS_SOURCES})
+add_library(wetgran_analysis STATIC ${WETGRAN_ANALYSIS_SOURCES} src/support/document.cpp)
 target_include_directories(wetgran_analysis PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_analysis PUBLIC wetgran_engine nlohmann_json::nlohmann_json Eigen3::Eigen
                       PRIVATE Boost::headers wetgran_warnings)

@@ -12,6 +12,8 @@ target_link_libraries(test_analysis PRIVATE wetgran_analysis wetgran_report wetg
 gtest_discover_tests(test_analysis TEST_PREFIX "analysis." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # The fixed documents and reports of test_documents.cpp.
 target_compile_definitions(test_analysis PRIVATE WETGRAN_ANALYSIS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# The stored example documents of test_document_tables.cpp, with the inputs they were computed from.
+target_compile_definitions(test_analysis PRIVATE WETGRAN_ANALYSIS_DOCUMENTS="${CMAKE_CURRENT_SOURCE_DIR}/documents")
 
 # `wgsim fit --critical / --universality` as a user runs it: the real wgsim binary as a child process.
 add_executable(test_wgsim_critical test_wgsim_critical.cpp)

@@ -7,17 +7,13 @@
 #include <cstdint>
 #include <tuple>
 
-#include "analysis/json_out.h"
-#include "analysis/json_read.h"
 #include "analysis/text.h"
 #include "wetgran/units.h"
 
 namespace wetgran::analysis {
 
-using json_out::num;
 using nlohmann::json;
 using text::number;
-namespace jr = json_read;
 
 namespace {
 
@@ -154,12 +150,6 @@ std::vector<Bucket> held_buckets(std::span<const CosineDigest> runs, const std::
     if (d.ok() && d.held_after_flowing_start() && (!seed || d.seed == *seed)) add_to(held, d.force_amplitude, &d);
   sort_buckets(held);
   return held;
-}
-
-json strings_json(const std::vector<std::string>& v) {
-  json out = json::array();
-  for (const auto& s : v) out.push_back(s);
-  return out;
 }
 
 }  // namespace
@@ -364,134 +354,123 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
 
 namespace {
 
-// The numbers of the document's top level and of `sustained`, in the order they are written: the one list
-// to_json and critical_force_from_json share. `required`: a number, never null.
-struct NumberField {
-  const char* name;
-  double CriticalForce::*member;
-  bool required = false;
-};
-const NumberField kNumbers[] = {
-    {"phi", &CriticalForce::phi, true},   {"eps", &CriticalForce::eps, true},
-    {"L", &CriticalForce::L, true},       {"F_c", &CriticalForce::F_c},
-    {"F_c_err", &CriticalForce::F_c_err}, {"F_c_ramp", &CriticalForce::F_c_ramp},
-    {"F_c_ramp_err", &CriticalForce::F_c_ramp_err}, {"F_c_ramp_rate", &CriticalForce::F_c_ramp_rate},
-    {"nu_cosine", &CriticalForce::nu_cosine}, {"nu_cosine_err", &CriticalForce::nu_cosine_err},
-    {"nu_theory", &CriticalForce::nu_theory}, {"nu_theory_err", &CriticalForce::nu_theory_err},
-    {"nu_shear", &CriticalForce::nu_shear},   {"nu_shear_err", &CriticalForce::nu_shear_err},
-    {"ratio", &CriticalForce::ratio},         {"ratio_err", &CriticalForce::ratio_err},
-};
-struct SustainedField {
-  const char* name;
-  double SustainedForce::*member;
-};
-const SustainedField kSustainedNumbers[] = {
-    {"F_low", &SustainedForce::F_low},         {"F_high", &SustainedForce::F_high},
-    {"nu_low", &SustainedForce::nu_low},       {"nu_high", &SustainedForce::nu_high},
-    {"F_c", &SustainedForce::F_c},             {"F_c_err", &SustainedForce::F_c_err},
-    {"half_width", &SustainedForce::half_width}, {"seed_err", &SustainedForce::seed_err},
-    {"half_width_mean", &SustainedForce::half_width_mean},
-};
-const std::pair<const char*, int CriticalForceRunCounts::*> kRunCounts[] = {
-    {"total", &CriticalForceRunCounts::total}, {"ok", &CriticalForceRunCounts::ok},
-    {"failed", &CriticalForceRunCounts::failed}, {"ramp", &CriticalForceRunCounts::ramp},
-    {"fixed_force", &CriticalForceRunCounts::fixed_force}, {"unused", &CriticalForceRunCounts::unused},
-};
+using document::field;
+using document::Null;
+
+// Units of the document's numbers (the units map the document carries says the same).
+const std::string kForce = units::kForceUnit;
+const std::string kVelocity = std::string(units::kLengthUnit) + "/" + units::kTimeUnit;
 
 }  // namespace
 
-json to_json(const CriticalForce& c) {
-  json ramps = json::array();
-  for (const auto& r : c.ramps)
-    ramps.push_back({{"rate", num(r.rate)},
-                     {"F_c", num(r.F_c)},
-                     {"F_c_err", num(r.F_c_err)},
-                     {"runs", r.runs},
-                     {"arrested", r.arrested},
-                     {"never_flowed", r.never_flowed},
-                     {"not_arrested", r.not_arrested},
-                     {"arrested_in_hold", r.arrested_in_hold}});
-  json fixed = json::array();
-  for (const auto& f : c.fixed_force)
-    fixed.push_back({{"start", f.start},
-                     {"force", num(f.force)},
-                     {"runs", f.runs},
-                     {"arrested", f.arrested},
-                     {"V_mean", num(f.V_mean)},
-                     {"V_mean_err", num(f.V_mean_err)}});
-  json doc;
-  doc["schema_version"] = kCriticalForceSchemaVersion;
-  doc["kind"] = kCriticalForceKind;
-  doc["units"] = c.units;
-  doc["reading"] = c.reading;
-  for (const auto& f : kNumbers) doc[f.name] = num(c.*f.member);
-  doc["runs_used"] = c.runs_used;
-  json counts;
-  for (const auto& [name, member] : kRunCounts) counts[name] = c.runs.*member;
-  doc["runs"] = std::move(counts);
-  doc["run_ids"] = strings_json(c.run_ids);
-  doc["ramps"] = std::move(ramps);
-  doc["fixed_force"] = std::move(fixed);
-  json sustained;
-  for (const auto& f : kSustainedNumbers) sustained[f.name] = num(c.sustained.*f.member);
-  sustained["seeds"] = c.sustained.seeds;
-  sustained["runs"] = c.sustained.runs;
-  sustained["run_ids"] = strings_json(c.sustained.run_ids);
-  doc["sustained"] = std::move(sustained);
-  doc["warnings"] = strings_json(c.warnings);
-  return doc;
+const document::Table<RampEntry>& document_table(document::Tag<RampEntry>) {
+  static const document::Table<RampEntry> t{
+      "",
+      "the decreasing-ramp runs of one ramp rate",
+      {field("rate", &RampEntry::rate, rate_unit(), "(force_start - force_amplitude) / ramp_time"),
+       field("F_c", &RampEntry::F_c, kForce, "mean arrest_force of the arrested runs", Null::Allowed),
+       field("F_c_err", &RampEntry::F_c_err, kForce, "its standard error across them", Null::Allowed),
+       field("runs", &RampEntry::runs, "", "ok runs at this rate"),
+       field("arrested", &RampEntry::arrested, "", "arrested after flowing, during the ramp: averaged"),
+       field("never_flowed", &RampEntry::never_flowed, "", "arrested at t_a = 0"),
+       field("not_arrested", &RampEntry::not_arrested, "", "still flowing at the end of the run"),
+       field("arrested_in_hold", &RampEntry::arrested_in_hold, "",
+             "arrested after the ramp, in the hold at force_amplitude: not averaged")}};
+  return t;
 }
 
-CriticalForce critical_force_from_json(const json& j) {
-  const std::string top;
-  jr::expect_integer(j, "schema_version", top, kCriticalForceSchemaVersion);
-  jr::expect_string(j, "kind", top, kCriticalForceKind);
-  CriticalForce c;
-  const json& units = jr::object(j, "units", top);
-  for (const auto& [k, v] : units.items()) c.units[k] = jr::string(units, k, "units");
-  c.reading = jr::string(j, "reading", top);
-  if (c.reading != kReadingSustained && c.reading != kReadingRamp && c.reading != kReadingNone)
-    throw ValidationError("reading", "must be \"sustained\", \"ramp\" or \"none\", got \"" + c.reading + "\"",
-                          "\"sustained\", \"ramp\", \"none\"");
-  for (const auto& f : kNumbers)
-    c.*f.member = f.required ? jr::number(j, f.name, top) : jr::number_or_null(j, f.name, top);
-  c.runs_used = jr::integer<int>(j, "runs_used", top);
-  const json& runs = jr::object(j, "runs", top);
-  for (const auto& [name, member] : kRunCounts) c.runs.*member = jr::integer<int>(runs, name, "runs");
-  c.run_ids = jr::strings(j, "run_ids", top);
-  const json& ramps = jr::array(j, "ramps", top);
-  for (std::size_t i = 0; i < ramps.size(); ++i) {
-    const std::string at = jr::at(top, "ramps", i);
-    RampEntry r;
-    r.rate = jr::number(ramps[i], "rate", at);
-    r.F_c = jr::number_or_null(ramps[i], "F_c", at);
-    r.F_c_err = jr::number_or_null(ramps[i], "F_c_err", at);
-    r.runs = jr::integer<int>(ramps[i], "runs", at);
-    r.arrested = jr::integer<int>(ramps[i], "arrested", at);
-    r.never_flowed = jr::integer<int>(ramps[i], "never_flowed", at);
-    r.not_arrested = jr::integer<int>(ramps[i], "not_arrested", at);
-    r.arrested_in_hold = jr::integer<int>(ramps[i], "arrested_in_hold", at);
-    c.ramps.push_back(r);
-  }
-  const json& fixed = jr::array(j, "fixed_force", top);
-  for (std::size_t i = 0; i < fixed.size(); ++i) {
-    const std::string at = jr::at(top, "fixed_force", i);
-    FixedForceEntry f;
-    f.start = jr::string(fixed[i], "start", at);
-    f.force = jr::number(fixed[i], "force", at);
-    f.runs = jr::integer<int>(fixed[i], "runs", at);
-    f.arrested = jr::integer<int>(fixed[i], "arrested", at);
-    f.V_mean = jr::number_or_null(fixed[i], "V_mean", at);
-    f.V_mean_err = jr::number_or_null(fixed[i], "V_mean_err", at);
-    c.fixed_force.push_back(f);
-  }
-  const json& sustained = jr::object(j, "sustained", top);
-  for (const auto& f : kSustainedNumbers) c.sustained.*f.member = jr::number_or_null(sustained, f.name, "sustained");
-  c.sustained.seeds = jr::integer<int>(sustained, "seeds", "sustained");
-  c.sustained.runs = jr::integer<int>(sustained, "runs", "sustained");
-  c.sustained.run_ids = jr::strings(sustained, "run_ids", "sustained");
-  c.warnings = jr::strings(j, "warnings", top);
-  return c;
+const document::Table<FixedForceEntry>& document_table(document::Tag<FixedForceEntry>) {
+  static const document::Table<FixedForceEntry> t{
+      "",
+      "the runs at one fixed force from one start",
+      {document::choice("start", &FixedForceEntry::start, {"rest", "ramp"},
+                        "rest: the force from t = 0 on a packing at rest; ramp: held after a ramp from force_start"),
+       field("force", &FixedForceEntry::force, kForce, "force_amplitude"),
+       field("runs", &FixedForceEntry::runs, "", "ok runs at this force"),
+       field("arrested", &FixedForceEntry::arrested, "", "of them, arrested (at any t_a)"),
+       field("V_mean", &FixedForceEntry::V_mean, kVelocity, "mean over the runs of summary.V_mean", Null::Allowed),
+       field("V_mean_err", &FixedForceEntry::V_mean_err, kVelocity, "its standard error", Null::Allowed)}};
+  return t;
 }
+
+const document::Table<SustainedForce>& document_table(document::Tag<SustainedForce>) {
+  static const document::Table<SustainedForce> t{
+      "",
+      "the sustained reading from the runs held after a flowing start; null numbers where no held run gives them",
+      {field("F_low", &SustainedForce::F_low, kForce, "largest held force at which a run arrested", Null::Allowed),
+       field("F_high", &SustainedForce::F_high, kForce, "smallest held force above F_low at which every run kept flowing",
+             Null::Allowed),
+       field("nu_low", &SustainedForce::nu_low, units::kRuptureRateUnit, "F_low L / (8 eps)", Null::Allowed),
+       field("nu_high", &SustainedForce::nu_high, units::kRuptureRateUnit, "F_high L / (8 eps)", Null::Allowed),
+       field("F_c", &SustainedForce::F_c, kForce, "(F_low + F_high) / 2", Null::Allowed),
+       field("F_c_err", &SustainedForce::F_c_err, kForce,
+             "sqrt(seed_err^2 + half_width_mean^2), or half_width with fewer than 2 seeds", Null::Allowed),
+       field("half_width", &SustainedForce::half_width, kForce, "(F_high - F_low) / 2", Null::Allowed),
+       field("seeds", &SustainedForce::seeds, "", "seeds whose own held runs bracket F_c"),
+       field("seed_err", &SustainedForce::seed_err, kForce, "t-scaled standard error of their midpoints",
+             Null::Allowed),
+       field("half_width_mean", &SustainedForce::half_width_mean, kForce, "mean half-width of their brackets",
+             Null::Allowed),
+       field("runs", &SustainedForce::runs, "", "held runs from a flowing start (ok)"),
+       field("run_ids", &SustainedForce::run_ids, "", "their ids")}};
+  return t;
+}
+
+const document::Table<CriticalForceRunCounts>& document_table(document::Tag<CriticalForceRunCounts>) {
+  using C = CriticalForceRunCounts;
+  static const document::Table<C> t{"",
+                                    "the cosine runs given, by what they were used for",
+                                    {field("total", &C::total, "", "digests given"),
+                                     field("ok", &C::ok, "", "status ok"),
+                                     field("failed", &C::failed, "", "not ok"),
+                                     field("ramp", &C::ramp, "", "ok decreasing-ramp runs"),
+                                     field("fixed_force", &C::fixed_force, "", "ok fixed-force and held runs"),
+                                     field("unused", &C::unused, "", "ok ramps that neither decrease nor hold")}};
+  return t;
+}
+
+const document::Table<CriticalForce>& document_table(document::Tag<CriticalForce>) {
+  using C = CriticalForce;
+  const std::string nu = units::kRuptureRateUnit;
+  static const document::Table<C> t{
+      "CriticalForce",
+      "critical-force document (docs/analysis.md): null numbers are undefined",
+      {document::constant<C>("schema_version", kCriticalForceSchemaVersion, "version of this document's form"),
+       document::constant<C>("kind", kCriticalForceKind, "the document's kind"),
+       field("units", &C::units, "", "kind of number -> its unit"),
+       document::choice("reading", &C::reading, {kReadingSustained, kReadingRamp, kReadingNone},
+                        "where F_c comes from: sustained (held runs bracket it; fitted for B), ramp (the slowest "
+                        "decreasing ramp: a quick estimate, not fitted), none (F_c null)"),
+       field("phi", &C::phi, "", "target packing fraction of the point"),
+       field("eps", &C::eps, units::kEnergyUnit, "rupture energy of the point"),
+       field("L", &C::L, units::kLengthUnit, "box size of the point"),
+       field("F_c", &C::F_c, kForce, "critical force per disk: sustained.F_c, or F_c_ramp when reading is ramp",
+             Null::Allowed),
+       field("F_c_err", &C::F_c_err, kForce, "its error", Null::Allowed),
+       field("F_c_ramp", &C::F_c_ramp, kForce, "the slowest ramp rate's mean arrest force: a quick estimate",
+             Null::Allowed),
+       field("F_c_ramp_err", &C::F_c_ramp_err, kForce, "standard error of F_c_ramp across its runs", Null::Allowed),
+       field("F_c_ramp_rate", &C::F_c_ramp_rate, rate_unit(), "the ramp rate of F_c_ramp", Null::Allowed),
+       field("nu_cosine", &C::nu_cosine, nu, "F_c L / (8 eps)", Null::Allowed),
+       field("nu_cosine_err", &C::nu_cosine_err, nu, "its error", Null::Allowed),
+       field("nu_theory", &C::nu_theory, nu, "the theory at the target phi", Null::Allowed),
+       field("nu_theory_err", &C::nu_theory_err, nu, "B's uncertainty propagated (systematic)", Null::Allowed),
+       field("nu_shear", &C::nu_shear, nu, "the shear fit's theory.nu_measured at the point", Null::Allowed),
+       field("nu_shear_err", &C::nu_shear_err, nu, "its error", Null::Allowed),
+       field("ratio", &C::ratio, "", "nu_cosine / nu_shear", Null::Allowed),
+       field("ratio_err", &C::ratio_err, "", "its propagated error", Null::Allowed),
+       field("runs_used", &C::runs_used, "", "runs of the reading"),
+       field("runs", &C::runs, "", "the cosine runs given, by use"),
+       field("run_ids", &C::run_ids, "", "ids of the runs of the reading"),
+       field("ramps", &C::ramps, "", "per ramp rate, slowest first"),
+       field("fixed_force", &C::fixed_force, "", "per start (rest, then ramp) and fixed force, smallest first"),
+       field("sustained", &C::sustained, "", "the sustained reading"),
+       field("warnings", &C::warnings, "", "sentences on what was left out or is uncertain")}};
+  return t;
+}
+
+json to_json(const CriticalForce& c) { return document::write(c); }
+
+CriticalForce critical_force_from_json(const json& j) { return document::read<CriticalForce>(j); }
 
 }  // namespace wetgran::analysis

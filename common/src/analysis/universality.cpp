@@ -5,16 +5,13 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
-#include "analysis/json_out.h"
-#include "analysis/json_read.h"
 #include "analysis/text.h"
+#include "wetgran/units.h"
 
 namespace wetgran::analysis {
 
-using json_out::num;
 using nlohmann::json;
 using text::number;
-namespace jr = json_read;
 
 namespace {
 
@@ -107,59 +104,36 @@ Universality universality(std::span<const CriticalForce> points, std::optional<d
   return u;
 }
 
-json to_json(const Universality& u) {
-  json points = json::array();
-  for (const auto& c : u.points) points.push_back(to_json(c));
-  json warnings = json::array();
-  for (const auto& w : u.warnings) warnings.push_back(w);
-  json doc;
-  doc["schema_version"] = kUniversalitySchemaVersion;
-  doc["kind"] = kUniversalityKind;
-  doc["model"] = u.model;
-  doc["L"] = u.L ? num(*u.L) : json(nullptr);
-  doc["phi_rcp"] = num(u.phi_rcp);
-  doc["points"] = std::move(points);
-  doc["B"] = num(u.B);
-  doc["B_err"] = num(u.B_err);
-  doc["B_err_scaled"] = num(u.B_err_scaled);
-  doc["B_err_shown"] = u.B_err_shown;
-  doc["chi2"] = num(u.chi2);
-  doc["chi2_dof"] = num(u.chi2_dof);
-  doc["points_used"] = u.points_used;
-  doc["B_paper"] = num(u.B_paper);
-  doc["B_paper_err"] = num(u.B_paper_err);
-  doc["warnings"] = std::move(warnings);
-  return doc;
+const document::Table<Universality>& document_table(document::Tag<Universality>) {
+  using document::field;
+  using document::Null;
+  using U = Universality;
+  const std::string nu = units::kRuptureRateUnit;
+  static const document::Table<U> t{
+      "Universality",
+      "universality document (docs/analysis.md): the fit of B in nu_cosine = B g(phi, eps)",
+      {document::constant<U>("schema_version", kUniversalitySchemaVersion, "version of this document's form"),
+       document::constant<U>("kind", kUniversalityKind, "the document's kind"),
+       field("model", &U::model, "", "what was fitted"),
+       field("L", &U::L, units::kLengthUnit, "the box size the points were taken at; null: all sizes", Null::Allowed),
+       field("phi_rcp", &U::phi_rcp, "", "phi_rcp of g"),
+       field("points", &U::points, "", "the critical forces of every point with an F_c (any reading), by L, eps, phi"),
+       field("B", &U::B, "", "the fitted prefactor; null without a point to fit", Null::Allowed),
+       field("B_err", &U::B_err, "", "statistical error of B (not rescaled)", Null::Allowed),
+       field("B_err_scaled", &U::B_err_scaled, "",
+             "B_err sqrt(chi2_dof) when chi2_dof > 1, else B_err: the error the CLI and the page show", Null::Allowed),
+       document::choice("B_err_shown", &U::B_err_shown, {kBErrStatistical, kBErrScaled}, "which error B_err_scaled is"),
+       field("chi2", &U::chi2, "", "weighted residual sum", Null::Allowed),
+       field("chi2_dof", &U::chi2_dof, "", "chi2 / (points_used - 1); null with one point", Null::Allowed),
+       field("points_used", &U::points_used, "", "sustained points fitted"),
+       field("B_paper", &U::B_paper, "", "the paper's B"),
+       field("B_paper_err", &U::B_paper_err, "", "its error"),
+       field("warnings", &U::warnings, "", "points left out of the fit and why; several L; too few points")}};
+  return t;
 }
 
-Universality universality_from_json(const json& j) {
-  const std::string top;
-  jr::expect_integer(j, "schema_version", top, kUniversalitySchemaVersion);
-  jr::expect_string(j, "kind", top, kUniversalityKind);
-  Universality u;
-  u.model = jr::string(j, "model", top);
-  if (!jr::member(j, "L", top).is_null()) u.L = jr::number(j, "L", top);
-  u.phi_rcp = jr::number(j, "phi_rcp", top);
-  const json& points = jr::array(j, "points", top);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    try {
-      u.points.push_back(critical_force_from_json(points[i]));
-    } catch (const ValidationError& e) {
-      const std::string at = jr::at(top, "points", i);
-      throw ValidationError(e.field() == "(document)" ? at : at + "." + e.field(), e.detail(), e.allowed());
-    }
-  }
-  u.B = jr::number_or_null(j, "B", top);
-  u.B_err = jr::number_or_null(j, "B_err", top);
-  u.B_err_scaled = jr::number_or_null(j, "B_err_scaled", top);
-  u.B_err_shown = jr::string(j, "B_err_shown", top);
-  u.chi2 = jr::number_or_null(j, "chi2", top);
-  u.chi2_dof = jr::number_or_null(j, "chi2_dof", top);
-  u.points_used = jr::integer<int>(j, "points_used", top);
-  u.B_paper = jr::number(j, "B_paper", top);
-  u.B_paper_err = jr::number(j, "B_paper_err", top);
-  u.warnings = jr::strings(j, "warnings", top);
-  return u;
-}
+json to_json(const Universality& u) { return document::write(u); }
+
+Universality universality_from_json(const json& j) { return document::read<Universality>(j); }
 
 }  // namespace wetgran::analysis

@@ -1,7 +1,7 @@
 // CriticalForce: the critical force of the cosine protocol at one (phi, eps, L) as a value (wgsim fit
 // --critical, GET /v1/critical-forces), described field by field in docs/analysis.md; critical_force
-// computes it from the CosineDigests of the point, to_json writes the document and critical_force_from_json
-// reads it back. F_c is the sustained reading (sustained_force: runs held at a fixed force after a flowing
+// computes it from the CosineDigests of the point; to_json and critical_force_from_json write and read the
+// document through its tables (document_table below). F_c is the sustained reading (sustained_force: runs held at a fixed force after a flowing
 // start) where held runs bracket it, else the ramp reading (the slowest decreasing ramp) as a quick
 // estimate; `reading` says which. The rules are in critical_force.cpp and docs/analysis.md. Units: forces
 // per disk in the force unit (the capillary force, units.h; written F_cap on screen), ramp rates in that
@@ -22,6 +22,7 @@
 #include "wetgran/analysis/cosine_digest.h"
 #include "wetgran/analysis/fit.h"
 #include "wetgran/analysis/theory.h"
+#include "wetgran/support/document.h"
 
 namespace wetgran::analysis {
 
@@ -136,6 +137,13 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
                              const TheoryParams& theory = {});
 
 using CosinePointGroup = PointGroupOf<CosineDigest>;
+
+// The document's tables (wetgran/support/document.h): every field once, with its unit and meaning.
+const document::Table<RampEntry>& document_table(document::Tag<RampEntry>);
+const document::Table<FixedForceEntry>& document_table(document::Tag<FixedForceEntry>);
+const document::Table<SustainedForce>& document_table(document::Tag<SustainedForce>);
+const document::Table<CriticalForceRunCounts>& document_table(document::Tag<CriticalForceRunCounts>);
+const document::Table<CriticalForce>& document_table(document::Tag<CriticalForce>);
 
 nlohmann::json to_json(const CriticalForce& c);
 // Reads a critical-force document; throws wetgran::ValidationError naming the JSON path of a missing or

@@ -44,6 +44,9 @@ struct Universality {
 Universality universality(std::span<const CriticalForce> points, std::optional<double> L = std::nullopt,
                           const TheoryParams& theory = {});
 
+// The document's table (wetgran/support/document.h).
+const document::Table<Universality>& document_table(document::Tag<Universality>);
+
 nlohmann::json to_json(const Universality& u);
 // Reads a universality document; throws wetgran::ValidationError naming the JSON path of a malformed field.
 Universality universality_from_json(const nlohmann::json& j);

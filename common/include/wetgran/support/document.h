@@ -1,0 +1,254 @@
+// A document that leaves the analysis (a critical force, a universality fit, ...) described once: a table of
+// fields per struct, each with its JSON name, the member it holds, its unit and its meaning. From the table
+// come the document's JSON writer (write), its reader (read: errors name the JSON path of the field, e.g.
+// "points[3].F_c: must be a number or null") and its JSON Schema (json_schema, the OpenAPI component).
+//
+// A struct T has a table when a function `const document::Table<T>& document_table(document::Tag<T>)` is
+// declared in T's namespace (found by argument-dependent lookup); members that are such structs, or vectors
+// of them, are nested documents.
+//
+// Numbers: a double is written as null when it is not finite. Null::Never reads only a number back (a
+// field that is always defined); Null::Allowed reads null back as NaN. An std::optional<double> is written
+// as null when empty (Null::Allowed) or left out (Null::Omit), and read back the same way.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace wetgran::document {
+
+using Json = nlohmann::json;
+
+template <class T>
+struct Tag {};
+
+// Whether a field may be null (Allowed), must hold a value (Never), or is left out when it has none (Omit).
+enum class Null { Never, Allowed, Omit };
+
+template <class T>
+struct Field {
+  std::string name;
+  std::string unit;  // units.h names; empty for a dimensionless number, a name or a nested document
+  std::string meaning;
+  Null null = Null::Never;
+  std::function<Json()> schema;                               // the value's JSON Schema, without description
+  std::function<std::optional<Json>(const T&)> write;         // empty: the field is left out
+  std::function<void(T&, const Json& parent, const std::string& path)> read;  // parent: the document object
+};
+
+template <class T>
+struct Table {
+  std::string component;    // the OpenAPI component name (nested fields refer to it); empty: written inline
+  std::string description;  // one line
+  std::vector<Field<T>> fields;
+};
+
+template <class T>
+concept Documented = requires { document_table(Tag<T>{}); };
+
+template <class T>
+const Table<T>& table_of() {
+  return document_table(Tag<T>{});
+}
+
+// The reading primitives: errors name join(path, key) and what was expected.
+namespace detail {
+std::string join(const std::string& path, const std::string& key);
+std::string at(const std::string& path, const std::string& key, std::size_t i);
+bool has(const Json& parent, const std::string& key, const std::string& path);  // throws unless an object
+const Json& member(const Json& parent, const std::string& key, const std::string& path);
+const Json& object(const Json& parent, const std::string& key, const std::string& path);
+const Json& array(const Json& parent, const std::string& key, const std::string& path);
+const Json& element_object(const Json& array, std::size_t i, const std::string& where);
+double number(const Json& parent, const std::string& key, const std::string& path, Null null);
+std::int64_t integer(const Json& parent, const std::string& key, const std::string& path);
+std::uint64_t unsigned_integer(const Json& parent, const std::string& key, const std::string& path);
+bool boolean(const Json& parent, const std::string& key, const std::string& path);
+std::string string(const Json& parent, const std::string& key, const std::string& path);
+std::string choice(const Json& parent, const std::string& key, const std::string& path,
+                   const std::vector<std::string>& words);
+std::vector<std::string> strings(const Json& parent, const std::string& key, const std::string& path);
+std::map<std::string, std::string> string_map(const Json& parent, const std::string& key, const std::string& path);
+void expect(const Json& parent, const std::string& key, const std::string& path, const Json& value);
+Json number_json(double v);  // null when not finite
+Json nullable(Json schema);  // {"type": [t, "null"]}
+Json describe(Json schema, const std::string& meaning, const std::string& unit);
+Json words_schema(const std::vector<std::string>& words);
+template <class>
+inline constexpr bool kAlwaysFalse = false;
+template <class M>
+struct IsVector : std::false_type {};
+template <class E>
+struct IsVector<std::vector<E>> : std::true_type {
+  using Element = E;
+};
+}  // namespace detail
+
+template <Documented T>
+Json write(const T& value);
+template <Documented T>
+T read(const Json& j, const std::string& path = "");
+template <Documented T>
+Json json_schema();
+
+// A nested document's schema: a $ref to its component, or the schema itself.
+template <Documented U>
+Json schema_or_ref() {
+  const Table<U>& t = table_of<U>();
+  if (!t.component.empty()) return {{"$ref", "#/components/schemas/" + t.component}};
+  return json_schema<U>();
+}
+
+// The field `name` held in `member`. The member's type says how it is written, read and described.
+template <class T, class M>
+Field<T> field(std::string name, M T::*member, std::string unit, std::string meaning, Null null = Null::Never) {
+  Field<T> f{std::move(name), std::move(unit), std::move(meaning), null, {}, {}, {}};
+  const std::string key = f.name;
+  if constexpr (std::is_same_v<M, double>) {
+    f.schema = [null] { return null == Null::Never ? Json{{"type", "number"}} : detail::nullable({{"type", "number"}}); };
+    f.write = [member](const T& v) -> std::optional<Json> { return detail::number_json(v.*member); };
+    f.read = [member, key, null](T& v, const Json& j, const std::string& path) {
+      v.*member = detail::number(j, key, path, null);
+    };
+  } else if constexpr (std::is_same_v<M, std::optional<double>>) {
+    f.schema = [] { return detail::nullable({{"type", "number"}}); };
+    f.write = [member, null](const T& v) -> std::optional<Json> {
+      if (!(v.*member)) return null == Null::Omit ? std::nullopt : std::optional<Json>(Json(nullptr));
+      return detail::number_json(*(v.*member));
+    };
+    f.read = [member, key, null](T& v, const Json& j, const std::string& path) {
+      if (null == Null::Omit && !detail::has(j, key, path)) return;
+      if (detail::member(j, key, path).is_null()) return;
+      v.*member = detail::number(j, key, path, Null::Never);
+    };
+  } else if constexpr (std::is_same_v<M, bool>) {
+    f.schema = [] { return Json{{"type", "boolean"}}; };
+    f.write = [member](const T& v) -> std::optional<Json> { return Json(v.*member); };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) { v.*member = detail::boolean(j, key, path); };
+  } else if constexpr (std::is_integral_v<M>) {
+    f.schema = [] { return Json{{"type", "integer"}}; };
+    f.write = [member](const T& v) -> std::optional<Json> { return Json(v.*member); };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) {
+      if constexpr (std::is_unsigned_v<M>)
+        v.*member = static_cast<M>(detail::unsigned_integer(j, key, path));
+      else
+        v.*member = static_cast<M>(detail::integer(j, key, path));
+    };
+  } else if constexpr (std::is_same_v<M, std::string>) {
+    f.schema = [] { return Json{{"type", "string"}}; };
+    f.write = [member](const T& v) -> std::optional<Json> { return Json(v.*member); };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) { v.*member = detail::string(j, key, path); };
+  } else if constexpr (std::is_same_v<M, std::optional<std::string>>) {
+    f.schema = [] { return Json{{"type", "string"}}; };
+    f.write = [member](const T& v) -> std::optional<Json> {
+      return v.*member ? std::optional<Json>(Json(*(v.*member))) : std::nullopt;
+    };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) {
+      if (detail::has(j, key, path)) v.*member = detail::string(j, key, path);
+    };
+    f.null = Null::Omit;
+  } else if constexpr (std::is_same_v<M, std::vector<std::string>>) {
+    f.schema = [] { return Json{{"type", "array"}, {"items", {{"type", "string"}}}}; };
+    f.write = [member](const T& v) -> std::optional<Json> {
+      Json out = Json::array();
+      for (const auto& s : v.*member) out.push_back(s);
+      return out;
+    };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) { v.*member = detail::strings(j, key, path); };
+  } else if constexpr (std::is_same_v<M, std::map<std::string, std::string>>) {
+    f.schema = [] { return Json{{"type", "object"}, {"additionalProperties", {{"type", "string"}}}}; };
+    f.write = [member](const T& v) -> std::optional<Json> { return Json(v.*member); };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) {
+      v.*member = detail::string_map(j, key, path);
+    };
+  } else if constexpr (Documented<M>) {
+    f.schema = [] { return schema_or_ref<M>(); };
+    f.write = [member](const T& v) -> std::optional<Json> { return write(v.*member); };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) {
+      v.*member = read<M>(detail::object(j, key, path), detail::join(path, key));
+    };
+  } else if constexpr (detail::IsVector<M>::value) {
+    using E = typename detail::IsVector<M>::Element;
+    static_assert(Documented<E>, "document::field: a vector of a type without a document table");
+    f.schema = [] { return Json{{"type", "array"}, {"items", schema_or_ref<E>()}}; };
+    f.write = [member](const T& v) -> std::optional<Json> {
+      Json out = Json::array();
+      for (const auto& e : v.*member) out.push_back(write(e));
+      return out;
+    };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) {
+      const Json& a = detail::array(j, key, path);
+      M out;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        const std::string where = detail::at(path, key, i);
+        out.push_back(read<E>(detail::element_object(a, i, where), where));
+      }
+      v.*member = std::move(out);
+    };
+  } else {
+    static_assert(detail::kAlwaysFalse<M>, "document::field: no JSON form for this member type");
+  }
+  return f;
+}
+
+// A string field that holds one of `words`.
+template <class T>
+Field<T> choice(std::string name, std::string T::*member, std::vector<std::string> words, std::string meaning) {
+  Field<T> f = field(std::move(name), member, "", std::move(meaning));
+  const std::string key = f.name;
+  f.schema = [words] { return detail::words_schema(words); };
+  f.read = [member, key, words](T& v, const Json& j, const std::string& path) {
+    v.*member = detail::choice(j, key, path, words);
+  };
+  return f;
+}
+
+// A field every document of the kind holds with the same value (a schema version, a kind name); read checks it.
+template <class T>
+Field<T> constant(std::string name, Json value, std::string meaning) {
+  Field<T> f{std::move(name), "", std::move(meaning), Null::Never, {}, {}, {}};
+  const std::string key = f.name;
+  f.schema = [value] { return Json{{"const", value}}; };
+  f.write = [value](const T&) -> std::optional<Json> { return value; };
+  f.read = [key, value](T&, const Json& j, const std::string& path) { detail::expect(j, key, path, value); };
+  return f;
+}
+
+template <Documented T>
+Json write(const T& value) {
+  Json out = Json::object();
+  for (const auto& f : table_of<T>().fields)
+    if (auto v = f.write(value)) out[f.name] = std::move(*v);
+  return out;
+}
+
+template <Documented T>
+T read(const Json& j, const std::string& path) {
+  T value{};
+  for (const auto& f : table_of<T>().fields) f.read(value, j, path);
+  return value;
+}
+
+template <Documented T>
+Json json_schema() {
+  const Table<T>& t = table_of<T>();
+  Json properties = Json::object(), required = Json::array();
+  for (const auto& f : t.fields) {
+    properties[f.name] = detail::describe(f.schema(), f.meaning, f.unit);
+    if (f.null != Null::Omit) required.push_back(f.name);
+  }
+  Json s = {{"type", "object"}, {"properties", properties}, {"required", required}};
+  if (!t.description.empty()) s["description"] = t.description;
+  return s;
+}
+
+}  // namespace wetgran::document

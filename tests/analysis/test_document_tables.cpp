@@ -1,0 +1,197 @@
+// The documents described by field tables (wetgran/support/document.h). documents/ holds, per kind, the
+// inputs of a few cases and the documents the analysis wrote for them before the tables existed (by code
+// that built the JSON field by field): computing them again gives exactly those bytes; every stored document
+// reads back through its table to the same JSON; a malformed document's error names its JSON path; the
+// generic reader and writer keep the forms of the field kinds (null as NaN, omitted optionals, constants).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "wetgran/analysis.h"
+#include "wetgran/support/document.h"
+#include "wetgran/validation_error.h"
+
+namespace wa = wetgran::analysis;
+namespace doc = wetgran::document;
+using nlohmann::json;
+
+namespace {
+
+json stored(const std::string& name) {
+  std::ifstream in(std::string(WETGRAN_ANALYSIS_DOCUMENTS) + "/" + name);
+  if (!in) throw std::runtime_error("cannot open stored documents " + name);
+  return json::parse(in);
+}
+
+std::vector<wa::CosineDigest> cosine_digests(const json& list) {
+  std::vector<wa::CosineDigest> out;
+  for (const auto& d : list) out.push_back(wa::cosine_digest_from_json(d));
+  return out;
+}
+
+std::optional<wa::ShearNu> shear_of(const json& j) {
+  if (j.is_null()) return std::nullopt;
+  return wa::ShearNu{j["value"], j["err"]};
+}
+
+// "field: detail" of the ValidationError `read` throws on `d`, or "(accepted)".
+template <class Read>
+std::string refusal(const json& d, Read read) {
+  try {
+    read(d);
+  } catch (const wetgran::ValidationError& e) {
+    return e.field() + ": " + e.detail();
+  }
+  return "(accepted)";
+}
+
+json with(json d, const json::json_pointer& at, const json& v) {
+  d[at] = v;
+  return d;
+}
+
+json without(json d, const json::json_pointer& parent, const std::string& key) {
+  d[parent].erase(key);
+  return d;
+}
+
+}  // namespace
+
+TEST(DocumentTables, CriticalForcesOfTheStoredInputsAreTheStoredDocuments) {
+  const json s = stored("critical_force.json");
+  ASSERT_EQ(s["cases"].size(), 5u);
+  for (const auto& c : s["cases"]) {
+    const json d = wa::to_json(wa::critical_force(cosine_digests(c["digests"]), shear_of(c["shear_nu"])));
+    EXPECT_EQ(d.dump(), c["critical_force"].dump()) << c["name"];
+  }
+}
+
+TEST(DocumentTables, UniversalityOfTheStoredPointsIsTheStoredDocument) {
+  const json s = stored("universality.json");
+  std::vector<wa::CriticalForce> points;
+  for (const auto& p : s["points"]) points.push_back(wa::critical_force_from_json(p));
+  ASSERT_EQ(s["cases"].size(), 4u);
+  for (const auto& c : s["cases"]) {
+    std::optional<double> L;
+    if (!c["L"].is_null()) L = c["L"].get<double>();
+    std::vector<wa::CriticalForce> given = points;
+    if (c.contains("only_point")) given = {points.at(c["only_point"].get<std::size_t>())};
+    EXPECT_EQ(wa::to_json(wa::universality(given, L)).dump(), c["universality"].dump()) << c["name"];
+  }
+}
+
+TEST(DocumentTables, StoredDocumentsRoundTripThroughTheirTables) {
+  for (const auto& c : stored("critical_force.json")["cases"])
+    EXPECT_EQ(wa::to_json(wa::critical_force_from_json(c["critical_force"])).dump(), c["critical_force"].dump())
+        << c["name"];
+  const json u = stored("universality.json");
+  for (const auto& p : u["points"]) EXPECT_EQ(wa::to_json(wa::critical_force_from_json(p)).dump(), p.dump());
+  for (const auto& c : u["cases"])
+    EXPECT_EQ(wa::to_json(wa::universality_from_json(c["universality"])).dump(), c["universality"].dump())
+        << c["name"];
+}
+
+TEST(DocumentTables, MalformedDocumentsNameTheJsonPath) {
+  const json cf = stored("critical_force.json")["cases"][1]["critical_force"];  // two ramp rates
+  const auto read_cf = [](const json& d) { wa::critical_force_from_json(d); };
+  EXPECT_EQ(refusal(with(cf, "/ramps/1/F_c_err"_json_pointer, "small"), read_cf),
+            "ramps[1].F_c_err: must be a number or null, got string");
+  EXPECT_EQ(refusal(with(cf, "/ramps/0/rate"_json_pointer, nullptr), read_cf), "ramps[0].rate: must be a number, got null");
+  EXPECT_EQ(refusal(with(cf, "/ramps/1"_json_pointer, 3), read_cf), "ramps[1]: must be an object, got number");
+  EXPECT_EQ(refusal(with(cf, "/sustained/seeds"_json_pointer, 1.5), read_cf),
+            "sustained.seeds: must be an integer, got number");
+  EXPECT_EQ(refusal(with(cf, "/runs/ok"_json_pointer, "7"), read_cf), "runs.ok: must be an integer, got string");
+  EXPECT_EQ(refusal(with(cf, "/sustained/run_ids/0"_json_pointer, 1), read_cf),
+            "sustained.run_ids[0]: must be a string, got number");
+  EXPECT_EQ(refusal(with(cf, "/units/force"_json_pointer, 1), read_cf), "units.force: must be a string, got number");
+  EXPECT_EQ(refusal(with(cf, "/reading"_json_pointer, "guess"), read_cf),
+            "reading: must be \"sustained\", \"ramp\" or \"none\", got \"guess\"");
+  EXPECT_EQ(refusal(with(cf, "/schema_version"_json_pointer, 2), read_cf), "schema_version: must be 3, got 2");
+  EXPECT_EQ(refusal(with(cf, "/kind"_json_pointer, "fit"), read_cf),
+            "kind: must be \"critical_force\", got \"fit\"");
+  EXPECT_EQ(refusal(without(cf, ""_json_pointer, "nu_cosine"), read_cf), "nu_cosine: is missing");
+  EXPECT_EQ(refusal(with(cf, "/phi"_json_pointer, nullptr), read_cf), "phi: must be a number, got null");
+  EXPECT_EQ(refusal(json::array(), read_cf), "(document): must be an object");
+  const json fixed = stored("critical_force.json")["cases"][0]["critical_force"];
+  ASSERT_FALSE(fixed["fixed_force"].empty());
+  EXPECT_EQ(refusal(with(fixed, "/fixed_force/0/start"_json_pointer, "hold"), read_cf),
+            "fixed_force[0].start: must be \"rest\" or \"ramp\", got \"hold\"");
+
+  const json u = stored("universality.json")["cases"][0]["universality"];
+  const auto read_u = [](const json& d) { wa::universality_from_json(d); };
+  EXPECT_EQ(refusal(without(u, "/points/3"_json_pointer, "F_c"), read_u), "points[3].F_c: is missing");
+  EXPECT_EQ(refusal(with(u, "/points/2/sustained/F_c"_json_pointer, true), read_u),
+            "points[2].sustained.F_c: must be a number or null, got boolean");
+  EXPECT_EQ(refusal(with(u, "/points/0/kind"_json_pointer, "universality"), read_u),
+            "points[0].kind: must be \"critical_force\", got \"universality\"");
+  EXPECT_EQ(refusal(with(u, "/L"_json_pointer, "all"), read_u), "L: must be a number, got string");
+  EXPECT_EQ(refusal(with(u, "/B_err_shown"_json_pointer, "scaled"), read_u),
+            "B_err_shown: must be \"statistical\" or \"scaled by sqrt(chi2_dof)\", got \"scaled\"");
+}
+
+TEST(DocumentTables, NullReadsBackAsNaNAndAnEmptyLAsNoBoxSize) {
+  const json none = stored("critical_force.json")["cases"][3]["critical_force"];  // no F_c
+  ASSERT_TRUE(none["F_c"].is_null());
+  const wa::CriticalForce c = wa::critical_force_from_json(none);
+  EXPECT_TRUE(std::isnan(c.F_c));
+  EXPECT_TRUE(std::isnan(c.sustained.F_low));
+  EXPECT_EQ(c.reading, "none");
+  const json every_L = stored("universality.json")["cases"][0]["universality"];
+  ASSERT_TRUE(every_L["L"].is_null());
+  EXPECT_FALSE(wa::universality_from_json(every_L).L.has_value());
+  EXPECT_EQ(*wa::universality_from_json(stored("universality.json")["cases"][1]["universality"]).L, 18.0);
+}
+
+// The field kinds no stored document reaches: an optional left out when absent, unsigned integers, booleans.
+namespace {
+struct Probe {
+  std::optional<double> note_value;
+  std::optional<std::string> note;
+  std::uint64_t seed = 0;
+  bool flag = false;
+  double x = 0;
+};
+const doc::Table<Probe>& document_table(doc::Tag<Probe>) {
+  static const doc::Table<Probe> t{"",
+                                   "",
+                                   {doc::field("note_value", &Probe::note_value, "", "", doc::Null::Omit),
+                                    doc::field("note", &Probe::note, "", ""), doc::field("seed", &Probe::seed, "", ""),
+                                    doc::field("flag", &Probe::flag, "", ""),
+                                    doc::field("x", &Probe::x, "D", "a length", doc::Null::Allowed)}};
+  return t;
+}
+}  // namespace
+
+TEST(DocumentTables, OptionalsAreLeftOutWhenAbsentAndConstantsAreChecked) {
+  Probe p;
+  p.seed = 18446744073709551615ull;
+  p.x = std::nan("");
+  const json j = doc::write(p);
+  EXPECT_EQ(j.dump(), R"({"flag":false,"seed":18446744073709551615,"x":null})");
+  const Probe back = doc::read<Probe>(j);
+  EXPECT_EQ(back.seed, p.seed);
+  EXPECT_FALSE(back.note);
+  EXPECT_FALSE(back.note_value);
+  EXPECT_TRUE(std::isnan(back.x));
+  p.note = "two seeds";
+  p.note_value = 0.5;
+  EXPECT_EQ(doc::write(doc::read<Probe>(doc::write(p))).dump(), doc::write(p).dump());
+  EXPECT_EQ(refusal(with(j, "/seed"_json_pointer, -1), [](const json& d) { doc::read<Probe>(d); }),
+            "seed: must be a non-negative integer, got -1");
+  const json schema = doc::json_schema<Probe>();
+  EXPECT_EQ(schema["required"], json({"seed", "flag", "x"}));
+  EXPECT_EQ(schema["properties"]["x"], json({{"type", {"number", "null"}}, {"description", "a length (D)"}}));
+}
+
+TEST(DocumentTables, SchemasNameEveryFieldAndReferToNestedComponents) {
+  const json cf = doc::json_schema<wa::CriticalForce>();
+  const json one = stored("critical_force.json")["cases"][0]["critical_force"];
+  for (const auto& [k, v] : one.items()) EXPECT_TRUE(cf["properties"].contains(k)) << k;
+  EXPECT_EQ(cf["required"].size(), one.size());
+  EXPECT_EQ(cf["properties"]["kind"]["const"], "critical_force");
+  EXPECT_EQ(cf["properties"]["ramps"]["items"]["required"].size(), one["ramps"][0].size());
+  const json u = doc::json_schema<wa::Universality>();
+  EXPECT_EQ(u["properties"]["points"]["items"], json({{"$ref", "#/components/schemas/CriticalForce"}}));
+}
