@@ -33,3 +33,11 @@ target_compile_definitions(wgbench_api PRIVATE WGSERVERD_PATH="$<TARGET_FILE:wgs
 add_dependencies(wgbench_api wgserverd)
 
 install(TARGETS wgserverd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The OpenAPI components of the analysis documents from their field tables (server/src/openapi_documents.h):
+# `--target update_openapi_documents` rewrites them in openapi.json; the test fails while they differ.
+add_executable(wg_openapi_documents tools/openapi_documents_main.cpp)
+target_link_libraries(wg_openapi_documents PRIVATE wetgran_server wetgran_warnings)
+add_custom_target(update_openapi_documents COMMAND wg_openapi_documents ${WG_OPENAPI_JSON}
+                  COMMENT "Writing the document components of openapi.json from the field tables")
+add_test(NAME server.openapi_documents_are_the_tables COMMAND wg_openapi_documents --check ${WG_OPENAPI_JSON})

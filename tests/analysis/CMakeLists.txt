@@ -13,7 +13,8 @@ gtest_discover_tests(test_analysis TEST_PREFIX "analysis." DISCOVERY_TIMEOUT 60 
 # The fixed documents and reports of test_documents.cpp.
 target_compile_definitions(test_analysis PRIVATE WETGRAN_ANALYSIS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # The stored example documents of test_document_tables.cpp, with the inputs they were computed from.
-target_compile_definitions(test_analysis PRIVATE WETGRAN_ANALYSIS_DOCUMENTS="${CMAKE_CURRENT_SOURCE_DIR}/documents")
+target_compile_definitions(test_analysis PRIVATE WETGRAN_ANALYSIS_DOCUMENTS="${CMAKE_CURRENT_SOURCE_DIR}/documents"
+                           WETGRAN_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
 # `wgsim fit --critical / --universality` as a user runs it: the real wgsim binary as a child process.
 add_executable(test_wgsim_critical test_wgsim_critical.cpp)

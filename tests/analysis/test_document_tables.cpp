@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
 #include <string>
 
 #include "wetgran/analysis.h"
@@ -194,4 +197,54 @@ TEST(DocumentTables, SchemasNameEveryFieldAndReferToNestedComponents) {
   EXPECT_EQ(cf["properties"]["ramps"]["items"]["required"].size(), one["ramps"][0].size());
   const json u = doc::json_schema<wa::Universality>();
   EXPECT_EQ(u["properties"]["points"]["items"], json({{"$ref", "#/components/schemas/CriticalForce"}}));
+}
+
+namespace {
+
+// The text of docs/analysis.md from the heading that starts with `heading` to the next heading of its level.
+std::string docs_section(const std::string& heading) {
+  std::ifstream in(std::string(WETGRAN_DOCS_DIR) + "/analysis.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  const auto start = s.find("\n" + heading);
+  if (start == std::string::npos) return "";
+  const auto end = s.find("\n### ", start + 1);
+  return s.substr(start, end == std::string::npos ? std::string::npos : end - start);
+}
+
+// The names written in code spans of `section`: `F_c`, `ramps[]` and each name of `{total, ok, failed}`.
+std::set<std::string> code_names(const std::string& section) {
+  std::set<std::string> out;
+  static const std::regex span("`([^`]*)`"), word("[A-Za-z_][A-Za-z0-9_]*");
+  for (auto s = std::sregex_iterator(section.begin(), section.end(), span); s != std::sregex_iterator(); ++s) {
+    const std::string inside = (*s)[1];
+    for (auto w = std::sregex_iterator(inside.begin(), inside.end(), word); w != std::sregex_iterator(); ++w)
+      out.insert(w->str());
+  }
+  return out;
+}
+
+// The fields of `fields` whose name (the last part of the path) is in no code span of `section`.
+std::vector<std::string> undocumented(const std::vector<doc::FieldInfo>& fields, const std::string& section) {
+  const std::set<std::string> names = code_names(section);
+  std::vector<std::string> out;
+  for (const auto& f : fields)
+    if (!names.count(f.path.substr(f.path.find_last_of('.') + 1))) out.push_back(f.path);
+  return out;
+}
+
+}  // namespace
+
+TEST(DocumentTables, EveryFieldOfATableIsInTheDocsTableOfItsDocument) {
+  const std::string cf = docs_section("### The critical-force document");
+  ASSERT_FALSE(cf.empty());
+  const auto cf_fields = doc::field_list<wa::CriticalForce>();
+  EXPECT_GT(cf_fields.size(), 50u);  // the nested ramps[], fixed_force[], sustained and runs fields included
+  EXPECT_EQ(undocumented(cf_fields, cf), std::vector<std::string>{});
+  const std::string u = docs_section("### The fit of B");
+  ASSERT_FALSE(u.empty());
+  EXPECT_EQ(undocumented(doc::field_list<wa::Universality>(), u), std::vector<std::string>{});
+  // A field missing from the docs is found.
+  EXPECT_EQ(undocumented({{"ramps[].not_a_field", "", ""}}, cf), std::vector<std::string>{"ramps[].not_a_field"});
 }

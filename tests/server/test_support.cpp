@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -44,6 +45,29 @@ std::string Response::header(const std::string& lower_name) const {
   return it == headers.end() ? std::string() : it->second;
 }
 
+namespace {
+
+constexpr std::size_t kMaxRecordedBody = 4u << 20;  // larger answers are not recorded
+
+// With WETGRAN_RECORD_RESPONSES=DIR, every JSON answer the tests receive is written to DIR as one file
+// {method, target, status, content_type, body} (tests/server/response_schemas.py validates them against the
+// OpenAPI document).
+void record_response(const std::string& method, const std::string& target, const Response& r) {
+  static const char* dir = std::getenv("WETGRAN_RECORD_RESPONSES");
+  if (!dir || !*dir) return;
+  const std::string type = r.header("content-type");
+  if (type.find("json") == std::string::npos || r.body.size() > kMaxRecordedBody) return;
+  nlohmann::json body = nlohmann::json::parse(r.body, nullptr, false);
+  if (body.is_discarded()) return;  // a stream of JSON lines, or a truncated answer a test provokes
+  static std::atomic<int> count{0};
+  const std::string name = std::string(dir) + "/" + std::to_string(getpid()) + "-" + std::to_string(count++) + ".json";
+  const nlohmann::json record = {{"method", method}, {"target", target},     {"status", r.status},
+                                 {"content_type", type}, {"body", std::move(body)}};
+  std::ofstream(name) << record.dump();
+}
+
+}  // namespace
+
 Response Client::request(const std::string& method, const std::string& target, const std::string& body,
                          const std::map<std::string, std::string>& headers) const {
   net::io_context ioc;
@@ -77,6 +101,7 @@ Response Client::request(const std::string& method, const std::string& target, c
   out.body = std::move(res.body());
   beast::error_code ec;
   stream.socket().shutdown(tcp::socket::shutdown_both, ec);
+  record_response(method, target, out);
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "wetgran/support/document.h"
 
+#include <limits>
+
 #include "analysis/json_read.h"
 #include "wetgran/validation_error.h"
 
@@ -76,6 +78,21 @@ std::string choice(const Json& parent, const std::string& key, const std::string
   message += v;
   message += '"';
   throw ValidationError(join(path, key), message, allowed);
+}
+
+std::array<double, 2> interval(const Json& parent, const std::string& key, const std::string& path) {
+  const Json& a = jr::array(parent, key, path);
+  if (a.size() != 2) throw ValidationError(join(path, key), "must be [lo, hi]", "two numbers or nulls");
+  std::array<double, 2> out{};
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (a[i].is_null())
+      out[i] = std::numeric_limits<double>::quiet_NaN();
+    else if (a[i].is_number())
+      out[i] = a[i].get<double>();
+    else
+      throw ValidationError(at(path, key, i), "must be a number or null, got " + std::string(a[i].type_name()), "");
+  }
+  return out;
 }
 
 std::vector<std::string> strings(const Json& parent, const std::string& key, const std::string& path) {

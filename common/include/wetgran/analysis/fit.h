@@ -16,6 +16,7 @@
 #include "wetgran/analysis/digest.h"
 #include "wetgran/analysis/filter.h"
 #include "wetgran/analysis/option_sets.h"
+#include "wetgran/support/document.h"
 
 namespace wetgran::analysis {
 
@@ -157,6 +158,18 @@ struct Fit {
 
 // The units map every Fit document carries.
 std::map<std::string, std::string> fit_units();
+
+// The document's tables (wetgran/support/document.h): every field once, with its unit and meaning.
+const document::Table<FitPoint>& document_table(document::Tag<FitPoint>);
+const document::Table<HerschelBulkleyDoc>& document_table(document::Tag<HerschelBulkleyDoc>);
+const document::Table<ComponentFit>& document_table(document::Tag<ComponentFit>);
+const document::Table<ShearRateEntry>& document_table(document::Tag<ShearRateEntry>);
+const document::Table<BootstrapDoc>& document_table(document::Tag<BootstrapDoc>);
+const document::Table<ErrorVsCpuEntry>& document_table(document::Tag<ErrorVsCpuEntry>);
+const document::Table<ErrorVsCpuDoc>& document_table(document::Tag<ErrorVsCpuDoc>);
+const document::Table<TheoryDoc>& document_table(document::Tag<TheoryDoc>);
+const document::Table<FitRunCounts>& document_table(document::Tag<FitRunCounts>);
+const document::Table<Fit>& document_table(document::Tag<Fit>);
 
 nlohmann::json to_json(const Fit& fit);
 // Reads a Fit document (members it does not know, such as the daemon's runs_done and missing, are

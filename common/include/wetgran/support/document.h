@@ -12,6 +12,7 @@
 // as null when empty (Null::Allowed) or left out (Null::Omit), and read back the same way.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -34,6 +35,11 @@ struct Tag {};
 // Whether a field may be null (Allowed), must hold a value (Never), or is left out when it has none (Omit).
 enum class Null { Never, Allowed, Omit };
 
+// One field of a document as the docs list it: "ramps[].F_c" for the field F_c of the elements of ramps.
+struct FieldInfo {
+  std::string path, unit, meaning;
+};
+
 template <class T>
 struct Field {
   std::string name;
@@ -43,6 +49,8 @@ struct Field {
   std::function<Json()> schema;                               // the value's JSON Schema, without description
   std::function<std::optional<Json>(const T&)> write;         // empty: the field is left out
   std::function<void(T&, const Json& parent, const std::string& path)> read;  // parent: the document object
+  std::function<std::vector<FieldInfo>()> children;  // the fields of a nested document written inline
+  bool always = true;  // written in every document (the schema requires it); false: see only_if, if_present
 };
 
 template <class T>
@@ -76,6 +84,7 @@ bool boolean(const Json& parent, const std::string& key, const std::string& path
 std::string string(const Json& parent, const std::string& key, const std::string& path);
 std::string choice(const Json& parent, const std::string& key, const std::string& path,
                    const std::vector<std::string>& words);
+std::array<double, 2> interval(const Json& parent, const std::string& key, const std::string& path);
 std::vector<std::string> strings(const Json& parent, const std::string& key, const std::string& path);
 std::map<std::string, std::string> string_map(const Json& parent, const std::string& key, const std::string& path);
 void expect(const Json& parent, const std::string& key, const std::string& path, const Json& value);
@@ -85,6 +94,12 @@ Json describe(Json schema, const std::string& meaning, const std::string& unit);
 Json words_schema(const std::vector<std::string>& words);
 template <class>
 inline constexpr bool kAlwaysFalse = false;
+template <class M>
+struct IsOptional : std::false_type {};
+template <class E>
+struct IsOptional<std::optional<E>> : std::true_type {
+  using Element = E;
+};
 template <class M>
 struct IsVector : std::false_type {};
 template <class E>
@@ -99,6 +114,20 @@ template <Documented T>
 T read(const Json& j, const std::string& path = "");
 template <Documented T>
 Json json_schema();
+template <Documented T>
+std::vector<FieldInfo> field_list();
+
+// The fields of a nested document U under `prefix`, or none when U is a component of its own.
+template <Documented U>
+std::vector<FieldInfo> nested_fields(const std::string& prefix) {
+  std::vector<FieldInfo> out;
+  if (!table_of<U>().component.empty()) return out;
+  for (auto f : field_list<U>()) {
+    f.path = prefix + f.path;
+    out.push_back(std::move(f));
+  }
+  return out;
+}
 
 // A nested document's schema: a $ref to its component, or the schema itself.
 template <Documented U>
@@ -111,7 +140,7 @@ Json schema_or_ref() {
 // The field `name` held in `member`. The member's type says how it is written, read and described.
 template <class T, class M>
 Field<T> field(std::string name, M T::*member, std::string unit, std::string meaning, Null null = Null::Never) {
-  Field<T> f{std::move(name), std::move(unit), std::move(meaning), null, {}, {}, {}};
+  Field<T> f{std::move(name), std::move(unit), std::move(meaning), null, {}, {}, {}, {}, null != Null::Omit};
   const std::string key = f.name;
   if constexpr (std::is_same_v<M, double>) {
     f.schema = [null] { return null == Null::Never ? Json{{"type", "number"}} : detail::nullable({{"type", "number"}}); };
@@ -156,6 +185,15 @@ Field<T> field(std::string name, M T::*member, std::string unit, std::string mea
       if (detail::has(j, key, path)) v.*member = detail::string(j, key, path);
     };
     f.null = Null::Omit;
+    f.always = false;
+  } else if constexpr (std::is_same_v<M, std::array<double, 2>>) {
+    f.schema = [] {
+      return Json{{"type", "array"}, {"minItems", 2}, {"maxItems", 2}, {"items", detail::nullable({{"type", "number"}})}};
+    };
+    f.write = [member](const T& v) -> std::optional<Json> {
+      return Json::array({detail::number_json((v.*member)[0]), detail::number_json((v.*member)[1])});
+    };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) { v.*member = detail::interval(j, key, path); };
   } else if constexpr (std::is_same_v<M, std::vector<std::string>>) {
     f.schema = [] { return Json{{"type", "array"}, {"items", {{"type", "string"}}}}; };
     f.write = [member](const T& v) -> std::optional<Json> {
@@ -172,14 +210,26 @@ Field<T> field(std::string name, M T::*member, std::string unit, std::string mea
     };
   } else if constexpr (Documented<M>) {
     f.schema = [] { return schema_or_ref<M>(); };
+    f.children = [key] { return nested_fields<M>(key + "."); };
     f.write = [member](const T& v) -> std::optional<Json> { return write(v.*member); };
     f.read = [member, key](T& v, const Json& j, const std::string& path) {
       v.*member = read<M>(detail::object(j, key, path), detail::join(path, key));
+    };
+  } else if constexpr (detail::IsOptional<M>::value) {
+    using E = typename detail::IsOptional<M>::Element;
+    static_assert(Documented<E>, "document::field: an optional of a type without a document table");
+    f.schema = [] { return Json{{"oneOf", Json::array({schema_or_ref<E>(), Json{{"type", "null"}}})}}; };
+    f.children = [key] { return nested_fields<E>(key + "."); };
+    f.write = [member](const T& v) -> std::optional<Json> { return v.*member ? write(*(v.*member)) : Json(nullptr); };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) {
+      if (detail::member(j, key, path).is_null()) return;
+      v.*member = read<E>(detail::object(j, key, path), detail::join(path, key));
     };
   } else if constexpr (detail::IsVector<M>::value) {
     using E = typename detail::IsVector<M>::Element;
     static_assert(Documented<E>, "document::field: a vector of a type without a document table");
     f.schema = [] { return Json{{"type", "array"}, {"items", schema_or_ref<E>()}}; };
+    f.children = [key] { return nested_fields<E>(key + "[]."); };
     f.write = [member](const T& v) -> std::optional<Json> {
       Json out = Json::array();
       for (const auto& e : v.*member) out.push_back(write(e));
@@ -215,11 +265,88 @@ Field<T> choice(std::string name, std::string T::*member, std::vector<std::strin
 // A field every document of the kind holds with the same value (a schema version, a kind name); read checks it.
 template <class T>
 Field<T> constant(std::string name, Json value, std::string meaning) {
-  Field<T> f{std::move(name), "", std::move(meaning), Null::Never, {}, {}, {}};
+  Field<T> f{std::move(name), "", std::move(meaning), Null::Never, {}, {}, {}, {}, true};
   const std::string key = f.name;
   f.schema = [value] { return Json{{"const", value}}; };
   f.write = [value](const T&) -> std::optional<Json> { return value; };
   f.read = [key, value](T&, const Json& j, const std::string& path) { detail::expect(j, key, path, value); };
+  return f;
+}
+
+// A field whose JSON form is not one of field()'s: its schema, writer and reader given (`read` gets the
+// document object holding the field and the document's path).
+template <class T>
+Field<T> custom(std::string name, std::string meaning, std::function<Json()> schema,
+                std::function<Json(const T&)> write,
+                std::function<void(T&, const Json& parent, const std::string& path)> read) {
+  return {std::move(name),
+          "",
+          std::move(meaning),
+          Null::Never,
+          std::move(schema),
+          [write](const T& v) -> std::optional<Json> { return write(v); },
+          std::move(read),
+          {},
+          true};
+}
+
+// `f` written only when `holds(value)`, and read only when `holds` the value read so far (the fields above it
+// in the table): a field that exists exactly when another says so.
+template <class T, class Holds>
+Field<T> only_if(Field<T> f, Holds holds) {
+  auto write = f.write;
+  auto read = f.read;
+  f.write = [write, holds](const T& v) -> std::optional<Json> { return holds(v) ? write(v) : std::nullopt; };
+  f.read = [read, holds](T& v, const Json& j, const std::string& path) {
+    if (holds(v)) read(v, j, path);
+  };
+  f.always = false;
+  return f;
+}
+
+// `f` read only when its key is there (documents written before the field existed keep the default); written
+// only when `written(value)` holds, or always without it.
+template <class T>
+Field<T> if_present(Field<T> f, std::type_identity_t<std::function<bool(const T&)>> written = {}) {
+  auto write = f.write;
+  auto read = f.read;
+  const std::string key = f.name;
+  if (written) f.write = [write, written](const T& v) -> std::optional<Json> { return written(v) ? write(v) : std::nullopt; };
+  f.read = [read, key](T& v, const Json& j, const std::string& path) {
+    if (detail::has(j, key, path)) read(v, j, path);
+  };
+  f.always = false;
+  return f;
+}
+
+// An object `name` whose fields are members of T itself (a group of T's numbers written together).
+template <class T>
+Field<T> group(std::string name, std::string meaning, std::vector<Field<T>> fields) {
+  Field<T> f{std::move(name), "", std::move(meaning), Null::Never, {}, {}, {}, {}, true};
+  const std::string key = f.name;
+  f.schema = [fields] {
+    Json properties = Json::object(), required = Json::array();
+    for (const auto& g : fields) {
+      properties[g.name] = detail::describe(g.schema(), g.meaning, g.unit);
+      if (g.always) required.push_back(g.name);
+    }
+    return Json{{"type", "object"}, {"properties", properties}, {"required", required}};
+  };
+  f.write = [fields](const T& v) -> std::optional<Json> {
+    Json out = Json::object();
+    for (const auto& g : fields)
+      if (auto w = g.write(v)) out[g.name] = std::move(*w);
+    return out;
+  };
+  f.read = [fields, key](T& v, const Json& j, const std::string& path) {
+    const Json& o = detail::object(j, key, path);
+    for (const auto& g : fields) g.read(v, o, detail::join(path, key));
+  };
+  f.children = [fields, key] {
+    std::vector<FieldInfo> out;
+    for (const auto& g : fields) out.push_back({key + "." + g.name, g.unit, g.meaning});
+    return out;
+  };
   return f;
 }
 
@@ -244,11 +371,22 @@ Json json_schema() {
   Json properties = Json::object(), required = Json::array();
   for (const auto& f : t.fields) {
     properties[f.name] = detail::describe(f.schema(), f.meaning, f.unit);
-    if (f.null != Null::Omit) required.push_back(f.name);
+    if (f.always) required.push_back(f.name);
   }
   Json s = {{"type", "object"}, {"properties", properties}, {"required", required}};
   if (!t.description.empty()) s["description"] = t.description;
   return s;
+}
+
+template <Documented T>
+std::vector<FieldInfo> field_list() {
+  std::vector<FieldInfo> out;
+  for (const auto& f : table_of<T>().fields) {
+    out.push_back({f.name, f.unit, f.meaning});
+    if (f.children)
+      for (auto& c : f.children()) out.push_back(std::move(c));
+  }
+  return out;
 }
 
 }  // namespace wetgran::document

@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""The answers the daemon sends, checked against the OpenAPI document it serves.
+
+Runs server tests (test_server, a real wgserverd over loopback) with WETGRAN_RECORD_RESPONSES set, so that
+their HTTP client writes every JSON answer to a directory (tests/server/test_support.cpp), then validates
+each recorded body whose operation and status have a schema among the generated document components
+(server/src/openapi_documents.h: CriticalForce, Universality, and the schemas that refer to them) with
+jsonschema. Fails when an answer does not match, or when no answer of a checked component was recorded.
+
+usage: response_schemas.py TEST_SERVER OPENAPI_JSON GTEST_FILTER
+"""
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import jsonschema
+
+GENERATED = ("CriticalForce", "Universality")
+
+
+def refers_to_generated(schema, components, seen=()):
+    """Whether `schema` is, or refers (through $ref) to, a generated component."""
+    if isinstance(schema, dict):
+        ref = schema.get("$ref", "")
+        if ref.startswith("#/components/schemas/"):
+            name = ref.rsplit("/", 1)[1]
+            if name in GENERATED:
+                return True
+            if name in seen:
+                return False
+            return refers_to_generated(components.get(name, {}), components, seen + (name,))
+        return any(refers_to_generated(v, components, seen) for v in schema.values())
+    if isinstance(schema, list):
+        return any(refers_to_generated(v, components, seen) for v in schema)
+    return False
+
+
+def operations(doc):
+    """(method, compiled path pattern, operation) of every operation in the document."""
+    out = []
+    for path, item in doc["paths"].items():
+        pattern = re.compile("^" + re.sub(r"\{[^/]+\}", "[^/]+", path) + "$")
+        for method, op in item.items():
+            if isinstance(op, dict) and "responses" in op:
+                out.append((method.upper(), pattern, path, op))
+    return out
+
+
+def response_schema(op, status, content_type):
+    responses = op["responses"]
+    r = responses.get(str(status)) or responses.get("default")
+    if not r:
+        return None
+    content = r.get("content", {})
+    media = content_type.split(";")[0].strip()
+    return (content.get(media) or {}).get("schema")
+
+
+def main():
+    test_server, openapi_path, gtest_filter = sys.argv[1:4]
+    with open(openapi_path, encoding="utf-8") as f:
+        doc = json.load(f)
+    components = doc["components"]["schemas"]
+    ops = operations(doc)
+    with tempfile.TemporaryDirectory(prefix="wg-responses-") as recorded:
+        env = dict(os.environ, WETGRAN_RECORD_RESPONSES=recorded)
+        run = subprocess.run([test_server, "--gtest_filter=" + gtest_filter], env=env, capture_output=True, text=True)
+        if run.returncode != 0:
+            print(run.stdout[-4000:], run.stderr[-4000:])
+            print("the server tests that record the answers failed")
+            return 1
+        records = []
+        for name in sorted(os.listdir(recorded)):
+            with open(os.path.join(recorded, name), encoding="utf-8") as f:
+                records.append(json.load(f))
+    checked, failures = {}, []
+    for r in records:
+        path = r["target"].split("?", 1)[0]
+        for method, pattern, template, op in ops:
+            if method != r["method"] or not pattern.match(path):
+                continue
+            schema = response_schema(op, r["status"], r["content_type"])
+            if schema is None or not refers_to_generated(schema, components):
+                break
+            # The $refs resolve against the root of the schema: the components travel with it.
+            root = dict(schema, components=doc["components"])
+            errors = list(jsonschema.Draft202012Validator(root).iter_errors(r["body"]))
+            key = f'{r["method"]} {template} {r["status"]}'
+            checked[key] = checked.get(key, 0) + 1
+            for e in errors[:3]:
+                where = "/".join(str(p) for p in e.absolute_path)
+                failures.append(f'{r["method"]} {r["target"]} {r["status"]}: at /{where}: {e.message[:300]}')
+            break
+    for key, n in sorted(checked.items()):
+        print(f"{n:4d} answers of {key}")
+    if failures:
+        print("\n".join(failures))
+        print(f"{len(failures)} answers do not match the OpenAPI document")
+        return 1
+    if not checked:
+        print("no recorded answer has a generated component's schema: nothing was checked")
+        return 1
+    print(f"{sum(checked.values())} answers of {len(checked)} operations match {openapi_path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
