@@ -13,6 +13,7 @@ PKGS=(
   slurmctld slurmd slurm-client munge       # single-node Slurm for the Slurm executor tests
   python3 python3-matplotlib                # figures of the validation studies
   python3-pandas                            # the Python client's as_frame=True (tests/python)
+  python3-jsonschema                        # the daemon's answers against its OpenAPI document (tests/server)
   jq                                        # the curl examples of docs/api.md (tests/docs)
   clang-14 clang libclang-rt-14-dev         # sanitizer tree and libFuzzer targets (scripts/test-sanitize.sh)
 )

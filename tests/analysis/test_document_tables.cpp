@@ -201,7 +201,8 @@ TEST(DocumentTables, SchemasNameEveryFieldAndReferToNestedComponents) {
 
 namespace {
 
-// The text of docs/analysis.md from the heading that starts with `heading` to the next heading of its level.
+// The text of docs/analysis.md from the heading that starts with `heading` to the next heading of its level
+// or above (its subsections included).
 std::string docs_section(const std::string& heading) {
   std::ifstream in(std::string(WETGRAN_DOCS_DIR) + "/analysis.md");
   std::stringstream text;
@@ -209,7 +210,10 @@ std::string docs_section(const std::string& heading) {
   const std::string s = text.str();
   const auto start = s.find("\n" + heading);
   if (start == std::string::npos) return "";
-  const auto end = s.find("\n### ", start + 1);
+  const std::size_t level = heading.find(' ');
+  std::size_t end = start + 1;
+  while ((end = s.find("\n#", end + 1)) != std::string::npos)
+    if (s.find(' ', end + 1) - (end + 1) <= level) break;
   return s.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 
@@ -236,7 +240,7 @@ std::vector<std::string> undocumented(const std::vector<doc::FieldInfo>& fields,
 
 }  // namespace
 
-TEST(DocumentTables, EveryFieldOfATableIsInTheDocsTableOfItsDocument) {
+TEST(DocumentTables, EveryFieldOfATableIsNamedInTheDocsOfItsDocument) {
   const std::string cf = docs_section("### The critical-force document");
   ASSERT_FALSE(cf.empty());
   const auto cf_fields = doc::field_list<wa::CriticalForce>();
@@ -245,6 +249,9 @@ TEST(DocumentTables, EveryFieldOfATableIsInTheDocsTableOfItsDocument) {
   const std::string u = docs_section("### The fit of B");
   ASSERT_FALSE(u.empty());
   EXPECT_EQ(undocumented(doc::field_list<wa::Universality>(), u), std::vector<std::string>{});
+  EXPECT_EQ(undocumented(doc::field_list<wa::Fit>(), docs_section("## The Fit document")), std::vector<std::string>{});
+  EXPECT_EQ(undocumented(doc::field_list<wa::ShearBands>(), docs_section("## The shear-band document")),
+            std::vector<std::string>{});
   // A field missing from the docs is found.
   EXPECT_EQ(undocumented({{"ramps[].not_a_field", "", ""}}, cf), std::vector<std::string>{"ramps[].not_a_field"});
 }

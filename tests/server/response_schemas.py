@@ -7,7 +7,9 @@ each recorded body whose operation and status have a schema among the generated 
 (server/src/openapi_documents.h: CriticalForce, Universality, and the schemas that refer to them) with
 jsonschema. Fails when an answer does not match, or when no answer of a checked component was recorded.
 
-usage: response_schemas.py TEST_SERVER OPENAPI_JSON GTEST_FILTER
+The stored example documents of tests/analysis/documents/ (DOCUMENTS_DIR) are validated too.
+
+usage: response_schemas.py TEST_SERVER OPENAPI_JSON GTEST_FILTER DOCUMENTS_DIR
 """
 import json
 import os
@@ -60,7 +62,7 @@ def response_schema(op, status, content_type):
 
 
 def main():
-    test_server, openapi_path, gtest_filter = sys.argv[1:4]
+    test_server, openapi_path, gtest_filter, documents = sys.argv[1:5]
     with open(openapi_path, encoding="utf-8") as f:
         doc = json.load(f)
     components = doc["components"]["schemas"]
@@ -77,6 +79,16 @@ def main():
             with open(os.path.join(recorded, name), encoding="utf-8") as f:
                 records.append(json.load(f))
     checked, failures = {}, []
+    stored = {"critical_force.json": ("critical_force", "CriticalForce"),
+              "universality.json": ("universality", "Universality")}
+    for name, (key, component) in stored.items():
+        with open(os.path.join(documents, name), encoding="utf-8") as f:
+            cases = json.load(f)["cases"]
+        root = dict(components[component], components=doc["components"])
+        for c in cases:
+            for e in list(jsonschema.Draft202012Validator(root).iter_errors(c[key]))[:3]:
+                failures.append(f'{name} case {c["name"]!r}: at /{"/".join(map(str, e.absolute_path))}: {e.message[:300]}')
+        print(f"{len(cases):4d} stored documents of {name} against {component}")
     for r in records:
         path = r["target"].split("?", 1)[0]
         for method, pattern, template, op in ops:

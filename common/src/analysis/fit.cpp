@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/document_fields.h"
 #include "wetgran/support/document.h"
 #include "wetgran/units.h"
 
@@ -199,13 +200,6 @@ const document::Table<TheoryDoc>& document_table(document::Tag<TheoryDoc>) {
 
 const document::Table<FitRunCounts>& document_table(document::Tag<FitRunCounts>) {
   using R = FitRunCounts;
-  const auto options = document::custom<R>(
-      "options", "the option set taken and the others", [] { return json{{"type", "object"}}; },
-      [](const R& r) { return to_json(r.options); },
-      [](R& r, const json& j, const std::string& path) {
-        r.options = option_choice_from_json(document::detail::object(j, "options", path),
-                                            document::detail::join(path, "options"));
-      });
   static const document::Table<R> t{
       "",
       "the runs of the point, by use",
@@ -213,18 +207,12 @@ const document::Table<FitRunCounts>& document_table(document::Tag<FitRunCounts>)
        field("failed", &R::failed, "", "not ok"), field("used", &R::used, "", "runs fitted"),
        field("without_accepted", &R::without_accepted, "", "ok runs without an accepted snapshot"),
        document::if_present(field("superseded", &R::superseded, "", "runs of other option sets left out")),
-       document::if_present(options)}};
+       document_fields::options(&R::options)}};
   return t;
 }
 
 const document::Table<Fit>& document_table(document::Tag<Fit>) {
   using F = Fit;
-  const auto filter = document::custom<F>(
-      "filter", "the uniform-shear filter applied", [] { return json{{"$ref", "#/components/schemas/Filter"}}; },
-      [](const F& f) { return to_json(f.filter); },
-      [](F& f, const json& j, const std::string& path) {
-        f.filter = filter_options_from_json(document::detail::object(j, "filter", path));
-      });
   auto components = document::custom<F>(
       "components", "the fit of each stress component: xx, xy, yx, yy",
       [] {
@@ -254,7 +242,7 @@ const document::Table<Fit>& document_table(document::Tag<Fit>) {
        document::constant<F>("kind", kFitKind, "the document's kind"),
        field("units", &F::units, "", "kind of number -> its unit"), field("phi", &F::phi, "", "target phi"),
        field("eps", &F::eps, units::kEnergyUnit, "rupture energy"), field("L", &F::L, units::kLengthUnit, "box size"),
-       filter, field("n_a", &F::n_a, units::kNumberDensityUnit, "number density", Null::Allowed),
+       document_fields::filter(&F::filter), field("n_a", &F::n_a, units::kNumberDensityUnit, "number density", Null::Allowed),
        field("phi_actual", &F::phi_actual, "", "packing fraction of the runs", Null::Allowed),
        field("runs", &F::runs, "", "the runs, by use"),
        document::group<F>("snapshots", "snapshots of the used runs",

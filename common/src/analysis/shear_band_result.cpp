@@ -2,102 +2,67 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/json_out.h"
-#include "analysis/json_read.h"
+#include "analysis/document_fields.h"
+#include "wetgran/units.h"
 
 namespace wetgran::analysis {
 
-using json_out::num;
+using document::field;
+using document::Null;
 using nlohmann::json;
-namespace jr = json_read;
 
 namespace {
 
-json to_json(const ShearBandRate& r) {
-  return {{"shear_rate", num(r.shear_rate)},
-          {"probability", num(r.probability)},
-          {"probability_err", num(r.probability_err)},
-          {"runs", r.runs},
-          {"runs_failed", r.runs_failed},
-          {"runs_without_accepted", r.runs_without_accepted},
-          {"accepted", r.accepted},
-          {"rejected", r.rejected}};
-}
-
-ShearBandRate rate_from_json(const json& j, const std::string& path) {
-  ShearBandRate r;
-  r.shear_rate = jr::number(j, "shear_rate", path);
-  r.probability = jr::number_or_null(j, "probability", path);
-  r.probability_err = jr::number_or_null(j, "probability_err", path);
-  r.runs = jr::integer<int>(j, "runs", path);
-  r.runs_failed = jr::integer<int>(j, "runs_failed", path);
-  r.runs_without_accepted = jr::integer<int>(j, "runs_without_accepted", path);
-  r.accepted = jr::integer<long>(j, "accepted", path);
-  r.rejected = jr::integer<long>(j, "rejected", path);
-  return r;
-}
-
-json to_json(const ShearBandPoint& p) {
-  json by_rate = json::array();
-  for (const auto& r : p.by_shear_rate) by_rate.push_back(to_json(r));
-  return {{"phi", num(p.phi)},
-          {"eps", num(p.eps)},
-          {"L", num(p.L)},
-          {"probability", num(p.probability)},
-          {"probability_err", num(p.probability_err)},
-          {"pooled_fraction", num(p.pooled_fraction)},
-          {"runs", p.runs},
-          {"runs_failed", p.runs_failed},
-          {"accepted", p.accepted},
-          {"rejected", p.rejected},
-          {"by_shear_rate", std::move(by_rate)},
-          {"warnings", p.warnings},
-          {"options", to_json(p.options)}};
-}
-
-ShearBandPoint point_from_json(const json& j, const std::string& path) {
-  ShearBandPoint p;
-  p.phi = jr::number(j, "phi", path);
-  p.eps = jr::number(j, "eps", path);
-  p.L = jr::number(j, "L", path);
-  p.probability = jr::number_or_null(j, "probability", path);
-  p.probability_err = jr::number_or_null(j, "probability_err", path);
-  p.pooled_fraction = jr::number_or_null(j, "pooled_fraction", path);
-  p.runs = jr::integer<int>(j, "runs", path);
-  p.runs_failed = jr::integer<int>(j, "runs_failed", path);
-  p.accepted = jr::integer<long>(j, "accepted", path);
-  p.rejected = jr::integer<long>(j, "rejected", path);
-  const json& by_rate = jr::array(j, "by_shear_rate", path);
-  for (std::size_t i = 0; i < by_rate.size(); ++i)
-    p.by_shear_rate.push_back(rate_from_json(by_rate[i], jr::at(path, "by_shear_rate", i)));
-  p.warnings = jr::strings(j, "warnings", path);
-  if (j.contains("options"))
-    p.options = option_choice_from_json(jr::object(j, "options", path), jr::join(path, "options"));
-  return p;
-}
+const std::string kProbability = "fraction of snapshots";
 
 }  // namespace
 
-json to_json(const ShearBands& b) {
-  json points = json::array();
-  for (const auto& p : b.points) points.push_back(to_json(p));
-  return {{"schema_version", kShearBandsSchemaVersion},
-          {"kind", kShearBandsKind},
-          {"filter", to_json(b.filter)},
-          {"method", b.method},
-          {"points", std::move(points)}};
+const document::Table<ShearBandRate>& document_table(document::Tag<ShearBandRate>) {
+  using R = ShearBandRate;
+  static const document::Table<R> t{
+      "",
+      "one shear rate of a point",
+      {field("shear_rate", &R::shear_rate, units::kShearRateUnit, "the rate"),
+       field("probability", &R::probability, kProbability, "mean over the runs of their rejected fraction",
+             Null::Allowed),
+       field("probability_err", &R::probability_err, kProbability, "its standard error across runs", Null::Allowed),
+       field("runs", &R::runs, "", "ok runs"), field("runs_failed", &R::runs_failed, "", "runs not ok"),
+       field("runs_without_accepted", &R::runs_without_accepted, "", "ok runs without an accepted snapshot"),
+       field("accepted", &R::accepted, "", "snapshots accepted"), field("rejected", &R::rejected, "", "snapshots rejected")}};
+  return t;
 }
 
-ShearBands shear_bands_from_json(const json& j) {
-  const std::string top;
-  ShearBands b;
-  jr::expect_integer(j, "schema_version", top, kShearBandsSchemaVersion);
-  jr::expect_string(j, "kind", top, kShearBandsKind);
-  b.filter = filter_options_from_json(jr::object(j, "filter", top));
-  b.method = jr::string(j, "method", top);
-  const json& points = jr::array(j, "points", top);
-  for (std::size_t i = 0; i < points.size(); ++i) b.points.push_back(point_from_json(points[i], jr::at(top, "points", i)));
-  return b;
+const document::Table<ShearBandPoint>& document_table(document::Tag<ShearBandPoint>) {
+  using P = ShearBandPoint;
+  static const document::Table<P> t{
+      "",
+      "one (phi, eps, L) over its ok runs at shear rates > 0",
+      {field("phi", &P::phi, "", "target phi"), field("eps", &P::eps, units::kEnergyUnit, "rupture energy"),
+       field("L", &P::L, units::kLengthUnit, "box size"),
+       field("probability", &P::probability, kProbability, "equal-weight mean over the shear rates", Null::Allowed),
+       field("probability_err", &P::probability_err, kProbability, "its error", Null::Allowed),
+       field("pooled_fraction", &P::pooled_fraction, kProbability, "all rejected / all snapshots", Null::Allowed),
+       field("runs", &P::runs, "", "ok runs"), field("runs_failed", &P::runs_failed, "", "runs not ok"),
+       field("accepted", &P::accepted, "", "snapshots accepted"), field("rejected", &P::rejected, "", "snapshots rejected"),
+       field("by_shear_rate", &P::by_shear_rate, "", "per shear rate"),
+       field("warnings", &P::warnings, "", "e.g. unevenly sampled shear rates"), document_fields::options(&P::options)}};
+  return t;
 }
+
+const document::Table<ShearBands>& document_table(document::Tag<ShearBands>) {
+  using B = ShearBands;
+  static const document::Table<B> t{
+      "",
+      "the shear-band probability of every point (docs/analysis.md)",
+      {document::constant<B>("schema_version", kShearBandsSchemaVersion, "version of this document's form"),
+       document::constant<B>("kind", kShearBandsKind, "the document's kind"), document_fields::filter(&B::filter),
+       field("method", &B::method, "", "how the probabilities are made"),
+       field("points", &B::points, "", "sorted by L, eps, phi")}};
+  return t;
+}
+
+json to_json(const ShearBands& b) { return document::write(b); }
+
+ShearBands shear_bands_from_json(const json& j) { return document::read<ShearBands>(j); }
 
 }  // namespace wetgran::analysis

@@ -10,6 +10,7 @@
 
 #include "wetgran/analysis/filter.h"
 #include "wetgran/analysis/option_sets.h"
+#include "wetgran/support/document.h"
 
 namespace wetgran::analysis {
 
@@ -44,6 +45,11 @@ struct ShearBands {
       "sqrt(sum of the rates' squared errors) / number of rates";
   std::vector<ShearBandPoint> points;  // sorted by L, eps, phi
 };
+
+// The document's tables (wetgran/support/document.h).
+const document::Table<ShearBandRate>& document_table(document::Tag<ShearBandRate>);
+const document::Table<ShearBandPoint>& document_table(document::Tag<ShearBandPoint>);
+const document::Table<ShearBands>& document_table(document::Tag<ShearBands>);
 
 nlohmann::json to_json(const ShearBands& bands);
 // Members it does not know (the daemon's runs_done, missing, ...) are ignored. Throws

@@ -1,0 +1,38 @@
+// Fields of the analysis documents whose JSON forms are written by their own functions (filter.h,
+// option_sets.h), for the documents' tables (wetgran/support/document.h).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "wetgran/analysis/filter.h"
+#include "wetgran/analysis/option_sets.h"
+#include "wetgran/support/document.h"
+
+namespace wetgran::analysis::document_fields {
+
+// "filter": the uniform-shear filter applied (the Filter component of the OpenAPI document).
+template <class T>
+document::Field<T> filter(FilterOptions T::*member) {
+  return document::custom<T>(
+      "filter", "the uniform-shear filter applied", [] { return nlohmann::json{{"$ref", "#/components/schemas/Filter"}}; },
+      [member](const T& v) { return to_json(v.*member); },
+      [member](T& v, const nlohmann::json& j, const std::string& path) {
+        v.*member = filter_options_from_json(document::detail::object(j, "filter", path));
+      });
+}
+
+// "options": the set of protocol options taken and the others (option_sets.h); documents written before it
+// existed have none.
+template <class T>
+document::Field<T> options(OptionChoice T::*member) {
+  return document::if_present(document::custom<T>(
+      "options", "the set of protocol options taken and the others", [] { return nlohmann::json{{"type", "object"}}; },
+      [member](const T& v) { return to_json(v.*member); },
+      [member](T& v, const nlohmann::json& j, const std::string& path) {
+        v.*member = option_choice_from_json(document::detail::object(j, "options", path),
+                                            document::detail::join(path, "options"));
+      }));
+}
+
+}  // namespace wetgran::analysis::document_fields
