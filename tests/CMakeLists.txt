@@ -1,5 +1,13 @@
 # One folder per component; each owns its CMakeLists.txt and registers its tests with CTest.
 include(GoogleTest)
+# Debian's python3 (with its packages: pandas, jsonschema) for the Python tests of the server's folders.
+if(WETGRAN_SERVER)
+  find_program(WG_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT WG_DEBIAN_PYTHON3)
+    find_package(Python3 REQUIRED COMPONENTS Interpreter)
+    set(WG_DEBIAN_PYTHON3 ${Python3_EXECUTABLE})
+  endif()
+endif()
 foreach(dir engine analysis regression server client python web slurm docs reliability container)
   if(dir MATCHES "^(server|client|python|web|slurm|docs|reliability)$" AND NOT WETGRAN_SERVER)
     continue()

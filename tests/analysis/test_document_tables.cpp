@@ -8,7 +8,6 @@
 #include <cmath>
 #include <fstream>
 #include <regex>
-#include <set>
 #include <sstream>
 #include <string>
 
@@ -217,24 +216,34 @@ std::string docs_section(const std::string& heading) {
   return s.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 
-// The names written in code spans of `section`: `F_c`, `ramps[]` and each name of `{total, ok, failed}`.
-std::set<std::string> code_names(const std::string& section) {
-  std::set<std::string> out;
-  static const std::regex span("`([^`]*)`"), word("[A-Za-z_][A-Za-z0-9_]*");
+// Whether `name` is written in a code span of `section`: as a word of the span (`F_c`, `ramps[]`, each name
+// of `{total, ok, failed}`), with a suffix in parentheses (`nu_measured(_err)`), as a suffix span after the
+// name (`shear_band_probability`, `_err`), or matched by a span with wildcards (`ratio_*_err`).
+bool named_in(const std::string& name, const std::string& section) {
+  static const std::regex span("`([^`]*)`"), word("[A-Za-z_][A-Za-z0-9_]*"), suffixed("([A-Za-z0-9_]+)\\((_[A-Za-z0-9_]+)\\)"),
+      wildcard("[A-Za-z0-9_*]*\\*[A-Za-z0-9_*]*");
+  std::string previous;
   for (auto s = std::sregex_iterator(section.begin(), section.end(), span); s != std::sregex_iterator(); ++s) {
     const std::string inside = (*s)[1];
     for (auto w = std::sregex_iterator(inside.begin(), inside.end(), word); w != std::sregex_iterator(); ++w)
-      out.insert(w->str());
+      if (w->str() == name) return true;
+    for (auto m = std::sregex_iterator(inside.begin(), inside.end(), suffixed); m != std::sregex_iterator(); ++m)
+      if ((*m)[1].str() + (*m)[2].str() == name) return true;
+    if (!inside.empty() && inside[0] == '_' && previous + inside == name) return true;
+    if (std::regex_match(inside, wildcard) &&
+        std::regex_match(name, std::regex(std::regex_replace(inside, std::regex("\\*"), "[A-Za-z0-9]+"))))
+      return true;
+    std::smatch first;
+    if (std::regex_search(inside, first, word)) previous = first.str();
   }
-  return out;
+  return false;
 }
 
-// The fields of `fields` whose name (the last part of the path) is in no code span of `section`.
+// The fields of `fields` whose name (the last part of the path) no code span of `section` names.
 std::vector<std::string> undocumented(const std::vector<doc::FieldInfo>& fields, const std::string& section) {
-  const std::set<std::string> names = code_names(section);
   std::vector<std::string> out;
   for (const auto& f : fields)
-    if (!names.count(f.path.substr(f.path.find_last_of('.') + 1))) out.push_back(f.path);
+    if (!named_in(f.path.substr(f.path.find_last_of('.') + 1), section)) out.push_back(f.path);
   return out;
 }
 

@@ -1,10 +1,5 @@
 # docs.examples: the sh and python examples of docs/api.md and docs/client.md run against a real wgserverd on
 # a loopback port (tests/docs/run_examples.py; the markers are described in docs/testing.md).
-find_program(WG_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT WG_DEBIAN_PYTHON3)
-  find_package(Python3 REQUIRED COMPONENTS Interpreter)
-  set(WG_DEBIAN_PYTHON3 ${Python3_EXECUTABLE})
-endif()
 add_test(NAME docs.examples
          COMMAND ${WG_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_examples.py
                  --wgserverd $<TARGET_FILE:wgserverd> --web-root ${PROJECT_SOURCE_DIR}/web

@@ -1,9 +1,4 @@
 # reliability.*: the attack scripts of scripts/reliability in their smoke form, against a real wgserverd.
-find_program(WG_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT WG_DEBIAN_PYTHON3)
-  find_package(Python3 REQUIRED COMPONENTS Interpreter)
-  set(WG_DEBIAN_PYTHON3 ${Python3_EXECUTABLE})
-endif()
 add_test(NAME reliability.memory_attack.smoke
          COMMAND ${WG_DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/reliability/memory_attack.py --smoke
                  --wgserverd $<TARGET_FILE:wgserverd>)

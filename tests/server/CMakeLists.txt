@@ -12,11 +12,6 @@ gtest_discover_tests(test_server TEST_PREFIX "server." DISCOVERY_TIMEOUT 60 PROP
 
 # The answers of the critical-force, universality and study routes recorded from these tests
 # (WETGRAN_RECORD_RESPONSES) and validated against the OpenAPI document with Debian's python3-jsonschema.
-find_program(WG_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT WG_DEBIAN_PYTHON3)
-  find_package(Python3 REQUIRED COMPONENTS Interpreter)
-  set(WG_DEBIAN_PYTHON3 ${Python3_EXECUTABLE})
-endif()
 add_test(NAME server.responses_match_the_openapi_document
          COMMAND ${WG_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/response_schemas.py $<TARGET_FILE:test_server>
                  ${PROJECT_SOURCE_DIR}/server/openapi/openapi.json "CriticalForces.*:RunSelection.TheRunFilters*:CriticalStudies.ConvergesWithExtendedHoldsCountedOnce"

@@ -4,12 +4,19 @@
 // "points[3].F_c: must be a number or null") and its JSON Schema (json_schema, the OpenAPI component).
 //
 // A struct T has a table when a function `const document::Table<T>& document_table(document::Tag<T>)` is
-// declared in T's namespace (found by argument-dependent lookup); members that are such structs, or vectors
-// of them, are nested documents.
+// declared in T's namespace (found by argument-dependent lookup); members that are such structs, vectors of
+// them or optionals of them (null when empty) are nested documents.
 //
 // Numbers: a double is written as null when it is not finite. Null::Never reads only a number back (a
 // field that is always defined); Null::Allowed reads null back as NaN. An std::optional<double> is written
-// as null when empty (Null::Allowed) or left out (Null::Omit), and read back the same way.
+// as null when empty (Null::Allowed) or left out (Null::Omit), and read back the same way; an
+// std::optional<std::string> is left out when empty.
+//
+// Builders: field (the member's type says the JSON form), choice (a string of a few words), constant (a
+// schema version, a kind), group (an object of T's own members), custom (a form of its own); only_if and
+// if_present make a field conditional. The document's JSON is an nlohmann::json object, so its keys are
+// written sorted whatever the table's order; the table's order is the reading order (only_if may test a
+// field read before).
 #pragma once
 
 #include <array>
