@@ -209,14 +209,7 @@ void Dynamics::team_sweep(Particles& p, std::int64_t n, StepReport& rep, const T
   });
   // Merged in block order, as the one-thread sweep adds them: the same bits for every thread count.
   PairSums& s = rep.sums;
-  for (const PairSums& b : block_sums_) {
-    s.wxx += b.wxx;
-    s.wxy += b.wxy;
-    s.wyy += b.wyy;
-    s.max_overlap = std::max(s.max_overlap, b.max_overlap);
-    s.formations += b.formations;
-    s.ruptures += b.ruptures;
-  }
+  for (const PairSums& b : block_sums_) add_sums(s, b);
   if (predict_next) {
     double next_u2 = 0.0;
     for (const ThreadPart& w : parts_) next_u2 = max_u2(next_u2, w.u2);

@@ -5,6 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/pair_law.h"
+#include "engine/simd_scalar.h"
+
 namespace wetgran::engine {
 
 namespace {
@@ -33,77 +36,6 @@ void PairForces::set_kernel(PairKernel kernel) {
   if (kernel == PairKernel::Avx512) sweep_ = pair_sweep_avx512;
 }
 
-// The running sums of a sweep, kept in locals (registers) while the loop runs; the virial sums are added
-// block by block (summation_order.h).
-struct PairForces::Acc {
-  double wxx, wxy, wyy, max_ov, elastic, capillary;
-  std::int64_t formations, ruptures;
-  explicit Acc(const PairSums& s)
-      : wxx(s.wxx), wxy(s.wxy), wyy(s.wyy), max_ov(s.max_overlap), elastic(s.elastic), capillary(s.capillary),
-        formations(s.formations), ruptures(s.ruptures) {}
-  void add_block(const VirialLanes& v) {
-    wxx += reduce_lanes(v.wxx);
-    wxy += reduce_lanes(v.wxy);
-    wyy += reduce_lanes(v.wyy);
-  }
-  void store(PairSums& s) const {
-    s.wxx = wxx;
-    s.wxy = wxy;
-    s.wyy = wyy;
-    s.max_overlap = max_ov;
-    s.elastic = elastic;
-    s.capillary = capillary;
-    s.formations = formations;
-    s.ruptures = ruptures;
-  }
-};
-
-// One listed pair: separation (dx, dy) = r_j - r_i (minimum image), contact distance R_i + R_j, the
-// owner's stiffness row and the partner's species (read only on overlap), the bridge flag (updated
-// through bridged_k when kForces). Returns false when the pair does not interact;
-// else f (force of i on j along e_ij) and (ex, ey), the force on j. Also counts, and sums energies, into a.
-template <class Pow, bool kWet, bool kEnergy, bool kForces>
-inline bool PairForces::interact(double dx, double dy, double contact, const double* ci, const std::uint8_t* sj,
-                                 const std::uint8_t* bflag_k, std::uint8_t* bridged_k, Acc& a, double& f, double& ex,
-                                 double& ey) const {
-  const double r2 = dx * dx + dy * dy;
-  bool b = kWet && *bflag_k;
-  const double reach = b ? contact + bridge_.rupture_gap : contact;
-  if (r2 > reach * reach) {
-    if (b) {  // gap beyond s_c: the bridge ruptures and takes eps with it
-      if constexpr (kForces) *bridged_k = 0;
-      ++a.ruptures;
-    }
-    return false;
-  }
-  const double r = std::sqrt(r2);
-  const double delta = contact - r;
-  f = 0.0;
-  if (delta > 0.0) {
-    const double cij = ci[*sj];
-    f = Pow::force(cij, delta, rep_.alpha);
-    a.max_ov = std::max(a.max_ov, delta);
-    if constexpr (kEnergy) a.elastic += rep_.energy(cij, delta);
-  }
-  if constexpr (kWet) {
-    if constexpr (kForces) {
-      if (!b && delta >= 0.0) {  // touching (r <= R_i + R_j): a bridge forms
-        b = true;
-        *bridged_k = 1;
-        ++a.formations;
-      }
-    }
-    if (b) {
-      f -= bridge_.force;
-      if constexpr (kEnergy) a.capillary += bridge_.energy(-delta);
-    }
-  }
-  const double f_over_r = f / r;
-  ex = f_over_r * dx;
-  ey = f_over_r * dy;
-  return true;
-}
-
 template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
 void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* pair_force,
                       std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const {
@@ -115,7 +47,9 @@ void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const Neigh
   const std::int32_t* owner = nl.owner.data();
   const std::int32_t* partner = nl.partner.data();
   const std::uint8_t* bflag = nl.bridged.data();
-  Acc a(s);
+  const PairLaw<ScalarIsa, Pow, kWet, kForces> law(rep_.alpha, bridge_.rupture_gap, bridge_.force);
+  // The running sums in a local, kept in registers while the loop runs (a store to the list could alias s).
+  PairSums a = s;
   // One flat pass over each block's pairs in list order (neighbor_list.h: why this order, and no loop per
   // owner), numbered for the virial lanes as summation_order.h defines.
   for (int c = begin / NeighborList::kBlock, c_end = (end + NeighborList::kBlock - 1) / NeighborList::kBlock;
@@ -130,26 +64,45 @@ void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const Neigh
         const int i = owner[k], j = partner[k];
         double dx = x[j] - x[i], dy = y[j] - y[i];
         box.min_image(dx, dy);
-        double f, ex = 0.0, ey = 0.0;
-        const bool near = interact<Pow, kWet, kEnergy, kForces>(dx, dy, rad[i] + rad[j], rep_.c[sp[i]], sp + j,
-                                                                 bflag + k, kForces ? bridged + k : nullptr, a, f,
-                                                                 ex, ey);
-        if constexpr (kForces) {
-          double* t = pair_force + static_cast<std::size_t>(kPairForceStride) * k;
-          t[0] = near ? ex : 0.0;
-          t[1] = near ? ey : 0.0;
+        const double r2 = dx * dx + dy * dy, contact = rad[i] + rad[j];
+        const bool b = kWet && bflag[k];
+        double* t = kForces ? pair_force + static_cast<std::size_t>(kPairForceStride) * k : nullptr;
+        if (!law.reaches(r2, contact, b)) {
+          if (b) {  // gap beyond s_c: the bridge ruptures and takes eps with it
+            if constexpr (kForces) bridged[k] = 0;
+            ++a.ruptures;
+          }
+          if constexpr (kForces) t[0] = t[1] = 0.0;
+          continue;
         }
-        if (!near) continue;
+        const double cij = rep_.c[sp[i]][sp[j]];
+        const auto e = law.evaluate(dx, dy, r2, contact, cij, b);
+        if (e.overlap) {
+          a.max_overlap = std::max(a.max_overlap, e.delta);
+          if constexpr (kEnergy) a.elastic += rep_.energy(cij, e.delta);
+        }
+        if constexpr (kWet) {
+          if (e.forms) {
+            if constexpr (kForces) bridged[k] = 1;
+            ++a.formations;
+          }
+          if constexpr (kEnergy)
+            if (e.held) a.capillary += bridge_.energy(-e.delta);
+        }
+        if constexpr (kForces) {
+          t[0] = e.ex;
+          t[1] = e.ey;
+        }
         const int l = n++ % kSumLanes;
-        v.wxx[l] += ex * dx;
-        v.wxy[l] += ex * dy;
-        v.wyy[l] += ey * dy;
-        if constexpr (kCollect) out->push_back({i, j, f});
+        v.wxx[l] += e.ex * dx;
+        v.wxy[l] += e.ex * dy;
+        v.wyy[l] += e.ey * dy;
+        if constexpr (kCollect) out->push_back({i, j, e.f});
       }
     }
-    a.add_block(v);
+    add_block_virial(a, v);
   }
-  a.store(s);
+  s = a;
 }
 
 void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
@@ -161,6 +114,7 @@ void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, Ne
                           p.species.data(),
                           nl.owner.data(),
                           nl.partner.data(),
+                          nl.block_start.data(),
                           nl.bridged.data(),
                           nl.pair_force.data(),
                           {{rep_.c[0][0], rep_.c[0][1]}, {rep_.c[1][0], rep_.c[1][1]}},
@@ -171,17 +125,7 @@ void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, Ne
                           bridge_.force,
                           wet_,
                           hertz_};
-  Acc a(s);
-  for (int c = begin / NeighborList::kBlock, c_end = (end + NeighborList::kBlock - 1) / NeighborList::kBlock;
-       c < c_end; ++c) {
-    PairSweepSums block;
-    sweep_(in, nl.block_start[c], nl.block_start[c + 1], block);
-    a.add_block(block.virial);
-    a.max_ov = std::max(a.max_ov, block.max_overlap);
-    a.formations += block.formations;
-    a.ruptures += block.ruptures;
-  }
-  a.store(s);
+  sweep_(in, begin / NeighborList::kBlock, (end + NeighborList::kBlock - 1) / NeighborList::kBlock, s);
 }
 
 template <bool kEnergy, bool kForces, bool kCollect>
@@ -197,15 +141,15 @@ void PairForces::dispatch_range(const Particles& p, const LeesEdwardsBox& box, c
                                 double* pair_force, std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin,
                                 int end, PairSums& s) const {
   if (hertz_) {
-    return wet_ ? loop<PowHertz, true, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s)
-                : loop<PowHertz, false, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s);
+    return wet_ ? loop<HertzPow, true, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s)
+                : loop<HertzPow, false, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s);
   }
   if (linear_) {
-    return wet_ ? loop<PowLinear, true, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s)
-                : loop<PowLinear, false, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s);
+    return wet_ ? loop<LinearPow, true, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s)
+                : loop<LinearPow, false, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s);
   }
-  return wet_ ? loop<PowGeneral, true, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s)
-              : loop<PowGeneral, false, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s);
+  return wet_ ? loop<GeneralPow, true, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s)
+              : loop<GeneralPow, false, kEnergy, kForces, kCollect>(p, box, nl, pair_force, bridged, out, begin, end, s);
 }
 
 PairSums PairForces::compute(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, bool with_energy) const {

@@ -1,7 +1,7 @@
-// The one pair loop: walks the neighbour list, applies HertzRepulsion and CapillaryBridge, updates the
-// bridge state (formation on contact, rupture beyond s_c), and accumulates the contact virial
-// sum_{i<j} r_ij,a F_ij,b (pressure-like, units.h), energies and counters. Force laws are small
-// policies; this loop is the only place that knows about the list layout. A force evaluation is two passes:
+// The one pair loop: walks the neighbour list, applies the pair law (pair_law.h: HertzRepulsion and
+// CapillaryBridge), updates the bridge state (formation on contact, rupture beyond s_c), and accumulates the
+// contact virial sum_{i<j} r_ij,a F_ij,b (pressure-like, units.h), energies and counters (PairSums,
+// pair_sums.h). A force evaluation is two passes:
 // the pair pass stores each pair's force in the list (NeighborList::pair_force), then each disk's force is
 // the sum of its pairs' forces, in the order of summation_order.h. The pair pass runs on one of the kernels
 // of pair_kernel.h, all bit-identical; energies and contact lists always run the scalar loop.
@@ -16,16 +16,10 @@
 #include "engine/neighbor_list.h"
 #include "engine/pair_chunk.h"
 #include "engine/pair_kernel.h"
+#include "engine/pair_sums.h"
 #include "engine/particles.h"
 
 namespace wetgran::engine {
-
-struct PairSums {
-  double wxx = 0, wxy = 0, wyy = 0;  // contact virial (wyx = wxy: central forces)
-  double max_overlap = 0;            // largest delta seen
-  double elastic = 0, capillary = 0; // energies (only when requested)
-  std::int64_t formations = 0, ruptures = 0;
-};
 
 struct ContactRecord {
   int i, j;
@@ -67,14 +61,10 @@ class PairForces {
   PairKernel kernel() const { return sweep_ ? kernel_ : PairKernel::Scalar; }
 
  private:
-  struct Acc;
-  template <class Pow, bool kWet, bool kEnergy, bool kForces>
-  bool interact(double dx, double dy, double contact, const double* ci, const std::uint8_t* sj,
-                const std::uint8_t* bflag_k, std::uint8_t* bridged_k, Acc& a, double& f, double& ex, double& ey) const;
   template <class Pow, bool kWet, bool kEnergy, bool kForces, bool kCollect>
   void loop(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* pair_force,
             std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;
-  // The pair pass on a vector kernel (pair_chunk.h), block by block.
+  // The pair pass on a vector kernel (pair_chunk.h).
   void chunked_sweep(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
                      PairSums& s) const;
   template <bool kEnergy, bool kForces, bool kCollect>
@@ -89,7 +79,7 @@ class PairForces {
   bool wet_, hertz_, linear_;
   PairKernel kernel_ = PairKernel::Scalar;
   // The vector kernel of kernel_ for this law, or null: the scalar loop.
-  void (*sweep_)(const PairSweepInput&, int, int, PairSweepSums&) = nullptr;
+  void (*sweep_)(const PairSweepInput&, int, int, PairSums&) = nullptr;
 };
 
 }  // namespace wetgran::engine
