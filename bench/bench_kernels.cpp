@@ -1,5 +1,5 @@
 // The step's kernels one by one, per disk, against system size: the pair loop (PairForces::block_forces
-// over all disks, or over 3,072 disks in the middle, which then stay in cache), the force sums alone, the Gear5 corrector and
+// over all disks, or over 3,072 disks in the middle, which then stay in cache), the Gear5 corrector and
 // predictor, the stripe sums (StripeProfile::accumulate). phi = 0.8, eps = 0.05, a fresh packing or one sheared
 // for 2,000 steps (gamma-dot 0.02). It shows where the cost per particle-step grows with N (docs/engine.md,
 // Speed). The pair loop runs on each kernel of pair_kernel.h (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512;
@@ -85,28 +85,6 @@ void BM_PairLoop(benchmark::State& state) {
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-// The force sums alone (PairForces::sum_forces over all disks, from the pair forces of one pair pass) on each
-// kernel. Arguments: L, 1 = sheared state, the kernel.
-void BM_ForceSums(benchmark::State& state) {
-  const PairKernel kernel = kPairKernels[state.range(2)];
-  if (!pair_kernel_supported(kernel)) {
-    state.SkipWithError("this CPU cannot run the kernel");
-    return;
-  }
-  System& s = system(static_cast<int>(state.range(0)), state.range(1) != 0);
-  s.forces.set_kernel(kernel);
-  const int n = s.p.size();
-  PairSums sums;
-  s.forces.pair_pass(s.p, s.box, s.nl, 0, n, sums);
-  for (auto _ : state) {
-    s.forces.sum_forces(s.nl, 0, n, s.p.fx.data(), s.p.fy.data());
-    benchmark::ClobberMemory();
-  }
-  state.counters["N"] = n;
-  state.counters["ns_per_disk"] = benchmark::Counter(static_cast<double>(n) * state.iterations() * 1e-9,
-                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-
 void BM_Gear5(benchmark::State& state) {
   System& s = system(static_cast<int>(state.range(0)), false);
   const int n = s.p.size();
@@ -136,10 +114,6 @@ double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(
 BENCHMARK(BM_PairLoop)
     ->ArgNames({"L", "all", "sheared", "kernel"})
     ->ArgsProduct({{20, 60, 120, 200}, {0, 1}, {0, 1}, {0, 1, 2}})
-    ->ComputeStatistics("min", minimum);
-BENCHMARK(BM_ForceSums)
-    ->ArgNames({"L", "sheared", "kernel"})
-    ->ArgsProduct({{20, 200}, {0, 1}, {0, 1, 2}})
     ->ComputeStatistics("min", minimum);
 BENCHMARK(BM_Gear5)->ArgNames({"L"})->Arg(20)->Arg(60)->Arg(120)->Arg(200)->ComputeStatistics("min", minimum);
 BENCHMARK(BM_Stripes)->ArgNames({"L"})->Arg(20)->Arg(200)->ComputeStatistics("min", minimum);

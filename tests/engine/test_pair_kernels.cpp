@@ -4,10 +4,8 @@
 // every PairForces this binary makes, so the other engine tests can be run on each kernel (CMakeLists.txt).
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -179,51 +177,6 @@ TEST(PairKernels, ShearedPackingsGiveTheScalarBits) {
         expect_kernels_match(laws(alpha, wet), p, box, nl,
                              "offset " + std::to_string(offset) + ", wet " + std::to_string(wet) + ", alpha " +
                                  std::to_string(alpha));
-  }
-}
-
-// The force sums alone: each kernel's sums of the same stored pair forces are the scalar loop's, bit for bit, on
-// sheared packings (groups of many term counts, of lengths that are not whole vectors) with random pair forces
-// of both signs and of every magnitude, signed zeros among them, summed all at once and block by block.
-TEST(PairKernels, ForceSumsGiveTheScalarBits) {
-  const double L = 20.0;
-  for (double offset : {0.0, 9.9, 17.3}) {
-    engine::Particles p = wetgran::testing::sheared_packing(L, 0.82, 0.1, 11);
-    engine::LeesEdwardsBox box(L, 0.1);
-    box.set_time(offset / (0.1 * L));
-    engine::NeighborList nl(0.05, 0.3, units::kRadiusLarge);
-    ASSERT_TRUE(nl.build(p, box, 0.0, true));
-    std::set<int> widths;
-    int partial_groups = 0;
-    for (std::size_t g = 0; g < nl.term_group_width.size(); ++g) {
-      widths.insert(nl.term_group_width[g]);
-      partial_groups += nl.term_group_disks[g] % 8 != 0;
-    }
-    ASSERT_GE(widths.size(), 3u) << "the packing has groups of few term counts";
-    ASSERT_GT(partial_groups, 0) << "every group is a whole number of vectors";
-    engine::Random rng(3);
-    for (double& f : nl.pair_force) {
-      const double u = rng.uniform();
-      f = u < 0.1 ? 0.0 : u < 0.2 ? -0.0 : (rng.uniform() - 0.5) * std::pow(10.0, 8.0 * rng.uniform() - 4.0);
-    }
-    const engine::PairForces scalar = laws(1.5, true);
-    std::vector<double> ref_x(p.size(), 7.0), ref_y(p.size(), 7.0);
-    scalar.sum_forces(nl, 0, p.size(), ref_x.data(), ref_y.data());
-    for (engine::PairKernel k : vector_kernels()) {
-      engine::PairForces forces = laws(1.5, true);
-      forces.set_kernel(k);
-      const std::string where = "offset " + std::to_string(offset) + ", kernel " + std::string(engine::pair_kernel_name(k));
-      std::vector<double> fx(p.size(), 7.0), fy(p.size(), 7.0);
-      forces.sum_forces(nl, 0, p.size(), fx.data(), fy.data());
-      EXPECT_TRUE(same_bits(fx, ref_x)) << where << ", all disks";
-      EXPECT_TRUE(same_bits(fy, ref_y)) << where << ", all disks";
-      std::fill(fx.begin(), fx.end(), 7.0);
-      std::fill(fy.begin(), fy.end(), 7.0);
-      for (int b = 0; b < p.size(); b += engine::NeighborList::kBlock)
-        forces.sum_forces(nl, b, std::min(p.size(), b + engine::NeighborList::kBlock), fx.data(), fy.data());
-      EXPECT_TRUE(same_bits(fx, ref_x)) << where << ", block by block";
-      EXPECT_TRUE(same_bits(fy, ref_y)) << where << ", block by block";
-    }
   }
 }
 

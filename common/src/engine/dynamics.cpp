@@ -200,7 +200,7 @@ void Dynamics::team_sweep(Particles& p, std::int64_t n, StepReport& rep, const T
     w.u2 = 0.0;
     for (int b = begin; b < end; b += kBlock) {
       const int e = std::min(end, b + kBlock);
-      forces_.sum_forces(nl_, b, e, p.fx.data(), p.fy.data());
+      PairForces::sum_forces(nl_, b, e, p.fx.data(), p.fy.data());
       if (field_) field_->add_to(p, b, e);
       integrator_->correct(p, dt_, b, e);
       if (after_correct) after_correct(p, b, e, thread);

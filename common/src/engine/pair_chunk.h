@@ -1,8 +1,6 @@
-// The vector kernels of the force evaluation (pair_kernel.h): what PairForces hands them, and their entry
-// points. The pair pass walks the pairs of its list blocks in chunks of kChunkPairs (pair_sweep.h, the one
-// driver of every kernel) and computes for each pair exactly what the scalar loop computes (pair_law.h); the
-// force sums add each disk's terms in the order of summation_order.h with the disks of a group in the lanes
-// (force_sums.h).
+// The vector kernels of the pair pass (pair_kernel.h): what PairForces hands them, and their entry points.
+// A kernel walks the pairs of its list blocks in chunks of kChunkPairs (pair_sweep.h, the one driver of
+// every kernel) and computes for each pair exactly what the scalar loop computes (pair_law.h).
 // The kernels are compiled for their instruction sets (per-file flags, common/CMakeLists.txt) and called only
 // where the CPU has them. Their files include nothing but the engine's kernel headers (this one, pair_sums.h,
 // summation_order.h, pair_law.h, pair_sweep.h, their simd_*.h) and <immintrin.h>, and what those headers
@@ -35,18 +33,5 @@ struct PairSweepInput {
 // added to s block after block (summation_order.h).
 void pair_sweep_avx2(const PairSweepInput& in, int c_begin, int c_end, PairSums& s);
 void pair_sweep_avx512(const PairSweepInput& in, int c_begin, int c_end, PairSums& s);
-
-// What a force sum reads: the stored pair forces and a run of groups of the incidence lists (neighbor_list.h).
-struct ForceSumInput {
-  const double* pair_force;                       // kPairForceStride doubles per pair (summation_order.h)
-  const std::int32_t* term;                       // the terms of the first group's first disk, then on
-  const std::int32_t* disk;                       // the disks, group after group
-  const std::int32_t *group_width, *group_disks;  // terms per disk and disks of groups [0, groups)
-  int groups;
-};
-
-// Sets fx[i], fy[i] of every disk i of the groups to the sum of its terms (summation_order.h).
-void force_sums_avx2(const ForceSumInput& in, double* fx, double* fy);
-void force_sums_avx512(const ForceSumInput& in, double* fx, double* fy);
 
 }  // namespace wetgran::engine

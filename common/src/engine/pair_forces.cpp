@@ -31,9 +31,6 @@ void PairForces::set_kernel(PairKernel kernel) {
                                 "': this CPU cannot run it");
   kernel_ = kernel;
   sweep_ = nullptr;
-  sums_ = nullptr;
-  if (kernel == PairKernel::Avx2) sums_ = force_sums_avx2;
-  if (kernel == PairKernel::Avx512) sums_ = force_sums_avx512;
   if (!hertz_ && !linear_) return;
   if (kernel == PairKernel::Avx2) sweep_ = pair_sweep_avx2;
   if (kernel == PairKernel::Avx512) sweep_ = pair_sweep_avx512;
@@ -172,19 +169,14 @@ void PairForces::pair_pass(const Particles& p, const LeesEdwardsBox& box, Neighb
   dispatch_range<false, true, false>(p, box, nl, nl.pair_force.data(), nl.bridged.data(), nullptr, begin, end, acc);
 }
 
-void PairForces::sum_forces(const NeighborList& nl, int begin, int end, double* fx, double* fy) const {
+void PairForces::sum_forces(const NeighborList& nl, int begin, int end, double* fx, double* fy) {
+  const double* pf = nl.pair_force.data();
   const int c0 = begin / NeighborList::kBlock, c1 = (end + NeighborList::kBlock - 1) / NeighborList::kBlock;
-  const int g0 = nl.term_block_groups[c0];
-  const ForceSumInput in{nl.pair_force.data(),          nl.incidence.data() + nl.term_block_start[c0],
-                         nl.term_disk.data() + begin,   nl.term_group_width.data() + g0,
-                         nl.term_group_disks.data() + g0, nl.term_block_groups[c1] - g0};
-  if (sums_) return sums_(in, fx, fy);
-  const double* pf = in.pair_force;
-  const std::int32_t* term = in.term;
-  const std::int32_t* disk = in.disk;
-  for (int g = 0; g < in.groups; ++g) {
-    const int width = in.group_width[g];
-    for (int d = 0, d_end = in.group_disks[g]; d < d_end; ++d, term += width) {
+  const std::int32_t* term = nl.incidence.data() + nl.term_block_start[c0];
+  const std::int32_t* disk = nl.term_disk.data() + begin;
+  for (int g = nl.term_block_groups[c0], g_end = nl.term_block_groups[c1]; g < g_end; ++g) {
+    const int width = nl.term_group_width[g];
+    for (int d = 0, d_end = nl.term_group_disks[g]; d < d_end; ++d, term += width) {
       double sx = 0.0, sy = 0.0;
       for (int m = 0; m < width; ++m) {
         // The owner's term is -e, exactly (-1) e; the sign from a table, as a branch on it would be

@@ -39,9 +39,8 @@ class PairForces {
   void pair_pass(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
                  PairSums& acc) const;
   // Sets fx[i], fy[i] of disks [begin, end) to the sum of their pairs' forces (summation_order.h): the pair
-  // pass must have run, in this evaluation, over every pair of these disks. On the kernel's instruction set
-  // (any law), bit-identical to the scalar loop's sums.
-  void sum_forces(const NeighborList& nl, int begin, int end, double* fx, double* fy) const;
+  // pass must have run, in this evaluation, over every pair of these disks.
+  static void sum_forces(const NeighborList& nl, int begin, int end, double* fx, double* fy);
   // The pair pass over [begin, end), then sum_forces for the same disks into p.fx, p.fy: in a sweep over the
   // blocks in order, the pairs of lower owners have been through the pass before, so the forces on the
   // block's disks are complete, and the sweep gives exactly compute()'s numbers.
@@ -81,8 +80,6 @@ class PairForces {
   PairKernel kernel_ = PairKernel::Scalar;
   // The vector kernel of kernel_ for this law, or null: the scalar loop.
   void (*sweep_)(const PairSweepInput&, int, int, PairSums&) = nullptr;
-  // The force sums of kernel_, or null: the scalar loop.
-  void (*sums_)(const ForceSumInput&, double*, double*) = nullptr;
 };
 
 }  // namespace wetgran::engine

@@ -3,9 +3,9 @@
 // which is compiled with -mavx2 (common/CMakeLists.txt); internal linkage, as pair_chunk.h explains.
 #pragma once
 
-#include <cstdint>
+#include <immintrin.h>
 
-#include "engine/simd_intrinsics.h"
+#include <cstdint>
 
 namespace wetgran::engine {
 namespace {
@@ -33,7 +33,6 @@ struct Avx2Isa {
   static constexpr int kWidth = 4;
   using V = __m256d;
   using M = __m256d;
-  using I = __m128i;  // four 32-bit indices
 
   static V zero() { return _mm256_setzero_pd(); }
   static V set1(double a) { return _mm256_set1_pd(a); }
@@ -53,7 +52,6 @@ struct Avx2Isa {
   static M not_greater(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_NGT_UQ); }  // true also for a NaN
   static M none() { return _mm256_setzero_pd(); }
   // Lanes 0 .. n - 1, n in [0, 4].
-  static M from_bits(int bits) { return bytes_mask(flag_bytes(bits)); }  // lane l where bit l is set
   static M first(int n) { return bytes_mask(flag_bytes((1 << n) - 1)); }
   static M both(M a, M b) { return _mm256_and_pd(a, b); }
   static M either(M a, M b) { return _mm256_or_pd(a, b); }
@@ -102,20 +100,6 @@ struct Avx2Isa {
     const __m128i lanes = _mm_load_si128(reinterpret_cast<const __m128i*>(kPack.lanes[bits(m)]));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(dst), _mm_add_epi32(_mm_set1_epi32(base), lanes));
   }
-
-  // Indices: lane l is min(l, n - 1) * stride; base[at]; t with its lowest bit cleared; whether it is set;
-  // base[at] as doubles.
-  static I strided(int stride, int n) {
-    const I lane = _mm_min_epi32(_mm_setr_epi32(0, 1, 2, 3), _mm_set1_epi32(n - 1));
-    return _mm_mullo_epi32(lane, _mm_set1_epi32(stride));
-  }
-  static I gather_index(const std::int32_t* base, I at) { return _mm_i32gather_epi32(base, at, 4); }
-  static I even(I t) { return _mm_andnot_si128(_mm_set1_epi32(1), t); }
-  static M odd(I t) {
-    const __m256i wide = _mm256_cvtepi32_epi64(_mm_and_si128(t, _mm_set1_epi32(1)));
-    return _mm256_castsi256_pd(_mm256_cmpgt_epi64(wide, _mm256_setzero_si256()));
-  }
-  static V gather_at(const double* base, I at) { return _mm256_i32gather_pd(base, at, 8); }
 
  private:
   // The four flag bytes of a 4-bit mask, lane 0 lowest.

@@ -3,7 +3,17 @@
 // compiled with -mavx512f/dq/bw/vl (common/CMakeLists.txt); internal linkage, as pair_chunk.h explains.
 #pragma once
 
-#include "engine/simd_intrinsics.h"
+// GCC 12 flags the deliberately undefined pass-through vectors inside its AVX-512 intrinsics (sqrt, extract)
+// as uninitialised; the warning points into the header, so it is silenced for the header only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+#else
+#include <immintrin.h>
+#endif
 
 #include <cstdint>
 
@@ -14,7 +24,6 @@ struct Avx512Isa {
   static constexpr int kWidth = 8;
   using V = __m512d;
   using M = __mmask8;
-  using I = __m256i;  // eight 32-bit indices
 
   static V zero() { return _mm512_setzero_pd(); }
   static V set1(double a) { return _mm512_set1_pd(a); }
@@ -36,7 +45,6 @@ struct Avx512Isa {
   static M not_greater(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_NGT_UQ); }  // true also for a NaN
   static M none() { return 0; }
   // Lanes 0 .. n - 1, n in [0, 8].
-  static M from_bits(int bits) { return static_cast<M>(bits); }  // lane l where bit l is set
   static M first(int n) { return static_cast<M>((1u << n) - 1); }
   static M both(M a, M b) { return static_cast<M>(a & b); }
   static M either(M a, M b) { return static_cast<M>(a | b); }
@@ -76,17 +84,6 @@ struct Avx512Isa {
     const __m256i lanes = _mm256_add_epi32(_mm256_set1_epi32(base), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), _mm256_maskz_compress_epi32(m, lanes));
   }
-
-  // Indices: lane l is min(l, n - 1) * stride; base[at]; t with its lowest bit cleared; whether it is set;
-  // base[at] as doubles.
-  static I strided(int stride, int n) {
-    const I lane = _mm256_min_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(n - 1));
-    return _mm256_mullo_epi32(lane, _mm256_set1_epi32(stride));
-  }
-  static I gather_index(const std::int32_t* base, I at) { return _mm256_i32gather_epi32(base, at, 4); }
-  static I even(I t) { return _mm256_andnot_si256(_mm256_set1_epi32(1), t); }
-  static M odd(I t) { return _mm256_test_epi32_mask(t, _mm256_set1_epi32(1)); }
-  static V gather_at(const double* base, I at) { return _mm512_i32gather_pd(at, base, 8); }
 
  private:
   // The lanes whose byte is not 0 (lane 0 lowest).
