@@ -131,10 +131,10 @@ void check_step_count(const RunSpec& s) {
   std::vector<Candidate> cands;
   {
     const double top = kMaxSteps * dt / engine::time_per_strain(s.shear_rate);
-    // A cosine run's length is its parameter time (run_spec.h).
-    const bool cosine = s.protocol == Protocol::Cosine;
-    const double typical = cosine ? run_parameter("time").default_value.get<double>() : d.strain;
-    cands.push_back({cosine ? "time" : "strain", s.strain / typical, top > 0, FieldRange{0, round_down(top), true}.text()});
+    // A cosine or stress run's length is its parameter time (run_spec.h).
+    const bool timed = timed_protocol(s.protocol);
+    const double typical = timed ? run_parameter("time").default_value.get<double>() : d.strain;
+    cands.push_back({run_length_name(s.protocol), s.strain / typical, top > 0, FieldRange{0, round_down(top), true}.text()});
   }
   if (s.shear_rate > 0) {
     // The automatic dt shrinks a little as the shear rate grows (impact speed 1 + 2 shear_rate): iterate.
@@ -172,7 +172,7 @@ void check_step_count(const RunSpec& s) {
   }
   const std::string formula = s.shear_rate > 0 ? "strain / (shear_rate dt) = " + num(s.strain) + " / (" +
                                                      num(s.shear_rate) + " x " + num(dt) + ")"
-                               : s.protocol == Protocol::Cosine ? "time / dt = " + num(s.strain) + " / " + num(dt)
+                               : timed_protocol(s.protocol) ? "time / dt = " + num(s.strain) + " / " + num(dt)
                                                                 : "strain / dt (unsheared: strain is a time) = " +
                                                                       num(s.strain) + " / " + num(dt);
   throw ValidationError(pick->field,

@@ -11,7 +11,12 @@ nlohmann::json optional_json(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
-// A snapshot of a shear run, or of a cosine run (force and V, the field's work, no strain).
+nlohmann::json event_json(const char* happened, const RunResult::Summary::StressEvent& e) {
+  return {{happened, e.happened}, {"time", optional_json(e.time)}, {"stress", optional_json(e.stress)}};
+}
+
+// A snapshot of a shear run, of a cosine run (force and V, the field's work, no strain), or of a stress run
+// (the shear rate and the imposed stress beside the strain).
 nlohmann::json snapshot_json(const Snapshot& s, Protocol protocol) {
   const bool cosine = protocol == Protocol::Cosine;
   nlohmann::json j;
@@ -20,6 +25,10 @@ nlohmann::json snapshot_json(const Snapshot& s, Protocol protocol) {
     j["V"] = s.V;
   } else {
     j["strain"] = s.strain;
+  }
+  if (protocol == Protocol::Stress) {
+    j["shear_rate"] = s.shear_rate;
+    j["stress_target"] = s.stress_target;
   }
   j["time"] = s.time;
   j["stress"] = stress_json(s.stress);
@@ -112,6 +121,11 @@ nlohmann::json to_json(const RunResult& r) {
     j["summary"]["arrest"] = {{"arrested", m.arrest.arrested},
                               {"time", optional_json(m.arrest.time)},
                               {"force", optional_json(m.arrest.force)}};
+  } else if (r.params.protocol == Protocol::Stress) {
+    j["summary"]["shear_rate_mean"] = m.shear_rate_mean;
+    j["summary"]["strain"] = m.strain;
+    j["summary"]["arrest"] = event_json("arrested", m.stress_arrest);
+    j["summary"]["startup"] = event_json("started", m.startup);
   } else {
     j["summary"]["nu_measured"] = m.nu_measured;
   }

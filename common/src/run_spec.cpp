@@ -27,30 +27,56 @@ std::string own_parameters(Protocol p) {
   return out;
 }
 
+// A ramp's start value is given exactly when the ramp is (ramp_time > 0): `start` names the field.
+void validate_ramp_start(const RunSpec& s, const char* start, double value) {
+  if (s.ramp_time > 0 && value < 0)
+    throw ValidationError(start, "is required when ramp_time > 0 (the value the ramp starts from)",
+                          run_parameter(start).range.text());
+  if (!(s.ramp_time > 0) && value >= 0)
+    throw ValidationError(start, "is used only with a ramp: give ramp_time > 0 too, or leave " + std::string(start) +
+                                     " out",
+                          "\"none\" when ramp_time is 0");
+}
+
+// A timed protocol's spec holds shear_rate 0 (a cosine box is not sheared, a stress run's rate is computed).
+[[noreturn]] void refuse_shear_rate(Protocol p) {
+  throw ValidationError("shear_rate",
+                        std::string("must be 0 or absent for protocol ") + to_string(p) +
+                            (p == Protocol::Cosine ? " (the box is not sheared)" : " (the shear rate follows the stress)"),
+                        "0");
+}
+
 // The checks that tie parameters of one protocol together.
 void validate_protocol(const RunSpec& s) {
-  const bool cosine = s.protocol == Protocol::Cosine;
-  const char* length = cosine ? "time_skip" : "strain_skip";
+  const bool timed = timed_protocol(s.protocol);
+  const char* length = timed ? "time_skip" : "strain_skip";
   if (!(s.strain_skip < s.strain))
     throw ValidationError(length, "value " + exact(s.strain_skip) + " is out of range", run_parameter(length).allowed());
-  if (!cosine) return;
-  if (s.shear_rate != 0)
-    throw ValidationError("shear_rate", "must be 0 or absent for protocol cosine (the box is not sheared)", "0");
+  if (!timed) return;
+  if (s.shear_rate != 0) refuse_shear_rate(s.protocol);
+  if (s.protocol == Protocol::Stress) return validate_ramp_start(s, "stress_start", s.stress_start);
   if (!(s.eps > 0))
     throw ValidationError("eps", "must be > 0 for protocol cosine: without bridges nothing dissipates the field's work",
                           FieldRange{0, run_parameter("eps").range.hi, true}.text());
-  if (s.ramp_time > 0 && s.force_start < 0)
-    throw ValidationError("force_start", "is required when ramp_time > 0 (the force the ramp starts from)",
-                          run_parameter("force_start").range.text());
-  if (!(s.ramp_time > 0) && s.force_start >= 0)
-    throw ValidationError("force_start", "is used only with a ramp: give ramp_time > 0 too, or leave force_start out",
-                          "\"none\" when ramp_time is 0");
+  validate_ramp_start(s, "force_start", s.force_start);
 }
 
 }  // namespace
 
-const char* to_string(Protocol p) { return p == Protocol::Cosine ? "cosine" : "shear"; }
-Protocol protocol_from_string(const std::string& name) { return name == "cosine" ? Protocol::Cosine : Protocol::Shear; }
+const char* to_string(Protocol p) {
+  switch (p) {
+    case Protocol::Shear: return "shear";
+    case Protocol::Cosine: return "cosine";
+    case Protocol::Stress: return "stress";
+  }
+  return "shear";
+}
+
+Protocol protocol_from_string(const std::string& name) {
+  for (Protocol p : {Protocol::Shear, Protocol::Cosine, Protocol::Stress})
+    if (name == to_string(p)) return p;
+  throw ValidationError("protocol", "unknown protocol \"" + name + "\"", run_parameter("protocol").allowed());
+}
 
 RunSpec::RunSpec() {
   // The cosine rows first: time and time_skip share their fields with strain and strain_skip, whose
@@ -86,16 +112,14 @@ RunSpec run_spec_from_json(const nlohmann::json& request) {
                             "the names in GET /v1/defaults or docs/result-format.md");
     }
     if (belongs_to(*p, s.protocol)) continue;
-    if (key == "shear_rate" && s.protocol == Protocol::Cosine) {
-      if (value.is_number() && value.get<double>() == 0) continue;
-      throw ValidationError("shear_rate", "must be 0 or absent for protocol cosine (the box is not sheared)", "0");
-    }
+    if (key == "shear_rate" && timed_protocol(s.protocol) && value.is_number() && value.get<double>() == 0) continue;
+    if (key == "shear_rate" && timed_protocol(s.protocol)) refuse_shear_rate(s.protocol);
     throw ValidationError(key, std::string("is not a parameter of protocol ") + to_string(s.protocol),
                           std::string("the parameters of every protocol and ") + own_parameters(s.protocol));
   }
   for (const auto& p : run_parameter_table())
     if (belongs_to(p.info, s.protocol)) p.set(s, p.info.take(j));
-  if (s.protocol == Protocol::Cosine) s.shear_rate = 0;
+  if (timed_protocol(s.protocol)) s.shear_rate = 0;
   s.validate();
   return s;
 }

@@ -301,6 +301,16 @@ int main(int argc, char** argv) {
           std::printf("not arrested");
         }
         std::printf("; energy balance residual = %s (fraction of the field's work)\n", residual.c_str());
+      } else if (rs.protocol == wetgran::Protocol::Stress) {
+        std::printf("shear rate mean = %.4g %s; strain = %.4g; ", sm.shear_rate_mean, u::kShearRateUnit, sm.strain);
+        if (sm.startup.happened) std::printf("started at t = %.6g %s; ", *sm.startup.time, u::kTimeUnit);
+        if (sm.stress_arrest.happened) {
+          std::printf("arrested at t = %.6g %s, stress = %.6g %s", *sm.stress_arrest.time, u::kTimeUnit,
+                      *sm.stress_arrest.stress, u::kStressUnit);
+        } else {
+          std::printf("not arrested");
+        }
+        std::printf("; energy balance residual = %s (fraction of the boundary work)\n", residual.c_str());
       } else {
         std::printf("nu measured = %.3f %s; energy balance residual = %s (fraction of the shear work)\n",
                     sm.nu_measured, u::kRuptureRateUnit, residual.c_str());

@@ -26,7 +26,8 @@ using namespace wetgran;
 namespace {
 
 // Tiny runs of each protocol and integrator. The shear runs at L = 20 have two list blocks and cross the
-// Lees-Edwards boundary; the cosine runs ramp the force down to zero, and the flow arrests at t ~ 10.
+// Lees-Edwards boundary; the cosine runs ramp the force down to zero, and the flow arrests at t ~ 10; the
+// stress runs ramp the imposed stress down.
 struct Case {
   std::string name;
   RunSpec spec;
@@ -45,11 +46,19 @@ RunSpec cosine_spec(const char* integrator) {
                              {"snapshots", 5},       {"integrator", integrator}, {"frame", true}});
 }
 
+// A stress run whose imposed stress ramps down from a flowing start: the feedback law's rate, the kicks and the
+// driven box's offset are part of the state.
+RunSpec stress_spec(const char* integrator) {
+  return run_spec_from_json({{"protocol", "stress"}, {"phi", 0.78},        {"eps", 0.05},     {"L", 12.0},
+                             {"seed", 3},            {"stress_start", 0.3}, {"stress", 0.0},
+                             {"ramp_time", 6.0},     {"time", 10.0},        {"time_skip", 2.0}, {"arrest_window", 2.0},
+                             {"snapshots", 5},       {"integrator", integrator}, {"frame", true}});
+}
+
 std::vector<Case> cases() {
-  return {{"shear gear5", shear_spec("gear5")},
-          {"shear verlet", shear_spec("verlet")},
-          {"cosine gear5", cosine_spec("gear5")},
-          {"cosine verlet", cosine_spec("verlet")}};
+  return {{"shear gear5", shear_spec("gear5")},   {"shear verlet", shear_spec("verlet")},
+          {"cosine gear5", cosine_spec("gear5")}, {"cosine verlet", cosine_spec("verlet")},
+          {"stress gear5", stress_spec("gear5")}, {"stress verlet", stress_spec("verlet")}};
 }
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
@@ -133,6 +142,10 @@ TEST_P(CheckpointResume, ResumedRunsEqualTheUninterruptedOne) {
   ASSERT_GT(plain.neighbor_rebuilds, 3) << "the list is rebuilt during the run";
   if (spec.protocol == Protocol::Cosine) {
     ASSERT_TRUE(plain.summary.arrest.arrested) << "the arrest is resumed too";
+  }
+  if (spec.protocol == Protocol::Stress) {
+    ASSERT_TRUE(plain.summary.startup.happened) << "the start-up is resumed too";
+    ASSERT_GT(plain.summary.strain, 0.1) << "the driven box moved";
   }
   const std::set<std::int64_t> points = interruption_points(spec, plain);
   ASSERT_GE(points.size(), 10u);

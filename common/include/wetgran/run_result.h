@@ -23,10 +23,12 @@ struct Stress {  // sigma_ab in F_c/D, sign convention of units.h
 using StripeArray = std::array<double, units::kStripes>;
 
 struct Snapshot {
-  double strain = 0;  // shear_rate * t (time in tau when shear_rate = 0)
+  double strain = 0;  // shear_rate * t (time in tau when shear_rate = 0; stress protocol: the accumulated strain)
   double time = 0;
   double force = 0;   // cosine protocol: F(t), F_c per disk (cosine_force.h)
   double V = 0;       // cosine protocol: flow amplitude (2/N) sum_i v_y,i cos(2 pi x_i / L), D/tau
+  double shear_rate = 0;     // stress protocol: the box's shear rate of the step ending here, 1/tau
+  double stress_target = 0;  // stress protocol: the imposed stress sigma_target(t), F_c/D (stress_target.h)
   Stress stress, kinetic, contact;  // total = kinetic + contact
   Stress capillary;  // the bridges' part of contact (zero in dry runs); contact - capillary is the repulsive part
   bool has_profiles = false;
@@ -103,6 +105,16 @@ struct RunResult {
       bool arrested = false;
       std::optional<double> time, force;  // t_a (tau) and F(t_a) (F_c) when arrested
     } arrest;
+    // Stress protocol (docs/engine.md, Protocols): the mean shear rate over every step of [time_skip, time]
+    // (1/tau), the accumulated strain at the end, and the two events of the boundary's flow: its arrest
+    // (the cosine protocol's rule, arrest.time, with the imposed stress then) and its start-up (the first
+    // time the flow was sustained), each with its time (tau) and sigma_target then (F_c/D).
+    double shear_rate_mean = 0;
+    double strain = 0;
+    struct StressEvent {
+      bool happened = false;
+      std::optional<double> time, stress;
+    } stress_arrest, startup;
   } summary;
   std::optional<Frame> frame;
 };

@@ -20,12 +20,18 @@ enum class Integrator { Gear5, Verlet };
 
 // How the flow is driven (docs/engine.md, Protocols): "shear", Lees-Edwards boundaries at a shear rate;
 // "cosine", a fully periodic box in which every disk feels the force F(t) cos(2 pi x / L) along y
-// (cosine_force.h).
-enum class Protocol { Shear, Cosine };
+// (cosine_force.h); "stress", Lees-Edwards boundaries whose shear rate responds to an imposed shear stress
+// (stress_target.h, docs/engine.md, Protocols).
+enum class Protocol { Shear, Cosine, Stress };
 const char* to_string(Protocol p);
-// The protocol a name (as to_string writes it) stands for; Shear for any other text (the table's reader has
-// checked the name before).
+// The protocol a name (as to_string writes it) stands for. Throws ValidationError naming the field
+// "protocol", the value and the allowed names for any other text.
 Protocol protocol_from_string(const std::string& name);
+// Whether the protocol's run length and skip are times in tau (parameters time, time_skip; shear_rate 0 in
+// the spec): cosine and stress. A shear run's are strains.
+inline bool timed_protocol(Protocol p) { return p != Protocol::Shear; }
+// The name of the run-length parameter: "time" of a timed protocol, else "strain".
+inline const char* run_length_name(Protocol p) { return timed_protocol(p) ? "time" : "strain"; }
 
 struct RunSpec {
   // Every field's default, range, unit and meaning is in the run-parameter table
@@ -52,6 +58,10 @@ struct RunSpec {
   // start F(0) (negative: no ramp), the ramp's length in tau (0: a fixed force), and the time without flow
   // that marks the arrest of the flow (tau).
   double force_amplitude{}, force_start{}, ramp_time{}, arrest_window{};
+  // Stress protocol (stress_target.h, docs/engine.md, Protocols): the imposed shear stress sigma_xy at
+  // t >= ramp_time (parameter stress, F_c/D), the ramp's start (negative: no ramp; ramp_time above), and the
+  // inertia m (F_c tau^2 / D) and damping eta (F_c tau / D) of the feedback law (engine/stress_control.h).
+  double stress_target{}, stress_start{}, stress_inertia{}, stress_damping{};
 
   // Throws ValidationError naming the first bad field: the per-field ranges, then what the engine can
   // compute from the fields together (run_limits.h).

@@ -1,5 +1,6 @@
-// ArrestWatch: the arrest criterion of the cosine protocol (docs/engine.md, Protocols). The flow is read from
-// the displacement of its cosine mode, X(t) = integral of V dt (D; V the flow amplitude): a flowing state
+// ArrestWatch: the arrest criterion of the cosine and the stress protocol (docs/engine.md, Protocols). The flow
+// is read from a displacement X(t) = integral of V dt (D): of the cosine mode (V the flow amplitude), or of the
+// Lees-Edwards boundary (V = shear_rate L, X = strain L). A flowing state
 // moves X steadily, a jammed one only rattles about a fixed X and slips now and then by a fraction of D.
 // The flow is *sustained* at time t when X moved by at least kFlowDistance during the arrest_window that
 // ends at t (from t = 0 for t shorter than a window): a rate of kFlowDistance / arrest_window. t_f is the
@@ -74,6 +75,12 @@ class ArrestWatch {
       if (std::abs(x_at(m) - x_at(k)) < kArrestDistance) return step_at(k);
     }
     return step_at(f);
+  }
+  // The start-up: the first step at which the flow was sustained, -1 when it never was (stress protocol).
+  std::int64_t first_sustained_step() const {
+    for (std::size_t k = 0; k < samples(); ++k)
+      if (sustained(k)) return step_at(k);
+    return -1;
   }
   bool arrested() const {
     const std::size_t f = last_sustained();

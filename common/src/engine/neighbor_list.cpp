@@ -167,6 +167,7 @@ bool NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
   y0_ = p.y;
   t0_ = t;
   offset0_ = box.offset();
+  strain0_ = box.strain();
   ++builds_;
   return true;
 }
@@ -218,7 +219,7 @@ void NeighborList::index_terms(int n) {
 double NeighborList::max_displacement2(const Particles& p, const LeesEdwardsBox& box, double t, int begin,
                                        int end) const {
   const double half_L = 0.5 * box.L();
-  const double shear_dt = box.shear_rate() * (t - t0_);
+  const double shear_dt = box.strain_since(t0_, strain0_, t);
   double max_u2 = 0.0, probe = 0.0;  // std::max drops NaN; the sum `probe` keeps a non-finite position visible
   for (int i = begin; i < end; ++i) {
     const double ux = p.x[i] - x0_[i];
@@ -231,7 +232,7 @@ double NeighborList::max_displacement2(const Particles& p, const LeesEdwardsBox&
 }
 
 bool NeighborList::rebuild_due(double max_u2, const LeesEdwardsBox& box, double t) const {
-  const double margin = skin_ - std::abs(box.shear_rate() * (t - t0_)) * r_list_max_;
+  const double margin = skin_ - std::abs(box.strain_since(t0_, strain0_, t)) * r_list_max_;
   return margin <= 0.0 || 4.0 * max_u2 >= margin * margin;
 }
 

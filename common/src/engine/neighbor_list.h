@@ -2,10 +2,11 @@
 // cell list that is correct under the moving Lees-Edwards offset, with the per-pair bridge flag.
 //
 // Rebuild criterion in the sheared frame: with u_i the displacement since the last build relative to
-// the affine flow (u_y excludes shear_rate (t - t0)(x_i0 - L/2)), no pair can come from beyond the list
+// the affine flow (u_y excludes g (x_i0 - L/2), g = shear_rate (t - t0) the strain since the build, or a
+// driven box's strain change, LeesEdwardsBox::strain_since), no pair can come from beyond the list
 // radius r_l into the interaction radius r_l - skin as long as
-//     2 max|u| + shear_rate (t - t0) r_l < skin,
-// since the affine part changes a separation by at most shear_rate (t - t0) |dx| <= shear_rate (t - t0) r_l.
+//     2 max|u| + |g| r_l < skin,
+// since the affine part changes a separation by at most |g| |dx| <= |g| r_l.
 // A lab-frame criterion would rebuild every few steps at large L because of the flow itself.
 //
 // Pair order (the pair loop's speed depends on it): pairs are grouped by blocks of kBlock owners, the
@@ -76,6 +77,10 @@ class NeighborList {
   // CheckpointError when the list does not fit the `disks` disks.
   void save(StateWriter& w) const;
   void restore(StateReader& r, int disks);
+  // The strain of a driven box (LeesEdwardsBox::drive) at the last build: saved by the stress protocol's
+  // state, not by save(), so that the list's own encoding is that of every protocol.
+  double build_strain() const { return strain0_; }
+  void set_build_strain(double strain) { strain0_ = strain; }
 
  private:
   void collect_bridges(int n, const std::vector<int>* new_index_of_old);
@@ -88,7 +93,7 @@ class NeighborList {
   double cell_scale_ = 0;  // nc / L
   std::vector<int> cell_start_, cell_items_, cell_of_;
   std::vector<double> x0_, y0_;
-  double t0_ = 0, offset0_ = 0;
+  double t0_ = 0, offset0_ = 0, strain0_ = 0;
   int disks_ = -1;  // disk count of the last build
   int bad_disk_ = -1;
   std::int64_t builds_ = 0, lost_bridges_ = 0;

@@ -23,7 +23,7 @@ std::string number(double v) {
 
 }  // namespace
 
-const char* run_length_name(const RunSpec& spec) { return spec.protocol == Protocol::Cosine ? "time" : "strain"; }
+const char* run_length_name(const RunSpec& spec) { return wetgran::run_length_name(spec.protocol); }
 
 RunSpec extended_run(const RunSpec& parent, double strain) {
   const char* length = run_length_name(parent);

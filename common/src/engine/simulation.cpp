@@ -11,6 +11,8 @@
 #include "engine/random.h"
 #include "engine/simulation.h"
 #include "wetgran/cosine_force.h"
+#include "wetgran/parameters/run_parameters.h"
+#include "wetgran/stress_target.h"
 #include "wetgran/support/cpu_clock.h"
 
 namespace wetgran::engine {
@@ -19,6 +21,9 @@ namespace wetgran::engine {
   char buf[96];
   if (cosine_) {
     std::snprintf(buf, sizeof buf, "step %lld (t = %.6g): ", static_cast<long long>(n), n * dt_);
+  } else if (stress_) {
+    std::snprintf(buf, sizeof buf, "step %lld (t = %.6g, strain %.6g): ", static_cast<long long>(n), n * dt_,
+                  stress_control_.strain());
   } else {
     std::snprintf(buf, sizeof buf, "step %lld (t = %.6g, strain %.6g): ", static_cast<long long>(n), n * dt_,
                   n * dt_ / time_scale_);
@@ -108,13 +113,29 @@ void Simulation::setup(RunResult& res) {
     field_.measure(p_, 0, n);
     arrest_.start(field_.flow_amplitude());
   }
+  if (stress_) arrest_.start(0.0);  // the box starts at rest
   const double e0 = energy_now(prof_);
   ledger_.start(e0, drive_power());
   if (skip_step_ == 0) skip_energy_ = e0;
-  if (cosine_ && skip_step_ == 0) {
-    V_sum_ += field_.flow_amplitude();
+  if ((cosine_ || stress_) && skip_step_ == 0) {
+    V_sum_ += cosine_ ? field_.flow_amplitude() : 0.0;
     ++V_steps_;
   }
+}
+
+void Simulation::drive_stress(std::int64_t n) {
+  const double change = stress_control_.advance((n - 1) * dt_, shear_stress(), dt_);
+  const double rate = stress_control_.shear_rate();
+  // The shear_rate parameter's bound: the automatic dt resolves collisions at impact speeds up to 1 + 2 rate.
+  const double top = run_parameter("shear_rate").range.hi;
+  if (!std::isfinite(rate) || std::abs(rate) > top) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the shear rate %.4g left [-%g, %g]: the imposed stress exceeds what the packing resists",
+                  rate, top, top);
+    fail(n, buf);
+  }
+  stress_control_.kick(p_, change);
+  box_.drive(rate, stress_control_.strain());
 }
 
 void Simulation::schedule() {
@@ -139,8 +160,11 @@ void Simulation::step(std::int64_t n) {
     block_prof_.resize(blocks);
     if (cosine_) block_field_.resize(blocks);
   }
-  // After most steps nothing reads the particles before the next step: predict it in the same pass.
-  const StepReport rep = dynamics_.step_on_threads(p_, n, block_hook_, !state_read_after(n));
+  // After most steps nothing reads the particles before the next step: predict it in the same pass. Not in a
+  // stress run: the next step's rate depends on this step's stress and kicks the velocities before the
+  // prediction.
+  if (stress_) drive_stress(n);
+  const StepReport rep = dynamics_.step_on_threads(p_, n, block_hook_, !stress_ && !state_read_after(n));
   if (dynamics_.threads() > 1) {
     for (const auto& b : block_prof_) prof_.merge(b);
     for (const auto& b : block_field_) field_.add(b);
@@ -177,6 +201,12 @@ void Simulation::absorb(std::int64_t n, const StepReport& rep) {
       ++V_steps_;
     }
     arrest_.add(n, field_.flow_amplitude());
+  } else if (stress_) {
+    if (n >= skip_step_) {
+      V_sum_ += box_.shear_rate();
+      ++V_steps_;
+    }
+    arrest_.add(n, box_.shear_rate() * spec_.L);
   }
   const double power = drive_power();
   if (!std::isfinite(power + sums_.wxx + sums_.wyy)) fail(n, "non-finite force or velocity");
@@ -186,10 +216,14 @@ void Simulation::absorb(std::int64_t n, const StepReport& rep) {
 void Simulation::take_snapshot(RunResult& res, std::int64_t n) {
   Snapshot snap;
   snap.time = n * dt_;
-  snap.strain = snap.time / time_scale_;
+  snap.strain = stress_ ? stress_control_.strain() : snap.time / time_scale_;
   if (cosine_) {
     snap.force = field_force_at(spec_, snap.time);
     snap.V = field_.flow_amplitude();
+  }
+  if (stress_) {
+    snap.shear_rate = box_.shear_rate();
+    snap.stress_target = stress_target_at(spec_, snap.time);
   }
   snap.stress = stress_of(prof_.kin_xx(), prof_.kin_xy(), prof_.kin_yy(), sums_, &snap.kinetic, &snap.contact);
   if (forces_.wet()) {
@@ -231,6 +265,57 @@ Frame Simulation::make_frame() const {
     if (nl_.bridged[k]) f.bridges.push_back({nl_.owner[k], nl_.partner[k]});
   for (const auto& c : forces_.contacts(p_, box_, nl_)) f.forces.push_back({c.i, c.j, c.f});
   return f;
+}
+
+void Simulation::summarize(RunResult& res) const {
+  auto& m = res.summary;
+  const double ns = static_cast<double>(res.snapshots.size());
+  const double nw = static_cast<double>(
+      std::count_if(res.snapshots.begin(), res.snapshots.end(), [](const Snapshot& s) { return s.has_window; }));
+  double bridges = 0;
+  for (const auto& s : res.snapshots) {
+    m.stress_mean.xx += s.stress.xx / ns;
+    m.stress_mean.xy += s.stress.xy / ns;
+    m.stress_mean.yx += s.stress.yx / ns;
+    m.stress_mean.yy += s.stress.yy / ns;
+    if (s.has_window) {
+      m.window_stress_mean.xx += s.window_stress.xx / nw;
+      m.window_stress_mean.xy += s.window_stress.xy / nw;
+      m.window_stress_mean.yx += s.window_stress.yx / nw;
+      m.window_stress_mean.yy += s.window_stress.yy / nw;
+    }
+    bridges += s.bridges / ns;
+  }
+  m.bridges_mean = res.N > 0 ? bridges / res.N : 0;
+  m.ruptures = ruptures_ - skip_ruptures_;
+  // strain and strain_skip of a cosine run are its time and time_skip (run_spec.h).
+  const double measured = spec_.strain - spec_.strain_skip;
+  if (cosine_) {
+    m.rupture_rate = measured > 0 ? m.ruptures / measured : 0;
+    m.V_mean = V_steps_ > 0 ? V_sum_ / V_steps_ : 0;
+    if (m.V_mean != 0 && res.N > 0) m.nu_flow = m.rupture_rate / (res.N * 4.0 * std::abs(m.V_mean) / spec_.L);
+    if (arrest_.arrested()) {
+      const double t_a = arrest_.arrest_step() * dt_;
+      m.arrest = {true, t_a, field_force_at(spec_, t_a)};
+    }
+  } else if (stress_) {
+    m.shear_rate_mean = V_steps_ > 0 ? V_sum_ / V_steps_ : 0;
+    m.strain = stress_control_.strain();
+    const auto event_at = [this](std::int64_t step) {
+      const double t = step * dt_;
+      return RunResult::Summary::StressEvent{true, t, stress_target_at(spec_, t)};
+    };
+    if (arrest_.arrested()) m.stress_arrest = event_at(arrest_.arrest_step());
+    if (const std::int64_t s = arrest_.first_sustained_step(); s >= 0) m.startup = event_at(s);
+  } else {
+    m.nu_measured = res.N > 0 && measured > 0 ? m.ruptures / (res.N * measured) : 0;
+  }
+  const double work = ledger_.work() - skip_work_;
+  if (!res.snapshots.empty() && std::abs(work) > 0) {
+    const double de = res.snapshots.back().energy.total - skip_energy_;
+    m.energy_balance_residual = (work - spec_.eps * m.ruptures - de) / work;
+  }
+  if (spec_.frame) res.frame = make_frame();
 }
 
 RunResult Simulation::run() {
@@ -313,47 +398,7 @@ RunResult Simulation::run() {
   }
   res.neighbor_rebuilds = nl_.builds();
 
-  if (res.status == RunStatus::Ok) {
-    auto& m = res.summary;
-    const double ns = static_cast<double>(res.snapshots.size());
-    const double nw = static_cast<double>(
-        std::count_if(res.snapshots.begin(), res.snapshots.end(), [](const Snapshot& s) { return s.has_window; }));
-    double bridges = 0;
-    for (const auto& s : res.snapshots) {
-      m.stress_mean.xx += s.stress.xx / ns;
-      m.stress_mean.xy += s.stress.xy / ns;
-      m.stress_mean.yx += s.stress.yx / ns;
-      m.stress_mean.yy += s.stress.yy / ns;
-      if (s.has_window) {
-        m.window_stress_mean.xx += s.window_stress.xx / nw;
-        m.window_stress_mean.xy += s.window_stress.xy / nw;
-        m.window_stress_mean.yx += s.window_stress.yx / nw;
-        m.window_stress_mean.yy += s.window_stress.yy / nw;
-      }
-      bridges += s.bridges / ns;
-    }
-    m.bridges_mean = res.N > 0 ? bridges / res.N : 0;
-    m.ruptures = ruptures_ - skip_ruptures_;
-    // strain and strain_skip of a cosine run are its time and time_skip (run_spec.h).
-    const double measured = spec_.strain - spec_.strain_skip;
-    if (cosine_) {
-      m.rupture_rate = measured > 0 ? m.ruptures / measured : 0;
-      m.V_mean = V_steps_ > 0 ? V_sum_ / V_steps_ : 0;
-      if (m.V_mean != 0 && res.N > 0) m.nu_flow = m.rupture_rate / (res.N * 4.0 * std::abs(m.V_mean) / spec_.L);
-      if (arrest_.arrested()) {
-        const double t_a = arrest_.arrest_step() * dt_;
-        m.arrest = {true, t_a, field_force_at(spec_, t_a)};
-      }
-    } else {
-      m.nu_measured = res.N > 0 && measured > 0 ? m.ruptures / (res.N * measured) : 0;
-    }
-    const double work = ledger_.work() - skip_work_;
-    if (!res.snapshots.empty() && std::abs(work) > 0) {
-      const double de = res.snapshots.back().energy.total - skip_energy_;
-      m.energy_balance_residual = (work - spec_.eps * m.ruptures - de) / work;
-    }
-    if (spec_.frame) res.frame = make_frame();
-  }
+  if (res.status == RunStatus::Ok) summarize(res);
   res.summary.energy_error_max = energy_error_max_;
   res.cpu_seconds = cpu();
   res.wall_seconds = wall();

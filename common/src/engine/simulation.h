@@ -1,8 +1,9 @@
 // Simulation: the protocol of one run (paper §III.B): pack, drive to the end of the run -- shear to the
 // total strain, or the cosine field for the total time (docs/engine.md, Protocols) --, snapshots over
 // [strain_skip, strain], window averages between snapshots, the energy ledger, stability guards, and for
-// the cosine protocol the flow amplitude V and the arrest of the flow; checkpoints of all that at step
-// boundaries, and the continuation from one (simulation_checkpoint.cpp).
+// the cosine protocol the flow amplitude V and the arrest of the flow, for the stress protocol the shear rate's
+// feedback law, its start-up and arrest; checkpoints of all that at step boundaries, and the continuation from
+// one (simulation_checkpoint.cpp).
 // Internal to the engine; the public entry point is run_simulation (wetgran/engine.h). The benchmark
 // drives setup() and step() directly to time the real per-step work, the tests to read the particles.
 #pragma once
@@ -28,6 +29,7 @@
 #include "engine/run_length.h"
 #include "engine/state_stream.h"
 #include "engine/step_schedule.h"
+#include "engine/stress_control.h"
 #include "engine/stripe_profile.h"
 #include "engine/time_step.h"
 #include "wetgran/engine.h"
@@ -58,7 +60,9 @@ class Simulation {
         dt_(time_step_used(spec.dt, spec.dt_factor, spec.C, spec.alpha, spec.shear_rate)),
         dynamics_(box_, nl_, forces_, make_integrator(spec.integrator_name()), dt_),
         cosine_(spec.protocol == Protocol::Cosine),
-        field_(spec) {
+        stress_(spec.protocol == Protocol::Stress),
+        field_(spec),
+        stress_control_(spec) {
     dynamics_.set_threads(spec.threads);
     if (cosine_) {
       dynamics_.set_field(&field_);
@@ -100,10 +104,19 @@ class Simulation {
   // The per-step bookkeeping of step n from its report and stripe sums (ledger, window, guards).
   void absorb(std::int64_t n, const StepReport& rep);
   // The power of the drive at the last force evaluation and corrected velocities: the shear's
-  // -shear_rate L^2 Pi_xy^ideal, or the cosine field's sum_i F_i' v_y,i (F_c D / tau).
+  // -shear_rate L^2 Pi_xy^ideal (the box's rate: the stress protocol's of the last step), or the cosine field's
+  // sum_i F_i' v_y,i (F_c D / tau).
   double drive_power() const {
-    return cosine_ ? field_.power() : -spec_.shear_rate * (prof_.ideal_xy() + sums_.wxy);
+    return cosine_ ? field_.power() : -box_.shear_rate() * (prof_.ideal_xy() + sums_.wxy);
   }
+  // The reported sigma_xy of the last step (kinetic part relative to the stripe means plus contact; units.h).
+  double shear_stress() const { return -(prof_.kin_xy() + sums_.wxy) / (spec_.L * spec_.L); }
+  // Stress protocol, before step n: the feedback law's rate for the step, its kick into the velocities and
+  // the box driven at it; throws Failure when the rate runs away.
+  void drive_stress(std::int64_t n);
+  // The summary of a finished run from its snapshots and the run's sums (means, ruptures, the protocol's
+  // rates and events, the energy balance, the frame).
+  void summarize(RunResult& res) const;
   // The step schedule of the spec: steps, skip step, snapshot steps, the arrest watch's sampling.
   void schedule();
   // The state after step_ as bytes, and back (checkpoint state; simulation_checkpoint.cpp). restore_state
@@ -140,8 +153,9 @@ class Simulation {
   PairForces forces_;
   double dt_;
   Dynamics dynamics_;
-  bool cosine_;
+  bool cosine_, stress_;
   CosineField field_;  // in the dynamics of a cosine run only
+  StressControl stress_control_;  // drives the box of a stress run only
   // The last step's stripe sums (and a cosine run's field power and V), filled block by block while each
   // block is in cache; with threads, each block's sums are kept apart and merged into prof_ (field_) in block
   // order after the step, as one thread adds them: the same bits for every thread count.
@@ -167,7 +181,8 @@ class Simulation {
   StripeArray win_vy_{};
   double win_V_ = 0;
   std::int64_t win_steps_ = 0;
-  // Cosine protocol: the sum of V over the steps of [time_skip, time] and their count, the arrest.
+  // Cosine protocol: the sum of V over the steps of [time_skip, time] and their count, the arrest. The stress
+  // protocol sums its shear rate there, and the watch reads the boundary's displacement.
   double V_sum_ = 0;
   std::int64_t V_steps_ = 0;
   ArrestWatch arrest_;

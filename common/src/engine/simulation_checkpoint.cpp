@@ -3,6 +3,7 @@
 // by the resumed run and not saved; nothing draws random numbers after the initial packing, so there is no
 // generator state either.
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "engine/packing.h"
@@ -30,8 +31,14 @@ void get(StateReader& r, PairSums& s) {
   r.get(s.ruptures);
 }
 
-void put(StateWriter& w, const Snapshot& s) {
+// A stress run's snapshots also hold the shear rate and the imposed stress (`stress`); the other protocols'
+// encoding does not have them.
+void put(StateWriter& w, const Snapshot& s, bool stress) {
   for (double v : {s.strain, s.time, s.force, s.V}) w.put(v);
+  if (stress) {
+    w.put(s.shear_rate);
+    w.put(s.stress_target);
+  }
   for (const Stress* t : {&s.stress, &s.kinetic, &s.contact, &s.capillary}) put(w, *t);
   w.put<std::uint8_t>(s.has_profiles);
   for (const StripeArray* a : {&s.v_y, &s.density, &s.density_small, &s.density_large, &s.temperature}) w.put(*a);
@@ -45,8 +52,12 @@ void put(StateWriter& w, const Snapshot& s) {
   w.put(s.window_V);
   w.put(s.window_steps);
 }
-void get(StateReader& r, Snapshot& s) {
+void get(StateReader& r, Snapshot& s, bool stress) {
   for (double* v : {&s.strain, &s.time, &s.force, &s.V}) r.get(*v);
+  if (stress) {
+    r.get(s.shear_rate);
+    r.get(s.stress_target);
+  }
   for (Stress* t : {&s.stress, &s.kinetic, &s.contact, &s.capillary}) get(r, *t);
   s.has_profiles = r.get<std::uint8_t>() != 0;
   for (StripeArray* a : {&s.v_y, &s.density, &s.density_small, &s.density_large, &s.temperature}) r.get(*a);
@@ -74,7 +85,7 @@ void Simulation::save_state(StateWriter& w) const {
   w.put(res_.n_a);
   w.put(res_.dt);
   w.put<std::uint64_t>(res_.snapshots.size());
-  for (const auto& s : res_.snapshots) put(w, s);
+  for (const auto& s : res_.snapshots) put(w, s, stress_);
   // The system: disks, box, list with its bridges, the integrator's pending prediction, the field.
   p_.save(w);
   box_.save(w);
@@ -97,6 +108,12 @@ void Simulation::save_state(StateWriter& w) const {
   w.put(skip_energy_);
   w.put(skip_ruptures_);
   w.put(energy_error_max_);
+  // A stress run: the feedback law's rate and strain (the box's rate and offset follow from them) and the
+  // strain at the list's last build.
+  if (stress_) {
+    stress_control_.save(w);
+    w.put(nl_.build_strain());
+  }
 }
 
 void Simulation::restore_state(StateReader& r) {
@@ -116,7 +133,7 @@ void Simulation::restore_state(StateReader& r) {
   const auto snapshots = r.get<std::uint64_t>();
   if (snapshots != next_snap_ || snapshots > snapshot_steps_.size()) StateReader::fail("the snapshot count");
   res_.snapshots.resize(snapshots);
-  for (auto& s : res_.snapshots) get(r, s);
+  for (auto& s : res_.snapshots) get(r, s, stress_);
   p_.restore(r, static_cast<std::size_t>(disks), integrator_arrays);
   box_.restore(r);
   nl_.restore(r, p_.size());
@@ -137,6 +154,13 @@ void Simulation::restore_state(StateReader& r) {
   r.get(skip_energy_);
   r.get(skip_ruptures_);
   r.get(energy_error_max_);
+  if (stress_) {
+    stress_control_.restore(r);
+    nl_.set_build_strain(r.get<double>());
+    if (!std::isfinite(stress_control_.shear_rate()) || !std::isfinite(stress_control_.strain()))
+      StateReader::fail("a non-finite shear rate or strain");
+    box_.drive(stress_control_.shear_rate(), stress_control_.strain());
+  }
   if (r.left() != 0) StateReader::fail(std::to_string(r.left()) + " bytes after the state");
 
   // What must agree with the run's parameters and with itself.
@@ -182,7 +206,7 @@ void Simulation::continue_run(const Continuation& from) {
       !std::equal(parent.snapshot_steps.begin(), parent.snapshot_steps.end(), own.snapshot_steps.begin()) ||
       own.snapshot_steps[taken] <= parent.steps_total)
     refuse("the parent's snapshot steps are not the first ones of this run");
-  if (cosine_ && ArrestWatch::sample_interval(parent.arrest_window_steps, parent.steps_total) !=
+  if ((cosine_ || stress_) && ArrestWatch::sample_interval(parent.arrest_window_steps, parent.steps_total) !=
                      ArrestWatch::sample_interval(own.arrest_window_steps, own.steps_total))
     refuse("the parent sampled the flow for the arrest at another interval (its arrest_window or length differs)");
   StateReader r(c.state);

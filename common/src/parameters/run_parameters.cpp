@@ -1,5 +1,6 @@
 #include "wetgran/parameters/run_parameters.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -34,9 +35,10 @@ std::vector<RunParameter> make_table() {
   using T = ParameterType;
   std::vector<RunParameter> t;
   // --- how the flow is driven ---
-  t.push_back({{.name = "protocol", .type = T::Choice, .default_value = "shear", .words = {"shear", "cosine"},
+  t.push_back({{.name = "protocol", .type = T::Choice, .default_value = "shear", .words = {"shear", "cosine", "stress"},
                 .meaning = "shear: Lees-Edwards boundaries at shear_rate; cosine: a periodic box driven by the force "
-                           "F cos(2 pi x/L) along y on every disk (docs/engine.md, Protocols)"},
+                           "F cos(2 pi x/L) along y on every disk; stress: Lees-Edwards boundaries whose shear rate "
+                           "follows the imposed shear stress (docs/engine.md, Protocols)"},
                [](const RunSpec& s) { return json(to_string(s.protocol)); },
                [](RunSpec& s, const json& v) {
                  s.protocol = protocol_from_string(v.get<std::string>());
@@ -65,18 +67,42 @@ std::vector<RunParameter> make_table() {
                 .protocol = "cosine"},
                [](const RunSpec& s) { return s.force_start < 0 ? json("none") : json(s.force_start); },
                [](RunSpec& s, const json& v) { s.force_start = v.is_string() ? -1.0 : v.get<double>(); }});
+  // --- the stress drive (stress_target.h, engine/stress_control.h) ---
+  t.push_back(field(&RunSpec::stress_target,
+                    {.name = "stress", .example = 0.1, .range = {0.0, 100.0}, .unit = units::kStressUnit,
+                     .meaning = "imposed shear stress sigma_xy (sign of units.h; after the ramp, or throughout "
+                                "without one)",
+                     .protocol = "stress"}));
+  t.push_back({{.name = "stress_start", .default_value = "none", .range = {0.0, 100.0}, .words = {"none"},
+                .unit = units::kStressUnit,
+                .meaning = "imposed stress at t = 0 of a linear ramp to stress over ramp_time; none: no ramp",
+                .protocol = "stress"},
+               [](const RunSpec& s) { return s.stress_start < 0 ? json("none") : json(s.stress_start); },
+               [](RunSpec& s, const json& v) { s.stress_start = v.is_string() ? -1.0 : v.get<double>(); }});
+  t.push_back(field(&RunSpec::stress_inertia,
+                    {.name = "stress_inertia", .default_value = 10.0, .range = {0.0, 1e6, true},
+                     .unit = "F_c tau^2/D",
+                     .meaning = "inertia m of the feedback law shear_rate = I + e/eta, m dI/dt = e, e = stress - "
+                                "sigma_xy (docs/engine.md, Protocols)",
+                     .protocol = "stress"}));
+  t.push_back(field(&RunSpec::stress_damping,
+                    {.name = "stress_damping", .default_value = 5.0, .range = {0.0, 1e12, true},
+                     .unit = "F_c tau/D",
+                     .meaning = "damping eta of the feedback law (see stress_inertia); large: the pure inertia law",
+                     .protocol = "stress"}));
   t.push_back(field(&RunSpec::ramp_time,
                     {.name = "ramp_time", .default_value = 0.0, .range = {0.0, 1e7}, .unit = units::kTimeUnit,
-                     .meaning = "length of the ramp from force_start; 0: the force is force_amplitude throughout",
-                     .protocol = "cosine"}));
+                     .meaning = "length of the ramp from force_start (cosine) or stress_start (stress); 0: no ramp",
+                     .protocol = "cosine stress"}));
   t.push_back(field(&RunSpec::arrest_window,
                     {.name = "arrest_window", .default_value = 20.0, .range = {0.0, 1e6, true},
                      .unit = units::kTimeUnit,
-                     .meaning = "the flow is sustained while its cosine mode moves at least " +
+                     .meaning = "the flow is sustained while its cosine mode (stress: the Lees-Edwards boundary) "
+                                "moves at least " +
                                 distance_text(engine::kFlowDistance) +
                                 " D per arrest_window, and has arrested when it was not for the last arrest_window "
                                 "of the run (docs/engine.md)",
-                     .protocol = "cosine"}));
+                     .protocol = "cosine stress"}));
   // --- run length ---
   t.push_back(field(&RunSpec::strain, {.name = "strain", .default_value = 10.0, .range = {0.0, 1e6, true},
                                        .meaning = "total strain shear_rate t at the end of the run",
@@ -88,11 +114,12 @@ std::vector<RunParameter> make_table() {
   // The cosine run's length binds to the same RunSpec fields: with shear_rate 0 they are times (run_spec.h).
   t.push_back(field(&RunSpec::strain, {.name = "time", .default_value = 1000.0, .range = {0.0, 1e6, true},
                                        .unit = units::kTimeUnit, .meaning = "length of the run",
-                                       .protocol = "cosine"}));
+                                       .protocol = "cosine stress"}));
   t.push_back(field(&RunSpec::strain_skip,
                     {.name = "time_skip", .default_value = 200.0, .range = {0.0, 1e6, false, true},
                      .allowed_note = "[0, time)", .unit = units::kTimeUnit,
-                     .meaning = "time at which measuring (the first snapshot) starts", .protocol = "cosine"}));
+                     .meaning = "time at which measuring (the first snapshot) starts",
+                     .protocol = "cosine stress"}));
   t.push_back(field(&RunSpec::snapshots,
                     {.name = "snapshots", .type = T::Integer, .default_value = 150, .range = {1, 100000},
                      .meaning = "snapshots evenly spaced in strain (cosine: in time) from where measuring starts to the end, both included"}));
@@ -164,7 +191,15 @@ bool is_protocol_option(const Parameter& parameter) {
 }
 
 bool belongs_to(const Parameter& parameter, Protocol p) {
-  return parameter.protocol.empty() || parameter.protocol == to_string(p);
+  if (parameter.protocol.empty()) return true;
+  const std::string name = to_string(p);
+  // A space-separated list of protocol names.
+  for (std::size_t at = 0; at <= parameter.protocol.size();) {
+    const std::size_t end = std::min(parameter.protocol.find(' ', at), parameter.protocol.size());
+    if (parameter.protocol.compare(at, end - at, name) == 0) return true;
+    at = end + 1;
+  }
+  return false;
 }
 
 const Parameter& run_parameter(const std::string& name) {

@@ -30,7 +30,8 @@ struct Parameter {
   std::string allowed_note;          // replaces allowed() when the range depends on another parameter
   std::string unit;                  // units.h names; empty for a dimensionless number or a name
   std::string meaning;               // one line
-  // The protocol the parameter belongs to ("shear", "cosine"); empty: every protocol. A request of one
+  // The protocols the parameter belongs to, space-separated ("shear", "cosine stress"); empty: every protocol
+  // (belongs_to, run_parameters.h). A request of one
   // protocol that names a parameter of another is refused (run_spec_from_json).
   std::string protocol;
 

@@ -26,7 +26,7 @@ const std::vector<RunParameter>& run_parameter_table();
 const std::vector<Parameter>& run_parameters();
 // The run parameter `name`; throws std::logic_error when there is none (a programming error).
 const Parameter& run_parameter(const std::string& name);
-// Whether the parameter belongs to runs of protocol `p` (Parameter::protocol empty or p's name).
+// Whether the parameter belongs to runs of protocol `p` (Parameter::protocol empty or naming p).
 bool belongs_to(const Parameter& parameter, Protocol p);
 // Whether the parameter is a protocol option: one of the settings that make the measurement what it is, so that
 // runs differing in one are not samples of the same thing. Every run parameter is, except the point (phi, eps,
