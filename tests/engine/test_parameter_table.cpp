@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -90,6 +92,70 @@ TEST(ParameterTable, CosineRulesNameTheField) {
   no_force.erase("force_amplitude");
   EXPECT_EQ(field_of(no_force), "force_amplitude");
   EXPECT_EQ(field_of({{"phi", 0.7}, {"eps", 0.01}, {"shear_rate", 0.01}, {"time", 10}}), "time");
+}
+
+TEST(ParameterTable, StressRulesNameTheFieldAndTheRange) {
+  const nlohmann::json base = {{"protocol", "stress"}, {"phi", 0.78}, {"eps", 0.05}, {"stress", 0.1}};
+  const auto refusal = [](nlohmann::json j) -> std::pair<std::string, std::string> {
+    try {
+      run_spec_from_json(j);
+    } catch (const ValidationError& e) {
+      return {e.field(), e.what()};
+    }
+    return {"(accepted)", ""};
+  };
+  auto with = [&](const char* k, nlohmann::json v) {
+    nlohmann::json j = base;
+    j[k] = v;
+    return j;
+  };
+  EXPECT_EQ(refusal(base).first, "(accepted)");
+  const RunSpec s = run_spec_from_json(base);
+  EXPECT_EQ(s.protocol, Protocol::Stress);
+  EXPECT_EQ(s.shear_rate, 0.0);
+  EXPECT_EQ(s.strain, run_parameter("time").default_value.get<double>()) << "a stress run's length is a time";
+  EXPECT_EQ(canonical_string(run_spec_from_json(to_json(s))), canonical_string(s));
+  EXPECT_EQ(refusal(with("shear_rate", 0)).first, "(accepted)");
+  const auto rate = refusal(with("shear_rate", 0.01));
+  EXPECT_EQ(rate.first, "shear_rate");
+  EXPECT_NE(rate.second.find("follows the stress"), std::string::npos) << rate.second;
+  const auto negative = refusal(with("stress", -0.1));
+  EXPECT_EQ(negative.first, "stress");
+  EXPECT_NE(negative.second.find(run_parameter("stress").allowed()), std::string::npos) << negative.second;
+  const auto inertia = refusal(with("stress_inertia", 0));
+  EXPECT_EQ(inertia.first, "stress_inertia");
+  EXPECT_NE(inertia.second.find(run_parameter("stress_inertia").allowed()), std::string::npos) << inertia.second;
+  EXPECT_EQ(refusal(with("stress_damping", -1)).first, "stress_damping");
+  EXPECT_EQ(refusal(with("stress_inertia", nullptr)).first, "stress_inertia");
+  EXPECT_EQ(refusal(with("force_amplitude", 0.01)).first, "force_amplitude") << "a cosine parameter";
+  EXPECT_EQ(refusal(with("strain", 10)).first, "strain") << "a shear parameter";
+  EXPECT_EQ(refusal(with("ramp_time", 100)).first, "stress_start") << "a ramp needs its start";
+  EXPECT_EQ(refusal(with("stress_start", 0.05)).first, "stress_start") << "a start needs a ramp";
+  nlohmann::json ramp = with("ramp_time", 100);
+  ramp["stress_start"] = 0.2;
+  EXPECT_EQ(refusal(ramp).first, "(accepted)");
+  nlohmann::json no_stress = base;
+  no_stress.erase("stress");
+  EXPECT_EQ(refusal(no_stress).first, "stress");
+  // Parameters of the stress protocol are not those of cosine runs (and the reverse).
+  EXPECT_EQ(refusal({{"protocol", "cosine"}, {"phi", 0.7}, {"eps", 0.01}, {"force_amplitude", 0.02}, {"stress", 0.1}})
+                .first,
+            "stress");
+}
+
+TEST(ParameterTable, UnknownProtocolIsRefusedWithTheAllowedNames) {
+  for (const char* name : {"stres", "Shear", ""}) {
+    try {
+      run_spec_from_json({{"protocol", name}, {"phi", 0.78}, {"eps", 0.05}, {"shear_rate", 0.02}});
+      ADD_FAILURE() << name << " accepted";
+    } catch (const ValidationError& e) {
+      EXPECT_EQ(e.field(), "protocol");
+      const std::string what = e.what();
+      for (const char* allowed : {"shear", "cosine", "stress"}) EXPECT_NE(what.find(allowed), std::string::npos) << what;
+    }
+    EXPECT_THROW(protocol_from_string(name), ValidationError) << "never a silent default";
+  }
+  for (Protocol p : {Protocol::Shear, Protocol::Cosine, Protocol::Stress}) EXPECT_EQ(protocol_from_string(to_string(p)), p);
 }
 
 TEST(ParameterTable, ReaderRefusesWhatTheTypeForbids) {

@@ -86,6 +86,37 @@ TEST(WgsimCli, RunWritesResultWithSpecFields) {
   EXPECT_EQ(nlohmann::json::parse(in2)["provenance"]["pair_kernel"], "scalar");
 }
 
+// A stress run as a user runs it: the parameters from the table's flags, the result with the shear rate and
+// strain of every snapshot and the start-up and arrest in the summary; a bad value exits 2 naming the flag's field.
+TEST(WgsimCli, StressRunWritesTheShearRateAndItsEvents) {
+  const fs::path out = temp_dir() / "stress.json";
+  const auto o = run("--protocol stress --phi 0.78 --eps 0.05 --L 10 --stress 0.3 --time 20 --time-skip 5 "
+                     "--snapshots 4 --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("shear rate mean"), std::string::npos) << o.output;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["params"]["protocol"], "stress");
+  EXPECT_EQ(j["params"]["stress"], 0.3);
+  EXPECT_FALSE(j["params"].contains("shear_rate"));
+  ASSERT_EQ(j["snapshots"].size(), 4u);
+  double strain = 0;
+  for (const auto& s : j["snapshots"]) {
+    EXPECT_GT(s.at("strain").get<double>(), strain) << "the strain accumulates while the packing flows";
+    strain = s["strain"];
+    EXPECT_GT(s.at("shear_rate").get<double>(), 0.0);
+    EXPECT_EQ(s.at("stress_target"), 0.3);
+  }
+  EXPECT_EQ(j["summary"]["startup"]["started"], true);
+  EXPECT_EQ(j["summary"]["arrest"]["arrested"], false);
+  EXPECT_EQ(j["summary"]["strain"], strain);
+  const auto bad = run("--protocol stress --phi 0.78 --eps 0.05 --L 10 --stress -1 --out " +
+                       (temp_dir() / "bad.json").string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("stress"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("[0, 100]"), std::string::npos) << bad.output;
+}
+
 // --preset (parameters/protocol_presets.h): the result's params hold the preset's values at the run's L; a value
 // the preset sets may not be given too; an unknown name is refused naming the option; an error in a value the
 // preset set names the preset.

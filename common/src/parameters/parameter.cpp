@@ -204,12 +204,27 @@ std::string value_text(const nlohmann::json& v) {
 }
 }  // namespace
 
+namespace {
+// "cosine stress" as "cosine, stress".
+// "(cosine, stress only) " for the protocols "cosine stress"; empty for every protocol.
+std::string protocol_tag(const std::string& names) {
+  if (names.empty()) return {};
+  std::string out = "(";
+  for (char c : names) {
+    if (c == ' ') out.push_back(',');
+    out.push_back(c);
+  }
+  out.append(" only) ");
+  return out;
+}
+}  // namespace
+
 std::string markdown_table(const std::vector<Parameter>& table) {
   std::string out = "| name | type | default | allowed | unit | meaning |\n| --- | --- | --- | --- | --- | --- |\n";
   for (const auto& p : table) {
     out += "| `" + p.name + "` | " + to_string(p.type) + " | " + (p.required() ? "required" : value_text(p.default_value)) +
            " | " + p.allowed() + " | " + (p.unit.empty() ? "–" : p.unit) + " | " +
-           (p.protocol.empty() ? "" : "(" + p.protocol + " only) ") + p.meaning + " |\n";
+           protocol_tag(p.protocol) + p.meaning + " |\n";
   }
   return out;
 }
