@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "critical_command.h"
+#include "stress_command.h"
 #include "result_file.h"
 
 #include "wetgran/analysis.h"
@@ -31,7 +32,7 @@ constexpr char kSparseRatesHint[] = "(--skip-sparse leaves such shear rates out 
 
 struct FitArgs {
   std::vector<std::string> files;
-  bool table = false, bands = false, critical = false, universality = false;
+  bool table = false, bands = false, critical = false, universality = false, stress = false;
 };
 
 // A cosine result given to the shear fit: the files are fine, the command is not.
@@ -74,6 +75,11 @@ int wgsim_fit_main(int argc, char** argv) {
   app.add_flag("--universality", args.universality,
                "print the fit of B in nu_cosine = B g(phi, eps) over the critical forces of the cosine runs")
       ->excludes(critical);
+  app.add_flag("--stress", args.stress,
+               "print the flow curve of the stress runs per (phi, eps, L) ({points: [...]}): the steady shear rate per "
+               "imposed stress, the arrested runs, sigma_y and sigma_a_stress bracketed; the shear runs among the files "
+               "give the rate-controlled fit beside it; --table prints its table on stderr")
+      ->excludes(critical);
   app.allow_extras();  // unknown arguments are kept, to be reported before what CLI11 would say
   const auto usage_error = [](const std::string& message) {
     std::cerr << "wgsim fit: " << message << "\n";
@@ -96,6 +102,10 @@ int wgsim_fit_main(int argc, char** argv) {
                        wetgran::cli::option_for_field(wetgran::analysis_options(), e.field()));
   }
 
+  if (args.stress) {
+    if (args.bands || args.universality) return usage_error("--bands and --universality are not for --stress");
+    return wgsim_fit_stress(args.files, opt, args.table);
+  }
   if (args.critical || args.universality) {
     if (args.table || args.bands) return usage_error("--table and --bands are for shear fits, not with --critical or "
                                                      "--universality");

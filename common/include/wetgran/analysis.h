@@ -23,6 +23,7 @@
 //   analysis/cosine_digest.h    CosineDigest: one cosine run reduced, to_json, cosine_digest_from_json
 //   analysis/critical_force.h   CriticalForce: F_c, nu_cosine, nu_shear of one point; critical_force
 //   analysis/universality.h     Universality: B fitted over the critical forces; universality
+//   analysis/stress_flow_curve.h StressFlowCurve: the stress protocol's flow curve and thresholds
 #pragma once
 
 #include <nlohmann/json.hpp>  // callers get the full json type with the documents they receive
@@ -41,4 +42,5 @@
 #include "wetgran/analysis/shear_band_result.h"
 #include "wetgran/analysis/shear_bands.h"
 #include "wetgran/analysis/theory.h"
+#include "wetgran/analysis/stress_flow_curve.h"
 #include "wetgran/analysis/universality.h"

@@ -1,0 +1,78 @@
+// The flow curve under stress control (docs/analysis.md, Stress runs): the runs of the stress protocol at one
+// (phi, eps, L), grouped by imposed stress. Per stress the steady shear rate (each run's summary.shear_rate_mean,
+// the mean over its measured part; mean and Student-t error over the flowing runs' seeds, mean_with_t_stderr),
+// the arrested runs listed as arrested (rate 0) with their arrest times; and the two thresholds of held stresses,
+// each bracketed by the highest stress at which every run arrested and the lowest at which every run flowed:
+// the static yield stress sigma_y from held stresses started at rest (no ramp), the arrest stress
+// sigma_a^stress from held stresses after a flowing start (a ramp down from stress_start > stress), and their
+// ratio. The rate-controlled fit a + b shear_rate^2 of the same point sits beside it when shear runs are given.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wetgran/analysis/aggregate.h"
+
+namespace wetgran::analysis {
+
+inline constexpr char kStressProtocol[] = "stress";
+
+// True when the result's params.protocol is "stress".
+bool is_stress_result(const nlohmann::json& result);
+
+// One stress run reduced to what the flow curve reads.
+struct StressDigest {
+  std::string id;
+  double phi = 0, eps = 0, L = 0;
+  std::uint64_t seed = 0;
+  double stress = 0;          // params.stress, the held stress at the end (F_c/D)
+  bool after_flow = false;    // a ramp down from stress_start > stress: held after a flowing start
+  bool arrested = false;      // summary.arrest.arrested
+  std::optional<double> arrest_time;  // tau
+  double shear_rate_mean = 0;         // 1/tau
+};
+// Throws ValidationError naming the path of a missing or malformed field, or params.protocol when the result is
+// not a stress run; an unfinished run (status not "ok") is refused naming status.
+StressDigest stress_digest_from_result(const nlohmann::json& result, const std::string& id);
+
+struct StressLevel {
+  double stress = 0;
+  Estimate shear_rate;  // over the flowing runs (1/tau), err with the Student-t factor
+  int flowing = 0;
+  struct Arrested {
+    std::string id;
+    std::uint64_t seed = 0;
+    double time = 0;
+  };
+  std::vector<Arrested> arrested;  // rate 0
+};
+
+// A threshold between arrested and flowing stresses: below, the highest stress at which every run arrested;
+// above, the lowest at which every run flowed (none when no such stress was run).
+struct StressBracket {
+  std::optional<double> below, above;
+  bool closed() const { return below && above && *below < *above; }
+};
+
+struct StressFlowCurve {
+  PointKey key;
+  std::vector<StressLevel> from_rest, after_flow;  // by stress, ascending
+  StressBracket yield, arrest;                     // sigma_y (from rest), sigma_a^stress (after flow)
+  // sigma_y / sigma_a^stress from the brackets' midpoints, when both are closed.
+  std::optional<double> ratio;
+  std::optional<nlohmann::json> shear_fit;  // the rate-controlled Fit document of the point (fit.h)
+  std::vector<std::string> warnings;
+};
+
+StressFlowCurve stress_flow_curve(const PointKey& key, const std::vector<StressDigest>& runs);
+// {phi, eps, L, from_rest: [...], after_flow: [...], sigma_y: {below, above}, sigma_a_stress: {...}, ratio,
+// shear_fit, warnings}; each level {stress, shear_rate, shear_rate_err, flowing, arrested: [{id, seed, time}]}.
+nlohmann::json to_json(const StressFlowCurve& c);
+// The plain-text table of the curve (wgsim fit --stress --table).
+std::string stress_table(const StressFlowCurve& c);
+
+}  // namespace wetgran::analysis

@@ -1,0 +1,127 @@
+// The stress flow curve (analysis/stress_flow_curve.h) on small synthetic stress results: levels by imposed
+// stress, the Student-t error over the flowing seeds, arrested runs listed with their times, the brackets of
+// sigma_y and sigma_a_stress and their ratio, the refusals naming the field.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wetgran/analysis.h"
+
+using namespace wetgran::analysis;
+using nlohmann::json;
+
+namespace {
+
+// A finished stress run: held at `stress` from rest, or after a ramp from `start` when start > 0.
+json stress_result(double stress, int seed, bool arrested, double rate, double start = -1, double L = 12) {
+  json params = {{"protocol", "stress"}, {"phi", 0.78}, {"eps", 0.05}, {"L", L}, {"seed", seed},
+                 {"stress", stress},     {"stress_start", start > 0 ? json(start) : json("none")},
+                 {"ramp_time", start > 0 ? 10.0 : 0.0}};
+  json arrest = {{"arrested", arrested}, {"time", arrested ? json(5.0 + seed) : json(nullptr)}, {"stress", nullptr}};
+  return {{"status", "ok"}, {"params", params}, {"summary", {{"arrest", arrest}, {"shear_rate_mean", rate}}}};
+}
+
+std::vector<StressDigest> digests(const std::vector<json>& results) {
+  std::vector<StressDigest> out;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    std::string id = "r";
+    id += std::to_string(i);
+    out.push_back(stress_digest_from_result(results[i], id));
+  }
+  return out;
+}
+
+const PointKey kPoint{0.78, 0.05, 12};
+
+}  // namespace
+
+TEST(StressFlowCurve, LevelsMeanOverFlowingSeedsAndListArrestedRuns) {
+  const auto runs = digests({stress_result(0.3, 1, false, 0.10), stress_result(0.3, 2, false, 0.14),
+                             stress_result(0.3, 3, false, 0.12), stress_result(0.05, 1, true, 1e-4),
+                             stress_result(0.05, 2, true, 2e-4)});
+  const StressFlowCurve c = stress_flow_curve(kPoint, runs);
+  ASSERT_EQ(c.from_rest.size(), 2u);
+  EXPECT_TRUE(c.after_flow.empty());
+  const StressLevel& low = c.from_rest[0];
+  const StressLevel& high = c.from_rest[1];
+  EXPECT_EQ(low.stress, 0.05);
+  EXPECT_EQ(low.flowing, 0);
+  ASSERT_EQ(low.arrested.size(), 2u);
+  EXPECT_EQ(low.arrested[0].seed, 1u);
+  EXPECT_EQ(low.arrested[0].time, 6.0);
+  EXPECT_EQ(high.flowing, 3);
+  EXPECT_NEAR(high.shear_rate.value, 0.12, 1e-15);
+  // sd of {0.10, 0.14, 0.12} is 0.02; the error of the mean is 0.02 / sqrt(3) times Student's t for 3 seeds.
+  EXPECT_NEAR(high.shear_rate.err, 0.02 / std::sqrt(3.0) * student_t_factor(3), 1e-12);
+  EXPECT_GT(student_t_factor(3), 1.2) << "the t factor widens a 3-seed error";
+  const json j = to_json(c);
+  EXPECT_EQ(j["from_rest"][0]["shear_rate"], nullptr) << "an arrested level has no flowing rate";
+  EXPECT_EQ(j["from_rest"][0]["arrested"][1]["id"], "r4");
+  EXPECT_EQ(j["sigma_y"]["below"], 0.05);
+  EXPECT_EQ(j["sigma_y"]["above"], 0.3);
+  EXPECT_EQ(j["sigma_a_stress"]["below"], nullptr);
+  EXPECT_EQ(j["ratio"], nullptr) << "one threshold only";
+  EXPECT_NE(stress_table(c).find("0 (arrested)"), std::string::npos) << stress_table(c);
+}
+
+TEST(StressFlowCurve, BracketsBothThresholdsAndTheirRatio) {
+  const auto runs = digests({stress_result(0.05, 1, true, 0), stress_result(0.10, 1, true, 0),
+                             stress_result(0.15, 1, false, 0.03), stress_result(0.30, 1, false, 0.1),
+                             // after a flowing start: arrested at 0.04, flowing at 0.08 and above
+                             stress_result(0.04, 1, true, 0, 0.3), stress_result(0.08, 1, false, 0.01, 0.3),
+                             stress_result(0.12, 1, false, 0.02, 0.3),
+                             // another point is not mixed in
+                             stress_result(0.5, 1, true, 0, -1, 20)});
+  const StressFlowCurve c = stress_flow_curve(kPoint, runs);
+  EXPECT_EQ(c.from_rest.size(), 4u);
+  EXPECT_EQ(c.after_flow.size(), 3u);
+  ASSERT_TRUE(c.yield.closed());
+  EXPECT_EQ(*c.yield.below, 0.10) << "the highest arrested stress";
+  EXPECT_EQ(*c.yield.above, 0.15) << "the lowest flowing stress";
+  ASSERT_TRUE(c.arrest.closed());
+  EXPECT_EQ(*c.arrest.below, 0.04);
+  EXPECT_EQ(*c.arrest.above, 0.08);
+  ASSERT_TRUE(c.ratio);
+  EXPECT_NEAR(*c.ratio, 0.125 / 0.06, 1e-12);
+  EXPECT_TRUE(c.warnings.empty()) << c.warnings.front();
+}
+
+TEST(StressFlowCurve, MixedLevelBracketsNothingAndSaysSo) {
+  const auto runs = digests({stress_result(0.1, 1, true, 0), stress_result(0.1, 2, false, 0.02)});
+  const StressFlowCurve c = stress_flow_curve(kPoint, runs);
+  EXPECT_FALSE(c.yield.below);
+  EXPECT_FALSE(c.yield.above);
+  ASSERT_FALSE(c.warnings.empty());
+  EXPECT_NE(c.warnings.front().find("brackets neither"), std::string::npos) << c.warnings.front();
+  EXPECT_EQ(c.from_rest[0].flowing, 1);
+  EXPECT_FALSE(c.from_rest[0].shear_rate.has_err()) << "one flowing seed has no error";
+}
+
+TEST(StressFlowCurve, RefusalsNameTheField) {
+  const auto field_of = [](const json& r) -> std::string {
+    try {
+      stress_digest_from_result(r, "x");
+    } catch (const wetgran::ValidationError& e) {
+      return e.field();
+    }
+    return "(accepted)";
+  };
+  json ok = stress_result(0.1, 1, false, 0.01);
+  EXPECT_EQ(field_of(ok), "(accepted)");
+  json shear = ok;
+  shear["params"]["protocol"] = "shear";
+  EXPECT_EQ(field_of(shear), "params.protocol");
+  json failed = ok;
+  failed["status"] = "failed";
+  EXPECT_EQ(field_of(failed), "status");
+  json no_rate = ok;
+  no_rate["summary"].erase("shear_rate_mean");
+  EXPECT_EQ(field_of(no_rate), "summary.shear_rate_mean");
+  json no_time = stress_result(0.1, 1, true, 0);
+  no_time["summary"]["arrest"]["time"] = nullptr;
+  EXPECT_EQ(field_of(no_time), "summary.arrest.time");
+}
