@@ -5,6 +5,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "wetgran/run_spec.h"
@@ -102,6 +103,46 @@ TEST_F(FitCommand, FitsOnePointToOneDocument) {
   EXPECT_TRUE(doc["provenance"]["build"].contains("commit"));
   EXPECT_EQ(doc["provenance"]["computed_at"].get<std::string>().size(), 20u);  // 2026-12-16T17:40:05Z
   EXPECT_EQ(doc["engine_versions"], json::array({"test"}));  // the synthetic results' engine_version
+}
+
+// --stress: the stress runs' flow curve per point, the shear runs of the point fitted beside it; plain wgsim fit
+// refuses a stress run naming its protocol.
+TEST_F(FitCommand, StressFlowCurveWithTheShearFitBesideIt) {
+  auto args = write_point(0.78, {0.02, 0.05, 0.1});
+  const synth::RunParams shear;
+  std::vector<std::string> stress_files;
+  for (const auto& [stress, arrested, rate] : {std::tuple{0.05, true, 0.0}, {0.2, false, 0.08}}) {
+    const json params = {{"protocol", "stress"}, {"phi", shear.phi}, {"eps", shear.eps}, {"L", shear.L},
+                         {"seed", 1},            {"stress", stress}, {"stress_start", "none"}, {"ramp_time", 0.0}};
+    const json summary = {{"arrest", {{"arrested", arrested}, {"time", arrested ? json(12.5) : json(nullptr)}}},
+                          {"shear_rate_mean", rate}};
+    const std::string path = (dir_ / ("stress" + std::to_string(stress) + ".json")).string();
+    std::ofstream(path) << json{{"status", "ok"}, {"params", params}, {"summary", summary}}.dump();
+    stress_files.push_back(path);
+  }
+  auto with = args;
+  with.insert(with.end(), stress_files.begin(), stress_files.end());
+  with.push_back("--stress");
+  with.push_back("--table");
+  const auto o = run(with);
+  ASSERT_EQ(o.rc, 0) << o.err;
+  const json doc = json::parse(o.out);
+  ASSERT_EQ(doc["points"].size(), 1u);
+  const json& p = doc["points"][0];
+  EXPECT_EQ(p["sigma_y"]["below"], 0.05);
+  EXPECT_EQ(p["sigma_y"]["above"], 0.2);
+  EXPECT_EQ(p["from_rest"][0]["arrested"][0]["time"], 12.5);
+  EXPECT_EQ(p["from_rest"][1]["shear_rate"], 0.08);
+  ASSERT_TRUE(p["shear_fit"].is_object());
+  EXPECT_EQ(p["shear_fit"]["runs"]["used"], 9) << "the shear runs of the point are fitted beside it";
+  EXPECT_NE(o.err.find("sigma_y in"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("rate-controlled fit"), std::string::npos) << o.err;
+  const auto plain = run(stress_files);
+  EXPECT_EQ(plain.rc, 1);
+  EXPECT_NE(plain.err.find("wgsim fit --stress"), std::string::npos) << plain.err;
+  const auto none = run({args[0], "--stress"});
+  EXPECT_EQ(none.rc, 1);
+  EXPECT_NE(none.err.find("none of the files is a stress run"), std::string::npos) << none.err;
 }
 
 TEST_F(FitCommand, AFailureIsReportedOnceAlsoWithTheTable) {

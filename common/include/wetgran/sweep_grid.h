@@ -12,11 +12,12 @@
 namespace wetgran {
 
 // The state point and the box, then the protocol's drive: shear_rate for shear; force_amplitude,
-// force_start and ramp_time for cosine.
+// force_start and ramp_time for cosine; stress, stress_start and ramp_time for stress.
 inline const std::vector<std::string>& sweep_grid_parameters(Protocol p) {
   static const std::vector<std::string> shear = {"phi", "eps", "shear_rate", "L"};
   static const std::vector<std::string> cosine = {"phi", "eps", "L", "force_amplitude", "force_start", "ramp_time"};
-  return p == Protocol::Cosine ? cosine : shear;
+  static const std::vector<std::string> stress = {"phi", "eps", "L", "stress", "stress_start", "ramp_time"};
+  return p == Protocol::Cosine ? cosine : p == Protocol::Stress ? stress : shear;
 }
 
 // The grid parameters of every protocol, each once (the options and schema properties that take lists).

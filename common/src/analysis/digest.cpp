@@ -1,4 +1,5 @@
 #include "wetgran/analysis/digest.h"
+#include "wetgran/analysis/stress_flow_curve.h"
 
 #include <array>
 #include <cstddef>
@@ -99,9 +100,12 @@ void require_shear_protocol(const json& params) {
   const std::string protocol = jr::string(params, "protocol", "params");
   if (protocol == kCosineProtocol)
     throw ValidationError("params.protocol", "cosine runs are analysed by the critical-force analysis", "");
+  if (protocol == kStressProtocol)
+    throw ValidationError("params.protocol", "stress runs are analysed by the stress flow curve (wgsim fit --stress)",
+                          "");
   if (protocol != kShearProtocol)
-    throw ValidationError("params.protocol", "must be \"shear\" or \"cosine\", got \"" + protocol + "\"",
-                          "\"shear\", \"cosine\"");
+    throw ValidationError("params.protocol", "must be \"shear\", \"cosine\" or \"stress\", got \"" + protocol + "\"",
+                          "\"shear\", \"cosine\", \"stress\"");
 }
 
 // A run without any window average cannot be judged on window-averaged profiles.
