@@ -36,7 +36,7 @@ json per_protocol_required(Keep keep) {
   for (const auto& word : protocol.words) {
     json names = json::array();
     for (const auto& p : run_parameters())
-      if (!p.protocol.empty() && p.protocol == word && keep(p)) names.push_back(p.name);
+      if (!p.protocol.empty() && belongs_to(p, protocol_from_string(word)) && keep(p)) names.push_back(p.name);
     json is = {{"properties", {{"protocol", {{"const", word}}}}}};
     if (protocol.default_value != word) is["required"] = {"protocol"};
     all.push_back({{"if", is}, {"then", {{"required", names}}}});

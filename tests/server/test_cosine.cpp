@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "store.h"
+#include "wetgran/parameters/run_parameters.h"
 #include "test_support.h"
 
 using namespace wgtest;
@@ -77,7 +78,7 @@ TEST(Cosine, RunIsStoredRunServedAndDeduplicatedWithItsOwnIdentity) {
   auto bad = c.get("/v1/runs?protocol=couette");
   EXPECT_EQ(bad.status, 422) << bad.body;
   EXPECT_EQ(bad.json()["field"], "protocol");
-  EXPECT_EQ(bad.json()["allowed"], "\"shear\", \"cosine\"");
+  EXPECT_EQ(bad.json()["allowed"], wetgran::run_parameter("protocol").allowed());
 
   // No shear digests were made for the cosine run (nor tried: the log of ingest says so for a run it tries).
   const std::string digests_of =

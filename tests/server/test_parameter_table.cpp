@@ -42,8 +42,14 @@ const nlohmann::json kPoint = {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1},
 const nlohmann::json kCosinePoint = {{"protocol", "cosine"}, {"phi", 0.7}, {"eps", 0.05}, {"force_amplitude", 0.01},
                                      {"L", 8}, {"time", 1}, {"time_skip", 0.5}, {"snapshots", 3}};
 
-// A valid submission of the protocol the parameter belongs to.
-const nlohmann::json& point_for(const Parameter& p) { return p.protocol == "cosine" ? kCosinePoint : kPoint; }
+const nlohmann::json kStressPoint = {{"protocol", "stress"}, {"phi", 0.7}, {"eps", 0.05}, {"stress", 0.1},
+                                     {"L", 8}, {"time", 1}, {"time_skip", 0.5}, {"snapshots", 3}};
+
+// A valid submission of a protocol the parameter belongs to.
+const nlohmann::json& point_for(const Parameter& p) {
+  if (belongs_to(p, wetgran::Protocol::Shear)) return kPoint;
+  return belongs_to(p, wetgran::Protocol::Cosine) ? kCosinePoint : kStressPoint;
+}
 
 }  // namespace
 
