@@ -16,9 +16,10 @@
 # points, forces held from rest (k x the study's F_c, k = 0.8 ... 2) test hysteresis: start-up against
 # sustaining.
 # The daemon and the binaries it runs are copied into $OUT/bin at the first start, so a rebuild of the tree
-# does not change a study under way; the daemon runs at nice 19 (its session's autogroup too). Resumable: rerun the script and the daemon
-# restarts on its store, every study continues from its stored runs, nothing is submitted twice (a study
-# per point is created once, its id kept in $OUT/studies/; runs already stored are served, not rerun).
+# does not change a study under way; the daemon runs at nice 19 (its session's autogroup too).
+# Resumable: rerun the script and the daemon restarts on its store, every study continues from its stored
+# runs, nothing is submitted twice (a study per point is created once, its id kept in $OUT/studies/; runs
+# already stored are served, not rerun).
 #   scripts/study-fig2.sh [--smoke] [--hardness] [--submit-only] [--report-only]
 #   --smoke: two points at L = 10 with short holds (~10 CPU-s, 40 s); fails unless every study ended with an F_c
 #   --submit-only: start the daemon and submit, do not wait   --report-only: only write the tables
