@@ -29,15 +29,15 @@ void admit_run(const RunSpec& spec, const AdmissionLimits& limits) {
   }
   const RunCost c = estimate_cost(spec);
   const std::string what = " (" + g3(c.disks) + " disks x " + g3(c.steps) + " steps)";
-  // The run length: the strain of a shear run, the time of a cosine run (the same RunSpec field).
-  const bool cosine = spec.protocol == Protocol::Cosine;
+  // The run length: the strain of a shear run, the time of a cosine or stress run (the same RunSpec field).
+  const bool timed = timed_protocol(spec.protocol);
   if (c.cpu_seconds > limits.max_run_cpu_seconds)
     throw unprocessable("the run is estimated to need " + g3(c.cpu_seconds) + " CPU-seconds" + what +
                             ", more than this daemon's limit of " + g3(limits.max_run_cpu_seconds) +
                             " s (--max-run-cpu); " +
-                            (cosine ? "shorten the time or use a smaller box"
-                                    : "shorten the strain, raise the shear rate or use a smaller box"),
-                        cosine ? "time" : "strain",
+                            (timed ? "shorten the time or use a smaller box"
+                                   : "shorten the strain, raise the shear rate or use a smaller box"),
+                        run_length_name(spec.protocol),
                         "runs estimated at most " + g3(limits.max_run_cpu_seconds) + " CPU-seconds");
   if (c.memory_bytes > static_cast<double>(limits.max_run_memory_bytes))
     throw unprocessable("the run is estimated to need " + mib(c.memory_bytes) + " of memory" + what +

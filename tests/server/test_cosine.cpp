@@ -224,7 +224,7 @@ TEST(Cosine, BadCosineSweepsAreRefusedByFieldAndGridRunAndStoreNothing) {
   EXPECT_EQ(c.post_json("/v1/sweeps", good).status, 202);
 }
 
-TEST(Cosine, AdmissionNamesTheTimeOfACosineRun) {
+TEST(Cosine, AdmissionNamesTheTimeOfACosineOrStressRun) {
   TempDir dir;
   Daemon d(dir, {"--workers", "0", "--max-run-cpu", "1"});
   d.start();
@@ -237,6 +237,13 @@ TEST(Cosine, AdmissionNamesTheTimeOfACosineRun) {
   EXPECT_EQ(r.json()["field"], "time");
   EXPECT_NE(r.json()["detail"].get<std::string>().find("shorten the time"), std::string::npos) << r.body;
   EXPECT_EQ(c.post_json("/v1/runs", tiny_cosine_run()).status, 202);
+  // A stress run's length is a time too.
+  const nlohmann::json long_stress = {{"protocol", "stress"}, {"phi", 0.78}, {"eps", 0.05}, {"L", 40},
+                                      {"stress", 0.1},        {"time", 1e5}};
+  auto s = c.post_json("/v1/runs", long_stress);
+  ASSERT_EQ(s.status, 422) << s.body;
+  EXPECT_EQ(s.json()["field"], "time") << s.body;
+  EXPECT_NE(s.json()["detail"].get<std::string>().find("shorten the time"), std::string::npos) << s.body;
 }
 
 TEST(CosineStore, CosineDigestColumnRoundTrip) {
