@@ -68,8 +68,10 @@ done
 WGC="$OUT/bin/wgclient"
 
 alive() { [ -f "$PID_FILE" ] && kill -0 "$(cat "$PID_FILE")" 2>/dev/null; }
+STARTED=0
 start_daemon() {
   alive && return 0
+  STARTED=1
   rm -f "$PORT_FILE"
   nice -n 19 "$OUT/bin/wgserverd" --db "$DB" --listen 127.0.0.1:0 --port-file "$PORT_FILE" --workers 2 \
     --wgsim "$OUT/bin/wgsim" --web-root "$ROOT/web" --log-level warn >> "$LOG" 2>&1 &
@@ -81,7 +83,8 @@ start_daemon() {
   echo "study-fig2: wgserverd did not start; its log ($LOG):" >&2; tail -20 "$LOG" >&2; exit 1
 }
 start_daemon
-trap 'kill "$(cat "$PID_FILE")" 2>/dev/null || true' EXIT   # stopped at the end; a rerun restarts it
+# A daemon this run started is stopped at its end (a rerun restarts it); one already running is left running.
+[ $STARTED = 1 ] && trap 'kill "$(cat "$PID_FILE")" 2>/dev/null || true' EXIT
 export WETGRAN_SERVER="http://127.0.0.1:$(cat "$PORT_FILE")"
 echo "study-fig2: daemon at $WETGRAN_SERVER (store $DB, log $LOG)" >&2
 
@@ -99,7 +102,9 @@ submit_all() {
     local f="$OUT/studies/$(tag $p $e $L $C $A).id"
     [ -s "$f" ] && continue
     local T=$(( RAMP * ${L%.*} / 18 ))
-    "$WGC" -q study create --kind critical-force $(point_opts $p $e $L $C $A) --budget-cpu "$(budget $L $C)" \
+    # the hardness points (d) after the Fig. 2 families: their runs are the dearest
+    "$WGC" -q study create --kind critical-force --priority "$([ -n "$C" ] && echo -1 || echo 0)" \
+      $(point_opts $p $e $L $C $A) --budget-cpu "$(budget $L $C)" \
       --target-width $WIDTH --seeds $SEEDS --ramp-force-start "$(f_range $p $e $L)" --ramp-time $T \
       --hold-time $HOLD --hold-ramp-time $HOLD_RAMP > "$f.tmp"
     mv "$f.tmp" "$f"
@@ -109,7 +114,8 @@ submit_all() {
   for pt in $sp; do IFS=: read -r p e L C A <<<"$pt"
     local f="$OUT/studies/shear_$(tag $p $e $L $C $A).id"
     [ -s "$f" ] && continue
-    "$WGC" -q sweep --phi $p --eps $e --L $L ${C:+--C $C --alpha $A} --shear-rate $SHEAR_RATES --seeds 3 $SHEAR_OPTS > "$f.tmp"
+    "$WGC" -q sweep --priority "$([ -n "$C" ] && echo -1 || echo 0)" --phi $p --eps $e --L $L \
+      ${C:+--C $C --alpha $A} --shear-rate $SHEAR_RATES --seeds 3 $SHEAR_OPTS > "$f.tmp"
     mv "$f.tmp" "$f"
   done
 }
