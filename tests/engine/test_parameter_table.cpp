@@ -157,7 +157,7 @@ TEST(ParameterTable, UnknownProtocolIsRefusedWithTheAllowedNames) {
       const std::string what = e.what();
       for (const char* allowed : {"shear", "cosine", "stress"}) EXPECT_NE(what.find(allowed), std::string::npos) << what;
     }
-    EXPECT_THROW(protocol_from_string(name), ValidationError) << "never a silent default";
+    EXPECT_THROW(protocol_from_string(name), UnknownName) << "never a silent default";
   }
   for (Protocol p : {Protocol::Shear, Protocol::Cosine, Protocol::Stress}) EXPECT_EQ(protocol_from_string(to_string(p)), p);
 }

@@ -80,7 +80,7 @@ TEST(EnumNames, StudyStateRoundTripsAndEveryVerdictHasOne) {
 }
 
 TEST(EnumNames, ProtocolRoundTripsAndAnUnknownOneIsAnErrorNotShear) {
-  expect_round_trip(wetgran::kProtocolNames, 2);
+  expect_round_trip(wetgran::kProtocolNames, 3);
   expect_refused(wetgran::kProtocolNames, "vortex");
   EXPECT_THROW(wetgran::protocol_from_string("Cosine"), UnknownName);
   // The run-parameter table offers exactly the table's names.
