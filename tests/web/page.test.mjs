@@ -61,6 +61,28 @@ async function open(hash, selector) {
 
 const text = (sel) => page.locator(sel).first().innerText();
 
+// Clicks `target` (a selector or a locator) and waits for the view's next render: the hash changes at the
+// click, but until the route has run the view is the old one, still marked ready, so waiting on the hash and
+// `ready` alone can pass before the new view exists. `readyAt` changes with each render.
+// The /v1/fits requests since request `from` that carry the new selection: the old view may still refresh
+// (and fetch with the old selection) between the click and the route, so the view's own requests are those
+// from the first that `ok` accepts on; at least one, and every one of them accepts.
+function fitsOfNewView(from, ok) {
+  const fits = requestsSince(from).filter((r) => r.path === '/v1/fits');
+  const first = fits.findIndex(ok);
+  const mine = first < 0 ? [] : fits.slice(first);
+  assert.ok(mine.length && mine.every(ok), fits.map((r) => `${r.path}?${r.q}`).join(' '));
+}
+
+async function clickAndRender(target) {
+  const before = await page.evaluate(() => document.getElementById('view').dataset.readyAt);
+  await (typeof target === 'string' ? page.click(target) : target.click());
+  await page.waitForFunction((b) => {
+    const v = document.getElementById('view');
+    return v.dataset.ready === '1' && v.dataset.readyAt !== b;
+  }, before);
+}
+
 before(async () => {
   await mkdir(SHOTS, { recursive: true });
   d = await startDaemon({ workers: 2, token: TOKEN });
@@ -862,20 +884,18 @@ test('run selection: the filters are the daemon\'s, the chosen runs go into the 
   assert.ok((await text('#fit-table tr[data-component=xy]')).includes(fmtPM(fitOne.components.xy.a, fitOne.components.xy.a_err)));
   // pooling every set: mix_options=true goes into the query and the fit of all twelve runs is shown
   from = analysisRequests.length;
-  await page.click('#option-sets button[data-mix="1"]');
+  await clickAndRender('#option-sets button[data-mix="1"]');
   await page.waitForFunction(() => location.hash.includes('mix=1') && document.getElementById('view').dataset.ready === '1' && !!document.getElementById('fit-table'));
-  const mixFits = requestsSince(from).filter((r) => r.path === '/v1/fits');
-  assert.ok(mixFits.length && mixFits.every((r) => r.q.get('mix_options') === 'true'), mixFits.map((r) => `${r.path}?${r.q}`).join(' '));
+  fitsOfNewView(from, (r) => r.q.get('mix_options') === 'true');
   const fitMixed = await d.api('GET', `/v1/fits?phi=0.7&eps=0.05&L=9&${API_FILTER}&mix_options=true`);
   assert.equal(fitMixed.runs.used, 12);
   assert.ok((await text('#fit-table tr[data-component=xy]')).includes(fmtPM(fitMixed.components.xy.a, fitMixed.components.xy.a_err)));
   assert.equal(await page.locator('#option-sets').getAttribute('data-mixed'), '1');
   assert.equal(await page.locator('#option-sets button[data-options]').count(), 2, 'each set can still be fitted alone');
   from = analysisRequests.length;
-  await page.locator('#option-sets button', { hasText: 'strain = 1.5' }).click();
+  await clickAndRender(page.locator('#option-sets button', { hasText: 'strain = 1.5' }));
   await page.waitForFunction(() => location.hash.includes('r.strain=1.5') && !location.hash.includes('mix=') && document.getElementById('view').dataset.ready === '1' && !!document.getElementById('fit-table'));
-  const fits = requestsSince(from).filter((r) => r.path === '/v1/fits');
-  assert.ok(fits.length && fits.every((r) => r.q.get('strain') === '1.5' && !r.q.has('mix_options')), fits.map((r) => `${r.path}?${r.q}`).join(' '));
+  fitsOfNewView(from, (r) => r.q.get('strain') === '1.5' && !r.q.has('mix_options'));
   const fit15 = await d.api('GET', `/v1/fits?phi=0.7&eps=0.05&L=9&${API_FILTER}&strain=1.5`);
   assert.equal(fit15.runs.used, 6);
   assert.ok((await text('#fit-table tr[data-component=xy]')).includes(fmtPM(fit15.components.xy.a, fit15.components.xy.a_err)));
@@ -884,15 +904,14 @@ test('run selection: the filters are the daemon\'s, the chosen runs go into the 
   await shot('flow-selection');
 
   // the control: drop the filter, select a sweep instead
-  await page.click('#sel-runs-chips button[data-remove=strain]');
+  await clickAndRender('#sel-runs-chips button[data-remove=strain]');
   await page.waitForFunction(() => !location.hash.includes('r.strain') && document.getElementById('view').dataset.ready === '1');
   await page.selectOption('#sel-run-name', 'sweep');
   await page.fill('#sel-run-value', setSweeps[0]);
   from = analysisRequests.length;
-  await page.click('#sel-run-add');
+  await clickAndRender('#sel-run-add');
   await page.waitForFunction((id) => location.hash.includes(`r.sweep=${id}`) && document.getElementById('view').dataset.ready === '1' && !!document.getElementById('fit-table'), setSweeps[0]);
-  const sweepFits = requestsSince(from).filter((r) => r.path === '/v1/fits');
-  assert.ok(sweepFits.length && sweepFits.every((r) => r.q.get('sweep') === setSweeps[0]), sweepFits.map((r) => `${r.path}?${r.q}`).join(' '));
+  fitsOfNewView(from, (r) => r.q.get('sweep') === setSweeps[0]);
   const fitSweep = await d.api('GET', `/v1/fits?phi=0.7&eps=0.05&L=9&${API_FILTER}&sweep=${setSweeps[0]}`);
   assert.ok((await text('#sigma-a')).includes(fmtPM(fitSweep.sigma_a, fitSweep.sigma_a_err)));
   assert.match(await text('#selection-shown'), new RegExp(`sweep = ${setSweeps[0]}`));
