@@ -28,7 +28,9 @@ def get(path):
         return json.load(r)
 
 
-DEFAULT_C, DEFAULT_ALPHA = "10000", "1.5"  # the run-parameter table's defaults (GET /v1/defaults)
+# The run-parameter table's defaults of C and alpha, as the daemon serves them.
+_table = {q["name"]: q.get("default") for q in get("/v1/defaults")["run_parameters"]}
+DEFAULT_C, DEFAULT_ALPHA = f"{_table['C']:g}", f"{_table['alpha']:g}"
 
 
 def tag(p, e, L, C=None, A=None):
