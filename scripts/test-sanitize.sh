@@ -14,7 +14,8 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD_DIR=${SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}
 
 # What the tests and the fuzz targets need, nothing else (the client, the page and Slurm are not here).
-TARGETS=(test_engine test_wgsim_cli wgsim test_analysis test_server wgserverd fuzz_http_api fuzz_json_readers)
+TARGETS=(test_engine test_wgsim_cli wgsim test_analysis test_server wgserverd wg_openapi_documents fuzz_http_api
+  fuzz_json_readers)
 # CTest names: engine.*, wgsim.* (the wgsim CLI), analysis.*, server.*, fuzz.replay.*. The studies'
 # smoke runs (studies.smoke.*) are engine runs of several minutes each, too slow under ASan.
 TESTS='^(engine|wgsim|analysis|server|fuzz)\.'

@@ -85,7 +85,8 @@ TEST(DocumentTables, UniversalityOfTheStoredPointsIsTheStoredDocument) {
 }
 
 TEST(DocumentTables, StoredDocumentsRoundTripThroughTheirTables) {
-  for (const auto& c : stored("critical_force.json")["cases"])
+  const json cf = stored("critical_force.json");
+  for (const auto& c : cf["cases"])
     EXPECT_EQ(wa::to_json(wa::critical_force_from_json(c["critical_force"])).dump(), c["critical_force"].dump())
         << c["name"];
   const json u = stored("universality.json");
