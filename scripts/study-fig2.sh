@@ -14,7 +14,7 @@
 # arrested). F_pred = 8 eps nu_theory / L (Eq. 2, B = 0.20) only sets the range. Shear runs at the L = 18
 # points (gamma-dot 0.01, 0.02, 0.04 x 3 seeds, strain 10, the paper's protocol) give nu_shear. At three
 # points, forces held from rest (k x the study's F_c, k = 0.8 ... 2) test hysteresis: start-up against
-# sustaining.
+# sustaining (submitted as soon as the point's study has ended).
 # The daemon and the binaries it runs are copied into $OUT/bin at the first start, so a rebuild of the tree
 # does not change a study under way; the daemon runs at nice 19 (its session's autogroup too).
 # Resumable: rerun the script and the daemon restarts on its store, every study continues from its stored
@@ -54,7 +54,7 @@ else
   fi
   SHEAR_POINTS=$(for pt in $POINTS; do IFS=: read -r _ _ L _ <<<"$pt"; if [ "$L" = 18 ]; then echo "$pt"; fi; done | tr '\n' ' ')
   SHEAR_RATES="0.01,0.02,0.04"; SHEAR_OPTS="--strain 10 --strain-skip 4 --snapshots 150"
-  REST_POINTS="0.70:0.01:18 0.82:0.01:18 0.70:0.05:18"; REST_K="0.8 1 1.25 1.5 2"
+  REST_POINTS="0.70:0.01:18 0.75:0.01:18 0.70:0.05:18"; REST_K="0.8 1 1.25 1.5 2"
   RAMP=2000; HOLD=1000; HOLD_RAMP=200; WINDOW=50; SEEDS=3; WIDTH=0.1; SNAP=20; BUDGET_SCALE=1
 fi
 [ $SMOKE = 1 ] && rm -rf "$OUT"   # the smoke form starts afresh, with this build's binaries
@@ -148,15 +148,14 @@ r=h.get("runs") or {}; print(int(r.get("queued",0))+int(r.get("running",0)))'; }
 
 if [ $REPORT_ONLY = 0 ]; then
   submit_all
+  submit_rest
   [ $SUBMIT_ONLY = 1 ] && { echo "study-fig2: submitted; rerun without --submit-only to wait and report" >&2; exit 0; }
   while :; do
     r=$(running); q=$(queued)
-    if [ "$r" = 0 ] && [ "$q" = 0 ]; then
-      # every study has ended: submit the forces from rest of the points with an F_c, once; when none is
-      # left to submit (a rest point without its sweep has a study that ended without F_c), the runs are in.
-      submit_rest
-      [ "$(queued)" = 0 ] && break
-    fi
+    # the forces from rest of every point whose study has ended with an F_c, once
+    submit_rest
+    # every study has ended and every run is in (a rest point without its sweep ended without F_c)
+    [ "$r" = 0 ] && [ "$(queued)" = 0 ] && break
     echo "study-fig2: $(date +%H:%M:%S) studies running $r, runs queued or running $q" >&2
     sleep $([ $SMOKE = 1 ] && echo 2 || echo 60)
   done

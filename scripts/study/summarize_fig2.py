@@ -127,8 +127,9 @@ for pt in sorted(points, key=lambda t: (float(t[0]), float(t[2]))):
         continue
     fl = float(L)
     ramp = d.get("F_c_ramp")
+    ramp_err = d.get("F_c_ramp_err")  # null with one ramp run (the study's range ramp)
     lines.append(f"| {p} | {L} | {pm(d['F_c'] * fl, (d.get('F_c_err') or 0) * fl)} | "
-                 f"{pm(ramp * fl if ramp else None, (d.get('F_c_ramp_err') or 0) * fl)} |")
+                 f"{pm(ramp * fl if ramp else None, ramp_err * fl if ramp_err is not None else None)} |")
 lines.append("")
 
 lines += ["## Start-up from rest against the sustaining force", "",

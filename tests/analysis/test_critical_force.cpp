@@ -391,14 +391,18 @@ synth::CosineRun held_at(double force, std::uint64_t seed, bool arrests) {
 TEST(CriticalForce, HeldRunsBracketTheSustainingForce) {
   synth::CosineRun rest;  // from rest, flows: not a held run, no part of the bracket
   rest.force_amplitude = 0.27;
+  // At 0.25 two of three trajectories arrest (arrested); at 0.30 one of three arrests early (flowing: a single
+  // stochastic arrest among flowing seeds does not move the bracket).
   const auto c = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), held_at(0.22, 1, true),
-                                                held_at(0.25, 1, true), held_at(0.25, 2, false), held_at(0.30, 1, false),
+                                                held_at(0.25, 1, true), held_at(0.25, 2, true), held_at(0.25, 3, false),
+                                                held_at(0.30, 1, false), held_at(0.30, 2, true), held_at(0.30, 3, false),
                                                 held_at(0.35, 1, false), rest}));
   EXPECT_EQ(c.reading, "sustained");
   EXPECT_NEAR(c.F_c, 0.275, 1e-15);  // the bracket's midpoint, not the ramp's 0.2
   EXPECT_NEAR(c.F_c_ramp, 0.2, 1e-15);
-  EXPECT_DOUBLE_EQ(c.sustained.F_low, 0.25);   // the largest held force with an arrest
-  EXPECT_DOUBLE_EQ(c.sustained.F_high, 0.30);  // the smallest above it with none
+  EXPECT_DOUBLE_EQ(c.sustained.F_low, 0.25);   // the highest arrested force below F_high
+  EXPECT_DOUBLE_EQ(c.sustained.F_high, 0.30);  // the lowest flowing force
+  EXPECT_DOUBLE_EQ(c.sustained.hold, 1900);    // time 2000 less the ramp's 100 tau
   EXPECT_DOUBLE_EQ(c.sustained.nu_low, 0.25 * 18 / (8 * 0.05));
   EXPECT_DOUBLE_EQ(c.sustained.nu_high, 0.30 * 18 / (8 * 0.05));
   EXPECT_TRUE(has_warning(c, "F_c_ramp = 0.2 of the slowest ramp lies below sustained.F_low = 0.25")) << all_warnings(c);
@@ -407,13 +411,14 @@ TEST(CriticalForce, HeldRunsBracketTheSustainingForce) {
   EXPECT_DOUBLE_EQ(back.sustained.F_high, 0.30);
   EXPECT_DOUBLE_EQ(back.sustained.nu_high, c.sustained.nu_high);
 
-  // A flow that survives a smaller force than one that arrested: only forces above the arrest count.
+  // A flow that survives a smaller force than one that arrested: the lowest flowing force is the upper end,
+  // and no arrest lies below it, so the bracket is open.
   const auto d = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.26), held_at(0.22, 1, false),
                                                 held_at(0.25, 1, true)}));
-  EXPECT_DOUBLE_EQ(d.sustained.F_low, 0.25);
-  EXPECT_TRUE(std::isnan(d.sustained.F_high));
-  EXPECT_FALSE(has_warning(d, "sustained.F_low")) << all_warnings(d);  // F_c = 0.26 is above it
-  EXPECT_TRUE(wa::to_json(d)["sustained"]["F_high"].is_null());
+  EXPECT_DOUBLE_EQ(d.sustained.F_high, 0.22);
+  EXPECT_TRUE(std::isnan(d.sustained.F_low));
+  EXPECT_EQ(d.reading, "ramp");
+  EXPECT_TRUE(wa::to_json(d)["sustained"]["F_low"].is_null());
   // No held runs: no bracket.
   const auto e = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), rest}));
   EXPECT_TRUE(std::isnan(e.sustained.F_low) && std::isnan(e.sustained.F_high));
@@ -451,15 +456,14 @@ TEST(CriticalForce, SustainedErrorCombinesTheSeedsScatterAndTheBracketWidth) {
   const double sd = std::sqrt((std::pow(0.21 - mean, 2) + std::pow(0.23 - mean, 2) + std::pow(0.24 - mean, 2)) / 2);
   const double seed_err = t_dof2() * sd / std::sqrt(3.0);
   EXPECT_NEAR(c.sustained.seed_err, seed_err, 1e-12);
-  EXPECT_NEAR(c.sustained.half_width_mean, 0.04 / 3, 1e-15);
-  EXPECT_NEAR(c.F_c_err, std::hypot(seed_err, 0.04 / 3), 1e-12);
+  EXPECT_NEAR(c.F_c_err, std::hypot(seed_err, 0.01), 1e-12);
   EXPECT_NEAR(c.nu_cosine, 0.23 * 18 / (8 * 0.05), 1e-12);
   EXPECT_NEAR(c.nu_cosine_err, c.F_c_err * 18 / (8 * 0.05), 1e-12);
   EXPECT_EQ(c.runs_used, 6);
   EXPECT_EQ(c.run_ids.size(), 6u);
   EXPECT_NEAR(c.F_c_ramp, 0.12, 1e-15);  // the ramp stays as the quick estimate
   EXPECT_FALSE(has_warning(c, "F_c is the ramp reading")) << all_warnings(c);
-  // The same bracket from the function a study calls on its own runs.
+  // The same bracket from the sustained reading alone.
   const auto runs = digests_of({held_at(0.20, 1, true), held_at(0.22, 1, false), held_at(0.22, 2, true),
                                 held_at(0.24, 2, false), held_at(0.22, 3, true), held_at(0.26, 3, false)});
   const wa::SustainedForce s = wa::sustained_force(runs);

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "wetgran/analysis/aggregate.h"
+#include "wetgran/analysis/critical_force.h"
 #include "wetgran/analysis/critical_study_planner.h"
 #include "wetgran/analysis/critical_survival.h"
 
@@ -234,6 +235,38 @@ TEST(CriticalStudyPlanner, SeedScatterWidensTheError) {
   EXPECT_GT(t, 1.0);
   EXPECT_NEAR(e.F_c_err * e.F_c_err,
               e.half_width * e.half_width + t * t * e.seed_scatter * e.seed_scatter / e.seeds_used, 1e-15);
+}
+
+// The service's sustained reading of the study's runs, read as cosine digests (every critical-force answer
+// reads F_c so), is the study's own estimate: one rule (held_bracket.h).
+TEST(CriticalStudyPlanner, TheSustainedReadingOfTheStudysRunsIsItsEstimate) {
+  Model m;
+  m.fc = [](std::uint64_t s) { return 0.04 + 0.005 * double(s % 3); };
+  const Outcome o = run_study(m, base_input(), 1e6);
+  ASSERT_EQ(o.plan.verdict, wa::CriticalVerdict::Met) << o.plan.reason;
+  const auto& e = o.plan.estimate;
+  std::vector<wa::CosineDigest> digests;
+  for (const auto& r : o.in.held) {
+    wa::CosineDigest d;
+    d.id = r.id;
+    d.seed = r.seed;
+    d.phi = 0.7, d.eps = 0.01, d.L = 18;
+    d.force_amplitude = r.force;
+    d.force_start = 0.2;
+    d.ramp_time = 5;  // base_input's hold_ramp_time
+    d.time = 5 + r.hold;
+    d.arrested = r.arrested;
+    if (r.arrested) d.arrest_time = 5 + r.arrest_time;
+    digests.push_back(d);
+  }
+  const wa::SustainedForce s = wa::sustained_force(digests);
+  EXPECT_EQ(s.F_low, e.lo);
+  EXPECT_EQ(s.F_high, e.hi);
+  EXPECT_EQ(s.F_c, e.F_c);
+  EXPECT_EQ(s.F_c_err, e.F_c_err);
+  EXPECT_EQ(s.hold, e.hold);
+  EXPECT_EQ(s.seeds, e.seeds_used);
+  EXPECT_EQ(s.runs, int(o.in.held.size()));
 }
 
 TEST(CriticalStudyPlanner, ASmallBudgetIsSpent) {

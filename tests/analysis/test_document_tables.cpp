@@ -111,7 +111,7 @@ TEST(DocumentTables, MalformedDocumentsNameTheJsonPath) {
   EXPECT_EQ(refusal(with(cf, "/units/force"_json_pointer, 1), read_cf), "units.force: must be a string, got number");
   EXPECT_EQ(refusal(with(cf, "/reading"_json_pointer, "guess"), read_cf),
             "reading: must be \"sustained\", \"ramp\" or \"none\", got \"guess\"");
-  EXPECT_EQ(refusal(with(cf, "/schema_version"_json_pointer, 2), read_cf), "schema_version: must be 3, got 2");
+  EXPECT_EQ(refusal(with(cf, "/schema_version"_json_pointer, 2), read_cf), "schema_version: must be 4, got 2");
   EXPECT_EQ(refusal(with(cf, "/kind"_json_pointer, "fit"), read_cf),
             "kind: must be \"critical_force\", got \"fit\"");
   EXPECT_EQ(refusal(without(cf, ""_json_pointer, "nu_cosine"), read_cf), "nu_cosine: is missing");

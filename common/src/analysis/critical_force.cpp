@@ -123,35 +123,6 @@ void warn_rate_dependence(const std::vector<RampEntry>& ramps, std::vector<std::
     }
 }
 
-// The bracket [F_low, F_high] of held runs (force, arrested) sorted by force: the largest force with an
-// arrest, the smallest above it at which none arrested (NaN for a side no run gives).
-struct Bracket {
-  double low = SustainedForce::kNaN, high = SustainedForce::kNaN;
-  bool closed() const { return std::isfinite(low) && std::isfinite(high); }
-};
-
-Bracket bracket(const std::vector<Bucket>& held) {
-  const auto arrested = [](const CosineDigest* d) { return d->arrested; };
-  Bracket b;
-  for (const auto& f : held)
-    if (std::any_of(f.runs.begin(), f.runs.end(), arrested)) b.low = f.key;
-  for (const auto& f : held)
-    if (!(f.key <= b.low) && std::none_of(f.runs.begin(), f.runs.end(), arrested)) {
-      b.high = f.key;
-      break;
-    }
-  return b;
-}
-
-// The runs held after a flowing start, bucketed by force (sorted), optionally only those of one seed.
-std::vector<Bucket> held_buckets(std::span<const CosineDigest> runs, const std::uint64_t* seed = nullptr) {
-  std::vector<Bucket> held;
-  for (const auto& d : runs)
-    if (d.ok() && d.held_after_flowing_start() && (!seed || d.seed == *seed)) add_to(held, d.force_amplitude, &d);
-  sort_buckets(held);
-  return held;
-}
-
 }  // namespace
 
 bool CriticalForce::has_F_c() const { return std::isfinite(F_c); }
@@ -159,43 +130,49 @@ bool SustainedForce::has_F_c() const { return std::isfinite(F_c); }
 
 SustainedForce sustained_force(std::span<const CosineDigest> runs) {
   SustainedForce s;
-  const std::vector<Bucket> held = held_buckets(runs);
+  std::vector<CriticalHeldRun> held;
+  const CosineDigest* any = nullptr;
+  for (const auto& d : runs) {
+    if (!d.ok() || !d.held_after_flowing_start()) continue;
+    any = &d;
+    ++s.runs;
+    s.run_ids.push_back(d.id);
+    CriticalHeldRun h;
+    h.id = d.id;
+    h.force = d.force_amplitude;
+    h.seed = d.seed;
+    h.hold = d.time - d.ramp_time;
+    h.finished = h.ok = true;
+    h.arrested = d.arrested;
+    if (d.arrested) h.arrest_time = std::max(0.0, d.arrest_time - d.ramp_time);
+    held.push_back(h);
+  }
   if (held.empty()) return s;
-  const CosineDigest& any = *held.front().runs.front();
-  for (const auto& b : held)
-    for (const CosineDigest* d : b.runs) {
-      ++s.runs;
-      s.run_ids.push_back(d->id);
-    }
-  const Bracket all = bracket(held);
-  s.F_low = all.low;
-  s.F_high = all.high;
-  s.nu_low = nu_of_force(s.F_low, any.L, any.eps);
-  s.nu_high = nu_of_force(s.F_high, any.L, any.eps);
-  if (!all.closed()) return s;
-  s.F_c = (all.low + all.high) / 2;
-  s.half_width = (all.high - all.low) / 2;
-
-  std::vector<std::uint64_t> seeds;
-  for (const auto& b : held)
-    for (const CosineDigest* d : b.runs)
-      if (std::find(seeds.begin(), seeds.end(), d->seed) == seeds.end()) seeds.push_back(d->seed);
-  std::sort(seeds.begin(), seeds.end());
-  std::vector<double> mids, halves;
-  for (const std::uint64_t seed : seeds) {
-    const Bracket own = bracket(held_buckets(runs, &seed));
-    if (!own.closed()) continue;
-    mids.push_back((own.low + own.high) / 2);
-    halves.push_back((own.high - own.low) / 2);
+  // The longest hold at which the runs bracket F_c; without one, the sides the longest hold gives.
+  std::vector<double> holds;
+  for (const auto& h : held) holds.push_back(h.hold);
+  std::sort(holds.rbegin(), holds.rend());
+  holds.erase(std::unique(holds.begin(), holds.end()), holds.end());
+  CriticalEstimate e;
+  for (const double h : holds)
+    if ((e = held_estimate(held, h, kSustainedArrestWindow)).defined) break;
+  if (!e.defined) {
+    s.hold = holds.front();
+    const BracketEnds ends = bracket_ends(held_forces_at(held, s.hold, kSustainedArrestWindow));
+    if (ends.lo) s.F_low = *ends.lo;
+    if (ends.hi) s.F_high = *ends.hi;
+  } else {
+    s.hold = e.hold;
+    s.F_low = e.lo;
+    s.F_high = e.hi;
+    s.F_c = e.F_c;
+    s.F_c_err = e.F_c_err;
+    s.half_width = e.half_width;
+    s.seeds = e.seeds_used;
+    if (e.seeds_used >= 2) s.seed_err = e.seed_err;
   }
-  s.seeds = static_cast<int>(mids.size());
-  if (s.seeds < 2) {
-    s.F_c_err = s.half_width;
-    return s;
-  }
-  s.seed_err = mean_with_t_stderr(mids).err;
-  s.half_width_mean = mean_with_stderr(halves).value;
-  s.F_c_err = std::hypot(s.seed_err, s.half_width_mean);
+  s.nu_low = nu_of_force(s.F_low, any->L, any->eps);
+  s.nu_high = nu_of_force(s.F_high, any->L, any->eps);
   return s;
 }
 
@@ -306,8 +283,8 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
     c.runs_used = c.sustained.runs;
     c.run_ids = c.sustained.run_ids;
     if (c.sustained.seeds < 2)
-      c.warnings.push_back("the held runs of fewer than 2 seeds bracket F_c on their own: the scatter between seeds "
-                           "is not measured, F_c_err is the bracket's half-width");
+      c.warnings.push_back("the held runs of fewer than 2 seeds give F_c: the scatter between seeds is not "
+                           "measured, F_c_err is the bracket's half-width");
   } else if (slowest != c.ramps.end()) {
     c.reading = kReadingRamp;
     c.F_c = c.F_c_ramp;
@@ -397,20 +374,19 @@ const document::Table<SustainedForce>& document_table(document::Tag<SustainedFor
   static const document::Table<SustainedForce> t{
       "",
       "the sustained reading from the runs held after a flowing start; null numbers where no held run gives them",
-      {field("F_low", &SustainedForce::F_low, kForce, "largest held force at which a run arrested", Null::Allowed),
-       field("F_high", &SustainedForce::F_high, kForce, "smallest held force above F_low at which every run kept flowing",
-             Null::Allowed),
+      {field("F_low", &SustainedForce::F_low, kForce,
+             "highest held force below F_high at which most trajectories arrested by the hold", Null::Allowed),
+       field("F_high", &SustainedForce::F_high, kForce,
+             "lowest held force at which most trajectories kept flowing to the hold", Null::Allowed),
        field("nu_low", &SustainedForce::nu_low, units::kRuptureRateUnit, "F_low L / (8 eps)", Null::Allowed),
        field("nu_high", &SustainedForce::nu_high, units::kRuptureRateUnit, "F_high L / (8 eps)", Null::Allowed),
        field("F_c", &SustainedForce::F_c, kForce, "(F_low + F_high) / 2", Null::Allowed),
-       field("F_c_err", &SustainedForce::F_c_err, kForce,
-             "sqrt(seed_err^2 + half_width_mean^2), or half_width with fewer than 2 seeds", Null::Allowed),
+       field("F_c_err", &SustainedForce::F_c_err, kForce, "sqrt(half_width^2 + seed_err^2)", Null::Allowed),
        field("half_width", &SustainedForce::half_width, kForce, "(F_high - F_low) / 2", Null::Allowed),
-       field("seeds", &SustainedForce::seeds, "", "seeds whose own held runs bracket F_c"),
-       field("seed_err", &SustainedForce::seed_err, kForce, "t-scaled standard error of their midpoints",
-             Null::Allowed),
-       field("half_width_mean", &SustainedForce::half_width_mean, kForce, "mean half-width of their brackets",
-             Null::Allowed),
+       field("hold", &SustainedForce::hold, units::kTimeUnit, "the hold the bracket is read at", Null::Allowed),
+       field("seeds", &SustainedForce::seeds, "", "seeds whose own held runs give a value (a bracket or one bound)"),
+       field("seed_err", &SustainedForce::seed_err, kForce,
+             "t-scaled standard error of the seeds' values (null with fewer than 2)", Null::Allowed),
        field("runs", &SustainedForce::runs, "", "held runs from a flowing start (ok)"),
        field("run_ids", &SustainedForce::run_ids, "", "their ids")}};
   return t;

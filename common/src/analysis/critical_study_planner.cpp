@@ -26,16 +26,6 @@ const char* to_string(CriticalActionKind k) {
   return "hold";
 }
 
-nlohmann::json to_json(const CriticalEstimate& e) {
-  using json_out::num;
-  if (!e.defined) return {{"defined", false}, {"note", e.note}, {"hold", num(e.hold)}};
-  return {{"defined", true},          {"lo", num(e.lo)},
-          {"hi", num(e.hi)},          {"rel_width", num(e.rel_width)},
-          {"F_c", num(e.F_c)},        {"F_c_err", num(e.F_c_err)},
-          {"half_width", num(e.half_width)}, {"seed_scatter", num(e.seed_scatter)},
-          {"seeds_used", e.seeds_used}, {"hold", num(e.hold)}};
-}
-
 nlohmann::json to_json(const CriticalAction& a) {
   using json_out::num;
   nlohmann::json j = {{"action", to_string(a.kind)}, {"seed", a.seed}, {"expected_cpu", num(a.expected_cpu)},
@@ -50,141 +40,23 @@ nlohmann::json to_json(const CriticalAction& a) {
 
 namespace {
 
-// Two holds are the same when they agree to 1e-9 of the longer (holds are T times powers of 2).
-bool same_hold(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a, b); }
-
-bool verdict_of(const CriticalHeldRun& r) { return r.arrested; }
-
-}  // namespace
-
-HoldVerdict hold_verdict(const std::vector<CriticalHeldRun>& held, double force, std::uint64_t seed, double h,
-                         double arrest_window) {
-  const CriticalHeldRun* exact = nullptr;
-  const CriticalHeldRun* longer = nullptr;   // the longest finished run beyond h
-  const CriticalHeldRun* shorter = nullptr;  // the longest finished run short of h
-  for (const auto& r : held) {
-    if (r.force != force || r.seed != seed || !r.finished || !r.ok) continue;
-    if (same_hold(r.hold, h)) exact = &r;
-    else if (r.hold > h) { if (!longer || r.hold > longer->hold) longer = &r; }
-    else if (!shorter || r.hold > shorter->hold) shorter = &r;
-  }
-  if (exact) return verdict_of(*exact) ? HoldVerdict::Arrested : HoldVerdict::Flowing;
-  if (longer)
-    return longer->arrested && longer->arrest_time + arrest_window <= h * (1 + 1e-9) ? HoldVerdict::Arrested
-                                                                                      : HoldVerdict::Flowing;
-  if (shorter && shorter->arrested) return HoldVerdict::Arrested;
-  return HoldVerdict::Unknown;
-}
-
-namespace {
-
-struct Trajectory {
-  double force = 0;
-  std::uint64_t seed = 0;
-  const CriticalHeldRun* newest = nullptr;  // its finished run of the longest hold
-};
-
-struct ForceState {
-  std::vector<Trajectory> trajectories;
-  int arrested = 0, flowing = 0, unknown = 0;
-  bool known() const { return unknown == 0 && !trajectories.empty(); }
-  bool arrested_majority() const { return 2 * arrested > arrested + flowing; }
-};
-
 class Planner {
  public:
   explicit Planner(const CriticalPlanInput& in) : in_(in) {
-    for (const auto& r : in.held) {
-      auto& t = trajectories_[{r.force, r.seed}];
-      t.force = r.force;
-      t.seed = r.seed;
-      if (r.finished && (!t.newest || r.hold > t.newest->hold)) t.newest = &r;
-      hold_ = std::max(hold_, r.hold);
-    }
+    for (const auto& r : in.held) hold_ = std::max(hold_, r.hold);
     if (in.held.empty()) hold_ = in.hold_time;
     double per_tau_sum = 0;
     int per_tau_runs = 0;
-    for (const auto& [_, t] : trajectories_)
-      if (t.newest && t.newest->ok) {
-        per_tau_sum += t.newest->cpu_seconds / (in.hold_ramp_time + t.newest->hold);
-        ++per_tau_runs;
-      }
+    for (const auto& [_, f] : held_forces_at(in.held, hold_, in.arrest_window))
+      for (const auto& t : f.trajectories)
+        if (t.newest && t.newest->ok) {
+          per_tau_sum += t.newest->cpu_seconds / (in.hold_ramp_time + t.newest->hold);
+          ++per_tau_runs;
+        }
     cpu_per_tau_ = per_tau_runs > 0 ? per_tau_sum / per_tau_runs : in.cpu_per_tau;
   }
 
   double hold() const { return hold_; }
-
-  // Every force's trajectories and their verdicts at hold h, by force.
-  std::map<double, ForceState> forces_at(double h) const {
-    std::map<double, ForceState> out;
-    for (const auto& [key, t] : trajectories_) {
-      auto& f = out[key.first];
-      f.trajectories.push_back(t);
-      switch (hold_verdict(in_.held, t.force, t.seed, h, in_.arrest_window)) {
-        case HoldVerdict::Arrested: ++f.arrested; break;
-        case HoldVerdict::Flowing: ++f.flowing; break;
-        case HoldVerdict::Unknown: ++f.unknown; break;
-      }
-    }
-    return out;
-  }
-
-  CriticalEstimate estimate(const std::map<double, ForceState>& forces, double h) const {
-    CriticalEstimate e;
-    e.hold = h;
-    const auto [lo, hi] = bracket(forces);
-    if (!lo || !hi) {
-      e.note = !hi ? "no held force flows at hold " + number(h) + " tau yet"
-                   : "no held force below " + number(*hi) + " arrests at hold " + number(h) + " tau yet";
-      return e;
-    }
-    e.defined = true;
-    e.lo = *lo;
-    e.hi = *hi;
-    e.F_c = (e.lo + e.hi) / 2;
-    e.half_width = (e.hi - e.lo) / 2;
-    e.rel_width = (e.hi - e.lo) / e.F_c;
-    // Each seed's own bracket over the forces it ran at.
-    std::set<std::uint64_t> seeds;
-    for (const auto& [key, _] : trajectories_) seeds.insert(key.second);
-    std::vector<double> mids;
-    for (std::uint64_t s : seeds) {
-      std::optional<double> s_lo, s_hi;
-      std::vector<std::pair<double, HoldVerdict>> verdicts;
-      for (const auto& [key, _] : trajectories_)
-        if (key.second == s) verdicts.push_back({key.first, hold_verdict(in_.held, key.first, s, h, in_.arrest_window)});
-      for (const auto& [f, v] : verdicts)
-        if (v == HoldVerdict::Flowing && (!s_hi || f < *s_hi)) s_hi = f;
-      for (const auto& [f, v] : verdicts)
-        if (v == HoldVerdict::Arrested && (!s_hi || f < *s_hi) && (!s_lo || f > *s_lo)) s_lo = f;
-      if (s_lo && s_hi) mids.push_back((*s_lo + *s_hi) / 2);
-      else if (s_lo || s_hi) mids.push_back(s_lo ? *s_lo : *s_hi);  // a one-sided seed counts at its bound
-    }
-    e.seeds_used = int(mids.size());
-    // The seeds' part: the Student-t standard error of their midpoints (aggregate.h), as the sustained
-    // reading of GET /v1/critical-forces takes it, so that two or three seeds cannot claim a tiny error.
-    double seed_err = 0.0;
-    if (mids.size() >= 2) {
-      const Estimate m = mean_with_t_stderr(mids);
-      seed_err = m.err;
-      e.seed_scatter = m.err * std::sqrt(double(mids.size())) / student_t_factor(int(mids.size()));
-    }
-    e.F_c_err = std::hypot(e.half_width, seed_err);
-    return e;
-  }
-
-  // hi: the lowest known flowing force; lo: the highest known arrested force below hi.
-  static std::pair<std::optional<double>, std::optional<double>> bracket(const std::map<double, ForceState>& forces) {
-    std::optional<double> lo, hi;
-    for (const auto& [f, s] : forces)
-      if (s.known() && !s.arrested_majority()) {
-        hi = f;
-        break;
-      }
-    for (const auto& [f, s] : forces)
-      if (s.known() && s.arrested_majority() && (!hi || f < *hi)) lo = f;
-    return {lo, hi};
-  }
 
   CriticalAction new_hold(double force, std::uint64_t seed, double h, std::string why) const {
     CriticalAction a;
@@ -197,7 +69,7 @@ class Planner {
     return a;
   }
 
-  CriticalAction extension(const Trajectory& t, double h, std::string why) const {
+  CriticalAction extension(const HeldTrajectory& t, double h, std::string why) const {
     CriticalAction a;
     a.kind = CriticalActionKind::Extend;
     a.force = t.force;
@@ -209,7 +81,7 @@ class Planner {
     return a;
   }
 
-  std::uint64_t next_seed(const ForceState& f) const {
+  std::uint64_t next_seed(const HeldForce& f) const {
     std::uint64_t next = in_.first_seed;
     for (const auto& t : f.trajectories) next = std::max(next, t.seed + 1);
     return next;
@@ -217,7 +89,6 @@ class Planner {
 
  private:
   const CriticalPlanInput& in_;
-  std::map<std::pair<double, std::uint64_t>, Trajectory> trajectories_;
   double hold_ = 0;
   double cpu_per_tau_ = 0;
 };
@@ -245,8 +116,8 @@ CriticalPlan plan_critical_study(const CriticalPlanInput& in) {
   const Planner p(in);
   CriticalPlan plan;
   const double H = p.hold();
-  const auto forces = p.forces_at(H);
-  plan.estimate = p.estimate(forces, H);
+  const HeldForces forces = held_forces_at(in.held, H, in.arrest_window);
+  plan.estimate = held_estimate(in.held, H, in.arrest_window);
 
   int in_flight = in.ramp && !in.ramp->finished ? 1 : 0;
   for (const auto& r : in.held) in_flight += !r.finished;
@@ -304,7 +175,7 @@ CriticalPlan plan_critical_study(const CriticalPlanInput& in) {
     return submit(first, "the starting bracket at hold " + number(H) + " tau");
   }
 
-  const auto [lo, hi] = Planner::bracket(forces);
+  const auto [lo, hi] = bracket_ends(forces);
   // Trajectories whose verdict at H is not known yet: extend them to H when they can change the bracket. Those
   // at forces inside it; with an open end, those at the nearest such force beyond the closed one.
   std::vector<double> unknown;
@@ -316,7 +187,7 @@ CriticalPlan plan_critical_study(const CriticalPlanInput& in) {
   }
   std::vector<CriticalAction> extend;
   for (double f : unknown) {
-    const ForceState& s = forces.at(f);
+    const HeldForce& s = forces.at(f);
     for (const auto& t : s.trajectories)
       if (hold_verdict(in.held, t.force, t.seed, H, in.arrest_window) == HoldVerdict::Unknown)
         extend.push_back(p.extension(t, H, force_text(f) + " seed " + std::to_string(t.seed) +
@@ -352,7 +223,7 @@ CriticalPlan plan_critical_study(const CriticalPlanInput& in) {
   // Seeds at the bracket's ends.
   std::vector<CriticalAction> seeds;
   for (double f : {*lo, *hi}) {
-    const ForceState& s = forces.at(f);
+    const HeldForce& s = forces.at(f);
     std::uint64_t seed = p.next_seed(s);
     for (int k = int(s.trajectories.size()); k < in.seeds; ++k, ++seed)
       seeds.push_back(p.new_hold(f, seed, H, "seed " + std::to_string(seed) + " at the bracket's end " + force_text(f)));

@@ -21,12 +21,13 @@
 #include "wetgran/analysis/arrest_fit.h"
 #include "wetgran/analysis/cosine_digest.h"
 #include "wetgran/analysis/fit.h"
+#include "wetgran/analysis/held_bracket.h"
 #include "wetgran/analysis/theory.h"
 #include "wetgran/support/document.h"
 
 namespace wetgran::analysis {
 
-inline constexpr int kCriticalForceSchemaVersion = 3;
+inline constexpr int kCriticalForceSchemaVersion = 4;
 
 // CriticalForce::reading: where F_c comes from. Only sustained points enter the fit of B.
 inline constexpr char kReadingSustained[] = "sustained";  // the bracket of the held runs
@@ -59,22 +60,23 @@ struct FixedForceEntry {
 };
 
 // The sustained reading of F_c: the force that keeps a flowing state flowing, bracketed by the runs held at
-// a fixed force after a flowing start (CosineDigest::held_after_flowing_start). F_low is the largest such
-// force at which a run arrested, F_high the smallest force above F_low at which every run kept flowing to
-// the end of its hold; F_c is their midpoint. Its error combines the bracket's width and the scatter between
-// seeds: each seed whose own held runs bracket F_c gives a midpoint; with n >= 2 such seeds
-//   seed_err = t_{n-1} sd(midpoints) / sqrt(n)   (student_t_factor, aggregate.h),
-//   F_c_err  = sqrt(seed_err^2 + half_width_mean^2)  (half_width_mean: mean of the seeds' half-widths);
-// with fewer, F_c_err is the bracket's half_width. NaN where no held run gives a side.
+// a fixed force after a flowing start (CosineDigest::held_after_flowing_start), read by the rule of the
+// critical-force studies (held_bracket.h: trajectories by force and seed, a force arrested when most of its
+// trajectories are, F_c_err = sqrt(half_width^2 + seed_err^2)) at the longest hold of the runs at which they
+// bracket F_c. A run's hold is time - ramp_time; an extended run's longer hold is its trajectory's. At a hold
+// shorter than a trajectory's longest run, that run counts as arrested if it arrested by the hold
+// (kSustainedArrestWindow: the engine's arrest time already follows its quiet window). NaN where no held
+// run gives a side; without a bracket, F_low and F_high are the sides the longest hold gives.
+inline constexpr double kSustainedArrestWindow = 0.0;  // tau
 struct SustainedForce {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double F_low = kNaN, F_high = kNaN;    // forces per disk
   double nu_low = kNaN, nu_high = kNaN;  // F L / (8 eps), as nu_cosine
   double F_c = kNaN, F_c_err = kNaN;     // (F_low + F_high) / 2 and its error (above)
   double half_width = kNaN;              // (F_high - F_low) / 2
-  int seeds = 0;                         // seeds whose own held runs bracket F_c
-  double seed_err = kNaN;                // t-scaled standard error of their midpoints (seeds >= 2)
-  double half_width_mean = kNaN;         // mean half-width of their brackets
+  double hold = kNaN;                    // the hold the bracket is read at (tau)
+  int seeds = 0;                         // seeds with a value of their own (held_bracket.h)
+  double seed_err = kNaN;                // t-scaled standard error of the seeds' values (seeds >= 2)
   int runs = 0;                          // held runs from a flowing start (ok)
   std::vector<std::string> run_ids;      // their ids
 

@@ -7,15 +7,8 @@
 //
 // A held run ramps from a force above the bracket down to F over a short ramp, then holds F for H; its
 // verdict at H is the engine's arrest rule at its end (docs/engine.md, Arrest criterion). A trajectory (a
-// force and a seed) may have several runs, each extending the one before to a longer hold. Its verdict at a
-// hold h:
-//   - a finished run of hold h: that run's verdict;
-//   - else a finished longer run: arrested at h when that run arrested at a hold time t with
-//     t + arrest_window <= h (the same trajectory, so what it did by h is known), flowing otherwise;
-//   - else a shorter run that arrested: arrested (a packing jammed under a constant force is taken to stay
-//     jammed); a shorter run still flowing: unknown until it is extended.
-// A force's verdict at h is known when every trajectory at it is; it is arrested when more than half of them
-// are. The bracket at h: hi the lowest flowing force, lo the highest arrested force below hi.
+// force and a seed) may have several runs, each extending the one before to a longer hold. The verdicts and
+// the bracket at a hold follow held_bracket.h, the rule every critical-force answer reads F_c by.
 #pragma once
 
 #include <cstdint>
@@ -24,6 +17,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "wetgran/analysis/held_bracket.h"
 
 namespace wetgran::analysis {
 
@@ -45,20 +40,6 @@ struct CriticalRamp {
   double arrest_time = std::numeric_limits<double>::quiet_NaN();   // tau
   double arrest_force = std::numeric_limits<double>::quiet_NaN();  // F_c
   double cpu_seconds = 0;
-};
-
-// One held run of a trajectory.
-struct CriticalHeldRun {
-  std::string id;
-  double force = 0;        // the held force (F_c)
-  std::uint64_t seed = 0;
-  double hold = 0;         // tau the force is held (the run's time less its ramp)
-  bool finished = false;   // done or failed; false: queued or running
-  bool ok = false;         // done with a readable cosine result
-  std::string error;       // why not ok
-  bool arrested = false;
-  double arrest_time = std::numeric_limits<double>::quiet_NaN();  // since the hold began (tau), when arrested
-  double cpu_seconds = 0;  // the trajectory's CPU up to this run's end (an extension's includes its parent's)
 };
 
 struct CriticalPlanInput {
@@ -90,24 +71,6 @@ struct CriticalAction {
   std::string reason;
 };
 
-// The verdict of a trajectory at a hold.
-enum class HoldVerdict { Unknown, Arrested, Flowing };
-
-struct CriticalEstimate {
-  bool defined = false;      // a bracket exists at the current hold
-  std::string note;          // why not
-  double lo = 0, hi = 0;     // F_c
-  double rel_width = 0;      // (hi - lo) / ((hi + lo) / 2)
-  double F_c = 0;            // (lo + hi) / 2
-  double half_width = 0;     // (hi - lo) / 2
-  // Each seed's own value: the midpoint of its own bracket over the forces it ran at, or, when all its runs
-  // arrested (flowed), its highest arrested (lowest flowing) force, a bound.
-  double seed_scatter = 0;   // sample standard deviation of the seeds' own values (0 with fewer than 2)
-  int seeds_used = 0;        // seeds with a value
-  double F_c_err = 0;        // sqrt(half_width^2 + seed_scatter^2 / seeds_used)
-  double hold = 0;           // the hold the bracket is read at (tau)
-};
-
 // How a critical-force study stands after a plan (Met: the bracket is as narrow as the target and its hold has
 // converged); the server's study state (server/src/study_state.h) names each.
 enum class CriticalVerdict { Running, Met, BudgetSpent, OutOfReach };
@@ -119,19 +82,12 @@ struct CriticalPlan {
   std::vector<CriticalAction> actions;  // when running with none in flight: the next batch
 };
 
-// {defined, note} or {defined, lo, hi, rel_width, F_c, F_c_err, half_width, seed_scatter, seeds_used, hold};
-// numbers that are not finite are null.
-nlohmann::json to_json(const CriticalEstimate& e);
 // {action, force, seed, hold, parent, expected_cpu, reason} (force and seed not for the ramp; parent for an
 // extension).
 nlohmann::json to_json(const CriticalAction& a);
 
 // The study's first run: the range ramp from force_start down to 0.
 CriticalAction range_ramp_action(double force_start, std::uint64_t seed, double expected_cpu);
-
-// The verdict of the trajectory (force, seed) at hold h from its runs (the rules above).
-HoldVerdict hold_verdict(const std::vector<CriticalHeldRun>& held, double force, std::uint64_t seed, double h,
-                         double arrest_window);
 
 // The next step. While runs are in flight the plan waits (Running, no actions) with the estimate so far.
 // Throws std::invalid_argument for a non-positive target, hold_time, force_max, or seeds < 1.
