@@ -39,14 +39,8 @@ int wgsim_fit_stress(const std::vector<std::string>& files, const wa::FitOptions
   json points = json::array();
   for (const auto& group : wa::group_by_point(stress)) {
     wa::StressFlowCurve c = wa::stress_flow_curve(group.key, group.runs);
-    for (const auto& g : shear_groups) {
-      if (!group.key.matches(g.key.phi, g.key.eps, g.key.L)) continue;
-      try {
-        c.shear_fit = to_json(wa::fit_point(g.runs, opt));
-      } catch (const std::invalid_argument& e) {
-        c.warnings.push_back(std::string("the shear runs of the point give no fit: ") + e.what());
-      }
-    }
+    for (const auto& g : shear_groups)
+      if (group.key.matches(g.key.phi, g.key.eps, g.key.L)) wa::add_shear_fit(c, g.runs, opt);
     points.push_back(to_json(c));
     if (table) std::cerr << wa::stress_table(c);
   }

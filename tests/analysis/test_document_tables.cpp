@@ -262,6 +262,8 @@ TEST(DocumentTables, EveryFieldOfATableIsNamedInTheDocsOfItsDocument) {
   EXPECT_EQ(undocumented(doc::field_list<wa::Fit>(), docs_section("## The Fit document")), std::vector<std::string>{});
   EXPECT_EQ(undocumented(doc::field_list<wa::ShearBands>(), docs_section("## The shear-band document")),
             std::vector<std::string>{});
+  EXPECT_EQ(undocumented(doc::field_list<wa::StressFlowCurve>(), docs_section("## Stress runs")),
+            std::vector<std::string>{});
   // A field missing from the docs is found.
   EXPECT_EQ(undocumented({{"ramps[].not_a_field", "", ""}}, cf), std::vector<std::string>{"ramps[].not_a_field"});
 }

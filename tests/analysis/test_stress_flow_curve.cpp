@@ -125,3 +125,41 @@ TEST(StressFlowCurve, RefusalsNameTheField) {
   no_time["summary"]["arrest"]["time"] = nullptr;
   EXPECT_EQ(field_of(no_time), "summary.arrest.time");
 }
+
+TEST(StressFlowCurve, TheDocumentReadsBackThroughItsTableAndErrorsNameThePath) {
+  const auto runs = digests({stress_result(0.05, 1, true, 0), stress_result(0.30, 1, false, 0.1),
+                             stress_result(0.30, 2, false, 0.12), stress_result(0.04, 1, true, 0, 0.3),
+                             stress_result(0.08, 1, false, 0.01, 0.3)});
+  StressFlowCurve c = stress_flow_curve(kPoint, runs);
+  c.shear_fit = json{{"sigma_a", 0.01}, {"sigma_a_err", 0.002}};
+  const json j = to_json(c);
+  const StressFlowCurve back = stress_flow_curve_from_json(j);
+  EXPECT_EQ(to_json(back), j);
+  EXPECT_EQ(back.key.L, 12.0);
+  ASSERT_EQ(back.from_rest.size(), 2u);
+  EXPECT_EQ(back.from_rest[1].flowing, 2);
+  EXPECT_TRUE(back.from_rest[1].shear_rate.has_err()) << "the estimate's count is the flowing runs";
+  EXPECT_EQ(back.from_rest[0].arrested.at(0).seed, 1u);
+  EXPECT_EQ(*back.arrest.below, 0.04);
+  EXPECT_EQ((*back.shear_fit)["sigma_a"], 0.01);
+  const auto refusal = [](const json& d) -> std::string {
+    try {
+      stress_flow_curve_from_json(d);
+    } catch (const wetgran::ValidationError& e) {
+      return e.field();
+    }
+    return "(accepted)";
+  };
+  json bad = j;
+  bad["from_rest"][1]["arrested"] = json::array({{{"id", "r"}, {"seed", "one"}, {"time", 1.0}}});
+  EXPECT_EQ(refusal(bad), "from_rest[1].arrested[0].seed");
+  bad = j;
+  bad["sigma_y"]["below"] = "low";
+  EXPECT_EQ(refusal(bad), "sigma_y.below");
+  bad = j;
+  bad.erase("L");
+  EXPECT_EQ(refusal(bad), "L");
+  bad = j;
+  bad["shear_fit"] = 3;
+  EXPECT_EQ(refusal(bad), "shear_fit");
+}

@@ -6,7 +6,9 @@
 
 #include "analysis/json_out.h"
 #include "analysis/json_read.h"
+#include "wetgran/analysis/fit.h"
 #include "wetgran/units.h"
+#include "wetgran/validation_error.h"
 
 namespace wetgran::analysis {
 
@@ -80,21 +82,6 @@ StressBracket bracket_of(const std::vector<StressLevel>& levels) {
   return b;
 }
 
-json level_json(const StressLevel& l) {
-  json arrested = json::array();
-  for (const auto& a : l.arrested) arrested.push_back({{"id", a.id}, {"seed", a.seed}, {"time", num(a.time)}});
-  return {{"stress", num(l.stress)},
-          {"shear_rate", l.flowing > 0 ? num(l.shear_rate.value) : json(nullptr)},
-          {"shear_rate_err", l.shear_rate.has_err() ? num(l.shear_rate.err) : json(nullptr)},
-          {"flowing", l.flowing},
-          {"arrested", std::move(arrested)}};
-}
-
-json bracket_json(const StressBracket& b) {
-  const auto opt = [](const std::optional<double>& v) { return v ? num(*v) : json(nullptr); };
-  return {{"below", opt(b.below)}, {"above", opt(b.above)}};
-}
-
 double midpoint(const StressBracket& b) { return 0.5 * (*b.below + *b.above); }
 
 }  // namespace
@@ -124,21 +111,112 @@ StressFlowCurve stress_flow_curve(const PointKey& key, const std::vector<StressD
   return c;
 }
 
-json to_json(const StressFlowCurve& c) {
-  json rest = json::array(), flow = json::array();
-  for (const auto& l : c.from_rest) rest.push_back(level_json(l));
-  for (const auto& l : c.after_flow) flow.push_back(level_json(l));
-  return {{"phi", num(c.key.phi)},
-          {"eps", num(c.key.eps)},
-          {"L", num(c.key.L)},
-          {"from_rest", std::move(rest)},
-          {"after_flow", std::move(flow)},
-          {"sigma_y", bracket_json(c.yield)},
-          {"sigma_a_stress", bracket_json(c.arrest)},
-          {"ratio", c.ratio ? num(*c.ratio) : json(nullptr)},
-          {"shear_fit", c.shear_fit ? *c.shear_fit : json(nullptr)},
-          {"warnings", c.warnings}};
+void add_shear_fit(StressFlowCurve& c, const std::vector<RunDigest>& shear, const FitOptions& opt) {
+  if (shear.empty()) return;
+  try {
+    c.shear_fit = to_json(fit_point(shear, opt));
+  } catch (const std::invalid_argument& e) {
+    c.warnings.push_back(std::string("the shear runs of the point give no fit: ") + e.what());
+  }
 }
+
+namespace {
+
+using document::field;
+using document::Null;
+
+// A number of the point key, written as the document's top-level phi, eps or L.
+document::Field<StressFlowCurve> key_field(const std::string& name, double PointKey::*member, const std::string& unit,
+                                           const std::string& meaning) {
+  auto f = document::custom<StressFlowCurve>(
+      name, meaning, [] { return json{{"type", "number"}}; },
+      [member](const StressFlowCurve& c) { return num(c.key.*member); },
+      [member, name](StressFlowCurve& c, const json& j, const std::string& path) {
+        c.key.*member = document::detail::number(j, name, path, Null::Never);
+      });
+  f.unit = unit;
+  return f;
+}
+
+}  // namespace
+
+const document::Table<StressLevel::Arrested>& document_table(document::Tag<StressLevel::Arrested>) {
+  using A = StressLevel::Arrested;
+  static const document::Table<A> t{"",
+                                    "an arrested run of the level (rate 0)",
+                                    {field("id", &A::id, "", "the run (a file name offline, a run id in the daemon)"),
+                                     field("seed", &A::seed, "", "its seed"),
+                                     field("time", &A::time, units::kTimeUnit, "its arrest time t_a")}};
+  return t;
+}
+
+const document::Table<StressLevel>& document_table(document::Tag<StressLevel>) {
+  using S = StressLevel;
+  // flowing is read before shear_rate: the estimate's count is the flowing runs.
+  auto rate = document::custom<S>(
+      "shear_rate", "mean over the flowing runs of summary.shear_rate_mean; null when none flowed",
+      [] { return document::detail::nullable({{"type", "number"}}); },
+      [](const S& l) { return l.flowing > 0 ? num(l.shear_rate.value) : json(nullptr); },
+      [](S& l, const json& j, const std::string& path) {
+        l.shear_rate.value = document::detail::number(j, "shear_rate", path, Null::Allowed);
+        l.shear_rate.n = l.flowing;
+      });
+  rate.unit = units::kShearRateUnit;
+  auto err = document::custom<S>(
+      "shear_rate_err", "its standard error across the flowing seeds times the Student-t factor; null below 2",
+      [] { return document::detail::nullable({{"type", "number"}}); },
+      [](const S& l) { return json_out::err(l.shear_rate); },
+      [](S& l, const json& j, const std::string& path) {
+        l.shear_rate.err = document::detail::number(j, "shear_rate_err", path, Null::Allowed);
+      });
+  err.unit = units::kShearRateUnit;
+  static const document::Table<S> t{
+      "",
+      "the runs held at one stress",
+      {field("stress", &S::stress, units::kStressUnit, "the held stress params.stress"),
+       field("flowing", &S::flowing, "", "runs still flowing at the end"), rate, err,
+       field("arrested", &S::arrested, "", "the arrested runs, by seed")}};
+  return t;
+}
+
+const document::Table<StressBracket>& document_table(document::Tag<StressBracket>) {
+  using B = StressBracket;
+  static const document::Table<B> t{
+      "",
+      "a threshold between arrested and flowing held stresses",
+      {field("below", &B::below, units::kStressUnit, "the highest level at which every run arrested", Null::Allowed),
+       field("above", &B::above, units::kStressUnit, "the lowest level at which every run flowed", Null::Allowed)}};
+  return t;
+}
+
+const document::Table<StressFlowCurve>& document_table(document::Tag<StressFlowCurve>) {
+  using C = StressFlowCurve;
+  auto shear_fit = document::custom<C>(
+      "shear_fit", "the rate-controlled Fit document of the point's shear runs (a + b shear_rate^2); null without",
+      [] { return json{{"oneOf", json::array({document::json_schema<Fit>(), json{{"type", "null"}}})}}; },
+      [](const C& c) { return c.shear_fit ? *c.shear_fit : json(nullptr); },
+      [](C& c, const json& j, const std::string& path) {
+        const json& f = document::detail::member(j, "shear_fit", path);
+        if (!f.is_null()) c.shear_fit = document::detail::object(j, "shear_fit", path);
+      });
+  static const document::Table<C> t{
+      "StressFlowCurve",
+      "the flow curve under stress control at one point (docs/analysis.md, Stress runs): null numbers are undefined",
+      {key_field("phi", &PointKey::phi, "", "target packing fraction of the point"),
+       key_field("eps", &PointKey::eps, units::kEnergyUnit, "rupture energy of the point"),
+       key_field("L", &PointKey::L, units::kLengthUnit, "box size of the point"),
+       field("from_rest", &C::from_rest, "", "levels held from rest (no ramp), by stress ascending"),
+       field("after_flow", &C::after_flow, "", "levels held after a ramp down from a flowing start, by stress ascending"),
+       field("sigma_y", &C::yield, "", "the static yield stress, bracketed by the levels from rest"),
+       field("sigma_a_stress", &C::arrest, "", "the arrest stress under stress control, bracketed by the levels after flow"),
+       field("ratio", &C::ratio, "", "sigma_y / sigma_a_stress from the brackets' midpoints", Null::Allowed), shear_fit,
+       field("warnings", &C::warnings, "", "sentences on what is not bracketed or left out")}};
+  return t;
+}
+
+json to_json(const StressFlowCurve& c) { return document::write(c); }
+
+StressFlowCurve stress_flow_curve_from_json(const json& j) { return document::read<StressFlowCurve>(j); }
 
 std::string stress_table(const StressFlowCurve& c) {
   std::string out;

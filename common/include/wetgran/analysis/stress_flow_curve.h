@@ -16,6 +16,8 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/analysis/aggregate.h"
+#include "wetgran/analysis/arrest_fit.h"
+#include "wetgran/support/document.h"
 
 namespace wetgran::analysis {
 
@@ -69,9 +71,22 @@ struct StressFlowCurve {
 };
 
 StressFlowCurve stress_flow_curve(const PointKey& key, const std::vector<StressDigest>& runs);
+// Sets c.shear_fit to the Fit document of the point's shear runs `shear` (fit_point under `opt`); without
+// runs it stays null, and shear runs that give no fit say why in c.warnings.
+void add_shear_fit(StressFlowCurve& c, const std::vector<RunDigest>& shear, const FitOptions& opt);
+
+// The document's field tables (wetgran/support/document.h): the StressFlowCurve component of the OpenAPI
+// document and the JSON that wgsim fit --stress and GET /v1/stress-flow write.
+const document::Table<StressLevel::Arrested>& document_table(document::Tag<StressLevel::Arrested>);
+const document::Table<StressLevel>& document_table(document::Tag<StressLevel>);
+const document::Table<StressBracket>& document_table(document::Tag<StressBracket>);
+const document::Table<StressFlowCurve>& document_table(document::Tag<StressFlowCurve>);
+
 // {phi, eps, L, from_rest: [...], after_flow: [...], sigma_y: {below, above}, sigma_a_stress: {...}, ratio,
 // shear_fit, warnings}; each level {stress, shear_rate, shear_rate_err, flowing, arrested: [{id, seed, time}]}.
 nlohmann::json to_json(const StressFlowCurve& c);
+// Reads the document back; a malformed one throws ValidationError naming the JSON path of the field.
+StressFlowCurve stress_flow_curve_from_json(const nlohmann::json& j);
 // The plain-text table of the curve (wgsim fit --stress --table).
 std::string stress_table(const StressFlowCurve& c);
 
