@@ -79,6 +79,8 @@ Api::Api(Store& store, RunQueue& queue, ApiOptions options, AnalysisPool* analys
         [this](R, Q q, P) { return export_columns_document(q); });
   r.add("GET", "/v1/critical-forces", point_and({}), [this](R, Q q, P) { return critical_forces(q); },
         RouteThread::AnalysisPool);
+  r.add("GET", "/v1/stress-flow", point_and({}), [this](R, Q q, P) { return stress_flow(q); },
+        RouteThread::AnalysisPool);
   std::vector<std::string> universality_query = {"L"};
   for (auto& name : run_selection_names()) universality_query.push_back(std::move(name));
   r.add("GET", "/v1/universality", universality_query, [this](R, Q q, P) { return universality(q); }, RouteThread::AnalysisPool);

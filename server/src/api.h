@@ -84,6 +84,8 @@ class Api {
   // the cosine protocol's analysis (api_critical.cpp)
   HttpResponse critical_forces(const Query& q) const;
   HttpResponse universality(const Query& q) const;
+  // the stress protocol's flow curve (api_stress.cpp)
+  HttpResponse stress_flow(const Query& q) const;
   // the tidy table of done runs (api_export.cpp)
   HttpResponse export_rows(const Query& q) const;
   HttpResponse export_columns_document(const Query& q) const;

@@ -11,6 +11,7 @@
 #include "query.h"
 #include "run_filter_query.h"
 #include "run_selection.h"
+#include "shear_runs_beside.h"
 #include "store.h"
 #include "wetgran/analysis.h"
 #include "wetgran/parameters/run_parameters.h"
@@ -25,28 +26,14 @@ RunFilter cosine_filter(const Query& q) {
   return f;
 }
 
-// nu_shear of a point: the shear fit's gamma-dot -> 0 nu under the default analysis options (the stored
-// digests of the shear runs the run selection takes at the point; no bootstrap, which nu does not use). Of the
-// query's run-parameter filters, those a shear run has too (C, alpha, integrator, ...) select the shear runs
-// as well, so that nu_shear is taken at the same model as the cosine runs; the others (force_amplitude, ...)
-// and the sweep and study filters do not. Without it, a warning says why (also when the store has no shear
-// run at the point).
+// nu_shear of a point: the shear fit's gamma-dot -> 0 nu under the default analysis options, from the shear
+// runs beside the cosine runs (shear_runs_beside.h; no bootstrap, which nu does not use). Without it, a
+// warning says why (also when the store has no shear run at the point).
 std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::PointKey& key, const RunFilter& cosine,
                                              std::vector<std::string>& warnings) {
   analysis::FitOptions opt;
   opt.bootstrap_replicas = 0;
-  const int variant = digest_variant(opt.filter.mode == analysis::FilterMode::Amplitude, opt.filter.use_window);
-  RunFilter shear;
-  shear.protocol = Protocol::Shear;
-  shear.phi = key.phi;
-  shear.eps = key.eps;
-  shear.L = key.L;
-  for (const auto& [name, value] : cosine.params)
-    if (belongs_to(run_parameter(name), Protocol::Shear)) shear.params.emplace_back(name, value);
-  const SelectedRuns selected = select_done_runs(store, shear);
-  std::vector<analysis::RunDigest> runs;
-  for (const auto& row : store.digests(variant, key.eps, key.L, key.phi))
-    if (selected.ids.count(row.run_id)) runs.push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
+  const std::vector<analysis::RunDigest> runs = shear_digests_beside(store, key, cosine);
   if (runs.empty()) warnings.push_back("nu_shear: no done shear run at this point");
   return analysis::shear_nu_of_runs(runs, opt, warnings);
 }

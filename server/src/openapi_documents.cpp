@@ -3,12 +3,14 @@
 #include "openapi_documents.h"
 
 #include "wetgran/analysis/critical_force.h"
+#include "wetgran/analysis/stress_flow_curve.h"
 #include "wetgran/analysis/universality.h"
 
 namespace wetgran::server {
 
 nlohmann::json document_components() {
   return {{"CriticalForce", document::json_schema<analysis::CriticalForce>()},
+          {"StressFlowCurve", document::json_schema<analysis::StressFlowCurve>()},
           {"Universality", document::json_schema<analysis::Universality>()}};
 }
 

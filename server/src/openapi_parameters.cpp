@@ -143,6 +143,8 @@ json generate() {
   filled("/v1/critical-forces", selection);
   fill_query_parameters(d["paths"]["/v1/universality"]["get"], run_parameters(), {"L"}, true);
   filled("/v1/universality", selection);
+  fill_query_parameters(d["paths"]["/v1/stress-flow"]["get"], run_parameters(), {"phi", "eps", "L"}, true);
+  filled("/v1/stress-flow", selection);
   return d;
 }
 
