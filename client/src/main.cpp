@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   using namespace wgclient;
   CLI::App app{"wgclient: drive the wetgran daemon (wgserverd) from a terminal or a script.\n"
                "Exit codes: 0 ok, 1 the server answered with an error (or a waited-for run failed), 2 usage error,\n"
-               "4 no runs match (fit, bands, critical, universality, list), 5 server unreachable\n"
+               "4 no runs match (fit, bands, critical, universality, yield, list), 5 server unreachable\n"
                "(docs/exit-codes.md)."};
   app.set_version_flag("--version", "wgclient " WETGRAN_VERSION);
   GlobalOptions g;

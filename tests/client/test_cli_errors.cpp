@@ -16,7 +16,7 @@ TEST(CliUsage, HelpAndVersionExitZero) {
   EXPECT_EQ(r.code, 0) << r.all();
   for (const char* c : {"submit", "sweep", "status", "fetch", "fit", "bands", "cancel", "list", "retry"})
     EXPECT_TRUE(has(r.out, c)) << c;
-  EXPECT_TRUE(has(r.out, "4 no runs match (fit, bands, critical, universality, list)")) << r.out;  // docs/exit-codes.md
+  EXPECT_TRUE(has(r.out, "4 no runs match (fit, bands, critical, universality, yield, list)")) << r.out;  // docs/exit-codes.md
   r = run_cli({"sweep", "--help"});
   EXPECT_EQ(r.code, 0);
   EXPECT_TRUE(has(r.out, "--strain-skip"));

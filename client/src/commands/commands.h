@@ -27,6 +27,7 @@ Command add_fit(CLI::App& app);
 Command add_bands(CLI::App& app);
 Command add_critical(CLI::App& app);      // critical.cpp
 Command add_universality(CLI::App& app);  // critical.cpp
+Command add_yield(CLI::App& app);         // yield.cpp
 Command add_cancel(CLI::App& app);
 Command add_list(CLI::App& app);
 Command add_retry(CLI::App& app);

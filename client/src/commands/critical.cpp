@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands.h"
+#include "point_options.h"
 #include "run_filter.h"
 #include "errors.h"
 #include "exit_codes.h"
@@ -28,12 +29,6 @@ struct CriticalOptions {
   bool json = false;
 };
 
-void add_point_option(CLI::App& cmd, const char* name, std::optional<double>& value) {
-  const auto& p = wetgran::run_parameter(name);
-  cmd.add_option(p.cli_flag(), value, p.meaning + " (allowed " + p.allowed() + ")")
-      ->check(CLI::Range(p.range.lo, p.range.hi));
-}
-
 Query point_query(const CriticalOptions& o) {
   Query q;
   q.add_if("phi", o.phi);
@@ -41,15 +36,6 @@ Query point_query(const CriticalOptions& o) {
   q.add_if("L", o.L);
   add_run_selection_query(q, o.selection);
   return q;
-}
-
-template <class T, class Read>
-T read_document(const nlohmann::json& doc, const char* route, const char* what, Read read) {
-  try {
-    return read(doc);
-  } catch (const wetgran::ValidationError& e) {
-    throw std::runtime_error(std::string("the daemon's answer to GET ") + route + " is not " + what + ": " + e.what());
-  }
 }
 
 // One row per point: phi, eps, L, F_c and its reading, the ramp's quick estimate and rate, nu_cosine,

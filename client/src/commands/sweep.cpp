@@ -114,7 +114,7 @@ Command add_sweep(CLI::App& app) {
   cmd->add_option("--seeds", o->seeds, "N (seeds 1..N, default 1) or a list/range of seeds: 1,2,5 or 1:8")
       ->group(grid_group);
   cmd->add_option("--file", o->file,
-                  "JSON request {protocol, phi, eps, shear_rate or force_amplitude, L, seeds, ...options} (options "
+                  "JSON request {protocol, phi, eps, shear_rate, force_amplitude or stress, L, seeds, ...options} (options "
                   "override it)");
   add_engine_options(*cmd, o->engine, skip, false);
   cmd->add_flag("--wait", o->wait, "show a progress bar until every run ends; exit 1 if any did not end done");
