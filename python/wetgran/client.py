@@ -325,6 +325,14 @@ class Client:
         **filters: the run filters (sweep, study, the protocol options)."""
         return self._json("GET", "/v1/universality", dict(L=L, **filters))
 
+    def stress_flow(self, phi, eps, L, **filters):
+        """GET /v1/stress-flow: the flow curve under stress control of one point (docs/analysis.md, Stress runs):
+        from_rest and after_flow, the levels by held stress (shear_rate, shear_rate_err, flowing, arrested
+        runs), sigma_y and sigma_a_stress as {below, above} brackets, their ratio, and shear_fit, the
+        rate-controlled Fit document of the point's shear runs (None without). A point without stress runs is
+        an ApiError 404. **filters: the run filters (sweep, study, the protocol options)."""
+        return self._json("GET", "/v1/stress-flow", dict(phi=phi, eps=eps, L=L, **filters))
+
     def export(self, sweep=None, per="snapshot", as_frame=False, **filters):
         """GET /v1/export: the tidy table of the done runs of a sweep or of the run filters (docs/api.md, Export).
 

@@ -258,6 +258,33 @@ class ClientTest(unittest.TestCase):
         self.assertEqual([p["L"] for p in universality["points"]], [8])
         self.assertIsNone(self.client.universality(L=99)["B"])
 
+    def test_stress_sweep_and_flow(self):
+        # Held stresses from rest at a point without shear runs: 0.02 arrests, 0.3 flows (2 seeds each).
+        sweep = self.client.sweep(protocol="stress", phi=0.8, eps=0.05, L=10, stress=[0.02, 0.3], time=60,
+                                  time_skip=20, snapshots=5, arrest_window=10, seeds=2)
+        done = self.client.wait(sweep["id"], progress=False, timeout=120, poll=0.2)
+        self.assertEqual(done["counts"].get("done"), 4)
+        self.assertEqual({r["params"]["protocol"] for r in done["runs"]}, {"stress"})
+        flow = self.client.stress_flow(phi=0.8, eps=0.05, L=10)
+        self.assertEqual(flow["sigma_y"], {"below": 0.02, "above": 0.3})
+        self.assertEqual(flow["sigma_a_stress"], {"below": None, "above": None})
+        self.assertIsNone(flow["ratio"])
+        self.assertIsNone(flow["shear_fit"])
+        low, high = flow["from_rest"]
+        arrested = {r["id"] for r in done["runs"] if r["params"]["stress"] == 0.02}
+        self.assertEqual({a["id"] for a in low["arrested"]}, arrested)
+        self.assertEqual(high["flowing"], 2)
+        rates = [self.client.result(r["id"])["summary"]["shear_rate_mean"] for r in done["runs"]
+                 if r["params"]["stress"] == 0.3]
+        self.assertAlmostEqual(high["shear_rate"], sum(rates) / 2, places=15)
+        self.assertEqual(self.client.stress_flow(phi=0.8, eps=0.05, L=10, sweep=sweep["id"]), flow)
+        with self.assertRaises(wetgran.ApiError) as e:
+            self.client.stress_flow(phi=0.8, eps=0.05, L=12)
+        self.assertEqual((e.exception.status, e.exception.field), (404, "phi"))
+        with self.assertRaises(wetgran.ApiError) as e:
+            self.client.stress_flow(phi=2, eps=0.05, L=10)
+        self.assertEqual((e.exception.status, e.exception.field), (422, "phi"))
+
     def test_wait_times_out(self):
         run = self.client.submit(phi=0.7, eps=0.05, shear_rate=0.1, L=8, strain=200, seed=99)
         with self.assertRaises(TimeoutError):
