@@ -225,18 +225,23 @@ class ExportWriter {
 };
 
 // The protocol of the selected done runs: the one asked for, else the one they all have (shear when there are
-// none); a selection of both protocols is refused, as their columns differ.
+// none); a selection of several protocols is refused, as their columns differ.
 Protocol protocol_of(Store& store, const RunFilter& filter) {
   if (filter.protocol) return *filter.protocol;
-  RunFilter shear = filter, cosine = filter;
-  shear.protocol = Protocol::Shear;
-  cosine.protocol = Protocol::Cosine;
-  const bool has_shear = !store.list_runs(shear, 0, 1).empty();
-  const bool has_cosine = !store.list_runs(cosine, 0, 1).empty();
-  if (has_shear && has_cosine)
-    throw unprocessable("the selected runs are of both protocols, whose columns differ; export one at a time",
-                        "protocol", "shear, cosine");
-  return has_cosine ? Protocol::Cosine : Protocol::Shear;
+  const auto& words = run_parameter("protocol").words;
+  std::vector<Protocol> present;
+  for (const auto& word : words) {
+    RunFilter f = filter;
+    f.protocol = protocol_from_string(word);
+    if (!store.list_runs(f, 0, 1).empty()) present.push_back(*f.protocol);
+  }
+  if (present.size() > 1) {
+    std::string allowed;
+    for (const auto& word : words) allowed += (allowed.empty() ? "" : ", ") + word;
+    throw unprocessable("the selected runs are of several protocols, whose columns differ; export one at a time",
+                        "protocol", allowed);
+  }
+  return present.empty() ? Protocol::Shear : present.front();
 }
 
 // The export's spec from the query (docs/api.md, Export); `format` also reads json-meta.
@@ -289,7 +294,7 @@ json export_metadata(const ExportSpec& s, const Query& q) {
                ? "accepted: the uniform-shear filter's verdict on the snapshot under acceptance (the rule of "
                  "GET /v1/runs/{id}/acceptance); a snapshot the filter cannot judge (no profiles kept, or with "
                  "window=true no window with steps) has judged=false and accepted=false"
-               : "cosine runs are not judged"},
+               : std::string(to_string(s.protocol)) + " runs are not judged"},
           {"superseded_rule",
            "superseded_by: the id of the longer continuation an analysis counts instead of this run; rows of "
            "superseded runs are included, leave them out to count each trajectory once"},
@@ -313,7 +318,8 @@ HttpResponse Api::export_rows(const Query& q) const {
 }
 
 HttpResponse Api::export_columns_document(const Query& q) const {
-  const Protocol protocol = protocol_from_string(q.choice("protocol", {"shear", "cosine"}).value_or("shear"));
+  const Parameter& p = run_parameter("protocol");
+  const Protocol protocol = protocol_from_string(q.parameter(p).value_or(p.default_value).get<std::string>());
   const ExportPer per = q.choice("per", {"snapshot", "run"}).value_or("snapshot") == "run" ? ExportPer::Run
                                                                                             : ExportPer::Snapshot;
   const bool profiles = q.boolean("stripe_profiles").value_or(false) && per == ExportPer::Snapshot;

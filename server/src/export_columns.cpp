@@ -1,5 +1,6 @@
 #include "export_columns.h"
 
+#include <algorithm>
 #include <string_view>
 
 #include "wetgran/parameters/run_parameters.h"
@@ -11,11 +12,12 @@ namespace {
 using nlohmann::json;
 using namespace wetgran::units;
 
-// A measured column: the field at `path` (dots between keys) of a snapshot or of the result, for runs of
-// `protocol` (empty: both), with its unit and meaning (docs/result-format.md).
+// A measured column: the field at `path` (dots between keys) of a snapshot or of the result, for runs of the
+// protocols named in `protocols` (separated by spaces; empty: every protocol), with its unit and meaning
+// (docs/result-format.md).
 struct FieldSpec {
   const char* path;
-  const char* protocol;
+  const char* protocols;
   const char* unit;
   const char* description;
 };
@@ -24,7 +26,10 @@ constexpr const char* kNone = "";
 
 constexpr FieldSpec kSnapshotFields[] = {
     {"strain", "shear", kNone, "the snapshot's strain, shear_rate t"},
+    {"strain", "stress", kNone, "the strain accumulated until the snapshot, the integral of the shear rate over t"},
     {"time", "", kTimeUnit, "the snapshot's time t"},
+    {"shear_rate", "stress", kShearRateUnit, "the box's shear rate of the step ending at the snapshot"},
+    {"stress_target", "stress", kStressUnit, "the imposed stress sigma_target(t)"},
     {"force", "cosine", kNone, "the field's force amplitude F(t), in F_c per disk"},
     {"V", "cosine", "D/tau", "flow amplitude (2/N) sum_i v_y,i cos(2 pi x_i / L)"},
     {"stress.xx", "", kStressUnit, "sigma_xx = kinetic + contact (units.h: signs)"},
@@ -55,7 +60,7 @@ constexpr FieldSpec kSnapshotFields[] = {
     {"energy.elastic", "", kEnergyUnit, "elastic (Hertz) energy"},
     {"energy.capillary", "", kEnergyUnit, "capillary energy of the bridges"},
     {"energy.total", "", kEnergyUnit, "kinetic + elastic + capillary"},
-    {"energy.work_shear", "shear", kEnergyUnit, "work done by the shear since t = 0"},
+    {"energy.work_shear", "shear stress", kEnergyUnit, "work done by the shear since t = 0"},
     {"energy.work_field", "cosine", kEnergyUnit, "work done by the field since t = 0"},
     {"energy.dissipated", "", kEnergyUnit, "eps x ruptures"},
     {"energy.residual", "", kEnergyUnit, "energy-ledger residual, zero up to integrator error"},
@@ -87,9 +92,15 @@ constexpr FieldSpec kRunFields[] = {
     {"summary.rupture_rate", "cosine", "1/tau", "ruptures per tau in the measured interval"},
     {"summary.V_mean", "cosine", "D/tau", "time mean of V over the measured interval"},
     {"summary.nu_flow", "cosine", kNone, "ruptures per disk per unit of the mean |dv_y/dx| = 4 |V| / L"},
-    {"summary.arrest.arrested", "cosine", kNone, "whether the flow arrested"},
-    {"summary.arrest.time", "cosine", kTimeUnit, "time of the arrest (empty: none)"},
+    {"summary.shear_rate_mean", "stress", kShearRateUnit, "mean shear rate over the measured interval"},
+    {"summary.strain", "stress", kNone, "the strain accumulated at the end, the integral of the shear rate"},
+    {"summary.arrest.arrested", "cosine stress", kNone, "whether the flow arrested"},
+    {"summary.arrest.time", "cosine stress", kTimeUnit, "time of the arrest (empty: none)"},
     {"summary.arrest.force", "cosine", kNone, "force at the arrest, F_c per disk (empty: none)"},
+    {"summary.arrest.stress", "stress", kStressUnit, "imposed stress at the arrest (empty: none)"},
+    {"summary.startup.started", "stress", kNone, "whether the boundary's flow was ever sustained"},
+    {"summary.startup.time", "stress", kTimeUnit, "the first time it was (empty: never)"},
+    {"summary.startup.stress", "stress", kStressUnit, "imposed stress then (empty: never)"},
     {"cpu_seconds", "", kCpuTimeUnit, "CPU time of the run"},
     {"wall_seconds", "", kCpuTimeUnit, "wall-clock time of the run"},
     {"engine_version", "", kNone, "the engine version that computed the run"},
@@ -112,11 +123,23 @@ json::json_pointer pointer_of(const std::string& path) {
   return json::json_pointer(pointer);
 }
 
+// Whether `protocol` is one of the words of `protocols` (empty: every protocol).
+bool applies(std::string_view protocols, Protocol protocol) {
+  if (protocols.empty()) return true;
+  const std::string_view name = to_string(protocol);
+  for (std::size_t start = 0; start <= protocols.size();) {
+    const std::size_t end = std::min(protocols.find(' ', start), protocols.size());
+    if (protocols.substr(start, end - start) == name) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
 template <std::size_t N>
 void add_fields(std::vector<ExportColumn>& out, const FieldSpec (&specs)[N], Protocol protocol,
                 const std::string& prefix) {
   for (const auto& s : specs) {
-    if (*s.protocol && std::string_view(to_string(protocol)) != s.protocol) continue;
+    if (!applies(s.protocols, protocol)) continue;
     ExportColumn c{column_name(s.path, prefix), s.unit, s.description, ColumnSource::Field};
     c.pointer = pointer_of(s.path);
     out.push_back(std::move(c));

@@ -324,3 +324,88 @@ TEST_F(Export, BadQueriesNameTheField) {
 }
 
 }  // namespace
+
+// Stress runs export their own columns: per snapshot the accumulated strain, the box's shear rate and the
+// imposed stress; per run the mean shear rate, the final strain, the arrest and the start-up, each the stored
+// result's number; the data dictionary lists them with their units.
+TEST(ExportStress, StressRunsCarryTheirSnapshotAndSummaryFields) {
+  TempDir dir;
+  Daemon d(dir);
+  d.start();
+  auto c = d.client();
+  std::vector<std::string> ids;
+  for (double stress : {0.02, 0.3}) {
+    auto r = c.post_json("/v1/runs", {{"protocol", "stress"}, {"phi", 0.8}, {"eps", 0.05}, {"L", 8}, {"seed", 1},
+                                      {"stress", stress}, {"time", 30}, {"time_skip", 5}, {"snapshots", 4},
+                                      {"arrest_window", 10}});
+    ASSERT_EQ(r.status, 202) << r.body;
+    ids.push_back(r.json()["id"]);
+  }
+  for (const auto& id : ids) wait_state(c, id, {"done"});
+
+  auto snaps = c.get("/v1/export?protocol=stress&format=jsonl");
+  ASSERT_EQ(snaps.status, 200) << snaps.body;
+  auto lines = split(snaps.body, "\n");
+  lines.pop_back();
+  ASSERT_EQ(lines.size(), 2u * 4);
+  for (const auto& line : lines) {
+    const auto row = nlohmann::json::parse(line);
+    const auto result = c.get("/v1/runs/" + row["run_id"].get<std::string>() + "/result").json();
+    const auto& s = result["snapshots"][row["snapshot"].get<int>()];
+    EXPECT_EQ(row["stress"], result["params"]["stress"]) << "the run parameter";
+    EXPECT_EQ(row["snapshot_shear_rate"], s["shear_rate"]) << line;
+    EXPECT_EQ(row["stress_target"], s["stress_target"]) << line;
+    EXPECT_EQ(row["snapshot_strain"], s["strain"]) << line;
+    EXPECT_EQ(row["snapshot_time"], s["time"]) << line;
+    EXPECT_EQ(row["energy_work_shear"], s["energy"]["work_shear"]) << line;
+    EXPECT_FALSE(row.contains("accepted") || row.contains("force") || row.contains("shear_rate")) << line;
+  }
+  auto runs = c.get("/v1/export?protocol=stress&per=run&format=jsonl");
+  ASSERT_EQ(runs.status, 200) << runs.body;
+  lines = split(runs.body, "\n");
+  lines.pop_back();
+  ASSERT_EQ(lines.size(), 2u);
+  std::set<bool> arrested;
+  for (const auto& line : lines) {
+    const auto row = nlohmann::json::parse(line);
+    const auto summary = c.get("/v1/runs/" + row["run_id"].get<std::string>() + "/result").json()["summary"];
+    EXPECT_EQ(row["shear_rate_mean"], summary["shear_rate_mean"]) << line;
+    EXPECT_EQ(row["run_strain"], summary["strain"]) << line;
+    EXPECT_EQ(row["arrest_arrested"], summary["arrest"]["arrested"]) << line;
+    EXPECT_EQ(row["arrest_time"], summary["arrest"]["time"]) << line;
+    EXPECT_EQ(row["arrest_stress"], summary["arrest"]["stress"]) << line;
+    EXPECT_EQ(row["startup_started"], summary["startup"]["started"]) << line;
+    EXPECT_EQ(row["startup_time"], summary["startup"]["time"]) << line;
+    EXPECT_EQ(row["startup_stress"], summary["startup"]["stress"]) << line;
+    EXPECT_FALSE(row.contains("arrest_force") || row.contains("nu_measured") || row.contains("V_mean")) << line;
+    arrested.insert(row["arrest_arrested"].get<bool>());
+  }
+  EXPECT_EQ(arrested, (std::set<bool>{false, true})) << "0.02 arrests, 0.3 flows";
+  // Without protocol the stress runs are the only ones: their columns.
+  auto only = c.get("/v1/export?per=run");
+  ASSERT_EQ(only.status, 200) << only.body;
+  EXPECT_EQ(csv_rows(only.body)[0], csv_rows(c.get("/v1/export?protocol=stress&per=run").body)[0]);
+  auto meta = c.get("/v1/export?protocol=stress&format=json-meta").json();
+  EXPECT_EQ(meta["protocol"], "stress");
+  EXPECT_EQ(meta["acceptance"], nullptr);
+
+  std::map<std::string, std::string> units;
+  for (const char* per : {"snapshot", "run"})
+    for (const auto& col : c.get(std::string("/v1/export/columns?protocol=stress&per=") + per).json()["columns"])
+      units[col["name"]] = col["unit"];
+  EXPECT_EQ(units.at("snapshot_shear_rate"), "1/tau");
+  EXPECT_EQ(units.at("stress_target"), "F_c/D");
+  EXPECT_EQ(units.at("shear_rate_mean"), "1/tau");
+  EXPECT_EQ(units.at("arrest_stress"), "F_c/D");
+  EXPECT_EQ(units.at("startup_time"), "tau");
+  EXPECT_EQ(units.count("arrest_force"), 0u);
+
+  // A shear run beside them: a selection of several protocols is refused, naming every protocol.
+  auto shear = c.post_json("/v1/runs", tiny_run());
+  ASSERT_EQ(shear.status, 202) << shear.body;
+  wait_state(c, shear.json()["id"], {"done"});
+  auto mixed = c.get("/v1/export?per=run");
+  EXPECT_EQ(mixed.status, 422) << mixed.body;
+  EXPECT_EQ(mixed.json()["field"], "protocol");
+  EXPECT_EQ(mixed.json()["allowed"], "shear, cosine, stress") << mixed.body;
+}
