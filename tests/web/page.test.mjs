@@ -681,6 +681,75 @@ test('empty store shows how to submit; 1,000 runs load fast and paginate', async
     await page.goto(`${e.base}/#/universality`);
     await page.waitForSelector('#uni-empty');
     assert.match(await text('#uni-empty'), /wgclient sweep --protocol cosine/);
+    // and the stress-control view how to submit stress runs
+    await page.goto(`${e.base}/#/stress`);
+    await page.waitForSelector('#stress-empty');
+    assert.match(await text('#stress-empty'), /wgclient sweep --protocol stress/);
+  } finally {
+    await e.stop();
+  }
+});
+
+test('stress control: σ against γ̇ under both controls, the thresholds, γ̇(t) of one run with its arrest marked', async () => {
+  // A daemon of its own, so that the other views' counts stay as they are: held stresses of 0.02 (they arrest)
+  // and 0.3 (they flow) from rest and after a flowing start at 0.4, and shear runs of the same point.
+  const e = await startDaemon({ workers: 2, name: 'stress daemon' });
+  try {
+    const held = { protocol: 'stress', phi: 0.8, eps: 0.05, L: 10, stress: [0.02, 0.3], time: 60, time_skip: 20, snapshots: 5, arrest_window: 10, seeds: [1, 2] };
+    const ids = [(await e.api('POST', '/v1/sweeps', held)).id, (await e.api('POST', '/v1/sweeps', { ...held, stress_start: 0.4, ramp_time: 10 })).id,
+      (await e.api('POST', '/v1/sweeps', { phi: 0.8, eps: 0.05, L: 10, shear_rate: [0.05, 0.1, 0.2], strain: 2, strain_skip: 0.5, snapshots: 10, seeds: [1, 2, 3] })).id];
+    for (const id of ids) await e.waitFor(async () => (await e.api('GET', `/v1/sweeps/${id}?runs=false`)).finished, `sweep ${id} to finish`);
+    const doc = await e.api('GET', '/v1/stress-flow?phi=0.8&eps=0.05&L=10');
+    assert.ok(doc.shear_fit && finite(doc.shear_fit.sigma_a), JSON.stringify(doc.warnings));
+    await page.goto(`${e.base}/#/stress`);
+    await page.waitForSelector('#plot-stress-flow .uplot');
+    await page.waitForSelector('#plot-stress-rate .uplot');
+    await page.waitForFunction(() => document.getElementById('view').dataset.ready === '1');
+    // σ against γ̇: the flowing levels at their steady γ̇, the arrested ones at γ̇ = 0, the shear runs' σ_xy and
+    // their fit, every number the daemon's
+    const drawn = await page.evaluate(() => {
+      const u = document.querySelector('#plot-stress-flow').uplot;
+      return u.series.slice(1).map((s, k) => ({ label: s.label, pts: u.data[0].map((x, j) => [x, u.data[k + 1][j]]).filter(([, y]) => y !== null) }));
+    });
+    const series = (re) => drawn.find((s) => re.test(s.label));
+    const flowingRest = doc.from_rest.filter((l) => l.flowing > 0);
+    assert.deepEqual(series(/from rest: steady/).pts, flowingRest.map((l) => [l.shear_rate, l.stress]));
+    assert.deepEqual(series(/after flow: steady/).pts, doc.after_flow.filter((l) => l.flowing > 0).map((l) => [l.shear_rate, l.stress]));
+    assert.deepEqual(series(/from rest: arrested/).pts, doc.from_rest.filter((l) => l.arrested.length).map((l) => [0, l.stress]));
+    assert.deepEqual(series(/after flow: arrested/).pts, doc.after_flow.filter((l) => l.arrested.length).map((l) => [0, l.stress]));
+    const xy = doc.shear_fit.components.xy;
+    assert.deepEqual(series(/σ_xy of the shear runs/).pts, xy.points.map((p) => [p.shear_rate, p.mean]));
+    const fitLine = series(/rate control: fit/);
+    assert.ok(fitLine.pts.length >= 50, 'the fit drawn as a curve');
+    for (const [g, y] of fitLine.pts) assert.ok(Math.abs(y - (xy.a + xy.b * g * g)) <= 1e-12 * Math.max(1, Math.abs(y)), `fit at ${g}`);
+    assert.equal(fitLine.pts[0][0], 0, 'the fit from γ̇ = 0, where it is σ_a');
+    // the thresholds and the rate-controlled σ_a as the document gives them
+    assert.equal(await text('#stress-sigma-y'), fmtBracket(doc.sigma_y.below, doc.sigma_y.above));
+    assert.equal(await text('#stress-sigma-a-stress'), fmtBracket(doc.sigma_a_stress.below, doc.sigma_a_stress.above));
+    assert.equal(await text('#stress-ratio'), fmt(doc.ratio, 3));
+    assert.equal(await text('#stress-sigma-a'), fmtPM(doc.shear_fit.sigma_a, doc.shear_fit.sigma_a_err));
+    assert.equal(await page.locator('#stress-levels tbody tr').count(), doc.from_rest.length + doc.after_flow.length);
+    await page.screenshot({ path: join(SHOTS, 'stress.png'), fullPage: true });
+
+    // γ̇(t) of one run: an arrested run after flow, its start-up and arrest times marked
+    const runs = (await e.api('GET', '/v1/runs?protocol=stress&state=done&ramp_time=10&stress=0.02&limit=10')).runs;
+    const run = runs[0];
+    const result = await e.api('GET', `/v1/runs/${run.id}/result`);
+    assert.equal(result.summary.arrest.arrested, true);
+    await page.selectOption('#stress-run-pick', run.id);
+    await page.waitForFunction((id) => document.getElementById('stress-run-info')?.dataset.run === id &&
+      document.getElementById('view').dataset.ready === '1', run.id);
+    const info = page.locator('#stress-run-info');
+    assert.equal(Number(await info.getAttribute('data-arrest')), result.summary.arrest.time);
+    assert.equal(Number(await info.getAttribute('data-startup')), result.summary.startup.time);
+    assert.ok((await text('#stress-run-info')).includes(`arrested at t_a = ${fmt(result.summary.arrest.time, 4)} τ`));
+    const rate = await page.evaluate(() => {
+      const u = document.querySelector('#plot-stress-rate').uplot;
+      return { x: [...u.data[0]], y: [...u.data[1]] };
+    });
+    assert.deepEqual(rate.x, result.snapshots.map((sn) => sn.time));
+    assert.deepEqual(rate.y, result.snapshots.map((sn) => sn.shear_rate));
+    assert.ok(page.url().includes(`run=${run.id}`), page.url());
   } finally {
     await e.stop();
   }

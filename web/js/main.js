@@ -12,8 +12,9 @@ import bands from './views/bands.js';
 import cost from './views/cost.js';
 import snapshot from './views/snapshot.js';
 import universality from './views/universality.js';
+import stress from './views/stress.js';
 
-const VIEWS = { queue, flow, collapse, bands, cost, snapshot, universality };
+const VIEWS = { queue, flow, collapse, bands, cost, snapshot, universality, stress };
 const NUMERIC = new Set(['phi', 'eps', 'L', 'pL', 'snap', 'threshold']);
 const $ = (id) => document.getElementById(id);
 

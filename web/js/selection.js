@@ -1,5 +1,5 @@
 // Run selection: which runs of a point an analysis takes. The analysis routes (/v1/fits, /v1/shear-bands,
-// /v1/universality) take the run filters of GET /v1/runs — sweep, study and every protocol option of the
+// /v1/universality, /v1/stress-flow) take the run filters of GET /v1/runs — sweep, study and every protocol option of the
 // run-parameter table (docs/api.md, Analysis). The page does not list them: it reads them from the daemon's
 // OpenAPI document once, before the first view renders — for each route, the query parameters that the route
 // and GET /v1/runs both take, but for the point (phi, eps, L), which the selectors above set.
@@ -9,7 +9,7 @@ import { esc } from './format.js';
 const POINT = new Set(['phi', 'eps', 'L']);
 const PREFIX = 'r.';
 
-// route ('fits', 'shear-bands', 'universality') -> [{name, description, schema}]
+// route ('fits', 'shear-bands', 'universality', 'stress-flow') -> [{name, description, schema}]
 export const SELECTION_NAMES = {};
 
 const queryParameters = (doc, path) => (((doc.paths || {})[path] || {}).get || {}).parameters || [];
@@ -17,7 +17,7 @@ const queryParameters = (doc, path) => (((doc.paths || {})[path] || {}).get || {
 export async function loadSelectionNames(get) {
   const doc = await get('openapi.json');
   const runFilters = new Set(queryParameters(doc, '/v1/runs').filter((p) => p.in === 'query').map((p) => p.name));
-  for (const route of ['fits', 'shear-bands', 'universality']) {
+  for (const route of ['fits', 'shear-bands', 'universality', 'stress-flow']) {
     SELECTION_NAMES[route] = queryParameters(doc, `/v1/${route}`)
       .filter((p) => p.in === 'query' && runFilters.has(p.name) && !POINT.has(p.name))
       .map((p) => ({ name: p.name, description: p.description || '', schema: p.schema || {} }));
