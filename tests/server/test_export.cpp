@@ -390,9 +390,10 @@ TEST(ExportStress, StressRunsCarryTheirSnapshotAndSummaryFields) {
   EXPECT_EQ(meta["acceptance"], nullptr);
 
   std::map<std::string, std::string> units;
-  for (const char* per : {"snapshot", "run"})
-    for (const auto& col : c.get(std::string("/v1/export/columns?protocol=stress&per=") + per).json()["columns"])
-      units[col["name"]] = col["unit"];
+  for (const char* per : {"snapshot", "run"}) {
+    const auto dict = c.get(std::string("/v1/export/columns?protocol=stress&per=") + per).json();
+    for (const auto& col : dict["columns"]) units[col["name"]] = col["unit"];
+  }
   EXPECT_EQ(units.at("snapshot_shear_rate"), "1/tau");
   EXPECT_EQ(units.at("stress_target"), "F_c/D");
   EXPECT_EQ(units.at("shear_rate_mean"), "1/tau");

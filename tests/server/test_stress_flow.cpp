@@ -122,6 +122,8 @@ TEST(StressFlow, APointOutOfRangeOrMissingIsRefusedNamingTheField) {
     auto r = c.get(k.target);
     EXPECT_EQ(r.status, k.status) << k.target << ": " << r.body;
     EXPECT_EQ(r.json()["field"], k.field) << k.target << ": " << r.body;
-    if (k.status == 422) EXPECT_TRUE(r.json()["allowed"].is_string()) << r.body;
+    if (k.status == 422) {
+      EXPECT_TRUE(r.json()["allowed"].is_string()) << r.body;
+    }
   }
 }
