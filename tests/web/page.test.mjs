@@ -692,7 +692,9 @@ test('empty store shows how to submit; 1,000 runs load fast and paginate', async
 
 test('stress control: σ against γ̇ under both controls, the thresholds, γ̇(t) of one run with its arrest marked', async () => {
   // A daemon of its own, so that the other views' counts stay as they are: held stresses of 0.02 (they arrest)
-  // and 0.3 (they flow) from rest and after a flowing start at 0.4, and shear runs of the same point.
+  // and 0.3 (they flow) from rest and after a flowing start at 0.4, and shear runs of the same point. The page
+  // leaves the previous test's daemon first (it may be stopped: its health polls would fail while these run).
+  await page.goto('about:blank');
   const e = await startDaemon({ workers: 2, name: 'stress daemon' });
   try {
     const held = { protocol: 'stress', phi: 0.8, eps: 0.05, L: 10, stress: [0.02, 0.3], time: 60, time_skip: 20, snapshots: 5, arrest_window: 10, seeds: [1, 2] };
@@ -751,6 +753,7 @@ test('stress control: σ against γ̇ under both controls, the thresholds, γ̇(
     assert.deepEqual(rate.y, result.snapshots.map((sn) => sn.shear_rate));
     assert.ok(page.url().includes(`run=${run.id}`), page.url());
   } finally {
+    await page.goto('about:blank');  // no health polls of a stopped daemon
     await e.stop();
   }
 });
