@@ -40,7 +40,7 @@ TEST(CliYield, StressSweepsAndTheirThresholdsBesideTheRateControlledSigmaA) {
   ASSERT_EQ(r.code, 0) << r.all();
   r = cli(cat({"--json", "list", "--protocol", "stress"}, point));
   ASSERT_EQ(r.code, 0) << r.all();
-  const auto runs = r.json()["runs"];
+  const auto runs = r.json();  // the run records
   ASSERT_EQ(runs.size(), 4u) << r.out;
   for (const auto& run : runs) {
     EXPECT_EQ(run["params"]["protocol"], "stress") << run.dump();
@@ -67,7 +67,7 @@ TEST(CliYield, StressSweepsAndTheirThresholdsBesideTheRateControlledSigmaA) {
 
   r = cli(cat({"yield"}, point));
   ASSERT_EQ(r.code, 0) << r.all();
-  for (const char* text : {"value (F_c/D)", "bracket (F_c/D)", "sigma_a_stress (held after flow)", "0.16 ± 0.14",
+  for (const char* text : {"value [F_c/D]", "bracket [F_c/D]", "sigma_a_stress (held after flow)", "0.16 ± 0.14",
                            "sigma_y / sigma_a_stress", "sigma_a (rate-controlled fit)", "9 shear runs"})
     EXPECT_TRUE(has(r.out, text)) << text << " in\n" << r.out;
   const std::string sigma_a =
