@@ -129,7 +129,7 @@ TEST(HostileInput, RoutesTakeExactlyTheQueryParametersOfTheOpenApiDocument) {
     EXPECT_EQ(declared, documented) << method << " " << pattern;
     ++checked;
   }
-  EXPECT_EQ(checked, 27);
+  EXPECT_EQ(checked, 28);
 }
 
 TEST(HostileInput, EveryEndpointRefusesAnUnknownQueryParameter) {
@@ -165,7 +165,7 @@ TEST(HostileInput, EveryEndpointRefusesAnUnknownQueryParameter) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 27);
+  EXPECT_EQ(checked, 28);
   for (const std::string page : {"/", "/index.html?v=1", "/?v=1"}) {
     const auto r = c.get(page);
     EXPECT_EQ(r.status, page == "/" ? 200 : 400) << page << " " << r.body;
