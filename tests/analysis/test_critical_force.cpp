@@ -204,7 +204,7 @@ TEST(CriticalForce, TwoSeedsGiveMeanAndStandardError) {
   EXPECT_EQ(c.ramps[0].arrested, 2);
   EXPECT_EQ(c.run_ids, (std::vector<std::string>{"r0", "r1"}));
   // Ramps only: the ramp reading, labelled and said to be a quick estimate.
-  EXPECT_EQ(c.reading, "ramp");
+  EXPECT_EQ(c.reading, wa::Reading::Ramp);
   EXPECT_NEAR(c.F_c_ramp, 0.32, 1e-15);
   EXPECT_NEAR(c.F_c_ramp_err, 0.02, 1e-15);
   EXPECT_DOUBLE_EQ(c.F_c_ramp_rate, 0.3 / 3000);
@@ -351,7 +351,7 @@ TEST(CriticalForce, NoArrestedRampMeansNoFc) {
   EXPECT_TRUE(has_warning(c, "no ramp run arrested after flowing")) << all_warnings(c);
   EXPECT_EQ(*wa::missing_F_c_reason(c),
             "no run held after a flowing start and no ramp run arrested after flowing: F_c is not determined");
-  EXPECT_EQ(c.reading, "none");
+  EXPECT_EQ(c.reading, wa::Reading::None);
   c = wa::critical_force(digests_of({fixed}));
   EXPECT_TRUE(has_warning(c, "no decreasing-ramp runs")) << all_warnings(c);
 }
@@ -394,7 +394,7 @@ TEST(CriticalForce, HeldRunsBracketTheSustainingForce) {
   const auto c = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), held_at(0.22, 1, true),
                                                 held_at(0.25, 1, true), held_at(0.25, 2, false), held_at(0.30, 1, false),
                                                 held_at(0.35, 1, false), rest}));
-  EXPECT_EQ(c.reading, "sustained");
+  EXPECT_EQ(c.reading, wa::Reading::Sustained);
   EXPECT_NEAR(c.F_c, 0.275, 1e-15);  // the bracket's midpoint, not the ramp's 0.2
   EXPECT_NEAR(c.F_c_ramp, 0.2, 1e-15);
   EXPECT_DOUBLE_EQ(c.sustained.F_low, 0.25);   // the largest held force with an arrest
@@ -443,7 +443,7 @@ TEST(CriticalForce, SustainedErrorCombinesTheSeedsScatterAndTheBracketWidth) {
   const auto c = wa::critical_force(digests_of({held_at(0.20, 1, true), held_at(0.22, 1, false), held_at(0.22, 2, true),
                                                 held_at(0.24, 2, false), held_at(0.22, 3, true), held_at(0.26, 3, false),
                                                 synth::ramp_run(1, 0.4, 0.0, 3000, 0.12)}));
-  EXPECT_EQ(c.reading, "sustained");
+  EXPECT_EQ(c.reading, wa::Reading::Sustained);
   EXPECT_NEAR(c.F_c, 0.23, 1e-15);
   EXPECT_NEAR(c.sustained.half_width, 0.01, 1e-15);
   EXPECT_EQ(c.sustained.seeds, 3);
@@ -466,7 +466,7 @@ TEST(CriticalForce, SustainedErrorCombinesTheSeedsScatterAndTheBracketWidth) {
   EXPECT_NEAR(s.F_c, 0.23, 1e-15);
   EXPECT_NEAR(s.F_c_err, c.F_c_err, 1e-15);
   const auto back = wa::critical_force_from_json(wa::to_json(c));
-  EXPECT_EQ(back.reading, "sustained");
+  EXPECT_EQ(back.reading, wa::Reading::Sustained);
   EXPECT_DOUBLE_EQ(back.sustained.seed_err, c.sustained.seed_err);
   EXPECT_EQ(back.sustained.seeds, 3);
 }
@@ -485,7 +485,7 @@ TEST(CriticalForce, AgreeingSeedsStillCarryTheBracketWidth) {
   EXPECT_TRUE(has_warning(one, "fewer than 2 seeds")) << all_warnings(one);
   // Held runs that do not bracket (all flow): no sustained reading; the ramp reading, labelled, takes over.
   const auto open = wa::critical_force(digests_of({held_at(0.22, 1, false), synth::ramp_run(1, 0.4, 0.0, 3000, 0.15)}));
-  EXPECT_EQ(open.reading, "ramp");
+  EXPECT_EQ(open.reading, wa::Reading::Ramp);
   EXPECT_NEAR(open.F_c, 0.15, 1e-15);
   EXPECT_TRUE(std::isnan(open.sustained.F_c));
 }
@@ -504,7 +504,7 @@ TEST(CriticalForce, ARampFollowedByAHoldAtItsFinalForceIsStillARamp) {
   ASSERT_EQ(c.ramps.size(), 1u);
   EXPECT_EQ(c.ramps[0].arrested, 1);
   EXPECT_EQ(c.ramps[0].arrested_in_hold, 1);
-  EXPECT_EQ(c.reading, "ramp");
+  EXPECT_EQ(c.reading, wa::Reading::Ramp);
   EXPECT_NEAR(c.F_c, 0.025, 1e-15);
   EXPECT_NEAR(c.F_c_ramp_rate, 0.1 / 2000, 1e-18);
   EXPECT_FALSE(has_warning(c, "no decreasing-ramp runs")) << all_warnings(c);

@@ -140,7 +140,7 @@ TEST(DocumentTables, NullReadsBackAsNaNAndAnEmptyLAsNoBoxSize) {
   const wa::CriticalForce c = wa::critical_force_from_json(none);
   EXPECT_TRUE(std::isnan(c.F_c));
   EXPECT_TRUE(std::isnan(c.sustained.F_low));
-  EXPECT_EQ(c.reading, "none");
+  EXPECT_EQ(c.reading, wa::Reading::None);
   const json every_L = stored("universality.json")["cases"][0]["universality"];
   ASSERT_TRUE(every_L["L"].is_null());
   EXPECT_FALSE(wa::universality_from_json(every_L).L.has_value());

@@ -31,7 +31,7 @@ wa::CriticalForce point(double phi, double eps, double L, double nu, double err)
   c.phi = phi;
   c.eps = eps;
   c.L = L;
-  c.reading = wa::kReadingSustained;
+  c.reading = wa::Reading::Sustained;
   c.F_c = nu * 8 * eps / L;
   c.F_c_err = err * 8 * eps / L;
   c.nu_cosine = nu;
@@ -195,7 +195,7 @@ TEST(Universality, FromCosineRunsThroughCriticalForces) {
       runs.push_back(wa::cosine_digest_from_result(synth::cosine_result(ramp), std::to_string(seed)));
     }
     pts.push_back(wa::critical_force(runs));
-    EXPECT_EQ(pts.back().reading, "sustained");
+    EXPECT_EQ(pts.back().reading, wa::Reading::Sustained);
   }
   const auto u = wa::universality(pts);
   EXPECT_EQ(u.points_used, 6);
@@ -207,7 +207,7 @@ TEST(Universality, OnlySustainedPointsAreFitted) {
   std::vector<wa::CriticalForce> pts;
   for (const auto& p : kGrid) pts.push_back(point(p.phi, p.eps, 18, 0.23 * g_of(p.phi, p.eps), 0.05));
   wa::CriticalForce ramp = point(0.72, 0.05, 18, 0.1 * g_of(0.72, 0.05), 0.001);  // low, tiny error
-  ramp.reading = wa::kReadingRamp;
+  ramp.reading = wa::Reading::Ramp;
   pts.push_back(ramp);
   const auto u = wa::universality(pts);
   EXPECT_EQ(u.points.size(), 7u) << "listed";

@@ -8,6 +8,7 @@
 #include "run_record.h"
 #include "slurm_executor.h"
 #include "study_state.h"
+#include "wetgran/analysis/critical_force.h"
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_spec.h"
 
@@ -91,4 +92,19 @@ TEST(EnumNames, SlurmJobStatesRoundTrip) {
   namespace slurm = wetgran::server::slurm;
   expect_round_trip(slurm::kJobStateNames, 24);
   expect_refused(slurm::kJobStateNames, "WEIRD");
+}
+
+TEST(EnumNames, ReadingRoundTripsAndTheCriticalForceDocumentWritesItsName) {
+  namespace wa = wetgran::analysis;
+  expect_round_trip(wa::kReadingNames, 3);
+  EXPECT_EQ(wa::kReadingNames.allowed(), "sustained, ramp, none");
+  expect_refused(wa::kReadingNames, "held");
+  wa::CriticalForce c;
+  c.reading = wa::Reading::Ramp;
+  const auto j = wa::to_json(c);
+  EXPECT_EQ(j.at("reading"), "ramp");
+  EXPECT_EQ(wa::critical_force_from_json(j).reading, wa::Reading::Ramp);
+  // The schema offers the table's names.
+  const auto schema = wetgran::document::json_schema<wa::CriticalForce>();
+  EXPECT_EQ(schema.at("properties").at("reading").at("enum"), nlohmann::json(wa::kReadingNames.names()));
 }

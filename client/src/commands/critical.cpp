@@ -62,7 +62,7 @@ void print_points(std::ostream& out, const std::vector<wa::CriticalForce>& point
            {"nu_cosine", Table::Align::Right}, {"nu_theory", Table::Align::Right}, {"nu_shear", Table::Align::Right},
            {"nu_cosine/nu_shear", Table::Align::Right}, {"runs", Table::Align::Right}});
   for (const auto& c : points)
-    t.add_row({sig(c.phi), sig(c.eps), sig(c.L), value_err(c.F_c, c.F_c_err), c.reading,
+    t.add_row({sig(c.phi), sig(c.eps), sig(c.L), value_err(c.F_c, c.F_c_err), to_string(c.reading),
                value_err(c.F_c_ramp, c.F_c_ramp_err), sig(c.F_c_ramp_rate), value_err(c.nu_cosine, c.nu_cosine_err),
                value_err(c.nu_theory, c.nu_theory_err), value_err(c.nu_shear, c.nu_shear_err),
                value_err(c.ratio, c.ratio_err), std::to_string(c.runs_used)});

@@ -300,7 +300,7 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
   c.sustained = sustained_force(runs);
 
   if (c.sustained.has_F_c()) {
-    c.reading = kReadingSustained;
+    c.reading = Reading::Sustained;
     c.F_c = c.sustained.F_c;
     c.F_c_err = c.sustained.F_c_err;
     c.runs_used = c.sustained.runs;
@@ -309,7 +309,7 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
       c.warnings.push_back("the held runs of fewer than 2 seeds bracket F_c on their own: the scatter between seeds "
                            "is not measured, F_c_err is the bracket's half-width");
   } else if (slowest != c.ramps.end()) {
-    c.reading = kReadingRamp;
+    c.reading = Reading::Ramp;
     c.F_c = c.F_c_ramp;
     c.F_c_err = c.F_c_ramp_err;
     c.runs_used = slowest->arrested;
@@ -438,9 +438,9 @@ const document::Table<CriticalForce>& document_table(document::Tag<CriticalForce
       {document::constant<C>("schema_version", kCriticalForceSchemaVersion, "version of this document's form"),
        document::constant<C>("kind", kCriticalForceKind, "the document's kind"),
        field("units", &C::units, "", "kind of number -> its unit"),
-       document::choice("reading", &C::reading, {kReadingSustained, kReadingRamp, kReadingNone},
-                        "where F_c comes from: sustained (held runs bracket it; fitted for B), ramp (the slowest "
-                        "decreasing ramp: a quick estimate, not fitted), none (F_c null)"),
+       document::named("reading", &C::reading, kReadingNames,
+                       "where F_c comes from: sustained (held runs bracket it; fitted for B), ramp (the slowest "
+                       "decreasing ramp: a quick estimate, not fitted), none (F_c null)"),
        field("phi", &C::phi, "", "target packing fraction of the point"),
        field("eps", &C::eps, units::kEnergyUnit, "rupture energy of the point"),
        field("L", &C::L, units::kLengthUnit, "box size of the point"),

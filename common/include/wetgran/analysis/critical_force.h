@@ -23,15 +23,21 @@
 #include "wetgran/analysis/fit.h"
 #include "wetgran/analysis/theory.h"
 #include "wetgran/support/document.h"
+#include "wetgran/support/enum_names.h"
 
 namespace wetgran::analysis {
 
 inline constexpr int kCriticalForceSchemaVersion = 3;
 
 // CriticalForce::reading: where F_c comes from. Only sustained points enter the fit of B.
-inline constexpr char kReadingSustained[] = "sustained";  // the bracket of the held runs
-inline constexpr char kReadingRamp[] = "ramp";            // the slowest decreasing ramp (no bracket)
-inline constexpr char kReadingNone[] = "none";            // neither: F_c is null
+enum class Reading {
+  Sustained,  // the bracket of the held runs
+  Ramp,       // the slowest decreasing ramp (no bracket)
+  None,       // neither: F_c is null
+};
+inline constexpr auto kReadingNames = enum_names<Reading>(
+    "reading", {{Reading::Sustained, "sustained"}, {Reading::Ramp, "ramp"}, {Reading::None, "none"}});
+inline const char* to_string(Reading r) { return kReadingNames.to_string(r); }
 inline constexpr char kCriticalForceKind[] = "critical_force";
 
 // The decreasing-ramp runs of one ramp rate (ramps[]).
@@ -93,7 +99,7 @@ struct CriticalForce {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::map<std::string, std::string> units;  // kind of number -> its unit
   double phi = 0, eps = 0, L = 0;
-  std::string reading = kReadingNone;             // kReadingSustained, kReadingRamp or kReadingNone
+  Reading reading = Reading::None;
   double F_c = kNaN, F_c_err = kNaN;              // sustained.F_c(_err), or F_c_ramp(_err) when reading "ramp"
   double F_c_ramp = kNaN, F_c_ramp_err = kNaN;    // the slowest ramp rate with an arrested run: quick estimate
   double F_c_ramp_rate = kNaN;                    // that rate (per tau)
@@ -110,7 +116,7 @@ struct CriticalForce {
   std::vector<std::string> warnings;
 
   bool has_F_c() const;
-  bool sustained_reading() const { return reading == kReadingSustained; }
+  bool sustained_reading() const { return reading == Reading::Sustained; }
 };
 
 // The shear measurement of nu at the same point: the gamma-dot -> 0 extrapolation of the shear fit.

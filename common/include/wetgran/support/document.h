@@ -12,7 +12,8 @@
 // as null when empty (Null::Allowed) or left out (Null::Omit), and read back the same way; an
 // std::optional<std::string> is left out when empty.
 //
-// Builders: field (the member's type says the JSON form), choice (a string of a few words), constant (a
+// Builders: field (the member's type says the JSON form), choice (a string of a few words), named (an enum
+// written as its word from its names table, wetgran/support/enum_names.h), constant (a
 // schema version, a kind), group (an object of T's own members), custom (a form of its own); only_if and
 // if_present make a field conditional. The document's JSON is an nlohmann::json object, so its keys are
 // written sorted whatever the table's order; the table's order is the reading order (only_if may test a
@@ -31,6 +32,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "wetgran/support/enum_names.h"
 
 namespace wetgran::document {
 
@@ -265,6 +268,21 @@ Field<T> choice(std::string name, std::string T::*member, std::vector<std::strin
   f.schema = [words] { return detail::words_schema(words); };
   f.read = [member, key, words](T& v, const Json& j, const std::string& path) {
     v.*member = detail::choice(j, key, path, words);
+  };
+  return f;
+}
+
+// An enum field written as its word in `names` (enum_names.h); read refuses any other word with an error that
+// names the field, the word and the allowed words.
+template <class T, class E, std::size_t N>
+Field<T> named(std::string name, E T::*member, const EnumNames<E, N>& names, std::string meaning) {
+  Field<T> f{std::move(name), "", std::move(meaning), Null::Never, {}, {}, {}, {}, true};
+  const std::string key = f.name;
+  const std::vector<std::string> words = names.names();
+  f.schema = [words] { return detail::words_schema(words); };
+  f.write = [member, names](const T& v) -> std::optional<Json> { return Json(names.to_string(v.*member)); };
+  f.read = [member, key, words, names](T& v, const Json& j, const std::string& path) {
+    v.*member = names.parse(detail::choice(j, key, path, words));
   };
   return f;
 }
