@@ -5,6 +5,7 @@
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 #include "analysis/text.h"
@@ -98,116 +99,151 @@ bool is_dead(const DesignRate& r, const std::vector<RateCost>& costs) {
   return r.runs == 0 && c && c->finished >= kStudyMinRunsPerRate;
 }
 
+// The rates of the design that enter the fit, with their runs in flight counted as if they gave values at
+// the rate mean: where the planned batch starts.
+std::vector<DesignRate> fitted_state(const std::vector<DesignRate>& design) {
+  std::vector<DesignRate> state;
+  for (const auto& r : design)
+    if (usable_rate(r)) {
+      state.push_back(r);
+      state.back().runs += r.pending;
+    }
+  return state;
+}
+
+// One step of the planned batch: the design as it is after the actions picked so far and its var(sigma_a).
+struct PlannedStep {
+  const std::vector<DesignRate>& state;
+  double s2 = 0;        // the relative variance of a run's value
+  double t = 0;         // the t factor of the error
+  double var_now = 0;   // var(sigma_a) of `state`
+  bool sparse = false;  // a rate of `state` has fewer than kStudyMinRunsPerRate runs
+};
+
+// An action the step could take, with the design after it.
+struct Candidate {
+  StudyAction action;
+  std::vector<DesignRate> after;
+};
+
+// `runs` more runs at `rate` (a rate of the design, or a new one whose mean the model gives), scored by the
+// drop of var(sigma_a) per CPU second; none when the design after it cannot be fitted.
+std::optional<Candidate> candidate(const PlannedStep& step, StudyActionKind kind, double rate, double mean_value,
+                                   int runs, double cpu_per_run, std::string why) {
+  std::vector<DesignRate> next = step.state;
+  auto it = std::find_if(next.begin(), next.end(), [&](auto& r) { return r.shear_rate == rate; });
+  if (it == next.end()) {
+    next.push_back({rate, mean_value, runs});
+    std::sort(next.begin(), next.end(), [](auto& x, auto& y) { return x.shear_rate < y.shear_rate; });
+  } else {
+    it->runs += runs;
+  }
+  const double var_next = var_a_of(next, step.s2);
+  if (!std::isfinite(var_next)) return std::nullopt;
+  StudyAction a;
+  a.kind = kind;
+  a.shear_rate = rate;
+  a.runs = runs;
+  a.expected_cpu = cpu_per_run * runs;
+  a.predicted_err = step.t * std::sqrt(var_next);
+  a.score = a.expected_cpu > 0 ? (step.var_now - var_next) / a.expected_cpu : 0;
+  a.reason = std::move(why) + ": sigma_a_err " + err_text(step.t * std::sqrt(step.var_now)) + " -> " +
+             err_text(a.predicted_err) + " predicted for " + number(a.expected_cpu) + " CPU s";
+  return Candidate{std::move(a), std::move(next)};
+}
+
+// One more seed at a rate of the fit; while a rate still needs runs, only such rates.
+void seed_candidates(const PlannedStep& step, const std::vector<RateCost>& costs, std::vector<Candidate>& out) {
+  for (const auto& r : step.state) {
+    const RateCost* c = cost_at(costs, r.shear_rate);
+    const RateCost* ref = c && c->with_value > 0 ? c : nearest_measured(costs, r.shear_rate);
+    if (!ref) continue;
+    const double per_value = ref->cpu_per_run * (ref->shear_rate / r.shear_rate) / ref->yield();
+    if (step.sparse && r.runs >= kStudyMinRunsPerRate) continue;
+    auto cand = candidate(step, StudyActionKind::Seed, r.shear_rate, r.mean, 1, per_value,
+                          step.sparse ? "one more seed at shear rate " + number(r.shear_rate) +
+                                            " (every rate of the fit needs " + std::to_string(kStudyMinRunsPerRate) +
+                                            " runs)"
+                                      : "one more seed at shear rate " + number(r.shear_rate));
+    if (cand) out.push_back(std::move(*cand));
+  }
+}
+
+// New rates: below the lowest (where the offset is pinned), and between neighbours (the curvature), each
+// with kStudyMinRunsPerRate seeds at the model's value.
+void new_rate_candidates(const PlannedStep& step, const StudyPlanInput& in, const StudyEstimate& est,
+                         const std::vector<RateCost>& costs, std::vector<Candidate>& out) {
+  const std::vector<DesignRate>& state = step.state;
+  const auto model = [&](double rate) { return est.sigma_a + est.b * rate * rate; };
+  std::vector<std::pair<double, std::string>> new_rates;
+  const DesignRate& low = state.front();
+  const RateCost* low_cost = cost_at(costs, low.shear_rate);
+  const bool low_accepts = !low_cost || low_cost->yield() >= 0.5;
+  const double below = low.shear_rate / kStudyLowerRateFactor;
+  if (below > in.shear_rate_min && low_accepts)
+    new_rates.push_back({below, "a new shear rate " + number(below) + " below the lowest (" +
+                                    std::to_string(kStudyMinRunsPerRate) + " seeds)"});
+  for (std::size_t i = 0; i + 1 < state.size(); ++i) {
+    const double mid = std::sqrt(state[i].shear_rate * state[i + 1].shear_rate);
+    new_rates.push_back({mid, "a new shear rate " + number(mid) + " between " + number(state[i].shear_rate) +
+                                  " and " + number(state[i + 1].shear_rate) + " (" +
+                                  std::to_string(kStudyMinRunsPerRate) + " seeds)"});
+  }
+  for (const auto& [rate, why] : new_rates) {
+    if (rate > in.shear_rate_max || cost_at(costs, rate)) continue;  // measured rates are seeds, not new
+    if (std::any_of(state.begin(), state.end(), [&](auto& r) { return r.shear_rate == rate; })) continue;
+    const RateCost* ref = nearest_measured(costs, rate);
+    if (!ref || !(model(rate) > 0)) continue;
+    // A run's CPU time scales as strain / shear_rate.
+    const double per_value = ref->cpu_per_run * (ref->shear_rate / rate) / ref->yield();
+    auto cand = candidate(step, StudyActionKind::NewRate, rate, model(rate), kStudyMinRunsPerRate, per_value,
+                          int(state.size()) < 3 ? why + "; the quadratic law's test needs 3 rates" : why);
+    if (cand) out.push_back(std::move(*cand));
+  }
+}
+
+// The index of the best drop of var(sigma_a) per CPU second that the budget still pays (-1: none); when
+// `need_rate`, a new rate goes before any seed.
+int best_candidate(const std::vector<Candidate>& candidates, double cost_sum, double budget_left, bool need_rate) {
+  const bool any_new_rate = std::any_of(candidates.begin(), candidates.end(),
+                                        [](auto& c) { return c.action.kind == StudyActionKind::NewRate; });
+  int best = -1;
+  for (int i = 0; i < int(candidates.size()); ++i) {
+    const StudyAction& a = candidates[i].action;
+    if (cost_sum + a.expected_cpu > budget_left) continue;
+    if (need_rate && a.kind != StudyActionKind::NewRate && any_new_rate) continue;
+    if (best < 0 || a.score > candidates[best].action.score) best = i;
+  }
+  return best;
+}
+
 // The planned strategy's batch: greedily, the best action on the design as it will be after the actions
 // already picked.
 std::vector<StudyAction> planned_batch(const StudyPlanInput& in, const StudyEstimate& est,
                                        const std::vector<DesignRate>& design, const std::vector<RateCost>& costs,
                                        double target_err) {
   std::vector<StudyAction> actions;
-  std::vector<DesignRate> state;
-  for (const auto& r : design)
-    if (usable_rate(r)) {
-      state.push_back(r);
-      state.back().runs += r.pending;  // counted as if they gave values at the rate mean
-    }
-  const double s2 = est.relative_variance;
-  const double t = est.t_factor;
-  const auto model = [&](double rate) { return est.sigma_a + est.b * rate * rate; };
+  std::vector<DesignRate> state = fitted_state(design);
   double cost_sum = 0;
   int runs_picked = 0;
   while (runs_picked < in.batch) {
-    const double var_now = var_a_of(state, s2);
-    int full_rates = 0;
-    bool sparse = false;
-    for (const auto& r : state) {
-      if (r.runs >= kStudyMinRunsPerRate) ++full_rates;
-      else sparse = true;
-    }
-    if (!sparse && int(state.size()) >= 3 && t * std::sqrt(var_now) <= target_err) break;  // enough predicted
+    const PlannedStep step{state, est.relative_variance, est.t_factor, var_a_of(state, est.relative_variance),
+                           std::any_of(state.begin(), state.end(),
+                                       [](auto& r) { return r.runs < kStudyMinRunsPerRate; })};
+    if (!step.sparse && int(state.size()) >= 3 && step.t * std::sqrt(step.var_now) <= target_err)
+      break;  // enough predicted
 
-    std::vector<StudyAction> candidates;
-    std::vector<std::vector<DesignRate>> after;
-    const auto consider = [&](StudyActionKind kind, double rate, double mean_value, int runs, double cpu_per_run,
-                              std::string why) {
-      std::vector<DesignRate> next = state;
-      auto it = std::find_if(next.begin(), next.end(), [&](auto& r) { return r.shear_rate == rate; });
-      if (it == next.end()) {
-        next.push_back({rate, mean_value, runs});
-        std::sort(next.begin(), next.end(), [](auto& x, auto& y) { return x.shear_rate < y.shear_rate; });
-      } else {
-        it->runs += runs;
-      }
-      const double var_next = var_a_of(next, s2);
-      if (!std::isfinite(var_next)) return;
-      StudyAction a;
-      a.kind = kind;
-      a.shear_rate = rate;
-      a.runs = runs;
-      a.expected_cpu = cpu_per_run * runs;
-      a.predicted_err = t * std::sqrt(var_next);
-      a.score = a.expected_cpu > 0 ? (var_now - var_next) / a.expected_cpu : 0;
-      a.reason = std::move(why) + ": sigma_a_err " + err_text(t * std::sqrt(var_now)) + " -> " +
-                 err_text(a.predicted_err) + " predicted for " + number(a.expected_cpu) + " CPU s";
-      candidates.push_back(std::move(a));
-      after.push_back(std::move(next));
-    };
-    // One more seed at a rate of the fit; a rate that still needs runs is filled first.
-    for (const auto& r : state) {
-      const RateCost* c = cost_at(costs, r.shear_rate);
-      const RateCost* ref = c && c->with_value > 0 ? c : nearest_measured(costs, r.shear_rate);
-      if (!ref) continue;
-      const double per_value = ref->cpu_per_run * (ref->shear_rate / r.shear_rate) / ref->yield();
-      if (sparse && r.runs >= kStudyMinRunsPerRate) continue;
-      consider(StudyActionKind::Seed, r.shear_rate, r.mean, 1, per_value,
-               sparse ? "one more seed at shear rate " + number(r.shear_rate) + " (every rate of the fit needs " +
-                            std::to_string(kStudyMinRunsPerRate) + " runs)"
-                      : "one more seed at shear rate " + number(r.shear_rate));
-    }
-    if (!sparse) {
-      // New rates: below the lowest (where the offset is pinned), and between neighbours (the curvature).
-      std::vector<std::pair<double, std::string>> new_rates;
-      const DesignRate& low = state.front();
-      const RateCost* low_cost = cost_at(costs, low.shear_rate);
-      const bool low_accepts = !low_cost || low_cost->yield() >= 0.5;
-      const double below = low.shear_rate / kStudyLowerRateFactor;
-      if (below > in.shear_rate_min && low_accepts)
-        new_rates.push_back({below, "a new shear rate " + number(below) + " below the lowest (" +
-                                        std::to_string(kStudyMinRunsPerRate) + " seeds)"});
-      for (std::size_t i = 0; i + 1 < state.size(); ++i) {
-        const double mid = std::sqrt(state[i].shear_rate * state[i + 1].shear_rate);
-        new_rates.push_back({mid, "a new shear rate " + number(mid) + " between " + number(state[i].shear_rate) +
-                                      " and " + number(state[i + 1].shear_rate) + " (" +
-                                      std::to_string(kStudyMinRunsPerRate) + " seeds)"});
-      }
-      for (const auto& candidate : new_rates) {
-        const double rate = candidate.first;
-        const std::string& why = candidate.second;
-        if (rate > in.shear_rate_max || cost_at(costs, rate)) continue;  // measured rates are seeds, not new
-        if (std::any_of(state.begin(), state.end(), [&](auto& r) { return r.shear_rate == rate; })) continue;
-        const RateCost* ref = nearest_measured(costs, rate);
-        if (!ref || !(model(rate) > 0)) continue;
-        // A run's CPU time scales as strain / shear_rate.
-        const double per_value = ref->cpu_per_run * (ref->shear_rate / rate) / ref->yield();
-        consider(StudyActionKind::NewRate, rate, model(rate), kStudyMinRunsPerRate, per_value,
-                 int(state.size()) < 3 ? why + "; the quadratic law's test needs 3 rates" : why);
-      }
-    }
-    // The best drop of var(sigma_a) per CPU second that the budget still pays; with fewer than 3 rates, a
-    // new rate first.
-    int best = -1;
-    const bool need_rate = !sparse && int(state.size()) < 3;
-    for (int i = 0; i < int(candidates.size()); ++i) {
-      if (cost_sum + candidates[i].expected_cpu > in.budget_left) continue;
-      if (need_rate && candidates[i].kind != StudyActionKind::NewRate &&
-          std::any_of(candidates.begin(), candidates.end(), [](auto& c) { return c.kind == StudyActionKind::NewRate; }))
-        continue;
-      if (best < 0 || candidates[i].score > candidates[best].score) best = i;
-    }
+    std::vector<Candidate> candidates;
+    seed_candidates(step, costs, candidates);
+    if (!step.sparse) new_rate_candidates(step, in, est, costs, candidates);
+    // With fewer than 3 rates, a new rate first.
+    const int best = best_candidate(candidates, cost_sum, in.budget_left, !step.sparse && int(state.size()) < 3);
     if (best < 0) break;
-    cost_sum += candidates[best].expected_cpu;
-    runs_picked += candidates[best].runs;
-    state = after[best];
-    actions.push_back(candidates[best]);
+    Candidate& picked = candidates[static_cast<std::size_t>(best)];
+    cost_sum += picked.action.expected_cpu;
+    runs_picked += picked.action.runs;
+    actions.push_back(std::move(picked.action));
+    state = std::move(picked.after);
   }
   return actions;
 }
@@ -318,6 +354,112 @@ StudyEstimate estimate_sigma_a(const std::vector<StudyRate>& input) {
 
 namespace {
 
+// The current design: every rate with finished runs (rates whose runs gave no value have runs = 0), by rate.
+std::vector<DesignRate> design_of(const std::vector<StudyRate>& rates) {
+  std::vector<DesignRate> design;
+  for (const auto& r : rates)
+    if (!r.cpu_seconds.empty() || !r.values.empty())
+      design.push_back({r.shear_rate, r.values.empty() ? 0 : mean(r.values), int(r.values.size()), r.pending});
+  std::sort(design.begin(), design.end(), [](auto& x, auto& y) { return x.shear_rate < y.shear_rate; });
+  return design;
+}
+
+// The plan while there is no estimate: out of reach when fewer than 2 rates can give values, else the rates
+// that can still give values filled up to kStudyMinRunsPerRate runs, fewest first.
+void plan_without_estimate(const StudyPlanInput& in, const std::vector<DesignRate>& design,
+                           const std::vector<RateCost>& costs, StudyPlan& plan) {
+  const StudyEstimate& est = plan.estimate;
+  int alive = 0;
+  std::string dead_rates;
+  for (const auto& r : design) {
+    if (is_dead(r, costs)) dead_rates += (dead_rates.empty() ? "" : ", ") + number(r.shear_rate);
+    else ++alive;
+  }
+  if (alive < 2 && !dead_rates.empty()) {
+    plan.verdict = StudyVerdict::OutOfReach;
+    plan.reason = "the filter rejected every snapshot of the runs at shear rate " + dead_rates +
+                  ": fewer than 2 shear rates can give values";
+    return;
+  }
+  std::vector<DesignRate> fill;
+  for (const auto& r : design)
+    if (!is_dead(r, costs)) fill.push_back(r);
+  double cost_sum = 0;
+  for (int k = 0; k < in.batch; ++k) {
+    auto it = std::min_element(fill.begin(), fill.end(), [](auto& x, auto& y) { return x.runs < y.runs; });
+    if (it == fill.end() || it->runs >= kStudyMinRunsPerRate + 1) break;
+    const RateCost* c = cost_at(costs, it->shear_rate);
+    const double cpu = c ? c->cpu_per_run : 0;
+    if (cost_sum + cpu > in.budget_left) break;
+    cost_sum += cpu;
+    StudyAction a;
+    a.shear_rate = it->shear_rate;
+    a.expected_cpu = cpu;
+    a.reason = "no estimate yet (" + est.note + "): one more seed at shear rate " + number(it->shear_rate);
+    plan.actions.push_back(a);
+    ++it->runs;
+  }
+  if (plan.actions.empty()) {
+    plan.verdict = StudyVerdict::BudgetSpent;
+    plan.reason = "no estimate yet and the budget left (" + number(in.budget_left) + " CPU s) pays no further run";
+  } else {
+    plan.reason = "no estimate yet: " + est.note;
+  }
+}
+
+// What the estimate says of the design before any run is added.
+struct DesignState {
+  double target_err = 0;  // the target as an absolute error of sigma_a
+  int fitted = 0;         // rates of the fit
+  bool all_full = true;   // every rate of the fit has kStudyMinRunsPerRate runs
+  bool model_testable = false;
+};
+
+// The verdict the estimate reaches on its own (the model rejected, the target met, or out of reach at this
+// design), with projected_cpu_to_target; false when the study goes on.
+bool estimate_verdict(const StudyPlanInput& in, const DesignState& d, double spent, StudyPlan& plan) {
+  const StudyEstimate& est = plan.estimate;
+  if (d.all_full && d.model_testable && *est.p_value < kStudyModelPValue) {
+    plan.verdict = StudyVerdict::ModelRejected;
+    plan.reason = "sigma = a + b*shear_rate^2 does not describe the rates: chi2/dof = " +
+                  number(est.chi2 / est.fit_dof) + " (F test p = " + number(*est.p_value) + " < " +
+                  number(kStudyModelPValue) + ")";
+    return true;
+  }
+  const double se_target = d.target_err / est.t_factor;
+  if (est.sigma_a_se > 0 && se_target > 0)
+    plan.projected_cpu_to_target =
+        std::max(0.0, spent * (est.sigma_a_se / se_target) * (est.sigma_a_se / se_target) - spent);
+  if (est.sigma_a_err <= d.target_err && d.all_full && d.fitted >= 3 && d.model_testable) {
+    plan.verdict = StudyVerdict::Met;
+    plan.reason = "sigma_a_err " + err_text(est.sigma_a_err) + " <= target " + err_text(d.target_err) + " with " +
+                  std::to_string(d.fitted) + " shear rates of " + std::to_string(kStudyMinRunsPerRate) +
+                  "+ runs each, and the quadratic law holds (F test p = " + number(*est.p_value) + ")";
+    plan.projected_cpu_to_target = 0;
+    return true;
+  }
+  if (d.all_full && d.fitted >= 3 && plan.projected_cpu_to_target && *plan.projected_cpu_to_target > in.budget_left) {
+    plan.verdict = StudyVerdict::OutOfReach;
+    plan.reason = "at this design the target needs about " + number(*plan.projected_cpu_to_target) +
+                  " more CPU s (sigma_a_err falls as 1/sqrt(CPU)), more than the " + number(in.budget_left) +
+                  " CPU s left";
+    return true;
+  }
+  return false;
+}
+
+// What the study still lacks, for the reason of a plan that adds runs.
+std::string still_missing(const StudyEstimate& est, const DesignState& d) {
+  std::string missing;
+  if (est.sigma_a_err > d.target_err)
+    missing = "sigma_a_err " + err_text(est.sigma_a_err) + " > target " + err_text(d.target_err);
+  if (!d.all_full)
+    missing += (missing.empty() ? "" : "; ") + std::string("a rate of the fit has fewer than ") +
+               std::to_string(kStudyMinRunsPerRate) + " runs";
+  if (d.fitted < 3) missing += (missing.empty() ? "" : "; ") + std::string("the fit has fewer than 3 shear rates");
+  return missing;
+}
+
 // The plan from the finished runs; runs in flight count in the design of the next batch and their expected
 // CPU is taken from the budget (plan_study says when that is done).
 StudyPlan plan_from(const StudyPlanInput& in) {
@@ -333,113 +475,35 @@ StudyPlan plan_from(const StudyPlanInput& in) {
     plan.reason = "the CPU budget is spent (" + number(spent) + " CPU s in the study's runs)";
     return plan;
   }
-
-  // The current design: every rate with finished runs (rates whose runs gave no value have runs = 0).
-  std::vector<DesignRate> design;
-  for (const auto& r : in.rates)
-    if (!r.cpu_seconds.empty() || !r.values.empty())
-      design.push_back({r.shear_rate, r.values.empty() ? 0 : mean(r.values), int(r.values.size()), r.pending});
-  std::sort(design.begin(), design.end(), [](auto& x, auto& y) { return x.shear_rate < y.shear_rate; });
-  const auto dead = [&](const DesignRate& r) { return is_dead(r, costs); };
-
+  const std::vector<DesignRate> design = design_of(in.rates);
   if (!est.defined) {
-    int alive = 0;
-    std::string dead_rates;
-    for (const auto& r : design) {
-      if (dead(r)) dead_rates += (dead_rates.empty() ? "" : ", ") + number(r.shear_rate);
-      else ++alive;
-    }
-    if (alive < 2 && !dead_rates.empty()) {
-      plan.verdict = StudyVerdict::OutOfReach;
-      plan.reason = "the filter rejected every snapshot of the runs at shear rate " + dead_rates +
-                    ": fewer than 2 shear rates can give values";
-      return plan;
-    }
-    // Fill the rates that can still give values up to kStudyMinRunsPerRate runs, fewest first.
-    std::vector<DesignRate> fill;
-    for (const auto& r : design)
-      if (!dead(r)) fill.push_back(r);
-    double cost_sum = 0;
-    for (int k = 0; k < in.batch; ++k) {
-      auto it = std::min_element(fill.begin(), fill.end(), [](auto& x, auto& y) { return x.runs < y.runs; });
-      if (it == fill.end() || it->runs >= kStudyMinRunsPerRate + 1) break;
-      const RateCost* c = cost_at(costs, it->shear_rate);
-      const double cpu = c ? c->cpu_per_run : 0;
-      if (cost_sum + cpu > in.budget_left) break;
-      cost_sum += cpu;
-      StudyAction a;
-      a.shear_rate = it->shear_rate;
-      a.expected_cpu = cpu;
-      a.reason = "no estimate yet (" + est.note + "): one more seed at shear rate " + number(it->shear_rate);
-      plan.actions.push_back(a);
-      ++it->runs;
-    }
-    if (plan.actions.empty()) {
-      plan.verdict = StudyVerdict::BudgetSpent;
-      plan.reason = "no estimate yet and the budget left (" + number(in.budget_left) + " CPU s) pays no further run";
-    } else {
-      plan.reason = "no estimate yet: " + est.note;
-    }
+    plan_without_estimate(in, design, costs, plan);
     return plan;
   }
 
-  const double t = est.t_factor;
-  const double target_err = in.target.absolute(est.sigma_a);
-  const int fitted = int(est.fitted_rates.size());
-  bool all_full = true;
+  DesignState d;
+  d.target_err = in.target.absolute(est.sigma_a);
+  d.fitted = int(est.fitted_rates.size());
   for (const auto& r : design)
-    if (usable_rate(r) && r.runs < kStudyMinRunsPerRate) all_full = false;
-  const bool model_testable = est.p_value.has_value();
-
-  if (all_full && model_testable && *est.p_value < kStudyModelPValue) {
-    plan.verdict = StudyVerdict::ModelRejected;
-    plan.reason = "sigma = a + b*shear_rate^2 does not describe the rates: chi2/dof = " +
-                  number(est.chi2 / est.fit_dof) + " (F test p = " + number(*est.p_value) + " < " +
-                  number(kStudyModelPValue) + ")";
-    return plan;
-  }
-  const double se_target = target_err / t;
-  if (est.sigma_a_se > 0 && se_target > 0)
-    plan.projected_cpu_to_target =
-        std::max(0.0, spent * (est.sigma_a_se / se_target) * (est.sigma_a_se / se_target) - spent);
-  if (est.sigma_a_err <= target_err && all_full && fitted >= 3 && model_testable) {
-    plan.verdict = StudyVerdict::Met;
-    plan.reason = "sigma_a_err " + err_text(est.sigma_a_err) + " <= target " + err_text(target_err) + " with " +
-                  std::to_string(fitted) + " shear rates of " + std::to_string(kStudyMinRunsPerRate) +
-                  "+ runs each, and the quadratic law holds (F test p = " + number(*est.p_value) + ")";
-    plan.projected_cpu_to_target = 0;
-    return plan;
-  }
-  if (all_full && fitted >= 3 && plan.projected_cpu_to_target && *plan.projected_cpu_to_target > in.budget_left) {
-    plan.verdict = StudyVerdict::OutOfReach;
-    plan.reason = "at this design the target needs about " + number(*plan.projected_cpu_to_target) +
-                  " more CPU s (sigma_a_err falls as 1/sqrt(CPU)), more than the " + number(in.budget_left) +
-                  " CPU s left";
-    return plan;
-  }
+    if (usable_rate(r) && r.runs < kStudyMinRunsPerRate) d.all_full = false;
+  d.model_testable = est.p_value.has_value();
+  if (estimate_verdict(in, d, spent, plan)) return plan;
 
   if (in.strategy == StudyStrategy::Uniform &&
-      std::count_if(design.begin(), design.end(), [&](auto& r) { return !dead(r); }) < 3) {
+      std::count_if(design.begin(), design.end(), [&](auto& r) { return !is_dead(r, costs); }) < 3) {
     plan.verdict = StudyVerdict::OutOfReach;
     plan.reason = "a uniform design adds seeds at its own rates only, and fewer than 3 of them can give values "
                   "(the quadratic law's test needs 3 shear rates)";
     return plan;
   }
-  plan.actions = in.strategy == StudyStrategy::Uniform ? uniform_batch(in, est, design, costs, target_err)
-                                                      : planned_batch(in, est, design, costs, target_err);
+  plan.actions = in.strategy == StudyStrategy::Uniform ? uniform_batch(in, est, design, costs, d.target_err)
+                                                      : planned_batch(in, est, design, costs, d.target_err);
   if (plan.actions.empty()) {
     plan.verdict = StudyVerdict::BudgetSpent;
     plan.reason = "the budget left (" + number(in.budget_left) + " CPU s) pays no further run";
     return plan;
   }
-  std::string missing;
-  if (est.sigma_a_err > target_err)
-    missing = "sigma_a_err " + err_text(est.sigma_a_err) + " > target " + err_text(target_err);
-  if (!all_full)
-    missing += (missing.empty() ? "" : "; ") + std::string("a rate of the fit has fewer than ") +
-               std::to_string(kStudyMinRunsPerRate) + " runs";
-  if (fitted < 3) missing += (missing.empty() ? "" : "; ") + std::string("the fit has fewer than 3 shear rates");
-  plan.reason = missing;
+  plan.reason = still_missing(est, d);
   return plan;
 }
 
