@@ -2,14 +2,18 @@
 // (wetgran/support/document.h), so that the schema the daemon serves names what it sends.
 #include "openapi_documents.h"
 
+#include "wetgran/analysis/answers.h"
 #include "wetgran/analysis/critical_force.h"
+#include "wetgran/analysis/option_sets.h"
 #include "wetgran/analysis/universality.h"
 
 namespace wetgran::server {
 
 nlohmann::json document_components() {
   return {{"CriticalForce", document::json_schema<analysis::CriticalForce>()},
-          {"Universality", document::json_schema<analysis::Universality>()}};
+          {"Universality", document::json_schema<analysis::Universality>()},
+          {"PendingRuns", document::json_schema<analysis::PendingRuns>()},
+          {"OptionChoice", document::json_schema<analysis::OptionChoice>()}};
 }
 
 std::string with_document_components(std::string_view openapi) {

@@ -1,5 +1,6 @@
 // The response components of server/openapi/openapi.json that describe analysis documents (CriticalForce,
-// Universality) come from the documents' field tables. The committed file holds them as generated:
+// Universality, and the parts of the answers PendingRuns and OptionChoice) come from the documents' field
+// tables. The committed file holds them as generated:
 // wg_openapi_documents writes them, and a test fails when the file differs from what the tables give.
 #pragma once
 

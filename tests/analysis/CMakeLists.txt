@@ -12,9 +12,11 @@ target_link_libraries(test_analysis PRIVATE wetgran_analysis wetgran_report wetg
 gtest_discover_tests(test_analysis TEST_PREFIX "analysis." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # The fixed documents and reports of test_documents.cpp.
 target_compile_definitions(test_analysis PRIVATE WETGRAN_ANALYSIS_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-# The stored example documents of test_document_tables.cpp, with the inputs they were computed from.
+# The stored example documents of test_document_tables.cpp, with the inputs they were computed from (the
+# digests: results of the regression references).
 target_compile_definitions(test_analysis PRIVATE WETGRAN_ANALYSIS_DOCUMENTS="${CMAKE_CURRENT_SOURCE_DIR}/documents"
-                           WETGRAN_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
+                           WETGRAN_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs"
+                           WETGRAN_RESULTS_DIR="${PROJECT_SOURCE_DIR}/tests/regression/reference")
 
 # `wgsim fit --critical / --universality` as a user runs it: the real wgsim binary as a child process.
 add_executable(test_wgsim_critical test_wgsim_critical.cpp)

@@ -12,6 +12,8 @@
 #include <string>
 
 #include "wetgran/analysis.h"
+#include "wetgran/analysis/answers.h"
+#include "wetgran/analysis/option_sets.h"
 #include "wetgran/support/document.h"
 #include "wetgran/validation_error.h"
 
@@ -94,6 +96,95 @@ TEST(DocumentTables, StoredDocumentsRoundTripThroughTheirTables) {
   for (const auto& c : u["cases"])
     EXPECT_EQ(wa::to_json(wa::universality_from_json(c["universality"])).dump(), c["universality"].dump())
         << c["name"];
+}
+
+namespace {
+
+// A stored case's result: the regression reference it names, with the case's edits.
+json case_result(const json& c) {
+  std::ifstream in(std::string(WETGRAN_RESULTS_DIR) + "/" + c["result"].get<std::string>());
+  if (!in) throw std::runtime_error("cannot open result " + c["result"].get<std::string>());
+  json r = json::parse(in);
+  if (c.contains("edit"))
+    for (const auto& [k, v] : c["edit"].items()) r[k] = v;
+  return r;
+}
+
+wa::FilterOptions case_filter(const json& f) {
+  wa::FilterOptions opt;
+  if (f.contains("mode")) opt.mode = wa::filter_mode_from_string(f["mode"]);
+  if (f.contains("threshold")) opt.threshold = f["threshold"];
+  return opt;
+}
+
+}  // namespace
+
+TEST(DocumentTables, DigestsOfTheStoredResultsAreTheStoredDocuments) {
+  const json s = stored("digests.json");
+  ASSERT_EQ(s["shear"].size(), 10u);
+  for (const auto& c : s["shear"]) {
+    const wa::RunDigest d = wa::digest_run(case_result(c), case_filter(c["filter"]), c["id"]);
+    EXPECT_EQ(wa::to_json(d).dump(), c["digest"].dump()) << c["name"];
+  }
+  ASSERT_EQ(s["cosine"].size(), 2u);
+  for (const auto& c : s["cosine"])
+    EXPECT_EQ(wa::to_json(wa::cosine_digest_from_result(case_result(c), c["id"])).dump(), c["digest"].dump())
+        << c["name"];
+}
+
+TEST(DocumentTables, OptionChoicesOfTheStoredProtocolsAreTheStoredDocuments) {
+  const json s = stored("answers.json");
+  ASSERT_EQ(s["option_choices"].size(), 5u);
+  for (const auto& c : s["option_choices"]) {
+    std::vector<wa::RunDigest> runs;
+    for (const auto& p : c["protocols"]) runs.emplace_back().protocol = p.get<std::string>();
+    wa::OptionChoice choice;
+    wa::choose_option_set(runs, c["mix"].get<bool>(), choice);
+    EXPECT_EQ(wa::to_json(choice).dump(), c["options"].dump()) << c["name"];
+  }
+}
+
+TEST(DocumentTables, StoredDigestsAndAnswerPartsRoundTripThroughTheirTables) {
+  const json d = stored("digests.json");
+  for (const auto& c : d["shear"])
+    EXPECT_EQ(wa::to_json(wa::digest_from_json(c["digest"])).dump(), c["digest"].dump()) << c["name"];
+  for (const auto& c : d["cosine"])
+    EXPECT_EQ(wa::to_json(wa::cosine_digest_from_json(c["digest"])).dump(), c["digest"].dump()) << c["name"];
+  const json a = stored("answers.json");
+  for (const auto& c : a["option_choices"])
+    EXPECT_EQ(wa::to_json(wa::option_choice_from_json(c["options"], "")).dump(), c["options"].dump()) << c["name"];
+  for (const auto& c : a["pending_runs"])
+    EXPECT_EQ(wa::to_json(wa::pending_runs_from_json(c["pending"], "missing")).dump(), c["pending"].dump())
+        << c["name"];
+  // A digest without accepted snapshots has null means and reads back as one.
+  const json none = d["shear"][1]["digest"];
+  ASSERT_EQ(none["accepted"], 0);
+  EXPECT_TRUE(none["mean"]["xy"].is_null());
+}
+
+TEST(DocumentTables, MalformedDigestsAndAnswerPartsNameTheJsonPath) {
+  const json shear = stored("digests.json")["shear"][0]["digest"];
+  ASSERT_GT(shear["accepted"].get<int>(), 0);
+  const auto read_d = [](const json& j) { wa::digest_from_json(j); };
+  EXPECT_EQ(refusal(with(shear, "/mean/xy"_json_pointer, nullptr), read_d), "mean.xy: must be a number, got null");
+  EXPECT_EQ(refusal(with(shear, "/seed"_json_pointer, -1), read_d), "seed: must be a non-negative integer, got -1");
+  EXPECT_EQ(refusal(with(shear, "/protocol"_json_pointer, "strain 10"), read_d),
+            "protocol: must be an object, got string");
+  EXPECT_EQ(refusal(without(shear, ""_json_pointer, "filter"), read_d), "filter: is missing");
+  const json cosine = stored("digests.json")["cosine"][0]["digest"];
+  const auto read_c = [](const json& j) { wa::cosine_digest_from_json(j); };
+  EXPECT_EQ(refusal(with(cosine, "/kind"_json_pointer, "digest"), read_c),
+            "kind: must be \"cosine_digest\", got \"digest\"");
+  EXPECT_EQ(refusal(with(cosine, "/arrested"_json_pointer, 1), read_c), "arrested: must be true or false, got number");
+  const json options = stored("answers.json")["option_choices"][1]["options"];
+  const auto read_o = [](const json& j) { wa::option_choice_from_json(j, "runs.options"); };
+  EXPECT_EQ(refusal(with(options, "/other_sets/0/runs"_json_pointer, "1"), read_o),
+            "runs.options.other_sets[0].runs: must be an integer, got string");
+  EXPECT_EQ(refusal(with(options, "/taken"_json_pointer, 3), read_o), "runs.options.taken: must be an object, got number");
+  const json pending = stored("answers.json")["pending_runs"][1]["pending"];
+  const auto read_p = [](const json& j) { wa::pending_runs_from_json(j, "missing"); };
+  EXPECT_EQ(refusal(with(pending, "/per_shear_rate/1/queued"_json_pointer, 0.5), read_p),
+            "missing.per_shear_rate[1].queued: must be an integer, got number");
 }
 
 TEST(DocumentTables, MalformedDocumentsNameTheJsonPath) {
@@ -261,6 +352,9 @@ TEST(DocumentTables, EveryFieldOfATableIsNamedInTheDocsOfItsDocument) {
   EXPECT_EQ(undocumented(doc::field_list<wa::Universality>(), u), std::vector<std::string>{});
   EXPECT_EQ(undocumented(doc::field_list<wa::Fit>(), docs_section("## The Fit document")), std::vector<std::string>{});
   EXPECT_EQ(undocumented(doc::field_list<wa::ShearBands>(), docs_section("## The shear-band document")),
+            std::vector<std::string>{});
+  EXPECT_EQ(undocumented(doc::field_list<wa::RunDigest>(), docs_section("## The digest")), std::vector<std::string>{});
+  EXPECT_EQ(undocumented(doc::field_list<wa::CosineDigest>(), docs_section("### The cosine digest")),
             std::vector<std::string>{});
   // A field missing from the docs is found.
   EXPECT_EQ(undocumented({{"ramps[].not_a_field", "", ""}}, cf), std::vector<std::string>{"ramps[].not_a_field"});

@@ -20,7 +20,7 @@ import tempfile
 
 import jsonschema
 
-GENERATED = ("CriticalForce", "Universality")
+GENERATED = ("CriticalForce", "Universality", "PendingRuns", "OptionChoice")
 
 
 def refers_to_generated(schema, components, seen=()):

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/json_read.h"
+#include "wetgran/units.h"
 
 namespace wetgran::analysis {
 
@@ -40,25 +41,33 @@ json filter_echo_json(const FilterOptions& f) {
   return {{"mode", to_string(f.mode)}, {"threshold", f.threshold}, {"window", f.use_window}};
 }
 
-json to_json(const PendingRuns& p) {
-  json rates = json::array();
-  for (const auto& r : p.per_shear_rate)
-    rates.push_back({{"shear_rate", r.shear_rate}, {"queued", r.queued}, {"running", r.running}});
-  return {{"queued", p.queued}, {"running", p.running}, {"total", p.total}, {"per_shear_rate", std::move(rates)}};
+const document::Table<PendingRuns::AtRate>& document_table(document::Tag<PendingRuns::AtRate>) {
+  using R = PendingRuns::AtRate;
+  using document::field;
+  static const document::Table<R> t{"",
+                                    "the runs not done yet at one shear rate",
+                                    {field("shear_rate", &R::shear_rate, units::kShearRateUnit, "the shear rate"),
+                                     field("queued", &R::queued, "", "runs queued"),
+                                     field("running", &R::running, "", "runs running")}};
+  return t;
 }
 
+const document::Table<PendingRuns>& document_table(document::Tag<PendingRuns>) {
+  using P = PendingRuns;
+  using document::field;
+  static const document::Table<P> t{"PendingRuns",
+                                    "runs of a point not done yet",
+                                    {field("queued", &P::queued, "", "runs queued"),
+                                     field("running", &P::running, "", "runs running"),
+                                     field("total", &P::total, "", "queued + running"),
+                                     field("per_shear_rate", &P::per_shear_rate, "", "the same by shear rate")}};
+  return t;
+}
+
+json to_json(const PendingRuns& p) { return document::write(p); }
+
 PendingRuns pending_runs_from_json(const json& j, const std::string& path) {
-  PendingRuns p;
-  p.queued = jr::integer<int>(j, "queued", path);
-  p.running = jr::integer<int>(j, "running", path);
-  p.total = jr::integer<int>(j, "total", path);
-  const json& rates = jr::array(j, "per_shear_rate", path);
-  for (std::size_t i = 0; i < rates.size(); ++i) {
-    const std::string at = jr::at(path, "per_shear_rate", i);
-    p.per_shear_rate.push_back({jr::number(rates[i], "shear_rate", at), jr::integer<int>(rates[i], "queued", at),
-                                jr::integer<int>(rates[i], "running", at)});
-  }
-  return p;
+  return document::read<PendingRuns>(j, path);
 }
 
 json to_json(const FitAnswer& a) {

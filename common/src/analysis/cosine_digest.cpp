@@ -2,13 +2,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/json_out.h"
 #include "analysis/json_read.h"
+#include "wetgran/units.h"
 
 namespace wetgran::analysis {
 
 namespace jr = json_read;
-using json_out::num;
 using nlohmann::json;
 
 namespace {
@@ -95,58 +94,44 @@ CosineDigest cosine_digest_from_result(const json& result, std::string id) {
   return d;
 }
 
-json to_json(const CosineDigest& d) {
-  json j;
-  j["digest_version"] = kCosineDigestVersion;
-  j["kind"] = kCosineDigestKind;
-  j["id"] = d.id;
-  j["status"] = d.status;
-  if (!d.error.empty()) j["error"] = d.error;
-  j["phi"] = d.phi;
-  j["eps"] = d.eps;
-  j["L"] = d.L;
-  j["seed"] = d.seed;
-  j["N"] = d.N;
-  j["n_a"] = d.n_a;
-  j["cpu_seconds"] = d.cpu_seconds;
-  j["force_amplitude"] = d.force_amplitude;
-  j["force_start"] = num(d.force_start);
-  j["ramp_time"] = d.ramp_time;
-  j["time"] = d.time;
-  j["V_mean"] = num(d.V_mean);
-  j["nu_flow"] = num(d.nu_flow);
-  j["rupture_rate"] = num(d.rupture_rate);
-  j["arrested"] = d.arrested;
-  j["arrest_time"] = num(d.arrest_time);
-  j["arrest_force"] = num(d.arrest_force);
-  return j;
+const document::Table<CosineDigest>& document_table(document::Tag<CosineDigest>) {
+  using D = CosineDigest;
+  using document::field;
+  using document::Null;
+  const std::string force = units::kForceUnit, time = units::kTimeUnit;
+  static const document::Table<D> t{
+      "",
+      "one cosine run reduced for the critical-force analysis (docs/analysis.md): null numbers are undefined",
+      {document::constant<D>("digest_version", kCosineDigestVersion, "version of this document's form"),
+       document::constant<D>("kind", kCosineDigestKind, "the document's kind"),
+       field("id", &D::id, "", "run id (daemon) or file name (wgsim fit)"),
+       field("status", &D::status, "", "the result's status; only ok digests enter the analysis"),
+       document::if_present(field("error", &D::error, "", "the result's reason, when not ok"),
+                            [](const D& d) { return !d.error.empty(); }),
+       field("phi", &D::phi, "", "target packing fraction"),
+       field("eps", &D::eps, units::kEnergyUnit, "rupture energy"),
+       field("L", &D::L, units::kLengthUnit, "box size"),
+       field("seed", &D::seed, "", "the run's seed"),
+       field("N", &D::N, "", "disks"),
+       field("n_a", &D::n_a, units::kNumberDensityUnit, "number density"),
+       field("cpu_seconds", &D::cpu_seconds, units::kCpuTimeUnit, "CPU time of the whole run"),
+       field("force_amplitude", &D::force_amplitude, force, "the force from ramp_time on"),
+       field("force_start", &D::force_start, force, "the force at t = 0 of a ramp; null: no ramp", Null::Allowed),
+       field("ramp_time", &D::ramp_time, time, "length of the ramp; 0: fixed force"),
+       field("time", &D::time, time, "the run length"),
+       field("V_mean", &D::V_mean, "D/tau", "time-mean flow amplitude", Null::Allowed),
+       field("nu_flow", &D::nu_flow, units::kRuptureRateUnit, "ruptures per disk per unit strain; null when V_mean = 0",
+             Null::Allowed),
+       field("rupture_rate", &D::rupture_rate, "ruptures per tau", "ruptures per unit time", Null::Allowed),
+       field("arrested", &D::arrested, "", "whether the flow arrested"),
+       field("arrest_time", &D::arrest_time, time, "when it arrested; null when not arrested", Null::Allowed),
+       field("arrest_force", &D::arrest_force, force, "the force at arrest_time; null when not arrested",
+             Null::Allowed)}};
+  return t;
 }
 
-CosineDigest cosine_digest_from_json(const json& j) {
-  jr::expect_integer(j, "digest_version", "", kCosineDigestVersion);
-  jr::expect_string(j, "kind", "", kCosineDigestKind);
-  CosineDigest d;
-  d.id = jr::string(j, "id", "");
-  d.status = jr::string(j, "status", "");
-  if (j.contains("error")) d.error = jr::string(j, "error", "");
-  d.phi = jr::number(j, "phi", "");
-  d.eps = jr::number(j, "eps", "");
-  d.L = jr::number(j, "L", "");
-  d.seed = jr::integer<std::uint64_t>(j, "seed", "");
-  d.N = jr::integer<int>(j, "N", "");
-  d.n_a = jr::number(j, "n_a", "");
-  d.cpu_seconds = jr::number(j, "cpu_seconds", "");
-  d.force_amplitude = jr::number(j, "force_amplitude", "");
-  d.force_start = jr::number_or_null(j, "force_start", "");
-  d.ramp_time = jr::number(j, "ramp_time", "");
-  d.time = jr::number(j, "time", "");
-  d.V_mean = jr::number_or_null(j, "V_mean", "");
-  d.nu_flow = jr::number_or_null(j, "nu_flow", "");
-  d.rupture_rate = jr::number_or_null(j, "rupture_rate", "");
-  d.arrested = jr::boolean(j, "arrested", "");
-  d.arrest_time = jr::number_or_null(j, "arrest_time", "");
-  d.arrest_force = jr::number_or_null(j, "arrest_force", "");
-  return d;
-}
+json to_json(const CosineDigest& d) { return document::write(d); }
+
+CosineDigest cosine_digest_from_json(const json& j) { return document::read<CosineDigest>(j); }
 
 }  // namespace wetgran::analysis

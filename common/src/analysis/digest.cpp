@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "analysis/document_fields.h"
 #include "analysis/json_read.h"
 #include "wetgran/analysis/cosine_digest.h"
 #include "wetgran/units.h"
@@ -247,57 +248,83 @@ void require_filter(const std::vector<RunDigest>& runs, const FilterOptions& opt
                                   " is asked for; digest it again");
 }
 
-json to_json(const RunDigest& d) {
-  json j;
-  j["digest_version"] = kDigestVersion;
-  j["id"] = d.id;
-  j["status"] = d.status;
-  if (!d.error.empty()) j["error"] = d.error;
-  j["phi"] = d.phi;
-  j["eps"] = d.eps;
-  j["L"] = d.L;
-  j["shear_rate"] = d.shear_rate;
-  j["seed"] = d.seed;
-  j["N"] = d.N;
-  j["n_a"] = d.n_a;
-  j["phi_actual"] = d.phi_actual;
-  j["cpu_seconds"] = d.cpu_seconds;
-  j["accepted"] = d.accepted;
-  j["rejected"] = d.rejected;
-  json mean = json::object();
-  for (Component c : kComponents) mean[to_string(c)] = d.accepted > 0 ? json(d.stress_mean(c)) : json(nullptr);
-  j["mean"] = std::move(mean);
-  j["nu_measured"] = d.nu_measured;
-  j["filter"] = to_json(d.filter);
-  if (!d.protocol.empty()) j["protocol"] = json::parse(d.protocol);
-  if (!d.engine_version.empty()) j["engine_version"] = d.engine_version;
-  return j;
+namespace {
+
+// "mean": the mean stress of the accepted snapshots per component, null without any.
+document::Field<RunDigest> mean_field() {
+  using D = RunDigest;
+  return document::custom<D>(
+      "mean", "mean stress of the accepted snapshots per component (xx, xy, yx, yy); null without any",
+      [] {
+        json properties = json::object();
+        for (Component c : kComponents)
+          properties[to_string(c)] = document::detail::describe(document::detail::nullable({{"type", "number"}}),
+                                                               "", units::kStressUnit);
+        return json{{"type", "object"}, {"properties", properties}};
+      },
+      [](const D& d) {
+        json mean = json::object();
+        for (Component c : kComponents) mean[to_string(c)] = d.accepted > 0 ? json(d.stress_mean(c)) : json(nullptr);
+        return mean;
+      },
+      [](D& d, const json& j, const std::string& path) {
+        const json& mean = document::detail::object(j, "mean", path);
+        if (d.accepted > 0)
+          for (Component c : kComponents) mean_of(d, c) = jr::number(mean, to_string(c), jr::join(path, "mean"));
+      });
 }
 
-RunDigest digest_from_json(const json& j) {
-  RunDigest d;
-  d.id = jr::string(j, "id", "");
-  d.status = jr::string(j, "status", "");
-  if (j.contains("error")) d.error = jr::string(j, "error", "");
-  d.phi = jr::number(j, "phi", "");
-  d.eps = jr::number(j, "eps", "");
-  d.L = jr::number(j, "L", "");
-  d.shear_rate = jr::number(j, "shear_rate", "");
-  d.seed = jr::integer<std::uint64_t>(j, "seed", "");
-  d.N = jr::integer<int>(j, "N", "");
-  d.n_a = jr::number(j, "n_a", "");
-  d.phi_actual = jr::number(j, "phi_actual", "");
-  d.cpu_seconds = jr::number(j, "cpu_seconds", "");
-  d.accepted = jr::integer<int>(j, "accepted", "");
-  d.rejected = jr::integer<int>(j, "rejected", "");
-  const auto& mean = jr::object(j, "mean", "");
-  if (d.accepted > 0)
-    for (Component c : kComponents) mean_of(d, c) = jr::number(mean, to_string(c), "mean");
-  d.nu_measured = jr::number(j, "nu_measured", "");
-  d.filter = filter_options_from_json(jr::object(j, "filter", ""));
-  if (j.contains("protocol")) d.protocol = jr::object(j, "protocol", "").dump();
-  if (j.contains("engine_version")) d.engine_version = jr::string(j, "engine_version", "");
-  return d;
+// "protocol": the engine options that change the physics, as an object; left out when unknown.
+document::Field<RunDigest> protocol_field() {
+  using D = RunDigest;
+  return document::if_present(
+      document::custom<D>(
+          "protocol", "the engine options besides phi, eps, L, shear rate and seed that change the physics",
+          [] { return json{{"type", "object"}}; }, [](const D& d) { return json::parse(d.protocol); },
+          [](D& d, const json& j, const std::string& path) {
+            d.protocol = document::detail::object(j, "protocol", path).dump();
+          }),
+      [](const D& d) { return !d.protocol.empty(); });
 }
+
+}  // namespace
+
+const document::Table<RunDigest>& document_table(document::Tag<RunDigest>) {
+  using D = RunDigest;
+  using document::field;
+  const auto unless_empty = [](std::string D::*member) {
+    return std::function<bool(const D&)>([member](const D& d) { return !(d.*member).empty(); });
+  };
+  static const document::Table<D> t{
+      "",
+      "one shear run reduced for the flow-curve fits (docs/analysis.md)",
+      {document::constant<D>("digest_version", kDigestVersion, "version of this document's form"),
+       field("id", &D::id, "", "run id (daemon) or file name (wgsim fit)"),
+       field("status", &D::status, "", "the result's status; only ok digests enter fits"),
+       document::if_present(field("error", &D::error, "", "the result's reason, when not ok"),
+                            unless_empty(&D::error)),
+       field("phi", &D::phi, "", "target packing fraction"),
+       field("eps", &D::eps, units::kEnergyUnit, "rupture energy"),
+       field("L", &D::L, units::kLengthUnit, "box size"),
+       field("shear_rate", &D::shear_rate, units::kShearRateUnit, "the run's shear rate"),
+       field("seed", &D::seed, "", "the run's seed"),
+       field("N", &D::N, "", "disks"),
+       field("n_a", &D::n_a, units::kNumberDensityUnit, "number density"),
+       field("phi_actual", &D::phi_actual, "", "the packing fraction reached"),
+       field("cpu_seconds", &D::cpu_seconds, units::kCpuTimeUnit, "CPU time of the whole run"),
+       field("accepted", &D::accepted, "", "snapshots the filter accepted"),
+       field("rejected", &D::rejected, "", "snapshots the filter rejected"),
+       mean_field(),
+       field("nu_measured", &D::nu_measured, units::kRuptureRateUnit, "summary.nu_measured of the run"),
+       document_fields::filter(&D::filter),
+       protocol_field(),
+       document::if_present(field("engine_version", &D::engine_version, "", "the result's engine_version"),
+                            unless_empty(&D::engine_version))}};
+  return t;
+}
+
+json to_json(const RunDigest& d) { return document::write(d); }
+
+RunDigest digest_from_json(const json& j) { return document::read<RunDigest>(j); }
 
 }  // namespace wetgran::analysis

@@ -1,4 +1,4 @@
-// Fields of the analysis documents whose JSON forms are written by their own functions (filter.h,
+// Fields that several analysis documents hold (the filter applied, filter.h; the protocol options taken,
 // option_sets.h), for the documents' tables (wetgran/support/document.h).
 #pragma once
 
@@ -22,17 +22,12 @@ document::Field<T> filter(FilterOptions T::*member) {
       });
 }
 
-// "options": the set of protocol options taken and the others (option_sets.h); documents written before it
-// existed have none.
+// "options": the set of protocol options taken and the others (option_sets.h, the OptionChoice component);
+// documents written before it existed have none.
 template <class T>
 document::Field<T> options(OptionChoice T::*member) {
-  return document::if_present(document::custom<T>(
-      "options", "the set of protocol options taken and the others", [] { return nlohmann::json{{"type", "object"}}; },
-      [member](const T& v) { return to_json(v.*member); },
-      [member](T& v, const nlohmann::json& j, const std::string& path) {
-        v.*member = option_choice_from_json(document::detail::object(j, "options", path),
-                                            document::detail::join(path, "options"));
-      }));
+  return document::if_present(
+      document::field("options", member, "", "the set of protocol options taken and the others"));
 }
 
 }  // namespace wetgran::analysis::document_fields

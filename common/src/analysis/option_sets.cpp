@@ -4,11 +4,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "analysis/json_read.h"
 
 namespace wetgran::analysis {
 
-namespace jr = json_read;
 using nlohmann::json;
 
 std::vector<RunDigest> choose_option_set(const std::vector<RunDigest>& runs, bool mix, OptionChoice& choice) {
@@ -41,33 +39,56 @@ std::string left_out_warning(const OptionChoice& c, const std::string& member) {
 
 namespace {
 
-json values_of(const std::string& options) { return options.empty() ? json(nullptr) : json::parse(options); }
+// A set of protocol options (canonical JSON, empty when unknown) as its values: an object, or null.
+document::Field<OptionSetCount> options_field() {
+  using O = OptionSetCount;
+  return document::custom<O>(
+      "options", "the set's values; null when no run's options are known",
+      [] { return document::detail::nullable({{"type", "object"}}); },
+      [](const O& o) { return o.options.empty() ? json(nullptr) : json::parse(o.options); },
+      [](O& o, const json& j, const std::string& path) {
+        if (!document::detail::member(j, "options", path).is_null())
+          o.options = document::detail::object(j, "options", path).dump();
+      });
+}
+
+// "taken": the values of the set pooled; null when mixed or when no run's options are known.
+document::Field<OptionChoice> taken_field() {
+  using C = OptionChoice;
+  return document::custom<C>(
+      "taken", "the values of the set pooled; null when mixed or when no run's options are known",
+      [] { return document::detail::nullable({{"type", "object"}}); },
+      [](const C& c) { return c.mixed || c.options.empty() ? json(nullptr) : json::parse(c.options); },
+      [](C& c, const json& j, const std::string& path) {
+        if (!document::detail::member(j, "taken", path).is_null())
+          c.options = document::detail::object(j, "taken", path).dump();
+      });
+}
 
 }  // namespace
 
-json to_json(const OptionChoice& c) {
-  json others = json::array();
-  for (const auto& s : c.others) others.push_back({{"options", values_of(s.options)}, {"runs", s.runs}});
-  return {{"mixed", c.mixed},
-          {"taken", c.mixed ? json(nullptr) : values_of(c.options)},
-          {"left_out", c.left_out},
-          {"other_sets", std::move(others)}};
+const document::Table<OptionSetCount>& document_table(document::Tag<OptionSetCount>) {
+  static const document::Table<OptionSetCount> t{
+      "", "a set of protocol options left out", {options_field(), document::field("runs", &OptionSetCount::runs, "", "its runs")}};
+  return t;
 }
 
+const document::Table<OptionChoice>& document_table(document::Tag<OptionChoice>) {
+  using C = OptionChoice;
+  using document::field;
+  static const document::Table<C> t{
+      "OptionChoice",
+      "which set of protocol options an analysis pooled and which it left out (docs/analysis.md)",
+      {field("mixed", &C::mixed, "", "every set pooled (mix_options)"), taken_field(),
+       field("left_out", &C::left_out, "", "runs of the other sets"),
+       field("other_sets", &C::others, "", "the sets left out, most runs first")}};
+  return t;
+}
+
+json to_json(const OptionChoice& c) { return document::write(c); }
+
 OptionChoice option_choice_from_json(const json& j, const std::string& path) {
-  OptionChoice c;
-  c.mixed = jr::boolean(j, "mixed", path);
-  const json& taken = jr::member(j, "taken", path);
-  if (!taken.is_null()) c.options = jr::object(j, "taken", path).dump();
-  c.left_out = jr::integer<int>(j, "left_out", path);
-  const json& others = jr::array(j, "other_sets", path);
-  for (std::size_t i = 0; i < others.size(); ++i) {
-    const std::string at = jr::at(path, "other_sets", i);
-    const json& options = jr::member(others[i], "options", at);
-    c.others.push_back({options.is_null() ? std::string() : jr::object(others[i], "options", at).dump(),
-                        jr::integer<int>(others[i], "runs", at)});
-  }
-  return c;
+  return document::read<OptionChoice>(j, path);
 }
 
 }  // namespace wetgran::analysis

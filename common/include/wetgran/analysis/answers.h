@@ -13,6 +13,7 @@
 #include "wetgran/analysis/filter.h"
 #include "wetgran/analysis/fit.h"
 #include "wetgran/analysis/shear_band_result.h"
+#include "wetgran/support/document.h"
 
 namespace wetgran::analysis {
 
@@ -26,6 +27,10 @@ struct PendingRuns {
   int queued = 0, running = 0, total = 0;
   std::vector<AtRate> per_shear_rate;
 };
+
+// Its tables (wetgran/support/document.h).
+const document::Table<PendingRuns::AtRate>& document_table(document::Tag<PendingRuns::AtRate>);
+const document::Table<PendingRuns>& document_table(document::Tag<PendingRuns>);
 
 nlohmann::json to_json(const PendingRuns& p);
 PendingRuns pending_runs_from_json(const nlohmann::json& j, const std::string& path);

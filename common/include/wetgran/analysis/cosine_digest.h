@@ -9,6 +9,8 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "wetgran/support/document.h"
+
 namespace wetgran::analysis {
 
 inline constexpr char kCosineProtocol[] = "cosine";
@@ -62,6 +64,9 @@ struct CosineDigest {
 // path of a missing or malformed field ("summary.arrest.force"), or params.protocol when the result is not
 // a cosine run.
 CosineDigest cosine_digest_from_result(const nlohmann::json& result, std::string id);
+
+// The digest's table (wetgran/support/document.h): every field once, with its unit and meaning.
+const document::Table<CosineDigest>& document_table(document::Tag<CosineDigest>);
 
 nlohmann::json to_json(const CosineDigest& d);
 // Inverse of to_json(CosineDigest); throws wetgran::ValidationError naming the JSON path on a malformed digest.

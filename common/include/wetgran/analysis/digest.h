@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "wetgran/analysis/filter.h"
+#include "wetgran/support/document.h"
 #include "wetgran/units.h"
 
 namespace wetgran::analysis {
@@ -68,6 +69,9 @@ std::vector<SnapshotVerdict> snapshot_verdicts(const nlohmann::json& result, con
 // Digests cannot be re-filtered: throws std::invalid_argument naming the first digest made with other
 // options than `opt` (`caller` starts the message).
 void require_filter(const std::vector<RunDigest>& runs, const FilterOptions& opt, const char* caller);
+
+// The digest's table (wetgran/support/document.h): every field once, with its unit and meaning.
+const document::Table<RunDigest>& document_table(document::Tag<RunDigest>);
 
 nlohmann::json to_json(const RunDigest& d);
 // Inverse of to_json(RunDigest); throws wetgran::ValidationError on a malformed digest.

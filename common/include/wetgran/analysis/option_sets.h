@@ -36,6 +36,10 @@ std::vector<RunDigest> choose_option_set(const std::vector<RunDigest>& runs, boo
 // left sets out; `member` names where the document lists them.
 std::string left_out_warning(const OptionChoice& c, const std::string& member);
 
+// The tables of the choice's document (wetgran/support/document.h).
+const document::Table<OptionSetCount>& document_table(document::Tag<OptionSetCount>);
+const document::Table<OptionChoice>& document_table(document::Tag<OptionChoice>);
+
 // The choice as the `options` member of a runs block: {mixed, taken, left_out, other_sets: [{options, runs}]};
 // `taken` is the set's values (null when mixed or when no run's options are known).
 nlohmann::json to_json(const OptionChoice& c);
