@@ -20,7 +20,7 @@ import tempfile
 
 import jsonschema
 
-GENERATED = ("CriticalForce", "Universality", "PendingRuns", "OptionChoice")
+GENERATED = ("CriticalForce", "Universality")
 
 
 def refers_to_generated(schema, components, seen=()):
