@@ -417,7 +417,7 @@ TEST(CriticalForce, HeldRunsBracketTheSustainingForce) {
                                                 held_at(0.25, 1, true)}));
   EXPECT_DOUBLE_EQ(d.sustained.F_high, 0.22);
   EXPECT_TRUE(std::isnan(d.sustained.F_low));
-  EXPECT_EQ(d.reading, "ramp");
+  EXPECT_EQ(d.reading, wa::Reading::Ramp);
   EXPECT_TRUE(wa::to_json(d)["sustained"]["F_low"].is_null());
   // No held runs: no bracket.
   const auto e = wa::critical_force(digests_of({synth::ramp_run(1, 0.4, 0.1, 3000, 0.2), rest}));
