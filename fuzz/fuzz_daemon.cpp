@@ -8,12 +8,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "clock.h"
-#include "ingest.h"
-#include "local_executor.h"
-#include "log.h"
-#include "run_queue.h"
-#include "store.h"
+#include "daemon/clock.h"
+#include "store/ingest.h"
+#include "exec/local_executor.h"
+#include "daemon/log.h"
+#include "exec/run_queue.h"
+#include "store/store.h"
 #include "wetgran/engine.h"
 #include "wetgran/run_spec.h"
 

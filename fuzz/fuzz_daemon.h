@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "api.h"
+#include "api/api.h"
 
 namespace wetgran::fuzz {
 

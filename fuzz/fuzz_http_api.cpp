@@ -1,5 +1,5 @@
 // fuzz_http_api: raw bytes, as a client would send them on one connection, into the daemon's HTTP/1.1
-// session (server/src/http_session.cpp: Beast's request parser with the daemon's header and body
+// session (server/src/http/http_session.cpp: Beast's request parser with the daemon's header and body
 // limits, 100-continue, pipelining, keep-alive) and on to Api::handle against a real store (see
 // fuzz_daemon.h). The session runs on one end of a socketpair in this process; the other end sends the
 // input, half-closes and reads every reply until the session closes. Each reply is parsed as an HTTP/1.1
@@ -22,7 +22,7 @@
 #include <boost/beast/http.hpp>
 
 #include "fuzz_daemon.h"
-#include "http_session.h"
+#include "http/http_session.h"
 #include "response_check.h"
 
 namespace {

@@ -20,10 +20,10 @@
 #include <nlohmann/json.hpp>
 
 #include "fuzz_daemon.h"
-#include "http_message.h"
-#include "ingest.h"
+#include "http/http_message.h"
+#include "store/ingest.h"
 #include "response_check.h"
-#include "store.h"
+#include "store/store.h"
 #include "wetgran/analysis.h"
 #include "wetgran/run_spec.h"
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/support/gzip.h"
-#include "problem.h"
+#include "http/problem.h"
 
 namespace wetgran::fuzz {
 

@@ -1,6 +1,6 @@
 // What every response of the daemon must be, whatever the request: never a 500 (an uncaught error),
 // a status the daemon uses, and a well-formed body: an RFC 9457 problem+json document for every error
-// status (type, title, status, detail, instance, field, allowed, as server/src/problem.h writes them),
+// status (type, title, status, detail, instance, field, allowed, as server/src/http/problem.h writes them),
 // valid JSON (after gzip decoding, when so encoded) for a JSON success. A violation is a finding:
 // fail() prints it and aborts, which libFuzzer reports as a crash together with the input.
 #pragma once

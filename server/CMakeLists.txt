@@ -10,8 +10,10 @@ add_custom_command(
   DEPENDS ${WG_OPENAPI_JSON} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
   COMMENT "Embedding openapi.json")
 
-file(GLOB WG_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM WG_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+# Every part of src/ (docs/server.md, Layout) but the daemon's main; one include root, src/, with the part's
+# folder in every include ("store/store.h").
+file(GLOB_RECURSE WG_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM WG_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/daemon/main.cpp)
 add_library(wetgran_server STATIC ${WG_SERVER_SOURCES} ${WG_OPENAPI_CPP})
 target_include_directories(wetgran_server PUBLIC src)
 target_link_libraries(wetgran_server
@@ -24,7 +26,7 @@ target_compile_definitions(wetgran_server PUBLIC BOOST_ASIO_NO_DEPRECATED
           WETGRAN_INSTALL_WEB_DIR="${CMAKE_INSTALL_FULL_DATADIR}/wetgran/web"
           WETGRAN_VERSION="${PROJECT_VERSION}")
 
-add_executable(wgserverd src/main.cpp)
+add_executable(wgserverd src/daemon/main.cpp)
 target_link_libraries(wgserverd PRIVATE wetgran_server CLI11::CLI11 wetgran_warnings)
 
 add_executable(wgbench_api bench/bench_api.cpp)
@@ -34,7 +36,7 @@ add_dependencies(wgbench_api wgserverd)
 
 install(TARGETS wgserverd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# The OpenAPI components of the analysis documents from their field tables (server/src/openapi_documents.h):
+# The OpenAPI components of the analysis documents from their field tables (server/src/api/openapi_documents.h):
 # `--target update_openapi_documents` rewrites them in openapi.json; the test fails while they differ.
 add_executable(wg_openapi_documents tools/openapi_documents_main.cpp)
 target_link_libraries(wg_openapi_documents PRIVATE wetgran_server wetgran_warnings)

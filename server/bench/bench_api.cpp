@@ -24,8 +24,8 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/support/gzip.h"
-#include "ingest.h"
-#include "store.h"
+#include "store/ingest.h"
+#include "store/store.h"
 #include "wetgran/run_cost.h"
 #include "wetgran/run_spec.h"
 

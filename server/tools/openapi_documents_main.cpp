@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "openapi_documents.h"
+#include "api/openapi_documents.h"
 
 int main(int argc, char** argv) {
   const bool check = argc == 3 && std::string(argv[1]) == "--check";

@@ -12,9 +12,9 @@
 #include <thread>
 #include <vector>
 
-#include "analysis_pool.h"
-#include "ingest.h"
-#include "store.h"
+#include "daemon/analysis_pool.h"
+#include "store/ingest.h"
+#include "store/store.h"
 #include "test_support.h"
 #include "wetgran/engine.h"
 #include "wetgran/run_spec.h"

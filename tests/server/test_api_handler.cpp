@@ -6,14 +6,14 @@
 #include <set>
 #include <cctype>
 
-#include "api.h"
-#include "local_executor.h"
-#include "openapi.h"
-#include "run_queue.h"
-#include "store.h"
-#include "problem.h"
+#include "api/api.h"
+#include "exec/local_executor.h"
+#include "api/openapi.h"
+#include "exec/run_queue.h"
+#include "store/store.h"
+#include "http/problem.h"
 #include "test_support.h"
-#include "url.h"
+#include "http/url.h"
 
 using namespace wgtest;
 using namespace wetgran::server;

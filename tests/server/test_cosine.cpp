@@ -6,7 +6,7 @@
 #include <set>
 #include <tuple>
 
-#include "store.h"
+#include "store/store.h"
 #include "wetgran/parameters/run_parameters.h"
 #include "test_support.h"
 

@@ -5,9 +5,9 @@
 #include <set>
 #include <string>
 
-#include "run_record.h"
-#include "slurm_executor.h"
-#include "study_state.h"
+#include "store/run_record.h"
+#include "exec/slurm_executor.h"
+#include "studies/study_state.h"
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/run_spec.h"
 

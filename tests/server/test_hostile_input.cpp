@@ -13,11 +13,11 @@
 #include <sstream>
 #include <thread>
 
-#include "api.h"
-#include "local_executor.h"
-#include "openapi.h"
-#include "run_queue.h"
-#include "store.h"
+#include "api/api.h"
+#include "exec/local_executor.h"
+#include "api/openapi.h"
+#include "exec/run_queue.h"
+#include "store/store.h"
 #include "test_support.h"
 
 using namespace wgtest;

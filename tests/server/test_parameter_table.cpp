@@ -6,7 +6,7 @@
 #include <cmath>
 #include <set>
 
-#include "openapi.h"
+#include "api/openapi.h"
 #include "test_support.h"
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/parameters/defaults_document.h"

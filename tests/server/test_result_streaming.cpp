@@ -7,8 +7,8 @@
 #include <sqlite3.h>
 
 #include "wetgran/support/gzip.h"
-#include "store.h"
-#include "stored_body.h"
+#include "store/store.h"
+#include "store/stored_body.h"
 #include "test_support.h"
 
 using namespace wgtest;

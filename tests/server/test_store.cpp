@@ -9,9 +9,9 @@
 #include <map>
 #include <optional>
 
-#include "daemon.h"
-#include "ingest.h"
-#include "store.h"
+#include "daemon/daemon.h"
+#include "store/ingest.h"
+#include "store/store.h"
 #include "test_support.h"
 #include "tiny_disk.h"
 

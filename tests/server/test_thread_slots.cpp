@@ -11,7 +11,7 @@
 #include <ctime>
 #include <string>
 
-#include "store.h"
+#include "store/store.h"
 #include "test_support.h"
 #include "wetgran/run_spec.h"
 

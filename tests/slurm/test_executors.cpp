@@ -15,7 +15,7 @@
 #include <regex>
 #include <set>
 
-#include "subprocess.h"
+#include "exec/subprocess.h"
 #include "test_support.h"
 #include "wetgran/engine.h"
 #include "wetgran/run_result.h"

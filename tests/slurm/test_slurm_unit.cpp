@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "slurm_executor.h"
-#include "slurm_task_script.h"
-#include "subprocess.h"
+#include "exec/slurm_executor.h"
+#include "exec/slurm_task_script.h"
+#include "exec/subprocess.h"
 #include "wetgran/run_cost.h"
 
 using namespace wetgran;

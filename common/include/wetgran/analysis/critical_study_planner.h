@@ -109,7 +109,7 @@ struct CriticalEstimate {
 };
 
 // How a critical-force study stands after a plan (Met: the bracket is as narrow as the target and its hold has
-// converged); the server's study state (server/src/study_state.h) names each.
+// converged); the server's study state (server/src/studies/study_state.h) names each.
 enum class CriticalVerdict { Running, Met, BudgetSpent, OutOfReach };
 
 struct CriticalPlan {

@@ -94,7 +94,7 @@ struct StudyAction {
   std::string reason;
 };
 
-// How a study stands after a plan; the server's study state (server/src/study_state.h) names each.
+// How a study stands after a plan; the server's study state (server/src/studies/study_state.h) names each.
 enum class StudyVerdict { Running, Met, BudgetSpent, OutOfReach, ModelRejected };
 
 struct StudyPlan {

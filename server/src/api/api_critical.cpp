@@ -1,0 +1,88 @@
+// Handlers of /v1/critical-forces and /v1/universality: the critical-force analysis of the cosine runs
+// (docs/analysis.md, Critical force and universality) on the cosine digests stored at ingest, with nu_shear
+// from the shear runs of the same (phi, eps, L) when the store has them. Computed on every request: a point's
+// cosine digests are a few numbers per run and its shear fit needs no bootstrap, so this takes milliseconds.
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "api/api.h"
+#include "api/api_support.h"
+#include "http/query.h"
+#include "api/run_filter_query.h"
+#include "api/run_selection.h"
+#include "store/store.h"
+#include "wetgran/analysis.h"
+#include "wetgran/parameters/run_parameters.h"
+
+namespace wetgran::server {
+namespace {
+
+// The run filters of the query (run_filter_query.h), for the cosine runs; universality takes no phi or eps.
+RunFilter cosine_filter(const Query& q) {
+  RunFilter f = run_filter_from_query(q);
+  f.protocol = Protocol::Cosine;
+  return f;
+}
+
+// nu_shear of a point: the shear fit's gamma-dot -> 0 nu under the default analysis options (the stored
+// digests of the shear runs the run selection takes at the point; no bootstrap, which nu does not use). Of the
+// query's run-parameter filters, those a shear run has too (C, alpha, integrator, ...) select the shear runs
+// as well, so that nu_shear is taken at the same model as the cosine runs; the others (force_amplitude, ...)
+// and the sweep and study filters do not. Without it, a warning says why (also when the store has no shear
+// run at the point).
+std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::PointKey& key, const RunFilter& cosine,
+                                             std::vector<std::string>& warnings) {
+  analysis::FitOptions opt;
+  opt.bootstrap_replicas = 0;
+  const int variant = digest_variant(opt.filter.mode == analysis::FilterMode::Amplitude, opt.filter.use_window);
+  RunFilter shear;
+  shear.protocol = Protocol::Shear;
+  shear.phi = key.phi;
+  shear.eps = key.eps;
+  shear.L = key.L;
+  for (const auto& [name, value] : cosine.params)
+    if (belongs_to(run_parameter(name), Protocol::Shear)) shear.params.emplace_back(name, value);
+  const SelectedRuns selected = select_done_runs(store, shear);
+  std::vector<analysis::RunDigest> runs;
+  for (const auto& row : store.digests(variant, key.eps, key.L, key.phi))
+    if (selected.ids.count(row.run_id)) runs.push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
+  if (runs.empty()) warnings.push_back("nu_shear: no done shear run at this point");
+  return analysis::shear_nu_of_runs(runs, opt, warnings);
+}
+
+analysis::CriticalForce point(Store& store, const analysis::CosinePointGroup& g, const RunFilter& f) {
+  std::vector<std::string> shear_warnings;
+  const auto nu = shear_nu_at(store, g.key, f, shear_warnings);
+  analysis::CriticalForce c = analysis::critical_force(g.runs, nu);
+  c.warnings.insert(c.warnings.end(), shear_warnings.begin(), shear_warnings.end());
+  return c;
+}
+
+// The critical-force documents of every point with done cosine runs that the run selection takes.
+std::vector<analysis::CriticalForce> critical_points(Store& store, const RunFilter& f) {
+  const SelectedRuns selected = select_done_runs(store, f);
+  std::vector<analysis::CosineDigest> digests;
+  for (const auto& row : store.cosine_digests(f.phi, f.eps, f.L))
+    if (selected.ids.count(row.id)) digests.push_back(analysis::cosine_digest_from_json(nlohmann::json::parse(row.json)));
+  std::vector<analysis::CriticalForce> out;
+  for (const auto& g : analysis::group_by_point(digests)) out.push_back(point(store, g, f));
+  return out;
+}
+
+}  // namespace
+
+HttpResponse Api::critical_forces(const Query& q) const {
+  const RunFilter f = cosine_filter(q);
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto& c : critical_points(store_, f)) points.push_back(to_json(c));
+  return json_response(200, {{"points", std::move(points)}});
+}
+
+HttpResponse Api::universality(const Query& q) const {
+  const RunFilter f = cosine_filter(q);
+  const auto points = critical_points(store_, f);
+  return json_response(200, to_json(analysis::universality(points, f.L)));
+}
+
+}  // namespace wetgran::server

@@ -1,0 +1,23 @@
+// The OpenAPI components of the analysis documents, generated from their field tables
+// (wetgran/support/document.h), so that the schema the daemon serves names what it sends.
+#include "api/openapi_documents.h"
+
+#include "wetgran/analysis/critical_force.h"
+#include "wetgran/analysis/universality.h"
+
+namespace wetgran::server {
+
+nlohmann::json document_components() {
+  return {{"CriticalForce", document::json_schema<analysis::CriticalForce>()},
+          {"Universality", document::json_schema<analysis::Universality>()}};
+}
+
+std::string with_document_components(std::string_view openapi) {
+  nlohmann::ordered_json d = nlohmann::ordered_json::parse(openapi);
+  auto& schemas = d["components"]["schemas"];
+  const nlohmann::json components = document_components();
+  for (const auto& [name, schema] : components.items()) schemas[name] = nlohmann::ordered_json(schema);
+  return d.dump(1) + "\n";
+}
+
+}  // namespace wetgran::server
