@@ -11,3 +11,11 @@ set_tests_properties(docs.examples PROPERTIES
   TIMEOUT 300
   PROCESSORS 2
   LABELS "docs")
+
+# docs.server_layout: docs/server.md, Layout (server/), names every file of server/src under its folder's
+# heading, and only files that exist (tests/docs/check_layout.py).
+add_test(NAME docs.server_layout
+         COMMAND ${WG_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_layout.py
+                 --doc ${PROJECT_SOURCE_DIR}/docs/server.md --heading "## Layout (server/)"
+                 --root ${PROJECT_SOURCE_DIR}/server --sources src)
+set_tests_properties(docs.server_layout PROPERTIES LABELS "docs")
