@@ -99,8 +99,10 @@ TEST(LargeResponses, AStalledReaderHoldsThePlaceAndTheNextIsAnswered503) {
 
   stalled->close();
   Response again;
+  // The stalled answer's producer stops at its next write to the closed socket: under a sanitizer on a
+  // loaded machine that can take tens of seconds.
   EXPECT_TRUE(wait_for([&] { return (again = c.get("/v1/export?per=run")).status == 200; },
-                       std::chrono::seconds(20)))
+                       std::chrono::seconds(90)))
       << again.status << " " << again.body;
   EXPECT_EQ(d.terminate(), 0);
 }
