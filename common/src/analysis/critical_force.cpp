@@ -155,7 +155,9 @@ SustainedForce sustained_force(std::span<const CosineDigest> runs) {
   holds.erase(std::unique(holds.begin(), holds.end()), holds.end());
   CriticalEstimate e;
   for (const double h : holds)
-    if ((e = held_estimate(held, h, kSustainedArrestWindow)).defined) break;
+    if ((e = held_estimate(held, held_forces_at(held, h, kSustainedArrestWindow), h, kSustainedArrestWindow))
+            .defined)
+      break;
   if (!e.defined) {
     s.hold = holds.front();
     const BracketEnds ends = bracket_ends(held_forces_at(held, s.hold, kSustainedArrestWindow));

@@ -117,7 +117,7 @@ CriticalPlan plan_critical_study(const CriticalPlanInput& in) {
   CriticalPlan plan;
   const double H = p.hold();
   const HeldForces forces = held_forces_at(in.held, H, in.arrest_window);
-  plan.estimate = held_estimate(in.held, H, in.arrest_window);
+  plan.estimate = held_estimate(in.held, forces, H, in.arrest_window);
 
   int in_flight = in.ramp && !in.ramp->finished ? 1 : 0;
   for (const auto& r : in.held) in_flight += !r.finished;

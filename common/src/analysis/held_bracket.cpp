@@ -73,10 +73,10 @@ BracketEnds bracket_ends(const HeldForces& forces) {
   return b;
 }
 
-CriticalEstimate held_estimate(const std::vector<CriticalHeldRun>& held, double h, double arrest_window) {
+CriticalEstimate held_estimate(const std::vector<CriticalHeldRun>& held, const HeldForces& forces, double h,
+                               double arrest_window) {
   CriticalEstimate e;
   e.hold = h;
-  const HeldForces forces = held_forces_at(held, h, arrest_window);
   const auto [lo, hi] = bracket_ends(forces);
   if (!lo || !hi) {
     e.note = !hi ? "no held force flows at hold " + number(h) + " tau yet"

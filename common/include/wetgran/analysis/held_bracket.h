@@ -89,8 +89,9 @@ struct CriticalEstimate {
   double hold = 0;           // the hold the bracket is read at (tau)
 };
 
-// The bracket and F_c at hold h (the rules above).
-CriticalEstimate held_estimate(const std::vector<CriticalHeldRun>& held, double h, double arrest_window);
+// The bracket and F_c at hold h (the rules above); `forces` is held_forces_at(held, h, arrest_window).
+CriticalEstimate held_estimate(const std::vector<CriticalHeldRun>& held, const HeldForces& forces, double h,
+                               double arrest_window);
 
 // {defined, note, hold} or {defined, lo, hi, rel_width, F_c, F_c_err, half_width, seed_scatter, seeds_used,
 // hold}; numbers that are not finite are null.
