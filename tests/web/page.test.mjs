@@ -53,10 +53,15 @@ async function shot(name) {
   await page.screenshot({ path: join(SHOTS, `${name}.png`), fullPage: true });
 }
 
+// Opens a view and waits until it shows the URL's state: a goto that changes only the hash keeps the page, whose
+// old view stays marked ready until the route has run, so `ready` is read together with the hash it was drawn for.
 async function open(hash, selector) {
   await page.goto(`${d.base}/${hash}`);
+  await page.waitForFunction(() => {
+    const v = document.getElementById('view');
+    return v.dataset.ready === '1' && v.dataset.hash === location.hash;
+  }, null, { timeout: 15000 });
   await page.waitForSelector(selector, { timeout: 15000 });
-  await page.waitForFunction(() => document.getElementById('view').dataset.ready === '1');
 }
 
 const text = (sel) => page.locator(sel).first().innerText();

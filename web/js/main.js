@@ -20,6 +20,7 @@ const $ = (id) => document.getElementById(id);
 
 const app = {
   state: { view: 'queue' },
+  stateHash: null,  // the URL hash app.state was read from (or recorded to): the one the view shows once rendered
   catalog: new Catalog(),
   health: null,
   healthError: null,
@@ -59,6 +60,8 @@ function setQuiet(patch) {
   Object.assign(app.state, patch);
   for (const k of Object.keys(app.state)) if (app.state[k] === undefined || app.state[k] === null || app.state[k] === '') delete app.state[k];
   history.replaceState(null, '', hashOf(app.state));
+  app.stateHash = location.hash;
+  if (!app.rendering) $('view').dataset.hash = app.stateHash;
 }
 
 // --- global errors (actions): shown until dismissed ---
@@ -266,7 +269,7 @@ async function render(isRefresh = false) {
   if (app.rendering) { if (!isRefresh) app.pendingRender = true; return; }
   app.rendering = true;
   try {
-    if (!isRefresh) app.state = parseHash();
+    if (!isRefresh) { app.stateHash = location.hash; app.state = parseHash(); }
     const view = VIEWS[app.state.view];
     document.querySelectorAll('#tabs a').forEach((a) => a.classList.toggle('active', a.dataset.view === app.state.view));
     document.title = `wetgran — ${view.title}`;
@@ -290,6 +293,7 @@ async function render(isRefresh = false) {
       if (isRefresh) window.scrollTo(0, y);
     }
     el.dataset.ready = '1';
+    el.dataset.hash = app.stateHash;
     el.dataset.readyAt = String(Math.round(performance.now()));
     el.dataset.rendered = String((Number(el.dataset.rendered) || 0) + 1);
   } finally {

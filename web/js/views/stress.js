@@ -106,24 +106,34 @@ function stressDrive(p) {
     ? `σ ${p.stress_start} → ${p.stress} over ${p.ramp_time} τ` : `σ = ${p.stress} held`;
 }
 
-async function runPanel(area, ctx, point, width) {
+// The done stress runs of the point and the result of the chosen one (the URL's run, else the first), fetched
+// before the view replaces its content, so that a refresh swaps the whole view at once.
+async function loadRun(ctx, point) {
   const s = ctx.state;
   let runs;
   try {
     const page = await get('runs', { ...selectionParams(s, ROUTE), protocol: 'stress', phi: point.phi, eps: point.eps, L: point.L, state: 'done', limit: 1000 });
     runs = (page.runs || []).sort((a, b) => a.params.stress - b.params.stress || (a.params.ramp_time || 0) - (b.params.ramp_time || 0) || a.params.seed - b.params.seed);
   } catch (e) {
-    area.innerHTML = errorBox(e, 'stress runs of the point');
-    return;
+    return { error: errorBox(e, 'stress runs of the point') };
   }
-  if (!runs.length) { area.innerHTML = '<p class="muted">No done stress run at this point.</p>'; return; }
+  if (!runs.length) return { runs };
   const runId = runs.some((r) => r.id === s.run) ? s.run : runs[0].id;
-  const picker = `<label>run <select id="stress-run-pick">${runs.map((r) => `<option value="${esc(r.id)}"${r.id === runId ? ' selected' : ''}>${esc(stressDrive(r.params))}, seed ${esc(r.params.seed)} — ${esc(r.id)}</option>`).join('')}</select></label>`;
-  let r;
   try {
-    r = await cachedGet(`runs/${runId}/result`);
+    return { runs, runId, result: await cachedGet(`runs/${runId}/result`) };
   } catch (e) {
-    area.innerHTML = `<div class="controls">${picker}</div>${errorBox(e, `result of run ${runId}`)}`;
+    return { runs, runId, error: errorBox(e, `result of run ${runId}`) };
+  }
+}
+
+function runPanel(area, ctx, loaded, width) {
+  const { runs, runId, result: r } = loaded;
+  if (!runs) { area.innerHTML = loaded.error; return; }
+  if (!runs.length) { area.innerHTML = '<p class="muted">No done stress run at this point.</p>'; return; }
+  const picker = `<label>run <select id="stress-run-pick">${runs.map((x) => `<option value="${esc(x.id)}"${x.id === runId ? ' selected' : ''}>${esc(stressDrive(x.params))}, seed ${esc(x.params.seed)} — ${esc(x.id)}</option>`).join('')}</select></label>`;
+  if (!r) {
+    area.innerHTML = `<div class="controls">${picker}</div>${loaded.error}`;
+    area.querySelector('#stress-run-pick').onchange = (e) => ctx.navigate({ run: e.target.value });
     return;
   }
   const snaps = (r.snapshots || []).filter((sn) => isNum(sn.time) && isNum(sn.shear_rate));
@@ -171,6 +181,7 @@ export default {
       return;
     }
     let doc;
+    const run = loadRun(ctx, point);
     try {
       doc = await get(ROUTE, { ...selectionParams(s, ROUTE), phi: point.phi, eps: point.eps, L: point.L });
     } catch (e) {
@@ -178,6 +189,7 @@ export default {
       this.wire(el, ctx, points);
       return;
     }
+    const loaded = await run;
     const width = ctx.width > 1000 ? Math.floor(ctx.width * 0.62) : ctx.width - 10;
     html += `<div class="controls">${pointPicker(points, point)}</div>
       <div class="grid2"><div id="plot-stress-flow"></div><div class="panel"><h3 style="margin-top:0">Thresholds</h3>${thresholdsHtml(doc)}</div></div>
@@ -186,7 +198,7 @@ export default {
     el.innerHTML = html;
     this.wire(el, ctx, points);
     flowPlot(el.querySelector('#plot-stress-flow'), doc, width);
-    await runPanel(el.querySelector('#stress-run'), ctx, point, ctx.width > 1000 ? Math.floor(ctx.width * 0.62) : ctx.width - 10);
+    runPanel(el.querySelector('#stress-run'), ctx, loaded, width);
   },
   wire(el, ctx, points) {
     const pick = el.querySelector('#stress-point');
