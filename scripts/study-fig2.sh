@@ -54,7 +54,7 @@ else
   fi
   SHEAR_POINTS=$(for pt in $POINTS; do IFS=: read -r _ _ L _ <<<"$pt"; if [ "$L" = 18 ]; then echo "$pt"; fi; done | tr '\n' ' ')
   SHEAR_RATES="0.01,0.02,0.04"; SHEAR_OPTS="--strain 10 --strain-skip 4 --snapshots 150"
-  REST_POINTS="0.70:0.01:18 0.75:0.01:18 0.70:0.05:18"; REST_K="0.8 1 1.25 1.5 2"
+  REST_POINTS="0.70:0.01:18 0.75:0.01:18 0.70:0.05:18"; REST_K="0.8 1 1.1 1.25 1.5 2"
   RAMP=2000; HOLD=1000; HOLD_RAMP=200; WINDOW=50; SEEDS=3; WIDTH=0.1; SNAP=20; BUDGET_SCALE=1
 fi
 [ $SMOKE = 1 ] && rm -rf "$OUT"   # the smoke form starts afresh, with this build's binaries

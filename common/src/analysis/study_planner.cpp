@@ -189,7 +189,9 @@ void new_rate_candidates(const PlannedStep& step, const StudyPlanInput& in, cons
                                   " and " + number(state[i + 1].shear_rate) + " (" +
                                   std::to_string(kStudyMinRunsPerRate) + " seeds)"});
   }
-  for (const auto& [rate, why] : new_rates) {
+  for (const auto& entry : new_rates) {
+    const double rate = entry.first;  // a plain name: lambdas below capture it (clang 14 cannot capture bindings)
+    const std::string& why = entry.second;
     if (rate > in.shear_rate_max || cost_at(costs, rate)) continue;  // measured rates are seeds, not new
     if (std::any_of(state.begin(), state.end(), [&](auto& r) { return r.shear_rate == rate; })) continue;
     const RateCost* ref = nearest_measured(costs, rate);
