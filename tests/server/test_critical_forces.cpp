@@ -164,3 +164,45 @@ TEST(CriticalForces, QueryParametersAreTheTablesAndNothingElse) {
   r = c.get("/v1/critical-forces?filter=local");
   EXPECT_EQ(r.status, 400) << r.body;
 }
+
+// Cosine runs of two models at one point (C 1e4 and 1e5): the critical force takes the model with most runs,
+// says which and how many runs it left out, and takes nu_shear from the shear runs of that model only; the
+// run filter C selects the other model, whose point then has no shear runs beside it.
+TEST(CriticalForces, OneModelPerPointTheOneWithMostRuns) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "2"});
+  d.start();
+  auto c = d.client();
+  nlohmann::json hard_ramps = kRampSweep;
+  hard_ramps["C"] = 1e5;
+  for (const auto& body : {kHeldSweep, hard_ramps, kShearSweep}) {
+    auto r = c.post_json("/v1/sweeps", body);
+    ASSERT_EQ(r.status, 202) << r.body;
+    wait_sweep(c, r.json()["id"]);
+  }
+  const auto has = [](const nlohmann::json& warnings, const std::string& part) {
+    for (const auto& w : warnings)
+      if (w.get<std::string>().find(part) != std::string::npos) return true;
+    return false;
+  };
+
+  auto pooled = c.get("/v1/critical-forces?phi=0.8&eps=0.05&L=10");
+  ASSERT_EQ(pooled.status, 200) << pooled.body;
+  ASSERT_EQ(pooled.json()["points"].size(), 1u) << pooled.body;
+  const auto p = pooled.json()["points"][0];
+  EXPECT_EQ(p["runs"]["total"], 4) << p.dump();  // the 4 held runs of C 1e4, not the 2 ramps of C 1e5
+  EXPECT_EQ(p["reading"], "sustained") << p.dump();
+  EXPECT_TRUE(has(p["warnings"], "2 cosine runs of 1 other models left out")) << p["warnings"].dump();
+  EXPECT_TRUE(has(p["warnings"], "C = 10000")) << p["warnings"].dump();
+  EXPECT_TRUE(p["nu_shear"].is_number()) << p.dump();
+
+  auto hard = c.get("/v1/critical-forces?phi=0.8&eps=0.05&L=10&C=100000");
+  ASSERT_EQ(hard.status, 200) << hard.body;
+  ASSERT_EQ(hard.json()["points"].size(), 1u) << hard.body;
+  const auto h = hard.json()["points"][0];
+  EXPECT_EQ(h["runs"]["total"], 2) << h.dump();
+  EXPECT_EQ(h["reading"], "ramp") << h.dump();
+  EXPECT_FALSE(has(h["warnings"], "other models left out")) << h["warnings"].dump();
+  EXPECT_TRUE(h["nu_shear"].is_null()) << h.dump();  // the shear runs are of C 1e4
+  EXPECT_TRUE(has(h["warnings"], "no done shear run")) << h["warnings"].dump();
+}

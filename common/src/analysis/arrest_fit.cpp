@@ -7,6 +7,7 @@
 #include <set>
 
 #include "analysis/text.h"
+#include "wetgran/analysis/hard_disk_limit.h"
 #include "wetgran/analysis/aggregate.h"
 #include "wetgran/analysis/bootstrap.h"
 #include "wetgran/analysis/error_vs_cpu.h"
@@ -426,6 +427,20 @@ Fit fit_runs(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   return fit;
 }
 
+// The hard-disk limit (hard_disk_limit.h) of each set of protocol options among the runs fitted (one
+// unless mixed): its C and alpha at the point's eps.
+void warn_hard_disk_limit(const std::vector<RunDigest>& runs, std::vector<std::string>& warnings) {
+  std::set<std::string> sets;
+  for (const auto& d : runs)
+    if (!d.protocol.empty()) sets.insert(d.protocol);
+  for (const auto& set : sets) {
+    const json options = json::parse(set);
+    if (!options.contains("C") || !options.contains("alpha")) continue;
+    if (auto w = hard_disk_warning(runs.front().eps, options["C"].get<double>(), options["alpha"].get<double>()))
+      warnings.push_back(*w);
+  }
+}
+
 }  // namespace
 
 Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
@@ -442,6 +457,7 @@ Fit fit_point(const std::vector<RunDigest>& runs, const FitOptions& opt) {
     throw InsufficientDataError(std::string(e.what()) + "; " + left_out, e.sparse_rates());
   }
   if (!left_out.empty()) fit.warnings.push_back(left_out);
+  warn_hard_disk_limit(taken, fit.warnings);
   fit.runs.options = std::move(choice);
   return fit;
 }

@@ -10,25 +10,7 @@ namespace wetgran::analysis {
 using nlohmann::json;
 
 std::vector<RunDigest> choose_option_set(const std::vector<RunDigest>& runs, bool mix, OptionChoice& choice) {
-  choice = OptionChoice{};
-  std::map<std::string, int> count;  // sorted by canonical JSON: the tie-break
-  for (const auto& d : runs)
-    if (!d.protocol.empty()) ++count[d.protocol];
-  std::vector<OptionSetCount> sets;
-  for (const auto& [options, n] : count) sets.push_back({options, n});
-  std::stable_sort(sets.begin(), sets.end(), [](const auto& a, const auto& b) { return a.runs > b.runs; });
-  if (mix || sets.size() < 2) {
-    choice.mixed = mix && sets.size() > 1;
-    if (!choice.mixed && !sets.empty()) choice.options = sets.front().options;
-    return runs;
-  }
-  choice.options = sets.front().options;
-  choice.others.assign(sets.begin() + 1, sets.end());
-  for (const auto& s : choice.others) choice.left_out += s.runs;
-  std::vector<RunDigest> taken;
-  for (const auto& d : runs)
-    if (d.protocol == choice.options || d.protocol.empty()) taken.push_back(d);
-  return taken;
+  return choose_set_by(runs, [](const RunDigest& d) { return d.protocol; }, mix, choice);
 }
 
 std::string left_out_warning(const OptionChoice& c, const std::string& member) {

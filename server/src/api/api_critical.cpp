@@ -2,6 +2,8 @@
 // (docs/analysis.md, Critical force and universality) on the cosine digests stored at ingest, with nu_shear
 // from the shear runs of the same (phi, eps, L) when the store has them. Computed on every request: a point's
 // cosine digests are a few numbers per run and its shear fit needs no bootstrap, so this takes milliseconds.
+#include <algorithm>
+#include <map>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +16,7 @@
 #include "api/shear_runs_beside.h"
 #include "store/store.h"
 #include "wetgran/analysis.h"
+#include "wetgran/analysis/model_options.h"
 #include "wetgran/parameters/run_parameters.h"
 
 namespace wetgran::server {
@@ -38,10 +41,29 @@ std::optional<analysis::ShearNu> shear_nu_at(Store& store, const analysis::Point
   return analysis::shear_nu_of_runs(runs, opt, warnings);
 }
 
-analysis::CriticalForce point(Store& store, const analysis::CosinePointGroup& g, const RunFilter& f) {
+// The model options (model_options.h) of each run the selection takes, by run id, as canonical JSON.
+std::map<std::string, std::string> models_of(const SelectedRuns& selected) {
+  std::map<std::string, std::string> out;
+  for (const auto& r : selected.runs) out[r.id] = analysis::model_options(r.params).dump();
+  return out;
+}
+
+// One point's critical force: its cosine runs of one model (model_options.h), with nu_shear from the shear
+// runs of the same model.
+analysis::CriticalForce point(Store& store, const analysis::CosinePointGroup& g, const RunFilter& f,
+                              const std::map<std::string, std::string>& model_of) {
+  const analysis::ModelChoice m = analysis::choose_model(g.runs, [&](const analysis::CosineDigest& d) {
+    const auto it = model_of.find(d.id);
+    return it == model_of.end() ? std::string() : it->second;
+  }, g.key.eps);
+  RunFilter beside = f;
+  for (const auto& [name, value] : m.model.items())
+    if (std::none_of(f.params.begin(), f.params.end(), [&](const auto& p) { return p.first == name; }))
+      beside.params.emplace_back(name, value);
   std::vector<std::string> shear_warnings;
-  const auto nu = shear_nu_at(store, g.key, f, shear_warnings);
-  analysis::CriticalForce c = analysis::critical_force(g.runs, nu);
+  const auto nu = shear_nu_at(store, g.key, beside, shear_warnings);
+  analysis::CriticalForce c = analysis::critical_force(m.runs, nu);
+  c.warnings.insert(c.warnings.end(), m.warnings.begin(), m.warnings.end());
   c.warnings.insert(c.warnings.end(), shear_warnings.begin(), shear_warnings.end());
   return c;
 }
@@ -52,8 +74,9 @@ std::vector<analysis::CriticalForce> critical_points(Store& store, const RunFilt
   std::vector<analysis::CosineDigest> digests;
   for (const auto& row : store.cosine_digests(f.phi, f.eps, f.L))
     if (selected.ids.count(row.id)) digests.push_back(analysis::cosine_digest_from_json(nlohmann::json::parse(row.json)));
+  const auto model_of = models_of(selected);
   std::vector<analysis::CriticalForce> out;
-  for (const auto& g : analysis::group_by_point(digests)) out.push_back(point(store, g, f));
+  for (const auto& g : analysis::group_by_point(digests)) out.push_back(point(store, g, f, model_of));
   return out;
 }
 

@@ -6,6 +6,8 @@
 // (stored before they were recorded) is no set of its own: it goes with the set taken.
 #pragma once
 
+#include <algorithm>
+#include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
@@ -28,8 +30,32 @@ struct OptionChoice {
   int left_out = 0;                    // runs of the other sets
 };
 
-// The digests of the chosen set (all when `mix`), in their order; `choice` says which. The digests must be
-// of one point.
+// The digests of the chosen set (all when `mix`), in their order; `choice` says which. `key_of(d)` is a
+// digest's set (canonical JSON; empty: unknown, taken with the chosen set). The digests must be of one point.
+template <class Digest, class KeyOf>
+std::vector<Digest> choose_set_by(const std::vector<Digest>& runs, KeyOf key_of, bool mix, OptionChoice& choice) {
+  choice = OptionChoice{};
+  std::map<std::string, int> count;  // sorted by canonical JSON: the tie-break
+  for (const auto& d : runs)
+    if (const std::string k = key_of(d); !k.empty()) ++count[k];
+  std::vector<OptionSetCount> sets;
+  for (const auto& [options, n] : count) sets.push_back({options, n});
+  std::stable_sort(sets.begin(), sets.end(), [](const auto& a, const auto& b) { return a.runs > b.runs; });
+  if (mix || sets.size() < 2) {
+    choice.mixed = mix && sets.size() > 1;
+    if (!choice.mixed && !sets.empty()) choice.options = sets.front().options;
+    return runs;
+  }
+  choice.options = sets.front().options;
+  choice.others.assign(sets.begin() + 1, sets.end());
+  for (const auto& s : choice.others) choice.left_out += s.runs;
+  std::vector<Digest> taken;
+  for (const auto& d : runs)
+    if (const std::string k = key_of(d); k == choice.options || k.empty()) taken.push_back(d);
+  return taken;
+}
+
+// The shear digests of the chosen set of protocol options (RunDigest::protocol), as choose_set_by.
 std::vector<RunDigest> choose_option_set(const std::vector<RunDigest>& runs, bool mix, OptionChoice& choice);
 
 // "N runs of M other sets of protocol options left out (<member>): ...": the warning of an analysis that
