@@ -57,9 +57,11 @@ analysis::CriticalForce point(Store& store, const analysis::CosinePointGroup& g,
     return it == model_of.end() ? std::string() : it->second;
   }, g.key.eps);
   RunFilter beside = f;
-  for (const auto& [name, value] : m.model.items())
+  for (const auto& option : m.model.items()) {
+    const std::string name = option.key();
     if (std::none_of(f.params.begin(), f.params.end(), [&](const auto& p) { return p.first == name; }))
-      beside.params.emplace_back(name, value);
+      beside.params.emplace_back(name, option.value());
+  }
   std::vector<std::string> shear_warnings;
   const auto nu = shear_nu_at(store, g.key, beside, shear_warnings);
   analysis::CriticalForce c = analysis::critical_force(m.runs, nu);
