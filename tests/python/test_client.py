@@ -266,8 +266,10 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(done["counts"].get("done"), 4)
         self.assertEqual({r["params"]["protocol"] for r in done["runs"]}, {"stress"})
         flow = self.client.stress_flow(phi=0.8, eps=0.05, L=10)
-        self.assertEqual(flow["sigma_y"], {"below": 0.02, "above": 0.3})
-        self.assertEqual(flow["sigma_a_stress"], {"below": None, "above": None})
+        self.assertEqual((flow["sigma_y"]["below"], flow["sigma_y"]["above"]), (0.02, 0.3))
+        self.assertEqual(flow["sigma_y"]["hold"], 60)
+        self.assertEqual((flow["sigma_a_stress"]["below"], flow["sigma_a_stress"]["above"]), (None, None))
+        self.assertEqual(flow["sigma_a_stress"]["trajectories"], [])
         self.assertIsNone(flow["ratio"])
         self.assertIsNone(flow["shear_fit"])
         low, high = flow["from_rest"]

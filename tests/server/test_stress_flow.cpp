@@ -2,8 +2,11 @@
 // stress below and one above the flow stress) and shear runs of the same point are simulated by the daemon's
 // workers; the document served must be the analysis library's own document of the stored results (what
 // `wgsim fit --stress` writes for them), with the rate-controlled fit of the shear runs beside it; the run
-// filters select among the stress runs, and bad points are refused naming the field.
+// filters select among the stress runs, extended held runs are read at their longest hold, and bad points are
+// refused naming the field.
 #include <gtest/gtest.h>
+
+#include <set>
 
 #include "test_support.h"
 #include "wetgran/analysis.h"
@@ -101,6 +104,69 @@ TEST(StressFlow, ServesTheFlowCurveOfTheStoredStressRunsWithTheShearFitBeside) {
   // Another point has no stress runs.
   auto other = c.get("/v1/stress-flow?phi=0.8&eps=0.05&L=12");
   EXPECT_EQ(other.status, 404) << other.body;
+}
+
+// Held stresses extended to a longer hold (POST /v1/runs/{id}/extend): sigma_y is read at the longest hold,
+// each trajectory once (by its extension), and is converged when no verdict at its ends changes from half that
+// hold; a trajectory left at the shorter hold is unknown there and keeps its level out of the bracket.
+TEST(StressFlow, ThresholdsAreReadAtTheLongestHoldOfTheExtendedTrajectories) {
+  TempDir dir;
+  Daemon d(dir, {"--workers", "2"});
+  d.start();
+  auto c = d.client();
+  const nlohmann::json rest = submit_and_wait(c, kRestSweep);
+  auto r = c.get("/v1/stress-flow?phi=0.8&eps=0.05&L=10");
+  ASSERT_EQ(r.status, 200) << r.body;
+  nlohmann::json y = r.json()["sigma_y"];
+  EXPECT_EQ(y["hold"], 60) << y.dump();
+  EXPECT_EQ(y["trajectories"].size(), 4u) << y.dump();
+  ASSERT_EQ(y["above"], 0.3) << y.dump();
+  ASSERT_EQ(y["below"], 0.02) << y.dump();
+  EXPECT_EQ(y["converged"], true) << "arrested at once, flowing throughout: " << y.dump();
+
+  // The flowing trajectories (0.3) extended to 120 tau; seed 1 first, alone.
+  std::vector<std::string> flowing;
+  for (const auto& run : rest["runs"])
+    if (run["params"]["stress"] == 0.3) flowing.push_back(run["id"]);
+  ASSERT_EQ(flowing.size(), 2u);
+  std::vector<std::string> children;
+  for (const auto& id : flowing) {
+    auto e = c.post_json("/v1/runs/" + id + "/extend", {{"time", 120}});
+    ASSERT_EQ(e.status, 201) << e.body;
+    children.push_back(e.json()["id"]);
+    ASSERT_EQ(wait_state(c, children.back(), {"done", "failed"})["state"], "done");
+    r = c.get("/v1/stress-flow?phi=0.8&eps=0.05&L=10");
+    ASSERT_EQ(r.status, 200) << r.body;
+    y = r.json()["sigma_y"];
+    EXPECT_EQ(y["hold"], 120) << y.dump();
+    if (children.size() == 1) {
+      // the other seed flowed to 60 only: 0.3 has no verdict at 120, so no flowing end yet
+      EXPECT_EQ(y["above"], nullptr) << y.dump();
+      EXPECT_EQ(y["converged"], false) << y.dump();
+    }
+  }
+  EXPECT_EQ(y["above"], 0.3) << y.dump();
+  EXPECT_EQ(y["below"], 0.02) << y.dump();
+  EXPECT_EQ(y["converged"], true) << "0.3 still flows at 120 tau: " << y.dump();
+  std::set<std::string> runs;
+  for (const auto& t : y["trajectories"])
+    if (t["stress"] == 0.3) {
+      runs.insert(t["run"].get<std::string>());
+      EXPECT_EQ(t["hold"], 120) << t.dump();
+      EXPECT_EQ(t["verdict"], "flowing") << t.dump();
+    }
+  EXPECT_EQ(runs, std::set<std::string>(children.begin(), children.end())) << "each trajectory by its extension";
+  const nlohmann::json high = r.json()["from_rest"][1];
+  EXPECT_EQ(high["flowing"], 2) << "a trajectory counts once: " << high.dump();
+
+  // The document is the analysis library's of the stored results, the extended runs superseded by their
+  // continuations (docs/analysis.md, Which runs an analysis takes).
+  std::vector<wa::StressDigest> stress;
+  for (const auto& run : rest["runs"])
+    if (run["params"]["stress"] != 0.3) stress.push_back(wa::stress_digest_from_result(result_of(c, run), run["id"]));
+  for (const auto& id : children)
+    stress.push_back(wa::stress_digest_from_result(c.get("/v1/runs/" + id + "/result").json(), id));
+  EXPECT_EQ(r.json(), wa::to_json(wa::stress_flow_curve({0.8, 0.05, 10}, stress)));
 }
 
 TEST(StressFlow, APointOutOfRangeOrMissingIsRefusedNamingTheField) {

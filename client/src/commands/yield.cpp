@@ -31,10 +31,16 @@ std::string bracket_text(const wa::StressBracket& b) {
   return "(" + (b.below ? sig(*b.below) : std::string("?")) + ", " + (b.above ? sig(*b.above) : std::string("?")) + "]";
 }
 
-// The bracket's midpoint ± its half-width, "-" unless it is closed.
+// The bracket's value ± its error (held_bracket.h's), "-" unless it is closed.
 std::string midpoint_text(const wa::StressBracket& b) {
-  if (!b.closed()) return "-";
-  return value_err(0.5 * (*b.below + *b.above), 0.5 * (*b.above - *b.below));
+  if (!b.closed() || !b.value || !b.err) return "-";
+  return value_err(*b.value, *b.err);
+}
+
+// The hold the bracket is read at and whether doubling it changed a verdict at the ends.
+std::string hold_text(const wa::StressBracket& b) {
+  if (!b.hold) return "-";
+  return sig(*b.hold) + (b.converged ? ", converged" : b.closed() ? ", not converged" : "");
 }
 
 std::string count_levels(const std::vector<wa::StressLevel>& levels) {
@@ -48,17 +54,22 @@ std::string count_levels(const std::vector<wa::StressLevel>& levels) {
 void print_yield(std::ostream& out, const wa::StressFlowCurve& c) {
   const std::string unit = wetgran::units::kStressUnit;
   out << "phi " << sig(c.key.phi) << ", eps " << sig(c.key.eps) << ", L " << sig(c.key.L) << "\n";
-  Table t({{"quantity"}, {with_unit("value", unit), Table::Align::Right}, {with_unit("bracket", unit)}, {"from"}});
-  t.add_row({"sigma_y (held from rest)", midpoint_text(c.yield), bracket_text(c.yield), count_levels(c.from_rest)});
-  t.add_row({"sigma_a_stress (held after flow)", midpoint_text(c.arrest), bracket_text(c.arrest),
+  Table t({{"quantity"},
+           {with_unit("value", unit), Table::Align::Right},
+           {with_unit("bracket", unit)},
+           {with_unit("hold", wetgran::units::kTimeUnit)},
+           {"from"}});
+  t.add_row({"sigma_y (held from rest)", midpoint_text(c.yield), bracket_text(c.yield), hold_text(c.yield),
+             count_levels(c.from_rest)});
+  t.add_row({"sigma_a_stress (held after flow)", midpoint_text(c.arrest), bracket_text(c.arrest), hold_text(c.arrest),
              count_levels(c.after_flow)});
-  t.add_row({"sigma_y / sigma_a_stress", c.ratio ? sig(*c.ratio) : "-", "", "bracket midpoints"});
+  t.add_row({"sigma_y / sigma_a_stress", c.ratio ? sig(*c.ratio) : "-", "", "", "bracket midpoints"});
   const nlohmann::json fit = c.shear_fit.value_or(nlohmann::json());
   const auto runs = fit.is_object() && fit.contains("runs") ? fit["runs"].value("used", 0) : 0;
   t.add_row({"sigma_a (rate-controlled fit)",
              fit.is_object() ? value_err(fit.value("sigma_a", nlohmann::json()), fit.value("sigma_a_err", nlohmann::json()))
                              : "-",
-             "", fit.is_object() ? "a of a + b shear_rate^2, " + std::to_string(runs) + " shear runs" : "no shear runs"});
+             "", "", fit.is_object() ? "a of a + b shear_rate^2, " + std::to_string(runs) + " shear runs" : "no shear runs"});
   t.print(out);
   for (const auto& w : c.warnings) out << "warning: " << w << "\n";
 }

@@ -6,7 +6,9 @@
 
 #include "analysis/json_out.h"
 #include "analysis/json_read.h"
+#include "analysis/text.h"
 #include "wetgran/analysis/fit.h"
+#include "wetgran/analysis/held_bracket.h"
 #include "wetgran/units.h"
 #include "wetgran/validation_error.h"
 
@@ -37,7 +39,11 @@ StressDigest stress_digest_from_result(const json& result, const std::string& id
   d.seed = static_cast<std::uint64_t>(jr::number(params, "seed", "params"));
   d.stress = jr::number(params, "stress", "params");
   const json& start = jr::member(params, "stress_start", "params");
-  d.after_flow = start.is_number() && jr::number(params, "ramp_time", "params") > 0 && start.get<double>() > d.stress;
+  const double ramp_time = jr::number(params, "ramp_time", "params");
+  d.after_flow = start.is_number() && ramp_time > 0 && start.get<double>() > d.stress;
+  d.held_from = start.is_number() && ramp_time > 0 ? ramp_time : 0;
+  d.hold = jr::number(params, "time", "params") - d.held_from;
+  d.arrest_window = jr::number(params, "arrest_window", "params");
   const json& arrest = jr::object(summary, "arrest", "summary");
   d.arrested = jr::boolean(arrest, "arrested", "summary.arrest");
   if (d.arrested) d.arrest_time = jr::number(arrest, "time", "summary.arrest");
@@ -47,9 +53,23 @@ StressDigest stress_digest_from_result(const json& result, const std::string& id
 
 namespace {
 
+std::string stress_text(double stress) { return "stress " + text::number(stress); }
+
+// Each trajectory (stress, seed) once: its finished run of the longest hold.
+std::vector<const StressDigest*> newest_of(const std::vector<const StressDigest*>& runs) {
+  std::map<std::pair<double, std::uint64_t>, const StressDigest*> newest;
+  for (const StressDigest* d : runs) {
+    const StressDigest*& n = newest[{d->stress, d->seed}];
+    if (!n || d->hold > n->hold || (d->hold == n->hold && d->id < n->id)) n = d;
+  }
+  std::vector<const StressDigest*> out;
+  for (const auto& [_, d] : newest) out.push_back(d);
+  return out;
+}
+
 std::vector<StressLevel> levels_of(const std::vector<const StressDigest*>& runs) {
   std::map<double, std::vector<const StressDigest*>> by_stress;
-  for (const StressDigest* d : runs) {
+  for (const StressDigest* d : newest_of(runs)) {
     auto it = std::find_if(by_stress.begin(), by_stress.end(), [&](const auto& e) { return same_value(e.first, d->stress); });
     (it == by_stress.end() ? by_stress[d->stress] : it->second).push_back(d);
   }
@@ -73,16 +93,87 @@ std::vector<StressLevel> levels_of(const std::vector<const StressDigest*>& runs)
   return out;
 }
 
-StressBracket bracket_of(const std::vector<StressLevel>& levels) {
+const char* verdict_word(HoldVerdict v) {
+  switch (v) {
+    case HoldVerdict::Arrested: return "arrested";
+    case HoldVerdict::Flowing: return "flowing";
+    case HoldVerdict::Unknown: return "unknown";
+  }
+  return "unknown";
+}
+
+// The threshold of one start's runs by held_bracket.h's rule at their longest hold; what it cannot settle is
+// said in `warnings`, each sentence naming the threshold `name`.
+StressBracket threshold_of(const std::vector<const StressDigest*>& runs, const std::string& name,
+                           std::vector<std::string>& warnings) {
   StressBracket b;
-  for (const StressLevel& l : levels) {
-    if (l.flowing == 0 && !l.arrested.empty()) b.below = l.stress;  // ascending: the highest
-    if (l.arrested.empty() && l.flowing > 0 && !b.above) b.above = l.stress;
+  if (runs.empty()) {
+    warnings.push_back(name + " is not bracketed: no held stress of its start was run");
+    return b;
+  }
+  std::vector<CriticalHeldRun> held;
+  double H = 0, window = 0;
+  for (const StressDigest* d : runs) {
+    CriticalHeldRun h;
+    h.id = d->id;
+    h.force = d->stress;
+    h.seed = d->seed;
+    h.hold = d->hold;
+    h.finished = h.ok = true;
+    h.arrested = d->arrested;
+    if (d->arrested) h.arrest_time = std::max(0.0, *d->arrest_time - d->held_from);
+    held.push_back(h);
+    H = std::max(H, d->hold);
+    window = std::max(window, d->arrest_window);
+  }
+  for (const StressDigest* d : runs)
+    if (d->arrest_window != window) {
+      warnings.push_back(name + ": the runs' arrest windows differ; the verdicts are read with the longest, " +
+                         text::number(window) + " tau");
+      break;
+    }
+  b.hold = H;
+  const HeldForces levels = held_forces_at(held, H, window);
+  const CriticalEstimate e = held_estimate(held, levels, H, window);
+  const BracketEnds ends = bracket_ends(levels);
+  b.below = ends.lo;
+  b.above = ends.hi;
+  if (e.defined) {
+    b.value = e.F_c;
+    b.err = e.F_c_err;
+  }
+  for (const auto& [stress, level] : levels) {
+    for (const HeldTrajectory& t : level.trajectories) {
+      const HoldVerdict v = hold_verdict(held, stress, t.seed, H, window);
+      b.trajectories.push_back({stress, t.seed, t.newest->id, t.newest->hold, verdict_word(v)});
+      if (v == HoldVerdict::Unknown)
+        warnings.push_back(name + ": " + stress_text(stress) + " seed " + std::to_string(t.seed) + " flowed to hold " +
+                           text::number(t.newest->hold) + " tau only: its verdict at hold " + text::number(H) +
+                           " tau is unknown until it is extended");
+    }
+    if (level.arrested > 0 && level.flowing > 0)
+      warnings.push_back(name + ": " + stress_text(stress) + ": " + std::to_string(level.arrested) + " of " +
+                         std::to_string(level.arrested + level.flowing) + " seeds arrested at hold " +
+                         text::number(H) + " tau; the majority's verdict is the level's");
+  }
+  if (!b.closed()) {
+    warnings.push_back(name + " is not bracketed at hold " + text::number(H) + " tau: " + e.note);
+    return b;
+  }
+  for (double end : {*b.below, *b.above})
+    for (const HeldTrajectory& t : levels.at(end).trajectories)
+      if (hold_verdict(held, end, t.seed, H / 2, window) != hold_verdict(held, end, t.seed, H, window))
+        b.changed.push_back(stress_text(end) + " seed " + std::to_string(t.seed));
+  b.converged = b.changed.empty();
+  if (!b.converged) {
+    std::string list;
+    for (const auto& c : b.changed) list += (list.empty() ? "" : ", ") + c;
+    warnings.push_back(name + " has not converged: verdicts changed from hold " + text::number(H / 2) + " to " +
+                       text::number(H) + " tau (" + list + "); the ends' flowing trajectories extended to " +
+                       text::number(2 * H) + " tau decide");
   }
   return b;
 }
-
-double midpoint(const StressBracket& b) { return 0.5 * (*b.below + *b.above); }
 
 }  // namespace
 
@@ -94,20 +185,9 @@ StressFlowCurve stress_flow_curve(const PointKey& key, const std::vector<StressD
     if (key.matches(d)) (d.after_flow ? flow : rest).push_back(&d);
   c.from_rest = levels_of(rest);
   c.after_flow = levels_of(flow);
-  c.yield = bracket_of(c.from_rest);
-  c.arrest = bracket_of(c.after_flow);
-  for (const auto* levels : {&c.from_rest, &c.after_flow})
-    for (const StressLevel& l : *levels)
-      if (l.flowing > 0 && !l.arrested.empty()) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "stress %g: %d run(s) flowed and %zu arrested; it brackets neither threshold",
-                      l.stress, l.flowing, l.arrested.size());
-        c.warnings.push_back(buf);
-      }
-  if (!c.yield.closed()) c.warnings.push_back("sigma_y is not bracketed: held stresses from rest need an arrested one below a flowing one");
-  if (!c.arrest.closed())
-    c.warnings.push_back("sigma_a_stress is not bracketed: held stresses after a flowing start need an arrested one below a flowing one");
-  if (c.yield.closed() && c.arrest.closed()) c.ratio = midpoint(c.yield) / midpoint(c.arrest);
+  c.yield = threshold_of(rest, "sigma_y", c.warnings);
+  c.arrest = threshold_of(flow, "sigma_a_stress", c.warnings);
+  if (c.yield.closed() && c.arrest.closed()) c.ratio = *c.yield.value / *c.arrest.value;
   return c;
 }
 
@@ -179,13 +259,38 @@ const document::Table<StressLevel>& document_table(document::Tag<StressLevel>) {
   return t;
 }
 
+const document::Table<StressTrajectory>& document_table(document::Tag<StressTrajectory>) {
+  using T = StressTrajectory;
+  static const document::Table<T> t{
+      "",
+      "a trajectory of held stresses (a stress and a seed) and its verdict at the threshold's hold",
+      {field("stress", &T::stress, units::kStressUnit, "the held stress params.stress"),
+       field("seed", &T::seed, "", "its seed"),
+       field("run", &T::run, "", "its finished run of the longest hold (a file name offline, a run id in the daemon)"),
+       field("hold", &T::hold, units::kTimeUnit, "that run's hold: params.time less the ramp"),
+       document::choice("verdict", &T::verdict, {"arrested", "flowing", "unknown"},
+                        "at the threshold's hold (unknown: it flowed to a shorter hold only)")}};
+  return t;
+}
+
 const document::Table<StressBracket>& document_table(document::Tag<StressBracket>) {
   using B = StressBracket;
   static const document::Table<B> t{
       "",
-      "a threshold between arrested and flowing held stresses",
-      {field("below", &B::below, units::kStressUnit, "the highest level at which every run arrested", Null::Allowed),
-       field("above", &B::above, units::kStressUnit, "the lowest level at which every run flowed", Null::Allowed)}};
+      "a threshold between arrested and flowing held stresses at the longest hold of its runs (the critical "
+      "force's rule, held_bracket.h: a stress is arrested when more than half of its seeds are)",
+      {field("below", &B::below, units::kStressUnit, "the highest arrested level below `above`", Null::Allowed),
+       field("above", &B::above, units::kStressUnit, "the lowest flowing level", Null::Allowed),
+       field("hold", &B::hold, units::kTimeUnit, "the hold H the verdicts are read at: the longest of the runs",
+             Null::Allowed),
+       field("converged", &B::converged, "",
+             "bracketed, and no trajectory at its ends has another verdict at hold H/2 than at H"),
+       field("changed", &B::changed, "", "the ends' trajectories whose verdict changed from hold H/2 to H"),
+       field("value", &B::value, units::kStressUnit, "(below + above) / 2 when bracketed", Null::Allowed),
+       field("err", &B::err, units::kStressUnit,
+             "sqrt(half_width^2 + seed_err^2), the seeds' scatter with the Student-t factor (held_bracket.h)",
+             Null::Allowed),
+       field("trajectories", &B::trajectories, "", "every trajectory of the start, by stress and seed")}};
   return t;
 }
 
@@ -209,7 +314,7 @@ const document::Table<StressFlowCurve>& document_table(document::Tag<StressFlowC
        field("after_flow", &C::after_flow, "", "levels held after a ramp down from a flowing start, by stress ascending"),
        field("sigma_y", &C::yield, "", "the static yield stress, bracketed by the levels from rest"),
        field("sigma_a_stress", &C::arrest, "", "the arrest stress under stress control, bracketed by the levels after flow"),
-       field("ratio", &C::ratio, "", "sigma_y / sigma_a_stress from the brackets' midpoints", Null::Allowed), shear_fit,
+       field("ratio", &C::ratio, "", "sigma_y / sigma_a_stress from the brackets' values (midpoints)", Null::Allowed), shear_fit,
        field("warnings", &C::warnings, "", "sentences on what is not bracketed or left out")}};
   return t;
 }
@@ -243,8 +348,10 @@ std::string stress_table(const StressFlowCurve& c) {
     }
   }
   const auto bracket = [&](const char* name, const StressBracket& b) {
-    std::snprintf(buf, sizeof buf, "%s in (%s, %s] %s\n", name, b.below ? std::to_string(*b.below).c_str() : "?",
-                  b.above ? std::to_string(*b.above).c_str() : "?", units::kStressUnit);
+    std::snprintf(buf, sizeof buf, "%s in (%s, %s] %s at hold %s tau%s\n", name,
+                  b.below ? std::to_string(*b.below).c_str() : "?", b.above ? std::to_string(*b.above).c_str() : "?",
+                  units::kStressUnit, b.hold ? text::number(*b.hold).c_str() : "-",
+                  b.converged ? ", converged" : b.closed() ? ", not converged" : "");
     out += buf;
   };
   bracket("sigma_y", c.yield);

@@ -1,11 +1,15 @@
 // The flow curve under stress control (docs/analysis.md, Stress runs): the runs of the stress protocol at one
-// (phi, eps, L), grouped by imposed stress. Per stress the steady shear rate (each run's summary.shear_rate_mean,
-// the mean over its measured part; mean and Student-t error over the flowing runs' seeds, mean_with_t_stderr),
-// the arrested runs listed as arrested (rate 0) with their arrest times; and the two thresholds of held stresses,
-// each bracketed by the highest stress at which every run arrested and the lowest at which every run flowed:
-// the static yield stress sigma_y from held stresses started at rest (no ramp), the arrest stress
-// sigma_a^stress from held stresses after a flowing start (a ramp down from stress_start > stress), and their
-// ratio. The rate-controlled fit a + b shear_rate^2 of the same point sits beside it when shear runs are given.
+// (phi, eps, L), grouped by imposed stress. A trajectory is a held stress and a seed (of one start: from rest
+// or after flow); its runs of different holds extend one another (docs/engine.md, Extending a run), and its
+// longest finished run stands for it in the levels. Per stress the steady shear rate (each trajectory's
+// summary.shear_rate_mean, the mean over its measured part; mean and Student-t error over the flowing seeds,
+// mean_with_t_stderr), the arrested trajectories listed as arrested (rate 0) with their arrest times; and the
+// two thresholds of held stresses, each bracketed by held_bracket.h's rule (the critical force's) at the
+// longest hold H of its runs: the static yield stress sigma_y from held stresses started at rest, the arrest
+// stress sigma_a^stress from held stresses after a flowing start (a ramp down from stress_start > stress), and
+// their ratio. A threshold has converged when no trajectory at its bracket's ends has another verdict at H/2
+// than at H (doubling the hold from H/2 changed nothing). The rate-controlled fit a + b shear_rate^2 of the
+// same point sits beside it when shear runs are given.
 #pragma once
 
 #include <cstdint>
@@ -33,8 +37,11 @@ struct StressDigest {
   std::uint64_t seed = 0;
   double stress = 0;          // params.stress, the held stress at the end (F_c/D)
   bool after_flow = false;    // a ramp down from stress_start > stress: held after a flowing start
+  double held_from = 0;       // tau the hold begins: params.ramp_time with a ramp, else 0
+  double hold = 0;            // tau the stress is held: params.time - held_from
+  double arrest_window = 0;   // params.arrest_window (tau)
   bool arrested = false;      // summary.arrest.arrested
-  std::optional<double> arrest_time;  // tau
+  std::optional<double> arrest_time;  // tau since the run began (summary.arrest.time)
   double shear_rate_mean = 0;         // 1/tau
 };
 // Throws ValidationError naming the path of a missing or malformed field, or params.protocol when the result is
@@ -53,10 +60,26 @@ struct StressLevel {
   std::vector<Arrested> arrested;  // rate 0
 };
 
-// A threshold between arrested and flowing stresses: below, the highest stress at which every run arrested;
-// above, the lowest at which every run flowed (none when no such stress was run).
+// A trajectory of a threshold's held stresses and its verdict at the threshold's hold H.
+struct StressTrajectory {
+  double stress = 0;
+  std::uint64_t seed = 0;
+  std::string run;      // its longest finished run
+  double hold = 0;      // that run's hold (tau)
+  std::string verdict;  // at H: "arrested", "flowing" or "unknown" (flowing at a hold short of H)
+};
+
+// A threshold between arrested and flowing held stresses by held_bracket.h's rule at the hold H: a stress is
+// arrested when more than half of its trajectories are (each one's verdict at H known); above, the lowest
+// flowing stress; below, the highest arrested stress below it (none when no such stress was run).
 struct StressBracket {
   std::optional<double> below, above;
+  std::optional<double> hold;      // H, the longest hold of the runs (tau); none without runs
+  bool converged = false;          // closed, and no verdict at its ends changed from hold H/2 to H
+  std::vector<std::string> changed;  // the ends' trajectories whose verdict at H/2 is not that at H
+  std::optional<double> value;     // (below + above) / 2 when closed
+  std::optional<double> err;       // sqrt(half_width^2 + seed_err^2), held_bracket.h's error
+  std::vector<StressTrajectory> trajectories;  // by stress, then seed
   bool closed() const { return below && above && *below < *above; }
 };
 
@@ -79,11 +102,13 @@ void add_shear_fit(StressFlowCurve& c, const std::vector<RunDigest>& shear, cons
 // document and the JSON that wgsim fit --stress and GET /v1/stress-flow write.
 const document::Table<StressLevel::Arrested>& document_table(document::Tag<StressLevel::Arrested>);
 const document::Table<StressLevel>& document_table(document::Tag<StressLevel>);
+const document::Table<StressTrajectory>& document_table(document::Tag<StressTrajectory>);
 const document::Table<StressBracket>& document_table(document::Tag<StressBracket>);
 const document::Table<StressFlowCurve>& document_table(document::Tag<StressFlowCurve>);
 
-// {phi, eps, L, from_rest: [...], after_flow: [...], sigma_y: {below, above}, sigma_a_stress: {...}, ratio,
-// shear_fit, warnings}; each level {stress, shear_rate, shear_rate_err, flowing, arrested: [{id, seed, time}]}.
+// {phi, eps, L, from_rest: [...], after_flow: [...], sigma_y: {below, above, hold, converged, changed, value,
+// err, trajectories}, sigma_a_stress: {...}, ratio, shear_fit, warnings}; each level {stress, shear_rate,
+// shear_rate_err, flowing, arrested: [{id, seed, time}]}.
 nlohmann::json to_json(const StressFlowCurve& c);
 // Reads the document back; a malformed one throws ValidationError naming the JSON path of the field.
 StressFlowCurve stress_flow_curve_from_json(const nlohmann::json& j);
