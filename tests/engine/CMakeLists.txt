@@ -41,4 +41,8 @@ if(TARGET wgserverd)
   add_test(NAME studies.smoke.fig2 COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/study-fig2.sh --smoke)
   set_tests_properties(studies.smoke.fig2 PROPERTIES TIMEOUT 600
     ENVIRONMENT "BUILD=${CMAKE_BINARY_DIR};OUT=${CMAKE_BINARY_DIR}/studies-smoke/fig2")
+  # The stress protocol's thresholds and flow curve on a daemon, likewise.
+  add_test(NAME studies.smoke.stress COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/study-stress.sh --smoke)
+  set_tests_properties(studies.smoke.stress PROPERTIES TIMEOUT 600
+    ENVIRONMENT "BUILD=${CMAKE_BINARY_DIR};OUT=${CMAKE_BINARY_DIR}/studies-smoke/stress")
 endif()
