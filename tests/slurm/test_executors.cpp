@@ -1,8 +1,8 @@
 // One body of daemon integration tests run against both executors: the local worker pool
 // and Slurm (a real single-node cluster on loopback, scripts/slurm-up.sh). A sweep completes, a cancel
 // reaches the executor, a failing run becomes a failed run with its reason, a daemon killed mid-sweep
-// loses nothing when restarted, an extended run continues its parent's trajectory, and a critical-force
-// study is met with its holds extended. Slurm-only checks:
+// loses nothing when restarted, an extended run continues its parent's trajectory, a critical-force
+// study is met with its holds extended, and a held-stress sweep ends done with the in-process result. Slurm-only checks:
 // spool files are removed after ingest, the cancel reaches Slurm (scancel), a broken worker's exit is the
 // reason, nothing is submitted twice, a task Slurm stops at its time limit is submitted again, continuing
 // from its checkpoint with the uninterrupted run's result. A task Slurm requeues has its test too, disabled
@@ -174,6 +174,41 @@ TEST_P(Executors, CosineSweepCompletesWithCosineResults) {
   }
   if (slurm()) {
     EXPECT_EQ(submitted_tasks(d.log()), 2) << d.log();
+  }
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+// A held-stress sweep (from rest, below and above the flow stress): its runs reach the worker as stress runs
+// and come back done with the result, summary included, of the same run computed in this process; the stress
+// flow curve of the point brackets sigma_y between the two.
+TEST_P(Executors, HeldStressSweepEndsDoneWithTheInProcessSummary) {
+  TempDir dir;
+  Daemon d(dir, args(dir));
+  d.start();
+  auto c = d.client();
+  const nlohmann::json body = {{"protocol", "stress"}, {"phi", 0.8},       {"eps", 0.05},     {"L", 10},
+                               {"stress", {0.02, 0.3}}, {"time", 60},     {"time_skip", 20}, {"snapshots", 5},
+                               {"arrest_window", 10},  {"seeds", {1}}};
+  auto r = c.post_json("/v1/sweeps", body);
+  ASSERT_EQ(r.status, 202) << r.body;
+  for (const auto& id : run_ids(r.json())) {
+    auto rec = wait_state(c, id, {"done", "failed", "cancelled"}, 90s);
+    ASSERT_EQ(rec["state"], "done") << rec.dump() << "\n" << d.log();
+    auto res = c.get("/v1/runs/" + id + "/result");
+    ASSERT_EQ(res.status, 200);
+    const nlohmann::json result = res.json();
+    EXPECT_EQ(result["params"]["protocol"], "stress");
+    const auto expected = fresh(rec["params"]).first;
+    EXPECT_EQ(result["summary"], expected["summary"]) << "stress " << rec["params"]["stress"];
+    EXPECT_EQ(without_timings(result), expected);
+  }
+  auto flow = c.get("/v1/stress-flow?phi=0.8&eps=0.05&L=10");
+  ASSERT_EQ(flow.status, 200) << flow.body;
+  EXPECT_EQ(flow.json()["sigma_y"]["below"], 0.02) << flow.body;
+  EXPECT_EQ(flow.json()["sigma_y"]["above"], 0.3) << flow.body;
+  if (slurm()) {
+    EXPECT_EQ(submitted_tasks(d.log()), 2) << d.log();
+    EXPECT_EQ(squeue(dir), "");
   }
   EXPECT_EQ(d.terminate(), 0);
 }
