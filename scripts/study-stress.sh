@@ -57,8 +57,9 @@ if ! alive; then
   nice -n $NICE "$OUT/bin/wgserverd" --db "$DB" --listen 127.0.0.1:0 --port-file "$PORT_FILE" --workers $WORKERS \
     --wgsim "$OUT/bin/wgsim" --log-level warn >> "$LOG" 2>&1 &
   echo $! > "$PID_FILE"
-  # nice acts within a session under the kernel's autogroup scheduling: lower the session's group too
-  [ $NICE = 0 ] || echo $NICE > "/proc/$(cat "$PID_FILE")/autogroup" 2>/dev/null || true
+  # Under the kernel's autogroup scheduling nice acts within the caller's session: the study yields to the
+  # caller's other work, and its session competes with other sessions as any session does (the session's
+  # group is left as it is: lowering it would lower the caller's shell and builds too).
   for _ in $(seq 100); do [ -s "$PORT_FILE" ] && break; sleep 0.1; done
   [ -s "$PORT_FILE" ] || { echo "study-stress: wgserverd did not start; its log ($LOG):" >&2; tail -20 "$LOG" >&2; exit 1; }
 fi
@@ -71,7 +72,9 @@ POINT_ARGS=""; for pt in $POINTS; do POINT_ARGS="$POINT_ARGS --point $pt"; done
 if [ $REPORT_ONLY = 0 ]; then
   while :; do
     # shellcheck disable=SC2086
-    line=$("$PY" "$ROOT/scripts/study/stress_study.py" $POINT_ARGS $DRIVE --shear-opts "$SHEAR_OPTS")
+    # a pass that fails (a daemon too busy to answer in time) is tried again at the next poll
+    line=$("$PY" "$ROOT/scripts/study/stress_study.py" $POINT_ARGS $DRIVE --shear-opts "$SHEAR_OPTS") ||
+      { echo "study-stress: the pass failed; again in $POLL s" >&2; sleep $POLL; continue; }
     pending=$("$PY" -c 'import json,sys; print(json.loads(sys.argv[1])["pending"])' "$line")
     [ "$pending" = 0 ] && break
     echo "study-stress: $(date +%H:%M:%S) runs submitted or in flight: $pending" >&2

@@ -189,7 +189,7 @@ def flow_and_shear(a, c, phi, eps, L, ref, priority):
 
 def main():
     a = arg_parser().parse_args()
-    c = wetgran.Client(a.server)
+    c = wetgran.Client(a.server, timeout=600)  # a daemon at nice 19 on a loaded machine answers slowly
     pending, out = 0, {}
     for pt in a.point:
         phi, eps, L, ref, priority = (float(x) for x in pt.split(":"))

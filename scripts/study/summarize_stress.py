@@ -47,7 +47,7 @@ def main():
     p.add_argument("--doc", required=True)
     p.add_argument("--check", action="store_true")
     a = p.parse_args()
-    c = wetgran.Client(a.server)
+    c = wetgran.Client(a.server, timeout=600)
     points, ok = [], True
     for pt in a.point:
         phi, eps, L, ref, priority = (float(x) for x in pt.split(":"))

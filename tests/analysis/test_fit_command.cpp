@@ -113,7 +113,8 @@ TEST_F(FitCommand, StressFlowCurveWithTheShearFitBesideIt) {
   std::vector<std::string> stress_files;
   for (const auto& [stress, arrested, rate] : {std::tuple{0.05, true, 0.0}, {0.2, false, 0.08}}) {
     const json params = {{"protocol", "stress"}, {"phi", shear.phi}, {"eps", shear.eps}, {"L", shear.L},
-                         {"seed", 1},            {"stress", stress}, {"stress_start", "none"}, {"ramp_time", 0.0}};
+                         {"seed", 1},            {"stress", stress}, {"stress_start", "none"}, {"ramp_time", 0.0},
+                         {"time", 100.0},        {"arrest_window", 20.0}};
     const json summary = {{"arrest", {{"arrested", arrested}, {"time", arrested ? json(12.5) : json(nullptr)}}},
                           {"shear_rate_mean", rate}};
     const std::string path = (dir_ / ("stress" + std::to_string(stress) + ".json")).string();

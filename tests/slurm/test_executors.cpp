@@ -82,6 +82,24 @@ std::vector<std::string> run_ids(const nlohmann::json& sweep) {
   return ids;
 }
 
+// Submits the sweep and waits for each of its runs: {run record, result} of every run that ended done (a run
+// that did not is a failure naming it, with the daemon's log).
+std::vector<std::pair<nlohmann::json, nlohmann::json>> done_runs(const Client& c, const Daemon& d,
+                                                                 const nlohmann::json& body) {
+  std::vector<std::pair<nlohmann::json, nlohmann::json>> out;
+  auto r = c.post_json("/v1/sweeps", body);
+  EXPECT_EQ(r.status, 202) << r.body;
+  if (r.status != 202) return out;
+  for (const auto& id : run_ids(r.json())) {
+    auto rec = wait_state(c, id, {"done", "failed", "cancelled"}, 90s);
+    EXPECT_EQ(rec["state"], "done") << rec.dump() << "\n" << d.log();
+    auto res = c.get("/v1/runs/" + id + "/result");
+    EXPECT_EQ(res.status, 200) << id;
+    if (rec["state"] == "done" && res.status == 200) out.emplace_back(rec, res.json());
+  }
+  return out;
+}
+
 // A result without what differs between runs that simulated the same thing: timings, resumes, provenance.
 nlohmann::json without_timings(nlohmann::json result) {
   for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance", "frame", "checkpoint_note"})
@@ -160,17 +178,13 @@ TEST_P(Executors, CosineSweepCompletesWithCosineResults) {
   auto body = tiny_cosine_run();
   body.erase("seed");
   body["force_amplitude"] = {0.01, 0.02};
-  auto r = c.post_json("/v1/sweeps", body);
-  ASSERT_EQ(r.status, 202) << r.body;
-  for (const auto& id : run_ids(r.json())) {
-    auto rec = wait_state(c, id, {"done", "failed", "cancelled"}, 90s);
-    ASSERT_EQ(rec["state"], "done") << rec.dump() << "\n" << d.log();
-    auto res = c.get("/v1/runs/" + id + "/result");
-    ASSERT_EQ(res.status, 200);
-    EXPECT_EQ(res.json()["status"], "ok");
-    EXPECT_EQ(res.json()["params"]["protocol"], "cosine");
-    EXPECT_EQ(res.json()["params"], rec["params"]);
-    EXPECT_EQ(res.json()["snapshots"].size(), 2u);
+  const auto runs = done_runs(c, d, body);
+  ASSERT_EQ(runs.size(), 2u);
+  for (const auto& [rec, result] : runs) {
+    EXPECT_EQ(result["status"], "ok");
+    EXPECT_EQ(result["params"]["protocol"], "cosine");
+    EXPECT_EQ(result["params"], rec["params"]);
+    EXPECT_EQ(result["snapshots"].size(), 2u);
   }
   if (slurm()) {
     EXPECT_EQ(submitted_tasks(d.log()), 2) << d.log();
@@ -189,14 +203,9 @@ TEST_P(Executors, HeldStressSweepEndsDoneWithTheInProcessSummary) {
   const nlohmann::json body = {{"protocol", "stress"}, {"phi", 0.8},       {"eps", 0.05},     {"L", 10},
                                {"stress", {0.02, 0.3}}, {"time", 60},     {"time_skip", 20}, {"snapshots", 5},
                                {"arrest_window", 10},  {"seeds", {1}}};
-  auto r = c.post_json("/v1/sweeps", body);
-  ASSERT_EQ(r.status, 202) << r.body;
-  for (const auto& id : run_ids(r.json())) {
-    auto rec = wait_state(c, id, {"done", "failed", "cancelled"}, 90s);
-    ASSERT_EQ(rec["state"], "done") << rec.dump() << "\n" << d.log();
-    auto res = c.get("/v1/runs/" + id + "/result");
-    ASSERT_EQ(res.status, 200);
-    const nlohmann::json result = res.json();
+  const auto runs = done_runs(c, d, body);
+  ASSERT_EQ(runs.size(), 2u);
+  for (const auto& [rec, result] : runs) {
     EXPECT_EQ(result["params"]["protocol"], "stress");
     const auto expected = fresh(rec["params"]).first;
     EXPECT_EQ(result["summary"], expected["summary"]) << "stress " << rec["params"]["stress"];
