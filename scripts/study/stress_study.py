@@ -58,6 +58,23 @@ def rounded(x):
     return float("%.4g" % x)
 
 
+def all_runs(c, **filters):
+    """Every run record GET /v1/runs selects with the filters, page by page."""
+    out, cursor = [], None
+    while True:
+        page = c.runs(limit=1000, cursor=cursor, **filters)
+        out += page["runs"]
+        cursor = page.get("next_cursor")
+        if not cursor:
+            return out
+
+
+def trajectory_cpu(runs):
+    """CPU seconds of the finished runs, each trajectory once (an extension's CPU time includes its parent's)."""
+    parents = {r.get("parent") for r in runs if r.get("parent") and r.get("cpu_seconds") is not None}
+    return sum(r.get("cpu_seconds") or 0 for r in runs if r["id"] not in parents and r["state"] != "cancelled")
+
+
 class Threshold:
     """One threshold of one point: its runs are selected by the held runs' time_skip (the hold's start)."""
 
@@ -78,14 +95,7 @@ class Threshold:
         return p
 
     def runs(self):
-        out, cursor = [], None
-        while True:
-            page = self.c.runs(limit=1000, cursor=cursor, protocol="stress", phi=self.phi, eps=self.eps, L=self.L,
-                               time_skip=self.held_from)
-            out += page["runs"]
-            cursor = page.get("next_cursor")
-            if not cursor:
-                return out
+        return all_runs(self.c, protocol="stress", phi=self.phi, eps=self.eps, L=self.L, time_skip=self.held_from)
 
     def document(self):
         try:
@@ -101,8 +111,7 @@ class Threshold:
         if self.start == START_REST:  # the flowing start's runs have a ramp; from rest none
             runs = [r for r in runs if not r["params"].get("ramp_time")]
         in_flight = sum(r["state"] in ("queued", "running") for r in runs)
-        extended = {r.get("parent") for r in runs if r.get("parent")}
-        cpu = sum(r.get("cpu_seconds") or 0 for r in runs if r["id"] not in extended)
+        cpu = trajectory_cpu(runs)
         state = {"cpu_seconds": cpu, "runs": len(runs)}
         if in_flight:
             return in_flight, dict(state, state="waiting")

@@ -14,7 +14,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from stress_study import START_FLOW, START_REST, Threshold, arg_parser, wetgran  # noqa: E402
+from stress_study import START_FLOW, START_REST, Threshold, all_runs, arg_parser, trajectory_cpu, wetgran  # noqa: E402
 
 
 def bracket_text(b):
@@ -25,20 +25,9 @@ def bracket_text(b):
     return "%s(%s, %s]" % (value, side(b["below"]), side(b["above"]))
 
 
-def cpu_of(runs):
-    """CPU seconds of done and failed runs, each trajectory once (an extension's CPU includes its parent's)."""
-    parents = {r.get("parent") for r in runs if r.get("parent") and r.get("cpu_seconds") is not None}
-    return sum(r.get("cpu_seconds") or 0 for r in runs if r["id"] not in parents and r["state"] != "cancelled")
-
-
-def all_runs(c, **filters):
-    out, cursor = [], None
-    while True:
-        page = c.runs(limit=1000, cursor=cursor, **filters)
-        out += page["runs"]
-        cursor = page.get("next_cursor")
-        if not cursor:
-            return out
+def level_of(lv):
+    return {"stress": lv["stress"], "shear_rate": lv["shear_rate"], "shear_rate_err": lv["shear_rate_err"],
+            "flowing": lv["flowing"], "arrested": len(lv["arrested"])}
 
 
 def main():
@@ -58,7 +47,9 @@ def main():
             b = doc[t.key] if doc else {"below": None, "above": None, "value": None, "err": None, "hold": None,
                                         "converged": False, "changed": [], "trajectories": []}
             b = {k: v for k, v in b.items() if k != "trajectories"} | {"trajectories": len(b["trajectories"])}
-            b["cpu_seconds"] = cpu_of(t.runs())
+            # the held levels of the threshold's runs: their mean rate over the hold, transient included
+            b["levels"] = [level_of(lv) for lv in (doc or {}).get("from_rest" if start == START_REST else "after_flow", [])]
+            b["cpu_seconds"] = trajectory_cpu(t.runs())
             entry[t.key] = b
             ok &= b["below"] is not None and b["above"] is not None
         y, s = entry["sigma_y"], entry["sigma_a_stress"]
@@ -77,16 +68,14 @@ def main():
             flow = c.stress_flow(phi, eps, L, time_skip=a.flow_skip) if a.flow else None
         except wetgran.ApiError:
             flow = None
-        entry["stress_flow"] = [{"stress": lv["stress"], "shear_rate": lv["shear_rate"],
-                                 "shear_rate_err": lv["shear_rate_err"], "flowing": lv["flowing"],
-                                 "arrested": len(lv["arrested"])} for lv in (flow or {}).get("from_rest", [])]
+        entry["stress_flow"] = [level_of(lv) for lv in (flow or {}).get("from_rest", [])]
         try:
             bands = c.bands(eps, L, phi=phi)["points"]
             entry["band_probability"] = {str(r["shear_rate"]): r["probability"] for r in bands[0]["by_shear_rate"]} \
                 if bands else {}
         except wetgran.ApiError:
             entry["band_probability"] = {}
-        entry["cpu_seconds"] = cpu_of(all_runs(c, phi=phi, eps=eps, L=L))
+        entry["cpu_seconds"] = trajectory_cpu(all_runs(c, phi=phi, eps=eps, L=L))
         points.append(entry)
 
     os.makedirs(a.doc, exist_ok=True)
@@ -102,18 +91,21 @@ def main():
         sa = "%.4f ± %.4f" % (e["sigma_a"], e["sigma_a_err"]) if e["sigma_a"] is not None else "-"
         lines.append("| %g | %s | %s | %s | %s | %s | %.0f |" % (e["phi"], bracket_text(y), bracket_text(s), sa,
                                                                num(e["ratio"], "%.3g"), conv, e["cpu_seconds"]))
-    lines += ["", "Flow curve under stress control (held from rest, measured after the transient) beside the "
-              "rate-controlled fit a + b γ̇² at the same γ̇:", "",
-              "| φ | σ held | γ̇ (stress control) | flowing / arrested | a + b γ̇² at that γ̇ |",
-              "| --- | --- | --- | --- | --- |"]
+    lines += ["", "Flow curve under stress control beside the rate-controlled fit a + b γ̇² at the same γ̇ (the "
+              "1000 τ runs measured from 300 τ; the thresholds' runs over their hold, at its longest):", "",
+              "| φ | runs | σ held | γ̇ (stress control) | flowing / arrested | a + b γ̇² at that γ̇ |",
+              "| --- | --- | --- | --- | --- | --- |"]
     for e in points:
-        for lv in e["stress_flow"]:
+        rows = [("1000 τ from rest", lv) for lv in e["stress_flow"]]
+        rows += [("threshold, from rest", lv) for lv in e["sigma_y"]["levels"]]
+        rows += [("threshold, after flow", lv) for lv in e["sigma_a_stress"]["levels"]]
+        for kind, lv in rows:
             g = lv["shear_rate"]
             pred = e["fit_a"] + e["fit_b"] * g * g if g is not None and e["fit_a"] is not None else None
             rate = "-" if g is None else ("%.4g ± %.2g" % (g, lv["shear_rate_err"]) if lv["shear_rate_err"]
                                           else "%.4g" % g)
-            lines.append("| %g | %.4g | %s | %d / %d | %s |" % (e["phi"], lv["stress"], rate, lv["flowing"],
-                                                              lv["arrested"], num(pred)))
+            lines.append("| %g | %s | %.4g | %s | %d / %d | %s |" % (e["phi"], kind, lv["stress"], rate, lv["flowing"],
+                                                                   lv["arrested"], num(pred)))
     lines += ["", "Rate control: σ_xy(γ̇) (Fit document points) and the shear-band probability per rate:", "",
               "| φ | γ̇ | σ_xy | band probability |", "| --- | --- | --- | --- |"]
     for e in points:
