@@ -11,12 +11,13 @@
 #     from 300 tau;
 #   - the rate-controlled flow curve: study-flow-curves.sh's rates and protocol (strain 10 from 4, 150
 #     snapshots), SHEAR_SEEDS seeds (default 4).
-# The daemon (--workers 1, nice 19; the smoke form's: 2 workers at the caller's priority, a test) and the binaries it runs are copied into $OUT/bin at the first start, so a
-# rebuild does not change a study under way. Resumable: rerun the script and the daemon restarts on its store;
+# The daemon (--workers 1, nice 19; the smoke form's: 2 workers at the caller's priority, a test) and the
+# binaries it runs are copied into $OUT/bin at the first start, so a rebuild does not change a study under way. Resumable: rerun the script and the daemon restarts on its store;
 # each pass reads what the store has and submits only what is missing (identical runs are served, not rerun).
-# CPU: a budget of 600 CPU-s per threshold; about 0.5 CPU-hours per point with the shear sweep.
+# CPU: a budget of 600 CPU-s per threshold; expected about 0.15 CPU-hours per point with the shear sweep (a
+# held run at L 20 costs 0.0076 CPU-s per tau).
 #   scripts/study-stress.sh [--smoke] [--report-only]
-#   --smoke: one point at L 10 with short holds (~30 s); fails unless both thresholds are bracketed
+#   --smoke: one point at L 10 with short holds (about 5 CPU-s); fails unless both thresholds are bracketed
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 SMOKE=0; REPORT_ONLY=0
