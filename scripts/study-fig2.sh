@@ -16,7 +16,7 @@
 # points, forces held from rest (k x the study's F_c, k = 0.8 ... 2) test hysteresis: start-up against
 # sustaining (submitted as soon as the point's study has ended).
 # The daemon and the binaries it runs are copied into $OUT/bin at the first start, so a rebuild of the tree
-# does not change a study under way; the daemon runs at nice 19 (its session's autogroup too).
+# does not change a study under way; the daemon runs at nice 19 in a session of its own, whose autogroup is lowered too.
 # Resumable: rerun the script and the daemon restarts on its store, every study continues from its stored
 # runs, nothing is submitted twice (a study per point is created once, its id kept in $OUT/studies/; runs
 # already stored are served, not rerun).
@@ -73,11 +73,12 @@ start_daemon() {
   alive && return 0
   STARTED=1
   rm -f "$PORT_FILE"
-  nice -n 19 "$OUT/bin/wgserverd" --db "$DB" --listen 127.0.0.1:0 --port-file "$PORT_FILE" --workers 2 \
+  setsid nice -n 19 "$OUT/bin/wgserverd" --db "$DB" --listen 127.0.0.1:0 --port-file "$PORT_FILE" --workers 2 \
     --wgsim "$OUT/bin/wgsim" --web-root "$ROOT/web" --log-level warn >> "$LOG" 2>&1 &
   echo $! > "$PID_FILE"
-  # With the kernel's autogroup scheduling, nice acts only within a session: lower the session's group too,
-  # so that the study takes only what other sessions leave.
+  # With the kernel's autogroup scheduling, nice acts only within a session: the daemon has a session of its
+  # own (setsid), whose group is lowered too, so that the study takes only what other sessions leave -- and
+  # the caller's session (a shell, CTest) keeps its priority.
   echo 19 > "/proc/$(cat "$PID_FILE")/autogroup" 2>/dev/null || true
   for _ in $(seq 100); do [ -s "$PORT_FILE" ] && return 0; sleep 0.1; done
   echo "study-fig2: wgserverd did not start; its log ($LOG):" >&2; tail -20 "$LOG" >&2; exit 1
