@@ -77,21 +77,21 @@ std::vector<std::string> make_template(const std::string& path) {
       const RunResult result = run_simulation(spec);
       if (result.status != wetgran::RunStatus::Ok) throw std::runtime_error("template run failed: " + result.error);
       const std::string id = spec_hash(spec);
-      store.import_done(spec, 0, make_completion(without_measured_times(to_json(result)), id, 0.1, 0.1), kCreatedAt);
+      store.runs().import_done(spec, 0, make_completion(without_measured_times(to_json(result)), id, 0.1, 0.1), kCreatedAt);
       done.push_back(id);
     }
   // failed (claimed, then failed), cancelled and queued runs at the same point
-  store.submit(tiny_spec(0.4, 1), 5);
-  if (auto r = store.claim_next()) store.fail(r->id, "step 12 (t = 0.1): overlap beyond 0.25 R_s", 0.1, 0.1);
-  const auto cancelled = store.submit(tiny_spec(0.4, 2), 0);
-  store.cancel(cancelled.run.id);
-  store.submit(tiny_spec(0.8, 1), 0);
+  store.runs().submit(tiny_spec(0.4, 1), 5);
+  if (auto r = store.runs().claim_next()) store.runs().fail(r->id, "step 12 (t = 0.1): overlap beyond 0.25 R_s", 0.1, 0.1);
+  const auto cancelled = store.runs().submit(tiny_spec(0.4, 2), 0);
+  store.runs().cancel(cancelled.run.id);
+  store.runs().submit(tiny_spec(0.8, 1), 0);
   SweepRequest sweep;
   sweep.request = {{"phi", 0.7}, {"eps", 0.05}, {"L", 8}, {"shear_rate", {0.05, 0.1}}, {"seeds", 1}};
   sweep.specs = {tiny_spec(0.05, 1), tiny_spec(0.1, 1)};
   sweep.idempotency_key = "fuzz-sweep";
   sweep.request_hash = "0000000000000000";
-  store.create_sweep(sweep);
+  store.sweeps().create_sweep(sweep);
   return done;
 }
 

@@ -207,7 +207,7 @@ int main(int argc, char** argv) {
               spec.seed = static_cast<std::uint64_t>(seed);
               const std::string id = wetgran::spec_hash(spec);
               Completion c = make_completion(synthetic_result(spec, rng, snapshots), id, 100.0, 100.0);
-              if (store.import_done(spec, 0, c, 1.7e9 + made)) {
+              if (store.runs().import_done(spec, 0, c, 1.7e9 + made)) {
                 ids.push_back(id);
                 ++made;
               }

@@ -47,7 +47,7 @@ void fill_store(const std::string& db, int seeds) {
                                                              wetgran::spec_hash(spec), 1.0, 1.0);
     for (int seed = 1; seed <= seeds; ++seed) {
       spec.seed = static_cast<std::uint64_t>(seed);
-      ASSERT_TRUE(store.import_done(spec, 0, completion, 1.7e9 + made++));
+      ASSERT_TRUE(store.runs().import_done(spec, 0, completion, 1.7e9 + made++));
     }
   }
 }

@@ -256,11 +256,11 @@ TEST(CosineStore, CosineDigestColumnRoundTrip) {
     return j;
   }());
   const auto shear = wetgran::run_spec_from_json(shear_run_at_the_cosine_point());
-  const std::string a = s.submit(cosine, 0).run.id, b = s.submit(other_point, 0).run.id;
-  const std::string sh = s.submit(shear, 0).run.id;
-  EXPECT_EQ(s.get_run(a)->protocol, wetgran::Protocol::Cosine);
-  EXPECT_EQ(s.get_run(sh)->protocol, wetgran::Protocol::Shear);
-  EXPECT_TRUE(s.cosine_digests({}, {}, {}).empty());  // none done yet
+  const std::string a = s.runs().submit(cosine, 0).run.id, b = s.runs().submit(other_point, 0).run.id;
+  const std::string sh = s.runs().submit(shear, 0).run.id;
+  EXPECT_EQ(s.runs().get_run(a)->protocol, wetgran::Protocol::Cosine);
+  EXPECT_EQ(s.runs().get_run(sh)->protocol, wetgran::Protocol::Shear);
+  EXPECT_TRUE(s.digest_rows().cosine_digests({}, {}, {}).empty());  // none done yet
 
   const nlohmann::json digest = {{"id", a}, {"arrested", true}, {"arrest_force", 0.0125}, {"force_start", nullptr},
                                  {"nested", {{"list", {1, 2.5, "x"}}}}};
@@ -271,11 +271,11 @@ TEST(CosineStore, CosineDigestColumnRoundTrip) {
   other.cosine_digest = R"({"id":"b"})";
   Completion without;
   without.result = with.result;
-  while (auto claimed = s.claim_next()) {
+  while (auto claimed = s.runs().claim_next()) {
     if (claimed->id == b) continue;  // b stays running for now
-    ASSERT_TRUE(s.complete(claimed->id, claimed->id == a ? with : without));
+    ASSERT_TRUE(s.runs().complete(claimed->id, claimed->id == a ? with : without));
   }
-  auto rows = s.cosine_digests({}, {}, {});
+  auto rows = s.digest_rows().cosine_digests({}, {}, {});
   ASSERT_EQ(rows.size(), 1u);  // b is not done; shear runs never have one
   EXPECT_EQ(rows[0].id, a);
   EXPECT_EQ(rows[0].phi, 0.7);
@@ -283,18 +283,18 @@ TEST(CosineStore, CosineDigestColumnRoundTrip) {
   EXPECT_EQ(rows[0].L, 6.0);
   EXPECT_EQ(nlohmann::json::parse(rows[0].json), digest);
 
-  ASSERT_TRUE(s.complete(b, other));
-  rows = s.cosine_digests({}, {}, {});
+  ASSERT_TRUE(s.runs().complete(b, other));
+  rows = s.digest_rows().cosine_digests({}, {}, {});
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1].id, b);  // ordered by eps
-  EXPECT_EQ(s.cosine_digests({}, 0.1, {}).size(), 1u);
-  EXPECT_EQ(s.cosine_digests(0.7, 0.05, 6.0).at(0).id, a);
-  EXPECT_TRUE(s.cosine_digests({}, {}, 8.0).empty());
-  EXPECT_TRUE(s.cosine_digests(0.6, {}, {}).empty());
+  EXPECT_EQ(s.digest_rows().cosine_digests({}, 0.1, {}).size(), 1u);
+  EXPECT_EQ(s.digest_rows().cosine_digests(0.7, 0.05, 6.0).at(0).id, a);
+  EXPECT_TRUE(s.digest_rows().cosine_digests({}, {}, 8.0).empty());
+  EXPECT_TRUE(s.digest_rows().cosine_digests(0.6, {}, {}).empty());
   // The runs of each protocol by the list filter.
   RunFilter f;
   f.protocol = wetgran::Protocol::Cosine;
-  EXPECT_EQ(s.list_runs(f, 0, 10).size(), 2u);
+  EXPECT_EQ(s.runs().list_runs(f, 0, 10).size(), 2u);
   f.protocol = wetgran::Protocol::Shear;
-  EXPECT_EQ(s.list_runs(f, 0, 10).size(), 1u);
+  EXPECT_EQ(s.runs().list_runs(f, 0, 10).size(), 1u);
 }

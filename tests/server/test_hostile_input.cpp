@@ -202,7 +202,7 @@ TEST(HostileInput, JsonErrorsGiveTheByteOffsetAndTheFieldInOurWords) {
     EXPECT_NE(p["detail"].get<std::string>().find(tc.detail_part), std::string::npos) << r.body;
     EXPECT_FALSE(has_library_text(r.body)) << r.body;
   }
-  EXPECT_EQ(f.store.state_counts().at("queued"), 0);
+  EXPECT_EQ(f.store.runs().state_counts().at("queued"), 0);
 }
 
 TEST(HostileInput, HostHeaderRequiredOnceOnHttp11) {

@@ -166,21 +166,21 @@ TEST(ResultStreaming, StorePiecesAreReadOnlyFromTheBlobTheReferenceNames) {
   Completion c;
   const std::string body = json_like(1 << 20);
   c.result = Blob{"identity", body};
-  ASSERT_TRUE(s.import_done(spec, 0, c, 0));
-  const auto id = s.list_runs({}, 0, 10).at(0).id;
-  auto ref = s.blob_ref(id, false);
+  ASSERT_TRUE(s.runs().import_done(spec, 0, c, 0));
+  const auto id = s.runs().list_runs({}, 0, 10).at(0).id;
+  auto ref = s.blobs().blob_ref(id, false);
   ASSERT_TRUE(ref);
   EXPECT_EQ(ref->size, static_cast<std::int64_t>(body.size()));
-  EXPECT_FALSE(s.blob_ref(id, true));  // no frame kept
+  EXPECT_FALSE(s.blobs().blob_ref(id, true));  // no frame kept
   std::string read;
-  for (std::int64_t at = 0; at < ref->size; at += 100000) read += s.read_piece(*ref, at, 100000);
+  for (std::int64_t at = 0; at < ref->size; at += 100000) read += s.blobs().read_piece(*ref, at, 100000);
   EXPECT_TRUE(read == body);
-  EXPECT_EQ(s.read_piece(*ref, ref->size, 10), "");
+  EXPECT_EQ(s.blobs().read_piece(*ref, ref->size, 10), "");
   // A reference that no longer describes the stored blob (another size, another run) reads nothing.
   auto other = *ref;
   other.size += 1;
-  EXPECT_THROW(s.read_piece(other, 0, 10), std::runtime_error);
+  EXPECT_THROW(s.blobs().read_piece(other, 0, 10), std::runtime_error);
   other = *ref;
   other.run_id = "0000000000000000";
-  EXPECT_THROW(s.read_piece(other, 0, 10), std::runtime_error);
+  EXPECT_THROW(s.blobs().read_piece(other, 0, 10), std::runtime_error);
 }

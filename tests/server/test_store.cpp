@@ -60,34 +60,34 @@ StoreError::Kind thrown_kind(F&& f) {
 TEST(Store, QueueOrderIsPriorityThenFifo) {
   TempDir dir;
   Store s(dir.file("s.db"));
-  s.submit(spec(1), 0);
-  s.submit(spec(2), 5);
-  s.submit(spec(3), 0);
-  s.submit(spec(4), 5);
+  s.runs().submit(spec(1), 0);
+  s.runs().submit(spec(2), 5);
+  s.runs().submit(spec(3), 0);
+  s.runs().submit(spec(4), 5);
   std::vector<std::uint64_t> order;
-  while (auto r = s.claim_next()) order.push_back(r->params["seed"].get<std::uint64_t>());
+  while (auto r = s.runs().claim_next()) order.push_back(r->params["seed"].get<std::uint64_t>());
   EXPECT_EQ(order, (std::vector<std::uint64_t>{2, 4, 1, 3}));
 }
 
 TEST(Store, ResultIsWrittenWithTheStateChangeOnly) {
   TempDir dir;
   Store s(dir.file("s.db"));
-  auto a = s.submit(spec(1), 0).run;
+  auto a = s.runs().submit(spec(1), 0).run;
   Completion c;
   c.result = Blob{"identity", "{\"status\":\"ok\"}"};
-  EXPECT_FALSE(s.complete(a.id, c));  // not running: refused, nothing written
-  EXPECT_FALSE(s.result(a.id));
-  ASSERT_TRUE(s.claim_next());
-  EXPECT_TRUE(s.cancel(a.id).status == Transition::Ok);
-  EXPECT_FALSE(s.complete(a.id, c));  // cancelled meanwhile: the late result is discarded
-  EXPECT_FALSE(s.result(a.id));
-  EXPECT_EQ(s.submit(spec(1), 0).kind, SubmitKind::Requeued);
-  ASSERT_TRUE(s.claim_next());
-  EXPECT_TRUE(s.complete(a.id, c));
-  ASSERT_TRUE(s.result(a.id));
-  EXPECT_EQ(blob_text(*s.result(a.id)), "{\"status\":\"ok\"}");
-  EXPECT_EQ(s.get_run(a.id)->state, RunState::Done);
-  EXPECT_EQ(s.submit(spec(1), 0).kind, SubmitKind::Existing);
+  EXPECT_FALSE(s.runs().complete(a.id, c));  // not running: refused, nothing written
+  EXPECT_FALSE(s.blobs().result(a.id));
+  ASSERT_TRUE(s.runs().claim_next());
+  EXPECT_TRUE(s.runs().cancel(a.id).status == Transition::Ok);
+  EXPECT_FALSE(s.runs().complete(a.id, c));  // cancelled meanwhile: the late result is discarded
+  EXPECT_FALSE(s.blobs().result(a.id));
+  EXPECT_EQ(s.runs().submit(spec(1), 0).kind, SubmitKind::Requeued);
+  ASSERT_TRUE(s.runs().claim_next());
+  EXPECT_TRUE(s.runs().complete(a.id, c));
+  ASSERT_TRUE(s.blobs().result(a.id));
+  EXPECT_EQ(blob_text(*s.blobs().result(a.id)), "{\"status\":\"ok\"}");
+  EXPECT_EQ(s.runs().get_run(a.id)->state, RunState::Done);
+  EXPECT_EQ(s.runs().submit(spec(1), 0).kind, SubmitKind::Existing);
 }
 
 TEST(Store, RecoverInterruptedRequeuesThenFailsAfterMaxAttempts) {
@@ -98,20 +98,20 @@ TEST(Store, RecoverInterruptedRequeuesThenFailsAfterMaxAttempts) {
   std::string id;
   {
     Store s(path, o);
-    id = s.submit(spec(1), 0).run.id;
-    s.claim_next();
+    id = s.runs().submit(spec(1), 0).run.id;
+    s.runs().claim_next();
   }
   {
     Store s(path, o);
-    EXPECT_EQ(s.recover_interrupted(), std::make_pair(1, 0));
-    EXPECT_EQ(s.get_run(id)->state, RunState::Queued);
-    s.claim_next();  // attempt 2, interrupted again
+    EXPECT_EQ(s.runs().recover_interrupted(), std::make_pair(1, 0));
+    EXPECT_EQ(s.runs().get_run(id)->state, RunState::Queued);
+    s.runs().claim_next();  // attempt 2, interrupted again
   }
   Store s(path, o);
-  EXPECT_EQ(s.recover_interrupted(), std::make_pair(0, 1));
-  EXPECT_EQ(s.get_run(id)->state, RunState::Failed);
-  EXPECT_NE(s.get_run(id)->error.find("interrupted"), std::string::npos);
-  EXPECT_EQ(s.retry(id).status, Transition::Ok);
+  EXPECT_EQ(s.runs().recover_interrupted(), std::make_pair(0, 1));
+  EXPECT_EQ(s.runs().get_run(id)->state, RunState::Failed);
+  EXPECT_NE(s.runs().get_run(id)->error.find("interrupted"), std::string::npos);
+  EXPECT_EQ(s.runs().retry(id).status, Transition::Ok);
 }
 
 TEST(Store, SecondOpenOfTheSameFileIsRefused) {
@@ -163,26 +163,26 @@ TEST(StoreRefusal, DaemonExitsWithClearMessageOnForeignStores) {
 TEST(Store, AttemptsStartAgainWhenACancelledRunIsResubmittedOrAFailedOneRetried) {
   TempDir dir;
   Store s(dir.file("s.db"));
-  const std::string id = s.submit(spec(1), 0).run.id;
+  const std::string id = s.runs().submit(spec(1), 0).run.id;
   for (int cycle = 0; cycle < 6; ++cycle) {
-    auto claimed = s.claim_next();
+    auto claimed = s.runs().claim_next();
     ASSERT_TRUE(claimed);
     EXPECT_EQ(claimed->attempts, 1) << "cycle " << cycle;
-    ASSERT_EQ(s.cancel(id).status, Transition::Ok);
-    auto again = s.submit(spec(1), 0);
+    ASSERT_EQ(s.runs().cancel(id).status, Transition::Ok);
+    auto again = s.runs().submit(spec(1), 0);
     EXPECT_EQ(again.kind, SubmitKind::Requeued);
     EXPECT_EQ(again.run.attempts, 0) << "cycle " << cycle;
   }
-  ASSERT_TRUE(s.claim_next());
-  ASSERT_TRUE(s.fail(id, "engine failed", 1, 1));
-  EXPECT_EQ(s.retry(id).run->attempts, 0);
-  ASSERT_TRUE(s.claim_next());
-  EXPECT_TRUE(s.unclaim(id));  // a claim that never started does not count
-  EXPECT_EQ(s.get_run(id)->state, RunState::Queued);
-  EXPECT_EQ(s.get_run(id)->attempts, 0);
-  EXPECT_EQ(s.claim_next()->attempts, 1);
-  EXPECT_TRUE(s.requeue(id));  // interrupted by a shutdown: it ran, the attempt counts
-  EXPECT_EQ(s.get_run(id)->attempts, 1);
+  ASSERT_TRUE(s.runs().claim_next());
+  ASSERT_TRUE(s.runs().fail(id, "engine failed", 1, 1));
+  EXPECT_EQ(s.runs().retry(id).run->attempts, 0);
+  ASSERT_TRUE(s.runs().claim_next());
+  EXPECT_TRUE(s.runs().unclaim(id));  // a claim that never started does not count
+  EXPECT_EQ(s.runs().get_run(id)->state, RunState::Queued);
+  EXPECT_EQ(s.runs().get_run(id)->attempts, 0);
+  EXPECT_EQ(s.runs().claim_next()->attempts, 1);
+  EXPECT_TRUE(s.runs().requeue(id));  // interrupted by a shutdown: it ran, the attempt counts
+  EXPECT_EQ(s.runs().get_run(id)->attempts, 1);
 }
 
 // The disk under the store fills up: on a tmpfs filled to the last byte, or (without permission to mount)
@@ -196,14 +196,14 @@ TEST(StoreFaults, FullDiskFailsWritesWithATypedErrorAndChangesNothing) {
   std::cout << "[ disk     ] " << (tmpfs ? "a full tmpfs" : "PRAGMA max_page_count (" + disk.why_not() + ")") << "\n";
   const std::string path = tmpfs ? disk.file("s.db") : dir.file("s.db");
   std::optional<Store> s(std::in_place, path);
-  const std::string done_id = s->submit(spec(1), 0).run.id;
-  ASSERT_TRUE(s->claim_next());
-  ASSERT_TRUE(s->complete(done_id, big_completion(1)));
-  const std::string running_id = s->submit(spec(2), 0).run.id;
-  const std::string queued_id = s->submit(spec(3), 0).run.id;
-  ASSERT_EQ(s->claim_next()->id, running_id);
-  const std::string result_before = s->result(done_id)->data;
-  const auto runs_before = s->list_runs({}, 0, 100);
+  const std::string done_id = s->runs().submit(spec(1), 0).run.id;
+  ASSERT_TRUE(s->runs().claim_next());
+  ASSERT_TRUE(s->runs().complete(done_id, big_completion(1)));
+  const std::string running_id = s->runs().submit(spec(2), 0).run.id;
+  const std::string queued_id = s->runs().submit(spec(3), 0).run.id;
+  ASSERT_EQ(s->runs().claim_next()->id, running_id);
+  const std::string result_before = s->blobs().result(done_id)->data;
+  const auto runs_before = s->runs().list_runs({}, 0, 100);
   if (tmpfs) {
     ASSERT_GT(disk.fill(), 0u);
   } else {
@@ -213,15 +213,15 @@ TEST(StoreFaults, FullDiskFailsWritesWithATypedErrorAndChangesNothing) {
     s.emplace(path, o);
   }
 
-  EXPECT_EQ(thrown_kind([&] { s->complete(running_id, big_completion(2)); }), StoreError::Kind::Full);
+  EXPECT_EQ(thrown_kind([&] { s->runs().complete(running_id, big_completion(2)); }), StoreError::Kind::Full);
   SweepRequest sweep;
   for (int seed = 10; seed < 400; ++seed) sweep.specs.push_back(spec(seed));
   sweep.request = {{"seeds", 390}};
   sweep.request_hash = std::string(16, '0');
-  EXPECT_EQ(thrown_kind([&] { s->create_sweep(sweep); }), StoreError::Kind::Full);
+  EXPECT_EQ(thrown_kind([&] { s->sweeps().create_sweep(sweep); }), StoreError::Kind::Full);
   if (tmpfs) {  // on a full disk even the smallest write fails (a capped file still has room in its pages)
-    EXPECT_EQ(thrown_kind([&] { s->submit(spec(4), 0); }), StoreError::Kind::Full);
-    EXPECT_EQ(thrown_kind([&] { s->cancel(queued_id); }), StoreError::Kind::Full);
+    EXPECT_EQ(thrown_kind([&] { s->runs().submit(spec(4), 0); }), StoreError::Kind::Full);
+    EXPECT_EQ(thrown_kind([&] { s->runs().cancel(queued_id); }), StoreError::Kind::Full);
     EXPECT_EQ(thrown_kind([&] { s->check_writable(); }), StoreError::Kind::Full);
   }
   const FaultEpisode w = s->write_state();
@@ -230,10 +230,10 @@ TEST(StoreFaults, FullDiskFailsWritesWithATypedErrorAndChangesNothing) {
   EXPECT_GE(w.failures, 2u);
 
   // Reads work; nothing changed.
-  EXPECT_EQ(s->get_run(running_id)->state, RunState::Running);
-  EXPECT_FALSE(s->result(running_id));
-  EXPECT_EQ(s->result(done_id)->data, result_before);
-  const auto runs_after = s->list_runs({}, 0, 100);
+  EXPECT_EQ(s->runs().get_run(running_id)->state, RunState::Running);
+  EXPECT_FALSE(s->blobs().result(running_id));
+  EXPECT_EQ(s->blobs().result(done_id)->data, result_before);
+  const auto runs_after = s->runs().list_runs({}, 0, 100);
   ASSERT_EQ(runs_after.size(), runs_before.size());
   for (std::size_t i = 0; i < runs_before.size(); ++i) {
     EXPECT_EQ(runs_after[i].id, runs_before[i].id);
@@ -241,7 +241,7 @@ TEST(StoreFaults, FullDiskFailsWritesWithATypedErrorAndChangesNothing) {
     EXPECT_EQ(runs_after[i].attempts, runs_before[i].attempts) << runs_before[i].id;
     EXPECT_EQ(runs_after[i].finished_at, runs_before[i].finished_at) << runs_before[i].id;
   }
-  EXPECT_EQ(s->list_sweeps(0, 10).size(), 0u);
+  EXPECT_EQ(s->sweeps().list_sweeps(0, 10).size(), 0u);
 
   if (tmpfs) {
     disk.free_space();
@@ -249,11 +249,11 @@ TEST(StoreFaults, FullDiskFailsWritesWithATypedErrorAndChangesNothing) {
     s.reset();
     s.emplace(path);
   }
-  EXPECT_TRUE(s->complete(running_id, big_completion(2)));
+  EXPECT_TRUE(s->runs().complete(running_id, big_completion(2)));
   EXPECT_FALSE(s->write_state().failing);
-  EXPECT_EQ(s->get_run(running_id)->state, RunState::Done);
-  EXPECT_EQ(s->create_sweep(sweep).status, SweepStatus::Created);
-  EXPECT_EQ(s->result(done_id)->data, result_before);
+  EXPECT_EQ(s->runs().get_run(running_id)->state, RunState::Done);
+  EXPECT_EQ(s->sweeps().create_sweep(sweep).status, SweepStatus::Created);
+  EXPECT_EQ(s->blobs().result(done_id)->data, result_before);
 }
 
 // A store written by the wgserverd of schema version 1 (tests/server/data/store-schema-v1.sql) opened by this
@@ -277,7 +277,7 @@ TEST(StoreMigration, SchemaVersionOneStoreKeepsItsRunsAsShearRuns) {
   {
     Store s(path);
     EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
-    const auto rows = s.list_runs({}, 0, 100);
+    const auto rows = s.runs().list_runs({}, 0, 100);
     ASSERT_EQ(rows.size(), runs_before.size());
     for (const auto& r : rows) {
       ASSERT_TRUE(runs_before.count(r.id)) << r.id;
@@ -288,20 +288,20 @@ TEST(StoreMigration, SchemaVersionOneStoreKeepsItsRunsAsShearRuns) {
     RunFilter shear, cosine;
     shear.protocol = wetgran::Protocol::Shear;
     cosine.protocol = wetgran::Protocol::Cosine;
-    EXPECT_EQ(s.list_runs(shear, 0, 100).size(), runs_before.size());
-    EXPECT_TRUE(s.list_runs(cosine, 0, 100).empty());
-    ASSERT_TRUE(s.result("f8bcc0d9ac58b427"));
-    EXPECT_EQ(nlohmann::json::parse(blob_text(*s.result("f8bcc0d9ac58b427")))["status"], "ok");
-    EXPECT_EQ(s.digests(digest_variant(true, false), 0.05, 6.0, std::nullopt).size(), 3u);
-    const auto sweep = s.get_sweep("s1");
+    EXPECT_EQ(s.runs().list_runs(shear, 0, 100).size(), runs_before.size());
+    EXPECT_TRUE(s.runs().list_runs(cosine, 0, 100).empty());
+    ASSERT_TRUE(s.blobs().result("f8bcc0d9ac58b427"));
+    EXPECT_EQ(nlohmann::json::parse(blob_text(*s.blobs().result("f8bcc0d9ac58b427")))["status"], "ok");
+    EXPECT_EQ(s.digest_rows().digests(digest_variant(true, false), 0.05, 6.0, std::nullopt).size(), 3u);
+    const auto sweep = s.sweeps().get_sweep("s1");
     ASSERT_TRUE(sweep);
     EXPECT_EQ(sweep->total, 2);
     EXPECT_EQ(sweep->counts.at("done"), 2);
-    EXPECT_EQ(s.get_run("d2b7d864245394f0")->sweeps, std::vector<std::string>{"s1"});
-    EXPECT_TRUE(s.cosine_digests({}, {}, {}).empty());
+    EXPECT_EQ(s.runs().get_run("d2b7d864245394f0")->sweeps, std::vector<std::string>{"s1"});
+    EXPECT_TRUE(s.digest_rows().cosine_digests({}, {}, {}).empty());
     // New runs of either protocol join the old ones.
-    EXPECT_EQ(s.submit(wetgran::run_spec_from_json(tiny_cosine_run()), 0).run.protocol, wetgran::Protocol::Cosine);
-    EXPECT_EQ(s.list_runs(cosine, 0, 100).size(), 1u);
+    EXPECT_EQ(s.runs().submit(wetgran::run_spec_from_json(tiny_cosine_run()), 0).run.protocol, wetgran::Protocol::Cosine);
+    EXPECT_EQ(s.runs().list_runs(cosine, 0, 100).size(), 1u);
   }
   EXPECT_EQ(sql_scalar(path, "SELECT value FROM meta WHERE key = 'schema_version'"), Store::kSchemaVersion);
 
@@ -379,33 +379,33 @@ TEST(StoreMigration, StoreOfTheCurrentSchemaOpensUnchangedAndWorks) {
 
   Store s(old_path);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
-  const auto counts = s.state_counts();
+  const auto counts = s.runs().state_counts();
   EXPECT_EQ(counts.at("done"), 3);
   EXPECT_EQ(counts.at("queued"), 1);
   EXPECT_EQ(counts.at("cancelled"), 1);
   EXPECT_EQ(counts.at("running"), 0);
-  const auto study = s.get_study("st1");
+  const auto study = s.studies().get_study("st1");
   ASSERT_TRUE(study);
   EXPECT_EQ(study->state, StudyState::Met);
-  EXPECT_EQ(s.study_runs("st1").size(), 2u);
-  EXPECT_FALSE(s.update_study("st1", StudyState::Cancelled, "too late", {}));  // it has ended
-  EXPECT_TRUE(s.running_studies().empty());
+  EXPECT_EQ(s.studies().study_runs("st1").size(), 2u);
+  EXPECT_FALSE(s.studies().update_study("st1", StudyState::Cancelled, "too late", {}));  // it has ended
+  EXPECT_TRUE(s.studies().running_studies().empty());
   // The queue works on the old rows: the queued run is claimed, completed; the cancelled one retried.
-  const auto claimed = s.claim_next();
+  const auto claimed = s.runs().claim_next();
   ASSERT_TRUE(claimed);
   EXPECT_EQ(claimed->id, "d80bdfcb672345d5");
   Completion c;
   c.result = Blob{"identity", "{\"status\":\"ok\"}"};
-  EXPECT_TRUE(s.complete(claimed->id, c));
-  EXPECT_EQ(s.get_run(claimed->id)->state, RunState::Done);
-  EXPECT_EQ(s.retry("58a61a3ebabeeff8").status, Transition::Ok);
-  EXPECT_EQ(s.get_run("58a61a3ebabeeff8")->state, RunState::Queued);
+  EXPECT_TRUE(s.runs().complete(claimed->id, c));
+  EXPECT_EQ(s.runs().get_run(claimed->id)->state, RunState::Done);
+  EXPECT_EQ(s.runs().retry("58a61a3ebabeeff8").status, Transition::Ok);
+  EXPECT_EQ(s.runs().get_run("58a61a3ebabeeff8")->state, RunState::Queued);
   RunFilter done;
   done.state = RunState::Done;
-  EXPECT_EQ(s.list_runs(done, 0, 100).size(), 4u);
-  const auto created = s.create_study(nlohmann::json::object(), nlohmann::json::object(), {spec(7)}, 0);
+  EXPECT_EQ(s.runs().list_runs(done, 0, 100).size(), 4u);
+  const auto created = s.studies().create_study(nlohmann::json::object(), nlohmann::json::object(), {spec(7)}, 0);
   EXPECT_EQ(created.first.state, StudyState::Running);
-  EXPECT_EQ(s.running_studies(), std::vector<std::string>{created.first.id});
+  EXPECT_EQ(s.studies().running_studies(), std::vector<std::string>{created.first.id});
   EXPECT_EQ(schema_objects(old_path), stored);  // opening and using it changed no schema object
 }
 
@@ -415,28 +415,28 @@ TEST(Store, StoredRowWithAnUnknownNameIsAnErrorNamingTheRowAndTheName) {
   std::string id;
   {
     Store s(path);
-    s.submit(spec(1), 0);
-    id = s.submit(spec(2), 0).run.id;
-    s.create_study(nlohmann::json::object(), nlohmann::json::object(), {}, 0);
+    s.runs().submit(spec(1), 0);
+    id = s.runs().submit(spec(2), 0).run.id;
+    s.studies().create_study(nlohmann::json::object(), nlohmann::json::object(), {}, 0);
   }
   // Written past the CHECK constraints, as a damaged or foreign writer could.
   exec_sql(path,
            "PRAGMA ignore_check_constraints = ON; UPDATE runs SET state = 'paused' WHERE seq = 2; "
            "UPDATE studies SET state = 'sleeping'");
   Store s(path);
-  const std::string run_error = store_error_text([&] { s.get_run(id); });
+  const std::string run_error = store_error_text([&] { s.runs().get_run(id); });
   EXPECT_TRUE(has(run_error, "runs seq 2")) << run_error;
   EXPECT_TRUE(has(run_error, "unknown run state 'paused'")) << run_error;
   EXPECT_TRUE(has(run_error, "queued, running, done, failed, cancelled")) << run_error;
-  store_error_text([&] { s.list_runs({}, 0, 100); });  // not read as failed, nor skipped
-  const std::string count_error = store_error_text([&] { s.state_counts(); });
+  store_error_text([&] { s.runs().list_runs({}, 0, 100); });  // not read as failed, nor skipped
+  const std::string count_error = store_error_text([&] { s.runs().state_counts(); });
   EXPECT_TRUE(has(count_error, "1 with unknown run state 'paused'")) << count_error;
-  const std::string study_error = store_error_text([&] { s.get_study("st1"); });
+  const std::string study_error = store_error_text([&] { s.studies().get_study("st1"); });
   EXPECT_TRUE(has(study_error, "studies seq 1")) << study_error;
   EXPECT_TRUE(has(study_error, "unknown study state 'sleeping'")) << study_error;
   // The protocol column, which has no CHECK constraint, is read the same way.
   exec_sql(path, "UPDATE runs SET state = 'queued', protocol = 'vortex' WHERE seq = 2");
-  const std::string protocol_error = store_error_text([&] { s.get_run(id); });
+  const std::string protocol_error = store_error_text([&] { s.runs().get_run(id); });
   EXPECT_TRUE(has(protocol_error, "runs seq 2")) << protocol_error;
   EXPECT_TRUE(has(protocol_error, "unknown protocol 'vortex'")) << protocol_error;
 }

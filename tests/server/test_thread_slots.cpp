@@ -217,21 +217,21 @@ TEST(ThreadSlots, ClaimWithADecisionSkipsWaitsOrClaimsInQueueOrder) {
   Store s(dir.file("s.db"));
   std::vector<std::string> ids;
   for (int seed = 1; seed <= 3; ++seed)
-    ids.push_back(s.submit(wetgran::run_spec_from_json(tiny_run(seed)), 0).run.id);
+    ids.push_back(s.runs().submit(wetgran::run_spec_from_json(tiny_run(seed)), 0).run.id);
   std::vector<std::string> offered;
-  EXPECT_FALSE(s.claim_next_if([&](const RunRow& r) {
+  EXPECT_FALSE(s.runs().claim_next_if([&](const RunRow& r) {
     offered.push_back(r.id);
     return r.id == ids[0] ? ClaimDecision::Skip : ClaimDecision::Wait;
   }));
   EXPECT_EQ(offered, (std::vector<std::string>{ids[0], ids[1]}));
-  for (const auto& id : ids) EXPECT_EQ(s.get_run(id)->state, wetgran::server::RunState::Queued);
-  auto claimed = s.claim_next_if([&](const RunRow& r) { return r.id == ids[0] ? ClaimDecision::Skip : ClaimDecision::Claim; });
+  for (const auto& id : ids) EXPECT_EQ(s.runs().get_run(id)->state, wetgran::server::RunState::Queued);
+  auto claimed = s.runs().claim_next_if([&](const RunRow& r) { return r.id == ids[0] ? ClaimDecision::Skip : ClaimDecision::Claim; });
   ASSERT_TRUE(claimed);
   EXPECT_EQ(claimed->id, ids[1]);
   EXPECT_EQ(claimed->state, wetgran::server::RunState::Running);
   EXPECT_EQ(claimed->attempts, 1);
   // The skipped run kept its place at the head.
-  EXPECT_EQ(s.claim_next()->id, ids[0]);
-  EXPECT_EQ(s.claim_next()->id, ids[2]);
-  EXPECT_FALSE(s.claim_next());
+  EXPECT_EQ(s.runs().claim_next()->id, ids[0]);
+  EXPECT_EQ(s.runs().claim_next()->id, ids[2]);
+  EXPECT_FALSE(s.runs().claim_next());
 }

@@ -109,7 +109,7 @@ std::unique_ptr<Store> open_store(const DaemonConfig& config) {
   Log::info("store " + config.db + " (schema version " + std::to_string(store->schema_version()) + ")");
   std::pair<int, int> recovered;
   try {
-    recovered = store->recover_interrupted();
+    recovered = store->runs().recover_interrupted();
   } catch (const StoreError& e) {
     throw Refusal{kExitStore, std::string("cannot recover interrupted runs: the store cannot be written (") +
                                   store_fault_reason(e.kind()) + "): " + e.what()};
@@ -130,7 +130,7 @@ std::unique_ptr<Executor> daemon_executor(const DaemonConfig& config, Store& sto
     if (slurm.final_checkpoints.empty()) slurm.final_checkpoints = local.final_checkpoints;  // one folder for both
     ExecutorConfig ec{config.executor, config.workers, local, slurm, {}};
     ec.still_wanted = [st = &store](const std::string& id) {
-      auto run = st->get_run(id);
+      auto run = st->runs().get_run(id);
       return run && !has_ended(run->state);
     };
     return make_executor(ec, queue);

@@ -68,20 +68,20 @@ RunOutcome make_run_outcome(const std::string& run_id, ExecutorOutcome outcome, 
 void record_outcome(Store& store, const std::string& run_id, const RunOutcome& o) {
   switch (o.kind) {
     case RunOutcome::Kind::Done:
-      if (store.complete(run_id, *o.completion))
+      if (store.runs().complete(run_id, *o.completion))
         Log::info("run " + run_id + " running -> done (" + std::to_string(o.wall_seconds) + " s wall)");
       else
         Log::info("run " + run_id + " finished after it was cancelled; result discarded");
       return;
     case RunOutcome::Kind::Failed:
-      if (store.fail(run_id, o.error, o.cpu_seconds, o.wall_seconds, o.note))
+      if (store.runs().fail(run_id, o.error, o.cpu_seconds, o.wall_seconds, o.note))
         Log::warn("run " + run_id + " running -> failed: " + o.error);
       return;
     case RunOutcome::Kind::Requeued:
-      if (store.requeue(run_id)) Log::info("run " + run_id + " running -> queued (" + o.requeued_because + ")");
+      if (store.runs().requeue(run_id)) Log::info("run " + run_id + " running -> queued (" + o.requeued_because + ")");
       return;
     case RunOutcome::Kind::Unclaimed:
-      if (store.unclaim(run_id))
+      if (store.runs().unclaim(run_id))
         Log::debug("run " + run_id + " running -> queued (not started" +
                    (o.requeued_because.empty() ? "" : ": " + o.requeued_because) + ")");
       return;

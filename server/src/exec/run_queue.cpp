@@ -92,7 +92,7 @@ bool RunQueue::dispatch_one() {
   // The claimed run's parameters, read once by the decision (or why they cannot be read: the run fails below).
   std::optional<RunSpec> spec;
   std::string invalid;
-  auto row = store_.claim_next_if([&](const RunRow& r) {
+  auto row = store_.runs().claim_next_if([&](const RunRow& r) {
     RunSpec s;
     try {
       s = run_spec_from_json(r.params);
@@ -138,7 +138,7 @@ bool RunQueue::dispatch_one() {
     // The parent's parameters are stored and valid (its run was extended from them); without them the run
     // simply starts from step 0.
     try {
-      if (auto parent = store_.get_run(*row->parent))
+      if (auto parent = store_.runs().get_run(*row->parent))
         job.parent = ParentRun{parent->id, run_spec_from_json(parent->params)};
     } catch (const std::exception& e) {
       Log::warn("run " + row->id + ": its parent " + *row->parent + " cannot be read (" + e.what() +

@@ -14,7 +14,7 @@ class RawPieces {
   RawPieces(Store& store, BlobRef ref) : store_(store), ref_(std::move(ref)) {}
   bool next(std::string& piece) {
     if (offset_ >= ref_.size) return false;
-    piece = store_.read_piece(ref_, offset_, kStoredPieceBytes);
+    piece = store_.blobs().read_piece(ref_, offset_, kStoredPieceBytes);
     if (piece.empty()) throw std::runtime_error("the stored document ended early");
     offset_ += static_cast<std::int64_t>(piece.size());
     return true;
@@ -35,7 +35,7 @@ class InflatedPieces {
     while (piece.size() < kStoredPieceBytes && !inflater_.finished()) {
       if (rest_.empty()) {
         if (offset_ >= ref_.size) throw std::runtime_error("the stored gzip document is truncated");
-        input_ = store_.read_piece(ref_, offset_, kStoredPieceBytes / 4);
+        input_ = store_.blobs().read_piece(ref_, offset_, kStoredPieceBytes / 4);
         if (input_.empty()) throw std::runtime_error("the stored document ended early");
         offset_ += static_cast<std::int64_t>(input_.size());
         rest_ = input_;
@@ -64,7 +64,7 @@ HttpResponse stored_body_response(Store& store, const BlobRef& ref, bool send_gz
   if (ref.encoding == "gzip" && send_gzip) {
     r.set("Content-Encoding", "gzip");
   } else if (ref.encoding == "gzip") {
-    const auto trailer = ref.size >= 4 ? store.read_piece(ref, ref.size - 4, 4) : std::string();
+    const auto trailer = ref.size >= 4 ? store.blobs().read_piece(ref, ref.size - 4, 4) : std::string();
     const auto size = gzip_declared_size(trailer);
     if (!size) throw std::runtime_error("the stored result of run " + ref.run_id + " is not a gzip document");
     r.stream_length = *size;
