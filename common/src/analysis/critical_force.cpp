@@ -215,15 +215,115 @@ std::map<std::string, std::string> critical_force_units() {
           {"nu", "ruptures per disk per unit strain"}};
 }
 
-CriticalForce critical_force(std::span<const CosineDigest> runs, const std::optional<ShearNu>& shear,
-                             const TheoryParams& theory) {
+namespace {
+
+// The one (phi, eps, L) of the runs; throws std::invalid_argument when there are none or they span several.
+PointKey single_point(std::span<const CosineDigest> runs) {
   if (runs.empty()) throw std::invalid_argument("critical_force: no cosine runs");
   const PointKey key{runs.front().phi, runs.front().eps, runs.front().L};
   for (const auto& d : runs)
     if (!key.matches(d))
       throw std::invalid_argument("critical_force: the runs span several points (" + describe(key) + " and " +
                                   describe(PointKey{d.phi, d.eps, d.L}) + "); take each (phi, eps, L) on its own");
+  return key;
+}
 
+// The ok runs by what they measure: decreasing ramps by rate, fixed forces from rest and held after a ramp by
+// force, each sorted (sort_buckets).
+struct RunBuckets {
+  std::vector<Bucket> ramp, rest, held;
+};
+
+// The runs sorted into their buckets, counted in `counts` (failed and unused runs only counted).
+RunBuckets bucket_runs(std::span<const CosineDigest> runs, CriticalForceRunCounts& counts) {
+  RunBuckets b;
+  for (const auto& d : runs) {
+    if (!d.ok()) {
+      ++counts.failed;
+      continue;
+    }
+    ++counts.ok;
+    if (d.decreasing_ramp()) {
+      ++counts.ramp;
+      add_to(b.ramp, d.ramp_rate(), &d);
+    } else if (d.held_after_ramp()) {
+      ++counts.fixed_force;
+      add_to(b.held, d.force_amplitude, &d);
+    } else if (d.ramp_time > 0) {
+      ++counts.unused;
+    } else {
+      ++counts.fixed_force;
+      add_to(b.rest, d.force_amplitude, &d);
+    }
+  }
+  sort_buckets(b.ramp);
+  sort_buckets(b.rest);
+  sort_buckets(b.held);
+  return b;
+}
+
+void warn_unused_runs(const CriticalForceRunCounts& counts, std::vector<std::string>& warnings) {
+  if (counts.failed > 0)
+    warnings.push_back(runs_word(counts.failed) + " did not finish with status ok and were not used");
+  if (counts.unused > 0)
+    warnings.push_back(runs_word(counts.unused) +
+                       " have a ramp that does not decrease (force_start <= force_amplitude) and a hold shorter "
+                       "than the ramp: neither a ramp reading nor a held force; not used");
+}
+
+// F_c from the runs held after a flowing start, which bracket it.
+void read_sustained(CriticalForce& c) {
+  c.reading = Reading::Sustained;
+  c.F_c = c.sustained.F_c;
+  c.F_c_err = c.sustained.F_c_err;
+  c.runs_used = c.sustained.runs;
+  c.run_ids = c.sustained.run_ids;
+  if (c.sustained.seeds < 2)
+    c.warnings.push_back("the held runs of fewer than 2 seeds give F_c: the scatter between seeds is not "
+                         "measured, F_c_err is the bracket's half-width");
+}
+
+// F_c from the slowest ramp with an arrested run (`slowest`, its runs' ids `ids`), when no held run brackets it.
+void read_ramp(CriticalForce& c, const RampEntry& slowest, const std::vector<std::string>& ids) {
+  c.reading = Reading::Ramp;
+  c.F_c = c.F_c_ramp;
+  c.F_c_err = c.F_c_ramp_err;
+  c.runs_used = slowest.arrested;
+  c.run_ids = ids;
+  c.warnings.push_back("F_c is the ramp reading (no runs held after a flowing start bracket it): a quick "
+                       "estimate, lower than the sustained force where the flow is hysteretic; not fitted for B");
+  if (slowest.arrested < 2)
+    c.warnings.push_back("F_c rests on one run (ramp rate " + number(slowest.rate) + " " + rate_unit() +
+                         "): no standard error across seeds; F_c_err, nu_cosine_err and ratio_err are null");
+}
+
+// nu_cosine from F_c, nu_theory at the point, and nu_shear with the ratio when the shear measurement is given.
+void add_nu(CriticalForce& c, const std::optional<ShearNu>& shear, const TheoryParams& theory) {
+  c.nu_cosine = nu_of_force(c.F_c, c.L, c.eps);
+  c.nu_cosine_err = nu_of_force(c.F_c_err, c.L, c.eps);
+  if (auto why = theory_domain_error(c.phi, c.eps, theory)) {
+    c.warnings.push_back("nu_theory: " + *why);
+  } else {
+    c.nu_theory = nu_theory(c.phi, c.eps, theory);
+    c.nu_theory_err = c.nu_theory * theory.B_err / theory.B;  // nu is proportional to B
+  }
+  if (!shear) return;
+  c.nu_shear = shear->value;
+  c.nu_shear_err = shear->err;
+  if (c.nu_shear > 0) {
+    // First-order propagation of the two independent relative errors.
+    c.ratio = c.nu_cosine / c.nu_shear;
+    c.ratio_err = std::hypot(c.nu_cosine_err / c.nu_shear, c.nu_cosine * c.nu_shear_err / (c.nu_shear * c.nu_shear));
+  } else {
+    c.warnings.push_back("nu_shear = " + number(c.nu_shear) + " is not positive: no ratio");
+  }
+}
+
+}  // namespace
+
+CriticalForce critical_force(std::span<const CosineDigest> runs, const std::optional<ShearNu>& shear,
+                             const TheoryParams& theory) {
+  const PointKey key = single_point(runs);
   CriticalForce c;
   c.units = critical_force_units();
   c.phi = key.phi;
@@ -231,42 +331,13 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
   c.L = key.L;
   c.runs.total = static_cast<int>(runs.size());
 
-  std::vector<Bucket> ramp_buckets, rest_buckets, held;
-  for (const auto& d : runs) {
-    if (!d.ok()) {
-      ++c.runs.failed;
-      continue;
-    }
-    ++c.runs.ok;
-    if (d.decreasing_ramp()) {
-      ++c.runs.ramp;
-      add_to(ramp_buckets, d.ramp_rate(), &d);
-    } else if (d.held_after_ramp()) {
-      ++c.runs.fixed_force;
-      add_to(held, d.force_amplitude, &d);
-    } else if (d.ramp_time > 0) {
-      ++c.runs.unused;
-    } else {
-      ++c.runs.fixed_force;
-      add_to(rest_buckets, d.force_amplitude, &d);
-    }
-  }
-  sort_buckets(ramp_buckets);
-  sort_buckets(rest_buckets);
-  sort_buckets(held);
-
-  if (c.runs.failed > 0)
-    c.warnings.push_back(runs_word(c.runs.failed) + " did not finish with status ok and were not used");
-  if (c.runs.unused > 0)
-    c.warnings.push_back(runs_word(c.runs.unused) +
-                         " have a ramp that does not decrease (force_start <= force_amplitude) and a hold shorter "
-                         "than the ramp: neither a ramp reading nor a held force; not used");
-
-  std::vector<std::vector<std::string>> ids(ramp_buckets.size());
-  for (std::size_t i = 0; i < ramp_buckets.size(); ++i)
-    c.ramps.push_back(ramp_entry(ramp_buckets[i], ids[i], c.warnings));
-  for (const auto& b : rest_buckets) c.fixed_force.push_back(fixed_force_entry(b, "rest"));
-  for (const auto& b : held) c.fixed_force.push_back(fixed_force_entry(b, "ramp"));
+  const RunBuckets buckets = bucket_runs(runs, c.runs);
+  warn_unused_runs(c.runs, c.warnings);
+  std::vector<std::vector<std::string>> ids(buckets.ramp.size());
+  for (std::size_t i = 0; i < buckets.ramp.size(); ++i)
+    c.ramps.push_back(ramp_entry(buckets.ramp[i], ids[i], c.warnings));
+  for (const auto& b : buckets.rest) c.fixed_force.push_back(fixed_force_entry(b, "rest"));
+  for (const auto& b : buckets.held) c.fixed_force.push_back(fixed_force_entry(b, "ramp"));
 
   // The ramp reading: the slowest ramp rate with an arrested run, the closest to a quasi-static decrease.
   const auto slowest = std::find_if(c.ramps.begin(), c.ramps.end(), [](const RampEntry& e) { return e.arrested > 0; });
@@ -278,56 +349,20 @@ CriticalForce critical_force(std::span<const CosineDigest> runs, const std::opti
   warn_rate_dependence(c.ramps, c.warnings);
   c.sustained = sustained_force(runs);
 
-  if (c.sustained.has_F_c()) {
-    c.reading = Reading::Sustained;
-    c.F_c = c.sustained.F_c;
-    c.F_c_err = c.sustained.F_c_err;
-    c.runs_used = c.sustained.runs;
-    c.run_ids = c.sustained.run_ids;
-    if (c.sustained.seeds < 2)
-      c.warnings.push_back("the held runs of fewer than 2 seeds give F_c: the scatter between seeds is not "
-                           "measured, F_c_err is the bracket's half-width");
-  } else if (slowest != c.ramps.end()) {
-    c.reading = Reading::Ramp;
-    c.F_c = c.F_c_ramp;
-    c.F_c_err = c.F_c_ramp_err;
-    c.runs_used = slowest->arrested;
-    c.run_ids = ids[static_cast<std::size_t>(slowest - c.ramps.begin())];
-    c.warnings.push_back("F_c is the ramp reading (no runs held after a flowing start bracket it): a quick "
-                         "estimate, lower than the sustained force where the flow is hysteretic; not fitted for B");
-    if (slowest->arrested < 2)
-      c.warnings.push_back("F_c rests on one run (ramp rate " + number(slowest->rate) +
-                           " " + rate_unit() +
-                           "): no standard error across seeds; F_c_err, nu_cosine_err and ratio_err are null");
-  } else {
+  // The reading: the sustained force where held runs bracket it, else the ramp reading, else none.
+  if (c.sustained.has_F_c())
+    read_sustained(c);
+  else if (slowest != c.ramps.end())
+    read_ramp(c, *slowest, ids[static_cast<std::size_t>(slowest - c.ramps.begin())]);
+  else
     c.warnings.push_back(*missing_F_c_reason(c));
-  }
   if (c.F_c_ramp < c.sustained.F_low)
     c.warnings.push_back("F_c_ramp = " + number(c.F_c_ramp) + " of the slowest ramp lies below sustained.F_low = " +
                          number(c.sustained.F_low) +
                          ", a force at which a run held after a ramp arrested: the ramps read the arrest while the "
                          "flow still decays (ramp slower)");
 
-  c.nu_cosine = nu_of_force(c.F_c, c.L, c.eps);
-  c.nu_cosine_err = nu_of_force(c.F_c_err, c.L, c.eps);
-  if (auto why = theory_domain_error(c.phi, c.eps, theory)) {
-    c.warnings.push_back("nu_theory: " + *why);
-  } else {
-    c.nu_theory = nu_theory(c.phi, c.eps, theory);
-    c.nu_theory_err = c.nu_theory * theory.B_err / theory.B;  // nu is proportional to B
-  }
-
-  if (shear) {
-    c.nu_shear = shear->value;
-    c.nu_shear_err = shear->err;
-    if (c.nu_shear > 0) {
-      // First-order propagation of the two independent relative errors.
-      c.ratio = c.nu_cosine / c.nu_shear;
-      c.ratio_err = std::hypot(c.nu_cosine_err / c.nu_shear, c.nu_cosine * c.nu_shear_err / (c.nu_shear * c.nu_shear));
-    } else {
-      c.warnings.push_back("nu_shear = " + number(c.nu_shear) + " is not positive: no ratio");
-    }
-  }
+  add_nu(c, shear, theory);
   return c;
 }
 
