@@ -3,11 +3,14 @@
 
 #include <sqlite3.h>
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <map>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "daemon/daemon.h"
 #include "store/ingest.h"
@@ -439,4 +442,26 @@ TEST(Store, StoredRowWithAnUnknownNameIsAnErrorNamingTheRowAndTheName) {
   const std::string protocol_error = store_error_text([&] { s.runs().get_run(id); });
   EXPECT_TRUE(has(protocol_error, "runs seq 2")) << protocol_error;
   EXPECT_TRUE(has(protocol_error, "unknown protocol 'vortex'")) << protocol_error;
+}
+
+// The store's SQL takes run states, study states and protocols as bound parameters (and its CHECK constraints
+// from the names tables): no source file of the store spells one of those names as an SQL literal.
+TEST(Store, ItsSqlSpellsNoStateOrProtocolNameAsALiteral) {
+  std::vector<std::string> names;
+  for (const auto& e : wetgran::kRunStateNames.entries()) names.emplace_back(e.name);
+  for (const auto& e : wetgran::kStudyStateNames.entries()) names.emplace_back(e.name);
+  for (const auto& e : wetgran::kProtocolNames.entries()) names.emplace_back(e.name);
+  ASSERT_GE(names.size(), 10u);
+  int files = 0;
+  // server/src/store of the source tree, from this test's data folder (tests/server/data).
+  const auto store_sources = std::filesystem::path(WG_SERVER_TEST_DATA) / ".." / ".." / ".." / "server" / "src" / "store";
+  for (const auto& entry : std::filesystem::directory_iterator(store_sources)) {
+    std::ifstream in(entry.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ++files;
+    for (const auto& name : names)
+      EXPECT_EQ(text.find("'" + name + "'"), std::string::npos)
+          << entry.path() << " spells '" << name << "': bind to_string(...) of the enum instead";
+  }
+  EXPECT_GE(files, 10);
 }
