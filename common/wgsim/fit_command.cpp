@@ -56,6 +56,54 @@ wa::RunDigest digest_file(const std::string& path, const wa::FilterOptions& filt
   }
 }
 
+// The fit of each point of the shear runs on stdout (one document, or an array of them), a point without a fit
+// as a document saying why; with `table` each point's fit report on stderr. kExitFailed when a point has no fit.
+int print_shear_fits(const std::vector<wa::RunDigest>& digests, const wa::FitOptions& opt, bool table) {
+  int rc = wetgran::kExitOk;
+  json docs = json::array();
+  std::vector<wa::FitAnswer> answers;  // for the report
+  std::vector<std::string> hints;      // per point: how to get a fit where there is none
+  for (const auto& group : wa::group_by_point(digests)) {
+    wa::FitAnswer& a = answers.emplace_back();
+    a.phi = group.key.phi;
+    a.eps = group.key.eps;
+    a.L = group.key.L;
+    a.filter = opt.filter;
+    try {
+      a.fit = wa::fit_point(group.runs, opt);
+      docs.push_back(to_json(*a.fit));
+      hints.emplace_back();
+    } catch (const std::invalid_argument& e) {
+      // The other points still get their fit; this one says why it has none.
+      a.error = e.what();
+      const auto* insufficient = dynamic_cast<const wa::InsufficientDataError*>(&e);
+      hints.push_back(insufficient && insufficient->sparse_rates() ? kSparseRatesHint : "");
+      docs.push_back({{"schema_version", wa::kFitSchemaVersion},
+                      {"kind", wa::kFitKind},
+                      {"phi", group.key.phi},
+                      {"eps", group.key.eps},
+                      {"L", group.key.L},
+                      {"error", a.error}});
+      // Without --table this line is the report of the failure; with it, the table says it.
+      if (!table)
+        std::cerr << "wgsim fit: phi = " << group.key.phi << ", eps = " << group.key.eps << ", L = " << group.key.L
+                  << ": " << e.what() << (hints.back().empty() ? "" : " " + hints.back()) << "\n";
+      rc = wetgran::kExitFailed;
+    }
+  }
+  const nlohmann::json provenance = wetgran::computed_provenance(std::chrono::system_clock::now());
+  for (auto& d : docs) d["provenance"] = provenance;
+  std::cout << (docs.size() == 1 ? docs[0] : docs).dump(2) << "\n";
+  if (table)
+    for (std::size_t i = 0; i < answers.size(); ++i) {
+      wetgran::report::FitReportExtras extras;
+      extras.no_fit_hint = hints[i];
+      if (i > 0) std::cerr << "\n";
+      wetgran::report::print_fit_table(std::cerr, answers[i], extras);
+    }
+  return rc;
+}
+
 }  // namespace
 
 int wgsim_fit_main(int argc, char** argv) {
@@ -127,47 +175,5 @@ int wgsim_fit_main(int argc, char** argv) {
     return wetgran::kExitOk;
   }
 
-  int rc = wetgran::kExitOk;
-  json docs = json::array();
-  std::vector<wa::FitAnswer> answers;  // for the report
-  std::vector<std::string> hints;      // per point: how to get a fit where there is none
-  for (const auto& group : wa::group_by_point(digests)) {
-    wa::FitAnswer& a = answers.emplace_back();
-    a.phi = group.key.phi;
-    a.eps = group.key.eps;
-    a.L = group.key.L;
-    a.filter = opt.filter;
-    try {
-      a.fit = wa::fit_point(group.runs, opt);
-      docs.push_back(to_json(*a.fit));
-      hints.emplace_back();
-    } catch (const std::invalid_argument& e) {
-      // The other points still get their fit; this one says why it has none.
-      a.error = e.what();
-      const auto* insufficient = dynamic_cast<const wa::InsufficientDataError*>(&e);
-      hints.push_back(insufficient && insufficient->sparse_rates() ? kSparseRatesHint : "");
-      docs.push_back({{"schema_version", wa::kFitSchemaVersion},
-                      {"kind", wa::kFitKind},
-                      {"phi", group.key.phi},
-                      {"eps", group.key.eps},
-                      {"L", group.key.L},
-                      {"error", a.error}});
-      // Without --table this line is the report of the failure; with it, the table says it.
-      if (!args.table)
-        std::cerr << "wgsim fit: phi = " << group.key.phi << ", eps = " << group.key.eps << ", L = " << group.key.L
-                  << ": " << e.what() << (hints.back().empty() ? "" : " " + hints.back()) << "\n";
-      rc = wetgran::kExitFailed;
-    }
-  }
-  const nlohmann::json provenance = wetgran::computed_provenance(std::chrono::system_clock::now());
-  for (auto& d : docs) d["provenance"] = provenance;
-  std::cout << (docs.size() == 1 ? docs[0] : docs).dump(2) << "\n";
-  if (args.table)
-    for (std::size_t i = 0; i < answers.size(); ++i) {
-      wetgran::report::FitReportExtras extras;
-      extras.no_fit_hint = hints[i];
-      if (i > 0) std::cerr << "\n";
-      wetgran::report::print_fit_table(std::cerr, answers[i], extras);
-    }
-  return rc;
+  return print_shear_fits(digests, opt, args.table);
 }
