@@ -13,6 +13,7 @@
 
 #include "wetgran/analysis.h"
 #include "wetgran/analysis/answers.h"
+#include "wetgran/analysis/critical_survival.h"
 #include "wetgran/analysis/option_sets.h"
 #include "wetgran/support/document.h"
 #include "wetgran/validation_error.h"
@@ -26,6 +27,13 @@ namespace {
 json stored(const std::string& name) {
   std::ifstream in(std::string(WETGRAN_ANALYSIS_DOCUMENTS) + "/" + name);
   if (!in) throw std::runtime_error("cannot open stored documents " + name);
+  return json::parse(in);
+}
+
+// The daemon's answers stored beside the documents (data/reports.json: GET /v1/fits and /v1/shear-bands).
+json stored_reports() {
+  std::ifstream in(std::string(WETGRAN_ANALYSIS_DATA) + "/reports.json");
+  if (!in) throw std::runtime_error("cannot open data/reports.json");
   return json::parse(in);
 }
 
@@ -360,4 +368,143 @@ TEST(DocumentTables, EveryFieldOfATableIsNamedInTheDocsOfItsDocument) {
             std::vector<std::string>{});
   // A field missing from the docs is found.
   EXPECT_EQ(undocumented({{"ramps[].not_a_field", "", ""}}, cf), std::vector<std::string>{"ramps[].not_a_field"});
+}
+
+namespace {
+
+std::vector<wa::CriticalHeldRun> held_runs(const json& list) {
+  std::vector<wa::CriticalHeldRun> out;
+  for (const auto& h : list) {
+    wa::CriticalHeldRun& r = out.emplace_back();
+    r.id = h["id"];
+    r.force = h["force"];
+    r.seed = h["seed"];
+    r.hold = h["hold"];
+    r.finished = h["finished"];
+    r.ok = h["ok"];
+    r.arrested = h["arrested"];
+    if (!h["arrest_time"].is_null()) r.arrest_time = h["arrest_time"];
+  }
+  return out;
+}
+
+// The keys of `d` that `schema` (a component, with the branch of its oneOf that `d` takes) does not declare.
+std::vector<std::string> undeclared(const json& d, const json& schema) {
+  json properties = schema["properties"];
+  if (schema.contains("oneOf")) {
+    const json& with = schema["oneOf"][0];  // the form with the nested document: it has the branch's key
+    const json& branch = with["required"].size() > 0 && d.contains(with["required"][0].get<std::string>())
+                             ? with
+                             : schema["oneOf"][1];
+    properties.update(branch["properties"]);
+  }
+  std::vector<std::string> out;
+  for (const auto& [k, v] : d.items())
+    if (!properties.contains(k)) out.push_back(k);
+  return out;
+}
+
+}  // namespace
+
+TEST(DocumentTables, SurvivalCurvesOfTheStoredHeldRunsAreTheStoredDocuments) {
+  const json s = stored("answers.json")["force_survival"];
+  const auto curves = wa::survival_curves(held_runs(s["held"]));
+  ASSERT_EQ(curves.size(), s["survival"].size());
+  ASSERT_EQ(curves.size(), 2u);
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    EXPECT_EQ(wa::to_json(curves[i]).dump(), s["survival"][i].dump()) << i;
+    EXPECT_EQ(wa::to_json(wa::force_survival_from_json(s["survival"][i])).dump(), s["survival"][i].dump()) << i;
+  }
+  const wa::ForceSurvival back = wa::force_survival_from_json(s["survival"][0]);
+  ASSERT_EQ(back.arrest_times.size(), 4u);
+  EXPECT_FALSE(back.arrest_times[2].has_value());  // null: flowing at its end
+  EXPECT_EQ(*back.arrest_times[1], 20.0);
+  const auto read_s = [](const json& d) { wa::force_survival_from_json(d, "forces[0]"); };
+  EXPECT_EQ(refusal(with(s["survival"][0], "/arrest_times/1"_json_pointer, "late"), read_s),
+            "forces[0].arrest_times[1]: must be a number or null, got string");
+  EXPECT_EQ(refusal(with(s["survival"][0], "/survival/2/flowing"_json_pointer, nullptr), read_s),
+            "forces[0].survival[2].flowing: must be a number, got null");
+  EXPECT_EQ(doc::json_schema<wa::ForceSurvival>()["properties"]["survival"]["items"]["required"],
+            json({"time", "flowing"}));
+}
+
+TEST(DocumentTables, StoredDaemonAnswersRoundTripAndTheirSchemasDeclareEveryField) {
+  const json reports = stored_reports();
+  const json fit = doc::json_schema<wa::FitAnswer>();
+  ASSERT_EQ(reports["fit_tables"].size(), 5u);
+  for (const auto& t : reports["fit_tables"]) {
+    EXPECT_EQ(undeclared(t["answer"], fit), std::vector<std::string>{}) << t["name"];
+    EXPECT_EQ(wa::fit_answer_from_json(t["answer"]).fit.has_value(), !t["answer"].contains("error")) << t["name"];
+  }
+  const json bands = doc::json_schema<wa::ShearBandsAnswer>();
+  for (const auto& b : reports["bands"]) EXPECT_EQ(undeclared(b["answer"], bands), std::vector<std::string>{});
+  // A list of points reads back (its points were stored before runs.options existed, which a fit now always
+  // writes, so the list is compared on its own fields and written again unchanged); each point keeps the fit
+  // and the point the query asked for.
+  const json& list = reports["fit_summary"]["answers"];
+  const wa::FitAnswers all = wa::fit_answers_from_json(list);
+  const json written = doc::write(all);
+  for (const char* k : {"eps", "L", "filter"}) EXPECT_EQ(written[k], list[k]) << k;
+  ASSERT_EQ(written["fits"].size(), list["fits"].size());
+  EXPECT_EQ(written["fits"][3].dump(), list["fits"][3].dump());  // the point without a fit
+  EXPECT_EQ(doc::write(wa::fit_answers_from_json(written)).dump(), written.dump());
+  ASSERT_FALSE(all.fits.empty());
+  ASSERT_TRUE(all.fits[0].fit.has_value());
+  EXPECT_EQ(all.fits[0].fit->phi, all.fits[0].phi);
+  EXPECT_EQ(all.fits[0].fit->filter, all.fits[0].filter);
+  // The daemon's provenance of a cached answer reads back too.
+  json with_provenance = reports["fit_tables"][0]["answer"];
+  with_provenance["provenance"] = {{"engine_version", "1"}, {"computed_at", "2026-01-01T00:00:00Z"}};
+  EXPECT_EQ(wa::to_json(wa::fit_answer_from_json(with_provenance)).dump(), with_provenance.dump());
+  // The filter is the query's form in the answer, the document's form in the Fit inside it.
+  EXPECT_EQ(fit["properties"]["filter"], json({{"$ref", "#/components/schemas/Filter"},
+                                               {"description", "the uniform-shear filter as the query gave it"}}));
+  EXPECT_EQ(doc::json_schema<wa::FilterEcho>()["required"], json({"mode", "threshold", "window"}));
+  EXPECT_FALSE(fit["oneOf"][0]["properties"].contains("filter"));
+  EXPECT_EQ(fit["oneOf"][1]["required"], json({"error", "sigma_a", "sigma_a_err", "components"}));
+}
+
+TEST(DocumentTables, MalformedDaemonAnswersNameTheJsonPath) {
+  const json reports = stored_reports();
+  const json list = reports["fit_summary"]["answers"];
+  ASSERT_GE(list["fits"].size(), 2u);
+  const auto read_list = [](const json& d) { wa::fit_answers_from_json(d); };
+  EXPECT_EQ(refusal(with(list, "/fits/1/filter/window"_json_pointer, 1), read_list),
+            "fits[1].filter.window: must be true or false, got number");
+  EXPECT_EQ(refusal(with(list, "/fits/0/runs/used"_json_pointer, "all"), read_list),
+            "fits[0].runs.used: must be an integer, got string");
+  EXPECT_EQ(refusal(with(list, "/fits/0/missing/total"_json_pointer, nullptr), read_list),
+            "fits[0].missing.total: must be an integer, got null");
+  const std::string threshold = refusal(with(list, "/filter/threshold"_json_pointer, 0), read_list);
+  EXPECT_EQ(threshold.substr(0, threshold.find(':')), "filter.threshold") << threshold;
+  const json no_fit = reports["fit_tables"][4]["answer"];
+  ASSERT_TRUE(no_fit.contains("error"));
+  const auto read_fit = [](const json& d) { wa::fit_answer_from_json(d); };
+  EXPECT_EQ(refusal(with(no_fit, "/sigma_a"_json_pointer, 1.5), read_fit), "sigma_a: must be null, got 1.5");
+  EXPECT_EQ(refusal(without(no_fit, ""_json_pointer, "error"), read_fit), "error: is missing");
+  EXPECT_EQ(refusal(with(no_fit, "/filter/mode"_json_pointer, "strict"), read_fit),
+            "filter.mode: must be \"local\" or \"amplitude\", got \"strict\"");
+
+  const json bands = reports["bands"][0]["answer"];
+  ASSERT_FALSE(bands["missing"].empty());
+  const auto read_b = [](const json& d) { wa::shear_bands_answer_from_json(d); };
+  EXPECT_EQ(refusal(without(bands, "/missing/0"_json_pointer, "phi"), read_b), "missing[0].phi: is missing");
+  EXPECT_EQ(refusal(with(bands, "/points/0/by_shear_rate/0/runs"_json_pointer, -0.5), read_b),
+            "points[0].by_shear_rate[0].runs: must be an integer, got number");
+  json points_only = without(bands, ""_json_pointer, "schema_version");
+  EXPECT_EQ(refusal(points_only, read_b), "schema_version: is missing");
+}
+
+TEST(DocumentTables, FilterFormsReadBackAndNameTheirField) {
+  const wa::FilterOptions window{wa::FilterMode::Local, 0.25, true};
+  EXPECT_EQ(wa::to_json(window).dump(), R"({"mode":"local","profiles":"window","threshold":0.25})");
+  EXPECT_EQ(wa::filter_echo_json(window).dump(), R"({"mode":"local","threshold":0.25,"window":true})");
+  EXPECT_EQ(doc::read<wa::FilterEcho>(wa::filter_echo_json(window)), window);
+  // Documents written without a field keep its default.
+  EXPECT_EQ(wa::filter_options_from_json(json{{"mode", "local"}}), (wa::FilterOptions{wa::FilterMode::Local}));
+  const auto read_f = [](const json& d) { wa::filter_options_from_json(d); };
+  EXPECT_EQ(refusal(json{{"profiles", "both"}}, read_f),
+            "filter.profiles: must be \"instantaneous\" or \"window\", got \"both\"");
+  EXPECT_EQ(refusal(json{{"threshold", "0.3"}}, read_f), "filter.threshold: must be a number, got string");
+  EXPECT_EQ(refusal(json::array(), read_f), "filter: must be an object");
 }

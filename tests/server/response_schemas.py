@@ -4,10 +4,12 @@
 Runs server tests (test_server, a real wgserverd over loopback) with WETGRAN_RECORD_RESPONSES set, so that
 their HTTP client writes every JSON answer to a directory (tests/server/test_support.cpp), then validates
 each recorded body whose operation and status have a schema among the generated document components
-(server/src/api/openapi_documents.h: CriticalForce, StressFlowCurve, Universality, and the schemas that
-refer to them) with jsonschema. Fails when an answer does not match, or when no answer of a checked component was recorded.
+(server/src/api/openapi_documents.h: CriticalForce, StressFlowCurve, Universality, Fit, FitList, ShearBands,
+PendingRuns, OptionChoice, Filter, and the schemas that refer to them) with jsonschema. Fails when an answer
+does not match, or when no answer of a checked component was recorded.
 
-The stored example documents of tests/analysis/documents/ (DOCUMENTS_DIR) are validated too.
+The stored example documents of tests/analysis/documents/ (DOCUMENTS_DIR) and the stored daemon answers of
+tests/analysis/data/reports.json (beside it) are validated too.
 
 usage: response_schemas.py TEST_SERVER OPENAPI_JSON GTEST_FILTER DOCUMENTS_DIR
 """
@@ -20,7 +22,23 @@ import tempfile
 
 import jsonschema
 
-GENERATED = ("CriticalForce", "StressFlowCurve", "Universality")
+GENERATED = ("CriticalForce", "StressFlowCurve", "Universality", "Fit", "FitList", "ShearBands", "PendingRuns",
+             "OptionChoice", "Filter", "ForceSurvival", "Health", "ExportColumns", "ExportMetadata")
+
+
+def stored_cases(documents):
+    """(file, case name, document, component) of every stored document and daemon answer."""
+    out = []
+    for name, key, component in (("critical_force.json", "critical_force", "CriticalForce"),
+                                 ("universality.json", "universality", "Universality")):
+        with open(os.path.join(documents, name), encoding="utf-8") as f:
+            out += [(name, c["name"], c[key], component) for c in json.load(f)["cases"]]
+    with open(os.path.join(documents, "..", "data", "reports.json"), encoding="utf-8") as f:
+        reports = json.load(f)
+    out += [("reports.json", t["name"], t["answer"], "Fit") for t in reports["fit_tables"]]
+    out += [("reports.json", b["name"], b["answer"], "ShearBands") for b in reports["bands"]]
+    out.append(("reports.json", "fit_summary", reports["fit_summary"]["answers"], "FitList"))
+    return out
 
 
 def refers_to_generated(schema, components, seen=()):
@@ -79,16 +97,14 @@ def main():
             with open(os.path.join(recorded, name), encoding="utf-8") as f:
                 records.append(json.load(f))
     checked, failures = {}, []
-    stored = {"critical_force.json": ("critical_force", "CriticalForce"),
-              "universality.json": ("universality", "Universality")}
-    for name, (key, component) in stored.items():
-        with open(os.path.join(documents, name), encoding="utf-8") as f:
-            cases = json.load(f)["cases"]
+    counts = {}
+    for name, case, document, component in stored_cases(documents):
         root = dict(components[component], components=doc["components"])
-        for c in cases:
-            for e in list(jsonschema.Draft202012Validator(root).iter_errors(c[key]))[:3]:
-                failures.append(f'{name} case {c["name"]!r}: at /{"/".join(map(str, e.absolute_path))}: {e.message[:300]}')
-        print(f"{len(cases):4d} stored documents of {name} against {component}")
+        for e in list(jsonschema.Draft202012Validator(root).iter_errors(document))[:3]:
+            failures.append(f'{name} case {case!r}: at /{"/".join(map(str, e.absolute_path))}: {e.message[:300]}')
+        counts[(name, component)] = counts.get((name, component), 0) + 1
+    for (name, component), n in sorted(counts.items()):
+        print(f"{n:4d} stored documents of {name} against {component}")
     for r in records:
         path = r["target"].split("?", 1)[0]
         for method, pattern, template, op in ops:

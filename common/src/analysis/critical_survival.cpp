@@ -4,7 +4,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "analysis/json_out.h"
+#include "wetgran/units.h"
 
 namespace wetgran::analysis {
 
@@ -43,16 +43,36 @@ std::vector<ForceSurvival> survival_curves(const std::vector<CriticalHeldRun>& h
   return out;
 }
 
-nlohmann::json to_json(const ForceSurvival& s) {
-  using json_out::num;
-  nlohmann::json times = nlohmann::json::array(), curve = nlohmann::json::array();
-  for (const auto& t : s.arrest_times) times.push_back(num(t));
-  for (const auto& p : s.curve) curve.push_back({{"time", num(p.time)}, {"flowing", num(p.flowing)}});
-  return {{"force", num(s.force)},
-          {"trajectories", s.trajectories},
-          {"observed_to", num(s.observed_to)},
-          {"arrest_times", std::move(times)},
-          {"survival", std::move(curve)}};
+const document::Table<SurvivalPoint>& document_table(document::Tag<SurvivalPoint>) {
+  using P = SurvivalPoint;
+  using document::field;
+  static const document::Table<P> t{
+      "",
+      "one step of the survival curve",
+      {field("time", &P::time, units::kTimeUnit, "since the hold began"),
+       field("flowing", &P::flowing, "", "fraction of the trajectories still flowing just after time")}};
+  return t;
+}
+
+const document::Table<ForceSurvival>& document_table(document::Tag<ForceSurvival>) {
+  using S = ForceSurvival;
+  using document::field;
+  static const document::Table<S> t{
+      "ForceSurvival",
+      "survival of the flow under one held force",
+      {field("force", &S::force, units::kForceUnit, "the held force"),
+       field("trajectories", &S::trajectories, "", "trajectories held at the force"),
+       field("observed_to", &S::observed_to, units::kTimeUnit, "the shortest observed hold"),
+       field("arrest_times", &S::arrest_times, units::kTimeUnit,
+             "per trajectory in seed order, the time it arrested; null: flowing at its end"),
+       field("survival", &S::curve, "", "from time 0, a step at each arrest, to observed_to")}};
+  return t;
+}
+
+nlohmann::json to_json(const ForceSurvival& s) { return document::write(s); }
+
+ForceSurvival force_survival_from_json(const nlohmann::json& j, const std::string& path) {
+  return document::read<ForceSurvival>(j, path);
 }
 
 }  // namespace wetgran::analysis

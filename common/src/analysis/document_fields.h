@@ -1,4 +1,4 @@
-// Fields that several analysis documents hold (the filter applied, filter.h; the protocol options taken,
+// Fields that several analysis documents hold (the filter applied or echoed, filter.h; the protocol options taken,
 // option_sets.h), for the documents' tables (wetgran/support/document.h).
 #pragma once
 
@@ -11,14 +11,22 @@
 
 namespace wetgran::analysis::document_fields {
 
-// "filter": the uniform-shear filter applied (the Filter component of the OpenAPI document).
+// "filter": the uniform-shear filter applied, {mode, threshold, profiles} (filter.h).
 template <class T>
 document::Field<T> filter(FilterOptions T::*member) {
+  return document::field("filter", member, "", "the uniform-shear filter applied");
+}
+
+// "filter" of the daemon's answers: the filter as the query gave it, {mode, threshold, window} (FilterEcho, the
+// Filter component).
+template <class T>
+document::Field<T> filter_echo(FilterOptions T::*member) {
   return document::custom<T>(
-      "filter", "the uniform-shear filter applied", [] { return nlohmann::json{{"$ref", "#/components/schemas/Filter"}}; },
-      [member](const T& v) { return to_json(v.*member); },
+      "filter", "the uniform-shear filter as the query gave it", [] { return document::schema_or_ref<FilterEcho>(); },
+      [member](const T& v) { return document::write(FilterEcho{v.*member}); },
       [member](T& v, const nlohmann::json& j, const std::string& path) {
-        v.*member = filter_options_from_json(document::detail::object(j, "filter", path));
+        v.*member = document::read<FilterEcho>(document::detail::object(j, "filter", path),
+                                               document::detail::join(path, "filter"));
       });
 }
 

@@ -24,34 +24,69 @@ void validate(const FilterOptions& opt) {
 
 std::string profile_source(const FilterOptions& opt) { return opt.use_window ? "window" : "instantaneous"; }
 
-nlohmann::json to_json(const FilterOptions& opt) {
-  return {{"mode", to_string(opt.mode)}, {"threshold", opt.threshold}, {"profiles", profile_source(opt)}};
+namespace {
+
+using document::Field;
+using document::Json;
+
+// "mode" and "threshold", the same in both forms: the analysis options "filter" and "threshold".
+template <class T>
+Field<T> mode_field() {
+  const Parameter& p = analysis_option("filter");
+  return document::custom<T>(
+      "mode", p.meaning, [&p] { return document::detail::words_schema(p.words); },
+      [](const T& o) { return Json(to_string(o.mode)); },
+      [&p](T& o, const Json& j, const std::string& path) {
+        o.mode = filter_mode_from_string(document::detail::choice(j, "mode", path, p.words));
+      });
 }
 
-FilterOptions filter_options_from_json(const nlohmann::json& j) {
-  FilterOptions opt;
-  if (!j.is_object()) throw ValidationError("filter", "must be an object", "{mode, threshold, profiles}");
-  if (j.contains("mode")) {
-    if (!j["mode"].is_string()) throw ValidationError("filter.mode", "must be a string", "\"local\", \"amplitude\"");
-    opt.mode = filter_mode_from_string(j["mode"].get<std::string>());
-  }
-  if (j.contains("threshold")) {
-    if (!j["threshold"].is_number())
-      throw ValidationError("filter.threshold", "must be a number", analysis_option("threshold").allowed());
-    opt.threshold = j["threshold"].get<double>();
-  }
-  if (j.contains("profiles")) {
-    const auto& p = j["profiles"];
-    if (p == "window")
-      opt.use_window = true;
-    else if (p == "instantaneous")
-      opt.use_window = false;
-    else
-      throw ValidationError("filter.profiles", "unknown profile source " + p.dump(), "\"instantaneous\", \"window\"");
-  }
-  validate(opt);
-  return opt;
+template <class T>
+Field<T> threshold_field() {
+  Field<T> f = document::field<T, double>("threshold", &T::threshold, "", analysis_option("threshold").meaning);
+  auto read = f.read;
+  f.read = [read](T& o, const Json& j, const std::string& path) {
+    read(o, j, path);
+    try {
+      validate(o);
+    } catch (const ValidationError& e) {
+      throw ValidationError(document::detail::join(path, "threshold"), e.detail(), e.allowed());
+    }
+  };
+  return f;
 }
+
+}  // namespace
+
+const document::Table<FilterOptions>& document_table(document::Tag<FilterOptions>) {
+  using F = FilterOptions;
+  static const std::vector<std::string> kProfiles = {"instantaneous", "window"};
+  static const document::Table<F> t{
+      "",
+      "the uniform-shear filter a digest was made with",
+      {document::if_present(mode_field<F>()), document::if_present(threshold_field<F>()),
+       document::if_present(document::custom<F>(
+           "profiles", "which profiles and stresses were filtered: the instantaneous or the window-averaged",
+           [] { return document::detail::words_schema(kProfiles); }, [](const F& o) { return Json(profile_source(o)); },
+           [](F& o, const Json& j, const std::string& path) {
+             o.use_window = document::detail::choice(j, "profiles", path, kProfiles) == "window";
+           }))}};
+  return t;
+}
+
+const document::Table<FilterEcho>& document_table(document::Tag<FilterEcho>) {
+  using F = FilterEcho;
+  static const document::Table<F> t{
+      "Filter",
+      "the uniform-shear filter as the query gave it (the analysis options filter, threshold, window)",
+      {mode_field<F>(), threshold_field<F>(),
+       document::field<F, bool>("window", &F::use_window, "", analysis_option("window").meaning)}};
+  return t;
+}
+
+nlohmann::json to_json(const FilterOptions& opt) { return document::write(opt); }
+
+FilterOptions filter_options_from_json(const nlohmann::json& j) { return document::read<FilterOptions>(j, "filter"); }
 
 double stripe_centre(int k, double L) { return (k + 0.5) * L / units::kStripes; }
 

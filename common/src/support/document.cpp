@@ -106,8 +106,25 @@ std::map<std::string, std::string> string_map(const Json& parent, const std::str
   return out;
 }
 
+std::vector<std::optional<double>> optional_numbers(const Json& parent, const std::string& key, const std::string& path) {
+  const Json& a = jr::array(parent, key, path);
+  std::vector<std::optional<double>> out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].is_null())
+      out.emplace_back();
+    else if (a[i].is_number())
+      out.emplace_back(a[i].get<double>());
+    else
+      throw ValidationError(at(path, key, i), "must be a number or null, got " + std::string(a[i].type_name()), "");
+  }
+  return out;
+}
+
 void expect(const Json& parent, const std::string& key, const std::string& path, const Json& value) {
-  if (value.is_number_integer())
+  if (value.is_null()) {
+    const Json& v = jr::member(parent, key, path);
+    if (!v.is_null()) throw ValidationError(join(path, key), "must be null, got " + v.dump(), "null");
+  } else if (value.is_number_integer())
     jr::expect_integer(parent, key, path, value.get<int>());
   else
     jr::expect_string(parent, key, path, value.get<std::string>());

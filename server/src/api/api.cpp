@@ -6,6 +6,7 @@
 #include "daemon/analysis_caches.h"
 #include "daemon/analysis_pool.h"
 #include "api/api_support.h"
+#include "api/health_answer.h"
 #include "daemon/clock.h"
 #include "daemon/log.h"
 #include "api/openapi.h"
@@ -221,33 +222,33 @@ void Api::handle_async(HttpRequest request, Reply reply) const {
 }
 
 HttpResponse Api::health() const {
-  nlohmann::json j;
-  j["status"] = "ok";
-  j["version"] = WETGRAN_VERSION;
-  j["engine_version"] = kEngineVersion;
-  j["schema_version"] = Store::kSchemaVersion;
-  j["executor"] = queue_.executor_name();
-  j["workers"] = queue_.slots();
-  j["running"] = queue_.running();
-  j["slots_in_use"] = queue_.slots_in_use();
-  j["runs"] = store_.state_counts();
-  j["outcomes_waiting"] = queue_.outcomes_waiting();
-  // A running fault episode: PART_reason, PART_failing_since and its count of failures.
-  const auto add_episode = [&j](const FaultEpisode& e, const std::string& part, const char* failures_key) {
-    if (!e.failing) return;
-    j[part + "_reason"] = e.reason;
-    j[part + "_failing_since"] = iso8601(e.since);
-    j[failures_key] = e.failures;
-  };
+  HealthAnswer h;
+  h.version = WETGRAN_VERSION;
+  h.engine_version = kEngineVersion;
+  h.schema_version = Store::kSchemaVersion;
+  h.executor = queue_.executor_name();
+  h.workers = queue_.slots();
+  h.running = queue_.running();
+  h.slots_in_use = queue_.slots_in_use();
+  h.runs = store_.state_counts();
+  h.outcomes_waiting = queue_.outcomes_waiting();
   const FaultEpisode w = store_.write_state();
-  j["store"] = w.failing ? "write-failing" : "ok";
-  add_episode(w, "store", "store_failed_writes");
+  h.store = w.failing ? "write-failing" : "ok";
+  if (w.failing) {
+    h.store_reason = w.reason;
+    h.store_failing_since = iso8601(w.since);
+    h.store_failed_writes = w.failures;
+  }
   const FaultEpisode wf = queue_.worker_fault_state();
-  j["worker_start"] = wf.failing ? "failing" : "ok";
-  add_episode(wf, "worker", "worker_failed_starts");
-  j["uptime_seconds"] = std::chrono::duration<double>(steady_now() - started_).count();
-  j["auth"] = options_.token ? "bearer" : "none";
-  return json_response(200, j);
+  h.worker_start = wf.failing ? "failing" : "ok";
+  if (wf.failing) {
+    h.worker_reason = wf.reason;
+    h.worker_failing_since = iso8601(wf.since);
+    h.worker_failed_starts = wf.failures;
+  }
+  h.uptime_seconds = std::chrono::duration<double>(steady_now() - started_).count();
+  h.auth = options_.token ? "bearer" : "none";
+  return json_response(200, document::write(h));
 }
 
 HttpResponse Api::openapi() const {

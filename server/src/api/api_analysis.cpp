@@ -92,23 +92,17 @@ SliceDigests load_digests(Store& store, const Slice& s) {
   return out;
 }
 
-// {queued, running, total, per_shear_rate: [{shear_rate, queued, running}]} per phi, of the runs the run
-// filters select.
-std::map<double, nlohmann::json> missing_by_phi(Store& store, const Slice& s) {
-  std::map<double, nlohmann::json> out;
+// The runs not done yet per phi, of the runs the run filters select.
+std::map<double, analysis::PendingRuns> missing_by_phi(Store& store, const Slice& s) {
+  std::map<double, analysis::PendingRuns> out;
   for (const auto& p : store.pending(s.runs)) {
-    auto& m = out[p.phi];
-    if (m.is_null()) m = {{"queued", 0}, {"running", 0}, {"total", 0}, {"per_shear_rate", nlohmann::json::array()}};
-    m["queued"] = m["queued"].get<int>() + p.queued;
-    m["running"] = m["running"].get<int>() + p.running;
-    m["total"] = m["total"].get<int>() + p.queued + p.running;
-    m["per_shear_rate"].push_back({{"shear_rate", p.shear_rate}, {"queued", p.queued}, {"running", p.running}});
+    analysis::PendingRuns& m = out[p.phi];
+    m.queued += p.queued;
+    m.running += p.running;
+    m.total += p.queued + p.running;
+    m.per_shear_rate.push_back({p.shear_rate, p.queued, p.running});
   }
   return out;
-}
-
-nlohmann::json no_missing() {
-  return {{"queued", 0}, {"running", 0}, {"total", 0}, {"per_shear_rate", nlohmann::json::array()}};
 }
 
 // The fit of one phi from its digests (without the live "missing" part, so it can be cached).
@@ -138,14 +132,15 @@ nlohmann::json fit_document(double phi, const Slice& s, const std::vector<analys
     if (insufficient && insufficient->sparse_rates())
       a.error += " (skip_sparse=true leaves such shear rates out of the fit)";
   }
-  nlohmann::json doc = to_json(a);
-  doc["provenance"] = computed_provenance(system_now());  // when this cached fit was made
-  return doc;
+  a.provenance = computed_provenance(system_now());  // when this cached fit was made
+  return to_json(a);
 }
 
-void add_missing(nlohmann::json& j, const nlohmann::json& missing) {
-  j["missing"] = missing;
-  j["complete"] = missing["total"].get<int>() == 0;
+// The live part of a cached answer: its runs still to come.
+void add_missing(nlohmann::json& j, const analysis::PendingRuns& missing) {
+  analysis::FitAnswer live;
+  live.missing = missing;
+  document::write_fields(live, {"missing", "complete"}, j);
 }
 
 const std::vector<analysis::RunDigest>& runs_at(const SliceDigests& d, double phi) {
@@ -176,7 +171,7 @@ HttpResponse Api::fits(const Query& q) const {
     auto doc = caches_->documents.get(key + buf, generation,
                                       [&] { return fit_document(phi, s, runs_at(*digests, phi), superseded_at(*digests, phi)); });
     nlohmann::json j = *doc;
-    add_missing(j, missing.count(phi) ? missing[phi] : no_missing());
+    add_missing(j, missing.count(phi) ? missing[phi] : analysis::PendingRuns{});
     return j;
   };
   if (s.phi) {
@@ -191,11 +186,9 @@ HttpResponse Api::fits(const Query& q) const {
   for (const auto& [phi, _] : missing) phis[phi] = true;
   nlohmann::json list = nlohmann::json::array();
   for (const auto& [phi, _] : phis) list.push_back(fit_of(phi));
-  nlohmann::json j;
-  j["eps"] = s.eps;
-  j["L"] = s.L;
-  j["filter"] = analysis::filter_echo_json(s.filter);
-  j["fits"] = std::move(list);
+  nlohmann::json j = nlohmann::json::object();
+  document::write_fields(analysis::FitAnswers{s.eps, s.L, s.filter, {}}, {"eps", "L", "filter"}, j);
+  j["fits"] = std::move(list);  // the FitList's points, each its cached answer with its live part
   return json_response(200, j);
 }
 
@@ -226,16 +219,9 @@ HttpResponse Api::shear_bands(const Query& q) const {
     return to_json(a);
   });
   nlohmann::json j = *doc;
-  nlohmann::json miss = nlohmann::json::array();
-  int total_missing = 0;
-  for (auto& [phi, m] : missing) {
-    total_missing += m["total"].get<int>();
-    nlohmann::json e = m;
-    e["phi"] = phi;
-    miss.push_back(std::move(e));
-  }
-  j["missing"] = std::move(miss);
-  j["complete"] = total_missing == 0;
+  analysis::ShearBandsAnswer live;
+  live.missing.emplace(missing.begin(), missing.end());
+  document::write_fields(live, {"missing", "complete"}, j);
   return json_response(200, j);
 }
 

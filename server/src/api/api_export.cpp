@@ -19,6 +19,7 @@
 #include "api/api_support.h"
 #include "daemon/clock.h"
 #include "api/export_columns.h"
+#include "api/export_documents.h"
 #include "api/filter_query.h"
 #include "store/ingest.h"
 #include "http/problem.h"
@@ -279,27 +280,26 @@ ExportSpec export_spec(Store& store, const Query& q, bool& meta) {
 // The metadata document of an export (format=json-meta): what selected the rows and decided `accepted`, and
 // the data dictionary of its columns.
 json export_metadata(const ExportSpec& s, const Query& q) {
-  json selection = json::object();
+  ExportMetadata m;
   for (const auto& name : run_filter_names())
-    if (auto v = q.text(name.c_str())) selection[name] = *v;
-  if (s.run) selection["run"] = *s.run;
-  return {{"kind", "export_metadata"},
-          {"protocol", to_string(s.protocol)},
-          {"per", s.per == ExportPer::Run ? "run" : "snapshot"},
-          {"stripe_profiles", s.profiles},
-          {"selection", std::move(selection)},
-          {"acceptance", s.protocol == Protocol::Shear ? analysis::filter_echo_json(s.acceptance) : json()},
-          {"accepted_rule",
-           s.protocol == Protocol::Shear
-               ? "accepted: the uniform-shear filter's verdict on the snapshot under acceptance (the rule of "
-                 "GET /v1/runs/{id}/acceptance); a snapshot the filter cannot judge (no profiles kept, or with "
-                 "window=true no window with steps) has judged=false and accepted=false"
-               : std::string(to_string(s.protocol)) + " runs are not judged"},
-          {"superseded_rule",
-           "superseded_by: the id of the longer continuation an analysis counts instead of this run; rows of "
-           "superseded runs are included, leave them out to count each trajectory once"},
-          {"columns", export_dictionary(s.columns)},
-          {"provenance", computed_provenance(system_now())}};
+    if (auto v = q.text(name.c_str())) m.selection[name] = *v;
+  if (s.run) m.selection["run"] = *s.run;
+  m.protocol = s.protocol;
+  m.per = s.per;
+  m.stripe_profiles = s.profiles;
+  if (s.protocol == Protocol::Shear) m.acceptance = s.acceptance;
+  m.accepted_rule =
+      s.protocol == Protocol::Shear
+          ? "accepted: the uniform-shear filter's verdict on the snapshot under acceptance (the rule of "
+            "GET /v1/runs/{id}/acceptance); a snapshot the filter cannot judge (no profiles kept, or with "
+            "window=true no window with steps) has judged=false and accepted=false"
+          : std::string(to_string(s.protocol)) + " runs are not judged";
+  m.superseded_rule =
+      "superseded_by: the id of the longer continuation an analysis counts instead of this run; rows of "
+      "superseded runs are included, leave them out to count each trajectory once";
+  m.columns = column_entries(s.columns);
+  m.provenance = computed_provenance(system_now());
+  return document::write(m);
 }
 
 }  // namespace
@@ -323,10 +323,8 @@ HttpResponse Api::export_columns_document(const Query& q) const {
   const ExportPer per = q.choice("per", {"snapshot", "run"}).value_or("snapshot") == "run" ? ExportPer::Run
                                                                                             : ExportPer::Snapshot;
   const bool profiles = q.boolean("stripe_profiles").value_or(false) && per == ExportPer::Snapshot;
-  return json_response(200, {{"protocol", to_string(protocol)},
-                             {"per", per == ExportPer::Run ? "run" : "snapshot"},
-                             {"stripe_profiles", profiles},
-                             {"columns", export_dictionary(export_columns(protocol, per, profiles))}});
+  return json_response(200, document::write(ExportColumnsAnswer{protocol, per, profiles,
+                                                                column_entries(export_columns(protocol, per, profiles))}));
 }
 
 }  // namespace wetgran::server

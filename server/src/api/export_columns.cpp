@@ -205,10 +205,4 @@ std::vector<ExportColumn> export_columns(Protocol protocol, ExportPer per, bool 
   return c;
 }
 
-json export_dictionary(const std::vector<ExportColumn>& columns) {
-  json out = json::array();
-  for (const auto& c : columns) out.push_back({{"name", c.name}, {"unit", c.unit}, {"description", c.description}});
-  return out;
-}
-
 }  // namespace wetgran::server

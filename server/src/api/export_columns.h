@@ -1,6 +1,7 @@
 // The columns of the tidy export (GET /v1/export, wgclient export and wgclient fetch --format csv): the one
 // definition of their names, order, units and meanings, from which the export writes its rows and
-// GET /v1/export/columns and the export's metadata document (format=json-meta) write the data dictionary.
+// GET /v1/export/columns and the export's metadata document (format=json-meta) write the data dictionary
+// (export_documents.h).
 // Units: wetgran/units.h names; "" for a dimensionless number, a name or a flag.
 #pragma once
 
@@ -12,10 +13,12 @@
 
 #include "wetgran/parameters/parameter.h"
 #include "wetgran/run_spec.h"
+#include "wetgran/support/enum_names.h"
 
 namespace wetgran::server {
 
 enum class ExportPer { Snapshot, Run };
+inline constexpr auto kExportPerNames = enum_names<ExportPer>("per", {{ExportPer::Snapshot, "snapshot"}, {ExportPer::Run, "run"}});
 
 // What a column holds: a field of the stored result, a run parameter, or what the export adds.
 enum class ColumnSource {
@@ -46,8 +49,5 @@ struct ExportColumn {
 // The columns of an export of runs of `protocol`, one row per snapshot or per run; `profiles` (the query's
 // stripe_profiles) adds the stripe profiles v_y_0..v_y_9 and window_v_y_0..window_v_y_9 to a per-snapshot export.
 std::vector<ExportColumn> export_columns(Protocol protocol, ExportPer per, bool profiles);
-
-// The data dictionary of those columns: [{name, unit, description}] in order.
-nlohmann::json export_dictionary(const std::vector<ExportColumn>& columns);
 
 }  // namespace wetgran::server

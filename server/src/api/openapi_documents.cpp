@@ -2,8 +2,11 @@
 // (wetgran/support/document.h), so that the schema the daemon serves names what it sends.
 #include "api/openapi_documents.h"
 
+#include "api/export_documents.h"
+#include "api/health_answer.h"
 #include "wetgran/analysis/answers.h"
 #include "wetgran/analysis/critical_force.h"
+#include "wetgran/analysis/critical_survival.h"
 #include "wetgran/analysis/stress_flow_curve.h"
 #include "wetgran/analysis/option_sets.h"
 #include "wetgran/analysis/universality.h"
@@ -15,7 +18,15 @@ nlohmann::json document_components() {
           {"StressFlowCurve", document::json_schema<analysis::StressFlowCurve>()},
           {"Universality", document::json_schema<analysis::Universality>()},
           {"PendingRuns", document::json_schema<analysis::PendingRuns>()},
-          {"OptionChoice", document::json_schema<analysis::OptionChoice>()}};
+          {"OptionChoice", document::json_schema<analysis::OptionChoice>()},
+          {"Fit", document::json_schema<analysis::FitAnswer>()},
+          {"FitList", document::json_schema<analysis::FitAnswers>()},
+          {"ShearBands", document::json_schema<analysis::ShearBandsAnswer>()},
+          {"Filter", document::json_schema<analysis::FilterEcho>()},
+          {"ForceSurvival", document::json_schema<analysis::ForceSurvival>()},
+          {"Health", document::json_schema<HealthAnswer>()},
+          {"ExportColumns", document::json_schema<ExportColumnsAnswer>()},
+          {"ExportMetadata", document::json_schema<ExportMetadata>()}};
 }
 
 std::string with_document_components(std::string_view openapi) {

@@ -1,10 +1,11 @@
 // The daemon's analysis answers around the documents (GET /v1/fits, GET /v1/shear-bands; docs/api.md):
 // a point's Fit, or the reason there is none, with the runs done and the runs still to come. The server
-// writes them with to_json and wgclient reads them with the *_from_json functions, so both sides agree
-// on one set of fields. The filter is echoed as the query gave it: {mode, threshold, window}.
+// writes them with to_json and wgclient reads them with the *_from_json functions, both from the answers' field
+// tables, so both sides agree on one set of fields. The filter is echoed as the query gave it: {mode,
+// threshold, window}.
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
@@ -35,11 +36,12 @@ const document::Table<PendingRuns>& document_table(document::Tag<PendingRuns>);
 nlohmann::json to_json(const PendingRuns& p);
 PendingRuns pending_runs_from_json(const nlohmann::json& j, const std::string& path);
 
-// {mode, threshold, window}: the filter as the answers echo the query.
+// {mode, threshold, window}: the filter as the answers echo the query (FilterEcho's table).
 nlohmann::json filter_echo_json(const FilterOptions& f);
 
-// One point of GET /v1/fits. With a fit, the Fit document plus runs_done, missing and complete; without,
-// {phi, eps, L, filter, error, sigma_a: null, sigma_a_err: null, components: null, runs_done, ...}.
+// One point of GET /v1/fits. With a fit, the Fit document with the point and the filter as the query gave them,
+// runs_done, missing and complete; without, {phi, eps, L, filter, error, sigma_a: null, sigma_a_err: null,
+// components: null, runs_done, ...}.
 struct FitAnswer {
   double phi = 0, eps = 0, L = 0;
   FilterOptions filter;
@@ -47,10 +49,8 @@ struct FitAnswer {
   std::string error;                   // why there is no fit
   std::optional<int> runs_done;        // done runs at the point
   std::optional<PendingRuns> missing;  // runs still to come ("complete" is missing.total == 0)
+  std::optional<nlohmann::json> provenance;  // the daemon's: when its cached answer was made
 };
-
-nlohmann::json to_json(const FitAnswer& a);
-FitAnswer fit_answer_from_json(const nlohmann::json& j);
 
 // GET /v1/fits without phi: {eps, L, filter, fits: [FitAnswer...]}.
 struct FitAnswers {
@@ -58,8 +58,6 @@ struct FitAnswers {
   FilterOptions filter;
   std::vector<FitAnswer> fits;
 };
-
-FitAnswers fit_answers_from_json(const nlohmann::json& j);
 
 // GET /v1/shear-bands: the ShearBands document (or the reason there is none, or no points when no run is
 // done) with eps, L, filter, runs_done, missing: [{phi, queued, running, total, per_shear_rate}] and complete.
@@ -74,6 +72,14 @@ struct ShearBandsAnswer {
   const std::vector<ShearBandPoint>& points() const;  // [] without bands
 };
 
+// Their tables (wetgran/support/document.h): the OpenAPI components Fit, FitList and ShearBands.
+const document::Table<FitAnswer>& document_table(document::Tag<FitAnswer>);
+const document::Table<FitAnswers>& document_table(document::Tag<FitAnswers>);
+const document::Table<ShearBandsAnswer>& document_table(document::Tag<ShearBandsAnswer>);
+
+nlohmann::json to_json(const FitAnswer& a);
+FitAnswer fit_answer_from_json(const nlohmann::json& j);
+FitAnswers fit_answers_from_json(const nlohmann::json& j);
 nlohmann::json to_json(const ShearBandsAnswer& a);
 ShearBandsAnswer shear_bands_answer_from_json(const nlohmann::json& j);
 

@@ -6,9 +6,11 @@
 
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "wetgran/analysis/critical_study_planner.h"
+#include "wetgran/support/document.h"
 
 namespace wetgran::analysis {
 
@@ -31,7 +33,12 @@ struct ForceSurvival {
 // the longest hold.
 std::vector<ForceSurvival> survival_curves(const std::vector<CriticalHeldRun>& held);
 
-// {force, trajectories, observed_to, arrest_times: [t or null], survival: [{time, flowing}]}
+// Their tables (wetgran/support/document.h): {force, trajectories, observed_to, arrest_times: [t or null],
+// survival: [{time, flowing}]}, the ForceSurvival component of the OpenAPI document.
+const document::Table<SurvivalPoint>& document_table(document::Tag<SurvivalPoint>);
+const document::Table<ForceSurvival>& document_table(document::Tag<ForceSurvival>);
+
 nlohmann::json to_json(const ForceSurvival& s);
+ForceSurvival force_survival_from_json(const nlohmann::json& j, const std::string& path = "");
 
 }  // namespace wetgran::analysis

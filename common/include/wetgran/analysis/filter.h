@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "wetgran/parameters/analysis_options.h"
+#include "wetgran/support/document.h"
 #include "wetgran/units.h"
 
 namespace wetgran::analysis {
@@ -44,9 +45,18 @@ void validate(const FilterOptions& opt);
 // "instantaneous" or "window": which profiles and stresses a digest was made from.
 std::string profile_source(const FilterOptions& opt);
 
-// {mode, threshold, profiles}; and back (missing keys take the defaults).
+// The filter as the documents hold it, {mode, threshold, profiles} (`profiles`: profile_source), and back:
+// missing keys take the defaults, errors name "filter.<field>".
 nlohmann::json to_json(const FilterOptions& opt);
 FilterOptions filter_options_from_json(const nlohmann::json& j);
+
+// The filter as the daemon's answers echo the query, {mode, threshold, window}: the names of the analysis
+// options (the Filter component of the OpenAPI document).
+struct FilterEcho : FilterOptions {};
+
+// Their tables (wetgran/support/document.h).
+const document::Table<FilterOptions>& document_table(document::Tag<FilterOptions>);
+const document::Table<FilterEcho>& document_table(document::Tag<FilterEcho>);
 
 // Centre x_k of stripe k (D).
 double stripe_centre(int k, double L);

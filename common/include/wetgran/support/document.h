@@ -8,22 +8,26 @@
 // them or optionals of them (null when empty) are nested documents.
 //
 // Numbers: a double is written as null when it is not finite. Null::Never reads only a number back (a
-// field that is always defined); Null::Allowed reads null back as NaN. An std::optional<double> is written
-// as null when empty (Null::Allowed) or left out (Null::Omit), and read back the same way; an
-// std::optional<std::string> is left out when empty.
+// field that is always defined); Null::Allowed reads null back as NaN. An std::optional of a double, of an
+// integer or of a nested document is written as null when empty (Null::Allowed) or left out (Null::Omit),
+// and read back the same way; an std::optional<std::string> is left out when empty; in a
+// std::vector<std::optional<double>> an empty element is null.
 //
 // Builders: field (the member's type says the JSON form), choice (a string of a few words), named (an enum
-// written as its word from its names table, wetgran/support/enum_names.h), constant (a
-// schema version, a kind), group (an object of T's own members), custom (a form of its own); only_if and
-// if_present make a field conditional. The document's JSON is an nlohmann::json object, so its keys are
-// written sorted whatever the table's order; the table's order is the reading order (only_if may test a
-// field read before).
+// written as its word from its names table, wetgran/support/enum_names.h), constant (a schema version, a kind),
+// group (an object of T's own members), custom (a form of its own), spread (a nested document's fields written
+// into T's own object: an answer around a document); only_if and if_present make a field conditional;
+// write_fields writes some fields only (a document put together from parts). The JSON is an nlohmann::json
+// object, so its keys are written sorted whatever the table's order; the table's order is the reading order
+// (only_if may test a field read before).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <string>
@@ -61,6 +65,7 @@ struct Field {
   std::function<void(T&, const Json& parent, const std::string& path)> read;  // parent: the document object
   std::function<std::vector<FieldInfo>()> children;  // the fields of a nested document written inline
   bool always = true;  // written in every document (the schema requires it); false: see only_if, if_present
+  bool spread = false;  // its JSON is an object whose fields are written into the document's own (see spread)
 };
 
 template <class T>
@@ -97,6 +102,7 @@ std::string choice(const Json& parent, const std::string& key, const std::string
 std::array<double, 2> interval(const Json& parent, const std::string& key, const std::string& path);
 std::vector<std::string> strings(const Json& parent, const std::string& key, const std::string& path);
 std::map<std::string, std::string> string_map(const Json& parent, const std::string& key, const std::string& path);
+std::vector<std::optional<double>> optional_numbers(const Json& parent, const std::string& key, const std::string& path);
 void expect(const Json& parent, const std::string& key, const std::string& path, const Json& value);
 Json number_json(double v);  // null when not finite
 Json nullable(Json schema);  // {"type": [t, "null"]}
@@ -110,6 +116,10 @@ template <class E>
 struct IsOptional<std::optional<E>> : std::true_type {
   using Element = E;
 };
+template <class M>
+inline constexpr bool kIsOptionalInteger = false;
+template <class E>
+inline constexpr bool kIsOptionalInteger<std::optional<E>> = std::is_integral_v<E> && !std::is_same_v<E, bool>;
 template <class M>
 struct IsVector : std::false_type {};
 template <class E>
@@ -126,6 +136,12 @@ template <Documented T>
 Json json_schema();
 template <Documented T>
 std::vector<FieldInfo> field_list();
+
+namespace detail {
+// The fields of U except those named in `skip`, read from the object `j`.
+template <Documented U>
+void read_fields(U& value, const Json& j, const std::string& path, const std::vector<std::string>& skip);
+}  // namespace detail
 
 // The fields of a nested document U under `prefix`, or none when U is a component of its own.
 template <Documented U>
@@ -168,6 +184,31 @@ Field<T> field(std::string name, M T::*member, std::string unit, std::string mea
       if (null == Null::Omit && !detail::has(j, key, path)) return;
       if (detail::member(j, key, path).is_null()) return;
       v.*member = detail::number(j, key, path, Null::Never);
+    };
+  } else if constexpr (detail::kIsOptionalInteger<M>) {
+    f.schema = [null] { return null == Null::Omit ? Json{{"type", "integer"}} : detail::nullable({{"type", "integer"}}); };
+    f.write = [member, null](const T& v) -> std::optional<Json> {
+      if (!(v.*member)) return null == Null::Omit ? std::nullopt : std::optional<Json>(Json(nullptr));
+      return Json(*(v.*member));
+    };
+    f.read = [member, key, null](T& v, const Json& j, const std::string& path) {
+      using E = typename M::value_type;
+      if (null == Null::Omit && !detail::has(j, key, path)) return;
+      if (null != Null::Omit && detail::member(j, key, path).is_null()) return;
+      if constexpr (std::is_unsigned_v<E>)
+        v.*member = static_cast<E>(detail::unsigned_integer(j, key, path));
+      else
+        v.*member = static_cast<E>(detail::integer(j, key, path));
+    };
+  } else if constexpr (std::is_same_v<M, std::vector<std::optional<double>>>) {
+    f.schema = [] { return Json{{"type", "array"}, {"items", detail::nullable({{"type", "number"}})}}; };
+    f.write = [member](const T& v) -> std::optional<Json> {
+      Json out = Json::array();
+      for (const auto& x : v.*member) out.push_back(x ? detail::number_json(*x) : Json(nullptr));
+      return out;
+    };
+    f.read = [member, key](T& v, const Json& j, const std::string& path) {
+      v.*member = detail::optional_numbers(j, key, path);
     };
   } else if constexpr (std::is_same_v<M, bool>) {
     f.schema = [] { return Json{{"type", "boolean"}}; };
@@ -228,11 +269,18 @@ Field<T> field(std::string name, M T::*member, std::string unit, std::string mea
   } else if constexpr (detail::IsOptional<M>::value) {
     using E = typename detail::IsOptional<M>::Element;
     static_assert(Documented<E>, "document::field: an optional of a type without a document table");
-    f.schema = [] { return Json{{"oneOf", Json::array({schema_or_ref<E>(), Json{{"type", "null"}}})}}; };
+    f.schema = [null] {
+      if (null == Null::Omit) return schema_or_ref<E>();
+      return Json{{"oneOf", Json::array({schema_or_ref<E>(), Json{{"type", "null"}}})}};
+    };
     f.children = [key] { return nested_fields<E>(key + "."); };
-    f.write = [member](const T& v) -> std::optional<Json> { return v.*member ? write(*(v.*member)) : Json(nullptr); };
-    f.read = [member, key](T& v, const Json& j, const std::string& path) {
-      if (detail::member(j, key, path).is_null()) return;
+    f.write = [member, null](const T& v) -> std::optional<Json> {
+      if (v.*member) return write(*(v.*member));
+      return null == Null::Omit ? std::nullopt : std::optional<Json>(Json(nullptr));
+    };
+    f.read = [member, key, null](T& v, const Json& j, const std::string& path) {
+      if (null == Null::Omit && !detail::has(j, key, path)) return;
+      if (null != Null::Omit && detail::member(j, key, path).is_null()) return;
       v.*member = read<E>(detail::object(j, key, path), detail::join(path, key));
     };
   } else if constexpr (detail::IsVector<M>::value) {
@@ -375,18 +423,102 @@ Field<T> group(std::string name, std::string meaning, std::vector<Field<T>> fiel
   return f;
 }
 
+// The document U held in `member` with its fields written into T's own object rather than under a key: an
+// answer that is a document with fields of its own around it (the point asked for, the filter as the query
+// gave it). U's fields named in `own` are T's: they are not written from U, and `fill` gives them to the U
+// read (T's fields above this one in the table are read by then). A document holds U exactly when it has U's
+// field `key`; without U it holds the fields `otherwise` instead. Its schema is one of the two forms. `name`
+// names the piece in the field list only; it is no key of the document.
+template <class T, class U>
+Field<T> spread(std::string name, std::optional<U> T::*member, std::string key, std::vector<std::string> own,
+                std::function<void(const T&, U&)> fill, std::vector<Field<T>> otherwise, std::string meaning) {
+  Field<T> f{std::move(name), "", std::move(meaning), Null::Never, {}, {}, {}, {}, false, true};
+  const auto is_own = [own](const std::string& n) { return std::find(own.begin(), own.end(), n) != own.end(); };
+  f.schema = [key, is_own, otherwise] {
+    Json with = json_schema<U>(), required = Json::array();
+    for (const auto& n : with["required"])
+      if (!is_own(n.get<std::string>())) required.push_back(n);
+    with["required"] = std::move(required);
+    for (auto it = with["properties"].begin(); it != with["properties"].end();)
+      it = is_own(it.key()) ? with["properties"].erase(it) : std::next(it);
+    Json properties = Json::object(), needed = Json::array();
+    for (const auto& g : otherwise) {
+      properties[g.name] = detail::describe(g.schema(), g.meaning, g.unit);
+      if (g.always) needed.push_back(g.name);
+    }
+    Json without = {{"type", "object"},
+                    {"properties", properties},
+                    {"required", needed},
+                    {"not", {{"required", Json::array({key})}}}};
+    return Json{{"oneOf", Json::array({with, without})}};
+  };
+  f.write = [member, is_own, otherwise](const T& v) -> std::optional<Json> {
+    Json out = Json::object();
+    if (v.*member) {
+      Json written = write(*(v.*member));
+      for (auto& [k, x] : written.items())
+        if (!is_own(k)) out[k] = std::move(x);
+    } else {
+      for (const auto& g : otherwise)
+        if (auto w = g.write(v)) out[g.name] = std::move(*w);
+    }
+    return out;
+  };
+  f.read = [member, key, own, fill, otherwise](T& v, const Json& j, const std::string& path) {
+    if (!detail::has(j, key, path)) {
+      for (const auto& g : otherwise) g.read(v, j, path);
+      return;
+    }
+    U u{};
+    detail::read_fields(u, j, path, own);
+    fill(v, u);
+    v.*member = std::move(u);
+  };
+  f.children = [is_own, otherwise] {
+    std::vector<FieldInfo> out;
+    for (auto& i : field_list<U>())
+      if (!is_own(i.path.substr(0, i.path.find_first_of(".[")))) out.push_back(std::move(i));
+    for (const auto& g : otherwise) out.push_back({g.name, g.unit, g.meaning});
+    return out;
+  };
+  return f;
+}
+
 template <Documented T>
 Json write(const T& value) {
   Json out = Json::object();
   for (const auto& f : table_of<T>().fields)
-    if (auto v = f.write(value)) out[f.name] = std::move(*v);
+    if (auto v = f.write(value)) {
+      if (!f.spread) {
+        out[f.name] = std::move(*v);
+        continue;
+      }
+      for (auto& [k, x] : v->items()) out[k] = std::move(x);
+    }
   return out;
 }
+
+// Only the fields `names` of `value`'s document, written into `out`: a document put together in parts (a part
+// kept in a cache and a part made fresh for every answer).
+template <Documented T>
+void write_fields(const T& value, const std::vector<std::string>& names, Json& out) {
+  for (const auto& f : table_of<T>().fields)
+    if (std::find(names.begin(), names.end(), f.name) != names.end())
+      if (auto v = f.write(value)) out[f.name] = std::move(*v);
+}
+
+namespace detail {
+template <Documented U>
+void read_fields(U& value, const Json& j, const std::string& path, const std::vector<std::string>& skip) {
+  for (const auto& f : table_of<U>().fields)
+    if (std::find(skip.begin(), skip.end(), f.name) == skip.end()) f.read(value, j, path);
+}
+}  // namespace detail
 
 template <Documented T>
 T read(const Json& j, const std::string& path) {
   T value{};
-  for (const auto& f : table_of<T>().fields) f.read(value, j, path);
+  detail::read_fields(value, j, path, {});
   return value;
 }
 
@@ -394,11 +526,17 @@ template <Documented T>
 Json json_schema() {
   const Table<T>& t = table_of<T>();
   Json properties = Json::object(), required = Json::array();
+  Json spread = Json::object();  // the forms of a spread field (its oneOf)
   for (const auto& f : t.fields) {
+    if (f.spread) {
+      spread = f.schema();
+      continue;
+    }
     properties[f.name] = detail::describe(f.schema(), f.meaning, f.unit);
     if (f.always) required.push_back(f.name);
   }
   Json s = {{"type", "object"}, {"properties", properties}, {"required", required}};
+  for (auto& [k, v] : spread.items()) s[k] = std::move(v);
   if (!t.description.empty()) s["description"] = t.description;
   return s;
 }
@@ -407,7 +545,7 @@ template <Documented T>
 std::vector<FieldInfo> field_list() {
   std::vector<FieldInfo> out;
   for (const auto& f : table_of<T>().fields) {
-    out.push_back({f.name, f.unit, f.meaning});
+    if (!f.spread) out.push_back({f.name, f.unit, f.meaning});
     if (f.children)
       for (auto& c : f.children()) out.push_back(std::move(c));
   }
