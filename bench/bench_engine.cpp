@@ -1,6 +1,7 @@
 // Engine speed: ns per particle-step of the real protocol step (forces, bridges, Gear5 or Verlet,
 // neighbour list, window averages and ledger) at L = 20 (N = 396) and L = 200 (N = 39,600), phi = 0.8,
-// eps = 0.05; counters ns_per_particle_step (CPU of all the run's threads) and wall_ns_per_particle_step:
+// eps = 0.05; counters ns_per_particle_step (CPU of all the run's threads) and wall_ns_per_particle_step, and
+// the workload of the last step (pairs_per_disk listed, interacting_per_disk with a force, bridges_per_disk):
 // - ProtocolStep: shear at rate 0.02 (Lees-Edwards boundaries), also at L = 400 (N = 158,400), on each pair
 //   kernel (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512, -1 the default, the best this CPU runs;
 //   engine/pair_kernel.h; a kernel the CPU lacks is skipped), and on the run's threads (argument threads: 1,
@@ -27,6 +28,7 @@
 #include "engine/checkpoint_schedule.h"
 #include "engine/pair_kernel.h"
 #include "engine/simulation.h"
+#include "engine/summation_order.h"
 #include "wetgran/support/atomic_file.h"
 
 namespace {
@@ -86,6 +88,17 @@ void time_steps(benchmark::State& state, const wetgran::RunSpec& spec) {
   state.counters["threads"] = spec.threads;
   state.counters["dt"] = res.dt;
   state.counters["steps_per_rebuild"] = static_cast<double>(steps) / std::max<std::int64_t>(1, sim.neighbor_builds() - builds0);
+  // The workload of the last step: listed pairs, pairs with a force (contact or bridge), bridges, per disk.
+  const wetgran::engine::NeighborList& nl = sim.neighbor_list();
+  std::int64_t interacting = 0;
+  for (std::size_t k = 0; k < nl.partner.size(); ++k)
+    {
+    const double* f = nl.pair_force.data() + wetgran::engine::kPairForceStride * k;
+    interacting += f[0] != 0.0 || f[1] != 0.0;
+  }
+  state.counters["pairs_per_disk"] = static_cast<double>(nl.partner.size()) / n;
+  state.counters["interacting_per_disk"] = static_cast<double>(interacting) / n;
+  state.counters["bridges_per_disk"] = static_cast<double>(nl.bridge_count()) / n;
   state.counters["ns_per_particle_step"] = 1e9 * cpu / particle_steps;
   state.counters["wall_ns_per_particle_step"] = 1e9 * wall / particle_steps;
 }

@@ -92,6 +92,8 @@ class Simulation {
   // The particles after the last step (after most steps already predicted to the next one, see step()).
   const Particles& particles() const { return p_; }
   std::int64_t neighbor_builds() const { return nl_.builds(); }
+  // The neighbour list with the last force evaluation's pair forces and bridge flags.
+  const NeighborList& neighbor_list() const { return nl_; }
   // The checkpoint bytes of the state after the last completed step of run() (or after setup() and
   // step() calls, as the benchmark makes them), with this history.
   std::string checkpoint(const CheckpointHistory& history) const;
