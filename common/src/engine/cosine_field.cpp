@@ -33,10 +33,10 @@ WETGRAN_COSINE_CLONES double lane_sum(const double* __restrict c, int n) {
   return reduce_lanes(lane);
 }
 
-// f[i] = F c[i] - mean.
-WETGRAN_COSINE_CLONES void field_forces(const double* __restrict c, int n, double F, double mean,
-                                        double* __restrict f) {
-  for (int i = 0; i < n; ++i) f[i] = F * c[i] - mean;
+// fy[i] += F_i' for i in [0, n), each formed where it is added (no array of them).
+WETGRAN_COSINE_CLONES void add_field_forces(const double* __restrict c, int n, double F, double mean,
+                                            double* __restrict fy) {
+  for (int i = 0; i < n; ++i) fy[i] += field_disk_force(F, c[i], mean);
 }
 
 }  // namespace
@@ -44,23 +44,21 @@ WETGRAN_COSINE_CLONES void field_forces(const double* __restrict c, int n, doubl
 void CosineField::evaluate(const Particles& p, double t) {
   n_ = p.size();
   cos_.resize(n_);
-  f_.resize(n_);
   force_ = field_force_at(spec_, t);
   cosines(p.x.data(), n_, 1.0 / spec_.L, cos_.data());
   mean_ = n_ > 0 ? force_ * lane_sum(cos_.data(), n_) / n_ : 0.0;
-  field_forces(cos_.data(), n_, force_, mean_, f_.data());
   power_ = 0;
   vcos_ = 0;
 }
 
 void CosineField::add_to(Particles& p, int begin, int end) const {
-  for (int i = begin; i < end; ++i) p.fy[i] += f_[i];
+  add_field_forces(cos_.data() + begin, end - begin, force_, mean_, p.fy.data() + begin);
 }
 
 CosineField::Sums CosineField::block_sums(const Particles& p, int begin, int end) const {
   Sums s;
   for (int i = begin; i < end; ++i) {
-    s.power += f_[i] * p.vy[i];
+    s.power += disk_force(i) * p.vy[i];
     s.vcos += cos_[i] * p.vy[i];
   }
   return s;

@@ -20,13 +20,16 @@
 
 namespace wetgran::engine {
 
+// F_i' of a disk whose cosine is c, under F(t) = F with the mean `mean` removed.
+inline double field_disk_force(double F, double c, double mean) { return F * c - mean; }
+
 class CosineField {
  public:
   // The box side and F(t) of `spec` (force_amplitude, force_start, ramp_time).
   explicit CosineField(const RunSpec& spec) : spec_(spec) {}
 
-  // F(t), each disk's cosine and force F_i' at the positions of p (all disks, in their current order);
-  // clears the sums of measure().
+  // F(t) and each disk's cosine at the positions of p (all disks, in their current order), and the mean
+  // force; clears the sums of measure(). F_i' = F cos_i - mean is formed where it is used (disk_force).
   void evaluate(const Particles& p, double t);
   // Adds F_i' to p.fy of disks [begin, end) (in the order of the last evaluate).
   void add_to(Particles& p, int begin, int end) const;
@@ -51,7 +54,7 @@ class CosineField {
 
   double force() const { return force_; }            // F(t) of the last evaluation
   double mean_force() const { return mean_; }        // the mean removed, (1/N) sum_j F cos(2 pi x_j / L)
-  double disk_force(int i) const { return f_[i]; }   // F_i'
+  double disk_force(int i) const { return field_disk_force(force_, cos_[i], mean_); }  // F_i'
   double power() const { return power_; }            // sum_i F_i' v_y,i over the measured disks
   double flow_amplitude() const { return n_ > 0 ? 2.0 * vcos_ / n_ : 0.0; }  // V
 
@@ -65,7 +68,7 @@ class CosineField {
   Sums block_sums(const Particles& p, int begin, int end) const;
 
   RunSpec spec_;
-  std::vector<double> cos_, f_;
+  std::vector<double> cos_;  // each disk's cos(2 pi x_i / L) at the last evaluation
   double force_ = 0, mean_ = 0, power_ = 0, vcos_ = 0;
   int n_ = 0;
 };
