@@ -55,7 +55,7 @@ std::string physics_of_any_threads(const RunResult& r) {
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+bool same_bits(const engine::DiskArray& a, const engine::DiskArray& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 

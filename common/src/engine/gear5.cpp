@@ -56,7 +56,7 @@ Axis axis_y(Particles& p) {
 
 void Gear5::init(Particles& p, double dt) {
   const int n = p.size();
-  p.extra.assign(8, std::vector<double>(n, 0.0));
+  p.extra.assign(8, DiskArray(n, 0.0));
   for (int i = 0; i < n; ++i) {
     p.extra[0][i] = 0.5 * dt * dt * p.fx[i] * p.inv_mass[i];
     p.extra[4][i] = 0.5 * dt * dt * p.fy[i] * p.inv_mass[i];

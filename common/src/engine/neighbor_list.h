@@ -54,7 +54,7 @@ class NeighborList {
   std::vector<std::uint8_t> bridged;
   // The pairs' forces of the last evaluation, kPairForceStride doubles per pair (summation_order.h), written
   // by the pair pass (PairForces).
-  std::vector<double> pair_force;
+  DiskArray pair_force;
   // Each disk's terms of its force sum in ascending list position: the term 2k (partner of pair k, +e) or
   // 2k + 1 (owner, -e), e = pair_force[2k, 2k + 2). Block by block, the disks are taken in groups of equal
   // term counts, so that the loop over a disk's terms has the same length for a whole group (a loop of
@@ -92,7 +92,7 @@ class NeighborList {
   int nc_ = 0;          // cells per side (0: too few for cells, all pairs are scanned)
   double cell_scale_ = 0;  // nc / L
   std::vector<int> cell_start_, cell_items_, cell_of_;
-  std::vector<double> x0_, y0_;
+  DiskArray x0_, y0_;
   double t0_ = 0, offset0_ = 0, strain0_ = 0;
   int disks_ = -1;  // disk count of the last build
   int bad_disk_ = -1;

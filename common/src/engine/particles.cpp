@@ -8,8 +8,8 @@ void Particles::resize(int n) {
 }
 
 namespace {
-template <class T>
-void apply_order(std::vector<T>& v, const std::vector<int>& order, std::vector<T>& scratch) {
+template <class Array>
+void apply_order(Array& v, const std::vector<int>& order, Array& scratch) {
   scratch.resize(v.size());
   for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
   v.swap(scratch);
@@ -17,7 +17,7 @@ void apply_order(std::vector<T>& v, const std::vector<int>& order, std::vector<T
 }  // namespace
 
 void Particles::permute(const std::vector<int>& order) {
-  std::vector<double> scratch;
+  DiskArray scratch;
   for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &radius, &mass, &inv_mass}) apply_order(*v, order, scratch);
   for (auto& v : extra) apply_order(v, order, scratch);
   std::vector<std::uint8_t> s8;

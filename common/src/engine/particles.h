@@ -5,19 +5,23 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/huge_page_allocator.h"
 #include "engine/state_stream.h"
 
 namespace wetgran::engine {
 
 enum Species : std::uint8_t { kSmall = 0, kLarge = 1 };
 
+// A per-disk array of doubles (huge pages for large N: huge_page_allocator.h).
+using DiskArray = std::vector<double, HugePageAllocator<double>>;
+
 struct Particles {
-  std::vector<double> x, y, vx, vy, fx, fy;
-  std::vector<double> radius, mass, inv_mass;
+  DiskArray x, y, vx, vy, fx, fy;
+  DiskArray radius, mass, inv_mass;
   std::vector<std::uint8_t> species;
   // Integrator-owned per-particle arrays (e.g. Gear's higher derivatives). They are permuted with the
   // rest when disks are re-sorted spatially, and are untouched by Lees-Edwards crossings.
-  std::vector<std::vector<double>> extra;
+  std::vector<DiskArray> extra;
 
   int size() const { return static_cast<int>(x.size()); }
   void resize(int n);

@@ -260,9 +260,9 @@ Frame Simulation::make_frame() const {
   Frame f;
   f.L = spec_.L;
   f.offset = box_.offset();
-  f.x = p_.x;
-  f.y = p_.y;
-  f.r = p_.radius;
+  f.x.assign(p_.x.begin(), p_.x.end());
+  f.y.assign(p_.y.begin(), p_.y.end());
+  f.r.assign(p_.radius.begin(), p_.radius.end());
   for (std::size_t k = 0; k < nl_.partner.size(); ++k)
     if (nl_.bridged[k]) f.bridges.push_back({nl_.owner[k], nl_.partner[k]});
   for (const auto& c : forces_.contacts(p_, box_, nl_)) f.forces.push_back({c.i, c.j, c.f});

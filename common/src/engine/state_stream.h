@@ -32,8 +32,8 @@ class StateWriter {
     std::memcpy(b, &v, sizeof(T));
     out_.append(b, sizeof(T));
   }
-  template <StateScalar T>
-  void put(const std::vector<T>& v) {
+  template <StateScalar T, class A>
+  void put(const std::vector<T, A>& v) {
     put<std::uint64_t>(v.size());
     if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
@@ -76,8 +76,8 @@ class StateReader {
   void get(T& v) {
     v = get<T>();
   }
-  template <StateScalar T>
-  void get(std::vector<T>& v) {
+  template <StateScalar T, class A>
+  void get(std::vector<T, A>& v) {
     const std::uint64_t n = get<std::uint64_t>();
     if (n > left() / sizeof(T)) fail("a vector longer than the bytes left");
     v.resize(n);
@@ -85,8 +85,8 @@ class StateReader {
   }
   // A vector whose length the run's parameters fix (the disk count): a stored length that differs is refused
   // before anything is allocated for it.
-  template <StateScalar T>
-  void get(std::vector<T>& v, std::uint64_t expected, const char* what) {
+  template <StateScalar T, class A>
+  void get(std::vector<T, A>& v, std::uint64_t expected, const char* what) {
     const std::uint64_t n = get<std::uint64_t>();
     if (n != expected) fail(std::string(what) + " of " + std::to_string(n) + ", not " + std::to_string(expected));
     pos_ -= sizeof(std::uint64_t);
