@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <utility>
 
 #include "engine/packing.h"
 #include "engine/run_length.h"
+#include "engine/huge_page_allocator.h"
 #include "engine/time_step.h"
 
 namespace wetgran {
@@ -17,6 +19,15 @@ namespace {
 // final frame in the result and its JSON, and each snapshot in the result and its JSON.
 constexpr double kBaseBytes = 5.5e6;
 constexpr double kBytesPerDiskVerlet = 140, kBytesPerDiskGear5 = 210;
+// Per-disk arrays of at least 1 MiB sit on whole 2 MiB pages (engine/huge_page_allocator.h), which the kernel's
+// transparent huge pages make resident whole: each array's rounding is added, the per-disk bytes counted as
+// arrays of N doubles.
+double huge_page_rounding_bytes(double disks, double bytes_per_disk) {
+  const double array = 8.0 * disks;
+  if (array < static_cast<double>(engine::kHugePageMinBytes)) return 0;
+  const double page = static_cast<double>(engine::kHugePage);
+  return bytes_per_disk / 8.0 * (std::ceil(array / page) * page - array);
+}
 constexpr double kFrameBytesPerDisk = 160;
 constexpr double kSnapshotBytes = 4.7e3, kProfileBytes = 3.7e3;  // per snapshot; profiles add the stripes
 // Each thread beyond the first: its two force buffers of N doubles (docs/engine.md, Threads), and its stack's
@@ -66,6 +77,7 @@ RunCost estimate_cost(const RunSpec& s) {
   c.steps = engine::step_count(s.strain, s.shear_rate, resolved_time_step(s));
   const double per_disk = s.integrator == Integrator::Gear5 ? kBytesPerDiskGear5 : kBytesPerDiskVerlet;
   c.memory_bytes = kBaseBytes + c.disks * (per_disk + (s.frame ? kFrameBytesPerDisk : 0.0)) +
+                   huge_page_rounding_bytes(c.disks, per_disk) +
                    s.snapshots * (kSnapshotBytes + (s.profiles ? kProfileBytes : 0.0)) +
                    (s.threads - 1) * (kBytesPerExtraThread + c.disks * kBytesPerDiskPerExtraThread);
   c.cpu_seconds = kSecondsPerParticleStep * c.disks * c.steps + packing_seconds_per_disk(s.phi) * c.disks;

@@ -94,3 +94,25 @@ TEST(RunCost, FiniteOverTheWholeValidBox) {
   const RunCost c = estimate_cost(s);
   for (double v : {c.disks, c.steps, c.memory_bytes, c.cpu_seconds}) EXPECT_TRUE(std::isfinite(v) && v > 0) << v;
 }
+
+// From arrays of 1 MiB (131,072 disks) up, the per-disk arrays sit on whole 2 MiB pages: the estimate adds
+// each array's rounding (210 B per disk of gear5 state: 26.25 arrays of N doubles), less than a page each,
+// and nothing below.
+TEST(RunCost, HugePageRoundingOfLargeBoxes) {
+  RunSpec s;
+  s.frame = false;
+  const auto at = [&](double L) {
+    RunSpec t = s;
+    t.L = L;
+    return estimate_cost(t);
+  };
+  const RunCost small = at(8);
+  // the memory beyond 210 B per disk, relative to the small box
+  const auto rounding = [&](const RunCost& c) { return c.memory_bytes - small.memory_bytes - 210.0 * (c.disks - small.disks); };
+  const RunCost mid = at(200), big = at(400);
+  ASSERT_LT(8.0 * mid.disks, double(1 << 20));
+  ASSERT_GE(8.0 * big.disks, double(1 << 20));
+  EXPECT_NEAR(rounding(mid), 0.0, 1e-3);
+  EXPECT_GT(rounding(big), 0.0);
+  EXPECT_LT(rounding(big), 210.0 / 8.0 * double(2 << 20));
+}
