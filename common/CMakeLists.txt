@@ -18,7 +18,7 @@ target_link_libraries(wetgran_gzip PRIVATE ZLIB::ZLIB wetgran_warnings)
 # The engine and the shared types (run spec, parameter tables, results): a library with no I/O.
 file(GLOB WETGRAN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cpp)
 file(GLOB WETGRAN_PARAMETER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/parameters/*.cpp)
-add_library(wetgran_engine STATIC src/run_spec.cpp src/run_limits.cpp src/run_cost.cpp src/run_result.cpp
+add_library(wetgran_engine STATIC src/run/run_spec.cpp src/run/run_limits.cpp src/run/run_cost.cpp src/run/run_result.cpp
             ${WETGRAN_PARAMETER_SOURCES} ${WETGRAN_ENGINE_SOURCES})
 target_include_directories(wetgran_engine PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_engine PUBLIC wetgran_support nlohmann_json::nlohmann_json Threads::Threads
@@ -43,8 +43,8 @@ target_include_directories(wetgran_analysis PUBLIC include PRIVATE src)
 target_link_libraries(wetgran_analysis PUBLIC wetgran_engine nlohmann_json::nlohmann_json Eigen3::Eigen
                       PRIVATE Boost::headers wetgran_warnings)
 
-# The stored form of a result (wetgran/stored_result.h): made by wgsim's worker, read by the daemon.
-add_library(wetgran_stored_result STATIC src/stored_result.cpp)
+# The stored form of a result (wetgran/run/stored_result.h): made by wgsim's worker, read by the daemon.
+add_library(wetgran_stored_result STATIC src/run/stored_result.cpp)
 target_include_directories(wetgran_stored_result PUBLIC include)
 target_link_libraries(wetgran_stored_result PUBLIC wetgran_analysis wetgran_gzip wetgran_files
                       PRIVATE wetgran_warnings)

@@ -15,7 +15,7 @@
 #include "exec/run_queue.h"
 #include "store/store.h"
 #include "wetgran/engine.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 #ifndef WETGRAN_FUZZ_WEB_ROOT
 #define WETGRAN_FUZZ_WEB_ROOT ""

@@ -25,7 +25,7 @@
 #include "response_check.h"
 #include "store/store.h"
 #include "wetgran/analysis.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace {
 

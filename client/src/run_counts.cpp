@@ -1,7 +1,7 @@
 #include "run_counts.h"
 
 #include "format.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wgclient {
 namespace {

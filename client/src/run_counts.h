@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "api.h"
-#include "wetgran/run_state.h"
+#include "wetgran/run/run_state.h"
 
 namespace wgclient {
 

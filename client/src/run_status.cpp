@@ -7,7 +7,7 @@
 
 #include "format.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_state.h"
+#include "wetgran/run/run_state.h"
 
 namespace wgclient {
 

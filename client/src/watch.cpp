@@ -5,7 +5,7 @@
 
 #include "progress_bar.h"
 #include "terminal.h"
-#include "wetgran/run_state.h"
+#include "wetgran/run/run_state.h"
 
 namespace wgclient {
 namespace {

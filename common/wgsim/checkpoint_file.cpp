@@ -10,7 +10,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 #include "wetgran/support/atomic_file.h"
 
 CheckpointFileRead read_checkpoint_file(const std::string& path, std::uint64_t max_bytes) {

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 // What is where a checkpoint should be: its bytes; nothing (no file there: the run simply starts from step 0);
 // or something that cannot be a checkpoint, which `problem` names without the path: a directory, a device, a

@@ -19,7 +19,7 @@
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/exit_codes.h"
 #include "wetgran/report/fit_report.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 #include "wetgran/support/provenance.h"
 
 namespace {

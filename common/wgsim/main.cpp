@@ -30,7 +30,7 @@
 #include "wetgran/parameters/run_parameters.h"
 #include "wetgran/engine.h"
 #include "wetgran/exit_codes.h"
-#include "wetgran/stored_result.h"
+#include "wetgran/run/stored_result.h"
 #include "wetgran/support/atomic_file.h"
 #include "wetgran/units.h"
 
@@ -93,7 +93,7 @@ void add_run_options(CLI::App& app, RunOptions& o) {
   app.add_flag("-q,--quiet", o.quiet, "no progress bar and no summary");
   app.add_flag("--ingest-files", o.ingest_files,
                "before --out, write the result's stored form next to it (the files the daemon ingests: "
-               "result.summary.json, result.stored.gz, frame.stored.gz; wetgran/stored_result.h)")
+               "result.summary.json, result.stored.gz, frame.stored.gz; wetgran/run/stored_result.h)")
       ->needs("--out");
   auto* checkpoint_opt = app.add_option(
       "--checkpoint", o.checkpoint_file,

@@ -26,8 +26,8 @@
 #include "wetgran/support/gzip.h"
 #include "store/ingest.h"
 #include "store/store.h"
-#include "wetgran/run_cost.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_cost.h"
+#include "wetgran/run/run_spec.h"
 
 namespace beast = boost::beast;
 namespace http = beast::http;

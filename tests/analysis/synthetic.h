@@ -1,5 +1,5 @@
 // Result-JSON-shaped objects and digests for the analysis tests, built here from the layout of
-// common/src/run_result.cpp, so the tests do not borrow the code under test to make their inputs.
+// common/src/run/run_result.cpp, so the tests do not borrow the code under test to make their inputs.
 #pragma once
 
 #include <array>

@@ -4,7 +4,7 @@
 
 #include "synthetic.h"
 #include "wetgran/analysis/digest.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wa = wetgran::analysis;
 using nlohmann::json;

@@ -11,7 +11,7 @@
 
 #include "wetgran/analysis.h"
 #include "wetgran/report/fit_report.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wa = wetgran::analysis;
 using nlohmann::json;

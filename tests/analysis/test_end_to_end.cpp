@@ -14,7 +14,7 @@
 
 #include "wetgran/analysis.h"
 #include "wetgran/engine.h"
-#include "wetgran/run_result.h"
+#include "wetgran/run/run_result.h"
 
 namespace wa = wetgran::analysis;
 

@@ -7,7 +7,7 @@
 
 #include "synthetic.h"
 #include "wetgran/analysis/filter.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wa = wetgran::analysis;
 

@@ -8,7 +8,7 @@
 #include <tuple>
 #include <vector>
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 #include "fit_command.h"
 #include "synthetic.h"
 #include "wetgran/report/format.h"

@@ -10,7 +10,7 @@
 
 #include "synthetic_cosine.h"
 #include "wetgran/analysis.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wa = wetgran::analysis;
 using nlohmann::json;

@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "cli_harness.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 using wgtest::has;
 using wgtest::run_cli;

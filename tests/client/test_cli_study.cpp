@@ -6,8 +6,8 @@
 #include <cstdio>
 
 #include "cli_harness.h"
-#include "wetgran/run_cost.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_cost.h"
+#include "wetgran/run/run_spec.h"
 
 using wgtest::cat;
 using wgtest::has;
@@ -62,7 +62,7 @@ TEST_F(CliStudy, CreateWaitIsMetThenStatusAndCancel) {
 
 namespace {
 
-// The starting design's estimated CPU time (the cost model, wetgran/run_cost.h): the smallest budget the daemon
+// The starting design's estimated CPU time (the cost model, wetgran/run/run_cost.h): the smallest budget the daemon
 // admits the study of kStudy with.
 double design_cpu_seconds() {
   double sum = 0;

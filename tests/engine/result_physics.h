@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "wetgran/run_result.h"
+#include "wetgran/run/run_result.h"
 
 namespace wetgran::test {
 

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/engine.h"
-#include "wetgran/run_extension.h"
+#include "wetgran/run/run_extension.h"
 #include "result_physics.h"
 
 using namespace wetgran;

@@ -9,7 +9,7 @@
 #include "wetgran/parameters/defaults_document.h"
 #include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 using namespace wetgran;
 

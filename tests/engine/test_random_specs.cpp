@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/engine.h"
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 using namespace wetgran;
 

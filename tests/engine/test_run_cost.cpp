@@ -6,7 +6,7 @@
 
 #include "engine/packing.h"
 #include "wetgran/engine.h"
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 
 using namespace wetgran;
 

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 using namespace wetgran;
 

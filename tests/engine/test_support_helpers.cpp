@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/field_range.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 #include "wetgran/support/atomic_file.h"
 #include "wetgran/support/cpu_clock.h"
 #include "wetgran/support/fnv1a.h"

@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 #include "wetgran/sanitizers.h"
 
 namespace fs = std::filesystem;

@@ -24,7 +24,7 @@ CASES = os.path.join(HERE, "cases.json")
 REFERENCE = os.path.join(HERE, "reference")
 
 CHANGED = """results changed for the same inputs.
-If the change is intended, bump kEngineVersion (common/include/wetgran/run_spec.h) and regenerate the
+If the change is intended, bump kEngineVersion (common/include/wetgran/run/run_spec.h) and regenerate the
 reference with scripts/update-regression-reference.sh. Stored runs are deduplicated by a hash that
 includes the engine version, so a change without a bump would serve old results as if they were new."""
 

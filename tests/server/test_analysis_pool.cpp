@@ -17,7 +17,7 @@
 #include "store/store.h"
 #include "test_support.h"
 #include "wetgran/engine.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 using namespace wgtest;
 using wetgran::server::AnalysisPool;

@@ -8,8 +8,8 @@
 #include <set>
 
 #include "test_support.h"
-#include "wetgran/run_cost.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_cost.h"
+#include "wetgran/run/run_spec.h"
 
 using namespace wgtest;
 using namespace std::chrono_literals;

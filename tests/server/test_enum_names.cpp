@@ -10,7 +10,7 @@
 #include "studies/study_state.h"
 #include "wetgran/analysis/critical_force.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace {
 

@@ -9,7 +9,7 @@
 
 #include "test_support.h"
 #include "wetgran/engine.h"
-#include "wetgran/run_extension.h"
+#include "wetgran/run/run_extension.h"
 
 using namespace wgtest;
 using namespace std::chrono_literals;

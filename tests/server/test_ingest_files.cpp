@@ -1,4 +1,4 @@
-// Ingest from the worker's stored form of its result (wetgran/stored_result.h): the store keeps the bytes the
+// Ingest from the worker's stored form of its result (wetgran/run/stored_result.h): the store keeps the bytes the
 // worker wrote, and a result.json without a usable stored form fails its run with a reason that names the file.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "test_support.h"
-#include "wetgran/stored_result.h"
+#include "wetgran/run/stored_result.h"
 #include "wetgran/support/gzip.h"
 
 using namespace wgtest;

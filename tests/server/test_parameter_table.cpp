@@ -11,7 +11,7 @@
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/parameters/defaults_document.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 #include "wetgran/sweep_grid.h"
 
 using namespace wgtest;

@@ -8,8 +8,8 @@
 #include <set>
 
 #include "test_support.h"
-#include "wetgran/run_cost.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_cost.h"
+#include "wetgran/run/run_spec.h"
 
 using namespace wgtest;
 using namespace std::chrono_literals;
@@ -79,7 +79,7 @@ TEST(Studies, LooseTargetIsMetAndSharesRuns) {
 }
 
 // The smallest budget a study is admitted with is its starting design's estimated CPU time (the cost model,
-// wetgran/run_cost.h); the runs are charged what they measure, and a tight target spends it.
+// wetgran/run/run_cost.h); the runs are charged what they measure, and a tight target spends it.
 // A budget of the starting design's estimate: the study ends on its budget once the design is done, either
 // spent (the runs took at least the estimate) or out of reach (the target needs more than the CPU left),
 // whichever the runs' measured CPU time makes it.

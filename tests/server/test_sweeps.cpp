@@ -4,7 +4,7 @@
 
 #include <set>
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 #include "test_support.h"
 
 using namespace wgtest;

@@ -13,7 +13,7 @@
 
 #include "store/store.h"
 #include "test_support.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 using namespace wgtest;
 using namespace std::chrono_literals;

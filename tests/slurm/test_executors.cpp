@@ -18,7 +18,7 @@
 #include "exec/subprocess.h"
 #include "test_support.h"
 #include "wetgran/engine.h"
-#include "wetgran/run_result.h"
+#include "wetgran/run/run_result.h"
 
 using namespace wgtest;
 using namespace std::chrono_literals;

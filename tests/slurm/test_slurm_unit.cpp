@@ -9,7 +9,7 @@
 #include "exec/slurm_executor.h"
 #include "exec/slurm_task_script.h"
 #include "exec/subprocess.h"
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 
 using namespace wetgran;
 using namespace wetgran::server;

@@ -1,4 +1,4 @@
-// The run and study states as the daemon names them (common/include/wetgran/run_state.h and study_state.h),
+// The run and study states as the daemon names them (common/include/wetgran/run/run_state.h and study_state.h),
 // in one place for the page.
 export const RUN = Object.freeze({ queued: 'queued', running: 'running', done: 'done', failed: 'failed', cancelled: 'cancelled' });
 export const STUDY = Object.freeze({ running: 'running' });

@@ -11,7 +11,7 @@
 #include "exit_codes.h"
 #include "run_counts.h"
 #include "wetgran/analysis/answers.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wgclient {
 namespace {

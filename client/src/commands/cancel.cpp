@@ -5,7 +5,7 @@
 #include "commands.h"
 #include "error_report.h"
 #include "exit_codes.h"
-#include "wetgran/run_state.h"
+#include "wetgran/run/run_state.h"
 
 namespace wgclient {
 namespace {

@@ -12,7 +12,7 @@
 #include "fit_csv.h"
 #include "run_counts.h"
 #include "wetgran/report/fit_report.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wgclient {
 namespace {

@@ -2,7 +2,7 @@
 
 #include "wetgran/parameters/run_filters.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_state.h"
+#include "wetgran/run/run_state.h"
 
 namespace wgclient {
 

@@ -8,7 +8,7 @@
 #include "format.h"
 #include "status_view.h"
 #include "watch.h"
-#include "wetgran/run_state.h"
+#include "wetgran/run/run_state.h"
 
 namespace wgclient {
 namespace {

@@ -1,6 +1,6 @@
 // Analysis layer: uniform-shear filter, per-run digests, arrest-stress fits, theory, shear-band
 // probabilities, error against CPU time (docs/analysis.md). Works on the result JSON that wgsim writes
-// (common/src/run_result.cpp), so the same code serves `wgsim fit` and the daemon's /v1/fits,
+// (common/src/run/run_result.cpp), so the same code serves `wgsim fit` and the daemon's /v1/fits,
 // /v1/shear-bands. Every output field is described in docs/analysis.md.
 //
 // Two stages, so the daemon never re-parses full results on a query:

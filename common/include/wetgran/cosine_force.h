@@ -4,7 +4,7 @@
 #pragma once
 
 #include "wetgran/linear_ramp.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran {
 

@@ -9,8 +9,8 @@
 #include <string_view>
 
 #include "wetgran/checkpoint_error.h"
-#include "wetgran/run_result.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_result.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran {
 
@@ -45,7 +45,7 @@ struct RunControl {
 
   // Extending a run (docs/engine.md, Extending a run): the state after the last step of a run that reaches its
   // end, handed to on_final_checkpoint once (the bytes are valid during the call); a longer run that extends
-  // this one (wetgran/run_extension.h) continues from it with continue_from. The result is bit-identical to
+  // this one (wetgran/run/run_extension.h) continues from it with continue_from. The result is bit-identical to
   // the longer run's from step 0 except for the timings (they add the parent's), resumed_at_steps (it adds the
   // parent's last step) and continued_from. run_simulation throws CheckpointError before running when this
   // run does not extend the parent or the bytes are not the parent's final state. Not used with resume_from.

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::analysis::json_read {
 

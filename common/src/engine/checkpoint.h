@@ -21,7 +21,7 @@
 
 #include "engine/state_stream.h"
 #include "wetgran/checkpoint_error.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::engine {
 

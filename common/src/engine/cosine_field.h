@@ -16,7 +16,7 @@
 
 #include "engine/particles.h"
 #include "engine/state_stream.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::engine {
 

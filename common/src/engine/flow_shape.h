@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "engine/particles.h"
-#include "wetgran/run_result.h"
+#include "wetgran/run/run_result.h"
 
 namespace wetgran::engine {
 

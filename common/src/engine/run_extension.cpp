@@ -1,4 +1,4 @@
-#include "wetgran/run_extension.h"
+#include "wetgran/run/run_extension.h"
 
 #include <algorithm>
 #include <cmath>

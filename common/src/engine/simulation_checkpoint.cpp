@@ -8,7 +8,7 @@
 
 #include "engine/packing.h"
 #include "engine/simulation.h"
-#include "wetgran/run_extension.h"
+#include "wetgran/run/run_extension.h"
 
 namespace wetgran::engine {
 namespace {

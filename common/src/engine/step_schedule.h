@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "engine/run_length.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::engine {
 
@@ -31,7 +31,7 @@ struct StepSchedule {
 inline StepSchedule step_schedule(const RunSpec& spec, double dt) {
   StepSchedule s;
   s.time_scale = time_per_strain(spec.shear_rate);
-  // The spec's validation keeps this within kMaxSteps (wetgran/run_limits.h), far inside int64.
+  // The spec's validation keeps this within kMaxSteps (wetgran/run/run_limits.h), far inside int64.
   s.steps_total = static_cast<std::int64_t>(step_count(spec.strain, spec.shear_rate, dt));
   s.skip_step = std::clamp<std::int64_t>(std::llround(spec.strain_skip * s.time_scale / dt), 0, s.steps_total);
   for (int k = 0; k < spec.snapshots; ++k) {

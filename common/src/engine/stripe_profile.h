@@ -12,7 +12,7 @@
 #include "engine/lees_edwards_box.h"
 #include "engine/particles.h"
 #include "engine/state_stream.h"
-#include "wetgran/run_result.h"
+#include "wetgran/run/run_result.h"
 #include "wetgran/units.h"
 
 namespace wetgran::engine {

@@ -3,7 +3,7 @@
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran {
 

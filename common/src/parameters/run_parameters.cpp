@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "wetgran/run_limits.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_limits.h"
+#include "wetgran/run/run_spec.h"
 #include "wetgran/units.h"
 #include "engine/arrest_watch.h"
 

@@ -4,7 +4,7 @@
 
 #include <ctime>
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 // Set by common/CMakeLists.txt on this file.
 #ifndef WG_BUILD_COMMIT

@@ -16,7 +16,7 @@
 #include "store/store.h"
 #include "wetgran/parameters/analysis_options.h"
 #include "wetgran/parameters/defaults_document.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 #ifndef WETGRAN_VERSION
 #define WETGRAN_VERSION "0.0.0"

@@ -1,5 +1,5 @@
 // POST /v1/runs/{id}/extend (docs/api.md, Extending a run): the run that continues a done run's trajectory to a
-// longer strain (a cosine run: time), with the parent's snapshot spacing (wetgran/run_extension.h). Its id is
+// longer strain (a cosine run: time), with the parent's snapshot spacing (wetgran/run/run_extension.h). Its id is
 // the id a submit of its parameters gets: an existing run is returned, else a new one is queued with its parent.
 #include <nlohmann/json.hpp>
 
@@ -10,8 +10,8 @@
 #include "http/problem.h"
 #include "exec/run_queue.h"
 #include "store/store.h"
-#include "wetgran/run_extension.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_extension.h"
+#include "wetgran/run/run_spec.h"
 #include "wetgran/support/edit_distance.h"
 
 namespace wetgran::server {

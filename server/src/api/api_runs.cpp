@@ -12,7 +12,7 @@
 #include "store/store.h"
 #include "store/stored_body.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::server {
 int take_priority(nlohmann::json& body) {

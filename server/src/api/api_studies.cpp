@@ -17,7 +17,7 @@
 #include "studies/study_request.h"
 #include "wetgran/analysis/critical_study_planner.h"
 #include "wetgran/analysis/study_planner.h"
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 
 namespace wetgran::server {
 namespace {

@@ -17,7 +17,7 @@
 #include "store/store.h"
 #include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 #include "wetgran/support/fnv1a.h"
 #include "wetgran/sweep_grid.h"
 

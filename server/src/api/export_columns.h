@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/parameters/parameter.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 #include "wetgran/support/enum_names.h"
 
 namespace wetgran::server {

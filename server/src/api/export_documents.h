@@ -13,7 +13,7 @@
 
 #include "api/export_columns.h"
 #include "wetgran/analysis/filter.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 #include "wetgran/support/document.h"
 
 namespace wetgran::server {

@@ -3,8 +3,8 @@
 #include <limits>
 #include <map>
 
-#include "wetgran/run_extension.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_extension.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::server {
 namespace {

@@ -1,4 +1,4 @@
-// Admission control: what this daemon agrees to compute, judged from the cost model (wetgran/run_cost.h)
+// Admission control: what this daemon agrees to compute, judged from the cost model (wetgran/run/run_cost.h)
 // before anything is stored. A refused run or sweep is a 422 problem+json that names the field to change
 // and gives the estimate next to the limit and the option that sets it.
 #pragma once
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::server {
 

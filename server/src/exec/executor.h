@@ -14,8 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/engine.h"
-#include "wetgran/run_spec.h"
-#include "wetgran/stored_result.h"
+#include "wetgran/run/run_spec.h"
+#include "wetgran/run/stored_result.h"
 
 namespace wetgran::server {
 

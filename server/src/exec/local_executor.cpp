@@ -8,8 +8,8 @@
 #include <optional>
 
 #include "daemon/log.h"
-#include "wetgran/run_result.h"
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_result.h"
+#include "wetgran/run/run_cost.h"
 #include "exec/worker_process.h"
 
 namespace wetgran::server {

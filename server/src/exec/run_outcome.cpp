@@ -2,7 +2,7 @@
 
 #include "store/ingest.h"
 #include "daemon/log.h"
-#include "wetgran/run_result.h"
+#include "wetgran/run/run_result.h"
 
 namespace wetgran::server {
 

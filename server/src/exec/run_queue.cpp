@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "daemon/log.h"
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 
 namespace wetgran::server {
 

@@ -93,7 +93,7 @@ class RunQueue final : public ExecutorSink {
     std::size_t slots = 1;  // Executor::slots_of its spec
     std::chrono::steady_clock::time_point started;
     double progress = 0;
-    double estimated_seconds = 0;  // the cost model's CPU time (wetgran/run_cost.h): the ETA until progress says more
+    double estimated_seconds = 0;  // the cost model's CPU time (wetgran/run/run_cost.h): the ETA until progress says more
     bool cancelled_by_user = false;
     bool waiting = false;  // in the executor's own queue (Slurm PENDING), not yet computing
     std::string waiting_reason;

@@ -12,9 +12,9 @@
 
 #include "daemon/log.h"
 #include "exec/subprocess.h"
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 #include "wetgran/support/atomic_file.h"
-#include "wetgran/run_result.h"
+#include "wetgran/run/run_result.h"
 #include "exec/slurm_task_script.h"
 #include "exec/worker_files.h"
 

@@ -76,7 +76,7 @@ struct SlurmOptions {
 // --- pure helpers (unit-tested) ---
 namespace slurm {
 
-// Expected wall seconds of a run on one core: the cost model's CPU seconds (wetgran/run_cost.h).
+// Expected wall seconds of a run on one core: the cost model's CPU seconds (wetgran/run/run_cost.h).
 double estimated_seconds(const RunSpec& spec);
 // The --time value in whole minutes for runs of this cost.
 long time_limit_minutes(double expected_seconds, double margin);

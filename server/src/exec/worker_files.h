@@ -3,7 +3,7 @@
 //   parent.json    the parameters of the run it extends, if it extends one (worker_process.h, WorkerExtension)
 //   progress.json  {"progress", "step", "steps", "wall_seconds"}, rewritten atomically by wgsim as it runs
 //   result.json    the run result, written atomically by wgsim when the run ends (ok, failed or cancelled);
-//                  before it, its stored form, which is what the daemon reads (wetgran/stored_result.h)
+//                  before it, its stored form, which is what the daemon reads (wetgran/run/stored_result.h)
 //   worker.log     wgsim's stderr (its error message, if any, is the last line)
 #pragma once
 

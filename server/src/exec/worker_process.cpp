@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "wetgran/exit_codes.h"
-#include "wetgran/run_result.h"
+#include "wetgran/run/run_result.h"
 #include "wetgran/sanitizers.h"
 #include "wetgran/support/atomic_file.h"
 #include "wetgran/support/cpu_clock.h"

@@ -58,7 +58,7 @@ inline std::filesystem::path final_checkpoint_path(const std::filesystem::path& 
 WorkerExtension worker_extension(const std::filesystem::path& final_checkpoints, const ExecutorJob& job);
 
 // wgsim's arguments (after the program) for a run in its own directory: `--job job.json --out result.json
-// --ingest-files --progress-file progress.json --quiet` (the result's stored form, wetgran/stored_result.h, is
+// --ingest-files --progress-file progress.json --quiet` (the result's stored form, wetgran/run/stored_result.h, is
 // what the daemon reads of it), the checkpoint options and the extension's. Local workers and Slurm
 // tasks run exactly these.
 std::vector<std::string> worker_args(double checkpoint_every_seconds, const WorkerExtension& extension);

@@ -7,11 +7,11 @@
 #include <string>
 
 #include "store/result_blobs.h"
-#include "wetgran/stored_result.h"
+#include "wetgran/run/stored_result.h"
 
 namespace wetgran::server {
 
-// Digest variants stored per done run (wetgran/stored_result.h).
+// Digest variants stored per done run (wetgran/run/stored_result.h).
 using wetgran::kDigestVariants;
 using wetgran::digest_variant;
 

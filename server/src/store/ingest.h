@@ -1,4 +1,4 @@
-// Ingest: turns a run's stored result (wetgran/stored_result.h: the pieces its worker wrote, the result
+// Ingest: turns a run's stored result (wetgran/run/stored_result.h: the pieces its worker wrote, the result
 // without its frame and the frame, both gzip-compressed, and the analysis digests) into what the store keeps
 // for a done run. The daemon takes those pieces as bytes: it never parses a whole result to store it.
 #pragma once
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "store/store.h"
-#include "wetgran/stored_result.h"
+#include "wetgran/run/stored_result.h"
 
 namespace wetgran::server {
 

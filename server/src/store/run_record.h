@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "wetgran/run_spec.h"
-#include "wetgran/run_state.h"
+#include "wetgran/run/run_spec.h"
+#include "wetgran/run/run_state.h"
 
 namespace wetgran::server {
 

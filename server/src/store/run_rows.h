@@ -16,7 +16,7 @@
 
 #include "store/completion.h"
 #include "store/run_record.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::server {
 

@@ -27,7 +27,7 @@
 #include "store/study_rows.h"
 #include "store/sweep_rows.h"
 #include "store/write_health.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::server {
 

@@ -7,7 +7,7 @@
 
 #include "store/sqlite.h"
 #include "store/store_error.h"
-#include "wetgran/run_state.h"
+#include "wetgran/run/run_state.h"
 
 namespace wetgran::server {
 

@@ -13,7 +13,7 @@
 
 #include "store/run_rows.h"
 #include "studies/study_state.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::server {
 

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "store/run_rows.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::server {
 

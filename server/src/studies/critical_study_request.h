@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wetgran/field_range.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::server {
 

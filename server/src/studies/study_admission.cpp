@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "http/problem.h"
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 
 namespace wetgran::server {
 namespace {

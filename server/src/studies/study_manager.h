@@ -26,7 +26,7 @@
 #include "store/run_record.h"
 #include "wetgran/analysis/cosine_digest.h"
 #include "wetgran/analysis/digest.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::server {
 

@@ -11,8 +11,8 @@
 #include "store/store.h"
 #include "studies/study_manager.h"
 #include "wetgran/analysis/critical_survival.h"
-#include "wetgran/run_cost.h"
-#include "wetgran/run_extension.h"
+#include "wetgran/run/run_cost.h"
+#include "wetgran/run/run_extension.h"
 
 namespace wetgran::server {
 

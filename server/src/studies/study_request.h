@@ -11,7 +11,7 @@
 #include "wetgran/analysis/filter.h"
 #include "wetgran/analysis/study_planner.h"
 #include "wetgran/field_range.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran::server {
 

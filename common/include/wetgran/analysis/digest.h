@@ -44,7 +44,7 @@ struct RunDigest {
   double stress_mean(Component c) const;
 };
 
-// Reads a wgsim result (common/src/run_result.cpp). A result whose status is not "ok" gives a digest
+// Reads a wgsim result (common/src/run/run_result.cpp). A result whose status is not "ok" gives a digest
 // with that status and no snapshot statistics. Snapshots whose window holds no step (window.steps = 0)
 // are skipped in window mode (neither accepted nor rejected). Throws wetgran::ValidationError naming
 // the JSON path of a missing or malformed field (e.g. "snapshots[3].stripes.v_y"), or when the profiles

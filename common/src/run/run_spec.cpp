@@ -1,4 +1,4 @@
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 #include <cstdio>
 
@@ -6,7 +6,7 @@
 
 #include "wetgran/parameters/protocol_presets.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_limits.h"
+#include "wetgran/run/run_limits.h"
 #include "wetgran/support/edit_distance.h"
 #include "wetgran/support/fnv1a.h"
 

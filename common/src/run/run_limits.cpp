@@ -1,4 +1,4 @@
-#include "wetgran/run_limits.h"
+#include "wetgran/run/run_limits.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "engine/run_length.h"
 #include "engine/time_step.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 #include "wetgran/units.h"
 
 namespace wetgran {

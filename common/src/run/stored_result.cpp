@@ -1,4 +1,4 @@
-#include "wetgran/stored_result.h"
+#include "wetgran/run/stored_result.h"
 
 #include <fstream>
 #include <ostream>
@@ -6,8 +6,8 @@
 
 #include "wetgran/analysis.h"
 #include "wetgran/parameters/run_parameters.h"
-#include "wetgran/run_result.h"
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_result.h"
+#include "wetgran/run/run_spec.h"
 #include "wetgran/support/atomic_file.h"
 #include "wetgran/support/gzip.h"
 

@@ -1,4 +1,4 @@
-#include "wetgran/run_result.h"
+#include "wetgran/run/run_result.h"
 
 #include <nlohmann/json.hpp>
 

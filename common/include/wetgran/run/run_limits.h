@@ -6,7 +6,7 @@
 // same specs with the same errors. The measurements behind the numbers are in docs/engine.md (Limits).
 #pragma once
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran {
 

@@ -1,4 +1,4 @@
-#include "wetgran/run_cost.h"
+#include "wetgran/run/run_cost.h"
 
 #include <algorithm>
 #include <array>

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 #include "wetgran/units.h"
 
 namespace wetgran {

@@ -4,7 +4,7 @@
 // (docs/engine.md, Cost model).
 #pragma once
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran {
 

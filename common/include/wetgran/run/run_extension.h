@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "wetgran/run_spec.h"
+#include "wetgran/run/run_spec.h"
 
 namespace wetgran {
 
