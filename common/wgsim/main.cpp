@@ -381,7 +381,11 @@ int main(int argc, char** argv) {
     const std::string option = wetgran::cli::option_for_field(wetgran::run_parameters(), e.field());
     // A value the user did not give is the parameter's default or its preset's: say so, or the error reads as
     // a mystery.
-    const std::string note = option.empty() ? "" : wetgran::cli::untyped_value_note(spec, e.field());
+    // A value given on the command line but refused by its own range check never reached `spec`: no note then.
+    const CLI::Option* given = option.empty() ? nullptr : app.get_option_no_throw(option);
+    const bool on_command_line = given != nullptr && given->count() > 0;
+    const std::string note =
+        option.empty() || on_command_line ? "" : wetgran::cli::untyped_value_note(spec, e.field());
     std::fprintf(stderr, "wgsim: %s%s%s\n", e.what(), option.empty() ? "" : ("; option " + option).c_str(),
                  note.empty() ? "" : (" (" + note + ")").c_str());
     return wetgran::kExitUsage;

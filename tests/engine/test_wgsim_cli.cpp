@@ -166,6 +166,8 @@ TEST(WgsimCli, BadParameterExitsTwoNamesFieldAndWritesNothing) {
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.output.find("phi"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("[0.05, 0.9]"), std::string::npos) << o.output;
+  // The value was given: the error must not say it was not.
+  EXPECT_EQ(o.output.find("not given"), std::string::npos) << o.output;
   EXPECT_FALSE(fs::exists(out));
   const std::string point = "--phi 0.78 --eps 0.05 --shear-rate 0.02 ";
   o = run(point + "--integrator rk4 --out " + out.string());
