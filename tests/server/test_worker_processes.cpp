@@ -160,3 +160,18 @@ TEST(WorkerProcesses, ARunBeyondItsCpuTimeLimitFailsWithTheLimit) {
   ASSERT_EQ(rec["state"], "failed") << rec.dump();
   EXPECT_NE(rec["error"].get<std::string>().find("CPU-time limit of 1 s"), std::string::npos) << rec.dump();
 }
+
+TEST(WorkerProcesses, ARelativeWorkerPathIsTakenFromTheDaemonsWorkingDirectory) {
+  // Workers run in their own directories: "--wgsim ../common/wgsim" must still find the program.
+  namespace fs = std::filesystem;
+  const fs::path wgsim = fs::path(WGSERVERD_PATH).parent_path().parent_path() / "common" / "wgsim";
+  const fs::path relative = fs::relative(wgsim, fs::current_path());
+  ASSERT_TRUE(relative.has_parent_path() && relative.is_relative()) << relative;
+  TempDir dir;
+  Daemon d(dir, {"--workers", "1", "--wgsim", relative.string()});
+  d.start();
+  auto c = d.client();
+  const std::string id = c.post_json("/v1/runs", tiny_run(3)).json()["id"];
+  const auto rec = wait_state(c, id, {"done", "failed"});
+  EXPECT_EQ(rec["state"], "done") << rec.dump() << d.log();
+}

@@ -21,11 +21,24 @@ inline std::filesystem::path default_wgsim(const std::filesystem::path& exe) {
   return "wgsim";
 }
 
+// Workers run in directories of their own, so a relative path with a directory part ("bin/wgsim") is made
+// absolute against wgserverd's working directory; a bare name ("wgsim") stays a name for the PATH search.
+inline std::string worker_program_path(const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || !p.has_parent_path()) return path;
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(p, ec);
+  return ec ? path : abs.lexically_normal().string();
+}
+
 inline void add_worker_options(CLI::App& app, LocalOptions& o, AdmissionLimits& a, const std::filesystem::path& exe) {
   o.wgsim = default_wgsim(exe);
   auto* w = app.add_option_group("Workers", "each run is computed by a child process, wgsim --job");
-  w->add_option("--wgsim", o.wgsim, "worker program (with --executor slurm: as seen from the compute nodes)")
-      ->capture_default_str();
+  w->add_option("--wgsim", o.wgsim,
+                "worker program (with --executor slurm: as seen from the compute nodes); a relative path with a "
+                "directory is taken from wgserverd's working directory, a bare name from PATH")
+      ->capture_default_str()
+      ->transform([](std::string path) { return worker_program_path(path); });
   w->add_option("--work-dir", o.work_dir,
                 "local workers' directory (default: wetgran-work-<hash of the store path> in the temporary directory)");
   w->add_option("--worker-cpu-factor", o.cpu_factor,
