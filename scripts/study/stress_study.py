@@ -11,8 +11,10 @@ pass drives them as a critical-force study's planner does: a starting grid of he
 seeds each at the first hold T, the bracket grown (x 2 or / 2) while an end is missing, bisected while its
 relative width is above the target, the trajectories whose verdict at the hold H is unknown and that can move
 the bracket extended to H, and, once the width is met, the ends' flowing trajectories extended to 2H until
-the daemon says the bracket has converged (no verdict at its ends changed from hold H/2 to H). A threshold
-stops at its CPU budget or at hold_max.
+the daemon says the bracket has converged (no verdict at its ends changed from hold H/2 to H). A converged
+bracket read at a shorter hold than the other start's has its ends' flowing trajectories extended to that hold:
+a flow started from rest can still arrest after the doubling rule is satisfied (a slow arrest the doubling did
+not reach), and hysteresis is a comparison at one hold. A threshold stops at its CPU budget or at hold_max.
 
 Prints one JSON line {"pending": n, "thresholds": {...}} (n: runs submitted or still in flight).
 """
@@ -105,8 +107,15 @@ class Threshold:
                 return None
             raise
 
-    def step(self):
-        """Submits this threshold's next runs; returns (runs submitted or in flight, the state)."""
+    def hold(self):
+        """The hold this threshold's bracket is read at now (0 before its first runs)."""
+        doc = self.document()
+        return doc[self.key]["hold"] if doc and doc[self.key].get("hold") else 0.0
+
+    def step(self, hold_floor=0.0):
+        """Submits this threshold's next runs; returns (runs submitted or in flight, the state). A converged
+        bracket read at a hold below hold_floor (the other start's hold) has its ends' flowing trajectories
+        extended to it, so that both thresholds of a point are compared at the same hold."""
         runs = [r for r in self.runs() if r["state"] != "cancelled"]
         if self.start == START_REST:  # the flowing start's runs have a ramp; from rest none
             runs = [r for r in runs if not r["params"].get("ramp_time")]
@@ -156,6 +165,11 @@ class Threshold:
         if rel > self.a.width and lo < mid < hi:
             return self.submit_grid([mid], H, "relative width %.3g" % rel), dict(state, state="running")
         # 4. the hold
+        floor = min(hold_floor, self.a.hold_max)
+        if b["converged"] and H < floor:
+            ends = [t for t in trajectories if t["stress"] in (lo, hi) and t["verdict"] == "flowing"]
+            if ends:
+                return self.extend(ends, floor, cpu, state, "the other start's hold")
         if b["converged"]:
             return 0, dict(state, state="met")
         if 2 * H > self.a.hold_max:
@@ -203,9 +217,10 @@ def main():
     for pt in a.point:
         phi, eps, L, ref, priority = (float(x) for x in pt.split(":"))
         priority = int(priority)
-        for start in (START_REST, START_FLOW):
-            t = Threshold(a, c, phi, eps, L, ref, priority, start)
-            n, state = t.step()
+        thresholds = [Threshold(a, c, phi, eps, L, ref, priority, start) for start in (START_REST, START_FLOW)]
+        floor = max(t.hold() for t in thresholds)
+        for t, start in zip(thresholds, (START_REST, START_FLOW)):
+            n, state = t.step(floor)
             pending += n
             out["%g:%g:%g:%s" % (phi, eps, L, start)] = state
         pending += flow_and_shear(a, c, phi, eps, L, ref, priority)
