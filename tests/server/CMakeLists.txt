@@ -10,11 +10,11 @@ add_dependencies(test_server wgserverd wgsim)
 include(GoogleTest)
 gtest_discover_tests(test_server TEST_PREFIX "server." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-# The answers of the analysis routes (critical forces, stress flow, fits, shear bands), GET /v1/health and the
-# export's dictionaries recorded from these tests
+# The answers of the analysis routes (critical forces, stress flow, fits, shear bands), GET /v1/health, the
+# export's dictionaries, the studies and the acceptance verdicts recorded from these tests
 # (WETGRAN_RECORD_RESPONSES) and validated against the OpenAPI document with Debian's python3-jsonschema.
 add_test(NAME server.responses_match_the_openapi_document
          COMMAND ${WG_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/response_schemas.py $<TARGET_FILE:test_server>
-                 ${PROJECT_SOURCE_DIR}/server/openapi/openapi.json "CriticalForces.*:StressFlow.*:RunSelection.*:Sweeps.SmallSweepToCompletionAndItsFit:Http.*:Export.TheDataDictionaryIsTheExportsColumnsWithUnits"
+                 ${PROJECT_SOURCE_DIR}/server/openapi/openapi.json "CriticalForces.*:StressFlow.*:RunSelection.*:Sweeps.SmallSweepToCompletionAndItsFit:Http.*:Export.TheDataDictionaryIsTheExportsColumnsWithUnits:Studies.LooseTargetIsMetAndSharesRuns:CriticalStudies.ConvergesWithExtendedHoldsCountedOnce:Acceptance.VerdictsAreTheAnalysisLibrarysUnderEveryFilterOption"
                  ${PROJECT_SOURCE_DIR}/tests/analysis/documents)
 set_tests_properties(server.responses_match_the_openapi_document PROPERTIES TIMEOUT 600)

@@ -4,8 +4,7 @@
 Runs server tests (test_server, a real wgserverd over loopback) with WETGRAN_RECORD_RESPONSES set, so that
 their HTTP client writes every JSON answer to a directory (tests/server/test_support.cpp), then validates
 each recorded body whose operation and status have a schema among the generated document components
-(server/src/api/openapi_documents.h: CriticalForce, StressFlowCurve, Universality, Fit, FitList, ShearBands,
-PendingRuns, OptionChoice, Filter, and the schemas that refer to them) with jsonschema. Fails when an answer
+(server/src/api/openapi_documents.h: GENERATED below, and the schemas that refer to them) with jsonschema. Fails when an answer
 does not match, or when no answer of a checked component was recorded.
 
 The stored example documents of tests/analysis/documents/ (DOCUMENTS_DIR) and the stored daemon answers of
@@ -23,7 +22,8 @@ import tempfile
 import jsonschema
 
 GENERATED = ("CriticalForce", "StressFlowCurve", "Universality", "Fit", "FitList", "ShearBands", "PendingRuns",
-             "OptionChoice", "Filter", "ForceSurvival", "Health", "ExportColumns", "ExportMetadata")
+             "OptionChoice", "Filter", "ForceSurvival", "CriticalEstimate", "CriticalAction", "Health", "ExportColumns",
+             "ExportMetadata", "Study", "CriticalForceStudy", "Acceptance")
 
 
 def stored_cases(documents):

@@ -1,21 +1,27 @@
 // The daemon's own documents described by field tables (wetgran/support/document.h): stored answers (data/
-// server_documents.json: GET /v1/health, GET /v1/export/columns and GET /v1/export?format=json-meta of a daemon
-// whose serialisers built the JSON field by field, and a health answer with both fault episodes running) read
-// back through their tables to the same bytes; a malformed one's error names its JSON path; the schema declares
-// every field an answer holds.
+// server_documents.json: GET /v1/health, GET /v1/export/columns, GET /v1/export?format=json-meta, the study
+// documents of POST /v1/studies, GET /v1/studies and GET /v1/studies/{id}, and GET /v1/runs/{id}/acceptance of
+// a daemon whose serialisers built the JSON field by field, and a health answer with both fault episodes
+// running) read back through their tables to the same bytes; a malformed one's error names its JSON path; the
+// schema declares every field an answer holds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <fstream>
 #include <string>
 
+#include "api/acceptance_answer.h"
 #include "api/export_documents.h"
 #include "api/health_answer.h"
+#include "api/study_answers.h"
 #include "wetgran/validation_error.h"
 
 namespace doc = wetgran::document;
 using nlohmann::json;
+using wetgran::server::AcceptanceAnswer;
+using wetgran::server::CriticalStudyAnswer;
 using wetgran::server::ExportColumnsAnswer;
+using wetgran::server::SigmaAStudyAnswer;
 using wetgran::server::ExportMetadata;
 using wetgran::server::HealthAnswer;
 
@@ -56,7 +62,115 @@ void expect_round_trips(const std::string& kind) {
   }
 }
 
+// Every stored answer of `kind` reads back through T's table to the same bytes; T's schema declares each of its
+// fields and requires none it lacks.
+template <class T>
+void expect_answers_round_trip(const std::string& kind, std::size_t n) {
+  const json cases = stored(kind);
+  ASSERT_EQ(cases.size(), n) << kind;
+  const json schema = doc::json_schema<T>();
+  for (const auto& c : cases) {
+    const json& a = c["answer"];
+    EXPECT_EQ(doc::write(doc::read<T>(a)).dump(), a.dump()) << c["name"];
+    for (const auto& [k, v] : a.items()) EXPECT_TRUE(schema["properties"].contains(k)) << c["name"] << ": " << k;
+    for (const auto& k : schema["required"]) EXPECT_TRUE(a.contains(k)) << c["name"] << ": " << k;
+  }
+}
+
 }  // namespace
+
+TEST(ServerDocuments, StoredStudyDocumentsRoundTripThroughTheirTables) {
+  expect_answers_round_trip<SigmaAStudyAnswer>("sigma_a_study", 3);
+  expect_answers_round_trip<CriticalStudyAnswer>("critical_study", 4);
+  const json sigma = stored("sigma_a_study"), critical = stored("critical_study");
+  const SigmaAStudyAnswer met = doc::read<SigmaAStudyAnswer>(sigma[1]["answer"]);
+  EXPECT_EQ(met.state, wetgran::StudyState::Met);
+  EXPECT_EQ(met.target_kind, wetgran::analysis::StudyTargetKind::Absolute);
+  ASSERT_TRUE(met.sigma_a.has_value());
+  EXPECT_EQ(*met.sigma_a, sigma[1]["answer"]["estimate"]["sigma_a"].get<double>());
+  ASSERT_TRUE(met.runs.has_value());
+  EXPECT_EQ(met.runs->size(), 9u);
+  EXPECT_FALSE(doc::read<SigmaAStudyAnswer>(sigma[2]["answer"]).counts.has_value());  // the list has no runs
+  const SigmaAStudyAnswer posted = doc::read<SigmaAStudyAnswer>(sigma[0]["answer"]);
+  EXPECT_TRUE(posted.estimate.is_null());
+  EXPECT_FALSE(posted.sigma_a.has_value());
+
+  const CriticalStudyAnswer fresh = doc::read<CriticalStudyAnswer>(critical[0]["answer"]);
+  EXPECT_FALSE(fresh.estimate.has_value());
+  EXPECT_FALSE(fresh.bracket.has_value());
+  EXPECT_TRUE(fresh.forces.empty());
+  const CriticalStudyAnswer open = doc::read<CriticalStudyAnswer>(critical[1]["answer"]);
+  ASSERT_TRUE(open.estimate.has_value());
+  EXPECT_FALSE(open.estimate->defined);
+  EXPECT_FALSE(open.F_c.has_value());
+  const CriticalStudyAnswer done = doc::read<CriticalStudyAnswer>(critical[2]["answer"]);
+  ASSERT_TRUE(done.bracket.has_value() && done.estimate.has_value());
+  EXPECT_LT(done.bracket->lo, done.bracket->hi);
+  EXPECT_EQ(done.bracket->lo, done.estimate->lo);
+  EXPECT_EQ(*done.F_c, done.estimate->F_c);
+  EXPECT_EQ(*done.converged_hold, *done.hold);
+  EXPECT_FALSE(done.forces.empty());
+  // The kinds' components: each study's kind is a constant of its own.
+  EXPECT_EQ(doc::json_schema<CriticalStudyAnswer>()["properties"]["kind"], json({{"const", "critical_force"}}));
+  EXPECT_EQ(doc::json_schema<SigmaAStudyAnswer>()["properties"]["kind"], json({{"const", "sigma_a"}}));
+}
+
+TEST(ServerDocuments, MalformedStudyDocumentsNameTheJsonPath) {
+  json s = stored("critical_study")[2]["answer"];
+  s["estimate"]["lo"] = "low";
+  EXPECT_EQ(refusal<CriticalStudyAnswer>(s), "estimate.lo: must be a number or null, got string");
+  s = stored("critical_study")[2]["answer"];
+  s["forces"][1].erase("observed_to");
+  EXPECT_EQ(refusal<CriticalStudyAnswer>(s), "forces[1].observed_to: is missing");
+  s["kind"] = "sigma_a";
+  EXPECT_EQ(refusal<CriticalStudyAnswer>(s), "kind: must be \"critical_force\", got \"sigma_a\"");
+  json t = stored("sigma_a_study")[1]["answer"];
+  t["target"]["kind"] = "sigma_a_err";
+  EXPECT_EQ(refusal<SigmaAStudyAnswer>(t),
+            "target.kind: must be \"sigma_a_rel_err\" or \"sigma_a_abs_err\", got \"sigma_a_err\"");
+  t = stored("sigma_a_study")[1]["answer"];
+  t["state"] = "paused";
+  EXPECT_EQ(refusal<SigmaAStudyAnswer>(t).substr(0, 28), "state: must be \"running\", \"");
+  t.erase("decisions");
+  t["state"] = "met";
+  EXPECT_EQ(refusal<SigmaAStudyAnswer>(t), "decisions: is missing");
+}
+
+// The daemon writes the acceptance answer a verdict at a time: the same bytes as the table's writer.
+TEST(ServerDocuments, StoredAcceptanceAnswersRoundTripAndAreWrittenAVerdictAtATime) {
+  expect_answers_round_trip<AcceptanceAnswer>("acceptance", 2);
+  for (const auto& c : stored("acceptance")) {
+    const AcceptanceAnswer a = doc::read<AcceptanceAnswer>(c["answer"]);
+    ASSERT_FALSE(a.snapshots.empty());
+    AcceptanceAnswer head = a;
+    head.snapshots.clear();
+    EXPECT_EQ(wetgran::server::acceptance_text(head, a.snapshots.size(), [&a](std::size_t i) { return a.snapshots[i]; }),
+              c["answer"].dump())
+        << c["name"];
+    EXPECT_EQ(a.total, a.accepted + a.rejected);
+  }
+  const AcceptanceAnswer window = doc::read<AcceptanceAnswer>(stored("acceptance")[1]["answer"]);
+  EXPECT_EQ(window.skipped, 1);
+  EXPECT_FALSE(window.snapshots[0].judged);
+  EXPECT_TRUE(window.snapshots[0].v_y.empty());  // not judged: no profile
+  EXPECT_TRUE(window.filter.use_window);
+  EXPECT_EQ(window.stripes.x.size(), 10u);
+}
+
+TEST(ServerDocuments, MalformedAcceptanceAnswersNameTheJsonPath) {
+  json a = stored("acceptance")[0]["answer"];
+  a["snapshots"][2]["judged"] = "yes";
+  EXPECT_EQ(refusal<AcceptanceAnswer>(a), "snapshots[2].judged: must be true or false, got string");
+  a = stored("acceptance")[0]["answer"];
+  a["snapshots"][1].erase("deviation");
+  EXPECT_EQ(refusal<AcceptanceAnswer>(a), "snapshots[1].deviation: is missing");
+  a = stored("acceptance")[0]["answer"];
+  a["stripes"]["x"][3] = "left";
+  EXPECT_EQ(refusal<AcceptanceAnswer>(a), "stripes.x[3]: must be a number or null, got string");
+  a = stored("acceptance")[0]["answer"];
+  a["filter"]["mode"] = "global";
+  EXPECT_EQ(refusal<AcceptanceAnswer>(a).substr(0, 12), "filter.mode:");
+}
 
 TEST(ServerDocuments, StoredHealthAnswersRoundTripThroughTheirTable) {
   const json cases = stored_health();

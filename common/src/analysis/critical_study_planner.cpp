@@ -17,27 +17,6 @@ namespace wetgran::analysis {
 
 using text::number;
 
-const char* to_string(CriticalActionKind k) {
-  switch (k) {
-    case CriticalActionKind::Ramp: return "ramp";
-    case CriticalActionKind::Hold: return "hold";
-    case CriticalActionKind::Extend: return "extend";
-  }
-  return "hold";
-}
-
-nlohmann::json to_json(const CriticalAction& a) {
-  using json_out::num;
-  nlohmann::json j = {{"action", to_string(a.kind)}, {"seed", a.seed}, {"expected_cpu", num(a.expected_cpu)},
-                      {"reason", a.reason}};
-  if (a.kind != CriticalActionKind::Ramp) {
-    j["force"] = num(a.force);
-    j["hold"] = num(a.hold);
-  }
-  if (a.kind == CriticalActionKind::Extend) j["parent"] = a.parent;
-  return j;
-}
-
 namespace {
 
 class Planner {

@@ -4,9 +4,6 @@
 #include <cmath>
 #include <set>
 
-#include <nlohmann/json.hpp>
-
-#include "analysis/json_out.h"
 #include "analysis/text.h"
 #include "wetgran/analysis/aggregate.h"
 
@@ -115,16 +112,6 @@ CriticalEstimate held_estimate(const std::vector<CriticalHeldRun>& held, const H
   }
   e.F_c_err = std::hypot(e.half_width, e.seed_err);
   return e;
-}
-
-nlohmann::json to_json(const CriticalEstimate& e) {
-  using json_out::num;
-  if (!e.defined) return {{"defined", false}, {"note", e.note}, {"hold", num(e.hold)}};
-  return {{"defined", true},          {"lo", num(e.lo)},
-          {"hi", num(e.hi)},          {"rel_width", num(e.rel_width)},
-          {"F_c", num(e.F_c)},        {"F_c_err", num(e.F_c_err)},
-          {"half_width", num(e.half_width)}, {"seed_scatter", num(e.seed_scatter)},
-          {"seeds_used", e.seeds_used}, {"hold", num(e.hold)}};
 }
 
 }  // namespace wetgran::analysis

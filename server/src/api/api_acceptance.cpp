@@ -2,15 +2,14 @@
 // shear run under the filter options of the query (filter, threshold, window), computed from the stored result
 // by the analysis library (analysis::snapshot_verdicts, the rule digest_run counts with). The result is decoded
 // a batch of snapshots at a time (snapshot_batches.h), and the response holds a place in the pool of large
-// responses (large_responses.h) from before the decode until it is sent.
-#include <cmath>
-
+// responses (large_responses.h) from before the decode until it is sent. The answer is the Acceptance document
+// (acceptance_answer.h).
 #include <nlohmann/json.hpp>
 
+#include "api/acceptance_answer.h"
 #include "api/api.h"
 #include "api/api_support.h"
 #include "api/filter_query.h"
-#include "wetgran/analysis/answers.h"
 #include "store/ingest.h"
 #include "http/problem.h"
 #include "http/query.h"
@@ -23,35 +22,67 @@ namespace wetgran::server {
 namespace {
 
 // The stripe geometry of the run under the filter mode: centres, ideal profile, deviation scales.
-nlohmann::json stripes_json(double shear_rate, double L, analysis::FilterMode mode) {
-  nlohmann::json x = nlohmann::json::array(), ideal = nlohmann::json::array(), scale = nlohmann::json::array();
+AcceptanceStripes stripes_of(double shear_rate, double L, analysis::FilterMode mode) {
+  AcceptanceStripes s;
   for (int k = 0; k < units::kStripes; ++k) {
-    x.push_back(analysis::stripe_centre(k, L));
-    ideal.push_back(analysis::ideal_stripe_velocity(k, shear_rate, L));
-    scale.push_back(analysis::stripe_scale(k, shear_rate, L, mode));
+    s.x.push_back(analysis::stripe_centre(k, L));
+    s.ideal_v_y.push_back(analysis::ideal_stripe_velocity(k, shear_rate, L));
+    s.scale.push_back(analysis::stripe_scale(k, shear_rate, L, mode));
   }
-  return {{"x", std::move(x)}, {"ideal_v_y", std::move(ideal)}, {"scale", std::move(scale)}};
+  return s;
 }
 
-// A number, or null when it is not finite (JSON has no infinity).
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+AcceptanceVerdict verdict_of(std::size_t index, const analysis::SnapshotVerdict& v) {
+  AcceptanceVerdict a;
+  a.index = index;
+  a.strain = v.strain;
+  a.judged = v.judged;
+  a.accepted = v.accepted;
+  a.max_deviation = v.max_deviation;
+  a.v_y.assign(v.v_y.begin(), v.v_y.end());
+  a.deviation.assign(v.deviation.begin(), v.deviation.end());
+  return a;
+}
 
-nlohmann::json verdict_json(std::size_t index, const analysis::SnapshotVerdict& v) {
-  nlohmann::json j;
-  j["index"] = index;
-  j["strain"] = v.strain;
-  j["judged"] = v.judged;
-  if (!v.judged) {
-    j["accepted"] = nullptr;
-    return j;
+// The result's verdicts under `filter`, judged a batch of snapshots at a time; `result` gets the result
+// without its snapshots.
+std::vector<analysis::SnapshotVerdict> judged_snapshots(const std::string& id, const std::string& text,
+                                                        const analysis::FilterOptions& filter, nlohmann::json& result) {
+  std::vector<analysis::SnapshotVerdict> verdicts;
+  const auto judge = [&](const nlohmann::json& params, nlohmann::json& snapshots) {
+    try {
+      const auto batch = analysis::snapshot_verdicts(verdict_input(params, snapshots), filter);
+      verdicts.insert(verdicts.end(), batch.begin(), batch.end());
+    } catch (const ValidationError& e) {
+      // The stored result lacks what the filter reads (profiles or window averages were off for this run).
+      throw unprocessable("run " + id + " cannot be judged with these options: " + e.what(),
+                          filter.use_window ? "window" : "id",
+                          filter.use_window ? "false (the run kept no window averages)" : "a run with profiles on");
+    }
+  };
+  result = decode_in_snapshot_batches(text, kSnapshotBatch, judge);
+  return verdicts;
+}
+
+// The answer without its snapshots: the run, the filter, the stripes and the counts of the verdicts.
+AcceptanceAnswer answer_head(const std::string& id, const nlohmann::json& result, const analysis::FilterOptions& filter,
+                             const std::vector<analysis::SnapshotVerdict>& verdicts) {
+  AcceptanceAnswer a;
+  a.id = id;
+  a.params = result.at("params");
+  a.N = result.value("N", 0);
+  a.filter = analysis::FilterEcho{filter};
+  a.stripes = stripes_of(a.params.at("shear_rate").get<double>(), a.params.at("L").get<double>(), filter.mode);
+  for (const auto& v : verdicts) {
+    if (!v.judged)
+      ++a.skipped;
+    else if (v.accepted)
+      ++a.accepted;
+    else
+      ++a.rejected;
   }
-  j["accepted"] = v.accepted;
-  j["max_deviation"] = finite_or_null(v.max_deviation);
-  j["v_y"] = v.v_y;
-  nlohmann::json dev = nlohmann::json::array();
-  for (double d : v.deviation) dev.push_back(finite_or_null(d));
-  j["deviation"] = std::move(dev);
-  return j;
+  a.total = a.accepted + a.rejected;
+  return a;
 }
 
 }  // namespace
@@ -71,58 +102,12 @@ HttpResponse Api::acceptance(const Query& q, const std::string& id) const {
     throw conflict("run " + id + " is " + std::string(to_string(row->state)) + "; it has no result to judge yet",
                    "state", "done");
   const auto hold = large_response_hold();  // taken before the result is decoded, kept until the body is sent
-  std::vector<analysis::SnapshotVerdict> verdicts;
-  const auto judge = [&](const nlohmann::json& params, nlohmann::json& snapshots) {
-    try {
-      const auto batch = analysis::snapshot_verdicts(verdict_input(params, snapshots), filter);
-      verdicts.insert(verdicts.end(), batch.begin(), batch.end());
-    } catch (const ValidationError& e) {
-      // The stored result lacks what the filter reads (profiles or window averages were off for this run).
-      throw unprocessable("run " + id + " cannot be judged with these options: " + e.what(),
-                          filter.use_window ? "window" : "id",
-                          filter.use_window ? "false (the run kept no window averages)" : "a run with profiles on");
-    }
-  };
-  const nlohmann::json result = decode_in_snapshot_batches(blob_text(*blob), kSnapshotBatch, judge);
-  const auto& params = result.at("params");
-  int accepted = 0, rejected = 0, skipped = 0;
-  for (const auto& v : verdicts) {
-    if (!v.judged)
-      ++skipped;
-    else if (v.accepted)
-      ++accepted;
-    else
-      ++rejected;
-  }
-  // The body is written as text, a snapshot's verdict at a time, with the keys in the order the JSON
-  // library writes an object's (sorted): a DOM of every verdict would be several times the text.
-  std::string body = "{";
-  const auto field = [&body](const char* name, const nlohmann::json& value) {
-    if (body.size() > 1) body += ',';
-    body += '"';
-    body += name;
-    body += "\":";
-    body += value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  };
-  field("N", result.value("N", 0));
-  field("accepted", accepted);
-  field("filter", analysis::filter_echo_json(filter));
-  field("id", id);
-  field("params", params);
-  field("rejected", rejected);
-  field("skipped", skipped);
-  body += ",\"snapshots\":[";
-  for (std::size_t i = 0; i < verdicts.size(); ++i) {
-    if (i) body += ',';
-    body += verdict_json(i, verdicts[i]).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  }
-  body += ']';
-  field("stripes", stripes_json(params.at("shear_rate").get<double>(), params.at("L").get<double>(), filter.mode));
-  field("total", accepted + rejected);
-  body += '}';
+  nlohmann::json result;
+  const std::vector<analysis::SnapshotVerdict> verdicts = judged_snapshots(id, blob_text(*blob), filter, result);
   HttpResponse r;
   r.content_type = "application/json";
-  r.body = std::move(body);
+  r.body = acceptance_text(answer_head(id, result, filter, verdicts), verdicts.size(),
+                           [&verdicts](std::size_t i) { return verdict_of(i, verdicts[i]); });
   r.hold = hold;
   return r;
 }

@@ -5,6 +5,7 @@
 
 #include "api/api.h"
 #include "api/api_support.h"
+#include "api/study_answers.h"
 #include "daemon/clock.h"
 #include "studies/critical_study_request.h"
 #include "studies/critical_study_runs.h"
@@ -22,17 +23,35 @@
 namespace wetgran::server {
 namespace {
 
-nlohmann::json target_json(const StudyRequest& s) {
-  return {{"kind", s.target.kind == analysis::StudyTargetKind::Relative ? "sigma_a_rel_err" : "sigma_a_abs_err"},
-          {"value", s.target.value}};
+const nlohmann::json& member_or_null(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json kNull;
+  return j.contains(key) ? j[key] : kNull;
 }
 
-nlohmann::json member_or_null(const nlohmann::json& j, const char* key) {
-  return j.contains(key) ? j[key] : nlohmann::json(nullptr);
+// A number the planner stored, or null.
+std::optional<double> stored_number(const nlohmann::json& j) {
+  if (j.is_null()) return std::nullopt;
+  return j.get<double>();
+}
+
+// The fields every study document holds, from its row (`point` and `budget` read from its request).
+void fill_head(StudyAnswerHead& a, const StudyRow& s, nlohmann::json point, double budget) {
+  a.id = s.id;
+  a.state = s.state;
+  a.reason = s.reason;
+  a.created_at = iso8601(s.created_at);
+  a.updated_at = iso8601(s.updated_at);
+  a.request = s.request;
+  a.point = std::move(point);
+  a.budget_cpu_seconds = budget;
+  const nlohmann::json& p = s.progress;
+  a.decisions = p.contains("decisions") ? p["decisions"] : nlohmann::json::array();
+  a.history = p.contains("history") ? p["history"] : nlohmann::json::array();
+  a.cpu_spent = p.value("cpu_spent", 0.0);
 }
 
 // The runs of a study document: their records, their counts per state.
-void add_runs(nlohmann::json& j, const std::vector<RunRow>& runs, const RunQueue& queue) {
+void add_runs(StudyAnswerHead& a, const std::vector<RunRow>& runs, const RunQueue& queue) {
   std::map<std::string, int> counts;
   for (const auto& st : kRunStateNames.names()) counts[st] = 0;
   nlohmann::json list = nlohmann::json::array();
@@ -40,51 +59,36 @@ void add_runs(nlohmann::json& j, const std::vector<RunRow>& runs, const RunQueue
     ++counts[std::string(to_string(r.state))];
     list.push_back(run_record_json(r, queue.live(r.id)));
   }
-  j["counts"] = counts;
-  j["runs"] = std::move(list);
-}
-
-// The common head of a study document.
-nlohmann::json study_head(const StudyRow& s, const char* kind) {
-  nlohmann::json j;
-  j["id"] = s.id;
-  j["kind"] = kind;
-  j["state"] = to_string(s.state);
-  j["reason"] = s.reason;
-  j["created_at"] = iso8601(s.created_at);
-  j["updated_at"] = iso8601(s.updated_at);
-  j["request"] = s.request;
-  const nlohmann::json& p = s.progress;
-  j["decisions"] = p.contains("decisions") ? p["decisions"] : nlohmann::json::array();
-  j["history"] = p.contains("history") ? p["history"] : nlohmann::json::array();
-  j["cpu_spent"] = p.value("cpu_spent", 0.0);
-  return j;
+  a.counts = counts;
+  a.runs = std::move(list);
 }
 
 // A critical-force study's document (docs/api.md, Studies).
 nlohmann::json critical_study_json(const StudyRow& s, const std::vector<RunRow>* runs, const RunQueue& queue) {
   const CriticalStudyRequest req = critical_study_request_from_json(s.request);
   const nlohmann::json& p = s.progress;
-  const nlohmann::json estimate = member_or_null(p, "estimate");
-  const bool defined = estimate.is_object() && estimate.value("defined", false);
-  nlohmann::json j = study_head(s, kStudyKindCriticalForce);
-  j["point"] = req.point;
-  j["target"] = {{"bracket_rel_width", req.target_rel_width}};
-  j["budget_cpu_seconds"] = req.budget_cpu_seconds;
-  j["F_c"] = defined ? estimate["F_c"] : nlohmann::json(nullptr);
-  j["F_c_err"] = defined ? estimate["F_c_err"] : nlohmann::json(nullptr);
-  j["bracket"] = defined ? nlohmann::json{{"lo", estimate["lo"]}, {"hi", estimate["hi"]},
-                                          {"rel_width", estimate["rel_width"]}}
-                         : nlohmann::json(nullptr);
-  j["hold"] = estimate.is_object() ? estimate.value("hold", nlohmann::json(nullptr)) : nlohmann::json(nullptr);
-  j["converged_hold"] = member_or_null(p, "converged_hold");
-  j["estimate"] = estimate;
-  j["forces"] = p.contains("forces") ? p["forces"] : nlohmann::json::array();
-  if (runs) {
-    j["cpu_spent"] = trajectory_cpu_seconds(*runs);  // of the finished runs now, which the planner may not have seen yet
-    add_runs(j, *runs, queue);
+  CriticalStudyAnswer a;
+  fill_head(a, s, req.point, req.budget_cpu_seconds);
+  a.target_rel_width = req.target_rel_width;
+  const nlohmann::json& estimate = member_or_null(p, "estimate");
+  if (!estimate.is_null()) a.estimate = document::read<analysis::CriticalEstimate>(estimate, "progress.estimate");
+  if (a.estimate) {
+    a.hold = a.estimate->hold;
+    if (a.estimate->defined) {
+      a.F_c = a.estimate->F_c;
+      a.F_c_err = a.estimate->F_c_err;
+      a.bracket = CriticalStudyBracket{a.estimate->lo, a.estimate->hi, a.estimate->rel_width};
+    }
   }
-  return j;
+  a.converged_hold = stored_number(member_or_null(p, "converged_hold"));
+  if (p.contains("forces"))
+    for (std::size_t i = 0; i < p["forces"].size(); ++i)
+      a.forces.push_back(analysis::force_survival_from_json(p["forces"][i], "progress.forces[" + std::to_string(i) + "]"));
+  if (runs) {
+    a.cpu_spent = trajectory_cpu_seconds(*runs);  // of the finished runs now, which the planner may not have seen yet
+    add_runs(a, *runs, queue);
+  }
+  return document::write(a);
 }
 
 // The study's document; with `runs`, its runs (records) and their counts per state.
@@ -92,26 +96,26 @@ nlohmann::json study_json(const StudyRow& s, const std::vector<RunRow>* runs, co
   if (study_kind_of(s.request) == StudyKind::CriticalForce) return critical_study_json(s, runs, queue);
   const StudyRequest req = study_request_from_json(s.request);
   const nlohmann::json& p = s.progress;
-  const nlohmann::json estimate = member_or_null(p, "estimate");
-  const bool defined = estimate.is_object() && estimate.value("defined", false);
-  nlohmann::json j = study_head(s, kStudyKindSigmaA);
-  j["point"] = req.point;
-  j["target"] = target_json(req);
-  j["budget_cpu_seconds"] = req.budget_cpu_seconds;
-  j["sigma_a"] = defined ? estimate["sigma_a"] : nlohmann::json(nullptr);
-  j["sigma_a_err"] = defined ? estimate["sigma_a_err"] : nlohmann::json(nullptr);
-  j["sigma_a_method"] = analysis::kStudySigmaAMethod;
-  j["target_err"] = member_or_null(p, "target_err");
-  j["estimate"] = estimate;
-  j["projected_cpu_to_target"] = member_or_null(p, "projected_cpu_to_target");
+  SigmaAStudyAnswer a;
+  fill_head(a, s, req.point, req.budget_cpu_seconds);
+  a.target_kind = req.target.kind;
+  a.target_value = req.target.value;
+  const nlohmann::json& estimate = member_or_null(p, "estimate");
+  a.estimate = estimate;
+  if (estimate.is_object() && estimate.value("defined", false)) {
+    a.sigma_a = stored_number(member_or_null(estimate, "sigma_a"));
+    a.sigma_a_err = stored_number(member_or_null(estimate, "sigma_a_err"));
+  }
+  a.target_err = stored_number(member_or_null(p, "target_err"));
+  a.projected_cpu_to_target = stored_number(member_or_null(p, "projected_cpu_to_target"));
   if (runs) {
     double spent = 0;
     for (const auto& r : *runs)
       if (r.state != RunState::Cancelled) spent += r.cpu_seconds.value_or(0);
-    j["cpu_spent"] = spent;  // of the finished runs now, which the planner may not have seen yet
-    add_runs(j, *runs, queue);
+    a.cpu_spent = spent;  // of the finished runs now, which the planner may not have seen yet
+    add_runs(a, *runs, queue);
   }
-  return j;
+  return document::write(a);
 }
 
 }  // namespace

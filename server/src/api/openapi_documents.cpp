@@ -2,9 +2,12 @@
 // (wetgran/support/document.h), so that the schema the daemon serves names what it sends.
 #include "api/openapi_documents.h"
 
+#include "api/acceptance_answer.h"
 #include "api/export_documents.h"
 #include "api/health_answer.h"
+#include "api/study_answers.h"
 #include "wetgran/analysis/answers.h"
+#include "wetgran/analysis/critical_documents.h"
 #include "wetgran/analysis/critical_force.h"
 #include "wetgran/analysis/critical_survival.h"
 #include "wetgran/analysis/stress_flow_curve.h"
@@ -24,9 +27,14 @@ nlohmann::json document_components() {
           {"ShearBands", document::json_schema<analysis::ShearBandsAnswer>()},
           {"Filter", document::json_schema<analysis::FilterEcho>()},
           {"ForceSurvival", document::json_schema<analysis::ForceSurvival>()},
+          {"CriticalEstimate", document::json_schema<analysis::CriticalEstimate>()},
+          {"CriticalAction", document::json_schema<analysis::CriticalAction>()},
           {"Health", document::json_schema<HealthAnswer>()},
           {"ExportColumns", document::json_schema<ExportColumnsAnswer>()},
-          {"ExportMetadata", document::json_schema<ExportMetadata>()}};
+          {"ExportMetadata", document::json_schema<ExportMetadata>()},
+          {"Study", document::json_schema<SigmaAStudyAnswer>()},
+          {"CriticalForceStudy", document::json_schema<CriticalStudyAnswer>()},
+          {"Acceptance", document::json_schema<AcceptanceAnswer>()}};
 }
 
 std::string with_document_components(std::string_view openapi) {

@@ -1,7 +1,8 @@
 // The response components of server/openapi/openapi.json that describe documents with a field table (the
-// analysis documents CriticalForce, StressFlowCurve, Universality and ForceSurvival, the answers Fit, FitList
-// and ShearBands and their parts PendingRuns, OptionChoice and Filter, and the daemon's Health, ExportColumns
-// and ExportMetadata) come from those tables. The committed file holds them as generated:
+// analysis documents CriticalForce, StressFlowCurve, Universality and ForceSurvival, the critical-force
+// bracket and plan CriticalEstimate and CriticalAction, the answers Fit, FitList and ShearBands and their parts
+// PendingRuns, OptionChoice and Filter, and the daemon's Health, ExportColumns, ExportMetadata, Study,
+// CriticalForceStudy and Acceptance) come from those tables. The committed file holds them as generated:
 // wg_openapi_documents writes them, and a test fails when the file differs from what the tables give.
 #pragma once
 
