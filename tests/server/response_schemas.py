@@ -8,7 +8,8 @@ each recorded body whose operation and status have a schema among the generated 
 does not match, or when no answer of a checked component was recorded.
 
 The stored example documents of tests/analysis/documents/ (DOCUMENTS_DIR) and the stored daemon answers of
-tests/analysis/data/reports.json (beside it) are validated too.
+tests/analysis/data/reports.json (beside it) and the daemon's answers stored in tests/server/data/server_documents.json
+are validated too.
 
 usage: response_schemas.py TEST_SERVER OPENAPI_JSON GTEST_FILTER DOCUMENTS_DIR
 """
@@ -38,6 +39,15 @@ def stored_cases(documents):
     out += [("reports.json", t["name"], t["answer"], "Fit") for t in reports["fit_tables"]]
     out += [("reports.json", b["name"], b["answer"], "ShearBands") for b in reports["bands"]]
     out.append(("reports.json", "fit_summary", reports["fit_summary"]["answers"], "FitList"))
+    with open(os.path.join(documents, "critical_study.json"), encoding="utf-8") as f:
+        critical = json.load(f)
+    out += [("critical_study.json", f"estimates[{i}]", e, "CriticalEstimate") for i, e in enumerate(critical["estimates"])]
+    out += [("critical_study.json", f"actions[{i}]", a, "CriticalAction") for i, a in enumerate(critical["actions"])]
+    with open(os.path.join(documents, "..", "..", "server", "data", "server_documents.json"), encoding="utf-8") as f:
+        answers = json.load(f)
+    for key, component in (("sigma_a_study", "Study"), ("critical_study", "CriticalForceStudy"),
+                           ("acceptance", "Acceptance"), ("health", "Health")):
+        out += [("server_documents.json", c["name"], c["answer"], component) for c in answers[key]]
     return out
 
 
@@ -83,8 +93,6 @@ def main():
     test_server, openapi_path, gtest_filter, documents = sys.argv[1:5]
     with open(openapi_path, encoding="utf-8") as f:
         doc = json.load(f)
-    components = doc["components"]["schemas"]
-    ops = operations(doc)
     with tempfile.TemporaryDirectory(prefix="wg-responses-") as recorded:
         env = dict(os.environ, WETGRAN_RECORD_RESPONSES=recorded)
         run = subprocess.run([test_server, "--gtest_filter=" + gtest_filter], env=env, capture_output=True, text=True)
@@ -96,6 +104,14 @@ def main():
         for name in sorted(os.listdir(recorded)):
             with open(os.path.join(recorded, name), encoding="utf-8") as f:
                 records.append(json.load(f))
+    # The document as the daemon serves it: the file with the schemas generated when it is served (RunParams
+    # from the run-parameter table) filled in.
+    served = [r for r in records if r["method"] == "GET" and r["target"] == "/v1/openapi.json" and r["status"] == 200]
+    if served:
+        doc = served[0]["body"]
+        print("validating against the served document (GET /v1/openapi.json)")
+    components = doc["components"]["schemas"]
+    ops = operations(doc)
     checked, failures = {}, []
     counts = {}
     for name, case, document, component in stored_cases(documents):

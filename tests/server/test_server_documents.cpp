@@ -111,8 +111,8 @@ TEST(ServerDocuments, StoredStudyDocumentsRoundTripThroughTheirTables) {
   EXPECT_EQ(*done.converged_hold, *done.hold);
   EXPECT_FALSE(done.forces.empty());
   // The kinds' components: each study's kind is a constant of its own.
-  EXPECT_EQ(doc::json_schema<CriticalStudyAnswer>()["properties"]["kind"], json({{"const", "critical_force"}}));
-  EXPECT_EQ(doc::json_schema<SigmaAStudyAnswer>()["properties"]["kind"], json({{"const", "sigma_a"}}));
+  EXPECT_EQ(doc::json_schema<CriticalStudyAnswer>()["properties"]["kind"]["const"], "critical_force");
+  EXPECT_EQ(doc::json_schema<SigmaAStudyAnswer>()["properties"]["kind"]["const"], "sigma_a");
 }
 
 TEST(ServerDocuments, MalformedStudyDocumentsNameTheJsonPath) {
@@ -130,7 +130,9 @@ TEST(ServerDocuments, MalformedStudyDocumentsNameTheJsonPath) {
             "target.kind: must be \"sigma_a_rel_err\" or \"sigma_a_abs_err\", got \"sigma_a_err\"");
   t = stored("sigma_a_study")[1]["answer"];
   t["state"] = "paused";
-  EXPECT_EQ(refusal<SigmaAStudyAnswer>(t).substr(0, 28), "state: must be \"running\", \"");
+  EXPECT_EQ(refusal<SigmaAStudyAnswer>(t),
+            "state: must be \"running\", \"met\", \"budget_spent\", \"out_of_reach\", \"model_rejected\" or "
+            "\"cancelled\", got \"paused\"");
   t.erase("decisions");
   t["state"] = "met";
   EXPECT_EQ(refusal<SigmaAStudyAnswer>(t), "decisions: is missing");

@@ -45,7 +45,8 @@ json per_protocol_required(Keep keep) {
 }
 
 const auto kRequired = [](const Parameter& p) { return p.required(); };
-const auto kEvery = [](const Parameter&) { return true; };
+// The parameters every params echo holds: one left out at its default (omit_at_default) is not required.
+const auto kEchoed = [](const Parameter& p) { return !p.omit_at_default; };
 
 // A grid field of a sweep: one value or a list of them.
 json grid_schema(const Parameter& p) {
@@ -101,8 +102,8 @@ json generate() {
     schemas["RunParams"]["properties"][p.name] = p.json_schema();
     schemas["RunSubmission"]["properties"][p.name] = p.json_schema();
   }
-  schemas["RunParams"]["required"] = common_names(kEvery);
-  schemas["RunParams"]["allOf"] = per_protocol_required(kEvery);
+  schemas["RunParams"]["required"] = common_names(kEchoed);
+  schemas["RunParams"]["allOf"] = per_protocol_required(kEchoed);
   schemas["RunSubmission"]["required"] = common_names(kRequired);
   schemas["RunSubmission"]["allOf"] = per_protocol_required(kRequired);
   for (const auto& grid : sweep_grid_parameters_all())
