@@ -4,12 +4,14 @@
 Runs server tests (test_server, a real wgserverd over loopback) with WETGRAN_RECORD_RESPONSES set, so that
 their HTTP client writes every JSON answer to a directory (tests/server/test_support.cpp), then validates
 each recorded body whose operation and status have a schema among the generated document components
-(server/src/api/openapi_documents.h: GENERATED below, and the schemas that refer to them) with jsonschema. Fails when an answer
-does not match, or when no answer of a checked component was recorded.
+(server/src/api/openapi_documents.h: GENERATED below, and the schemas that refer to them) with jsonschema,
+against the document as the daemon served it to one of the tests (GET /v1/openapi.json: OPENAPI_JSON, which it
+embeds, with the run-parameter schemas filled in). Fails when an answer does not match, or when no answer of a
+checked component, or no served document, was recorded.
 
-The stored example documents of tests/analysis/documents/ (DOCUMENTS_DIR) and the stored daemon answers of
-tests/analysis/data/reports.json (beside it) and the daemon's answers stored in tests/server/data/server_documents.json
-are validated too.
+The stored example documents of tests/analysis/documents/ (DOCUMENTS_DIR), the stored daemon answers of
+tests/analysis/data/reports.json (beside it) and those of tests/server/data/server_documents.json are validated
+too.
 
 usage: response_schemas.py TEST_SERVER OPENAPI_JSON GTEST_FILTER DOCUMENTS_DIR
 """
@@ -91,8 +93,6 @@ def response_schema(op, status, content_type):
 
 def main():
     test_server, openapi_path, gtest_filter, documents = sys.argv[1:5]
-    with open(openapi_path, encoding="utf-8") as f:
-        doc = json.load(f)
     with tempfile.TemporaryDirectory(prefix="wg-responses-") as recorded:
         env = dict(os.environ, WETGRAN_RECORD_RESPONSES=recorded)
         run = subprocess.run([test_server, "--gtest_filter=" + gtest_filter], env=env, capture_output=True, text=True)
@@ -104,12 +104,11 @@ def main():
         for name in sorted(os.listdir(recorded)):
             with open(os.path.join(recorded, name), encoding="utf-8") as f:
                 records.append(json.load(f))
-    # The document as the daemon serves it: the file with the schemas generated when it is served (RunParams
-    # from the run-parameter table) filled in.
     served = [r for r in records if r["method"] == "GET" and r["target"] == "/v1/openapi.json" and r["status"] == 200]
-    if served:
-        doc = served[0]["body"]
-        print("validating against the served document (GET /v1/openapi.json)")
+    if not served:
+        print("no answer of GET /v1/openapi.json was recorded: the tests run must include one that fetches it")
+        return 1
+    doc = served[0]["body"]
     components = doc["components"]["schemas"]
     ops = operations(doc)
     checked, failures = {}, []
@@ -147,7 +146,7 @@ def main():
     if not checked:
         print("no recorded answer has a generated component's schema: nothing was checked")
         return 1
-    print(f"{sum(checked.values())} answers of {len(checked)} operations match {openapi_path}")
+    print(f"{sum(checked.values())} answers of {len(checked)} operations match the served {openapi_path}")
     return 0
 
 
