@@ -173,15 +173,17 @@ TEST(ParameterTable, DefaultsDocumentAndOpenApiSchemaAreTheTables) {
   };
   const Parameter& protocol = wetgran::run_parameter("protocol");
   for (const auto& word : protocol.words) {
-    std::set<std::string> required, every;
+    std::set<std::string> required, echoed;  // echoed: every parameter a params echo holds
     for (const Parameter& p : wetgran::run_parameters()) {
       if (!wetgran::belongs_to(p, wetgran::protocol_from_string(word))) continue;
-      every.insert(p.name);
+      if (!p.omit_at_default) echoed.insert(p.name);  // one left out at its default is not always there
       if (p.required()) required.insert(p.name);
     }
     EXPECT_EQ(required_of(schemas["RunSubmission"], word), required) << word;
     EXPECT_EQ(required_of(schemas["SweepRequest"], word), required) << word;
-    EXPECT_EQ(required_of(schemas["RunParams"], word), every) << word;
+    EXPECT_EQ(required_of(schemas["RunParams"], word), echoed) << word;
+    EXPECT_FALSE(echoed.count("fine_stripes")) << word;  // the echo leaves it out at 0
+    EXPECT_TRUE(schemas["RunParams"]["properties"].contains("fine_stripes")) << word;
   }
   for (const auto& branch : schemas["RunSubmission"]["allOf"]) {
     const bool is_default = branch["if"]["properties"]["protocol"]["const"] == protocol.default_value;
