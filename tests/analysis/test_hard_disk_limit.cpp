@@ -52,6 +52,18 @@ TEST(HardDiskLimit, WarnsAboveTheDocumentedRatioOnly) {
   EXPECT_FALSE(wa::hard_disk_warning(1e-4, 1e4, 0.5));
 }
 
+TEST(HardDiskLimit, ModelOptionsGiveTheWarningOfTheirCAndAlpha) {
+  const nlohmann::json soft = {{"C", 1e4}, {"alpha", 1.5}, {"integrator", "verlet"}};
+  ASSERT_TRUE(wa::hard_disk_warning(0.01, soft));
+  EXPECT_EQ(*wa::hard_disk_warning(0.01, soft), *wa::hard_disk_warning(0.01, 1e4, 1.5));
+  EXPECT_FALSE(wa::hard_disk_warning(0.05, soft));
+  EXPECT_FALSE(wa::hard_disk_warning(0.01, nlohmann::json{{"C", 1e6}, {"alpha", 1.5}}));
+  // without either option the hardness is unknown: no warning
+  EXPECT_FALSE(wa::hard_disk_warning(0.01, nlohmann::json{{"C", 1e4}}));
+  EXPECT_FALSE(wa::hard_disk_warning(0.01, nlohmann::json{{"alpha", 1.5}}));
+  EXPECT_FALSE(wa::hard_disk_warning(0.01, nlohmann::json::object()));
+}
+
 TEST(HardDiskLimit, AFitOfSoftDisksAtSmallEpsSaysSo) {
   std::mt19937_64 rng(3);
   const auto fit_at = [&](double eps, double C) {

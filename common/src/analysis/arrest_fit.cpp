@@ -434,10 +434,7 @@ void warn_hard_disk_limit(const std::vector<RunDigest>& runs, std::vector<std::s
   for (const auto& d : runs)
     if (!d.protocol.empty()) sets.insert(d.protocol);
   for (const auto& set : sets) {
-    const json options = json::parse(set);
-    if (!options.contains("C") || !options.contains("alpha")) continue;
-    if (auto w = hard_disk_warning(runs.front().eps, options["C"].get<double>(), options["alpha"].get<double>()))
-      warnings.push_back(*w);
+    if (auto w = hard_disk_warning(runs.front().eps, json::parse(set))) warnings.push_back(*w);
   }
 }
 

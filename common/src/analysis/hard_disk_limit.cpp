@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/time_step.h"
 #include "analysis/text.h"
 #include "wetgran/units.h"
@@ -24,6 +26,11 @@ std::optional<std::string> hard_disk_warning(double eps, double C, double alpha)
          " a bridge presses two disks to an overlap delta_s = " + number(ratio) +
          " s_c (its reach s_c = eps = " + number(eps) + " D), above " + number(kHardDiskOverlapRatio) +
          ": nu and the stresses depend on C here (docs/validation.md, Hardness); compare with harder disks";
+}
+
+std::optional<std::string> hard_disk_warning(double eps, const nlohmann::json& model_options) {
+  if (!model_options.contains("C") || !model_options.contains("alpha")) return std::nullopt;
+  return hard_disk_warning(eps, model_options["C"].get<double>(), model_options["alpha"].get<double>());
 }
 
 }  // namespace wetgran::analysis

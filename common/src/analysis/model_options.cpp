@@ -31,9 +31,7 @@ ModelChoice choose_model(const std::vector<CosineDigest>& runs,
                            " other models left out: F_c is of the model with most runs (" + model +
                            "); choose another with the run filters (e.g. C)");
   }
-  if (out.model.contains("C") && out.model.contains("alpha"))
-    if (auto w = hard_disk_warning(eps, out.model["C"].get<double>(), out.model["alpha"].get<double>()))
-      out.warnings.push_back(*w);
+  if (auto w = hard_disk_warning(eps, out.model)) out.warnings.push_back(*w);
   return out;
 }
 

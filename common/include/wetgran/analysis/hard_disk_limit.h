@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace wetgran::analysis {
 
 // delta_s / s_c (dimensionless) for eps > 0; NaN for dry runs (eps = 0: no bridge).
@@ -21,5 +23,9 @@ inline constexpr double kHardDiskOverlapRatio = 0.1;
 // The warning of an analysis of runs at (eps, C, alpha) when their ratio exceeds kHardDiskOverlapRatio;
 // nullopt otherwise and for dry runs.
 std::optional<std::string> hard_disk_warning(double eps, double C, double alpha);
+
+// The same warning for the model options of runs at eps (a JSON object with the run parameters C and alpha,
+// model_options.h); nullopt also when either is absent.
+std::optional<std::string> hard_disk_warning(double eps, const nlohmann::json& model_options);
 
 }  // namespace wetgran::analysis
