@@ -350,24 +350,9 @@ std::vector<std::string> engine_versions_of(const std::vector<const RatePoint*>&
   return out;
 }
 
-// The fit of runs of one option set (or of every set, when mixed).
-Fit fit_runs(const std::vector<RunDigest>& runs, const FitOptions& opt) {
-  const PointKey key{runs.front().phi, runs.front().eps, runs.front().L};
-  const std::vector<RatePoint> rates = aggregate_by_shear_rate(runs);
-  Fit fit;
-  std::vector<std::optional<Exclusion>> excluded;
-  const std::vector<const RatePoint*> fitted = select_rates(rates, opt, excluded, fit.warnings);
-  warn_mixed_protocols(runs, fit.warnings);
-
-  fit.units = fit_units();
-  fit.phi = key.phi;
-  fit.eps = key.eps;
-  fit.L = key.L;
-  fit.filter = opt.filter;
-
-  // Counts, and the realised density of the runs that entered the fit.
+// Counts, and the realised density of the runs that entered the fit.
+void count_runs(const std::vector<RatePoint>& rates, const std::vector<const RatePoint*>& fitted, Fit& fit) {
   FitRunCounts& counts = fit.runs;
-  counts.total = static_cast<int>(runs.size());
   std::vector<double> n_a, phi_actual;
   for (const auto& p : rates) {
     counts.ok += static_cast<int>(p.ok.size());
@@ -384,13 +369,13 @@ Fit fit_runs(const std::vector<RunDigest>& runs, const FitOptions& opt) {
     }
     for (const RunDigest* d : p->used) fit.run_ids.push_back(d->id);
   }
-  fit.engine_versions = engine_versions_of(fitted, fit.warnings);
   fit.n_a = mean_with_stderr(n_a).value;
   fit.phi_actual = mean_with_stderr(phi_actual).value;
-  fit.shear_rate_min = fitted.front()->shear_rate;
-  fit.shear_rate_max = fitted.back()->shear_rate;
-  fit.shear_rates = shear_rates_of(rates, excluded);
+}
 
+// The quadratic fit of each stress component; sigma_a and its error are sigma_xy's, with warnings when that
+// fit misses its points or its Herschel-Bulkley fit fails.
+void fit_components(const std::vector<const RatePoint*>& fitted, Fit& fit) {
   LinearFit xy;
   for (Component c : kComponents) {
     const FlowCurve curve = curve_of(fitted, c);
@@ -409,6 +394,42 @@ Fit fit_runs(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   if (std::ranges::any_of(hb_flags, [](const std::string& f) { return f == "n_below_1" || f == "negative_offset"; }))
     fit.warnings.push_back(
         "sigma_xy: the Herschel-Bulkley fit has n < 1 or a negative offset (the failure of paper §III.C)");
+}
+
+// The runs that did not enter the means: without an accepted snapshot, failed, or repeated seeds.
+void warn_unused_runs(const std::vector<RatePoint>& rates, const FitRunCounts& counts,
+                      std::vector<std::string>& warnings) {
+  if (counts.without_accepted > 0)
+    warnings.push_back(std::to_string(counts.without_accepted) +
+                       " runs had no accepted snapshot: counted in the shear-band probability, not in the means");
+  if (counts.failed > 0)
+    warnings.push_back(std::to_string(counts.failed) + " runs did not finish with status ok and were not used");
+  warn_duplicates(rates, warnings);
+}
+
+// The fit of runs of one option set (or of every set, when mixed).
+Fit fit_runs(const std::vector<RunDigest>& runs, const FitOptions& opt) {
+  const PointKey key{runs.front().phi, runs.front().eps, runs.front().L};
+  const std::vector<RatePoint> rates = aggregate_by_shear_rate(runs);
+  Fit fit;
+  std::vector<std::optional<Exclusion>> excluded;
+  const std::vector<const RatePoint*> fitted = select_rates(rates, opt, excluded, fit.warnings);
+  warn_mixed_protocols(runs, fit.warnings);
+
+  fit.units = fit_units();
+  fit.phi = key.phi;
+  fit.eps = key.eps;
+  fit.L = key.L;
+  fit.filter = opt.filter;
+
+  fit.runs.total = static_cast<int>(runs.size());
+  count_runs(rates, fitted, fit);
+  fit.engine_versions = engine_versions_of(fitted, fit.warnings);
+  fit.shear_rate_min = fitted.front()->shear_rate;
+  fit.shear_rate_max = fitted.back()->shear_rate;
+  fit.shear_rates = shear_rates_of(rates, excluded);
+
+  fit_components(fitted, fit);
   fit.sigma_a_bootstrap = bootstrap_of(fitted, opt);
 
   fit.theory = theory_of(fit.sigma_a, fit.sigma_a_err, key, fit.n_a, fit.phi_actual, fitted, opt.theory);
@@ -418,12 +439,7 @@ Fit fit_runs(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   if (auto w = uneven_sampling_warning(rates)) fit.warnings.push_back(*w);
   fit.error_vs_cpu = error_vs_cpu_of(fitted, fit.sigma_a);
 
-  if (counts.without_accepted > 0)
-    fit.warnings.push_back(std::to_string(counts.without_accepted) +
-                           " runs had no accepted snapshot: counted in the shear-band probability, not in the means");
-  if (counts.failed > 0)
-    fit.warnings.push_back(std::to_string(counts.failed) + " runs did not finish with status ok and were not used");
-  warn_duplicates(rates, fit.warnings);
+  warn_unused_runs(rates, fit.runs, fit.warnings);
   return fit;
 }
 

@@ -102,17 +102,15 @@ const char* verdict_word(HoldVerdict v) {
   return "unknown";
 }
 
-// The threshold of one start's runs by held_bracket.h's rule at their longest hold; what it cannot settle is
-// said in `warnings`, each sentence naming the threshold `name`.
-StressBracket threshold_of(const std::vector<const StressDigest*>& runs, const std::string& name,
-                           std::vector<std::string>& warnings) {
-  StressBracket b;
-  if (runs.empty()) {
-    warnings.push_back(name + " is not bracketed: no held stress of its start was run");
-    return b;
-  }
+// One start's runs as held_bracket.h reads them (a stress as its force, the hold counted from the end of the
+// ramp), with their longest hold and longest arrest window.
+struct HeldStressRuns {
   std::vector<CriticalHeldRun> held;
-  double H = 0, window = 0;
+  double hold = 0, window = 0;
+};
+
+HeldStressRuns held_runs_of(const std::vector<const StressDigest*>& runs) {
+  HeldStressRuns out;
   for (const StressDigest* d : runs) {
     CriticalHeldRun h;
     h.id = d->id;
@@ -122,29 +120,21 @@ StressBracket threshold_of(const std::vector<const StressDigest*>& runs, const s
     h.finished = h.ok = true;
     h.arrested = d->arrested;
     if (d->arrested) h.arrest_time = std::max(0.0, *d->arrest_time - d->held_from);
-    held.push_back(h);
-    H = std::max(H, d->hold);
-    window = std::max(window, d->arrest_window);
+    out.held.push_back(h);
+    out.hold = std::max(out.hold, d->hold);
+    out.window = std::max(out.window, d->arrest_window);
   }
-  for (const StressDigest* d : runs)
-    if (d->arrest_window != window) {
-      warnings.push_back(name + ": the runs' arrest windows differ; the verdicts are read with the longest, " +
-                         text::number(window) + " tau");
-      break;
-    }
-  b.hold = H;
-  const HeldForces levels = held_forces_at(held, H, window);
-  const CriticalEstimate e = held_estimate(held, levels, H, window);
-  const BracketEnds ends = bracket_ends(levels);
-  b.below = ends.lo;
-  b.above = ends.hi;
-  if (e.defined) {
-    b.value = e.F_c;
-    b.err = e.F_c_err;
-  }
+  return out;
+}
+
+// Each trajectory's verdict at the longest hold into `b`; a verdict still unknown and a level whose seeds
+// disagree are said in `warnings`.
+void read_verdicts(const HeldStressRuns& r, const HeldForces& levels, const std::string& name, StressBracket& b,
+                   std::vector<std::string>& warnings) {
+  const double H = r.hold;
   for (const auto& [stress, level] : levels) {
     for (const HeldTrajectory& t : level.trajectories) {
-      const HoldVerdict v = hold_verdict(held, stress, t.seed, H, window);
+      const HoldVerdict v = hold_verdict(r.held, stress, t.seed, H, r.window);
       b.trajectories.push_back({stress, t.seed, t.newest->id, t.newest->hold, verdict_word(v)});
       if (v == HoldVerdict::Unknown)
         warnings.push_back(name + ": " + stress_text(stress) + " seed " + std::to_string(t.seed) + " flowed to hold " +
@@ -156,13 +146,15 @@ StressBracket threshold_of(const std::vector<const StressDigest*>& runs, const s
                          std::to_string(level.arrested + level.flowing) + " seeds arrested at hold " +
                          text::number(H) + " tau; the majority's verdict is the level's");
   }
-  if (!b.closed()) {
-    warnings.push_back(name + " is not bracketed at hold " + text::number(H) + " tau: " + e.note);
-    return b;
-  }
+}
+
+// A closed bracket has converged when no verdict at its ends changed from hold H/2 to H.
+void check_convergence(const HeldStressRuns& r, const HeldForces& levels, const std::string& name, StressBracket& b,
+                       std::vector<std::string>& warnings) {
+  const double H = r.hold;
   for (double end : {*b.below, *b.above})
     for (const HeldTrajectory& t : levels.at(end).trajectories)
-      if (hold_verdict(held, end, t.seed, H / 2, window) != hold_verdict(held, end, t.seed, H, window))
+      if (hold_verdict(r.held, end, t.seed, H / 2, r.window) != hold_verdict(r.held, end, t.seed, H, r.window))
         b.changed.push_back(stress_text(end) + " seed " + std::to_string(t.seed));
   b.converged = b.changed.empty();
   if (!b.converged) {
@@ -172,6 +164,41 @@ StressBracket threshold_of(const std::vector<const StressDigest*>& runs, const s
                        text::number(H) + " tau (" + list + "); the ends' flowing trajectories extended to " +
                        text::number(2 * H) + " tau decide");
   }
+}
+
+// The threshold of one start's runs by held_bracket.h's rule at their longest hold; what it cannot settle is
+// said in `warnings`, each sentence naming the threshold `name`.
+StressBracket threshold_of(const std::vector<const StressDigest*>& runs, const std::string& name,
+                           std::vector<std::string>& warnings) {
+  StressBracket b;
+  if (runs.empty()) {
+    warnings.push_back(name + " is not bracketed: no held stress of its start was run");
+    return b;
+  }
+  const HeldStressRuns r = held_runs_of(runs);
+  const double H = r.hold, window = r.window;
+  for (const StressDigest* d : runs)
+    if (d->arrest_window != window) {
+      warnings.push_back(name + ": the runs' arrest windows differ; the verdicts are read with the longest, " +
+                         text::number(window) + " tau");
+      break;
+    }
+  b.hold = H;
+  const HeldForces levels = held_forces_at(r.held, H, window);
+  const CriticalEstimate e = held_estimate(r.held, levels, H, window);
+  const BracketEnds ends = bracket_ends(levels);
+  b.below = ends.lo;
+  b.above = ends.hi;
+  if (e.defined) {
+    b.value = e.F_c;
+    b.err = e.F_c_err;
+  }
+  read_verdicts(r, levels, name, b, warnings);
+  if (!b.closed()) {
+    warnings.push_back(name + " is not bracketed at hold " + text::number(H) + " tau: " + e.note);
+    return b;
+  }
+  check_convergence(r, levels, name, b, warnings);
   return b;
 }
 
