@@ -321,27 +321,76 @@ void Simulation::summarize(RunResult& res) const {
   if (spec_.frame) res.frame = make_frame();
 }
 
+void Simulation::after_step(RunResult& res, std::int64_t n) {
+  if (n == skip_step_) {
+    skip_work_ = ledger_.work();
+    skip_ruptures_ = ruptures_;
+    skip_energy_ = energy_now(prof_);
+  }
+  bool snapped = false;
+  while (next_snap_ < snapshot_steps_.size() && snapshot_steps_[next_snap_] == n) {
+    take_snapshot(res, n);
+    ++next_snap_;
+    snapped = true;
+  }
+  if (snapped) {
+    win_stress_ = {};
+    win_vy_ = {};
+    win_V_ = 0;
+    win_steps_ = 0;
+  } else if (n % kEnergyCheckEvery == 0) {
+    check_energy(n, energy_now(prof_));
+  }
+}
+
+void Simulation::close_result(RunResult& res) const {
+  res.neighbor_rebuilds = nl_.builds();
+  if (res.status == RunStatus::Ok) summarize(res);
+  res.summary.energy_error_max = energy_error_max_;
+}
+
+namespace {
+
+// The run's timings (s), added up over the parts of a resumed run: `before` holds those of the earlier parts
+// (read when asked, as a resume sets them), the clocks count from this part's start.
+class RunClock {
+ public:
+  RunClock(const Simulation& sim, const CheckpointHistory& before)
+      : sim_(sim), before_(before), wall0_(std::chrono::steady_clock::now()), cpu0_(sim.cpu_seconds()) {}
+
+  double wall() const {
+    return before_.wall_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+  }
+  double cpu() const { return before_.cpu_seconds + (sim_.cpu_seconds() - cpu0_); }
+  // The history a checkpoint taken now saves.
+  CheckpointHistory history_now() const {
+    CheckpointHistory h = before_;
+    h.cpu_seconds = cpu();
+    h.wall_seconds = wall();
+    return h;
+  }
+
+ private:
+  const Simulation& sim_;
+  const CheckpointHistory& before_;
+  std::chrono::steady_clock::time_point wall0_;
+  double cpu0_;
+};
+
+}  // namespace
+
 RunResult Simulation::run() {
   RunResult& res = res_;
   res.params = spec_;
   res.pair_kernel = std::string(pair_kernel_name(forces_.kernel()));
-  const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = cpu_seconds();
+  const RunClock clock(*this, history_);
   if (control_.resume_from) resume(*control_.resume_from);
   else if (control_.continue_from) continue_run(*control_.continue_from);
   res.continued_from = history_.continued_from;
-  // Timings add up over the parts of a resumed run.
-  auto wall = [&] {
-    return history_.wall_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  };
-  auto cpu = [&] { return history_.cpu_seconds + (cpu_seconds() - cpu0); };
   CheckpointSchedule checkpoints(control_.checkpoint_every_cpu_seconds, control_.checkpoint_every_steps,
                                  [this] { return cpu_seconds(); }, dynamics_.threads());
   auto hand_out_checkpoint = [&](std::int64_t n) {
-    CheckpointHistory h = history_;
-    h.cpu_seconds = cpu();
-    h.wall_seconds = wall();
-    const std::string bytes = checkpoint(h);
+    const std::string bytes = checkpoint(clock.history_now());
     control_.on_checkpoint(n, bytes);
     checkpoints.restart();
   };
@@ -351,25 +400,7 @@ RunResult Simulation::run() {
     const std::int64_t progress_every = std::max<std::int64_t>(1, steps_total_ / 200);
     for (n = step_ + 1; n <= steps_total_; ++n) {
       step(n);
-      if (n == skip_step_) {
-        skip_work_ = ledger_.work();
-        skip_ruptures_ = ruptures_;
-        skip_energy_ = energy_now(prof_);
-      }
-      bool snapped = false;
-      while (next_snap_ < snapshot_steps_.size() && snapshot_steps_[next_snap_] == n) {
-        take_snapshot(res, n);
-        ++next_snap_;
-        snapped = true;
-      }
-      if (snapped) {
-        win_stress_ = {};
-        win_vy_ = {};
-        win_V_ = 0;
-        win_steps_ = 0;
-      } else if (n % kEnergyCheckEvery == 0) {
-        check_energy(n, energy_now(prof_));
-      }
+      after_step(res, n);
       step_ = n;  // a step boundary: what a checkpoint saves is complete
       const bool checkpointing = control_.on_checkpoint && n < steps_total_;
       if (stop_requested()) {  // every step: at large N one step alone takes a good fraction of a second
@@ -379,14 +410,10 @@ RunResult Simulation::run() {
         break;
       }
       if (checkpointing && checkpoints.due(n)) hand_out_checkpoint(n);
-      if (n == steps_total_ && control_.on_final_checkpoint) {
-        CheckpointHistory h = history_;
-        h.cpu_seconds = cpu();
-        h.wall_seconds = wall();
-        control_.on_final_checkpoint(checkpoint(h));
-      }
+      if (n == steps_total_ && control_.on_final_checkpoint)
+        control_.on_final_checkpoint(checkpoint(clock.history_now()));
       if (control_.on_progress && (n % progress_every == 0 || n == steps_total_)) {
-        control_.on_progress(Progress{static_cast<double>(n) / steps_total_, n, steps_total_, wall()});
+        control_.on_progress(Progress{static_cast<double>(n) / steps_total_, n, steps_total_, clock.wall()});
       }
     }
     res.steps = std::min(n, steps_total_);
@@ -399,12 +426,9 @@ RunResult Simulation::run() {
     res.error = c.reason;
     res.steps = 0;
   }
-  res.neighbor_rebuilds = nl_.builds();
-
-  if (res.status == RunStatus::Ok) summarize(res);
-  res.summary.energy_error_max = energy_error_max_;
-  res.cpu_seconds = cpu();
-  res.wall_seconds = wall();
+  close_result(res);
+  res.cpu_seconds = clock.cpu();
+  res.wall_seconds = clock.wall();
   return std::move(res);
 }
 

@@ -130,6 +130,12 @@ class Simulation {
   // Restores the final checkpoint of the run this one extends (RunControl::continue_from); throws
   // CheckpointError when this run does not extend it or the bytes are not its final state.
   void continue_run(const Continuation& from);
+  // run()'s bookkeeping after step n: the skip step's marks, the snapshots due (which restart the window
+  // sums) or, without one, the energy check.
+  void after_step(RunResult& res, std::int64_t n);
+  // The result's closing summary once the steps end: neighbour rebuilds, the summary of a run that ended ok,
+  // the largest energy error.
+  void close_result(RunResult& res) const;
   void take_snapshot(RunResult& res, std::int64_t n);
   double energy_now(const StripeProfile& prof, PairSums* out = nullptr) const;
   void check_energy(std::int64_t n, double energy);
