@@ -104,15 +104,8 @@ int print_shear_fits(const std::vector<wa::RunDigest>& digests, const wa::FitOpt
   return rc;
 }
 
-}  // namespace
-
-int wgsim_fit_main(int argc, char** argv) {
-  FitArgs args;
-  CLI::App app{"wgsim fit: arrest-stress fit of wgsim result files, or with --critical / --universality the "
-               "critical-force analysis of cosine runs (docs/analysis.md)",
-               "wgsim fit"};
-  app.add_option("files", args.files, "result JSON files written by wgsim")->required()->check(CLI::ExistingFile);
-  const wetgran::cli::ParameterOptions analysis(app, wetgran::analysis_options(), "Analysis options");
+// The flags that choose what is printed: the report, the band probabilities, or the cosine and stress analyses.
+void add_output_flags(CLI::App& app, FitArgs& args) {
   app.add_flag("--table", args.table, "also print the fit report (wgclient fit's table) on stderr");
   app.add_flag("--bands", args.bands,
                "print only the shear-band probability (rejected fraction) per point and shear rate, no fit");
@@ -128,11 +121,44 @@ int wgsim_fit_main(int argc, char** argv) {
                "imposed stress, the arrested runs, sigma_y and sigma_a_stress bracketed; the shear runs among the files "
                "give the rate-controlled fit beside it; --table prints its table on stderr")
       ->excludes(critical);
+}
+
+int usage_error(const std::string& message) {
+  std::cerr << "wgsim fit: " << message << "\n";
+  return wetgran::kExitUsage;
+}
+
+// The shear fit (or with --bands the band probabilities) of the files, all shear results.
+int shear_fit(const FitArgs& args, const wa::FitOptions& opt) {
+  std::vector<wa::RunDigest> digests;
+  try {
+    for (const auto& f : args.files) digests.push_back(digest_file(f, opt.filter));
+  } catch (const CosineResultGiven& e) {
+    return usage_error(e.what());
+  } catch (const std::exception& e) {
+    std::cerr << "wgsim fit: " << e.what() << "\n";
+    return wetgran::kExitFailed;
+  }
+
+  if (args.bands) {  // the same document as GET /v1/shear-bands
+    std::cout << to_json(wa::shear_bands(digests, opt.filter, opt.mix_options)).dump(2) << "\n";
+    return wetgran::kExitOk;
+  }
+
+  return print_shear_fits(digests, opt, args.table);
+}
+
+}  // namespace
+
+int wgsim_fit_main(int argc, char** argv) {
+  FitArgs args;
+  CLI::App app{"wgsim fit: arrest-stress fit of wgsim result files, or with --critical / --universality the "
+               "critical-force analysis of cosine runs (docs/analysis.md)",
+               "wgsim fit"};
+  app.add_option("files", args.files, "result JSON files written by wgsim")->required()->check(CLI::ExistingFile);
+  const wetgran::cli::ParameterOptions analysis(app, wetgran::analysis_options(), "Analysis options");
+  add_output_flags(app, args);
   app.allow_extras();  // unknown arguments are kept, to be reported before what CLI11 would say
-  const auto usage_error = [](const std::string& message) {
-    std::cerr << "wgsim fit: " << message << "\n";
-    return wetgran::kExitUsage;
-  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -159,21 +185,5 @@ int wgsim_fit_main(int argc, char** argv) {
                                                      "--universality");
     return wgsim_fit_cosine(args.files, opt, args.critical ? CosineOutput::CriticalForces : CosineOutput::Universality);
   }
-
-  std::vector<wa::RunDigest> digests;
-  try {
-    for (const auto& f : args.files) digests.push_back(digest_file(f, opt.filter));
-  } catch (const CosineResultGiven& e) {
-    return usage_error(e.what());
-  } catch (const std::exception& e) {
-    std::cerr << "wgsim fit: " << e.what() << "\n";
-    return wetgran::kExitFailed;
-  }
-
-  if (args.bands) {  // the same document as GET /v1/shear-bands
-    std::cout << to_json(wa::shear_bands(digests, opt.filter, opt.mix_options)).dump(2) << "\n";
-    return wetgran::kExitOk;
-  }
-
-  return print_shear_fits(digests, opt, args.table);
+  return shear_fit(args, opt);
 }
