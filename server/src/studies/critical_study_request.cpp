@@ -35,30 +35,25 @@ RunSpec spec_of(const CriticalStudyRequest& study, nlohmann::json own) {
   }
 }
 
-}  // namespace
-
-CriticalStudyRequest critical_study_request_from_json(const nlohmann::json& body) {
-  refuse_unknown_members(body, "", {"kind", "point", "target", "budget", "design", "priority"});
-  CriticalStudyRequest s;
-  s.point = study_object_member(body, "point", true);
-  if (auto p = s.point.find("protocol"); p != s.point.end() && *p != "cosine")
+// The study's point: the cosine protocol's parameters but the forces, times and seed, which the design
+// chooses.
+nlohmann::json critical_point(const nlohmann::json& body) {
+  nlohmann::json point = study_object_member(body, "point", true);
+  if (auto p = point.find("protocol"); p != point.end() && *p != "cosine")
     throw bad_request("a critical-force study runs the cosine protocol only, not " + p->dump(), "point.protocol",
                       "\"cosine\"");
   for (const char* own : {"seed", "force_amplitude", "force_start", "ramp_time", "time", "time_skip"})
-    if (s.point.contains(own))
+    if (point.contains(own))
       throw unprocessable(std::string("point.") + own + ": the study chooses the forces, times and seeds (design)",
                           std::string("point.") + own,
                           "absent; see design.ramp_force_start, design.ramp_time, design.hold_time, "
                           "design.hold_ramp_time, design.seeds, design.first_seed");
-  s.point.erase("protocol");
+  point.erase("protocol");
+  return point;
+}
 
-  const nlohmann::json& target = study_object_member(body, "target", false);
-  refuse_unknown_members(target, "target.", {"bracket_rel_width"});
-  if (auto it = target.find("bracket_rel_width"); it != target.end())
-    s.target_rel_width = study_number_in(*it, "target.bracket_rel_width", kCriticalWidthRange);
-
-  s.budget_cpu_seconds = study_budget(body, kStudyBudgetRange);
-
+// The design's members into `s` (absent ones keep their defaults).
+void read_critical_design(const nlohmann::json& body, CriticalStudyRequest& s) {
   const nlohmann::json& design = study_object_member(body, "design", false);
   refuse_unknown_members(design, "design.",
                          {"seeds", "first_seed", "ramp_force_start", "ramp_time", "hold_time", "hold_ramp_time"});
@@ -74,6 +69,22 @@ CriticalStudyRequest critical_study_request_from_json(const nlohmann::json& body
     s.hold_time = positive_parameter(*it, "time", "design.hold_time");
   if (auto it = design.find("hold_ramp_time"); it != design.end())
     s.hold_ramp_time = positive_parameter(*it, "ramp_time", "design.hold_ramp_time");
+}
+
+}  // namespace
+
+CriticalStudyRequest critical_study_request_from_json(const nlohmann::json& body) {
+  refuse_unknown_members(body, "", {"kind", "point", "target", "budget", "design", "priority"});
+  CriticalStudyRequest s;
+  s.point = critical_point(body);
+
+  const nlohmann::json& target = study_object_member(body, "target", false);
+  refuse_unknown_members(target, "target.", {"bracket_rel_width"});
+  if (auto it = target.find("bracket_rel_width"); it != target.end())
+    s.target_rel_width = study_number_in(*it, "target.bracket_rel_width", kCriticalWidthRange);
+
+  s.budget_cpu_seconds = study_budget(body, kStudyBudgetRange);
+  read_critical_design(body, s);
   if (auto it = body.find("priority"); it != body.end()) {
     nlohmann::json p = {{"priority", *it}};
     s.priority = take_priority(p);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -44,6 +45,88 @@ nlohmann::json estimate_json(const analysis::StudyEstimate& e) {
 nlohmann::json& array_member(nlohmann::json& j, const char* key) {
   if (!j.contains(key) || !j[key].is_array()) j[key] = nlohmann::json::array();
   return j[key];
+}
+
+// A sigma_a study's runs by shear rate: the finished runs' values and CPU times, the runs in flight, and each
+// rate's next seed (after its highest, from the first seed).
+struct StudyRunTally {
+  std::map<double, analysis::StudyRate> by_rate;
+  std::map<double, std::uint64_t> next_seed;
+  double spent = 0;
+  int finished = 0, running = 0;
+};
+
+// nullopt while a run of the study waits for a worker: none is free for more.
+std::optional<StudyRunTally> tally_runs(
+    const StudyRequest& req, const std::vector<RunRow>& runs,
+    const std::function<std::optional<analysis::RunDigest>(const std::string&)>& digest_of) {
+  StudyRunTally t;
+  for (const auto& r : runs) {
+    if (r.state == RunState::Queued) return std::nullopt;
+    const double rate = r.params.at("shear_rate").get<double>();
+    auto& next = t.next_seed.try_emplace(rate, req.first_seed).first->second;
+    next = std::max(next, r.params.at("seed").get<std::uint64_t>() + 1);
+    if (r.state == RunState::Cancelled) continue;
+    auto& at = t.by_rate[rate];
+    at.shear_rate = rate;
+    if (r.state == RunState::Running) {
+      ++at.pending;
+      ++t.running;
+      continue;
+    }
+    const double cpu = r.cpu_seconds.value_or(0);
+    t.spent += cpu;
+    ++t.finished;
+    at.cpu_seconds.push_back(cpu);
+    if (r.state != RunState::Done) continue;
+    const auto d = digest_of(r.id);
+    if (d && d->ok() && d->accepted > 0) at.values.push_back(d->mean_xy);
+  }
+  return t;
+}
+
+// The study's progress document with this pass's estimate, spending and projection; the estimate joins the
+// history when runs finished since its last entry.
+nlohmann::json sigma_a_progress(nlohmann::json progress, const StudyRequest& req, const analysis::StudyPlan& plan,
+                                const StudyRunTally& t) {
+  progress["estimate"] = estimate_json(plan.estimate);
+  progress["cpu_spent"] = t.spent;
+  progress["target_err"] = plan.estimate.defined ? number_or_null(req.target.absolute(plan.estimate.sigma_a))
+                                                 : nlohmann::json(nullptr);
+  progress["projected_cpu_to_target"] =
+      plan.projected_cpu_to_target ? number_or_null(*plan.projected_cpu_to_target) : nlohmann::json(nullptr);
+  auto& history = array_member(progress, "history");
+  if (plan.estimate.defined && (history.empty() || history.back().value("runs", -1) != t.finished))
+    history.push_back({{"cpu_seconds", t.spent},
+                       {"runs", t.finished},
+                       {"sigma_a", number_or_null(plan.estimate.sigma_a)},
+                       {"err", number_or_null(plan.estimate.sigma_a_err)}});
+  array_member(progress, "decisions");
+  return progress;
+}
+
+// The plan's batch as runs, each rate's seeds counted on from `next_seed`, and its decisions, recorded once
+// the batch is admitted. Throws ValidationError when a run does not validate.
+struct SigmaABatch {
+  std::vector<RunSpec> specs;
+  nlohmann::json decisions = nlohmann::json::array();
+};
+
+SigmaABatch sigma_a_batch(const StudyRequest& req, const analysis::StudyPlan& plan,
+                          std::map<double, std::uint64_t>& next_seed, double spent) {
+  SigmaABatch b;
+  for (const auto& a : plan.actions) {
+    std::uint64_t& seed = next_seed.try_emplace(a.shear_rate, req.first_seed).first->second;
+    for (int k = 0; k < a.runs; ++k) b.specs.push_back(study_run_spec(req, a.shear_rate, seed++));
+    b.decisions.push_back({{"cpu_seconds", spent},
+                           {"action", analysis::to_string(a.kind)},
+                           {"shear_rate", a.shear_rate},
+                           {"runs", a.runs},
+                           {"expected_cpu", number_or_null(a.expected_cpu)},
+                           {"predicted_err", number_or_null(a.predicted_err)},
+                           {"reason", a.reason}});
+  }
+  return b;
 }
 
 }  // namespace
@@ -137,45 +220,32 @@ std::optional<std::string> StudyManager::batch_refusal(const std::vector<RunRow>
   return std::nullopt;
 }
 
+void StudyManager::end_study(const std::string& id, StudyState state, const std::string& reason, double spent,
+                             nlohmann::json& progress) {
+  progress["decisions"].push_back(
+      {{"cpu_seconds", spent}, {"action", "stop"}, {"state", to_string(state)}, {"reason", reason}});
+  if (store_.update_study(id, state, reason, progress))
+    Log::info("study " + id + ": " + to_string(state) + ": " + reason);
+}
+
 void StudyManager::plan(const std::string& id) {
   const auto row = store_.get_study(id);
   if (!row || row->state != StudyState::Running) return;
   if (study_kind_of(row->request) == StudyKind::CriticalForce) return plan_critical(*row);
   const StudyRequest req = study_request_from_json(row->request);
   const auto runs = store_.study_runs(id);
-  std::map<double, analysis::StudyRate> by_rate;
-  std::map<double, std::uint64_t> next_seed;  // a rate's next seed: after its highest, from the first seed
-  double spent = 0;
-  int finished = 0, running = 0;
-  for (const auto& r : runs) {
-    if (r.state == RunState::Queued) return;  // a run of the study waits for a worker: none is free for more
-    const double rate = r.params.at("shear_rate").get<double>();
-    auto& next = next_seed.try_emplace(rate, req.first_seed).first->second;
-    next = std::max(next, r.params.at("seed").get<std::uint64_t>() + 1);
-    if (r.state == RunState::Cancelled) continue;
-    auto& at = by_rate[rate];
-    at.shear_rate = rate;
-    if (r.state == RunState::Running) {
-      ++at.pending;
-      ++running;
-      continue;
-    }
-    const double cpu = r.cpu_seconds.value_or(0);
-    spent += cpu;
-    ++finished;
-    at.cpu_seconds.push_back(cpu);
-    if (r.state != RunState::Done) continue;
-    const auto d = digest_of(r.id, req.filter);
-    if (d && d->ok() && d->accepted > 0) at.values.push_back(d->mean_xy);
-  }
+  auto tally = tally_runs(req, runs, [&](const std::string& run_id) { return digest_of(run_id, req.filter); });
+  if (!tally) return;
+  const double spent = tally->spent;
 
   analysis::StudyPlanInput in;
-  for (auto& [_, r] : by_rate) in.rates.push_back(r);
+  for (auto& [_, r] : tally->by_rate) in.rates.push_back(r);
   in.target = req.target;
   in.strategy = req.strategy;
   in.budget_left = req.budget_cpu_seconds - spent;
   // The free workers: the daemon's slots less the study's runs in flight.
   const int slots = static_cast<int>(queue_.slots());
+  const int running = tally->running;
   if (running > 0 && slots - running < 1) return;
   in.batch = std::max(1, slots - running);
   const FieldRange& rates = run_parameter("shear_rate").range;
@@ -184,50 +254,24 @@ void StudyManager::plan(const std::string& id) {
   const analysis::StudyPlan plan = analysis::plan_study(in);
   if (plan.verdict == analysis::StudyVerdict::Running && plan.actions.empty()) return;  // waits for its runs
 
-  nlohmann::json progress = row->progress;
-  progress["estimate"] = estimate_json(plan.estimate);
-  progress["cpu_spent"] = spent;
-  progress["target_err"] = plan.estimate.defined ? number_or_null(req.target.absolute(plan.estimate.sigma_a))
-                                                 : nlohmann::json(nullptr);
-  progress["projected_cpu_to_target"] =
-      plan.projected_cpu_to_target ? number_or_null(*plan.projected_cpu_to_target) : nlohmann::json(nullptr);
-  auto& history = array_member(progress, "history");
-  if (plan.estimate.defined && (history.empty() || history.back().value("runs", -1) != finished))
-    history.push_back({{"cpu_seconds", spent},
-                       {"runs", finished},
-                       {"sigma_a", number_or_null(plan.estimate.sigma_a)},
-                       {"err", number_or_null(plan.estimate.sigma_a_err)}});
-  auto& decisions = array_member(progress, "decisions");
-
-  const auto finish = [&](StudyState state, const std::string& reason) {
-    decisions.push_back({{"cpu_seconds", spent}, {"action", "stop"}, {"state", to_string(state)}, {"reason", reason}});
-    if (store_.update_study(id, state, reason, progress)) Log::info("study " + id + ": " + to_string(state) + ": " + reason);
-  };
-  if (plan.verdict != analysis::StudyVerdict::Running) return finish(study_state(plan.verdict), plan.reason);
+  nlohmann::json progress = sigma_a_progress(row->progress, req, plan, *tally);
+  if (plan.verdict != analysis::StudyVerdict::Running)
+    return end_study(id, study_state(plan.verdict), plan.reason, spent, progress);
 
   // The batch, and the study's runs so far with it admitted as one sweep; a refusal ends the study (its runs
   // in flight finish as ordinary runs).
-  std::vector<RunSpec> specs;
-  nlohmann::json planned = nlohmann::json::array();  // the batch's decisions, recorded once it is admitted
+  SigmaABatch batch;
   try {
-    for (const auto& a : plan.actions) {
-      std::uint64_t& seed = next_seed.try_emplace(a.shear_rate, req.first_seed).first->second;
-      for (int k = 0; k < a.runs; ++k) specs.push_back(study_run_spec(req, a.shear_rate, seed++));
-      planned.push_back({{"cpu_seconds", spent},
-                         {"action", analysis::to_string(a.kind)},
-                         {"shear_rate", a.shear_rate},
-                         {"runs", a.runs},
-                         {"expected_cpu", number_or_null(a.expected_cpu)},
-                         {"predicted_err", number_or_null(a.predicted_err)},
-                         {"reason", a.reason}});
-    }
+    batch = sigma_a_batch(req, plan, tally->next_seed, spent);
   } catch (const ValidationError& e) {
-    return finish(StudyState::OutOfReach, "a run of the study does not validate: " + std::string(e.what()));
+    return end_study(id, StudyState::OutOfReach, "a run of the study does not validate: " + std::string(e.what()),
+                     spent, progress);
   }
-  if (auto refused = batch_refusal(runs, specs)) return finish(StudyState::OutOfReach, *refused);
-  for (auto& d : planned) decisions.push_back(std::move(d));
-  if (store_.add_study_runs(id, specs, req.priority, progress)) {
-    Log::info("study " + id + ": " + std::to_string(specs.size()) + " more runs (" + plan.reason + ")");
+  if (auto refused = batch_refusal(runs, batch.specs))
+    return end_study(id, StudyState::OutOfReach, *refused, spent, progress);
+  for (auto& d : batch.decisions) progress["decisions"].push_back(std::move(d));
+  if (store_.add_study_runs(id, batch.specs, req.priority, progress)) {
+    Log::info("study " + id + ": " + std::to_string(batch.specs.size()) + " more runs (" + plan.reason + ")");
     queue_.notify();
   }
 }

@@ -27,6 +27,7 @@
 #include "wetgran/analysis/cosine_digest.h"
 #include "wetgran/analysis/digest.h"
 #include "wetgran/run/run_spec.h"
+#include "wetgran/study_state.h"
 
 namespace wetgran::server {
 
@@ -52,11 +53,17 @@ class StudyManager {
  private:
   void plan(const std::string& id);
   void plan_critical(const StudyRow& row);
+  // Ends the study in `state`: its stop decision is recorded in progress.decisions (an array) with the CPU
+  // seconds spent, and the study row is updated.
+  void end_study(const std::string& id, StudyState state, const std::string& reason, double spent,
+                 nlohmann::json& progress);
   // Why the batch `added` cannot join the study's runs (admission, validation), for its out_of_reach reason;
   // nullopt when it is admitted.
   std::optional<std::string> batch_refusal(const std::vector<RunRow>& runs, const std::vector<RunSpec>& added) const;
   // The digest of a done run under the study's filter (cached); nullopt when the result cannot be digested.
   std::optional<analysis::RunDigest> digest_of(const std::string& run_id, const analysis::FilterOptions& filter);
+  // The digest of a done cosine run (cached); nullopt when the result cannot be digested.
+  std::optional<analysis::CosineDigest> cosine_digest_of(const std::string& run_id);
   void loop();
 
   Store& store_;
