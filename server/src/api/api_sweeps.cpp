@@ -133,18 +133,88 @@ nlohmann::json sweep_json(const SweepRow& s) {
   return j;
 }
 
+// The request's Idempotency-Key header, if any: 1 to 200 visible ASCII characters.
+std::optional<std::string> idempotency_key(const HttpRequest& req) {
+  auto k = req.header("idempotency-key");
+  if (!k) return std::nullopt;
+  bool ok = !k->empty() && k->size() <= 200;
+  for (char c : *k) ok = ok && c >= 0x21 && c <= 0x7e;
+  if (!ok) throw bad_request("malformed Idempotency-Key", "Idempotency-Key", "1 to 200 visible ASCII characters");
+  return std::string(*k);
+}
+
+// The runs of the grid: the product of the axes (the first varies slowest), then the seeds, each read from
+// `body` (the sweep's other fields) with its grid values; an error names the grid run and its listed element.
+std::vector<RunSpec> grid_specs(const nlohmann::json& body, const std::vector<GridAxis>& axes,
+                                const std::vector<std::uint64_t>& seeds, std::size_t grid) {
+  std::vector<RunSpec> specs;
+  specs.reserve(grid);
+  std::vector<std::size_t> at(axes.size(), 0);
+  for (bool more = true; more;) {
+    nlohmann::json point = body;
+    for (std::size_t k = 0; k < axes.size(); ++k)
+      if (!axes[k].values.empty()) point[axes[k].name] = axes[k].values[at[k]];
+    for (auto seed : seeds) {
+      nlohmann::json j = point;
+      j["seed"] = seed;
+      try {
+        specs.push_back(run_spec_from_json(j));
+      } catch (const ValidationError& e) {
+        throw ValidationError(grid_field(e.field(), axes, at),
+                              e.detail() + "; grid run " + std::to_string(specs.size()) + " (" +
+                                  grid_point_text(j, axes) + ")",
+                              e.allowed());
+      }
+    }
+    more = false;
+    for (std::size_t k = axes.size(); k-- > 0 && !more;) {
+      if (++at[k] < std::max<std::size_t>(1, axes[k].values.size())) more = true;
+      else at[k] = 0;
+    }
+  }
+  return specs;
+}
+
+// The 202 answer to a sweep submitted (created, reused or replayed), its runs each marked deduplicated or not;
+// the queue hears of new runs.
+HttpResponse sweep_response(const SweepOutcome& out, const std::optional<std::string>& key, RunQueue& queue) {
+  nlohmann::json j = sweep_json(out.sweep);
+  nlohmann::json runs = nlohmann::json::array();
+  int created = 0, deduplicated = 0;
+  for (const auto& r : out.runs) {
+    auto rj = run_record_json(r.run, queue.live(r.run.id));
+    rj["deduplicated"] = r.kind != SubmitKind::Created;
+    if (r.kind == SubmitKind::Requeued) rj["requeued"] = true;
+    (r.kind == SubmitKind::Created ? created : deduplicated)++;
+    runs.push_back(std::move(rj));
+  }
+  j["runs"] = std::move(runs);
+  HttpResponse resp;
+  if (out.status == SweepStatus::Replayed) {
+    j["idempotent_replay"] = true;
+    resp = json_response(202, j);
+    resp.set("Idempotent-Replayed", "true");
+    Log::info("sweep " + out.sweep.id + " replayed for Idempotency-Key " + *key);
+  } else {
+    j["idempotent_replay"] = false;
+    j["reused_sweep"] = out.status == SweepStatus::Reused;
+    j["created_runs"] = created;
+    j["deduplicated_runs"] = deduplicated;
+    resp = json_response(202, j);
+    Log::info("sweep " + out.sweep.id + (out.status == SweepStatus::Reused ? " submitted again: " : " created: ") +
+              std::to_string(out.runs.size()) + " runs (" + std::to_string(created) + " new, " +
+              std::to_string(deduplicated) + " existing)");
+    queue.notify();
+  }
+  resp.set("Location", "/v1/sweeps/" + out.sweep.id);
+  return resp;
+}
+
 }  // namespace
 
 HttpResponse Api::submit_sweep(const HttpRequest& req) const {
   nlohmann::json body = parse_json_object(req);
-  std::optional<std::string> key;
-  if (auto k = req.header("idempotency-key")) {
-    bool ok = !k->empty() && k->size() <= 200;
-    for (char c : *k) ok = ok && c >= 0x21 && c <= 0x7e;
-    if (!ok)
-      throw bad_request("malformed Idempotency-Key", "Idempotency-Key", "1 to 200 visible ASCII characters");
-    key = std::string(*k);
-  }
+  const std::optional<std::string> key = idempotency_key(req);
   const nlohmann::json request = body;  // as posted
   const int priority = take_priority(body);
   if (body.contains("seed"))
@@ -168,66 +238,13 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
   sreq.priority = priority;
   sreq.idempotency_key = key;
   sreq.request_hash = support::fnv1a_hex(request.dump());
-  sreq.specs.reserve(static_cast<std::size_t>(grid));
-  // The product of the axes (the first varies slowest), then the seeds.
-  std::vector<std::size_t> at(axes.size(), 0);
-  for (bool more = true; more;) {
-    nlohmann::json point = body;
-    for (std::size_t k = 0; k < axes.size(); ++k)
-      if (!axes[k].values.empty()) point[axes[k].name] = axes[k].values[at[k]];
-    for (auto seed : seeds) {
-      nlohmann::json j = point;
-      j["seed"] = seed;
-      try {
-        sreq.specs.push_back(run_spec_from_json(j));
-      } catch (const ValidationError& e) {
-        throw ValidationError(grid_field(e.field(), axes, at),
-                              e.detail() + "; grid run " + std::to_string(sreq.specs.size()) + " (" +
-                                  grid_point_text(j, axes) + ")",
-                              e.allowed());
-      }
-    }
-    more = false;
-    for (std::size_t k = axes.size(); k-- > 0 && !more;) {
-      if (++at[k] < std::max<std::size_t>(1, axes[k].values.size())) more = true;
-      else at[k] = 0;
-    }
-  }
+  sreq.specs = grid_specs(body, axes, seeds, static_cast<std::size_t>(grid));
   admit_sweep(sreq.specs, options_.admission);
   const SweepOutcome out = store_.create_sweep(sreq);
   if (out.status == SweepStatus::KeyReused)
     throw unprocessable("Idempotency-Key '" + *key + "' was used for a different request (sweep " + out.sweep.id + ")",
                         "Idempotency-Key", "a new key for a new request");
-  nlohmann::json j = sweep_json(out.sweep);
-  nlohmann::json runs = nlohmann::json::array();
-  int created = 0, deduplicated = 0;
-  for (const auto& r : out.runs) {
-    auto rj = run_record_json(r.run, queue_.live(r.run.id));
-    rj["deduplicated"] = r.kind != SubmitKind::Created;
-    if (r.kind == SubmitKind::Requeued) rj["requeued"] = true;
-    (r.kind == SubmitKind::Created ? created : deduplicated)++;
-    runs.push_back(std::move(rj));
-  }
-  j["runs"] = std::move(runs);
-  HttpResponse resp;
-  if (out.status == SweepStatus::Replayed) {
-    j["idempotent_replay"] = true;
-    resp = json_response(202, j);
-    resp.set("Idempotent-Replayed", "true");
-    Log::info("sweep " + out.sweep.id + " replayed for Idempotency-Key " + *key);
-  } else {
-    j["idempotent_replay"] = false;
-    j["reused_sweep"] = out.status == SweepStatus::Reused;
-    j["created_runs"] = created;
-    j["deduplicated_runs"] = deduplicated;
-    resp = json_response(202, j);
-    Log::info("sweep " + out.sweep.id + (out.status == SweepStatus::Reused ? " submitted again: " : " created: ") +
-              std::to_string(out.runs.size()) + " runs (" + std::to_string(created) + " new, " +
-              std::to_string(deduplicated) + " existing)");
-    queue_.notify();
-  }
-  resp.set("Location", "/v1/sweeps/" + out.sweep.id);
-  return resp;
+  return sweep_response(out, key, queue_);
 }
 
 HttpResponse Api::list_sweeps(const Query& q) const {

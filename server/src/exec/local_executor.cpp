@@ -123,6 +123,59 @@ void LocalExecutor::worker_loop() {
   }
 }
 
+LocalExecutor::WorkerWatch LocalExecutor::watch(WorkerProcess& worker, const ExecutorJob& job,
+                                                std::chrono::steady_clock::time_point wall0,
+                                                std::chrono::duration<double> wall_limit) {
+  using clock = std::chrono::steady_clock;
+  WorkerWatch w;
+  std::optional<clock::time_point> interrupted;  // when the worker got SIGTERM
+  for (int tick = 0; !worker.wait(std::chrono::milliseconds(50)); ++tick) {
+    if (interrupted) {
+      if (clock::now() - *interrupted > kWorkerStopGrace) worker.kill();
+    } else if (job.stop && job.stop->load()) {
+      if (interruption(job.run_id)) {
+        interrupted = clock::now();
+        worker.keep_checkpoint();
+        worker.terminate();
+      } else {
+        worker.kill();
+      }
+    } else if (clock::now() - wall0 > wall_limit) {
+      w.over_wall = true;
+      worker.kill();
+    } else if (tick % 5 == 4) {
+      if (auto p = worker.progress()) sink_.on_progress(job.run_id, *p);
+    }
+  }
+  w.interrupted = interrupted.has_value();
+  return w;
+}
+
+void LocalExecutor::read_outcome(WorkerProcess& worker, const ExecutorJob& job, const WorkerLimits& limits,
+                                 const WorkerWatch& w, std::chrono::duration<double> wall_limit,
+                                 const WorkerExtension& extension, ExecutorOutcome& out) const {
+  out = outcome_of(worker.exit(), limits);
+  const bool cancelled =
+      out.has_result && out.result.value("status", std::string()) == to_string(RunStatus::Cancelled);
+  if (cancelled && !w.interrupted && !worker.exit().killed_by_us) {
+    // A SIGTERM the daemon did not send (an administrator, a system tool): the worker wrote its checkpoint
+    // and a result "cancelled". The run is queued again and continues from that checkpoint.
+    worker.keep_checkpoint();
+    out.stopped_from_outside = true;
+  }
+  if (w.over_wall) {
+    out.has_result = false;
+    out.error = "exceeded the wall-clock limit of " + std::to_string(static_cast<long>(wall_limit.count())) +
+                " s (the worker neither finished nor used its CPU time)";
+  }
+  Log::debug("run " + job.run_id + ": worker used " + std::to_string(worker.exit().cpu_seconds) + " s CPU");
+  if (w.interrupted)
+    Log::info("run " + job.run_id + ": worker interrupted" +
+              (fs::exists(options_.work_dir / job.run_id / kCheckpointFileName) ? ", its checkpoint kept"
+                                                                                 : " before its first checkpoint"));
+  drop_final_checkpoint_unless_ok(out, extension);
+}
+
 ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
   using clock = std::chrono::steady_clock;
   const auto wall0 = clock::now();
@@ -153,47 +206,8 @@ ExecutorOutcome LocalExecutor::execute(const ExecutorJob& job) {
     return out;
   }
   try {
-    WorkerProcess& worker = *started;
-    bool over_wall = false;
-    std::optional<clock::time_point> interrupted;  // when the worker got SIGTERM
-    for (int tick = 0; !worker.wait(std::chrono::milliseconds(50)); ++tick) {
-      if (interrupted) {
-        if (clock::now() - *interrupted > kWorkerStopGrace) worker.kill();
-      } else if (job.stop && job.stop->load()) {
-        if (interruption(job.run_id)) {
-          interrupted = clock::now();
-          worker.keep_checkpoint();
-          worker.terminate();
-        } else {
-          worker.kill();
-        }
-      } else if (clock::now() - wall0 > wall_limit) {
-        over_wall = true;
-        worker.kill();
-      } else if (tick % 5 == 4) {
-        if (auto p = worker.progress()) sink_.on_progress(job.run_id, *p);
-      }
-    }
-    out = outcome_of(worker.exit(), limits);
-    const bool cancelled =
-        out.has_result && out.result.value("status", std::string()) == to_string(RunStatus::Cancelled);
-    if (cancelled && !interrupted && !worker.exit().killed_by_us) {
-      // A SIGTERM the daemon did not send (an administrator, a system tool): the worker wrote its checkpoint
-      // and a result "cancelled". The run is queued again and continues from that checkpoint.
-      worker.keep_checkpoint();
-      out.stopped_from_outside = true;
-    }
-    if (over_wall) {
-      out.has_result = false;
-      out.error = "exceeded the wall-clock limit of " + std::to_string(static_cast<long>(wall_limit.count())) +
-                  " s (the worker neither finished nor used its CPU time)";
-    }
-    Log::debug("run " + job.run_id + ": worker used " + std::to_string(worker.exit().cpu_seconds) + " s CPU");
-    if (interrupted)
-      Log::info("run " + job.run_id + ": worker interrupted" +
-                (fs::exists(options_.work_dir / job.run_id / kCheckpointFileName) ? ", its checkpoint kept"
-                                                                                   : " before its first checkpoint"));
-    drop_final_checkpoint_unless_ok(out, extension);
+    const WorkerWatch w = watch(*started, job, wall0, wall_limit);
+    read_outcome(*started, job, limits, w, wall_limit, extension, out);
   } catch (const std::exception& e) {
     out.has_result = false;
     out.error = std::string("cannot run the worker: ") + e.what();

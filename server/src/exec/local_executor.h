@@ -67,6 +67,20 @@ class LocalExecutor final : public Executor {
  private:
   void worker_loop();
   ExecutorOutcome execute(const ExecutorJob& job);
+  // How watching a started worker ended: killed at the wall-clock limit, or interrupted (SIGTERM, its
+  // checkpoint kept).
+  struct WorkerWatch {
+    bool over_wall = false, interrupted = false;
+  };
+  // Waits for the worker to end, passing its progress to the sink; kills it when the job is stopped (or
+  // interrupts it, when the run is still wanted) and at `wall_limit` after wall0.
+  WorkerWatch watch(WorkerProcess& worker, const ExecutorJob& job, std::chrono::steady_clock::time_point wall0,
+                    std::chrono::duration<double> wall_limit);
+  // The outcome of the worker that ended, as the watch saw it, into `out` (filled in steps: what is set when a
+  // later step throws stays); a run's final checkpoint stays only for an ok run.
+  void read_outcome(WorkerProcess& worker, const ExecutorJob& job, const WorkerLimits& limits, const WorkerWatch& w,
+                    std::chrono::duration<double> wall_limit, const WorkerExtension& extension,
+                    ExecutorOutcome& out) const;
   // A stopped run is interrupted (kept for the next daemon), not cancelled: the store still wants it.
   bool interruption(const std::string& run_id) const;
   // `text` with the work directory and the folder of final checkpoints named, not shown: a run's error

@@ -127,24 +127,9 @@ bool RunQueue::dispatch_one() {
     settle_claim(row->id, std::move(failed));
     return true;
   }
-  Live entry;
-  entry.stop = std::make_shared<std::atomic<bool>>(false);
-  entry.slots = need;
-  entry.started = std::chrono::steady_clock::now();
-  entry.estimated_seconds = estimate_cost(*spec).cpu_seconds;
-  entry.probe = worker_backoff_.active();
+  const Live entry = live_entry(*spec, need);
   ExecutorJob job{row->id, *spec, entry.stop, std::nullopt};
-  if (row->parent) {
-    // The parent's parameters are stored and valid (its run was extended from them); without them the run
-    // simply starts from step 0.
-    try {
-      if (auto parent = store_.runs().get_run(*row->parent))
-        job.parent = ParentRun{parent->id, run_spec_from_json(parent->params)};
-    } catch (const std::exception& e) {
-      Log::warn("run " + row->id + ": its parent " + *row->parent + " cannot be read (" + e.what() +
-                "); it runs from step 0");
-    }
-  }
+  if (row->parent) job.parent = parent_of(*row);
   live_.emplace(row->id, entry);
   if (!executor_->submit(std::move(job))) {
     live_.erase(row->id);
@@ -154,6 +139,29 @@ bool RunQueue::dispatch_one() {
   Log::info("run " + row->id + " queued -> running (attempt " + std::to_string(row->attempts) + ", priority " +
             std::to_string(row->priority) + (need > 1 ? ", " + std::to_string(need) + " slots" : std::string()) + ")");
   return true;
+}
+
+RunQueue::Live RunQueue::live_entry(const RunSpec& spec, std::size_t slots) const {
+  Live entry;
+  entry.stop = std::make_shared<std::atomic<bool>>(false);
+  entry.slots = slots;
+  entry.started = std::chrono::steady_clock::now();
+  entry.estimated_seconds = estimate_cost(spec).cpu_seconds;
+  entry.probe = worker_backoff_.active();
+  return entry;
+}
+
+std::optional<ParentRun> RunQueue::parent_of(const RunRow& row) {
+  // The parent's parameters are stored and valid (its run was extended from them); without them the run
+  // simply starts from step 0.
+  try {
+    if (auto parent = store_.runs().get_run(*row.parent))
+      return ParentRun{parent->id, run_spec_from_json(parent->params)};
+  } catch (const std::exception& e) {
+    Log::warn("run " + row.id + ": its parent " + *row.parent + " cannot be read (" + e.what() +
+              "); it runs from step 0");
+  }
+  return std::nullopt;
 }
 
 void RunQueue::settle_claim(const std::string& run_id, RunOutcome outcome) {

@@ -109,6 +109,10 @@ class RunQueue final : public ExecutorSink {
   bool claim_runs();         // with mu_ held
   bool dispatch_one();       // with mu_ held; false also when nothing was claimed
   std::size_t used_slots_locked() const;
+  // The live entry of a run claimed to compute `spec` on `slots` worker slots, from now.
+  Live live_entry(const RunSpec& spec, std::size_t slots) const;
+  // The run `row` extends (row.parent), with its parameters; nullopt when they cannot be read (logged).
+  std::optional<ParentRun> parent_of(const RunRow& row);
   bool retry_waiting(std::unique_lock<std::mutex>& lk);  // unlocks while writing
   bool check_store(std::unique_lock<std::mutex>& lk);    // unlocks while writing
   // Records the outcome; false if it must wait (logged once per run). True also when it is given up.
