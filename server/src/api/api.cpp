@@ -230,7 +230,7 @@ HttpResponse Api::health() const {
   h.workers = queue_.slots();
   h.running = queue_.running();
   h.slots_in_use = queue_.slots_in_use();
-  h.runs = store_.state_counts();
+  h.runs = store_.runs().state_counts();
   h.outcomes_waiting = queue_.outcomes_waiting();
   const FaultEpisode w = store_.write_state();
   h.store = w.failing ? "write-failing" : "ok";

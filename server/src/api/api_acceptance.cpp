@@ -90,14 +90,14 @@ AcceptanceAnswer answer_head(const std::string& id, const nlohmann::json& result
 HttpResponse Api::acceptance(const Query& q, const std::string& id) const {
   check_run_id(id);
   const analysis::FilterOptions filter = filter_from_query(q);
-  const auto row = store_.get_run(id);
+  const auto row = store_.runs().get_run(id);
   if (!row) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
   if (row->protocol != Protocol::Shear)
     throw unprocessable("run " + id + " is a " + to_string(row->protocol) +
                             " run: the uniform-shear filter judges the snapshots of shear runs only (cosine runs "
                             "are analysed by the critical-force analysis)",
                         "id", "the id of a shear run");
-  auto blob = store_.result(id);
+  auto blob = store_.blobs().result(id);
   if (!blob)
     throw conflict("run " + id + " is " + std::string(to_string(row->state)) + "; it has no result to judge yet",
                    "state", "done");

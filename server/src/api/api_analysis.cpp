@@ -74,13 +74,13 @@ SliceDigests load_digests(Store& store, const Slice& s) {
   for (const auto& r : selected.superseded) ++out.superseded[r.params.at("phi").get<double>()];
   if (s.filter.threshold == analysis::FilterOptions{}.threshold) {
     const int variant = digest_variant(s.filter.mode == analysis::FilterMode::Amplitude, s.filter.use_window);
-    for (const auto& row : store.digests(variant, s.eps, s.L, s.phi))
+    for (const auto& row : store.digest_rows().digests(variant, s.eps, s.L, s.phi))
       if (selected.ids.count(row.run_id))
         out.by_phi[row.phi].push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
     return out;
   }
   for (const auto& r : selected.runs) {
-    auto blob = store.result(r.id);
+    auto blob = store.blobs().result(r.id);
     if (!blob) continue;
     try {
       out.by_phi[r.params.at("phi").get<double>()].push_back(
@@ -95,7 +95,7 @@ SliceDigests load_digests(Store& store, const Slice& s) {
 // The runs not done yet per phi, of the runs the run filters select.
 std::map<double, analysis::PendingRuns> missing_by_phi(Store& store, const Slice& s) {
   std::map<double, analysis::PendingRuns> out;
-  for (const auto& p : store.pending(s.runs)) {
+  for (const auto& p : store.runs().pending(s.runs)) {
     analysis::PendingRuns& m = out[p.phi];
     m.queued += p.queued;
     m.running += p.running;
@@ -160,7 +160,7 @@ int superseded_at(const SliceDigests& d, double phi) {
 // counts are read fresh on every request.
 HttpResponse Api::fits(const Query& q) const {
   const Slice s = parse_slice(q, true, analysis_option_names());
-  const auto generation = store_.slice_generation(s.eps, s.L);  // read before the data it validates
+  const auto generation = store_.digest_rows().slice_generation(s.eps, s.L);  // read before the data it validates
   const std::string key = slice_key(s);
   auto digests = caches_->digests.get(key, generation, [&] { return load_digests(store_, s); });
   auto missing = missing_by_phi(store_, s);
@@ -194,7 +194,7 @@ HttpResponse Api::fits(const Query& q) const {
 
 HttpResponse Api::shear_bands(const Query& q) const {
   const Slice s = parse_slice(q, true, band_option_names());
-  const auto generation = store_.slice_generation(s.eps, s.L);
+  const auto generation = store_.digest_rows().slice_generation(s.eps, s.L);
   const std::string key = slice_key(s);
   auto digests = caches_->digests.get(key, generation, [&] { return load_digests(store_, s); });
   auto missing = missing_by_phi(store_, s);

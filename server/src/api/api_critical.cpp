@@ -74,7 +74,7 @@ analysis::CriticalForce point(Store& store, const analysis::CosinePointGroup& g,
 std::vector<analysis::CriticalForce> critical_points(Store& store, const RunFilter& f) {
   const SelectedRuns selected = select_done_runs(store, f);
   std::vector<analysis::CosineDigest> digests;
-  for (const auto& row : store.cosine_digests(f.phi, f.eps, f.L))
+  for (const auto& row : store.digest_rows().cosine_digests(f.phi, f.eps, f.L))
     if (selected.ids.count(row.id)) digests.push_back(analysis::cosine_digest_from_json(nlohmann::json::parse(row.json)));
   const auto model_of = models_of(selected);
   std::vector<analysis::CriticalForce> out;

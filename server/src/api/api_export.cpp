@@ -105,7 +105,7 @@ class ExportWriter {
     }
     if (at_ == page_.size()) {
       if (done_) return false;
-      page_ = spec_.run ? one_run() : store_.list_runs(spec_.filter, after_seq_, kRunsPerPage);
+      page_ = spec_.run ? one_run() : store_.runs().list_runs(spec_.filter, after_seq_, kRunsPerPage);
       at_ = 0;
       if (page_.size() < static_cast<std::size_t>(kRunsPerPage)) done_ = true;
       if (page_.empty()) return false;
@@ -135,9 +135,9 @@ class ExportWriter {
   std::vector<RunRow> one_run() const {
     RunFilter f = spec_.filter;
     f.state = RunState::Done;
-    auto row = store_.get_run(*spec_.run);
+    auto row = store_.runs().get_run(*spec_.run);
     if (!row || row->state != RunState::Done) return {};
-    for (auto& r : store_.list_runs(f, row->seq - 1, 1))
+    for (auto& r : store_.runs().list_runs(f, row->seq - 1, 1))
       if (r.id == row->id) return {std::move(r)};
     return {};
   }
@@ -170,7 +170,7 @@ class ExportWriter {
   // The run's rows: its snapshots decoded, judged and written a batch at a time (snapshot_batches.h), so
   // that only the rows' text grows with the run.
   void append_run(std::string& out, const RunRow& row) const {
-    auto blob = store_.result(row.id);
+    auto blob = store_.blobs().result(row.id);
     if (!blob) return;  // not done any more (it cannot be: done is final); nothing to write
     const bool shear = spec_.protocol == Protocol::Shear;
     bool judged = shear;
@@ -234,7 +234,7 @@ Protocol protocol_of(Store& store, const RunFilter& filter) {
   for (const auto& word : words) {
     RunFilter f = filter;
     f.protocol = protocol_from_string(word);
-    if (!store.list_runs(f, 0, 1).empty()) present.push_back(*f.protocol);
+    if (!store.runs().list_runs(f, 0, 1).empty()) present.push_back(*f.protocol);
   }
   if (present.size() > 1) {
     std::string allowed;
@@ -253,12 +253,12 @@ ExportSpec export_spec(Store& store, const Query& q, bool& meta) {
                             " selects none",
                         "state", "done (or leave it out)");
   filter.state = RunState::Done;
-  if (filter.sweep && !store.get_sweep(*filter.sweep))
+  if (filter.sweep && !store.sweeps().get_sweep(*filter.sweep))
     throw not_found("no sweep with id '" + *filter.sweep + "'", "sweep", "the id of an existing sweep");
   ExportSpec s;
   s.run = q.text("run");
   if (s.run) {
-    const auto row = store.get_run(*s.run);
+    const auto row = store.runs().get_run(*s.run);
     if (!row) throw not_found("no run with id '" + *s.run + "'", "run", "the id of an existing run");
     if (!filter.protocol) filter.protocol = row->protocol;
   }

@@ -18,7 +18,7 @@ namespace wetgran::server {
 
 HttpResponse Api::extend_run(const HttpRequest& req, const std::string& id) const {
   check_run_id(id);
-  const auto parent = store_.get_run(id);
+  const auto parent = store_.runs().get_run(id);
   if (!parent) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
   if (parent->state != RunState::Done)
     throw conflict("run " + id + " is " + std::string(to_string(parent->state)) + "; only done runs can be extended",
@@ -48,7 +48,7 @@ HttpResponse Api::extend_run(const HttpRequest& req, const std::string& id) cons
   }
   admit_run(child, options_.admission);
 
-  const SubmitOutcome out = store_.extend(id, child, priority);
+  const SubmitOutcome out = store_.runs().extend(id, child, priority);
   nlohmann::json j = run_record_json(out.run, queue_.live(out.run.id));
   const bool reused = out.kind == SubmitKind::Existing;
   j["reused"] = reused;

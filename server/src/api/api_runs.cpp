@@ -33,7 +33,7 @@ HttpResponse Api::submit_run(const HttpRequest& req) const {
   const int priority = take_priority(body);
   const RunSpec spec = run_spec_from_json(body);
   admit_run(spec, options_.admission);
-  const SubmitOutcome out = store_.submit(spec, priority);
+  const SubmitOutcome out = store_.runs().submit(spec, priority);
   nlohmann::json j = run_record_json(out.run, queue_.live(out.run.id));
   j["deduplicated"] = out.kind != SubmitKind::Created;
   if (out.kind == SubmitKind::Requeued) j["requeued"] = true;
@@ -49,7 +49,7 @@ HttpResponse Api::list_runs(const Query& q) const {
   const RunFilter f = run_filter_from_query(q);
   const int limit = static_cast<int>(q.integer("limit", 1, 1000, "integer [1, 1000]").value_or(100));
   const auto after = parse_cursor(q.text("cursor"));
-  auto rows = store_.list_runs(f, after, limit + 1);
+  auto rows = store_.runs().list_runs(f, after, limit + 1);
   const bool more = static_cast<int>(rows.size()) > limit;
   if (more) rows.resize(static_cast<std::size_t>(limit));
   nlohmann::json runs = nlohmann::json::array();
@@ -62,16 +62,16 @@ HttpResponse Api::list_runs(const Query& q) const {
 
 HttpResponse Api::get_run(const std::string& id) const {
   check_run_id(id);
-  auto row = store_.get_run(id);
+  auto row = store_.runs().get_run(id);
   if (!row) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
   return json_response(200, run_record_json(*row, queue_.live(id)));
 }
 
 HttpResponse Api::get_result(const HttpRequest& req, const std::string& id, bool frame) const {
   check_run_id(id);
-  auto ref = store_.blob_ref(id, frame);
+  auto ref = store_.blobs().blob_ref(id, frame);
   if (!ref) {
-    auto row = store_.get_run(id);
+    auto row = store_.runs().get_run(id);
     if (!row) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
     if (row->state == RunState::Done)
       throw not_found("run " + id + " kept no frame (it ran with frame=false)", "frame", "runs with frame=true");
@@ -85,7 +85,7 @@ HttpResponse Api::get_result(const HttpRequest& req, const std::string& id, bool
 
 HttpResponse Api::cancel_run(const std::string& id) const {
   check_run_id(id);
-  auto out = store_.cancel(id);
+  auto out = store_.runs().cancel(id);
   if (out.status == Transition::NotFound) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
   if (out.status == Transition::WrongState)
     throw conflict("run " + id + " is " + std::string(to_string(*out.previous)) + " and cannot be cancelled", "state",
@@ -97,7 +97,7 @@ HttpResponse Api::cancel_run(const std::string& id) const {
 
 HttpResponse Api::retry_run(const std::string& id) const {
   check_run_id(id);
-  auto out = store_.retry(id);
+  auto out = store_.runs().retry(id);
   if (out.status == Transition::NotFound) throw not_found("no run with id '" + id + "'", "id", "the id of an existing run");
   if (out.status == Transition::WrongState)
     throw conflict("run " + id + " is " + std::string(to_string(*out.previous)) + "; only failed or cancelled runs can be retried",

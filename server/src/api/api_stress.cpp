@@ -26,7 +26,7 @@ namespace {
 std::vector<analysis::StressDigest> stress_digests(Store& store, const RunFilter& f, std::vector<std::string>& warnings) {
   std::vector<analysis::StressDigest> out;
   for (const auto& r : select_done_runs(store, f).runs) {
-    auto blob = store.result(r.id);
+    auto blob = store.blobs().result(r.id);
     if (!blob) continue;
     try {
       out.push_back(analysis::stress_digest_from_result(nlohmann::json::parse(blob_text(*blob)), r.id));
@@ -48,7 +48,7 @@ HttpResponse Api::stress_flow(const Query& q) const {
   f.protocol = Protocol::Stress;
   RunFilter any_state = f;
   any_state.state.reset();
-  if (store_.list_runs(any_state, 0, 1).empty())
+  if (store_.runs().list_runs(any_state, 0, 1).empty())
     throw not_found("no stress runs at phi=" + q.text("phi").value() + ", eps=" + q.text("eps").value() +
                         ", L=" + q.text("L").value(),
                     "phi", "a point with submitted stress runs (see GET /v1/runs?protocol=stress&phi=&eps=&L=)");

@@ -135,13 +135,13 @@ HttpResponse Api::submit_study(const HttpRequest& req) const {
         {"reason", "the starting design: " + std::to_string(study.shear_rates.size()) + " shear rates x " +
                        std::to_string(study.seeds_per_rate) + " seeds"}}});
   progress["history"] = nlohmann::json::array();
-  const auto [row, runs] = store_.create_study(body, progress, specs, study.priority);
+  const auto [row, runs] = store_.studies().create_study(body, progress, specs, study.priority);
   int created = 0;
   for (const auto& r : runs) created += r.kind != SubmitKind::Existing;
   if (created > 0) queue_.notify();
   Log::info("study " + row.id + " created: " + std::to_string(runs.size()) + " starting runs (" +
             std::to_string(created) + " queued, " + std::to_string(runs.size() - created) + " existing)");
-  const std::vector<RunRow> rows = store_.study_runs(row.id);
+  const std::vector<RunRow> rows = store_.studies().study_runs(row.id);
   auto resp = json_response(202, study_json(row, &rows, queue_));
   resp.set("Location", "/v1/studies/" + row.id);
   return resp;
@@ -158,10 +158,10 @@ HttpResponse Api::submit_critical_study(const nlohmann::json& body) const {
   start["cpu_seconds"] = 0.0;
   progress["decisions"] = nlohmann::json::array({start});
   progress["history"] = nlohmann::json::array();
-  const auto [row, runs] = store_.create_study(body, progress, specs, study.priority);
+  const auto [row, runs] = store_.studies().create_study(body, progress, specs, study.priority);
   if (runs.front().kind != SubmitKind::Existing) queue_.notify();
   Log::info("study " + row.id + " created: a critical-force study");
-  const std::vector<RunRow> rows = store_.study_runs(row.id);
+  const std::vector<RunRow> rows = store_.studies().study_runs(row.id);
   auto resp = json_response(202, study_json(row, &rows, queue_));
   resp.set("Location", "/v1/studies/" + row.id);
   return resp;
@@ -169,7 +169,7 @@ HttpResponse Api::submit_critical_study(const nlohmann::json& body) const {
 
 HttpResponse Api::list_studies(const Query& q) const {
   const int limit = static_cast<int>(q.integer("limit", 1, 1000, "integer [1, 1000]").value_or(100));
-  auto rows = store_.list_studies(parse_cursor(q.text("cursor")), limit + 1);
+  auto rows = store_.studies().list_studies(parse_cursor(q.text("cursor")), limit + 1);
   const bool more = static_cast<int>(rows.size()) > limit;
   if (more) rows.resize(static_cast<std::size_t>(limit));
   nlohmann::json list = nlohmann::json::array();
@@ -181,14 +181,14 @@ HttpResponse Api::list_studies(const Query& q) const {
 }
 
 HttpResponse Api::get_study(const std::string& id) const {
-  auto s = store_.get_study(id);
+  auto s = store_.studies().get_study(id);
   if (!s) throw not_found("no study with id '" + id + "'", "id", "the id of an existing study");
-  const std::vector<RunRow> runs = store_.study_runs(id);
+  const std::vector<RunRow> runs = store_.studies().study_runs(id);
   return json_response(200, study_json(*s, &runs, queue_));
 }
 
 HttpResponse Api::cancel_study(const std::string& id) const {
-  auto s = store_.get_study(id);
+  auto s = store_.studies().get_study(id);
   if (!s) throw not_found("no study with id '" + id + "'", "id", "the id of an existing study");
   nlohmann::json progress = s->progress;
   if (!progress.contains("decisions") || !progress["decisions"].is_array()) progress["decisions"] = nlohmann::json::array();
@@ -196,22 +196,22 @@ HttpResponse Api::cancel_study(const std::string& id) const {
                                    {"action", "stop"},
                                    {"state", to_string(StudyState::Cancelled)},
                                    {"reason", "cancelled by a user"}});
-  if (!store_.update_study(id, StudyState::Cancelled, "cancelled by a user", progress))
-    throw conflict("study " + id + " is " + to_string(store_.get_study(id)->state) + " and cannot be cancelled", "state",
+  if (!store_.studies().update_study(id, StudyState::Cancelled, "cancelled by a user", progress))
+    throw conflict("study " + id + " is " + to_string(store_.studies().get_study(id)->state) + " and cannot be cancelled", "state",
                    to_string(StudyState::Running));
   std::vector<std::string> changed;
   int unchanged = 0, shared = 0;
-  for (const auto& r : store_.study_runs(id)) {
+  for (const auto& r : store_.studies().study_runs(id)) {
     if (r.state != RunState::Queued && r.state != RunState::Running) {
       ++unchanged;
       continue;
     }
-    if (store_.run_shared(r.id, id)) {  // another sweep or study still wants it
+    if (store_.studies().run_shared(r.id, id)) {  // another sweep or study still wants it
       ++unchanged;
       ++shared;
       continue;
     }
-    const auto out = store_.cancel(r.id);
+    const auto out = store_.runs().cancel(r.id);
     if (out.status != Transition::Ok) {
       ++unchanged;
       continue;

@@ -240,7 +240,7 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
   sreq.request_hash = support::fnv1a_hex(request.dump());
   sreq.specs = grid_specs(body, axes, seeds, static_cast<std::size_t>(grid));
   admit_sweep(sreq.specs, options_.admission);
-  const SweepOutcome out = store_.create_sweep(sreq);
+  const SweepOutcome out = store_.sweeps().create_sweep(sreq);
   if (out.status == SweepStatus::KeyReused)
     throw unprocessable("Idempotency-Key '" + *key + "' was used for a different request (sweep " + out.sweep.id + ")",
                         "Idempotency-Key", "a new key for a new request");
@@ -249,7 +249,7 @@ HttpResponse Api::submit_sweep(const HttpRequest& req) const {
 
 HttpResponse Api::list_sweeps(const Query& q) const {
   const int limit = static_cast<int>(q.integer("limit", 1, 1000, "integer [1, 1000]").value_or(100));
-  auto rows = store_.list_sweeps(parse_cursor(q.text("cursor")), limit + 1);
+  auto rows = store_.sweeps().list_sweeps(parse_cursor(q.text("cursor")), limit + 1);
   const bool more = static_cast<int>(rows.size()) > limit;
   if (more) rows.resize(static_cast<std::size_t>(limit));
   nlohmann::json list = nlohmann::json::array();
@@ -262,14 +262,14 @@ HttpResponse Api::list_sweeps(const Query& q) const {
 
 HttpResponse Api::get_sweep(const Query& q, const std::string& id) const {
   const bool with_runs = q.boolean("runs").value_or(true);
-  auto s = store_.get_sweep(id);
+  auto s = store_.sweeps().get_sweep(id);
   if (!s) throw not_found("no sweep with id '" + id + "'", "id", "the id of an existing sweep");
   nlohmann::json j = sweep_json(*s);
   double progress_sum = 0;
   nlohmann::json runs = nlohmann::json::array();
   RunFilter f;
   f.sweep = s->id;
-  for (const auto& r : store_.list_runs(f, 0, 1 << 30)) {
+  for (const auto& r : store_.runs().list_runs(f, 0, 1 << 30)) {
     auto rj = run_record_json(r, queue_.live(r.id));
     // finished runs (done, failed, cancelled) count fully, running ones by their progress
     progress_sum += (r.state == RunState::Queued || r.state == RunState::Running) ? rj["progress"].get<double>() : 1.0;
@@ -297,13 +297,13 @@ struct SweepChange {
 // the run had left that state meanwhile (then it counts as unchanged). 404 for an unknown sweep.
 SweepChange change_sweep_runs(Store& store, const std::string& id, std::initializer_list<RunState> states,
                               const std::function<bool(const std::string&)>& change) {
-  const auto s = store.get_sweep(id);
+  const auto s = store.sweeps().get_sweep(id);
   if (!s) throw not_found("no sweep with id '" + id + "'", "id", "the id of an existing sweep");
   SweepChange out;
   out.sweep = s->id;
   RunFilter f;
   f.sweep = s->id;
-  for (const auto& r : store.list_runs(f, 0, 1 << 30)) {
+  for (const auto& r : store.runs().list_runs(f, 0, 1 << 30)) {
     if (std::find(states.begin(), states.end(), r.state) != states.end() && change(r.id)) out.changed.push_back(r.id);
     else ++out.unchanged;
   }
@@ -314,7 +314,7 @@ SweepChange change_sweep_runs(Store& store, const std::string& id, std::initiali
 
 HttpResponse Api::cancel_sweep(const std::string& id) const {
   const SweepChange c = change_sweep_runs(store_, id, {RunState::Queued, RunState::Running}, [&](const std::string& run) {
-    const auto out = store_.cancel(run);
+    const auto out = store_.runs().cancel(run);
     if (out.status != Transition::Ok) return false;
     if (out.previous == RunState::Running) queue_.stop_run(run);
     return true;
@@ -325,7 +325,7 @@ HttpResponse Api::cancel_sweep(const std::string& id) const {
 
 HttpResponse Api::retry_sweep(const std::string& id) const {
   const SweepChange c = change_sweep_runs(store_, id, {RunState::Failed, RunState::Cancelled},
-                                          [&](const std::string& run) { return store_.retry(run).status == Transition::Ok; });
+                                          [&](const std::string& run) { return store_.runs().retry(run).status == Transition::Ok; });
   if (!c.changed.empty()) queue_.notify();
   Log::info("sweep " + c.sweep + ": " + std::to_string(c.changed.size()) + " runs queued again (retry)");
   auto resp = json_response(202, c.to_json("retry"));

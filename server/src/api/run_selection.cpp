@@ -26,7 +26,7 @@ std::map<std::string, std::string> superseded_runs(Store& store, const RunFilter
   point.phi = f.phi;
   point.eps = f.eps;
   point.L = f.L;
-  const std::vector<RunRow> done = store.list_runs(point, 0, kAll);
+  const std::vector<RunRow> done = store.runs().list_runs(point, 0, kAll);
   std::map<std::string, const RunRow*> by_id;
   for (const auto& r : done) by_id[r.id] = &r;
   const auto root = [&](const RunRow& r) {
@@ -62,7 +62,7 @@ SelectedRuns select_done_runs(Store& store, RunFilter filter) {
   filter.state = RunState::Done;
   const std::map<std::string, std::string> superseded = superseded_runs(store, filter);
   SelectedRuns out;
-  for (auto& r : store.list_runs(filter, 0, kAll)) {
+  for (auto& r : store.runs().list_runs(filter, 0, kAll)) {
     if (superseded.count(r.id)) {
       out.superseded.push_back(std::move(r));
     } else {

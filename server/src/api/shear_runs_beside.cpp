@@ -21,7 +21,7 @@ std::vector<analysis::RunDigest> shear_digests_beside(Store& store, const analys
     if (belongs_to(run_parameter(name), Protocol::Shear)) shear.params.emplace_back(name, value);
   const SelectedRuns selected = select_done_runs(store, shear);
   std::vector<analysis::RunDigest> runs;
-  for (const auto& row : store.digests(variant, key.eps, key.L, key.phi))
+  for (const auto& row : store.digest_rows().digests(variant, key.eps, key.L, key.phi))
     if (selected.ids.count(row.run_id)) runs.push_back(analysis::digest_from_json(nlohmann::json::parse(row.json)));
   return runs;
 }

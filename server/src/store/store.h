@@ -72,56 +72,6 @@ class Store {
   // the store can be written again. Throws StoreError if not.
   void check_writable();
 
-  // --- the calls of the endpoints (api/) and the study manager (studies/), each forwarded to its part ---
-  SubmitOutcome submit(const RunSpec& spec, int priority) { return runs_->submit(spec, priority); }
-  SubmitOutcome extend(const std::string& parent, const RunSpec& spec, int priority) {
-    return runs_->extend(parent, spec, priority);
-  }
-  std::optional<RunRow> get_run(const std::string& id) { return runs_->get_run(id); }
-  std::vector<RunRow> list_runs(const RunFilter& filter, std::int64_t after_seq, int limit) {
-    return runs_->list_runs(filter, after_seq, limit);
-  }
-  std::map<std::string, int> state_counts() { return runs_->state_counts(); }
-  std::vector<PendingCount> pending(RunFilter f) { return runs_->pending(std::move(f)); }
-  TransitionOutcome cancel(const std::string& id) { return runs_->cancel(id); }
-  TransitionOutcome retry(const std::string& id) { return runs_->retry(id); }
-  std::optional<Blob> result(const std::string& id) { return blobs_->result(id); }
-  std::optional<BlobRef> blob_ref(const std::string& id, bool frame) { return blobs_->blob_ref(id, frame); }
-  std::vector<DigestRow> digests(int variant, double eps, double L, std::optional<double> phi) {
-    return digests_->digests(variant, eps, L, phi);
-  }
-  std::vector<CosineDigestRow> cosine_digests(std::optional<double> phi, std::optional<double> eps,
-                                              std::optional<double> L) {
-    return digests_->cosine_digests(phi, eps, L);
-  }
-  std::uint64_t slice_generation(double eps, double L) const { return digests_->slice_generation(eps, L); }
-  SweepOutcome create_sweep(const SweepRequest& request) { return sweeps_->create_sweep(request); }
-  std::optional<SweepRow> get_sweep(const std::string& id) { return sweeps_->get_sweep(id); }
-  std::vector<SweepRow> list_sweeps(std::int64_t after_seq, int limit) { return sweeps_->list_sweeps(after_seq, limit); }
-  std::pair<StudyRow, std::vector<SubmitOutcome>> create_study(const nlohmann::json& request,
-                                                               const nlohmann::json& progress,
-                                                               const std::vector<RunSpec>& specs, int priority) {
-    return studies_->create_study(request, progress, specs, priority);
-  }
-  std::optional<std::vector<SubmitOutcome>> add_study_runs(const std::string& id, const std::vector<RunSpec>& specs,
-                                                           int priority, const nlohmann::json& progress,
-                                                           const std::vector<std::optional<std::string>>& parents = {}) {
-    return studies_->add_study_runs(id, specs, priority, progress, parents);
-  }
-  bool update_study(const std::string& id, StudyState state, const std::string& reason,
-                    const nlohmann::json& progress) {
-    return studies_->update_study(id, state, reason, progress);
-  }
-  std::optional<StudyRow> get_study(const std::string& id) { return studies_->get_study(id); }
-  std::vector<StudyRow> list_studies(std::int64_t after_seq, int limit) {
-    return studies_->list_studies(after_seq, limit);
-  }
-  std::vector<std::string> running_studies() { return studies_->running_studies(); }
-  std::vector<RunRow> study_runs(const std::string& id) { return studies_->study_runs(id); }
-  bool run_shared(const std::string& run_id, const std::string& study_id) {
-    return studies_->run_shared(run_id, study_id);
-  }
-
  private:
   void lock_file();
   void open_schema(sql::Database& db);

@@ -170,7 +170,7 @@ void StudyManager::loop() {
 void StudyManager::step() {
   std::vector<std::string> ids;
   try {
-    ids = store_.running_studies();
+    ids = store_.studies().running_studies();
   } catch (const std::exception& e) {
     Log::debug(std::string("studies: cannot read the store: ") + e.what());
     return;
@@ -192,7 +192,7 @@ std::optional<analysis::RunDigest> StudyManager::digest_of(const std::string& ru
                           "|" + std::to_string(filter.threshold);
   if (auto it = digests_.find(key); it != digests_.end()) return it->second;
   std::optional<analysis::RunDigest> d;
-  if (auto blob = store_.result(run_id)) {
+  if (auto blob = store_.blobs().result(run_id)) {
     try {
       d = analysis::digest_run(nlohmann::json::parse(blob_text(*blob)), filter, run_id);
     } catch (const std::exception& e) {
@@ -224,16 +224,16 @@ void StudyManager::end_study(const std::string& id, StudyState state, const std:
                              nlohmann::json& progress) {
   progress["decisions"].push_back(
       {{"cpu_seconds", spent}, {"action", "stop"}, {"state", to_string(state)}, {"reason", reason}});
-  if (store_.update_study(id, state, reason, progress))
+  if (store_.studies().update_study(id, state, reason, progress))
     Log::info("study " + id + ": " + to_string(state) + ": " + reason);
 }
 
 void StudyManager::plan(const std::string& id) {
-  const auto row = store_.get_study(id);
+  const auto row = store_.studies().get_study(id);
   if (!row || row->state != StudyState::Running) return;
   if (study_kind_of(row->request) == StudyKind::CriticalForce) return plan_critical(*row);
   const StudyRequest req = study_request_from_json(row->request);
-  const auto runs = store_.study_runs(id);
+  const auto runs = store_.studies().study_runs(id);
   auto tally = tally_runs(req, runs, [&](const std::string& run_id) { return digest_of(run_id, req.filter); });
   if (!tally) return;
   const double spent = tally->spent;
@@ -270,7 +270,7 @@ void StudyManager::plan(const std::string& id) {
   if (auto refused = batch_refusal(runs, batch.specs))
     return end_study(id, StudyState::OutOfReach, *refused, spent, progress);
   for (auto& d : batch.decisions) progress["decisions"].push_back(std::move(d));
-  if (store_.add_study_runs(id, batch.specs, req.priority, progress)) {
+  if (store_.studies().add_study_runs(id, batch.specs, req.priority, progress)) {
     Log::info("study " + id + ": " + std::to_string(batch.specs.size()) + " more runs (" + plan.reason + ")");
     queue_.notify();
   }

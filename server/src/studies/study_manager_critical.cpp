@@ -87,7 +87,7 @@ CriticalBatch critical_batch(const CriticalStudyRequest& req, const analysis::Cr
         b.parents.push_back(std::nullopt);
         break;
       case analysis::CriticalActionKind::Extend: {
-        const auto parent = store.get_run(a.parent);
+        const auto parent = store.runs().get_run(a.parent);
         if (!parent) {
           b.refusal = "run " + a.parent + " to extend is not in the store";
           return b;
@@ -106,7 +106,7 @@ CriticalBatch critical_batch(const CriticalStudyRequest& req, const analysis::Cr
 std::optional<analysis::CosineDigest> StudyManager::cosine_digest_of(const std::string& run_id) {
   if (auto it = cosine_digests_.find(run_id); it != cosine_digests_.end()) return it->second;
   std::optional<analysis::CosineDigest> d;
-  if (auto blob = store_.result(run_id)) {
+  if (auto blob = store_.blobs().result(run_id)) {
     try {
       d = analysis::cosine_digest_from_result(nlohmann::json::parse(blob_text(*blob)), run_id);
     } catch (const std::exception& e) {
@@ -119,7 +119,7 @@ std::optional<analysis::CosineDigest> StudyManager::cosine_digest_of(const std::
 void StudyManager::plan_critical(const StudyRow& row) {
   const std::string& id = row.id;
   const CriticalStudyRequest req = critical_study_request_from_json(row.request);
-  const auto runs = store_.study_runs(id);
+  const auto runs = store_.studies().study_runs(id);
   const CriticalRuns seen =
       critical_runs(req, runs, [&](const std::string& run_id) { return cosine_digest_of(run_id); });
   const double spent = trajectory_cpu_seconds(runs);
@@ -147,7 +147,7 @@ void StudyManager::plan_critical(const StudyRow& row) {
     d["cpu_seconds"] = spent;
     progress["decisions"].push_back(std::move(d));
   }
-  if (store_.add_study_runs(id, batch.specs, req.priority, progress, batch.parents)) {
+  if (store_.studies().add_study_runs(id, batch.specs, req.priority, progress, batch.parents)) {
     Log::info("study " + id + ": " + std::to_string(batch.specs.size()) + " more runs (" + plan.reason + ")");
     queue_.notify();
   }
