@@ -38,7 +38,7 @@ else
   OUT=${OUT:-$ROOT/out/studies/stress}; DOC=$ROOT/docs/validation
   # phi:eps:L:sigma_ref:priority, the paper's point first
   POINTS="0.78:0.05:20:0.0885:30 0.70:0.05:20:0.0519:20 0.83:0.05:20:0.179:10"; WORKERS=1; NICE=19
-  DRIVE="--grid 0.5,0.71,1,1.41,2 --seeds 3 --hold 200 --hold-max 6400 --hold-ramp 50 --width 0.1 --budget 600
+  DRIVE="--grid 0.5,0.71,1,1.41,2 --seeds 3 --hold 200 --hold-max 12800 --hold-ramp 50 --width 0.1 --budget 600
          --snapshots 11 --flow 1.25,1.5,2,3,4 --flow-time 1000 --flow-skip 300 --flow-seeds 2
          --shear-rates 0.005,0.01,0.02,0.04,0.07,0.1 --shear-seeds ${SHEAR_SEEDS:-4}"
   SHEAR_OPTS='{"strain": 10, "strain_skip": 4, "snapshots": 150}'; POLL=30
