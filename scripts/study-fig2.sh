@@ -73,13 +73,13 @@ start_daemon() {
   alive && return 0
   STARTED=1
   rm -f "$PORT_FILE"
-  setsid nice -n 19 "$OUT/bin/wgserverd" --db "$DB" --listen 127.0.0.1:0 --port-file "$PORT_FILE" --workers 2 \
-    --wgsim "$OUT/bin/wgsim" --web-root "$ROOT/web" --log-level warn >> "$LOG" 2>&1 &
-  echo $! > "$PID_FILE"
   # With the kernel's autogroup scheduling, nice acts only within a session: the daemon has a session of its
-  # own (setsid), whose group is lowered too, so that the study takes only what other sessions leave -- and
-  # the caller's session (a shell, CTest) keeps its priority.
-  echo 19 > "/proc/$(cat "$PID_FILE")/autogroup" 2>/dev/null || true
+  # own (setsid), whose group it lowers itself, so that the study takes only what other sessions leave -- and
+  # the caller's session (a shell, CTest) keeps its priority. The new session writes its own pid and group:
+  # under job control setsid forks, and $! would be a parent still in the caller's session.
+  setsid bash -c 'echo $$ > "$1"; echo 19 > /proc/self/autogroup 2>/dev/null || true; shift; exec nice -n 19 "$@"' \
+    _ "$PID_FILE" "$OUT/bin/wgserverd" --db "$DB" --listen 127.0.0.1:0 --port-file "$PORT_FILE" --workers 2 \
+    --wgsim "$OUT/bin/wgsim" --web-root "$ROOT/web" --log-level warn >> "$LOG" 2>&1 &
   for _ in $(seq 100); do [ -s "$PORT_FILE" ] && return 0; sleep 0.1; done
   echo "study-fig2: wgserverd did not start; its log ($LOG):" >&2; tail -20 "$LOG" >&2; exit 1
 }
