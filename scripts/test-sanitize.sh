@@ -17,8 +17,11 @@ BUILD_DIR=${SANITIZE_BUILD_DIR:-$ROOT/build-sanitize}
 TARGETS=(test_engine test_wgsim_cli wgsim test_analysis test_server wgserverd wg_openapi_documents fuzz_http_api
   fuzz_json_readers)
 # CTest names: engine.*, wgsim.* (the wgsim CLI), analysis.*, server.*, fuzz.replay.*. The studies'
-# smoke runs (studies.smoke.*) are engine runs of several minutes each, too slow under ASan.
+# smoke runs (studies.smoke.*) are engine runs of several minutes each, too slow under ASan. The response
+# check (server.responses_match_the_openapi_document) runs server tests of this tree again to record their
+# answers and checks the schema, which the normal tree does: it is left out here.
 TESTS='^(engine|wgsim|analysis|server|fuzz)\.'
+NOT_TESTS='^server\.responses_match_the_openapi_document$'
 
 # Sanitizer reports are failures: UBSan halts (-fno-sanitize-recover), ASan and LeakSanitizer exit
 # non-zero; child processes (wgserverd, wgsim) inherit these.
@@ -29,10 +32,13 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 configure() {
   local launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  # -O1 with line tables: readable stack traces, asserts on (no NDEBUG), a tolerable build time.
+  # -O1 with line tables: readable stack traces, asserts on (no NDEBUG), a tolerable build time. A unity build
+  # (16 sources a chunk): the instrumented code of the headers every file includes (JSON, GoogleTest, the
+  # standard library) is compiled once a chunk instead of once a file, 2.5x less compile time; the files
+  # with flags of their own (the vector kernels) are compiled alone, as CMake does.
   cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DWETGRAN_SANITIZE=ON -DWETGRAN_FUZZ=ON \
-    "${launcher[@]}" >/dev/null
+    -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16 "${launcher[@]}" >/dev/null
 }
 
 if [ "${1:-}" = "--build" ]; then
@@ -47,7 +53,7 @@ configure
 cmake --build "$BUILD_DIR" -j"$(nproc)" --target "${TARGETS[@]}"
 built=$(date +%s)
 echo "test-sanitize: sanitizer tree built in $((built - start)) s" >&2
-(cd "$BUILD_DIR" && ctest --output-on-failure -j"$(nproc)" --timeout 900 -R "$TESTS")
+(cd "$BUILD_DIR" && ctest --output-on-failure -j"$(nproc)" --timeout 900 -R "$TESTS" -E "$NOT_TESTS")
 tested=$(date +%s)
 echo "test-sanitize: sanitizer suites ran in $((tested - built)) s" >&2
 if [ "${FUZZ_RUNS:-}" != 0 ]; then

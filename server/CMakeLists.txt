@@ -9,6 +9,8 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DIN=${WG_OPENAPI_JSON} -DOUT=${WG_OPENAPI_CPP} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
   DEPENDS ${WG_OPENAPI_JSON} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
   COMMENT "Embedding openapi.json")
+# Generated, one string: compiled alone in a unity build (-DCMAKE_UNITY_BUILD=ON), it cannot share a chunk's work.
+set_source_files_properties(${WG_OPENAPI_CPP} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # Every part of src/ (docs/server.md, Layout) but the daemon's main; one include root, src/, with the part's
 # folder in every include ("store/store.h").

@@ -24,7 +24,7 @@ using nlohmann::json;
 
 namespace {
 
-json stored(const std::string& name) {
+json stored_example(const std::string& name) {
   std::ifstream in(std::string(WETGRAN_ANALYSIS_DOCUMENTS) + "/" + name);
   if (!in) throw std::runtime_error("cannot open stored documents " + name);
   return json::parse(in);
@@ -72,7 +72,7 @@ json without(json d, const json::json_pointer& parent, const std::string& key) {
 }  // namespace
 
 TEST(DocumentTables, CriticalForcesOfTheStoredInputsAreTheStoredDocuments) {
-  const json s = stored("critical_force.json");
+  const json s = stored_example("critical_force.json");
   ASSERT_EQ(s["cases"].size(), 5u);
   for (const auto& c : s["cases"]) {
     const json d = wa::to_json(wa::critical_force(cosine_digests(c["digests"]), shear_of(c["shear_nu"])));
@@ -81,7 +81,7 @@ TEST(DocumentTables, CriticalForcesOfTheStoredInputsAreTheStoredDocuments) {
 }
 
 TEST(DocumentTables, UniversalityOfTheStoredPointsIsTheStoredDocument) {
-  const json s = stored("universality.json");
+  const json s = stored_example("universality.json");
   std::vector<wa::CriticalForce> points;
   for (const auto& p : s["points"]) points.push_back(wa::critical_force_from_json(p));
   ASSERT_EQ(s["cases"].size(), 4u);
@@ -95,11 +95,11 @@ TEST(DocumentTables, UniversalityOfTheStoredPointsIsTheStoredDocument) {
 }
 
 TEST(DocumentTables, StoredDocumentsRoundTripThroughTheirTables) {
-  const json cf = stored("critical_force.json");
+  const json cf = stored_example("critical_force.json");
   for (const auto& c : cf["cases"])
     EXPECT_EQ(wa::to_json(wa::critical_force_from_json(c["critical_force"])).dump(), c["critical_force"].dump())
         << c["name"];
-  const json u = stored("universality.json");
+  const json u = stored_example("universality.json");
   for (const auto& p : u["points"]) EXPECT_EQ(wa::to_json(wa::critical_force_from_json(p)).dump(), p.dump());
   for (const auto& c : u["cases"])
     EXPECT_EQ(wa::to_json(wa::universality_from_json(c["universality"])).dump(), c["universality"].dump())
@@ -128,7 +128,7 @@ wa::FilterOptions case_filter(const json& f) {
 }  // namespace
 
 TEST(DocumentTables, DigestsOfTheStoredResultsAreTheStoredDocuments) {
-  const json s = stored("digests.json");
+  const json s = stored_example("digests.json");
   ASSERT_EQ(s["shear"].size(), 10u);
   for (const auto& c : s["shear"]) {
     const wa::RunDigest d = wa::digest_run(case_result(c), case_filter(c["filter"]), c["id"]);
@@ -141,7 +141,7 @@ TEST(DocumentTables, DigestsOfTheStoredResultsAreTheStoredDocuments) {
 }
 
 TEST(DocumentTables, OptionChoicesOfTheStoredProtocolsAreTheStoredDocuments) {
-  const json s = stored("answers.json");
+  const json s = stored_example("answers.json");
   ASSERT_EQ(s["option_choices"].size(), 5u);
   for (const auto& c : s["option_choices"]) {
     std::vector<wa::RunDigest> runs;
@@ -153,12 +153,12 @@ TEST(DocumentTables, OptionChoicesOfTheStoredProtocolsAreTheStoredDocuments) {
 }
 
 TEST(DocumentTables, StoredDigestsAndAnswerPartsRoundTripThroughTheirTables) {
-  const json d = stored("digests.json");
+  const json d = stored_example("digests.json");
   for (const auto& c : d["shear"])
     EXPECT_EQ(wa::to_json(wa::digest_from_json(c["digest"])).dump(), c["digest"].dump()) << c["name"];
   for (const auto& c : d["cosine"])
     EXPECT_EQ(wa::to_json(wa::cosine_digest_from_json(c["digest"])).dump(), c["digest"].dump()) << c["name"];
-  const json a = stored("answers.json");
+  const json a = stored_example("answers.json");
   for (const auto& c : a["option_choices"])
     EXPECT_EQ(wa::to_json(wa::option_choice_from_json(c["options"], "")).dump(), c["options"].dump()) << c["name"];
   for (const auto& c : a["pending_runs"])
@@ -171,7 +171,7 @@ TEST(DocumentTables, StoredDigestsAndAnswerPartsRoundTripThroughTheirTables) {
 }
 
 TEST(DocumentTables, MalformedDigestsAndAnswerPartsNameTheJsonPath) {
-  const json shear = stored("digests.json")["shear"][0]["digest"];
+  const json shear = stored_example("digests.json")["shear"][0]["digest"];
   ASSERT_GT(shear["accepted"].get<int>(), 0);
   const auto read_d = [](const json& j) { wa::digest_from_json(j); };
   EXPECT_EQ(refusal(with(shear, "/mean/xy"_json_pointer, nullptr), read_d), "mean.xy: must be a number, got null");
@@ -179,24 +179,24 @@ TEST(DocumentTables, MalformedDigestsAndAnswerPartsNameTheJsonPath) {
   EXPECT_EQ(refusal(with(shear, "/protocol"_json_pointer, "strain 10"), read_d),
             "protocol: must be an object, got string");
   EXPECT_EQ(refusal(without(shear, ""_json_pointer, "filter"), read_d), "filter: is missing");
-  const json cosine = stored("digests.json")["cosine"][0]["digest"];
+  const json cosine = stored_example("digests.json")["cosine"][0]["digest"];
   const auto read_c = [](const json& j) { wa::cosine_digest_from_json(j); };
   EXPECT_EQ(refusal(with(cosine, "/kind"_json_pointer, "digest"), read_c),
             "kind: must be \"cosine_digest\", got \"digest\"");
   EXPECT_EQ(refusal(with(cosine, "/arrested"_json_pointer, 1), read_c), "arrested: must be true or false, got number");
-  const json options = stored("answers.json")["option_choices"][1]["options"];
+  const json options = stored_example("answers.json")["option_choices"][1]["options"];
   const auto read_o = [](const json& j) { wa::option_choice_from_json(j, "runs.options"); };
   EXPECT_EQ(refusal(with(options, "/other_sets/0/runs"_json_pointer, "1"), read_o),
             "runs.options.other_sets[0].runs: must be an integer, got string");
   EXPECT_EQ(refusal(with(options, "/taken"_json_pointer, 3), read_o), "runs.options.taken: must be an object, got number");
-  const json pending = stored("answers.json")["pending_runs"][1]["pending"];
+  const json pending = stored_example("answers.json")["pending_runs"][1]["pending"];
   const auto read_p = [](const json& j) { wa::pending_runs_from_json(j, "missing"); };
   EXPECT_EQ(refusal(with(pending, "/per_shear_rate/1/queued"_json_pointer, 0.5), read_p),
             "missing.per_shear_rate[1].queued: must be an integer, got number");
 }
 
 TEST(DocumentTables, MalformedDocumentsNameTheJsonPath) {
-  const json cf = stored("critical_force.json")["cases"][1]["critical_force"];  // two ramp rates
+  const json cf = stored_example("critical_force.json")["cases"][1]["critical_force"];  // two ramp rates
   const auto read_cf = [](const json& d) { wa::critical_force_from_json(d); };
   EXPECT_EQ(refusal(with(cf, "/ramps/1/F_c_err"_json_pointer, "small"), read_cf),
             "ramps[1].F_c_err: must be a number or null, got string");
@@ -216,12 +216,12 @@ TEST(DocumentTables, MalformedDocumentsNameTheJsonPath) {
   EXPECT_EQ(refusal(without(cf, ""_json_pointer, "nu_cosine"), read_cf), "nu_cosine: is missing");
   EXPECT_EQ(refusal(with(cf, "/phi"_json_pointer, nullptr), read_cf), "phi: must be a number, got null");
   EXPECT_EQ(refusal(json::array(), read_cf), "(document): must be an object");
-  const json fixed = stored("critical_force.json")["cases"][0]["critical_force"];
+  const json fixed = stored_example("critical_force.json")["cases"][0]["critical_force"];
   ASSERT_FALSE(fixed["fixed_force"].empty());
   EXPECT_EQ(refusal(with(fixed, "/fixed_force/0/start"_json_pointer, "hold"), read_cf),
             "fixed_force[0].start: must be \"rest\" or \"ramp\", got \"hold\"");
 
-  const json u = stored("universality.json")["cases"][0]["universality"];
+  const json u = stored_example("universality.json")["cases"][0]["universality"];
   const auto read_u = [](const json& d) { wa::universality_from_json(d); };
   EXPECT_EQ(refusal(without(u, "/points/3"_json_pointer, "F_c"), read_u), "points[3].F_c: is missing");
   EXPECT_EQ(refusal(with(u, "/points/2/sustained/F_c"_json_pointer, true), read_u),
@@ -234,16 +234,16 @@ TEST(DocumentTables, MalformedDocumentsNameTheJsonPath) {
 }
 
 TEST(DocumentTables, NullReadsBackAsNaNAndAnEmptyLAsNoBoxSize) {
-  const json none = stored("critical_force.json")["cases"][3]["critical_force"];  // no F_c
+  const json none = stored_example("critical_force.json")["cases"][3]["critical_force"];  // no F_c
   ASSERT_TRUE(none["F_c"].is_null());
   const wa::CriticalForce c = wa::critical_force_from_json(none);
   EXPECT_TRUE(std::isnan(c.F_c));
   EXPECT_TRUE(std::isnan(c.sustained.F_low));
   EXPECT_EQ(c.reading, wa::Reading::None);
-  const json every_L = stored("universality.json")["cases"][0]["universality"];
+  const json every_L = stored_example("universality.json")["cases"][0]["universality"];
   ASSERT_TRUE(every_L["L"].is_null());
   EXPECT_FALSE(wa::universality_from_json(every_L).L.has_value());
-  EXPECT_EQ(*wa::universality_from_json(stored("universality.json")["cases"][1]["universality"]).L, 18.0);
+  EXPECT_EQ(*wa::universality_from_json(stored_example("universality.json")["cases"][1]["universality"]).L, 18.0);
 }
 
 // The field kinds no stored document reaches: an optional left out when absent, unsigned integers, booleans.
@@ -289,7 +289,7 @@ TEST(DocumentTables, OptionalsAreLeftOutWhenAbsentAndConstantsAreChecked) {
 
 TEST(DocumentTables, SchemasNameEveryFieldAndReferToNestedComponents) {
   const json cf = doc::json_schema<wa::CriticalForce>();
-  const json one = stored("critical_force.json")["cases"][0]["critical_force"];
+  const json one = stored_example("critical_force.json")["cases"][0]["critical_force"];
   for (const auto& [k, v] : one.items()) EXPECT_TRUE(cf["properties"].contains(k)) << k;
   EXPECT_EQ(cf["required"].size(), one.size());
   EXPECT_EQ(cf["properties"]["kind"]["const"], "critical_force");
@@ -407,7 +407,7 @@ std::vector<std::string> undeclared(const json& d, const json& schema) {
 }  // namespace
 
 TEST(DocumentTables, SurvivalCurvesOfTheStoredHeldRunsAreTheStoredDocuments) {
-  const json s = stored("answers.json")["force_survival"];
+  const json s = stored_example("answers.json")["force_survival"];
   const auto curves = wa::survival_curves(held_runs(s["held"]));
   ASSERT_EQ(curves.size(), s["survival"].size());
   ASSERT_EQ(curves.size(), 2u);

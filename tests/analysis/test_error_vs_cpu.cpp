@@ -10,14 +10,14 @@ namespace wa = wetgran::analysis;
 
 namespace {
 
-const std::vector<double> kRates = {0.02, 0.05, 0.1, 0.2};
+const std::vector<double> kCpuRates = {0.02, 0.05, 0.1, 0.2};
 
 // 40 seeds per rate, 30 s each, Gaussian run noise around 0.09 + 6 gd^2.
 std::vector<std::vector<wa::CostedRun>> costed(int seeds, double noise, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0.0, noise);
   std::vector<std::vector<wa::CostedRun>> runs;
-  for (double gd : kRates) {
+  for (double gd : kCpuRates) {
     auto& r = runs.emplace_back();
     for (int i = 0; i < seeds; ++i) r.push_back({true, 0.09 + 6 * gd * gd + g(rng), 30.0});
   }
@@ -28,7 +28,7 @@ std::vector<std::vector<wa::CostedRun>> costed(int seeds, double noise, std::uin
 // sqrt(sigma^2/k * Sxx / (4 Sxx - Sx^2)) with x = gd^2, and the CPU time is 4 k 30 s: c is known exactly.
 double true_coefficient(double sigma) {
   double Sx = 0, Sxx = 0;
-  for (double gd : kRates) Sx += gd * gd, Sxx += gd * gd * gd * gd;
+  for (double gd : kCpuRates) Sx += gd * gd, Sxx += gd * gd * gd * gd;
   return sigma * std::sqrt(Sxx / (4 * Sxx - Sx * Sx)) * std::sqrt(4 * 30.0);
 }
 
@@ -45,7 +45,7 @@ TEST(ErrorVsCpu, ProjectionFormula) {
 TEST(ErrorVsCpu, LawRecoversTheTrueCostOfPrecision) {
   const double sigma = 0.003, c_true = true_coefficient(sigma);
 
-  const auto e = wa::error_vs_cpu(kRates, costed(40, sigma, 1), 0.09);
+  const auto e = wa::error_vs_cpu(kCpuRates, costed(40, sigma, 1), 0.09);
   ASSERT_EQ(e.points.size(), 39u);  // k = 2 .. 40
   EXPECT_EQ(e.points.front().runs_per_rate, 2);
   EXPECT_EQ(e.points.back().runs, 160);
@@ -67,7 +67,7 @@ TEST(ErrorVsCpu, SmallSubsetsDoNotPullTheLawDown) {
   double corrected = 0, naive = 0;
   const int sets = 400;
   for (int s = 0; s < sets; ++s) {
-    const auto e = wa::error_vs_cpu(kRates, costed(5, sigma, 100 + s), 0.09);
+    const auto e = wa::error_vs_cpu(kCpuRates, costed(5, sigma, 100 + s), 0.09);
     double sum = 0, sum_w = 0;
     for (const auto& p : e.points) {
       sum += p.effective_dof * (std::log(p.sigma_a_err) + 0.5 * std::log(p.cpu_seconds));
@@ -84,7 +84,7 @@ TEST(ErrorVsCpu, SmallSubsetsDoNotPullTheLawDown) {
 TEST(ErrorVsCpu, RunsWithoutValueCostTimeButAddNoSample) {
   auto runs = costed(4, 0.003, 2);
   runs[0].insert(runs[0].begin() + 1, {false, 0.0, 100.0});  // a banded run among the first seeds
-  const auto e = wa::error_vs_cpu(kRates, runs, 0.09);
+  const auto e = wa::error_vs_cpu(kCpuRates, runs, 0.09);
   // k = 2 at the first rate holds one value: not fittable. k = 3 holds two.
   ASSERT_FALSE(e.points.empty());
   EXPECT_EQ(e.points.front().runs_per_rate, 3);
@@ -92,11 +92,11 @@ TEST(ErrorVsCpu, RunsWithoutValueCostTimeButAddNoSample) {
 }
 
 TEST(ErrorVsCpu, NoProjectionForANonPositiveArrestStress) {
-  const auto e = wa::error_vs_cpu(kRates, costed(5, 0.003, 3), -0.01);
+  const auto e = wa::error_vs_cpu(kCpuRates, costed(5, 0.003, 3), -0.01);
   EXPECT_FALSE(e.cpu_seconds_to_5pct.has_value());
   EXPECT_FALSE(e.note.empty());
   const auto free = wa::error_vs_cpu(
-      kRates,
+      kCpuRates,
       [] {
         auto r = costed(5, 0.003, 3);
         for (auto& rate : r)

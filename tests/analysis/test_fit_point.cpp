@@ -14,7 +14,7 @@ using nlohmann::json;
 
 namespace {
 
-const std::vector<double> kRates = {0.02, 0.05, 0.1, 0.2};
+const std::vector<double> kPointRates = {0.02, 0.05, 0.1, 0.2};
 
 // What the test built, to compare the document with.
 struct Truth {
@@ -30,7 +30,7 @@ std::vector<wa::RunDigest> synthetic_point(Truth& truth, double phi = 0.78) {
   std::normal_distribution<double> run_noise(0.0, 0.002), snap_noise(0.0, 0.004);
   const synth::FlowLaw law;
   std::vector<wa::RunDigest> out;
-  for (double gd : kRates) {
+  for (double gd : kPointRates) {
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       synth::RunParams p;
       p.phi = phi;
@@ -86,7 +86,7 @@ TEST(FitPoint, DocumentHasTheSpecFields) {
   for (const char* c : {"xx", "yy", "xy", "yx"}) {
     const json& f = doc["components"][c];
     for (const char* k : {"a", "a_err", "b", "b_err", "chi2_dof"}) EXPECT_TRUE(f[k].is_number()) << c << "." << k;
-    ASSERT_EQ(f["points"].size(), kRates.size()) << c;
+    ASSERT_EQ(f["points"].size(), kPointRates.size()) << c;
     for (const json& p : f["points"])
       for (const char* k : {"shear_rate", "mean", "stderr", "runs", "accepted", "rejected"})
         EXPECT_TRUE(p[k].is_number()) << c << ".points." << k;
@@ -180,7 +180,7 @@ TEST(FitPoint, TheoryNextToTheMeasuredNu) {
 TEST(FitPoint, MeasuredNuIsExtrapolatedToZeroShearRate) {
   std::mt19937_64 rng(17);
   std::normal_distribution<double> g(0.0, 0.02);
-  auto runs = synth::noisy_digests({}, kRates, 6, 0.002, rng);
+  auto runs = synth::noisy_digests({}, kPointRates, 6, 0.002, rng);
   for (auto& d : runs) d.nu_measured = 1.95 + 200 * d.shear_rate * d.shear_rate + g(rng);
   const json t = wa::to_json(wa::fit_point(runs, {}))["theory"];
   const double nu = t["nu_measured"], err = t["nu_measured_err"];

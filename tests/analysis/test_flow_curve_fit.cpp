@@ -10,13 +10,13 @@ namespace wa = wetgran::analysis;
 
 namespace {
 
-const std::vector<double> kRates = {0.01, 0.02, 0.05, 0.1, 0.2};
+const std::vector<double> kCurveRates = {0.01, 0.02, 0.05, 0.1, 0.2};
 constexpr double kA = 0.09, kB = 6.0;  // the paper's sigma_xy = 0.09 + 6 gd^2
 
 wa::FlowCurve noisy_quadratic(double sigma, std::mt19937_64& rng) {
   std::normal_distribution<double> g(0.0, sigma);
   wa::FlowCurve c;
-  for (double gd : kRates) {
+  for (double gd : kCurveRates) {
     c.shear_rate.push_back(gd);
     c.value.push_back(kA + kB * gd * gd + g(rng));
     c.err.push_back(sigma);

@@ -32,14 +32,14 @@ class CliStudy : public ::testing::Test {
   }
 };
 
-std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
+std::string first_line_of(const std::string& text) { return text.substr(0, text.find('\n')); }
 
 }  // namespace
 
 TEST_F(CliStudy, CreateWaitIsMetThenStatusAndCancel) {
   const auto r = cli(cat({"study", "create", "--target-abs-err", "10", "--wait"}, kStudy), 240);
   ASSERT_EQ(r.code, 0) << r.all() << daemon->log();
-  const std::string id = first_line(r.out);
+  const std::string id = first_line_of(r.out);
   ASSERT_FALSE(id.empty()) << r.all();
   // the final line on stdout: "<id> met  sigma_a ..."
   EXPECT_TRUE(has(r.out, id + " met  sigma_a ")) << r.all();
@@ -47,7 +47,7 @@ TEST_F(CliStudy, CreateWaitIsMetThenStatusAndCancel) {
 
   const auto st = cli({"study", "status", id});
   EXPECT_EQ(st.code, 0) << st.all();
-  EXPECT_EQ(first_line(st.out).rfind(id + " met  sigma_a ", 0), 0u) << st.all();
+  EXPECT_EQ(first_line_of(st.out).rfind(id + " met  sigma_a ", 0), 0u) << st.all();
   const auto js = cli({"--json", "study", "status", id});
   ASSERT_EQ(js.code, 0) << js.all();
   EXPECT_EQ(js.json()["state"], "met");
@@ -87,10 +87,10 @@ TEST_F(CliStudy, StatusOfAnEndedUnmetStudyExitsOne) {
   args.back() = budget;  // --budget-cpu
   const auto r = cli(args, 240);
   EXPECT_EQ(r.code, 1) << r.all();
-  const std::string id = first_line(r.out);
+  const std::string id = first_line_of(r.out);
   const auto st = cli({"study", "status", id});
   EXPECT_EQ(st.code, 1) << st.all();
-  const std::string line = first_line(st.out);
+  const std::string line = first_line_of(st.out);
   EXPECT_TRUE(line.rfind(id + " budget_spent", 0) == 0 || line.rfind(id + " out_of_reach", 0) == 0) << st.all();
 }
 
@@ -105,7 +105,7 @@ TEST_F(CliStudy, CancelOfARunningStudyExitsZero) {
   EXPECT_TRUE(has(c.out, id + " cancelled: ")) << c.all();
   const auto st = cli({"study", "status", id});
   EXPECT_EQ(st.code, 1) << st.all();
-  EXPECT_EQ(first_line(st.out).rfind(id + " cancelled", 0), 0u) << st.all();
+  EXPECT_EQ(first_line_of(st.out).rfind(id + " cancelled", 0), 0u) << st.all();
 }
 
 TEST_F(CliStudy, MistypedOptionIsAUsageErrorNamingTheNearest) {

@@ -18,7 +18,7 @@ namespace {
 
 // 3 shear rates x 2 seeds of the tiny run: enough for a fit (with a lax filter: runs this short are
 // all "shear-banded" under the default threshold).
-const std::vector<std::string> kGrid = {"--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1:0.3:0.1", "--L", "8",
+const std::vector<std::string> kSweepGrid = {"--phi", "0.7", "--eps", "0.05", "--shear-rate", "0.1:0.3:0.1", "--L", "8",
                                         "--seeds", "2", "--strain", "1", "--strain-skip", "0.5", "--snapshots", "5"};
 const std::vector<std::string> kPoint = {"--phi", "0.7", "--eps", "0.05", "--L", "8"};
 
@@ -29,7 +29,7 @@ class CliSweeps : public ::testing::Test {
   void SetUp() override { daemon = std::make_unique<wgtest::Daemon>(dir); }
   wgtest::CliResult cli(const std::vector<std::string>& args) { return run_cli(cat({"--server", daemon->url()}, args)); }
   void run_grid() {
-    const auto r = cli(cat({"sweep", "--wait"}, kGrid));
+    const auto r = cli(cat({"sweep", "--wait"}, kSweepGrid));
     ASSERT_EQ(r.code, 0) << r.all();
   }
 };
@@ -37,14 +37,14 @@ class CliSweeps : public ::testing::Test {
 }  // namespace
 
 TEST_F(CliSweeps, SweepWithRangesWaitsAndDeduplicates) {
-  auto r = cli(cat({"sweep", "--wait"}, kGrid));
+  auto r = cli(cat({"sweep", "--wait"}, kSweepGrid));
   ASSERT_EQ(r.code, 0) << r.all();
   const std::string id = trim(r.out);
   EXPECT_EQ(id, "s1");
   EXPECT_TRUE(has(r.err, "6 runs (6 new, 0 already stored)")) << r.err;
   EXPECT_TRUE(has(r.err, "shear_rate=0.1,0.2,0.3")) << r.err;
   EXPECT_TRUE(has(r.err, "6 of 6 runs done")) << r.err;
-  r = cli(cat({"--json", "sweep"}, kGrid));  // the same grid again: every run is reused
+  r = cli(cat({"--json", "sweep"}, kSweepGrid));  // the same grid again: every run is reused
   ASSERT_EQ(r.code, 0) << r.all();
   const auto j = r.json();
   EXPECT_EQ(j["created_runs"], 0);
@@ -94,7 +94,7 @@ TEST_F(CliSweeps, CancelASweep) {
   wgtest::TempDir d2;
   wgtest::Daemon idle(d2, {"--workers", "0"});
   const auto srv = std::vector<std::string>{"--server", idle.url()};
-  ASSERT_EQ(run_cli(cat(cat(srv, {"sweep"}), kGrid)).code, 0);
+  ASSERT_EQ(run_cli(cat(cat(srv, {"sweep"}), kSweepGrid)).code, 0);
   const auto r = run_cli(cat(srv, {"cancel", "s1"}));
   ASSERT_EQ(r.code, 0) << r.all();
   EXPECT_TRUE(has(r.out, "6 runs cancelled")) << r.out;
@@ -120,7 +120,7 @@ TEST_F(CliSweeps, FitReportsCountFailedAndCancelledRuns) {
   wgtest::TempDir d2;
   auto d = std::make_unique<wgtest::Daemon>(d2, std::vector<std::string>{"--workers", "0"});
   auto srv = std::vector<std::string>{"--server", d->url()};
-  ASSERT_EQ(run_cli(cat(cat(srv, {"sweep"}), kGrid)).code, 0);
+  ASSERT_EQ(run_cli(cat(cat(srv, {"sweep"}), kSweepGrid)).code, 0);
   const auto extra = run_cli(cat(cat(srv, {"submit"}), wgtest::tiny_run_args(0.1, 9)));
   ASSERT_EQ(extra.code, 0) << extra.all();
   ASSERT_EQ(run_cli(cat(srv, {"cancel", trim(extra.out)})).code, 0);
@@ -159,7 +159,7 @@ TEST_F(CliSweeps, EmptyAnswersExitFourAndSayWhatIsThere) {
         << r.err;
   }
   // Done runs the filter cannot judge (no stripe profiles): counted, and said why.
-  auto grid = kGrid;
+  auto grid = kSweepGrid;
   grid[1] = "0.65";
   ASSERT_EQ(cli(cat(cat({"sweep", "--wait"}, grid), {"--param", "profiles=false"})).code, 0);
   r = cli({"bands", "--phi", "0.65", "--eps", "0.05", "--L", "8"});

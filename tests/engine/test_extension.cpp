@@ -20,7 +20,7 @@ using namespace wetgran;
 
 namespace {
 
-RunSpec shear_spec(const char* integrator) {
+RunSpec extension_shear_spec(const char* integrator) {
   return run_spec_from_json({{"phi", 0.78},       {"eps", 0.05},     {"shear_rate", 0.1}, {"L", 20.0},
                              {"seed", 5},         {"strain", 0.6},   {"strain_skip", 0.3}, {"snapshots", 4},
                              {"integrator", integrator}, {"frame", true}});
@@ -28,7 +28,7 @@ RunSpec shear_spec(const char* integrator) {
 
 // The force ramps down to zero and the flow arrests at t ~ 10, within the parent: the child's arrest time is
 // the parent's, found again from the samples the parent took.
-RunSpec cosine_spec() {
+RunSpec extension_cosine_spec() {
   return run_spec_from_json({{"protocol", "cosine"}, {"phi", 0.7},          {"eps", 0.1},      {"L", 10.0},
                              {"seed", 2},            {"force_start", 0.2},  {"force_amplitude", 0.0},
                              {"ramp_time", 5.0},     {"time", 16.0},        {"time_skip", 4.0}, {"arrest_window", 2.0},
@@ -61,16 +61,16 @@ void expect_refused(const RunSpec& child, const Continuation& from, const std::s
   }
 }
 
-struct Case {
+struct ExtensionCase {
   std::string name;
   RunSpec parent;
   double strain;
 };
-void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const ExtensionCase& c, std::ostream* os) { *os << c.name; }
 
 }  // namespace
 
-class Extension : public ::testing::TestWithParam<Case> {};
+class Extension : public ::testing::TestWithParam<ExtensionCase> {};
 
 TEST_P(Extension, ContinuedChildEqualsTheChildFromStepZero) {
   const RunSpec& parent = GetParam().parent;
@@ -107,13 +107,13 @@ TEST_P(Extension, ContinuedChildEqualsTheChildFromStepZero) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, Extension,
-                         ::testing::Values(Case{"shear_gear5", shear_spec("gear5"), 0.9},
-                                           Case{"shear_verlet", shear_spec("verlet"), 0.9},
-                                           Case{"cosine_gear5", cosine_spec(), 28.0}),
+                         ::testing::Values(ExtensionCase{"shear_gear5", extension_shear_spec("gear5"), 0.9},
+                                           ExtensionCase{"shear_verlet", extension_shear_spec("verlet"), 0.9},
+                                           ExtensionCase{"cosine_gear5", extension_cosine_spec(), 28.0}),
                          [](const auto& info) { return info.param.name; });
 
 TEST(Extension, ContinuationThatWouldNotGiveTheChildsBitsIsRefused) {
-  const RunSpec parent = shear_spec("gear5");
+  const RunSpec parent = extension_shear_spec("gear5");
   const Finished p = run_keeping_final(parent);
   ASSERT_EQ(p.result.status, RunStatus::Ok) << p.result.error;
   const Continuation from{parent, p.final_checkpoint};
@@ -142,7 +142,7 @@ TEST(Extension, ContinuationThatWouldNotGiveTheChildsBitsIsRefused) {
 TEST(Extension, CosineParentThatSampledTheArrestDifferentlyIsRefused) {
   // An arrest_window longer than the parent is clamped to the parent's length: the child samples the flow at
   // another interval, so the parent's samples cannot be continued (the child runs from step 0 instead).
-  RunSpec parent = cosine_spec();
+  RunSpec parent = extension_cosine_spec();
   parent.arrest_window = 100;
   const Finished p = run_keeping_final(parent);
   ASSERT_EQ(p.result.status, RunStatus::Ok) << p.result.error;
@@ -150,7 +150,7 @@ TEST(Extension, CosineParentThatSampledTheArrestDifferentlyIsRefused) {
 }
 
 TEST(Extension, ExtendedRunKeepsTheSpacingOrRespacesToTheLengthAsked) {
-  const RunSpec parent = shear_spec("gear5");  // spacing (0.6 - 0.3) / 3 = 0.1
+  const RunSpec parent = extension_shear_spec("gear5");  // spacing (0.6 - 0.3) / 3 = 0.1
   const RunSpec child = extended_run(parent, 1.0);
   EXPECT_EQ(child.strain, 1.0);
   EXPECT_EQ(child.snapshots, 8);
@@ -183,9 +183,9 @@ TEST(Extension, ExtendedRunKeepsTheSpacingOrRespacesToTheLengthAsked) {
       EXPECT_NE(std::string(e.what()).find("not longer"), std::string::npos) << bad << ": " << e.what();
     }
   }
-  const RunSpec cosine = extended_run(cosine_spec(), 17.0);  // spacing 4: respaced
+  const RunSpec cosine = extended_run(extension_cosine_spec(), 17.0);  // spacing 4: respaced
   EXPECT_EQ(cosine.strain, 17.0);
-  EXPECT_NE(extension_note(cosine_spec(), cosine).find("time 17"), std::string::npos);
+  EXPECT_NE(extension_note(extension_cosine_spec(), cosine).find("time 17"), std::string::npos);
   RunSpec single = parent;
   single.snapshots = 1;
   try {

@@ -17,7 +17,7 @@ using wetgran::testing::make_disks;
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * units::kPi;
+constexpr double kShapeTwoPi = 2.0 * units::kPi;
 
 Snapshot with_profile(std::vector<double> v) {
   Snapshot s;
@@ -28,11 +28,11 @@ Snapshot with_profile(std::vector<double> v) {
 // v_k = V cos(2 pi x_k / L + phase) + offset at the centres of n stripes.
 std::vector<double> sampled_cosine(int n, double V, double phase, double offset) {
   std::vector<double> v(n);
-  for (int k = 0; k < n; ++k) v[k] = V * std::cos(kTwoPi * (k + 0.5) / n + phase) + offset;
+  for (int k = 0; k < n; ++k) v[k] = V * std::cos(kShapeTwoPi * (k + 0.5) / n + phase) + offset;
   return v;
 }
 
-RunSpec cosine_spec(nlohmann::json extra = nlohmann::json::object()) {
+RunSpec shape_cosine_spec(nlohmann::json extra = nlohmann::json::object()) {
   nlohmann::json j = {{"protocol", "cosine"}, {"phi", 0.7}, {"eps", 0.05}, {"L", 10.0}, {"force_amplitude", 0.2},
                       {"time", 30.0},         {"time_skip", 10.0}, {"snapshots", 5}, {"frame", false}};
   j.update(extra);
@@ -78,7 +78,7 @@ TEST(FlowShape, ALocalisedFlowHasLessInTheFirstModeAndAGradientUnlikeTheCosines)
   const int n = 20;
   const double L = 20, V = 0.3;
   std::vector<double> v(n);
-  for (int k = 0; k < n; ++k) v[k] = std::cos(kTwoPi * (k + 0.5) / n) > 0 ? V : -V;
+  for (int k = 0; k < n; ++k) v[k] = std::cos(kShapeTwoPi * (k + 0.5) / n) > 0 ? V : -V;
   const auto f = engine::flow_shape({with_profile(v)}, L, 4 * V / units::kPi, 1.0, 100);
   ASSERT_TRUE(f.first_mode_fraction && f.mean_abs_gradient);
   EXPECT_LT(*f.first_mode_fraction, 0.85);
@@ -92,7 +92,7 @@ TEST(FlowShape, SnapshotsWithAnEmptyStripeAreLeftOut) {
   hole[3] = std::nan("");
   const auto f = engine::flow_shape({with_profile(hole), with_profile(sampled_cosine(10, 0.5, 0, 0))}, 10, 0.5, 1, 10);
   EXPECT_EQ(f.snapshots, 1);
-  EXPECT_NEAR(f.profile[0], 0.5 * std::cos(kTwoPi * 0.05), 1e-15);
+  EXPECT_NEAR(f.profile[0], 0.5 * std::cos(kShapeTwoPi * 0.05), 1e-15);
   const auto none = engine::flow_shape({with_profile(hole)}, 10, 0.5, 1, 10);
   EXPECT_EQ(none.snapshots, 0);
   EXPECT_TRUE(none.profile.empty());
@@ -101,7 +101,7 @@ TEST(FlowShape, SnapshotsWithAnEmptyStripeAreLeftOut) {
 
 TEST(FlowShape, TenFineStripesAreTheTenStripeProfile) {
   // The same definition (centre-of-mass v_y per stripe, lab frame) computed two ways.
-  const RunResult r = run_simulation(cosine_spec({{"fine_stripes", 10}}));
+  const RunResult r = run_simulation(shape_cosine_spec({{"fine_stripes", 10}}));
   ASSERT_EQ(r.status, RunStatus::Ok) << r.error;
   for (const auto& s : r.snapshots) {
     ASSERT_EQ(s.fine_v_y.size(), 10u);
@@ -113,8 +113,8 @@ TEST(FlowShape, TenFineStripesAreTheTenStripeProfile) {
 }
 
 TEST(FlowShape, FineStripesChangeNothingElseAndAreRecordedOnlyWhenAsked) {
-  const RunResult plain = run_simulation(cosine_spec());
-  const RunResult fine = run_simulation(cosine_spec({{"fine_stripes", 10}}));
+  const RunResult plain = run_simulation(shape_cosine_spec());
+  const RunResult fine = run_simulation(shape_cosine_spec({{"fine_stripes", 10}}));
   nlohmann::json a = to_json(plain), b = to_json(fine);
   EXPECT_FALSE(a["params"].contains("fine_stripes"));
   EXPECT_FALSE(a["snapshots"][0].contains("fine_stripes"));
@@ -131,18 +131,18 @@ TEST(FlowShape, FineStripesChangeNothingElseAndAreRecordedOnlyWhenAsked) {
     for (auto& s : (*j)["snapshots"]) s.erase("fine_stripes");
   }
   EXPECT_EQ(a, b);
-  EXPECT_EQ(canonical_string(cosine_spec({{"fine_stripes", 0}})), canonical_string(cosine_spec()));
-  EXPECT_NE(spec_hash(cosine_spec({{"fine_stripes", 10}})), spec_hash(cosine_spec()));
+  EXPECT_EQ(canonical_string(shape_cosine_spec({{"fine_stripes", 0}})), canonical_string(shape_cosine_spec()));
+  EXPECT_NE(spec_hash(shape_cosine_spec({{"fine_stripes", 10}})), spec_hash(shape_cosine_spec()));
 }
 
 TEST(FlowShape, StripesNarrowerThanADiskAreRefused) {
   try {
-    cosine_spec({{"fine_stripes", 11}});  // L = 10
+    shape_cosine_spec({{"fine_stripes", 11}});  // L = 10
     FAIL() << "accepted 11 stripes in L = 10";
   } catch (const ValidationError& e) {
     EXPECT_EQ(e.field(), "fine_stripes");
     EXPECT_NE(e.allowed().find("[0, 10]"), std::string::npos) << e.allowed();
   }
-  EXPECT_THROW(cosine_spec({{"fine_stripes", -1}}), ValidationError);
-  EXPECT_NO_THROW(cosine_spec({{"fine_stripes", 10}}));
+  EXPECT_THROW(shape_cosine_spec({{"fine_stripes", -1}}), ValidationError);
+  EXPECT_NO_THROW(shape_cosine_spec({{"fine_stripes", 10}}));
 }

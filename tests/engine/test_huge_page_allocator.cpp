@@ -8,7 +8,9 @@
 #include "engine/huge_page_allocator.h"
 #include "engine/particles.h"
 
-using namespace wetgran::engine;
+using wetgran::engine::DiskArray;
+using wetgran::engine::kHugePage;
+using wetgran::engine::kHugePageMinBytes;
 
 namespace {
 std::uintptr_t address(const DiskArray& a) { return reinterpret_cast<std::uintptr_t>(a.data()); }

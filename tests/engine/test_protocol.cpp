@@ -26,7 +26,7 @@ RunSpec small_run(double phi, double eps, double shear_rate, double L, double st
   return s;
 }
 
-nlohmann::json without_timings(const RunResult& r) {
+nlohmann::json protocol_without_timings(const RunResult& r) {
   nlohmann::json j = to_json(r);
   j.erase("cpu_seconds");
   j.erase("wall_seconds");
@@ -67,7 +67,7 @@ TEST(Protocol, LargeBoxCountsEveryStepAndIsReproducible) {
   ASSERT_TRUE(r.summary.energy_balance_residual.has_value());
   EXPECT_LT(std::abs(*r.summary.energy_balance_residual), 1e-3);
   EXPECT_GT(r.summary.ruptures, 0);
-  EXPECT_EQ(without_timings(r).dump(), without_timings(run_simulation(s)).dump());
+  EXPECT_EQ(protocol_without_timings(r).dump(), protocol_without_timings(run_simulation(s)).dump());
 }
 
 TEST(Protocol, UnshearedBoxConservesEnergyPlusRuptureLosses) {
@@ -115,11 +115,11 @@ TEST(Protocol, TooLargeTimeStepFailsWithReasonNotNaN) {
 
 TEST(Protocol, SameSeedIsBitIdenticalOtherSeedDiffers) {
   RunSpec s = small_run(0.78, 0.05, 0.1, 10.0, 1.0);
-  const auto a = without_timings(run_simulation(s));
-  const auto b = without_timings(run_simulation(s));
+  const auto a = protocol_without_timings(run_simulation(s));
+  const auto b = protocol_without_timings(run_simulation(s));
   EXPECT_EQ(a.dump(), b.dump());
   s.seed = 2;
-  const auto c = without_timings(run_simulation(s));
+  const auto c = protocol_without_timings(run_simulation(s));
   EXPECT_NE(a["snapshots"].dump(), c["snapshots"].dump());
 }
 

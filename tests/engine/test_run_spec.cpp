@@ -21,7 +21,7 @@ nlohmann::json at_point(nlohmann::json j) {
   return j;
 }
 
-ValidationError error_of(const nlohmann::json& j) {
+ValidationError spec_error_of(const nlohmann::json& j) {
   try {
     run_spec_from_json(at_point(j));
   } catch (const ValidationError& e) {
@@ -63,28 +63,28 @@ TEST(RunSpec, TheStatePointIsRequired) {
 }
 
 TEST(RunSpec, OutOfRangeNamesFieldAndRange) {
-  auto e = error_of({{"phi", 0.95}});
+  auto e = spec_error_of({{"phi", 0.95}});
   EXPECT_EQ(e.field(), "phi");
   EXPECT_EQ(e.allowed(), "[0.05, 0.9]");
-  e = error_of({{"shear_rate", -1}});
+  e = spec_error_of({{"shear_rate", -1}});
   EXPECT_EQ(e.field(), "shear_rate");
-  e = error_of({{"strain", 5}, {"strain_skip", 6}});
+  e = spec_error_of({{"strain", 5}, {"strain_skip", 6}});
   EXPECT_EQ(e.field(), "strain_skip");
-  e = error_of({{"L", "big"}});
+  e = spec_error_of({{"L", "big"}});
   EXPECT_EQ(e.field(), "L");
   EXPECT_NE(std::string(e.what()).find("must be a number"), std::string::npos);
-  e = error_of({{"integrator", "rk4"}});
+  e = spec_error_of({{"integrator", "rk4"}});
   EXPECT_EQ(e.field(), "integrator");
   EXPECT_NE(e.allowed().find("gear5"), std::string::npos);
-  e = error_of({{"seed", -3}});
+  e = spec_error_of({{"seed", -3}});
   EXPECT_EQ(e.field(), "seed");
-  e = error_of({{"snapshots", 1.5}});
+  e = spec_error_of({{"snapshots", 1.5}});
   EXPECT_EQ(e.field(), "snapshots");
-  e = error_of({{"dt", 0}});
+  e = spec_error_of({{"dt", 0}});
   EXPECT_EQ(e.field(), "dt");
-  e = error_of({{"phii", 0.7}});
+  e = spec_error_of({{"phii", 0.7}});
   EXPECT_EQ(e.field(), "phii");
-  e = error_of(nlohmann::json::array());
+  e = spec_error_of(nlohmann::json::array());
   EXPECT_EQ(e.field(), "(body)");
 }
 
@@ -171,13 +171,13 @@ TEST(RunSpec, WhatTheEngineCannotComputeIsRefusedNamingTheField) {
   EXPECT_EQ(refused_field(with({{"strain", 1e6}, {"shear_rate", 0}, {"C", 1e12}})), "strain");
   EXPECT_EQ(refused_field(with({{"alpha", 0.25}, {"C", 1e12}})), "C");
   // The bound in the message is itself accepted.
-  const ValidationError e = error_of(with({{"dt", 0.9}}));
+  const ValidationError e = spec_error_of(with({{"dt", 0.9}}));
   const std::string allowed = e.allowed();
   const double top = std::stod(allowed.substr(allowed.find(',') + 1));
   EXPECT_GT(top, 0.01) << allowed;
   EXPECT_EQ(refused_field(with({{"dt", top}})), "") << allowed;
   EXPECT_EQ(refused_field(with({{"dt", top * 1.02}})), "dt") << allowed;
-  const ValidationError g = error_of(with({{"shear_rate", 1e-300}}));
+  const ValidationError g = spec_error_of(with({{"shear_rate", 1e-300}}));
   const double lowest = std::stod(g.allowed().substr(1));
   EXPECT_EQ(refused_field(with({{"shear_rate", lowest}})), "") << g.allowed();
 }
@@ -186,18 +186,18 @@ TEST(RunSpec, WhatTheEngineCannotComputeIsRefusedNamingTheField) {
 // threads and the count this box allows.
 TEST(RunSpec, MoreThreadsThanBlocksAreRefusedNamingTheirRange) {
   EXPECT_EQ(refused_field({{"L", 10}, {"threads", 1}}), "");
-  const ValidationError e = error_of({{"L", 10}, {"threads", 2}});  // ~100 disks: one block
+  const ValidationError e = spec_error_of({{"L", 10}, {"threads", 2}});  // ~100 disks: one block
   EXPECT_EQ(e.field(), "threads");
   EXPECT_EQ(e.allowed(), "[1, 1] at this phi and L (or a larger L)") << e.what();
   // L 60 at phi 0.78: about 3,500 disks, 14 blocks; the allowed range is exact.
-  const ValidationError f = error_of({{"L", 60}, {"threads", 64}});
+  const ValidationError f = spec_error_of({{"L", 60}, {"threads", 64}});
   EXPECT_EQ(f.field(), "threads");
   const int blocks = std::stoi(f.allowed().substr(4));
   EXPECT_GE(blocks, 2);
   EXPECT_EQ(refused_field({{"L", 60}, {"threads", blocks}}), "");
   EXPECT_EQ(refused_field({{"L", 60}, {"threads", blocks + 1}}), "threads");
-  EXPECT_EQ(error_of({{"threads", 0}}).field(), "threads");
-  EXPECT_EQ(error_of({{"threads", 65}}).field(), "threads");
+  EXPECT_EQ(spec_error_of({{"threads", 0}}).field(), "threads");
+  EXPECT_EQ(spec_error_of({{"threads", 65}}).field(), "threads");
 }
 
 TEST(RunSpec, TypicalAndStudySpecsStayAccepted) {

@@ -14,7 +14,11 @@
 #include "engine/stripe_profile.h"
 
 using namespace wetgran;
-using namespace wetgran::engine;
+using wetgran::engine::kLarge;
+using wetgran::engine::kSmall;
+using wetgran::engine::LeesEdwardsBox;
+using wetgran::engine::Particles;
+using wetgran::engine::StripeProfile;
 
 namespace {
 

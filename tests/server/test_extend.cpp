@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json without_timings(nlohmann::json result) {
+nlohmann::json comparable_result(nlohmann::json result) {
   for (const char* k : {"cpu_seconds", "wall_seconds", "resumed_at_steps", "provenance", "frame", "checkpoint_note"})
     result.erase(k);
   return result;
@@ -26,7 +26,7 @@ nlohmann::json without_timings(nlohmann::json result) {
 // The result and the frame of the run with these parameters computed in this process from step 0.
 std::pair<nlohmann::json, nlohmann::json> fresh(const nlohmann::json& params) {
   const nlohmann::json j = wetgran::to_json(wetgran::run_simulation(wetgran::run_spec_from_json(params)));
-  return {without_timings(j), j.at("frame")};
+  return {comparable_result(j), j.at("frame")};
 }
 
 // Extends `parent` to `strain`, waits for the child and checks it against the same run from step 0; returns
@@ -46,7 +46,7 @@ nlohmann::json extend_and_check(const Client& c, const std::string& parent, cons
       << "the id a submit of the child's parameters gets";
   const nlohmann::json result = c.get("/v1/runs/" + id + "/result").json();
   const auto [expected, frame] = fresh(done["params"]);
-  EXPECT_EQ(without_timings(result), expected) << "the child equals the same run from step 0";
+  EXPECT_EQ(comparable_result(result), expected) << "the child equals the same run from step 0";
   EXPECT_EQ(c.get("/v1/runs/" + id + "/frame").json(), frame);
   return result;
 }

@@ -12,7 +12,7 @@ using namespace wgtest;
 
 namespace {
 
-const std::map<std::string, std::string> kJson = {{"Content-Type", "application/json"}};
+const std::map<std::string, std::string> kJsonContent = {{"Content-Type", "application/json"}};
 
 // The input the JSON readers' fuzz target once reported (fuzz/regressions/fuzz_json_readers/).
 std::string fuzz_finding() {
@@ -24,7 +24,7 @@ std::string fuzz_finding() {
 
 // The problem of a refused request, with the checks every problem passes: a non-empty detail.
 nlohmann::json problem(const Client& c, const std::string& target, const std::string& body, int status) {
-  const Response r = c.request("POST", target, body, kJson);
+  const Response r = c.request("POST", target, body, kJsonContent);
   EXPECT_EQ(r.status, status) << r.body;
   const nlohmann::json p = nlohmann::json::parse(r.body, nullptr, false);
   EXPECT_TRUE(p.is_object()) << r.body;

@@ -13,7 +13,7 @@ using namespace wgtest;
 
 namespace {
 
-const nlohmann::json kPoint = {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1}};
+const nlohmann::json kPresetPoint = {{"phi", 0.7}, {"eps", 0.05}, {"shear_rate", 0.1}};
 
 nlohmann::json with(nlohmann::json j, const nlohmann::json& more) {
   j.update(more);
@@ -29,26 +29,26 @@ TEST(Presets, ARunByPresetIsTheRunOfItsValues) {
   Daemon d(dir, {"--workers", "0"});
   d.start();
   auto c = d.client();
-  auto a = c.post_json("/v1/runs", with(kPoint, {{"L", 20}, {"preset", "strain-10L"}}));
+  auto a = c.post_json("/v1/runs", with(kPresetPoint, {{"L", 20}, {"preset", "strain-10L"}}));
   ASSERT_EQ(a.status, 202) << a.body;
   const auto params = a.json()["params"];
   EXPECT_EQ(params["strain"], 200.0);
   EXPECT_EQ(params["strain_skip"], 80.0);
   EXPECT_EQ(params["snapshots"], 150);
   EXPECT_FALSE(params.contains("preset")) << "the name is not part of the run's identity";
-  auto b = c.post_json("/v1/runs", with(kPoint, {{"L", 20}, {"strain", 200}, {"strain_skip", 80}, {"snapshots", 150}}));
+  auto b = c.post_json("/v1/runs", with(kPresetPoint, {{"L", 20}, {"strain", 200}, {"strain_skip", 80}, {"snapshots", 150}}));
   ASSERT_EQ(b.status, 200) << b.body;
   EXPECT_EQ(b.json()["deduplicated"], true);
   EXPECT_EQ(b.json()["id"], a.json()["id"]);
   // At L = 10 the same preset is another run.
-  auto ten = c.post_json("/v1/runs", with(kPoint, {{"L", 10}, {"preset", "strain-10L"}}));
+  auto ten = c.post_json("/v1/runs", with(kPresetPoint, {{"L", 10}, {"preset", "strain-10L"}}));
   ASSERT_EQ(ten.status, 202) << ten.body;
   EXPECT_EQ(ten.json()["params"]["strain"], 100.0);
   EXPECT_NE(ten.json()["id"], a.json()["id"]);
   // The alias is the run of the preset it names.
   const std::string target = wetgran::find_preset("paper")->name;
-  auto by_target = c.post_json("/v1/runs", with(kPoint, {{"L", 10}, {"preset", target}}));
-  auto paper = c.post_json("/v1/runs", with(kPoint, {{"L", 10}, {"preset", "paper"}}));
+  auto by_target = c.post_json("/v1/runs", with(kPresetPoint, {{"L", 10}, {"preset", target}}));
+  auto paper = c.post_json("/v1/runs", with(kPresetPoint, {{"L", 10}, {"preset", "paper"}}));
   ASSERT_EQ(paper.status, 200) << paper.body;
   EXPECT_EQ(paper.json()["deduplicated"], true);
   EXPECT_EQ(paper.json()["id"], by_target.json()["id"]);
@@ -59,13 +59,13 @@ TEST(Presets, RefusalsNameTheFieldAndTheAllowedValues) {
   Daemon d(dir, {"--workers", "0"});
   d.start();
   auto c = d.client();
-  auto r = c.post_json("/v1/runs", with(kPoint, {{"preset", "strain10"}}));
+  auto r = c.post_json("/v1/runs", with(kPresetPoint, {{"preset", "strain10"}}));
   ASSERT_EQ(r.status, 422) << r.body;
   EXPECT_EQ(r.json()["field"], "preset");
   EXPECT_EQ(r.json()["allowed"], "\"strain-10\", \"strain-10L\", \"paper\"");
   EXPECT_TRUE(has(r.json()["detail"], "unknown preset \"strain10\"")) << r.body;
 
-  r = c.post_json("/v1/runs", with(kPoint, {{"preset", "paper"}, {"strain", 10}}));
+  r = c.post_json("/v1/runs", with(kPresetPoint, {{"preset", "paper"}, {"strain", 10}}));
   ASSERT_EQ(r.status, 422) << r.body;
   EXPECT_EQ(r.json()["field"], "strain");
   EXPECT_TRUE(has(r.json()["detail"], "preset 'paper' sets strain")) << r.body;
@@ -78,7 +78,7 @@ TEST(Presets, RefusalsNameTheFieldAndTheAllowedValues) {
   EXPECT_TRUE(has(r.json()["detail"], "presets are for protocol shear")) << r.body;
 
   // A sweep refuses a bad preset once, not as an error of its first grid run.
-  r = c.post_json("/v1/sweeps", with(kPoint, {{"L", {10, 20}}, {"preset", "strain10"}}));
+  r = c.post_json("/v1/sweeps", with(kPresetPoint, {{"L", {10, 20}}, {"preset", "strain10"}}));
   ASSERT_EQ(r.status, 422) << r.body;
   EXPECT_EQ(r.json()["field"], "preset");
   EXPECT_FALSE(has(r.json()["detail"], "grid run")) << r.body;
@@ -90,7 +90,7 @@ TEST(Presets, ASweepExpandsThePresetAtEachL) {
   Daemon d(dir, {"--workers", "0"});
   d.start();
   auto c = d.client();
-  auto r = c.post_json("/v1/sweeps", with(kPoint, {{"L", {10, 20}}, {"seeds", 2}, {"preset", "strain-10L"}}));
+  auto r = c.post_json("/v1/sweeps", with(kPresetPoint, {{"L", {10, 20}}, {"seeds", 2}, {"preset", "strain-10L"}}));
   ASSERT_EQ(r.status, 202) << r.body;
   const auto sweep = r.json();
   EXPECT_EQ(sweep["request"]["preset"], "strain-10L") << "the sweep echoes the preset it was asked with";
@@ -105,7 +105,7 @@ TEST(Presets, ASweepExpandsThePresetAtEachL) {
   }
   EXPECT_EQ(seen, (std::set<std::pair<double, double>>{{10, 100}, {20, 200}}));
   // The same grid by hand is the same runs.
-  auto again = c.post_json("/v1/sweeps", with(kPoint, {{"L", {10, 20}}, {"seeds", 2}, {"strain", 100},
+  auto again = c.post_json("/v1/sweeps", with(kPresetPoint, {{"L", {10, 20}}, {"seeds", 2}, {"strain", 100},
                                                        {"strain_skip", 40}, {"snapshots", 150}}));
   ASSERT_EQ(again.status, 202) << again.body;
   EXPECT_EQ(again.json()["deduplicated_runs"], 2) << "the L = 10 runs";

@@ -16,12 +16,12 @@ using namespace std::chrono_literals;
 
 namespace {
 
-nlohmann::json small_sweep() {
+nlohmann::json selection_sweep() {
   return {{"phi", {0.8}},     {"eps", {0.05}},        {"shear_rate", {0.05, 0.1, 0.2}}, {"L", 10},
           {"seeds", 3},       {"strain", 3},          {"strain_skip", 1},              {"snapshots", 9}};
 }
 
-const std::string kPoint = "/v1/fits?phi=0.8&eps=0.05&L=10&bootstrap=0";
+const std::string kFitsAtPoint = "/v1/fits?phi=0.8&eps=0.05&L=10&bootstrap=0";
 
 // The done sweep's id and its run ids.
 std::pair<std::string, std::vector<std::string>> run_sweep(const Client& c, const nlohmann::json& request) {
@@ -52,9 +52,9 @@ TEST(RunSelection, AnExtendedRunIsCountedOnceInTheFit) {
   Daemon d(dir, {"--workers", "2"});
   d.start();
   auto c = d.client();
-  auto [sid, ids] = run_sweep(c, small_sweep());
+  auto [sid, ids] = run_sweep(c, selection_sweep());
   ASSERT_EQ(ids.size(), 9u);
-  const auto before = c.get(kPoint).json();
+  const auto before = c.get(kFitsAtPoint).json();
   ASSERT_FALSE(before["sigma_a"].is_null()) << before.dump();
   ASSERT_EQ(before["runs"]["total"], 9);
 
@@ -67,7 +67,7 @@ TEST(RunSelection, AnExtendedRunIsCountedOnceInTheFit) {
   // The child's strain and snapshot count are another set of protocol options: by default the fit takes the 8
   // runs of the sweep's set and names the child's set as left out; mix_options pools them.
   // (With the parent superseded and the child left out, a rate may keep too few runs: then the error says so.)
-  const auto by_default = c.get(kPoint).json();
+  const auto by_default = c.get(kFitsAtPoint).json();
   if (by_default["sigma_a"].is_null()) {
     EXPECT_NE(by_default.value("error", "").find("1 runs of 1 other sets of protocol options left out"),
               std::string::npos)
@@ -77,7 +77,7 @@ TEST(RunSelection, AnExtendedRunIsCountedOnceInTheFit) {
     EXPECT_EQ(by_default["runs"]["options"]["left_out"], 1);
     EXPECT_EQ(by_default["runs"]["options"]["other_sets"][0]["options"]["strain"], 4);
   }
-  const auto fit = c.get(kPoint + "&mix_options=true").json();
+  const auto fit = c.get(kFitsAtPoint + "&mix_options=true").json();
   ASSERT_FALSE(fit["sigma_a"].is_null()) << fit.dump();
   EXPECT_EQ(fit["runs"]["total"], 9) << "the child replaces its parent: " << fit["runs"].dump();
   EXPECT_EQ(fit["runs"]["superseded"], 1);
@@ -97,8 +97,8 @@ TEST(RunSelection, TheRunFiltersChooseAmongTheRunsOfAPointOnEveryAnalysisRoute) 
   Daemon d(dir, {"--workers", "2"});
   d.start();
   auto c = d.client();
-  auto [sid, ids] = run_sweep(c, small_sweep());
-  nlohmann::json other = small_sweep();
+  auto [sid, ids] = run_sweep(c, selection_sweep());
+  nlohmann::json other = selection_sweep();
   other["shear_rate"] = 0.1;
   other["phi"] = 0.8;
   other["eps"] = 0.05;
@@ -110,16 +110,16 @@ TEST(RunSelection, TheRunFiltersChooseAmongTheRunsOfAPointOnEveryAnalysisRoute) 
   ASSERT_EQ(posted.status, 202) << posted.body;
   ASSERT_EQ(wait_state(c, posted.json()["id"], {"done", "failed"})["state"], "done");
 
-  const auto sweep_only = c.get(kPoint + "&sweep=" + sid);
+  const auto sweep_only = c.get(kFitsAtPoint + "&sweep=" + sid);
   ASSERT_EQ(sweep_only.status, 200) << sweep_only.body;
   EXPECT_EQ(sweep_only.json()["runs_done"], 9);
-  const auto strain2 = c.get(kPoint + "&strain=2");
+  const auto strain2 = c.get(kFitsAtPoint + "&strain=2");
   ASSERT_EQ(strain2.status, 200) << strain2.body;
   EXPECT_EQ(strain2.json()["runs_done"], 1);
-  const auto strain3 = c.get(kPoint + "&strain=3&snapshots=9&integrator=gear5");
+  const auto strain3 = c.get(kFitsAtPoint + "&strain=3&snapshots=9&integrator=gear5");
   ASSERT_EQ(strain3.status, 200) << strain3.body;
   EXPECT_EQ(strain3.json()["runs_done"], 9);
-  EXPECT_EQ(c.get(kPoint + "&study=none").status, 404) << "no run of the point is in that study";
+  EXPECT_EQ(c.get(kFitsAtPoint + "&study=none").status, 404) << "no run of the point is in that study";
   const auto bands = c.get("/v1/shear-bands?eps=0.05&L=10&strain=2");
   ASSERT_EQ(bands.status, 200) << bands.body;
   EXPECT_EQ(bands.json()["runs_done"], 1);
@@ -129,16 +129,16 @@ TEST(RunSelection, TheRunFiltersChooseAmongTheRunsOfAPointOnEveryAnalysisRoute) 
   EXPECT_EQ(rows.status, 200) << rows.body;
   EXPECT_EQ(std::count(rows.body.begin(), rows.body.end(), '\n'), 1) << rows.body;
   // A value outside the table's range: 422 naming the field.
-  const auto bad = c.get(kPoint + "&strain=-1");
+  const auto bad = c.get(kFitsAtPoint + "&strain=-1");
   EXPECT_EQ(bad.status, 422) << bad.body;
   EXPECT_EQ(bad.json()["field"], "strain");
 }
 
 namespace {
 
-// A second sweep at the point of small_sweep with other protocol options: strain 2, 5 snapshots, 2 seeds.
+// A second sweep at the point of selection_sweep with other protocol options: strain 2, 5 snapshots, 2 seeds.
 nlohmann::json other_options_sweep() {
-  nlohmann::json other = small_sweep();
+  nlohmann::json other = selection_sweep();
   other["seeds"] = 2;
   other["strain"] = 2;
   other["snapshots"] = 5;
@@ -158,11 +158,11 @@ TEST(RunSelection, ByDefaultAFitPoolsOnlyTheMostCommonSetOfProtocolOptions) {
   Daemon d(dir, {"--workers", "2"});
   d.start();
   auto c = d.client();
-  auto [sid, ids] = run_sweep(c, small_sweep());
+  auto [sid, ids] = run_sweep(c, selection_sweep());
   auto [other_sid, other_ids] = run_sweep(c, other_options_sweep());
   ASSERT_EQ(other_ids.size(), 6u);
 
-  const auto fit = c.get(kPoint).json();
+  const auto fit = c.get(kFitsAtPoint).json();
   ASSERT_FALSE(fit["sigma_a"].is_null()) << fit.dump();
   const auto& options = fit["runs"]["options"];
   EXPECT_EQ(fit["runs"]["total"], 9) << fit["runs"].dump();
@@ -177,7 +177,7 @@ TEST(RunSelection, ByDefaultAFitPoolsOnlyTheMostCommonSetOfProtocolOptions) {
   EXPECT_NEAR(fit["sigma_a"].get<double>(), sigma_a_of(c, ids, false), 1e-12);
 
   // The other set chosen with the run filters, then every set pooled.
-  const auto other = c.get(kPoint + "&strain=2").json();
+  const auto other = c.get(kFitsAtPoint + "&strain=2").json();
   EXPECT_EQ(other["runs_done"], 6) << other.dump();
   if (other.contains("runs")) {  // the 6 runs may be too few to fit: then there is no runs block
     EXPECT_EQ(other["runs"]["total"], 6);
@@ -186,7 +186,7 @@ TEST(RunSelection, ByDefaultAFitPoolsOnlyTheMostCommonSetOfProtocolOptions) {
   } else {
     EXPECT_EQ(other.value("error", "").find("other sets"), std::string::npos) << other.dump();
   }
-  const auto mixed = c.get(kPoint + "&mix_options=true").json();
+  const auto mixed = c.get(kFitsAtPoint + "&mix_options=true").json();
   EXPECT_EQ(mixed["runs"]["total"], 15);
   EXPECT_EQ(mixed["runs"]["options"]["mixed"], true);
   EXPECT_TRUE(mixed["runs"]["options"]["taken"].is_null());
@@ -203,7 +203,7 @@ TEST(RunSelection, ByDefaultAFitPoolsOnlyTheMostCommonSetOfProtocolOptions) {
   const auto bands_mixed = c.get("/v1/shear-bands?eps=0.05&L=10&mix_options=true").json();
   EXPECT_EQ(bands_mixed["points"][0]["runs"], 15);
   EXPECT_EQ(bands_mixed["points"][0]["options"]["mixed"], true);
-  const auto bad = c.get(kPoint + "&mix_options=maybe");
+  const auto bad = c.get(kFitsAtPoint + "&mix_options=maybe");
   EXPECT_EQ(bad.status, 400) << bad.body;
   EXPECT_EQ(bad.json()["field"], "mix_options");
 }
@@ -214,7 +214,7 @@ TEST(RunSelection, MissingCountsOnlyTheRunsTheFiltersSelect) {
   {
     Daemon d(dir, {"--workers", "2"});
     d.start();
-    sid = run_sweep(d.client(), small_sweep()).first;
+    sid = run_sweep(d.client(), selection_sweep()).first;
     d.terminate();
   }
   Daemon d(dir, {"--workers", "0"});  // the second sweep stays queued
@@ -224,15 +224,15 @@ TEST(RunSelection, MissingCountsOnlyTheRunsTheFiltersSelect) {
   ASSERT_EQ(queued.status, 202) << queued.body;
   const std::string queued_sid = queued.json()["id"];
 
-  const auto all = c.get(kPoint).json();
+  const auto all = c.get(kFitsAtPoint).json();
   EXPECT_EQ(all["missing"]["queued"], 6) << all["missing"].dump();
   EXPECT_EQ(all["complete"], false);
   for (const std::string& filter : {"&sweep=" + sid, std::string("&strain=3")}) {
-    const auto selected = c.get(kPoint + filter).json();
+    const auto selected = c.get(kFitsAtPoint + filter).json();
     EXPECT_EQ(selected["missing"]["total"], 0) << filter << ": " << selected["missing"].dump();
     EXPECT_EQ(selected["complete"], true) << filter;
   }
-  const auto waiting = c.get(kPoint + "&sweep=" + queued_sid).json();
+  const auto waiting = c.get(kFitsAtPoint + "&sweep=" + queued_sid).json();
   EXPECT_EQ(waiting["missing"]["queued"], 6) << waiting.dump();
   const auto bands = c.get("/v1/shear-bands?eps=0.05&L=10&strain=3").json();
   EXPECT_EQ(bands["complete"], true) << bands["missing"].dump();
@@ -246,7 +246,7 @@ TEST(RunSelection, TheExportMarksTheRunsAContinuationSupersedes) {
   Daemon d(dir, {"--workers", "2"});
   d.start();
   auto c = d.client();
-  auto [sid, ids] = run_sweep(c, small_sweep());
+  auto [sid, ids] = run_sweep(c, selection_sweep());
   const auto ext = c.post_json("/v1/runs/" + ids[0] + "/extend", {{"strain", 4}});
   ASSERT_EQ(ext.status, 201) << ext.body;
   const std::string child = ext.json()["id"];

@@ -365,7 +365,7 @@ std::string store_error_text(F&& f) {
   return {};
 }
 
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool has_part(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 }  // namespace
 
@@ -428,20 +428,20 @@ TEST(Store, StoredRowWithAnUnknownNameIsAnErrorNamingTheRowAndTheName) {
            "UPDATE studies SET state = 'sleeping'");
   Store s(path);
   const std::string run_error = store_error_text([&] { s.runs().get_run(id); });
-  EXPECT_TRUE(has(run_error, "runs seq 2")) << run_error;
-  EXPECT_TRUE(has(run_error, "unknown run state 'paused'")) << run_error;
-  EXPECT_TRUE(has(run_error, "queued, running, done, failed, cancelled")) << run_error;
+  EXPECT_TRUE(has_part(run_error, "runs seq 2")) << run_error;
+  EXPECT_TRUE(has_part(run_error, "unknown run state 'paused'")) << run_error;
+  EXPECT_TRUE(has_part(run_error, "queued, running, done, failed, cancelled")) << run_error;
   store_error_text([&] { s.runs().list_runs({}, 0, 100); });  // not read as failed, nor skipped
   const std::string count_error = store_error_text([&] { s.runs().state_counts(); });
-  EXPECT_TRUE(has(count_error, "1 with unknown run state 'paused'")) << count_error;
+  EXPECT_TRUE(has_part(count_error, "1 with unknown run state 'paused'")) << count_error;
   const std::string study_error = store_error_text([&] { s.studies().get_study("st1"); });
-  EXPECT_TRUE(has(study_error, "studies seq 1")) << study_error;
-  EXPECT_TRUE(has(study_error, "unknown study state 'sleeping'")) << study_error;
+  EXPECT_TRUE(has_part(study_error, "studies seq 1")) << study_error;
+  EXPECT_TRUE(has_part(study_error, "unknown study state 'sleeping'")) << study_error;
   // The protocol column, which has no CHECK constraint, is read the same way.
   exec_sql(path, "UPDATE runs SET state = 'queued', protocol = 'vortex' WHERE seq = 2");
   const std::string protocol_error = store_error_text([&] { s.runs().get_run(id); });
-  EXPECT_TRUE(has(protocol_error, "runs seq 2")) << protocol_error;
-  EXPECT_TRUE(has(protocol_error, "unknown protocol 'vortex'")) << protocol_error;
+  EXPECT_TRUE(has_part(protocol_error, "runs seq 2")) << protocol_error;
+  EXPECT_TRUE(has_part(protocol_error, "unknown protocol 'vortex'")) << protocol_error;
 }
 
 // The store's SQL takes run states, study states and protocols as bound parameters (and its CHECK constraints

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <tuple>
 
+#include "analysis/text.h"
+
 namespace wetgran::analysis {
 
 Estimate mean_with_stderr(std::span<const double> samples) {
@@ -38,6 +40,11 @@ bool same_value(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(
 
 bool PointKey::matches(double phi_, double eps_, double L_) const {
   return same_value(phi, phi_) && same_value(eps, eps_) && same_value(L, L_);
+}
+
+std::string PointKey::text() const {
+  using text::number;
+  return "phi = " + number(phi) + ", eps = " + number(eps) + ", L = " + number(L);
 }
 
 namespace {

@@ -25,10 +25,6 @@ constexpr double kChi2DofWarning = 3.0;  // beyond this the a + b gd^2 model mis
 
 using text::number;
 
-std::string describe(const PointKey& k) {
-  return "phi = " + number(k.phi) + ", eps = " + number(k.eps) + ", L = " + number(k.L);
-}
-
 std::string describe_counts(const RatePoint& p) {
   return std::to_string(p.used.size()) + " with accepted snapshots, " + std::to_string(p.runs_without_accepted()) +
          " without, " + std::to_string(p.failed) + " failed";
@@ -40,8 +36,8 @@ void check_inputs(const std::vector<RunDigest>& runs, const FitOptions& opt) {
   const PointKey key{runs.front().phi, runs.front().eps, runs.front().L};
   for (const auto& d : runs)
     if (!key.matches(d))
-      throw std::invalid_argument("fit_point: the runs span several points (" + describe(key) + " and " +
-                                  describe(PointKey{d.phi, d.eps, d.L}) + "); fit each (phi, eps, L) on its own");
+      throw std::invalid_argument("fit_point: the runs span several points (" + key.text() + " and " +
+                                  PointKey{d.phi, d.eps, d.L}.text() + "); fit each (phi, eps, L) on its own");
   require_filter(runs, opt.filter, "fit_point");
 }
 

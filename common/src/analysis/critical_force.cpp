@@ -23,10 +23,6 @@ constexpr double kDisagreement = 2.0;  // ramp rates whose F_c differ by more co
 // same factor scales the error.
 double nu_of_force(double force, double L, double eps) { return force * L / (8 * eps); }
 
-std::string describe(const PointKey& k) {
-  return "phi = " + number(k.phi) + ", eps = " + number(k.eps) + ", L = " + number(k.L);
-}
-
 // Ramp rates in messages: the force unit per tau (units.h).
 std::string rate_unit() { return std::string(units::kForceUnit) + "/tau"; }
 
@@ -223,8 +219,8 @@ PointKey single_point(std::span<const CosineDigest> runs) {
   const PointKey key{runs.front().phi, runs.front().eps, runs.front().L};
   for (const auto& d : runs)
     if (!key.matches(d))
-      throw std::invalid_argument("critical_force: the runs span several points (" + describe(key) + " and " +
-                                  describe(PointKey{d.phi, d.eps, d.L}) + "); take each (phi, eps, L) on its own");
+      throw std::invalid_argument("critical_force: the runs span several points (" + key.text() + " and " +
+                                  PointKey{d.phi, d.eps, d.L}.text() + "); take each (phi, eps, L) on its own");
   return key;
 }
 

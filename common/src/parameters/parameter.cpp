@@ -5,23 +5,17 @@
 #include <cstdio>
 #include <limits>
 
+#include "wetgran/support/number_text.h"
 #include "wetgran/validation_error.h"
 
 namespace wetgran {
 namespace {
 
+using support::exact_number;
+using support::shown_json;
+
 // -0 and 0 are the same physics: keep one of them, so that the canonical text (and the run id) is one.
 double canonical_zero(double v) { return v == 0.0 ? 0.0 : v; }
-
-std::string exact(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-// A value as JSON text for a message; bytes that are not UTF-8 (a hostile query) print as U+FFFD instead
-// of making the message itself fail.
-std::string shown(const nlohmann::json& v) { return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
 bool is_word(const std::vector<std::string>& words, const nlohmann::json& v) {
   return v.is_string() && std::find(words.begin(), words.end(), v.get<std::string>()) != words.end();
@@ -76,21 +70,21 @@ nlohmann::json Parameter::read(const nlohmann::json& v) const {
         throw ValidationError(name, words.empty() ? "must be a number" + got : "must be a number or " + quoted_list(words, " or ") + got,
                               allowed());
       const double d = canonical_zero(v.get<double>());
-      if (!range.contains(d)) throw ValidationError(name, "value " + exact(d) + " is out of range", allowed());
+      if (!range.contains(d)) throw ValidationError(name, "value " + exact_number(d) + " is out of range", allowed());
       return d;
     }
     case ParameterType::Integer: {
       if (!v.is_number_integer()) throw ValidationError(name, "must be an integer" + got, allowed());
       const bool in = v.is_number_unsigned() ? range.contains_integer(v.get<std::uint64_t>())
                                              : range.contains_integer(v.get<std::int64_t>());
-      if (!in) throw ValidationError(name, "value " + shown(v) + " is out of range", allowed());
+      if (!in) throw ValidationError(name, "value " + shown_json(v) + " is out of range", allowed());
       return v;
     }
     case ParameterType::Boolean:
       if (!v.is_boolean()) throw ValidationError(name, "must be a boolean" + got, allowed());
       return v;
     case ParameterType::Choice:
-      if (!is_word(words, v)) throw ValidationError(name, "unknown value " + shown(v), allowed());
+      if (!is_word(words, v)) throw ValidationError(name, "unknown value " + shown_json(v), allowed());
       return v;
   }
   return v;

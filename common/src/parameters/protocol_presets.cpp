@@ -5,6 +5,7 @@
 
 #include "wetgran/field_range.h"
 #include "wetgran/parameters/run_parameters.h"
+#include "wetgran/support/number_text.h"
 #include "wetgran/validation_error.h"
 
 // The table names only the fields a row sets (designated initializers); the others keep their defaults.
@@ -18,7 +19,7 @@ using nlohmann::json;
 PresetValue fixed(double v) { return {v, false}; }
 PresetValue per_L(double factor) { return {factor, true}; }
 
-std::vector<ProtocolPreset> make_table() {
+std::vector<ProtocolPreset> make_presets() {
   return {
       {.name = "strain-10",
        .meaning = "the paper's protocol read as strains: shear to strain 10, measure from strain 4, 150 snapshots, "
@@ -57,15 +58,13 @@ std::string set_names(const ProtocolPreset& p) {
   return out;
 }
 
-// A value as JSON text for a message; bytes that are not UTF-8 print as U+FFFD.
-std::string shown(const json& v) { return v.dump(-1, ' ', false, json::error_handler_t::replace); }
 
 }  // namespace
 
 std::string PresetValue::formula() const { return format_number(factor) + (times_L ? " L" : ""); }
 
 const std::vector<ProtocolPreset>& protocol_presets() {
-  static const std::vector<ProtocolPreset> table = make_table();
+  static const std::vector<ProtocolPreset> table = make_presets();
   return table;
 }
 
@@ -105,7 +104,7 @@ const ProtocolPreset* requested_preset(const json& request) {
   const ProtocolPreset* preset = find_preset(name);
   if (!preset)
     throw ValidationError(kPresetParameter,
-                          "unknown preset " + shown(*it) + ": give one of the allowed names, or leave preset out and "
+                          "unknown preset " + support::shown_json(*it) + ": give one of the allowed names, or leave preset out and "
                           "give the run length yourself",
                           names_text());
   const std::string protocol = run_parameter("protocol").take(request).get<std::string>();

@@ -31,7 +31,7 @@ std::string distance_text(double d) {
   return buf;
 }
 
-std::vector<RunParameter> make_table() {
+std::vector<RunParameter> make_parameter_table() {
   using T = ParameterType;
   std::vector<RunParameter> t;
   // --- how the flow is driven ---
@@ -177,7 +177,7 @@ std::vector<RunParameter> make_table() {
 }  // namespace
 
 const std::vector<RunParameter>& run_parameter_table() {
-  static const std::vector<RunParameter> table = make_table();
+  static const std::vector<RunParameter> table = make_parameter_table();
   return table;
 }
 

@@ -9,15 +9,12 @@
 #include "wetgran/run/run_limits.h"
 #include "wetgran/support/edit_distance.h"
 #include "wetgran/support/fnv1a.h"
+#include "wetgran/support/number_text.h"
 
 namespace wetgran {
 namespace {
 
-std::string exact(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+using support::exact_number;
 
 // "time, time_skip, force_amplitude, …": the parameters only protocol p has, for error texts.
 std::string own_parameters(Protocol p) {
@@ -51,7 +48,7 @@ void validate_protocol(const RunSpec& s) {
   const bool timed = timed_protocol(s.protocol);
   const char* length = timed ? "time_skip" : "strain_skip";
   if (!(s.strain_skip < s.strain))
-    throw ValidationError(length, "value " + exact(s.strain_skip) + " is out of range", run_parameter(length).allowed());
+    throw ValidationError(length, "value " + exact_number(s.strain_skip) + " is out of range", run_parameter(length).allowed());
   if (!timed) return;
   if (s.shear_rate != 0) refuse_shear_rate(s.protocol);
   if (s.protocol == Protocol::Stress) return validate_ramp_start(s, "stress_start", s.stress_start);

@@ -44,6 +44,8 @@ bool same_value(double a, double b);
 struct PointKey {
   double phi = 0, eps = 0, L = 0;
   bool matches(double phi, double eps, double L) const;
+  // "phi = 0.7, eps = 0.01, L = 18", for messages.
+  std::string text() const;
   // Any digest with phi, eps and L members (RunDigest, CosineDigest).
   template <class Digest>
   bool matches(const Digest& d) const {
