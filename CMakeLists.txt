@@ -34,6 +34,11 @@ find_package(benchmark QUIET)
 # Warnings for our own targets only (third-party headers are included as SYSTEM by their targets).
 add_library(wetgran_warnings INTERFACE)
 target_compile_options(wetgran_warnings INTERFACE -Wall -Wextra $<$<BOOL:${WETGRAN_WERROR}>:-Werror>)
+# In a unity build (-DCMAKE_UNITY_BUILD=ON) gcc takes a chunk's included sources for headers and warns of each
+# test fixture kept in a source's anonymous namespace (-Wsubobject-linkage), which is that source's own by design.
+if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(wetgran_warnings INTERFACE -Wno-subobject-linkage)
+endif()
 if(WETGRAN_SANITIZE)
   target_compile_options(wetgran_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=undefined
                          -fno-omit-frame-pointer)

@@ -35,6 +35,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(src/engine/pair_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
                               "-mavx512f;-mavx512dq;-mavx512bw;-mavx512vl;-mpopcnt;-ffp-contract=off")
 endif()
+# The engine's sources are compiled one by one in a unity build too (-DCMAKE_UNITY_BUILD=ON, scripts/build.sh):
+# the step's code is then the code the benchmarks measured (docs/engine.md, Speed).
+set_source_files_properties(${WETGRAN_ENGINE_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The analysis layer (fits, filter, theory), on result JSON.
 file(GLOB WETGRAN_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cpp)

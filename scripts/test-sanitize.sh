@@ -34,8 +34,8 @@ configure() {
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   # -O1 with line tables: readable stack traces, asserts on (no NDEBUG), a tolerable build time. A unity build
   # (16 sources a chunk): the instrumented code of the headers every file includes (JSON, GoogleTest, the
-  # standard library) is compiled once a chunk instead of once a file, 2.5x less compile time; the files
-  # with flags of their own (the vector kernels) are compiled alone, as CMake does.
+  # standard library) is compiled once a chunk instead of once a file, 2.5x less compile time; the engine's
+  # sources and the files with flags of their own are compiled alone (common/CMakeLists.txt).
   cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DWETGRAN_SANITIZE=ON -DWETGRAN_FUZZ=ON \
     -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16 "${launcher[@]}" >/dev/null
