@@ -6,6 +6,7 @@
 #include "http/problem.h"
 #include "wetgran/parameters/run_filters.h"
 #include "wetgran/parameters/run_parameters.h"
+#include "wetgran/support/number_text.h"
 
 namespace wetgran::server {
 
@@ -41,11 +42,7 @@ RunFilter run_filter_from_query(const Query& q) {
 }
 
 std::string run_filter_key(const RunFilter& f) {
-  const auto num = [](const std::optional<double>& v) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", v.value_or(-1.0));
-    return v ? std::string(buf) : std::string("*");
-  };
+  const auto num = [](const std::optional<double>& v) { return v ? support::exact_number(*v) : std::string("*"); };
   std::string key = std::string(f.state ? to_string(*f.state) : "*") + "|" +
                     (f.protocol ? std::string(to_string(*f.protocol)) : "*") + "|" + num(f.phi) + "|" + num(f.eps) +
                     "|" + num(f.L) + "|" + num(f.shear_rate) + "|" + (f.sweep ? "s:" + *f.sweep : "*") + "|" +

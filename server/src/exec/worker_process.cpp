@@ -18,6 +18,7 @@
 #include "wetgran/run/run_result.h"
 #include "wetgran/sanitizers.h"
 #include "wetgran/support/atomic_file.h"
+#include "wetgran/support/number_text.h"
 #include "wetgran/support/cpu_clock.h"
 #include "exec/worker_files.h"
 #include "exec/worker_program.h"
@@ -62,9 +63,8 @@ bool mentions_allocation_failure(const std::string& text) {
 
 std::vector<std::string> worker_checkpoint_args(double every_seconds) {
   if (every_seconds <= 0) return {};
-  char every[32];
-  std::snprintf(every, sizeof every, "%.17g", every_seconds);
-  return {"--checkpoint", kCheckpointFileName, "--resume", kCheckpointFileName, "--checkpoint-every", every};
+  return {"--checkpoint", kCheckpointFileName, "--resume", kCheckpointFileName, "--checkpoint-every",
+          support::exact_number(every_seconds)};
 }
 
 WorkerExtension worker_extension(const fs::path& final_checkpoints, const ExecutorJob& job) {
