@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "engine/pair_law.h"
 #include "engine/simd_scalar.h"
@@ -169,30 +171,54 @@ void PairForces::pair_pass(const Particles& p, const LeesEdwardsBox& box, Neighb
   dispatch_range<false, true, false>(p, box, nl, nl.pair_force.data(), nl.bridged.data(), nullptr, begin, end, acc);
 }
 
+namespace {
+
+// The force sums of the disks of one group of `width` terms each, in the order of summation_order.h. A term
+// t = 2k + (1 if the disk owns pair k) reads pair k's force at pair_force[2k] = pair_force[t & ~1]; the owner's
+// term is -e, exactly (-1) e, its sign from a table, as a branch on it would be mispredicted half the time.
+// (x, y) travel together in a two-lane vector (GCC's vector extension: SSE2 on x86-64): each lane is the
+// scalar sum, the same bits. kWidth > 0 fixes the width at compile time, so the loop over a disk's terms unrolls
+// and the sums of consecutive disks overlap; kWidth = 0 takes it at run time.
+using Pair2 = double __attribute__((vector_size(16)));
+template <int kWidth>
+void sum_group(const double* pf, const std::int32_t*& term, const std::int32_t*& disk, int disks, int width,
+               double* fx, double* fy) {
+  static constexpr Pair2 kSign[2] = {{1.0, 1.0}, {-1.0, -1.0}};
+  const int w = kWidth > 0 ? kWidth : width;
+  for (int d = 0; d < disks; ++d, term += w) {
+    Pair2 sum = {0.0, 0.0};
+    for (int m = 0; m < w; ++m) {
+      const std::int32_t t = term[m];
+      Pair2 e;
+      std::memcpy(&e, pf + (t & ~1), sizeof e);
+      sum += kSign[t & 1] * e;
+    }
+    const int i = *disk++;
+    fx[i] = sum[0];
+    fy[i] = sum[1];
+  }
+}
+
+// Groups up to this width get a loop of their own (a disk of a sheared packing has ~5.5 terms; few have more).
+constexpr int kUnrolledWidths = 12;
+
+template <int... kW>
+void sum_group_of_width(int width, const double* pf, const std::int32_t*& term, const std::int32_t*& disk, int disks,
+                        double* fx, double* fy, std::integer_sequence<int, kW...>) {
+  if (!((width == kW + 1 ? (sum_group<kW + 1>(pf, term, disk, disks, width, fx, fy), true) : false) || ...))
+    sum_group<0>(pf, term, disk, disks, width, fx, fy);
+}
+
+}  // namespace
+
 void PairForces::sum_forces(const NeighborList& nl, int begin, int end, double* fx, double* fy) {
   const double* pf = nl.pair_force.data();
   const int c0 = begin / NeighborList::kBlock, c1 = (end + NeighborList::kBlock - 1) / NeighborList::kBlock;
   const std::int32_t* term = nl.incidence.data() + nl.term_block_start[c0];
   const std::int32_t* disk = nl.term_disk.data() + begin;
-  for (int g = nl.term_block_groups[c0], g_end = nl.term_block_groups[c1]; g < g_end; ++g) {
-    const int width = nl.term_group_width[g];
-    for (int d = 0, d_end = nl.term_group_disks[g]; d < d_end; ++d, term += width) {
-      double sx = 0.0, sy = 0.0;
-      for (int m = 0; m < width; ++m) {
-        // The owner's term is -e, exactly (-1) e; the sign from a table, as a branch on it would be
-        // mispredicted half the time.
-        static constexpr double kSign[2] = {1.0, -1.0};
-        const std::int32_t t = term[m];
-        const double* e = pf + 2 * static_cast<std::size_t>(t >> 1);
-        const double sign = kSign[t & 1];
-        sx += sign * e[0];
-        sy += sign * e[1];
-      }
-      const int i = *disk++;
-      fx[i] = sx;
-      fy[i] = sy;
-    }
-  }
+  for (int g = nl.term_block_groups[c0], g_end = nl.term_block_groups[c1]; g < g_end; ++g)
+    sum_group_of_width(nl.term_group_width[g], pf, term, disk, nl.term_group_disks[g], fx, fy,
+                       std::make_integer_sequence<int, kUnrolledWidths>{});
 }
 
 void PairForces::block_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
