@@ -3,7 +3,7 @@
 // predictor, the stripe sums (StripeProfile::accumulate). phi = 0.8, eps = 0.05, a fresh packing or one sheared
 // for 2,000 steps (gamma-dot 0.02). It shows where the cost per particle-step grows with N (docs/engine.md,
 // Speed). The pair loop runs on each kernel of pair_kernel.h (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512;
-// skipped where the CPU lacks it).
+// skipped where the CPU lacks it), from the particle arrays or from the disks' records (argument packed).
 // Run: build/bench/bench_kernels --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -15,6 +15,7 @@
 #include "engine/dynamics.h"
 #include "engine/integrator.h"
 #include "engine/neighbor_list.h"
+#include "engine/packed_disks.h"
 #include "engine/packing.h"
 #include "engine/pair_forces.h"
 #include "engine/random.h"
@@ -61,7 +62,8 @@ System& system(int L, bool sheared) {
 }
 
 // Argument 0: L; argument 1: 1 = all disks, 0 = 3,072 disks in the middle; argument 2: 1 = sheared state;
-// argument 3: the kernel (an index into kPairKernels).
+// argument 3: the kernel (an index into kPairKernels); argument 4: 1 = the vector kernels read the disks'
+// records (packed_disks.h, as a step does), 0 = the particle arrays.
 void BM_PairLoop(benchmark::State& state) {
   const PairKernel kernel = kPairKernels[state.range(3)];
   if (!pair_kernel_supported(kernel)) {
@@ -74,9 +76,14 @@ void BM_PairLoop(benchmark::State& state) {
   const int n = s.p.size(), blocks = 3072 / NeighborList::kBlock;
   const int b = state.range(1) ? 0 : std::max(0, (n / NeighborList::kBlock - blocks) / 2) * NeighborList::kBlock;
   const int m = state.range(1) ? n : std::min(n - b, blocks * NeighborList::kBlock);
+  PackedDisks packed;
+  if (state.range(4)) {
+    packed.resize(n);
+    packed.pack(s.p, 0, n);
+  }
   for (auto _ : state) {
     PairSums sums;
-    s.forces.block_forces(s.p, s.box, s.nl, b, b + m, sums);
+    s.forces.block_forces(s.p, s.box, s.nl, b, b + m, sums, state.range(4) ? &packed : nullptr);
     benchmark::DoNotOptimize(sums);
   }
   state.counters["N"] = n;
@@ -112,8 +119,8 @@ void BM_Stripes(benchmark::State& state) {
 // Single runs on a shared VM spread widely: with --benchmark_repetitions the minimum is reported too.
 double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 BENCHMARK(BM_PairLoop)
-    ->ArgNames({"L", "all", "sheared", "kernel"})
-    ->ArgsProduct({{20, 60, 120, 200}, {0, 1}, {0, 1}, {0, 1, 2}})
+    ->ArgNames({"L", "all", "sheared", "kernel", "packed"})
+    ->ArgsProduct({{20, 60, 120, 200}, {0, 1}, {0, 1}, {0, 1, 2}, {0, 1}})
     ->ComputeStatistics("min", minimum);
 BENCHMARK(BM_Gear5)->ArgNames({"L"})->Arg(20)->Arg(60)->Arg(120)->Arg(200)->ComputeStatistics("min", minimum);
 BENCHMARK(BM_Stripes)->ArgNames({"L"})->Arg(20)->Arg(200)->ComputeStatistics("min", minimum);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/neighbor_list.h"
+#include "engine/packed_disks.h"
 #include "engine/pair_forces.h"
 #include "engine/pair_kernel.h"
 #include "engine/random.h"
@@ -47,43 +48,49 @@ bool same_bits(const engine::DiskArray& a, const engine::DiskArray& b) {
 }
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-// One force sweep on a copy of (p, nl) with kernel k, in list blocks of `blocks` at a time.
+// One force sweep on a copy of (p, nl) with kernel k, in list blocks of `blocks` at a time; with `records`,
+// the kernel reads the disks' records (packed_disks.h) instead of the particle arrays.
 struct Sweep {
   engine::Particles p;
   engine::NeighborList nl;
   engine::PairSums sums;
 };
 Sweep sweep(const engine::PairForces& laws, engine::PairKernel k, const engine::Particles& p,
-            const engine::LeesEdwardsBox& box, const engine::NeighborList& nl, int blocks) {
+            const engine::LeesEdwardsBox& box, const engine::NeighborList& nl, int blocks, bool records = false) {
   Sweep s{p, nl, {}};
   engine::PairForces forces(laws.repulsion(), laws.bridge(), laws.wet(), k);
+  engine::PackedDisks packed;
+  packed.resize(p.size());
+  packed.pack(p, 0, p.size());
   std::fill(s.p.fx.begin(), s.p.fx.end(), 0.5);  // block_forces sets every force: nothing of this remains
   std::fill(s.p.fy.begin(), s.p.fy.end(), -0.25);
   const int step = blocks * engine::NeighborList::kBlock;
   for (int b = 0; b < p.size(); b += step)
-    forces.block_forces(s.p, box, s.nl, b, std::min(p.size(), b + step), s.sums);
+    forces.block_forces(s.p, box, s.nl, b, std::min(p.size(), b + step), s.sums, records ? &packed : nullptr);
   return s;
 }
 
-// Every vector kernel against the scalar loop on (p, nl): forces, sums and flags bit for bit.
+// Every vector kernel, reading the particle arrays and reading the records, against the scalar loop on (p, nl):
+// forces, sums and flags bit for bit.
 void expect_kernels_match(const engine::PairForces& laws, const engine::Particles& p,
                           const engine::LeesEdwardsBox& box, const engine::NeighborList& nl, const std::string& what) {
   for (int blocks : {1, 1000}) {
     const Sweep ref = sweep(laws, engine::PairKernel::Scalar, p, box, nl, blocks);
-    for (engine::PairKernel k : vector_kernels()) {
-      const Sweep got = sweep(laws, k, p, box, nl, blocks);
-      const std::string where = what + ", kernel " + std::string(engine::pair_kernel_name(k)) + ", " +
-                                std::to_string(blocks) + " block(s) per call";
-      EXPECT_TRUE(same_bits(got.p.fx, ref.p.fx)) << where;
-      EXPECT_TRUE(same_bits(got.p.fy, ref.p.fy)) << where;
-      EXPECT_EQ(got.nl.bridged, ref.nl.bridged) << where;
-      EXPECT_TRUE(same_bits(got.sums.wxx, ref.sums.wxx)) << where;
-      EXPECT_TRUE(same_bits(got.sums.wxy, ref.sums.wxy)) << where;
-      EXPECT_TRUE(same_bits(got.sums.wyy, ref.sums.wyy)) << where;
-      EXPECT_TRUE(same_bits(got.sums.max_overlap, ref.sums.max_overlap)) << where;
-      EXPECT_EQ(got.sums.formations, ref.sums.formations) << where;
-      EXPECT_EQ(got.sums.ruptures, ref.sums.ruptures) << where;
-    }
+    for (engine::PairKernel k : vector_kernels())
+      for (bool records : {false, true}) {
+        const Sweep got = sweep(laws, k, p, box, nl, blocks, records);
+        const std::string where = what + ", kernel " + std::string(engine::pair_kernel_name(k)) + ", " +
+                                  std::to_string(blocks) + " block(s) per call" + (records ? ", from records" : "");
+        EXPECT_TRUE(same_bits(got.p.fx, ref.p.fx)) << where;
+        EXPECT_TRUE(same_bits(got.p.fy, ref.p.fy)) << where;
+        EXPECT_EQ(got.nl.bridged, ref.nl.bridged) << where;
+        EXPECT_TRUE(same_bits(got.sums.wxx, ref.sums.wxx)) << where;
+        EXPECT_TRUE(same_bits(got.sums.wxy, ref.sums.wxy)) << where;
+        EXPECT_TRUE(same_bits(got.sums.wyy, ref.sums.wyy)) << where;
+        EXPECT_TRUE(same_bits(got.sums.max_overlap, ref.sums.max_overlap)) << where;
+        EXPECT_EQ(got.sums.formations, ref.sums.formations) << where;
+        EXPECT_EQ(got.sums.ruptures, ref.sums.ruptures) << where;
+      }
   }
 }
 

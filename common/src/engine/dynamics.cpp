@@ -69,6 +69,7 @@ double Dynamics::predict_block(Particles& p, const LeesEdwardsBox& box, double t
     const int shift = box.wrap(p.x[i], p.y[i], p.vy[i]);
     if (shift) nl_.on_crossing(i, shift, box);
   }
+  packed_.pack_positions(p, begin, end);
   return nl_.max_displacement2(p, box, t, begin, end);
 }
 
@@ -76,6 +77,8 @@ bool Dynamics::prepare(Particles& p, std::int64_t n, StepReport& rep) {
   const double t = n * dt_;
   const int np = p.size();
   double u2 = 0.0;
+  const bool unpacked = packed_.disks() != np;  // no records of these disks yet
+  if (unpacked) packed_.resize(np);
   if (predicted_) {
     predicted_ = false;
     if (n != predicted_step_) {  // the prediction was made for another step
@@ -90,6 +93,7 @@ bool Dynamics::prepare(Particles& p, std::int64_t n, StepReport& rep) {
     box_.set_time(t);
     for (int b = 0; b < np; b += kBlock) u2 = max_u2(u2, predict_block(p, box_, t, b, std::min(np, b + kBlock)));
   }
+  if (unpacked) packed_.pack(p, 0, np);  // the first step, or the first after a restore
   if (!std::isfinite(u2)) {
     rep.failure = "non-finite disk position";
     return false;
@@ -101,6 +105,7 @@ bool Dynamics::prepare(Particles& p, std::int64_t n, StepReport& rep) {
       rep.failure = outside_box(p, nl_.bad_disk(), box_.L());
       return false;
     }
+    packed_.pack(p, 0, np);  // the build re-sorted the disks
     rep.rebuilt = true;
     if (nl_.lost_bridges() != 0) {
       rep.failure = "disk displacement beyond the neighbour-list skin: a bridged pair left the list (dt too large?)";
@@ -151,7 +156,7 @@ void Dynamics::sweep(Particles& p, std::int64_t n, StepReport& rep, const Thread
   if (field_) field_->evaluate(p, n * dt_);
   for (int b = 0; b < np; b += kBlock) {
     const int e = std::min(np, b + kBlock);
-    forces_.block_forces(p, box_, nl_, b, e, rep.sums);
+    forces_.block_forces(p, box_, nl_, b, e, rep.sums, &packed_);
     if (field_) field_->add_to(p, b, e);
     integrator_->correct(p, dt_, b, e);
     if (after_correct) after_correct(p, b, e, 0);
@@ -192,7 +197,7 @@ void Dynamics::team_sweep(Particles& p, std::int64_t n, StepReport& rep, const T
       for (int b = begin; b < end; b += kBlock) {
         PairSums& s = block_sums_[b / kBlock];
         s = PairSums{};
-        forces_.pair_pass(p, box_, nl_, b, std::min(end, b + kBlock), s);
+        forces_.pair_pass(p, box_, nl_, b, std::min(end, b + kBlock), s, &packed_);
       }
       return;
     }

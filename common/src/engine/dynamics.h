@@ -30,6 +30,7 @@
 #include "engine/integrator.h"
 #include "engine/lees_edwards_box.h"
 #include "engine/neighbor_list.h"
+#include "engine/packed_disks.h"
 #include "engine/pair_forces.h"
 #include "engine/particles.h"
 #include "engine/state_stream.h"
@@ -92,6 +93,7 @@ class Dynamics {
     predicted_ = r.get<std::uint8_t>() != 0;
     r.get(predicted_step_);
     r.get(predicted_u2_);
+    packed_.resize(0);  // packed again from the restored particles at the next step
   }
 
  private:
@@ -115,6 +117,9 @@ class Dynamics {
 
   bool resort_ = true;
   CosineField* field_ = nullptr;
+  // The pair pass's records of the disks (packed_disks.h): packed where positions change (predict_block),
+  // after a list build and when their count does not match the particles' (at the first step, after restore).
+  PackedDisks packed_;
   bool predicted_ = false;  // the particles already hold this step's prediction (predict_next)
   std::int64_t predicted_step_ = 0;
   double predicted_u2_ = 0;

@@ -19,6 +19,7 @@ namespace wetgran::engine {
 struct PairSweepInput {
   const double *x, *y, *radius;
   const std::uint8_t* species;            // 0 or 1 (particles.h)
+  const double* packed;                   // the same disks' records (packed_disks.h), or null: read the arrays
   const std::int32_t *owner, *partner;    // the half list (neighbor_list.h)
   const std::int32_t* block_start;        // block c's pairs are [block_start[c], block_start[c + 1])
   std::uint8_t* bridged;                  // wet: the bridge flags, read and updated; dry: unused

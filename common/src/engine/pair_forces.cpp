@@ -108,12 +108,13 @@ void PairForces::loop(const Particles& p, const LeesEdwardsBox& box, const Neigh
 }
 
 void PairForces::chunked_sweep(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
-                               PairSums& s) const {
+                               PairSums& s, const PackedDisks* packed) const {
   check_range(p, begin, end);
   const PairSweepInput in{p.x.data(),
                           p.y.data(),
                           p.radius.data(),
                           p.species.data(),
+                          packed ? packed->data() : nullptr,
                           nl.owner.data(),
                           nl.partner.data(),
                           nl.block_start.data(),
@@ -166,8 +167,8 @@ PairSums PairForces::compute(Particles& p, const LeesEdwardsBox& box, NeighborLi
 }
 
 void PairForces::pair_pass(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
-                           PairSums& acc) const {
-  if (sweep_) return chunked_sweep(p, box, nl, begin, end, acc);
+                           PairSums& acc, const PackedDisks* packed) const {
+  if (sweep_) return chunked_sweep(p, box, nl, begin, end, acc, packed);
   dispatch_range<false, true, false>(p, box, nl, nl.pair_force.data(), nl.bridged.data(), nullptr, begin, end, acc);
 }
 
@@ -222,8 +223,8 @@ void PairForces::sum_forces(const NeighborList& nl, int begin, int end, double* 
 }
 
 void PairForces::block_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
-                              PairSums& acc) const {
-  pair_pass(p, box, nl, begin, end, acc);
+                              PairSums& acc, const PackedDisks* packed) const {
+  pair_pass(p, box, nl, begin, end, acc, packed);
   sum_forces(nl, begin, end, p.fx.data(), p.fy.data());
 }
 

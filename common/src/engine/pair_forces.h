@@ -14,6 +14,7 @@
 #include "engine/hertz_repulsion.h"
 #include "engine/lees_edwards_box.h"
 #include "engine/neighbor_list.h"
+#include "engine/packed_disks.h"
 #include "engine/pair_chunk.h"
 #include "engine/pair_kernel.h"
 #include "engine/pair_sums.h"
@@ -35,9 +36,10 @@ class PairForces {
   // The pair pass for the pairs owned by disks [begin, end) (half list: owner < partner): their forces into
   // nl.pair_force, their bridges updated, their sums added to acc block after block (summation_order.h).
   // begin and end lie on list blocks (NeighborList::kBlock; end may be the disk count). Passes over
-  // disjoint ranges may run at the same time on different threads.
+  // disjoint ranges may run at the same time on different threads. `packed`, if given, holds the records of
+  // every disk as p holds them now (packed_disks.h); the vector kernels then read those.
   void pair_pass(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
-                 PairSums& acc) const;
+                 PairSums& acc, const PackedDisks* packed = nullptr) const;
   // Sets fx[i], fy[i] of disks [begin, end) to the sum of their pairs' forces (summation_order.h): the pair
   // pass must have run, in this evaluation, over every pair of these disks.
   static void sum_forces(const NeighborList& nl, int begin, int end, double* fx, double* fy);
@@ -45,7 +47,7 @@ class PairForces {
   // blocks in order, the pairs of lower owners have been through the pass before, so the forces on the
   // block's disks are complete, and the sweep gives exactly compute()'s numbers.
   void block_forces(Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
-                    PairSums& acc) const;
+                    PairSums& acc, const PackedDisks* packed = nullptr) const;
   // Energies and virial only, no state change, no forces (for the ledger at corrected positions).
   PairSums energy_only(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl) const;
   // Every interacting pair with its force, for drawing.
@@ -66,7 +68,7 @@ class PairForces {
             std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;
   // The pair pass on a vector kernel (pair_chunk.h).
   void chunked_sweep(const Particles& p, const LeesEdwardsBox& box, NeighborList& nl, int begin, int end,
-                     PairSums& s) const;
+                     PairSums& s, const PackedDisks* packed) const;
   template <bool kEnergy, bool kForces, bool kCollect>
   void dispatch_range(const Particles& p, const LeesEdwardsBox& box, const NeighborList& nl, double* pair_force,
                       std::uint8_t* bridged, std::vector<ContactRecord>* out, int begin, int end, PairSums& s) const;

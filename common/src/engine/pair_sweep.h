@@ -1,7 +1,8 @@
 // The one sweep driver of the vector kernels (pair_chunk.h), a template over the instruction set Isa
 // (simd_avx2.h, simd_avx512.h) instantiated by pair_kernel_avx2.cpp and pair_kernel_avx512.cpp. It walks the
 // pairs of each list block in chunks of kChunkPairs, Isa::kWidth pairs per vector, in two passes:
-//   1. for every listed pair the separation, its minimum image (LeesEdwardsBox::min_image with masks for its
+//   1. for every listed pair (its ends' x, y, R and species from their records, packed_disks.h, where the
+//      caller has them, else from the particle arrays) the separation, its minimum image (LeesEdwardsBox::min_image with masks for its
 //      branches), R_i + R_j, C_ij and the reach test (PairLaw::reaches); the interacting pairs are packed
 //      together, the bridges of the others rupture;
 //   2. for the packed pairs only, the pair law (PairLaw::evaluate: the two square roots and the division, the
@@ -12,6 +13,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "engine/pair_chunk.h"
 #include "engine/pair_law.h"
@@ -22,11 +24,11 @@ namespace {
 template <class Isa>
 struct SweepConstants {
   using V = typename Isa::V;
-  V L, half_L, neg_half_L, offset, c00, c01, c10, c11;
+  V L, half_L, neg_half_L, offset, c00, c01, c10, c11, half;
   explicit SweepConstants(const PairSweepInput& in)
       : L(Isa::set1(in.L)), half_L(Isa::set1(in.half_L)), neg_half_L(Isa::set1(-in.half_L)),
         offset(Isa::set1(in.offset)), c00(Isa::set1(in.c[0][0])), c01(Isa::set1(in.c[0][1])),
-        c10(Isa::set1(in.c[1][0])), c11(Isa::set1(in.c[1][1])) {}
+        c10(Isa::set1(in.c[1][0])), c11(Isa::set1(in.c[1][1])), half(Isa::set1(0.5)) {}
 };
 
 // One chunk's interacting pairs, packed by the first pass in list order: separation, r^2, R_i + R_j, C_ij,
@@ -65,19 +67,33 @@ inline void min_image(const SweepConstants<Isa>& c, typename Isa::V& dx, typenam
 // First pass, one vector of pairs from chunk offset m (owners own[], partners par[], the lanes in `valid`
 // real, `bridged` their flags before this evaluation): appends the interacting ones to ch, counts the
 // ruptures, returns the flags as this pass leaves them (bridged and interacting).
-template <class Isa, class Law, bool kWet>
+template <class Isa, class Law, bool kWet, bool kPacked>
 inline typename Isa::M separations(const PairSweepInput& in, const SweepConstants<Isa>& c, const Law& law,
                                    const std::int32_t* own, const std::int32_t* par, typename Isa::M bridged,
                                    typename Isa::M valid, int m, Chunk<Isa>& ch, std::int64_t& ruptures) {
   using V = typename Isa::V;
   using M = typename Isa::M;
-  V dx = Isa::sub(Isa::gather(in.x, par), Isa::gather(in.x, own));
-  V dy = Isa::sub(Isa::gather(in.y, par), Isa::gather(in.y, own));
+  V dx, dy, contact;
+  M si, sj;
+  if constexpr (kPacked) {  // x, y, R, species from each end's record
+    V o[4], q[4];
+    Isa::gather_records(in.packed, own, o);
+    Isa::gather_records(in.packed, par, q);
+    dx = Isa::sub(q[0], o[0]);
+    dy = Isa::sub(q[1], o[1]);
+    contact = Isa::add(o[2], q[2]);
+    si = Isa::greater(o[3], c.half);
+    sj = Isa::greater(q[3], c.half);
+  } else {
+    dx = Isa::sub(Isa::gather(in.x, par), Isa::gather(in.x, own));
+    dy = Isa::sub(Isa::gather(in.y, par), Isa::gather(in.y, own));
+    contact = Isa::add(Isa::gather(in.radius, own), Isa::gather(in.radius, par));
+    si = Isa::gathered_bytes(in.species, own);
+    sj = Isa::gathered_bytes(in.species, par);
+  }
   min_image<Isa>(c, dx, dy);
-  const V contact = Isa::add(Isa::gather(in.radius, own), Isa::gather(in.radius, par));
   const V r2 = Isa::add(Isa::mul(dx, dx), Isa::mul(dy, dy));
   const M near = Isa::both(valid, law.reaches(r2, contact, bridged));
-  const M si = Isa::gathered_bytes(in.species, own), sj = Isa::gathered_bytes(in.species, par);
   const V cij = Isa::select(si, Isa::select(sj, c.c11, c.c10), Isa::select(sj, c.c01, c.c00));
   const int n = ch.count;
   Isa::compress_store(ch.dx + n, near, dx);
@@ -125,7 +141,7 @@ inline void store_pairs(const PairSweepInput& in, int k0, const Chunk<Isa>& ch, 
   }
 }
 
-template <class Isa, class Pow, bool kWet>
+template <class Isa, class Pow, bool kWet, bool kPacked>
 void sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
   using V = typename Isa::V;
   using M = typename Isa::M;
@@ -151,7 +167,7 @@ void sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
       int k = k0;
       for (; k + kW <= k1; k += kW) {
         const M bridged = kWet ? Isa::from_bytes(flags + k) : Isa::none();
-        const M kept = separations<Isa, decltype(law), kWet>(in, c, law, in.owner + k, in.partner + k, bridged, all,
+        const M kept = separations<Isa, decltype(law), kWet, kPacked>(in, c, law, in.owner + k, in.partner + k, bridged, all,
                                                              k - k0, ch, ruptures);
         if constexpr (kWet) Isa::store_bytes(flags + k, kept);
       }
@@ -166,7 +182,7 @@ void sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
         if constexpr (kWet) std::memcpy(bytes, flags + k, static_cast<std::size_t>(n));
         const M valid = Isa::first(n);
         const M bridged = kWet ? Isa::both(Isa::from_bytes(bytes), valid) : Isa::none();
-        const M kept = separations<Isa, decltype(law), kWet>(in, c, law, own, par, bridged, valid, k - k0, ch,
+        const M kept = separations<Isa, decltype(law), kWet, kPacked>(in, c, law, own, par, bridged, valid, k - k0, ch,
                                                              ruptures);
         if constexpr (kWet) {
           Isa::store_bytes(bytes, kept);
@@ -202,9 +218,16 @@ void sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
 // The pair pass on Isa over the list blocks [c_begin, c_end) (pair_chunk.h), for the law of `in`.
 template <class Isa>
 void pair_sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
-  if (in.wet)
-    return in.hertz ? sweep<Isa, HertzPow, true>(in, c_begin, c_end, s) : sweep<Isa, LinearPow, true>(in, c_begin, c_end, s);
-  return in.hertz ? sweep<Isa, HertzPow, false>(in, c_begin, c_end, s) : sweep<Isa, LinearPow, false>(in, c_begin, c_end, s);
+  const auto run = [&](auto packed) {
+    constexpr bool kPacked = decltype(packed)::value;
+    if (in.wet)
+      return in.hertz ? sweep<Isa, HertzPow, true, kPacked>(in, c_begin, c_end, s)
+                      : sweep<Isa, LinearPow, true, kPacked>(in, c_begin, c_end, s);
+    return in.hertz ? sweep<Isa, HertzPow, false, kPacked>(in, c_begin, c_end, s)
+                    : sweep<Isa, LinearPow, false, kPacked>(in, c_begin, c_end, s);
+  };
+  if (in.packed) return run(std::true_type{});
+  return run(std::false_type{});
 }
 
 }  // namespace

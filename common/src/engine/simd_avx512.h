@@ -15,6 +15,7 @@
 #include <immintrin.h>
 #endif
 
+#include <cstddef>
 #include <cstdint>
 
 namespace wetgran::engine {
@@ -32,6 +33,24 @@ struct Avx512Isa {
   // a[idx[0..7]]: eight scalar loads, which are faster than a gather instruction here.
   static V gather(const double* a, const std::int32_t* idx) {
     return _mm512_set_pd(a[idx[7]], a[idx[6]], a[idx[5]], a[idx[4]], a[idx[3]], a[idx[2]], a[idx[1]], a[idx[0]]);
+  }
+  // The 32-byte records rec + 4 idx[l] (packed_disks.h) of lanes l = 0..7, transposed into their four fields:
+  // eight loads, four inserts, four in-lane and four cross-lane shuffles.
+  static void gather_records(const double* rec, const std::int32_t* idx, V (&field)[4]) {
+    const auto at = [&](int l) { return _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[l])); };
+    const V d04 = _mm512_insertf64x4(_mm512_castpd256_pd512(at(0)), at(4), 1);  // f0..f3 of disk 0 | of 4
+    const V d15 = _mm512_insertf64x4(_mm512_castpd256_pd512(at(1)), at(5), 1);
+    const V d26 = _mm512_insertf64x4(_mm512_castpd256_pd512(at(2)), at(6), 1);
+    const V d37 = _mm512_insertf64x4(_mm512_castpd256_pd512(at(3)), at(7), 1);
+    const V a = _mm512_unpacklo_pd(d04, d15);  // f0 0 1 | f2 0 1 | f0 4 5 | f2 4 5
+    const V b = _mm512_unpackhi_pd(d04, d15);  // f1 0 1 | f3 0 1 | f1 4 5 | f3 4 5
+    const V c = _mm512_unpacklo_pd(d26, d37);  // f0 2 3 | f2 2 3 | f0 6 7 | f2 6 7
+    const V d = _mm512_unpackhi_pd(d26, d37);
+    const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+    field[0] = _mm512_permutex2var_pd(a, lo, c);
+    field[1] = _mm512_permutex2var_pd(b, lo, d);
+    field[2] = _mm512_permutex2var_pd(a, hi, c);
+    field[3] = _mm512_permutex2var_pd(b, hi, d);
   }
   static V add(V a, V b) { return _mm512_add_pd(a, b); }
   static V sub(V a, V b) { return _mm512_sub_pd(a, b); }
