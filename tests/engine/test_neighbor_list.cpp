@@ -1,14 +1,16 @@
 // The neighbour list's contents and order after a build in a sheared, bridged state: every pair within
 // the list radius exactly once (half list, minimum image under the Lees-Edwards offset), the bridges
 // carried over, and the order the pair loop relies on (neighbor_list.h): pairs grouped by blocks of
-// owners, bridged pairs first within a block, owners ascending within each group.
+// owners, bridged pairs first within a block, owners ascending within each group; and the displacement check against its definition.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
 #include <utility>
 
+#include "engine/random.h"
 #include "hand_made.h"
 
 using namespace wetgran;
@@ -97,4 +99,49 @@ TEST(NeighborList, DynamicsReportsADiskThatLeftTheBox) {
   w.p.vx[1] = 1e9;  // 1e6 D in one step: far beyond one box length
   const auto rep = w.dyn.step(w.p, 1);
   EXPECT_NE(rep.failure.find("outside the box"), std::string::npos) << rep.failure;
+}
+
+TEST(NeighborList, LargestDisplacementIsTheScalarMaximumOverAnyRangeAndKeepsNonFiniteValues) {
+  // max_displacement2 against the definition, disk by disk (u in the sheared frame since the build, uy to its
+  // nearest periodic copy): over ranges of every length and start (the vector loop's tail), with disks moved
+  // across the box's y boundary and a sheared offset; a NaN position gives NaN, an infinite one +inf.
+  const double L = 45.0, shear_rate = 0.2, dt = 1e-3;
+  World w(wetgran::testing::sheared_packing(L, 0.8, shear_rate, 3), L, shear_rate, 0.05, dt);
+  w.run(300);
+  const int n = w.p.size();
+  const double t = w.n * dt;
+  engine::Random rng(11);
+  engine::Particles moved = w.p;
+  const engine::Particles at_build = [&] {
+    engine::Particles q = w.p;
+    w.nl.build(q, w.box, t, false);
+    return q;
+  }();
+  for (int i = 0; i < n; ++i) {
+    moved.x[i] = at_build.x[i] + 0.1 * (rng.uniform() - 0.5);
+    moved.y[i] = std::fmod(at_build.y[i] + 0.1 * (rng.uniform() - 0.5) + L, L);  // some cross y = 0 or L
+  }
+  const double t_later = t + 50 * dt, shear_dt = w.box.strain_since(t, 0.0, t_later);
+  const auto expected_u2 = [&](int i) {
+    const double ux = moved.x[i] - at_build.x[i];
+    const double uy = w.box.wrap_periodic(moved.y[i] - at_build.y[i] - shear_dt * (at_build.x[i] - 0.5 * L));
+    return ux * ux + uy * uy;
+  };
+  for (int begin : {0, 3, 250}) {
+    for (int len = 0; len <= 21; ++len) {
+      double expected = 0.0;
+      for (int i = begin; i < begin + len; ++i) expected = std::max(expected, expected_u2(i));
+      EXPECT_EQ(w.nl.max_displacement2(moved, w.box, t_later, begin, begin + len), expected)
+          << "disks [" << begin << ", " << begin + len << ")";
+    }
+  }
+  EXPECT_GT(w.nl.max_displacement2(moved, w.box, t_later, 0, n), 0.0);
+  for (int bad : {0, 6, 7, 8, 20}) {
+    engine::Particles q = moved;
+    q.y[bad] = std::nan("");
+    EXPECT_TRUE(std::isnan(w.nl.max_displacement2(q, w.box, t_later, 0, 21))) << "NaN at disk " << bad;
+    q.y[bad] = std::numeric_limits<double>::infinity();
+    EXPECT_EQ(w.nl.max_displacement2(q, w.box, t_later, 0, 21), std::numeric_limits<double>::infinity())
+        << "inf at disk " << bad;
+  }
 }

@@ -2,29 +2,24 @@
 
 #include "engine/periodic_cosine.h"
 #include "engine/summation_order.h"
+#include "engine/target_clones.h"
 #include "wetgran/cosine_force.h"
 
 namespace wetgran::engine {
 
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define WETGRAN_COSINE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define WETGRAN_COSINE_CLONES
-#endif
-
 // The loops below have no branch and are vectorised, compiled for AVX-512, AVX2 and baseline x86-64
 // (target_clones); every lane does the scalar expression's operations in its order, with no fused
 // multiply-add (-ffp-contract=off on this file, common/CMakeLists.txt), so all three give the same bits.
 
 // c[i] = cos(2 pi x[i] / L) for i in [0, n) (periodic_cosine.h).
-WETGRAN_COSINE_CLONES void cosines(const double* __restrict x, int n, double inv_L, double* __restrict c) {
+WETGRAN_CLONES void cosines(const double* __restrict x, int n, double inv_L, double* __restrict c) {
   for (int i = 0; i < n; ++i) c[i] = periodic_cosine(x[i] * inv_L);
 }
 
 // sum_i c[i] in the lanes of summation_order.h.
-WETGRAN_COSINE_CLONES double lane_sum(const double* __restrict c, int n) {
+WETGRAN_CLONES double lane_sum(const double* __restrict c, int n) {
   double lane[kSumLanes] = {};
   int i = 0;
   for (; i + kSumLanes <= n; i += kSumLanes)
@@ -34,7 +29,7 @@ WETGRAN_COSINE_CLONES double lane_sum(const double* __restrict c, int n) {
 }
 
 // fy[i] += F_i' for i in [0, n), each formed where it is added (no array of them).
-WETGRAN_COSINE_CLONES void add_field_forces(const double* __restrict c, int n, double F, double mean,
+WETGRAN_CLONES void add_field_forces(const double* __restrict c, int n, double F, double mean,
                                             double* __restrict fy) {
   for (int i = 0; i < n; ++i) fy[i] += field_disk_force(F, c[i], mean);
 }

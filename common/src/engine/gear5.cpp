@@ -1,12 +1,9 @@
 #include "engine/gear5.h"
 
+#include "engine/target_clones.h"
+
 namespace wetgran::engine {
 namespace {
-#if defined(__x86_64__) && defined(__GNUC__)
-#define WETGRAN_GEAR5_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define WETGRAN_GEAR5_CLONES
-#endif
 constexpr double kC0 = 3.0 / 20.0, kC1 = 251.0 / 360.0, kC3 = 11.0 / 18.0, kC4 = 1.0 / 6.0, kC5 = 1.0 / 60.0;
 // One axis at a time: r, v, q2..q5 (x: extra[0..3], y: extra[4..7]). The arrays never alias; saying so
 // (__restrict) lets the compiler vectorise the loops. Each loop is compiled three times, for AVX-512 (eight
@@ -22,7 +19,7 @@ struct Axis {
   double* __restrict q5;
   const double* __restrict f;
 };
-WETGRAN_GEAR5_CLONES void predict_axis(const Axis a, int begin, int end, double dt, double inv_dt) {
+WETGRAN_CLONES void predict_axis(const Axis a, int begin, int end, double dt, double inv_dt) {
   for (int i = begin; i < end; ++i) {
     const double q1 = dt * a.v[i], q2 = a.q2[i], q3 = a.q3[i], q4 = a.q4[i], q5 = a.q5[i];
     a.r[i] += q1 + q2 + q3 + q4 + q5;
@@ -32,7 +29,7 @@ WETGRAN_GEAR5_CLONES void predict_axis(const Axis a, int begin, int end, double 
     a.q4[i] = q4 + 5.0 * q5;
   }
 }
-WETGRAN_GEAR5_CLONES void correct_axis(const Axis a, const double* __restrict inv_mass, int begin, int end, double h,
+WETGRAN_CLONES void correct_axis(const Axis a, const double* __restrict inv_mass, int begin, int end, double h,
                                        double c1_dt) {
   for (int i = begin; i < end; ++i) {
     const double d = h * inv_mass[i] * a.f[i] - a.q2[i];

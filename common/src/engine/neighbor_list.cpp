@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <numeric>
 #include <utility>
 
 #include "engine/summation_order.h"
+#include "engine/target_clones.h"
 
 namespace wetgran::engine {
 
@@ -216,19 +220,62 @@ void NeighborList::index_terms(int n) {
   pair_force.assign(static_cast<std::size_t>(kPairForceStride) * pairs, 0.0);
 }
 
+namespace {
+
+// The largest |u|^2 = ux^2 + uy^2 of disks [begin, end), u the displacement since the build in the sheared
+// frame, uy to its nearest periodic copy (LeesEdwardsBox::wrap_periodic, its branches as selects); NaN if any
+// is NaN (a non-finite position), +inf if any is infinite. Eight disks at a time in GCC vector-extension lanes
+// (compiled per instruction set, WETGRAN_CLONES), each lane the scalar expression, the last vector padded with
+// copies of the last disk; a maximum does not depend on the order in which it is taken. No function takes or
+// returns a vector, so no clone's calling convention depends on its instruction set.
+WETGRAN_CLONES double largest_u2(const double* x, const double* y, const double* x0, const double* y0, int begin,
+                                 int end, double shear_dt, double half_L, double L) {
+  using V = double __attribute__((vector_size(64)));
+  using Mask = std::int64_t __attribute__((vector_size(64)));
+  constexpr int kLanes = sizeof(V) / sizeof(double);
+  V lane = {};
+  Mask nan = {};
+  for (int i = begin; i < end; i += kLanes) {
+    V vx, vy, vx0, vy0;
+    if (i + kLanes <= end) {
+      std::memcpy(&vx, x + i, sizeof(V));
+      std::memcpy(&vy, y + i, sizeof(V));
+      std::memcpy(&vx0, x0 + i, sizeof(V));
+      std::memcpy(&vy0, y0 + i, sizeof(V));
+    } else {
+      for (int l = 0; l < kLanes; ++l) {
+        const int k = std::min(i + l, end - 1);
+        vx[l] = x[k];
+        vy[l] = y[k];
+        vx0[l] = x0[k];
+        vy0[l] = y0[k];
+      }
+    }
+    const V ux = vx - vx0;
+    V uy = vy - vy0 - shear_dt * (vx0 - half_L);
+    uy = uy > half_L ? uy - L : uy;  // |uy| < 2.5 L: at most two images either way
+    uy = uy > half_L ? uy - L : uy;
+    uy = uy < -half_L ? uy + L : uy;
+    uy = uy < -half_L ? uy + L : uy;
+    const V u2 = ux * ux + uy * uy;
+    lane = u2 > lane ? u2 : lane;
+    nan |= u2 != u2;
+  }
+  double m = 0.0;
+  bool any_nan = false;
+  for (int l = 0; l < kLanes; ++l) {
+    m = lane[l] > m ? lane[l] : m;
+    any_nan = any_nan || nan[l] != 0;
+  }
+  return any_nan ? std::numeric_limits<double>::quiet_NaN() : m;
+}
+
+}  // namespace
+
 double NeighborList::max_displacement2(const Particles& p, const LeesEdwardsBox& box, double t, int begin,
                                        int end) const {
-  const double half_L = 0.5 * box.L();
-  const double shear_dt = box.strain_since(t0_, strain0_, t);
-  double max_u2 = 0.0, probe = 0.0;  // std::max drops NaN; the sum `probe` keeps a non-finite position visible
-  for (int i = begin; i < end; ++i) {
-    const double ux = p.x[i] - x0_[i];
-    const double uy = box.wrap_periodic(p.y[i] - y0_[i] - shear_dt * (x0_[i] - half_L));
-    const double u2 = ux * ux + uy * uy;
-    probe += u2;
-    max_u2 = std::max(max_u2, u2);
-  }
-  return std::isfinite(probe) ? max_u2 : probe;
+  return largest_u2(p.x.data(), p.y.data(), x0_.data(), y0_.data(), begin, end, box.strain_since(t0_, strain0_, t),
+                    0.5 * box.L(), box.L());
 }
 
 bool NeighborList::rebuild_due(double max_u2, const LeesEdwardsBox& box, double t) const {

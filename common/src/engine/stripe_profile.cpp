@@ -2,15 +2,11 @@
 
 #include <algorithm>
 
+#include "engine/target_clones.h"
+
 namespace wetgran::engine {
 
 namespace {
-
-#if defined(__x86_64__) && defined(__GNUC__)
-#define WETGRAN_STRIPE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define WETGRAN_STRIPE_CLONES
-#endif
 
 // Disks per pass of StripeProfile::add (its terms fit L1).
 constexpr int kChunk = 128;
@@ -24,7 +20,7 @@ struct Terms {
 // The terms of disks [begin, begin + n), n <= kChunk: one loop with no branch, which the compiler vectorises
 // (compiled for AVX-512, AVX2 and baseline x86-64, target_clones; every lane does the scalar expression's
 // operations in its order, no fused multiply-add: -ffp-contract=off, common/CMakeLists.txt).
-WETGRAN_STRIPE_CLONES void terms(const Particles& p, const LeesEdwardsBox& box_in, double scale, int begin, int n,
+WETGRAN_CLONES void terms(const Particles& p, const LeesEdwardsBox& box_in, double scale, int begin, int n,
                                  Terms& t) {
   const LeesEdwardsBox box = box_in;  // a local copy: nothing written below can change it
   const double* __restrict x = p.x.data() + begin;
