@@ -26,9 +26,9 @@ target_link_libraries(wetgran_engine PUBLIC wetgran_support nlohmann_json::nlohm
 # The pair loop's vector kernels (engine/pair_kernel.h) are compiled for their instruction sets and run only
 # where the CPU has them; the rest of the binary stays baseline x86-64. No fused multiply-add in the pair loop,
 # nor in the loops compiled for several instruction sets (engine/target_clones.h: Gear5, the stripe sums, the cosine
-# field, the list's displacement check), so that every variant gives the same bits.
+# field, the list's displacement check, the wrap's test), so that every variant gives the same bits.
 set_source_files_properties(src/engine/pair_forces.cpp src/engine/gear5.cpp src/engine/stripe_profile.cpp
-                            src/engine/cosine_field.cpp src/engine/neighbor_list.cpp
+                            src/engine/cosine_field.cpp src/engine/neighbor_list.cpp src/engine/dynamics.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(src/engine/pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS

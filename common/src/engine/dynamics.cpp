@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "engine/cosine_field.h"
+#include "engine/target_clones.h"
 
 namespace wetgran::engine {
 namespace {
@@ -28,6 +29,14 @@ std::string outside_box(const Particles& p, int i, double L) {
     std::snprintf(buf, sizeof buf, "non-finite position of disk %d (x %g, y %g)", i, p.x[i], p.y[i]);
   }
   return buf;
+}
+// Whether any disk of [begin, end) lies outside [0, L)^2, where LeesEdwardsBox::wrap would move it (a NaN
+// position is not: wrap leaves it). One pass without branches (compiled per instruction set): the wrap loop,
+// with its branches, runs only for the few blocks that have a disk to wrap.
+WETGRAN_CLONES bool any_outside(const double* __restrict x, const double* __restrict y, int begin, int end, double L) {
+  int out = 0;
+  for (int i = begin; i < end; ++i) out |= (x[i] >= L) | (x[i] < 0.0) | (y[i] >= L) | (y[i] < 0.0);
+  return out != 0;
 }
 }  // namespace
 
@@ -65,9 +74,11 @@ StepReport Dynamics::start(Particles& p) {
 
 double Dynamics::predict_block(Particles& p, const LeesEdwardsBox& box, double t, int begin, int end) {
   integrator_->predict(p, dt_, begin, end);
-  for (int i = begin; i < end; ++i) {
-    const int shift = box.wrap(p.x[i], p.y[i], p.vy[i]);
-    if (shift) nl_.on_crossing(i, shift, box);
+  if (any_outside(p.x.data(), p.y.data(), begin, end, box.L())) {
+    for (int i = begin; i < end; ++i) {
+      const int shift = box.wrap(p.x[i], p.y[i], p.vy[i]);
+      if (shift) nl_.on_crossing(i, shift, box);
+    }
   }
   packed_.pack_positions(p, begin, end);
   return nl_.max_displacement2(p, box, t, begin, end);
