@@ -6,7 +6,9 @@
 //      branches), R_i + R_j, C_ij and the reach test (PairLaw::reaches); the interacting pairs are packed
 //      together, the bridges of the others rupture;
 //   2. for the packed pairs only, the pair law (PairLaw::evaluate: the two square roots and the division, the
-//      costly part), the bridge formations, the virial lanes, and each pair's force stored.
+//      costly part), the bridge formations, the virial lanes, and each pair's force stored: pair by pair into
+//      the list, or, where the Isa unpacks (AVX-512's expand), in a third pass that puts the packed forces and
+//      flags back in list order a vector at a time, zeros for the pairs that do not interact.
 // Each lane does the scalar loop's operations (pair_law.h), so every number is bit-identical; the virial
 // lanes are those of summation_order.h (packed pair n of a chunk to lane n mod kSumLanes).
 #pragma once
@@ -43,6 +45,10 @@ struct Chunk {
   std::int32_t index[kRoom];
   double ex[kRoom], ey[kRoom];
   std::uint8_t held[kRoom];
+  // Where the Isa unpacks (Isa::kUnpacks): per vector v of listed pairs, its interacting lanes and the packed
+  // position of its first one.
+  typename Isa::M near[kChunkPairs / Isa::kWidth + 1];
+  int start[kChunkPairs / Isa::kWidth + 1];
 };
 
 // r_j - r_i to its minimum image: LeesEdwardsBox::min_image, each branch a mask.
@@ -96,13 +102,17 @@ inline typename Isa::M separations(const PairSweepInput& in, const SweepConstant
   const M near = Isa::both(valid, law.reaches(r2, contact, bridged));
   const V cij = Isa::select(si, Isa::select(sj, c.c11, c.c10), Isa::select(sj, c.c01, c.c00));
   const int n = ch.count;
+  if constexpr (Isa::kUnpacks) {
+    ch.near[m / Isa::kWidth] = near;
+    ch.start[m / Isa::kWidth] = n;
+  }
   Isa::compress_store(ch.dx + n, near, dx);
   Isa::compress_store(ch.dy + n, near, dy);
   Isa::compress_store(ch.r2 + n, near, r2);
   Isa::compress_store(ch.contact + n, near, contact);
   Isa::compress_store(ch.cij + n, near, cij);
   if constexpr (kWet) Isa::compress_store(ch.bridged + n, near, Isa::as_vector(bridged));
-  Isa::compress_lanes(ch.index + n, near, m);
+  if constexpr (!Isa::kUnpacks) Isa::compress_lanes(ch.index + n, near, m);
   ch.count = n + Isa::count(near);
   if constexpr (!kWet) return Isa::none();
   ruptures += Isa::count(Isa::but_not(bridged, near));  // bridged and beyond reach: the bridge ruptures
@@ -160,16 +170,17 @@ void sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
     const int k_end = in.block_start[block + 1];
     for (int k0 = in.block_start[block]; k0 < k_end; k0 += kChunkPairs) {
       const int k1 = k0 + kChunkPairs < k_end ? k0 + kChunkPairs : k_end;
-      // Zero forces for the chunk's pairs: the pairs that do not interact keep them.
-      std::memset(in.pair_force + static_cast<std::size_t>(kPairForceStride) * k0, 0,
-                  sizeof(double) * kPairForceStride * static_cast<std::size_t>(k1 - k0));
+      // Without unpacking, zero forces for the chunk's pairs: the pairs that do not interact keep them.
+      if constexpr (!Isa::kUnpacks)
+        std::memset(in.pair_force + static_cast<std::size_t>(kPairForceStride) * k0, 0,
+                    sizeof(double) * kPairForceStride * static_cast<std::size_t>(k1 - k0));
       ch.count = 0;
       int k = k0;
       for (; k + kW <= k1; k += kW) {
         const M bridged = kWet ? Isa::from_bytes(flags + k) : Isa::none();
         const M kept = separations<Isa, decltype(law), kWet, kPacked>(in, c, law, in.owner + k, in.partner + k, bridged, all,
                                                              k - k0, ch, ruptures);
-        if constexpr (kWet) Isa::store_bytes(flags + k, kept);
+        if constexpr (kWet && !Isa::kUnpacks) Isa::store_bytes(flags + k, kept);
       }
       if (k < k1) {  // the last pairs, fewer than a vector, padded with copies of the last one
         const int n = k1 - k;
@@ -184,7 +195,7 @@ void sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
         const M bridged = kWet ? Isa::both(Isa::from_bytes(bytes), valid) : Isa::none();
         const M kept = separations<Isa, decltype(law), kWet, kPacked>(in, c, law, own, par, bridged, valid, k - k0, ch,
                                                              ruptures);
-        if constexpr (kWet) {
+        if constexpr (kWet && !Isa::kUnpacks) {
           Isa::store_bytes(bytes, kept);
           std::memcpy(flags + k, bytes, static_cast<std::size_t>(n));
         }
@@ -197,9 +208,18 @@ void sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
       for (int n = 0; n < ch.count; n += kW) {
         const M valid = ch.count - n >= kW ? all : Isa::first(ch.count - n);
         forces<Isa, decltype(law), kWet>(law, ch, n, valid, max_overlap, virial[(n / kW) % kVectors], formations);
-        if (n > 0) store_pairs<Isa, kWet>(in, k0, ch, n - kW, n);
+        if constexpr (!Isa::kUnpacks)
+          if (n > 0) store_pairs<Isa, kWet>(in, k0, ch, n - kW, n);
       }
-      if (ch.count > 0) store_pairs<Isa, kWet>(in, k0, ch, (ch.count - 1) / kW * kW, ch.count);
+      if constexpr (Isa::kUnpacks) {
+        // Every listed pair's force and flag, vector by vector: the packed values put back in list order.
+        for (int v = 0, k = k0; k < k1; ++v, k += kW)
+          Isa::unpack_pairs(in.pair_force + static_cast<std::size_t>(kPairForceStride) * k, kWet ? flags + k : nullptr,
+                            ch.near[v], k1 - k < kW ? k1 - k : kW, ch.ex + ch.start[v], ch.ey + ch.start[v],
+                            ch.held + ch.start[v]);
+      } else if (ch.count > 0) {
+        store_pairs<Isa, kWet>(in, k0, ch, (ch.count - 1) / kW * kW, ch.count);
+      }
     }
     VirialLanes lanes;
     for (int h = 0; h < kVectors; ++h) {

@@ -34,6 +34,8 @@ struct Avx2Isa {
   static constexpr int kWidth = 4;
   using V = __m256d;
   using M = __m256d;
+  // No unpacking of the packed pairs' forces (pair_sweep.h): the sweep stores them pair by pair.
+  static constexpr bool kUnpacks = false;
 
   static V zero() { return _mm256_setzero_pd(); }
   static V set1(double a) { return _mm256_set1_pd(a); }

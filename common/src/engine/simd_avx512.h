@@ -104,6 +104,26 @@ struct Avx512Isa {
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), _mm256_maskz_compress_epi32(m, lanes));
   }
 
+  // The inverse of the packing, for one vector of listed pairs whose first n lanes are real and whose lanes in
+  // `near` took the packed positions from ex, ey, held on: the pairs' forces, (e_x, e_y) interleaved, to
+  // force[0, 2n), 0 for the lanes not in near; with flags, their bridge flags to flags[0, n), 0 where not near.
+  static constexpr bool kUnpacks = true;
+  static void unpack_pairs(double* force, std::uint8_t* flags, M near, int n, const double* ex, const double* ey,
+                           const std::uint8_t* held) {
+    const M packed = first(count(near));  // the packed values this vector took (nothing past them is read)
+    const V x = _mm512_maskz_expand_pd(near, _mm512_maskz_loadu_pd(packed, ex));
+    const V y = _mm512_maskz_expand_pd(near, _mm512_maskz_loadu_pd(packed, ey));
+    const V lo = _mm512_unpacklo_pd(x, y), hi = _mm512_unpackhi_pd(x, y);  // pairs 0, 2, 4, 6 | 1, 3, 5, 7
+    const V f0 = _mm512_permutex2var_pd(lo, _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), hi);
+    const V f1 = _mm512_permutex2var_pd(lo, _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15), hi);
+    const unsigned doubles = (1u << (2 * n)) - 1;  // 2n doubles: pairs 0..3 in f0, 4..7 in f1
+    _mm512_mask_storeu_pd(force, static_cast<M>(doubles), f0);
+    _mm512_mask_storeu_pd(force + kWidth, static_cast<M>(doubles >> kWidth), f1);
+    if (!flags) return;
+    const __m512i h = _mm512_maskz_expand_epi64(near, _mm512_cvtepu8_epi64(_mm_maskz_loadu_epi8(packed, held)));
+    _mm_mask_storeu_epi8(flags, first(n), _mm512_cvtepi64_epi8(h));
+  }
+
  private:
   // The lanes whose byte is not 0 (lane 0 lowest).
   static M bytes_mask(std::uint64_t bytes) {
