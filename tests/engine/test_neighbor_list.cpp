@@ -1,7 +1,8 @@
 // The neighbour list's contents and order after a build in a sheared, bridged state: every pair within
 // the list radius exactly once (half list, minimum image under the Lees-Edwards offset), the bridges
 // carried over, and the order the pair loop relies on (neighbor_list.h): pairs grouped by blocks of
-// owners, bridged pairs first within a block, owners ascending within each group; and the displacement check against its definition.
+// owners, bridged pairs first within a block, owners ascending within each group; and the displacement
+// check against its definition.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -9,13 +9,14 @@
 
 #include <cstddef>
 
+#include "engine/pair_chunk.h"
 #include "engine/particles.h"
 
 namespace wetgran::engine {
 
 class PackedDisks {
  public:
-  static constexpr int kFields = 4;  // x, y, R, species
+  static constexpr int kFields = kRecordDoubles;  // x, y, R, species
 
   int disks() const { return disks_; }
   // Room for n disks' records (their values undefined until packed); n = 0 frees them.

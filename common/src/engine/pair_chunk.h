@@ -14,6 +14,9 @@
 
 namespace wetgran::engine {
 
+// Doubles per disk in the records of PairSweepInput::packed: x, y, R, species (packed_disks.h).
+inline constexpr int kRecordDoubles = 4;
+
 // What a kernel reads and writes: the particle arrays, the list with its blocks, the force laws' and the
 // box's constants.
 struct PairSweepInput {

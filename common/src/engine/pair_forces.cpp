@@ -175,7 +175,7 @@ void PairForces::pair_pass(const Particles& p, const LeesEdwardsBox& box, Neighb
 namespace {
 
 // The force sums of the disks of one group of `width` terms each, in the order of summation_order.h. A term
-// t = 2k + (1 if the disk owns pair k) reads pair k's force at pair_force[2k] = pair_force[t & ~1]; the owner's
+// t = 2k + (1 if the disk owns pair k) reads pair k's force at pair_force[kPairForceStride k]; the owner's
 // term is -e, exactly (-1) e, its sign from a table, as a branch on it would be mispredicted half the time.
 // (x, y) travel together in a two-lane vector (GCC's vector extension: SSE2 on x86-64): each lane is the
 // scalar sum, the same bits. kWidth > 0 fixes the width at compile time, so the loop over a disk's terms unrolls
@@ -191,7 +191,7 @@ void sum_group(const double* pf, const std::int32_t*& term, const std::int32_t*&
     for (int m = 0; m < w; ++m) {
       const std::int32_t t = term[m];
       Pair2 e;
-      std::memcpy(&e, pf + (t & ~1), sizeof e);
+      std::memcpy(&e, pf + kPairForceStride * static_cast<std::size_t>(t >> 1), sizeof e);
       sum += kSign[t & 1] * e;
     }
     const int i = *disk++;

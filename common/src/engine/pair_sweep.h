@@ -1,10 +1,11 @@
 // The one sweep driver of the vector kernels (pair_chunk.h), a template over the instruction set Isa
 // (simd_avx2.h, simd_avx512.h) instantiated by pair_kernel_avx2.cpp and pair_kernel_avx512.cpp. It walks the
-// pairs of each list block in chunks of kChunkPairs, Isa::kWidth pairs per vector, in two passes:
+// pairs of each list block in chunks of kChunkPairs, Isa::kWidth pairs per vector, in two passes (three where
+// the Isa unpacks):
 //   1. for every listed pair (its ends' x, y, R and species from their records, packed_disks.h, where the
-//      caller has them, else from the particle arrays) the separation, its minimum image (LeesEdwardsBox::min_image with masks for its
-//      branches), R_i + R_j, C_ij and the reach test (PairLaw::reaches); the interacting pairs are packed
-//      together, the bridges of the others rupture;
+//      caller has them, else from the particle arrays) the separation, its minimum image
+//      (LeesEdwardsBox::min_image with masks for its branches), R_i + R_j, C_ij and the reach test
+//      (PairLaw::reaches); the interacting pairs are packed together, the bridges of the others rupture;
 //   2. for the packed pairs only, the pair law (PairLaw::evaluate: the two square roots and the division, the
 //      costly part), the bridge formations, the virial lanes, and each pair's force stored: pair by pair into
 //      the list, or, where the Isa unpacks (AVX-512's expand), in a third pass that puts the packed forces and
@@ -178,8 +179,8 @@ void sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
       int k = k0;
       for (; k + kW <= k1; k += kW) {
         const M bridged = kWet ? Isa::from_bytes(flags + k) : Isa::none();
-        const M kept = separations<Isa, decltype(law), kWet, kPacked>(in, c, law, in.owner + k, in.partner + k, bridged, all,
-                                                             k - k0, ch, ruptures);
+        const M kept = separations<Isa, decltype(law), kWet, kPacked>(in, c, law, in.owner + k, in.partner + k,
+                                                                      bridged, all, k - k0, ch, ruptures);
         if constexpr (kWet && !Isa::kUnpacks) Isa::store_bytes(flags + k, kept);
       }
       if (k < k1) {  // the last pairs, fewer than a vector, padded with copies of the last one
@@ -193,8 +194,8 @@ void sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
         if constexpr (kWet) std::memcpy(bytes, flags + k, static_cast<std::size_t>(n));
         const M valid = Isa::first(n);
         const M bridged = kWet ? Isa::both(Isa::from_bytes(bytes), valid) : Isa::none();
-        const M kept = separations<Isa, decltype(law), kWet, kPacked>(in, c, law, own, par, bridged, valid, k - k0, ch,
-                                                             ruptures);
+        const M kept = separations<Isa, decltype(law), kWet, kPacked>(in, c, law, own, par, bridged, valid, k - k0,
+                                                                      ch, ruptures);
         if constexpr (kWet && !Isa::kUnpacks) {
           Isa::store_bytes(bytes, kept);
           std::memcpy(flags + k, bytes, static_cast<std::size_t>(n));

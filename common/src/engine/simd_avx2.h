@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "engine/pair_chunk.h"
+
 namespace wetgran::engine {
 namespace {
 
@@ -43,9 +45,11 @@ struct Avx2Isa {
   static void store(double* a, V v) { _mm256_storeu_pd(a, v); }
   // a[idx[0..3]]: four scalar loads, which are faster than a gather instruction here.
   static V gather(const double* a, const std::int32_t* idx) { return _mm256_set_pd(a[idx[3]], a[idx[2]], a[idx[1]], a[idx[0]]); }
-  // The 32-byte records rec + 4 idx[l] (packed_disks.h) of lanes l = 0..3, transposed into their four fields.
+  // The records rec + kRecordDoubles idx[l] (pair_chunk.h) of lanes l = 0..3, transposed into their four fields.
   static void gather_records(const double* rec, const std::int32_t* idx, V (&field)[4]) {
-    const auto at = [&](int l) { return _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[l])); };
+    const auto at = [&](int l) {
+      return _mm256_load_pd(rec + kRecordDoubles * static_cast<std::ptrdiff_t>(idx[l]));
+    };
     const V r0 = at(0), r1 = at(1), r2 = at(2), r3 = at(3);
     const V a = _mm256_unpacklo_pd(r0, r1), b = _mm256_unpackhi_pd(r0, r1);  // f0 0 1 | f2 0 1; f1 0 1 | f3 0 1
     const V c = _mm256_unpacklo_pd(r2, r3), d = _mm256_unpackhi_pd(r2, r3);

@@ -18,6 +18,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "engine/pair_chunk.h"
+
 namespace wetgran::engine {
 namespace {
 
@@ -34,10 +36,12 @@ struct Avx512Isa {
   static V gather(const double* a, const std::int32_t* idx) {
     return _mm512_set_pd(a[idx[7]], a[idx[6]], a[idx[5]], a[idx[4]], a[idx[3]], a[idx[2]], a[idx[1]], a[idx[0]]);
   }
-  // The 32-byte records rec + 4 idx[l] (packed_disks.h) of lanes l = 0..7, transposed into their four fields:
+  // The records rec + kRecordDoubles idx[l] (pair_chunk.h) of lanes l = 0..7, transposed into their four fields:
   // eight loads, four inserts, four in-lane and four cross-lane shuffles.
   static void gather_records(const double* rec, const std::int32_t* idx, V (&field)[4]) {
-    const auto at = [&](int l) { return _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[l])); };
+    const auto at = [&](int l) {
+      return _mm256_load_pd(rec + kRecordDoubles * static_cast<std::ptrdiff_t>(idx[l]));
+    };
     const V d04 = _mm512_insertf64x4(_mm512_castpd256_pd512(at(0)), at(4), 1);  // f0..f3 of disk 0 | of 4
     const V d15 = _mm512_insertf64x4(_mm512_castpd256_pd512(at(1)), at(5), 1);
     const V d26 = _mm512_insertf64x4(_mm512_castpd256_pd512(at(2)), at(6), 1);
