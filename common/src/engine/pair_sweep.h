@@ -213,6 +213,7 @@ void sweep(const PairSweepInput& in, int c_begin, int c_end, PairSums& s) {
           if (n > 0) store_pairs<Isa, kWet>(in, k0, ch, n - kW, n);
       }
       if constexpr (Isa::kUnpacks) {
+        static_assert(kPairForceStride == 2, "Isa::unpack_pairs writes (e_x, e_y) per pair");
         // Every listed pair's force and flag, vector by vector: the packed values put back in list order.
         for (int v = 0, k = k0; k < k1; ++v, k += kW)
           Isa::unpack_pairs(in.pair_force + static_cast<std::size_t>(kPairForceStride) * k, kWet ? flags + k : nullptr,
