@@ -38,6 +38,17 @@ WETGRAN_CLONES bool any_outside(const double* __restrict x, const double* __rest
   for (int i = begin; i < end; ++i) out |= (x[i] >= L) | (x[i] < 0.0) | (y[i] >= L) | (y[i] < 0.0);
   return out != 0;
 }
+// Asks the caches for the block's integrator state (velocities, forces, the integrator's arrays), which the
+// correction after the block's pair pass touches first: the pair pass takes long enough for it to arrive.
+void prefetch_block(const Particles& p, int begin, int end) {
+  constexpr int kLine = 64 / sizeof(double);
+  const auto ahead = [&](const DiskArray& a) {
+    for (int i = begin; i < end; i += kLine) __builtin_prefetch(a.data() + i, 1, 3);
+  };
+  ahead(p.vx);
+  ahead(p.vy);
+  for (const DiskArray& a : p.extra) ahead(a);
+}
 }  // namespace
 
 void Dynamics::set_threads(int threads) {
@@ -167,6 +178,7 @@ void Dynamics::sweep(Particles& p, std::int64_t n, StepReport& rep, const Thread
   if (field_) field_->evaluate(p, n * dt_);
   for (int b = 0; b < np; b += kBlock) {
     const int e = std::min(np, b + kBlock);
+    prefetch_block(p, b, e);
     forces_.block_forces(p, box_, nl_, b, e, rep.sums, &packed_);
     if (field_) field_->add_to(p, b, e);
     integrator_->correct(p, dt_, b, e);
