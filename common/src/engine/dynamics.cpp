@@ -38,7 +38,7 @@ WETGRAN_CLONES bool any_outside(const double* __restrict x, const double* __rest
   for (int i = begin; i < end; ++i) out |= (x[i] >= L) | (x[i] < 0.0) | (y[i] >= L) | (y[i] < 0.0);
   return out != 0;
 }
-// Asks the caches for the block's integrator state (velocities, forces, the integrator's arrays), which the
+// Asks the caches for the block's integrator state (velocities and the integrator's arrays), which the
 // correction after the block's pair pass touches first: the pair pass takes long enough for it to arrive.
 void prefetch_block(const Particles& p, int begin, int end) {
   constexpr int kLine = 64 / sizeof(double);
