@@ -1,9 +1,10 @@
 // The step's kernels one by one, per disk, against system size: the pair loop (PairForces::block_forces
 // over all disks, or over 3,072 disks in the middle, which then stay in cache), the Gear5 corrector and
-// predictor, the stripe sums (StripeProfile::accumulate). phi = 0.8, eps = 0.05, a fresh packing or one sheared
-// for 2,000 steps (gamma-dot 0.02). It shows where the cost per particle-step grows with N (docs/engine.md,
-// Speed). The pair loop runs on each kernel of pair_kernel.h (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512;
-// skipped where the CPU lacks it), from the particle arrays or from the disks' records (argument packed).
+// predictor, the stripe sums (StripeProfile::accumulate), the neighbour-list build. phi = 0.8, eps = 0.05, a
+// fresh packing or one sheared for 2,000 steps (gamma-dot 0.02). It shows where the cost per particle-step
+// grows with N (docs/engine.md, Speed). The pair loop runs on each kernel of pair_kernel.h (argument kernel:
+// 0 scalar, 1 AVX2, 2 AVX-512; skipped where the CPU lacks it), from the particle arrays or from the disks'
+// records (argument packed).
 // Run: build/bench/bench_kernels --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -116,11 +117,33 @@ void BM_Stripes(benchmark::State& state) {
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// One neighbour-list build of the sheared state (NeighborList::build: the position check, the cells, the
+// re-sort when argument 1 is 1, the carried bridges, the pair search and the term index), repeated on the
+// same disks: after the first, the re-sort is the identity permutation, which costs as much as any.
+void BM_ListBuild(benchmark::State& state) {
+  System& s = system(static_cast<int>(state.range(0)), true);
+  const bool resort = state.range(1) != 0;
+  for (auto _ : state) {
+    if (!s.nl.build(s.p, s.box, 0.0, resort)) {
+      state.SkipWithError("a disk outside the box");
+      return;
+    }
+    benchmark::DoNotOptimize(s.nl.partner.data());
+  }
+  state.counters["N"] = s.p.size();
+  state.counters["ns_per_disk"] = benchmark::Counter(static_cast<double>(s.p.size()) * state.iterations() * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 // Single runs on a shared VM spread widely: with --benchmark_repetitions the minimum is reported too.
 double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 BENCHMARK(BM_PairLoop)
     ->ArgNames({"L", "all", "sheared", "kernel", "packed"})
     ->ArgsProduct({{20, 60, 120, 200}, {0, 1}, {0, 1}, {0, 1, 2}, {0, 1}})
+    ->ComputeStatistics("min", minimum);
+BENCHMARK(BM_ListBuild)
+    ->ArgNames({"L", "resort"})
+    ->ArgsProduct({{20, 200}, {0, 1}})
     ->ComputeStatistics("min", minimum);
 BENCHMARK(BM_Gear5)->ArgNames({"L"})->Arg(20)->Arg(60)->Arg(120)->Arg(200)->ComputeStatistics("min", minimum);
 BENCHMARK(BM_Stripes)->ArgNames({"L"})->Arg(20)->Arg(200)->ComputeStatistics("min", minimum);

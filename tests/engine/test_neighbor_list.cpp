@@ -10,6 +10,7 @@
 #include <limits>
 #include <set>
 #include <utility>
+#include <vector>
 
 #include "engine/random.h"
 #include "hand_made.h"
@@ -67,6 +68,68 @@ TEST(NeighborList, BuildHoldsEveryPairInRangeOnceByBlockBridgedFirst) {
       }
     }
     EXPECT_GT(bridged_in_block, 0) << "block " << c;
+  }
+}
+
+// A build that re-sorts the disks searches each cell as an index range; one that does not, cell item by cell
+// item. On disks already in cell order both must give the same list, pair by pair, and the same term index,
+// whose groups are each block's disks ordered by term count, then index (neighbor_list.h).
+TEST(NeighborList, ReSortedSearchGivesTheItemByItemListAndTermIndex) {
+  const double L = 45.0, shear_rate = 0.2, eps = 0.05, dt = 1e-3;
+  World w(wetgran::testing::sheared_packing(L, 0.8, shear_rate, 5), L, shear_rate, eps, dt);
+  w.run(1500);
+  const double t = w.n * dt;
+  ASSERT_TRUE(w.nl.build(w.p, w.box, t, true));  // the disks in cell order
+  engine::NeighborList item_by_item = w.nl;
+  engine::Particles same = w.p;
+  ASSERT_TRUE(w.nl.build(w.p, w.box, t, true));           // index ranges (the re-sort is the identity)
+  ASSERT_TRUE(item_by_item.build(same, w.box, t, false));  // items one by one
+  ASSERT_EQ(w.p.x, same.x) << "a second re-sort of sorted disks keeps their order";
+  ASSERT_GT(w.nl.bridge_count(), w.p.size() / 2);
+  EXPECT_EQ(w.nl.owner, item_by_item.owner);
+  EXPECT_EQ(w.nl.partner, item_by_item.partner);
+  EXPECT_EQ(w.nl.bridged, item_by_item.bridged);
+  EXPECT_EQ(w.nl.block_start, item_by_item.block_start);
+  EXPECT_EQ(w.nl.incidence, item_by_item.incidence);
+  EXPECT_EQ(w.nl.lost_bridges(), 0);
+
+  const engine::NeighborList& nl = w.nl;
+  const int n = w.p.size(), kb = engine::NeighborList::kBlock;
+  std::vector<int> terms(n, 0);
+  for (std::size_t k = 0; k < nl.partner.size(); ++k) {
+    ++terms[nl.owner[k]];
+    ++terms[nl.partner[k]];
+  }
+  std::set<int> widths;
+  for (int c = 0; c * kb < n; ++c) {
+    std::vector<int> expected(kb);
+    const int i0 = c * kb, i1 = std::min(n, i0 + kb);
+    expected.resize(i1 - i0);
+    for (int i = i0; i < i1; ++i) expected[i - i0] = i;
+    std::stable_sort(expected.begin(), expected.end(), [&](int a, int b) { return terms[a] < terms[b]; });
+    const std::vector<int> got(nl.term_disk.begin() + i0, nl.term_disk.begin() + i1);
+    EXPECT_EQ(got, expected) << "block " << c;
+    // The block's groups: runs of equal term counts, in that order.
+    int d = i0;
+    for (int g = nl.term_block_groups[c]; g < nl.term_block_groups[c + 1]; ++g) {
+      for (int m = 0; m < nl.term_group_disks[g]; ++m, ++d) {
+        ASSERT_EQ(terms[nl.term_disk[d]], nl.term_group_width[g]);
+      }
+      widths.insert(nl.term_group_width[g]);
+    }
+    EXPECT_EQ(d, i1) << "block " << c << ": its groups cover its disks";
+  }
+  EXPECT_GE(widths.size(), 4u) << "disks of several term counts";
+  // Each disk's terms in ascending list position.
+  for (int d = 0, at = 0; d < n; ++d) {
+    const int i = nl.term_disk[d];
+    for (int m = 0; m < terms[i]; ++m, ++at) {
+      const int term = nl.incidence[at], k = term / 2;
+      ASSERT_EQ(term % 2 ? nl.owner[k] : nl.partner[k], i) << "disk " << i;
+      if (m > 0) {
+        ASSERT_LT(nl.incidence[at - 1], term) << "disk " << i;
+      }
+    }
   }
 }
 

@@ -21,22 +21,33 @@ std::int64_t NeighborList::bridge_count() const {
 }
 
 void NeighborList::collect_bridges(int n, const std::vector<int>* new_index_of_old) {
-  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
-  for (std::size_t k = 0; k < partner.size(); ++k) {
-    if (!bridged[k]) continue;
+  // CSR by the lower index, each owner's partners ascending: a counting sort by owner, then each owner's few
+  // partners sorted in place.
+  carry_start_.assign(n + 1, 0);
+  auto ends = [&](std::size_t k) {
     int a = owner[k], b = partner[k];
     if (new_index_of_old) {
       a = (*new_index_of_old)[a];
       b = (*new_index_of_old)[b];
     }
-    pairs.emplace_back(std::min(a, b), std::max(a, b));
+    return std::pair<int, int>(std::min(a, b), std::max(a, b));
+  };
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < partner.size(); ++k) {
+    if (!bridged[k]) continue;
+    ++carry_start_[ends(k).first + 1];
+    ++count;
   }
-  std::sort(pairs.begin(), pairs.end());
-  carry_start_.assign(n + 1, 0);
-  carry_partner_.resize(pairs.size());
-  for (const auto& pr : pairs) ++carry_start_[pr.first + 1];
   for (int i = 0; i < n; ++i) carry_start_[i + 1] += carry_start_[i];
-  for (std::size_t k = 0; k < pairs.size(); ++k) carry_partner_[k] = pairs[k].second;
+  carry_partner_.resize(count);
+  std::vector<std::int32_t> fill(carry_start_.begin(), carry_start_.end() - 1);
+  for (std::size_t k = 0; k < partner.size(); ++k) {
+    if (!bridged[k]) continue;
+    const auto [a, b] = ends(k);
+    carry_partner_[fill[a]++] = b;
+  }
+  for (int i = 0; i < n; ++i)
+    std::sort(carry_partner_.begin() + carry_start_[i], carry_partner_.begin() + carry_start_[i + 1]);
 }
 
 void NeighborList::build_cells(const Particles& p, const LeesEdwardsBox& box) {
@@ -87,7 +98,10 @@ bool NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
     collect_bridges(n, &new_index_of_old);
     const std::vector<int> order = cell_items_;
     p.permute(order);
-    build_cells(p, box);
+    // The cells of the permuted disks: the same cells, each now the index range of its disks.
+    for (int k = 0; k < n; ++k) cell_items_[k] = cell_of_[order[k]];
+    cell_of_.swap(cell_items_);
+    std::iota(cell_items_.begin(), cell_items_.end(), 0);
   } else {
     collect_bridges(n, nullptr);
   }
@@ -100,27 +114,48 @@ bool NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
   open_owner_.clear();
   open_partner_.clear();
   std::int64_t carried_found = 0;
+  const double* const x = p.x.data();
+  const double* const y = p.y.data();
+  const double* const radius = p.radius.data();
+  const std::int32_t* const carry_start = carry_start_.data();
+  const std::int32_t* const carry_partner = carry_partner_.data();
+  // Candidate j of owner i: kept (appended to near_) when within the list radius. The test has no branch
+  // (the kept count grows by the comparison), since about four candidates in five are rejected in no
+  // predictable pattern.
+  near_.resize(static_cast<std::size_t>(std::max(n, 1)));
+  std::int32_t* const near = near_.data();
+  int kept = 0;
   auto consider = [&](int i, int j) {
-    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    double dx = x[j] - x[i], dy = y[j] - y[i];
     box.min_image(dx, dy);
-    const double rl = p.radius[i] + p.radius[j] + extra_range_ + skin_;
-    if (dx * dx + dy * dy >= rl * rl) return;
-    std::uint8_t b = 0;
-    for (int k = carry_start_[i]; k < carry_start_[i + 1]; ++k) {
-      if (carry_partner_[k] == j) {
-        b = 1;
-        ++carried_found;
-        break;
+    const double rl = radius[i] + radius[j] + extra_range_ + skin_;
+    near[kept] = j;
+    kept += !(dx * dx + dy * dy >= rl * rl);
+  };
+  // Owner i's kept partners, in the order considered: bridged ones to the list, the others to the block's
+  // open pairs.
+  auto take = [&](int i) {
+    const int c0 = carry_start[i], c1 = carry_start[i + 1];
+    for (int m = 0; m < kept; ++m) {
+      const int j = near[m];
+      bool b = false;
+      for (int k = c0; k < c1; ++k) {
+        if (carry_partner[k] == j) {
+          b = true;
+          ++carried_found;
+          break;
+        }
+      }
+      if (b) {
+        owner.push_back(i);
+        partner.push_back(j);
+        bridged.push_back(1);
+      } else {
+        open_owner_.push_back(i);
+        open_partner_.push_back(j);
       }
     }
-    if (b) {
-      owner.push_back(i);
-      partner.push_back(j);
-      bridged.push_back(1);
-    } else {
-      open_owner_.push_back(i);
-      open_partner_.push_back(j);
-    }
+    kept = 0;
   };
   // The block's open pairs go after its bridged ones (see header).
   auto close_block = [&](int c) {
@@ -132,10 +167,14 @@ bool NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
     block_start[c + 1] = static_cast<std::int32_t>(partner.size());
   };
 
+  // After a re-sort the disks are in cell order, so each cell's disks are the index range
+  // [cell_start_[c], cell_start_[c + 1]) and its partners j > i of disk i a range too.
+  const bool cells_are_ranges = resort;
   for (int i = 0; i < n; ++i) {
     if (i > 0 && i % kBlock == 0) close_block(i / kBlock - 1);
     if (nc_ == 0) {
       for (int j = i + 1; j < n; ++j) consider(i, j);
+      take(i);
       continue;
     }
     const int cx = cell_of_[i] / nc_;
@@ -149,18 +188,28 @@ bool NeighborList::build(Particles& p, const LeesEdwardsBox& box, double t, bool
         ncx -= nc_;
         yshift = -box.offset();
       }
-      double ys = p.y[i] + yshift;
+      double ys = y[i] + yshift;
       ys -= L * std::floor(ys / L);
       const int cy = std::min(static_cast<int>(ys * cell_scale_), nc_ - 1);
       for (int dcy = -1; dcy <= 1; ++dcy) {
-        const int ncy = (cy + dcy + nc_) % nc_;
+        int ncy = cy + dcy;  // periodic in y
+        if (ncy < 0) {
+          ncy += nc_;
+        } else if (ncy >= nc_) {
+          ncy -= nc_;
+        }
         const int c = ncx * nc_ + ncy;
-        for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-          const int j = cell_items_[k];
-          if (j > i) consider(i, j);
+        if (cells_are_ranges) {
+          for (int j = std::max(cell_start_[c], i + 1); j < cell_start_[c + 1]; ++j) consider(i, j);
+        } else {
+          for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+            const int j = cell_items_[k];
+            if (j > i) consider(i, j);
+          }
         }
       }
     }
+    take(i);
   }
   if (n > 0) close_block(nblocks - 1);
   // Every carried bridge must have been found; a miss means a disk moved farther than the skin allows.
@@ -194,9 +243,12 @@ void NeighborList::index_terms(int n) {
   std::int32_t next_term = 0;
   for (int c = 0; c < nblocks; ++c) {
     const int i0 = c * kBlock, i1 = std::min(n, i0 + kBlock);
-    std::iota(term_disk.begin() + i0, term_disk.begin() + i1, i0);
-    std::stable_sort(term_disk.begin() + i0, term_disk.begin() + i1,
-                     [&](std::int32_t a, std::int32_t b) { return term_count_[a] < term_count_[b]; });
+    // By term count, then by index: a counting sort over the block's disks in ascending index.
+    const int widest = *std::max_element(term_count_.begin() + i0, term_count_.begin() + i1);
+    width_start_.assign(static_cast<std::size_t>(widest) + 2, 0);
+    for (int i = i0; i < i1; ++i) ++width_start_[term_count_[i] + 1];
+    for (std::size_t w = 1; w < width_start_.size(); ++w) width_start_[w] += width_start_[w - 1];
+    for (int i = i0; i < i1; ++i) term_disk[i0 + width_start_[term_count_[i]]++] = i;
     for (int d = i0; d < i1; ++d) {
       const std::int32_t i = term_disk[d], w = term_count_[i];
       if (d == i0 || w != term_group_width.back()) {

@@ -101,7 +101,8 @@ class NeighborList {
   std::vector<std::int32_t> carry_start_, carry_partner_;
   // Build scratch: the current block's pairs not bridged (appended after the bridged ones).
   std::vector<std::int32_t> open_owner_, open_partner_;
-  std::vector<std::int32_t> term_count_, term_first_;  // index_terms scratch
+  std::vector<std::int32_t> near_;  // build scratch: one owner's partners within the list radius
+  std::vector<std::int32_t> term_count_, term_first_, width_start_;  // index_terms scratch
 };
 
 }  // namespace wetgran::engine
