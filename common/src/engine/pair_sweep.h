@@ -57,6 +57,11 @@ template <class Isa>
 inline void min_image(const SweepConstants<Isa>& c, typename Isa::V& dx, typename Isa::V& dy) {
   using M = typename Isa::M;
   const M right = Isa::greater(dx, c.half_L), left = Isa::less(dx, c.neg_half_L);
+  // Where no lane is more than half a box away in x or y, every select below keeps its value: the vectors
+  // of pairs away from the box's edges, most of them, skip the rest.
+  if (Isa::count(Isa::either(Isa::either(right, left),
+                             Isa::either(Isa::greater(dy, c.half_L), Isa::less(dy, c.neg_half_L)))) == 0)
+    return;
   dx = Isa::select(right, Isa::sub(dx, c.L), dx);
   dy = Isa::select(right, Isa::sub(dy, c.offset), dy);
   dx = Isa::select(left, Isa::add(dx, c.L), dx);
