@@ -6,15 +6,18 @@
 #include <time.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <thread>
 #include <string>
 #include <vector>
 
 #include "engine/block_team.h"
+#include "engine/team_barrier.h"
 #include "engine/time_step.h"
 #include "hand_made.h"
 #include "result_physics.h"
@@ -79,6 +82,31 @@ TEST(Threads, TeamRunsEveryPhaseOnEveryThreadAfterThePreviousPhase) {
       EXPECT_EQ(b[t], 3 * round + 3) << "round " << round << " thread " << t;
     }
   }
+}
+
+// The team's meeting: nobody leaves before everybody has arrived, and what each did before it is seen by
+// all after it; both while the waiting threads spin and when one arrives so late (beyond kSpinTime) that
+// the others have gone to sleep.
+TEST(Threads, BarrierReleasesNobodyEarlyWhetherTheOthersSpinOrSleep) {
+  constexpr int kThreads = 3, kRounds = 400;
+  engine::TeamBarrier barrier(kThreads);
+  std::vector<int> wrote(kThreads * kRounds, 0);  // plain ints: the barrier orders them
+  std::atomic<int> errors{0};
+  auto work = [&](int t) {
+    for (int r = 0; r < kRounds; ++r) {
+      if (r % 100 == 7 && t == r % kThreads) std::this_thread::sleep_for(3 * engine::TeamBarrier::kSpinTime);
+      wrote[r * kThreads + t] = r + 1;
+      barrier.arrive_and_wait();
+      for (int s = 0; s < kThreads; ++s)
+        if (wrote[r * kThreads + s] != r + 1) ++errors;
+      barrier.arrive_and_wait();  // nobody writes the next round before all have read this one
+    }
+  };
+  std::vector<std::thread> others;
+  for (int t = 1; t < kThreads; ++t) others.emplace_back(work, t);
+  work(0);
+  for (auto& o : others) o.join();
+  EXPECT_EQ(errors.load(), 0);
 }
 
 TEST(Threads, TeamRethrowsAWorkersExceptionSkipsLaterPhasesAndKeepsWorking) {

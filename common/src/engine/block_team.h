@@ -1,16 +1,17 @@
 // BlockTeam: the threads of one run (RunSpec::threads). The calling thread is thread 0, and threads - 1
 // workers are started once, with the team, and wait, blocked, between the team's tasks: a step hands them
-// its phases, and the team meets between phases and at the end of each task (std::barrier, which spins
-// briefly and then sleeps in the kernel, so an oversubscribed machine is not kept busy by waiting threads).
+// its phases, and the team meets between phases and at the end of each task (TeamBarrier, which spins for a
+// while and then sleeps in the kernel, so an oversubscribed machine is not kept busy by waiting threads).
 // The team knows nothing of disks; Dynamics (dynamics.h) gives each thread its blocks (block_partition.h).
 #pragma once
 
 #include <atomic>
-#include <barrier>
 #include <exception>
 #include <functional>
 #include <thread>
 #include <vector>
+
+#include "engine/team_barrier.h"
 
 namespace wetgran::engine {
 
@@ -42,7 +43,7 @@ class BlockTeam {
   void take_part(int thread);
 
   int threads_;
-  std::barrier<> meet_;
+  TeamBarrier meet_;
   // The current task, set by run() before the start meeting (the barrier orders it before the workers read it).
   const Task* task_ = nullptr;
   int phases_ = 0;
