@@ -12,8 +12,8 @@
 #include <map>
 #include <set>
 #include <stdexcept>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "engine/block_team.h"

@@ -1,9 +1,9 @@
 // TeamBarrier: the meeting of a BlockTeam's threads (block_team.h). The last of the n threads to arrive
 // releases the others. A thread that waits first spins, re-reading one atomic, for up to kSpinTime, and only
 // then sleeps in the kernel (std::atomic::wait, a futex on Linux): a step's phases on two threads end within
-// tens of microseconds of each other, and waking a sleeping thread costs about as much on this kind of VM, so
-// the spin keeps that latency out of the step; a thread that waits longer (the run between steps, a
-// machine with more threads than cores) sleeps and leaves the core to others.
+// tens of microseconds of each other, and waking a sleeping thread costs about as much on a VM (docs/engine.md,
+// Threads), so the spin keeps that latency out of the step; a thread that waits longer (the run between
+// steps, a machine with more threads than cores) sleeps and leaves the core to others.
 #pragma once
 
 #include <atomic>
@@ -34,7 +34,8 @@ class TeamBarrier {
       pause();
       if (k % 64 == 0 && std::chrono::steady_clock::now() - start >= kSpinTime) break;
     }
-    while (generation_.load(std::memory_order_acquire) == meeting) generation_.wait(meeting, std::memory_order_acquire);
+    while (generation_.load(std::memory_order_acquire) == meeting)
+      generation_.wait(meeting, std::memory_order_acquire);
   }
 
  private:
