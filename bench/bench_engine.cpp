@@ -6,6 +6,7 @@
 //   kernel (argument kernel: 0 scalar, 1 AVX2, 2 AVX-512, -1 the default, the best this CPU runs;
 //   engine/pair_kernel.h; a kernel the CPU lacks is skipped), and on the run's threads (argument threads: 1,
 //   and 1 and 2 with the default kernel: the speed-up shows in the wall time);
+// - SharedCore: the wet shear step on two threads confined to one core (an oversubscribed machine);
 // - DryStep: the same shear step dry (eps 0, repulsion only), best kernel, one thread: the LAMMPS
 //   baseline's workload (bench/vs_lammps.py);
 // - CosineStep: the cosine protocol at force amplitude 2/L (about twice the arrest force 8 eps nu / L
@@ -18,6 +19,7 @@
 // --benchmark_filter=L:20 for one size; --benchmark_filter='ProtocolStep/L:200/verlet:0/kernel:-1/threads:2'
 // for one thread case).
 #include <benchmark/benchmark.h>
+#include <sched.h>
 #include <time.h>
 
 #include <algorithm>
@@ -117,6 +119,27 @@ void BM_ProtocolStep(benchmark::State& state) {
   time_steps(state, spec);
 }
 
+// Two threads on one core (the process's affinity narrowed to the CPU it runs on while the run's team is made,
+// so the workers inherit it): a machine with more runnable threads than cores. The team's waiting threads
+// must give the core to the ones they wait for (team_barrier.h); here a step costs about two one-thread
+// steps, not hundreds.
+void BM_SharedCore(benchmark::State& state) {
+  wetgran::engine::set_default_pair_kernel(wetgran::engine::best_pair_kernel());
+  cpu_set_t all, one;
+  if (sched_getaffinity(0, sizeof all, &all) != 0) {
+    state.SkipWithError("sched_getaffinity failed");
+    return;
+  }
+  CPU_ZERO(&one);
+  CPU_SET(sched_getcpu(), &one);
+  sched_setaffinity(0, sizeof one, &one);
+  wetgran::RunSpec spec = bench_spec(state);
+  spec.shear_rate = 0.02;
+  spec.threads = 2;
+  time_steps(state, spec);
+  sched_setaffinity(0, sizeof all, &all);
+}
+
 // The dry shear step (eps 0: repulsion only, no bridges), on the best kernel and one thread: the workload
 // of the LAMMPS baseline (bench/vs_lammps.py). Nothing dissipates in a dry box (the engine has no damping),
 // so the shear heats it until, near strain 4.6 at L = 20, an overlap exceeds the guard: the timing is
@@ -187,6 +210,8 @@ BENCHMARK(BM_ProtocolStep)->ArgNames({"L", "verlet", "kernel", "threads"})
     ->ArgsProduct({{20, 200, 400}, {0}, {0, 1, 2}, {1}})->ArgsProduct({{20, 200, 400}, {0}, {-1}, {1, 2}})
     ->Args({20, 1, -1, 1})->Args({200, 1, -1, 1})
     ->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime()->ComputeStatistics("min", minimum);
+BENCHMARK(BM_SharedCore)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})
+    ->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime()->ComputeStatistics("min", minimum);
 BENCHMARK(BM_DryStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})
     ->Unit(benchmark::kMillisecond)->MinTime(0.5)->ComputeStatistics("min", minimum);
 BENCHMARK(BM_CosineStep)->ArgNames({"L", "verlet"})->Args({20, 0})->Args({200, 0})->Args({20, 1})->Args({200, 1})

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <thread>
 
 namespace wetgran::engine {
 
@@ -28,11 +29,16 @@ class TeamBarrier {
       generation_.notify_all();
       return;
     }
+    // Every 64 spins the thread also yields its core: should the threads it waits for share that core (a
+    // machine with more runnable threads than cores), they run now instead of after the spin.
     const auto start = std::chrono::steady_clock::now();
     for (int k = 1;; ++k) {
       if (generation_.load(std::memory_order_acquire) != meeting) return;
       pause();
-      if (k % 64 == 0 && std::chrono::steady_clock::now() - start >= kSpinTime) break;
+      if (k % 64 == 0) {
+        if (std::chrono::steady_clock::now() - start >= kSpinTime) break;
+        std::this_thread::yield();
+      }
     }
     while (generation_.load(std::memory_order_acquire) == meeting)
       generation_.wait(meeting, std::memory_order_acquire);
