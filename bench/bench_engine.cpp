@@ -119,20 +119,19 @@ void BM_ProtocolStep(benchmark::State& state) {
   time_steps(state, spec);
 }
 
-// Two threads on one core (the process's affinity narrowed to the CPU it runs on while the run's team is made,
-// so the workers inherit it): a machine with more runnable threads than cores. The team's waiting threads
-// must give the core to the ones they wait for (team_barrier.h); here a step costs about two one-thread
-// steps, not hundreds.
+// Two threads on one core (the calling thread's affinity narrowed to the CPU it runs on before the run's team
+// is made, so the workers inherit it, and restored after the timing): a machine with more runnable threads
+// than cores. The team's waiting threads must give the core to the ones they wait for (team_barrier.h): a
+// step then costs a few one-thread steps (docs/engine.md, Threads), not a hundred.
 void BM_SharedCore(benchmark::State& state) {
   wetgran::engine::set_default_pair_kernel(wetgran::engine::best_pair_kernel());
   cpu_set_t all, one;
-  if (sched_getaffinity(0, sizeof all, &all) != 0) {
-    state.SkipWithError("sched_getaffinity failed");
-    return;
-  }
   CPU_ZERO(&one);
   CPU_SET(sched_getcpu(), &one);
-  sched_setaffinity(0, sizeof one, &one);
+  if (sched_getaffinity(0, sizeof all, &all) != 0 || sched_setaffinity(0, sizeof one, &one) != 0) {
+    state.SkipWithError("cannot confine the run to one core");
+    return;
+  }
   wetgran::RunSpec spec = bench_spec(state);
   spec.shear_rate = 0.02;
   spec.threads = 2;
