@@ -102,9 +102,8 @@ TEST(NeighborList, ReSortedSearchGivesTheItemByItemListAndTermIndex) {
   }
   std::set<int> widths;
   for (int c = 0; c * kb < n; ++c) {
-    std::vector<int> expected(kb);
     const int i0 = c * kb, i1 = std::min(n, i0 + kb);
-    expected.resize(i1 - i0);
+    std::vector<int> expected(i1 - i0);
     for (int i = i0; i < i1; ++i) expected[i - i0] = i;
     std::stable_sort(expected.begin(), expected.end(), [&](int a, int b) { return terms[a] < terms[b]; });
     const std::vector<int> got(nl.term_disk.begin() + i0, nl.term_disk.begin() + i1);
